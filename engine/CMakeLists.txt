@@ -1,0 +1,1 @@
+# engine/: see the issue for this layer; targets are added as the layer is built.

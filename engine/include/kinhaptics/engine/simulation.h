@@ -1,0 +1,132 @@
+#pragma once
+/// The coupled step: a stylus proxy sprung to the end-effector E of one linkage, in one of two behaviours.
+///   kinematic: E follows the proxy through the inverse kinematics of the current posture / working mode,
+///              clamped to the reachable set and the joint limits (the proxy separates at a boundary).
+///   dynamic:   Bullet's btMultiBody integrates the linkage driven by the coupler force at the tip.
+/// The coupler force K (p_E - p_proxy) + B (v_E - v_proxy) acts on the proxy (the device); its reaction
+/// acts on E. The index-scaled friction of SPEC.md is overlaid on the proxy through a FrictionProxy.
+/// Fixed step dt = 1 ms, one substep, deterministic. Bullet headers stay in engine/src.
+
+#include <Eigen/Core>
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "kinhaptics/mechanisms/five_bar.h"
+#include "kinhaptics/mechanisms/friction.h"
+#include "kinhaptics/mechanisms/serial_arm.h"
+
+namespace kinhaptics::engine {
+
+enum class MechanismKind { kSerial, kFiveBar };
+enum class Behaviour { kKinematic, kDynamic };
+std::string_view ToString(MechanismKind k);
+std::string_view ToString(Behaviour b);
+std::optional<MechanismKind> ParseMechanismKind(std::string_view s);  ///< "serial" | "fivebar"
+std::optional<Behaviour> ParseBehaviour(std::string_view s);          ///< "kinematic" | "dynamic"
+
+/// The inverse-kinematic branch: serial posture (+1 / -1), five-bar working mode and assembly mode.
+struct Mode {
+  int posture = 1;                          ///< serial: sign sin(theta2)
+  mechanisms::WorkingMode working{1, 1};    ///< five-bar: (sign sin(t3 - t1), sign sin(t4 - t2))
+  int assembly = 1;                         ///< five-bar: sign sin(t4 - t3)
+  bool operator==(const Mode&) const = default;
+};
+
+/// Inertial and dissipative properties of the links (both mechanisms read what they use).
+struct LinkPhysics {
+  std::array<double, 4> mass{0.05, 0.05, 0.05, 0.05};  ///< link masses [kg]: serial 1, 2; five-bar l1..l4
+  double joint_damping = 0.002;                         ///< viscous joint damping [N*m*s/rad]
+  double joint_friction = 0.0;                          ///< Coulomb joint friction [N*m]
+};
+
+/// Spring-damper between the proxy and E.
+struct CouplerParams {
+  double stiffness = 2000.0;  ///< K [N/m]
+  double damping = 2.0;       ///< B [N*s/m]
+};
+
+/// Everything a Simulation needs; validated by Validate().
+struct SimulationParams {
+  MechanismKind kind = MechanismKind::kSerial;
+  mechanisms::SerialArm serial;
+  mechanisms::FiveBar fivebar;
+  LinkPhysics physics;
+  Behaviour behaviour = Behaviour::kKinematic;
+  CouplerParams coupler;
+  mechanisms::FrictionLaw friction;
+  mechanisms::RenderingMode rendering = mechanisms::RenderingMode::kComposed;
+  double friction_stiffness = 3000.0;  ///< FrictionProxy anchor spring [N/m]
+  double dt = 1e-3;                    ///< step [s]
+};
+
+/// Error naming the field and value, or nullopt.
+std::optional<std::string> Validate(const SimulationParams& p);
+
+/// Input of one step: the proxy (stylus) position and velocity in W [m, m/s], and whether the user holds
+/// the end-effector (not engaged: no coupling, no force; E stays where it is).
+struct StepInput {
+  Eigen::Vector2d p_WProxy = Eigen::Vector2d::Zero();
+  Eigen::Vector2d v_WProxy = Eigen::Vector2d::Zero();
+  bool engaged = false;
+};
+
+/// Output of one step, the same in both behaviours.
+struct StepOutput {
+  double time = 0;                                  ///< simulated time [s]
+  Eigen::Vector2d q = Eigen::Vector2d::Zero();      ///< actuated angles (serial t1, t2; five-bar t1, t2) [rad]
+  double theta3 = 0, theta4 = 0;                    ///< five-bar passive angles [rad]
+  Eigen::Vector2d p_WE = Eigen::Vector2d::Zero();   ///< end-effector position [m]
+  Eigen::Vector2d v_WE = Eigen::Vector2d::Zero();   ///< end-effector velocity [m/s]
+  Mode mode;                                        ///< the configuration's own mode (tracked)
+  double index_j = 0;                               ///< serial |sin theta2|
+  double index_a = 0, index_b = 0;                  ///< five-bar indices
+  double limit_index = 0;                           ///< joint-limit index, max over the actuated joints
+  mechanisms::Definers definers;                    ///< inside / outside / composed
+  double definer = 1;                               ///< the active rendering mode's definer
+  Eigen::Vector2d joint_torque = Eigen::Vector2d::Zero();  ///< coupler torque at the actuated joints [N*m]
+  Eigen::Vector2d f_coupler_W = Eigen::Vector2d::Zero();   ///< coupler force on the proxy [N]
+  Eigen::Vector2d f_friction_W = Eigen::Vector2d::Zero();  ///< friction force on the proxy [N]
+  double friction_magnitude = 0;                    ///< F(d) [N]
+  double loop_gap = 0;                              ///< five-bar dynamic: |E_leg1 - E_leg2| [m]
+  bool at_limit = false;                            ///< a joint is on a stop
+  bool clamped = false;                             ///< kinematic: E held back from the proxy
+  /// Total force for the device: f_coupler_W + f_friction_W [N].
+  Eigen::Vector2d ForceOnProxy() const { return f_coupler_W + f_friction_W; }
+};
+
+/// One linkage, its behaviour, the coupler and the friction. Not thread-safe: one owner (the servo loop).
+class Simulation {
+ public:
+  /// Throws std::invalid_argument with Validate's text for invalid params. Starts at the configuration
+  /// of `start_mode` closest to the middle of the workspace (a documented default pose).
+  explicit Simulation(const SimulationParams& params, const Mode& start_mode = {});
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  /// One step of dt. Never throws, never allocates; a non-finite input is treated as not engaged.
+  const StepOutput& Step(const StepInput& in);
+  /// The last step's output (or the initial state).
+  const StepOutput& state() const;
+  const SimulationParams& params() const;
+
+  /// Places E at p_WE in mode (at rest); false (state unchanged) when p_WE is unreachable in that mode.
+  bool Reset(const Eigen::Vector2d& p_WE, const Mode& mode);
+  /// Places the linkage at actuated angles q (five-bar: in the given assembly mode), at rest.
+  bool ResetJoints(const Eigen::Vector2d& q, int assembly_mode = 1);
+  /// Changes the posture / working mode (kinematic: jumps to the other branch at the same E; dynamic:
+  /// re-poses at the same E). False when E is unreachable in the new mode (state unchanged).
+  bool SetMode(const Mode& mode);
+  /// New parameters (sliders): rebuilds, starting from the configuration closest to the current one in the
+  /// current mode. Returns an error text (state and params unchanged) when invalid or nothing is reachable.
+  std::optional<std::string> SetParams(const SimulationParams& params);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace kinhaptics::engine

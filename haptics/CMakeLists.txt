@@ -1,0 +1,1 @@
+# haptics/: see the issue for this layer; targets are added as the layer is built.

@@ -1,0 +1,10 @@
+# mechanisms/: analytic kinematics of the serial RR arm and the five-bar. Eigen only.
+add_library(kinhaptics_mechanisms STATIC
+  src/joint_limits.cpp
+  src/serial_arm.cpp
+  src/five_bar.cpp
+  src/friction.cpp
+)
+add_library(kinhaptics::mechanisms ALIAS kinhaptics_mechanisms)
+target_include_directories(kinhaptics_mechanisms PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(kinhaptics_mechanisms PUBLIC Eigen3::Eigen PRIVATE kinhaptics::options)

@@ -1,0 +1,46 @@
+#pragma once
+/// The friction law F(d) of SPEC.md (paper section 4.2.3) and the force-rendering modes' definers.
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "kinhaptics/mechanisms/five_bar.h"
+#include "kinhaptics/mechanisms/serial_arm.h"
+
+namespace kinhaptics::mechanisms {
+
+/// Friction factors 0 <= f2 < f1 <= 1 and the constant c [N].
+struct FrictionLaw {
+  double c = 1.5;   ///< friction magnitude at and below f2 [N]
+  double f1 = 0.5;  ///< definer above which there is no friction
+  double f2 = 0.1;  ///< definer at and below which the friction is c
+};
+
+std::optional<std::string> Validate(const FrictionLaw& law);
+void ValidateOrThrow(const FrictionLaw& law);
+
+/// F(d) [N]: 0 for f1 < d <= 1; c (f1 - d) / (f1 - f2) for f2 < d <= f1; c for 0 <= d <= f2.
+/// d is clamped to [0, 1]; a non-finite d gives c (the safe reading: most friction, bounded).
+double FrictionMagnitude(const FrictionLaw& law, double d);
+
+/// Force-rendering modes: inside singularities, the outer working boundary, or both (product).
+enum class RenderingMode { kInside, kOutside, kComposed };
+std::string_view ToString(RenderingMode m);
+std::optional<RenderingMode> ParseRenderingMode(std::string_view s);
+
+/// Definers d in [0, 1] (1 safe, 0 dangerous) of one configuration.
+struct Definers {
+  double inside = 1;    ///< serial index_j; five-bar index_a
+  double outside = 1;   ///< serial 1 - limit index; five-bar index_b (1 - limit index)
+  double composed = 1;  ///< inside * outside
+  double Get(RenderingMode m) const {
+    return m == RenderingMode::kInside ? inside : m == RenderingMode::kOutside ? outside : composed;
+  }
+};
+
+Definers ComputeDefiners(const SerialArm& arm, const Eigen::Vector2d& q);
+Definers ComputeDefiners(const FiveBar& fb, const FiveBarConfig& c);
+
+}  // namespace kinhaptics::mechanisms

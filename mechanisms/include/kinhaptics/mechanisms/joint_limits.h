@@ -1,0 +1,31 @@
+#pragma once
+/// Joint limits and the joint-limit index of SPEC.md (paper Fig. 3).
+
+#include <optional>
+#include <string>
+
+#include "kinhaptics/mechanisms/frames.h"
+
+namespace kinhaptics::mechanisms {
+
+/// Range of one joint [rad]. Disabled limits let the joint turn freely.
+struct JointLimit {
+  bool enabled = false;
+  double min = -kPi;  ///< lower stop [rad]
+  double max = kPi;   ///< upper stop [rad]
+};
+
+/// The representation q + 2 k pi closest to the middle of the limit's range [rad] (q itself when disabled).
+double UnwrapIntoRange(double q, const JointLimit& limit);
+
+/// True when q [rad] lies within [min, max] (always true when disabled).
+bool WithinLimit(double q, const JointLimit& limit);
+
+/// Joint-limit index in [0, 1]: 0 farther than margin [rad] from both stops, rising linearly to 1 at a
+/// stop, 1 beyond it: index = clamp(1 - dist / margin, 0, 1), dist = min(q - min, max - q). 0 when disabled.
+double JointLimitIndex(double q, const JointLimit& limit, double margin);
+
+/// Error text naming the field when the limit is invalid (min < max, both finite, max - min <= 2 pi).
+std::optional<std::string> ValidateJointLimit(const JointLimit& limit, const std::string& field);
+
+}  // namespace kinhaptics::mechanisms

@@ -1,0 +1,22 @@
+# scenes/: study-case files, the headless runner, results and the command line.
+# kinhaptics_scenes: the library (no GUI). kinhaptics_cli: the verbs. kinhaptics-headless: the CLI without GUI.
+add_library(kinhaptics_cli STATIC
+  src/cli.cpp
+  src/cli_kinematics.cpp
+  src/cli_map.cpp
+  src/cli_run.cpp
+  src/cli_report.cpp
+)
+add_library(kinhaptics::cli ALIAS kinhaptics_cli)
+target_include_directories(kinhaptics_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(kinhaptics_cli
+  PUBLIC kinhaptics::mechanisms
+  PRIVATE kinhaptics::options CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_executable(kinhaptics-headless src/main_headless.cpp)
+target_link_libraries(kinhaptics-headless PRIVATE kinhaptics::cli kinhaptics::options)
+if(NOT KINHAPTICS_BUILD_GUI)
+  # Without the GUI, `kinhaptics` is the headless binary under its usual name.
+  add_executable(kinhaptics src/main_headless.cpp)
+  target_link_libraries(kinhaptics PRIVATE kinhaptics::cli kinhaptics::options)
+endif()

@@ -1,0 +1,30 @@
+#pragma once
+/// The `kinhaptics` command line: verbs kinematics, map, run, report and gui (CLI11). Exit codes:
+/// 0 success, 2 bad input (one line on stderr naming the field and value), 1 a failure at run time.
+
+#include <string>
+
+namespace kinhaptics::scenes {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitBadInput = 2;
+
+/// Options of `kinhaptics gui`, filled by the CLI and handed to the GUI's entry point.
+struct GuiOptions {
+  std::string scene;       ///< scene file; empty: the default scene
+  std::string screenshot;  ///< write the last frame to this PNG and exit; empty: interactive
+  std::string script;      ///< replay a scripted drag first
+  int frames = 3;          ///< frames to render before the screenshot
+  int width = 1600;        ///< window / framebuffer size [px]
+  int height = 900;
+  bool explicit_verb = false;  ///< false when `kinhaptics` ran with no arguments
+};
+
+/// The GUI's entry point; nullptr in a build without the GUI (the headless binary).
+using GuiEntry = int (*)(const GuiOptions&);
+
+/// Parses argv and runs the verb. With no arguments: the GUI on the default scene (or, without GUI, help).
+int RunCli(int argc, char** argv, GuiEntry gui);
+
+}  // namespace kinhaptics::scenes

@@ -1,0 +1,111 @@
+#include "kinhaptics/scenes/cli.h"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "cli_verbs.h"
+
+namespace kinhaptics::scenes {
+
+std::vector<double> ParseDoubleList(const std::string& text, std::size_t n, const std::string& flag) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    while (used < item.size() && std::isspace(static_cast<unsigned char>(item[used]))) ++used;
+    if (item.empty() || used != item.size() || !std::isfinite(v)) {
+      throw CLI::ValidationError(flag, "expected " + std::to_string(n) + " comma-separated numbers, got '" +
+                                           text + "' ('" + item + "' is not a finite number)");
+    }
+    out.push_back(v);
+  }
+  if (out.size() != n) {
+    throw CLI::ValidationError(flag, "expected " + std::to_string(n) + " comma-separated numbers, got " +
+                                         std::to_string(out.size()) + " in '" + text + "'");
+  }
+  return out;
+}
+
+void AddGuiVerb(CLI::App& app, VerbRun& run, GuiEntry gui) {
+  auto* cmd = app.add_subcommand("gui", "Open the interactive application (serial arm left, five-bar right)");
+  auto opts = std::make_shared<GuiOptions>();
+  cmd->add_option("scene", opts->scene, "Scene file (TOML); default: the default scene");
+  cmd->add_option("--screenshot", opts->screenshot, "Render, save the last frame to this PNG and exit");
+  cmd->add_option("--frames", opts->frames, "Frames to render before the screenshot")->check(CLI::Range(1, 100000));
+  cmd->add_option("--script", opts->script, "Replay a scripted drag (see docs in gui/) before the screenshot");
+  auto size = std::make_shared<std::string>("1600x900");
+  cmd->add_option("--size", *size, "Window size WxH [px]");
+  cmd->callback([&run, gui, opts, size] {
+    int w = 0, h = 0;
+    char x = 0;
+    std::istringstream is(*size);
+    if (!(is >> w >> x >> h) || x != 'x' || w < 64 || h < 64 || w > 8192 || h > 8192 || !is.eof()) {
+      throw CLI::ValidationError("--size", "expected WxH with 64 <= W, H <= 8192, got '" + *size + "'");
+    }
+    opts->width = w;
+    opts->height = h;
+    opts->explicit_verb = true;
+    run = [gui, opts] {
+      if (gui == nullptr) {
+        std::cerr << "kinhaptics: this build has no GUI (configured with KINHAPTICS_BUILD_GUI=OFF)\n";
+        return kExitFailure;
+      }
+      return gui(*opts);
+    };
+  });
+}
+
+int RunCli(int argc, char** argv, GuiEntry gui) {
+  CLI::App app{"kinhaptics: feel the kinematics of a serial RR arm and a five-bar linkage"};
+  app.set_help_all_flag("--help-all", "Help for every verb");
+  app.require_subcommand(0, 1);
+  VerbRun run;
+  AddKinematicsVerb(app, run);
+  AddMapVerb(app, run);
+  AddRunVerb(app, run);
+  AddReportVerb(app, run);
+  AddGuiVerb(app, run, gui);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "kinhaptics: " << e.what() << " (see --help)\n";
+    return kExitBadInput;
+  }
+  if (!run) {
+    if (gui != nullptr) {
+      GuiOptions defaults;
+      return gui(defaults);
+    }
+    std::cout << app.help();
+    return kExitOk;
+  }
+  try {
+    return run();
+  } catch (const CLI::Error& e) {
+    std::cerr << "kinhaptics: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "kinhaptics: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "kinhaptics: " << e.what() << "\n";
+    return kExitFailure;
+  }
+}
+
+}  // namespace kinhaptics::scenes

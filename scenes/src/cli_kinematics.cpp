@@ -1,0 +1,117 @@
+// `kinhaptics kinematics (serial|fivebar) --lengths ... (--dk T1,T2 | --ik X,Y)`: all solutions as JSON.
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "cli_verbs.h"
+#include "kinhaptics/mechanisms/five_bar.h"
+#include "kinhaptics/mechanisms/serial_arm.h"
+
+namespace kinhaptics::scenes {
+namespace {
+
+namespace mech = kinhaptics::mechanisms;
+using nlohmann::json;
+
+struct KinematicsArgs {
+  std::string lengths, dk, ik;
+};
+
+json SerialSolution(const mech::SerialArm& arm, const Eigen::Vector2d& q) {
+  const Eigen::Vector2d w(mech::WrapAngle(q.x()), mech::WrapAngle(q.y()));
+  const Eigen::Vector2d p = mech::EndEffectorPosition(arm, w);
+  return json{{"posture", mech::Posture(w)},
+              {"theta", {w.x(), w.y()}},
+              {"p", {p.x(), p.y()}},
+              {"det_j", mech::JacobianDeterminant(arm, w)},
+              {"index_j", mech::SingularityIndex(w)}};
+}
+
+json FiveBarSolution(const mech::FiveBar& fb, const mech::FiveBarConfig& c0) {
+  mech::FiveBarConfig c{mech::WrapAngle(c0.theta1), mech::WrapAngle(c0.theta2), mech::WrapAngle(c0.theta3),
+                        mech::WrapAngle(c0.theta4)};
+  const mech::WorkingMode wm = mech::GetWorkingMode(c);
+  const Eigen::Vector2d p = mech::EndEffectorPosition(fb, c);
+  return json{{"working_mode", {wm.s1, wm.s2}},
+              {"assembly_mode", mech::AssemblyMode(c)},
+              {"theta", {c.theta1, c.theta2}},
+              {"theta3", c.theta3},
+              {"theta4", c.theta4},
+              {"p", {p.x(), p.y()}},
+              {"det_a", mech::DeterminantA(fb, c)},
+              {"det_b", mech::DeterminantB(fb, c)},
+              {"index_a", mech::IndexA(c)},
+              {"index_b", mech::IndexB(c)}};
+}
+
+int RunSerial(const KinematicsArgs& a) {
+  const auto l = ParseDoubleList(a.lengths, 2, "--lengths");
+  mech::SerialArm arm;
+  arm.l1 = l[0];
+  arm.l2 = l[1];
+  mech::ValidateOrThrow(arm);
+  json sols = json::array();
+  if (!a.dk.empty()) {
+    const auto t = ParseDoubleList(a.dk, 2, "--dk");
+    sols.push_back(SerialSolution(arm, {t[0], t[1]}));
+  } else {
+    const auto p = ParseDoubleList(a.ik, 2, "--ik");
+    for (int posture : {1, -1}) {
+      if (auto q = mech::SolveInverse(arm, {p[0], p[1]}, posture)) sols.push_back(SerialSolution(arm, *q));
+    }
+  }
+  std::cout << json{{"mechanism", "serial"}, {"solutions", sols}}.dump() << "\n";
+  return kExitOk;
+}
+
+int RunFiveBar(const KinematicsArgs& a) {
+  const auto l = ParseDoubleList(a.lengths, 5, "--lengths");
+  mech::FiveBar fb;
+  fb.l0 = l[0];
+  fb.l1 = l[1];
+  fb.l2 = l[2];
+  fb.l3 = l[3];
+  fb.l4 = l[4];
+  mech::ValidateOrThrow(fb);
+  json sols = json::array();
+  if (!a.dk.empty()) {
+    const auto t = ParseDoubleList(a.dk, 2, "--dk");
+    for (int am : {1, -1}) {
+      if (auto c = mech::SolveDirect(fb, {t[0], t[1]}, am)) sols.push_back(FiveBarSolution(fb, *c));
+    }
+  } else {
+    const auto p = ParseDoubleList(a.ik, 2, "--ik");
+    for (const auto& wm : mech::kWorkingModes) {
+      if (auto c = mech::SolveInverse(fb, {p[0], p[1]}, wm)) sols.push_back(FiveBarSolution(fb, *c));
+    }
+  }
+  std::cout << json{{"mechanism", "fivebar"}, {"solutions", sols}}.dump() << "\n";
+  return kExitOk;
+}
+
+void AddMechanism(CLI::App* parent, const char* name, const char* help, VerbRun& run, bool serial) {
+  auto* cmd = parent->add_subcommand(name, help);
+  auto args = std::make_shared<KinematicsArgs>();
+  cmd->add_option("--lengths", args->lengths, serial ? "L1,L2 [m]" : "L0,L1,L2,L3,L4 [m]")->required();
+  auto* dk = cmd->add_option("--dk", args->dk, "Direct kinematics at actuated angles T1,T2 [rad]");
+  auto* ik = cmd->add_option("--ik", args->ik, "Inverse kinematics at the point X,Y [m]");
+  dk->excludes(ik);
+  cmd->callback([&run, args, serial] {
+    if (args->dk.empty() == args->ik.empty()) {
+      throw CLI::ValidationError("--dk/--ik", "give exactly one of --dk T1,T2 or --ik X,Y");
+    }
+    // Parse and validate here so that bad input is reported as a parse error (exit 2).
+    run = [args, serial] { return serial ? RunSerial(*args) : RunFiveBar(*args); };
+  });
+}
+
+}  // namespace
+
+void AddKinematicsVerb(CLI::App& app, VerbRun& run) {
+  auto* cmd = app.add_subcommand("kinematics", "Direct or inverse kinematics of one mechanism, as JSON");
+  cmd->require_subcommand(1);
+  AddMechanism(cmd, "serial", "Serial RR arm: theta1 absolute, theta2 relative", run, true);
+  AddMechanism(cmd, "fivebar", "Five-bar: A1 = (0, 0), A2 = (L0, 0), all angles absolute", run, false);
+}
+
+}  // namespace kinhaptics::scenes

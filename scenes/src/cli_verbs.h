@@ -1,0 +1,21 @@
+#pragma once
+// Private to scenes/: each verb adds its subcommand to the app and, when chosen, sets `run`.
+#include <CLI/CLI.hpp>
+#include <functional>
+
+#include "kinhaptics/scenes/cli.h"
+
+namespace kinhaptics::scenes {
+
+using VerbRun = std::function<int()>;
+
+void AddKinematicsVerb(CLI::App& app, VerbRun& run);  // cli_kinematics.cpp
+void AddMapVerb(CLI::App& app, VerbRun& run);         // cli_map.cpp
+void AddRunVerb(CLI::App& app, VerbRun& run);         // cli_run.cpp
+void AddReportVerb(CLI::App& app, VerbRun& run);      // cli_report.cpp
+void AddGuiVerb(CLI::App& app, VerbRun& run, GuiEntry gui);  // cli.cpp
+
+/// Splits "a,b,c" into exactly n finite doubles; throws CLI::ValidationError naming the flag otherwise.
+std::vector<double> ParseDoubleList(const std::string& text, std::size_t n, const std::string& flag);
+
+}  // namespace kinhaptics::scenes
