@@ -6,12 +6,13 @@ add_library(kinhaptics_cli STATIC
   src/cli_map.cpp
   src/cli_run.cpp
   src/cli_report.cpp
+  src/map_image.cpp
 )
 add_library(kinhaptics::cli ALIAS kinhaptics_cli)
 target_include_directories(kinhaptics_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(kinhaptics_cli
   PUBLIC kinhaptics::mechanisms
-  PRIVATE kinhaptics::options CLI11::CLI11 nlohmann_json::nlohmann_json)
+  PRIVATE kinhaptics::options CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::STB)
 
 add_executable(kinhaptics-headless src/main_headless.cpp)
 target_link_libraries(kinhaptics-headless PRIVATE kinhaptics::cli kinhaptics::options)
