@@ -1,0 +1,99 @@
+#pragma once
+/// A scene: the two linkages (serial RR arm, five-bar) with their simulation parameters and initial modes,
+/// the scripted hand's defaults, and the study cases (paper section 4.3). Read from TOML (toml++); the
+/// format, every default and its unit are documented in scenes/README.md and scenes/default.toml.
+/// LoadScene never throws and never touches a Scene the caller already has: on error it returns a
+/// ParseError whose ToString() is the one line "FILE:LINE:COL: field: what was wrong (got VALUE)".
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "kinhaptics/engine/simulation.h"
+
+namespace kinhaptics::scenes {
+
+/// A circular obstacle the trajectory must avoid, in W.
+struct Obstacle {
+  Eigen::Vector2d p_WC = Eigen::Vector2d::Zero();  ///< centre [m]
+  double radius = 0.01;                            ///< radius [m], > 0
+};
+
+/// "Change the posture / working mode" instruction of a study case (case 3): when the scripted hand has
+/// reached waypoint `after_waypoint` (0: the origin, k: the k-th waypoint), the runner switches to `mode`.
+struct ModeChange {
+  int after_waypoint = 0;  ///< 0 = at the origin, 1..n = after the n-th waypoint
+  engine::Mode mode;       ///< the mode to switch to (serial: posture; five-bar: working and assembly mode)
+};
+
+/// One study case: move E of `mechanism` from origin to target (within catch_radius), optionally through
+/// waypoints, avoiding obstacles, changing mode where told.
+struct StudyCase {
+  std::string name;                                       ///< unique per mechanism, e.g. "smooth"
+  engine::MechanismKind mechanism = engine::MechanismKind::kSerial;
+  Eigen::Vector2d p_WOrigin = Eigen::Vector2d::Zero();    ///< origin point [m]
+  Eigen::Vector2d p_WTarget = Eigen::Vector2d::Zero();    ///< target point [m]
+  double catch_radius = 0.01;                             ///< E within this of a point "catches" it [m]
+  std::vector<Obstacle> obstacles;                        ///< circular obstacles (may be empty)
+  std::vector<Eigen::Vector2d> waypoints;                 ///< intermediate points of the scripted path [m]
+  engine::Mode start_mode;                                ///< mode at the origin (default: the mechanism's)
+  std::optional<ModeChange> mode_change;                  ///< case 3: where and to what the mode changes
+  std::string text;                                       ///< short text for the student
+  double speed = 0.05;                                    ///< scripted hand speed along the path [m/s]
+  double timeout = 20.0;                                  ///< give up after this simulated time [s]
+  int claim = 0;  ///< paper 4.3 case kind: 1 smooth, 2 close to a singularity / limit, 3 mode change; 0 none
+};
+
+/// One linkage of the scene: everything its Simulation needs and its initial mode.
+struct MechanismSetup {
+  engine::SimulationParams params;  ///< kind, geometry, limits, masses, behaviour, coupler, friction, dt
+  engine::Mode initial_mode;        ///< initial posture / working mode / assembly mode
+};
+
+/// A whole scene file.
+struct Scene {
+  std::string path;         ///< the file it was read from ("<default>" for the built-in default scene)
+  std::string title;        ///< [scene] title
+  std::string text;         ///< [scene] text, shown to the student
+  MechanismSetup serial;    ///< [serial] (+ [simulation]); params.kind == kSerial
+  MechanismSetup fivebar;   ///< [fivebar] (+ [simulation]); params.kind == kFiveBar
+  std::vector<StudyCase> cases;  ///< [[case]] in file order
+
+  /// The setup of one mechanism.
+  const MechanismSetup& Setup(engine::MechanismKind k) const;
+  /// The case with this name and mechanism, nullptr when absent.
+  const StudyCase* FindCase(std::string_view name, engine::MechanismKind k) const;
+  /// The case with this name for any mechanism (first in file order), nullptr when absent.
+  const StudyCase* FindCase(std::string_view name) const;
+};
+
+/// Where and why a scene file is bad. line/column are 1-based (0 when the file could not be read).
+struct ParseError {
+  std::string file;
+  int line = 0;
+  int column = 0;
+  std::string field;    ///< dotted key path, e.g. "case[2].target" or "fivebar.l3"
+  std::string message;  ///< what was wrong, e.g. "must be > 0 [m]"
+  std::string got;      ///< the offending value as written (may be empty)
+  /// "FILE:LINE:COL: field: message (got VALUE)"; the "(got ...)" part only when got is non-empty.
+  std::string ToString() const;
+};
+
+/// The loaded scene or the error (exactly one).
+using SceneResult = std::variant<Scene, ParseError>;
+
+/// Reads, parses and validates a scene file. Never throws.
+SceneResult LoadScene(const std::string& path);
+/// Parses and validates scene text; `name` is used as FILE in errors and as Scene::path.
+SceneResult ParseScene(std::string_view text, const std::string& name);
+/// The built-in default scene (the text of scenes/default.toml compiled in), parsed; never fails.
+Scene DefaultScene();
+/// The text of scenes/default.toml as compiled in.
+std::string_view DefaultSceneText();
+/// Directory that holds the scene files in the source tree (scenes/), for finding lessons.
+std::string SceneDirectory();
+
+}  // namespace kinhaptics::scenes
