@@ -1,0 +1,121 @@
+// Tests the `kinhaptics kinematics` verb (scenes/src/cli_kinematics.cpp): its JSON and its exit codes.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+struct Result {
+  int exit_code = -1;
+  std::string out;
+};
+
+// Runs the headless binary with args; stdout captured, stderr to a file read back as part of out on failure.
+Result RunCli(const std::string& args, bool merge_stderr = false) {
+  const std::string cmd = std::string(KINHAPTICS_HEADLESS) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+  Result r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) r.out += buf.data();
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+TEST(CliKinematicsTest, SerialInverseGivesBothPosturesThatReachThePoint) {
+  const Result r = RunCli("kinematics serial --lengths 0.2,0.15 --ik 0.2,0.1");
+  ASSERT_EQ(r.exit_code, 0);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["mechanism"], "serial");
+  ASSERT_EQ(j["solutions"].size(), 2u);
+  EXPECT_EQ(j["solutions"][0]["posture"], 1);
+  EXPECT_EQ(j["solutions"][1]["posture"], -1);
+  for (const auto& s : j["solutions"]) {
+    const double t1 = s["theta"][0], t2 = s["theta"][1];
+    EXPECT_NEAR(0.2 * std::cos(t1) + 0.15 * std::cos(t1 + t2), 0.2, 1e-12);
+    EXPECT_NEAR(0.2 * std::sin(t1) + 0.15 * std::sin(t1 + t2), 0.1, 1e-12);
+    EXPECT_NEAR(s["det_j"].get<double>(), 0.2 * 0.15 * std::sin(t2), 1e-15);
+    EXPECT_NEAR(s["index_j"].get<double>(), std::abs(std::sin(t2)), 1e-15);
+    EXPECT_EQ(s["p"].size(), 2u);
+  }
+}
+
+TEST(CliKinematicsTest, SerialDirectWrapsAnglesToMinusPiPi) {
+  const Result r = RunCli("kinematics serial --lengths 0.2,0.15 --dk 7,-4");
+  ASSERT_EQ(r.exit_code, 0);
+  const auto s = nlohmann::json::parse(r.out)["solutions"][0];
+  EXPECT_NEAR(s["theta"][0].get<double>(), 7 - 2 * M_PI, 1e-12);
+  EXPECT_NEAR(s["theta"][1].get<double>(), -4 + 2 * M_PI, 1e-12);
+  EXPECT_EQ(s["posture"], 1);
+}
+
+TEST(CliKinematicsTest, FiveBarInverseGivesFourWorkingModesAndDirectTwoAssemblyModes) {
+  const Result ik = RunCli("kinematics fivebar --lengths 0.1,0.12,0.12,0.16,0.16 --ik 0.05,0.2");
+  ASSERT_EQ(ik.exit_code, 0);
+  const auto j = nlohmann::json::parse(ik.out);
+  EXPECT_EQ(j["mechanism"], "fivebar");
+  ASSERT_EQ(j["solutions"].size(), 4u);
+  const int expected[4][2] = {{1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
+  for (int i = 0; i < 4; ++i) {
+    const auto& s = j["solutions"][i];
+    EXPECT_EQ(s["working_mode"][0], expected[i][0]);
+    EXPECT_EQ(s["working_mode"][1], expected[i][1]);
+    EXPECT_NEAR(s["p"][0].get<double>(), 0.05, 1e-12);
+    EXPECT_NEAR(s["p"][1].get<double>(), 0.2, 1e-12);
+    const double t3 = s["theta3"], t4 = s["theta4"];
+    EXPECT_NEAR(s["index_a"].get<double>(), std::abs(std::sin(t4 - t3)), 1e-15);
+    EXPECT_EQ(s["assembly_mode"].get<int>(), std::sin(t4 - t3) >= 0 ? 1 : -1);
+  }
+  const Result dk = RunCli("kinematics fivebar --lengths 0.1,0.12,0.12,0.16,0.16 --dk 1.5,1.6");
+  ASSERT_EQ(dk.exit_code, 0);
+  const auto d = nlohmann::json::parse(dk.out)["solutions"];
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_EQ(d[0]["assembly_mode"], 1);
+  EXPECT_EQ(d[1]["assembly_mode"], -1);
+}
+
+TEST(CliKinematicsTest, UnreachablePointGivesAnEmptyListAndExitZero) {
+  const Result r = RunCli("kinematics serial --lengths 0.2,0.15 --ik 1,1");
+  ASSERT_EQ(r.exit_code, 0);
+  EXPECT_TRUE(nlohmann::json::parse(r.out)["solutions"].empty());
+  const Result f = RunCli("kinematics fivebar --lengths 0.1,0.12,0.12,0.16,0.16 --dk 3.14159,0");
+  ASSERT_EQ(f.exit_code, 0);
+  EXPECT_TRUE(nlohmann::json::parse(f.out)["solutions"].empty());
+}
+
+TEST(CliKinematicsTest, BadArgumentsGiveOneLineAndExitTwo) {
+  const char* bad[] = {
+      "kinematics serial --lengths -0.2,0.15 --ik 0.1,0.1",        // negative length
+      "kinematics serial --lengths 0.2 --ik 0.1,0.1",              // too few lengths
+      "kinematics serial --lengths 0.2,abc --ik 0.1,0.1",          // not a number
+      "kinematics serial --lengths 0.2,0.15",                      // neither --dk nor --ik
+      "kinematics serial --lengths 0.2,0.15 --dk 1,2 --ik 1,2",    // both
+      "kinematics fivebar --lengths 1,0.12,0.12,0.16,0.16 --ik 0,0",  // cannot assemble
+      "kinematics fivebar --lengths 0.1,0.12,0.12,0.16,nan --ik 0,0",
+      "kinematics wheel --lengths 1,1 --ik 0,0",                   // unknown mechanism
+      "kinematics serial --lengths 0.2,0.15 --ik 0.1,0.1 --bogus",  // unknown flag
+  };
+  for (const char* args : bad) {
+    const Result r = RunCli(args, true);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << "\n" << r.out;
+  }
+  EXPECT_NE(RunCli("kinematics serial --lengths -0.2,0.15 --ik 0.1,0.1", true).out.find("serial.l1"), std::string::npos);
+}
+
+TEST(CliKinematicsTest, HelpExistsOnEveryVerb) {
+  for (const char* args : {"--help", "kinematics --help", "kinematics serial --help", "kinematics fivebar --help"}) {
+    const Result r = RunCli(args);
+    EXPECT_EQ(r.exit_code, 0) << args;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << args;
+  }
+}
+
+}  // namespace
