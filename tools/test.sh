@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# README command 2: installs what is missing, builds everything and runs every test: the whole suite (the GUI
+# tests under Xvfb with Mesa's software OpenGL), then the servo-loop tests again under ThreadSanitizer.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+tools/install-deps.sh
+jobs=$(nproc 2>/dev/null || echo 2)
+
+tools/build.sh
+(cd build && ctest -j "$jobs" --output-on-failure --timeout 300)
+
+# ThreadSanitizer build of the layers below the GUI; only the servo-loop tests are run there.
+if [ ! -f build-tsan/build.ninja ]; then
+  cmake --preset tsan >/dev/null
+fi
+cmake --build build-tsan -j "$jobs" --target haptics_tests
+(cd build-tsan && TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
+   ctest -j "$jobs" --output-on-failure --timeout 300 -L servo)
