@@ -1,0 +1,64 @@
+#pragma once
+/// The haptic device interface, after CHAI3D's cGenericHapticDevice. Frame D is the device's own frame:
+/// x right, y up, z toward the user [m]. Open() and Close() may allocate and block (call them off the servo
+/// thread); Read() and WriteForce() are servo-thread calls that never allocate, block or throw.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string_view>
+
+namespace kinhaptics::haptics {
+
+/// Which device: the mouse (always there), the scripted hand (headless), the OpenHaptics stylus.
+enum class DeviceKind : std::uint8_t { kMouse, kScripted, kStylus };
+std::string_view ToString(DeviceKind k);
+
+/// Why a device is not usable. Codes, not strings, so that they can cross threads in a snapshot.
+enum class DeviceError : std::uint8_t {
+  kNone,
+  kNotOpen,           ///< Open() not called or Close() called
+  kLibraryNotFound,   ///< dlopen of the HD library failed
+  kSymbolMissing,     ///< the HD library lacks a function we call
+  kInitFailed,        ///< hdInitDevice reported an error
+  kSchedulerFailed,   ///< hdStartScheduler / hdScheduleAsynchronous reported an error
+  kForceError,        ///< the device reported a force error (exceeded max force, impulse, velocity)
+  kCommError,         ///< the device dropped (communication error, fault)
+  kOtherError,        ///< any other hdGetError code
+};
+std::string_view ToString(DeviceError e);
+
+/// A device's datasheet.
+struct DeviceInfo {
+  char name[48] = "";                    ///< model name, NUL-terminated
+  double max_peak_force = 0;             ///< force allowed briefly [N]
+  double max_continuous_force = 0;       ///< force allowed indefinitely [N]
+  double max_stiffness = 0;              ///< max stable rendering stiffness at 1 kHz [N/m]
+  double workspace[3] = {0, 0, 0};       ///< usable workspace extents along D's x, y, z [m]
+  bool renders_force = false;            ///< false for the mouse: forces are rendered pseudo-haptically
+};
+
+/// One reading of the device, in D.
+struct DeviceState {
+  Eigen::Vector3d p_D = Eigen::Vector3d::Zero();  ///< stylus tip position [m]
+  Eigen::Vector3d v_D = Eigen::Vector3d::Zero();  ///< stylus tip velocity [m/s]
+  std::uint32_t buttons = 0;                      ///< bit 0: button 1 (catch), bit 1: button 2
+};
+
+class Device {
+ public:
+  virtual ~Device() = default;
+  /// Connects (may allocate, load libraries, start threads). False with error() set on failure.
+  virtual bool Open() = 0;
+  /// Disconnects; force output stops. Safe to call twice.
+  virtual void Close() = 0;
+  virtual DeviceKind kind() const = 0;
+  virtual const DeviceInfo& info() const = 0;
+  /// The latest state; false (state untouched) when the device is not usable: see error().
+  virtual bool Read(DeviceState* state) = 0;
+  /// Commands the force on the stylus in D [N]; false when the device is not usable.
+  virtual bool WriteForce(const Eigen::Vector3d& f_D) = 0;
+  /// kNone while usable. Readable from any thread.
+  virtual DeviceError error() const = 0;
+};
+
+}  // namespace kinhaptics::haptics

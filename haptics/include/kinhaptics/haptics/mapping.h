@@ -1,0 +1,32 @@
+#pragma once
+/// Mapping between a device frame D (x right, y up, z toward the user) [m] and the scene plane of W
+/// (x, y in the plane z = 0, z out of the screen, i.e. toward the user): p_W = offset_W + scale p_D.xy.
+/// A stiff virtual plane holds the 3-D stylus on the mechanism's plane: f_D.z = -k z_D - b vz_D.
+
+#include <Eigen/Core>
+
+namespace kinhaptics::haptics {
+
+struct WorkspaceMapping {
+  double scale = 1.0;                                  ///< scene metres per device metre [-], > 0
+  Eigen::Vector2d offset_W = Eigen::Vector2d::Zero();  ///< scene point of the device origin [m]
+  double force_scale = 1.0;                            ///< device newtons per scene newton [-]
+  double plane_stiffness = 600.0;                      ///< virtual plane spring along D's z [N/m]
+  double plane_damping = 1.0;                          ///< virtual plane damper along D's z [N*s/m]
+  bool plane_enabled = true;                           ///< false for planar devices (mouse)
+};
+
+/// Scene-plane position [m] of the device point p_D [m].
+Eigen::Vector2d DeviceToScene(const WorkspaceMapping& m, const Eigen::Vector3d& p_D);
+/// Scene-plane velocity [m/s] of the device velocity v_D [m/s].
+Eigen::Vector2d DeviceVelocityToScene(const WorkspaceMapping& m, const Eigen::Vector3d& v_D);
+/// Device point [m] (z = 0) shown at scene point p_W [m]: the inverse of DeviceToScene on the plane.
+Eigen::Vector3d SceneToDevice(const WorkspaceMapping& m, const Eigen::Vector2d& p_W);
+/// Force in D [N] for the scene force f_W [N] on the proxy plus the virtual plane at (p_D, v_D).
+Eigen::Vector3d SceneForceToDevice(const WorkspaceMapping& m, const Eigen::Vector2d& f_W,
+                                   const Eigen::Vector3d& p_D, const Eigen::Vector3d& v_D);
+/// Mapping that centres the device workspace on the scene point centre_W and makes the device's usable
+/// x extent [m] cover span_W [m] of the scene.
+WorkspaceMapping FitMapping(const Eigen::Vector2d& centre_W, double span_W, double device_extent_x);
+
+}  // namespace kinhaptics::haptics

@@ -1,0 +1,91 @@
+#pragma once
+/// A Phantom Omni / Geomagic Touch through OpenHaptics' HDAPI, loaded at run time with dlopen so that the
+/// program builds and runs where OpenHaptics is not installed. Open(): dlopen, hdInitDevice(HD_DEFAULT_DEVICE),
+/// read the nominal limits (HD_NOMINAL_MAX_FORCE, _CONTINUOUS_FORCE, _STIFFNESS), hdEnable(HD_FORCE_OUTPUT),
+/// hdScheduleAsynchronous(callback, HD_MAX_SCHEDULER_PRIORITY), hdStartScheduler. The callback runs once per
+/// HD servo tick: hdBeginFrame, HD_CURRENT_POSITION [mm], HD_CURRENT_VELOCITY, HD_CURRENT_BUTTONS,
+/// hdSetDoublev(HD_CURRENT_FORCE) [N], hdEndFrame, hdGetError. It exchanges state and force with the
+/// kinhaptics servo thread through lock-free triple buffers (CHAI3D's cPhantomDevice pattern).
+/// Velocity is estimated here by finite differences through a first-order low-pass (cutoff_hz), because
+/// sgn(v) friction needs a clean velocity; the device's HD_CURRENT_VELOCITY is read but not trusted.
+/// Last line of safety: the callback never sends a non-finite force or one above HD_NOMINAL_MAX_FORCE,
+/// and sends zero once any error was seen.
+
+#include <Eigen/Core>
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+#include "kinhaptics/haptics/device.h"
+#include "kinhaptics/haptics/hd_api.h"
+#include "kinhaptics/haptics/lockfree.h"
+
+namespace kinhaptics::haptics {
+
+struct OpenHapticsParams {
+  /// dlopen path of the HD library; empty: $KINHAPTICS_HD_LIBRARY, else "libHD.so".
+  std::string library;
+  double velocity_cutoff_hz = 40.0;  ///< low-pass cutoff of the velocity estimate [Hz]
+  double nominal_rate_hz = 1000.0;   ///< HD servo rate assumed for finite differences [Hz]
+  int stale_reads = 50;              ///< Read() calls without a new HD frame before kCommError [-]
+};
+
+/// The library path Open() will use for params (the env var or default resolved).
+std::string ResolveHdLibraryPath(const OpenHapticsParams& params);
+
+class OpenHapticsDevice final : public Device {
+ public:
+  explicit OpenHapticsDevice(const OpenHapticsParams& params = {});
+  ~OpenHapticsDevice() override;
+  OpenHapticsDevice(const OpenHapticsDevice&) = delete;
+  OpenHapticsDevice& operator=(const OpenHapticsDevice&) = delete;
+
+  /// Loads the library and starts the HD scheduler; false with error() set (and everything undone).
+  bool Open() override;
+  /// Stops the scheduler, disables the device, unloads the library.
+  void Close() override;
+  DeviceKind kind() const override { return DeviceKind::kStylus; }
+  /// Valid after a successful Open(): limits read from the device, workspace from
+  /// HD_USABLE_WORKSPACE_DIMENSIONS.
+  const DeviceInfo& info() const override { return info_; }
+  /// The newest HD frame (position [m], filtered velocity [m/s], buttons) in D.
+  bool Read(DeviceState* state) override;
+  /// Queues f_D [N] for the next HD frame.
+  bool WriteForce(const Eigen::Vector3d& f_D) override;
+  DeviceError error() const override { return error_.load(std::memory_order_acquire); }
+  /// The last hdGetError code seen (HD_SUCCESS when none), for messages.
+  HDerror last_hd_error() const { return hd_error_.load(std::memory_order_acquire); }
+  /// Number of HD frames the callback has run.
+  std::uint64_t frames() const { return frames_.load(std::memory_order_acquire); }
+
+ private:
+  struct Api;
+  static HDCallbackCode Callback(void* self);
+  HDCallbackCode Frame();
+  void Fail(DeviceError e, HDerror code);
+  bool CheckHdError(DeviceError as);
+
+  OpenHapticsParams params_;
+  DeviceInfo info_;
+  Api* api_ = nullptr;  // owned; function pointers from dlsym
+  void* library_ = nullptr;
+  HHD handle_ = 0;
+  HDSchedulerHandle schedule_ = 0;
+  bool scheduler_running_ = false;
+  std::atomic<DeviceError> error_{DeviceError::kNotOpen};
+  std::atomic<HDerror> hd_error_{0};
+  std::atomic<std::uint64_t> frames_{0};
+  TripleBuffer<DeviceState> state_out_;   // HD thread -> servo thread
+  TripleBuffer<Eigen::Vector3d> force_in_;  // servo thread -> HD thread
+  // HD-thread state.
+  bool have_prev_ = false;
+  Eigen::Vector3d p_prev_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_filtered_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d force_cmd_ = Eigen::Vector3d::Zero();
+  // Servo-thread state.
+  DeviceState last_state_;
+  int reads_without_frame_ = 0;
+  std::uint64_t last_frame_seen_ = 0;
+};
+
+}  // namespace kinhaptics::haptics

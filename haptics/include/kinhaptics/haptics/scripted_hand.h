@@ -1,0 +1,71 @@
+#pragma once
+/// A scripted hand holding a stylus, for headless runs, tests and benchmarks. The stylus is a point mass m
+/// [kg] in D, held by a hand impedance (K, B) around a hand target h that walks along a polyline of
+/// waypoints at a set speed; the rendered force f_D from WriteForce pushes the mass back:
+///   m a = K (h - x) - B v + f_D   (semi-implicit Euler, one step of dt per WriteForce).
+/// The target only advances while the stylus is within max_lead of it (a hand waits for the stylus), so
+/// the hand pushes with at most about K max_lead [N]: a friction above that stops it, a stop blocks it.
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "kinhaptics/haptics/device.h"
+
+namespace kinhaptics::haptics {
+
+struct ScriptedHandParams {
+  double mass = 0.1;        ///< stylus + hand mass [kg]
+  double stiffness = 200;   ///< hand impedance K [N/m]
+  double damping = 8;       ///< hand damping B [N*s/m]
+  double speed = 0.1;       ///< target speed along the path [m/s]
+  double max_lead = 0.02;   ///< the target waits when farther than this from the stylus [m]
+  double arrive_tol = 2e-3; ///< done() when within this of the last waypoint [m]
+  double dt = 1e-3;         ///< servo period [s]
+  double max_peak_force = 3.3;        ///< reported in info() [N] (a Touch-like stylus)
+  double max_continuous_force = 0.88; ///< reported in info() [N]
+};
+
+class ScriptedHand final : public Device {
+ public:
+  /// Throws std::invalid_argument naming the field for non-positive mass, stiffness, speed, dt or lead.
+  explicit ScriptedHand(const ScriptedHandParams& params = {});
+
+  /// Sets the path (not on the servo thread: it allocates). The stylus starts at waypoints[0], at rest,
+  /// holding the button; an empty path leaves it where it is, released.
+  void SetPath(const std::vector<Eigen::Vector3d>& waypoints_D);
+  /// Holds (true) or releases the button.
+  void SetGrip(bool held) { grip_ = held; }
+
+  bool Open() override;
+  void Close() override;
+  DeviceKind kind() const override { return DeviceKind::kScripted; }
+  const DeviceInfo& info() const override { return info_; }
+  bool Read(DeviceState* state) override;
+  /// Integrates one dt with f_D [N] acting on the stylus.
+  bool WriteForce(const Eigen::Vector3d& f_D) override;
+  DeviceError error() const override { return open_ ? DeviceError::kNone : DeviceError::kNotOpen; }
+
+  /// The hand target h in D [m].
+  const Eigen::Vector3d& target() const { return target_; }
+  /// Distance travelled by the target along the path [m].
+  double progress() const { return progress_; }
+  /// True once the target reached the last waypoint and the stylus is within arrive_tol of it.
+  bool done() const;
+  /// Time integrated so far [s].
+  double time() const { return time_; }
+
+ private:
+  ScriptedHandParams params_;
+  DeviceInfo info_;
+  std::vector<Eigen::Vector3d> path_;
+  std::vector<double> cumulative_;  // arc length at each waypoint [m]
+  Eigen::Vector3d p_D_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_D_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
+  double progress_ = 0;
+  double time_ = 0;
+  bool grip_ = false;
+  bool open_ = true;
+};
+
+}  // namespace kinhaptics::haptics

@@ -1,0 +1,200 @@
+#pragma once
+/// The servo loop: one Tick() = read device -> map to the scene -> engine Simulation::Step (coupler +
+/// stick-slip friction) -> map the force to the device (+ virtual plane) -> safety (non-finite, engage ramp,
+/// zero when not held, saturation) -> force-feedback switch -> write force, like CHAI3D's renderHaptics().
+/// Three ways to run it:
+///   Start():      its own thread at 1 kHz on absolute deadlines (clock_nanosleep TIMER_ABSTIME on
+///                 CLOCK_MONOTONIC); period, jitter and tick-time histograms are kept;
+///   RunTicks(n):  n ticks back to back in simulated time, on the caller's thread (headless runner, tests);
+///   Tick():       one tick from any single driver (e.g. a device scheduler callback).
+/// Threads: state leaves the loop only as Snapshot values through a TripleBuffer (ReadSnapshot, one reader);
+/// commands enter only through a bounded SPSC queue (Send, one producer) and are applied between ticks.
+/// A tick never allocates, blocks or throws, with one documented exception: a kSetParams command rebuilds
+/// the simulation (Bullet allocates); the tick that applies it is flagged (Snapshot::rebuild_ticks) and its
+/// period is not counted as an overrun. Repeated deadline misses (a tick starting a whole period late,
+/// max_consecutive_overruns times in a row) or a device error while a force device is active: the force
+/// goes to zero and the loop falls back to the mouse, with a notice in the snapshot.
+
+#include <Eigen/Core>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string_view>
+#include <thread>
+
+#include "kinhaptics/engine/simulation.h"
+#include "kinhaptics/haptics/device.h"
+#include "kinhaptics/haptics/lockfree.h"
+#include "kinhaptics/haptics/mapping.h"
+#include "kinhaptics/haptics/mouse_device.h"
+#include "kinhaptics/haptics/safety.h"
+#include "kinhaptics/haptics/timing_stats.h"
+
+namespace kinhaptics::haptics {
+
+/// Why the loop changed something on its own, or refused a command (codes cross threads; the snapshot also
+/// carries a NUL-terminated message).
+enum class Notice : std::uint8_t {
+  kNone,
+  kDeviceError,      ///< the active device failed: zero force, fell back to the mouse
+  kDeadlineMisses,   ///< repeated overruns with a force device: zero force, fell back to the mouse
+  kDeviceNotReady,   ///< kSelectDevice for a device that is absent or not open
+  kParamsRejected,   ///< kSetParams failed (message: the engine's text)
+  kModeRejected,     ///< kSetMode / kReset / kResetJoints unreachable
+  kNonFinite,        ///< a non-finite force was replaced by zero (counted)
+};
+std::string_view ToString(Notice n);
+
+enum class CommandKind : std::uint8_t {
+  kSetMode,          ///< mode
+  kSetParams,        ///< params (rebuilds: see the header comment)
+  kSelectDevice,     ///< device
+  kSetForceFeedback, ///< flag: on / off (off keeps every cue, sends zero force)
+  kReset,            ///< p_WE, mode: put E there at rest
+  kResetJoints,      ///< q, assembly
+  kSetMapping,       ///< device, mapping
+  kResetStats,       ///< clear the timing histograms and counters
+};
+
+/// One command; fill the fields its kind reads (the factories do).
+struct Command {
+  CommandKind kind = CommandKind::kResetStats;
+  engine::Mode mode;
+  engine::SimulationParams params;
+  DeviceKind device = DeviceKind::kMouse;
+  bool flag = false;
+  Eigen::Vector2d point = Eigen::Vector2d::Zero();  ///< kReset: p_WE [m]; kResetJoints: q [rad]
+  int assembly = 1;
+  WorkspaceMapping mapping;
+
+  static Command SetMode(const engine::Mode& m);
+  static Command SetParams(const engine::SimulationParams& p);
+  static Command SelectDevice(DeviceKind d);
+  static Command SetForceFeedback(bool on);
+  static Command Reset(const Eigen::Vector2d& p_WE, const engine::Mode& m);
+  static Command ResetJoints(const Eigen::Vector2d& q, int assembly_mode);
+  static Command SetMapping(DeviceKind d, const WorkspaceMapping& m);
+  static Command ResetStats();
+};
+
+/// Timing and safety counters (seconds unless stated).
+struct LoopStats {
+  double rate_hz = 0;               ///< ticks per second over the last full second (thread mode)
+  DurationSummary period;           ///< time between tick starts
+  DurationSummary jitter;           ///< |period - nominal period|
+  DurationSummary tick_time;        ///< compute time of a tick
+  std::uint64_t ticks = 0;
+  std::uint64_t overruns = 0;       ///< ticks that started more than one period late
+  std::uint64_t nonfinite = 0;      ///< non-finite forces replaced by zero
+  std::uint64_t saturated = 0;      ///< ticks whose force was clamped
+  std::uint64_t commands_dropped = 0;  ///< Send() calls refused because the queue was full
+  std::uint64_t rebuild_ticks = 0;  ///< ticks that applied kSetParams (allowed to allocate)
+};
+
+/// Everything the GUI and recorders need from one tick.
+struct Snapshot {
+  std::uint64_t tick = 0;
+  engine::StepOutput step;                               ///< the engine's output (E, indices, forces in W)
+  Eigen::Vector2d p_WProxy = Eigen::Vector2d::Zero();    ///< the proxy (displayed stylus / mouse point) [m]
+  Eigen::Vector2d v_WProxy = Eigen::Vector2d::Zero();    ///< [m/s]
+  bool engaged = false;                                  ///< the user holds E (button)
+  Eigen::Vector3d p_D = Eigen::Vector3d::Zero();         ///< device position [m]
+  Eigen::Vector3d f_D_command = Eigen::Vector3d::Zero(); ///< force before safety and the switch [N]
+  Eigen::Vector3d f_D_sent = Eigen::Vector3d::Zero();    ///< force written to the device [N]
+  double friction_ratio = 0;                             ///< F(d) / c [-] (drives the mouse's lag)
+  DeviceKind device = DeviceKind::kMouse;
+  DeviceError device_error = DeviceError::kNone;
+  EngageState engage = EngageState::kReleased;
+  bool force_feedback = true;
+  bool running_thread = false;
+  engine::SimulationParams params;                       ///< the params in force
+  LoopStats stats;
+  Notice notice = Notice::kNone;                         ///< the latest notice
+  std::uint32_t notice_count = 0;                        ///< bumps with every notice
+  char message[160] = "";                                ///< the latest notice's text
+};
+
+struct ServoLoopConfig {
+  engine::SimulationParams sim;
+  engine::Mode start_mode;
+  SafetyParams safety;
+  WorkspaceMapping mouse_mapping{1.0, Eigen::Vector2d::Zero(), 1.0, 0.0, 0.0, false};
+  WorkspaceMapping scripted_mapping;
+  WorkspaceMapping stylus_mapping;
+  DeviceKind start_device = DeviceKind::kMouse;
+  bool force_feedback = true;
+  double period = 1e-3;                  ///< servo period [s]; equals sim.dt
+  int max_consecutive_overruns = 5;      ///< deadline misses in a row before falling back [-]
+  int stats_interval_ticks = 250;        ///< histograms are summarised into the snapshot this often [-]
+};
+
+/// The devices the loop may drive (not owned; they outlive the loop). The mouse is required (fallback).
+struct ServoDevices {
+  MouseDevice* mouse = nullptr;
+  Device* scripted = nullptr;
+  Device* stylus = nullptr;
+};
+
+class ServoLoop {
+ public:
+  /// Throws std::invalid_argument for invalid sim params, a missing mouse, or period != sim.dt.
+  ServoLoop(const ServoLoopConfig& config, const ServoDevices& devices);
+  ~ServoLoop();  ///< Stop()s the thread and sends zero force
+  ServoLoop(const ServoLoop&) = delete;
+  ServoLoop& operator=(const ServoLoop&) = delete;
+
+  /// Producer thread (exactly one): queues a command; false (counted) when the queue is full.
+  bool Send(const Command& c);
+  /// Consumer thread (exactly one): the newest snapshot; false when none was published since the last call.
+  bool ReadSnapshot(Snapshot* out);
+
+  /// Starts the 1 kHz thread (no-op when running). Not while something else calls Tick().
+  void Start();
+  /// Stops and joins the thread; the active device gets zero force.
+  void Stop();
+  bool running() const { return running_.load(std::memory_order_acquire); }
+
+  /// One tick now, on the caller's thread (the only driver while the thread is stopped).
+  void Tick();
+  /// n ticks back to back in simulated time (no sleeping); the caller's thread, thread stopped.
+  void RunTicks(int n);
+  /// The last tick's snapshot, for the driving thread only (headless runner, tests).
+  const Snapshot& last() const { return snap_; }
+  /// The simulation, for the driving thread only (headless runner, tests), thread stopped.
+  engine::Simulation& simulation() { return *sim_; }
+
+ private:
+  void ThreadMain();
+  void ApplyCommands();
+  void Apply(const Command& c);
+  void SelectDevice(DeviceKind d, Notice why, const char* message);
+  void Post(Notice n, const char* message);
+  Device* DeviceFor(DeviceKind d) const;
+  const WorkspaceMapping& MappingFor(DeviceKind d) const;
+  void RecordPeriod(double period_s);
+  void RefreshStats();
+
+  ServoLoopConfig config_;
+  ServoDevices devices_;
+  std::unique_ptr<engine::Simulation> sim_;
+  ForceSafety safety_;
+  DeviceKind active_;
+  Device* device_;
+  bool force_feedback_;
+  WorkspaceMapping mappings_[3];
+  Snapshot snap_;
+  DeviceState dev_state_;
+  std::unique_ptr<DurationHistogram> period_hist_, jitter_hist_, tick_hist_;
+  int consecutive_overruns_ = 0;
+  bool rebuilt_this_tick_ = false;
+  std::uint64_t rate_window_start_ns_ = 0;
+  std::uint64_t rate_window_ticks_ = 0;
+  std::unique_ptr<SpscQueue<Command, 64>> commands_;
+  std::unique_ptr<TripleBuffer<Snapshot>> snapshots_;
+  std::atomic<std::uint64_t> commands_dropped_{0};
+  std::atomic<bool> running_{false};
+  std::atomic<bool> stop_requested_{false};
+  std::thread thread_;
+};
+
+}  // namespace kinhaptics::haptics
