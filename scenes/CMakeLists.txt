@@ -1,5 +1,27 @@
 # scenes/: study-case files, the headless runner, results and the command line.
 # kinhaptics_scenes: the library (no GUI). kinhaptics_cli: the verbs. kinhaptics-headless: the CLI without GUI.
+
+# scenes/default.toml is compiled in (DefaultScene()); reconfigure when it changes.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/default.toml KINHAPTICS_DEFAULT_SCENE_TEXT)
+set(KINHAPTICS_SCENES_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/default.toml)
+configure_file(src/default_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp @ONLY)
+
+add_library(kinhaptics_scenes STATIC
+  src/scene.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp
+)
+add_library(kinhaptics::scenes ALIAS kinhaptics_scenes)
+target_include_directories(kinhaptics_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+if(TARGET kinhaptics::engine)
+  target_link_libraries(kinhaptics_scenes PUBLIC kinhaptics::engine)
+else()
+  target_include_directories(kinhaptics_scenes PUBLIC ${PROJECT_SOURCE_DIR}/engine/include)
+endif()
+target_link_libraries(kinhaptics_scenes
+  PUBLIC kinhaptics::mechanisms
+  PRIVATE kinhaptics::options PkgConfig::TOMLPP)
+
 add_library(kinhaptics_cli STATIC
   src/cli.cpp
   src/cli_kinematics.cpp
@@ -11,7 +33,7 @@ add_library(kinhaptics_cli STATIC
 add_library(kinhaptics::cli ALIAS kinhaptics_cli)
 target_include_directories(kinhaptics_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(kinhaptics_cli
-  PUBLIC kinhaptics::mechanisms
+  PUBLIC kinhaptics::mechanisms kinhaptics::scenes
   PRIVATE kinhaptics::options CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::STB)
 
 add_executable(kinhaptics-headless src/main_headless.cpp)

@@ -93,6 +93,9 @@ SceneResult ParseScene(std::string_view text, const std::string& name);
 Scene DefaultScene();
 /// The text of scenes/default.toml as compiled in.
 std::string_view DefaultSceneText();
+/// The keys allowed in a section: "" (top level), "scene", "simulation", "simulation.coupler",
+/// "simulation.friction", "serial", "fivebar", "runner", "case", "case.obstacles", "case.mode_change".
+std::vector<std::string> SceneKeys(std::string_view section);
 /// Directory that holds the scene files in the source tree (scenes/), for finding lessons.
 std::string SceneDirectory();
 

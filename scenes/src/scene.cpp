@@ -1,0 +1,671 @@
+// Scene files: TOML (toml++) -> Scene, with one-line errors naming file, line, column, field and value.
+#include "kinhaptics/scenes/scene.h"
+
+#include <toml++/toml.h>
+
+#include <cassert>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "kinhaptics/mechanisms/five_bar.h"
+#include "kinhaptics/mechanisms/serial_arm.h"
+
+namespace kinhaptics::scenes {
+namespace {
+
+namespace mech = kinhaptics::mechanisms;
+using engine::MechanismKind;
+
+// Carries a ParseError out of the nested readers; caught in ParseScene only.
+struct SceneFailure {
+  ParseError error;
+};
+
+std::string NodeText(const toml::node& n) {
+  std::ostringstream os;
+  if (auto s = n.as_string()) {
+    os << '"' << s->get() << '"';
+  } else if (n.is_table()) {
+    os << "a table";
+  } else if (auto a = n.as_array()) {
+    os << *a;
+  } else if (auto f = n.as_floating_point()) {
+    os << f->get();
+  } else if (auto i = n.as_integer()) {
+    os << i->get();
+  } else if (auto b = n.as_boolean()) {
+    os << (b->get() ? "true" : "false");
+  } else {
+    os << "a " << n.type();
+  }
+  return os.str();
+}
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+// Reads one table: typed getters that record the keys used, and a final check for unknown keys.
+class TableReader {
+ public:
+  TableReader(const std::string& file, const toml::table& table, std::string prefix)
+      : file_(file), table_(table), prefix_(std::move(prefix)) {}
+
+  std::string Field(std::string_view key) const {
+    return prefix_.empty() ? std::string(key) : prefix_ + "." + std::string(key);
+  }
+
+  [[noreturn]] void Fail(const toml::node& at, const std::string& field, const std::string& message,
+                         const std::string& got) const {
+    ParseError e;
+    e.file = file_;
+    e.line = static_cast<int>(at.source().begin.line);
+    e.column = static_cast<int>(at.source().begin.column);
+    e.field = field;
+    e.message = message;
+    e.got = got;
+    throw SceneFailure{e};
+  }
+  [[noreturn]] void FailKey(std::string_view key, const std::string& message) const {
+    const toml::node* n = table_.get(key);
+    Fail(n != nullptr ? *n : table_, Field(key), message, n != nullptr ? NodeText(*n) : std::string());
+  }
+  [[noreturn]] void FailTable(const std::string& message, const std::string& got = {}) const {
+    Fail(table_, prefix_.empty() ? "(top level)" : prefix_, message, got);
+  }
+
+  const toml::node* Get(std::string_view key) {
+    // Every key the reader asks for is listed in SceneKeys (the README test checks each is documented).
+    assert(IsKnown(Section(prefix_), key));
+    used_.insert(std::string(key));
+    return table_.get(key);
+  }
+
+  double Number(std::string_view key, double def, std::string_view unit) {
+    const toml::node* n = Get(key);
+    if (n == nullptr) return def;
+    return AsNumber(*n, Field(key), unit);
+  }
+  double AsNumber(const toml::node& n, const std::string& field, std::string_view unit) const {
+    double v = 0;
+    if (auto f = n.as_floating_point()) {
+      v = f->get();
+    } else if (auto i = n.as_integer()) {
+      v = static_cast<double>(i->get());
+    } else {
+      Fail(n, field, "expected a number " + std::string(unit), NodeText(n));
+    }
+    if (!std::isfinite(v)) Fail(n, field, "expected a finite number " + std::string(unit), NodeText(n));
+    return v;
+  }
+  double Positive(std::string_view key, double def, std::string_view unit) {
+    const double v = Number(key, def, unit);
+    if (!(v > 0.0)) FailKey(key, "must be > 0 " + std::string(unit));
+    return v;
+  }
+  double NonNegative(std::string_view key, double def, std::string_view unit) {
+    const double v = Number(key, def, unit);
+    if (!(v >= 0.0)) FailKey(key, "must be >= 0 " + std::string(unit));
+    return v;
+  }
+  std::string String(std::string_view key, const std::string& def) {
+    const toml::node* n = Get(key);
+    if (n == nullptr) return def;
+    auto s = n->as_string();
+    if (s == nullptr) Fail(*n, Field(key), "expected a string", NodeText(*n));
+    return s->get();
+  }
+  int Sign(std::string_view key, int def) {
+    const toml::node* n = Get(key);
+    if (n == nullptr) return def;
+    return AsSign(*n, Field(key));
+  }
+  int AsSign(const toml::node& n, const std::string& field) const {
+    auto i = n.as_integer();
+    if (i == nullptr || (i->get() != 1 && i->get() != -1)) Fail(n, field, "expected +1 or -1", NodeText(n));
+    return static_cast<int>(i->get());
+  }
+  const toml::array* Array(std::string_view key) {
+    const toml::node* n = Get(key);
+    if (n == nullptr) return nullptr;
+    auto a = n->as_array();
+    if (a == nullptr) Fail(*n, Field(key), "expected an array", NodeText(*n));
+    return a;
+  }
+  // A fixed-size array of numbers.
+  template <std::size_t N>
+  std::optional<std::array<double, N>> Numbers(std::string_view key, std::string_view unit) {
+    const toml::array* a = Array(key);
+    if (a == nullptr) return std::nullopt;
+    return AsNumbers<N>(*a, Field(key), unit);
+  }
+  template <std::size_t N>
+  std::array<double, N> AsNumbers(const toml::array& a, const std::string& field, std::string_view unit) const {
+    if (a.size() != N) {
+      Fail(a, field, "expected " + std::to_string(N) + " numbers " + std::string(unit), NodeText(a));
+    }
+    std::array<double, N> out{};
+    for (std::size_t i = 0; i < N; ++i) out[i] = AsNumber(*a.get(i), field + "[" + std::to_string(i) + "]", unit);
+    return out;
+  }
+  std::optional<Eigen::Vector2d> Point(std::string_view key) {
+    auto v = Numbers<2>(key, "[m] as [x, y]");
+    if (!v) return std::nullopt;
+    return Eigen::Vector2d((*v)[0], (*v)[1]);
+  }
+  // A sub-table; nullptr when absent.
+  const toml::table* SubTable(std::string_view key) {
+    const toml::node* n = Get(key);
+    if (n == nullptr) return nullptr;
+    auto t = n->as_table();
+    if (t == nullptr) Fail(*n, Field(key), "expected a table", NodeText(*n));
+    return t;
+  }
+  // Unknown keys are errors (the first in source order is reported).
+  void CheckUnknown() const {
+    const toml::node* first = nullptr;
+    std::string first_key;
+    for (const auto& [k, v] : table_) {
+      if (used_.count(std::string(k.str())) != 0) continue;
+      const auto& src = k.source().begin;
+      if (first == nullptr || src.line < first->source().begin.line ||
+          (src.line == first->source().begin.line && src.column < first->source().begin.column)) {
+        first = &v;
+        first_key = std::string(k.str());
+      }
+    }
+    if (first != nullptr) {
+      const auto it = table_.find(first_key);
+      ParseError e;
+      e.file = file_;
+      e.line = static_cast<int>(it->first.source().begin.line);
+      e.column = static_cast<int>(it->first.source().begin.column);
+      if (e.line == 0) {
+        e.line = static_cast<int>(first->source().begin.line);
+        e.column = static_cast<int>(first->source().begin.column);
+      }
+      e.field = Field(first_key);
+      e.message = "unknown key" + KnownKeysHint(prefix_);
+      e.got = first_key;
+      throw SceneFailure{e};
+    }
+  }
+
+  const toml::table& table() const { return table_; }
+  const std::string& file() const { return file_; }
+  const std::string& prefix() const { return prefix_; }
+
+ private:
+  // "case[3].obstacles[0]" -> "case.obstacles": indexed tables share their section's key list.
+  static std::string Section(const std::string& prefix) {
+    std::string s;
+    int depth = 0;
+    for (char ch : prefix) {
+      if (ch == '[') ++depth;
+      if (depth == 0) s += ch;
+      if (ch == ']') --depth;
+    }
+    return s;
+  }
+  static bool IsKnown(const std::string& section, std::string_view key) {
+    for (const auto& k : SceneKeys(section)) {
+      if (k == key) return true;
+    }
+    return false;
+  }
+  static std::string KnownKeysHint(const std::string& prefix) {
+    const auto keys = SceneKeys(Section(prefix));
+    if (keys.empty()) return {};
+    std::string s = "; known keys here:";
+    for (const auto& k : keys) s += " " + k;
+    return s;
+  }
+
+  std::string file_;
+  const toml::table& table_;
+  std::string prefix_;
+  std::set<std::string> used_;
+};
+
+mech::JointLimit ReadLimit(TableReader& r, std::string_view key) {
+  mech::JointLimit lim;
+  auto v = r.Numbers<2>(key, "[rad] as [min, max]");
+  if (!v) return lim;
+  lim.enabled = true;
+  lim.min = (*v)[0];
+  lim.max = (*v)[1];
+  if (auto e = mech::ValidateJointLimit(lim, r.Field(key))) {
+    r.FailKey(key, "needs min < max and max - min <= 2 pi [rad]");
+  }
+  return lim;
+}
+
+mech::WorkingMode ReadWorkingMode(TableReader& r, std::string_view key, mech::WorkingMode def) {
+  const toml::array* a = r.Array(key);
+  if (a == nullptr) return def;
+  if (a->size() != 2) r.FailKey(key, "expected [s1, s2] with each +1 or -1");
+  return {r.AsSign(*a->get(0), r.Field(key) + "[0]"), r.AsSign(*a->get(1), r.Field(key) + "[1]")};
+}
+
+void ReadSimulation(TableReader& r, engine::SimulationParams& p) {
+  const std::string behaviour = r.String("behaviour", "kinematic");
+  if (behaviour == "kinematic") {
+    p.behaviour = engine::Behaviour::kKinematic;
+  } else if (behaviour == "dynamic") {
+    p.behaviour = engine::Behaviour::kDynamic;
+  } else {
+    r.FailKey("behaviour", "expected \"kinematic\" or \"dynamic\"");
+  }
+  const std::string rendering = r.String("rendering", "composed");
+  if (auto m = mech::ParseRenderingMode(rendering)) {
+    p.rendering = *m;
+  } else {
+    r.FailKey("rendering", "expected \"inside\", \"outside\" or \"composed\"");
+  }
+  p.dt = r.Positive("dt", p.dt, "[s]");
+  if (p.dt > 0.01) r.FailKey("dt", "must be <= 0.01 [s] (the servo loop runs at 1 kHz)");
+  p.friction_stiffness = r.Positive("friction_stiffness", p.friction_stiffness, "[N/m]");
+  if (const toml::table* t = r.SubTable("coupler")) {
+    TableReader c(r.file(), *t, r.Field("coupler"));
+    p.coupler.stiffness = c.Positive("stiffness", p.coupler.stiffness, "[N/m]");
+    p.coupler.damping = c.NonNegative("damping", p.coupler.damping, "[N*s/m]");
+    c.CheckUnknown();
+  }
+  if (const toml::table* t = r.SubTable("friction")) {
+    TableReader f(r.file(), *t, r.Field("friction"));
+    p.friction.c = f.NonNegative("c", p.friction.c, "[N]");
+    p.friction.f1 = f.Number("f1", p.friction.f1, "(definer, 0..1)");
+    p.friction.f2 = f.Number("f2", p.friction.f2, "(definer, 0..1)");
+    if (p.friction.f1 > 1.0 || p.friction.f1 <= 0.0) f.FailKey("f1", "must lie in (0, 1]");
+    if (p.friction.f2 < 0.0) f.FailKey("f2", "must be >= 0");
+    if (p.friction.f2 >= p.friction.f1) {
+      const bool has_f2 = t->contains("f2");
+      f.FailKey(has_f2 ? "f2" : "f1", "needs 0 <= f2 < f1 <= 1 (f1 = " + Num(p.friction.f1) +
+                                          ", f2 = " + Num(p.friction.f2) + ")");
+    }
+    f.CheckUnknown();
+  }
+  r.CheckUnknown();
+}
+
+void ReadPhysics(TableReader& r, engine::LinkPhysics& phys, std::size_t n_links) {
+  if (const toml::array* a = r.Array("masses")) {
+    if (a->size() != n_links) {
+      r.FailKey("masses", "expected " + std::to_string(n_links) + " link masses [kg]");
+    }
+    for (std::size_t i = 0; i < n_links; ++i) {
+      const std::string field = r.Field("masses") + "[" + std::to_string(i) + "]";
+      const double m = r.AsNumber(*a->get(i), field, "[kg]");
+      if (!(m > 0.0)) r.Fail(*a->get(i), field, "must be > 0 [kg]", NodeText(*a->get(i)));
+      phys.mass[i] = m;
+    }
+  }
+  phys.joint_damping = r.NonNegative("joint_damping", phys.joint_damping, "[N*m*s/rad]");
+  phys.joint_friction = r.NonNegative("joint_friction", phys.joint_friction, "[N*m]");
+}
+
+void ReadSerial(TableReader& r, MechanismSetup& s) {
+  mech::SerialArm& arm = s.params.serial;
+  arm.l1 = r.Positive("l1", arm.l1, "[m]");
+  arm.l2 = r.Positive("l2", arm.l2, "[m]");
+  arm.limits[0] = ReadLimit(r, "theta1_limits");
+  arm.limits[1] = ReadLimit(r, "theta2_limits");
+  arm.limit_margin = r.Positive("limit_margin", arm.limit_margin, "[rad]");
+  ReadPhysics(r, s.params.physics, 2);
+  s.initial_mode.posture = r.Sign("posture", s.initial_mode.posture);
+  if (auto e = mech::Validate(arm)) r.FailTable(*e);
+  r.CheckUnknown();
+}
+
+void ReadFiveBar(TableReader& r, MechanismSetup& s) {
+  mech::FiveBar& fb = s.params.fivebar;
+  fb.l0 = r.Positive("l0", fb.l0, "[m]");
+  fb.l1 = r.Positive("l1", fb.l1, "[m]");
+  fb.l2 = r.Positive("l2", fb.l2, "[m]");
+  fb.l3 = r.Positive("l3", fb.l3, "[m]");
+  fb.l4 = r.Positive("l4", fb.l4, "[m]");
+  fb.limits[0] = ReadLimit(r, "theta1_limits");
+  fb.limits[1] = ReadLimit(r, "theta2_limits");
+  fb.limit_margin = r.Positive("limit_margin", fb.limit_margin, "[rad]");
+  ReadPhysics(r, s.params.physics, 4);
+  s.initial_mode.working = ReadWorkingMode(r, "working_mode", s.initial_mode.working);
+  s.initial_mode.assembly = r.Sign("assembly_mode", s.initial_mode.assembly);
+  if (auto e = mech::Validate(fb)) r.FailTable("cannot assemble or invalid: " + *e);
+  r.CheckUnknown();
+}
+
+struct RunnerDefaults {
+  double speed = 0.05;         // [m/s]
+  double timeout = 20.0;       // [s]
+  double catch_radius = 0.01;  // [m]
+};
+
+std::string ModeText(MechanismKind k, const engine::Mode& m) {
+  if (k == MechanismKind::kSerial) return "posture " + std::to_string(m.posture);
+  return "working mode [" + std::to_string(m.working.s1) + ", " + std::to_string(m.working.s2) +
+         "], assembly mode " + std::to_string(m.assembly);
+}
+
+// Reads posture / working_mode / assembly_mode of a case or a mode change; keys of the other mechanism
+// are errors. Returns true when any key was present.
+bool ReadModeKeys(TableReader& r, MechanismKind kind, engine::Mode& mode) {
+  bool any = false;
+  if (kind == MechanismKind::kSerial) {
+    for (const char* k : {"working_mode", "assembly_mode"}) {
+      if (r.Get(k) != nullptr) r.FailKey(k, "is a five-bar key; this case's mechanism is \"serial\"");
+    }
+    any = r.table().contains("posture");
+    mode.posture = r.Sign("posture", mode.posture);
+  } else {
+    if (r.Get("posture") != nullptr) r.FailKey("posture", "is a serial key; this case's mechanism is \"fivebar\"");
+    any = r.table().contains("working_mode") || r.table().contains("assembly_mode");
+    mode.working = ReadWorkingMode(r, "working_mode", mode.working);
+    mode.assembly = r.Sign("assembly_mode", mode.assembly);
+  }
+  return any;
+}
+
+// The configuration putting E at p in mode, within the joint limits; false otherwise.
+bool ReachableInMode(const MechanismSetup& s, const Eigen::Vector2d& p, const engine::Mode& mode) {
+  if (s.params.kind == MechanismKind::kSerial) {
+    auto q = mech::SolveInverse(s.params.serial, p, mode.posture);
+    return q.has_value() && mech::WithinLimits(s.params.serial, *q);
+  }
+  auto c = mech::SolveInverse(s.params.fivebar, p, mode.working);
+  return c.has_value() && mech::WithinLimits(s.params.fivebar, *c) && mech::AssemblyMode(*c) == mode.assembly;
+}
+
+bool ReachableInAnyMode(const MechanismSetup& s, const Eigen::Vector2d& p) {
+  if (s.params.kind == MechanismKind::kSerial) {
+    for (int posture : {1, -1}) {
+      auto q = mech::SolveInverse(s.params.serial, p, posture);
+      if (q && mech::WithinLimits(s.params.serial, *q)) return true;
+    }
+    return false;
+  }
+  for (const auto& wm : mech::kWorkingModes) {
+    auto c = mech::SolveInverse(s.params.fivebar, p, wm);
+    if (c && mech::WithinLimits(s.params.fivebar, *c)) return true;
+  }
+  return false;
+}
+
+std::string PointText(const Eigen::Vector2d& p) { return "[" + Num(p.x()) + ", " + Num(p.y()) + "]"; }
+
+StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd) {
+  StudyCase c;
+  if (r.Get("name") == nullptr) r.FailTable("missing required key \"name\"");
+  c.name = r.String("name", "");
+  if (c.name.empty()) r.FailKey("name", "must not be empty");
+  if (r.Get("mechanism") == nullptr) r.FailTable("missing required key \"mechanism\" (\"serial\" or \"fivebar\")");
+  const std::string mech_name = r.String("mechanism", "");
+  if (mech_name == "serial") {
+    c.mechanism = MechanismKind::kSerial;
+  } else if (mech_name == "fivebar") {
+    c.mechanism = MechanismKind::kFiveBar;
+  } else {
+    r.FailKey("mechanism", "expected \"serial\" or \"fivebar\"");
+  }
+  if (scene.FindCase(c.name, c.mechanism) != nullptr) {
+    r.FailKey("name", "another case of this mechanism has the same name");
+  }
+  const MechanismSetup& setup = scene.Setup(c.mechanism);
+  auto origin = r.Point("origin");
+  if (!origin) r.FailTable("missing required key \"origin\" ([x, y] [m])");
+  auto target = r.Point("target");
+  if (!target) r.FailTable("missing required key \"target\" ([x, y] [m])");
+  c.p_WOrigin = *origin;
+  c.p_WTarget = *target;
+  c.catch_radius = r.Positive("catch_radius", rd.catch_radius, "[m]");
+  c.speed = r.Positive("speed", rd.speed, "[m/s]");
+  c.timeout = r.Positive("timeout", rd.timeout, "[s]");
+  c.text = r.String("text", "");
+  const std::string claim = r.String("claim", "none");
+  if (claim == "none") {
+    c.claim = 0;
+  } else if (claim == "smooth") {
+    c.claim = 1;
+  } else if (claim == "close") {
+    c.claim = 2;
+  } else if (claim == "mode_change") {
+    c.claim = 3;
+  } else {
+    r.FailKey("claim", "expected \"none\", \"smooth\", \"close\" or \"mode_change\"");
+  }
+  if (const toml::array* wps = r.Array("waypoints")) {
+    for (std::size_t i = 0; i < wps->size(); ++i) {
+      const toml::node& n = *wps->get(i);
+      const std::string field = r.Field("waypoints") + "[" + std::to_string(i) + "]";
+      auto a = n.as_array();
+      if (a == nullptr) r.Fail(n, field, "expected a point [x, y] [m]", NodeText(n));
+      const auto v = r.AsNumbers<2>(*a, field, "[m] as [x, y]");
+      const Eigen::Vector2d p(v[0], v[1]);
+      if (!ReachableInAnyMode(setup, p)) {
+        r.Fail(n, field, "outside the workspace of the " + mech_name + " (no mode reaches it within the limits)",
+               PointText(p));
+      }
+      c.waypoints.push_back(p);
+    }
+  }
+  if (const toml::array* obs = r.Array("obstacles")) {
+    for (std::size_t i = 0; i < obs->size(); ++i) {
+      const toml::node& n = *obs->get(i);
+      const std::string field = r.Field("obstacles") + "[" + std::to_string(i) + "]";
+      auto t = n.as_table();
+      if (t == nullptr) r.Fail(n, field, "expected a table {center = [x, y], radius = r} [m]", NodeText(n));
+      TableReader o(r.file(), *t, field);
+      Obstacle ob;
+      auto centre = o.Point("center");
+      if (!centre) o.FailTable("missing required key \"center\" ([x, y] [m])");
+      ob.p_WC = *centre;
+      if (o.Get("radius") == nullptr) o.FailTable("missing required key \"radius\" [m]");
+      ob.radius = o.Positive("radius", ob.radius, "[m]");
+      o.CheckUnknown();
+      for (const auto& [label, p] : {std::pair{"origin", c.p_WOrigin}, std::pair{"target", c.p_WTarget}}) {
+        if ((p - ob.p_WC).norm() <= ob.radius) {
+          o.FailTable(std::string("covers the case's ") + label + " " + PointText(p), NodeText(n));
+        }
+      }
+      c.obstacles.push_back(ob);
+    }
+  }
+  c.start_mode = setup.initial_mode;
+  ReadModeKeys(r, c.mechanism, c.start_mode);
+  if (const toml::table* t = r.SubTable("mode_change")) {
+    TableReader m(r.file(), *t, r.Field("mode_change"));
+    ModeChange mc;
+    mc.mode = c.start_mode;
+    const double after = m.Number("after_waypoint", 0, "(waypoint number, 0 = the origin)");
+    if (after != std::floor(after) || after < 0 || after > static_cast<double>(c.waypoints.size())) {
+      m.FailKey("after_waypoint", "expected an integer from 0 (the origin) to the number of waypoints (" +
+                                      std::to_string(c.waypoints.size()) + ")");
+    }
+    mc.after_waypoint = static_cast<int>(after);
+    if (!ReadModeKeys(m, c.mechanism, mc.mode)) {
+      m.FailTable(c.mechanism == MechanismKind::kSerial ? "needs \"posture\""
+                                                        : "needs \"working_mode\" and/or \"assembly_mode\"");
+    }
+    if (mc.mode == c.start_mode) m.FailTable("the new mode equals the start mode (" + ModeText(c.mechanism, mc.mode) + ")");
+    const Eigen::Vector2d at = mc.after_waypoint == 0 ? c.p_WOrigin : c.waypoints[mc.after_waypoint - 1];
+    if (!ReachableInMode(setup, at, mc.mode)) {
+      m.FailTable("the point where the mode changes " + PointText(at) + " is not reachable in " +
+                  ModeText(c.mechanism, mc.mode) + " within the joint limits");
+    }
+    m.CheckUnknown();
+    c.mode_change = mc;
+  }
+  if (!ReachableInMode(setup, c.p_WOrigin, c.start_mode)) {
+    r.FailKey("origin", "not reachable by the " + mech_name + " in its start mode (" +
+                            ModeText(c.mechanism, c.start_mode) + ") within the joint limits");
+  }
+  if (!ReachableInAnyMode(setup, c.p_WTarget)) {
+    r.FailKey("target", "outside the workspace of the " + mech_name + " (no mode reaches it within the limits)");
+  }
+  r.CheckUnknown();
+  return c;
+}
+
+Scene ParseOrThrow(std::string_view text, const std::string& name) {
+  toml::table root;
+  try {
+    root = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    ParseError pe;
+    pe.file = name;
+    pe.line = static_cast<int>(e.source().begin.line);
+    pe.column = static_cast<int>(e.source().begin.column);
+    pe.field = "syntax";
+    pe.message = std::string(e.description());
+    throw SceneFailure{pe};
+  }
+  Scene scene;
+  scene.path = name;
+  scene.serial.params.kind = MechanismKind::kSerial;
+  scene.fivebar.params.kind = MechanismKind::kFiveBar;
+  TableReader top(name, root, "");
+  if (const toml::table* t = top.SubTable("scene")) {
+    TableReader r(name, *t, "scene");
+    scene.title = r.String("title", "");
+    scene.text = r.String("text", "");
+    r.CheckUnknown();
+  }
+  engine::SimulationParams common;
+  if (const toml::table* t = top.SubTable("simulation")) {
+    TableReader r(name, *t, "simulation");
+    ReadSimulation(r, common);
+  }
+  common.kind = MechanismKind::kSerial;
+  scene.serial.params = common;
+  common.kind = MechanismKind::kFiveBar;
+  scene.fivebar.params = common;
+  if (const toml::table* t = top.SubTable("serial")) {
+    TableReader r(name, *t, "serial");
+    ReadSerial(r, scene.serial);
+  }
+  if (const toml::table* t = top.SubTable("fivebar")) {
+    TableReader r(name, *t, "fivebar");
+    ReadFiveBar(r, scene.fivebar);
+  }
+  RunnerDefaults rd;
+  if (const toml::table* t = top.SubTable("runner")) {
+    TableReader r(name, *t, "runner");
+    rd.speed = r.Positive("speed", rd.speed, "[m/s]");
+    rd.timeout = r.Positive("timeout", rd.timeout, "[s]");
+    rd.catch_radius = r.Positive("catch_radius", rd.catch_radius, "[m]");
+    r.CheckUnknown();
+  }
+  if (const toml::node* n = top.Get("case")) {
+    auto cases = n->as_array();
+    if (cases == nullptr) top.Fail(*n, "case", "expected an array of tables ([[case]])", NodeText(*n));
+    for (std::size_t i = 0; i < cases->size(); ++i) {
+      const toml::node& cn = *cases->get(i);
+      const std::string field = "case[" + std::to_string(i) + "]";
+      auto t = cn.as_table();
+      if (t == nullptr) top.Fail(cn, field, "expected a table ([[case]])", NodeText(cn));
+      TableReader r(name, *t, field);
+      scene.cases.push_back(ReadCase(r, scene, rd));
+    }
+  }
+  top.CheckUnknown();
+  return scene;
+}
+
+}  // namespace
+
+std::vector<std::string> SceneKeys(std::string_view section) {
+  if (section.empty()) return {"scene", "simulation", "serial", "fivebar", "runner", "case"};
+  if (section == "scene") return {"title", "text"};
+  if (section == "simulation") return {"behaviour", "rendering", "dt", "friction_stiffness", "coupler", "friction"};
+  if (section == "simulation.coupler") return {"stiffness", "damping"};
+  if (section == "simulation.friction") return {"c", "f1", "f2"};
+  if (section == "serial") {
+    return {"l1", "l2", "theta1_limits", "theta2_limits", "limit_margin", "masses", "joint_damping",
+            "joint_friction", "posture"};
+  }
+  if (section == "fivebar") {
+    return {"l0", "l1", "l2", "l3", "l4", "theta1_limits", "theta2_limits", "limit_margin", "masses",
+            "joint_damping", "joint_friction", "working_mode", "assembly_mode"};
+  }
+  if (section == "runner") return {"speed", "timeout", "catch_radius"};
+  if (section == "case") {
+    return {"name", "mechanism", "origin", "target", "catch_radius", "speed", "timeout", "text", "claim",
+            "waypoints", "obstacles", "posture", "working_mode", "assembly_mode", "mode_change"};
+  }
+  if (section == "case.obstacles") return {"center", "radius"};
+  if (section == "case.mode_change") return {"after_waypoint", "posture", "working_mode", "assembly_mode"};
+  return {};
+}
+
+const MechanismSetup& Scene::Setup(engine::MechanismKind k) const {
+  return k == MechanismKind::kSerial ? serial : fivebar;
+}
+
+const StudyCase* Scene::FindCase(std::string_view name, engine::MechanismKind k) const {
+  for (const auto& c : cases) {
+    if (c.name == name && c.mechanism == k) return &c;
+  }
+  return nullptr;
+}
+
+const StudyCase* Scene::FindCase(std::string_view name) const {
+  for (const auto& c : cases) {
+    if (c.name == name) return &c;
+  }
+  return nullptr;
+}
+
+std::string ParseError::ToString() const {
+  std::string s = file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " + field + ": " + message;
+  if (!got.empty()) s += " (got " + got + ")";
+  // One line, always: newlines inside values or toml++ messages become spaces.
+  for (char& ch : s) {
+    if (ch == '\n' || ch == '\r') ch = ' ';
+  }
+  return s;
+}
+
+SceneResult ParseScene(std::string_view text, const std::string& name) {
+  try {
+    return ParseOrThrow(text, name);
+  } catch (const SceneFailure& f) {
+    return f.error;
+  } catch (const std::exception& e) {
+    ParseError pe;
+    pe.file = name;
+    pe.field = "file";
+    pe.message = std::string("cannot be read: ") + e.what();
+    return pe;
+  }
+}
+
+SceneResult LoadScene(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    ParseError pe;
+    pe.file = path;
+    pe.field = "file";
+    pe.message = "cannot be opened";
+    return pe;
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ParseScene(ss.str(), path);
+}
+
+Scene DefaultScene() {
+  SceneResult r = ParseScene(DefaultSceneText(), "<default>");
+  // The default scene is compiled in and tested (scene_test.cpp); a failure here is a programmer's bug.
+  if (auto* e = std::get_if<ParseError>(&r)) {
+    std::fprintf(stderr, "kinhaptics: built-in default scene is invalid: %s\n", e->ToString().c_str());
+    std::abort();
+  }
+  return std::get<Scene>(std::move(r));
+}
+
+}  // namespace kinhaptics::scenes
