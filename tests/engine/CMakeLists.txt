@@ -1,1 +1,7 @@
-# Tests of engine/.
+# Tests of engine/. The private headers of engine/src are visible here (test hooks); Bullet is not.
+add_executable(engine_tests
+  friction_proxy_test.cpp
+)
+target_include_directories(engine_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../engine/src)
+target_link_libraries(engine_tests PRIVATE kinhaptics::engine kinhaptics::options GTest::gtest_main)
+gtest_discover_tests(engine_tests DISCOVERY_MODE PRE_TEST)

@@ -19,6 +19,9 @@
 #include "kinhaptics/mechanisms/serial_arm.h"
 
 namespace kinhaptics::engine {
+namespace internal {
+struct SimulationAccess;  // engine-private hooks for tests and benchmarks
+}
 
 enum class MechanismKind { kSerial, kFiveBar };
 enum class Behaviour { kKinematic, kDynamic };
@@ -87,6 +90,7 @@ struct StepOutput {
   mechanisms::Definers definers;                    ///< inside / outside / composed
   double definer = 1;                               ///< the active rendering mode's definer
   Eigen::Vector2d joint_torque = Eigen::Vector2d::Zero();  ///< coupler torque at the actuated joints [N*m]
+  Eigen::Vector2d limit_torque = Eigen::Vector2d::Zero();  ///< torque the stops apply to the actuated joints [N*m]
   Eigen::Vector2d f_coupler_W = Eigen::Vector2d::Zero();   ///< coupler force on the proxy [N]
   Eigen::Vector2d f_friction_W = Eigen::Vector2d::Zero();  ///< friction force on the proxy [N]
   double friction_magnitude = 0;                    ///< F(d) [N]
@@ -125,6 +129,7 @@ class Simulation {
   std::optional<std::string> SetParams(const SimulationParams& params);
 
  private:
+  friend struct internal::SimulationAccess;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

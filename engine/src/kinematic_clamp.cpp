@@ -1,0 +1,199 @@
+#include "kinematic_clamp.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "kinhaptics/mechanisms/frames.h"
+
+namespace kinhaptics::engine::internal {
+namespace {
+
+using mechanisms::WrapAngle;
+
+// Bisection steps along a segment: a 1 mm step is resolved to 1e-3 / 2^30 ~ 1e-12 m.
+constexpr int kBisections = 30;
+// Slides along the boundary per step (each one a bisection); enough for the curvature of these boundaries.
+constexpr int kSlides = 4;
+// Step of the numerical gradient of a constraint's margin [m].
+constexpr double kGradientStep = 1e-7;
+
+// Which constraint rejected a point.
+enum class Fail { kNone, kReachOuter, kReachInner, kLimitMin, kLimitMax, kAssembly, kJump };
+struct Verdict {
+  Fail fail = Fail::kNone;
+  int index = 0;  // the leg or the joint
+};
+
+const std::array<mechanisms::JointLimit, 2>& Limits(const SimulationParams& p) {
+  return p.kind == MechanismKind::kSerial ? p.serial.limits : p.fivebar.limits;
+}
+
+double Near(double a, double ref) { return ref + WrapAngle(a - ref); }
+
+// The legs as annuli: centre, outer and inner radius.
+struct Leg {
+  Eigen::Vector2d c;
+  double outer, inner;
+};
+int NumLegs(const SimulationParams& p) { return p.kind == MechanismKind::kSerial ? 1 : 2; }
+Leg GetLeg(const SimulationParams& p, int i) {
+  if (p.kind == MechanismKind::kSerial) return {{0, 0}, p.serial.l1 + p.serial.l2, std::abs(p.serial.l1 - p.serial.l2)};
+  const auto& fb = p.fivebar;
+  if (i == 0) return {{0, 0}, fb.l1 + fb.l3, std::abs(fb.l1 - fb.l3)};
+  return {{fb.l0, 0}, fb.l2 + fb.l4, std::abs(fb.l2 - fb.l4)};
+}
+
+// Inverse kinematics in the mode, unwrapped near q_ref, without the feasibility checks.
+std::optional<Eigen::Vector4d> RawInverse(const SimulationParams& p, const Mode& mode, const Eigen::Vector2d& p_WE,
+                                          const Eigen::Vector4d& q_ref) {
+  if (p.kind == MechanismKind::kSerial) {
+    const auto q = mechanisms::SolveInverse(p.serial, p_WE, mode.posture);
+    if (!q) return std::nullopt;
+    return Eigen::Vector4d(Near(q->x(), q_ref[0]), Near(q->y(), q_ref[1]), 0, 0);
+  }
+  const auto c = mechanisms::SolveInverse(p.fivebar, p_WE, mode.working);
+  if (!c) return std::nullopt;
+  return Eigen::Vector4d(Near(c->theta1, q_ref[0]), Near(c->theta2, q_ref[1]), Near(c->theta3, q_ref[2]),
+                         Near(c->theta4, q_ref[3]));
+}
+
+Verdict Check(const SimulationParams& p, const Mode& mode, const Eigen::Vector2d& p_WE, const Eigen::Vector4d& q_ref,
+              Eigen::Vector4d* q_out) {
+  for (int i = 0; i < NumLegs(p); ++i) {
+    const Leg leg = GetLeg(p, i);
+    const double r = (p_WE - leg.c).norm();
+    if (r > leg.outer) return {Fail::kReachOuter, i};
+    if (r < leg.inner) return {Fail::kReachInner, i};
+  }
+  const auto q = RawInverse(p, mode, p_WE, q_ref);
+  if (!q) {
+    // On a boundary circle within rounding: call it the nearer one of leg 0.
+    const Leg leg = GetLeg(p, 0);
+    const double r = (p_WE - leg.c).norm();
+    return {r > 0.5 * (leg.outer + leg.inner) ? Fail::kReachOuter : Fail::kReachInner, 0};
+  }
+  const auto& limits = Limits(p);
+  for (int i = 0; i < 2; ++i) {
+    if (!limits[i].enabled) continue;
+    if ((*q)[i] < limits[i].min) return {Fail::kLimitMin, i};
+    if ((*q)[i] > limits[i].max) return {Fail::kLimitMax, i};
+  }
+  if (p.kind == MechanismKind::kFiveBar && mode.assembly * std::sin((*q)[3] - (*q)[2]) < kAssemblyMargin) {
+    return {Fail::kAssembly, 0};
+  }
+  if ((*q - q_ref).cwiseAbs().maxCoeff() > kMaxJointJump) return {Fail::kJump, 0};
+  if (q_out) *q_out = *q;
+  return {};
+}
+
+// Margin (>= 0 feasible) of one IK-based constraint at p_WE; nullopt when the IK fails there.
+std::optional<double> Margin(const SimulationParams& p, const Mode& mode, const Verdict& v, const Eigen::Vector2d& p_WE,
+                             const Eigen::Vector4d& q_ref) {
+  const auto q = RawInverse(p, mode, p_WE, q_ref);
+  if (!q) return std::nullopt;
+  const auto& limits = Limits(p);
+  switch (v.fail) {
+    case Fail::kLimitMin: return (*q)[v.index] - limits[v.index].min;
+    case Fail::kLimitMax: return limits[v.index].max - (*q)[v.index];
+    case Fail::kAssembly: return mode.assembly * std::sin((*q)[3] - (*q)[2]);
+    default: return std::nullopt;
+  }
+}
+
+// Outward unit normal of the violated constraint's boundary near p_b; nullopt when it has none.
+std::optional<Eigen::Vector2d> OutwardNormal(const SimulationParams& p, const Mode& mode, const Verdict& v,
+                                             const Eigen::Vector2d& p_b, const Eigen::Vector4d& q_ref) {
+  if (v.fail == Fail::kReachOuter || v.fail == Fail::kReachInner) {
+    const Eigen::Vector2d d = p_b - GetLeg(p, v.index).c;
+    const double n = d.norm();
+    if (!(n > 0.0)) return std::nullopt;
+    return Eigen::Vector2d((v.fail == Fail::kReachOuter ? 1.0 : -1.0) * d / n);
+  }
+  if (v.fail == Fail::kJump || v.fail == Fail::kNone) return std::nullopt;
+  const auto g0 = Margin(p, mode, v, p_b, q_ref);
+  if (!g0) return std::nullopt;
+  Eigen::Vector2d grad;
+  for (int k = 0; k < 2; ++k) {
+    Eigen::Vector2d h = Eigen::Vector2d::Zero();
+    h[k] = kGradientStep;
+    const auto gp = Margin(p, mode, v, p_b + h, q_ref);
+    const auto gm = Margin(p, mode, v, p_b - h, q_ref);
+    if (gp && gm) {
+      grad[k] = (*gp - *gm) / (2.0 * kGradientStep);
+    } else if (gp) {
+      grad[k] = (*gp - *g0) / kGradientStep;
+    } else if (gm) {
+      grad[k] = (*g0 - *gm) / kGradientStep;
+    } else {
+      return std::nullopt;
+    }
+  }
+  const double n = grad.norm();
+  if (!(n > 0.0) || !std::isfinite(n)) return std::nullopt;
+  return Eigen::Vector2d(-grad / n);
+}
+
+}  // namespace
+
+Eigen::Vector2d EndEffector(const SimulationParams& p, const Eigen::Vector4d& q) {
+  if (p.kind == MechanismKind::kSerial) return mechanisms::EndEffectorPosition(p.serial, q.head<2>());
+  return mechanisms::EndEffectorPosition(p.fivebar, {q[0], q[1], q[2], q[3]});
+}
+
+std::optional<Eigen::Vector4d> SolveFeasible(const SimulationParams& p, const Mode& mode, const Eigen::Vector2d& p_WE,
+                                             const Eigen::Vector4d& q_ref) {
+  Eigen::Vector4d q;
+  if (!p_WE.allFinite() || Check(p, mode, p_WE, q_ref, &q).fail != Fail::kNone) return std::nullopt;
+  return q;
+}
+
+ClampResult ClampToward(const SimulationParams& p, const Mode& mode, const Eigen::Vector4d& q_now,
+                        const Eigen::Vector2d& p_now, const Eigen::Vector2d& p_target) {
+  ClampResult r{q_now, p_now, false};
+  Eigen::Vector2d target = p_target;
+  for (int slide = 0; slide <= kSlides; ++slide) {
+    Eigen::Vector4d q;
+    const Verdict first = Check(p, mode, target, r.q, &q);
+    if (first.fail == Fail::kNone) {
+      r.q = q;
+      r.p_WE = target;
+      return r;
+    }
+    r.clamped = true;
+    // Bisection on the segment from the feasible point to the target: lo feasible, hi not.
+    const Eigen::Vector2d from = r.p_WE;
+    double lo = 0.0, hi = 1.0;
+    Verdict v = first;
+    for (int k = 0; k < kBisections; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      const Verdict vm = Check(p, mode, from + mid * (target - from), r.q, &q);
+      if (vm.fail == Fail::kNone) {
+        lo = mid;
+        r.q = q;
+      } else {
+        hi = mid;
+        v = vm;
+      }
+    }
+    if (lo > 0.0) r.p_WE = from + lo * (target - from);
+    if (slide == kSlides) break;
+    const auto n = OutwardNormal(p, mode, v, r.p_WE, r.q);
+    if (!n) break;
+    const Eigen::Vector2d rest = p_target - r.p_WE;
+    const Eigen::Vector2d tangential = rest - std::max(0.0, rest.dot(*n)) * *n;
+    if (tangential.norm() < 1e-12) break;
+    target = r.p_WE + tangential;
+  }
+  return r;
+}
+
+Eigen::Vector2i OnStop(const SimulationParams& p, const Eigen::Vector4d& q, double tol) {
+  const auto& limits = Limits(p);
+  Eigen::Vector2i on = Eigen::Vector2i::Zero();
+  for (int i = 0; i < 2; ++i) {
+    if (limits[i].enabled && (q[i] <= limits[i].min + tol || q[i] >= limits[i].max - tol)) on[i] = 1;
+  }
+  return on;
+}
+
+}  // namespace kinhaptics::engine::internal

@@ -1,0 +1,288 @@
+#include "multibody_model.h"
+
+#include <btBulletDynamicsCommon.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <BulletDynamics/Featherstone/btMultiBodyMLCPConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyPoint2Point.h>
+#include <BulletDynamics/MLCPSolvers/btDantzigSolver.h>
+
+#include <array>
+#include <cassert>
+#include <cmath>
+#include <vector>
+
+namespace kinhaptics::engine::internal {
+namespace {
+
+// Bullet's constraints default to a maximum impulse of 100 N*s per step; the stops and the loop closure
+// must hold whatever the coupler pushes, so they get a bound far above any force a device renders.
+constexpr double kUnboundedImpulse = 1e6;  // [N*s] per step, i.e. 1e9 N at 1 kHz
+// btMultiBody clamps joint rates at 100 rad/s by default; a light link flicked by a stiff coupler can
+// exceed that legitimately, so the clamp is moved out of the way (the coupler bounds the energy).
+constexpr double kMaxJointRate = 1e4;  // [rad/s]
+// Radius of the colliders that exist only so that Bullet solves the links' constraints [m].
+constexpr double kColliderRadius = 1e-3;
+// Inertia of a rod about its own axis is not zero in Bullet's eyes; a thin rod of this radius [m].
+constexpr double kRodRadius = 2e-3;
+
+btVector3 RodInertia(double mass, double length) {
+  const double axial = 0.5 * mass * kRodRadius * kRodRadius;
+  const double transverse = mass * length * length / 12.0;
+  return {axial, transverse, transverse};
+}
+
+}  // namespace
+
+struct MultibodyModel::World {
+  MechanismKind kind = MechanismKind::kSerial;
+  double dt = 1e-3;
+  double damping = 0;                 // viscous joint damping [N*m*s/rad]
+  bool stepped = false;               // a step ran since the last SetState (the impulses are current)
+  std::array<double, 2> tip_offset{};  // distance COM -> tip of the tip link(s) [m]
+  btDefaultCollisionConfiguration collision_config;
+  btCollisionDispatcher dispatcher{&collision_config};
+  btDbvtBroadphase broadphase;
+  btDantzigSolver dantzig;
+  btMultiBodyMLCPConstraintSolver solver{&dantzig};
+  btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_config};
+  btSphereShape collider_shape{kColliderRadius};
+  std::vector<std::unique_ptr<btMultiBody>> bodies;  // serial: 1; five-bar: leg 1, leg 2
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
+  std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;
+  std::array<btMultiBodyJointLimitConstraint*, 2> limits{};    // on the actuated joints (or nullptr)
+  std::array<btMultiBodyJointMotor*, 2> friction_motors{};      // on the actuated joints (or nullptr)
+  std::array<btMultiBodyJointMotor*, 2> hold_motors{};
+  World() = default;
+  ~World() {
+    for (auto& c : constraints) world.removeMultiBodyConstraint(c.get());
+    for (auto& c : colliders) world.removeCollisionObject(c.get());
+    for (auto& b : bodies) world.removeMultiBody(b.get());
+  }
+
+  // (body, link) of actuated joint i.
+  std::pair<btMultiBody*, int> Actuated(int i) const {
+    if (kind == MechanismKind::kSerial) return {bodies[0].get(), i};
+    return {bodies[i].get(), 0};
+  }
+
+  btMultiBody* AddChain(const btVector3& base, double m_a, double l_a, double m_b, double l_b) {
+    auto mb = std::make_unique<btMultiBody>(2, 1.0, btVector3(1, 1, 1), /*fixedBase=*/true, /*canSleep=*/false);
+    mb->setBasePos(base);
+    mb->setWorldToBaseRot(btQuaternion::getIdentity());
+    const btVector3 z(0, 0, 1);
+    mb->setupRevolute(0, m_a, RodInertia(m_a, l_a), -1, btQuaternion::getIdentity(), z, btVector3(0, 0, 0),
+                      btVector3(0.5 * l_a, 0, 0), true);
+    mb->setupRevolute(1, m_b, RodInertia(m_b, l_b), 0, btQuaternion::getIdentity(), z, btVector3(0.5 * l_a, 0, 0),
+                      btVector3(0.5 * l_b, 0, 0), true);
+    // Bullet's hidden defaults: 0.04 linear and angular damping (a non-physical loss; damping is modelled
+    // explicitly as joint torques instead) and the joint-rate clamp.
+    mb->setLinearDamping(0.0);
+    mb->setAngularDamping(0.0);
+    mb->setMaxCoordinateVelocity(kMaxJointRate);
+    mb->setHasSelfCollision(false);
+    mb->finalizeMultiDof();
+    world.addMultiBody(mb.get());
+    // Every link gets a collider that makes no contacts (group 0, mask 0): without one, Bullet silently never
+    // solves the link's constraints.
+    for (int link = -1; link < 2; ++link) {
+      auto col = std::make_unique<btMultiBodyLinkCollider>(mb.get(), link);
+      col->setCollisionShape(&collider_shape);
+      col->setCollisionFlags(col->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
+      col->setActivationState(DISABLE_DEACTIVATION);
+      world.addCollisionObject(col.get(), 0, 0);
+      if (link < 0) {
+        mb->setBaseCollider(col.get());
+      } else {
+        mb->getLink(link).m_collider = col.get();
+      }
+      colliders.push_back(std::move(col));
+    }
+    bodies.push_back(std::move(mb));
+    return bodies.back().get();
+  }
+
+  template <typename C>
+  C* AddConstraint(std::unique_ptr<C> c) {
+    c->finalizeMultiDof();
+    world.addMultiBodyConstraint(c.get());
+    C* raw = c.get();
+    constraints.push_back(std::move(c));
+    return raw;
+  }
+
+  void Stop() {
+    for (auto& b : bodies) {
+      b->clearForcesAndTorques();
+      b->clearVelocities();
+      b->clearConstraintForces();
+    }
+  }
+};
+
+MultibodyModel::MultibodyModel(const SimulationParams& p) : w_(std::make_unique<World>()) {
+  World& w = *w_;
+  w.kind = p.kind;
+  w.dt = p.dt;
+  w.damping = p.physics.joint_damping;
+  w.world.setGravity(btVector3(0, 0, 0));  // the plane of motion is horizontal: gravity is along the joint axes
+  const auto& m = p.physics.mass;
+  std::array<mechanisms::JointLimit, 2> limits;
+  if (p.kind == MechanismKind::kSerial) {
+    w.AddChain(btVector3(0, 0, 0), m[0], p.serial.l1, m[1], p.serial.l2);
+    w.tip_offset = {0.5 * p.serial.l2, 0.5 * p.serial.l2};
+    limits = p.serial.limits;
+  } else {
+    const auto& fb = p.fivebar;
+    btMultiBody* leg1 = w.AddChain(btVector3(0, 0, 0), m[0], fb.l1, m[2], fb.l3);
+    btMultiBody* leg2 = w.AddChain(btVector3(fb.l0, 0, 0), m[1], fb.l2, m[3], fb.l4);
+    w.tip_offset = {0.5 * fb.l3, 0.5 * fb.l4};
+    auto loop = std::make_unique<btMultiBodyPoint2Point>(leg1, 1, leg2, 1, btVector3(0.5 * fb.l3, 0, 0),
+                                                         btVector3(0.5 * fb.l4, 0, 0));
+    loop->setMaxAppliedImpulse(kUnboundedImpulse);
+    w.AddConstraint(std::move(loop));
+    limits = fb.limits;
+  }
+  for (int i = 0; i < 2; ++i) {
+    auto [body, link] = w.Actuated(i);
+    if (limits[i].enabled) {
+      auto c = std::make_unique<btMultiBodyJointLimitConstraint>(body, link, limits[i].min, limits[i].max);
+      c->setMaxAppliedImpulse(kUnboundedImpulse);
+      w.limits[i] = w.AddConstraint(std::move(c));
+    }
+  }
+  // Coulomb joint friction: a velocity motor towards rest whose impulse is bounded by friction * dt, on
+  // every Featherstone joint (the five-bar's passive joints too; the joint at E has none).
+  if (p.physics.joint_friction > 0.0) {
+    for (auto& b : w.bodies) {
+      for (int link = 0; link < 2; ++link) {
+        auto c = std::make_unique<btMultiBodyJointMotor>(b.get(), link, 0.0, p.physics.joint_friction * p.dt);
+        btMultiBodyJointMotor* motor = w.AddConstraint(std::move(c));
+        for (int i = 0; i < 2; ++i) {
+          if (w.Actuated(i) == std::pair<btMultiBody*, int>{b.get(), link}) w.friction_motors[i] = motor;
+        }
+      }
+    }
+  }
+  SetState(Eigen::Vector4d::Zero());
+}
+
+MultibodyModel::~MultibodyModel() = default;
+
+void MultibodyModel::SetState(const Eigen::Vector4d& q) {
+  World& w = *w_;
+  if (w.kind == MechanismKind::kSerial) {
+    w.bodies[0]->setJointPos(0, q[0]);
+    w.bodies[0]->setJointPos(1, q[1]);
+  } else {
+    w.bodies[0]->setJointPos(0, q[0]);
+    w.bodies[0]->setJointPos(1, q[2] - q[0]);
+    w.bodies[1]->setJointPos(0, q[1]);
+    w.bodies[1]->setJointPos(1, q[3] - q[1]);
+  }
+  w.Stop();
+  w.stepped = false;  // the constraints' impulses belong to a step before this state
+  // Brings the link transforms and colliders up to date with the new joint positions.
+  w.world.forwardKinematics();
+}
+
+MultibodyState MultibodyModel::State() const {
+  const World& w = *w_;
+  MultibodyState s;
+  if (w.kind == MechanismKind::kSerial) {
+    const btMultiBody& b = *w.bodies[0];
+    s.q << b.getJointPos(0), b.getJointPos(1), 0, 0;
+    s.q_dot << b.getJointVel(0), b.getJointVel(1), 0, 0;
+  } else {
+    const btMultiBody& l1 = *w.bodies[0];
+    const btMultiBody& l2 = *w.bodies[1];
+    s.q << l1.getJointPos(0), l2.getJointPos(0), l1.getJointPos(0) + l1.getJointPos(1),
+        l2.getJointPos(0) + l2.getJointPos(1);
+    s.q_dot << l1.getJointVel(0), l2.getJointVel(0), l1.getJointVel(0) + l1.getJointVel(1),
+        l2.getJointVel(0) + l2.getJointVel(1);
+  }
+  return s;
+}
+
+void MultibodyModel::Step(const Eigen::Vector2d& f_E_W) {
+  World& w = *w_;
+  const double c = w.damping;
+  for (auto& b : w.bodies) {
+    for (int link = 0; link < 2; ++link) b->addJointTorque(link, -c * b->getJointVel(link));
+  }
+  btMultiBody& tip_body = *w.bodies[0];
+  const double a = tip_body.getJointPos(0) + tip_body.getJointPos(1);  // absolute angle of the tip link
+  if (w.kind == MechanismKind::kFiveBar) {
+    // The joint at E joins two multibodies: its damping is a pair of opposite link torques.
+    btMultiBody& other = *w.bodies[1];
+    const double rate = other.getJointVel(0) + other.getJointVel(1) - tip_body.getJointVel(0) - tip_body.getJointVel(1);
+    tip_body.addLinkTorque(1, btVector3(0, 0, c * rate));
+    other.addLinkTorque(1, btVector3(0, 0, -c * rate));
+  }
+  // The coupler force acts at the tip, not at the centre of mass: a force at the COM plus its moment.
+  const double rx = w.tip_offset[0] * std::cos(a), ry = w.tip_offset[0] * std::sin(a);
+  tip_body.addLinkForce(1, btVector3(f_E_W.x(), f_E_W.y(), 0));
+  tip_body.addLinkTorque(1, btVector3(0, 0, rx * f_E_W.y() - ry * f_E_W.x()));
+  w.world.stepSimulation(w.dt, 0, w.dt);
+  w.stepped = true;
+}
+
+void MultibodyModel::BareStep() {
+  w_->world.stepSimulation(w_->dt, 0, w_->dt);
+  w_->stepped = true;
+}
+
+Eigen::Vector2d MultibodyModel::LimitTorque() const {
+  Eigen::Vector2d tau = Eigen::Vector2d::Zero();
+  if (!w_->stepped) return tau;
+  for (int i = 0; i < 2; ++i) {
+    // Row 0 pushes the joint up from the lower stop, row 1 down from the upper stop.
+    if (auto* c = w_->limits[i]) tau[i] = (c->getAppliedImpulse(0) - c->getAppliedImpulse(1)) / w_->dt;
+  }
+  return tau;
+}
+
+Eigen::Vector2d MultibodyModel::FrictionTorque() const {
+  Eigen::Vector2d tau = Eigen::Vector2d::Zero();
+  if (!w_->stepped) return tau;
+  for (int i = 0; i < 2; ++i) {
+    if (auto* c = w_->friction_motors[i]) tau[i] = c->getAppliedImpulse(0) / w_->dt;
+  }
+  return tau;
+}
+
+bool MultibodyModel::AtLimit() const {
+  if (!w_->stepped) return false;
+  for (auto* c : w_->limits) {
+    if (c && (c->getAppliedImpulse(0) != 0.0 || c->getAppliedImpulse(1) != 0.0)) return true;
+  }
+  return false;
+}
+
+void MultibodyModel::SetHold(bool hold) {
+  World& w = *w_;
+  for (int i = 0; i < 2; ++i) {
+    if (hold && !w.hold_motors[i]) {
+      auto [body, link] = w.Actuated(i);
+      w.hold_motors[i] = w.AddConstraint(std::make_unique<btMultiBodyJointMotor>(body, link, 0.0, kUnboundedImpulse));
+    } else if (!hold && w.hold_motors[i]) {
+      w.world.removeMultiBodyConstraint(w.hold_motors[i]);
+      std::erase_if(w.constraints, [&](const auto& c) { return c.get() == w.hold_motors[i]; });
+      w.hold_motors[i] = nullptr;
+    }
+  }
+}
+
+Eigen::Vector2d MultibodyModel::HoldLoad() const {
+  Eigen::Vector2d tau = Eigen::Vector2d::Zero();
+  if (!w_->stepped) return tau;
+  for (int i = 0; i < 2; ++i) {
+    if (auto* c = w_->hold_motors[i]) tau[i] = -c->getAppliedImpulse(0) / w_->dt;
+  }
+  return tau;
+}
+
+}  // namespace kinhaptics::engine::internal

@@ -1,0 +1,500 @@
+#include "kinhaptics/engine/simulation.h"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "kinematic_clamp.h"
+#include "kinhaptics/engine/friction_proxy.h"
+#include "multibody_model.h"
+#include "simulation_internal.h"
+
+namespace kinhaptics::engine {
+namespace {
+
+using internal::EndEffector;
+using mechanisms::FiveBarConfig;
+using mechanisms::WrapAngle;
+
+// Grid of actuated angles searched for a start pose or a pose after a rebuild, per axis.
+constexpr int kGridSize = 120;
+// A tracked mode sign changes only when its sine is clearly nonzero (a singular state keeps its mode).
+constexpr double kModeHysteresis = 1e-9;
+// Tolerance for "on a stop" in the kinematic behaviour [rad].
+constexpr double kOnStopTol = 1e-9;
+
+std::string Field(const char* name, const char* expected, double got) {
+  std::ostringstream os;
+  os << name << " must be " << expected << ", got " << got;
+  return os.str();
+}
+
+FiveBarConfig ToConfig(const Eigen::Vector4d& q) { return {q[0], q[1], q[2], q[3]}; }
+
+// The mode of a configuration, keeping each sign of `prev` while its sine is (almost) zero.
+Mode TrackMode(const SimulationParams& p, const Eigen::Vector4d& q, const Mode& prev) {
+  auto track = [](double s, int prev_sign) { return std::abs(s) <= kModeHysteresis ? prev_sign : (s > 0 ? 1 : -1); };
+  Mode m = prev;
+  if (p.kind == MechanismKind::kSerial) {
+    m.posture = track(std::sin(q[1]), prev.posture);
+  } else {
+    m.working.s1 = track(std::sin(q[2] - q[0]), prev.working.s1);
+    m.working.s2 = track(std::sin(q[3] - q[1]), prev.working.s2);
+    m.assembly = track(std::sin(q[3] - q[2]), prev.assembly);
+  }
+  return m;
+}
+
+bool SameMode(const SimulationParams& p, const Mode& a, const Mode& b) {
+  if (p.kind == MechanismKind::kSerial) return a.posture == b.posture;
+  return a.working == b.working && a.assembly == b.assembly;
+}
+
+// A configuration's own mode; singular signs count as the asked mode's.
+bool InMode(const SimulationParams& p, const Eigen::Vector4d& q, const Mode& mode) {
+  return SameMode(p, TrackMode(p, q, mode), mode);
+}
+
+bool WithinStops(const SimulationParams& p, const Eigen::Vector4d& q) {
+  const auto& limits = p.kind == MechanismKind::kSerial ? p.serial.limits : p.fivebar.limits;
+  for (int i = 0; i < 2; ++i) {
+    if (limits[i].enabled && !(q[i] >= limits[i].min && q[i] <= limits[i].max)) return false;
+  }
+  return true;
+}
+
+// The configuration for actuated angles (t1, t2) in the mode's assembly, with actuated angles moved into the
+// stops' ranges; nullopt when it does not assemble, leaves the mode or lies beyond a stop.
+std::optional<Eigen::Vector4d> FromActuated(const SimulationParams& p, const Mode& mode, double t1, double t2) {
+  const auto& limits = p.kind == MechanismKind::kSerial ? p.serial.limits : p.fivebar.limits;
+  t1 = mechanisms::UnwrapIntoRange(t1, limits[0]);
+  t2 = mechanisms::UnwrapIntoRange(t2, limits[1]);
+  Eigen::Vector4d q(t1, t2, 0, 0);
+  if (p.kind == MechanismKind::kFiveBar) {
+    const auto c = mechanisms::SolveDirect(p.fivebar, {t1, t2}, mode.assembly);
+    if (!c) return std::nullopt;
+    q[2] = c->theta3;
+    q[3] = c->theta4;
+    if (mode.assembly * std::sin(q[3] - q[2]) < internal::kAssemblyMargin) return std::nullopt;
+  }
+  if (!InMode(p, q, mode) || !WithinStops(p, q)) return std::nullopt;
+  return q;
+}
+
+double JointDistance(const Eigen::Vector4d& a, const Eigen::Vector4d& b) {
+  double d = 0;
+  for (int i = 0; i < 4; ++i) d += std::abs(WrapAngle(a[i] - b[i]));
+  return d;
+}
+
+// Grid over the actuated angles (the stops' ranges, or the full turn); calls f(t1, t2) for each node.
+template <typename F>
+void ForGrid(const SimulationParams& p, F&& f) {
+  const auto& limits = p.kind == MechanismKind::kSerial ? p.serial.limits : p.fivebar.limits;
+  auto range = [](const mechanisms::JointLimit& l) {
+    return l.enabled ? std::pair{l.min, l.max} : std::pair{-mechanisms::kPi, mechanisms::kPi};
+  };
+  const auto [a0, b0] = range(limits[0]);
+  const auto [a1, b1] = range(limits[1]);
+  for (int i = 0; i <= kGridSize; ++i) {
+    for (int j = 0; j <= kGridSize; ++j) {
+      f(a0 + (b0 - a0) * i / kGridSize, a1 + (b1 - a1) * j / kGridSize);
+    }
+  }
+}
+
+mechanisms::Definers DefinersOf(const SimulationParams& p, const Eigen::Vector4d& q) {
+  if (p.kind == MechanismKind::kSerial) return mechanisms::ComputeDefiners(p.serial, q.head<2>());
+  return mechanisms::ComputeDefiners(p.fivebar, ToConfig(q));
+}
+
+// The documented start pose: in the mode, within the stops, the largest composed definer on the grid
+// (farthest from singularities and stops).
+std::optional<Eigen::Vector4d> StartPose(const SimulationParams& p, const Mode& mode) {
+  std::optional<Eigen::Vector4d> best;
+  double best_score = -1;
+  const auto& limits = p.kind == MechanismKind::kSerial ? p.serial.limits : p.fivebar.limits;
+  double mid[2];
+  for (int i = 0; i < 2; ++i) mid[i] = limits[i].enabled ? 0.5 * (limits[i].min + limits[i].max) : 0.5 * mechanisms::kPi;
+  ForGrid(p, [&](double t1, double t2) {
+    const auto q = FromActuated(p, mode, t1, t2);
+    if (!q) return;
+    // Ties (a serial arm without stops) go to the actuated angles nearest the middle of their ranges
+    // (pi / 2 without a stop: the arm or the legs point up).
+    const double score = DefinersOf(p, *q).composed - 1e-9 * (std::abs(WrapAngle(t1 - mid[0])) +
+                                                                std::abs(WrapAngle(t2 - mid[1])));
+    if (score > best_score) {
+      best_score = score;
+      best = q;
+    }
+  });
+  return best;
+}
+
+// The configuration of the mode closest (joint space) to q_ref under params p: the same actuated angles
+// moved onto the stops, the same E, or the nearest grid node.
+std::optional<Eigen::Vector4d> NearestPose(const SimulationParams& p, const Mode& mode, const Eigen::Vector4d& q_ref,
+                                           const Eigen::Vector2d& p_ref) {
+  std::optional<Eigen::Vector4d> best;
+  double best_d = std::numeric_limits<double>::infinity();
+  auto consider = [&](const std::optional<Eigen::Vector4d>& q) {
+    if (!q) return;
+    const double d = JointDistance(*q, q_ref);
+    if (d < best_d) {
+      best_d = d;
+      best = q;
+    }
+  };
+  const auto& limits = p.kind == MechanismKind::kSerial ? p.serial.limits : p.fivebar.limits;
+  double t1 = q_ref[0], t2 = q_ref[1];
+  if (limits[0].enabled) t1 = std::clamp(mechanisms::UnwrapIntoRange(t1, limits[0]), limits[0].min, limits[0].max);
+  if (limits[1].enabled) t2 = std::clamp(mechanisms::UnwrapIntoRange(t2, limits[1]), limits[1].min, limits[1].max);
+  consider(FromActuated(p, mode, t1, t2));
+  if (auto q = internal::SolveFeasible(p, mode, p_ref, q_ref)) consider(FromActuated(p, mode, (*q)[0], (*q)[1]));
+  ForGrid(p, [&](double a, double b) { consider(FromActuated(p, mode, a, b)); });
+  return best;
+}
+
+}  // namespace
+
+std::string_view ToString(MechanismKind k) { return k == MechanismKind::kSerial ? "serial" : "fivebar"; }
+std::string_view ToString(Behaviour b) { return b == Behaviour::kKinematic ? "kinematic" : "dynamic"; }
+
+std::optional<MechanismKind> ParseMechanismKind(std::string_view s) {
+  if (s == "serial") return MechanismKind::kSerial;
+  if (s == "fivebar") return MechanismKind::kFiveBar;
+  return std::nullopt;
+}
+
+std::optional<Behaviour> ParseBehaviour(std::string_view s) {
+  if (s == "kinematic") return Behaviour::kKinematic;
+  if (s == "dynamic") return Behaviour::kDynamic;
+  return std::nullopt;
+}
+
+std::optional<std::string> Validate(const SimulationParams& p) {
+  if (p.kind != MechanismKind::kSerial && p.kind != MechanismKind::kFiveBar) {
+    return Field("kind", "serial or fivebar", static_cast<double>(p.kind));
+  }
+  if (p.behaviour != Behaviour::kKinematic && p.behaviour != Behaviour::kDynamic) {
+    return Field("behaviour", "kinematic or dynamic", static_cast<double>(p.behaviour));
+  }
+  if (p.rendering != mechanisms::RenderingMode::kInside && p.rendering != mechanisms::RenderingMode::kOutside &&
+      p.rendering != mechanisms::RenderingMode::kComposed) {
+    return Field("rendering", "inside, outside or composed", static_cast<double>(p.rendering));
+  }
+  if (p.kind == MechanismKind::kSerial) {
+    if (auto e = mechanisms::Validate(p.serial)) return e;
+  } else {
+    if (auto e = mechanisms::Validate(p.fivebar)) return e;
+  }
+  const int links = p.kind == MechanismKind::kSerial ? 2 : 4;
+  for (int i = 0; i < links; ++i) {
+    const double m = p.physics.mass[i];
+    if (!std::isfinite(m) || !(m > 0.0)) {
+      const std::string name = "physics.mass[" + std::to_string(i) + "]";
+      return Field(name.c_str(), "> 0 and finite [kg]", m);
+    }
+  }
+  if (!std::isfinite(p.physics.joint_damping) || p.physics.joint_damping < 0.0) {
+    return Field("physics.joint_damping", ">= 0 and finite [N*m*s/rad]", p.physics.joint_damping);
+  }
+  if (!std::isfinite(p.physics.joint_friction) || p.physics.joint_friction < 0.0) {
+    return Field("physics.joint_friction", ">= 0 and finite [N*m]", p.physics.joint_friction);
+  }
+  if (!std::isfinite(p.coupler.stiffness) || !(p.coupler.stiffness > 0.0)) {
+    return Field("coupler.stiffness", "> 0 and finite [N/m]", p.coupler.stiffness);
+  }
+  if (!std::isfinite(p.coupler.damping) || p.coupler.damping < 0.0) {
+    return Field("coupler.damping", ">= 0 and finite [N*s/m]", p.coupler.damping);
+  }
+  if (auto e = mechanisms::Validate(p.friction)) return e;
+  if (!std::isfinite(p.friction_stiffness) || !(p.friction_stiffness > 0.0)) {
+    return Field("friction_stiffness", "> 0 and finite [N/m]", p.friction_stiffness);
+  }
+  if (!std::isfinite(p.dt) || !(p.dt > 0.0) || p.dt > 0.01) return Field("dt", "in (0, 0.01] [s]", p.dt);
+  return std::nullopt;
+}
+
+struct Simulation::Impl {
+  SimulationParams params;
+  std::unique_ptr<internal::MultibodyModel> model;  // dynamic behaviour only
+  FrictionProxy friction;
+  Eigen::Vector4d q = Eigen::Vector4d::Zero();      // continuous SPEC.md angles
+  Eigen::Vector4d q_dot = Eigen::Vector4d::Zero();  // their rates
+  Mode mode;                                        // the current (commanded or tracked) mode
+  bool was_engaged = false;
+  StepOutput out;
+
+  explicit Impl(const SimulationParams& p)
+      : params(p), friction(FrictionProxyParams{p.friction_stiffness, FrictionProxyParams{}.damping}) {}
+
+  Eigen::Vector2d TipVelocity(const Eigen::Vector4d& qq, const Eigen::Vector4d& qd) const {
+    if (params.kind == MechanismKind::kSerial) {
+      return mechanisms::Jacobian(params.serial, qq.head<2>()) * qd.head<2>();
+    }
+    const auto& fb = params.fivebar;
+    // Leg 1: E = A1 + l1 u(t1) + l3 u(t3), all angles absolute.
+    return Eigen::Vector2d(-fb.l1 * std::sin(qq[0]) * qd[0] - fb.l3 * std::sin(qq[2]) * qd[2],
+                           fb.l1 * std::cos(qq[0]) * qd[0] + fb.l3 * std::cos(qq[2]) * qd[2]);
+  }
+
+  // Joint torques equivalent to a force f_E_W on E: J^T f (five-bar J = A^-1 B); zero on a parallel singularity.
+  Eigen::Vector2d JointTorque(const Eigen::Vector4d& qq, const Eigen::Vector2d& f_E_W) const {
+    if (params.kind == MechanismKind::kSerial) {
+      return mechanisms::Jacobian(params.serial, qq.head<2>()).transpose() * f_E_W;
+    }
+    const auto j = mechanisms::Jacobian(params.fivebar, ToConfig(qq));
+    return j ? Eigen::Vector2d(j->transpose() * f_E_W) : Eigen::Vector2d::Zero();
+  }
+
+  // Places the linkage at q, at rest (the friction anchor follows).
+  void Place(const Eigen::Vector4d& qq) {
+    q = qq;
+    q_dot.setZero();
+    mode = TrackMode(params, q, mode);
+    if (model) model->SetState(q);
+    friction.Reset(EndEffector(params, q));
+    was_engaged = false;
+    Fill(EndEffector(params, q), Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), false);
+    out.f_friction_W.setZero();
+    out.friction_magnitude = mechanisms::FrictionMagnitude(params.friction, out.definer);
+  }
+
+  void Build() {
+    model.reset();
+    if (params.behaviour == Behaviour::kDynamic) model = std::make_unique<internal::MultibodyModel>(params);
+  }
+
+  // Fills the output from the current state; f_coupler_W is the coupler force on the proxy.
+  void Fill(const Eigen::Vector2d& p_WE, const Eigen::Vector2d& v_WE, const Eigen::Vector2d& f_coupler_W,
+            bool clamped) {
+    StepOutput& o = out;
+    o.q = Eigen::Vector2d(WrapAngle(q[0]), WrapAngle(q[1]));
+    o.theta3 = params.kind == MechanismKind::kFiveBar ? WrapAngle(q[2]) : 0.0;
+    o.theta4 = params.kind == MechanismKind::kFiveBar ? WrapAngle(q[3]) : 0.0;
+    o.p_WE = p_WE;
+    o.v_WE = v_WE;
+    o.mode = mode;
+    o.definers = DefinersOf(params, q);
+    o.definer = o.definers.Get(params.rendering);
+    if (params.kind == MechanismKind::kSerial) {
+      o.index_j = mechanisms::SingularityIndex(q.head<2>());
+      o.index_a = o.index_b = 0;
+      o.limit_index = mechanisms::JointLimitIndex(params.serial, q.head<2>());
+      o.loop_gap = 0;
+    } else {
+      const FiveBarConfig c = ToConfig(q);
+      o.index_j = 0;
+      o.index_a = mechanisms::IndexA(c);
+      o.index_b = mechanisms::IndexB(c);
+      o.limit_index = mechanisms::JointLimitIndex(params.fivebar, c);
+      o.loop_gap = 0;
+    }
+    o.f_coupler_W = f_coupler_W;
+    o.joint_torque = JointTorque(q, -f_coupler_W);
+    o.clamped = clamped;
+    if (model) {
+      o.limit_torque = model->LimitTorque();
+      o.at_limit = model->AtLimit();
+    } else {
+      const Eigen::Vector2i on = internal::OnStop(params, q, kOnStopTol);
+      o.at_limit = on.any();
+      // A stop takes whatever part of the coupler torque pushes the joint into it.
+      o.limit_torque = Eigen::Vector2d(on[0] ? -o.joint_torque[0] : 0.0, on[1] ? -o.joint_torque[1] : 0.0);
+    }
+  }
+
+  void Friction(bool engaged) {
+    out.friction_magnitude = mechanisms::FrictionMagnitude(params.friction, out.definer);
+    if (engaged) {
+      out.f_friction_W = friction.Update(out.p_WE, out.friction_magnitude, params.dt);
+    } else {
+      friction.Reset(out.p_WE);
+      out.f_friction_W.setZero();
+    }
+  }
+
+  void StepKinematic(const StepInput& in, bool engaged) {
+    const Eigen::Vector2d p_prev = out.p_WE;
+    if (!engaged) {
+      q_dot.setZero();
+      Fill(p_prev, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), false);
+      return;
+    }
+    const internal::ClampResult r = internal::ClampToward(params, mode, q, p_prev, in.p_WProxy);
+    const Eigen::Vector4d q_prev = q;
+    q = r.q;
+    // Catching: E may jump onto the proxy; that jump is not a velocity.
+    const double inv_dt = 1.0 / params.dt;
+    Eigen::Vector2d v = was_engaged ? Eigen::Vector2d((r.p_WE - p_prev) * inv_dt) : Eigen::Vector2d::Zero();
+    q_dot = was_engaged ? Eigen::Vector4d((q - q_prev) * inv_dt) : Eigen::Vector4d::Zero();
+    const Eigen::Vector2d f = params.coupler.stiffness * (r.p_WE - in.p_WProxy) + params.coupler.damping * (v - in.v_WProxy);
+    Fill(r.p_WE, v, f, r.clamped);
+  }
+
+  void StepDynamic(const StepInput& in, bool engaged) {
+    const Eigen::Vector4d q_before = q;
+    const Eigen::Vector2d p_E = EndEffector(params, q);
+    const Eigen::Vector2d v_E = TipVelocity(q, q_dot);
+    Eigen::Vector2d f_E = Eigen::Vector2d::Zero();
+    if (engaged) {
+      f_E = params.coupler.stiffness * (in.p_WProxy - p_E) + params.coupler.damping * (in.v_WProxy - v_E);
+    }
+    model->Step(f_E);
+    const internal::MultibodyState s = model->State();
+    if (!s.q.allFinite() || !s.q_dot.allFinite()) {
+      // A blown-up step (should not happen with valid params): back to the last good state, at rest.
+      model->SetState(q_before);
+      q_dot.setZero();
+      f_E.setZero();
+    } else {
+      q = s.q;
+      q_dot = s.q_dot;
+    }
+    mode = TrackMode(params, q, mode);
+    Fill(EndEffector(params, q), TipVelocity(q, q_dot), -f_E, false);
+    // The joint torques of the force that was applied, at the configuration it was applied in.
+    out.joint_torque = JointTorque(q_before, f_E);
+    if (params.kind == MechanismKind::kFiveBar) {
+      const auto& fb = params.fivebar;
+      const Eigen::Vector2d e2 = mechanisms::ElbowB2(fb, q[1]) + fb.l4 * Eigen::Vector2d(std::cos(q[3]), std::sin(q[3]));
+      out.loop_gap = (out.p_WE - e2).norm();
+    }
+  }
+};
+
+Simulation::Simulation(const SimulationParams& params, const Mode& start_mode) {
+  if (auto e = Validate(params)) throw std::invalid_argument(*e);
+  impl_ = std::make_unique<Impl>(params);
+  impl_->mode = start_mode;
+  const auto q = StartPose(params, start_mode);
+  if (!q) {
+    throw std::invalid_argument("start mode has no configuration within the joint limits for these params");
+  }
+  impl_->Build();
+  impl_->Place(*q);
+}
+
+Simulation::~Simulation() = default;
+
+const StepOutput& Simulation::Step(const StepInput& in) {
+  Impl& s = *impl_;
+  const bool engaged = in.engaged && in.p_WProxy.allFinite() && in.v_WProxy.allFinite();
+  if (s.model) {
+    s.StepDynamic(in, engaged);
+  } else {
+    s.StepKinematic(in, engaged);
+  }
+  s.Friction(engaged);
+  s.was_engaged = engaged;
+  s.out.time += s.params.dt;
+  return s.out;
+}
+
+const StepOutput& Simulation::state() const { return impl_->out; }
+const SimulationParams& Simulation::params() const { return impl_->params; }
+
+bool Simulation::Reset(const Eigen::Vector2d& p_WE, const Mode& mode) {
+  Impl& s = *impl_;
+  if (!p_WE.allFinite()) return false;
+  // The joint-jump guard does not apply to a reset: solve near the current pose, then accept any branch.
+  auto raw = [&]() -> std::optional<Eigen::Vector4d> {
+    if (s.params.kind == MechanismKind::kSerial) {
+      const auto q = mechanisms::SolveInverse(s.params.serial, p_WE, mode.posture);
+      if (!q) return std::nullopt;
+      return FromActuated(s.params, mode, q->x(), q->y());
+    }
+    const auto c = mechanisms::SolveInverse(s.params.fivebar, p_WE, mode.working);
+    if (!c) return std::nullopt;
+    Mode m = mode;
+    m.assembly = mechanisms::AssemblyMode(*c);
+    if (m.assembly != mode.assembly) return std::nullopt;
+    auto q = FromActuated(s.params, m, c->theta1, c->theta2);
+    if (q && (internal::EndEffector(s.params, *q) - p_WE).norm() > 1e-9) return std::nullopt;
+    return q;
+  }();
+  if (!raw) return false;
+  s.mode = mode;
+  s.Place(*raw);
+  return true;
+}
+
+bool Simulation::ResetJoints(const Eigen::Vector2d& q, int assembly_mode) {
+  Impl& s = *impl_;
+  if (!q.allFinite()) return false;
+  Mode m = s.mode;
+  m.assembly = assembly_mode >= 0 ? 1 : -1;
+  Eigen::Vector4d full(q[0], q[1], 0, 0);
+  if (s.params.kind == MechanismKind::kFiveBar) {
+    const auto c = mechanisms::SolveDirect(s.params.fivebar, q, m.assembly);
+    if (!c) return false;
+    full << q[0], q[1], q[0] + WrapAngle(c->theta3 - q[0]), q[1] + WrapAngle(c->theta4 - q[1]);
+  }
+  const auto& limits = s.params.kind == MechanismKind::kSerial ? s.params.serial.limits : s.params.fivebar.limits;
+  for (int i = 0; i < 2; ++i) {
+    if (!mechanisms::WithinLimit(full[i], limits[i])) return false;
+    const double u = mechanisms::UnwrapIntoRange(full[i], limits[i]);
+    if (i + 2 < 4 && s.params.kind == MechanismKind::kFiveBar) full[i + 2] += u - full[i];
+    full[i] = u;
+  }
+  // The configuration's own mode (a singular sign keeps the current one).
+  s.mode = TrackMode(s.params, full, m);
+  s.Place(full);
+  return true;
+}
+
+bool Simulation::SetMode(const Mode& mode) {
+  Impl& s = *impl_;
+  const Eigen::Vector2d p_WE = internal::EndEffector(s.params, s.q);
+  if (s.params.kind == MechanismKind::kSerial) {
+    const auto q = mechanisms::SolveInverse(s.params.serial, p_WE, mode.posture);
+    if (!q) return false;
+    Mode m = s.mode;
+    m.posture = mode.posture;
+    const auto full = FromActuated(s.params, m, q->x(), q->y());
+    if (!full) return false;
+    s.mode = m;
+    s.Place(*full);
+    return true;
+  }
+  // Five-bar: the assembly mode follows from the working mode at E.
+  const auto c = mechanisms::SolveInverse(s.params.fivebar, p_WE, mode.working);
+  if (!c) return false;
+  Mode m;
+  m.working = mode.working;
+  m.assembly = mechanisms::AssemblyMode(*c);
+  const auto full = FromActuated(s.params, m, c->theta1, c->theta2);
+  if (!full) return false;
+  s.mode = m;
+  s.Place(*full);
+  return true;
+}
+
+std::optional<std::string> Simulation::SetParams(const SimulationParams& params) {
+  if (auto e = Validate(params)) return e;
+  Impl& s = *impl_;
+  const Eigen::Vector2d p_WE = internal::EndEffector(s.params, s.q);
+  Mode mode = s.mode;
+  if (params.kind != s.params.kind) mode = Mode{};
+  const auto q = params.kind == s.params.kind ? NearestPose(params, mode, s.q, p_WE) : StartPose(params, mode);
+  if (!q) return std::string("no configuration of the current mode fits the new parameters");
+  const double time = s.out.time;
+  s.params = params;
+  s.friction = FrictionProxy(FrictionProxyParams{params.friction_stiffness, FrictionProxyParams{}.damping});
+  s.mode = mode;
+  s.Build();
+  s.Place(*q);
+  s.out.time = time;
+  return std::nullopt;
+}
+
+namespace internal {
+MultibodyModel* SimulationAccess::Model(Simulation& sim) { return sim.impl_->model.get(); }
+MultibodyModel* GetMultibodyModel(Simulation& sim) { return SimulationAccess::Model(sim); }
+}  // namespace internal
+
+}  // namespace kinhaptics::engine
