@@ -8,10 +8,15 @@
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <BulletDynamics/Featherstone/btMultiBodyMLCPConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyPoint2Point.h>
-#include <BulletDynamics/MLCPSolvers/btDantzigSolver.h>
+#include <BulletDynamics/MLCPSolvers/btDantzigLCP.h>
+#include <BulletDynamics/MLCPSolvers/btMLCPSolverInterface.h>
+
+#include <LinearMath/btAlignedAllocator.h>
 
 #include <array>
+#include <atomic>
 #include <cassert>
+#include <cstdlib>
 #include <cmath>
 #include <vector>
 
@@ -35,18 +40,80 @@ btVector3 RodInertia(double mass, double length) {
   return {axial, transverse, transverse};
 }
 
+// Bullet's exact Dantzig MLCP solve, with every buffer a member: btDantzigSolver resizes a local array on
+// each solve (an allocation per step). The buffers grow to the largest problem seen and then stay.
+// A non-finite solution reports failure, so that Bullet falls back to its iterative solver for that step.
+class DantzigMlcp : public btMLCPSolverInterface {
+ public:
+  bool solveMLCP(const btMatrixXu& a, const btVectorXu& b, btVectorXu& x, const btVectorXu& lo, const btVectorXu& hi,
+                 const btAlignedObjectArray<int>& limit_dependency, int /*num_iterations*/,
+                 bool /*use_sparsity*/) override {
+    const int n = b.rows();
+    if (n == 0) return true;
+    a_.resize(n * n);
+    const btScalar* a_ptr = a.getBufferPointer();
+    for (int i = 0; i < n * n; ++i) a_[i] = a_ptr[i];
+    b_.resize(n);
+    x_.resize(n);
+    w_.resize(n);
+    lo_.resize(n);
+    hi_.resize(n);
+    dependency_.resize(n);
+    for (int i = 0; i < n; ++i) {
+      b_[i] = b[i];
+      x_[i] = x[i];
+      w_[i] = 0;
+      lo_[i] = lo[i];
+      hi_[i] = hi[i];
+      dependency_[i] = limit_dependency[i];
+    }
+    if (!btSolveDantzigLCP(n, &a_[0], &x_[0], &b_[0], &w_[0], 0, &lo_[0], &hi_[0], &dependency_[0], scratch_)) {
+      return false;
+    }
+    for (int i = 0; i < n; ++i) {
+      if (!std::isfinite(x_[i])) return false;
+    }
+    for (int i = 0; i < n; ++i) x[i] = x_[i];
+    return true;
+  }
+
+ private:
+  btAlignedObjectArray<btScalar> a_, b_, x_, w_, lo_, hi_;
+  btAlignedObjectArray<int> dependency_;
+  btDantzigScratchMemory scratch_;
+};
+
+std::atomic<long> g_bullet_allocations{0};
+
+void* CountingAlloc(size_t size) {
+  g_bullet_allocations.fetch_add(1, std::memory_order_relaxed);
+  return std::malloc(size);
+}
+
+void CountingFree(void* p) { std::free(p); }
+
 }  // namespace
+
+long BulletAllocationCount() {
+  static const bool installed = [] {
+    btAlignedAllocSetCustom(CountingAlloc, CountingFree);
+    return true;
+  }();
+  (void)installed;
+  return g_bullet_allocations.load(std::memory_order_relaxed);
+}
 
 struct MultibodyModel::World {
   MechanismKind kind = MechanismKind::kSerial;
   double dt = 1e-3;
   double damping = 0;                 // viscous joint damping [N*m*s/rad]
+  std::array<double, 4> mass{}, length{};  // per link: serial l1, l2; five-bar l1, l2, l3, l4 [kg, m]
   bool stepped = false;               // a step ran since the last SetState (the impulses are current)
   std::array<double, 2> tip_offset{};  // distance COM -> tip of the tip link(s) [m]
   btDefaultCollisionConfiguration collision_config;
   btCollisionDispatcher dispatcher{&collision_config};
   btDbvtBroadphase broadphase;
-  btDantzigSolver dantzig;
+  DantzigMlcp dantzig;
   btMultiBodyMLCPConstraintSolver solver{&dantzig};
   btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_config};
   btSphereShape collider_shape{kColliderRadius};
@@ -54,6 +121,10 @@ struct MultibodyModel::World {
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;
   std::array<btMultiBodyJointLimitConstraint*, 2> limits{};    // on the actuated joints (or nullptr)
+  // Rows (lower, upper) of each stop that Bullet created in the last step: it creates a row only when the
+  // joint is on or beyond the bound at the start of the step, and leaves the applied impulse of a row it
+  // did not create at its old value.
+  std::array<std::array<bool, 2>, 2> limit_rows{};
   std::array<btMultiBodyJointMotor*, 2> friction_motors{};      // on the actuated joints (or nullptr)
   std::array<btMultiBodyJointMotor*, 2> hold_motors{};
   World() = default;
@@ -114,6 +185,22 @@ struct MultibodyModel::World {
     return raw;
   }
 
+  void MarkLimitRows() {
+    for (int i = 0; i < 2; ++i) {
+      limit_rows[i] = {false, false};
+      if (!limits[i]) continue;
+      auto [body, link] = Actuated(i);
+      const double q = body->getJointPos(link);
+      limit_rows[i] = {q - limits[i]->getLowerBound() <= 0.0, limits[i]->getUpperBound() - q <= 0.0};
+    }
+  }
+
+  void StepWorld() {
+    MarkLimitRows();
+    world.stepSimulation(dt, 0, dt);
+    stepped = true;
+  }
+
   void Stop() {
     for (auto& b : bodies) {
       b->clearForcesAndTorques();
@@ -134,12 +221,16 @@ MultibodyModel::MultibodyModel(const SimulationParams& p) : w_(std::make_unique<
   if (p.kind == MechanismKind::kSerial) {
     w.AddChain(btVector3(0, 0, 0), m[0], p.serial.l1, m[1], p.serial.l2);
     w.tip_offset = {0.5 * p.serial.l2, 0.5 * p.serial.l2};
+    w.mass = {m[0], m[1], 0, 0};
+    w.length = {p.serial.l1, p.serial.l2, 0, 0};
     limits = p.serial.limits;
   } else {
     const auto& fb = p.fivebar;
     btMultiBody* leg1 = w.AddChain(btVector3(0, 0, 0), m[0], fb.l1, m[2], fb.l3);
     btMultiBody* leg2 = w.AddChain(btVector3(fb.l0, 0, 0), m[1], fb.l2, m[3], fb.l4);
     w.tip_offset = {0.5 * fb.l3, 0.5 * fb.l4};
+    w.mass = m;
+    w.length = {fb.l1, fb.l2, fb.l3, fb.l4};
     auto loop = std::make_unique<btMultiBodyPoint2Point>(leg1, 1, leg2, 1, btVector3(0.5 * fb.l3, 0, 0),
                                                          btVector3(0.5 * fb.l4, 0, 0));
     loop->setMaxAppliedImpulse(kUnboundedImpulse);
@@ -167,6 +258,15 @@ MultibodyModel::MultibodyModel(const SimulationParams& p) : w_(std::make_unique<
       }
     }
   }
+  // Warm-up: Bullet's solver buffers grow to the largest problem they have seen. One step with every stop
+  // engaged (one row each) and every motor sizes them all, so that Step never allocates later.
+  for (int i = 0; i < 2; ++i) {
+    if (!w.limits[i]) continue;
+    auto [body, link] = w.Actuated(i);
+    body->setJointPos(link, limits[i].max + 0.01);
+  }
+  w.world.forwardKinematics();
+  for (int k = 0; k < 2; ++k) w.StepWorld();
   SetState(Eigen::Vector4d::Zero());
 }
 
@@ -226,21 +326,20 @@ void MultibodyModel::Step(const Eigen::Vector2d& f_E_W) {
   const double rx = w.tip_offset[0] * std::cos(a), ry = w.tip_offset[0] * std::sin(a);
   tip_body.addLinkForce(1, btVector3(f_E_W.x(), f_E_W.y(), 0));
   tip_body.addLinkTorque(1, btVector3(0, 0, rx * f_E_W.y() - ry * f_E_W.x()));
-  w.world.stepSimulation(w.dt, 0, w.dt);
-  w.stepped = true;
+  w.StepWorld();
 }
 
-void MultibodyModel::BareStep() {
-  w_->world.stepSimulation(w_->dt, 0, w_->dt);
-  w_->stepped = true;
-}
+void MultibodyModel::BareStep() { w_->world.stepSimulation(w_->dt, 0, w_->dt); }
 
 Eigen::Vector2d MultibodyModel::LimitTorque() const {
   Eigen::Vector2d tau = Eigen::Vector2d::Zero();
   if (!w_->stepped) return tau;
   for (int i = 0; i < 2; ++i) {
     // Row 0 pushes the joint up from the lower stop, row 1 down from the upper stop.
-    if (auto* c = w_->limits[i]) tau[i] = (c->getAppliedImpulse(0) - c->getAppliedImpulse(1)) / w_->dt;
+    auto* c = w_->limits[i];
+    if (!c) continue;
+    const auto& rows = w_->limit_rows[i];
+    tau[i] = ((rows[0] ? c->getAppliedImpulse(0) : 0.0) - (rows[1] ? c->getAppliedImpulse(1) : 0.0)) / w_->dt;
   }
   return tau;
 }
@@ -256,10 +355,33 @@ Eigen::Vector2d MultibodyModel::FrictionTorque() const {
 
 bool MultibodyModel::AtLimit() const {
   if (!w_->stepped) return false;
-  for (auto* c : w_->limits) {
-    if (c && (c->getAppliedImpulse(0) != 0.0 || c->getAppliedImpulse(1) != 0.0)) return true;
+  for (const auto& rows : w_->limit_rows) {
+    if (rows[0] || rows[1]) return true;
   }
   return false;
+}
+
+double MultibodyModel::KineticEnergy() const {
+  const World& w = *w_;
+  const MultibodyState s = State();
+  // One rod: from its start point moving at v0, absolute angle a, rate omega.
+  auto rod = [](double m, double l, const Eigen::Vector2d& v0, double a, double omega) {
+    const Eigen::Vector2d v_com = v0 + 0.5 * l * omega * Eigen::Vector2d(-std::sin(a), std::cos(a));
+    return 0.5 * m * v_com.squaredNorm() + 0.5 * (m * l * l / 12.0) * omega * omega;
+  };
+  auto tip = [](double l, double a, double omega) { return Eigen::Vector2d(l * omega * Eigen::Vector2d(-std::sin(a), std::cos(a))); };
+  if (w.kind == MechanismKind::kSerial) {
+    const double a2 = s.q[0] + s.q[1], w2 = s.q_dot[0] + s.q_dot[1];
+    return rod(w.mass[0], w.length[0], Eigen::Vector2d::Zero(), s.q[0], s.q_dot[0]) +
+           rod(w.mass[1], w.length[1], tip(w.length[0], s.q[0], s.q_dot[0]), a2, w2);
+  }
+  double e = 0;
+  for (int leg = 0; leg < 2; ++leg) {
+    const double a = s.q[leg], wa = s.q_dot[leg], b = s.q[leg + 2], wb = s.q_dot[leg + 2];
+    e += rod(w.mass[leg], w.length[leg], Eigen::Vector2d::Zero(), a, wa) +
+         rod(w.mass[leg + 2], w.length[leg + 2], tip(w.length[leg], a, wa), b, wb);
+  }
+  return e;
 }
 
 void MultibodyModel::SetHold(bool hold) {

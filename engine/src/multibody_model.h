@@ -13,6 +13,10 @@
 
 namespace kinhaptics::engine::internal {
 
+/// Test hook: the number of Bullet allocations (btAlignedAlloc) since the first call, which routes Bullet's
+/// allocator through a counter (malloc / free underneath, so blocks allocated before stay compatible).
+long BulletAllocationCount();
+
 /// Joint positions and rates: serial (t1, t2, -, -); five-bar (t1, t2, t3, t4) absolute [rad, rad/s].
 struct MultibodyState {
   Eigen::Vector4d q = Eigen::Vector4d::Zero();
@@ -42,6 +46,9 @@ class MultibodyModel {
   Eigen::Vector2d FrictionTorque() const;
   /// True when a stop row of an actuated joint carried an impulse in the last step.
   bool AtLimit() const;
+
+  /// Kinetic energy of the links [J] (rods with the centre of mass at mid-length).
+  double KineticEnergy() const;
 
   /// Test hook: locks the actuated joints with velocity motors of unbounded impulse (allocates).
   void SetHold(bool hold);

@@ -328,9 +328,10 @@ struct Simulation::Impl {
     const internal::ClampResult r = internal::ClampToward(params, mode, q, p_prev, in.p_WProxy);
     const Eigen::Vector4d q_prev = q;
     q = r.q;
-    // Catching: E may jump onto the proxy; that jump is not a velocity.
+    // Catching: E may jump onto the proxy; that jump is not a velocity (E moves with the proxy it caught).
     const double inv_dt = 1.0 / params.dt;
-    Eigen::Vector2d v = was_engaged ? Eigen::Vector2d((r.p_WE - p_prev) * inv_dt) : Eigen::Vector2d::Zero();
+    const Eigen::Vector2d v_catch = r.clamped ? Eigen::Vector2d::Zero() : in.v_WProxy;
+    Eigen::Vector2d v = was_engaged ? Eigen::Vector2d((r.p_WE - p_prev) * inv_dt) : v_catch;
     q_dot = was_engaged ? Eigen::Vector4d((q - q_prev) * inv_dt) : Eigen::Vector4d::Zero();
     const Eigen::Vector2d f = params.coupler.stiffness * (r.p_WE - in.p_WProxy) + params.coupler.damping * (v - in.v_WProxy);
     Fill(r.p_WE, v, f, r.clamped);

@@ -1,6 +1,8 @@
 # Tests of engine/. The private headers of engine/src are visible here (test hooks); Bullet is not.
 add_executable(engine_tests
   friction_proxy_test.cpp
+  multibody_model_test.cpp
+  simulation_test.cpp
 )
 target_include_directories(engine_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../engine/src)
 target_link_libraries(engine_tests PRIVATE kinhaptics::engine kinhaptics::options GTest::gtest_main)

@@ -1,0 +1,137 @@
+// Tests engine/multibody_model: Bullet's btMultiBody models against the analytic kinematics of mechanisms/.
+#include "multibody_model.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "kinhaptics/mechanisms/five_bar.h"
+#include "kinhaptics/mechanisms/serial_arm.h"
+
+namespace kinhaptics::engine::internal {
+namespace {
+
+// Static torques: Bullet's exact MLCP solution of a held linkage against J^T F, relative (the bar).
+constexpr double kTorqueRelTol = 1e-3;
+
+SimulationParams Serial() {
+  SimulationParams p;
+  p.kind = MechanismKind::kSerial;
+  p.behaviour = Behaviour::kDynamic;
+  return p;
+}
+
+SimulationParams FiveBar() {
+  SimulationParams p = Serial();
+  p.kind = MechanismKind::kFiveBar;
+  return p;
+}
+
+Eigen::Vector4d FiveBarPose(const SimulationParams& p, const Eigen::Vector2d& q, int assembly) {
+  const auto c = mechanisms::SolveDirect(p.fivebar, q, assembly);
+  EXPECT_TRUE(c.has_value());
+  return {c->theta1, c->theta2, c->theta3, c->theta4};
+}
+
+TEST(MultibodyModelTest, SetStateRoundTripsTheSpecAngles) {
+  const SimulationParams p = FiveBar();
+  MultibodyModel m(p);
+  const Eigen::Vector4d q = FiveBarPose(p, {1.9, 1.2}, 1);
+  m.SetState(q);
+  const MultibodyState s = m.State();
+  EXPECT_LT((s.q - q).norm(), 1e-15);
+  EXPECT_EQ(s.q_dot, Eigen::Vector4d::Zero());
+}
+
+TEST(MultibodyModelTest, SerialStaticJointTorquesEqualJacobianTransposeForce) {
+  const SimulationParams p = Serial();
+  MultibodyModel m(p);
+  m.SetHold(true);
+  const Eigen::Vector2d forces[] = {{1.0, 0.0}, {0.0, -2.0}, {0.7, 1.3}};
+  const Eigen::Vector2d poses[] = {{0.3, 1.2}, {-1.0, -0.6}, {2.5, 2.0}};
+  for (const auto& q : poses) {
+    for (const auto& f : forces) {
+      m.SetState({q[0], q[1], 0, 0});
+      for (int i = 0; i < 5; ++i) m.Step(f);
+      const Eigen::Vector2d expected = mechanisms::Jacobian(p.serial, q).transpose() * f;
+      const Eigen::Vector2d got = m.HoldLoad();
+      EXPECT_LT((got - expected).norm(), kTorqueRelTol * expected.norm()) << got.transpose() << " vs " << expected.transpose();
+    }
+  }
+}
+
+TEST(MultibodyModelTest, FiveBarStaticJointTorquesEqualJacobianTransposeForce) {
+  const SimulationParams p = FiveBar();
+  MultibodyModel m(p);
+  m.SetHold(true);
+  const Eigen::Vector2d forces[] = {{1.0, 0.0}, {0.0, -2.0}, {0.7, 1.3}};
+  const Eigen::Vector2d actuated[] = {{1.9, 1.2}, {2.3, 0.5}, {1.6, 1.5}};
+  for (int assembly : {1, -1}) {
+    for (const auto& qa : actuated) {
+      const Eigen::Vector4d q = FiveBarPose(p, qa, assembly);
+      const mechanisms::FiveBarConfig c{q[0], q[1], q[2], q[3]};
+      const auto j = mechanisms::Jacobian(p.fivebar, c);
+      ASSERT_TRUE(j.has_value());
+      for (const auto& f : forces) {
+        m.SetState(q);
+        for (int i = 0; i < 5; ++i) m.Step(f);
+        const Eigen::Vector2d expected = j->transpose() * f;
+        const Eigen::Vector2d got = m.HoldLoad();
+        EXPECT_LT((got - expected).norm(), kTorqueRelTol * expected.norm())
+            << "assembly " << assembly << " q " << qa.transpose() << ": " << got.transpose() << " vs "
+            << expected.transpose();
+      }
+    }
+  }
+}
+
+TEST(MultibodyModelTest, JointDrivenIntoItsLimitStopsThere) {
+  SimulationParams p = Serial();
+  p.serial.limits[0] = {true, -0.5, 0.5};
+  MultibodyModel m(p);
+  m.SetState({0.0, 1.5, 0, 0});
+  // A constant torque-like push at the tip: the joint accelerates into its upper stop.
+  const Eigen::Vector2d f(-2.0, 0.0);
+  double max_q = -1e9, rate_at_hit = 0;
+  bool hit = false;
+  for (int i = 0; i < 2000; ++i) {
+    const double rate = m.State().q_dot[0];
+    m.Step(f);
+    const double q = m.State().q[0];
+    if (!hit && q >= 0.5 - 1e-3) {
+      hit = true;
+      rate_at_hit = std::abs(rate);
+    }
+    max_q = std::max(max_q, q);
+  }
+  ASSERT_TRUE(hit);
+  // Overshoot at most |q_dot| dt plus a small tolerance (the Baumgarte correction of one step).
+  constexpr double kOvershootTol = 1e-4;  // [rad]
+  EXPECT_LE(max_q - 0.5, rate_at_hit * p.dt + kOvershootTol);
+  // A static push penetrates less than 1e-6 rad.
+  EXPECT_LT(std::abs(m.State().q[0] - 0.5), 1e-6);
+  EXPECT_TRUE(m.AtLimit());
+  // The upper stop pushes the joint down (its torque is read from the impulses / dt), the other has none.
+  EXPECT_LT(m.LimitTorque()[0], 0.0);
+  EXPECT_EQ(m.LimitTorque()[1], 0.0);
+}
+
+TEST(MultibodyModelTest, PassiveDampedLinkageNeverGainsEnergy) {
+  for (const SimulationParams& p : {Serial(), FiveBar()}) {
+    MultibodyModel m(p);
+    m.SetState(p.kind == MechanismKind::kSerial ? Eigen::Vector4d(0.3, 1.2, 0, 0) : FiveBarPose(p, {1.9, 1.2}, 1));
+    for (int i = 0; i < 30; ++i) m.Step({1.5, 1.0});  // a kick
+    double e_prev = m.KineticEnergy();
+    ASSERT_GT(e_prev, 0.0);
+    for (int i = 0; i < 3000; ++i) {
+      m.Step({0, 0});
+      const double e = m.KineticEnergy();
+      // Relative: rounding of the energy's own arithmetic.
+      ASSERT_LE(e, e_prev * (1 + 1e-12)) << ToString(p.kind) << " step " << i;
+      e_prev = e;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace kinhaptics::engine::internal

@@ -1,0 +1,427 @@
+// Tests engine/simulation: the coupled step in both behaviours (stops, tracking, singularities, loop closure,
+// determinism, parameters, allocation-free steps).
+#include "kinhaptics/engine/simulation.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <functional>
+#include <new>
+#include <stdexcept>
+#include <vector>
+
+#include "kinhaptics/mechanisms/five_bar.h"
+#include "kinhaptics/mechanisms/serial_arm.h"
+#include "multibody_model.h"
+#include "simulation_internal.h"
+
+// Counts every operator new of this test binary (the engine's Step must not call it).
+namespace {
+std::atomic<long> g_news{0};
+}  // namespace
+void* operator new(std::size_t n) {
+  g_news.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+// The replaced operator new allocates with malloc, so free is the matching release (GCC cannot see that).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
+
+namespace kinhaptics::engine {
+namespace {
+
+SimulationParams Params(MechanismKind kind, Behaviour behaviour) {
+  SimulationParams p;
+  p.kind = kind;
+  p.behaviour = behaviour;
+  return p;
+}
+
+// Drives the proxy along path(t) (velocity by central difference) for duration [s]; calls check each step.
+void Drag(Simulation& sim, const std::function<Eigen::Vector2d(double)>& path, double duration,
+          const std::function<void(const StepInput&, const StepOutput&)>& check = {}) {
+  const double dt = sim.params().dt;
+  const int n = static_cast<int>(std::lround(duration / dt));
+  for (int i = 1; i <= n; ++i) {
+    const double t = i * dt;
+    StepInput in;
+    in.engaged = true;
+    in.p_WProxy = path(t);
+    in.v_WProxy = (path(t + 0.5 * dt) - path(t - 0.5 * dt)) / dt;
+    const StepOutput& out = sim.Step(in);
+    if (check) check(in, out);
+  }
+}
+
+TEST(SimulationTest, ValidateNamesEachInvalidField) {
+  struct Case {
+    const char* field;
+    std::function<void(SimulationParams&)> spoil;
+  };
+  const std::vector<Case> cases = {
+      {"serial.l1", [](SimulationParams& p) { p.serial.l1 = -1; }},
+      {"fivebar.l3", [](SimulationParams& p) { p.kind = MechanismKind::kFiveBar; p.fivebar.l3 = 0; }},
+      {"physics.mass[1]", [](SimulationParams& p) { p.physics.mass[1] = 0; }},
+      {"physics.mass[3]", [](SimulationParams& p) { p.kind = MechanismKind::kFiveBar; p.physics.mass[3] = NAN; }},
+      {"physics.joint_damping", [](SimulationParams& p) { p.physics.joint_damping = -0.1; }},
+      {"physics.joint_friction", [](SimulationParams& p) { p.physics.joint_friction = INFINITY; }},
+      {"coupler.stiffness", [](SimulationParams& p) { p.coupler.stiffness = 0; }},
+      {"coupler.damping", [](SimulationParams& p) { p.coupler.damping = -1; }},
+      {"friction.c", [](SimulationParams& p) { p.friction.c = -1; }},
+      {"friction factors", [](SimulationParams& p) { p.friction.f2 = 0.9; }},
+      {"friction_stiffness", [](SimulationParams& p) { p.friction_stiffness = 0; }},
+      {"dt", [](SimulationParams& p) { p.dt = 0; }},
+      {"serial.joint_limits[0]", [](SimulationParams& p) { p.serial.limits[0] = {true, 1.0, -1.0}; }},
+      {"kind", [](SimulationParams& p) { p.kind = static_cast<MechanismKind>(7); }},
+      {"behaviour", [](SimulationParams& p) { p.behaviour = static_cast<Behaviour>(7); }},
+  };
+  EXPECT_FALSE(Validate(SimulationParams{}).has_value());
+  for (const Case& c : cases) {
+    SimulationParams p;
+    c.spoil(p);
+    const auto e = Validate(p);
+    ASSERT_TRUE(e.has_value()) << c.field;
+    EXPECT_NE(e->find(c.field), std::string::npos) << *e;
+    EXPECT_THROW(Simulation sim(p), std::invalid_argument) << c.field;
+  }
+}
+
+TEST(SimulationTest, ParsesAndPrintsItsEnums) {
+  EXPECT_EQ(ParseMechanismKind(ToString(MechanismKind::kFiveBar)), MechanismKind::kFiveBar);
+  EXPECT_EQ(ParseMechanismKind(ToString(MechanismKind::kSerial)), MechanismKind::kSerial);
+  EXPECT_EQ(ParseBehaviour(ToString(Behaviour::kDynamic)), Behaviour::kDynamic);
+  EXPECT_EQ(ParseBehaviour(ToString(Behaviour::kKinematic)), Behaviour::kKinematic);
+  EXPECT_FALSE(ParseMechanismKind("delta").has_value());
+  EXPECT_FALSE(ParseBehaviour("").has_value());
+}
+
+TEST(SimulationTest, StartPoseIsInTheAskedModeAndAtRest) {
+  for (auto kind : {MechanismKind::kSerial, MechanismKind::kFiveBar}) {
+    for (const Mode& mode : {Mode{1, {1, 1}, 1}, Mode{-1, {-1, 1}, 1}, Mode{1, {1, -1}, -1}}) {
+      if (kind == MechanismKind::kSerial && mode.working.s1 < 0) continue;
+      Simulation sim(Params(kind, Behaviour::kKinematic), mode);
+      const StepOutput& s = sim.state();
+      if (kind == MechanismKind::kSerial) {
+        EXPECT_EQ(s.mode.posture, mode.posture);
+        EXPECT_GT(s.index_j, 0.9);  // the start is far from the singularities
+      } else {
+        EXPECT_EQ(s.mode.working, mode.working);
+        EXPECT_EQ(s.mode.assembly, mode.assembly);
+        EXPECT_GT(s.definers.composed, 0.3);
+      }
+      EXPECT_EQ(s.v_WE, Eigen::Vector2d::Zero());
+      EXPECT_EQ(s.ForceOnProxy(), Eigen::Vector2d::Zero());
+    }
+  }
+}
+
+TEST(SimulationTest, KinematicEndEffectorFollowsAReachableProxyExactly) {
+  for (auto kind : {MechanismKind::kSerial, MechanismKind::kFiveBar}) {
+    SimulationParams p = Params(kind, Behaviour::kKinematic);
+    p.friction.c = 0;
+    Simulation sim(p);
+    const Eigen::Vector2d e0 = sim.state().p_WE;
+    Drag(sim, [&](double t) { return Eigen::Vector2d(e0 + 0.01 * Eigen::Vector2d(std::sin(3 * t), 1 - std::cos(2 * t))); },
+         2.0, [&](const StepInput& in, const StepOutput& out) {
+           ASSERT_LT((out.p_WE - in.p_WProxy).norm(), 1e-12);
+           ASSERT_FALSE(out.clamped);
+           // Only the damper sees the difference of E's finite-difference velocity and the proxy's.
+           ASSERT_LT(out.f_coupler_W.norm(), 1e-3);
+         });
+    EXPECT_EQ(sim.state().mode, Mode{});
+  }
+}
+
+// Drives joint 1 of a serial arm into its upper stop with the proxy; returns the trace of the push phase.
+void CheckStopHoldsAndForceGrows(Behaviour behaviour) {
+  SimulationParams p = Params(MechanismKind::kSerial, behaviour);
+  p.serial.limits[0] = {true, 0.2, 1.2};
+  p.friction.c = 0;
+  Simulation sim(p);
+  ASSERT_TRUE(sim.ResetJoints({0.7, 1.0}));
+  const Eigen::Vector2d e0 = sim.state().p_WE;
+  // Turning joint 1 up moves E along the circle about the base; push E that way and well beyond the stop.
+  const double r = e0.norm(), a0 = std::atan2(e0.y(), e0.x());
+  const auto arc = [&](double t) { return Eigen::Vector2d(r * Eigen::Vector2d(std::cos(a0 + 0.3 * t), std::sin(a0 + 0.3 * t))); };
+  double max_q = -1e9, max_rate = 0, prev_q = sim.state().q[0];
+  std::vector<double> force_at, dist_at;
+  Drag(sim, arc, 3.0, [&](const StepInput& in, const StepOutput& out) {
+    max_q = std::max(max_q, out.q[0]);
+    max_rate = std::max(max_rate, std::abs(out.q[0] - prev_q) / p.dt);
+    prev_q = out.q[0];
+    if (out.q[0] > 1.2 - 1e-3) {
+      force_at.push_back(out.f_coupler_W.norm());
+      dist_at.push_back((in.p_WProxy - out.p_WE).norm());
+    }
+  });
+  // Overshoot at most |q_dot| dt plus a small tolerance (one step's Baumgarte correction).
+  constexpr double kOvershootTol = 1e-4;  // [rad]
+  EXPECT_LE(max_q - 1.2, max_rate * p.dt + kOvershootTol);
+  EXPECT_TRUE(sim.state().at_limit);
+  // Held still at the end (the proxy is 0.3 rad * 3 s past the start): penetration below 1e-6 rad.
+  for (int i = 0; i < 500; ++i) {
+    StepInput in;
+    in.engaged = true;
+    in.p_WProxy = arc(3.0);
+    sim.Step(in);
+  }
+  EXPECT_LT(sim.state().q[0] - 1.2, 1e-6);
+  EXPECT_GT(sim.state().q[0] - 1.2, -1e-6);
+  // The coupler force then grows with the proxy's distance: K times it.
+  ASSERT_GT(force_at.size(), 100u);
+  for (std::size_t i = 50; i + 50 < force_at.size(); i += 50) {
+    EXPECT_GT(force_at[i + 50], force_at[i]);
+    EXPECT_GT(dist_at[i + 50], dist_at[i]);
+  }
+  EXPECT_NEAR(sim.state().f_coupler_W.norm(), p.coupler.stiffness * (arc(3.0) - sim.state().p_WE).norm(),
+              1e-2 * sim.state().f_coupler_W.norm());
+  EXPECT_GT(sim.state().f_coupler_W.norm(), 100.0);  // a wall: more than 100 N at 5 cm
+  // The stop takes the coupler's torque on joint 1 (the torque it applies is opposite).
+  EXPECT_LT(sim.state().limit_torque[0], 0.0);
+}
+
+TEST(SimulationTest, KinematicJointLimitIsAStopAndTheCouplerForceGrows) {
+  CheckStopHoldsAndForceGrows(Behaviour::kKinematic);
+}
+
+TEST(SimulationTest, DynamicJointLimitIsAStopAndTheCouplerForceGrows) {
+  CheckStopHoldsAndForceGrows(Behaviour::kDynamic);
+}
+
+TEST(SimulationTest, FiveBarLoopGapStaysUnderTenMicrometresOverATenSecondDrag) {
+  SimulationParams p = Params(MechanismKind::kFiveBar, Behaviour::kDynamic);
+  p.coupler.stiffness = 2000.0;
+  Simulation sim(p);
+  const Eigen::Vector2d c = sim.state().p_WE;
+  double max_gap = 0, max_force = 0;
+  // A Lissajous loop over the aspect around the start pose, 4 cm by 3 cm, reaching 0.25 m/s.
+  Drag(sim, [&](double t) { return Eigen::Vector2d(c + Eigen::Vector2d(0.04 * std::sin(1.3 * t), 0.03 * std::sin(2.1 * t))); },
+       10.0, [&](const StepInput&, const StepOutput& out) {
+         max_gap = std::max(max_gap, out.loop_gap);
+         max_force = std::max(max_force, out.f_coupler_W.norm());
+       });
+  EXPECT_LT(max_gap, 10e-6);
+  EXPECT_GT(max_force, 0.0);
+  RecordProperty("max_loop_gap_m", std::to_string(max_gap));
+}
+
+TEST(SimulationTest, DynamicEndEffectorTracksTheKinematicOneUnderASlowProxy) {
+  for (auto kind : {MechanismKind::kSerial, MechanismKind::kFiveBar}) {
+    Simulation kin(Params(kind, Behaviour::kKinematic));
+    Simulation dyn(Params(kind, Behaviour::kDynamic));
+    const Eigen::Vector2d c = kin.state().p_WE;
+    ASSERT_LT((dyn.state().p_WE - c).norm(), 1e-12);
+    const auto path = [&](double t) { return Eigen::Vector2d(c + Eigen::Vector2d(0.03 * std::sin(0.5 * t), 0.02 * (1 - std::cos(0.7 * t)))); };
+    double worst = 0;
+    for (int i = 1; i <= 4000; ++i) {
+      const double t = i * 1e-3;
+      StepInput in{path(t), (path(t + 5e-4) - path(t - 5e-4)) / 1e-3, true};
+      const StepOutput& a = kin.Step(in);
+      const StepOutput& b = dyn.Step(in);
+      worst = std::max(worst, (a.p_WE - b.p_WE).norm());
+    }
+    EXPECT_LT(worst, 1e-3) << ToString(kind);
+  }
+}
+
+// A drag of the five-bar in working mode (+,+) across its parallel singularity: from the start pose to
+// (0, 0.125) then to (-0.14, 0.125); sin(t4 - t3) changes sign near x = -0.105 (a map of the default geometry).
+std::function<Eigen::Vector2d(double)> AcrossParallelSingularity(const Eigen::Vector2d& start) {
+  return [start](double t) {
+    const Eigen::Vector2d a(0.0, 0.125), b(-0.14, 0.125);
+    if (t < 1.0) return Eigen::Vector2d(start + t * (a - start));
+    return Eigen::Vector2d(a + std::min(1.0, (t - 1.0) / 1.5) * (b - a));
+  };
+}
+
+TEST(SimulationTest, DynamicFiveBarTracksItsAssemblyModeThroughAParallelSingularity) {
+  Simulation sim(Params(MechanismKind::kFiveBar, Behaviour::kDynamic));
+  ASSERT_EQ(sim.state().mode.assembly, 1);
+  const auto path = AcrossParallelSingularity(sim.state().p_WE);
+  double min_index_a = 1;
+  Drag(sim, path, 3.0, [&](const StepInput&, const StepOutput& out) { min_index_a = std::min(min_index_a, out.index_a); });
+  EXPECT_EQ(sim.state().mode.assembly, -1);
+  EXPECT_EQ(sim.state().mode.working, (mechanisms::WorkingMode{1, 1}));
+  EXPECT_LT((sim.state().p_WE - path(3.0)).norm(), 2e-3);
+  EXPECT_LT(min_index_a, 0.05);
+  // The tracked mode is the simulated state's own.
+  const mechanisms::FiveBarConfig c{sim.state().q[0], sim.state().q[1], sim.state().theta3, sim.state().theta4};
+  EXPECT_EQ(mechanisms::AssemblyMode(c), -1);
+}
+
+TEST(SimulationTest, KinematicFiveBarRefusesToCrossAParallelSingularity) {
+  Simulation sim(Params(MechanismKind::kFiveBar, Behaviour::kKinematic));
+  const auto path = AcrossParallelSingularity(sim.state().p_WE);
+  Drag(sim, path, 3.0, [&](const StepInput&, const StepOutput& out) {
+    ASSERT_EQ(out.mode.assembly, 1);
+    const mechanisms::FiveBarConfig c{out.q[0], out.q[1], out.theta3, out.theta4};
+    ASSERT_EQ(mechanisms::AssemblyMode(c), 1);
+    ASSERT_GT(std::sin(out.theta4 - out.theta3), 0.0);
+  });
+  EXPECT_TRUE(sim.state().clamped);
+  // E waits at the singularity; the proxy went on, the spring pulls it back.
+  EXPECT_GT((sim.state().p_WE - path(3.0)).norm(), 0.02);
+  EXPECT_LT(sim.state().index_a, 1e-2);
+  EXPECT_GT(sim.state().f_coupler_W.norm(), 10.0);
+}
+
+TEST(SimulationTest, TwoRunsOfTheSameInputsAreBitIdentical) {
+  for (auto kind : {MechanismKind::kSerial, MechanismKind::kFiveBar}) {
+    for (auto behaviour : {Behaviour::kKinematic, Behaviour::kDynamic}) {
+      SimulationParams p = Params(kind, behaviour);
+      p.physics.joint_friction = 0.002;
+      p.friction.f1 = 0.9;  // friction over much of the path
+      p.fivebar.limits[0] = {true, -0.5, 2.0};
+      p.serial.limits[1] = {true, 0.3, 2.0};
+      std::vector<StepOutput> runs[2];
+      for (auto& run : runs) {
+        Simulation sim(p);
+        const Eigen::Vector2d c = sim.state().p_WE;
+        run.reserve(3000);
+        Drag(sim, [&](double t) { return Eigen::Vector2d(c + Eigen::Vector2d(0.06 * std::sin(2 * t), 0.05 * std::sin(3 * t))); },
+             3.0, [&](const StepInput&, const StepOutput& out) { run.push_back(out); });
+      }
+      ASSERT_EQ(runs[0].size(), runs[1].size());
+      for (std::size_t i = 0; i < runs[0].size(); ++i) {
+        const StepOutput &a = runs[0][i], &b = runs[1][i];
+        ASSERT_EQ(std::memcmp(a.q.data(), b.q.data(), sizeof(double) * 2), 0) << i;
+        ASSERT_EQ(std::memcmp(a.p_WE.data(), b.p_WE.data(), sizeof(double) * 2), 0) << i;
+        ASSERT_EQ(std::memcmp(a.v_WE.data(), b.v_WE.data(), sizeof(double) * 2), 0) << i;
+        ASSERT_EQ(std::memcmp(a.f_coupler_W.data(), b.f_coupler_W.data(), sizeof(double) * 2), 0) << i;
+        ASSERT_EQ(std::memcmp(a.f_friction_W.data(), b.f_friction_W.data(), sizeof(double) * 2), 0) << i;
+        ASSERT_EQ(std::memcmp(a.joint_torque.data(), b.joint_torque.data(), sizeof(double) * 2), 0) << i;
+        ASSERT_EQ(std::memcmp(&a.loop_gap, &b.loop_gap, sizeof(double)), 0) << i;
+      }
+    }
+  }
+}
+
+TEST(SimulationTest, SetParamsKeepsTheModeAndTheNearestConfiguration) {
+  for (auto behaviour : {Behaviour::kKinematic, Behaviour::kDynamic}) {
+    SimulationParams p = Params(MechanismKind::kFiveBar, behaviour);
+    Mode m{1, {1, -1}, 1};
+    Simulation sim(p, m);
+    const StepOutput before = sim.state();
+    ASSERT_EQ(before.mode.working, m.working);
+    p.fivebar.l3 = 0.17;
+    p.physics.mass[2] = 0.08;
+    ASSERT_FALSE(sim.SetParams(p).has_value());
+    const StepOutput& after = sim.state();
+    EXPECT_EQ(after.mode, before.mode);
+    // A 1 cm longer distal link moves the nearest pose by a few degrees, no more.
+    EXPECT_LT((after.q - before.q).norm(), 0.15);
+    EXPECT_EQ(sim.params().fivebar.l3, 0.17);
+    // A stop that excludes the current theta1 puts it on the stop.
+    p.fivebar.limits[0] = {true, before.q[0] + 0.1, before.q[0] + 1.0};
+    ASSERT_FALSE(sim.SetParams(p).has_value());
+    EXPECT_EQ(sim.state().mode.working, m.working);
+    EXPECT_GE(sim.state().q[0], before.q[0] + 0.1);
+    EXPECT_LT(sim.state().q[0], before.q[0] + 0.2);
+  }
+}
+
+TEST(SimulationTest, SetParamsRejectsInvalidParamsAndKeepsTheState) {
+  SimulationParams p = Params(MechanismKind::kSerial, Behaviour::kDynamic);
+  Simulation sim(p);
+  const Eigen::Vector2d e = sim.state().p_WE;
+  p.serial.l2 = -3;
+  const auto err = sim.SetParams(p);
+  ASSERT_TRUE(err.has_value());
+  EXPECT_NE(err->find("serial.l2"), std::string::npos);
+  EXPECT_EQ(sim.state().p_WE, e);
+  EXPECT_EQ(sim.params().serial.l2, SimulationParams{}.serial.l2);
+}
+
+TEST(SimulationTest, SetParamsSwitchesBehaviourAtTheSamePose) {
+  SimulationParams p = Params(MechanismKind::kSerial, Behaviour::kKinematic);
+  Simulation sim(p, Mode{-1, {1, 1}, 1});
+  const StepOutput before = sim.state();
+  p.behaviour = Behaviour::kDynamic;
+  ASSERT_FALSE(sim.SetParams(p).has_value());
+  EXPECT_LT((sim.state().q - before.q).norm(), 1e-12);
+  EXPECT_EQ(sim.state().mode.posture, -1);
+}
+
+TEST(SimulationTest, ResetAndSetModeChangeTheBranchAtTheSamePoint) {
+  Simulation sim(Params(MechanismKind::kSerial, Behaviour::kKinematic));
+  const Eigen::Vector2d e(0.1, 0.2);
+  ASSERT_TRUE(sim.Reset(e, Mode{1, {1, 1}, 1}));
+  EXPECT_LT((sim.state().p_WE - e).norm(), 1e-12);
+  ASSERT_TRUE(sim.SetMode(Mode{-1, {1, 1}, 1}));
+  EXPECT_EQ(sim.state().mode.posture, -1);
+  EXPECT_LT((sim.state().p_WE - e).norm(), 1e-12);
+  EXPECT_LT(std::sin(sim.state().q[1]), 0.0);
+  EXPECT_FALSE(sim.Reset(Eigen::Vector2d(1.0, 0.0), Mode{}));  // out of reach: state unchanged
+  EXPECT_LT((sim.state().p_WE - e).norm(), 1e-12);
+
+  Simulation fb(Params(MechanismKind::kFiveBar, Behaviour::kDynamic));
+  const Eigen::Vector2d p = fb.state().p_WE;
+  ASSERT_TRUE(fb.SetMode(Mode{1, {-1, 1}, 1}));
+  EXPECT_EQ(fb.state().mode.working, (mechanisms::WorkingMode{-1, 1}));
+  EXPECT_LT((fb.state().p_WE - p).norm(), 1e-12);
+  ASSERT_TRUE(fb.ResetJoints({1.9, 1.2}, -1));
+  EXPECT_EQ(fb.state().mode.assembly, -1);
+}
+
+TEST(SimulationTest, NonFiniteInputIsTreatedAsNotEngaged) {
+  for (auto behaviour : {Behaviour::kKinematic, Behaviour::kDynamic}) {
+    Simulation sim(Params(MechanismKind::kFiveBar, behaviour));
+    const Eigen::Vector2d e = sim.state().p_WE;
+    StepInput in;
+    in.engaged = true;
+    in.p_WProxy = Eigen::Vector2d(NAN, 0.1);
+    const StepOutput& out = sim.Step(in);
+    EXPECT_EQ(out.ForceOnProxy(), Eigen::Vector2d::Zero());
+    EXPECT_TRUE(out.p_WE.allFinite());
+    EXPECT_LT((out.p_WE - e).norm(), 1e-12);
+  }
+}
+
+TEST(SimulationTest, FrictionOpposesMotionNearASingularity) {
+  // Serial, inside rendering: near the stretched arm index_j is small and the friction is c.
+  SimulationParams p = Params(MechanismKind::kSerial, Behaviour::kKinematic);
+  p.rendering = mechanisms::RenderingMode::kInside;
+  Simulation sim(p);
+  const double r = p.serial.l1 + p.serial.l2 - 1e-4;  // almost stretched: theta2 ~ 0.05 rad
+  ASSERT_TRUE(sim.Reset(Eigen::Vector2d(0, r), Mode{}));
+  ASSERT_LT(sim.state().definer, p.friction.f2);
+  Drag(sim, [&](double t) { return Eigen::Vector2d(r * std::sin(-0.2 * t), r * std::cos(0.2 * t)); }, 0.5);
+  const StepOutput& out = sim.state();
+  EXPECT_NEAR(out.friction_magnitude, p.friction.c, 1e-12);
+  EXPECT_NEAR(out.f_friction_W.norm(), p.friction.c, 1e-9);
+  EXPECT_LT(out.f_friction_W.dot(out.v_WE), 0.0);
+}
+
+TEST(SimulationTest, StepNeverAllocatesOnceWarm) {
+  for (auto kind : {MechanismKind::kSerial, MechanismKind::kFiveBar}) {
+    for (auto behaviour : {Behaviour::kKinematic, Behaviour::kDynamic}) {
+      SimulationParams p = Params(kind, behaviour);
+      p.physics.joint_friction = 0.001;
+      p.serial.limits[0] = {true, 0.0, 2.5};
+      p.fivebar.limits[1] = {true, -1.0, 0.6};
+      Simulation sim(p);
+      const Eigen::Vector2d c = sim.state().p_WE;
+      const std::function<Eigen::Vector2d(double)> path = [&](double t) {
+        return Eigen::Vector2d(c + Eigen::Vector2d(0.08 * std::sin(2 * t), 0.06 * std::sin(3 * t)));
+      };
+      const std::function<void(const StepInput&, const StepOutput&)> none;
+      internal::BulletAllocationCount();
+      Drag(sim, path, 0.2, none);
+      const long news = g_news.load();
+      const long bullet = internal::BulletAllocationCount();
+      Drag(sim, path, 3.0, none);
+      EXPECT_EQ(g_news.load(), news) << ToString(kind) << " " << ToString(behaviour);
+      EXPECT_EQ(internal::BulletAllocationCount(), bullet) << ToString(kind) << " " << ToString(behaviour);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace kinhaptics::engine
