@@ -9,18 +9,17 @@ configure_file(src/default_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scen
 
 add_library(kinhaptics_scenes STATIC
   src/scene.cpp
+  src/results.cpp
+  src/report.cpp
+  src/report_plot.cpp
+  src/runner.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp
 )
 add_library(kinhaptics::scenes ALIAS kinhaptics_scenes)
 target_include_directories(kinhaptics_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-if(TARGET kinhaptics::engine)
-  target_link_libraries(kinhaptics_scenes PUBLIC kinhaptics::engine)
-else()
-  target_include_directories(kinhaptics_scenes PUBLIC ${PROJECT_SOURCE_DIR}/engine/include)
-endif()
 target_link_libraries(kinhaptics_scenes
-  PUBLIC kinhaptics::mechanisms
-  PRIVATE kinhaptics::options PkgConfig::TOMLPP)
+  PUBLIC kinhaptics::haptics kinhaptics::engine kinhaptics::mechanisms
+  PRIVATE kinhaptics::options PkgConfig::TOMLPP PkgConfig::STB nlohmann_json::nlohmann_json)
 
 add_library(kinhaptics_cli STATIC
   src/cli.cpp

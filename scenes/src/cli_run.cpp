@@ -1,10 +1,110 @@
-// Placeholder until the run verb lands (being built in this session); it refuses to run.
-#include "cli_verbs.h"
+// `kinhaptics run SCENE [--case NAME] [--mechanism serial|fivebar] [--device scripted] [--behaviour ...]
+//  [--trace FILE.csv] [--json FILE|-] [--results FILE.csv] [--quiet] [--participant LABEL] [--timeout S]`.
+#include <fstream>
 #include <iostream>
+#include <memory>
+#include <variant>
+
+#include "cli_verbs.h"
+#include "kinhaptics/scenes/results.h"
+#include "kinhaptics/scenes/runner.h"
+#include "kinhaptics/scenes/scene.h"
+
 namespace kinhaptics::scenes {
-void AddRunVerb(CLI::App& app, VerbRun& run) {
-  app.add_subcommand("run", "(not built yet)")->callback([&run] {
-    run = [] { std::cerr << "kinhaptics: the run verb is not built yet\n"; return kExitFailure; };
-  });
+namespace {
+
+struct RunArgs {
+  std::string scene, case_name, mechanism, device = "scripted", behaviour, trace, json, results, participant;
+  double timeout = 0;
+  bool quiet = false, no_feedback = false, no_mode_change = false;
+};
+
+int RunRun(const RunArgs& a) {
+  SceneResult loaded = LoadScene(a.scene);
+  if (auto* e = std::get_if<ParseError>(&loaded)) {
+    std::cerr << e->ToString() << "\n";
+    return kExitBadInput;
+  }
+  const Scene& scene = std::get<Scene>(loaded);
+  RunOptions o;
+  o.case_name = a.case_name;
+  if (!a.mechanism.empty()) {
+    o.mechanism = a.mechanism == "serial" ? engine::MechanismKind::kSerial : engine::MechanismKind::kFiveBar;
+  }
+  if (!a.behaviour.empty()) {
+    o.behaviour = a.behaviour == "kinematic" ? engine::Behaviour::kKinematic : engine::Behaviour::kDynamic;
+  }
+  o.device = a.device;
+  o.force_feedback = !a.no_feedback;
+  o.apply_mode_change = !a.no_mode_change;
+  if (a.timeout > 0) o.timeout = a.timeout;
+  std::ofstream trace;
+  if (!a.trace.empty()) {
+    trace.open(a.trace, std::ios::binary | std::ios::trunc);
+    if (!trace) {
+      std::cerr << "kinhaptics: --trace: cannot write " << a.trace << "\n";
+      return kExitBadInput;
+    }
+    o.trace = &trace;
+  }
+  if (!a.quiet) o.progress = &std::cerr;
+  const RunSummary s = RunCase(scene, o);
+  if (trace.is_open()) {
+    trace.close();
+    if (!trace) {
+      std::cerr << "kinhaptics: --trace: writing " << a.trace << " failed\n";
+      return kExitFailure;
+    }
+  }
+  if (!a.json.empty()) {
+    if (a.json == "-") {
+      std::cout << SummaryJson(s) << "\n";
+    } else {
+      std::ofstream js(a.json, std::ios::trunc);
+      js << SummaryJson(s) << "\n";
+      if (!js) {
+        std::cerr << "kinhaptics: --json: cannot write " << a.json << "\n";
+        return kExitFailure;
+      }
+    }
+  }
+  if (!a.results.empty()) {
+    if (auto e = AppendResult(a.results, ToTrialResult(s, a.participant, o.force_feedback))) {
+      std::cerr << "kinhaptics: " << *e << "\n";
+      return kExitFailure;
+    }
+  }
+  if (a.json.empty() && !a.quiet) {
+    std::cout << s.mechanism << "/" << s.case_name << " (" << s.behaviour << "): "
+              << (s.reached ? "reached" : "not reached (" + s.stop_reason + ")") << " in " << s.time_s << " s, index "
+              << s.index_min << ".." << s.index_max << ", path " << s.path_length_m << " m, max force "
+              << s.force_max_n << " N\n";
+  }
+  return kExitOk;
 }
+
+}  // namespace
+
+void AddRunVerb(CLI::App& app, VerbRun& run) {
+  auto* cmd = app.add_subcommand("run", "Run a study case headless with the scripted hand, in simulated time");
+  auto a = std::make_shared<RunArgs>();
+  cmd->add_option("scene", a->scene, "Scene file (TOML), e.g. scenes/default.toml")->required();
+  cmd->add_option("--case", a->case_name, "Study case name (default: the first case)");
+  cmd->add_option("--mechanism", a->mechanism, "serial | fivebar (picks the case of that mechanism)")
+      ->check(CLI::IsMember({"serial", "fivebar"}));
+  cmd->add_option("--device", a->device, "Input device; headless: scripted")->check(CLI::IsMember({"scripted"}));
+  cmd->add_option("--behaviour", a->behaviour, "kinematic | dynamic (default: the scene's)")
+      ->check(CLI::IsMember({"kinematic", "dynamic"}));
+  cmd->add_option("--trace", a->trace, "Write one CSV row per tick to this file");
+  cmd->add_option("--json", a->json, "Write the JSON summary to this file, or - for stdout");
+  cmd->add_option("--results", a->results, "Append the trial to this results CSV (fsync'ed)");
+  cmd->add_option("--participant", a->participant, "Participant or session label for --results");
+  cmd->add_option("--timeout", a->timeout, "Give up after this simulated time [s] (default: the case's)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--quiet", a->quiet, "No progress line, no summary line");
+  cmd->add_flag("--no-feedback", a->no_feedback, "Force feedback off (cues computed, zero force sent)");
+  cmd->add_flag("--no-mode-change", a->no_mode_change, "Ignore the case's mode change (shows why it is needed)");
+  cmd->callback([&run, a] { run = [a] { return RunRun(*a); }; });
+}
+
 }  // namespace kinhaptics::scenes

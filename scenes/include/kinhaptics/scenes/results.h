@@ -1,0 +1,57 @@
+#pragma once
+/// The results log (paper section 4.4): one CSV row per trial, appended by the runner and the GUI, flushed
+/// and fsync'ed before AppendResult returns, so a crash loses nothing already recorded. Reading keeps every
+/// complete row of a file that was cut short (a last line without its newline is dropped).
+///
+/// Columns (header line written when the file is new or empty):
+///   timestamp,participant,scene,case,mechanism,device,force_feedback,behaviour,reached,time_s,index_min,
+///   index_max,path_length_m,force_max_n
+/// Text fields are quoted ("...", "" for a quote) when they hold a comma, quote or newline; booleans are 0/1.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace kinhaptics::scenes {
+
+/// One trial.
+struct TrialResult {
+  std::string timestamp;      ///< ISO 8601 UTC, e.g. 2026-12-13T10:53:14Z (UtcTimestamp())
+  std::string participant;    ///< participant or session label (may be empty)
+  std::string scene;          ///< scene file
+  std::string case_name;      ///< study case name
+  std::string mechanism;      ///< "serial" | "fivebar"
+  std::string device;         ///< "mouse" | "stylus" | "scripted"
+  bool force_feedback = true; ///< force feedback on (1) or off (0)
+  std::string behaviour;      ///< "kinematic" | "dynamic"
+  bool reached = false;       ///< the target was reached before the time-out
+  double time_s = 0;          ///< catching the origin to reaching the target [s]
+  double index_min = 0;       ///< minimum of the active definer along the trajectory [-]
+  double index_max = 0;       ///< maximum of the active definer along the trajectory [-]
+  double path_length_m = 0;   ///< length of E's trajectory [m]
+  double force_max_n = 0;     ///< largest force sent to the device [N]
+};
+
+/// The header line (no newline).
+std::string ResultsHeader();
+/// One row (no newline); numbers with 17 significant digits so that reading gives the same doubles.
+std::string FormatResultRow(const TrialResult& r);
+/// Appends one row (and the header first when the file is new or empty), then fsyncs.
+/// Returns an error text naming the file on failure.
+std::optional<std::string> AppendResult(const std::string& path, const TrialResult& r);
+
+/// What ReadResults found.
+struct ResultsFile {
+  std::vector<TrialResult> rows;  ///< every complete, well-formed row, in file order
+  int skipped = 0;                ///< rows dropped: cut short (no newline at the end) or malformed
+  std::vector<std::string> problems;  ///< "FILE:LINE: why" for each skipped row
+};
+/// Reads a results file; an error text when it cannot be opened or its header is wrong.
+std::optional<std::string> ReadResults(const std::string& path, ResultsFile* out);
+/// Parses results text (name used in problems).
+std::optional<std::string> ParseResults(const std::string& text, const std::string& name, ResultsFile* out);
+
+/// Now as ISO 8601 UTC with seconds ("2026-12-13T10:53:14Z").
+std::string UtcTimestamp();
+
+}  // namespace kinhaptics::scenes

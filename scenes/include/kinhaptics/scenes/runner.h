@@ -1,0 +1,62 @@
+#pragma once
+/// The headless runner (`kinhaptics run`): drives haptics::ServoLoop tick by tick in simulated time, as fast
+/// as the machine allows, with the scripted hand: catch the origin, walk to the target through the case's
+/// waypoints, change the mode where the case says so, stop at the target, at the time-out, or one second
+/// after the hand has finished its path without E reaching the target (it is blocked).
+/// Metrics run from the catch to the reach. index_* is the active rendering mode's definer d (1 safe,
+/// 0 singular / at a stop), the value that drives the colour cues and the friction.
+
+#include <cstdint>
+#include <iosfwd>
+#include <optional>
+#include <string>
+
+#include "kinhaptics/engine/simulation.h"
+#include "kinhaptics/scenes/results.h"
+#include "kinhaptics/scenes/scene.h"
+
+namespace kinhaptics::scenes {
+
+struct RunOptions {
+  std::string case_name;                          ///< empty: the first case (of `mechanism` when given)
+  std::optional<engine::MechanismKind> mechanism; ///< restricts the case lookup
+  std::optional<engine::Behaviour> behaviour;     ///< overrides the scene's behaviour
+  std::string device = "scripted";                ///< only "scripted" runs headless
+  bool force_feedback = true;                     ///< off: every cue computed, zero force sent
+  bool apply_mode_change = true;                  ///< false: ignore the case's mode change (case 3 check)
+  std::optional<double> timeout;                  ///< overrides the case's time-out [s]
+  std::ostream* trace = nullptr;                  ///< per-tick CSV (TraceHeader() first), or none
+  std::ostream* progress = nullptr;               ///< progress line for runs longer than a second, or none
+};
+
+/// What one run measured (the JSON summary's fields).
+struct RunSummary {
+  std::string scene, case_name, mechanism, device, behaviour;
+  bool reached = false;              ///< E came within catch_radius of the target
+  bool caught = false;               ///< the hand caught E at the origin
+  double time_s = 0;                 ///< catching the origin to reaching the target (or to the stop) [s]
+  double index_min = 1, index_max = 0;  ///< active definer along the trajectory [-]
+  double path_length_m = 0;          ///< length of E's trajectory [m]
+  double force_max_n = 0;            ///< largest force sent to the device [N]
+  int singularity_crossings = 0;     ///< changes of the configuration's own mode not commanded by the runner
+  int mode_changes = 0;              ///< mode changes the runner commanded and the engine accepted
+  double loop_gap_max_m = 0;         ///< five-bar dynamic: largest |E_leg1 - E_leg2| [m]
+  std::uint64_t ticks = 0;           ///< servo ticks run
+  std::uint64_t overruns = 0;        ///< the loop's overrun counter (0 in simulated time)
+  std::string stop_reason;           ///< "reached", "timeout", "blocked" or "mode change rejected"
+};
+
+/// The trace CSV header (no newline): one row per tick follows.
+std::string TraceHeader();
+/// Runs one case of the scene. Throws std::invalid_argument naming the flag for an unknown case,
+/// mechanism or device (user input); never throws inside the loop.
+RunSummary RunCase(const Scene& scene, const RunOptions& options);
+/// The summary as one JSON object (keys as in RunSummary, no newline).
+std::string SummaryJson(const RunSummary& s);
+/// The results-log row of a run.
+TrialResult ToTrialResult(const RunSummary& s, const std::string& participant, bool force_feedback);
+/// For the GUI without a display: runs the default scene's first study case headless and prints the
+/// JSON summary and a newline to out. Returns 0 when the target was reached, 1 otherwise.
+int RunDefaultCaseHeadless(std::ostream& out);
+
+}  // namespace kinhaptics::scenes

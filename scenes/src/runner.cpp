@@ -1,0 +1,274 @@
+// The headless runner: haptics::ServoLoop driven tick by tick in simulated time with the scripted hand.
+#include "kinhaptics/scenes/runner.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <vector>
+
+#include "kinhaptics/haptics/mapping.h"
+#include "kinhaptics/haptics/mouse_device.h"
+#include "kinhaptics/haptics/scripted_hand.h"
+#include "kinhaptics/haptics/servo_loop.h"
+
+namespace kinhaptics::scenes {
+namespace {
+
+using engine::MechanismKind;
+
+// After the hand has finished its path, E gets this long to settle onto the target before the run counts
+// as blocked [s] (the dynamic linkage lags the stylus by well under a second at the default K and B).
+constexpr double kSettleTime = 1.0;
+// Wall-clock time after which the progress line appears, and its refresh period [s].
+constexpr double kProgressAfter = 1.0;
+constexpr double kProgressPeriod = 0.25;
+
+std::string MechanismName(MechanismKind k) { return k == MechanismKind::kSerial ? "serial" : "fivebar"; }
+std::string BehaviourName(engine::Behaviour b) { return b == engine::Behaviour::kKinematic ? "kinematic" : "dynamic"; }
+
+// The parts of a mode that a mechanism uses.
+bool SameMode(MechanismKind k, const engine::Mode& a, const engine::Mode& b) {
+  if (k == MechanismKind::kSerial) return a.posture == b.posture;
+  return a.working == b.working && a.assembly == b.assembly;
+}
+
+const StudyCase& FindCase(const Scene& scene, const RunOptions& o) {
+  if (scene.cases.empty()) throw std::invalid_argument("--case: the scene " + scene.path + " has no study case");
+  if (o.case_name.empty()) {
+    for (const auto& c : scene.cases) {
+      if (!o.mechanism || c.mechanism == *o.mechanism) return c;
+    }
+    throw std::invalid_argument("--mechanism: the scene has no case for " + MechanismName(*o.mechanism));
+  }
+  const StudyCase* c = o.mechanism ? scene.FindCase(o.case_name, *o.mechanism) : scene.FindCase(o.case_name);
+  if (c == nullptr) {
+    std::string names;
+    for (const auto& k : scene.cases) names += (names.empty() ? "" : ", ") + MechanismName(k.mechanism) + "/" + k.name;
+    throw std::invalid_argument("--case: no case named '" + o.case_name + "'" +
+                                (o.mechanism ? " for the " + MechanismName(*o.mechanism) : std::string()) +
+                                " (cases: " + names + ")");
+  }
+  return *c;
+}
+
+Eigen::Vector3d ToDevice(const haptics::WorkspaceMapping& m, const Eigen::Vector2d& p_W) {
+  return haptics::SceneToDevice(m, p_W);
+}
+
+void TraceRow(std::ostream& os, const haptics::Snapshot& s) {
+  const engine::StepOutput& o = s.step;
+  char buf[640];
+  const int n = std::snprintf(
+      buf, sizeof(buf),
+      "%.6f,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d,%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
+      "%.9g,%.9g\n",
+      o.time, s.engaged ? 1 : 0, s.p_WProxy.x(), s.p_WProxy.y(), o.p_WE.x(), o.p_WE.y(), o.q.x(), o.q.y(),
+      o.theta3, o.theta4, o.mode.posture, o.mode.working.s1, o.mode.working.s2, o.mode.assembly, o.index_j,
+      o.index_a, o.index_b, o.limit_index, o.definer, o.f_coupler_W.x(), o.f_coupler_W.y(), o.f_friction_W.x(),
+      o.f_friction_W.y(), s.f_D_sent.x(), s.f_D_sent.y(), o.loop_gap);
+  if (n > 0) os.write(buf, std::min<int>(n, static_cast<int>(sizeof(buf)) - 1));
+}
+
+}  // namespace
+
+std::string TraceHeader() {
+  return "time_s,engaged,proxy_x,proxy_y,e_x,e_y,theta1,theta2,theta3,theta4,posture,working_s1,working_s2,"
+         "assembly,index_j,index_a,index_b,limit_index,definer,f_coupler_x,f_coupler_y,f_friction_x,f_friction_y,"
+         "f_sent_x,f_sent_y,loop_gap";
+}
+
+RunSummary RunCase(const Scene& scene, const RunOptions& o) {
+  if (o.device != "scripted") {
+    throw std::invalid_argument("--device: only \"scripted\" runs headless, got \"" + o.device + "\"");
+  }
+  const StudyCase& c = FindCase(scene, o);
+  const MechanismSetup& setup = scene.Setup(c.mechanism);
+  const double timeout = o.timeout.value_or(c.timeout);
+  if (!(timeout > 0) || !std::isfinite(timeout)) {
+    throw std::invalid_argument("--timeout: must be > 0 [s], got " + std::to_string(timeout));
+  }
+
+  haptics::ServoLoopConfig cfg;
+  cfg.sim = setup.params;
+  if (o.behaviour) cfg.sim.behaviour = *o.behaviour;
+  cfg.start_mode = c.start_mode;
+  cfg.start_device = haptics::DeviceKind::kScripted;
+  cfg.force_feedback = o.force_feedback;
+  cfg.period = cfg.sim.dt;
+  cfg.scripted_mapping = haptics::WorkspaceMapping{};  // D is W: the hand walks in scene metres
+
+  haptics::ScriptedHandParams hp;
+  hp.speed = c.speed;
+  hp.dt = cfg.sim.dt;
+  haptics::MouseDevice mouse;
+  haptics::ScriptedHand hand(hp);
+  haptics::ServoLoop loop(cfg, {&mouse, &hand, nullptr});
+
+  RunSummary sum;
+  sum.scene = scene.path;
+  sum.case_name = c.name;
+  sum.mechanism = MechanismName(c.mechanism);
+  sum.device = o.device;
+  sum.behaviour = BehaviourName(cfg.sim.behaviour);
+  if (!loop.simulation().Reset(c.p_WOrigin, c.start_mode)) {
+    throw std::invalid_argument("--case: the origin of " + c.name + " is unreachable in its start mode");
+  }
+
+  // Legs of the hand's path: split at the mode change when there is one.
+  const bool change = o.apply_mode_change && c.mode_change.has_value();
+  const int split = change ? c.mode_change->after_waypoint : -1;
+  std::vector<Eigen::Vector2d> all{c.p_WOrigin};
+  all.insert(all.end(), c.waypoints.begin(), c.waypoints.end());
+  all.push_back(c.p_WTarget);
+  std::vector<Eigen::Vector3d> leg;
+  const auto& map = cfg.scripted_mapping;
+  const int last_first_leg = change ? split : static_cast<int>(all.size()) - 1;
+  for (int i = 0; i <= last_first_leg; ++i) leg.push_back(ToDevice(map, all[i]));
+  if (leg.size() == 1) leg.push_back(leg.front());  // a hold at the origin
+  hand.SetPath(leg);
+
+  if (o.trace != nullptr) *o.trace << TraceHeader() << "\n";
+  const int max_ticks = static_cast<int>(std::ceil(timeout / cfg.sim.dt));
+  const auto wall0 = std::chrono::steady_clock::now();
+  double next_progress = kProgressAfter;
+  bool progress_shown = false;
+  bool mode_pending = false, mode_done = !change;
+  double catch_time = 0, done_since = -1;
+  Eigen::Vector2d prev_e = c.p_WOrigin;
+  engine::Mode prev_mode = loop.simulation().state().mode;
+  bool skip_crossing_check = false;
+  sum.stop_reason = "timeout";
+
+  for (int tick = 0; tick < max_ticks; ++tick) {
+    loop.Tick();
+    const haptics::Snapshot& s = loop.last();
+    const engine::StepOutput& out = s.step;
+    if (o.trace != nullptr) TraceRow(*o.trace, s);
+    ++sum.ticks;
+
+    if (!skip_crossing_check && !SameMode(c.mechanism, out.mode, prev_mode)) ++sum.singularity_crossings;
+    skip_crossing_check = false;
+    prev_mode = out.mode;
+
+    if (mode_pending) {
+      // The command was applied at the start of this tick.
+      mode_pending = false;
+      mode_done = true;
+      if (SameMode(c.mechanism, out.mode, c.mode_change->mode)) {
+        ++sum.mode_changes;
+      } else {
+        sum.stop_reason = "mode change rejected";
+        break;
+      }
+      std::vector<Eigen::Vector3d> rest{s.p_D};
+      for (std::size_t i = static_cast<std::size_t>(split) + 1; i < all.size(); ++i) rest.push_back(ToDevice(map, all[i]));
+      hand.SetPath(rest);
+      done_since = -1;
+    }
+
+    if (!sum.caught) {
+      if (s.engaged && (out.p_WE - c.p_WOrigin).norm() <= c.catch_radius) {
+        sum.caught = true;
+        catch_time = out.time;
+        prev_e = out.p_WE;
+      }
+    }
+    if (sum.caught) {
+      sum.path_length_m += (out.p_WE - prev_e).norm();
+      prev_e = out.p_WE;
+      sum.index_min = std::min(sum.index_min, out.definer);
+      sum.index_max = std::max(sum.index_max, out.definer);
+      sum.force_max_n = std::max(sum.force_max_n, s.f_D_sent.norm());
+      sum.loop_gap_max_m = std::max(sum.loop_gap_max_m, out.loop_gap);
+      sum.time_s = out.time - catch_time;
+      if (mode_done && (out.p_WE - c.p_WTarget).norm() <= c.catch_radius) {
+        sum.reached = true;
+        sum.stop_reason = "reached";
+        break;
+      }
+    }
+
+    if (hand.done()) {
+      if (done_since < 0) done_since = out.time;
+      if (!mode_done && !mode_pending && sum.caught) {
+        // At the mode-change point: change the mode (the runner's "click"), continue next tick.
+        loop.Send(haptics::Command::SetMode(c.mode_change->mode));
+        mode_pending = true;
+        skip_crossing_check = true;
+      } else if (mode_done && out.time - done_since > kSettleTime) {
+        sum.stop_reason = "blocked";
+        break;
+      }
+    }
+
+    if (o.progress != nullptr && (tick & 255) == 0) {
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+      if (wall >= next_progress) {
+        char line[160];
+        std::snprintf(line, sizeof(line), "\rkinhaptics run: %s/%s %.1f of %.1f s simulated (%.0fx real time)   ",
+                      sum.mechanism.c_str(), c.name.c_str(), out.time, timeout, out.time / wall);
+        *o.progress << line << std::flush;
+        next_progress = wall + kProgressPeriod;
+        progress_shown = true;
+      }
+    }
+  }
+  if (progress_shown) *o.progress << "\n";
+  if (!sum.caught) sum.index_min = sum.index_max = 0;
+  sum.overruns = loop.last().stats.overruns;
+  return sum;
+}
+
+std::string SummaryJson(const RunSummary& s) {
+  nlohmann::ordered_json j;
+  j["scene"] = s.scene;
+  j["case"] = s.case_name;
+  j["mechanism"] = s.mechanism;
+  j["device"] = s.device;
+  j["behaviour"] = s.behaviour;
+  j["reached"] = s.reached;
+  j["time_s"] = s.time_s;
+  j["index_min"] = s.index_min;
+  j["index_max"] = s.index_max;
+  j["path_length_m"] = s.path_length_m;
+  j["force_max_n"] = s.force_max_n;
+  j["singularity_crossings"] = s.singularity_crossings;
+  j["mode_changes"] = s.mode_changes;
+  j["loop_gap_max_m"] = s.loop_gap_max_m;
+  j["ticks"] = s.ticks;
+  j["overruns"] = s.overruns;
+  j["stop_reason"] = s.stop_reason;
+  return j.dump();
+}
+
+TrialResult ToTrialResult(const RunSummary& s, const std::string& participant, bool force_feedback) {
+  TrialResult r;
+  r.timestamp = UtcTimestamp();
+  r.participant = participant;
+  r.scene = s.scene;
+  r.case_name = s.case_name;
+  r.mechanism = s.mechanism;
+  r.device = s.device;
+  r.force_feedback = force_feedback;
+  r.behaviour = s.behaviour;
+  r.reached = s.reached;
+  r.time_s = s.time_s;
+  r.index_min = s.index_min;
+  r.index_max = s.index_max;
+  r.path_length_m = s.path_length_m;
+  r.force_max_n = s.force_max_n;
+  return r;
+}
+
+int RunDefaultCaseHeadless(std::ostream& out) {
+  const Scene scene = DefaultScene();
+  RunOptions o;
+  const RunSummary s = RunCase(scene, o);
+  out << SummaryJson(s) << "\n";
+  return s.reached ? 0 : 1;
+}
+
+}  // namespace kinhaptics::scenes
