@@ -1,6 +1,7 @@
 #include "kinematic_clamp.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "kinhaptics/mechanisms/frames.h"
@@ -10,8 +11,12 @@ namespace {
 
 using mechanisms::WrapAngle;
 
-// Bisection steps along a segment: a 1 mm step is resolved to 1e-3 / 2^30 ~ 1e-12 m.
-constexpr int kBisections = 30;
+// Bisection along a segment: until the bracket is shorter than kBisectionTol [m], at most kBisections steps.
+constexpr int kBisections = 40;
+constexpr double kBisectionTol = 1e-10;
+// Rounding allowance of the feasibility tests: a point projected onto a stop or a reach circle must pass.
+constexpr double kLimitTol = 1e-12;  // [rad]
+constexpr double kReachTol = 1e-12;  // relative
 // Slides along the boundary per step (each one a bisection); enough for the curvature of these boundaries.
 constexpr int kSlides = 4;
 // Step of the numerical gradient of a constraint's margin [m].
@@ -62,8 +67,8 @@ Verdict Check(const SimulationParams& p, const Mode& mode, const Eigen::Vector2d
   for (int i = 0; i < NumLegs(p); ++i) {
     const Leg leg = GetLeg(p, i);
     const double r = (p_WE - leg.c).norm();
-    if (r > leg.outer) return {Fail::kReachOuter, i};
-    if (r < leg.inner) return {Fail::kReachInner, i};
+    if (r > leg.outer * (1.0 + kReachTol)) return {Fail::kReachOuter, i};
+    if (r < leg.inner * (1.0 - kReachTol)) return {Fail::kReachInner, i};
   }
   const auto q = RawInverse(p, mode, p_WE, q_ref);
   if (!q) {
@@ -75,8 +80,8 @@ Verdict Check(const SimulationParams& p, const Mode& mode, const Eigen::Vector2d
   const auto& limits = Limits(p);
   for (int i = 0; i < 2; ++i) {
     if (!limits[i].enabled) continue;
-    if ((*q)[i] < limits[i].min) return {Fail::kLimitMin, i};
-    if ((*q)[i] > limits[i].max) return {Fail::kLimitMax, i};
+    if ((*q)[i] < limits[i].min - kLimitTol) return {Fail::kLimitMin, i};
+    if ((*q)[i] > limits[i].max + kLimitTol) return {Fail::kLimitMax, i};
   }
   if (p.kind == MechanismKind::kFiveBar && mode.assembly * std::sin((*q)[3] - (*q)[2]) < kAssemblyMargin) {
     return {Fail::kAssembly, 0};
@@ -133,6 +138,53 @@ std::optional<Eigen::Vector2d> OutwardNormal(const SimulationParams& p, const Mo
   return Eigen::Vector2d(-grad / n);
 }
 
+// The boundary curve of a stop or a reach constraint: a circle in E-space in every case.
+//   reach of leg i: the annulus' outer or inner circle;
+//   serial stop on theta1 = b: the circle about S(b) of radius l2;
+//   serial stop on theta2 = b: the circle about the base of radius |l1 + l2 e^(i b)|;
+//   five-bar stop on theta1 = b (theta2 = b): the circle about B1(b) (B2(b)) of radius l3 (l4).
+struct Circle {
+  Eigen::Vector2d c;
+  double r;
+};
+std::optional<Circle> BoundaryCircle(const SimulationParams& p, const Verdict& v) {
+  if (v.fail == Fail::kReachOuter || v.fail == Fail::kReachInner) {
+    const Leg leg = GetLeg(p, v.index);
+    return Circle{leg.c, v.fail == Fail::kReachOuter ? leg.outer : leg.inner};
+  }
+  if (v.fail != Fail::kLimitMin && v.fail != Fail::kLimitMax) return std::nullopt;
+  const auto& lim = Limits(p)[v.index];
+  const double b = v.fail == Fail::kLimitMin ? lim.min : lim.max;
+  if (p.kind == MechanismKind::kSerial) {
+    if (v.index == 0) return Circle{mechanisms::ElbowPosition(p.serial, {b, 0.0}), p.serial.l2};
+    return Circle{{0, 0}, std::hypot(p.serial.l1 + p.serial.l2 * std::cos(b), p.serial.l2 * std::sin(b))};
+  }
+  if (v.index == 0) return Circle{mechanisms::ElbowB1(p.fivebar, b), p.fivebar.l3};
+  return Circle{mechanisms::ElbowB2(p.fivebar, b), p.fivebar.l4};
+}
+
+std::optional<Eigen::Vector2d> Project(const Circle& k, const Eigen::Vector2d& target) {
+  const Eigen::Vector2d d = target - k.c;
+  const double n = d.norm();
+  if (!(n > 0.0)) return std::nullopt;
+  return Eigen::Vector2d(k.c + k.r * d / n);
+}
+
+// The intersections of two circles, the one nearer to target first; nullopt when they do not meet.
+std::optional<std::array<Eigen::Vector2d, 2>> Intersect(const Circle& a, const Circle& b, const Eigen::Vector2d& target) {
+  const Eigen::Vector2d d = b.c - a.c;
+  const double dist = d.norm();
+  if (!(dist > 0.0)) return std::nullopt;
+  const double x = (a.r * a.r - b.r * b.r + dist * dist) / (2.0 * dist);
+  const double h2 = a.r * a.r - x * x;
+  if (h2 < 0.0) return std::nullopt;
+  const double h = std::sqrt(h2);
+  const Eigen::Vector2d u = d / dist, n(-u.y(), u.x());
+  std::array<Eigen::Vector2d, 2> pts{Eigen::Vector2d(a.c + x * u + h * n), Eigen::Vector2d(a.c + x * u - h * n)};
+  if ((pts[1] - target).squaredNorm() < (pts[0] - target).squaredNorm()) std::swap(pts[0], pts[1]);
+  return pts;
+}
+
 }  // namespace
 
 Eigen::Vector2d EndEffector(const SimulationParams& p, const Eigen::Vector4d& q) {
@@ -151,8 +203,8 @@ ClampResult ClampToward(const SimulationParams& p, const Mode& mode, const Eigen
                         const Eigen::Vector2d& p_now, const Eigen::Vector2d& p_target) {
   ClampResult r{q_now, p_now, false};
   Eigen::Vector2d target = p_target;
+  Eigen::Vector4d q;
   for (int slide = 0; slide <= kSlides; ++slide) {
-    Eigen::Vector4d q;
     const Verdict first = Check(p, mode, target, r.q, &q);
     if (first.fail == Fail::kNone) {
       r.q = q;
@@ -160,11 +212,38 @@ ClampResult ClampToward(const SimulationParams& p, const Mode& mode, const Eigen
       return r;
     }
     r.clamped = true;
-    // Bisection on the segment from the feasible point to the target: lo feasible, hi not.
+    // A stop or a reach circle: the closest point of its boundary circle, when feasible, is the answer; when
+    // that point breaks a second stop or reach, the nearest feasible corner of the two circles is.
+    if (slide == 0) {
+      if (const auto k1 = BoundaryCircle(p, first)) {
+        if (const auto proj = Project(*k1, target)) {
+          const Verdict second = Check(p, mode, *proj, r.q, &q);
+          if (second.fail == Fail::kNone) {
+            r.q = q;
+            r.p_WE = *proj;
+            return r;
+          }
+          const auto k2 = BoundaryCircle(p, second);
+          if (k2 && !(second.fail == first.fail && second.index == first.index)) {
+            if (const auto corners = Intersect(*k1, *k2, target)) {
+              for (const Eigen::Vector2d& x : *corners) {
+                if (Check(p, mode, x, r.q, &q).fail == Fail::kNone) {
+                  r.q = q;
+                  r.p_WE = x;
+                  return r;
+                }
+              }
+            }
+          }
+        }
+      }
+    }
+    // Otherwise bisection on the segment from the feasible point to the target: lo feasible, hi not.
     const Eigen::Vector2d from = r.p_WE;
+    const double length = (target - from).norm();
     double lo = 0.0, hi = 1.0;
     Verdict v = first;
-    for (int k = 0; k < kBisections; ++k) {
+    for (int k = 0; k < kBisections && (hi - lo) * length > kBisectionTol; ++k) {
       const double mid = 0.5 * (lo + hi);
       const Verdict vm = Check(p, mode, from + mid * (target - from), r.q, &q);
       if (vm.fail == Fail::kNone) {
@@ -177,11 +256,12 @@ ClampResult ClampToward(const SimulationParams& p, const Mode& mode, const Eigen
     }
     if (lo > 0.0) r.p_WE = from + lo * (target - from);
     if (slide == kSlides) break;
+    // Slide: what is left of the move, less its part along the violated boundary's outward normal.
     const auto n = OutwardNormal(p, mode, v, r.p_WE, r.q);
     if (!n) break;
     const Eigen::Vector2d rest = p_target - r.p_WE;
     const Eigen::Vector2d tangential = rest - std::max(0.0, rest.dot(*n)) * *n;
-    if (tangential.norm() < 1e-12) break;
+    if (tangential.norm() < kBisectionTol) break;
     target = r.p_WE + tangential;
   }
   return r;

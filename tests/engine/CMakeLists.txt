@@ -1,6 +1,7 @@
 # Tests of engine/. The private headers of engine/src are visible here (test hooks); Bullet is not.
 add_executable(engine_tests
   friction_proxy_test.cpp
+  kinematic_clamp_test.cpp
   multibody_model_test.cpp
   simulation_test.cpp
 )

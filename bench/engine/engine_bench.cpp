@@ -1,0 +1,85 @@
+// Cost of one coupled step (coupler + indices + friction + Bullet) per mechanism and behaviour, beside
+// Bullet's bare stepSimulation of the same model. Run by hand: engine_bench (see BENCHMARKS.md).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "kinhaptics/engine/simulation.h"
+#include "multibody_model.h"
+#include "simulation_internal.h"
+
+namespace kinhaptics::engine {
+namespace {
+
+// range(0): 0 serial, 1 five-bar; range(1): 0 no stops, 1 a stop on each actuated joint that the drag hits.
+SimulationParams BenchParams(const benchmark::State& state, Behaviour behaviour) {
+  SimulationParams p;
+  p.kind = state.range(0) == 0 ? MechanismKind::kSerial : MechanismKind::kFiveBar;
+  p.behaviour = behaviour;
+  p.friction.f1 = 0.9;  // the friction overlay is active over most of the path
+  if (state.range(1) != 0) {
+    Simulation probe(p);
+    const Eigen::Vector2d q = probe.state().q;
+    for (int i = 0; i < 2; ++i) {
+      auto& lim = p.kind == MechanismKind::kSerial ? p.serial.limits[i] : p.fivebar.limits[i];
+      lim = {true, q[i] - 0.05, q[i] + 0.05};
+    }
+  }
+  return p;
+}
+
+void Label(benchmark::State& state) {
+  state.SetLabel(std::string(state.range(0) == 0 ? "serial" : "fivebar") + (state.range(1) ? " with stops" : ""));
+}
+
+// The proxy circles 2 cm around the start pose at 1 Hz (0.13 m/s).
+StepInput ProxyAt(const Eigen::Vector2d& c, int i) {
+  const double t = i * 1e-3, w = 2.0 * M_PI, r = 0.02;
+  return {c + r * Eigen::Vector2d(std::cos(w * t) - 1.0, std::sin(w * t)),
+          r * w * Eigen::Vector2d(-std::sin(w * t), std::cos(w * t)), true};
+}
+
+void CoupledStep(benchmark::State& state, Behaviour behaviour) {
+  Simulation sim(BenchParams(state, behaviour));
+  const Eigen::Vector2d c = sim.state().p_WE;
+  int i = 0;
+  for (auto _ : state) {
+    const StepOutput& out = sim.Step(ProxyAt(c, ++i));
+    benchmark::DoNotOptimize(out.f_coupler_W);
+    if (i == 100000) i = 0;
+  }
+  Label(state);
+}
+
+void BM_CoupledStepKinematic(benchmark::State& state) { CoupledStep(state, Behaviour::kKinematic); }
+void BM_CoupledStepDynamic(benchmark::State& state) { CoupledStep(state, Behaviour::kDynamic); }
+
+// Bullet's bare stepSimulation of the same model, driven by the same proxy through the coupled step every
+// 20th step (outside the timing) so that it moves through the same states and stops.
+void BM_BareBulletStep(benchmark::State& state) {
+  Simulation sim(BenchParams(state, Behaviour::kDynamic));
+  internal::MultibodyModel* model = internal::GetMultibodyModel(sim);
+  const Eigen::Vector2d c = sim.state().p_WE;
+  int i = 0;
+  for (auto _ : state) {
+    model->BareStep();
+    if (++i % 20 == 0) {
+      state.PauseTiming();
+      sim.Step(ProxyAt(c, i));
+      state.ResumeTiming();
+    }
+    if (i == 100000) i = 0;
+  }
+  Label(state);
+}
+
+void Args(benchmark::internal::Benchmark* b) { b->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1}); }
+
+BENCHMARK(BM_CoupledStepKinematic)->Apply(Args);
+BENCHMARK(BM_CoupledStepDynamic)->Apply(Args);
+BENCHMARK(BM_BareBulletStep)->Apply(Args);
+
+}  // namespace
+}  // namespace kinhaptics::engine
+
+BENCHMARK_MAIN();
