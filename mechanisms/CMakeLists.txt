@@ -4,6 +4,9 @@ add_library(kinhaptics_mechanisms STATIC
   src/serial_arm.cpp
   src/five_bar.cpp
   src/friction.cpp
+  src/fast_kinematics.cpp
+  src/workspace_map.cpp
+  src/aspect_path.cpp
 )
 add_library(kinhaptics::mechanisms ALIAS kinhaptics_mechanisms)
 target_include_directories(kinhaptics_mechanisms PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,0 +1,285 @@
+#include "kinhaptics/mechanisms/aspect_path.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <queue>
+
+namespace kinhaptics::mechanisms {
+namespace {
+
+// A* step cost multiplier for cells next to the aspect's border: the raw path keeps a cell away from the
+// singular curves where it can, so that straight segments between cell centres stay inside the aspect.
+constexpr double kBorderCost = 4.0;
+
+using IndexFn = std::function<PointIndex(const Eigen::Vector2d&)>;
+
+double SegmentPointDistance(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+  const Eigen::Vector2d ab = b - a;
+  const double l2 = ab.squaredNorm();
+  const double t = l2 > 0.0 ? std::clamp((c - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - c).norm();
+}
+
+bool InsideObstacle(const Eigen::Vector2d& p, std::span<const CircleObstacle> obstacles, double inflate) {
+  for (const auto& o : obstacles) {
+    if ((p - o.center_W).norm() <= o.radius + inflate) return true;
+  }
+  return false;
+}
+
+class PathSearch {
+ public:
+  PathSearch(const WorkspaceMap& map, int mode, std::span<const CircleObstacle> obstacles, IndexFn index_at)
+      : map_(map), mode_(mode), obstacles_(obstacles), index_at_(std::move(index_at)) {
+    h_ = std::min(map.dx, map.dy);
+    inflate_ = 0.5 * std::hypot(map.dx, map.dy);
+  }
+
+  AspectPath Run(const Eigen::Vector2d& origin, const Eigen::Vector2d& target) {
+    AspectPath out;
+    const int c0 = StartCell(origin, &out.origin_aspect);
+    if (c0 < 0) {
+      out.status = PathStatus::kUnreachableOrigin;
+      return out;
+    }
+    const int c1 = StartCell(target, &out.target_aspect);
+    if (c1 < 0) {
+      out.status = PathStatus::kUnreachableTarget;
+      return out;
+    }
+    if (out.origin_aspect != out.target_aspect) {
+      out.status = PathStatus::kDifferentAspect;
+      return out;
+    }
+    aspect_ = out.origin_aspect;
+    assembly_ = map_.aspects[aspect_].assembly_mode;
+    if (InsideObstacle(origin, obstacles_, 0.0) || InsideObstacle(target, obstacles_, 0.0)) {
+      out.status = PathStatus::kBlockedByObstacle;
+      return out;
+    }
+    std::vector<int> cells;
+    if (!AStar(c0, c1, &cells)) {
+      out.status = PathStatus::kBlockedByObstacle;
+      return out;
+    }
+    std::vector<Eigen::Vector2d> raw;
+    raw.push_back(origin);
+    for (int c : cells) raw.push_back(Center(c));
+    raw.push_back(target);
+    out.points_W = Shortcut(raw);
+    out.status = PathStatus::kFound;
+    out.min_index = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k + 1 < out.points_W.size(); ++k) {
+      out.length += (out.points_W[k + 1] - out.points_W[k]).norm();
+      out.min_index = std::min(out.min_index, SegmentMinIndex(out.points_W[k], out.points_W[k + 1]));
+    }
+    if (out.points_W.size() == 1) out.min_index = index_at_(origin).index;
+    return out;
+  }
+
+ private:
+  Eigen::Vector2d Center(int c) const { return map_.CellCenter(c % map_.nx, c / map_.nx); }
+  int Label(int c) const { return map_.modes[mode_].aspect[c]; }
+
+  // The labelled cell a point starts from: its own cell, or the nearest labelled 8-neighbour of the same
+  // assembly mode when the point is valid but its cell centre is not (the map's resolution). -1: unreachable.
+  int StartCell(const Eigen::Vector2d& p, int* aspect) const {
+    const PointIndex pi = index_at_(p);
+    const int c = map_.CellOf(p);
+    if (c < 0 || !(pi.index > 0.0)) return -1;
+    if (Label(c) >= 0 && map_.aspects[Label(c)].assembly_mode == pi.assembly_mode) {
+      *aspect = Label(c);
+      return c;
+    }
+    const int ci = c % map_.nx, cj = c / map_.nx;
+    int best = -1;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (int dj = -1; dj <= 1; ++dj) {
+      for (int di = -1; di <= 1; ++di) {
+        const int i = ci + di, j = cj + dj;
+        if (i < 0 || j < 0 || i >= map_.nx || j >= map_.ny) continue;
+        const int n = j * map_.nx + i;
+        if (Label(n) < 0 || map_.aspects[Label(n)].assembly_mode != pi.assembly_mode) continue;
+        const double d = (Center(n) - p).norm();
+        if (d < best_d) {
+          best_d = d;
+          best = n;
+        }
+      }
+    }
+    if (best >= 0) *aspect = Label(best);
+    return best;
+  }
+
+  bool Free(int c) const { return Label(c) == aspect_ && !InsideObstacle(Center(c), obstacles_, inflate_); }
+
+  bool Border(int c) const {
+    const int ci = c % map_.nx, cj = c / map_.nx;
+    for (int dj = -1; dj <= 1; ++dj) {
+      for (int di = -1; di <= 1; ++di) {
+        const int i = ci + di, j = cj + dj;
+        if (i < 0 || j < 0 || i >= map_.nx || j >= map_.ny) return true;
+        if (Label(j * map_.nx + i) != aspect_) return true;
+      }
+    }
+    return false;
+  }
+
+  // 8-connected A* over free cells; a diagonal step needs both orthogonal neighbours free (no corner cutting).
+  bool AStar(int start, int goal, std::vector<int>* cells) const {
+    const int n = map_.Cells();
+    std::vector<double> g(n, std::numeric_limits<double>::infinity());
+    std::vector<int> from(n, -1);
+    std::vector<std::uint8_t> state(n, 0);  // 0 unknown, 1 free, 2 blocked (lazy)
+    auto free = [&](int c) {
+      if (state[c] == 0) state[c] = Free(c) ? 1 : 2;
+      return state[c] == 1;
+    };
+    // The start and goal cells belong to the query even when their centre is near an obstacle's inflation.
+    state[start] = Label(start) == aspect_ ? 1 : 2;
+    state[goal] = Label(goal) == aspect_ ? 1 : 2;
+    const Eigen::Vector2d pg = Center(goal);
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+    g[start] = 0;
+    open.push({(Center(start) - pg).norm(), start});
+    while (!open.empty()) {
+      const auto [f, c] = open.top();
+      open.pop();
+      if (c == goal) break;
+      const double gc = g[c];
+      if (f - (Center(c) - pg).norm() > gc + 1e-15) continue;  // stale entry
+      const int ci = c % map_.nx, cj = c / map_.nx;
+      for (int dj = -1; dj <= 1; ++dj) {
+        for (int di = -1; di <= 1; ++di) {
+          if (di == 0 && dj == 0) continue;
+          const int i = ci + di, j = cj + dj;
+          if (i < 0 || j < 0 || i >= map_.nx || j >= map_.ny) continue;
+          const int nb = j * map_.nx + i;
+          if (!free(nb)) continue;
+          if (di != 0 && dj != 0 && !(free(cj * map_.nx + i) && free(j * map_.nx + ci))) continue;
+          const double step = std::hypot(di * map_.dx, dj * map_.dy) * (Border(nb) ? kBorderCost : 1.0);
+          if (gc + step < g[nb]) {
+            g[nb] = gc + step;
+            from[nb] = c;
+            open.push({g[nb] + (Center(nb) - pg).norm(), nb});
+          }
+        }
+      }
+    }
+    if (!std::isfinite(g[goal])) return false;
+    cells->clear();
+    for (int c = goal; c >= 0; c = from[c]) cells->push_back(c);
+    std::reverse(cells->begin(), cells->end());
+    return true;
+  }
+
+  bool PointOk(const Eigen::Vector2d& p) const {
+    const PointIndex pi = index_at_(p);
+    return pi.index > 0.0 && pi.assembly_mode == assembly_;
+  }
+
+  // Cheap grid test of a candidate shortcut: its samples lie in free cells (the endpoints' own cells excepted).
+  bool GridOk(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+    const int ca = map_.CellOf(a), cb = map_.CellOf(b);
+    const int steps = static_cast<int>(std::ceil((b - a).norm() / (kPathSampleFraction * h_))) + 1;
+    for (int s = 1; s < steps; ++s) {
+      const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(s) / steps);
+      const int c = map_.CellOf(p);
+      if (c == ca || c == cb) continue;
+      if (c < 0 || Label(c) != aspect_) return false;
+    }
+    return true;
+  }
+
+  // Analytic test: the samples keep index > 0 and the aspect's modes, and the segment misses every obstacle.
+  bool SegmentOk(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+    for (const auto& o : obstacles_) {
+      if (SegmentPointDistance(a, b, o.center_W) <= o.radius) return false;
+    }
+    return SegmentMinIndex(a, b) > 0.0;
+  }
+
+  double SegmentMinIndex(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+    const int steps = static_cast<int>(std::ceil((b - a).norm() / (kPathSampleFraction * h_))) + 1;
+    double m = std::numeric_limits<double>::infinity();
+    for (int s = 0; s <= steps; ++s) {
+      const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(s) / steps);
+      const PointIndex pi = index_at_(p);
+      m = std::min(m, pi.assembly_mode == assembly_ ? pi.index : 0.0);
+    }
+    return m;
+  }
+
+  // Greedy shortcutting: from vertex i, extend to the farthest j whose segment passes the grid test, then
+  // back off until it passes the analytic test (a raw step between neighbours is kept as it is).
+  std::vector<Eigen::Vector2d> Shortcut(const std::vector<Eigen::Vector2d>& v) const {
+    std::vector<Eigen::Vector2d> out{v.front()};
+    const int n = static_cast<int>(v.size()) - 1;
+    int i = 0;
+    while (i < n) {
+      int j = i + 1;
+      while (j + 1 <= n && GridOk(v[i], v[j + 1])) ++j;
+      while (j > i + 1 && !SegmentOk(v[i], v[j])) --j;
+      out.push_back(v[j]);
+      i = j;
+    }
+    return out;
+  }
+
+  const WorkspaceMap& map_;
+  int mode_;
+  std::span<const CircleObstacle> obstacles_;
+  IndexFn index_at_;
+  double h_ = 0, inflate_ = 0;
+  int aspect_ = -1, assembly_ = 1;
+};
+
+}  // namespace
+
+const char* ToString(PathStatus status) {
+  switch (status) {
+    case PathStatus::kFound: return "found";
+    case PathStatus::kUnreachableOrigin: return "unreachable_origin";
+    case PathStatus::kUnreachableTarget: return "unreachable_target";
+    case PathStatus::kDifferentAspect: return "different_aspect";
+    case PathStatus::kBlockedByObstacle: return "blocked_by_obstacle";
+  }
+  return "found";
+}
+
+PointIndex AnalyticIndex(const SerialArm& arm, const Eigen::Vector2d& p_W, int mode) {
+  const auto q = SolveInverse(arm, p_W, mode == 0 ? 1 : -1);
+  if (!q || !WithinLimits(arm, *q)) return {};
+  return {SingularityIndex(*q), 1};
+}
+
+PointIndex AnalyticIndex(const FiveBar& fb, const Eigen::Vector2d& p_W, int mode) {
+  const WorkingMode wm = kWorkingModes[mode];
+  const auto c = SolveInverse(fb, p_W, wm);
+  if (!c || !WithinLimits(fb, *c) || !(GetWorkingMode(*c) == wm)) return {};
+  return {IndexA(*c) * IndexB(*c), AssemblyMode(*c)};
+}
+
+AspectPath SameAspect(const SerialArm& arm, const WorkspaceMap& map, const Eigen::Vector2d& origin_W,
+                      const Eigen::Vector2d& target_W, int mode, std::span<const CircleObstacle> obstacles) {
+  assert(map.mechanism == MapMechanism::kSerial && mode >= 0 && mode < 2);
+  PathSearch search(map, mode, obstacles, [&arm, mode](const Eigen::Vector2d& p) {
+    return AnalyticIndex(arm, p, mode);
+  });
+  return search.Run(origin_W, target_W);
+}
+
+AspectPath SameAspect(const FiveBar& fb, const WorkspaceMap& map, const Eigen::Vector2d& origin_W,
+                      const Eigen::Vector2d& target_W, int mode, std::span<const CircleObstacle> obstacles) {
+  assert(map.mechanism == MapMechanism::kFiveBar && mode >= 0 && mode < 4);
+  PathSearch search(map, mode, obstacles, [&fb, mode](const Eigen::Vector2d& p) {
+    return AnalyticIndex(fb, p, mode);
+  });
+  return search.Run(origin_W, target_W);
+}
+
+}  // namespace kinhaptics::mechanisms

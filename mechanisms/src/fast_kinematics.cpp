@@ -1,0 +1,85 @@
+#include "kinhaptics/mechanisms/fast_kinematics.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace kinhaptics::mechanisms {
+namespace {
+
+// Same relative tolerances as serial_arm.cpp and five_bar.cpp, so that both give the same solution count.
+constexpr double kBoundaryTol = 1e-12;
+constexpr double kTangentTol = 1e-12;
+
+// One leg: base c0, proximal r0 to the elbow, distal r1 to the point p. With u = (p - c0) / d and
+// n = perp(u), the elbow is c0 + a u - s h n for leg sign s = sign sin(distal - proximal), so that
+// proximal = phi - s alpha and distal = phi + s gamma, alpha = atan2(h, a), gamma = atan2(h, d - a).
+struct LegAngles {
+  double phi, alpha, gamma;
+};
+
+std::optional<LegAngles> SolveLeg(double cx, double cy, double r0, double r1, double px, double py) {
+  const double dx = px - cx, dy = py - cy;
+  const double d2 = dx * dx + dy * dy;
+  if (!(d2 > 0.0)) return std::nullopt;
+  const double d = std::sqrt(d2);
+  const double a = (r0 * r0 - r1 * r1 + d2) / (2.0 * d);
+  const double h2 = r0 * r0 - a * a;
+  if (h2 < -kTangentTol * std::max(r0 * r0, r1 * r1)) return std::nullopt;
+  const double h = std::sqrt(std::max(0.0, h2));
+  return LegAngles{std::atan2(dy, dx), std::atan2(h, a), std::atan2(h, d - a)};
+}
+
+}  // namespace
+
+std::array<std::optional<Eigen::Vector2d>, 2> SolveInverseBoth(const SerialArm& arm, const Eigen::Vector2d& p_WE) {
+  std::array<std::optional<Eigen::Vector2d>, 2> out;
+  const double r2 = p_WE.squaredNorm();
+  const double c2 = (r2 - arm.l1 * arm.l1 - arm.l2 * arm.l2) / (2.0 * arm.l1 * arm.l2);
+  if (!std::isfinite(c2) || c2 > 1.0 + kBoundaryTol || c2 < -1.0 - kBoundaryTol) return out;
+  const double cc = std::clamp(c2, -1.0, 1.0);
+  const double s = std::sqrt(std::max(0.0, 1.0 - cc * cc));
+  const double t2 = std::atan2(s, cc);
+  const double phi = std::atan2(p_WE.y(), p_WE.x());
+  const double beta = std::atan2(arm.l2 * s, arm.l1 + arm.l2 * cc);
+  out[0] = Eigen::Vector2d(WrapAngle(phi - beta), WrapAngle(t2));
+  out[1] = Eigen::Vector2d(WrapAngle(phi + beta), WrapAngle(-t2));
+  return out;
+}
+
+std::array<std::optional<FiveBarConfig>, 4> SolveInverseAll(const FiveBar& fb, const Eigen::Vector2d& p_WE) {
+  std::array<std::optional<FiveBarConfig>, 4> out;
+  const auto leg1 = SolveLeg(0.0, 0.0, fb.l1, fb.l3, p_WE.x(), p_WE.y());
+  if (!leg1) return out;
+  const auto leg2 = SolveLeg(fb.l0, 0.0, fb.l2, fb.l4, p_WE.x(), p_WE.y());
+  if (!leg2) return out;
+  for (int k = 0; k < 4; ++k) {
+    const double s1 = kWorkingModes[k].s1, s2 = kWorkingModes[k].s2;
+    out[k] = FiveBarConfig{WrapAngle(leg1->phi - s1 * leg1->alpha), WrapAngle(leg2->phi - s2 * leg2->alpha),
+                           WrapAngle(leg1->phi + s1 * leg1->gamma), WrapAngle(leg2->phi + s2 * leg2->gamma)};
+  }
+  return out;
+}
+
+std::array<std::optional<FiveBarConfig>, 2> SolveDirectBoth(const FiveBar& fb, const Eigen::Vector2d& q) {
+  std::array<std::optional<FiveBarConfig>, 2> out;
+  const double b1x = fb.l1 * std::cos(q.x()), b1y = fb.l1 * std::sin(q.x());
+  const double b2x = fb.l0 + fb.l2 * std::cos(q.y()), b2y = fb.l2 * std::sin(q.y());
+  // P = B1 + a u + m h n with u = (B2 - B1) / D, n = perp(u); m = +1 is assembly mode +1 (P left of B1 -> B2):
+  // cross(P - B1, P - B2) = m h D. Then t3 = psi + m atan2(h, a), t4 = psi + m atan2(h, a - D).
+  const double dx = b2x - b1x, dy = b2y - b1y;
+  const double d2 = dx * dx + dy * dy;
+  if (!(d2 > 0.0)) return out;
+  const double d = std::sqrt(d2);
+  const double a = (fb.l3 * fb.l3 - fb.l4 * fb.l4 + d2) / (2.0 * d);
+  const double h2 = fb.l3 * fb.l3 - a * a;
+  if (h2 < -kTangentTol * std::max(fb.l3 * fb.l3, fb.l4 * fb.l4)) return out;
+  const double h = std::sqrt(std::max(0.0, h2));
+  const double psi = std::atan2(dy, dx);
+  const double g3 = std::atan2(h, a), g4 = std::atan2(h, a - d);
+  const double t1 = WrapAngle(q.x()), t2 = WrapAngle(q.y());
+  out[0] = FiveBarConfig{t1, t2, WrapAngle(psi + g3), WrapAngle(psi + g4)};
+  out[1] = FiveBarConfig{t1, t2, WrapAngle(psi - g3), WrapAngle(psi - g4)};
+  return out;
+}
+
+}  // namespace kinhaptics::mechanisms

@@ -1,0 +1,160 @@
+// Tests the aspect queries of mechanisms/aspect_path.h: singularity-free paths inside an aspect, and the
+// reasons a query is refused (different aspect, unreachable point, blocked by an obstacle).
+#include "kinhaptics/mechanisms/aspect_path.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+namespace kinhaptics::mechanisms {
+namespace {
+
+constexpr int kGrid = 256;
+// Segment samples of the check, finer than the query's own (kPathSampleFraction of a cell).
+constexpr int kCheckSamplesPerCell = 8;
+
+// Every vertex and every sample of every segment has index > 0 in the mode and the aspect's assembly mode.
+template <class Mechanism>
+void ExpectSingularityFree(const Mechanism& mech, const WorkspaceMap& map, const AspectPath& path, int mode) {
+  ASSERT_EQ(path.status, PathStatus::kFound);
+  ASSERT_GE(path.points_W.size(), 2u);
+  const int assembly = map.aspects[path.origin_aspect].assembly_mode;
+  for (const auto& p : path.points_W) {
+    const PointIndex pi = AnalyticIndex(mech, p, mode);
+    EXPECT_GT(pi.index, 0.0) << p.transpose();
+    EXPECT_EQ(pi.assembly_mode, assembly) << p.transpose();
+  }
+  for (std::size_t k = 0; k + 1 < path.points_W.size(); ++k) {
+    const Eigen::Vector2d a = path.points_W[k], b = path.points_W[k + 1];
+    const int n = static_cast<int>(std::ceil((b - a).norm() / map.dx * kCheckSamplesPerCell)) + 1;
+    for (int s = 0; s <= n; ++s) {
+      const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(s) / n);
+      const PointIndex pi = AnalyticIndex(mech, p, mode);
+      ASSERT_GT(pi.index, 0.0) << "segment " << k << " at " << p.transpose();
+      ASSERT_EQ(pi.assembly_mode, assembly) << "segment " << k << " at " << p.transpose();
+    }
+  }
+  EXPECT_GT(path.min_index, 0.0);
+}
+
+TEST(AspectPathTest, SerialPathAroundTheInnerHoleStaysSingularityFree) {
+  const SerialArm arm;
+  const WorkspaceMap map = ComputeMap(arm, DefaultBox(arm), kGrid, kGrid);
+  // The straight line passes 5 mm from the origin, inside the hole |p| < l1 - l2 = 0.05 m.
+  const Eigen::Vector2d a(0.2, 0.0), b(-0.2, 0.01);
+  for (int mode : {0, 1}) {
+    const AspectPath path = SameAspect(arm, map, a, b, mode);
+    ExpectSingularityFree(arm, map, path, mode);
+    EXPECT_EQ(path.points_W.front(), a);
+    EXPECT_EQ(path.points_W.back(), b);
+    EXPECT_GT(path.length, (b - a).norm());
+    // Shortcutting leaves a few vertices, not one per cell.
+    EXPECT_LT(path.points_W.size(), 40u);
+  }
+}
+
+TEST(AspectPathTest, FiveBarPathsBetweenRandomPointsOfAnAspectStaySingularityFree) {
+  const FiveBar fb;
+  const WorkspaceMap map = ComputeMap(fb, DefaultBox(fb), kGrid, kGrid);
+  std::mt19937 rng(42);
+  int checked = 0;
+  for (int mode = 0; mode < 4; ++mode) {
+    // The largest aspect of the mode.
+    int best = -1;
+    for (int a = 0; a < static_cast<int>(map.aspects.size()); ++a) {
+      if (map.aspects[a].mode == mode && (best < 0 || map.aspects[a].cells > map.aspects[best].cells)) best = a;
+    }
+    ASSERT_GE(best, 0);
+    std::vector<int> cells;
+    for (int k = 0; k < map.Cells(); ++k) {
+      if (map.modes[mode].aspect[k] == best && map.modes[mode].index[k] > 0.05f) cells.push_back(k);
+    }
+    ASSERT_GT(cells.size(), 100u);
+    std::uniform_int_distribution<std::size_t> pick(0, cells.size() - 1);
+    for (int n = 0; n < 3; ++n) {
+      const int ka = cells[pick(rng)], kb = cells[pick(rng)];
+      const Eigen::Vector2d a = map.CellCenter(ka % map.nx, ka / map.nx), b = map.CellCenter(kb % map.nx, kb / map.nx);
+      const AspectPath path = SameAspect(fb, map, a, b, mode);
+      ExpectSingularityFree(fb, map, path, mode);
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 12);
+}
+
+TEST(AspectPathTest, DifferentAspectsAreRefused) {
+  // Serial posture +1 with the joint-2 gap: an inner and an outer annulus (see workspace_map_test.cpp).
+  SerialArm arm;
+  arm.limits[1] = {true, kPi / 2 + 0.4, kPi / 2 - 0.4 + 2.0 * kPi};
+  const WorkspaceMap map = ComputeMap(arm, DefaultBox(arm), kGrid, kGrid);
+  const AspectPath path = SameAspect(arm, map, {0.12, 0.0}, {0.0, 0.32}, 0);
+  EXPECT_EQ(path.status, PathStatus::kDifferentAspect);
+  EXPECT_NE(path.origin_aspect, path.target_aspect);
+  EXPECT_TRUE(path.points_W.empty());
+  // The same points in posture -1 share its single aspect.
+  EXPECT_EQ(SameAspect(arm, map, {0.12, 0.0}, {0.0, 0.32}, 1).status, PathStatus::kFound);
+}
+
+TEST(AspectPathTest, FiveBarPointsAcrossTheParallelSingularityAreRefused) {
+  const FiveBar fb;
+  const WorkspaceMap map = ComputeMap(fb, DefaultBox(fb), kGrid, kGrid);
+  // Mode (+,+) has one aspect per assembly mode; take a point of each.
+  int pos = -1, neg = -1;
+  for (int k = 0; k < map.Cells(); ++k) {
+    const int a = map.modes[0].aspect[k];
+    if (a < 0 || map.modes[0].index[k] < 0.05f) continue;
+    if (map.aspects[a].assembly_mode > 0 && pos < 0) pos = k;
+    if (map.aspects[a].assembly_mode < 0 && neg < 0) neg = k;
+  }
+  ASSERT_GE(pos, 0);
+  ASSERT_GE(neg, 0);
+  const AspectPath path = SameAspect(fb, map, map.CellCenter(pos % map.nx, pos / map.nx),
+                                     map.CellCenter(neg % map.nx, neg / map.nx), 0);
+  EXPECT_EQ(path.status, PathStatus::kDifferentAspect);
+}
+
+TEST(AspectPathTest, ObstaclesThatCutTheAnnulusBlockThePath) {
+  const SerialArm arm;
+  const WorkspaceMap map = ComputeMap(arm, DefaultBox(arm), kGrid, kGrid);
+  // Two disks on the x axis covering radii 0.04 .. 0.36 m cut the annulus into an upper and a lower half.
+  const std::vector<CircleObstacle> both{{{0.2, 0.0}, 0.16}, {{-0.2, 0.0}, 0.16}};
+  const Eigen::Vector2d a(0.0, 0.2), b(0.0, -0.2);
+  EXPECT_EQ(SameAspect(arm, map, a, b, 0, both).status, PathStatus::kBlockedByObstacle);
+  // One disk leaves the way round the other side; the path misses the disk.
+  const std::vector<CircleObstacle> one{both[0]};
+  const AspectPath path = SameAspect(arm, map, a, b, 0, one);
+  ExpectSingularityFree(arm, map, path, 0);
+  for (std::size_t k = 0; k + 1 < path.points_W.size(); ++k) {
+    const Eigen::Vector2d p = path.points_W[k], q = path.points_W[k + 1];
+    for (int s = 0; s <= 100; ++s) {
+      EXPECT_GT((p + (q - p) * (s / 100.0) - one[0].center_W).norm(), one[0].radius);
+    }
+  }
+  // An endpoint inside an obstacle is blocked too.
+  EXPECT_EQ(SameAspect(arm, map, {0.2, 0.0}, b, 0, one).status, PathStatus::kBlockedByObstacle);
+}
+
+TEST(AspectPathTest, UnreachablePointsAreNamed) {
+  SerialArm arm;
+  arm.limits[0] = {true, -kPi / 2, kPi / 2};
+  const WorkspaceMap map = ComputeMap(arm, DefaultBox(arm), kGrid, kGrid);
+  const Eigen::Vector2d inside(0.25, 0.05);
+  EXPECT_EQ(SameAspect(arm, map, {0.5, 0.0}, inside, 0).status, PathStatus::kUnreachableOrigin);   // outside
+  EXPECT_EQ(SameAspect(arm, map, inside, {0.01, 0.0}, 0).status, PathStatus::kUnreachableTarget);  // the hole
+  EXPECT_EQ(SameAspect(arm, map, inside, {9.0, 9.0}, 0).status, PathStatus::kUnreachableTarget);   // off the box
+  // theta1 in [-pi/2, pi/2]: (-0.3, 0) needs theta1 near pi.
+  EXPECT_EQ(SameAspect(arm, map, {-0.3, 0.0}, inside, 0).status, PathStatus::kUnreachableOrigin);
+}
+
+TEST(AspectPathTest, StatusNamesAreDistinct) {
+  EXPECT_STREQ(ToString(PathStatus::kFound), "found");
+  EXPECT_STREQ(ToString(PathStatus::kDifferentAspect), "different_aspect");
+  EXPECT_STREQ(ToString(PathStatus::kBlockedByObstacle), "blocked_by_obstacle");
+  EXPECT_STREQ(ToString(PathStatus::kUnreachableOrigin), "unreachable_origin");
+  EXPECT_STREQ(ToString(PathStatus::kUnreachableTarget), "unreachable_target");
+}
+
+}  // namespace
+}  // namespace kinhaptics::mechanisms
