@@ -216,6 +216,11 @@ MultibodyModel::MultibodyModel(const SimulationParams& p) : w_(std::make_unique<
   w.dt = p.dt;
   w.damping = p.physics.joint_damping;
   w.world.setGravity(btVector3(0, 0, 0));  // the plane of motion is horizontal: gravity is along the joint axes
+  // Bullet's defaults, set here because the stops and the loop closure depend on them: Baumgarte ERP 0.2
+  // (a stop pushed statically converges geometrically onto its bound; the issue measured the loop gap at a
+  // few micrometres for ERP 0.2 to 0.8), no constraint force mixing (rigid stops).
+  w.world.getSolverInfo().m_erp = 0.2;
+  w.world.getSolverInfo().m_globalCfm = 0.0;
   const auto& m = p.physics.mass;
   std::array<mechanisms::JointLimit, 2> limits;
   if (p.kind == MechanismKind::kSerial) {
@@ -360,6 +365,8 @@ bool MultibodyModel::AtLimit() const {
   }
   return false;
 }
+
+int MultibodyModel::SolverFallbacks() const { return w_->solver.getNumFallbacks(); }
 
 double MultibodyModel::KineticEnergy() const {
   const World& w = *w_;

@@ -47,6 +47,8 @@ class MultibodyModel {
   /// True when a stop row of an actuated joint carried an impulse in the last step.
   bool AtLimit() const;
 
+  /// Steps in which the exact MLCP solve failed and Bullet fell back to its iterative solver.
+  int SolverFallbacks() const;
   /// Kinetic energy of the links [J] (rods with the centre of mass at mid-length).
   double KineticEnergy() const;
 

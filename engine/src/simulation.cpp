@@ -434,12 +434,13 @@ bool Simulation::ResetJoints(const Eigen::Vector2d& q, int assembly_mode) {
     const auto c = mechanisms::SolveDirect(s.params.fivebar, q, m.assembly);
     if (!c) return false;
     full << q[0], q[1], q[0] + WrapAngle(c->theta3 - q[0]), q[1] + WrapAngle(c->theta4 - q[1]);
+    if (std::abs(std::sin(full[3] - full[2])) < internal::kAssemblyMargin) return false;
   }
   const auto& limits = s.params.kind == MechanismKind::kSerial ? s.params.serial.limits : s.params.fivebar.limits;
   for (int i = 0; i < 2; ++i) {
     if (!mechanisms::WithinLimit(full[i], limits[i])) return false;
     const double u = mechanisms::UnwrapIntoRange(full[i], limits[i]);
-    if (i + 2 < 4 && s.params.kind == MechanismKind::kFiveBar) full[i + 2] += u - full[i];
+    if (s.params.kind == MechanismKind::kFiveBar) full[i + 2] += u - full[i];  // keep t3 - t1, t4 - t2
     full[i] = u;
   }
   // The configuration's own mode (a singular sign keeps the current one).

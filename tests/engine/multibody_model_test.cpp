@@ -117,17 +117,20 @@ TEST(MultibodyModelTest, JointDrivenIntoItsLimitStopsThere) {
 }
 
 TEST(MultibodyModelTest, PassiveDampedLinkageNeverGainsEnergy) {
-  for (const SimulationParams& p : {Serial(), FiveBar()}) {
+  SimulationParams serial_coulomb = Serial(), fivebar_coulomb = FiveBar();
+  serial_coulomb.physics.joint_friction = fivebar_coulomb.physics.joint_friction = 2e-4;
+  for (const SimulationParams& p : {Serial(), FiveBar(), serial_coulomb, fivebar_coulomb}) {
     MultibodyModel m(p);
     m.SetState(p.kind == MechanismKind::kSerial ? Eigen::Vector4d(0.3, 1.2, 0, 0) : FiveBarPose(p, {1.9, 1.2}, 1));
     for (int i = 0; i < 30; ++i) m.Step({1.5, 1.0});  // a kick
     double e_prev = m.KineticEnergy();
-    ASSERT_GT(e_prev, 0.0);
+    ASSERT_GT(e_prev, 1e-4);
     for (int i = 0; i < 3000; ++i) {
       m.Step({0, 0});
       const double e = m.KineticEnergy();
-      // Relative: rounding of the energy's own arithmetic.
-      ASSERT_LE(e, e_prev * (1 + 1e-12)) << ToString(p.kind) << " step " << i;
+      // Relative: rounding of the energy's own arithmetic; absolute: once Coulomb friction has stopped the
+      // linkage, the loop closure's solver residual leaves rates of ~1e-12 rad/s, 1e-20 J and below.
+      ASSERT_LE(e, e_prev * (1 + 1e-12) + 1e-20) << ToString(p.kind) << " step " << i;
       e_prev = e;
     }
   }

@@ -199,17 +199,22 @@ TEST(SimulationTest, FiveBarLoopGapStaysUnderTenMicrometresOverATenSecondDrag) {
   SimulationParams p = Params(MechanismKind::kFiveBar, Behaviour::kDynamic);
   p.coupler.stiffness = 2000.0;
   Simulation sim(p);
-  const Eigen::Vector2d c = sim.state().p_WE;
-  double max_gap = 0, max_force = 0;
-  // A Lissajous loop over the aspect around the start pose, 4 cm by 3 cm, reaching 0.25 m/s.
-  Drag(sim, [&](double t) { return Eigen::Vector2d(c + Eigen::Vector2d(0.04 * std::sin(1.3 * t), 0.03 * std::sin(2.1 * t))); },
-       10.0, [&](const StepInput&, const StepOutput& out) {
+  // A 7 cm circle around (0.05, 0.15), most of the (+,+) / +1 aspect of the default geometry, at 0.14 m/s.
+  const Eigen::Vector2d c(0.05, 0.15);
+  const double r = 0.07, w = 2.0;
+  ASSERT_TRUE(sim.Reset(c + Eigen::Vector2d(r, 0), Mode{}));
+  double max_gap = 0, max_force = 0, min_index_a = 1;
+  Drag(sim, [&](double t) { return Eigen::Vector2d(c + r * Eigen::Vector2d(std::cos(w * t), std::sin(w * t))); }, 10.0,
+       [&](const StepInput&, const StepOutput& out) {
          max_gap = std::max(max_gap, out.loop_gap);
          max_force = std::max(max_force, out.f_coupler_W.norm());
+         min_index_a = std::min(min_index_a, out.index_a);
        });
   EXPECT_LT(max_gap, 10e-6);
-  EXPECT_GT(max_force, 0.0);
-  RecordProperty("max_loop_gap_m", std::to_string(max_gap));
+  EXPECT_GT(max_force, 0.5);      // the drag really loads the loop
+  EXPECT_LT(min_index_a, 0.4);    // and goes near the parallel singularity
+  EXPECT_EQ(internal::GetMultibodyModel(sim)->SolverFallbacks(), 0);
+  RecordProperty("max_loop_gap_um", std::to_string(max_gap * 1e6));
 }
 
 TEST(SimulationTest, DynamicEndEffectorTracksTheKinematicOneUnderASlowProxy) {
@@ -251,6 +256,7 @@ TEST(SimulationTest, DynamicFiveBarTracksItsAssemblyModeThroughAParallelSingular
   EXPECT_EQ(sim.state().mode.working, (mechanisms::WorkingMode{1, 1}));
   EXPECT_LT((sim.state().p_WE - path(3.0)).norm(), 2e-3);
   EXPECT_LT(min_index_a, 0.05);
+  EXPECT_EQ(internal::GetMultibodyModel(sim)->SolverFallbacks(), 0);  // the exact solver held throughout
   // The tracked mode is the simulated state's own.
   const mechanisms::FiveBarConfig c{sim.state().q[0], sim.state().q[1], sim.state().theta3, sim.state().theta4};
   EXPECT_EQ(mechanisms::AssemblyMode(c), -1);
@@ -270,6 +276,30 @@ TEST(SimulationTest, KinematicFiveBarRefusesToCrossAParallelSingularity) {
   EXPECT_GT((sim.state().p_WE - path(3.0)).norm(), 0.02);
   EXPECT_LT(sim.state().index_a, 1e-2);
   EXPECT_GT(sim.state().f_coupler_W.norm(), 10.0);
+}
+
+TEST(SimulationTest, KinematicSerialArmKeepsItsPostureThroughTheStretchedArm) {
+  Simulation sim(Params(MechanismKind::kSerial, Behaviour::kKinematic));
+  const double reach = sim.params().serial.l1 + sim.params().serial.l2;
+  ASSERT_TRUE(sim.Reset(Eigen::Vector2d(0.0, 0.8 * reach), Mode{}));
+  // Out beyond the reach, round, and back in: the stretched arm is the boundary, not a way through.
+  const auto path = [&](double t) {
+    const double r = reach * (0.8 + 0.4 * std::sin(M_PI * t / 2.0));
+    return Eigen::Vector2d(r * Eigen::Vector2d(-std::sin(0.3 * t), std::cos(0.3 * t)));
+  };
+  bool clamped = false;
+  Drag(sim, path, 2.0, [&](const StepInput&, const StepOutput& out) {
+    ASSERT_EQ(out.mode.posture, 1);
+    ASSERT_GE(std::sin(out.q[1]), 0.0);
+    ASSERT_LE(out.p_WE.norm(), reach * (1 + 1e-12));
+    clamped = clamped || out.clamped;
+  });
+  EXPECT_TRUE(clamped);
+  Drag(sim, [&](double t) { return path(2.0 + t); }, 2.0, [&](const StepInput&, const StepOutput& out) {
+    ASSERT_EQ(out.mode.posture, 1);
+    ASSERT_GE(std::sin(out.q[1]), 0.0);
+  });
+  EXPECT_GT(std::sin(sim.state().q[1]), 0.5);  // folded back in, in the same posture
 }
 
 TEST(SimulationTest, TwoRunsOfTheSameInputsAreBitIdentical) {

@@ -4,7 +4,8 @@
 ///              clamped to the reachable set and the joint limits (the proxy separates at a boundary).
 ///   dynamic:   Bullet's btMultiBody integrates the linkage driven by the coupler force at the tip.
 /// The coupler force K (p_E - p_proxy) + B (v_E - v_proxy) acts on the proxy (the device); its reaction
-/// acts on E. The index-scaled friction of SPEC.md is overlaid on the proxy through a FrictionProxy.
+/// acts on E. The index-scaled friction of SPEC.md is overlaid on the proxy through a FrictionProxy that
+/// follows E's motion (F = -F(d) sgn(v_E) without chatter), for the configuration's active definer.
 /// Fixed step dt = 1 ms, one substep, deterministic. Bullet headers stay in engine/src.
 
 #include <Eigen/Core>
@@ -89,8 +90,11 @@ struct StepOutput {
   double limit_index = 0;                           ///< joint-limit index, max over the actuated joints
   mechanisms::Definers definers;                    ///< inside / outside / composed
   double definer = 1;                               ///< the active rendering mode's definer
-  Eigen::Vector2d joint_torque = Eigen::Vector2d::Zero();  ///< coupler torque at the actuated joints [N*m]
-  Eigen::Vector2d limit_torque = Eigen::Vector2d::Zero();  ///< torque the stops apply to the actuated joints [N*m]
+  /// Coupler torque at the actuated joints, J^T f_E with f_E = -f_coupler_W the force on E [N*m].
+  Eigen::Vector2d joint_torque = Eigen::Vector2d::Zero();
+  /// Torque the stops apply to the actuated joints [N*m]: dynamic, Bullet's impulses / dt; kinematic, the
+  /// part of the coupler torque that pushes a joint on a stop into it, reversed.
+  Eigen::Vector2d limit_torque = Eigen::Vector2d::Zero();
   Eigen::Vector2d f_coupler_W = Eigen::Vector2d::Zero();   ///< coupler force on the proxy [N]
   Eigen::Vector2d f_friction_W = Eigen::Vector2d::Zero();  ///< friction force on the proxy [N]
   double friction_magnitude = 0;                    ///< F(d) [N]
@@ -104,8 +108,9 @@ struct StepOutput {
 /// One linkage, its behaviour, the coupler and the friction. Not thread-safe: one owner (the servo loop).
 class Simulation {
  public:
-  /// Throws std::invalid_argument with Validate's text for invalid params. Starts at the configuration
-  /// of `start_mode` closest to the middle of the workspace (a documented default pose).
+  /// Throws std::invalid_argument with Validate's text for invalid params, or when start_mode has no
+  /// configuration within the stops. Starts at rest at the configuration of start_mode with the largest
+  /// composed definer (farthest from singularities and stops) on a 121 x 121 grid of the actuated angles.
   explicit Simulation(const SimulationParams& params, const Mode& start_mode = {});
   ~Simulation();
   Simulation(const Simulation&) = delete;
@@ -117,15 +122,19 @@ class Simulation {
   const StepOutput& state() const;
   const SimulationParams& params() const;
 
-  /// Places E at p_WE in mode (at rest); false (state unchanged) when p_WE is unreachable in that mode.
+  /// Places E at p_WE in mode (at rest); false (state unchanged) when p_WE is unreachable in that mode,
+  /// beyond a stop, or (five-bar) when the working mode's solution there has another assembly mode.
   bool Reset(const Eigen::Vector2d& p_WE, const Mode& mode);
-  /// Places the linkage at actuated angles q (five-bar: in the given assembly mode), at rest.
+  /// Places the linkage at actuated angles q (five-bar: in the given assembly mode), at rest; false (state
+  /// unchanged) when q is beyond a stop, or the five-bar cannot assemble there or is on a parallel singularity.
   bool ResetJoints(const Eigen::Vector2d& q, int assembly_mode = 1);
-  /// Changes the posture / working mode (kinematic: jumps to the other branch at the same E; dynamic:
-  /// re-poses at the same E). False when E is unreachable in the new mode (state unchanged).
+  /// Changes the posture / working mode at the same E, at rest (five-bar: the assembly mode follows from
+  /// the working mode at E; mode.assembly is ignored). False when E is unreachable in the new mode, beyond
+  /// a stop or (five-bar) on a parallel singularity (state unchanged).
   bool SetMode(const Mode& mode);
   /// New parameters (sliders): rebuilds, starting from the configuration closest to the current one in the
-  /// current mode. Returns an error text (state and params unchanged) when invalid or nothing is reachable.
+  /// current mode (a new kind starts at the constructor's pose of the default mode). Allocates: call it
+  /// between servo ticks. Returns an error text (state and params unchanged) when invalid or nothing fits.
   std::optional<std::string> SetParams(const SimulationParams& params);
 
  private:
