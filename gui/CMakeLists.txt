@@ -1,1 +1,32 @@
-# gui/: see the issue for this layer; targets are added as the layer is built.
+# gui/: the interactive application (GLFW + OpenGL 3.3 core + Dear ImGui), a thin client of the servo loop.
+# kinhaptics_gui_core: the frame builder (camera, geometry, map textures, panels, scripts); it uses Dear ImGui
+#   but no OpenGL and no GLFW, so the benchmark can drive it without a window.
+# kinhaptics: the executable (gui/main.cpp, the frame loop of Dear ImGui's example_glfw_opengl3) and the
+#   OpenGL renderer.
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
+find_package(OpenGL REQUIRED COMPONENTS OpenGL)
+
+add_library(kinhaptics_gui_core STATIC
+  src/app.cpp
+  src/camera.cpp
+  src/draw.cpp
+  src/map_layers.cpp
+  src/mesh.cpp
+  src/panels.cpp
+  src/script.cpp
+)
+add_library(kinhaptics::gui_core ALIAS kinhaptics_gui_core)
+target_include_directories(kinhaptics_gui_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(kinhaptics_gui_core
+  PUBLIC kinhaptics::mechanisms kinhaptics::scenes kinhaptics::haptics PkgConfig::IMGUI
+  PRIVATE kinhaptics::options nlohmann_json::nlohmann_json)
+
+add_executable(kinhaptics
+  main.cpp
+  src/gl_renderer.cpp
+)
+# The GLFW and OpenGL3 backends' headers sit in imgui/backends (Debian's layout).
+target_include_directories(kinhaptics SYSTEM PRIVATE /usr/include/imgui/backends)
+target_link_libraries(kinhaptics PRIVATE kinhaptics::gui_core kinhaptics::cli kinhaptics::options
+  PkgConfig::GLFW OpenGL::GL PkgConfig::STB ${CMAKE_DL_LIBS})

@@ -1,0 +1,717 @@
+// The frame builder: snapshots in, commands out; input, script, maps, geometry and the overlays.
+#include "app.h"
+
+#include <imgui.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "app_state.h"
+#include "draw.h"
+#include "kinhaptics/mechanisms/fast_kinematics.h"
+#include "kinhaptics/mechanisms/friction.h"
+#include "kinhaptics/scenes/results.h"
+
+namespace kinhaptics::gui {
+
+namespace mech = kinhaptics::mechanisms;
+using engine::MechanismKind;
+
+// Heights of the flat marks above the plane [m], in drawing order (the map image lies at z = 0).
+constexpr double kGridZ = -0.002;
+constexpr double kCurveZ = 0.0008;
+constexpr double kTrajectoryZ = 0.0014;
+constexpr double kMarkerZ = 0.0020;
+constexpr double kSpringZ = kLinkZ + 2 * kLinkHeight + 0.004;
+// Cursor radius at definer 1 [px]; it doubles at definer 0 (SPEC.md, cues).
+constexpr double kCursorRadiusPx = 9.0;
+// A press catches an end-effector when within this distance of it on the screen [px].
+constexpr double kCatchRadiusPx = 40.0;
+// Trajectory points closer than this to the previous one are not stored [m].
+constexpr double kTrajectoryStep = 0.0015;
+constexpr std::size_t kTrajectoryMax = 20000;
+// Frame-build samples kept for the status file and the rates panel.
+constexpr std::size_t kFrameTimesMax = 100000;
+
+namespace {
+
+Eigen::Vector3d At(const Eigen::Vector2d& p, double z) { return {p.x(), p.y(), z}; }
+
+ImU32 ToImColour(const Rgba& c) {
+  return IM_COL32(static_cast<int>(c.r * 255), static_cast<int>(c.g * 255), static_cast<int>(c.b * 255),
+                  static_cast<int>(c.a * 255));
+}
+
+std::string ModeText(int m, const engine::Mode& mode) {
+  char buf[64];
+  if (m == kSerial) {
+    std::snprintf(buf, sizeof buf, "posture %+d", mode.posture);
+  } else {
+    std::snprintf(buf, sizeof buf, "working (%+d, %+d), assembly %+d", mode.working.s1, mode.working.s2,
+                  mode.assembly);
+  }
+  return buf;
+}
+
+}  // namespace
+
+App::App(const AppOptions& options) : options_(options), eval_(std::make_unique<Evaluation>()) {
+  for (int m = 0; m < 2; ++m) {
+    sides_[m] = std::make_unique<Side>();
+    sides_[m]->index = m;
+  }
+  if (options_.probe_stylus) {
+    stylus_ = std::make_unique<haptics::OpenHapticsDevice>();
+    stylus_found_ = stylus_->Open();
+    stylus_status_ = stylus_found_ ? std::string("found: ") + stylus_->info().name
+                                   : "not found (" + std::string(haptics::ToString(stylus_->error())) + ")";
+    if (!stylus_found_) stylus_.reset();
+  } else {
+    stylus_status_ = "not probed";
+  }
+  scenes::Scene scene = scenes::DefaultScene();
+  if (!options_.scene_path.empty()) {
+    scenes::SceneResult r = scenes::LoadScene(options_.scene_path);
+    if (auto* err = std::get_if<scenes::ParseError>(&r)) {
+      scene_error_ = err->ToString();  // keep running on the default scene, show the error
+    } else {
+      scene = std::get<scenes::Scene>(std::move(r));
+    }
+  }
+  ApplyScene(scene);
+  ResetView();
+}
+
+App::~App() {
+  for (auto& s : sides_) {
+    if (s->loop) s->loop->Stop();
+  }
+  if (stylus_) stylus_->Close();
+}
+
+void App::ApplyScene(const scenes::Scene& scene) {
+  for (auto& s : sides_) {
+    if (s->loop) s->loop->Stop();
+    s->loop.reset();
+  }
+  scene_ = scene;
+  const scenes::MechanismSetup* setups[2] = {&scene_.serial, &scene_.fivebar};
+  for (int m = 0; m < 2; ++m) {
+    Side& s = *sides_[m];
+    s.params = setups[m]->params;
+    s.mode = setups[m]->initial_mode;
+    s.trajectory.clear();
+    s.have_snap = false;
+    s.input_error.clear();
+  }
+  // Place the two base frames side by side: the serial arm's map box left of x = 0, the five-bar's right.
+  constexpr double kGap = 0.02;  // half the gap between the two map boxes [m]
+  const mech::MapBox bs = mech::DefaultBox(sides_[kSerial]->params.serial);
+  const mech::MapBox bf = mech::DefaultBox(sides_[kFiveBar]->params.fivebar);
+  sides_[kSerial]->offset = {-kGap - bs.max_W.x(), -(bs.min_W.y() + bs.max_W.y()) / 2};
+  sides_[kFiveBar]->offset = {kGap - bf.min_W.x(), -(bf.min_W.y() + bf.max_W.y()) / 2};
+  StartLoops();
+  current_case_ = scene_.cases.empty() ? -1 : 0;
+  if (current_case_ >= 0) SelectCase(current_case_);
+  eval_->running = false;
+}
+
+void App::StartLoops() {
+  for (auto& sp : sides_) {
+    Side& s = *sp;
+    s.mouse = std::make_unique<haptics::MouseDevice>();
+    haptics::ServoLoopConfig cfg;
+    cfg.sim = s.params;
+    cfg.start_mode = s.mode;
+    cfg.period = s.params.dt;
+    cfg.force_feedback = force_feedback_;
+    haptics::ServoDevices devices;
+    devices.mouse = s.mouse.get();
+    devices.stylus = stylus_.get();
+    s.loop = std::make_unique<haptics::ServoLoop>(cfg, devices);
+    s.loop->Tick();  // one tick so that the first snapshot exists before the thread runs
+    s.snap = s.loop->last();
+    s.have_snap = true;
+    if (options_.start_servo_threads) s.loop->Start();
+  }
+  if (stylus_found_) {
+    sides_[stylus_side_]->loop->Send(haptics::Command::SelectDevice(haptics::DeviceKind::kStylus));
+    sides_[stylus_side_]->want_device = haptics::DeviceKind::kStylus;
+  }
+}
+
+void App::SendParams(int m) {
+  Side& s = *sides_[m];
+  s.loop->Send(haptics::Command::SetParams(s.params));
+}
+
+void App::SendMode(int m, const engine::Mode& mode) {
+  sides_[m]->mode = mode;
+  sides_[m]->loop->Send(haptics::Command::SetMode(mode));
+}
+
+void App::SelectCase(int index) {
+  if (index < 0 || index >= static_cast<int>(scene_.cases.size())) return;
+  current_case_ = index;
+  const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(index)];
+  const int m = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
+  Side& s = *sides_[m];
+  s.mode = c.start_mode;
+  s.loop->Send(haptics::Command::Reset(c.p_WOrigin, c.start_mode));
+  s.trajectory.clear();
+  eval_->running = false;
+}
+
+bool App::LoadSceneFile(const std::string& path) {
+  scenes::SceneResult r = scenes::LoadScene(path);
+  if (auto* err = std::get_if<scenes::ParseError>(&r)) {
+    scene_error_ = err->ToString();
+    return false;
+  }
+  scene_error_.clear();
+  ApplyScene(std::get<scenes::Scene>(r));
+  return true;
+}
+
+Eigen::Vector2d App::ToWorld(int m, const Eigen::Vector2d& p_W) const { return p_W + sides_[m]->offset; }
+
+std::optional<int> App::SideAt(const Eigen::Vector2d& p_world) const {
+  // The plane is split at the middle between the two base frames' map boxes.
+  return p_world.x() < 0 ? kSerial : kFiveBar;
+}
+
+double App::HoverDefiner(int m, const Eigen::Vector2d& p_W) const {
+  const Side& s = *sides_[m];
+  if (s.IsSerial()) {
+    const auto q = mech::SolveInverse(s.params.serial, p_W, s.mode.posture);
+    if (!q || !mech::WithinLimits(s.params.serial, *q)) return 0;
+    return mech::ComputeDefiners(s.params.serial, *q).Get(s.params.rendering);
+  }
+  const auto c = mech::SolveInverse(s.params.fivebar, p_W, s.mode.working);
+  if (!c || !mech::WithinLimits(s.params.fivebar, *c)) return 0;
+  return mech::ComputeDefiners(s.params.fivebar, *c).Get(s.params.rendering);
+}
+
+void App::ResetView() {
+  Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
+  for (const auto& sp : sides_) {
+    const mech::MapBox b = sp->IsSerial() ? mech::DefaultBox(sp->params.serial) : mech::DefaultBox(sp->params.fivebar);
+    lo = lo.cwiseMin(b.min_W + sp->offset);
+    hi = hi.cwiseMax(b.max_W + sp->offset);
+  }
+  Camera c = DefaultCamera();
+  c.target = At((lo + hi) / 2, 0);
+  const ImGuiIO& io = ImGui::GetIO();
+  const double view_w = std::max(100.0, io.DisplaySize.x - (show_panels_ ? panel_width_ : 0.0));
+  const double aspect = view_w / std::max(100.0, static_cast<double>(io.DisplaySize.y));
+  const double half_w = (hi.x() - lo.x()) / 2 * 1.04;
+  const double half_h = (hi.y() - lo.y()) / 2 * std::sin(c.pitch) * 1.12;
+  const double t = std::tan(c.fov_y / 2);
+  c.distance = std::max(half_w / (t * aspect), half_h / t);
+  default_camera_ = c;
+  frame_.camera = c;
+}
+
+void App::SetScript(std::vector<ScriptStep> steps) {
+  script_ = std::move(steps);
+  script_pos_ = 0;
+  step_start_s_ = -1;
+}
+
+std::array<double, 2> App::ServoRates() const {
+  return {sides_[0]->snap.stats.rate_hz, sides_[1]->snap.stats.rate_hz};
+}
+
+void App::ReadSnapshots() {
+  for (auto& sp : sides_) {
+    Side& s = *sp;
+    if (s.loop->ReadSnapshot(&s.snap)) s.have_snap = true;
+    if (s.snap.notice_count != s.seen_notices) {
+      s.seen_notices = s.snap.notice_count;
+      s.notice = s.snap.message;
+    }
+    // The loop tracks the configuration's own mode (a dynamic five-bar may snap through a singularity).
+    if (!s.snap.engaged || caught_ != s.index) continue;
+  }
+}
+
+void App::Key(char k) {
+  if (k == 'r') ResetView();
+  if (k == 't') show_trajectory_ = !show_trajectory_;
+  if (k == 'c') {
+    for (auto& s : sides_) s->trajectory.clear();
+  }
+}
+
+void App::StepScript(double now_s) {
+  while (script_pos_ < script_.size()) {
+    const ScriptStep& st = script_[script_pos_];
+    if (step_start_s_ < 0) {
+      step_start_s_ = now_s;
+      step_start_frame_ = frame_index_;
+      move_from_W_ = pointer_.p_W;
+    }
+    const double elapsed = now_s - step_start_s_;
+    bool done = true;
+    switch (st.verb) {
+      case ScriptVerb::kHover:
+        pointer_ = {true, st.mechanism, st.p_W, false};
+        caught_ = -1;
+        break;
+      case ScriptVerb::kCatch: {
+        const Side& s = *sides_[st.mechanism];
+        pointer_ = {true, st.mechanism, s.snap.step.p_WE, true};
+        caught_ = st.mechanism;
+        break;
+      }
+      case ScriptVerb::kMove: {
+        if (pointer_.mechanism != st.mechanism) {
+          pointer_.mechanism = st.mechanism;
+          move_from_W_ = st.p_W;
+        }
+        const double a = st.seconds > 0 ? std::clamp(elapsed / st.seconds, 0.0, 1.0) : 1.0;
+        pointer_.valid = true;
+        pointer_.p_W = move_from_W_ + a * (st.p_W - move_from_W_);
+        done = a >= 1.0;
+        break;
+      }
+      case ScriptVerb::kRelease:
+        pointer_.pressed = false;
+        caught_ = -1;
+        break;
+      case ScriptVerb::kWait:
+        done = elapsed >= st.seconds;
+        break;
+      case ScriptVerb::kFrames:
+        done = frame_index_ - step_start_frame_ >= st.frames;
+        break;
+      case ScriptVerb::kKey:
+        Key(st.text[0]);
+        break;
+      case ScriptVerb::kCase: {
+        int found = -1;
+        for (std::size_t i = 0; i < scene_.cases.size(); ++i) {
+          if (scene_.cases[i].name == st.text) found = static_cast<int>(i);
+        }
+        if (found < 0) script_error_ = "script line " + std::to_string(st.line) + ": no case '" + st.text + "'";
+        SelectCase(found);
+        break;
+      }
+      case ScriptVerb::kMode: {
+        engine::Mode mode = sides_[st.mechanism]->mode;
+        if (st.mechanism == kSerial) {
+          mode.posture = st.ints[0];
+        } else {
+          mode.working = {st.ints[0], st.ints[1]};
+          if (st.ints.size() > 2) mode.assembly = st.ints[2];
+        }
+        SendMode(st.mechanism, mode);
+        break;
+      }
+      case ScriptVerb::kLayer: {
+        const bool on = st.value == "on";
+        bool* target = st.text == "reachable" ? &layers_.reachable
+                       : st.text == "index"   ? &layers_.index
+                       : st.text == "singular" ? &layers_.singular
+                       : st.text == "aspects" ? &layers_.aspects
+                       : st.text == "limits"  ? &layers_.limits
+                       : st.text == "ghosts"  ? &layers_.ghosts
+                                              : nullptr;
+        if (target != nullptr) {
+          *target = on;
+        } else {
+          script_error_ = "script line " + std::to_string(st.line) + ": no layer '" + st.text + "'";
+        }
+        break;
+      }
+      case ScriptVerb::kSet: {
+        if (auto err = SetParameter(st.text, st.value)) {
+          script_error_ = "script line " + std::to_string(st.line) + ": " + *err;
+        }
+        break;
+      }
+    }
+    if (!done) return;
+    ++script_pos_;
+    step_start_s_ = -1;
+  }
+}
+
+void App::HandleMouse() {
+  const ImGuiIO& io = ImGui::GetIO();
+  const Viewport& vp = frame_.view;
+  const Eigen::Vector2d mouse(io.MousePos.x, io.MousePos.y);
+  const bool in_view = vp.Contains(mouse) && !io.WantCaptureMouse;
+  const Eigen::Vector2d delta = mouse - last_mouse_px_;
+  last_mouse_px_ = mouse;
+  if (!ScriptDone()) return;  // a script owns the pointer while it runs
+
+  if (in_view && io.MouseClicked[1]) rotating_ = true;
+  if (in_view && io.MouseClicked[2]) zooming_ = true;
+  if (!io.MouseDown[1]) rotating_ = false;
+  if (!io.MouseDown[2]) zooming_ = false;
+  if (rotating_) frame_.camera.Rotate(delta.x(), delta.y());
+  if (zooming_) frame_.camera.Zoom(-delta.y() * 0.05);
+  if (in_view && io.MouseWheel != 0) frame_.camera.Zoom(io.MouseWheel);
+
+  const auto hit = (in_view || caught_ >= 0) ? frame_.camera.PickPlane(vp, mouse) : std::nullopt;
+  if (!hit) {
+    pointer_.valid = false;
+    if (!io.MouseDown[0]) caught_ = -1;
+    pointer_.pressed = caught_ >= 0;
+    return;
+  }
+  const int side = caught_ >= 0 ? caught_ : *SideAt(*hit);
+  pointer_.valid = true;
+  pointer_.mechanism = side;
+  pointer_.p_W = *hit - sides_[side]->offset;
+  if (in_view && io.MouseClicked[0]) {
+    // Catch the end-effector under the pointer (within kCatchRadiusPx on the screen).
+    const auto e_px = frame_.camera.Project(vp, At(ToWorld(side, sides_[side]->snap.step.p_WE), 0));
+    if (e_px && (*e_px - mouse).norm() <= kCatchRadiusPx) caught_ = side;
+  }
+  if (!io.MouseDown[0]) caught_ = -1;
+  pointer_.pressed = caught_ >= 0;
+}
+
+void App::HandleKeys() {
+  const ImGuiIO& io = ImGui::GetIO();
+  if (io.WantCaptureKeyboard) return;
+  // Dear ImGui 1.86 indexes KeysDown by the backend's key codes; GLFW's letter codes are their ASCII capitals.
+  if (ImGui::IsKeyPressed('R') || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Home))) Key('r');
+  if (ImGui::IsKeyPressed('T')) Key('t');
+  if (ImGui::IsKeyPressed('C')) Key('c');
+}
+
+void App::UpdatePointerDevice() {
+  // The pointer drives the mouse device of the mechanism it is over; the other one is released.
+  for (auto& sp : sides_) {
+    Side& s = *sp;
+    const bool here = pointer_.valid && pointer_.mechanism == s.index;
+    const bool held = here && caught_ == s.index && pointer_.pressed;
+    if (here) {
+      s.mouse->SetCursor(pointer_.p_W, held);
+    } else if (s.snap.engaged && s.snap.device == haptics::DeviceKind::kMouse) {
+      s.mouse->SetCursor(s.snap.p_WProxy, false);
+    }
+  }
+}
+
+void App::UpdateTrajectories() {
+  for (auto& sp : sides_) {
+    Side& s = *sp;
+    if (!s.snap.engaged) continue;
+    const Eigen::Vector2d p = s.snap.step.p_WE;
+    if (!s.trajectory.empty() && (s.trajectory.back().p_W - p).norm() < kTrajectoryStep) continue;
+    if (s.trajectory.size() >= kTrajectoryMax) s.trajectory.erase(s.trajectory.begin());
+    s.trajectory.push_back({p, s.snap.step.definer});
+  }
+}
+
+void App::UpdateEvaluation(double /*now_s*/) {
+  Evaluation& ev = *eval_;
+  if (current_case_ < 0) return;
+  const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
+  const int m = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
+  const Side& s = *sides_[m];
+  const haptics::Snapshot& snap = s.snap;
+  const Eigen::Vector2d p = snap.step.p_WE;
+  if (!ev.running) {
+    if (snap.engaged && (p - c.p_WOrigin).norm() <= c.catch_radius) {
+      ev.running = true;
+      ev.start_time = snap.step.time;
+      ev.last_p = p;
+      ev.current = Trial{};
+      ev.current.case_name = c.name;
+      ev.current.mechanism = m;
+      ev.current.device = snap.device;
+      ev.current.force_feedback = snap.force_feedback;
+      ev.current.behaviour = s.params.behaviour;
+    }
+    return;
+  }
+  Trial& t = ev.current;
+  t.time_s = snap.step.time - ev.start_time;
+  t.index_min = std::min(t.index_min, snap.step.definer);
+  t.index_max = std::max(t.index_max, snap.step.definer);
+  t.path_length_m += (p - ev.last_p).norm();
+  t.force_max_n = std::max(t.force_max_n, snap.f_D_sent.norm());
+  ev.last_p = p;
+  if ((p - c.p_WTarget).norm() <= c.catch_radius) {
+    t.reached = true;
+    RecordTrial(t);
+    ev.running = false;
+  } else if (!snap.engaged) {
+    RecordTrial(t);  // let go before the target: recorded as not reached
+    ev.running = false;
+  }
+}
+
+void App::RecordTrial(const Trial& t) {
+  eval_->trials.push_back(t);
+  scenes::TrialResult r;
+  r.timestamp = scenes::UtcTimestamp();
+  r.participant = "gui";
+  r.scene = scene_.path;
+  r.case_name = t.case_name;
+  r.mechanism = t.mechanism == kSerial ? "serial" : "fivebar";
+  r.device = std::string(haptics::ToString(t.device));
+  r.force_feedback = t.force_feedback;
+  r.behaviour = std::string(engine::ToString(t.behaviour));
+  r.reached = t.reached;
+  r.time_s = t.time_s;
+  r.index_min = t.index_min;
+  r.index_max = t.index_max;
+  r.path_length_m = t.path_length_m;
+  r.force_max_n = t.force_max_n;
+  if (auto err = scenes::AppendResult(options_.results_path, r)) results_error_ = *err;
+}
+
+void App::UpdateMaps() {
+  for (auto& sp : sides_) {
+    Side& s = *sp;
+    const int mode = layers_.shown_mode >= 0 ? std::min(layers_.shown_mode, s.IsSerial() ? 1 : 3) : s.ModeIndex();
+    s.maps.Update(s.params, mode, s.params.rendering, layers_, s.offset, &frame_.maps[static_cast<std::size_t>(s.index)]);
+  }
+}
+
+void App::BuildGeometry() {
+  frame_.opaque.Clear();
+  frame_.overlay.Clear();
+  frame_.transparent.Clear();
+  const Viewport& vp = frame_.view;
+  const double mpp = frame_.camera.MetresPerPixel(vp, frame_.camera.target);
+
+  // Ground grid around both mechanisms.
+  Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
+  for (const auto& sp : sides_) {
+    lo = lo.cwiseMin(frame_.maps[static_cast<std::size_t>(sp->index)].lo);
+    hi = hi.cwiseMax(frame_.maps[static_cast<std::size_t>(sp->index)].hi);
+  }
+  lo -= Eigen::Vector2d(0.1, 0.1);
+  hi += Eigen::Vector2d(0.1, 0.1);
+  DrawGrid(frame_.opaque, lo, hi, 0.05, std::max(0.0008, 1.0 * mpp), kGridZ, {0.26f, 0.27f, 0.30f, 1.f});
+
+  for (const auto& sp : sides_) {
+    const Side& s = *sp;
+    const int mode = layers_.shown_mode >= 0 ? std::min(layers_.shown_mode, s.IsSerial() ? 1 : 3) : s.ModeIndex();
+    s.maps.AddCurves(frame_.overlay, layers_, mode, s.offset, std::max(0.0012, 2.0 * mpp), kCurveZ);
+    const engine::StepOutput& st = s.snap.step;
+    if (s.IsSerial()) {
+      DrawSerialArm(frame_.opaque, s.params.serial, st.q, s.offset, kSerialLinkColour);
+    } else {
+      mech::FiveBarConfig c{st.q.x(), st.q.y(), st.theta3, st.theta4};
+      DrawFiveBar(frame_.opaque, s.params.fivebar, c, s.offset, kFiveBarLinkColour);
+      if (layers_.ghosts) {
+        // The other assembly mode at the same actuated angles, and the other working modes at the same E.
+        const auto direct = mech::SolveDirectBoth(s.params.fivebar, st.q);
+        for (const auto& d : direct) {
+          if (d && mech::AssemblyMode(*d) != mech::AssemblyMode(c)) {
+            DrawFiveBarGhost(frame_.transparent, s.params.fivebar, *d, s.offset, 0.003, kLinkZ,
+                             {0.95f, 0.85f, 0.35f, 0.55f});
+          }
+        }
+        const auto inverse = mech::SolveInverseAll(s.params.fivebar, st.p_WE);
+        for (std::size_t i = 0; i < inverse.size(); ++i) {
+          if (inverse[i] && static_cast<int>(i) != mech::WorkingModeIndex(mech::GetWorkingMode(c))) {
+            DrawFiveBarGhost(frame_.transparent, s.params.fivebar, *inverse[i], s.offset, 0.0025, kLinkZ,
+                             {0.75f, 0.75f, 0.95f, 0.35f});
+          }
+        }
+      }
+    }
+    // Trajectory in the cue colours.
+    if (show_trajectory_ && s.trajectory.size() >= 2) {
+      static thread_local std::vector<Eigen::Vector2d> pts;
+      static thread_local std::vector<Rgba> cols;
+      pts.clear();
+      cols.clear();
+      for (const TrajectoryPoint& t : s.trajectory) {
+        pts.push_back(s.offset + t.p_W);
+        cols.push_back(DefinerColour(t.definer));
+      }
+      frame_.overlay.AddRibbon(pts, std::max(0.002, 4.0 * mpp), kTrajectoryZ, {}, cols);
+    }
+    // The spring where the proxy and E separate (a stop, a boundary, the kinematic clamp).
+    const Eigen::Vector2d gap = s.snap.p_WProxy - st.p_WE;
+    if (s.snap.engaged && gap.norm() > 0.002) {
+      frame_.opaque.AddSpring(s.offset + st.p_WE, s.offset + s.snap.p_WProxy, 0.006, std::max(0.0012, 2 * mpp),
+                              kSpringZ, {0.95f, 0.95f, 0.95f, 1.f});
+    }
+  }
+  // Origin (yellow) and target (pink) of the current study case.
+  if (current_case_ >= 0) {
+    const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
+    const int m = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
+    const double r = std::max(c.catch_radius, 5 * mpp);
+    frame_.overlay.AddDisc(ToWorld(m, c.p_WOrigin), r, kMarkerZ, {1.0f, 0.9f, 0.1f, 1.f}, 0.6 * r);
+    frame_.overlay.AddDisc(ToWorld(m, c.p_WTarget), r, kMarkerZ, {1.0f, 0.45f, 0.75f, 1.f}, 0.6 * r);
+    for (const scenes::Obstacle& o : c.obstacles) {
+      frame_.opaque.AddCylinder(ToWorld(m, o.p_WC), o.radius, 0, 0.01, {0.5f, 0.5f, 0.5f, 1.f});
+    }
+  }
+}
+
+void App::BuildCursor() {
+  cursor_ = CursorView{};
+  int m = caught_ >= 0 ? caught_ : pointer_.mechanism;
+  if (m < 0 || (!pointer_.valid && caught_ < 0)) return;
+  const Side& s = *sides_[m];
+  cursor_.mechanism = m;
+  cursor_.caught = caught_ >= 0 && s.snap.engaged;
+  if (cursor_.caught) {
+    cursor_.p_W = s.snap.p_WProxy;  // the displayed proxy (it lags where the mouse's friction is high)
+    cursor_.definer = s.snap.step.definer;
+  } else {
+    cursor_.p_W = pointer_.p_W;
+    cursor_.definer = HoverDefiner(m, pointer_.p_W);
+  }
+  const auto px = frame_.camera.Project(frame_.view, At(ToWorld(m, cursor_.p_W), kMarkerZ));
+  if (!px || !frame_.view.Contains(*px)) return;
+  cursor_.visible = true;
+  cursor_.px = *px;
+  cursor_.radius_px = kCursorRadiusPx * (1.0 + (1.0 - std::clamp(cursor_.definer, 0.0, 1.0)));
+  cursor_.colour = DefinerColour(cursor_.definer);
+}
+
+void App::DrawOverlays() {
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  const Viewport& vp = frame_.view;
+  dl->PushClipRect(ImVec2(static_cast<float>(vp.x), static_cast<float>(vp.y)),
+                   ImVec2(static_cast<float>(vp.x + vp.width), static_cast<float>(vp.y + vp.height)));
+  // Labels under each mechanism's map.
+  const char* names[2] = {"Serial RR arm", "Five-bar"};
+  for (const auto& sp : sides_) {
+    const PlaneImage& img = frame_.maps[static_cast<std::size_t>(sp->index)];
+    const auto px = frame_.camera.Project(vp, At({(img.lo.x() + img.hi.x()) / 2, img.lo.y()}, 0));
+    if (px) {
+      const std::string label = std::string(names[sp->index]) + "  -  " + ModeText(sp->index, sp->mode);
+      const ImVec2 size = ImGui::CalcTextSize(label.c_str());
+      dl->AddText(ImVec2(static_cast<float>(px->x()) - size.x / 2, static_cast<float>(px->y()) + 6),
+                  IM_COL32(220, 220, 225, 255), label.c_str());
+    }
+  }
+  if (current_case_ >= 0) {
+    const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
+    const int m = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
+    const auto po = frame_.camera.Project(vp, At(ToWorld(m, c.p_WOrigin), kMarkerZ));
+    const auto pt = frame_.camera.Project(vp, At(ToWorld(m, c.p_WTarget), kMarkerZ));
+    if (po) dl->AddText(ImVec2(static_cast<float>(po->x()) + 12, static_cast<float>(po->y()) - 20),
+                        IM_COL32(255, 230, 25, 255), "origin");
+    if (pt) dl->AddText(ImVec2(static_cast<float>(pt->x()) + 12, static_cast<float>(pt->y()) - 20),
+                        IM_COL32(255, 115, 190, 255), "target");
+  }
+  // The cursor: a disc in the cue colour, 1x to 2x, with a dark rim so that it reads over any layer.
+  if (cursor_.visible) {
+    const ImVec2 c(static_cast<float>(cursor_.px.x()), static_cast<float>(cursor_.px.y()));
+    const float r = static_cast<float>(cursor_.radius_px);
+    dl->AddCircleFilled(c, r + 2.5f, IM_COL32(10, 10, 12, 255), 40);
+    dl->AddCircleFilled(c, r, ToImColour(cursor_.colour), 40);
+  }
+  // Errors on screen: the scene loader's line, in a banner at the top of the view.
+  if (!scene_error_.empty()) {
+    const std::string text = "Scene not loaded: " + scene_error_ + "  (kept the previous scene)";
+    const ImVec2 size = ImGui::CalcTextSize(text.c_str());
+    const ImVec2 a(static_cast<float>(vp.x) + 10, static_cast<float>(vp.y) + 10);
+    dl->AddRectFilled(a, ImVec2(a.x + size.x + 16, a.y + size.y + 12), IM_COL32(150, 20, 25, 235), 4.f);
+    dl->AddText(ImVec2(a.x + 8, a.y + 6), IM_COL32(255, 255, 255, 255), text.c_str());
+  }
+  dl->PopClipRect();
+}
+
+void App::BuildFrame(double now_s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const ImGuiIO& io = ImGui::GetIO();
+  const double dt = now_s - last_now_s_;
+  if (frame_index_ > 0 && dt > 0) graphics_rate_hz_ = 0.9 * graphics_rate_hz_ + 0.1 / dt;
+  last_now_s_ = now_s;
+  frame_.view = {0, 0, std::max(64.0, io.DisplaySize.x - (show_panels_ ? panel_width_ : 0.0)),
+                 std::max(64.0, static_cast<double>(io.DisplaySize.y))};
+
+  ReadSnapshots();
+  StepScript(now_s);
+  HandleMouse();
+  HandleKeys();
+  UpdatePointerDevice();
+  UpdateTrajectories();
+  UpdateEvaluation(now_s);
+  UpdateMaps();
+  BuildGeometry();
+  BuildCursor();
+  DrawOverlays();
+  if (show_panels_) DrawPanels();
+  ++frame_index_;
+
+  const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (frame_build_times_.size() < kFrameTimesMax) frame_build_times_.push_back(build);
+}
+
+std::vector<std::string> App::VisibleErrors() const {
+  std::vector<std::string> out;
+  if (!scene_error_.empty()) out.push_back(scene_error_);
+  if (!script_error_.empty()) out.push_back(script_error_);
+  if (!results_error_.empty()) out.push_back(results_error_);
+  for (const auto& sp : sides_) {
+    if (!sp->input_error.empty()) out.push_back(sp->input_error);
+  }
+  return out;
+}
+
+std::string App::StatusJson() const {
+  using nlohmann::json;
+  auto rgb = [](const Rgba& c) {
+    return json::array({std::lround(c.r * 255), std::lround(c.g * 255), std::lround(c.b * 255)});
+  };
+  json j;
+  j["frames"] = frame_index_;
+  j["scene"] = scene_.path;
+  j["view"] = {{"x", frame_.view.x}, {"y", frame_.view.y}, {"width", frame_.view.width}, {"height", frame_.view.height}};
+  j["link_top_colour"] = {{"serial", rgb(Shaded(kSerialLinkColour, {0, 0, 1}))},
+                          {"fivebar", rgb(Shaded(kFiveBarLinkColour, {0, 0, 1}))}};
+  j["cursor"] = {{"visible", cursor_.visible},
+                 {"mechanism", cursor_.mechanism == kSerial ? "serial" : cursor_.mechanism == kFiveBar ? "fivebar" : ""},
+                 {"caught", cursor_.caught},
+                 {"px", {cursor_.px.x(), cursor_.px.y()}},
+                 {"radius_px", cursor_.radius_px},
+                 {"base_radius_px", kCursorRadiusPx},
+                 {"definer", cursor_.definer},
+                 {"rgb", rgb(cursor_.colour)}};
+  json traj = json::object();
+  for (const auto& sp : sides_) {
+    json pts = json::array();
+    const std::size_t n = sp->trajectory.size();
+    const std::size_t step = std::max<std::size_t>(1, n / 60);
+    for (std::size_t i = 0; show_trajectory_ && i < n; i += step) {
+      const TrajectoryPoint& t = sp->trajectory[i];
+      const auto px = frame_.camera.Project(frame_.view, At(ToWorld(sp->index, t.p_W), kTrajectoryZ));
+      if (!px) continue;
+      pts.push_back({{"px", {px->x(), px->y()}}, {"definer", t.definer}, {"rgb", rgb(DefinerColour(t.definer))}});
+    }
+    traj[sp->index == kSerial ? "serial" : "fivebar"] = pts;
+  }
+  j["trajectory"] = traj;
+  json mechs = json::object();
+  for (const auto& sp : sides_) {
+    const auto e = frame_.camera.Project(frame_.view, At(ToWorld(sp->index, sp->snap.step.p_WE), 0));
+    const auto b = frame_.camera.Project(frame_.view, At(sp->offset, 0));
+    mechs[sp->index == kSerial ? "serial" : "fivebar"] = {
+        {"p_WE", {sp->snap.step.p_WE.x(), sp->snap.step.p_WE.y()}},
+        {"e_px", e ? json::array({e->x(), e->y()}) : json()},
+        {"base_px", b ? json::array({b->x(), b->y()}) : json()},
+        {"definer", sp->snap.step.definer},
+        {"map_recomputes", sp->maps.recomputes()},
+        {"servo_rate_hz", sp->snap.stats.rate_hz},
+        {"servo_ticks", sp->snap.stats.ticks}};
+  }
+  j["mechanisms"] = mechs;
+  j["errors"] = VisibleErrors();
+  std::vector<double> t = frame_build_times_;
+  std::sort(t.begin(), t.end());
+  auto pct = [&](double p) { return t.empty() ? 0.0 : 1e3 * t[std::min(t.size() - 1, static_cast<std::size_t>(p * static_cast<double>(t.size())))]; };
+  j["frame_build_ms"] = {{"p50", pct(0.5)}, {"p95", pct(0.95)}, {"p99", pct(0.99)}, {"max", pct(1.0)}};
+  return j.dump(2);
+}
+
+}  // namespace kinhaptics::gui

@@ -1,0 +1,53 @@
+#pragma once
+// Private to gui/src: the App's per-mechanism state and the evaluation, shared by app.cpp and panels.cpp.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app.h"
+#include "kinhaptics/mechanisms/five_bar.h"
+#include "kinhaptics/mechanisms/workspace_map.h"
+
+namespace kinhaptics::gui {
+
+namespace mech = kinhaptics::mechanisms;
+
+struct App::Side {
+  int index = kSerial;
+  engine::SimulationParams params;  // the last good parameters, in force in the loop
+  engine::Mode mode;                // the requested mode
+  Eigen::Vector2d offset = Eigen::Vector2d::Zero();  // W's origin in the world [m]
+  std::unique_ptr<haptics::MouseDevice> mouse;
+  std::unique_ptr<haptics::ServoLoop> loop;
+  haptics::Snapshot snap;
+  bool have_snap = false;
+  MapLayers maps;
+  std::vector<TrajectoryPoint> trajectory;
+  std::uint32_t seen_notices = 0;
+  std::string notice;               // the loop's latest notice text, shown in the panels
+  // Panel edits (GUI-edge values; degrees carry _deg).
+  std::string input_error;          // the last invalid input, shown where it was typed
+  std::string input_error_field;
+  std::array<float, 2> dk_deg{0, 0};
+  bool dk_follow = true;            // the sliders follow the live configuration until touched
+  std::array<float, 2> ik_point{0.2f, 0.1f};
+  int ik_pick = -1;
+  haptics::DeviceKind want_device = haptics::DeviceKind::kMouse;
+
+  bool IsSerial() const { return index == kSerial; }
+  int ModeIndex() const {
+    return IsSerial() ? mech::SerialModeIndex(mode.posture) : mech::WorkingModeIndex(mode.working);
+  }
+};
+
+struct App::Evaluation {
+  bool running = false;
+  Trial current;
+  double start_time = 0;                    // simulated time at the catch [s]
+  Eigen::Vector2d last_p = Eigen::Vector2d::Zero();
+  std::vector<Trial> trials;
+  int last_caught = -1;
+};
+
+}  // namespace kinhaptics::gui

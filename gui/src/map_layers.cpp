@@ -1,0 +1,170 @@
+// Map recompute (through mechanisms::MapBuilder) and painting of the layers.
+#include "map_layers.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace kinhaptics::gui {
+namespace {
+
+namespace mech = kinhaptics::mechanisms;
+
+bool SameLimits(const std::array<mech::JointLimit, 2>& a, const std::array<mech::JointLimit, 2>& b) {
+  for (int i = 0; i < 2; ++i) {
+    if (a[i].enabled != b[i].enabled || a[i].min != b[i].min || a[i].max != b[i].max) return false;
+  }
+  return true;
+}
+
+bool Same(const mech::SerialArm& a, const mech::SerialArm& b) {
+  return a.l1 == b.l1 && a.l2 == b.l2 && a.limit_margin == b.limit_margin && SameLimits(a.limits, b.limits);
+}
+bool Same(const mech::FiveBar& a, const mech::FiveBar& b) {
+  return a.l0 == b.l0 && a.l1 == b.l1 && a.l2 == b.l2 && a.l3 == b.l3 && a.l4 == b.l4 &&
+         a.limit_margin == b.limit_margin && SameLimits(a.limits, b.limits);
+}
+bool Same(const MapLayerToggles& a, const MapLayerToggles& b) {
+  return a.reachable == b.reachable && a.index == b.index && a.aspects == b.aspects && a.shown_mode == b.shown_mode;
+}
+
+// Distinct tints for aspects (colour-blind-friendly-ish, none green or red to stay apart from the index).
+constexpr float kAspectTints[][3] = {{0.30f, 0.55f, 0.95f}, {0.95f, 0.75f, 0.20f}, {0.65f, 0.35f, 0.90f},
+                                      {0.20f, 0.80f, 0.85f}, {0.90f, 0.45f, 0.75f}, {0.60f, 0.60f, 0.60f}};
+
+std::uint8_t Byte(float v) { return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.f, 1.f) * 255.f)); }
+
+}  // namespace
+
+double MapLayers::CellDefiner(int mode, int k, mech::RenderingMode rendering) const {
+  const mech::ModeFields& f = map_.modes[static_cast<std::size_t>(mode)];
+  if (!f.reachable[static_cast<std::size_t>(k)]) return 0;
+  const double limit_definer = 1.0 - f.limit_index[static_cast<std::size_t>(k)];
+  double inside = 0, outside = 0;
+  if (map_.mechanism == mech::MapMechanism::kSerial) {
+    inside = f.index[static_cast<std::size_t>(k)];
+    outside = limit_definer;
+  } else {
+    inside = f.index_a[static_cast<std::size_t>(k)];
+    outside = map_.index_b[static_cast<std::size_t>(k)] * limit_definer;
+  }
+  switch (rendering) {
+    case mech::RenderingMode::kInside: return inside;
+    case mech::RenderingMode::kOutside: return outside;
+    case mech::RenderingMode::kComposed: return inside * outside;
+  }
+  return 0;
+}
+
+bool MapLayers::Update(const engine::SimulationParams& params, int mode, mech::RenderingMode rendering,
+                       const MapLayerToggles& toggles, const Eigen::Vector2d& offset, PlaneImage* image) {
+  bool recomputed = false;
+  const bool serial = params.kind == engine::MechanismKind::kSerial;
+  const bool changed = !valid_ || kind_ != params.kind ||
+                       (serial ? !Same(serial_, params.serial) : !Same(fivebar_, params.fivebar));
+  if (changed) {
+    // The box follows the geometry so that a longer link never runs off the map.
+    try {
+      if (serial) {
+        builder_.Recompute(params.serial, mech::DefaultBox(params.serial), kMapCells, kMapCells, &map_);
+        serial_ = params.serial;
+      } else {
+        builder_.Recompute(params.fivebar, mech::DefaultBox(params.fivebar), kMapCells, kMapCells, &map_);
+        fivebar_ = params.fivebar;
+      }
+      valid_ = true;
+    } catch (const std::invalid_argument&) {
+      valid_ = false;  // the caller validated the params; keep the last image
+      return false;
+    }
+    kind_ = params.kind;
+    recomputed = true;
+    dirty_ = true;
+    ++recomputes_;
+  }
+  image->lo = offset + map_.box.min_W;
+  image->hi = offset + map_.box.max_W;
+  image->visible = valid_ && (toggles.reachable || toggles.index || toggles.aspects);
+  if (dirty_ || painted_mode_ != mode || painted_rendering_ != rendering || !Same(painted_toggles_, toggles)) {
+    Paint(mode, rendering, toggles, image);
+    painted_mode_ = mode;
+    painted_rendering_ = rendering;
+    painted_toggles_ = toggles;
+    dirty_ = false;
+  }
+  return recomputed;
+}
+
+void MapLayers::Paint(int mode, mech::RenderingMode rendering, const MapLayerToggles& toggles, PlaneImage* image) {
+  const int n = map_.Cells();
+  image->width = map_.nx;
+  image->height = map_.ny;
+  image->rgba.resize(static_cast<std::size_t>(n) * 4);
+  const mech::ModeFields& f = map_.modes[static_cast<std::size_t>(mode)];
+  constexpr float kUnionGrey = 0.42f;     // reachable in another mode only
+  constexpr float kReachableTone = 0.55f; // reachable, index layer off
+  constexpr float kIndexAlpha = 0.80f;    // the colour map over the dark ground
+  for (int k = 0; k < n; ++k) {
+    float r = 0, g = 0, b = 0, a = 0;
+    const std::size_t ks = static_cast<std::size_t>(k);
+    if (f.reachable[ks]) {
+      if (toggles.index) {
+        const Rgba c = DefinerColour(CellDefiner(mode, k, rendering));
+        r = c.r, g = c.g, b = c.b, a = kIndexAlpha;
+      } else if (toggles.reachable || toggles.aspects) {
+        r = g = b = kReachableTone, a = 0.7f;
+      }
+      if (toggles.aspects && f.aspect[ks] >= 0) {
+        const float* t = kAspectTints[static_cast<std::size_t>(f.aspect[ks]) % std::size(kAspectTints)];
+        const float w = toggles.index ? 0.35f : 0.75f;
+        r = (1 - w) * r + w * t[0], g = (1 - w) * g + w * t[1], b = (1 - w) * b + w * t[2];
+        a = std::max(a, 0.8f);
+      }
+    } else if (toggles.reachable && map_.reachable_any[ks]) {
+      r = g = b = kUnionGrey, a = 0.45f;
+    }
+    image->rgba[4 * ks + 0] = Byte(r);
+    image->rgba[4 * ks + 1] = Byte(g);
+    image->rgba[4 * ks + 2] = Byte(b);
+    image->rgba[4 * ks + 3] = Byte(a);
+  }
+  ++image->version;
+}
+
+void MapLayers::AddCurves(Mesh& overlay, const MapLayerToggles& toggles, int mode, const Eigen::Vector2d& offset,
+                          double width, double z) const {
+  if (!valid_) return;
+  static thread_local std::vector<Eigen::Vector2d> pts;
+  for (const mech::Curve& c : map_.curves) {
+    if (c.mode != -1 && c.mode != mode) continue;
+    Rgba col;
+    double w = width, dash = 0;
+    switch (c.kind) {
+      case mech::CurveKind::kParallelSingularity:
+        if (!toggles.singular) continue;
+        col = {1.0f, 0.15f, 0.55f, 1.f};  // parallel (type 2): solid magenta, thick
+        w = 1.6 * width;
+        break;
+      case mech::CurveKind::kSerialSingularity:
+        if (!toggles.singular) continue;
+        col = {1.0f, 1.0f, 1.0f, 1.f};  // serial (type 1): dashed white
+        dash = 6 * width;
+        break;
+      case mech::CurveKind::kJointLimit:
+        if (!toggles.limits) continue;
+        col = {0.2f, 0.85f, 1.0f, 1.f};  // joint limits: dashed cyan
+        dash = 3 * width;
+        break;
+      case mech::CurveKind::kReachBoundary:
+        if (!toggles.reachable) continue;
+        col = {0.75f, 0.75f, 0.78f, 1.f};
+        w = 0.6 * width;
+        break;
+    }
+    pts.clear();
+    for (int i = c.begin; i < c.end; ++i) pts.push_back(offset + map_.curve_points[static_cast<std::size_t>(i)]);
+    if (c.closed && !pts.empty()) pts.push_back(pts.front());
+    overlay.AddRibbon(pts, w, z, col, {}, dash);
+  }
+}
+
+}  // namespace kinhaptics::gui

@@ -1,0 +1,557 @@
+// The ImGui panels (paper section 4.1, Fig. 10): parameters, kinematics, definers and plots, friction,
+// modes, behaviour, device, study cases, evaluation, view and rates. Angles are shown in degrees (the _deg
+// variables) and stored in radians; an invalid input shows its message under the widget and changes nothing.
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "app.h"
+#include "app_state.h"
+#include "kinhaptics/mechanisms/fast_kinematics.h"
+#include "kinhaptics/mechanisms/friction.h"
+
+namespace kinhaptics::gui {
+
+namespace mech = kinhaptics::mechanisms;
+
+namespace {
+
+constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
+float Deg(double rad) { return static_cast<float>(rad * kDegPerRad); }
+double Rad(double deg) { return deg / kDegPerRad; }
+
+const char* kRenderingNames[] = {"inside", "outside", "composed"};
+
+// A float slider over a double field; true when released with a new value or dragged.
+bool SliderDouble(const char* label, double* v, double lo, double hi, const char* fmt = "%.3f") {
+  float f = static_cast<float>(*v);
+  if (ImGui::SliderFloat(label, &f, static_cast<float>(lo), static_cast<float>(hi), fmt)) {
+    *v = f;
+    return true;
+  }
+  return false;
+}
+
+void ErrorText(const std::string& text) {
+  ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 110, 110, 255));
+  ImGui::TextWrapped("%s", text.c_str());
+  ImGui::PopStyleColor();
+}
+
+}  // namespace
+
+std::optional<std::string> App::SetParameter(const std::string& field, const std::string& value) {
+  const auto dot = field.find('.');
+  const std::string mech_name = field.substr(0, dot);
+  const std::string key = dot == std::string::npos ? "" : field.substr(dot + 1);
+  const int m = mech_name == "serial" ? kSerial : mech_name == "fivebar" ? kFiveBar : -1;
+  if (m < 0 || key.empty()) return "unknown parameter '" + field + "' (expected serial.KEY or fivebar.KEY)";
+  Side& s = *sides_[m];
+  engine::SimulationParams p = s.params;
+  auto number = [&](double* out) -> std::optional<std::string> {
+    char* end = nullptr;
+    const double v = std::strtod(value.c_str(), &end);
+    if (end == value.c_str() || *end != '\0' || !std::isfinite(v)) return field + ": expected a number, got '" + value + "'";
+    *out = v;
+    return std::nullopt;
+  };
+  std::optional<std::string> err;
+  double v = 0;
+  if (key == "l0" || key == "l1" || key == "l2" || key == "l3" || key == "l4") {
+    if ((err = number(&v))) return err;
+    double* target = nullptr;
+    if (m == kSerial) {
+      target = key == "l1" ? &p.serial.l1 : key == "l2" ? &p.serial.l2 : nullptr;
+    } else {
+      target = key == "l0" ? &p.fivebar.l0 : key == "l1" ? &p.fivebar.l1 : key == "l2" ? &p.fivebar.l2
+               : key == "l3" ? &p.fivebar.l3 : &p.fivebar.l4;
+    }
+    if (target == nullptr) return "unknown parameter '" + field + "'";
+    *target = v;
+  } else if (key == "c" || key == "f1" || key == "f2") {
+    if ((err = number(&v))) return err;
+    (key == "c" ? p.friction.c : key == "f1" ? p.friction.f1 : p.friction.f2) = v;
+  } else if (key == "K" || key == "B") {
+    if ((err = number(&v))) return err;
+    (key == "K" ? p.coupler.stiffness : p.coupler.damping) = v;
+  } else if (key == "margin_deg") {
+    if ((err = number(&v))) return err;
+    (m == kSerial ? p.serial.limit_margin : p.fivebar.limit_margin) = Rad(v);
+  } else if (key == "limit1_deg" || key == "limit2_deg") {
+    auto& lim = (m == kSerial ? p.serial.limits : p.fivebar.limits)[key == "limit1_deg" ? 0 : 1];
+    if (value == "off") {
+      lim.enabled = false;
+    } else {
+      double lo = 0, hi = 0;
+      char tail = 0;
+      if (std::sscanf(value.c_str(), "%lf,%lf%c", &lo, &hi, &tail) != 2) {
+        return field + ": expected MIN,MAX in degrees or off, got '" + value + "'";
+      }
+      lim = {true, Rad(lo), Rad(hi)};
+    }
+  } else if (key == "rendering") {
+    const auto r = mech::ParseRenderingMode(value);
+    if (!r) return field + ": expected inside, outside or composed, got '" + value + "'";
+    p.rendering = *r;
+  } else if (key == "behaviour") {
+    const auto b = engine::ParseBehaviour(value);
+    if (!b) return field + ": expected kinematic or dynamic, got '" + value + "'";
+    p.behaviour = *b;
+  } else {
+    return "unknown parameter '" + field + "'";
+  }
+  if (auto invalid = engine::Validate(p)) {
+    s.input_error = *invalid;
+    s.input_error_field = key;
+    return invalid;
+  }
+  s.params = p;
+  s.input_error.clear();
+  SendParams(m);
+  return std::nullopt;
+}
+
+void App::DrawPanels() {
+  const ImGuiIO& io = ImGui::GetIO();
+  ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - static_cast<float>(panel_width_), 0));
+  ImGui::SetNextWindowSize(ImVec2(static_cast<float>(panel_width_), io.DisplaySize.y));
+  ImGui::Begin("kinhaptics", nullptr,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  PanelCases();
+  if (ImGui::BeginTabBar("mechanisms")) {
+    const char* names[2] = {"Serial RR arm", "Five-bar"};
+    for (int m = 0; m < 2; ++m) {
+      if (ImGui::BeginTabItem(names[m])) {
+        PanelParameters(m);
+        PanelKinematics(m);
+        PanelDefiners(m);
+        PanelFriction(m);
+        PanelModes(m);
+        PanelBehaviour(m);
+        ImGui::EndTabItem();
+      }
+    }
+    ImGui::EndTabBar();
+  }
+  PanelDevice();
+  PanelEvaluation();
+  PanelView();
+  PanelRates();
+  ImGui::End();
+}
+
+void App::PanelCases() {
+  if (!ImGui::CollapsingHeader("Study case", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  ImGui::TextWrapped("%s", scene_.title.empty() ? scene_.path.c_str() : scene_.title.c_str());
+  const std::string preview = current_case_ >= 0 ? scene_.cases[static_cast<std::size_t>(current_case_)].name : "(none)";
+  if (ImGui::BeginCombo("case", preview.c_str())) {
+    for (std::size_t i = 0; i < scene_.cases.size(); ++i) {
+      const scenes::StudyCase& c = scene_.cases[i];
+      const std::string label = c.name + (c.mechanism == engine::MechanismKind::kSerial ? "  (serial)" : "  (five-bar)");
+      if (ImGui::Selectable(label.c_str(), static_cast<int>(i) == current_case_)) SelectCase(static_cast<int>(i));
+    }
+    ImGui::EndCombo();
+  }
+  if (current_case_ >= 0) {
+    const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
+    ImGui::TextWrapped("%s", c.text.c_str());
+    ImGui::Text("origin (%.3f, %.3f) m  target (%.3f, %.3f) m", c.p_WOrigin.x(), c.p_WOrigin.y(), c.p_WTarget.x(),
+                c.p_WTarget.y());
+    if (ImGui::Button("Restart at the origin")) SelectCase(current_case_);
+  }
+  static char path[256] = "";
+  ImGui::InputText("##scene", path, sizeof path);
+  ImGui::SameLine();
+  if (ImGui::Button("Load scene")) LoadSceneFile(path);
+  ImGui::SameLine();
+  if (ImGui::Button("Defaults")) {
+    scene_error_.clear();
+    ApplyScene(scenes::DefaultScene());
+  }
+  if (!scene_error_.empty()) ErrorText(scene_error_);
+}
+
+void App::PanelParameters(int m) {
+  Side& s = *sides_[m];
+  if (!ImGui::CollapsingHeader("Parameters", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  ImGui::PushID(m);
+  auto apply = [&](const char* key, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.9g", v);
+    SetParameter(std::string(m == kSerial ? "serial." : "fivebar.") + key, buf);
+  };
+  auto length = [&](const char* label, const char* key, double cur) {
+    double v = cur;
+    if (SliderDouble(label, &v, 0.02, 0.40, "%.3f m")) apply(key, v);
+    if (!s.input_error.empty() && s.input_error_field == key) ErrorText(s.input_error);
+  };
+  if (m == kSerial) {
+    length("L1", "l1", s.params.serial.l1);
+    length("L2", "l2", s.params.serial.l2);
+  } else {
+    length("L0", "l0", s.params.fivebar.l0);
+    length("L1", "l1", s.params.fivebar.l1);
+    length("L2", "l2", s.params.fivebar.l2);
+    length("L3", "l3", s.params.fivebar.l3);
+    length("L4", "l4", s.params.fivebar.l4);
+  }
+  // Masses go to the loop directly (the engine validates them).
+  const int links = m == kSerial ? 2 : 4;
+  for (int i = 0; i < links; ++i) {
+    char label[32];
+    std::snprintf(label, sizeof label, "mass %d", i + 1);
+    double v = s.params.physics.mass[static_cast<std::size_t>(i)];
+    if (SliderDouble(label, &v, 0.005, 0.5, "%.3f kg")) {
+      engine::SimulationParams p = s.params;
+      p.physics.mass[static_cast<std::size_t>(i)] = v;
+      if (auto err = engine::Validate(p)) {
+        s.input_error = *err;
+        s.input_error_field = label;
+      } else {
+        s.params = p;
+        s.input_error.clear();
+        SendParams(m);
+      }
+    }
+  }
+  auto& limits = m == kSerial ? s.params.serial.limits : s.params.fivebar.limits;
+  for (int j = 0; j < 2; ++j) {
+    ImGui::PushID(j);
+    const char* key = j == 0 ? "limit1_deg" : "limit2_deg";
+    bool on = limits[static_cast<std::size_t>(j)].enabled;
+    char label[48];
+    std::snprintf(label, sizeof label, "limit on joint %d", j + 1);
+    float range_deg[2] = {Deg(limits[static_cast<std::size_t>(j)].min), Deg(limits[static_cast<std::size_t>(j)].max)};
+    if (ImGui::Checkbox(label, &on)) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.6g,%.6g", range_deg[0], range_deg[1]);
+      SetParameter(std::string(m == kSerial ? "serial." : "fivebar.") + key, on ? buf : "off");
+    }
+    if (on && ImGui::DragFloat2("min, max [deg]", range_deg, 0.5f, -360.f, 360.f, "%.1f")) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.6g,%.6g", range_deg[0], range_deg[1]);
+      SetParameter(std::string(m == kSerial ? "serial." : "fivebar.") + key, buf);
+    }
+    if (!s.input_error.empty() && s.input_error_field == key) ErrorText(s.input_error);
+    ImGui::PopID();
+  }
+  float margin_deg = Deg(m == kSerial ? s.params.serial.limit_margin : s.params.fivebar.limit_margin);
+  if (ImGui::SliderFloat("margin w [deg]", &margin_deg, 0.5f, 60.f, "%.1f")) apply("margin_deg", margin_deg);
+  if (!s.input_error.empty() && s.input_error_field == "margin_deg") ErrorText(s.input_error);
+  ImGui::PopID();
+}
+
+void App::PanelKinematics(int m) {
+  Side& s = *sides_[m];
+  if (!ImGui::CollapsingHeader("Direct and inverse kinematics")) return;
+  ImGui::PushID(100 + m);
+  const engine::StepOutput& st = s.snap.step;
+  if (s.dk_follow) s.dk_deg = {Deg(st.q.x()), Deg(st.q.y())};
+  bool moved = ImGui::SliderFloat(m == kSerial ? "theta1 [deg]" : "theta1 (A1) [deg]", &s.dk_deg[0], -180.f, 180.f, "%.1f");
+  moved |= ImGui::SliderFloat(m == kSerial ? "theta2 [deg] (rel.)" : "theta2 (A2) [deg]", &s.dk_deg[1], -180.f, 180.f, "%.1f");
+  const Eigen::Vector2d q(Rad(s.dk_deg[0]), Rad(s.dk_deg[1]));
+  if (moved) {
+    s.dk_follow = false;
+    s.loop->Send(haptics::Command::ResetJoints(q, s.mode.assembly));
+  }
+  if (ImGui::IsItemDeactivated()) s.dk_follow = true;
+  if (m == kSerial) {
+    const Eigen::Vector2d p = mech::EndEffectorPosition(s.params.serial, q);
+    ImGui::Text("E = (%.4f, %.4f) m   det J = %.5f m^2", p.x(), p.y(), mech::JacobianDeterminant(s.params.serial, q));
+  } else {
+    const auto both = mech::SolveDirectBoth(s.params.fivebar, q);
+    for (int a = 0; a < 2; ++a) {
+      if (both[static_cast<std::size_t>(a)]) {
+        const mech::FiveBarConfig& c = *both[static_cast<std::size_t>(a)];
+        const Eigen::Vector2d p = mech::EndEffectorPosition(s.params.fivebar, c);
+        ImGui::Text("assembly %+d: E = (%.4f, %.4f) m, t3 %.1f, t4 %.1f deg", a == 0 ? 1 : -1, p.x(), p.y(),
+                    Deg(c.theta3), Deg(c.theta4));
+      } else {
+        ImGui::Text("assembly %+d: cannot assemble", a == 0 ? 1 : -1);
+      }
+    }
+  }
+  ImGui::Separator();
+  ImGui::InputFloat2("point [m]", s.ik_point.data(), "%.4f");
+  const Eigen::Vector2d p(s.ik_point[0], s.ik_point[1]);
+  if (!std::isfinite(p.x()) || !std::isfinite(p.y())) ErrorText("the point must be finite");
+  int count = 0;
+  if (m == kSerial) {
+    const auto both = mech::SolveInverseBoth(s.params.serial, p);
+    for (int i = 0; i < 2; ++i) {
+      if (!both[static_cast<std::size_t>(i)]) continue;
+      ++count;
+      const Eigen::Vector2d& qi = *both[static_cast<std::size_t>(i)];
+      char label[96];
+      std::snprintf(label, sizeof label, "posture %+d: (%.1f, %.1f) deg##ik%d", i == 0 ? 1 : -1, Deg(qi.x()), Deg(qi.y()), i);
+      if (ImGui::RadioButton(label, s.ik_pick == i)) {
+        s.ik_pick = i;
+        engine::Mode mode = s.mode;
+        mode.posture = i == 0 ? 1 : -1;
+        s.mode = mode;
+        s.loop->Send(haptics::Command::Reset(p, mode));
+      }
+    }
+  } else {
+    const auto all = mech::SolveInverseAll(s.params.fivebar, p);
+    for (int i = 0; i < 4; ++i) {
+      if (!all[static_cast<std::size_t>(i)]) continue;
+      ++count;
+      const mech::FiveBarConfig& c = *all[static_cast<std::size_t>(i)];
+      const mech::WorkingMode wm = mech::kWorkingModes[static_cast<std::size_t>(i)];
+      char label[128];
+      std::snprintf(label, sizeof label, "(%+d,%+d): t1 %.1f t2 %.1f deg, asm %+d##ik%d", wm.s1, wm.s2, Deg(c.theta1),
+                    Deg(c.theta2), mech::AssemblyMode(c), i);
+      if (ImGui::RadioButton(label, s.ik_pick == i)) {
+        s.ik_pick = i;
+        engine::Mode mode = s.mode;
+        mode.working = wm;
+        mode.assembly = mech::AssemblyMode(c);
+        s.mode = mode;
+        s.loop->Send(haptics::Command::Reset(p, mode));
+      }
+    }
+  }
+  if (count == 0) ImGui::TextDisabled("no inverse solution at this point");
+  ImGui::PopID();
+}
+
+void App::PanelDefiners(int m) {
+  Side& s = *sides_[m];
+  if (!ImGui::CollapsingHeader("Boundary definers and plots")) return;
+  ImGui::PushID(200 + m);
+  const engine::StepOutput& st = s.snap.step;
+  if (m == kSerial) {
+    ImGui::Text("index_j = |sin theta2| = %.3f   limit index = %.3f", st.index_j, st.limit_index);
+  } else {
+    ImGui::Text("index_a = %.3f  index_b = %.3f  limit index = %.3f", st.index_a, st.index_b, st.limit_index);
+  }
+  ImGui::Text("definers: inside %.3f  outside %.3f  composed %.3f", st.definers.inside, st.definers.outside,
+              st.definers.composed);
+  ImGui::Text("active (%s): d = %.3f   F(d) = %.3f N", kRenderingNames[static_cast<int>(s.params.rendering)], st.definer,
+              st.friction_magnitude);
+  // Paper Fig. 3: the joint-limit index of joint 1 against its angle.
+  const auto& lim = (m == kSerial ? s.params.serial.limits : s.params.fivebar.limits)[0];
+  const double margin = m == kSerial ? s.params.serial.limit_margin : s.params.fivebar.limit_margin;
+  constexpr int kPlotPoints = 121;
+  static float values[kPlotPoints];
+  const double lo = lim.enabled ? lim.min - 2 * margin : -3.14159265358979323846;
+  const double hi = lim.enabled ? lim.max + 2 * margin : 3.14159265358979323846;
+  for (int i = 0; i < kPlotPoints; ++i) {
+    const double q = lo + (hi - lo) * i / (kPlotPoints - 1);
+    values[i] = static_cast<float>(mech::JointLimitIndex(q, lim, margin));
+  }
+  char overlay[96];
+  std::snprintf(overlay, sizeof overlay, "limit index vs theta1, %.0f..%.0f deg", Deg(lo), Deg(hi));
+  ImGui::PlotLines("##fig3", values, kPlotPoints, 0, overlay, 0.f, 1.05f, ImVec2(-1, 70));
+  // Paper Fig. 11: F(d) with the factors f1, f2 and c.
+  static float force[kPlotPoints];
+  for (int i = 0; i < kPlotPoints; ++i) {
+    force[i] = static_cast<float>(mech::FrictionMagnitude(s.params.friction, static_cast<double>(i) / (kPlotPoints - 1)));
+  }
+  std::snprintf(overlay, sizeof overlay, "F(d) [N] vs d: f2 %.2f  f1 %.2f  c %.2f N", s.params.friction.f2,
+                s.params.friction.f1, s.params.friction.c);
+  const ImVec2 a = ImGui::GetCursorScreenPos();
+  ImGui::PlotLines("##fig11", force, kPlotPoints, 0, overlay, 0.f, static_cast<float>(s.params.friction.c * 1.1 + 1e-6),
+                   ImVec2(-1, 70));
+  const ImVec2 b = ImGui::GetItemRectMax();
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const float w = b.x - a.x;
+  const float xd = a.x + w * static_cast<float>(std::clamp(st.definer, 0.0, 1.0));
+  dl->AddLine(ImVec2(xd, a.y), ImVec2(xd, b.y), IM_COL32(255, 80, 80, 255), 2.f);  // the live definer
+  ImGui::PopID();
+}
+
+void App::PanelFriction(int m) {
+  Side& s = *sides_[m];
+  if (!ImGui::CollapsingHeader("Friction and force rendering")) return;
+  ImGui::PushID(300 + m);
+  const std::string prefix = m == kSerial ? "serial." : "fivebar.";
+  auto field = [&](const char* label, const char* key, double cur, double lo, double hi, const char* fmt) {
+    double v = cur;
+    if (SliderDouble(label, &v, lo, hi, fmt)) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.9g", v);
+      SetParameter(prefix + key, buf);
+    }
+    if (!s.input_error.empty() && s.input_error_field == key) ErrorText(s.input_error);
+  };
+  field("c [N]", "c", s.params.friction.c, 0.0, 5.0, "%.2f");
+  field("f1", "f1", s.params.friction.f1, 0.0, 1.0, "%.3f");
+  field("f2", "f2", s.params.friction.f2, 0.0, 1.0, "%.3f");
+  int r = static_cast<int>(s.params.rendering);
+  if (ImGui::Combo("rendering", &r, kRenderingNames, 3)) SetParameter(prefix + "rendering", kRenderingNames[r]);
+  ImGui::PopID();
+}
+
+void App::PanelModes(int m) {
+  Side& s = *sides_[m];
+  if (!ImGui::CollapsingHeader("Posture / working mode / assembly mode", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  ImGui::PushID(400 + m);
+  const engine::Mode& live = s.snap.step.mode;
+  engine::Mode mode = s.mode;
+  bool changed = false;
+  if (m == kSerial) {
+    changed |= ImGui::RadioButton("posture +1", &mode.posture, 1);
+    ImGui::SameLine();
+    changed |= ImGui::RadioButton("posture -1", &mode.posture, -1);
+    ImGui::Text("live posture %+d", live.posture);
+  } else {
+    int wm = mech::WorkingModeIndex(mode.working);
+    const char* names[] = {"(+,+)", "(+,-)", "(-,+)", "(-,-)"};
+    for (int i = 0; i < 4; ++i) {
+      if (i > 0) ImGui::SameLine();
+      if (ImGui::RadioButton(names[i], &wm, i)) {
+        mode.working = mech::kWorkingModes[static_cast<std::size_t>(i)];
+        changed = true;
+      }
+    }
+    changed |= ImGui::RadioButton("assembly +1", &mode.assembly, 1);
+    ImGui::SameLine();
+    changed |= ImGui::RadioButton("assembly -1", &mode.assembly, -1);
+    ImGui::Text("live working (%+d, %+d), assembly %+d", live.working.s1, live.working.s2, live.assembly);
+  }
+  if (changed) SendMode(m, mode);
+  if (!s.notice.empty()) ErrorText(s.notice);
+  ImGui::PopID();
+}
+
+void App::PanelBehaviour(int m) {
+  Side& s = *sides_[m];
+  if (!ImGui::CollapsingHeader("Behaviour and coupler")) return;
+  ImGui::PushID(500 + m);
+  const std::string prefix = m == kSerial ? "serial." : "fivebar.";
+  int b = s.params.behaviour == engine::Behaviour::kKinematic ? 0 : 1;
+  if (ImGui::RadioButton("kinematic", &b, 0)) SetParameter(prefix + "behaviour", "kinematic");
+  ImGui::SameLine();
+  if (ImGui::RadioButton("dynamic", &b, 1)) SetParameter(prefix + "behaviour", "dynamic");
+  double k = s.params.coupler.stiffness, d = s.params.coupler.damping;
+  if (SliderDouble("K [N/m]", &k, 10, 5000, "%.0f")) SetParameter(prefix + "K", std::to_string(k));
+  if (!s.input_error.empty() && s.input_error_field == "K") ErrorText(s.input_error);
+  if (SliderDouble("B [N*s/m]", &d, 0, 20, "%.2f")) SetParameter(prefix + "B", std::to_string(d));
+  if (!s.input_error.empty() && s.input_error_field == "B") ErrorText(s.input_error);
+  ImGui::Text("loop gap %.2e m   %s%s", s.snap.step.loop_gap, s.snap.step.at_limit ? "at a stop  " : "",
+              s.snap.step.clamped ? "clamped" : "");
+  ImGui::PopID();
+}
+
+void App::PanelDevice() {
+  if (!ImGui::CollapsingHeader("Device", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  ImGui::Text("stylus: %s", stylus_status_.c_str());
+  if (stylus_found_) {
+    int side = stylus_side_;
+    ImGui::Text("stylus drives:");
+    ImGui::SameLine();
+    bool changed = ImGui::RadioButton("serial", &side, kSerial);
+    ImGui::SameLine();
+    changed |= ImGui::RadioButton("five-bar", &side, kFiveBar);
+    if (changed && side != stylus_side_) {
+      sides_[stylus_side_]->loop->Send(haptics::Command::SelectDevice(haptics::DeviceKind::kMouse));
+      sides_[stylus_side_]->want_device = haptics::DeviceKind::kMouse;
+      stylus_side_ = side;
+      sides_[side]->want_device = haptics::DeviceKind::kStylus;  // selected once the other loop let go
+    }
+  }
+  if (ImGui::Checkbox("force feedback", &force_feedback_)) {
+    for (auto& sp : sides_) sp->loop->Send(haptics::Command::SetForceFeedback(force_feedback_));
+  }
+  for (const auto& sp : sides_) {
+    const haptics::Snapshot& sn = sp->snap;
+    ImGui::Text("%s: %s, %s, %s, |f| %.2f N", sp->IsSerial() ? "serial" : "five-bar",
+                std::string(haptics::ToString(sn.device)).c_str(), std::string(haptics::ToString(sn.engage)).c_str(),
+                sn.engaged ? "held" : "free", sn.f_D_sent.norm());
+    if (sn.device_error != haptics::DeviceError::kNone) ErrorText(std::string(haptics::ToString(sn.device_error)));
+  }
+}
+
+void App::PanelEvaluation() {
+  if (!ImGui::CollapsingHeader("Evaluation")) return;
+  const Evaluation& ev = *eval_;
+  if (ev.running) {
+    ImGui::Text("timing: %.2f s, index %.2f..%.2f", ev.current.time_s, ev.current.index_min, ev.current.index_max);
+  } else {
+    ImGui::TextDisabled("catch the end-effector at the origin (yellow) to start the timer");
+  }
+  ImGui::Text("results file: %s", options_.results_path.c_str());
+  if (!results_error_.empty()) ErrorText(results_error_);
+  if (ImGui::BeginTable("trials", 6, ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY,
+                        ImVec2(0, 120))) {
+    for (const char* h : {"case", "device", "ff", "reached", "time [s]", "index"}) ImGui::TableSetupColumn(h);
+    ImGui::TableHeadersRow();
+    for (const Trial& t : ev.trials) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(t.case_name.c_str());
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(std::string(haptics::ToString(t.device)).c_str());
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(t.force_feedback ? "on" : "off");
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(t.reached ? "yes" : "no");
+      ImGui::TableNextColumn();
+      ImGui::Text("%.2f", t.time_s);
+      ImGui::TableNextColumn();
+      ImGui::Text("%.2f..%.2f", t.index_min, t.index_max);
+    }
+    ImGui::EndTable();
+  }
+  // Mouse against stylus: median time of the reached trials per device, for the current case.
+  auto median = [&](haptics::DeviceKind d) {
+    std::vector<double> v;
+    for (const Trial& t : ev.trials) {
+      if (t.reached && t.device == d && current_case_ >= 0 &&
+          t.case_name == scene_.cases[static_cast<std::size_t>(current_case_)].name) {
+        v.push_back(t.time_s);
+      }
+    }
+    if (v.empty()) return -1.0;
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
+  };
+  const double mm = median(haptics::DeviceKind::kMouse), ms = median(haptics::DeviceKind::kStylus);
+  if (mm > 0 && ms > 0) {
+    ImGui::Text("median time: mouse %.2f s, stylus %.2f s, ratio %.2f", mm, ms, mm / ms);
+  } else {
+    ImGui::TextDisabled("mouse vs stylus: needs reached trials with both devices");
+  }
+}
+
+void App::PanelView() {
+  if (!ImGui::CollapsingHeader("View and layers", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  ImGui::Checkbox("reachable", &layers_.reachable);
+  ImGui::SameLine();
+  ImGui::Checkbox("index map", &layers_.index);
+  ImGui::SameLine();
+  ImGui::Checkbox("aspects", &layers_.aspects);
+  ImGui::Checkbox("singularities", &layers_.singular);
+  ImGui::SameLine();
+  ImGui::Checkbox("joint limits", &layers_.limits);
+  ImGui::SameLine();
+  ImGui::Checkbox("ghosts", &layers_.ghosts);
+  const char* modes[] = {"current mode", "mode 0", "mode 1", "mode 2 (five-bar)", "mode 3 (five-bar)"};
+  int shown = layers_.shown_mode + 1;
+  if (ImGui::Combo("map of", &shown, modes, 5)) layers_.shown_mode = shown - 1;
+  ImGui::Checkbox("trajectory", &show_trajectory_);
+  ImGui::SameLine();
+  if (ImGui::Button("clear trajectory")) Key('c');
+  ImGui::SameLine();
+  if (ImGui::Button("reset view (R)")) ResetView();
+  ImGui::TextDisabled("left: catch and drag E; right: rotate; middle / wheel: zoom");
+  ImGui::TextDisabled("singular curves: parallel solid magenta, serial dashed white; limits dashed cyan");
+}
+
+void App::PanelRates() {
+  if (!ImGui::CollapsingHeader("Rates", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  const double last_ms = frame_build_times_.empty() ? 0 : 1e3 * frame_build_times_.back();
+  ImGui::Text("graphics %.1f Hz, frame build %.2f ms", graphics_rate_hz_, last_ms);
+  for (const auto& sp : sides_) {
+    const haptics::LoopStats& st = sp->snap.stats;
+    ImGui::Text("servo %s: %.1f Hz, overruns %llu", sp->IsSerial() ? "serial" : "five-bar", st.rate_hz,
+                static_cast<unsigned long long>(st.overruns));
+  }
+}
+
+}  // namespace kinhaptics::gui

@@ -1,0 +1,133 @@
+// Parser of the scripted-input format.
+#include "script.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace kinhaptics::gui {
+namespace {
+
+[[noreturn]] void Fail(const std::string& name, int line, const std::string& what, const std::string& got) {
+  throw std::invalid_argument(name + ":" + std::to_string(line) + ": " + what + " (got '" + got + "')");
+}
+
+double Number(const std::string& tok, const std::string& name, int line, const std::string& raw) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(tok, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != tok.size() || !std::isfinite(v)) Fail(name, line, "expected a finite number, not '" + tok + "'", raw);
+  return v;
+}
+
+int Mechanism(const std::string& tok, const std::string& name, int line, const std::string& raw) {
+  if (tok == "serial") return 0;
+  if (tok == "fivebar") return 1;
+  Fail(name, line, "expected mechanism serial or fivebar", raw);
+}
+
+}  // namespace
+
+std::vector<ScriptStep> ParseScript(const std::string& text, const std::string& name) {
+  std::vector<ScriptStep> steps;
+  std::istringstream in(text);
+  std::string raw;
+  int line = 0;
+  while (std::getline(in, raw)) {
+    ++line;
+    std::istringstream ls(raw);
+    std::vector<std::string> tok;
+    for (std::string t; ls >> t;) {
+      if (t[0] == '#') break;
+      tok.push_back(t);
+    }
+    if (tok.empty()) continue;
+    ScriptStep s;
+    s.line = line;
+    const std::string& verb = tok[0];
+    auto need = [&](std::size_t lo, std::size_t hi, const char* usage) {
+      if (tok.size() < lo || tok.size() > hi) Fail(name, line, std::string("usage: ") + usage, raw);
+    };
+    if (verb == "hover") {
+      need(4, 4, "hover MECH X Y");
+      s.verb = ScriptVerb::kHover;
+      s.mechanism = Mechanism(tok[1], name, line, raw);
+      s.p_W = {Number(tok[2], name, line, raw), Number(tok[3], name, line, raw)};
+    } else if (verb == "catch") {
+      need(2, 2, "catch MECH");
+      s.verb = ScriptVerb::kCatch;
+      s.mechanism = Mechanism(tok[1], name, line, raw);
+    } else if (verb == "move") {
+      need(5, 5, "move MECH X Y SECONDS");
+      s.verb = ScriptVerb::kMove;
+      s.mechanism = Mechanism(tok[1], name, line, raw);
+      s.p_W = {Number(tok[2], name, line, raw), Number(tok[3], name, line, raw)};
+      s.seconds = Number(tok[4], name, line, raw);
+      if (s.seconds < 0) Fail(name, line, "SECONDS must be >= 0", raw);
+    } else if (verb == "release") {
+      need(1, 1, "release");
+      s.verb = ScriptVerb::kRelease;
+    } else if (verb == "wait") {
+      need(2, 2, "wait SECONDS");
+      s.verb = ScriptVerb::kWait;
+      s.seconds = Number(tok[1], name, line, raw);
+      if (s.seconds < 0) Fail(name, line, "SECONDS must be >= 0", raw);
+    } else if (verb == "frames") {
+      need(2, 2, "frames N");
+      s.verb = ScriptVerb::kFrames;
+      const double n = Number(tok[1], name, line, raw);
+      if (n < 0 || n > 1e6 || n != std::floor(n)) Fail(name, line, "N must be a whole number >= 0", raw);
+      s.frames = static_cast<int>(n);
+    } else if (verb == "key") {
+      need(2, 2, "key r|t|c");
+      s.verb = ScriptVerb::kKey;
+      s.text = tok[1];
+      if (s.text != "r" && s.text != "t" && s.text != "c") Fail(name, line, "key must be r, t or c", raw);
+    } else if (verb == "case") {
+      need(2, 2, "case NAME");
+      s.verb = ScriptVerb::kCase;
+      s.text = tok[1];
+    } else if (verb == "mode") {
+      need(3, 5, "mode MECH M1 [M2 [ASM]]");
+      s.verb = ScriptVerb::kMode;
+      s.mechanism = Mechanism(tok[1], name, line, raw);
+      for (std::size_t i = 2; i < tok.size(); ++i) {
+        const double v = Number(tok[i], name, line, raw);
+        if (v != 1 && v != -1) Fail(name, line, "mode signs must be +1 or -1", raw);
+        s.ints.push_back(static_cast<int>(v));
+      }
+      if (s.mechanism == 0 && s.ints.size() != 1) Fail(name, line, "serial mode takes one posture sign", raw);
+      if (s.mechanism == 1 && s.ints.size() < 2) Fail(name, line, "fivebar mode takes two or three signs", raw);
+    } else if (verb == "layer") {
+      need(3, 3, "layer NAME on|off");
+      s.verb = ScriptVerb::kLayer;
+      s.text = tok[1];
+      s.value = tok[2];
+      if (s.value != "on" && s.value != "off") Fail(name, line, "expected on or off", raw);
+    } else if (verb == "set") {
+      need(3, 3, "set FIELD VALUE");
+      s.verb = ScriptVerb::kSet;
+      s.text = tok[1];
+      s.value = tok[2];
+    } else {
+      Fail(name, line, "unknown command '" + verb + "'", raw);
+    }
+    steps.push_back(std::move(s));
+  }
+  return steps;
+}
+
+std::vector<ScriptStep> LoadScript(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::invalid_argument(path + ": cannot read the script file");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ParseScript(ss.str(), path);
+}
+
+}  // namespace kinhaptics::gui

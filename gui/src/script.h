@@ -1,0 +1,43 @@
+#pragma once
+// Scripted input for screenshots and tests: a tiny line format (documented in gui/README.md), parsed into
+// steps and replayed against wall time by the app. Points are in the named mechanism's base frame W [m].
+//
+//   hover MECH X Y            put the pointer at (X, Y) without pressing
+//   catch MECH                press on MECH's end-effector (the pointer jumps onto it)
+//   move MECH X Y SECONDS     drag (or hover, when nothing is caught) linearly to (X, Y) over SECONDS
+//   release                   let go
+//   wait SECONDS              do nothing for SECONDS
+//   frames N                  do nothing for N frames
+//   key K                     press a view key (r: reset view, t: show/hide trajectory, c: clear trajectory)
+//   case NAME                 select the study case NAME (of either mechanism)
+//   mode MECH M1 [M2 [ASM]]   serial: posture M1; five-bar: working mode (M1, M2), assembly mode ASM
+//   layer NAME on|off         a map layer: reachable, index, singular, aspects, limits, ghosts
+//   set FIELD VALUE           a parameter, e.g. serial.l1 0.25, fivebar.l3 0.17, serial.limit1_deg -90,60
+// MECH is `serial` or `fivebar`. Blank lines and lines starting with # are ignored.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace kinhaptics::gui {
+
+enum class ScriptVerb { kHover, kCatch, kMove, kRelease, kWait, kFrames, kKey, kCase, kMode, kLayer, kSet };
+
+struct ScriptStep {
+  ScriptVerb verb = ScriptVerb::kWait;
+  int mechanism = 0;                                 ///< 0 serial, 1 five-bar
+  Eigen::Vector2d p_W = Eigen::Vector2d::Zero();     ///< hover / move point in the mechanism's W [m]
+  double seconds = 0;                                ///< move / wait duration [s]
+  int frames = 0;                                    ///< frames N
+  std::vector<int> ints;                             ///< mode signs
+  std::string text;                                  ///< key, case name, layer name, field
+  std::string value;                                 ///< layer on|off, set value
+  int line = 0;                                      ///< 1-based line in the file
+};
+
+/// Parses script text; throws std::invalid_argument "FILE:LINE: what was wrong (got 'TEXT')" on a bad line.
+std::vector<ScriptStep> ParseScript(const std::string& text, const std::string& name);
+/// Reads and parses a script file; throws std::invalid_argument when unreadable or bad.
+std::vector<ScriptStep> LoadScript(const std::string& path);
+
+}  // namespace kinhaptics::gui
