@@ -1,1 +1,16 @@
-# haptics/: see the issue for this layer; targets are added as the layer is built.
+# haptics/: devices (mouse, scripted hand, OpenHaptics through dlopen), the 1 kHz servo loop and safety.
+add_library(kinhaptics_haptics STATIC
+  src/device.cpp
+  src/mapping.cpp
+  src/mouse_device.cpp
+  src/scripted_hand.cpp
+  src/openhaptics_device.cpp
+  src/safety.cpp
+  src/timing_stats.cpp
+  src/servo_loop.cpp
+)
+add_library(kinhaptics::haptics ALIAS kinhaptics_haptics)
+target_include_directories(kinhaptics_haptics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(kinhaptics_haptics
+  PUBLIC kinhaptics::engine Eigen3::Eigen Threads::Threads
+  PRIVATE kinhaptics::options ${CMAKE_DL_LIBS})

@@ -1,1 +1,27 @@
-# Tests of haptics/.
+# Tests of haptics/. The stand-in HD library (fake_hd) is a shared library the OpenHaptics device dlopens.
+add_library(fake_hd SHARED fake_hd/fake_hd.cpp)
+target_include_directories(fake_hd PRIVATE ${PROJECT_SOURCE_DIR}/haptics/include ${CMAKE_CURRENT_SOURCE_DIR}/fake_hd)
+target_link_libraries(fake_hd PRIVATE kinhaptics::options Threads::Threads)
+set_target_properties(fake_hd PROPERTIES CXX_VISIBILITY_PRESET hidden)
+
+add_executable(haptics_tests
+  device_test.cpp
+  mapping_test.cpp
+  lockfree_test.cpp
+  mouse_device_test.cpp
+  scripted_hand_test.cpp
+  safety_test.cpp
+  timing_stats_test.cpp
+  openhaptics_device_test.cpp
+  servo_loop_test.cpp
+)
+target_include_directories(haptics_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fake_hd)
+target_compile_definitions(haptics_tests PRIVATE KINHAPTICS_FAKE_HD_PATH="$<TARGET_FILE:fake_hd>")
+add_dependencies(haptics_tests fake_hd)
+target_link_libraries(haptics_tests PRIVATE kinhaptics::haptics kinhaptics::options GTest::gtest_main ${CMAKE_DL_LIBS})
+gtest_discover_tests(haptics_tests DISCOVERY_MODE PRE_TEST)
+
+# Its own binary: it replaces the global operator new / delete to count allocations during ticks.
+add_executable(haptics_alloc_tests servo_loop_alloc_test.cpp)
+target_link_libraries(haptics_alloc_tests PRIVATE kinhaptics::haptics kinhaptics::options GTest::gtest_main)
+gtest_discover_tests(haptics_alloc_tests DISCOVERY_MODE PRE_TEST)

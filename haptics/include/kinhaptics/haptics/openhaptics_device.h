@@ -69,7 +69,7 @@ class OpenHapticsDevice final : public Device {
   DeviceInfo info_;
   Api* api_ = nullptr;  // owned; function pointers from dlsym
   void* library_ = nullptr;
-  HHD handle_ = 0;
+  HHD handle_ = hd::kInvalidHandle;
   HDSchedulerHandle schedule_ = 0;
   bool scheduler_running_ = false;
   std::atomic<DeviceError> error_{DeviceError::kNotOpen};

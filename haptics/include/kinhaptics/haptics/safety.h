@@ -3,10 +3,13 @@
 ///   1. non-finite command -> zero force and a counter;
 ///   2. nothing held -> zero force, and the next catch must engage again;
 ///   3. engage (CHAI3D's CGenericTool rule): after a catch or Reset() (a device (re)connect) the output stays
-///      zero until the commanded force is below engage_threshold, then ramps toward it changing by at most
-///      ramp_rate dt per tick, then passes it through once it has caught up;
+///      zero until the commanded in-plane force |(fx, fy)| is below engage_threshold, then follows the whole
+///      command changing by at most ramp_rate dt per tick for at least ramp_time, then passes it through once
+///      it has caught up. D's z is the virtual plane's axis: a stylus caught off the plane must not keep the
+///      mechanism's force from starting, so the plane force only ramps in;
 ///   4. saturation: never above the device's peak force; above its continuous force for at most peak_time
-///      in a leaky budget (the budget refills at the same rate while below), then clamped to continuous.
+///      (a leaky budget), then clamped to continuous until the budget has refilled, which it does at the
+///      same rate while the command is within the continuous force (or nothing is held).
 /// Never allocates, never throws.
 
 #include <Eigen/Core>
@@ -18,6 +21,7 @@ namespace kinhaptics::haptics {
 struct SafetyParams {
   double engage_threshold = 0.25;  ///< forces start only once the command is below this [N]
   double ramp_rate = 1000.0;       ///< engage ramp slope [N/s] (1000 N/s = 1 N per ms)
+  double ramp_time = 0.1;          ///< minimum duration of the slew-limited phase after an engage [s]
   double peak_time = 0.2;          ///< time allowed above the continuous force [s]
 };
 
@@ -54,6 +58,8 @@ class ForceSafety {
   EngageState state_ = EngageState::kReleased;
   Eigen::Vector3d out_ = Eigen::Vector3d::Zero();
   double over_time_ = 0;
+  double ramp_elapsed_ = 0;
+  bool exhausted_ = false;
   std::uint64_t nonfinite_ = 0;
   std::uint64_t saturated_ = 0;
 };

@@ -3,8 +3,10 @@
 /// [kg] in D, held by a hand impedance (K, B) around a hand target h that walks along a polyline of
 /// waypoints at a set speed; the rendered force f_D from WriteForce pushes the mass back:
 ///   m a = K (h - x) - B v + f_D   (semi-implicit Euler, one step of dt per WriteForce).
-/// The target only advances while the stylus is within max_lead of it (a hand waits for the stylus), so
-/// the hand pushes with at most about K max_lead [N]: a friction above that stops it, a stop blocks it.
+/// The target slows down as the stylus falls behind, like a hand that feels resistance: it advances at
+///   speed (1 - lead / max_lead), lead = |h - x|,
+/// so the hand pushes with at most K max_lead [N]. A friction F slows the steady motion to about
+/// speed (1 - F / (K max_lead)); F >= K max_lead stops it; a stop blocks it.
 
 #include <Eigen/Core>
 #include <vector>
@@ -18,7 +20,7 @@ struct ScriptedHandParams {
   double stiffness = 200;   ///< hand impedance K [N/m]
   double damping = 8;       ///< hand damping B [N*s/m]
   double speed = 0.1;       ///< target speed along the path [m/s]
-  double max_lead = 0.02;   ///< the target waits when farther than this from the stylus [m]
+  double max_lead = 0.02;   ///< the target stops when this far ahead of the stylus [m]
   double arrive_tol = 2e-3; ///< done() when within this of the last waypoint [m]
   double dt = 1e-3;         ///< servo period [s]
   double max_peak_force = 3.3;        ///< reported in info() [N] (a Touch-like stylus)

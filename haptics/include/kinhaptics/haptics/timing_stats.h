@@ -21,6 +21,8 @@ class DurationHistogram {
   /// The q-quantile (q in [0, 1]) [s], bin-centred (resolution 1 us); 0 when empty; the overflow bin
   /// reports max().
   double Percentile(double q) const;
+  /// Count in bin i (0 .. kBins; kBins is the overflow bin).
+  std::uint32_t bin(int i) const { return bins_[i]; }
 
  private:
   std::array<std::uint32_t, kBins + 1> bins_{};

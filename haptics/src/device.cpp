@@ -1,0 +1,29 @@
+#include "kinhaptics/haptics/device.h"
+
+namespace kinhaptics::haptics {
+
+std::string_view ToString(DeviceKind k) {
+  switch (k) {
+    case DeviceKind::kMouse: return "mouse";
+    case DeviceKind::kScripted: return "scripted";
+    case DeviceKind::kStylus: return "stylus";
+  }
+  return "unknown";
+}
+
+std::string_view ToString(DeviceError e) {
+  switch (e) {
+    case DeviceError::kNone: return "no error";
+    case DeviceError::kNotOpen: return "device not open";
+    case DeviceError::kLibraryNotFound: return "HD library not found";
+    case DeviceError::kSymbolMissing: return "HD library lacks a required function";
+    case DeviceError::kInitFailed: return "hdInitDevice failed";
+    case DeviceError::kSchedulerFailed: return "HD scheduler failed to start";
+    case DeviceError::kForceError: return "device force error";
+    case DeviceError::kCommError: return "device communication lost";
+    case DeviceError::kOtherError: return "device error";
+  }
+  return "unknown";
+}
+
+}  // namespace kinhaptics::haptics

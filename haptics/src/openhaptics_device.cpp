@@ -1,0 +1,275 @@
+#include "kinhaptics/haptics/openhaptics_device.h"
+
+#include <dlfcn.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <numbers>
+
+namespace kinhaptics::haptics {
+
+struct OpenHapticsDevice::Api {
+  PFN_hdInitDevice hdInitDevice = nullptr;
+  PFN_hdDisableDevice hdDisableDevice = nullptr;
+  PFN_hdMakeCurrentDevice hdMakeCurrentDevice = nullptr;
+  PFN_hdEnable hdEnable = nullptr;
+  PFN_hdStartScheduler hdStartScheduler = nullptr;
+  PFN_hdStopScheduler hdStopScheduler = nullptr;
+  PFN_hdScheduleAsynchronous hdScheduleAsynchronous = nullptr;
+  PFN_hdUnschedule hdUnschedule = nullptr;
+  PFN_hdBeginFrame hdBeginFrame = nullptr;
+  PFN_hdEndFrame hdEndFrame = nullptr;
+  PFN_hdGetDoublev hdGetDoublev = nullptr;
+  PFN_hdGetIntegerv hdGetIntegerv = nullptr;
+  PFN_hdSetDoublev hdSetDoublev = nullptr;
+  PFN_hdGetError hdGetError = nullptr;
+};
+
+namespace {
+
+constexpr double kMmToM = 1e-3;
+
+template <typename Fn>
+bool Lookup(void* lib, const char* name, Fn* fn) {
+  void* sym = dlsym(lib, name);
+  // POSIX guarantees that a data pointer from dlsym converts to a function pointer.
+  *fn = reinterpret_cast<Fn>(sym);
+  return sym != nullptr;
+}
+
+DeviceError Classify(HDerror code) {
+  switch (code) {
+    case hd::kWarmMotors:
+    case hd::kExceededMaxForce:
+    case hd::kExceededMaxForceImpulse:
+    case hd::kExceededMaxVelocity:
+    case hd::kForceError:
+      return DeviceError::kForceError;
+    case hd::kDeviceFault:
+    case hd::kCommError:
+    case hd::kCommConfigError:
+    case hd::kTimerError:
+      return DeviceError::kCommError;
+    default:
+      return DeviceError::kOtherError;
+  }
+}
+
+}  // namespace
+
+std::string ResolveHdLibraryPath(const OpenHapticsParams& params) {
+  if (!params.library.empty()) return params.library;
+  if (const char* env = std::getenv("KINHAPTICS_HD_LIBRARY"); env != nullptr && env[0] != '\0') return env;
+  return "libHD.so";
+}
+
+OpenHapticsDevice::OpenHapticsDevice(const OpenHapticsParams& params) : params_(params) {
+  std::strncpy(info_.name, "OpenHaptics stylus (not open)", sizeof(info_.name) - 1);
+  info_.renders_force = true;
+}
+
+OpenHapticsDevice::~OpenHapticsDevice() { Close(); }
+
+void OpenHapticsDevice::Fail(DeviceError e, HDerror code) {
+  DeviceError expected = DeviceError::kNone;
+  if (error_.compare_exchange_strong(expected, e, std::memory_order_acq_rel)) {
+    hd_error_.store(code, std::memory_order_release);
+  }
+}
+
+bool OpenHapticsDevice::CheckHdError(DeviceError as) {
+  const HDErrorInfo info = api_->hdGetError();
+  if (info.errorCode == hd::kSuccess) return true;
+  hd_error_.store(info.errorCode, std::memory_order_release);
+  error_.store(as, std::memory_order_release);
+  return false;
+}
+
+bool OpenHapticsDevice::Open() {
+  if (library_ != nullptr && error() == DeviceError::kNone) return true;
+  Close();
+  hd_error_.store(hd::kSuccess, std::memory_order_release);
+  const std::string path = ResolveHdLibraryPath(params_);
+  library_ = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (library_ == nullptr) {
+    error_.store(DeviceError::kLibraryNotFound, std::memory_order_release);
+    return false;
+  }
+  api_ = new Api;
+  bool ok = Lookup(library_, "hdInitDevice", &api_->hdInitDevice);
+  ok = Lookup(library_, "hdDisableDevice", &api_->hdDisableDevice) && ok;
+  ok = Lookup(library_, "hdMakeCurrentDevice", &api_->hdMakeCurrentDevice) && ok;
+  ok = Lookup(library_, "hdEnable", &api_->hdEnable) && ok;
+  ok = Lookup(library_, "hdStartScheduler", &api_->hdStartScheduler) && ok;
+  ok = Lookup(library_, "hdStopScheduler", &api_->hdStopScheduler) && ok;
+  ok = Lookup(library_, "hdScheduleAsynchronous", &api_->hdScheduleAsynchronous) && ok;
+  ok = Lookup(library_, "hdUnschedule", &api_->hdUnschedule) && ok;
+  ok = Lookup(library_, "hdBeginFrame", &api_->hdBeginFrame) && ok;
+  ok = Lookup(library_, "hdEndFrame", &api_->hdEndFrame) && ok;
+  ok = Lookup(library_, "hdGetDoublev", &api_->hdGetDoublev) && ok;
+  ok = Lookup(library_, "hdGetIntegerv", &api_->hdGetIntegerv) && ok;
+  ok = Lookup(library_, "hdSetDoublev", &api_->hdSetDoublev) && ok;
+  ok = Lookup(library_, "hdGetError", &api_->hdGetError) && ok;
+  if (!ok) {
+    Close();
+    error_.store(DeviceError::kSymbolMissing, std::memory_order_release);
+    return false;
+  }
+
+  handle_ = api_->hdInitDevice(hd::kDefaultDevice);
+  if (!CheckHdError(DeviceError::kInitFailed) || handle_ == hd::kInvalidHandle) {
+    const HDerror code = hd_error_.load(std::memory_order_acquire);
+    handle_ = hd::kInvalidHandle;
+    Close();
+    error_.store(DeviceError::kInitFailed, std::memory_order_release);
+    hd_error_.store(code, std::memory_order_release);
+    return false;
+  }
+  api_->hdMakeCurrentDevice(handle_);
+
+  // Nominal limits: HD_NOMINAL_MAX_STIFFNESS is in N/mm, the workspace in mm (min xyz, max xyz).
+  double peak = 0, continuous = 0, stiffness_n_per_mm = 0;
+  double workspace_mm[6] = {0, 0, 0, 0, 0, 0};
+  api_->hdGetDoublev(hd::kNominalMaxForce, &peak);
+  api_->hdGetDoublev(hd::kNominalMaxContinuousForce, &continuous);
+  api_->hdGetDoublev(hd::kNominalMaxStiffness, &stiffness_n_per_mm);
+  api_->hdGetDoublev(hd::kUsableWorkspaceDimensions, workspace_mm);
+  const bool limits_ok = CheckHdError(DeviceError::kInitFailed) && std::isfinite(peak) && peak > 0 &&
+                         std::isfinite(continuous) && continuous > 0 && continuous <= peak &&
+                         std::isfinite(stiffness_n_per_mm) && stiffness_n_per_mm > 0;
+  if (!limits_ok) {
+    const HDerror code = hd_error_.load(std::memory_order_acquire);
+    Close();
+    error_.store(DeviceError::kInitFailed, std::memory_order_release);
+    hd_error_.store(code, std::memory_order_release);
+    return false;
+  }
+  std::strncpy(info_.name, "OpenHaptics stylus", sizeof(info_.name) - 1);
+  info_.max_peak_force = peak;
+  info_.max_continuous_force = continuous;
+  info_.max_stiffness = stiffness_n_per_mm * 1000.0;
+  for (int i = 0; i < 3; ++i) {
+    const double extent = (workspace_mm[i + 3] - workspace_mm[i]) * kMmToM;
+    info_.workspace[i] = std::isfinite(extent) && extent > 0 ? extent : 0.0;
+  }
+
+  // HD-thread state, reset while no scheduler runs.
+  have_prev_ = false;
+  v_filtered_.setZero();
+  force_cmd_.setZero();
+  force_in_.Write(Eigen::Vector3d::Zero());
+  reads_without_frame_ = 0;
+  frames_.store(0, std::memory_order_release);
+
+  api_->hdEnable(hd::kForceOutput);
+  if (!CheckHdError(DeviceError::kInitFailed)) {
+    const HDerror code = hd_error_.load(std::memory_order_acquire);
+    Close();
+    error_.store(DeviceError::kInitFailed, std::memory_order_release);
+    hd_error_.store(code, std::memory_order_release);
+    return false;
+  }
+  error_.store(DeviceError::kNone, std::memory_order_release);
+  schedule_ = api_->hdScheduleAsynchronous(&OpenHapticsDevice::Callback, this, hd::kMaxSchedulerPriority);
+  api_->hdStartScheduler();
+  scheduler_running_ = true;
+  if (!CheckHdError(DeviceError::kSchedulerFailed)) {
+    const HDerror code = hd_error_.load(std::memory_order_acquire);
+    Close();
+    error_.store(DeviceError::kSchedulerFailed, std::memory_order_release);
+    hd_error_.store(code, std::memory_order_release);
+    return false;
+  }
+  return true;
+}
+
+void OpenHapticsDevice::Close() {
+  if (api_ != nullptr) {
+    // The callback sends zero from here on.
+    DeviceError current = error_.load(std::memory_order_acquire);
+    if (current == DeviceError::kNone) error_.store(DeviceError::kNotOpen, std::memory_order_release);
+    if (scheduler_running_) {
+      api_->hdStopScheduler();
+      api_->hdUnschedule(schedule_);
+      scheduler_running_ = false;
+    }
+    if (handle_ != hd::kInvalidHandle && api_->hdDisableDevice != nullptr) {
+      api_->hdDisableDevice(handle_);
+    }
+    delete api_;
+    api_ = nullptr;
+  }
+  handle_ = hd::kInvalidHandle;
+  if (library_ != nullptr) {
+    dlclose(library_);
+    library_ = nullptr;
+  }
+  error_.store(DeviceError::kNotOpen, std::memory_order_release);
+}
+
+HDCallbackCode OpenHapticsDevice::Callback(void* self) {
+  return static_cast<OpenHapticsDevice*>(self)->Frame();
+}
+
+HDCallbackCode OpenHapticsDevice::Frame() {
+  api_->hdBeginFrame(handle_);
+  double p_mm[3] = {0, 0, 0};
+  double v_mm[3] = {0, 0, 0};  // HD_CURRENT_VELOCITY: read, but the estimate below is used
+  HDint buttons = 0;
+  api_->hdGetDoublev(hd::kCurrentPosition, p_mm);
+  api_->hdGetDoublev(hd::kCurrentVelocity, v_mm);
+  api_->hdGetIntegerv(hd::kCurrentButtons, &buttons);
+  const Eigen::Vector3d p(p_mm[0] * kMmToM, p_mm[1] * kMmToM, p_mm[2] * kMmToM);
+  if (p.allFinite()) {
+    // Finite differences through a first-order low-pass: alpha = 1 - exp(-2 pi fc / rate).
+    const double rate = params_.nominal_rate_hz;
+    const double alpha = 1.0 - std::exp(-2.0 * std::numbers::pi * params_.velocity_cutoff_hz / rate);
+    if (have_prev_) {
+      const Eigen::Vector3d v_raw = (p - p_prev_) * rate;
+      v_filtered_ += alpha * (v_raw - v_filtered_);
+    } else {
+      v_filtered_.setZero();
+      have_prev_ = true;
+    }
+    p_prev_ = p;
+    DeviceState s;
+    s.p_D = p;
+    s.v_D = v_filtered_;
+    s.buttons = static_cast<std::uint32_t>(buttons);
+    state_out_.Write(s);
+  }
+
+  force_in_.Read(&force_cmd_);
+  Eigen::Vector3d f = force_cmd_;
+  if (error_.load(std::memory_order_acquire) != DeviceError::kNone || !f.allFinite()) f.setZero();
+  const double n = f.norm();
+  if (n > info_.max_peak_force) f *= info_.max_peak_force / n;
+  api_->hdSetDoublev(hd::kCurrentForce, f.data());
+  api_->hdEndFrame(handle_);
+
+  const HDErrorInfo e = api_->hdGetError();
+  if (e.errorCode != hd::kSuccess) Fail(Classify(e.errorCode), e.errorCode);
+  frames_.fetch_add(1, std::memory_order_acq_rel);
+  return hd::kCallbackContinue;
+}
+
+bool OpenHapticsDevice::Read(DeviceState* state) {
+  if (error() != DeviceError::kNone) return false;
+  if (state_out_.Read(&last_state_)) {
+    reads_without_frame_ = 0;
+  } else if (++reads_without_frame_ > params_.stale_reads) {
+    Fail(DeviceError::kCommError, hd::kSuccess);
+    return false;
+  }
+  *state = last_state_;
+  return true;
+}
+
+bool OpenHapticsDevice::WriteForce(const Eigen::Vector3d& f_D) {
+  if (error() != DeviceError::kNone) return false;
+  force_in_.Write(f_D);
+  return true;
+}
+
+}  // namespace kinhaptics::haptics

@@ -1,0 +1,404 @@
+#include "kinhaptics/haptics/servo_loop.h"
+
+#include <pthread.h>
+#include <sched.h>
+#include <time.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+
+namespace kinhaptics::haptics {
+namespace {
+
+std::uint64_t MonotonicNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(ts.tv_nsec);
+}
+
+timespec ToTimespec(std::uint64_t ns) {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(ns / 1000000000ull);
+  ts.tv_nsec = static_cast<long>(ns % 1000000000ull);
+  return ts;
+}
+
+int Index(DeviceKind d) { return static_cast<int>(d); }
+
+}  // namespace
+
+std::string_view ToString(Notice n) {
+  switch (n) {
+    case Notice::kNone: return "none";
+    case Notice::kDeviceError: return "device error";
+    case Notice::kDeadlineMisses: return "deadline misses";
+    case Notice::kDeviceNotReady: return "device not ready";
+    case Notice::kParamsRejected: return "params rejected";
+    case Notice::kModeRejected: return "mode rejected";
+    case Notice::kNonFinite: return "non-finite force";
+  }
+  return "unknown";
+}
+
+Command Command::SetMode(const engine::Mode& m) {
+  Command c;
+  c.kind = CommandKind::kSetMode;
+  c.mode = m;
+  return c;
+}
+Command Command::SetParams(const engine::SimulationParams& p) {
+  Command c;
+  c.kind = CommandKind::kSetParams;
+  c.params = p;
+  return c;
+}
+Command Command::SelectDevice(DeviceKind d) {
+  Command c;
+  c.kind = CommandKind::kSelectDevice;
+  c.device = d;
+  return c;
+}
+Command Command::SetForceFeedback(bool on) {
+  Command c;
+  c.kind = CommandKind::kSetForceFeedback;
+  c.flag = on;
+  return c;
+}
+Command Command::Reset(const Eigen::Vector2d& p_WE, const engine::Mode& m) {
+  Command c;
+  c.kind = CommandKind::kReset;
+  c.point = p_WE;
+  c.mode = m;
+  return c;
+}
+Command Command::ResetJoints(const Eigen::Vector2d& q, int assembly_mode) {
+  Command c;
+  c.kind = CommandKind::kResetJoints;
+  c.point = q;
+  c.assembly = assembly_mode;
+  return c;
+}
+Command Command::SetMapping(DeviceKind d, const WorkspaceMapping& m) {
+  Command c;
+  c.kind = CommandKind::kSetMapping;
+  c.device = d;
+  c.mapping = m;
+  return c;
+}
+Command Command::ResetStats() { return Command{}; }
+
+ServoLoop::ServoLoop(const ServoLoopConfig& config, const ServoDevices& devices)
+    : config_(config),
+      devices_(devices),
+      safety_(config.safety, config.period, 0.0, 0.0),
+      active_(DeviceKind::kMouse),
+      device_(devices.mouse),
+      force_feedback_(config.force_feedback),
+      mappings_{config.mouse_mapping, config.scripted_mapping, config.stylus_mapping},
+      period_hist_(std::make_unique<DurationHistogram>()),
+      jitter_hist_(std::make_unique<DurationHistogram>()),
+      tick_hist_(std::make_unique<DurationHistogram>()),
+      commands_(std::make_unique<SpscQueue<Command, 64>>()) {
+  if (devices.mouse == nullptr) throw std::invalid_argument("servo_loop.devices.mouse must be set, got null");
+  if (!(std::abs(config.period - config.sim.dt) <= 1e-12)) {
+    throw std::invalid_argument("servo_loop.period must equal sim.dt (" + std::to_string(config.sim.dt) +
+                                " s), got " + std::to_string(config.period));
+  }
+  if (config.max_consecutive_overruns < 1) {
+    throw std::invalid_argument("servo_loop.max_consecutive_overruns must be >= 1, got " +
+                                std::to_string(config.max_consecutive_overruns));
+  }
+  if (config.stats_interval_ticks < 3) {
+    throw std::invalid_argument("servo_loop.stats_interval_ticks must be >= 3, got " +
+                                std::to_string(config.stats_interval_ticks));
+  }
+  sim_ = std::make_unique<engine::Simulation>(config.sim, config.start_mode);
+  snap_.step = sim_->state();
+  snap_.params = sim_->params();
+  snap_.force_feedback = force_feedback_;
+  snapshots_ = std::make_unique<TripleBuffer<Snapshot>>(snap_);
+  devices_.mouse->SnapToCursor();
+  const DeviceInfo& mouse_info = devices_.mouse->info();
+  safety_.SetLimits(mouse_info.max_peak_force, mouse_info.max_continuous_force);
+  if (config.start_device != DeviceKind::kMouse) {
+    SelectDevice(config.start_device, Notice::kDeviceNotReady, "start device not ready: using the mouse");
+  }
+  snap_.device = active_;
+}
+
+ServoLoop::~ServoLoop() {
+  Stop();
+  device_->WriteForce(Eigen::Vector3d::Zero());
+}
+
+bool ServoLoop::Send(const Command& c) {
+  if (commands_->Push(c)) return true;
+  commands_dropped_.fetch_add(1, std::memory_order_relaxed);
+  return false;
+}
+
+bool ServoLoop::ReadSnapshot(Snapshot* out) { return snapshots_->Read(out); }
+
+Device* ServoLoop::DeviceFor(DeviceKind d) const {
+  switch (d) {
+    case DeviceKind::kMouse: return devices_.mouse;
+    case DeviceKind::kScripted: return devices_.scripted;
+    case DeviceKind::kStylus: return devices_.stylus;
+  }
+  return nullptr;
+}
+
+const WorkspaceMapping& ServoLoop::MappingFor(DeviceKind d) const { return mappings_[Index(d)]; }
+
+void ServoLoop::Post(Notice n, const char* message) {
+  snap_.notice = n;
+  ++snap_.notice_count;
+  std::snprintf(snap_.message, sizeof(snap_.message), "%s", message);
+}
+
+void ServoLoop::SelectDevice(DeviceKind d, Notice why, const char* message) {
+  Device* next = DeviceFor(d);
+  if (next == nullptr || next->error() != DeviceError::kNone) {
+    Post(why, message);
+    return;
+  }
+  device_->WriteForce(Eigen::Vector3d::Zero());
+  active_ = d;
+  device_ = next;
+  const DeviceInfo& info = device_->info();
+  safety_.SetLimits(info.max_peak_force, info.max_continuous_force);  // resets: the force ramps in
+  if (d == DeviceKind::kMouse) devices_.mouse->SnapToCursor();
+}
+
+void ServoLoop::ApplyCommands() {
+  Command c;
+  while (commands_->Pop(&c)) Apply(c);
+}
+
+void ServoLoop::Apply(const Command& c) {
+  switch (c.kind) {
+    case CommandKind::kSetMode:
+      if (!sim_->SetMode(c.mode)) Post(Notice::kModeRejected, "mode change rejected: end-effector unreachable");
+      safety_.Reset();
+      break;
+    case CommandKind::kSetParams: {
+      rebuilt_this_tick_ = true;  // allowed to allocate (Bullet rebuild)
+      ++snap_.stats.rebuild_ticks;
+      if (const auto error = sim_->SetParams(c.params)) {
+        Post(Notice::kParamsRejected, error->c_str());
+      } else {
+        snap_.params = sim_->params();
+      }
+      safety_.Reset();
+      break;
+    }
+    case CommandKind::kSelectDevice: {
+      char message[96];
+      std::snprintf(message, sizeof(message), "%s not ready: staying on %s",
+                    ToString(c.device).data(), ToString(active_).data());
+      SelectDevice(c.device, Notice::kDeviceNotReady, message);
+      break;
+    }
+    case CommandKind::kSetForceFeedback:
+      if (c.flag && !force_feedback_) safety_.Reset();
+      force_feedback_ = c.flag;
+      break;
+    case CommandKind::kReset:
+      if (!sim_->Reset(c.point, c.mode)) Post(Notice::kModeRejected, "reset rejected: point unreachable");
+      safety_.Reset();
+      break;
+    case CommandKind::kResetJoints:
+      if (!sim_->ResetJoints(c.point, c.assembly)) {
+        Post(Notice::kModeRejected, "joint reset rejected: cannot assemble");
+      }
+      safety_.Reset();
+      break;
+    case CommandKind::kSetMapping:
+      mappings_[Index(c.device)] = c.mapping;
+      if (c.device == active_) safety_.Reset();
+      break;
+    case CommandKind::kResetStats: {
+      period_hist_->Clear();
+      jitter_hist_->Clear();
+      tick_hist_->Clear();
+      const std::uint64_t rebuilds = snap_.stats.rebuild_ticks;
+      snap_.stats = LoopStats{};
+      snap_.stats.rebuild_ticks = rebuilds;
+      consecutive_overruns_ = 0;
+      rate_window_ticks_ = 0;
+      rate_window_start_ns_ = 0;
+      break;
+    }
+  }
+}
+
+void ServoLoop::Tick() {
+  const std::uint64_t t0 = MonotonicNs();
+  ApplyCommands();
+
+  // Read; a failing force device gives way to the mouse.
+  DeviceState s = dev_state_;
+  bool ok = device_->Read(&s);
+  if ((!ok || device_->error() != DeviceError::kNone) && active_ != DeviceKind::kMouse) {
+    char message[96];
+    std::snprintf(message, sizeof(message), "%s: %s; zero force, switched to the mouse",
+                  ToString(active_).data(), ToString(device_->error()).data());
+    device_->WriteForce(Eigen::Vector3d::Zero());
+    SelectDevice(DeviceKind::kMouse, Notice::kDeviceError, message);
+    Post(Notice::kDeviceError, message);
+    s = DeviceState{};
+    ok = device_->Read(&s);
+  }
+  if (!s.p_D.allFinite() || !s.v_D.allFinite()) {
+    ++snap_.stats.nonfinite;
+    s = dev_state_;  // hold the last good reading, not engaged
+    ok = false;
+  }
+  dev_state_ = s;
+
+  const WorkspaceMapping& map = MappingFor(active_);
+  engine::StepInput in;
+  in.p_WProxy = DeviceToScene(map, s.p_D);
+  in.v_WProxy = DeviceVelocityToScene(map, s.v_D);
+  in.engaged = ok && (s.buttons & 1u) != 0;
+  const engine::StepOutput& out = sim_->Step(in);
+
+  const Eigen::Vector3d f_cmd = SceneForceToDevice(map, out.ForceOnProxy(), s.p_D, s.v_D);
+  const std::uint64_t nonfinite_before = safety_.nonfinite_count();
+  const Eigen::Vector3d f_safe = safety_.Apply(f_cmd, in.engaged);
+  if (safety_.nonfinite_count() != nonfinite_before) {
+    ++snap_.stats.nonfinite;
+    Post(Notice::kNonFinite, "non-finite force replaced by zero");
+  }
+  const Eigen::Vector3d f_sent = force_feedback_ ? f_safe : Eigen::Vector3d::Zero();
+  device_->WriteForce(f_sent);
+
+  const double c = sim_->params().friction.c;
+  const double ratio = c > 0.0 ? out.friction_magnitude / c : 0.0;
+  if (active_ == DeviceKind::kMouse) devices_.mouse->SetFrictionRatio(force_feedback_ ? ratio : 0.0);
+
+  // Snapshot.
+  ++snap_.tick;
+  snap_.step = out;
+  snap_.p_WProxy = in.p_WProxy;
+  snap_.v_WProxy = in.v_WProxy;
+  snap_.engaged = in.engaged;
+  snap_.p_D = s.p_D;
+  snap_.f_D_command = f_cmd;
+  snap_.f_D_sent = f_sent;
+  snap_.friction_ratio = ratio;
+  snap_.device = active_;
+  snap_.device_error = device_->error();
+  snap_.engage = safety_.state();
+  snap_.force_feedback = force_feedback_;
+  snap_.running_thread = running_.load(std::memory_order_relaxed);
+  snap_.stats.ticks = snap_.tick;
+  snap_.stats.saturated = safety_.saturated_count();
+  snap_.stats.commands_dropped = commands_dropped_.load(std::memory_order_relaxed);
+  const std::uint64_t t1 = MonotonicNs();
+  tick_hist_->Add(static_cast<double>(t1 - t0) * 1e-9);
+  RefreshStats();
+  snapshots_->Write(snap_);
+}
+
+void ServoLoop::RefreshStats() {
+  // One histogram per tick, spread over three ticks, so that no tick pays for all three scans.
+  const std::uint64_t phase = snap_.tick % static_cast<std::uint64_t>(config_.stats_interval_ticks);
+  if (phase == 0) snap_.stats.period = Summarize(*period_hist_);
+  if (phase == 1) snap_.stats.jitter = Summarize(*jitter_hist_);
+  if (phase == 2) snap_.stats.tick_time = Summarize(*tick_hist_);
+}
+
+void ServoLoop::RecordPeriod(double period_s) {
+  period_hist_->Add(period_s);
+  jitter_hist_->Add(std::abs(period_s - config_.period));
+}
+
+void ServoLoop::RunTicks(int n) {
+  for (int i = 0; i < n; ++i) {
+    Tick();
+    rebuilt_this_tick_ = false;
+  }
+}
+
+void ServoLoop::Start() {
+  if (running()) return;
+  stop_requested_.store(false, std::memory_order_release);
+  running_.store(true, std::memory_order_release);
+  thread_ = std::thread(&ServoLoop::ThreadMain, this);
+}
+
+void ServoLoop::Stop() {
+  if (!thread_.joinable()) return;
+  stop_requested_.store(true, std::memory_order_release);
+  thread_.join();
+  running_.store(false, std::memory_order_release);
+  device_->WriteForce(Eigen::Vector3d::Zero());
+}
+
+void ServoLoop::ThreadMain() {
+  // Best effort: a real-time priority when the process may have one (otherwise the default policy).
+  sched_param sp{};
+  sp.sched_priority = sched_get_priority_min(SCHED_FIFO) + 10;
+  pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+
+  const auto period_ns = static_cast<std::uint64_t>(std::llround(config_.period * 1e9));
+  std::uint64_t next = MonotonicNs() + period_ns;
+  std::uint64_t last_start = 0;
+  bool skip_period = true;  // the first period, and the one after a rebuild, are not measured
+  while (!stop_requested_.load(std::memory_order_acquire)) {
+    const timespec deadline = ToTimespec(next);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) == EINTR) {
+    }
+    const std::uint64_t start = MonotonicNs();
+    const bool woke_late = start > next + period_ns;  // slept through a whole period
+    if (!skip_period) RecordPeriod(static_cast<double>(start - last_start) * 1e-9);
+    last_start = start;
+    if (rate_window_ticks_ == 0) rate_window_start_ns_ = start;
+    ++rate_window_ticks_;
+    if (start - rate_window_start_ns_ >= 1000000000ull) {
+      snap_.stats.rate_hz = static_cast<double>(rate_window_ticks_ - 1) /
+                            (static_cast<double>(start - rate_window_start_ns_) * 1e-9);
+      rate_window_ticks_ = 1;
+      rate_window_start_ns_ = start;
+    }
+
+    Tick();
+
+    const bool rebuilt = rebuilt_this_tick_;
+    rebuilt_this_tick_ = false;
+    next += period_ns;
+    const std::uint64_t end = MonotonicNs();
+    // An overrun: this tick missed the next deadline (it ended after it, or started a period late).
+    const bool missed = woke_late || end > next;
+    if (!skip_period && !rebuilt) {
+      if (missed) {
+        ++snap_.stats.overruns;
+        ++consecutive_overruns_;
+      } else {
+        consecutive_overruns_ = 0;
+      }
+    }
+    skip_period = rebuilt;  // the period after a rebuild is not measured either
+    if (end > next) next = end + period_ns;  // skip missed deadlines instead of bursting to catch up
+    if (consecutive_overruns_ >= config_.max_consecutive_overruns) {
+      consecutive_overruns_ = 0;
+      if (active_ != DeviceKind::kMouse && device_->info().renders_force) {
+        char message[96];
+        std::snprintf(message, sizeof(message), "%d deadline misses in a row: zero force, switched to the mouse",
+                      config_.max_consecutive_overruns);
+        device_->WriteForce(Eigen::Vector3d::Zero());
+        SelectDevice(DeviceKind::kMouse, Notice::kDeadlineMisses, message);
+        Post(Notice::kDeadlineMisses, message);
+        snap_.device = active_;
+        snap_.f_D_sent.setZero();
+        snapshots_->Write(snap_);
+      }
+    }
+  }
+}
+
+}  // namespace kinhaptics::haptics

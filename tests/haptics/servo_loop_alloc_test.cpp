@@ -1,0 +1,101 @@
+// Tests servo_loop.cpp's promise that a tick never allocates: this binary replaces the global operator new
+// and delete with counting versions and counts during ticks (five-bar and serial, kinematic and dynamic,
+// scripted hand and mouse, with commands that do not rebuild, and snapshot reads).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "kinhaptics/haptics/scripted_hand.h"
+#include "kinhaptics/haptics/servo_loop.h"
+
+namespace {
+std::atomic<long> g_allocations{0};
+std::atomic<bool> g_counting{false};
+
+void* CountedAlloc(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+}  // namespace
+
+void* operator new(std::size_t n) { return CountedAlloc(n); }
+void* operator new[](std::size_t n) { return CountedAlloc(n); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return std::malloc(n == 0 ? 1 : n);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return std::malloc(n == 0 ? 1 : n);
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace kinhaptics::haptics {
+namespace {
+
+// Allocations during `ticks` ticks of a loop on `kind` in `behaviour`, driven by the scripted hand around a
+// small square about the start pose (or by the mouse), with non-rebuilding commands mixed in.
+long AllocationsDuringTicks(engine::MechanismKind kind, engine::Behaviour behaviour, DeviceKind device) {
+  engine::SimulationParams p;
+  p.kind = kind;
+  p.behaviour = behaviour;
+  MouseDevice mouse;
+  ScriptedHand hand;
+  ServoLoopConfig c;
+  c.sim = p;
+  c.start_device = device;
+  ServoLoop loop(c, ServoDevices{&mouse, &hand, nullptr});
+  const Eigen::Vector2d e = loop.last().step.p_WE;
+  const Eigen::Vector3d e3(e.x(), e.y(), 0);
+  hand.SetPath({e3, e3 + Eigen::Vector3d(0.02, 0, 0), e3 + Eigen::Vector3d(0.02, 0.02, 0), e3});
+  mouse.SetCursor(e, true);
+  Snapshot snapshot;
+  loop.RunTicks(200);  // warm-up: first-touch paths outside the counted window
+  g_allocations = 0;
+  g_counting = true;
+  for (int i = 0; i < 2000; ++i) {
+    if (i == 500) loop.Send(Command::SetForceFeedback(false));
+    if (i == 900) loop.Send(Command::SetForceFeedback(true));
+    if (i == 1300) loop.Send(Command::SetMapping(device, WorkspaceMapping{}));
+    if (i == 1500) loop.Send(Command::ResetStats());
+    mouse.SetCursor(e + Eigen::Vector2d(1e-5 * (i % 100), 0.0), true);
+    loop.Tick();
+    loop.ReadSnapshot(&snapshot);
+  }
+  g_counting = false;
+  return g_allocations.load();
+}
+
+TEST(ServoLoopAllocTest, CountingAllocatorSeesAllocations) {
+  g_allocations = 0;
+  g_counting = true;
+  auto* p = new int(3);
+  g_counting = false;
+  delete p;
+  EXPECT_EQ(g_allocations.load(), 1);  // the instrument works
+}
+
+TEST(ServoLoopAllocTest, FiveBarDynamicScriptedTickAllocatesNothing) {
+  EXPECT_EQ(AllocationsDuringTicks(engine::MechanismKind::kFiveBar, engine::Behaviour::kDynamic, DeviceKind::kScripted), 0);
+}
+
+TEST(ServoLoopAllocTest, FiveBarKinematicScriptedTickAllocatesNothing) {
+  EXPECT_EQ(AllocationsDuringTicks(engine::MechanismKind::kFiveBar, engine::Behaviour::kKinematic, DeviceKind::kScripted), 0);
+}
+
+TEST(ServoLoopAllocTest, SerialDynamicMouseTickAllocatesNothing) {
+  EXPECT_EQ(AllocationsDuringTicks(engine::MechanismKind::kSerial, engine::Behaviour::kDynamic, DeviceKind::kMouse), 0);
+}
+
+TEST(ServoLoopAllocTest, SerialKinematicScriptedTickAllocatesNothing) {
+  EXPECT_EQ(AllocationsDuringTicks(engine::MechanismKind::kSerial, engine::Behaviour::kKinematic, DeviceKind::kScripted), 0);
+}
+
+}  // namespace
+}  // namespace kinhaptics::haptics
