@@ -94,6 +94,7 @@ int RunGui(const scenes::GuiOptions& options) {
     }
     AppOptions app_options;
     app_options.scene_path = options.scene;
+    app_options.use_mouse = options.screenshot.empty();
     App app(app_options);
     if (!script.empty()) app.SetScript(std::move(script));
     int frames_after_script = 0;

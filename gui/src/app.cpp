@@ -293,7 +293,9 @@ void App::StepScript(double now_s) {
       case ScriptVerb::kCase: {
         int found = -1;
         for (std::size_t i = 0; i < scene_.cases.size(); ++i) {
-          if (scene_.cases[i].name == st.text) found = static_cast<int>(i);
+          const scenes::StudyCase& c = scene_.cases[i];
+          const int cm = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
+          if (found < 0 && c.name == st.text && cm == st.mechanism) found = static_cast<int>(i);
         }
         if (found < 0) script_error_ = "script line " + std::to_string(st.line) + ": no case '" + st.text + "'";
         SelectCase(found);
@@ -326,6 +328,9 @@ void App::StepScript(double now_s) {
         }
         break;
       }
+      case ScriptVerb::kLoad:
+        LoadSceneFile(st.text);
+        break;
       case ScriptVerb::kSet: {
         if (auto err = SetParameter(st.text, st.value)) {
           script_error_ = "script line " + std::to_string(st.line) + ": " + *err;
@@ -346,7 +351,7 @@ void App::HandleMouse() {
   const bool in_view = vp.Contains(mouse) && !io.WantCaptureMouse;
   const Eigen::Vector2d delta = mouse - last_mouse_px_;
   last_mouse_px_ = mouse;
-  if (!ScriptDone()) return;  // a script owns the pointer while it runs
+  if (!ScriptDone() || !options_.use_mouse) return;  // a script owns the pointer while it runs
 
   if (in_view && io.MouseClicked[1]) rotating_ = true;
   if (in_view && io.MouseClicked[2]) zooming_ = true;
@@ -532,7 +537,9 @@ void App::BuildGeometry() {
         pts.push_back(s.offset + t.p_W);
         cols.push_back(DefinerColour(t.definer));
       }
-      frame_.overlay.AddRibbon(pts, std::max(0.002, 4.0 * mpp), kTrajectoryZ, {}, cols);
+      const double w = std::max(0.002, 4.0 * mpp);
+      frame_.overlay.AddRibbon(pts, w + 3 * mpp, kTrajectoryZ - 0.0002, {0.05f, 0.05f, 0.06f, 1.f});  // dark rim
+      frame_.overlay.AddRibbon(pts, w, kTrajectoryZ, {}, cols);
     }
     // The spring where the proxy and E separate (a stop, a boundary, the kinematic clamp).
     const Eigen::Vector2d gap = s.snap.p_WProxy - st.p_WE;
@@ -549,7 +556,7 @@ void App::BuildGeometry() {
     frame_.overlay.AddDisc(ToWorld(m, c.p_WOrigin), r, kMarkerZ, {1.0f, 0.9f, 0.1f, 1.f}, 0.6 * r);
     frame_.overlay.AddDisc(ToWorld(m, c.p_WTarget), r, kMarkerZ, {1.0f, 0.45f, 0.75f, 1.f}, 0.6 * r);
     for (const scenes::Obstacle& o : c.obstacles) {
-      frame_.opaque.AddCylinder(ToWorld(m, o.p_WC), o.radius, 0, 0.01, {0.5f, 0.5f, 0.5f, 1.f});
+      frame_.transparent.AddCylinder(ToWorld(m, o.p_WC), o.radius, 0, 0.006, {0.55f, 0.55f, 0.6f, 0.45f}, 48);
     }
   }
 }
@@ -667,6 +674,8 @@ std::string App::StatusJson() const {
   json j;
   j["frames"] = frame_index_;
   j["scene"] = scene_.path;
+  j["case"] = current_case_ >= 0 ? scene_.cases[static_cast<std::size_t>(current_case_)].name : "";
+  j["case_mechanism"] = current_case_ >= 0 ? std::string(engine::ToString(scene_.cases[static_cast<std::size_t>(current_case_)].mechanism)) : "";
   j["view"] = {{"x", frame_.view.x}, {"y", frame_.view.y}, {"width", frame_.view.width}, {"height", frame_.view.height}};
   j["link_top_colour"] = {{"serial", rgb(Shaded(kSerialLinkColour, {0, 0, 1}))},
                           {"fivebar", rgb(Shaded(kFiveBarLinkColour, {0, 0, 1}))}};

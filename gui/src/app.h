@@ -66,6 +66,7 @@ struct AppOptions {
   std::string results_path = "kinhaptics_results.csv";
   bool start_servo_threads = true;  ///< false: the caller ticks the loops (never used by the app itself)
   bool probe_stylus = true;         ///< try to open the OpenHaptics stylus at start
+  bool use_mouse = true;            ///< false: ignore the system pointer (screenshots: only the script moves)
 };
 
 class App {

@@ -89,9 +89,10 @@ std::vector<ScriptStep> ParseScript(const std::string& text, const std::string& 
       s.text = tok[1];
       if (s.text != "r" && s.text != "t" && s.text != "c") Fail(name, line, "key must be r, t or c", raw);
     } else if (verb == "case") {
-      need(2, 2, "case NAME");
+      need(3, 3, "case MECH NAME");
       s.verb = ScriptVerb::kCase;
-      s.text = tok[1];
+      s.mechanism = Mechanism(tok[1], name, line, raw);
+      s.text = tok[2];
     } else if (verb == "mode") {
       need(3, 5, "mode MECH M1 [M2 [ASM]]");
       s.verb = ScriptVerb::kMode;
@@ -109,6 +110,10 @@ std::vector<ScriptStep> ParseScript(const std::string& text, const std::string& 
       s.text = tok[1];
       s.value = tok[2];
       if (s.value != "on" && s.value != "off") Fail(name, line, "expected on or off", raw);
+    } else if (verb == "load") {
+      need(2, 2, "load FILE");
+      s.verb = ScriptVerb::kLoad;
+      s.text = tok[1];
     } else if (verb == "set") {
       need(3, 3, "set FIELD VALUE");
       s.verb = ScriptVerb::kSet;

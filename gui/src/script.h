@@ -9,8 +9,9 @@
 //   wait SECONDS              do nothing for SECONDS
 //   frames N                  do nothing for N frames
 //   key K                     press a view key (r: reset view, t: show/hide trajectory, c: clear trajectory)
-//   case NAME                 select the study case NAME (of either mechanism)
+//   case MECH NAME            select the study case NAME of MECH (E is put on its origin)
 //   mode MECH M1 [M2 [ASM]]   serial: posture M1; five-bar: working mode (M1, M2), assembly mode ASM
+//   load FILE                 load a scene file (a bad one shows its error and keeps the current scene)
 //   layer NAME on|off         a map layer: reachable, index, singular, aspects, limits, ghosts
 //   set FIELD VALUE           a parameter, e.g. serial.l1 0.25, fivebar.l3 0.17, serial.limit1_deg -90,60
 // MECH is `serial` or `fivebar`. Blank lines and lines starting with # are ignored.
@@ -21,7 +22,7 @@
 
 namespace kinhaptics::gui {
 
-enum class ScriptVerb { kHover, kCatch, kMove, kRelease, kWait, kFrames, kKey, kCase, kMode, kLayer, kSet };
+enum class ScriptVerb { kHover, kCatch, kMove, kRelease, kWait, kFrames, kKey, kCase, kMode, kLayer, kSet, kLoad };
 
 struct ScriptStep {
   ScriptVerb verb = ScriptVerb::kWait;

@@ -1,1 +1,54 @@
-# Tests of gui/.
+# Tests of gui/. Unit tests of the frame builder's parts (no window), and the screenshot tests: ctest runs the
+# real `kinhaptics gui ... --screenshot` under xvfb-run (Mesa's software OpenGL), then a checker reads the PNG
+# and its status JSON. These are the only tests of the project that open a window.
+add_executable(gui_tests
+  camera_test.cpp
+  script_test.cpp
+  mesh_test.cpp
+)
+target_include_directories(gui_tests PRIVATE ${PROJECT_SOURCE_DIR}/gui/src)
+target_link_libraries(gui_tests PRIVATE kinhaptics::gui_core kinhaptics::options GTest::gtest_main)
+gtest_discover_tests(gui_tests DISCOVERY_MODE PRE_TEST)
+
+find_program(XVFB_RUN xvfb-run)
+if(NOT XVFB_RUN)
+  message(STATUS "xvfb-run not found: the GUI screenshot tests are not registered")
+  return()
+endif()
+
+add_executable(gui_screenshot_check screenshot_test.cpp)
+target_link_libraries(gui_screenshot_check PRIVATE kinhaptics::options GTest::gtest_main PkgConfig::STB
+  nlohmann_json::nlohmann_json)
+
+set(shots ${CMAKE_CURRENT_BINARY_DIR}/shots)
+file(MAKE_DIRECTORY ${shots})
+set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set(BROKEN_SCENE ${data}/broken.toml)
+configure_file(${data}/broken_load.script ${CMAKE_CURRENT_BINARY_DIR}/broken_load.script @ONLY)
+set(xvfb ${XVFB_RUN} -a -s "-screen 0 1600x900x24")
+
+# name; arguments after `kinhaptics gui`. Each run writes shots/NAME.png and shots/NAME.png.json.
+function(kinhaptics_gui_shot name)
+  add_test(NAME gui_shot_${name}
+    COMMAND ${xvfb} $<TARGET_FILE:kinhaptics> gui ${ARGN} --screenshot ${shots}/${name}.png)
+  # One X server at a time (xvfb-run -a can race for a display number); software GL is slow: 60 s cap.
+  set_tests_properties(gui_shot_${name} PROPERTIES FIXTURES_SETUP gui_shot_${name} RESOURCE_LOCK xvfb TIMEOUT 60)
+endfunction()
+
+kinhaptics_gui_shot(default --frames 4)
+kinhaptics_gui_shot(singular --frames 3 --script ${data}/singular.script)
+kinhaptics_gui_shot(safe --frames 3 --script ${data}/safe.script)
+kinhaptics_gui_shot(broken_arg ${data}/broken.toml --frames 3)
+kinhaptics_gui_shot(broken_load --frames 3 --script ${CMAKE_CURRENT_BINARY_DIR}/broken_load.script)
+
+# Checker suites; each needs the screenshots it reads.
+function(kinhaptics_gui_check suite)
+  add_test(NAME gui_check_${suite} COMMAND gui_screenshot_check --gtest_filter=${suite}.*)
+  set_tests_properties(gui_check_${suite} PROPERTIES ENVIRONMENT KINHAPTICS_GUI_SHOTS=${shots}
+    FIXTURES_REQUIRED "${ARGN}")
+endfunction()
+kinhaptics_gui_check(DefaultScreenshot gui_shot_default)
+kinhaptics_gui_check(SingularDrag gui_shot_singular)
+kinhaptics_gui_check(SafeDrag gui_shot_safe)
+kinhaptics_gui_check(CursorCue "gui_shot_singular;gui_shot_safe")
+kinhaptics_gui_check(BrokenScene "gui_shot_broken_arg;gui_shot_broken_load")

@@ -1,0 +1,255 @@
+// Checks the GUI's screenshots (made by ctest under xvfb-run): both linkages drawn, the index colour map,
+// the cursor's colour and size cue in a singular and a safe drag, the coloured trajectory, a broken scene.
+// The PNG is the evidence; the status JSON written beside it only says where to look (view rectangle,
+// cursor centre, trajectory sample points) and which colours the program meant to draw.
+#include <gtest/gtest.h>
+#include <stb_image.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using nlohmann::json;
+
+struct Rgb {
+  int r, g, b;
+};
+
+struct Shot {
+  int width = 0, height = 0;
+  std::vector<unsigned char> pixels;  // RGB, top row first
+  json status;
+
+  Rgb At(int x, int y) const {
+    const std::size_t k = (static_cast<std::size_t>(y) * width + x) * 3;
+    return {pixels[k], pixels[k + 1], pixels[k + 2]};
+  }
+  bool Inside(int x, int y) const { return x >= 0 && y >= 0 && x < width && y < height; }
+};
+
+Shot Load(const std::string& name) {
+  const char* dir = std::getenv("KINHAPTICS_GUI_SHOTS");
+  const std::string base = std::string(dir != nullptr ? dir : ".") + "/" + name + ".png";
+  Shot s;
+  int n = 0;
+  unsigned char* data = stbi_load(base.c_str(), &s.width, &s.height, &n, 3);
+  if (data == nullptr) {
+    ADD_FAILURE() << "cannot read " << base;
+    return s;
+  }
+  s.pixels.assign(data, data + static_cast<std::size_t>(s.width) * s.height * 3);
+  stbi_image_free(data);
+  std::ifstream f(base + ".json");
+  if (!f) {
+    ADD_FAILURE() << "cannot read " << base << ".json";
+    return s;
+  }
+  f >> s.status;
+  return s;
+}
+
+// Colour match per channel: the renderer writes exact 8-bit colours for flat faces; 10 covers rounding and
+// the blending at polygon edges that Mesa's rasterizer leaves on a few pixels.
+constexpr int kExactTolerance = 10;
+bool Near(const Rgb& a, const Rgb& b, int tol) {
+  return std::abs(a.r - b.r) <= tol && std::abs(a.g - b.g) <= tol && std::abs(a.b - b.b) <= tol;
+}
+Rgb FromJson(const json& j) { return {j[0].get<int>(), j[1].get<int>(), j[2].get<int>()}; }
+
+bool Greenish(const Rgb& c) { return c.g > 140 && c.g > c.r + 60 && c.g > c.b + 60; }
+bool Reddish(const Rgb& c) { return c.r > 160 && c.r > c.g + 90 && c.r > c.b + 90; }
+
+struct Rect {
+  int x0, y0, x1, y1;
+};
+Rect View(const Shot& s) {
+  const json& v = s.status["view"];
+  return {static_cast<int>(v["x"].get<double>()), static_cast<int>(v["y"].get<double>()),
+          static_cast<int>(v["x"].get<double>() + v["width"].get<double>()),
+          static_cast<int>(v["y"].get<double>() + v["height"].get<double>())};
+}
+
+template <typename Pred>
+int Count(const Shot& s, const Rect& r, Pred pred) {
+  int n = 0;
+  for (int y = r.y0; y < r.y1; ++y) {
+    for (int x = r.x0; x < r.x1; ++x) n += pred(s.At(x, y)) ? 1 : 0;
+  }
+  return n;
+}
+
+// Radius of the cursor disc: from its centre, walk along 16 rays while the pixels keep the centre's colour;
+// the median length ignores the few rays that run along a trajectory of the same colour. The dark rim stops
+// the walk at the disc's edge.
+double MeasuredCursorRadius(const Shot& s, double cx, double cy, Rgb* centre) {
+  *centre = s.At(static_cast<int>(std::lround(cx)), static_cast<int>(std::lround(cy)));
+  constexpr int kRays = 16;
+  constexpr int kColourTolerance = 40;  // the disc is anti-aliased only at its edge
+  std::vector<double> lengths;
+  for (int k = 0; k < kRays; ++k) {
+    const double a = 2 * 3.14159265358979 * k / kRays;
+    double len = 0;
+    for (double t = 0; t < 80; t += 0.5) {
+      const int x = static_cast<int>(std::lround(cx + t * std::cos(a)));
+      const int y = static_cast<int>(std::lround(cy + t * std::sin(a)));
+      if (!s.Inside(x, y) || !Near(s.At(x, y), *centre, kColourTolerance)) break;
+      len = t;
+    }
+    lengths.push_back(len);
+  }
+  std::sort(lengths.begin(), lengths.end());
+  return lengths[kRays / 2];
+}
+
+void ExpectBothMechanismsDrawn(const Shot& s) {
+  const Rect v = View(s);
+  const int mid = (v.x0 + v.x1) / 2;
+  const Rgb serial = FromJson(s.status["link_top_colour"]["serial"]);
+  const Rgb fivebar = FromJson(s.status["link_top_colour"]["fivebar"]);
+  // A link's top face at the default zoom covers a few hundred pixels; 150 means "a link is there".
+  constexpr int kMinLinkPixels = 150;
+  EXPECT_GE(Count(s, {v.x0, v.y0, mid, v.y1}, [&](Rgb c) { return Near(c, serial, kExactTolerance); }),
+            kMinLinkPixels)
+      << "no serial-arm link colour in the left half";
+  EXPECT_GE(Count(s, {mid, v.y0, v.x1, v.y1}, [&](Rgb c) { return Near(c, fivebar, kExactTolerance); }),
+            kMinLinkPixels)
+      << "no five-bar link colour in the right half";
+  EXPECT_LT(Count(s, {mid, v.y0, v.x1, v.y1}, [&](Rgb c) { return Near(c, serial, 4); }), kMinLinkPixels)
+      << "serial-arm colour on the five-bar's side: the two linkages are not side by side";
+}
+
+TEST(DefaultScreenshot, HasTheWindowSize) {
+  const Shot s = Load("default");
+  EXPECT_EQ(s.width, 1600);
+  EXPECT_EQ(s.height, 900);
+}
+
+TEST(DefaultScreenshot, BothMechanismsDrawnSideBySide) { ExpectBothMechanismsDrawn(Load("default")); }
+
+TEST(DefaultScreenshot, IndexColourMapPresentUnderBothMechanisms) {
+  const Shot s = Load("default");
+  const Rect v = View(s);
+  const int mid = (v.x0 + v.x1) / 2;
+  // Each map covers 100 000 px or more of the view. Counted at the default scene: about 40 000 green pixels
+  // on the serial side and 12 000 on the five-bar's (its safe region is small); red in the singular bands.
+  constexpr int kMinGreen = 8000;
+  constexpr int kMinRed = 1500;
+  for (const Rect& half : {Rect{v.x0, v.y0, mid, v.y1}, Rect{mid, v.y0, v.x1, v.y1}}) {
+    EXPECT_GE(Count(s, half, Greenish), kMinGreen) << "half starting at x = " << half.x0;
+    EXPECT_GE(Count(s, half, Reddish), kMinRed) << "half starting at x = " << half.x0;
+  }
+}
+
+TEST(DefaultScreenshot, NoErrorShown) {
+  const Shot s = Load("default");
+  EXPECT_TRUE(s.status["errors"].empty()) << s.status["errors"].dump();
+}
+
+struct CursorReading {
+  double radius_px = 0;
+  Rgb centre{0, 0, 0};
+  double base_radius_px = 0;
+};
+
+CursorReading ReadCursor(const Shot& s) {
+  const json& c = s.status["cursor"];
+  EXPECT_TRUE(c["visible"].get<bool>());
+  EXPECT_TRUE(c["caught"].get<bool>()) << "the script's drag did not catch the end-effector";
+  CursorReading r;
+  r.base_radius_px = c["base_radius_px"].get<double>();
+  r.radius_px = MeasuredCursorRadius(s, c["px"][0].get<double>(), c["px"][1].get<double>(), &r.centre);
+  return r;
+}
+
+TEST(SingularDrag, CursorIsRedAndAboutTwiceTheBaseSize) {
+  const Shot s = Load("singular");
+  const CursorReading c = ReadCursor(s);
+  EXPECT_TRUE(Reddish(c.centre)) << "centre colour " << c.centre.r << "," << c.centre.g << "," << c.centre.b;
+  // Definer near 0 at the stretched arm: the radius is close to 2x the base (1.7x leaves room for d > 0).
+  EXPECT_GE(c.radius_px, 1.7 * c.base_radius_px) << "measured radius " << c.radius_px;
+  EXPECT_LE(c.radius_px, 2.2 * c.base_radius_px) << "measured radius " << c.radius_px;
+}
+
+// The trajectory samples' pixels carry their definer's cue colour, and the drag into the singularity shows
+// both ends of the scale.
+void ExpectTrajectoryColoured(const Shot& s, bool expect_red) {
+  const json& pts = s.status["trajectory"]["serial"];
+  ASSERT_GE(pts.size(), 5u) << "no trajectory recorded";
+  const Rect v = View(s);
+  int matched = 0, green = 0, red = 0, checked = 0;
+  for (const json& p : pts) {
+    const int x = static_cast<int>(std::lround(p["px"][0].get<double>()));
+    const int y = static_cast<int>(std::lround(p["px"][1].get<double>()));
+    if (x < v.x0 || y < v.y0 || x >= v.x1 || y >= v.y1) continue;
+    ++checked;
+    const Rgb want = FromJson(p["rgb"]);
+    const Rgb got = s.At(x, y);
+    if (Near(got, want, kExactTolerance)) {
+      ++matched;
+      green += Greenish(got) ? 1 : 0;
+      red += Reddish(got) ? 1 : 0;
+    }
+  }
+  // The linkage and the cursor cover some samples (E's last points lie under the cursor); half must show.
+  EXPECT_GE(2 * matched, checked) << matched << " of " << checked << " trajectory samples have their colour";
+  EXPECT_GE(green, 1) << "no green trajectory pixels";
+  if (expect_red) {
+    EXPECT_GE(red, 1) << "no red trajectory pixels near the singularity";
+  }
+}
+
+TEST(SingularDrag, TrajectoryRunsFromGreenToRed) { ExpectTrajectoryColoured(Load("singular"), true); }
+TEST(SingularDrag, BothMechanismsStillDrawn) { ExpectBothMechanismsDrawn(Load("singular")); }
+
+TEST(SafeDrag, CursorIsGreenAndNearTheBaseSize) {
+  const Shot s = Load("safe");
+  const CursorReading c = ReadCursor(s);
+  EXPECT_TRUE(Greenish(c.centre)) << "centre colour " << c.centre.r << "," << c.centre.g << "," << c.centre.b;
+  EXPECT_LE(c.radius_px, 1.3 * c.base_radius_px) << "measured radius " << c.radius_px;
+  EXPECT_GE(c.radius_px, 0.8 * c.base_radius_px) << "measured radius " << c.radius_px;
+}
+
+TEST(SafeDrag, TrajectoryIsGreen) { ExpectTrajectoryColoured(Load("safe"), false); }
+
+TEST(CursorCue, SingularCursorIsLargerThanSafeCursor) {
+  const CursorReading singular = ReadCursor(Load("singular"));
+  const CursorReading safe = ReadCursor(Load("safe"));
+  EXPECT_GE(singular.radius_px, 1.5 * safe.radius_px);
+}
+
+void ExpectBrokenSceneShown(const Shot& s) {
+  const json& errors = s.status["errors"];
+  ASSERT_EQ(errors.size(), 1u) << errors.dump();
+  const std::string e = errors[0].get<std::string>();
+  EXPECT_NE(e.find("broken.toml:"), std::string::npos) << e;  // FILE:LINE:COL
+  EXPECT_NE(e.find("serial.l1"), std::string::npos) << e;     // the field
+  // The error banner (a filled rectangle of colour 150, 20, 25) at the top-left of the view.
+  constexpr int kMinBannerPixels = 3000;  // one text line over a few hundred pixels
+  const Rect v = View(s);
+  EXPECT_GE(Count(s, {v.x0, v.y0, v.x1, v.y0 + 60}, [](Rgb c) { return Near(c, {150, 20, 25}, 12); }),
+            kMinBannerPixels);
+  // The app kept running on a valid scene: both linkages are still there.
+  ExpectBothMechanismsDrawn(s);
+}
+
+TEST(BrokenScene, OnTheCommandLineShowsTheErrorAndRunsTheDefaultScene) {
+  const Shot s = Load("broken_arg");
+  ExpectBrokenSceneShown(s);
+  EXPECT_EQ(s.status["scene"].get<std::string>(), "<default>");
+}
+
+TEST(BrokenScene, LoadedLaterShowsTheErrorAndKeepsTheSceneAndCase) {
+  const Shot s = Load("broken_load");
+  ExpectBrokenSceneShown(s);
+  EXPECT_EQ(s.status["case"].get<std::string>(), "close");
+  EXPECT_EQ(s.status["case_mechanism"].get<std::string>(), "serial");
+}
+
+}  // namespace

@@ -1,0 +1,66 @@
+// Tests gui/src/script.cpp: the scripted-input format parses, and each bad line names its line.
+#include "script.h"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+namespace kinhaptics::gui {
+namespace {
+
+TEST(ScriptTest, ParsesEveryVerb) {
+  const auto steps = ParseScript(
+      "# comment\n"
+      "case serial close\n"
+      "hover fivebar 0.05 0.2\n"
+      "catch serial\n"
+      "move serial 0.3 -0.1 1.5   # trailing comment\n"
+      "\n"
+      "release\nwait 0.25\nframes 4\nkey r\nmode fivebar 1 -1 1\nlayer aspects on\nset serial.l1 0.25\n"
+      "load other.toml\n",
+      "t.script");
+  ASSERT_EQ(steps.size(), 12u);
+  EXPECT_EQ(steps[0].verb, ScriptVerb::kCase);
+  EXPECT_EQ(steps[0].mechanism, 0);
+  EXPECT_EQ(steps[0].text, "close");
+  EXPECT_EQ(steps[1].mechanism, 1);
+  EXPECT_DOUBLE_EQ(steps[1].p_W.y(), 0.2);
+  EXPECT_EQ(steps[3].verb, ScriptVerb::kMove);
+  EXPECT_DOUBLE_EQ(steps[3].p_W.x(), 0.3);
+  EXPECT_DOUBLE_EQ(steps[3].seconds, 1.5);
+  EXPECT_EQ(steps[3].line, 5);
+  EXPECT_EQ(steps[6].frames, 4);
+  EXPECT_EQ(steps[8].ints, (std::vector<int>{1, -1, 1}));
+  EXPECT_EQ(steps[9].value, "on");
+  EXPECT_EQ(steps[10].text, "serial.l1");
+  EXPECT_EQ(steps[11].verb, ScriptVerb::kLoad);
+}
+
+void ExpectError(const std::string& text, const std::string& needle) {
+  try {
+    ParseScript(text, "bad.script");
+    ADD_FAILURE() << "no error for: " << text;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+TEST(ScriptTest, BadLinesNameFileAndLine) {
+  ExpectError("wait 1\njump 3\n", "bad.script:2: unknown command 'jump'");
+  ExpectError("move serial 0.1 nan 1\n", "bad.script:1: expected a finite number");
+  ExpectError("move serial 0.1 0.2\n", "usage: move MECH X Y SECONDS");
+  ExpectError("catch robot\n", "expected mechanism serial or fivebar");
+  ExpectError("wait -1\n", "SECONDS must be >= 0");
+  ExpectError("frames 2.5\n", "N must be a whole number");
+  ExpectError("mode serial 2\n", "mode signs must be +1 or -1");
+  ExpectError("mode fivebar 1\n", "fivebar mode takes two or three signs");
+  ExpectError("layer index maybe\n", "expected on or off");
+  ExpectError("key q\n", "key must be r, t or c");
+}
+
+TEST(ScriptTest, MissingFileIsAnInputError) {
+  EXPECT_THROW(LoadScript("/nonexistent/dir/x.script"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace kinhaptics::gui
