@@ -83,6 +83,27 @@ class DantzigMlcp : public btMLCPSolverInterface {
   btDantzigScratchMemory scratch_;
 };
 
+// btMultiBodyJointLimitConstraint puts the upper bound's row on its "body B" jacobian (B is the same
+// multibody). Bullet 3.24's MLCP builder then finds no coupling between that row and the other constraints
+// on the body (its off-diagonal term looks at body A first and stops there), so with the five-bar's loop
+// closure on the same leg the upper stop is solved inexactly and creeps open under a steady push. The same
+// stop with both rows on body A's jacobian is coupled correctly; nothing else changes.
+class JointStop : public btMultiBodyJointLimitConstraint {
+ public:
+  using btMultiBodyJointLimitConstraint::btMultiBodyJointLimitConstraint;
+  void finalizeMultiDof() override {
+    allocateJacobiansMultiDof();
+    for (int row = 0; row < 2; ++row) {
+      for (int k = 0; k < m_jacSizeA; ++k) jacobianA(row)[k] = 0.0;
+      for (int k = 0; k < m_jacSizeBoth - m_jacSizeA; ++k) jacobianB(row)[k] = 0.0;
+    }
+    const int offset = 6 + m_bodyA->getLink(m_linkA).m_dofOffset;
+    jacobianA(0)[offset] = 1.0;   // row 0: the lower bound
+    jacobianA(1)[offset] = -1.0;  // row 1: the upper bound
+    m_numDofsFinalized = m_jacSizeBoth;
+  }
+};
+
 std::atomic<long> g_bullet_allocations{0};
 
 void* CountingAlloc(size_t size) {
@@ -120,7 +141,7 @@ struct MultibodyModel::World {
   std::vector<std::unique_ptr<btMultiBody>> bodies;  // serial: 1; five-bar: leg 1, leg 2
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;
-  std::array<btMultiBodyJointLimitConstraint*, 2> limits{};    // on the actuated joints (or nullptr)
+  std::array<JointStop*, 2> limits{};    // on the actuated joints (or nullptr)
   // Rows (lower, upper) of each stop that Bullet created in the last step: it creates a row only when the
   // joint is on or beyond the bound at the start of the step, and leaves the applied impulse of a row it
   // did not create at its old value.
@@ -245,7 +266,7 @@ MultibodyModel::MultibodyModel(const SimulationParams& p) : w_(std::make_unique<
   for (int i = 0; i < 2; ++i) {
     auto [body, link] = w.Actuated(i);
     if (limits[i].enabled) {
-      auto c = std::make_unique<btMultiBodyJointLimitConstraint>(body, link, limits[i].min, limits[i].max);
+      auto c = std::make_unique<JointStop>(body, link, limits[i].min, limits[i].max);
       c->setMaxAppliedImpulse(kUnboundedImpulse);
       w.limits[i] = w.AddConstraint(std::move(c));
     }

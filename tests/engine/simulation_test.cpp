@@ -195,6 +195,46 @@ TEST(SimulationTest, DynamicJointLimitIsAStopAndTheCouplerForceGrows) {
   CheckStopHoldsAndForceGrows(Behaviour::kDynamic);
 }
 
+// Drives theta1 of the five-bar into its upper stop: E pushed along dp/dtheta1 (theta2 still), then held.
+void CheckFiveBarStopHolds(Behaviour behaviour) {
+  SimulationParams p = Params(MechanismKind::kFiveBar, behaviour);
+  p.friction.c = 0;
+  Simulation probe(p);
+  const double t1 = probe.state().q[0];
+  p.fivebar.limits[0] = {true, t1 - 0.5, t1 + 0.1};
+  Simulation sim(p);
+  ASSERT_TRUE(sim.ResetJoints(probe.state().q, probe.state().mode.assembly));
+  ASSERT_LT(std::abs(sim.state().q[0] - t1), 1e-12);
+  const StepOutput& s0 = sim.state();
+  const auto j = mechanisms::Jacobian(p.fivebar, {s0.q[0], s0.q[1], s0.theta3, s0.theta4});
+  ASSERT_TRUE(j.has_value());
+  const Eigen::Vector2d dir = j->col(0).normalized(), e0 = s0.p_WE;
+  const auto path = [&](double t) { return Eigen::Vector2d(e0 + 0.04 * std::min(t, 1.0) * dir); };
+  double max_q = -1e9, max_rate = 0, prev_q = s0.q[0];
+  Drag(sim, path, 1.0, [&](const StepInput&, const StepOutput& out) {
+    max_q = std::max(max_q, out.q[0]);
+    max_rate = std::max(max_rate, std::abs(out.q[0] - prev_q) / p.dt);
+    prev_q = out.q[0];
+  });
+  constexpr double kOvershootTol = 1e-4;  // [rad], one step's Baumgarte correction
+  EXPECT_LE(max_q - (t1 + 0.1), max_rate * p.dt + kOvershootTol);
+  const double f_before = sim.state().f_coupler_W.norm();
+  Drag(sim, [&](double) { return path(1.0); }, 0.5);
+  EXPECT_LT(std::abs(sim.state().q[0] - (t1 + 0.1)), 1e-6);
+  EXPECT_TRUE(sim.state().at_limit);
+  // Farther still: the force grows with the distance.
+  Drag(sim, [&](double) { return Eigen::Vector2d(path(1.0) + 0.01 * dir); }, 0.5);
+  EXPECT_LT(std::abs(sim.state().q[0] - (t1 + 0.1)), 1e-6);
+  // At rest on the stop, theta2 free: the stop takes the whole coupler torque on theta1, none is left on theta2.
+  const StepOutput& held = sim.state();
+  EXPECT_NEAR(held.limit_torque[0], -held.joint_torque[0], 1e-3 * std::abs(held.joint_torque[0]));
+  EXPECT_LT(std::abs(held.joint_torque[1]), 1e-3 * std::abs(held.joint_torque[0]));
+  EXPECT_GT(sim.state().f_coupler_W.norm(), f_before + 0.5 * p.coupler.stiffness * 0.01);
+}
+
+TEST(SimulationTest, KinematicFiveBarStopHoldsTheActuatedJoint) { CheckFiveBarStopHolds(Behaviour::kKinematic); }
+TEST(SimulationTest, DynamicFiveBarStopHoldsTheActuatedJoint) { CheckFiveBarStopHolds(Behaviour::kDynamic); }
+
 TEST(SimulationTest, FiveBarLoopGapStaysUnderTenMicrometresOverATenSecondDrag) {
   SimulationParams p = Params(MechanismKind::kFiveBar, Behaviour::kDynamic);
   p.coupler.stiffness = 2000.0;
