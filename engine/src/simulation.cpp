@@ -23,6 +23,8 @@ using mechanisms::WrapAngle;
 constexpr int kGridSize = 120;
 // A tracked mode sign changes only when its sine is clearly nonzero (a singular state keeps its mode).
 constexpr double kModeHysteresis = 1e-9;
+// Fastest kinematic E [m/s]: a larger finite difference is a jump (a re-catch), not a motion.
+constexpr double kMaxKinematicSpeed = 10.0;
 // Tolerance for "on a stop" in the kinematic behaviour [rad].
 constexpr double kOnStopTol = 1e-9;
 
@@ -328,12 +330,17 @@ struct Simulation::Impl {
     const internal::ClampResult r = internal::ClampToward(params, mode, q, p_prev, in.p_WProxy);
     const Eigen::Vector4d q_prev = q;
     q = r.q;
-    // Catching: E may jump onto the proxy; that jump is not a velocity (E moves with the proxy it caught).
     const double inv_dt = 1.0 / params.dt;
-    const Eigen::Vector2d v_catch = r.clamped ? Eigen::Vector2d::Zero() : in.v_WProxy;
-    Eigen::Vector2d v = was_engaged ? Eigen::Vector2d((r.p_WE - p_prev) * inv_dt) : v_catch;
+    // E's velocity by finite difference, except where the difference is not a motion: on the catch step
+    // (E may jump onto the proxy) and after a jump faster than kMaxKinematicSpeed (E re-caught the proxy
+    // elsewhere); then E moves with the proxy it follows, or rests on the boundary.
+    const Eigen::Vector2d v_rest = r.clamped ? Eigen::Vector2d::Zero() : in.v_WProxy;
+    Eigen::Vector2d v = (r.p_WE - p_prev) * inv_dt;
+    if (!was_engaged || !(v.norm() <= kMaxKinematicSpeed)) v = v_rest;
     q_dot = was_engaged ? Eigen::Vector4d((q - q_prev) * inv_dt) : Eigen::Vector4d::Zero();
-    const Eigen::Vector2d f = params.coupler.stiffness * (r.p_WE - in.p_WProxy) + params.coupler.damping * (v - in.v_WProxy);
+    // E is massless and rigidly follows a proxy it reaches: no force then. Clamped, the spring stretches.
+    Eigen::Vector2d f = Eigen::Vector2d::Zero();
+    if (r.clamped) f = params.coupler.stiffness * (r.p_WE - in.p_WProxy) + params.coupler.damping * (v - in.v_WProxy);
     Fill(r.p_WE, v, f, r.clamped);
   }
 

@@ -132,8 +132,9 @@ TEST(SimulationTest, KinematicEndEffectorFollowsAReachableProxyExactly) {
          2.0, [&](const StepInput& in, const StepOutput& out) {
            ASSERT_LT((out.p_WE - in.p_WProxy).norm(), 1e-12);
            ASSERT_FALSE(out.clamped);
-           // Only the damper sees the difference of E's finite-difference velocity and the proxy's.
-           ASSERT_LT(out.f_coupler_W.norm(), 1e-3);
+           // E is massless and reaches the proxy: no coupler force at all.
+           ASSERT_EQ(out.f_coupler_W, Eigen::Vector2d::Zero());
+           ASSERT_LT((out.v_WE - in.v_WProxy).norm(), 1e-3);  // finite difference against the derivative
          });
     EXPECT_EQ(sim.state().mode, Mode{});
   }
@@ -407,6 +408,19 @@ TEST(SimulationTest, SetParamsRejectsInvalidParamsAndKeepsTheState) {
   EXPECT_NE(err->find("serial.l2"), std::string::npos);
   EXPECT_EQ(sim.state().p_WE, e);
   EXPECT_EQ(sim.params().serial.l2, SimulationParams{}.serial.l2);
+}
+
+TEST(SimulationTest, SetParamsSwitchesTheMechanism) {
+  SimulationParams p = Params(MechanismKind::kSerial, Behaviour::kDynamic);
+  Simulation sim(p);
+  p.kind = MechanismKind::kFiveBar;
+  ASSERT_FALSE(sim.SetParams(p).has_value());
+  EXPECT_EQ(sim.params().kind, MechanismKind::kFiveBar);
+  EXPECT_EQ(sim.state().mode, Mode{});
+  EXPECT_LT((sim.state().p_WE - Simulation(p).state().p_WE).norm(), 1e-15);
+  const Eigen::Vector2d e = sim.state().p_WE;
+  Drag(sim, [&](double t) { return Eigen::Vector2d(e + Eigen::Vector2d(0.01 * t, 0)); }, 0.5);
+  EXPECT_LT((sim.state().p_WE - (e + Eigen::Vector2d(0.005, 0))).norm(), 1e-3);
 }
 
 TEST(SimulationTest, SetParamsSwitchesBehaviourAtTheSamePose) {
