@@ -1,10 +1,188 @@
-// Placeholder until the map verb lands (being built in this session); it refuses to run.
-#include "cli_verbs.h"
+// `kinhaptics map (serial|fivebar) --lengths ... [--joint-limits ...] --layer (index|modes|aspects) [--mode M]
+// [--index I] [--box ...] --size N --out FILE.png`: a PNG of the workspace map, and a JSON summary on stdout.
+#include <algorithm>
+#include <array>
+#include <cstdio>
 #include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+
+#include "cli_verbs.h"
+#include "kinhaptics/mechanisms/five_bar.h"
+#include "kinhaptics/mechanisms/serial_arm.h"
+#include "kinhaptics/mechanisms/workspace_map.h"
+#include "map_image.h"
+
 namespace kinhaptics::scenes {
-void AddMapVerb(CLI::App& app, VerbRun& run) {
-  app.add_subcommand("map", "(not built yet)")->callback([&run] {
-    run = [] { std::cerr << "kinhaptics: the map verb is not built yet\n"; return kExitFailure; };
-  });
+namespace {
+
+namespace mech = kinhaptics::mechanisms;
+using nlohmann::json;
+
+struct MapArgs {
+  std::string lengths, joint_limits, layer = "index", mode, index, box, out;
+  int size = 256;
+  double margin = 0.15;
+};
+
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.3g", v);
+  return buf;
 }
+
+// "--joint-limits MIN1,MAX1,MIN2,MAX2" (both joints) or "MIN1,MAX1" (joint 1 only, as the paper's Fig. 2).
+std::array<mech::JointLimit, 2> ParseLimits(const std::string& text) {
+  std::array<mech::JointLimit, 2> out;
+  if (text.empty()) return out;
+  const std::size_t commas = static_cast<std::size_t>(std::count(text.begin(), text.end(), ','));
+  const auto v = ParseDoubleList(text, commas == 1 ? 2 : 4, "--joint-limits");
+  out[0] = {true, v[0], v[1]};
+  if (v.size() == 4) out[1] = {true, v[2], v[3]};
+  return out;
+}
+
+MapLayer ParseLayer(const std::string& s) {
+  if (s == "index") return MapLayer::kIndex;
+  if (s == "modes") return MapLayer::kModes;
+  if (s == "aspects") return MapLayer::kAspects;
+  throw CLI::ValidationError("--layer", "expected index, modes or aspects, got '" + s + "'");
+}
+
+MapIndex ParseIndex(const std::string& s, bool serial) {
+  if (s.empty()) return serial ? MapIndex::kJ : MapIndex::kProduct;
+  if (s == "limit") return MapIndex::kLimit;
+  if (serial && s == "j") return MapIndex::kJ;
+  if (!serial && s == "a") return MapIndex::kA;
+  if (!serial && s == "b") return MapIndex::kB;
+  if (!serial && s == "product") return MapIndex::kProduct;
+  throw CLI::ValidationError("--index", std::string("expected ") + (serial ? "j or limit" : "a, b, product or limit") +
+                                            ", got '" + s + "'");
+}
+
+// Serial: "+1", "1", "-1", "+", "-". Five-bar: "S1,S2" with S = +1 / -1, or "++", "+-", "-+", "--".
+int ParseMode(const std::string& s, bool serial) {
+  if (s.empty()) return -1;
+  if (serial) {
+    if (s == "+1" || s == "1" || s == "+") return 0;
+    if (s == "-1" || s == "-") return 1;
+    throw CLI::ValidationError("--mode", "expected the posture +1 or -1, got '" + s + "'");
+  }
+  int s1 = 0, s2 = 0;
+  if (s.size() == 2 && (s[0] == '+' || s[0] == '-') && (s[1] == '+' || s[1] == '-')) {
+    s1 = s[0] == '+' ? 1 : -1;
+    s2 = s[1] == '+' ? 1 : -1;
+  } else {
+    const auto v = ParseDoubleList(s, 2, "--mode");
+    auto sign = [&](double x) {
+      if (x == 1.0) return 1;
+      if (x == -1.0) return -1;
+      throw CLI::ValidationError("--mode", "expected the working mode S1,S2 with S = 1 or -1, got '" + s + "'");
+    };
+    s1 = sign(v[0]);
+    s2 = sign(v[1]);
+  }
+  return mech::WorkingModeIndex({s1, s2});
+}
+
+int Render(const MapArgs& a, bool serial) {
+  const std::size_t n_lengths = serial ? 2 : 5;
+  const auto l = ParseDoubleList(a.lengths, n_lengths, "--lengths");
+  const auto limits = ParseLimits(a.joint_limits);
+  MapImageOptions opt;
+  opt.layer = ParseLayer(a.layer);
+  opt.index = ParseIndex(a.index, serial);
+  opt.mode = ParseMode(a.mode, serial);
+  if (a.size < 16 || a.size > 2048) {
+    throw CLI::ValidationError("--size", "expected 16 <= N <= 2048 cells per side, got " + std::to_string(a.size));
+  }
+  if (a.out.empty()) throw CLI::ValidationError("--out", "expected a PNG file name");
+  std::optional<mech::MapBox> box;
+  if (!a.box.empty()) {
+    const auto b = ParseDoubleList(a.box, 4, "--box");
+    box = mech::MapBox{{b[0], b[1]}, {b[2], b[3]}};
+  }
+
+  std::ostringstream title;
+  mech::WorkspaceMap map;
+  mech::MapBuilder builder;
+  if (serial) {
+    mech::SerialArm arm;
+    arm.l1 = l[0];
+    arm.l2 = l[1];
+    arm.limits = limits;
+    arm.limit_margin = a.margin;
+    mech::ValidateOrThrow(arm);
+    builder.Recompute(arm, box.value_or(mech::DefaultBox(arm)), a.size, a.size, &map);
+    title << "SERIAL RR ARM L1 " << Num(arm.l1) << " L2 " << Num(arm.l2) << " M";
+  } else {
+    mech::FiveBar fb;
+    fb.l0 = l[0];
+    fb.l1 = l[1];
+    fb.l2 = l[2];
+    fb.l3 = l[3];
+    fb.l4 = l[4];
+    fb.limits = limits;
+    fb.limit_margin = a.margin;
+    mech::ValidateOrThrow(fb);
+    builder.Recompute(fb, box.value_or(mech::DefaultBox(fb)), a.size, a.size, &map);
+    title << "FIVE-BAR L0-L4 " << Num(fb.l0) << " " << Num(fb.l1) << " " << Num(fb.l2) << " " << Num(fb.l3) << " "
+          << Num(fb.l4) << " M";
+  }
+  for (int j = 0; j < 2; ++j) {
+    if (limits[j].enabled) {
+      title << ", T" << (j + 1) << " IN [" << Num(limits[j].min) << ", " << Num(limits[j].max) << "] RAD";
+    }
+  }
+  if (!limits[0].enabled && !limits[1].enabled) title << ", NO JOINT LIMITS";
+  opt.title = title.str();
+
+  const RgbImage img = RenderMapImage(map, opt);
+  if (!WritePng(a.out, img)) {
+    std::cerr << "kinhaptics: cannot write '" << a.out << "'\n";
+    return kExitFailure;
+  }
+  json per_mode = json::array();
+  for (int m = 0; m < static_cast<int>(map.modes.size()); ++m) per_mode.push_back(map.AspectCount(m));
+  std::cout << json{{"mechanism", serial ? "serial" : "fivebar"},
+                    {"out", a.out},
+                    {"width", img.width},
+                    {"height", img.height},
+                    {"cells", a.size},
+                    {"aspects", map.aspects.size()},
+                    {"aspects_per_mode", per_mode},
+                    {"curves", map.curves.size()}}
+                   .dump()
+            << "\n";
+  return kExitOk;
+}
+
+void AddMechanism(CLI::App* parent, const char* name, const char* help, VerbRun& run, bool serial) {
+  auto* cmd = parent->add_subcommand(name, help);
+  auto args = std::make_shared<MapArgs>();
+  cmd->add_option("--lengths", args->lengths, serial ? "L1,L2 [m]" : "L0,L1,L2,L3,L4 [m]")->required();
+  cmd->add_option("--joint-limits", args->joint_limits,
+                  "MIN1,MAX1,MIN2,MAX2 [rad] (or MIN1,MAX1: joint 1 only); default: no limits");
+  cmd->add_option("--margin", args->margin, "Joint-limit index margin w [rad]");
+  cmd->add_option("--layer", args->layer, "index, modes or aspects")->required();
+  cmd->add_option("--mode", args->mode,
+                  serial ? "Posture +1 or -1; default: all" : "Working mode S1,S2 (1,-1 or +-); default: all");
+  cmd->add_option("--index", args->index,
+                  serial ? "Index layer's index: j or limit" : "Index layer's index: a, b, product or limit");
+  cmd->add_option("--box", args->box, "XMIN,YMIN,XMAX,YMAX [m]; default: covers the workspace");
+  cmd->add_option("--size", args->size, "Cells per side N (16..2048), one pixel each")->required();
+  cmd->add_option("--out", args->out, "Output PNG file")->required();
+  cmd->callback([&run, args, serial] { run = [args, serial] { return Render(*args, serial); }; });
+}
+
+}  // namespace
+
+void AddMapVerb(CLI::App& app, VerbRun& run) {
+  auto* cmd = app.add_subcommand("map", "Picture of the workspace: index, modes or aspects, with the singular curves");
+  cmd->require_subcommand(1);
+  AddMechanism(cmd, "serial", "Serial RR arm: postures +1 / -1", run, true);
+  AddMechanism(cmd, "fivebar", "Five-bar: working modes (+,+), (+,-), (-,+), (-,-)", run, false);
+}
+
 }  // namespace kinhaptics::scenes
