@@ -336,7 +336,7 @@ void ReadFiveBar(TableReader& r, MechanismSetup& s) {
   ReadPhysics(r, s.params.physics, 4);
   s.initial_mode.working = ReadWorkingMode(r, "working_mode", s.initial_mode.working);
   s.initial_mode.assembly = r.Sign("assembly_mode", s.initial_mode.assembly);
-  if (auto e = mech::Validate(fb)) r.FailTable("cannot assemble or invalid: " + *e);
+  if (auto e = mech::Validate(fb)) r.FailTable(*e);
   r.CheckUnknown();
 }
 
@@ -404,10 +404,11 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
   c.name = r.String("name", "");
   if (c.name.empty()) r.FailKey("name", "must not be empty");
   if (r.Get("mechanism") == nullptr) r.FailTable("missing required key \"mechanism\" (\"serial\" or \"fivebar\")");
-  const std::string mech_name = r.String("mechanism", "");
-  if (mech_name == "serial") {
+  const std::string mech_key = r.String("mechanism", "");
+  const std::string mech_name = mech_key == "serial" ? "serial arm" : "five-bar";
+  if (mech_key == "serial") {
     c.mechanism = MechanismKind::kSerial;
-  } else if (mech_name == "fivebar") {
+  } else if (mech_key == "fivebar") {
     c.mechanism = MechanismKind::kFiveBar;
   } else {
     r.FailKey("mechanism", "expected \"serial\" or \"fivebar\"");

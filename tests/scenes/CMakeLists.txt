@@ -1,1 +1,22 @@
-# Tests of scenes/.
+# Tests of scenes/: scene files, the default study cases' claims, the runner, the results log, the report
+# and the CLI's run / report verbs (through the headless binary).
+add_executable(scenes_tests
+  scene_test.cpp
+  default_scene_test.cpp
+  runner_test.cpp
+  results_test.cpp
+  report_test.cpp
+  report_plot_test.cpp
+  cli_run_test.cpp
+  cli_report_test.cpp
+)
+target_link_libraries(scenes_tests PRIVATE kinhaptics::scenes kinhaptics::mechanisms kinhaptics::options
+  GTest::gtest_main PkgConfig::STB)
+target_compile_definitions(scenes_tests PRIVATE
+  KINHAPTICS_HEADLESS_BIN="$<TARGET_FILE:kinhaptics-headless>"
+  KINHAPTICS_SCENES_SOURCE_DIR="${PROJECT_SOURCE_DIR}/scenes"
+  KINHAPTICS_SCENES_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+add_dependencies(scenes_tests kinhaptics-headless)
+gtest_discover_tests(scenes_tests DISCOVERY_MODE PRE_TEST)
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/map_image.cmake OPTIONAL)

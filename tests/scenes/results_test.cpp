@@ -1,0 +1,121 @@
+// Tests scenes/src/results.cpp: the results CSV (append with header, quoting, exact numbers, cut files).
+#include "kinhaptics/scenes/results.h"
+
+#include <gtest/gtest.h>
+
+#include "test_util.h"
+
+namespace kinhaptics::scenes {
+namespace {
+
+TrialResult Row(const std::string& participant, double time) {
+  TrialResult r;
+  r.timestamp = "2026-12-13T10:00:00Z";
+  r.participant = participant;
+  r.scene = "scenes/default.toml";
+  r.case_name = "smooth";
+  r.mechanism = "serial";
+  r.device = "mouse";
+  r.force_feedback = false;
+  r.behaviour = "kinematic";
+  r.reached = true;
+  r.time_s = time;
+  r.index_min = 0.1 + time / 1000;
+  r.index_max = 0.987654321012345;
+  r.path_length_m = 0.256;
+  r.force_max_n = 1.0 / 3.0;
+  return r;
+}
+
+void ExpectSame(const TrialResult& a, const TrialResult& b) {
+  EXPECT_EQ(a.timestamp, b.timestamp);
+  EXPECT_EQ(a.participant, b.participant);
+  EXPECT_EQ(a.scene, b.scene);
+  EXPECT_EQ(a.case_name, b.case_name);
+  EXPECT_EQ(a.mechanism, b.mechanism);
+  EXPECT_EQ(a.device, b.device);
+  EXPECT_EQ(a.force_feedback, b.force_feedback);
+  EXPECT_EQ(a.behaviour, b.behaviour);
+  EXPECT_EQ(a.reached, b.reached);
+  EXPECT_EQ(a.time_s, b.time_s);  // 17 significant digits: the same double back
+  EXPECT_EQ(a.index_min, b.index_min);
+  EXPECT_EQ(a.index_max, b.index_max);
+  EXPECT_EQ(a.path_length_m, b.path_length_m);
+  EXPECT_EQ(a.force_max_n, b.force_max_n);
+}
+
+TEST(ResultsTest, AppendWritesTheHeaderOnceAndReadsBackExactly) {
+  test::TempPath file("results.csv");
+  const TrialResult a = Row("p01", 5.662000000000225), b = Row("p02, \"the second\"", 4.25);
+  ASSERT_FALSE(AppendResult(file.str(), a).has_value());
+  ASSERT_FALSE(AppendResult(file.str(), b).has_value());
+  const std::string text = test::ReadFile(file.str());
+  EXPECT_EQ(text.rfind(ResultsHeader() + "\n", 0), 0u);
+  EXPECT_EQ(text.find(ResultsHeader(), 1), std::string::npos);
+  ResultsFile rf;
+  ASSERT_FALSE(ReadResults(file.str(), &rf).has_value());
+  ASSERT_EQ(rf.rows.size(), 2u);
+  EXPECT_EQ(rf.skipped, 0);
+  ExpectSame(rf.rows[0], a);
+  ExpectSame(rf.rows[1], b);  // the comma and quotes survive quoting
+}
+
+// A crash mid-write leaves a last row without its newline: every complete row is kept, at every cut point.
+TEST(ResultsTest, FileCutShortMidRowKeepsEveryCompleteRow) {
+  std::string text = ResultsHeader() + "\n";
+  for (int i = 0; i < 3; ++i) text += FormatResultRow(Row("p" + std::to_string(i), 3.0 + i)) + "\n";
+  const std::string last = FormatResultRow(Row("cut", 9.0)) + "\n";
+  for (std::size_t cut = 0; cut < last.size(); ++cut) {
+    ResultsFile rf;
+    ASSERT_FALSE(ParseResults(text + last.substr(0, cut), "cut.csv", &rf).has_value());
+    ASSERT_EQ(rf.rows.size(), 3u) << "cut after " << cut << " bytes";
+    EXPECT_EQ(rf.rows[2].participant, "p2");
+    EXPECT_EQ(rf.skipped, cut == 0 ? 0 : 1);
+  }
+  ResultsFile whole;
+  ASSERT_FALSE(ParseResults(text + last, "whole.csv", &whole).has_value());
+  EXPECT_EQ(whole.rows.size(), 4u);
+}
+
+TEST(ResultsTest, FileCutInsideTheHeaderHasNoRows) {
+  ResultsFile rf;
+  EXPECT_FALSE(ParseResults(ResultsHeader().substr(0, 20), "h.csv", &rf).has_value());
+  EXPECT_TRUE(rf.rows.empty());
+  EXPECT_FALSE(ParseResults("", "empty.csv", &rf).has_value());
+  EXPECT_TRUE(rf.rows.empty());
+}
+
+TEST(ResultsTest, MalformedRowIsSkippedAndNamed) {
+  const std::string text = ResultsHeader() + "\n" + FormatResultRow(Row("a", 1)) + "\nnot,a,row\n" +
+                           FormatResultRow(Row("b", 2)) + "\n";
+  ResultsFile rf;
+  ASSERT_FALSE(ParseResults(text, "m.csv", &rf).has_value());
+  EXPECT_EQ(rf.rows.size(), 2u);
+  EXPECT_EQ(rf.skipped, 1);
+  ASSERT_EQ(rf.problems.size(), 1u);
+  EXPECT_EQ(rf.problems[0].rfind("m.csv:3:", 0), 0u) << rf.problems[0];
+}
+
+TEST(ResultsTest, WrongHeaderIsAnError) {
+  ResultsFile rf;
+  const auto e = ParseResults("a,b,c\n1,2,3\n", "x.csv", &rf);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->rfind("x.csv:1: not a kinhaptics results file", 0), 0u) << *e;
+}
+
+TEST(ResultsTest, UnwritablePathIsReportedNotThrown) {
+  const auto e = AppendResult("/nonexistent/dir/results.csv", Row("a", 1));
+  ASSERT_TRUE(e.has_value());
+  EXPECT_NE(e->find("/nonexistent/dir/results.csv"), std::string::npos);
+}
+
+TEST(ResultsTest, TimestampIsIso8601Utc) {
+  const std::string t = UtcTimestamp();
+  ASSERT_EQ(t.size(), 20u);
+  EXPECT_EQ(t[4], '-');
+  EXPECT_EQ(t[10], 'T');
+  EXPECT_EQ(t.back(), 'Z');
+}
+
+}  // namespace
+}  // namespace kinhaptics::scenes

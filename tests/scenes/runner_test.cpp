@@ -1,0 +1,191 @@
+// Tests scenes/src/runner.cpp: the headless runner on the default study cases, its trace and summary.
+#include "kinhaptics/scenes/runner.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace kinhaptics::scenes {
+namespace {
+
+using engine::Behaviour;
+using engine::MechanismKind;
+
+// Golden trace: FNV-1a 64 of the trace CSV bytes of `kinhaptics run scenes/default.toml --mechanism fivebar
+// --case smooth --behaviour dynamic --trace T.csv` (the compiled-in default scene). It changes only when
+// the engine, the servo loop, the scripted hand, the scene or the trace format changes. To regenerate:
+// run this test (ctest -R GoldenTrace --output-on-failure) and copy the hash it prints into kGoldenTraceHash;
+// say in the commit why the trace changed.
+constexpr std::uint64_t kGoldenTraceHash = 0x485dd0c0706c5a54ull;
+
+std::uint64_t Fnv1a(const std::string& bytes) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char ch : bytes) {
+    h ^= ch;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+RunSummary RunOne(MechanismKind k, const std::string& name, Behaviour b, bool mode_change = true,
+               std::ostream* trace = nullptr) {
+  static const Scene scene = DefaultScene();
+  RunOptions o;
+  o.case_name = name;
+  o.mechanism = k;
+  o.behaviour = b;
+  o.apply_mode_change = mode_change;
+  o.trace = trace;
+  return RunCase(scene, o);
+}
+
+class RunnerBehaviourTest : public ::testing::TestWithParam<std::tuple<MechanismKind, Behaviour>> {};
+
+TEST_P(RunnerBehaviourTest, ScriptedHandReachesTheSmoothCase) {
+  const auto [k, b] = GetParam();
+  const RunSummary s = RunOne(k, "smooth", b);
+  EXPECT_TRUE(s.caught);
+  EXPECT_TRUE(s.reached) << SummaryJson(s);
+  EXPECT_EQ(s.stop_reason, "reached");
+  EXPECT_EQ(s.singularity_crossings, 0);
+  EXPECT_EQ(s.overruns, 0u);
+  EXPECT_GT(s.time_s, 0.0);
+  EXPECT_GT(s.path_length_m, 0.0);
+}
+
+TEST_P(RunnerBehaviourTest, ModeChangeCaseSucceedsAfterTheChange) {
+  const auto [k, b] = GetParam();
+  const RunSummary s = RunOne(k, "mode_change", b, true);
+  EXPECT_TRUE(s.reached) << SummaryJson(s);
+  EXPECT_EQ(s.mode_changes, 1);
+  EXPECT_EQ(s.singularity_crossings, 0);
+}
+
+// Without the mode change the target cannot be reached in the initial mode: the kinematic linkage stops at
+// the wall (a stop or a parallel singularity); the dynamic one can only get there by crossing a singularity
+// into another mode (the counter sees it).
+TEST_P(RunnerBehaviourTest, ModeChangeCaseFailsInTheInitialMode) {
+  const auto [k, b] = GetParam();
+  const RunSummary s = RunOne(k, "mode_change", b, false);
+  EXPECT_EQ(s.mode_changes, 0);
+  if (b == Behaviour::kKinematic) {
+    EXPECT_FALSE(s.reached) << SummaryJson(s);
+  } else {
+    EXPECT_TRUE(!s.reached || s.singularity_crossings > 0) << SummaryJson(s);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(BothMechanismsBothBehaviours, RunnerBehaviourTest,
+                         ::testing::Combine(::testing::Values(MechanismKind::kSerial, MechanismKind::kFiveBar),
+                                            ::testing::Values(Behaviour::kKinematic, Behaviour::kDynamic)));
+
+TEST(RunnerTest, CloseCasePassesThroughTheFrictionZone) {
+  for (MechanismKind k : {MechanismKind::kSerial, MechanismKind::kFiveBar}) {
+    const RunSummary s = RunOne(k, "close", Behaviour::kKinematic);
+    EXPECT_TRUE(s.reached) << SummaryJson(s);
+    EXPECT_LT(s.index_min, DefaultScene().Setup(k).params.friction.f1) << SummaryJson(s);
+    EXPECT_GT(s.force_max_n, 0.0);
+  }
+}
+
+TEST(RunnerTest, GoldenTraceOfADynamicFiveBarRunIsBitIdentical) {
+  std::ostringstream trace;
+  const RunSummary s = RunOne(MechanismKind::kFiveBar, "smooth", Behaviour::kDynamic, true, &trace);
+  ASSERT_TRUE(s.reached);
+  const std::uint64_t h = Fnv1a(trace.str());
+  char hex[32];
+  std::snprintf(hex, sizeof(hex), "0x%016llxull", static_cast<unsigned long long>(h));
+  EXPECT_EQ(h, kGoldenTraceHash) << "trace hash is now " << hex << " (" << trace.str().size() << " bytes)";
+}
+
+TEST(RunnerTest, TwoRunsGiveTheSameTraceBytes) {
+  std::ostringstream a, b;
+  RunOne(MechanismKind::kSerial, "close", Behaviour::kDynamic, true, &a);
+  RunOne(MechanismKind::kSerial, "close", Behaviour::kDynamic, true, &b);
+  EXPECT_EQ(a.str(), b.str());
+}
+
+TEST(RunnerTest, TraceHasAHeaderAndOneRowPerTick) {
+  std::ostringstream trace;
+  const RunSummary s = RunOne(MechanismKind::kSerial, "smooth", Behaviour::kKinematic, true, &trace);
+  const std::string t = trace.str();
+  EXPECT_EQ(t.substr(0, t.find('\n')), TraceHeader());
+  const auto lines = static_cast<std::uint64_t>(std::count(t.begin(), t.end(), '\n'));
+  EXPECT_EQ(lines, s.ticks + 1);
+  const std::string header = TraceHeader();
+  const auto columns = std::count(header.begin(), header.end(), ',') + 1;
+  const std::string last = t.substr(t.rfind('\n', t.size() - 2) + 1);
+  EXPECT_EQ(std::count(last.begin(), last.end(), ',') + 1, columns);
+}
+
+TEST(RunnerTest, SummaryJsonHasEveryDocumentedKey) {
+  const RunSummary s = RunOne(MechanismKind::kFiveBar, "smooth", Behaviour::kKinematic);
+  const auto j = nlohmann::json::parse(SummaryJson(s));
+  for (const char* key : {"scene", "case", "mechanism", "device", "behaviour", "reached", "time_s", "index_min",
+                          "index_max", "path_length_m", "force_max_n", "singularity_crossings", "mode_changes",
+                          "loop_gap_max_m", "ticks", "overruns"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["mechanism"], "fivebar");
+  EXPECT_EQ(j["reached"], true);
+}
+
+TEST(RunnerTest, ForceFeedbackOffSendsNoForce) {
+  RunOptions o;
+  o.case_name = "close";
+  o.mechanism = MechanismKind::kSerial;
+  o.force_feedback = false;
+  const RunSummary s = RunCase(DefaultScene(), o);
+  EXPECT_EQ(s.force_max_n, 0.0);
+  EXPECT_LT(s.index_min, 0.5);  // the cues are still computed
+}
+
+TEST(RunnerTest, TimeoutStopsTheRun) {
+  RunOptions o;
+  o.case_name = "close";
+  o.mechanism = MechanismKind::kFiveBar;
+  o.timeout = 0.5;
+  const RunSummary s = RunCase(DefaultScene(), o);
+  EXPECT_FALSE(s.reached);
+  EXPECT_EQ(s.stop_reason, "timeout");
+  EXPECT_EQ(s.ticks, 500u);
+}
+
+TEST(RunnerTest, UnknownCaseOrDeviceThrowsNamingTheFlag) {
+  RunOptions o;
+  o.case_name = "nope";
+  try {
+    RunCase(DefaultScene(), o);
+    ADD_FAILURE() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--case: no case named 'nope'", 0), 0u) << e.what();
+  }
+  o.case_name.clear();
+  o.device = "stylus";
+  EXPECT_THROW(RunCase(DefaultScene(), o), std::invalid_argument);
+}
+
+TEST(RunnerTest, DefaultCaseHeadlessPrintsOneJsonLine) {
+  std::ostringstream out;
+  EXPECT_EQ(RunDefaultCaseHeadless(out), 0);
+  const std::string text = out.str();
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1);
+  EXPECT_EQ(nlohmann::json::parse(text)["case"], DefaultScene().cases.front().name);
+}
+
+TEST(RunnerTest, TrialResultCarriesTheSummary) {
+  const RunSummary s = RunOne(MechanismKind::kSerial, "smooth", Behaviour::kKinematic);
+  const TrialResult r = ToTrialResult(s, "p01", true);
+  EXPECT_EQ(r.participant, "p01");
+  EXPECT_EQ(r.case_name, "smooth");
+  EXPECT_EQ(r.device, "scripted");
+  EXPECT_EQ(r.time_s, s.time_s);
+  EXPECT_EQ(r.reached, s.reached);
+  EXPECT_EQ(r.timestamp.size(), 20u);
+}
+
+}  // namespace
+}  // namespace kinhaptics::scenes
