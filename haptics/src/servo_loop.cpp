@@ -225,8 +225,10 @@ void ServoLoop::Apply(const Command& c) {
       jitter_hist_->Clear();
       tick_hist_->Clear();
       const std::uint64_t rebuilds = snap_.stats.rebuild_ticks;
+      const bool realtime = snap_.stats.realtime_priority;
       snap_.stats = LoopStats{};
       snap_.stats.rebuild_ticks = rebuilds;
+      snap_.stats.realtime_priority = realtime;
       consecutive_overruns_ = 0;
       rate_window_ticks_ = 0;
       rate_window_start_ns_ = 0;
@@ -337,13 +339,19 @@ void ServoLoop::Stop() {
   thread_.join();
   running_.store(false, std::memory_order_release);
   device_->WriteForce(Eigen::Vector3d::Zero());
+  // A final snapshot with every summary up to date.
+  snap_.stats.period = Summarize(*period_hist_);
+  snap_.stats.jitter = Summarize(*jitter_hist_);
+  snap_.stats.tick_time = Summarize(*tick_hist_);
+  snap_.running_thread = false;
+  snapshots_->Write(snap_);
 }
 
 void ServoLoop::ThreadMain() {
   // Best effort: a real-time priority when the process may have one (otherwise the default policy).
   sched_param sp{};
   sp.sched_priority = sched_get_priority_min(SCHED_FIFO) + 10;
-  pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+  snap_.stats.realtime_priority = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
 
   const auto period_ns = static_cast<std::uint64_t>(std::llround(config_.period * 1e9));
   std::uint64_t next = MonotonicNs() + period_ns;

@@ -89,6 +89,7 @@ struct LoopStats {
   std::uint64_t saturated = 0;      ///< ticks whose force was clamped
   std::uint64_t commands_dropped = 0;  ///< Send() calls refused because the queue was full
   std::uint64_t rebuild_ticks = 0;  ///< ticks that applied kSetParams (allowed to allocate)
+  bool realtime_priority = false;   ///< the loop thread got SCHED_FIFO (needs CAP_SYS_NICE or root)
 };
 
 /// Everything the GUI and recorders need from one tick.
@@ -150,7 +151,8 @@ class ServoLoop {
 
   /// Starts the 1 kHz thread (no-op when running). Not while something else calls Tick().
   void Start();
-  /// Stops and joins the thread; the active device gets zero force.
+  /// Stops and joins the thread; the active device gets zero force; publishes a final snapshot whose
+  /// timing summaries are up to date (while running they are refreshed every stats_interval_ticks).
   void Stop();
   bool running() const { return running_.load(std::memory_order_acquire); }
 

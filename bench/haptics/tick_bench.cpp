@@ -1,0 +1,114 @@
+// Benchmark: one whole servo tick (read device -> coupled step -> safety -> write) with the scripted hand
+// on the five-bar in the dynamic behaviour. Records every tick's duration and prints percentiles, then runs
+// the same tick under Google Benchmark. Usage: haptics_tick_bench [ticks] [benchmark flags].
+#include <benchmark/benchmark.h>
+
+#include <time.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <vector>
+
+#include "kinhaptics/haptics/scripted_hand.h"
+#include "kinhaptics/haptics/servo_loop.h"
+
+namespace kh = kinhaptics;
+
+namespace {
+
+struct Rig {
+  kh::haptics::MouseDevice mouse;
+  kh::haptics::ScriptedHand hand;
+  std::unique_ptr<kh::haptics::ServoLoop> loop;
+  Eigen::Vector3d centre;
+  explicit Rig(kh::engine::MechanismKind kind, kh::engine::Behaviour behaviour) {
+    kh::haptics::ServoLoopConfig c;
+    c.sim.kind = kind;
+    c.sim.behaviour = behaviour;
+    c.start_device = kh::haptics::DeviceKind::kScripted;
+    loop = std::make_unique<kh::haptics::ServoLoop>(c, kh::haptics::ServoDevices{&mouse, &hand, nullptr});
+    const Eigen::Vector2d e = loop->last().step.p_WE;
+    centre = {e.x(), e.y(), 0.0};
+    Restart();
+  }
+  // A closed 3 cm square around the start pose, walked again and again.
+  void Restart() {
+    hand.SetPath({centre, centre + Eigen::Vector3d(0.03, 0, 0), centre + Eigen::Vector3d(0.03, 0.03, 0),
+                  centre + Eigen::Vector3d(0, 0.03, 0), centre});
+  }
+  void Tick() {
+    if (hand.done()) Restart();
+    loop->Tick();
+  }
+};
+
+double Percentile(std::vector<double> v, double q) {
+  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+double ThreadCpuMicros() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
+}
+
+// Wall-clock durations (what a deadline sees, preemption included) and, in a second pass, this thread's
+// CPU time per tick (the tick's own cost; a 2-core machine shared with other work preempts the first).
+void Report(const char* name, kh::engine::MechanismKind kind, kh::engine::Behaviour behaviour, int ticks) {
+  Rig rig(kind, behaviour);
+  for (int i = 0; i < 2000; ++i) rig.Tick();  // warm-up
+  std::vector<double> wall(static_cast<std::size_t>(ticks)), cpu(static_cast<std::size_t>(ticks));
+  for (int i = 0; i < ticks; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    rig.Tick();
+    const auto t1 = std::chrono::steady_clock::now();
+    wall[static_cast<std::size_t>(i)] = std::chrono::duration<double, std::micro>(t1 - t0).count();
+  }
+  for (int i = 0; i < ticks; ++i) {
+    const double c0 = ThreadCpuMicros();
+    rig.Tick();
+    cpu[static_cast<std::size_t>(i)] = ThreadCpuMicros() - c0;
+  }
+  for (const auto* v : {&wall, &cpu}) {
+    std::printf("%-28s %-4s ticks %7d  median %7.2f us  p99 %7.2f us  p99.9 %7.2f us  max %8.2f us  engaged %d\n",
+                name, v == &wall ? "wall" : "cpu", ticks, Percentile(*v, 0.5), Percentile(*v, 0.99),
+                Percentile(*v, 0.999), *std::max_element(v->begin(), v->end()), rig.loop->last().engaged ? 1 : 0);
+  }
+}
+
+void BM_TickFiveBarDynamicScripted(benchmark::State& state) {
+  Rig rig(kh::engine::MechanismKind::kFiveBar, kh::engine::Behaviour::kDynamic);
+  for (auto _ : state) rig.Tick();
+}
+BENCHMARK(BM_TickFiveBarDynamicScripted);
+
+void BM_TickSerialKinematicScripted(benchmark::State& state) {
+  Rig rig(kh::engine::MechanismKind::kSerial, kh::engine::Behaviour::kKinematic);
+  for (auto _ : state) rig.Tick();
+}
+BENCHMARK(BM_TickSerialKinematicScripted);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int ticks = 100000;
+  if (argc > 1 && argv[1][0] != '-') {
+    ticks = std::max(1000, std::atoi(argv[1]));
+    for (int i = 1; i + 1 < argc; ++i) argv[i] = argv[i + 1];  // drop it, keep argv[0] for benchmark
+    --argc;
+  }
+  std::printf("Per-tick durations of ServoLoop::Tick (wall: steady_clock; cpu: CLOCK_THREAD_CPUTIME_ID):\n");
+  Report("fivebar dynamic scripted", kh::engine::MechanismKind::kFiveBar, kh::engine::Behaviour::kDynamic, ticks);
+  Report("fivebar kinematic scripted", kh::engine::MechanismKind::kFiveBar, kh::engine::Behaviour::kKinematic, ticks);
+  Report("serial dynamic scripted", kh::engine::MechanismKind::kSerial, kh::engine::Behaviour::kDynamic, ticks);
+  Report("serial kinematic scripted", kh::engine::MechanismKind::kSerial, kh::engine::Behaviour::kKinematic, ticks);
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
