@@ -29,6 +29,14 @@ std::optional<LegAngles> SolveLeg(double cx, double cy, double r0, double r1, do
   return LegAngles{std::atan2(dy, dx), std::atan2(h, a), std::atan2(h, d - a)};
 }
 
+// WrapAngle for |a| < 3 pi (a sum of two atan2 results) without std::remainder, which costs as much as an
+// atan2: within an ulp of WrapAngle.
+inline double WrapNear(double a) {
+  if (a > kPi) return a - 2.0 * kPi;
+  if (a <= -kPi) return a + 2.0 * kPi;
+  return a;
+}
+
 }  // namespace
 
 std::array<std::optional<Eigen::Vector2d>, 2> SolveInverseBoth(const SerialArm& arm, const Eigen::Vector2d& p_WE) {
@@ -41,8 +49,8 @@ std::array<std::optional<Eigen::Vector2d>, 2> SolveInverseBoth(const SerialArm& 
   const double t2 = std::atan2(s, cc);
   const double phi = std::atan2(p_WE.y(), p_WE.x());
   const double beta = std::atan2(arm.l2 * s, arm.l1 + arm.l2 * cc);
-  out[0] = Eigen::Vector2d(WrapAngle(phi - beta), WrapAngle(t2));
-  out[1] = Eigen::Vector2d(WrapAngle(phi + beta), WrapAngle(-t2));
+  out[0] = Eigen::Vector2d(WrapNear(phi - beta), WrapNear(t2));
+  out[1] = Eigen::Vector2d(WrapNear(phi + beta), WrapNear(-t2));
   return out;
 }
 
@@ -54,8 +62,8 @@ std::array<std::optional<FiveBarConfig>, 4> SolveInverseAll(const FiveBar& fb, c
   if (!leg2) return out;
   for (int k = 0; k < 4; ++k) {
     const double s1 = kWorkingModes[k].s1, s2 = kWorkingModes[k].s2;
-    out[k] = FiveBarConfig{WrapAngle(leg1->phi - s1 * leg1->alpha), WrapAngle(leg2->phi - s2 * leg2->alpha),
-                           WrapAngle(leg1->phi + s1 * leg1->gamma), WrapAngle(leg2->phi + s2 * leg2->gamma)};
+    out[k] = FiveBarConfig{WrapNear(leg1->phi - s1 * leg1->alpha), WrapNear(leg2->phi - s2 * leg2->alpha),
+                           WrapNear(leg1->phi + s1 * leg1->gamma), WrapNear(leg2->phi + s2 * leg2->gamma)};
   }
   return out;
 }
@@ -77,8 +85,8 @@ std::array<std::optional<FiveBarConfig>, 2> SolveDirectBoth(const FiveBar& fb, c
   const double psi = std::atan2(dy, dx);
   const double g3 = std::atan2(h, a), g4 = std::atan2(h, a - d);
   const double t1 = WrapAngle(q.x()), t2 = WrapAngle(q.y());
-  out[0] = FiveBarConfig{t1, t2, WrapAngle(psi + g3), WrapAngle(psi + g4)};
-  out[1] = FiveBarConfig{t1, t2, WrapAngle(psi - g3), WrapAngle(psi - g4)};
+  out[0] = FiveBarConfig{t1, t2, WrapNear(psi + g3), WrapNear(psi + g4)};
+  out[1] = FiveBarConfig{t1, t2, WrapNear(psi - g3), WrapNear(psi - g4)};
   return out;
 }
 

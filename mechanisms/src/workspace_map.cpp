@@ -1,6 +1,7 @@
 #include "kinhaptics/mechanisms/workspace_map.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cassert>
 #include <cmath>
@@ -463,56 +464,73 @@ void MapBuilder::Scratch::Build(const Model& model, const MapBox& box, int nx, i
   Resize(bits, cells);
   for (int m = 0; m < kModes; ++m) Resize(keys[m], cells);
 
-  // Raw pointers for the inner loop (no bounds checks, no aliasing questions for the compiler).
-  std::uint8_t* reach[4]{};
-  float* index[4]{};
-  float* index_a[4]{};
-  float* limit[4]{};
-  std::int8_t* assembly[4]{};
-  std::uint8_t* key[4]{};
-  for (int m = 0; m < kModes; ++m) {
-    reach[m] = map->modes[m].reachable.data();
-    index[m] = map->modes[m].index.data();
-    index_a[m] = five_bar ? map->modes[m].index_a.data() : nullptr;
-    limit[m] = map->modes[m].limit_index.data();
-    assembly[m] = map->modes[m].assembly.data();
-    key[m] = keys[m].data();
-  }
-  std::uint8_t* any = map->reachable_any.data();
-  float* index_b = five_bar ? map->index_b.data() : nullptr;
-  std::uint16_t* bit = bits.data();
+  // Raw pointers for the inner loop, in const arrays: byte stores may alias anything, and the compiler must
+  // not reload the pointers (or the sample) after each of them.
+  auto modes_ptr = [&](auto member) {
+    std::array<decltype((map->modes[0].*member).data()), 4> out{};
+    for (int m = 0; m < kModes; ++m) out[m] = (map->modes[m].*member).data();
+    return out;
+  };
+  const auto reach = modes_ptr(&ModeFields::reachable);
+  const auto index = modes_ptr(&ModeFields::index);
+  const auto index_a = modes_ptr(&ModeFields::index_a);
+  const auto limit = modes_ptr(&ModeFields::limit_index);
+  const auto assembly = modes_ptr(&ModeFields::assembly);
+  std::array<std::uint8_t*, 4> key_tmp{};
+  for (int m = 0; m < kModes; ++m) key_tmp[m] = keys[m].data();
+  const auto key = key_tmp;
+  std::uint8_t* const any = map->reachable_any.data();
+  float* const index_b = five_bar ? map->index_b.data() : nullptr;
+  std::uint16_t* const bit = bits.data();
   const double x0 = box.min_W.x() + 0.5 * map->dx, y0 = box.min_W.y() + 0.5 * map->dy;
+  const double dx = map->dx, dy = map->dy;
 
   Sample s;
   for (int j = 0; j < ny; ++j) {
-    const double y = y0 + j * map->dy;
+    const double y = y0 + j * dy;
     for (int i = 0; i < nx; ++i) {
       const int k = j * nx + i;
-      model.Eval(x0 + i * map->dx, y, s);
-      bit[k] = Model::Bits(s);
-      bool any_reach = false;
+      model.Eval(x0 + i * dx, y, s);
+      const std::uint16_t b = Model::Bits(s);
+      bool r[kModes];
+      float idx[kModes], lim[kModes], ia[kModes];
+      std::int8_t am[kModes];
+      std::uint8_t kk[kModes];
       for (int m = 0; m < kModes; ++m) {
-        const bool r = Model::Reachable(s, m);
-        any_reach |= r;
-        reach[m][k] = r;
+        r[m] = Model::Reachable(s, m);
         if constexpr (five_bar) {
-          const double ia = std::abs(s.det[m]);
-          const double prod = ia * s.ib;
-          index[m][k] = r ? static_cast<float>(prod) : 0.0f;
-          index_a[m][k] = r ? static_cast<float>(ia) : 0.0f;
-          limit[m][k] = r ? static_cast<float>(std::max(s.lim1[Model::S1(m)], s.lim2[Model::S2(m)])) : 0.0f;
-          const std::int8_t am = s.det[m] >= 0.0 ? 1 : -1;
-          assembly[m][k] = r ? am : 0;
-          key[m][k] = (r && prod > 0.0) ? (am > 0 ? 1 : 2) : 0;
+          ia[m] = static_cast<float>(std::abs(s.det[m]));
+          const double prod = std::abs(s.det[m]) * s.ib;
+          idx[m] = r[m] ? static_cast<float>(prod) : 0.0f;
+          ia[m] = r[m] ? ia[m] : 0.0f;
+          lim[m] = r[m] ? static_cast<float>(std::max(s.lim1[Model::S1(m)], s.lim2[Model::S2(m)])) : 0.0f;
+          const std::int8_t a = s.det[m] >= 0.0 ? 1 : -1;
+          am[m] = r[m] ? a : 0;
+          kk[m] = static_cast<std::uint8_t>((r[m] && prod > 0.0) ? (a > 0 ? 1 : 2) : 0);
         } else {
-          index[m][k] = r ? static_cast<float>(s.s) : 0.0f;
-          limit[m][k] = r ? static_cast<float>(s.lim[m]) : 0.0f;
-          assembly[m][k] = r ? 1 : 0;
-          key[m][k] = (r && s.s > 0.0) ? 1 : 0;
+          idx[m] = r[m] ? static_cast<float>(s.s) : 0.0f;
+          lim[m] = r[m] ? static_cast<float>(s.lim[m]) : 0.0f;
+          am[m] = r[m] ? 1 : 0;
+          kk[m] = static_cast<std::uint8_t>((r[m] && s.s > 0.0) ? 1 : 0);
         }
       }
+      float ib = 0.0f;
+      if constexpr (five_bar) ib = static_cast<float>(s.ib);
+      bool any_reach = false;
+      for (int m = 0; m < kModes; ++m) {
+        any_reach |= r[m];
+        index[m][k] = idx[m];
+        limit[m][k] = lim[m];
+        if constexpr (five_bar) index_a[m][k] = ia[m];
+      }
+      bit[k] = b;
+      for (int m = 0; m < kModes; ++m) {
+        reach[m][k] = r[m];
+        assembly[m][k] = am[m];
+        key[m][k] = kk[m];
+      }
       any[k] = any_reach;
-      if constexpr (five_bar) index_b[k] = static_cast<float>(s.ib);
+      if constexpr (five_bar) index_b[k] = ib;
     }
   }
 
@@ -537,6 +555,7 @@ void MapBuilder::Scratch::Contour(const Model& model, WorkspaceMap* map) {
   const int nx = map->nx, ny = map->ny;
   const std::int64_t h_edges = static_cast<std::int64_t>(nx - 1) * ny;
   const std::uint16_t* bit = bits.data();
+  constexpr std::uint16_t kReachBit = 1u << (Model::kJobs - 1);  // the last job is the union's reach
   std::uint16_t active = 0;
   for (int job = 0; job < Model::kJobs; ++job) {
     if (model.JobActive(job)) active |= static_cast<std::uint16_t>(1u << job);
@@ -551,11 +570,13 @@ void MapBuilder::Scratch::Contour(const Model& model, WorkspaceMap* map) {
       const std::uint16_t b0 = bit[k], b1 = bit[k + 1], b2 = bit[k + nx + 1], b3 = bit[k + nx];
       const std::uint16_t diff = static_cast<std::uint16_t>((b0 | b1 | b2 | b3) & ~(b0 & b1 & b2 & b3) & active);
       if (diff == 0) continue;
+
       const Eigen::Vector2d pc[4] = {{x0 + i * map->dx, y0 + j * map->dy},
                                      {x0 + (i + 1) * map->dx, y0 + j * map->dy},
                                      {x0 + (i + 1) * map->dx, y0 + (j + 1) * map->dy},
                                      {x0 + i * map->dx, y0 + (j + 1) * map->dy}};
       for (int c = 0; c < 4; ++c) model.Eval(pc[c].x(), pc[c].y(), corner[c]);
+      const bool touches_reach = ((b0 | b1 | b2 | b3) & kReachBit) != 0;
       // Edges: 0 bottom (c0 -> c1), 1 right (c1 -> c2), 2 top (c3 -> c2), 3 left (c0 -> c3); oriented so that
       // both squares sharing an edge interpolate the same way and get the same point.
       const std::int64_t edge_id[4] = {static_cast<std::int64_t>(j) * (nx - 1) + i,
@@ -570,11 +591,11 @@ void MapBuilder::Scratch::Contour(const Model& model, WorkspaceMap* map) {
                              Model::Field(job, corner[3])};
         const int cs = (v[0] >= 0.0) | (v[1] >= 0.0) << 1 | (v[2] >= 0.0) << 2 | (v[3] >= 0.0) << 3;
         const bool refine = Model::Refined(job);
-        auto point = [&](int e) {
+        auto point = [&](int e, bool refined) {
           const int ca = kEdgeFrom[e], cb = kEdgeTo[e];
           double va = v[ca], vb = v[cb];
           double t = va / (va - vb);
-          if (refine && (Model::NearKink(corner[ca]) || Model::NearKink(corner[cb]))) {
+          if (refined && (Model::NearKink(corner[ca]) || Model::NearKink(corner[cb]))) {
             // Near a leg's reach circle the angles go like sqrt(distance) (and the extension beyond it is
             // clamped): linear interpolation is off by a good part of a cell. Illinois regula falsi instead.
             double ta = 0.0, tb = 1.0;
@@ -601,10 +622,23 @@ void MapBuilder::Scratch::Contour(const Model& model, WorkspaceMap* map) {
           return Eigen::Vector2d(pc[ca] + t * (pc[cb] - pc[ca]));
         };
         auto emit = [&](int ea, int eb) {
-          Segment sg{job, {edge_id[ea], edge_id[eb]}, {point(ea), point(eb)}};
+          Segment sg{job, {edge_id[ea], edge_id[eb]}, {point(ea, false), point(eb, false)}};
           const Eigen::Vector2d m = 0.5 * (sg.p[0] + sg.p[1]);
           model.Eval(m.x(), m.y(), mid);
-          if (Model::Keep(job, mid)) segments.push_back(sg);
+          const bool keep = Model::Keep(job, mid);
+          // Refining costs kRefineSteps evaluations per point: only for segments kept, or that may be kept
+          // once refined (a corner of the square reaches), not for the extension's curves far outside.
+          if (!keep && !(refine && touches_reach)) return;
+          if (refine) {
+            sg.p[0] = point(ea, true);
+            sg.p[1] = point(eb, true);
+            if (!keep) {
+              const Eigen::Vector2d m2 = 0.5 * (sg.p[0] + sg.p[1]);
+              model.Eval(m2.x(), m2.y(), mid);
+              if (!Model::Keep(job, mid)) return;
+            }
+          }
+          segments.push_back(sg);
         };
         const int pop = std::popcount(static_cast<unsigned>(cs));
         if (pop == 1 || pop == 3) {
