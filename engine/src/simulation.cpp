@@ -23,6 +23,8 @@ using mechanisms::WrapAngle;
 constexpr int kGridSize = 120;
 // A tracked mode sign changes only when its sine is clearly nonzero (a singular state keeps its mode).
 constexpr double kModeHysteresis = 1e-9;
+// Stability bound of the explicit coupler on the dynamic linkage (half the theoretical 4), see Validate.
+constexpr double kMaxCouplerLoad = 2.0;
 // Fastest kinematic E [m/s]: a larger finite difference is a jump (a re-catch), not a motion.
 constexpr double kMaxKinematicSpeed = 10.0;
 // Tolerance for "on a stop" in the kinematic behaviour [rad].
@@ -218,6 +220,22 @@ std::optional<std::string> Validate(const SimulationParams& p) {
     return Field("friction_stiffness", "> 0 and finite [N/m]", p.friction_stiffness);
   }
   if (!std::isfinite(p.dt) || !(p.dt > 0.0) || p.dt > 0.01) return Field("dt", "in (0, 0.01] [s]", p.dt);
+  if (p.behaviour == Behaviour::kDynamic) {
+    // The coupler is integrated explicitly on the linkage: a spring-damper on a mass m is stable for
+    // (K dt^2 + 2 B dt) / m < 4. m is the tip's effective mass, at least a quarter of the lightest link
+    // (measured about 0.3 m for the RR arm); half the bound keeps a margin.
+    double m_min = p.physics.mass[0];
+    for (int i = 1; i < links; ++i) m_min = std::min(m_min, p.physics.mass[i]);
+    const double m_eff = 0.25 * m_min;
+    const double load = (p.coupler.stiffness * p.dt * p.dt + 2.0 * p.coupler.damping * p.dt) / m_eff;
+    if (load > kMaxCouplerLoad) {
+      std::ostringstream os;
+      os << "coupler.stiffness " << p.coupler.stiffness << " N/m with coupler.damping " << p.coupler.damping
+         << " N*s/m is unstable on links of " << m_min << " kg at dt " << p.dt
+         << " s: need (K dt^2 + 2 B dt) / (m / 4) <= " << kMaxCouplerLoad << ", got " << load;
+      return os.str();
+    }
+  }
   return std::nullopt;
 }
 

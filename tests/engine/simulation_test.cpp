@@ -81,8 +81,13 @@ TEST(SimulationTest, ValidateNamesEachInvalidField) {
       {"serial.joint_limits[0]", [](SimulationParams& p) { p.serial.limits[0] = {true, 1.0, -1.0}; }},
       {"kind", [](SimulationParams& p) { p.kind = static_cast<MechanismKind>(7); }},
       {"behaviour", [](SimulationParams& p) { p.behaviour = static_cast<Behaviour>(7); }},
+      {"coupler.stiffness 100000", [](SimulationParams& p) { p.behaviour = Behaviour::kDynamic; p.coupler.stiffness = 1e5; }},
+      {"coupler.damping 30", [](SimulationParams& p) { p.behaviour = Behaviour::kDynamic; p.coupler.damping = 30; }},
   };
   EXPECT_FALSE(Validate(SimulationParams{}).has_value());
+  SimulationParams stiff;
+  stiff.coupler.stiffness = 1e5;  // the kinematic E is massless: any stiffness is the device's business
+  EXPECT_FALSE(Validate(stiff).has_value());
   for (const Case& c : cases) {
     SimulationParams p;
     c.spoil(p);
