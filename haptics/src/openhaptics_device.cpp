@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <numbers>
+#include <thread>
 
 namespace kinhaptics::haptics {
 
@@ -29,6 +30,9 @@ struct OpenHapticsDevice::Api {
 namespace {
 
 constexpr double kMmToM = 1e-3;
+
+// The device whose frame hook is running on this thread (Read and WriteForce then act on that frame).
+thread_local const void* tls_frame_device = nullptr;
 
 template <typename Fn>
 bool Lookup(void* lib, const char* name, Fn* fn) {
@@ -185,6 +189,7 @@ bool OpenHapticsDevice::Open() {
 }
 
 void OpenHapticsDevice::Close() {
+  hook_.store(nullptr, std::memory_order_seq_cst);
   if (api_ != nullptr) {
     // The callback sends zero from here on.
     DeviceError current = error_.load(std::memory_order_acquire);
@@ -238,9 +243,28 @@ HDCallbackCode OpenHapticsDevice::Frame() {
     s.v_D = v_filtered_;
     s.buttons = static_cast<std::uint32_t>(buttons);
     state_out_.Write(s);
+    frame_state_ = s;
   }
 
-  force_in_.Read(&force_cmd_);
+  bool hooked = false;
+  if (hook_.load(std::memory_order_acquire) != nullptr && error_.load(std::memory_order_acquire) == DeviceError::kNone &&
+      p.allFinite()) {
+    // Announce, then re-check (pairs with SetFrameHook(nullptr): store null, then wait for !in_hook_).
+    in_hook_.store(true, std::memory_order_seq_cst);
+    if (const FrameHook* h = hook_.load(std::memory_order_seq_cst)) {
+      frame_force_set_ = false;
+      tls_frame_device = this;
+      h->fn(h->user);
+      tls_frame_device = nullptr;
+      hooked = frame_force_set_;
+    }
+    in_hook_.store(false, std::memory_order_seq_cst);
+  }
+  if (hooked) {
+    force_cmd_ = frame_force_;
+  } else {
+    force_in_.Read(&force_cmd_);
+  }
   Eigen::Vector3d f = force_cmd_;
   if (error_.load(std::memory_order_acquire) != DeviceError::kNone || !f.allFinite()) f.setZero();
   const double n = f.norm();
@@ -254,8 +278,21 @@ HDCallbackCode OpenHapticsDevice::Frame() {
   return hd::kCallbackContinue;
 }
 
+bool OpenHapticsDevice::SetFrameHook(const FrameHook* hook) {
+  hook_.store(hook, std::memory_order_seq_cst);
+  if (hook == nullptr) {
+    while (in_hook_.load(std::memory_order_seq_cst)) std::this_thread::yield();
+    force_in_.Write(Eigen::Vector3d::Zero());  // not a stale force from before the hook; the caller writes next
+  }
+  return true;
+}
+
 bool OpenHapticsDevice::Read(DeviceState* state) {
   if (error() != DeviceError::kNone) return false;
+  if (tls_frame_device == this) {
+    *state = frame_state_;
+    return true;
+  }
   if (state_out_.Read(&last_state_)) {
     reads_without_frame_ = 0;
   } else if (++reads_without_frame_ > params_.stale_reads) {
@@ -268,6 +305,11 @@ bool OpenHapticsDevice::Read(DeviceState* state) {
 
 bool OpenHapticsDevice::WriteForce(const Eigen::Vector3d& f_D) {
   if (error() != DeviceError::kNone) return false;
+  if (tls_frame_device == this) {
+    frame_force_ = f_D;
+    frame_force_set_ = true;
+    return true;
+  }
   force_in_.Write(f_D);
   return true;
 }

@@ -326,11 +326,78 @@ void ServoLoop::RunTicks(int n) {
   }
 }
 
-void ServoLoop::Start() {
+void ServoLoop::Start(LoopClock clock) {
   if (running()) return;
   stop_requested_.store(false, std::memory_order_release);
   running_.store(true, std::memory_order_release);
+  hook_ = FrameHook{&ServoLoop::HookTrampoline, this};
+  last_hook_start_ns_ = 0;
+  tick_count_.store(snap_.tick, std::memory_order_release);
+  if (clock == LoopClock::kDeviceScheduler && device_->SetFrameHook(&hook_)) {
+    hooked_device_ = device_;
+    snap_.clock = LoopClock::kDeviceScheduler;
+    thread_ = std::thread(&ServoLoop::WatchdogMain, this);
+    return;
+  }
+  snap_.clock = LoopClock::kOwnThread;
   thread_ = std::thread(&ServoLoop::ThreadMain, this);
+}
+
+void ServoLoop::HookTrampoline(void* self) { static_cast<ServoLoop*>(self)->SchedulerTick(); }
+
+void ServoLoop::SchedulerTick() {
+  const std::uint64_t start = MonotonicNs();
+  if (last_hook_start_ns_ != 0) {
+    const std::uint64_t period_ns = start - last_hook_start_ns_;
+    RecordPeriod(static_cast<double>(period_ns) * 1e-9);
+    if (static_cast<double>(period_ns) * 1e-9 > 2.0 * config_.period) ++snap_.stats.overruns;
+    if (rate_window_ticks_ == 0) rate_window_start_ns_ = last_hook_start_ns_;
+    ++rate_window_ticks_;
+    if (start - rate_window_start_ns_ >= 1000000000ull) {
+      snap_.stats.rate_hz = static_cast<double>(rate_window_ticks_) /
+                            (static_cast<double>(start - rate_window_start_ns_) * 1e-9);
+      rate_window_ticks_ = 0;
+    }
+  }
+  last_hook_start_ns_ = start;
+  snap_.running_thread = true;
+  Tick();
+  rebuilt_this_tick_ = false;
+  tick_count_.store(snap_.tick, std::memory_order_release);
+}
+
+void ServoLoop::WatchdogMain() {
+  const auto stall_ns = static_cast<std::uint64_t>(config_.scheduler_stall_timeout * 1e9);
+  std::uint64_t seen = tick_count_.load(std::memory_order_acquire);
+  std::uint64_t seen_at = MonotonicNs();
+  while (!stop_requested_.load(std::memory_order_acquire)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    const std::uint64_t now = MonotonicNs();
+    const std::uint64_t ticks = tick_count_.load(std::memory_order_acquire);
+    if (ticks != seen) {
+      seen = ticks;
+      seen_at = now;
+    }
+    const bool failed = hooked_device_->error() != DeviceError::kNone;
+    const bool stalled = now - seen_at > stall_ns;
+    if (!failed && !stalled) continue;
+    // Take the ticks back: after SetFrameHook(nullptr) returns the scheduler never runs a tick again.
+    hooked_device_->SetFrameHook(nullptr);
+    if (active_ != DeviceKind::kMouse) {
+      char message[96];
+      std::snprintf(message, sizeof(message), "%s %s: zero force, switched to the mouse", ToString(active_).data(),
+                    failed ? ToString(hooked_device_->error()).data() : "stalled");
+      device_->WriteForce(Eigen::Vector3d::Zero());
+      SelectDevice(DeviceKind::kMouse, Notice::kDeviceError, message);
+      Post(Notice::kDeviceError, message);
+    }
+    hooked_device_ = nullptr;
+    snap_.clock = LoopClock::kOwnThread;
+    ThreadMain();  // carry on at 1 kHz on the loop's own clock until Stop()
+    return;
+  }
+  hooked_device_->SetFrameHook(nullptr);
+  hooked_device_ = nullptr;
 }
 
 void ServoLoop::Stop() {
@@ -348,6 +415,7 @@ void ServoLoop::Stop() {
 }
 
 void ServoLoop::ThreadMain() {
+  rate_window_ticks_ = 0;
   // Best effort: a real-time priority when the process may have one (otherwise the default policy).
   sched_param sp{};
   sp.sched_priority = sched_get_priority_min(SCHED_FIFO) + 10;

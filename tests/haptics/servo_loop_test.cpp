@@ -604,6 +604,79 @@ TEST(ServoLoopThreadTest, StylusOnTheFakeSchedulerThreadWithTheLoopThread) {
   EXPECT_LE(fake.max_force_norm(), 3.3);
 }
 
+TEST(ServoLoopStylusTest, TicksInsideTheHdCallbackWithNoAddedLatency) {
+  FakeHdClient fake;
+  fake.set_manual(1);  // this thread runs the HD frames, hence the ticks
+  MouseDevice mouse;
+  OpenHapticsDevice stylus(StylusRig::Params());
+  ASSERT_TRUE(stylus.Open());
+  ServoLoopConfig c = ConfigFor(UniformFriction(1.5), DeviceKind::kStylus);
+  c.scheduler_stall_timeout = 5.0;  // frames come when this test runs them
+  ServoLoop loop(c, ServoDevices{&mouse, nullptr, &stylus});
+  const Eigen::Vector2d e0(0.30, 0.0);
+  ASSERT_TRUE(loop.simulation().Reset(e0, engine::Mode{}));
+  fake.set_hand(e0.x() * 1e3, e0.y() * 1e3, 0.0, 0.0);
+  fake.set_buttons(1);
+  loop.Start(LoopClock::kDeviceScheduler);
+  Snapshot s;
+  int compared = 0;
+  for (int i = 0; i < 400; ++i) {
+    fake.set_hand(e0.x() * 1e3, e0.y() * 1e3 + 0.05 * i, 0.3, 0.0);  // 0.05 m/s through the friction
+    fake.run_frames(1);
+    ASSERT_TRUE(loop.ReadSnapshot(&s));  // one tick per frame
+    ASSERT_EQ(s.tick, static_cast<std::uint64_t>(i + 1));
+    double f[3], p_mm[3];
+    fake.force(fake.force_count() - 1, f);
+    fake.position(p_mm);
+    // The force sent in this frame is the one this frame's tick computed, from this frame's position.
+    EXPECT_NEAR((Eigen::Vector3d(f[0], f[1], f[2]) - s.f_D_sent).norm(), 0.0, kForceTol);
+    EXPECT_NEAR((Eigen::Vector3d(p_mm[0], p_mm[1], p_mm[2]) * 1e-3 - s.p_D).norm(), 0.0, 1e-12);
+    compared += s.f_D_sent.norm() > 0.1 ? 1 : 0;
+  }
+  EXPECT_EQ(s.clock, LoopClock::kDeviceScheduler);
+  EXPECT_GT(compared, 100);
+  loop.Stop();
+  const long after_stop = fake.force_count();
+  fake.run_frames(5);  // hook removed: the callback sends zero, no tick runs
+  for (long i = after_stop; i < fake.force_count(); ++i) {
+    double f[3];
+    fake.force(i, f);
+    EXPECT_EQ(f[0] * f[0] + f[1] * f[1] + f[2] * f[2], 0.0);
+  }
+  loop.ReadSnapshot(&s);
+  EXPECT_EQ(s.tick, 400u);
+}
+
+void SchedulerModeFallback(bool silent) {
+  FakeHdClient fake;  // automatic 1 kHz scheduler thread
+  MouseDevice mouse;
+  OpenHapticsDevice stylus(StylusRig::Params());
+  ASSERT_TRUE(stylus.Open());
+  const Eigen::Vector2d e0(0.30, 0.0);
+  fake.set_hand(e0.x() * 1e3, e0.y() * 1e3, 0.0, 0.0);
+  ServoLoop loop(ConfigFor(UniformFriction(1.5), DeviceKind::kStylus), ServoDevices{&mouse, nullptr, &stylus});
+  ASSERT_TRUE(loop.simulation().Reset(e0, engine::Mode{}));
+  loop.Start(LoopClock::kDeviceScheduler);
+  fake.set_buttons(1);
+  fake.set_hand(e0.x() * 1e3, e0.y() * 1e3 + 30.0, 0.0, 300.0);
+  Snapshot s;
+  ASSERT_TRUE(WaitFor(loop, &s, [](const Snapshot& x) { return x.engaged && x.f_D_sent.norm() > 0.1; }, 3.0));
+  EXPECT_EQ(s.clock, LoopClock::kDeviceScheduler);
+  fake.drop(fake.frames() + 10, silent ? 1 : 0);
+  EXPECT_TRUE(WaitFor(loop, &s, [](const Snapshot& x) { return x.device == DeviceKind::kMouse; }, 3.0));
+  const std::uint64_t tick_at_fallback = s.tick;
+  EXPECT_TRUE(WaitFor(loop, &s, [&](const Snapshot& x) { return x.tick > tick_at_fallback + 50; }, 3.0));
+  loop.Stop();
+  EXPECT_EQ(s.notice, Notice::kDeviceError);
+  EXPECT_EQ(s.clock, LoopClock::kOwnThread);  // the loop's own clock took over
+  stylus.Close();
+  EXPECT_EQ(fake.over_limit_forces(), 0);
+  EXPECT_EQ(fake.nonfinite_forces(), 0);
+}
+
+TEST(ServoLoopThreadTest, SchedulerModeFallsBackToTheMouseOnADeviceError) { SchedulerModeFallback(false); }
+TEST(ServoLoopThreadTest, SchedulerModeFallsBackToTheMouseOnAStall) { SchedulerModeFallback(true); }
+
 // A force device that makes every tick miss its deadline.
 class SlowDevice final : public Device {
  public:

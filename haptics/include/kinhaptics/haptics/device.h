@@ -44,6 +44,13 @@ struct DeviceState {
   std::uint32_t buttons = 0;                      ///< bit 0: button 1 (catch), bit 1: button 2
 };
 
+/// A function a device's own scheduler calls once per frame, after reading the state and before sending the
+/// force (OpenHaptics: inside the HD callback), so that a servo tick runs with no added latency.
+struct FrameHook {
+  void (*fn)(void* user) = nullptr;
+  void* user = nullptr;
+};
+
 class Device {
  public:
   virtual ~Device() = default;
@@ -59,6 +66,14 @@ class Device {
   virtual bool WriteForce(const Eigen::Vector3d& f_D) = 0;
   /// kNone while usable. Readable from any thread.
   virtual DeviceError error() const = 0;
+  /// Installs (non-null; it must outlive its installation) or removes (null) the frame hook; false when the
+  /// device has no scheduler of its own. Inside the hook, Read() and WriteForce() act on the current frame.
+  /// Removing waits until a running hook call has returned, after which it is never called again; not a
+  /// servo-thread call.
+  virtual bool SetFrameHook(const FrameHook* hook) {
+    (void)hook;
+    return false;
+  }
 };
 
 }  // namespace kinhaptics::haptics

@@ -5,7 +5,8 @@
 /// hdScheduleAsynchronous(callback, HD_MAX_SCHEDULER_PRIORITY), hdStartScheduler. The callback runs once per
 /// HD servo tick: hdBeginFrame, HD_CURRENT_POSITION [mm], HD_CURRENT_VELOCITY, HD_CURRENT_BUTTONS,
 /// hdSetDoublev(HD_CURRENT_FORCE) [N], hdEndFrame, hdGetError. It exchanges state and force with the
-/// kinhaptics servo thread through lock-free triple buffers (CHAI3D's cPhantomDevice pattern).
+/// kinhaptics servo thread through lock-free triple buffers (CHAI3D's cPhantomDevice pattern), or, with a
+/// frame hook installed (SetFrameHook), runs the servo tick inside the callback itself.
 /// Velocity is estimated here by finite differences through a first-order low-pass (cutoff_hz), because
 /// sgn(v) friction needs a clean velocity; the device's HD_CURRENT_VELOCITY is read but not trusted.
 /// Last line of safety: the callback never sends a non-finite force or one above HD_NOMINAL_MAX_FORCE,
@@ -53,6 +54,8 @@ class OpenHapticsDevice final : public Device {
   /// Queues f_D [N] for the next HD frame.
   bool WriteForce(const Eigen::Vector3d& f_D) override;
   DeviceError error() const override { return error_.load(std::memory_order_acquire); }
+  /// Runs hook->fn inside every HD frame while no error was seen (see Device::SetFrameHook).
+  bool SetFrameHook(const FrameHook* hook) override;
   /// The last hdGetError code seen (HD_SUCCESS when none), for messages.
   HDerror last_hd_error() const { return hd_error_.load(std::memory_order_acquire); }
   /// Number of HD frames the callback has run.
@@ -82,6 +85,11 @@ class OpenHapticsDevice final : public Device {
   Eigen::Vector3d p_prev_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d v_filtered_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d force_cmd_ = Eigen::Vector3d::Zero();
+  std::atomic<const FrameHook*> hook_{nullptr};
+  std::atomic<bool> in_hook_{false};
+  DeviceState frame_state_;                      // HD thread, during a hook call
+  Eigen::Vector3d frame_force_ = Eigen::Vector3d::Zero();
+  bool frame_force_set_ = false;
   // Servo-thread state.
   DeviceState last_state_;
   int reads_without_frame_ = 0;

@@ -2,9 +2,12 @@
 /// The servo loop: one Tick() = read device -> map to the scene -> engine Simulation::Step (coupler +
 /// stick-slip friction) -> map the force to the device (+ virtual plane) -> safety (non-finite, engage ramp,
 /// zero when not held, saturation) -> force-feedback switch -> write force, like CHAI3D's renderHaptics().
-/// Three ways to run it:
+/// Four ways to run it:
 ///   Start():      its own thread at 1 kHz on absolute deadlines (clock_nanosleep TIMER_ABSTIME on
 ///                 CLOCK_MONOTONIC); period, jitter and tick-time histograms are kept;
+///   Start(LoopClock::kDeviceScheduler): inside the active device's scheduler (OpenHaptics: the HD callback,
+///                 through Device::SetFrameHook), with a watchdog thread that, on a device error or a stall,
+///                 removes the hook and carries on at 1 kHz on its own clock with the mouse;
 ///   RunTicks(n):  n ticks back to back in simulated time, on the caller's thread (headless runner, tests);
 ///   Tick():       one tick from any single driver (e.g. a device scheduler callback).
 /// Threads: state leaves the loop only as Snapshot values through a TripleBuffer (ReadSnapshot, one reader);
@@ -77,6 +80,12 @@ struct Command {
   static Command ResetStats();
 };
 
+/// Who drives the ticks once started.
+enum class LoopClock : std::uint8_t {
+  kOwnThread,        ///< the loop's thread, on absolute deadlines
+  kDeviceScheduler,  ///< the active device's scheduler callback (falls back to kOwnThread without one)
+};
+
 /// Timing and safety counters (seconds unless stated).
 struct LoopStats {
   double rate_hz = 0;               ///< ticks per second over the last full second (thread mode)
@@ -108,6 +117,7 @@ struct Snapshot {
   EngageState engage = EngageState::kReleased;
   bool force_feedback = true;
   bool running_thread = false;
+  LoopClock clock = LoopClock::kOwnThread;               ///< who drives the ticks (when running)
   engine::SimulationParams params;                       ///< the params in force
   LoopStats stats;
   Notice notice = Notice::kNone;                         ///< the latest notice
@@ -127,6 +137,7 @@ struct ServoLoopConfig {
   double period = 1e-3;                  ///< servo period [s]; equals sim.dt
   int max_consecutive_overruns = 5;      ///< deadline misses in a row before falling back [-]
   int stats_interval_ticks = 250;        ///< histograms are summarised into the snapshot this often [-]
+  double scheduler_stall_timeout = 0.05; ///< kDeviceScheduler: no tick for this long -> fall back [s]
 };
 
 /// The devices the loop may drive (not owned; they outlive the loop). The mouse is required (fallback).
@@ -149,8 +160,9 @@ class ServoLoop {
   /// Consumer thread (exactly one): the newest snapshot; false when none was published since the last call.
   bool ReadSnapshot(Snapshot* out);
 
-  /// Starts the 1 kHz thread (no-op when running). Not while something else calls Tick().
-  void Start();
+  /// Starts ticking (no-op when running): kOwnThread, or inside the active device's scheduler when it has
+  /// one (kDeviceScheduler). Not while something else calls Tick().
+  void Start(LoopClock clock = LoopClock::kOwnThread);
   /// Stops and joins the thread; the active device gets zero force; publishes a final snapshot whose
   /// timing summaries are up to date (while running they are refreshed every stats_interval_ticks).
   void Stop();
@@ -167,6 +179,9 @@ class ServoLoop {
 
  private:
   void ThreadMain();
+  void WatchdogMain();
+  static void HookTrampoline(void* self);
+  void SchedulerTick();
   void ApplyCommands();
   void Apply(const Command& c);
   void SelectDevice(DeviceKind d, Notice why, const char* message);
@@ -194,6 +209,10 @@ class ServoLoop {
   std::unique_ptr<SpscQueue<Command, 64>> commands_;
   std::unique_ptr<TripleBuffer<Snapshot>> snapshots_;
   std::atomic<std::uint64_t> commands_dropped_{0};
+  FrameHook hook_{};
+  Device* hooked_device_ = nullptr;              // set while the device scheduler drives the ticks
+  std::uint64_t last_hook_start_ns_ = 0;         // scheduler thread
+  std::atomic<std::uint64_t> tick_count_{0};     // for the watchdog
   std::atomic<bool> running_{false};
   std::atomic<bool> stop_requested_{false};
   std::thread thread_;
