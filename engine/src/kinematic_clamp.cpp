@@ -271,7 +271,12 @@ Eigen::Vector2i OnStop(const SimulationParams& p, const Eigen::Vector4d& q, doub
   const auto& limits = Limits(p);
   Eigen::Vector2i on = Eigen::Vector2i::Zero();
   for (int i = 0; i < 2; ++i) {
-    if (limits[i].enabled && (q[i] <= limits[i].min + tol || q[i] >= limits[i].max - tol)) on[i] = 1;
+    if (!limits[i].enabled) continue;
+    if (q[i] >= limits[i].max - tol) {
+      on[i] = 1;
+    } else if (q[i] <= limits[i].min + tol) {
+      on[i] = -1;
+    }
   }
   return on;
 }

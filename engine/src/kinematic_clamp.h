@@ -35,7 +35,7 @@ struct ClampResult {
 ClampResult ClampToward(const SimulationParams& p, const Mode& mode, const Eigen::Vector4d& q_now,
                         const Eigen::Vector2d& p_now, const Eigen::Vector2d& p_target);
 
-/// True when the configuration is on a stop of an actuated joint (within tol [rad]); per joint.
+/// Per actuated joint: +1 on its upper stop, -1 on its lower stop (within tol [rad]), 0 otherwise.
 Eigen::Vector2i OnStop(const SimulationParams& p, const Eigen::Vector4d& q, double tol);
 
 }  // namespace kinhaptics::engine::internal

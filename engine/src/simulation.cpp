@@ -1,6 +1,5 @@
 #include "kinhaptics/engine/simulation.h"
 
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -323,8 +322,11 @@ struct Simulation::Impl {
     } else {
       const Eigen::Vector2i on = internal::OnStop(params, q, kOnStopTol);
       o.at_limit = on.any();
-      // A stop takes whatever part of the coupler torque pushes the joint into it.
-      o.limit_torque = Eigen::Vector2d(on[0] ? -o.joint_torque[0] : 0.0, on[1] ? -o.joint_torque[1] : 0.0);
+      // A stop takes the coupler torque that pushes the joint into it (an upper stop pushes down only).
+      for (int i = 0; i < 2; ++i) {
+        const double into = -o.joint_torque[i];
+        o.limit_torque[i] = on[i] > 0 ? std::min(0.0, into) : on[i] < 0 ? std::max(0.0, into) : 0.0;
+      }
     }
   }
 

@@ -92,6 +92,11 @@ TEST(KinematicClampTest, StopsOnAJointLimitAtTheClosestPointOfTheWall) {
   }
   EXPECT_LE((r.p_WE - target).norm(), best + 1e-6);
   EXPECT_EQ(OnStop(p, r.q, 1e-9), Eigen::Vector2i(1, 0));
+  // And the lower stop, from the other side.
+  const Eigen::Vector4d q_low(0.25, 1.0, 0, 0);
+  const ClampResult low = ClampToward(p, mode, q_low, EndEffector(p, q_low), EndEffector(p, Eigen::Vector4d(0.1, 1.0, 0, 0)));
+  EXPECT_NEAR(low.q[0], 0.2, 1e-9);
+  EXPECT_EQ(OnStop(p, low.q, 1e-9), Eigen::Vector2i(-1, 0));
 }
 
 TEST(KinematicClampTest, StopsAtTheCornerOfTwoStops) {
