@@ -11,8 +11,6 @@
 namespace kinhaptics::mechanisms {
 namespace {
 
-// Upper bound on the contoured fields of one mechanism (one bit each in a cell's sign mask).
-constexpr int kMaxJobs = 16;
 constexpr int kMaxCellsPerSide = 4096;
 // Components smaller than this many cells are treated as grid slivers of a wedge (see Label).
 constexpr int kSliverCells = 16;
@@ -89,12 +87,14 @@ class SerialModel {
  public:
   using Sample = SerialSample;
   static constexpr int kModes = 2;
-  static constexpr int kJobs = 6;
+  // Contoured fields ("jobs"), one sign bit each: 0, 1 det J per posture; 2, 3 joint-1 limit per posture;
+  // 4, 5 joint-2 limit per posture; 6 the union's reach.
+  static constexpr int kJobs = 7;
   static constexpr bool kFiveBar = false;
   // Close to det J = 0 (sin^2 t2 < kKinkBand, or beyond), where the joint angles are not smooth in p.
   static bool NearKink(const SerialSample& o) { return o.f < kKinkBand; }
   // Jobs whose field is not a polynomial in p (the limit proxies), refined on such edges.
-  static bool Refined(int job) { return job >= 1 && job <= 4; }
+  static bool Refined(int job) { return job >= 2 && job <= 5; }
 
   explicit SerialModel(const SerialArm& arm) : l1_(arm.l1), l2_(arm.l2) {
     lim1_ = MakeLimitDir(arm.limits[0], arm.limit_margin);
@@ -104,18 +104,14 @@ class SerialModel {
   }
 
   static JobInfo Job(int job) {
-    switch (job) {
-      case 0: return {CurveKind::kSerialSingularity, -1, -1};
-      case 1: return {CurveKind::kJointLimit, 0, 0};
-      case 2: return {CurveKind::kJointLimit, 1, 0};
-      case 3: return {CurveKind::kJointLimit, 0, 1};
-      case 4: return {CurveKind::kJointLimit, 1, 1};
-      default: return {CurveKind::kReachBoundary, -1, -1};
-    }
+    if (job < 2) return {CurveKind::kSerialSingularity, job, -1};
+    if (job < 4) return {CurveKind::kJointLimit, job - 2, 0};
+    if (job < 6) return {CurveKind::kJointLimit, job - 4, 1};
+    return {CurveKind::kReachBoundary, -1, -1};
   }
   bool JobActive(int job) const {
-    if (job == 1 || job == 2) return lim1_.enabled;
-    if (job == 3 || job == 4) return lim2_.enabled;
+    if (job == 2 || job == 3) return lim1_.enabled;
+    if (job == 4 || job == 5) return lim2_.enabled;
     return true;
   }
 
@@ -145,23 +141,26 @@ class SerialModel {
   }
   static double Field(int job, const SerialSample& o) {
     switch (job) {
-      case 0: return o.f;
-      case 1: return o.g1[0];
-      case 2: return o.g1[1];
-      case 3: return o.g2[0];
-      case 4: return o.g2[1];
+      case 0:
+      case 1: return o.f;
+      case 2: return o.g1[0];
+      case 3: return o.g1[1];
+      case 4: return o.g2[0];
+      case 5: return o.g2[1];
       default: return Reach(o);
     }
   }
-  KH_INLINE static std::uint16_t Bits(const SerialSample& o) {
-    unsigned b = (o.f >= 0.0);
+  KH_INLINE static std::uint32_t Bits(const SerialSample& o) {
+    const std::uint32_t f = o.f >= 0.0;
+    std::uint32_t b = f | f << 1;
     if constexpr (kLimits) {
-      b |= (o.g1[0] >= 0.0) << 1 | (o.g1[1] >= 0.0) << 2 | (o.g2[0] >= 0.0) << 3 | (o.g2[1] >= 0.0) << 4;
-      b |= (Reach(o) >= 0.0) << 5;
+      b |= std::uint32_t{o.g1[0] >= 0.0} << 2 | std::uint32_t{o.g1[1] >= 0.0} << 3 |
+           std::uint32_t{o.g2[0] >= 0.0} << 4 | std::uint32_t{o.g2[1] >= 0.0} << 5;
+      b |= std::uint32_t{Reach(o) >= 0.0} << 6;
     } else {
-      b |= 0x1eu | (o.f >= 0.0) << 5;
+      b |= 0x3cu | f << 6;
     }
-    return static_cast<std::uint16_t>(b);
+    return b;
   }
 
   KH_INLINE static bool Reachable(const SerialSample& o, int p) {
@@ -172,11 +171,12 @@ class SerialModel {
   // Whether a curve segment whose midpoint gave o belongs to the map's curve of that job.
   static bool Keep(int job, const SerialSample& o) {
     switch (job) {
-      case 0: return (o.g1[0] >= 0.0 && o.g2[0] >= 0.0) || (o.g1[1] >= 0.0 && o.g2[1] >= 0.0);
-      case 1: return o.f >= 0.0 && o.g2[0] >= 0.0;
-      case 2: return o.f >= 0.0 && o.g2[1] >= 0.0;
-      case 3: return o.f >= 0.0 && o.g1[0] >= 0.0;
-      case 4: return o.f >= 0.0 && o.g1[1] >= 0.0;
+      case 0: return o.g1[0] >= 0.0 && o.g2[0] >= 0.0;
+      case 1: return o.g1[1] >= 0.0 && o.g2[1] >= 0.0;
+      case 2: return o.f >= 0.0 && o.g2[0] >= 0.0;
+      case 3: return o.f >= 0.0 && o.g2[1] >= 0.0;
+      case 4: return o.f >= 0.0 && o.g1[0] >= 0.0;
+      case 5: return o.f >= 0.0 && o.g1[1] >= 0.0;
       default: return true;
     }
   }
@@ -206,11 +206,13 @@ class FiveBarModel {
  public:
   using Sample = FiveBarSample;
   static constexpr int kModes = 4;
-  static constexpr int kJobs = 15;
+  // Jobs: 0-3 leg 1 stretched / folded (f1) per mode, 4-7 leg 2 (f2) per mode, 8-11 det A per mode,
+  // 12-15 joint-1 limit per mode, 16-19 joint-2 limit per mode, 20 the union's reach.
+  static constexpr int kJobs = 21;
   static constexpr bool kFiveBar = true;
   static bool NearKink(const FiveBarSample& o) { return std::min(o.f1, o.f2) < kKinkBand; }
   // det A and the limit proxies use sqrt(disc), clamped beyond the reach: refined on edges crossing it.
-  static bool Refined(int job) { return job >= 2 && job < 14; }
+  static bool Refined(int job) { return job >= 8 && job < 20; }
 
   explicit FiveBarModel(const FiveBar& fb) : fb_(fb) {
     lim1_ = MakeLimitDir(fb.limits[0], fb.limit_margin);
@@ -232,16 +234,16 @@ class FiveBarModel {
   static int S2(int m) { return m & 1; }
 
   static JobInfo Job(int job) {
-    if (job == 0) return {CurveKind::kSerialSingularity, -1, 0};
-    if (job == 1) return {CurveKind::kSerialSingularity, -1, 1};
-    if (job < 6) return {CurveKind::kParallelSingularity, job - 2, -1};
-    if (job < 10) return {CurveKind::kJointLimit, job - 6, 0};
-    if (job < 14) return {CurveKind::kJointLimit, job - 10, 1};
+    if (job < 4) return {CurveKind::kSerialSingularity, job, 0};
+    if (job < 8) return {CurveKind::kSerialSingularity, job - 4, 1};
+    if (job < 12) return {CurveKind::kParallelSingularity, job - 8, -1};
+    if (job < 16) return {CurveKind::kJointLimit, job - 12, 0};
+    if (job < 20) return {CurveKind::kJointLimit, job - 16, 1};
     return {CurveKind::kReachBoundary, -1, -1};
   }
   bool JobActive(int job) const {
-    if (job >= 6 && job < 10) return lim1_.enabled;
-    if (job >= 10 && job < 14) return lim2_.enabled;
+    if (job >= 12 && job < 16) return lim1_.enabled;
+    if (job >= 16 && job < 20) return lim2_.enabled;
     return true;
   }
 
@@ -285,39 +287,41 @@ class FiveBarModel {
     return std::max(std::max(ModeReach(o, 0), ModeReach(o, 1)), std::max(ModeReach(o, 2), ModeReach(o, 3)));
   }
   static double Field(int job, const FiveBarSample& o) {
-    if (job == 0) return o.f1;
-    if (job == 1) return o.f2;
-    if (job < 6) return o.det[job - 2];
-    if (job < 10) return o.g1[S1(job - 6)];
-    if (job < 14) return o.g2[S2(job - 10)];
+    if (job < 4) return o.f1;
+    if (job < 8) return o.f2;
+    if (job < 12) return o.det[job - 8];
+    if (job < 16) return o.g1[S1(job - 12)];
+    if (job < 20) return o.g2[S2(job - 16)];
     return Reach(o);
   }
-  KH_INLINE static std::uint16_t Bits(const FiveBarSample& o) {
-    unsigned b = (o.f1 >= 0.0) | (o.f2 >= 0.0) << 1 | (o.det[0] >= 0.0) << 2 | (o.det[1] >= 0.0) << 3 |
-                 (o.det[2] >= 0.0) << 4 | (o.det[3] >= 0.0) << 5;
+  KH_INLINE static std::uint32_t Bits(const FiveBarSample& o) {
+    const std::uint32_t f1 = o.f1 >= 0.0, f2 = o.f2 >= 0.0;
+    std::uint32_t b = f1 * 0xfu | (f2 * 0xfu) << 4;
+    b |= std::uint32_t{o.det[0] >= 0.0} << 8 | std::uint32_t{o.det[1] >= 0.0} << 9 |
+         std::uint32_t{o.det[2] >= 0.0} << 10 | std::uint32_t{o.det[3] >= 0.0} << 11;
     if constexpr (kLimits) {
-      for (int m = 0; m < 4; ++m) b |= (o.g1[S1(m)] >= 0.0) << (6 + m) | (o.g2[S2(m)] >= 0.0) << (10 + m);
-      b |= (Reach(o) >= 0.0) << 14;
+      for (int m = 0; m < 4; ++m) {
+        b |= std::uint32_t{o.g1[S1(m)] >= 0.0} << (12 + m) | std::uint32_t{o.g2[S2(m)] >= 0.0} << (16 + m);
+      }
+      b |= std::uint32_t{Reach(o) >= 0.0} << 20;
     } else {
-      b |= 0x3fc0u | (std::min(o.f1, o.f2) >= 0.0) << 14;
+      b |= 0xff000u | (f1 & f2) << 20;
     }
-    return static_cast<std::uint16_t>(b);
+    return b;
   }
 
   KH_INLINE static bool Reachable(const FiveBarSample& o, int m) {
     if constexpr (!kLimits) return o.f1 >= 0.0 && o.f2 >= 0.0;
     return o.f1 >= 0.0 && o.f2 >= 0.0 && o.g1[S1(m)] >= 0.0 && o.g2[S2(m)] >= 0.0;
   }
-  static bool AnyLimitsOk(const FiveBarSample& o) {
-    return (o.g1[0] >= 0.0 || o.g1[1] >= 0.0) && (o.g2[0] >= 0.0 || o.g2[1] >= 0.0);
-  }
+  static bool LimitsOk(const FiveBarSample& o, int m) { return o.g1[S1(m)] >= 0.0 && o.g2[S2(m)] >= 0.0; }
 
   static bool Keep(int job, const FiveBarSample& o) {
-    if (job == 0) return o.f2 >= 0.0 && AnyLimitsOk(o);
-    if (job == 1) return o.f1 >= 0.0 && AnyLimitsOk(o);
-    if (job < 6) return Reachable(o, job - 2);
-    if (job < 10) return o.f1 >= 0.0 && o.f2 >= 0.0 && o.g2[S2(job - 6)] >= 0.0;
-    if (job < 14) return o.f1 >= 0.0 && o.f2 >= 0.0 && o.g1[S1(job - 10)] >= 0.0;
+    if (job < 4) return o.f2 >= 0.0 && LimitsOk(o, job);
+    if (job < 8) return o.f1 >= 0.0 && LimitsOk(o, job - 4);
+    if (job < 12) return Reachable(o, job - 8);
+    if (job < 16) return o.f1 >= 0.0 && o.f2 >= 0.0 && o.g2[S2(job - 12)] >= 0.0;
+    if (job < 20) return o.f1 >= 0.0 && o.f2 >= 0.0 && o.g1[S1(job - 16)] >= 0.0;
     return true;
   }
 
@@ -383,7 +387,7 @@ bool QuickValid(const FiveBar& fb) {
 }  // namespace
 
 struct MapBuilder::Scratch {
-  std::vector<std::uint16_t> bits;               // per cell: bit job = field(job) >= 0
+  std::vector<std::uint32_t> bits;               // per cell: bit job = field(job) >= 0
   std::vector<std::uint8_t> keys[4];             // per mode and cell: aspect key (0 none, 1 / 2 assembly +/-)
   std::vector<Segment> segments;
   std::vector<EndRecord> ends;
@@ -481,7 +485,7 @@ void MapBuilder::Scratch::Build(const Model& model, const MapBox& box, int nx, i
   const auto key = key_tmp;
   std::uint8_t* const any = map->reachable_any.data();
   float* const index_b = five_bar ? map->index_b.data() : nullptr;
-  std::uint16_t* const bit = bits.data();
+  std::uint32_t* const bit = bits.data();
   const double x0 = box.min_W.x() + 0.5 * map->dx, y0 = box.min_W.y() + 0.5 * map->dy;
   const double dx = map->dx, dy = map->dy;
 
@@ -491,7 +495,7 @@ void MapBuilder::Scratch::Build(const Model& model, const MapBox& box, int nx, i
     for (int i = 0; i < nx; ++i) {
       const int k = j * nx + i;
       model.Eval(x0 + i * dx, y, s);
-      const std::uint16_t b = Model::Bits(s);
+      const std::uint32_t b = Model::Bits(s);
       bool r[kModes];
       float idx[kModes], lim[kModes], ia[kModes];
       std::int8_t am[kModes];
@@ -554,11 +558,11 @@ template <class Model>
 void MapBuilder::Scratch::Contour(const Model& model, WorkspaceMap* map) {
   const int nx = map->nx, ny = map->ny;
   const std::int64_t h_edges = static_cast<std::int64_t>(nx - 1) * ny;
-  const std::uint16_t* bit = bits.data();
-  constexpr std::uint16_t kReachBit = 1u << (Model::kJobs - 1);  // the last job is the union's reach
-  std::uint16_t active = 0;
+  const std::uint32_t* bit = bits.data();
+  constexpr std::uint32_t kReachBit = 1u << (Model::kJobs - 1);  // the last job is the union's reach
+  std::uint32_t active = 0;
   for (int job = 0; job < Model::kJobs; ++job) {
-    if (model.JobActive(job)) active |= static_cast<std::uint16_t>(1u << job);
+    if (model.JobActive(job)) active |= 1u << job;
   }
   segments.clear();
   const double x0 = map->box.min_W.x() + 0.5 * map->dx, y0 = map->box.min_W.y() + 0.5 * map->dy;
@@ -567,8 +571,8 @@ void MapBuilder::Scratch::Contour(const Model& model, WorkspaceMap* map) {
     for (int i = 0; i + 1 < nx; ++i) {
       const int k = j * nx + i;
       // Corners counter-clockwise: 0 (i, j), 1 (i+1, j), 2 (i+1, j+1), 3 (i, j+1).
-      const std::uint16_t b0 = bit[k], b1 = bit[k + 1], b2 = bit[k + nx + 1], b3 = bit[k + nx];
-      const std::uint16_t diff = static_cast<std::uint16_t>((b0 | b1 | b2 | b3) & ~(b0 & b1 & b2 & b3) & active);
+      const std::uint32_t b0 = bit[k], b1 = bit[k + 1], b2 = bit[k + nx + 1], b3 = bit[k + nx];
+      const std::uint32_t diff = (b0 | b1 | b2 | b3) & ~(b0 & b1 & b2 & b3) & active;
       if (diff == 0) continue;
 
       const Eigen::Vector2d pc[4] = {{x0 + i * map->dx, y0 + j * map->dy},
@@ -585,7 +589,7 @@ void MapBuilder::Scratch::Contour(const Model& model, WorkspaceMap* map) {
                                        h_edges + static_cast<std::int64_t>(j) * nx + i};
       static constexpr int kEdgeFrom[4] = {0, 1, 3, 0};
       static constexpr int kEdgeTo[4] = {1, 2, 2, 3};
-      for (std::uint16_t rest = diff; rest != 0; rest = static_cast<std::uint16_t>(rest & (rest - 1))) {
+      for (std::uint32_t rest = diff; rest != 0; rest &= rest - 1) {
         const int job = std::countr_zero(rest);
         const double v[4] = {Model::Field(job, corner[0]), Model::Field(job, corner[1]), Model::Field(job, corner[2]),
                              Model::Field(job, corner[3])};

@@ -240,7 +240,7 @@ RgbImage RenderMapImage(const mech::WorkspaceMap& map, const MapImageOptions& op
   }
   for (Panel& p : panels) {
     if (p.mode < 0) {
-      p.caption = "BEST OF ALL MODES";
+      p.caption = map.mechanism == mech::MapMechanism::kSerial ? "BEST OF BOTH POSTURES" : "BEST OF THE 4 WORKING MODES";
     } else {
       p.caption = ModeName(map.mechanism, p.mode);
       if (opt.layer == MapLayer::kAspects) {

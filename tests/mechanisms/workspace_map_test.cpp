@@ -301,10 +301,16 @@ TEST(WorkspaceMapTest, CurvesAreTaggedAndClosedWhereTheyShouldBe) {
     EXPECT_NE(c.kind, CurveKind::kJointLimit);
     EXPECT_TRUE(c.closed);  // without limits both circles are whole
     EXPECT_GE(c.end - c.begin, 8);
-    if (c.kind == CurveKind::kSerialSingularity) ++singular;
-    if (c.kind == CurveKind::kReachBoundary) ++reach;
+    if (c.kind == CurveKind::kSerialSingularity) {
+      ++singular;
+      EXPECT_TRUE(c.mode == 0 || c.mode == 1);  // each posture has its own det J = 0 curves
+    }
+    if (c.kind == CurveKind::kReachBoundary) {
+      ++reach;
+      EXPECT_EQ(c.mode, -1);
+    }
   }
-  EXPECT_EQ(singular, 2);
+  EXPECT_EQ(singular, 4);  // two circles per posture
   EXPECT_EQ(reach, 2);
 }
 

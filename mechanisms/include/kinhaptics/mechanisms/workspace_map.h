@@ -38,7 +38,7 @@ const char* ToString(CurveKind kind);
 /// A polyline: points [begin, end) of WorkspaceMap::curve_points [m].
 struct Curve {
   CurveKind kind = CurveKind::kSerialSingularity;
-  int mode = -1;   ///< mode index it belongs to; -1 for every mode (type-1 curves, the union's boundary)
+  int mode = -1;   ///< mode index it belongs to; -1 for the boundary of the union of the modes
   int joint = -1;  ///< joint (0, 1) of a joint-limit curve, leg (0, 1) of a five-bar type-1 curve; else -1
   int begin = 0, end = 0;
   bool closed = false;  ///< last point joins the first
