@@ -1,7 +1,9 @@
 // The headless runner: haptics::ServoLoop driven tick by tick in simulated time with the scripted hand.
 #include "kinhaptics/scenes/runner.h"
 
+#include <charconv>
 #include <chrono>
+#include <memory>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -58,18 +60,87 @@ Eigen::Vector3d ToDevice(const haptics::WorkspaceMapping& m, const Eigen::Vector
   return haptics::SceneToDevice(m, p_W);
 }
 
-void TraceRow(std::ostream& os, const haptics::Snapshot& s) {
+// The trace is written through a fixed buffer, flushed to the stream when nearly full: formatting must cost
+// well under a microsecond per tick (the kinematic runs aim at 1000x real time, trace included).
+class TraceWriter {
+ public:
+  explicit TraceWriter(std::ostream* os) : os_(os) {}
+  ~TraceWriter() { Flush(); }
+  TraceWriter(const TraceWriter&) = delete;
+  TraceWriter& operator=(const TraceWriter&) = delete;
+
+  // Fixed point with kTraceDecimals decimals: exact and identical on every platform that rounds IEEE
+  // doubles the same way; values beyond +-9e12 or non-finite fall back to to_chars.
+  void Number(double v) {
+    // A local cursor: stores through char* would otherwise force a reload of p_ after every digit.
+    char* p = p_;
+    const double scaled = v * kTraceScale;
+    if (!(std::abs(scaled) < 9e18) || !std::isfinite(v)) {
+      const auto r = std::to_chars(p, p + 32, v);
+      p = r.ptr;
+    } else {
+      // Round half away from zero (as llround), without the libm call.
+      auto n = static_cast<long long>(scaled + (scaled >= 0 ? 0.5 : -0.5));
+      if (n < 0) {
+        *p++ = '-';
+        n = -n;
+      }
+      const auto whole = static_cast<unsigned long long>(n) / kTraceScaleInt;
+      auto frac = static_cast<unsigned>(static_cast<unsigned long long>(n) % kTraceScaleInt);
+      p = std::to_chars(p, p + 24, whole).ptr;
+      *p++ = '.';
+      static_assert(kTraceDecimals == 6, "three digit pairs below");
+      for (int i = 4; i >= 0; i -= 2) {
+        const unsigned pair = frac % 100;
+        frac /= 100;
+        p[i] = kDigitPairs[2 * pair];
+        p[i + 1] = kDigitPairs[2 * pair + 1];
+      }
+      p += kTraceDecimals;
+    }
+    *p++ = ',';
+    p_ = p;
+  }
+  void Int(int v) {
+    p_ = std::to_chars(p_, p_ + 12, v).ptr;
+    *p_++ = ',';
+  }
+  void EndRow() {
+    p_[-1] = '\n';  // replaces the last comma
+    if (p_ - buf_ > static_cast<std::ptrdiff_t>(sizeof(buf_) - kMaxRow)) Flush();
+  }
+  void Flush() {
+    if (os_ != nullptr && p_ != buf_) os_->write(buf_, p_ - buf_);
+    p_ = buf_;
+  }
+
+ private:
+  static constexpr const char* kDigitPairs =
+      "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+      "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+      "8081828384858687888990919293949596979899";
+  static constexpr int kTraceDecimals = 6;  // 1 um, 1 urad, 1 uN: far below anything a hand resolves
+  static constexpr double kTraceScale = 1e6;
+  static constexpr unsigned long long kTraceScaleInt = 1000000ull;
+  static constexpr std::size_t kMaxRow = 2048;  // 26 fields of at most ~40 characters each, with margin
+  std::ostream* os_;
+  char buf_[1 << 16];
+  char* p_ = buf_;
+};
+
+void TraceRow(TraceWriter& w, const haptics::Snapshot& s) {
   const engine::StepOutput& o = s.step;
-  char buf[640];
-  const int n = std::snprintf(
-      buf, sizeof(buf),
-      "%.6f,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d,%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
-      "%.9g,%.9g\n",
-      o.time, s.engaged ? 1 : 0, s.p_WProxy.x(), s.p_WProxy.y(), o.p_WE.x(), o.p_WE.y(), o.q.x(), o.q.y(),
-      o.theta3, o.theta4, o.mode.posture, o.mode.working.s1, o.mode.working.s2, o.mode.assembly, o.index_j,
-      o.index_a, o.index_b, o.limit_index, o.definer, o.f_coupler_W.x(), o.f_coupler_W.y(), o.f_friction_W.x(),
-      o.f_friction_W.y(), s.f_D_sent.x(), s.f_D_sent.y(), o.loop_gap);
-  if (n > 0) os.write(buf, std::min<int>(n, static_cast<int>(sizeof(buf)) - 1));
+  w.Number(o.time);
+  w.Int(s.engaged ? 1 : 0);
+  for (double v : {s.p_WProxy.x(), s.p_WProxy.y(), o.p_WE.x(), o.p_WE.y(), o.q.x(), o.q.y(), o.theta3, o.theta4}) {
+    w.Number(v);
+  }
+  for (int v : {o.mode.posture, o.mode.working.s1, o.mode.working.s2, o.mode.assembly}) w.Int(v);
+  for (double v : {o.index_j, o.index_a, o.index_b, o.limit_index, o.definer, o.f_coupler_W.x(), o.f_coupler_W.y(),
+                   o.f_friction_W.x(), o.f_friction_W.y(), s.f_D_sent.x(), s.f_D_sent.y(), o.loop_gap}) {
+    w.Number(v);
+  }
+  w.EndRow();
 }
 
 }  // namespace
@@ -131,6 +202,8 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
   hand.SetPath(leg);
 
   if (o.trace != nullptr) *o.trace << TraceHeader() << "\n";
+  // Heap-allocated once per run (64 KiB), never inside the loop.
+  auto trace = std::make_unique<TraceWriter>(o.trace);
   const int max_ticks = static_cast<int>(std::ceil(timeout / cfg.sim.dt));
   const auto wall0 = std::chrono::steady_clock::now();
   double next_progress = kProgressAfter;
@@ -146,7 +219,7 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
     loop.Tick();
     const haptics::Snapshot& s = loop.last();
     const engine::StepOutput& out = s.step;
-    if (o.trace != nullptr) TraceRow(*o.trace, s);
+    if (o.trace != nullptr) TraceRow(*trace, s);
     ++sum.ticks;
 
     if (!skip_crossing_check && !SameMode(c.mechanism, out.mode, prev_mode)) ++sum.singularity_crossings;
@@ -216,6 +289,7 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
       }
     }
   }
+  trace->Flush();
   if (progress_shown) *o.progress << "\n";
   if (!sum.caught) sum.index_min = sum.index_max = 0;
   sum.overruns = loop.last().stats.overruns;
