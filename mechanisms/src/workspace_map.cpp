@@ -95,6 +95,7 @@ class SerialModel {
   static bool NearKink(const SerialSample& o) { return o.f < kKinkBand; }
   // Jobs whose field is not a polynomial in p (the limit proxies), refined on such edges.
   static bool Refined(int job) { return job >= 2 && job <= 5; }
+  static constexpr std::uint32_t kIkJobs = 0x3cu;  // the limit proxies: meaningful only where f >= 0
 
   explicit SerialModel(const SerialArm& arm) : l1_(arm.l1), l2_(arm.l2) {
     lim1_ = MakeLimitDir(arm.limits[0], arm.limit_margin);
@@ -124,6 +125,7 @@ class SerialModel {
       const double cc = std::clamp(c2, -1.0, 1.0);
       const double inv_r2 = r2 > 0.0 ? 1.0 / r2 : 0.0;
       const double k = l1_ + l2_ * cc, m = l2_ * o.s;
+#pragma GCC unroll 2
       for (int p = 0; p < 2; ++p) {
         const double sigma = p == 0 ? 1.0 : -1.0;
         const double u1x = (k * x + sigma * m * y) * inv_r2, u1y = (k * y - sigma * m * x) * inv_r2;
@@ -213,6 +215,7 @@ class FiveBarModel {
   static bool NearKink(const FiveBarSample& o) { return std::min(o.f1, o.f2) < kKinkBand; }
   // det A and the limit proxies use sqrt(disc), clamped beyond the reach: refined on edges crossing it.
   static bool Refined(int job) { return job >= 8 && job < 20; }
+  static constexpr std::uint32_t kIkJobs = 0xfff00u;  // det A and the limit proxies
 
   explicit FiveBarModel(const FiveBar& fb) : fb_(fb) {
     lim1_ = MakeLimitDir(fb.limits[0], fb.limit_margin);
@@ -266,6 +269,7 @@ class FiveBarModel {
     o.det[2] = caa - cbb + dab + dba;  // (-,+)
     o.det[3] = caa + cbb - dab + dba;  // (-,-)
     if constexpr (kLimits) {
+#pragma GCC unroll 2
       for (int s = 0; s < 2; ++s) {
         const double sg = s == 0 ? 1.0 : -1.0;
         // u1 = B1 / l1, u2 = (B2 - A2) / l2.
@@ -300,6 +304,7 @@ class FiveBarModel {
     b |= std::uint32_t{o.det[0] >= 0.0} << 8 | std::uint32_t{o.det[1] >= 0.0} << 9 |
          std::uint32_t{o.det[2] >= 0.0} << 10 | std::uint32_t{o.det[3] >= 0.0} << 11;
     if constexpr (kLimits) {
+#pragma GCC unroll 4
       for (int m = 0; m < 4; ++m) {
         b |= std::uint32_t{o.g1[S1(m)] >= 0.0} << (12 + m) | std::uint32_t{o.g2[S2(m)] >= 0.0} << (16 + m);
       }
@@ -428,6 +433,16 @@ void Unite(std::vector<int>& parent, std::vector<int>& size, int a, int b) {
   size[a] += size[b];
 }
 
+// Whether a corner of the 4 x 4 corners around square (i, j) (the square and its 8 neighbours) has the bit.
+bool NearReach(const std::uint32_t* bit, int nx, int ny, int i, int j, std::uint32_t mask) {
+  for (int jj = std::max(0, j - 1); jj <= std::min(ny - 1, j + 2); ++jj) {
+    for (int ii = std::max(0, i - 1); ii <= std::min(nx - 1, i + 2); ++ii) {
+      if (bit[jj * nx + ii] & mask) return true;
+    }
+  }
+  return false;
+}
+
 template <class T>
 void Resize(std::vector<T>& v, std::size_t n) {
   v.resize(n);
@@ -500,6 +515,7 @@ void MapBuilder::Scratch::Build(const Model& model, const MapBox& box, int nx, i
       float idx[kModes], lim[kModes], ia[kModes];
       std::int8_t am[kModes];
       std::uint8_t kk[kModes];
+#pragma GCC unroll 4
       for (int m = 0; m < kModes; ++m) {
         r[m] = Model::Reachable(s, m);
         if constexpr (five_bar) {
@@ -521,6 +537,7 @@ void MapBuilder::Scratch::Build(const Model& model, const MapBox& box, int nx, i
       float ib = 0.0f;
       if constexpr (five_bar) ib = static_cast<float>(s.ib);
       bool any_reach = false;
+#pragma GCC unroll 4
       for (int m = 0; m < kModes; ++m) {
         any_reach |= r[m];
         index[m][k] = idx[m];
@@ -528,6 +545,7 @@ void MapBuilder::Scratch::Build(const Model& model, const MapBox& box, int nx, i
         if constexpr (five_bar) index_a[m][k] = ia[m];
       }
       bit[k] = b;
+#pragma GCC unroll 4
       for (int m = 0; m < kModes; ++m) {
         reach[m][k] = r[m];
         assembly[m][k] = am[m];
@@ -572,8 +590,14 @@ void MapBuilder::Scratch::Contour(const Model& model, WorkspaceMap* map) {
       const int k = j * nx + i;
       // Corners counter-clockwise: 0 (i, j), 1 (i+1, j), 2 (i+1, j+1), 3 (i, j+1).
       const std::uint32_t b0 = bit[k], b1 = bit[k + 1], b2 = bit[k + nx + 1], b3 = bit[k + nx];
-      const std::uint32_t diff = (b0 | b1 | b2 | b3) & ~(b0 & b1 & b2 & b3) & active;
+      std::uint32_t diff = (b0 | b1 | b2 | b3) & ~(b0 & b1 & b2 & b3) & active;
       if (diff == 0) continue;
+      if ((diff & Model::kIkJobs) != 0 && !NearReach(bit, nx, ny, i, j, kReachBit)) {
+        // det A and the limit proxies extend beyond the workspace with zeros of no meaning; a square more
+        // than a cell away from every reachable corner cannot hold a kept segment of theirs.
+        diff &= ~Model::kIkJobs;
+        if (diff == 0) continue;
+      }
 
       const Eigen::Vector2d pc[4] = {{x0 + i * map->dx, y0 + j * map->dy},
                                      {x0 + (i + 1) * map->dx, y0 + j * map->dy},
