@@ -14,6 +14,7 @@
 
 #include "kinhaptics/gui/gui.h"
 #include "kinhaptics/scenes/cli.h"
+#include "kinhaptics/scenes/runner.h"
 #include "src/app.h"
 #include "src/gl_renderer.h"
 #include "src/script.h"
@@ -29,9 +30,7 @@ void GlfwErrorCallback(int error, const char* description) {
 int RunHeadlessInstead(const char* why) {
   std::printf("kinhaptics: no display (%s); running the default study case headless instead\n", why);
   std::fflush(stdout);
-  char arg0[] = "kinhaptics", arg1[] = "run", arg2[] = "--quiet";
-  char* argv[] = {arg0, arg1, arg2, nullptr};
-  return scenes::RunCli(3, argv, nullptr);
+  return scenes::RunDefaultCaseHeadless(std::cout);
 }
 
 }  // namespace

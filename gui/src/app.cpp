@@ -22,8 +22,9 @@ using engine::MechanismKind;
 // Heights of the flat marks above the plane [m], in drawing order (the map image lies at z = 0).
 constexpr double kGridZ = -0.002;
 constexpr double kCurveZ = 0.0008;
-constexpr double kTrajectoryZ = 0.0014;
-constexpr double kMarkerZ = 0.0020;
+constexpr double kMarkerZ = 0.0011;       // origin and target rings, under the trajectory
+constexpr double kTrajectoryZ = 0.0016;
+constexpr double kCursorZ = 0.0020;
 constexpr double kSpringZ = kLinkZ + 2 * kLinkHeight + 0.004;
 // Cursor radius at definer 1 [px]; it doubles at definer 0 (SPEC.md, cues).
 constexpr double kCursorRadiusPx = 9.0;
@@ -32,6 +33,10 @@ constexpr double kCatchRadiusPx = 40.0;
 // Trajectory points closer than this to the previous one are not stored [m].
 constexpr double kTrajectoryStep = 0.0015;
 constexpr std::size_t kTrajectoryMax = 20000;
+// A slider counts as resting this long after its last change [s] (the maps are then refined).
+constexpr double kSliderRestSeconds = 0.3;
+// Minimum time between two kSetParams to one loop [s] (each rebuilds the simulation on the servo thread).
+constexpr double kParamsSendInterval = 0.2;
 // Frame-build samples kept for the status file and the rates panel.
 constexpr std::size_t kFrameTimesMax = 100000;
 
@@ -105,6 +110,7 @@ void App::ApplyScene(const scenes::Scene& scene) {
     s.trajectory.clear();
     s.have_snap = false;
     s.input_error.clear();
+    s.params_pending = false;
   }
   // Place the two base frames side by side: the serial arm's map box left of x = 0, the five-bar's right.
   constexpr double kGap = 0.02;  // half the gap between the two map boxes [m]
@@ -144,7 +150,8 @@ void App::StartLoops() {
 
 void App::SendParams(int m) {
   Side& s = *sides_[m];
-  s.loop->Send(haptics::Command::SetParams(s.params));
+  s.params_pending = true;
+  s.params_changed_s = last_now_s_;
 }
 
 void App::SendMode(int m, const engine::Mode& mode) {
@@ -474,11 +481,34 @@ void App::RecordTrial(const Trial& t) {
   if (auto err = scenes::AppendResult(options_.results_path, r)) results_error_ = *err;
 }
 
-void App::UpdateMaps() {
+void App::UpdateMaps(double now_s) {
   for (auto& sp : sides_) {
     Side& s = *sp;
     const int mode = layers_.shown_mode >= 0 ? std::min(layers_.shown_mode, s.IsSerial() ? 1 : 3) : s.ModeIndex();
-    s.maps.Update(s.params, mode, s.params.rendering, layers_, s.offset, &frame_.maps[static_cast<std::size_t>(s.index)]);
+    const bool dragging = now_s - s.params_changed_s < kSliderRestSeconds;
+    s.maps.Update(s.params, dragging ? kMapCellsDragging : kMapCells, mode, s.params.rendering, layers_, s.offset,
+                  &frame_.maps[static_cast<std::size_t>(s.index)]);
+  }
+}
+
+void App::FlushCommands(double now_s) {
+  for (auto& sp : sides_) {
+    Side& s = *sp;
+    // Parameters reach the loop at most every kParamsSendInterval: each kSetParams rebuilds the simulation on
+    // the servo thread, and a slider would otherwise ask for it every frame.
+    if (s.params_pending && now_s - s.params_sent_s >= kParamsSendInterval) {
+      s.loop->Send(haptics::Command::SetParams(s.params));
+      s.params_pending = false;
+      s.params_sent_s = now_s;
+    }
+    // The stylus moves to this loop only once the other loop has let go of it (one reader per device).
+    if (s.device_pending) {
+      const Side& other = *sides_[1 - s.index];
+      if (other.snap.device != haptics::DeviceKind::kStylus) {
+        s.loop->Send(haptics::Command::SelectDevice(s.want_device));
+        s.device_pending = false;
+      }
+    }
   }
 }
 
@@ -505,23 +535,24 @@ void App::BuildGeometry() {
     s.maps.AddCurves(frame_.overlay, layers_, mode, s.offset, std::max(0.0012, 2.0 * mpp), kCurveZ);
     const engine::StepOutput& st = s.snap.step;
     if (s.IsSerial()) {
-      DrawSerialArm(frame_.opaque, s.params.serial, st.q, s.offset, kSerialLinkColour);
+      DrawSerialArm(frame_.opaque, s.snap.params.serial, st.q, s.offset, kSerialLinkColour);
     } else {
       mech::FiveBarConfig c{st.q.x(), st.q.y(), st.theta3, st.theta4};
-      DrawFiveBar(frame_.opaque, s.params.fivebar, c, s.offset, kFiveBarLinkColour);
+      const mech::FiveBar& fb = s.snap.params.fivebar;  // the geometry in force in the loop (q belongs to it)
+      DrawFiveBar(frame_.opaque, fb, c, s.offset, kFiveBarLinkColour);
       if (layers_.ghosts) {
         // The other assembly mode at the same actuated angles, and the other working modes at the same E.
-        const auto direct = mech::SolveDirectBoth(s.params.fivebar, st.q);
+        const auto direct = mech::SolveDirectBoth(fb, st.q);
         for (const auto& d : direct) {
           if (d && mech::AssemblyMode(*d) != mech::AssemblyMode(c)) {
-            DrawFiveBarGhost(frame_.transparent, s.params.fivebar, *d, s.offset, 0.003, kLinkZ,
+            DrawFiveBarGhost(frame_.transparent, fb, *d, s.offset, 0.003, kLinkZ,
                              {0.95f, 0.85f, 0.35f, 0.55f});
           }
         }
-        const auto inverse = mech::SolveInverseAll(s.params.fivebar, st.p_WE);
+        const auto inverse = mech::SolveInverseAll(fb, st.p_WE);
         for (std::size_t i = 0; i < inverse.size(); ++i) {
           if (inverse[i] && static_cast<int>(i) != mech::WorkingModeIndex(mech::GetWorkingMode(c))) {
-            DrawFiveBarGhost(frame_.transparent, s.params.fivebar, *inverse[i], s.offset, 0.0025, kLinkZ,
+            DrawFiveBarGhost(frame_.transparent, fb, *inverse[i], s.offset, 0.0025, kLinkZ,
                              {0.75f, 0.75f, 0.95f, 0.35f});
           }
         }
@@ -544,7 +575,7 @@ void App::BuildGeometry() {
     // The spring where the proxy and E separate (a stop, a boundary, the kinematic clamp).
     const Eigen::Vector2d gap = s.snap.p_WProxy - st.p_WE;
     if (s.snap.engaged && gap.norm() > 0.002) {
-      frame_.opaque.AddSpring(s.offset + st.p_WE, s.offset + s.snap.p_WProxy, 0.006, std::max(0.0012, 2 * mpp),
+      frame_.opaque.AddSpring(s.offset + st.p_WE, s.offset + s.snap.p_WProxy, 0.008, std::max(0.0015, 3 * mpp),
                               kSpringZ, {0.95f, 0.95f, 0.95f, 1.f});
     }
   }
@@ -575,7 +606,7 @@ void App::BuildCursor() {
     cursor_.p_W = pointer_.p_W;
     cursor_.definer = HoverDefiner(m, pointer_.p_W);
   }
-  const auto px = frame_.camera.Project(frame_.view, At(ToWorld(m, cursor_.p_W), kMarkerZ));
+  const auto px = frame_.camera.Project(frame_.view, At(ToWorld(m, cursor_.p_W), kCursorZ));
   if (!px || !frame_.view.Contains(*px)) return;
   cursor_.visible = true;
   cursor_.px = *px;
@@ -605,10 +636,18 @@ void App::DrawOverlays() {
     const int m = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
     const auto po = frame_.camera.Project(vp, At(ToWorld(m, c.p_WOrigin), kMarkerZ));
     const auto pt = frame_.camera.Project(vp, At(ToWorld(m, c.p_WTarget), kMarkerZ));
-    if (po) dl->AddText(ImVec2(static_cast<float>(po->x()) + 12, static_cast<float>(po->y()) - 20),
-                        IM_COL32(255, 230, 25, 255), "origin");
-    if (pt) dl->AddText(ImVec2(static_cast<float>(pt->x()) + 12, static_cast<float>(pt->y()) - 20),
-                        IM_COL32(255, 115, 190, 255), "target");
+    if (po && pt) {
+      // Labels on the far side of each point from the other one, off the straight path between them.
+      const Eigen::Vector2d d = (*pt - *po).norm() > 1 ? Eigen::Vector2d((*pt - *po).normalized()) : Eigen::Vector2d(1, 0);
+      auto label = [&](const Eigen::Vector2d& at, const Eigen::Vector2d& dir, ImU32 col, const char* text) {
+        const ImVec2 size = ImGui::CalcTextSize(text);
+        const Eigen::Vector2d centre = at + dir * (18 + size.x / 2);
+        dl->AddText(ImVec2(static_cast<float>(centre.x()) - size.x / 2, static_cast<float>(centre.y()) - size.y / 2),
+                    col, text);
+      };
+      label(*po, -d, IM_COL32(255, 230, 25, 255), "origin");
+      label(*pt, d, IM_COL32(255, 115, 190, 255), "target");
+    }
   }
   // The cursor: a disc in the cue colour, 1x to 2x, with a dark rim so that it reads over any layer.
   if (cursor_.visible) {
@@ -644,11 +683,12 @@ void App::BuildFrame(double now_s) {
   UpdatePointerDevice();
   UpdateTrajectories();
   UpdateEvaluation(now_s);
-  UpdateMaps();
+  UpdateMaps(now_s);
   BuildGeometry();
   BuildCursor();
   DrawOverlays();
   if (show_panels_) DrawPanels();
+  FlushCommands(now_s);
   ++frame_index_;
 
   const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -692,11 +732,13 @@ std::string App::StatusJson() const {
     json pts = json::array();
     const std::size_t n = sp->trajectory.size();
     const std::size_t step = std::max<std::size_t>(1, n / 60);
-    for (std::size_t i = 0; show_trajectory_ && i < n; i += step) {
-      const TrajectoryPoint& t = sp->trajectory[i];
-      const auto px = frame_.camera.Project(frame_.view, At(ToWorld(sp->index, t.p_W), kTrajectoryZ));
+    // Samples at the middle of a segment, in the colour the ribbon gives that segment (its end point's).
+    for (std::size_t i = 0; show_trajectory_ && i + 1 < n; i += step) {
+      const TrajectoryPoint& a = sp->trajectory[i];
+      const TrajectoryPoint& b = sp->trajectory[i + 1];
+      const auto px = frame_.camera.Project(frame_.view, At(ToWorld(sp->index, (a.p_W + b.p_W) / 2), kTrajectoryZ));
       if (!px) continue;
-      pts.push_back({{"px", {px->x(), px->y()}}, {"definer", t.definer}, {"rgb", rgb(DefinerColour(t.definer))}});
+      pts.push_back({{"px", {px->x(), px->y()}}, {"definer", b.definer}, {"rgb", rgb(DefinerColour(b.definer))}});
     }
     traj[sp->index == kSerial ? "serial" : "fivebar"] = pts;
   }

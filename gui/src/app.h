@@ -120,7 +120,8 @@ class App {
   void UpdatePointerDevice();
   void UpdateEvaluation(double now_s);
   void UpdateTrajectories();
-  void UpdateMaps();
+  void UpdateMaps(double now_s);
+  void FlushCommands(double now_s);
   void BuildGeometry();
   void BuildCursor();
   void DrawOverlays();

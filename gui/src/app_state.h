@@ -34,6 +34,10 @@ struct App::Side {
   std::array<float, 2> ik_point{0.2f, 0.1f};
   int ik_pick = -1;
   haptics::DeviceKind want_device = haptics::DeviceKind::kMouse;
+  bool device_pending = false;      // want_device not yet sent (waiting for the other loop to let go)
+  bool params_pending = false;      // params changed in the GUI, not yet sent to the loop
+  double params_sent_s = -1e9;      // wall time of the last kSetParams [s]
+  double params_changed_s = -1e9;   // wall time of the last change [s]
 
   bool IsSerial() const { return index == kSerial; }
   int ModeIndex() const {

@@ -55,20 +55,20 @@ double MapLayers::CellDefiner(int mode, int k, mech::RenderingMode rendering) co
   return 0;
 }
 
-bool MapLayers::Update(const engine::SimulationParams& params, int mode, mech::RenderingMode rendering,
+bool MapLayers::Update(const engine::SimulationParams& params, int cells, int mode, mech::RenderingMode rendering,
                        const MapLayerToggles& toggles, const Eigen::Vector2d& offset, PlaneImage* image) {
   bool recomputed = false;
   const bool serial = params.kind == engine::MechanismKind::kSerial;
-  const bool changed = !valid_ || kind_ != params.kind ||
+  const bool changed = !valid_ || kind_ != params.kind || map_.nx != cells ||
                        (serial ? !Same(serial_, params.serial) : !Same(fivebar_, params.fivebar));
   if (changed) {
     // The box follows the geometry so that a longer link never runs off the map.
     try {
       if (serial) {
-        builder_.Recompute(params.serial, mech::DefaultBox(params.serial), kMapCells, kMapCells, &map_);
+        builder_.Recompute(params.serial, mech::DefaultBox(params.serial), cells, cells, &map_);
         serial_ = params.serial;
       } else {
-        builder_.Recompute(params.fivebar, mech::DefaultBox(params.fivebar), kMapCells, kMapCells, &map_);
+        builder_.Recompute(params.fivebar, mech::DefaultBox(params.fivebar), cells, cells, &map_);
         fivebar_ = params.fivebar;
       }
       valid_ = true;

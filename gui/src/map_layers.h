@@ -24,15 +24,17 @@ struct MapLayerToggles {
   int shown_mode = -1;    ///< mode index shown; -1: the mechanism's current mode
 };
 
-/// Grid size of the GUI's maps [cells per side]: 4 mm cells over the default serial box.
+/// Grid size of the GUI's maps [cells per side]: 4 mm cells over the default serial box. While a slider
+/// moves, the maps are recomputed at kMapCellsDragging (2.25 times fewer cells) and refined once it rests.
 inline constexpr int kMapCells = 192;
+inline constexpr int kMapCellsDragging = 128;
 
 class MapLayers {
  public:
   /// Recomputes the map when the geometry or limits changed, repaints `image` when anything shown changed.
   /// mode: the mode index to show (mechanisms' order). offset: W's origin in the world [m].
   /// Returns true when the map was recomputed.
-  bool Update(const engine::SimulationParams& params, int mode, mechanisms::RenderingMode rendering,
+  bool Update(const engine::SimulationParams& params, int cells, int mode, mechanisms::RenderingMode rendering,
               const MapLayerToggles& toggles, const Eigen::Vector2d& offset, PlaneImage* image);
   /// Adds the curves of the shown mode to `overlay` in the plane z, `width` [m] wide.
   void AddCurves(Mesh& overlay, const MapLayerToggles& toggles, int mode, const Eigen::Vector2d& offset,

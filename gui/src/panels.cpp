@@ -163,7 +163,8 @@ void App::PanelCases() {
     if (ImGui::Button("Restart at the origin")) SelectCase(current_case_);
   }
   static char path[256] = "";
-  ImGui::InputText("##scene", path, sizeof path);
+  ImGui::SetNextItemWidth(-190);
+  ImGui::InputTextWithHint("##scene", "scene file (.toml)", path, sizeof path);
   ImGui::SameLine();
   if (ImGui::Button("Load scene")) LoadSceneFile(path);
   ImGui::SameLine();
@@ -452,7 +453,8 @@ void App::PanelDevice() {
       sides_[stylus_side_]->loop->Send(haptics::Command::SelectDevice(haptics::DeviceKind::kMouse));
       sides_[stylus_side_]->want_device = haptics::DeviceKind::kMouse;
       stylus_side_ = side;
-      sides_[side]->want_device = haptics::DeviceKind::kStylus;  // selected once the other loop let go
+      sides_[side]->want_device = haptics::DeviceKind::kStylus;
+      sides_[side]->device_pending = true;  // selected once the other loop has let go (FlushCommands)
     }
   }
   if (ImGui::Checkbox("force feedback", &force_feedback_)) {
