@@ -24,8 +24,7 @@ using engine::MechanismKind;
 // After the hand has finished its path, E gets this long to settle onto the target before the run counts
 // as blocked [s] (the dynamic linkage lags the stylus by well under a second at the default K and B).
 constexpr double kSettleTime = 1.0;
-// Wall-clock time after which the progress line appears, and its refresh period [s].
-constexpr double kProgressAfter = 1.0;
+// Refresh period of the progress line [s].
 constexpr double kProgressPeriod = 0.25;
 
 std::string MechanismName(MechanismKind k) { return k == MechanismKind::kSerial ? "serial" : "fivebar"; }
@@ -206,7 +205,7 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
   auto trace = std::make_unique<TraceWriter>(o.trace);
   const int max_ticks = static_cast<int>(std::ceil(timeout / cfg.sim.dt));
   const auto wall0 = std::chrono::steady_clock::now();
-  double next_progress = kProgressAfter;
+  double next_progress = o.progress_after;
   bool progress_shown = false;
   bool mode_pending = false, mode_done = !change;
   double catch_time = 0, done_since = -1;

@@ -90,5 +90,13 @@ TEST(CliRunTest, JsonTraceAndResultsFromOneRun) {
   EXPECT_EQ(rf.rows[0].time_s, j["time_s"].get<double>());
 }
 
+TEST(CliRunTest, QuietRunWritesNothingToStderr) {
+  const std::string scene = std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "/default.toml";
+  const test::Process quiet =
+      test::RunHeadless("run '" + scene + "' --mechanism serial --case smooth --quiet --json /dev/null", true);
+  EXPECT_EQ(quiet.exit_code, 0);
+  EXPECT_EQ(quiet.out, "");
+}
+
 }  // namespace
 }  // namespace kinhaptics::scenes

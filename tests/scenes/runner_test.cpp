@@ -142,6 +142,26 @@ TEST(RunnerTest, ForceFeedbackOffSendsNoForce) {
   EXPECT_LT(s.index_min, 0.5);  // the cues are still computed
 }
 
+// The line appears once the run has taken progress_after of wall time (1 s by default; 0 here, so that the
+// test does not depend on the machine's speed), and ends with a newline.
+TEST(RunnerTest, ProgressLineForLongRuns) {
+  std::ostringstream progress;
+  RunOptions o;
+  o.case_name = "smooth";
+  o.mechanism = MechanismKind::kSerial;
+  o.progress = &progress;
+  o.progress_after = 0.0;
+  RunCase(DefaultScene(), o);
+  const std::string p = progress.str();
+  EXPECT_EQ(p.rfind("\rkinhaptics run: serial/smooth ", 0), 0u) << p;
+  EXPECT_EQ(p.back(), '\n');
+  std::ostringstream none;
+  o.progress = &none;
+  o.progress_after = 1e9;
+  RunCase(DefaultScene(), o);
+  EXPECT_EQ(none.str(), "");
+}
+
 TEST(RunnerTest, TimeoutStopsTheRun) {
   RunOptions o;
   o.case_name = "close";

@@ -26,7 +26,8 @@ struct RunOptions {
   bool apply_mode_change = true;                  ///< false: ignore the case's mode change (case 3 check)
   std::optional<double> timeout;                  ///< overrides the case's time-out [s]
   std::ostream* trace = nullptr;                  ///< per-tick CSV (TraceHeader() first), or none
-  std::ostream* progress = nullptr;               ///< progress line for runs longer than a second, or none
+  std::ostream* progress = nullptr;               ///< progress line for long runs, or none
+  double progress_after = 1.0;                    ///< wall-clock time before the progress line appears [s]
 };
 
 /// What one run measured (the JSON summary's fields).
