@@ -54,6 +54,24 @@ void CoupledStep(benchmark::State& state, Behaviour behaviour) {
 void BM_CoupledStepKinematic(benchmark::State& state) { CoupledStep(state, Behaviour::kKinematic); }
 void BM_CoupledStepDynamic(benchmark::State& state) { CoupledStep(state, Behaviour::kDynamic); }
 
+// The dynamic coupled step again, with the time inside Bullet's stepSimulation measured in the same loop
+// (same states, same forces): counters bullet_ns per step and the rest, coupler + indices + friction
+// (the two clock reads, ~50 ns, add to the total here).
+void BM_CoupledStepDynamicSplit(benchmark::State& state) {
+  Simulation sim(BenchParams(state, Behaviour::kDynamic));
+  internal::MultibodyModel* model = internal::GetMultibodyModel(sim);
+  const Eigen::Vector2d c = sim.state().p_WE;
+  int i = 0;
+  model->SetStepTiming(true);
+  for (auto _ : state) {
+    const StepOutput& out = sim.Step(ProxyAt(c, ++i));
+    benchmark::DoNotOptimize(out.f_coupler_W);
+    if (i == 100000) i = 0;
+  }
+  state.counters["bullet_ns"] = benchmark::Counter(model->StepSeconds() * 1e9, benchmark::Counter::kAvgIterations);
+  Label(state);
+}
+
 // Bullet's bare stepSimulation of the same model, driven by the same proxy through the coupled step every
 // 20th step (outside the timing) so that it moves through the same states and stops.
 void BM_BareBulletStep(benchmark::State& state) {
@@ -77,6 +95,7 @@ void Args(benchmark::internal::Benchmark* b) { b->Args({0, 0})->Args({0, 1})->Ar
 
 BENCHMARK(BM_CoupledStepKinematic)->Apply(Args);
 BENCHMARK(BM_CoupledStepDynamic)->Apply(Args);
+BENCHMARK(BM_CoupledStepDynamicSplit)->Apply(Args);
 BENCHMARK(BM_BareBulletStep)->Apply(Args);
 
 }  // namespace

@@ -15,6 +15,7 @@
 
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cassert>
 #include <cstdlib>
 #include <cmath>
@@ -130,6 +131,8 @@ struct MultibodyModel::World {
   double damping = 0;                 // viscous joint damping [N*m*s/rad]
   std::array<double, 4> mass{}, length{};  // per link: serial l1, l2; five-bar l1, l2, l3, l4 [kg, m]
   bool stepped = false;               // a step ran since the last SetState (the impulses are current)
+  bool timing = false;                // benchmark hook: time stepSimulation
+  double step_seconds = 0;
   std::array<double, 2> tip_offset{};  // distance COM -> tip of the tip link(s) [m]
   btDefaultCollisionConfiguration collision_config;
   btCollisionDispatcher dispatcher{&collision_config};
@@ -218,7 +221,13 @@ struct MultibodyModel::World {
 
   void StepWorld() {
     MarkLimitRows();
-    world.stepSimulation(dt, 0, dt);
+    if (timing) {
+      const auto t0 = std::chrono::steady_clock::now();
+      world.stepSimulation(dt, 0, dt);
+      step_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    } else {
+      world.stepSimulation(dt, 0, dt);
+    }
     stepped = true;
   }
 
@@ -386,6 +395,13 @@ bool MultibodyModel::AtLimit() const {
   }
   return false;
 }
+
+void MultibodyModel::SetStepTiming(bool on) {
+  w_->timing = on;
+  w_->step_seconds = 0;
+}
+
+double MultibodyModel::StepSeconds() const { return w_->step_seconds; }
 
 int MultibodyModel::SolverFallbacks() const { return w_->solver.getNumFallbacks(); }
 

@@ -52,6 +52,11 @@ class MultibodyModel {
   /// Kinetic energy of the links [J] (rods with the centre of mass at mid-length).
   double KineticEnergy() const;
 
+  /// Benchmark hook: when on, Step accumulates the time spent in Bullet's stepSimulation (steady clock).
+  void SetStepTiming(bool on);
+  /// Seconds spent in stepSimulation by Step since timing was turned on [s].
+  double StepSeconds() const;
+
   /// Test hook: locks the actuated joints with velocity motors of unbounded impulse (allocates).
   void SetHold(bool hold);
   /// Torque the held actuated joints receive from the linkage (minus the motor torque) [N*m].
