@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdint>
+#include <filesystem>
 #include <map>
 #include <numeric>
 #include <sstream>
@@ -46,6 +47,9 @@ double ContinuityZ(double stat, double mu, double sigma) {
 
 using GroupKey = std::tuple<std::string, std::string, std::string, std::string, bool>;
 using CaseKey = std::tuple<std::string, std::string, std::string>;
+
+// Trials name their scene by path, spelled as the runner or the GUI was given it: group by the file name.
+std::string SceneLabel(const std::string& path) { return std::filesystem::path(path).filename().string(); }
 
 std::string Fixed(double v, int decimals) {
   char buf[48];
@@ -118,7 +122,9 @@ std::optional<RankTest> WilcoxonSignedRank(const std::vector<double>& d) {
 Report ComputeReport(const std::vector<TrialResult>& rows) {
   Report rep;
   std::map<GroupKey, std::vector<const TrialResult*>> groups;
-  for (const auto& r : rows) groups[{r.scene, r.mechanism, r.case_name, r.device, r.force_feedback}].push_back(&r);
+  for (const auto& r : rows) {
+    groups[{SceneLabel(r.scene), r.mechanism, r.case_name, r.device, r.force_feedback}].push_back(&r);
+  }
   for (const auto& [key, trials] : groups) {
     ReportGroup g;
     std::tie(g.scene, g.mechanism, g.case_name, g.device, g.force_feedback) = key;
@@ -153,7 +159,7 @@ Report ComputeReport(const std::vector<TrialResult>& rows) {
   std::map<CaseKey, std::pair<std::vector<const TrialResult*>, std::vector<const TrialResult*>>> cases;
   for (const auto& r : rows) {
     if (!r.reached) continue;
-    auto& c = cases[{r.scene, r.mechanism, r.case_name}];
+    auto& c = cases[{SceneLabel(r.scene), r.mechanism, r.case_name}];
     if (r.device == "mouse") c.first.push_back(&r);
     if (r.device == "stylus") c.second.push_back(&r);
   }

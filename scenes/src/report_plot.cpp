@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <tuple>
@@ -106,7 +107,10 @@ std::optional<std::string> WriteReportPlot(const std::vector<TrialResult>& rows,
   double tmax = 0;
   for (const auto& r : rows) {
     if (!r.reached) continue;
-    columns[{r.mechanism, r.case_name, r.scene, r.device, !r.force_feedback}].push_back(r.time_s);
+    // Scenes by file name, as in the report's tables.
+    columns[{r.mechanism, r.case_name, std::filesystem::path(r.scene).filename().string(), r.device,
+             !r.force_feedback}]
+        .push_back(r.time_s);
     tmax = std::max(tmax, r.time_s);
   }
   const int n_cols = std::max<int>(1, static_cast<int>(columns.size()));

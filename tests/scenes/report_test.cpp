@@ -114,6 +114,16 @@ TEST(ReportTest, MannWhitneyCorrectsForTies) {
   EXPECT_FALSE(WilcoxonSignedRank({0.0, 0.0}).has_value());
 }
 
+TEST(ReportTest, ScenesAreGroupedByFileName) {
+  TrialResult a = Trial("serial", "smooth", "mouse", true, 4.0), b = a;
+  a.scene = "scenes/default.toml";
+  b.scene = "/work/kinhaptics/scenes/default.toml";
+  const Report r = ComputeReport({a, b});
+  ASSERT_EQ(r.groups.size(), 1u);
+  EXPECT_EQ(r.groups[0].scene, "default.toml");
+  EXPECT_EQ(r.groups[0].n, 2);
+}
+
 TEST(ReportTest, MedianOfEvenAndOddCounts) {
   EXPECT_EQ(Median({3, 1, 2}), 2.0);
   EXPECT_EQ(Median({4, 1, 3, 2}), 2.5);

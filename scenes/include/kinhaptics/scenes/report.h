@@ -18,7 +18,8 @@ namespace kinhaptics::scenes {
 inline constexpr int kMinTrialsPerDevice = 5;
 inline constexpr int kMinPairs = 6;
 
-/// One row of the table: one scene, mechanism, case, device and force-feedback setting.
+/// One row of the table: one scene, mechanism, case, device and force-feedback setting. Scenes are told
+/// apart by file name (a path's last component), however the path was spelled.
 struct ReportGroup {
   std::string scene, mechanism, case_name, device;
   bool force_feedback = true;
