@@ -86,7 +86,11 @@ class TraceWriter {
       }
       const auto whole = static_cast<unsigned long long>(n) / kTraceScaleInt;
       auto frac = static_cast<unsigned>(static_cast<unsigned long long>(n) % kTraceScaleInt);
-      p = std::to_chars(p, p + 24, whole).ptr;
+      if (whole < 10) {
+        *p++ = static_cast<char>('0' + whole);  // the common case: every traced quantity is O(1)
+      } else {
+        p = std::to_chars(p, p + 24, whole).ptr;
+      }
       *p++ = '.';
       static_assert(kTraceDecimals == 6, "three digit pairs below");
       for (int i = 4; i >= 0; i -= 2) {
