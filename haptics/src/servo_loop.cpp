@@ -333,11 +333,15 @@ void ServoLoop::Start(LoopClock clock) {
   hook_ = FrameHook{&ServoLoop::HookTrampoline, this};
   last_hook_start_ns_ = 0;
   tick_count_.store(snap_.tick, std::memory_order_release);
-  if (clock == LoopClock::kDeviceScheduler && device_->SetFrameHook(&hook_)) {
+  if (clock == LoopClock::kDeviceScheduler) {
+    // Everything the scheduler thread's ticks touch is set before the hook goes in.
     hooked_device_ = device_;
     snap_.clock = LoopClock::kDeviceScheduler;
-    thread_ = std::thread(&ServoLoop::WatchdogMain, this);
-    return;
+    if (hooked_device_->SetFrameHook(&hook_)) {
+      thread_ = std::thread(&ServoLoop::WatchdogMain, this);
+      return;
+    }
+    hooked_device_ = nullptr;
   }
   snap_.clock = LoopClock::kOwnThread;
   thread_ = std::thread(&ServoLoop::ThreadMain, this);
