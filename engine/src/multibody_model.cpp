@@ -105,6 +105,15 @@ class JointStop : public btMultiBodyJointLimitConstraint {
   }
 };
 
+// The colliders make no contacts, so Bullet's default pools of 4096 manifolds and collision algorithms
+// (megabytes, zeroed: tens of ms of page faults per rebuild) can be tiny.
+btDefaultCollisionConstructionInfo SmallPools() {
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = 4;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = 4;
+  return info;
+}
+
 std::atomic<long> g_bullet_allocations{0};
 
 void* CountingAlloc(size_t size) {
@@ -134,7 +143,7 @@ struct MultibodyModel::World {
   bool timing = false;                // benchmark hook: time stepSimulation
   double step_seconds = 0;
   std::array<double, 2> tip_offset{};  // distance COM -> tip of the tip link(s) [m]
-  btDefaultCollisionConfiguration collision_config;
+  btDefaultCollisionConfiguration collision_config{SmallPools()};
   btCollisionDispatcher dispatcher{&collision_config};
   btDbvtBroadphase broadphase;
   DantzigMlcp dantzig;

@@ -138,7 +138,7 @@ std::optional<Eigen::Vector4d> StartPose(const SimulationParams& p, const Mode& 
 }
 
 // The configuration of the mode closest (joint space) to q_ref under params p: the same actuated angles
-// moved onto the stops, the same E, or the nearest grid node.
+// moved onto the stops, or the same E, whichever is closer; the nearest grid node when neither exists.
 std::optional<Eigen::Vector4d> NearestPose(const SimulationParams& p, const Mode& mode, const Eigen::Vector4d& q_ref,
                                            const Eigen::Vector2d& p_ref) {
   std::optional<Eigen::Vector4d> best;
@@ -157,7 +157,8 @@ std::optional<Eigen::Vector4d> NearestPose(const SimulationParams& p, const Mode
   if (limits[1].enabled) t2 = std::clamp(mechanisms::UnwrapIntoRange(t2, limits[1]), limits[1].min, limits[1].max);
   consider(FromActuated(p, mode, t1, t2));
   if (auto q = internal::SolveFeasible(p, mode, p_ref, q_ref)) consider(FromActuated(p, mode, (*q)[0], (*q)[1]));
-  ForGrid(p, [&](double a, double b) { consider(FromActuated(p, mode, a, b)); });
+  // The grid only when neither fits (a slider drag usually keeps the actuated angles valid: ~1 us, not ms).
+  if (!best) ForGrid(p, [&](double a, double b) { consider(FromActuated(p, mode, a, b)); });
   return best;
 }
 

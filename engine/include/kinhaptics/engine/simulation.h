@@ -133,8 +133,9 @@ class Simulation {
   /// a stop or (five-bar) on a parallel singularity (state unchanged).
   bool SetMode(const Mode& mode);
   /// New parameters (sliders): rebuilds, starting from the configuration closest to the current one in the
-  /// current mode (a new kind starts at the constructor's pose of the default mode). Allocates: call it
-  /// between servo ticks. Returns an error text (state and params unchanged) when invalid or nothing fits.
+  /// current mode (a new kind starts at the constructor's pose of the default mode). Allocates (about
+  /// 0.1 ms; a new kind ~10 ms): call it between servo ticks. Returns an error text (state and params
+  /// unchanged) when invalid or nothing fits.
   std::optional<std::string> SetParams(const SimulationParams& params);
 
  private:
