@@ -335,6 +335,11 @@ void App::StepScript(double now_s) {
         }
         break;
       }
+      case ScriptVerb::kPanels:
+        if (st.text == "open") open_all_panels_ = true;
+        if (st.text == "serial") shown_tab_ = kSerial;
+        if (st.text == "fivebar") shown_tab_ = kFiveBar;
+        break;
       case ScriptVerb::kLoad:
         LoadSceneFile(st.text);
         break;

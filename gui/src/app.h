@@ -165,6 +165,8 @@ class App {
   MapLayerToggles layers_;
   bool show_trajectory_ = true;
   bool show_panels_ = true;
+  bool open_all_panels_ = false;  ///< open every collapsing header on the next frame (script `panels open`)
+  int shown_tab_ = -1;            ///< select this mechanism's tab on the next frame (script `panels MECH`)
   double panel_width_ = 430;
 
   // Pointer: from the mouse, or from the script while one runs.

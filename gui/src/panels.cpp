@@ -35,6 +35,13 @@ bool SliderDouble(const char* label, double* v, double lo, double hi, const char
   return false;
 }
 
+// A collapsing header; all of them open once when the script asked for `panels open`.
+bool g_open_all = false;
+bool Header(const char* label, ImGuiTreeNodeFlags flags = 0) {
+  if (g_open_all) ImGui::SetNextItemOpen(true);
+  return ImGui::CollapsingHeader(label, flags);
+}
+
 void ErrorText(const std::string& text) {
   ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 110, 110, 255));
   ImGui::TextWrapped("%s", text.c_str());
@@ -120,11 +127,14 @@ void App::DrawPanels() {
   ImGui::SetNextWindowSize(ImVec2(static_cast<float>(panel_width_), io.DisplaySize.y));
   ImGui::Begin("kinhaptics", nullptr,
                ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  g_open_all = open_all_panels_;
+  open_all_panels_ = false;
   PanelCases();
   if (ImGui::BeginTabBar("mechanisms")) {
     const char* names[2] = {"Serial RR arm", "Five-bar"};
     for (int m = 0; m < 2; ++m) {
-      if (ImGui::BeginTabItem(names[m])) {
+      const ImGuiTabItemFlags flags = shown_tab_ == m ? ImGuiTabItemFlags_SetSelected : 0;
+      if (ImGui::BeginTabItem(names[m], nullptr, flags)) {
         PanelParameters(m);
         PanelKinematics(m);
         PanelDefiners(m);
@@ -135,16 +145,18 @@ void App::DrawPanels() {
       }
     }
     ImGui::EndTabBar();
+    shown_tab_ = -1;
   }
   PanelDevice();
   PanelEvaluation();
   PanelView();
   PanelRates();
+  g_open_all = false;
   ImGui::End();
 }
 
 void App::PanelCases() {
-  if (!ImGui::CollapsingHeader("Study case", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  if (!Header("Study case", ImGuiTreeNodeFlags_DefaultOpen)) return;
   ImGui::TextWrapped("%s", scene_.title.empty() ? scene_.path.c_str() : scene_.title.c_str());
   const std::string preview = current_case_ >= 0 ? scene_.cases[static_cast<std::size_t>(current_case_)].name : "(none)";
   if (ImGui::BeginCombo("case", preview.c_str())) {
@@ -177,7 +189,7 @@ void App::PanelCases() {
 
 void App::PanelParameters(int m) {
   Side& s = *sides_[m];
-  if (!ImGui::CollapsingHeader("Parameters", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  if (!Header("Parameters", ImGuiTreeNodeFlags_DefaultOpen)) return;
   ImGui::PushID(m);
   auto apply = [&](const char* key, double v) {
     char buf[64];
@@ -247,7 +259,7 @@ void App::PanelParameters(int m) {
 
 void App::PanelKinematics(int m) {
   Side& s = *sides_[m];
-  if (!ImGui::CollapsingHeader("Direct and inverse kinematics")) return;
+  if (!Header("Direct and inverse kinematics")) return;
   ImGui::PushID(100 + m);
   const engine::StepOutput& st = s.snap.step;
   if (s.dk_follow) s.dk_deg = {Deg(st.q.x()), Deg(st.q.y())};
@@ -322,7 +334,7 @@ void App::PanelKinematics(int m) {
 
 void App::PanelDefiners(int m) {
   Side& s = *sides_[m];
-  if (!ImGui::CollapsingHeader("Boundary definers and plots")) return;
+  if (!Header("Boundary definers and plots")) return;
   ImGui::PushID(200 + m);
   const engine::StepOutput& st = s.snap.step;
   if (m == kSerial) {
@@ -347,7 +359,15 @@ void App::PanelDefiners(int m) {
   }
   char overlay[96];
   std::snprintf(overlay, sizeof overlay, "limit index vs theta1, %.0f..%.0f deg", Deg(lo), Deg(hi));
-  ImGui::PlotLines("##fig3", values, kPlotPoints, 0, overlay, 0.f, 1.05f, ImVec2(-1, 70));
+  const ImVec2 a3 = ImGui::GetCursorScreenPos();
+  ImGui::PlotLines("##fig3", values, kPlotPoints, 0, overlay, 0.f, 1.05f, ImVec2(ImGui::GetContentRegionAvail().x, 70));
+  {
+    // The live theta1 (unwrapped into the limit's range) as a red line.
+    const ImVec2 b3 = ImGui::GetItemRectMax();
+    const double q1 = mech::UnwrapIntoRange(st.q.x(), lim);
+    const float x = a3.x + (b3.x - a3.x) * static_cast<float>(std::clamp((q1 - lo) / (hi - lo), 0.0, 1.0));
+    ImGui::GetWindowDrawList()->AddLine(ImVec2(x, a3.y), ImVec2(x, b3.y), IM_COL32(255, 80, 80, 255), 2.f);
+  }
   // Paper Fig. 11: F(d) with the factors f1, f2 and c.
   static float force[kPlotPoints];
   for (int i = 0; i < kPlotPoints; ++i) {
@@ -357,7 +377,7 @@ void App::PanelDefiners(int m) {
                 s.params.friction.f1, s.params.friction.c);
   const ImVec2 a = ImGui::GetCursorScreenPos();
   ImGui::PlotLines("##fig11", force, kPlotPoints, 0, overlay, 0.f, static_cast<float>(s.params.friction.c * 1.1 + 1e-6),
-                   ImVec2(-1, 70));
+                   ImVec2(ImGui::GetContentRegionAvail().x, 70));
   const ImVec2 b = ImGui::GetItemRectMax();
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const float w = b.x - a.x;
@@ -368,7 +388,7 @@ void App::PanelDefiners(int m) {
 
 void App::PanelFriction(int m) {
   Side& s = *sides_[m];
-  if (!ImGui::CollapsingHeader("Friction and force rendering")) return;
+  if (!Header("Friction and force rendering")) return;
   ImGui::PushID(300 + m);
   const std::string prefix = m == kSerial ? "serial." : "fivebar.";
   auto field = [&](const char* label, const char* key, double cur, double lo, double hi, const char* fmt) {
@@ -390,7 +410,7 @@ void App::PanelFriction(int m) {
 
 void App::PanelModes(int m) {
   Side& s = *sides_[m];
-  if (!ImGui::CollapsingHeader("Posture / working mode / assembly mode", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  if (!Header("Posture / working mode / assembly mode", ImGuiTreeNodeFlags_DefaultOpen)) return;
   ImGui::PushID(400 + m);
   const engine::Mode& live = s.snap.step.mode;
   engine::Mode mode = s.mode;
@@ -422,7 +442,7 @@ void App::PanelModes(int m) {
 
 void App::PanelBehaviour(int m) {
   Side& s = *sides_[m];
-  if (!ImGui::CollapsingHeader("Behaviour and coupler")) return;
+  if (!Header("Behaviour and coupler")) return;
   ImGui::PushID(500 + m);
   const std::string prefix = m == kSerial ? "serial." : "fivebar.";
   int b = s.params.behaviour == engine::Behaviour::kKinematic ? 0 : 1;
@@ -440,7 +460,7 @@ void App::PanelBehaviour(int m) {
 }
 
 void App::PanelDevice() {
-  if (!ImGui::CollapsingHeader("Device", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  if (!Header("Device", ImGuiTreeNodeFlags_DefaultOpen)) return;
   ImGui::Text("stylus: %s", stylus_status_.c_str());
   if (stylus_found_) {
     int side = stylus_side_;
@@ -470,7 +490,7 @@ void App::PanelDevice() {
 }
 
 void App::PanelEvaluation() {
-  if (!ImGui::CollapsingHeader("Evaluation")) return;
+  if (!Header("Evaluation")) return;
   const Evaluation& ev = *eval_;
   if (ev.running) {
     ImGui::Text("timing: %.2f s, index %.2f..%.2f", ev.current.time_s, ev.current.index_min, ev.current.index_max);
@@ -522,7 +542,7 @@ void App::PanelEvaluation() {
 }
 
 void App::PanelView() {
-  if (!ImGui::CollapsingHeader("View and layers", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  if (!Header("View and layers", ImGuiTreeNodeFlags_DefaultOpen)) return;
   ImGui::Checkbox("reachable", &layers_.reachable);
   ImGui::SameLine();
   ImGui::Checkbox("index map", &layers_.index);
@@ -546,7 +566,7 @@ void App::PanelView() {
 }
 
 void App::PanelRates() {
-  if (!ImGui::CollapsingHeader("Rates", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  if (!Header("Rates", ImGuiTreeNodeFlags_DefaultOpen)) return;
   const double last_ms = frame_build_times_.empty() ? 0 : 1e3 * frame_build_times_.back();
   ImGui::Text("graphics %.1f Hz, frame build %.2f ms", graphics_rate_hz_, last_ms);
   for (const auto& sp : sides_) {

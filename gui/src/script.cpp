@@ -110,6 +110,13 @@ std::vector<ScriptStep> ParseScript(const std::string& text, const std::string& 
       s.text = tok[1];
       s.value = tok[2];
       if (s.value != "on" && s.value != "off") Fail(name, line, "expected on or off", raw);
+    } else if (verb == "panels") {
+      need(2, 2, "panels open|serial|fivebar");
+      s.verb = ScriptVerb::kPanels;
+      s.text = tok[1];
+      if (s.text != "open" && s.text != "serial" && s.text != "fivebar") {
+        Fail(name, line, "expected open, serial or fivebar", raw);
+      }
     } else if (verb == "load") {
       need(2, 2, "load FILE");
       s.verb = ScriptVerb::kLoad;

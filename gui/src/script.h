@@ -13,6 +13,7 @@
 //   mode MECH M1 [M2 [ASM]]   serial: posture M1; five-bar: working mode (M1, M2), assembly mode ASM
 //   load FILE                 load a scene file (a bad one shows its error and keeps the current scene)
 //   layer NAME on|off         a map layer: reachable, index, singular, aspects, limits, ghosts
+//   panels open|serial|fivebar  open every panel / show a mechanism's tab
 //   set FIELD VALUE           a parameter, e.g. serial.l1 0.25, fivebar.l3 0.17, serial.limit1_deg -90,60
 // MECH is `serial` or `fivebar`. Blank lines and lines starting with # are ignored.
 
@@ -22,7 +23,7 @@
 
 namespace kinhaptics::gui {
 
-enum class ScriptVerb { kHover, kCatch, kMove, kRelease, kWait, kFrames, kKey, kCase, kMode, kLayer, kSet, kLoad };
+enum class ScriptVerb { kHover, kCatch, kMove, kRelease, kWait, kFrames, kKey, kCase, kMode, kLayer, kSet, kLoad, kPanels };
 
 struct ScriptStep {
   ScriptVerb verb = ScriptVerb::kWait;

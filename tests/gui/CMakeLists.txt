@@ -52,3 +52,8 @@ kinhaptics_gui_check(SingularDrag gui_shot_singular)
 kinhaptics_gui_check(SafeDrag gui_shot_safe)
 kinhaptics_gui_check(CursorCue "gui_shot_singular;gui_shot_safe")
 kinhaptics_gui_check(BrokenScene "gui_shot_broken_arg;gui_shot_broken_load")
+
+# Without a display, `kinhaptics` (no arguments) says so in one line and runs the default case headless.
+add_test(NAME gui_no_display_runs_headless COMMAND env -u DISPLAY -u WAYLAND_DISPLAY $<TARGET_FILE:kinhaptics>)
+set_tests_properties(gui_no_display_runs_headless PROPERTIES
+  PASS_REGULAR_EXPRESSION "no display \\(DISPLAY is not set\\); running the default study case headless instead\n\\{.*\"reached\":true")
