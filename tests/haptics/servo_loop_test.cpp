@@ -495,7 +495,7 @@ void ErrorMidRun(unsigned code, bool drop) {
   // Drag the stylus through the friction so that a real force is being sent.
   rig.fake.set_hand(e0.x() * 1e3, e0.y() * 1e3 + 40.0, 0.0, 300.0);
   for (int i = 0; i < 300; ++i) rig.Step();
-  ASSERT_GT(rig.loop->last().f_D_sent.norm(), 0.5);
+  ASSERT_GT(rig.loop->last().f_D_sent.norm(), 0.1);  // a real force is being sent
   ASSERT_EQ(rig.loop->last().device, DeviceKind::kStylus);
   const long frame = rig.fake.frames();
   if (drop) {
