@@ -12,8 +12,8 @@ namespace kinhaptics::mechanisms {
 namespace {
 
 constexpr int kMaxCellsPerSide = 4096;
-// Components smaller than this many cells are treated as grid slivers of a wedge (see Label).
-constexpr int kSliverCells = 16;
+// Components smaller than kMinAspectCells (workspace_map.h) are grid slivers of a wedge (see Label).
+constexpr int kSliverCells = kMinAspectCells;
 // Regula falsi steps for curve points on edges that cross a reach circle (see Contour).
 constexpr int kRefineSteps = 6;
 // sin^2 of a leg's (or the serial elbow's) angle below which a curve point is refined.

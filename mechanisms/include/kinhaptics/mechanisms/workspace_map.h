@@ -44,7 +44,13 @@ struct Curve {
   bool closed = false;  ///< last point joins the first
 };
 
-/// One aspect: a connected set of cells of one mode, within the limits, with no determinant vanishing.
+/// Connected components smaller than this [cells] are grid slivers (the tip of a wedge between two curves,
+/// narrower than a cell, falls apart into pieces): a piece joins a diagonal neighbour of its kind, and what is
+/// still smaller is in no aspect (aspect -1), below the map's resolution.
+inline constexpr int kMinAspectCells = 16;
+
+/// One aspect: a 4-connected set of cells of one mode, within the limits, where no determinant vanishes or
+/// changes sign (serial: sin t2; five-bar: sin(t3 - t1), sin(t4 - t2), sin(t4 - t3)).
 struct Aspect {
   int mode = 0;           ///< mode index
   int assembly_mode = 1;  ///< five-bar sign sin(t4 - t3), constant in an aspect; serial +1
