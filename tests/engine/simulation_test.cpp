@@ -279,6 +279,7 @@ TEST(SimulationTest, DynamicEndEffectorTracksTheKinematicOneUnderASlowProxy) {
       worst = std::max(worst, (a.p_WE - b.p_WE).norm());
     }
     EXPECT_LT(worst, 1e-3) << ToString(kind);
+    RecordProperty(std::string("worst_tracking_mm_") + std::string(ToString(kind)), std::to_string(worst * 1e3));
   }
 }
 
@@ -474,18 +475,21 @@ TEST(SimulationTest, NonFiniteInputIsTreatedAsNotEngaged) {
 }
 
 TEST(SimulationTest, FrictionOpposesMotionNearASingularity) {
-  // Serial, inside rendering: near the stretched arm index_j is small and the friction is c.
-  SimulationParams p = Params(MechanismKind::kSerial, Behaviour::kKinematic);
-  p.rendering = mechanisms::RenderingMode::kInside;
-  Simulation sim(p);
-  const double r = p.serial.l1 + p.serial.l2 - 1e-4;  // almost stretched: theta2 ~ 0.05 rad
-  ASSERT_TRUE(sim.Reset(Eigen::Vector2d(0, r), Mode{}));
-  ASSERT_LT(sim.state().definer, p.friction.f2);
-  Drag(sim, [&](double t) { return Eigen::Vector2d(r * std::sin(-0.2 * t), r * std::cos(0.2 * t)); }, 0.5);
-  const StepOutput& out = sim.state();
-  EXPECT_NEAR(out.friction_magnitude, p.friction.c, 1e-12);
-  EXPECT_NEAR(out.f_friction_W.norm(), p.friction.c, 1e-9);
-  EXPECT_LT(out.f_friction_W.dot(out.v_WE), 0.0);
+  for (auto behaviour : {Behaviour::kKinematic, Behaviour::kDynamic}) {
+    // Serial, inside rendering: near the stretched arm index_j is small and the friction is c.
+    SimulationParams p = Params(MechanismKind::kSerial, behaviour);
+    p.rendering = mechanisms::RenderingMode::kInside;
+    Simulation sim(p);
+    const double r = p.serial.l1 + p.serial.l2 - 1e-4;  // almost stretched: theta2 ~ 0.05 rad
+    ASSERT_TRUE(sim.Reset(Eigen::Vector2d(0, r), Mode{}));
+    ASSERT_LT(sim.state().definer, p.friction.f2);
+    Drag(sim, [&](double t) { return Eigen::Vector2d(r * std::sin(-0.2 * t), r * std::cos(0.2 * t)); }, 0.5);
+    const StepOutput& out = sim.state();
+    EXPECT_NEAR(out.friction_magnitude, p.friction.c, 1e-12) << ToString(behaviour);
+    EXPECT_NEAR(out.f_friction_W.norm(), p.friction.c, 1e-9) << ToString(behaviour);
+    EXPECT_LT(out.f_friction_W.dot(out.v_WE), 0.0) << ToString(behaviour);
+    EXPECT_EQ(out.ForceOnProxy(), out.f_coupler_W + out.f_friction_W);
+  }
 }
 
 TEST(SimulationTest, StepNeverAllocatesOnceWarm) {
