@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "test_util.h"
+
 namespace kinhaptics::scenes {
 namespace {
 
@@ -80,6 +82,22 @@ TEST_P(RunnerBehaviourTest, ModeChangeCaseFailsInTheInitialMode) {
 INSTANTIATE_TEST_SUITE_P(BothMechanismsBothBehaviours, RunnerBehaviourTest,
                          ::testing::Combine(::testing::Values(MechanismKind::kSerial, MechanismKind::kFiveBar),
                                             ::testing::Values(Behaviour::kKinematic, Behaviour::kDynamic)));
+
+// Every case of every shipped scene can be done by the scripted hand in the scene's own behaviour.
+TEST(RunnerTest, ScriptedHandCompletesEveryShippedCase) {
+  for (const auto& f : test::ShippedScenes()) {
+    SceneResult r = LoadScene(f);
+    ASSERT_TRUE(std::holds_alternative<Scene>(r)) << std::get<ParseError>(r).ToString();
+    const Scene& scene = std::get<Scene>(r);
+    for (const auto& c : scene.cases) {
+      RunOptions o;
+      o.case_name = c.name;
+      o.mechanism = c.mechanism;
+      const RunSummary s = RunCase(scene, o);
+      EXPECT_TRUE(s.reached) << f << ": " << SummaryJson(s);
+    }
+  }
+}
 
 TEST(RunnerTest, CloseCasePassesThroughTheFrictionZone) {
   for (MechanismKind k : {MechanismKind::kSerial, MechanismKind::kFiveBar}) {
