@@ -88,8 +88,8 @@ std::optional<FiveBarConfig> SolveDirect(const FiveBar& fb, const Eigen::Vector2
   if (!pts) return std::nullopt;
   FiveBarConfig c{WrapAngle(q.x()), WrapAngle(q.y()), 0, 0};
   auto fill = [&](const Eigen::Vector2d& p) {
-    c.theta3 = Angle(p - b1);
-    c.theta4 = Angle(p - b2);
+    c.theta3 = WrapAngle(Angle(p - b1));
+    c.theta4 = WrapAngle(Angle(p - b2));
   };
   fill(pts->first);
   if (AssemblyMode(c) != (assembly_mode >= 0 ? 1 : -1)) fill(pts->second);
@@ -115,6 +115,11 @@ std::optional<FiveBarConfig> SolveInverse(const FiveBar& fb, const Eigen::Vector
   };
   leg(a1, *legs1, want1, c.theta1, c.theta3);
   leg(a2, *legs2, want2, c.theta2, c.theta4);
+  // atan2 may return exactly -pi; SPEC.md reports angles in (-pi, pi].
+  c.theta1 = WrapAngle(c.theta1);
+  c.theta2 = WrapAngle(c.theta2);
+  c.theta3 = WrapAngle(c.theta3);
+  c.theta4 = WrapAngle(c.theta4);
   return c;
 }
 

@@ -8,13 +8,14 @@
 namespace kinhaptics::mechanisms {
 
 std::optional<std::string> Validate(const FrictionLaw& law) {
-  std::ostringstream os;
   if (!std::isfinite(law.c) || law.c < 0.0) {
+    std::ostringstream os;
     os << "friction.c must be >= 0 and finite [N], got " << law.c;
     return os.str();
   }
   if (!std::isfinite(law.f1) || !std::isfinite(law.f2) || !(law.f2 >= 0.0) || !(law.f1 <= 1.0) ||
       !(law.f2 < law.f1)) {
+    std::ostringstream os;
     os << "friction factors need 0 <= f2 < f1 <= 1, got f1 " << law.f1 << " and f2 " << law.f2;
     return os.str();
   }

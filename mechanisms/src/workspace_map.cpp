@@ -368,27 +368,6 @@ void CheckGrid(const MapBox& box, int nx, int ny) {
   }
 }
 
-// Allocation-free mirror of Validate (serial_arm.cpp, five_bar.cpp, joint_limits.cpp): Validate builds its
-// field names as std::string even on success, and Recompute must not allocate once warm. When this says
-// invalid, ValidateOrThrow produces the message.
-bool LimitOk(const JointLimit& l) {
-  return !l.enabled || (std::isfinite(l.min) && std::isfinite(l.max) && l.min < l.max && l.max - l.min <= 2.0 * kPi);
-}
-bool LengthOk(double v) { return std::isfinite(v) && v > 0.0; }
-bool QuickValid(const SerialArm& arm) {
-  return LengthOk(arm.l1) && LengthOk(arm.l2) && LimitOk(arm.limits[0]) && LimitOk(arm.limits[1]) &&
-         LengthOk(arm.limit_margin);
-}
-bool QuickValid(const FiveBar& fb) {
-  if (!(LengthOk(fb.l0) && LengthOk(fb.l1) && LengthOk(fb.l2) && LengthOk(fb.l3) && LengthOk(fb.l4) &&
-        LimitOk(fb.limits[0]) && LimitOk(fb.limits[1]) && LengthOk(fb.limit_margin))) {
-    return false;
-  }
-  const double dmax = fb.l0 + fb.l1 + fb.l2;
-  const double dmin = std::max({0.0, fb.l0 - fb.l1 - fb.l2, std::abs(fb.l1 - fb.l2) - fb.l0});
-  return !(dmin > fb.l3 + fb.l4 || dmax < std::abs(fb.l3 - fb.l4));
-}
-
 }  // namespace
 
 struct MapBuilder::Scratch {
@@ -880,7 +859,7 @@ MapBuilder& MapBuilder::operator=(MapBuilder&&) noexcept = default;
 
 void MapBuilder::Recompute(const SerialArm& arm, const MapBox& box, int nx, int ny, WorkspaceMap* map) {
   assert(map != nullptr);
-  if (!QuickValid(arm)) ValidateOrThrow(arm);
+  ValidateOrThrow(arm);  // allocates only when invalid
   CheckGrid(box, nx, ny);
   if (arm.limits[0].enabled || arm.limits[1].enabled) {
     scratch_->Build(SerialModel<true>(arm), box, nx, ny, map);
@@ -891,7 +870,7 @@ void MapBuilder::Recompute(const SerialArm& arm, const MapBox& box, int nx, int 
 
 void MapBuilder::Recompute(const FiveBar& fb, const MapBox& box, int nx, int ny, WorkspaceMap* map) {
   assert(map != nullptr);
-  if (!QuickValid(fb)) ValidateOrThrow(fb);
+  ValidateOrThrow(fb);  // allocates only when invalid
   CheckGrid(box, nx, ny);
   if (fb.limits[0].enabled || fb.limits[1].enabled) {
     scratch_->Build(FiveBarModel<true>(fb), box, nx, ny, map);

@@ -3,6 +3,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "kinhaptics/mechanisms/frames.h"
 
@@ -26,6 +27,7 @@ bool WithinLimit(double q, const JointLimit& limit);
 double JointLimitIndex(double q, const JointLimit& limit, double margin);
 
 /// Error text naming the field when the limit is invalid (min < max, both finite, max - min <= 2 pi).
-std::optional<std::string> ValidateJointLimit(const JointLimit& limit, const std::string& field);
+/// Allocates only on the error path.
+std::optional<std::string> ValidateJointLimit(const JointLimit& limit, std::string_view field);
 
 }  // namespace kinhaptics::mechanisms
