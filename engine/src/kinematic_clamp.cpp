@@ -21,6 +21,8 @@ constexpr double kReachTol = 1e-12;  // relative
 constexpr int kSlides = 4;
 // Step of the numerical gradient of a constraint's margin [m].
 constexpr double kGradientStep = 1e-7;
+// Newton steps onto the parallel-singularity wall (quadratic convergence from a target within a few mm).
+constexpr int kWallNewtonSteps = 5;
 
 // Which constraint rejected a point.
 enum class Fail { kNone, kReachOuter, kReachInner, kLimitMin, kLimitMax, kAssembly, kJump };
@@ -105,24 +107,18 @@ std::optional<double> Margin(const SimulationParams& p, const Mode& mode, const 
   }
 }
 
-// Outward unit normal of the violated constraint's boundary near p_b; nullopt when it has none.
-std::optional<Eigen::Vector2d> OutwardNormal(const SimulationParams& p, const Mode& mode, const Verdict& v,
-                                             const Eigen::Vector2d& p_b, const Eigen::Vector4d& q_ref) {
-  if (v.fail == Fail::kReachOuter || v.fail == Fail::kReachInner) {
-    const Eigen::Vector2d d = p_b - GetLeg(p, v.index).c;
-    const double n = d.norm();
-    if (!(n > 0.0)) return std::nullopt;
-    return Eigen::Vector2d((v.fail == Fail::kReachOuter ? 1.0 : -1.0) * d / n);
-  }
-  if (v.fail == Fail::kJump || v.fail == Fail::kNone) return std::nullopt;
-  const auto g0 = Margin(p, mode, v, p_b, q_ref);
+// Gradient [1/m] of one IK-based constraint's margin at x by central differences (one-sided at an edge of
+// the IK's domain); nullopt when the IK fails on both sides or the gradient vanishes.
+std::optional<Eigen::Vector2d> MarginGradient(const SimulationParams& p, const Mode& mode, const Verdict& v,
+                                              const Eigen::Vector2d& x, const Eigen::Vector4d& q_ref) {
+  const auto g0 = Margin(p, mode, v, x, q_ref);
   if (!g0) return std::nullopt;
   Eigen::Vector2d grad;
   for (int k = 0; k < 2; ++k) {
     Eigen::Vector2d h = Eigen::Vector2d::Zero();
     h[k] = kGradientStep;
-    const auto gp = Margin(p, mode, v, p_b + h, q_ref);
-    const auto gm = Margin(p, mode, v, p_b - h, q_ref);
+    const auto gp = Margin(p, mode, v, x + h, q_ref);
+    const auto gm = Margin(p, mode, v, x - h, q_ref);
     if (gp && gm) {
       grad[k] = (*gp - *gm) / (2.0 * kGradientStep);
     } else if (gp) {
@@ -135,7 +131,45 @@ std::optional<Eigen::Vector2d> OutwardNormal(const SimulationParams& p, const Mo
   }
   const double n = grad.norm();
   if (!(n > 0.0) || !std::isfinite(n)) return std::nullopt;
-  return Eigen::Vector2d(-grad / n);
+  return grad;
+}
+
+// Outward unit normal of the violated constraint's boundary near p_b; nullopt when it has none.
+std::optional<Eigen::Vector2d> OutwardNormal(const SimulationParams& p, const Mode& mode, const Verdict& v,
+                                             const Eigen::Vector2d& p_b, const Eigen::Vector4d& q_ref) {
+  if (v.fail == Fail::kReachOuter || v.fail == Fail::kReachInner) {
+    const Eigen::Vector2d d = p_b - GetLeg(p, v.index).c;
+    const double n = d.norm();
+    if (!(n > 0.0)) return std::nullopt;
+    return Eigen::Vector2d((v.fail == Fail::kReachOuter ? 1.0 : -1.0) * d / n);
+  }
+  if (v.fail == Fail::kJump || v.fail == Fail::kNone) return std::nullopt;
+  const auto grad = MarginGradient(p, mode, v, p_b, q_ref);
+  if (!grad) return std::nullopt;
+  return Eigen::Vector2d(-grad->normalized());
+}
+
+// The five-bar's parallel-singularity wall, sin(t4 - t3) = kAssemblyMargin in the mode's sign, is no circle:
+// Newton steps along the margin's gradient take the target onto it (the gradient from E, refreshed once).
+std::optional<Eigen::Vector2d> ProjectOnAssemblyWall(const SimulationParams& p, const Mode& mode,
+                                                     const Eigen::Vector2d& p_now, const Eigen::Vector2d& target,
+                                                     const Eigen::Vector4d& q_ref) {
+  const Verdict v{Fail::kAssembly, 0};
+  // Aim a hair inside, so that the rounded result passes the feasibility test.
+  const double aim = kAssemblyMargin * (1.0 + 1e-6);
+  auto grad = MarginGradient(p, mode, v, p_now, q_ref);
+  if (!grad) return std::nullopt;
+  Eigen::Vector2d x = target;
+  for (int k = 0; k < kWallNewtonSteps; ++k) {
+    const auto g = Margin(p, mode, v, x, q_ref);
+    if (!g) return std::nullopt;
+    x -= ((*g - aim) / grad->squaredNorm()) * *grad;
+    if (k == 1) {
+      grad = MarginGradient(p, mode, v, x, q_ref);
+      if (!grad) return std::nullopt;
+    }
+  }
+  return x;
 }
 
 // The boundary curve of a stop or a reach constraint: a circle in E-space in every case.
@@ -235,6 +269,16 @@ ClampResult ClampToward(const SimulationParams& p, const Mode& mode, const Eigen
               }
             }
           }
+        }
+      }
+    }
+    // The parallel-singularity wall: Newton onto it, accepted when feasible there.
+    if (slide == 0 && first.fail == Fail::kAssembly) {
+      if (const auto wall = ProjectOnAssemblyWall(p, mode, r.p_WE, target, r.q)) {
+        if (Check(p, mode, *wall, r.q, &q).fail == Fail::kNone) {
+          r.q = q;
+          r.p_WE = *wall;
+          return r;
         }
       }
     }

@@ -150,5 +150,31 @@ TEST(KinematicClampTest, SlidesAlongTheParallelSingularityWithoutCrossingIt) {
   EXPECT_LT(std::sin(q[3] - q[2]), 1e-3);  // it reached the singularity and stayed on its side
 }
 
+TEST(KinematicClampTest, ProjectsATargetBeyondTheParallelSingularityOntoItsWall) {
+  const SimulationParams p = FiveBar();
+  const Mode mode;
+  const Eigen::Vector2d e(-0.09, 0.125);
+  const auto c = mechanisms::SolveInverse(p.fivebar, e, mode.working);
+  ASSERT_TRUE(c.has_value());
+  const Eigen::Vector4d q(c->theta1, c->theta2, c->theta3, c->theta4);
+  const Eigen::Vector2d target(-0.13, 0.13);  // across the wall (near x = -0.105)
+  const ClampResult r = ClampToward(p, mode, q, e, target);
+  ASSERT_TRUE(r.clamped);
+  const double s = std::sin(r.q[3] - r.q[2]);
+  EXPECT_GE(s, kAssemblyMargin);
+  EXPECT_LT(s, 1.01 * kAssemblyMargin);  // on the wall
+  // The closest point of the wall: the target lies along the wall's normal (the margin's gradient) from it.
+  auto margin = [&](const Eigen::Vector2d& x) {
+    const auto k = mechanisms::SolveInverse(p.fivebar, x, mode.working);
+    return std::sin(k->theta4 - k->theta3);
+  };
+  const double h = 1e-7;
+  const Eigen::Vector2d grad((margin(r.p_WE + Eigen::Vector2d(h, 0)) - margin(r.p_WE - Eigen::Vector2d(h, 0))) / (2 * h),
+                             (margin(r.p_WE + Eigen::Vector2d(0, h)) - margin(r.p_WE - Eigen::Vector2d(0, h))) / (2 * h));
+  const Eigen::Vector2d d = target - r.p_WE;
+  EXPECT_LT(std::abs(d.x() * grad.y() - d.y() * grad.x()) / (d.norm() * grad.norm()), 0.02);
+  EXPECT_LT(d.dot(grad), 0.0);  // the target is on the far side
+}
+
 }  // namespace
 }  // namespace kinhaptics::engine::internal
