@@ -91,6 +91,24 @@ void BM_BareBulletStep(benchmark::State& state) {
   Label(state);
 }
 
+// Kinematic five-bar pressed against its parallel singularity (a wall in that behaviour): the proxy waits
+// across it, moving 1 cm up and down along it; E slides on the wall (Newton projection each step).
+void BM_CoupledStepKinematicAtParallelSingularity(benchmark::State& state) {
+  SimulationParams p;
+  p.kind = MechanismKind::kFiveBar;
+  Simulation sim(p);
+  const Eigen::Vector2d s = sim.state().p_WE, a(0.0, 0.125);
+  for (int i = 1; i <= 1000; ++i) sim.Step({s + (i / 1000.0) * (a - s), {0, 0}, true});
+  for (int i = 1; i <= 1000; ++i) sim.Step({Eigen::Vector2d(-0.14 * i / 1000.0, 0.125), {0, 0}, true});
+  int i = 0;
+  for (auto _ : state) {
+    const StepOutput& out = sim.Step({Eigen::Vector2d(-0.14, 0.125 + 0.01 * std::sin(1e-3 * ++i)), {0, 0}, true});
+    benchmark::DoNotOptimize(out.f_coupler_W);
+  }
+  state.SetLabel(sim.state().clamped ? "fivebar clamped on the wall" : "fivebar NOT clamped");
+}
+BENCHMARK(BM_CoupledStepKinematicAtParallelSingularity);
+
 void Args(benchmark::internal::Benchmark* b) { b->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1}); }
 
 BENCHMARK(BM_CoupledStepKinematic)->Apply(Args);
