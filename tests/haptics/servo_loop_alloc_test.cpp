@@ -1,6 +1,6 @@
 // Tests servo_loop.cpp's promise that a tick never allocates: this binary replaces the global operator new
 // and delete with counting versions and counts during ticks (five-bar and serial, kinematic and dynamic,
-// scripted hand and mouse, with commands that do not rebuild, and snapshot reads).
+// scripted hand and mouse, with commands that do not rebuild (mode changes included), and snapshot reads).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -64,6 +64,12 @@ long AllocationsDuringTicks(engine::MechanismKind kind, engine::Behaviour behavi
     if (i == 900) loop.Send(Command::SetForceFeedback(true));
     if (i == 1300) loop.Send(Command::SetMapping(device, WorkspaceMapping{}));
     if (i == 1500) loop.Send(Command::ResetStats());
+    if (i == 1700) {
+      engine::Mode other = loop.last().step.mode;
+      other.posture = -other.posture;
+      other.working.s2 = -other.working.s2;
+      loop.Send(Command::SetMode(other));  // a posture / working-mode change (may be refused: no matter)
+    }
     mouse.SetCursor(e + Eigen::Vector2d(1e-5 * (i % 100), 0.0), true);
     loop.Tick();
     loop.ReadSnapshot(&snapshot);

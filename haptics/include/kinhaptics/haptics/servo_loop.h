@@ -13,8 +13,9 @@
 /// Threads: state leaves the loop only as Snapshot values through a TripleBuffer (ReadSnapshot, one reader);
 /// commands enter only through a bounded SPSC queue (Send, one producer) and are applied between ticks.
 /// A tick never allocates, blocks or throws, with one documented exception: a kSetParams command rebuilds
-/// the simulation (Bullet allocates); the tick that applies it is flagged (Snapshot::rebuild_ticks) and its
-/// period is not counted as an overrun. Repeated deadline misses (a tick starting a whole period late,
+/// the simulation (Bullet allocates); the tick that applies it is counted (LoopStats::rebuild_ticks) and its
+/// period is not counted as an overrun. (Rebuilding off-thread and swapping was not chosen: SetParams
+/// starts from the current configuration, which only the ticking thread may read.) Repeated deadline misses (a tick starting a whole period late,
 /// max_consecutive_overruns times in a row) or a device error while a force device is active: the force
 /// goes to zero and the loop falls back to the mouse, with a notice in the snapshot.
 
@@ -101,7 +102,9 @@ struct LoopStats {
   bool realtime_priority = false;   ///< the loop thread got SCHED_FIFO (needs CAP_SYS_NICE or root)
 };
 
-/// Everything the GUI and recorders need from one tick.
+/// Everything the GUI and recorders need from one tick. Plain data plus fixed-size Eigen members: it crosses
+/// threads by assignment through a TripleBuffer (Eigen types are not trivially copyable, but their copies
+/// never allocate), never by memcpy or a shared reference.
 struct Snapshot {
   std::uint64_t tick = 0;
   engine::StepOutput step;                               ///< the engine's output (E, indices, forces in W)
