@@ -1,8 +1,10 @@
 #pragma once
 /// The coupled step: a stylus proxy sprung to the end-effector E of one linkage, in one of two behaviours.
 ///   kinematic: E follows the proxy through the inverse kinematics of the current posture / working mode,
-///              clamped to the reachable set and the joint limits (the proxy separates at a boundary).
-///   dynamic:   Bullet's btMultiBody integrates the linkage driven by the coupler force at the tip.
+///              clamped to the reachable set and the joint limits (the proxy separates at a boundary); it
+///              never changes mode (a five-bar parallel singularity is a wall too). E is massless.
+///   dynamic:   Bullet's btMultiBody integrates the linkage driven by the coupler force at the tip; the
+///              stops are hard constraints and the modes (five-bar assembly included) are tracked.
 /// The coupler force K (p_E - p_proxy) + B (v_E - v_proxy) acts on the proxy (the device); its reaction
 /// acts on E. The index-scaled friction of SPEC.md is overlaid on the proxy through a FrictionProxy that
 /// follows E's motion (F = -F(d) sgn(v_E) without chatter), for the configuration's active definer.
@@ -42,8 +44,8 @@ struct Mode {
 /// Inertial and dissipative properties of the links (both mechanisms read what they use).
 struct LinkPhysics {
   std::array<double, 4> mass{0.05, 0.05, 0.05, 0.05};  ///< link masses [kg]: serial 1, 2; five-bar l1..l4
-  double joint_damping = 0.002;                         ///< viscous joint damping [N*m*s/rad]
-  double joint_friction = 0.0;                          ///< Coulomb joint friction [N*m]
+  double joint_damping = 0.002;  ///< dynamic: viscous damping, every joint (five-bar A1 A2 B1 B2 E) [N*m*s/rad]
+  double joint_friction = 0.0;   ///< dynamic: Coulomb friction, every joint but the five-bar E [N*m]
 };
 
 /// Spring-damper between the proxy and E.
@@ -66,7 +68,8 @@ struct SimulationParams {
   double dt = 1e-3;                    ///< step [s]
 };
 
-/// Error naming the field and value, or nullopt.
+/// Error naming the field and value, or nullopt. Checks the active mechanism only, and (dynamic) that the
+/// explicit coupler is stable on the links: (K dt^2 + 2 B dt) / (m_min / 4) <= 2.
 std::optional<std::string> Validate(const SimulationParams& p);
 
 /// Input of one step: the proxy (stylus) position and velocity in W [m, m/s], and whether the user holds
