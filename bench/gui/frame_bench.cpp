@@ -27,6 +27,7 @@ using Clock = std::chrono::steady_clock;
 
 struct Figures {
   std::vector<double> build_ms;
+  std::vector<double> set_ms;  // the SetParameter share (validation, marking the maps dirty)
   std::array<double, 2> servo_hz{};
   std::array<double, 2> servo_min_hz{1e9, 1e9};
 };
@@ -38,11 +39,13 @@ double Pct(std::vector<double> v, double p) {
 }
 
 // One frame as the app builds it; the slider of `field` moves by a sine of the frame index.
+double g_last_set_ms = 0;
 double BuildOne(App& app, const std::string& field, double centre, int i, double now_s) {
   char value[32];
   std::snprintf(value, sizeof value, "%.6f", centre + 0.03 * std::sin(0.05 * i));
   const auto t0 = Clock::now();
   if (field != "none") app.SetParameter(field, value);  // what the slider does on a drag
+  g_last_set_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   ImGui::NewFrame();
   app.BuildFrame(now_s);
   ImGui::Render();
@@ -69,6 +72,7 @@ Figures Run(App& app, const std::string& field, double centre, int frames, doubl
     while (now() < paced_seconds) {
       io.DeltaTime = 1.f / 60.f;
       f.build_ms.push_back(BuildOne(app, field, centre, i++, now()));
+      f.set_ms.push_back(g_last_set_ms);
       sample_rates();
       next += period;
       std::this_thread::sleep_until(next);
@@ -77,6 +81,7 @@ Figures Run(App& app, const std::string& field, double centre, int frames, doubl
     for (; i < frames; ++i) {
       io.DeltaTime = 1.f / 60.f;
       f.build_ms.push_back(BuildOne(app, field, centre, i, now()));
+      f.set_ms.push_back(g_last_set_ms);
       sample_rates();
     }
   }
@@ -117,7 +122,7 @@ int main(int argc, char** argv) {
   std::printf("# GUI frame build at %dx%d (ImGui::NewFrame + App::BuildFrame + ImGui::Render, no OpenGL)\n\n",
               width, height);
   std::printf("| slider moving every frame | pacing | frames | p50 [ms] | p95 [ms] | p99 [ms] | max [ms] | "
-              "servo serial / five-bar [Hz] (min over run) |\n|---|---|---|---|---|---|---|---|\n");
+              "servo serial / five-bar [Hz] (min over run) | of which SetParameter p50 [ms] |\n|---|---|---|---|---|---|---|---|---|\n");
   struct Case {
     const char* field;
     double centre;
@@ -125,10 +130,10 @@ int main(int argc, char** argv) {
   for (const Case& c : cases) {
     for (int paced = 1; paced >= 0; --paced) {
       const Figures f = Run(app, c.field, c.centre, frames, paced ? paced_seconds : 0);
-      std::printf("| %s | %s | %zu | %.2f | %.2f | %.2f | %.2f | %.1f / %.1f (%.1f / %.1f) |\n", c.field,
+      std::printf("| %s | %s | %zu | %.2f | %.2f | %.2f | %.2f | %.1f / %.1f (%.1f / %.1f) | %.3f |\n", c.field,
                   paced ? "60 Hz" : "back to back", f.build_ms.size(), Pct(f.build_ms, 0.5), Pct(f.build_ms, 0.95),
                   Pct(f.build_ms, 0.99), Pct(f.build_ms, 1.0), f.servo_hz[0], f.servo_hz[1], f.servo_min_hz[0],
-                  f.servo_min_hz[1]);
+                  f.servo_min_hz[1], Pct(f.set_ms, 0.5));
       std::fflush(stdout);
     }
   }

@@ -31,7 +31,7 @@ bool Same(const MapLayerToggles& a, const MapLayerToggles& b) {
 constexpr float kAspectTints[][3] = {{0.30f, 0.55f, 0.95f}, {0.95f, 0.75f, 0.20f}, {0.65f, 0.35f, 0.90f},
                                       {0.20f, 0.80f, 0.85f}, {0.90f, 0.45f, 0.75f}, {0.60f, 0.60f, 0.60f}};
 
-std::uint8_t Byte(float v) { return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.f, 1.f) * 255.f)); }
+std::uint8_t Byte(float v) { return static_cast<std::uint8_t>(std::clamp(v, 0.f, 1.f) * 255.f + 0.5f); }
 
 }  // namespace
 

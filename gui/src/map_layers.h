@@ -25,9 +25,9 @@ struct MapLayerToggles {
 };
 
 /// Grid size of the GUI's maps [cells per side]: 4 mm cells over the default serial box. While a slider
-/// moves, the maps are recomputed at kMapCellsDragging (2.25 times fewer cells) and refined once it rests.
+/// moves, the maps are recomputed at kMapCellsDragging (2.9 times fewer cells) and refined once it rests.
 inline constexpr int kMapCells = 192;
-inline constexpr int kMapCellsDragging = 128;
+inline constexpr int kMapCellsDragging = 112;
 
 class MapLayers {
  public:

@@ -25,7 +25,7 @@ Rgba Shaded(const Rgba& c, const Eigen::Vector3d& normal) {
 }
 
 std::uint32_t Pack(const Rgba& c) {
-  auto byte = [](float v) { return static_cast<std::uint32_t>(std::lround(std::clamp(v, 0.f, 1.f) * 255.f)); };
+  auto byte = [](float v) { return static_cast<std::uint32_t>(std::clamp(v, 0.f, 1.f) * 255.f + 0.5f); };
   return byte(c.r) | (byte(c.g) << 8) | (byte(c.b) << 16) | (byte(c.a) << 24);
 }
 
