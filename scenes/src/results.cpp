@@ -111,12 +111,21 @@ std::string ResultsHeader() {
 }
 
 std::string FormatResultRow(const TrialResult& r) {
+  // Appends only (no operator+ chains): GCC 12 at -O3 warns falsely (-Wrestrict) on the temporaries.
   std::string s;
   for (const std::string* f : {&r.timestamp, &r.participant, &r.scene, &r.case_name, &r.mechanism, &r.device}) {
-    s += Quote(*f) + ",";
+    s.append(Quote(*f));
+    s.push_back(',');
   }
-  s += std::string(r.force_feedback ? "1" : "0") + "," + Quote(r.behaviour) + "," + (r.reached ? "1" : "0");
-  for (double v : {r.time_s, r.index_min, r.index_max, r.path_length_m, r.force_max_n}) s += "," + Number(v);
+  s.push_back(r.force_feedback ? '1' : '0');
+  s.push_back(',');
+  s.append(Quote(r.behaviour));
+  s.push_back(',');
+  s.push_back(r.reached ? '1' : '0');
+  for (double v : {r.time_s, r.index_min, r.index_max, r.path_length_m, r.force_max_n}) {
+    s.push_back(',');
+    s.append(Number(v));
+  }
   return s;
 }
 
