@@ -184,7 +184,7 @@ bool App::LoadSceneFile(const std::string& path) {
 
 Eigen::Vector2d App::ToWorld(int m, const Eigen::Vector2d& p_W) const { return p_W + sides_[m]->offset; }
 
-std::optional<int> App::SideAt(const Eigen::Vector2d& p_world) const {
+int App::SideAt(const Eigen::Vector2d& p_world) const {
   // The plane is split at the middle between the two base frames' map boxes.
   return p_world.x() < 0 ? kSerial : kFiveBar;
 }
@@ -239,8 +239,6 @@ void App::ReadSnapshots() {
       s.seen_notices = s.snap.notice_count;
       s.notice = s.snap.message;
     }
-    // The loop tracks the configuration's own mode (a dynamic five-bar may snap through a singularity).
-    if (!s.snap.engaged || caught_ != s.index) continue;
   }
 }
 
@@ -380,7 +378,7 @@ void App::HandleMouse() {
     pointer_.pressed = caught_ >= 0;
     return;
   }
-  const int side = caught_ >= 0 ? caught_ : *SideAt(*hit);
+  const int side = caught_ >= 0 ? caught_ : SideAt(*hit);
   pointer_.valid = true;
   pointer_.mechanism = side;
   pointer_.p_W = *hit - sides_[side]->offset;
@@ -427,7 +425,7 @@ void App::UpdateTrajectories() {
   }
 }
 
-void App::UpdateEvaluation(double /*now_s*/) {
+void App::UpdateEvaluation() {
   Evaluation& ev = *eval_;
   if (current_case_ < 0) return;
   const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
@@ -600,16 +598,24 @@ void App::BuildGeometry() {
 void App::BuildCursor() {
   cursor_ = CursorView{};
   int m = caught_ >= 0 ? caught_ : pointer_.mechanism;
-  if (m < 0 || (!pointer_.valid && caught_ < 0)) return;
+  bool stylus = false;
+  for (const auto& sp : sides_) {
+    // A stylus drives its mechanism's cursor (its button catches, in the servo loop).
+    if (caught_ < 0 && sp->snap.device == haptics::DeviceKind::kStylus) {
+      m = sp->index;
+      stylus = true;
+    }
+  }
+  if (m < 0 || (!pointer_.valid && caught_ < 0 && !stylus)) return;
   const Side& s = *sides_[m];
   cursor_.mechanism = m;
-  cursor_.caught = caught_ >= 0 && s.snap.engaged;
+  cursor_.caught = (caught_ >= 0 || stylus) && s.snap.engaged;
   if (cursor_.caught) {
     cursor_.p_W = s.snap.p_WProxy;  // the displayed proxy (it lags where the mouse's friction is high)
     cursor_.definer = s.snap.step.definer;
   } else {
-    cursor_.p_W = pointer_.p_W;
-    cursor_.definer = HoverDefiner(m, pointer_.p_W);
+    cursor_.p_W = stylus ? s.snap.p_WProxy : pointer_.p_W;
+    cursor_.definer = HoverDefiner(m, cursor_.p_W);
   }
   const auto px = frame_.camera.Project(frame_.view, At(ToWorld(m, cursor_.p_W), kCursorZ));
   if (!px || !frame_.view.Contains(*px)) return;
@@ -687,7 +693,7 @@ void App::BuildFrame(double now_s) {
   HandleKeys();
   UpdatePointerDevice();
   UpdateTrajectories();
-  UpdateEvaluation(now_s);
+  UpdateEvaluation();
   UpdateMaps(now_s);
   BuildGeometry();
   BuildCursor();

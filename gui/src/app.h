@@ -118,7 +118,7 @@ class App {
   void HandleMouse();
   void HandleKeys();
   void UpdatePointerDevice();
-  void UpdateEvaluation(double now_s);
+  void UpdateEvaluation();
   void UpdateTrajectories();
   void UpdateMaps(double now_s);
   void FlushCommands(double now_s);
@@ -141,7 +141,7 @@ class App {
   // Helpers.
   double HoverDefiner(int m, const Eigen::Vector2d& p_W) const;
   Eigen::Vector2d ToWorld(int m, const Eigen::Vector2d& p_W) const;
-  std::optional<int> SideAt(const Eigen::Vector2d& p_world) const;
+  int SideAt(const Eigen::Vector2d& p_world) const;
   void ResetView();
   void Key(char k);
   void RecordTrial(const Trial& t);
