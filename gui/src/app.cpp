@@ -669,7 +669,8 @@ void App::DrawOverlays() {
   }
   // Errors on screen: the scene loader's line, in a banner at the top of the view.
   if (!scene_error_.empty()) {
-    const std::string text = "Scene not loaded: " + scene_error_ + "  (kept the previous scene)";
+    const std::string text = "Scene not loaded: " + scene_error_ + "  (still showing " +
+                             (scene_.path == "<default>" ? std::string("the default scene") : scene_.path) + ")";
     const ImVec2 size = ImGui::CalcTextSize(text.c_str());
     const ImVec2 a(static_cast<float>(vp.x) + 10, static_cast<float>(vp.y) + 10);
     dl->AddRectFilled(a, ImVec2(a.x + size.x + 16, a.y + size.y + 12), IM_COL32(150, 20, 25, 235), 4.f);
