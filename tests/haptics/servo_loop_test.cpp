@@ -541,8 +541,6 @@ TEST(ServoLoopThreadTest, RunsNearOneKilohertzAndPublishesSnapshots) {
   EXPECT_TRUE(loop.running());
   Snapshot s;
   std::uint64_t last_tick = 0;
-  const Eigen::Vector2d e0 = loop.last().step.p_WE;  // read before Start's ticks change it? no: see below
-  (void)e0;
   for (int i = 0; i < 60; ++i) {  // the GUI's side: cursor in, snapshots out
     mouse.SetCursor({0.30, 0.001 * i}, true);
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
