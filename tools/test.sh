@@ -9,10 +9,10 @@ jobs=$(nproc 2>/dev/null || echo 2)
 tools/build.sh
 (cd build && ctest -j "$jobs" --output-on-failure --timeout 300)
 
-# ThreadSanitizer build of the layers below the GUI; only the servo-loop tests are run there.
+# ThreadSanitizer build of the layers below the GUI; the haptics tests (devices, servo loop, its threads) run there.
 if [ ! -f build-tsan/build.ninja ]; then
   cmake --preset tsan >/dev/null
 fi
-cmake --build build-tsan -j "$jobs" --target haptics_tests
+cmake --build build-tsan -j "$jobs" --target haptics_tests haptics_alloc_tests
 (cd build-tsan && TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
    ctest -j "$jobs" --output-on-failure --timeout 300 -L servo)

@@ -19,9 +19,9 @@ target_include_directories(haptics_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fak
 target_compile_definitions(haptics_tests PRIVATE KINHAPTICS_FAKE_HD_PATH="$<TARGET_FILE:fake_hd>")
 add_dependencies(haptics_tests fake_hd)
 target_link_libraries(haptics_tests PRIVATE kinhaptics::haptics kinhaptics::options GTest::gtest_main ${CMAKE_DL_LIBS})
-gtest_discover_tests(haptics_tests DISCOVERY_MODE PRE_TEST)
+gtest_discover_tests(haptics_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS servo)
 
 # Its own binary: it replaces the global operator new / delete to count allocations during ticks.
 add_executable(haptics_alloc_tests servo_loop_alloc_test.cpp)
 target_link_libraries(haptics_alloc_tests PRIVATE kinhaptics::haptics kinhaptics::options GTest::gtest_main)
-gtest_discover_tests(haptics_alloc_tests DISCOVERY_MODE PRE_TEST)
+gtest_discover_tests(haptics_alloc_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS servo)
