@@ -1,7 +1,9 @@
 #pragma once
 // Helpers shared by the scenes tests: running the headless binary, temporary files, scene lists.
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
