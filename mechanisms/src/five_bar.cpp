@@ -6,15 +6,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "validation.h"
+
 namespace kinhaptics::mechanisms {
 namespace {
 
-std::optional<std::string> CheckLength(double v, const char* field) {
-  if (std::isfinite(v) && v > 0.0) return std::nullopt;
-  std::ostringstream os;
-  os << field << " must be > 0 and finite [m], got " << v;
-  return os.str();
-}
+std::optional<std::string> CheckLength(double v, const char* field) { return internal::CheckPositive(v, field, "m"); }
 
 // The two intersections of circle (c0, r0) and circle (c1, r1); first is to the left of c0 -> c1.
 // Tangent circles (within a relative tolerance) give the same point twice.
@@ -47,11 +44,7 @@ std::optional<std::string> Validate(const FiveBar& fb) {
   if (auto e = CheckLength(fb.l4, "fivebar.l4")) return e;
   if (auto e = ValidateJointLimit(fb.limits[0], "fivebar.joint_limits[0]")) return e;
   if (auto e = ValidateJointLimit(fb.limits[1], "fivebar.joint_limits[1]")) return e;
-  if (!std::isfinite(fb.limit_margin) || fb.limit_margin <= 0.0) {
-    std::ostringstream os;
-    os << "fivebar.limit_margin must be > 0 and finite [rad], got " << fb.limit_margin;
-    return os.str();
-  }
+  if (auto e = internal::CheckPositive(fb.limit_margin, "fivebar.limit_margin", "rad")) return e;
   // |B1 B2| ranges over [dmin, dmax]; the distal links close the loop for |B1 B2| in [|l3 - l4|, l3 + l4].
   const double dmax = fb.l0 + fb.l1 + fb.l2;
   const double dmin = std::max({0.0, fb.l0 - fb.l1 - fb.l2, std::abs(fb.l1 - fb.l2) - fb.l0});

@@ -5,15 +5,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "validation.h"
+
 namespace kinhaptics::mechanisms {
 namespace {
 
-std::optional<std::string> CheckLength(double v, const char* field) {
-  if (std::isfinite(v) && v > 0.0) return std::nullopt;
-  std::ostringstream os;
-  os << field << " must be > 0 and finite [m], got " << v;
-  return os.str();
-}
+std::optional<std::string> CheckLength(double v, const char* field) { return internal::CheckPositive(v, field, "m"); }
 
 }  // namespace
 
@@ -22,11 +19,7 @@ std::optional<std::string> Validate(const SerialArm& arm) {
   if (auto e = CheckLength(arm.l2, "serial.l2")) return e;
   if (auto e = ValidateJointLimit(arm.limits[0], "serial.joint_limits[0]")) return e;
   if (auto e = ValidateJointLimit(arm.limits[1], "serial.joint_limits[1]")) return e;
-  if (!std::isfinite(arm.limit_margin) || arm.limit_margin <= 0.0) {
-    std::ostringstream os;
-    os << "serial.limit_margin must be > 0 and finite [rad], got " << arm.limit_margin;
-    return os.str();
-  }
+  if (auto e = internal::CheckPositive(arm.limit_margin, "serial.limit_margin", "rad")) return e;
   return std::nullopt;
 }
 
