@@ -29,7 +29,8 @@ struct Figures {
   std::vector<double> build_ms;
   std::vector<double> set_ms;  // the SetParameter share (validation, marking the maps dirty)
   std::array<double, 2> servo_hz{};
-  std::array<double, 2> servo_min_hz{1e9, 1e9};
+  // NaN until sampled: a run shorter than 1.5 s has no full second to take a minimum over (printed "nan").
+  std::array<double, 2> servo_min_hz{std::nan(""), std::nan("")};
 };
 
 double Pct(std::vector<double> v, double p) {
@@ -62,7 +63,7 @@ Figures Run(App& app, const std::string& field, double centre, int frames, doubl
     const auto r = app.ServoRates();
     for (int m = 0; m < 2; ++m) {
       f.servo_hz[m] = r[m];
-      if (now() > 1.5) f.servo_min_hz[m] = std::min(f.servo_min_hz[m], r[m]);  // after the first full second
+      if (now() > 1.5 && !(f.servo_min_hz[m] <= r[m])) f.servo_min_hz[m] = r[m];  // after the first full second
     }
   };
   if (paced_seconds > 0) {
