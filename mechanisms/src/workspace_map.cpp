@@ -51,7 +51,7 @@ inline double LimitProxy(const LimitDir& l, double ux, double uy) {
 }
 
 // JointLimitIndex of joint_limits.h from the joint's unit vector; atan2 only inside the margin band.
-inline double LimitIndexDir(const LimitDir& l, double ux, double uy) {
+[[gnu::always_inline]] inline double LimitIndexDir(const LimitDir& l, double ux, double uy) {
   if (!l.enabled) return 0.0;
   const double dot = ux * l.mx + uy * l.my;
   if (!l.band_everywhere && dot >= l.cos_band) return 0.0;
@@ -116,6 +116,8 @@ class SerialModel {
     return true;
   }
 
+  // kIndices: whether to fill the joint-limit indices (the map's cells need them; contouring does not).
+  template <bool kIndices = true>
   KH_INLINE void Eval(double x, double y, SerialSample& o) const {
     const double r2 = x * x + y * y;
     const double c2 = (r2 - l1l1_l2l2_) * inv_2l1l2_;
@@ -132,7 +134,9 @@ class SerialModel {
         const double u2x = cc, u2y = sigma * o.s;
         o.g1[p] = LimitProxy(lim1_, u1x, u1y);
         o.g2[p] = LimitProxy(lim2_, u2x, u2y);
-        o.lim[p] = std::max(LimitIndexDir(lim1_, u1x, u1y), LimitIndexDir(lim2_, u2x, u2y));
+        if constexpr (kIndices) {
+          o.lim[p] = std::max(LimitIndexDir(lim1_, u1x, u1y), LimitIndexDir(lim2_, u2x, u2y));
+        }
       }
     }
   }
@@ -250,6 +254,8 @@ class FiveBarModel {
     return true;
   }
 
+  // kIndices: whether to fill the joint-limit indices (the map's cells need them; contouring does not).
+  template <bool kIndices = true>
   KH_INLINE void Eval(double x, double y, FiveBarSample& o) const {
     const double v1x = x, v1y = y, v2x = x - fb_.l0, v2y = y;
     const double d1 = v1x * v1x + v1y * v1y, d2 = v2x * v2x + v2y * v2y;
@@ -269,6 +275,8 @@ class FiveBarModel {
     o.det[2] = caa - cbb + dab + dba;  // (-,+)
     o.det[3] = caa + cbb - dab + dba;  // (-,-)
     if constexpr (kLimits) {
+      // The indices count only in the modes reachable here (Build); elsewhere they are left 0, saving atan2.
+      const bool legs_reach = o.f1 >= 0.0 && o.f2 >= 0.0;
 #pragma GCC unroll 2
       for (int s = 0; s < 2; ++s) {
         const double sg = s == 0 ? 1.0 : -1.0;
@@ -277,8 +285,10 @@ class FiveBarModel {
         const double u2x = (ad2 * v2x + sg * bd2 * v2y) * inv_l2_, u2y = (ad2 * v2y - sg * bd2 * v2x) * inv_l2_;
         o.g1[s] = LimitProxy(lim1_, u1x, u1y);
         o.g2[s] = LimitProxy(lim2_, u2x, u2y);
-        o.lim1[s] = LimitIndexDir(lim1_, u1x, u1y);
-        o.lim2[s] = LimitIndexDir(lim2_, u2x, u2y);
+        if constexpr (kIndices) {
+          o.lim1[s] = legs_reach && o.g1[s] >= 0.0 ? LimitIndexDir(lim1_, u1x, u1y) : 0.0;
+          o.lim2[s] = legs_reach && o.g2[s] >= 0.0 ? LimitIndexDir(lim2_, u2x, u2y) : 0.0;
+        }
       }
     }
   }
@@ -342,11 +352,23 @@ struct Segment {
   Eigen::Vector2d p[2];
 };
 
-struct EndRecord {
-  std::int64_t key;  // job * edges + edge
-  int seg_end;       // segment * 2 + end
-  bool operator<(const EndRecord& o) const { return key < o.key || (key == o.key && seg_end < o.seg_end); }
+// A segment end for stitching, packed so that it sorts as (key, seg_end): key = job * edges + edge in the
+// high 32 bits (below 21 * 2 * 4096 * 4095 < 2^32), seg_end = segment * 2 + end in the low 32 bits.
+using EndRecord = std::uint64_t;
+inline EndRecord PackEnd(std::int64_t key, int seg_end) {
+  return static_cast<std::uint64_t>(key) << 32 | static_cast<std::uint32_t>(seg_end);
+}
+inline std::int64_t EndKey(EndRecord r) { return static_cast<std::int64_t>(r >> 32); }
+inline int EndSegEnd(EndRecord r) { return static_cast<int>(r & 0xffffffffu); }
+
+// A refined curve point on an edge, cached: both squares sharing the edge refine it alike (same corners,
+// same orientation), so the second one reuses the first one's result.
+struct RefineEntry {
+  std::int64_t key = -1;  // job * edges + edge
+  std::uint32_t generation = 0;
+  Eigen::Vector2d p{0, 0};
 };
+constexpr int kRefineCacheBits = 12;
 
 struct Run {
   int start, end;  // columns [start, end)
@@ -375,6 +397,9 @@ struct MapBuilder::Scratch {
   std::vector<std::uint8_t> keys[4];             // per mode and cell: aspect key (0 none, 1 / 2 assembly +/-)
   std::vector<Segment> segments;
   std::vector<EndRecord> ends;
+  std::vector<EndRecord> ends_tmp;               // radix sort buffer
+  std::vector<RefineEntry> refine_cache;         // direct-mapped, valid when generation matches
+  std::uint32_t refine_generation = 0;
   std::vector<int> partner;                      // seg_end -> seg_end, -1 open
   std::vector<std::uint8_t> visited;
   std::vector<Run> runs;
@@ -420,6 +445,33 @@ bool NearReach(const std::uint32_t* bit, int nx, int ny, int i, int j, std::uint
     }
   }
   return false;
+}
+
+// Sorts v ascending (as std::sort would: the values are distinct) by LSD radix on bytes, skipping the bytes
+// all values share.
+void RadixSort(std::vector<std::uint64_t>& v, std::vector<std::uint64_t>& tmp) {
+  const std::size_t n = v.size();
+  if (n < 2) return;
+  tmp.resize(n);
+  std::array<std::array<std::uint32_t, 256>, 8> count{};
+  for (const std::uint64_t x : v) {
+    for (int d = 0; d < 8; ++d) ++count[d][(x >> (8 * d)) & 0xffu];
+  }
+  std::uint64_t* src = v.data();
+  std::uint64_t* dst = tmp.data();
+  for (int d = 0; d < 8; ++d) {
+    auto& c = count[d];
+    if (c[(src[0] >> (8 * d)) & 0xffu] == n) continue;  // every value has this byte
+    std::uint32_t sum = 0;
+    for (auto& b : c) {
+      const std::uint32_t t = b;
+      b = sum;
+      sum += t;
+    }
+    for (std::size_t r = 0; r < n; ++r) dst[c[(src[r] >> (8 * d)) & 0xffu]++] = src[r];
+    std::swap(src, dst);
+  }
+  if (src != v.data()) std::copy(src, src + n, v.data());
 }
 
 template <class T>
@@ -540,6 +592,7 @@ void MapBuilder::Scratch::Build(const Model& model, const MapBox& box, int nx, i
   Contour(model, map);
   Headroom(segments);
   Headroom(ends);
+  Headroom(ends_tmp);
   Headroom(partner);
   Headroom(visited);
   Headroom(runs);
@@ -562,6 +615,13 @@ void MapBuilder::Scratch::Contour(const Model& model, WorkspaceMap* map) {
     if (model.JobActive(job)) active |= 1u << job;
   }
   segments.clear();
+  const std::int64_t all_edges = h_edges + static_cast<std::int64_t>(nx) * (ny - 1);
+  refine_cache.resize(std::size_t{1} << kRefineCacheBits);
+  if (++refine_generation == 0) {  // wrapped: stale entries could match again
+    std::fill(refine_cache.begin(), refine_cache.end(), RefineEntry{});
+    refine_generation = 1;
+  }
+  const std::uint32_t generation = refine_generation;
   const double x0 = map->box.min_W.x() + 0.5 * map->dx, y0 = map->box.min_W.y() + 0.5 * map->dy;
   typename Model::Sample corner[4], mid;
   for (int j = 0; j + 1 < ny; ++j) {
@@ -582,7 +642,7 @@ void MapBuilder::Scratch::Contour(const Model& model, WorkspaceMap* map) {
                                      {x0 + (i + 1) * map->dx, y0 + j * map->dy},
                                      {x0 + (i + 1) * map->dx, y0 + (j + 1) * map->dy},
                                      {x0 + i * map->dx, y0 + (j + 1) * map->dy}};
-      for (int c = 0; c < 4; ++c) model.Eval(pc[c].x(), pc[c].y(), corner[c]);
+      for (int c = 0; c < 4; ++c) model.template Eval<false>(pc[c].x(), pc[c].y(), corner[c]);
       const bool touches_reach = ((b0 | b1 | b2 | b3) & kReachBit) != 0;
       // Edges: 0 bottom (c0 -> c1), 1 right (c1 -> c2), 2 top (c3 -> c2), 3 left (c0 -> c3); oriented so that
       // both squares sharing an edge interpolate the same way and get the same point.
@@ -605,11 +665,15 @@ void MapBuilder::Scratch::Contour(const Model& model, WorkspaceMap* map) {
           if (refined && (Model::NearKink(corner[ca]) || Model::NearKink(corner[cb]))) {
             // Near a leg's reach circle the angles go like sqrt(distance) (and the extension beyond it is
             // clamped): linear interpolation is off by a good part of a cell. Illinois regula falsi instead.
+            const std::int64_t cache_key = job * all_edges + edge_id[e];
+            RefineEntry& entry = refine_cache[static_cast<std::size_t>(
+                (static_cast<std::uint64_t>(cache_key) * 0x9E3779B97F4A7C15ull) >> (64 - kRefineCacheBits))];
+            if (entry.generation == generation && entry.key == cache_key) return entry.p;
             double ta = 0.0, tb = 1.0;
             int side = 0;
             for (int it = 0; it < kRefineSteps; ++it) {
               const Eigen::Vector2d pt = pc[ca] + t * (pc[cb] - pc[ca]);
-              model.Eval(pt.x(), pt.y(), mid);
+              model.template Eval<false>(pt.x(), pt.y(), mid);
               const double vt = Model::Field(job, mid);
               if (vt == 0.0) break;
               if ((vt >= 0.0) == (va >= 0.0)) {
@@ -625,13 +689,17 @@ void MapBuilder::Scratch::Contour(const Model& model, WorkspaceMap* map) {
               }
               t = ta + (tb - ta) * va / (va - vb);
             }
+            entry.key = cache_key;
+            entry.generation = generation;
+            entry.p = pc[ca] + t * (pc[cb] - pc[ca]);
+            return entry.p;
           }
           return Eigen::Vector2d(pc[ca] + t * (pc[cb] - pc[ca]));
         };
         auto emit = [&](int ea, int eb) {
           Segment sg{job, {edge_id[ea], edge_id[eb]}, {point(ea, false), point(eb, false)}};
           const Eigen::Vector2d m = 0.5 * (sg.p[0] + sg.p[1]);
-          model.Eval(m.x(), m.y(), mid);
+          model.template Eval<false>(m.x(), m.y(), mid);
           const bool keep = Model::Keep(job, mid);
           // Refining costs kRefineSteps evaluations per point: only for segments kept, or that may be kept
           // once refined (a corner of the square reaches), not for the extension's curves far outside.
@@ -641,7 +709,7 @@ void MapBuilder::Scratch::Contour(const Model& model, WorkspaceMap* map) {
             sg.p[1] = point(eb, true);
             if (!keep) {
               const Eigen::Vector2d m2 = 0.5 * (sg.p[0] + sg.p[1]);
-              model.Eval(m2.x(), m2.y(), mid);
+              model.template Eval<false>(m2.x(), m2.y(), mid);
               if (!Model::Keep(job, mid)) return;
             }
           }
@@ -678,14 +746,14 @@ void MapBuilder::Scratch::Stitch(WorkspaceMap* map, JobInfo (*job_info)(int)) {
   const int n = static_cast<int>(segments.size());
   ends.clear();
   for (int s = 0; s < n; ++s) {
-    for (int e = 0; e < 2; ++e) ends.push_back({segments[s].job * edges + segments[s].edge[e], 2 * s + e});
+    for (int e = 0; e < 2; ++e) ends.push_back(PackEnd(segments[s].job * edges + segments[s].edge[e], 2 * s + e));
   }
-  std::sort(ends.begin(), ends.end());
+  RadixSort(ends, ends_tmp);
   partner.assign(2 * n, -1);
   for (std::size_t r = 0; r + 1 < ends.size(); ++r) {
-    if (ends[r].key == ends[r + 1].key) {
-      partner[ends[r].seg_end] = ends[r + 1].seg_end;
-      partner[ends[r + 1].seg_end] = ends[r].seg_end;
+    if (EndKey(ends[r]) == EndKey(ends[r + 1])) {
+      partner[EndSegEnd(ends[r])] = EndSegEnd(ends[r + 1]);
+      partner[EndSegEnd(ends[r + 1])] = EndSegEnd(ends[r]);
       ++r;
     }
   }
