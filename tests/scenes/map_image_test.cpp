@@ -105,7 +105,12 @@ TEST(MapImageTest, JointLimitsAreDrawnDashedInMagenta) {
 
 class MapVerbTest : public ::testing::Test {
  protected:
-  void SetUp() override { fs::create_directories(dir_); }
+  // ctest runs each test as a process of its own, two at a time: every test gets a folder of its own so that
+  // two tests never write (and read back) the same out.txt / err.txt.
+  void SetUp() override {
+    dir_ /= ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    fs::create_directories(dir_);
+  }
   int Run(const std::string& args) {
     const std::string cmd = std::string(KINHAPTICS_HEADLESS_BIN) + " map " + args + " > " + (dir_ / "out.txt").string() +
                             " 2> " + (dir_ / "err.txt").string();
