@@ -2,9 +2,11 @@
 // all-modes ones of fast_kinematics.h. Target (issue 2): all four five-bar working modes together <= 100 ns.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <random>
 #include <vector>
 
+#include "kinhaptics/mechanisms/fast_atan2.h"
 #include "kinhaptics/mechanisms/fast_kinematics.h"
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
@@ -96,6 +98,25 @@ void BM_FiveBarInverseAll(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(mech::SolveInverseAll(fb, FiveBarPoints()[i++ & 1023]));
 }
 BENCHMARK(BM_FiveBarInverseAll);
+
+// One atan2 per iteration, over points in all four quadrants: glibc's against fast_atan2.h's.
+void BM_StdAtan2(benchmark::State& state) {
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Eigen::Vector2d& p = SerialPoints()[i++ & 1023];
+    benchmark::DoNotOptimize(std::atan2(p.y(), p.x()));
+  }
+}
+BENCHMARK(BM_StdAtan2);
+
+void BM_FastAtan2(benchmark::State& state) {
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Eigen::Vector2d& p = SerialPoints()[i++ & 1023];
+    benchmark::DoNotOptimize(mech::Atan2(p.y(), p.x()));
+  }
+}
+BENCHMARK(BM_FastAtan2);
 
 }  // namespace
 

@@ -4,6 +4,7 @@ add_executable(mechanisms_tests
   joint_limits_test.cpp
   friction_test.cpp
   fast_kinematics_test.cpp
+  fast_atan2_test.cpp
   workspace_map_test.cpp
   aspect_path_test.cpp
 )

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 namespace kinhaptics::mechanisms {
@@ -62,6 +63,44 @@ TEST(FastKinematicsTest, FiveBarAllWorkingModesMatchSolveInverse) {
   EXPECT_GT(solved, 4000);
 }
 
+// On and just off the legs' boundary circles (stretched and folded legs), the scaled intersection test of
+// fast_kinematics.cpp gives the same solution count as five_bar.cpp, and the same angles where there are some.
+TEST(FastKinematicsTest, FiveBarBoundaryCirclesGiveTheSameCountAsSolveInverse) {
+  FiveBar fb;  // asymmetric, so that the two legs' circles differ
+  fb.l2 = 0.13;
+  fb.l4 = 0.15;
+  const Eigen::Vector2d a2(fb.l0, 0.0);
+  const struct {
+    Eigen::Vector2d centre;
+    double radius;
+  } circles[] = {{{0.0, 0.0}, fb.l1 + fb.l3}, {{0.0, 0.0}, fb.l3 - fb.l1}, {a2, fb.l2 + fb.l4}, {a2, fb.l4 - fb.l2}};
+  int with_solutions = 0, without = 0;
+  for (const auto& c : circles) {
+    for (const double scale : {1.0 - 1e-9, 1.0 - 1e-14, 1.0, 1.0 + 1e-14, 1.0 + 1e-9}) {
+      for (int k = 0; k < 360; ++k) {
+        const double t = 2.0 * kPi * (k + 0.5) / 360.0;
+        const Eigen::Vector2d p = c.centre + scale * c.radius * Eigen::Vector2d(std::cos(t), std::sin(t));
+        const auto all = SolveInverseAll(fb, p);
+        for (int m = 0; m < 4; ++m) {
+          const auto ref = SolveInverse(fb, p, kWorkingModes[m]);
+          ASSERT_EQ(all[m].has_value(), ref.has_value()) << "scale " << scale << " at " << p.transpose();
+          if (!ref) {
+            ++without;
+            continue;
+          }
+          ++with_solutions;
+          // On a boundary a leg is stretched or folded: its angles are sqrt-sensitive to rounding of h^2.
+          EXPECT_LT(AngleDiff(all[m]->theta1, ref->theta1), 1e-6);
+          EXPECT_LT(AngleDiff(all[m]->theta2, ref->theta2), 1e-6);
+          EXPECT_LT((EndEffectorPosition(fb, *all[m]) - p).norm(), 1e-9);
+        }
+      }
+    }
+  }
+  EXPECT_GT(with_solutions, 1000);  // both outcomes are exercised
+  EXPECT_GT(without, 1000);
+}
+
 TEST(FastKinematicsTest, FiveBarBothAssemblyModesMatchSolveDirect) {
   const FiveBar fb;
   std::mt19937 rng(3);
@@ -89,6 +128,16 @@ TEST(FastKinematicsTest, OutOfReachGivesNoSolution) {
   for (const auto& s : SolveInverseBoth(arm, {0.5, 0.0})) EXPECT_FALSE(s);
   for (const auto& s : SolveInverseBoth(arm, {0.01, 0.0})) EXPECT_FALSE(s);
   for (const auto& s : SolveInverseAll(fb, {0.0, 0.5})) EXPECT_FALSE(s);
+  // A non-finite input is no solution, never a NaN angle; so is a point so far that its squares overflow.
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  for (const Eigen::Vector2d& bad : {Eigen::Vector2d(inf, 0.1), Eigen::Vector2d(0.1, -inf), Eigen::Vector2d(nan, 0.1),
+                                      Eigen::Vector2d(1e160, 1e160), Eigen::Vector2d(-1e100, 3e140)}) {
+    for (const auto& s : SolveInverseAll(fb, bad)) EXPECT_FALSE(s) << bad.transpose();
+    for (const auto& s : SolveInverseBoth(arm, bad)) EXPECT_FALSE(s) << bad.transpose();
+    if (!bad.allFinite()) {
+      for (const auto& s : SolveDirectBoth(fb, bad)) EXPECT_FALSE(s) << bad.transpose();
+    }
+  }
   // On the outer circle |p| = l1 + l2: both postures are the stretched arm.
   const auto stretched = SolveInverseBoth(arm, {arm.l1 + arm.l2, 0.0});
   ASSERT_TRUE(stretched[0] && stretched[1]);

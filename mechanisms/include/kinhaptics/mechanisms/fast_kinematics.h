@@ -1,7 +1,8 @@
 #pragma once
 /// All-modes kinematics in one call: the legs' circle intersections are shared between the modes, and each
-/// angle pair of a leg comes from three atan2 (phi, and the two triangle angles) instead of four. Same
-/// results as serial_arm.h / five_bar.h SolveInverse / SolveDirect to rounding; angles wrapped to (-pi, pi].
+/// angle pair of a leg comes from three atan2 (phi, and the two triangle angles) instead of four, and the
+/// atan2 is the inline one of fast_atan2.h. Same results as serial_arm.h / five_bar.h SolveInverse /
+/// SolveDirect to rounding (a few ulps of pi); angles wrapped to (-pi, pi]; a non-finite input gives no solution.
 
 #include <Eigen/Core>
 #include <array>
