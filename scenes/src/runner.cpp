@@ -24,6 +24,13 @@ using engine::MechanismKind;
 // After the hand has finished its path, E gets this long to settle onto the target before the run counts
 // as blocked [s] (the dynamic linkage lags the stylus by well under a second at the default K and B).
 constexpr double kSettleTime = 1.0;
+// While the hand walks its path: when its target advanced less than kStallDistance [m] in the last
+// kStallWindow [s], the hand is held (by a stop, a singularity wall or friction it cannot overcome) and the
+// run counts as blocked at once instead of waiting for the time-out. The scripted hand walks at 0.1 m/s by
+// default; a friction F slows it to (1 - F / 4 N) of that (scripted_hand.h), so the default scene's c = 1.5 N
+// leaves it above 60 mm/s: 1 mm in 1 s is a stall, not a slow passage.
+constexpr double kStallWindow = 1.0;
+constexpr double kStallDistance = 1e-3;
 // Refresh period of the progress line [s].
 constexpr double kProgressPeriod = 0.25;
 
@@ -213,6 +220,7 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
   bool progress_shown = false;
   bool mode_pending = false, mode_done = !change;
   double catch_time = 0, done_since = -1;
+  double stall_since = -1, stall_progress = 0;  // start of the current stall window, hand progress then
   Eigen::Vector2d prev_e = c.p_WOrigin;
   engine::Mode prev_mode = loop.simulation().state().mode;
   bool skip_crossing_check = false;
@@ -243,6 +251,7 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
       for (std::size_t i = static_cast<std::size_t>(split) + 1; i < all.size(); ++i) rest.push_back(ToDevice(map, all[i]));
       hand.SetPath(rest);
       done_since = -1;
+      stall_since = -1;
     }
 
     if (!sum.caught) {
@@ -263,6 +272,16 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
       if (mode_done && (out.p_WE - c.p_WTarget).norm() <= c.catch_radius) {
         sum.reached = true;
         sum.stop_reason = "reached";
+        break;
+      }
+    }
+
+    if (sum.caught && !hand.done() && !mode_pending) {
+      if (stall_since < 0 || hand.progress() - stall_progress >= kStallDistance) {
+        stall_since = out.time;
+        stall_progress = hand.progress();
+      } else if (out.time - stall_since >= kStallWindow) {
+        sum.stop_reason = "blocked";
         break;
       }
     }

@@ -74,6 +74,14 @@ TEST_P(RunnerBehaviourTest, ModeChangeCaseFailsInTheInitialMode) {
   EXPECT_EQ(s.mode_changes, 0);
   if (b == Behaviour::kKinematic) {
     EXPECT_FALSE(s.reached) << SummaryJson(s);
+    // Held at the wall (E slides along it until the hand's push is square to it): the runner says so once
+    // the hand has stalled for a second, well before the case's time-out.
+    EXPECT_EQ(s.stop_reason, "blocked") << SummaryJson(s);
+    double timeout = 0;
+    for (const auto& c : DefaultScene().cases) {
+      if (c.name == "mode_change" && c.mechanism == k) timeout = c.timeout;
+    }
+    EXPECT_LT(s.time_s, timeout - 5.0) << SummaryJson(s);
   } else {
     EXPECT_TRUE(!s.reached || s.singularity_crossings > 0) << SummaryJson(s);
   }
