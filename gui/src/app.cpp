@@ -63,6 +63,9 @@ std::string ModeText(int m, const engine::Mode& mode) {
 }  // namespace
 
 App::App(const AppOptions& options) : options_(options), eval_(std::make_unique<Evaluation>()) {
+  std::snprintf(results_path_edit_.data(), results_path_edit_.size(), "%s", options_.results_path.c_str());
+  std::snprintf(participant_edit_.data(), participant_edit_.size(), "%s", options_.participant.c_str());
+  if (auto err = scenes::CheckResultsFile(options_.results_path)) results_error_ = *err;
   for (int m = 0; m < 2; ++m) {
     sides_[m] = std::make_unique<Side>();
     sides_[m]->index = m;
@@ -464,11 +467,21 @@ void App::UpdateEvaluation() {
   }
 }
 
+std::optional<std::string> App::SetResultsPath(const std::string& path) {
+  if (auto err = scenes::CheckResultsFile(path)) {
+    results_error_ = *err + " (still writing to " + options_.results_path + ")";
+    return results_error_;
+  }
+  options_.results_path = path;
+  results_error_.clear();
+  return std::nullopt;
+}
+
 void App::RecordTrial(const Trial& t) {
   eval_->trials.push_back(t);
   scenes::TrialResult r;
   r.timestamp = scenes::UtcTimestamp();
-  r.participant = "gui";
+  r.participant = options_.participant;
   r.scene = scene_.path;
   r.case_name = t.case_name;
   r.mechanism = t.mechanism == kSerial ? "serial" : "fivebar";
@@ -481,7 +494,11 @@ void App::RecordTrial(const Trial& t) {
   r.index_max = t.index_max;
   r.path_length_m = t.path_length_m;
   r.force_max_n = t.force_max_n;
-  if (auto err = scenes::AppendResult(options_.results_path, r)) results_error_ = *err;
+  if (auto err = scenes::AppendResult(options_.results_path, r)) {
+    results_error_ = *err;
+  } else {
+    results_error_.clear();  // written: an older complaint (a refused path) is stale now
+  }
 }
 
 void App::UpdateMaps(double now_s) {
@@ -623,6 +640,11 @@ void App::BuildCursor() {
   cursor_.px = *px;
   cursor_.radius_px = kCursorRadiusPx * (1.0 + (1.0 - std::clamp(cursor_.definer, 0.0, 1.0)));
   cursor_.colour = DefinerColour(cursor_.definer);
+  if (!stylus) {
+    // ImGui resets the cursor to the arrow every frame, and its GLFW backend hides the pointer for "None".
+    ImGui::SetMouseCursor(ImGuiMouseCursor_None);
+    cursor_.hides_system_pointer = ImGui::GetMouseCursor() == ImGuiMouseCursor_None;
+  }
 }
 
 void App::DrawOverlays() {
@@ -728,12 +750,16 @@ std::string App::StatusJson() const {
   j["scene"] = scene_.path;
   j["case"] = current_case_ >= 0 ? scene_.cases[static_cast<std::size_t>(current_case_)].name : "";
   j["case_mechanism"] = current_case_ >= 0 ? std::string(engine::ToString(scene_.cases[static_cast<std::size_t>(current_case_)].mechanism)) : "";
+  j["results_path"] = options_.results_path;
+  j["participant"] = options_.participant;
+  j["trials_recorded"] = eval_->trials.size();
   j["view"] = {{"x", frame_.view.x}, {"y", frame_.view.y}, {"width", frame_.view.width}, {"height", frame_.view.height}};
   j["link_top_colour"] = {{"serial", rgb(Shaded(kSerialLinkColour, {0, 0, 1}))},
                           {"fivebar", rgb(Shaded(kFiveBarLinkColour, {0, 0, 1}))}};
   j["cursor"] = {{"visible", cursor_.visible},
                  {"mechanism", cursor_.mechanism == kSerial ? "serial" : cursor_.mechanism == kFiveBar ? "fivebar" : ""},
                  {"caught", cursor_.caught},
+                 {"hides_system_pointer", cursor_.hides_system_pointer},
                  {"px", {cursor_.px.x(), cursor_.px.y()}},
                  {"radius_px", cursor_.radius_px},
                  {"base_radius_px", kCursorRadiusPx},

@@ -39,6 +39,9 @@ struct CursorView {
   double definer = 1;
   Rgba colour;
   bool caught = false;                             ///< dragging (else hovering)
+  /// The system pointer is hidden over the view: the drawn cursor replaces it (it lags the mouse where the
+  /// friction holds the proxy, which a visible pointer would give away). Not for a stylus-driven cursor.
+  bool hides_system_pointer = false;
 };
 
 /// One point of a trajectory: E in the mechanism's W and the active definer there.
@@ -63,7 +66,8 @@ struct Trial {
 
 struct AppOptions {
   std::string scene_path;        ///< empty: the built-in default scene
-  std::string results_path = "kinhaptics_results.csv";
+  std::string results_path = "kinhaptics_results.csv";  ///< editable in the Evaluation panel
+  std::string participant = "gui";                       ///< label of the recorded trials, editable there
   bool start_servo_threads = true;  ///< false: the caller ticks the loops (never used by the app itself)
   bool probe_stylus = true;         ///< try to open the OpenHaptics stylus at start
   bool use_mouse = true;            ///< false: ignore the system pointer (screenshots: only the script moves)
@@ -91,6 +95,11 @@ class App {
   /// Changes a parameter by name, as the sliders do ("serial.l1", "fivebar.l3", "serial.limit1_deg"...).
   /// Returns the error text (the state unchanged) when the name or value is invalid.
   std::optional<std::string> SetParameter(const std::string& field, const std::string& value);
+
+  /// Where the evaluation appends its trials from now on. On a bad path (scenes::CheckResultsFile) keeps the
+  /// current one and returns (and shows) the reason.
+  std::optional<std::string> SetResultsPath(const std::string& path);
+  const std::string& results_path() const { return options_.results_path; }
 
   /// The status written next to a screenshot (JSON text): cursor, view, link colours, trajectory samples,
   /// visible errors, frame-build and servo-rate figures.
@@ -150,6 +159,9 @@ class App {
   scenes::Scene scene_;
   std::string scene_error_;   ///< the loader's one line of the last failed load (shown until the next load)
   std::string results_error_;
+  // The Evaluation panel's edit buffers for options_.results_path and options_.participant.
+  std::array<char, 512> results_path_edit_{};
+  std::array<char, 128> participant_edit_{};
   std::unique_ptr<Side> sides_[2];
   std::unique_ptr<Evaluation> eval_;
   std::unique_ptr<haptics::OpenHapticsDevice> stylus_;

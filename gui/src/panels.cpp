@@ -51,11 +51,25 @@ void ErrorText(const std::string& text) {
 }  // namespace
 
 std::optional<std::string> App::SetParameter(const std::string& field, const std::string& value) {
+  if (field == "evaluation.results") {
+    std::snprintf(results_path_edit_.data(), results_path_edit_.size(), "%s", value.c_str());
+    const auto err = SetResultsPath(value);
+    if (err) std::snprintf(results_path_edit_.data(), results_path_edit_.size(), "%s", options_.results_path.c_str());
+    return err;
+  }
+  if (field == "evaluation.participant") {
+    options_.participant = value;
+    std::snprintf(participant_edit_.data(), participant_edit_.size(), "%s", value.c_str());
+    return std::nullopt;
+  }
   const auto dot = field.find('.');
   const std::string mech_name = field.substr(0, dot);
   const std::string key = dot == std::string::npos ? "" : field.substr(dot + 1);
   const int m = mech_name == "serial" ? kSerial : mech_name == "fivebar" ? kFiveBar : -1;
-  if (m < 0 || key.empty()) return "unknown parameter '" + field + "' (expected serial.KEY or fivebar.KEY)";
+  if (m < 0 || key.empty()) {
+    return "unknown parameter '" + field + "' (expected serial.KEY, fivebar.KEY, evaluation.results or "
+           "evaluation.participant)";
+  }
   Side& s = *sides_[m];
   engine::SimulationParams p = s.params;
   auto number = [&](double* out) -> std::optional<std::string> {
@@ -497,7 +511,15 @@ void App::PanelEvaluation() {
   } else {
     ImGui::TextDisabled("catch the end-effector at the origin (yellow) to start the timer");
   }
-  ImGui::Text("results file: %s", options_.results_path.c_str());
+  // Trials go to the results file under the participant label; a path is checked as soon as it is entered
+  // (Enter or leaving the field), and a bad one keeps the last good path with the reason shown.
+  ImGui::SetNextItemWidth(-110);
+  if (ImGui::InputText("participant", participant_edit_.data(), participant_edit_.size())) {
+    options_.participant = participant_edit_.data();
+  }
+  ImGui::SetNextItemWidth(-110);
+  ImGui::InputText("results file", results_path_edit_.data(), results_path_edit_.size());
+  if (ImGui::IsItemDeactivatedAfterEdit()) SetResultsPath(results_path_edit_.data());
   if (!results_error_.empty()) ErrorText(results_error_);
   if (ImGui::BeginTable("trials", 6, ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY,
                         ImVec2(0, 120))) {

@@ -42,6 +42,10 @@ void AddGuiVerb(CLI::App& app, VerbRun& run, GuiEntry gui) {
   cmd->add_option("--screenshot", opts->screenshot, "Render, save the last frame to this PNG and exit");
   cmd->add_option("--frames", opts->frames, "Frames to render before the screenshot")->check(CLI::Range(1, 100000));
   cmd->add_option("--script", opts->script, "Replay a scripted drag (see docs in gui/) before the screenshot");
+  cmd->add_option("--results", opts->results, "Append the evaluation's trials to this results CSV")
+      ->capture_default_str();
+  cmd->add_option("--participant", opts->participant, "Participant or session label of the recorded trials")
+      ->capture_default_str();
   auto size = std::make_shared<std::string>("1600x900");
   cmd->add_option("--size", *size, "Window size WxH [px]");
   cmd->callback([&run, gui, opts, size] {
@@ -51,6 +55,7 @@ void AddGuiVerb(CLI::App& app, VerbRun& run, GuiEntry gui) {
     if (!(is >> w >> x >> h) || x != 'x' || w < 64 || h < 64 || w > 8192 || h > 8192 || !is.eof()) {
       throw CLI::ValidationError("--size", "expected WxH with 64 <= W, H <= 8192, got '" + *size + "'");
     }
+    if (opts->results.empty()) throw CLI::ValidationError("--results", "expected a file path, got ''");
     opts->width = w;
     opts->height = h;
     opts->explicit_verb = true;

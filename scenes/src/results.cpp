@@ -9,6 +9,7 @@
 #include <charconv>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -129,18 +130,61 @@ std::string FormatResultRow(const TrialResult& r) {
   return s;
 }
 
+namespace {
+// "PATH:1: not a kinhaptics results file (first line 'LINE')", LINE cut at 60 characters.
+std::string NotAResultsFile(const std::string& path, std::string head) {
+  const std::size_t eol = head.find_first_of("\r\n");
+  if (eol != std::string::npos) head.resize(eol);
+  if (head.size() > 60) head = head.substr(0, 60) + "...";
+  return path + ":1: not a kinhaptics results file (first line '" + head + "')";
+}
+}  // namespace
+
 std::optional<std::string> AppendResult(const std::string& path, const TrialResult& r) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0) return path + ": cannot open the results file for appending: " + std::strerror(errno);
   struct stat st {};
   std::string text;
-  if (::fstat(fd, &st) == 0 && st.st_size == 0) text = ResultsHeader() + "\n";
+  if (::fstat(fd, &st) == 0 && st.st_size == 0) {
+    text = ResultsHeader() + "\n";
+  } else {
+    // Never append rows to some other file (a mistyped path, another program's CSV): its first line must be
+    // our header.
+    const std::string want = ResultsHeader() + "\n";
+    std::string got(want.size(), '\0');
+    const ssize_t n = ::pread(fd, got.data(), got.size(), 0);
+    if (n != static_cast<ssize_t>(want.size()) || got != want) {
+      ::close(fd);
+      got.resize(n > 0 ? static_cast<std::size_t>(n) : 0);
+      return NotAResultsFile(path, got) + "; nothing appended";
+    }
+  }
   text += FormatResultRow(r) + "\n";
   // One write of the whole row (O_APPEND keeps concurrent appenders' rows whole), then fsync.
   const bool ok = WriteAll(fd, text) && ::fsync(fd) == 0;
   const int err = errno;
   ::close(fd);
   if (!ok) return path + ": cannot write the results file: " + std::strerror(err);
+  return std::nullopt;
+}
+
+std::optional<std::string> CheckResultsFile(const std::string& path) {
+  if (path.empty()) return std::string("results file: expected a file path, got ''");
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(path, ec)) {
+    if (fs::is_directory(path, ec)) return path + ": is a folder, not a results file";
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return path + ": cannot open the results file: " + std::strerror(errno);
+    std::string first;
+    if (!std::getline(in, first)) return std::nullopt;  // empty: the header is written with the first row
+    if (first != ResultsHeader()) return NotAResultsFile(path, first);
+    return std::nullopt;
+  }
+  const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty() && !fs::is_directory(parent, ec)) {
+    return path + ": the folder " + parent.string() + " does not exist";
+  }
   return std::nullopt;
 }
 

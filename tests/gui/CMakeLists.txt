@@ -25,6 +25,8 @@ file(MAKE_DIRECTORY ${shots})
 set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set(BROKEN_SCENE ${data}/broken.toml)
 configure_file(${data}/broken_load.script ${CMAKE_CURRENT_BINARY_DIR}/broken_load.script @ONLY)
+set(FOREIGN_CSV ${data}/foreign.csv)
+configure_file(${data}/evaluation.script ${CMAKE_CURRENT_BINARY_DIR}/evaluation.script @ONLY)
 set(xvfb ${XVFB_RUN} -a -s "-screen 0 1600x900x24")
 
 # name; arguments after `kinhaptics gui`. Each run writes shots/NAME.png and shots/NAME.png.json.
@@ -40,6 +42,13 @@ kinhaptics_gui_shot(singular --frames 3 --script ${data}/singular.script)
 kinhaptics_gui_shot(safe --frames 3 --script ${data}/safe.script)
 kinhaptics_gui_shot(broken_arg ${data}/broken.toml --frames 3)
 kinhaptics_gui_shot(broken_load --frames 3 --script ${CMAKE_CURRENT_BINARY_DIR}/broken_load.script)
+# The evaluation run appends to a results file of its own, emptied first so that the checker sees one run.
+set(EVALUATION_RESULTS ${shots}/evaluation_results.csv)
+add_test(NAME gui_evaluation_results_clean COMMAND ${CMAKE_COMMAND} -E rm -f ${EVALUATION_RESULTS})
+set_tests_properties(gui_evaluation_results_clean PROPERTIES FIXTURES_SETUP gui_evaluation_results_clean)
+kinhaptics_gui_shot(evaluation --frames 2 --results ${EVALUATION_RESULTS} --participant from-cli
+  --script ${CMAKE_CURRENT_BINARY_DIR}/evaluation.script)
+set_tests_properties(gui_shot_evaluation PROPERTIES FIXTURES_REQUIRED gui_evaluation_results_clean)
 
 # Checker suites; each needs the screenshots it reads.
 function(kinhaptics_gui_check suite)
@@ -52,6 +61,7 @@ kinhaptics_gui_check(SingularDrag gui_shot_singular)
 kinhaptics_gui_check(SafeDrag gui_shot_safe)
 kinhaptics_gui_check(CursorCue "gui_shot_singular;gui_shot_safe")
 kinhaptics_gui_check(BrokenScene "gui_shot_broken_arg;gui_shot_broken_load")
+kinhaptics_gui_check(Evaluation gui_shot_evaluation)
 
 # Without a display, `kinhaptics` (no arguments) says so in one line and runs the default case headless.
 add_test(NAME gui_no_display_runs_headless COMMAND env -u DISPLAY -u WAYLAND_DISPLAY $<TARGET_FILE:kinhaptics>)

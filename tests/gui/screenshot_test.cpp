@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -162,6 +163,7 @@ CursorReading ReadCursor(const Shot& s) {
   const json& c = s.status["cursor"];
   EXPECT_TRUE(c["visible"].get<bool>());
   EXPECT_TRUE(c["caught"].get<bool>()) << "the script's drag did not catch the end-effector";
+  EXPECT_TRUE(c["hides_system_pointer"].get<bool>()) << "the drawn cursor replaces the system pointer";
   CursorReading r;
   r.base_radius_px = c["base_radius_px"].get<double>();
   r.radius_px = MeasuredCursorRadius(s, c["px"][0].get<double>(), c["px"][1].get<double>(), &r.centre);
@@ -250,6 +252,38 @@ TEST(BrokenScene, LoadedLaterShowsTheErrorAndKeepsTheSceneAndCase) {
   ExpectBrokenSceneShown(s);
   EXPECT_EQ(s.status["case"].get<std::string>(), "close");
   EXPECT_EQ(s.status["case_mechanism"].get<std::string>(), "serial");
+}
+
+// The evaluation script: the foreign file was refused with its reason on screen, the command line's results
+// file kept, and the trial it drove landed there as one row with the script's participant label.
+TEST(Evaluation, ForeignResultsFileRefusedAndTheTrialRecordedWhereTheCommandLineSaid) {
+  const Shot s = Load("evaluation");
+  const std::string results = s.status["results_path"].get<std::string>();
+  EXPECT_EQ(results.substr(results.rfind('/') + 1), "evaluation_results.csv");
+  EXPECT_EQ(s.status["participant"].get<std::string>(), "p07");
+  bool refused = false;
+  for (const auto& e : s.status["errors"]) {
+    refused |= e.get<std::string>().find("foreign.csv:1: not a kinhaptics results file") != std::string::npos;
+  }
+  EXPECT_TRUE(refused) << s.status["errors"].dump();
+  EXPECT_EQ(s.status["trials_recorded"].get<int>(), 1);
+
+  std::ifstream f(results);
+  ASSERT_TRUE(f) << "no results file " << results;
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(f, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 2u) << "expected the header and one row";
+  EXPECT_EQ(lines[0].rfind("timestamp,participant,scene,case,", 0), 0u) << lines[0];
+  // timestamp,participant,scene,case,mechanism,device,force_feedback,behaviour,reached,...
+  std::vector<std::string> cols;
+  std::stringstream row(lines[1]);
+  for (std::string c; std::getline(row, c, ',');) cols.push_back(c);
+  ASSERT_GE(cols.size(), 9u) << lines[1];
+  EXPECT_EQ(cols[1], "p07");
+  EXPECT_EQ(cols[3], "smooth");
+  EXPECT_EQ(cols[4], "serial");
+  EXPECT_EQ(cols[5], "mouse");
+  EXPECT_EQ(cols[8], "1") << "the drag did not reach the target: " << lines[1];
 }
 
 }  // namespace

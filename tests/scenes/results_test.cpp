@@ -103,6 +103,38 @@ TEST(ResultsTest, WrongHeaderIsAnError) {
   EXPECT_EQ(e->rfind("x.csv:1: not a kinhaptics results file", 0), 0u) << *e;
 }
 
+TEST(ResultsTest, AppendingToAForeignFileIsRefusedAndLeavesItAlone) {
+  const test::TempPath file("foreign.csv");
+  const std::string foreign = "name,score\nalice,3\n";
+  test::WriteFile(file.str(), foreign);
+  const auto e = AppendResult(file.str(), Row("a", 1));
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(*e, file.str() + ":1: not a kinhaptics results file (first line 'name,score'); nothing appended");
+  EXPECT_EQ(test::ReadFile(file.str()), foreign);
+  // A file holding only our header (the first row was never written) takes rows.
+  test::WriteFile(file.str(), ResultsHeader() + "\n");
+  EXPECT_FALSE(AppendResult(file.str(), Row("a", 1)).has_value());
+  ResultsFile rf;
+  ASSERT_FALSE(ReadResults(file.str(), &rf).has_value());
+  EXPECT_EQ(rf.rows.size(), 1u);
+}
+
+TEST(ResultsTest, CheckResultsFileNamesWhatIsWrong) {
+  const test::TempPath file("check.csv");
+  EXPECT_FALSE(CheckResultsFile(file.str()).has_value());  // new file in an existing folder
+  test::WriteFile(file.str(), "name,score\n");
+  const auto foreign = CheckResultsFile(file.str());
+  ASSERT_TRUE(foreign.has_value());
+  EXPECT_EQ(*foreign, file.str() + ":1: not a kinhaptics results file (first line 'name,score')");
+  test::WriteFile(file.str(), ResultsHeader() + "\n");
+  EXPECT_FALSE(CheckResultsFile(file.str()).has_value());
+  const auto no_folder = CheckResultsFile("/nonexistent-kinhaptics-dir/r.csv");
+  ASSERT_TRUE(no_folder.has_value());
+  EXPECT_EQ(*no_folder, "/nonexistent-kinhaptics-dir/r.csv: the folder /nonexistent-kinhaptics-dir does not exist");
+  EXPECT_TRUE(CheckResultsFile("").has_value());
+  EXPECT_TRUE(CheckResultsFile("/tmp").has_value());
+}
+
 TEST(ResultsTest, UnwritablePathIsReportedNotThrown) {
   const auto e = AppendResult("/nonexistent/dir/results.csv", Row("a", 1));
   ASSERT_TRUE(e.has_value());

@@ -15,6 +15,8 @@ struct GuiOptions {
   std::string scene;       ///< scene file; empty: the default scene
   std::string screenshot;  ///< write the last frame to this PNG and exit; empty: interactive
   std::string script;      ///< replay a scripted drag first
+  std::string results = "kinhaptics_results.csv";  ///< results CSV the evaluation appends its trials to
+  std::string participant = "gui";                   ///< participant or session label of those trials
   int frames = 3;          ///< frames to render before the screenshot
   int width = 1600;        ///< window / framebuffer size [px]
   int height = 900;

@@ -36,9 +36,13 @@ struct TrialResult {
 std::string ResultsHeader();
 /// One row (no newline); numbers with 17 significant digits so that reading gives the same doubles.
 std::string FormatResultRow(const TrialResult& r);
-/// Appends one row (and the header first when the file is new or empty), then fsyncs.
-/// Returns an error text naming the file on failure.
+/// Appends one row (and the header first when the file is new or empty), then fsyncs. A non-empty file whose
+/// first line is not the header is left alone. Returns an error text naming the file on failure.
 std::optional<std::string> AppendResult(const std::string& path, const TrialResult& r);
+
+/// Whether trials can be appended to path: an existing file must be a results file (ReadResults' error
+/// otherwise), a new one needs an existing folder. The GUI checks a path as it is typed in.
+std::optional<std::string> CheckResultsFile(const std::string& path);
 
 /// What ReadResults found.
 struct ResultsFile {
