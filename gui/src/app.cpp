@@ -93,9 +93,9 @@ App::App(const AppOptions& options) : options_(options), eval_(std::make_unique<
 }
 
 App::~App() {
-  for (auto& s : sides_) {
-    if (s->loop) s->loop->Stop();
-  }
+  // The loops first: a loop's destructor zeroes its device's force, and the stylus (a member declared after
+  // sides_) would be gone by the time sides_ is destroyed.
+  for (auto& s : sides_) s->loop.reset();
   if (stylus_) stylus_->Close();
 }
 
@@ -127,12 +127,31 @@ void App::ApplyScene(const scenes::Scene& scene) {
   eval_->running = false;
 }
 
+haptics::WorkspaceMapping App::StylusMapping(const Side& s) const {
+  if (!stylus_) return haptics::WorkspaceMapping{};
+  const mech::MapBox box = s.IsSerial() ? mech::DefaultBox(s.params.serial) : mech::DefaultBox(s.params.fivebar);
+  return haptics::FitStylusMapping(box.min_W, box.max_W, stylus_->info());
+}
+
+engine::SimulationParams App::LoopParams(const Side& s) const {
+  engine::SimulationParams p = s.params;
+  if (!stylus_ || s.index != stylus_side_) return p;
+  const double cap = haptics::MaxSceneStiffness(StylusMapping(s), stylus_->info());
+  if (p.coupler.stiffness > cap) {
+    p.coupler.damping *= cap / p.coupler.stiffness;  // the same time constant B / K
+    p.coupler.stiffness = cap;
+  }
+  p.friction_stiffness = std::min(p.friction_stiffness, cap);
+  return p;
+}
+
 void App::StartLoops() {
   for (auto& sp : sides_) {
     Side& s = *sp;
     s.mouse = std::make_unique<haptics::MouseDevice>();
     haptics::ServoLoopConfig cfg;
-    cfg.sim = s.params;
+    cfg.sim = LoopParams(s);
+    cfg.stylus_mapping = StylusMapping(s);
     cfg.start_mode = s.mode;
     cfg.period = s.params.dt;
     cfg.force_feedback = force_feedback_;
@@ -517,7 +536,8 @@ void App::FlushCommands(double now_s) {
     // Parameters reach the loop at most every kParamsSendInterval: each kSetParams rebuilds the simulation on
     // the servo thread, and a slider would otherwise ask for it every frame.
     if (s.params_pending && now_s - s.params_sent_s >= kParamsSendInterval) {
-      s.loop->Send(haptics::Command::SetParams(s.params));
+      if (stylus_) s.loop->Send(haptics::Command::SetMapping(haptics::DeviceKind::kStylus, StylusMapping(s)));
+      s.loop->Send(haptics::Command::SetParams(LoopParams(s)));
       s.params_pending = false;
       s.params_sent_s = now_s;
     }
@@ -750,6 +770,23 @@ std::string App::StatusJson() const {
   j["scene"] = scene_.path;
   j["case"] = current_case_ >= 0 ? scene_.cases[static_cast<std::size_t>(current_case_)].name : "";
   j["case_mechanism"] = current_case_ >= 0 ? std::string(engine::ToString(scene_.cases[static_cast<std::size_t>(current_case_)].mechanism)) : "";
+  {
+    json st = {{"found", stylus_found_}, {"status", stylus_status_}};
+    if (stylus_) {
+      const Side& s = *sides_[stylus_side_];
+      const haptics::WorkspaceMapping map = StylusMapping(s);
+      st["side"] = stylus_side_ == kSerial ? "serial" : "fivebar";
+      st["scale"] = map.scale;
+      st["offset_W"] = {map.offset_W.x(), map.offset_W.y()};
+      st["max_scene_stiffness"] = haptics::MaxSceneStiffness(map, stylus_->info());
+      st["loop_device"] = std::string(haptics::ToString(s.snap.device));
+      st["loop_coupler_stiffness"] = s.snap.params.coupler.stiffness;
+      st["loop_friction_stiffness"] = s.snap.params.friction_stiffness;
+      st["p_WProxy"] = {s.snap.p_WProxy.x(), s.snap.p_WProxy.y()};
+      st["f_D_sent"] = {s.snap.f_D_sent.x(), s.snap.f_D_sent.y(), s.snap.f_D_sent.z()};
+    }
+    j["stylus"] = st;
+  }
   j["results_path"] = options_.results_path;
   j["participant"] = options_.participant;
   j["trials_recorded"] = eval_->trials.size();

@@ -119,6 +119,12 @@ class App {
   void ApplyScene(const scenes::Scene& scene);
   void StartLoops();
   void SendParams(int m);
+  // The parameters a side's loop runs with: the panels' ones, with the springs the stylus feels (coupler K,
+  // and B with it, and the friction proxy's spring) capped at haptics::MaxSceneStiffness on the side the
+  // stylus drives, so that a scaled-up workspace cannot make the device unstable.
+  engine::SimulationParams LoopParams(const Side& s) const;
+  // The stylus mapping of a side: the device's workspace over the side's map box (haptics::FitStylusMapping).
+  haptics::WorkspaceMapping StylusMapping(const Side& s) const;
   void SendMode(int m, const engine::Mode& mode);
   void SelectCase(int index);
   // Per frame.

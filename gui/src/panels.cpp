@@ -489,6 +489,18 @@ void App::PanelDevice() {
       stylus_side_ = side;
       sides_[side]->want_device = haptics::DeviceKind::kStylus;
       sides_[side]->device_pending = true;  // selected once the other loop has let go (FlushCommands)
+      for (auto& sp : sides_) SendParams(sp->index);  // the springs' cap moves with the stylus (LoopParams)
+    }
+    const Side& s = *sides_[stylus_side_];
+    const haptics::WorkspaceMapping map = StylusMapping(s);
+    const engine::SimulationParams lp = LoopParams(s);
+    ImGui::Text("1 mm of the stylus = %.2f mm of the scene; forces 1:1", map.scale);
+    if (lp.coupler.stiffness < s.params.coupler.stiffness) {
+      ImGui::TextWrapped("coupler K %.0f -> %.0f N/m, friction spring %.0f N/m: felt at %.0f N/m, half the stylus' "
+                         "%.0f N/m",
+                         s.params.coupler.stiffness, lp.coupler.stiffness, lp.friction_stiffness,
+                         std::max(lp.coupler.stiffness, lp.friction_stiffness) * map.scale,
+                         stylus_->info().max_stiffness);
     }
   }
   if (ImGui::Checkbox("force feedback", &force_feedback_)) {

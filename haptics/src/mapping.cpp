@@ -1,5 +1,9 @@
 #include "kinhaptics/haptics/mapping.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 namespace kinhaptics::haptics {
 
 Eigen::Vector2d DeviceToScene(const WorkspaceMapping& m, const Eigen::Vector3d& p_D) {
@@ -28,6 +32,29 @@ WorkspaceMapping FitMapping(const Eigen::Vector2d& centre_W, double span_W, doub
   m.scale = device_extent_x > 0.0 ? span_W / device_extent_x : 1.0;
   m.offset_W = centre_W;
   return m;
+}
+
+WorkspaceMapping FitStylusMapping(const Eigen::Vector2d& min_W, const Eigen::Vector2d& max_W, const DeviceInfo& info) {
+  WorkspaceMapping m;
+  const Eigen::Vector2d span = (max_W - min_W).cwiseAbs();
+  const double ex = info.workspace[0], ey = info.workspace[1];
+  double scale = 0.0;
+  if (std::isfinite(ex) && ex > 0.0) scale = std::max(scale, span.x() / ex);
+  if (std::isfinite(ey) && ey > 0.0) scale = std::max(scale, span.y() / ey);
+  m.scale = std::isfinite(scale) && scale > 0.0 ? scale : 1.0;
+  const Eigen::Vector2d centre_D(info.workspace_centre[0], info.workspace_centre[1]);
+  m.offset_W = 0.5 * (min_W + max_W) - m.scale * (centre_D.allFinite() ? centre_D : Eigen::Vector2d::Zero());
+  if (!m.offset_W.allFinite()) m.offset_W.setZero();
+  return m;
+}
+
+double MaxSceneStiffness(const WorkspaceMapping& m, const DeviceInfo& info, double stiffness_fraction) {
+  const double gain = m.scale * m.force_scale;
+  const double allowed = stiffness_fraction * info.max_stiffness;
+  if (!(std::isfinite(allowed) && allowed > 0.0) || !(std::isfinite(gain) && gain > 0.0)) {
+    return std::numeric_limits<double>::infinity();
+  }
+  return allowed / gain;
 }
 
 }  // namespace kinhaptics::haptics

@@ -155,7 +155,10 @@ bool OpenHapticsDevice::Open() {
   info_.max_stiffness = stiffness_n_per_mm * 1000.0;
   for (int i = 0; i < 3; ++i) {
     const double extent = (workspace_mm[i + 3] - workspace_mm[i]) * kMmToM;
-    info_.workspace[i] = std::isfinite(extent) && extent > 0 ? extent : 0.0;
+    const double centre = 0.5 * (workspace_mm[i + 3] + workspace_mm[i]) * kMmToM;
+    const bool box_ok = std::isfinite(extent) && extent > 0 && std::isfinite(centre);
+    info_.workspace[i] = box_ok ? extent : 0.0;
+    info_.workspace_centre[i] = box_ok ? centre : 0.0;
   }
 
   // HD-thread state, reset while no scheduler runs.

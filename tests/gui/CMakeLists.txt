@@ -50,6 +50,25 @@ kinhaptics_gui_shot(evaluation --frames 2 --results ${EVALUATION_RESULTS} --part
   --script ${CMAKE_CURRENT_BINARY_DIR}/evaluation.script)
 set_tests_properties(gui_shot_evaluation PROPERTIES FIXTURES_REQUIRED gui_evaluation_results_clean)
 
+# The stylus, through the stand-in HD library of tests/haptics: found at start, it drives the serial arm on a
+# workspace fitted to the arm's map box (scale 6.125, offset (0, -0.06125) m for the default scene: a device
+# point D [mm] is W = offset + 6.125 D / 1000), and a scripted hand catches the "smooth" case's origin
+# (0.25, 0) m = (40.816, 10.0) mm and drags it to the target (0.10, 0.22) m = (16.327, 45.918) mm, then on out
+# of the workspace to (0.2, 0.4) m = (32.653, 75.306) mm and holds it there: the stretched arm stops E and the
+# coupler pulls the hand back, with a force the safety layer keeps within the device's. A change of the
+# default scene's serial geometry moves these points; the checker then says that the target was missed.
+# The hand rests a second pressed on the origin and on the target: the evaluation sees them at the GUI's frame
+# rate (a few Hz under Xvfb on a busy machine), not at the servo rate.
+if(TARGET fake_hd)
+  set(STYLUS_RESULTS ${shots}/stylus_results.csv)
+  add_test(NAME gui_stylus_results_clean COMMAND ${CMAKE_COMMAND} -E rm -f ${STYLUS_RESULTS})
+  set_tests_properties(gui_stylus_results_clean PROPERTIES FIXTURES_SETUP gui_stylus_results_clean)
+  kinhaptics_gui_shot(stylus --frames 2 --results ${STYLUS_RESULTS} --participant stylus-test
+    --script ${data}/stylus.script)
+  set_tests_properties(gui_shot_stylus PROPERTIES FIXTURES_REQUIRED gui_stylus_results_clean
+    ENVIRONMENT "KINHAPTICS_HD_LIBRARY=$<TARGET_FILE:fake_hd>;FAKEHD_HAND_PATH=0 0 0 0 0, 3.0 40.816 10.0 0 0, 4.0 40.816 10.0 0 1, 5.0 40.816 10.0 0 1, 6.5 16.327 45.918 0 1, 7.5 16.327 45.918 0 1, 8.3 32.653 75.306 0 1")
+endif()
+
 # Checker suites; each needs the screenshots it reads.
 function(kinhaptics_gui_check suite)
   add_test(NAME gui_check_${suite} COMMAND gui_screenshot_check --gtest_filter=${suite}.*)
@@ -62,6 +81,9 @@ kinhaptics_gui_check(SafeDrag gui_shot_safe)
 kinhaptics_gui_check(CursorCue "gui_shot_singular;gui_shot_safe")
 kinhaptics_gui_check(BrokenScene "gui_shot_broken_arg;gui_shot_broken_load")
 kinhaptics_gui_check(Evaluation gui_shot_evaluation)
+if(TARGET fake_hd)
+  kinhaptics_gui_check(Stylus gui_shot_stylus)
+endif()
 
 # Without a display, `kinhaptics` (no arguments) says so in one line and runs the default case headless.
 add_test(NAME gui_no_display_runs_headless COMMAND env -u DISPLAY -u WAYLAND_DISPLAY $<TARGET_FILE:kinhaptics>)

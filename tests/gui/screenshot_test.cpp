@@ -286,4 +286,45 @@ TEST(Evaluation, ForeignResultsFileRefusedAndTheTrialRecordedWhereTheCommandLine
   EXPECT_EQ(cols[8], "1") << "the drag did not reach the target: " << lines[1];
 }
 
+// The stylus run (the stand-in HD library): found, driving the serial arm on the fitted workspace with its
+// springs capped for the device, and the scripted catch-and-drag recorded as a reached trial of the stylus.
+TEST(Stylus, FoundFittedCappedAndItsTrialRecorded) {
+  const Shot s = Load("stylus");
+  const json& st = s.status["stylus"];
+  ASSERT_TRUE(st["found"].get<bool>()) << st.dump();
+  EXPECT_EQ(st["side"].get<std::string>(), "serial");
+  EXPECT_EQ(st["loop_device"].get<std::string>(), "stylus");
+  // The device (160 x 120 mm) covers the serial arm's map box, 2.1 (l1 + l2) = 0.735 m square: 0.735 / 0.12.
+  EXPECT_NEAR(st["scale"].get<double>(), 0.735 / 0.12, 1e-9);
+  // Felt at the device: the springs at most half its 1260 N/m.
+  const double cap = st["max_scene_stiffness"].get<double>();
+  EXPECT_NEAR(cap * st["scale"].get<double>(), 630.0, 1e-6);
+  EXPECT_NEAR(st["loop_coupler_stiffness"].get<double>(), cap, 1e-9);
+  EXPECT_LE(st["loop_friction_stiffness"].get<double>(), cap + 1e-9);
+  // Held 0.1 m beyond the stretched arm for over a second: the capped coupler asks for ~10 N; the device gets
+  // its continuous force at most (0.88 N, after 0.2 s of peak), pulling the hand back inwards (-y mostly).
+  const json& force = st["f_D_sent"];
+  for (const auto& c : force) ASSERT_TRUE(std::isfinite(c.get<double>()));
+  const double fx = force[0].get<double>(), fy = force[1].get<double>();
+  EXPECT_GT(std::hypot(fx, fy), 0.5) << force.dump();
+  EXPECT_LE(std::hypot(fx, fy), 0.88 + 1e-9) << force.dump();
+  EXPECT_LT(fy, 0.0) << force.dump();
+  EXPECT_TRUE(s.status["errors"].empty()) << s.status["errors"].dump();
+
+  const std::string results = s.status["results_path"].get<std::string>();
+  std::ifstream f(results);
+  ASSERT_TRUE(f) << "no results file " << results << ": the stylus trial was not recorded";
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(f, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 2u) << "expected the header and one row";
+  std::vector<std::string> cols;
+  std::stringstream row(lines[1]);
+  for (std::string c; std::getline(row, c, ',');) cols.push_back(c);
+  ASSERT_GE(cols.size(), 9u) << lines[1];
+  EXPECT_EQ(cols[1], "stylus-test");
+  EXPECT_EQ(cols[3], "smooth");
+  EXPECT_EQ(cols[5], "stylus");
+  EXPECT_EQ(cols[8], "1") << "the stylus drag did not reach the target: " << lines[1];
+}
+
 }  // namespace

@@ -39,11 +39,17 @@ TEST(OpenHapticsDeviceTest, OpensWithTheHdapiCallSequence) {
   EXPECT_LT(enable, schedule);
   EXPECT_LT(schedule, start);
   EXPECT_EQ(fake.last_priority(), 0xffff);  // HD_MAX_SCHEDULER_PRIORITY
-  // Nominal limits read from the device (the fake: 3.3 N, 0.88 N, 1.26 N/mm, 160 x 120 x 70 mm).
+  // Nominal limits read from the device (the fake: 3.3 N, 0.88 N, 1.26 N/mm, 160 x 120 x 70 mm centred on
+  // (0, 10, 0) mm).
   EXPECT_NEAR(dev.info().max_peak_force, 3.3, kTol);
   EXPECT_NEAR(dev.info().max_continuous_force, 0.88, kTol);
   EXPECT_NEAR(dev.info().max_stiffness, 1260.0, 1e-9);
   EXPECT_NEAR(dev.info().workspace[0], 0.16, kTol);
+  EXPECT_NEAR(dev.info().workspace[1], 0.12, kTol);
+  EXPECT_NEAR(dev.info().workspace[2], 0.07, kTol);
+  EXPECT_NEAR(dev.info().workspace_centre[0], 0.0, kTol);
+  EXPECT_NEAR(dev.info().workspace_centre[1], 0.01, kTol);
+  EXPECT_NEAR(dev.info().workspace_centre[2], 0.0, kTol);
   fake.run_frames(10);
   EXPECT_EQ(dev.frames(), 10u);
   EXPECT_EQ(fake.protocol_errors(), 0);  // every get/set inside hdBeginFrame / hdEndFrame

@@ -2,11 +2,18 @@
 // a stylus (a point mass held by a hand spring toward a target, pushed by the forces it is sent), records
 // every call and force, and fails on request (init failure, injected error codes, a dropped device) through
 // the fakehd_* control functions or FAKEHD_FAIL_INIT=1.
+//
+// For a whole program (the GUI's stylus test), FAKEHD_HAND_PATH scripts the hand without control calls:
+// keyframes "T X Y Z B, T X Y Z B, ..." (T [s] from the first frame, strictly increasing; X Y Z [mm]; B the
+// buttons bit mask). The hand target moves linearly between keyframes and rests on the last; the buttons are
+// the last keyframe's at or before T. The stylus sits on the target (no hand spring).
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <deque>
@@ -59,6 +66,11 @@ struct State {
   double v[3] = {0, 0, 0};      // [mm/s]
   double applied[3] = {0, 0, 0};  // [N] the force in effect
   int buttons = 0;
+  struct Key {
+    double t, x, y, z;
+    int buttons;
+  };
+  std::vector<Key> path;  // FAKEHD_HAND_PATH, parsed at hdInitDevice
 };
 
 State& S() {
@@ -94,6 +106,41 @@ void SchedulerThread() {
   }
 }
 
+// Parses FAKEHD_HAND_PATH; an unparsable one is a test bug: said on stderr, and the path is left empty.
+std::vector<State::Key> ParsePath(const char* text) {
+  std::vector<State::Key> keys;
+  const std::string all(text);
+  std::size_t pos = 0;
+  while (pos < all.size()) {
+    const std::size_t end = std::min(all.find(',', pos), all.size());
+    const std::string item = all.substr(pos, end - pos);
+    pos = end + 1;
+    if (item.find_first_not_of(" \t") == std::string::npos) continue;
+    State::Key k{};
+    if (std::sscanf(item.c_str(), "%lf %lf %lf %lf %d", &k.t, &k.x, &k.y, &k.z, &k.buttons) != 5 ||
+        (!keys.empty() && !(k.t > keys.back().t))) {
+      std::fprintf(stderr, "fake_hd: FAKEHD_HAND_PATH: bad keyframe '%s'\n", item.c_str());
+      return {};
+    }
+    keys.push_back(k);
+  }
+  return keys;
+}
+
+// Puts the hand on the scripted path at time t [s].
+void FollowPath(State& s, double t) {
+  const auto& k = s.path;
+  std::size_t i = 0;
+  while (i + 1 < k.size() && k[i + 1].t <= t) ++i;
+  s.buttons = k[i].buttons;
+  double a = 0.0;
+  if (i + 1 < k.size() && t > k[i].t) a = (t - k[i].t) / (k[i + 1].t - k[i].t);
+  const State::Key& b = i + 1 < k.size() ? k[i + 1] : k[i];
+  s.hand[0] = k[i].x + a * (b.x - k[i].x);
+  s.hand[1] = k[i].y + a * (b.y - k[i].y);
+  s.hand[2] = k[i].z + a * (b.z - k[i].z);
+}
+
 void Integrate(State& s) {
   for (int i = 0; i < 3; ++i) {
     if (s.hand_k <= 0) {
@@ -123,6 +170,10 @@ __attribute__((visibility("default"))) HHD hdInitDevice(HDstring config) {
     return hd::kInvalidHandle;
   }
   s.initialized = true;
+  if (const char* path = std::getenv("FAKEHD_HAND_PATH"); path != nullptr) {
+    s.path = ParsePath(path);
+    s.hand_k = 0;
+  }
   return kHandle;
 }
 
@@ -195,6 +246,7 @@ __attribute__((visibility("default"))) void hdBeginFrame(HHD h) {
   std::lock_guard<std::mutex> lock(s.mu);
   if (s.in_frame || h != kHandle || !s.initialized) ++s.protocol_errors;
   s.in_frame = true;
+  if (!s.path.empty()) FollowPath(s, static_cast<double>(s.frames) * kDt);
   Integrate(s);
 }
 
@@ -225,7 +277,7 @@ __attribute__((visibility("default"))) void hdGetDoublev(HDenum pname, HDdouble*
     case hd::kNominalMaxContinuousForce: out[0] = kContinuous; break;
     case hd::kNominalMaxStiffness: out[0] = kStiffness; break;
     case hd::kUsableWorkspaceDimensions: {
-      const double ws[6] = {-80, -60, -35, 80, 60, 35};  // [mm]
+      const double ws[6] = {-80, -50, -35, 80, 70, 35};  // [mm]; like a Touch's, not centred on D's origin
       for (int i = 0; i < 6; ++i) out[i] = ws[i];
       break;
     }
@@ -302,6 +354,7 @@ __attribute__((visibility("default"))) void fakehd_reset(void) {
   for (int i = 0; i < 3; ++i) s.hand[i] = s.p[i] = s.v[i] = s.applied[i] = 0;
   s.hand_k = 0;
   s.buttons = 0;
+  s.path.clear();
 }
 __attribute__((visibility("default"))) void fakehd_set_fail_init(int fail) {
   std::lock_guard<std::mutex> lock(S().mu);

@@ -5,6 +5,8 @@
 
 #include <Eigen/Core>
 
+#include "kinhaptics/haptics/device.h"
+
 namespace kinhaptics::haptics {
 
 struct WorkspaceMapping {
@@ -28,5 +30,16 @@ Eigen::Vector3d SceneForceToDevice(const WorkspaceMapping& m, const Eigen::Vecto
 /// Mapping that centres the device workspace on the scene point centre_W and makes the device's usable
 /// x extent [m] cover span_W [m] of the scene.
 WorkspaceMapping FitMapping(const Eigen::Vector2d& centre_W, double span_W, double device_extent_x);
+
+/// Mapping of a stylus onto a mechanism: the device's usable x-y workspace (info.workspace around
+/// info.workspace_centre) covers the whole scene box [min_W, max_W], its centre on the box's centre, with one
+/// scale for both axes (the larger of the two ratios); forces unscaled (force_scale 1), so that a friction of
+/// c newtons in the scene is c newtons in the hand. A device without a workspace on record gets scale 1.
+WorkspaceMapping FitStylusMapping(const Eigen::Vector2d& min_W, const Eigen::Vector2d& max_W, const DeviceInfo& info);
+
+/// The stiffest scene spring [N/m] the device renders stably through mapping m: a scene spring k is felt
+/// as k scale force_scale, kept within stiffness_fraction of info.max_stiffness (CHAI3D's rule: the world's
+/// stiffness over the workspace scale). Infinity when the device has no stiffness on record.
+double MaxSceneStiffness(const WorkspaceMapping& m, const DeviceInfo& info, double stiffness_fraction = 0.5);
 
 }  // namespace kinhaptics::haptics
