@@ -27,13 +27,6 @@ Eigen::Vector3d SceneForceToDevice(const WorkspaceMapping& m, const Eigen::Vecto
   return f_D;
 }
 
-WorkspaceMapping FitMapping(const Eigen::Vector2d& centre_W, double span_W, double device_extent_x) {
-  WorkspaceMapping m;
-  m.scale = device_extent_x > 0.0 ? span_W / device_extent_x : 1.0;
-  m.offset_W = centre_W;
-  return m;
-}
-
 WorkspaceMapping FitStylusMapping(const Eigen::Vector2d& min_W, const Eigen::Vector2d& max_W, const DeviceInfo& info) {
   WorkspaceMapping m;
   const Eigen::Vector2d span = (max_W - min_W).cwiseAbs();

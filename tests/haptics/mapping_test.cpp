@@ -54,13 +54,6 @@ TEST(MappingTest, SceneForceKeepsItsDirectionInTheDevicePlane) {
   EXPECT_NEAR(f.z(), 0.0, kTol);
 }
 
-TEST(MappingTest, FitMappingCoversTheSpanWithTheDeviceExtent) {
-  const WorkspaceMapping m = FitMapping({0.05, 0.15}, 0.4, 0.16);
-  EXPECT_NEAR(m.scale, 2.5, kTol);
-  const Eigen::Vector2d right_edge = DeviceToScene(m, {0.08, 0.0, 0.0});
-  EXPECT_NEAR(right_edge.x(), 0.05 + 0.2, kTol);
-}
-
 DeviceInfo TouchLike() {
   DeviceInfo info;
   info.workspace[0] = 0.16;  // x from -80 to +80 mm

@@ -27,9 +27,6 @@ Eigen::Vector3d SceneToDevice(const WorkspaceMapping& m, const Eigen::Vector2d& 
 /// Force in D [N] for the scene force f_W [N] on the proxy plus the virtual plane at (p_D, v_D).
 Eigen::Vector3d SceneForceToDevice(const WorkspaceMapping& m, const Eigen::Vector2d& f_W,
                                    const Eigen::Vector3d& p_D, const Eigen::Vector3d& v_D);
-/// Mapping that centres the device workspace on the scene point centre_W and makes the device's usable
-/// x extent [m] cover span_W [m] of the scene.
-WorkspaceMapping FitMapping(const Eigen::Vector2d& centre_W, double span_W, double device_extent_x);
 
 /// Mapping of a stylus onto a mechanism: the device's usable x-y workspace (info.workspace around
 /// info.workspace_centre) covers the whole scene box [min_W, max_W], its centre on the box's centre, with one
