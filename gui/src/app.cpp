@@ -259,7 +259,13 @@ void App::ReadSnapshots() {
     if (s.loop->ReadSnapshot(&s.snap)) s.have_snap = true;
     if (s.snap.notice_count != s.seen_notices) {
       s.seen_notices = s.snap.notice_count;
-      s.notice = s.snap.message;
+      // A device that failed (the loop has zeroed its force and fallen back to the mouse) is said in the
+      // view's banner and the Device panel; the other notices (a mode or parameters refused) by the modes.
+      if (s.snap.notice == haptics::Notice::kDeviceError || s.snap.notice == haptics::Notice::kDeadlineMisses) {
+        device_error_ = std::string(s.IsSerial() ? "serial arm" : "five-bar") + ": " + s.snap.message;
+      } else {
+        s.notice = s.snap.message;
+      }
     }
   }
 }
@@ -709,15 +715,20 @@ void App::DrawOverlays() {
     dl->AddCircleFilled(c, r + 2.5f, IM_COL32(10, 10, 12, 255), 40);
     dl->AddCircleFilled(c, r, ToImColour(cursor_.colour), 40);
   }
-  // Errors on screen: the scene loader's line, in a banner at the top of the view.
-  if (!scene_error_.empty()) {
-    const std::string text = "Scene not loaded: " + scene_error_ + "  (still showing " +
-                             (scene_.path == "<default>" ? std::string("the default scene") : scene_.path) + ")";
+  // Errors on screen, in banners at the top of the view: the scene loader's line, a device that failed.
+  float banner_y = static_cast<float>(vp.y) + 10;
+  auto banner = [&](const std::string& text) {
     const ImVec2 size = ImGui::CalcTextSize(text.c_str());
-    const ImVec2 a(static_cast<float>(vp.x) + 10, static_cast<float>(vp.y) + 10);
+    const ImVec2 a(static_cast<float>(vp.x) + 10, banner_y);
     dl->AddRectFilled(a, ImVec2(a.x + size.x + 16, a.y + size.y + 12), IM_COL32(150, 20, 25, 235), 4.f);
     dl->AddText(ImVec2(a.x + 8, a.y + 6), IM_COL32(255, 255, 255, 255), text.c_str());
+    banner_y += size.y + 18;
+  };
+  if (!scene_error_.empty()) {
+    banner("Scene not loaded: " + scene_error_ + "  (still showing " +
+           (scene_.path == "<default>" ? std::string("the default scene") : scene_.path) + ")");
   }
+  if (!device_error_.empty()) banner("Device: " + device_error_);
   dl->PopClipRect();
 }
 
@@ -754,6 +765,7 @@ std::vector<std::string> App::VisibleErrors() const {
   if (!scene_error_.empty()) out.push_back(scene_error_);
   if (!script_error_.empty()) out.push_back(script_error_);
   if (!results_error_.empty()) out.push_back(results_error_);
+  if (!device_error_.empty()) out.push_back(device_error_);
   for (const auto& sp : sides_) {
     if (!sp->input_error.empty()) out.push_back(sp->input_error);
   }

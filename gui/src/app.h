@@ -165,6 +165,7 @@ class App {
   scenes::Scene scene_;
   std::string scene_error_;   ///< the loader's one line of the last failed load (shown until the next load)
   std::string results_error_;
+  std::string device_error_;  ///< the last device failure a loop reported (it fell back to the mouse)
   // The Evaluation panel's edit buffers for options_.results_path and options_.participant.
   std::array<char, 512> results_path_edit_{};
   std::array<char, 128> participant_edit_{};

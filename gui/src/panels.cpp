@@ -476,6 +476,7 @@ void App::PanelBehaviour(int m) {
 void App::PanelDevice() {
   if (!Header("Device", ImGuiTreeNodeFlags_DefaultOpen)) return;
   ImGui::Text("stylus: %s", stylus_status_.c_str());
+  if (!device_error_.empty()) ErrorText(device_error_);
   if (stylus_found_) {
     int side = stylus_side_;
     ImGui::Text("stylus drives:");

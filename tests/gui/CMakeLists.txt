@@ -67,6 +67,11 @@ if(TARGET fake_hd)
     --script ${data}/stylus.script)
   set_tests_properties(gui_shot_stylus PROPERTIES FIXTURES_REQUIRED gui_stylus_results_clean
     ENVIRONMENT "KINHAPTICS_HD_LIBRARY=$<TARGET_FILE:fake_hd>;FAKEHD_HAND_PATH=0 0 0 0 0, 3.0 40.816 10.0 0 0, 4.0 40.816 10.0 0 1, 5.0 40.816 10.0 0 1, 6.5 16.327 45.918 0 1, 7.5 16.327 45.918 0 1, 8.3 32.653 75.306 0 1")
+  # The same hand, and the device drops at frame 5500 (5.5 s), while E is held halfway to the target.
+  kinhaptics_gui_shot(stylus_drop --frames 2 --results ${shots}/stylus_drop_results.csv
+    --script ${data}/stylus_drop.script)
+  set_tests_properties(gui_shot_stylus_drop PROPERTIES
+    ENVIRONMENT "KINHAPTICS_HD_LIBRARY=$<TARGET_FILE:fake_hd>;FAKEHD_DROP_AT=5500;FAKEHD_HAND_PATH=0 0 0 0 0, 3.0 40.816 10.0 0 0, 4.0 40.816 10.0 0 1, 5.0 40.816 10.0 0 1, 6.5 16.327 45.918 0 1")
 endif()
 
 # Checker suites; each needs the screenshots it reads.
@@ -83,6 +88,7 @@ kinhaptics_gui_check(BrokenScene "gui_shot_broken_arg;gui_shot_broken_load")
 kinhaptics_gui_check(Evaluation gui_shot_evaluation)
 if(TARGET fake_hd)
   kinhaptics_gui_check(Stylus gui_shot_stylus)
+  kinhaptics_gui_check(StylusDrop gui_shot_stylus_drop)
 endif()
 
 # Without a display, `kinhaptics` (no arguments) says so in one line and runs the default case headless.

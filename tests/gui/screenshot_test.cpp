@@ -327,4 +327,25 @@ TEST(Stylus, FoundFittedCappedAndItsTrialRecorded) {
   EXPECT_EQ(cols[8], "1") << "the stylus drag did not reach the target: " << lines[1];
 }
 
+// The stylus dropped mid-drag: the reason is on screen (banner and panel), the serial arm is back on the mouse,
+// nothing is sent to the device any more, and the program went on to write its screenshot (ctest saw exit 0).
+TEST(StylusDrop, SaidOnScreenFellBackToTheMouseWithZeroForce) {
+  const Shot s = Load("stylus_drop");
+  const json& st = s.status["stylus"];
+  ASSERT_TRUE(st["found"].get<bool>()) << st.dump();
+  EXPECT_EQ(st["loop_device"].get<std::string>(), "mouse");
+  for (const auto& c : st["f_D_sent"]) EXPECT_EQ(c.get<double>(), 0.0) << st.dump();
+  bool said = false;
+  for (const auto& e : s.status["errors"]) {
+    const std::string text = e.get<std::string>();
+    said |= text.rfind("serial arm: ", 0) == 0 && text.find("mouse") != std::string::npos;
+  }
+  EXPECT_TRUE(said) << s.status["errors"].dump();
+  // The banner: a dark red box at the top left of the view.
+  const Rect v = View(s);
+  const int red = Count(s, {v.x0 + 10, v.y0 + 10, v.x0 + 400, v.y0 + 40},
+                        [](const Rgb& c) { return c.r > 120 && c.r < 180 && c.g < 50 && c.b < 50; });
+  EXPECT_GT(red, 2000) << "no banner at the top of the view";
+}
+
 }  // namespace

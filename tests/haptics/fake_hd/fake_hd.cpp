@@ -6,7 +6,8 @@
 // For a whole program (the GUI's stylus test), FAKEHD_HAND_PATH scripts the hand without control calls:
 // keyframes "T X Y Z B, T X Y Z B, ..." (T [s] from the first frame, strictly increasing; X Y Z [mm]; B the
 // buttons bit mask). The hand target moves linearly between keyframes and rests on the last; the buttons are
-// the last keyframe's at or before T. The stylus sits on the target (no hand spring).
+// the last keyframe's at or before T. The stylus sits on the target (no hand spring). FAKEHD_DROP_AT=N drops
+// the device (a communication error on every frame) from frame N on.
 
 #include <algorithm>
 #include <array>
@@ -170,6 +171,7 @@ __attribute__((visibility("default"))) HHD hdInitDevice(HDstring config) {
     return hd::kInvalidHandle;
   }
   s.initialized = true;
+  if (const char* drop = std::getenv("FAKEHD_DROP_AT"); drop != nullptr) s.drop_at = std::atol(drop);
   if (const char* path = std::getenv("FAKEHD_HAND_PATH"); path != nullptr) {
     s.path = ParsePath(path);
     s.hand_k = 0;
