@@ -75,7 +75,6 @@ App::App(const AppOptions& options) : options_(options), eval_(std::make_unique<
     stylus_found_ = stylus_->Open();
     stylus_status_ = stylus_found_ ? std::string("found: ") + stylus_->info().name
                                    : "not found (" + std::string(haptics::ToString(stylus_->error())) + ")";
-    if (!stylus_found_) stylus_.reset();
   } else {
     stylus_status_ = "not probed";
   }
@@ -127,15 +126,49 @@ void App::ApplyScene(const scenes::Scene& scene) {
   eval_->running = false;
 }
 
+std::optional<std::string> App::ReconnectStylus() {
+  if (!stylus_) return std::string("stylus: not probed (this run does not use OpenHaptics)");
+  for (const auto& sp : sides_) {
+    if (sp->snap.device == haptics::DeviceKind::kStylus && sp->snap.device_error == haptics::DeviceError::kNone) {
+      return std::string("stylus: working; nothing to reconnect");
+    }
+  }
+  const bool was_found = stylus_found_;
+  // No loop reads the stylus now (each fell back to the mouse, or never had it): safe to close and reopen.
+  stylus_->Close();
+  stylus_found_ = stylus_->Open();
+  if (!stylus_found_) {
+    stylus_status_ = "not found (" + std::string(haptics::ToString(stylus_->error())) + ")";
+    if (was_found) {
+      // The loops keep their pointer to the (closed) device; selecting it fails cleanly until it is back.
+      stylus_found_ = false;
+    }
+    return "stylus: " + stylus_status_;
+  }
+  stylus_status_ = std::string("found: ") + stylus_->info().name;
+  device_error_.clear();
+  if (!was_found) {
+    // The loops were built without a stylus: rebuild them with it (E goes back to the case's origin).
+    const scenes::Scene scene = scene_;
+    ApplyScene(scene);
+    return std::nullopt;
+  }
+  Side& s = *sides_[stylus_side_];
+  s.want_device = haptics::DeviceKind::kStylus;
+  s.device_pending = true;
+  SendParams(s.index);  // the mapping and the springs' cap for the (maybe different) device
+  return std::nullopt;
+}
+
 haptics::WorkspaceMapping App::StylusMapping(const Side& s) const {
-  if (!stylus_) return haptics::WorkspaceMapping{};
+  if (!stylus_found_) return haptics::WorkspaceMapping{};
   const mech::MapBox box = s.IsSerial() ? mech::DefaultBox(s.params.serial) : mech::DefaultBox(s.params.fivebar);
   return haptics::FitStylusMapping(box.min_W, box.max_W, stylus_->info());
 }
 
 engine::SimulationParams App::LoopParams(const Side& s) const {
   engine::SimulationParams p = s.params;
-  if (!stylus_ || s.index != stylus_side_) return p;
+  if (!stylus_found_ || s.index != stylus_side_) return p;
   const double cap = haptics::MaxSceneStiffness(StylusMapping(s), stylus_->info());
   if (p.coupler.stiffness > cap) {
     p.coupler.damping *= cap / p.coupler.stiffness;  // the same time constant B / K
@@ -157,7 +190,7 @@ void App::StartLoops() {
     cfg.force_feedback = force_feedback_;
     haptics::ServoDevices devices;
     devices.mouse = s.mouse.get();
-    devices.stylus = stylus_.get();
+    devices.stylus = stylus_found_ ? stylus_.get() : nullptr;
     s.loop = std::make_unique<haptics::ServoLoop>(cfg, devices);
     s.loop->Tick();  // one tick so that the first snapshot exists before the thread runs
     s.snap = s.loop->last();
@@ -542,7 +575,7 @@ void App::FlushCommands(double now_s) {
     // Parameters reach the loop at most every kParamsSendInterval: each kSetParams rebuilds the simulation on
     // the servo thread, and a slider would otherwise ask for it every frame.
     if (s.params_pending && now_s - s.params_sent_s >= kParamsSendInterval) {
-      if (stylus_) s.loop->Send(haptics::Command::SetMapping(haptics::DeviceKind::kStylus, StylusMapping(s)));
+      if (stylus_found_) s.loop->Send(haptics::Command::SetMapping(haptics::DeviceKind::kStylus, StylusMapping(s)));
       s.loop->Send(haptics::Command::SetParams(LoopParams(s)));
       s.params_pending = false;
       s.params_sent_s = now_s;
@@ -784,7 +817,7 @@ std::string App::StatusJson() const {
   j["case_mechanism"] = current_case_ >= 0 ? std::string(engine::ToString(scene_.cases[static_cast<std::size_t>(current_case_)].mechanism)) : "";
   {
     json st = {{"found", stylus_found_}, {"status", stylus_status_}};
-    if (stylus_) {
+    if (stylus_found_) {
       const Side& s = *sides_[stylus_side_];
       const haptics::WorkspaceMapping map = StylusMapping(s);
       st["side"] = stylus_side_ == kSerial ? "serial" : "fivebar";

@@ -100,6 +100,9 @@ class App {
   /// current one and returns (and shows) the reason.
   std::optional<std::string> SetResultsPath(const std::string& path);
   const std::string& results_path() const { return options_.results_path; }
+  /// Closes and reopens the stylus after it failed (or was not found at start) and gives it back to the
+  /// mechanism it drove. Returns why not when it cannot (still absent, or working).
+  std::optional<std::string> ReconnectStylus();
 
   /// The status written next to a screenshot (JSON text): cursor, view, link colours, trajectory samples,
   /// visible errors, frame-build and servo-rate figures.

@@ -57,6 +57,10 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
     if (err) std::snprintf(results_path_edit_.data(), results_path_edit_.size(), "%s", options_.results_path.c_str());
     return err;
   }
+  if (field == "device.stylus") {
+    if (value == "reconnect") return ReconnectStylus();
+    return "device.stylus: expected reconnect, got '" + value + "'";
+  }
   if (field == "evaluation.participant") {
     options_.participant = value;
     std::snprintf(participant_edit_.data(), participant_edit_.size(), "%s", value.c_str());
@@ -477,6 +481,11 @@ void App::PanelDevice() {
   if (!Header("Device", ImGuiTreeNodeFlags_DefaultOpen)) return;
   ImGui::Text("stylus: %s", stylus_status_.c_str());
   if (!device_error_.empty()) ErrorText(device_error_);
+  if (stylus_ && (!stylus_found_ || !device_error_.empty())) {
+    if (ImGui::Button(stylus_found_ ? "Reconnect stylus" : "Look for the stylus again")) {
+      if (auto why = ReconnectStylus()) stylus_status_ = *why;
+    }
+  }
   if (stylus_found_) {
     int side = stylus_side_;
     ImGui::Text("stylus drives:");

@@ -348,4 +348,13 @@ TEST(StylusDrop, SaidOnScreenFellBackToTheMouseWithZeroForce) {
   EXPECT_GT(red, 2000) << "no banner at the top of the view";
 }
 
+// After the drop, a reconnect gives the serial arm its stylus back and clears the banner.
+TEST(StylusReconnect, BackOnTheStylusWithNoErrorShown) {
+  const Shot s = Load("stylus_reconnect");
+  const json& st = s.status["stylus"];
+  ASSERT_TRUE(st["found"].get<bool>()) << st.dump();
+  EXPECT_EQ(st["loop_device"].get<std::string>(), "stylus") << st.dump();
+  EXPECT_TRUE(s.status["errors"].empty()) << s.status["errors"].dump();
+}
+
 }  // namespace

@@ -171,10 +171,19 @@ __attribute__((visibility("default"))) HHD hdInitDevice(HDstring config) {
     return hd::kInvalidHandle;
   }
   s.initialized = true;
-  if (const char* drop = std::getenv("FAKEHD_DROP_AT"); drop != nullptr) s.drop_at = std::atol(drop);
-  if (const char* path = std::getenv("FAKEHD_HAND_PATH"); path != nullptr) {
-    s.path = ParsePath(path);
-    s.hand_k = 0;
+  // A device that dropped and is initialized again has been plugged back in.
+  if (s.dropped) {
+    s.dropped = false;
+    s.drop_at = -1;
+  }
+  static bool environment_read = false;  // the environment scripts the first session only
+  if (!environment_read) {
+    environment_read = true;
+    if (const char* drop = std::getenv("FAKEHD_DROP_AT"); drop != nullptr) s.drop_at = std::atol(drop);
+    if (const char* path = std::getenv("FAKEHD_HAND_PATH"); path != nullptr) {
+      s.path = ParsePath(path);
+      s.hand_k = 0;
+    }
   }
   return kHandle;
 }
