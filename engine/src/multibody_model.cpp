@@ -138,6 +138,11 @@ struct MultibodyModel::World {
   MechanismKind kind = MechanismKind::kSerial;
   double dt = 1e-3;
   double damping = 0;                 // viscous joint damping [N*m*s/rad]
+  double friction = 0;                // Coulomb joint friction [N*m]
+  // Five-bar: a lower bound of the inertia the joint at E opposes to a torque pair on links 3 and 4 [kg*m^2]:
+  // 1 / (1 / I3 + 1 / I4) with the links' own inertias about their centres (the legs' joints and the loop
+  // closure only add to it).
+  double e_inertia_lower_bound = 0;
   std::array<double, 4> mass{}, length{};  // per link: serial l1, l2; five-bar l1, l2, l3, l4 [kg, m]
   bool stepped = false;               // a step ran since the last SetState (the impulses are current)
   bool timing = false;                // benchmark hook: time stepSimulation
@@ -254,6 +259,7 @@ MultibodyModel::MultibodyModel(const SimulationParams& p) : w_(std::make_unique<
   w.kind = p.kind;
   w.dt = p.dt;
   w.damping = p.physics.joint_damping;
+  w.friction = p.physics.joint_friction;
   w.world.setGravity(btVector3(0, 0, 0));  // the plane of motion is horizontal: gravity is along the joint axes
   // Bullet's defaults, set here because the stops and the loop closure depend on them: Baumgarte ERP 0.2
   // (a stop pushed statically converges geometrically onto its bound; the issue measured the loop gap at a
@@ -280,6 +286,8 @@ MultibodyModel::MultibodyModel(const SimulationParams& p) : w_(std::make_unique<
     loop->setMaxAppliedImpulse(kUnboundedImpulse);
     w.AddConstraint(std::move(loop));
     limits = fb.limits;
+    const double i3 = m[2] * fb.l3 * fb.l3 / 12.0, i4 = m[3] * fb.l4 * fb.l4 / 12.0;
+    w.e_inertia_lower_bound = 1.0 / (1.0 / i3 + 1.0 / i4);
   }
   for (int i = 0; i < 2; ++i) {
     auto [body, link] = w.Actuated(i);
@@ -290,7 +298,8 @@ MultibodyModel::MultibodyModel(const SimulationParams& p) : w_(std::make_unique<
     }
   }
   // Coulomb joint friction: a velocity motor towards rest whose impulse is bounded by friction * dt, on
-  // every Featherstone joint (the five-bar's passive joints too; the joint at E has none).
+  // every Featherstone joint (the five-bar's passive joints too; the joint at E, which joins the two legs'
+  // multibodies, gets a torque pair in Step instead).
   if (p.physics.joint_friction > 0.0) {
     for (auto& b : w.bodies) {
       for (int link = 0; link < 2; ++link) {
@@ -360,11 +369,17 @@ void MultibodyModel::Step(const Eigen::Vector2d& f_E_W) {
   btMultiBody& tip_body = *w.bodies[0];
   const double a = tip_body.getJointPos(0) + tip_body.getJointPos(1);  // absolute angle of the tip link
   if (w.kind == MechanismKind::kFiveBar) {
-    // The joint at E joins two multibodies: its damping is a pair of opposite link torques.
+    // The joint at E joins two multibodies: its damping and friction are a pair of opposite link torques.
+    // Friction: Coulomb, F sgn(rate), but never more than stops the relative rotation within this step
+    // (I |rate| / dt with a lower bound of the inertia), so that it cannot reverse the rate and chatter.
     btMultiBody& other = *w.bodies[1];
     const double rate = other.getJointVel(0) + other.getJointVel(1) - tip_body.getJointVel(0) - tip_body.getJointVel(1);
-    tip_body.addLinkTorque(1, btVector3(0, 0, c * rate));
-    other.addLinkTorque(1, btVector3(0, 0, -c * rate));
+    double tau = c * rate;
+    if (w.friction > 0.0) {
+      tau += std::copysign(std::min(w.friction, w.e_inertia_lower_bound * std::abs(rate) / w.dt), rate);
+    }
+    tip_body.addLinkTorque(1, btVector3(0, 0, tau));
+    other.addLinkTorque(1, btVector3(0, 0, -tau));
   }
   // The coupler force acts at the tip, not at the centre of mass: a force at the COM plus its moment.
   const double rx = w.tip_offset[0] * std::cos(a), ry = w.tip_offset[0] * std::sin(a);

@@ -136,5 +136,38 @@ TEST(MultibodyModelTest, PassiveDampedLinkageNeverGainsEnergy) {
   }
 }
 
+// Coulomb friction F at every joint of the five-bar, E included: while the linkage coasts after a kick, the
+// kinetic energy it loses is the friction's work, F times the sum over the five joints of the relative
+// rotation, |d(t1)| + |d(t2)| + |d(t3 - t1)| + |d(t4 - t2)| + |d(t4 - t3)| (no damping, no force).
+TEST(MultibodyModelTest, FiveBarCoulombFrictionWorksAtAllFiveJointsIncludingE) {
+  SimulationParams p = FiveBar();
+  p.physics.joint_damping = 0.0;
+  p.physics.joint_friction = 2e-4;
+  MultibodyModel m(p);
+  m.SetState(FiveBarPose(p, {1.9, 1.2}, 1));
+  for (int i = 0; i < 30; ++i) m.Step({1.5, 1.0});  // a kick
+  const double e0 = m.KineticEnergy();
+  ASSERT_GT(e0, 1e-4);
+  double work_five = 0, work_at_e = 0;
+  Eigen::Vector4d w_prev = m.State().q_dot;
+  double e_end = e0;
+  for (int i = 0; i < 200; ++i) {
+    m.Step({0, 0});
+    const Eigen::Vector4d w = m.State().q_dot;
+    const Eigen::Vector4d mid = 0.5 * (w + w_prev);  // the step's mean rates (trapezoid)
+    const double at_e = std::abs(mid[3] - mid[2]);
+    work_five += p.physics.joint_friction * p.dt *
+                 (std::abs(mid[0]) + std::abs(mid[1]) + std::abs(mid[2] - mid[0]) + std::abs(mid[3] - mid[1]) + at_e);
+    work_at_e += p.physics.joint_friction * p.dt * at_e;
+    w_prev = w;
+    e_end = m.KineticEnergy();
+  }
+  const double lost = e0 - e_end;
+  ASSERT_GT(lost, 0.0);
+  // The joint at E does a real share of the work, so that leaving it out would show.
+  EXPECT_GT(work_at_e, 0.1 * work_five);
+  EXPECT_NEAR(lost, work_five, 0.02 * work_five) << "without E: " << work_five - work_at_e;
+}
+
 }  // namespace
 }  // namespace kinhaptics::engine::internal

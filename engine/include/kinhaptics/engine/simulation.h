@@ -45,7 +45,7 @@ struct Mode {
 struct LinkPhysics {
   std::array<double, 4> mass{0.05, 0.05, 0.05, 0.05};  ///< link masses [kg]: serial 1, 2; five-bar l1..l4
   double joint_damping = 0.002;  ///< dynamic: viscous damping, every joint (five-bar A1 A2 B1 B2 E) [N*m*s/rad]
-  double joint_friction = 0.0;   ///< dynamic: Coulomb friction, every joint but the five-bar E [N*m]
+  double joint_friction = 0.0;   ///< dynamic: Coulomb friction, every joint (five-bar A1 A2 B1 B2 E) [N*m]
 };
 
 /// Spring-damper between the proxy and E.
