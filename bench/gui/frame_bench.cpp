@@ -131,10 +131,14 @@ int main(int argc, char** argv) {
   for (const Case& c : cases) {
     for (int paced = 1; paced >= 0; --paced) {
       const Figures f = Run(app, c.field, c.centre, frames, paced ? paced_seconds : 0);
-      std::printf("| %s | %s | %zu | %.2f | %.2f | %.2f | %.2f | %.1f / %.1f (%.1f / %.1f) | %.3f |\n", c.field,
+      // The minimum needs a run longer than 1.5 s (the rate is measured per second): "-" for shorter runs.
+      char mins[48] = "-";
+      if (!std::isnan(f.servo_min_hz[0]) && !std::isnan(f.servo_min_hz[1])) {
+        std::snprintf(mins, sizeof mins, "%.1f / %.1f", f.servo_min_hz[0], f.servo_min_hz[1]);
+      }
+      std::printf("| %s | %s | %zu | %.2f | %.2f | %.2f | %.2f | %.1f / %.1f (%s) | %.3f |\n", c.field,
                   paced ? "60 Hz" : "back to back", f.build_ms.size(), Pct(f.build_ms, 0.5), Pct(f.build_ms, 0.95),
-                  Pct(f.build_ms, 0.99), Pct(f.build_ms, 1.0), f.servo_hz[0], f.servo_hz[1], f.servo_min_hz[0],
-                  f.servo_min_hz[1], Pct(f.set_ms, 0.5));
+                  Pct(f.build_ms, 0.99), Pct(f.build_ms, 1.0), f.servo_hz[0], f.servo_hz[1], mins, Pct(f.set_ms, 0.5));
       std::fflush(stdout);
     }
   }
