@@ -6,6 +6,8 @@
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -123,7 +125,10 @@ int RunGui(const scenes::GuiOptions& options) {
           std::fprintf(stderr, "kinhaptics: cannot write %s\n", options.screenshot.c_str());
           exit_code = scenes::kExitFailure;
         }
-        std::ofstream(options.screenshot + ".json") << app.StatusJson() << "\n";
+        // The status, and the pointer mode the window really has (the app only asks ImGui for it).
+        nlohmann::json status = nlohmann::json::parse(app.StatusJson());
+        status["system_pointer"] = glfwGetInputMode(window, GLFW_CURSOR) == GLFW_CURSOR_HIDDEN ? "hidden" : "normal";
+        std::ofstream(options.screenshot + ".json") << status.dump() << "\n";
         for (const std::string& e : app.VisibleErrors()) std::fprintf(stderr, "kinhaptics: shown: %s\n", e.c_str());
         break;
       }

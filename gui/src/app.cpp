@@ -296,6 +296,11 @@ void App::ReadSnapshots() {
       // view's banner and the Device panel; the other notices (a mode or parameters refused) by the modes.
       if (s.snap.notice == haptics::Notice::kDeviceError || s.snap.notice == haptics::Notice::kDeadlineMisses) {
         device_error_ = std::string(s.IsSerial() ? "serial arm" : "five-bar") + ": " + s.snap.message;
+        // A trial the device failed in measures the fault, not the person: dropped, not recorded.
+        if (eval_->running && eval_->current.mechanism == s.index) {
+          eval_->running = false;
+          eval_->abandoned = "trial of " + eval_->current.case_name + " abandoned (not recorded): the device failed";
+        }
       } else {
         s.notice = s.snap.message;
       }
@@ -422,6 +427,7 @@ void App::HandleMouse() {
   const bool in_view = vp.Contains(mouse) && !io.WantCaptureMouse;
   const Eigen::Vector2d delta = mouse - last_mouse_px_;
   last_mouse_px_ = mouse;
+  mouse_in_view_ = in_view;
   if (!ScriptDone() || !options_.use_mouse) return;  // a script owns the pointer while it runs
 
   if (in_view && io.MouseClicked[1]) rotating_ = true;
@@ -497,6 +503,7 @@ void App::UpdateEvaluation() {
   if (!ev.running) {
     if (snap.engaged && (p - c.p_WOrigin).norm() <= c.catch_radius) {
       ev.running = true;
+      ev.abandoned.clear();
       ev.start_time = snap.step.time;
       ev.last_p = p;
       ev.current = Trial{};
@@ -574,19 +581,22 @@ void App::FlushCommands(double now_s) {
     Side& s = *sp;
     // Parameters reach the loop at most every kParamsSendInterval: each kSetParams rebuilds the simulation on
     // the servo thread, and a slider would otherwise ask for it every frame.
-    if (s.params_pending && now_s - s.params_sent_s >= kParamsSendInterval) {
+    // The stylus moves to this loop only once the other loop has let go of it (one reader per device).
+    const bool device_now =
+        s.device_pending && sides_[1 - s.index]->snap.device != haptics::DeviceKind::kStylus;
+    // Parameters reach the loop at most every kParamsSendInterval: each kSetParams rebuilds the simulation on
+    // the servo thread, and a slider would otherwise ask for it every frame. Not when the device changes with
+    // them: the stylus must never run on the springs of the panel before their cap (LoopParams) is in force,
+    // so mapping and parameters go first, in the same queue.
+    if (s.params_pending && (device_now || now_s - s.params_sent_s >= kParamsSendInterval)) {
       if (stylus_found_) s.loop->Send(haptics::Command::SetMapping(haptics::DeviceKind::kStylus, StylusMapping(s)));
       s.loop->Send(haptics::Command::SetParams(LoopParams(s)));
       s.params_pending = false;
       s.params_sent_s = now_s;
     }
-    // The stylus moves to this loop only once the other loop has let go of it (one reader per device).
-    if (s.device_pending) {
-      const Side& other = *sides_[1 - s.index];
-      if (other.snap.device != haptics::DeviceKind::kStylus) {
-        s.loop->Send(haptics::Command::SelectDevice(s.want_device));
-        s.device_pending = false;
-      }
+    if (device_now) {
+      s.loop->Send(haptics::Command::SelectDevice(s.want_device));
+      s.device_pending = false;
     }
   }
 }
@@ -699,10 +709,13 @@ void App::BuildCursor() {
   cursor_.px = *px;
   cursor_.radius_px = kCursorRadiusPx * (1.0 + (1.0 - std::clamp(cursor_.definer, 0.0, 1.0)));
   cursor_.colour = DefinerColour(cursor_.definer);
-  if (!stylus) {
-    // ImGui resets the cursor to the arrow every frame, and its GLFW backend hides the pointer for "None".
+  // Over the view (not over a panel), the drawn cursor replaces the system pointer. ImGui resets the cursor
+  // to the arrow every frame, and its GLFW backend hides the pointer for "None" at the next NewFrame (main.cpp
+  // reports the window's actual pointer mode next to screenshots). A script's pointer stands for the mouse.
+  const bool scripted = !options_.use_mouse || !ScriptDone();
+  if (!stylus && (scripted ? pointer_.valid : mouse_in_view_)) {
     ImGui::SetMouseCursor(ImGuiMouseCursor_None);
-    cursor_.hides_system_pointer = ImGui::GetMouseCursor() == ImGuiMouseCursor_None;
+    cursor_.hides_system_pointer = true;
   }
 }
 
@@ -835,6 +848,7 @@ std::string App::StatusJson() const {
   j["results_path"] = options_.results_path;
   j["participant"] = options_.participant;
   j["trials_recorded"] = eval_->trials.size();
+  j["trial_abandoned"] = eval_->abandoned;
   j["view"] = {{"x", frame_.view.x}, {"y", frame_.view.y}, {"width", frame_.view.width}, {"height", frame_.view.height}};
   j["link_top_colour"] = {{"serial", rgb(Shaded(kSerialLinkColour, {0, 0, 1}))},
                           {"fivebar", rgb(Shaded(kFiveBarLinkColour, {0, 0, 1}))}};

@@ -168,6 +168,7 @@ class App {
   scenes::Scene scene_;
   std::string scene_error_;   ///< the loader's one line of the last failed load (shown until the next load)
   std::string results_error_;
+  bool mouse_in_view_ = false;  ///< the system pointer is over the 3-D view and no panel wants it
   std::string device_error_;  ///< the last device failure a loop reported (it fell back to the mouse)
   // The Evaluation panel's edit buffers for options_.results_path and options_.participant.
   std::array<char, 512> results_path_edit_{};

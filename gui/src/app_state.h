@@ -52,6 +52,7 @@ struct App::Evaluation {
   Eigen::Vector2d last_p = Eigen::Vector2d::Zero();
   std::vector<Trial> trials;
   int last_caught = -1;
+  std::string abandoned;                    // why the last trial was not recorded, shown in the panel
 };
 
 }  // namespace kinhaptics::gui

@@ -533,6 +533,7 @@ void App::PanelEvaluation() {
   } else {
     ImGui::TextDisabled("catch the end-effector at the origin (yellow) to start the timer");
   }
+  if (!ev.abandoned.empty()) ErrorText(ev.abandoned);
   // Trials go to the results file under the participant label; a path is checked as soon as it is entered
   // (Enter or leaving the field), and a bad one keeps the last good path with the reason shown.
   ImGui::SetNextItemWidth(-110);

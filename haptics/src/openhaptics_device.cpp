@@ -73,7 +73,7 @@ OpenHapticsDevice::OpenHapticsDevice(const OpenHapticsParams& params) : params_(
   info_.renders_force = true;
 }
 
-OpenHapticsDevice::~OpenHapticsDevice() { Close(); }
+OpenHapticsDevice::~OpenHapticsDevice() { Unload(); }
 
 void OpenHapticsDevice::Fail(DeviceError e, HDerror code) {
   DeviceError expected = DeviceError::kNone;
@@ -91,9 +91,14 @@ bool OpenHapticsDevice::CheckHdError(DeviceError as) {
 }
 
 bool OpenHapticsDevice::Open() {
-  if (library_ != nullptr && error() == DeviceError::kNone) return true;
+  if (api_ != nullptr && handle_ != hd::kInvalidHandle && error() == DeviceError::kNone) return true;
   Close();
   hd_error_.store(hd::kSuccess, std::memory_order_release);
+  if (api_ == nullptr && !LoadLibrary()) return false;
+  return InitDevice();
+}
+
+bool OpenHapticsDevice::LoadLibrary() {
   const std::string path = ResolveHdLibraryPath(params_);
   library_ = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (library_ == nullptr) {
@@ -116,11 +121,17 @@ bool OpenHapticsDevice::Open() {
   ok = Lookup(library_, "hdSetDoublev", &api_->hdSetDoublev) && ok;
   ok = Lookup(library_, "hdGetError", &api_->hdGetError) && ok;
   if (!ok) {
-    Close();
+    Unload();
     error_.store(DeviceError::kSymbolMissing, std::memory_order_release);
     return false;
   }
+  return true;
+}
 
+bool OpenHapticsDevice::InitDevice() {
+  // A reconnect: errors the library still holds from the failed session would fail this init.
+  for (int i = 0; i < 256 && api_->hdGetError().errorCode != hd::kSuccess; ++i) {
+  }
   handle_ = api_->hdInitDevice(hd::kDefaultDevice);
   if (!CheckHdError(DeviceError::kInitFailed) || handle_ == hd::kInvalidHandle) {
     const HDerror code = hd_error_.load(std::memory_order_acquire);
@@ -167,6 +178,10 @@ bool OpenHapticsDevice::Open() {
   force_cmd_.setZero();
   force_in_.Write(Eigen::Vector3d::Zero());
   reads_without_frame_ = 0;
+  // Nothing from a session before (a reconnect): the servo side starts from rest, buttons up.
+  DeviceState stale;
+  state_out_.Read(&stale);
+  last_state_ = DeviceState{};
   frames_.store(0, std::memory_order_release);
 
   api_->hdEnable(hd::kForceOutput);
@@ -205,15 +220,19 @@ void OpenHapticsDevice::Close() {
     if (handle_ != hd::kInvalidHandle && api_->hdDisableDevice != nullptr) {
       api_->hdDisableDevice(handle_);
     }
-    delete api_;
-    api_ = nullptr;
   }
   handle_ = hd::kInvalidHandle;
+  error_.store(DeviceError::kNotOpen, std::memory_order_release);
+}
+
+void OpenHapticsDevice::Unload() {
+  Close();
+  delete api_;
+  api_ = nullptr;
   if (library_ != nullptr) {
     dlclose(library_);
     library_ = nullptr;
   }
-  error_.store(DeviceError::kNotOpen, std::memory_order_release);
 }
 
 HDCallbackCode OpenHapticsDevice::Callback(void* self) {
@@ -296,7 +315,11 @@ bool OpenHapticsDevice::Read(DeviceState* state) {
     *state = frame_state_;
     return true;
   }
-  if (state_out_.Read(&last_state_)) {
+  // TripleBuffer::Read copies its front slot even when nothing is new: only a fresh frame replaces
+  // last_state_ (which Open() resets to rest, so that a reconnect reads nothing from before it).
+  DeviceState fresh;
+  if (state_out_.Read(&fresh)) {
+    last_state_ = fresh;
     reads_without_frame_ = 0;
   } else if (++reads_without_frame_ > params_.stale_reads) {
     Fail(DeviceError::kCommError, hd::kSuccess);

@@ -7,6 +7,7 @@
 
 #include <cerrno>
 #include <charconv>
+#include <cstdint>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
@@ -131,33 +132,58 @@ std::string FormatResultRow(const TrialResult& r) {
 }
 
 namespace {
-// "PATH:1: not a kinhaptics results file (first line 'LINE')", LINE cut at 60 characters.
+// "PATH:1: not a kinhaptics results file (first line 'LINE')", LINE cut at 160 characters (past the header's
+// length, so that a line that starts like the header still shows where it differs).
 std::string NotAResultsFile(const std::string& path, std::string head) {
   const std::size_t eol = head.find_first_of("\r\n");
   if (eol != std::string::npos) head.resize(eol);
-  if (head.size() > 60) head = head.substr(0, 60) + "...";
+  if (head.size() > 160) head = head.substr(0, 160) + "...";
   return path + ":1: not a kinhaptics results file (first line '" + head + "')";
 }
+
+// What the start of an existing file says about appending to it. head: its first bytes (at least the
+// header's length + 2, or the whole file when shorter); size: the file's size [bytes].
+enum class Head { kEmpty, kHeaderLine, kHeaderWithoutNewline, kCutInsideHeader, kForeign };
+Head ClassifyHead(const std::string& head, std::uint64_t size) {
+  const std::string header = ResultsHeader();
+  if (size == 0) return Head::kEmpty;
+  if (head.rfind(header, 0) == 0) {
+    const std::string rest = head.substr(header.size());
+    if (rest.rfind("\n", 0) == 0 || rest.rfind("\r\n", 0) == 0) return Head::kHeaderLine;
+    if (rest.empty() && size == header.size()) return Head::kHeaderWithoutNewline;
+    return Head::kForeign;  // the header and more on its line: another format
+  }
+  // The whole file is the start of our header: a crash while the file was being created.
+  if (size == head.size() && header.rfind(head, 0) == 0) return Head::kCutInsideHeader;
+  return Head::kForeign;
+}
+
+std::size_t HeadBytes() { return ResultsHeader().size() + 2; }
 }  // namespace
 
 std::optional<std::string> AppendResult(const std::string& path, const TrialResult& r) {
   const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0) return path + ": cannot open the results file for appending: " + std::strerror(errno);
   struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    const int err = errno;
+    ::close(fd);
+    return path + ": cannot read the results file: " + std::strerror(err);
+  }
+  std::string head(HeadBytes(), '\0');
+  const ssize_t n = st.st_size > 0 ? ::pread(fd, head.data(), head.size(), 0) : 0;
+  head.resize(n > 0 ? static_cast<std::size_t>(n) : 0);
+  // Never append rows to some other file (a mistyped path, another program's CSV); finish our own header
+  // where a crash cut it short, so that the file stays one header line and rows.
   std::string text;
-  if (::fstat(fd, &st) == 0 && st.st_size == 0) {
-    text = ResultsHeader() + "\n";
-  } else {
-    // Never append rows to some other file (a mistyped path, another program's CSV): its first line must be
-    // our header.
-    const std::string want = ResultsHeader() + "\n";
-    std::string got(want.size(), '\0');
-    const ssize_t n = ::pread(fd, got.data(), got.size(), 0);
-    if (n != static_cast<ssize_t>(want.size()) || got != want) {
+  switch (ClassifyHead(head, static_cast<std::uint64_t>(st.st_size))) {
+    case Head::kEmpty: text = ResultsHeader() + "\n"; break;
+    case Head::kHeaderLine: break;
+    case Head::kHeaderWithoutNewline: text = "\n"; break;
+    case Head::kCutInsideHeader: text = ResultsHeader().substr(head.size()) + "\n"; break;
+    case Head::kForeign:
       ::close(fd);
-      got.resize(n > 0 ? static_cast<std::size_t>(n) : 0);
-      return NotAResultsFile(path, got) + "; nothing appended";
-    }
+      return NotAResultsFile(path, head) + "; nothing appended";
   }
   text += FormatResultRow(r) + "\n";
   // One write of the whole row (O_APPEND keeps concurrent appenders' rows whole), then fsync.
@@ -176,9 +202,12 @@ std::optional<std::string> CheckResultsFile(const std::string& path) {
     if (fs::is_directory(path, ec)) return path + ": is a folder, not a results file";
     std::ifstream in(path, std::ios::binary);
     if (!in) return path + ": cannot open the results file: " + std::strerror(errno);
-    std::string first;
-    if (!std::getline(in, first)) return std::nullopt;  // empty: the header is written with the first row
-    if (first != ResultsHeader()) return NotAResultsFile(path, first);
+    const std::uint64_t size = fs::file_size(path, ec);
+    if (ec) return path + ": cannot read the results file: " + ec.message();
+    std::string head(HeadBytes(), '\0');  // a bounded read: the path may name some huge file
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(in.gcount()));
+    if (ClassifyHead(head, size) == Head::kForeign) return NotAResultsFile(path, head);
     return std::nullopt;
   }
   const fs::path parent = fs::path(path).parent_path();

@@ -24,13 +24,13 @@ using engine::MechanismKind;
 // After the hand has finished its path, E gets this long to settle onto the target before the run counts
 // as blocked [s] (the dynamic linkage lags the stylus by well under a second at the default K and B).
 constexpr double kSettleTime = 1.0;
-// While the hand walks its path: when its target advanced less than kStallDistance [m] in the last
-// kStallWindow [s], the hand is held (by a stop, a singularity wall or friction it cannot overcome) and the
-// run counts as blocked at once instead of waiting for the time-out. The scripted hand walks at 0.1 m/s by
-// default; a friction F slows it to (1 - F / 4 N) of that (scripted_hand.h), so the default scene's c = 1.5 N
-// leaves it above 60 mm/s: 1 mm in 1 s is a stall, not a slow passage.
+// While the hand walks its path: when its target advanced less than kStallFraction of the case's speed
+// times kStallWindow in the last kStallWindow [s], the hand is held (by a stop, a singularity wall or
+// friction it cannot overcome) and the run counts as blocked at once instead of waiting for the time-out.
+// A friction F slows the hand to (1 - F / 4 N) of its speed (scripted_hand.h): the default scene's
+// c = 1.5 N leaves it above 60 %, far from the 2 % that count as a stall.
 constexpr double kStallWindow = 1.0;
-constexpr double kStallDistance = 1e-3;
+constexpr double kStallFraction = 0.02;
 // Refresh period of the progress line [s].
 constexpr double kProgressPeriod = 0.25;
 
@@ -277,7 +277,7 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
     }
 
     if (sum.caught && !hand.done() && !mode_pending) {
-      if (stall_since < 0 || hand.progress() - stall_progress >= kStallDistance) {
+      if (stall_since < 0 || hand.progress() - stall_progress >= kStallFraction * c.speed * kStallWindow) {
         stall_since = out.time;
         stall_progress = hand.progress();
       } else if (out.time - stall_since >= kStallWindow) {

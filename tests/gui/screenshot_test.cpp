@@ -148,6 +148,13 @@ TEST(DefaultScreenshot, IndexColourMapPresentUnderBothMechanisms) {
   }
 }
 
+// Nothing dragged, no pointer over the view: the system pointer stays (the negative of the drags' check).
+TEST(DefaultScreenshot, SystemPointerShownWhenNotDragging) {
+  const Shot s = Load("default");
+  EXPECT_EQ(s.status["system_pointer"].get<std::string>(), "normal");
+  EXPECT_FALSE(s.status["cursor"]["hides_system_pointer"].get<bool>());
+}
+
 TEST(DefaultScreenshot, NoErrorShown) {
   const Shot s = Load("default");
   EXPECT_TRUE(s.status["errors"].empty()) << s.status["errors"].dump();
@@ -164,6 +171,7 @@ CursorReading ReadCursor(const Shot& s) {
   EXPECT_TRUE(c["visible"].get<bool>());
   EXPECT_TRUE(c["caught"].get<bool>()) << "the script's drag did not catch the end-effector";
   EXPECT_TRUE(c["hides_system_pointer"].get<bool>()) << "the drawn cursor replaces the system pointer";
+  EXPECT_EQ(s.status["system_pointer"].get<std::string>(), "hidden") << "the window's pointer is not hidden";
   CursorReading r;
   r.base_radius_px = c["base_radius_px"].get<double>();
   r.radius_px = MeasuredCursorRadius(s, c["px"][0].get<double>(), c["px"][1].get<double>(), &r.centre);
@@ -346,6 +354,10 @@ TEST(StylusDrop, SaidOnScreenFellBackToTheMouseWithZeroForce) {
   const int red = Count(s, {v.x0 + 10, v.y0 + 10, v.x0 + 400, v.y0 + 40},
                         [](const Rgb& c) { return c.r > 120 && c.r < 180 && c.g < 50 && c.b < 50; });
   EXPECT_GT(red, 2000) << "no banner at the top of the view";
+  // The trial the drop interrupted measures the fault, not the person: not recorded.
+  EXPECT_EQ(s.status["trials_recorded"].get<int>(), 0);
+  EXPECT_NE(s.status["trial_abandoned"].get<std::string>().find("the device failed"), std::string::npos)
+      << s.status["trial_abandoned"].dump();
 }
 
 // After the drop, a reconnect gives the serial arm its stylus back and clears the banner.

@@ -191,6 +191,45 @@ TEST(OpenHapticsDeviceTest, DroppedDeviceReportsACommError) {
   EXPECT_EQ(dev.last_hd_error(), hd::kCommError);
 }
 
+// A reconnect after a drop: Close() keeps the library loaded (the fake's state survives: no reload of the
+// vendor's library at run time), Open() initializes the device again, and frames and forces flow again with
+// no stale reading from before the drop.
+TEST(OpenHapticsDeviceTest, ReconnectAfterADropReinitializesWithoutReloadingTheLibrary) {
+  FakeHdClient fake;
+  fake.set_manual(1);
+  OpenHapticsDevice dev(FakeParams());
+  ASSERT_TRUE(dev.Open());
+  fake.set_hand(10.0, 20.0, 0.0, 0.0);
+  fake.set_buttons(1);
+  fake.run_frames(5);
+  fake.drop(fake.frames() + 2, 0);
+  fake.run_frames(5);
+  ASSERT_EQ(dev.error(), DeviceError::kCommError);
+  dev.Close();
+  EXPECT_GE(fake.call_index("hdDisableDevice"), 0);
+  const long frames_before = fake.frames();  // the fake was not unloaded: its counters go on
+  fake.set_buttons(0);
+  ASSERT_TRUE(dev.Open()) << ToString(dev.error());
+  EXPECT_EQ(dev.error(), DeviceError::kNone);
+  EXPECT_EQ(fake.call_count("hdInitDevice(default)"), 2);
+  EXPECT_EQ(fake.frames(), frames_before);
+  // No stale frame: before the first new HD frame, the reading is at rest with the button up.
+  DeviceState s;
+  dev.Read(&s);
+  EXPECT_EQ(s.buttons, 0u);
+  fake.run_frames(10);
+  EXPECT_EQ(dev.frames(), 10u);
+  ASSERT_TRUE(dev.Read(&s));
+  EXPECT_NEAR(s.p_D.x(), 0.010, 1e-12);
+  EXPECT_EQ(s.buttons, 0u);
+  EXPECT_TRUE(dev.WriteForce({0.5, 0.0, 0.0}));
+  fake.run_frames(2);
+  double f[3];
+  fake.force(fake.force_count() - 1, f);
+  EXPECT_NEAR(f[0], 0.5, 1e-12);
+  EXPECT_EQ(fake.protocol_errors(), 0);
+}
+
 TEST(OpenHapticsDeviceTest, SilentlyStalledSchedulerIsDetectedAsStale) {
   FakeHdClient fake;
   fake.set_manual(1);

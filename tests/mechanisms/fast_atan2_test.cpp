@@ -36,11 +36,25 @@ TEST(FastAtan2Test, WithinTwoUlpOfStdAtan2InEveryOctant) {
 
 TEST(FastAtan2Test, WithinTwoUlpAcrossMagnitudes) {
   std::mt19937_64 rng(8);
-  std::uniform_real_distribution<double> expo(-1070.0, 1023.0), sign(-1.0, 1.0);
+  std::uniform_real_distribution<double> expo(-1074.0, 1023.0), sign(-1.0, 1.0);  // subnormals included
   for (int n = 0; n < 1'000'000; ++n) {
     const double y = std::copysign(std::exp2(expo(rng)), sign(rng));
     const double x = std::copysign(std::exp2(expo(rng)), sign(rng));
     ASSERT_LE(UlpDistance(Atan2(y, x), std::atan2(y, x)), 2) << "y = " << y << ", x = " << x;
+  }
+}
+
+TEST(FastAtan2Test, WithinTwoUlpOnASubnormalGrid) {
+  // Both arguments among the smallest subnormals: k * 2^-1074 for k = 1..64, in every octant.
+  for (int ky = 0; ky <= 64; ++ky) {
+    for (int kx = 0; kx <= 64; ++kx) {
+      for (const double sx : {1.0, -1.0}) {
+        for (const double sy : {1.0, -1.0}) {
+          const double y = sy * ky * 0x1p-1074, x = sx * kx * 0x1p-1074;
+          ASSERT_LE(UlpDistance(Atan2(y, x), std::atan2(y, x)), 2) << "y = " << y << ", x = " << x;
+        }
+      }
+    }
   }
 }
 

@@ -119,6 +119,36 @@ TEST(ResultsTest, AppendingToAForeignFileIsRefusedAndLeavesItAlone) {
   EXPECT_EQ(rf.rows.size(), 1u);
 }
 
+// Files that are ours but unusual: a CRLF header (edited on Windows), a header without its newline, a file
+// cut inside its header by a crash; and one that only starts like ours. Append and Check agree with each
+// other and with ReadResults.
+TEST(ResultsTest, AppendAndCheckAgreeWithReadOnUnusualHeaders) {
+  const std::string h = ResultsHeader();
+  const struct {
+    const char* what;
+    std::string content;
+    bool ours;
+  } cases[] = {{"crlf header", h + "\r\n", true},
+               {"header without newline", h, true},
+               {"cut inside the header", h.substr(0, 30), true},
+               {"header and more on its line", h + ",extra\n", false}};
+  for (const auto& c : cases) {
+    const test::TempPath file("unusual.csv");
+    test::WriteFile(file.str(), c.content);
+    EXPECT_EQ(CheckResultsFile(file.str()).has_value(), !c.ours) << c.what;
+    const auto e = AppendResult(file.str(), Row("a", 1));
+    EXPECT_EQ(e.has_value(), !c.ours) << c.what << ": " << e.value_or("");
+    if (!c.ours) {
+      EXPECT_EQ(test::ReadFile(file.str()), c.content) << c.what << ": left alone";
+      continue;
+    }
+    ResultsFile rf;
+    ASSERT_FALSE(ReadResults(file.str(), &rf).has_value()) << c.what;
+    EXPECT_EQ(rf.rows.size(), 1u) << c.what;
+    EXPECT_TRUE(rf.problems.empty()) << c.what;
+  }
+}
+
 TEST(ResultsTest, CheckResultsFileNamesWhatIsWrong) {
   const test::TempPath file("check.csv");
   EXPECT_FALSE(CheckResultsFile(file.str()).has_value());  // new file in an existing folder

@@ -199,6 +199,19 @@ TEST(RunnerTest, TimeoutStopsTheRun) {
   EXPECT_EQ(s.ticks, 500u);
 }
 
+// A very slow hand (0.5 mm/s) is slow, not blocked: the stall test scales with the case's speed.
+TEST(RunnerTest, ASlowHandIsNotTakenForABlockedOne) {
+  Scene scene = DefaultScene();
+  for (auto& c : scene.cases) c.speed = 5e-4;
+  RunOptions o;
+  o.case_name = "smooth";
+  o.mechanism = MechanismKind::kSerial;
+  o.timeout = 3.0;
+  const RunSummary s = RunCase(scene, o);
+  EXPECT_EQ(s.stop_reason, "timeout") << SummaryJson(s);
+  EXPECT_GT(s.path_length_m, 1e-3) << SummaryJson(s);  // it was moving all along
+}
+
 TEST(RunnerTest, UnknownCaseOrDeviceThrowsNamingTheFlag) {
   RunOptions o;
   o.case_name = "nope";

@@ -41,9 +41,11 @@ class OpenHapticsDevice final : public Device {
   OpenHapticsDevice(const OpenHapticsDevice&) = delete;
   OpenHapticsDevice& operator=(const OpenHapticsDevice&) = delete;
 
-  /// Loads the library and starts the HD scheduler; false with error() set (and everything undone).
+  /// Loads the library (once: it stays loaded until the device object dies, so that a reconnect after a
+  /// fault never unloads and reloads the vendor's library) and starts the HD scheduler; false with error()
+  /// set (and the device closed). Reopening after a fault reads no stale frame from before it.
   bool Open() override;
-  /// Stops the scheduler, disables the device, unloads the library.
+  /// Stops the scheduler and disables the device; the library stays loaded for the next Open().
   void Close() override;
   DeviceKind kind() const override { return DeviceKind::kStylus; }
   /// Valid after a successful Open(): limits read from the device, workspace from
@@ -72,6 +74,9 @@ class OpenHapticsDevice final : public Device {
   DeviceInfo info_;
   Api* api_ = nullptr;  // owned; function pointers from dlsym
   void* library_ = nullptr;
+  void Unload();        // Close() and dlclose: the destructor, and a library that lacks a symbol
+  bool LoadLibrary();   // dlopen and look every HDAPI function up
+  bool InitDevice();    // hdInitDevice, limits, hdEnable, the scheduler
   HHD handle_ = hd::kInvalidHandle;
   HDSchedulerHandle schedule_ = 0;
   bool scheduler_running_ = false;

@@ -28,8 +28,9 @@ inline double Atan2(double y, double x) {
   const double ax = std::abs(x), ay = std::abs(y);
   const bool swap = ay > ax;
   double m = swap ? ax : ay, big = swap ? ay : ax;  // 0 <= m <= big
-  // m + big below must not overflow: scale huge arguments by a power of two (exact).
-  const double scale = big > 0x1p1000 ? 0x1p-8 : 1.0;
+  // Scale by a power of two (exact): huge arguments down, so that m + big below cannot overflow; tiny ones
+  // up, so that kTanPiOver8 * big below is not rounded in the subnormal range.
+  const double scale = big > 0x1p1000 ? 0x1p-8 : (big < 0x1p-900 ? 0x1p200 : 1.0);
   m *= scale;
   big *= scale;
   const bool upper = m > kTanPiOver8 * big;  // t > tan(pi/8): use atan(t) = pi/4 + atan((t - 1) / (t + 1))

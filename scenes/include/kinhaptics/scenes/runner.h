@@ -2,7 +2,7 @@
 /// The headless runner (`kinhaptics run`): drives haptics::ServoLoop tick by tick in simulated time, as fast
 /// as the machine allows, with the scripted hand: catch the origin, walk to the target through the case's
 /// waypoints, change the mode where the case says so, stop at the target, at the time-out, or as blocked:
-/// when the hand has made less than 1 mm of progress along its path in the last second (a stop, a
+/// when the hand has made less than 2 % of its speed's progress along its path in the last second (a stop, a
 /// singularity wall or friction holds it), or one second after it finished its path without E reaching the
 /// target.
 /// Metrics run from the catch to the reach. index_* is the active rendering mode's definer d (1 safe,
