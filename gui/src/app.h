@@ -103,6 +103,9 @@ class App {
   /// Closes and reopens the stylus after it failed (or was not found at start) and gives it back to the
   /// mechanism it drove. Returns why not when it cannot (still absent, or working).
   std::optional<std::string> ReconnectStylus();
+  /// Gives the stylus to the other mechanism (kSerial or kFiveBar): its loop gets the springs' cap and the
+  /// mapping first, then the device, once the first loop has let go of it.
+  void MoveStylusTo(int side);
 
   /// The status written next to a screenshot (JSON text): cursor, view, link colours, trajectory samples,
   /// visible errors, frame-build and servo-rate figures.

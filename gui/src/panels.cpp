@@ -59,7 +59,12 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
   }
   if (field == "device.stylus") {
     if (value == "reconnect") return ReconnectStylus();
-    return "device.stylus: expected reconnect, got '" + value + "'";
+    if (value == "serial" || value == "fivebar") {
+      if (!stylus_found_) return std::string("device.stylus: no stylus found");
+      MoveStylusTo(value == "serial" ? kSerial : kFiveBar);
+      return std::nullopt;
+    }
+    return "device.stylus: expected serial, fivebar or reconnect, got '" + value + "'";
   }
   if (field == "evaluation.participant") {
     options_.participant = value;
@@ -477,6 +482,17 @@ void App::PanelBehaviour(int m) {
   ImGui::PopID();
 }
 
+void App::MoveStylusTo(int side) {
+  if (!stylus_found_ || side == stylus_side_) return;
+  sides_[stylus_side_]->loop->Send(haptics::Command::SelectDevice(haptics::DeviceKind::kMouse));
+  sides_[stylus_side_]->want_device = haptics::DeviceKind::kMouse;
+  sides_[stylus_side_]->device_pending = false;
+  stylus_side_ = side;
+  sides_[side]->want_device = haptics::DeviceKind::kStylus;
+  sides_[side]->device_pending = true;  // selected once the other loop has let go (FlushCommands)
+  for (auto& sp : sides_) SendParams(sp->index);  // the springs' cap moves with the stylus (LoopParams)
+}
+
 void App::PanelDevice() {
   if (!Header("Device", ImGuiTreeNodeFlags_DefaultOpen)) return;
   ImGui::Text("stylus: %s", stylus_status_.c_str());
@@ -493,14 +509,7 @@ void App::PanelDevice() {
     bool changed = ImGui::RadioButton("serial", &side, kSerial);
     ImGui::SameLine();
     changed |= ImGui::RadioButton("five-bar", &side, kFiveBar);
-    if (changed && side != stylus_side_) {
-      sides_[stylus_side_]->loop->Send(haptics::Command::SelectDevice(haptics::DeviceKind::kMouse));
-      sides_[stylus_side_]->want_device = haptics::DeviceKind::kMouse;
-      stylus_side_ = side;
-      sides_[side]->want_device = haptics::DeviceKind::kStylus;
-      sides_[side]->device_pending = true;  // selected once the other loop has let go (FlushCommands)
-      for (auto& sp : sides_) SendParams(sp->index);  // the springs' cap moves with the stylus (LoopParams)
-    }
+    if (changed) MoveStylusTo(side);
     const Side& s = *sides_[stylus_side_];
     const haptics::WorkspaceMapping map = StylusMapping(s);
     const engine::SimulationParams lp = LoopParams(s);

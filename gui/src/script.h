@@ -15,7 +15,8 @@
 //   layer NAME on|off         a map layer: reachable, index, singular, aspects, limits, ghosts
 //   panels open|serial|fivebar  open every panel / show a mechanism's tab
 //   set FIELD VALUE           a parameter, e.g. serial.l1 0.25, fivebar.l3 0.17, serial.limit1_deg -90,60;
-//                             evaluation.results FILE.csv, evaluation.participant LABEL, device.stylus reconnect
+//                             evaluation.results FILE.csv, evaluation.participant LABEL,
+//                             device.stylus serial|fivebar|reconnect
 // MECH is `serial` or `fivebar`. Blank lines and lines starting with # are ignored.
 
 #include <Eigen/Core>

@@ -77,6 +77,10 @@ if(TARGET fake_hd)
     --script ${data}/stylus_reconnect.script)
   set_tests_properties(gui_shot_stylus_reconnect PROPERTIES
     ENVIRONMENT "KINHAPTICS_HD_LIBRARY=$<TARGET_FILE:fake_hd>;FAKEHD_DROP_AT=5500;FAKEHD_HAND_PATH=0 0 0 0 0, 3.0 40.816 10.0 0 0, 4.0 40.816 10.0 0 1, 5.0 40.816 10.0 0 1, 6.5 16.327 45.918 0 1")
+  # The stylus moved to the five-bar (`set device.stylus fivebar`, the Device panel's radio button).
+  kinhaptics_gui_shot(stylus_fivebar --frames 2 --results ${shots}/stylus_fivebar_results.csv
+    --script ${data}/stylus_fivebar.script)
+  set_tests_properties(gui_shot_stylus_fivebar PROPERTIES ENVIRONMENT "KINHAPTICS_HD_LIBRARY=$<TARGET_FILE:fake_hd>")
 endif()
 
 # Checker suites; each needs the screenshots it reads.
@@ -95,6 +99,7 @@ if(TARGET fake_hd)
   kinhaptics_gui_check(Stylus gui_shot_stylus)
   kinhaptics_gui_check(StylusDrop gui_shot_stylus_drop)
   kinhaptics_gui_check(StylusReconnect gui_shot_stylus_reconnect)
+  kinhaptics_gui_check(StylusOnTheFiveBar gui_shot_stylus_fivebar)
 endif()
 
 # Without a display, `kinhaptics` (no arguments) says so in one line and runs the default case headless.

@@ -369,4 +369,19 @@ TEST(StylusReconnect, BackOnTheStylusWithNoErrorShown) {
   EXPECT_TRUE(s.status["errors"].empty()) << s.status["errors"].dump();
 }
 
+// The stylus on the five-bar: its loop drives it on the five-bar's fit (the map box of the default five-bar,
+// 2.1 x 0.28 m = 0.588 m wide, over the device's 0.12 m height) with the springs capped for the device.
+TEST(StylusOnTheFiveBar, FittedAndCappedForTheFiveBar) {
+  const Shot s = Load("stylus_fivebar");
+  const json& st = s.status["stylus"];
+  ASSERT_TRUE(st["found"].get<bool>()) << st.dump();
+  EXPECT_EQ(st["side"].get<std::string>(), "fivebar");
+  EXPECT_EQ(st["loop_device"].get<std::string>(), "stylus");
+  EXPECT_NEAR(st["scale"].get<double>(), 0.588 / 0.12, 1e-9);
+  const double cap = st["max_scene_stiffness"].get<double>();
+  EXPECT_NEAR(cap * st["scale"].get<double>(), 630.0, 1e-6);
+  EXPECT_NEAR(st["loop_coupler_stiffness"].get<double>(), cap, 1e-9);
+  EXPECT_TRUE(s.status["errors"].empty()) << s.status["errors"].dump();
+}
+
 }  // namespace
