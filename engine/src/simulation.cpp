@@ -1,6 +1,7 @@
 #include "kinhaptics/engine/simulation.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -219,7 +220,26 @@ std::optional<std::string> Validate(const SimulationParams& p) {
   if (!std::isfinite(p.friction_stiffness) || !(p.friction_stiffness > 0.0)) {
     return Field("friction_stiffness", "> 0 and finite [N/m]", p.friction_stiffness);
   }
-  if (!std::isfinite(p.dt) || !(p.dt > 0.0) || p.dt > 0.01) return Field("dt", "in (0, 0.01] [s]", p.dt);
+  // 10 us to 10 ms: the servo runs one step per tick, so a smaller step is a simulation that never gets
+  // anywhere (and a time-out of millions of ticks).
+  if (!std::isfinite(p.dt) || !(p.dt >= 1e-5) || p.dt > 0.01) return Field("dt", "in [1e-5, 0.01] [s]", p.dt);
+  if (p.behaviour == Behaviour::kDynamic) {
+    // Joint damping is an explicit torque -c q_dot: stable for c dt / I < 2 with I the smallest inertia a
+    // joint moves, at least the lightest link's about its own centre, m l^2 / 12.
+    double i_min = std::numeric_limits<double>::infinity();
+    const std::array<double, 4> lengths =
+        p.kind == MechanismKind::kSerial
+            ? std::array<double, 4>{p.serial.l1, p.serial.l2, 0, 0}
+            : std::array<double, 4>{p.fivebar.l1, p.fivebar.l2, p.fivebar.l3, p.fivebar.l4};
+    for (int i = 0; i < links; ++i) i_min = std::min(i_min, p.physics.mass[i] * lengths[i] * lengths[i] / 12.0);
+    const double c_max = 2.0 * i_min / p.dt;
+    if (p.physics.joint_damping > c_max) {
+      std::ostringstream os;
+      os << "physics.joint_damping " << p.physics.joint_damping << " N*m*s/rad is unstable on these links at dt "
+         << p.dt << " s: at most " << c_max << " (2 I / dt, I = m l^2 / 12 of the lightest link)";
+      return os.str();
+    }
+  }
   if (p.behaviour == Behaviour::kDynamic) {
     // The coupler is integrated explicitly on the linkage: a spring-damper on a mass m is stable for
     // (K dt^2 + 2 B dt) / m < 4. m is the tip's effective mass, at least a quarter of the lightest link

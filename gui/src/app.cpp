@@ -294,7 +294,10 @@ void App::ReadSnapshots() {
       s.seen_notices = s.snap.notice_count;
       // A device that failed (the loop has zeroed its force and fallen back to the mouse) is said in the
       // view's banner and the Device panel; the other notices (a mode or parameters refused) by the modes.
-      if (s.snap.notice == haptics::Notice::kDeviceError || s.snap.notice == haptics::Notice::kDeadlineMisses) {
+      // kDeviceNotReady: a device asked for (the stylus given to this mechanism) that could not be used, e.g.
+      // one that failed before the loop took it.
+      if (s.snap.notice == haptics::Notice::kDeviceError || s.snap.notice == haptics::Notice::kDeadlineMisses ||
+          s.snap.notice == haptics::Notice::kDeviceNotReady) {
         device_error_ = std::string(s.IsSerial() ? "serial arm" : "five-bar") + ": " + s.snap.message;
         // A trial the device failed in measures the fault, not the person: dropped, not recorded.
         if (eval_->running && eval_->current.mechanism == s.index) {

@@ -11,7 +11,7 @@
 namespace kinhaptics::mechanisms {
 namespace {
 
-std::optional<std::string> CheckLength(double v, const char* field) { return internal::CheckPositive(v, field, "m"); }
+using internal::CheckLength;
 
 // The two intersections of circle (c0, r0) and circle (c1, r1); first is to the left of c0 -> c1.
 // Tangent circles (within a relative tolerance) give the same point twice.
@@ -19,12 +19,13 @@ std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> IntersectCircles(cons
                                                                             const Eigen::Vector2d& c1, double r1) {
   const Eigen::Vector2d d = c1 - c0;
   const double dist = d.norm();
-  if (!(dist > 0.0)) return std::nullopt;
+  if (!(dist > 0.0) || !std::isfinite(dist)) return std::nullopt;  // coincident centres, or a point at infinity
   const double a = (r0 * r0 - r1 * r1 + dist * dist) / (2.0 * dist);
   double h2 = r0 * r0 - a * a;
-  // Relative tolerance: a point on a boundary circle, rounded, must still assemble.
+  // Relative tolerance: a point on a boundary circle, rounded, must still assemble. Written so that a NaN
+  // (dist * dist overflowed) is no intersection either.
   constexpr double kTangentTol = 1e-12;
-  if (h2 < -kTangentTol * std::max(r0 * r0, r1 * r1)) return std::nullopt;
+  if (!(h2 >= -kTangentTol * std::max(r0 * r0, r1 * r1))) return std::nullopt;
   const double h = std::sqrt(std::max(0.0, h2));
   const Eigen::Vector2d u = d / dist;
   const Eigen::Vector2d n(-u.y(), u.x());

@@ -10,7 +10,7 @@
 namespace kinhaptics::mechanisms {
 namespace {
 
-std::optional<std::string> CheckLength(double v, const char* field) { return internal::CheckPositive(v, field, "m"); }
+using internal::CheckLength;
 
 }  // namespace
 

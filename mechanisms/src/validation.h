@@ -15,4 +15,16 @@ inline std::optional<std::string> CheckPositive(double v, const char* field, con
   return os.str();
 }
 
+/// Longest link accepted [m]: a teaching linkage is centimetres to a metre or two; far beyond, the maps, the
+/// drawing and the stylus mapping stop meaning anything (and huge values overflow squares).
+inline constexpr double kMaxLength = 10.0;
+
+/// "FIELD must be > 0 and at most 10 [m], got V" unless 0 < v <= kMaxLength.
+inline std::optional<std::string> CheckLength(double v, const char* field) {
+  if (std::isfinite(v) && v > 0.0 && v <= kMaxLength) return std::nullopt;
+  std::ostringstream os;
+  os << field << " must be > 0 and at most " << kMaxLength << " [m], got " << v;
+  return os.str();
+}
+
 }  // namespace kinhaptics::mechanisms::internal

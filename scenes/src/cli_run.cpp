@@ -3,6 +3,8 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
+#include <string>
 #include <variant>
 
 #include "cli_verbs.h"
@@ -58,10 +60,15 @@ int RunRun(const RunArgs& a) {
   }
   if (!a.json.empty()) {
     if (a.json == "-") {
-      std::cout << SummaryJson(s) << "\n";
+      std::cout << SummaryJson(s) << "\n" << std::flush;
+      if (!std::cout) {
+        std::cerr << "kinhaptics: --json: writing the summary to stdout failed\n";
+        return kExitFailure;
+      }
     } else {
       std::ofstream js(a.json, std::ios::trunc);
       js << SummaryJson(s) << "\n";
+      js.close();  // the write reaches the file (or fails) here
       if (!js) {
         std::cerr << "kinhaptics: --json: cannot write " << a.json << "\n";
         return kExitFailure;
@@ -100,7 +107,16 @@ void AddRunVerb(CLI::App& app, VerbRun& run) {
   cmd->add_option("--results", a->results, "Append the trial to this results CSV (fsync'ed)");
   cmd->add_option("--participant", a->participant, "Participant or session label for --results");
   cmd->add_option("--timeout", a->timeout, "Give up after this simulated time [s] (default: the case's)")
-      ->check(CLI::PositiveNumber);
+      ->check([](const std::string& text) -> std::string {
+        double v = 0;
+        try {
+          v = std::stod(text);
+        } catch (const std::exception&) {
+          return "expected seconds in (0, 1e6], got '" + text + "'";
+        }
+        if (!(v > 0.0) || !(v <= kMaxRunTimeout)) return "expected seconds in (0, 1e6], got '" + text + "'";
+        return std::string();
+      });
   cmd->add_flag("--quiet", a->quiet, "No progress line, no summary line");
   cmd->add_flag("--no-feedback", a->no_feedback, "Force feedback off (cues computed, zero force sent)");
   cmd->add_flag("--no-mode-change", a->no_mode_change, "Ignore the case's mode change (shows why it is needed)");

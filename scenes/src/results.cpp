@@ -270,6 +270,8 @@ std::optional<std::string> ParseResults(const std::string& text, const std::stri
 }
 
 std::optional<std::string> ReadResults(const std::string& path, ResultsFile* out) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return path + ": is a folder, not a results file";
   std::ifstream in(path, std::ios::binary);
   if (!in) return path + ": cannot open the results file";
   std::ostringstream ss;

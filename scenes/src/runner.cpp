@@ -5,6 +5,8 @@
 #include <chrono>
 #include <memory>
 #include <cmath>
+#include <cstdint>
+#include <sstream>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -168,8 +170,10 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
   const StudyCase& c = FindCase(scene, o);
   const MechanismSetup& setup = scene.Setup(c.mechanism);
   const double timeout = o.timeout.value_or(c.timeout);
-  if (!(timeout > 0) || !std::isfinite(timeout)) {
-    throw std::invalid_argument("--timeout: must be > 0 [s], got " + std::to_string(timeout));
+  if (!(timeout > 0) || !(timeout <= kMaxRunTimeout)) {
+    std::ostringstream os;
+    os << "--timeout: must be > 0 and at most " << kMaxRunTimeout << " [s], got " << timeout;
+    throw std::invalid_argument(os.str());
   }
 
   haptics::ServoLoopConfig cfg;
@@ -214,7 +218,7 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
   if (o.trace != nullptr) *o.trace << TraceHeader() << "\n";
   // Heap-allocated once per run (64 KiB), never inside the loop.
   auto trace = std::make_unique<TraceWriter>(o.trace);
-  const int max_ticks = static_cast<int>(std::ceil(timeout / cfg.sim.dt));
+  const std::int64_t max_ticks = static_cast<std::int64_t>(std::ceil(timeout / cfg.sim.dt));
   const auto wall0 = std::chrono::steady_clock::now();
   double next_progress = o.progress_after;
   bool progress_shown = false;
@@ -226,7 +230,7 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
   bool skip_crossing_check = false;
   sum.stop_reason = "timeout";
 
-  for (int tick = 0; tick < max_ticks; ++tick) {
+  for (std::int64_t tick = 0; tick < max_ticks; ++tick) {
     loop.Tick();
     const haptics::Snapshot& s = loop.last();
     const engine::StepOutput& out = s.step;

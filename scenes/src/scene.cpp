@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -107,6 +108,15 @@ class TableReader {
   double Positive(std::string_view key, double def, std::string_view unit) {
     const double v = Number(key, def, unit);
     if (!(v > 0.0)) FailKey(key, "must be > 0 " + std::string(unit));
+    return v;
+  }
+  double PositiveAtMost(std::string_view key, double def, double max, std::string_view unit) {
+    const double v = Positive(key, def, unit);
+    if (!(v <= max)) {
+      std::ostringstream os;
+      os << "must be > 0 and at most " << max << " " << unit;
+      FailKey(key, os.str());
+    }
     return v;
   }
   double NonNegative(std::string_view key, double def, std::string_view unit) {
@@ -425,7 +435,7 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
   c.p_WTarget = *target;
   c.catch_radius = r.Positive("catch_radius", rd.catch_radius, "[m]");
   c.speed = r.Positive("speed", rd.speed, "[m/s]");
-  c.timeout = r.Positive("timeout", rd.timeout, "[s]");
+  c.timeout = r.PositiveAtMost("timeout", rd.timeout, kMaxRunTimeout, "[s]");
   c.text = r.String("text", "");
   const std::string claim = r.String("claim", "none");
   if (claim == "none") {
@@ -557,7 +567,7 @@ Scene ParseOrThrow(std::string_view text, const std::string& name) {
   if (const toml::table* t = top.SubTable("runner")) {
     TableReader r(name, *t, "runner");
     rd.speed = r.Positive("speed", rd.speed, "[m/s]");
-    rd.timeout = r.Positive("timeout", rd.timeout, "[s]");
+    rd.timeout = r.PositiveAtMost("timeout", rd.timeout, kMaxRunTimeout, "[s]");
     rd.catch_radius = r.Positive("catch_radius", rd.catch_radius, "[m]");
     r.CheckUnknown();
   }
@@ -646,12 +656,14 @@ SceneResult ParseScene(std::string_view text, const std::string& name) {
 }
 
 SceneResult LoadScene(const std::string& path) {
+  std::error_code ec;
+  const bool folder = std::filesystem::is_directory(path, ec);
   std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  if (folder || !in) {
     ParseError pe;
     pe.file = path;
     pe.field = "file";
-    pe.message = "cannot be opened";
+    pe.message = folder ? "is a folder, not a scene file" : "cannot be opened";
     return pe;
   }
   std::ostringstream ss;

@@ -78,6 +78,8 @@ TEST(SimulationTest, ValidateNamesEachInvalidField) {
       {"friction factors", [](SimulationParams& p) { p.friction.f2 = 0.9; }},
       {"friction_stiffness", [](SimulationParams& p) { p.friction_stiffness = 0; }},
       {"dt", [](SimulationParams& p) { p.dt = 0; }},
+      {"dt must be in [1e-5", [](SimulationParams& p) { p.dt = 1e-8; }},  // a run that would never get anywhere
+      {"physics.joint_damping 0.5", [](SimulationParams& p) { p.behaviour = Behaviour::kDynamic; p.physics.joint_damping = 0.5; }},
       {"serial.joint_limits[0]", [](SimulationParams& p) { p.serial.limits[0] = {true, 1.0, -1.0}; }},
       {"kind", [](SimulationParams& p) { p.kind = static_cast<MechanismKind>(7); }},
       {"behaviour", [](SimulationParams& p) { p.behaviour = static_cast<Behaviour>(7); }},
@@ -88,6 +90,12 @@ TEST(SimulationTest, ValidateNamesEachInvalidField) {
   SimulationParams stiff;
   stiff.coupler.stiffness = 1e5;  // the kinematic E is massless: any stiffness is the device's business
   EXPECT_FALSE(Validate(stiff).has_value());
+  SimulationParams damped;
+  damped.physics.joint_damping = 0.5;  // no links integrated in the kinematic behaviour: allowed there
+  EXPECT_FALSE(Validate(damped).has_value());
+  damped.behaviour = Behaviour::kDynamic;
+  damped.physics.joint_damping = 0.18;  // just under 2 I / dt = 0.1875 for the default serial links
+  EXPECT_FALSE(Validate(damped).has_value());
   for (const Case& c : cases) {
     SimulationParams p;
     c.spoil(p);

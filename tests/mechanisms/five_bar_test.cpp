@@ -207,6 +207,13 @@ TEST(FiveBarTest, JointLimitsBoundTheActuatedAngles) {
   EXPECT_NEAR(JointLimitIndex(fb, {1.9, 0, 0, 0}), 0.5, 1e-12);
 }
 
+// A point so far that |p|^2 overflows: no solution in any mode, never NaN angles.
+TEST(FiveBarTest, InverseOfAPointAtOverflowingDistanceHasNoSolution) {
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(1e155, 0.0), Eigen::Vector2d(0.0, 1e200), Eigen::Vector2d(1e308, 1e308)}) {
+    for (const WorkingMode& m : kWorkingModes) EXPECT_FALSE(SolveInverse(Default(), p, m).has_value()) << p.transpose();
+  }
+}
+
 TEST(FiveBarTest, ValidateRejectsEachInvalidField) {
   EXPECT_FALSE(Validate(Default()).has_value());
   const char* names[] = {"fivebar.l0", "fivebar.l1", "fivebar.l2", "fivebar.l3", "fivebar.l4"};
@@ -220,6 +227,9 @@ TEST(FiveBarTest, ValidateRejectsEachInvalidField) {
     EXPECT_NE(e->find("-0.05"), std::string::npos) << *e;
     EXPECT_THROW(ValidateOrThrow(fb), std::invalid_argument);
   }
+  FiveBar huge = Default();
+  huge.l4 = 11.0;
+  EXPECT_NE(Validate(huge).value_or("").find("fivebar.l4 must be > 0 and at most 10 [m], got 11"), std::string::npos);
   FiveBar far = Default();
   far.l0 = 1.0;  // the proximal links reach at most 0.24 towards each other; the distal links span 0.32
   ASSERT_TRUE(Validate(far).has_value());

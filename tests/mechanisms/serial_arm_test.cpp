@@ -158,6 +158,12 @@ TEST(SerialArmTest, ValidateRejectsEachInvalidField) {
   arm.l2 = 0.0;
   EXPECT_NE(Validate(arm).value_or("").find("serial.l2"), std::string::npos);
   arm = Arm();
+  arm.l1 = 1e12;  // beyond any teaching linkage (and its squares overflow): at most 10 m
+  EXPECT_NE(Validate(arm).value_or("").find("serial.l1 must be > 0 and at most 10 [m], got 1e+12"), std::string::npos)
+      << Validate(arm).value_or("");
+  arm.l1 = 10.0;
+  EXPECT_FALSE(Validate(arm).has_value());
+  arm = Arm();
   arm.limits[0] = {true, 1.0, 0.5};
   EXPECT_NE(Validate(arm).value_or("").find("serial.joint_limits[0]"), std::string::npos);
   arm = Arm();

@@ -67,6 +67,17 @@ TEST(CliRunTest, BadFlagValueIsBadInput) {
   EXPECT_EQ(test::RunHeadless("run '" + scene + "' --behaviour fast", true).exit_code, 2);
   EXPECT_EQ(test::RunHeadless("run '" + scene + "' --device mouse", true).exit_code, 2);
   EXPECT_EQ(test::RunHeadless("run '" + scene + "' --timeout -1", true).exit_code, 2);
+  EXPECT_EQ(test::RunHeadless("run '" + scene + "' --timeout nan", true).exit_code, 2);
+  // Long enough that the tick count would overflow an int: refused, not a silent zero-tick "timeout".
+  const test::Process p = test::RunHeadless("run '" + scene + "' --timeout 2147484", true);
+  EXPECT_EQ(p.exit_code, 2);
+  EXPECT_NE(p.out.find("--timeout: expected seconds in (0, 1e6], got '2147484'"), std::string::npos) << p.out;
+}
+
+TEST(CliRunTest, AFolderIsNotASceneFile) {
+  const test::Process p = test::RunHeadless("run '" + std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "'", true);
+  EXPECT_EQ(p.exit_code, 2);
+  EXPECT_NE(p.out.find("is a folder, not a scene file"), std::string::npos) << p.out;
 }
 
 TEST(CliRunTest, JsonTraceAndResultsFromOneRun) {

@@ -262,12 +262,19 @@ INSTANTIATE_TEST_SUITE_P(
                 "mode_change={after_waypoint=2, posture=-1}\n",
                 "6:29", "case[0].mode_change.after_waypoint"},
         BadCase{"case is not an array of tables", "case = 3\n", "1:8", "case"},
+        BadCase{"a time-out whose tick count would overflow", "[runner]\ntimeout = 1e7\n", "2:11", "runner.timeout"},
         BadCase{"unterminated string", "[scene]\ntitle = \"abc\n", "2:13", "syntax"}));
 
 TEST(SceneTest, LoadSceneReportsAMissingFileWithoutThrowing) {
   SceneResult r = LoadScene("/nonexistent/kinhaptics/scene.toml");
   ASSERT_TRUE(std::holds_alternative<ParseError>(r));
   EXPECT_EQ(std::get<ParseError>(r).ToString(), "/nonexistent/kinhaptics/scene.toml:0:0: file: cannot be opened");
+}
+
+TEST(SceneTest, LoadSceneRefusesAFolder) {
+  SceneResult r = LoadScene(KINHAPTICS_SCENES_TEST_DATA);
+  ASSERT_TRUE(std::holds_alternative<ParseError>(r));
+  EXPECT_NE(std::get<ParseError>(r).ToString().find("file: is a folder, not a scene file"), std::string::npos);
 }
 
 // The GUI keeps the scene it had: an error comes back instead of a scene, never a partly filled one.

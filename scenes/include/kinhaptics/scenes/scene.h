@@ -16,6 +16,9 @@
 
 namespace kinhaptics::scenes {
 
+/// Longest simulated run accepted [s] (a scene's timeout, --timeout): 1e6 s is 1e9 ticks at 1 kHz.
+inline constexpr double kMaxRunTimeout = 1e6;
+
 /// A circular obstacle the trajectory must avoid, in W.
 struct Obstacle {
   Eigen::Vector2d p_WC = Eigen::Vector2d::Zero();  ///< centre [m]
