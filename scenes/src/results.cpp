@@ -1,6 +1,8 @@
 // The results CSV: append with fsync, read keeping every complete row.
 #include "kinhaptics/scenes/results.h"
 
+#include "kinhaptics/scenes/scene.h"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -18,6 +20,20 @@ namespace kinhaptics::scenes {
 namespace {
 
 constexpr int kColumns = 14;
+
+// text for a one-line message: control and non-ASCII bytes as '?', at most 160 characters.
+std::string Printable(const std::string& text) {
+  std::string out;
+  for (const char ch : text) {
+    if (out.size() >= 160) {
+      out += "...";
+      break;
+    }
+    const auto u = static_cast<unsigned char>(ch);
+    out.push_back(u >= 0x20 && u < 0x7f ? ch : '?');
+  }
+  return out;
+}
 
 std::string Quote(const std::string& s) {
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
@@ -137,8 +153,7 @@ namespace {
 std::string NotAResultsFile(const std::string& path, std::string head) {
   const std::size_t eol = head.find_first_of("\r\n");
   if (eol != std::string::npos) head.resize(eol);
-  if (head.size() > 160) head = head.substr(0, 160) + "...";
-  return path + ":1: not a kinhaptics results file (first line '" + head + "')";
+  return path + ":1: not a kinhaptics results file (first line '" + Printable(head) + "')";
 }
 
 // What the start of an existing file says about appending to it. head: its first bytes (at least the
@@ -230,8 +245,8 @@ std::optional<std::string> ParseResults(const std::string& text, const std::stri
   std::string header;
   for (std::size_t i = 0; i < fields.size(); ++i) header += (i ? "," : "") + fields[i];
   if (header != ResultsHeader()) {
-    return name + ":1: not a kinhaptics results file (expected the header " + ResultsHeader() + ", got " + header +
-           ")";
+    return name + ":1: not a kinhaptics results file (expected the header " + ResultsHeader() + ", got '" +
+           Printable(header) + "')";
   }
   int line = 1;
   while (pos < text.size()) {
@@ -244,8 +259,10 @@ std::optional<std::string> ParseResults(const std::string& text, const std::stri
     }
     if (fields.size() == 1 && fields[0].empty()) continue;  // blank line
     TrialResult r;
-    bool ok = static_cast<int>(fields.size()) == kColumns;
-    if (ok) {
+    std::string problem;
+    if (static_cast<int>(fields.size()) != kColumns) {
+      problem = "malformed row (" + std::to_string(fields.size()) + " fields, expected " + std::to_string(kColumns) + ")";
+    } else {
       r.timestamp = fields[0];
       r.participant = fields[1];
       r.scene = fields[2];
@@ -253,15 +270,31 @@ std::optional<std::string> ParseResults(const std::string& text, const std::stri
       r.mechanism = fields[4];
       r.device = fields[5];
       r.behaviour = fields[7];
-      ok = ParseBool(fields[6], r.force_feedback) && ParseBool(fields[8], r.reached) &&
-           ParseDouble(fields[9], r.time_s) && ParseDouble(fields[10], r.index_min) &&
-           ParseDouble(fields[11], r.index_max) && ParseDouble(fields[12], r.path_length_m) &&
-           ParseDouble(fields[13], r.force_max_n);
+      // Each value parsed and within what a trial can measure; the first that is not is named.
+      struct Number {
+        const char* column;
+        double* value;
+        double lo, hi;
+      } numbers[] = {{"time_s", &r.time_s, 0.0, kMaxRunTimeout},
+                     {"index_min", &r.index_min, 0.0, 1.0},
+                     {"index_max", &r.index_max, 0.0, 1.0},
+                     {"path_length_m", &r.path_length_m, 0.0, 1e6},
+                     {"force_max_n", &r.force_max_n, 0.0, 1e6}};
+      if (!ParseBool(fields[6], r.force_feedback)) problem = "force_feedback is not 0 or 1";
+      if (problem.empty() && !ParseBool(fields[8], r.reached)) problem = "reached is not 0 or 1";
+      for (int k = 0; k < 5 && problem.empty(); ++k) {
+        const std::string& cell = fields[9 + static_cast<std::size_t>(k)];
+        const Number& n = numbers[k];
+        if (!ParseDouble(cell, *n.value) || !(*n.value >= n.lo && *n.value <= n.hi)) {
+          std::ostringstream os;
+          os << n.column << " must be a number in [" << n.lo << ", " << n.hi << "] (got '" << Printable(cell) << "')";
+          problem = os.str();
+        }
+      }
     }
-    if (!ok) {
+    if (!problem.empty()) {
       ++out->skipped;
-      out->problems.push_back(name + ":" + std::to_string(line) + ": malformed row (expected " +
-                              std::to_string(kColumns) + " fields), dropped");
+      out->problems.push_back(name + ":" + std::to_string(line) + ": " + problem + ", dropped");
       continue;
     }
     out->rows.push_back(std::move(r));

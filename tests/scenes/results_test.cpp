@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <sstream>
+#include <vector>
+
 #include "test_util.h"
 
 namespace kinhaptics::scenes {
@@ -94,6 +97,31 @@ TEST(ResultsTest, MalformedRowIsSkippedAndNamed) {
   EXPECT_EQ(rf.skipped, 1);
   ASSERT_EQ(rf.problems.size(), 1u);
   EXPECT_EQ(rf.problems[0].rfind("m.csv:3:", 0), 0u) << rf.problems[0];
+}
+
+// A row with impossible values is dropped with the column named, and the others are kept.
+TEST(ResultsTest, ImpossibleValuesAreDroppedNamingTheColumn) {
+  const std::string good = FormatResultRow(Row("p01", 5.0));
+  // The row with one column (0-based: 8 reached, 9 time_s, 11 index_max) replaced.
+  auto with = [&](int column, const std::string& value) {
+    std::vector<std::string> cols;
+    std::stringstream row(good);
+    for (std::string c; std::getline(row, c, ',');) cols.push_back(c);
+    cols[static_cast<std::size_t>(column)] = value;
+    std::string out;
+    for (std::size_t i = 0; i < cols.size(); ++i) out += (i ? "," : "") + cols[i];
+    return out;
+  };
+  const std::string text = ResultsHeader() + "\n" + good + "\n" + with(9, "nan") + "\n" + with(9, "-5") + "\n" +
+                           with(11, "inf") + "\n" + with(8, "2") + "\n";
+  ResultsFile rf;
+  ASSERT_FALSE(ParseResults(text, "r.csv", &rf).has_value());
+  EXPECT_EQ(rf.rows.size(), 1u);
+  ASSERT_EQ(rf.problems.size(), 4u);
+  EXPECT_EQ(rf.problems[0], "r.csv:3: time_s must be a number in [0, 1e+06] (got 'nan'), dropped");
+  EXPECT_EQ(rf.problems[1], "r.csv:4: time_s must be a number in [0, 1e+06] (got '-5'), dropped");
+  EXPECT_EQ(rf.problems[2], "r.csv:5: index_max must be a number in [0, 1] (got 'inf'), dropped");
+  EXPECT_EQ(rf.problems[3], "r.csv:6: reached is not 0 or 1, dropped");
 }
 
 TEST(ResultsTest, WrongHeaderIsAnError) {
