@@ -12,6 +12,7 @@ add_library(kinhaptics_scenes STATIC
   src/results.cpp
   src/report.cpp
   src/report_plot.cpp
+  src/png_file.cpp
   src/runner.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp
 )

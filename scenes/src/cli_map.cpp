@@ -139,8 +139,8 @@ int Render(const MapArgs& a, bool serial) {
   opt.title = title.str();
 
   const RgbImage img = RenderMapImage(map, opt);
-  if (!WritePng(a.out, img)) {
-    std::cerr << "kinhaptics: cannot write '" << a.out << "'\n";
+  if (auto e = WritePng(a.out, img)) {
+    std::cerr << "kinhaptics: " << *e << "\n";
     return kExitFailure;
   }
   json per_mode = json::array();

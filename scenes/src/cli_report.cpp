@@ -36,7 +36,8 @@ void AddReportVerb(CLI::App& app, VerbRun& run) {
   auto* cmd = app.add_subcommand("report", "Statistics of a results CSV: per case and device, mouse vs stylus");
   auto args = std::make_shared<ReportArgs>();
   cmd->add_option("results", args->results, "Results CSV written by `run --results` or the GUI")->required();
-  cmd->add_option("--plot", args->plot, "Also draw the times per device and case to this PNG");
+  cmd->add_option("--plot", args->plot, "Also draw the times per device and case to this PNG")
+      ->check([](const std::string& text) { return text.empty() ? std::string("expected a file path, got ''") : std::string(); });
   cmd->callback([&run, args] { run = [args] { return RunReport(*args); }; });
 }
 

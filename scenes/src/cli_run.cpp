@@ -1,5 +1,7 @@
 // `kinhaptics run SCENE [--case NAME] [--mechanism serial|fivebar] [--device scripted] [--behaviour ...]
 //  [--trace FILE.csv] [--json FILE|-] [--results FILE.csv] [--quiet] [--participant LABEL] [--timeout S]`.
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -44,8 +46,9 @@ int RunRun(const RunArgs& a) {
   if (!a.trace.empty()) {
     trace.open(a.trace, std::ios::binary | std::ios::trunc);
     if (!trace) {
-      std::cerr << "kinhaptics: --trace: cannot write " << a.trace << "\n";
-      return kExitBadInput;
+      // A failure of the file system, as for --json and --results: exit 1 (2 is for a malformed input).
+      std::cerr << "kinhaptics: --trace: cannot write " << a.trace << ": " << std::strerror(errno) << "\n";
+      return kExitFailure;
     }
     o.trace = &trace;
   }
@@ -102,9 +105,11 @@ void AddRunVerb(CLI::App& app, VerbRun& run) {
   cmd->add_option("--device", a->device, "Input device; headless: scripted")->check(CLI::IsMember({"scripted"}));
   cmd->add_option("--behaviour", a->behaviour, "kinematic | dynamic (default: the scene's)")
       ->check(CLI::IsMember({"kinematic", "dynamic"}));
-  cmd->add_option("--trace", a->trace, "Write one CSV row per tick to this file");
-  cmd->add_option("--json", a->json, "Write the JSON summary to this file, or - for stdout");
-  cmd->add_option("--results", a->results, "Append the trial to this results CSV (fsync'ed)");
+  // An empty path is a typo (an unset shell variable), not "no file": refused like any malformed value.
+  const auto path = [](const std::string& text) { return text.empty() ? std::string("expected a file path, got ''") : std::string(); };
+  cmd->add_option("--trace", a->trace, "Write one CSV row per tick to this file")->check(path);
+  cmd->add_option("--json", a->json, "Write the JSON summary to this file, or - for stdout")->check(path);
+  cmd->add_option("--results", a->results, "Append the trial to this results CSV (fsync'ed)")->check(path);
   cmd->add_option("--participant", a->participant, "Participant or session label for --results");
   cmd->add_option("--timeout", a->timeout, "Give up after this simulated time [s] (default: the case's)")
       ->check([](const std::string& text) -> std::string {

@@ -1,6 +1,6 @@
 #include "map_image.h"
 
-#include <stb_image_write.h>
+#include "png_file.h"
 
 #include <algorithm>
 #include <array>
@@ -383,9 +383,8 @@ RgbImage RenderMapImage(const mech::WorkspaceMap& map, const MapImageOptions& op
   return img;
 }
 
-bool WritePng(const std::string& path, const RgbImage& image) {
-  if (image.width <= 0 || image.height <= 0) return false;
-  return stbi_write_png(path.c_str(), image.width, image.height, 3, image.rgb.data(), image.width * 3) != 0;
+std::optional<std::string> WritePng(const std::string& path, const RgbImage& image) {
+  return WritePngFile(path, image.width, image.height, image.rgb.data());
 }
 
 }  // namespace kinhaptics::scenes

@@ -3,6 +3,7 @@
 // Figs. 2, 5, 6, 7 (index colour map, singularity curves, modes or aspects as tints, a title and a legend in a
 // built-in 5x7 bitmap font) and writes them as PNG with stb_image_write.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -52,8 +53,8 @@ Rgb IndexColor(double index);
 /// Renders the map. Panels are nx x ny pixels, one pixel per cell, y up.
 RgbImage RenderMapImage(const mechanisms::WorkspaceMap& map, const MapImageOptions& options);
 
-/// Writes the image as PNG; false when the file cannot be written.
-bool WritePng(const std::string& path, const RgbImage& image);
+/// Writes the image as PNG; the reason ("PATH: cannot write the PNG: ...") when the file cannot be written.
+std::optional<std::string> WritePng(const std::string& path, const RgbImage& image);
 
 /// Text in the built-in 5x7 font (upper case; lower case is drawn as upper case), scale x scale pixels per dot.
 void DrawText(RgbImage& image, int x, int y, std::string_view text, Rgb color, int scale);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "kinhaptics/scenes/report.h"
+#include "png_file.h"
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wconversion"
@@ -19,9 +20,6 @@
 #pragma GCC diagnostic ignored "-Wunused-function"
 #pragma GCC diagnostic ignored "-Wshadow"
 #pragma GCC diagnostic ignored "-Wimplicit-fallthrough"
-#define STB_IMAGE_WRITE_STATIC
-#define STB_IMAGE_WRITE_IMPLEMENTATION
-#include <stb_image_write.h>
 #include <stb_easy_font.h>
 #pragma GCC diagnostic pop
 
@@ -73,9 +71,7 @@ class Canvas {
   static int TextWidth(const std::string& s, int scale = 1) {
     return stb_easy_font_width(const_cast<char*>(s.c_str())) * scale;
   }
-  bool Write(const std::string& path) const {
-    return stbi_write_png(path.c_str(), w_, h_, 3, px_.data(), w_ * 3) != 0;
-  }
+  std::optional<std::string> Write(const std::string& path) const { return WritePngFile(path, w_, h_, px_.data()); }
   int width() const { return w_; }
   int height() const { return h_; }
 
@@ -160,7 +156,7 @@ std::optional<std::string> WriteReportPlot(const std::vector<TrialResult>& rows,
       ++col;
     }
   }
-  if (!img.Write(path)) return path + ": cannot write the PNG";
+  if (auto e = img.Write(path)) return e;
   return std::nullopt;
 }
 

@@ -74,6 +74,22 @@ TEST(CliRunTest, BadFlagValueIsBadInput) {
   EXPECT_NE(p.out.find("--timeout: expected seconds in (0, 1e6], got '2147484'"), std::string::npos) << p.out;
 }
 
+// Writing fails: exit 1 with the reason, whichever output it is (a full disk: /dev/full). An empty path is a
+// malformed flag: exit 2.
+TEST(CliRunTest, OutputsThatCannotBeWrittenExitOneAndEmptyPathsTwo) {
+  const std::string scene = "'" + std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "/default.toml' --quiet";
+  EXPECT_EQ(test::RunHeadless("run " + scene + " --json /dev/full", true).exit_code, 1);
+  EXPECT_EQ(test::RunHeadless("run " + scene + " --trace /dev/full", true).exit_code, 1);
+  const test::Process t = test::RunHeadless("run " + scene + " --trace /nonexistent-dir/t.csv", true);
+  EXPECT_EQ(t.exit_code, 1);
+  EXPECT_NE(t.out.find("/nonexistent-dir/t.csv: No such file or directory"), std::string::npos) << t.out;
+  EXPECT_EQ(test::RunHeadless("run " + scene + " --trace ''", true).exit_code, 2);
+  EXPECT_EQ(test::RunHeadless("run " + scene + " --json ''", true).exit_code, 2);
+  const test::Process m = test::RunHeadless("map serial --lengths 0.2,0.15 --layer index --size 64 --out /dev/full", true);
+  EXPECT_EQ(m.exit_code, 1);
+  EXPECT_NE(m.out.find("/dev/full: cannot write the PNG: No space left on device"), std::string::npos) << m.out;
+}
+
 TEST(CliRunTest, AFolderIsNotASceneFile) {
   const test::Process p = test::RunHeadless("run '" + std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "'", true);
   EXPECT_EQ(p.exit_code, 2);

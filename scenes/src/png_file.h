@@ -1,0 +1,14 @@
+#pragma once
+// Private to scenes/: a PNG written to a file with every error seen (stb's own file writer ignores a failed
+// write or close, so that a full disk would pass for success).
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace kinhaptics::scenes {
+
+/// Encodes width x height RGB pixels (3 bytes each, rows top first) and writes them to path. Returns
+/// "PATH: cannot write the PNG: REASON" on failure.
+std::optional<std::string> WritePngFile(const std::string& path, int width, int height, const std::uint8_t* rgb);
+
+}  // namespace kinhaptics::scenes
