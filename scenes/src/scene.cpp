@@ -35,7 +35,10 @@ std::string NodeText(const toml::node& n) {
   } else if (auto a = n.as_array()) {
     os << *a;
   } else if (auto f = n.as_floating_point()) {
-    os << f->get();
+    // Always with a decimal point: "got 1.0" where an integer was expected says what is wrong, "got 1" not.
+    const double v = f->get();
+    os << v;
+    if (std::isfinite(v) && v == std::floor(v) && std::abs(v) < 1e15) os << ".0";
   } else if (auto i = n.as_integer()) {
     os << i->get();
   } else if (auto b = n.as_boolean()) {
@@ -138,7 +141,7 @@ class TableReader {
   }
   int AsSign(const toml::node& n, const std::string& field) const {
     auto i = n.as_integer();
-    if (i == nullptr || (i->get() != 1 && i->get() != -1)) Fail(n, field, "expected +1 or -1", NodeText(n));
+    if (i == nullptr || (i->get() != 1 && i->get() != -1)) Fail(n, field, "expected the integer +1 or -1", NodeText(n));
     return static_cast<int>(i->get());
   }
   const toml::array* Array(std::string_view key) {
