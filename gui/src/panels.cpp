@@ -117,8 +117,15 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
     } else {
       double lo = 0, hi = 0;
       char tail = 0;
-      if (std::sscanf(value.c_str(), "%lf,%lf%c", &lo, &hi, &tail) != 2) {
+      if (std::sscanf(value.c_str(), "%lf,%lf%c", &lo, &hi, &tail) != 2 || !std::isfinite(lo) || !std::isfinite(hi)) {
         return field + ": expected MIN,MAX in degrees or off, got '" + value + "'";
+      }
+      // Said in the degrees typed here, not in the radians the validator would name.
+      if (!(lo < hi) || hi - lo > 360.0) {
+        const std::string e = field + ": expected MIN < MAX, at most 360 degrees apart, got '" + value + "'";
+        s.input_error = e;
+        s.input_error_field = key;
+        return e;
       }
       lim = {true, Rad(lo), Rad(hi)};
     }

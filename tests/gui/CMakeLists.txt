@@ -5,6 +5,7 @@ add_executable(gui_tests
   camera_test.cpp
   script_test.cpp
   mesh_test.cpp
+  app_params_test.cpp
 )
 target_include_directories(gui_tests PRIVATE ${PROJECT_SOURCE_DIR}/gui/src)
 target_link_libraries(gui_tests PRIVATE kinhaptics::gui_core kinhaptics::options GTest::gtest_main)
