@@ -121,8 +121,8 @@ int RunGui(const scenes::GuiOptions& options) {
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 
       if (!options.screenshot.empty() && app.ScriptDone() && ++frames_after_script >= options.frames) {
-        if (!SaveBackBufferPng(options.screenshot, display_w, display_h)) {
-          std::fprintf(stderr, "kinhaptics: cannot write %s\n", options.screenshot.c_str());
+        if (auto e = SaveBackBufferPng(options.screenshot, display_w, display_h)) {
+          std::fprintf(stderr, "kinhaptics: %s\n", e->c_str());
           exit_code = scenes::kExitFailure;
         }
         // The status, and the pointer mode the window really has (the app only asks ImGui for it).

@@ -3,7 +3,9 @@
 #include "gl_renderer.h"
 
 #include <GL/glcorearb.h>
-#include <stb_image_write.h>
+#include <algorithm>
+
+#include "kinhaptics/scenes/png_file.h"
 
 #include <vector>
 
@@ -193,15 +195,18 @@ void GlRenderer::Shutdown() {
   glDeleteProgram(image_program_);
 }
 
-bool SaveBackBufferPng(const std::string& path, int width, int height) {
-  std::vector<unsigned char> pixels(static_cast<std::size_t>(width) * height * 3);
+std::optional<std::string> SaveBackBufferPng(const std::string& path, int width, int height) {
+  if (width <= 0 || height <= 0) return path + ": cannot write the PNG: empty framebuffer";
+  const std::size_t row = static_cast<std::size_t>(width) * 3;
+  std::vector<unsigned char> pixels(row * static_cast<std::size_t>(height)), flipped(pixels.size());
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadBuffer(GL_BACK);
   glReadPixels(0, 0, width, height, GL_RGB, GL_UNSIGNED_BYTE, pixels.data());
-  stbi_flip_vertically_on_write(1);  // GL rows run bottom-up, PNG rows top-down
-  const int ok = stbi_write_png(path.c_str(), width, height, 3, pixels.data(), width * 3);
-  stbi_flip_vertically_on_write(0);
-  return ok != 0;
+  for (int y = 0; y < height; ++y) {  // GL rows run bottom-up, PNG rows top-down
+    std::copy_n(pixels.data() + row * static_cast<std::size_t>(height - 1 - y), row,
+                flipped.data() + row * static_cast<std::size_t>(y));
+  }
+  return scenes::WritePngFile(path, width, height, flipped.data());
 }
 
 }  // namespace kinhaptics::gui

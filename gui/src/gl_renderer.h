@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "frame.h"
@@ -30,7 +31,8 @@ class GlRenderer {
   std::string error_;
 };
 
-/// Reads the back buffer (width x height) and writes it as a PNG, top row first. False when writing failed.
-bool SaveBackBufferPng(const std::string& path, int width, int height);
+/// Reads the back buffer (width x height) and writes it as a PNG, top row first. The reason when writing
+/// failed ("PATH: cannot write the PNG: ...").
+std::optional<std::string> SaveBackBufferPng(const std::string& path, int width, int height);
 
 }  // namespace kinhaptics::gui

@@ -1,6 +1,6 @@
 #include "map_image.h"
 
-#include "png_file.h"
+#include "kinhaptics/scenes/png_file.h"
 
 #include <algorithm>
 #include <array>

@@ -1,4 +1,4 @@
-#include "png_file.h"
+#include "kinhaptics/scenes/png_file.h"
 
 #include <stb_image_write.h>
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "kinhaptics/scenes/report.h"
-#include "png_file.h"
+#include "kinhaptics/scenes/png_file.h"
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wconversion"

@@ -1,5 +1,5 @@
 #pragma once
-// Private to scenes/: a PNG written to a file with every error seen (stb's own file writer ignores a failed
+// A PNG written to a file with every error seen (stb's own file writer ignores a failed
 // write or close, so that a full disk would pass for success).
 #include <cstdint>
 #include <optional>
