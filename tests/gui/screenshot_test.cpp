@@ -262,6 +262,21 @@ TEST(BrokenScene, LoadedLaterShowsTheErrorAndKeepsTheSceneAndCase) {
   EXPECT_EQ(s.status["case_mechanism"].get<std::string>(), "serial");
 }
 
+// The comma-separated fields of the one row of a results file (header then exactly one row), or nothing.
+std::vector<std::string> OnlyResultsRow(const std::string& path) {
+  std::ifstream f(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(f, line);) lines.push_back(line);
+  if (lines.size() != 2 || lines[0].rfind("timestamp,participant,scene,case,", 0) != 0) {
+    ADD_FAILURE() << path << ": expected the header and one row, got " << lines.size() << " lines";
+    return {};
+  }
+  std::vector<std::string> cols;
+  std::stringstream row(lines[1]);
+  for (std::string c; std::getline(row, c, ',');) cols.push_back(c);
+  return cols;
+}
+
 // The evaluation script: the foreign file was refused with its reason on screen, the command line's results
 // file kept, and the trial it drove landed there as one row with the script's participant label.
 TEST(Evaluation, ForeignResultsFileRefusedAndTheTrialRecordedWhereTheCommandLineSaid) {
@@ -276,22 +291,14 @@ TEST(Evaluation, ForeignResultsFileRefusedAndTheTrialRecordedWhereTheCommandLine
   EXPECT_TRUE(refused) << s.status["errors"].dump();
   EXPECT_EQ(s.status["trials_recorded"].get<int>(), 1);
 
-  std::ifstream f(results);
-  ASSERT_TRUE(f) << "no results file " << results;
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(f, line);) lines.push_back(line);
-  ASSERT_EQ(lines.size(), 2u) << "expected the header and one row";
-  EXPECT_EQ(lines[0].rfind("timestamp,participant,scene,case,", 0), 0u) << lines[0];
   // timestamp,participant,scene,case,mechanism,device,force_feedback,behaviour,reached,...
-  std::vector<std::string> cols;
-  std::stringstream row(lines[1]);
-  for (std::string c; std::getline(row, c, ',');) cols.push_back(c);
-  ASSERT_GE(cols.size(), 9u) << lines[1];
+  const std::vector<std::string> cols = OnlyResultsRow(results);
+  ASSERT_GE(cols.size(), 9u) << "no single results row in " << results;
   EXPECT_EQ(cols[1], "p07");
   EXPECT_EQ(cols[3], "smooth");
   EXPECT_EQ(cols[4], "serial");
   EXPECT_EQ(cols[5], "mouse");
-  EXPECT_EQ(cols[8], "1") << "the drag did not reach the target: " << lines[1];
+  EXPECT_EQ(cols[8], "1") << "the drag did not reach the target";
 }
 
 // The stylus run (the stand-in HD library): found, driving the serial arm on the fitted workspace with its
@@ -320,19 +327,12 @@ TEST(Stylus, FoundFittedCappedAndItsTrialRecorded) {
   EXPECT_TRUE(s.status["errors"].empty()) << s.status["errors"].dump();
 
   const std::string results = s.status["results_path"].get<std::string>();
-  std::ifstream f(results);
-  ASSERT_TRUE(f) << "no results file " << results << ": the stylus trial was not recorded";
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(f, line);) lines.push_back(line);
-  ASSERT_EQ(lines.size(), 2u) << "expected the header and one row";
-  std::vector<std::string> cols;
-  std::stringstream row(lines[1]);
-  for (std::string c; std::getline(row, c, ',');) cols.push_back(c);
-  ASSERT_GE(cols.size(), 9u) << lines[1];
+  const std::vector<std::string> cols = OnlyResultsRow(results);
+  ASSERT_GE(cols.size(), 9u) << "no single results row in " << results << ": the stylus trial was not recorded";
   EXPECT_EQ(cols[1], "stylus-test");
   EXPECT_EQ(cols[3], "smooth");
   EXPECT_EQ(cols[5], "stylus");
-  EXPECT_EQ(cols[8], "1") << "the stylus drag did not reach the target: " << lines[1];
+  EXPECT_EQ(cols[8], "1") << "the stylus drag did not reach the target";
 }
 
 // The stylus dropped mid-drag: the reason is on screen (banner and panel), the serial arm is back on the mouse,
