@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # README command 2: installs what is missing, builds everything and runs every test: the whole suite (the GUI
-# tests under Xvfb with Mesa's software OpenGL), then the servo-loop tests again under ThreadSanitizer.
+# tests under Xvfb with Mesa's software OpenGL), then the servo-loop tests again under ThreadSanitizer, then
+# the Release build compiled.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/install-deps.sh
@@ -16,3 +17,10 @@ fi
 cmake --build build-tsan -j "$jobs" --target haptics_tests haptics_alloc_tests
 (cd build-tsan && TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
    ctest -j "$jobs" --output-on-failure --timeout 300 -L servo)
+
+# The Release build (-O3, warnings as errors) that BENCHMARKS.md's figures come from: GCC 12 warns at -O3
+# where it does not at -O2, so it is built here too (not run: benchmarks are measured by hand).
+if [ ! -f build-release/build.ninja ]; then
+  cmake --preset release >/dev/null
+fi
+cmake --build build-release -j "$jobs"

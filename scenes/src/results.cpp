@@ -190,17 +190,18 @@ std::optional<std::string> AppendResult(const std::string& path, const TrialResu
   head.resize(n > 0 ? static_cast<std::size_t>(n) : 0);
   // Never append rows to some other file (a mistyped path, another program's CSV); finish our own header
   // where a crash cut it short, so that the file stays one header line and rows.
+  // Appends only (no operator+ chains): GCC 12 at -O3 warns falsely (-Wrestrict) on the temporaries.
   std::string text;
   switch (ClassifyHead(head, static_cast<std::uint64_t>(st.st_size))) {
-    case Head::kEmpty: text = ResultsHeader() + "\n"; break;
+    case Head::kEmpty: text.append(ResultsHeader()).push_back('\n'); break;
     case Head::kHeaderLine: break;
-    case Head::kHeaderWithoutNewline: text = "\n"; break;
-    case Head::kCutInsideHeader: text = ResultsHeader().substr(head.size()) + "\n"; break;
+    case Head::kHeaderWithoutNewline: text.push_back('\n'); break;
+    case Head::kCutInsideHeader: text.append(ResultsHeader(), head.size()).push_back('\n'); break;
     case Head::kForeign:
       ::close(fd);
       return NotAResultsFile(path, head) + "; nothing appended";
   }
-  text += FormatResultRow(r) + "\n";
+  text.append(FormatResultRow(r)).push_back('\n');
   // One write of the whole row (O_APPEND keeps concurrent appenders' rows whole), then fsync.
   const bool ok = WriteAll(fd, text) && ::fsync(fd) == 0;
   const int err = errno;
