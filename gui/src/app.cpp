@@ -138,11 +138,8 @@ std::optional<std::string> App::ReconnectStylus() {
   stylus_->Close();
   stylus_found_ = stylus_->Open();
   if (!stylus_found_) {
+    // The loops keep their pointer to the (closed) device; selecting it fails cleanly until it is back.
     stylus_status_ = "not found (" + std::string(haptics::ToString(stylus_->error())) + ")";
-    if (was_found) {
-      // The loops keep their pointer to the (closed) device; selecting it fails cleanly until it is back.
-      stylus_found_ = false;
-    }
     return "stylus: " + stylus_status_;
   }
   stylus_status_ = std::string("found: ") + stylus_->info().name;
@@ -582,8 +579,6 @@ void App::UpdateMaps(double now_s) {
 void App::FlushCommands(double now_s) {
   for (auto& sp : sides_) {
     Side& s = *sp;
-    // Parameters reach the loop at most every kParamsSendInterval: each kSetParams rebuilds the simulation on
-    // the servo thread, and a slider would otherwise ask for it every frame.
     // The stylus moves to this loop only once the other loop has let go of it (one reader per device).
     const bool device_now =
         s.device_pending && sides_[1 - s.index]->snap.device != haptics::DeviceKind::kStylus;

@@ -76,8 +76,8 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
   const std::string key = dot == std::string::npos ? "" : field.substr(dot + 1);
   const int m = mech_name == "serial" ? kSerial : mech_name == "fivebar" ? kFiveBar : -1;
   if (m < 0 || key.empty()) {
-    return "unknown parameter '" + field + "' (expected serial.KEY, fivebar.KEY, evaluation.results or "
-           "evaluation.participant)";
+    return "unknown parameter '" + field + "' (expected serial.KEY, fivebar.KEY, evaluation.results, "
+           "evaluation.participant or device.stylus)";
   }
   Side& s = *sides_[m];
   engine::SimulationParams p = s.params;

@@ -237,18 +237,17 @@ std::optional<std::string> ParseResults(const std::string& text, const std::stri
   *out = ResultsFile{};
   std::size_t pos = 0;
   std::vector<std::string> fields;
-  if (text.empty()) return std::nullopt;  // a new, empty log: no rows
-  if (!SplitRecord(text, pos, fields)) {
-    // A file cut inside its header line holds no complete row.
-    if (ResultsHeader().rfind(text, 0) == 0) return std::nullopt;
-    return name + ":1: not a kinhaptics results file (expected the header " + ResultsHeader() + ")";
+  // The same reading of the file's start as AppendResult and CheckResultsFile.
+  const std::string head = text.substr(0, HeadBytes());
+  switch (ClassifyHead(head, text.size())) {
+    case Head::kEmpty:                  // a new, empty log
+    case Head::kHeaderWithoutNewline:   // the header, no row yet
+    case Head::kCutInsideHeader:        // cut by a crash inside the header: no complete row
+      return std::nullopt;
+    case Head::kForeign: return NotAResultsFile(name, head);
+    case Head::kHeaderLine: break;
   }
-  std::string header;
-  for (std::size_t i = 0; i < fields.size(); ++i) header += (i ? "," : "") + fields[i];
-  if (header != ResultsHeader()) {
-    return name + ":1: not a kinhaptics results file (expected the header " + ResultsHeader() + ", got '" +
-           Printable(header) + "')";
-  }
+  SplitRecord(text, pos, fields);  // the header line
   int line = 1;
   while (pos < text.size()) {
     ++line;
