@@ -5,6 +5,8 @@
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/default.toml KINHAPTICS_DEFAULT_SCENE_TEXT)
 set(KINHAPTICS_SCENES_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/default.toml)
+# Figures (map, report --plot): Cairo's image, SVG and PDF surfaces, text through Pango.
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-pdf pangocairo)
 configure_file(src/default_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp @ONLY)
 
 add_library(kinhaptics_scenes STATIC
@@ -13,6 +15,7 @@ add_library(kinhaptics_scenes STATIC
   src/report.cpp
   src/report_plot.cpp
   src/png_file.cpp
+  src/figure.cpp
   src/runner.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp
 )
@@ -20,7 +23,7 @@ add_library(kinhaptics::scenes ALIAS kinhaptics_scenes)
 target_include_directories(kinhaptics_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(kinhaptics_scenes
   PUBLIC kinhaptics::haptics kinhaptics::engine kinhaptics::mechanisms
-  PRIVATE kinhaptics::options PkgConfig::TOMLPP PkgConfig::STB nlohmann_json::nlohmann_json)
+  PRIVATE kinhaptics::options PkgConfig::TOMLPP PkgConfig::STB PkgConfig::CAIRO nlohmann_json::nlohmann_json)
 
 add_library(kinhaptics_cli STATIC
   src/cli.cpp

@@ -24,13 +24,19 @@ std::optional<std::string> WritePngFile(const std::string& path, int width, int 
   if (stbi_write_png_to_func(&Append, &png, width, height, 3, rgb, width * 3) == 0 || png.empty()) {
     return path + ": cannot write the PNG: encoding failed";
   }
+  return WriteFileChecked(path, std::string(png.begin(), png.end()), "PNG");
+}
+
+std::optional<std::string> WriteFileChecked(const std::string& path, const std::string& bytes, const std::string& what) {
   std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (f == nullptr) return path + ": cannot write the PNG: " + std::strerror(errno);
-  const bool written = std::fwrite(png.data(), 1, png.size(), f) == png.size();
+  if (f == nullptr) return path + ": cannot write the " + what + ": " + std::strerror(errno);
+  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
   const int write_errno = errno;
   const bool closed = std::fclose(f) == 0;  // a full disk may only show here, when the buffer is flushed
   const int close_errno = errno;
-  if (!written || !closed) return path + ": cannot write the PNG: " + std::strerror(written ? close_errno : write_errno);
+  if (!written || !closed) {
+    return path + ": cannot write the " + what + ": " + std::strerror(written ? close_errno : write_errno);
+  }
   return std::nullopt;
 }
 

@@ -4,11 +4,15 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace kinhaptics::scenes {
 
 /// Encodes width x height RGB pixels (3 bytes each, rows top first) and writes them to path. Returns
 /// "PATH: cannot write the PNG: REASON" on failure.
 std::optional<std::string> WritePngFile(const std::string& path, int width, int height, const std::uint8_t* rgb);
+
+/// Writes bytes to path, every write and the close checked. Returns "PATH: cannot write the WHAT: REASON".
+std::optional<std::string> WriteFileChecked(const std::string& path, const std::string& bytes, const std::string& what);
 
 }  // namespace kinhaptics::scenes
