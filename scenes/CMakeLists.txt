@@ -37,7 +37,7 @@ add_library(kinhaptics::cli ALIAS kinhaptics_cli)
 target_include_directories(kinhaptics_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(kinhaptics_cli
   PUBLIC kinhaptics::mechanisms kinhaptics::scenes
-  PRIVATE kinhaptics::options CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::STB)
+  PRIVATE kinhaptics::options CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::CAIRO)
 
 add_executable(kinhaptics-headless src/main_headless.cpp)
 target_link_libraries(kinhaptics-headless PRIVATE kinhaptics::cli kinhaptics::options)

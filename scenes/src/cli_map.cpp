@@ -1,5 +1,6 @@
 // `kinhaptics map (serial|fivebar) --lengths ... [--joint-limits ...] --layer (index|modes|aspects) [--mode M]
-// [--index I] [--box ...] --size N --out FILE.png`: a PNG of the workspace map, and a JSON summary on stdout.
+// [--index I] [--aspect K] [--box ...] --size N --out FILE.(png|svg|pdf)`: a figure of the workspace map, and a
+// JSON summary on stdout.
 #include <algorithm>
 #include <array>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
 #include "kinhaptics/mechanisms/workspace_map.h"
+#include "kinhaptics/scenes/figure.h"
 #include "map_image.h"
 
 namespace kinhaptics::scenes {
@@ -23,6 +25,7 @@ using nlohmann::json;
 struct MapArgs {
   std::string lengths, joint_limits, layer = "index", mode, index, box, out;
   int size = 256;
+  int aspect = -1;
   double margin = 0.15;
 };
 
@@ -97,7 +100,14 @@ int Render(const MapArgs& a, bool serial) {
   if (a.size < 16 || a.size > 2048) {
     throw CLI::ValidationError("--size", "expected 16 <= N <= 2048 cells per side, got " + std::to_string(a.size));
   }
-  if (a.out.empty()) throw CLI::ValidationError("--out", "expected a PNG file name");
+  if (a.out.empty() || !FigureFormatOf(a.out)) {
+    throw CLI::ValidationError("--out", "expected a file name ending in .png, .svg or .pdf, got '" + a.out + "'");
+  }
+  if (a.aspect < -1) throw CLI::ValidationError("--aspect", "expected an aspect number >= 0, got " + std::to_string(a.aspect));
+  if (a.aspect >= 0 && opt.layer != MapLayer::kAspects) {
+    throw CLI::ValidationError("--aspect", "only with --layer aspects, got --layer " + a.layer);
+  }
+  opt.aspect = a.aspect;
   std::optional<mech::MapBox> box;
   if (!a.box.empty()) {
     const auto b = ParseDoubleList(a.box, 4, "--box");
@@ -115,7 +125,7 @@ int Render(const MapArgs& a, bool serial) {
     arm.limit_margin = a.margin;
     mech::ValidateOrThrow(arm);
     builder.Recompute(arm, box.value_or(mech::DefaultBox(arm)), a.size, a.size, &map);
-    title << "SERIAL RR ARM L1 " << Num(arm.l1) << " L2 " << Num(arm.l2) << " M";
+    title << "Serial RR arm, L1 = " << Num(arm.l1) << " m, L2 = " << Num(arm.l2) << " m";
   } else {
     mech::FiveBar fb;
     fb.l0 = l[0];
@@ -127,19 +137,23 @@ int Render(const MapArgs& a, bool serial) {
     fb.limit_margin = a.margin;
     mech::ValidateOrThrow(fb);
     builder.Recompute(fb, box.value_or(mech::DefaultBox(fb)), a.size, a.size, &map);
-    title << "FIVE-BAR L0-L4 " << Num(fb.l0) << " " << Num(fb.l1) << " " << Num(fb.l2) << " " << Num(fb.l3) << " "
-          << Num(fb.l4) << " M";
+    title << "Five-bar, L0..L4 = " << Num(fb.l0) << ", " << Num(fb.l1) << ", " << Num(fb.l2) << ", " << Num(fb.l3)
+          << ", " << Num(fb.l4) << " m";
   }
   for (int j = 0; j < 2; ++j) {
     if (limits[j].enabled) {
-      title << ", T" << (j + 1) << " IN [" << Num(limits[j].min) << ", " << Num(limits[j].max) << "] RAD";
+      title << ", \u03b8" << (j + 1) << " \u2208 [" << Num(limits[j].min) << ", " << Num(limits[j].max) << "] rad";
     }
   }
-  if (!limits[0].enabled && !limits[1].enabled) title << ", NO JOINT LIMITS";
+  if (!limits[0].enabled && !limits[1].enabled) title << ", no joint limits";
+  if (opt.aspect >= static_cast<int>(map.aspects.size())) {
+    throw CLI::ValidationError("--aspect", "expected an aspect number below " + std::to_string(map.aspects.size()) +
+                                               " (the map's aspects), got " + std::to_string(opt.aspect));
+  }
   opt.title = title.str();
 
-  const RgbImage img = RenderMapImage(map, opt);
-  if (auto e = WritePng(a.out, img)) {
+  MapFigureSize fig_size;
+  if (auto e = WriteMapFigure(map, opt, a.out, &fig_size)) {
     std::cerr << "kinhaptics: " << *e << "\n";
     return kExitFailure;
   }
@@ -147,8 +161,9 @@ int Render(const MapArgs& a, bool serial) {
   for (int m = 0; m < static_cast<int>(map.modes.size()); ++m) per_mode.push_back(map.AspectCount(m));
   std::cout << json{{"mechanism", serial ? "serial" : "fivebar"},
                     {"out", a.out},
-                    {"width", img.width},
-                    {"height", img.height},
+                    {"format", FigureFormatName(*FigureFormatOf(a.out))},
+                    {"width", fig_size.width},
+                    {"height", fig_size.height},
                     {"cells", a.size},
                     {"aspects", map.aspects.size()},
                     {"aspects_per_mode", per_mode},
@@ -170,9 +185,11 @@ void AddMechanism(CLI::App* parent, const char* name, const char* help, VerbRun&
                   serial ? "Posture +1 or -1; default: all" : "Working mode S1,S2 (1,-1 or +-); default: all");
   cmd->add_option("--index", args->index,
                   serial ? "Index layer's index: j or limit" : "Index layer's index: a, b, product or limit");
+  cmd->add_option("--aspect", args->aspect, "Aspects layer: tint only this aspect (0, 1, ...; the JSON's order)");
   cmd->add_option("--box", args->box, "XMIN,YMIN,XMAX,YMAX [m]; default: covers the workspace");
-  cmd->add_option("--size", args->size, "Cells per side N (16..2048), one pixel each")->required();
-  cmd->add_option("--out", args->out, "Output PNG file")->required();
+  cmd->add_option("--size", args->size, "Cells per side N (16..2048), one pixel (PNG) or point (SVG, PDF) each")
+      ->required();
+  cmd->add_option("--out", args->out, "Output figure: .png, .svg or .pdf")->required();
   cmd->callback([&run, args, serial] { run = [args, serial] { return Render(*args, serial); }; });
 }
 

@@ -27,9 +27,18 @@
 #include <stb_image.h>
 #pragma GCC diagnostic pop
 
-#include "test_util.h"
+#include <fstream>
+#include <sstream>
 
 namespace kinhaptics::scenes::test {
+
+/// The file's bytes ("" when it cannot be read).
+inline std::string ReadBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
 
 struct Pixels {
   int width = 0, height = 0;
@@ -46,7 +55,7 @@ struct Pixels {
 /// The PNG at path as RGB; width 0 when it is not a PNG.
 inline Pixels LoadPng(const std::string& path) {
   Pixels p;
-  const std::string bytes = ReadFile(path);
+  const std::string bytes = ReadBytes(path);
   if (bytes.size() < 8 || bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0) return p;
   int channels = 0;
   unsigned char* data = stbi_load_from_memory(reinterpret_cast<const unsigned char*>(bytes.data()),

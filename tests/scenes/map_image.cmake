@@ -3,7 +3,7 @@
 add_executable(map_image_test ${CMAKE_CURRENT_LIST_DIR}/map_image_test.cpp)
 target_include_directories(map_image_test PRIVATE ${PROJECT_SOURCE_DIR}/scenes/src)
 target_link_libraries(map_image_test PRIVATE kinhaptics::cli kinhaptics::mechanisms kinhaptics::options
-  PkgConfig::STB GTest::gtest_main)
+  PkgConfig::STB nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(map_image_test PRIVATE
   KINHAPTICS_HEADLESS_BIN="$<TARGET_FILE:kinhaptics-headless>"
   KINHAPTICS_MAP_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/map_image_test_tmp")

@@ -1,19 +1,22 @@
-// Tests the workspace-map pictures of scenes/src/map_image.h (colour map, font, curves, layout) and the
-// `kinhaptics map` verb end to end: exit codes, the PNG's size and its green, red and curve-coloured pixels.
+// Tests the workspace-map figures of scenes/src/map_image.h (cell colours per layer, panels, curves in the
+// GUI's colours) and the `kinhaptics map` verb end to end: exit codes, a valid PNG / SVG / PDF of each layer,
+// and the index colours and curve colours in the pixels.
 #include "map_image.h"
 
 #include <gtest/gtest.h>
-#include <stb_image.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <sys/wait.h>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
+#include "figure_check.h"
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
+#include "kinhaptics/scenes/palette.h"
 
 namespace kinhaptics::scenes {
 namespace {
@@ -21,86 +24,85 @@ namespace {
 namespace mech = kinhaptics::mechanisms;
 namespace fs = std::filesystem;
 
-bool Greenish(Rgb c) { return c.g > c.r + 60 && c.g > c.b + 40; }
-bool Reddish(Rgb c) { return c.r > c.g + 60 && c.r > c.b + 60; }
+struct Rgb8 {
+  int r, g, b;
+};
+bool Greenish(Rgb8 c) { return c.g > c.r + 60 && c.g > c.b + 40; }
+bool Reddish(Rgb8 c) { return c.r > c.g + 60 && c.r > c.b + 60; }
+bool Is(Rgb8 c, const Color& want) {  // within one step of rounding
+  return std::abs(c.r - ColorByte(want.r)) <= 1 && std::abs(c.g - ColorByte(want.g)) <= 1 &&
+         std::abs(c.b - ColorByte(want.b)) <= 1;
+}
 
 struct Counts {
-  int green = 0, red = 0, blue_curve = 0, black = 0, magenta = 0, background = 0;
+  int green = 0, red = 0, parallel = 0, limit = 0, unreachable = 0;
 };
-
-Counts Count(const RgbImage& img) {
+Counts Count(const std::vector<std::uint8_t>& rgb) {
   Counts n;
-  for (int y = 0; y < img.height; ++y) {
-    for (int x = 0; x < img.width; ++x) {
-      const Rgb c = img.At(x, y);
-      n.green += Greenish(c);
-      n.red += Reddish(c);
-      n.blue_curve += c == kParallelCurveColor;
-      n.black += c == kSerialCurveColor;
-      n.magenta += c == kLimitCurveColor;
-      n.background += c == kUnreachableColor;
-    }
+  for (std::size_t i = 0; i + 2 < rgb.size(); i += 3) {
+    const Rgb8 c{rgb[i], rgb[i + 1], rgb[i + 2]};
+    n.green += Greenish(c);
+    n.red += Reddish(c);
+    n.parallel += Is(c, kParallelSingularColor);
+    n.limit += Is(c, kJointLimitColor);
+    n.unreachable += Is(c, kUnreachableColor);
   }
   return n;
 }
 
-TEST(MapImageTest, IndexColorRunsFromRedThroughYellowToGreen) {
-  EXPECT_TRUE(Reddish(IndexColor(0.0)));
-  EXPECT_TRUE(Greenish(IndexColor(1.0)));
-  const Rgb mid = IndexColor(0.5);
-  EXPECT_GT(mid.r, 200);
-  EXPECT_GT(mid.g, 200);
-  EXPECT_EQ(IndexColor(-3.0), IndexColor(0.0));  // clamped
-  EXPECT_EQ(IndexColor(7.0), IndexColor(1.0));
-  EXPECT_EQ(IndexColor(std::nan("")), IndexColor(0.0));
+mech::WorkspaceMap SerialMap(int n, bool limits) {
+  mech::SerialArm arm;
+  arm.l1 = 0.2;
+  arm.l2 = 0.15;
+  if (limits) arm.limits[0] = {true, -1.57, 1.57};
+  return mech::ComputeMap(arm, mech::DefaultBox(arm), n, n);
 }
 
-TEST(MapImageTest, FontDrawsDistinctGlyphsAndMeasuresSixDotsPerCharacter) {
-  RgbImage a, b;
-  a.Resize(40, 10, {255, 255, 255});
-  b.Resize(40, 10, {255, 255, 255});
-  DrawText(a, 1, 1, "A1", {0, 0, 0}, 1);
-  DrawText(b, 1, 1, "B1", {0, 0, 0}, 1);
-  EXPECT_NE(a.rgb, b.rgb);
-  RgbImage lower;
-  lower.Resize(40, 10, {255, 255, 255});
-  DrawText(lower, 1, 1, "a1", {0, 0, 0}, 1);
-  EXPECT_EQ(lower.rgb, a.rgb);  // lower case is drawn as upper case
-  EXPECT_EQ(TextWidth("ABC", 2), 36);
+TEST(MapImageTest, DefinerColorRunsFromRedThroughYellowToGreen) {
+  auto rgb = [](double d) {
+    const Color c = DefinerColor(d);
+    return Rgb8{ColorByte(c.r), ColorByte(c.g), ColorByte(c.b)};
+  };
+  EXPECT_TRUE(Reddish(rgb(0.0)));
+  EXPECT_TRUE(Greenish(rgb(1.0)));
+  EXPECT_GT(rgb(0.5).r, 200);
+  EXPECT_GT(rgb(0.5).g, 200);
+  EXPECT_EQ(rgb(-3.0).g, rgb(0.0).g);  // clamped
+  EXPECT_EQ(rgb(7.0).r, rgb(1.0).r);
+  EXPECT_EQ(rgb(std::nan("")).g, rgb(0.0).g);  // non-finite is dangerous
 }
 
-TEST(MapImageTest, SerialIndexPictureHasGreenRedAndTheSingularCircles) {
-  const mech::SerialArm arm;
-  const mech::WorkspaceMap map = mech::ComputeMap(arm, mech::DefaultBox(arm), 128, 128);
+TEST(MapImageTest, SerialIndexCellsAreGreenInsideRedNearTheCirclesGreyOutside) {
+  const mech::WorkspaceMap map = SerialMap(100, false);
   MapImageOptions opt;
-  opt.title = "SERIAL TEST";
-  const RgbImage img = RenderMapImage(map, opt);
-  const Counts n = Count(img);
-  EXPECT_GT(n.green, 1000);   // the middle of the annulus, |sin t2| near 1
-  EXPECT_GT(n.red, 100);      // near the circles
-  EXPECT_GT(n.black, 400);    // the two circles and the text
-  EXPECT_GT(n.background, 1000);
-  EXPECT_EQ(n.blue_curve, 0);  // no parallel singularity on a serial arm
+  EXPECT_EQ(MapPanels(map, opt), std::vector<int>{-1});
+  const auto cells = MapPanelCells(map, opt, -1);
+  ASSERT_EQ(cells.size(), 100u * 100u * 3u);
+  const Counts n = Count(cells);
+  EXPECT_GT(n.green, 1000);
+  EXPECT_GT(n.red, 100);
+  EXPECT_GT(n.unreachable, 1000);  // the box corners and the hole |p| < l1 - l2
+  // Row 0 is the top: the top-left corner is outside the disk, the middle of the annulus at the right is green.
+  EXPECT_TRUE(Is({cells[0], cells[1], cells[2]}, kUnreachableColor));
 }
 
-TEST(MapImageTest, FiveBarAspectsPictureHasOnePanelPerWorkingModeAndBlueCurves) {
-  const mech::FiveBar fb;
-  const mech::WorkspaceMap map = mech::ComputeMap(fb, mech::DefaultBox(fb), 160, 160);
+TEST(MapImageTest, AspectsLayerHasOnePanelPerModeAndOneAspectCanBeSingledOut) {
+  const mech::WorkspaceMap map = SerialMap(80, true);
   MapImageOptions opt;
   opt.layer = MapLayer::kAspects;
-  const RgbImage img = RenderMapImage(map, opt);
-  EXPECT_EQ(img.width, 8 + 2 * (160 + 8));  // two columns of panels, 8 px apart
-  EXPECT_GT(img.height, 2 * 160);           // two rows
-  EXPECT_GT(Count(img).blue_curve, 200);
-}
-
-TEST(MapImageTest, JointLimitsAreDrawnDashedInMagenta) {
-  mech::SerialArm arm;
-  arm.limits[0] = {true, -mech::kPi / 2, mech::kPi / 2};
-  const mech::WorkspaceMap map = mech::ComputeMap(arm, mech::DefaultBox(arm), 128, 128);
-  MapImageOptions opt;
-  opt.layer = MapLayer::kModes;
-  EXPECT_GT(Count(RenderMapImage(map, opt)).magenta, 50);
+  EXPECT_EQ(MapPanels(map, opt), (std::vector<int>{0, 1}));
+  ASSERT_GE(map.aspects.size(), 2u);
+  // Singling out aspect 0 greys every reachable cell of the other posture's panel.
+  const int other = 1 - map.aspects[0].mode;
+  const auto all = MapPanelCells(map, opt, other);
+  opt.aspect = 0;
+  const auto one = MapPanelCells(map, opt, other);
+  int grey_all = 0, grey_one = 0;
+  for (std::size_t i = 0; i + 2 < all.size(); i += 3) {
+    grey_all += Is({all[i], all[i + 1], all[i + 2]}, kNoAspectColor);
+    grey_one += Is({one[i], one[i + 1], one[i + 2]}, kNoAspectColor);
+  }
+  EXPECT_GT(grey_one, grey_all + 100);
 }
 
 class MapVerbTest : public ::testing::Test {
@@ -121,44 +123,68 @@ class MapVerbTest : public ::testing::Test {
   fs::path dir_ = KINHAPTICS_MAP_TEST_TMP;
 };
 
-TEST_F(MapVerbTest, SerialIndexWritesAPngWithGreenRedAndBlackCurves) {
+
+TEST_F(MapVerbTest, SerialIndexWritesAPngWithGreenRedAndTheCurves) {
   const std::string out = Png("serial.png");
   fs::remove(out);
   ASSERT_EQ(Run("serial --lengths 0.20,0.15 --layer index --size 200 --out " + out), 0);
-  int w = 0, h = 0, comp = 0;
-  unsigned char* data = stbi_load(out.c_str(), &w, &h, &comp, 3);
-  ASSERT_NE(data, nullptr);
-  EXPECT_EQ(w, 320);  // one 200-px panel, padded to the minimum picture width
-  EXPECT_GT(h, 200);
-  RgbImage img;
-  img.width = w;
-  img.height = h;
-  img.rgb.assign(data, data + static_cast<std::size_t>(w) * h * 3);
-  stbi_image_free(data);
-  const Counts n = Count(img);
+  const test::Pixels p = test::LoadPng(out);
+  ASSERT_GT(p.width, 200);  // the panel and its axes
+  EXPECT_GT(p.height, 200);
+  const Counts n = Count(p.rgb);
   EXPECT_GT(n.green, 1000);
   EXPECT_GT(n.red, 100);
-  EXPECT_GT(n.black, 300);
+  EXPECT_EQ(n.parallel, 0);  // no parallel singularity on a serial arm
+  EXPECT_GT(test::CountGreyLevels(p), 20);  // anti-aliased text
+  const auto j = nlohmann::json::parse(test::ReadBytes((dir_ / "out.txt").string()));
+  EXPECT_EQ(j["format"], "png");
+  EXPECT_EQ(j["width"].get<double>(), p.width);
 }
 
-TEST_F(MapVerbTest, FiveBarAspectsWithLimitsWritesBlueAndMagentaCurves) {
+TEST_F(MapVerbTest, FiveBarAspectsWithLimitsWritesParallelAndJointLimitCurves) {
   const std::string out = Png("fivebar.png");
   fs::remove(out);
   ASSERT_EQ(Run("fivebar --lengths 0.10,0.12,0.12,0.16,0.16 --joint-limits 0,3.14,0,3.14 --layer aspects --size 160 "
                 "--out " + out),
             0);
-  int w = 0, h = 0, comp = 0;
-  unsigned char* data = stbi_load(out.c_str(), &w, &h, &comp, 3);
-  ASSERT_NE(data, nullptr);
-  EXPECT_EQ(w, 8 + 2 * (160 + 8));
-  RgbImage img;
-  img.width = w;
-  img.height = h;
-  img.rgb.assign(data, data + static_cast<std::size_t>(w) * h * 3);
-  stbi_image_free(data);
-  const Counts n = Count(img);
-  EXPECT_GT(n.blue_curve, 50);
-  EXPECT_GT(n.magenta, 50);
+  const test::Pixels p = test::LoadPng(out);
+  ASSERT_GT(p.width, 2 * 160);  // two columns of panels
+  EXPECT_GT(p.height, 2 * 160);  // two rows
+  const Counts n = Count(p.rgb);
+  EXPECT_GT(n.parallel, 50);
+  EXPECT_GT(n.limit, 50);
+}
+
+// Every figure command of the docs (tools/make-figures.sh), in each format: a PNG that decodes, an SVG that
+// parses as XML, a PDF that starts with %PDF and that pdftoppm renders.
+TEST_F(MapVerbTest, EveryLayerWritesValidPngSvgAndPdf) {
+  const char* commands[] = {
+      "serial --lengths 0.2,0.15 --layer aspects --size 64",
+      "serial --lengths 0.2,0.15 --joint-limits -1.57,1.57 --layer aspects --size 64",
+      "serial --lengths 0.2,0.15 --joint-limits -1.57,1.57 --layer aspects --mode +1 --aspect 0 --size 64",
+      "serial --lengths 0.2,0.15 --joint-limits -1.57,1.57 --layer index --index limit --size 64",
+      "fivebar --lengths 0.1,0.12,0.12,0.16,0.16 --layer modes --size 64",
+      "fivebar --lengths 0.1,0.12,0.12,0.16,0.16 --layer index --size 64",
+  };
+  int k = 0;
+  for (const char* args : commands) {
+    for (const char* ext : {"png", "svg", "pdf"}) {
+      const std::string out = Png("fig" + std::to_string(k++) + "." + ext);
+      ASSERT_EQ(Run(std::string(args) + " --out " + out), 0) << args << " " << ext;
+      const std::string bytes = test::ReadBytes(out);
+      if (std::string(ext) == "png") {
+        EXPECT_GT(test::LoadPng(out).width, 0) << args;
+      } else if (std::string(ext) == "svg") {
+        std::string why;
+        EXPECT_TRUE(test::IsWellFormedXml(bytes, &why)) << args << ": " << why;
+      } else {
+        EXPECT_TRUE(test::LooksLikePdf(bytes)) << args;
+        const test::Pixels p = test::RenderPdf(out, 36);
+        EXPECT_GT(p.width, 0) << args << ": pdftoppm could not read it";
+        EXPECT_GT(Count(p.rgb).unreachable + Count(p.rgb).green, 100) << args;
+      }
+    }
+  }
 }
 
 TEST_F(MapVerbTest, OneModeAndJointOneLimitsAreAccepted) {
@@ -183,6 +209,8 @@ TEST_F(MapVerbTest, BadInputExitsTwoWithOneLineOnStderr) {
       "serial --lengths 0.2,0.15 --index a --layer index --size 64 --out ",          // five-bar index
       "fivebar --lengths 0.1,0.12,0.12,0.16,0.16 --mode 2,1 --layer index --size 64 --out ",
       "fivebar --lengths 1.0,0.1,0.1,0.1,0.1 --layer index --size 64 --out ",        // cannot assemble
+      "serial --lengths 0.2,0.15 --layer aspects --aspect 99 --size 64 --out ",      // no such aspect
+      "serial --lengths 0.2,0.15 --layer index --aspect 0 --size 64 --out ",         // aspect without aspects
   };
   for (const char* args : bad) {
     EXPECT_EQ(Run(std::string(args) + out), 2) << args;
@@ -193,10 +221,14 @@ TEST_F(MapVerbTest, BadInputExitsTwoWithOneLineOnStderr) {
     EXPECT_FALSE(std::getline(err, extra)) << args << ": more than one line: " << extra;
   }
   EXPECT_EQ(Run("serial --lengths 0.2,0.15 --layer index --size 64"), 2);  // --out missing
+  EXPECT_EQ(Run("serial --lengths 0.2,0.15 --layer index --size 64 --out " + Png("x.jpg")), 2);  // no figure format
+  EXPECT_FALSE(fs::exists(Png("x.jpg")));
 }
 
 TEST_F(MapVerbTest, UnwritableOutputExitsOne) {
-  EXPECT_EQ(Run("serial --lengths 0.2,0.15 --layer index --size 64 --out /nonexistent-dir/x.png"), 1);
+  for (const char* ext : {"png", "svg", "pdf"}) {
+    EXPECT_EQ(Run(std::string("serial --lengths 0.2,0.15 --layer index --size 64 --out /nonexistent-dir/x.") + ext), 1);
+  }
 }
 
 }  // namespace
