@@ -13,6 +13,7 @@ add_library(kinhaptics_scenes STATIC
   src/scene.cpp
   src/results.cpp
   src/report.cpp
+  src/report_stats.cpp
   src/report_plot.cpp
   src/png_file.cpp
   src/figure.cpp

@@ -1,7 +1,13 @@
-// `kinhaptics report RESULTS.csv [--plot FILE.png]`: tables per case and device, mouse against stylus.
+// `kinhaptics report RESULTS.csv... [--participant P]... [--since DATE] [--format text|csv|json]
+// [--plot FILE.(png|svg|pdf)]`: the evaluation of one or several results files (a class, one per machine).
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
 #include <iostream>
+#include <set>
 
 #include "cli_verbs.h"
+#include "kinhaptics/scenes/figure.h"
 #include "kinhaptics/scenes/report.h"
 #include "kinhaptics/scenes/results.h"
 
@@ -9,22 +15,68 @@ namespace kinhaptics::scenes {
 namespace {
 
 struct ReportArgs {
-  std::string results, plot;
+  std::vector<std::string> results, participants;
+  std::string plot, since, format = "text";
 };
 
-int RunReport(const ReportArgs& a) {
-  ResultsFile file;
-  if (auto e = ReadResults(a.results, &file)) {
-    std::cerr << "kinhaptics: " << *e << "\n";
-    return kExitBadInput;
+// "YYYY-MM-DD" or "YYYY-MM-DDTHH:MM:SSZ" (the results' timestamps); the check that CLI11 runs.
+std::string CheckSince(const std::string& s) {
+  const std::string pattern = s.size() == 10 ? "dddd-dd-dd" : "dddd-dd-ddTdd:dd:ddZ";
+  bool ok = s.size() == 10 || s.size() == 20;
+  for (std::size_t i = 0; ok && i < s.size(); ++i) {
+    ok = pattern[i] == 'd' ? std::isdigit(static_cast<unsigned char>(s[i])) != 0 : s[i] == pattern[i];
   }
-  for (const auto& p : file.problems) std::cerr << "kinhaptics: " << p << "\n";
-  const Report report = ComputeReport(file.rows);
-  std::cout << FormatReport(report);
+  return ok ? std::string() : "expected a UTC date YYYY-MM-DD or time YYYY-MM-DDTHH:MM:SSZ, got '" + s + "'";
+}
+
+int RunReport(const ReportArgs& a) {
+  std::vector<TrialResult> rows;
+  std::set<std::string> seen;
+  for (const std::string& path : a.results) {
+    std::error_code ec;
+    const std::string canonical = std::filesystem::weakly_canonical(path, ec).string();
+    if (!seen.insert(ec ? path : canonical).second) {
+      std::cerr << "kinhaptics: " << path << ": results file given twice (its trials would count twice)\n";
+      return kExitBadInput;
+    }
+    ResultsFile file;
+    if (auto e = ReadResults(path, &file)) {
+      std::cerr << "kinhaptics: " << *e << "\n";
+      return kExitBadInput;
+    }
+    for (const auto& p : file.problems) std::cerr << "kinhaptics: " << p << "\n";
+    for (auto& r : file.rows) rows.push_back(std::move(r));
+  }
+  // Filters: participants (any of those given) and trials at or after --since (ISO 8601 strings compare in
+  // time order; a date alone means its midnight UTC).
+  const std::size_t before = rows.size();
+  std::erase_if(rows, [&](const TrialResult& r) {
+    if (!a.participants.empty() &&
+        std::find(a.participants.begin(), a.participants.end(), r.participant) == a.participants.end()) {
+      return true;
+    }
+    return !a.since.empty() && r.timestamp < a.since;
+  });
+  if (rows.size() != before && a.format == "text") {
+    std::cout << "filter: " << rows.size() << " of " << before << " trials kept\n\n";
+  }
+  const Report report = ComputeReport(rows);
+  if (a.format == "csv") {
+    std::cout << FormatReportCsv(report);
+  } else if (a.format == "json") {
+    std::cout << FormatReportJson(report);
+  } else {
+    std::cout << FormatReport(report);
+  }
   if (!a.plot.empty()) {
-    if (auto e = WriteReportPlot(file.rows, a.plot)) {
+    std::vector<std::string> pages;
+    if (auto e = WriteReportPlot(report, rows, a.plot, &pages)) {
       std::cerr << "kinhaptics: " << *e << "\n";
       return kExitFailure;
+    }
+    if (pages.size() > 1) {
+      std::cerr << "kinhaptics: the plot has " << pages.size() << " pages: " << pages.front() << " .. "
+                << pages.back() << "\n";
     }
   }
   return kExitOk;
@@ -33,11 +85,24 @@ int RunReport(const ReportArgs& a) {
 }  // namespace
 
 void AddReportVerb(CLI::App& app, VerbRun& run) {
-  auto* cmd = app.add_subcommand("report", "Statistics of a results CSV: per case and device, mouse vs stylus");
+  auto* cmd = app.add_subcommand("report", "Evaluation of results files: per case, behaviour and condition, with rank tests");
   auto args = std::make_shared<ReportArgs>();
-  cmd->add_option("results", args->results, "Results CSV written by `run --results` or the GUI")->required();
-  cmd->add_option("--plot", args->plot, "Also draw the times per device and case to this PNG")
-      ->check([](const std::string& text) { return text.empty() ? std::string("expected a file path, got ''") : std::string(); });
+  cmd->add_option("results", args->results, "Results CSVs written by `run --results` or the GUI (one or more)")
+      ->required();
+  cmd->add_option("--participant", args->participants, "Only these participants' trials (repeatable)");
+  cmd->add_option("--since", args->since, "Only trials at or after this UTC date or time (YYYY-MM-DD[THH:MM:SSZ])")
+      ->check(CheckSince);
+  cmd->add_option("--format", args->format, "text (tables), csv or json (the numbers alone)")
+      ->check([](const std::string& s) {
+        return s == "text" || s == "csv" || s == "json" ? std::string()
+                                                        : "expected text, csv or json, got '" + s + "'";
+      });
+  cmd->add_option("--plot", args->plot, "Also draw the times per case and condition (.png, .svg or .pdf)")
+      ->check([](const std::string& text) {
+        if (text.empty()) return std::string("expected a file path, got ''");
+        return FigureFormatOf(text) ? std::string()
+                                    : "expected a file ending in .png, .svg or .pdf, got '" + text + "'";
+      });
   cmd->callback([&run, args] { run = [args] { return RunReport(*args); }; });
 }
 

@@ -1,203 +1,184 @@
-// Statistics of a results log: tables per case and device, mouse against stylus, and a PNG of the times.
+// The evaluation report: conditions per group side by side, comparisons per group, as text, CSV or JSON.
 #include "kinhaptics/scenes/report.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdio>
-#include <cstdint>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <numeric>
+#include <set>
 #include <sstream>
 #include <tuple>
 
 namespace kinhaptics::scenes {
 namespace {
 
-// Average ranks (1-based) of values, ties sharing their mean rank; also sum over tie groups of t^3 - t.
-std::vector<double> Ranks(const std::vector<double>& v, double* tie_term) {
-  std::vector<std::size_t> order(v.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return v[a] < v[b]; });
-  std::vector<double> rank(v.size());
-  double ties = 0;
-  for (std::size_t i = 0; i < order.size();) {
-    std::size_t j = i;
-    while (j + 1 < order.size() && v[order[j + 1]] == v[order[i]]) ++j;
-    const double r = 0.5 * static_cast<double>(i + j) + 1.0;
-    for (std::size_t k = i; k <= j; ++k) rank[order[k]] = r;
-    const double t = static_cast<double>(j - i + 1);
-    ties += t * t * t - t;
-    i = j + 1;
-  }
-  if (tie_term != nullptr) *tie_term = ties;
-  return rank;
-}
-
-double TwoSidedP(double z) { return std::erfc(std::abs(z) / std::sqrt(2.0)); }
-
-// z with a continuity correction of 0.5 toward the mean.
-double ContinuityZ(double stat, double mu, double sigma) {
-  if (!(sigma > 0)) return 0.0;
-  const double diff = stat - mu;
-  const double corrected = diff > 0.5 ? diff - 0.5 : (diff < -0.5 ? diff + 0.5 : 0.0);
-  return corrected / sigma;
-}
-
-using GroupKey = std::tuple<std::string, std::string, std::string, std::string, bool>;
-using CaseKey = std::tuple<std::string, std::string, std::string>;
-
-// Trials name their scene by path, spelled as the runner or the GUI was given it: group by the file name.
-std::string SceneLabel(const std::string& path) { return std::filesystem::path(path).filename().string(); }
+using GroupKey = std::tuple<std::string, std::string, std::string, std::string>;  // scene, mech, case, behaviour
+using ConditionKey = std::pair<std::string, bool>;                                 // device, feedback
 
 std::string Fixed(double v, int decimals) {
-  char buf[48];
+  char buf[64];
   std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
   return buf;
 }
 
-std::string Pad(const std::string& s, std::size_t w) { return s.size() >= w ? s : s + std::string(w - s.size(), ' '); }
-std::string PadLeft(const std::string& s, std::size_t w) {
-  return s.size() >= w ? s : std::string(w - s.size(), ' ') + s;
+// p to 4 decimals, or in scientific notation below 0.0001 so that a tiny p never reads as 0.
+std::string PValue(double p) {
+  if (p >= 1e-4) return Fixed(p, 4);
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.2e", p);
+  return buf;
+}
+
+// A text table: every column as wide as its widest cell, two spaces apart; the first `left` columns
+// left-aligned, the others right-aligned.
+std::string Table(const std::vector<std::vector<std::string>>& rows, std::size_t left, const std::string& indent) {
+  std::vector<std::size_t> w;
+  for (const auto& r : rows) {
+    if (w.size() < r.size()) w.resize(r.size(), 0);
+    for (std::size_t c = 0; c < r.size(); ++c) w[c] = std::max(w[c], r[c].size());
+  }
+  std::ostringstream os;
+  for (const auto& r : rows) {
+    std::string line = indent;
+    for (std::size_t c = 0; c < r.size(); ++c) {
+      const std::string pad(w[c] - r[c].size(), ' ');
+      if (c > 0) line += "  ";
+      line += c < left ? r[c] + pad : pad + r[c];
+    }
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    os << line << "\n";
+  }
+  return os.str();
+}
+
+std::string ConditionName(const std::string& device, std::optional<bool> feedback) {
+  if (!feedback) return device;
+  return device + (*feedback ? " feedback on" : " feedback off");
+}
+
+// Compares the reached trials of two conditions: Wilcoxon on per-participant medians when enough
+// participants did both, else Mann-Whitney when both have enough trials.
+Comparison Compare(const GroupKey& key, const std::string& a_name, const std::vector<const TrialResult*>& a,
+                   const std::string& b_name, const std::vector<const TrialResult*>& b) {
+  Comparison c;
+  std::tie(c.scene, c.mechanism, c.case_name, c.behaviour) = key;
+  c.a = a_name;
+  c.b = b_name;
+  std::vector<double> ta, tb;
+  for (auto* r : a) ta.push_back(r->time_s);
+  for (auto* r : b) tb.push_back(r->time_s);
+  c.n_a = static_cast<int>(ta.size());
+  c.n_b = static_cast<int>(tb.size());
+  c.median_a = Median(ta);
+  c.median_b = Median(tb);
+  c.ratio = c.median_b > 0 ? c.median_a / c.median_b : 0.0;
+  std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> by_participant;
+  for (auto* r : a) {
+    if (!r->participant.empty()) by_participant[r->participant].first.push_back(r->time_s);
+  }
+  for (auto* r : b) {
+    if (!r->participant.empty()) by_participant[r->participant].second.push_back(r->time_s);
+  }
+  std::vector<double> diffs;
+  for (const auto& [who, t] : by_participant) {
+    if (!t.first.empty() && !t.second.empty()) diffs.push_back(Median(t.first) - Median(t.second));
+  }
+  if (static_cast<int>(diffs.size()) >= kMinPairs) {
+    c.test = WilcoxonSignedRank(diffs);
+    if (!c.test) c.note = "every participant's medians are equal in both conditions";
+  } else if (c.n_a >= kMinTrialsPerDevice && c.n_b >= kMinTrialsPerDevice) {
+    c.test = MannWhitney(ta, tb);
+  } else {
+    c.note = "too few trials for a rank test (need " + std::to_string(kMinPairs) + " paired participants or " +
+             std::to_string(kMinTrialsPerDevice) + " reached trials per condition)";
+  }
+  return c;
+}
+
+std::string TestText(const RankTest& t) {
+  return t.name + (t.name == "wilcoxon" ? " W+ " : " U ") + Fixed(t.statistic, 1) + ", z " + Fixed(t.z, 3) +
+         ", p " + PValue(t.p) + " (" + (t.method == "exact" ? "exact" : "normal approx., tie+continuity corrected") +
+         ")";
 }
 
 }  // namespace
 
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
-
-std::optional<RankTest> MannWhitney(const std::vector<double>& a, const std::vector<double>& b) {
-  if (a.empty() || b.empty()) return std::nullopt;
-  std::vector<double> all(a);
-  all.insert(all.end(), b.begin(), b.end());
-  double ties = 0;
-  const std::vector<double> rank = Ranks(all, &ties);
-  double r1 = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) r1 += rank[i];
-  const double n1 = static_cast<double>(a.size()), n2 = static_cast<double>(b.size()), n = n1 + n2;
-  RankTest t;
-  t.name = "mann-whitney";
-  t.n1 = static_cast<int>(a.size());
-  t.n2 = static_cast<int>(b.size());
-  t.statistic = r1 - n1 * (n1 + 1) / 2;
-  const double mu = n1 * n2 / 2;
-  const double var = n1 * n2 / 12.0 * ((n + 1) - ties / (n * (n - 1)));
-  t.z = ContinuityZ(t.statistic, mu, std::sqrt(std::max(0.0, var)));
-  t.p = TwoSidedP(t.z);
-  return t;
-}
-
-std::optional<RankTest> WilcoxonSignedRank(const std::vector<double>& d) {
-  std::vector<double> nz, mag;
-  for (double x : d) {
-    if (x != 0.0) {
-      nz.push_back(x);
-      mag.push_back(std::abs(x));
-    }
-  }
-  if (nz.empty()) return std::nullopt;
-  double ties = 0;
-  const std::vector<double> rank = Ranks(mag, &ties);
-  double w_plus = 0;
-  for (std::size_t i = 0; i < nz.size(); ++i) {
-    if (nz[i] > 0) w_plus += rank[i];
-  }
-  const double n = static_cast<double>(nz.size());
-  RankTest t;
-  t.name = "wilcoxon";
-  t.n1 = static_cast<int>(nz.size());
-  t.statistic = w_plus;
-  const double mu = n * (n + 1) / 4;
-  const double var = n * (n + 1) * (2 * n + 1) / 24.0 - ties / 48.0;
-  t.z = ContinuityZ(w_plus, mu, std::sqrt(std::max(0.0, var)));
-  t.p = TwoSidedP(t.z);
-  return t;
+std::string SceneLabel(const std::string& path) {
+  if (path == "<default>") return "default.toml";
+  const std::string name = std::filesystem::path(path).filename().string();
+  return name.empty() ? path : name;
 }
 
 Report ComputeReport(const std::vector<TrialResult>& rows) {
   Report rep;
-  std::map<GroupKey, std::vector<const TrialResult*>> groups;
+  std::map<GroupKey, std::map<ConditionKey, std::vector<const TrialResult*>>> groups;
   for (const auto& r : rows) {
-    groups[{SceneLabel(r.scene), r.mechanism, r.case_name, r.device, r.force_feedback}].push_back(&r);
+    groups[{SceneLabel(r.scene), r.mechanism, r.case_name, r.behaviour}][{r.device, r.force_feedback}].push_back(&r);
   }
-  for (const auto& [key, trials] : groups) {
-    ReportGroup g;
-    std::tie(g.scene, g.mechanism, g.case_name, g.device, g.force_feedback) = key;
-    g.trials = static_cast<int>(trials.size());
-    std::vector<double> times;
-    g.index_min = 1.0;
-    g.index_max = 0.0;
-    for (const TrialResult* t : trials) {
-      if (!t->reached) continue;
-      times.push_back(t->time_s);
-      g.index_min = std::min(g.index_min, t->index_min);
-      g.index_max = std::max(g.index_max, t->index_max);
-    }
-    g.n = static_cast<int>(times.size());
-    if (g.n > 0) {
-      g.mean = std::accumulate(times.begin(), times.end(), 0.0) / g.n;
-      g.median = Median(times);
-      g.min = *std::min_element(times.begin(), times.end());
-      g.max = *std::max_element(times.begin(), times.end());
-      if (g.n > 1) {
-        double ss = 0;
-        for (double x : times) ss += (x - g.mean) * (x - g.mean);
-        g.stddev = std::sqrt(ss / (g.n - 1));
+  for (const auto& [key, conditions] : groups) {
+    // Conditions side by side; the std::map orders devices by name, feedback off before on: show on first.
+    std::vector<std::pair<ConditionKey, const std::vector<const TrialResult*>*>> order;
+    for (const auto& [ck, trials] : conditions) order.push_back({ck, &trials});
+    std::stable_sort(order.begin(), order.end(), [](const auto& x, const auto& y) {
+      if (x.first.first != y.first.first) return x.first.first < y.first.first;
+      return x.first.second && !y.first.second;
+    });
+    std::map<std::string, std::vector<const TrialResult*>> reached_by_device;
+    std::map<ConditionKey, std::vector<const TrialResult*>> reached_by_condition;
+    for (const auto& [ck, trials_ptr] : order) {
+      const auto& trials = *trials_ptr;
+      ReportGroup g;
+      std::tie(g.scene, g.mechanism, g.case_name, g.behaviour) = key;
+      g.device = ck.first;
+      g.force_feedback = ck.second;
+      g.trials = static_cast<int>(trials.size());
+      std::vector<double> times;
+      std::set<std::string> who;
+      g.index_min = 1.0;
+      g.index_max = 0.0;
+      for (const TrialResult* t : trials) {
+        if (!t->participant.empty()) who.insert(t->participant);
+        g.force_max_n = std::max(g.force_max_n, t->force_max_n);
+        if (!t->reached) continue;
+        times.push_back(t->time_s);
+        g.index_min = std::min(g.index_min, t->index_min);
+        g.index_max = std::max(g.index_max, t->index_max);
+        reached_by_device[g.device].push_back(t);
+        reached_by_condition[ck].push_back(t);
       }
-    } else {
-      g.index_min = g.index_max = 0.0;
+      g.participants = static_cast<int>(who.size());
+      g.n = static_cast<int>(times.size());
+      if (g.n > 0) {
+        g.mean = std::accumulate(times.begin(), times.end(), 0.0) / g.n;
+        g.median = Median(times);
+        g.q1 = Quantile(times, 0.25);
+        g.q3 = Quantile(times, 0.75);
+        g.min = *std::min_element(times.begin(), times.end());
+        g.max = *std::max_element(times.begin(), times.end());
+        if (g.n > 1) {
+          double ss = 0;
+          for (double x : times) ss += (x - g.mean) * (x - g.mean);
+          g.stddev = std::sqrt(ss / (g.n - 1));
+        }
+      } else {
+        g.index_min = g.index_max = 0.0;
+      }
+      rep.groups.push_back(g);
     }
-    rep.groups.push_back(g);
-  }
-
-  // Mouse against stylus, per case.
-  std::map<CaseKey, std::pair<std::vector<const TrialResult*>, std::vector<const TrialResult*>>> cases;
-  for (const auto& r : rows) {
-    if (!r.reached) continue;
-    auto& c = cases[{SceneLabel(r.scene), r.mechanism, r.case_name}];
-    if (r.device == "mouse") c.first.push_back(&r);
-    if (r.device == "stylus") c.second.push_back(&r);
-  }
-  for (const auto& [key, pair] : cases) {
-    const auto& [mouse, stylus] = pair;
-    if (mouse.empty() || stylus.empty()) continue;
-    DeviceComparison c;
-    std::tie(c.scene, c.mechanism, c.case_name) = key;
-    std::vector<double> tm, ts;
-    for (auto* r : mouse) tm.push_back(r->time_s);
-    for (auto* r : stylus) ts.push_back(r->time_s);
-    c.n_mouse = static_cast<int>(tm.size());
-    c.n_stylus = static_cast<int>(ts.size());
-    c.median_mouse = Median(tm);
-    c.median_stylus = Median(ts);
-    c.ratio = c.median_stylus > 0 ? c.median_mouse / c.median_stylus : 0.0;
-    // Paired by participant: each labelled participant's median time per device.
-    std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> by_participant;
-    for (auto* r : mouse) {
-      if (!r->participant.empty()) by_participant[r->participant].first.push_back(r->time_s);
+    // Mouse against stylus (every feedback setting), then feedback on against off per device.
+    const auto mouse = reached_by_device.find("mouse"), stylus = reached_by_device.find("stylus");
+    if (mouse != reached_by_device.end() && stylus != reached_by_device.end()) {
+      rep.comparisons.push_back(Compare(key, "mouse", mouse->second, "stylus", stylus->second));
     }
-    for (auto* r : stylus) {
-      if (!r->participant.empty()) by_participant[r->participant].second.push_back(r->time_s);
+    for (const auto& [device, unused] : reached_by_device) {
+      const auto on = reached_by_condition.find({device, true}), off = reached_by_condition.find({device, false});
+      if (on == reached_by_condition.end() || off == reached_by_condition.end()) continue;
+      rep.comparisons.push_back(Compare(key, ConditionName(device, true), on->second, ConditionName(device, false),
+                                        off->second));
     }
-    std::vector<double> diffs;
-    for (const auto& [who, t] : by_participant) {
-      if (!t.first.empty() && !t.second.empty()) diffs.push_back(Median(t.first) - Median(t.second));
-    }
-    if (static_cast<int>(diffs.size()) >= kMinPairs) {
-      c.test = WilcoxonSignedRank(diffs);
-      if (!c.test) c.note = "every participant's mouse and stylus medians are equal";
-    } else if (c.n_mouse >= kMinTrialsPerDevice && c.n_stylus >= kMinTrialsPerDevice) {
-      c.test = MannWhitney(tm, ts);
-    } else {
-      c.note = "too few trials for a rank test (need " + std::to_string(kMinPairs) + " paired participants or " +
-               std::to_string(kMinTrialsPerDevice) + " reached trials per device)";
-    }
-    rep.comparisons.push_back(c);
   }
   return rep;
 }
@@ -208,43 +189,115 @@ std::string FormatReport(const Report& report) {
     os << "no trials\n";
     return os.str();
   }
-  std::string current;
-  for (const auto& g : report.groups) {
-    const std::string heading = g.scene + "  " + g.mechanism + " / " + g.case_name;
-    if (heading != current) {
-      if (!current.empty()) os << "\n";
-      current = heading;
-      os << "case " << heading << "\n";
-      os << "  " << Pad("device", 9) << Pad("feedback", 9) << PadLeft("trials", 7) << PadLeft("n", 4)
-         << PadLeft("mean_s", 9) << PadLeft("median_s", 9) << PadLeft("sd_s", 8) << PadLeft("min_s", 8)
-         << PadLeft("max_s", 8) << PadLeft("index_min", 10) << PadLeft("index_max", 10) << "\n";
+  std::size_t gi = 0, ci = 0;
+  bool first = true;
+  while (gi < report.groups.size()) {
+    const ReportGroup& head = report.groups[gi];
+    const auto same = [&](const auto& x) {
+      return x.scene == head.scene && x.mechanism == head.mechanism && x.case_name == head.case_name &&
+             x.behaviour == head.behaviour;
+    };
+    if (!first) os << "\n";
+    first = false;
+    os << "case " << head.scene << "  " << head.mechanism << " / " << head.case_name << "  ("
+       << (head.behaviour.empty() ? "behaviour not recorded" : head.behaviour) << ")\n";
+    std::vector<std::vector<std::string>> rows{{"device", "feedback", "trials", "n", "median_s", "q1_s", "q3_s",
+                                                "mean_s", "sd_s", "min_s", "max_s", "index_min", "index_max",
+                                                "force_max_n"}};
+    for (; gi < report.groups.size() && same(report.groups[gi]); ++gi) {
+      const ReportGroup& g = report.groups[gi];
+      std::vector<std::string> r{g.device, g.force_feedback ? "on" : "off", std::to_string(g.trials),
+                                 std::to_string(g.n)};
+      if (g.n > 0) {
+        for (double v : {g.median, g.q1, g.q3, g.mean, g.stddev, g.min, g.max, g.index_min, g.index_max}) {
+          r.push_back(Fixed(v, 3));
+        }
+      } else {
+        for (int k = 0; k < 9; ++k) r.push_back("-");
+      }
+      r.push_back(Fixed(g.force_max_n, 3));
+      rows.push_back(r);
     }
-    os << "  " << Pad(g.device, 9) << Pad(g.force_feedback ? "on" : "off", 9)
-       << PadLeft(std::to_string(g.trials), 7) << PadLeft(std::to_string(g.n), 4);
-    if (g.n > 0) {
-      os << PadLeft(Fixed(g.mean, 3), 9) << PadLeft(Fixed(g.median, 3), 9) << PadLeft(Fixed(g.stddev, 3), 8)
-         << PadLeft(Fixed(g.min, 3), 8) << PadLeft(Fixed(g.max, 3), 8) << PadLeft(Fixed(g.index_min, 3), 10)
-         << PadLeft(Fixed(g.index_max, 3), 10);
-    } else {
-      os << "  (none reached the target)";
+    os << Table(rows, 2, "  ");
+    for (; ci < report.comparisons.size() && same(report.comparisons[ci]); ++ci) {
+      const Comparison& c = report.comparisons[ci];
+      os << "  " << c.a << " against " << c.b << ": median " << Fixed(c.median_a, 3) << " s (n " << c.n_a
+         << ") vs " << Fixed(c.median_b, 3) << " s (n " << c.n_b << "), ratio " << Fixed(c.ratio, 3) << "; "
+         << (c.test ? TestText(*c.test) : c.note) << "\n";
     }
-    os << "\n";
   }
-  os << "\nmouse against stylus\n";
-  if (report.comparisons.empty()) os << "  no case has reached trials with both the mouse and the stylus\n";
+  return os.str();
+}
+
+std::string FormatReportCsv(const Report& report) {
+  std::ostringstream os;
+  auto q = [](const std::string& s) {
+    if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+    std::string out = "\"";
+    for (char ch : s) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+    return out + "\"";
+  };
+  auto num = [](double v) {
+    char buf[40];
+    std::snprintf(buf, sizeof(buf), "%.10g", v);
+    return std::string(buf);
+  };
+  os << "scene,mechanism,case,behaviour,device,force_feedback,trials,n,participants,median_s,q1_s,q3_s,iqr_s,"
+        "mean_s,sd_s,min_s,max_s,index_min,index_max,force_max_n\n";
+  for (const auto& g : report.groups) {
+    os << q(g.scene) << "," << q(g.mechanism) << "," << q(g.case_name) << "," << q(g.behaviour) << ","
+       << q(g.device) << "," << (g.force_feedback ? 1 : 0) << "," << g.trials << "," << g.n << "," << g.participants;
+    for (double v : {g.median, g.q1, g.q3, g.iqr(), g.mean, g.stddev, g.min, g.max, g.index_min, g.index_max}) {
+      os << "," << (g.n > 0 ? num(v) : "");
+    }
+    os << "," << num(g.force_max_n) << "\n";
+  }
+  os << "\nscene,mechanism,case,behaviour,a,b,n_a,n_b,median_a_s,median_b_s,ratio,test,method,statistic,z,p,note\n";
   for (const auto& c : report.comparisons) {
-    os << "  " << c.scene << "  " << c.mechanism << " / " << c.case_name << ": median mouse "
-       << Fixed(c.median_mouse, 3) << " s (n " << c.n_mouse << "), stylus " << Fixed(c.median_stylus, 3)
-       << " s (n " << c.n_stylus << "), ratio mouse/stylus " << Fixed(c.ratio, 3);
+    os << q(c.scene) << "," << q(c.mechanism) << "," << q(c.case_name) << "," << q(c.behaviour) << "," << q(c.a)
+       << "," << q(c.b) << "," << c.n_a << "," << c.n_b << "," << num(c.median_a) << "," << num(c.median_b) << ","
+       << num(c.ratio) << ",";
     if (c.test) {
-      os << "; " << c.test->name << (c.test->name == "wilcoxon" ? " W+ " : " U ") << Fixed(c.test->statistic, 1)
-         << ", z " << Fixed(c.test->z, 3) << ", p " << Fixed(c.test->p, 4);
+      os << c.test->name << "," << c.test->method << "," << num(c.test->statistic) << "," << num(c.test->z) << ","
+         << num(c.test->p) << ",";
     } else {
-      os << "; " << c.note;
+      os << ",,,,," << q(c.note);
     }
     os << "\n";
   }
   return os.str();
+}
+
+std::string FormatReportJson(const Report& report) {
+  using nlohmann::json;
+  json groups = json::array(), comparisons = json::array();
+  for (const auto& g : report.groups) {
+    json j{{"scene", g.scene},         {"mechanism", g.mechanism}, {"case", g.case_name},
+           {"behaviour", g.behaviour}, {"device", g.device},       {"force_feedback", g.force_feedback},
+           {"trials", g.trials},       {"n", g.n},                 {"participants", g.participants},
+           {"force_max_n", g.force_max_n}};
+    if (g.n > 0) {
+      j.update(json{{"median_s", g.median}, {"q1_s", g.q1},         {"q3_s", g.q3},
+                    {"iqr_s", g.iqr()},     {"mean_s", g.mean},     {"sd_s", g.stddev},
+                    {"min_s", g.min},       {"max_s", g.max},       {"index_min", g.index_min},
+                    {"index_max", g.index_max}});
+    }
+    groups.push_back(j);
+  }
+  for (const auto& c : report.comparisons) {
+    json j{{"scene", c.scene}, {"mechanism", c.mechanism}, {"case", c.case_name}, {"behaviour", c.behaviour},
+           {"a", c.a},         {"b", c.b},                 {"n_a", c.n_a},        {"n_b", c.n_b},
+           {"median_a_s", c.median_a}, {"median_b_s", c.median_b}, {"ratio", c.ratio}};
+    if (c.test) {
+      j["test"] = json{{"name", c.test->name}, {"method", c.test->method}, {"statistic", c.test->statistic},
+                       {"z", c.test->z},       {"p", c.test->p},           {"n1", c.test->n1},
+                       {"n2", c.test->n2}};
+    } else {
+      j["note"] = c.note;
+    }
+    comparisons.push_back(j);
+  }
+  return json{{"groups", groups}, {"comparisons", comparisons}}.dump(2) + "\n";
 }
 
 }  // namespace kinhaptics::scenes

@@ -1,163 +1,210 @@
-// The report's picture: times of the reached trials per (case, device, feedback) as dots with a median bar,
-// drawn into an RGB buffer and written with stb_image_write; labels with stb_easy_font's quads.
+// The report's figure: one facet per group (scene, mechanism, case, behaviour), the conditions side by side
+// as dots with a median bar and a quartile box, the group's tests underneath; pages of kPlotFacetsPerPage
+// facets, four across, so that the width stays fixed for any number of cases.
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <string>
 #include <tuple>
 #include <vector>
 
+#include "kinhaptics/scenes/figure.h"
 #include "kinhaptics/scenes/report.h"
-#include "kinhaptics/scenes/png_file.h"
 
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wconversion"
-#pragma GCC diagnostic ignored "-Wold-style-cast"
-#pragma GCC diagnostic ignored "-Wsign-compare"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#pragma GCC diagnostic ignored "-Wunused-function"
-#pragma GCC diagnostic ignored "-Wshadow"
-#pragma GCC diagnostic ignored "-Wimplicit-fallthrough"
-#include <stb_easy_font.h>
-#pragma GCC diagnostic pop
+#include <cairo.h>
 
 namespace kinhaptics::scenes {
 namespace {
 
-struct Rgb {
-  std::uint8_t r, g, b;
-};
+constexpr int kFacetColumns = 4;
+constexpr double kFacetW = 300, kFacetH = 330, kMargin = 16, kTitleH = 70;
+constexpr double kPlotTop = 40, kPlotBottom = 104, kPlotLeft = 56, kPlotRight = 10;  // inside a facet
+constexpr double kMinTimeRange = 1e-3;  // [s] the servo tick: a y axis never spans less
 
-class Canvas {
- public:
-  Canvas(int w, int h) : w_(w), h_(h), px_(static_cast<std::size_t>(w * h * 3), 255) {}
-  void Fill(int x0, int y0, int x1, int y1, Rgb c) {
-    x0 = std::max(x0, 0);
-    y0 = std::max(y0, 0);
-    x1 = std::min(x1, w_);
-    y1 = std::min(y1, h_);
-    for (int y = y0; y < y1; ++y) {
-      for (int x = x0; x < x1; ++x) {
-        std::uint8_t* p = &px_[static_cast<std::size_t>((y * w_ + x) * 3)];
-        p[0] = c.r;
-        p[1] = c.g;
-        p[2] = c.b;
-      }
-    }
-  }
-  void Disc(double cx, double cy, double r, Rgb c, bool hollow) {
-    for (int y = static_cast<int>(cy - r - 1); y <= static_cast<int>(cy + r + 1); ++y) {
-      for (int x = static_cast<int>(cx - r - 1); x <= static_cast<int>(cx + r + 1); ++x) {
-        const double d = std::hypot(x + 0.5 - cx, y + 0.5 - cy);
-        if (d <= r && (!hollow || d >= r - 1.6)) Fill(x, y, x + 1, y + 1, c);
-      }
-    }
-  }
-  // Text with its top-left at (x, y), scaled by an integer factor.
-  void Text(int x, int y, const std::string& s, Rgb c, int scale = 1) {
-    static char buf[60000];
-    const int quads = stb_easy_font_print(0, 0, const_cast<char*>(s.c_str()), nullptr, buf, sizeof(buf));
-    const float* v = reinterpret_cast<const float*>(buf);
-    for (int q = 0; q < quads; ++q) {
-      // Four vertices of 16 bytes (x, y, z, rgba) each; axis-aligned rectangles.
-      const float* a = v + q * 16;
-      const float qx0 = a[0], qy0 = a[1], qx1 = a[8], qy1 = a[9];
-      Fill(x + static_cast<int>(qx0) * scale, y + static_cast<int>(qy0) * scale, x + static_cast<int>(qx1) * scale,
-           y + static_cast<int>(qy1) * scale, c);
-    }
-  }
-  static int TextWidth(const std::string& s, int scale = 1) {
-    return stb_easy_font_width(const_cast<char*>(s.c_str())) * scale;
-  }
-  std::optional<std::string> Write(const std::string& path) const { return WritePngFile(path, w_, h_, px_.data()); }
-  int width() const { return w_; }
-  int height() const { return h_; }
+using GroupKey = std::tuple<std::string, std::string, std::string, std::string>;
 
- private:
-  int w_, h_;
-  std::vector<std::uint8_t> px_;
-};
-
-double NiceStep(double range) {
-  const double raw = range / 5.0;
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0, 10.0}) {
-    if (m * mag >= raw) return m * mag;
-  }
-  return 10 * mag;
+Color DeviceColor(const std::string& device) {
+  if (device == "mouse") return kMouseColor;
+  if (device == "stylus") return kStylusColor;
+  return kScriptedColor;
 }
 
-std::string Short(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%g", v);
+std::string PShort(const RankTest& t) {
+  char buf[96];
+  if (t.p >= 1e-4) {
+    std::snprintf(buf, sizeof(buf), "p = %.4f (%s %s)", t.p, t.method == "exact" ? "exact" : "normal",
+                  t.name == "wilcoxon" ? "Wilcoxon" : "Mann-Whitney");
+  } else {
+    std::snprintf(buf, sizeof(buf), "p = %.1e (%s %s)", t.p, t.method == "exact" ? "exact" : "normal",
+                  t.name == "wilcoxon" ? "Wilcoxon" : "Mann-Whitney");
+  }
   return buf;
+}
+
+// Page k (1-based) of path: path itself for k = 1, else STEM-pK.EXT next to it.
+std::string PagePath(const std::string& path, int k) {
+  if (k == 1) return path;
+  const std::filesystem::path p(path);
+  return (p.parent_path() / (p.stem().string() + "-p" + std::to_string(k) + p.extension().string())).string();
+}
+
+struct Facet {
+  GroupKey key;
+  std::vector<const ReportGroup*> conditions;
+  std::vector<const Comparison*> comparisons;
+};
+
+void DrawFacet(Figure& fig, const Facet& f, const std::map<std::pair<GroupKey, std::pair<std::string, bool>>,
+                                                           std::vector<double>>& times,
+               double x0, double y0) {
+  const auto& [scene, mech, case_name, behaviour] = f.key;
+  TextStyle title;
+  title.size = 13;
+  title.bold = true;
+  title.max_width = kFacetW - 8;
+  fig.Text(x0 + 4, y0 + 2, mech + " / " + case_name, title);
+  TextStyle sub;
+  sub.size = 10;
+  sub.color = Color{0.35, 0.35, 0.35};
+  sub.max_width = kFacetW - 8;
+  fig.Text(x0 + 4, y0 + 20, scene + ", " + (behaviour.empty() ? "behaviour not recorded" : behaviour), sub);
+
+  double tmax = 0;
+  for (const ReportGroup* g : f.conditions) {
+    if (g->n > 0) tmax = std::max(tmax, g->max);
+  }
+  const double ymax = std::max(tmax * 1.08, kMinTimeRange);
+  const std::vector<double> ticks = NiceTicks(0, ymax, 5);
+  const double top_tick = ticks.empty() ? ymax : std::max(ymax, ticks.back());
+  const int n_cols = std::max<int>(1, static_cast<int>(f.conditions.size()));
+  PlotAxes ax{{x0 + kPlotLeft, y0 + kPlotTop, kFacetW - kPlotLeft - kPlotRight, kFacetH - kPlotTop - kPlotBottom},
+              0, static_cast<double>(n_cols), 0, top_tick};
+  fig.DrawAxes(ax, "", "time [s]", std::vector<double>{}, ticks);
+  TextStyle col_label;
+  col_label.size = 10;
+  col_label.h = Align::kCenter;
+  for (int c = 0; c < static_cast<int>(f.conditions.size()); ++c) {
+    const ReportGroup& g = *f.conditions[static_cast<std::size_t>(c)];
+    const double cx = ax.X(c + 0.5), half = std::min(0.32 * (ax.area.w / n_cols), 34.0);
+    col_label.color = DeviceColor(g.device);
+    fig.Text(cx, ax.area.y + ax.area.h + 4, g.device, col_label);
+    fig.Text(cx, ax.area.y + ax.area.h + 17, std::string("feedback ") + (g.force_feedback ? "on" : "off"), col_label);
+    TextStyle n_label = col_label;
+    n_label.color = kInk;
+    fig.Text(cx, ax.area.y + ax.area.h + 30, "n = " + std::to_string(g.n) + "/" + std::to_string(g.trials), n_label);
+    const auto it = times.find({f.key, {g.device, g.force_feedback}});
+    if (it == times.end() || g.n == 0) continue;
+    const Color colour = DeviceColor(g.device);
+    // Quartile box and median bar, then the trials (a deterministic spread so that equal times stay visible).
+    fig.FillRect({cx - half, ax.Y(g.q3), 2 * half, std::max(1.0, ax.Y(g.q1) - ax.Y(g.q3))},
+                 Color{colour.r, colour.g, colour.b, 0.18});
+    fig.StrokeRect({cx - half, ax.Y(g.q3), 2 * half, std::max(1.0, ax.Y(g.q1) - ax.Y(g.q3))},
+                   LineStyle{colour, 1});
+    const std::vector<double>& ts = it->second;
+    const std::size_t shown = std::min<std::size_t>(ts.size(), 400);  // beyond that, dots are a smear: the box says it
+    for (std::size_t i = 0; i < shown; ++i) {
+      const double jitter = ts.size() > 1 ? (static_cast<double>(i % 9) / 8.0 - 0.5) * half * 1.4 : 0.0;
+      const Point p{cx + jitter, ax.Y(ts[i])};
+      if (g.force_feedback) {
+        fig.Disc(p, 3.2, colour);
+      } else {
+        fig.Ring(p, 3.0, LineStyle{colour, 1.4});
+      }
+    }
+    fig.Polyline({{cx - half, ax.Y(g.median)}, {cx + half, ax.Y(g.median)}}, LineStyle{kInk, 2.5});
+  }
+  TextStyle test_text;
+  test_text.size = 9.5;
+  test_text.max_width = kFacetW - 8;
+  double ty = y0 + kFacetH - kPlotBottom + 46;
+  for (const Comparison* c : f.comparisons) {
+    const std::string line = c->a + " vs " + c->b + ": " + (c->test ? PShort(*c->test) : std::string("too few trials"));
+    ty += fig.Text(x0 + 4, ty, line, test_text).h;
+  }
 }
 
 }  // namespace
 
-std::optional<std::string> WriteReportPlot(const std::vector<TrialResult>& rows, const std::string& path) {
-  using Key = std::tuple<std::string, std::string, std::string, std::string, bool>;
-  std::map<Key, std::vector<double>> columns;
-  double tmax = 0;
+std::optional<std::string> WriteReportPlot(const Report& report, const std::vector<TrialResult>& rows,
+                                           const std::string& path, std::vector<std::string>* pages) {
+  const auto format = FigureFormatOf(path);
+  if (!format) {
+    return path + ": expected a figure file ending in .png, .svg or .pdf, got '" +
+           std::filesystem::path(path).extension().string() + "'";
+  }
+  std::map<std::pair<GroupKey, std::pair<std::string, bool>>, std::vector<double>> times;
   for (const auto& r : rows) {
-    if (!r.reached) continue;
-    // Scenes by file name, as in the report's tables.
-    columns[{r.mechanism, r.case_name, std::filesystem::path(r.scene).filename().string(), r.device,
-             !r.force_feedback}]
-        .push_back(r.time_s);
-    tmax = std::max(tmax, r.time_s);
+    if (!r.reached || !std::isfinite(r.time_s)) continue;
+    times[{{SceneLabel(r.scene), r.mechanism, r.case_name, r.behaviour}, {r.device, r.force_feedback}}].push_back(
+        r.time_s);
   }
-  const int n_cols = std::max<int>(1, static_cast<int>(columns.size()));
-  const int col_w = 90, left = 70, right = 20, top = 40, bottom = 80, plot_h = 360;
-  Canvas img(left + right + n_cols * col_w, top + plot_h + bottom);
-  const Rgb black{0, 0, 0}, grid{225, 225, 225}, sep{170, 170, 170};
-  img.Text(left, 12, "time from catching the origin to reaching the target [s], reached trials; bar: median",
-           black, 1);
-  if (columns.empty()) {
-    img.Text(left, top + plot_h / 2, "no reached trials", black, 2);
-  } else {
-    const double step = NiceStep(tmax > 0 ? tmax : 1.0);
-    const double ymax = std::ceil((tmax > 0 ? tmax : 1.0) * 1.05 / step) * step;
-    auto ypix = [&](double t) { return top + plot_h - t / ymax * plot_h; };
-    for (double t = 0; t <= ymax + 1e-9; t += step) {
-      const int y = static_cast<int>(std::lround(ypix(t)));
-      img.Fill(left, y, left + n_cols * col_w, y + 1, grid);
-      const std::string label = Short(t);
-      img.Text(left - 8 - Canvas::TextWidth(label), y - 4, label, black);
-    }
-    img.Fill(left - 1, top, left, top + plot_h + 1, black);
-    img.Fill(left - 1, top + plot_h, left + n_cols * col_w, top + plot_h + 1, black);
-    int col = 0;
-    std::string prev_case;
-    for (const auto& [key, times] : columns) {
-      const auto& [mech, case_name, scene, device, ff_off] = key;
-      const int x0 = left + col * col_w;
-      const std::string this_case = mech + "/" + case_name + "@" + scene;
-      if (this_case != prev_case) {
-        if (col > 0) img.Fill(x0, top, x0 + 1, top + plot_h + 60, sep);
-        img.Text(x0 + 4, top + plot_h + 40, mech, black);
-        img.Text(x0 + 4, top + plot_h + 52, case_name, black);
-        prev_case = this_case;
-      }
-      const Rgb colour = device == "mouse"    ? Rgb{40, 90, 200}
-                         : device == "stylus" ? Rgb{220, 110, 20}
-                                              : Rgb{90, 90, 90};
-      for (std::size_t i = 0; i < times.size(); ++i) {
-        // Deterministic spread across the column so that equal times stay visible.
-        const double jitter = times.size() > 1 ? (static_cast<double>(i % 7) / 6.0 - 0.5) * (col_w * 0.5) : 0.0;
-        img.Disc(x0 + col_w / 2.0 + jitter, ypix(times[i]), 4.0, colour, ff_off);
-      }
-      const int ym = static_cast<int>(std::lround(ypix(Median(times))));
-      img.Fill(x0 + col_w / 6, ym - 1, x0 + col_w * 5 / 6, ym + 2, black);
-      img.Text(x0 + 4, top + plot_h + 8, device, colour);
-      img.Text(x0 + 4, top + plot_h + 20, ff_off ? "feedback off" : "feedback on", colour);
-      ++col;
+  std::vector<Facet> facets;
+  for (const auto& g : report.groups) {
+    const GroupKey key{g.scene, g.mechanism, g.case_name, g.behaviour};
+    if (facets.empty() || facets.back().key != key) facets.push_back({key, {}, {}});
+    facets.back().conditions.push_back(&g);
+  }
+  for (const auto& c : report.comparisons) {
+    const GroupKey key{c.scene, c.mechanism, c.case_name, c.behaviour};
+    for (auto& f : facets) {
+      if (f.key == key) f.comparisons.push_back(&c);
     }
   }
-  if (auto e = img.Write(path)) return e;
-  return std::nullopt;
+  const int n_pages = std::max(1, static_cast<int>((facets.size() + kPlotFacetsPerPage - 1) / kPlotFacetsPerPage));
+  const int cols = std::clamp(static_cast<int>(facets.size()), 1, kFacetColumns);
+  const int rows_per_page =
+      std::max(1, (std::min(static_cast<int>(facets.size()), kPlotFacetsPerPage) + cols - 1) / cols);
+  const double width = 2 * kMargin + cols * kFacetW;
+  const int legend_cols = cols >= 3 ? 5 : 2;
+  const double kLegendH = cols >= 3 ? 34 : 64;
+  const double height = kMargin + kTitleH + rows_per_page * kFacetH + kLegendH + kMargin;
+
+  std::unique_ptr<Figure> fig;
+  for (int page = 1; page <= n_pages; ++page) {
+    if (page == 1 || *format != FigureFormat::kPdf) {
+      if (fig) {
+        if (auto e = fig->Finish()) return e;
+      }
+      if (auto e = Figure::Create(PagePath(path, page), width, height, &fig)) return e;
+      if (pages != nullptr) pages->push_back(PagePath(path, page));
+    } else {
+      cairo_show_page(fig->cairo());  // the PDF's next page
+    }
+    TextStyle title;
+    title.size = cols > 1 ? 16 : 13;
+    title.bold = true;
+    title.max_width = width - 2 * kMargin;
+    const Rect title_box =
+        fig->Text(kMargin, kMargin, "Time from catching the origin to reaching the target, per study case", title);
+    TextStyle sub;
+    sub.size = 11;
+    sub.max_width = width - 2 * kMargin;
+    std::string subtitle =
+        "Reached trials; bar: median, box: quartiles; two-sided rank tests";
+    if (n_pages > 1) subtitle += "; page " + std::to_string(page) + " of " + std::to_string(n_pages);
+    fig->Text(kMargin, title_box.y + title_box.h + 2, subtitle, sub);
+    const std::size_t first = static_cast<std::size_t>(page - 1) * kPlotFacetsPerPage;
+    if (facets.empty()) {
+      TextStyle none;
+      none.size = 14;
+      fig->Text(kMargin, kMargin + kTitleH + 40, "no trials", none);
+    }
+    for (std::size_t i = first; i < std::min(facets.size(), first + kPlotFacetsPerPage); ++i) {
+      const int k = static_cast<int>(i - first);
+      DrawFacet(*fig, facets[i], times, kMargin + (k % cols) * kFacetW, kMargin + kTitleH + (k / cols) * kFacetH);
+    }
+    const double ly = height - kMargin - kLegendH + 6;
+    fig->Legend(kMargin, ly,
+                {{"mouse, feedback on", LegendItem::Kind::kDot, {}, kMouseColor},
+                 {"mouse, feedback off", LegendItem::Kind::kRing, {}, kMouseColor},
+                 {"stylus, feedback on", LegendItem::Kind::kDot, {}, kStylusColor},
+                 {"stylus, feedback off", LegendItem::Kind::kRing, {}, kStylusColor},
+                 {"median", LegendItem::Kind::kLine, LineStyle{kInk, 2.5}}},
+                legend_cols);
+  }
+  return fig->Finish();
 }
 
 }  // namespace kinhaptics::scenes

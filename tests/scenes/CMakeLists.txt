@@ -12,7 +12,7 @@ add_executable(scenes_tests
   figure_test.cpp
 )
 target_link_libraries(scenes_tests PRIVATE kinhaptics::scenes kinhaptics::mechanisms kinhaptics::options
-  GTest::gtest_main PkgConfig::STB)
+  GTest::gtest_main PkgConfig::STB nlohmann_json::nlohmann_json)
 target_compile_definitions(scenes_tests PRIVATE
   KINHAPTICS_HEADLESS_BIN="$<TARGET_FILE:kinhaptics-headless>"
   KINHAPTICS_SCENES_SOURCE_DIR="${PROJECT_SOURCE_DIR}/scenes"

@@ -1,63 +1,120 @@
-// Tests scenes/src/report_plot.cpp: the report's PNG has one column per (case, device, feedback) and draws.
+// Tests scenes/src/report_plot.cpp: one facet per group with the conditions in the devices' colours, every
+// format valid, pages so that 3,000 cases stay under 4,000 px wide, a tiny time that finishes at once.
 #include <gtest/gtest.h>
 
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wconversion"
-#pragma GCC diagnostic ignored "-Wold-style-cast"
-#pragma GCC diagnostic ignored "-Wsign-compare"
-#pragma GCC diagnostic ignored "-Wunused-function"
-#pragma GCC diagnostic ignored "-Wshadow"
-#pragma GCC diagnostic ignored "-Wimplicit-fallthrough"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#define STB_IMAGE_STATIC
-#define STB_IMAGE_IMPLEMENTATION
-#include <stb_image.h>
-#pragma GCC diagnostic pop
+#include <chrono>
 
+#include "figure_check.h"
+#include "kinhaptics/scenes/palette.h"
 #include "kinhaptics/scenes/report.h"
 #include "test_util.h"
 
 namespace kinhaptics::scenes {
 namespace {
 
-TrialResult Trial(const std::string& device, bool ff, double t) {
+TrialResult Trial(const std::string& device, bool ff, double t, const std::string& case_name = "smooth") {
   TrialResult r;
   r.scene = "s.toml";
   r.mechanism = "serial";
-  r.case_name = "smooth";
+  r.case_name = case_name;
   r.device = device;
   r.force_feedback = ff;
+  r.behaviour = "kinematic";
   r.reached = true;
   r.time_s = t;
   return r;
 }
 
-// The layout's fixed sizes (report_plot.cpp): 90 px per column plus 90 px of margins, 480 px high.
-constexpr int kColumnWidth = 90, kMargins = 90, kHeight = 480;
+std::optional<std::string> Plot(const std::vector<TrialResult>& rows, const std::string& path,
+                                std::vector<std::string>* pages = nullptr) {
+  return WriteReportPlot(ComputeReport(rows), rows, path, pages);
+}
 
-TEST(ReportPlotTest, OneColumnPerDeviceAndFeedbackWithColouredDots) {
+int CountColour(const test::Pixels& p, const Color& c) {
+  int n = 0;
+  for (std::size_t i = 0; i + 2 < p.rgb.size(); i += 3) {
+    n += p.rgb[i] == ColorByte(c.r) && p.rgb[i + 1] == ColorByte(c.g) && p.rgb[i + 2] == ColorByte(c.b);
+  }
+  return n;
+}
+
+TEST(ReportPlotTest, ConditionsInTheDevicesColours) {
   test::TempPath png("plot.png");
   const std::vector<TrialResult> rows{Trial("mouse", true, 5), Trial("mouse", true, 6), Trial("stylus", true, 3),
                                       Trial("stylus", false, 4)};
-  ASSERT_FALSE(WriteReportPlot(rows, png.str()).has_value());
-  int w = 0, h = 0, n = 0;
-  unsigned char* px = stbi_load(png.str().c_str(), &w, &h, &n, 3);
-  ASSERT_NE(px, nullptr);
-  EXPECT_EQ(w, kMargins + 3 * kColumnWidth);
-  EXPECT_EQ(h, kHeight);
-  int blue = 0, orange = 0;
-  for (int i = 0; i < w * h; ++i) {
-    const unsigned char* p = px + 3 * i;
-    if (p[0] == 40 && p[1] == 90 && p[2] == 200) ++blue;
-    if (p[0] == 220 && p[1] == 110 && p[2] == 20) ++orange;
-  }
-  stbi_image_free(px);
-  EXPECT_GT(blue, 20);    // mouse dots and labels
-  EXPECT_GT(orange, 20);  // stylus dots and labels
+  std::vector<std::string> pages;
+  ASSERT_FALSE(Plot(rows, png.str(), &pages).has_value());
+  EXPECT_EQ(pages, std::vector<std::string>{png.str()});
+  const test::Pixels p = test::LoadPng(png.str());
+  ASSERT_GT(p.width, 0);
+  EXPECT_GT(CountColour(p, kMouseColor), 20);   // mouse dots, box and labels
+  EXPECT_GT(CountColour(p, kStylusColor), 20);  // stylus dots, ring, box and labels
+  EXPECT_GT(test::CountGreyLevels(p), 20);      // anti-aliased text
 }
 
-TEST(ReportPlotTest, UnwritablePathIsAnError) {
-  EXPECT_TRUE(WriteReportPlot({Trial("mouse", true, 5)}, "/nonexistent/dir/p.png").has_value());
+TEST(ReportPlotTest, SvgIsXmlAndPdfRenders) {
+  const std::vector<TrialResult> rows{Trial("mouse", true, 5), Trial("stylus", true, 3)};
+  test::TempPath svg("plot.svg"), pdf("plot.pdf");
+  ASSERT_FALSE(Plot(rows, svg.str()).has_value());
+  std::string why;
+  EXPECT_TRUE(test::IsWellFormedXml(test::ReadBytes(svg.str()), &why)) << why;
+  ASSERT_FALSE(Plot(rows, pdf.str()).has_value());
+  EXPECT_TRUE(test::LooksLikePdf(test::ReadBytes(pdf.str())));
+  EXPECT_GT(test::RenderPdf(pdf.str(), 36).width, 0);
+}
+
+// 3,000 cases: PDF pages of kPlotFacetsPerPage facets, each page (rendered at 72 dpi, one pixel per point)
+// under 4,000 px wide; the PNG of 30 cases is three pages of the same width.
+TEST(ReportPlotTest, ThreeThousandCasesStayUnderFourThousandPixelsWide) {
+  std::vector<TrialResult> rows;
+  for (int c = 0; c < 3000; ++c) {
+    rows.push_back(Trial("mouse", true, 1 + c % 7, "case" + std::to_string(c)));
+    rows.push_back(Trial("stylus", true, 1 + c % 5, "case" + std::to_string(c)));
+  }
+  test::TempPath pdf("many.pdf");
+  std::vector<std::string> pages;
+  ASSERT_FALSE(Plot(rows, pdf.str(), &pages).has_value());
+  EXPECT_EQ(pages.size(), 1u);  // one file
+  const test::Pixels first = test::RenderPdf(pdf.str(), 72);
+  ASSERT_GT(first.width, 0);
+  EXPECT_LT(first.width, 4000);
+  const std::string bytes = test::ReadBytes(pdf.str());
+  EXPECT_NE(bytes.find("/Count " + std::to_string(3000 / kPlotFacetsPerPage)), std::string::npos);
+
+  rows.resize(60);  // 30 cases
+  test::TempPath png("many.png");
+  pages.clear();
+  ASSERT_FALSE(Plot(rows, png.str(), &pages).has_value());
+  ASSERT_EQ(pages.size(), 3u);
+  for (const std::string& page : pages) {
+    const test::Pixels p = test::LoadPng(page);
+    EXPECT_GT(p.width, 0) << page;
+    EXPECT_LT(p.width, 4000) << page;
+    if (page != png.str()) std::filesystem::remove(page);
+  }
+  EXPECT_NE(pages[1].find("many-p2.png"), std::string::npos) << pages[1];
+}
+
+// Issue 16's reproduction: one valid row with time 1e-300 s never finished (1e-15 s took 3 s).
+TEST(ReportPlotTest, TinyTimesFinishAtOnce) {
+  for (double t : {1e-300, 1e-15, 4.9e-324, 0.0}) {
+    test::TempPath png("tiny.png");
+    const auto start = std::chrono::steady_clock::now();
+    ASSERT_FALSE(Plot({Trial("mouse", true, t)}, png.str()).has_value()) << t;
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_LT(s, 2.0) << t;
+    EXPECT_GT(test::LoadPng(png.str()).width, 0) << t;
+  }
+}
+
+TEST(ReportPlotTest, NoTrialsStillDrawsAndBadPathsAreErrors) {
+  test::TempPath png("empty.png");
+  EXPECT_FALSE(Plot({}, png.str()).has_value());
+  EXPECT_GT(test::LoadPng(png.str()).width, 0);
+  EXPECT_TRUE(Plot({Trial("mouse", true, 5)}, "/nonexistent/dir/p.png").has_value());
+  const auto e = Plot({Trial("mouse", true, 5)}, "p.gif");
+  ASSERT_TRUE(e.has_value());
+  EXPECT_NE(e->find(".gif"), std::string::npos) << *e;
 }
 
 }  // namespace

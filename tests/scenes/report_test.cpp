@@ -1,7 +1,12 @@
-// Tests scenes/src/report.cpp: the per-case tables, the medians' ratio and the rank tests on known numbers.
+// Tests scenes/src/report.cpp and report_stats.cpp: the groups' numbers (median, quartiles, ...), the
+// comparisons and the rank tests, exact and approximate, against values worked out by hand; the text, CSV and
+// JSON forms.
 #include "kinhaptics/scenes/report.h"
 
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <sstream>
 
 namespace kinhaptics::scenes {
 namespace {
@@ -53,6 +58,11 @@ TEST(ReportTest, GroupsGiveTheExpectedNumbers) {
   EXPECT_EQ(m->n, 4);
   EXPECT_NEAR(m->mean, 6.0, kTol);
   EXPECT_NEAR(m->median, 5.5, kTol);
+  // Quartiles of 4, 5, 6, 9 at positions 3 q: q1 = 4 + 0.75 (5 - 4), q3 = 6 + 0.25 (9 - 6).
+  EXPECT_NEAR(m->q1, 4.75, kTol);
+  EXPECT_NEAR(m->q3, 6.75, kTol);
+  EXPECT_NEAR(m->iqr(), 2.0, kTol);
+  EXPECT_EQ(m->behaviour, "kinematic");
   EXPECT_NEAR(m->stddev, 2.160247, kTol);  // sqrt(14 / 3)
   EXPECT_EQ(m->min, 4.0);
   EXPECT_EQ(m->max, 9.0);
@@ -64,29 +74,44 @@ TEST(ReportTest, GroupsGiveTheExpectedNumbers) {
   EXPECT_EQ(off->stddev, 0.0);
 }
 
-TEST(ReportTest, MouseAgainstStylusRatioAndTest) {
+const Comparison* FindComparison(const Report& r, const std::string& mech, const std::string& a) {
+  for (const auto& c : r.comparisons) {
+    if (c.mechanism == mech && c.a == a) return &c;
+  }
+  return nullptr;
+}
+
+TEST(ReportTest, MouseAgainstStylusAndFeedbackOnAgainstOff) {
   const Report r = ComputeReport(SmallLog());
-  ASSERT_EQ(r.comparisons.size(), 2u);
-  const DeviceComparison* serial = nullptr;
-  const DeviceComparison* fivebar = nullptr;
-  for (const auto& c : r.comparisons) (c.mechanism == "serial" ? serial : fivebar) = &c;
-  ASSERT_TRUE(serial && fivebar);
-  // Serial: mouse 4, 5, 6, 9 against stylus 3, 3.5, 4, 7: medians 5.5 and 3.75; too few for a test.
-  EXPECT_NEAR(serial->median_mouse, 5.5, kTol);
-  EXPECT_NEAR(serial->median_stylus, 3.75, kTol);
+  // serial: mouse vs stylus, stylus on vs off; fivebar: mouse vs stylus.
+  ASSERT_EQ(r.comparisons.size(), 3u);
+  const Comparison* serial = FindComparison(r, "serial", "mouse");
+  const Comparison* feedback = FindComparison(r, "serial", "stylus feedback on");
+  const Comparison* fivebar = FindComparison(r, "fivebar", "mouse");
+  ASSERT_TRUE(serial && feedback && fivebar);
+  EXPECT_EQ(serial->b, "stylus");
+  EXPECT_NEAR(serial->median_a, 5.5, kTol);
+  EXPECT_NEAR(serial->median_b, 3.75, kTol);  // 3, 3.5, 4 (on) and 7 (off)
   EXPECT_NEAR(serial->ratio, 5.5 / 3.75, kTol);
   EXPECT_FALSE(serial->test.has_value());
   EXPECT_FALSE(serial->note.empty());
-  // Five-bar: every mouse time above every stylus time: U = 25, z = 2.506718, p = 0.012186.
+  EXPECT_EQ(feedback->b, "stylus feedback off");
+  EXPECT_EQ(feedback->n_a, 3);
+  EXPECT_EQ(feedback->n_b, 1);
+  EXPECT_FALSE(feedback->test.has_value());
+
+  // Five mouse times all above five stylus times: U = 25 = n1 n2. Exactly, P(U >= 25) = 1 / C(10, 5) = 1/252
+  // and p = 2/252 = 0.0079365; the normal approximation (continuity-corrected) would say z = 2.5067, p = 0.0122.
   ASSERT_TRUE(fivebar->test.has_value());
   EXPECT_EQ(fivebar->test->name, "mann-whitney");
+  EXPECT_EQ(fivebar->test->method, "exact");
   EXPECT_NEAR(fivebar->test->statistic, 25.0, kTol);
   EXPECT_NEAR(fivebar->test->z, 2.5067182, kTol);
-  EXPECT_NEAR(fivebar->test->p, 0.0121858, kTol);
+  EXPECT_NEAR(fivebar->test->p, 2.0 / 252.0, kTol);
   EXPECT_NEAR(fivebar->ratio, 12.0 / 7.0, kTol);
 }
 
-TEST(ReportTest, PairedParticipantsUseWilcoxon) {
+TEST(ReportTest, PairedParticipantsUseWilcoxonExactly) {
   std::vector<TrialResult> v;
   for (int i = 1; i <= 6; ++i) {
     const std::string who = "p" + std::to_string(i);
@@ -97,16 +122,64 @@ TEST(ReportTest, PairedParticipantsUseWilcoxon) {
   ASSERT_EQ(r.comparisons.size(), 1u);
   ASSERT_TRUE(r.comparisons[0].test.has_value());
   EXPECT_EQ(r.comparisons[0].test->name, "wilcoxon");
-  // Differences 1..6, all positive: W+ = 21, z = 2.096570, p = 0.036032.
+  EXPECT_EQ(r.comparisons[0].test->method, "exact");
+  // Differences 1..6, all positive: W+ = 21, the largest of 2^6 = 64 sign patterns: p = 2/64 = 0.03125
+  // (the continuity-corrected normal approximation: z = 2.096570, p = 0.0360).
   EXPECT_NEAR(r.comparisons[0].test->statistic, 21.0, kTol);
   EXPECT_NEAR(r.comparisons[0].test->z, 2.0965697, kTol);
-  EXPECT_NEAR(r.comparisons[0].test->p, 0.0360317, kTol);
+  EXPECT_NEAR(r.comparisons[0].test->p, 0.03125, kTol);
+}
+
+TEST(ReportTest, ExactMannWhitneyAwayFromTheTail) {
+  // a = 1, 2, 4 and b = 3, 5, 6: rank sum of a 7, U = 7 - 6 = 1. Of the C(6, 3) = 20 rank sets, U = 0 and
+  // U = 1 happen once each: P(U <= 1) = 2/20, p = 0.2.
+  const auto t = MannWhitney({1, 2, 4}, {3, 5, 6});
+  ASSERT_TRUE(t.has_value());
+  EXPECT_EQ(t->method, "exact");
+  EXPECT_NEAR(t->statistic, 1.0, kTol);
+  EXPECT_NEAR(t->p, 0.2, kTol);
+  // The roles swapped: U = 8, the same p.
+  const auto s = MannWhitney({3, 5, 6}, {1, 2, 4});
+  ASSERT_TRUE(s.has_value());
+  EXPECT_NEAR(s->statistic, 8.0, kTol);
+  EXPECT_NEAR(s->p, 0.2, kTol);
+}
+
+TEST(ReportTest, ExactSignedRankWithANegativeDifference) {
+  // d = 1, -2, 3, 4, 5, 6: W+ = 19, W- = 2. Sign patterns with W- <= 2: {}, {1}, {2}: P = 3/64, p = 6/64.
+  const auto t = WilcoxonSignedRank({1, -2, 3, 4, 5, 6});
+  ASSERT_TRUE(t.has_value());
+  EXPECT_EQ(t->method, "exact");
+  EXPECT_NEAR(t->statistic, 19.0, kTol);
+  EXPECT_NEAR(t->p, 6.0 / 64.0, kTol);
+}
+
+TEST(ReportTest, LargerOrTiedSamplesUseTheNormalApproximation) {
+  // 9 against 9, untied, all of a above b: U = 81, mean 40.5, variance 81 * 19 / 12 = 128.25,
+  // z = (81 - 40.5 - 0.5) / sqrt(128.25) = 3.532086, p = erfc(z / sqrt 2) = 0.00041229.
+  std::vector<double> a, b;
+  for (int i = 1; i <= 9; ++i) {
+    a.push_back(9.0 + i);
+    b.push_back(i);
+  }
+  const auto big = MannWhitney(a, b);
+  ASSERT_TRUE(big.has_value());
+  EXPECT_EQ(big->method, "normal");
+  EXPECT_NEAR(big->z, 3.5320863, kTol);
+  EXPECT_NEAR(big->p, 0.00041229, 1e-7);
+  // A zero difference: the exact distribution does not apply; normal, zeros dropped (n = 6).
+  const auto zero = WilcoxonSignedRank({0, 1, 2, 3, 4, 5, 6});
+  ASSERT_TRUE(zero.has_value());
+  EXPECT_EQ(zero->method, "normal");
+  EXPECT_EQ(zero->n1, 6);
+  EXPECT_NEAR(zero->p, 0.0360317, kTol);
 }
 
 TEST(ReportTest, MannWhitneyCorrectsForTies) {
-  // a = 1, 2, 2, 3 and b = 2, 3, 4, 5: U = 2.5, ties term 30, z = -1.488351, p = 0.136658.
+  // a = 1, 2, 2, 3 and b = 2, 3, 4, 5: U = 2.5, ties term 30, z = -1.488351, p = 0.136658 (normal: tied).
   const auto t = MannWhitney({1, 2, 2, 3}, {2, 3, 4, 5});
   ASSERT_TRUE(t.has_value());
+  EXPECT_EQ(t->method, "normal");
   EXPECT_NEAR(t->statistic, 2.5, kTol);
   EXPECT_NEAR(t->z, -1.4883514, kTol);
   EXPECT_NEAR(t->p, 0.1366582, kTol);
@@ -114,14 +187,24 @@ TEST(ReportTest, MannWhitneyCorrectsForTies) {
   EXPECT_FALSE(WilcoxonSignedRank({0.0, 0.0}).has_value());
 }
 
+TEST(ReportTest, QuantilesInterpolateLinearly) {
+  EXPECT_EQ(Quantile({}, 0.5), 0.0);
+  EXPECT_EQ(Quantile({7}, 0.25), 7.0);
+  EXPECT_NEAR(Quantile({1, 2, 3, 4, 5}, 0.25), 2.0, kTol);  // position 1
+  EXPECT_NEAR(Quantile({10, 20}, 0.75), 17.5, kTol);        // position 0.75
+  EXPECT_NEAR(Quantile({3, 1, 2}, 1.0), 3.0, kTol);
+}
+
 TEST(ReportTest, ScenesAreGroupedByFileName) {
   TrialResult a = Trial("serial", "smooth", "mouse", true, 4.0), b = a;
   a.scene = "scenes/default.toml";
   b.scene = "/work/kinhaptics/scenes/default.toml";
-  const Report r = ComputeReport({a, b});
+  TrialResult gui = a;
+  gui.scene = "<default>";  // the GUI's name for the built-in default scene, scenes/default.toml compiled in
+  const Report r = ComputeReport({a, b, gui});
   ASSERT_EQ(r.groups.size(), 1u);
   EXPECT_EQ(r.groups[0].scene, "default.toml");
-  EXPECT_EQ(r.groups[0].n, 2);
+  EXPECT_EQ(r.groups[0].n, 3);
 }
 
 TEST(ReportTest, MedianOfEvenAndOddCounts) {
@@ -132,12 +215,60 @@ TEST(ReportTest, MedianOfEvenAndOddCounts) {
 
 TEST(ReportTest, FormatShowsEveryGroupAndTheComparison) {
   const std::string text = FormatReport(ComputeReport(SmallLog()));
-  EXPECT_NE(text.find("case s.toml  serial / smooth"), std::string::npos) << text;
-  EXPECT_NE(text.find("case s.toml  fivebar / close"), std::string::npos) << text;
+  EXPECT_NE(text.find("case s.toml  serial / smooth  (kinematic)"), std::string::npos) << text;
+  EXPECT_NE(text.find("case s.toml  fivebar / close  (kinematic)"), std::string::npos) << text;
   EXPECT_NE(text.find("5.500"), std::string::npos) << text;  // the mouse median
-  EXPECT_NE(text.find("ratio mouse/stylus 1.467"), std::string::npos) << text;
-  EXPECT_NE(text.find("mann-whitney U 25.0, z 2.507, p 0.0122"), std::string::npos) << text;
+  EXPECT_NE(text.find("mouse against stylus: median 5.500 s (n 4) vs 3.750 s (n 4), ratio 1.467"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("mann-whitney U 25.0, z 2.507, p 0.0079 (exact)"), std::string::npos) << text;
   EXPECT_EQ(FormatReport(ComputeReport({})), "no trials\n");
+}
+
+// With 1,000 or more trials and times of 1,000 s or more, every cell stays apart: each table line splits
+// into as many fields as its header.
+TEST(ReportTest, ColumnsStayApartForLargeCountsAndTimes) {
+  std::vector<TrialResult> v;
+  for (int i = 0; i < 17500; ++i) v.push_back(Trial("serial", "smooth", "mouse", true, 2322.078 + (i % 3) * 1e-4));
+  v.push_back(Trial("serial", "smooth", "stylus", true, 0.0002));
+  const std::string text = FormatReport(ComputeReport(v));
+  std::istringstream lines(text);
+  std::string line;
+  std::size_t header_fields = 0;
+  int table_rows = 0;
+  while (std::getline(lines, line)) {
+    std::istringstream fields(line);
+    std::vector<std::string> f;
+    for (std::string w; fields >> w;) f.push_back(w);
+    if (!f.empty() && f[0] == "device") header_fields = f.size();
+    if (!f.empty() && (f[0] == "mouse" || f[0] == "stylus") && f.size() > 1 && (f[1] == "on" || f[1] == "off")) {
+      EXPECT_EQ(f.size(), header_fields) << line;
+      ++table_rows;
+    }
+  }
+  EXPECT_EQ(table_rows, 2) << text;
+  EXPECT_NE(text.find("17500  17500"), std::string::npos) << text;
+  EXPECT_NE(text.find("2322.078"), std::string::npos) << text;
+}
+
+TEST(ReportTest, CsvAndJsonCarryTheSameNumbers) {
+  const Report r = ComputeReport(SmallLog());
+  const std::string csv = FormatReportCsv(r);
+  EXPECT_EQ(csv.rfind("scene,mechanism,case,behaviour,device,force_feedback,trials,n,participants,median_s,", 0), 0u);
+  EXPECT_NE(csv.find("s.toml,serial,smooth,kinematic,mouse,1,5,4,0,5.5,4.75,6.75,2,6,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("s.toml,fivebar,close,kinematic,mouse,stylus,5,5,12,7,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("mann-whitney,exact,25,"), std::string::npos) << csv;
+  const auto j = nlohmann::json::parse(FormatReportJson(r));
+  ASSERT_EQ(j["groups"].size(), r.groups.size());
+  ASSERT_EQ(j["comparisons"].size(), 3u);
+  bool found = false;
+  for (const auto& c : j["comparisons"]) {
+    if (c["mechanism"] == "fivebar") {
+      found = true;
+      EXPECT_EQ(c["test"]["method"], "exact");
+      EXPECT_NEAR(c["test"]["p"].get<double>(), 2.0 / 252.0, kTol);
+    }
+  }
+  EXPECT_TRUE(found);
 }
 
 }  // namespace
