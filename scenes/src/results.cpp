@@ -123,10 +123,14 @@ bool ParseBool(const std::string& s, bool& v) {
 
 }  // namespace
 
-std::string ResultsHeader() {
+std::string ResultsSchemaLine(int version) { return kResultsSchemaPrefix + std::to_string(version); }
+
+std::string ResultsColumns() {
   return "timestamp,participant,scene,case,mechanism,device,force_feedback,behaviour,reached,time_s,index_min,"
          "index_max,path_length_m,force_max_n";
 }
+
+std::string ResultsHeader() { return ResultsSchemaLine(kResultsSchemaVersion) + "\n" + ResultsColumns(); }
 
 std::string FormatResultRow(const TrialResult& r) {
   // Appends only (no operator+ chains): GCC 12 at -O3 warns falsely (-Wrestrict) on the temporaries.
@@ -158,10 +162,19 @@ std::string NotAResultsFile(const std::string& path, std::string head) {
 
 // What the start of an existing file says about appending to it. head: its first bytes (at least the
 // header's length + 2, or the whole file when shorter); size: the file's size [bytes].
-enum class Head { kEmpty, kHeaderLine, kHeaderWithoutNewline, kCutInsideHeader, kForeign };
+enum class Head { kEmpty, kHeaderLine, kHeaderWithoutNewline, kCutInsideHeader, kOtherSchema, kForeign };
 Head ClassifyHead(const std::string& head, std::uint64_t size) {
   const std::string header = ResultsHeader();
   if (size == 0) return Head::kEmpty;
+  // Schema 1 (no schema line, the columns first) or a schema line of another version.
+  const std::string v1 = ResultsColumns();
+  if (head.rfind(v1 + "\n", 0) == 0 || head.rfind(v1 + "\r\n", 0) == 0 || (head == v1 && size == v1.size())) {
+    return Head::kOtherSchema;
+  }
+  if (head.rfind(kResultsSchemaPrefix, 0) == 0 && head.rfind(header, 0) != 0 &&
+      header.rfind(head, 0) != 0) {
+    return Head::kOtherSchema;
+  }
   if (head.rfind(header, 0) == 0) {
     const std::string rest = head.substr(header.size());
     if (rest.rfind("\n", 0) == 0 || rest.rfind("\r\n", 0) == 0) return Head::kHeaderLine;
@@ -174,6 +187,34 @@ Head ClassifyHead(const std::string& head, std::uint64_t size) {
 }
 
 std::size_t HeadBytes() { return ResultsHeader().size() + 2; }
+
+// The schema version a file's head names: 1 for the bare columns line, N for a schema line "...schema=N",
+// -1 when the line cannot be read.
+int SchemaOf(const std::string& head) {
+  if (head.rfind(ResultsColumns(), 0) == 0) return 1;
+  const std::size_t start = std::string(kResultsSchemaPrefix).size();
+  int v = 0;
+  const char* begin = head.data() + start;
+  const char* end = head.data() + head.size();
+  const auto res = std::from_chars(begin, end, v);
+  if (res.ec != std::errc() || (res.ptr != end && *res.ptr != '\n' && *res.ptr != '\r')) return -1;
+  return v;
+}
+
+// "PATH: results schema N ..." for a file of another schema version: read (schema 1, whose columns are
+// today's) or refused, and never appended to, so that a file holds one schema.
+std::string OtherSchema(const std::string& path, const std::string& head, bool appending) {
+  const int v = SchemaOf(head);
+  if (v < 0) return path + ":1: unreadable results schema line (expected '" + ResultsSchemaLine(kResultsSchemaVersion) + "')";
+  if (v == kResultsSchemaVersion) return NotAResultsFile(path, head);  // our schema line, a broken columns line
+  const std::string what = path + ": results schema " + std::to_string(v);
+  if (v > kResultsSchemaVersion) {
+    return what + " is newer than this kinhaptics reads (up to " + std::to_string(kResultsSchemaVersion) + ")" +
+           (appending ? "; nothing appended" : "");
+  }
+  return what + " (an older kinhaptics); new trials go to a new file, so that a file holds one schema" +
+         (appending ? "; nothing appended" : "");
+}
 }  // namespace
 
 std::optional<std::string> AppendResult(const std::string& path, const TrialResult& r) {
@@ -197,6 +238,9 @@ std::optional<std::string> AppendResult(const std::string& path, const TrialResu
     case Head::kHeaderLine: break;
     case Head::kHeaderWithoutNewline: text.push_back('\n'); break;
     case Head::kCutInsideHeader: text.append(ResultsHeader(), head.size()).push_back('\n'); break;
+    case Head::kOtherSchema:
+      ::close(fd);
+      return OtherSchema(path, head, true);
     case Head::kForeign:
       ::close(fd);
       return NotAResultsFile(path, head) + "; nothing appended";
@@ -223,7 +267,9 @@ std::optional<std::string> CheckResultsFile(const std::string& path) {
     std::string head(HeadBytes(), '\0');  // a bounded read: the path may name some huge file
     in.read(head.data(), static_cast<std::streamsize>(head.size()));
     head.resize(static_cast<std::size_t>(in.gcount()));
-    if (ClassifyHead(head, size) == Head::kForeign) return NotAResultsFile(path, head);
+    const Head kind = ClassifyHead(head, size);
+    if (kind == Head::kForeign) return NotAResultsFile(path, head);
+    if (kind == Head::kOtherSchema) return OtherSchema(path, head, false);
     return std::nullopt;
   }
   const fs::path parent = fs::path(path).parent_path();
@@ -245,10 +291,14 @@ std::optional<std::string> ParseResults(const std::string& text, const std::stri
     case Head::kCutInsideHeader:        // cut by a crash inside the header: no complete row
       return std::nullopt;
     case Head::kForeign: return NotAResultsFile(name, head);
+    case Head::kOtherSchema:
+      // Schema 1 has today's columns without the schema line: read it; refuse a newer one.
+      if (SchemaOf(head) != 1) return OtherSchema(name, head, false);
+      break;
     case Head::kHeaderLine: break;
   }
-  SplitRecord(text, pos, fields);  // the header line
-  int line = 1;
+  int line = 0;
+  for (int k = SchemaOf(head) == 1 ? 1 : 2; k > 0; --k, ++line) SplitRecord(text, pos, fields);  // the header
   while (pos < text.size()) {
     ++line;
     const bool complete = SplitRecord(text, pos, fields);

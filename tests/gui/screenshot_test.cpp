@@ -262,17 +262,19 @@ TEST(BrokenScene, LoadedLaterShowsTheErrorAndKeepsTheSceneAndCase) {
   EXPECT_EQ(s.status["case_mechanism"].get<std::string>(), "serial");
 }
 
-// The comma-separated fields of the one row of a results file (header then exactly one row), or nothing.
+// The comma-separated fields of the one row of a results file (the header, a schema line and the columns,
+// then exactly one row), or nothing.
 std::vector<std::string> OnlyResultsRow(const std::string& path) {
   std::ifstream f(path);
   std::vector<std::string> lines;
   for (std::string line; std::getline(f, line);) lines.push_back(line);
-  if (lines.size() != 2 || lines[0].rfind("timestamp,participant,scene,case,", 0) != 0) {
+  if (lines.size() != 3 || lines[0].rfind("#kinhaptics-results schema=", 0) != 0 ||
+      lines[1].rfind("timestamp,participant,scene,case,", 0) != 0) {
     ADD_FAILURE() << path << ": expected the header and one row, got " << lines.size() << " lines";
     return {};
   }
   std::vector<std::string> cols;
-  std::stringstream row(lines[1]);
+  std::stringstream row(lines[2]);
   for (std::string c; std::getline(row, c, ',');) cols.push_back(c);
   return cols;
 }

@@ -85,9 +85,12 @@ TEST(CliRunTest, OutputsThatCannotBeWrittenExitOneAndEmptyPathsTwo) {
   EXPECT_NE(t.out.find("/nonexistent-dir/t.csv: No such file or directory"), std::string::npos) << t.out;
   EXPECT_EQ(test::RunHeadless("run " + scene + " --trace ''", true).exit_code, 2);
   EXPECT_EQ(test::RunHeadless("run " + scene + " --json ''", true).exit_code, 2);
-  const test::Process m = test::RunHeadless("map serial --lengths 0.2,0.15 --layer index --size 64 --out /dev/full", true);
+  // The figure's format follows the extension: a full disk is a .png link to /dev/full.
+  test::TempPath full("full.png");
+  std::filesystem::create_symlink("/dev/full", full.str());
+  const test::Process m = test::RunHeadless("map serial --lengths 0.2,0.15 --layer index --size 64 --out " + full.str(), true);
   EXPECT_EQ(m.exit_code, 1);
-  EXPECT_NE(m.out.find("/dev/full: cannot write the PNG: No space left on device"), std::string::npos) << m.out;
+  EXPECT_NE(m.out.find(full.str() + ": cannot write the PNG: No space left on device"), std::string::npos) << m.out;
 }
 
 TEST(CliRunTest, AFolderIsNotASceneFile) {

@@ -96,7 +96,7 @@ TEST(ResultsTest, MalformedRowIsSkippedAndNamed) {
   EXPECT_EQ(rf.rows.size(), 2u);
   EXPECT_EQ(rf.skipped, 1);
   ASSERT_EQ(rf.problems.size(), 1u);
-  EXPECT_EQ(rf.problems[0].rfind("m.csv:3:", 0), 0u) << rf.problems[0];
+  EXPECT_EQ(rf.problems[0].rfind("m.csv:4:", 0), 0u) << rf.problems[0];  // lines 1-2: the header
 }
 
 // A row with impossible values is dropped with the column named, and the others are kept.
@@ -117,11 +117,11 @@ TEST(ResultsTest, ImpossibleValuesAreDroppedNamingTheColumn) {
   ResultsFile rf;
   ASSERT_FALSE(ParseResults(text, "r.csv", &rf).has_value());
   EXPECT_EQ(rf.rows.size(), 1u);
-  ASSERT_EQ(rf.problems.size(), 4u);
-  EXPECT_EQ(rf.problems[0], "r.csv:3: time_s must be a number in [0, 1e+06] (got 'nan'), dropped");
-  EXPECT_EQ(rf.problems[1], "r.csv:4: time_s must be a number in [0, 1e+06] (got '-5'), dropped");
-  EXPECT_EQ(rf.problems[2], "r.csv:5: index_max must be a number in [0, 1] (got 'inf'), dropped");
-  EXPECT_EQ(rf.problems[3], "r.csv:6: reached is not 0 or 1, dropped");
+  ASSERT_EQ(rf.problems.size(), 4u);  // lines 1-2: the schema line and the columns
+  EXPECT_EQ(rf.problems[0], "r.csv:4: time_s must be a number in [0, 1e+06] (got 'nan'), dropped");
+  EXPECT_EQ(rf.problems[1], "r.csv:5: time_s must be a number in [0, 1e+06] (got '-5'), dropped");
+  EXPECT_EQ(rf.problems[2], "r.csv:6: index_max must be a number in [0, 1] (got 'inf'), dropped");
+  EXPECT_EQ(rf.problems[3], "r.csv:7: reached is not 0 or 1, dropped");
 }
 
 TEST(ResultsTest, WrongHeaderIsAnError) {
@@ -205,6 +205,49 @@ TEST(ResultsTest, TimestampIsIso8601Utc) {
   EXPECT_EQ(t[4], '-');
   EXPECT_EQ(t[10], 'T');
   EXPECT_EQ(t.back(), 'Z');
+}
+
+// The header carries the schema version; a schema-1 file (the columns line alone) is read but never appended
+// to, a newer schema is refused, each with one line naming the file and the schema.
+TEST(ResultsTest, HeaderCarriesTheSchemaVersion) {
+  test::TempPath file("v2.csv");
+  ASSERT_FALSE(AppendResult(file.str(), Row("a", 1)).has_value());
+  const std::string text = test::ReadFile(file.str());
+  EXPECT_EQ(text.rfind("#kinhaptics-results schema=2\ntimestamp,participant,", 0), 0u) << text;
+  EXPECT_EQ(ResultsSchemaLine(kResultsSchemaVersion), "#kinhaptics-results schema=2");
+}
+
+TEST(ResultsTest, SchemaOneIsReadButNotAppendedTo) {
+  test::TempPath file("v1.csv");
+  test::WriteFile(file.str(), ResultsColumns() + "\n" + FormatResultRow(Row("old", 3)) + "\n");
+  ResultsFile rf;
+  ASSERT_FALSE(ReadResults(file.str(), &rf).has_value());
+  ASSERT_EQ(rf.rows.size(), 1u);
+  EXPECT_EQ(rf.rows[0].participant, "old");
+  EXPECT_EQ(rf.rows[0].time_s, 3.0);
+  const auto e = AppendResult(file.str(), Row("new", 4));
+  ASSERT_TRUE(e.has_value());
+  EXPECT_NE(e->find(file.str() + ": results schema 1"), std::string::npos) << *e;
+  EXPECT_NE(e->find("nothing appended"), std::string::npos) << *e;
+  EXPECT_EQ(e->find('\n'), std::string::npos);
+  EXPECT_TRUE(CheckResultsFile(file.str()).has_value());
+  ASSERT_FALSE(ReadResults(file.str(), &rf).has_value());
+  EXPECT_EQ(rf.rows.size(), 1u);  // unchanged
+}
+
+TEST(ResultsTest, NewerSchemaIsRefused) {
+  test::TempPath file("v9.csv");
+  test::WriteFile(file.str(), "#kinhaptics-results schema=9\nsomething,else\n1,2\n");
+  ResultsFile rf;
+  const auto e = ReadResults(file.str(), &rf);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_NE(e->find("results schema 9 is newer than this kinhaptics reads (up to 2)"), std::string::npos) << *e;
+  EXPECT_TRUE(AppendResult(file.str(), Row("a", 1)).has_value());
+  EXPECT_EQ(test::ReadFile(file.str()), "#kinhaptics-results schema=9\nsomething,else\n1,2\n");
+  test::WriteFile(file.str(), "#kinhaptics-results schema=x\n");
+  const auto bad = ReadResults(file.str(), &rf);
+  ASSERT_TRUE(bad.has_value());
+  EXPECT_NE(bad->find("schema line"), std::string::npos) << *bad;
 }
 
 }  // namespace

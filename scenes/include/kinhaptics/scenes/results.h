@@ -3,9 +3,13 @@
 /// and fsync'ed before AppendResult returns, so a crash loses nothing already recorded. Reading keeps every
 /// complete row of a file that was cut short (a last line without its newline is dropped).
 ///
-/// Columns (header line written when the file is new or empty):
+/// The header (written when the file is new or empty) is a schema line and the columns:
+///   #kinhaptics-results schema=2
 ///   timestamp,participant,scene,case,mechanism,device,force_feedback,behaviour,reached,time_s,index_min,
 ///   index_max,path_length_m,force_max_n
+/// Schema 1 (before schema versions) is the columns line alone, with the same columns: read, never appended
+/// to (new trials go to a new file, so that a file holds one schema); a newer schema is refused with a line
+/// naming it.
 /// Text fields are quoted ("...", "" for a quote) when they hold a comma, quote or newline; booleans are 0/1.
 
 #include <optional>
@@ -32,7 +36,14 @@ struct TrialResult {
   double force_max_n = 0;     ///< largest force sent to the device [N]
 };
 
-/// The header line (no newline).
+/// The schema version this kinhaptics writes, and the start of its line ("#kinhaptics-results schema=").
+inline constexpr int kResultsSchemaVersion = 2;
+inline constexpr const char* kResultsSchemaPrefix = "#kinhaptics-results schema=";
+/// "#kinhaptics-results schema=N".
+std::string ResultsSchemaLine(int version);
+/// The columns line (no newline).
+std::string ResultsColumns();
+/// The header: the schema line, a newline, the columns line (no newline at the end).
 std::string ResultsHeader();
 /// One row (no newline); numbers with 17 significant digits so that reading gives the same doubles.
 std::string FormatResultRow(const TrialResult& r);
