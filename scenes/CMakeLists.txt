@@ -32,6 +32,7 @@ add_library(kinhaptics_cli STATIC
   src/cli_map.cpp
   src/cli_run.cpp
   src/cli_report.cpp
+  src/cli_plot.cpp
   src/map_image.cpp
 )
 add_library(kinhaptics::cli ALIAS kinhaptics_cli)

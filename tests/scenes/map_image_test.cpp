@@ -231,5 +231,66 @@ TEST_F(MapVerbTest, UnwritableOutputExitsOne) {
   }
 }
 
+// `kinhaptics plot`: the line figures (paper Figs. 3, 6, 11) in every format, and bad input.
+class PlotVerbTest : public MapVerbTest {
+ protected:
+  int Plot(const std::string& args) {
+    const std::string cmd = std::string(KINHAPTICS_HEADLESS_BIN) + " plot " + args + " > " +
+                            (dir_ / "out.txt").string() + " 2> " + (dir_ / "err.txt").string();
+    const int status = std::system(cmd.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+};
+
+TEST_F(PlotVerbTest, EachFigureWritesValidPngSvgAndPdf) {
+  const char* commands[] = {
+      "limit-index --joint-limits -1.57,1.57 --margin 0.15",
+      "friction --c 1.5 --f1 0.5 --f2 0.1",
+      "assembly --lengths 0.1,0.12,0.12,0.16,0.16 --dk 1.9,1.2",
+  };
+  int k = 0;
+  for (const char* args : commands) {
+    for (const char* ext : {"png", "svg", "pdf"}) {
+      const std::string out = Png("plot" + std::to_string(k++) + "." + ext);
+      ASSERT_EQ(Plot(std::string(args) + " --out " + out), 0) << args << " " << ext;
+      const std::string bytes = test::ReadBytes(out);
+      if (std::string(ext) == "png") {
+        const test::Pixels p = test::LoadPng(out);
+        EXPECT_EQ(p.width, 640) << args;
+        EXPECT_GT(Count(p.rgb).parallel, 50) << args;  // the curve or the end-effector in magenta
+      } else if (std::string(ext) == "svg") {
+        std::string why;
+        EXPECT_TRUE(test::IsWellFormedXml(bytes, &why)) << args << ": " << why;
+      } else {
+        EXPECT_TRUE(test::LooksLikePdf(bytes)) << args;
+        EXPECT_EQ(test::RenderPdf(out, 72).width, 640) << args;
+      }
+    }
+  }
+}
+
+TEST_F(PlotVerbTest, BadInputExitsTwoWithOneLine) {
+  const std::string out = Png("bad.png");
+  const char* bad[] = {
+      "limit-index --joint-limits 1,0 --out ",             // min > max
+      "limit-index --margin 5 --out ",                     // margin wider than half the range
+      "friction --f1 0.1 --f2 0.5 --out ",                 // f2 >= f1
+      "friction --c -1 --out ",                            // negative force
+      "assembly --dk 1.9 --out ",                          // one angle
+      "assembly --lengths 1,0.1,0.1,0.1,0.1 --out ",       // cannot assemble
+      "friction --out " ,                                  // completed below with a .txt name
+  };
+  for (const char* args : bad) {
+    const std::string a = std::string(args) + (std::string(args) == "friction --out " ? Png("x.txt") : out);
+    EXPECT_EQ(Plot(a), 2) << a;
+    std::ifstream err(dir_ / "err.txt");
+    std::string line, extra;
+    std::getline(err, line);
+    EXPECT_FALSE(line.empty()) << a;
+    EXPECT_FALSE(std::getline(err, extra)) << a << ": more than one line: " << extra;
+  }
+  EXPECT_EQ(Plot("friction --out /nonexistent-dir/f.pdf"), 1);
+}
+
 }  // namespace
 }  // namespace kinhaptics::scenes

@@ -1,0 +1,264 @@
+// `kinhaptics plot (limit-index|friction|assembly) ... --out FILE.(png|svg|pdf)`: the paper's line figures:
+// Fig. 3 (the joint-limit index against the joint angle), Fig. 11 (the friction law F(d)) and Fig. 6 (the
+// five-bar's two assembly modes for the same actuated angles). A JSON summary on stdout.
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "cli_verbs.h"
+#include "kinhaptics/mechanisms/five_bar.h"
+#include "kinhaptics/mechanisms/friction.h"
+#include "kinhaptics/mechanisms/joint_limits.h"
+#include "kinhaptics/scenes/figure.h"
+
+namespace kinhaptics::scenes {
+namespace {
+
+namespace mech = kinhaptics::mechanisms;
+using nlohmann::json;
+
+constexpr double kW = 640, kH = 420;  // figure size [px for PNG, pt for SVG / PDF]
+
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.3g", v);
+  return buf;
+}
+
+void CheckOut(const std::string& out) {
+  if (out.empty() || !FigureFormatOf(out)) {
+    throw CLI::ValidationError("--out", "expected a file name ending in .png, .svg or .pdf, got '" + out + "'");
+  }
+}
+
+int Finish(Figure& fig, const std::string& out, const char* what) {
+  if (auto e = fig.Finish()) {
+    std::cerr << "kinhaptics: " << *e << "\n";
+    return kExitFailure;
+  }
+  std::cout << json{{"figure", what}, {"out", out}, {"format", FigureFormatName(fig.format())},
+                    {"width", fig.width()}, {"height", fig.height()}}
+                   .dump()
+            << "\n";
+  return kExitOk;
+}
+
+std::unique_ptr<Figure> Open(const std::string& out, double w, double h) {
+  std::unique_ptr<Figure> fig;
+  if (auto e = Figure::Create(out, w, h, &fig)) throw CLI::ValidationError("--out", *e);
+  return fig;
+}
+
+void Title(Figure& fig, const std::string& title, const std::string& subtitle) {
+  TextStyle t;
+  t.size = 15;
+  t.bold = true;
+  t.max_width = fig.width() - 24;
+  const Rect r = fig.Text(12, 10, title, t);
+  TextStyle s;
+  s.size = 11;
+  s.max_width = fig.width() - 24;
+  fig.Text(12, r.y + r.h + 2, subtitle, s);
+}
+
+// Fig. 3: index = clamp(1 - dist / w, 0, 1) against theta, with the stops and the margin marked.
+struct LimitArgs {
+  std::string joint_limits = "-1.57,1.57", out;
+  double margin = 0.15;
+};
+int PlotLimitIndex(const LimitArgs& a) {
+  const auto v = ParseDoubleList(a.joint_limits, 2, "--joint-limits");
+  const mech::JointLimit lim{true, v[0], v[1]};
+  if (auto e = mech::ValidateJointLimit(lim, "--joint-limits")) throw CLI::ValidationError("--joint-limits", *e);
+  if (!(a.margin > 0 && a.margin <= (lim.max - lim.min) / 2)) {
+    throw CLI::ValidationError("--margin", "expected 0 < w <= (max - min) / 2 = " + Num((lim.max - lim.min) / 2) +
+                                               " rad, got " + Num(a.margin));
+  }
+  CheckOut(a.out);
+  auto fig = Open(a.out, kW, kH);
+  Title(*fig, "Joint-limit index (paper Fig. 3)",
+        "stops min = " + Num(lim.min) + ", max = " + Num(lim.max) + " rad, margin w = " + Num(a.margin) +
+            " rad; index = clamp(1 \u2212 dist / w, 0, 1), dist = min(\u03b8 \u2212 min, max \u2212 \u03b8)");
+  const double pad = 0.25 * (lim.max - lim.min);
+  PlotAxes ax{{70, 84, kW - 100, kH - 164}, lim.min - pad, lim.max + pad, 0, 1.05};
+  // Beyond the stops: shaded.
+  fig->FillRect({ax.X(ax.x0), ax.area.y, ax.X(lim.min) - ax.X(ax.x0), ax.area.h}, Color{0.9, 0.9, 0.9});
+  fig->FillRect({ax.X(lim.max), ax.area.y, ax.X(ax.x1) - ax.X(lim.max), ax.area.h}, Color{0.9, 0.9, 0.9});
+  fig->DrawAxes(ax, "joint angle \u03b8 [rad]", "index [-]", std::nullopt, std::vector<double>{0, 0.25, 0.5, 0.75, 1});
+  std::vector<Point> index, definer;
+  for (int k = 0; k <= 800; ++k) {
+    const double q = ax.x0 + (ax.x1 - ax.x0) * k / 800.0;
+    const double i = mech::JointLimitIndex(q, lim, a.margin);
+    index.push_back({ax.X(q), ax.Y(i)});
+    definer.push_back({ax.X(q), ax.Y(1 - i)});
+  }
+  const LineStyle definer_line{Color{0.0, 0.45, 0.70}, 1.5, 6};
+  const LineStyle index_line{kParallelSingularColor, 2.5};
+  fig->Polyline(definer, definer_line);
+  fig->Polyline(index, index_line);
+  for (double s : {lim.min, lim.max}) fig->Polyline({{ax.X(s), ax.area.y}, {ax.X(s), ax.area.y + ax.area.h}}, {kInk, 1.5});
+  for (double s : {lim.min + a.margin, lim.max - a.margin}) {
+    fig->Polyline({{ax.X(s), ax.area.y}, {ax.X(s), ax.area.y + ax.area.h}}, {Color{0.5, 0.5, 0.5}, 1, 3});
+  }
+  TextStyle note;
+  note.size = 10;
+  note.h = Align::kCenter;
+  fig->Text(ax.X(lim.min), ax.area.y - 14, "min", note);
+  fig->Text(ax.X(lim.max), ax.area.y - 14, "max", note);
+  note.h = Align::kStart;
+  fig->Text(ax.X(lim.min + a.margin) + 3, ax.area.y + ax.area.h * 0.45, "min + w", note);
+  note.h = Align::kEnd;
+  fig->Text(ax.X(lim.max - a.margin) - 3, ax.area.y + ax.area.h * 0.45, "max \u2212 w", note);
+  fig->Legend(12, kH - 34,
+              {{"joint-limit index", LegendItem::Kind::kLine, index_line},
+               {"boundary definer d = 1 \u2212 index", LegendItem::Kind::kLine, definer_line},
+               {"beyond the stops", LegendItem::Kind::kSwatch, {}, Color{0.9, 0.9, 0.9}}},
+              3);
+  return Finish(*fig, a.out, "limit-index");
+}
+
+// Fig. 11: F(d) = 0 above f1, c (f1 - d) / (f1 - f2) between, c at and below f2.
+struct FrictionArgs {
+  double c = 1.5, f1 = 0.5, f2 = 0.1;
+  std::string out;
+};
+int PlotFriction(const FrictionArgs& a) {
+  const mech::FrictionLaw law{a.c, a.f1, a.f2};
+  if (auto e = mech::Validate(law)) throw CLI::ValidationError("--c/--f1/--f2", *e);
+  CheckOut(a.out);
+  auto fig = Open(a.out, kW, kH);
+  Title(*fig, "Friction force F(d) (paper Fig. 11)",
+        "c = " + Num(law.c) + " N, f1 = " + Num(law.f1) + ", f2 = " + Num(law.f2) +
+            "; the force opposes the end-effector's velocity, F = \u2212F(d) sgn(v)");
+  PlotAxes ax{{70, 84, kW - 100, kH - 164}, 0, 1, 0, law.c * 1.1};
+  // The definer's colour under the axis: the cue colour of the cursor and trajectory.
+  for (int k = 0; k < 100; ++k) {
+    const double d0 = k / 100.0;
+    fig->FillRect({ax.X(d0), ax.area.y + ax.area.h - 6, ax.X(d0 + 0.01) - ax.X(d0) + 0.5, 6}, DefinerColor(d0 + 0.005));
+  }
+  fig->DrawAxes(ax, "boundary definer d [-] (0 dangerous, 1 safe)", "F(d) [N]");
+  std::vector<Point> curve;
+  for (int k = 0; k <= 1000; ++k) {
+    const double d = k / 1000.0;
+    curve.push_back({ax.X(d), ax.Y(mech::FrictionMagnitude(law, d))});
+  }
+  const LineStyle line{kParallelSingularColor, 2.5};
+  fig->Polyline(curve, line);
+  TextStyle note;
+  note.size = 10;
+  note.h = Align::kCenter;
+  for (double f : {law.f2, law.f1}) {
+    fig->Polyline({{ax.X(f), ax.area.y}, {ax.X(f), ax.area.y + ax.area.h}}, {Color{0.5, 0.5, 0.5}, 1, 3});
+  }
+  fig->Text(ax.X(law.f2), ax.area.y - 14, "f2", note);
+  fig->Text(ax.X(law.f1), ax.area.y - 14, "f1", note);
+  fig->Legend(12, kH - 34, {{"F(d)", LegendItem::Kind::kLine, line},
+                            {"the definer's cue colour", LegendItem::Kind::kSwatch, {}, DefinerColor(0.3)}},
+              2);
+  return Finish(*fig, a.out, "friction");
+}
+
+// Fig. 6: the five-bar drawn in both assembly modes for the same actuated angles.
+struct AssemblyArgs {
+  std::string lengths = "0.1,0.12,0.12,0.16,0.16", dk = "1.9,1.2", out;
+};
+int PlotAssembly(const AssemblyArgs& a) {
+  const auto l = ParseDoubleList(a.lengths, 5, "--lengths");
+  const auto q = ParseDoubleList(a.dk, 2, "--dk");
+  mech::FiveBar fb;
+  fb.l0 = l[0];
+  fb.l1 = l[1];
+  fb.l2 = l[2];
+  fb.l3 = l[3];
+  fb.l4 = l[4];
+  if (auto e = mech::Validate(fb)) throw CLI::ValidationError("--lengths", *e);
+  const auto up = mech::SolveDirect(fb, {q[0], q[1]}, 1), down = mech::SolveDirect(fb, {q[0], q[1]}, -1);
+  if (!up || !down) {
+    throw CLI::ValidationError("--dk", "the five-bar cannot assemble at theta1, theta2 = " + a.dk +
+                                           " rad (|B1 B2| outside [|l3 - l4|, l3 + l4])");
+  }
+  CheckOut(a.out);
+  auto fig = Open(a.out, kW, kH);
+  Title(*fig, "The two assembly modes (paper Fig. 6)",
+        "Five-bar, L0..L4 = " + Num(fb.l0) + ", " + Num(fb.l1) + ", " + Num(fb.l2) + ", " + Num(fb.l3) + ", " +
+            Num(fb.l4) + " m, the same actuated angles \u03b81 = " + Num(q[0]) + ", \u03b82 = " + Num(q[1]) +
+            " rad: two direct solutions, sign sin(\u03b84 \u2212 \u03b83) = +1 and \u22121");
+  // A common square view around both configurations.
+  const mech::FiveBarConfig configs[2] = {*up, *down};
+  double x0 = 0, x1 = fb.l0, y0 = 0, y1 = 0;
+  for (const auto& c : configs) {
+    for (const Eigen::Vector2d& p : {mech::ElbowB1(fb, c.theta1), mech::ElbowB2(fb, c.theta2),
+                                     mech::EndEffectorPosition(fb, c)}) {
+      x0 = std::min(x0, p.x());
+      x1 = std::max(x1, p.x());
+      y0 = std::min(y0, p.y());
+      y1 = std::max(y1, p.y());
+    }
+  }
+  const double side = 1.15 * std::max(x1 - x0, y1 - y0), cx = (x0 + x1) / 2, cy = (y0 + y1) / 2;
+  const double panel = std::min((kW - 150) / 2, kH - 150);
+  for (int k = 0; k < 2; ++k) {
+    const mech::FiveBarConfig& c = configs[k];
+    PlotAxes ax{{70 + k * (panel + 60), 90, panel, panel}, cx - side / 2, cx + side / 2, cy - side / 2, cy + side / 2};
+    fig->DrawAxes(ax, "x [m]", "y [m]");
+    const Eigen::Vector2d a1(0, 0), a2(fb.l0, 0), b1 = mech::ElbowB1(fb, c.theta1), b2 = mech::ElbowB2(fb, c.theta2),
+                          p = mech::EndEffectorPosition(fb, c);
+    auto P = [&](const Eigen::Vector2d& v) { return Point{ax.X(v.x()), ax.Y(v.y())}; };
+    const Color link = k == 0 ? kMouseColor : kStylusColor;
+    fig->Polyline({P(a1), P(a2)}, {Color{0.5, 0.5, 0.5}, 3, 5});
+    fig->Polyline({P(a1), P(b1), P(p), P(b2), P(a2)}, {link, 4});
+    for (const auto& j : {a1, a2, b1, b2}) fig->Disc(P(j), 4.5, kInk);
+    fig->Disc(P(p), 6, kParallelSingularColor);
+    TextStyle label;
+    label.size = 10;
+    label.v = Align::kEnd;
+    fig->Text(P(a1).x + 5, P(a1).y - 3, "A1", label);
+    fig->Text(P(a2).x + 5, P(a2).y - 3, "A2", label);
+    fig->Text(P(b1).x + 5, P(b1).y - 3, "B1", label);
+    fig->Text(P(b2).x + 5, P(b2).y - 3, "B2", label);
+    fig->Text(P(p).x + 7, P(p).y - 3, "P", label);
+    TextStyle cap;
+    cap.size = 12;
+    cap.bold = true;
+    cap.v = Align::kEnd;
+    const double idx_a = mech::IndexA(c);
+    fig->Text(ax.area.x, ax.area.y - 4,
+              std::string("assembly mode ") + (k == 0 ? "+1" : "\u22121") + ", index_a = " + Num(idx_a), cap);
+  }
+  return Finish(*fig, a.out, "assembly");
+}
+
+}  // namespace
+
+void AddPlotVerb(CLI::App& app, VerbRun& run) {
+  auto* cmd = app.add_subcommand("plot", "Line figures of the paper: joint-limit index, friction law, assembly modes");
+  cmd->require_subcommand(1);
+  {
+    auto* sub = cmd->add_subcommand("limit-index", "Fig. 3: the joint-limit index against the joint angle");
+    auto args = std::make_shared<LimitArgs>();
+    sub->add_option("--joint-limits", args->joint_limits, "MIN,MAX [rad]")->capture_default_str();
+    sub->add_option("--margin", args->margin, "Margin w [rad] over which the index rises")->capture_default_str();
+    sub->add_option("--out", args->out, "Output figure: .png, .svg or .pdf")->required();
+    sub->callback([&run, args] { run = [args] { return PlotLimitIndex(*args); }; });
+  }
+  {
+    auto* sub = cmd->add_subcommand("friction", "Fig. 11: the friction force F(d) against the boundary definer d");
+    auto args = std::make_shared<FrictionArgs>();
+    sub->add_option("--c", args->c, "Friction at and below f2 [N]")->capture_default_str();
+    sub->add_option("--f1", args->f1, "Definer above which there is no friction [-]")->capture_default_str();
+    sub->add_option("--f2", args->f2, "Definer at and below which the friction is c [-]")->capture_default_str();
+    sub->add_option("--out", args->out, "Output figure: .png, .svg or .pdf")->required();
+    sub->callback([&run, args] { run = [args] { return PlotFriction(*args); }; });
+  }
+  {
+    auto* sub = cmd->add_subcommand("assembly", "Fig. 6: the five-bar's two assembly modes for the same actuated angles");
+    auto args = std::make_shared<AssemblyArgs>();
+    sub->add_option("--lengths", args->lengths, "L0,L1,L2,L3,L4 [m]")->capture_default_str();
+    sub->add_option("--dk", args->dk, "theta1,theta2 [rad]")->capture_default_str();
+    sub->add_option("--out", args->out, "Output figure: .png, .svg or .pdf")->required();
+    sub->callback([&run, args] { run = [args] { return PlotAssembly(*args); }; });
+  }
+}
+
+}  // namespace kinhaptics::scenes
