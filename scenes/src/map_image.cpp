@@ -120,15 +120,18 @@ std::vector<std::uint8_t> MapPanelCells(const mech::WorkspaceMap& map, const Map
 std::string MapLayerTitle(const mech::WorkspaceMap& map, const MapImageOptions& opt) {
   switch (opt.layer) {
     case MapLayer::kIndex:
-      return std::string("Index layer: ") + IndexName(opt.index) + ", green 1 safe to red 0 singular; " +
+      return std::string("Index layer: ") + IndexName(opt.index) + ", green 1 safe to red 0 " +
+             (opt.index == MapIndex::kLimit ? "at a joint stop; " : "singular; ") +
              ModeName(map.mechanism, opt.mode);
     case MapLayer::kModes:
       return map.mechanism == mech::MapMechanism::kSerial
                  ? "Postures layer: where each posture (inverse solution) reaches, shaded by index_j"
                  : "Working-modes layer: where each of the four inverse solutions reaches, shaded by index_a \u00d7 index_b";
     case MapLayer::kAspects: {
-      std::string s = "Aspects layer: " + std::to_string(map.aspects.size()) +
-                      " singularity-free regions within the joint limits, one tint each";
+      const bool limits = std::any_of(map.curves.begin(), map.curves.end(),
+                                      [](const mech::Curve& c) { return c.kind == mech::CurveKind::kJointLimit; });
+      std::string s = "Aspects layer: " + std::to_string(map.aspects.size()) + " singularity-free regions" +
+                      (limits ? " within the joint limits" : "") + ", one tint each";
       if (opt.aspect >= 0) s += "; aspect " + std::to_string(opt.aspect) + " shown";
       return s;
     }
@@ -242,7 +245,8 @@ std::optional<std::string> WriteMapFigure(const mech::WorkspaceMap& map, const M
   fig->Legend(kMargin, legend_top, legend, legend_cols);
   if (color_bar) {
     const double bar_w = std::min(260.0, width - 2 * kMargin);
-    fig->ColorBar({kMargin, legend_top + legend_h + 20, bar_w, 10}, IndexName(opt.index), "singular", "safe");
+    fig->ColorBar({kMargin, legend_top + legend_h + 20, bar_w, 10}, IndexName(opt.index),
+                  opt.index == MapIndex::kLimit ? "at a stop" : "singular", "safe");
   }
   if (size != nullptr) *size = {width, height};
   return fig->Finish();

@@ -120,7 +120,9 @@ void DrawFacet(Figure& fig, const Facet& f, const std::map<std::pair<GroupKey, s
   test_text.max_width = kFacetW - 8;
   double ty = y0 + kFacetH - kPlotBottom + 46;
   for (const Comparison* c : f.comparisons) {
-    const std::string line = c->a + " vs " + c->b + ": " + (c->test ? PShort(*c->test) : std::string("too few trials"));
+    const std::size_t on = c->a.find(" feedback on");
+    const std::string what = on == std::string::npos ? c->a + " vs " + c->b : c->a.substr(0, on) + ": feedback on vs off";
+    const std::string line = what + ": " + (c->test ? PShort(*c->test) : std::string("too few trials"));
     ty += fig.Text(x0 + 4, ty, line, test_text).h;
   }
 }
