@@ -58,7 +58,6 @@ void StrokeStyled(cairo_t* cr, const LineStyle& st) {
 struct Figure::Impl {
   cairo_surface_t* surface = nullptr;
   std::string vector_bytes;  // what the SVG / PDF surface has written so far
-  PangoFontMap* font_map = nullptr;
   PangoContext* pango = nullptr;
   bool finished = false;
 
@@ -174,8 +173,8 @@ std::optional<std::string> Figure::Create(const std::string& path, double width,
   }
   fig->cr_ = cairo_create(im.surface);
   // Pango sizes in figure units: a resolution of 72 makes one point one unit.
-  im.font_map = pango_cairo_font_map_new();
-  im.pango = pango_font_map_create_context(im.font_map);
+  // The thread's shared font map: fontconfig's font list is read once, not once per figure.
+  im.pango = pango_font_map_create_context(pango_cairo_font_map_get_default());
   pango_cairo_context_set_resolution(im.pango, 72.0);
   cairo_font_options_t* fo = cairo_font_options_create();
   cairo_font_options_set_antialias(fo, CAIRO_ANTIALIAS_GRAY);
@@ -192,7 +191,6 @@ Figure::~Figure() {
   if (cr_ != nullptr) cairo_destroy(cr_);
   if (impl_) {
     if (impl_->pango != nullptr) g_object_unref(impl_->pango);
-    if (impl_->font_map != nullptr) g_object_unref(impl_->font_map);
     if (impl_->surface != nullptr) cairo_surface_destroy(impl_->surface);
   }
 }
@@ -433,17 +431,21 @@ std::optional<std::string> Figure::Finish() {
     const int w = cairo_image_surface_get_width(im.surface), h = cairo_image_surface_get_height(im.surface);
     const int stride = cairo_image_surface_get_stride(im.surface);
     const unsigned char* data = cairo_image_surface_get_data(im.surface);
-    std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w) * h * 3);
+    // PNG scanlines straight from the surface: a filter byte, then RGB.
+    std::vector<std::uint8_t> raw((static_cast<std::size_t>(w) * 3 + 1) * h);
+    std::uint8_t* dst = raw.data();
     for (int y = 0; y < h; ++y) {
       const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
-      std::uint8_t* dst = rgb.data() + static_cast<std::size_t>(y) * w * 3;
+      *dst++ = 0;
       for (int x = 0; x < w; ++x, dst += 3) {
         dst[0] = static_cast<std::uint8_t>(row[x] >> 16);
         dst[1] = static_cast<std::uint8_t>(row[x] >> 8);
         dst[2] = static_cast<std::uint8_t>(row[x]);
       }
     }
-    return WritePngFile(path_, w, h, rgb.data());
+    std::string png;
+    if (auto e = EncodePngRows(w, h, raw, &png)) return path_ + ": cannot write the PNG: " + *e;
+    return WriteFileChecked(path_, png, "PNG");
   }
   cairo_surface_finish(im.surface);  // flushes the rest of the document into vector_bytes
   if (cairo_surface_status(im.surface) != CAIRO_STATUS_SUCCESS) {

@@ -5,6 +5,7 @@
 #include <cairo.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 
@@ -84,17 +85,25 @@ std::vector<int> MapPanels(const mech::WorkspaceMap& map, const MapImageOptions&
 std::vector<std::uint8_t> MapPanelCells(const mech::WorkspaceMap& map, const MapImageOptions& opt, int panel_mode) {
   const int n_modes = static_cast<int>(map.modes.size());
   std::vector<std::uint8_t> rgb(static_cast<std::size_t>(map.Cells()) * 3);
+  // The index colours in steps of 1/1024 (finer than 8-bit channels resolve), looked up per cell.
+  constexpr int kSteps = 1024;
+  std::array<std::array<std::uint8_t, 3>, kSteps + 1> lut{};
+  for (int s = 0; s <= kSteps; ++s) {
+    const Color c = DefinerColor(static_cast<double>(s) / kSteps);
+    lut[static_cast<std::size_t>(s)] = {ColorByte(c.r), ColorByte(c.g), ColorByte(c.b)};
+  }
   for (int j = 0; j < map.ny; ++j) {
     for (int i = 0; i < map.nx; ++i) {
       const std::size_t k = static_cast<std::size_t>(j) * map.nx + i;
       Color col = kUnreachableColor;
+      int lut_index = -1;
       if (opt.layer == MapLayer::kIndex) {
         double best = -1.0;
         for (int m = 0; m < n_modes; ++m) {
           if ((panel_mode >= 0 && m != panel_mode) || !map.modes[static_cast<std::size_t>(m)].reachable[k]) continue;
           best = std::max(best, CellDefiner(map, opt.index, m, k));
         }
-        if (best >= 0.0) col = DefinerColor(best);
+        if (best >= 0.0) lut_index = static_cast<int>((std::isfinite(best) ? std::min(best, 1.0) : 0.0) * kSteps + 0.5);
       } else if (panel_mode >= 0 && map.modes[static_cast<std::size_t>(panel_mode)].reachable[k]) {
         const mech::ModeFields& f = map.modes[static_cast<std::size_t>(panel_mode)];
         if (opt.layer == MapLayer::kModes) {
@@ -109,6 +118,13 @@ std::vector<std::uint8_t> MapPanelCells(const mech::WorkspaceMap& map, const Map
         }
       }
       const std::size_t out = (static_cast<std::size_t>(map.ny - 1 - j) * map.nx + i) * 3;
+      if (lut_index >= 0) {
+        const auto& c = lut[static_cast<std::size_t>(lut_index)];
+        rgb[out] = c[0];
+        rgb[out + 1] = c[1];
+        rgb[out + 2] = c[2];
+        continue;
+      }
       rgb[out] = ColorByte(col.r);
       rgb[out + 1] = ColorByte(col.g);
       rgb[out + 2] = ColorByte(col.b);

@@ -53,6 +53,10 @@ inline Color DefinerColor(double d) {
 }
 
 /// A colour as 8-bit channels (rounded).
-inline std::uint8_t ColorByte(double v) { return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0)); }
+inline std::uint8_t ColorByte(double v) {
+  if (!(v > 0.0)) return 0;  // also NaN
+  if (v >= 1.0) return 255;
+  return static_cast<std::uint8_t>(v * 255.0 + 0.5);
+}
 
 }  // namespace kinhaptics::scenes

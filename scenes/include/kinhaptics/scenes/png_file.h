@@ -1,6 +1,6 @@
 #pragma once
-// A PNG written to a file with every error seen (stb's own file writer ignores a failed
-// write or close, so that a full disk would pass for success).
+// A PNG written to a file with every error seen (stb's own file writer ignored a failed write or close, so
+// that a full disk would pass for success). Encoded with zlib: rows unfiltered, deflate level 1.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -11,6 +11,11 @@ namespace kinhaptics::scenes {
 /// Encodes width x height RGB pixels (3 bytes each, rows top first) and writes them to path. Returns
 /// "PATH: cannot write the PNG: REASON" on failure.
 std::optional<std::string> WritePngFile(const std::string& path, int width, int height, const std::uint8_t* rgb);
+
+/// Encodes width x height RGB pixels (rows top first) as PNG into png; the reason on failure.
+std::optional<std::string> EncodePng(int width, int height, const std::uint8_t* rgb, std::string* png);
+/// The same from PNG scanlines: per row a filter byte 0 and width RGB pixels ((3 width + 1) height bytes).
+std::optional<std::string> EncodePngRows(int width, int height, const std::vector<std::uint8_t>& raw, std::string* png);
 
 /// Writes bytes to path, every write and the close checked. Returns "PATH: cannot write the WHAT: REASON".
 std::optional<std::string> WriteFileChecked(const std::string& path, const std::string& bytes, const std::string& what);
