@@ -633,14 +633,14 @@ void App::BuildGeometry() {
         for (const auto& d : direct) {
           if (d && mech::AssemblyMode(*d) != mech::AssemblyMode(c)) {
             DrawFiveBarGhost(frame_.transparent, fb, *d, s.offset, 0.003, kLinkZ,
-                             {0.95f, 0.85f, 0.35f, 0.55f});
+                             FromLegend(scenes::FindLegendEntry("assembly_ghost")->colour, 0.55f));
           }
         }
         const auto inverse = mech::SolveInverseAll(fb, st.p_WE);
         for (std::size_t i = 0; i < inverse.size(); ++i) {
           if (inverse[i] && static_cast<int>(i) != mech::WorkingModeIndex(mech::GetWorkingMode(c))) {
             DrawFiveBarGhost(frame_.transparent, fb, *inverse[i], s.offset, 0.0025, kLinkZ,
-                             {0.75f, 0.75f, 0.95f, 0.35f});
+                             FromLegend(scenes::FindLegendEntry("working_ghost")->colour, 0.35f));
           }
         }
       }

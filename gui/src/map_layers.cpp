@@ -2,6 +2,7 @@
 #include "map_layers.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 
 namespace kinhaptics::gui {
@@ -27,9 +28,11 @@ bool Same(const MapLayerToggles& a, const MapLayerToggles& b) {
   return a.reachable == b.reachable && a.index == b.index && a.aspects == b.aspects && a.shown_mode == b.shown_mode;
 }
 
-// Distinct tints for aspects (colour-blind-friendly-ish, none green or red to stay apart from the index).
-constexpr float kAspectTints[][3] = {{0.30f, 0.55f, 0.95f}, {0.95f, 0.75f, 0.20f}, {0.65f, 0.35f, 0.90f},
-                                      {0.20f, 0.80f, 0.85f}, {0.90f, 0.45f, 0.75f}, {0.60f, 0.60f, 0.60f}};
+const scenes::LegendEntry& Entry(std::string_view key) {
+  const scenes::LegendEntry* e = scenes::FindLegendEntry(key);
+  assert(e != nullptr && "a key of scenes::kLegendEntries");
+  return *e;
+}
 
 std::uint8_t Byte(float v) { return static_cast<std::uint8_t>(std::clamp(v, 0.f, 1.f) * 255.f + 0.5f); }
 
@@ -114,9 +117,9 @@ void MapLayers::Paint(int mode, mech::RenderingMode rendering, const MapLayerTog
         r = g = b = kReachableTone, a = 0.7f;
       }
       if (toggles.aspects && f.aspect[ks] >= 0) {
-        const float* t = kAspectTints[static_cast<std::size_t>(f.aspect[ks]) % std::size(kAspectTints)];
+        const Rgba t = FromLegend(scenes::kAspectTints[static_cast<std::size_t>(f.aspect[ks]) % scenes::kAspectTints.size()]);
         const float w = toggles.index ? 0.35f : 0.75f;
-        r = (1 - w) * r + w * t[0], g = (1 - w) * g + w * t[1], b = (1 - w) * b + w * t[2];
+        r = (1 - w) * r + w * t.r, g = (1 - w) * g + w * t.g, b = (1 - w) * b + w * t.b;
         a = std::max(a, 0.8f);
       }
     } else if (toggles.reachable && map_.reachable_any[ks]) {
@@ -136,33 +139,37 @@ void MapLayers::AddCurves(Mesh& overlay, const MapLayerToggles& toggles, int mod
   static thread_local std::vector<Eigen::Vector2d> pts;
   for (const mech::Curve& c : map_.curves) {
     if (c.mode != -1 && c.mode != mode) continue;
-    Rgba col;
-    double w = width, dash = 0;
+    // Colours and dashes from the legend (scenes/legend.h), in units of the nominal 2 px `width`.
+    const scenes::LegendEntry* e = nullptr;
     switch (c.kind) {
       case mech::CurveKind::kParallelSingularity:
-        if (!toggles.singular) continue;
-        col = {1.0f, 0.15f, 0.55f, 1.f};  // parallel (type 2): solid magenta, thick
-        w = 1.6 * width;
+        if (toggles.singular) e = &Entry("parallel_singularity");
         break;
       case mech::CurveKind::kSerialSingularity:
-        if (!toggles.singular) continue;
-        col = {1.0f, 1.0f, 1.0f, 1.f};  // serial (type 1): dashed white
-        dash = 6 * width;
+        if (toggles.singular) e = &Entry("serial_singularity");
         break;
       case mech::CurveKind::kJointLimit:
-        if (!toggles.limits) continue;
-        col = {0.2f, 0.85f, 1.0f, 1.f};  // joint limits: dashed cyan
-        dash = 3 * width;
+        if (toggles.limits) e = &Entry("joint_limit");
         break;
       case mech::CurveKind::kReachBoundary:
-        if (!toggles.reachable) continue;
-        col = {0.75f, 0.75f, 0.78f, 1.f};
-        w = 0.6 * width;
-        break;
+        if (toggles.reachable) {
+          pts.clear();
+          for (int i = c.begin; i < c.end; ++i) pts.push_back(offset + map_.curve_points[static_cast<std::size_t>(i)]);
+          if (c.closed && !pts.empty()) pts.push_back(pts.front());
+          overlay.AddRibbon(pts, 0.6 * width, z, {0.75f, 0.75f, 0.78f, 1.f});
+        }
+        continue;
     }
+    if (e == nullptr) continue;
+    const double px = width / 2;  // [m] per nominal pixel
+    const double w = e->width_px * px;
+    const double dash = e->style == scenes::LegendStyle::kDashedLine ? e->dash_on_px * px : 0;
+    const Rgba col = FromLegend(e->colour);
     pts.clear();
     for (int i = c.begin; i < c.end; ++i) pts.push_back(offset + map_.curve_points[static_cast<std::size_t>(i)]);
     if (c.closed && !pts.empty()) pts.push_back(pts.front());
+    // The outline first, just under the line, so that it reads over every map colour.
+    overlay.AddRibbon(pts, w + 2 * px, z - 0.00005, FromLegend(scenes::kLegendOutline));
     overlay.AddRibbon(pts, w, z, col, {}, dash);
   }
 }

@@ -30,12 +30,12 @@ std::uint32_t Pack(const Rgba& c) {
 }
 
 Rgba DefinerColour(double definer, float alpha) {
-  const double d = std::isfinite(definer) ? std::clamp(definer, 0.0, 1.0) : 0.0;
-  // d = 1: pure green (0.1, 0.85, 0.1); d = 0.5: yellow; d = 0: pure red (0.9, 0.05, 0.05).
-  const float r = d >= 0.5 ? static_cast<float>(0.1 + 0.8 * 2 * (1 - d)) : 0.9f;
-  const float g = d >= 0.5 ? 0.85f : static_cast<float>(0.05 + 0.8 * 2 * d);
-  const float b = d >= 0.5 ? 0.1f : 0.05f;
-  return {r, g, b, alpha};
+  // The legend's ramp (scenes/legend.h), shared with the `map` pictures: d = 0 red, 0.5 yellow, 1 green.
+  return FromLegend(scenes::LegendRampColour(definer), alpha);
+}
+
+Rgba FromLegend(const scenes::LegendRgb& c, float alpha) {
+  return {static_cast<float>(c.r) / 255.f, static_cast<float>(c.g) / 255.f, static_cast<float>(c.b) / 255.f, alpha};
 }
 
 void Mesh::AddTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, const Rgba& col) {

@@ -7,6 +7,8 @@
 #include <span>
 #include <vector>
 
+#include "kinhaptics/scenes/legend.h"
+
 namespace kinhaptics::gui {
 
 /// RGBA colour, 0..1 per channel.
@@ -19,6 +21,8 @@ std::uint32_t Pack(const Rgba& c);
 Rgba Shaded(const Rgba& c, const Eigen::Vector3d& normal);
 /// Green (definer 1, safe) to red (definer 0, dangerous) through yellow: the cue colour of SPEC.md.
 Rgba DefinerColour(double definer, float alpha = 1);
+/// A legend colour (scenes/legend.h, 8-bit) as an Rgba.
+Rgba FromLegend(const scenes::LegendRgb& c, float alpha = 1);
 
 struct Vertex {
   float x, y, z;

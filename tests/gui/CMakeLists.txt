@@ -6,6 +6,7 @@ add_executable(gui_tests
   script_test.cpp
   mesh_test.cpp
   app_params_test.cpp
+  legend_test.cpp
 )
 target_include_directories(gui_tests PRIVATE ${PROJECT_SOURCE_DIR}/gui/src)
 target_link_libraries(gui_tests PRIVATE kinhaptics::gui_core kinhaptics::options GTest::gtest_main)
