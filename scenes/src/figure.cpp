@@ -32,7 +32,7 @@ void ApplyLine(cairo_t* cr, const LineStyle& st, double width, const Color& colo
   SetColor(cr, color);
   cairo_set_line_width(cr, width);
   if (st.dash > 0) {
-    const double dashes[2] = {st.dash, 0.6 * st.dash};
+    const double dashes[2] = {st.dash, st.gap > 0 ? st.gap : 0.6 * st.dash};
     cairo_set_dash(cr, dashes, 2, 0);
   } else {
     cairo_set_dash(cr, nullptr, 0, 0);

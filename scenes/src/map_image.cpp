@@ -58,16 +58,29 @@ struct CurveLook {
   std::string label;
 };
 
+// The GUI's line for a legend entry (legend.h: colour, width, dashes), with its dark outline.
+LineStyle LegendLine(std::string_view key) {
+  const LegendEntry* e = FindLegendEntry(key);
+  if (e == nullptr) return LineStyle{kInk, 1};
+  LineStyle st{ToColor(e->colour), e->width_px};
+  if (e->style == LegendStyle::kDashedLine) {
+    st.dash = e->dash_on_px;
+    st.gap = e->dash_off_px;
+  }
+  st.casing = kCasing;
+  return st;
+}
+
 CurveLook LookOf(mech::CurveKind kind, bool five_bar) {
   switch (kind) {
     case mech::CurveKind::kSerialSingularity:
-      return {LineStyle{kSerialSingularColor, 2, 7, kCasing},
+      return {LegendLine("serial_singularity"),
               five_bar ? "serial (type-1) singularity, det B = 0" : "singularity, det J = 0"};
     case mech::CurveKind::kParallelSingularity:
-      return {LineStyle{kParallelSingularColor, 3}, "parallel (type-2) singularity, det A = 0"};
-    case mech::CurveKind::kJointLimit: return {LineStyle{kJointLimitColor, 2, 4, kCasing}, "joint limit"};
+      return {LegendLine("parallel_singularity"), "parallel (type-2) singularity, det A = 0"};
+    case mech::CurveKind::kJointLimit: return {LegendLine("joint_limit"), "joint limit"};
     case mech::CurveKind::kReachBoundary:
-      return {LineStyle{kReachBoundaryColor, 1.2, 0, Color{0.35, 0.35, 0.35}}, "workspace boundary (all modes)"};
+      return {LineStyle{kReachBoundaryColor, 1.2, 0, 0, Color{0.35, 0.35, 0.35}}, "workspace boundary (all modes)"};
   }
   return {};
 }
@@ -107,13 +120,13 @@ std::vector<std::uint8_t> MapPanelCells(const mech::WorkspaceMap& map, const Map
       } else if (panel_mode >= 0 && map.modes[static_cast<std::size_t>(panel_mode)].reachable[k]) {
         const mech::ModeFields& f = map.modes[static_cast<std::size_t>(panel_mode)];
         if (opt.layer == MapLayer::kModes) {
-          col = Tint(kAspectTints[static_cast<std::size_t>(panel_mode) % kAspectTints.size()], f.index[k]);
+          col = Tint(AspectTint(static_cast<std::size_t>(panel_mode)), f.index[k]);
         } else {
           const int a = f.aspect[k];
           if (a < 0 || (opt.aspect >= 0 && a != opt.aspect)) {
             col = kNoAspectColor;
           } else {
-            col = Tint(kAspectTints[static_cast<std::size_t>(a) % kAspectTints.size()], f.index[k]);
+            col = Tint(AspectTint(static_cast<std::size_t>(a)), f.index[k]);
           }
         }
       }

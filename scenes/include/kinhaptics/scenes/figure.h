@@ -49,7 +49,8 @@ struct TextStyle {
 struct LineStyle {
   Color color = kInk;
   double width = 1;           ///< [figure units]
-  double dash = 0;            ///< dash length; 0: solid (gaps are 0.6 of a dash)
+  double dash = 0;            ///< dash length; 0: solid
+  double gap = 0;             ///< gap between dashes; 0: 0.6 of a dash
   Color casing{0, 0, 0, 0};   ///< drawn 2 units wider underneath when its alpha > 0 (a light line on any ground)
 };
 

@@ -1,13 +1,16 @@
 #pragma once
-/// The colours of kinhaptics' pictures, in one place below gui/ so that the `map` and `report` figures and
-/// the GUI's legend can share them. The curve and aspect colours are the GUI's (gui/src/map_layers.cpp,
-/// gui/src/mesh.cpp's DefinerColour, same numbers); the figures add a dark casing under the light ones
-/// (white, cyan, light grey) so that they stay visible on white paper.
+/// The colours of kinhaptics' figures as Cairo wants them (0..1 doubles). Every colour that the GUI's legend
+/// also shows (the definer ramp, the curves, the aspect tints, the outline under light lines) is read from
+/// legend.h, the table the GUI reads, so that a colour means the same thing in the view and on paper; the
+/// rest (paper, ink, the report's device colours) is the figures' own.
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <string_view>
+
+#include "kinhaptics/scenes/legend.h"
 
 namespace kinhaptics::scenes {
 
@@ -16,41 +19,41 @@ struct Color {
   double r = 0, g = 0, b = 0, a = 1;
 };
 
+/// An 8-bit legend colour as a figure colour.
+inline constexpr Color ToColor(const LegendRgb& c) { return {c.r / 255.0, c.g / 255.0, c.b / 255.0, 1.0}; }
+/// The colour of the legend entry with this key (legend.h); black for an unknown key.
+inline constexpr Color LegendColor(std::string_view key) {
+  const LegendEntry* e = FindLegendEntry(key);
+  return e != nullptr ? ToColor(e->colour) : Color{0, 0, 0, 1};
+}
+
 inline constexpr Color kInk{0.10, 0.10, 0.10};       ///< text, frames, axes
 inline constexpr Color kPaper{1.0, 1.0, 1.0};        ///< figure ground
 inline constexpr Color kGridColor{0.88, 0.88, 0.88}; ///< grid lines
-inline constexpr Color kCasing{0.15, 0.15, 0.15};    ///< under light curves on paper
+inline constexpr Color kCasing = ToColor(kLegendOutline);  ///< under light curves: the GUI's outline
 
-/// Curves, as the GUI draws them: parallel (type 2, det A = 0) solid magenta, serial (type 1, det J = 0 or
-/// det B = 0) dashed white, joint limits dashed cyan, the reach boundary (union of the modes) light grey.
-inline constexpr Color kParallelSingularColor{1.0, 0.15, 0.55};
-inline constexpr Color kSerialSingularColor{1.0, 1.0, 1.0};
-inline constexpr Color kJointLimitColor{0.2, 0.85, 1.0};
+/// Curves, as the GUI draws them (legend.h): parallel (type 2, det A = 0) solid magenta, serial (type 1,
+/// det J = 0 or det B = 0) dashed white, joint limits dashed cyan; the reach boundary (union of the modes) is
+/// the figures' own light grey.
+inline constexpr Color kParallelSingularColor = LegendColor("parallel_singularity");
+inline constexpr Color kSerialSingularColor = LegendColor("serial_singularity");
+inline constexpr Color kJointLimitColor = LegendColor("joint_limit");
 inline constexpr Color kReachBoundaryColor{0.75, 0.75, 0.78};
 /// Cells no solution reaches (in the panel's modes), and reachable cells that belong to no aspect.
 inline constexpr Color kUnreachableColor{0.90, 0.90, 0.90};
 inline constexpr Color kNoAspectColor{0.42, 0.42, 0.42};
 
-/// Aspect tints (the GUI's kAspectTints); aspect k gets kAspectTints[k % size]. The modes layer uses them too.
-inline constexpr std::array<Color, 6> kAspectTints{{{0.30, 0.55, 0.95},
-                                                    {0.95, 0.75, 0.20},
-                                                    {0.65, 0.35, 0.90},
-                                                    {0.20, 0.80, 0.85},
-                                                    {0.90, 0.45, 0.75},
-                                                    {0.60, 0.60, 0.60}}};
+/// Aspect k's tint: legend.h's kAspectTints[k % 12], as the GUI paints it. The modes layer uses them too.
+inline constexpr Color AspectTint(std::size_t k) { return ToColor(kAspectTints[k % kAspectTints.size()]); }
 
 /// Input devices in the report's figures (mouse blue, stylus orange, scripted hand grey: Okabe-Ito).
 inline constexpr Color kMouseColor{0.0, 0.45, 0.70};
 inline constexpr Color kStylusColor{0.90, 0.62, 0.0};
 inline constexpr Color kScriptedColor{0.45, 0.45, 0.45};
 
-/// Green (definer 1, safe) to red (definer 0, dangerous) through yellow, the cue colour of SPEC.md; the
-/// GUI's DefinerColour. A non-finite d is treated as 0 (dangerous).
-inline Color DefinerColor(double d) {
-  d = std::isfinite(d) ? std::clamp(d, 0.0, 1.0) : 0.0;
-  if (d >= 0.5) return {0.1 + 0.8 * 2 * (1 - d), 0.85, 0.1};
-  return {0.9, 0.05 + 0.8 * 2 * d, 0.05};
-}
+/// Green (definer 1, safe) to red (definer 0, dangerous) through yellow, the cue colour of SPEC.md: the
+/// legend's ramp (LegendRampColour, what the GUI's DefinerColour reads). A non-finite d is 0 (dangerous).
+inline Color DefinerColor(double d) { return ToColor(LegendRampColour(d)); }
 
 /// A colour as 8-bit channels (rounded).
 inline std::uint8_t ColorByte(double v) {
