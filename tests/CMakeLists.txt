@@ -13,3 +13,7 @@ target_link_libraries(cli_kinematics_test PRIVATE kinhaptics::options GTest::gte
 target_compile_definitions(cli_kinematics_test PRIVATE KINHAPTICS_HEADLESS="$<TARGET_FILE:kinhaptics-headless>")
 add_dependencies(cli_kinematics_test kinhaptics-headless)
 gtest_discover_tests(cli_kinematics_test DISCOVERY_MODE PRE_TEST)
+
+# The clone is complete: its conventions live in docs/CONVENTIONS.md and nothing points outside the repository.
+add_test(NAME docs_self_contained
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/self_contained.cmake)

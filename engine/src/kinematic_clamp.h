@@ -3,7 +3,7 @@
 /// of the current mode, held inside the feasible set: the reachable set of the posture / working mode, the
 /// joint limits and (five-bar) the current assembly mode, which it never leaves (a parallel singularity is a
 /// wall). At a boundary E slides along it, like a god-object; the target separates from E.
-/// Configurations are 4-vectors of SPEC.md angles: serial (t1, t2, 0, 0); five-bar (t1, t2, t3, t4),
+/// Configurations are 4-vectors of CONVENTIONS.md angles: serial (t1, t2, 0, 0); five-bar (t1, t2, t3, t4),
 /// continuous (near the previous configuration, not wrapped). Pure arithmetic: no allocation, no throw.
 
 #include <Eigen/Core>

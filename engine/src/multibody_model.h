@@ -1,10 +1,10 @@
 #pragma once
 /// Private to engine/: the Bullet btMultiBody models of the serial RR arm and the five-bar, behind Eigen
 /// types (Bullet headers stay in multibody_model.cpp). Built once per parameter set; Step never allocates.
-///   serial:  one fixed-base multibody, joints theta1 (absolute) and theta2 (relative), as in SPEC.md.
+///   serial:  one fixed-base multibody, joints theta1 (absolute) and theta2 (relative), as in CONVENTIONS.md.
 ///   fivebar: two fixed-base multibodies (leg 1 at A1: l1, l3; leg 2 at A2: l2, l4) closed at E by a
 ///            btMultiBodyPoint2Point, solved by the exact MLCP (Dantzig) solver.
-/// Joint angles cross this interface as the SPEC.md angles (five-bar: all absolute), continuous (unwrapped).
+/// Joint angles cross this interface as the CONVENTIONS.md angles (five-bar: all absolute), continuous (unwrapped).
 
 #include <Eigen/Core>
 #include <memory>
@@ -31,7 +31,7 @@ class MultibodyModel {
   MultibodyModel(const MultibodyModel&) = delete;
   MultibodyModel& operator=(const MultibodyModel&) = delete;
 
-  /// Places the joints at q (the SPEC.md angles, see MultibodyState) at rest; clears forces.
+  /// Places the joints at q (the CONVENTIONS.md angles, see MultibodyState) at rest; clears forces.
   void SetState(const Eigen::Vector4d& q);
   /// Reads the joint positions and rates.
   MultibodyState State() const;

@@ -263,7 +263,7 @@ struct Simulation::Impl {
   SimulationParams params;
   std::unique_ptr<internal::MultibodyModel> model;  // dynamic behaviour only
   FrictionProxy friction;
-  Eigen::Vector4d q = Eigen::Vector4d::Zero();      // continuous SPEC.md angles
+  Eigen::Vector4d q = Eigen::Vector4d::Zero();      // continuous CONVENTIONS.md angles
   Eigen::Vector4d q_dot = Eigen::Vector4d::Zero();  // their rates
   Mode mode;                                        // the current (commanded or tracked) mode
   bool was_engaged = false;

@@ -26,7 +26,7 @@ constexpr double kMarkerZ = 0.0011;       // origin and target rings, under the 
 constexpr double kTrajectoryZ = 0.0016;
 constexpr double kCursorZ = 0.0020;
 constexpr double kSpringZ = kLinkZ + 2 * kLinkHeight + 0.004;
-// Cursor radius at definer 1 [px]; it doubles at definer 0 (SPEC.md, cues).
+// Cursor radius at definer 1 [px]; it doubles at definer 0 (CONVENTIONS.md, cues).
 constexpr double kCursorRadiusPx = 9.0;
 // A press catches an end-effector when within this distance of it on the screen [px].
 constexpr double kCatchRadiusPx = 40.0;

@@ -17,7 +17,7 @@ struct Rgba {
 std::uint32_t Pack(const Rgba& c);
 /// Colour c lit by the fixed light on a face with this normal (what the renderer shows for opaque faces).
 Rgba Shaded(const Rgba& c, const Eigen::Vector3d& normal);
-/// Green (definer 1, safe) to red (definer 0, dangerous) through yellow: the cue colour of SPEC.md.
+/// Green (definer 1, safe) to red (definer 0, dangerous) through yellow: the cue colour of CONVENTIONS.md.
 Rgba DefinerColour(double definer, float alpha = 1);
 
 struct Vertex {

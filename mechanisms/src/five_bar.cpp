@@ -109,7 +109,7 @@ std::optional<FiveBarConfig> SolveInverse(const FiveBar& fb, const Eigen::Vector
   };
   leg(a1, *legs1, want1, c.theta1, c.theta3);
   leg(a2, *legs2, want2, c.theta2, c.theta4);
-  // atan2 may return exactly -pi; SPEC.md reports angles in (-pi, pi].
+  // atan2 may return exactly -pi; CONVENTIONS.md reports angles in (-pi, pi].
   c.theta1 = WrapAngle(c.theta1);
   c.theta2 = WrapAngle(c.theta2);
   c.theta3 = WrapAngle(c.theta3);

@@ -109,7 +109,7 @@ TEST(FiveBarTest, VelocityEquationsMatchCentralDifferences) {
           const Eigen::Vector2d dp =
               (EndEffectorPosition(fb, *plus) - EndEffectorPosition(fb, *minus)) / (2 * h);
           EXPECT_LT((dp - j->col(k)).norm(), kFiniteDiffTol) << t1 << " " << t2 << " " << am;
-          // A dp = B dq, row by row, with B's entries as SPEC.md writes them (l1 l3, not the paper's l2 l3).
+          // A dp = B dq, row by row, with B's entries as CONVENTIONS.md writes them (l1 l3, not the paper's l2 l3).
           EXPECT_LT((a * dp - b.col(k)).norm(), kFiniteDiffTol);
         }
         EXPECT_NEAR(a.determinant(), DeterminantA(fb, *c), 1e-15);

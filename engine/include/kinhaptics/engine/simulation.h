@@ -6,7 +6,7 @@
 ///   dynamic:   Bullet's btMultiBody integrates the linkage driven by the coupler force at the tip; the
 ///              stops are hard constraints and the modes (five-bar assembly included) are tracked.
 /// The coupler force K (p_E - p_proxy) + B (v_E - v_proxy) acts on the proxy (the device); its reaction
-/// acts on E. The index-scaled friction of SPEC.md is overlaid on the proxy through a FrictionProxy that
+/// acts on E. The index-scaled friction of CONVENTIONS.md is overlaid on the proxy through a FrictionProxy that
 /// follows E's motion (F = -F(d) sgn(v_E) without chatter), for the configuration's active definer.
 /// Fixed step dt = 1 ms, one substep, deterministic. Bullet headers stay in engine/src.
 

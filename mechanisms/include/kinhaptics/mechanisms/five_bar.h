@@ -1,5 +1,5 @@
 #pragma once
-/// Five-bar closed chain (paper section 2.2). All angles absolute (SPEC.md):
+/// Five-bar closed chain (paper section 2.2). All angles absolute (CONVENTIONS.md):
 /// B1 = A1 + l1 (cos t1, sin t1), B2 = A2 + l2 (cos t2, sin t2), E = B1 + l3 (cos t3, sin t3) = B2 + l4 (cos t4, sin t4).
 
 #include <Eigen/Core>

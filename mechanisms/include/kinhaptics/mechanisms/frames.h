@@ -2,7 +2,7 @@
 /// Frames and points of kinhaptics, in Drake's monogram notation (p_WE: position of E in W).
 ///
 ///   W   base frame; the plane of motion is z = 0, z up (out of the screen). Units: m, rad, N, s.
-///   E   end-effector point (P in the paper and SPEC.md).
+///   E   end-effector point (P in the paper and CONVENTIONS.md).
 ///   A1  five-bar base joint 1, at the origin of W.     A2  five-bar base joint 2, at (L0, 0).
 ///   B1  five-bar elbow of leg 1 (end of L1).            B2  five-bar elbow of leg 2 (end of L2).
 ///   S   the serial arm's elbow (end of link 1); the serial base joint is at the origin of W.

@@ -1,5 +1,5 @@
 #pragma once
-/// The friction law F(d) of SPEC.md (paper section 4.2.3) and the force-rendering modes' definers.
+/// The friction law F(d) of CONVENTIONS.md (paper section 4.2.3) and the force-rendering modes' definers.
 
 #include <Eigen/Core>
 #include <optional>

@@ -1,5 +1,5 @@
 #pragma once
-/// Joint limits and the joint-limit index of SPEC.md (paper Fig. 3).
+/// Joint limits and the joint-limit index of CONVENTIONS.md (paper Fig. 3).
 
 #include <optional>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-/// Serial RR arm (paper section 2.1). theta1 absolute, theta2 relative to link 1 (SPEC.md).
+/// Serial RR arm (paper section 2.1). theta1 absolute, theta2 relative to link 1 (CONVENTIONS.md).
 
 #include <Eigen/Core>
 #include <array>
