@@ -51,7 +51,7 @@ inline constexpr Color kMouseColor{0.0, 0.45, 0.70};
 inline constexpr Color kStylusColor{0.90, 0.62, 0.0};
 inline constexpr Color kScriptedColor{0.45, 0.45, 0.45};
 
-/// Green (definer 1, safe) to red (definer 0, dangerous) through yellow, the cue colour of SPEC.md: the
+/// Green (definer 1, safe) to red (definer 0, dangerous) through yellow, the cue colour of docs/CONVENTIONS.md: the
 /// legend's ramp (LegendRampColour, what the GUI's DefinerColour reads). A non-finite d is 0 (dangerous).
 inline Color DefinerColor(double d) { return ToColor(LegendRampColour(d)); }
 
