@@ -1,6 +1,8 @@
 // Tests scenes/src/cli_report.cpp through the headless binary: the tables on stdout, the plot, bad input.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "kinhaptics/scenes/results.h"
 #include "test_util.h"
 
@@ -66,6 +68,52 @@ TEST(CliReportTest, SeveralFilesAndFilters) {
     EXPECT_EQ(e.exit_code, 2) << bad;
     EXPECT_EQ(std::count(e.out.begin(), e.out.end(), '\n'), 1) << bad << ": " << e.out;
   }
+}
+
+// A hand-made results file (tests/scenes/data/report_hand.csv) and the numbers worked out by hand.
+TEST(CliReportTest, HandMadeFileGivesTheHandWorkedNumbers) {
+  const test::Process p =
+      test::RunHeadless(std::string("report '") + KINHAPTICS_SCENES_TEST_DATA + "/report_hand.csv' --format json", false);
+  ASSERT_EQ(p.exit_code, 0) << p.out;
+  const auto j = nlohmann::json::parse(p.out);
+  // The runner's "scenes/default.toml", the GUI's "<default>" and "default.toml" are one scene.
+  ASSERT_EQ(j["groups"].size(), 4u) << p.out;
+  for (const auto& g : j["groups"]) EXPECT_EQ(g["scene"], "default.toml");
+  const auto group = [&](const std::string& mech, const std::string& device) {
+    for (const auto& g : j["groups"]) {
+      if (g["mechanism"] == mech && g["device"] == device) return g;
+    }
+    return nlohmann::json();
+  };
+  // fivebar / close, mouse 10..14 s: median 12, quartiles 11 and 13 (positions 1 and 3 of 0..4).
+  EXPECT_EQ(group("fivebar", "mouse")["median_s"], 12.0);
+  EXPECT_EQ(group("fivebar", "mouse")["q1_s"], 11.0);
+  EXPECT_EQ(group("fivebar", "mouse")["q3_s"], 13.0);
+  EXPECT_EQ(group("fivebar", "stylus")["index_min"], 0.1);
+  EXPECT_EQ(group("fivebar", "stylus")["force_max_n"], 1.4);
+  // serial / smooth, stylus 2, 3, 4, 5, 5 reached (the 30 s trial did not): median 4, q1 3, q3 5, IQR 2.
+  const auto s = group("serial", "stylus");
+  EXPECT_EQ(s["trials"], 6);
+  EXPECT_EQ(s["n"], 5);
+  EXPECT_EQ(s["median_s"], 4.0);
+  EXPECT_EQ(s["iqr_s"], 2.0);
+  for (const auto& c : j["comparisons"]) {
+    if (c["mechanism"] == "fivebar") {
+      // All five mouse times above the five stylus times: U = 25, exact p = 2 / C(10, 5) = 2/252.
+      EXPECT_EQ(c["test"]["method"], "exact");
+      EXPECT_EQ(c["test"]["statistic"], 25.0);
+      EXPECT_NEAR(c["test"]["p"].get<double>(), 2.0 / 252.0, 1e-12);
+    } else {
+      // Mouse 1, 2, 2, 3, 4 against stylus 2, 3, 4, 5, 5: tied, so normal. Ranks of the mouse 1, 3, 3, 5.5, 7.5
+      // (sum 20): U = 5; ties 3, 2, 2, 2 give 42; var = 25/12 (11 - 42/90) = 21.9444;
+      // z = (5 - 12.5 + 0.5) / sqrt(var) = -1.494293, p = 0.135099.
+      EXPECT_EQ(c["test"]["method"], "normal");
+      EXPECT_EQ(c["test"]["statistic"], 5.0);
+      EXPECT_NEAR(c["test"]["z"].get<double>(), -1.494293, 1e-6);
+      EXPECT_NEAR(c["test"]["p"].get<double>(), 0.135099, 1e-6);
+    }
+  }
+  EXPECT_EQ(j["comparisons"].size(), 2u);
 }
 
 TEST(CliReportTest, MissingOrForeignFileIsBadInput) {
