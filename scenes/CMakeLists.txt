@@ -10,6 +10,7 @@ configure_file(src/default_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scen
 add_library(kinhaptics_scenes STATIC
   src/scene.cpp
   src/results.cpp
+  src/input_file.cpp
   src/report.cpp
   src/report_plot.cpp
   src/png_file.cpp

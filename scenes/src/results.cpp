@@ -1,6 +1,7 @@
 // The results CSV: append with fsync, read keeping every complete row.
 #include "kinhaptics/scenes/results.h"
 
+#include "kinhaptics/scenes/input_file.h"
 #include "kinhaptics/scenes/scene.h"
 
 #include <fcntl.h>
@@ -15,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 namespace kinhaptics::scenes {
 namespace {
@@ -35,10 +37,16 @@ std::string Printable(const std::string& text) {
   return out;
 }
 
+// A text field, quoted when it holds a comma or quote. A line break becomes a space: one row is one line, so
+// that a damaged row (cut short, an unclosed quote) never takes the rows after it down with it.
 std::string Quote(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string text = s;
+  for (char& ch : text) {
+    if (ch == '\n' || ch == '\r') ch = ' ';
+  }
+  if (text.find_first_of(",\"") == std::string::npos) return text;
   std::string out = "\"";
-  for (char ch : s) {
+  for (char ch : text) {
     if (ch == '"') out += '"';
     out += ch;
   }
@@ -64,18 +72,21 @@ bool WriteAll(int fd, const std::string& s) {
   return true;
 }
 
-// Splits one CSV record starting at pos; returns false when the text ends before the record's newline
-// (a row cut short). pos moves past the newline.
-bool SplitRecord(const std::string& text, std::size_t& pos, std::vector<std::string>& fields) {
+// What AppendResult writes after a row that a crash cut short (the file did not end in a newline) before the
+// new row: it ends that line, and makes sure the cut row can never read as a complete one (one field too many,
+// or an empty last number, or an unclosed quote, wherever the cut fell).
+constexpr const char* kCutRowEnd = ",cut-short\n";
+
+// Splits one line (no newline) into CSV fields; false when a quote is left open at the line's end.
+bool SplitLine(std::string_view line, std::vector<std::string>& fields) {
   fields.clear();
   std::string field;
   bool quoted = false;
-  std::size_t i = pos;
-  while (i < text.size()) {
-    const char ch = text[i];
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char ch = line[i];
     if (quoted) {
       if (ch == '"') {
-        if (i + 1 < text.size() && text[i + 1] == '"') {
+        if (i + 1 < line.size() && line[i + 1] == '"') {
           field += '"';
           ++i;
         } else {
@@ -89,18 +100,13 @@ bool SplitRecord(const std::string& text, std::size_t& pos, std::vector<std::str
     } else if (ch == ',') {
       fields.push_back(field);
       field.clear();
-    } else if (ch == '\n') {
-      if (!field.empty() && field.back() == '\r') field.pop_back();
-      fields.push_back(field);
-      pos = i + 1;
-      return true;
     } else {
       field += ch;
     }
-    ++i;
   }
-  pos = text.size();
-  return false;
+  if (!field.empty() && field.back() == '\r') field.pop_back();
+  fields.push_back(field);
+  return !quoted;
 }
 
 bool ParseDouble(const std::string& s, double& v) {
@@ -177,13 +183,18 @@ std::size_t HeadBytes() { return ResultsHeader().size() + 2; }
 }  // namespace
 
 std::optional<std::string> AppendResult(const std::string& path, const TrialResult& r) {
-  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  // O_NONBLOCK: a FIFO must not hold the trial up; it is refused below like every non-regular file.
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC | O_NONBLOCK | O_NOCTTY, 0644);
   if (fd < 0) return path + ": cannot open the results file for appending: " + std::strerror(errno);
   struct stat st {};
   if (::fstat(fd, &st) != 0) {
     const int err = errno;
     ::close(fd);
     return path + ": cannot read the results file: " + std::strerror(err);
+  }
+  if (!S_ISREG(st.st_mode)) {
+    ::close(fd);
+    return path + ": is " + SpecialFileKind(path) + ", not a results file; nothing appended";
   }
   std::string head(HeadBytes(), '\0');
   const ssize_t n = st.st_size > 0 ? ::pread(fd, head.data(), head.size(), 0) : 0;
@@ -194,7 +205,13 @@ std::optional<std::string> AppendResult(const std::string& path, const TrialResu
   std::string text;
   switch (ClassifyHead(head, static_cast<std::uint64_t>(st.st_size))) {
     case Head::kEmpty: text.append(ResultsHeader()).push_back('\n'); break;
-    case Head::kHeaderLine: break;
+    case Head::kHeaderLine: {
+      // A new row always starts on its own line: after a row cut short by a crash (or anything else without
+      // its newline), that line is first ended and marked as cut.
+      char last = '\n';
+      if (::pread(fd, &last, 1, st.st_size - 1) == 1 && last != '\n') text.append(kCutRowEnd);
+      break;
+    }
     case Head::kHeaderWithoutNewline: text.push_back('\n'); break;
     case Head::kCutInsideHeader: text.append(ResultsHeader(), head.size()).push_back('\n'); break;
     case Head::kForeign:
@@ -216,6 +233,8 @@ std::optional<std::string> CheckResultsFile(const std::string& path) {
   std::error_code ec;
   if (fs::exists(path, ec)) {
     if (fs::is_directory(path, ec)) return path + ": is a folder, not a results file";
+    const std::string kind = SpecialFileKind(path);  // before opening: a FIFO would block the open
+    if (!kind.empty()) return path + ": is " + kind + ", not a results file";
     std::ifstream in(path, std::ios::binary);
     if (!in) return path + ": cannot open the results file: " + std::strerror(errno);
     const std::uint64_t size = fs::file_size(path, ec);
@@ -247,20 +266,31 @@ std::optional<std::string> ParseResults(const std::string& text, const std::stri
     case Head::kForeign: return NotAResultsFile(name, head);
     case Head::kHeaderLine: break;
   }
-  SplitRecord(text, pos, fields);  // the header line
+  // One row per line (the writer never puts a line break inside a field): a damaged line is dropped alone.
+  pos = text.find('\n') + 1;  // past the header line
   int line = 1;
+  const std::string_view cut_end(kCutRowEnd, std::strlen(kCutRowEnd) - 1);
   while (pos < text.size()) {
     ++line;
-    const bool complete = SplitRecord(text, pos, fields);
-    if (!complete) {
+    const std::size_t eol = text.find('\n', pos);
+    const bool complete = eol != std::string::npos;
+    const std::string_view row = std::string_view(text).substr(pos, complete ? eol - pos : std::string::npos);
+    pos = complete ? eol + 1 : text.size();
+    const bool marked_cut = row.size() >= cut_end.size() && row.substr(row.size() - cut_end.size()) == cut_end;
+    if (!complete || marked_cut) {
       ++out->skipped;
-      out->problems.push_back(name + ":" + std::to_string(line) + ": row cut short (no newline), dropped");
-      break;
+      out->problems.push_back(name + ":" + std::to_string(line) +
+                              (complete ? ": row cut short (by a crash; later rows follow it), dropped"
+                                        : ": row cut short (no newline), dropped"));
+      continue;
     }
+    const bool closed = SplitLine(row, fields);
     if (fields.size() == 1 && fields[0].empty()) continue;  // blank line
     TrialResult r;
     std::string problem;
-    if (static_cast<int>(fields.size()) != kColumns) {
+    if (!closed) {
+      problem = "malformed row (a quote is not closed)";
+    } else if (static_cast<int>(fields.size()) != kColumns) {
       problem = "malformed row (" + std::to_string(fields.size()) + " fields, expected " + std::to_string(kColumns) + ")";
     } else {
       r.timestamp = fields[0];
@@ -303,13 +333,12 @@ std::optional<std::string> ParseResults(const std::string& text, const std::stri
 }
 
 std::optional<std::string> ReadResults(const std::string& path, ResultsFile* out) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) return path + ": is a folder, not a results file";
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return path + ": cannot open the results file";
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ParseResults(ss.str(), path, out);
+  std::string text;
+  if (auto why = ReadInputFile(path, "results file", kMaxResultsFileBytes, &text)) {
+    *out = ResultsFile{};
+    return path + ": " + *why;
+  }
+  return ParseResults(text, path, out);
 }
 
 std::string UtcTimestamp() {

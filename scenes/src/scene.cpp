@@ -7,13 +7,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
+#include "kinhaptics/scenes/input_file.h"
 
 namespace kinhaptics::scenes {
 namespace {
@@ -659,19 +658,15 @@ SceneResult ParseScene(std::string_view text, const std::string& name) {
 }
 
 SceneResult LoadScene(const std::string& path) {
-  std::error_code ec;
-  const bool folder = std::filesystem::is_directory(path, ec);
-  std::ifstream in(path, std::ios::binary);
-  if (folder || !in) {
+  std::string text;
+  if (auto why = ReadInputFile(path, "scene file", kMaxSceneFileBytes, &text)) {
     ParseError pe;
     pe.file = path;
     pe.field = "file";
-    pe.message = folder ? "is a folder, not a scene file" : "cannot be opened";
+    pe.message = *why;
     return pe;
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ParseScene(ss.str(), path);
+  return ParseScene(text, path);
 }
 
 Scene DefaultScene() {

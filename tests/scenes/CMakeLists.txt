@@ -5,6 +5,7 @@ add_executable(scenes_tests
   default_scene_test.cpp
   runner_test.cpp
   results_test.cpp
+  input_file_test.cpp
   report_test.cpp
   report_plot_test.cpp
   cli_run_test.cpp

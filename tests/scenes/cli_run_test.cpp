@@ -51,7 +51,7 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(CliRunTest, MissingSceneFileIsBadInput) {
   const test::Process p = test::RunHeadless("run /nonexistent/scene.toml --quiet", true);
   EXPECT_EQ(p.exit_code, 2);
-  EXPECT_EQ(p.out, "/nonexistent/scene.toml:0:0: file: cannot be opened\n");
+  EXPECT_EQ(p.out, "/nonexistent/scene.toml:0:0: file: cannot be opened: No such file or directory\n");
 }
 
 TEST(CliRunTest, UnknownCaseIsBadInputOnOneLine) {

@@ -2,6 +2,7 @@
 #include "kinhaptics/scenes/results.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <sstream>
 #include <vector>
@@ -197,6 +198,90 @@ TEST(ResultsTest, UnwritablePathIsReportedNotThrown) {
   const auto e = AppendResult("/nonexistent/dir/results.csv", Row("a", 1));
   ASSERT_TRUE(e.has_value());
   EXPECT_NE(e->find("/nonexistent/dir/results.csv"), std::string::npos);
+}
+
+// A crash cut the last row at any byte: the next trial still starts on its own line, every complete row
+// before it and the new row are read back, and the cut row (when anything of it was written) is dropped.
+TEST(ResultsTest, AppendAfterARowCutAtEveryByteKeepsEveryCompleteRowAndTheNewOne) {
+  std::string before = ResultsHeader() + "\n";
+  for (int i = 0; i < 3; ++i) before += FormatResultRow(Row("p" + std::to_string(i), 3.0 + i)) + "\n";
+  const std::string cut_row = FormatResultRow(Row("cut", 9.0)) + "\n";
+  const TrialResult added = Row("new", 7.5);
+  for (std::size_t cut = 0; cut <= cut_row.size(); ++cut) {
+    const test::TempPath file("cut.csv");
+    test::WriteFile(file.str(), before + cut_row.substr(0, cut));
+    ASSERT_FALSE(AppendResult(file.str(), added).has_value()) << "cut after " << cut << " bytes";
+    ResultsFile rf;
+    ASSERT_FALSE(ReadResults(file.str(), &rf).has_value());
+    const bool whole = cut == cut_row.size();
+    ASSERT_EQ(rf.rows.size(), whole ? 5u : 4u) << "cut after " << cut << " bytes";
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(rf.rows[static_cast<std::size_t>(i)].participant, "p" + std::to_string(i));
+    if (whole) ExpectSame(rf.rows[3], Row("cut", 9.0));
+    ExpectSame(rf.rows.back(), added);
+    EXPECT_EQ(rf.skipped, cut == 0 || whole ? 0 : 1) << "cut after " << cut << " bytes";
+    if (rf.skipped == 1) {
+      EXPECT_NE(rf.problems[0].find(":5: row cut short"), std::string::npos) << rf.problems[0];
+    }
+  }
+}
+
+// Binary garbage after a valid header (a disk error, another program): appended rows still read back.
+TEST(ResultsTest, AppendAfterBinaryGarbageKeepsTheNewRows) {
+  std::string garbage;
+  for (int i = 0; i < 600; ++i) garbage.push_back(static_cast<char>((i * 7919 + 13) % 256));
+  garbage += "\xff\x00\"unclosed";  // and no newline at the end
+  const test::TempPath file("garbage.csv");
+  test::WriteFile(file.str(), ResultsHeader() + "\n" + FormatResultRow(Row("a", 1)) + "\n" + garbage);
+  ASSERT_FALSE(AppendResult(file.str(), Row("b", 2)).has_value());
+  ASSERT_FALSE(AppendResult(file.str(), Row("c", 3)).has_value());
+  ResultsFile rf;
+  ASSERT_FALSE(ReadResults(file.str(), &rf).has_value());
+  ASSERT_EQ(rf.rows.size(), 3u);
+  EXPECT_EQ(rf.rows[0].participant, "a");
+  EXPECT_EQ(rf.rows[1].participant, "b");
+  EXPECT_EQ(rf.rows[2].participant, "c");
+  EXPECT_GE(rf.skipped, 1);
+}
+
+// One unclosed quote spoils its own line only.
+TEST(ResultsTest, AnUnclosedQuoteDropsOnlyItsLine) {
+  const std::string text = ResultsHeader() + "\n" + FormatResultRow(Row("a", 1)) + "\n" +
+                           "2026-12-13T10:00:00Z,\"open,s.toml,smooth\n" + FormatResultRow(Row("b", 2)) + "\n" +
+                           FormatResultRow(Row("c", 3)) + "\n";
+  ResultsFile rf;
+  ASSERT_FALSE(ParseResults(text, "q.csv", &rf).has_value());
+  ASSERT_EQ(rf.rows.size(), 3u);
+  EXPECT_EQ(rf.rows[2].participant, "c");
+  ASSERT_EQ(rf.problems.size(), 1u);
+  EXPECT_EQ(rf.problems[0], "q.csv:3: malformed row (a quote is not closed), dropped");
+}
+
+// A line break in a label is written as a space: one row stays one line.
+TEST(ResultsTest, ALineBreakInALabelKeepsTheRowOnOneLine) {
+  const std::string row = FormatResultRow(Row("two\nlines\r", 1));
+  EXPECT_EQ(row.find_first_of("\r\n"), std::string::npos) << row;
+  ResultsFile rf;
+  ASSERT_FALSE(ParseResults(ResultsHeader() + "\n" + row + "\n", "l.csv", &rf).has_value());
+  ASSERT_EQ(rf.rows.size(), 1u);
+  EXPECT_EQ(rf.rows[0].participant, "two lines ");
+}
+
+// FIFOs and devices are refused by append, check and read alike, and none of them blocks.
+TEST(ResultsTest, SpecialFilesAreRefusedWithoutBlocking) {
+  const test::TempPath fifo("r.fifo");
+  ASSERT_EQ(::mkfifo(fifo.str().c_str(), 0600), 0);
+  for (const std::string& path : {fifo.str(), std::string("/dev/zero"), std::string("/dev/full")}) {
+    const auto append = AppendResult(path, Row("a", 1));
+    ASSERT_TRUE(append.has_value()) << path;
+    EXPECT_NE(append->find(", not a results file; nothing appended"), std::string::npos) << *append;
+    const auto check = CheckResultsFile(path);
+    ASSERT_TRUE(check.has_value()) << path;
+    EXPECT_NE(check->find(", not a results file"), std::string::npos) << *check;
+    ResultsFile rf;
+    const auto read = ReadResults(path, &rf);
+    ASSERT_TRUE(read.has_value()) << path;
+    EXPECT_EQ(read->rfind(path + ": is a ", 0), 0u) << *read;
+  }
 }
 
 TEST(ResultsTest, TimestampIsIso8601Utc) {

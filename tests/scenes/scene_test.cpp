@@ -268,7 +268,7 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(SceneTest, LoadSceneReportsAMissingFileWithoutThrowing) {
   SceneResult r = LoadScene("/nonexistent/kinhaptics/scene.toml");
   ASSERT_TRUE(std::holds_alternative<ParseError>(r));
-  EXPECT_EQ(std::get<ParseError>(r).ToString(), "/nonexistent/kinhaptics/scene.toml:0:0: file: cannot be opened");
+  EXPECT_EQ(std::get<ParseError>(r).ToString(), "/nonexistent/kinhaptics/scene.toml:0:0: file: cannot be opened: No such file or directory");
 }
 
 TEST(SceneTest, LoadSceneRefusesAFolder) {

@@ -6,7 +6,10 @@
 /// Columns (header line written when the file is new or empty):
 ///   timestamp,participant,scene,case,mechanism,device,force_feedback,behaviour,reached,time_s,index_min,
 ///   index_max,path_length_m,force_max_n
-/// Text fields are quoted ("...", "" for a quote) when they hold a comma, quote or newline; booleans are 0/1.
+/// Text fields are quoted ("...", "" for a quote) when they hold a comma or quote, and a line break in one is
+/// written as a space, so that one row is one line; booleans are 0/1. Appending after a last row that a crash
+/// cut short first ends that line with ",cut-short" (so that it can never read as complete), and the new row
+/// starts on its own line. Reading drops a damaged line (cut short, unclosed quote, garbage) and nothing else.
 
 #include <optional>
 #include <string>
