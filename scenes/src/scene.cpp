@@ -524,6 +524,55 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
   return c;
 }
 
+// engine::Validate names fields by the engine's struct (physics.joint_damping); say them as scene keys.
+std::string SceneKeyOf(const std::string& engine_field, const std::string& mech) {
+  if (engine_field.rfind("physics.mass", 0) == 0) return mech + ".masses" + engine_field.substr(12);
+  if (engine_field.rfind("physics.", 0) == 0) return mech + "." + engine_field.substr(8);
+  if (engine_field.rfind("coupler.", 0) == 0 || engine_field == "friction_stiffness" || engine_field == "dt" ||
+      engine_field == "behaviour") {
+    return "simulation." + engine_field;
+  }
+  return mech;
+}
+
+// Each mechanism's parameters as the engine will check them, in the scene's behaviour and in the dynamic
+// one (the GUI and `run --behaviour dynamic` switch to it): an unstable joint damping or coupler is the
+// scene file's error, at its key's FILE:LINE:COL, for both mechanisms, not only the one that is run.
+void CheckStability(const toml::table& root, const Scene& scene, const std::string& name) {
+  const std::pair<const char*, const MechanismSetup*> setups[] = {{"serial", &scene.serial},
+                                                                  {"fivebar", &scene.fivebar}};
+  for (const auto& [mech, setup] : setups) {
+    engine::SimulationParams p = setup->params;
+    std::optional<std::string> e = engine::Validate(p);
+    p.behaviour = engine::Behaviour::kDynamic;
+    if (!e) e = engine::Validate(p);
+    if (!e) continue;
+    // "FIELD must be ..." or "FIELD VALUE UNIT is unstable ...": the field is the first word.
+    const std::string field = e->substr(0, e->find(' '));
+    const std::string key = SceneKeyOf(field, mech);
+    std::string message = e->substr(std::min(e->size(), field.size() + 1));
+    for (std::size_t at = message.find(" coupler."); at != std::string::npos; at = message.find(" coupler.", at + 12)) {
+      message.insert(at + 1, "simulation.");
+    }
+    if (setup->params.behaviour != engine::Behaviour::kDynamic) message += " (in dynamic behaviour)";
+    // The key's own node when the file sets it, else the nearest table that it does set.
+    std::string path = key.substr(0, key.find('['));
+    toml::node_view<const toml::node> at = toml::at_path(root, path);
+    while (!at && path.find('.') != std::string::npos) {
+      path.resize(path.rfind('.'));
+      at = toml::at_path(root, path);
+    }
+    ParseError pe;
+    pe.file = name;
+    const toml::source_region where = at ? at.node()->source() : root.source();
+    pe.line = static_cast<int>(where.begin.line);
+    pe.column = static_cast<int>(where.begin.column);
+    pe.field = key;
+    pe.message = message;
+    throw SceneFailure{pe};
+  }
+}
+
 Scene ParseOrThrow(std::string_view text, const std::string& name) {
   toml::table root;
   try {
@@ -586,6 +635,7 @@ Scene ParseOrThrow(std::string_view text, const std::string& name) {
     }
   }
   top.CheckUnknown();
+  CheckStability(root, scene, name);
   return scene;
 }
 

@@ -263,7 +263,41 @@ INSTANTIATE_TEST_SUITE_P(
                 "6:29", "case[0].mode_change.after_waypoint"},
         BadCase{"case is not an array of tables", "case = 3\n", "1:8", "case"},
         BadCase{"a time-out whose tick count would overflow", "[runner]\ntimeout = 1e7\n", "2:11", "runner.timeout"},
-        BadCase{"unterminated string", "[scene]\ntitle = \"abc\n", "2:13", "syntax"}));
+        BadCase{"unterminated string", "[scene]\ntitle = \"abc\n", "2:13", "syntax"},
+        // Stability is checked for both mechanisms, in the dynamic behaviour too, at the scene's own key.
+        BadCase{"unstable serial joint damping", "[serial]\njoint_damping = 100.0\n", "2:17", "serial.joint_damping"},
+        BadCase{"unstable five-bar joint damping", "[fivebar]\njoint_damping = 100.0\n", "2:17",
+                "fivebar.joint_damping"},
+        BadCase{"masses too light for the default damping", "[serial]\nmasses = [1e-9, 0.1]\n", "1:1",
+                "serial.joint_damping"},
+        BadCase{"unstable dynamic coupler",
+                "[simulation]\nbehaviour = 'dynamic'\ncoupler = { stiffness = 1e12, damping = 2.0 }\n", "3:25",
+                "simulation.coupler.stiffness"}));
+
+TEST(SceneTest, AnUnstableJointDampingNamesTheSceneKeyAndTheBound) {
+  const std::string e = ParseBad("[fivebar]\njoint_damping = 100.0\n").ToString();
+  EXPECT_NE(e.find("fivebar.joint_damping: 100 N*m*s/rad is unstable on these links at dt 0.001 s: at most"),
+            std::string::npos)
+      << e;
+  EXPECT_EQ(e.find("physics."), std::string::npos) << e;  // the engine's struct name is no scene key
+  const std::string c =
+      ParseBad("[simulation]\nbehaviour = 'dynamic'\ncoupler = { stiffness = 1e12, damping = 2.0 }\n").ToString();
+  EXPECT_NE(c.find("with simulation.coupler.damping 2 N*s/m is unstable"), std::string::npos) << c;
+}
+
+TEST(SceneTest, LoadSceneRefusesSpecialFilesAndReadsABomAndCrlf) {
+  for (const char* dev : {"/dev/zero", "/dev/urandom", "/dev/full"}) {
+    SceneResult r = LoadScene(dev);
+    ASSERT_TRUE(std::holds_alternative<ParseError>(r)) << dev;
+    EXPECT_EQ(std::get<ParseError>(r).ToString(), std::string(dev) + ":0:0: file: is a character device, not a scene file");
+  }
+  const test::TempPath file("bom.toml");
+  test::WriteFile(file.str(), "\xEF\xBB\xBF[scene]\r\ntitle = \"bom\"\r\n[serial]\r\nl1 = 0.21\r\n");
+  SceneResult r = LoadScene(file.str());
+  ASSERT_TRUE(std::holds_alternative<Scene>(r)) << std::get<ParseError>(r).ToString();
+  EXPECT_EQ(std::get<Scene>(r).title, "bom");
+  EXPECT_EQ(std::get<Scene>(r).serial.params.serial.l1, 0.21);
+}
 
 TEST(SceneTest, LoadSceneReportsAMissingFileWithoutThrowing) {
   SceneResult r = LoadScene("/nonexistent/kinhaptics/scene.toml");
