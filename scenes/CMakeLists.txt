@@ -11,6 +11,7 @@ add_library(kinhaptics_scenes STATIC
   src/scene.cpp
   src/results.cpp
   src/input_file.cpp
+  src/number_text.cpp
   src/report.cpp
   src/report_plot.cpp
   src/png_file.cpp
@@ -25,6 +26,7 @@ target_link_libraries(kinhaptics_scenes
 
 add_library(kinhaptics_cli STATIC
   src/cli.cpp
+  src/cli_numbers.cpp
   src/cli_kinematics.cpp
   src/cli_map.cpp
   src/cli_run.cpp

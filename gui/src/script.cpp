@@ -2,9 +2,12 @@
 #include "script.h"
 
 #include <cmath>
-#include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
+
+#include "kinhaptics/scenes/input_file.h"
+#include "kinhaptics/scenes/number_text.h"
 
 namespace kinhaptics::gui {
 namespace {
@@ -14,15 +17,10 @@ namespace {
 }
 
 double Number(const std::string& tok, const std::string& name, int line, const std::string& raw) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(tok, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != tok.size() || !std::isfinite(v)) Fail(name, line, "expected a finite number, not '" + tok + "'", raw);
-  return v;
+  std::string why;
+  const std::optional<double> v = scenes::ParseNumberText(tok, &why);
+  if (!v) Fail(name, line, "expected a finite number: " + why, raw);
+  return *v;
 }
 
 int Mechanism(const std::string& tok, const std::string& name, int line, const std::string& raw) {
@@ -135,11 +133,11 @@ std::vector<ScriptStep> ParseScript(const std::string& text, const std::string& 
 }
 
 std::vector<ScriptStep> LoadScript(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw std::invalid_argument(path + ": cannot read the script file");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ParseScript(ss.str(), path);
+  std::string text;
+  if (auto why = scenes::ReadInputFile(path, "script file", scenes::kMaxScriptFileBytes, &text)) {
+    throw std::invalid_argument(path.empty() ? "--script: " + *why : path + ": " + *why);
+  }
+  return ParseScript(text, path);
 }
 
 }  // namespace kinhaptics::gui

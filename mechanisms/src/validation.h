@@ -1,5 +1,6 @@
 #pragma once
 // Private to mechanisms/: the checks that Validate() of both linkages share. Allocate only on error.
+#include <charconv>
 #include <cmath>
 #include <optional>
 #include <sstream>
@@ -7,11 +8,18 @@
 
 namespace kinhaptics::mechanisms::internal {
 
+/// v as the shortest text that reads back as v: 10.0000001 stays "10.0000001" (a stream's 6 digits say "10").
+inline std::string ExactText(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
+}
+
 /// "FIELD must be > 0 and finite [UNIT], got V" when v is not a positive finite number.
 inline std::optional<std::string> CheckPositive(double v, const char* field, const char* unit) {
   if (std::isfinite(v) && v > 0.0) return std::nullopt;
   std::ostringstream os;
-  os << field << " must be > 0 and finite [" << unit << "], got " << v;
+  os << field << " must be > 0 and finite [" << unit << "], got " << ExactText(v);
   return os.str();
 }
 
@@ -23,7 +31,7 @@ inline constexpr double kMaxLength = 10.0;
 inline std::optional<std::string> CheckLength(double v, const char* field) {
   if (std::isfinite(v) && v > 0.0 && v <= kMaxLength) return std::nullopt;
   std::ostringstream os;
-  os << field << " must be > 0 and at most " << kMaxLength << " [m], got " << v;
+  os << field << " must be > 0 and at most " << kMaxLength << " [m], got " << ExactText(v);
   return os.str();
 }
 

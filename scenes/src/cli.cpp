@@ -9,39 +9,16 @@
 
 namespace kinhaptics::scenes {
 
-std::vector<double> ParseDoubleList(const std::string& text, std::size_t n, const std::string& flag) {
-  std::vector<double> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    std::size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    while (used < item.size() && std::isspace(static_cast<unsigned char>(item[used]))) ++used;
-    if (item.empty() || used != item.size() || !std::isfinite(v)) {
-      throw CLI::ValidationError(flag, "expected " + std::to_string(n) + " comma-separated numbers, got '" +
-                                           text + "' ('" + item + "' is not a finite number)");
-    }
-    out.push_back(v);
-  }
-  if (out.size() != n) {
-    throw CLI::ValidationError(flag, "expected " + std::to_string(n) + " comma-separated numbers, got " +
-                                         std::to_string(out.size()) + " in '" + text + "'");
-  }
-  return out;
-}
-
 void AddGuiVerb(CLI::App& app, VerbRun& run, GuiEntry gui) {
   auto* cmd = app.add_subcommand("gui", "Open the interactive application (serial arm left, five-bar right)");
   auto opts = std::make_shared<GuiOptions>();
   cmd->add_option("scene", opts->scene, "Scene file (TOML); default: the default scene");
-  cmd->add_option("--screenshot", opts->screenshot, "Render, save the last frame to this PNG and exit");
+  // An empty path is a typo (an unset shell variable), not "no file": refused like any malformed value.
+  const auto path = [](const std::string& text) { return text.empty() ? std::string("expected a file path, got ''") : std::string(); };
+  cmd->add_option("--screenshot", opts->screenshot, "Render, save the last frame to this PNG and exit")->check(path);
   cmd->add_option("--frames", opts->frames, "Frames to render before the screenshot")->check(CLI::Range(1, 100000));
-  cmd->add_option("--script", opts->script, "Replay a scripted drag (see docs in gui/) before the screenshot");
+  cmd->add_option("--script", opts->script, "Replay a scripted drag (see docs in gui/) before the screenshot")
+      ->check(path);
   cmd->add_option("--results", opts->results, "Append the evaluation's trials to this results CSV")
       ->capture_default_str();
   cmd->add_option("--participant", opts->participant, "Participant or session label of the recorded trials")
@@ -52,8 +29,9 @@ void AddGuiVerb(CLI::App& app, VerbRun& run, GuiEntry gui) {
     int w = 0, h = 0;
     char x = 0;
     std::istringstream is(*size);
-    if (!(is >> w >> x >> h) || x != 'x' || w < 64 || h < 64 || w > 8192 || h > 8192 || !is.eof()) {
-      throw CLI::ValidationError("--size", "expected WxH with 64 <= W, H <= 8192, got '" + *size + "'");
+    // At most 4K: the software renderer's buffers grow with W x H (8192x8192 took 3.3 GB).
+    if (!(is >> w >> x >> h) || x != 'x' || w < 64 || h < 64 || w > 3840 || h > 2160 || !is.eof()) {
+      throw CLI::ValidationError("--size", "expected WxH with 64 <= W <= 3840 and 64 <= H <= 2160, got '" + *size + "'");
     }
     if (opts->results.empty()) throw CLI::ValidationError("--results", "expected a file path, got ''");
     opts->width = w;

@@ -1,6 +1,8 @@
 // `kinhaptics run SCENE [--case NAME] [--mechanism serial|fivebar] [--device scripted] [--behaviour ...]
 //  [--trace FILE.csv] [--json FILE|-] [--results FILE.csv] [--quiet] [--participant LABEL] [--timeout S]`.
 #include <cerrno>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iostream>
@@ -20,6 +22,8 @@ namespace {
 struct RunArgs {
   std::string scene, case_name, mechanism, device = "scripted", behaviour, trace, json, results, participant;
   double timeout = 0;
+  int trace_every = 1;
+  std::uint64_t trace_max_mb = kMaxTraceBytes >> 20;
   bool quiet = false, no_feedback = false, no_mode_change = false;
 };
 
@@ -30,6 +34,13 @@ int RunRun(const RunArgs& a) {
     return kExitBadInput;
   }
   const Scene& scene = std::get<Scene>(loaded);
+  // Before the run, not after it: a trial that cannot be recorded is not run (a FIFO, a foreign CSV).
+  if (!a.results.empty()) {
+    if (auto e = CheckResultsFile(a.results)) {
+      std::cerr << "kinhaptics: --results: " << *e << "\n";
+      return kExitBadInput;
+    }
+  }
   RunOptions o;
   o.case_name = a.case_name;
   if (!a.mechanism.empty()) {
@@ -51,14 +62,24 @@ int RunRun(const RunArgs& a) {
       return kExitFailure;
     }
     o.trace = &trace;
+    o.trace_every = a.trace_every;
+    o.trace_max_bytes = a.trace_max_mb << 20;
   }
   if (!a.quiet) o.progress = &std::cerr;
   const RunSummary s = RunCase(scene, o);
   if (trace.is_open()) {
+    errno = 0;
     trace.close();
     if (!trace) {
-      std::cerr << "kinhaptics: --trace: writing " << a.trace << " failed\n";
+      const int err = errno;
+      std::cerr << "kinhaptics: --trace: writing " << a.trace << " failed: "
+                << (err != 0 ? std::strerror(err) : "the stream reported an error") << "\n";
       return kExitFailure;
+    }
+    if (s.trace_capped) {
+      std::cerr << "kinhaptics: --trace: " << a.trace << " stopped at the " << a.trace_max_mb
+                << " MiB cap (--trace-max-mb) after " << s.trace_rows
+                << " rows; the run went on to its end (--trace-every N keeps one row in N)\n";
     }
   }
   if (!a.json.empty()) {
@@ -69,11 +90,18 @@ int RunRun(const RunArgs& a) {
         return kExitFailure;
       }
     } else {
-      std::ofstream js(a.json, std::ios::trunc);
-      js << SummaryJson(s) << "\n";
-      js.close();  // the write reaches the file (or fails) here
-      if (!js) {
-        std::cerr << "kinhaptics: --json: cannot write " << a.json << "\n";
+      const std::string text = SummaryJson(s) + "\n";
+      std::FILE* f = std::fopen(a.json.c_str(), "wb");
+      int err = errno;
+      bool ok = f != nullptr && std::fwrite(text.data(), 1, text.size(), f) == text.size();
+      if (f != nullptr) {
+        err = errno;
+        const bool closed = std::fclose(f) == 0;  // a full disk may only show here, when the buffer is flushed
+        if (ok && !closed) err = errno;
+        ok = ok && closed;
+      }
+      if (!ok) {
+        std::cerr << "kinhaptics: --json: cannot write " << a.json << ": " << std::strerror(err) << "\n";
         return kExitFailure;
       }
     }
@@ -99,7 +127,8 @@ void AddRunVerb(CLI::App& app, VerbRun& run) {
   auto* cmd = app.add_subcommand("run", "Run a study case headless with the scripted hand, in simulated time");
   auto a = std::make_shared<RunArgs>();
   cmd->add_option("scene", a->scene, "Scene file (TOML), e.g. scenes/default.toml")->required();
-  cmd->add_option("--case", a->case_name, "Study case name (default: the first case)");
+  cmd->add_option("--case", a->case_name, "Study case name (default: the first case)")
+      ->check([](const std::string& text) { return text.empty() ? std::string("expected a case name, got ''") : std::string(); });
   cmd->add_option("--mechanism", a->mechanism, "serial | fivebar (picks the case of that mechanism)")
       ->check(CLI::IsMember({"serial", "fivebar"}));
   cmd->add_option("--device", a->device, "Input device; headless: scripted")->check(CLI::IsMember({"scripted"}));
@@ -108,6 +137,10 @@ void AddRunVerb(CLI::App& app, VerbRun& run) {
   // An empty path is a typo (an unset shell variable), not "no file": refused like any malformed value.
   const auto path = [](const std::string& text) { return text.empty() ? std::string("expected a file path, got ''") : std::string(); };
   cmd->add_option("--trace", a->trace, "Write one CSV row per tick to this file")->check(path);
+  cmd->add_option("--trace-every", a->trace_every, "Write one trace row every N ticks (default 1)")
+      ->check(CLI::Range(1, 1000000));
+  cmd->add_option("--trace-max-mb", a->trace_max_mb, "Stop the trace before this size [MiB] (default 1024)")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 20));
   cmd->add_option("--json", a->json, "Write the JSON summary to this file, or - for stdout")->check(path);
   cmd->add_option("--results", a->results, "Append the trial to this results CSV (fsync'ed)")->check(path);
   cmd->add_option("--participant", a->participant, "Participant or session label for --results");

@@ -123,8 +123,12 @@ class TraceWriter {
   }
   void Flush() {
     if (os_ != nullptr && p_ != buf_) os_->write(buf_, p_ - buf_);
+    flushed_ += static_cast<std::uint64_t>(p_ - buf_);
     p_ = buf_;
   }
+  // Bytes of rows written so far, flushed or not; one more row never adds more than kMaxRow.
+  std::uint64_t Bytes() const { return flushed_ + static_cast<std::uint64_t>(p_ - buf_); }
+  static constexpr std::size_t kMaxRow = 2048;  // 26 fields of at most ~40 characters each, with margin
 
  private:
   static constexpr const char* kDigitPairs =
@@ -134,8 +138,8 @@ class TraceWriter {
   static constexpr int kTraceDecimals = 6;  // 1 um, 1 urad, 1 uN: far below anything a hand resolves
   static constexpr double kTraceScale = 1e6;
   static constexpr unsigned long long kTraceScaleInt = 1000000ull;
-  static constexpr std::size_t kMaxRow = 2048;  // 26 fields of at most ~40 characters each, with margin
   std::ostream* os_;
+  std::uint64_t flushed_ = 0;
   char buf_[1 << 16];
   char* p_ = buf_;
 };
@@ -216,6 +220,10 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
   hand.SetPath(leg);
 
   if (o.trace != nullptr) *o.trace << TraceHeader() << "\n";
+  if (o.trace_every < 1) throw std::invalid_argument("--trace-every: must be >= 1, got " + std::to_string(o.trace_every));
+  const std::int64_t trace_every = o.trace_every;
+  const std::uint64_t header_bytes = TraceHeader().size() + 1;
+  const std::uint64_t trace_budget = o.trace_max_bytes > header_bytes ? o.trace_max_bytes - header_bytes : 0;
   // Heap-allocated once per run (64 KiB), never inside the loop.
   auto trace = std::make_unique<TraceWriter>(o.trace);
   const std::int64_t max_ticks = static_cast<std::int64_t>(std::ceil(timeout / cfg.sim.dt));
@@ -234,7 +242,14 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
     loop.Tick();
     const haptics::Snapshot& s = loop.last();
     const engine::StepOutput& out = s.step;
-    if (o.trace != nullptr) TraceRow(*trace, s);
+    if (o.trace != nullptr && !sum.trace_capped && tick % trace_every == 0) {
+      if (trace->Bytes() + TraceWriter::kMaxRow > trace_budget) {
+        sum.trace_capped = true;
+      } else {
+        TraceRow(*trace, s);
+        ++sum.trace_rows;
+      }
+    }
     ++sum.ticks;
 
     if (!skip_crossing_check && !SameMode(c.mechanism, out.mode, prev_mode)) ++sum.singularity_crossings;

@@ -4,6 +4,7 @@
 #include <toml++/toml.h>
 
 #include <cassert>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -35,8 +36,10 @@ std::string NodeText(const toml::node& n) {
     os << *a;
   } else if (auto f = n.as_floating_point()) {
     // Always with a decimal point: "got 1.0" where an integer was expected says what is wrong, "got 1" not.
+    // The shortest text that reads back as v: 10.0000001 stays "10.0000001" (a stream's 6 digits say "10").
     const double v = f->get();
-    os << v;
+    char buf[32];
+    os << std::string_view(buf, static_cast<std::size_t>(std::to_chars(buf, buf + sizeof(buf), v).ptr - buf));
     if (std::isfinite(v) && v == std::floor(v) && std::abs(v) < 1e15) os << ".0";
   } else if (auto i = n.as_integer()) {
     os << i->get();
@@ -110,6 +113,15 @@ class TableReader {
   double Positive(std::string_view key, double def, std::string_view unit) {
     const double v = Number(key, def, unit);
     if (!(v > 0.0)) FailKey(key, "must be > 0 " + std::string(unit));
+    return v;
+  }
+  double InRange(std::string_view key, double def, double lo, double hi, std::string_view unit) {
+    const double v = Number(key, def, unit);
+    if (!(v >= lo && v <= hi)) {
+      std::ostringstream os;
+      os << "must be in [" << lo << ", " << hi << "] " << unit;
+      FailKey(key, os.str());
+    }
     return v;
   }
   double PositiveAtMost(std::string_view key, double def, double max, std::string_view unit) {
@@ -436,7 +448,7 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
   c.p_WOrigin = *origin;
   c.p_WTarget = *target;
   c.catch_radius = r.Positive("catch_radius", rd.catch_radius, "[m]");
-  c.speed = r.Positive("speed", rd.speed, "[m/s]");
+  c.speed = r.InRange("speed", rd.speed, kMinHandSpeed, kMaxHandSpeed, "[m/s]");
   c.timeout = r.PositiveAtMost("timeout", rd.timeout, kMaxRunTimeout, "[s]");
   c.text = r.String("text", "");
   const std::string claim = r.String("claim", "none");
@@ -617,7 +629,7 @@ Scene ParseOrThrow(std::string_view text, const std::string& name) {
   RunnerDefaults rd;
   if (const toml::table* t = top.SubTable("runner")) {
     TableReader r(name, *t, "runner");
-    rd.speed = r.Positive("speed", rd.speed, "[m/s]");
+    rd.speed = r.InRange("speed", rd.speed, kMinHandSpeed, kMaxHandSpeed, "[m/s]");
     rd.timeout = r.PositiveAtMost("timeout", rd.timeout, kMaxRunTimeout, "[s]");
     rd.catch_radius = r.Positive("catch_radius", rd.catch_radius, "[m]");
     r.CheckUnknown();

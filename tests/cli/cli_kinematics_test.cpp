@@ -110,6 +110,22 @@ TEST(CliKinematicsTest, BadArgumentsGiveOneLineAndExitTwo) {
   EXPECT_NE(RunCli("kinematics serial --lengths -0.2,0.15 --ik 0.1,0.1", true).out.find("serial.l1"), std::string::npos);
 }
 
+// Messages quote values as they were typed, and say what is wrong with a number that is finite but out of
+// a double's normal range.
+TEST(CliKinematicsTest, MessagesShowTheValueAsGiven) {
+  const Result l = RunCli("kinematics serial --lengths 10.0000001,10 --ik 0.2,0.1", true);
+  EXPECT_EQ(l.exit_code, 2);
+  EXPECT_NE(l.out.find("at most 10 [m], got 10.0000001"), std::string::npos) << l.out;
+  const Result sub = RunCli("kinematics serial --lengths 1e-320,0.1 --ik 0.2,0.1", true);
+  EXPECT_EQ(sub.exit_code, 2);
+  EXPECT_NE(sub.out.find("'1e-320' is too close to zero for a double"), std::string::npos) << sub.out;
+  EXPECT_EQ(sub.out.find("not a finite number"), std::string::npos) << sub.out;
+  const Result big = RunCli("kinematics serial --lengths 1e400,0.1 --ik 0.2,0.1", true);
+  EXPECT_NE(big.out.find("'1e400' is too large for a double"), std::string::npos) << big.out;
+  const Result nan = RunCli("kinematics serial --lengths nan,0.1 --ik 0.2,0.1", true);
+  EXPECT_NE(nan.out.find("'nan' is not a finite number"), std::string::npos) << nan.out;
+}
+
 TEST(CliKinematicsTest, HelpExistsOnEveryVerb) {
   for (const char* args : {"--help", "kinematics --help", "kinematics serial --help", "kinematics fivebar --help"}) {
     const Result r = RunCli(args);

@@ -6,6 +6,7 @@ add_executable(scenes_tests
   runner_test.cpp
   results_test.cpp
   input_file_test.cpp
+  number_text_test.cpp
   report_test.cpp
   report_plot_test.cpp
   cli_run_test.cpp

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <sys/stat.h>
+
+#include <cstdio>
 
 #include "kinhaptics/scenes/results.h"
 #include "test_util.h"
@@ -94,6 +97,93 @@ TEST(CliRunTest, AFolderIsNotASceneFile) {
   const test::Process p = test::RunHeadless("run '" + std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "'", true);
   EXPECT_EQ(p.exit_code, 2);
   EXPECT_NE(p.out.find("is a folder, not a scene file"), std::string::npos) << p.out;
+}
+
+// A FIFO or a device as the scene, the results log or the report's input: one line, exit 2, at once (these
+// once hung: /dev/zero made `run` grow to 510 MB in 6 s).
+TEST(CliRunTest, SpecialFilesAreRefusedAtOnce) {
+  const test::TempPath fifo("in.fifo");
+  ASSERT_EQ(::mkfifo(fifo.str().c_str(), 0600), 0);
+  const std::string scene = "'" + std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "/default.toml' --quiet";
+  for (const std::string& path : {fifo.str(), std::string("/dev/zero"), std::string("/dev/urandom"),
+                                  std::string("/dev/full")}) {
+    const test::Process run = test::RunHeadless("run '" + path + "' --quiet", true, 20);
+    EXPECT_EQ(run.exit_code, 2) << path << ": " << run.out;
+    EXPECT_EQ(run.out.rfind(path + ":0:0: file: is a ", 0), 0u) << run.out;
+    const test::Process report = test::RunHeadless("report '" + path + "'", true, 20);
+    EXPECT_EQ(report.exit_code, 2) << path << ": " << report.out;
+    EXPECT_NE(report.out.find(", not a results file"), std::string::npos) << report.out;
+    // Refused before the run: a trial that could not be recorded is not run.
+    const test::Process results = test::RunHeadless("run " + scene + " --results '" + path + "'", true, 20);
+    EXPECT_EQ(results.exit_code, 2) << path << ": " << results.out;
+    EXPECT_NE(results.out.find("--results: " + path + ": is a "), std::string::npos) << results.out;
+  }
+}
+
+TEST(CliRunTest, AnEmptyCaseNameIsRefused) {
+  const std::string scene = std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "/default.toml";
+  const test::Process p = test::RunHeadless("run '" + scene + "' --case '' --quiet", true);
+  EXPECT_EQ(p.exit_code, 2);
+  EXPECT_NE(p.out.find("--case: expected a case name, got ''"), std::string::npos) << p.out;
+}
+
+TEST(CliRunTest, WriteFailuresSayWhy) {
+  const std::string scene = "'" + std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "/default.toml' --quiet";
+  const test::Process j = test::RunHeadless("run " + scene + " --json /dev/full", true);
+  EXPECT_EQ(j.exit_code, 1);
+  EXPECT_EQ(j.out, "kinhaptics: --json: cannot write /dev/full: No space left on device\n");
+  const test::Process t = test::RunHeadless("run " + scene + " --trace /dev/full", true);
+  EXPECT_EQ(t.exit_code, 1);
+  EXPECT_EQ(t.out, "kinhaptics: --trace: writing /dev/full failed: No space left on device\n");
+  const test::Process s = test::RunHeadless("run /nonexistent/s.toml", true);
+  EXPECT_EQ(s.out, "/nonexistent/s.toml:0:0: file: cannot be opened: No such file or directory\n");
+}
+
+// speed = 1e-300 with timeout = 1e6 once ran for 19 minutes of wall time: the speed is bounded at load.
+TEST(CliRunTest, AHandTooSlowToArriveIsRefusedWithTheBound) {
+  const test::TempPath file("slow.toml");
+  test::WriteFile(file.str(), "[runner]\nspeed = 1e-300\ntimeout = 1e6\n");
+  const test::Process p = test::RunHeadless("run '" + file.str() + "' --quiet", true, 20);
+  EXPECT_EQ(p.exit_code, 2);
+  EXPECT_EQ(p.out, file.str() + ":2:9: runner.speed: must be in [0.0001, 10] [m/s] (got 1e-300)\n");
+}
+
+int CountLines(const std::string& text) { return static_cast<int>(std::count(text.begin(), text.end(), '\n')); }
+
+// --trace-every N keeps one row in N; --trace-max-mb stops the trace at whole rows below the cap, says so,
+// and the run (its summary, its results row) goes on to its end.
+TEST(CliRunTest, TraceCanBeThinnedAndCapped) {
+  const std::string scene = "'" + std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "/default.toml' --quiet";
+  const test::TempPath full("full.csv"), thin("thin.csv"), capped("capped.csv"), js("s.json");
+  ASSERT_EQ(test::RunHeadless("run " + scene + " --trace '" + full.str() + "' --json '" + js.str() + "'", true).exit_code, 0);
+  const auto summary = nlohmann::json::parse(test::ReadFile(js.str()));
+  const int ticks = summary["ticks"].get<int>();
+  const std::string all = test::ReadFile(full.str());
+  EXPECT_EQ(CountLines(all), ticks + 1);
+  ASSERT_EQ(test::RunHeadless("run " + scene + " --trace '" + thin.str() + "' --trace-every 10", true).exit_code, 0);
+  const std::string tenth = test::ReadFile(thin.str());
+  EXPECT_EQ(CountLines(tenth), (ticks + 9) / 10 + 1);
+  // Row k of the thinned trace is row 10 k of the full one.
+  std::istringstream a(all), b(tenth);
+  std::string la, lb;
+  for (int row = 0; std::getline(b, lb); ++row) {
+    for (int skip = row <= 1 ? 1 : 10; skip > 0; --skip) std::getline(a, la);
+    ASSERT_EQ(lb, la) << "thinned row " << row;
+  }
+  ASSERT_GT(all.size(), std::size_t{1} << 20) << "the default run is too short to show the cap";
+  const test::Process p = test::RunHeadless("run " + scene + " --trace '" + capped.str() + "' --trace-max-mb 1 --json -", false);
+  ASSERT_EQ(p.exit_code, 0) << p.out;
+  const std::string cut = test::ReadFile(capped.str());
+  EXPECT_LE(cut.size(), std::size_t{1} << 20);
+  EXPECT_GT(cut.size(), (std::size_t{1} << 20) - 4096);
+  EXPECT_EQ(cut, all.substr(0, cut.size()));  // whole rows, the same as the full trace's start
+  EXPECT_EQ(cut.back(), '\n');
+  EXPECT_EQ(nlohmann::json::parse(p.out)["ticks"], ticks);  // the run went on to its end
+  const test::Process e = test::RunHeadless("run " + scene + " --trace '" + capped.str() + "' --trace-max-mb 1", true);
+  EXPECT_NE(e.out.find("stopped at the 1 MiB cap (--trace-max-mb) after " + std::to_string(CountLines(cut) - 1) + " rows"),
+            std::string::npos)
+      << e.out;
+  EXPECT_EQ(test::RunHeadless("run " + scene + " --trace-every 0", true).exit_code, 2);
 }
 
 TEST(CliRunTest, JsonTraceAndResultsFromOneRun) {

@@ -19,6 +19,9 @@
 
 namespace kinhaptics::scenes {
 
+/// Default cap on a trace file [bytes]: 1 GiB, about 5 million rows (~1.4 h of simulated time at 1 kHz).
+inline constexpr std::uint64_t kMaxTraceBytes = std::uint64_t{1} << 30;
+
 struct RunOptions {
   std::string case_name;                          ///< empty: the first case (of `mechanism` when given)
   std::optional<engine::MechanismKind> mechanism; ///< restricts the case lookup
@@ -28,6 +31,8 @@ struct RunOptions {
   bool apply_mode_change = true;                  ///< false: ignore the case's mode change (case 3 check)
   std::optional<double> timeout;                  ///< overrides the case's time-out [s]
   std::ostream* trace = nullptr;                  ///< per-tick CSV (TraceHeader() first), or none
+  int trace_every = 1;                            ///< one trace row every N ticks (the first tick's always)
+  std::uint64_t trace_max_bytes = kMaxTraceBytes; ///< the trace stops, at a row's end, before this size
   std::ostream* progress = nullptr;               ///< progress line for long runs, or none
   double progress_after = 1.0;                    ///< wall-clock time before the progress line appears [s]
 };
@@ -47,6 +52,8 @@ struct RunSummary {
   std::uint64_t ticks = 0;           ///< servo ticks run
   std::uint64_t overruns = 0;        ///< the loop's overrun counter (0 in simulated time)
   std::string stop_reason;           ///< "reached", "timeout", "blocked" or "mode change rejected"
+  std::uint64_t trace_rows = 0;      ///< rows written to the trace
+  bool trace_capped = false;         ///< the trace stopped at RunOptions::trace_max_bytes (the run went on)
 };
 
 /// The trace CSV header (no newline): one row per tick follows.

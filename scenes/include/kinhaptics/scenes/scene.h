@@ -18,6 +18,10 @@ namespace kinhaptics::scenes {
 
 /// Longest simulated run accepted [s] (a scene's timeout, --timeout): 1e6 s is 1e9 ticks at 1 kHz.
 inline constexpr double kMaxRunTimeout = 1e6;
+/// Range of the scripted hand's speed [m/s]: from 0.1 mm/s (a 0.3 m path takes under an hour of simulated
+/// time, seconds of wall time) to 10 m/s (far beyond a hand). Slower speeds made runs last hours of wall time.
+inline constexpr double kMinHandSpeed = 1e-4;
+inline constexpr double kMaxHandSpeed = 10.0;
 
 /// A circular obstacle the trajectory must avoid, in W.
 struct Obstacle {
