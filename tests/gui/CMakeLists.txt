@@ -43,6 +43,26 @@ kinhaptics_gui_shot(singular --frames 3 --script ${data}/singular.script)
 kinhaptics_gui_shot(safe --frames 3 --script ${data}/safe.script)
 kinhaptics_gui_shot(broken_arg ${data}/broken.toml --frames 3)
 kinhaptics_gui_shot(broken_load --frames 3 --script ${CMAKE_CURRENT_BINARY_DIR}/broken_load.script)
+# A script with a BOM and CRLF loads a dynamically unstable scene (`load unstable.toml`, relative to data/).
+kinhaptics_gui_shot(unstable_load --frames 3 --script ${data}/unstable_load.script)
+set_tests_properties(gui_shot_unstable_load PROPERTIES WORKING_DIRECTORY ${data})
+
+# Paths that are no script or no screenshot: one line naming the path and exit 2, before any window opens.
+# CMake drops empty arguments: <empty> stands for '' and the shell puts it back.
+function(kinhaptics_gui_refused name expected)
+  add_test(NAME gui_refuses_${name} COMMAND sh -c [[
+exp="$1"; shift; n=$#; i=0
+while [ $i -lt $n ]; do a="$1"; shift; [ "$a" = "<empty>" ] && a=""; set -- "$@" "$a"; i=$((i+1)); done
+out=$("$@" 2>&1); rc=$?; echo "$out"
+[ $rc -eq 2 ] && [ "$(echo "$out" | wc -l)" -eq 1 ] && case "$out" in *"$exp"*) ;; *) exit 1;; esac]]
+    sh "${expected}" $<TARGET_FILE:kinhaptics> gui ${ARGN})
+endfunction()
+kinhaptics_gui_refused(script_folder "${data}: is a folder, not a script file" --script ${data} --screenshot ${shots}/never.png)
+kinhaptics_gui_refused(script_empty "--script: expected a file path, got ''" --script <empty> --screenshot ${shots}/never.png)
+kinhaptics_gui_refused(script_fifo "is a character device, not a script file" --script /dev/zero --screenshot ${shots}/never.png)
+kinhaptics_gui_refused(screenshot_empty "--screenshot: expected a file path, got ''" --screenshot <empty>)
+kinhaptics_gui_refused(size_too_large "--size: expected WxH with 64 <= W <= 3840 and 64 <= H <= 2160, got '8192x8192'"
+  --size 8192x8192 --screenshot ${shots}/never.png)
 # The evaluation run appends to a results file of its own, emptied first so that the checker sees one run.
 set(EVALUATION_RESULTS ${shots}/evaluation_results.csv)
 add_test(NAME gui_evaluation_results_clean COMMAND ${CMAKE_COMMAND} -E rm -f ${EVALUATION_RESULTS})
@@ -94,7 +114,7 @@ kinhaptics_gui_check(DefaultScreenshot gui_shot_default)
 kinhaptics_gui_check(SingularDrag gui_shot_singular)
 kinhaptics_gui_check(SafeDrag gui_shot_safe)
 kinhaptics_gui_check(CursorCue "gui_shot_singular;gui_shot_safe")
-kinhaptics_gui_check(BrokenScene "gui_shot_broken_arg;gui_shot_broken_load")
+kinhaptics_gui_check(BrokenScene "gui_shot_broken_arg;gui_shot_broken_load;gui_shot_unstable_load")
 kinhaptics_gui_check(Evaluation gui_shot_evaluation)
 if(TARGET fake_hd)
   kinhaptics_gui_check(Stylus gui_shot_stylus)

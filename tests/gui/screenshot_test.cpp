@@ -262,6 +262,20 @@ TEST(BrokenScene, LoadedLaterShowsTheErrorAndKeepsTheSceneAndCase) {
   EXPECT_EQ(s.status["case_mechanism"].get<std::string>(), "serial");
 }
 
+// A script (saved with a BOM and CRLF) loads a scene that is valid TOML but dynamically unstable: the loader's
+// error at the key is shown and the app keeps its scene and case (it once quit with exit 2).
+TEST(BrokenScene, UnstableSceneLoadedByAScriptShowsTheErrorAndKeepsTheSceneAndCase) {
+  const Shot s = Load("unstable_load");
+  const json& errors = s.status["errors"];
+  ASSERT_EQ(errors.size(), 1u) << errors.dump();
+  const std::string e = errors[0].get<std::string>();
+  EXPECT_NE(e.find("unstable.toml:8:25: simulation.coupler.stiffness: "), std::string::npos) << e;
+  EXPECT_NE(e.find("is unstable"), std::string::npos) << e;
+  EXPECT_EQ(s.status["scene"].get<std::string>(), "<default>");
+  EXPECT_EQ(s.status["case"].get<std::string>(), "close");  // the script's first line ran: the BOM was dropped
+  ExpectBothMechanismsDrawn(s);
+}
+
 // The comma-separated fields of the one row of a results file (header then exactly one row), or nothing.
 std::vector<std::string> OnlyResultsRow(const std::string& path) {
   std::ifstream f(path);
