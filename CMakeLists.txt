@@ -8,6 +8,7 @@ option(KINHAPTICS_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 option(KINHAPTICS_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(KINHAPTICS_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(KINHAPTICS_TSAN "Build with ThreadSanitizer (not together with KINHAPTICS_SANITIZE)" OFF)
+option(KINHAPTICS_FUZZ "Build only the libFuzzer targets of fuzz/ (clang, ASan + UBSan; preset fuzz)" OFF)
 
 if(KINHAPTICS_SANITIZE AND KINHAPTICS_TSAN)
   message(FATAL_ERROR "KINHAPTICS_SANITIZE and KINHAPTICS_TSAN cannot be combined")
@@ -49,6 +50,20 @@ if(KINHAPTICS_TSAN)
 endif()
 # Asserts for programmers' bugs stay on in RelWithDebInfo (Drake's tier one).
 string(REPLACE "-DNDEBUG" "" CMAKE_CXX_FLAGS_RELWITHDEBINFO "${CMAKE_CXX_FLAGS_RELWITHDEBINFO}")
+
+# The fuzz build: the parsers' libraries instrumented for libFuzzer, and nothing else (fuzz/CMakeLists.txt).
+if(KINHAPTICS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "KINHAPTICS_FUZZ needs clang (libFuzzer): configure with the fuzz preset")
+  endif()
+  target_compile_options(kinhaptics_options INTERFACE -fsanitize=address,undefined,fuzzer-no-link
+    -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(kinhaptics_options INTERFACE -fsanitize=address,undefined)
+  add_subdirectory(mechanisms)
+  add_subdirectory(engine)
+  add_subdirectory(fuzz)
+  return()
+endif()
 
 add_subdirectory(mechanisms)
 add_subdirectory(engine)

@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libstb-dev
   xvfb xauth
+  clang libfuzzer-14-dev libclang-rt-14-dev
 )
 
 missing=()

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # README command 2: installs what is missing, builds everything and runs every test: the whole suite (the GUI
 # tests under Xvfb with Mesa's software OpenGL), then the servo-loop tests again under ThreadSanitizer, then
-# the Release build compiled.
+# the Release build compiled, then every input parser fuzzed for 25 s (clang's libFuzzer, ASan + UBSan).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/install-deps.sh
@@ -24,3 +24,8 @@ if [ ! -f build-release/build.ninja ]; then
   cmake --preset release >/dev/null
 fi
 cmake --build build-release -j "$jobs"
+
+# The parsers of every input (scene, results, GUI script, CLI numbers) under libFuzzer with ASan + UBSan, 25 s
+# each from seeds of the shipped files and the tests' data: a crash, a leak, a sanitizer report or an input
+# that takes more than 1 s fails (tools/fuzz.sh; its own build dir, build-fuzz, clang-14).
+tools/fuzz.sh 25

@@ -1,0 +1,31 @@
+# fuzz/: libFuzzer targets (clang only; KINHAPTICS_FUZZ=ON, preset `fuzz`, build dir build-fuzz) for every
+# input parser: scene files, results files, GUI scripts, the CLI's numbers. Built with ASan + UBSan; run by
+# tools/fuzz.sh for a fixed budget each, seeded from the shipped files and the tests' data (fuzz/README.md).
+# Only what a target needs is compiled: mechanisms and engine (engine::Validate) as libraries, and the
+# scenes / gui sources each target uses, listed per target.
+set(scenes_src ${PROJECT_SOURCE_DIR}/scenes/src)
+file(READ ${PROJECT_SOURCE_DIR}/scenes/default.toml KINHAPTICS_DEFAULT_SCENE_TEXT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/default.toml)
+configure_file(${scenes_src}/default_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp @ONLY)
+
+function(kinhaptics_fuzz_target name)
+  add_executable(${name} ${name}.cpp ${ARGN})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/scenes/include ${scenes_src})
+  target_link_libraries(${name} PRIVATE kinhaptics::options)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+endfunction()
+
+kinhaptics_fuzz_target(fuzz_scene ${scenes_src}/scene.cpp ${scenes_src}/input_file.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp)
+target_link_libraries(fuzz_scene PRIVATE kinhaptics::engine PkgConfig::TOMLPP)
+
+kinhaptics_fuzz_target(fuzz_results ${scenes_src}/results.cpp ${scenes_src}/input_file.cpp)
+target_link_libraries(fuzz_results PRIVATE kinhaptics::engine)
+
+kinhaptics_fuzz_target(fuzz_script ${PROJECT_SOURCE_DIR}/gui/src/script.cpp ${scenes_src}/input_file.cpp
+  ${scenes_src}/number_text.cpp)
+target_include_directories(fuzz_script PRIVATE ${PROJECT_SOURCE_DIR}/gui/src)
+target_link_libraries(fuzz_script PRIVATE Eigen3::Eigen)
+
+kinhaptics_fuzz_target(fuzz_numbers ${scenes_src}/cli_numbers.cpp ${scenes_src}/number_text.cpp)
+target_link_libraries(fuzz_numbers PRIVATE CLI11::CLI11)
