@@ -25,6 +25,7 @@ target_link_libraries(kinhaptics_gui_core
 add_executable(kinhaptics
   main.cpp
   src/gl_renderer.cpp
+  src/leak_check.cpp
 )
 # The GLFW and OpenGL3 backends' headers sit in imgui/backends (Debian's layout).
 target_include_directories(kinhaptics SYSTEM PRIVATE /usr/include/imgui/backends)

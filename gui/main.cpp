@@ -19,6 +19,7 @@
 #include "kinhaptics/scenes/runner.h"
 #include "src/app.h"
 #include "src/gl_renderer.h"
+#include "src/leak_check.h"
 #include "src/script.h"
 
 namespace kinhaptics::gui {
@@ -71,6 +72,7 @@ int RunGui(const scenes::GuiOptions& options) {
     return scenes::kExitFailure;
   }
   glfwMakeContextCurrent(window);
+  KeepGlDriverMappedForLeakCheck();  // ASan builds only: Mesa's driver stays mapped for the leak check
   glfwSwapInterval(options.screenshot.empty() ? 1 : 0);  // vsync when interactive
 
   // Setup Dear ImGui context

@@ -54,9 +54,19 @@ for t in "${targets[@]}"; do
     corpus=$(ls "build-fuzz/corpus/$t" | wc -l)
     echo "fuzz: $t: ${runs:-?} inputs in ${seconds} s, no failure (corpus +$corpus)"
   else
-    echo "fuzz: $t FAILED; the end of $log:" >&2
-    tail -40 "$log" >&2
-    status=1
+    # A timeout on a loaded machine (other builds, load far above the core count) can be the process waiting
+    # for a core, not a slow input: the saved input is replayed alone, three times, under the same 1 s limit.
+    # An input that is really slow fails the replay too; only one that runs in time is let through.
+    slow=$(sed -n "s|.*Test unit written to \(build-fuzz/artifacts/$t-timeout-[0-9a-f]*\)\$|\1|p" "$log" | tail -1)
+    if [ -n "$slow" ] && ASAN_OPTIONS=detect_leaks=1 "build-fuzz/fuzz/$t" -timeout=1 -runs=3 "$slow" >"$log.replay" 2>&1; then
+      runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+      echo "fuzz: $t: ${runs:-?} inputs, then a timeout that its replay did not repeat (machine load; $slow" \
+           "ran within 1 s 3 times, see $log.replay): not counted as a failure"
+    else
+      echo "fuzz: $t FAILED; the end of $log:" >&2
+      tail -40 "$log" >&2
+      status=1
+    fi
   fi
 done
 exit "$status"

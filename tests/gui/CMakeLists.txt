@@ -17,6 +17,22 @@ if(NOT XVFB_RUN)
   return()
 endif()
 
+# The ASan build: LeakSanitizer stays quiet about Mesa's driver (unloaded before the leak check, it used to
+# fail every screenshot test with 112 bytes in "<unknown module>") and still reports a leak of ours.
+if(KINHAPTICS_SANITIZE)
+  pkg_check_modules(GLFW_LEAK REQUIRED IMPORTED_TARGET glfw3)
+  find_package(OpenGL REQUIRED COMPONENTS OpenGL)
+  add_executable(gui_leak_check leak_check_test.cpp ${PROJECT_SOURCE_DIR}/gui/src/leak_check.cpp)
+  target_include_directories(gui_leak_check PRIVATE ${PROJECT_SOURCE_DIR}/gui/src)
+  target_link_libraries(gui_leak_check PRIVATE kinhaptics::options PkgConfig::GLFW_LEAK OpenGL::GL ${CMAKE_DL_LIBS})
+  add_test(NAME gui_lsan_mesa_quiet COMMAND ${xvfb} $<TARGET_FILE:gui_leak_check>)
+  set_tests_properties(gui_lsan_mesa_quiet PROPERTIES RESOURCE_LOCK xvfb TIMEOUT 60
+    FAIL_REGULAR_EXPRESSION "LeakSanitizer")
+  add_test(NAME gui_lsan_reports_our_leak COMMAND ${xvfb} $<TARGET_FILE:gui_leak_check> leak)
+  set_tests_properties(gui_lsan_reports_our_leak PROPERTIES RESOURCE_LOCK xvfb TIMEOUT 60
+    PASS_REGULAR_EXPRESSION "ERROR: LeakSanitizer: detected memory leaks.*Direct leak of 112 byte.*leak_check_test.cpp")
+endif()
+
 add_executable(gui_screenshot_check screenshot_test.cpp)
 target_link_libraries(gui_screenshot_check PRIVATE kinhaptics::options GTest::gtest_main PkgConfig::STB
   nlohmann_json::nlohmann_json)
