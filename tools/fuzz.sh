@@ -39,34 +39,38 @@ max_len() {
   esac
 }
 mkdir -p build-fuzz/logs build-fuzz/artifacts
+export ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 status=0
 for t in "${targets[@]}"; do
   rm -rf "build-fuzz/corpus/$t" "build-fuzz/seeds/$t"
+  rm -f "build-fuzz/artifacts/$t-"*
   mkdir -p "build-fuzz/corpus/$t" "build-fuzz/seeds/$t"
   # shellcheck disable=SC2046
   cp $(seeds "$t") "build-fuzz/seeds/$t/"
   log=build-fuzz/logs/$t.log
-  if ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-      "build-fuzz/fuzz/$t" -max_total_time="$seconds" -timeout=1 -rss_limit_mb=2048 -max_len="$(max_len "$t")" \
-      -print_final_stats=1 -artifact_prefix="build-fuzz/artifacts/$t-" \
-      "build-fuzz/corpus/$t" "build-fuzz/seeds/$t" >"$log" 2>&1; then
-    runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
-    corpus=$(ls "build-fuzz/corpus/$t" | wc -l)
-    echo "fuzz: $t: ${runs:-?} inputs in ${seconds} s, no failure (corpus +$corpus)"
+  # Fork mode (one worker): a crash, a leak, a sanitizer report or an OOM stops the run and fails it. A
+  # timeout (> 1 s) is saved and the run goes on, because on a loaded machine (other builds, a load far above
+  # the core count) a process waiting for a core looks like a slow input; each saved one is replayed alone
+  # below, three times under the same 1 s limit, and one that is really slow fails the run there.
+  "build-fuzz/fuzz/$t" -fork=1 -ignore_timeouts=1 -ignore_ooms=0 -ignore_crashes=0 -max_total_time="$seconds" \
+    -timeout=1 -rss_limit_mb=2048 -max_len="$(max_len "$t")" -artifact_prefix="build-fuzz/artifacts/$t-" \
+    "build-fuzz/corpus/$t" "build-fuzz/seeds/$t" >"$log" 2>&1 || true
+  runs=$(sed -n 's/^#\([0-9]*\): cov:.*/\1/p' "$log" | tail -1)
+  corpus=$(find "build-fuzz/corpus/$t" -type f | wc -l)
+  failures=$(find build-fuzz/artifacts -name "$t-*" ! -name "$t-timeout-*" | sort)
+  timeouts=$(find build-fuzz/artifacts -name "$t-timeout-*" | sort)
+  slow=""
+  for f in $timeouts; do
+    if ! "build-fuzz/fuzz/$t" -timeout=1 -runs=3 "$f" >"$f.replay.log" 2>&1; then slow="$slow $f"; fi
+  done
+  if [ -n "$failures" ] || [ -n "$slow" ] || ! grep -q "^INFO: exiting: \(0\|70\) " "$log"; then
+    echo "fuzz: $t FAILED after ${runs:-?} inputs; failing inputs:${failures:+ $failures}${slow:+ (slow when replayed:$slow)}" >&2
+    tail -40 "$log" >&2
+    status=1
   else
-    # A timeout on a loaded machine (other builds, load far above the core count) can be the process waiting
-    # for a core, not a slow input: the saved input is replayed alone, three times, under the same 1 s limit.
-    # An input that is really slow fails the replay too; only one that runs in time is let through.
-    slow=$(sed -n "s|.*Test unit written to \(build-fuzz/artifacts/$t-timeout-[0-9a-f]*\)\$|\1|p" "$log" | tail -1)
-    if [ -n "$slow" ] && ASAN_OPTIONS=detect_leaks=1 "build-fuzz/fuzz/$t" -timeout=1 -runs=3 "$slow" >"$log.replay" 2>&1; then
-      runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
-      echo "fuzz: $t: ${runs:-?} inputs, then a timeout that its replay did not repeat (machine load; $slow" \
-           "ran within 1 s 3 times, see $log.replay): not counted as a failure"
-    else
-      echo "fuzz: $t FAILED; the end of $log:" >&2
-      tail -40 "$log" >&2
-      status=1
-    fi
+    n_to=$(echo "$timeouts" | grep -c . || true)
+    echo "fuzz: $t: ${runs:-?} inputs in ${seconds} s, no crash, leak, sanitizer report or OOM; corpus $corpus files;" \
+         "$n_to timeouts under load, none slow when replayed alone"
   fi
 done
 exit "$status"
