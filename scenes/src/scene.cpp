@@ -532,6 +532,20 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
   if (!ReachableInAnyMode(setup, c.p_WTarget)) {
     r.FailKey("target", "outside the workspace of the " + mech_name + " (no mode reaches it within the limits)");
   }
+  // A run ends at the latest a second after the hand's walk (origin, waypoints, target at `speed`), so that
+  // walk bounds a run's work: a slow hand on a long path once made a valid scene run for many minutes.
+  double walk_m = 0;
+  Eigen::Vector2d from = c.p_WOrigin;
+  for (const Eigen::Vector2d& p : c.waypoints) {
+    walk_m += (p - from).norm();
+    from = p;
+  }
+  walk_m += (c.p_WTarget - from).norm();
+  if (walk_m / c.speed > kMaxHandWalkTime) {
+    r.FailKey("speed", "the path origin -> waypoints -> target is " + Num(walk_m) + " m: at " + Num(c.speed) +
+                           " m/s that is " + Num(walk_m / c.speed) + " s, more than the " + Num(kMaxHandWalkTime) +
+                           " s a case may take");
+  }
   r.CheckUnknown();
   return c;
 }

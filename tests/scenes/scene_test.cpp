@@ -265,6 +265,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"a time-out whose tick count would overflow", "[runner]\ntimeout = 1e7\n", "2:11", "runner.timeout"},
         BadCase{"unterminated string", "[scene]\ntitle = \"abc\n", "2:13", "syntax"},
         // Stability is checked for both mechanisms, in the dynamic behaviour too, at the scene's own key.
+        BadCase{"a hand too slow for its path",
+                "[[case]]\nname='a'\nmechanism='serial'\norigin=[0.25,0]\ntarget=[0.2,0.1]\nspeed=1e-4\n"
+                "waypoints=[[0.2,0.1],[0.25,0],[0.2,0.1],[0.25,0]]\n",
+                "6:7", "case[0].speed"},
+        BadCase{"a hand slower than 0.1 mm/s", "[runner]\nspeed = 1e-300\n", "2:9", "runner.speed"},
         BadCase{"unstable serial joint damping", "[serial]\njoint_damping = 100.0\n", "2:17", "serial.joint_damping"},
         BadCase{"unstable five-bar joint damping", "[fivebar]\njoint_damping = 100.0\n", "2:17",
                 "fivebar.joint_damping"},

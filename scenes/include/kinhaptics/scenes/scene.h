@@ -22,6 +22,9 @@ inline constexpr double kMaxRunTimeout = 1e6;
 /// time, seconds of wall time) to 10 m/s (far beyond a hand). Slower speeds made runs last hours of wall time.
 inline constexpr double kMinHandSpeed = 1e-4;
 inline constexpr double kMaxHandSpeed = 10.0;
+/// Longest walk of the scripted hand along a case's path (path length / speed) [s]: an hour of simulated
+/// time, a few seconds of wall time in the kinematic behaviour.
+inline constexpr double kMaxHandWalkTime = 3600.0;
 
 /// A circular obstacle the trajectory must avoid, in W.
 struct Obstacle {
