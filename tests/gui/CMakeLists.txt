@@ -17,6 +17,19 @@ if(NOT XVFB_RUN)
   return()
 endif()
 
+add_executable(gui_screenshot_check screenshot_test.cpp)
+target_link_libraries(gui_screenshot_check PRIVATE kinhaptics::options GTest::gtest_main PkgConfig::STB
+  nlohmann_json::nlohmann_json)
+
+set(shots ${CMAKE_CURRENT_BINARY_DIR}/shots)
+file(MAKE_DIRECTORY ${shots})
+set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set(BROKEN_SCENE ${data}/broken.toml)
+configure_file(${data}/broken_load.script ${CMAKE_CURRENT_BINARY_DIR}/broken_load.script @ONLY)
+set(FOREIGN_CSV ${data}/foreign.csv)
+configure_file(${data}/evaluation.script ${CMAKE_CURRENT_BINARY_DIR}/evaluation.script @ONLY)
+set(xvfb ${XVFB_RUN} -a -s "-screen 0 1600x900x24")
+
 # The ASan build: LeakSanitizer stays quiet about Mesa's driver (unloaded before the leak check, it used to
 # fail every screenshot test with 112 bytes in "<unknown module>") and still reports a leak of ours.
 if(KINHAPTICS_SANITIZE)
@@ -32,19 +45,6 @@ if(KINHAPTICS_SANITIZE)
   set_tests_properties(gui_lsan_reports_our_leak PROPERTIES RESOURCE_LOCK xvfb TIMEOUT 60
     PASS_REGULAR_EXPRESSION "ERROR: LeakSanitizer: detected memory leaks.*Direct leak of 112 byte.*leak_check_test.cpp")
 endif()
-
-add_executable(gui_screenshot_check screenshot_test.cpp)
-target_link_libraries(gui_screenshot_check PRIVATE kinhaptics::options GTest::gtest_main PkgConfig::STB
-  nlohmann_json::nlohmann_json)
-
-set(shots ${CMAKE_CURRENT_BINARY_DIR}/shots)
-file(MAKE_DIRECTORY ${shots})
-set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
-set(BROKEN_SCENE ${data}/broken.toml)
-configure_file(${data}/broken_load.script ${CMAKE_CURRENT_BINARY_DIR}/broken_load.script @ONLY)
-set(FOREIGN_CSV ${data}/foreign.csv)
-configure_file(${data}/evaluation.script ${CMAKE_CURRENT_BINARY_DIR}/evaluation.script @ONLY)
-set(xvfb ${XVFB_RUN} -a -s "-screen 0 1600x900x24")
 
 # name; arguments after `kinhaptics gui`. Each run writes shots/NAME.png and shots/NAME.png.json.
 function(kinhaptics_gui_shot name)
