@@ -561,17 +561,21 @@ std::string SceneKeyOf(const std::string& engine_field, const std::string& mech)
   return mech;
 }
 
-// Each mechanism's parameters as the engine will check them, in the scene's behaviour and in the dynamic
-// one (the GUI and `run --behaviour dynamic` switch to it): an unstable joint damping or coupler is the
-// scene file's error, at its key's FILE:LINE:COL, for both mechanisms, not only the one that is run.
+// Each mechanism's parameters as the engine will check them, for both mechanisms (not only the one that is
+// run), at the key's FILE:LINE:COL: in the scene's behaviour, and the joint damping also in the dynamic one
+// (a property of the links, which the GUI and `run --behaviour dynamic` switch to). A coupler too stiff for
+// the dynamic behaviour stays allowed in a kinematic scene: the switch itself refuses it, with its reason.
 void CheckStability(const toml::table& root, const Scene& scene, const std::string& name) {
   const std::pair<const char*, const MechanismSetup*> setups[] = {{"serial", &scene.serial},
                                                                   {"fivebar", &scene.fivebar}};
   for (const auto& [mech, setup] : setups) {
     engine::SimulationParams p = setup->params;
     std::optional<std::string> e = engine::Validate(p);
-    p.behaviour = engine::Behaviour::kDynamic;
-    if (!e) e = engine::Validate(p);
+    if (!e) {
+      p.behaviour = engine::Behaviour::kDynamic;
+      e = engine::Validate(p);
+      if (e && e->rfind("physics.joint_damping ", 0) != 0) e.reset();
+    }
     if (!e) continue;
     // "FIELD must be ..." or "FIELD VALUE UNIT is unstable ...": the field is the first word.
     const std::string field = e->substr(0, e->find(' '));

@@ -279,6 +279,14 @@ INSTANTIATE_TEST_SUITE_P(
                 "[simulation]\nbehaviour = 'dynamic'\ncoupler = { stiffness = 1e12, damping = 2.0 }\n", "3:25",
                 "simulation.coupler.stiffness"}));
 
+// A coupler too stiff for the dynamic behaviour is the scene's error only when the scene is dynamic; the
+// switch to dynamic refuses it on its own (engine::Validate in the GUI and the runner).
+TEST(SceneTest, AStiffCouplerIsAllowedInAKinematicScene) {
+  const SceneResult r = ParseScene("[simulation]\nbehaviour = 'kinematic'\ncoupler = { stiffness = 1e6, damping = 2.0 }\n",
+                                   "k.toml");
+  EXPECT_TRUE(std::holds_alternative<Scene>(r)) << std::get<ParseError>(r).ToString();
+}
+
 TEST(SceneTest, AnUnstableJointDampingNamesTheSceneKeyAndTheBound) {
   const std::string e = ParseBad("[fivebar]\njoint_damping = 100.0\n").ToString();
   EXPECT_NE(e.find("fivebar.joint_damping: 100 N*m*s/rad is unstable on these links at dt 0.001 s: at most"),
