@@ -75,7 +75,7 @@ out=$("$@" 2>&1); rc=$?; echo "$out"
 endfunction()
 kinhaptics_gui_refused(script_folder "${data}: is a folder, not a script file" --script ${data} --screenshot ${shots}/never.png)
 kinhaptics_gui_refused(script_empty "--script: expected a file path, got ''" --script <empty> --screenshot ${shots}/never.png)
-kinhaptics_gui_refused(script_fifo "is a character device, not a script file" --script /dev/zero --screenshot ${shots}/never.png)
+kinhaptics_gui_refused(script_device "is a character device, not a script file" --script /dev/zero --screenshot ${shots}/never.png)
 kinhaptics_gui_refused(screenshot_empty "--screenshot: expected a file path, got ''" --screenshot <empty>)
 kinhaptics_gui_refused(size_too_large "--size: expected WxH with 64 <= W <= 3840 and 64 <= H <= 2160, got '8192x8192'"
   --size 8192x8192 --screenshot ${shots}/never.png)
