@@ -31,6 +31,22 @@ set(FOREIGN_CSV ${data}/foreign.csv)
 configure_file(${data}/evaluation.script ${CMAKE_CURRENT_BINARY_DIR}/evaluation.script @ONLY)
 set(xvfb ${XVFB_RUN} -a -s "-screen 0 1600x900x24")
 
+# The ASan build: LeakSanitizer stays quiet about Mesa's driver (unloaded before the leak check, it used to
+# fail every screenshot test with 112 bytes in "<unknown module>") and still reports a leak of ours.
+if(KINHAPTICS_SANITIZE)
+  pkg_check_modules(GLFW_LEAK REQUIRED IMPORTED_TARGET glfw3)
+  find_package(OpenGL REQUIRED COMPONENTS OpenGL)
+  add_executable(gui_leak_check leak_check_test.cpp ${PROJECT_SOURCE_DIR}/gui/src/leak_check.cpp)
+  target_include_directories(gui_leak_check PRIVATE ${PROJECT_SOURCE_DIR}/gui/src)
+  target_link_libraries(gui_leak_check PRIVATE kinhaptics::options PkgConfig::GLFW_LEAK OpenGL::GL ${CMAKE_DL_LIBS})
+  add_test(NAME gui_lsan_mesa_quiet COMMAND ${xvfb} $<TARGET_FILE:gui_leak_check>)
+  set_tests_properties(gui_lsan_mesa_quiet PROPERTIES RESOURCE_LOCK xvfb TIMEOUT 60
+    FAIL_REGULAR_EXPRESSION "LeakSanitizer")
+  add_test(NAME gui_lsan_reports_our_leak COMMAND ${xvfb} $<TARGET_FILE:gui_leak_check> leak)
+  set_tests_properties(gui_lsan_reports_our_leak PROPERTIES RESOURCE_LOCK xvfb TIMEOUT 60
+    PASS_REGULAR_EXPRESSION "ERROR: LeakSanitizer: detected memory leaks.*Direct leak of 112 byte.*leak_check_test.cpp")
+endif()
+
 # name; arguments after `kinhaptics gui`. Each run writes shots/NAME.png and shots/NAME.png.json.
 function(kinhaptics_gui_shot name)
   add_test(NAME gui_shot_${name}
@@ -44,6 +60,26 @@ kinhaptics_gui_shot(singular --frames 3 --script ${data}/singular.script)
 kinhaptics_gui_shot(safe --frames 3 --script ${data}/safe.script)
 kinhaptics_gui_shot(broken_arg ${data}/broken.toml --frames 3)
 kinhaptics_gui_shot(broken_load --frames 3 --script ${CMAKE_CURRENT_BINARY_DIR}/broken_load.script)
+# A script with a BOM and CRLF loads a dynamically unstable scene (`load unstable.toml`, relative to data/).
+kinhaptics_gui_shot(unstable_load --frames 3 --script ${data}/unstable_load.script)
+set_tests_properties(gui_shot_unstable_load PROPERTIES WORKING_DIRECTORY ${data})
+
+# Paths that are no script or no screenshot: one line naming the path and exit 2, before any window opens.
+# CMake drops empty arguments: <empty> stands for '' and the shell puts it back.
+function(kinhaptics_gui_refused name expected)
+  add_test(NAME gui_refuses_${name} COMMAND sh -c [[
+exp="$1"; shift; n=$#; i=0
+while [ $i -lt $n ]; do a="$1"; shift; [ "$a" = "<empty>" ] && a=""; set -- "$@" "$a"; i=$((i+1)); done
+out=$("$@" 2>&1); rc=$?; echo "$out"
+[ $rc -eq 2 ] && [ "$(echo "$out" | wc -l)" -eq 1 ] && case "$out" in *"$exp"*) ;; *) exit 1;; esac]]
+    sh "${expected}" $<TARGET_FILE:kinhaptics> gui ${ARGN})
+endfunction()
+kinhaptics_gui_refused(script_folder "${data}: is a folder, not a script file" --script ${data} --screenshot ${shots}/never.png)
+kinhaptics_gui_refused(script_empty "--script: expected a file path, got ''" --script <empty> --screenshot ${shots}/never.png)
+kinhaptics_gui_refused(script_device "is a character device, not a script file" --script /dev/zero --screenshot ${shots}/never.png)
+kinhaptics_gui_refused(screenshot_empty "--screenshot: expected a file path, got ''" --screenshot <empty>)
+kinhaptics_gui_refused(size_too_large "--size: expected WxH with 64 <= W <= 3840 and 64 <= H <= 2160, got '8192x8192'"
+  --size 8192x8192 --screenshot ${shots}/never.png)
 # The evaluation run appends to a results file of its own, emptied first so that the checker sees one run.
 set(EVALUATION_RESULTS ${shots}/evaluation_results.csv)
 add_test(NAME gui_evaluation_results_clean COMMAND ${CMAKE_COMMAND} -E rm -f ${EVALUATION_RESULTS})
@@ -95,7 +131,7 @@ kinhaptics_gui_check(DefaultScreenshot gui_shot_default)
 kinhaptics_gui_check(SingularDrag gui_shot_singular)
 kinhaptics_gui_check(SafeDrag gui_shot_safe)
 kinhaptics_gui_check(CursorCue "gui_shot_singular;gui_shot_safe")
-kinhaptics_gui_check(BrokenScene "gui_shot_broken_arg;gui_shot_broken_load")
+kinhaptics_gui_check(BrokenScene "gui_shot_broken_arg;gui_shot_broken_load;gui_shot_unstable_load")
 kinhaptics_gui_check(Evaluation gui_shot_evaluation)
 if(TARGET fake_hd)
   kinhaptics_gui_check(Stylus gui_shot_stylus)
