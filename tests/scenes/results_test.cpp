@@ -220,7 +220,7 @@ TEST(ResultsTest, AppendAfterARowCutAtEveryByteKeepsEveryCompleteRowAndTheNewOne
     ExpectSame(rf.rows.back(), added);
     EXPECT_EQ(rf.skipped, cut == 0 || whole ? 0 : 1) << "cut after " << cut << " bytes";
     if (rf.skipped == 1) {
-      EXPECT_NE(rf.problems[0].find(":5: row cut short"), std::string::npos) << rf.problems[0];
+      EXPECT_NE(rf.problems[0].find(":6: row cut short"), std::string::npos) << rf.problems[0];  // 2 header lines
     }
   }
 }
@@ -253,7 +253,7 @@ TEST(ResultsTest, AnUnclosedQuoteDropsOnlyItsLine) {
   ASSERT_EQ(rf.rows.size(), 3u);
   EXPECT_EQ(rf.rows[2].participant, "c");
   ASSERT_EQ(rf.problems.size(), 1u);
-  EXPECT_EQ(rf.problems[0], "q.csv:3: malformed row (a quote is not closed), dropped");
+  EXPECT_EQ(rf.problems[0], "q.csv:4: malformed row (a quote is not closed), dropped");  // 2 header lines
 }
 
 // A line break in a label is written as a space: one row stays one line.
