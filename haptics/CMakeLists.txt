@@ -2,6 +2,7 @@
 add_library(kinhaptics_haptics STATIC
   src/device.cpp
   src/mapping.cpp
+  src/force_envelope.cpp
   src/mouse_device.cpp
   src/scripted_hand.cpp
   src/openhaptics_device.cpp

@@ -7,6 +7,7 @@ set_target_properties(fake_hd PROPERTIES CXX_VISIBILITY_PRESET hidden)
 add_executable(haptics_tests
   device_test.cpp
   mapping_test.cpp
+  force_envelope_test.cpp
   lockfree_test.cpp
   mouse_device_test.cpp
   scripted_hand_test.cpp
