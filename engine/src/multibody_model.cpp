@@ -427,6 +427,12 @@ void MultibodyModel::SetStepTiming(bool on) {
 
 double MultibodyModel::StepSeconds() const { return w_->step_seconds; }
 
+void MultibodyModel::ScaleVelocities(double s) {
+  for (auto& b : w_->bodies) {
+    for (int j = 0; j < b->getNumLinks(); ++j) b->setJointVel(j, b->getJointVel(j) * s);
+  }
+}
+
 int MultibodyModel::SolverFallbacks() const { return w_->solver.getNumFallbacks(); }
 
 double MultibodyModel::KineticEnergy() const {

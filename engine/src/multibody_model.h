@@ -51,6 +51,8 @@ class MultibodyModel {
   int SolverFallbacks() const;
   /// Kinetic energy of the links [J] (rods with the centre of mass at mid-length).
   double KineticEnergy() const;
+  /// Multiplies every joint rate by s (s in [0, 1]): the kinetic energy by s^2. No allocation.
+  void ScaleVelocities(double s);
 
   /// Benchmark hook: when on, Step accumulates the time spent in Bullet's stepSimulation (steady clock).
   void SetStepTiming(bool on);

@@ -267,6 +267,7 @@ struct Simulation::Impl {
   Eigen::Vector4d q_dot = Eigen::Vector4d::Zero();  // their rates
   Mode mode;                                        // the current (commanded or tracked) mode
   bool was_engaged = false;
+  double friction_scale = 1.0;  // the fitted c over the scene's c (StepInput::friction_scale)
   StepOutput out;
 
   explicit Impl(const SimulationParams& p)
@@ -301,7 +302,26 @@ struct Simulation::Impl {
     was_engaged = false;
     Fill(EndEffector(params, q), Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), false);
     out.f_friction_W.setZero();
-    out.friction_magnitude = mechanisms::FrictionMagnitude(params.friction, out.definer);
+    out.f_intended_W.setZero();
+    out.coupler_saturated = false;
+    out.kinetic_energy = 0;
+    out.coupler_work = 0;
+    out.friction_magnitude = friction_scale * mechanisms::FrictionMagnitude(params.friction, out.definer);
+  }
+
+  // The coupler force f (on the proxy or on E) limited to l_c: unchanged within it; beyond it the spring
+  // part K d (d the stretch) holds at the limited proxy (|K d| at most l_c), the damper part b is kept, and
+  // the sum is scaled to l_c. Sets out.coupler_saturated.
+  Eigen::Vector2d LimitCoupler(const Eigen::Vector2d& d, const Eigen::Vector2d& b, double l_c) {
+    const double k = params.coupler.stiffness;
+    Eigen::Vector2d f = k * d + b;
+    out.coupler_saturated = false;
+    if (f.norm() <= l_c) return f;
+    out.coupler_saturated = true;
+    const double spring = k * d.norm();
+    f = (spring > l_c ? Eigen::Vector2d(d * (l_c / d.norm())) : Eigen::Vector2d(k * d)) + b;
+    if (const double n = f.norm(); n > l_c) f *= l_c / n;
+    return f;
   }
 
   void Build() {
@@ -351,21 +371,29 @@ struct Simulation::Impl {
     }
   }
 
-  void Friction(bool engaged) {
-    out.friction_magnitude = mechanisms::FrictionMagnitude(params.friction, out.definer);
+  // The friction overlay; force_limit: the envelope (the friction gets what the coupler left of it).
+  void Friction(bool engaged, double force_limit) {
+    out.friction_magnitude = friction_scale * mechanisms::FrictionMagnitude(params.friction, out.definer);
     if (engaged) {
       out.f_friction_W = friction.Update(out.p_WE, out.friction_magnitude, params.dt);
+      out.friction_sliding = out.friction_magnitude > 0.0 && !friction.stuck();
     } else {
+      out.friction_sliding = false;
       friction.Reset(out.p_WE);
       out.f_friction_W.setZero();
     }
+    out.f_intended_W += out.f_friction_W;
+    const double room = std::max(0.0, force_limit - out.f_coupler_W.norm());
+    if (const double n = out.f_friction_W.norm(); n > room) out.f_friction_W *= room / n;
   }
 
-  void StepKinematic(const StepInput& in, bool engaged) {
+  void StepKinematic(const StepInput& in, bool engaged, double l_c) {
     const Eigen::Vector2d p_prev = out.p_WE;
+    out.coupler_saturated = false;
     if (!engaged) {
       q_dot.setZero();
       Fill(p_prev, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), false);
+      out.f_intended_W.setZero();
       return;
     }
     const internal::ClampResult r = internal::ClampToward(params, mode, q, p_prev, in.p_WProxy);
@@ -381,18 +409,30 @@ struct Simulation::Impl {
     q_dot = was_engaged ? Eigen::Vector4d((q - q_prev) * inv_dt) : Eigen::Vector4d::Zero();
     // E is massless and rigidly follows a proxy it reaches: no force then. Clamped, the spring stretches.
     Eigen::Vector2d f = Eigen::Vector2d::Zero();
-    if (r.clamped) f = params.coupler.stiffness * (r.p_WE - in.p_WProxy) + params.coupler.damping * (v - in.v_WProxy);
+    out.f_intended_W.setZero();
+    if (r.clamped) {
+      const Eigen::Vector2d d = r.p_WE - in.p_WProxy;
+      const Eigen::Vector2d b = params.coupler.damping * (v - in.v_WProxy);
+      out.f_intended_W = params.coupler.stiffness * d + b;
+      f = LimitCoupler(d, b, l_c);
+    }
     Fill(r.p_WE, v, f, r.clamped);
   }
 
-  void StepDynamic(const StepInput& in, bool engaged) {
+  void StepDynamic(const StepInput& in, bool engaged, double l_c) {
     const Eigen::Vector4d q_before = q;
     const Eigen::Vector2d p_E = EndEffector(params, q);
     const Eigen::Vector2d v_E = TipVelocity(q, q_dot);
     Eigen::Vector2d f_E = Eigen::Vector2d::Zero();
+    Eigen::Vector2d f_E_intended = Eigen::Vector2d::Zero();
+    out.coupler_saturated = false;
     if (engaged) {
-      f_E = params.coupler.stiffness * (in.p_WProxy - p_E) + params.coupler.damping * (in.v_WProxy - v_E);
+      const Eigen::Vector2d d = in.p_WProxy - p_E;
+      const Eigen::Vector2d b = params.coupler.damping * (in.v_WProxy - v_E);
+      f_E_intended = params.coupler.stiffness * d + b;
+      f_E = LimitCoupler(d, b, l_c);
     }
+    const double work_before = out.coupler_work;
     model->Step(f_E);
     const internal::MultibodyState s = model->State();
     if (!s.q.allFinite() || !s.q_dot.allFinite()) {
@@ -404,8 +444,22 @@ struct Simulation::Impl {
       q = s.q;
       q_dot = s.q_dot;
     }
+    // The energy bound: no step leaves more kinetic energy than there was plus the work the applied force
+    // did on E in it (the stops' Baumgarte correction and the explicit coupler can add a little); the
+    // excess is taken out of the joint rates, all in proportion.
+    const double work_step = f_E.dot(EndEffector(params, q) - p_E);
+    const double ke_allowed = std::max(0.0, out.kinetic_energy + work_step);
+    if (const double ke = model->KineticEnergy(); ke > ke_allowed) {
+      model->ScaleVelocities(ke > 0.0 ? std::sqrt(ke_allowed / ke) : 0.0);
+      q_dot = model->State().q_dot;
+    }
     mode = TrackMode(params, q, mode);
+    const bool saturated = out.coupler_saturated;
     Fill(EndEffector(params, q), TipVelocity(q, q_dot), -f_E, false);
+    out.coupler_saturated = saturated;
+    out.f_intended_W = -f_E_intended;
+    out.kinetic_energy = model->KineticEnergy();
+    out.coupler_work = work_before + work_step;
     // The joint torques of the force that was applied, at the configuration it was applied in.
     out.joint_torque = JointTorque(q_before, f_E);
     if (params.kind == MechanismKind::kFiveBar) {
@@ -433,12 +487,16 @@ Simulation::~Simulation() = default;
 const StepOutput& Simulation::Step(const StepInput& in) {
   Impl& s = *impl_;
   const bool engaged = in.engaged && in.p_WProxy.allFinite() && in.v_WProxy.allFinite();
+  // The envelope: a non-finite or negative limit sends nothing; the friction keeps its last share.
+  const double limit = in.force_limit >= 0.0 ? in.force_limit : 0.0;  // NaN -> 0, +inf stays
+  s.friction_scale = std::isfinite(in.friction_scale) ? std::clamp(in.friction_scale, 0.0, 1.0) : 0.0;
+  const double l_c = std::max(0.0, limit - s.out.friction_magnitude);
   if (s.model) {
-    s.StepDynamic(in, engaged);
+    s.StepDynamic(in, engaged, l_c);
   } else {
-    s.StepKinematic(in, engaged);
+    s.StepKinematic(in, engaged, l_c);
   }
-  s.Friction(engaged);
+  s.Friction(engaged, limit);
   s.was_engaged = engaged;
   s.out.time += s.params.dt;
   return s.out;

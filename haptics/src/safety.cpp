@@ -4,6 +4,12 @@
 #include <cmath>
 
 namespace kinhaptics::haptics {
+namespace {
+
+// Relative slack of the guard: the engine's limited force may exceed the allowance by rounding only.
+constexpr double kGuardSlack = 1e-12;
+
+}  // namespace
 
 std::string_view ToString(EngageState s) {
   switch (s) {
@@ -17,77 +23,99 @@ std::string_view ToString(EngageState s) {
 
 ForceSafety::ForceSafety(const SafetyParams& params, double dt, double max_peak_force,
                          double max_continuous_force)
-    : params_(params), dt_(dt), peak_(0), continuous_(0) {
+    : params_(params), dt_(dt) {
   SetLimits(max_peak_force, max_continuous_force);
 }
 
 void ForceSafety::SetLimits(double max_peak_force, double max_continuous_force) {
-  peak_ = std::isfinite(max_peak_force) ? std::max(0.0, max_peak_force) : 0.0;
-  continuous_ = std::isfinite(max_continuous_force) ? std::clamp(max_continuous_force, 0.0, peak_) : 0.0;
+  ForceEnvelope e;
+  e.peak_force = std::isfinite(max_peak_force) ? std::max(0.0, max_peak_force) : 0.0;
+  e.continuous_force =
+      std::isfinite(max_continuous_force) ? std::clamp(max_continuous_force, 0.0, e.peak_force) : 0.0;
+  e.peak_time = params_.peak_time;
+  SetEnvelope(e);
+}
+
+void ForceSafety::SetEnvelope(const ForceEnvelope& e) {
+  ForceEnvelope env = e;
+  if (!std::isfinite(env.peak_force) || env.peak_force < 0.0) env.peak_force = 0.0;
+  if (!std::isfinite(env.continuous_force)) env.continuous_force = 0.0;
+  env.continuous_force = std::clamp(env.continuous_force, 0.0, env.peak_force);
+  if (!std::isfinite(env.peak_time) || env.peak_time < 0.0) env.peak_time = 0.0;
+  if (!std::isfinite(env.fall_rate) || !(env.fall_rate > 0.0)) env.fall_rate = ForceEnvelope{}.fall_rate;
+  params_.peak_time = env.peak_time;
+  envelope_ = EnvelopeLimiter(env, dt_);
   Reset();
 }
 
 void ForceSafety::Reset() {
   state_ = EngageState::kReleased;
   out_.setZero();
+  allowance_ = 0;
 }
 
-Eigen::Vector3d ForceSafety::Apply(const Eigen::Vector3d& f_cmd_in, bool held) {
+double ForceSafety::Allowance(bool held) {
+  if (!held) {
+    allowance_ = 0;
+    return allowance_;
+  }
+  if (state_ == EngageState::kReleased) state_ = EngageState::kWaiting;
+  const double limit = envelope_.limit();
+  switch (state_) {
+    case EngageState::kReleased:
+    case EngageState::kWaiting: allowance_ = 0; break;
+    case EngageState::kRamping: allowance_ = std::min(limit, out_.norm() + params_.ramp_rate * dt_); break;
+    case EngageState::kEngaged: allowance_ = limit; break;
+  }
+  return allowance_;
+}
+
+Eigen::Vector3d ForceSafety::Admit(const Eigen::Vector3d& f_out_in, const Eigen::Vector3d& f_cmd_in, bool held) {
+  Eigen::Vector3d f_out = f_out_in;
   Eigen::Vector3d f_cmd = f_cmd_in;
-  if (!f_cmd.allFinite()) {
+  if (!f_out.allFinite() || !f_cmd.allFinite()) {
     ++nonfinite_;
+    f_out.setZero();
     f_cmd.setZero();
   }
+  if (state_ == EngageState::kReleased) state_ = EngageState::kWaiting;
   if (!held) {
     state_ = EngageState::kReleased;
     out_.setZero();
-    over_time_ = std::max(0.0, over_time_ - dt_);
+    envelope_.Update(0.0, 0.0);
     return out_;
   }
-  // Saturation limit of this tick: the peak while the over-continuous budget lasts; once spent, the
-  // continuous force until the budget has refilled (it refills only while the command is within it).
-  if (exhausted_ && over_time_ <= 0.0) exhausted_ = false;
-  const double limit = exhausted_ ? continuous_ : peak_;
-  const auto saturate = [&](const Eigen::Vector3d& f) -> Eigen::Vector3d {
-    const double n = f.norm();
-    if (n > limit) {
-      ++saturated_;
-      return f * (limit / n);
-    }
-    return f;
-  };
-  const Eigen::Vector3d target = saturate(f_cmd);
-  if (state_ == EngageState::kReleased) state_ = EngageState::kWaiting;
-  if (state_ == EngageState::kWaiting) {
-    if (f_cmd.head<2>().norm() <= params_.engage_threshold) {
-      state_ = EngageState::kRamping;
-      ramp_elapsed_ = 0;
-    } else {
+  if (const double n = f_out.norm(); n > allowance_ * (1.0 + kGuardSlack)) {
+    ++guard_;
+    f_out *= allowance_ / n;
+  }
+  if (state_ != EngageState::kWaiting && f_cmd.norm() > allowance_ * (1.0 + kGuardSlack)) ++saturated_;
+  switch (state_) {
+    case EngageState::kReleased:
+    case EngageState::kWaiting:
+      state_ = EngageState::kWaiting;
       out_.setZero();
-    }
+      if (f_cmd.head<2>().norm() <= params_.engage_threshold) {
+        state_ = EngageState::kRamping;
+        ramp_elapsed_ = 0;
+      }
+      break;
+    case EngageState::kRamping:
+      out_ = f_out;
+      ramp_elapsed_ += dt_;
+      if (ramp_elapsed_ >= params_.ramp_time && f_cmd.norm() <= allowance_) state_ = EngageState::kEngaged;
+      break;
+    case EngageState::kEngaged: out_ = f_out; break;
   }
-  if (state_ == EngageState::kRamping) {
-    const double step = params_.ramp_rate * dt_;
-    const Eigen::Vector3d delta = target - out_;
-    const double n = delta.norm();
-    if (n <= step) {
-      out_ = target;
-    } else {
-      out_ += delta * (step / n);
-    }
-    ramp_elapsed_ += dt_;
-    if (n <= step && ramp_elapsed_ >= params_.ramp_time) state_ = EngageState::kEngaged;
-  } else if (state_ == EngageState::kEngaged) {
-    out_ = target;
-  }
-  if (const double n = out_.norm(); n > limit) out_ *= limit / n;  // lowering a force is always allowed
-  if (out_.norm() > continuous_) {
-    over_time_ += dt_;
-    if (over_time_ >= params_.peak_time) exhausted_ = true;
-  } else if (f_cmd.norm() <= continuous_) {
-    over_time_ = std::max(0.0, over_time_ - dt_);
-  }
+  envelope_.Update(out_.norm(), f_cmd.norm());
   return out_;
+}
+
+Eigen::Vector3d ForceSafety::Apply(const Eigen::Vector3d& f_cmd, bool held) {
+  const double a = Allowance(held);
+  Eigen::Vector3d f = f_cmd.allFinite() ? f_cmd : Eigen::Vector3d::Zero();
+  if (const double n = f.norm(); n > a) f *= a / n;
+  return Admit(f_cmd.allFinite() ? f : f_cmd, f_cmd, held);
 }
 
 }  // namespace kinhaptics::haptics

@@ -4,6 +4,7 @@
 #include <sched.h>
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -121,8 +122,8 @@ ServoLoop::ServoLoop(const ServoLoopConfig& config, const ServoDevices& devices)
   snap_.force_feedback = force_feedback_;
   snapshots_ = std::make_unique<TripleBuffer<Snapshot>>(snap_);
   devices_.mouse->SnapToCursor();
-  const DeviceInfo& mouse_info = devices_.mouse->info();
-  safety_.SetLimits(mouse_info.max_peak_force, mouse_info.max_continuous_force);
+  safety_.SetEnvelope(EnvelopeOf(devices_.mouse->info(), config_.safety.peak_time));
+  Refit();
   if (config.start_device != DeviceKind::kMouse) {
     SelectDevice(config.start_device, Notice::kDeviceNotReady, "start device not ready: using the mouse");
   }
@@ -168,9 +169,14 @@ void ServoLoop::SelectDevice(DeviceKind d, Notice why, const char* message) {
   device_->WriteForce(Eigen::Vector3d::Zero());
   active_ = d;
   device_ = next;
-  const DeviceInfo& info = device_->info();
-  safety_.SetLimits(info.max_peak_force, info.max_continuous_force);  // resets: the force ramps in
+  safety_.SetEnvelope(EnvelopeOf(device_->info(), config_.safety.peak_time));  // resets: the force ramps in
+  Refit();
   if (d == DeviceKind::kMouse) devices_.mouse->SnapToCursor();
+}
+
+void ServoLoop::Refit() {
+  fit_ = FitFrictionLaw(sim_->params().friction.c, safety_.envelope(), MappingFor(active_).force_scale);
+  snap_.friction_fit = fit_;
 }
 
 void ServoLoop::ApplyCommands() {
@@ -192,6 +198,7 @@ void ServoLoop::Apply(const Command& c) {
       } else {
         snap_.params = sim_->params();
       }
+      Refit();
       safety_.Reset();
       break;
     }
@@ -218,7 +225,10 @@ void ServoLoop::Apply(const Command& c) {
       break;
     case CommandKind::kSetMapping:
       mappings_[Index(c.device)] = c.mapping;
-      if (c.device == active_) safety_.Reset();
+      if (c.device == active_) {
+        safety_.Reset();
+        Refit();
+      }
       break;
     case CommandKind::kResetStats: {
       period_hist_->Clear();
@@ -266,11 +276,20 @@ void ServoLoop::Tick() {
   in.p_WProxy = DeviceToScene(map, s.p_D);
   in.v_WProxy = DeviceVelocityToScene(map, s.v_D);
   in.engaged = ok && (s.buttons & 1u) != 0;
+  // The envelope, applied once: the engine limits the coupler and the friction to it (scene newtons).
+  const double allowance = safety_.Allowance(in.engaged);
+  const double force_scale = map.force_scale > 0.0 && std::isfinite(map.force_scale) ? map.force_scale : 1.0;
+  in.force_limit = allowance / force_scale;
+  in.friction_scale = fit_.scale();
   const engine::StepOutput& out = sim_->Step(in);
 
-  const Eigen::Vector3d f_cmd = SceneForceToDevice(map, out.ForceOnProxy(), s.p_D, s.v_D);
+  const Eigen::Vector3d f_cmd = SceneForceToDevice(map, out.f_intended_W, s.p_D, s.v_D);
+  Eigen::Vector3d f_out = SceneForceToDevice(map, out.ForceOnProxy(), s.p_D, s.v_D);
+  // The virtual plane gets what the in-plane force leaves of the allowance.
+  const double z_room = std::sqrt(std::max(0.0, allowance * allowance - f_out.head<2>().squaredNorm()));
+  f_out.z() = std::clamp(f_out.z(), -z_room, z_room);
   const std::uint64_t nonfinite_before = safety_.nonfinite_count();
-  const Eigen::Vector3d f_safe = safety_.Apply(f_cmd, in.engaged);
+  const Eigen::Vector3d f_safe = safety_.Admit(f_out, f_cmd, in.engaged);
   if (safety_.nonfinite_count() != nonfinite_before) {
     ++snap_.stats.nonfinite;
     Post(Notice::kNonFinite, "non-finite force replaced by zero");
@@ -278,7 +297,7 @@ void ServoLoop::Tick() {
   const Eigen::Vector3d f_sent = force_feedback_ ? f_safe : Eigen::Vector3d::Zero();
   device_->WriteForce(f_sent);
 
-  const double c = sim_->params().friction.c;
+  const double c = fit_.c_rendered;
   const double ratio = c > 0.0 ? out.friction_magnitude / c : 0.0;
   if (active_ == DeviceKind::kMouse) devices_.mouse->SetFrictionRatio(force_feedback_ ? ratio : 0.0);
 
@@ -292,6 +311,7 @@ void ServoLoop::Tick() {
   snap_.f_D_command = f_cmd;
   snap_.f_D_sent = f_sent;
   snap_.friction_ratio = ratio;
+  snap_.force_limit = allowance;
   snap_.device = active_;
   snap_.device_error = device_->error();
   snap_.engage = safety_.state();

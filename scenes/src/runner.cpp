@@ -30,9 +30,11 @@ constexpr double kSettleTime = 1.0;
 // times kStallWindow in the last kStallWindow [s], the hand is held (by a stop, a singularity wall or
 // friction it cannot overcome) and the run counts as blocked at once instead of waiting for the time-out.
 // A friction F slows the hand to (1 - F / 4 N) of its speed (scripted_hand.h): the default scene's
-// c = 1.5 N leaves it above 60 %, far from the 2 % that count as a stall.
+// c = 0.6 N leaves it above 85 %, far from the 2 % that count as a stall.
 constexpr double kStallWindow = 1.0;
 constexpr double kStallFraction = 0.02;
+// The sent force counts as clipped when it differs from the intended one by more than this share of c [-].
+constexpr double kClipFraction = 0.01;
 // Refresh period of the progress line [s].
 constexpr double kProgressPeriod = 0.25;
 
@@ -134,7 +136,7 @@ class TraceWriter {
   static constexpr int kTraceDecimals = 6;  // 1 um, 1 urad, 1 uN: far below anything a hand resolves
   static constexpr double kTraceScale = 1e6;
   static constexpr unsigned long long kTraceScaleInt = 1000000ull;
-  static constexpr std::size_t kMaxRow = 2048;  // 26 fields of at most ~40 characters each, with margin
+  static constexpr std::size_t kMaxRow = 2048;  // 28 fields of at most ~40 characters each, with margin
   std::ostream* os_;
   char buf_[1 << 16];
   char* p_ = buf_;
@@ -149,7 +151,8 @@ void TraceRow(TraceWriter& w, const haptics::Snapshot& s) {
   }
   for (int v : {o.mode.posture, o.mode.working.s1, o.mode.working.s2, o.mode.assembly}) w.Int(v);
   for (double v : {o.index_j, o.index_a, o.index_b, o.limit_index, o.definer, o.f_coupler_W.x(), o.f_coupler_W.y(),
-                   o.f_friction_W.x(), o.f_friction_W.y(), s.f_D_sent.x(), s.f_D_sent.y(), o.loop_gap}) {
+                   o.f_friction_W.x(), o.f_friction_W.y(), s.f_D_sent.x(), s.f_D_sent.y(), o.loop_gap,
+                   s.f_D_command.x(), s.f_D_command.y()}) {
     w.Number(v);
   }
   w.EndRow();
@@ -160,7 +163,7 @@ void TraceRow(TraceWriter& w, const haptics::Snapshot& s) {
 std::string TraceHeader() {
   return "time_s,engaged,proxy_x,proxy_y,e_x,e_y,theta1,theta2,theta3,theta4,posture,working_s1,working_s2,"
          "assembly,index_j,index_a,index_b,limit_index,definer,f_coupler_x,f_coupler_y,f_friction_x,f_friction_y,"
-         "f_sent_x,f_sent_y,loop_gap";
+         "f_sent_x,f_sent_y,loop_gap,f_intended_x,f_intended_y";
 }
 
 RunSummary RunCase(const Scene& scene, const RunOptions& o) {
@@ -235,6 +238,7 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
     const haptics::Snapshot& s = loop.last();
     const engine::StepOutput& out = s.step;
     if (o.trace != nullptr) TraceRow(*trace, s);
+    if (o.on_tick) o.on_tick(s);
     ++sum.ticks;
 
     if (!skip_crossing_check && !SameMode(c.mechanism, out.mode, prev_mode)) ++sum.singularity_crossings;
@@ -272,6 +276,9 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
       sum.index_max = std::max(sum.index_max, out.definer);
       sum.force_max_n = std::max(sum.force_max_n, s.f_D_sent.norm());
       sum.loop_gap_max_m = std::max(sum.loop_gap_max_m, out.loop_gap);
+      const double force_error = (s.f_D_sent - s.f_D_command).norm();
+      sum.force_error_max_n = std::max(sum.force_error_max_n, force_error);
+      if (force_error > kClipFraction * s.friction_fit.c_rendered) sum.force_clipped_s += cfg.sim.dt;
       sum.time_s = out.time - catch_time;
       if (mode_done && (out.p_WE - c.p_WTarget).norm() <= c.catch_radius) {
         sum.reached = true;
@@ -319,6 +326,8 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
   if (progress_shown) *o.progress << "\n";
   if (!sum.caught) sum.index_min = sum.index_max = 0;
   sum.overruns = loop.last().stats.overruns;
+  sum.friction_c_n = loop.last().friction_fit.c_rendered;
+  sum.friction_fitted = loop.last().friction_fit.fitted;
   return sum;
 }
 
@@ -341,6 +350,10 @@ std::string SummaryJson(const RunSummary& s) {
   j["ticks"] = s.ticks;
   j["overruns"] = s.overruns;
   j["stop_reason"] = s.stop_reason;
+  j["force_clipped_s"] = s.force_clipped_s;
+  j["force_error_max_n"] = s.force_error_max_n;
+  j["friction_c_n"] = s.friction_c_n;
+  j["friction_fitted"] = s.friction_fitted;
   return j.dump();
 }
 

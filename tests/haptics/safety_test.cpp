@@ -36,7 +36,7 @@ TEST(SafetyTest, RampIsBoundedByTheRampRate) {
   Eigen::Vector3d prev = s.last_output();
   const double max_step = SafetyParams{}.ramp_rate * kDt;
   int ramp_ticks = 0;
-  for (int i = 0; i < 200; ++i) {
+  for (int i = 0; i < 150; ++i) {  // the ramp, then the peak before its budget ends (the fall starts early)
     const Eigen::Vector3d f = s.Apply({0.0, 3.0, 0}, true);  // a sudden 3 N command
     EXPECT_LE((f - prev).norm(), max_step + kEps);
     if (s.state() == EngageState::kRamping) ++ramp_ticks;

@@ -20,7 +20,7 @@ using engine::MechanismKind;
 // the engine, the servo loop, the scripted hand, the scene or the trace format changes. To regenerate:
 // run this test (ctest -R GoldenTrace --output-on-failure) and copy the hash it prints into kGoldenTraceHash;
 // say in the commit why the trace changed.
-constexpr std::uint64_t kGoldenTraceHash = 0x18a15e11ced34fdfull;
+constexpr std::uint64_t kGoldenTraceHash = 0x6e1407d362a606feull;
 
 std::uint64_t Fnv1a(const std::string& bytes) {
   std::uint64_t h = 1469598103934665603ull;

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <memory>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -74,10 +75,19 @@ std::optional<std::string> Validate(const SimulationParams& p);
 
 /// Input of one step: the proxy (stylus) position and velocity in W [m, m/s], and whether the user holds
 /// the end-effector (not engaged: no coupling, no force; E stays where it is).
+/// force_limit is the device's force envelope for this step (haptics/force_envelope.h), in scene newtons:
+/// the friction keeps the share it had in the last step, F(d_prev), the coupler gets the rest,
+/// L_c = max(0, force_limit - F(d_prev)), and this step's friction at most force_limit - |f_coupler|, so
+/// that |f_coupler_W| + |f_friction_W| <= force_limit. A saturated coupler works from the limited proxy:
+/// the spring holds at p_E + (p_proxy - p_E) min(1, L_c / (K |p_proxy - p_E|)), its damper acts on the
+/// proxy's velocity, and the sum is limited to L_c; the linkage (dynamic) receives exactly -f_coupler_W.
+/// friction_scale scales the law (the fitted c over the scene's c, haptics::FitFrictionLaw).
 struct StepInput {
   Eigen::Vector2d p_WProxy = Eigen::Vector2d::Zero();
   Eigen::Vector2d v_WProxy = Eigen::Vector2d::Zero();
   bool engaged = false;
+  double force_limit = std::numeric_limits<double>::infinity();  ///< [N], >= 0
+  double friction_scale = 1.0;                                   ///< [-], in [0, 1]
 };
 
 /// Output of one step, the same in both behaviours.
@@ -100,7 +110,16 @@ struct StepOutput {
   Eigen::Vector2d limit_torque = Eigen::Vector2d::Zero();
   Eigen::Vector2d f_coupler_W = Eigen::Vector2d::Zero();   ///< coupler force on the proxy [N]
   Eigen::Vector2d f_friction_W = Eigen::Vector2d::Zero();  ///< friction force on the proxy [N]
-  double friction_magnitude = 0;                    ///< F(d) [N]
+  double friction_magnitude = 0;                    ///< F(d) of the (fitted) law [N]
+  /// What the model asks for before the envelope: the coupler's unlimited spring force plus the friction
+  /// proxy's force at F(d) [N] (equals ForceOnProxy() when nothing was limited).
+  Eigen::Vector2d f_intended_W = Eigen::Vector2d::Zero();
+  bool coupler_saturated = false;                   ///< the coupler was limited to L_c this step
+  bool friction_sliding = false;                    ///< the friction proxy slid this step (not stuck, F(d) > 0)
+  /// Dynamic: the links' kinetic energy after the step [J], and the work the applied coupler force did on E
+  /// since the last placement, sum of f_E . (p_E after - p_E before) [J] (kinematic: both 0).
+  double kinetic_energy = 0;
+  double coupler_work = 0;
   double loop_gap = 0;                              ///< five-bar dynamic: |E_leg1 - E_leg2| [m]
   bool at_limit = false;                            ///< a joint is on a stop
   bool clamped = false;                             ///< kinematic: E held back from the proxy

@@ -3,18 +3,25 @@
 ///   1. non-finite command -> zero force and a counter;
 ///   2. nothing held -> zero force, and the next catch must engage again;
 ///   3. engage (CHAI3D's CGenericTool rule): after a catch or Reset() (a device (re)connect) the output stays
-///      zero until the commanded in-plane force |(fx, fy)| is below engage_threshold, then follows the whole
-///      command changing by at most ramp_rate dt per tick for at least ramp_time, then passes it through once
-///      it has caught up. D's z is the virtual plane's axis: a stylus caught off the plane must not keep the
+///      zero until the commanded in-plane force |(fx, fy)| is below engage_threshold, then its magnitude may
+///      rise by at most ramp_rate dt per tick for at least ramp_time, then the command passes once it has
+///      caught up. D's z is the virtual plane's axis: a stylus caught off the plane must not keep the
 ///      mechanism's force from starting, so the plane force only ramps in;
-///   4. saturation: never above the device's peak force; above its continuous force for at most peak_time
-///      (a leaky budget), then clamped to continuous until the budget has refilled, which it does at the
-///      same rate while the command is within the continuous force (or nothing is held).
+///   4. the force envelope (force_envelope.h): never above the peak force; above the continuous force for at
+///      most peak_time, the limit then falling to the continuous force at no more than fall_rate (a ramp,
+///      never a step) until the budget has refilled, which it does while the command is within the
+///      continuous force (or nothing is held).
+/// The servo loop uses it in two halves around the engine step, so that the envelope is applied once, in
+/// the engine, and seen by the linkage and the hand alike: Allowance() before the step is the magnitude the
+/// force may have this tick (engage ramp and envelope); Admit() after it takes the force the engine
+/// limited to it. Apply() is both halves for a force with no engine in between.
 /// Never allocates, never throws.
 
 #include <Eigen/Core>
 #include <cstdint>
 #include <string_view>
+
+#include "kinhaptics/haptics/force_envelope.h"
 
 namespace kinhaptics::haptics {
 
@@ -35,33 +42,45 @@ class ForceSafety {
 
   /// New device limits [N]; also Reset().
   void SetLimits(double max_peak_force, double max_continuous_force);
+  /// A new envelope (its peak_time replaces params().peak_time); also Reset().
+  void SetEnvelope(const ForceEnvelope& e);
   /// Forget the engagement: the next held tick waits for a small command and ramps (device (re)connect).
   void Reset();
-  /// The force to send [N] for the commanded f_cmd [N] with the stylus held or not.
+  /// The force to send [N] for the commanded f_cmd [N] with the stylus held or not: Admit(f_cmd saturated
+  /// to Allowance(held), f_cmd, held).
   Eigen::Vector3d Apply(const Eigen::Vector3d& f_cmd, bool held);
+  /// Before the step: the magnitude [N] the force sent this tick may have (0 when not held or waiting for a
+  /// small command; the engage ramp; the envelope's limit).
+  double Allowance(bool held);
+  /// After the step: the force to send [N] for f_out [N], the force already limited to Allowance() (a guard
+  /// rescales it if not, counted in guard_count()), and f_cmd [N], what the model asked for (it drives the
+  /// engage and the budget's refill). Call exactly once after each Allowance().
+  Eigen::Vector3d Admit(const Eigen::Vector3d& f_out, const Eigen::Vector3d& f_cmd, bool held);
 
   EngageState state() const { return state_; }
   const Eigen::Vector3d& last_output() const { return out_; }
   std::uint64_t nonfinite_count() const { return nonfinite_; }
   std::uint64_t saturated_count() const { return saturated_; }
+  /// Ticks whose f_out was above the allowance (the engine did not honour the limit): rescaled.
+  std::uint64_t guard_count() const { return guard_; }
   /// Time spent above the continuous force in the current budget [s].
-  double over_continuous_time() const { return over_time_; }
+  double over_continuous_time() const { return envelope_.over_continuous_time(); }
   const SafetyParams& params() const { return params_; }
-  double max_peak_force() const { return peak_; }
-  double max_continuous_force() const { return continuous_; }
+  const ForceEnvelope& envelope() const { return envelope_.envelope(); }
+  double max_peak_force() const { return envelope_.envelope().peak_force; }
+  double max_continuous_force() const { return envelope_.envelope().continuous_force; }
 
  private:
   SafetyParams params_;
   double dt_;
-  double peak_;
-  double continuous_;
+  EnvelopeLimiter envelope_;
   EngageState state_ = EngageState::kReleased;
   Eigen::Vector3d out_ = Eigen::Vector3d::Zero();
-  double over_time_ = 0;
+  double allowance_ = 0;
   double ramp_elapsed_ = 0;
-  bool exhausted_ = false;
   std::uint64_t nonfinite_ = 0;
   std::uint64_t saturated_ = 0;
+  std::uint64_t guard_ = 0;
 };
 
 }  // namespace kinhaptics::haptics

@@ -1,7 +1,10 @@
 #pragma once
-/// The servo loop: one Tick() = read device -> map to the scene -> engine Simulation::Step (coupler +
-/// stick-slip friction) -> map the force to the device (+ virtual plane) -> safety (non-finite, engage ramp,
-/// zero when not held, saturation) -> force-feedback switch -> write force, like CHAI3D's renderHaptics().
+/// The servo loop: one Tick() = read device -> map to the scene -> the allowance of the force envelope
+/// (engage ramp, peak budget; force_envelope.h) -> engine Simulation::Step (coupler + stick-slip friction,
+/// both limited to the allowance there, so that the linkage feels the coupler force the hand feels) -> map
+/// the force to the device (+ virtual plane, within what the allowance leaves) -> safety (non-finite, zero
+/// when not held) -> force-feedback switch -> write force, like CHAI3D's renderHaptics(). The scene's
+/// friction law is fitted into the active device's envelope (FitFrictionLaw; Snapshot::friction_fit).
 /// Four ways to run it:
 ///   Start():      its own thread at 1 kHz on absolute deadlines (clock_nanosleep TIMER_ABSTIME on
 ///                 CLOCK_MONOTONIC); period, jitter and tick-time histograms are kept;
@@ -28,6 +31,7 @@
 
 #include "kinhaptics/engine/simulation.h"
 #include "kinhaptics/haptics/device.h"
+#include "kinhaptics/haptics/force_envelope.h"
 #include "kinhaptics/haptics/lockfree.h"
 #include "kinhaptics/haptics/mapping.h"
 #include "kinhaptics/haptics/mouse_device.h"
@@ -112,9 +116,11 @@ struct Snapshot {
   Eigen::Vector2d v_WProxy = Eigen::Vector2d::Zero();    ///< [m/s]
   bool engaged = false;                                  ///< the user holds E (button)
   Eigen::Vector3d p_D = Eigen::Vector3d::Zero();         ///< device position [m]
-  Eigen::Vector3d f_D_command = Eigen::Vector3d::Zero(); ///< force before safety and the switch [N]
+  Eigen::Vector3d f_D_command = Eigen::Vector3d::Zero(); ///< intended force: the model's, before the envelope [N]
   Eigen::Vector3d f_D_sent = Eigen::Vector3d::Zero();    ///< force written to the device [N]
   double friction_ratio = 0;                             ///< F(d) / c [-] (drives the mouse's lag)
+  FrictionFit friction_fit;                              ///< the scene's c fitted into the device's envelope
+  double force_limit = 0;                                ///< the envelope's allowance this tick [N, device]
   DeviceKind device = DeviceKind::kMouse;
   DeviceError device_error = DeviceError::kNone;
   EngageState engage = EngageState::kReleased;
@@ -197,7 +203,10 @@ class ServoLoop {
   ServoLoopConfig config_;
   ServoDevices devices_;
   std::unique_ptr<engine::Simulation> sim_;
+  void Refit();
+
   ForceSafety safety_;
+  FrictionFit fit_;
   DeviceKind active_;
   Device* device_;
   bool force_feedback_;

@@ -13,7 +13,7 @@ namespace kinhaptics::mechanisms {
 
 /// Friction factors 0 <= f2 < f1 <= 1 and the constant c [N].
 struct FrictionLaw {
-  double c = 1.5;   ///< friction magnitude at and below f2 [N]
+  double c = 0.6;   ///< friction magnitude at and below f2 [N] (within a Touch's envelope: haptics::FitFrictionLaw)
   double f1 = 0.5;  ///< definer above which there is no friction
   double f2 = 0.1;  ///< definer at and below which the friction is c
 };

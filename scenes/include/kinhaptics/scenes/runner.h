@@ -9,6 +9,7 @@
 /// 0 singular / at a stop), the value that drives the colour cues and the friction.
 
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <optional>
 #include <string>
@@ -16,6 +17,10 @@
 #include "kinhaptics/engine/simulation.h"
 #include "kinhaptics/scenes/results.h"
 #include "kinhaptics/scenes/scene.h"
+
+namespace kinhaptics::haptics {
+struct Snapshot;
+}
 
 namespace kinhaptics::scenes {
 
@@ -30,6 +35,7 @@ struct RunOptions {
   std::ostream* trace = nullptr;                  ///< per-tick CSV (TraceHeader() first), or none
   std::ostream* progress = nullptr;               ///< progress line for long runs, or none
   double progress_after = 1.0;                    ///< wall-clock time before the progress line appears [s]
+  std::function<void(const haptics::Snapshot&)> on_tick;  ///< called after every tick (tests), or none
 };
 
 /// What one run measured (the JSON summary's fields).
@@ -47,6 +53,12 @@ struct RunSummary {
   std::uint64_t ticks = 0;           ///< servo ticks run
   std::uint64_t overruns = 0;        ///< the loop's overrun counter (0 in simulated time)
   std::string stop_reason;           ///< "reached", "timeout", "blocked" or "mode change rejected"
+  /// Fidelity, from the catch: time the force sent differed from the intended one (the model's, before the
+  /// envelope) by more than 1 % of the rendered c [s], and the largest difference [N].
+  double force_clipped_s = 0;
+  double force_error_max_n = 0;
+  double friction_c_n = 0;           ///< the c rendered: the scene's, or fitted into the device's envelope [N]
+  bool friction_fitted = false;      ///< the scene's c did not fit and was scaled down to friction_c_n
 };
 
 /// The trace CSV header (no newline): one row per tick follows.
