@@ -490,7 +490,7 @@ const StepOutput& Simulation::Step(const StepInput& in) {
   // The envelope: a non-finite or negative limit sends nothing; the friction keeps its last share.
   const double limit = in.force_limit >= 0.0 ? in.force_limit : 0.0;  // NaN -> 0, +inf stays
   s.friction_scale = std::isfinite(in.friction_scale) ? std::clamp(in.friction_scale, 0.0, 1.0) : 0.0;
-  const double l_c = std::max(0.0, limit - s.out.friction_magnitude);
+  const double l_c = std::max(0.0, limit - s.out.f_friction_W.norm());
   if (s.model) {
     s.StepDynamic(in, engaged, l_c);
   } else {

@@ -431,6 +431,9 @@ void App::PanelFriction(int m) {
     if (!s.input_error.empty() && s.input_error_field == key) ErrorText(s.input_error);
   };
   field("c [N]", "c", s.params.friction.c, 0.0, 5.0, "%.2f");
+  // The c that is rendered: the scene's, or fitted into the device's force envelope (never clipped).
+  ImGui::TextWrapped("rendered on the %s: %s", std::string(haptics::ToString(s.snap.device)).c_str(),
+                     haptics::Describe(s.snap.friction_fit).c_str());
   field("f1", "f1", s.params.friction.f1, 0.0, 1.0, "%.3f");
   field("f2", "f2", s.params.friction.f2, 0.0, 1.0, "%.3f");
   int r = static_cast<int>(s.params.rendering);
@@ -538,6 +541,8 @@ void App::PanelDevice() {
                 std::string(haptics::ToString(sn.device)).c_str(), std::string(haptics::ToString(sn.engage)).c_str(),
                 sn.engaged ? "held" : "free", sn.f_D_sent.norm());
     if (sn.device_error != haptics::DeviceError::kNone) ErrorText(std::string(haptics::ToString(sn.device_error)));
+    ImGui::Text("  envelope limit %.2f N; friction c %.2f N%s", sn.force_limit, sn.friction_fit.c_rendered,
+                sn.friction_fit.fitted ? " (fitted: the scene's c exceeds the continuous force)" : "");
   }
 }
 

@@ -94,12 +94,13 @@ void EnvelopeLimiter::Update(double sent_norm, double command_norm) {
   // The fall from the force now sent to the continuous force takes (sent - cont) / fall_rate: it starts
   // that long before the budget is spent.
   const double above = std::max(0.0, std::min(limit_, sent_norm) - cont);
+  const bool was_exhausted = exhausted_;
   if (!exhausted_ && over_time_ + above / env_.fall_rate >= env_.peak_time) exhausted_ = true;
   if (exhausted_ && over_time_ <= 0.0) exhausted_ = false;
   if (exhausted_) {
-    // Falls from what was sent (not from an unused peak), at most fall_rate dt per tick.
-    const double from = std::min(limit_, std::max(sent_norm, cont));
-    limit_ = std::max(cont, from - env_.fall_rate * dt_);
+    // The fall starts from what was sent (not from an unused peak), then goes on at fall_rate.
+    if (!was_exhausted) limit_ = std::min(limit_, std::max(sent_norm, cont));
+    limit_ = std::max(cont, limit_ - env_.fall_rate * dt_);
   } else {
     limit_ = env_.peak_force;
   }

@@ -1,6 +1,7 @@
 #include "kinhaptics/haptics/openhaptics_device.h"
 
 #include <dlfcn.h>
+#include <time.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -42,6 +43,24 @@ bool Lookup(void* lib, const char* name, Fn* fn) {
   return sym != nullptr;
 }
 
+// hduIsForceError (the examples' hduError.cpp): recoverable, the forces pause.
+bool IsForceError(HDerror code) {
+  return code == hd::kWarmMotors || code == hd::kExceededMaxForce || code == hd::kExceededMaxVelocity ||
+         code == hd::kForceError;
+}
+
+// hduIsSchedulerError: the servo loop cannot go on; the callback ends with HD_CALLBACK_DONE.
+bool IsSchedulerError(HDerror code) {
+  return code == hd::kCommError || code == hd::kCommConfigError || code == hd::kTimerError ||
+         code == hd::kInvalidPriority || code == hd::kSchedulerFull;
+}
+
+std::uint64_t NowNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(ts.tv_nsec);
+}
+
 DeviceError Classify(HDerror code) {
   switch (code) {
     case hd::kWarmMotors:
@@ -50,6 +69,9 @@ DeviceError Classify(HDerror code) {
     case hd::kExceededMaxVelocity:
     case hd::kForceError:
       return DeviceError::kForceError;
+    case hd::kInvalidPriority:
+    case hd::kSchedulerFull:
+      return DeviceError::kSchedulerFailed;
     case hd::kDeviceFault:
     case hd::kCommError:
     case hd::kCommConfigError:
@@ -177,7 +199,10 @@ bool OpenHapticsDevice::InitDevice() {
   v_filtered_.setZero();
   force_cmd_.setZero();
   force_in_.Write(Eigen::Vector3d::Zero());
-  reads_without_frame_ = 0;
+  last_fresh_ns_ = 0;
+  forces_paused_.store(false, std::memory_order_release);
+  force_pauses_.store(0, std::memory_order_release);
+  frames_since_force_error_ = 0;
   // Nothing from a session before (a reconnect): the servo side starts from rest, buttons up.
   DeviceState stale;
   state_out_.Read(&stale);
@@ -288,15 +313,32 @@ HDCallbackCode OpenHapticsDevice::Frame() {
     force_in_.Read(&force_cmd_);
   }
   Eigen::Vector3d f = force_cmd_;
-  if (error_.load(std::memory_order_acquire) != DeviceError::kNone || !f.allFinite()) f.setZero();
+  if (error_.load(std::memory_order_acquire) != DeviceError::kNone || !f.allFinite() ||
+      forces_paused_.load(std::memory_order_acquire)) {
+    f.setZero();
+  }
   const double n = f.norm();
   if (n > info_.max_peak_force) f *= info_.max_peak_force / n;
   api_->hdSetDoublev(hd::kCurrentForce, f.data());
   api_->hdEndFrame(handle_);
 
   const HDErrorInfo e = api_->hdGetError();
-  if (e.errorCode != hd::kSuccess) Fail(Classify(e.errorCode), e.errorCode);
   frames_.fetch_add(1, std::memory_order_acq_rel);
+  if (e.errorCode == hd::kSuccess) {
+    if (forces_paused_.load(std::memory_order_relaxed) &&
+        ++frames_since_force_error_ >= params_.force_error_clear_frames) {
+      forces_paused_.store(false, std::memory_order_release);  // the condition cleared: the loop ramps back in
+    }
+  } else if (IsForceError(e.errorCode)) {
+    hd_error_.store(e.errorCode, std::memory_order_release);
+    frames_since_force_error_ = 0;
+    if (!forces_paused_.exchange(true, std::memory_order_acq_rel)) {
+      force_pauses_.fetch_add(1, std::memory_order_acq_rel);
+    }
+  } else {
+    Fail(Classify(e.errorCode), e.errorCode);
+    if (IsSchedulerError(e.errorCode)) return hd::kCallbackDone;
+  }
   return hd::kCallbackContinue;
 }
 
@@ -318,12 +360,18 @@ bool OpenHapticsDevice::Read(DeviceState* state) {
   // TripleBuffer::Read copies its front slot even when nothing is new: only a fresh frame replaces
   // last_state_ (which Open() resets to rest, so that a reconnect reads nothing from before it).
   DeviceState fresh;
+  const std::uint64_t now = NowNs();
   if (state_out_.Read(&fresh)) {
     last_state_ = fresh;
-    reads_without_frame_ = 0;
-  } else if (++reads_without_frame_ > params_.stale_reads) {
-    Fail(DeviceError::kCommError, hd::kSuccess);
-    return false;
+    last_state_.fresh = true;
+    last_fresh_ns_ = now;
+  } else {
+    if (last_fresh_ns_ == 0) last_fresh_ns_ = now;  // the gap counts from the first read after Open()
+    if (static_cast<double>(now - last_fresh_ns_) * 1e-9 > params_.gap_timeout) {
+      Fail(DeviceError::kCommError, hd::kSuccess);
+      return false;
+    }
+    last_state_.fresh = false;
   }
   *state = last_state_;
   return true;

@@ -54,6 +54,13 @@ void ForceSafety::Reset() {
   allowance_ = 0;
 }
 
+void ForceSafety::Reramp() {
+  state_ = EngageState::kRamping;
+  out_.setZero();
+  allowance_ = 0;
+  ramp_elapsed_ = 0;
+}
+
 double ForceSafety::Allowance(bool held) {
   if (!held) {
     allowance_ = 0;
@@ -70,7 +77,8 @@ double ForceSafety::Allowance(bool held) {
   return allowance_;
 }
 
-Eigen::Vector3d ForceSafety::Admit(const Eigen::Vector3d& f_out_in, const Eigen::Vector3d& f_cmd_in, bool held) {
+Eigen::Vector3d ForceSafety::Admit(const Eigen::Vector3d& f_out_in, const Eigen::Vector3d& f_cmd_in, bool held,
+                                   double used_norm) {
   Eigen::Vector3d f_out = f_out_in;
   Eigen::Vector3d f_cmd = f_cmd_in;
   if (!f_out.allFinite() || !f_cmd.allFinite()) {
@@ -107,7 +115,9 @@ Eigen::Vector3d ForceSafety::Admit(const Eigen::Vector3d& f_out_in, const Eigen:
       break;
     case EngageState::kEngaged: out_ = f_out; break;
   }
-  envelope_.Update(out_.norm(), f_cmd.norm());
+  const double sent = out_.norm();
+  const double used = std::isfinite(used_norm) && used_norm >= sent ? std::min(used_norm, allowance_) : sent;
+  envelope_.Update(std::max(used, sent), f_cmd.norm());
   return out_;
 }
 

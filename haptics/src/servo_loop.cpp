@@ -40,6 +40,8 @@ std::string_view ToString(Notice n) {
     case Notice::kParamsRejected: return "params rejected";
     case Notice::kModeRejected: return "mode rejected";
     case Notice::kNonFinite: return "non-finite force";
+    case Notice::kForcesPaused: return "forces paused";
+    case Notice::kForcesResumed: return "forces resumed";
   }
   return "unknown";
 }
@@ -171,6 +173,8 @@ void ServoLoop::SelectDevice(DeviceKind d, Notice why, const char* message) {
   device_ = next;
   safety_.SetEnvelope(EnvelopeOf(device_->info(), config_.safety.peak_time));  // resets: the force ramps in
   Refit();
+  stale_ticks_ = 0;
+  forces_paused_ = false;
   if (d == DeviceKind::kMouse) devices_.mouse->SnapToCursor();
 }
 
@@ -270,6 +274,25 @@ void ServoLoop::Tick() {
     ok = false;
   }
   dev_state_ = s;
+  // A gap in the device's frames is ridden out (the device fails it past its own bound); after it the force
+  // ramps back in. A force error pauses the forces (the stylus stays) until it clears.
+  if (!s.fresh) {
+    ++stale_ticks_;
+  } else {
+    if (stale_ticks_ >= config_.gap_ticks) safety_.Reramp();
+    stale_ticks_ = 0;
+  }
+  const bool paused = device_->ForcesPaused();
+  if (paused != forces_paused_) {
+    forces_paused_ = paused;
+    char message[128];
+    std::snprintf(message, sizeof(message),
+                  paused ? "%s: force error, forces paused until it clears (the stylus stays)"
+                         : "%s: force error cleared, forces ramp back in",
+                  ToString(active_).data());
+    Post(paused ? Notice::kForcesPaused : Notice::kForcesResumed, message);
+    if (!paused) safety_.Reramp();
+  }
 
   const WorkspaceMapping& map = MappingFor(active_);
   engine::StepInput in;
@@ -277,7 +300,8 @@ void ServoLoop::Tick() {
   in.v_WProxy = DeviceVelocityToScene(map, s.v_D);
   in.engaged = ok && (s.buttons & 1u) != 0;
   // The envelope, applied once: the engine limits the coupler and the friction to it (scene newtons).
-  const double allowance = safety_.Allowance(in.engaged);
+  const bool force_held = in.engaged && !forces_paused_;  // paused: nothing on the hand, nothing on the linkage
+  const double allowance = safety_.Allowance(force_held);
   const double force_scale = map.force_scale > 0.0 && std::isfinite(map.force_scale) ? map.force_scale : 1.0;
   in.force_limit = allowance / force_scale;
   in.friction_scale = fit_.scale();
@@ -289,7 +313,8 @@ void ServoLoop::Tick() {
   const double z_room = std::sqrt(std::max(0.0, allowance * allowance - f_out.head<2>().squaredNorm()));
   f_out.z() = std::clamp(f_out.z(), -z_room, z_room);
   const std::uint64_t nonfinite_before = safety_.nonfinite_count();
-  const Eigen::Vector3d f_safe = safety_.Admit(f_out, f_cmd, in.engaged);
+  const double used = force_scale * (out.f_coupler_W.norm() + out.f_friction_W.norm());
+  const Eigen::Vector3d f_safe = safety_.Admit(f_out, f_cmd, force_held, std::max(used, f_out.norm()));
   if (safety_.nonfinite_count() != nonfinite_before) {
     ++snap_.stats.nonfinite;
     Post(Notice::kNonFinite, "non-finite force replaced by zero");
@@ -382,6 +407,10 @@ void ServoLoop::SchedulerTick() {
                             (static_cast<double>(start - rate_window_start_ns_) * 1e-9);
       rate_window_ticks_ = 0;
     }
+  }
+  if (last_hook_start_ns_ != 0 &&
+      static_cast<double>(start - last_hook_start_ns_) * 1e-9 > config_.gap_ticks * config_.period) {
+    safety_.Reramp();  // the scheduler came back after a gap: the force ramps back in
   }
   last_hook_start_ns_ = start;
   snap_.running_thread = true;

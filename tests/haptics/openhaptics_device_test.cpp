@@ -158,16 +158,17 @@ TEST(OpenHapticsDeviceTest, InitFailureFromTheEnvironment) {
   EXPECT_EQ(dev.error(), DeviceError::kInitFailed);
 }
 
+// HD_EXCEEDED_MAX_FORCE_IMPULSE is not in the vendor's recoverable class (hduIsForceError): a fault.
 TEST(OpenHapticsDeviceTest, ErrorMidRunZeroesTheForce) {
   FakeHdClient fake;
   fake.set_manual(1);
   OpenHapticsDevice dev(FakeParams());
   ASSERT_TRUE(dev.Open());
-  fake.inject_error(hd::kExceededMaxVelocity, 5);
+  fake.inject_error(hd::kExceededMaxForceImpulse, 5);
   dev.WriteForce({0.4, 0, 0});
   fake.run_frames(5);
   EXPECT_EQ(dev.error(), DeviceError::kForceError);
-  EXPECT_EQ(dev.last_hd_error(), hd::kExceededMaxVelocity);
+  EXPECT_EQ(dev.last_hd_error(), hd::kExceededMaxForceImpulse);
   EXPECT_FALSE(dev.WriteForce({0.4, 0, 0}));
   DeviceState s;
   EXPECT_FALSE(dev.Read(&s));
@@ -178,6 +179,64 @@ TEST(OpenHapticsDeviceTest, ErrorMidRunZeroesTheForce) {
     fake.force(i, f);
     EXPECT_EQ(std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]), 0.0) << i;
   }
+}
+
+// The vendor's recoverable force errors pause the forces while they last; the device stays usable and the
+// forces come back once force_error_clear_frames frames pass without one.
+TEST(OpenHapticsDeviceTest, ForceErrorsPauseTheForcesAndTheyResume) {
+  for (const HDerror code : {hd::kWarmMotors, hd::kExceededMaxVelocity, hd::kExceededMaxForce, hd::kForceError}) {
+    FakeHdClient fake;
+    fake.set_manual(1);
+    OpenHapticsParams p = FakeParams();
+    OpenHapticsDevice dev(p);
+    ASSERT_TRUE(dev.Open());
+    ASSERT_TRUE(dev.WriteForce({0.4, 0, 0}));
+    fake.run_frames(5);
+    fake.inject_errors(code, 6, 40);  // the condition lasts 35 frames
+    const long from = fake.force_count();
+    fake.run_frames(36);
+    EXPECT_TRUE(dev.ForcesPaused()) << code;
+    EXPECT_EQ(dev.error(), DeviceError::kNone) << code;
+    EXPECT_EQ(dev.last_hd_error(), code);
+    DeviceState s;
+    EXPECT_TRUE(dev.Read(&s));
+    EXPECT_TRUE(dev.WriteForce({0.4, 0, 0}));
+    fake.run_frames(p.force_error_clear_frames - 2);  // one clean frame came with the 36
+    EXPECT_TRUE(dev.ForcesPaused()) << code;
+    for (long i = from + 1; i < fake.force_count(); ++i) {  // from the frame after the first error
+      double f[3];
+      fake.force(i, f);
+      EXPECT_EQ(f[0], 0.0) << code << " frame " << i;
+    }
+    fake.run_frames(2);
+    EXPECT_FALSE(dev.ForcesPaused()) << code;
+    double f[3];
+    fake.force(fake.force_count() - 1, f);
+    EXPECT_EQ(f[0], 0.4) << code;
+    EXPECT_EQ(dev.force_pauses(), 1u);
+    EXPECT_EQ(fake.done_returns(), 0);
+    EXPECT_EQ(fake.protocol_errors(), 0);
+  }
+}
+
+// Scheduler errors end the callback with HD_CALLBACK_DONE (the examples' hduIsSchedulerError rule), and
+// nothing is called on the device after it but the shutdown.
+TEST(OpenHapticsDeviceTest, CommErrorEndsTheCallbackWithDone) {
+  FakeHdClient fake;
+  fake.set_manual(1);
+  OpenHapticsDevice dev(FakeParams());
+  ASSERT_TRUE(dev.Open());
+  fake.drop(3, 0);  // HD_COMM_ERROR from frame 3 on
+  fake.run_frames(50);
+  EXPECT_EQ(dev.error(), DeviceError::kCommError);
+  EXPECT_EQ(fake.done_returns(), 1);
+  EXPECT_EQ(fake.frames(), 3);  // the scheduler called the callback no more
+  EXPECT_EQ(dev.frames(), 3u);
+  dev.Close();
+  EXPECT_EQ(fake.calls_after_done(), 0);
+  EXPECT_GE(fake.call_index("hdStopScheduler"), 0);
+  EXPECT_GE(fake.call_index("hdDisableDevice"), 0);
+  EXPECT_EQ(fake.protocol_errors(), 0);
 }
 
 TEST(OpenHapticsDeviceTest, DroppedDeviceReportsACommError) {
@@ -230,20 +289,53 @@ TEST(OpenHapticsDeviceTest, ReconnectAfterADropReinitializesWithoutReloadingTheL
   EXPECT_EQ(fake.protocol_errors(), 0);
 }
 
-TEST(OpenHapticsDeviceTest, SilentlyStalledSchedulerIsDetectedAsStale) {
+// Reads once a millisecond for up to `seconds`; the number of successful reads, fresh or not.
+int ReadFor(OpenHapticsDevice& dev, double seconds, int* stale) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  int reads = 0;
+  DeviceState s;
+  while (std::chrono::steady_clock::now() < until && dev.Read(&s)) {
+    ++reads;
+    *stale += s.fresh ? 0 : 1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return reads;
+}
+
+TEST(OpenHapticsDeviceTest, SilentlyStalledSchedulerIsDetectedAfterTheGapTimeout) {
   FakeHdClient fake;
   fake.set_manual(1);
   OpenHapticsParams p = FakeParams();
-  p.stale_reads = 20;
+  p.gap_timeout = 0.05;
   OpenHapticsDevice dev(p);
   ASSERT_TRUE(dev.Open());
   fake.drop(2, 1);
   fake.run_frames(10);  // only 2 frames run: the fake stops calling back
-  DeviceState s;
-  int reads = 0;
-  while (dev.Read(&s) && reads < 100) ++reads;
-  EXPECT_LE(reads, 21);
+  const auto t0 = std::chrono::steady_clock::now();
+  int stale = 0;
+  ReadFor(dev, 2.0, &stale);
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(dev.error(), DeviceError::kCommError);
+  EXPECT_GE(waited, p.gap_timeout);
+  EXPECT_LT(waited, 1.0);
+}
+
+// A gap of 300 ms in the frames with no error (a loaded machine) is ridden out with the default bound.
+TEST(OpenHapticsDeviceTest, AGapWithoutAnErrorIsRiddenOut) {
+  FakeHdClient fake;
+  fake.set_manual(1);
+  OpenHapticsDevice dev(FakeParams());
+  ASSERT_GE(OpenHapticsParams{}.gap_timeout, 0.25);
+  ASSERT_TRUE(dev.Open());
+  fake.run_frames(5);
+  int stale = 0;
+  const int reads = ReadFor(dev, 0.3, &stale);
+  EXPECT_GE(stale, reads - 1);  // the first read sees the last frame; the rest are stale
+  EXPECT_EQ(dev.error(), DeviceError::kNone);
+  fake.run_frames(1);
+  DeviceState s;
+  ASSERT_TRUE(dev.Read(&s));
+  EXPECT_TRUE(s.fresh);
 }
 
 TEST(OpenHapticsDeviceTest, RunsOnTheFakeSchedulerThread) {

@@ -519,7 +519,58 @@ void ErrorMidRun(unsigned code, bool drop) {
   EXPECT_EQ(rig.fake.over_limit_forces(), 0);
 }
 
-TEST(ServoLoopStylusTest, ForceErrorMidRunGivesZeroForceAndFallsBack) { ErrorMidRun(hd::kExceededMaxForce, false); }
+TEST(ServoLoopStylusTest, ForceFaultMidRunGivesZeroForceAndFallsBack) {
+  ErrorMidRun(hd::kExceededMaxForceImpulse, false);  // not in the vendor's recoverable class: a fault
+}
+
+// HD_WARM_MOTORS and HD_EXCEEDED_MAX_VELOCITY (recoverable force errors): zero force while they last, a
+// notice, the stylus kept, and the force ramps back in (never faster than the engage ramp) once they clear.
+void ForceErrorPausesAndResumes(unsigned code) {
+  SimulationParams p = UniformFriction(1.5);
+  StylusRig rig(p);
+  const Eigen::Vector2d e0(0.30, 0.0);
+  ASSERT_TRUE(rig.loop->simulation().Reset(e0, engine::Mode{}));
+  rig.PlaceStylus({e0.x(), e0.y(), 0});
+  rig.fake.set_buttons(1);
+  for (int i = 0; i < 10; ++i) rig.Step();
+  rig.fake.set_hand(e0.x() * 1e3, e0.y() * 1e3 + 40.0, 0.0, 300.0);  // drag through the friction
+  for (int i = 0; i < 300; ++i) rig.Step();
+  ASSERT_GT(rig.loop->last().f_D_sent.norm(), 0.1);
+  const long frame = rig.fake.frames();
+  rig.fake.inject_errors(code, frame + 5, frame + 60);
+  bool saw_pause = false;
+  for (int i = 0; i < 60; ++i) {
+    rig.Step();
+    if (rig.loop->last().notice == Notice::kForcesPaused) saw_pause = true;
+  }
+  EXPECT_TRUE(saw_pause);
+  EXPECT_EQ(rig.loop->last().device, DeviceKind::kStylus);
+  EXPECT_EQ(rig.loop->last().f_D_sent.norm(), 0.0);
+  const long paused_from = rig.fake.force_count();
+  double prev = 0;
+  bool resumed = false;
+  const double step = SafetyParams{}.ramp_rate * 1e-3;
+  for (int i = 0; i < 400; ++i) {
+    rig.Step();
+    const Snapshot& s = rig.loop->last();
+    ASSERT_EQ(s.device, DeviceKind::kStylus) << s.message;
+    if (s.notice == Notice::kForcesResumed) resumed = true;
+    EXPECT_LE(s.f_D_sent.norm(), prev + step + 1e-12) << "tick " << i;  // ramps back, never a jump
+    prev = s.f_D_sent.norm();
+  }
+  EXPECT_TRUE(resumed);
+  EXPECT_GT(prev, 0.1) << "the force came back";
+  EXPECT_GT(rig.fake.force_count(), paused_from);
+  EXPECT_EQ(rig.fake.over_limit_forces(), 0);
+  EXPECT_EQ(rig.fake.done_returns(), 0);
+}
+
+TEST(ServoLoopStylusTest, WarmMotorsPauseAndResumeTheForcesKeepingTheStylus) {
+  ForceErrorPausesAndResumes(hd::kWarmMotors);
+}
+TEST(ServoLoopStylusTest, ExceededMaxVelocityPausesAndResumesTheForcesKeepingTheStylus) {
+  ForceErrorPausesAndResumes(hd::kExceededMaxVelocity);
+}
 TEST(ServoLoopStylusTest, DroppedDeviceMidRunGivesZeroForceAndFallsBack) { ErrorMidRun(0, true); }
 
 // --- The loop on its own thread (also run under ThreadSanitizer: cmake --preset tsan). ---
@@ -670,6 +721,50 @@ void SchedulerModeFallback(bool silent) {
   stylus.Close();
   EXPECT_EQ(fake.over_limit_forces(), 0);
   EXPECT_EQ(fake.nonfinite_forces(), 0);
+}
+
+// A 250 ms gap in the HD scheduler with no error (a loaded machine): the stylus stays, and the force
+// ramps back in after it, never faster than the engage ramp. (Falls are the model's own here: the friction
+// proxy's stick-slip under the fake's 300 N/m hand can drop 0.3 N in a frame; the envelope's own fall is
+// bounded in ForceEnvelopeTest.)
+TEST(ServoLoopThreadTest, ASchedulerGapWithoutAnErrorKeepsTheStylus) {
+  for (const LoopClock clock : {LoopClock::kDeviceScheduler, LoopClock::kOwnThread}) {
+    FakeHdClient fake;  // automatic 1 kHz scheduler thread
+    MouseDevice mouse;
+    OpenHapticsDevice stylus(StylusRig::Params());
+    ASSERT_TRUE(stylus.Open());
+    const Eigen::Vector2d e0(0.30, 0.0);
+    fake.set_hand(e0.x() * 1e3, e0.y() * 1e3, 0.0, 0.0);
+    ServoLoop loop(ConfigFor(UniformFriction(1.5), DeviceKind::kStylus), ServoDevices{&mouse, nullptr, &stylus});
+    ASSERT_TRUE(loop.simulation().Reset(e0, engine::Mode{}));
+    loop.Start(clock);
+    fake.set_buttons(1);
+    fake.set_hand(e0.x() * 1e3, e0.y() * 1e3 + 30.0, 0.0, 300.0);
+    Snapshot s;
+    ASSERT_TRUE(WaitFor(loop, &s, [](const Snapshot& x) { return x.engaged && x.f_D_sent.norm() > 0.1; }, 3.0));
+    const long gap_frame = fake.frames() + 20;
+    fake.gap(gap_frame, 250);
+    std::this_thread::sleep_for(std::chrono::milliseconds(700));
+    ASSERT_TRUE(WaitFor(loop, &s, [](const Snapshot& x) { return x.f_D_sent.norm() > 0.1; }, 3.0));
+    loop.Stop();
+    EXPECT_EQ(s.device, DeviceKind::kStylus) << s.message;
+    EXPECT_EQ(stylus.error(), DeviceError::kNone);
+    // The frames after the gap: the force starts again from a ramp.
+    const long n = fake.force_count();
+    double prev = -1;
+    for (long i = gap_frame; i < n; ++i) {
+      double f[3];
+      fake.force(i, f);
+      const double norm = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+      if (prev >= 0) {
+        EXPECT_LE(norm, std::max(prev, 0.0) + SafetyParams{}.ramp_rate * 1e-3 * 2 + 1e-9) << "frame " << i;
+      }
+      prev = norm;
+    }
+    stylus.Close();
+    EXPECT_EQ(fake.over_limit_forces(), 0);
+    EXPECT_EQ(fake.done_returns(), 0);
+  }
 }
 
 TEST(ServoLoopThreadTest, SchedulerModeFallsBackToTheMouseOnADeviceError) { SchedulerModeFallback(false); }

@@ -46,7 +46,8 @@ TEST(ForceEnvelopeRunTest, HandPushingThroughAStopLeavesTheDynamicArmOnIt) {
   o.behaviour = Behaviour::kDynamic;
   o.apply_mode_change = false;
   long ticks = 0, saturated = 0, on_stop = 0;
-  double v_max = 0, ke_max = 0, ke_prev = 0, work_prev = 0;
+  double v_max = 0, ke_max = 0, ke_prev = 0, work_prev = 0, used_prev = 0, friction_prev = 0;
+  long clipped_ticks = 0;
   Eigen::Vector2d q_prev = Eigen::Vector2d::Constant(std::nan(""));
   o.on_tick = [&](const haptics::Snapshot& s) {
     const engine::StepOutput& out = s.step;
@@ -78,6 +79,17 @@ TEST(ForceEnvelopeRunTest, HandPushingThroughAStopLeavesTheDynamicArmOnIt) {
     if (ticks > 1 && out.coupler_work >= work_prev) {  // (a re-placement resets both to 0)
       EXPECT_LE(out.kinetic_energy - ke_prev, out.coupler_work - work_prev + kEnergyTol) << "t = " << out.time;
     }
+    // When the envelope holds the force back, its limit takes at most 0.1 N per ms off what the two parts
+    // used, |f_coupler| + |f_friction|: a ramp, never a step. (The sum of magnitudes, because the two parts
+    // are limited together by magnitude; the model's own F(d) change is not the envelope's.)
+    const double used = out.f_coupler_W.norm() + out.f_friction_W.norm();
+    if (ticks > 1 && s.engaged && s.f_D_sent.norm() < s.f_D_command.norm() - 1e-9) {
+      ++clipped_ticks;
+      const double model_change = std::abs(out.friction_magnitude - friction_prev);
+      EXPECT_GE(used, used_prev - touch.fall_rate * 1e-3 - model_change - 1e-9) << "t = " << out.time;
+    }
+    used_prev = used;
+    friction_prev = out.friction_magnitude;
     ke_prev = out.kinetic_energy;
     work_prev = out.coupler_work;
   };
@@ -86,6 +98,7 @@ TEST(ForceEnvelopeRunTest, HandPushingThroughAStopLeavesTheDynamicArmOnIt) {
   EXPECT_GT(ticks, 1000);
   EXPECT_GT(saturated, 0) << "the hand never pushed the coupler to the envelope: the case tests nothing";
   EXPECT_GT(on_stop, 0) << "the arm never reached its stop";
+  EXPECT_GT(clipped_ticks, 0) << "the envelope never held the force back";
   RecordProperty("v_max_m_per_s", std::to_string(v_max));
   RecordProperty("kinetic_energy_max_j", std::to_string(ke_max));
 }

@@ -50,6 +50,12 @@ struct State {
   long frames = 0;
   long error_at = -1;
   HDerror error_code = 0;
+  long errors_from = -1, errors_to = -1;  // a held error class
+  HDerror errors_code = 0;
+  long gap_at = -1;
+  int gap_ms = 0;
+  int done_returns = 0;        // the callback returned HD_CALLBACK_DONE
+  int calls_after_done = 0;    // HDAPI calls after it other than the shutdown
   long drop_at = -1;
   bool drop_silent = false;
   bool dropped = false;
@@ -84,6 +90,11 @@ std::thread g_thread;
 
 void Log(State& s, const std::string& call) { s.calls.push_back(call); }
 
+// Anything but the shutdown after the callback said HD_CALLBACK_DONE is a protocol breach.
+void AfterDone(State& s) {
+  if (s.done_returns > 0) ++s.calls_after_done;
+}
+
 // One scheduler tick: the callback, as the real scheduler would call it.
 void RunOneFrame() {
   HDSchedulerCallback cb;
@@ -92,10 +103,17 @@ void RunOneFrame() {
     State& s = S();
     std::lock_guard<std::mutex> lock(s.mu);
     if (s.dropped && s.drop_silent) return;
+    if (s.done_returns > 0) return;  // the scheduler no longer calls a callback that returned DONE
     cb = s.callback;
     user = s.user;
   }
-  if (cb != nullptr) cb(user);
+  if (cb == nullptr) return;
+  const HDCallbackCode code = cb(user);
+  if (code == hd::kCallbackDone) {
+    State& s = S();
+    std::lock_guard<std::mutex> lock(s.mu);
+    ++s.done_returns;
+  }
 }
 
 void SchedulerThread() {
@@ -103,6 +121,19 @@ void SchedulerThread() {
   while (g_running.load()) {
     next += std::chrono::milliseconds(1);
     std::this_thread::sleep_until(next);
+    int gap = 0;
+    {
+      State& s = S();
+      std::lock_guard<std::mutex> lock(s.mu);
+      if (s.gap_at >= 0 && s.frames >= s.gap_at) {
+        gap = s.gap_ms;
+        s.gap_at = -1;
+      }
+    }
+    if (gap > 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(gap));
+      next = std::chrono::steady_clock::now();
+    }
     RunOneFrame();
   }
 }
@@ -171,6 +202,7 @@ __attribute__((visibility("default"))) HHD hdInitDevice(HDstring config) {
     return hd::kInvalidHandle;
   }
   s.initialized = true;
+  s.done_returns = 0;  // a new session schedules a new callback
   // A device that dropped and is initialized again has been plugged back in.
   if (s.dropped) {
     s.dropped = false;
@@ -200,6 +232,7 @@ __attribute__((visibility("default"))) void hdMakeCurrentDevice(HHD h) {
   State& s = S();
   std::lock_guard<std::mutex> lock(s.mu);
   Log(s, "hdMakeCurrentDevice");
+  AfterDone(s);
   if (h != kHandle) ++s.protocol_errors;
 }
 
@@ -207,6 +240,7 @@ __attribute__((visibility("default"))) void hdEnable(HDenum cap) {
   State& s = S();
   std::lock_guard<std::mutex> lock(s.mu);
   Log(s, cap == hd::kForceOutput ? "hdEnable(HD_FORCE_OUTPUT)" : "hdEnable(other)");
+  AfterDone(s);
   if (cap == hd::kForceOutput) s.force_enabled = true;
 }
 
@@ -255,6 +289,7 @@ __attribute__((visibility("default"))) void hdStopScheduler(void) {
 __attribute__((visibility("default"))) void hdBeginFrame(HHD h) {
   State& s = S();
   std::lock_guard<std::mutex> lock(s.mu);
+  AfterDone(s);
   if (s.in_frame || h != kHandle || !s.initialized) ++s.protocol_errors;
   s.in_frame = true;
   if (!s.path.empty()) FollowPath(s, static_cast<double>(s.frames) * kDt);
@@ -264,10 +299,12 @@ __attribute__((visibility("default"))) void hdBeginFrame(HHD h) {
 __attribute__((visibility("default"))) void hdEndFrame(HHD h) {
   State& s = S();
   std::lock_guard<std::mutex> lock(s.mu);
+  AfterDone(s);
   if (!s.in_frame || h != kHandle) ++s.protocol_errors;
   s.in_frame = false;
   ++s.frames;
   if (s.frames == s.error_at) s.errors.push_back(s.error_code);
+  if (s.frames >= s.errors_from && s.frames <= s.errors_to) s.errors.push_back(s.errors_code);
   if (s.drop_at >= 0 && s.frames >= s.drop_at) s.dropped = true;
   if (s.dropped && !s.drop_silent) s.errors.push_back(hd::kCommError);
 }
@@ -275,6 +312,7 @@ __attribute__((visibility("default"))) void hdEndFrame(HHD h) {
 __attribute__((visibility("default"))) void hdGetDoublev(HDenum pname, HDdouble* out) {
   State& s = S();
   std::lock_guard<std::mutex> lock(s.mu);
+  AfterDone(s);
   switch (pname) {
     case hd::kCurrentPosition:
       if (!s.in_frame) ++s.protocol_errors;
@@ -300,6 +338,7 @@ __attribute__((visibility("default"))) void hdGetDoublev(HDenum pname, HDdouble*
 __attribute__((visibility("default"))) void hdGetIntegerv(HDenum pname, HDint* out) {
   State& s = S();
   std::lock_guard<std::mutex> lock(s.mu);
+  AfterDone(s);
   if (pname == hd::kCurrentButtons) {
     if (!s.in_frame) ++s.protocol_errors;
     out[0] = s.buttons;
@@ -311,6 +350,7 @@ __attribute__((visibility("default"))) void hdGetIntegerv(HDenum pname, HDint* o
 __attribute__((visibility("default"))) void hdSetDoublev(HDenum pname, const HDdouble* in) {
   State& s = S();
   std::lock_guard<std::mutex> lock(s.mu);
+  AfterDone(s);
   if (pname != hd::kCurrentForce) {
     s.errors.push_back(0x0100);
     return;
@@ -335,6 +375,7 @@ __attribute__((visibility("default"))) void hdSetDoublev(HDenum pname, const HDd
 __attribute__((visibility("default"))) HDErrorInfo hdGetError(void) {
   State& s = S();
   std::lock_guard<std::mutex> lock(s.mu);
+  AfterDone(s);
   HDErrorInfo e{hd::kSuccess, 0, kHandle};
   if (!s.errors.empty()) {
     e.errorCode = s.errors.front();
@@ -354,6 +395,11 @@ __attribute__((visibility("default"))) void fakehd_reset(void) {
   s.frames = 0;
   s.error_at = -1;
   s.error_code = 0;
+  s.errors_from = s.errors_to = -1;
+  s.errors_code = 0;
+  s.gap_at = -1;
+  s.gap_ms = 0;
+  s.done_returns = s.calls_after_done = 0;
   s.drop_at = -1;
   s.drop_silent = s.dropped = false;
   s.last_priority = -1;
@@ -449,6 +495,25 @@ __attribute__((visibility("default"))) int fakehd_call_count(const char* name) {
 __attribute__((visibility("default"))) int fakehd_last_priority(void) {
   std::lock_guard<std::mutex> lock(S().mu);
   return S().last_priority;
+}
+__attribute__((visibility("default"))) void fakehd_inject_errors(unsigned code, long from_frame, long to_frame) {
+  std::lock_guard<std::mutex> lock(S().mu);
+  S().errors_code = code;
+  S().errors_from = from_frame;
+  S().errors_to = to_frame;
+}
+__attribute__((visibility("default"))) void fakehd_gap(long at_frame, int ms) {
+  std::lock_guard<std::mutex> lock(S().mu);
+  S().gap_at = at_frame;
+  S().gap_ms = ms;
+}
+__attribute__((visibility("default"))) int fakehd_done_returns(void) {
+  std::lock_guard<std::mutex> lock(S().mu);
+  return S().done_returns;
+}
+__attribute__((visibility("default"))) int fakehd_calls_after_done(void) {
+  std::lock_guard<std::mutex> lock(S().mu);
+  return S().calls_after_done;
 }
 __attribute__((visibility("default"))) void fakehd_position(double out_mm[3]) {
   std::lock_guard<std::mutex> lock(S().mu);

@@ -31,6 +31,10 @@ struct FakeHdClient {
   PFN_fakehd_call_count call_count = nullptr;
   PFN_fakehd_last_priority last_priority = nullptr;
   PFN_fakehd_position position = nullptr;
+  PFN_fakehd_inject_errors inject_errors = nullptr;
+  PFN_fakehd_gap gap = nullptr;
+  PFN_fakehd_done_returns done_returns = nullptr;
+  PFN_fakehd_calls_after_done calls_after_done = nullptr;
 
   static const char* Path() { return KINHAPTICS_FAKE_HD_PATH; }
 
@@ -56,6 +60,10 @@ struct FakeHdClient {
     Get("fakehd_call_count", &call_count);
     Get("fakehd_last_priority", &last_priority);
     Get("fakehd_position", &position);
+    Get("fakehd_inject_errors", &inject_errors);
+    Get("fakehd_gap", &gap);
+    Get("fakehd_done_returns", &done_returns);
+    Get("fakehd_calls_after_done", &calls_after_done);
     reset();
   }
   ~FakeHdClient() {

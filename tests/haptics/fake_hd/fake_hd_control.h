@@ -22,4 +22,14 @@ typedef int (*PFN_fakehd_call_index)(const char* name);
 typedef int (*PFN_fakehd_call_count)(const char* name);
 typedef int (*PFN_fakehd_last_priority)(void);
 typedef void (*PFN_fakehd_position)(double out_mm[3]);
+// An error class held over frames [from, to] (hdGetError reports it once per frame, as the device does while
+// the condition lasts): force errors (HD_WARM_MOTORS, HD_EXCEEDED_MAX_VELOCITY, ...) or any other code.
+typedef void (*PFN_fakehd_inject_errors)(unsigned code, long from_frame, long to_frame);
+// The automatic scheduler thread stops calling back for ms milliseconds before frame at_frame, with no error.
+typedef void (*PFN_fakehd_gap)(long at_frame, int ms);
+// How many times the callback returned HD_CALLBACK_DONE (the fake then stops calling it, as the real
+// scheduler does), and how many HDAPI calls other than the shutdown (hdStopScheduler, hdUnschedule,
+// hdDisableDevice) came after the first HD_CALLBACK_DONE.
+typedef int (*PFN_fakehd_done_returns)(void);
+typedef int (*PFN_fakehd_calls_after_done)(void);
 }

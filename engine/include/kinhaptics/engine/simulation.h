@@ -76,8 +76,8 @@ std::optional<std::string> Validate(const SimulationParams& p);
 /// Input of one step: the proxy (stylus) position and velocity in W [m, m/s], and whether the user holds
 /// the end-effector (not engaged: no coupling, no force; E stays where it is).
 /// force_limit is the device's force envelope for this step (haptics/force_envelope.h), in scene newtons:
-/// the friction keeps the share it had in the last step, F(d_prev), the coupler gets the rest,
-/// L_c = max(0, force_limit - F(d_prev)), and this step's friction at most force_limit - |f_coupler|, so
+/// the friction keeps the share it rendered in the last step, |f_friction_prev|, the coupler gets the rest,
+/// L_c = max(0, force_limit - |f_friction_prev|), and this step's friction at most force_limit - |f_coupler|, so
 /// that |f_coupler_W| + |f_friction_W| <= force_limit. A saturated coupler works from the limited proxy:
 /// the spring holds at p_E + (p_proxy - p_E) min(1, L_c / (K |p_proxy - p_E|)), its damper acts on the
 /// proxy's velocity, and the sum is limited to L_c; the linkage (dynamic) receives exactly -f_coupler_W.

@@ -43,6 +43,7 @@ struct DeviceState {
   Eigen::Vector3d p_D = Eigen::Vector3d::Zero();  ///< stylus tip position [m]
   Eigen::Vector3d v_D = Eigen::Vector3d::Zero();  ///< stylus tip velocity [m/s]
   std::uint32_t buttons = 0;                      ///< bit 0: button 1 (catch), bit 1: button 2
+  bool fresh = true;  ///< false: no new device frame since the last Read() (a scheduler gap, being ridden out)
 };
 
 /// A function a device's own scheduler calls once per frame, after reading the state and before sending the
@@ -67,6 +68,10 @@ class Device {
   virtual bool WriteForce(const Eigen::Vector3d& f_D) = 0;
   /// kNone while usable. Readable from any thread.
   virtual DeviceError error() const = 0;
+  /// True while a recoverable force error holds the forces off (OpenHaptics' hduIsForceError class:
+  /// HD_WARM_MOTORS, HD_EXCEEDED_MAX_FORCE, HD_EXCEEDED_MAX_VELOCITY, HD_FORCE_ERROR); the device stays
+  /// usable (error() is kNone) and the forces come back once the condition clears. Readable from any thread.
+  virtual bool ForcesPaused() const { return false; }
   /// Installs (non-null; it must outlive its installation) or removes (null) the frame hook; false when the
   /// device has no scheduler of its own. Inside the hook, Read() and WriteForce() act on the current frame.
   /// Removing waits until a running hook call has returned, after which it is never called again; not a

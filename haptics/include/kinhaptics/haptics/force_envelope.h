@@ -7,10 +7,11 @@
 ///      fall_rate (0.1 N per ms), never a step; back up to the peak once the budget has refilled;
 ///   2. the servo loop hands L (in scene newtons, over the mapping's force_scale) to the engine, which splits
 ///      it between the two parts of the force on the proxy: the friction overlay keeps the share it rendered
-///      in the last step, F(d_prev), and the coupler gets the rest, L_c = max(0, L - F(d_prev)); this step's
-///      friction then gets at most L - |f_coupler|. So |f_coupler| + |f_friction| <= L and nothing downstream
-///      rescales the in-plane force: the coupler force the engine applies to the linkage is the coupler part
-///      of the force sent (Newton's third law across the virtual coupling). The virtual plane's z force gets
+///      in the last step, |f_friction_prev|, and the coupler gets the rest,
+///      L_c = max(0, L - |f_friction_prev|); this step's friction then gets at most L - |f_coupler|. So
+///      |f_coupler| + |f_friction| <= L and nothing downstream rescales the in-plane force: the coupler force
+///      the engine applies to the linkage is the coupler part of the force sent (Newton's third law across
+///      the virtual coupling). The virtual plane's z force gets
 ///      what L leaves, sqrt(L^2 - |f_xy|^2);
 ///   3. the friction law is fitted once (FitFrictionLaw) so that F(d) <= c fits within the continuous force
 ///      with room for the coupler: F(d) keeps its shape (c scaled, f1 and f2 kept) and is never clipped.
@@ -71,10 +72,12 @@ class EnvelopeLimiter {
 
   /// The magnitude the force sent this tick may have [N]: in [continuous_force, peak_force].
   double limit() const { return limit_; }
-  /// After the tick: |f_sent| [N] was sent (and |f_cmd| [N] asked for). Time above the continuous force
-  /// spends the budget; the fall starts early enough ((limit - continuous) / fall_rate before the budget is
-  /// spent) that the force is above continuous for at most peak_time in all. The budget refills at the same
-  /// rate while the command is within the continuous force.
+  /// After the tick: |f_sent| [N] was sent (or the part of the limit the force used, when its parts were
+  /// limited together, |f_coupler| + |f_friction| >= |f_sent|), and |f_cmd| [N] asked for. Time above the
+  /// continuous force spends the budget; the fall starts early enough ((limit - continuous) / fall_rate
+  /// before the budget is spent) that the force is above continuous for at most peak_time in all, from what
+  /// was sent, then at fall_rate. The budget refills at the same rate while the command is within the
+  /// continuous force.
   void Update(double sent_norm, double command_norm);
   /// Full budget, limit at the peak (a device (re)connect).
   void Reset();

@@ -9,8 +9,18 @@
 /// frame hook installed (SetFrameHook), runs the servo tick inside the callback itself.
 /// Velocity is estimated here by finite differences through a first-order low-pass (cutoff_hz), because
 /// sgn(v) friction needs a clean velocity; the device's HD_CURRENT_VELOCITY is read but not trusted.
+/// Errors, as the vendor's examples treat them (ErrorHandling.c, hduIsForceError / hduIsSchedulerError):
+///   - a missed frame is not a fault; a gap in the frames without an error is ridden out up to gap_timeout
+///     (Read() returns the last frame with fresh = false), beyond it Read() reports kCommError;
+///   - force errors (HD_WARM_MOTORS, HD_EXCEEDED_MAX_FORCE, HD_EXCEEDED_MAX_VELOCITY, HD_FORCE_ERROR) pause
+///     the forces (ForcesPaused(), zero sent) until force_error_clear_frames frames pass without one; the
+///     device stays usable;
+///   - scheduler errors (HD_COMM_ERROR, HD_COMM_CONFIG_ERROR, HD_TIMER_ERROR, HD_INVALID_PRIORITY,
+///     HD_SCHEDULER_FULL) fail the device (kCommError, kSchedulerFailed) and end the callback with
+///     HD_CALLBACK_DONE: nothing is called on the device after it but the shutdown (Close());
+///   - any other error (HD_DEVICE_FAULT, ...) fails the device; the callback sends zero from then on.
 /// Last line of safety: the callback never sends a non-finite force or one above HD_NOMINAL_MAX_FORCE,
-/// and sends zero once any error was seen.
+/// and sends zero while paused or failed.
 
 #include <Eigen/Core>
 #include <atomic>
@@ -28,7 +38,8 @@ struct OpenHapticsParams {
   std::string library;
   double velocity_cutoff_hz = 40.0;  ///< low-pass cutoff of the velocity estimate [Hz]
   double nominal_rate_hz = 1000.0;   ///< HD servo rate assumed for finite differences [Hz]
-  int stale_reads = 50;              ///< Read() calls without a new HD frame before kCommError [-]
+  double gap_timeout = 0.5;          ///< no new HD frame for this long -> kCommError [s]; shorter gaps ridden out
+  int force_error_clear_frames = 100;  ///< frames without a force error before the forces resume [-]
 };
 
 /// The library path Open() will use for params (the env var or default resolved).
@@ -56,6 +67,9 @@ class OpenHapticsDevice final : public Device {
   /// Queues f_D [N] for the next HD frame.
   bool WriteForce(const Eigen::Vector3d& f_D) override;
   DeviceError error() const override { return error_.load(std::memory_order_acquire); }
+  bool ForcesPaused() const override { return forces_paused_.load(std::memory_order_acquire); }
+  /// Times a force error paused the forces since Open().
+  std::uint64_t force_pauses() const { return force_pauses_.load(std::memory_order_acquire); }
   /// Runs hook->fn inside every HD frame while no error was seen (see Device::SetFrameHook).
   bool SetFrameHook(const FrameHook* hook) override;
   /// The last hdGetError code seen (HD_SUCCESS when none), for messages.
@@ -83,6 +97,9 @@ class OpenHapticsDevice final : public Device {
   std::atomic<DeviceError> error_{DeviceError::kNotOpen};
   std::atomic<HDerror> hd_error_{0};
   std::atomic<std::uint64_t> frames_{0};
+  std::atomic<bool> forces_paused_{false};
+  std::atomic<std::uint64_t> force_pauses_{0};
+  int frames_since_force_error_ = 0;  // HD thread
   TripleBuffer<DeviceState> state_out_;   // HD thread -> servo thread
   TripleBuffer<Eigen::Vector3d> force_in_;  // servo thread -> HD thread
   // HD-thread state.
@@ -97,7 +114,7 @@ class OpenHapticsDevice final : public Device {
   bool frame_force_set_ = false;
   // Servo-thread state.
   DeviceState last_state_;
-  int reads_without_frame_ = 0;
+  std::uint64_t last_fresh_ns_ = 0;  // when Read() last saw a new frame (0: none yet since Open())
   std::uint64_t last_frame_seen_ = 0;
 };
 

@@ -46,6 +46,9 @@ class ForceSafety {
   void SetEnvelope(const ForceEnvelope& e);
   /// Forget the engagement: the next held tick waits for a small command and ramps (device (re)connect).
   void Reset();
+  /// After a gap in the device's frames or a force pause: the force ramps back in from zero (no wait for a
+  /// small command: the user is holding and the force was there before).
+  void Reramp();
   /// The force to send [N] for the commanded f_cmd [N] with the stylus held or not: Admit(f_cmd saturated
   /// to Allowance(held), f_cmd, held).
   Eigen::Vector3d Apply(const Eigen::Vector3d& f_cmd, bool held);
@@ -54,8 +57,11 @@ class ForceSafety {
   double Allowance(bool held);
   /// After the step: the force to send [N] for f_out [N], the force already limited to Allowance() (a guard
   /// rescales it if not, counted in guard_count()), and f_cmd [N], what the model asked for (it drives the
-  /// engage and the budget's refill). Call exactly once after each Allowance().
-  Eigen::Vector3d Admit(const Eigen::Vector3d& f_out, const Eigen::Vector3d& f_cmd, bool held);
+  /// engage and the budget's refill). used_norm [N]: how much of the allowance the parts of f_out used (the
+  /// servo loop: |f_coupler| + |f_friction|, at least |f_out|; negative: |f_out|); the envelope's fall starts
+  /// from it. Call exactly once after each Allowance().
+  Eigen::Vector3d Admit(const Eigen::Vector3d& f_out, const Eigen::Vector3d& f_cmd, bool held,
+                        double used_norm = -1.0);
 
   EngageState state() const { return state_; }
   const Eigen::Vector3d& last_output() const { return out_; }

@@ -50,6 +50,8 @@ enum class Notice : std::uint8_t {
   kParamsRejected,   ///< kSetParams failed (message: the engine's text)
   kModeRejected,     ///< kSetMode / kReset / kResetJoints unreachable
   kNonFinite,        ///< a non-finite force was replaced by zero (counted)
+  kForcesPaused,     ///< the device reported a force error: zero force, the stylus stays (Device::ForcesPaused)
+  kForcesResumed,    ///< the force error cleared: the force ramps back in
 };
 std::string_view ToString(Notice n);
 
@@ -146,7 +148,10 @@ struct ServoLoopConfig {
   double period = 1e-3;                  ///< servo period [s]; equals sim.dt
   int max_consecutive_overruns = 5;      ///< deadline misses in a row before falling back [-]
   int stats_interval_ticks = 250;        ///< histograms are summarised into the snapshot this often [-]
-  double scheduler_stall_timeout = 0.05; ///< kDeviceScheduler: no tick for this long -> fall back [s]
+  /// kDeviceScheduler: no tick for this long -> fall back [s]; a shorter gap is ridden out, and after any gap
+  /// of more than gap_ticks periods (either clock) the force ramps back in from zero.
+  double scheduler_stall_timeout = 0.5;
+  int gap_ticks = 10;                    ///< [-]
 };
 
 /// The devices the loop may drive (not owned; they outlive the loop). The mouse is required (fallback).
@@ -215,6 +220,8 @@ class ServoLoop {
   DeviceState dev_state_;
   std::unique_ptr<DurationHistogram> period_hist_, jitter_hist_, tick_hist_;
   int consecutive_overruns_ = 0;
+  int stale_ticks_ = 0;                  // ticks in a row whose device reading was not fresh
+  bool forces_paused_ = false;           // the active device's forces are paused (force error)
   bool rebuilt_this_tick_ = false;
   std::uint64_t rate_window_start_ns_ = 0;
   std::uint64_t rate_window_ticks_ = 0;
