@@ -372,14 +372,15 @@ struct Simulation::Impl {
   }
 
   // The friction overlay; force_limit: the envelope (the friction gets what the coupler left of it).
-  void Friction(bool engaged, double force_limit) {
+  // p_WX: the point the friction follows (see Step).
+  void Friction(bool engaged, double force_limit, const Eigen::Vector2d& p_WX) {
     out.friction_magnitude = friction_scale * mechanisms::FrictionMagnitude(params.friction, out.definer);
     if (engaged) {
-      out.f_friction_W = friction.Update(out.p_WE, out.friction_magnitude, params.dt);
+      out.f_friction_W = friction.Update(p_WX, out.friction_magnitude, params.dt);
       out.friction_sliding = out.friction_magnitude > 0.0 && !friction.stuck();
     } else {
       out.friction_sliding = false;
-      friction.Reset(out.p_WE);
+      friction.Reset(p_WX);
       out.f_friction_W.setZero();
     }
     out.f_intended_W += out.f_friction_W;
@@ -496,7 +497,12 @@ const StepOutput& Simulation::Step(const StepInput& in) {
   } else {
     s.StepKinematic(in, engaged, l_c);
   }
-  s.Friction(engaged, limit);
+  // The friction acts on the hand; in the dynamic behaviour it follows the proxy (the hand's own point),
+  // not E: following E, which lags the proxy through the lightly damped coupler, made the hold spring
+  // non-collocated and a slow hand chattered at ~30 Hz (E and the hand move together once the coupler has
+  // settled, so the friction still opposes E's steady motion). Kinematic: E, which follows the proxy.
+  const bool follow_proxy = s.model != nullptr && in.p_WProxy.allFinite();
+  s.Friction(engaged, limit, follow_proxy ? Eigen::Vector2d(in.p_WProxy) : Eigen::Vector2d(s.out.p_WE));
   s.was_engaged = engaged;
   s.out.time += s.params.dt;
   return s.out;

@@ -141,6 +141,64 @@ TEST_P(ShippedCaseTest, FrictionIsRenderedUnclippedOnEveryCase) {
 INSTANTIATE_TEST_SUITE_P(Behaviours, ShippedCaseTest, ::testing::Values(Behaviour::kKinematic, Behaviour::kDynamic),
                          [](const auto& param_info) { return std::string(engine::ToString(param_info.param)); });
 
+// The route of a case: the polyline origin -> waypoints -> target [m].
+double RouteLength(const StudyCase& c) {
+  double len = 0;
+  Eigen::Vector2d prev = c.p_WOrigin;
+  for (const Eigen::Vector2d& w : c.waypoints) {
+    len += (w - prev).norm();
+    prev = w;
+  }
+  return len + (c.p_WTarget - prev).norm();
+}
+
+// A slow hand creeping past a singularity and a fast one, in both behaviours: the stick-slip friction holds
+// or slides without chatter. The path stays within 5 % of the route, and while E keeps its direction the
+// friction part of the force sent (the force sent less the coupler's) never turns to push along E's motion:
+// it opposes it, or is zero. (The coupler's part may: the dynamic linkage's inertia pulls the hand on a
+// fast curve.) 4 x 4.3 million ticks at 0.1 mm/s: about 45 s of CPU.
+TEST(ForceEnvelopeRunTest, NoChatterFromACreepingToAFastHand) {
+  const Scene base = DefaultScene();
+  for (const MechanismKind k : {MechanismKind::kSerial, MechanismKind::kFiveBar}) {
+    for (const Behaviour b : {Behaviour::kKinematic, Behaviour::kDynamic}) {
+      for (const double speed : {1e-4, 1e-3, 0.05, 0.5}) {
+        Scene scene = base;
+        const StudyCase* found = scene.FindCase("close", k);
+        ASSERT_NE(found, nullptr);
+        StudyCase& c = *const_cast<StudyCase*>(found);
+        c.speed = speed;
+        c.timeout = 2.0 * RouteLength(c) / speed + 10.0;
+        const double c_n = scene.Setup(k).params.friction.c;
+        RunOptions o;
+        o.case_name = "close";
+        o.mechanism = k;
+        o.behaviour = b;
+        long pushes = 0, moving = 0;
+        Eigen::Vector2d v_prev = Eigen::Vector2d::Zero();
+        o.on_tick = [&](const haptics::Snapshot& s) {
+          const Eigen::Vector2d v = s.step.v_WE;
+          // "Keeps its direction": moving at a fifth of the hand's speed or more, less than 60 deg from the
+          // last tick's direction.
+          const bool keeps = s.engaged && v.norm() > 0.2 * speed && v_prev.norm() > 0.2 * speed &&
+                             v.normalized().dot(v_prev.normalized()) > 0.5;
+          v_prev = v;
+          if (!keeps) return;
+          ++moving;
+          const Eigen::Vector2d friction_sent = s.f_D_sent.head<2>() - s.step.f_coupler_W;
+          if (friction_sent.dot(v.normalized()) > kFidelity * c_n) ++pushes;
+        };
+        const RunSummary sum = RunCase(scene, o);
+        const std::string what = std::string(engine::ToString(k)) + " " + std::string(engine::ToString(b)) +
+                                 " at " + std::to_string(speed) + " m/s: " + SummaryJson(sum);
+        EXPECT_TRUE(sum.reached) << what;
+        EXPECT_LE(sum.path_length_m, 1.05 * RouteLength(c)) << what;
+        EXPECT_GT(moving, 100) << what;
+        EXPECT_EQ(pushes, 0) << what;
+      }
+    }
+  }
+}
+
 TEST(ForceEnvelopeRunTest, FrictionAboveTheContinuousForceIsFittedAndRenderedUnclipped) {
   Scene scene = DefaultScene();
   const haptics::ForceEnvelope touch = haptics::TouchEnvelope();
