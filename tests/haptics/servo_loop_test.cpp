@@ -314,6 +314,29 @@ TEST(ServoLoopTest, ParamsCommandRebuildsOrIsRejectedWithANotice) {
   EXPECT_NEAR(loop.last().params.friction.c, 0.7, 0.0);
 }
 
+// The friction law is fitted into the active device's envelope and the snapshot says so; a new c or a
+// new device is fitted again; the pseudo-haptic ratio is F(d) over the c rendered.
+TEST(ServoLoopTest, FrictionIsFittedIntoTheDevicesEnvelope) {
+  const std::vector<Eigen::Vector3d> path{{0.25, 0.10, 0}, {0.25, 0.10, 0}};
+  Rig rig(UniformFriction(1.5), ScriptedHandParams{}, path);  // Touch-like: 0.88 N continuous
+  rig.loop->RunTicks(5);
+  const Snapshot& s = rig.loop->last();
+  EXPECT_TRUE(s.friction_fit.fitted);
+  EXPECT_EQ(s.friction_fit.c_scene, 1.5);
+  EXPECT_NEAR(s.friction_fit.c_rendered, FitFrictionLaw(1.5, TouchEnvelope()).c_rendered, 1e-12);
+  EXPECT_NEAR(s.step.friction_magnitude, s.friction_fit.c_rendered, 1e-12);  // F(d) = c here, fitted
+  SimulationParams low = UniformFriction(0.5);
+  rig.loop->Send(Command::SetParams(low));
+  rig.loop->RunTicks(5);
+  EXPECT_FALSE(rig.loop->last().friction_fit.fitted);
+  EXPECT_EQ(rig.loop->last().friction_fit.c_rendered, 0.5);
+  // A device with room for the scene's c: nothing fitted.
+  Rig strong(UniformFriction(1.5), StrongHand(), path);
+  strong.loop->RunTicks(5);
+  EXPECT_FALSE(strong.loop->last().friction_fit.fitted);
+  EXPECT_EQ(strong.loop->last().friction_fit.c_rendered, 1.5);
+}
+
 TEST(ServoLoopTest, SelectingAnAbsentDeviceKeepsTheMouseWithANotice) {
   MouseDevice mouse;
   ServoLoop loop(ConfigFor(UniformFriction(1.5), DeviceKind::kMouse), ServoDevices{&mouse, nullptr, nullptr});
