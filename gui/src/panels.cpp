@@ -541,6 +541,7 @@ void App::PanelDevice() {
                 std::string(haptics::ToString(sn.device)).c_str(), std::string(haptics::ToString(sn.engage)).c_str(),
                 sn.engaged ? "held" : "free", sn.f_D_sent.norm());
     if (sn.device_error != haptics::DeviceError::kNone) ErrorText(std::string(haptics::ToString(sn.device_error)));
+    if (sn.notice == haptics::Notice::kForcesPaused) ErrorText(sn.message);  // the stylus stays; forces resume
     if (sn.friction_fit.fitted) {
       ImGui::TextWrapped("  envelope limit %.2f N; friction c %.2f N (the scene's %.2f N fitted into the envelope)",
                          sn.force_limit, sn.friction_fit.c_rendered, sn.friction_fit.c_scene);

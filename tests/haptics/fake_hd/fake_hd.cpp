@@ -212,6 +212,18 @@ __attribute__((visibility("default"))) HHD hdInitDevice(HDstring config) {
   if (!environment_read) {
     environment_read = true;
     if (const char* drop = std::getenv("FAKEHD_DROP_AT"); drop != nullptr) s.drop_at = std::atol(drop);
+    // FAKEHD_ERRORS="CODE FROM TO": hdGetError reports CODE (hex or decimal) every frame in [FROM, TO].
+    if (const char* errs = std::getenv("FAKEHD_ERRORS"); errs != nullptr) {
+      unsigned code = 0;
+      long from = -1, to = -1;
+      if (std::sscanf(errs, "%i %ld %ld", reinterpret_cast<int*>(&code), &from, &to) == 3) {
+        s.errors_code = code;
+        s.errors_from = from;
+        s.errors_to = to;
+      } else {
+        std::fprintf(stderr, "fake_hd: FAKEHD_ERRORS: expected 'CODE FROM TO', got '%s'\n", errs);
+      }
+    }
     if (const char* path = std::getenv("FAKEHD_HAND_PATH"); path != nullptr) {
       s.path = ParsePath(path);
       s.hand_k = 0;
