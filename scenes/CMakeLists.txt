@@ -10,6 +10,8 @@ configure_file(src/default_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scen
 add_library(kinhaptics_scenes STATIC
   src/scene.cpp
   src/results.cpp
+  src/input_file.cpp
+  src/number_text.cpp
   src/report.cpp
   src/report_plot.cpp
   src/png_file.cpp
@@ -24,6 +26,7 @@ target_link_libraries(kinhaptics_scenes
 
 add_library(kinhaptics_cli STATIC
   src/cli.cpp
+  src/cli_numbers.cpp
   src/cli_kinematics.cpp
   src/cli_map.cpp
   src/cli_run.cpp
