@@ -13,6 +13,7 @@ add_library(kinhaptics_gui_core STATIC
   src/draw.cpp
   src/map_layers.cpp
   src/mesh.cpp
+  src/mode_check.cpp
   src/panels.cpp
   src/script.cpp
 )

@@ -10,6 +10,7 @@
 
 #include "app_state.h"
 #include "draw.h"
+#include "mode_check.h"
 #include "kinhaptics/mechanisms/fast_kinematics.h"
 #include "kinhaptics/mechanisms/friction.h"
 #include "kinhaptics/scenes/results.h"
@@ -39,6 +40,8 @@ constexpr double kSliderRestSeconds = 0.3;
 constexpr double kParamsSendInterval = 0.2;
 // Frame-build samples kept for the status file and the rates panel.
 constexpr std::size_t kFrameTimesMax = 100000;
+// Background of a refused mode change's text under the mechanism (the screenshot checker looks for it).
+constexpr Rgba kRefusalBackground{0.70f, 0.33f, 0.04f, 0.94f};
 
 namespace {
 
@@ -49,15 +52,9 @@ ImU32 ToImColour(const Rgba& c) {
                   static_cast<int>(c.a * 255));
 }
 
-std::string ModeText(int m, const engine::Mode& mode) {
-  char buf[64];
-  if (m == kSerial) {
-    std::snprintf(buf, sizeof buf, "posture %+d", mode.posture);
-  } else {
-    std::snprintf(buf, sizeof buf, "working (%+d, %+d), assembly %+d", mode.working.s1, mode.working.s2,
-                  mode.assembly);
-  }
-  return buf;
+nlohmann::json ModeJson(bool serial, const engine::Mode& mode) {
+  if (serial) return {{"posture", mode.posture}};
+  return {{"working", {mode.working.s1, mode.working.s2}}, {"assembly", mode.assembly}};
 }
 
 }  // namespace
@@ -99,6 +96,7 @@ App::~App() {
 }
 
 void App::ApplyScene(const scenes::Scene& scene) {
+  EndTrialEarly("a scene was loaded");
   for (auto& s : sides_) {
     if (s->loop) s->loop->Stop();
     s->loop.reset();
@@ -206,19 +204,57 @@ void App::SendParams(int m) {
   s.params_changed_s = last_now_s_;
 }
 
-void App::SendMode(int m, const engine::Mode& mode) {
-  sides_[m]->mode = mode;
-  sides_[m]->loop->Send(haptics::Command::SetMode(mode));
+bool App::SendMode(int m, const engine::Mode& mode) {
+  Side& s = *sides_[m];
+  if (auto why = WhyModeUnreachable(s.snap.params, s.snap.step.p_WE, mode)) {
+    s.mode_refusal = ModeName(s.IsSerial(), mode) + " refused: " + *why;
+    s.mode = s.snap.step.mode;
+    s.mode_pending = false;
+    return false;
+  }
+  s.mode_refusal.clear();
+  s.mode = mode;
+  s.mode_pending = true;
+  s.mode_sent_tick = s.snap.tick;
+  s.loop->Send(haptics::Command::SetMode(mode));
+  return true;
+}
+
+void App::SendReset(int m, const Eigen::Vector2d& p_W, const engine::Mode& mode) {
+  Side& s = *sides_[m];
+  s.mode_refusal.clear();
+  s.mode = mode;
+  s.mode_pending = true;
+  s.mode_sent_tick = s.snap.tick;
+  s.loop->Send(haptics::Command::Reset(p_W, mode));
+}
+
+void App::SettleMode(int m) {
+  Side& s = *sides_[m];
+  // The loop drains its commands at the start of a tick and publishes after it: a snapshot two ticks past
+  // the one seen at the send has the answer.
+  constexpr std::uint64_t kAnswerTicks = 2;
+  const engine::Mode& live = s.snap.step.mode;
+  if (s.mode_pending) {
+    if (s.snap.tick < s.mode_sent_tick + kAnswerTicks) return;
+    s.mode_pending = false;
+    if (!SameMode(s.IsSerial(), live, s.mode) && s.mode_refusal.empty()) {
+      s.mode_refusal = ModeName(s.IsSerial(), s.mode) + " refused by the simulation" +
+                       (s.notice.empty() ? std::string() : ": " + s.notice) + "; staying in " +
+                       ModeName(s.IsSerial(), live);
+    }
+  }
+  s.mode = live;  // never a mode the mechanism is not in (a dynamic drag may also change it)
 }
 
 void App::SelectCase(int index) {
   if (index < 0 || index >= static_cast<int>(scene_.cases.size())) return;
+  EndTrialEarly("the case was changed or restarted");
   current_case_ = index;
   const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(index)];
   const int m = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
   Side& s = *sides_[m];
-  s.mode = c.start_mode;
-  s.loop->Send(haptics::Command::Reset(c.p_WOrigin, c.start_mode));
+  SendReset(m, c.p_WOrigin, c.start_mode);
   s.trajectory.clear();
   eval_->running = false;
 }
@@ -305,6 +341,7 @@ void App::ReadSnapshots() {
         s.notice = s.snap.message;
       }
     }
+    SettleMode(s.index);
   }
 }
 
@@ -542,6 +579,17 @@ std::optional<std::string> App::SetResultsPath(const std::string& path) {
   return std::nullopt;
 }
 
+void App::EndTrialEarly(const char* why) {
+  Evaluation& ev = *eval_;
+  if (!ev.running) return;
+  ev.running = false;
+  Trial t = ev.current;
+  t.reached = false;
+  RecordTrial(t);
+  ++ev.abandoned_count;
+  ev.abandoned = "trial of " + t.case_name + " ended before its target: " + why + " (recorded as not reached)";
+}
+
 void App::RecordTrial(const Trial& t) {
   eval_->trials.push_back(t);
   scenes::TrialResult r;
@@ -728,10 +776,20 @@ void App::DrawOverlays() {
     const PlaneImage& img = frame_.maps[static_cast<std::size_t>(sp->index)];
     const auto px = frame_.camera.Project(vp, At({(img.lo.x() + img.hi.x()) / 2, img.lo.y()}, 0));
     if (px) {
-      const std::string label = std::string(names[sp->index]) + "  -  " + ModeText(sp->index, sp->mode);
+      // The live mode (the panel shows the same one), and under it why a mode change was refused.
+      const std::string label = std::string(names[sp->index]) + "  -  " + ModeName(sp->IsSerial(), sp->snap.step.mode);
       const ImVec2 size = ImGui::CalcTextSize(label.c_str());
-      dl->AddText(ImVec2(static_cast<float>(px->x()) - size.x / 2, static_cast<float>(px->y()) + 6),
-                  IM_COL32(220, 220, 225, 255), label.c_str());
+      const ImVec2 at(static_cast<float>(px->x()) - size.x / 2, static_cast<float>(px->y()) + 6);
+      dl->AddText(at, IM_COL32(220, 220, 225, 255), label.c_str());
+      if (!sp->mode_refusal.empty()) {
+        const float wrap = static_cast<float>(vp.width) / 2 - 20;
+        const ImVec2 rs = ImGui::CalcTextSize(sp->mode_refusal.c_str(), nullptr, false, wrap);
+        const ImVec2 ra(std::max(static_cast<float>(vp.x) + 4, static_cast<float>(px->x()) - rs.x / 2),
+                        at.y + size.y + 6);
+        dl->AddRectFilled(ImVec2(ra.x - 6, ra.y - 3), ImVec2(ra.x + rs.x + 6, ra.y + rs.y + 3),
+                          ToImColour(kRefusalBackground), 4.f);
+        dl->AddText(nullptr, 0.f, ra, IM_COL32(255, 255, 255, 255), sp->mode_refusal.c_str(), nullptr, wrap);
+      }
     }
   }
   if (current_case_ >= 0) {
@@ -812,6 +870,7 @@ std::vector<std::string> App::VisibleErrors() const {
   if (!device_error_.empty()) out.push_back(device_error_);
   for (const auto& sp : sides_) {
     if (!sp->input_error.empty()) out.push_back(sp->input_error);
+    if (!sp->mode_refusal.empty()) out.push_back(sp->mode_refusal);
   }
   return out;
 }
@@ -847,6 +906,8 @@ std::string App::StatusJson() const {
   j["participant"] = options_.participant;
   j["trials_recorded"] = eval_->trials.size();
   j["trial_abandoned"] = eval_->abandoned;
+  j["trials_abandoned"] = eval_->abandoned_count;
+  j["refusal_rgb"] = rgb(kRefusalBackground);
   j["view"] = {{"x", frame_.view.x}, {"y", frame_.view.y}, {"width", frame_.view.width}, {"height", frame_.view.height}};
   j["link_top_colour"] = {{"serial", rgb(Shaded(kSerialLinkColour, {0, 0, 1}))},
                           {"fivebar", rgb(Shaded(kFiveBarLinkColour, {0, 0, 1}))}};
@@ -884,6 +945,9 @@ std::string App::StatusJson() const {
         {"e_px", e ? json::array({e->x(), e->y()}) : json()},
         {"base_px", b ? json::array({b->x(), b->y()}) : json()},
         {"definer", sp->snap.step.definer},
+        {"mode_selected", ModeJson(sp->IsSerial(), sp->mode)},
+        {"mode_live", ModeJson(sp->IsSerial(), sp->snap.step.mode)},
+        {"mode_refusal", sp->mode_refusal},
         {"map_recomputes", sp->maps.recomputes()},
         {"servo_rate_hz", sp->snap.stats.rate_hz},
         {"servo_ticks", sp->snap.stats.ticks}};

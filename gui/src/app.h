@@ -131,7 +131,13 @@ class App {
   engine::SimulationParams LoopParams(const Side& s) const;
   // The stylus mapping of a side: the device's workspace over the side's map box (haptics::FitStylusMapping).
   haptics::WorkspaceMapping StylusMapping(const Side& s) const;
-  void SendMode(int m, const engine::Mode& mode);
+  // Sends a mode change when the mode check (mode_check.h) allows it from the live configuration; else keeps
+  // the live mode and says why. True when sent.
+  bool SendMode(int m, const engine::Mode& mode);
+  // Puts E at p_W in mode (case origin, inverse-kinematics pick); the panel follows the loop's answer.
+  void SendReset(int m, const Eigen::Vector2d& p_W, const engine::Mode& mode);
+  // After a mode command: the panel's mode becomes the live one, with the reason when it was refused.
+  void SettleMode(int m);
   void SelectCase(int index);
   // Per frame.
   void ReadSnapshots();
@@ -166,6 +172,9 @@ class App {
   void ResetView();
   void Key(char k);
   void RecordTrial(const Trial& t);
+  // A running trial cut short by the app (a case change, a scene load): recorded as not reached, and the
+  // Evaluation panel and the status JSON say why.
+  void EndTrialEarly(const char* why);
 
   AppOptions options_;
   scenes::Scene scene_;

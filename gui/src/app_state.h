@@ -16,7 +16,10 @@ namespace mech = kinhaptics::mechanisms;
 struct App::Side {
   int index = kSerial;
   engine::SimulationParams params;  // the last good parameters, in force in the loop
-  engine::Mode mode;                // the requested mode
+  engine::Mode mode;                // the mode the panel shows: the live one, or one just sent (mode_pending)
+  bool mode_pending = false;        // a mode or reset sent; the loop's answer is not in the snapshot yet
+  std::uint64_t mode_sent_tick = 0; // the snapshot's tick when it was sent
+  std::string mode_refusal;         // why the last mode change was refused (shown until the next change)
   Eigen::Vector2d offset = Eigen::Vector2d::Zero();  // W's origin in the world [m]
   std::unique_ptr<haptics::MouseDevice> mouse;
   std::unique_ptr<haptics::ServoLoop> loop;
@@ -52,7 +55,8 @@ struct App::Evaluation {
   Eigen::Vector2d last_p = Eigen::Vector2d::Zero();
   std::vector<Trial> trials;
   int last_caught = -1;
-  std::string abandoned;                    // why the last trial was not recorded, shown in the panel
+  std::string abandoned;                    // why the last trial ended early, shown in the panel
+  int abandoned_count = 0;                  // trials ended early by a case change or a scene load
 };
 
 }  // namespace kinhaptics::gui

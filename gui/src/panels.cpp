@@ -334,8 +334,7 @@ void App::PanelKinematics(int m) {
         s.ik_pick = i;
         engine::Mode mode = s.mode;
         mode.posture = i == 0 ? 1 : -1;
-        s.mode = mode;
-        s.loop->Send(haptics::Command::Reset(p, mode));
+        SendReset(m, p, mode);
       }
     }
   } else {
@@ -353,8 +352,7 @@ void App::PanelKinematics(int m) {
         engine::Mode mode = s.mode;
         mode.working = wm;
         mode.assembly = mech::AssemblyMode(c);
-        s.mode = mode;
-        s.loop->Send(haptics::Command::Reset(p, mode));
+        SendReset(m, p, mode);
       }
     }
   }
@@ -466,7 +464,8 @@ void App::PanelModes(int m) {
     ImGui::Text("live working (%+d, %+d), assembly %+d", live.working.s1, live.working.s2, live.assembly);
   }
   if (changed) SendMode(m, mode);
-  if (!s.notice.empty()) ErrorText(s.notice);
+  if (!s.mode_refusal.empty()) ErrorText(s.mode_refusal);
+  if (!s.notice.empty() && s.notice != s.mode_refusal) ErrorText(s.notice);
   ImGui::PopID();
 }
 

@@ -7,6 +7,7 @@ add_executable(gui_tests
   mesh_test.cpp
   app_params_test.cpp
   legend_test.cpp
+  mode_check_test.cpp
 )
 target_include_directories(gui_tests PRIVATE ${PROJECT_SOURCE_DIR}/gui/src)
 target_link_libraries(gui_tests PRIVATE kinhaptics::gui_core kinhaptics::options GTest::gtest_main)
@@ -51,6 +52,13 @@ set_tests_properties(gui_evaluation_results_clean PROPERTIES FIXTURES_SETUP gui_
 kinhaptics_gui_shot(evaluation --frames 2 --results ${EVALUATION_RESULTS} --participant from-cli
   --script ${CMAKE_CURRENT_BINARY_DIR}/evaluation.script)
 set_tests_properties(gui_shot_evaluation PROPERTIES FIXTURES_REQUIRED gui_evaluation_results_clean)
+# Issue 14: a refused assembly change (item 1); a trial cut short by a case change (item 10).
+kinhaptics_gui_shot(refused_mode --frames 3 --script ${data}/refused_mode.script)
+set(ABANDONED_RESULTS ${shots}/abandoned_results.csv)
+add_test(NAME gui_abandoned_results_clean COMMAND ${CMAKE_COMMAND} -E rm -f ${ABANDONED_RESULTS})
+set_tests_properties(gui_abandoned_results_clean PROPERTIES FIXTURES_SETUP gui_abandoned_results_clean)
+kinhaptics_gui_shot(abandoned --frames 3 --results ${ABANDONED_RESULTS} --script ${data}/abandoned.script)
+set_tests_properties(gui_shot_abandoned PROPERTIES FIXTURES_REQUIRED gui_abandoned_results_clean)
 
 # The stylus, through the stand-in HD library of tests/haptics: found at start, it drives the serial arm on a
 # workspace fitted to the arm's map box (scale 6.125, offset (0, -0.06125) m for the default scene: a device
@@ -97,6 +105,8 @@ kinhaptics_gui_check(SafeDrag gui_shot_safe)
 kinhaptics_gui_check(CursorCue "gui_shot_singular;gui_shot_safe")
 kinhaptics_gui_check(BrokenScene "gui_shot_broken_arg;gui_shot_broken_load")
 kinhaptics_gui_check(Evaluation gui_shot_evaluation)
+kinhaptics_gui_check(ModeRefusal gui_shot_refused_mode)
+kinhaptics_gui_check(AbandonedTrial gui_shot_abandoned)
 if(TARGET fake_hd)
   kinhaptics_gui_check(Stylus gui_shot_stylus)
   kinhaptics_gui_check(StylusDrop gui_shot_stylus_drop)

@@ -301,6 +301,43 @@ TEST(Evaluation, ForeignResultsFileRefusedAndTheTrialRecordedWhereTheCommandLine
   EXPECT_EQ(cols[8], "1") << "the drag did not reach the target";
 }
 
+// Issue 14, item 1: the refused assembly change leaves the panel on the live mode, with the reason shown.
+TEST(ModeRefusal, RadioStaysOnTheLiveModeAndTheReasonIsOnScreen) {
+  const Shot s = Load("refused_mode");
+  const json& fb = s.status["mechanisms"]["fivebar"];
+  EXPECT_EQ(fb["mode_selected"], fb["mode_live"]) << fb.dump();
+  EXPECT_EQ(fb["mode_live"]["assembly"].get<int>(), 1) << fb.dump();
+  const std::string why = fb["mode_refusal"].get<std::string>();
+  EXPECT_NE(why.find("assembly -1 is not reachable from here without crossing a parallel singularity"),
+            std::string::npos)
+      << why;
+  bool listed = false;
+  for (const auto& e : s.status["errors"]) listed |= e.get<std::string>() == why;
+  EXPECT_TRUE(listed) << s.status["errors"].dump();
+  // The reason's box under the five-bar (right half of the view), in its own orange: one or two text lines
+  // a few hundred pixels wide.
+  const Rect v = View(s);
+  const Rgb box = FromJson(s.status["refusal_rgb"]);
+  constexpr int kMinBoxPixels = 4000;
+  EXPECT_GE(Count(s, {(v.x0 + v.x1) / 2 - 200, v.y0, v.x1, v.y1}, [&](Rgb c) { return Near(c, box, 12); }),
+            kMinBoxPixels);
+  EXPECT_EQ(s.status["mechanisms"]["serial"]["mode_refusal"].get<std::string>(), "");
+}
+
+// Issue 14, item 10: a case change while a trial runs ends it as a row "not reached", and says so.
+TEST(AbandonedTrial, RecordedAsNotReachedWithTheReason) {
+  const Shot s = Load("abandoned");
+  EXPECT_EQ(s.status["trials_recorded"].get<int>(), 1);
+  EXPECT_EQ(s.status["trials_abandoned"].get<int>(), 1);
+  const std::string why = s.status["trial_abandoned"].get<std::string>();
+  EXPECT_NE(why.find("the case was changed"), std::string::npos) << why;
+  const std::vector<std::string> cols = OnlyResultsRow(s.status["results_path"].get<std::string>());
+  ASSERT_GE(cols.size(), 9u);
+  EXPECT_EQ(cols[3], "smooth");
+  EXPECT_EQ(cols[8], "0") << "recorded as reached";
+  EXPECT_EQ(s.status["case"].get<std::string>(), "close");
+}
+
 // The stylus run (the stand-in HD library): found, driving the serial arm on the fitted workspace with its
 // springs capped for the device, and the scripted catch-and-drag recorded as a reached trial of the stylus.
 TEST(Stylus, FoundFittedCappedAndItsTrialRecorded) {

@@ -1,0 +1,88 @@
+// The mode check of the panels (see mode_check.h).
+#include "mode_check.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "kinhaptics/mechanisms/five_bar.h"
+#include "kinhaptics/mechanisms/joint_limits.h"
+#include "kinhaptics/mechanisms/serial_arm.h"
+
+namespace kinhaptics::gui {
+namespace {
+
+namespace mech = kinhaptics::mechanisms;
+
+constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
+
+char Sign(int s) { return s > 0 ? '+' : '-'; }
+
+// "joint 2 at 123.4 deg, beyond its limit [-90.0, 90.0] deg", or empty when both joints are within.
+std::string LimitViolation(const std::array<mech::JointLimit, 2>& limits, double t1, double t2) {
+  const double q[2] = {t1, t2};
+  for (int j = 0; j < 2; ++j) {
+    const mech::JointLimit& l = limits[static_cast<std::size_t>(j)];
+    if (!l.enabled) continue;
+    const double u = mech::UnwrapIntoRange(q[j], l);
+    if (u < l.min || u > l.max) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "joint %d would be at %.1f deg, beyond its limit [%.1f, %.1f] deg", j + 1,
+                    u * kDegPerRad, l.min * kDegPerRad, l.max * kDegPerRad);
+      return buf;
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+std::string ModeName(bool serial, const engine::Mode& mode) {
+  char buf[64];
+  if (serial) {
+    std::snprintf(buf, sizeof buf, "posture %+d", mode.posture);
+  } else {
+    std::snprintf(buf, sizeof buf, "working (%c,%c), assembly %+d", Sign(mode.working.s1), Sign(mode.working.s2),
+                  mode.assembly);
+  }
+  return buf;
+}
+
+bool SameMode(bool serial, const engine::Mode& a, const engine::Mode& b) {
+  if (serial) return a.posture == b.posture;
+  return a.working.s1 == b.working.s1 && a.working.s2 == b.working.s2 && a.assembly == b.assembly;
+}
+
+std::optional<std::string> WhyModeUnreachable(const engine::SimulationParams& params, const Eigen::Vector2d& p_WE,
+                                              const engine::Mode& wanted) {
+  char buf[256];
+  if (params.kind == engine::MechanismKind::kSerial) {
+    const auto q = mech::SolveInverse(params.serial, p_WE, wanted.posture);
+    if (!q) {
+      std::snprintf(buf, sizeof buf, "posture %+d has no solution at E (%.3f, %.3f) m", wanted.posture, p_WE.x(),
+                    p_WE.y());
+      return std::string(buf);
+    }
+    const std::string lim = LimitViolation(params.serial.limits, q->x(), q->y());
+    if (!lim.empty()) return "posture " + std::string(wanted.posture > 0 ? "+1" : "-1") + " is not reachable here: " + lim;
+    return std::nullopt;
+  }
+  const auto c = mech::SolveInverse(params.fivebar, p_WE, wanted.working);
+  const std::string wm = std::string("working mode (") + Sign(wanted.working.s1) + "," + Sign(wanted.working.s2) + ")";
+  if (!c) {
+    std::snprintf(buf, sizeof buf, "%s has no solution at E (%.3f, %.3f) m", wm.c_str(), p_WE.x(), p_WE.y());
+    return std::string(buf);
+  }
+  const std::string lim = LimitViolation(params.fivebar.limits, c->theta1, c->theta2);
+  if (!lim.empty()) return wm + " is not reachable here: " + lim;
+  const int assembly = mech::AssemblyMode(*c);
+  if (assembly != wanted.assembly) {
+    std::snprintf(buf, sizeof buf,
+                  "assembly %+d is not reachable from here without crossing a parallel singularity (%s at E is "
+                  "assembly %+d)",
+                  wanted.assembly, wm.c_str(), assembly);
+    return std::string(buf);
+  }
+  return std::nullopt;
+}
+
+}  // namespace kinhaptics::gui
