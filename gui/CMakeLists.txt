@@ -11,6 +11,7 @@ add_library(kinhaptics_gui_core STATIC
   src/app.cpp
   src/camera.cpp
   src/draw.cpp
+  src/legend_overlay.cpp
   src/map_layers.cpp
   src/mesh.cpp
   src/mode_check.cpp

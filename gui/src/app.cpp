@@ -253,6 +253,7 @@ void App::SelectCase(int index) {
   current_case_ = index;
   const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(index)];
   const int m = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
+  shown_tab_ = m;  // the panel follows the chosen case
   Side& s = *sides_[m];
   SendReset(m, c.p_WOrigin, c.start_mode);
   s.trajectory.clear();
@@ -437,9 +438,17 @@ void App::StepScript(double now_s) {
         break;
       }
       case ScriptVerb::kPanels:
-        if (st.text == "open") open_all_panels_ = true;
+        // Order-independent within a frame: `open` lasts long enough for a tab asked for in the same frame.
+        if (st.text == "open") open_all_frames_ = 3;
         if (st.text == "serial") shown_tab_ = kSerial;
         if (st.text == "fivebar") shown_tab_ = kFiveBar;
+        if (st.text == "device") shown_tab_ = kTabDevice;
+        if (st.text == "evaluation") shown_tab_ = kTabEvaluation;
+        if (st.text == "view") shown_tab_ = kTabView;
+        if (st.text == "tour") {
+          if (step_start_frame_ == frame_index_) tour_ = Tour{true, 0, 0};
+          done = !tour_.active;
+        }
         break;
       case ScriptVerb::kLoad:
         LoadSceneFile(st.text);
@@ -854,6 +863,7 @@ void App::BuildFrame(double now_s) {
   BuildGeometry();
   BuildCursor();
   DrawOverlays();
+  DrawLegends();
   if (show_panels_) DrawPanels();
   FlushCommands(now_s);
   ++frame_index_;
@@ -954,6 +964,32 @@ std::string App::StatusJson() const {
   }
   j["mechanisms"] = mechs;
   j["errors"] = VisibleErrors();
+  {
+    json legend = json::object(), rects = json::object();
+    for (const auto& sp : sides_) {
+      json names = json::array(), entries = json::array();
+      for (const scenes::LegendEntry* e : LegendShown(sp->index)) {
+        if (names.empty() || names.back() != e->layer) names.push_back(std::string(e->layer));
+        entries.push_back(std::string(e->key));
+      }
+      const char* key = sp->IsSerial() ? "serial" : "fivebar";
+      legend[key] = show_legend_ ? names : json::array();
+      rects[key] = {{"rect", legend_rect_[static_cast<std::size_t>(sp->index)]}, {"entries", show_legend_ ? entries : json::array()}};
+    }
+    j["legend"] = legend;
+    j["legend_boxes"] = rects;
+    j["layers"] = {{"reachable", layers_.reachable}, {"index", layers_.index},   {"singular", layers_.singular},
+                   {"aspects", layers_.aspects},     {"limits", layers_.limits}, {"ghosts", layers_.ghosts}};
+  }
+  json panels = json::array();
+  for (const PanelHeader& h : panel_headers_) {
+    panels.push_back({{"tab", h.tab}, {"name", h.name}, {"rect", h.rect}, {"inside", h.inside}});
+  }
+  j["panels"] = panels;
+  json overflow = json::object();
+  for (const TabOverflow& o : tab_overflow_) overflow[o.tab] = o.overflow_px;
+  j["panel_overflow_px"] = overflow;
+  j["panel_tab"] = current_tab_;
   std::vector<double> t = frame_build_times_;
   std::sort(t.begin(), t.end());
   auto pct = [&](double p) { return t.empty() ? 0.0 : 1e3 * t[std::min(t.size() - 1, static_cast<std::size_t>(p * static_cast<double>(t.size())))]; };

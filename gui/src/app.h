@@ -28,6 +28,11 @@ namespace kinhaptics::gui {
 
 inline constexpr int kSerial = 0;
 inline constexpr int kFiveBar = 1;
+/// The panel's tabs: one per mechanism (kSerial, kFiveBar), then these.
+inline constexpr int kTabDevice = 2;
+inline constexpr int kTabEvaluation = 3;
+inline constexpr int kTabView = 4;
+inline constexpr int kTabCount = 5;
 
 /// Where the cursor is drawn and how (the screenshot checker reads this from the status file).
 struct CursorView {
@@ -152,6 +157,10 @@ class App {
   void BuildGeometry();
   void BuildCursor();
   void DrawOverlays();
+  // The legend of each mechanism in the view (legend_overlay.cpp): only the layers shown, from
+  // scenes/legend.h, with the active definer's name and its 0..1 scale.
+  std::vector<const scenes::LegendEntry*> LegendShown(int m) const;
+  void DrawLegends();
   // Panels (panels.cpp).
   void DrawPanels();
   void PanelParameters(int m);
@@ -199,10 +208,39 @@ class App {
   Camera default_camera_;
   MapLayerToggles layers_;
   bool show_trajectory_ = true;
+  bool show_legend_ = true;
+  std::array<std::array<double, 4>, 2> legend_rect_{};  ///< each legend box as drawn: x0, y0, x1, y1 [px]
   bool show_panels_ = true;
-  bool open_all_panels_ = false;  ///< open every collapsing header on the next frame (script `panels open`)
-  int shown_tab_ = -1;            ///< select this mechanism's tab on the next frame (script `panels MECH`)
+  int open_all_frames_ = 0;       ///< open every collapsing header for this many more frames (`panels open`)
+  int shown_tab_ = -1;            ///< select this tab (kTab*) on the next frame (script `panels TAB`, a case)
+  int current_tab_ = 0;           ///< the tab drawn in the last frame
   double panel_width_ = 430;
+  // The panels' headers as last drawn (the status JSON's "panels"): its tab, its name, its rectangle on the
+  // framebuffer [px] the last time it was seen, and whether it was ever seen wholly inside the window.
+ public:
+  struct PanelHeader {
+    std::string tab, name;
+    std::array<double, 4> rect{0, 0, 0, 0};  ///< x0, y0, x1, y1 [px]
+    bool inside = false;
+  };
+  /// Where the panel's widgets run past the window's right edge [px], per tab (0 when none does).
+  struct TabOverflow {
+    std::string tab;
+    double overflow_px = 0;
+    bool seen = false;
+  };
+  /// Registers a header drawn now (panels.cpp's Header).
+  void NoteHeader(const char* name, double x0, double y0, double x1, double y1, bool inside);
+
+ private:
+  std::vector<PanelHeader> panel_headers_;
+  std::vector<TabOverflow> tab_overflow_;
+  // `panels tour`: shows every tab with every header open, scrolled from top to bottom, one step a frame.
+  struct Tour {
+    bool active = false;
+    int tab = 0;
+    int step = 0;
+  } tour_;
 
   // Pointer: from the mouse, or from the script while one runs.
   struct Pointer {

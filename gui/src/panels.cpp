@@ -2,6 +2,7 @@
 // modes, behaviour, device, study cases, evaluation, view and rates. Angles are shown in degrees (the _deg
 // variables) and stored in radians; an invalid input shows its message under the widget and changes nothing.
 #include <imgui.h>
+#include <imgui_internal.h>  // ImGuiWindow: the widgets' extent against the window (layout check)
 
 #include <algorithm>
 #include <cmath>
@@ -35,11 +36,22 @@ bool SliderDouble(const char* label, double* v, double lo, double hi, const char
   return false;
 }
 
-// A collapsing header; all of them open once when the script asked for `panels open`.
+// A collapsing header; all of them open while the script's `panels open` lasts. Each one drawn is noted
+// (name, rectangle, inside the window or not) for the status JSON's "panels".
 bool g_open_all = false;
+App* g_app = nullptr;
 bool Header(const char* label, ImGuiTreeNodeFlags flags = 0) {
   if (g_open_all) ImGui::SetNextItemOpen(true);
-  return ImGui::CollapsingHeader(label, flags);
+  const bool open = ImGui::CollapsingHeader(label, flags);
+  if (g_app != nullptr) {
+    const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+    const ImVec2 wp = ImGui::GetWindowPos(), ws = ImGui::GetWindowSize();
+    const ImVec2 ds = ImGui::GetIO().DisplaySize;
+    const bool inside = a.x >= wp.x && a.y >= wp.y && b.x <= wp.x + ws.x && b.y <= wp.y + ws.y && b.x <= ds.x &&
+                        b.y <= ds.y && a.x >= 0 && a.y >= 0;
+    g_app->NoteHeader(label, a.x, a.y, b.x, b.y, inside);
+  }
+  return open;
 }
 
 void ErrorText(const std::string& text) {
@@ -151,37 +163,94 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
   return std::nullopt;
 }
 
+namespace {
+const char* const kTabNames[kTabCount] = {"Serial arm", "Five-bar", "Device", "Evaluation", "View"};
+}  // namespace
+
+void App::NoteHeader(const char* name, double x0, double y0, double x1, double y1, bool inside) {
+  const char* tab = kTabNames[current_tab_];
+  for (PanelHeader& h : panel_headers_) {
+    if (h.name == name && (h.name == "Study case" || h.tab == tab)) {
+      if (!h.inside || inside) h.rect = {x0, y0, x1, y1};
+      h.inside = h.inside || inside;
+      return;
+    }
+  }
+  panel_headers_.push_back({std::string(std::strcmp(name, "Study case") == 0 ? "" : tab), name, {x0, y0, x1, y1}, inside});
+}
+
 void App::DrawPanels() {
   const ImGuiIO& io = ImGui::GetIO();
   ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - static_cast<float>(panel_width_), 0));
   ImGui::SetNextWindowSize(ImVec2(static_cast<float>(panel_width_), io.DisplaySize.y));
   ImGui::Begin("kinhaptics", nullptr,
                ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
-  g_open_all = open_all_panels_;
-  open_all_panels_ = false;
+  // The tour (`panels tour`): each tab in turn, every header open, scrolled down half a window a frame.
+  if (tour_.active) {
+    shown_tab_ = tour_.tab;
+    open_all_frames_ = std::max(open_all_frames_, 1);
+  }
+  g_open_all = open_all_frames_ > 0;
+  if (open_all_frames_ > 0) --open_all_frames_;
+  g_app = this;
   PanelCases();
-  if (ImGui::BeginTabBar("mechanisms")) {
-    const char* names[2] = {"Serial RR arm", "Five-bar"};
-    for (int m = 0; m < 2; ++m) {
-      const ImGuiTabItemFlags flags = shown_tab_ == m ? ImGuiTabItemFlags_SetSelected : 0;
-      if (ImGui::BeginTabItem(names[m], nullptr, flags)) {
-        PanelParameters(m);
-        PanelKinematics(m);
-        PanelDefiners(m);
-        PanelFriction(m);
-        PanelModes(m);
-        PanelBehaviour(m);
-        ImGui::EndTabItem();
+  // One tab per mechanism, then the device, the evaluation and the view: every panel a click away, and
+  // the window scrolls when the open headers are taller than it.
+  if (ImGui::BeginTabBar("tabs", ImGuiTabBarFlags_FittingPolicyResizeDown)) {
+    for (int t = 0; t < kTabCount; ++t) {
+      const ImGuiTabItemFlags flags = shown_tab_ == t ? ImGuiTabItemFlags_SetSelected : 0;
+      if (!ImGui::BeginTabItem(kTabNames[t], nullptr, flags)) continue;
+      current_tab_ = t;
+      if (t == kSerial || t == kFiveBar) {
+        PanelParameters(t);
+        PanelKinematics(t);
+        PanelDefiners(t);
+        PanelFriction(t);
+        PanelModes(t);
+        PanelBehaviour(t);
+      } else if (t == kTabDevice) {
+        PanelDevice();
+      } else if (t == kTabEvaluation) {
+        PanelEvaluation();
+      } else {
+        PanelView();
+        PanelRates();
       }
+      ImGui::EndTabItem();
     }
     ImGui::EndTabBar();
-    shown_tab_ = -1;
+    // SetSelected shows the tab from the next frame on: keep asking until it is the one drawn.
+    if (shown_tab_ == current_tab_) shown_tab_ = -1;
   }
-  PanelDevice();
-  PanelEvaluation();
-  PanelView();
-  PanelRates();
+  // How far the widgets reach past the window's visible right edge, for this tab (the layout check).
+  {
+    const ImGuiWindow* w = ImGui::GetCurrentWindow();
+    const double over = std::max(0.0, static_cast<double>(w->DC.CursorMaxPos.x - w->InnerClipRect.Max.x));
+    bool found = false;
+    for (TabOverflow& o : tab_overflow_) {
+      if (o.tab == kTabNames[current_tab_]) {
+        o.overflow_px = std::max(o.overflow_px, over);
+        found = true;
+      }
+    }
+    if (!found) tab_overflow_.push_back({kTabNames[current_tab_], over, true});
+  }
+  if (tour_.active && current_tab_ == tour_.tab) {
+    const float scroll = ImGui::GetScrollY(), max_scroll = ImGui::GetScrollMaxY();
+    ++tour_.step;
+    if (tour_.step > 2 && scroll >= max_scroll) {
+      tour_.step = 0;
+      ImGui::SetScrollY(0);
+      if (++tour_.tab >= kTabCount) {
+        tour_ = Tour{};
+        shown_tab_ = kSerial;
+      }
+    } else if (tour_.step > 2) {
+      ImGui::SetScrollY(std::min(max_scroll, scroll + ImGui::GetWindowHeight() / 2));
+    }
+  }
   g_open_all = false;
+  g_app = nullptr;
   ImGui::End();
 }
 
@@ -310,8 +379,8 @@ void App::PanelKinematics(int m) {
       if (both[static_cast<std::size_t>(a)]) {
         const mech::FiveBarConfig& c = *both[static_cast<std::size_t>(a)];
         const Eigen::Vector2d p = mech::EndEffectorPosition(s.params.fivebar, c);
-        ImGui::Text("assembly %+d: E = (%.4f, %.4f) m, t3 %.1f, t4 %.1f deg", a == 0 ? 1 : -1, p.x(), p.y(),
-                    Deg(c.theta3), Deg(c.theta4));
+        ImGui::TextWrapped("assembly %+d: E (%.4f, %.4f) m, t3 %.1f, t4 %.1f deg", a == 0 ? 1 : -1, p.x(), p.y(),
+                           Deg(c.theta3), Deg(c.theta4));
       } else {
         ImGui::Text("assembly %+d: cannot assemble", a == 0 ? 1 : -1);
       }
@@ -345,7 +414,8 @@ void App::PanelKinematics(int m) {
       const mech::FiveBarConfig& c = *all[static_cast<std::size_t>(i)];
       const mech::WorkingMode wm = mech::kWorkingModes[static_cast<std::size_t>(i)];
       char label[128];
-      std::snprintf(label, sizeof label, "(%+d,%+d): t1 %.1f t2 %.1f deg, asm %+d##ik%d", wm.s1, wm.s2, Deg(c.theta1),
+      std::snprintf(label, sizeof label, "(%c,%c): t1 %.1f, t2 %.1f deg, asm %+d##ik%d", wm.s1 > 0 ? '+' : '-',
+                    wm.s2 > 0 ? '+' : '-', Deg(c.theta1),
                     Deg(c.theta2), mech::AssemblyMode(c), i);
       if (ImGui::RadioButton(label, s.ik_pick == i)) {
         s.ik_pick = i;
@@ -613,16 +683,20 @@ void App::PanelView() {
   ImGui::Checkbox("joint limits", &layers_.limits);
   ImGui::SameLine();
   ImGui::Checkbox("ghosts", &layers_.ghosts);
-  const char* modes[] = {"current mode", "mode 0", "mode 1", "mode 2 (five-bar)", "mode 3 (five-bar)"};
+  // The mode whose map is shown: the serial arm's postures are modes 0, 1 (+1, -1); the five-bar's working
+  // modes 0..3 in mechanisms' order.
+  const char* modes[] = {"current mode", "(+,+) / posture +1", "(+,-) / posture -1", "(-,+) (five-bar)",
+                         "(-,-) (five-bar)"};
   int shown = layers_.shown_mode + 1;
   if (ImGui::Combo("map of", &shown, modes, 5)) layers_.shown_mode = shown - 1;
   ImGui::Checkbox("trajectory", &show_trajectory_);
   ImGui::SameLine();
-  if (ImGui::Button("clear trajectory")) Key('c');
+  ImGui::Checkbox("legend", &show_legend_);
   ImGui::SameLine();
+  if (ImGui::Button("clear trajectory")) Key('c');
   if (ImGui::Button("reset view (R)")) ResetView();
-  ImGui::TextDisabled("left: catch and drag E; right: rotate; middle / wheel: zoom");
-  ImGui::TextDisabled("singular curves: parallel solid magenta, serial dashed white; limits dashed cyan");
+  ImGui::TextWrapped("left: catch and drag E; right: rotate; middle / wheel: zoom. The legends in the view say "
+                     "what each colour and line means.");
 }
 
 void App::PanelRates() {

@@ -56,7 +56,7 @@ TEST(ScriptTest, BadLinesNameFileAndLine) {
   ExpectError("mode fivebar 1\n", "fivebar mode takes two or three signs");
   ExpectError("layer index maybe\n", "expected on or off");
   ExpectError("key q\n", "key must be r, t or c");
-  ExpectError("panels shut\n", "expected open, serial or fivebar");
+  ExpectError("panels shut\n", "expected open, tour, serial, fivebar, device, evaluation or view");
   ExpectError("case serial\n", "usage: case MECH NAME");
 }
 

@@ -47,18 +47,18 @@ inline constexpr LegendRgb kLegendOutline{12, 12, 14};
 /// The entries, in the order a legend lists them.
 inline constexpr std::array<LegendEntry, 9> kLegendEntries{{
     {"index", "index", "definer d", {0, 0, 0}, LegendStyle::kRamp, 0, 0, 0, true, true},
-    {"reachable", "reachable", "reachable in the shown mode", {140, 140, 140}, LegendStyle::kFill, 0, 0, 0, true, true},
-    {"reachable", "other_modes", "reachable in another mode only", {107, 107, 107}, LegendStyle::kFill, 0, 0, 0, true,
+    {"reachable", "reachable", "reachable, shown mode", {110, 110, 110}, LegendStyle::kFill, 0, 0, 0, true, true},
+    {"reachable", "other_modes", "reachable in another mode only", {70, 70, 72}, LegendStyle::kFill, 0, 0, 0, true,
      true},
     {"singular", "serial_singularity", "serial singularity (type 1)", {255, 255, 255}, LegendStyle::kDashedLine, 2, 12,
      12, true, true},
-    {"singular", "parallel_singularity", "parallel singularity (type 2, det A = 0)", {255, 38, 140},
+    {"singular", "parallel_singularity", "parallel singularity (type 2)", {255, 38, 140},
      LegendStyle::kSolidLine, 3, 0, 0, false, true},
     {"limits", "joint_limit", "joint-limit boundary", {51, 217, 255}, LegendStyle::kDashedLine, 2, 6, 6, true, true},
-    {"aspects", "aspects", "aspects (one tint each)", {77, 140, 242}, LegendStyle::kTints, 0, 0, 0, true, true},
-    {"ghosts", "assembly_ghost", "other assembly mode (same actuated angles)", {242, 217, 89}, LegendStyle::kGhostLine,
+    {"aspects", "aspects", "aspects, one tint each", {77, 140, 242}, LegendStyle::kTints, 0, 0, 0, true, true},
+    {"ghosts", "assembly_ghost", "other assembly mode", {242, 217, 89}, LegendStyle::kGhostLine,
      2, 0, 0, false, true},
-    {"ghosts", "working_ghost", "other working modes (same end-effector)", {191, 191, 242}, LegendStyle::kGhostLine, 2,
+    {"ghosts", "working_ghost", "other working modes", {191, 191, 242}, LegendStyle::kGhostLine, 2,
      0, 0, false, true},
 }};
 

@@ -1,0 +1,168 @@
+// The legend boxes in the 3-D view: one per mechanism, listing only the layers shown, in the colours and
+// line styles of scenes/legend.h (which the `map` pictures read too).
+#include <imgui.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+
+#include "app.h"
+#include "app_state.h"
+
+namespace kinhaptics::gui {
+namespace {
+
+ImU32 Col(const scenes::LegendRgb& c, int alpha = 255) { return IM_COL32(c.r, c.g, c.b, alpha); }
+
+// The active definer's formula, per mechanism and rendering mode (SPEC.md, friction force).
+const char* DefinerFormula(bool serial, mechanisms::RenderingMode r) {
+  switch (r) {
+    case mechanisms::RenderingMode::kInside: return serial ? "index_j = |sin theta2|" : "index_a = |sin(t4 - t3)|";
+    case mechanisms::RenderingMode::kOutside: return serial ? "1 - joint-limit index" : "index_b x (1 - limit index)";
+    case mechanisms::RenderingMode::kComposed:
+      return serial ? "index_j x (1 - limit index)" : "index_a x index_b x (1 - limit index)";
+  }
+  return "";
+}
+
+// Background of the legend boxes (the screenshot checker counts it).
+constexpr scenes::LegendRgb kBoxColour{24, 26, 31};
+
+}  // namespace
+
+std::vector<const scenes::LegendEntry*> App::LegendShown(int m) const {
+  const Side& s = *sides_[m];
+  const auto& limits = s.IsSerial() ? s.params.serial.limits : s.params.fivebar.limits;
+  const bool any_limit = limits[0].enabled || limits[1].enabled;
+  std::vector<const scenes::LegendEntry*> out;
+  for (const scenes::LegendEntry& e : scenes::kLegendEntries) {
+    if (!(s.IsSerial() ? e.serial : e.fivebar)) continue;
+    const bool on = (e.layer == "index" && layers_.index) || (e.layer == "reachable" && layers_.reachable) ||
+                    (e.layer == "singular" && layers_.singular) || (e.layer == "aspects" && layers_.aspects) ||
+                    (e.layer == "limits" && layers_.limits && any_limit) || (e.layer == "ghosts" && layers_.ghosts);
+    if (on) out.push_back(&e);
+  }
+  return out;
+}
+
+void App::DrawLegends() {
+  legend_rect_ = {};
+  if (!show_legend_) return;
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  const Viewport& vp = frame_.view;
+  const float line_h = ImGui::GetTextLineHeight() + 4;
+  constexpr float kPad = 8, kSwatch = 30, kGap = 6, kColumnGap = 14;
+  const ImU32 text_col = IM_COL32(235, 235, 240, 255);
+  struct Box {
+    char title[96] = "", ramp_label[128] = "";
+    bool ramp = false;
+    std::vector<const scenes::LegendEntry*> items;
+    float col_w = 0, w = 0, h = 0;
+  };
+  std::array<Box, 2> boxes;
+  for (const auto& sp : sides_) {
+    const int m = sp->index;
+    Box& bx = boxes[static_cast<std::size_t>(m)];
+    const std::vector<const scenes::LegendEntry*> shown = LegendShown(m);
+    if (shown.empty()) continue;
+    // A title; the ramp (its formula, its bar from 0 to 1) when the index layer is shown; then the other
+    // entries two to a row.
+    std::snprintf(bx.title, sizeof bx.title, "%s: %s definer d, 0 danger .. 1 safe",
+                  sp->IsSerial() ? "Serial arm" : "Five-bar", mechanisms::ToString(sp->params.rendering).data());
+    std::snprintf(bx.ramp_label, sizeof bx.ramp_label, "d = %s", DefinerFormula(sp->IsSerial(), sp->params.rendering));
+    float label_w = 0;
+    for (const scenes::LegendEntry* e : shown) {
+      if (e->style == scenes::LegendStyle::kRamp) {
+        bx.ramp = true;
+      } else {
+        bx.items.push_back(e);
+        label_w = std::max(label_w, ImGui::CalcTextSize(e->label.data(), e->label.data() + e->label.size()).x);
+      }
+    }
+    bx.col_w = kSwatch + kGap + label_w;
+    const int rows = static_cast<int>(bx.items.size() + 1) / 2;
+    bx.w = std::max(ImGui::CalcTextSize(bx.title).x, bx.items.size() > 1 ? 2 * bx.col_w + kColumnGap : bx.col_w);
+    if (bx.ramp) bx.w = std::max(bx.w, ImGui::CalcTextSize(bx.ramp_label).x);
+    bx.w += 2 * kPad;
+    bx.h = static_cast<float>(1 + (bx.ramp ? 2 : 0) + rows) * line_h + 2 * kPad;
+  }
+  // Serial arm: the view's bottom-left corner; five-bar: bottom-right, or top-right when the two would meet.
+  const bool side_by_side = boxes[0].w + boxes[1].w + 30 <= static_cast<float>(vp.width);
+  for (const auto& sp : sides_) {
+    const int m = sp->index;
+    const Box& bx = boxes[static_cast<std::size_t>(m)];
+    if (bx.w <= 0) continue;
+    const float w = bx.w, h = bx.h;
+    const float x0 = m == kSerial ? static_cast<float>(vp.x) + 10 : static_cast<float>(vp.x + vp.width) - 10 - w;
+    const float y0 = m == kFiveBar && !side_by_side ? static_cast<float>(vp.y) + 10
+                                                    : static_cast<float>(vp.y + vp.height) - 10 - h;
+    const char* title = bx.title;
+    const char* ramp_label = bx.ramp_label;
+    const bool ramp = bx.ramp;
+    const std::vector<const scenes::LegendEntry*>& items = bx.items;
+    const float col_w = bx.col_w;
+    dl->AddRectFilled(ImVec2(x0, y0), ImVec2(x0 + w, y0 + h), Col(kBoxColour, 235), 5.f);
+    dl->AddRect(ImVec2(x0, y0), ImVec2(x0 + w, y0 + h), IM_COL32(90, 92, 100, 255), 5.f);
+    legend_rect_[static_cast<std::size_t>(m)] = {x0, y0, x0 + w, y0 + h};
+    const float tx = x0 + kPad;
+    float y = y0 + kPad;
+    dl->AddText(ImVec2(tx, y), text_col, title);
+    y += line_h;
+    if (ramp) {
+      dl->AddText(ImVec2(tx, y), text_col, ramp_label);
+      y += line_h;
+      const float bx0 = tx + ImGui::CalcTextSize("0 ").x, bx1 = x0 + w - kPad - ImGui::CalcTextSize(" 1").x;
+      constexpr int kSteps = 24;
+      for (int i = 0; i < kSteps; ++i) {
+        const float a = bx0 + (bx1 - bx0) * static_cast<float>(i) / kSteps;
+        const float b = bx0 + (bx1 - bx0) * static_cast<float>(i + 1) / kSteps;
+        const ImU32 ca = Col(scenes::LegendRampColour(static_cast<double>(i) / kSteps));
+        const ImU32 cb = Col(scenes::LegendRampColour(static_cast<double>(i + 1) / kSteps));
+        dl->AddRectFilledMultiColor(ImVec2(a, y + 2), ImVec2(b + 0.5f, y + line_h - 4), ca, cb, cb, ca);
+      }
+      dl->AddText(ImVec2(tx, y), text_col, "0");
+      dl->AddText(ImVec2(bx1 + 4, y), text_col, "1");
+      y += line_h;
+    }
+    const ImU32 outline = Col(scenes::kLegendOutline);
+    for (std::size_t k = 0; k < items.size(); ++k) {
+      const scenes::LegendEntry& e = *items[k];
+      const float ex = tx + static_cast<float>(k % 2) * (col_w + kColumnGap);
+      const float ey = y + static_cast<float>(k / 2) * line_h;
+      const float cy = ey + line_h / 2 - 2, sx1 = ex + kSwatch;
+      const float lw = static_cast<float>(e.width_px);
+      switch (e.style) {
+        case scenes::LegendStyle::kRamp: break;
+        case scenes::LegendStyle::kFill:
+          dl->AddRectFilled(ImVec2(ex, ey + 3), ImVec2(sx1, ey + line_h - 5), Col(e.colour));
+          break;
+        case scenes::LegendStyle::kTints: {
+          const float step = kSwatch / 4;
+          for (int i = 0; i < 4; ++i) {
+            const float fi = static_cast<float>(i);
+            dl->AddRectFilled(ImVec2(ex + fi * step, ey + 3), ImVec2(ex + (fi + 1) * step, ey + line_h - 5),
+                              Col(scenes::kAspectTints[static_cast<std::size_t>(i)]));
+          }
+          break;
+        }
+        case scenes::LegendStyle::kSolidLine:
+        case scenes::LegendStyle::kGhostLine:
+          dl->AddLine(ImVec2(ex, cy), ImVec2(sx1, cy), outline, lw + 2);
+          dl->AddLine(ImVec2(ex, cy), ImVec2(sx1, cy), Col(e.colour), lw);
+          break;
+        case scenes::LegendStyle::kDashedLine: {
+          dl->AddLine(ImVec2(ex, cy), ImVec2(sx1, cy), outline, lw + 2);
+          const float on = static_cast<float>(std::max(2.0, e.dash_on_px / 2));
+          const float off = static_cast<float>(std::max(2.0, e.dash_off_px / 2));
+          for (float x = ex; x < sx1; x += on + off) {
+            dl->AddLine(ImVec2(x, cy), ImVec2(std::min(sx1, x + on), cy), Col(e.colour), lw);
+          }
+          break;
+        }
+      }
+      dl->AddText(ImVec2(sx1 + kGap, ey), text_col, e.label.data(), e.label.data() + e.label.size());
+    }
+  }
+}
+
+}  // namespace kinhaptics::gui
