@@ -307,7 +307,9 @@ void App::ResetView() {
   const double t = std::tan(c.fov_y / 2);
   c.distance = std::max(half_w / (t * aspect), half_h / t);
   default_camera_ = c;
+  default_camera_size_ = {io.DisplaySize.x, io.DisplaySize.y};
   frame_.camera = c;
+  camera_touched_ = false;
 }
 
 void App::SetScript(std::vector<ScriptStep> steps) {
@@ -348,6 +350,7 @@ void App::ReadSnapshots() {
 
 void App::Key(char k) {
   if (k == 'r') ResetView();
+  if (k == 'l') show_legend_ = !show_legend_;
   if (k == 't') show_trajectory_ = !show_trajectory_;
   if (k == 'c') {
     for (auto& s : sides_) s->trajectory.clear();
@@ -398,6 +401,14 @@ void App::StepScript(double now_s) {
         break;
       case ScriptVerb::kKey:
         Key(st.text[0]);
+        break;
+      case ScriptVerb::kRotate:
+        frame_.camera.Rotate(st.p_W.x(), st.p_W.y());
+        camera_touched_ = true;
+        break;
+      case ScriptVerb::kZoom:
+        frame_.camera.Zoom(st.seconds);
+        camera_touched_ = true;
         break;
       case ScriptVerb::kCase: {
         int found = -1;
@@ -483,6 +494,8 @@ void App::HandleMouse() {
   if (rotating_) frame_.camera.Rotate(delta.x(), delta.y());
   if (zooming_) frame_.camera.Zoom(-delta.y() * 0.05);
   if (in_view && io.MouseWheel != 0) frame_.camera.Zoom(io.MouseWheel);
+  camera_touched_ = camera_touched_ || (rotating_ && delta.squaredNorm() > 0) || (zooming_ && delta.y() != 0) ||
+                    (in_view && io.MouseWheel != 0);
 
   const auto hit = (in_view || caught_ >= 0) ? frame_.camera.PickPlane(vp, mouse) : std::nullopt;
   if (!hit) {
@@ -852,6 +865,17 @@ void App::BuildFrame(double now_s) {
   frame_.view = {0, 0, std::max(64.0, io.DisplaySize.x - (show_panels_ ? panel_width_ : 0.0)),
                  std::max(64.0, static_cast<double>(io.DisplaySize.y))};
 
+  // The start view is the reset view: made (again) for the display size the frames actually have (the
+  // constructor runs before the first frame knows it), unless the user has moved the camera since.
+  if (default_camera_size_ != Eigen::Vector2d(io.DisplaySize.x, io.DisplaySize.y)) {
+    const Camera kept = frame_.camera;
+    const bool touched = camera_touched_;
+    ResetView();
+    if (touched) {
+      frame_.camera = kept;
+      camera_touched_ = true;
+    }
+  }
   ReadSnapshots();
   StepScript(now_s);
   HandleMouse();
@@ -918,6 +942,8 @@ std::string App::StatusJson() const {
   j["trial_abandoned"] = eval_->abandoned;
   j["trials_abandoned"] = eval_->abandoned_count;
   j["refusal_rgb"] = rgb(kRefusalBackground);
+  j["camera"] = {{"distance", frame_.camera.distance}, {"yaw", frame_.camera.yaw}, {"pitch", frame_.camera.pitch},
+                 {"touched", camera_touched_}};
   j["view"] = {{"x", frame_.view.x}, {"y", frame_.view.y}, {"width", frame_.view.width}, {"height", frame_.view.height}};
   j["link_top_colour"] = {{"serial", rgb(Shaded(kSerialLinkColour, {0, 0, 1}))},
                           {"fivebar", rgb(Shaded(kFiveBarLinkColour, {0, 0, 1}))}};

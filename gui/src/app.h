@@ -206,6 +206,8 @@ class App {
   // View.
   FrameGeometry frame_;
   Camera default_camera_;
+  Eigen::Vector2d default_camera_size_ = Eigen::Vector2d::Zero();  ///< display size default_camera_ was made for [px]
+  bool camera_touched_ = false;   ///< rotated or zoomed since the last reset
   MapLayerToggles layers_;
   bool show_trajectory_ = true;
   bool show_legend_ = true;

@@ -84,10 +84,21 @@ std::vector<ScriptStep> ParseScript(const std::string& text, const std::string& 
       if (n < 0 || n > 1e6 || n != std::floor(n)) Fail(name, line, "N must be a whole number >= 0", raw);
       s.frames = static_cast<int>(n);
     } else if (verb == "key") {
-      need(2, 2, "key r|t|c");
+      need(2, 2, "key r|t|c|l|n|h|z");
       s.verb = ScriptVerb::kKey;
       s.text = tok[1];
-      if (s.text != "r" && s.text != "t" && s.text != "c") Fail(name, line, "key must be r, t or c", raw);
+      if (s.text.size() != 1 || std::string("rtclnhz").find(s.text[0]) == std::string::npos) {
+        Fail(name, line, "key must be r, t, c, l, n, h or z", raw);
+      }
+    } else if (verb == "rotate") {
+      need(3, 3, "rotate DX DY");
+      s.verb = ScriptVerb::kRotate;
+      s.p_W = {Number(tok[1], name, line, raw), Number(tok[2], name, line, raw)};
+    } else if (verb == "zoom") {
+      need(2, 2, "zoom STEPS");
+      s.verb = ScriptVerb::kZoom;
+      s.seconds = Number(tok[1], name, line, raw);
+      if (std::abs(s.seconds) > 100) Fail(name, line, "STEPS must be within -100..100", raw);
     } else if (verb == "case") {
       need(3, 3, "case MECH NAME");
       s.verb = ScriptVerb::kCase;

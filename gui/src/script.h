@@ -8,12 +8,16 @@
 //   release                   let go
 //   wait SECONDS              do nothing for SECONDS
 //   frames N                  do nothing for N frames
-//   key K                     press a view key (r: reset view, t: show/hide trajectory, c: clear trajectory)
+//   key K                     press a key: r reset view, t show/hide trajectory, c clear trajectory,
+//                             l legend on/off, n joint and link names on/off, h help, z undo
 //   case MECH NAME            select the study case NAME of MECH (E is put on its origin)
 //   mode MECH M1 [M2 [ASM]]   serial: posture M1; five-bar: working mode (M1, M2), assembly mode ASM
 //   load FILE                 load a scene file (a bad one shows its error and keeps the current scene)
 //   layer NAME on|off         a map layer: reachable, index, singular, aspects, limits, ghosts
-//   panels open|serial|fivebar  open every panel / show a mechanism's tab
+//   panels open|tour|serial|fivebar|device|evaluation|view
+//                             open every panel / show every tab scrolled through / show a tab
+//   rotate DX DY              rotate the view as a right-button drag of (DX, DY) pixels does
+//   zoom STEPS                zoom as STEPS wheel notches do (positive: closer)
 //   set FIELD VALUE           a parameter, e.g. serial.l1 0.25, fivebar.l3 0.17, serial.limit1_deg -90,60;
 //                             evaluation.results FILE.csv, evaluation.participant LABEL,
 //                             device.stylus serial|fivebar|reconnect
@@ -25,7 +29,9 @@
 
 namespace kinhaptics::gui {
 
-enum class ScriptVerb { kHover, kCatch, kMove, kRelease, kWait, kFrames, kKey, kCase, kMode, kLayer, kSet, kLoad, kPanels };
+enum class ScriptVerb {
+  kHover, kCatch, kMove, kRelease, kWait, kFrames, kKey, kCase, kMode, kLayer, kSet, kLoad, kPanels, kRotate, kZoom
+};
 
 struct ScriptStep {
   ScriptVerb verb = ScriptVerb::kWait;

@@ -52,7 +52,11 @@ set_tests_properties(gui_evaluation_results_clean PROPERTIES FIXTURES_SETUP gui_
 kinhaptics_gui_shot(evaluation --frames 2 --results ${EVALUATION_RESULTS} --participant from-cli
   --script ${CMAKE_CURRENT_BINARY_DIR}/evaluation.script)
 set_tests_properties(gui_shot_evaluation PROPERTIES FIXTURES_REQUIRED gui_evaluation_results_clean)
-# Issue 14: a refused assembly change (item 1); a trial cut short by a case change (item 10).
+# Issue 14: the start view and the reset view (item 7);
+foreach(v start rotated reset)
+  kinhaptics_gui_shot(view_${v} --frames 2 --script ${data}/view_${v}.script)
+endforeach()
+# a refused assembly change (item 1); a trial cut short by a case change (item 10).
 kinhaptics_gui_shot(refused_mode --frames 3 --script ${data}/refused_mode.script)
 set(ABANDONED_RESULTS ${shots}/abandoned_results.csv)
 add_test(NAME gui_abandoned_results_clean COMMAND ${CMAKE_COMMAND} -E rm -f ${ABANDONED_RESULTS})
@@ -106,6 +110,7 @@ kinhaptics_gui_check(CursorCue "gui_shot_singular;gui_shot_safe")
 kinhaptics_gui_check(BrokenScene "gui_shot_broken_arg;gui_shot_broken_load")
 kinhaptics_gui_check(Evaluation gui_shot_evaluation)
 kinhaptics_gui_check(ModeRefusal gui_shot_refused_mode)
+kinhaptics_gui_check(ResetView "gui_shot_view_start;gui_shot_view_rotated;gui_shot_view_reset")
 kinhaptics_gui_check(AbandonedTrial gui_shot_abandoned)
 if(TARGET fake_hd)
   kinhaptics_gui_check(Stylus gui_shot_stylus)

@@ -301,6 +301,41 @@ TEST(Evaluation, ForeignResultsFileRefusedAndTheTrialRecordedWhereTheCommandLine
   EXPECT_EQ(cols[8], "1") << "the drag did not reach the target";
 }
 
+// The largest per-channel difference between two shots over a square of half-side r around (x, y).
+int PatchDifference(const Shot& a, const Shot& b, int x, int y, int r) {
+  int worst = 0;
+  for (int yy = y - r; yy <= y + r; ++yy) {
+    for (int xx = x - r; xx <= x + r; ++xx) {
+      if (!a.Inside(xx, yy) || !b.Inside(xx, yy)) continue;
+      const Rgb p = a.At(xx, yy), q = b.At(xx, yy);
+      worst = std::max({worst, std::abs(p.r - q.r), std::abs(p.g - q.g), std::abs(p.b - q.b)});
+    }
+  }
+  return worst;
+}
+
+// Issue 14, item 7: reset view (key r, the button) is the start view: the bases at the same pixels, and the
+// pictures around them the same; the rotated and zoomed view in between had moved them.
+TEST(ResetView, ResetIsTheStartView) {
+  const Shot start = Load("view_start"), rotated = Load("view_rotated"), reset = Load("view_reset");
+  EXPECT_TRUE(rotated.status["camera"]["touched"].get<bool>());
+  EXPECT_FALSE(reset.status["camera"]["touched"].get<bool>());
+  for (const char* m : {"serial", "fivebar"}) {
+    const json& b0 = start.status["mechanisms"][m]["base_px"];
+    const json& b1 = reset.status["mechanisms"][m]["base_px"];
+    const json& b2 = rotated.status["mechanisms"][m]["base_px"];
+    EXPECT_NEAR(b0[0].get<double>(), b1[0].get<double>(), 0.5) << m;
+    EXPECT_NEAR(b0[1].get<double>(), b1[1].get<double>(), 0.5) << m;
+    EXPECT_GT(std::hypot(b0[0].get<double>() - b2[0].get<double>(), b0[1].get<double>() - b2[1].get<double>()), 20.0)
+        << m << ": the rotate and zoom did not move the view";
+    const int x = static_cast<int>(std::lround(b0[0].get<double>())), y = static_cast<int>(std::lround(b0[1].get<double>()));
+    // Same picture around the base (the linkages rest at their case's origin in both runs; 12 levels cover
+    // Mesa's rasterization of the same triangles).
+    EXPECT_LE(PatchDifference(start, reset, x, y, 20), 12) << m;
+    EXPECT_GT(PatchDifference(start, rotated, x, y, 20), 40) << m;
+  }
+}
+
 // Issue 14, item 1: the refused assembly change leaves the panel on the live mode, with the reason shown.
 TEST(ModeRefusal, RadioStaysOnTheLiveModeAndTheReasonIsOnScreen) {
   const Shot s = Load("refused_mode");

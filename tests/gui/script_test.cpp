@@ -55,7 +55,9 @@ TEST(ScriptTest, BadLinesNameFileAndLine) {
   ExpectError("mode serial 2\n", "mode signs must be +1 or -1");
   ExpectError("mode fivebar 1\n", "fivebar mode takes two or three signs");
   ExpectError("layer index maybe\n", "expected on or off");
-  ExpectError("key q\n", "key must be r, t or c");
+  ExpectError("key q\n", "key must be r, t, c, l, n, h or z");
+  ExpectError("rotate 10\n", "usage: rotate DX DY");
+  ExpectError("zoom 1000\n", "STEPS must be within -100..100");
   ExpectError("panels shut\n", "expected open, tour, serial, fivebar, device, evaluation or view");
   ExpectError("case serial\n", "usage: case MECH NAME");
 }
