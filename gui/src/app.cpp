@@ -981,6 +981,8 @@ std::string App::StatusJson() const {
         {"e_px", e ? json::array({e->x(), e->y()}) : json()},
         {"base_px", b ? json::array({b->x(), b->y()}) : json()},
         {"definer", sp->snap.step.definer},
+        {"has_limits", (sp->IsSerial() ? sp->params.serial.limits : sp->params.fivebar.limits)[0].enabled ||
+                           (sp->IsSerial() ? sp->params.serial.limits : sp->params.fivebar.limits)[1].enabled},
         {"mode_selected", ModeJson(sp->IsSerial(), sp->mode)},
         {"mode_live", ModeJson(sp->IsSerial(), sp->snap.step.mode)},
         {"mode_refusal", sp->mode_refusal},

@@ -70,6 +70,7 @@ void App::DrawLegends() {
     std::snprintf(bx.title, sizeof bx.title, "%s: %s definer d, 0 danger .. 1 safe",
                   sp->IsSerial() ? "Serial arm" : "Five-bar", mechanisms::ToString(sp->params.rendering).data());
     std::snprintf(bx.ramp_label, sizeof bx.ramp_label, "d = %s", DefinerFormula(sp->IsSerial(), sp->params.rendering));
+    if (!layers_.index) std::snprintf(bx.title, sizeof bx.title, "%s", sp->IsSerial() ? "Serial arm" : "Five-bar");
     float label_w = 0;
     for (const scenes::LegendEntry* e : shown) {
       if (e->style == scenes::LegendStyle::kRamp) {

@@ -52,7 +52,13 @@ set_tests_properties(gui_evaluation_results_clean PROPERTIES FIXTURES_SETUP gui_
 kinhaptics_gui_shot(evaluation --frames 2 --results ${EVALUATION_RESULTS} --participant from-cli
   --script ${CMAKE_CURRENT_BINARY_DIR}/evaluation.script)
 set_tests_properties(gui_shot_evaluation PROPERTIES FIXTURES_REQUIRED gui_evaluation_results_clean)
-# Issue 14: the start view and the reset view (item 7);
+# Issue 14: the layout and the legends at 1600 x 900 and 1280 x 720 (items 2, 3);
+kinhaptics_gui_shot(default_720 --frames 4 --size 1280x720)
+foreach(size 1600x900 1280x720)
+  kinhaptics_gui_shot(tour_${size} --frames 2 --size ${size} --script ${data}/tour.script)
+  kinhaptics_gui_shot(layers_${size} --frames 2 --size ${size} --script ${data}/layers.script)
+endforeach()
+# the start view and the reset view (item 7);
 foreach(v start rotated reset)
   kinhaptics_gui_shot(view_${v} --frames 2 --script ${data}/view_${v}.script)
 endforeach()
@@ -110,6 +116,8 @@ kinhaptics_gui_check(CursorCue "gui_shot_singular;gui_shot_safe")
 kinhaptics_gui_check(BrokenScene "gui_shot_broken_arg;gui_shot_broken_load")
 kinhaptics_gui_check(Evaluation gui_shot_evaluation)
 kinhaptics_gui_check(ModeRefusal gui_shot_refused_mode)
+kinhaptics_gui_check(Legend "gui_shot_default;gui_shot_default_720;gui_shot_layers_1600x900;gui_shot_layers_1280x720")
+kinhaptics_gui_check(Layout "gui_shot_tour_1600x900;gui_shot_tour_1280x720")
 kinhaptics_gui_check(ResetView "gui_shot_view_start;gui_shot_view_rotated;gui_shot_view_reset")
 kinhaptics_gui_check(AbandonedTrial gui_shot_abandoned)
 if(TARGET fake_hd)

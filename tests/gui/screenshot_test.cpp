@@ -301,6 +301,104 @@ TEST(Evaluation, ForeignResultsFileRefusedAndTheTrialRecordedWhereTheCommandLine
   EXPECT_EQ(cols[8], "1") << "the drag did not reach the target";
 }
 
+// Issue 14, item 2: each mechanism's legend lists exactly the layers shown that apply to it, in the table's
+// order, and the picture has the box with the ramp only when the index layer is shown and the dashed cyan
+// of the joint limits only when they are.
+void ExpectLegendOfTheLayersShown(const Shot& s) {
+  const json& layers = s.status["layers"];
+  for (const char* m : {"serial", "fivebar"}) {
+    const bool fivebar = std::string(m) == "fivebar";
+    const bool limits = s.status["mechanisms"][m]["has_limits"].get<bool>();
+    json want = json::array();
+    for (const char* l : {"index", "reachable", "singular", "limits", "aspects", "ghosts"}) {
+      if (!layers[l].get<bool>()) continue;
+      if (std::string(l) == "limits" && !limits) continue;
+      if (std::string(l) == "ghosts" && !fivebar) continue;
+      want.push_back(l);
+    }
+    EXPECT_EQ(s.status["legend"][m], want) << m;
+    const json& r = s.status["legend_boxes"][m]["rect"];
+    const Rect box{static_cast<int>(r[0].get<double>()), static_cast<int>(r[1].get<double>()),
+                   static_cast<int>(r[2].get<double>()), static_cast<int>(r[3].get<double>())};
+    ASSERT_GT(box.x1 - box.x0, 100) << m;
+    ASSERT_GT(box.y1 - box.y0, 40) << m;
+    const Rect v = View(s);
+    EXPECT_TRUE(box.x0 >= v.x0 && box.y0 >= v.y0 && box.x1 <= v.x1 && box.y1 <= v.y1) << m << ": legend off the view";
+    const int area = (box.x1 - box.x0) * (box.y1 - box.y0);
+    // The box's dark ground (24, 26, 31) under the text: most of its area.
+    EXPECT_GE(Count(s, box, [](Rgb c) { return Near(c, {24, 26, 31}, 6); }), area / 3) << m;
+    const int ramp_red = Count(s, box, Reddish), ramp_green = Count(s, box, Greenish);
+    if (layers["index"].get<bool>()) {
+      EXPECT_GE(ramp_red, 40) << m;
+      EXPECT_GE(ramp_green, 40) << m;
+    } else {
+      EXPECT_LT(ramp_red + ramp_green, 10) << m;
+    }
+    const int cyan = Count(s, box, [](Rgb c) { return Near(c, {51, 217, 255}, 20); });
+    if (layers["limits"].get<bool>() && limits) {
+      EXPECT_GE(cyan, 6) << m;
+    } else {
+      EXPECT_EQ(cyan, 0) << m;
+    }
+  }
+  // The two boxes do not overlap.
+  const json& a = s.status["legend_boxes"]["serial"]["rect"];
+  const json& b = s.status["legend_boxes"]["fivebar"]["rect"];
+  const bool apart = a[2].get<double>() <= b[0].get<double>() || b[2].get<double>() <= a[0].get<double>() ||
+                     a[3].get<double>() <= b[1].get<double>() || b[3].get<double>() <= a[1].get<double>();
+  EXPECT_TRUE(apart) << a.dump() << " " << b.dump();
+}
+
+TEST(Legend, DefaultLayersAt1600x900) { ExpectLegendOfTheLayersShown(Load("default")); }
+TEST(Legend, DefaultLayersAt1280x720) {
+  const Shot s = Load("default_720");
+  EXPECT_EQ(s.width, 1280);
+  EXPECT_EQ(s.height, 720);
+  ExpectLegendOfTheLayersShown(s);
+}
+TEST(Legend, OtherLayersAt1600x900) {
+  const Shot s = Load("layers_1600x900");
+  EXPECT_TRUE(s.status["layers"]["aspects"].get<bool>());
+  EXPECT_FALSE(s.status["layers"]["index"].get<bool>());
+  ExpectLegendOfTheLayersShown(s);
+}
+TEST(Legend, OtherLayersAt1280x720) { ExpectLegendOfTheLayersShown(Load("layers_1280x720")); }
+
+// Issue 14, item 3: every panel header was seen wholly inside the window (the tour scrolls each tab from
+// top to bottom with every header open), and no tab's widgets run past the window's right edge.
+void ExpectEveryPanelReachable(const Shot& s) {
+  const std::vector<std::pair<std::string, std::string>> want = {
+      {"", "Study case"},
+      {"Serial arm", "Parameters"}, {"Serial arm", "Direct and inverse kinematics"},
+      {"Serial arm", "Boundary definers and plots"}, {"Serial arm", "Friction and force rendering"},
+      {"Serial arm", "Posture / working mode / assembly mode"}, {"Serial arm", "Behaviour and coupler"},
+      {"Five-bar", "Parameters"}, {"Five-bar", "Direct and inverse kinematics"},
+      {"Five-bar", "Boundary definers and plots"}, {"Five-bar", "Friction and force rendering"},
+      {"Five-bar", "Posture / working mode / assembly mode"}, {"Five-bar", "Behaviour and coupler"},
+      {"Device", "Device"}, {"Evaluation", "Evaluation"}, {"View", "View and layers"}, {"View", "Rates"}};
+  const json& panels = s.status["panels"];
+  for (const auto& [tab, name] : want) {
+    bool found = false;
+    for (const json& p : panels) {
+      if (p["tab"].get<std::string>() != tab || p["name"].get<std::string>() != name) continue;
+      found = true;
+      EXPECT_TRUE(p["inside"].get<bool>()) << tab << "/" << name << " " << p.dump();
+      const json& r = p["rect"];
+      EXPECT_LE(r[2].get<double>(), s.width) << tab << "/" << name;
+      EXPECT_LE(r[3].get<double>(), s.height) << tab << "/" << name;
+    }
+    EXPECT_TRUE(found) << tab << "/" << name << " never drawn";
+  }
+  const json& over = s.status["panel_overflow_px"];
+  for (const char* tab : {"Serial arm", "Five-bar", "Device", "Evaluation", "View"}) {
+    ASSERT_TRUE(over.contains(tab)) << tab << " never shown";
+    EXPECT_LE(over[tab].get<double>(), 0.5) << tab << ": widgets run past the window's edge (clipped)";
+  }
+}
+
+TEST(Layout, EveryPanelReachableAndNothingClippedAt1600x900) { ExpectEveryPanelReachable(Load("tour_1600x900")); }
+TEST(Layout, EveryPanelReachableAndNothingClippedAt1280x720) { ExpectEveryPanelReachable(Load("tour_1280x720")); }
+
 // The largest per-channel difference between two shots over a square of half-side r around (x, y).
 int PatchDifference(const Shot& a, const Shot& b, int x, int y, int r) {
   int worst = 0;
