@@ -42,6 +42,9 @@ constexpr double kParamsSendInterval = 0.2;
 constexpr std::size_t kFrameTimesMax = 100000;
 // Background of a refused mode change's text under the mechanism (the screenshot checker looks for it).
 constexpr Rgba kRefusalBackground{0.70f, 0.33f, 0.04f, 0.94f};
+// The case's marks: origin yellow, target pink (rings on the plane and their labels).
+constexpr Rgba kOriginLabelColour{1.0f, 0.9f, 0.1f, 1.f};
+constexpr Rgba kTargetLabelColour{1.0f, 0.45f, 0.75f, 1.f};
 
 namespace {
 
@@ -50,6 +53,16 @@ Eigen::Vector3d At(const Eigen::Vector2d& p, double z) { return {p.x(), p.y(), z
 ImU32 ToImColour(const Rgba& c) {
   return IM_COL32(static_cast<int>(c.r * 255), static_cast<int>(c.g * 255), static_cast<int>(c.b * 255),
                   static_cast<int>(c.a * 255));
+}
+
+// Text with a one-pixel dark outline: readable over any colour of the view.
+void OutlinedText(ImDrawList* dl, const ImVec2& at, ImU32 col, const char* text) {
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      if (dx != 0 || dy != 0) dl->AddText(ImVec2(at.x + static_cast<float>(dx), at.y + static_cast<float>(dy)), IM_COL32(8, 8, 10, 255), text);
+    }
+  }
+  dl->AddText(at, col, text);
 }
 
 nlohmann::json ModeJson(bool serial, const engine::Mode& mode) {
@@ -302,8 +315,9 @@ void App::ResetView() {
   const ImGuiIO& io = ImGui::GetIO();
   const double view_w = std::max(100.0, io.DisplaySize.x - (show_panels_ ? panel_width_ : 0.0));
   const double aspect = view_w / std::max(100.0, static_cast<double>(io.DisplaySize.y));
-  const double half_w = (hi.x() - lo.x()) / 2 * 1.04;
-  const double half_h = (hi.y() - lo.y()) / 2 * std::sin(c.pitch) * 1.12;
+  // Margins around the two map boxes: room for the mode labels under them and the legends in the corners.
+  const double half_w = (hi.x() - lo.x()) / 2 * 1.15;
+  const double half_h = (hi.y() - lo.y()) / 2 * std::sin(c.pitch) * 1.35;
   const double t = std::tan(c.fov_y / 2);
   c.distance = std::max(half_w / (t * aspect), half_h / t);
   default_camera_ = c;
@@ -726,7 +740,8 @@ void App::BuildGeometry() {
         cols.push_back(DefinerColour(t.definer));
       }
       const double w = std::max(0.002, 4.0 * mpp);
-      frame_.overlay.AddRibbon(pts, w + 3 * mpp, kTrajectoryZ - 0.0002, {0.05f, 0.05f, 0.06f, 1.f});  // dark rim
+      // A dark rim 2.5 px each side: the green trajectory reads over the green map, the red over the red.
+      frame_.overlay.AddRibbon(pts, w + 5 * mpp, kTrajectoryZ - 0.0002, {0.05f, 0.05f, 0.06f, 1.f});
       frame_.overlay.AddRibbon(pts, w, kTrajectoryZ, {}, cols);
     }
     // The spring where the proxy and E separate (a stop, a boundary, the kinematic clamp).
@@ -741,8 +756,8 @@ void App::BuildGeometry() {
     const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
     const int m = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
     const double r = std::max(c.catch_radius, 5 * mpp);
-    frame_.overlay.AddDisc(ToWorld(m, c.p_WOrigin), r, kMarkerZ, {1.0f, 0.9f, 0.1f, 1.f}, 0.6 * r);
-    frame_.overlay.AddDisc(ToWorld(m, c.p_WTarget), r, kMarkerZ, {1.0f, 0.45f, 0.75f, 1.f}, 0.6 * r);
+    frame_.overlay.AddDisc(ToWorld(m, c.p_WOrigin), r, kMarkerZ, kOriginLabelColour, 0.6 * r);
+    frame_.overlay.AddDisc(ToWorld(m, c.p_WTarget), r, kMarkerZ, kTargetLabelColour, 0.6 * r);
     for (const scenes::Obstacle& o : c.obstacles) {
       frame_.transparent.AddCylinder(ToWorld(m, o.p_WC), o.radius, 0, 0.006, {0.55f, 0.55f, 0.6f, 0.45f}, 48);
     }
@@ -814,30 +829,38 @@ void App::DrawOverlays() {
       }
     }
   }
-  if (current_case_ >= 0) {
-    const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
-    const int m = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
-    const auto po = frame_.camera.Project(vp, At(ToWorld(m, c.p_WOrigin), kMarkerZ));
-    const auto pt = frame_.camera.Project(vp, At(ToWorld(m, c.p_WTarget), kMarkerZ));
-    if (po && pt) {
-      // Labels on the far side of each point from the other one, off the straight path between them.
-      const Eigen::Vector2d d = (*pt - *po).norm() > 1 ? Eigen::Vector2d((*pt - *po).normalized()) : Eigen::Vector2d(1, 0);
-      auto label = [&](const Eigen::Vector2d& at, const Eigen::Vector2d& dir, ImU32 col, const char* text) {
-        const ImVec2 size = ImGui::CalcTextSize(text);
-        const Eigen::Vector2d centre = at + dir * (18 + size.x / 2);
-        dl->AddText(ImVec2(static_cast<float>(centre.x()) - size.x / 2, static_cast<float>(centre.y()) - size.y / 2),
-                    col, text);
-      };
-      label(*po, -d, IM_COL32(255, 230, 25, 255), "origin");
-      label(*pt, d, IM_COL32(255, 115, 190, 255), "target");
-    }
-  }
   // The cursor: a disc in the cue colour, 1x to 2x, with a dark rim so that it reads over any layer.
   if (cursor_.visible) {
     const ImVec2 c(static_cast<float>(cursor_.px.x()), static_cast<float>(cursor_.px.y()));
     const float r = static_cast<float>(cursor_.radius_px);
     dl->AddCircleFilled(c, r + 2.5f, IM_COL32(10, 10, 12, 255), 40);
     dl->AddCircleFilled(c, r, ToImColour(cursor_.colour), 40);
+  }
+  // Origin and target labels, over everything in the view (obstacles, links, the cursor): outlined text on
+  // the far side of each point from the other one, with a leader line back to the point.
+  case_labels_.clear();
+  if (current_case_ >= 0) {
+    const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
+    const int m = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
+    const auto po = frame_.camera.Project(vp, At(ToWorld(m, c.p_WOrigin), kMarkerZ));
+    const auto pt = frame_.camera.Project(vp, At(ToWorld(m, c.p_WTarget), kMarkerZ));
+    if (po && pt) {
+      const Eigen::Vector2d d = (*pt - *po).norm() > 1 ? Eigen::Vector2d((*pt - *po).normalized()) : Eigen::Vector2d(1, 0);
+      auto label = [&](const Eigen::Vector2d& at, const Eigen::Vector2d& dir, const Rgba& col, const char* text) {
+        const ImVec2 size = ImGui::CalcTextSize(text);
+        const Eigen::Vector2d centre = at + dir * (24 + size.x / 2);
+        const ImVec2 a(static_cast<float>(centre.x()) - size.x / 2, static_cast<float>(centre.y()) - size.y / 2);
+        const ImVec2 from(static_cast<float>(at.x() + dir.x() * 8), static_cast<float>(at.y() + dir.y() * 8));
+        const ImVec2 to(static_cast<float>(centre.x() - dir.x() * (size.x / 2 + 2)),
+                        static_cast<float>(centre.y() - dir.y() * (size.y / 2 + 2)));
+        dl->AddLine(from, to, IM_COL32(10, 10, 12, 255), 4.f);
+        dl->AddLine(from, to, ToImColour(col), 1.5f);
+        OutlinedText(dl, a, ToImColour(col), text);
+        case_labels_.push_back({text, {a.x - 2.0, a.y - 2.0, a.x + size.x + 2.0, a.y + size.y + 2.0}, col});
+      };
+      label(*po, -d, kOriginLabelColour, "origin");
+      label(*pt, d, kTargetLabelColour, "target");
+    }
   }
   // Errors on screen, in banners at the top of the view: the scene loader's line, a device that failed.
   float banner_y = static_cast<float>(vp.y) + 10;
@@ -942,6 +965,11 @@ std::string App::StatusJson() const {
   j["trial_abandoned"] = eval_->abandoned;
   j["trials_abandoned"] = eval_->abandoned_count;
   j["refusal_rgb"] = rgb(kRefusalBackground);
+  {
+    json labels = json::array();
+    for (const CaseLabel& l : case_labels_) labels.push_back({{"text", l.text}, {"rect", l.rect}, {"rgb", rgb(l.colour)}});
+    j["case_labels"] = labels;
+  }
   j["camera"] = {{"distance", frame_.camera.distance}, {"yaw", frame_.camera.yaw}, {"pitch", frame_.camera.pitch},
                  {"touched", camera_touched_}};
   j["view"] = {{"x", frame_.view.x}, {"y", frame_.view.y}, {"width", frame_.view.width}, {"height", frame_.view.height}};

@@ -211,6 +211,12 @@ class App {
   MapLayerToggles layers_;
   bool show_trajectory_ = true;
   bool show_legend_ = true;
+  struct CaseLabel {
+    std::string text;
+    std::array<double, 4> rect;  ///< x0, y0, x1, y1 [px], outline included
+    Rgba colour;
+  };
+  std::vector<CaseLabel> case_labels_;  ///< the origin and target labels as drawn this frame
   std::array<std::array<double, 4>, 2> legend_rect_{};  ///< each legend box as drawn: x0, y0, x1, y1 [px]
   bool show_panels_ = true;
   int open_all_frames_ = 0;       ///< open every collapsing header for this many more frames (`panels open`)

@@ -399,6 +399,31 @@ void ExpectEveryPanelReachable(const Shot& s) {
 TEST(Layout, EveryPanelReachableAndNothingClippedAt1600x900) { ExpectEveryPanelReachable(Load("tour_1600x900")); }
 TEST(Layout, EveryPanelReachableAndNothingClippedAt1280x720) { ExpectEveryPanelReachable(Load("tour_1280x720")); }
 
+// Issue 14, item 4: in the close cases (obstacles between origin and target) both labels are readable: in
+// each label's rectangle there are pixels of the label's colour and, around them, its dark outline, so the
+// text differs from whatever lies under it (map, obstacle, link).
+void ExpectCaseLabelsReadable(const Shot& s, const std::string& mechanism) {
+  EXPECT_EQ(s.status["case"].get<std::string>(), "close");
+  EXPECT_EQ(s.status["case_mechanism"].get<std::string>(), mechanism);
+  const json& labels = s.status["case_labels"];
+  ASSERT_EQ(labels.size(), 2u) << labels.dump();
+  for (const json& l : labels) {
+    const json& r = l["rect"];
+    const Rect box{static_cast<int>(r[0].get<double>()), static_cast<int>(r[1].get<double>()),
+                   static_cast<int>(std::ceil(r[2].get<double>())), static_cast<int>(std::ceil(r[3].get<double>()))};
+    ASSERT_TRUE(s.Inside(box.x0, box.y0) && s.Inside(box.x1 - 1, box.y1 - 1)) << l.dump();
+    const Rgb want = FromJson(l["rgb"]);
+    // A 6-letter word in the 13 px font has about 30 pixels of its colour (measured: 28 to 31) and its
+    // one-pixel outline over twice as many dark ones.
+    constexpr int kMinTextPixels = 20, kMinOutlinePixels = 40;
+    EXPECT_GE(Count(s, box, [&](Rgb c) { return Near(c, want, 30); }), kMinTextPixels) << l.dump();
+    EXPECT_GE(Count(s, box, [](Rgb c) { return c.r + c.g + c.b < 90; }), kMinOutlinePixels) << l.dump();
+  }
+}
+
+TEST(CaseLabels, ReadableInTheSerialCloseCase) { ExpectCaseLabelsReadable(Load("close_serial"), "serial"); }
+TEST(CaseLabels, ReadableInTheFiveBarCloseCase) { ExpectCaseLabelsReadable(Load("close_fivebar"), "fivebar"); }
+
 // The largest per-channel difference between two shots over a square of half-side r around (x, y).
 int PatchDifference(const Shot& a, const Shot& b, int x, int y, int r) {
   int worst = 0;
