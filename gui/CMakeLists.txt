@@ -16,6 +16,7 @@ add_library(kinhaptics_gui_core STATIC
   src/mesh.cpp
   src/mode_check.cpp
   src/panels.cpp
+  src/plot.cpp
   src/script.cpp
 )
 add_library(kinhaptics::gui_core ALIAS kinhaptics_gui_core)

@@ -11,6 +11,7 @@
 
 #include "app.h"
 #include "app_state.h"
+#include "plot.h"
 #include "kinhaptics/mechanisms/fast_kinematics.h"
 #include "kinhaptics/mechanisms/friction.h"
 
@@ -444,43 +445,61 @@ void App::PanelDefiners(int m) {
               st.definers.composed);
   ImGui::Text("active (%s): d = %.3f   F(d) = %.3f N", kRenderingNames[static_cast<int>(s.params.rendering)], st.definer,
               st.friction_magnitude);
-  // Paper Fig. 3: the joint-limit index of joint 1 against its angle.
-  const auto& lim = (m == kSerial ? s.params.serial.limits : s.params.fivebar.limits)[0];
+  // Paper Fig. 3: the joint-limit index of each limited joint against its angle, the live angle in red.
+  const auto& limits = m == kSerial ? s.params.serial.limits : s.params.fivebar.limits;
   const double margin = m == kSerial ? s.params.serial.limit_margin : s.params.fivebar.limit_margin;
   constexpr int kPlotPoints = 121;
   static float values[kPlotPoints];
-  const double lo = lim.enabled ? lim.min - 2 * margin : -3.14159265358979323846;
-  const double hi = lim.enabled ? lim.max + 2 * margin : 3.14159265358979323846;
-  for (int i = 0; i < kPlotPoints; ++i) {
-    const double q = lo + (hi - lo) * i / (kPlotPoints - 1);
-    values[i] = static_cast<float>(mech::JointLimitIndex(q, lim, margin));
+  bool any = false;
+  for (int jnt = 0; jnt < 2; ++jnt) {
+    const mech::JointLimit& lim = limits[static_cast<std::size_t>(jnt)];
+    if (!lim.enabled) continue;
+    any = true;
+    const double lo = lim.min - 2 * margin, hi = lim.max + 2 * margin;
+    for (int i = 0; i < kPlotPoints; ++i) {
+      const double q = lo + (hi - lo) * i / (kPlotPoints - 1);
+      values[i] = static_cast<float>(mech::JointLimitIndex(q, lim, margin));
+    }
+    char title[96], x_name[48];
+    std::snprintf(title, sizeof title, "Fig. 3, joint %d: limit index [-], limit [%.0f, %.0f] deg", jnt + 1, Deg(lim.min),
+                  Deg(lim.max));
+    std::snprintf(x_name, sizeof x_name, "theta%d [deg]", jnt + 1);
+    PlotAxes ax;
+    ax.title = title;
+    ax.x_name = x_name;
+    ax.x_min = Deg(lo);
+    ax.x_max = Deg(hi);
+    ax.y_min = 0;
+    ax.y_max = 1;
+    const double q_live = mech::UnwrapIntoRange(jnt == 0 ? st.q.x() : st.q.y(), lim);
+    const PlotMark marks[] = {{Deg(lim.min), IM_COL32(51, 217, 255, 255), true, nullptr},
+                              {Deg(lim.max), IM_COL32(51, 217, 255, 255), true, nullptr},
+                              {Deg(q_live), IM_COL32(255, 80, 80, 255), false, "now"}};
+    PlotWithAxes(jnt == 0 ? "fig3_1" : "fig3_2", values, ax, marks);
   }
-  char overlay[96];
-  std::snprintf(overlay, sizeof overlay, "limit index vs theta1, %.0f..%.0f deg", Deg(lo), Deg(hi));
-  const ImVec2 a3 = ImGui::GetCursorScreenPos();
-  ImGui::PlotLines("##fig3", values, kPlotPoints, 0, overlay, 0.f, 1.05f, ImVec2(ImGui::GetContentRegionAvail().x, 70));
-  {
-    // The live theta1 (unwrapped into the limit's range) as a red line.
-    const ImVec2 b3 = ImGui::GetItemRectMax();
-    const double q1 = mech::UnwrapIntoRange(st.q.x(), lim);
-    const float x = a3.x + (b3.x - a3.x) * static_cast<float>(std::clamp((q1 - lo) / (hi - lo), 0.0, 1.0));
-    ImGui::GetWindowDrawList()->AddLine(ImVec2(x, a3.y), ImVec2(x, b3.y), IM_COL32(255, 80, 80, 255), 2.f);
-  }
-  // Paper Fig. 11: F(d) with the factors f1, f2 and c.
+  if (!any) ImGui::TextDisabled("Fig. 3: no joint limit set (the limit index is 0 everywhere)");
+  // Paper Fig. 11: F(d) with the factors f2 < f1 and the constant c; the live definer in red.
   static float force[kPlotPoints];
   for (int i = 0; i < kPlotPoints; ++i) {
     force[i] = static_cast<float>(mech::FrictionMagnitude(s.params.friction, static_cast<double>(i) / (kPlotPoints - 1)));
   }
-  std::snprintf(overlay, sizeof overlay, "F(d) [N] vs d: f2 %.2f  f1 %.2f  c %.2f N", s.params.friction.f2,
-                s.params.friction.f1, s.params.friction.c);
-  const ImVec2 a = ImGui::GetCursorScreenPos();
-  ImGui::PlotLines("##fig11", force, kPlotPoints, 0, overlay, 0.f, static_cast<float>(s.params.friction.c * 1.1 + 1e-6),
-                   ImVec2(ImGui::GetContentRegionAvail().x, 70));
-  const ImVec2 b = ImGui::GetItemRectMax();
-  ImDrawList* dl = ImGui::GetWindowDrawList();
-  const float w = b.x - a.x;
-  const float xd = a.x + w * static_cast<float>(std::clamp(st.definer, 0.0, 1.0));
-  dl->AddLine(ImVec2(xd, a.y), ImVec2(xd, b.y), IM_COL32(255, 80, 80, 255), 2.f);  // the live definer
+  char title[96];
+  std::snprintf(title, sizeof title, "Fig. 11: friction F(d) [N], c %.2f N, f2 %.2f, f1 %.2f", s.params.friction.c,
+                s.params.friction.f2, s.params.friction.f1);
+  PlotAxes ax;
+  ax.title = title;
+  ax.x_name = "boundary definer d [-]";
+  ax.x_min = 0;
+  ax.x_max = 1;
+  ax.x_ticks = 6;
+  ax.x_format = "%.1f";
+  ax.y_min = 0;
+  ax.y_max = std::max(1e-3, s.params.friction.c * 1.1);
+  ax.y_format = "%.2f";
+  const PlotMark marks[] = {{s.params.friction.f2, IM_COL32(200, 200, 120, 255), true, "f2"},
+                            {s.params.friction.f1, IM_COL32(200, 200, 120, 255), true, "f1"},
+                            {std::clamp(st.definer, 0.0, 1.0), IM_COL32(255, 80, 80, 255), false, nullptr}};
+  PlotWithAxes("fig11", force, ax, marks);
   ImGui::PopID();
 }
 
