@@ -18,6 +18,7 @@ add_library(kinhaptics_gui_core STATIC
   src/panels.cpp
   src/plot.cpp
   src/script.cpp
+  src/view_text.cpp
 )
 add_library(kinhaptics::gui_core ALIAS kinhaptics_gui_core)
 target_include_directories(kinhaptics_gui_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -225,6 +225,7 @@ bool App::SendMode(int m, const engine::Mode& mode) {
     s.mode_pending = false;
     return false;
   }
+  PushUndo(m, true, "mode");
   s.mode_refusal.clear();
   s.mode = mode;
   s.mode_pending = true;
@@ -362,8 +363,48 @@ void App::ReadSnapshots() {
   }
 }
 
+void App::PushUndo(int m, bool is_mode, const std::string& field) {
+  if (undoing_) return;
+  // A drag of one slider is one change: consecutive changes of the same field within 1 s share one entry.
+  constexpr double kSameChangeSeconds = 1.0;
+  if (!undo_.empty() && undo_.back().mechanism == m && undo_.back().field == field &&
+      last_now_s_ - undo_.back().time_s < kSameChangeSeconds) {
+    undo_.back().time_s = last_now_s_;
+    return;
+  }
+  constexpr std::size_t kUndoMax = 100;
+  if (undo_.size() >= kUndoMax) undo_.erase(undo_.begin());
+  const Side& s = *sides_[m];
+  undo_.push_back({m, is_mode, field, s.params, s.mode, last_now_s_});
+}
+
+void App::Undo() {
+  if (undo_.empty()) {
+    undo_status_ = "nothing to undo";
+    return;
+  }
+  const UndoEntry e = undo_.back();
+  undo_.pop_back();
+  Side& s = *sides_[e.mechanism];
+  undoing_ = true;
+  const std::string who = s.IsSerial() ? "serial arm" : "five-bar";
+  if (e.is_mode) {
+    undo_status_ = SendMode(e.mechanism, e.mode) ? "undone: " + who + " back to " + ModeName(s.IsSerial(), e.mode)
+                                                 : "undo of the " + who + "'s mode refused: " + s.mode_refusal;
+  } else {
+    s.params = e.params;
+    s.input_error.clear();
+    SendParams(e.mechanism);
+    undo_status_ = "undone: " + who + " " + e.field;
+  }
+  undoing_ = false;
+}
+
 void App::Key(char k) {
   if (k == 'r') ResetView();
+  if (k == 'z') Undo();
+  if (k == 'h') show_help_ = !show_help_;
+  if (k == 'n') show_names_ = !show_names_;
   if (k == 'l') show_legend_ = !show_legend_;
   if (k == 't') show_trajectory_ = !show_trajectory_;
   if (k == 'c') {
@@ -535,9 +576,21 @@ void App::HandleKeys() {
   const ImGuiIO& io = ImGui::GetIO();
   if (io.WantCaptureKeyboard) return;
   // Dear ImGui 1.86 indexes KeysDown by the backend's key codes; GLFW's letter codes are their ASCII capitals.
+  if (ImGui::IsKeyPressed('Z') && io.KeyCtrl) {
+    Key('z');
+    return;
+  }
   if (ImGui::IsKeyPressed('R') || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Home))) Key('r');
   if (ImGui::IsKeyPressed('T')) Key('t');
   if (ImGui::IsKeyPressed('C')) Key('c');
+  if (ImGui::IsKeyPressed('L')) Key('l');
+  if (ImGui::IsKeyPressed('N')) Key('n');
+  // F1 (GLFW_KEY_F1 = 290 in the backend's key codes) or '?' toggles the help; Escape closes it.
+  constexpr int kGlfwKeyF1 = 290;
+  bool question = false;
+  for (int i = 0; i < io.InputQueueCharacters.Size; ++i) question |= io.InputQueueCharacters[i] == '?';
+  if (ImGui::IsKeyPressed(kGlfwKeyF1) || question) Key('h');
+  if (show_help_ && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) show_help_ = false;
 }
 
 void App::UpdatePointerDevice() {
@@ -699,6 +752,7 @@ void App::BuildGeometry() {
   lo -= Eigen::Vector2d(0.1, 0.1);
   hi += Eigen::Vector2d(0.1, 0.1);
   DrawGrid(frame_.opaque, lo, hi, 0.05, std::max(0.0008, 1.0 * mpp), kGridZ, {0.26f, 0.27f, 0.30f, 1.f});
+  grid_lo_ = lo;
 
   for (const auto& sp : sides_) {
     const Side& s = *sp;
@@ -911,7 +965,9 @@ void App::BuildFrame(double now_s) {
   BuildCursor();
   DrawOverlays();
   DrawLegends();
+  DrawNames();
   if (show_panels_) DrawPanels();
+  DrawHelp();
   FlushCommands(now_s);
   ++frame_index_;
 
@@ -965,6 +1021,10 @@ std::string App::StatusJson() const {
   j["trial_abandoned"] = eval_->abandoned;
   j["trials_abandoned"] = eval_->abandoned_count;
   j["refusal_rgb"] = rgb(kRefusalBackground);
+  j["help_shown"] = show_help_;
+  j["undo_depth"] = undo_.size();
+  j["undo_status"] = undo_status_;
+  j["names_shown"] = show_names_;
   {
     json labels = json::array();
     for (const CaseLabel& l : case_labels_) labels.push_back({{"text", l.text}, {"rect", l.rect}, {"rgb", rgb(l.colour)}});
@@ -1009,6 +1069,9 @@ std::string App::StatusJson() const {
         {"e_px", e ? json::array({e->x(), e->y()}) : json()},
         {"base_px", b ? json::array({b->x(), b->y()}) : json()},
         {"definer", sp->snap.step.definer},
+        {"lengths", sp->IsSerial() ? json::array({sp->params.serial.l1, sp->params.serial.l2})
+                                   : json::array({sp->params.fivebar.l0, sp->params.fivebar.l1, sp->params.fivebar.l2,
+                                                  sp->params.fivebar.l3, sp->params.fivebar.l4})},
         {"has_limits", (sp->IsSerial() ? sp->params.serial.limits : sp->params.fivebar.limits)[0].enabled ||
                            (sp->IsSerial() ? sp->params.serial.limits : sp->params.fivebar.limits)[1].enabled},
         {"mode_selected", ModeJson(sp->IsSerial(), sp->mode)},

@@ -180,6 +180,21 @@ class App {
   int SideAt(const Eigen::Vector2d& p_world) const;
   void ResetView();
   void Key(char k);
+  // Undo (Ctrl+Z, script `key z`): the parameters or the mode of a mechanism as they were before the last
+  // change made in the panels or by a script (a slider's drag is one change).
+  struct UndoEntry {
+    int mechanism = kSerial;
+    bool is_mode = false;
+    std::string field;              ///< the parameter's key, or "mode"
+    engine::SimulationParams params;
+    engine::Mode mode;
+    double time_s = 0;
+  };
+  void PushUndo(int m, bool is_mode, const std::string& field);
+  void Undo();
+  // view_text.cpp: the help overlay, the joint and link names, the grid's scale.
+  void DrawHelp();
+  void DrawNames();
   void RecordTrial(const Trial& t);
   // A running trial cut short by the app (a case change, a scene load): recorded as not reached, and the
   // Evaluation panel and the status JSON say why.
@@ -211,6 +226,12 @@ class App {
   MapLayerToggles layers_;
   bool show_trajectory_ = true;
   bool show_legend_ = true;
+  bool show_help_ = false;
+  bool show_names_ = false;
+  Eigen::Vector2d grid_lo_ = Eigen::Vector2d::Zero();  ///< the grid's corner nearest the viewer, world [m]  ///< joint and link names (A1, A2, B1, B2, E, theta1, theta2) in the view
+  std::vector<UndoEntry> undo_;
+  bool undoing_ = false;
+  std::string undo_status_;  ///< what the last undo did (or why nothing), shown in the View tab
   struct CaseLabel {
     std::string text;
     std::array<double, 4> rect;  ///< x0, y0, x1, y1 [px], outline included

@@ -11,6 +11,7 @@
 
 #include "app.h"
 #include "app_state.h"
+#include "mode_check.h"
 #include "plot.h"
 #include "kinhaptics/mechanisms/fast_kinematics.h"
 #include "kinhaptics/mechanisms/friction.h"
@@ -158,6 +159,7 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
     s.input_error_field = key;
     return invalid;
   }
+  PushUndo(m, false, key);
   s.params = p;
   s.input_error.clear();
   SendParams(m);
@@ -324,6 +326,7 @@ void App::PanelParameters(int m) {
         s.input_error = *err;
         s.input_error_field = label;
       } else {
+        PushUndo(m, false, label);
         s.params = p;
         s.input_error.clear();
         SendParams(m);
@@ -550,7 +553,7 @@ void App::PanelModes(int m) {
     changed |= ImGui::RadioButton("assembly +1", &mode.assembly, 1);
     ImGui::SameLine();
     changed |= ImGui::RadioButton("assembly -1", &mode.assembly, -1);
-    ImGui::Text("live working (%+d, %+d), assembly %+d", live.working.s1, live.working.s2, live.assembly);
+    ImGui::Text("live: %s", ModeName(false, live).c_str());
   }
   if (changed) SendMode(m, mode);
   if (!s.mode_refusal.empty()) ErrorText(s.mode_refusal);
@@ -714,6 +717,12 @@ void App::PanelView() {
   ImGui::SameLine();
   if (ImGui::Button("clear trajectory")) Key('c');
   if (ImGui::Button("reset view (R)")) ResetView();
+  ImGui::SameLine();
+  if (ImGui::Button("undo (Ctrl+Z)")) Undo();
+  ImGui::SameLine();
+  if (ImGui::Button("help (F1)")) show_help_ = !show_help_;
+  ImGui::Checkbox("joint and link names (N)", &show_names_);
+  if (!undo_status_.empty()) ImGui::TextWrapped("%s", undo_status_.c_str());
   ImGui::TextWrapped("left: catch and drag E; right: rotate; middle / wheel: zoom. The legends in the view say "
                      "what each colour and line means.");
 }

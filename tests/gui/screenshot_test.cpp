@@ -424,6 +424,30 @@ void ExpectCaseLabelsReadable(const Shot& s, const std::string& mechanism) {
 TEST(CaseLabels, ReadableInTheSerialCloseCase) { ExpectCaseLabelsReadable(Load("close_serial"), "serial"); }
 TEST(CaseLabels, ReadableInTheFiveBarCloseCase) { ExpectCaseLabelsReadable(Load("close_fivebar"), "fivebar"); }
 
+// Issue 14, item 11: Ctrl+Z (`key z`) undoes the last change, then the one before; F1 (`key h`) shows the help.
+TEST(HelpAndUndo, TwoUndosTakeBackTheModeThenTheLength) {
+  const Shot before = Load("undo_before"), after = Load("help_undo");
+  EXPECT_NEAR(before.status["mechanisms"]["serial"]["lengths"][0].get<double>(), 0.22, 1e-12);
+  EXPECT_EQ(before.status["mechanisms"]["serial"]["mode_live"]["posture"].get<int>(), -1);
+  EXPECT_EQ(before.status["undo_depth"].get<int>(), 2);
+  EXPECT_NEAR(after.status["mechanisms"]["serial"]["lengths"][0].get<double>(), 0.20, 1e-12);
+  EXPECT_EQ(after.status["mechanisms"]["serial"]["mode_live"]["posture"].get<int>(), 1);
+  EXPECT_EQ(after.status["undo_depth"].get<int>(), 0);
+  EXPECT_TRUE(after.status["errors"].empty()) << after.status["errors"].dump();
+}
+
+TEST(HelpAndUndo, HelpOverlayShownInTheView) {
+  const Shot s = Load("help_undo"), plain = Load("undo_before");
+  EXPECT_TRUE(s.status["help_shown"].get<bool>());
+  EXPECT_FALSE(plain.status["help_shown"].get<bool>());
+  // Dear ImGui's active title bar (41, 74, 122): the help window's, inside the 3-D view (the panel's own
+  // title bar lies right of it).
+  const Rect v = View(s);
+  auto title = [](Rgb c) { return Near(c, {41, 74, 122}, 6); };
+  EXPECT_GE(Count(s, v, title), 3000);
+  EXPECT_LT(Count(plain, v, title), 100);
+}
+
 // The largest per-channel difference between two shots over a square of half-side r around (x, y).
 int PatchDifference(const Shot& a, const Shot& b, int x, int y, int r) {
   int worst = 0;

@@ -1,0 +1,126 @@
+// Text in the view besides the labels and legends: the help overlay (F1 or ?), the joint and link names on
+// demand (N), and the grid's scale.
+#include <imgui.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "app.h"
+#include "app_state.h"
+#include "draw.h"
+#include "kinhaptics/mechanisms/five_bar.h"
+
+namespace kinhaptics::gui {
+namespace {
+
+constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
+
+void Outlined(ImDrawList* dl, const ImVec2& at, ImU32 col, const char* text) {
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      if (dx != 0 || dy != 0) {
+        dl->AddText(ImVec2(at.x + static_cast<float>(dx), at.y + static_cast<float>(dy)), IM_COL32(8, 8, 10, 255), text);
+      }
+    }
+  }
+  dl->AddText(at, col, text);
+}
+
+}  // namespace
+
+void App::DrawHelp() {
+  if (!show_help_) return;
+  const Viewport& vp = frame_.view;
+  ImGui::SetNextWindowPos(ImVec2(static_cast<float>(vp.x + vp.width / 2), static_cast<float>(vp.y + vp.height / 2)),
+                          ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+  ImGui::SetNextWindowBgAlpha(0.95f);
+  if (ImGui::Begin("Help (F1, ? or Esc to close)", &show_help_,
+                   ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoMove)) {
+    ImGui::TextUnformatted("Mouse");
+    ImGui::BulletText("left button on an end-effector (within 40 px): catch it and drag");
+    ImGui::BulletText("right button: rotate the view; middle button or wheel: zoom");
+    ImGui::TextUnformatted("Keys (over the view)");
+    ImGui::BulletText("R or Home: reset the view (the start view)");
+    ImGui::BulletText("T: show or hide the trajectories; C: clear them");
+    ImGui::BulletText("L: the legends; N: the joint and link names");
+    ImGui::BulletText("Ctrl+Z: undo the last parameter or mode change");
+    ImGui::BulletText("F1 or ?: this help; Esc closes it");
+    ImGui::TextUnformatted("Colours");
+    ImGui::BulletText("cursor and trajectory: the active definer, green safe to red dangerous;");
+    ImGui::TextUnformatted("    the cursor grows up to twice its size near danger");
+    ImGui::BulletText("the legends in the view's corners explain every layer shown");
+    ImGui::BulletText("origin yellow, target pink, obstacles grey");
+  }
+  ImGui::End();
+}
+
+void App::DrawNames() {
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  const Viewport& vp = frame_.view;
+  dl->PushClipRect(ImVec2(static_cast<float>(vp.x), static_cast<float>(vp.y)),
+                   ImVec2(static_cast<float>(vp.x + vp.width), static_cast<float>(vp.y + vp.height)));
+  // The grid's scale: a dimension line over one square at the grid's front edge.
+  {
+    constexpr double kSpacing = 0.05;  // DrawGrid's spacing in BuildGeometry [m]
+    // Between two grid lines at the front edge, under the point looked at.
+    const double x0 = std::floor(frame_.camera.target.x() / kSpacing) * kSpacing;
+    const auto a = frame_.camera.Project(vp, {x0, grid_lo_.y(), 0});
+    const auto b = frame_.camera.Project(vp, {x0 + kSpacing, grid_lo_.y(), 0});
+    if (a && b) {
+      const ImVec2 pa(static_cast<float>(a->x()), static_cast<float>(a->y()) - 6);
+      const ImVec2 pb(static_cast<float>(b->x()), static_cast<float>(b->y()) - 6);
+      const ImU32 col = IM_COL32(200, 200, 206, 255);
+      dl->AddLine(pa, pb, col, 1.5f);
+      dl->AddLine(ImVec2(pa.x, pa.y - 4), ImVec2(pa.x, pa.y + 4), col, 1.5f);
+      dl->AddLine(ImVec2(pb.x, pb.y - 4), ImVec2(pb.x, pb.y + 4), col, 1.5f);
+      const char* text = "grid 50 mm";
+      const ImVec2 sz = ImGui::CalcTextSize(text);
+      Outlined(dl, ImVec2((pa.x + pb.x) / 2 - sz.x / 2, pa.y - sz.y - 3), col, text);
+    }
+  }
+  if (show_names_) {
+    const ImU32 col = IM_COL32(255, 255, 255, 255);
+    auto name = [&](const Eigen::Vector2d& p_world, double z, const char* text, double dx_px, double dy_px) {
+      const auto px = frame_.camera.Project(vp, {p_world.x(), p_world.y(), z});
+      if (!px) return;
+      const ImVec2 sz = ImGui::CalcTextSize(text);
+      Outlined(dl, ImVec2(static_cast<float>(px->x() + dx_px) - sz.x / 2, static_cast<float>(px->y() + dy_px) - sz.y / 2),
+               col, text);
+    };
+    char buf[48];
+    for (const auto& sp : sides_) {
+      const Side& s = *sp;
+      const engine::StepOutput& st = s.snap.step;
+      const double z = kLinkZ + 2 * kLinkHeight;
+      if (s.IsSerial()) {
+        const mech::SerialArm& arm = s.snap.params.serial;
+        const Eigen::Vector2d a = s.offset;
+        const Eigen::Vector2d b = a + arm.l1 * Eigen::Vector2d(std::cos(st.q.x()), std::sin(st.q.x()));
+        const Eigen::Vector2d e = s.offset + st.p_WE;
+        std::snprintf(buf, sizeof buf, "A1  theta1 %.1f deg", st.q.x() * kDegPerRad);
+        name(a, z, buf, 0, -22);
+        std::snprintf(buf, sizeof buf, "B  theta2 %.1f deg", st.q.y() * kDegPerRad);
+        name(b, z, buf, 0, 20);
+        name(e, z, "E", 16, -16);
+        name((a + b) / 2, z, "L1", 0, -14);
+        name((b + e) / 2, z, "L2", 0, -14);
+      } else {
+        const mech::FiveBar& fb = s.snap.params.fivebar;
+        const Eigen::Vector2d a1 = s.offset, a2 = s.offset + Eigen::Vector2d(fb.l0, 0);
+        const Eigen::Vector2d b1 = s.offset + mech::ElbowB1(fb, st.q.x());
+        const Eigen::Vector2d b2 = s.offset + mech::ElbowB2(fb, st.q.y());
+        const Eigen::Vector2d e = s.offset + st.p_WE;
+        std::snprintf(buf, sizeof buf, "A1 theta1 %.0f", st.q.x() * kDegPerRad);
+        name(a1, z, buf, -34, 18);
+        std::snprintf(buf, sizeof buf, "A2 theta2 %.0f", st.q.y() * kDegPerRad);
+        name(a2, z, buf, 34, 18);
+        name(b1, z, "B1", -16, 0);
+        name(b2, z, "B2", 16, 0);
+        name(e, z, "E", 0, -18);
+      }
+    }
+  }
+  dl->PopClipRect();
+}
+
+}  // namespace kinhaptics::gui
