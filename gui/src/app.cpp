@@ -495,6 +495,9 @@ void App::StepScript(double now_s) {
                        : st.text == "aspects" ? &layers_.aspects
                        : st.text == "limits"  ? &layers_.limits
                        : st.text == "ghosts"  ? &layers_.ghosts
+                       : st.text == "legend"  ? &show_legend_
+                       : st.text == "names"   ? &show_names_
+                       : st.text == "cases"   ? &show_all_case_points_
                                               : nullptr;
         if (target != nullptr) {
           *target = on;
@@ -805,6 +808,19 @@ void App::BuildGeometry() {
                               kSpringZ, {0.95f, 0.95f, 0.95f, 1.f});
     }
   }
+  // Every case's origin and target, thin and dim, when asked for (the paper shows them at once).
+  if (show_all_case_points_) {
+    for (std::size_t i = 0; i < scene_.cases.size(); ++i) {
+      if (static_cast<int>(i) == current_case_) continue;
+      const scenes::StudyCase& c = scene_.cases[i];
+      const int m = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
+      const double r = std::max(0.6 * c.catch_radius, 4 * mpp);
+      Rgba o = kOriginLabelColour, t = kTargetLabelColour;
+      o.r *= 0.7f, o.g *= 0.7f, o.b *= 0.7f, t.r *= 0.7f, t.g *= 0.7f, t.b *= 0.7f;
+      frame_.overlay.AddDisc(ToWorld(m, c.p_WOrigin), r, kMarkerZ, o, 0.5 * r);
+      frame_.overlay.AddDisc(ToWorld(m, c.p_WTarget), r, kMarkerZ, t, 0.5 * r);
+    }
+  }
   // Origin (yellow) and target (pink) of the current study case.
   if (current_case_ >= 0) {
     const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
@@ -916,6 +932,20 @@ void App::DrawOverlays() {
       label(*pt, d, kTargetLabelColour, "target");
     }
   }
+  if (show_all_case_points_) {
+    for (std::size_t i = 0; i < scene_.cases.size(); ++i) {
+      if (static_cast<int>(i) == current_case_) continue;
+      const scenes::StudyCase& c = scene_.cases[i];
+      const int m = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
+      for (int end = 0; end < 2; ++end) {
+        const auto p = frame_.camera.Project(vp, At(ToWorld(m, end == 0 ? c.p_WOrigin : c.p_WTarget), kMarkerZ));
+        if (!p) continue;
+        const std::string text = c.name + (end == 0 ? " o" : " t");
+        OutlinedText(dl, ImVec2(static_cast<float>(p->x()) + 8, static_cast<float>(p->y()) - 6),
+                     ToImColour(end == 0 ? kOriginLabelColour : kTargetLabelColour), text.c_str());
+      }
+    }
+  }
   // Errors on screen, in banners at the top of the view: the scene loader's line, a device that failed.
   float banner_y = static_cast<float>(vp.y) + 10;
   auto banner = [&](const std::string& text) {
@@ -1025,6 +1055,7 @@ std::string App::StatusJson() const {
   j["undo_depth"] = undo_.size();
   j["undo_status"] = undo_status_;
   j["names_shown"] = show_names_;
+  j["all_case_points"] = show_all_case_points_;
   {
     json labels = json::array();
     for (const CaseLabel& l : case_labels_) labels.push_back({{"text", l.text}, {"rect", l.rect}, {"rgb", rgb(l.colour)}});

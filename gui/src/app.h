@@ -228,6 +228,7 @@ class App {
   bool show_legend_ = true;
   bool show_help_ = false;
   bool show_names_ = false;
+  bool show_all_case_points_ = false;  ///< the origin and target of every case, not only the chosen one
   Eigen::Vector2d grid_lo_ = Eigen::Vector2d::Zero();  ///< the grid's corner nearest the viewer, world [m]  ///< joint and link names (A1, A2, B1, B2, E, theta1, theta2) in the view
   std::vector<UndoEntry> undo_;
   bool undoing_ = false;

@@ -651,14 +651,16 @@ void App::PanelEvaluation() {
   ImGui::InputText("results file", results_path_edit_.data(), results_path_edit_.size());
   if (ImGui::IsItemDeactivatedAfterEdit()) SetResultsPath(results_path_edit_.data());
   if (!results_error_.empty()) ErrorText(results_error_);
-  if (ImGui::BeginTable("trials", 6, ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY,
+  if (ImGui::BeginTable("trials", 7, ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY,
                         ImVec2(0, 120))) {
-    for (const char* h : {"case", "device", "ff", "reached", "time [s]", "index"}) ImGui::TableSetupColumn(h);
+    for (const char* h : {"case", "mech.", "device", "ff", "reached", "time [s]", "index"}) ImGui::TableSetupColumn(h);
     ImGui::TableHeadersRow();
     for (const Trial& t : ev.trials) {
       ImGui::TableNextRow();
       ImGui::TableNextColumn();
       ImGui::TextUnformatted(t.case_name.c_str());
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(t.mechanism == kSerial ? "serial" : "5-bar");
       ImGui::TableNextColumn();
       ImGui::TextUnformatted(std::string(haptics::ToString(t.device)).c_str());
       ImGui::TableNextColumn();
@@ -677,7 +679,9 @@ void App::PanelEvaluation() {
     std::vector<double> v;
     for (const Trial& t : ev.trials) {
       if (t.reached && t.device == d && current_case_ >= 0 &&
-          t.case_name == scene_.cases[static_cast<std::size_t>(current_case_)].name) {
+          t.case_name == scene_.cases[static_cast<std::size_t>(current_case_)].name &&
+          (t.mechanism == kSerial) ==
+              (scene_.cases[static_cast<std::size_t>(current_case_)].mechanism == engine::MechanismKind::kSerial)) {
         v.push_back(t.time_s);
       }
     }
@@ -722,6 +726,8 @@ void App::PanelView() {
   ImGui::SameLine();
   if (ImGui::Button("help (F1)")) show_help_ = !show_help_;
   ImGui::Checkbox("joint and link names (N)", &show_names_);
+  ImGui::SameLine();
+  ImGui::Checkbox("every case's points", &show_all_case_points_);
   if (!undo_status_.empty()) ImGui::TextWrapped("%s", undo_status_.c_str());
   ImGui::TextWrapped("left: catch and drag E; right: rotate; middle / wheel: zoom. The legends in the view say "
                      "what each colour and line means.");

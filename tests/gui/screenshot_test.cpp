@@ -424,6 +424,13 @@ void ExpectCaseLabelsReadable(const Shot& s, const std::string& mechanism) {
 TEST(CaseLabels, ReadableInTheSerialCloseCase) { ExpectCaseLabelsReadable(Load("close_serial"), "serial"); }
 TEST(CaseLabels, ReadableInTheFiveBarCloseCase) { ExpectCaseLabelsReadable(Load("close_fivebar"), "fivebar"); }
 
+// Issue 14, item 8: choosing a case shows its mechanism's tab (0 serial arm, 1 five-bar); the scripts only
+// chose the case.
+TEST(CaseLabels, ThePanelTabFollowsTheCase) {
+  EXPECT_EQ(Load("close_serial").status["panel_tab"].get<int>(), 0);
+  EXPECT_EQ(Load("close_fivebar").status["panel_tab"].get<int>(), 1);
+}
+
 // Issue 14, item 11: Ctrl+Z (`key z`) undoes the last change, then the one before; F1 (`key h`) shows the help.
 TEST(HelpAndUndo, TwoUndosTakeBackTheModeThenTheLength) {
   const Shot before = Load("undo_before"), after = Load("help_undo");
