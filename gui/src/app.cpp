@@ -114,10 +114,19 @@ void App::ApplyScene(const scenes::Scene& scene) {
     if (s->loop) s->loop->Stop();
     s->loop.reset();
   }
+  const bool had_scene = sides_[kSerial]->have_snap;
   scene_ = scene;
-  const scenes::MechanismSetup* setups[2] = {&scene_.serial, &scene_.fivebar};
+  scenes::MechanismSetup* setups[2] = {&scene_.serial, &scene_.fivebar};
   for (int m = 0; m < 2; ++m) {
     Side& s = *sides_[m];
+    // What a scene does not set stays as it was: a mechanism without its section and without a case in
+    // the new scene keeps its parameters and its live mode.
+    bool has_case = false;
+    for (const scenes::StudyCase& c : scene_.cases) has_case |= (c.mechanism == MechanismKind::kSerial) == (m == kSerial);
+    if (had_scene && !setups[m]->in_file && !has_case) {
+      setups[m]->params = s.params;
+      setups[m]->initial_mode = s.snap.step.mode;
+    }
     s.params = setups[m]->params;
     s.mode = setups[m]->initial_mode;
     s.trajectory.clear();

@@ -561,10 +561,12 @@ Scene ParseOrThrow(std::string_view text, const std::string& name) {
   if (const toml::table* t = top.SubTable("serial")) {
     TableReader r(name, *t, "serial");
     ReadSerial(r, scene.serial);
+    scene.serial.in_file = true;
   }
   if (const toml::table* t = top.SubTable("fivebar")) {
     TableReader r(name, *t, "fivebar");
     ReadFiveBar(r, scene.fivebar);
+    scene.fivebar.in_file = true;
   }
   RunnerDefaults rd;
   if (const toml::table* t = top.SubTable("runner")) {

@@ -431,6 +431,21 @@ TEST(CaseLabels, ThePanelTabFollowsTheCase) {
   EXPECT_EQ(Load("close_fivebar").status["panel_tab"].get<int>(), 1);
 }
 
+// Issue 14, item 8: a serial-only lesson sets the serial arm and leaves the five-bar (L3 and the working
+// mode changed before the load) as it was; the panel shows the tab of the lesson's case.
+TEST(SceneKeeps, SerialOnlyLessonLeavesTheFiveBarAsItWas) {
+  const Shot s = Load("serial_only");
+  EXPECT_TRUE(s.status["errors"].empty()) << s.status["errors"].dump();
+  EXPECT_NE(s.status["scene"].get<std::string>().find("serial_only.toml"), std::string::npos);
+  EXPECT_EQ(s.status["case"].get<std::string>(), "reach");
+  EXPECT_NEAR(s.status["mechanisms"]["serial"]["lengths"][0].get<double>(), 0.22, 1e-12);
+  EXPECT_NEAR(s.status["mechanisms"]["fivebar"]["lengths"][3].get<double>(), 0.17, 1e-12);
+  const json& wm = s.status["mechanisms"]["fivebar"]["mode_live"]["working"];
+  EXPECT_EQ(wm[0].get<int>(), 1) << wm.dump();
+  EXPECT_EQ(wm[1].get<int>(), 1) << wm.dump();
+  EXPECT_EQ(s.status["panel_tab"].get<int>(), 0);
+}
+
 // Issue 14, item 11: Ctrl+Z (`key z`) undoes the last change, then the one before; F1 (`key h`) shows the help.
 TEST(HelpAndUndo, TwoUndosTakeBackTheModeThenTheLength) {
   const Shot before = Load("undo_before"), after = Load("help_undo");

@@ -54,6 +54,7 @@ struct StudyCase {
 struct MechanismSetup {
   engine::SimulationParams params;  ///< kind, geometry, limits, masses, behaviour, coupler, friction, dt
   engine::Mode initial_mode;        ///< initial posture / working mode / assembly mode
+  bool in_file = false;             ///< the file has this mechanism's section ([serial] / [fivebar])
 };
 
 /// A whole scene file.
