@@ -228,13 +228,23 @@ void App::SendParams(int m) {
 
 bool App::SendMode(int m, const engine::Mode& mode) {
   Side& s = *sides_[m];
-  if (auto why = WhyModeUnreachable(s.snap.params, s.snap.step.p_WE, mode)) {
+  // Checked against what the loop will have when the command arrives (a reset or parameters sent earlier in
+  // this frame, by the panels or a script), so that the order of one frame's commands does not matter.
+  const Eigen::Vector2d p_WE = s.mode_pending && s.reset_p_W ? *s.reset_p_W : s.snap.step.p_WE;
+  if (auto why = WhyModeUnreachable(s.params, p_WE, mode)) {
     s.mode_refusal = ModeName(s.IsSerial(), mode) + " refused: " + *why;
     s.mode = s.snap.step.mode;
     s.mode_pending = false;
     return false;
   }
   PushUndo(m, true, "mode");
+  if (s.params_pending) {
+    // The parameters go first, as they were set first.
+    if (stylus_found_) s.loop->Send(haptics::Command::SetMapping(haptics::DeviceKind::kStylus, StylusMapping(s)));
+    s.loop->Send(haptics::Command::SetParams(LoopParams(s)));
+    s.params_pending = false;
+    s.params_sent_s = last_now_s_;
+  }
   s.mode_refusal.clear();
   s.mode = mode;
   s.mode_pending = true;
@@ -249,6 +259,7 @@ void App::SendReset(int m, const Eigen::Vector2d& p_W, const engine::Mode& mode)
   s.mode = mode;
   s.mode_pending = true;
   s.mode_sent_tick = s.snap.tick;
+  s.reset_p_W = p_W;
   s.loop->Send(haptics::Command::Reset(p_W, mode));
 }
 
@@ -261,6 +272,7 @@ void App::SettleMode(int m) {
   if (s.mode_pending) {
     if (s.snap.tick < s.mode_sent_tick + kAnswerTicks) return;
     s.mode_pending = false;
+    s.reset_p_W.reset();
     if (!SameMode(s.IsSerial(), live, s.mode) && s.mode_refusal.empty()) {
       s.mode_refusal = ModeName(s.IsSerial(), s.mode) + " refused by the simulation" +
                        (s.notice.empty() ? std::string() : ": " + s.notice) + "; staying in " +

@@ -2,6 +2,7 @@
 // Private to gui/src: the App's per-mechanism state and the evaluation, shared by app.cpp and panels.cpp.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@ struct App::Side {
   engine::Mode mode;                // the mode the panel shows: the live one, or one just sent (mode_pending)
   bool mode_pending = false;        // a mode or reset sent; the loop's answer is not in the snapshot yet
   std::uint64_t mode_sent_tick = 0; // the snapshot's tick when it was sent
+  std::optional<Eigen::Vector2d> reset_p_W;  // where a pending reset puts E [m]
   std::string mode_refusal;         // why the last mode change was refused (shown until the next change)
   Eigen::Vector2d offset = Eigen::Vector2d::Zero();  // W's origin in the world [m]
   std::unique_ptr<haptics::MouseDevice> mouse;
