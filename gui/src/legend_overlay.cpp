@@ -14,7 +14,7 @@ namespace {
 
 ImU32 Col(const scenes::LegendRgb& c, int alpha = 255) { return IM_COL32(c.r, c.g, c.b, alpha); }
 
-// The active definer's formula, per mechanism and rendering mode (SPEC.md, friction force).
+// The active definer's formula, per mechanism and rendering mode (docs/CONVENTIONS.md, definers).
 const char* DefinerFormula(bool serial, mechanisms::RenderingMode r) {
   switch (r) {
     case mechanisms::RenderingMode::kInside: return serial ? "index_j = |sin theta2|" : "index_a = |sin(t4 - t3)|";
