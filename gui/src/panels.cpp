@@ -633,7 +633,7 @@ void App::PanelDevice() {
 }
 
 void App::PanelEvaluation() {
-  if (!Header("Evaluation")) return;
+  if (!Header("Evaluation", ImGuiTreeNodeFlags_DefaultOpen)) return;
   const Evaluation& ev = *eval_;
   if (ev.running) {
     ImGui::Text("timing: %.2f s, index %.2f..%.2f", ev.current.time_s, ev.current.index_min, ev.current.index_max);
@@ -651,9 +651,12 @@ void App::PanelEvaluation() {
   ImGui::InputText("results file", results_path_edit_.data(), results_path_edit_.size());
   if (ImGui::IsItemDeactivatedAfterEdit()) SetResultsPath(results_path_edit_.data());
   if (!results_error_.empty()) ErrorText(results_error_);
-  if (ImGui::BeginTable("trials", 7, ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY,
+  // Columns sized in proportion to their content, so that the index range fits at 1280 x 720 too.
+  if (ImGui::BeginTable("trials", 7,
+                        ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY |
+                            ImGuiTableFlags_SizingStretchProp,
                         ImVec2(0, 120))) {
-    for (const char* h : {"case", "mech.", "device", "ff", "reached", "time [s]", "index"}) ImGui::TableSetupColumn(h);
+    for (const char* h : {"case", "mech.", "device", "ff", "reached", "t [s]", "d min..max"}) ImGui::TableSetupColumn(h);
     ImGui::TableHeadersRow();
     for (const Trial& t : ev.trials) {
       ImGui::TableNextRow();
