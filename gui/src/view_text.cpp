@@ -110,13 +110,18 @@ void App::DrawNames() {
         const Eigen::Vector2d b1 = s.offset + mech::ElbowB1(fb, st.q.x());
         const Eigen::Vector2d b2 = s.offset + mech::ElbowB2(fb, st.q.y());
         const Eigen::Vector2d e = s.offset + st.p_WE;
-        std::snprintf(buf, sizeof buf, "A1 theta1 %.0f", st.q.x() * kDegPerRad);
-        name(a1, z, buf, -34, 18);
-        std::snprintf(buf, sizeof buf, "A2 theta2 %.0f", st.q.y() * kDegPerRad);
-        name(a2, z, buf, 34, 18);
+        std::snprintf(buf, sizeof buf, "A1 theta1 %.0f deg", st.q.x() * kDegPerRad);
+        name(a1, z, buf, -44, 18);
+        std::snprintf(buf, sizeof buf, "A2 theta2 %.0f deg", st.q.y() * kDegPerRad);
+        name(a2, z, buf, 44, 18);
         name(b1, z, "B1", -16, 0);
         name(b2, z, "B2", 16, 0);
         name(e, z, "E", 0, -18);
+        name((a1 + a2) / 2, z, "L0", 0, 14);
+        name((a1 + b1) / 2, z, "L1", -12, 0);
+        name((a2 + b2) / 2, z, "L2", 12, 0);
+        name((b1 + e) / 2, z, "L3", -12, -8);
+        name((b2 + e) / 2, z, "L4", 12, -8);
       }
     }
   }
