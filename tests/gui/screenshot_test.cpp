@@ -506,8 +506,7 @@ TEST(ResetView, ResetIsTheStartView) {
 }
 
 // Issue 14, item 1: the refused assembly change leaves the panel on the live mode, with the reason shown.
-TEST(ModeRefusal, RadioStaysOnTheLiveModeAndTheReasonIsOnScreen) {
-  const Shot s = Load("refused_mode");
+void ExpectModeRefusalShown(const Shot& s) {
   const json& fb = s.status["mechanisms"]["fivebar"];
   EXPECT_EQ(fb["mode_selected"], fb["mode_live"]) << fb.dump();
   EXPECT_EQ(fb["mode_live"]["assembly"].get<int>(), 1) << fb.dump();
@@ -526,6 +525,15 @@ TEST(ModeRefusal, RadioStaysOnTheLiveModeAndTheReasonIsOnScreen) {
   EXPECT_GE(Count(s, {(v.x0 + v.x1) / 2 - 200, v.y0, v.x1, v.y1}, [&](Rgb c) { return Near(c, box, 12); }),
             kMinBoxPixels);
   EXPECT_EQ(s.status["mechanisms"]["serial"]["mode_refusal"].get<std::string>(), "");
+}
+
+TEST(ModeRefusal, RadioStaysOnTheLiveModeAndTheReasonIsOnScreenAt1600x900) {
+  ExpectModeRefusalShown(Load("refused_mode"));
+}
+TEST(ModeRefusal, RadioStaysOnTheLiveModeAndTheReasonIsOnScreenAt1280x720) {
+  const Shot s = Load("refused_mode_720");
+  EXPECT_EQ(s.width, 1280);
+  ExpectModeRefusalShown(s);
 }
 
 // Issue 14, item 10: a case change while a trial runs ends it as a row "not reached", and says so.
