@@ -2,6 +2,7 @@
 // modes, behaviour, device, study cases, evaluation, view and rates. Angles are shown in degrees (the _deg
 // variables) and stored in radians; an invalid input shows its message under the widget and changes nothing.
 #include <imgui.h>
+#include <imgui_internal.h>  // ImGuiWindow: the widgets' extent against the window (layout check)
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +11,8 @@
 
 #include "app.h"
 #include "app_state.h"
+#include "mode_check.h"
+#include "plot.h"
 #include "kinhaptics/mechanisms/fast_kinematics.h"
 #include "kinhaptics/mechanisms/friction.h"
 
@@ -35,11 +38,22 @@ bool SliderDouble(const char* label, double* v, double lo, double hi, const char
   return false;
 }
 
-// A collapsing header; all of them open once when the script asked for `panels open`.
+// A collapsing header; all of them open while the script's `panels open` lasts. Each one drawn is noted
+// (name, rectangle, inside the window or not) for the status JSON's "panels".
 bool g_open_all = false;
+App* g_app = nullptr;
 bool Header(const char* label, ImGuiTreeNodeFlags flags = 0) {
   if (g_open_all) ImGui::SetNextItemOpen(true);
-  return ImGui::CollapsingHeader(label, flags);
+  const bool open = ImGui::CollapsingHeader(label, flags);
+  if (g_app != nullptr) {
+    const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+    const ImVec2 wp = ImGui::GetWindowPos(), ws = ImGui::GetWindowSize();
+    const ImVec2 ds = ImGui::GetIO().DisplaySize;
+    const bool inside = a.x >= wp.x && a.y >= wp.y && b.x <= wp.x + ws.x && b.y <= wp.y + ws.y && b.x <= ds.x &&
+                        b.y <= ds.y && a.x >= 0 && a.y >= 0;
+    g_app->NoteHeader(label, a.x, a.y, b.x, b.y, inside);
+  }
+  return open;
 }
 
 void ErrorText(const std::string& text) {
@@ -145,10 +159,27 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
     s.input_error_field = key;
     return invalid;
   }
+  PushUndo(m, false, key);
   s.params = p;
   s.input_error.clear();
   SendParams(m);
   return std::nullopt;
+}
+
+namespace {
+const char* const kTabNames[kTabCount] = {"Serial arm", "Five-bar", "Device", "Evaluation", "View"};
+}  // namespace
+
+void App::NoteHeader(const char* name, double x0, double y0, double x1, double y1, bool inside) {
+  const char* tab = kTabNames[current_tab_];
+  for (PanelHeader& h : panel_headers_) {
+    if (h.name == name && (h.name == "Study case" || h.tab == tab)) {
+      if (!h.inside || inside) h.rect = {x0, y0, x1, y1};
+      h.inside = h.inside || inside;
+      return;
+    }
+  }
+  panel_headers_.push_back({std::string(std::strcmp(name, "Study case") == 0 ? "" : tab), name, {x0, y0, x1, y1}, inside});
 }
 
 void App::DrawPanels() {
@@ -157,31 +188,72 @@ void App::DrawPanels() {
   ImGui::SetNextWindowSize(ImVec2(static_cast<float>(panel_width_), io.DisplaySize.y));
   ImGui::Begin("kinhaptics", nullptr,
                ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
-  g_open_all = open_all_panels_;
-  open_all_panels_ = false;
+  // The tour (`panels tour`): each tab in turn, every header open, scrolled down half a window a frame.
+  if (tour_.active) {
+    shown_tab_ = tour_.tab;
+    open_all_frames_ = std::max(open_all_frames_, 1);
+  }
+  g_open_all = open_all_frames_ > 0;
+  if (open_all_frames_ > 0) --open_all_frames_;
+  g_app = this;
   PanelCases();
-  if (ImGui::BeginTabBar("mechanisms")) {
-    const char* names[2] = {"Serial RR arm", "Five-bar"};
-    for (int m = 0; m < 2; ++m) {
-      const ImGuiTabItemFlags flags = shown_tab_ == m ? ImGuiTabItemFlags_SetSelected : 0;
-      if (ImGui::BeginTabItem(names[m], nullptr, flags)) {
-        PanelParameters(m);
-        PanelKinematics(m);
-        PanelDefiners(m);
-        PanelFriction(m);
-        PanelModes(m);
-        PanelBehaviour(m);
-        ImGui::EndTabItem();
+  // One tab per mechanism, then the device, the evaluation and the view: every panel a click away, and
+  // the window scrolls when the open headers are taller than it.
+  if (ImGui::BeginTabBar("tabs", ImGuiTabBarFlags_FittingPolicyResizeDown)) {
+    for (int t = 0; t < kTabCount; ++t) {
+      const ImGuiTabItemFlags flags = shown_tab_ == t ? ImGuiTabItemFlags_SetSelected : 0;
+      if (!ImGui::BeginTabItem(kTabNames[t], nullptr, flags)) continue;
+      current_tab_ = t;
+      if (t == kSerial || t == kFiveBar) {
+        PanelParameters(t);
+        PanelKinematics(t);
+        PanelDefiners(t);
+        PanelFriction(t);
+        PanelModes(t);
+        PanelBehaviour(t);
+      } else if (t == kTabDevice) {
+        PanelDevice();
+      } else if (t == kTabEvaluation) {
+        PanelEvaluation();
+      } else {
+        PanelView();
+        PanelRates();
       }
+      ImGui::EndTabItem();
     }
     ImGui::EndTabBar();
-    shown_tab_ = -1;
+    // SetSelected shows the tab from the next frame on: keep asking until it is the one drawn.
+    if (shown_tab_ == current_tab_) shown_tab_ = -1;
   }
-  PanelDevice();
-  PanelEvaluation();
-  PanelView();
-  PanelRates();
+  // How far the widgets reach past the window's visible right edge, for this tab (the layout check).
+  {
+    const ImGuiWindow* w = ImGui::GetCurrentWindow();
+    const double over = std::max(0.0, static_cast<double>(w->DC.CursorMaxPos.x - w->InnerClipRect.Max.x));
+    bool found = false;
+    for (TabOverflow& o : tab_overflow_) {
+      if (o.tab == kTabNames[current_tab_]) {
+        o.overflow_px = std::max(o.overflow_px, over);
+        found = true;
+      }
+    }
+    if (!found) tab_overflow_.push_back({kTabNames[current_tab_], over, true});
+  }
+  if (tour_.active && current_tab_ == tour_.tab) {
+    const float scroll = ImGui::GetScrollY(), max_scroll = ImGui::GetScrollMaxY();
+    ++tour_.step;
+    if (tour_.step > 2 && scroll >= max_scroll) {
+      tour_.step = 0;
+      ImGui::SetScrollY(0);
+      if (++tour_.tab >= kTabCount) {
+        tour_ = Tour{};
+        shown_tab_ = kSerial;
+      }
+    } else if (tour_.step > 2) {
+      ImGui::SetScrollY(std::min(max_scroll, scroll + ImGui::GetWindowHeight() / 2));
+    }
+  }
   g_open_all = false;
+  g_app = nullptr;
   ImGui::End();
 }
 
@@ -254,6 +326,7 @@ void App::PanelParameters(int m) {
         s.input_error = *err;
         s.input_error_field = label;
       } else {
+        PushUndo(m, false, label);
         s.params = p;
         s.input_error.clear();
         SendParams(m);
@@ -310,8 +383,8 @@ void App::PanelKinematics(int m) {
       if (both[static_cast<std::size_t>(a)]) {
         const mech::FiveBarConfig& c = *both[static_cast<std::size_t>(a)];
         const Eigen::Vector2d p = mech::EndEffectorPosition(s.params.fivebar, c);
-        ImGui::Text("assembly %+d: E = (%.4f, %.4f) m, t3 %.1f, t4 %.1f deg", a == 0 ? 1 : -1, p.x(), p.y(),
-                    Deg(c.theta3), Deg(c.theta4));
+        ImGui::TextWrapped("assembly %+d: E (%.4f, %.4f) m, t3 %.1f, t4 %.1f deg", a == 0 ? 1 : -1, p.x(), p.y(),
+                           Deg(c.theta3), Deg(c.theta4));
       } else {
         ImGui::Text("assembly %+d: cannot assemble", a == 0 ? 1 : -1);
       }
@@ -334,8 +407,7 @@ void App::PanelKinematics(int m) {
         s.ik_pick = i;
         engine::Mode mode = s.mode;
         mode.posture = i == 0 ? 1 : -1;
-        s.mode = mode;
-        s.loop->Send(haptics::Command::Reset(p, mode));
+        SendReset(m, p, mode);
       }
     }
   } else {
@@ -346,15 +418,15 @@ void App::PanelKinematics(int m) {
       const mech::FiveBarConfig& c = *all[static_cast<std::size_t>(i)];
       const mech::WorkingMode wm = mech::kWorkingModes[static_cast<std::size_t>(i)];
       char label[128];
-      std::snprintf(label, sizeof label, "(%+d,%+d): t1 %.1f t2 %.1f deg, asm %+d##ik%d", wm.s1, wm.s2, Deg(c.theta1),
+      std::snprintf(label, sizeof label, "(%c,%c): t1 %.1f, t2 %.1f deg, asm %+d##ik%d", wm.s1 > 0 ? '+' : '-',
+                    wm.s2 > 0 ? '+' : '-', Deg(c.theta1),
                     Deg(c.theta2), mech::AssemblyMode(c), i);
       if (ImGui::RadioButton(label, s.ik_pick == i)) {
         s.ik_pick = i;
         engine::Mode mode = s.mode;
         mode.working = wm;
         mode.assembly = mech::AssemblyMode(c);
-        s.mode = mode;
-        s.loop->Send(haptics::Command::Reset(p, mode));
+        SendReset(m, p, mode);
       }
     }
   }
@@ -376,43 +448,61 @@ void App::PanelDefiners(int m) {
               st.definers.composed);
   ImGui::Text("active (%s): d = %.3f   F(d) = %.3f N", kRenderingNames[static_cast<int>(s.params.rendering)], st.definer,
               st.friction_magnitude);
-  // Paper Fig. 3: the joint-limit index of joint 1 against its angle.
-  const auto& lim = (m == kSerial ? s.params.serial.limits : s.params.fivebar.limits)[0];
+  // Paper Fig. 3: the joint-limit index of each limited joint against its angle, the live angle in red.
+  const auto& limits = m == kSerial ? s.params.serial.limits : s.params.fivebar.limits;
   const double margin = m == kSerial ? s.params.serial.limit_margin : s.params.fivebar.limit_margin;
   constexpr int kPlotPoints = 121;
   static float values[kPlotPoints];
-  const double lo = lim.enabled ? lim.min - 2 * margin : -3.14159265358979323846;
-  const double hi = lim.enabled ? lim.max + 2 * margin : 3.14159265358979323846;
-  for (int i = 0; i < kPlotPoints; ++i) {
-    const double q = lo + (hi - lo) * i / (kPlotPoints - 1);
-    values[i] = static_cast<float>(mech::JointLimitIndex(q, lim, margin));
+  bool any = false;
+  for (int jnt = 0; jnt < 2; ++jnt) {
+    const mech::JointLimit& lim = limits[static_cast<std::size_t>(jnt)];
+    if (!lim.enabled) continue;
+    any = true;
+    const double lo = lim.min - 2 * margin, hi = lim.max + 2 * margin;
+    for (int i = 0; i < kPlotPoints; ++i) {
+      const double q = lo + (hi - lo) * i / (kPlotPoints - 1);
+      values[i] = static_cast<float>(mech::JointLimitIndex(q, lim, margin));
+    }
+    char title[96], x_name[48];
+    std::snprintf(title, sizeof title, "Fig. 3, joint %d: limit index [-], limit [%.0f, %.0f] deg", jnt + 1, Deg(lim.min),
+                  Deg(lim.max));
+    std::snprintf(x_name, sizeof x_name, "theta%d [deg]", jnt + 1);
+    PlotAxes ax;
+    ax.title = title;
+    ax.x_name = x_name;
+    ax.x_min = Deg(lo);
+    ax.x_max = Deg(hi);
+    ax.y_min = 0;
+    ax.y_max = 1;
+    const double q_live = mech::UnwrapIntoRange(jnt == 0 ? st.q.x() : st.q.y(), lim);
+    const PlotMark marks[] = {{Deg(lim.min), IM_COL32(51, 217, 255, 255), true, nullptr},
+                              {Deg(lim.max), IM_COL32(51, 217, 255, 255), true, nullptr},
+                              {Deg(q_live), IM_COL32(255, 80, 80, 255), false, "now"}};
+    PlotWithAxes(jnt == 0 ? "fig3_1" : "fig3_2", values, ax, marks);
   }
-  char overlay[96];
-  std::snprintf(overlay, sizeof overlay, "limit index vs theta1, %.0f..%.0f deg", Deg(lo), Deg(hi));
-  const ImVec2 a3 = ImGui::GetCursorScreenPos();
-  ImGui::PlotLines("##fig3", values, kPlotPoints, 0, overlay, 0.f, 1.05f, ImVec2(ImGui::GetContentRegionAvail().x, 70));
-  {
-    // The live theta1 (unwrapped into the limit's range) as a red line.
-    const ImVec2 b3 = ImGui::GetItemRectMax();
-    const double q1 = mech::UnwrapIntoRange(st.q.x(), lim);
-    const float x = a3.x + (b3.x - a3.x) * static_cast<float>(std::clamp((q1 - lo) / (hi - lo), 0.0, 1.0));
-    ImGui::GetWindowDrawList()->AddLine(ImVec2(x, a3.y), ImVec2(x, b3.y), IM_COL32(255, 80, 80, 255), 2.f);
-  }
-  // Paper Fig. 11: F(d) with the factors f1, f2 and c.
+  if (!any) ImGui::TextDisabled("Fig. 3: no joint limit set (the limit index is 0 everywhere)");
+  // Paper Fig. 11: F(d) with the factors f2 < f1 and the constant c; the live definer in red.
   static float force[kPlotPoints];
   for (int i = 0; i < kPlotPoints; ++i) {
     force[i] = static_cast<float>(mech::FrictionMagnitude(s.params.friction, static_cast<double>(i) / (kPlotPoints - 1)));
   }
-  std::snprintf(overlay, sizeof overlay, "F(d) [N] vs d: f2 %.2f  f1 %.2f  c %.2f N", s.params.friction.f2,
-                s.params.friction.f1, s.params.friction.c);
-  const ImVec2 a = ImGui::GetCursorScreenPos();
-  ImGui::PlotLines("##fig11", force, kPlotPoints, 0, overlay, 0.f, static_cast<float>(s.params.friction.c * 1.1 + 1e-6),
-                   ImVec2(ImGui::GetContentRegionAvail().x, 70));
-  const ImVec2 b = ImGui::GetItemRectMax();
-  ImDrawList* dl = ImGui::GetWindowDrawList();
-  const float w = b.x - a.x;
-  const float xd = a.x + w * static_cast<float>(std::clamp(st.definer, 0.0, 1.0));
-  dl->AddLine(ImVec2(xd, a.y), ImVec2(xd, b.y), IM_COL32(255, 80, 80, 255), 2.f);  // the live definer
+  char title[96];
+  std::snprintf(title, sizeof title, "Fig. 11: friction F(d) [N], c %.2f N, f2 %.2f, f1 %.2f", s.params.friction.c,
+                s.params.friction.f2, s.params.friction.f1);
+  PlotAxes ax;
+  ax.title = title;
+  ax.x_name = "boundary definer d [-]";
+  ax.x_min = 0;
+  ax.x_max = 1;
+  ax.x_ticks = 6;
+  ax.x_format = "%.1f";
+  ax.y_min = 0;
+  ax.y_max = std::max(1e-3, s.params.friction.c * 1.1);
+  ax.y_format = "%.2f";
+  const PlotMark marks[] = {{s.params.friction.f2, IM_COL32(200, 200, 120, 255), true, "f2"},
+                            {s.params.friction.f1, IM_COL32(200, 200, 120, 255), true, "f1"},
+                            {std::clamp(st.definer, 0.0, 1.0), IM_COL32(255, 80, 80, 255), false, nullptr}};
+  PlotWithAxes("fig11", force, ax, marks);
   ImGui::PopID();
 }
 
@@ -466,10 +556,11 @@ void App::PanelModes(int m) {
     changed |= ImGui::RadioButton("assembly +1", &mode.assembly, 1);
     ImGui::SameLine();
     changed |= ImGui::RadioButton("assembly -1", &mode.assembly, -1);
-    ImGui::Text("live working (%+d, %+d), assembly %+d", live.working.s1, live.working.s2, live.assembly);
+    ImGui::Text("live: %s", ModeName(false, live).c_str());
   }
   if (changed) SendMode(m, mode);
-  if (!s.notice.empty()) ErrorText(s.notice);
+  if (!s.mode_refusal.empty()) ErrorText(s.mode_refusal);
+  if (!s.notice.empty() && s.notice != s.mode_refusal) ErrorText(s.notice);
   ImGui::PopID();
 }
 
@@ -552,7 +643,7 @@ void App::PanelDevice() {
 }
 
 void App::PanelEvaluation() {
-  if (!Header("Evaluation")) return;
+  if (!Header("Evaluation", ImGuiTreeNodeFlags_DefaultOpen)) return;
   const Evaluation& ev = *eval_;
   if (ev.running) {
     ImGui::Text("timing: %.2f s, index %.2f..%.2f", ev.current.time_s, ev.current.index_min, ev.current.index_max);
@@ -570,14 +661,19 @@ void App::PanelEvaluation() {
   ImGui::InputText("results file", results_path_edit_.data(), results_path_edit_.size());
   if (ImGui::IsItemDeactivatedAfterEdit()) SetResultsPath(results_path_edit_.data());
   if (!results_error_.empty()) ErrorText(results_error_);
-  if (ImGui::BeginTable("trials", 6, ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY,
+  // Columns sized in proportion to their content, so that the index range fits at 1280 x 720 too.
+  if (ImGui::BeginTable("trials", 7,
+                        ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY |
+                            ImGuiTableFlags_SizingStretchProp,
                         ImVec2(0, 120))) {
-    for (const char* h : {"case", "device", "ff", "reached", "time [s]", "index"}) ImGui::TableSetupColumn(h);
+    for (const char* h : {"case", "mech.", "device", "ff", "reached", "t [s]", "d min..max"}) ImGui::TableSetupColumn(h);
     ImGui::TableHeadersRow();
     for (const Trial& t : ev.trials) {
       ImGui::TableNextRow();
       ImGui::TableNextColumn();
       ImGui::TextUnformatted(t.case_name.c_str());
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(t.mechanism == kSerial ? "serial" : "5-bar");
       ImGui::TableNextColumn();
       ImGui::TextUnformatted(std::string(haptics::ToString(t.device)).c_str());
       ImGui::TableNextColumn();
@@ -596,7 +692,9 @@ void App::PanelEvaluation() {
     std::vector<double> v;
     for (const Trial& t : ev.trials) {
       if (t.reached && t.device == d && current_case_ >= 0 &&
-          t.case_name == scene_.cases[static_cast<std::size_t>(current_case_)].name) {
+          t.case_name == scene_.cases[static_cast<std::size_t>(current_case_)].name &&
+          (t.mechanism == kSerial) ==
+              (scene_.cases[static_cast<std::size_t>(current_case_)].mechanism == engine::MechanismKind::kSerial)) {
         v.push_back(t.time_s);
       }
     }
@@ -624,16 +722,28 @@ void App::PanelView() {
   ImGui::Checkbox("joint limits", &layers_.limits);
   ImGui::SameLine();
   ImGui::Checkbox("ghosts", &layers_.ghosts);
-  const char* modes[] = {"current mode", "mode 0", "mode 1", "mode 2 (five-bar)", "mode 3 (five-bar)"};
+  // The mode whose map is shown: the serial arm's postures are modes 0, 1 (+1, -1); the five-bar's working
+  // modes 0..3 in mechanisms' order.
+  const char* modes[] = {"current mode", "(+,+) / posture +1", "(+,-) / posture -1", "(-,+) (five-bar)",
+                         "(-,-) (five-bar)"};
   int shown = layers_.shown_mode + 1;
   if (ImGui::Combo("map of", &shown, modes, 5)) layers_.shown_mode = shown - 1;
   ImGui::Checkbox("trajectory", &show_trajectory_);
   ImGui::SameLine();
-  if (ImGui::Button("clear trajectory")) Key('c');
+  ImGui::Checkbox("legend", &show_legend_);
   ImGui::SameLine();
+  if (ImGui::Button("clear trajectory")) Key('c');
   if (ImGui::Button("reset view (R)")) ResetView();
-  ImGui::TextDisabled("left: catch and drag E; right: rotate; middle / wheel: zoom");
-  ImGui::TextDisabled("singular curves: parallel solid magenta, serial dashed white; limits dashed cyan");
+  ImGui::SameLine();
+  if (ImGui::Button("undo (Ctrl+Z)")) Undo();
+  ImGui::SameLine();
+  if (ImGui::Button("help (F1)")) show_help_ = !show_help_;
+  ImGui::Checkbox("joint and link names (N)", &show_names_);
+  ImGui::SameLine();
+  ImGui::Checkbox("every case's points", &show_all_case_points_);
+  if (!undo_status_.empty()) ImGui::TextWrapped("%s", undo_status_.c_str());
+  ImGui::TextWrapped("left: catch and drag E; right: rotate; middle / wheel: zoom. The legends in the view say "
+                     "what each colour and line means.");
 }
 
 void App::PanelRates() {

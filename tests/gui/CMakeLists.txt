@@ -6,6 +6,8 @@ add_executable(gui_tests
   script_test.cpp
   mesh_test.cpp
   app_params_test.cpp
+  legend_test.cpp
+  mode_check_test.cpp
 )
 target_include_directories(gui_tests PRIVATE ${PROJECT_SOURCE_DIR}/gui/src)
 target_link_libraries(gui_tests PRIVATE kinhaptics::gui_core kinhaptics::options GTest::gtest_main)
@@ -28,6 +30,8 @@ set(BROKEN_SCENE ${data}/broken.toml)
 configure_file(${data}/broken_load.script ${CMAKE_CURRENT_BINARY_DIR}/broken_load.script @ONLY)
 set(FOREIGN_CSV ${data}/foreign.csv)
 configure_file(${data}/evaluation.script ${CMAKE_CURRENT_BINARY_DIR}/evaluation.script @ONLY)
+set(SERIAL_ONLY_SCENE ${data}/serial_only.toml)
+configure_file(${data}/serial_only_load.script ${CMAKE_CURRENT_BINARY_DIR}/serial_only_load.script @ONLY)
 set(xvfb ${XVFB_RUN} -a -s "-screen 0 1600x900x24")
 
 # The ASan build: LeakSanitizer stays quiet about Mesa's driver (unloaded before the leak check, it used to
@@ -86,6 +90,33 @@ set_tests_properties(gui_evaluation_results_clean PROPERTIES FIXTURES_SETUP gui_
 kinhaptics_gui_shot(evaluation --frames 2 --results ${EVALUATION_RESULTS} --participant from-cli
   --script ${CMAKE_CURRENT_BINARY_DIR}/evaluation.script)
 set_tests_properties(gui_shot_evaluation PROPERTIES FIXTURES_REQUIRED gui_evaluation_results_clean)
+# Issue 14: the layout and the legends at 1600 x 900 and 1280 x 720 (items 2, 3);
+kinhaptics_gui_shot(default_720 --frames 4 --size 1280x720)
+foreach(size 1600x900 1280x720)
+  kinhaptics_gui_shot(tour_${size} --frames 2 --size ${size} --script ${data}/tour.script)
+  kinhaptics_gui_shot(layers_${size} --frames 2 --size ${size} --script ${data}/layers.script)
+endforeach()
+# the origin and target labels of the close cases (item 4);
+foreach(m serial fivebar)
+  kinhaptics_gui_shot(close_${m} --frames 2 --script ${data}/close_${m}.script)
+endforeach()
+# a serial-only lesson leaves the five-bar as it was (item 8);
+kinhaptics_gui_shot(serial_only --frames 2 --script ${CMAKE_CURRENT_BINARY_DIR}/serial_only_load.script)
+# undo and the help overlay (item 11);
+kinhaptics_gui_shot(undo_before --frames 2 --script ${data}/undo_before.script)
+kinhaptics_gui_shot(help_undo --frames 2 --script ${data}/help_undo.script)
+# the start view and the reset view (item 7);
+foreach(v start rotated reset)
+  kinhaptics_gui_shot(view_${v} --frames 2 --script ${data}/view_${v}.script)
+endforeach()
+# a refused assembly change (item 1); a trial cut short by a case change (item 10).
+kinhaptics_gui_shot(refused_mode --frames 3 --script ${data}/refused_mode.script)
+kinhaptics_gui_shot(refused_mode_720 --frames 3 --size 1280x720 --script ${data}/refused_mode.script)
+set(ABANDONED_RESULTS ${shots}/abandoned_results.csv)
+add_test(NAME gui_abandoned_results_clean COMMAND ${CMAKE_COMMAND} -E rm -f ${ABANDONED_RESULTS})
+set_tests_properties(gui_abandoned_results_clean PROPERTIES FIXTURES_SETUP gui_abandoned_results_clean)
+kinhaptics_gui_shot(abandoned --frames 3 --results ${ABANDONED_RESULTS} --script ${data}/abandoned.script)
+set_tests_properties(gui_shot_abandoned PROPERTIES FIXTURES_REQUIRED gui_abandoned_results_clean)
 
 # The stylus, through the stand-in HD library of tests/haptics: found at start, it drives the serial arm on a
 # workspace fitted to the arm's map box (scale 6.125, offset (0, -0.06125) m for the default scene: a device
@@ -132,6 +163,14 @@ kinhaptics_gui_check(SafeDrag gui_shot_safe)
 kinhaptics_gui_check(CursorCue "gui_shot_singular;gui_shot_safe")
 kinhaptics_gui_check(BrokenScene "gui_shot_broken_arg;gui_shot_broken_load;gui_shot_unstable_load")
 kinhaptics_gui_check(Evaluation gui_shot_evaluation)
+kinhaptics_gui_check(ModeRefusal "gui_shot_refused_mode;gui_shot_refused_mode_720")
+kinhaptics_gui_check(SceneKeeps gui_shot_serial_only)
+kinhaptics_gui_check(HelpAndUndo "gui_shot_undo_before;gui_shot_help_undo")
+kinhaptics_gui_check(CaseLabels "gui_shot_close_serial;gui_shot_close_fivebar")
+kinhaptics_gui_check(Legend "gui_shot_default;gui_shot_default_720;gui_shot_layers_1600x900;gui_shot_layers_1280x720")
+kinhaptics_gui_check(Layout "gui_shot_tour_1600x900;gui_shot_tour_1280x720")
+kinhaptics_gui_check(ResetView "gui_shot_view_start;gui_shot_view_rotated;gui_shot_view_reset")
+kinhaptics_gui_check(AbandonedTrial gui_shot_abandoned)
 if(TARGET fake_hd)
   kinhaptics_gui_check(Stylus gui_shot_stylus)
   kinhaptics_gui_check(StylusDrop gui_shot_stylus_drop)
