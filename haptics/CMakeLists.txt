@@ -5,6 +5,8 @@ add_library(kinhaptics_haptics STATIC
   src/mouse_device.cpp
   src/scripted_hand.cpp
   src/openhaptics_device.cpp
+  src/haply_pantograph.cpp
+  src/haply_device.cpp
   src/safety.cpp
   src/timing_stats.cpp
   src/servo_loop.cpp

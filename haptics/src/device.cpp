@@ -22,6 +22,11 @@ std::string_view ToString(DeviceError e) {
     case DeviceError::kForceError: return "device force error";
     case DeviceError::kCommError: return "device communication lost";
     case DeviceError::kOtherError: return "device error";
+    case DeviceError::kPortFailed: return "serial port cannot be opened";
+    case DeviceError::kUnplugged: return "board unplugged (EIO/EOF on its port)";
+    case DeviceError::kGarbage: return "board sends garbage";
+    case DeviceError::kStalled: return "board stopped answering";
+    case DeviceError::kWrongFirmware: return "board firmware is not the supported hAPI version";
   }
   return "unknown";
 }

@@ -25,3 +25,16 @@ gtest_discover_tests(haptics_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS ser
 add_executable(haptics_alloc_tests servo_loop_alloc_test.cpp)
 target_link_libraries(haptics_alloc_tests PRIVATE kinhaptics::haptics kinhaptics::options GTest::gtest_main)
 gtest_discover_tests(haptics_alloc_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS servo)
+
+# The stand-in Haply board (a pseudo-terminal speaking the board's side of the hAPI protocol), and its tests.
+add_library(fake_haply STATIC fake_haply/fake_haply.cpp)
+target_include_directories(fake_haply PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/fake_haply)
+target_link_libraries(fake_haply PUBLIC Eigen3::Eigen Threads::Threads PRIVATE kinhaptics::options util)
+
+add_executable(haply_tests haply_pantograph_test.cpp haply_device_test.cpp)
+target_link_libraries(haply_tests PRIVATE kinhaptics::haptics kinhaptics::options fake_haply GTest::gtest_main)
+gtest_discover_tests(haply_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS servo)
+
+add_executable(haply_alloc_tests haply_device_alloc_test.cpp)
+target_link_libraries(haply_alloc_tests PRIVATE kinhaptics::haptics kinhaptics::options fake_haply GTest::gtest_main)
+gtest_discover_tests(haply_alloc_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS servo)

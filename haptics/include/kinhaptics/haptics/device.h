@@ -24,6 +24,11 @@ enum class DeviceError : std::uint8_t {
   kForceError,        ///< the device reported a force error (exceeded max force, impulse, velocity)
   kCommError,         ///< the device dropped (communication error, fault)
   kOtherError,        ///< any other hdGetError code
+  kPortFailed,        ///< a serial device's port cannot be opened or set up (Haply)
+  kUnplugged,         ///< a serial device's port went away: EIO or end of file (Haply)
+  kGarbage,           ///< a serial device sent frames that do not decode, many in a row (Haply)
+  kStalled,           ///< a serial device stopped answering (Haply)
+  kWrongFirmware,     ///< a serial device answers as another firmware version than the supported one (Haply)
 };
 std::string_view ToString(DeviceError e);
 

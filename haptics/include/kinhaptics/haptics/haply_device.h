@@ -1,0 +1,178 @@
+#pragma once
+/// The Haply 2DIY pantograph over its USB serial port, speaking the hAPI's board protocol as the Haply M0
+/// board firmware V0.3.0 (December 2018) reads it and the hAPI's Python port (HaplyHAPI 1.0.1) and Java
+/// hAPI write it. Every packet is a type byte, then the device id, then bytes, then IEEE-754 single floats,
+/// least significant byte first:
+///   reset      host -> board  [0][id]                                     (no answer)
+///   set-up     host -> board  [1][id][motor ports][motor directions...][encoder ports][encoder
+///                             directions...][0 sensors][0 PWM pins][offset deg, resolution counts/turn per
+///                             encoder, in port order]                    (no answer)
+///   torques    host -> board  [2][id][tau of each motor port, in port order, N*m]
+///   angles     board -> host  [id][angle of each encoder port, in port order, degrees]
+/// "ports" bytes: bit k set when port k + 1 is used. The protocol has no version query: the version is told
+/// by the answers' shape (a board that answers the set-up, or answers torques with anything but one
+/// 1 + 4 n byte frame led by the id, runs another firmware).
+/// Threads: an I/O thread of its own exchanges one torque packet for one angle frame per period (absolute
+/// deadlines on CLOCK_MONOTONIC); the servo thread reads states and writes forces through lock-free triple
+/// buffers, or runs inside the I/O thread between the angles and the next torques (SetFrameHook).
+/// Safety of its own: a non-finite torque is never sent, the torques are scaled together to the motors' peak
+/// torque, and after any fault (unplugged: EIO or EOF; garbage frames in a row; no answer; another
+/// firmware) the device sends zero torque when the port still takes it, stops, and reports the fault.
+
+#include <Eigen/Core>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "kinhaptics/haptics/device.h"
+#include "kinhaptics/haptics/haply_pantograph.h"
+#include "kinhaptics/haptics/lockfree.h"
+#include "kinhaptics/haptics/timing_stats.h"
+
+namespace kinhaptics::haptics {
+
+/// hAPI direction codes.
+inline constexpr std::uint8_t kHaplyCw = 0;
+inline constexpr std::uint8_t kHaplyCcw = 1;
+
+struct HaplyParams {
+  std::string port;                 ///< serial device path, e.g. /dev/ttyACM0
+  std::uint8_t device_id = 5;       ///< the id the board answers with (the hAPI Python example's 5)
+  PantographGeometry geometry;      ///< hardware version 3
+  PantographBox box;                ///< usable handle box in P [m]
+  /// Board port (1 or 2) of motor and encoder i (i = 0: theta1, i = 1: theta2). Version 3 wires motor 1 to
+  /// port 2 and motor 2 to port 1 (HaplyHAPI 1.0.1's example).
+  int port_of[2] = {2, 1};
+  double encoder_offset_deg[2] = {168.0, 12.0};  ///< angle at power-up (the rest stops) [deg]
+  double encoder_resolution[2] = {4880.0, 4880.0};  ///< counts per turn [-]
+  std::uint8_t encoder_direction[2] = {kHaplyCcw, kHaplyCcw};
+  std::uint8_t motor_direction[2] = {kHaplyCcw, kHaplyCcw};
+  double torque_peak = 0.156;       ///< per motor: the firmware's MAX_TORQUE clamp [N*m]
+  double torque_continuous = 0.123; ///< per motor: assumed (the firmware's earlier MAX_TORQUE) [N*m]
+  double max_stiffness = 300.0;     ///< stable rendering stiffness at 1 kHz: assumed, not measured [N/m]
+  double rate_hz = 1000.0;          ///< exchanges per second [Hz]
+  double answer_timeout = 0.004;    ///< wait for one answer before it counts as missed [s]
+  double stall_timeout = 0.05;      ///< no good answer for this long: the board stalled [s]
+  int max_bad_frames = 8;           ///< garbage frames in a row before the link counts as broken [-]
+  double setup_listen = 0.02;       ///< after the set-up, bytes arriving within this tell another firmware [s]
+  double velocity_cutoff_hz = 40.0; ///< low-pass cutoff of the finite-difference velocity [Hz]
+  int stale_reads = 50;             ///< servo Read() calls without a new frame before kHaplyStalled [-]
+};
+
+/// Encodes packets into out (capacity cap bytes); returns the length, 0 when it does not fit.
+std::size_t EncodeHaplyReset(std::uint8_t id, std::uint8_t* out, std::size_t cap);
+std::size_t EncodeHaplySetup(const HaplyParams& p, std::uint8_t* out, std::size_t cap);
+/// tau: torques of motors (theta1, theta2) [N*m], written in port order.
+std::size_t EncodeHaplyTorques(const HaplyParams& p, const Eigen::Vector2d& tau, std::uint8_t* out, std::size_t cap);
+/// Decodes an angle frame of exactly 9 bytes led by p.device_id into joint angles (theta1, theta2) [rad];
+/// false for another length, another id, or an angle that is not finite or beyond +-3600 deg.
+bool DecodeHaplyAngles(const HaplyParams& p, const std::uint8_t* in, std::size_t n, Eigen::Vector2d* q);
+/// Little-endian IEEE-754 single.
+void PutHaplyFloat(float v, std::uint8_t* out);
+float GetHaplyFloat(const std::uint8_t* in);
+
+/// A serial port that may be the board.
+struct SerialPortCandidate {
+  std::string path;       ///< /dev/ttyACM0
+  std::string usb_id;     ///< "2341:804d", empty when sysfs says nothing
+  bool known_board = false;  ///< the USB id is one of kHaplyUsbIds
+};
+/// USB VID:PID of boards the 2DIY ships with, as far as known (assumed: Arduino Zero and Due native USB,
+/// the SAMD21 and SAM3X parts of the Haply M0 and M3 boards; not checked against a real board).
+inline constexpr const char* kHaplyUsbIds[] = {"2341:804d", "2341:004d", "2341:003e", "2341:003d", "03eb:2404"};
+/// The tty devices under sysfs_tty (default /sys/class/tty) whose USB id is known; when sysfs names no USB
+/// id at all, every ttyACM* under dev (default /dev). Sorted by path. Allocates; not a servo-thread call.
+std::vector<SerialPortCandidate> FindHaplyPorts(const std::string& sysfs_tty = "/sys/class/tty",
+                                                const std::string& dev = "/dev");
+
+class HaplyDevice final : public Device {
+ public:
+  explicit HaplyDevice(const HaplyParams& params);
+  ~HaplyDevice() override;
+  HaplyDevice(const HaplyDevice&) = delete;
+  HaplyDevice& operator=(const HaplyDevice&) = delete;
+
+  /// Opens the port (termios raw, 8N1, no flow control), resets and sets the board up, checks that the
+  /// firmware answers as the supported one, and starts the I/O thread; false with error() and message() set.
+  bool Open() override;
+  /// Zero torque, stops the I/O thread, closes the port. Safe to call twice.
+  void Close() override;
+  /// The force-device slot of the servo loop (the stylus's): see the README.
+  DeviceKind kind() const override { return DeviceKind::kStylus; }
+  /// Valid after Open(): name, force envelope (motor torques through J over the box), box in D.
+  const DeviceInfo& info() const override { return info_; }
+  /// Newest handle state in D; buttons bit 0 always set (the 2DIY has no button: held whenever connected).
+  bool Read(DeviceState* state) override;
+  /// f_D [N] for the next exchange: tau = J^T f_P at the newest angles.
+  bool WriteForce(const Eigen::Vector3d& f_D) override;
+  DeviceError error() const override { return error_.load(std::memory_order_acquire); }
+  bool SetFrameHook(const FrameHook* hook) override;
+
+  /// The open/fault reason in words (port path, errno text, byte counts); not a servo-thread call.
+  std::string message() const;
+  /// True while the port is open.
+  bool port_open() const { return fd_.load(std::memory_order_acquire) >= 0; }
+  /// Exchanges done, and answers that were garbage or missing (I/O thread counters).
+  std::uint64_t frames() const { return frames_.load(std::memory_order_acquire); }
+  std::uint64_t bad_frames() const { return bad_frames_total_.load(std::memory_order_acquire); }
+  std::uint64_t missed_answers() const { return missed_total_.load(std::memory_order_acquire); }
+  /// Time from the end of the torque write to the complete answer, per exchange [s]: the I/O thread adds to
+  /// the histogram; read it after Close() (or while stopped).
+  const DurationHistogram& answer_wait() const;
+  /// Compute time of the I/O thread per exchange, excluding the wait for the answer [s] (same rule).
+  const DurationHistogram& exchange_compute() const;
+  const HaplyParams& params() const { return params_; }
+
+ private:
+  void IoMain();
+  void Resync();  // drains the input until it has been quiet for half an answer time-out
+  struct Xchg {
+    int result = 0;             // 0 a good answer, 1 a bad one, 2 none in time, 3 the port failed
+    int err = 0;                // errno when the port failed (0: end of file)
+    std::size_t bytes = 0;      // bytes received (stale ones included)
+    std::uint8_t first = 0;     // the first of them
+  };
+  Xchg Exchange(const Eigen::Vector2d& tau, double timeout_s, Eigen::Vector2d* q, double* wait_s);
+  void Fail(DeviceError e, const char* what, int err);
+  void SendZeroBestEffort();
+  Eigen::Vector2d TorquesFor(const Eigen::Vector3d& f_D) const;
+  bool WriteAll(const std::uint8_t* buf, std::size_t n, double timeout_s);
+  bool Publish(const Eigen::Vector2d& q, double dt);  // false: the links cannot take q
+
+  HaplyParams params_;
+  mechanisms::FiveBar fb_;
+  DeviceInfo info_;
+  std::atomic<int> fd_{-1};
+  std::atomic<DeviceError> error_{DeviceError::kNotOpen};
+  char message_[192] = "not open";
+  std::atomic<bool> stop_{false};
+  std::thread io_;
+  std::atomic<std::uint64_t> frames_{0};
+  std::atomic<std::uint64_t> bad_frames_total_{0};
+  std::atomic<std::uint64_t> missed_total_{0};
+  TripleBuffer<DeviceState> state_out_;
+  TripleBuffer<Eigen::Vector3d> force_in_;
+  std::unique_ptr<DurationHistogram> wait_hist_;
+  std::unique_ptr<DurationHistogram> compute_hist_;
+  // I/O-thread state.
+  PantographPose pose_;
+  bool have_pose_ = false;
+  bool have_prev_ = false;
+  Eigen::Vector2d p_prev_D_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d v_filtered_D_ = Eigen::Vector2d::Zero();
+  Eigen::Vector3d force_cmd_ = Eigen::Vector3d::Zero();
+  std::uint8_t rx_[64] = {};
+  std::atomic<const FrameHook*> hook_{nullptr};
+  std::atomic<bool> in_hook_{false};
+  DeviceState frame_state_;
+  Eigen::Vector3d frame_force_ = Eigen::Vector3d::Zero();
+  bool frame_force_set_ = false;
+  // Servo-thread state.
+  DeviceState last_state_;
+  int reads_without_frame_ = 0;
+};
+
+}  // namespace kinhaptics::haptics

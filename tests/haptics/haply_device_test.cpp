@@ -1,0 +1,457 @@
+// Tests haply_device.cpp against the stand-in board (tests/haptics/fake_haply): the hAPI packets, the handle
+// read through the pantograph kinematics, forces rendered as J^T F, every fault ending in zero torque (or the
+// port closed) and the servo loop's fallback to the mouse with the reason, and port discovery.
+#include "kinhaptics/haptics/haply_device.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <thread>
+
+#include "fake_haply.h"
+#include "kinhaptics/haptics/mouse_device.h"
+#include "kinhaptics/haptics/servo_loop.h"
+
+namespace kinhaptics::haptics {
+namespace {
+
+using testing::FakeHaplyBoard;
+using testing::FakeHaplyConfig;
+using testing::FakeHaplyFault;
+
+// The bounds: handle position to 0.1 mm, torques to 1e-6 N*m.
+constexpr double kPositionTol = 1e-4;
+constexpr double kTorqueTol = 1e-6;
+// A fault must be seen well within this (stall_timeout is 50 ms; the rest is scheduling slack on a busy
+// machine, and TSan).
+constexpr double kFaultWait = 2.0;
+
+bool WaitFor(const std::function<bool()>& ok, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    if (ok()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return ok();
+}
+
+HaplyParams ParamsFor(const FakeHaplyBoard& board) {
+  HaplyParams p;
+  p.port = board.port();
+  return p;
+}
+
+// The newest state after the board has answered at least `answers_more` more times.
+DeviceState ReadAfterAnswers(HaplyDevice& dev, const FakeHaplyBoard& board, int answers_more) {
+  const std::uint64_t start = board.Observe().answers;
+  EXPECT_TRUE(WaitFor([&] { return board.Observe().answers >= start + static_cast<std::uint64_t>(answers_more); }, 2.0));
+  std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  DeviceState s;
+  EXPECT_TRUE(dev.Read(&s));
+  return s;
+}
+
+TEST(HaplyProtocolTest, FloatsAreLittleEndianIeeeSingles) {
+  std::uint8_t b[4];
+  PutHaplyFloat(1.0f, b);
+  EXPECT_EQ(b[0], 0x00);
+  EXPECT_EQ(b[1], 0x00);
+  EXPECT_EQ(b[2], 0x80);
+  EXPECT_EQ(b[3], 0x3f);
+  PutHaplyFloat(-2.5f, b);
+  EXPECT_EQ(GetHaplyFloat(b), -2.5f);
+}
+
+TEST(HaplyProtocolTest, SetupPacketCarriesPortsDirectionsAndEncoderParametersInPortOrder) {
+  HaplyParams p;
+  std::uint8_t b[64];
+  const std::size_t n = EncodeHaplySetup(p, b, sizeof b);
+  ASSERT_EQ(n, 26u);
+  const std::uint8_t head[10] = {1, 5, 0x03, kHaplyCcw, kHaplyCcw, 0x03, kHaplyCcw, kHaplyCcw, 0, 0};
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(b[i], head[i]) << "byte " << i;
+  // Port 1 carries motor / encoder 2 (offset 12 deg), port 2 motor / encoder 1 (168 deg).
+  EXPECT_EQ(GetHaplyFloat(b + 10), 12.0f);
+  EXPECT_EQ(GetHaplyFloat(b + 14), 4880.0f);
+  EXPECT_EQ(GetHaplyFloat(b + 18), 168.0f);
+  EXPECT_EQ(GetHaplyFloat(b + 22), 4880.0f);
+  EXPECT_EQ(EncodeHaplySetup(p, b, 25), 0u);
+}
+
+TEST(HaplyProtocolTest, TorquesGoInPortOrderAndAnglesComeBackToTheirJoints) {
+  HaplyParams p;
+  std::uint8_t b[16];
+  ASSERT_EQ(EncodeHaplyTorques(p, Eigen::Vector2d(0.1, -0.2), b, sizeof b), 10u);
+  EXPECT_EQ(b[0], 2);
+  EXPECT_EQ(b[1], 5);
+  EXPECT_EQ(GetHaplyFloat(b + 2), -0.2f);  // port 1: motor 2
+  EXPECT_EQ(GetHaplyFloat(b + 6), 0.1f);   // port 2: motor 1
+  std::uint8_t a[9] = {5};
+  PutHaplyFloat(12.0f, a + 1);
+  PutHaplyFloat(168.0f, a + 5);
+  Eigen::Vector2d q;
+  ASSERT_TRUE(DecodeHaplyAngles(p, a, 9, &q));
+  EXPECT_NEAR(q[0], 168.0 * M_PI / 180.0, 1e-6);
+  EXPECT_NEAR(q[1], 12.0 * M_PI / 180.0, 1e-6);
+}
+
+TEST(HaplyProtocolTest, AnglesOfAnotherIdLengthOrNotFiniteAreRefused) {
+  HaplyParams p;
+  std::uint8_t a[10] = {5};
+  PutHaplyFloat(12.0f, a + 1);
+  PutHaplyFloat(168.0f, a + 5);
+  Eigen::Vector2d q(7, 7);
+  EXPECT_FALSE(DecodeHaplyAngles(p, a, 8, &q));
+  EXPECT_FALSE(DecodeHaplyAngles(p, a, 10, &q));
+  a[0] = 6;
+  EXPECT_FALSE(DecodeHaplyAngles(p, a, 9, &q));
+  a[0] = 5;
+  PutHaplyFloat(NAN, a + 1);
+  EXPECT_FALSE(DecodeHaplyAngles(p, a, 9, &q));
+  PutHaplyFloat(1e6f, a + 1);
+  EXPECT_FALSE(DecodeHaplyAngles(p, a, 9, &q));
+  EXPECT_EQ(q, Eigen::Vector2d(7, 7));
+}
+
+TEST(HaplyDeviceTest, OpensSetsTheBoardUpAndReportsItsEnvelope) {
+  FakeHaplyBoard board(FakeHaplyConfig{});
+  ASSERT_TRUE(board.Start()) << board.error();
+  HaplyDevice dev(ParamsFor(board));
+  ASSERT_TRUE(dev.Open()) << dev.message();
+  const auto o = board.Observe();
+  EXPECT_EQ(o.resets, 1u);
+  EXPECT_EQ(o.setups, 1u);
+  EXPECT_TRUE(o.setup_ok) << o.protocol_error;
+  EXPECT_TRUE(o.protocol_error.empty()) << o.protocol_error;
+  EXPECT_EQ(dev.error(), DeviceError::kNone);
+  EXPECT_GT(dev.info().max_continuous_force, 0.0);
+  EXPECT_GT(dev.info().max_peak_force, dev.info().max_continuous_force);
+  EXPECT_NEAR(dev.info().max_peak_force / dev.info().max_continuous_force, 0.156 / 0.123, 1e-9);
+  EXPECT_NEAR(dev.info().workspace[0], 0.10, 1e-12);
+  EXPECT_NEAR(dev.info().workspace[1], 0.06, 1e-12);
+  EXPECT_TRUE(dev.info().renders_force);
+  dev.Close();
+  EXPECT_FALSE(dev.port_open());
+}
+
+TEST(HaplyDeviceTest, HandleReadThroughThePantographMatchesTheBoardsTruePositionTo0p1mm) {
+  FakeHaplyBoard board(FakeHaplyConfig{});
+  ASSERT_TRUE(board.Start());
+  HaplyDevice dev(ParamsFor(board));
+  ASSERT_TRUE(dev.Open()) << dev.message();
+  const PantographBox box;
+  double worst = 0;
+  for (int i = 0; i <= 4; ++i) {
+    for (int j = 0; j <= 4; ++j) {
+      const Eigen::Vector2d p(0.019 - box.half_width + 2 * box.half_width * i / 4.0,
+                              box.y_min + (box.y_max - box.y_min) * j / 4.0);
+      board.Freeze(p);
+      const DeviceState s = ReadAfterAnswers(dev, board, 3);
+      const Eigen::Vector2d truth_D = PantographToDevice(board.Observe().p_PE);
+      worst = std::max(worst, (s.p_D.head<2>() - truth_D).norm());
+      EXPECT_EQ(s.p_D.z(), 0.0);
+      EXPECT_EQ(s.buttons & 1u, 1u);
+    }
+  }
+  EXPECT_LT(worst, kPositionTol);
+}
+
+TEST(HaplyDeviceTest, EncodersInWholeCountsStayWithinTheirQuantisation) {
+  FakeHaplyConfig cfg;
+  cfg.quantize = true;
+  FakeHaplyBoard board(cfg);
+  ASSERT_TRUE(board.Start());
+  HaplyDevice dev(ParamsFor(board));
+  ASSERT_TRUE(dev.Open()) << dev.message();
+  board.Freeze({0.03, 0.1});
+  const DeviceState s = ReadAfterAnswers(dev, board, 3);
+  const auto o = board.Observe();
+  Eigen::Matrix2d J;
+  ASSERT_TRUE(board.JacobianAt(o.q, &J));
+  // Half a count (360 / 2440 deg) on each encoder, through J.
+  const double half_count = 0.5 * 2 * M_PI / 2440.0;
+  const double bound = (J.cwiseAbs() * Eigen::Vector2d::Constant(half_count)).norm();
+  EXPECT_LT((s.p_D.head<2>() - PantographToDevice(o.p_PE)).norm(), bound + 1e-9);
+}
+
+TEST(HaplyDeviceTest, ForceAskedForIsRenderedAsJTransposeFTo1eMinus6) {
+  FakeHaplyBoard board(FakeHaplyConfig{});
+  ASSERT_TRUE(board.Start());
+  HaplyDevice dev(ParamsFor(board));
+  ASSERT_TRUE(dev.Open()) << dev.message();
+  const Eigen::Vector2d points[] = {{0.019, 0.09}, {-0.02, 0.07}, {0.06, 0.11}};
+  const Eigen::Vector3d forces[] = {{0.3, -0.2, 0.0}, {-0.5, 0.1, 0.0}, {0.05, 0.6, 0.0}};
+  for (int k = 0; k < 3; ++k) {
+    board.Freeze(points[k]);
+    ReadAfterAnswers(dev, board, 3);
+    ASSERT_TRUE(dev.WriteForce(forces[k]));
+    ReadAfterAnswers(dev, board, 3);
+    const auto o = board.Observe();
+    Eigen::Matrix2d J;
+    ASSERT_TRUE(board.JacobianAt(o.q, &J));
+    const Eigen::Vector2d expected = J.transpose() * DeviceToPantograph(forces[k].head<2>());
+    EXPECT_LT((o.tau - expected).cwiseAbs().maxCoeff(), kTorqueTol)
+        << "at " << points[k].transpose() << ": sent " << o.tau.transpose() << ", J^T F " << expected.transpose();
+  }
+}
+
+TEST(HaplyDeviceTest, TorquesAreScaledTogetherToThePeakAndNonFiniteForceSendsZero) {
+  FakeHaplyBoard board(FakeHaplyConfig{});
+  ASSERT_TRUE(board.Start());
+  HaplyDevice dev(ParamsFor(board));
+  ASSERT_TRUE(dev.Open()) << dev.message();
+  board.Freeze({0.019, 0.09});
+  ReadAfterAnswers(dev, board, 3);
+  const Eigen::Vector3d huge(40.0, 25.0, 0.0);
+  dev.WriteForce(huge);
+  ReadAfterAnswers(dev, board, 3);
+  auto o = board.Observe();
+  EXPECT_NEAR(o.tau.cwiseAbs().maxCoeff(), 0.156, 1e-7);
+  Eigen::Matrix2d J;
+  ASSERT_TRUE(board.JacobianAt(o.q, &J));
+  const Eigen::Vector2d direction = J.transpose() * DeviceToPantograph(huge.head<2>());
+  EXPECT_NEAR(o.tau.normalized().dot(direction.normalized()), 1.0, 1e-6) << "the scaled torques changed direction";
+  dev.WriteForce(Eigen::Vector3d(NAN, 0.1, 0.0));
+  ReadAfterAnswers(dev, board, 3);
+  o = board.Observe();
+  EXPECT_EQ(o.tau, Eigen::Vector2d::Zero());
+}
+
+TEST(HaplyDeviceTest, AnswersCutIntoShortReadsArePutTogether) {
+  FakeHaplyBoard board(FakeHaplyConfig{});
+  ASSERT_TRUE(board.Start());
+  HaplyParams p = ParamsFor(board);
+  // 4 pieces 150 us apart take 0.45 ms, more on a busy machine: slow exchanges with a long answer time-out.
+  p.rate_hz = 100;
+  p.answer_timeout = 0.02;
+  p.stall_timeout = 0.5;
+  HaplyDevice dev(p);
+  ASSERT_TRUE(dev.Open()) << dev.message();
+  board.Freeze({0.0, 0.08});
+  board.SetFault(FakeHaplyFault::kShortReads);
+  const DeviceState s = ReadAfterAnswers(dev, board, 20);
+  EXPECT_EQ(dev.error(), DeviceError::kNone) << dev.message();
+  EXPECT_LT((s.p_D.head<2>() - PantographToDevice(board.Observe().p_PE)).norm(), kPositionTol);
+  EXPECT_EQ(dev.bad_frames(), 0u);
+}
+
+TEST(HaplyDeviceTest, AShortBurstOfGarbageIsCountedAndSurvived) {
+  FakeHaplyBoard board(FakeHaplyConfig{});
+  ASSERT_TRUE(board.Start());
+  HaplyDevice dev(ParamsFor(board));
+  ASSERT_TRUE(dev.Open()) << dev.message();
+  board.GarbageBurst(3);
+  ReadAfterAnswers(dev, board, 30);
+  EXPECT_EQ(dev.error(), DeviceError::kNone) << dev.message();
+  EXPECT_GE(dev.bad_frames(), 3u);
+}
+
+// Each fault: the device reports it, Read and WriteForce refuse, and the last torques the board got after
+// the fault are zero (or the port is gone); never a crash or a hang.
+void ExpectFaultEndsInZeroTorque(FakeHaplyFault fault, DeviceError expected, bool port_still_there,
+                                 const char* said) {
+  FakeHaplyBoard board(FakeHaplyConfig{});
+  ASSERT_TRUE(board.Start());
+  HaplyDevice dev(ParamsFor(board));
+  ASSERT_TRUE(dev.Open()) << dev.message();
+  board.Freeze({0.019, 0.09});
+  dev.WriteForce(Eigen::Vector3d(0.4, 0.3, 0.0));
+  ReadAfterAnswers(dev, board, 5);
+  ASSERT_GT(board.Observe().tau.norm(), 0.0);
+  board.SetFault(fault);
+  ASSERT_TRUE(WaitFor([&] { return dev.error() != DeviceError::kNone; }, kFaultWait)) << "fault not seen";
+  EXPECT_EQ(dev.error(), expected) << dev.message();
+  DeviceState s;
+  EXPECT_FALSE(dev.Read(&s));
+  EXPECT_FALSE(dev.WriteForce(Eigen::Vector3d(1, 1, 0)));
+  if (port_still_there) {
+    // The zero packet was written before the fault was reported; the board reads it a moment later.
+    EXPECT_TRUE(WaitFor([&] { return board.Observe().tau_last_since_fault == Eigen::Vector2d::Zero(); }, 0.5))
+        << "the last torques were not zero: " << board.Observe().tau_last_since_fault.transpose();
+    const std::uint64_t seen = board.Observe().torque_packets_since_fault;
+    EXPECT_GE(seen, 1u);
+    // Nothing but that after the fault: the I/O thread has stopped.
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));
+    EXPECT_EQ(board.Observe().torque_packets_since_fault, seen);
+  }
+  EXPECT_NE(dev.message().find(said), std::string::npos) << dev.message();
+  dev.Close();
+  EXPECT_FALSE(dev.port_open());
+}
+
+// A hung-up tty (its pty master closed, or a USB serial device unplugged) reads as end of file and writes
+// fail with EIO: either is "unplugged".
+TEST(HaplyDeviceTest, UnpluggedEndsTheDevice) {
+  ExpectFaultEndsInZeroTorque(FakeHaplyFault::kUnplug, DeviceError::kUnplugged, false, "the port");
+}
+TEST(HaplyDeviceTest, EndOfFileEndsTheDevice) {
+  ExpectFaultEndsInZeroTorque(FakeHaplyFault::kEof, DeviceError::kUnplugged, true, "end of file on the port");
+}
+TEST(HaplyDeviceTest, GarbageInARowEndsInZeroTorque) {
+  ExpectFaultEndsInZeroTorque(FakeHaplyFault::kGarbage, DeviceError::kGarbage, true, "answers in a row that do not decode");
+}
+TEST(HaplyDeviceTest, StalledBoardEndsInZeroTorque) {
+  ExpectFaultEndsInZeroTorque(FakeHaplyFault::kStall, DeviceError::kStalled, true, "no good answer for");
+}
+
+TEST(HaplyDeviceTest, AnotherFirmwareIsRefusedAtOpenWithZeroTorque) {
+  FakeHaplyConfig cfg;
+  cfg.other_firmware = true;
+  FakeHaplyBoard board(cfg);
+  ASSERT_TRUE(board.Start());
+  HaplyDevice dev(ParamsFor(board));
+  EXPECT_FALSE(dev.Open());
+  EXPECT_EQ(dev.error(), DeviceError::kWrongFirmware);
+  EXPECT_NE(dev.message().find("answered the set-up with 5 bytes"), std::string::npos) << dev.message();
+  EXPECT_FALSE(dev.port_open());
+  const auto o = board.Observe();
+  EXPECT_EQ(o.tau, Eigen::Vector2d::Zero());
+}
+
+TEST(HaplyDeviceTest, MissingOrNonSerialPortIsAClearError) {
+  HaplyParams p;
+  p.port = "/nonexistent/ttyACM9";
+  HaplyDevice dev(p);
+  EXPECT_FALSE(dev.Open());
+  EXPECT_EQ(dev.error(), DeviceError::kPortFailed);
+  EXPECT_NE(dev.message().find("/nonexistent/ttyACM9: cannot open"), std::string::npos) << dev.message();
+  p.port = "/dev/null";
+  HaplyDevice null_dev(p);
+  EXPECT_FALSE(null_dev.Open());
+  EXPECT_NE(null_dev.message().find("not a serial port"), std::string::npos) << null_dev.message();
+}
+
+TEST(HaplyDeviceTest, ABoardThatNeverAnswersFailsOpenWithoutHanging) {
+  FakeHaplyBoard board(FakeHaplyConfig{});
+  ASSERT_TRUE(board.Start());
+  board.SetFault(FakeHaplyFault::kStall);
+  HaplyDevice dev(ParamsFor(board));
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_FALSE(dev.Open());
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+  EXPECT_EQ(dev.error(), DeviceError::kStalled) << dev.message();
+}
+
+// The servo loop with the Haply in the force-device slot: the loop ticks on it, and when the board is
+// unplugged it falls back to the mouse with zero force and the reason in its notice (the GUI's banner).
+TEST(HaplyDeviceTest, ServoLoopFallsBackToTheMouseWithTheReasonWhenUnplugged) {
+  FakeHaplyBoard board(FakeHaplyConfig{});
+  ASSERT_TRUE(board.Start());
+  HaplyDevice dev(ParamsFor(board));
+  ASSERT_TRUE(dev.Open()) << dev.message();
+  MouseDevice mouse;
+  ServoLoopConfig cfg;
+  cfg.sim.kind = engine::MechanismKind::kFiveBar;
+  cfg.stylus_mapping = FitStylusMapping({-0.1, 0.0}, {0.2, 0.3}, dev.info());
+  cfg.start_device = DeviceKind::kStylus;
+  ServoLoop loop(cfg, ServoDevices{&mouse, nullptr, &dev});
+  loop.Start();
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        Snapshot s;
+        return loop.ReadSnapshot(&s) && s.tick > 200 && s.device == DeviceKind::kStylus && s.engaged;
+      },
+      kFaultWait));
+  board.SetFault(FakeHaplyFault::kUnplug);
+  Snapshot last;
+  last.device = DeviceKind::kStylus;
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        Snapshot s;
+        if (loop.ReadSnapshot(&s)) last = s;
+        return last.device == DeviceKind::kMouse;
+      },
+      kFaultWait));
+  loop.Stop();
+  EXPECT_EQ(last.notice, Notice::kDeviceError);
+  EXPECT_NE(std::string(last.message).find("unplugged"), std::string::npos) << last.message;
+  EXPECT_EQ(last.f_D_sent, Eigen::Vector3d::Zero());
+}
+
+// The servo tick inside the Haply's I/O thread (LoopClock::kDeviceScheduler): ticks run, and a stalled board
+// hands them back to the loop's own clock on the mouse.
+TEST(HaplyDeviceTest, ServoTickRunsInsideTheExchangeAndAStallHandsItBack) {
+  FakeHaplyBoard board(FakeHaplyConfig{});
+  ASSERT_TRUE(board.Start());
+  HaplyDevice dev(ParamsFor(board));
+  ASSERT_TRUE(dev.Open()) << dev.message();
+  MouseDevice mouse;
+  ServoLoopConfig cfg;
+  cfg.sim.kind = engine::MechanismKind::kFiveBar;
+  cfg.stylus_mapping = FitStylusMapping({-0.1, 0.0}, {0.2, 0.3}, dev.info());
+  cfg.start_device = DeviceKind::kStylus;
+  ServoLoop loop(cfg, ServoDevices{&mouse, nullptr, &dev});
+  loop.Start(LoopClock::kDeviceScheduler);
+  Snapshot last;
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        Snapshot s;
+        if (loop.ReadSnapshot(&s)) last = s;
+        return last.tick > 200;
+      },
+      kFaultWait));
+  EXPECT_EQ(last.clock, LoopClock::kDeviceScheduler);
+  EXPECT_EQ(last.device, DeviceKind::kStylus);
+  board.SetFault(FakeHaplyFault::kStall);
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        Snapshot s;
+        if (loop.ReadSnapshot(&s)) last = s;
+        return last.device == DeviceKind::kMouse;
+      },
+      kFaultWait));
+  const std::uint64_t tick = last.tick;
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        Snapshot s;
+        if (loop.ReadSnapshot(&s)) last = s;
+        return last.tick > tick + 100;
+      },
+      kFaultWait))
+      << "the loop did not carry on on its own clock";
+  loop.Stop();
+  EXPECT_EQ(board.Observe().tau_last_since_fault, Eigen::Vector2d::Zero());
+}
+
+TEST(HaplyPortsTest, KnownUsbIdsFromSysfsElseEveryTtyAcm) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::temp_directory_path() / ("haply_ports_" + std::to_string(getpid()));
+  fs::remove_all(root);
+  auto make_tty = [&](const std::string& name, const std::string& vid, const std::string& pid) {
+    const fs::path usb = root / "sys" / ("usb-" + name);
+    fs::create_directories(usb / "iface");
+    std::ofstream(usb / "idVendor") << vid << "\n";
+    std::ofstream(usb / "idProduct") << pid << "\n";
+    fs::create_directories(root / "sys" / "class" / name);
+    fs::create_directory_symlink(usb / "iface", root / "sys" / "class" / name / "device");
+  };
+  make_tty("ttyACM1", "2341", "804d");   // an Arduino Zero-class board: listed
+  make_tty("ttyACM0", "0403", "6001");   // an FTDI adapter: not
+  make_tty("ttyACM2", "03eb", "2404");   // listed
+  fs::create_directories(root / "dev");
+  auto ports = FindHaplyPorts((root / "sys" / "class").string(), (root / "dev").string());
+  ASSERT_EQ(ports.size(), 2u);
+  EXPECT_EQ(ports[0].path, (root / "dev" / "ttyACM1").string());
+  EXPECT_EQ(ports[0].usb_id, "2341:804d");
+  EXPECT_TRUE(ports[0].known_board);
+  EXPECT_EQ(ports[1].path, (root / "dev" / "ttyACM2").string());
+  // No USB ids in sysfs at all: every ttyACM* under dev.
+  fs::remove_all(root / "sys");
+  fs::create_directories(root / "sys" / "class" / "ttyS0");
+  std::ofstream(root / "dev" / "ttyACM3");
+  std::ofstream(root / "dev" / "ttyACM0");
+  std::ofstream(root / "dev" / "ttyUSB0");
+  ports = FindHaplyPorts((root / "sys" / "class").string(), (root / "dev").string());
+  ASSERT_EQ(ports.size(), 2u);
+  EXPECT_EQ(ports[0].path, (root / "dev" / "ttyACM0").string());
+  EXPECT_EQ(ports[1].path, (root / "dev" / "ttyACM3").string());
+  EXPECT_FALSE(ports[0].known_board);
+  fs::remove_all(root);
+}
+
+}  // namespace
+}  // namespace kinhaptics::haptics
