@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "fake_haply.h"
+#include "kinhaptics/haptics/force_envelope.h"
 #include "kinhaptics/haptics/mouse_device.h"
 #include "kinhaptics/haptics/servo_loop.h"
 
@@ -136,6 +137,22 @@ TEST(HaplyDeviceTest, OpensSetsTheBoardUpAndReportsItsEnvelope) {
   EXPECT_TRUE(dev.info().renders_force);
   dev.Close();
   EXPECT_FALSE(dev.port_open());
+}
+
+// The Haply's envelope (issue 10's ForceEnvelope, from its datasheet): the motors' torque limits through J
+// over the box, its own stiffness; not the Touch's that a device without forces on record borrows.
+TEST(HaplyDeviceTest, ItsForceEnvelopeIsTheMotorTorquesThroughJ) {
+  FakeHaplyBoard board(FakeHaplyConfig{});
+  ASSERT_TRUE(board.Start());
+  HaplyDevice dev(ParamsFor(board));
+  ASSERT_TRUE(dev.Open()) << dev.message();
+  const ForceEnvelope e = EnvelopeOf(dev.info());
+  const mechanisms::FiveBar fb = PantographAsFiveBar(PantographGeometry{});
+  EXPECT_DOUBLE_EQ(e.continuous_force, PantographForceLimit(fb, PantographBox{}, 0.123));
+  EXPECT_DOUBLE_EQ(e.peak_force, PantographForceLimit(fb, PantographBox{}, 0.156));
+  EXPECT_DOUBLE_EQ(e.stiffness, 300.0);
+  EXPECT_NE(e.continuous_force, TouchEnvelope().continuous_force);
+  EXPECT_FALSE(Validate(e).has_value());
 }
 
 TEST(HaplyDeviceTest, HandleReadThroughThePantographMatchesTheBoardsTruePositionTo0p1mm) {
