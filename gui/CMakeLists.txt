@@ -9,6 +9,7 @@ find_package(OpenGL REQUIRED COMPONENTS OpenGL)
 
 add_library(kinhaptics_gui_core STATIC
   src/app.cpp
+  src/haply_gui.cpp
   src/camera.cpp
   src/draw.cpp
   src/map_layers.cpp

@@ -97,6 +97,7 @@ int RunGui(const scenes::GuiOptions& options) {
     app_options.scene_path = options.scene;
     app_options.results_path = options.results;
     app_options.participant = options.participant;
+    app_options.haply_port = options.haply_port;
     app_options.use_mouse = options.screenshot.empty();
     App app(app_options);
     if (!script.empty()) app.SetScript(std::move(script));

@@ -1,6 +1,9 @@
 // Benchmark: one whole servo tick (read device -> coupled step -> safety -> write) with the scripted hand
 // on the five-bar in the dynamic behaviour. Records every tick's duration and prints percentiles, then runs
-// the same tick under Google Benchmark. Usage: haptics_tick_bench [ticks] [benchmark flags].
+// the same tick under Google Benchmark. Then the tick with the Haply serial device (the stand-in board on a
+// pseudo-terminal): the servo tick run inside the device's I/O thread for a few seconds, each exchange's
+// time split into the wait for the board's answer and the rest (write, read, decode, kinematics, the tick).
+// Usage: haptics_tick_bench [ticks] [benchmark flags]; KINHAPTICS_BENCH_HAPLY_SECONDS (default 10).
 #include <benchmark/benchmark.h>
 
 #include <time.h>
@@ -10,8 +13,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <thread>
 #include <vector>
 
+#include "fake_haply.h"
+#include "kinhaptics/haptics/haply_device.h"
 #include "kinhaptics/haptics/scripted_hand.h"
 #include "kinhaptics/haptics/servo_loop.h"
 
@@ -81,6 +87,54 @@ void Report(const char* name, kh::engine::MechanismKind kind, kh::engine::Behavi
   }
 }
 
+// The Haply against the stand-in board, the hand walking a 4 cm square in the device's box; the servo loop
+// (five-bar, dynamic) ticks inside the device's I/O thread (LoopClock::kDeviceScheduler).
+void ReportHaply(double seconds) {
+  kh::testing::FakeHaplyConfig bc;
+  for (int i = 0; i <= 4 * static_cast<int>(seconds); ++i) {
+    const Eigen::Vector2d corners[4] = {{-0.001, 0.07}, {0.039, 0.07}, {0.039, 0.11}, {-0.001, 0.11}};
+    bc.hand.push_back({0.25 * i, corners[i % 4]});
+  }
+  kh::testing::FakeHaplyBoard board(bc);
+  if (!board.Start()) {
+    std::printf("haply: the stand-in board did not start: %s\n", board.error().c_str());
+    return;
+  }
+  kh::haptics::HaplyParams hp;
+  hp.port = board.port();
+  kh::haptics::HaplyDevice dev(hp);
+  if (!dev.Open()) {
+    std::printf("haply: %s\n", dev.message().c_str());
+    return;
+  }
+  kh::haptics::MouseDevice mouse;
+  kh::haptics::ServoLoopConfig c;
+  c.sim.kind = kh::engine::MechanismKind::kFiveBar;
+  c.sim.behaviour = kh::engine::Behaviour::kDynamic;
+  c.stylus_mapping = kh::haptics::FitStylusMapping({-0.1, 0.0}, {0.2, 0.3}, dev.info());
+  c.start_device = kh::haptics::DeviceKind::kStylus;
+  kh::haptics::ServoLoop loop(c, kh::haptics::ServoDevices{&mouse, nullptr, &dev});
+  loop.Start(kh::haptics::LoopClock::kDeviceScheduler);
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  loop.Stop();
+  const kh::haptics::Snapshot& s = loop.last();
+  dev.Close();  // the histograms are read with the I/O thread stopped
+  const auto line = [](const char* what, const kh::haptics::DurationHistogram& h) {
+    std::printf("%-44s n %7llu  median %7.1f us  p99 %7.1f us  p99.9 %7.1f us  max %8.1f us\n", what,
+                static_cast<unsigned long long>(h.count()), h.Percentile(0.5) * 1e6, h.Percentile(0.99) * 1e6,
+                h.Percentile(0.999) * 1e6, h.max() * 1e6);
+  };
+  std::printf("Haply (stand-in board on a pty, %.0f s, servo tick inside the I/O thread, 1 us bins):\n", seconds);
+  line("exchange without the answer wait (tick incl.)", dev.exchange_compute());
+  line("wait for the board's answer", dev.answer_wait());
+  std::printf("%-44s ticks %llu  tick_time median %.1f us  p99.9 %.1f us  device %s  bad %llu  missed %llu\n",
+              "servo loop", static_cast<unsigned long long>(s.stats.ticks), s.stats.tick_time.p50 * 1e6,
+              s.stats.tick_time.p999 * 1e6, kh::haptics::ToString(s.device).data(),
+              static_cast<unsigned long long>(dev.bad_frames()), static_cast<unsigned long long>(dev.missed_answers()));
+  board.Stop();
+}
+
 void BM_TickFiveBarDynamicScripted(benchmark::State& state) {
   Rig rig(kh::engine::MechanismKind::kFiveBar, kh::engine::Behaviour::kDynamic);
   for (auto _ : state) rig.Tick();
@@ -107,6 +161,8 @@ int main(int argc, char** argv) {
   Report("fivebar kinematic scripted", kh::engine::MechanismKind::kFiveBar, kh::engine::Behaviour::kKinematic, ticks);
   Report("serial dynamic scripted", kh::engine::MechanismKind::kSerial, kh::engine::Behaviour::kDynamic, ticks);
   Report("serial kinematic scripted", kh::engine::MechanismKind::kSerial, kh::engine::Behaviour::kKinematic, ticks);
+  const char* haply_s = std::getenv("KINHAPTICS_BENCH_HAPLY_SECONDS");
+  ReportHaply(haply_s != nullptr ? std::max(1.0, std::atof(haply_s)) : 10.0);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -39,6 +39,9 @@ constexpr double kSliderRestSeconds = 0.3;
 constexpr double kParamsSendInterval = 0.2;
 // Frame-build samples kept for the status file and the rates panel.
 constexpr std::size_t kFrameTimesMax = 100000;
+// A loop ticking inside the Haply's exchange falls back to the mouse after no tick for this long [s] (the
+// device's own stall time-out, HaplyParams::stall_timeout).
+constexpr double kHaplyStallTimeout = 0.2;
 
 namespace {
 
@@ -70,11 +73,16 @@ App::App(const AppOptions& options) : options_(options), eval_(std::make_unique<
     sides_[m] = std::make_unique<Side>();
     sides_[m]->index = m;
   }
-  if (options_.probe_stylus) {
+  haply_ports_ = HaplyPortsText();
+  if (!options_.haply_port.empty()) {
+    stylus_ = std::make_unique<haptics::HaplyDevice>(HaplyParamsFor(options_.haply_port));
+    stylus_found_ = stylus_->Open();
+    stylus_status_ = StylusStatus();
+    stylus_side_ = kFiveBar;  // a planar five-bar felt through a five-bar
+  } else if (options_.probe_stylus) {
     stylus_ = std::make_unique<haptics::OpenHapticsDevice>();
     stylus_found_ = stylus_->Open();
-    stylus_status_ = stylus_found_ ? std::string("found: ") + stylus_->info().name
-                                   : "not found (" + std::string(haptics::ToString(stylus_->error())) + ")";
+    stylus_status_ = StylusStatus();
   } else {
     stylus_status_ = "not probed";
   }
@@ -137,12 +145,11 @@ std::optional<std::string> App::ReconnectStylus() {
   // No loop reads the stylus now (each fell back to the mouse, or never had it): safe to close and reopen.
   stylus_->Close();
   stylus_found_ = stylus_->Open();
+  stylus_status_ = StylusStatus();
   if (!stylus_found_) {
     // The loops keep their pointer to the (closed) device; selecting it fails cleanly until it is back.
-    stylus_status_ = "not found (" + std::string(haptics::ToString(stylus_->error())) + ")";
     return "stylus: " + stylus_status_;
   }
-  stylus_status_ = std::string("found: ") + stylus_->info().name;
   device_error_.clear();
   if (!was_found) {
     // The loops were built without a stylus: rebuild them with it (E goes back to the case's origin).
@@ -188,11 +195,20 @@ void App::StartLoops() {
     haptics::ServoDevices devices;
     devices.mouse = s.mouse.get();
     devices.stylus = stylus_found_ ? stylus_.get() : nullptr;
+    // The Haply's side ticks inside the device's exchange, right after the angles arrive (the board paces
+    // the loop); a busy desktop's gaps are not deadline misses there, only a stall of kHaplyStallTimeout is.
+    const bool haply_here = stylus_found_ && !options_.haply_port.empty() && s.index == stylus_side_;
+    if (haply_here) {
+      cfg.start_device = haptics::DeviceKind::kStylus;
+      cfg.scheduler_stall_timeout = kHaplyStallTimeout;
+    }
     s.loop = std::make_unique<haptics::ServoLoop>(cfg, devices);
     s.loop->Tick();  // one tick so that the first snapshot exists before the thread runs
     s.snap = s.loop->last();
     s.have_snap = true;
-    if (options_.start_servo_threads) s.loop->Start();
+    if (options_.start_servo_threads) {
+      s.loop->Start(haply_here ? haptics::LoopClock::kDeviceScheduler : haptics::LoopClock::kOwnThread);
+    }
   }
   if (stylus_found_) {
     sides_[stylus_side_]->loop->Send(haptics::Command::SelectDevice(haptics::DeviceKind::kStylus));

@@ -16,6 +16,7 @@
 
 #include "frame.h"
 #include "kinhaptics/engine/simulation.h"
+#include "kinhaptics/haptics/haply_device.h"
 #include "kinhaptics/haptics/mouse_device.h"
 #include "kinhaptics/haptics/openhaptics_device.h"
 #include "kinhaptics/haptics/servo_loop.h"
@@ -70,8 +71,14 @@ struct AppOptions {
   std::string participant = "gui";                       ///< label of the recorded trials, editable there
   bool start_servo_threads = true;  ///< false: the caller ticks the loops (never used by the app itself)
   bool probe_stylus = true;         ///< try to open the OpenHaptics stylus at start
+  std::string haply_port;           ///< non-empty: the Haply 2DIY on this serial port is the stylus instead
   bool use_mouse = true;            ///< false: ignore the system pointer (screenshots: only the script moves)
 };
+
+/// The Haply's device parameters for a serial port (haply_gui.cpp).
+haptics::HaplyParams HaplyParamsFor(const std::string& port);
+/// The serial ports that look like a Haply board, as one line ("none found" when none).
+std::string HaplyPortsText();
 
 class App {
  public:
@@ -103,6 +110,8 @@ class App {
   /// Closes and reopens the stylus after it failed (or was not found at start) and gives it back to the
   /// mechanism it drove. Returns why not when it cannot (still absent, or working).
   std::optional<std::string> ReconnectStylus();
+  /// "found: NAME" or "not found (reason)"; for the Haply the reason names the port and what it said.
+  std::string StylusStatus() const;
   /// Gives the stylus to the other mechanism (kSerial or kFiveBar): its loop gets the springs' cap and the
   /// mapping first, then the device, once the first loop has let go of it.
   void MoveStylusTo(int side);
@@ -178,7 +187,8 @@ class App {
   std::array<char, 128> participant_edit_{};
   std::unique_ptr<Side> sides_[2];
   std::unique_ptr<Evaluation> eval_;
-  std::unique_ptr<haptics::OpenHapticsDevice> stylus_;
+  std::unique_ptr<haptics::Device> stylus_;  ///< the force device: OpenHaptics, or the Haply (--haply)
+  std::string haply_ports_;                  ///< serial ports that look like a Haply board, for the Device panel
   bool stylus_found_ = false;
   std::string stylus_status_;
   int stylus_side_ = kSerial;   ///< the mechanism the stylus drives

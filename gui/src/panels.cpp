@@ -502,7 +502,9 @@ void App::MoveStylusTo(int side) {
 
 void App::PanelDevice() {
   if (!Header("Device", ImGuiTreeNodeFlags_DefaultOpen)) return;
-  ImGui::Text("stylus: %s", stylus_status_.c_str());
+  ImGui::TextWrapped("stylus: %s", stylus_status_.c_str());
+  ImGui::TextWrapped("Haply ports: %s%s", haply_ports_.c_str(),
+                     options_.haply_port.empty() ? " (kinhaptics gui --haply PORT)" : "");
   if (!device_error_.empty()) ErrorText(device_error_);
   if (stylus_ && (!stylus_found_ || !device_error_.empty())) {
     if (ImGui::Button(stylus_found_ ? "Reconnect stylus" : "Look for the stylus again")) {
@@ -521,6 +523,8 @@ void App::PanelDevice() {
     const haptics::WorkspaceMapping map = StylusMapping(s);
     const engine::SimulationParams lp = LoopParams(s);
     ImGui::Text("1 mm of the stylus = %.2f mm of the scene; forces 1:1", map.scale);
+    ImGui::Text("its forces: %.2f N continuous, %.2f N peak", stylus_->info().max_continuous_force,
+                stylus_->info().max_peak_force);
     if (lp.coupler.stiffness < s.params.coupler.stiffness) {
       ImGui::TextWrapped("coupler K %.0f -> %.0f N/m, friction spring %.0f N/m: felt at %.0f N/m, half the stylus' "
                          "%.0f N/m",

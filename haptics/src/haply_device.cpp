@@ -171,6 +171,24 @@ std::vector<SerialPortCandidate> FindHaplyPorts(const std::string& sysfs_tty, co
   return out;
 }
 
+DeviceInfo HaplyNominalInfo(const HaplyParams& p) {
+  DeviceInfo info;
+  const mechanisms::FiveBar fb = PantographAsFiveBar(p.geometry);
+  std::snprintf(info.name, sizeof(info.name), "Haply 2DIY v3 (hAPI serial)");
+  info.max_peak_force = PantographForceLimit(fb, p.box, p.torque_peak);
+  info.max_continuous_force = PantographForceLimit(fb, p.box, p.torque_continuous);
+  info.max_stiffness = p.max_stiffness;
+  const Eigen::Vector2d centre_D = PantographToDevice({0.5 * fb.l0, 0.5 * (p.box.y_min + p.box.y_max)});
+  info.workspace[0] = 2.0 * p.box.half_width;
+  info.workspace[1] = p.box.y_max - p.box.y_min;
+  info.workspace[2] = 0.0;
+  info.workspace_centre[0] = centre_D.x();
+  info.workspace_centre[1] = centre_D.y();
+  info.workspace_centre[2] = 0.0;
+  info.renders_force = true;
+  return info;
+}
+
 HaplyDevice::HaplyDevice(const HaplyParams& params)
     : params_(params),
       fb_(PantographAsFiveBar(params.geometry)),
@@ -342,6 +360,9 @@ bool HaplyDevice::Publish(const Eigen::Vector2d& q, double dt) {
   st.p_D = {p_D.x(), p_D.y(), 0.0};
   st.v_D = {v_filtered_D_.x(), v_filtered_D_.y(), 0.0};
   st.buttons = 1;  // no button on the 2DIY: the handle is held whenever the board is connected
+  // Published always: a loop on its own clock reads it even while another loop's hook is installed (the
+  // hooked loop then ticks on the mouse and the next torques come from the force buffer).
+  state_out_.Write(st);
   const FrameHook* h = hook_.load(std::memory_order_seq_cst);
   frame_force_set_ = false;
   if (h != nullptr) {
@@ -353,8 +374,6 @@ bool HaplyDevice::Publish(const Eigen::Vector2d& q, double dt) {
       tls_frame_device = nullptr;
     }
     in_hook_.store(false, std::memory_order_seq_cst);
-  } else {
-    state_out_.Write(st);
   }
   return true;
 }
@@ -551,19 +570,7 @@ bool HaplyDevice::Open() {
     Fail(e, what, x.result == 3 ? x.err : 0);
     return false;
   }
-  // The datasheet: the force envelope over the box, the box in D.
-  std::snprintf(info_.name, sizeof(info_.name), "Haply 2DIY v3 (hAPI serial)");
-  info_.max_peak_force = PantographForceLimit(fb_, params_.box, params_.torque_peak);
-  info_.max_continuous_force = PantographForceLimit(fb_, params_.box, params_.torque_continuous);
-  info_.max_stiffness = params_.max_stiffness;
-  const Eigen::Vector2d centre_D =
-      PantographToDevice({0.5 * fb_.l0, 0.5 * (params_.box.y_min + params_.box.y_max)});
-  info_.workspace[0] = 2.0 * params_.box.half_width;
-  info_.workspace[1] = params_.box.y_max - params_.box.y_min;
-  info_.workspace[2] = 0.0;
-  info_.workspace_centre[0] = centre_D.x();
-  info_.workspace_centre[1] = centre_D.y();
-  info_.workspace_centre[2] = 0.0;
+  info_ = HaplyNominalInfo(params_);
   {
     std::lock_guard<std::mutex> lock(MessageMutex());
     std::snprintf(message_, sizeof(message_), "%s: open, board id %u", params_.port.c_str(), params_.device_id);

@@ -46,9 +46,11 @@ void AddGuiVerb(CLI::App& app, VerbRun& run, GuiEntry gui) {
       ->capture_default_str();
   cmd->add_option("--participant", opts->participant, "Participant or session label of the recorded trials")
       ->capture_default_str();
+  cmd->add_option("--haply", opts->haply_port,
+                  "Use the Haply 2DIY on this serial port (e.g. /dev/ttyACM0) instead of the OpenHaptics stylus");
   auto size = std::make_shared<std::string>("1600x900");
   cmd->add_option("--size", *size, "Window size WxH [px]");
-  cmd->callback([&run, gui, opts, size] {
+  cmd->callback([&run, gui, opts, size, cmd] {
     int w = 0, h = 0;
     char x = 0;
     std::istringstream is(*size);
@@ -56,6 +58,9 @@ void AddGuiVerb(CLI::App& app, VerbRun& run, GuiEntry gui) {
       throw CLI::ValidationError("--size", "expected WxH with 64 <= W, H <= 8192, got '" + *size + "'");
     }
     if (opts->results.empty()) throw CLI::ValidationError("--results", "expected a file path, got ''");
+    if (cmd->count("--haply") > 0 && opts->haply_port.empty()) {
+      throw CLI::ValidationError("--haply", "expected a serial port path, got ''");
+    }
     opts->width = w;
     opts->height = h;
     opts->explicit_verb = true;

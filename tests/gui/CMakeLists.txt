@@ -107,3 +107,21 @@ endif()
 add_test(NAME gui_no_display_runs_headless COMMAND env -u DISPLAY -u WAYLAND_DISPLAY $<TARGET_FILE:kinhaptics>)
 set_tests_properties(gui_no_display_runs_headless PROPERTIES
   PASS_REGULAR_EXPRESSION "no display \\(DISPLAY is not set\\); running the default study case headless instead\n\\{.*\"reached\":true")
+
+# The Haply 2DIY through the stand-in board (tests/haptics/fake_haply): gui_haply_shot owns the board's pty,
+# runs the GUI on it (@PORT@) and writes the board's trace; the checker reads the trace, the PNG and its JSON.
+if(TARGET fake_haply)
+  add_executable(gui_haply_shot haply_shot.cpp)
+  target_link_libraries(gui_haply_shot PRIVATE fake_haply kinhaptics::haptics kinhaptics::mechanisms kinhaptics::options
+    nlohmann_json::nlohmann_json)
+  add_test(NAME gui_shot_haply
+    COMMAND gui_haply_shot ${shots}/haply_trace.json -- ${xvfb} $<TARGET_FILE:kinhaptics> gui --haply @PORT@
+      --frames 2 --results ${shots}/haply_results.csv --script ${data}/haply.script --screenshot ${shots}/haply.png)
+  set_tests_properties(gui_shot_haply PROPERTIES FIXTURES_SETUP gui_shot_haply RESOURCE_LOCK xvfb TIMEOUT 90)
+  add_executable(gui_haply_check haply_screenshot_test.cpp)
+  target_link_libraries(gui_haply_check PRIVATE kinhaptics::mechanisms kinhaptics::options GTest::gtest_main
+    PkgConfig::STB nlohmann_json::nlohmann_json)
+  add_test(NAME gui_check_HaplyDrag COMMAND gui_haply_check)
+  set_tests_properties(gui_check_HaplyDrag PROPERTIES ENVIRONMENT KINHAPTICS_GUI_SHOTS=${shots}
+    FIXTURES_REQUIRED gui_shot_haply)
+endif()

@@ -150,7 +150,7 @@ TEST(HaplyDeviceTest, ItsForceEnvelopeIsTheMotorTorquesThroughJ) {
   const mechanisms::FiveBar fb = PantographAsFiveBar(PantographGeometry{});
   EXPECT_DOUBLE_EQ(e.continuous_force, PantographForceLimit(fb, PantographBox{}, 0.123));
   EXPECT_DOUBLE_EQ(e.peak_force, PantographForceLimit(fb, PantographBox{}, 0.156));
-  EXPECT_DOUBLE_EQ(e.stiffness, 300.0);
+  EXPECT_DOUBLE_EQ(e.stiffness, dev.params().max_stiffness);
   EXPECT_NE(e.continuous_force, TouchEnvelope().continuous_force);
   EXPECT_FALSE(Validate(e).has_value());
 }

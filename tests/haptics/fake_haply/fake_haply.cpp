@@ -164,9 +164,10 @@ std::vector<FakeHaplySample> FakeHaplyBoard::Trace() const {
 
 double FakeHaplyBoard::Now() const { return static_cast<double>(NowNs() - start_ns_) * 1e-9; }
 
-Eigen::Vector2d FakeHaplyBoard::HandAt(double t) const {
+Eigen::Vector2d FakeHaplyBoard::HandAt(double t_board) const {
   const auto& h = cfg_.hand;
   if (h.empty()) return p_;
+  const double t = cfg_.hand_clock_from_setup ? (hand_t0_ < 0 ? -1.0 : t_board - hand_t0_) : t_board;
   if (t <= h.front().t) return h.front().p_P;
   for (std::size_t i = 1; i < h.size(); ++i) {
     if (t <= h[i].t) {
@@ -245,6 +246,7 @@ void FakeHaplyBoard::Handle(const std::uint8_t* b, std::size_t n) {
   }
   if (b[0] == 1) {
     ++obs_.setups;
+    if (hand_t0_ < 0) hand_t0_ = Now();
     std::size_t k = 2;
     const std::uint8_t mbits = b[k++];
     motors_ = static_cast<int>(std::bitset<8>(mbits).count());

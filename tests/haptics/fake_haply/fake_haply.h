@@ -38,6 +38,7 @@ struct FakeHaplyConfig {
   bool other_firmware = false;  ///< answer the set-up (5 bytes, as the hAPI's V0.1 board did) and frame
                                 ///< angles with a '+' instead of the id
   double answer_delay = 0.0; ///< the board's own latency before it answers [s]
+  bool hand_clock_from_setup = false;  ///< the hand's time starts at the first set-up, not at Start()
 };
 
 enum class FakeHaplyFault : std::uint8_t {
@@ -91,6 +92,11 @@ class FakeHaplyBoard {
   void Freeze(const Eigen::Vector2d& p_P);
   void Release();
   FakeHaplyObserved Observe() const;
+  /// Board time of the first set-up (-1 before it) [s].
+  double hand_t0() const {
+    std::lock_guard<std::mutex> lock(mu_);
+    return hand_t0_;
+  }
   std::vector<FakeHaplySample> Trace() const;
 
   /// The board's own kinematics (independent of kinhaptics' five-bar): handle for motor angles (nullopt-like:
@@ -124,6 +130,7 @@ class FakeHaplyBoard {
   bool frozen_ = false;
   int motors_ = 0;  // set by the set-up
   std::uint32_t rng_ = 12345;
+  double hand_t0_ = -1;  // board time of the first set-up (hand_clock_from_setup)
 };
 
 }  // namespace kinhaptics::testing

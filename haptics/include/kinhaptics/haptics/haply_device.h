@@ -52,15 +52,21 @@ struct HaplyParams {
   std::uint8_t motor_direction[2] = {kHaplyCcw, kHaplyCcw};
   double torque_peak = 0.156;       ///< per motor: the firmware's MAX_TORQUE clamp [N*m]
   double torque_continuous = 0.123; ///< per motor: assumed (the firmware's earlier MAX_TORQUE) [N*m]
-  double max_stiffness = 300.0;     ///< stable rendering stiffness at 1 kHz: assumed, not measured [N/m]
+  double max_stiffness = 500.0;     ///< stable rendering stiffness at 1 kHz: assumed (no published figure) [N/m]
   double rate_hz = 1000.0;          ///< exchanges per second [Hz]
   double answer_timeout = 0.004;    ///< wait for one answer before it counts as missed [s]
-  double stall_timeout = 0.05;      ///< no good answer for this long: the board stalled [s]
+  /// No good answer for this long: the board stalled [s]. Longer than a busy desktop's scheduling gaps (a GUI
+  /// rendering in software on two shared cores starved the I/O thread for over 50 ms).
+  double stall_timeout = 0.2;
   int max_bad_frames = 8;           ///< garbage frames in a row before the link counts as broken [-]
   double setup_listen = 0.02;       ///< after the set-up, bytes arriving within this tell another firmware [s]
   double velocity_cutoff_hz = 40.0; ///< low-pass cutoff of the finite-difference velocity [Hz]
-  int stale_reads = 50;             ///< servo Read() calls without a new frame before kHaplyStalled [-]
+  int stale_reads = 200;            ///< servo Read() calls without a new frame before kStalled [-]
 };
+
+/// The datasheet of a Haply with these parameters (what info() says once open): name, force envelope (the
+/// motors' continuous and peak torques through J over the box: PantographForceLimit), stiffness, box in D.
+DeviceInfo HaplyNominalInfo(const HaplyParams& p);
 
 /// Encodes packets into out (capacity cap bytes); returns the length, 0 when it does not fit.
 std::size_t EncodeHaplyReset(std::uint8_t id, std::uint8_t* out, std::size_t cap);

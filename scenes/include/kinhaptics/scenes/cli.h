@@ -17,6 +17,7 @@ struct GuiOptions {
   std::string script;      ///< replay a scripted drag first
   std::string results = "kinhaptics_results.csv";  ///< results CSV the evaluation appends its trials to
   std::string participant = "gui";                   ///< participant or session label of those trials
+  std::string haply_port;  ///< --haply: the Haply 2DIY's serial port instead of the OpenHaptics stylus
   int frames = 3;          ///< frames to render before the screenshot
   int width = 1600;        ///< window / framebuffer size [px]
   int height = 900;

@@ -1,0 +1,36 @@
+// The Haply 2DIY in the GUI (issue 17): its parameters for a port, the ports that look like the board, and
+// the stylus status line. Kept apart from app.cpp so that the device's few lines there stay small.
+#include <string>
+
+#include "app.h"
+#include "kinhaptics/haptics/haply_device.h"
+
+namespace kinhaptics::gui {
+
+haptics::HaplyParams HaplyParamsFor(const std::string& port) {
+  haptics::HaplyParams p;
+  p.port = port;
+  return p;
+}
+
+std::string HaplyPortsText() {
+  const auto ports = haptics::FindHaplyPorts();
+  if (ports.empty()) return "none found";
+  std::string s;
+  for (const auto& c : ports) {
+    if (!s.empty()) s += ", ";
+    s += c.path;
+    if (!c.usb_id.empty()) s += " (" + c.usb_id + ")";
+  }
+  return s;
+}
+
+std::string App::StylusStatus() const {
+  if (!stylus_) return "not probed";
+  if (stylus_found_) return std::string("found: ") + stylus_->info().name;
+  std::string why(haptics::ToString(stylus_->error()));
+  if (const auto* haply = dynamic_cast<const haptics::HaplyDevice*>(stylus_.get())) why += ": " + haply->message();
+  return "not found (" + why + ")";
+}
+
+}  // namespace kinhaptics::gui

@@ -1,0 +1,91 @@
+// Runs the GUI against the stand-in Haply board (tests/haptics/fake_haply) and keeps the board's trace: the
+// board's pty replaces @PORT@ in the command, a scripted hand holds the handle and drags the five-bar's E
+// straight down through its parallel singularity (the distal links aligned, E at (0.05, 0.048) m for the
+// default five-bar), and the trace (hand, handle, torques, the mapping the path was planned with) is written
+// as JSON for the checker (haply_screenshot_test.cpp). Usage: gui_haply_shot TRACE.json -- COMMAND ARGS...
+// Exits with the command's status.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "fake_haply.h"
+#include "kinhaptics/haptics/haply_device.h"
+#include "kinhaptics/haptics/mapping.h"
+#include "kinhaptics/mechanisms/workspace_map.h"
+
+namespace kh = kinhaptics;
+
+int main(int argc, char** argv) {
+  if (argc < 4 || std::strcmp(argv[2], "--") != 0) {
+    std::fprintf(stderr, "usage: gui_haply_shot TRACE.json -- COMMAND ARGS... (@PORT@ is the board's port)\n");
+    return 2;
+  }
+  // The mapping the GUI will fit (the default five-bar's map box over the Haply's box), to plan the hand in P.
+  const kh::mechanisms::FiveBar fb;  // the default scene's five-bar
+  const kh::mechanisms::MapBox box = kh::mechanisms::DefaultBox(fb);
+  const kh::haptics::HaplyParams hp;
+  const kh::haptics::WorkspaceMapping map =
+      kh::haptics::FitStylusMapping(box.min_W, box.max_W, kh::haptics::HaplyNominalInfo(hp));
+  auto to_P = [&](const Eigen::Vector2d& p_W) {
+    return kh::haptics::DeviceToPantograph(kh::haptics::SceneToDevice(map, p_W).head<2>());
+  };
+  // Scene path [s, m]: hold above (E is pulled there and the force engages), down to y = 0.12, then slowly
+  // through the singularity to y = 0.02, hold.
+  const std::vector<std::pair<double, Eigen::Vector2d>> path_W = {
+      {0.0, {0.05, 0.22}}, {2.5, {0.05, 0.22}}, {4.5, {0.05, 0.12}}, {9.5, {0.05, 0.02}}, {14.0, {0.05, 0.02}}};
+  kh::testing::FakeHaplyConfig cfg;
+  cfg.hand_clock_from_setup = true;
+  cfg.hand_stiffness = 400.0;
+  cfg.hand_damping = 3.0;
+  for (const auto& [t, p] : path_W) cfg.hand.push_back({t, to_P(p)});
+  cfg.start_P = to_P(path_W.front().second);
+  kh::testing::FakeHaplyBoard board(cfg);
+  if (!board.Start()) {
+    std::fprintf(stderr, "gui_haply_shot: %s\n", board.error().c_str());
+    return 1;
+  }
+  std::vector<std::string> args;
+  for (int i = 3; i < argc; ++i) args.emplace_back(std::strcmp(argv[i], "@PORT@") == 0 ? board.port() : argv[i]);
+  std::vector<char*> cargs;
+  for (auto& a : args) cargs.push_back(a.data());
+  cargs.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execvp(cargs[0], cargs.data());
+    std::perror("gui_haply_shot: exec");
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  board.Stop();
+
+  using nlohmann::json;
+  json j;
+  j["port"] = board.port();
+  j["hand_t0"] = board.hand_t0();
+  j["mapping"] = {{"scale", map.scale}, {"offset_W", {map.offset_W.x(), map.offset_W.y()}}};
+  json path = json::array();
+  for (const auto& [t, p] : path_W) path.push_back({{"t", t}, {"p_W", {p.x(), p.y()}}});
+  j["hand_path_W"] = path;
+  const auto o = board.Observe();
+  j["setup_ok"] = o.setup_ok;
+  j["protocol_error"] = o.protocol_error;
+  j["torque_packets"] = o.torque_packets;
+  json samples = json::array();
+  double last_t = -1;
+  for (const auto& s : board.Trace()) {
+    if (s.t - last_t < 0.005) continue;  // one sample per 5 ms
+    last_t = s.t;
+    samples.push_back({s.t - board.hand_t0(), s.hand_P.x(), s.hand_P.y(), s.p_PE.x(), s.p_PE.y(), s.tau.x(), s.tau.y()});
+  }
+  j["samples"] = samples;  // [t from the set-up, hand x, y, handle x, y (P, m), tau1, tau2 (N*m)]
+  std::ofstream(argv[1]) << j.dump();
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+}
