@@ -39,9 +39,6 @@ constexpr double kSliderRestSeconds = 0.3;
 constexpr double kParamsSendInterval = 0.2;
 // Frame-build samples kept for the status file and the rates panel.
 constexpr std::size_t kFrameTimesMax = 100000;
-// A loop ticking inside the Haply's exchange falls back to the mouse after no tick for this long [s] (the
-// device's own stall time-out, HaplyParams::stall_timeout).
-constexpr double kHaplyStallTimeout = 0.2;
 
 namespace {
 
@@ -196,11 +193,11 @@ void App::StartLoops() {
     devices.mouse = s.mouse.get();
     devices.stylus = stylus_found_ ? stylus_.get() : nullptr;
     // The Haply's side ticks inside the device's exchange, right after the angles arrive (the board paces
-    // the loop); a busy desktop's gaps are not deadline misses there, only a stall of kHaplyStallTimeout is.
+    // the loop); a busy desktop's gaps are not deadline misses there, only a stall (HaplyStallTimeout) is.
     const bool haply_here = stylus_found_ && !options_.haply_port.empty() && s.index == stylus_side_;
     if (haply_here) {
       cfg.start_device = haptics::DeviceKind::kStylus;
-      cfg.scheduler_stall_timeout = kHaplyStallTimeout;
+      cfg.scheduler_stall_timeout = HaplyStallTimeout();
     }
     s.loop = std::make_unique<haptics::ServoLoop>(cfg, devices);
     s.loop->Tick();  // one tick so that the first snapshot exists before the thread runs

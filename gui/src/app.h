@@ -77,6 +77,9 @@ struct AppOptions {
 
 /// The Haply's device parameters for a serial port (haply_gui.cpp).
 haptics::HaplyParams HaplyParamsFor(const std::string& port);
+/// The Haply's stall time-out [s]: $KINHAPTICS_HAPLY_STALL_TIMEOUT within [0.05, 5] s, else 0.2 s (for a
+/// machine so loaded that threads wait longer than that for a core, e.g. the tests among parallel builds).
+double HaplyStallTimeout();
 /// The serial ports that look like a Haply board, as one line ("none found" when none).
 std::string HaplyPortsText();
 

@@ -1,5 +1,6 @@
 // The Haply 2DIY in the GUI (issue 17): its parameters for a port, the ports that look like the board, and
 // the stylus status line. Kept apart from app.cpp so that the device's few lines there stay small.
+#include <cstdlib>
 #include <string>
 
 #include "app.h"
@@ -10,7 +11,18 @@ namespace kinhaptics::gui {
 haptics::HaplyParams HaplyParamsFor(const std::string& port) {
   haptics::HaplyParams p;
   p.port = port;
+  p.stall_timeout = HaplyStallTimeout();
   return p;
+}
+
+double HaplyStallTimeout() {
+  constexpr double kDefault = haptics::HaplyParams{}.stall_timeout;
+  const char* env = std::getenv("KINHAPTICS_HAPLY_STALL_TIMEOUT");
+  if (env == nullptr || *env == '\0') return kDefault;
+  char* end = nullptr;
+  const double v = std::strtod(env, &end);
+  // Out of [0.05, 5] s or not a number: the default (a stall must neither trip on jitter nor go unseen).
+  return end != env && *end == '\0' && v >= 0.05 && v <= 5.0 ? v : kDefault;
 }
 
 std::string HaplyPortsText() {

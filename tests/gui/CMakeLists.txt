@@ -117,7 +117,9 @@ if(TARGET fake_haply)
   add_test(NAME gui_shot_haply
     COMMAND gui_haply_shot ${shots}/haply_trace.json -- ${xvfb} $<TARGET_FILE:kinhaptics> gui --haply @PORT@
       --frames 2 --results ${shots}/haply_results.csv --script ${data}/haply.script --screenshot ${shots}/haply.png)
-  set_tests_properties(gui_shot_haply PROPERTIES FIXTURES_SETUP gui_shot_haply RESOURCE_LOCK xvfb TIMEOUT 90)
+  # A stall time-out for a machine shared with parallel builds (the default 0.2 s tripped there).
+  set_tests_properties(gui_shot_haply PROPERTIES FIXTURES_SETUP gui_shot_haply RESOURCE_LOCK xvfb TIMEOUT 90
+    ENVIRONMENT "KINHAPTICS_HAPLY_STALL_TIMEOUT=2")
   add_executable(gui_haply_check haply_screenshot_test.cpp)
   target_link_libraries(gui_haply_check PRIVATE kinhaptics::mechanisms kinhaptics::options GTest::gtest_main
     PkgConfig::STB nlohmann_json::nlohmann_json)

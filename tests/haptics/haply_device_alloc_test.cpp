@@ -43,6 +43,8 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 namespace kinhaptics::haptics {
 namespace {
 
+constexpr double kLoadedMachineStall = 1.0;  // [s]
+
 long AllocationsWhileTicking(LoopClock clock) {
   testing::FakeHaplyConfig bc;
   bc.hand = {{0.0, {0.0, 0.08}}, {0.4, {0.04, 0.11}}, {0.8, {0.0, 0.08}}, {1.2, {0.04, 0.11}}};
@@ -50,6 +52,9 @@ long AllocationsWhileTicking(LoopClock clock) {
   EXPECT_TRUE(board.Start());
   HaplyParams hp;
   hp.port = board.port();
+  hp.stall_timeout = kLoadedMachineStall;  // not a stall test (see haply_device_test.cpp)
+  hp.answer_timeout = 0.05;
+  hp.stale_reads = 1000;
   HaplyDevice dev(hp);
   EXPECT_TRUE(dev.Open()) << dev.message();
   MouseDevice mouse;
@@ -57,6 +62,8 @@ long AllocationsWhileTicking(LoopClock clock) {
   cfg.sim.kind = engine::MechanismKind::kFiveBar;
   cfg.stylus_mapping = FitStylusMapping({-0.1, 0.0}, {0.2, 0.3}, dev.info());
   cfg.start_device = DeviceKind::kStylus;
+  // Not a stall test: a test machine shared with parallel builds starves threads for a few hundred ms.
+  cfg.scheduler_stall_timeout = kLoadedMachineStall;
   ServoLoop loop(cfg, ServoDevices{&mouse, nullptr, &dev});
   loop.Start(clock);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));  // warm-up outside the counted window
@@ -66,12 +73,19 @@ long AllocationsWhileTicking(LoopClock clock) {
   const std::uint64_t frames0 = dev.frames();
   g_allocations = 0;
   g_counting = true;
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  // At least 500 ms and 300 ticks and exchanges (a loaded machine takes longer), at most 20 s.
+  const auto start = std::chrono::steady_clock::now();
+  for (;;) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    loop.ReadSnapshot(&s);
+    const auto waited = std::chrono::steady_clock::now() - start;
+    if (waited > std::chrono::seconds(20)) break;
+    if (waited > std::chrono::milliseconds(500) && s.tick > tick0 + 300 && dev.frames() > frames0 + 300) break;
+  }
   g_counting = false;
   const long n = g_allocations.load();
-  loop.ReadSnapshot(&s);
-  EXPECT_GT(s.tick, tick0 + 100) << "the loop did not tick in the window";
-  EXPECT_GT(dev.frames(), frames0 + 100) << "the board was not exchanged with in the window";
+  EXPECT_GT(s.tick, tick0 + 300) << "the loop did not tick in the window";
+  EXPECT_GT(dev.frames(), frames0 + 300) << "the board was not exchanged with in the window";
   EXPECT_EQ(s.device, DeviceKind::kStylus);
   EXPECT_EQ(dev.error(), DeviceError::kNone) << dev.message();
   loop.Stop();
