@@ -102,6 +102,7 @@ void ReportHaply(double seconds) {
   }
   kh::haptics::HaplyParams hp;
   hp.port = board.port();
+  hp.measure_cpu_time = true;
   kh::haptics::HaplyDevice dev(hp);
   if (!dev.Open()) {
     std::printf("haply: %s\n", dev.message().c_str());
@@ -127,6 +128,7 @@ void ReportHaply(double seconds) {
   };
   std::printf("Haply (stand-in board on a pty, %.0f s, servo tick inside the I/O thread, 1 us bins):\n", seconds);
   line("exchange without the answer wait (tick incl.)", dev.exchange_compute());
+  line("same, I/O thread CPU time (cpu)", dev.exchange_cpu());
   line("wait for the board's answer", dev.answer_wait());
   std::printf("%-44s ticks %llu  tick_time median %.1f us  p99.9 %.1f us  device %s  bad %llu  missed %llu\n",
               "servo loop", static_cast<unsigned long long>(s.stats.ticks), s.stats.tick_time.p50 * 1e6,

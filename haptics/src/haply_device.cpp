@@ -42,6 +42,12 @@ std::uint64_t NowNs() {
   return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(ts.tv_nsec);
 }
 
+std::uint64_t ThreadCpuNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(ts.tv_nsec);
+}
+
 timespec ToTimespec(std::uint64_t ns) {
   timespec ts{};
   ts.tv_sec = static_cast<time_t>(ns / 1000000000ull);
@@ -193,7 +199,8 @@ HaplyDevice::HaplyDevice(const HaplyParams& params)
     : params_(params),
       fb_(PantographAsFiveBar(params.geometry)),
       wait_hist_(std::make_unique<DurationHistogram>()),
-      compute_hist_(std::make_unique<DurationHistogram>()) {
+      compute_hist_(std::make_unique<DurationHistogram>()),
+      cpu_hist_(std::make_unique<DurationHistogram>()) {
   std::snprintf(info_.name, sizeof(info_.name), "Haply 2DIY (not open)");
   info_.renders_force = true;
 }
@@ -207,6 +214,7 @@ std::string HaplyDevice::message() const {
 
 const DurationHistogram& HaplyDevice::answer_wait() const { return *wait_hist_; }
 const DurationHistogram& HaplyDevice::exchange_compute() const { return *compute_hist_; }
+const DurationHistogram& HaplyDevice::exchange_cpu() const { return *cpu_hist_; }
 
 void HaplyDevice::Fail(DeviceError e, const char* what, int err) {
   {
@@ -412,6 +420,7 @@ void HaplyDevice::IoMain() {
     }
     if (stop_.load(std::memory_order_acquire)) break;
     const std::uint64_t t0 = NowNs();
+    const std::uint64_t cpu0 = params_.measure_cpu_time ? ThreadCpuNs() : 0;
     if (frame_force_set_) {
       force_cmd_ = frame_force_;
     } else {
@@ -432,6 +441,7 @@ void HaplyDevice::IoMain() {
     const std::uint64_t t1 = NowNs();
     wait_hist_->Add(wait);
     compute_hist_->Add(static_cast<double>(t1 - t0) * 1e-9 - wait);
+    if (params_.measure_cpu_time) cpu_hist_->Add(static_cast<double>(ThreadCpuNs() - cpu0) * 1e-9);
     frames_.fetch_add(1, std::memory_order_acq_rel);
     if (x.result == 3) {
       SendZeroBestEffort();
@@ -588,6 +598,7 @@ bool HaplyDevice::Open() {
   frames_.store(0, std::memory_order_release);
   wait_hist_->Clear();
   compute_hist_->Clear();
+  cpu_hist_->Clear();
   stop_.store(false, std::memory_order_release);
   io_ = std::thread([this] { IoMain(); });
   return true;

@@ -61,6 +61,7 @@ struct HaplyParams {
   int max_bad_frames = 8;           ///< garbage frames in a row before the link counts as broken [-]
   double setup_listen = 0.02;       ///< after the set-up, bytes arriving within this tell another firmware [s]
   double velocity_cutoff_hz = 40.0; ///< low-pass cutoff of the finite-difference velocity [Hz]
+  bool measure_cpu_time = false;    ///< also keep each exchange's thread CPU time (exchange_cpu(); benches)
   int stale_reads = 200;            ///< servo Read() calls without a new frame before kStalled [-]
 };
 
@@ -130,6 +131,9 @@ class HaplyDevice final : public Device {
   const DurationHistogram& answer_wait() const;
   /// Compute time of the I/O thread per exchange, excluding the wait for the answer [s] (same rule).
   const DurationHistogram& exchange_compute() const;
+  /// The I/O thread's CPU time per exchange (CLOCK_THREAD_CPUTIME_ID; the wait blocks and costs next to
+  /// none) [s], when measure_cpu_time is set (same rule).
+  const DurationHistogram& exchange_cpu() const;
   const HaplyParams& params() const { return params_; }
 
  private:
@@ -163,6 +167,7 @@ class HaplyDevice final : public Device {
   TripleBuffer<Eigen::Vector3d> force_in_;
   std::unique_ptr<DurationHistogram> wait_hist_;
   std::unique_ptr<DurationHistogram> compute_hist_;
+  std::unique_ptr<DurationHistogram> cpu_hist_;
   // I/O-thread state.
   PantographPose pose_;
   bool have_pose_ = false;
