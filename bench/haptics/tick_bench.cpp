@@ -87,12 +87,13 @@ void Report(const char* name, kh::engine::MechanismKind kind, kh::engine::Behavi
   }
 }
 
-// The Haply against the stand-in board, the hand walking a 4 cm square in the device's box; the servo loop
+// The Haply against the stand-in board, the hand walking a 6 mm square about the box's centre; the servo loop
 // (five-bar, dynamic) ticks inside the device's I/O thread (LoopClock::kDeviceScheduler).
 void ReportHaply(double seconds) {
   kh::testing::FakeHaplyConfig bc;
   for (int i = 0; i <= 4 * static_cast<int>(seconds); ++i) {
-    const Eigen::Vector2d corners[4] = {{-0.001, 0.07}, {0.039, 0.07}, {0.039, 0.11}, {-0.001, 0.11}};
+    // 6 mm of the handle = 3 cm of the scene at the fitted scale 5: the scripted bench's square.
+    const Eigen::Vector2d corners[4] = {{0.016, 0.087}, {0.022, 0.087}, {0.022, 0.093}, {0.016, 0.093}};
     bc.hand.push_back({0.25 * i, corners[i % 4]});
   }
   kh::testing::FakeHaplyBoard board(bc);
@@ -103,6 +104,7 @@ void ReportHaply(double seconds) {
   kh::haptics::HaplyParams hp;
   hp.port = board.port();
   hp.measure_cpu_time = true;
+  hp.stall_timeout = 2.0;  // a machine shared with parallel builds starves threads beyond the default 0.2 s
   kh::haptics::HaplyDevice dev(hp);
   if (!dev.Open()) {
     std::printf("haply: %s\n", dev.message().c_str());
@@ -114,6 +116,7 @@ void ReportHaply(double seconds) {
   c.sim.behaviour = kh::engine::Behaviour::kDynamic;
   c.stylus_mapping = kh::haptics::FitStylusMapping({-0.1, 0.0}, {0.2, 0.3}, dev.info());
   c.start_device = kh::haptics::DeviceKind::kStylus;
+  c.scheduler_stall_timeout = 2.0;
   kh::haptics::ServoLoop loop(c, kh::haptics::ServoDevices{&mouse, nullptr, &dev});
   loop.Start(kh::haptics::LoopClock::kDeviceScheduler);
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
