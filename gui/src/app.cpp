@@ -76,6 +76,8 @@ App::App(const AppOptions& options) : options_(options), eval_(std::make_unique<
     stylus_found_ = stylus_->Open();
     stylus_status_ = StylusStatus();
     stylus_side_ = kFiveBar;  // a planar five-bar felt through a five-bar
+    // Asked for by name: a board that does not open is an error on screen, not only a status line.
+    if (!stylus_found_) device_error_ = "Haply " + stylus_status_ + "; the mouse drives both mechanisms";
   } else if (options_.probe_stylus) {
     stylus_ = std::make_unique<haptics::OpenHapticsDevice>();
     stylus_found_ = stylus_->Open();

@@ -3,6 +3,7 @@
 #include <dirent.h>
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/ioctl.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -230,7 +231,8 @@ void HaplyDevice::Fail(DeviceError e, const char* what, int err) {
 
 bool HaplyDevice::WriteAll(const std::uint8_t* buf, std::size_t n, double timeout_s) {
   const int fd = fd_.load(std::memory_order_acquire);
-  const std::uint64_t deadline = NowNs() + static_cast<std::uint64_t>(timeout_s * 1e9);
+  std::uint64_t until = NowNs() + static_cast<std::uint64_t>(timeout_s * 1e9);
+  bool extended = false;
   std::size_t done = 0;
   while (done < n) {
     const ssize_t w = ::write(fd, buf + done, n - done);
@@ -241,12 +243,18 @@ bool HaplyDevice::WriteAll(const std::uint8_t* buf, std::size_t n, double timeou
     if (w < 0 && errno == EINTR) continue;
     if (w < 0 && errno != EAGAIN) return false;
     const std::uint64_t now = NowNs();
-    if (now >= deadline) {
-      errno = EAGAIN;
+    // Half a packet on the wire would shift every packet after it: once begun, a packet gets the stall
+    // time-out to finish, and one that cannot finish is reported as EPROTO (the link is lost).
+    if (done > 0 && !extended) {
+      until = std::max(until, now + static_cast<std::uint64_t>(params_.stall_timeout * 1e9));
+      extended = true;
+    }
+    if (now >= until) {
+      errno = done == 0 ? EAGAIN : EPROTO;
       return false;
     }
     pollfd p{fd, POLLOUT, 0};
-    const timespec ts = ToTimespec(deadline - now);
+    const timespec ts = ToTimespec(until - now);
     ppoll(&p, 1, &ts, nullptr);
   }
   return true;
@@ -287,6 +295,13 @@ HaplyDevice::Xchg HaplyDevice::Exchange(const Eigen::Vector2d& tau, double timeo
   }
   std::uint8_t out[16];
   const std::size_t n_out = EncodeHaplyTorques(params_, tau, out, sizeof out);
+  // Packets the board has not read yet: more than two means it is behind (torques queued now would act
+  // late), and a full queue would cut the next packet in half. This exchange is then missed.
+  int queued = 0;
+  if (ioctl(fd, TIOCOUTQ, &queued) == 0 && queued > static_cast<int>(2 * n_out)) {
+    x.result = 2;
+    return x;
+  }
   if (!WriteAll(out, n_out, timeout_s)) {
     if (errno == EAGAIN) {
       x.result = 2;  // the board does not even read
@@ -445,7 +460,11 @@ void HaplyDevice::IoMain() {
     frames_.fetch_add(1, std::memory_order_acq_rel);
     if (x.result == 3) {
       SendZeroBestEffort();
-      Fail(DeviceError::kUnplugged, x.err == 0 ? "end of file on the port" : "the port failed", x.err);
+      if (x.err == EPROTO) {
+        Fail(DeviceError::kStalled, "the board stopped reading in the middle of a torque packet", 0);
+      } else {
+        Fail(DeviceError::kUnplugged, x.err == 0 ? "end of file on the port" : "the port failed", x.err);
+      }
       break;
     }
     if (good) {

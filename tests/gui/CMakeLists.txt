@@ -120,10 +120,17 @@ if(TARGET fake_haply)
   # A stall time-out for a machine shared with parallel builds (the default 0.2 s tripped there).
   set_tests_properties(gui_shot_haply PROPERTIES FIXTURES_SETUP gui_shot_haply RESOURCE_LOCK xvfb TIMEOUT 90
     ENVIRONMENT "KINHAPTICS_HAPLY_STALL_TIMEOUT=2")
+  # The same drag, and the board stalls at 6 s (from its set-up), mid-drag.
+  add_test(NAME gui_shot_haply_stall
+    COMMAND gui_haply_shot ${shots}/haply_stall_trace.json -- ${xvfb} $<TARGET_FILE:kinhaptics> gui --haply @PORT@
+      --frames 2 --results ${shots}/haply_stall_results.csv --script ${data}/haply_stall.script
+      --screenshot ${shots}/haply_stall.png)
+  set_tests_properties(gui_shot_haply_stall PROPERTIES FIXTURES_SETUP gui_shot_haply_stall RESOURCE_LOCK xvfb
+    TIMEOUT 90 ENVIRONMENT "KINHAPTICS_HAPLY_STALL_TIMEOUT=2;HAPLY_SHOT_FAULT=stall;HAPLY_SHOT_FAULT_AT=6")
   add_executable(gui_haply_check haply_screenshot_test.cpp)
   target_link_libraries(gui_haply_check PRIVATE kinhaptics::mechanisms kinhaptics::options GTest::gtest_main
     PkgConfig::STB nlohmann_json::nlohmann_json)
   add_test(NAME gui_check_HaplyDrag COMMAND gui_haply_check)
   set_tests_properties(gui_check_HaplyDrag PROPERTIES ENVIRONMENT KINHAPTICS_GUI_SHOTS=${shots}
-    FIXTURES_REQUIRED gui_shot_haply)
+    FIXTURES_REQUIRED "gui_shot_haply;gui_shot_haply_stall")
 endif()

@@ -116,4 +116,20 @@ TEST(HaplyDrag, ScreenshotShowsTheFiveBarCursorInTheDangerColour) {
   stbi_image_free(px);
 }
 
+// The board stalled mid-drag: zero torque was the last thing it got, the five-bar is back on the mouse and the
+// reason is in the banner (the status file's errors are the ones on screen).
+TEST(HaplyStall, ZeroTorqueFellBackToTheMouseWithTheReasonOnScreen) {
+  const json st = LoadJson("haply_stall.png.json");
+  const json tr = LoadJson("haply_stall_trace.json");
+  ASSERT_TRUE(tr["faulted"].get<bool>()) << "the board never stalled (the run ended first)";
+  EXPECT_GE(tr["torque_packets_since_fault"].get<long>(), 1);
+  EXPECT_EQ(tr["tau_last_since_fault"][0].get<double>(), 0.0);
+  EXPECT_EQ(tr["tau_last_since_fault"][1].get<double>(), 0.0);
+  ASSERT_TRUE(st.contains("stylus"));
+  EXPECT_EQ(st["stylus"]["loop_device"].get<std::string>(), "mouse");
+  bool said = false;
+  for (const auto& e : st["errors"]) said = said || e.get<std::string>().find("board stopped answering") != std::string::npos;
+  EXPECT_TRUE(said) << st["errors"].dump();
+}
+
 }  // namespace

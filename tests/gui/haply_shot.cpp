@@ -3,14 +3,18 @@
 // straight down through its parallel singularity (the distal links aligned, E at (0.05, 0.048) m for the
 // default five-bar), and the trace (hand, handle, torques, the mapping the path was planned with) is written
 // as JSON for the checker (haply_screenshot_test.cpp). Usage: gui_haply_shot TRACE.json -- COMMAND ARGS...
-// Exits with the command's status.
+// Exits with the command's status. HAPLY_SHOT_FAULT=unplug|garbage|stall and HAPLY_SHOT_FAULT_AT=SECONDS
+// (from the first set-up) make the board fail mid-drag.
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <thread>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -62,8 +66,31 @@ int main(int argc, char** argv) {
     std::perror("gui_haply_shot: exec");
     _exit(127);
   }
+  // The fault, when asked for: set once the hand's clock has run that long.
+  const char* fault_name = std::getenv("HAPLY_SHOT_FAULT");
+  const char* fault_at = std::getenv("HAPLY_SHOT_FAULT_AT");
+  kh::testing::FakeHaplyFault fault = kh::testing::FakeHaplyFault::kNone;
+  if (fault_name != nullptr) {
+    const std::string f = fault_name;
+    fault = f == "unplug"    ? kh::testing::FakeHaplyFault::kUnplug
+            : f == "garbage" ? kh::testing::FakeHaplyFault::kGarbage
+            : f == "stall"   ? kh::testing::FakeHaplyFault::kStall
+                             : kh::testing::FakeHaplyFault::kNone;
+  }
+  const double at = fault_at != nullptr ? std::atof(fault_at) : 0.0;
   int status = 0;
-  waitpid(pid, &status, 0);
+  bool faulted = false;
+  for (;;) {
+    const pid_t done = waitpid(pid, &status, WNOHANG);
+    if (done == pid) break;
+    const double t0 = board.hand_t0();
+    if (!faulted && fault != kh::testing::FakeHaplyFault::kNone && t0 >= 0 && board.Observe().t - t0 >= at) {
+      board.SetFault(fault);
+      faulted = true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  const auto after_fault = board.Observe();
   board.Stop();
 
   using nlohmann::json;
@@ -78,6 +105,10 @@ int main(int argc, char** argv) {
   j["setup_ok"] = o.setup_ok;
   j["protocol_error"] = o.protocol_error;
   j["torque_packets"] = o.torque_packets;
+  j["fault"] = fault_name != nullptr ? fault_name : "";
+  j["faulted"] = faulted;
+  j["torque_packets_since_fault"] = after_fault.torque_packets_since_fault;
+  j["tau_last_since_fault"] = {after_fault.tau_last_since_fault.x(), after_fault.tau_last_since_fault.y()};
   json samples = json::array();
   double last_t = -1;
   for (const auto& s : board.Trace()) {
