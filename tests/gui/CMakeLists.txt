@@ -130,7 +130,12 @@ if(TARGET fake_haply)
   add_executable(gui_haply_check haply_screenshot_test.cpp)
   target_link_libraries(gui_haply_check PRIVATE kinhaptics::mechanisms kinhaptics::options GTest::gtest_main
     PkgConfig::STB nlohmann_json::nlohmann_json)
-  add_test(NAME gui_check_HaplyDrag COMMAND gui_haply_check)
-  set_tests_properties(gui_check_HaplyDrag PROPERTIES ENVIRONMENT KINHAPTICS_GUI_SHOTS=${shots}
-    FIXTURES_REQUIRED "gui_shot_haply;gui_shot_haply_stall")
+  foreach(suite_shot HaplyDrag:gui_shot_haply HaplyStall:gui_shot_haply_stall)
+    string(REPLACE ":" ";" pair ${suite_shot})
+    list(GET pair 0 suite)
+    list(GET pair 1 shot)
+    add_test(NAME gui_check_${suite} COMMAND gui_haply_check --gtest_filter=${suite}.*)
+    set_tests_properties(gui_check_${suite} PROPERTIES ENVIRONMENT KINHAPTICS_GUI_SHOTS=${shots}
+      FIXTURES_REQUIRED ${shot})
+  endforeach()
 endif()

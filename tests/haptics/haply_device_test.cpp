@@ -278,6 +278,27 @@ TEST(HaplyDeviceTest, AShortBurstOfGarbageIsCountedAndSurvived) {
   EXPECT_GE(dev.bad_frames(), 3u);
 }
 
+// Answers arriving after the time-out (a board or host held up): counted as bad, then the line is let go
+// quiet and the frames line up again (no late answer shifts the ones after it).
+TEST(HaplyDeviceTest, LateAnswersAreDroppedAndTheFramesLineUpAgain) {
+  FakeHaplyBoard board(FakeHaplyConfig{});
+  ASSERT_TRUE(board.Start());
+  HaplyParams p = ParamsFor(board);
+  p.answer_timeout = 0.004;
+  HaplyDevice dev(p);
+  ASSERT_TRUE(dev.Open()) << dev.message();
+  board.Freeze({0.03, 0.1});
+  ReadAfterAnswers(dev, board, 5);
+  board.LateBurst(3, 0.010);
+  ASSERT_TRUE(WaitFor([&] { return dev.bad_frames() + dev.missed_answers() >= 1; }, 4.0));
+  ReadAfterAnswers(dev, board, 30);
+  const std::uint64_t bad = dev.bad_frames();
+  const DeviceState s = ReadAfterAnswers(dev, board, 50);
+  EXPECT_EQ(dev.error(), DeviceError::kNone) << dev.message();
+  EXPECT_LE(dev.bad_frames(), bad + 2) << "the frames did not line up again";
+  EXPECT_LT((s.p_D.head<2>() - PantographToDevice(board.Observe().p_PE)).norm(), kPositionTol);
+}
+
 // Each fault: the device reports it, Read and WriteForce refuse, and the last torques the board got after
 // the fault are zero (or the port is gone); never a crash or a hang.
 void ExpectFaultEndsInZeroTorque(FakeHaplyFault fault, DeviceError expected, bool port_still_there,

@@ -140,6 +140,11 @@ void FakeHaplyBoard::SetFault(FakeHaplyFault f) {
 
 void FakeHaplyBoard::GarbageBurst(int n) { garbage_left_.store(n); }
 
+void FakeHaplyBoard::LateBurst(int n, double seconds) {
+  late_s_.store(seconds);
+  late_left_.store(n);
+}
+
 void FakeHaplyBoard::Freeze(const Eigen::Vector2d& p_P) {
   std::lock_guard<std::mutex> lock(mu_);
   p_ = p_P;
@@ -291,6 +296,10 @@ void FakeHaplyBoard::Handle(const std::uint8_t* b, std::size_t n) {
   if (f == FakeHaplyFault::kStall || f == FakeHaplyFault::kEof) return;
   lock.unlock();
   if (cfg_.answer_delay > 0) usleep(static_cast<useconds_t>(cfg_.answer_delay * 1e6));
+  if (late_left_.load() > 0) {
+    late_left_.fetch_sub(1);
+    usleep(static_cast<useconds_t>(late_s_.load() * 1e6));
+  }
   Answer();
 }
 

@@ -88,6 +88,8 @@ class FakeHaplyBoard {
   void SetFault(FakeHaplyFault f);
   /// The next n answers are garbage, then back to normal.
   void GarbageBurst(int n);
+  /// The next n answers come `seconds` late, then back to normal.
+  void LateBurst(int n, double seconds);
   /// Holds the handle still at p_P (no forces move it) until Release().
   void Freeze(const Eigen::Vector2d& p_P);
   void Release();
@@ -121,6 +123,8 @@ class FakeHaplyBoard {
   std::atomic<bool> stop_{false};
   std::atomic<FakeHaplyFault> fault_{FakeHaplyFault::kNone};
   std::atomic<int> garbage_left_{0};
+  std::atomic<int> late_left_{0};
+  std::atomic<double> late_s_{0.0};
   std::uint64_t start_ns_ = 0;
   mutable std::mutex mu_;
   FakeHaplyObserved obs_;
