@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -575,6 +576,11 @@ bool HaplyDevice::Open() {
     Close();
     Fail(DeviceError::kWrongFirmware, what, 0);
     return false;
+  }
+  // The board reads the reset and the set-up first (the exchange below refuses to queue behind them).
+  const std::uint64_t drain_end = NowNs() + static_cast<std::uint64_t>(kProbeTimeout * 1e9);
+  for (int queued = 1; NowNs() < drain_end && ioctl(fd, TIOCOUTQ, &queued) == 0 && queued > 0;) {
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
   // One zero-torque exchange: the answer must be one 9-byte angle frame led by the id.
   Eigen::Vector2d q;
