@@ -199,7 +199,9 @@ void App::StartLoops() {
     const bool haply_here = stylus_found_ && !options_.haply_port.empty() && s.index == stylus_side_;
     if (haply_here) {
       cfg.start_device = haptics::DeviceKind::kStylus;
-      cfg.scheduler_stall_timeout = HaplyStallTimeout();
+      // Longer than the device's own stall time-out, so that the device names the fault (the banner says
+      // "board stopped answering", not only that the ticks stopped).
+      cfg.scheduler_stall_timeout = 1.5 * HaplyStallTimeout();
     }
     s.loop = std::make_unique<haptics::ServoLoop>(cfg, devices);
     s.loop->Tick();  // one tick so that the first snapshot exists before the thread runs
