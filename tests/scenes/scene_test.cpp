@@ -263,12 +263,59 @@ INSTANTIATE_TEST_SUITE_P(
                 "6:29", "case[0].mode_change.after_waypoint"},
         BadCase{"case is not an array of tables", "case = 3\n", "1:8", "case"},
         BadCase{"a time-out whose tick count would overflow", "[runner]\ntimeout = 1e7\n", "2:11", "runner.timeout"},
-        BadCase{"unterminated string", "[scene]\ntitle = \"abc\n", "2:13", "syntax"}));
+        BadCase{"unterminated string", "[scene]\ntitle = \"abc\n", "2:13", "syntax"},
+        // Stability is checked for both mechanisms, in the dynamic behaviour too, at the scene's own key.
+        BadCase{"a hand too slow for its path",
+                "[[case]]\nname='a'\nmechanism='serial'\norigin=[0.25,0]\ntarget=[0.2,0.1]\nspeed=1e-4\n"
+                "waypoints=[[0.2,0.1],[0.25,0],[0.2,0.1],[0.25,0]]\n",
+                "6:7", "case[0].speed"},
+        BadCase{"a hand slower than 0.1 mm/s", "[runner]\nspeed = 1e-300\n", "2:9", "runner.speed"},
+        BadCase{"unstable serial joint damping", "[serial]\njoint_damping = 100.0\n", "2:17", "serial.joint_damping"},
+        BadCase{"unstable five-bar joint damping", "[fivebar]\njoint_damping = 100.0\n", "2:17",
+                "fivebar.joint_damping"},
+        BadCase{"masses too light for the default damping", "[serial]\nmasses = [1e-9, 0.1]\n", "1:1",
+                "serial.joint_damping"},
+        BadCase{"unstable dynamic coupler",
+                "[simulation]\nbehaviour = 'dynamic'\ncoupler = { stiffness = 1e12, damping = 2.0 }\n", "3:25",
+                "simulation.coupler.stiffness"}));
+
+// A coupler too stiff for the dynamic behaviour is the scene's error only when the scene is dynamic; the
+// switch to dynamic refuses it on its own (engine::Validate in the GUI and the runner).
+TEST(SceneTest, AStiffCouplerIsAllowedInAKinematicScene) {
+  const SceneResult r = ParseScene("[simulation]\nbehaviour = 'kinematic'\ncoupler = { stiffness = 1e6, damping = 2.0 }\n",
+                                   "k.toml");
+  EXPECT_TRUE(std::holds_alternative<Scene>(r)) << std::get<ParseError>(r).ToString();
+}
+
+TEST(SceneTest, AnUnstableJointDampingNamesTheSceneKeyAndTheBound) {
+  const std::string e = ParseBad("[fivebar]\njoint_damping = 100.0\n").ToString();
+  EXPECT_NE(e.find("fivebar.joint_damping: 100 N*m*s/rad is unstable on these links at dt 0.001 s: at most"),
+            std::string::npos)
+      << e;
+  EXPECT_EQ(e.find("physics."), std::string::npos) << e;  // the engine's struct name is no scene key
+  const std::string c =
+      ParseBad("[simulation]\nbehaviour = 'dynamic'\ncoupler = { stiffness = 1e12, damping = 2.0 }\n").ToString();
+  EXPECT_NE(c.find("with simulation.coupler.damping 2 N*s/m is unstable"), std::string::npos) << c;
+}
+
+TEST(SceneTest, LoadSceneRefusesSpecialFilesAndReadsABomAndCrlf) {
+  for (const char* dev : {"/dev/zero", "/dev/urandom", "/dev/full"}) {
+    SceneResult r = LoadScene(dev);
+    ASSERT_TRUE(std::holds_alternative<ParseError>(r)) << dev;
+    EXPECT_EQ(std::get<ParseError>(r).ToString(), std::string(dev) + ":0:0: file: is a character device, not a scene file");
+  }
+  const test::TempPath file("bom.toml");
+  test::WriteFile(file.str(), "\xEF\xBB\xBF[scene]\r\ntitle = \"bom\"\r\n[serial]\r\nl1 = 0.21\r\n");
+  SceneResult r = LoadScene(file.str());
+  ASSERT_TRUE(std::holds_alternative<Scene>(r)) << std::get<ParseError>(r).ToString();
+  EXPECT_EQ(std::get<Scene>(r).title, "bom");
+  EXPECT_EQ(std::get<Scene>(r).serial.params.serial.l1, 0.21);
+}
 
 TEST(SceneTest, LoadSceneReportsAMissingFileWithoutThrowing) {
   SceneResult r = LoadScene("/nonexistent/kinhaptics/scene.toml");
   ASSERT_TRUE(std::holds_alternative<ParseError>(r));
-  EXPECT_EQ(std::get<ParseError>(r).ToString(), "/nonexistent/kinhaptics/scene.toml:0:0: file: cannot be opened");
+  EXPECT_EQ(std::get<ParseError>(r).ToString(), "/nonexistent/kinhaptics/scene.toml:0:0: file: cannot be opened: No such file or directory");
 }
 
 TEST(SceneTest, LoadSceneRefusesAFolder) {
