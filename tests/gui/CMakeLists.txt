@@ -182,3 +182,35 @@ endif()
 add_test(NAME gui_no_display_runs_headless COMMAND env -u DISPLAY -u WAYLAND_DISPLAY $<TARGET_FILE:kinhaptics>)
 set_tests_properties(gui_no_display_runs_headless PROPERTIES
   PASS_REGULAR_EXPRESSION "no display \\(DISPLAY is not set\\); running the default study case headless instead\n\\{.*\"reached\":true")
+
+# The Haply 2DIY through the stand-in board (tests/haptics/fake_haply): gui_haply_shot owns the board's pty,
+# runs the GUI on it (@PORT@) and writes the board's trace; the checker reads the trace, the PNG and its JSON.
+if(TARGET fake_haply)
+  add_executable(gui_haply_shot haply_shot.cpp)
+  target_link_libraries(gui_haply_shot PRIVATE fake_haply kinhaptics::haptics kinhaptics::mechanisms kinhaptics::options
+    nlohmann_json::nlohmann_json)
+  add_test(NAME gui_shot_haply
+    COMMAND gui_haply_shot ${shots}/haply_trace.json -- ${xvfb} $<TARGET_FILE:kinhaptics> gui --haply @PORT@
+      --frames 2 --results ${shots}/haply_results.csv --script ${data}/haply.script --screenshot ${shots}/haply.png)
+  # A stall time-out for a machine shared with parallel builds (the default 0.2 s tripped there).
+  set_tests_properties(gui_shot_haply PROPERTIES FIXTURES_SETUP gui_shot_haply RESOURCE_LOCK xvfb TIMEOUT 90
+    ENVIRONMENT "KINHAPTICS_HAPLY_STALL_TIMEOUT=2")
+  # The same drag, and the board stalls at 6 s (from its set-up), mid-drag.
+  add_test(NAME gui_shot_haply_stall
+    COMMAND gui_haply_shot ${shots}/haply_stall_trace.json -- ${xvfb} $<TARGET_FILE:kinhaptics> gui --haply @PORT@
+      --frames 2 --results ${shots}/haply_stall_results.csv --script ${data}/haply_stall.script
+      --screenshot ${shots}/haply_stall.png)
+  set_tests_properties(gui_shot_haply_stall PROPERTIES FIXTURES_SETUP gui_shot_haply_stall RESOURCE_LOCK xvfb
+    TIMEOUT 90 ENVIRONMENT "KINHAPTICS_HAPLY_STALL_TIMEOUT=2;HAPLY_SHOT_FAULT=stall;HAPLY_SHOT_FAULT_AT=6")
+  add_executable(gui_haply_check haply_screenshot_test.cpp)
+  target_link_libraries(gui_haply_check PRIVATE kinhaptics::mechanisms kinhaptics::options GTest::gtest_main
+    PkgConfig::STB nlohmann_json::nlohmann_json)
+  foreach(suite_shot HaplyDrag:gui_shot_haply HaplyStall:gui_shot_haply_stall)
+    string(REPLACE ":" ";" pair ${suite_shot})
+    list(GET pair 0 suite)
+    list(GET pair 1 shot)
+    add_test(NAME gui_check_${suite} COMMAND gui_haply_check --gtest_filter=${suite}.*)
+    set_tests_properties(gui_check_${suite} PROPERTIES ENVIRONMENT KINHAPTICS_GUI_SHOTS=${shots}
+      FIXTURES_REQUIRED ${shot})
+  endforeach()
+endif()
