@@ -10,6 +10,7 @@
 
 #include "app_state.h"
 #include "draw.h"
+#include "mode_check.h"
 #include "kinhaptics/mechanisms/fast_kinematics.h"
 #include "kinhaptics/mechanisms/friction.h"
 #include "kinhaptics/scenes/results.h"
@@ -39,6 +40,11 @@ constexpr double kSliderRestSeconds = 0.3;
 constexpr double kParamsSendInterval = 0.2;
 // Frame-build samples kept for the status file and the rates panel.
 constexpr std::size_t kFrameTimesMax = 100000;
+// Background of a refused mode change's text under the mechanism (the screenshot checker looks for it).
+constexpr Rgba kRefusalBackground{0.70f, 0.33f, 0.04f, 0.94f};
+// The case's marks: origin yellow, target pink (rings on the plane and their labels).
+constexpr Rgba kOriginLabelColour{1.0f, 0.9f, 0.1f, 1.f};
+constexpr Rgba kTargetLabelColour{1.0f, 0.45f, 0.75f, 1.f};
 
 namespace {
 
@@ -49,15 +55,19 @@ ImU32 ToImColour(const Rgba& c) {
                   static_cast<int>(c.a * 255));
 }
 
-std::string ModeText(int m, const engine::Mode& mode) {
-  char buf[64];
-  if (m == kSerial) {
-    std::snprintf(buf, sizeof buf, "posture %+d", mode.posture);
-  } else {
-    std::snprintf(buf, sizeof buf, "working (%+d, %+d), assembly %+d", mode.working.s1, mode.working.s2,
-                  mode.assembly);
+// Text with a one-pixel dark outline: readable over any colour of the view.
+void OutlinedText(ImDrawList* dl, const ImVec2& at, ImU32 col, const char* text) {
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      if (dx != 0 || dy != 0) dl->AddText(ImVec2(at.x + static_cast<float>(dx), at.y + static_cast<float>(dy)), IM_COL32(8, 8, 10, 255), text);
+    }
   }
-  return buf;
+  dl->AddText(at, col, text);
+}
+
+nlohmann::json ModeJson(bool serial, const engine::Mode& mode) {
+  if (serial) return {{"posture", mode.posture}};
+  return {{"working", {mode.working.s1, mode.working.s2}}, {"assembly", mode.assembly}};
 }
 
 }  // namespace
@@ -70,11 +80,18 @@ App::App(const AppOptions& options) : options_(options), eval_(std::make_unique<
     sides_[m] = std::make_unique<Side>();
     sides_[m]->index = m;
   }
-  if (options_.probe_stylus) {
+  haply_ports_ = HaplyPortsText();
+  if (!options_.haply_port.empty()) {
+    stylus_ = std::make_unique<haptics::HaplyDevice>(HaplyParamsFor(options_.haply_port));
+    stylus_found_ = stylus_->Open();
+    stylus_status_ = StylusStatus();
+    stylus_side_ = kFiveBar;  // a planar five-bar felt through a five-bar
+    // Asked for by name: a board that does not open is an error on screen, not only a status line.
+    if (!stylus_found_) device_error_ = "Haply " + stylus_status_ + "; the mouse drives both mechanisms";
+  } else if (options_.probe_stylus) {
     stylus_ = std::make_unique<haptics::OpenHapticsDevice>();
     stylus_found_ = stylus_->Open();
-    stylus_status_ = stylus_found_ ? std::string("found: ") + stylus_->info().name
-                                   : "not found (" + std::string(haptics::ToString(stylus_->error())) + ")";
+    stylus_status_ = StylusStatus();
   } else {
     stylus_status_ = "not probed";
   }
@@ -99,14 +116,24 @@ App::~App() {
 }
 
 void App::ApplyScene(const scenes::Scene& scene) {
+  EndTrialEarly("a scene was loaded");
   for (auto& s : sides_) {
     if (s->loop) s->loop->Stop();
     s->loop.reset();
   }
+  const bool had_scene = sides_[kSerial]->have_snap;
   scene_ = scene;
-  const scenes::MechanismSetup* setups[2] = {&scene_.serial, &scene_.fivebar};
+  scenes::MechanismSetup* setups[2] = {&scene_.serial, &scene_.fivebar};
   for (int m = 0; m < 2; ++m) {
     Side& s = *sides_[m];
+    // What a scene does not set stays as it was: a mechanism without its section and without a case in
+    // the new scene keeps its parameters and its live mode.
+    bool has_case = false;
+    for (const scenes::StudyCase& c : scene_.cases) has_case |= (c.mechanism == MechanismKind::kSerial) == (m == kSerial);
+    if (had_scene && !setups[m]->in_file && !has_case) {
+      setups[m]->params = s.params;
+      setups[m]->initial_mode = s.snap.step.mode;
+    }
     s.params = setups[m]->params;
     s.mode = setups[m]->initial_mode;
     s.trajectory.clear();
@@ -137,12 +164,11 @@ std::optional<std::string> App::ReconnectStylus() {
   // No loop reads the stylus now (each fell back to the mouse, or never had it): safe to close and reopen.
   stylus_->Close();
   stylus_found_ = stylus_->Open();
+  stylus_status_ = StylusStatus();
   if (!stylus_found_) {
     // The loops keep their pointer to the (closed) device; selecting it fails cleanly until it is back.
-    stylus_status_ = "not found (" + std::string(haptics::ToString(stylus_->error())) + ")";
     return "stylus: " + stylus_status_;
   }
-  stylus_status_ = std::string("found: ") + stylus_->info().name;
   device_error_.clear();
   if (!was_found) {
     // The loops were built without a stylus: rebuild them with it (E goes back to the case's origin).
@@ -188,11 +214,22 @@ void App::StartLoops() {
     haptics::ServoDevices devices;
     devices.mouse = s.mouse.get();
     devices.stylus = stylus_found_ ? stylus_.get() : nullptr;
+    // The Haply's side ticks inside the device's exchange, right after the angles arrive (the board paces
+    // the loop); a busy desktop's gaps are not deadline misses there, only a stall (HaplyStallTimeout) is.
+    const bool haply_here = stylus_found_ && !options_.haply_port.empty() && s.index == stylus_side_;
+    if (haply_here) {
+      cfg.start_device = haptics::DeviceKind::kStylus;
+      // Longer than the device's own stall time-out, so that the device names the fault (the banner says
+      // "board stopped answering", not only that the ticks stopped).
+      cfg.scheduler_stall_timeout = 1.5 * HaplyStallTimeout();
+    }
     s.loop = std::make_unique<haptics::ServoLoop>(cfg, devices);
     s.loop->Tick();  // one tick so that the first snapshot exists before the thread runs
     s.snap = s.loop->last();
     s.have_snap = true;
-    if (options_.start_servo_threads) s.loop->Start();
+    if (options_.start_servo_threads) {
+      s.loop->Start(haply_here ? haptics::LoopClock::kDeviceScheduler : haptics::LoopClock::kOwnThread);
+    }
   }
   if (stylus_found_) {
     sides_[stylus_side_]->loop->Send(haptics::Command::SelectDevice(haptics::DeviceKind::kStylus));
@@ -206,19 +243,71 @@ void App::SendParams(int m) {
   s.params_changed_s = last_now_s_;
 }
 
-void App::SendMode(int m, const engine::Mode& mode) {
-  sides_[m]->mode = mode;
-  sides_[m]->loop->Send(haptics::Command::SetMode(mode));
+bool App::SendMode(int m, const engine::Mode& mode) {
+  Side& s = *sides_[m];
+  // Checked against what the loop will have when the command arrives (a reset or parameters sent earlier in
+  // this frame, by the panels or a script), so that the order of one frame's commands does not matter.
+  const Eigen::Vector2d p_WE = s.mode_pending && s.reset_p_W ? *s.reset_p_W : s.snap.step.p_WE;
+  if (auto why = WhyModeUnreachable(s.params, p_WE, mode)) {
+    s.mode_refusal = ModeName(s.IsSerial(), mode) + " refused: " + *why;
+    s.mode = s.snap.step.mode;
+    s.mode_pending = false;
+    return false;
+  }
+  PushUndo(m, true, "mode");
+  if (s.params_pending) {
+    // The parameters go first, as they were set first.
+    if (stylus_found_) s.loop->Send(haptics::Command::SetMapping(haptics::DeviceKind::kStylus, StylusMapping(s)));
+    s.loop->Send(haptics::Command::SetParams(LoopParams(s)));
+    s.params_pending = false;
+    s.params_sent_s = last_now_s_;
+  }
+  s.mode_refusal.clear();
+  s.mode = mode;
+  s.mode_pending = true;
+  s.mode_sent_tick = s.snap.tick;
+  s.loop->Send(haptics::Command::SetMode(mode));
+  return true;
+}
+
+void App::SendReset(int m, const Eigen::Vector2d& p_W, const engine::Mode& mode) {
+  Side& s = *sides_[m];
+  s.mode_refusal.clear();
+  s.mode = mode;
+  s.mode_pending = true;
+  s.mode_sent_tick = s.snap.tick;
+  s.reset_p_W = p_W;
+  s.loop->Send(haptics::Command::Reset(p_W, mode));
+}
+
+void App::SettleMode(int m) {
+  Side& s = *sides_[m];
+  // The loop drains its commands at the start of a tick and publishes after it: a snapshot two ticks past
+  // the one seen at the send has the answer.
+  constexpr std::uint64_t kAnswerTicks = 2;
+  const engine::Mode& live = s.snap.step.mode;
+  if (s.mode_pending) {
+    if (s.snap.tick < s.mode_sent_tick + kAnswerTicks) return;
+    s.mode_pending = false;
+    s.reset_p_W.reset();
+    if (!SameMode(s.IsSerial(), live, s.mode) && s.mode_refusal.empty()) {
+      s.mode_refusal = ModeName(s.IsSerial(), s.mode) + " refused by the simulation" +
+                       (s.notice.empty() ? std::string() : ": " + s.notice) + "; staying in " +
+                       ModeName(s.IsSerial(), live);
+    }
+  }
+  s.mode = live;  // never a mode the mechanism is not in (a dynamic drag may also change it)
 }
 
 void App::SelectCase(int index) {
   if (index < 0 || index >= static_cast<int>(scene_.cases.size())) return;
+  EndTrialEarly("the case was changed or restarted");
   current_case_ = index;
   const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(index)];
   const int m = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
+  shown_tab_ = m;  // the panel follows the chosen case
   Side& s = *sides_[m];
-  s.mode = c.start_mode;
-  s.loop->Send(haptics::Command::Reset(c.p_WOrigin, c.start_mode));
+  SendReset(m, c.p_WOrigin, c.start_mode);
   s.trajectory.clear();
   eval_->running = false;
 }
@@ -265,12 +354,15 @@ void App::ResetView() {
   const ImGuiIO& io = ImGui::GetIO();
   const double view_w = std::max(100.0, io.DisplaySize.x - (show_panels_ ? panel_width_ : 0.0));
   const double aspect = view_w / std::max(100.0, static_cast<double>(io.DisplaySize.y));
-  const double half_w = (hi.x() - lo.x()) / 2 * 1.04;
-  const double half_h = (hi.y() - lo.y()) / 2 * std::sin(c.pitch) * 1.12;
+  // Margins around the two map boxes: room for the mode labels under them and the legends in the corners.
+  const double half_w = (hi.x() - lo.x()) / 2 * 1.15;
+  const double half_h = (hi.y() - lo.y()) / 2 * std::sin(c.pitch) * 1.35;
   const double t = std::tan(c.fov_y / 2);
   c.distance = std::max(half_w / (t * aspect), half_h / t);
   default_camera_ = c;
+  default_camera_size_ = {io.DisplaySize.x, io.DisplaySize.y};
   frame_.camera = c;
+  camera_touched_ = false;
 }
 
 void App::SetScript(std::vector<ScriptStep> steps) {
@@ -305,11 +397,53 @@ void App::ReadSnapshots() {
         s.notice = s.snap.message;
       }
     }
+    SettleMode(s.index);
   }
+}
+
+void App::PushUndo(int m, bool is_mode, const std::string& field) {
+  if (undoing_) return;
+  // A drag of one slider is one change: consecutive changes of the same field within 1 s share one entry.
+  constexpr double kSameChangeSeconds = 1.0;
+  if (!undo_.empty() && undo_.back().mechanism == m && undo_.back().field == field &&
+      last_now_s_ - undo_.back().time_s < kSameChangeSeconds) {
+    undo_.back().time_s = last_now_s_;
+    return;
+  }
+  constexpr std::size_t kUndoMax = 100;
+  if (undo_.size() >= kUndoMax) undo_.erase(undo_.begin());
+  const Side& s = *sides_[m];
+  undo_.push_back({m, is_mode, field, s.params, s.mode, last_now_s_});
+}
+
+void App::Undo() {
+  if (undo_.empty()) {
+    undo_status_ = "nothing to undo";
+    return;
+  }
+  const UndoEntry e = undo_.back();
+  undo_.pop_back();
+  Side& s = *sides_[e.mechanism];
+  undoing_ = true;
+  const std::string who = s.IsSerial() ? "serial arm" : "five-bar";
+  if (e.is_mode) {
+    undo_status_ = SendMode(e.mechanism, e.mode) ? "undone: " + who + " back to " + ModeName(s.IsSerial(), e.mode)
+                                                 : "undo of the " + who + "'s mode refused: " + s.mode_refusal;
+  } else {
+    s.params = e.params;
+    s.input_error.clear();
+    SendParams(e.mechanism);
+    undo_status_ = "undone: " + who + " " + e.field;
+  }
+  undoing_ = false;
 }
 
 void App::Key(char k) {
   if (k == 'r') ResetView();
+  if (k == 'z') Undo();
+  if (k == 'h') show_help_ = !show_help_;
+  if (k == 'n') show_names_ = !show_names_;
+  if (k == 'l') show_legend_ = !show_legend_;
   if (k == 't') show_trajectory_ = !show_trajectory_;
   if (k == 'c') {
     for (auto& s : sides_) s->trajectory.clear();
@@ -361,6 +495,14 @@ void App::StepScript(double now_s) {
       case ScriptVerb::kKey:
         Key(st.text[0]);
         break;
+      case ScriptVerb::kRotate:
+        frame_.camera.Rotate(st.p_W.x(), st.p_W.y());
+        camera_touched_ = true;
+        break;
+      case ScriptVerb::kZoom:
+        frame_.camera.Zoom(st.seconds);
+        camera_touched_ = true;
+        break;
       case ScriptVerb::kCase: {
         int found = -1;
         for (std::size_t i = 0; i < scene_.cases.size(); ++i) {
@@ -391,6 +533,9 @@ void App::StepScript(double now_s) {
                        : st.text == "aspects" ? &layers_.aspects
                        : st.text == "limits"  ? &layers_.limits
                        : st.text == "ghosts"  ? &layers_.ghosts
+                       : st.text == "legend"  ? &show_legend_
+                       : st.text == "names"   ? &show_names_
+                       : st.text == "cases"   ? &show_all_case_points_
                                               : nullptr;
         if (target != nullptr) {
           *target = on;
@@ -400,9 +545,17 @@ void App::StepScript(double now_s) {
         break;
       }
       case ScriptVerb::kPanels:
-        if (st.text == "open") open_all_panels_ = true;
+        // Order-independent within a frame: `open` lasts long enough for a tab asked for in the same frame.
+        if (st.text == "open") open_all_frames_ = 3;
         if (st.text == "serial") shown_tab_ = kSerial;
         if (st.text == "fivebar") shown_tab_ = kFiveBar;
+        if (st.text == "device") shown_tab_ = kTabDevice;
+        if (st.text == "evaluation") shown_tab_ = kTabEvaluation;
+        if (st.text == "view") shown_tab_ = kTabView;
+        if (st.text == "tour") {
+          if (step_start_frame_ == frame_index_) tour_ = Tour{true, 0, 0};
+          done = !tour_.active;
+        }
         break;
       case ScriptVerb::kLoad:
         LoadSceneFile(st.text);
@@ -437,6 +590,8 @@ void App::HandleMouse() {
   if (rotating_) frame_.camera.Rotate(delta.x(), delta.y());
   if (zooming_) frame_.camera.Zoom(-delta.y() * 0.05);
   if (in_view && io.MouseWheel != 0) frame_.camera.Zoom(io.MouseWheel);
+  camera_touched_ = camera_touched_ || (rotating_ && delta.squaredNorm() > 0) || (zooming_ && delta.y() != 0) ||
+                    (in_view && io.MouseWheel != 0);
 
   const auto hit = (in_view || caught_ >= 0) ? frame_.camera.PickPlane(vp, mouse) : std::nullopt;
   if (!hit) {
@@ -462,9 +617,21 @@ void App::HandleKeys() {
   const ImGuiIO& io = ImGui::GetIO();
   if (io.WantCaptureKeyboard) return;
   // Dear ImGui 1.86 indexes KeysDown by the backend's key codes; GLFW's letter codes are their ASCII capitals.
+  if (ImGui::IsKeyPressed('Z') && io.KeyCtrl) {
+    Key('z');
+    return;
+  }
   if (ImGui::IsKeyPressed('R') || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Home))) Key('r');
   if (ImGui::IsKeyPressed('T')) Key('t');
   if (ImGui::IsKeyPressed('C')) Key('c');
+  if (ImGui::IsKeyPressed('L')) Key('l');
+  if (ImGui::IsKeyPressed('N')) Key('n');
+  // F1 (GLFW_KEY_F1 = 290 in the backend's key codes) or '?' toggles the help; Escape closes it.
+  constexpr int kGlfwKeyF1 = 290;
+  bool question = false;
+  for (int i = 0; i < io.InputQueueCharacters.Size; ++i) question |= io.InputQueueCharacters[i] == '?';
+  if (ImGui::IsKeyPressed(kGlfwKeyF1) || question) Key('h');
+  if (show_help_ && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) show_help_ = false;
 }
 
 void App::UpdatePointerDevice() {
@@ -542,6 +709,17 @@ std::optional<std::string> App::SetResultsPath(const std::string& path) {
   return std::nullopt;
 }
 
+void App::EndTrialEarly(const char* why) {
+  Evaluation& ev = *eval_;
+  if (!ev.running) return;
+  ev.running = false;
+  Trial t = ev.current;
+  t.reached = false;
+  RecordTrial(t);
+  ++ev.abandoned_count;
+  ev.abandoned = "trial of " + t.case_name + " ended before its target: " + why + " (recorded as not reached)";
+}
+
 void App::RecordTrial(const Trial& t) {
   eval_->trials.push_back(t);
   scenes::TrialResult r;
@@ -615,6 +793,7 @@ void App::BuildGeometry() {
   lo -= Eigen::Vector2d(0.1, 0.1);
   hi += Eigen::Vector2d(0.1, 0.1);
   DrawGrid(frame_.opaque, lo, hi, 0.05, std::max(0.0008, 1.0 * mpp), kGridZ, {0.26f, 0.27f, 0.30f, 1.f});
+  grid_lo_ = lo;
 
   for (const auto& sp : sides_) {
     const Side& s = *sp;
@@ -656,7 +835,8 @@ void App::BuildGeometry() {
         cols.push_back(DefinerColour(t.definer));
       }
       const double w = std::max(0.002, 4.0 * mpp);
-      frame_.overlay.AddRibbon(pts, w + 3 * mpp, kTrajectoryZ - 0.0002, {0.05f, 0.05f, 0.06f, 1.f});  // dark rim
+      // A dark rim 2.5 px each side: the green trajectory reads over the green map, the red over the red.
+      frame_.overlay.AddRibbon(pts, w + 5 * mpp, kTrajectoryZ - 0.0002, {0.05f, 0.05f, 0.06f, 1.f});
       frame_.overlay.AddRibbon(pts, w, kTrajectoryZ, {}, cols);
     }
     // The spring where the proxy and E separate (a stop, a boundary, the kinematic clamp).
@@ -666,13 +846,26 @@ void App::BuildGeometry() {
                               kSpringZ, {0.95f, 0.95f, 0.95f, 1.f});
     }
   }
+  // Every case's origin and target, thin and dim, when asked for (the paper shows them at once).
+  if (show_all_case_points_) {
+    for (std::size_t i = 0; i < scene_.cases.size(); ++i) {
+      if (static_cast<int>(i) == current_case_) continue;
+      const scenes::StudyCase& c = scene_.cases[i];
+      const int m = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
+      const double r = std::max(0.6 * c.catch_radius, 4 * mpp);
+      Rgba o = kOriginLabelColour, t = kTargetLabelColour;
+      o.r *= 0.7f, o.g *= 0.7f, o.b *= 0.7f, t.r *= 0.7f, t.g *= 0.7f, t.b *= 0.7f;
+      frame_.overlay.AddDisc(ToWorld(m, c.p_WOrigin), r, kMarkerZ, o, 0.5 * r);
+      frame_.overlay.AddDisc(ToWorld(m, c.p_WTarget), r, kMarkerZ, t, 0.5 * r);
+    }
+  }
   // Origin (yellow) and target (pink) of the current study case.
   if (current_case_ >= 0) {
     const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
     const int m = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
     const double r = std::max(c.catch_radius, 5 * mpp);
-    frame_.overlay.AddDisc(ToWorld(m, c.p_WOrigin), r, kMarkerZ, {1.0f, 0.9f, 0.1f, 1.f}, 0.6 * r);
-    frame_.overlay.AddDisc(ToWorld(m, c.p_WTarget), r, kMarkerZ, {1.0f, 0.45f, 0.75f, 1.f}, 0.6 * r);
+    frame_.overlay.AddDisc(ToWorld(m, c.p_WOrigin), r, kMarkerZ, kOriginLabelColour, 0.6 * r);
+    frame_.overlay.AddDisc(ToWorld(m, c.p_WTarget), r, kMarkerZ, kTargetLabelColour, 0.6 * r);
     for (const scenes::Obstacle& o : c.obstacles) {
       frame_.transparent.AddCylinder(ToWorld(m, o.p_WC), o.radius, 0, 0.006, {0.55f, 0.55f, 0.6f, 0.45f}, 48);
     }
@@ -728,28 +921,20 @@ void App::DrawOverlays() {
     const PlaneImage& img = frame_.maps[static_cast<std::size_t>(sp->index)];
     const auto px = frame_.camera.Project(vp, At({(img.lo.x() + img.hi.x()) / 2, img.lo.y()}, 0));
     if (px) {
-      const std::string label = std::string(names[sp->index]) + "  -  " + ModeText(sp->index, sp->mode);
+      // The live mode (the panel shows the same one), and under it why a mode change was refused.
+      const std::string label = std::string(names[sp->index]) + "  -  " + ModeName(sp->IsSerial(), sp->snap.step.mode);
       const ImVec2 size = ImGui::CalcTextSize(label.c_str());
-      dl->AddText(ImVec2(static_cast<float>(px->x()) - size.x / 2, static_cast<float>(px->y()) + 6),
-                  IM_COL32(220, 220, 225, 255), label.c_str());
-    }
-  }
-  if (current_case_ >= 0) {
-    const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
-    const int m = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
-    const auto po = frame_.camera.Project(vp, At(ToWorld(m, c.p_WOrigin), kMarkerZ));
-    const auto pt = frame_.camera.Project(vp, At(ToWorld(m, c.p_WTarget), kMarkerZ));
-    if (po && pt) {
-      // Labels on the far side of each point from the other one, off the straight path between them.
-      const Eigen::Vector2d d = (*pt - *po).norm() > 1 ? Eigen::Vector2d((*pt - *po).normalized()) : Eigen::Vector2d(1, 0);
-      auto label = [&](const Eigen::Vector2d& at, const Eigen::Vector2d& dir, ImU32 col, const char* text) {
-        const ImVec2 size = ImGui::CalcTextSize(text);
-        const Eigen::Vector2d centre = at + dir * (18 + size.x / 2);
-        dl->AddText(ImVec2(static_cast<float>(centre.x()) - size.x / 2, static_cast<float>(centre.y()) - size.y / 2),
-                    col, text);
-      };
-      label(*po, -d, IM_COL32(255, 230, 25, 255), "origin");
-      label(*pt, d, IM_COL32(255, 115, 190, 255), "target");
+      const ImVec2 at(static_cast<float>(px->x()) - size.x / 2, static_cast<float>(px->y()) + 6);
+      dl->AddText(at, IM_COL32(220, 220, 225, 255), label.c_str());
+      if (!sp->mode_refusal.empty()) {
+        const float wrap = static_cast<float>(vp.width) / 2 - 20;
+        const ImVec2 rs = ImGui::CalcTextSize(sp->mode_refusal.c_str(), nullptr, false, wrap);
+        const ImVec2 ra(std::max(static_cast<float>(vp.x) + 4, static_cast<float>(px->x()) - rs.x / 2),
+                        at.y + size.y + 6);
+        dl->AddRectFilled(ImVec2(ra.x - 6, ra.y - 3), ImVec2(ra.x + rs.x + 6, ra.y + rs.y + 3),
+                          ToImColour(kRefusalBackground), 4.f);
+        dl->AddText(nullptr, 0.f, ra, IM_COL32(255, 255, 255, 255), sp->mode_refusal.c_str(), nullptr, wrap);
+      }
     }
   }
   // The cursor: a disc in the cue colour, 1x to 2x, with a dark rim so that it reads over any layer.
@@ -758,6 +943,46 @@ void App::DrawOverlays() {
     const float r = static_cast<float>(cursor_.radius_px);
     dl->AddCircleFilled(c, r + 2.5f, IM_COL32(10, 10, 12, 255), 40);
     dl->AddCircleFilled(c, r, ToImColour(cursor_.colour), 40);
+  }
+  // Origin and target labels, over everything in the view (obstacles, links, the cursor): outlined text on
+  // the far side of each point from the other one, with a leader line back to the point.
+  case_labels_.clear();
+  if (current_case_ >= 0) {
+    const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
+    const int m = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
+    const auto po = frame_.camera.Project(vp, At(ToWorld(m, c.p_WOrigin), kMarkerZ));
+    const auto pt = frame_.camera.Project(vp, At(ToWorld(m, c.p_WTarget), kMarkerZ));
+    if (po && pt) {
+      const Eigen::Vector2d d = (*pt - *po).norm() > 1 ? Eigen::Vector2d((*pt - *po).normalized()) : Eigen::Vector2d(1, 0);
+      auto label = [&](const Eigen::Vector2d& at, const Eigen::Vector2d& dir, const Rgba& col, const char* text) {
+        const ImVec2 size = ImGui::CalcTextSize(text);
+        const Eigen::Vector2d centre = at + dir * (24 + size.x / 2);
+        const ImVec2 a(static_cast<float>(centre.x()) - size.x / 2, static_cast<float>(centre.y()) - size.y / 2);
+        const ImVec2 from(static_cast<float>(at.x() + dir.x() * 8), static_cast<float>(at.y() + dir.y() * 8));
+        const ImVec2 to(static_cast<float>(centre.x() - dir.x() * (size.x / 2 + 2)),
+                        static_cast<float>(centre.y() - dir.y() * (size.y / 2 + 2)));
+        dl->AddLine(from, to, IM_COL32(10, 10, 12, 255), 4.f);
+        dl->AddLine(from, to, ToImColour(col), 1.5f);
+        OutlinedText(dl, a, ToImColour(col), text);
+        case_labels_.push_back({text, {a.x - 2.0, a.y - 2.0, a.x + size.x + 2.0, a.y + size.y + 2.0}, col});
+      };
+      label(*po, -d, kOriginLabelColour, "origin");
+      label(*pt, d, kTargetLabelColour, "target");
+    }
+  }
+  if (show_all_case_points_) {
+    for (std::size_t i = 0; i < scene_.cases.size(); ++i) {
+      if (static_cast<int>(i) == current_case_) continue;
+      const scenes::StudyCase& c = scene_.cases[i];
+      const int m = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
+      for (int end = 0; end < 2; ++end) {
+        const auto p = frame_.camera.Project(vp, At(ToWorld(m, end == 0 ? c.p_WOrigin : c.p_WTarget), kMarkerZ));
+        if (!p) continue;
+        const std::string text = c.name + (end == 0 ? " o" : " t");
+        OutlinedText(dl, ImVec2(static_cast<float>(p->x()) + 8, static_cast<float>(p->y()) - 6),
+                     ToImColour(end == 0 ? kOriginLabelColour : kTargetLabelColour), text.c_str());
+      }
+    }
   }
   // Errors on screen, in banners at the top of the view: the scene loader's line, a device that failed.
   float banner_y = static_cast<float>(vp.y) + 10;
@@ -785,6 +1010,17 @@ void App::BuildFrame(double now_s) {
   frame_.view = {0, 0, std::max(64.0, io.DisplaySize.x - (show_panels_ ? panel_width_ : 0.0)),
                  std::max(64.0, static_cast<double>(io.DisplaySize.y))};
 
+  // The start view is the reset view: made (again) for the display size the frames actually have (the
+  // constructor runs before the first frame knows it), unless the user has moved the camera since.
+  if (default_camera_size_ != Eigen::Vector2d(io.DisplaySize.x, io.DisplaySize.y)) {
+    const Camera kept = frame_.camera;
+    const bool touched = camera_touched_;
+    ResetView();
+    if (touched) {
+      frame_.camera = kept;
+      camera_touched_ = true;
+    }
+  }
   ReadSnapshots();
   StepScript(now_s);
   HandleMouse();
@@ -796,7 +1032,10 @@ void App::BuildFrame(double now_s) {
   BuildGeometry();
   BuildCursor();
   DrawOverlays();
+  DrawLegends();
+  DrawNames();
   if (show_panels_) DrawPanels();
+  DrawHelp();
   FlushCommands(now_s);
   ++frame_index_;
 
@@ -812,6 +1051,7 @@ std::vector<std::string> App::VisibleErrors() const {
   if (!device_error_.empty()) out.push_back(device_error_);
   for (const auto& sp : sides_) {
     if (!sp->input_error.empty()) out.push_back(sp->input_error);
+    if (!sp->mode_refusal.empty()) out.push_back(sp->mode_refusal);
   }
   return out;
 }
@@ -847,6 +1087,20 @@ std::string App::StatusJson() const {
   j["participant"] = options_.participant;
   j["trials_recorded"] = eval_->trials.size();
   j["trial_abandoned"] = eval_->abandoned;
+  j["trials_abandoned"] = eval_->abandoned_count;
+  j["refusal_rgb"] = rgb(kRefusalBackground);
+  j["help_shown"] = show_help_;
+  j["undo_depth"] = undo_.size();
+  j["undo_status"] = undo_status_;
+  j["names_shown"] = show_names_;
+  j["all_case_points"] = show_all_case_points_;
+  {
+    json labels = json::array();
+    for (const CaseLabel& l : case_labels_) labels.push_back({{"text", l.text}, {"rect", l.rect}, {"rgb", rgb(l.colour)}});
+    j["case_labels"] = labels;
+  }
+  j["camera"] = {{"distance", frame_.camera.distance}, {"yaw", frame_.camera.yaw}, {"pitch", frame_.camera.pitch},
+                 {"touched", camera_touched_}};
   j["view"] = {{"x", frame_.view.x}, {"y", frame_.view.y}, {"width", frame_.view.width}, {"height", frame_.view.height}};
   j["link_top_colour"] = {{"serial", rgb(Shaded(kSerialLinkColour, {0, 0, 1}))},
                           {"fivebar", rgb(Shaded(kFiveBarLinkColour, {0, 0, 1}))}};
@@ -884,12 +1138,46 @@ std::string App::StatusJson() const {
         {"e_px", e ? json::array({e->x(), e->y()}) : json()},
         {"base_px", b ? json::array({b->x(), b->y()}) : json()},
         {"definer", sp->snap.step.definer},
+        {"lengths", sp->IsSerial() ? json::array({sp->params.serial.l1, sp->params.serial.l2})
+                                   : json::array({sp->params.fivebar.l0, sp->params.fivebar.l1, sp->params.fivebar.l2,
+                                                  sp->params.fivebar.l3, sp->params.fivebar.l4})},
+        {"has_limits", (sp->IsSerial() ? sp->params.serial.limits : sp->params.fivebar.limits)[0].enabled ||
+                           (sp->IsSerial() ? sp->params.serial.limits : sp->params.fivebar.limits)[1].enabled},
+        {"mode_selected", ModeJson(sp->IsSerial(), sp->mode)},
+        {"mode_live", ModeJson(sp->IsSerial(), sp->snap.step.mode)},
+        {"mode_refusal", sp->mode_refusal},
         {"map_recomputes", sp->maps.recomputes()},
         {"servo_rate_hz", sp->snap.stats.rate_hz},
         {"servo_ticks", sp->snap.stats.ticks}};
   }
   j["mechanisms"] = mechs;
   j["errors"] = VisibleErrors();
+  {
+    json legend = json::object(), rects = json::object();
+    for (const auto& sp : sides_) {
+      json names = json::array(), entries = json::array();
+      for (const scenes::LegendEntry* e : LegendShown(sp->index)) {
+        if (names.empty() || names.back() != e->layer) names.push_back(std::string(e->layer));
+        entries.push_back(std::string(e->key));
+      }
+      const char* key = sp->IsSerial() ? "serial" : "fivebar";
+      legend[key] = show_legend_ ? names : json::array();
+      rects[key] = {{"rect", legend_rect_[static_cast<std::size_t>(sp->index)]}, {"entries", show_legend_ ? entries : json::array()}};
+    }
+    j["legend"] = legend;
+    j["legend_boxes"] = rects;
+    j["layers"] = {{"reachable", layers_.reachable}, {"index", layers_.index},   {"singular", layers_.singular},
+                   {"aspects", layers_.aspects},     {"limits", layers_.limits}, {"ghosts", layers_.ghosts}};
+  }
+  json panels = json::array();
+  for (const PanelHeader& h : panel_headers_) {
+    panels.push_back({{"tab", h.tab}, {"name", h.name}, {"rect", h.rect}, {"inside", h.inside}});
+  }
+  j["panels"] = panels;
+  json overflow = json::object();
+  for (const TabOverflow& o : tab_overflow_) overflow[o.tab] = o.overflow_px;
+  j["panel_overflow_px"] = overflow;
+  j["panel_tab"] = current_tab_;
   std::vector<double> t = frame_build_times_;
   std::sort(t.begin(), t.end());
   auto pct = [&](double p) { return t.empty() ? 0.0 : 1e3 * t[std::min(t.size() - 1, static_cast<std::size_t>(p * static_cast<double>(t.size())))]; };

@@ -30,9 +30,11 @@ constexpr double kSettleTime = 1.0;
 // times kStallWindow in the last kStallWindow [s], the hand is held (by a stop, a singularity wall or
 // friction it cannot overcome) and the run counts as blocked at once instead of waiting for the time-out.
 // A friction F slows the hand to (1 - F / 4 N) of its speed (scripted_hand.h): the default scene's
-// c = 1.5 N leaves it above 60 %, far from the 2 % that count as a stall.
+// c = 0.6 N leaves it above 85 %, far from the 2 % that count as a stall.
 constexpr double kStallWindow = 1.0;
 constexpr double kStallFraction = 0.02;
+// The sent force counts as clipped when it differs from the intended one by more than this share of c [-].
+constexpr double kClipFraction = 0.01;
 // Refresh period of the progress line [s].
 constexpr double kProgressPeriod = 0.25;
 
@@ -128,7 +130,7 @@ class TraceWriter {
   }
   // Bytes of rows written so far, flushed or not; one more row never adds more than kMaxRow.
   std::uint64_t Bytes() const { return flushed_ + static_cast<std::uint64_t>(p_ - buf_); }
-  static constexpr std::size_t kMaxRow = 2048;  // 26 fields of at most ~40 characters each, with margin
+  static constexpr std::size_t kMaxRow = 2048;  // 28 fields of at most ~40 characters each, with margin
 
  private:
   static constexpr const char* kDigitPairs =
@@ -153,7 +155,8 @@ void TraceRow(TraceWriter& w, const haptics::Snapshot& s) {
   }
   for (int v : {o.mode.posture, o.mode.working.s1, o.mode.working.s2, o.mode.assembly}) w.Int(v);
   for (double v : {o.index_j, o.index_a, o.index_b, o.limit_index, o.definer, o.f_coupler_W.x(), o.f_coupler_W.y(),
-                   o.f_friction_W.x(), o.f_friction_W.y(), s.f_D_sent.x(), s.f_D_sent.y(), o.loop_gap}) {
+                   o.f_friction_W.x(), o.f_friction_W.y(), s.f_D_sent.x(), s.f_D_sent.y(), o.loop_gap,
+                   s.f_D_command.x(), s.f_D_command.y()}) {
     w.Number(v);
   }
   w.EndRow();
@@ -164,7 +167,7 @@ void TraceRow(TraceWriter& w, const haptics::Snapshot& s) {
 std::string TraceHeader() {
   return "time_s,engaged,proxy_x,proxy_y,e_x,e_y,theta1,theta2,theta3,theta4,posture,working_s1,working_s2,"
          "assembly,index_j,index_a,index_b,limit_index,definer,f_coupler_x,f_coupler_y,f_friction_x,f_friction_y,"
-         "f_sent_x,f_sent_y,loop_gap";
+         "f_sent_x,f_sent_y,loop_gap,f_intended_x,f_intended_y";
 }
 
 RunSummary RunCase(const Scene& scene, const RunOptions& o) {
@@ -250,6 +253,7 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
         ++sum.trace_rows;
       }
     }
+    if (o.on_tick) o.on_tick(s);
     ++sum.ticks;
 
     if (!skip_crossing_check && !SameMode(c.mechanism, out.mode, prev_mode)) ++sum.singularity_crossings;
@@ -287,6 +291,9 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
       sum.index_max = std::max(sum.index_max, out.definer);
       sum.force_max_n = std::max(sum.force_max_n, s.f_D_sent.norm());
       sum.loop_gap_max_m = std::max(sum.loop_gap_max_m, out.loop_gap);
+      const double force_error = (s.f_D_sent - s.f_D_command).norm();
+      sum.force_error_max_n = std::max(sum.force_error_max_n, force_error);
+      if (force_error > kClipFraction * s.friction_fit.c_rendered) sum.force_clipped_s += cfg.sim.dt;
       sum.time_s = out.time - catch_time;
       if (mode_done && (out.p_WE - c.p_WTarget).norm() <= c.catch_radius) {
         sum.reached = true;
@@ -334,6 +341,8 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
   if (progress_shown) *o.progress << "\n";
   if (!sum.caught) sum.index_min = sum.index_max = 0;
   sum.overruns = loop.last().stats.overruns;
+  sum.friction_c_n = loop.last().friction_fit.c_rendered;
+  sum.friction_fitted = loop.last().friction_fit.fitted;
   return sum;
 }
 
@@ -356,6 +365,10 @@ std::string SummaryJson(const RunSummary& s) {
   j["ticks"] = s.ticks;
   j["overruns"] = s.overruns;
   j["stop_reason"] = s.stop_reason;
+  j["force_clipped_s"] = s.force_clipped_s;
+  j["force_error_max_n"] = s.force_error_max_n;
+  j["friction_c_n"] = s.friction_c_n;
+  j["friction_fitted"] = s.friction_fitted;
   return j.dump();
 }
 

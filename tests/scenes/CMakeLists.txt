@@ -12,6 +12,7 @@ add_executable(scenes_tests
   cli_run_test.cpp
   cli_report_test.cpp
   figure_test.cpp
+  force_envelope_run_test.cpp
 )
 target_link_libraries(scenes_tests PRIVATE kinhaptics::scenes kinhaptics::mechanisms kinhaptics::options
   GTest::gtest_main PkgConfig::STB nlohmann_json::nlohmann_json)
