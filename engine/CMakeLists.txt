@@ -5,6 +5,7 @@ add_library(kinhaptics_engine STATIC
   src/friction_proxy.cpp
   src/kinematic_clamp.cpp
   src/multibody_model.cpp
+  src/obstacles.cpp
   src/simulation.cpp
 )
 add_library(kinhaptics::engine ALIAS kinhaptics_engine)

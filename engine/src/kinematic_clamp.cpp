@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "kinhaptics/mechanisms/frames.h"
+#include "obstacles.h"
 
 namespace kinhaptics::engine::internal {
 namespace {
@@ -23,9 +24,33 @@ constexpr int kSlides = 4;
 constexpr double kGradientStep = 1e-7;
 // Newton steps onto the parallel-singularity wall (quadratic convergence from a target within a few mm).
 constexpr int kWallNewtonSteps = 5;
+// E held on an obstacle sits this far outside the rim, relative to the radius, so that rounding never puts
+// it inside; a link may touch a disc to within this relative distance (E on the rim ends the distal link).
+constexpr double kRimTol = 1e-12;
+
+constexpr double kLinkObstacleTol = 1e-9;
+// With collide_links: whether the links cross a disc at q or on the way there from q_ref, sampled along the
+// joint-space segment finely enough that no link point moves more than a quarter of the smallest radius per
+// sample (a link may not jump over a disc between two steps).
+constexpr int kMaxSweepSamples = 64;
+bool LinksSweepThrough(const SimulationParams& p, const Eigen::Vector4d& q_ref, const Eigen::Vector4d& q) {
+  const ObstacleSet& o = p.obstacles;
+  if (!o.collide_links || o.count == 0) return false;
+  if (LinksCross(p, q, kLinkObstacleTol)) return true;
+  double r_min = o.discs[0].radius;
+  for (int i = 1; i < o.count; ++i) r_min = std::min(r_min, o.discs[i].radius);
+  const double reach = p.kind == MechanismKind::kSerial ? p.serial.l1 + p.serial.l2
+                                                        : std::max(p.fivebar.l1 + p.fivebar.l3, p.fivebar.l2 + p.fivebar.l4);
+  const double travel = (q - q_ref).cwiseAbs().maxCoeff() * reach;
+  const int n = std::min(kMaxSweepSamples, static_cast<int>(std::ceil(travel / (0.25 * r_min))));
+  for (int k = 1; k < n; ++k) {
+    if (LinksCross(p, q_ref + (static_cast<double>(k) / n) * (q - q_ref), kLinkObstacleTol)) return true;
+  }
+  return false;
+}
 
 // Which constraint rejected a point.
-enum class Fail { kNone, kReachOuter, kReachInner, kLimitMin, kLimitMax, kAssembly, kJump };
+enum class Fail { kNone, kReachOuter, kReachInner, kLimitMin, kLimitMax, kAssembly, kJump, kLinkObstacle };
 struct Verdict {
   Fail fail = Fail::kNone;
   int index = 0;  // the leg or the joint
@@ -89,6 +114,7 @@ Verdict Check(const SimulationParams& p, const Mode& mode, const Eigen::Vector2d
     return {Fail::kAssembly, 0};
   }
   if ((*q - q_ref).cwiseAbs().maxCoeff() > kMaxJointJump) return {Fail::kJump, 0};
+  if (LinksSweepThrough(p, q_ref, *q)) return {Fail::kLinkObstacle, 0};
   if (q_out) *q_out = *q;
   return {};
 }
@@ -143,7 +169,7 @@ std::optional<Eigen::Vector2d> OutwardNormal(const SimulationParams& p, const Mo
     if (!(n > 0.0)) return std::nullopt;
     return Eigen::Vector2d((v.fail == Fail::kReachOuter ? 1.0 : -1.0) * d / n);
   }
-  if (v.fail == Fail::kJump || v.fail == Fail::kNone) return std::nullopt;
+  if (v.fail == Fail::kJump || v.fail == Fail::kNone || v.fail == Fail::kLinkObstacle) return std::nullopt;
   const auto grad = MarginGradient(p, mode, v, p_b, q_ref);
   if (!grad) return std::nullopt;
   return Eigen::Vector2d(-grad->normalized());
@@ -230,11 +256,15 @@ std::optional<Eigen::Vector4d> SolveFeasible(const SimulationParams& p, const Mo
                                              const Eigen::Vector4d& q_ref) {
   Eigen::Vector4d q;
   if (!p_WE.allFinite() || Check(p, mode, p_WE, q_ref, &q).fail != Fail::kNone) return std::nullopt;
+  if (Penetration(p.obstacles, p_WE) > 0.0) return std::nullopt;
   return q;
 }
 
-ClampResult ClampToward(const SimulationParams& p, const Mode& mode, const Eigen::Vector4d& q_now,
-                        const Eigen::Vector2d& p_now, const Eigen::Vector2d& p_target) {
+namespace {
+
+// ClampToward without E's obstacles (the links' obstacles are part of the feasibility test).
+ClampResult ClampFree(const SimulationParams& p, const Mode& mode, const Eigen::Vector4d& q_now,
+                      const Eigen::Vector2d& p_now, const Eigen::Vector2d& p_target) {
   ClampResult r{q_now, p_now, false};
   Eigen::Vector2d target = p_target;
   Eigen::Vector4d q;
@@ -309,6 +339,43 @@ ClampResult ClampToward(const SimulationParams& p, const Mode& mode, const Eigen
     target = r.p_WE + tangential;
   }
   return r;
+}
+
+}  // namespace
+
+// E's obstacles: E moves as without them up to the rim of the first disc its motion enters, then slides
+// along that rim (a god-object): by the part of the remaining move tangent to the rim, as an arc, never past
+// the rim point nearest to the target. A push straight at the centre holds E where it touched.
+ClampResult ClampToward(const SimulationParams& p, const Mode& mode, const Eigen::Vector4d& q_now,
+                        const Eigen::Vector2d& p_now, const Eigen::Vector2d& p_target) {
+  ClampResult r = ClampFree(p, mode, q_now, p_now, p_target);
+  const ObstacleSet& obs = p.obstacles;
+  int i = -1;
+  double t = 0;
+  if (obs.count == 0 || !FirstEntry(obs, p_now, r.p_WE, &i, &t)) return r;
+  const Disc& k = obs.discs[i];
+  const Eigen::Vector2d entry = p_now + t * (r.p_WE - p_now) - k.p_WC;
+  const double entry_norm = entry.norm();
+  const Eigen::Vector2d n = entry_norm > 0.0 ? Eigen::Vector2d(entry / entry_norm) : Eigen::Vector2d(1.0, 0.0);
+  const double rim = k.radius * (1.0 + kRimTol);
+  const Eigen::Vector2d hit = k.p_WC + rim * n;
+  // The move up to the rim (a free chord: nothing blocks it before the entry point).
+  ClampResult at_hit = ClampFree(p, mode, q_now, p_now, hit);
+  at_hit.clamped = true;
+  if ((at_hit.p_WE - hit).norm() > kBisectionTol) return at_hit;
+  // The arc: the tangential part of what is left, limited to the angle from n to the target's direction.
+  const Eigen::Vector2d tangent(-n.y(), n.x());
+  const Eigen::Vector2d to_target = p_target - k.p_WC;
+  const double phi_target = std::atan2(n.x() * to_target.y() - n.y() * to_target.x(), n.dot(to_target));
+  double angle = (p_target - hit).dot(tangent) / k.radius;
+  if (angle * phi_target <= 0.0) return at_hit;
+  angle = std::copysign(std::min(std::abs(angle), std::abs(phi_target)), phi_target);
+  const double c = std::cos(angle), s = std::sin(angle);
+  const Eigen::Vector2d slid = k.p_WC + rim * Eigen::Vector2d(c * n.x() - s * n.y(), s * n.x() + c * n.y());
+  ClampResult along = ClampFree(p, mode, at_hit.q, hit, slid);
+  if (Penetration(obs, along.p_WE) > 0.0) return at_hit;
+  along.clamped = true;
+  return along;
 }
 
 Eigen::Vector2i OnStop(const SimulationParams& p, const Eigen::Vector4d& q, double tol) {

@@ -22,7 +22,8 @@ inline constexpr double kAssemblyMargin = 1e-4;
 /// Position of E [m] for a configuration.
 Eigen::Vector2d EndEffector(const SimulationParams& p, const Eigen::Vector4d& q);
 /// Full configuration putting E at p_WE in mode, unwrapped near q_ref; nullopt when p_WE is not feasible
-/// (unreachable in the mode, beyond a stop, past the assembly margin, or more than kMaxJointJump from q_ref).
+/// (unreachable in the mode, beyond a stop, past the assembly margin, more than kMaxJointJump from q_ref,
+/// inside an obstacle, or with collide_links a link across one).
 std::optional<Eigen::Vector4d> SolveFeasible(const SimulationParams& p, const Mode& mode,
                                              const Eigen::Vector2d& p_WE, const Eigen::Vector4d& q_ref);
 
@@ -31,7 +32,8 @@ struct ClampResult {
   Eigen::Vector2d p_WE = Eigen::Vector2d::Zero();
   bool clamped = false;  ///< the target was not feasible; E stopped on (or slid along) the boundary
 };
-/// Moves E from the feasible (q_now, p_now) toward p_target, sliding along the boundary when it is hit.
+/// Moves E from the feasible (q_now, p_now) toward p_target, sliding along the boundary when it is hit; an
+/// obstacle's rim is a boundary too (E stops where its move enters a disc and slides along the rim).
 ClampResult ClampToward(const SimulationParams& p, const Mode& mode, const Eigen::Vector4d& q_now,
                         const Eigen::Vector2d& p_now, const Eigen::Vector2d& p_target);
 

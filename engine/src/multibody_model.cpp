@@ -34,6 +34,17 @@ constexpr double kMaxJointRate = 1e4;  // [rad/s]
 constexpr double kColliderRadius = 1e-3;
 // Inertia of a rod about its own axis is not zero in Bullet's eyes; a thin rod of this radius [m].
 constexpr double kRodRadius = 2e-3;
+// Obstacle contacts: a point-like capsule of this radius at E and, with collide_links, capsules of the same radius along
+// the links meet each disc's sphere of radius r - kContactRadius centred in the plane (a sphere cut by z = 0
+// is the disc), so that E's centre and the links' axes are held on the rim itself [m].
+constexpr double kContactRadius = 1e-3;
+constexpr double kContactCapsuleLength = 1e-4;  // [m]
+// Collision filter groups: the colliders that make contacts, and the obstacles.
+constexpr int kLinkGroup = 1 << 6;
+constexpr int kObstacleGroup = 1 << 7;
+// Warm-up: every obstacle briefly becomes a sphere this large [m], so that every collider touches every
+// obstacle once and Bullet's pair cache, pools and solver buffers reach their largest size before Step.
+constexpr double kWarmUpRadius = 100.0;
 
 btVector3 RodInertia(double mass, double length) {
   const double axial = 0.5 * mass * kRodRadius * kRodRadius;
@@ -105,12 +116,13 @@ class JointStop : public btMultiBodyJointLimitConstraint {
   }
 };
 
-// The colliders make no contacts, so Bullet's default pools of 4096 manifolds and collision algorithms
-// (megabytes, zeroed: tens of ms of page faults per rebuild) can be tiny.
-btDefaultCollisionConstructionInfo SmallPools() {
+// Only the obstacle contacts need manifolds and collision algorithms, so Bullet's default pools of 4096 of
+// each (megabytes, zeroed: tens of ms of page faults per rebuild) can be tiny: a few per collider-obstacle
+// pair (a compound collider adds a child algorithm per pair).
+btDefaultCollisionConstructionInfo SmallPools(int pairs) {
   btDefaultCollisionConstructionInfo info;
-  info.m_defaultMaxPersistentManifoldPoolSize = 4;
-  info.m_defaultMaxCollisionAlgorithmPoolSize = 4;
+  info.m_defaultMaxPersistentManifoldPoolSize = 4 + 2 * pairs;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = 4 + 4 * pairs;
   return info;
 }
 
@@ -148,13 +160,16 @@ struct MultibodyModel::World {
   bool timing = false;                // benchmark hook: time stepSimulation
   double step_seconds = 0;
   std::array<double, 2> tip_offset{};  // distance COM -> tip of the tip link(s) [m]
-  btDefaultCollisionConfiguration collision_config{SmallPools()};
+  btDefaultCollisionConfiguration collision_config;
   btCollisionDispatcher dispatcher{&collision_config};
   btDbvtBroadphase broadphase;
   DantzigMlcp dantzig;
   btMultiBodyMLCPConstraintSolver solver{&dantzig};
   btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_config};
   btSphereShape collider_shape{kColliderRadius};
+  // Obstacle contacts (none without obstacles): the shapes first, so that they outlive the objects.
+  std::vector<std::unique_ptr<btCollisionShape>> contact_shapes;
+  std::vector<std::unique_ptr<btCollisionObject>> obstacles;
   std::vector<std::unique_ptr<btMultiBody>> bodies;  // serial: 1; five-bar: leg 1, leg 2
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;
@@ -165,8 +180,9 @@ struct MultibodyModel::World {
   std::array<std::array<bool, 2>, 2> limit_rows{};
   std::array<btMultiBodyJointMotor*, 2> friction_motors{};      // on the actuated joints (or nullptr)
   std::array<btMultiBodyJointMotor*, 2> hold_motors{};
-  World() = default;
+  explicit World(int contact_pairs) : collision_config(SmallPools(contact_pairs)) {}
   ~World() {
+    for (auto& o : obstacles) world.removeCollisionObject(o.get());
     for (auto& c : constraints) world.removeMultiBodyConstraint(c.get());
     for (auto& c : colliders) world.removeCollisionObject(c.get());
     for (auto& b : bodies) world.removeMultiBody(b.get());
@@ -223,6 +239,65 @@ struct MultibodyModel::World {
     return raw;
   }
 
+  // Obstacle contacts: the discs as static spheres, E's point-like capsule on the tip link of the serial arm or of leg 1,
+  // and with collide_links a capsule along every link. Each contact collider's shape is a compound in the
+  // link's frame (its centre of mass, x along the link).
+  void EnableContacts(const SimulationParams& p) {
+    const ObstacleSet& o = p.obstacles;
+    if (o.count == 0) return;
+    for (int i = 0; i < o.count; ++i) {
+      const Disc& d = o.discs[i];
+      auto shape = std::make_unique<btSphereShape>(std::max(d.radius - kContactRadius, 0.5 * d.radius));
+      auto obj = std::make_unique<btCollisionObject>();
+      obj->setCollisionShape(shape.get());
+      obj->setWorldTransform(btTransform(btQuaternion::getIdentity(), btVector3(d.p_WC.x(), d.p_WC.y(), 0)));
+      obj->setFriction(0.0);
+      obj->setRestitution(0.0);
+      world.addCollisionObject(obj.get(), kObstacleGroup, kLinkGroup);
+      contact_shapes.push_back(std::move(shape));
+      obstacles.push_back(std::move(obj));
+    }
+    for (std::size_t b = 0; b < bodies.size(); ++b) {
+      for (int link = 0; link < 2; ++link) {
+        const bool tip = link == 1 && b == 0;
+        if (!tip && !o.collide_links) continue;
+        const double len = length[kind == MechanismKind::kSerial ? link : (link == 0 ? b : b + 2)];
+        auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/false, 2);
+        if (o.collide_links) {
+          auto capsule = std::make_unique<btCapsuleShapeX>(kContactRadius, len);
+          compound->addChildShape(btTransform::getIdentity(), capsule.get());
+          contact_shapes.push_back(std::move(capsule));
+        }
+        if (tip) {
+          // A capsule of (almost) no length, not a sphere: Bullet's sphere-sphere contact exists only while the
+          // shapes overlap, so E on the rim, pushed off it by the linearised contact, would be free for a step;
+          // the convex-convex (GJK) contact of a capsule also reports a nearby, not yet touching, point.
+          auto point = std::make_unique<btCapsuleShapeZ>(kContactRadius, kContactCapsuleLength);
+          compound->addChildShape(btTransform(btQuaternion::getIdentity(), btVector3(0.5 * len, 0, 0)), point.get());
+          contact_shapes.push_back(std::move(point));
+        }
+        btMultiBodyLinkCollider* col = bodies[b]->getLink(link).m_collider;
+        world.removeCollisionObject(col);
+        col->setCollisionShape(compound.get());
+        col->setCollisionFlags(col->getCollisionFlags() & ~btCollisionObject::CF_NO_CONTACT_RESPONSE);
+        col->setFriction(0.0);
+        col->setRestitution(0.0);
+        world.addCollisionObject(col, kLinkGroup, kObstacleGroup);
+        contact_shapes.push_back(std::move(compound));
+      }
+    }
+  }
+
+  // Warm-up hook: every obstacle's sphere the size of the world (on) or its own (off).
+  void InflateObstacles(bool on, const ObstacleSet& o) {
+    for (std::size_t i = 0; i < obstacles.size(); ++i) {
+      auto* sphere = static_cast<btSphereShape*>(obstacles[i]->getCollisionShape());
+      const double r = o.discs[i].radius;
+      sphere->setUnscaledRadius(on ? kWarmUpRadius : std::max(r - kContactRadius, 0.5 * r));
+      world.updateSingleAabb(obstacles[i].get());
+    }
+  }
+
   void MarkLimitRows() {
     for (int i = 0; i < 2; ++i) {
       limit_rows[i] = {false, false};
@@ -235,6 +310,7 @@ struct MultibodyModel::World {
 
   void StepWorld() {
     MarkLimitRows();
+
     if (timing) {
       const auto t0 = std::chrono::steady_clock::now();
       world.stepSimulation(dt, 0, dt);
@@ -254,7 +330,8 @@ struct MultibodyModel::World {
   }
 };
 
-MultibodyModel::MultibodyModel(const SimulationParams& p) : w_(std::make_unique<World>()) {
+MultibodyModel::MultibodyModel(const SimulationParams& p)
+    : w_(std::make_unique<World>(p.obstacles.count * (p.kind == MechanismKind::kSerial ? 2 : 4))) {
   World& w = *w_;
   w.kind = p.kind;
   w.dt = p.dt;
@@ -311,8 +388,11 @@ MultibodyModel::MultibodyModel(const SimulationParams& p) : w_(std::make_unique<
       }
     }
   }
+  w.EnableContacts(p);
   // Warm-up: Bullet's solver buffers grow to the largest problem they have seen. One step with every stop
-  // engaged (one row each) and every motor sizes them all, so that Step never allocates later.
+  // engaged (one row each), every motor and every collider in contact with every obstacle sizes them all, so
+  // that Step never allocates later.
+  w.InflateObstacles(true, p.obstacles);
   for (int i = 0; i < 2; ++i) {
     if (!w.limits[i]) continue;
     auto [body, link] = w.Actuated(i);
@@ -320,7 +400,9 @@ MultibodyModel::MultibodyModel(const SimulationParams& p) : w_(std::make_unique<
   }
   w.world.forwardKinematics();
   for (int k = 0; k < 2; ++k) w.StepWorld();
+  w.InflateObstacles(false, p.obstacles);
   SetState(Eigen::Vector4d::Zero());
+  w.world.performDiscreteCollisionDetection();
 }
 
 MultibodyModel::~MultibodyModel() = default;

@@ -10,6 +10,7 @@
 #include "kinematic_clamp.h"
 #include "kinhaptics/engine/friction_proxy.h"
 #include "multibody_model.h"
+#include "obstacles.h"
 #include "simulation_internal.h"
 
 namespace kinhaptics::engine {
@@ -34,6 +35,21 @@ std::string Field(const char* name, const char* expected, double got) {
   std::ostringstream os;
   os << name << " must be " << expected << ", got " << got;
   return os.str();
+}
+
+std::optional<std::string> ValidateObstacles(const ObstacleSet& o) {
+  if (o.count < 0 || o.count > kMaxObstacles) {
+    return Field("obstacles.count", "in [0, 8]", static_cast<double>(o.count));
+  }
+  for (int i = 0; i < o.count; ++i) {
+    const std::string name = "obstacles[" + std::to_string(i) + "]";
+    const Disc& d = o.discs[i];
+    if (!d.p_WC.allFinite()) {
+      return Field((name + ".center").c_str(), "finite [m]", std::isfinite(d.p_WC.x()) ? d.p_WC.y() : d.p_WC.x());
+    }
+    if (!std::isfinite(d.radius) || !(d.radius > 0.0)) return Field((name + ".radius").c_str(), "> 0 and finite [m]", d.radius);
+  }
+  return std::nullopt;
 }
 
 FiveBarConfig ToConfig(const Eigen::Vector4d& q) { return {q[0], q[1], q[2], q[3]}; }
@@ -217,6 +233,7 @@ std::optional<std::string> Validate(const SimulationParams& p) {
     return Field("coupler.damping", ">= 0 and finite [N*s/m]", p.coupler.damping);
   }
   if (auto e = mechanisms::Validate(p.friction)) return e;
+  if (auto e = ValidateObstacles(p.obstacles)) return e;
   if (!std::isfinite(p.friction_stiffness) || !(p.friction_stiffness > 0.0)) {
     return Field("friction_stiffness", "> 0 and finite [N/m]", p.friction_stiffness);
   }
@@ -334,6 +351,8 @@ struct Simulation::Impl {
       o.limit_index = mechanisms::JointLimitIndex(params.fivebar, c);
       o.loop_gap = 0;
     }
+    o.obstacle_contact = internal::ContactDisc(params, q, p_WE);
+    o.obstacle_penetration = internal::Penetration(params.obstacles, p_WE);
     o.f_coupler_W = f_coupler_W;
     o.joint_torque = JointTorque(q, -f_coupler_W);
     o.clamped = clamped;

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <charconv>
 #include <cstdint>
 #include <cstring>
@@ -19,7 +20,7 @@
 namespace kinhaptics::scenes {
 namespace {
 
-constexpr int kColumns = 14;
+constexpr int kColumns = 16;
 
 // text for a one-line message: control and non-ASCII bytes as '?', at most 160 characters.
 std::string Printable(const std::string& text) {
@@ -125,7 +126,7 @@ bool ParseBool(const std::string& s, bool& v) {
 
 std::string ResultsHeader() {
   return "timestamp,participant,scene,case,mechanism,device,force_feedback,behaviour,reached,time_s,index_min,"
-         "index_max,path_length_m,force_max_n";
+         "index_max,path_length_m,force_max_n,obstacle_contacts,obstacle_penetration_max_m";
 }
 
 std::string FormatResultRow(const TrialResult& r) {
@@ -144,6 +145,10 @@ std::string FormatResultRow(const TrialResult& r) {
     s.push_back(',');
     s.append(Number(v));
   }
+  s.push_back(',');
+  s.append(std::to_string(r.obstacle_contacts));
+  s.push_back(',');
+  s.append(Number(r.obstacle_penetration_max_m));
   return s;
 }
 
@@ -270,6 +275,7 @@ std::optional<std::string> ParseResults(const std::string& text, const std::stri
       r.mechanism = fields[4];
       r.device = fields[5];
       r.behaviour = fields[7];
+      double contacts = 0;
       // Each value parsed and within what a trial can measure; the first that is not is named.
       struct Number {
         const char* column;
@@ -279,10 +285,12 @@ std::optional<std::string> ParseResults(const std::string& text, const std::stri
                      {"index_min", &r.index_min, 0.0, 1.0},
                      {"index_max", &r.index_max, 0.0, 1.0},
                      {"path_length_m", &r.path_length_m, 0.0, 1e6},
-                     {"force_max_n", &r.force_max_n, 0.0, 1e6}};
+                     {"force_max_n", &r.force_max_n, 0.0, 1e6},
+                     {"obstacle_contacts", &contacts, 0.0, 1e9},
+                     {"obstacle_penetration_max_m", &r.obstacle_penetration_max_m, 0.0, 1e6}};
       if (!ParseBool(fields[6], r.force_feedback)) problem = "force_feedback is not 0 or 1";
       if (problem.empty() && !ParseBool(fields[8], r.reached)) problem = "reached is not 0 or 1";
-      for (int k = 0; k < 5 && problem.empty(); ++k) {
+      for (int k = 0; k < 7 && problem.empty(); ++k) {
         const std::string& cell = fields[9 + static_cast<std::size_t>(k)];
         const Number& n = numbers[k];
         if (!ParseDouble(cell, *n.value) || !(*n.value >= n.lo && *n.value <= n.hi)) {
@@ -291,6 +299,8 @@ std::optional<std::string> ParseResults(const std::string& text, const std::stri
           problem = os.str();
         }
       }
+      if (problem.empty() && contacts != std::floor(contacts)) problem = "obstacle_contacts is not a whole number";
+      r.obstacle_contacts = static_cast<int>(contacts);
     }
     if (!problem.empty()) {
       ++out->skipped;

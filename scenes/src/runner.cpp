@@ -157,6 +157,16 @@ void TraceRow(TraceWriter& w, const haptics::Snapshot& s) {
 
 }  // namespace
 
+engine::ObstacleSet CaseObstacles(const StudyCase& c) {
+  engine::ObstacleSet o;
+  o.collide_links = c.collide_links;
+  for (const Obstacle& ob : c.obstacles) {
+    if (o.count == engine::kMaxObstacles) break;
+    o.discs[static_cast<std::size_t>(o.count++)] = {ob.p_WC, ob.radius};
+  }
+  return o;
+}
+
 std::string TraceHeader() {
   return "time_s,engaged,proxy_x,proxy_y,e_x,e_y,theta1,theta2,theta3,theta4,posture,working_s1,working_s2,"
          "assembly,index_j,index_a,index_b,limit_index,definer,f_coupler_x,f_coupler_y,f_friction_x,f_friction_y,"
@@ -179,6 +189,8 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
   haptics::ServoLoopConfig cfg;
   cfg.sim = setup.params;
   if (o.behaviour) cfg.sim.behaviour = *o.behaviour;
+  const engine::ObstacleSet obstacles = CaseObstacles(c);
+  if (o.obstacles_physical) cfg.sim.obstacles = obstacles;
   cfg.start_mode = c.start_mode;
   cfg.start_device = haptics::DeviceKind::kScripted;
   cfg.force_feedback = o.force_feedback;
@@ -228,6 +240,7 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
   Eigen::Vector2d prev_e = c.p_WOrigin;
   engine::Mode prev_mode = loop.simulation().state().mode;
   bool skip_crossing_check = false;
+  bool in_contact = false;
   sum.stop_reason = "timeout";
 
   for (std::int64_t tick = 0; tick < max_ticks; ++tick) {
@@ -273,6 +286,18 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
       sum.force_max_n = std::max(sum.force_max_n, s.f_D_sent.norm());
       sum.loop_gap_max_m = std::max(sum.loop_gap_max_m, out.loop_gap);
       sum.time_s = out.time - catch_time;
+      // Contacts counted from the engine's report; the penetration measured here, from the case's discs.
+      const bool contact = out.obstacle_contact >= 0;
+      if (contact && !in_contact) ++sum.obstacle_contacts;
+      in_contact = contact;
+      for (int i = 0; i < obstacles.count; ++i) {
+        const engine::Disc& d = obstacles.discs[static_cast<std::size_t>(i)];
+        sum.obstacle_penetration_max_m = std::max(sum.obstacle_penetration_max_m, d.radius - (out.p_WE - d.p_WC).norm());
+      }
+      if (sum.obstacle_penetration_max_m > kObstacleTolerance) {
+        sum.stop_reason = "entered obstacle";
+        break;
+      }
       if (mode_done && (out.p_WE - c.p_WTarget).norm() <= c.catch_radius) {
         sum.reached = true;
         sum.stop_reason = "reached";
@@ -338,6 +363,8 @@ std::string SummaryJson(const RunSummary& s) {
   j["singularity_crossings"] = s.singularity_crossings;
   j["mode_changes"] = s.mode_changes;
   j["loop_gap_max_m"] = s.loop_gap_max_m;
+  j["obstacle_contacts"] = s.obstacle_contacts;
+  j["obstacle_penetration_max_m"] = s.obstacle_penetration_max_m;
   j["ticks"] = s.ticks;
   j["overruns"] = s.overruns;
   j["stop_reason"] = s.stop_reason;
@@ -360,6 +387,8 @@ TrialResult ToTrialResult(const RunSummary& s, const std::string& participant, b
   r.index_max = s.index_max;
   r.path_length_m = s.path_length_m;
   r.force_max_n = s.force_max_n;
+  r.obstacle_contacts = s.obstacle_contacts;
+  r.obstacle_penetration_max_m = s.obstacle_penetration_max_m;
   return r;
 }
 

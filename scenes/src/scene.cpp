@@ -134,6 +134,13 @@ class TableReader {
     if (s == nullptr) Fail(*n, Field(key), "expected a string", NodeText(*n));
     return s->get();
   }
+  bool Bool(std::string_view key, bool def) {
+    const toml::node* n = Get(key);
+    if (n == nullptr) return def;
+    auto b = n->as_boolean();
+    if (b == nullptr) Fail(*n, Field(key), "expected true or false", NodeText(*n));
+    return b->get();
+  }
   int Sign(std::string_view key, int def) {
     const toml::node* n = Get(key);
     if (n == nullptr) return def;
@@ -467,7 +474,12 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
       c.waypoints.push_back(p);
     }
   }
+  c.collide_links = r.Bool("collide_links", false);
   if (const toml::array* obs = r.Array("obstacles")) {
+    if (obs->size() > static_cast<std::size_t>(engine::kMaxObstacles)) {
+      r.Fail(*obs, r.Field("obstacles"), "at most " + std::to_string(engine::kMaxObstacles) + " obstacles per case",
+             std::to_string(obs->size()));
+    }
     for (std::size_t i = 0; i < obs->size(); ++i) {
       const toml::node& n = *obs->get(i);
       const std::string field = r.Field("obstacles") + "[" + std::to_string(i) + "]";
@@ -609,7 +621,7 @@ std::vector<std::string> SceneKeys(std::string_view section) {
   if (section == "runner") return {"speed", "timeout", "catch_radius"};
   if (section == "case") {
     return {"name", "mechanism", "origin", "target", "catch_radius", "speed", "timeout", "text", "claim",
-            "waypoints", "obstacles", "posture", "working_mode", "assembly_mode", "mode_change"};
+            "waypoints", "obstacles", "collide_links", "posture", "working_mode", "assembly_mode", "mode_change"};
   }
   if (section == "case.obstacles") return {"center", "radius"};
   if (section == "case.mode_change") return {"after_waypoint", "posture", "working_mode", "assembly_mode"};

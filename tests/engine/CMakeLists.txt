@@ -3,6 +3,7 @@ add_executable(engine_tests
   friction_proxy_test.cpp
   kinematic_clamp_test.cpp
   multibody_model_test.cpp
+  obstacles_test.cpp
   simulation_test.cpp
 )
 target_include_directories(engine_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../engine/src)

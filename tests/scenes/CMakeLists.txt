@@ -4,6 +4,7 @@ add_executable(scenes_tests
   scene_test.cpp
   default_scene_test.cpp
   runner_test.cpp
+  runner_obstacles_test.cpp
   results_test.cpp
   report_test.cpp
   report_plot_test.cpp

@@ -54,6 +54,27 @@ struct CouplerParams {
   double damping = 2.0;       ///< B [N*s/m]
 };
 
+/// A circular obstacle in the plane of motion, in W.
+struct Disc {
+  Eigen::Vector2d p_WC = Eigen::Vector2d::Zero();  ///< centre [m]
+  double radius = 0.0;                             ///< radius [m], > 0
+};
+/// Most obstacles a Simulation takes (a fixed array: params cross the servo loop's queue without allocating).
+inline constexpr int kMaxObstacles = 8;
+/// Distance from a rim within which E (or a link) counts as touching an obstacle [m].
+inline constexpr double kObstacleContactTol = 2e-4;
+
+/// The obstacles E (and optionally the links) cannot enter.
+///   kinematic: E is held on the rim of a disc it is pulled into and slides along it; with collide_links a
+///              configuration whose link segments cross a disc is refused like a joint-limit violation.
+///   dynamic:   each disc is a static Bullet collision object in contact with a sphere at E (and, with
+///              collide_links, with capsules along the links); frictionless, no restitution.
+struct ObstacleSet {
+  std::array<Disc, kMaxObstacles> discs{};
+  int count = 0;               ///< discs in use, 0..kMaxObstacles
+  bool collide_links = false;  ///< the links collide with the discs too (default: only E)
+};
+
 /// Everything a Simulation needs; validated by Validate().
 struct SimulationParams {
   MechanismKind kind = MechanismKind::kSerial;
@@ -66,6 +87,7 @@ struct SimulationParams {
   mechanisms::RenderingMode rendering = mechanisms::RenderingMode::kComposed;
   double friction_stiffness = 3000.0;  ///< FrictionProxy anchor spring [N/m]
   double dt = 1e-3;                    ///< step [s]
+  ObstacleSet obstacles;               ///< none by default (a study case sets its own)
 };
 
 /// Error naming the field and value, or nullopt. Checks the active mechanism only, and (dynamic) that the
@@ -104,6 +126,10 @@ struct StepOutput {
   double loop_gap = 0;                              ///< five-bar dynamic: |E_leg1 - E_leg2| [m]
   bool at_limit = false;                            ///< a joint is on a stop
   bool clamped = false;                             ///< kinematic: E held back from the proxy
+  /// The obstacle E (or, with collide_links, a link) touches within kObstacleContactTol, -1 when none.
+  int obstacle_contact = -1;
+  /// Deepest penetration of E into an obstacle, max(0, r - |p_WE - p_WC|) over the discs [m].
+  double obstacle_penetration = 0;
   /// Total force for the device: f_coupler_W + f_friction_W [N].
   Eigen::Vector2d ForceOnProxy() const { return f_coupler_W + f_friction_W; }
 };

@@ -5,7 +5,7 @@
 ///
 /// Columns (header line written when the file is new or empty):
 ///   timestamp,participant,scene,case,mechanism,device,force_feedback,behaviour,reached,time_s,index_min,
-///   index_max,path_length_m,force_max_n
+///   index_max,path_length_m,force_max_n,obstacle_contacts,obstacle_penetration_max_m
 /// Text fields are quoted ("...", "" for a quote) when they hold a comma, quote or newline; booleans are 0/1.
 
 #include <optional>
@@ -30,6 +30,8 @@ struct TrialResult {
   double index_max = 0;       ///< maximum of the active definer along the trajectory [-]
   double path_length_m = 0;   ///< length of E's trajectory [m]
   double force_max_n = 0;     ///< largest force sent to the device [N]
+  int obstacle_contacts = 0;  ///< times E (or a link) came into contact with an obstacle
+  double obstacle_penetration_max_m = 0;  ///< deepest penetration of E into an obstacle [m]
 };
 
 /// The header line (no newline).

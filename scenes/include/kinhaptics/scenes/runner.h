@@ -27,6 +27,9 @@ struct RunOptions {
   bool force_feedback = true;                     ///< off: every cue computed, zero force sent
   bool apply_mode_change = true;                  ///< false: ignore the case's mode change (case 3 check)
   std::optional<double> timeout;                  ///< overrides the case's time-out [s]
+  /// Test hook: false leaves the case's obstacles out of the simulation (E passes through them), so that the
+  /// penetration check alone decides; never false outside the tests.
+  bool obstacles_physical = true;
   std::ostream* trace = nullptr;                  ///< per-tick CSV (TraceHeader() first), or none
   std::ostream* progress = nullptr;               ///< progress line for long runs, or none
   double progress_after = 1.0;                    ///< wall-clock time before the progress line appears [s]
@@ -44,10 +47,21 @@ struct RunSummary {
   int singularity_crossings = 0;     ///< changes of the configuration's own mode not commanded by the runner
   int mode_changes = 0;              ///< mode changes the runner commanded and the engine accepted
   double loop_gap_max_m = 0;         ///< five-bar dynamic: largest |E_leg1 - E_leg2| [m]
+  int obstacle_contacts = 0;         ///< times E (or a link) came into contact with an obstacle
+  double obstacle_penetration_max_m = 0;  ///< deepest penetration of E into an obstacle [m]
   std::uint64_t ticks = 0;           ///< servo ticks run
   std::uint64_t overruns = 0;        ///< the loop's overrun counter (0 in simulated time)
-  std::string stop_reason;           ///< "reached", "timeout", "blocked" or "mode change rejected"
+  /// "reached", "timeout", "blocked", "mode change rejected" or "entered obstacle" (E went deeper into an
+  /// obstacle than kObstacleTolerance: never reached)
+  std::string stop_reason;
 };
+
+/// Deepest penetration of E into an obstacle a trial may show and still count [m]: the dynamic contact's
+/// settling depth (the kinematic behaviour holds E outside exactly).
+inline constexpr double kObstacleTolerance = 1e-3;
+
+/// The engine's obstacles of a study case (at most engine::kMaxObstacles; the scene loader caps them).
+engine::ObstacleSet CaseObstacles(const StudyCase& c);
 
 /// The trace CSV header (no newline): one row per tick follows.
 std::string TraceHeader();

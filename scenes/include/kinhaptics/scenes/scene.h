@@ -40,7 +40,8 @@ struct StudyCase {
   Eigen::Vector2d p_WOrigin = Eigen::Vector2d::Zero();    ///< origin point [m]
   Eigen::Vector2d p_WTarget = Eigen::Vector2d::Zero();    ///< target point [m]
   double catch_radius = 0.01;                             ///< E within this of a point "catches" it [m]
-  std::vector<Obstacle> obstacles;                        ///< circular obstacles (may be empty)
+  std::vector<Obstacle> obstacles;                        ///< circular obstacles (at most engine::kMaxObstacles)
+  bool collide_links = false;                             ///< the links collide with the obstacles too, not only E
   std::vector<Eigen::Vector2d> waypoints;                 ///< intermediate points of the scripted path [m]
   engine::Mode start_mode;                                ///< mode at the origin (default: the mechanism's)
   std::optional<ModeChange> mode_change;                  ///< case 3: where and to what the mode changes
