@@ -167,4 +167,40 @@ bool WithinLimits(const FiveBar& fb, const FiveBarConfig& c) {
   return WithinLimit(c.theta1, fb.limits[0]) && WithinLimit(c.theta2, fb.limits[1]);
 }
 
+namespace {
+bool SameConfig(const FiveBarConfig& a, const FiveBarConfig& b) {
+  for (double d : {a.theta1 - b.theta1, a.theta2 - b.theta2, a.theta3 - b.theta3, a.theta4 - b.theta4}) {
+    if (std::abs(WrapAngle(d)) > kDoubleRootTol) return false;
+  }
+  return true;
+}
+// Adds c unless it equals a solution already listed, which then becomes a double root.
+void AddDistinct(FiveBarSolutions& out, const FiveBarConfig& c) {
+  for (int i = 0; i < out.count; ++i) {
+    if (SameConfig(out.c[static_cast<std::size_t>(i)], c)) {
+      out.singular[static_cast<std::size_t>(i)] = true;
+      return;
+    }
+  }
+  out.c[static_cast<std::size_t>(out.count)] = c;
+  ++out.count;
+}
+}  // namespace
+
+FiveBarSolutions DistinctDirectSolutions(const FiveBar& fb, const Eigen::Vector2d& q) {
+  FiveBarSolutions out;
+  for (int am : {1, -1}) {
+    if (const auto c = SolveDirect(fb, q, am)) AddDistinct(out, *c);
+  }
+  return out;
+}
+
+FiveBarSolutions DistinctInverseSolutions(const FiveBar& fb, const Eigen::Vector2d& p_WE) {
+  FiveBarSolutions out;
+  for (const WorkingMode& m : kWorkingModes) {
+    if (const auto c = SolveInverse(fb, p_WE, m)) AddDistinct(out, *c);
+  }
+  return out;
+}
+
 }  // namespace kinhaptics::mechanisms

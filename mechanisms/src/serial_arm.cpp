@@ -75,4 +75,20 @@ bool WithinLimits(const SerialArm& arm, const Eigen::Vector2d& q) {
   return WithinLimit(q.x(), arm.limits[0]) && WithinLimit(q.y(), arm.limits[1]);
 }
 
+SerialInverseSolutions DistinctInverseSolutions(const SerialArm& arm, const Eigen::Vector2d& p_WE) {
+  SerialInverseSolutions out;
+  for (int posture : {1, -1}) {
+    const auto q = SolveInverse(arm, p_WE, posture);
+    if (!q) continue;
+    if (out.count == 1 && std::abs(WrapAngle(q->x() - out.q[0].x())) <= kDoubleRootTol &&
+        std::abs(WrapAngle(q->y() - out.q[0].y())) <= kDoubleRootTol) {
+      out.singular[0] = true;
+      continue;
+    }
+    out.q[static_cast<std::size_t>(out.count)] = *q;
+    ++out.count;
+  }
+  return out;
+}
+
 }  // namespace kinhaptics::mechanisms

@@ -12,8 +12,6 @@ namespace kinhaptics::mechanisms {
 namespace {
 
 constexpr int kMaxCellsPerSide = 4096;
-// Components smaller than kMinAspectCells (workspace_map.h) are grid slivers of a wedge (see Label).
-constexpr int kSliverCells = kMinAspectCells;
 // Regula falsi steps for curve points on edges that cross a reach circle (see Contour).
 constexpr int kRefineSteps = 6;
 // sin^2 of a leg's (or the serial elbow's) angle below which a curve point is refined.
@@ -831,24 +829,10 @@ void MapBuilder::Scratch::Label(WorkspaceMap* map, int mode) {
     }
   }
   row_begin[ny] = static_cast<int>(runs.size());
-  // Pass 2: a thin wedge (two curves meeting at a small angle) is narrower than a cell near its tip and
-  // falls apart into pieces that touch only diagonally; a piece smaller than kSliverCells joins the
-  // diagonal neighbours of its key.
-  for (int j = 1; j < ny; ++j) {
-    int a = row_begin[j - 1];
-    const int a_end = row_begin[j];
-    for (int b = row_begin[j]; b < row_begin[j + 1]; ++b) {
-      while (a < a_end && runs[a].end < runs[b].start) ++a;
-      for (int c = a; c < a_end && runs[c].start <= runs[b].end; ++c) {
-        const bool diagonal = runs[c].end == runs[b].start || runs[c].start == runs[b].end;
-        if (!diagonal || runs[c].key != runs[b].key) continue;
-        const int rb = FindRoot(parent, runs[b].label), rc = FindRoot(parent, runs[c].label);
-        if (rb != rc && (size[rb] < kSliverCells || size[rc] < kSliverCells)) Unite(parent, size, rb, rc);
-      }
-    }
-  }
-  // Pass 3: roots to aspect ids in scan order; cells between runs, and components still smaller than
-  // kSliverCells (isolated tips of wedges, below the map's resolution), get -1.
+  // Pass 2: roots to aspect ids in scan order; cells between runs, and components of less than
+  // kMinAspectArea (the pieces a thin wedge or sliver falls into near its tip, below the map's resolution),
+  // get -1. The threshold is an area, not a cell count, so that it means the same region at every grid size.
+  const double min_cells = kMinAspectArea / (map->dx * map->dy);
   label_of_root.assign(parent.size(), -1);
   std::int32_t* aspect = map->modes[mode].aspect.data();
   const double cell_area = map->dx * map->dy;
@@ -858,7 +842,7 @@ void MapBuilder::Scratch::Label(WorkspaceMap* map, int mode) {
     for (int r = row_begin[j]; r < row_begin[j + 1]; ++r) {
       const Run& run = runs[r];
       const int root = FindRoot(parent, run.label);
-      if (size[root] < kSliverCells) continue;  // below the map's resolution: in no aspect
+      if (size[root] < min_cells) continue;  // below kMinAspectArea: in no aspect
       if (label_of_root[root] < 0) {
         label_of_root[root] = static_cast<int>(map->aspects.size());
         Aspect a;

@@ -17,17 +17,18 @@ struct KinematicsArgs {
   std::string lengths, dk, ik;
 };
 
-json SerialSolution(const mech::SerialArm& arm, const Eigen::Vector2d& q) {
+json SerialSolution(const mech::SerialArm& arm, const Eigen::Vector2d& q, bool singular = false) {
   const Eigen::Vector2d w(mech::WrapAngle(q.x()), mech::WrapAngle(q.y()));
   const Eigen::Vector2d p = mech::EndEffectorPosition(arm, w);
   return json{{"posture", mech::Posture(w)},
               {"theta", {w.x(), w.y()}},
               {"p", {p.x(), p.y()}},
               {"det_j", mech::JacobianDeterminant(arm, w)},
-              {"index_j", mech::SingularityIndex(w)}};
+              {"index_j", mech::SingularityIndex(w)},
+              {"singular", singular}};
 }
 
-json FiveBarSolution(const mech::FiveBar& fb, const mech::FiveBarConfig& c0) {
+json FiveBarSolution(const mech::FiveBar& fb, const mech::FiveBarConfig& c0, bool singular) {
   mech::FiveBarConfig c{mech::WrapAngle(c0.theta1), mech::WrapAngle(c0.theta2), mech::WrapAngle(c0.theta3),
                         mech::WrapAngle(c0.theta4)};
   const mech::WorkingMode wm = mech::GetWorkingMode(c);
@@ -41,7 +42,8 @@ json FiveBarSolution(const mech::FiveBar& fb, const mech::FiveBarConfig& c0) {
               {"det_a", mech::DeterminantA(fb, c)},
               {"det_b", mech::DeterminantB(fb, c)},
               {"index_a", mech::IndexA(c)},
-              {"index_b", mech::IndexB(c)}};
+              {"index_b", mech::IndexB(c)},
+              {"singular", singular}};
 }
 
 int RunSerial(const KinematicsArgs& a) {
@@ -56,9 +58,9 @@ int RunSerial(const KinematicsArgs& a) {
     sols.push_back(SerialSolution(arm, {t[0], t[1]}));
   } else {
     const auto p = ParseDoubleList(a.ik, 2, "--ik");
-    for (int posture : {1, -1}) {
-      if (auto q = mech::SolveInverse(arm, {p[0], p[1]}, posture)) sols.push_back(SerialSolution(arm, *q));
-    }
+    // A double root (on a singular circle) is listed once, marked singular.
+    const mech::SerialInverseSolutions all = mech::DistinctInverseSolutions(arm, {p[0], p[1]});
+    for (int i = 0; i < all.count; ++i) sols.push_back(SerialSolution(arm, all.q[i], all.singular[i]));
   }
   std::cout << json{{"mechanism", "serial"}, {"solutions", sols}}.dump() << "\n";
   return kExitOk;
@@ -76,14 +78,12 @@ int RunFiveBar(const KinematicsArgs& a) {
   json sols = json::array();
   if (!a.dk.empty()) {
     const auto t = ParseDoubleList(a.dk, 2, "--dk");
-    for (int am : {1, -1}) {
-      if (auto c = mech::SolveDirect(fb, {t[0], t[1]}, am)) sols.push_back(FiveBarSolution(fb, *c));
-    }
+    const mech::FiveBarSolutions all = mech::DistinctDirectSolutions(fb, {t[0], t[1]});
+    for (int i = 0; i < all.count; ++i) sols.push_back(FiveBarSolution(fb, all.c[i], all.singular[i]));
   } else {
     const auto p = ParseDoubleList(a.ik, 2, "--ik");
-    for (const auto& wm : mech::kWorkingModes) {
-      if (auto c = mech::SolveInverse(fb, {p[0], p[1]}, wm)) sols.push_back(FiveBarSolution(fb, *c));
-    }
+    const mech::FiveBarSolutions all = mech::DistinctInverseSolutions(fb, {p[0], p[1]});
+    for (int i = 0; i < all.count; ++i) sols.push_back(FiveBarSolution(fb, all.c[i], all.singular[i]));
   }
   std::cout << json{{"mechanism", "fivebar"}, {"solutions", sols}}.dump() << "\n";
   return kExitOk;

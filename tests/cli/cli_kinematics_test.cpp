@@ -119,3 +119,42 @@ TEST(CliKinematicsTest, HelpExistsOnEveryVerb) {
 }
 
 }  // namespace
+
+// On a singular point the inverse kinematics has a double root: it is listed once, marked singular (the
+// issue's report: posture +1 twice). Away from it both postures are listed, not singular.
+TEST(CliKinematicsTest, SingularPointGivesTheDoubleRootOnceMarkedSingular) {
+  const Result r = RunCli("kinematics serial --lengths 0.3774520460832029,0.5129956936874503 --ik "
+                          "0.13553165905047354,-0.0018027204138786413");
+  ASSERT_EQ(r.exit_code, 0);
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["solutions"].size(), 1u) << r.out;
+  EXPECT_TRUE(j["solutions"][0]["singular"].get<bool>());
+  EXPECT_LT(std::abs(j["solutions"][0]["det_j"].get<double>()), 1e-6);
+  const Result regular = RunCli("kinematics serial --lengths 0.2,0.15 --ik 0.2,0.1");
+  for (const auto& s : nlohmann::json::parse(regular.out)["solutions"]) EXPECT_FALSE(s["singular"].get<bool>());
+}
+
+TEST(CliKinematicsTest, FiveBarStretchedLegAndAlignedDistalLinksGiveDoubleRootsOnce) {
+  // Leg 1 stretched (|E - A1| = l1 + l3 = 0.28, a rounding inside, at 60 deg; leg 2 reaches it): the working
+  // modes (+, s2) and (-, s2) coincide.
+  const double a = 60.0 * M_PI / 180.0, r = 0.28 * (1.0 - 1e-15);
+  char ik_arg[128];
+  std::snprintf(ik_arg, sizeof(ik_arg), "%.17g,%.17g", r * std::cos(a), r * std::sin(a));
+  const Result ik = RunCli(std::string("kinematics fivebar --lengths 0.1,0.12,0.12,0.16,0.16 --ik ") + ik_arg);
+  ASSERT_EQ(ik.exit_code, 0) << ik.out;
+  const auto ji = nlohmann::json::parse(ik.out);
+  ASSERT_EQ(ji["solutions"].size(), 2u) << ik.out;
+  for (const auto& s : ji["solutions"]) EXPECT_TRUE(s["singular"].get<bool>()) << ik.out;
+  // theta1 = pi, cos theta2 = 0.75: |B1 B2| = l3 + l4, the distal links aligned: both assembly modes coincide.
+  char dk[128];
+  std::snprintf(dk, sizeof(dk), "%.17g,%.17g", M_PI, std::acos(0.75));
+  const Result d = RunCli(std::string("kinematics fivebar --lengths 0.1,0.12,0.12,0.16,0.16 --dk ") + dk);
+  ASSERT_EQ(d.exit_code, 0) << d.out;
+  const auto jd = nlohmann::json::parse(d.out);
+  ASSERT_EQ(jd["solutions"].size(), 1u) << d.out;
+  EXPECT_TRUE(jd["solutions"][0]["singular"].get<bool>());
+  const Result regular = RunCli("kinematics fivebar --lengths 0.1,0.12,0.12,0.16,0.16 --dk 1.5,1.6");
+  const auto jr = nlohmann::json::parse(regular.out);
+  EXPECT_EQ(jr["solutions"].size(), 2u);
+  for (const auto& s : jr["solutions"]) EXPECT_FALSE(s["singular"].get<bool>());
+}

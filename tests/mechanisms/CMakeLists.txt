@@ -6,6 +6,7 @@ add_executable(mechanisms_tests
   fast_kinematics_test.cpp
   fast_atan2_test.cpp
   workspace_map_test.cpp
+  aspect_convergence_test.cpp
   aspect_path_test.cpp
 )
 target_link_libraries(mechanisms_tests PRIVATE kinhaptics::mechanisms kinhaptics::options GTest::gtest_main)

@@ -58,6 +58,19 @@ std::optional<FiveBarConfig> SolveDirect(const FiveBar& fb, const Eigen::Vector2
 /// Inverse kinematics: the configuration putting E at p_WE in working mode m; nullopt when a leg cannot reach.
 std::optional<FiveBarConfig> SolveInverse(const FiveBar& fb, const Eigen::Vector2d& p_WE, WorkingMode m);
 
+/// Distinct solutions of the direct or the inverse kinematics. Solutions of two modes that coincide within
+/// kDoubleRootTol [rad] in every angle (a singularity: a leg stretched or folded for the working modes, the
+/// distal links aligned for the assembly modes) are one double root, listed once and marked singular.
+struct FiveBarSolutions {
+  std::array<FiveBarConfig, 4> c{};  ///< wrapped configurations
+  std::array<bool, 4> singular{};    ///< a double root
+  int count = 0;
+};
+/// Direct kinematics at actuated q: assembly mode +1 then -1 (one singular solution when they coincide).
+FiveBarSolutions DistinctDirectSolutions(const FiveBar& fb, const Eigen::Vector2d& q);
+/// Inverse kinematics at p_WE, in kWorkingModes order (coinciding working modes listed once, singular).
+FiveBarSolutions DistinctInverseSolutions(const FiveBar& fb, const Eigen::Vector2d& p_WE);
+
 /// A dp = B dq with A = [[l3 cos t3, l3 sin t3], [l4 cos t4, l4 sin t4]].
 Eigen::Matrix2d MatrixA(const FiveBar& fb, const FiveBarConfig& c);
 /// B = diag(l1 l3 sin(t3 - t1), l2 l4 sin(t4 - t2)).

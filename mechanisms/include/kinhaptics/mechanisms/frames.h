@@ -27,4 +27,7 @@ inline double WrapAngle(double a) {
 /// +1 for x >= 0, -1 otherwise: the sign used for modes (a singular configuration counts as +1).
 inline int ModeSign(double x) { return x >= 0.0 ? 1 : -1; }
 
+/// Two kinematic solutions closer than this in every angle [rad] are one double root: a singular point.
+inline constexpr double kDoubleRootTol = 1e-6;
+
 }  // namespace kinhaptics::mechanisms

@@ -33,6 +33,15 @@ Eigen::Vector2d ElbowPosition(const SerialArm& arm, const Eigen::Vector2d& q);
 /// nullopt outside the annulus |l1 - l2| <= |p| <= l1 + l2 (joint limits are not checked here).
 std::optional<Eigen::Vector2d> SolveInverse(const SerialArm& arm, const Eigen::Vector2d& p_WE, int posture);
 
+/// The distinct inverse solutions at p_WE: posture +1 then -1, or, on a singular circle where both postures
+/// give the same angles (within kDoubleRootTol), that one solution marked singular; count 0 when unreachable.
+struct SerialInverseSolutions {
+  std::array<Eigen::Vector2d, 2> q{};   ///< wrapped joint angles [rad]
+  std::array<bool, 2> singular{};       ///< a double root (the two postures coincide)
+  int count = 0;
+};
+SerialInverseSolutions DistinctInverseSolutions(const SerialArm& arm, const Eigen::Vector2d& p_WE);
+
 /// J = dp_WE/dq [m/rad].
 Eigen::Matrix2d Jacobian(const SerialArm& arm, const Eigen::Vector2d& q);
 /// det J = l1 l2 sin(theta2) [m^2].

@@ -44,10 +44,11 @@ struct Curve {
   bool closed = false;  ///< last point joins the first
 };
 
-/// Connected components smaller than this [cells] are grid slivers (the tip of a wedge between two curves,
-/// narrower than a cell, falls apart into pieces): a piece joins a diagonal neighbour of its kind, and what is
-/// still smaller is in no aspect (aspect -1), below the map's resolution.
-inline constexpr int kMinAspectCells = 16;
+/// 4-connected components of less than this area [m^2] are in no aspect (aspect -1): the tip of a thin wedge
+/// or sliver between two curves, narrower than a cell, falls apart into such pieces. An area, not a cell
+/// count, so that the aspect count does not change with the grid (1 cm^2: 2.5 cells of a 128-cell map of
+/// the default serial box, 650 cells at 2048).
+inline constexpr double kMinAspectArea = 4e-4;
 
 /// One aspect: a 4-connected set of cells of one mode, within the limits, where no determinant vanishes or
 /// changes sign (serial: sin t2; five-bar: sin(t3 - t1), sin(t4 - t2), sin(t4 - t3)).
