@@ -5,6 +5,7 @@ add_executable(scenes_tests
   default_scene_test.cpp
   runner_test.cpp
   runner_obstacles_test.cpp
+  lesson_check_test.cpp
   results_test.cpp
   report_test.cpp
   report_plot_test.cpp

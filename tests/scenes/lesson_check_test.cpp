@@ -1,0 +1,93 @@
+// Tests scenes/src/lesson_check.cpp and the `check` verb (cli_check.cpp): every shipped case's claim is
+// proved, and three deliberately wrong lessons fail with the reason that makes them wrong.
+#include "kinhaptics/scenes/lesson_check.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <variant>
+
+#include "kinhaptics/scenes/scene.h"
+#include "test_util.h"
+
+namespace kinhaptics::scenes {
+namespace {
+
+Scene Load(const std::string& path) {
+  SceneResult r = LoadScene(path);
+  if (auto* e = std::get_if<ParseError>(&r)) {
+    ADD_FAILURE() << e->ToString();
+    return {};
+  }
+  return std::get<Scene>(std::move(r));
+}
+
+std::string Data(const std::string& name) { return std::string(KINHAPTICS_SCENES_TEST_DATA) + "/" + name; }
+
+TEST(LessonCheckTest, EveryShippedCaseHoldsItsClaim) {
+  int claims = 0;
+  for (const auto& f : test::ShippedScenes()) {
+    const Scene s = Load(f);
+    for (const CaseCheck& c : CheckScene(s)) {
+      EXPECT_TRUE(c.holds) << f << ": " << ToString(c);
+      if (c.claim != "none") ++claims;
+    }
+  }
+  EXPECT_GE(claims, 10);
+}
+
+TEST(LessonCheckTest, CloseEvidenceNamesTheLowestDefinerBelowF1) {
+  const Scene s = DefaultScene();
+  const CaseCheck c = CheckCase(s, *s.FindCase("close", engine::MechanismKind::kFiveBar));
+  ASSERT_TRUE(c.holds) << ToString(c);
+  EXPECT_NE(c.evidence.find("every path's lowest definer is at most 0."), std::string::npos) << c.evidence;
+  EXPECT_NE(c.evidence.find("< f1 = 0.5"), std::string::npos) << c.evidence;
+}
+
+struct WrongLesson {
+  const char* file;
+  const char* claim;
+  const char* reason;
+};
+
+TEST(LessonCheckTest, ThreeWrongLessonsFailWithTheRightReason) {
+  const WrongLesson wrong[] = {
+      {"wrong_smooth.toml", "smooth", "origin and target lie in different aspects of working mode (+,+)"},
+      {"wrong_close.toml", "close", "a path avoids the friction zone"},
+      {"wrong_mode_change.toml", "mode_change", "a path joins origin and target in the start mode posture +1"},
+  };
+  for (const WrongLesson& w : wrong) {
+    const Scene s = Load(Data(w.file));
+    ASSERT_EQ(s.cases.size(), 1u) << w.file;
+    const CaseCheck c = CheckCase(s, s.cases[0]);
+    EXPECT_FALSE(c.holds) << w.file << ": " << ToString(c);
+    EXPECT_EQ(c.claim, w.claim) << w.file;
+    EXPECT_NE(c.evidence.find(w.reason), std::string::npos) << w.file << ": " << c.evidence;
+    // The verb: one line saying what is wrong, exit 1.
+    const test::Process p = test::RunHeadless("check '" + Data(w.file) + "'", false);
+    EXPECT_EQ(p.exit_code, 1) << p.out;
+    EXPECT_NE(p.out.find(std::string(w.claim) + " FAILS: " + w.reason), std::string::npos) << p.out;
+  }
+}
+
+TEST(LessonCheckTest, VerbPassesTheShippedScenesAndRejectsBadInput) {
+  for (const auto& f : test::ShippedScenes()) {
+    const test::Process p = test::RunHeadless("check '" + f + "'", false);
+    EXPECT_EQ(p.exit_code, 0) << f << "\n" << p.out;
+    EXPECT_EQ(p.out.find("FAILS"), std::string::npos) << p.out;
+  }
+  const std::string def = std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "/default.toml";
+  const test::Process one = test::RunHeadless("check '" + def + "' --case close --mechanism serial", false);
+  EXPECT_EQ(one.exit_code, 0);
+  EXPECT_EQ(std::count(one.out.begin(), one.out.end(), '\n'), 1) << one.out;
+  EXPECT_EQ(one.out.rfind("serial/close: close holds", 0), 0u) << one.out;
+  const test::Process none = test::RunHeadless("check '" + def + "' --case nope", true);
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.out.find("--case: no case named 'nope'"), std::string::npos) << none.out;
+  const test::Process bad = test::RunHeadless("check '" + Data("syntax_error.toml") + "'", true);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.out.find("syntax_error.toml:"), std::string::npos) << bad.out;
+}
+
+}  // namespace
+}  // namespace kinhaptics::scenes
