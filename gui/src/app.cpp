@@ -13,6 +13,7 @@
 #include "kinhaptics/mechanisms/fast_kinematics.h"
 #include "kinhaptics/mechanisms/friction.h"
 #include "kinhaptics/scenes/results.h"
+#include "kinhaptics/scenes/runner.h"
 
 namespace kinhaptics::gui {
 
@@ -165,6 +166,12 @@ haptics::WorkspaceMapping App::StylusMapping(const Side& s) const {
 
 engine::SimulationParams App::LoopParams(const Side& s) const {
   engine::SimulationParams p = s.params;
+  // The current study case's obstacles, on its mechanism only.
+  p.obstacles = engine::ObstacleSet{};
+  if (current_case_ >= 0) {
+    const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
+    if ((c.mechanism == MechanismKind::kSerial) == s.IsSerial()) p.obstacles = scenes::CaseObstacles(c);
+  }
   if (!stylus_found_ || s.index != stylus_side_) return p;
   const double cap = haptics::MaxSceneStiffness(StylusMapping(s), stylus_->info());
   if (p.coupler.stiffness > cap) {
@@ -216,6 +223,8 @@ void App::SelectCase(int index) {
   current_case_ = index;
   const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(index)];
   const int m = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
+  // The case's obstacles go to its mechanism's loop (and leave the other's) before E is put on the origin.
+  for (auto& sp : sides_) sp->loop->Send(haptics::Command::SetParams(LoopParams(*sp)));
   Side& s = *sides_[m];
   s.mode = c.start_mode;
   s.loop->Send(haptics::Command::Reset(c.p_WOrigin, c.start_mode));
@@ -673,8 +682,15 @@ void App::BuildGeometry() {
     const double r = std::max(c.catch_radius, 5 * mpp);
     frame_.overlay.AddDisc(ToWorld(m, c.p_WOrigin), r, kMarkerZ, {1.0f, 0.9f, 0.1f, 1.f}, 0.6 * r);
     frame_.overlay.AddDisc(ToWorld(m, c.p_WTarget), r, kMarkerZ, {1.0f, 0.45f, 0.75f, 1.f}, 0.6 * r);
-    for (const scenes::Obstacle& o : c.obstacles) {
+    const int contact = sides_[static_cast<std::size_t>(m)]->snap.step.obstacle_contact;
+    for (std::size_t i = 0; i < c.obstacles.size(); ++i) {
+      const scenes::Obstacle& o = c.obstacles[i];
       frame_.transparent.AddCylinder(ToWorld(m, o.p_WC), o.radius, 0, 0.006, {0.55f, 0.55f, 0.6f, 0.45f}, 48);
+      // A blocked contact: the rim lights up (E or a link is held on it).
+      if (static_cast<int>(i) == contact) {
+        const double w = std::max(0.004, 6 * mpp);
+        frame_.overlay.AddDisc(ToWorld(m, o.p_WC), o.radius + 0.5 * w, kMarkerZ, {1.0f, 0.6f, 0.0f, 1.f}, o.radius - 0.5 * w, 96);
+      }
     }
   }
 }
