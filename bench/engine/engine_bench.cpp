@@ -11,12 +11,25 @@
 namespace kinhaptics::engine {
 namespace {
 
-// range(0): 0 serial, 1 five-bar; range(1): 0 no stops, 1 a stop on each actuated joint that the drag hits.
+// range(0): 0 serial, 1 five-bar; range(1): 0 no stops, 1 a stop on each actuated joint that the drag hits,
+// 2 three obstacles, one of which the drag pushes E onto for a quarter of each turn (E slides on its rim),
+// 3 the same with collide_links (the links collide too).
 SimulationParams BenchParams(const benchmark::State& state, Behaviour behaviour) {
   SimulationParams p;
   p.kind = state.range(0) == 0 ? MechanismKind::kSerial : MechanismKind::kFiveBar;
   p.behaviour = behaviour;
   p.friction.f1 = 0.9;  // the friction overlay is active over most of the path
+  if (state.range(1) >= 2) {
+    // The proxy circles m = E0 - (2 cm, 0) at 2 cm (ProxyAt); the disc below m covers the circle's lowest
+    // part (sin theta < -0.75); two more discs lie outside the workspace.
+    const Eigen::Vector2d e0 = Simulation(p).state().p_WE, m = e0 - Eigen::Vector2d(0.02, 0.0);
+    p.obstacles.count = 3;
+    p.obstacles.discs[0] = {m - Eigen::Vector2d(0.0, 0.03), 0.02};
+    p.obstacles.discs[1] = {{0.6, 0.6}, 0.05};
+    p.obstacles.discs[2] = {{-0.6, 0.6}, 0.05};
+    p.obstacles.collide_links = state.range(1) == 3;
+    return p;
+  }
   if (state.range(1) != 0) {
     Simulation probe(p);
     const Eigen::Vector2d q = probe.state().q;
@@ -29,7 +42,8 @@ SimulationParams BenchParams(const benchmark::State& state, Behaviour behaviour)
 }
 
 void Label(benchmark::State& state) {
-  state.SetLabel(std::string(state.range(0) == 0 ? "serial" : "fivebar") + (state.range(1) ? " with stops" : ""));
+  const char* extra[] = {"", " with stops", " with obstacles", " with obstacles, collide_links"};
+  state.SetLabel(std::string(state.range(0) == 0 ? "serial" : "fivebar") + extra[state.range(1)]);
 }
 
 // The proxy circles 2 cm around the start pose at 1 Hz (0.13 m/s).
@@ -43,11 +57,15 @@ void CoupledStep(benchmark::State& state, Behaviour behaviour) {
   Simulation sim(BenchParams(state, behaviour));
   const Eigen::Vector2d c = sim.state().p_WE;
   int i = 0;
+  double contacts = 0;
   for (auto _ : state) {
     const StepOutput& out = sim.Step(ProxyAt(c, ++i));
     benchmark::DoNotOptimize(out.f_coupler_W);
+    contacts += out.obstacle_contact >= 0 ? 1.0 : 0.0;
     if (i == 100000) i = 0;
   }
+  // The fraction of steps with E (or a link) on an obstacle.
+  state.counters["contact"] = benchmark::Counter(contacts, benchmark::Counter::kAvgIterations);
   Label(state);
 }
 
@@ -109,7 +127,9 @@ void BM_CoupledStepKinematicAtParallelSingularity(benchmark::State& state) {
 }
 BENCHMARK(BM_CoupledStepKinematicAtParallelSingularity);
 
-void Args(benchmark::internal::Benchmark* b) { b->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1}); }
+void Args(benchmark::internal::Benchmark* b) {
+  b->Args({0, 0})->Args({0, 1})->Args({0, 2})->Args({0, 3})->Args({1, 0})->Args({1, 1})->Args({1, 2})->Args({1, 3});
+}
 
 BENCHMARK(BM_CoupledStepKinematic)->Apply(Args);
 BENCHMARK(BM_CoupledStepDynamic)->Apply(Args);

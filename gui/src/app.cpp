@@ -530,8 +530,15 @@ void App::UpdateEvaluation() {
   t.index_max = std::max(t.index_max, snap.step.definer);
   t.path_length_m += (p - ev.last_p).norm();
   t.force_max_n = std::max(t.force_max_n, snap.f_D_sent.norm());
+  const bool contact = snap.step.obstacle_contact >= 0;
+  if (contact && !t.in_contact) ++t.obstacle_contacts;
+  t.in_contact = contact;
+  t.obstacle_penetration_max_m = std::max(t.obstacle_penetration_max_m, snap.step.obstacle_penetration);
   ev.last_p = p;
-  if ((p - c.p_WTarget).norm() <= c.catch_radius) {
+  if (t.obstacle_penetration_max_m > scenes::kObstacleTolerance) {
+    RecordTrial(t);  // E went into an obstacle: recorded as not reached
+    ev.running = false;
+  } else if ((p - c.p_WTarget).norm() <= c.catch_radius) {
     t.reached = true;
     RecordTrial(t);
     ev.running = false;
@@ -568,6 +575,8 @@ void App::RecordTrial(const Trial& t) {
   r.index_max = t.index_max;
   r.path_length_m = t.path_length_m;
   r.force_max_n = t.force_max_n;
+  r.obstacle_contacts = t.obstacle_contacts;
+  r.obstacle_penetration_max_m = t.obstacle_penetration_max_m;
   if (auto err = scenes::AppendResult(options_.results_path, r)) {
     results_error_ = *err;
   } else {

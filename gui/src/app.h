@@ -62,6 +62,9 @@ struct Trial {
   double index_min = 1, index_max = 0;
   double path_length_m = 0;
   double force_max_n = 0;
+  int obstacle_contacts = 0;              // contacts seen in the frames' snapshots
+  double obstacle_penetration_max_m = 0;  // deepest penetration of E seen in them [m]
+  bool in_contact = false;
 };
 
 struct AppOptions {
