@@ -164,6 +164,46 @@ TEST(ObstaclesTest, CollideLinksStopsALinkSweepingThroughADisc) {
   }
 }
 
+// The five-bar dragged 9 cm sideways from its start pose: proximal link 1 turns through a disc placed on its
+// sweep (found from a free run), far from E's path. With collide_links the link stops on it, both behaviours.
+TEST(ObstaclesTest, CollideLinksStopsAFiveBarLinkSweepingThroughADisc) {
+  for (Behaviour b : kBehaviours) {
+    SimulationParams p;
+    p.kind = MechanismKind::kFiveBar;
+    p.behaviour = b;
+    Simulation free_run(p);
+    const Eigen::Vector2d e0 = free_run.state().p_WE, e1 = e0 + Eigen::Vector2d(0.09, 0.0);
+    const double t1_start = free_run.state().q.x();
+    double e_gap = 1;
+    Drag(free_run, Line(e0, e1, 2.0), 2.5, [&](const StepOutput&) {});
+    const double t1_end = free_run.state().q.x();
+    ASSERT_GT(std::abs(t1_end - t1_start), 0.12) << ToString(b) << ": link 1 hardly turns";
+    const double tm = 0.5 * (t1_start + t1_end);
+    const Disc d{0.6 * p.fivebar.l1 * Eigen::Vector2d(std::cos(tm), std::sin(tm)), 0.004};
+    for (double s = 0; s <= 1.0; s += 0.01) e_gap = std::min(e_gap, (e0 + s * (e1 - e0) - d.p_WC).norm() - d.radius);
+    ASSERT_GT(e_gap, 0.05) << "E's path should stay far from the disc";
+    for (bool collide : {false, true}) {
+      p.obstacles.count = 1;
+      p.obstacles.discs[0] = d;
+      p.obstacles.collide_links = collide;
+      Simulation sim(p);
+      double link_gap = 1;  // smallest distance from link 1 (A1 B1) to the disc's rim [m]
+      Drag(sim, Line(e0, e1, 2.0), 2.5, [&](const StepOutput& o) {
+        const Eigen::Vector4d q(o.q.x(), o.q.y(), o.theta3, o.theta4);
+        link_gap = std::min(link_gap, internal::SegmentDistance(internal::Links(sim.params(), q).s[0], d.p_WC) - d.radius);
+      });
+      const std::string what = std::string(ToString(b)) + (collide ? " colliding" : " passing");
+      if (!collide) {
+        EXPECT_LT(link_gap, -0.003) << what << ": link 1 should sweep through";
+      } else {
+        EXPECT_GE(link_gap, b == Behaviour::kKinematic ? -1e-9 : -kDynamicDepth) << what;
+        EXPECT_GT((sim.state().p_WE - e1).norm(), 0.01) << what << ": the linkage was not stopped";
+        EXPECT_EQ(sim.state().obstacle_contact, 0) << what;
+      }
+    }
+  }
+}
+
 // Bullet's pair cache, pools and solver buffers are sized at construction: contacts that appear and vanish
 // while stepping allocate nothing.
 TEST(ObstaclesTest, DynamicContactsDoNotAllocateInTheStep) {
