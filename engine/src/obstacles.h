@@ -19,7 +19,7 @@ struct LinkSegments {
   std::array<Segment, 4> s{};
   int count = 0;
 };
-/// The links of configuration q (SPEC.md angles as in kinematic_clamp.h: serial (t1, t2, -, -)).
+/// The links of configuration q (docs/CONVENTIONS.md angles as in kinematic_clamp.h: serial (t1, t2, -, -)).
 LinkSegments Links(const SimulationParams& p, const Eigen::Vector4d& q);
 
 /// Distance from point x to the segment [a, b] [m].
