@@ -346,8 +346,9 @@ ClampResult ClampFree(const SimulationParams& p, const Mode& mode, const Eigen::
 // E's obstacles: E moves as without them up to the rim of the first disc its motion enters, then slides
 // along that rim (a god-object): by the part of the remaining move tangent to the rim, as an arc, never past
 // the rim point nearest to the target. A push straight at the centre holds E where it touched.
-ClampResult ClampToward(const SimulationParams& p, const Mode& mode, const Eigen::Vector4d& q_now,
-                        const Eigen::Vector2d& p_now, const Eigen::Vector2d& p_target) {
+namespace {
+ClampResult ClampWithObstacles(const SimulationParams& p, const Mode& mode, const Eigen::Vector4d& q_now,
+                               const Eigen::Vector2d& p_now, const Eigen::Vector2d& p_target) {
   ClampResult r = ClampFree(p, mode, q_now, p_now, p_target);
   const ObstacleSet& obs = p.obstacles;
   int i = -1;
@@ -376,6 +377,18 @@ ClampResult ClampToward(const SimulationParams& p, const Mode& mode, const Eigen
   if (Penetration(obs, along.p_WE) > 0.0) return at_hit;
   along.clamped = true;
   return along;
+}
+}  // namespace
+
+ClampResult ClampToward(const SimulationParams& p, const Mode& mode, const Eigen::Vector4d& q_now,
+                        const Eigen::Vector2d& p_now, const Eigen::Vector2d& p_target) {
+  const ClampResult r = ClampWithObstacles(p, mode, q_now, p_now, p_target);
+  // A slide along another boundary (ClampFree's) can end inside a disc the straight move did not enter:
+  // then E stays where it was this step (outside every disc), held.
+  if (p.obstacles.count > 0 && Penetration(p.obstacles, r.p_WE) > 0.0 && !(Penetration(p.obstacles, p_now) > 0.0)) {
+    return ClampResult{q_now, p_now, true};
+  }
+  return r;
 }
 
 Eigen::Vector2i OnStop(const SimulationParams& p, const Eigen::Vector4d& q, double tol) {

@@ -74,6 +74,33 @@ TEST(RunnerObstaclesTest, StraightPullThroughEveryShippedObstacleNeverPutsEInsid
   EXPECT_GE(pulls, 2 * 5) << "the shipped scenes hold five obstacles";
 }
 
+// Pulled past every shipped obstacle off its centre (aimed at a point half a radius beside the far rim), E is
+// held outside it (kinematic: at all; dynamic: within the tolerance). Whether E then gets round depends on
+// the lesson: these obstacles leave only a narrow way near a singularity (the engine's tests show the slide).
+TEST(RunnerObstaclesTest, OffCentrePullPastEveryShippedObstacleNeverPutsEInside) {
+  int pulls = 0;
+  for (const Scene& scene : ShippedScenes()) {
+    for (const StudyCase& c : scene.cases) {
+      for (const Obstacle& ob : c.obstacles) {
+        const Eigen::Vector2d u = (ob.p_WC - c.p_WOrigin).normalized(), n(-u.y(), u.x());
+        const Eigen::Vector2d aim = ob.p_WC + (ob.radius + 0.03) * u + 0.5 * ob.radius * n;
+        const Scene s = StraightCase(scene, c, aim);
+        for (Behaviour b : {Behaviour::kKinematic, Behaviour::kDynamic}) {
+          RunOptions o;
+          o.behaviour = b;
+          const RunSummary r = RunCase(s, o);
+          const std::string what = scene.path + " " + c.name + " " + std::string(engine::ToString(b)) + " " +
+                                   SummaryJson(r);
+          EXPECT_GE(r.obstacle_contacts, 1) << what;
+          EXPECT_LE(r.obstacle_penetration_max_m, b == Behaviour::kKinematic ? 0.0 : kObstacleTolerance) << what;
+          ++pulls;
+        }
+      }
+    }
+  }
+  EXPECT_GE(pulls, 2 * 5);
+}
+
 // The report: the five-bar `close` case dragged straight from its origin to its target. Now E is
 // stopped at the obstacle's rim (and may be dragged round it, never through).
 TEST(RunnerObstaclesTest, FiveBarCloseCaseDraggedStraightDoesNotGoThrough) {
