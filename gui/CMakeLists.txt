@@ -9,12 +9,17 @@ find_package(OpenGL REQUIRED COMPONENTS OpenGL)
 
 add_library(kinhaptics_gui_core STATIC
   src/app.cpp
+  src/haply_gui.cpp
   src/camera.cpp
   src/draw.cpp
+  src/legend_overlay.cpp
   src/map_layers.cpp
   src/mesh.cpp
+  src/mode_check.cpp
   src/panels.cpp
+  src/plot.cpp
   src/script.cpp
+  src/view_text.cpp
 )
 add_library(kinhaptics::gui_core ALIAS kinhaptics_gui_core)
 target_include_directories(kinhaptics_gui_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -25,6 +30,7 @@ target_link_libraries(kinhaptics_gui_core
 add_executable(kinhaptics
   main.cpp
   src/gl_renderer.cpp
+  src/leak_check.cpp
 )
 # The GLFW and OpenGL3 backends' headers sit in imgui/backends (Debian's layout).
 target_include_directories(kinhaptics SYSTEM PRIVATE /usr/include/imgui/backends)

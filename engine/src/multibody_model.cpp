@@ -419,6 +419,9 @@ void MultibodyModel::SetState(const Eigen::Vector4d& q) {
     w.bodies[1]->setJointPos(1, q[3] - q[1]);
   }
   w.Stop();
+  // Contact points belong to the old pose (and after the warm-up to the inflated obstacles): without this a
+  // stale, deep contact would push the linkage on the first step.
+  for (int i = 0; i < w.dispatcher.getNumManifolds(); ++i) w.dispatcher.getManifoldByIndexInternal(i)->clearManifold();
   w.stepped = false;  // the constraints' impulses belong to a step before this state
   // Brings the link transforms and colliders up to date with the new joint positions.
   w.world.forwardKinematics();
@@ -508,6 +511,12 @@ void MultibodyModel::SetStepTiming(bool on) {
 }
 
 double MultibodyModel::StepSeconds() const { return w_->step_seconds; }
+
+void MultibodyModel::ScaleVelocities(double s) {
+  for (auto& b : w_->bodies) {
+    for (int j = 0; j < b->getNumLinks(); ++j) b->setJointVel(j, b->getJointVel(j) * s);
+  }
+}
 
 int MultibodyModel::SolverFallbacks() const { return w_->solver.getNumFallbacks(); }
 

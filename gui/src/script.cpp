@@ -2,9 +2,12 @@
 #include "script.h"
 
 #include <cmath>
-#include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
+
+#include "kinhaptics/scenes/input_file.h"
+#include "kinhaptics/scenes/number_text.h"
 
 namespace kinhaptics::gui {
 namespace {
@@ -14,15 +17,10 @@ namespace {
 }
 
 double Number(const std::string& tok, const std::string& name, int line, const std::string& raw) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(tok, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != tok.size() || !std::isfinite(v)) Fail(name, line, "expected a finite number, not '" + tok + "'", raw);
-  return v;
+  std::string why;
+  const std::optional<double> v = scenes::ParseNumberText(tok, &why);
+  if (!v) Fail(name, line, "expected a finite number: " + why, raw);
+  return *v;
 }
 
 int Mechanism(const std::string& tok, const std::string& name, int line, const std::string& raw) {
@@ -84,10 +82,21 @@ std::vector<ScriptStep> ParseScript(const std::string& text, const std::string& 
       if (n < 0 || n > 1e6 || n != std::floor(n)) Fail(name, line, "N must be a whole number >= 0", raw);
       s.frames = static_cast<int>(n);
     } else if (verb == "key") {
-      need(2, 2, "key r|t|c");
+      need(2, 2, "key r|t|c|l|n|h|z");
       s.verb = ScriptVerb::kKey;
       s.text = tok[1];
-      if (s.text != "r" && s.text != "t" && s.text != "c") Fail(name, line, "key must be r, t or c", raw);
+      if (s.text.size() != 1 || std::string("rtclnhz").find(s.text[0]) == std::string::npos) {
+        Fail(name, line, "key must be r, t, c, l, n, h or z", raw);
+      }
+    } else if (verb == "rotate") {
+      need(3, 3, "rotate DX DY");
+      s.verb = ScriptVerb::kRotate;
+      s.p_W = {Number(tok[1], name, line, raw), Number(tok[2], name, line, raw)};
+    } else if (verb == "zoom") {
+      need(2, 2, "zoom STEPS");
+      s.verb = ScriptVerb::kZoom;
+      s.seconds = Number(tok[1], name, line, raw);
+      if (std::abs(s.seconds) > 100) Fail(name, line, "STEPS must be within -100..100", raw);
     } else if (verb == "case") {
       need(3, 3, "case MECH NAME");
       s.verb = ScriptVerb::kCase;
@@ -111,11 +120,12 @@ std::vector<ScriptStep> ParseScript(const std::string& text, const std::string& 
       s.value = tok[2];
       if (s.value != "on" && s.value != "off") Fail(name, line, "expected on or off", raw);
     } else if (verb == "panels") {
-      need(2, 2, "panels open|serial|fivebar");
+      need(2, 2, "panels open|tour|serial|fivebar|device|evaluation|view");
       s.verb = ScriptVerb::kPanels;
       s.text = tok[1];
-      if (s.text != "open" && s.text != "serial" && s.text != "fivebar") {
-        Fail(name, line, "expected open, serial or fivebar", raw);
+      if (s.text != "open" && s.text != "tour" && s.text != "serial" && s.text != "fivebar" && s.text != "device" &&
+          s.text != "evaluation" && s.text != "view") {
+        Fail(name, line, "expected open, tour, serial, fivebar, device, evaluation or view", raw);
       }
     } else if (verb == "load") {
       need(2, 2, "load FILE");
@@ -135,11 +145,11 @@ std::vector<ScriptStep> ParseScript(const std::string& text, const std::string& 
 }
 
 std::vector<ScriptStep> LoadScript(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw std::invalid_argument(path + ": cannot read the script file");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ParseScript(ss.str(), path);
+  std::string text;
+  if (auto why = scenes::ReadInputFile(path, "script file", scenes::kMaxScriptFileBytes, &text)) {
+    throw std::invalid_argument(path.empty() ? "--script: " + *why : path + ": " + *why);
+  }
+  return ParseScript(text, path);
 }
 
 }  // namespace kinhaptics::gui

@@ -4,16 +4,16 @@
 #include <toml++/toml.h>
 
 #include <cassert>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
+#include "kinhaptics/scenes/input_file.h"
 
 namespace kinhaptics::scenes {
 namespace {
@@ -36,8 +36,10 @@ std::string NodeText(const toml::node& n) {
     os << *a;
   } else if (auto f = n.as_floating_point()) {
     // Always with a decimal point: "got 1.0" where an integer was expected says what is wrong, "got 1" not.
+    // The shortest text that reads back as v: 10.0000001 stays "10.0000001" (a stream's 6 digits say "10").
     const double v = f->get();
-    os << v;
+    char buf[32];
+    os << std::string_view(buf, static_cast<std::size_t>(std::to_chars(buf, buf + sizeof(buf), v).ptr - buf));
     if (std::isfinite(v) && v == std::floor(v) && std::abs(v) < 1e15) os << ".0";
   } else if (auto i = n.as_integer()) {
     os << i->get();
@@ -111,6 +113,15 @@ class TableReader {
   double Positive(std::string_view key, double def, std::string_view unit) {
     const double v = Number(key, def, unit);
     if (!(v > 0.0)) FailKey(key, "must be > 0 " + std::string(unit));
+    return v;
+  }
+  double InRange(std::string_view key, double def, double lo, double hi, std::string_view unit) {
+    const double v = Number(key, def, unit);
+    if (!(v >= lo && v <= hi)) {
+      std::ostringstream os;
+      os << "must be in [" << lo << ", " << hi << "] " << unit;
+      FailKey(key, os.str());
+    }
     return v;
   }
   double PositiveAtMost(std::string_view key, double def, double max, std::string_view unit) {
@@ -444,7 +455,7 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
   c.p_WOrigin = *origin;
   c.p_WTarget = *target;
   c.catch_radius = r.Positive("catch_radius", rd.catch_radius, "[m]");
-  c.speed = r.Positive("speed", rd.speed, "[m/s]");
+  c.speed = r.InRange("speed", rd.speed, kMinHandSpeed, kMaxHandSpeed, "[m/s]");
   c.timeout = r.PositiveAtMost("timeout", rd.timeout, kMaxRunTimeout, "[s]");
   c.text = r.String("text", "");
   const std::string claim = r.String("claim", "none");
@@ -533,8 +544,75 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
   if (!ReachableInAnyMode(setup, c.p_WTarget)) {
     r.FailKey("target", "outside the workspace of the " + mech_name + " (no mode reaches it within the limits)");
   }
+  // A run ends at the latest a second after the hand's walk (origin, waypoints, target at `speed`), so that
+  // walk bounds a run's work: a slow hand on a long path once made a valid scene run for many minutes.
+  double walk_m = 0;
+  Eigen::Vector2d from = c.p_WOrigin;
+  for (const Eigen::Vector2d& p : c.waypoints) {
+    walk_m += (p - from).norm();
+    from = p;
+  }
+  walk_m += (c.p_WTarget - from).norm();
+  if (walk_m / c.speed > kMaxHandWalkTime) {
+    r.FailKey("speed", "the path origin -> waypoints -> target is " + Num(walk_m) + " m: at " + Num(c.speed) +
+                           " m/s that is " + Num(walk_m / c.speed) + " s, more than the " + Num(kMaxHandWalkTime) +
+                           " s a case may take");
+  }
   r.CheckUnknown();
   return c;
+}
+
+// engine::Validate names fields by the engine's struct (physics.joint_damping); say them as scene keys.
+std::string SceneKeyOf(const std::string& engine_field, const std::string& mech) {
+  if (engine_field.rfind("physics.mass", 0) == 0) return mech + ".masses" + engine_field.substr(12);
+  if (engine_field.rfind("physics.", 0) == 0) return mech + "." + engine_field.substr(8);
+  if (engine_field.rfind("coupler.", 0) == 0 || engine_field == "friction_stiffness" || engine_field == "dt" ||
+      engine_field == "behaviour") {
+    return "simulation." + engine_field;
+  }
+  return mech;
+}
+
+// Each mechanism's parameters as the engine will check them, for both mechanisms (not only the one that is
+// run), at the key's FILE:LINE:COL: in the scene's behaviour, and the joint damping also in the dynamic one
+// (a property of the links, which the GUI and `run --behaviour dynamic` switch to). A coupler too stiff for
+// the dynamic behaviour stays allowed in a kinematic scene: the switch itself refuses it, with its reason.
+void CheckStability(const toml::table& root, const Scene& scene, const std::string& name) {
+  const std::pair<const char*, const MechanismSetup*> setups[] = {{"serial", &scene.serial},
+                                                                  {"fivebar", &scene.fivebar}};
+  for (const auto& [mech, setup] : setups) {
+    engine::SimulationParams p = setup->params;
+    std::optional<std::string> e = engine::Validate(p);
+    if (!e) {
+      p.behaviour = engine::Behaviour::kDynamic;
+      e = engine::Validate(p);
+      if (e && e->rfind("physics.joint_damping ", 0) != 0) e.reset();
+    }
+    if (!e) continue;
+    // "FIELD must be ..." or "FIELD VALUE UNIT is unstable ...": the field is the first word.
+    const std::string field = e->substr(0, e->find(' '));
+    const std::string key = SceneKeyOf(field, mech);
+    std::string message = e->substr(std::min(e->size(), field.size() + 1));
+    for (std::size_t at = message.find(" coupler."); at != std::string::npos; at = message.find(" coupler.", at + 12)) {
+      message.insert(at + 1, "simulation.");
+    }
+    if (setup->params.behaviour != engine::Behaviour::kDynamic) message += " (in dynamic behaviour)";
+    // The key's own node when the file sets it, else the nearest table that it does set.
+    std::string path = key.substr(0, key.find('['));
+    toml::node_view<const toml::node> at = toml::at_path(root, path);
+    while (!at && path.find('.') != std::string::npos) {
+      path.resize(path.rfind('.'));
+      at = toml::at_path(root, path);
+    }
+    ParseError pe;
+    pe.file = name;
+    const toml::source_region where = at ? at.node()->source() : root.source();
+    pe.line = static_cast<int>(where.begin.line);
+    pe.column = static_cast<int>(where.begin.column);
+    pe.field = key;
+    pe.message = message;
+    throw SceneFailure{pe};
+  }
 }
 
 Scene ParseOrThrow(std::string_view text, const std::string& name) {
@@ -573,15 +651,17 @@ Scene ParseOrThrow(std::string_view text, const std::string& name) {
   if (const toml::table* t = top.SubTable("serial")) {
     TableReader r(name, *t, "serial");
     ReadSerial(r, scene.serial);
+    scene.serial.in_file = true;
   }
   if (const toml::table* t = top.SubTable("fivebar")) {
     TableReader r(name, *t, "fivebar");
     ReadFiveBar(r, scene.fivebar);
+    scene.fivebar.in_file = true;
   }
   RunnerDefaults rd;
   if (const toml::table* t = top.SubTable("runner")) {
     TableReader r(name, *t, "runner");
-    rd.speed = r.Positive("speed", rd.speed, "[m/s]");
+    rd.speed = r.InRange("speed", rd.speed, kMinHandSpeed, kMaxHandSpeed, "[m/s]");
     rd.timeout = r.PositiveAtMost("timeout", rd.timeout, kMaxRunTimeout, "[s]");
     rd.catch_radius = r.Positive("catch_radius", rd.catch_radius, "[m]");
     r.CheckUnknown();
@@ -599,6 +679,7 @@ Scene ParseOrThrow(std::string_view text, const std::string& name) {
     }
   }
   top.CheckUnknown();
+  CheckStability(root, scene, name);
   return scene;
 }
 
@@ -671,19 +752,15 @@ SceneResult ParseScene(std::string_view text, const std::string& name) {
 }
 
 SceneResult LoadScene(const std::string& path) {
-  std::error_code ec;
-  const bool folder = std::filesystem::is_directory(path, ec);
-  std::ifstream in(path, std::ios::binary);
-  if (folder || !in) {
+  std::string text;
+  if (auto why = ReadInputFile(path, "scene file", kMaxSceneFileBytes, &text)) {
     ParseError pe;
     pe.file = path;
     pe.field = "file";
-    pe.message = folder ? "is a folder, not a scene file" : "cannot be opened";
+    pe.message = *why;
     return pe;
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ParseScene(ss.str(), path);
+  return ParseScene(text, path);
 }
 
 Scene DefaultScene() {

@@ -6,6 +6,8 @@ add_executable(gui_tests
   script_test.cpp
   mesh_test.cpp
   app_params_test.cpp
+  legend_test.cpp
+  mode_check_test.cpp
 )
 target_include_directories(gui_tests PRIVATE ${PROJECT_SOURCE_DIR}/gui/src)
 target_link_libraries(gui_tests PRIVATE kinhaptics::gui_core kinhaptics::options GTest::gtest_main)
@@ -28,7 +30,25 @@ set(BROKEN_SCENE ${data}/broken.toml)
 configure_file(${data}/broken_load.script ${CMAKE_CURRENT_BINARY_DIR}/broken_load.script @ONLY)
 set(FOREIGN_CSV ${data}/foreign.csv)
 configure_file(${data}/evaluation.script ${CMAKE_CURRENT_BINARY_DIR}/evaluation.script @ONLY)
+set(SERIAL_ONLY_SCENE ${data}/serial_only.toml)
+configure_file(${data}/serial_only_load.script ${CMAKE_CURRENT_BINARY_DIR}/serial_only_load.script @ONLY)
 set(xvfb ${XVFB_RUN} -a -s "-screen 0 1600x900x24")
+
+# The ASan build: LeakSanitizer stays quiet about Mesa's driver (unloaded before the leak check, it used to
+# fail every screenshot test with 112 bytes in "<unknown module>") and still reports a leak of ours.
+if(KINHAPTICS_SANITIZE)
+  pkg_check_modules(GLFW_LEAK REQUIRED IMPORTED_TARGET glfw3)
+  find_package(OpenGL REQUIRED COMPONENTS OpenGL)
+  add_executable(gui_leak_check leak_check_test.cpp ${PROJECT_SOURCE_DIR}/gui/src/leak_check.cpp)
+  target_include_directories(gui_leak_check PRIVATE ${PROJECT_SOURCE_DIR}/gui/src)
+  target_link_libraries(gui_leak_check PRIVATE kinhaptics::options PkgConfig::GLFW_LEAK OpenGL::GL ${CMAKE_DL_LIBS})
+  add_test(NAME gui_lsan_mesa_quiet COMMAND ${xvfb} $<TARGET_FILE:gui_leak_check>)
+  set_tests_properties(gui_lsan_mesa_quiet PROPERTIES RESOURCE_LOCK xvfb TIMEOUT 60
+    FAIL_REGULAR_EXPRESSION "LeakSanitizer")
+  add_test(NAME gui_lsan_reports_our_leak COMMAND ${xvfb} $<TARGET_FILE:gui_leak_check> leak)
+  set_tests_properties(gui_lsan_reports_our_leak PROPERTIES RESOURCE_LOCK xvfb TIMEOUT 60
+    PASS_REGULAR_EXPRESSION "ERROR: LeakSanitizer: detected memory leaks.*Direct leak of 112 byte.*leak_check_test.cpp")
+endif()
 
 # name; arguments after `kinhaptics gui`. Each run writes shots/NAME.png and shots/NAME.png.json.
 function(kinhaptics_gui_shot name)
@@ -43,6 +63,26 @@ kinhaptics_gui_shot(singular --frames 3 --script ${data}/singular.script)
 kinhaptics_gui_shot(safe --frames 3 --script ${data}/safe.script)
 kinhaptics_gui_shot(broken_arg ${data}/broken.toml --frames 3)
 kinhaptics_gui_shot(broken_load --frames 3 --script ${CMAKE_CURRENT_BINARY_DIR}/broken_load.script)
+# A script with a BOM and CRLF loads a dynamically unstable scene (`load unstable.toml`, relative to data/).
+kinhaptics_gui_shot(unstable_load --frames 3 --script ${data}/unstable_load.script)
+set_tests_properties(gui_shot_unstable_load PROPERTIES WORKING_DIRECTORY ${data})
+
+# Paths that are no script or no screenshot: one line naming the path and exit 2, before any window opens.
+# CMake drops empty arguments: <empty> stands for '' and the shell puts it back.
+function(kinhaptics_gui_refused name expected)
+  add_test(NAME gui_refuses_${name} COMMAND sh -c [[
+exp="$1"; shift; n=$#; i=0
+while [ $i -lt $n ]; do a="$1"; shift; [ "$a" = "<empty>" ] && a=""; set -- "$@" "$a"; i=$((i+1)); done
+out=$("$@" 2>&1); rc=$?; echo "$out"
+[ $rc -eq 2 ] && [ "$(echo "$out" | wc -l)" -eq 1 ] && case "$out" in *"$exp"*) ;; *) exit 1;; esac]]
+    sh "${expected}" $<TARGET_FILE:kinhaptics> gui ${ARGN})
+endfunction()
+kinhaptics_gui_refused(script_folder "${data}: is a folder, not a script file" --script ${data} --screenshot ${shots}/never.png)
+kinhaptics_gui_refused(script_empty "--script: expected a file path, got ''" --script <empty> --screenshot ${shots}/never.png)
+kinhaptics_gui_refused(script_device "is a character device, not a script file" --script /dev/zero --screenshot ${shots}/never.png)
+kinhaptics_gui_refused(screenshot_empty "--screenshot: expected a file path, got ''" --screenshot <empty>)
+kinhaptics_gui_refused(size_too_large "--size: expected WxH with 64 <= W <= 3840 and 64 <= H <= 2160, got '8192x8192'"
+  --size 8192x8192 --screenshot ${shots}/never.png)
 # The evaluation run appends to a results file of its own, emptied first so that the checker sees one run.
 set(EVALUATION_RESULTS ${shots}/evaluation_results.csv)
 add_test(NAME gui_evaluation_results_clean COMMAND ${CMAKE_COMMAND} -E rm -f ${EVALUATION_RESULTS})
@@ -50,6 +90,33 @@ set_tests_properties(gui_evaluation_results_clean PROPERTIES FIXTURES_SETUP gui_
 kinhaptics_gui_shot(evaluation --frames 2 --results ${EVALUATION_RESULTS} --participant from-cli
   --script ${CMAKE_CURRENT_BINARY_DIR}/evaluation.script)
 set_tests_properties(gui_shot_evaluation PROPERTIES FIXTURES_REQUIRED gui_evaluation_results_clean)
+# Issue 14: the layout and the legends at 1600 x 900 and 1280 x 720 (items 2, 3);
+kinhaptics_gui_shot(default_720 --frames 4 --size 1280x720)
+foreach(size 1600x900 1280x720)
+  kinhaptics_gui_shot(tour_${size} --frames 2 --size ${size} --script ${data}/tour.script)
+  kinhaptics_gui_shot(layers_${size} --frames 2 --size ${size} --script ${data}/layers.script)
+endforeach()
+# the origin and target labels of the close cases (item 4);
+foreach(m serial fivebar)
+  kinhaptics_gui_shot(close_${m} --frames 2 --script ${data}/close_${m}.script)
+endforeach()
+# a serial-only lesson leaves the five-bar as it was (item 8);
+kinhaptics_gui_shot(serial_only --frames 2 --script ${CMAKE_CURRENT_BINARY_DIR}/serial_only_load.script)
+# undo and the help overlay (item 11);
+kinhaptics_gui_shot(undo_before --frames 2 --script ${data}/undo_before.script)
+kinhaptics_gui_shot(help_undo --frames 2 --script ${data}/help_undo.script)
+# the start view and the reset view (item 7);
+foreach(v start rotated reset)
+  kinhaptics_gui_shot(view_${v} --frames 2 --script ${data}/view_${v}.script)
+endforeach()
+# a refused assembly change (item 1); a trial cut short by a case change (item 10).
+kinhaptics_gui_shot(refused_mode --frames 3 --script ${data}/refused_mode.script)
+kinhaptics_gui_shot(refused_mode_720 --frames 3 --size 1280x720 --script ${data}/refused_mode.script)
+set(ABANDONED_RESULTS ${shots}/abandoned_results.csv)
+add_test(NAME gui_abandoned_results_clean COMMAND ${CMAKE_COMMAND} -E rm -f ${ABANDONED_RESULTS})
+set_tests_properties(gui_abandoned_results_clean PROPERTIES FIXTURES_SETUP gui_abandoned_results_clean)
+kinhaptics_gui_shot(abandoned --frames 3 --results ${ABANDONED_RESULTS} --script ${data}/abandoned.script)
+set_tests_properties(gui_shot_abandoned PROPERTIES FIXTURES_REQUIRED gui_abandoned_results_clean)
 
 # The stylus, through the stand-in HD library of tests/haptics: found at start, it drives the serial arm on a
 # workspace fitted to the arm's map box (scale 6.125, offset (0, -0.06125) m for the default scene: a device
@@ -94,8 +161,16 @@ kinhaptics_gui_check(DefaultScreenshot gui_shot_default)
 kinhaptics_gui_check(SingularDrag gui_shot_singular)
 kinhaptics_gui_check(SafeDrag gui_shot_safe)
 kinhaptics_gui_check(CursorCue "gui_shot_singular;gui_shot_safe")
-kinhaptics_gui_check(BrokenScene "gui_shot_broken_arg;gui_shot_broken_load")
+kinhaptics_gui_check(BrokenScene "gui_shot_broken_arg;gui_shot_broken_load;gui_shot_unstable_load")
 kinhaptics_gui_check(Evaluation gui_shot_evaluation)
+kinhaptics_gui_check(ModeRefusal "gui_shot_refused_mode;gui_shot_refused_mode_720")
+kinhaptics_gui_check(SceneKeeps gui_shot_serial_only)
+kinhaptics_gui_check(HelpAndUndo "gui_shot_undo_before;gui_shot_help_undo")
+kinhaptics_gui_check(CaseLabels "gui_shot_close_serial;gui_shot_close_fivebar")
+kinhaptics_gui_check(Legend "gui_shot_default;gui_shot_default_720;gui_shot_layers_1600x900;gui_shot_layers_1280x720")
+kinhaptics_gui_check(Layout "gui_shot_tour_1600x900;gui_shot_tour_1280x720")
+kinhaptics_gui_check(ResetView "gui_shot_view_start;gui_shot_view_rotated;gui_shot_view_reset")
+kinhaptics_gui_check(AbandonedTrial gui_shot_abandoned)
 if(TARGET fake_hd)
   kinhaptics_gui_check(Stylus gui_shot_stylus)
   kinhaptics_gui_check(StylusDrop gui_shot_stylus_drop)
@@ -107,3 +182,35 @@ endif()
 add_test(NAME gui_no_display_runs_headless COMMAND env -u DISPLAY -u WAYLAND_DISPLAY $<TARGET_FILE:kinhaptics>)
 set_tests_properties(gui_no_display_runs_headless PROPERTIES
   PASS_REGULAR_EXPRESSION "no display \\(DISPLAY is not set\\); running the default study case headless instead\n\\{.*\"reached\":true")
+
+# The Haply 2DIY through the stand-in board (tests/haptics/fake_haply): gui_haply_shot owns the board's pty,
+# runs the GUI on it (@PORT@) and writes the board's trace; the checker reads the trace, the PNG and its JSON.
+if(TARGET fake_haply)
+  add_executable(gui_haply_shot haply_shot.cpp)
+  target_link_libraries(gui_haply_shot PRIVATE fake_haply kinhaptics::haptics kinhaptics::mechanisms kinhaptics::options
+    nlohmann_json::nlohmann_json)
+  add_test(NAME gui_shot_haply
+    COMMAND gui_haply_shot ${shots}/haply_trace.json -- ${xvfb} $<TARGET_FILE:kinhaptics> gui --haply @PORT@
+      --frames 2 --results ${shots}/haply_results.csv --script ${data}/haply.script --screenshot ${shots}/haply.png)
+  # A stall time-out for a machine shared with parallel builds (the default 0.2 s tripped there).
+  set_tests_properties(gui_shot_haply PROPERTIES FIXTURES_SETUP gui_shot_haply RESOURCE_LOCK xvfb TIMEOUT 90
+    ENVIRONMENT "KINHAPTICS_HAPLY_STALL_TIMEOUT=2")
+  # The same drag, and the board stalls at 6 s (from its set-up), mid-drag.
+  add_test(NAME gui_shot_haply_stall
+    COMMAND gui_haply_shot ${shots}/haply_stall_trace.json -- ${xvfb} $<TARGET_FILE:kinhaptics> gui --haply @PORT@
+      --frames 2 --results ${shots}/haply_stall_results.csv --script ${data}/haply_stall.script
+      --screenshot ${shots}/haply_stall.png)
+  set_tests_properties(gui_shot_haply_stall PROPERTIES FIXTURES_SETUP gui_shot_haply_stall RESOURCE_LOCK xvfb
+    TIMEOUT 90 ENVIRONMENT "KINHAPTICS_HAPLY_STALL_TIMEOUT=2;HAPLY_SHOT_FAULT=stall;HAPLY_SHOT_FAULT_AT=6")
+  add_executable(gui_haply_check haply_screenshot_test.cpp)
+  target_link_libraries(gui_haply_check PRIVATE kinhaptics::mechanisms kinhaptics::options GTest::gtest_main
+    PkgConfig::STB nlohmann_json::nlohmann_json)
+  foreach(suite_shot HaplyDrag:gui_shot_haply HaplyStall:gui_shot_haply_stall)
+    string(REPLACE ":" ";" pair ${suite_shot})
+    list(GET pair 0 suite)
+    list(GET pair 1 shot)
+    add_test(NAME gui_check_${suite} COMMAND gui_haply_check --gtest_filter=${suite}.*)
+    set_tests_properties(gui_check_${suite} PROPERTIES ENVIRONMENT KINHAPTICS_GUI_SHOTS=${shots}
+      FIXTURES_REQUIRED ${shot})
+  endforeach()
+endif()

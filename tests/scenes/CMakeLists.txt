@@ -7,10 +7,13 @@ add_executable(scenes_tests
   runner_obstacles_test.cpp
   lesson_check_test.cpp
   results_test.cpp
+  input_file_test.cpp
+  number_text_test.cpp
   report_test.cpp
   report_plot_test.cpp
   cli_run_test.cpp
   cli_report_test.cpp
+  force_envelope_run_test.cpp
 )
 target_link_libraries(scenes_tests PRIVATE kinhaptics::scenes kinhaptics::mechanisms kinhaptics::options
   GTest::gtest_main PkgConfig::STB)

@@ -1,7 +1,10 @@
 #pragma once
-/// The servo loop: one Tick() = read device -> map to the scene -> engine Simulation::Step (coupler +
-/// stick-slip friction) -> map the force to the device (+ virtual plane) -> safety (non-finite, engage ramp,
-/// zero when not held, saturation) -> force-feedback switch -> write force, like CHAI3D's renderHaptics().
+/// The servo loop: one Tick() = read device -> map to the scene -> the allowance of the force envelope
+/// (engage ramp, peak budget; force_envelope.h) -> engine Simulation::Step (coupler + stick-slip friction,
+/// both limited to the allowance there, so that the linkage feels the coupler force the hand feels) -> map
+/// the force to the device (+ virtual plane, within what the allowance leaves) -> safety (non-finite, zero
+/// when not held) -> force-feedback switch -> write force, like CHAI3D's renderHaptics(). The scene's
+/// friction law is fitted into the active device's envelope (FitFrictionLaw; Snapshot::friction_fit).
 /// Four ways to run it:
 ///   Start():      its own thread at 1 kHz on absolute deadlines (clock_nanosleep TIMER_ABSTIME on
 ///                 CLOCK_MONOTONIC); period, jitter and tick-time histograms are kept;
@@ -28,6 +31,7 @@
 
 #include "kinhaptics/engine/simulation.h"
 #include "kinhaptics/haptics/device.h"
+#include "kinhaptics/haptics/force_envelope.h"
 #include "kinhaptics/haptics/lockfree.h"
 #include "kinhaptics/haptics/mapping.h"
 #include "kinhaptics/haptics/mouse_device.h"
@@ -46,6 +50,8 @@ enum class Notice : std::uint8_t {
   kParamsRejected,   ///< kSetParams failed (message: the engine's text)
   kModeRejected,     ///< kSetMode / kReset / kResetJoints unreachable
   kNonFinite,        ///< a non-finite force was replaced by zero (counted)
+  kForcesPaused,     ///< the device reported a force error: zero force, the stylus stays (Device::ForcesPaused)
+  kForcesResumed,    ///< the force error cleared: the force ramps back in
 };
 std::string_view ToString(Notice n);
 
@@ -112,9 +118,11 @@ struct Snapshot {
   Eigen::Vector2d v_WProxy = Eigen::Vector2d::Zero();    ///< [m/s]
   bool engaged = false;                                  ///< the user holds E (button)
   Eigen::Vector3d p_D = Eigen::Vector3d::Zero();         ///< device position [m]
-  Eigen::Vector3d f_D_command = Eigen::Vector3d::Zero(); ///< force before safety and the switch [N]
+  Eigen::Vector3d f_D_command = Eigen::Vector3d::Zero(); ///< intended force: the model's, before the envelope [N]
   Eigen::Vector3d f_D_sent = Eigen::Vector3d::Zero();    ///< force written to the device [N]
   double friction_ratio = 0;                             ///< F(d) / c [-] (drives the mouse's lag)
+  FrictionFit friction_fit;                              ///< the scene's c fitted into the device's envelope
+  double force_limit = 0;                                ///< the envelope's allowance this tick [N, device]
   DeviceKind device = DeviceKind::kMouse;
   DeviceError device_error = DeviceError::kNone;
   EngageState engage = EngageState::kReleased;
@@ -140,7 +148,10 @@ struct ServoLoopConfig {
   double period = 1e-3;                  ///< servo period [s]; equals sim.dt
   int max_consecutive_overruns = 5;      ///< deadline misses in a row before falling back [-]
   int stats_interval_ticks = 250;        ///< histograms are summarised into the snapshot this often [-]
-  double scheduler_stall_timeout = 0.05; ///< kDeviceScheduler: no tick for this long -> fall back [s]
+  /// kDeviceScheduler: no tick for this long -> fall back [s]; a shorter gap is ridden out, and after any gap
+  /// of more than gap_ticks periods (either clock) the force ramps back in from zero.
+  double scheduler_stall_timeout = 0.5;
+  int gap_ticks = 10;                    ///< [-]
 };
 
 /// The devices the loop may drive (not owned; they outlive the loop). The mouse is required (fallback).
@@ -197,7 +208,10 @@ class ServoLoop {
   ServoLoopConfig config_;
   ServoDevices devices_;
   std::unique_ptr<engine::Simulation> sim_;
+  void Refit();
+
   ForceSafety safety_;
+  FrictionFit fit_;
   DeviceKind active_;
   Device* device_;
   bool force_feedback_;
@@ -206,6 +220,8 @@ class ServoLoop {
   DeviceState dev_state_;
   std::unique_ptr<DurationHistogram> period_hist_, jitter_hist_, tick_hist_;
   int consecutive_overruns_ = 0;
+  int stale_ticks_ = 0;                  // ticks in a row whose device reading was not fresh
+  bool forces_paused_ = false;           // the active device's forces are paused (force error)
   bool rebuilt_this_tick_ = false;
   std::uint64_t rate_window_start_ns_ = 0;
   std::uint64_t rate_window_ticks_ = 0;

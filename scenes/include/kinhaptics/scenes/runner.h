@@ -9,6 +9,7 @@
 /// 0 singular / at a stop), the value that drives the colour cues and the friction.
 
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <optional>
 #include <string>
@@ -17,7 +18,14 @@
 #include "kinhaptics/scenes/results.h"
 #include "kinhaptics/scenes/scene.h"
 
+namespace kinhaptics::haptics {
+struct Snapshot;
+}
+
 namespace kinhaptics::scenes {
+
+/// Default cap on a trace file [bytes]: 1 GiB, about 4.8 million rows (~1.3 h of simulated time at 1 kHz).
+inline constexpr std::uint64_t kMaxTraceBytes = std::uint64_t{1} << 30;
 
 struct RunOptions {
   std::string case_name;                          ///< empty: the first case (of `mechanism` when given)
@@ -31,8 +39,11 @@ struct RunOptions {
   /// penetration check alone decides; never false outside the tests.
   bool obstacles_physical = true;
   std::ostream* trace = nullptr;                  ///< per-tick CSV (TraceHeader() first), or none
+  int trace_every = 1;                            ///< one trace row every N ticks (the first tick's always)
+  std::uint64_t trace_max_bytes = kMaxTraceBytes; ///< the trace stops, at a row's end, before this size
   std::ostream* progress = nullptr;               ///< progress line for long runs, or none
   double progress_after = 1.0;                    ///< wall-clock time before the progress line appears [s]
+  std::function<void(const haptics::Snapshot&)> on_tick;  ///< called after every tick (tests), or none
 };
 
 /// What one run measured (the JSON summary's fields).
@@ -54,6 +65,14 @@ struct RunSummary {
   /// "reached", "timeout", "blocked", "mode change rejected" or "entered obstacle" (E went deeper into an
   /// obstacle than kObstacleTolerance: never reached)
   std::string stop_reason;
+  std::uint64_t trace_rows = 0;      ///< rows written to the trace
+  bool trace_capped = false;         ///< the trace stopped at RunOptions::trace_max_bytes (the run went on)
+  /// Fidelity, from the catch: time the force sent differed from the intended one (the model's, before the
+  /// envelope) by more than 1 % of the rendered c [s], and the largest difference [N].
+  double force_clipped_s = 0;
+  double force_error_max_n = 0;
+  double friction_c_n = 0;           ///< the c rendered: the scene's, or fitted into the device's envelope [N]
+  bool friction_fitted = false;      ///< the scene's c did not fit and was scaled down to friction_c_n
 };
 
 /// Deepest penetration of E into an obstacle a trial may show and still count [m]: the dynamic contact's
