@@ -21,6 +21,7 @@ add_library(kinhaptics_scenes STATIC
   src/png_file.cpp
   src/figure.cpp
   src/runner.cpp
+  src/lesson_check.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp
 )
 add_library(kinhaptics::scenes ALIAS kinhaptics_scenes)
@@ -37,6 +38,7 @@ add_library(kinhaptics_cli STATIC
   src/cli_run.cpp
   src/cli_report.cpp
   src/cli_plot.cpp
+  src/cli_check.cpp
   src/map_image.cpp
 )
 add_library(kinhaptics::cli ALIAS kinhaptics_cli)

@@ -14,6 +14,7 @@
 #include "kinhaptics/mechanisms/fast_kinematics.h"
 #include "kinhaptics/mechanisms/friction.h"
 #include "kinhaptics/scenes/results.h"
+#include "kinhaptics/scenes/runner.h"
 
 namespace kinhaptics::gui {
 
@@ -191,6 +192,12 @@ haptics::WorkspaceMapping App::StylusMapping(const Side& s) const {
 
 engine::SimulationParams App::LoopParams(const Side& s) const {
   engine::SimulationParams p = s.params;
+  // The current study case's obstacles, on its mechanism only.
+  p.obstacles = engine::ObstacleSet{};
+  if (current_case_ >= 0) {
+    const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
+    if ((c.mechanism == MechanismKind::kSerial) == s.IsSerial()) p.obstacles = scenes::CaseObstacles(c);
+  }
   if (!stylus_found_ || s.index != stylus_side_) return p;
   const double cap = haptics::MaxSceneStiffness(StylusMapping(s), stylus_->info());
   if (p.coupler.stiffness > cap) {
@@ -306,6 +313,8 @@ void App::SelectCase(int index) {
   const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(index)];
   const int m = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
   shown_tab_ = m;  // the panel follows the chosen case
+  // The case's obstacles go to its mechanism's loop (and leave the other's) before E is put on the origin.
+  for (auto& sp : sides_) sp->loop->Send(haptics::Command::SetParams(LoopParams(*sp)));
   Side& s = *sides_[m];
   SendReset(m, c.p_WOrigin, c.start_mode);
   s.trajectory.clear();
@@ -683,13 +692,24 @@ void App::UpdateEvaluation() {
     return;
   }
   Trial& t = ev.current;
+  const double frame_dt = std::max(0.0, snap.step.time - ev.start_time - t.time_s);
   t.time_s = snap.step.time - ev.start_time;
+  const double force_error = (snap.f_D_sent - snap.f_D_command).norm();
+  t.force_error_max_n = std::max(t.force_error_max_n, force_error);
+  if (force_error > scenes::kForceClipFraction * snap.friction_fit.c_rendered) t.force_clipped_s += frame_dt;
   t.index_min = std::min(t.index_min, snap.step.definer);
   t.index_max = std::max(t.index_max, snap.step.definer);
   t.path_length_m += (p - ev.last_p).norm();
   t.force_max_n = std::max(t.force_max_n, snap.f_D_sent.norm());
+  const bool contact = snap.step.obstacle_contact >= 0;
+  if (contact && !t.in_contact) ++t.obstacle_contacts;
+  t.in_contact = contact;
+  t.obstacle_penetration_max_m = std::max(t.obstacle_penetration_max_m, snap.step.obstacle_penetration);
   ev.last_p = p;
-  if ((p - c.p_WTarget).norm() <= c.catch_radius) {
+  if (t.obstacle_penetration_max_m > scenes::kObstacleTolerance) {
+    RecordTrial(t);  // E went into an obstacle: recorded as not reached
+    ev.running = false;
+  } else if ((p - c.p_WTarget).norm() <= c.catch_radius) {
     t.reached = true;
     RecordTrial(t);
     ev.running = false;
@@ -737,6 +757,10 @@ void App::RecordTrial(const Trial& t) {
   r.index_max = t.index_max;
   r.path_length_m = t.path_length_m;
   r.force_max_n = t.force_max_n;
+  r.obstacle_contacts = t.obstacle_contacts;
+  r.obstacle_penetration_max_m = t.obstacle_penetration_max_m;
+  r.force_clipped_s = t.force_clipped_s;
+  r.force_error_max_n = t.force_error_max_n;
   if (auto err = scenes::AppendResult(options_.results_path, r)) {
     results_error_ = *err;
   } else {
@@ -866,8 +890,15 @@ void App::BuildGeometry() {
     const double r = std::max(c.catch_radius, 5 * mpp);
     frame_.overlay.AddDisc(ToWorld(m, c.p_WOrigin), r, kMarkerZ, kOriginLabelColour, 0.6 * r);
     frame_.overlay.AddDisc(ToWorld(m, c.p_WTarget), r, kMarkerZ, kTargetLabelColour, 0.6 * r);
-    for (const scenes::Obstacle& o : c.obstacles) {
+    const int contact = sides_[static_cast<std::size_t>(m)]->snap.step.obstacle_contact;
+    for (std::size_t i = 0; i < c.obstacles.size(); ++i) {
+      const scenes::Obstacle& o = c.obstacles[i];
       frame_.transparent.AddCylinder(ToWorld(m, o.p_WC), o.radius, 0, 0.006, {0.55f, 0.55f, 0.6f, 0.45f}, 48);
+      // A blocked contact: the rim lights up (E or a link is held on it).
+      if (static_cast<int>(i) == contact) {
+        const double w = std::max(0.004, 6 * mpp);
+        frame_.overlay.AddDisc(ToWorld(m, o.p_WC), o.radius + 0.5 * w, kMarkerZ, {1.0f, 0.6f, 0.0f, 1.f}, o.radius - 0.5 * w, 96);
+      }
     }
   }
 }

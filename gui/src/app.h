@@ -68,6 +68,13 @@ struct Trial {
   double index_min = 1, index_max = 0;
   double path_length_m = 0;
   double force_max_n = 0;
+  int obstacle_contacts = 0;              // contacts seen in the frames' snapshots
+  double obstacle_penetration_max_m = 0;  // deepest penetration of E seen in them [m]
+  // Force fidelity from the frames' snapshots (the GUI samples the loop once a frame; the runner counts
+  // every tick): time with |sent - intended| > kForceClipFraction c, and the largest |sent - intended|.
+  double force_clipped_s = 0;
+  double force_error_max_n = 0;
+  bool in_contact = false;
 };
 
 struct AppOptions {

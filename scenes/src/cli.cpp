@@ -62,6 +62,7 @@ int RunCli(int argc, char** argv, GuiEntry gui) {
   AddRunVerb(app, run);
   AddReportVerb(app, run);
   AddPlotVerb(app, run);
+  AddCheckVerb(app, run);
   AddGuiVerb(app, run, gui);
   try {
     app.parse(argc, argv);

@@ -142,6 +142,8 @@ Report ComputeReport(const std::vector<TrialResult>& rows) {
       for (const TrialResult* t : trials) {
         if (!t->participant.empty()) who.insert(t->participant);
         g.force_max_n = std::max(g.force_max_n, t->force_max_n);
+        g.force_clipped_s = std::max(g.force_clipped_s, t->force_clipped_s);
+        g.force_error_max_n = std::max(g.force_error_max_n, t->force_error_max_n);
         if (!t->reached) continue;
         times.push_back(t->time_s);
         g.index_min = std::min(g.index_min, t->index_min);
@@ -203,7 +205,7 @@ std::string FormatReport(const Report& report) {
        << (head.behaviour.empty() ? "behaviour not recorded" : head.behaviour) << ")\n";
     std::vector<std::vector<std::string>> rows{{"device", "feedback", "trials", "n", "median_s", "q1_s", "q3_s",
                                                 "mean_s", "sd_s", "min_s", "max_s", "index_min", "index_max",
-                                                "force_max_n"}};
+                                                "force_max_n", "clipped_s", "force_err_n"}};
     for (; gi < report.groups.size() && same(report.groups[gi]); ++gi) {
       const ReportGroup& g = report.groups[gi];
       std::vector<std::string> r{g.device, g.force_feedback ? "on" : "off", std::to_string(g.trials),
@@ -216,6 +218,8 @@ std::string FormatReport(const Report& report) {
         for (int k = 0; k < 9; ++k) r.push_back("-");
       }
       r.push_back(Fixed(g.force_max_n, 3));
+      r.push_back(Fixed(g.force_clipped_s, 3));
+      r.push_back(Fixed(g.force_error_max_n, 3));
       rows.push_back(r);
     }
     os << Table(rows, 2, "  ");
@@ -243,14 +247,14 @@ std::string FormatReportCsv(const Report& report) {
     return std::string(buf);
   };
   os << "scene,mechanism,case,behaviour,device,force_feedback,trials,n,participants,median_s,q1_s,q3_s,iqr_s,"
-        "mean_s,sd_s,min_s,max_s,index_min,index_max,force_max_n\n";
+        "mean_s,sd_s,min_s,max_s,index_min,index_max,force_max_n,force_clipped_s,force_error_max_n\n";
   for (const auto& g : report.groups) {
     os << q(g.scene) << "," << q(g.mechanism) << "," << q(g.case_name) << "," << q(g.behaviour) << ","
        << q(g.device) << "," << (g.force_feedback ? 1 : 0) << "," << g.trials << "," << g.n << "," << g.participants;
     for (double v : {g.median, g.q1, g.q3, g.iqr(), g.mean, g.stddev, g.min, g.max, g.index_min, g.index_max}) {
       os << "," << (g.n > 0 ? num(v) : "");
     }
-    os << "," << num(g.force_max_n) << "\n";
+    os << "," << num(g.force_max_n) << "," << num(g.force_clipped_s) << "," << num(g.force_error_max_n) << "\n";
   }
   os << "\nscene,mechanism,case,behaviour,a,b,n_a,n_b,median_a_s,median_b_s,ratio,test,method,statistic,z,p,note\n";
   for (const auto& c : report.comparisons) {
@@ -275,7 +279,8 @@ std::string FormatReportJson(const Report& report) {
     json j{{"scene", g.scene},         {"mechanism", g.mechanism}, {"case", g.case_name},
            {"behaviour", g.behaviour}, {"device", g.device},       {"force_feedback", g.force_feedback},
            {"trials", g.trials},       {"n", g.n},                 {"participants", g.participants},
-           {"force_max_n", g.force_max_n}};
+           {"force_max_n", g.force_max_n},   {"force_clipped_s", g.force_clipped_s},
+           {"force_error_max_n", g.force_error_max_n}};
     if (g.n > 0) {
       j.update(json{{"median_s", g.median}, {"q1_s", g.q1},         {"q3_s", g.q3},
                     {"iqr_s", g.iqr()},     {"mean_s", g.mean},     {"sd_s", g.stddev},

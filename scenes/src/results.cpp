@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <charconv>
 #include <cstdint>
 #include <cstring>
@@ -21,7 +22,7 @@
 namespace kinhaptics::scenes {
 namespace {
 
-constexpr int kColumns = 14;
+constexpr int kColumns = 18;
 
 // text for a one-line message: control and non-ASCII bytes as '?', at most 160 characters.
 std::string Printable(const std::string& text) {
@@ -131,9 +132,17 @@ bool ParseBool(const std::string& s, bool& v) {
 
 std::string ResultsSchemaLine(int version) { return kResultsSchemaPrefix + std::to_string(version); }
 
+namespace {
+// Schema 1's columns line: the first 14 of today's columns, with no schema line before it.
+constexpr const char* kSchema1Columns =
+    "timestamp,participant,scene,case,mechanism,device,force_feedback,behaviour,reached,time_s,index_min,"
+    "index_max,path_length_m,force_max_n";
+constexpr int kSchema1ColumnCount = 14;
+}  // namespace
+
 std::string ResultsColumns() {
-  return "timestamp,participant,scene,case,mechanism,device,force_feedback,behaviour,reached,time_s,index_min,"
-         "index_max,path_length_m,force_max_n";
+  return std::string(kSchema1Columns) +
+         ",obstacle_contacts,obstacle_penetration_max_m,force_clipped_s,force_error_max_n";
 }
 
 std::string ResultsHeader() { return ResultsSchemaLine(kResultsSchemaVersion) + "\n" + ResultsColumns(); }
@@ -151,6 +160,12 @@ std::string FormatResultRow(const TrialResult& r) {
   s.push_back(',');
   s.push_back(r.reached ? '1' : '0');
   for (double v : {r.time_s, r.index_min, r.index_max, r.path_length_m, r.force_max_n}) {
+    s.push_back(',');
+    s.append(Number(v));
+  }
+  s.push_back(',');
+  s.append(std::to_string(r.obstacle_contacts));
+  for (double v : {r.obstacle_penetration_max_m, r.force_clipped_s, r.force_error_max_n}) {
     s.push_back(',');
     s.append(Number(v));
   }
@@ -173,7 +188,7 @@ Head ClassifyHead(const std::string& head, std::uint64_t size) {
   const std::string header = ResultsHeader();
   if (size == 0) return Head::kEmpty;
   // Schema 1 (no schema line, the columns first) or a schema line of another version.
-  const std::string v1 = ResultsColumns();
+  const std::string v1 = kSchema1Columns;
   if (head.rfind(v1 + "\n", 0) == 0 || head.rfind(v1 + "\r\n", 0) == 0 || (head == v1 && size == v1.size())) {
     return Head::kOtherSchema;
   }
@@ -197,7 +212,7 @@ std::size_t HeadBytes() { return ResultsHeader().size() + 2; }
 // The schema version a file's head names: 1 for the bare columns line, N for a schema line "...schema=N",
 // -1 when the line cannot be read.
 int SchemaOf(const std::string& head) {
-  if (head.rfind(ResultsColumns(), 0) == 0) return 1;
+  if (head.rfind(kSchema1Columns, 0) == 0 && head.rfind(ResultsColumns(), 0) != 0) return 1;
   const std::size_t start = std::string(kResultsSchemaPrefix).size();
   int v = 0;
   const char* begin = head.data() + start;
@@ -319,6 +334,7 @@ std::optional<std::string> ParseResults(const std::string& text, const std::stri
   // One row per line (the writer never puts a line break inside a field): a damaged line is dropped alone.
   // Past the header: the schema line and the columns (schema 1: the columns alone).
   int line = SchemaOf(head) == 1 ? 1 : 2;
+  const int columns = SchemaOf(head) == 1 ? kSchema1ColumnCount : kColumns;
   for (int k = 0; k < line; ++k) pos = text.find('\n', pos) + 1;
   const std::string_view cut_end(kCutRowEnd, std::strlen(kCutRowEnd) - 1);
   while (pos < text.size()) {
@@ -341,8 +357,8 @@ std::optional<std::string> ParseResults(const std::string& text, const std::stri
     std::string problem;
     if (!closed) {
       problem = "malformed row (a quote is not closed)";
-    } else if (static_cast<int>(fields.size()) != kColumns) {
-      problem = "malformed row (" + std::to_string(fields.size()) + " fields, expected " + std::to_string(kColumns) + ")";
+    } else if (static_cast<int>(fields.size()) != columns) {
+      problem = "malformed row (" + std::to_string(fields.size()) + " fields, expected " + std::to_string(columns) + ")";
     } else {
       r.timestamp = fields[0];
       r.participant = fields[1];
@@ -351,6 +367,7 @@ std::optional<std::string> ParseResults(const std::string& text, const std::stri
       r.mechanism = fields[4];
       r.device = fields[5];
       r.behaviour = fields[7];
+      double contacts = 0;
       // Each value parsed and within what a trial can measure; the first that is not is named.
       struct Number {
         const char* column;
@@ -360,10 +377,16 @@ std::optional<std::string> ParseResults(const std::string& text, const std::stri
                      {"index_min", &r.index_min, 0.0, 1.0},
                      {"index_max", &r.index_max, 0.0, 1.0},
                      {"path_length_m", &r.path_length_m, 0.0, 1e6},
-                     {"force_max_n", &r.force_max_n, 0.0, 1e6}};
+                     {"force_max_n", &r.force_max_n, 0.0, 1e6},
+                     {"obstacle_contacts", &contacts, 0.0, 1e9},
+                     {"obstacle_penetration_max_m", &r.obstacle_penetration_max_m, 0.0, 1e6},
+                     {"force_clipped_s", &r.force_clipped_s, 0.0, kMaxRunTimeout},
+                     {"force_error_max_n", &r.force_error_max_n, 0.0, 1e6}};
+      // Schema 1 rows end at force_max_n; the later columns stay 0.
+      const int numeric = columns - 9;
       if (!ParseBool(fields[6], r.force_feedback)) problem = "force_feedback is not 0 or 1";
       if (problem.empty() && !ParseBool(fields[8], r.reached)) problem = "reached is not 0 or 1";
-      for (int k = 0; k < 5 && problem.empty(); ++k) {
+      for (int k = 0; k < numeric && problem.empty(); ++k) {
         const std::string& cell = fields[9 + static_cast<std::size_t>(k)];
         const Number& n = numbers[k];
         if (!ParseDouble(cell, *n.value) || !(*n.value >= n.lo && *n.value <= n.hi)) {
@@ -372,6 +395,8 @@ std::optional<std::string> ParseResults(const std::string& text, const std::stri
           problem = os.str();
         }
       }
+      if (problem.empty() && contacts != std::floor(contacts)) problem = "obstacle_contacts is not a whole number";
+      r.obstacle_contacts = static_cast<int>(contacts);
     }
     if (!problem.empty()) {
       ++out->skipped;

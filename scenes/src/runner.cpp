@@ -33,8 +33,6 @@ constexpr double kSettleTime = 1.0;
 // c = 0.6 N leaves it above 85 %, far from the 2 % that count as a stall.
 constexpr double kStallWindow = 1.0;
 constexpr double kStallFraction = 0.02;
-// The sent force counts as clipped when it differs from the intended one by more than this share of c [-].
-constexpr double kClipFraction = 0.01;
 // Refresh period of the progress line [s].
 constexpr double kProgressPeriod = 0.25;
 
@@ -164,6 +162,16 @@ void TraceRow(TraceWriter& w, const haptics::Snapshot& s) {
 
 }  // namespace
 
+engine::ObstacleSet CaseObstacles(const StudyCase& c) {
+  engine::ObstacleSet o;
+  o.collide_links = c.collide_links;
+  for (const Obstacle& ob : c.obstacles) {
+    if (o.count == engine::kMaxObstacles) break;
+    o.discs[static_cast<std::size_t>(o.count++)] = {ob.p_WC, ob.radius};
+  }
+  return o;
+}
+
 std::string TraceHeader() {
   return "time_s,engaged,proxy_x,proxy_y,e_x,e_y,theta1,theta2,theta3,theta4,posture,working_s1,working_s2,"
          "assembly,index_j,index_a,index_b,limit_index,definer,f_coupler_x,f_coupler_y,f_friction_x,f_friction_y,"
@@ -186,6 +194,8 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
   haptics::ServoLoopConfig cfg;
   cfg.sim = setup.params;
   if (o.behaviour) cfg.sim.behaviour = *o.behaviour;
+  const engine::ObstacleSet obstacles = CaseObstacles(c);
+  if (o.obstacles_physical) cfg.sim.obstacles = obstacles;
   cfg.start_mode = c.start_mode;
   cfg.start_device = haptics::DeviceKind::kScripted;
   cfg.force_feedback = o.force_feedback;
@@ -239,6 +249,7 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
   Eigen::Vector2d prev_e = c.p_WOrigin;
   engine::Mode prev_mode = loop.simulation().state().mode;
   bool skip_crossing_check = false;
+  bool in_contact = false;
   sum.stop_reason = "timeout";
 
   for (std::int64_t tick = 0; tick < max_ticks; ++tick) {
@@ -293,8 +304,20 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
       sum.loop_gap_max_m = std::max(sum.loop_gap_max_m, out.loop_gap);
       const double force_error = (s.f_D_sent - s.f_D_command).norm();
       sum.force_error_max_n = std::max(sum.force_error_max_n, force_error);
-      if (force_error > kClipFraction * s.friction_fit.c_rendered) sum.force_clipped_s += cfg.sim.dt;
+      if (force_error > kForceClipFraction * s.friction_fit.c_rendered) sum.force_clipped_s += cfg.sim.dt;
       sum.time_s = out.time - catch_time;
+      // Contacts counted from the engine's report; the penetration measured here, from the case's discs.
+      const bool contact = out.obstacle_contact >= 0;
+      if (contact && !in_contact) ++sum.obstacle_contacts;
+      in_contact = contact;
+      for (int i = 0; i < obstacles.count; ++i) {
+        const engine::Disc& d = obstacles.discs[static_cast<std::size_t>(i)];
+        sum.obstacle_penetration_max_m = std::max(sum.obstacle_penetration_max_m, d.radius - (out.p_WE - d.p_WC).norm());
+      }
+      if (sum.obstacle_penetration_max_m > kObstacleTolerance) {
+        sum.stop_reason = "entered obstacle";
+        break;
+      }
       if (mode_done && (out.p_WE - c.p_WTarget).norm() <= c.catch_radius) {
         sum.reached = true;
         sum.stop_reason = "reached";
@@ -362,6 +385,8 @@ std::string SummaryJson(const RunSummary& s) {
   j["singularity_crossings"] = s.singularity_crossings;
   j["mode_changes"] = s.mode_changes;
   j["loop_gap_max_m"] = s.loop_gap_max_m;
+  j["obstacle_contacts"] = s.obstacle_contacts;
+  j["obstacle_penetration_max_m"] = s.obstacle_penetration_max_m;
   j["ticks"] = s.ticks;
   j["overruns"] = s.overruns;
   j["stop_reason"] = s.stop_reason;
@@ -388,6 +413,10 @@ TrialResult ToTrialResult(const RunSummary& s, const std::string& participant, b
   r.index_max = s.index_max;
   r.path_length_m = s.path_length_m;
   r.force_max_n = s.force_max_n;
+  r.obstacle_contacts = s.obstacle_contacts;
+  r.obstacle_penetration_max_m = s.obstacle_penetration_max_m;
+  r.force_clipped_s = s.force_clipped_s;
+  r.force_error_max_n = s.force_error_max_n;
   return r;
 }
 

@@ -4,6 +4,8 @@ add_executable(scenes_tests
   scene_test.cpp
   default_scene_test.cpp
   runner_test.cpp
+  runner_obstacles_test.cpp
+  lesson_check_test.cpp
   results_test.cpp
   input_file_test.cpp
   number_text_test.cpp

@@ -47,6 +47,8 @@ struct ReportGroup {
   double index_min = 0;    ///< smallest index_min over the reached trials [-]
   double index_max = 0;    ///< largest index_max over the reached trials [-]
   double force_max_n = 0;  ///< largest force sent to the device over all trials [N]
+  double force_clipped_s = 0;    ///< force fidelity: largest force_clipped_s of one trial [s]
+  double force_error_max_n = 0;  ///< force fidelity: largest |sent - intended| force over all trials [N]
   double iqr() const { return q3 - q1; }
 };
 

@@ -6,10 +6,11 @@
 /// The header (written when the file is new or empty) is a schema line and the columns:
 ///   #kinhaptics-results schema=2
 ///   timestamp,participant,scene,case,mechanism,device,force_feedback,behaviour,reached,time_s,index_min,
-///   index_max,path_length_m,force_max_n
-/// Schema 1 (before schema versions) is the columns line alone, with the same columns: read, never appended
-/// to (new trials go to a new file, so that a file holds one schema); a newer schema is refused with a line
-/// naming it.
+///   index_max,path_length_m,force_max_n,obstacle_contacts,obstacle_penetration_max_m,force_clipped_s,
+///   force_error_max_n
+/// Schema 1 (before schema versions) is a columns line alone, with the first 14 of these columns (up to
+/// force_max_n): read (the later columns read as 0), never appended to (new trials go to a new file, so that
+/// a file holds one schema); a newer schema is refused with a line naming it.
 /// Text fields are quoted ("...", "" for a quote) when they hold a comma or quote, and a line break in one is
 /// written as a space, so that one row is one line; booleans are 0/1. Appending after a last row that a crash
 /// cut short first ends that line with ",cut-short" (so that it can never read as complete), and the new row
@@ -37,6 +38,10 @@ struct TrialResult {
   double index_max = 0;       ///< maximum of the active definer along the trajectory [-]
   double path_length_m = 0;   ///< length of E's trajectory [m]
   double force_max_n = 0;     ///< largest force sent to the device [N]
+  int obstacle_contacts = 0;  ///< times E (or a link) came into contact with an obstacle
+  double obstacle_penetration_max_m = 0;  ///< deepest penetration of E into an obstacle [m]
+  double force_clipped_s = 0;    ///< time the force sent differed from the intended one by more than 1 % of c [s]
+  double force_error_max_n = 0;  ///< largest |sent - intended| force [N]
 };
 
 /// The schema version this kinhaptics writes, and the start of its line ("#kinhaptics-results schema=").

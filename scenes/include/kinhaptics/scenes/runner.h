@@ -35,6 +35,9 @@ struct RunOptions {
   bool force_feedback = true;                     ///< off: every cue computed, zero force sent
   bool apply_mode_change = true;                  ///< false: ignore the case's mode change (case 3 check)
   std::optional<double> timeout;                  ///< overrides the case's time-out [s]
+  /// Test hook: false leaves the case's obstacles out of the simulation (E passes through them), so that the
+  /// penetration check alone decides; never false outside the tests.
+  bool obstacles_physical = true;
   std::ostream* trace = nullptr;                  ///< per-tick CSV (TraceHeader() first), or none
   int trace_every = 1;                            ///< one trace row every N ticks (the first tick's always)
   std::uint64_t trace_max_bytes = kMaxTraceBytes; ///< the trace stops, at a row's end, before this size
@@ -55,9 +58,13 @@ struct RunSummary {
   int singularity_crossings = 0;     ///< changes of the configuration's own mode not commanded by the runner
   int mode_changes = 0;              ///< mode changes the runner commanded and the engine accepted
   double loop_gap_max_m = 0;         ///< five-bar dynamic: largest |E_leg1 - E_leg2| [m]
+  int obstacle_contacts = 0;         ///< times E (or a link) came into contact with an obstacle
+  double obstacle_penetration_max_m = 0;  ///< deepest penetration of E into an obstacle [m]
   std::uint64_t ticks = 0;           ///< servo ticks run
   std::uint64_t overruns = 0;        ///< the loop's overrun counter (0 in simulated time)
-  std::string stop_reason;           ///< "reached", "timeout", "blocked" or "mode change rejected"
+  /// "reached", "timeout", "blocked", "mode change rejected" or "entered obstacle" (E went deeper into an
+  /// obstacle than kObstacleTolerance: never reached)
+  std::string stop_reason;
   std::uint64_t trace_rows = 0;      ///< rows written to the trace
   bool trace_capped = false;         ///< the trace stopped at RunOptions::trace_max_bytes (the run went on)
   /// Fidelity, from the catch: time the force sent differed from the intended one (the model's, before the
@@ -67,6 +74,16 @@ struct RunSummary {
   double friction_c_n = 0;           ///< the c rendered: the scene's, or fitted into the device's envelope [N]
   bool friction_fitted = false;      ///< the scene's c did not fit and was scaled down to friction_c_n
 };
+
+/// Deepest penetration of E into an obstacle a trial may show and still count [m]: the dynamic contact's
+/// settling depth (the kinematic behaviour holds E outside exactly).
+inline constexpr double kObstacleTolerance = 1e-3;
+/// The sent force counts as clipped when it differs from the intended one (the model's, before the
+/// envelope) by more than this share of the rendered friction constant c [-].
+inline constexpr double kForceClipFraction = 0.01;
+
+/// The engine's obstacles of a study case (at most engine::kMaxObstacles; the scene loader caps them).
+engine::ObstacleSet CaseObstacles(const StudyCase& c);
 
 /// The trace CSV header (no newline): one row per tick follows.
 std::string TraceHeader();
