@@ -14,6 +14,7 @@ add_library(kinhaptics_scenes STATIC
   src/report_plot.cpp
   src/png_file.cpp
   src/runner.cpp
+  src/compare.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp
 )
 add_library(kinhaptics::scenes ALIAS kinhaptics_scenes)
@@ -28,6 +29,7 @@ add_library(kinhaptics_cli STATIC
   src/cli_map.cpp
   src/cli_run.cpp
   src/cli_report.cpp
+  src/cli_compare.cpp
   src/map_image.cpp
 )
 add_library(kinhaptics::cli ALIAS kinhaptics_cli)

@@ -41,8 +41,16 @@ ScriptedHand::ScriptedHand(const ScriptedHandParams& params) : params_(params) {
   info_.renders_force = true;
 }
 
-void ScriptedHand::SetPath(const std::vector<Eigen::Vector3d>& waypoints_D) {
+void ScriptedHand::SetPath(const std::vector<Eigen::Vector3d>& waypoints_D,
+                           const std::vector<double>& segment_speeds) {
+  const std::size_t segments = waypoints_D.empty() ? 0 : waypoints_D.size() - 1;
+  if (!segment_speeds.empty() && segment_speeds.size() != segments) {
+    throw std::invalid_argument("scripted_hand.segment_speeds: expected one speed per segment (" +
+                                std::to_string(segments) + "), got " + std::to_string(segment_speeds.size()));
+  }
+  for (double v : segment_speeds) RequirePositive(v, "segment_speeds");
   path_ = waypoints_D;
+  speeds_ = segment_speeds.empty() ? std::vector<double>(segments, params_.speed) : segment_speeds;
   cumulative_.assign(path_.size(), 0.0);
   for (std::size_t i = 1; i < path_.size(); ++i) {
     cumulative_[i] = cumulative_[i - 1] + (path_[i] - path_[i - 1]).norm();
@@ -79,9 +87,10 @@ bool ScriptedHand::WriteForce(const Eigen::Vector3d& f_D) {
   // Advance the target along the path, slower the farther the stylus lags behind.
   const double lead = (target_ - p_D_).norm();
   if (path_.size() >= 2 && lead < params_.max_lead) {
-    const double rate = params_.speed * (1.0 - lead / params_.max_lead);
+    std::size_t i = 1;  // the segment the target is on: the first whose end lies beyond progress_
+    while (i + 1 < path_.size() && cumulative_[i] <= progress_) ++i;
+    const double rate = speeds_[i - 1] * (1.0 - lead / params_.max_lead);
     progress_ = std::min(progress_ + rate * dt, cumulative_.back());
-    std::size_t i = 1;
     while (i + 1 < path_.size() && cumulative_[i] < progress_) ++i;
     const double seg = cumulative_[i] - cumulative_[i - 1];
     const double s = seg > 0.0 ? (progress_ - cumulative_[i - 1]) / seg : 1.0;

@@ -78,6 +78,7 @@ int RunCli(int argc, char** argv, GuiEntry gui) {
   AddMapVerb(app, run);
   AddRunVerb(app, run);
   AddReportVerb(app, run);
+  AddCompareVerb(app, run);
   AddGuiVerb(app, run, gui);
   try {
     app.parse(argc, argv);

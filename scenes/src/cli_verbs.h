@@ -13,6 +13,7 @@ void AddKinematicsVerb(CLI::App& app, VerbRun& run);  // cli_kinematics.cpp
 void AddMapVerb(CLI::App& app, VerbRun& run);         // cli_map.cpp
 void AddRunVerb(CLI::App& app, VerbRun& run);         // cli_run.cpp
 void AddReportVerb(CLI::App& app, VerbRun& run);      // cli_report.cpp
+void AddCompareVerb(CLI::App& app, VerbRun& run);     // cli_compare.cpp
 void AddGuiVerb(CLI::App& app, VerbRun& run, GuiEntry gui);  // cli.cpp
 
 /// Splits "a,b,c" into exactly n finite doubles; throws CLI::ValidationError naming the flag otherwise.

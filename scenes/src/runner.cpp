@@ -1,6 +1,7 @@
 // The headless runner: haptics::ServoLoop driven tick by tick in simulated time with the scripted hand.
 #include "kinhaptics/scenes/runner.h"
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <memory>
@@ -62,6 +63,14 @@ const StudyCase& FindCase(const Scene& scene, const RunOptions& o) {
                                 " (cases: " + names + ")");
   }
   return *c;
+}
+
+// The speeds of segments [first, last) of the case's path (origin, waypoints, target); empty when the case
+// has none (the hand's one speed then).
+std::vector<double> SegmentSpeeds(const StudyCase& c, std::size_t first, std::size_t last) {
+  if (c.segment_speeds.empty() || first >= last) return {};
+  return {c.segment_speeds.begin() + static_cast<std::ptrdiff_t>(first),
+          c.segment_speeds.begin() + static_cast<std::ptrdiff_t>(last)};
 }
 
 Eigen::Vector3d ToDevice(const haptics::WorkspaceMapping& m, const Eigen::Vector2d& p_W) {
@@ -187,7 +196,14 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
 
   haptics::ScriptedHandParams hp;
   hp.speed = c.speed;
+  hp.stiffness = c.hand.stiffness;
+  hp.damping = c.hand.damping;
+  hp.max_lead = c.hand.max_lead;
+  hp.mass = c.hand.mass;
   hp.dt = cfg.sim.dt;
+  // The stall test's yardstick: the slowest speed the hand is asked for.
+  double slowest = c.speed;
+  for (double v : c.segment_speeds) slowest = std::min(slowest, v);
   haptics::MouseDevice mouse;
   haptics::ScriptedHand hand(hp);
   haptics::ServoLoop loop(cfg, {&mouse, &hand, nullptr});
@@ -212,8 +228,12 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
   const auto& map = cfg.scripted_mapping;
   const int last_first_leg = change ? split : static_cast<int>(all.size()) - 1;
   for (int i = 0; i <= last_first_leg; ++i) leg.push_back(ToDevice(map, all[i]));
-  if (leg.size() == 1) leg.push_back(leg.front());  // a hold at the origin
-  hand.SetPath(leg);
+  if (leg.size() == 1) {
+    leg.push_back(leg.front());  // a hold at the origin
+    hand.SetPath(leg);
+  } else {
+    hand.SetPath(leg, SegmentSpeeds(c, 0, leg.size() - 1));
+  }
 
   if (o.trace != nullptr) *o.trace << TraceHeader() << "\n";
   // Heap-allocated once per run (64 KiB), never inside the loop.
@@ -253,7 +273,7 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
       }
       std::vector<Eigen::Vector3d> rest{s.p_D};
       for (std::size_t i = static_cast<std::size_t>(split) + 1; i < all.size(); ++i) rest.push_back(ToDevice(map, all[i]));
-      hand.SetPath(rest);
+      hand.SetPath(rest, SegmentSpeeds(c, static_cast<std::size_t>(split), all.size() - 1));
       done_since = -1;
       stall_since = -1;
     }
@@ -265,6 +285,7 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
         prev_e = out.p_WE;
       }
     }
+    if (o.on_tick) o.on_tick(s, sum.caught);
     if (sum.caught) {
       sum.path_length_m += (out.p_WE - prev_e).norm();
       prev_e = out.p_WE;
@@ -281,7 +302,7 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
     }
 
     if (sum.caught && !hand.done() && !mode_pending) {
-      if (stall_since < 0 || hand.progress() - stall_progress >= kStallFraction * c.speed * kStallWindow) {
+      if (stall_since < 0 || hand.progress() - stall_progress >= kStallFraction * slowest * kStallWindow) {
         stall_since = out.time;
         stall_progress = hand.progress();
       } else if (out.time - stall_since >= kStallWindow) {

@@ -439,6 +439,14 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
   c.catch_radius = r.Positive("catch_radius", rd.catch_radius, "[m]");
   c.speed = r.Positive("speed", rd.speed, "[m/s]");
   c.timeout = r.PositiveAtMost("timeout", rd.timeout, kMaxRunTimeout, "[s]");
+  if (const toml::table* t = r.SubTable("hand")) {
+    TableReader h(r.file(), *t, r.Field("hand"));
+    c.hand.stiffness = h.Positive("stiffness", c.hand.stiffness, "[N/m]");
+    c.hand.damping = h.NonNegative("damping", c.hand.damping, "[N*s/m]");
+    c.hand.max_lead = h.Positive("max_lead", c.hand.max_lead, "[m]");
+    c.hand.mass = h.Positive("mass", c.hand.mass, "[kg]");
+    h.CheckUnknown();
+  }
   c.text = r.String("text", "");
   const std::string claim = r.String("claim", "none");
   if (claim == "none") {
@@ -465,6 +473,21 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
                PointText(p));
       }
       c.waypoints.push_back(p);
+    }
+  }
+  if (const toml::array* sp = r.Array("speeds")) {
+    const std::size_t segments = c.waypoints.size() + 1;
+    if (sp->size() != segments) {
+      r.Fail(*sp, r.Field("speeds"),
+             "expected one speed [m/s] per segment of the path (waypoints + 1 = " + std::to_string(segments) + ")",
+             NodeText(*sp));
+    }
+    for (std::size_t i = 0; i < sp->size(); ++i) {
+      const toml::node& n = *sp->get(i);
+      const std::string field = r.Field("speeds") + "[" + std::to_string(i) + "]";
+      const double v = r.AsNumber(n, field, "[m/s]");
+      if (!(v > 0.0)) r.Fail(n, field, "must be > 0 [m/s]", NodeText(n));
+      c.segment_speeds.push_back(v);
     }
   }
   if (const toml::array* obs = r.Array("obstacles")) {
@@ -609,8 +632,9 @@ std::vector<std::string> SceneKeys(std::string_view section) {
   if (section == "runner") return {"speed", "timeout", "catch_radius"};
   if (section == "case") {
     return {"name", "mechanism", "origin", "target", "catch_radius", "speed", "timeout", "text", "claim",
-            "waypoints", "obstacles", "posture", "working_mode", "assembly_mode", "mode_change"};
+            "waypoints", "obstacles", "posture", "working_mode", "assembly_mode", "mode_change", "speeds", "hand"};
   }
+  if (section == "case.hand") return {"stiffness", "damping", "max_lead", "mass"};
   if (section == "case.obstacles") return {"center", "radius"};
   if (section == "case.mode_change") return {"after_waypoint", "posture", "working_mode", "assembly_mode"};
   return {};

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "kinhaptics/engine/friction_proxy.h"
@@ -96,6 +98,60 @@ TEST(ScriptedHandTest, RefusesInvalidParams) {
   p = {};
   p.max_peak_force = 0.1;  // below the continuous force
   EXPECT_THROW(ScriptedHand{p}, std::invalid_argument);
+}
+
+// Time from now until the target passes x on a straight +x path, with no force on the stylus [s].
+double TimeToPass(ScriptedHand& hand, double x) {
+  DeviceState s;
+  for (int i = 0; i < 20000; ++i) {
+    if (hand.target().x() >= x) return i * 1e-3;
+    hand.Read(&s);
+    hand.WriteForce(Eigen::Vector3d::Zero());
+  }
+  return -1;
+}
+
+TEST(ScriptedHandTest, EachSegmentKeepsItsOwnSpeed) {
+  // 5 cm at 0.05 m/s, then 10 cm at 0.5 m/s: the slow segment takes 1 s, the fast one a fifth of that
+  // (each a little longer: the target slows while the stylus trails it, by at most lead / max_lead).
+  ScriptedHand hand;
+  hand.SetPath({{0, 0, 0}, {0.05, 0, 0}, {0.15, 0, 0}}, {0.05, 0.5});
+  const double slow = TimeToPass(hand, 0.05 - 1e-9);
+  const double fast = TimeToPass(hand, 0.15 - 1e-9);  // from where the slow segment ended
+  EXPECT_GT(slow, 0.98);
+  EXPECT_LT(slow, 1.3);
+  EXPECT_GT(fast, 0.19);
+  EXPECT_LT(fast, 0.4);
+}
+
+TEST(ScriptedHandTest, AStifferHandStaysCloserToItsTarget) {
+  // The same fast path: the lead |h - x| is the hand's compliance; ten times K and a smaller max_lead hold
+  // the stylus within a fraction of the soft hand's largest lead.
+  auto max_lead = [](const ScriptedHandParams& p) {
+    ScriptedHand hand(p);
+    hand.SetPath({{0, 0, 0}, {0.2, 0, 0}}, {0.5});
+    DeviceState s;
+    double lead = 0;
+    for (int i = 0; i < 2000; ++i) {
+      hand.Read(&s);
+      lead = std::max(lead, (hand.target() - s.p_D).norm());
+      hand.WriteForce(Eigen::Vector3d::Zero());
+    }
+    return lead;
+  };
+  ScriptedHandParams soft;
+  ScriptedHandParams stiff;
+  stiff.stiffness = 2000;
+  stiff.damping = 40;
+  stiff.max_lead = 0.01;
+  EXPECT_LT(max_lead(stiff), 0.5 * max_lead(soft));
+}
+
+TEST(ScriptedHandTest, RefusesBadSegmentSpeeds) {
+  ScriptedHand hand;
+  EXPECT_THROW(hand.SetPath({{0, 0, 0}, {0.1, 0, 0}}, {0.1, 0.2}), std::invalid_argument);  // one segment
+  EXPECT_THROW(hand.SetPath({{0, 0, 0}, {0.1, 0, 0}}, {0.0}), std::invalid_argument);
+  EXPECT_THROW(hand.SetPath({{0, 0, 0}, {0.1, 0, 0}}, {std::nan("")}), std::invalid_argument);
 }
 
 TEST(ScriptedHandTest, ReleasesWithAnEmptyPath) {

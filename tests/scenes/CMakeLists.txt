@@ -9,6 +9,7 @@ add_executable(scenes_tests
   report_plot_test.cpp
   cli_run_test.cpp
   cli_report_test.cpp
+  compare_test.cpp
 )
 target_link_libraries(scenes_tests PRIVATE kinhaptics::scenes kinhaptics::mechanisms kinhaptics::options
   GTest::gtest_main PkgConfig::STB)

@@ -49,7 +49,7 @@ TEST(SceneTest, EveryKeyIsDocumentedInTheReadme) {
   const std::string readme = test::ReadFile(std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "/README.md");
   ASSERT_FALSE(readme.empty());
   for (const std::string section : {"scene", "simulation", "simulation.coupler", "simulation.friction", "serial",
-                                    "fivebar", "runner", "case", "case.obstacles", "case.mode_change"}) {
+                                    "fivebar", "runner", "case", "case.obstacles", "case.mode_change", "case.hand"}) {
     for (const auto& key : SceneKeys(section)) {
       const std::string name = "`" + section + "." + key + "`";
       EXPECT_NE(readme.find(name), std::string::npos) << name << " is not documented in scenes/README.md";
@@ -263,7 +263,37 @@ INSTANTIATE_TEST_SUITE_P(
                 "6:29", "case[0].mode_change.after_waypoint"},
         BadCase{"case is not an array of tables", "case = 3\n", "1:8", "case"},
         BadCase{"a time-out whose tick count would overflow", "[runner]\ntimeout = 1e7\n", "2:11", "runner.timeout"},
+        BadCase{"one speed for two segments",
+                "[[case]]\nname='a'\nmechanism='serial'\norigin=[0.25,0]\ntarget=[0.2,0.1]\nwaypoints=[[0.25,0.1]]\n"
+                "speeds=[0.1]\n",
+                "7:8", "case[0].speeds"},
+        BadCase{"a zero segment speed",
+                "[[case]]\nname='a'\nmechanism='serial'\norigin=[0.25,0]\ntarget=[0.2,0.1]\nspeeds=[0.0]\n", "6:9",
+                "case[0].speeds[0]"},
+        BadCase{"unknown key of the hand",
+                "[[case]]\nname='a'\nmechanism='serial'\norigin=[0.25,0]\ntarget=[0.2,0.1]\nhand={stifness=1}\n", "6:7",
+                "case[0].hand.stifness"},
+        BadCase{"a negative hand stiffness",
+                "[[case]]\nname='a'\nmechanism='serial'\norigin=[0.25,0]\ntarget=[0.2,0.1]\nhand={stiffness=-1}\n",
+                "6:17", "case[0].hand.stiffness"},
         BadCase{"unterminated string", "[scene]\ntitle = \"abc\n", "2:13", "syntax"}));
+
+TEST(SceneTest, SegmentSpeedsAndTheHandAreRead) {
+  const Scene s = ParseOk(
+      "[[case]]\nname='a'\nmechanism='serial'\norigin=[0.25,0]\ntarget=[0.2,0.1]\nwaypoints=[[0.25,0.1]]\n"
+      "speeds=[0.05, 0.6]\nhand={stiffness=1000, damping=20, max_lead=0.01, mass=0.2}\n"
+      "[[case]]\nname='b'\nmechanism='serial'\norigin=[0.25,0]\ntarget=[0.2,0.1]\n");
+  ASSERT_EQ(s.cases.size(), 2u);
+  EXPECT_EQ(s.cases[0].segment_speeds, (std::vector<double>{0.05, 0.6}));
+  EXPECT_EQ(s.cases[0].hand.stiffness, 1000);
+  EXPECT_EQ(s.cases[0].hand.damping, 20);
+  EXPECT_EQ(s.cases[0].hand.max_lead, 0.01);
+  EXPECT_EQ(s.cases[0].hand.mass, 0.2);
+  // Absent: one speed, and the scripted hand's own defaults.
+  EXPECT_TRUE(s.cases[1].segment_speeds.empty());
+  EXPECT_EQ(s.cases[1].hand.stiffness, 200);
+  EXPECT_EQ(s.cases[1].hand.max_lead, 0.02);
+}
 
 TEST(SceneTest, LoadSceneReportsAMissingFileWithoutThrowing) {
   SceneResult r = LoadScene("/nonexistent/kinhaptics/scene.toml");

@@ -7,6 +7,9 @@
 ///   speed (1 - lead / max_lead), lead = |h - x|,
 /// so the hand pushes with at most K max_lead [N]. A friction F slows the steady motion to about
 /// speed (1 - F / (K max_lead)); F >= K max_lead stops it; a stop blocks it.
+/// Each segment of the path may have its own speed (SetPath's segment_speeds): a slow approach, a fast
+/// flick, a stop. A stiffer hand (larger K, smaller max_lead) holds the stylus closer to its target and
+/// pushes harder through what resists it.
 
 #include <Eigen/Core>
 #include <vector>
@@ -33,8 +36,11 @@ class ScriptedHand final : public Device {
   explicit ScriptedHand(const ScriptedHandParams& params = {});
 
   /// Sets the path (not on the servo thread: it allocates). The stylus starts at waypoints[0], at rest,
-  /// holding the button; an empty path leaves it where it is, released.
-  void SetPath(const std::vector<Eigen::Vector3d>& waypoints_D);
+  /// holding the button; an empty path leaves it where it is, released. segment_speeds [m/s]: the target's
+  /// speed on segment i (waypoints i to i+1); empty: params.speed on every segment. Throws
+  /// std::invalid_argument naming scripted_hand.segment_speeds when its size is not waypoints - 1 or a
+  /// speed is not > 0 and finite.
+  void SetPath(const std::vector<Eigen::Vector3d>& waypoints_D, const std::vector<double>& segment_speeds = {});
   /// Holds (true) or releases the button.
   void SetGrip(bool held) { grip_ = held; }
 
@@ -61,6 +67,7 @@ class ScriptedHand final : public Device {
   DeviceInfo info_;
   std::vector<Eigen::Vector3d> path_;
   std::vector<double> cumulative_;  // arc length at each waypoint [m]
+  std::vector<double> speeds_;      // target speed on each segment [m/s]
   Eigen::Vector3d p_D_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d v_D_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d target_ = Eigen::Vector3d::Zero();

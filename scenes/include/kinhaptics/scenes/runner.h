@@ -9,11 +9,13 @@
 /// 0 singular / at a stop), the value that drives the colour cues and the friction.
 
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <optional>
 #include <string>
 
 #include "kinhaptics/engine/simulation.h"
+#include "kinhaptics/haptics/servo_loop.h"
 #include "kinhaptics/scenes/results.h"
 #include "kinhaptics/scenes/scene.h"
 
@@ -30,6 +32,9 @@ struct RunOptions {
   std::ostream* trace = nullptr;                  ///< per-tick CSV (TraceHeader() first), or none
   std::ostream* progress = nullptr;               ///< progress line for long runs, or none
   double progress_after = 1.0;                    ///< wall-clock time before the progress line appears [s]
+  /// Called after every tick with its snapshot and whether E has been caught yet (compare's recorder), or
+  /// empty. Must not throw.
+  std::function<void(const haptics::Snapshot&, bool caught)> on_tick;
 };
 
 /// What one run measured (the JSON summary's fields).

@@ -32,6 +32,14 @@ struct ModeChange {
   engine::Mode mode;       ///< the mode to switch to (serial: posture; five-bar: working and assembly mode)
 };
 
+/// How the scripted hand holds the stylus in a case (haptics::ScriptedHandParams; the defaults are its).
+struct HandHold {
+  double stiffness = 200;  ///< hand impedance K [N/m]
+  double damping = 8;      ///< hand damping B [N*s/m]
+  double max_lead = 0.02;  ///< the hand's target waits when this far ahead of the stylus [m]
+  double mass = 0.1;       ///< stylus + hand mass [kg]
+};
+
 /// One study case: move E of `mechanism` from origin to target (within catch_radius), optionally through
 /// waypoints, avoiding obstacles, changing mode where told.
 struct StudyCase {
@@ -46,6 +54,10 @@ struct StudyCase {
   std::optional<ModeChange> mode_change;                  ///< case 3: where and to what the mode changes
   std::string text;                                       ///< short text for the student
   double speed = 0.05;                                    ///< scripted hand speed along the path [m/s]
+  /// Per segment of the path (origin -> waypoint 1 -> ... -> target) the hand's speed [m/s]; empty: `speed`
+  /// on every segment, else one per segment.
+  std::vector<double> segment_speeds;
+  HandHold hand;                                          ///< how stiffly the scripted hand holds the stylus
   double timeout = 20.0;                                  ///< give up after this simulated time [s]
   int claim = 0;  ///< paper 4.3 case kind: 1 smooth, 2 close to a singularity / limit, 3 mode change; 0 none
 };

@@ -1,0 +1,75 @@
+// `kinhaptics compare SCENE [--case NAME] [--mechanism serial|fivebar] [--timeout S] [--json FILE|-]`:
+// one case in both behaviours with the same scripted hand, and the figures that tell them apart.
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <variant>
+
+#include "cli_verbs.h"
+#include "kinhaptics/scenes/compare.h"
+#include "kinhaptics/scenes/scene.h"
+
+namespace kinhaptics::scenes {
+namespace {
+
+struct CompareArgs {
+  std::string scene, case_name, mechanism, json;
+  double timeout = 0;
+};
+
+int RunCompare(const CompareArgs& a) {
+  SceneResult loaded = LoadScene(a.scene);
+  if (auto* e = std::get_if<ParseError>(&loaded)) {
+    std::cerr << e->ToString() << "\n";
+    return kExitBadInput;
+  }
+  const Scene& scene = std::get<Scene>(loaded);
+  RunOptions o;
+  o.case_name = a.case_name;
+  if (!a.mechanism.empty()) {
+    o.mechanism = a.mechanism == "serial" ? engine::MechanismKind::kSerial : engine::MechanismKind::kFiveBar;
+  }
+  if (a.timeout > 0) o.timeout = a.timeout;
+  const CompareResult r = CompareCase(scene, o);
+  if (a.json.empty()) {
+    PrintCompare(std::cout, r);
+  } else if (a.json == "-") {
+    std::cout << CompareJson(r) << "\n";
+  } else {
+    std::ofstream js(a.json, std::ios::trunc);
+    js << CompareJson(r) << "\n";
+    js.close();
+    if (!js) {
+      std::cerr << "kinhaptics: --json: cannot write " << a.json << "\n";
+      return kExitFailure;
+    }
+    PrintCompare(std::cout, r);
+  }
+  std::cout << std::flush;
+  if (!std::cout) {
+    std::cerr << "kinhaptics: compare: writing to stdout failed\n";
+    return kExitFailure;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddCompareVerb(CLI::App& app, VerbRun& run) {
+  auto* cmd = app.add_subcommand(
+      "compare", "Run a study case kinematic and dynamic with the same scripted hand and print what differs");
+  auto a = std::make_shared<CompareArgs>();
+  cmd->add_option("scene", a->scene, "Scene file (TOML), e.g. scenes/lesson_fivebar_dynamic.toml")->required();
+  cmd->add_option("--case", a->case_name, "Study case name (default: the first case)");
+  cmd->add_option("--mechanism", a->mechanism, "serial | fivebar (picks the case of that mechanism)")
+      ->check(CLI::IsMember({"serial", "fivebar"}));
+  const auto path = [](const std::string& text) { return text.empty() ? std::string("expected a file path, got ''") : std::string(); };
+  cmd->add_option("--json", a->json, "Write the figures as JSON to this file, or - for stdout (instead of the table)")
+      ->check(path);
+  cmd->add_option("--timeout", a->timeout, "Give up after this simulated time [s] (default: the case's)")
+      ->check(CLI::Range(1e-9, kMaxRunTimeout).description("seconds in (0, 1e6]"));
+  cmd->callback([&run, a] { run = [a] { return RunCompare(*a); }; });
+}
+
+}  // namespace kinhaptics::scenes
