@@ -8,6 +8,7 @@ add_library(kinhaptics_haptics STATIC
   src/safety.cpp
   src/timing_stats.cpp
   src/servo_loop.cpp
+  src/compare_ghost.cpp
 )
 add_library(kinhaptics::haptics ALIAS kinhaptics_haptics)
 target_include_directories(kinhaptics_haptics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

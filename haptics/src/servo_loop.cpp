@@ -89,6 +89,12 @@ Command Command::SetMapping(DeviceKind d, const WorkspaceMapping& m) {
   return c;
 }
 Command Command::ResetStats() { return Command{}; }
+Command Command::SetCompare(bool on) {
+  Command c;
+  c.kind = CommandKind::kSetCompare;
+  c.flag = on;
+  return c;
+}
 
 ServoLoop::ServoLoop(const ServoLoopConfig& config, const ServoDevices& devices)
     : config_(config),
@@ -182,6 +188,7 @@ void ServoLoop::Apply(const Command& c) {
   switch (c.kind) {
     case CommandKind::kSetMode:
       if (!sim_->SetMode(c.mode)) Post(Notice::kModeRejected, "mode change rejected: end-effector unreachable");
+      ghost_.Sync(*sim_);
       safety_.Reset();
       break;
     case CommandKind::kSetParams: {
@@ -192,6 +199,7 @@ void ServoLoop::Apply(const Command& c) {
       } else {
         snap_.params = sim_->params();
       }
+      ghost_.Follow(*sim_);
       safety_.Reset();
       break;
     }
@@ -208,17 +216,29 @@ void ServoLoop::Apply(const Command& c) {
       break;
     case CommandKind::kReset:
       if (!sim_->Reset(c.point, c.mode)) Post(Notice::kModeRejected, "reset rejected: point unreachable");
+      ghost_.Sync(*sim_);
       safety_.Reset();
       break;
     case CommandKind::kResetJoints:
       if (!sim_->ResetJoints(c.point, c.assembly)) {
         Post(Notice::kModeRejected, "joint reset rejected: cannot assemble");
       }
+      ghost_.Sync(*sim_);
       safety_.Reset();
       break;
     case CommandKind::kSetMapping:
       mappings_[Index(c.device)] = c.mapping;
       if (c.device == active_) safety_.Reset();
+      break;
+    case CommandKind::kSetCompare:
+      rebuilt_this_tick_ = true;  // builds or frees the ghost's Simulation (allocates)
+      ++snap_.stats.rebuild_ticks;
+      if (!c.flag) {
+        ghost_.Disable();
+      } else if (!ghost_.Enable(*sim_)) {
+        Post(Notice::kParamsRejected, "compare rejected: the other behaviour does not accept these params");
+      }
+      snap_.compare = ghost_.enabled();
       break;
     case CommandKind::kResetStats: {
       period_hist_->Clear();
@@ -267,6 +287,7 @@ void ServoLoop::Tick() {
   in.v_WProxy = DeviceVelocityToScene(map, s.v_D);
   in.engaged = ok && (s.buttons & 1u) != 0;
   const engine::StepOutput& out = sim_->Step(in);
+  if (const engine::StepOutput* ghost = ghost_.Step(in)) snap_.ghost = *ghost;
 
   const Eigen::Vector3d f_cmd = SceneForceToDevice(map, out.ForceOnProxy(), s.p_D, s.v_D);
   const std::uint64_t nonfinite_before = safety_.nonfinite_count();

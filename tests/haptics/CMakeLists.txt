@@ -10,6 +10,7 @@ add_executable(haptics_tests
   lockfree_test.cpp
   mouse_device_test.cpp
   scripted_hand_test.cpp
+  compare_ghost_test.cpp
   safety_test.cpp
   timing_stats_test.cpp
   openhaptics_device_test.cpp

@@ -41,7 +41,9 @@ namespace {
 
 // Allocations during `ticks` ticks of a loop on `kind` in `behaviour`, driven by the scripted hand around a
 // small square about the start pose (or by the mouse), with non-rebuilding commands mixed in.
-long AllocationsDuringTicks(engine::MechanismKind kind, engine::Behaviour behaviour, DeviceKind device) {
+// compare: the compare ghost runs too (built before the counted window; a mode change re-syncs it).
+long AllocationsDuringTicks(engine::MechanismKind kind, engine::Behaviour behaviour, DeviceKind device,
+                            bool compare = false) {
   engine::SimulationParams p;
   p.kind = kind;
   p.behaviour = behaviour;
@@ -56,6 +58,7 @@ long AllocationsDuringTicks(engine::MechanismKind kind, engine::Behaviour behavi
   hand.SetPath({e3, e3 + Eigen::Vector3d(0.02, 0, 0), e3 + Eigen::Vector3d(0.02, 0.02, 0), e3});
   mouse.SetCursor(e, true);
   Snapshot snapshot;
+  if (compare) loop.Send(Command::SetCompare(true));
   loop.RunTicks(200);  // warm-up: first-touch paths outside the counted window
   g_allocations = 0;
   g_counting = true;
@@ -75,6 +78,7 @@ long AllocationsDuringTicks(engine::MechanismKind kind, engine::Behaviour behavi
     loop.ReadSnapshot(&snapshot);
   }
   g_counting = false;
+  if (compare && !loop.last().compare) return -1;  // the ghost did not run
   return g_allocations.load();
 }
 
@@ -101,6 +105,14 @@ TEST(ServoLoopAllocTest, SerialDynamicMouseTickAllocatesNothing) {
 
 TEST(ServoLoopAllocTest, SerialKinematicScriptedTickAllocatesNothing) {
   EXPECT_EQ(AllocationsDuringTicks(engine::MechanismKind::kSerial, engine::Behaviour::kKinematic, DeviceKind::kScripted), 0);
+}
+
+TEST(ServoLoopAllocTest, CompareGhostTickAllocatesNothing) {
+  for (engine::MechanismKind k : {engine::MechanismKind::kSerial, engine::MechanismKind::kFiveBar}) {
+    for (engine::Behaviour b : {engine::Behaviour::kKinematic, engine::Behaviour::kDynamic}) {
+      EXPECT_EQ(AllocationsDuringTicks(k, b, DeviceKind::kScripted, true), 0);
+    }
+  }
 }
 
 }  // namespace

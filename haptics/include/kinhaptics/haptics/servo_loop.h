@@ -27,6 +27,7 @@
 #include <thread>
 
 #include "kinhaptics/engine/simulation.h"
+#include "kinhaptics/haptics/compare_ghost.h"
 #include "kinhaptics/haptics/device.h"
 #include "kinhaptics/haptics/lockfree.h"
 #include "kinhaptics/haptics/mapping.h"
@@ -58,6 +59,7 @@ enum class CommandKind : std::uint8_t {
   kResetJoints,      ///< q, assembly
   kSetMapping,       ///< device, mapping
   kResetStats,       ///< clear the timing histograms and counters
+  kSetCompare,       ///< flag: the compare ghost on / off (on builds it: counted like kSetParams)
 };
 
 /// One command; fill the fields its kind reads (the factories do).
@@ -79,6 +81,7 @@ struct Command {
   static Command ResetJoints(const Eigen::Vector2d& q, int assembly_mode);
   static Command SetMapping(DeviceKind d, const WorkspaceMapping& m);
   static Command ResetStats();
+  static Command SetCompare(bool on);
 };
 
 /// Who drives the ticks once started.
@@ -126,6 +129,8 @@ struct Snapshot {
   Notice notice = Notice::kNone;                         ///< the latest notice
   std::uint32_t notice_count = 0;                        ///< bumps with every notice
   char message[160] = "";                                ///< the latest notice's text
+  bool compare = false;                                  ///< the compare ghost runs (kSetCompare)
+  engine::StepOutput ghost;                              ///< compare: the other behaviour's output, same proxy
 };
 
 struct ServoLoopConfig {
@@ -197,6 +202,7 @@ class ServoLoop {
   ServoLoopConfig config_;
   ServoDevices devices_;
   std::unique_ptr<engine::Simulation> sim_;
+  CompareGhost ghost_;  // compare: the other behaviour, stepped with the same input
   ForceSafety safety_;
   DeviceKind active_;
   Device* device_;
