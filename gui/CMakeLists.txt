@@ -10,6 +10,7 @@ find_package(OpenGL REQUIRED COMPONENTS OpenGL)
 add_library(kinhaptics_gui_core STATIC
   src/app.cpp
   src/camera.cpp
+  src/compare_view.cpp
   src/draw.cpp
   src/map_layers.cpp
   src/mesh.cpp

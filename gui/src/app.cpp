@@ -512,6 +512,7 @@ void App::UpdateEvaluation() {
       ev.current.device = snap.device;
       ev.current.force_feedback = snap.force_feedback;
       ev.current.behaviour = s.params.behaviour;
+      UpdateCompareTrial(s, CompareTrialStep::kStart);
     }
     return;
   }
@@ -525,10 +526,14 @@ void App::UpdateEvaluation() {
   if ((p - c.p_WTarget).norm() <= c.catch_radius) {
     t.reached = true;
     RecordTrial(t);
+    UpdateCompareTrial(s, CompareTrialStep::kEnd);
     ev.running = false;
   } else if (!snap.engaged) {
     RecordTrial(t);  // let go before the target: recorded as not reached
+    UpdateCompareTrial(s, CompareTrialStep::kEnd);
     ev.running = false;
+  } else {
+    UpdateCompareTrial(s, CompareTrialStep::kUpdate);
   }
 }
 
@@ -645,6 +650,7 @@ void App::BuildGeometry() {
         }
       }
     }
+    DrawCompareGhost(s);
     // Trajectory in the cue colours.
     if (show_trajectory_ && s.trajectory.size() >= 2) {
       static thread_local std::vector<Eigen::Vector2d> pts;
@@ -752,6 +758,7 @@ void App::DrawOverlays() {
       label(*pt, d, IM_COL32(255, 115, 190, 255), "target");
     }
   }
+  for (const auto& sp : sides_) DrawCompareLabel(*sp, dl);
   // The cursor: a disc in the cue colour, 1x to 2x, with a dark rim so that it reads over any layer.
   if (cursor_.visible) {
     const ImVec2 c(static_cast<float>(cursor_.px.x()), static_cast<float>(cursor_.px.y()));
@@ -886,7 +893,8 @@ std::string App::StatusJson() const {
         {"definer", sp->snap.step.definer},
         {"map_recomputes", sp->maps.recomputes()},
         {"servo_rate_hz", sp->snap.stats.rate_hz},
-        {"servo_ticks", sp->snap.stats.ticks}};
+        {"servo_ticks", sp->snap.stats.ticks},
+        {"compare", CompareStatus(*sp)}};
   }
   j["mechanisms"] = mechs;
   j["errors"] = VisibleErrors();

@@ -6,6 +6,7 @@
 // renderer draws frame() afterwards (the benchmark drives it without a window).
 
 #include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
 #include <array>
 #include <chrono>
 #include <deque>
@@ -23,6 +24,8 @@
 #include "kinhaptics/scenes/scene.h"
 #include "map_layers.h"
 #include "script.h"
+
+struct ImDrawList;
 
 namespace kinhaptics::gui {
 
@@ -159,6 +162,15 @@ class App {
   void PanelEvaluation();
   void PanelView();
   void PanelRates();
+  // The compare ghost (compare_view.cpp): the other behaviour from the same proxy.
+  enum class CompareTrialStep { kStart, kUpdate, kEnd };
+  std::optional<std::string> SetCompare(int m, const std::string& value);  ///< "on" | "off"
+  double CompareDistance(const Side& s) const;  ///< |E - ghost E| [m]
+  void PanelCompare(int m);
+  void DrawCompareGhost(const Side& s);
+  void DrawCompareLabel(const Side& s, ImDrawList* dl);
+  void UpdateCompareTrial(const Side& s, CompareTrialStep step);
+  nlohmann::json CompareStatus(const Side& s) const;
   // Helpers.
   double HoverDefiner(int m, const Eigen::Vector2d& p_W) const;
   Eigen::Vector2d ToWorld(int m, const Eigen::Vector2d& p_W) const;

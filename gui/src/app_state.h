@@ -38,6 +38,7 @@ struct App::Side {
   bool params_pending = false;      // params changed in the GUI, not yet sent to the loop
   double params_sent_s = -1e9;      // wall time of the last kSetParams [s]
   double params_changed_s = -1e9;   // wall time of the last change [s]
+  bool compare = false;             // the compare ghost asked for (snap.compare: it runs)
 
   bool IsSerial() const { return index == kSerial; }
   int ModeIndex() const {
@@ -53,6 +54,11 @@ struct App::Evaluation {
   std::vector<Trial> trials;
   int last_caught = -1;
   std::string abandoned;                    // why the last trial was not recorded, shown in the panel
+  // The compare ghost's trial, run alongside the current one (compare_view.cpp).
+  bool ghost_running = false;
+  Trial ghost;
+  Eigen::Vector2d ghost_last_p = Eigen::Vector2d::Zero();
+  double ghost_reached_s = -1;              // the ghost's time to the target, or -1 [s]
 };
 
 }  // namespace kinhaptics::gui

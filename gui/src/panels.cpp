@@ -79,6 +79,7 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
     return "unknown parameter '" + field + "' (expected serial.KEY, fivebar.KEY, evaluation.results, "
            "evaluation.participant or device.stylus)";
   }
+  if (key == "compare") return SetCompare(m, value);
   Side& s = *sides_[m];
   engine::SimulationParams p = s.params;
   auto number = [&](double* out) -> std::optional<std::string> {
@@ -171,6 +172,7 @@ void App::DrawPanels() {
         PanelFriction(m);
         PanelModes(m);
         PanelBehaviour(m);
+        PanelCompare(m);
         ImGui::EndTabItem();
       }
     }

@@ -50,6 +50,13 @@ set_tests_properties(gui_evaluation_results_clean PROPERTIES FIXTURES_SETUP gui_
 kinhaptics_gui_shot(evaluation --frames 2 --results ${EVALUATION_RESULTS} --participant from-cli
   --script ${CMAKE_CURRENT_BINARY_DIR}/evaluation.script)
 set_tests_properties(gui_shot_evaluation PROPERTIES FIXTURES_REQUIRED gui_evaluation_results_clean)
+# The compare ghost during the five-bar lesson's flick, both trials recorded to a results file of its own.
+set(COMPARE_RESULTS ${shots}/compare_results.csv)
+add_test(NAME gui_compare_results_clean COMMAND ${CMAKE_COMMAND} -E rm -f ${COMPARE_RESULTS})
+set_tests_properties(gui_compare_results_clean PROPERTIES FIXTURES_SETUP gui_compare_results_clean)
+kinhaptics_gui_shot(compare ${PROJECT_SOURCE_DIR}/scenes/lesson_fivebar_dynamic.toml --frames 2
+  --results ${COMPARE_RESULTS} --participant compare-test --script ${data}/compare.script)
+set_tests_properties(gui_shot_compare PROPERTIES FIXTURES_REQUIRED gui_compare_results_clean)
 
 # The stylus, through the stand-in HD library of tests/haptics: found at start, it drives the serial arm on a
 # workspace fitted to the arm's map box (scale 6.125, offset (0, -0.06125) m for the default scene: a device
@@ -96,6 +103,7 @@ kinhaptics_gui_check(SafeDrag gui_shot_safe)
 kinhaptics_gui_check(CursorCue "gui_shot_singular;gui_shot_safe")
 kinhaptics_gui_check(BrokenScene "gui_shot_broken_arg;gui_shot_broken_load")
 kinhaptics_gui_check(Evaluation gui_shot_evaluation)
+kinhaptics_gui_check(CompareGhost gui_shot_compare)
 if(TARGET fake_hd)
   kinhaptics_gui_check(Stylus gui_shot_stylus)
   kinhaptics_gui_check(StylusDrop gui_shot_stylus_drop)

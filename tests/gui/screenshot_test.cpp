@@ -301,6 +301,41 @@ TEST(Evaluation, ForeignResultsFileRefusedAndTheTrialRecordedWhereTheCommandLine
   EXPECT_EQ(cols[8], "1") << "the drag did not reach the target";
 }
 
+// The compare ghost during the five-bar flick: on, kinematic against the lesson's dynamic five-bar, which
+// went through the parallel singularity (assembly -1) while the ghost stayed at the wall (assembly +1), the
+// distance between them labelled next to the ghost, and the trial recorded in both behaviours.
+TEST(CompareGhost, OtherBehaviourDrawnApartAndBothTrialsRecorded) {
+  const Shot s = Load("compare");
+  const json& c = s.status["mechanisms"]["fivebar"]["compare"];
+  ASSERT_TRUE(c["on"].get<bool>()) << c.dump();
+  EXPECT_EQ(c["behaviour"].get<std::string>(), "kinematic");
+  EXPECT_EQ(c["assembly"].get<int>(), -1);
+  EXPECT_EQ(c["ghost_assembly"].get<int>(), 1);
+  EXPECT_GT(c["distance_m"].get<double>(), 0.02);  // measured: 48 mm, the ghost held at the wall
+  EXPECT_TRUE(s.status["errors"].empty()) << s.status["errors"].dump();
+  // The label's text colour (115, 230, 255) left of and above the ghost's end-effector.
+  const double gx = c["ghost_px"][0].get<double>(), gy = c["ghost_px"][1].get<double>();
+  const Rect label{static_cast<int>(gx) - 260, static_cast<int>(gy) - 50, static_cast<int>(gx), static_cast<int>(gy)};
+  EXPECT_GE(Count(s, label, [](Rgb p) { return Near(p, {115, 230, 255}, 40); }), 20) << "no ghost label";
+
+  std::ifstream f(s.status["results_path"].get<std::string>());
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(f, line);) {
+    std::vector<std::string> cols;
+    std::stringstream row(line);
+    for (std::string col; std::getline(row, col, ',');) cols.push_back(col);
+    if (cols.size() >= 9 && cols[0] != "timestamp") rows.push_back(cols);
+  }
+  ASSERT_EQ(rows.size(), 2u) << "expected the user's trial and the ghost's";
+  // timestamp,participant,scene,case,mechanism,device,force_feedback,behaviour,reached,...
+  EXPECT_EQ(rows[0][3], "flick");
+  EXPECT_EQ(rows[0][7], "dynamic");
+  EXPECT_EQ(rows[0][8], "1");
+  EXPECT_EQ(rows[1][3], "flick");
+  EXPECT_EQ(rows[1][7], "kinematic");
+  EXPECT_EQ(rows[1][8], "0");  // the ghost never got past the wall
+}
+
 // The stylus run (the stand-in HD library): found, driving the serial arm on the fitted workspace with its
 // springs capped for the device, and the scripted catch-and-drag recorded as a reached trial of the stylus.
 TEST(Stylus, FoundFittedCappedAndItsTrialRecorded) {

@@ -1,0 +1,139 @@
+// The compare ghost in the GUI: the toggle per mechanism, the translucent linkage of the other behaviour
+// (the servo loop steps it from the same proxy: haptics/compare_ghost.h), the live distance between the two
+// end-effectors, and the ghost's trial, recorded next to the user's.
+#include <imgui.h>
+
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "app_state.h"
+#include "draw.h"
+#include "kinhaptics/haptics/compare_ghost.h"
+
+namespace kinhaptics::gui {
+namespace {
+
+Eigen::Vector3d At(const Eigen::Vector2d& p, double z) { return {p.x(), p.y(), z}; }
+
+// The ghost: a cyan outline above the solid links, so that it reads over both the links and the maps.
+constexpr Rgba kGhostColour{0.45f, 0.90f, 1.00f, 0.70f};
+constexpr double kGhostZ = kLinkZ + 2 * kLinkHeight + 0.004;  // above the links' tops [m]
+constexpr double kGhostWidth = 0.008;                          // [m]
+constexpr ImU32 kGhostText = IM_COL32(115, 230, 255, 255);
+
+const char* BehaviourName(engine::Behaviour b) { return b == engine::Behaviour::kKinematic ? "kinematic" : "dynamic"; }
+
+}  // namespace
+
+std::optional<std::string> App::SetCompare(int m, const std::string& value) {
+  const char* field = m == kSerial ? "serial.compare" : "fivebar.compare";
+  if (value != "on" && value != "off") return std::string(field) + ": expected on or off, got '" + value + "'";
+  Side& s = *sides_[m];
+  s.compare = value == "on";
+  s.loop->Send(haptics::Command::SetCompare(s.compare));
+  return std::nullopt;
+}
+
+double App::CompareDistance(const Side& s) const { return (s.snap.step.p_WE - s.snap.ghost.p_WE).norm(); }
+
+void App::PanelCompare(int m) {
+  Side& s = *sides_[m];
+  ImGui::PushID(700 + m);
+  const engine::Behaviour other = haptics::Other(s.params.behaviour);
+  char label[96];
+  std::snprintf(label, sizeof label, "compare: ghost of the %s behaviour", BehaviourName(other));
+  bool on = s.compare;
+  if (ImGui::Checkbox(label, &on)) SetCompare(m, on ? "on" : "off");
+  if (s.snap.compare) {
+    ImGui::TextColored(ImVec4(0.45f, 0.90f, 1.0f, 1.0f), "E (%s) to ghost E (%s): %.1f mm", BehaviourName(s.params.behaviour),
+                       BehaviourName(other), 1e3 * CompareDistance(s));
+  } else if (s.compare) {
+    ImGui::TextDisabled("starting the ghost...");
+  }
+  ImGui::PopID();
+}
+
+void App::DrawCompareGhost(const Side& s) {
+  if (!s.snap.compare) return;
+  const engine::StepOutput& g = s.snap.ghost;
+  if (s.IsSerial()) {
+    const mech::SerialArm& arm = s.snap.params.serial;
+    const Eigen::Vector2d elbow = s.offset + mech::ElbowPosition(arm, g.q);
+    const Eigen::Vector2d e = s.offset + mech::EndEffectorPosition(arm, g.q);
+    frame_.transparent.AddSegment(s.offset, elbow, kGhostWidth, kGhostZ, kGhostColour);
+    frame_.transparent.AddSegment(elbow, e, kGhostWidth, kGhostZ, kGhostColour);
+    frame_.transparent.AddDisc(e, 1.6 * kGhostWidth, kGhostZ, kGhostColour);
+  } else {
+    const mech::FiveBarConfig c{g.q.x(), g.q.y(), g.theta3, g.theta4};
+    DrawFiveBarGhost(frame_.transparent, s.snap.params.fivebar, c, s.offset, kGhostWidth, kGhostZ, kGhostColour);
+  }
+  // The gap between the two end-effectors.
+  frame_.transparent.AddSegment(s.offset + s.snap.step.p_WE, s.offset + g.p_WE, 0.3 * kGhostWidth, kGhostZ,
+                                {1.0f, 1.0f, 1.0f, 0.8f});
+}
+
+void App::DrawCompareLabel(const Side& s, ImDrawList* dl) {
+  if (!s.snap.compare) return;
+  const auto px = frame_.camera.Project(frame_.view, At(ToWorld(s.index, s.snap.ghost.p_WE), kGhostZ));
+  if (!px) return;
+  char text[96];
+  std::snprintf(text, sizeof text, "%s ghost  %.1f mm", BehaviourName(haptics::Other(s.snap.params.behaviour)),
+                1e3 * CompareDistance(s));
+  const ImVec2 size = ImGui::CalcTextSize(text);
+  // Above and left of the ghost E: the linkages and the map lie below it in the default view.
+  dl->AddText(ImVec2(static_cast<float>(px->x()) - size.x - 10, static_cast<float>(px->y()) - size.y - 14), kGhostText,
+              text);
+}
+
+void App::UpdateCompareTrial(const Side& s, CompareTrialStep step) {
+  Evaluation& ev = *eval_;
+  const haptics::Snapshot& snap = s.snap;
+  if (step == CompareTrialStep::kStart) {
+    ev.ghost_running = snap.compare;
+    if (!ev.ghost_running) return;
+    ev.ghost = ev.current;
+    ev.ghost.behaviour = haptics::Other(ev.current.behaviour);
+    ev.ghost_last_p = snap.ghost.p_WE;
+    ev.ghost_reached_s = -1;
+    return;
+  }
+  if (!ev.ghost_running) return;
+  if (!snap.compare) {  // switched off mid-trial: its trial is not a whole one
+    ev.ghost_running = false;
+    return;
+  }
+  Trial& t = ev.ghost;
+  const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
+  const Eigen::Vector2d p = snap.ghost.p_WE;
+  if (ev.ghost_reached_s < 0) {
+    t.time_s = snap.step.time - ev.start_time;
+    t.index_min = std::min(t.index_min, snap.ghost.definer);
+    t.index_max = std::max(t.index_max, snap.ghost.definer);
+    t.path_length_m += (p - ev.ghost_last_p).norm();
+    t.force_max_n = std::max(t.force_max_n, snap.ghost.ForceOnProxy().norm());  // what it would have sent
+    if ((p - c.p_WTarget).norm() <= c.catch_radius) ev.ghost_reached_s = t.time_s;
+  }
+  ev.ghost_last_p = p;
+  if (step == CompareTrialStep::kEnd) {
+    t.reached = ev.ghost_reached_s >= 0;
+    RecordTrial(t);
+    ev.ghost_running = false;
+  }
+}
+
+nlohmann::json App::CompareStatus(const Side& s) const {
+  nlohmann::json j = {{"on", s.snap.compare}, {"requested", s.compare}};
+  if (s.snap.compare) {
+    const auto px = frame_.camera.Project(frame_.view, At(ToWorld(s.index, s.snap.ghost.p_WE), kGhostZ));
+    j["behaviour"] = BehaviourName(haptics::Other(s.snap.params.behaviour));
+    j["ghost_p_WE"] = {s.snap.ghost.p_WE.x(), s.snap.ghost.p_WE.y()};
+    j["ghost_px"] = px ? nlohmann::json::array({px->x(), px->y()}) : nlohmann::json();
+    j["ghost_assembly"] = s.snap.ghost.mode.assembly;
+    j["assembly"] = s.snap.step.mode.assembly;
+    j["distance_m"] = CompareDistance(s);
+  }
+  return j;
+}
+
+}  // namespace kinhaptics::gui
