@@ -10,9 +10,10 @@ add_executable(scenes_tests
   cli_run_test.cpp
   cli_report_test.cpp
   compare_test.cpp
+  figure_test.cpp
 )
 target_link_libraries(scenes_tests PRIVATE kinhaptics::scenes kinhaptics::mechanisms kinhaptics::options
-  GTest::gtest_main PkgConfig::STB)
+  GTest::gtest_main PkgConfig::STB nlohmann_json::nlohmann_json)
 target_compile_definitions(scenes_tests PRIVATE
   KINHAPTICS_HEADLESS_BIN="$<TARGET_FILE:kinhaptics-headless>"
   KINHAPTICS_SCENES_SOURCE_DIR="${PROJECT_SOURCE_DIR}/scenes"
