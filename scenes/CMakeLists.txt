@@ -34,6 +34,7 @@ add_library(kinhaptics_cli STATIC
   src/cli_run.cpp
   src/cli_report.cpp
   src/cli_compare.cpp
+  src/cli_plot.cpp
   src/map_image.cpp
 )
 add_library(kinhaptics::cli ALIAS kinhaptics_cli)

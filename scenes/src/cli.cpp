@@ -79,6 +79,7 @@ int RunCli(int argc, char** argv, GuiEntry gui) {
   AddRunVerb(app, run);
   AddReportVerb(app, run);
   AddCompareVerb(app, run);
+  AddPlotVerb(app, run);
   AddGuiVerb(app, run, gui);
   try {
     app.parse(argc, argv);
