@@ -35,6 +35,7 @@ add_library(kinhaptics_cli STATIC
   src/cli_report.cpp
   src/cli_compare.cpp
   src/cli_plot.cpp
+  src/compare_plot.cpp
   src/map_image.cpp
 )
 add_library(kinhaptics::cli ALIAS kinhaptics_cli)

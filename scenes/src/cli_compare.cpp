@@ -1,4 +1,5 @@
-// `kinhaptics compare SCENE [--case NAME] [--mechanism serial|fivebar] [--timeout S] [--json FILE|-]`:
+// `kinhaptics compare SCENE [--case NAME] [--mechanism serial|fivebar] [--timeout S] [--json FILE|-]
+//  [--plot FILE.png|svg|pdf]`:
 // one case in both behaviours with the same scripted hand, and the figures that tell them apart.
 #include <fstream>
 #include <iostream>
@@ -7,6 +8,8 @@
 #include <variant>
 
 #include "cli_verbs.h"
+#include "compare_plot.h"
+#include "kinhaptics/scenes/figure.h"
 #include "kinhaptics/scenes/compare.h"
 #include "kinhaptics/scenes/scene.h"
 
@@ -14,7 +17,7 @@ namespace kinhaptics::scenes {
 namespace {
 
 struct CompareArgs {
-  std::string scene, case_name, mechanism, json;
+  std::string scene, case_name, mechanism, json, plot;
   double timeout = 0;
 };
 
@@ -32,6 +35,15 @@ int RunCompare(const CompareArgs& a) {
   }
   if (a.timeout > 0) o.timeout = a.timeout;
   const CompareResult r = CompareCase(scene, o);
+  if (!a.plot.empty()) {
+    const StudyCase* c = o.mechanism ? scene.FindCase(r.kinematic.run.case_name, *o.mechanism)
+                                     : scene.FindCase(r.kinematic.run.case_name);
+    if (c == nullptr) c = &scene.cases.front();  // CompareCase found it: the first case of the scene
+    if (auto e = WriteCompareFigure(scene, *c, r, a.plot)) {
+      std::cerr << "kinhaptics: --plot: " << *e << "\n";
+      return kExitFailure;
+    }
+  }
   if (a.json.empty()) {
     PrintCompare(std::cout, r);
   } else if (a.json == "-") {
@@ -67,6 +79,11 @@ void AddCompareVerb(CLI::App& app, VerbRun& run) {
   const auto path = [](const std::string& text) { return text.empty() ? std::string("expected a file path, got ''") : std::string(); };
   cmd->add_option("--json", a->json, "Write the figures as JSON to this file, or - for stdout (instead of the table)")
       ->check(path);
+  cmd->add_option("--plot", a->plot, "Draw both paths over the map, lag and force against time (.png, .svg, .pdf)")
+      ->check([](const std::string& text) {
+        return FigureFormatOf(text) ? std::string()
+                                    : "expected a file name ending in .png, .svg or .pdf, got '" + text + "'";
+      });
   cmd->add_option("--timeout", a->timeout, "Give up after this simulated time [s] (default: the case's)")
       ->check(CLI::Range(1e-9, kMaxRunTimeout).description("seconds in (0, 1e6]"));
   cmd->callback([&run, a] { run = [a] { return RunCompare(*a); }; });

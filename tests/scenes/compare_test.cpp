@@ -4,10 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <variant>
 
+#include "figure_check.h"
 #include "test_util.h"
 
 namespace kinhaptics::scenes {
@@ -109,6 +111,48 @@ TEST(CliCompareTest, JsonCarriesTheSameFigures) {
   EXPECT_GE(j["dynamic"]["assembly_flips"].get<int>(), 1);
   EXPECT_EQ(j["kinematic"]["assembly_flips"].get<int>(), 0);
   EXPECT_GT(j["path_distance_max_m"].get<double>(), 0.02);
+}
+
+// Pixels within 8 of this 8-bit colour per channel: the lines' cores (Cairo's anti-aliasing leaves a 2-unit
+// line few exact pixels); the map's reds stay more than 8 away from the dynamic line's vermilion.
+int CountNear(const test::Pixels& p, int r, int g, int b) {
+  int n = 0;
+  for (std::size_t i = 0; i + 2 < p.rgb.size(); i += 3) {
+    n += std::abs(p.rgb[i] - r) <= 8 && std::abs(p.rgb[i + 1] - g) <= 8 && std::abs(p.rgb[i + 2] - b) <= 8;
+  }
+  return n;
+}
+
+TEST(CliCompareTest, PlotDrawsBothBehavioursAsPngSvgAndPdf) {
+  const std::string scene = std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "/lesson_serial_dynamic.toml";
+  test::TempPath png("compare.png"), svg("compare.svg"), pdf("compare.pdf");
+  for (const auto* out : {&png, &svg, &pdf}) {
+    const test::Process p = test::RunHeadless("compare '" + scene + "' --case bend --plot '" + out->str() + "'", true);
+    ASSERT_EQ(p.exit_code, 0) << p.out;
+  }
+  const test::Pixels p = test::LoadPng(png.str());
+  ASSERT_EQ(p.width, 1200);
+  EXPECT_EQ(p.height, 660);
+  // Kinematic (0, 0.45, 0.70) and dynamic (0.84, 0.37, 0) lines: paths, time series and legend.
+  EXPECT_GT(CountNear(p, 0, 115, 179), 300);  // measured: 523
+  EXPECT_GT(CountNear(p, 214, 94, 0), 1000);  // measured: 2369
+  std::string why;
+  EXPECT_TRUE(test::IsWellFormedXml(test::ReadBytes(svg.str()), &why)) << why;
+  EXPECT_TRUE(test::LooksLikePdf(test::ReadBytes(pdf.str())));
+  EXPECT_GT(test::RenderPdf(pdf.str(), 36).width, 0);
+}
+
+TEST(CliCompareTest, BadPlotNameIsBadInputAndAnUnwritablePlotAFailure) {
+  const std::string scene = std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "/lesson_serial_dynamic.toml";
+  const test::Process bad = test::RunHeadless("compare '" + scene + "' --case bend --plot out.gif", true);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.out.find("--plot: expected a file name ending in .png, .svg or .pdf, got 'out.gif'"), std::string::npos)
+      << bad.out;
+  const test::Process unwritable =
+      test::RunHeadless("compare '" + scene + "' --case bend --plot /nonexistent/dir/out.png", true);
+  EXPECT_EQ(unwritable.exit_code, 1);
+  EXPECT_EQ(std::count(unwritable.out.begin(), unwritable.out.end(), '\n'), 1) << unwritable.out;
+  EXPECT_NE(unwritable.out.find("/nonexistent/dir/out.png"), std::string::npos) << unwritable.out;
 }
 
 TEST(CliCompareTest, UnknownCaseIsBadInputOnOneLine) {

@@ -1,0 +1,17 @@
+#pragma once
+// Private to scenes/: `compare --plot`: both end-effector paths over the case's workspace map, and the
+// proxy-to-E lag and the force sent against time, kinematic and dynamic, drawn with figure.h (PNG, SVG or
+// PDF by the path's extension).
+#include <optional>
+#include <string>
+
+#include "kinhaptics/scenes/compare.h"
+#include "kinhaptics/scenes/scene.h"
+
+namespace kinhaptics::scenes {
+
+/// Draws and writes the figure; the reason when it cannot be written.
+std::optional<std::string> WriteCompareFigure(const Scene& scene, const StudyCase& c, const CompareResult& r,
+                                              const std::string& path);
+
+}  // namespace kinhaptics::scenes
