@@ -1,6 +1,7 @@
 // Benchmark: one whole servo tick (read device -> coupled step -> safety -> write) with the scripted hand
-// on the five-bar in the dynamic behaviour. Records every tick's duration and prints percentiles, then runs
-// the same tick under Google Benchmark. Usage: haptics_tick_bench [ticks] [benchmark flags].
+// on the five-bar in the dynamic behaviour, and with the compare ghost (a second simulation in the other
+// behaviour, same proxy). Records every tick's duration and prints percentiles, then runs the same tick
+// under Google Benchmark. Usage: haptics_tick_bench [ticks] [benchmark flags].
 #include <benchmark/benchmark.h>
 
 #include <time.h>
@@ -24,7 +25,7 @@ struct Rig {
   kh::haptics::ScriptedHand hand;
   std::unique_ptr<kh::haptics::ServoLoop> loop;
   Eigen::Vector3d centre;
-  explicit Rig(kh::engine::MechanismKind kind, kh::engine::Behaviour behaviour) {
+  explicit Rig(kh::engine::MechanismKind kind, kh::engine::Behaviour behaviour, bool compare = false) {
     kh::haptics::ServoLoopConfig c;
     c.sim.kind = kind;
     c.sim.behaviour = behaviour;
@@ -32,6 +33,7 @@ struct Rig {
     loop = std::make_unique<kh::haptics::ServoLoop>(c, kh::haptics::ServoDevices{&mouse, &hand, nullptr});
     const Eigen::Vector2d e = loop->last().step.p_WE;
     centre = {e.x(), e.y(), 0.0};
+    if (compare) loop->Send(kh::haptics::Command::SetCompare(true));  // built on the next tick (warm-up)
     Restart();
   }
   // A closed 3 cm square around the start pose, walked again and again.
@@ -59,8 +61,9 @@ double ThreadCpuMicros() {
 
 // Wall-clock durations (what a deadline sees, preemption included) and, in a second pass, this thread's
 // CPU time per tick (the tick's own cost; a 2-core machine shared with other work preempts the first).
-void Report(const char* name, kh::engine::MechanismKind kind, kh::engine::Behaviour behaviour, int ticks) {
-  Rig rig(kind, behaviour);
+void Report(const char* name, kh::engine::MechanismKind kind, kh::engine::Behaviour behaviour, int ticks,
+            bool compare = false) {
+  Rig rig(kind, behaviour, compare);
   for (int i = 0; i < 2000; ++i) rig.Tick();  // warm-up
   std::vector<double> wall(static_cast<std::size_t>(ticks)), cpu(static_cast<std::size_t>(ticks));
   for (int i = 0; i < ticks; ++i) {
@@ -79,6 +82,7 @@ void Report(const char* name, kh::engine::MechanismKind kind, kh::engine::Behavi
                 name, v == &wall ? "wall" : "cpu", ticks, Percentile(*v, 0.5), Percentile(*v, 0.99),
                 Percentile(*v, 0.999), *std::max_element(v->begin(), v->end()), rig.loop->last().engaged ? 1 : 0);
   }
+  if (compare && !rig.loop->last().compare) std::printf("%-28s the compare ghost did not run\n", name);
 }
 
 void BM_TickFiveBarDynamicScripted(benchmark::State& state) {
@@ -92,6 +96,12 @@ void BM_TickSerialKinematicScripted(benchmark::State& state) {
   for (auto _ : state) rig.Tick();
 }
 BENCHMARK(BM_TickSerialKinematicScripted);
+
+void BM_TickFiveBarDynamicWithKinematicGhost(benchmark::State& state) {
+  Rig rig(kh::engine::MechanismKind::kFiveBar, kh::engine::Behaviour::kDynamic, true);
+  for (auto _ : state) rig.Tick();
+}
+BENCHMARK(BM_TickFiveBarDynamicWithKinematicGhost);
 
 }  // namespace
 
@@ -107,6 +117,10 @@ int main(int argc, char** argv) {
   Report("fivebar kinematic scripted", kh::engine::MechanismKind::kFiveBar, kh::engine::Behaviour::kKinematic, ticks);
   Report("serial dynamic scripted", kh::engine::MechanismKind::kSerial, kh::engine::Behaviour::kDynamic, ticks);
   Report("serial kinematic scripted", kh::engine::MechanismKind::kSerial, kh::engine::Behaviour::kKinematic, ticks);
+  Report("fivebar dyn + kin ghost", kh::engine::MechanismKind::kFiveBar, kh::engine::Behaviour::kDynamic, ticks, true);
+  Report("fivebar kin + dyn ghost", kh::engine::MechanismKind::kFiveBar, kh::engine::Behaviour::kKinematic, ticks, true);
+  Report("serial dyn + kin ghost", kh::engine::MechanismKind::kSerial, kh::engine::Behaviour::kDynamic, ticks, true);
+  Report("serial kin + dyn ghost", kh::engine::MechanismKind::kSerial, kh::engine::Behaviour::kKinematic, ticks, true);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
