@@ -49,7 +49,7 @@ void App::PanelCompare(int m) {
     ImGui::TextColored(ImVec4(0.45f, 0.90f, 1.0f, 1.0f), "E (%s) to ghost E (%s): %.1f mm", BehaviourName(s.params.behaviour),
                        BehaviourName(other), 1e3 * CompareDistance(s));
   } else if (s.compare) {
-    ImGui::TextDisabled("starting the ghost...");
+    ImGui::TextDisabled("ghost not running (yet): the loop's notice says why when it cannot");
   }
   ImGui::PopID();
 }

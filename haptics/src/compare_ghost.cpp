@@ -30,9 +30,7 @@ bool CompareGhost::Enable(const engine::Simulation& main) {
 
 void CompareGhost::Disable() { sim_.reset(); }
 
-void CompareGhost::Follow(const engine::Simulation& main) {
-  if (sim_) Enable(main);
-}
+bool CompareGhost::Follow(const engine::Simulation& main) { return !sim_ || Enable(main); }
 
 void CompareGhost::Sync(const engine::Simulation& main) {
   if (!sim_) return;

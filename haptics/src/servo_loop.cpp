@@ -199,7 +199,10 @@ void ServoLoop::Apply(const Command& c) {
       } else {
         snap_.params = sim_->params();
       }
-      ghost_.Follow(*sim_);
+      if (!ghost_.Follow(*sim_)) {
+        Post(Notice::kParamsRejected, "compare off: the other behaviour does not accept these params");
+      }
+      snap_.compare = ghost_.enabled();
       safety_.Reset();
       break;
     }

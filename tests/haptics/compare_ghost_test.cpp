@@ -94,6 +94,33 @@ TEST(CompareGhostTest, FollowsAResetAndSwitchesOff) {
   EXPECT_FALSE(loop.last().compare);
 }
 
+TEST(CompareGhostTest, ParamsTheOtherBehaviourRefusesSwitchItOffWithANotice) {
+  // A kinematic five-bar with links so light that the explicit coupler would be unstable on them
+  // (Validate's dynamic bound): fine kinematic, refused as the dynamic ghost.
+  engine::SimulationParams p;
+  p.kind = engine::MechanismKind::kFiveBar;
+  MouseDevice mouse;
+  ServoLoopConfig c;
+  c.sim = p;
+  ServoLoop loop(c, ServoDevices{&mouse, nullptr, nullptr});
+  loop.Send(Command::SetCompare(true));
+  loop.Tick();
+  ASSERT_TRUE(loop.last().compare);
+  engine::SimulationParams light = p;
+  light.physics.mass = {1e-4, 1e-4, 1e-4, 1e-4};
+  light.behaviour = engine::Behaviour::kDynamic;
+  ASSERT_TRUE(engine::Validate(light).has_value()) << "the test needs params the dynamic behaviour refuses";
+  light.behaviour = engine::Behaviour::kKinematic;
+  ASSERT_FALSE(engine::Validate(light).has_value());
+  const std::uint32_t notices = loop.last().notice_count;
+  loop.Send(Command::SetParams(light));
+  loop.Tick();
+  EXPECT_FALSE(loop.last().compare);
+  EXPECT_EQ(loop.last().notice, Notice::kParamsRejected);
+  EXPECT_GT(loop.last().notice_count, notices);
+  EXPECT_EQ(loop.last().params.physics.mass[0], 1e-4);  // the main simulation took them
+}
+
 TEST(CompareGhostTest, OtherSwapsTheBehaviours) {
   EXPECT_EQ(Other(engine::Behaviour::kKinematic), engine::Behaviour::kDynamic);
   EXPECT_EQ(Other(engine::Behaviour::kDynamic), engine::Behaviour::kKinematic);

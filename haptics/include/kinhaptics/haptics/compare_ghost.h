@@ -24,7 +24,8 @@ class CompareGhost {
   void Disable();
   bool enabled() const { return sim_ != nullptr; }
   /// After main's params changed: the ghost follows, in the other behaviour, at main's configuration.
-  void Follow(const engine::Simulation& main);
+  /// False when it was on and the other behaviour refuses the new params (the ghost is off then).
+  bool Follow(const engine::Simulation& main);
   /// Puts the ghost at main's configuration, at rest (after a reset or a mode change of main).
   void Sync(const engine::Simulation& main);
   /// One step with main's input; nullptr when off.
