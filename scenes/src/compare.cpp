@@ -29,8 +29,8 @@ double RodEnergy(double m, double l, const Eigen::Vector2d& v_A, double theta, d
   return 0.5 * m * (v_A.squaredNorm() + omega * l * v_A.dot(Normal(theta)) + omega * omega * l * l / 3.0);
 }
 
-// The links' kinetic energy [J] for angles a = (t1, t2, t3, t4) and rates w (SPEC.md angles; serial: t2 is
-// relative to link 1).
+// The links' kinetic energy [J] for angles a = (t1, t2, t3, t4) and rates w (the angles of
+// docs/CONVENTIONS.md; serial: t2 is relative to link 1).
 double LinkEnergy(const engine::SimulationParams& p, const Eigen::Vector4d& a, const Eigen::Vector4d& w) {
   const auto& m = p.physics.mass;
   if (p.kind == MechanismKind::kSerial) {

@@ -44,7 +44,7 @@ inline constexpr Color kMouseColor{0.0, 0.45, 0.70};
 inline constexpr Color kStylusColor{0.90, 0.62, 0.0};
 inline constexpr Color kScriptedColor{0.45, 0.45, 0.45};
 
-/// Green (definer 1, safe) to red (definer 0, dangerous) through yellow, the cue colour of SPEC.md; the
+/// Green (definer 1, safe) to red (definer 0, dangerous) through yellow, the cue colour of docs/CONVENTIONS.md; the
 /// GUI's DefinerColour. A non-finite d is treated as 0 (dangerous).
 inline Color DefinerColor(double d) {
   d = std::isfinite(d) ? std::clamp(d, 0.0, 1.0) : 0.0;
