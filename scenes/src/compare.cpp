@@ -106,17 +106,19 @@ class Recorder {
   double t0_ = 0;
 };
 
-std::vector<Eigen::Vector2d> Resample(const std::vector<CompareSample>& samples) {
+// E's path (or the proxy's) resampled along its arc length.
+std::vector<Eigen::Vector2d> Resample(const std::vector<CompareSample>& samples, bool proxy = false) {
   std::vector<Eigen::Vector2d> out;
   if (samples.empty()) return out;
-  out.push_back(samples.front().p_WE);
+  const auto at = [proxy](const CompareSample& s) -> const Eigen::Vector2d& { return proxy ? s.p_WProxy : s.p_WE; };
+  out.push_back(at(samples.front()));
   for (const CompareSample& s : samples) {
     // Every sample at least kResampleStep from the last kept one; a long step is split.
     const Eigen::Vector2d from = out.back();
-    const double d = (s.p_WE - from).norm();
+    const double d = (at(s) - from).norm();
     if (d < kResampleStep) continue;
     const int n = static_cast<int>(std::ceil(d / kResampleStep));
-    for (int k = 1; k <= n; ++k) out.push_back(from + (s.p_WE - from) * (static_cast<double>(k) / n));
+    for (int k = 1; k <= n; ++k) out.push_back(from + (at(s) - from) * (static_cast<double>(k) / n));
   }
   return out;
 }
@@ -139,6 +141,7 @@ nlohmann::ordered_json FiguresJson(const BehaviourFigures& f) {
   j["time_s"] = f.run.time_s;
   j["path_length_m"] = f.run.path_length_m;
   j["lag_max_m"] = f.lag_max_m;
+  j["off_path_max_m"] = f.off_path_max_m;
   j["joint_speed_max_rad_s"] = f.joint_speed_max_rad_s;
   j["kinetic_energy_max_j"] = f.kinetic_energy_max_j;
   j["singularity_crossings"] = f.run.singularity_crossings;
@@ -183,6 +186,10 @@ CompareResult CompareCase(const Scene& scene, RunOptions options) {
     o.on_tick = [&rec](const haptics::Snapshot& s, bool caught) { rec(s, caught); };
     fig.run = RunCase(scene, o);
   }
+  for (BehaviourFigures* f : {&r.kinematic, &r.dynamic}) {
+    const auto e = Resample(f->samples), proxy = Resample(f->samples, true);
+    if (!e.empty() && !proxy.empty()) f->off_path_max_m = DirectedHausdorff(e, proxy);
+  }
   const auto pk = Resample(r.kinematic.samples), pd = Resample(r.dynamic.samples);
   if (!pk.empty() && !pd.empty()) {
     r.path_distance_max_m = std::max(DirectedHausdorff(pk, pd), DirectedHausdorff(pd, pk));
@@ -201,7 +208,7 @@ void PrintCompare(std::ostream& out, const CompareResult& r) {
   out << k.run.mechanism << "/" << k.run.case_name << " (" << k.run.scene << "), the same scripted hand\n";
   std::ostringstream os;
   const auto row = [&os](const char* name, const std::string& a, const std::string& b) {
-    os << std::left << std::setw(34) << name << std::right << std::setw(16) << a << std::setw(16) << b << "\n";
+    os << std::left << std::setw(38) << name << std::right << std::setw(16) << a << std::setw(16) << b << "\n";
   };
   const auto num = [](double v, int precision) {
     std::ostringstream s;
@@ -214,6 +221,7 @@ void PrintCompare(std::ostream& out, const CompareResult& r) {
   row("time [s]", num(k.run.time_s, 3), num(d.run.time_s, 3));
   row("path length [m]", num(k.run.path_length_m, 4), num(d.run.path_length_m, 4));
   row("largest proxy-to-E lag [mm]", num(k.lag_max_m * 1e3, 2), num(d.lag_max_m * 1e3, 2));
+  row("largest E off the proxy's path [mm]", num(k.off_path_max_m * 1e3, 2), num(d.off_path_max_m * 1e3, 2));
   row("largest joint speed [rad/s]", num(k.joint_speed_max_rad_s, 2), num(d.joint_speed_max_rad_s, 2));
   row("kinetic energy peak [mJ]", num(k.kinetic_energy_max_j * 1e3, 3), num(d.kinetic_energy_max_j * 1e3, 3));
   row("singularity crossings", std::to_string(k.run.singularity_crossings),

@@ -57,6 +57,9 @@ TEST(CompareTest, HeavyLinksRoundTheBendLagOnlyInDynamicBehaviour) {
   EXPECT_TRUE(r.dynamic.run.reached);
   EXPECT_GE(r.dynamic.lag_max_m, kVisibleLag);
   EXPECT_LE(r.kinematic.lag_max_m, kNoLag);
+  // ... and overshoots: it leaves the path its own proxy took (measured: 8.5 mm); the kinematic E stays on it.
+  EXPECT_GE(r.dynamic.off_path_max_m, kVisibleLag);
+  EXPECT_LE(r.kinematic.off_path_max_m, kNoLag);
   // The dynamic E swings out of the corner: its path leaves the kinematic one by more than the lag's
   // visible size, and its links carry more energy than the kinematic motion would.
   EXPECT_GE(r.path_distance_max_m, kVisibleLag);
@@ -96,7 +99,7 @@ TEST(CliCompareTest, PrintsTheFiguresOfBothBehaviours) {
   const test::Process p = test::RunHeadless("compare '" + scene + "' --case slam", false);
   ASSERT_EQ(p.exit_code, 0) << p.out;
   for (const char* row : {"kinematic", "dynamic", "time [s]", "path length [m]", "largest proxy-to-E lag [mm]",
-                          "largest joint speed [rad/s]", "kinetic energy peak [mJ]", "singularity crossings",
+                          "largest E off the proxy's path [mm]", "largest joint speed [rad/s]", "kinetic energy peak [mJ]", "singularity crossings",
                           "mode changes", "impulse at the stops", "largest distance between the E paths"}) {
     EXPECT_NE(p.out.find(row), std::string::npos) << row << " missing from:\n" << p.out;
   }

@@ -27,6 +27,9 @@ struct BehaviourFigures {
   /// Largest |proxy - E| [m]: the coupler's stretch (dynamic: inertia, overshoot), or where a kinematic E
   /// is held on a boundary (a stop, a parallel singularity) the proxy's separation from it.
   double lag_max_m = 0;
+  /// Largest distance of E from the proxy's own path (directed Hausdorff, E path to proxy path) [m]: how far
+  /// E swings out of a bend the hand took (overshoot), as opposed to trailing along it (lag).
+  double off_path_max_m = 0;
   double joint_speed_max_rad_s = 0;  ///< largest |dq_i/dt| of the actuated joints (finite difference) [rad/s]
   /// Largest kinetic energy of the links as uniform rods of the scene's masses, from the joint rates [J].
   /// (The kinematic behaviour simulates no inertia: this is what its motion would carry.)
