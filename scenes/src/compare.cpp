@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -17,6 +18,11 @@ using engine::MechanismKind;
 // Arc-length step of the resampled paths for the Hausdorff distance [m]: well below the 1 mm a student
 // could see on the map, and coarse enough to keep the n * m search short (a 0.5 m path: 1000 points).
 constexpr double kResampleStep = 5e-4;
+// At most this many resampled points per path (the search is n * m): a longer path gets a longer step.
+constexpr double kMaxResampled = 20000;
+// At most this many samples kept per run (a run of 1e6 s has 1e9 ticks): beyond, every other one is dropped
+// and the recorder keeps every 2nd, 4th, ... tick. The figures themselves see every tick.
+constexpr std::size_t kMaxSamples = 1 << 18;
 
 double WrapAngle(double a) { return std::remainder(a, 2.0 * M_PI); }
 
@@ -52,7 +58,7 @@ class Recorder {
  public:
   Recorder(const engine::SimulationParams& params, BehaviourFigures* fig, std::size_t expected_ticks)
       : params_(params), fig_(fig) {
-    fig_->samples.reserve(expected_ticks);
+    fig_->samples.reserve(std::min(expected_ticks, kMaxSamples));
   }
 
   void operator()(const haptics::Snapshot& s, bool caught) {
@@ -93,6 +99,13 @@ class Recorder {
     c.lag = (s.p_WProxy - o.p_WE).norm();
     c.force = s.f_D_sent.norm();
     fig_->lag_max_m = std::max(fig_->lag_max_m, c.lag);
+    if (ticks_++ % stride_ != 0) return;
+    if (fig_->samples.size() >= kMaxSamples) {
+      std::vector<CompareSample>& v = fig_->samples;
+      for (std::size_t i = 0; 2 * i < v.size(); ++i) v[i] = v[2 * i];
+      v.resize((v.size() + 1) / 2);
+      stride_ *= 2;
+    }
     fig_->samples.push_back(c);
   }
 
@@ -104,6 +117,7 @@ class Recorder {
   int prev_assembly_ = 1;
   engine::Mode prev_mode_;
   double t0_ = 0;
+  std::uint64_t ticks_ = 0, stride_ = 1;
 };
 
 // E's path (or the proxy's) resampled along its arc length.
@@ -111,13 +125,16 @@ std::vector<Eigen::Vector2d> Resample(const std::vector<CompareSample>& samples,
   std::vector<Eigen::Vector2d> out;
   if (samples.empty()) return out;
   const auto at = [proxy](const CompareSample& s) -> const Eigen::Vector2d& { return proxy ? s.p_WProxy : s.p_WE; };
+  double length = 0;
+  for (std::size_t i = 1; i < samples.size(); ++i) length += (at(samples[i]) - at(samples[i - 1])).norm();
+  const double step = std::max(kResampleStep, length / kMaxResampled);
   out.push_back(at(samples.front()));
   for (const CompareSample& s : samples) {
-    // Every sample at least kResampleStep from the last kept one; a long step is split.
+    // Every sample at least a step from the last kept one; a long step is split.
     const Eigen::Vector2d from = out.back();
     const double d = (at(s) - from).norm();
-    if (d < kResampleStep) continue;
-    const int n = static_cast<int>(std::ceil(d / kResampleStep));
+    if (d < step) continue;
+    const int n = static_cast<int>(std::ceil(d / step));
     for (int k = 1; k <= n; ++k) out.push_back(from + (at(s) - from) * (static_cast<double>(k) / n));
   }
   return out;
@@ -194,10 +211,15 @@ CompareResult CompareCase(const Scene& scene, RunOptions options) {
   if (!pk.empty() && !pd.empty()) {
     r.path_distance_max_m = std::max(DirectedHausdorff(pk, pd), DirectedHausdorff(pd, pk));
   }
-  const std::size_t n = std::min(r.kinematic.samples.size(), r.dynamic.samples.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    r.same_time_distance_max_m =
-        std::max(r.same_time_distance_max_m, (r.kinematic.samples[i].p_WE - r.dynamic.samples[i].p_WE).norm());
+  // Same time since the catch: each kinematic sample against the dynamic sample nearest in time after it
+  // (the two runs keep samples at the same ticks until one of them thins its record).
+  const auto& ks = r.kinematic.samples;
+  const auto& ds = r.dynamic.samples;
+  std::size_t j = 0;
+  for (const CompareSample& k : ks) {
+    while (j + 1 < ds.size() && ds[j].time < k.time - 1e-9) ++j;
+    if (ds.empty() || ds[j].time < k.time - 1e-9) break;  // past the end of the shorter run
+    r.same_time_distance_max_m = std::max(r.same_time_distance_max_m, (k.p_WE - ds[j].p_WE).norm());
   }
   return r;
 }

@@ -94,6 +94,28 @@ TEST(CompareTest, SmoothSlowCaseBarelyDiffers) {
   EXPECT_EQ(r.dynamic.assembly_flips, 0);
 }
 
+TEST(CompareTest, ALongRunKeepsABoundedRecordAndItsFigures) {
+  // 0.35 m at 1 mm/s: about 350 000 ticks per behaviour, more than the 2^18 samples a run keeps.
+  SceneResult parsed = ParseScene(
+      "[[case]]\nname='slow'\nmechanism='serial'\norigin=[0.25,0.0]\ntarget=[0.0,0.25]\n"
+      "speed=0.001\ntimeout=400\n",
+      "slow.toml");
+  ASSERT_TRUE(std::holds_alternative<Scene>(parsed)) << std::get<ParseError>(parsed).ToString();
+  RunOptions o;
+  o.case_name = "slow";
+  const CompareResult r = CompareCase(std::get<Scene>(parsed), o);
+  ASSERT_GT(r.kinematic.run.ticks, 280000u) << r.kinematic.run.stop_reason;
+  EXPECT_LE(r.kinematic.samples.size(), std::size_t{1} << 18);
+  EXPECT_LE(r.dynamic.samples.size(), std::size_t{1} << 18);
+  EXPECT_GT(r.kinematic.samples.size(), std::size_t{1} << 16);
+  // The record stays in time order and spans the run.
+  for (std::size_t i = 1; i < r.dynamic.samples.size(); ++i) {
+    ASSERT_GT(r.dynamic.samples[i].time, r.dynamic.samples[i - 1].time) << i;
+  }
+  EXPECT_NEAR(r.kinematic.samples.back().time, r.kinematic.run.time_s, 0.01);
+  EXPECT_LT(r.path_distance_max_m, 2e-3);  // slow enough that the two behaviours agree
+}
+
 TEST(CliCompareTest, PrintsTheFiguresOfBothBehaviours) {
   const std::string scene = std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "/lesson_serial_dynamic.toml";
   const test::Process p = test::RunHeadless("compare '" + scene + "' --case slam", false);

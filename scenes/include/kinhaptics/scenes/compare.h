@@ -40,13 +40,15 @@ struct BehaviourFigures {
   double stop_impulse_nms = 0;
   double stop_torque_max_nm = 0;     ///< largest |tau_limit_i| [N*m]
   int assembly_flips = 0;            ///< five-bar: changes of the assembly mode sign sin(t4 - t3) [-]
-  std::vector<CompareSample> samples;  ///< every tick after the catch
+  /// Ticks after the catch: every one, or for long runs (beyond 2^18) every 2nd, 4th, ... (the figures
+  /// above still see every tick).
+  std::vector<CompareSample> samples;
 };
 
 struct CompareResult {
   BehaviourFigures kinematic, dynamic;
   /// Largest distance from a point of either E path to the other path (Hausdorff, both paths resampled
-  /// every 0.5 mm of arc length) [m].
+  /// every 0.5 mm of arc length, or every 1/20000 of their length when longer) [m].
   double path_distance_max_m = 0;
   /// Largest |E_kinematic(t) - E_dynamic(t)| at the same time since the catch, over the shorter run [m].
   double same_time_distance_max_m = 0;
