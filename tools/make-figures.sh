@@ -35,4 +35,6 @@ run map fivebar $fivebar --layer aspects --size 300 --out "$out/fig7_fivebar_asp
 run plot friction --c 1.5 --f1 0.5 --f2 0.1 --out "$out/fig11_friction.$ext"
 # The report's plot on a synthetic class (docs/synthetic_results.csv: made-up numbers that show the layout).
 run report docs/synthetic_results.csv --plot "$out/report_synthetic_example.$ext"
+# Kinematic against dynamic: the five-bar flick through its parallel singularity (compare --plot).
+run compare scenes/lesson_fivebar_dynamic.toml --case flick --plot "$out/compare_flick.$ext"
 echo "figures written to $out" >&2
