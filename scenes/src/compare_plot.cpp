@@ -7,10 +7,12 @@
 #include <cmath>
 #include <memory>
 #include <sstream>
+#include <string_view>
 
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/workspace_map.h"
 #include "kinhaptics/scenes/figure.h"
+#include "kinhaptics/scenes/legend.h"
 #include "map_image.h"
 
 namespace kinhaptics::scenes {
@@ -30,12 +32,25 @@ constexpr double kMapCells = 256;
 
 std::size_t Stride(std::size_t n) { return std::max<std::size_t>(1, n / kMaxPoints); }
 
+// The GUI's line for a legend entry (legend.h: colour, width, dashes) with its dark outline, as `map` draws it.
+LineStyle LegendLine(std::string_view key) {
+  const LegendEntry* e = FindLegendEntry(key);
+  if (e == nullptr) return LineStyle{kInk, 1};
+  LineStyle st{ToColor(e->colour), e->width_px};
+  if (e->style == LegendStyle::kDashedLine) {
+    st.dash = e->dash_on_px;
+    st.gap = e->dash_off_px;
+  }
+  st.casing = kCasing;
+  return st;
+}
+
 LineStyle CurveStyle(mech::CurveKind kind) {
   switch (kind) {
-    case mech::CurveKind::kSerialSingularity: return {kSerialSingularColor, 1.5, 6, kCasing};
-    case mech::CurveKind::kParallelSingularity: return {kParallelSingularColor, 2.5};
-    case mech::CurveKind::kJointLimit: return {kJointLimitColor, 1.5, 4, kCasing};
-    case mech::CurveKind::kReachBoundary: return {kReachBoundaryColor, 1, 0, Color{0.35, 0.35, 0.35}};
+    case mech::CurveKind::kSerialSingularity: return LegendLine("serial_singularity");
+    case mech::CurveKind::kParallelSingularity: return LegendLine("parallel_singularity");
+    case mech::CurveKind::kJointLimit: return LegendLine("joint_limit");
+    case mech::CurveKind::kReachBoundary: return {kReachBoundaryColor, 1, 0, 0, Color{0.35, 0.35, 0.35}};
   }
   return {};
 }
@@ -134,7 +149,7 @@ std::optional<std::string> WriteCompareFigure(const Scene& scene, const StudyCas
   };
   fig->Polyline(path_of(r.dynamic, true), {kProxyColor, 1.2, 4});
   // The kinematic path wide under the dynamic one: where they coincide it shows as a blue rim.
-  fig->Polyline(path_of(r.kinematic, false), {kKinematicColor, 5.0, 0, kPaper});
+  fig->Polyline(path_of(r.kinematic, false), {kKinematicColor, 5.0, 0, 0, kPaper});
   fig->Polyline(path_of(r.dynamic, false), {kDynamicColor, 2.0});
   // Where each E ended.
   for (const BehaviourFigures* f : {&r.kinematic, &r.dynamic}) {
