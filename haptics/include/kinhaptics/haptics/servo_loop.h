@@ -13,8 +13,8 @@
 /// Threads: state leaves the loop only as Snapshot values through a TripleBuffer (ReadSnapshot, one reader);
 /// commands enter only through a bounded SPSC queue (Send, one producer) and are applied between ticks.
 /// A tick never allocates, blocks or throws, with one documented exception: a kSetParams command rebuilds
-/// the simulation (Bullet allocates); the tick that applies it is counted (LoopStats::rebuild_ticks) and its
-/// period is not counted as an overrun. (Rebuilding off-thread and swapping was not chosen: SetParams
+/// the simulation (Bullet allocates), as kSetCompare builds or frees the compare ghost (compare_ghost.h); the
+/// tick that applies it is counted (LoopStats::rebuild_ticks) and its period is not counted as an overrun. (Rebuilding off-thread and swapping was not chosen: SetParams
 /// starts from the current configuration, which only the ticking thread may read.) Repeated deadline misses (a tick starting a whole period late,
 /// max_consecutive_overruns times in a row) or a device error while a force device is active: the force
 /// goes to zero and the loop falls back to the mouse, with a notice in the snapshot.
