@@ -11,6 +11,7 @@ packages=(
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libstb-dev
   libcairo2-dev libpango1.0-dev fonts-dejavu-core zlib1g-dev poppler-utils
   xvfb xauth
+  clang libfuzzer-14-dev libclang-rt-14-dev
 )
 
 missing=()

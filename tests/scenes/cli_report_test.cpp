@@ -1,6 +1,9 @@
 // Tests scenes/src/cli_report.cpp through the headless binary: the tables on stdout, the plot, bad input.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+#include <sstream>
+
 #include "kinhaptics/scenes/results.h"
 #include "test_util.h"
 
@@ -29,6 +32,43 @@ TEST(CliReportTest, PrintsTheTablesAndDrawsThePlot) {
   EXPECT_EQ(test::ReadFile(png.str()).substr(1, 3), "PNG");
   const test::Process err = test::RunHeadless("report '" + results.str() + "'", true);
   EXPECT_NE(err.out.find("row cut short"), std::string::npos) << err.out;
+}
+
+// The trials column of the (only) table's mouse row, -1 when there is none.
+int MouseTrials(const std::string& report) {
+  const std::size_t at = report.find("\n  mouse ");
+  if (at == std::string::npos) return -1;
+  std::istringstream row(report.substr(at + 1));
+  std::string device, feedback;
+  int trials = -1;
+  row >> device >> feedback >> trials;
+  return trials;
+}
+
+// After a row cut at every byte by a crash, `run --results`-style appends keep every trial: the report
+// counts the three complete rows, the cut one only when it was whole, and the new one.
+TEST(CliReportTest, CountsEveryCompleteRowAndTheNewOneAfterARowCutAtEveryByte) {
+  auto row = [](double t) {
+    TrialResult r;
+    r.scene = "s.toml";
+    r.mechanism = "serial";
+    r.case_name = "smooth";
+    r.device = "mouse";
+    r.reached = true;
+    r.time_s = t;
+    return r;
+  };
+  std::string before = ResultsHeader() + "\n";
+  for (double t : {4.0, 5.0, 6.0}) before += FormatResultRow(row(t)) + "\n";
+  const std::string cut_row = FormatResultRow(row(8.0)) + "\n";
+  for (std::size_t cut = 0; cut <= cut_row.size(); ++cut) {
+    test::TempPath results("cut.csv");
+    test::WriteFile(results.str(), before + cut_row.substr(0, cut));
+    ASSERT_FALSE(AppendResult(results.str(), row(7.0)).has_value());
+    const test::Process p = test::RunHeadless("report '" + results.str() + "'", false);
+    ASSERT_EQ(p.exit_code, 0) << p.out;
+    EXPECT_EQ(MouseTrials(p.out), cut == cut_row.size() ? 5 : 4) << "cut after " << cut << " bytes\n" << p.out;
+  }
 }
 
 // A class: one results file per machine, read together and filtered by participant and date.
@@ -66,6 +106,52 @@ TEST(CliReportTest, SeveralFilesAndFilters) {
     EXPECT_EQ(e.exit_code, 2) << bad;
     EXPECT_EQ(std::count(e.out.begin(), e.out.end(), '\n'), 1) << bad << ": " << e.out;
   }
+}
+
+// A hand-made results file (tests/scenes/data/report_hand.csv) and the numbers worked out by hand.
+TEST(CliReportTest, HandMadeFileGivesTheHandWorkedNumbers) {
+  const test::Process p =
+      test::RunHeadless(std::string("report '") + KINHAPTICS_SCENES_TEST_DATA + "/report_hand.csv' --format json", false);
+  ASSERT_EQ(p.exit_code, 0) << p.out;
+  const auto j = nlohmann::json::parse(p.out);
+  // The runner's "scenes/default.toml", the GUI's "<default>" and "default.toml" are one scene.
+  ASSERT_EQ(j["groups"].size(), 4u) << p.out;
+  for (const auto& g : j["groups"]) EXPECT_EQ(g["scene"], "default.toml");
+  const auto group = [&](const std::string& mech, const std::string& device) {
+    for (const auto& g : j["groups"]) {
+      if (g["mechanism"] == mech && g["device"] == device) return g;
+    }
+    return nlohmann::json();
+  };
+  // fivebar / close, mouse 10..14 s: median 12, quartiles 11 and 13 (positions 1 and 3 of 0..4).
+  EXPECT_EQ(group("fivebar", "mouse")["median_s"], 12.0);
+  EXPECT_EQ(group("fivebar", "mouse")["q1_s"], 11.0);
+  EXPECT_EQ(group("fivebar", "mouse")["q3_s"], 13.0);
+  EXPECT_EQ(group("fivebar", "stylus")["index_min"], 0.1);
+  EXPECT_EQ(group("fivebar", "stylus")["force_max_n"], 1.4);
+  // serial / smooth, stylus 2, 3, 4, 5, 5 reached (the 30 s trial did not): median 4, q1 3, q3 5, IQR 2.
+  const auto s = group("serial", "stylus");
+  EXPECT_EQ(s["trials"], 6);
+  EXPECT_EQ(s["n"], 5);
+  EXPECT_EQ(s["median_s"], 4.0);
+  EXPECT_EQ(s["iqr_s"], 2.0);
+  for (const auto& c : j["comparisons"]) {
+    if (c["mechanism"] == "fivebar") {
+      // All five mouse times above the five stylus times: U = 25, exact p = 2 / C(10, 5) = 2/252.
+      EXPECT_EQ(c["test"]["method"], "exact");
+      EXPECT_EQ(c["test"]["statistic"], 25.0);
+      EXPECT_NEAR(c["test"]["p"].get<double>(), 2.0 / 252.0, 1e-12);
+    } else {
+      // Mouse 1, 2, 2, 3, 4 against stylus 2, 3, 4, 5, 5: tied, so normal. Ranks of the mouse 1, 3, 3, 5.5, 7.5
+      // (sum 20): U = 5; ties 3, 2, 2, 2 give 42; var = 25/12 (11 - 42/90) = 21.9444;
+      // z = (5 - 12.5 + 0.5) / sqrt(var) = -1.494293, p = 0.135099.
+      EXPECT_EQ(c["test"]["method"], "normal");
+      EXPECT_EQ(c["test"]["statistic"], 5.0);
+      EXPECT_NEAR(c["test"]["z"].get<double>(), -1.494293, 1e-6);
+      EXPECT_NEAR(c["test"]["p"].get<double>(), 0.135099, 1e-6);
+    }
+  }
+  EXPECT_EQ(j["comparisons"].size(), 2u);
 }
 
 TEST(CliReportTest, MissingOrForeignFileIsBadInput) {

@@ -10,7 +10,10 @@
 /// Schema 1 (before schema versions) is the columns line alone, with the same columns: read, never appended
 /// to (new trials go to a new file, so that a file holds one schema); a newer schema is refused with a line
 /// naming it.
-/// Text fields are quoted ("...", "" for a quote) when they hold a comma, quote or newline; booleans are 0/1.
+/// Text fields are quoted ("...", "" for a quote) when they hold a comma or quote, and a line break in one is
+/// written as a space, so that one row is one line; booleans are 0/1. Appending after a last row that a crash
+/// cut short first ends that line with ",cut-short" (so that it can never read as complete), and the new row
+/// starts on its own line. Reading drops a damaged line (cut short, unclosed quote, garbage) and nothing else.
 
 #include <optional>
 #include <string>
