@@ -286,9 +286,9 @@ std::optional<std::string> CheckResultsFile(const std::string& path) {
     std::string head(HeadBytes(), '\0');  // a bounded read: the path may name some huge file
     in.read(head.data(), static_cast<std::streamsize>(head.size()));
     head.resize(static_cast<std::size_t>(in.gcount()));
-    const Head kind = ClassifyHead(head, size);
-    if (kind == Head::kForeign) return NotAResultsFile(path, head);
-    if (kind == Head::kOtherSchema) return OtherSchema(path, head, false);
+    const Head head_kind = ClassifyHead(head, size);
+    if (head_kind == Head::kForeign) return NotAResultsFile(path, head);
+    if (head_kind == Head::kOtherSchema) return OtherSchema(path, head, false);
     return std::nullopt;
   }
   const fs::path parent = fs::path(path).parent_path();
