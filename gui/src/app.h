@@ -17,6 +17,7 @@
 
 #include "frame.h"
 #include "kinhaptics/engine/simulation.h"
+#include "kinhaptics/haptics/haply_device.h"
 #include "kinhaptics/haptics/mouse_device.h"
 #include "kinhaptics/haptics/openhaptics_device.h"
 #include "kinhaptics/haptics/servo_loop.h"
@@ -31,6 +32,11 @@ namespace kinhaptics::gui {
 
 inline constexpr int kSerial = 0;
 inline constexpr int kFiveBar = 1;
+/// The panel's tabs: one per mechanism (kSerial, kFiveBar), then these.
+inline constexpr int kTabDevice = 2;
+inline constexpr int kTabEvaluation = 3;
+inline constexpr int kTabView = 4;
+inline constexpr int kTabCount = 5;
 
 /// Where the cursor is drawn and how (the screenshot checker reads this from the status file).
 struct CursorView {
@@ -73,8 +79,17 @@ struct AppOptions {
   std::string participant = "gui";                       ///< label of the recorded trials, editable there
   bool start_servo_threads = true;  ///< false: the caller ticks the loops (never used by the app itself)
   bool probe_stylus = true;         ///< try to open the OpenHaptics stylus at start
+  std::string haply_port;           ///< non-empty: the Haply 2DIY on this serial port is the stylus instead
   bool use_mouse = true;            ///< false: ignore the system pointer (screenshots: only the script moves)
 };
+
+/// The Haply's device parameters for a serial port (haply_gui.cpp).
+haptics::HaplyParams HaplyParamsFor(const std::string& port);
+/// The Haply's stall time-out [s]: $KINHAPTICS_HAPLY_STALL_TIMEOUT within [0.05, 5] s, else 0.2 s (for a
+/// machine so loaded that threads wait longer than that for a core, e.g. the tests among parallel builds).
+double HaplyStallTimeout();
+/// The serial ports that look like a Haply board, as one line ("none found" when none).
+std::string HaplyPortsText();
 
 class App {
  public:
@@ -106,6 +121,8 @@ class App {
   /// Closes and reopens the stylus after it failed (or was not found at start) and gives it back to the
   /// mechanism it drove. Returns why not when it cannot (still absent, or working).
   std::optional<std::string> ReconnectStylus();
+  /// "found: NAME" or "not found (reason)"; for the Haply the reason names the port and what it said.
+  std::string StylusStatus() const;
   /// Gives the stylus to the other mechanism (kSerial or kFiveBar): its loop gets the springs' cap and the
   /// mapping first, then the device, once the first loop has let go of it.
   void MoveStylusTo(int side);
@@ -134,7 +151,13 @@ class App {
   engine::SimulationParams LoopParams(const Side& s) const;
   // The stylus mapping of a side: the device's workspace over the side's map box (haptics::FitStylusMapping).
   haptics::WorkspaceMapping StylusMapping(const Side& s) const;
-  void SendMode(int m, const engine::Mode& mode);
+  // Sends a mode change when the mode check (mode_check.h) allows it from the live configuration; else keeps
+  // the live mode and says why. True when sent.
+  bool SendMode(int m, const engine::Mode& mode);
+  // Puts E at p_W in mode (case origin, inverse-kinematics pick); the panel follows the loop's answer.
+  void SendReset(int m, const Eigen::Vector2d& p_W, const engine::Mode& mode);
+  // After a mode command: the panel's mode becomes the live one, with the reason when it was refused.
+  void SettleMode(int m);
   void SelectCase(int index);
   // Per frame.
   void ReadSnapshots();
@@ -149,6 +172,10 @@ class App {
   void BuildGeometry();
   void BuildCursor();
   void DrawOverlays();
+  // The legend of each mechanism in the view (legend_overlay.cpp): only the layers shown, from
+  // scenes/legend.h, with the active definer's name and its 0..1 scale.
+  std::vector<const scenes::LegendEntry*> LegendShown(int m) const;
+  void DrawLegends();
   // Panels (panels.cpp).
   void DrawPanels();
   void PanelParameters(int m);
@@ -177,7 +204,25 @@ class App {
   int SideAt(const Eigen::Vector2d& p_world) const;
   void ResetView();
   void Key(char k);
+  // Undo (Ctrl+Z, script `key z`): the parameters or the mode of a mechanism as they were before the last
+  // change made in the panels or by a script (a slider's drag is one change).
+  struct UndoEntry {
+    int mechanism = kSerial;
+    bool is_mode = false;
+    std::string field;              ///< the parameter's key, or "mode"
+    engine::SimulationParams params;
+    engine::Mode mode;
+    double time_s = 0;
+  };
+  void PushUndo(int m, bool is_mode, const std::string& field);
+  void Undo();
+  // view_text.cpp: the help overlay, the joint and link names, the grid's scale.
+  void DrawHelp();
+  void DrawNames();
   void RecordTrial(const Trial& t);
+  // A running trial cut short by the app (a case change, a scene load): recorded as not reached, and the
+  // Evaluation panel and the status JSON say why.
+  void EndTrialEarly(const char* why);
 
   AppOptions options_;
   scenes::Scene scene_;
@@ -190,7 +235,8 @@ class App {
   std::array<char, 128> participant_edit_{};
   std::unique_ptr<Side> sides_[2];
   std::unique_ptr<Evaluation> eval_;
-  std::unique_ptr<haptics::OpenHapticsDevice> stylus_;
+  std::unique_ptr<haptics::Device> stylus_;  ///< the force device: OpenHaptics, or the Haply (--haply)
+  std::string haply_ports_;                  ///< serial ports that look like a Haply board, for the Device panel
   bool stylus_found_ = false;
   std::string stylus_status_;
   int stylus_side_ = kSerial;   ///< the mechanism the stylus drives
@@ -200,12 +246,56 @@ class App {
   // View.
   FrameGeometry frame_;
   Camera default_camera_;
+  Eigen::Vector2d default_camera_size_ = Eigen::Vector2d::Zero();  ///< display size default_camera_ was made for [px]
+  bool camera_touched_ = false;   ///< rotated or zoomed since the last reset
   MapLayerToggles layers_;
   bool show_trajectory_ = true;
+  bool show_legend_ = true;
+  bool show_help_ = false;
+  bool show_names_ = false;
+  bool show_all_case_points_ = false;  ///< the origin and target of every case, not only the chosen one
+  Eigen::Vector2d grid_lo_ = Eigen::Vector2d::Zero();  ///< the grid's corner nearest the viewer, world [m]  ///< joint and link names (A1, A2, B1, B2, E, theta1, theta2) in the view
+  std::vector<UndoEntry> undo_;
+  bool undoing_ = false;
+  std::string undo_status_;  ///< what the last undo did (or why nothing), shown in the View tab
+  struct CaseLabel {
+    std::string text;
+    std::array<double, 4> rect;  ///< x0, y0, x1, y1 [px], outline included
+    Rgba colour;
+  };
+  std::vector<CaseLabel> case_labels_;  ///< the origin and target labels as drawn this frame
+  std::array<std::array<double, 4>, 2> legend_rect_{};  ///< each legend box as drawn: x0, y0, x1, y1 [px]
   bool show_panels_ = true;
-  bool open_all_panels_ = false;  ///< open every collapsing header on the next frame (script `panels open`)
-  int shown_tab_ = -1;            ///< select this mechanism's tab on the next frame (script `panels MECH`)
+  int open_all_frames_ = 0;       ///< open every collapsing header for this many more frames (`panels open`)
+  int shown_tab_ = -1;            ///< select this tab (kTab*) on the next frame (script `panels TAB`, a case)
+  int current_tab_ = 0;           ///< the tab drawn in the last frame
   double panel_width_ = 430;
+  // The panels' headers as last drawn (the status JSON's "panels"): its tab, its name, its rectangle on the
+  // framebuffer [px] the last time it was seen, and whether it was ever seen wholly inside the window.
+ public:
+  struct PanelHeader {
+    std::string tab, name;
+    std::array<double, 4> rect{0, 0, 0, 0};  ///< x0, y0, x1, y1 [px]
+    bool inside = false;
+  };
+  /// Where the panel's widgets run past the window's right edge [px], per tab (0 when none does).
+  struct TabOverflow {
+    std::string tab;
+    double overflow_px = 0;
+    bool seen = false;
+  };
+  /// Registers a header drawn now (panels.cpp's Header).
+  void NoteHeader(const char* name, double x0, double y0, double x1, double y1, bool inside);
+
+ private:
+  std::vector<PanelHeader> panel_headers_;
+  std::vector<TabOverflow> tab_overflow_;
+  // `panels tour`: shows every tab with every header open, scrolled from top to bottom, one step a frame.
+  struct Tour {
+    bool active = false;
+    int tab = 0;
+    int step = 0;
+  } tour_;
 
   // Pointer: from the mouse, or from the script while one runs.
   struct Pointer {

@@ -4,6 +4,7 @@
 #include <sched.h>
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -39,6 +40,8 @@ std::string_view ToString(Notice n) {
     case Notice::kParamsRejected: return "params rejected";
     case Notice::kModeRejected: return "mode rejected";
     case Notice::kNonFinite: return "non-finite force";
+    case Notice::kForcesPaused: return "forces paused";
+    case Notice::kForcesResumed: return "forces resumed";
   }
   return "unknown";
 }
@@ -127,8 +130,8 @@ ServoLoop::ServoLoop(const ServoLoopConfig& config, const ServoDevices& devices)
   snap_.force_feedback = force_feedback_;
   snapshots_ = std::make_unique<TripleBuffer<Snapshot>>(snap_);
   devices_.mouse->SnapToCursor();
-  const DeviceInfo& mouse_info = devices_.mouse->info();
-  safety_.SetLimits(mouse_info.max_peak_force, mouse_info.max_continuous_force);
+  safety_.SetEnvelope(EnvelopeOf(devices_.mouse->info(), config_.safety.peak_time));
+  Refit();
   if (config.start_device != DeviceKind::kMouse) {
     SelectDevice(config.start_device, Notice::kDeviceNotReady, "start device not ready: using the mouse");
   }
@@ -174,9 +177,16 @@ void ServoLoop::SelectDevice(DeviceKind d, Notice why, const char* message) {
   device_->WriteForce(Eigen::Vector3d::Zero());
   active_ = d;
   device_ = next;
-  const DeviceInfo& info = device_->info();
-  safety_.SetLimits(info.max_peak_force, info.max_continuous_force);  // resets: the force ramps in
+  safety_.SetEnvelope(EnvelopeOf(device_->info(), config_.safety.peak_time));  // resets: the force ramps in
+  Refit();
+  stale_ticks_ = 0;
+  forces_paused_ = false;
   if (d == DeviceKind::kMouse) devices_.mouse->SnapToCursor();
+}
+
+void ServoLoop::Refit() {
+  fit_ = FitFrictionLaw(sim_->params().friction.c, safety_.envelope(), MappingFor(active_).force_scale);
+  snap_.friction_fit = fit_;
 }
 
 void ServoLoop::ApplyCommands() {
@@ -203,6 +213,7 @@ void ServoLoop::Apply(const Command& c) {
         Post(Notice::kParamsRejected, "compare off: the other behaviour does not accept these params");
       }
       snap_.compare = ghost_.enabled();
+      Refit();
       safety_.Reset();
       break;
     }
@@ -231,7 +242,10 @@ void ServoLoop::Apply(const Command& c) {
       break;
     case CommandKind::kSetMapping:
       mappings_[Index(c.device)] = c.mapping;
-      if (c.device == active_) safety_.Reset();
+      if (c.device == active_) {
+        safety_.Reset();
+        Refit();
+      }
       break;
     case CommandKind::kSetCompare:
       rebuilt_this_tick_ = true;  // builds or frees the ghost's Simulation (allocates)
@@ -283,18 +297,48 @@ void ServoLoop::Tick() {
     ok = false;
   }
   dev_state_ = s;
+  // A gap in the device's frames is ridden out (the device fails it past its own bound); after it the force
+  // ramps back in. A force error pauses the forces (the stylus stays) until it clears.
+  if (!s.fresh) {
+    ++stale_ticks_;
+  } else {
+    if (stale_ticks_ >= config_.gap_ticks) safety_.Reramp();
+    stale_ticks_ = 0;
+  }
+  const bool paused = device_->ForcesPaused();
+  if (paused != forces_paused_) {
+    forces_paused_ = paused;
+    char message[128];
+    std::snprintf(message, sizeof(message),
+                  paused ? "%s: force error, forces paused until it clears (the stylus stays)"
+                         : "%s: force error cleared, forces ramp back in",
+                  ToString(active_).data());
+    Post(paused ? Notice::kForcesPaused : Notice::kForcesResumed, message);
+    if (!paused) safety_.Reramp();
+  }
 
   const WorkspaceMapping& map = MappingFor(active_);
   engine::StepInput in;
   in.p_WProxy = DeviceToScene(map, s.p_D);
   in.v_WProxy = DeviceVelocityToScene(map, s.v_D);
   in.engaged = ok && (s.buttons & 1u) != 0;
+  // The envelope, applied once: the engine limits the coupler and the friction to it (scene newtons).
+  const bool force_held = in.engaged && !forces_paused_;  // paused: nothing on the hand, nothing on the linkage
+  const double allowance = safety_.Allowance(force_held);
+  const double force_scale = map.force_scale > 0.0 && std::isfinite(map.force_scale) ? map.force_scale : 1.0;
+  in.force_limit = allowance / force_scale;
+  in.friction_scale = fit_.scale();
   const engine::StepOutput& out = sim_->Step(in);
   if (const engine::StepOutput* ghost = ghost_.Step(in)) snap_.ghost = *ghost;
 
-  const Eigen::Vector3d f_cmd = SceneForceToDevice(map, out.ForceOnProxy(), s.p_D, s.v_D);
+  const Eigen::Vector3d f_cmd = SceneForceToDevice(map, out.f_intended_W, s.p_D, s.v_D);
+  Eigen::Vector3d f_out = SceneForceToDevice(map, out.ForceOnProxy(), s.p_D, s.v_D);
+  // The virtual plane gets what the in-plane force leaves of the allowance.
+  const double z_room = std::sqrt(std::max(0.0, allowance * allowance - f_out.head<2>().squaredNorm()));
+  f_out.z() = std::clamp(f_out.z(), -z_room, z_room);
   const std::uint64_t nonfinite_before = safety_.nonfinite_count();
-  const Eigen::Vector3d f_safe = safety_.Apply(f_cmd, in.engaged);
+  const double used = force_scale * (out.f_coupler_W.norm() + out.f_friction_W.norm());
+  const Eigen::Vector3d f_safe = safety_.Admit(f_out, f_cmd, force_held, std::max(used, f_out.norm()));
   if (safety_.nonfinite_count() != nonfinite_before) {
     ++snap_.stats.nonfinite;
     Post(Notice::kNonFinite, "non-finite force replaced by zero");
@@ -302,7 +346,7 @@ void ServoLoop::Tick() {
   const Eigen::Vector3d f_sent = force_feedback_ ? f_safe : Eigen::Vector3d::Zero();
   device_->WriteForce(f_sent);
 
-  const double c = sim_->params().friction.c;
+  const double c = fit_.c_rendered;
   const double ratio = c > 0.0 ? out.friction_magnitude / c : 0.0;
   if (active_ == DeviceKind::kMouse) devices_.mouse->SetFrictionRatio(force_feedback_ ? ratio : 0.0);
 
@@ -316,6 +360,7 @@ void ServoLoop::Tick() {
   snap_.f_D_command = f_cmd;
   snap_.f_D_sent = f_sent;
   snap_.friction_ratio = ratio;
+  snap_.force_limit = allowance;
   snap_.device = active_;
   snap_.device_error = device_->error();
   snap_.engage = safety_.state();
@@ -386,6 +431,10 @@ void ServoLoop::SchedulerTick() {
                             (static_cast<double>(start - rate_window_start_ns_) * 1e-9);
       rate_window_ticks_ = 0;
     }
+  }
+  if (last_hook_start_ns_ != 0 &&
+      static_cast<double>(start - last_hook_start_ns_) * 1e-9 > config_.gap_ticks * config_.period) {
+    safety_.Reramp();  // the scheduler came back after a gap: the force ramps back in
   }
   last_hook_start_ns_ = start;
   snap_.running_thread = true;

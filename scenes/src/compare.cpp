@@ -53,7 +53,7 @@ double LinkEnergy(const engine::SimulationParams& p, const Eigen::Vector4d& a, c
          RodEnergy(m[3], f.l4, v_b2, a[3], w[3]);
 }
 
-// Collects the figures tick by tick (the runner's on_tick).
+// Collects the figures tick by tick (the runner's on_tick_caught).
 class Recorder {
  public:
   Recorder(const engine::SimulationParams& params, BehaviourFigures* fig, std::size_t expected_ticks)
@@ -200,7 +200,7 @@ CompareResult CompareCase(const Scene& scene, RunOptions options) {
     const double timeout = o.timeout.value_or(c->timeout);
     const auto expected = static_cast<std::size_t>(std::min(timeout / params.dt, 2e6));
     Recorder rec(params, &fig, expected);
-    o.on_tick = [&rec](const haptics::Snapshot& s, bool caught) { rec(s, caught); };
+    o.on_tick_caught = [&rec](const haptics::Snapshot& s, bool caught) { rec(s, caught); };
     fig.run = RunCase(scene, o);
   }
   for (BehaviourFigures* f : {&r.kinematic, &r.dynamic}) {

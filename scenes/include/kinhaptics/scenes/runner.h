@@ -19,9 +19,13 @@
 #include "kinhaptics/scenes/results.h"
 #include "kinhaptics/scenes/scene.h"
 
+namespace kinhaptics::haptics {
+struct Snapshot;
+}
+
 namespace kinhaptics::scenes {
 
-/// Default cap on a trace file [bytes]: 1 GiB, about 5 million rows (~1.4 h of simulated time at 1 kHz).
+/// Default cap on a trace file [bytes]: 1 GiB, about 4.8 million rows (~1.3 h of simulated time at 1 kHz).
 inline constexpr std::uint64_t kMaxTraceBytes = std::uint64_t{1} << 30;
 
 struct RunOptions {
@@ -37,9 +41,10 @@ struct RunOptions {
   std::uint64_t trace_max_bytes = kMaxTraceBytes; ///< the trace stops, at a row's end, before this size
   std::ostream* progress = nullptr;               ///< progress line for long runs, or none
   double progress_after = 1.0;                    ///< wall-clock time before the progress line appears [s]
+  std::function<void(const haptics::Snapshot&)> on_tick;  ///< called after every tick (tests), or none
   /// Called after every tick with its snapshot and whether E has been caught yet (compare's recorder), or
   /// empty. Must not throw.
-  std::function<void(const haptics::Snapshot&, bool caught)> on_tick;
+  std::function<void(const haptics::Snapshot&, bool caught)> on_tick_caught;
 };
 
 /// What one run measured (the JSON summary's fields).
@@ -59,6 +64,12 @@ struct RunSummary {
   std::string stop_reason;           ///< "reached", "timeout", "blocked" or "mode change rejected"
   std::uint64_t trace_rows = 0;      ///< rows written to the trace
   bool trace_capped = false;         ///< the trace stopped at RunOptions::trace_max_bytes (the run went on)
+  /// Fidelity, from the catch: time the force sent differed from the intended one (the model's, before the
+  /// envelope) by more than 1 % of the rendered c [s], and the largest difference [N].
+  double force_clipped_s = 0;
+  double force_error_max_n = 0;
+  double friction_c_n = 0;           ///< the c rendered: the scene's, or fitted into the device's envelope [N]
+  bool friction_fitted = false;      ///< the scene's c did not fit and was scaled down to friction_c_n
 };
 
 /// The trace CSV header (no newline): one row per tick follows.
