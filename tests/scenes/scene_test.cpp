@@ -274,8 +274,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "[[case]]\nname='a'\nmechanism='serial'\norigin=[0.25,0]\ntarget=[0.2,0.1]\nspeeds=[11.0]\n", "6:9",
                 "case[0].speeds[0]"},
         BadCase{"segment speeds too slow for their path",
-                "[[case]]\nname='a'\nmechanism='serial'\norigin=[0.25,0]\ntarget=[0.2,0.1]\nwaypoints=[[0.2,0.1],[0.25,0]]\n"
-                "speeds=[1.0, 1e-4, 1e-4]\n",
+                "[[case]]\nname='a'\nmechanism='serial'\norigin=[0.25,0]\ntarget=[0.2,0.1]\n"
+                "waypoints=[[0.2,0.1],[0.25,0],[0.2,0.1],[0.25,0]]\nspeeds=[1.0, 1e-4, 1e-4, 1e-4, 1e-4]\n",
                 "7:8", "case[0].speeds"},
         BadCase{"unknown key of the hand",
                 "[[case]]\nname='a'\nmechanism='serial'\norigin=[0.25,0]\ntarget=[0.2,0.1]\nhand={stifness=1}\n", "6:7",
