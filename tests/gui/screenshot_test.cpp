@@ -350,6 +350,8 @@ TEST(CompareGhost, OtherBehaviourDrawnApartAndBothTrialsRecorded) {
   EXPECT_EQ(rows[1][3], "flick");
   EXPECT_EQ(rows[1][7], "kinematic");
   EXPECT_EQ(rows[1][8], "0");  // the ghost never got past the wall
+}
+
 // Issue 14, item 2: each mechanism's legend lists exactly the layers shown that apply to it, in the table's
 // order, and the picture has the box with the ramp only when the index layer is shown and the dashed cyan
 // of the joint limits only when they are.
