@@ -11,6 +11,7 @@ add_library(kinhaptics_gui_core STATIC
   src/app.cpp
   src/haply_gui.cpp
   src/camera.cpp
+  src/compare_view.cpp
   src/draw.cpp
   src/legend_overlay.cpp
   src/map_layers.cpp

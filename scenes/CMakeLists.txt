@@ -22,6 +22,7 @@ add_library(kinhaptics_scenes STATIC
   src/figure.cpp
   src/runner.cpp
   src/lesson_check.cpp
+  src/compare.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp
 )
 add_library(kinhaptics::scenes ALIAS kinhaptics_scenes)
@@ -37,8 +38,10 @@ add_library(kinhaptics_cli STATIC
   src/cli_map.cpp
   src/cli_run.cpp
   src/cli_report.cpp
+  src/cli_compare.cpp
   src/cli_plot.cpp
   src/cli_check.cpp
+  src/compare_plot.cpp
   src/map_image.cpp
 )
 add_library(kinhaptics::cli ALIAS kinhaptics_cli)

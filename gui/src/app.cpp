@@ -688,6 +688,7 @@ void App::UpdateEvaluation() {
       ev.current.device = snap.device;
       ev.current.force_feedback = snap.force_feedback;
       ev.current.behaviour = s.params.behaviour;
+      UpdateCompareTrial(s, CompareTrialStep::kStart);
     }
     return;
   }
@@ -712,10 +713,14 @@ void App::UpdateEvaluation() {
   } else if ((p - c.p_WTarget).norm() <= c.catch_radius) {
     t.reached = true;
     RecordTrial(t);
+    UpdateCompareTrial(s, CompareTrialStep::kEnd);
     ev.running = false;
   } else if (!snap.engaged) {
     RecordTrial(t);  // let go before the target: recorded as not reached
+    UpdateCompareTrial(s, CompareTrialStep::kEnd);
     ev.running = false;
+  } else {
+    UpdateCompareTrial(s, CompareTrialStep::kUpdate);
   }
 }
 
@@ -848,6 +853,7 @@ void App::BuildGeometry() {
         }
       }
     }
+    DrawCompareGhost(s);
     // Trajectory in the cue colours.
     if (show_trajectory_ && s.trajectory.size() >= 2) {
       static thread_local std::vector<Eigen::Vector2d> pts;
@@ -968,6 +974,7 @@ void App::DrawOverlays() {
       }
     }
   }
+  for (const auto& sp : sides_) DrawCompareLabel(*sp, dl);
   // The cursor: a disc in the cue colour, 1x to 2x, with a dark rim so that it reads over any layer.
   if (cursor_.visible) {
     const ImVec2 c(static_cast<float>(cursor_.px.x()), static_cast<float>(cursor_.px.y()));
@@ -1179,7 +1186,8 @@ std::string App::StatusJson() const {
         {"mode_refusal", sp->mode_refusal},
         {"map_recomputes", sp->maps.recomputes()},
         {"servo_rate_hz", sp->snap.stats.rate_hz},
-        {"servo_ticks", sp->snap.stats.ticks}};
+        {"servo_ticks", sp->snap.stats.ticks},
+        {"compare", CompareStatus(*sp)}};
   }
   j["mechanisms"] = mechs;
   j["errors"] = VisibleErrors();

@@ -93,6 +93,7 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
     return "unknown parameter '" + field + "' (expected serial.KEY, fivebar.KEY, evaluation.results, "
            "evaluation.participant or device.stylus)";
   }
+  if (key == "compare") return SetCompare(m, value);
   Side& s = *sides_[m];
   engine::SimulationParams p = s.params;
   auto number = [&](double* out) -> std::optional<std::string> {
@@ -211,6 +212,7 @@ void App::DrawPanels() {
         PanelFriction(t);
         PanelModes(t);
         PanelBehaviour(t);
+        PanelCompare(t);
       } else if (t == kTabDevice) {
         PanelDevice();
       } else if (t == kTabEvaluation) {

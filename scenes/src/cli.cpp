@@ -61,6 +61,7 @@ int RunCli(int argc, char** argv, GuiEntry gui) {
   AddMapVerb(app, run);
   AddRunVerb(app, run);
   AddReportVerb(app, run);
+  AddCompareVerb(app, run);
   AddPlotVerb(app, run);
   AddCheckVerb(app, run);
   AddGuiVerb(app, run, gui);

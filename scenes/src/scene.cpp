@@ -457,6 +457,14 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
   c.catch_radius = r.Positive("catch_radius", rd.catch_radius, "[m]");
   c.speed = r.InRange("speed", rd.speed, kMinHandSpeed, kMaxHandSpeed, "[m/s]");
   c.timeout = r.PositiveAtMost("timeout", rd.timeout, kMaxRunTimeout, "[s]");
+  if (const toml::table* t = r.SubTable("hand")) {
+    TableReader h(r.file(), *t, r.Field("hand"));
+    c.hand.stiffness = h.Positive("stiffness", c.hand.stiffness, "[N/m]");
+    c.hand.damping = h.NonNegative("damping", c.hand.damping, "[N*s/m]");
+    c.hand.max_lead = h.Positive("max_lead", c.hand.max_lead, "[m]");
+    c.hand.mass = h.Positive("mass", c.hand.mass, "[kg]");
+    h.CheckUnknown();
+  }
   c.text = r.String("text", "");
   const std::string claim = r.String("claim", "none");
   if (claim == "none") {
@@ -486,6 +494,25 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
     }
   }
   c.collide_links = r.Bool("collide_links", false);
+  if (const toml::array* sp = r.Array("speeds")) {
+    const std::size_t segments = c.waypoints.size() + 1;
+    if (sp->size() != segments) {
+      r.Fail(*sp, r.Field("speeds"),
+             "expected one speed [m/s] per segment of the path (waypoints + 1 = " + std::to_string(segments) + ")",
+             NodeText(*sp));
+    }
+    for (std::size_t i = 0; i < sp->size(); ++i) {
+      const toml::node& n = *sp->get(i);
+      const std::string field = r.Field("speeds") + "[" + std::to_string(i) + "]";
+      const double v = r.AsNumber(n, field, "[m/s]");
+      if (!(v >= kMinHandSpeed && v <= kMaxHandSpeed)) {
+        std::ostringstream os;
+        os << "must be in [" << kMinHandSpeed << ", " << kMaxHandSpeed << "] [m/s]";
+        r.Fail(n, field, os.str(), NodeText(n));
+      }
+      c.segment_speeds.push_back(v);
+    }
+  }
   if (const toml::array* obs = r.Array("obstacles")) {
     if (obs->size() > static_cast<std::size_t>(engine::kMaxObstacles)) {
       r.Fail(*obs, r.Field("obstacles"), "at most " + std::to_string(engine::kMaxObstacles) + " obstacles per case",
@@ -547,13 +574,19 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
   // A run ends at the latest a second after the hand's walk (origin, waypoints, target at `speed`), so that
   // walk bounds a run's work: a slow hand on a long path once made a valid scene run for many minutes.
   double walk_m = 0;
+  double walk_s = 0;  // at the segments' own speeds when the case has them
   Eigen::Vector2d from = c.p_WOrigin;
-  for (const Eigen::Vector2d& p : c.waypoints) {
+  for (std::size_t i = 0; i <= c.waypoints.size(); ++i) {
+    const Eigen::Vector2d& p = i < c.waypoints.size() ? c.waypoints[i] : c.p_WTarget;
     walk_m += (p - from).norm();
+    walk_s += (p - from).norm() / (c.segment_speeds.empty() ? c.speed : c.segment_speeds[i]);
     from = p;
   }
-  walk_m += (c.p_WTarget - from).norm();
-  if (walk_m / c.speed > kMaxHandWalkTime) {
+  if (!c.segment_speeds.empty() && walk_s > kMaxHandWalkTime) {
+    r.FailKey("speeds", "the path origin -> waypoints -> target is " + Num(walk_m) + " m: at these speeds that is " +
+                            Num(walk_s) + " s, more than the " + Num(kMaxHandWalkTime) + " s a case may take");
+  }
+  if (c.segment_speeds.empty() && walk_m / c.speed > kMaxHandWalkTime) {
     r.FailKey("speed", "the path origin -> waypoints -> target is " + Num(walk_m) + " m: at " + Num(c.speed) +
                            " m/s that is " + Num(walk_m / c.speed) + " s, more than the " + Num(kMaxHandWalkTime) +
                            " s a case may take");
@@ -702,8 +735,10 @@ std::vector<std::string> SceneKeys(std::string_view section) {
   if (section == "runner") return {"speed", "timeout", "catch_radius"};
   if (section == "case") {
     return {"name", "mechanism", "origin", "target", "catch_radius", "speed", "timeout", "text", "claim",
-            "waypoints", "obstacles", "collide_links", "posture", "working_mode", "assembly_mode", "mode_change"};
+            "waypoints", "obstacles", "collide_links", "posture", "working_mode", "assembly_mode", "mode_change",
+            "speeds", "hand"};
   }
+  if (section == "case.hand") return {"stiffness", "damping", "max_lead", "mass"};
   if (section == "case.obstacles") return {"center", "radius"};
   if (section == "case.mode_change") return {"after_waypoint", "posture", "working_mode", "assembly_mode"};
   return {};

@@ -90,6 +90,13 @@ set_tests_properties(gui_evaluation_results_clean PROPERTIES FIXTURES_SETUP gui_
 kinhaptics_gui_shot(evaluation --frames 2 --results ${EVALUATION_RESULTS} --participant from-cli
   --script ${CMAKE_CURRENT_BINARY_DIR}/evaluation.script)
 set_tests_properties(gui_shot_evaluation PROPERTIES FIXTURES_REQUIRED gui_evaluation_results_clean)
+# The compare ghost during the five-bar lesson's flick, both trials recorded to a results file of its own.
+set(COMPARE_RESULTS ${shots}/compare_results.csv)
+add_test(NAME gui_compare_results_clean COMMAND ${CMAKE_COMMAND} -E rm -f ${COMPARE_RESULTS})
+set_tests_properties(gui_compare_results_clean PROPERTIES FIXTURES_SETUP gui_compare_results_clean)
+kinhaptics_gui_shot(compare ${PROJECT_SOURCE_DIR}/scenes/lesson_fivebar_dynamic.toml --frames 2
+  --results ${COMPARE_RESULTS} --participant compare-test --script ${data}/compare.script)
+set_tests_properties(gui_shot_compare PROPERTIES FIXTURES_REQUIRED gui_compare_results_clean)
 # Issue 14: the layout and the legends at 1600 x 900 and 1280 x 720 (items 2, 3);
 kinhaptics_gui_shot(default_720 --frames 4 --size 1280x720)
 foreach(size 1600x900 1280x720)
@@ -163,6 +170,7 @@ kinhaptics_gui_check(SafeDrag gui_shot_safe)
 kinhaptics_gui_check(CursorCue "gui_shot_singular;gui_shot_safe")
 kinhaptics_gui_check(BrokenScene "gui_shot_broken_arg;gui_shot_broken_load;gui_shot_unstable_load")
 kinhaptics_gui_check(Evaluation gui_shot_evaluation)
+kinhaptics_gui_check(CompareGhost gui_shot_compare)
 kinhaptics_gui_check(ModeRefusal "gui_shot_refused_mode;gui_shot_refused_mode_720")
 kinhaptics_gui_check(SceneKeeps gui_shot_serial_only)
 kinhaptics_gui_check(HelpAndUndo "gui_shot_undo_before;gui_shot_help_undo")

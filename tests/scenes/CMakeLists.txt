@@ -13,6 +13,7 @@ add_executable(scenes_tests
   report_plot_test.cpp
   cli_run_test.cpp
   cli_report_test.cpp
+  compare_test.cpp
   figure_test.cpp
   force_envelope_run_test.cpp
 )

@@ -16,8 +16,8 @@
 /// Threads: state leaves the loop only as Snapshot values through a TripleBuffer (ReadSnapshot, one reader);
 /// commands enter only through a bounded SPSC queue (Send, one producer) and are applied between ticks.
 /// A tick never allocates, blocks or throws, with one documented exception: a kSetParams command rebuilds
-/// the simulation (Bullet allocates); the tick that applies it is counted (LoopStats::rebuild_ticks) and its
-/// period is not counted as an overrun. (Rebuilding off-thread and swapping was not chosen: SetParams
+/// the simulation (Bullet allocates), as kSetCompare builds or frees the compare ghost (compare_ghost.h); the
+/// tick that applies it is counted (LoopStats::rebuild_ticks) and its period is not counted as an overrun. (Rebuilding off-thread and swapping was not chosen: SetParams
 /// starts from the current configuration, which only the ticking thread may read.) Repeated deadline misses (a tick starting a whole period late,
 /// max_consecutive_overruns times in a row) or a device error while a force device is active: the force
 /// goes to zero and the loop falls back to the mouse, with a notice in the snapshot.
@@ -30,6 +30,7 @@
 #include <thread>
 
 #include "kinhaptics/engine/simulation.h"
+#include "kinhaptics/haptics/compare_ghost.h"
 #include "kinhaptics/haptics/device.h"
 #include "kinhaptics/haptics/force_envelope.h"
 #include "kinhaptics/haptics/lockfree.h"
@@ -64,6 +65,7 @@ enum class CommandKind : std::uint8_t {
   kResetJoints,      ///< q, assembly
   kSetMapping,       ///< device, mapping
   kResetStats,       ///< clear the timing histograms and counters
+  kSetCompare,       ///< flag: the compare ghost on / off (on builds it: counted like kSetParams)
 };
 
 /// One command; fill the fields its kind reads (the factories do).
@@ -85,6 +87,7 @@ struct Command {
   static Command ResetJoints(const Eigen::Vector2d& q, int assembly_mode);
   static Command SetMapping(DeviceKind d, const WorkspaceMapping& m);
   static Command ResetStats();
+  static Command SetCompare(bool on);
 };
 
 /// Who drives the ticks once started.
@@ -134,6 +137,8 @@ struct Snapshot {
   Notice notice = Notice::kNone;                         ///< the latest notice
   std::uint32_t notice_count = 0;                        ///< bumps with every notice
   char message[160] = "";                                ///< the latest notice's text
+  bool compare = false;                                  ///< the compare ghost runs (kSetCompare)
+  engine::StepOutput ghost;                              ///< compare: the other behaviour's output, same proxy
 };
 
 struct ServoLoopConfig {
@@ -208,6 +213,7 @@ class ServoLoop {
   ServoLoopConfig config_;
   ServoDevices devices_;
   std::unique_ptr<engine::Simulation> sim_;
+  CompareGhost ghost_;  // compare: the other behaviour, stepped with the same input
   void Refit();
 
   ForceSafety safety_;

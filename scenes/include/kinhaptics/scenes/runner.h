@@ -15,6 +15,7 @@
 #include <string>
 
 #include "kinhaptics/engine/simulation.h"
+#include "kinhaptics/haptics/servo_loop.h"
 #include "kinhaptics/scenes/results.h"
 #include "kinhaptics/scenes/scene.h"
 
@@ -44,6 +45,9 @@ struct RunOptions {
   std::ostream* progress = nullptr;               ///< progress line for long runs, or none
   double progress_after = 1.0;                    ///< wall-clock time before the progress line appears [s]
   std::function<void(const haptics::Snapshot&)> on_tick;  ///< called after every tick (tests), or none
+  /// Called after every tick with its snapshot and whether E has been caught yet (compare's recorder), or
+  /// empty. Must not throw.
+  std::function<void(const haptics::Snapshot&, bool caught)> on_tick_caught;
 };
 
 /// What one run measured (the JSON summary's fields).
