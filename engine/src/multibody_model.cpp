@@ -403,6 +403,14 @@ MultibodyModel::MultibodyModel(const SimulationParams& p)
   w.InflateObstacles(false, p.obstacles);
   SetState(Eigen::Vector4d::Zero());
   w.world.performDiscreteCollisionDetection();
+  if (p.obstacles.count > 0) {
+    // The inflated discs' contacts leave state in the solver (the MLCP's last solution, the pair cache)
+    // that pushed the five-bar's E 1.4 mm on the first step after a reset: one quiet step at rest with the
+    // discs at their own size, then the rest state again.
+    w.StepWorld();
+    SetState(Eigen::Vector4d::Zero());
+    w.world.performDiscreteCollisionDetection();
+  }
 }
 
 MultibodyModel::~MultibodyModel() = default;

@@ -304,7 +304,13 @@ TEST(ResultsTest, HeaderCarriesTheSchemaVersion) {
 
 TEST(ResultsTest, SchemaOneIsReadButNotAppendedTo) {
   test::TempPath file("v1.csv");
-  test::WriteFile(file.str(), ResultsColumns() + "\n" + FormatResultRow(Row("old", 3)) + "\n");
+  // Schema 1: its 14 columns (up to force_max_n) and no schema line; the later columns read as 0.
+  const std::string v1_columns =
+      "timestamp,participant,scene,case,mechanism,device,force_feedback,behaviour,reached,time_s,index_min,"
+      "index_max,path_length_m,force_max_n";
+  std::string v1_row = FormatResultRow(Row("old", 3));
+  for (int k = 0; k < 4; ++k) v1_row.resize(v1_row.rfind(','));  // drop the 4 columns schema 2 added
+  test::WriteFile(file.str(), v1_columns + "\n" + v1_row + "\n");
   ResultsFile rf;
   ASSERT_FALSE(ReadResults(file.str(), &rf).has_value());
   ASSERT_EQ(rf.rows.size(), 1u);
