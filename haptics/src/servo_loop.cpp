@@ -199,7 +199,9 @@ void ServoLoop::Apply(const Command& c) {
     case CommandKind::kSetMode:
       if (!sim_->SetMode(c.mode)) Post(Notice::kModeRejected, "mode change rejected: end-effector unreachable");
       ghost_.Sync(*sim_);
-      safety_.Reset();
+      // No re-engagement: the new mode keeps E where it was, so the coupler's stretch, and the force on the
+      // hand, carry on unchanged (a reset waited for the force to fall below the engage threshold, which a
+      // hand pushing into a stop never lets it do, and dropped the force to zero in one tick).
       break;
     case CommandKind::kSetParams: {
       rebuilt_this_tick_ = true;  // allowed to allocate (Bullet rebuild)
@@ -231,14 +233,18 @@ void ServoLoop::Apply(const Command& c) {
     case CommandKind::kReset:
       if (!sim_->Reset(c.point, c.mode)) Post(Notice::kModeRejected, "reset rejected: point unreachable");
       ghost_.Sync(*sim_);
-      safety_.Reset();
+      // No re-engagement: the new mode keeps E where it was, so the coupler's stretch, and the force on the
+      // hand, carry on unchanged (a reset waited for the force to fall below the engage threshold, which a
+      // hand pushing into a stop never lets it do, and dropped the force to zero in one tick).
       break;
     case CommandKind::kResetJoints:
       if (!sim_->ResetJoints(c.point, c.assembly)) {
         Post(Notice::kModeRejected, "joint reset rejected: cannot assemble");
       }
       ghost_.Sync(*sim_);
-      safety_.Reset();
+      // No re-engagement: the new mode keeps E where it was, so the coupler's stretch, and the force on the
+      // hand, carry on unchanged (a reset waited for the force to fall below the engage threshold, which a
+      // hand pushing into a stop never lets it do, and dropped the force to zero in one tick).
       break;
     case CommandKind::kSetMapping:
       mappings_[Index(c.device)] = c.mapping;

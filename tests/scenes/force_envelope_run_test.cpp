@@ -105,14 +105,44 @@ TEST(ForceEnvelopeRunTest, HandPushingThroughAStopLeavesTheDynamicArmOnIt) {
 
 class ShippedCaseTest : public ::testing::TestWithParam<Behaviour> {};
 
+// The kinematic-against-dynamic lessons (issue 12) drive the device past its envelope on purpose: heavy
+// links flicked or swung at 0.5-0.6 m/s by a firm hand, a stop or a singularity wall pushed through. There
+// the model asks for more than a Touch can render, so the force is clipped, and must be reported as such.
+bool ExceedsTheDeviceOnPurpose(const std::string& file, const std::string& case_name) {
+  const auto ends_with = [&](const char* tail) {
+    const std::string t(tail);
+    return file.size() >= t.size() && file.compare(file.size() - t.size(), t.size(), t) == 0;
+  };
+  return (ends_with("lesson_fivebar_dynamic.toml") && case_name == "flick") ||
+         (ends_with("lesson_serial_dynamic.toml") && (case_name == "bend" || case_name == "slam"));
+}
+
 // Every case of every shipped scene with the scripted hand (Touch envelope): nothing clipped, and while the
-// friction slides, the friction part of the force sent is F(d).
+// friction slides, the friction part of the force sent is F(d). The lessons that exceed the device on
+// purpose instead report their clipping, and the force sent still never exceeds the peak force.
 TEST_P(ShippedCaseTest, FrictionIsRenderedUnclippedOnEveryCase) {
   const Behaviour b = GetParam();
-  int runs = 0;
+  const haptics::ForceEnvelope touch = haptics::TouchEnvelope();
+  int runs = 0, over_envelope_runs = 0;
   for (const std::string& file : test::ShippedScenes()) {
     const Scene scene = Load(file);
     for (const StudyCase& c : scene.cases) {
+      if (ExceedsTheDeviceOnPurpose(file, c.name)) {
+        RunOptions o;
+        o.case_name = c.name;
+        o.mechanism = c.mechanism;
+        o.behaviour = b;
+        double sent_max = 0;
+        o.on_tick = [&](const haptics::Snapshot& s) { sent_max = std::max(sent_max, s.f_D_sent.norm()); };
+        const RunSummary sum = RunCase(scene, o);
+        const std::string what = file + " " + c.name + ": " + SummaryJson(sum);
+        EXPECT_LE(sent_max, touch.peak_force + kThirdLawTol) << what;
+        if (sum.force_clipped_s > 0.0) {
+          EXPECT_GT(sum.force_error_max_n, kFidelity * sum.friction_c_n) << what;  // reported, not hidden
+        }
+        ++over_envelope_runs;
+        continue;
+      }
       const double c_n = scene.Setup(c.mechanism).params.friction.c;
       RunOptions o;
       o.case_name = c.name;
@@ -136,6 +166,7 @@ TEST_P(ShippedCaseTest, FrictionIsRenderedUnclippedOnEveryCase) {
     }
   }
   EXPECT_GE(runs, 6);
+  EXPECT_EQ(over_envelope_runs, 3);  // the list above names cases that exist
 }
 
 INSTANTIATE_TEST_SUITE_P(Behaviours, ShippedCaseTest, ::testing::Values(Behaviour::kKinematic, Behaviour::kDynamic),
