@@ -23,7 +23,12 @@ std::string Fmt(const char* f, double a) {
   std::snprintf(buf, sizeof(buf), f, a);
   return buf;
 }
-std::string Point(const Eigen::Vector2d& p) { return "(" + Fmt("%.4g", p.x()) + ", " + Fmt("%.4g", p.y()) + ")"; }
+// One snprintf, no operator+ chain: GCC 12 at -O3 warns falsely (-Wrestrict) on the temporaries.
+std::string Point(const Eigen::Vector2d& p) {
+  char buf[80];
+  std::snprintf(buf, sizeof(buf), "(%.4g, %.4g)", p.x(), p.y());
+  return buf;
+}
 
 std::string ModeName(MechanismKind k, const engine::Mode& m) {
   auto sign = [](int s) { return s > 0 ? "+" : "-"; };
