@@ -509,7 +509,7 @@ void App::StepScript(double now_s) {
         camera_touched_ = true;
         break;
       case ScriptVerb::kZoom:
-        frame_.camera.Zoom(st.seconds);
+        frame_.camera.Zoom(st.zoom_steps);
         camera_touched_ = true;
         break;
       case ScriptVerb::kCase: {

@@ -95,8 +95,8 @@ std::vector<ScriptStep> ParseScript(const std::string& text, const std::string& 
     } else if (verb == "zoom") {
       need(2, 2, "zoom STEPS");
       s.verb = ScriptVerb::kZoom;
-      s.seconds = Number(tok[1], name, line, raw);
-      if (std::abs(s.seconds) > 100) Fail(name, line, "STEPS must be within -100..100", raw);
+      s.zoom_steps = Number(tok[1], name, line, raw);
+      if (std::abs(s.zoom_steps) > 100) Fail(name, line, "STEPS must be within -100..100", raw);
     } else if (verb == "case") {
       need(3, 3, "case MECH NAME");
       s.verb = ScriptVerb::kCase;

@@ -37,7 +37,8 @@ struct ScriptStep {
   ScriptVerb verb = ScriptVerb::kWait;
   int mechanism = 0;                                 ///< 0 serial, 1 five-bar
   Eigen::Vector2d p_W = Eigen::Vector2d::Zero();     ///< hover / move point in the mechanism's W [m]
-  double seconds = 0;                                ///< move / wait duration [s]
+  double seconds = 0;                                ///< move / wait duration [s], never negative
+  double zoom_steps = 0;                             ///< zoom: wheel steps, + in, - out
   int frames = 0;                                    ///< frames N
   std::vector<int> ints;                             ///< mode signs
   std::string text;                                  ///< key, case name, layer name, field

@@ -66,5 +66,16 @@ TEST(ScriptTest, MissingFileIsAnInputError) {
   EXPECT_THROW(LoadScript("/nonexistent/dir/x.script"), std::invalid_argument);
 }
 
+// Found by fuzz_script: a zoom out was stored as a negative duration. The steps go in a field of their own
+// and every duration stays >= 0.
+TEST(ScriptTest, ZoomOutIsStepsNotANegativeDuration) {
+  const auto steps = ParseScript("zoom -5\nzoom 2.5\n", "zoom.script");
+  ASSERT_EQ(steps.size(), 2u);
+  EXPECT_EQ(steps[0].verb, ScriptVerb::kZoom);
+  EXPECT_EQ(steps[0].zoom_steps, -5.0);
+  EXPECT_EQ(steps[0].seconds, 0.0);
+  EXPECT_EQ(steps[1].zoom_steps, 2.5);
+}
+
 }  // namespace
 }  // namespace kinhaptics::gui
