@@ -4,6 +4,7 @@ add_library(kinhaptics_mechanisms STATIC
   src/serial_arm.cpp
   src/five_bar.cpp
   src/friction.cpp
+  src/linkage.cpp
   src/fast_kinematics.cpp
   src/workspace_map.cpp
   src/aspect_path.cpp

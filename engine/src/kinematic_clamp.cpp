@@ -39,8 +39,7 @@ bool LinksSweepThrough(const SimulationParams& p, const Eigen::Vector4d& q_ref, 
   if (LinksCross(p, q, kLinkObstacleTol)) return true;
   double r_min = o.discs[0].radius;
   for (int i = 1; i < o.count; ++i) r_min = std::min(r_min, o.discs[i].radius);
-  const double reach = p.kind == MechanismKind::kSerial ? p.serial.l1 + p.serial.l2
-                                                        : std::max(p.fivebar.l1 + p.fivebar.l3, p.fivebar.l2 + p.fivebar.l4);
+  const double reach = mechanisms::Reach(p.linkage);
   const double travel = (q - q_ref).cwiseAbs().maxCoeff() * reach;
   const int n = std::min(kMaxSweepSamples, static_cast<int>(std::ceil(travel / (0.25 * r_min))));
   for (int k = 1; k < n; ++k) {
@@ -56,9 +55,7 @@ struct Verdict {
   int index = 0;  // the leg or the joint
 };
 
-const std::array<mechanisms::JointLimit, 2>& Limits(const SimulationParams& p) {
-  return p.kind == MechanismKind::kSerial ? p.serial.limits : p.fivebar.limits;
-}
+const std::array<mechanisms::JointLimit, 2>& Limits(const SimulationParams& p) { return mechanisms::Limits(p.linkage); }
 
 double Near(double a, double ref) { return ref + WrapAngle(a - ref); }
 
@@ -67,10 +64,12 @@ struct Leg {
   Eigen::Vector2d c;
   double outer, inner;
 };
-int NumLegs(const SimulationParams& p) { return p.kind == MechanismKind::kSerial ? 1 : 2; }
+int NumLegs(const SimulationParams& p) { return mechanisms::IsSerial(p.linkage) ? 1 : 2; }
 Leg GetLeg(const SimulationParams& p, int i) {
-  if (p.kind == MechanismKind::kSerial) return {{0, 0}, p.serial.l1 + p.serial.l2, std::abs(p.serial.l1 - p.serial.l2)};
-  const auto& fb = p.fivebar;
+  if (const mechanisms::SerialArm* arm = mechanisms::AsSerial(p.linkage)) {
+    return {{0, 0}, arm->l1 + arm->l2, std::abs(arm->l1 - arm->l2)};
+  }
+  const auto& fb = *mechanisms::AsFiveBar(p.linkage);
   if (i == 0) return {{0, 0}, fb.l1 + fb.l3, std::abs(fb.l1 - fb.l3)};
   return {{fb.l0, 0}, fb.l2 + fb.l4, std::abs(fb.l2 - fb.l4)};
 }
@@ -78,15 +77,11 @@ Leg GetLeg(const SimulationParams& p, int i) {
 // Inverse kinematics in the mode, unwrapped near q_ref, without the feasibility checks.
 std::optional<Eigen::Vector4d> RawInverse(const SimulationParams& p, const Mode& mode, const Eigen::Vector2d& p_WE,
                                           const Eigen::Vector4d& q_ref) {
-  if (p.kind == MechanismKind::kSerial) {
-    const auto q = mechanisms::SolveInverse(p.serial, p_WE, mode.posture);
-    if (!q) return std::nullopt;
-    return Eigen::Vector4d(Near(q->x(), q_ref[0]), Near(q->y(), q_ref[1]), 0, 0);
-  }
-  const auto c = mechanisms::SolveInverse(p.fivebar, p_WE, mode.working);
+  const auto c = mechanisms::SolveInverse(p.linkage, p_WE, mode);
   if (!c) return std::nullopt;
-  return Eigen::Vector4d(Near(c->theta1, q_ref[0]), Near(c->theta2, q_ref[1]), Near(c->theta3, q_ref[2]),
-                         Near(c->theta4, q_ref[3]));
+  if (mechanisms::IsSerial(p.linkage)) return Eigen::Vector4d(Near((*c)[0], q_ref[0]), Near((*c)[1], q_ref[1]), 0, 0);
+  return Eigen::Vector4d(Near((*c)[0], q_ref[0]), Near((*c)[1], q_ref[1]), Near((*c)[2], q_ref[2]),
+                         Near((*c)[3], q_ref[3]));
 }
 
 Verdict Check(const SimulationParams& p, const Mode& mode, const Eigen::Vector2d& p_WE, const Eigen::Vector4d& q_ref,
@@ -110,7 +105,7 @@ Verdict Check(const SimulationParams& p, const Mode& mode, const Eigen::Vector2d
     if ((*q)[i] < limits[i].min - kLimitTol) return {Fail::kLimitMin, i};
     if ((*q)[i] > limits[i].max + kLimitTol) return {Fail::kLimitMax, i};
   }
-  if (p.kind == MechanismKind::kFiveBar && mode.assembly * std::sin((*q)[3] - (*q)[2]) < kAssemblyMargin) {
+  if (!mechanisms::IsSerial(p.linkage) && mode.assembly * std::sin((*q)[3] - (*q)[2]) < kAssemblyMargin) {
     return {Fail::kAssembly, 0};
   }
   if ((*q - q_ref).cwiseAbs().maxCoeff() > kMaxJointJump) return {Fail::kJump, 0};
@@ -215,12 +210,13 @@ std::optional<Circle> BoundaryCircle(const SimulationParams& p, const Verdict& v
   if (v.fail != Fail::kLimitMin && v.fail != Fail::kLimitMax) return std::nullopt;
   const auto& lim = Limits(p)[v.index];
   const double b = v.fail == Fail::kLimitMin ? lim.min : lim.max;
-  if (p.kind == MechanismKind::kSerial) {
-    if (v.index == 0) return Circle{mechanisms::ElbowPosition(p.serial, {b, 0.0}), p.serial.l2};
-    return Circle{{0, 0}, std::hypot(p.serial.l1 + p.serial.l2 * std::cos(b), p.serial.l2 * std::sin(b))};
+  if (const mechanisms::SerialArm* arm = mechanisms::AsSerial(p.linkage)) {
+    if (v.index == 0) return Circle{mechanisms::ElbowPosition(*arm, {b, 0.0}), arm->l2};
+    return Circle{{0, 0}, std::hypot(arm->l1 + arm->l2 * std::cos(b), arm->l2 * std::sin(b))};
   }
-  if (v.index == 0) return Circle{mechanisms::ElbowB1(p.fivebar, b), p.fivebar.l3};
-  return Circle{mechanisms::ElbowB2(p.fivebar, b), p.fivebar.l4};
+  const auto& fb = *mechanisms::AsFiveBar(p.linkage);
+  if (v.index == 0) return Circle{mechanisms::ElbowB1(fb, b), fb.l3};
+  return Circle{mechanisms::ElbowB2(fb, b), fb.l4};
 }
 
 std::optional<Eigen::Vector2d> Project(const Circle& k, const Eigen::Vector2d& target) {
@@ -248,8 +244,7 @@ std::optional<std::array<Eigen::Vector2d, 2>> Intersect(const Circle& a, const C
 }  // namespace
 
 Eigen::Vector2d EndEffector(const SimulationParams& p, const Eigen::Vector4d& q) {
-  if (p.kind == MechanismKind::kSerial) return mechanisms::EndEffectorPosition(p.serial, q.head<2>());
-  return mechanisms::EndEffectorPosition(p.fivebar, {q[0], q[1], q[2], q[3]});
+  return mechanisms::EndEffectorPosition(p.linkage, q);
 }
 
 std::optional<Eigen::Vector4d> SolveFeasible(const SimulationParams& p, const Mode& mode, const Eigen::Vector2d& p_WE,

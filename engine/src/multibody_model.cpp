@@ -331,9 +331,9 @@ struct MultibodyModel::World {
 };
 
 MultibodyModel::MultibodyModel(const SimulationParams& p)
-    : w_(std::make_unique<World>(p.obstacles.count * (p.kind == MechanismKind::kSerial ? 2 : 4))) {
+    : w_(std::make_unique<World>(p.obstacles.count * mechanisms::LinkCount(p.linkage))) {
   World& w = *w_;
-  w.kind = p.kind;
+  w.kind = Kind(p);
   w.dt = p.dt;
   w.damping = p.physics.joint_damping;
   w.friction = p.physics.joint_friction;
@@ -345,14 +345,14 @@ MultibodyModel::MultibodyModel(const SimulationParams& p)
   w.world.getSolverInfo().m_globalCfm = 0.0;
   const auto& m = p.physics.mass;
   std::array<mechanisms::JointLimit, 2> limits;
-  if (p.kind == MechanismKind::kSerial) {
-    w.AddChain(btVector3(0, 0, 0), m[0], p.serial.l1, m[1], p.serial.l2);
-    w.tip_offset = {0.5 * p.serial.l2, 0.5 * p.serial.l2};
+  if (const mechanisms::SerialArm* arm = mechanisms::AsSerial(p.linkage)) {
+    w.AddChain(btVector3(0, 0, 0), m[0], arm->l1, m[1], arm->l2);
+    w.tip_offset = {0.5 * arm->l2, 0.5 * arm->l2};
     w.mass = {m[0], m[1], 0, 0};
-    w.length = {p.serial.l1, p.serial.l2, 0, 0};
-    limits = p.serial.limits;
+    w.length = {arm->l1, arm->l2, 0, 0};
+    limits = arm->limits;
   } else {
-    const auto& fb = p.fivebar;
+    const auto& fb = *mechanisms::AsFiveBar(p.linkage);
     btMultiBody* leg1 = w.AddChain(btVector3(0, 0, 0), m[0], fb.l1, m[2], fb.l3);
     btMultiBody* leg2 = w.AddChain(btVector3(fb.l0, 0, 0), m[1], fb.l2, m[3], fb.l4);
     w.tip_offset = {0.5 * fb.l3, 0.5 * fb.l4};

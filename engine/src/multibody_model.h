@@ -25,7 +25,7 @@ struct MultibodyState {
 
 class MultibodyModel {
  public:
-  /// Builds the world for params.kind (params assumed valid). Allocates; call outside the servo loop.
+  /// Builds the world for params.linkage (params assumed valid). Allocates; call outside the servo loop.
   explicit MultibodyModel(const SimulationParams& params);
   ~MultibodyModel();
   MultibodyModel(const MultibodyModel&) = delete;

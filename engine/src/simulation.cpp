@@ -56,30 +56,16 @@ FiveBarConfig ToConfig(const Eigen::Vector4d& q) { return {q[0], q[1], q[2], q[3
 
 // The mode of a configuration, keeping each sign of `prev` while its sine is (almost) zero.
 Mode TrackMode(const SimulationParams& p, const Eigen::Vector4d& q, const Mode& prev) {
-  auto track = [](double s, int prev_sign) { return std::abs(s) <= kModeHysteresis ? prev_sign : (s > 0 ? 1 : -1); };
-  Mode m = prev;
-  if (p.kind == MechanismKind::kSerial) {
-    m.posture = track(std::sin(q[1]), prev.posture);
-  } else {
-    m.working.s1 = track(std::sin(q[2] - q[0]), prev.working.s1);
-    m.working.s2 = track(std::sin(q[3] - q[1]), prev.working.s2);
-    m.assembly = track(std::sin(q[3] - q[2]), prev.assembly);
-  }
-  return m;
-}
-
-bool SameMode(const SimulationParams& p, const Mode& a, const Mode& b) {
-  if (p.kind == MechanismKind::kSerial) return a.posture == b.posture;
-  return a.working == b.working && a.assembly == b.assembly;
+  return mechanisms::TrackMode(Kind(p), q, prev, kModeHysteresis);
 }
 
 // A configuration's own mode; singular signs count as the asked mode's.
 bool InMode(const SimulationParams& p, const Eigen::Vector4d& q, const Mode& mode) {
-  return SameMode(p, TrackMode(p, q, mode), mode);
+  return mechanisms::SameMode(Kind(p), TrackMode(p, q, mode), mode);
 }
 
 bool WithinStops(const SimulationParams& p, const Eigen::Vector4d& q) {
-  const auto& limits = p.kind == MechanismKind::kSerial ? p.serial.limits : p.fivebar.limits;
+  const auto& limits = mechanisms::Limits(p.linkage);
   for (int i = 0; i < 2; ++i) {
     if (limits[i].enabled && !(q[i] >= limits[i].min && q[i] <= limits[i].max)) return false;
   }
@@ -89,12 +75,12 @@ bool WithinStops(const SimulationParams& p, const Eigen::Vector4d& q) {
 // The configuration for actuated angles (t1, t2) in the mode's assembly, with actuated angles moved into the
 // stops' ranges; nullopt when it does not assemble, leaves the mode or lies beyond a stop.
 std::optional<Eigen::Vector4d> FromActuated(const SimulationParams& p, const Mode& mode, double t1, double t2) {
-  const auto& limits = p.kind == MechanismKind::kSerial ? p.serial.limits : p.fivebar.limits;
+  const auto& limits = mechanisms::Limits(p.linkage);
   t1 = mechanisms::UnwrapIntoRange(t1, limits[0]);
   t2 = mechanisms::UnwrapIntoRange(t2, limits[1]);
   Eigen::Vector4d q(t1, t2, 0, 0);
-  if (p.kind == MechanismKind::kFiveBar) {
-    const auto c = mechanisms::SolveDirect(p.fivebar, {t1, t2}, mode.assembly);
+  if (const mechanisms::FiveBar* fb = mechanisms::AsFiveBar(p.linkage)) {
+    const auto c = mechanisms::SolveDirect(*fb, {t1, t2}, mode.assembly);
     if (!c) return std::nullopt;
     q[2] = c->theta3;
     q[3] = c->theta4;
@@ -113,7 +99,7 @@ double JointDistance(const Eigen::Vector4d& a, const Eigen::Vector4d& b) {
 // Grid over the actuated angles (the stops' ranges, or the full turn); calls f(t1, t2) for each node.
 template <typename F>
 void ForGrid(const SimulationParams& p, F&& f) {
-  const auto& limits = p.kind == MechanismKind::kSerial ? p.serial.limits : p.fivebar.limits;
+  const auto& limits = mechanisms::Limits(p.linkage);
   auto range = [](const mechanisms::JointLimit& l) {
     return l.enabled ? std::pair{l.min, l.max} : std::pair{-mechanisms::kPi, mechanisms::kPi};
   };
@@ -127,8 +113,7 @@ void ForGrid(const SimulationParams& p, F&& f) {
 }
 
 mechanisms::Definers DefinersOf(const SimulationParams& p, const Eigen::Vector4d& q) {
-  if (p.kind == MechanismKind::kSerial) return mechanisms::ComputeDefiners(p.serial, q.head<2>());
-  return mechanisms::ComputeDefiners(p.fivebar, ToConfig(q));
+  return mechanisms::ComputeDefiners(p.linkage, q);
 }
 
 // The documented start pose: in the mode, within the stops, the largest composed definer on the grid
@@ -136,7 +121,7 @@ mechanisms::Definers DefinersOf(const SimulationParams& p, const Eigen::Vector4d
 std::optional<Eigen::Vector4d> StartPose(const SimulationParams& p, const Mode& mode) {
   std::optional<Eigen::Vector4d> best;
   double best_score = -1;
-  const auto& limits = p.kind == MechanismKind::kSerial ? p.serial.limits : p.fivebar.limits;
+  const auto& limits = mechanisms::Limits(p.linkage);
   double mid[2];
   for (int i = 0; i < 2; ++i) mid[i] = limits[i].enabled ? 0.5 * (limits[i].min + limits[i].max) : 0.5 * mechanisms::kPi;
   ForGrid(p, [&](double t1, double t2) {
@@ -168,7 +153,7 @@ std::optional<Eigen::Vector4d> NearestPose(const SimulationParams& p, const Mode
       best = q;
     }
   };
-  const auto& limits = p.kind == MechanismKind::kSerial ? p.serial.limits : p.fivebar.limits;
+  const auto& limits = mechanisms::Limits(p.linkage);
   double t1 = q_ref[0], t2 = q_ref[1];
   if (limits[0].enabled) t1 = std::clamp(mechanisms::UnwrapIntoRange(t1, limits[0]), limits[0].min, limits[0].max);
   if (limits[1].enabled) t2 = std::clamp(mechanisms::UnwrapIntoRange(t2, limits[1]), limits[1].min, limits[1].max);
@@ -181,14 +166,7 @@ std::optional<Eigen::Vector4d> NearestPose(const SimulationParams& p, const Mode
 
 }  // namespace
 
-std::string_view ToString(MechanismKind k) { return k == MechanismKind::kSerial ? "serial" : "fivebar"; }
 std::string_view ToString(Behaviour b) { return b == Behaviour::kKinematic ? "kinematic" : "dynamic"; }
-
-std::optional<MechanismKind> ParseMechanismKind(std::string_view s) {
-  if (s == "serial") return MechanismKind::kSerial;
-  if (s == "fivebar") return MechanismKind::kFiveBar;
-  return std::nullopt;
-}
 
 std::optional<Behaviour> ParseBehaviour(std::string_view s) {
   if (s == "kinematic") return Behaviour::kKinematic;
@@ -197,9 +175,6 @@ std::optional<Behaviour> ParseBehaviour(std::string_view s) {
 }
 
 std::optional<std::string> Validate(const SimulationParams& p) {
-  if (p.kind != MechanismKind::kSerial && p.kind != MechanismKind::kFiveBar) {
-    return Field("kind", "serial or fivebar", static_cast<double>(p.kind));
-  }
   if (p.behaviour != Behaviour::kKinematic && p.behaviour != Behaviour::kDynamic) {
     return Field("behaviour", "kinematic or dynamic", static_cast<double>(p.behaviour));
   }
@@ -207,12 +182,8 @@ std::optional<std::string> Validate(const SimulationParams& p) {
       p.rendering != mechanisms::RenderingMode::kComposed) {
     return Field("rendering", "inside, outside or composed", static_cast<double>(p.rendering));
   }
-  if (p.kind == MechanismKind::kSerial) {
-    if (auto e = mechanisms::Validate(p.serial)) return e;
-  } else {
-    if (auto e = mechanisms::Validate(p.fivebar)) return e;
-  }
-  const int links = p.kind == MechanismKind::kSerial ? 2 : 4;
+  if (auto e = mechanisms::Validate(p.linkage)) return e;
+  const int links = mechanisms::LinkCount(p.linkage);
   for (int i = 0; i < links; ++i) {
     const double m = p.physics.mass[i];
     if (!std::isfinite(m) || !(m > 0.0)) {
@@ -244,10 +215,7 @@ std::optional<std::string> Validate(const SimulationParams& p) {
     // Joint damping is an explicit torque -c q_dot: stable for c dt / I < 2 with I the smallest inertia a
     // joint moves, at least the lightest link's about its own centre, m l^2 / 12.
     double i_min = std::numeric_limits<double>::infinity();
-    const std::array<double, 4> lengths =
-        p.kind == MechanismKind::kSerial
-            ? std::array<double, 4>{p.serial.l1, p.serial.l2, 0, 0}
-            : std::array<double, 4>{p.fivebar.l1, p.fivebar.l2, p.fivebar.l3, p.fivebar.l4};
+    const std::array<double, 4> lengths = mechanisms::LinkLengths(p.linkage);
     for (int i = 0; i < links; ++i) i_min = std::min(i_min, p.physics.mass[i] * lengths[i] * lengths[i] / 12.0);
     const double c_max = 2.0 * i_min / p.dt;
     if (p.physics.joint_damping > c_max) {
@@ -291,10 +259,10 @@ struct Simulation::Impl {
       : params(p), friction(FrictionProxyParams{p.friction_stiffness, FrictionProxyParams{}.damping}) {}
 
   Eigen::Vector2d TipVelocity(const Eigen::Vector4d& qq, const Eigen::Vector4d& qd) const {
-    if (params.kind == MechanismKind::kSerial) {
-      return mechanisms::Jacobian(params.serial, qq.head<2>()) * qd.head<2>();
+    if (const mechanisms::SerialArm* arm = mechanisms::AsSerial(params.linkage)) {
+      return mechanisms::Jacobian(*arm, qq.head<2>()) * qd.head<2>();
     }
-    const auto& fb = params.fivebar;
+    const auto& fb = *mechanisms::AsFiveBar(params.linkage);
     // Leg 1: E = A1 + l1 u(t1) + l3 u(t3), all angles absolute.
     return Eigen::Vector2d(-fb.l1 * std::sin(qq[0]) * qd[0] - fb.l3 * std::sin(qq[2]) * qd[2],
                            fb.l1 * std::cos(qq[0]) * qd[0] + fb.l3 * std::cos(qq[2]) * qd[2]);
@@ -302,10 +270,7 @@ struct Simulation::Impl {
 
   // Joint torques equivalent to a force f_E_W on E: J^T f (five-bar J = A^-1 B); zero on a parallel singularity.
   Eigen::Vector2d JointTorque(const Eigen::Vector4d& qq, const Eigen::Vector2d& f_E_W) const {
-    if (params.kind == MechanismKind::kSerial) {
-      return mechanisms::Jacobian(params.serial, qq.head<2>()).transpose() * f_E_W;
-    }
-    const auto j = mechanisms::Jacobian(params.fivebar, ToConfig(qq));
+    const auto j = mechanisms::Jacobian(params.linkage, qq);
     return j ? Eigen::Vector2d(j->transpose() * f_E_W) : Eigen::Vector2d::Zero();
   }
 
@@ -351,25 +316,24 @@ struct Simulation::Impl {
             bool clamped) {
     StepOutput& o = out;
     o.q = Eigen::Vector2d(WrapAngle(q[0]), WrapAngle(q[1]));
-    o.theta3 = params.kind == MechanismKind::kFiveBar ? WrapAngle(q[2]) : 0.0;
-    o.theta4 = params.kind == MechanismKind::kFiveBar ? WrapAngle(q[3]) : 0.0;
+    const bool serial = mechanisms::IsSerial(params.linkage);
+    o.theta3 = serial ? 0.0 : WrapAngle(q[2]);
+    o.theta4 = serial ? 0.0 : WrapAngle(q[3]);
     o.p_WE = p_WE;
     o.v_WE = v_WE;
     o.mode = mode;
     o.definers = DefinersOf(params, q);
     o.definer = o.definers.Get(params.rendering);
-    if (params.kind == MechanismKind::kSerial) {
+    o.limit_index = mechanisms::JointLimitIndex(params.linkage, q);
+    o.loop_gap = 0;
+    if (serial) {
       o.index_j = mechanisms::SingularityIndex(q.head<2>());
       o.index_a = o.index_b = 0;
-      o.limit_index = mechanisms::JointLimitIndex(params.serial, q.head<2>());
-      o.loop_gap = 0;
     } else {
       const FiveBarConfig c = ToConfig(q);
       o.index_j = 0;
       o.index_a = mechanisms::IndexA(c);
       o.index_b = mechanisms::IndexB(c);
-      o.limit_index = mechanisms::JointLimitIndex(params.fivebar, c);
-      o.loop_gap = 0;
     }
     o.obstacle_contact = internal::ContactDisc(params, q, p_WE);
     o.obstacle_penetration = internal::Penetration(params.obstacles, p_WE);
@@ -482,9 +446,8 @@ struct Simulation::Impl {
     out.coupler_work = work_before + work_step;
     // The joint torques of the force that was applied, at the configuration it was applied in.
     out.joint_torque = JointTorque(q_before, f_E);
-    if (params.kind == MechanismKind::kFiveBar) {
-      const auto& fb = params.fivebar;
-      const Eigen::Vector2d e2 = mechanisms::ElbowB2(fb, q[1]) + fb.l4 * Eigen::Vector2d(std::cos(q[3]), std::sin(q[3]));
+    if (const mechanisms::FiveBar* fb = mechanisms::AsFiveBar(params.linkage)) {
+      const Eigen::Vector2d e2 = mechanisms::ElbowB2(*fb, q[1]) + fb->l4 * Eigen::Vector2d(std::cos(q[3]), std::sin(q[3]));
       out.loop_gap = (out.p_WE - e2).norm();
     }
   }
@@ -535,17 +498,13 @@ bool Simulation::Reset(const Eigen::Vector2d& p_WE, const Mode& mode) {
   if (!p_WE.allFinite()) return false;
   // The joint-jump guard does not apply to a reset: solve near the current pose, then accept any branch.
   auto raw = [&]() -> std::optional<Eigen::Vector4d> {
-    if (s.params.kind == MechanismKind::kSerial) {
-      const auto q = mechanisms::SolveInverse(s.params.serial, p_WE, mode.posture);
-      if (!q) return std::nullopt;
-      return FromActuated(s.params, mode, q->x(), q->y());
-    }
-    const auto c = mechanisms::SolveInverse(s.params.fivebar, p_WE, mode.working);
+    const auto c = mechanisms::SolveInverse(s.params.linkage, p_WE, mode);
     if (!c) return std::nullopt;
+    if (mechanisms::IsSerial(s.params.linkage)) return FromActuated(s.params, mode, (*c)[0], (*c)[1]);
     Mode m = mode;
-    m.assembly = mechanisms::AssemblyMode(*c);
+    m.assembly = mechanisms::AssemblyMode(ToConfig(*c));
     if (m.assembly != mode.assembly) return std::nullopt;
-    auto q = FromActuated(s.params, m, c->theta1, c->theta2);
+    auto q = FromActuated(s.params, m, (*c)[0], (*c)[1]);
     if (q && (internal::EndEffector(s.params, *q) - p_WE).norm() > 1e-9) return std::nullopt;
     return q;
   }();
@@ -561,17 +520,18 @@ bool Simulation::ResetJoints(const Eigen::Vector2d& q, int assembly_mode) {
   Mode m = s.mode;
   m.assembly = assembly_mode >= 0 ? 1 : -1;
   Eigen::Vector4d full(q[0], q[1], 0, 0);
-  if (s.params.kind == MechanismKind::kFiveBar) {
-    const auto c = mechanisms::SolveDirect(s.params.fivebar, q, m.assembly);
+  const mechanisms::FiveBar* fb = mechanisms::AsFiveBar(s.params.linkage);
+  if (fb != nullptr) {
+    const auto c = mechanisms::SolveDirect(*fb, q, m.assembly);
     if (!c) return false;
     full << q[0], q[1], q[0] + WrapAngle(c->theta3 - q[0]), q[1] + WrapAngle(c->theta4 - q[1]);
     if (std::abs(std::sin(full[3] - full[2])) < internal::kAssemblyMargin) return false;
   }
-  const auto& limits = s.params.kind == MechanismKind::kSerial ? s.params.serial.limits : s.params.fivebar.limits;
+  const auto& limits = mechanisms::Limits(s.params.linkage);
   for (int i = 0; i < 2; ++i) {
     if (!mechanisms::WithinLimit(full[i], limits[i])) return false;
     const double u = mechanisms::UnwrapIntoRange(full[i], limits[i]);
-    if (s.params.kind == MechanismKind::kFiveBar) full[i + 2] += u - full[i];  // keep t3 - t1, t4 - t2
+    if (fb != nullptr) full[i + 2] += u - full[i];  // keep t3 - t1, t4 - t2
     full[i] = u;
   }
   // The configuration's own mode (a singular sign keeps the current one).
@@ -583,24 +543,18 @@ bool Simulation::ResetJoints(const Eigen::Vector2d& q, int assembly_mode) {
 bool Simulation::SetMode(const Mode& mode) {
   Impl& s = *impl_;
   const Eigen::Vector2d p_WE = internal::EndEffector(s.params, s.q);
-  if (s.params.kind == MechanismKind::kSerial) {
-    const auto q = mechanisms::SolveInverse(s.params.serial, p_WE, mode.posture);
-    if (!q) return false;
-    Mode m = s.mode;
-    m.posture = mode.posture;
-    const auto full = FromActuated(s.params, m, q->x(), q->y());
-    if (!full) return false;
-    s.mode = m;
-    s.Place(*full);
-    return true;
-  }
-  // Five-bar: the assembly mode follows from the working mode at E.
-  const auto c = mechanisms::SolveInverse(s.params.fivebar, p_WE, mode.working);
+  const auto c = mechanisms::SolveInverse(s.params.linkage, p_WE, mode);
   if (!c) return false;
   Mode m;
-  m.working = mode.working;
-  m.assembly = mechanisms::AssemblyMode(*c);
-  const auto full = FromActuated(s.params, m, c->theta1, c->theta2);
+  if (mechanisms::IsSerial(s.params.linkage)) {
+    m = s.mode;
+    m.posture = mode.posture;
+  } else {
+    // Five-bar: the assembly mode follows from the working mode at E.
+    m.working = mode.working;
+    m.assembly = mechanisms::AssemblyMode(ToConfig(*c));
+  }
+  const auto full = FromActuated(s.params, m, (*c)[0], (*c)[1]);
   if (!full) return false;
   s.mode = m;
   s.Place(*full);
@@ -612,8 +566,9 @@ std::optional<std::string> Simulation::SetParams(const SimulationParams& params)
   Impl& s = *impl_;
   const Eigen::Vector2d p_WE = internal::EndEffector(s.params, s.q);
   Mode mode = s.mode;
-  if (params.kind != s.params.kind) mode = Mode{};
-  const auto q = params.kind == s.params.kind ? NearestPose(params, mode, s.q, p_WE) : StartPose(params, mode);
+  const bool same_kind = Kind(params) == Kind(s.params);
+  if (!same_kind) mode = Mode{};
+  const auto q = same_kind ? NearestPose(params, mode, s.q, p_WE) : StartPose(params, mode);
   if (!q) return std::string("no configuration of the current mode fits the new parameters");
   const double time = s.out.time;
   s.params = params;

@@ -39,13 +39,13 @@ double RodEnergy(double m, double l, const Eigen::Vector2d& v_A, double theta, d
 // docs/CONVENTIONS.md; serial: t2 is relative to link 1).
 double LinkEnergy(const engine::SimulationParams& p, const Eigen::Vector4d& a, const Eigen::Vector4d& w) {
   const auto& m = p.physics.mass;
-  if (p.kind == MechanismKind::kSerial) {
-    const auto& s = p.serial;
+  if (const mechanisms::SerialArm* arm = mechanisms::AsSerial(p.linkage)) {
+    const auto& s = *arm;
     const Eigen::Vector2d v_elbow = s.l1 * w[0] * Normal(a[0]);
     return RodEnergy(m[0], s.l1, Eigen::Vector2d::Zero(), a[0], w[0]) +
            RodEnergy(m[1], s.l2, v_elbow, a[0] + a[1], w[0] + w[1]);
   }
-  const auto& f = p.fivebar;
+  const auto& f = *mechanisms::AsFiveBar(p.linkage);
   const Eigen::Vector2d v_b1 = f.l1 * w[0] * Normal(a[0]);
   const Eigen::Vector2d v_b2 = f.l2 * w[1] * Normal(a[1]);
   return RodEnergy(m[0], f.l1, Eigen::Vector2d::Zero(), a[0], w[0]) +
@@ -85,7 +85,7 @@ class Recorder {
     prev_ = a;
     have_prev_ = true;
     prev_mode_ = o.mode;
-    if (params_.kind == MechanismKind::kFiveBar && o.mode.assembly != prev_assembly_) ++fig_->assembly_flips;
+    if (!mechanisms::IsSerial(params_.linkage) && o.mode.assembly != prev_assembly_) ++fig_->assembly_flips;
     prev_assembly_ = o.mode.assembly;
     for (int i = 0; i < 2; ++i) {
       if (o.limit_torque[i] == 0.0) continue;  // not on a stop (or the coupler pulls it off)

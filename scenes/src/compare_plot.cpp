@@ -99,15 +99,11 @@ std::optional<std::string> WriteCompareFigure(const Scene& scene, const StudyCas
   const engine::SimulationParams& p = scene.Setup(c.mechanism).params;
   mech::WorkspaceMap map;
   const int cells = static_cast<int>(kMapCells);
-  if (serial) {
-    map = mech::ComputeMap(p.serial, mech::DefaultBox(p.serial), cells, cells);
-  } else {
-    map = mech::ComputeMap(p.fivebar, mech::DefaultBox(p.fivebar), cells, cells);
-  }
+  map = mech::ComputeMap(p.linkage, mech::DefaultBox(p.linkage), cells, cells);
   MapImageOptions opt;
   opt.layer = MapLayer::kIndex;
   opt.index = serial ? MapIndex::kJ : MapIndex::kA;
-  opt.mode = serial ? mech::SerialModeIndex(c.start_mode.posture) : mech::WorkingModeIndex(c.start_mode.working);
+  opt.mode = mech::ModeIndex(c.mechanism, c.start_mode);
 
   std::ostringstream title;
   title << (serial ? "Serial RR arm" : "Five-bar") << ", case " << c.name << ": kinematic against dynamic, "

@@ -7,6 +7,7 @@
 #include <optional>
 #include <queue>
 #include <utility>
+#include <variant>
 
 #include "kinhaptics/mechanisms/aspect_path.h"
 #include "kinhaptics/mechanisms/friction.h"
@@ -37,25 +38,20 @@ std::string ModeName(MechanismKind k, const engine::Mode& m) {
          (m.assembly > 0 ? "+1" : "-1");
 }
 
-int ModeIndex(MechanismKind k, const engine::Mode& m) {
-  return k == MechanismKind::kSerial ? mech::SerialModeIndex(m.posture) : mech::WorkingModeIndex(m.working);
-}
-
 class Checker {
  public:
   Checker(const MechanismSetup& setup, const StudyCase& c) : setup_(setup), case_(c), kind_(c.mechanism) {
     for (const auto& o : c.obstacles) obstacles_.push_back({o.p_WC, o.radius});
     const auto& p = setup.params;
-    map_ = kind_ == MechanismKind::kSerial ? mech::ComputeMap(p.serial, mech::DefaultBox(p.serial), kCheckGrid, kCheckGrid)
-                                           : mech::ComputeMap(p.fivebar, mech::DefaultBox(p.fivebar), kCheckGrid, kCheckGrid);
+    map_ = mech::ComputeMap(p.linkage, mech::DefaultBox(p.linkage), kCheckGrid, kCheckGrid);
   }
 
   // The same-aspect query in mode m, the five-bar's aspect held to m's assembly mode.
   mech::AspectPath Query(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const engine::Mode& m) const {
-    const int mode = ModeIndex(kind_, m);
+    const int mode = mech::ModeIndex(kind_, m);
     const auto& p = setup_.params;
-    mech::AspectPath path = kind_ == MechanismKind::kSerial ? mech::SameAspect(p.serial, map_, a, b, mode, obstacles_)
-                                                            : mech::SameAspect(p.fivebar, map_, a, b, mode, obstacles_);
+    mech::AspectPath path = std::visit([&](const auto& l) { return mech::SameAspect(l, map_, a, b, mode, obstacles_); },
+                                       p.linkage);
     if (path.status == mech::PathStatus::kFound && kind_ == MechanismKind::kFiveBar &&
         map_.aspects[static_cast<std::size_t>(path.origin_aspect)].assembly_mode != m.assembly) {
       path.status = mech::PathStatus::kDifferentAspect;
@@ -66,14 +62,9 @@ class Checker {
   // The active definer at p in mode m (analytic), nullopt when unreachable there within the stops.
   std::optional<double> Definer(const Eigen::Vector2d& p, const engine::Mode& m) const {
     const auto& sp = setup_.params;
-    if (kind_ == MechanismKind::kSerial) {
-      const auto q = mech::SolveInverse(sp.serial, p, m.posture);
-      if (!q || !mech::WithinLimits(sp.serial, *q)) return std::nullopt;
-      return mech::ComputeDefiners(sp.serial, *q).Get(sp.rendering);
-    }
-    const auto c = mech::SolveInverse(sp.fivebar, p, m.working);
-    if (!c || !mech::WithinLimits(sp.fivebar, *c) || mech::AssemblyMode(*c) != m.assembly) return std::nullopt;
-    return mech::ComputeDefiners(sp.fivebar, *c).Get(sp.rendering);
+    const auto q = mech::SolveInMode(sp.linkage, p, m);
+    if (!q) return std::nullopt;
+    return mech::ComputeDefiners(sp.linkage, *q).Get(sp.rendering);
   }
 
   // The widest path from a to b over the 4-connected cells of `aspect` in mode m that are not wholly inside
@@ -85,7 +76,7 @@ class Checker {
     Eigen::Vector2d p_W = Eigen::Vector2d::Zero();
   };
   Widest WidestPath(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const engine::Mode& m, int aspect) const {
-    const int mi = ModeIndex(kind_, m);
+    const int mi = mech::ModeIndex(kind_, m);
     const int ka = map_.CellOf(a), kb = map_.CellOf(b);
     Widest w;
     if (ka < 0 || kb < 0) return w;

@@ -37,14 +37,7 @@ constexpr double kStallFraction = 0.02;
 // Refresh period of the progress line [s].
 constexpr double kProgressPeriod = 0.25;
 
-std::string MechanismName(MechanismKind k) { return k == MechanismKind::kSerial ? "serial" : "fivebar"; }
 std::string BehaviourName(engine::Behaviour b) { return b == engine::Behaviour::kKinematic ? "kinematic" : "dynamic"; }
-
-// The parts of a mode that a mechanism uses.
-bool SameMode(MechanismKind k, const engine::Mode& a, const engine::Mode& b) {
-  if (k == MechanismKind::kSerial) return a.posture == b.posture;
-  return a.working == b.working && a.assembly == b.assembly;
-}
 
 const StudyCase& FindCase(const Scene& scene, const RunOptions& o) {
   if (scene.cases.empty()) throw std::invalid_argument("--case: the scene " + scene.path + " has no study case");
@@ -52,14 +45,14 @@ const StudyCase& FindCase(const Scene& scene, const RunOptions& o) {
     for (const auto& c : scene.cases) {
       if (!o.mechanism || c.mechanism == *o.mechanism) return c;
     }
-    throw std::invalid_argument("--mechanism: the scene has no case for " + MechanismName(*o.mechanism));
+    throw std::invalid_argument("--mechanism: the scene has no case for " + std::string(engine::ToString(*o.mechanism)));
   }
   const StudyCase* c = o.mechanism ? scene.FindCase(o.case_name, *o.mechanism) : scene.FindCase(o.case_name);
   if (c == nullptr) {
     std::string names;
-    for (const auto& k : scene.cases) names += (names.empty() ? "" : ", ") + MechanismName(k.mechanism) + "/" + k.name;
+    for (const auto& k : scene.cases) names += (names.empty() ? "" : ", ") + std::string(engine::ToString(k.mechanism)) + "/" + k.name;
     throw std::invalid_argument("--case: no case named '" + o.case_name + "'" +
-                                (o.mechanism ? " for the " + MechanismName(*o.mechanism) : std::string()) +
+                                (o.mechanism ? " for the " + std::string(engine::ToString(*o.mechanism)) : std::string()) +
                                 " (cases: " + names + ")");
   }
   return *c;
@@ -228,7 +221,7 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
   RunSummary sum;
   sum.scene = scene.path;
   sum.case_name = c.name;
-  sum.mechanism = MechanismName(c.mechanism);
+  sum.mechanism = std::string(engine::ToString(c.mechanism));
   sum.device = o.device;
   sum.behaviour = BehaviourName(cfg.sim.behaviour);
   if (!loop.simulation().Reset(c.p_WOrigin, c.start_mode)) {
@@ -287,7 +280,7 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
     if (o.on_tick) o.on_tick(s);
     ++sum.ticks;
 
-    if (!skip_crossing_check && !SameMode(c.mechanism, out.mode, prev_mode)) ++sum.singularity_crossings;
+    if (!skip_crossing_check && !mechanisms::SameMode(c.mechanism, out.mode, prev_mode)) ++sum.singularity_crossings;
     skip_crossing_check = false;
     prev_mode = out.mode;
 
@@ -295,7 +288,7 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
       // The command was applied at the start of this tick.
       mode_pending = false;
       mode_done = true;
-      if (SameMode(c.mechanism, out.mode, c.mode_change->mode)) {
+      if (mechanisms::SameMode(c.mechanism, out.mode, c.mode_change->mode)) {
         ++sum.mode_changes;
       } else {
         sum.stop_reason = "mode change rejected";

@@ -342,7 +342,7 @@ void ReadPhysics(TableReader& r, engine::LinkPhysics& phys, std::size_t n_links)
 }
 
 void ReadSerial(TableReader& r, MechanismSetup& s) {
-  mech::SerialArm& arm = s.params.serial;
+  mech::SerialArm& arm = *mech::AsSerial(s.params.linkage);
   arm.l1 = r.Positive("l1", arm.l1, "[m]");
   arm.l2 = r.Positive("l2", arm.l2, "[m]");
   arm.limits[0] = ReadLimit(r, "theta1_limits");
@@ -355,7 +355,7 @@ void ReadSerial(TableReader& r, MechanismSetup& s) {
 }
 
 void ReadFiveBar(TableReader& r, MechanismSetup& s) {
-  mech::FiveBar& fb = s.params.fivebar;
+  mech::FiveBar& fb = *mech::AsFiveBar(s.params.linkage);
   fb.l0 = r.Positive("l0", fb.l0, "[m]");
   fb.l1 = r.Positive("l1", fb.l1, "[m]");
   fb.l2 = r.Positive("l2", fb.l2, "[m]");
@@ -404,27 +404,11 @@ bool ReadModeKeys(TableReader& r, MechanismKind kind, engine::Mode& mode) {
 
 // The configuration putting E at p in mode, within the joint limits; false otherwise.
 bool ReachableInMode(const MechanismSetup& s, const Eigen::Vector2d& p, const engine::Mode& mode) {
-  if (s.params.kind == MechanismKind::kSerial) {
-    auto q = mech::SolveInverse(s.params.serial, p, mode.posture);
-    return q.has_value() && mech::WithinLimits(s.params.serial, *q);
-  }
-  auto c = mech::SolveInverse(s.params.fivebar, p, mode.working);
-  return c.has_value() && mech::WithinLimits(s.params.fivebar, *c) && mech::AssemblyMode(*c) == mode.assembly;
+  return mech::ReachableInMode(s.params.linkage, p, mode);
 }
 
 bool ReachableInAnyMode(const MechanismSetup& s, const Eigen::Vector2d& p) {
-  if (s.params.kind == MechanismKind::kSerial) {
-    for (int posture : {1, -1}) {
-      auto q = mech::SolveInverse(s.params.serial, p, posture);
-      if (q && mech::WithinLimits(s.params.serial, *q)) return true;
-    }
-    return false;
-  }
-  for (const auto& wm : mech::kWorkingModes) {
-    auto c = mech::SolveInverse(s.params.fivebar, p, wm);
-    if (c && mech::WithinLimits(s.params.fivebar, *c)) return true;
-  }
-  return false;
+  return mech::ReachableInAnyMode(s.params.linkage, p);
 }
 
 std::string PointText(const Eigen::Vector2d& p) { return "[" + Num(p.x()) + ", " + Num(p.y()) + "]"; }
@@ -663,8 +647,8 @@ Scene ParseOrThrow(std::string_view text, const std::string& name) {
   }
   Scene scene;
   scene.path = name;
-  scene.serial.params.kind = MechanismKind::kSerial;
-  scene.fivebar.params.kind = MechanismKind::kFiveBar;
+  scene.serial.params.linkage = mech::SerialArm{};
+  scene.fivebar.params.linkage = mech::FiveBar{};
   TableReader top(name, root, "");
   if (const toml::table* t = top.SubTable("scene")) {
     TableReader r(name, *t, "scene");
@@ -677,9 +661,9 @@ Scene ParseOrThrow(std::string_view text, const std::string& name) {
     TableReader r(name, *t, "simulation");
     ReadSimulation(r, common);
   }
-  common.kind = MechanismKind::kSerial;
+  common.linkage = mech::SerialArm{};
   scene.serial.params = common;
-  common.kind = MechanismKind::kFiveBar;
+  common.linkage = mech::FiveBar{};
   scene.fivebar.params = common;
   if (const toml::table* t = top.SubTable("serial")) {
     TableReader r(name, *t, "serial");

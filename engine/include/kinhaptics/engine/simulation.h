@@ -20,6 +20,7 @@
 
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/friction.h"
+#include "kinhaptics/mechanisms/linkage.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
 
 namespace kinhaptics::engine {
@@ -27,20 +28,15 @@ namespace internal {
 struct SimulationAccess;  // engine-private hooks for tests and benchmarks
 }
 
-enum class MechanismKind { kSerial, kFiveBar };
-enum class Behaviour { kKinematic, kDynamic };
-std::string_view ToString(MechanismKind k);
-std::string_view ToString(Behaviour b);
-std::optional<MechanismKind> ParseMechanismKind(std::string_view s);  ///< "serial" | "fivebar"
-std::optional<Behaviour> ParseBehaviour(std::string_view s);          ///< "kinematic" | "dynamic"
+/// The mechanism kind and the inverse-kinematic branch live with the linkage (mechanisms/linkage.h).
+using mechanisms::MechanismKind;
+using mechanisms::Mode;
+using mechanisms::ParseMechanismKind;  ///< "serial" | "fivebar"
+using mechanisms::ToString;
 
-/// The inverse-kinematic branch: serial posture (+1 / -1), five-bar working mode and assembly mode.
-struct Mode {
-  int posture = 1;                          ///< serial: sign sin(theta2)
-  mechanisms::WorkingMode working{1, 1};    ///< five-bar: (sign sin(t3 - t1), sign sin(t4 - t2))
-  int assembly = 1;                         ///< five-bar: sign sin(t4 - t3)
-  bool operator==(const Mode&) const = default;
-};
+enum class Behaviour { kKinematic, kDynamic };
+std::string_view ToString(Behaviour b);
+std::optional<Behaviour> ParseBehaviour(std::string_view s);          ///< "kinematic" | "dynamic"
 
 /// Inertial and dissipative properties of the links (both mechanisms read what they use).
 struct LinkPhysics {
@@ -78,9 +74,7 @@ struct ObstacleSet {
 
 /// Everything a Simulation needs; validated by Validate().
 struct SimulationParams {
-  MechanismKind kind = MechanismKind::kSerial;
-  mechanisms::SerialArm serial;
-  mechanisms::FiveBar fivebar;
+  mechanisms::Linkage linkage;  ///< the serial arm (default) or the five-bar: geometry and stops
   LinkPhysics physics;
   Behaviour behaviour = Behaviour::kKinematic;
   CouplerParams coupler;
@@ -91,7 +85,10 @@ struct SimulationParams {
   ObstacleSet obstacles;               ///< none by default (a study case sets its own)
 };
 
-/// Error naming the field and value, or nullopt. Checks the active mechanism only, and (dynamic) that the
+/// The linkage's kind (mechanisms::Kind(p.linkage)).
+inline MechanismKind Kind(const SimulationParams& p) { return mechanisms::Kind(p.linkage); }
+
+/// Error naming the field and value, or nullopt. Checks the linkage, and (dynamic) that the
 /// explicit coupler is stable on the links: (K dt^2 + 2 B dt) / (m_min / 4) <= 2.
 std::optional<std::string> Validate(const SimulationParams& p);
 

@@ -13,11 +13,13 @@
 #include <vector>
 
 #include "kinhaptics/mechanisms/five_bar.h"
+#include "kinhaptics/mechanisms/linkage.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
 
 namespace kinhaptics::mechanisms {
 
-enum class MapMechanism : std::uint8_t { kSerial, kFiveBar };
+/// The mechanism a map was computed for (the one kind of linkage.h).
+using MapMechanism = MechanismKind;
 
 /// Axis-aligned box of the plane of W [m].
 struct MapBox {
@@ -29,6 +31,8 @@ struct MapBox {
 MapBox DefaultBox(const SerialArm& arm);
 /// A square box covering disk(A1, l1 + l3) intersected with disk(A2, l2 + l4), with a 5 % margin.
 MapBox DefaultBox(const FiveBar& fb);
+/// The box of the linkage's mechanism (defined in linkage.cpp).
+MapBox DefaultBox(const Linkage& l);
 
 /// What a curve is. Type-1 is det J = 0 (serial arm) or det B = 0, a leg stretched or folded (five-bar);
 /// type-2 is det A = 0, the distal links aligned (five-bar only).
@@ -93,9 +97,6 @@ struct WorkspaceMap {
   int AspectCount(int mode) const;
 };
 
-/// Mode index of a serial posture (+1 -> 0, -1 -> 1).
-inline int SerialModeIndex(int posture) { return posture >= 0 ? 0 : 1; }
-
 /// Builds maps, keeping every buffer (its own and the map's) between calls: once warmed up at a size,
 /// Recompute does not allocate, so a GUI can call it every frame. Throws std::invalid_argument for invalid
 /// parameters, an empty box or nx, ny outside [2, 8192].
@@ -115,8 +116,13 @@ class MapBuilder {
   std::unique_ptr<Scratch> scratch_;
 };
 
+/// builder.Recompute for the linkage's mechanism (defined in linkage.cpp).
+void Recompute(MapBuilder& builder, const Linkage& l, const MapBox& box, int nx, int ny, WorkspaceMap* map);
+
 /// One-shot conveniences (allocate a fresh map).
 WorkspaceMap ComputeMap(const SerialArm& arm, const MapBox& box, int nx, int ny);
 WorkspaceMap ComputeMap(const FiveBar& fb, const MapBox& box, int nx, int ny);
+/// The map of the linkage's mechanism (defined in linkage.cpp).
+WorkspaceMap ComputeMap(const Linkage& l, const MapBox& box, int nx, int ny);
 
 }  // namespace kinhaptics::mechanisms

@@ -72,7 +72,7 @@ struct StudyCase {
 
 /// One linkage of the scene: everything its Simulation needs and its initial mode.
 struct MechanismSetup {
-  engine::SimulationParams params;  ///< kind, geometry, limits, masses, behaviour, coupler, friction, dt
+  engine::SimulationParams params;  ///< linkage (geometry, limits), masses, behaviour, coupler, friction, dt
   engine::Mode initial_mode;        ///< initial posture / working mode / assembly mode
   bool in_file = false;             ///< the file has this mechanism's section ([serial] / [fivebar])
 };
@@ -82,8 +82,8 @@ struct Scene {
   std::string path;         ///< the file it was read from ("<default>" for the built-in default scene)
   std::string title;        ///< [scene] title
   std::string text;         ///< [scene] text, shown to the student
-  MechanismSetup serial;    ///< [serial] (+ [simulation]); params.kind == kSerial
-  MechanismSetup fivebar;   ///< [fivebar] (+ [simulation]); params.kind == kFiveBar
+  MechanismSetup serial;    ///< [serial] (+ [simulation]); params.linkage holds a SerialArm
+  MechanismSetup fivebar;   ///< [fivebar] (+ [simulation]); params.linkage holds a FiveBar
   std::vector<StudyCase> cases;  ///< [[case]] in file order
 
   /// The setup of one mechanism.
