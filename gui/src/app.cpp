@@ -71,6 +71,13 @@ nlohmann::json ModeJson(bool serial, const engine::Mode& mode) {
   return {{"working", {mode.working.s1, mode.working.s2}}, {"assembly", mode.assembly}};
 }
 
+// The link lengths as the status JSON lists them: serial [l1, l2]; five-bar [l0, l1, l2, l3, l4].
+nlohmann::json LengthsJson(const mech::Linkage& l) {
+  if (const mech::SerialArm* arm = mech::AsSerial(l)) return nlohmann::json::array({arm->l1, arm->l2});
+  const mech::FiveBar& fb = *mech::AsFiveBar(l);
+  return nlohmann::json::array({fb.l0, fb.l1, fb.l2, fb.l3, fb.l4});
+}
+
 }  // namespace
 
 App::App(const AppOptions& options) : options_(options), eval_(std::make_unique<Evaluation>()) {
@@ -144,8 +151,8 @@ void App::ApplyScene(const scenes::Scene& scene) {
   }
   // Place the two base frames side by side: the serial arm's map box left of x = 0, the five-bar's right.
   constexpr double kGap = 0.02;  // half the gap between the two map boxes [m]
-  const mech::MapBox bs = mech::DefaultBox(sides_[kSerial]->params.serial);
-  const mech::MapBox bf = mech::DefaultBox(sides_[kFiveBar]->params.fivebar);
+  const mech::MapBox bs = mech::DefaultBox(sides_[kSerial]->params.linkage);
+  const mech::MapBox bf = mech::DefaultBox(sides_[kFiveBar]->params.linkage);
   sides_[kSerial]->offset = {-kGap - bs.max_W.x(), -(bs.min_W.y() + bs.max_W.y()) / 2};
   sides_[kFiveBar]->offset = {kGap - bf.min_W.x(), -(bf.min_W.y() + bf.max_W.y()) / 2};
   StartLoops();
@@ -186,7 +193,7 @@ std::optional<std::string> App::ReconnectStylus() {
 
 haptics::WorkspaceMapping App::StylusMapping(const Side& s) const {
   if (!stylus_found_) return haptics::WorkspaceMapping{};
-  const mech::MapBox box = s.IsSerial() ? mech::DefaultBox(s.params.serial) : mech::DefaultBox(s.params.fivebar);
+  const mech::MapBox box = mech::DefaultBox(s.params.linkage);
   return haptics::FitStylusMapping(box.min_W, box.max_W, stylus_->info());
 }
 
@@ -297,7 +304,7 @@ void App::SettleMode(int m) {
     if (s.snap.tick < s.mode_sent_tick + kAnswerTicks) return;
     s.mode_pending = false;
     s.reset_p_W.reset();
-    if (!SameMode(s.IsSerial(), live, s.mode) && s.mode_refusal.empty()) {
+    if (!mech::SameMode(mech::Kind(s.params.linkage), live, s.mode) && s.mode_refusal.empty()) {
       s.mode_refusal = ModeName(s.IsSerial(), s.mode) + " refused by the simulation" +
                        (s.notice.empty() ? std::string() : ": " + s.notice) + "; staying in " +
                        ModeName(s.IsSerial(), live);
@@ -311,7 +318,7 @@ void App::SelectCase(int index) {
   EndTrialEarly("the case was changed or restarted");
   current_case_ = index;
   const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(index)];
-  const int m = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
+  const int m = mech::Index(c.mechanism);
   shown_tab_ = m;  // the panel follows the chosen case
   // The case's obstacles go to its mechanism's loop (and leave the other's) before E is put on the origin.
   for (auto& sp : sides_) sp->loop->Send(haptics::Command::SetParams(LoopParams(*sp)));
@@ -341,20 +348,15 @@ int App::SideAt(const Eigen::Vector2d& p_world) const {
 
 double App::HoverDefiner(int m, const Eigen::Vector2d& p_W) const {
   const Side& s = *sides_[m];
-  if (s.IsSerial()) {
-    const auto q = mech::SolveInverse(s.params.serial, p_W, s.mode.posture);
-    if (!q || !mech::WithinLimits(s.params.serial, *q)) return 0;
-    return mech::ComputeDefiners(s.params.serial, *q).Get(s.params.rendering);
-  }
-  const auto c = mech::SolveInverse(s.params.fivebar, p_W, s.mode.working);
-  if (!c || !mech::WithinLimits(s.params.fivebar, *c)) return 0;
-  return mech::ComputeDefiners(s.params.fivebar, *c).Get(s.params.rendering);
+  const auto q = mech::SolveInverse(s.params.linkage, p_W, s.mode);
+  if (!q || !mech::WithinLimits(s.params.linkage, *q)) return 0;
+  return mech::ComputeDefiners(s.params.linkage, *q).Get(s.params.rendering);
 }
 
 void App::ResetView() {
   Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
   for (const auto& sp : sides_) {
-    const mech::MapBox b = sp->IsSerial() ? mech::DefaultBox(sp->params.serial) : mech::DefaultBox(sp->params.fivebar);
+    const mech::MapBox b = mech::DefaultBox(sp->params.linkage);
     lo = lo.cwiseMin(b.min_W + sp->offset);
     hi = hi.cwiseMax(b.max_W + sp->offset);
   }
@@ -516,7 +518,7 @@ void App::StepScript(double now_s) {
         int found = -1;
         for (std::size_t i = 0; i < scene_.cases.size(); ++i) {
           const scenes::StudyCase& c = scene_.cases[i];
-          const int cm = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
+          const int cm = mech::Index(c.mechanism);
           if (found < 0 && c.name == st.text && cm == st.mechanism) found = static_cast<int>(i);
         }
         if (found < 0) script_error_ = "script line " + std::to_string(st.line) + ": no case '" + st.text + "'";
@@ -672,7 +674,7 @@ void App::UpdateEvaluation() {
   Evaluation& ev = *eval_;
   if (current_case_ < 0) return;
   const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
-  const int m = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
+  const int m = mech::Index(c.mechanism);
   const Side& s = *sides_[m];
   const haptics::Snapshot& snap = s.snap;
   const Eigen::Vector2d p = snap.step.p_WE;
@@ -830,10 +832,10 @@ void App::BuildGeometry() {
     s.maps.AddCurves(frame_.overlay, layers_, mode, s.offset, std::max(0.0012, 2.0 * mpp), kCurveZ);
     const engine::StepOutput& st = s.snap.step;
     if (s.IsSerial()) {
-      DrawSerialArm(frame_.opaque, s.snap.params.serial, st.q, s.offset, kSerialLinkColour);
+      DrawSerialArm(frame_.opaque, *mech::AsSerial(s.snap.params.linkage), st.q, s.offset, kSerialLinkColour);
     } else {
       mech::FiveBarConfig c{st.q.x(), st.q.y(), st.theta3, st.theta4};
-      const mech::FiveBar& fb = s.snap.params.fivebar;  // the geometry in force in the loop (q belongs to it)
+      const mech::FiveBar& fb = *mech::AsFiveBar(s.snap.params.linkage);  // the geometry in force in the loop (q belongs to it)
       DrawFiveBar(frame_.opaque, fb, c, s.offset, kFiveBarLinkColour);
       if (layers_.ghosts) {
         // The other assembly mode at the same actuated angles, and the other working modes at the same E.
@@ -881,7 +883,7 @@ void App::BuildGeometry() {
     for (std::size_t i = 0; i < scene_.cases.size(); ++i) {
       if (static_cast<int>(i) == current_case_) continue;
       const scenes::StudyCase& c = scene_.cases[i];
-      const int m = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
+      const int m = mech::Index(c.mechanism);
       const double r = std::max(0.6 * c.catch_radius, 4 * mpp);
       Rgba o = kOriginLabelColour, t = kTargetLabelColour;
       o.r *= 0.7f, o.g *= 0.7f, o.b *= 0.7f, t.r *= 0.7f, t.g *= 0.7f, t.b *= 0.7f;
@@ -892,7 +894,7 @@ void App::BuildGeometry() {
   // Origin (yellow) and target (pink) of the current study case.
   if (current_case_ >= 0) {
     const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
-    const int m = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
+    const int m = mech::Index(c.mechanism);
     const double r = std::max(c.catch_radius, 5 * mpp);
     frame_.overlay.AddDisc(ToWorld(m, c.p_WOrigin), r, kMarkerZ, kOriginLabelColour, 0.6 * r);
     frame_.overlay.AddDisc(ToWorld(m, c.p_WTarget), r, kMarkerZ, kTargetLabelColour, 0.6 * r);
@@ -987,7 +989,7 @@ void App::DrawOverlays() {
   case_labels_.clear();
   if (current_case_ >= 0) {
     const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
-    const int m = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
+    const int m = mech::Index(c.mechanism);
     const auto po = frame_.camera.Project(vp, At(ToWorld(m, c.p_WOrigin), kMarkerZ));
     const auto pt = frame_.camera.Project(vp, At(ToWorld(m, c.p_WTarget), kMarkerZ));
     if (po && pt) {
@@ -1012,7 +1014,7 @@ void App::DrawOverlays() {
     for (std::size_t i = 0; i < scene_.cases.size(); ++i) {
       if (static_cast<int>(i) == current_case_) continue;
       const scenes::StudyCase& c = scene_.cases[i];
-      const int m = c.mechanism == MechanismKind::kSerial ? kSerial : kFiveBar;
+      const int m = mech::Index(c.mechanism);
       for (int end = 0; end < 2; ++end) {
         const auto p = frame_.camera.Project(vp, At(ToWorld(m, end == 0 ? c.p_WOrigin : c.p_WTarget), kMarkerZ));
         if (!p) continue;
@@ -1176,11 +1178,8 @@ std::string App::StatusJson() const {
         {"e_px", e ? json::array({e->x(), e->y()}) : json()},
         {"base_px", b ? json::array({b->x(), b->y()}) : json()},
         {"definer", sp->snap.step.definer},
-        {"lengths", sp->IsSerial() ? json::array({sp->params.serial.l1, sp->params.serial.l2})
-                                   : json::array({sp->params.fivebar.l0, sp->params.fivebar.l1, sp->params.fivebar.l2,
-                                                  sp->params.fivebar.l3, sp->params.fivebar.l4})},
-        {"has_limits", (sp->IsSerial() ? sp->params.serial.limits : sp->params.fivebar.limits)[0].enabled ||
-                           (sp->IsSerial() ? sp->params.serial.limits : sp->params.fivebar.limits)[1].enabled},
+        {"lengths", LengthsJson(sp->params.linkage)},
+        {"has_limits", mech::Limits(sp->params.linkage)[0].enabled || mech::Limits(sp->params.linkage)[1].enabled},
         {"mode_selected", ModeJson(sp->IsSerial(), sp->mode)},
         {"mode_live", ModeJson(sp->IsSerial(), sp->snap.step.mode)},
         {"mode_refusal", sp->mode_refusal},

@@ -30,8 +30,9 @@ struct ImDrawList;
 
 namespace kinhaptics::gui {
 
-inline constexpr int kSerial = 0;
-inline constexpr int kFiveBar = 1;
+/// Per-mechanism arrays and tabs are indexed by mechanisms::Index(kind): these are its two values.
+inline constexpr int kSerial = mechanisms::Index(mechanisms::MechanismKind::kSerial);
+inline constexpr int kFiveBar = mechanisms::Index(mechanisms::MechanismKind::kFiveBar);
 /// The panel's tabs: one per mechanism (kSerial, kFiveBar), then these.
 inline constexpr int kTabDevice = 2;
 inline constexpr int kTabEvaluation = 3;

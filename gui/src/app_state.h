@@ -47,7 +47,7 @@ struct App::Side {
 
   bool IsSerial() const { return index == kSerial; }
   int ModeIndex() const {
-    return IsSerial() ? mech::SerialModeIndex(mode.posture) : mech::WorkingModeIndex(mode.working);
+    return mech::ModeIndex(mech::Kind(params.linkage), mode);
   }
 };
 

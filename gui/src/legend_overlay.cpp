@@ -32,7 +32,7 @@ constexpr scenes::LegendRgb kBoxColour{24, 26, 31};
 
 std::vector<const scenes::LegendEntry*> App::LegendShown(int m) const {
   const Side& s = *sides_[m];
-  const auto& limits = s.IsSerial() ? s.params.serial.limits : s.params.fivebar.limits;
+  const auto& limits = mech::Limits(s.params.linkage);
   const bool any_limit = limits[0].enabled || limits[1].enabled;
   std::vector<const scenes::LegendEntry*> out;
   for (const scenes::LegendEntry& e : scenes::kLegendEntries) {

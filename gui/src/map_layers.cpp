@@ -24,6 +24,11 @@ bool Same(const mech::FiveBar& a, const mech::FiveBar& b) {
   return a.l0 == b.l0 && a.l1 == b.l1 && a.l2 == b.l2 && a.l3 == b.l3 && a.l4 == b.l4 &&
          a.limit_margin == b.limit_margin && SameLimits(a.limits, b.limits);
 }
+bool Same(const mech::Linkage& a, const mech::Linkage& b) {
+  if (a.index() != b.index()) return false;
+  if (const mech::SerialArm* arm = mech::AsSerial(a)) return Same(*arm, *mech::AsSerial(b));
+  return Same(*mech::AsFiveBar(a), *mech::AsFiveBar(b));
+}
 bool Same(const MapLayerToggles& a, const MapLayerToggles& b) {
   return a.reachable == b.reachable && a.index == b.index && a.aspects == b.aspects && a.shown_mode == b.shown_mode;
 }
@@ -61,25 +66,17 @@ double MapLayers::CellDefiner(int mode, int k, mech::RenderingMode rendering) co
 bool MapLayers::Update(const engine::SimulationParams& params, int cells, int mode, mech::RenderingMode rendering,
                        const MapLayerToggles& toggles, const Eigen::Vector2d& offset, PlaneImage* image) {
   bool recomputed = false;
-  const bool serial = params.kind == engine::MechanismKind::kSerial;
-  const bool changed = !valid_ || kind_ != params.kind || map_.nx != cells ||
-                       (serial ? !Same(serial_, params.serial) : !Same(fivebar_, params.fivebar));
+  const bool changed = !valid_ || map_.nx != cells || !Same(linkage_, params.linkage);
   if (changed) {
     // The box follows the geometry so that a longer link never runs off the map.
     try {
-      if (serial) {
-        builder_.Recompute(params.serial, mech::DefaultBox(params.serial), cells, cells, &map_);
-        serial_ = params.serial;
-      } else {
-        builder_.Recompute(params.fivebar, mech::DefaultBox(params.fivebar), cells, cells, &map_);
-        fivebar_ = params.fivebar;
-      }
+      mech::Recompute(builder_, params.linkage, mech::DefaultBox(params.linkage), cells, cells, &map_);
+      linkage_ = params.linkage;
       valid_ = true;
     } catch (const std::invalid_argument&) {
       valid_ = false;  // the caller validated the params; keep the last image
       return false;
     }
-    kind_ = params.kind;
     recomputed = true;
     dirty_ = true;
     ++recomputes_;

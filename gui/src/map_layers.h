@@ -53,9 +53,7 @@ class MapLayers {
   mechanisms::MapBuilder builder_;
   mechanisms::WorkspaceMap map_;
   bool valid_ = false;
-  engine::MechanismKind kind_ = engine::MechanismKind::kSerial;
-  mechanisms::SerialArm serial_;
-  mechanisms::FiveBar fivebar_;
+  mechanisms::Linkage linkage_;  // the geometry map_ was computed for (when valid_)
   // What the image shows, to repaint only on change.
   int painted_mode_ = -2;
   mechanisms::RenderingMode painted_rendering_ = mechanisms::RenderingMode::kComposed;

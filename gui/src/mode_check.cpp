@@ -47,32 +47,28 @@ std::string ModeName(bool serial, const engine::Mode& mode) {
   return buf;
 }
 
-bool SameMode(bool serial, const engine::Mode& a, const engine::Mode& b) {
-  if (serial) return a.posture == b.posture;
-  return a.working.s1 == b.working.s1 && a.working.s2 == b.working.s2 && a.assembly == b.assembly;
-}
-
 std::optional<std::string> WhyModeUnreachable(const engine::SimulationParams& params, const Eigen::Vector2d& p_WE,
                                               const engine::Mode& wanted) {
   char buf[256];
-  if (params.kind == engine::MechanismKind::kSerial) {
-    const auto q = mech::SolveInverse(params.serial, p_WE, wanted.posture);
+  if (const mech::SerialArm* arm = mech::AsSerial(params.linkage)) {
+    const auto q = mech::SolveInverse(*arm, p_WE, wanted.posture);
     if (!q) {
       std::snprintf(buf, sizeof buf, "posture %+d has no solution at E (%.3f, %.3f) m", wanted.posture, p_WE.x(),
                     p_WE.y());
       return std::string(buf);
     }
-    const std::string lim = LimitViolation(params.serial.limits, q->x(), q->y());
+    const std::string lim = LimitViolation(arm->limits, q->x(), q->y());
     if (!lim.empty()) return "posture " + std::string(wanted.posture > 0 ? "+1" : "-1") + " is not reachable here: " + lim;
     return std::nullopt;
   }
-  const auto c = mech::SolveInverse(params.fivebar, p_WE, wanted.working);
+  const mech::FiveBar& fb = *mech::AsFiveBar(params.linkage);
+  const auto c = mech::SolveInverse(fb, p_WE, wanted.working);
   const std::string wm = std::string("working mode (") + Sign(wanted.working.s1) + "," + Sign(wanted.working.s2) + ")";
   if (!c) {
     std::snprintf(buf, sizeof buf, "%s has no solution at E (%.3f, %.3f) m", wm.c_str(), p_WE.x(), p_WE.y());
     return std::string(buf);
   }
-  const std::string lim = LimitViolation(params.fivebar.limits, c->theta1, c->theta2);
+  const std::string lim = LimitViolation(fb.limits, c->theta1, c->theta2);
   if (!lim.empty()) return wm + " is not reachable here: " + lim;
   const int assembly = mech::AssemblyMode(*c);
   if (assembly != wanted.assembly) {

@@ -13,8 +13,6 @@ namespace kinhaptics::gui {
 
 /// "posture +1" for the serial arm; "working (+,-), assembly -1" for the five-bar.
 std::string ModeName(bool serial, const engine::Mode& mode);
-/// The mode fields that matter for this mechanism are equal (the serial arm: posture only).
-bool SameMode(bool serial, const engine::Mode& a, const engine::Mode& b);
 /// Why `wanted` cannot be taken with E held at p_WE [m] (its base frame W), or nullopt when it can:
 /// no inverse solution there, a joint beyond its limit, or (five-bar) an assembly mode that the working
 /// mode's solution at E does not have, which only crossing a parallel singularity could change.

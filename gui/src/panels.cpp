@@ -109,10 +109,10 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
     if ((err = number(&v))) return err;
     double* target = nullptr;
     if (m == kSerial) {
-      target = key == "l1" ? &p.serial.l1 : key == "l2" ? &p.serial.l2 : nullptr;
+      target = key == "l1" ? &mech::AsSerial(p.linkage)->l1 : key == "l2" ? &mech::AsSerial(p.linkage)->l2 : nullptr;
     } else {
-      target = key == "l0" ? &p.fivebar.l0 : key == "l1" ? &p.fivebar.l1 : key == "l2" ? &p.fivebar.l2
-               : key == "l3" ? &p.fivebar.l3 : &p.fivebar.l4;
+      target = key == "l0" ? &mech::AsFiveBar(p.linkage)->l0 : key == "l1" ? &mech::AsFiveBar(p.linkage)->l1 : key == "l2" ? &mech::AsFiveBar(p.linkage)->l2
+               : key == "l3" ? &mech::AsFiveBar(p.linkage)->l3 : &mech::AsFiveBar(p.linkage)->l4;
     }
     if (target == nullptr) return "unknown parameter '" + field + "'";
     *target = v;
@@ -124,9 +124,9 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
     (key == "K" ? p.coupler.stiffness : p.coupler.damping) = v;
   } else if (key == "margin_deg") {
     if ((err = number(&v))) return err;
-    (m == kSerial ? p.serial.limit_margin : p.fivebar.limit_margin) = Rad(v);
+    mech::LimitMargin(p.linkage) = Rad(v);
   } else if (key == "limit1_deg" || key == "limit2_deg") {
-    auto& lim = (m == kSerial ? p.serial.limits : p.fivebar.limits)[key == "limit1_deg" ? 0 : 1];
+    auto& lim = mech::Limits(p.linkage)[key == "limit1_deg" ? 0 : 1];
     if (value == "off") {
       lim.enabled = false;
     } else {
@@ -306,14 +306,14 @@ void App::PanelParameters(int m) {
     if (!s.input_error.empty() && s.input_error_field == key) ErrorText(s.input_error);
   };
   if (m == kSerial) {
-    length("L1", "l1", s.params.serial.l1);
-    length("L2", "l2", s.params.serial.l2);
+    length("L1", "l1", mech::AsSerial(s.params.linkage)->l1);
+    length("L2", "l2", mech::AsSerial(s.params.linkage)->l2);
   } else {
-    length("L0", "l0", s.params.fivebar.l0);
-    length("L1", "l1", s.params.fivebar.l1);
-    length("L2", "l2", s.params.fivebar.l2);
-    length("L3", "l3", s.params.fivebar.l3);
-    length("L4", "l4", s.params.fivebar.l4);
+    length("L0", "l0", mech::AsFiveBar(s.params.linkage)->l0);
+    length("L1", "l1", mech::AsFiveBar(s.params.linkage)->l1);
+    length("L2", "l2", mech::AsFiveBar(s.params.linkage)->l2);
+    length("L3", "l3", mech::AsFiveBar(s.params.linkage)->l3);
+    length("L4", "l4", mech::AsFiveBar(s.params.linkage)->l4);
   }
   // Masses go to the loop directly (the engine validates them).
   const int links = m == kSerial ? 2 : 4;
@@ -335,7 +335,7 @@ void App::PanelParameters(int m) {
       }
     }
   }
-  auto& limits = m == kSerial ? s.params.serial.limits : s.params.fivebar.limits;
+  auto& limits = mech::Limits(s.params.linkage);
   for (int j = 0; j < 2; ++j) {
     ImGui::PushID(j);
     const char* key = j == 0 ? "limit1_deg" : "limit2_deg";
@@ -356,7 +356,7 @@ void App::PanelParameters(int m) {
     if (!s.input_error.empty() && s.input_error_field == key) ErrorText(s.input_error);
     ImGui::PopID();
   }
-  float margin_deg = Deg(m == kSerial ? s.params.serial.limit_margin : s.params.fivebar.limit_margin);
+  float margin_deg = Deg(mech::LimitMargin(s.params.linkage));
   if (ImGui::SliderFloat("margin w [deg]", &margin_deg, 0.5f, 60.f, "%.1f")) apply("margin_deg", margin_deg);
   if (!s.input_error.empty() && s.input_error_field == "margin_deg") ErrorText(s.input_error);
   ImGui::PopID();
@@ -377,14 +377,14 @@ void App::PanelKinematics(int m) {
   }
   if (ImGui::IsItemDeactivated()) s.dk_follow = true;
   if (m == kSerial) {
-    const Eigen::Vector2d p = mech::EndEffectorPosition(s.params.serial, q);
-    ImGui::Text("E = (%.4f, %.4f) m   det J = %.5f m^2", p.x(), p.y(), mech::JacobianDeterminant(s.params.serial, q));
+    const Eigen::Vector2d p = mech::EndEffectorPosition(*mech::AsSerial(s.params.linkage), q);
+    ImGui::Text("E = (%.4f, %.4f) m   det J = %.5f m^2", p.x(), p.y(), mech::JacobianDeterminant(*mech::AsSerial(s.params.linkage), q));
   } else {
-    const auto both = mech::SolveDirectBoth(s.params.fivebar, q);
+    const auto both = mech::SolveDirectBoth(*mech::AsFiveBar(s.params.linkage), q);
     for (int a = 0; a < 2; ++a) {
       if (both[static_cast<std::size_t>(a)]) {
         const mech::FiveBarConfig& c = *both[static_cast<std::size_t>(a)];
-        const Eigen::Vector2d p = mech::EndEffectorPosition(s.params.fivebar, c);
+        const Eigen::Vector2d p = mech::EndEffectorPosition(*mech::AsFiveBar(s.params.linkage), c);
         ImGui::TextWrapped("assembly %+d: E (%.4f, %.4f) m, t3 %.1f, t4 %.1f deg", a == 0 ? 1 : -1, p.x(), p.y(),
                            Deg(c.theta3), Deg(c.theta4));
       } else {
@@ -398,7 +398,7 @@ void App::PanelKinematics(int m) {
   if (!std::isfinite(p.x()) || !std::isfinite(p.y())) ErrorText("the point must be finite");
   int count = 0;
   if (m == kSerial) {
-    const auto both = mech::SolveInverseBoth(s.params.serial, p);
+    const auto both = mech::SolveInverseBoth(*mech::AsSerial(s.params.linkage), p);
     for (int i = 0; i < 2; ++i) {
       if (!both[static_cast<std::size_t>(i)]) continue;
       ++count;
@@ -413,7 +413,7 @@ void App::PanelKinematics(int m) {
       }
     }
   } else {
-    const auto all = mech::SolveInverseAll(s.params.fivebar, p);
+    const auto all = mech::SolveInverseAll(*mech::AsFiveBar(s.params.linkage), p);
     for (int i = 0; i < 4; ++i) {
       if (!all[static_cast<std::size_t>(i)]) continue;
       ++count;
@@ -451,8 +451,8 @@ void App::PanelDefiners(int m) {
   ImGui::Text("active (%s): d = %.3f   F(d) = %.3f N", kRenderingNames[static_cast<int>(s.params.rendering)], st.definer,
               st.friction_magnitude);
   // Paper Fig. 3: the joint-limit index of each limited joint against its angle, the live angle in red.
-  const auto& limits = m == kSerial ? s.params.serial.limits : s.params.fivebar.limits;
-  const double margin = m == kSerial ? s.params.serial.limit_margin : s.params.fivebar.limit_margin;
+  const auto& limits = mech::Limits(s.params.linkage);
+  const double margin = mech::LimitMargin(s.params.linkage);
   constexpr int kPlotPoints = 121;
   static float values[kPlotPoints];
   bool any = false;

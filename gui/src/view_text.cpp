@@ -93,7 +93,7 @@ void App::DrawNames() {
       const engine::StepOutput& st = s.snap.step;
       const double z = kLinkZ + 2 * kLinkHeight;
       if (s.IsSerial()) {
-        const mech::SerialArm& arm = s.snap.params.serial;
+        const mech::SerialArm& arm = *mech::AsSerial(s.snap.params.linkage);
         const Eigen::Vector2d a = s.offset;
         const Eigen::Vector2d b = a + arm.l1 * Eigen::Vector2d(std::cos(st.q.x()), std::sin(st.q.x()));
         const Eigen::Vector2d e = s.offset + st.p_WE;
@@ -105,7 +105,7 @@ void App::DrawNames() {
         name((a + b) / 2, z, "L1", 0, -14);
         name((b + e) / 2, z, "L2", 0, -14);
       } else {
-        const mech::FiveBar& fb = s.snap.params.fivebar;
+        const mech::FiveBar& fb = *mech::AsFiveBar(s.snap.params.linkage);
         const Eigen::Vector2d a1 = s.offset, a2 = s.offset + Eigen::Vector2d(fb.l0, 0);
         const Eigen::Vector2d b1 = s.offset + mech::ElbowB1(fb, st.q.x());
         const Eigen::Vector2d b2 = s.offset + mech::ElbowB2(fb, st.q.y());
