@@ -16,7 +16,7 @@ namespace {
 // 3 the same with collide_links (the links collide too).
 SimulationParams BenchParams(const benchmark::State& state, Behaviour behaviour) {
   SimulationParams p;
-  p.kind = state.range(0) == 0 ? MechanismKind::kSerial : MechanismKind::kFiveBar;
+  p.linkage = kinhaptics::mechanisms::DefaultLinkage(state.range(0) == 0 ? MechanismKind::kSerial : MechanismKind::kFiveBar);
   p.behaviour = behaviour;
   p.friction.f1 = 0.9;  // the friction overlay is active over most of the path
   if (state.range(1) >= 2) {
@@ -34,7 +34,7 @@ SimulationParams BenchParams(const benchmark::State& state, Behaviour behaviour)
     Simulation probe(p);
     const Eigen::Vector2d q = probe.state().q;
     for (int i = 0; i < 2; ++i) {
-      auto& lim = p.kind == MechanismKind::kSerial ? p.serial.limits[i] : p.fivebar.limits[i];
+      auto& lim = kinhaptics::engine::Kind(p) == MechanismKind::kSerial ? std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).limits[i] : std::get<kinhaptics::mechanisms::FiveBar>(p.linkage).limits[i];
       lim = {true, q[i] - 0.05, q[i] + 0.05};
     }
   }
@@ -113,7 +113,7 @@ void BM_BareBulletStep(benchmark::State& state) {
 // across it, moving 1 cm up and down along it; E slides on the wall (Newton projection each step).
 void BM_CoupledStepKinematicAtParallelSingularity(benchmark::State& state) {
   SimulationParams p;
-  p.kind = MechanismKind::kFiveBar;
+  p.linkage = kinhaptics::mechanisms::DefaultLinkage(MechanismKind::kFiveBar);
   Simulation sim(p);
   const Eigen::Vector2d s = sim.state().p_WE, a(0.0, 0.125);
   for (int i = 1; i <= 1000; ++i) sim.Step({s + (i / 1000.0) * (a - s), {0, 0}, true});

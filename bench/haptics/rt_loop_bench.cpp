@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   kh::haptics::MouseDevice mouse;
   kh::haptics::ScriptedHand hand;
   kh::haptics::ServoLoopConfig c;
-  c.sim.kind = kh::engine::MechanismKind::kFiveBar;
+  c.sim.linkage = kinhaptics::mechanisms::DefaultLinkage(kh::engine::MechanismKind::kFiveBar);
   c.sim.behaviour = kh::engine::Behaviour::kDynamic;
   c.start_device = kh::haptics::DeviceKind::kScripted;
   // Measure the loop, not the fallback: a shared 2-core machine preempts now and then, and the safety

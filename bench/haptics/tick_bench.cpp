@@ -33,7 +33,7 @@ struct Rig {
   Eigen::Vector3d centre;
   explicit Rig(kh::engine::MechanismKind kind, kh::engine::Behaviour behaviour, bool compare = false) {
     kh::haptics::ServoLoopConfig c;
-    c.sim.kind = kind;
+    c.sim.linkage = kinhaptics::mechanisms::DefaultLinkage(kind);
     c.sim.behaviour = behaviour;
     c.start_device = kh::haptics::DeviceKind::kScripted;
     loop = std::make_unique<kh::haptics::ServoLoop>(c, kh::haptics::ServoDevices{&mouse, &hand, nullptr});
@@ -116,7 +116,7 @@ void ReportHaply(double seconds) {
   }
   kh::haptics::MouseDevice mouse;
   kh::haptics::ServoLoopConfig c;
-  c.sim.kind = kh::engine::MechanismKind::kFiveBar;
+  c.sim.linkage = kinhaptics::mechanisms::DefaultLinkage(kh::engine::MechanismKind::kFiveBar);
   c.sim.behaviour = kh::engine::Behaviour::kDynamic;
   c.stylus_mapping = kh::haptics::FitStylusMapping({-0.1, 0.0}, {0.2, 0.3}, dev.info());
   c.start_device = kh::haptics::DeviceKind::kStylus;

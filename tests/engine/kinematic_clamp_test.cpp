@@ -17,13 +17,13 @@ constexpr double kPosTol = 1e-12;
 
 SimulationParams Serial() {
   SimulationParams p;
-  p.kind = MechanismKind::kSerial;
+  p.linkage = kinhaptics::mechanisms::DefaultLinkage(MechanismKind::kSerial);
   return p;
 }
 
 SimulationParams FiveBar() {
   SimulationParams p;
-  p.kind = MechanismKind::kFiveBar;
+  p.linkage = kinhaptics::mechanisms::DefaultLinkage(MechanismKind::kFiveBar);
   return p;
 }
 
@@ -37,12 +37,12 @@ TEST(KinematicClampTest, FeasiblePointsRoundTripThroughTheInverseKinematics) {
         const Eigen::Vector2d e(u(rng), u(rng) + 0.1);
         // The reference is the configuration itself (no jump): solve once without, then with, a reference.
         Eigen::Vector4d ref = Eigen::Vector4d::Zero();
-        if (p.kind == MechanismKind::kSerial) {
-          const auto q = mechanisms::SolveInverse(p.serial, e, mode.posture);
+        if (kinhaptics::engine::Kind(p) == MechanismKind::kSerial) {
+          const auto q = mechanisms::SolveInverse(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), e, mode.posture);
           if (!q) continue;
           ref << q->x(), q->y(), 0, 0;
         } else {
-          const auto c = mechanisms::SolveInverse(p.fivebar, e, mode.working);
+          const auto c = mechanisms::SolveInverse(std::get<kinhaptics::mechanisms::FiveBar>(p.linkage), e, mode.working);
           if (!c) continue;
           ref << c->theta1, c->theta2, c->theta3, c->theta4;
           if (mode.assembly * std::sin(c->theta4 - c->theta3) < kAssemblyMargin) {
@@ -55,7 +55,7 @@ TEST(KinematicClampTest, FeasiblePointsRoundTripThroughTheInverseKinematics) {
         EXPECT_LT((EndEffector(p, *q) - e).norm(), kPosTol);
         ++solved;
       }
-      EXPECT_GT(solved, 10) << ToString(p.kind) << " posture " << mode.posture << " assembly " << mode.assembly;
+      EXPECT_GT(solved, 10) << ToString(kinhaptics::engine::Kind(p)) << " posture " << mode.posture << " assembly " << mode.assembly;
     }
   }
 }
@@ -63,7 +63,7 @@ TEST(KinematicClampTest, FeasiblePointsRoundTripThroughTheInverseKinematics) {
 TEST(KinematicClampTest, RefusesAJointJumpAcrossTheWorkspace) {
   const SimulationParams p = Serial();
   const Mode mode;
-  const auto ik = mechanisms::SolveInverse(p.serial, {0.2, 0.1}, mode.posture);
+  const auto ik = mechanisms::SolveInverse(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), {0.2, 0.1}, mode.posture);
   ASSERT_TRUE(ik.has_value());
   const auto q0 = SolveFeasible(p, mode, {0.2, 0.1}, Eigen::Vector4d(ik->x(), ik->y(), 0, 0));
   ASSERT_TRUE(q0.has_value());
@@ -73,7 +73,7 @@ TEST(KinematicClampTest, RefusesAJointJumpAcrossTheWorkspace) {
 
 TEST(KinematicClampTest, StopsOnAJointLimitAtTheClosestPointOfTheWall) {
   SimulationParams p = Serial();
-  p.serial.limits[0] = {true, 0.2, 1.2};
+  std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).limits[0] = {true, 0.2, 1.2};
   const Mode mode;
   const Eigen::Vector4d q_now(1.15, 1.0, 0, 0);
   const Eigen::Vector2d e_now = EndEffector(p, q_now);
@@ -102,11 +102,11 @@ TEST(KinematicClampTest, StopsOnAJointLimitAtTheClosestPointOfTheWall) {
 TEST(KinematicClampTest, StopsAtTheCornerOfTwoStops) {
   SimulationParams p = FiveBar();
   const Mode mode;
-  const auto c = mechanisms::SolveInverse(p.fivebar, {0.05, 0.2}, mode.working);
+  const auto c = mechanisms::SolveInverse(std::get<kinhaptics::mechanisms::FiveBar>(p.linkage), {0.05, 0.2}, mode.working);
   ASSERT_TRUE(c.has_value());
   const Eigen::Vector4d q_now(c->theta1, c->theta2, c->theta3, c->theta4);
-  p.fivebar.limits[0] = {true, c->theta1 - 0.05, c->theta1 + 0.05};
-  p.fivebar.limits[1] = {true, c->theta2 - 0.05, c->theta2 + 0.05};
+  std::get<kinhaptics::mechanisms::FiveBar>(p.linkage).limits[0] = {true, c->theta1 - 0.05, c->theta1 + 0.05};
+  std::get<kinhaptics::mechanisms::FiveBar>(p.linkage).limits[1] = {true, c->theta2 - 0.05, c->theta2 + 0.05};
   const Eigen::Vector2d e_now = EndEffector(p, q_now);
   // Far outside the little quadrilateral the stops leave, in every direction: E ends on a stop or a corner.
   for (int k = 0; k < 16; ++k) {
@@ -128,7 +128,7 @@ TEST(KinematicClampTest, ClampsToTheOuterReachCircle) {
   const Eigen::Vector2d target = 1.2 * e_now;  // beyond l1 + l2
   const ClampResult r = ClampToward(p, mode, q_now, e_now, target);
   EXPECT_TRUE(r.clamped);
-  EXPECT_NEAR(r.p_WE.norm(), p.serial.l1 + p.serial.l2, 1e-9);
+  EXPECT_NEAR(r.p_WE.norm(), std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).l1 + std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).l2, 1e-9);
   EXPECT_LT((r.p_WE.normalized() - target.normalized()).norm(), 1e-9);
 }
 
@@ -137,7 +137,7 @@ TEST(KinematicClampTest, SlidesAlongTheParallelSingularityWithoutCrossingIt) {
   const Mode mode;  // (+,+), assembly +1
   // Just on the feasible side of the singularity near (-0.105, 0.125) on the default geometry.
   Eigen::Vector2d e(-0.09, 0.125);
-  const auto c = mechanisms::SolveInverse(p.fivebar, e, mode.working);
+  const auto c = mechanisms::SolveInverse(std::get<kinhaptics::mechanisms::FiveBar>(p.linkage), e, mode.working);
   ASSERT_TRUE(c.has_value());
   Eigen::Vector4d q(c->theta1, c->theta2, c->theta3, c->theta4);
   ASSERT_GT(std::sin(q[3] - q[2]), kAssemblyMargin);
@@ -154,7 +154,7 @@ TEST(KinematicClampTest, ProjectsATargetBeyondTheParallelSingularityOntoItsWall)
   const SimulationParams p = FiveBar();
   const Mode mode;
   const Eigen::Vector2d e(-0.09, 0.125);
-  const auto c = mechanisms::SolveInverse(p.fivebar, e, mode.working);
+  const auto c = mechanisms::SolveInverse(std::get<kinhaptics::mechanisms::FiveBar>(p.linkage), e, mode.working);
   ASSERT_TRUE(c.has_value());
   const Eigen::Vector4d q(c->theta1, c->theta2, c->theta3, c->theta4);
   const Eigen::Vector2d target(-0.13, 0.13);  // across the wall (near x = -0.105)
@@ -165,7 +165,7 @@ TEST(KinematicClampTest, ProjectsATargetBeyondTheParallelSingularityOntoItsWall)
   EXPECT_LT(s, 1.01 * kAssemblyMargin);  // on the wall
   // The closest point of the wall: the target lies along the wall's normal (the margin's gradient) from it.
   auto margin = [&](const Eigen::Vector2d& x) {
-    const auto k = mechanisms::SolveInverse(p.fivebar, x, mode.working);
+    const auto k = mechanisms::SolveInverse(std::get<kinhaptics::mechanisms::FiveBar>(p.linkage), x, mode.working);
     return std::sin(k->theta4 - k->theta3);
   };
   const double h = 1e-7;

@@ -16,19 +16,19 @@ constexpr double kTorqueRelTol = 1e-3;
 
 SimulationParams Serial() {
   SimulationParams p;
-  p.kind = MechanismKind::kSerial;
+  p.linkage = kinhaptics::mechanisms::DefaultLinkage(MechanismKind::kSerial);
   p.behaviour = Behaviour::kDynamic;
   return p;
 }
 
 SimulationParams FiveBar() {
   SimulationParams p = Serial();
-  p.kind = MechanismKind::kFiveBar;
+  p.linkage = kinhaptics::mechanisms::DefaultLinkage(MechanismKind::kFiveBar);
   return p;
 }
 
 Eigen::Vector4d FiveBarPose(const SimulationParams& p, const Eigen::Vector2d& q, int assembly) {
-  const auto c = mechanisms::SolveDirect(p.fivebar, q, assembly);
+  const auto c = mechanisms::SolveDirect(std::get<kinhaptics::mechanisms::FiveBar>(p.linkage), q, assembly);
   EXPECT_TRUE(c.has_value());
   return {c->theta1, c->theta2, c->theta3, c->theta4};
 }
@@ -53,7 +53,7 @@ TEST(MultibodyModelTest, SerialStaticJointTorquesEqualJacobianTransposeForce) {
     for (const auto& f : forces) {
       m.SetState({q[0], q[1], 0, 0});
       for (int i = 0; i < 5; ++i) m.Step(f);
-      const Eigen::Vector2d expected = mechanisms::Jacobian(p.serial, q).transpose() * f;
+      const Eigen::Vector2d expected = mechanisms::Jacobian(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), q).transpose() * f;
       const Eigen::Vector2d got = m.HoldLoad();
       EXPECT_LT((got - expected).norm(), kTorqueRelTol * expected.norm()) << got.transpose() << " vs " << expected.transpose();
     }
@@ -70,7 +70,7 @@ TEST(MultibodyModelTest, FiveBarStaticJointTorquesEqualJacobianTransposeForce) {
     for (const auto& qa : actuated) {
       const Eigen::Vector4d q = FiveBarPose(p, qa, assembly);
       const mechanisms::FiveBarConfig c{q[0], q[1], q[2], q[3]};
-      const auto j = mechanisms::Jacobian(p.fivebar, c);
+      const auto j = mechanisms::Jacobian(std::get<kinhaptics::mechanisms::FiveBar>(p.linkage), c);
       ASSERT_TRUE(j.has_value());
       for (const auto& f : forces) {
         m.SetState(q);
@@ -87,7 +87,7 @@ TEST(MultibodyModelTest, FiveBarStaticJointTorquesEqualJacobianTransposeForce) {
 
 TEST(MultibodyModelTest, JointDrivenIntoItsLimitStopsThere) {
   SimulationParams p = Serial();
-  p.serial.limits[0] = {true, -0.5, 0.5};
+  std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).limits[0] = {true, -0.5, 0.5};
   MultibodyModel m(p);
   m.SetState({0.0, 1.5, 0, 0});
   // A constant torque-like push at the tip: the joint accelerates into its upper stop.
@@ -121,7 +121,7 @@ TEST(MultibodyModelTest, PassiveDampedLinkageNeverGainsEnergy) {
   serial_coulomb.physics.joint_friction = fivebar_coulomb.physics.joint_friction = 2e-4;
   for (const SimulationParams& p : {Serial(), FiveBar(), serial_coulomb, fivebar_coulomb}) {
     MultibodyModel m(p);
-    m.SetState(p.kind == MechanismKind::kSerial ? Eigen::Vector4d(0.3, 1.2, 0, 0) : FiveBarPose(p, {1.9, 1.2}, 1));
+    m.SetState(kinhaptics::engine::Kind(p) == MechanismKind::kSerial ? Eigen::Vector4d(0.3, 1.2, 0, 0) : FiveBarPose(p, {1.9, 1.2}, 1));
     for (int i = 0; i < 30; ++i) m.Step({1.5, 1.0});  // a kick
     double e_prev = m.KineticEnergy();
     ASSERT_GT(e_prev, 1e-4);
@@ -130,7 +130,7 @@ TEST(MultibodyModelTest, PassiveDampedLinkageNeverGainsEnergy) {
       const double e = m.KineticEnergy();
       // Relative: rounding of the energy's own arithmetic; absolute: once Coulomb friction has stopped the
       // linkage, the loop closure's solver residual leaves rates of ~1e-12 rad/s, 1e-20 J and below.
-      ASSERT_LE(e, e_prev * (1 + 1e-12) + 1e-20) << ToString(p.kind) << " step " << i;
+      ASSERT_LE(e, e_prev * (1 + 1e-12) + 1e-20) << ToString(kinhaptics::engine::Kind(p)) << " step " << i;
       e_prev = e;
     }
   }

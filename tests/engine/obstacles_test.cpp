@@ -22,7 +22,7 @@ const Behaviour kBehaviours[] = {Behaviour::kKinematic, Behaviour::kDynamic};
 
 SimulationParams SerialWithDisc(Behaviour b, const Disc& d) {
   SimulationParams p;
-  p.kind = MechanismKind::kSerial;
+  p.linkage = kinhaptics::mechanisms::DefaultLinkage(MechanismKind::kSerial);
   p.behaviour = b;
   p.obstacles.count = 1;
   p.obstacles.discs[0] = d;
@@ -169,7 +169,7 @@ TEST(ObstaclesTest, CollideLinksStopsALinkSweepingThroughADisc) {
 TEST(ObstaclesTest, CollideLinksStopsAFiveBarLinkSweepingThroughADisc) {
   for (Behaviour b : kBehaviours) {
     SimulationParams p;
-    p.kind = MechanismKind::kFiveBar;
+    p.linkage = kinhaptics::mechanisms::DefaultLinkage(MechanismKind::kFiveBar);
     p.behaviour = b;
     Simulation free_run(p);
     const Eigen::Vector2d e0 = free_run.state().p_WE, e1 = e0 + Eigen::Vector2d(0.09, 0.0);
@@ -179,7 +179,7 @@ TEST(ObstaclesTest, CollideLinksStopsAFiveBarLinkSweepingThroughADisc) {
     const double t1_end = free_run.state().q.x();
     ASSERT_GT(std::abs(t1_end - t1_start), 0.12) << ToString(b) << ": link 1 hardly turns";
     const double tm = 0.5 * (t1_start + t1_end);
-    const Disc d{0.6 * p.fivebar.l1 * Eigen::Vector2d(std::cos(tm), std::sin(tm)), 0.004};
+    const Disc d{0.6 * std::get<kinhaptics::mechanisms::FiveBar>(p.linkage).l1 * Eigen::Vector2d(std::cos(tm), std::sin(tm)), 0.004};
     for (double s = 0; s <= 1.0; s += 0.01) e_gap = std::min(e_gap, (e0 + s * (e1 - e0) - d.p_WC).norm() - d.radius);
     ASSERT_GT(e_gap, 0.05) << "E's path should stay far from the disc";
     for (bool collide : {false, true}) {

@@ -39,7 +39,7 @@ namespace {
 
 SimulationParams Params(MechanismKind kind, Behaviour behaviour) {
   SimulationParams p;
-  p.kind = kind;
+  p.linkage = kinhaptics::mechanisms::DefaultLinkage(kind);
   p.behaviour = behaviour;
   return p;
 }
@@ -66,10 +66,10 @@ TEST(SimulationTest, ValidateNamesEachInvalidField) {
     std::function<void(SimulationParams&)> spoil;
   };
   const std::vector<Case> cases = {
-      {"serial.l1", [](SimulationParams& p) { p.serial.l1 = -1; }},
-      {"fivebar.l3", [](SimulationParams& p) { p.kind = MechanismKind::kFiveBar; p.fivebar.l3 = 0; }},
+      {"serial.l1", [](SimulationParams& p) { std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).l1 = -1; }},
+      {"fivebar.l3", [](SimulationParams& p) { p.linkage = kinhaptics::mechanisms::DefaultLinkage(MechanismKind::kFiveBar); std::get<kinhaptics::mechanisms::FiveBar>(p.linkage).l3 = 0; }},
       {"physics.mass[1]", [](SimulationParams& p) { p.physics.mass[1] = 0; }},
-      {"physics.mass[3]", [](SimulationParams& p) { p.kind = MechanismKind::kFiveBar; p.physics.mass[3] = NAN; }},
+      {"physics.mass[3]", [](SimulationParams& p) { p.linkage = kinhaptics::mechanisms::DefaultLinkage(MechanismKind::kFiveBar); p.physics.mass[3] = NAN; }},
       {"physics.joint_damping", [](SimulationParams& p) { p.physics.joint_damping = -0.1; }},
       {"physics.joint_friction", [](SimulationParams& p) { p.physics.joint_friction = INFINITY; }},
       {"coupler.stiffness", [](SimulationParams& p) { p.coupler.stiffness = 0; }},
@@ -80,8 +80,7 @@ TEST(SimulationTest, ValidateNamesEachInvalidField) {
       {"dt", [](SimulationParams& p) { p.dt = 0; }},
       {"dt must be in [1e-5", [](SimulationParams& p) { p.dt = 1e-8; }},  // a run that would never get anywhere
       {"physics.joint_damping 0.5", [](SimulationParams& p) { p.behaviour = Behaviour::kDynamic; p.physics.joint_damping = 0.5; }},
-      {"serial.joint_limits[0]", [](SimulationParams& p) { p.serial.limits[0] = {true, 1.0, -1.0}; }},
-      {"kind", [](SimulationParams& p) { p.kind = static_cast<MechanismKind>(7); }},
+      {"serial.joint_limits[0]", [](SimulationParams& p) { std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).limits[0] = {true, 1.0, -1.0}; }},
       {"behaviour", [](SimulationParams& p) { p.behaviour = static_cast<Behaviour>(7); }},
       {"coupler.stiffness 100000", [](SimulationParams& p) { p.behaviour = Behaviour::kDynamic; p.coupler.stiffness = 1e5; }},
       {"coupler.damping 30", [](SimulationParams& p) { p.behaviour = Behaviour::kDynamic; p.coupler.damping = 30; }},
@@ -156,7 +155,7 @@ TEST(SimulationTest, KinematicEndEffectorFollowsAReachableProxyExactly) {
 // Drives joint 1 of a serial arm into its upper stop with the proxy; returns the trace of the push phase.
 void CheckStopHoldsAndForceGrows(Behaviour behaviour) {
   SimulationParams p = Params(MechanismKind::kSerial, behaviour);
-  p.serial.limits[0] = {true, 0.2, 1.2};
+  std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).limits[0] = {true, 0.2, 1.2};
   p.friction.c = 0;
   Simulation sim(p);
   ASSERT_TRUE(sim.ResetJoints({0.7, 1.0}));
@@ -215,12 +214,12 @@ void CheckFiveBarStopHolds(Behaviour behaviour) {
   p.friction.c = 0;
   Simulation probe(p);
   const double t1 = probe.state().q[0];
-  p.fivebar.limits[0] = {true, t1 - 0.5, t1 + 0.1};
+  std::get<kinhaptics::mechanisms::FiveBar>(p.linkage).limits[0] = {true, t1 - 0.5, t1 + 0.1};
   Simulation sim(p);
   ASSERT_TRUE(sim.ResetJoints(probe.state().q, probe.state().mode.assembly));
   ASSERT_LT(std::abs(sim.state().q[0] - t1), 1e-12);
   const StepOutput& s0 = sim.state();
-  const auto j = mechanisms::Jacobian(p.fivebar, {s0.q[0], s0.q[1], s0.theta3, s0.theta4});
+  const auto j = mechanisms::Jacobian(std::get<kinhaptics::mechanisms::FiveBar>(p.linkage), {s0.q[0], s0.q[1], s0.theta3, s0.theta4});
   ASSERT_TRUE(j.has_value());
   const Eigen::Vector2d dir = j->col(0).normalized(), e0 = s0.p_WE;
   const auto path = [&](double t) { return Eigen::Vector2d(e0 + 0.04 * std::min(t, 1.0) * dir); };
@@ -335,7 +334,7 @@ TEST(SimulationTest, KinematicFiveBarRefusesToCrossAParallelSingularity) {
 
 TEST(SimulationTest, KinematicSerialArmKeepsItsPostureThroughTheStretchedArm) {
   Simulation sim(Params(MechanismKind::kSerial, Behaviour::kKinematic));
-  const double reach = sim.params().serial.l1 + sim.params().serial.l2;
+  const double reach = std::get<kinhaptics::mechanisms::SerialArm>(sim.params().linkage).l1 + std::get<kinhaptics::mechanisms::SerialArm>(sim.params().linkage).l2;
   ASSERT_TRUE(sim.Reset(Eigen::Vector2d(0.0, 0.8 * reach), Mode{}));
   // Out beyond the reach, round, and back in: the stretched arm is the boundary, not a way through.
   const auto path = [&](double t) {
@@ -363,8 +362,8 @@ TEST(SimulationTest, TwoRunsOfTheSameInputsAreBitIdentical) {
       SimulationParams p = Params(kind, behaviour);
       p.physics.joint_friction = 0.002;
       p.friction.f1 = 0.9;  // friction over much of the path
-      p.fivebar.limits[0] = {true, -0.5, 2.0};
-      p.serial.limits[1] = {true, 0.3, 2.0};
+      if (auto* fb = mechanisms::AsFiveBar(p.linkage)) fb->limits[0] = {true, -0.5, 2.0};
+      if (auto* arm = mechanisms::AsSerial(p.linkage)) arm->limits[1] = {true, 0.3, 2.0};
       std::vector<StepOutput> runs[2];
       for (auto& run : runs) {
         Simulation sim(p);
@@ -395,16 +394,16 @@ TEST(SimulationTest, SetParamsKeepsTheModeAndTheNearestConfiguration) {
     Simulation sim(p, m);
     const StepOutput before = sim.state();
     ASSERT_EQ(before.mode.working, m.working);
-    p.fivebar.l3 = 0.17;
+    std::get<kinhaptics::mechanisms::FiveBar>(p.linkage).l3 = 0.17;
     p.physics.mass[2] = 0.08;
     ASSERT_FALSE(sim.SetParams(p).has_value());
     const StepOutput& after = sim.state();
     EXPECT_EQ(after.mode, before.mode);
     // A 1 cm longer distal link moves the nearest pose by a few degrees, no more.
     EXPECT_LT((after.q - before.q).norm(), 0.15);
-    EXPECT_EQ(sim.params().fivebar.l3, 0.17);
+    EXPECT_EQ(std::get<kinhaptics::mechanisms::FiveBar>(sim.params().linkage).l3, 0.17);
     // A stop that excludes the current theta1 puts it on the stop.
-    p.fivebar.limits[0] = {true, before.q[0] + 0.1, before.q[0] + 1.0};
+    std::get<kinhaptics::mechanisms::FiveBar>(p.linkage).limits[0] = {true, before.q[0] + 0.1, before.q[0] + 1.0};
     ASSERT_FALSE(sim.SetParams(p).has_value());
     EXPECT_EQ(sim.state().mode.working, m.working);
     EXPECT_GE(sim.state().q[0], before.q[0] + 0.1);
@@ -416,20 +415,20 @@ TEST(SimulationTest, SetParamsRejectsInvalidParamsAndKeepsTheState) {
   SimulationParams p = Params(MechanismKind::kSerial, Behaviour::kDynamic);
   Simulation sim(p);
   const Eigen::Vector2d e = sim.state().p_WE;
-  p.serial.l2 = -3;
+  std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).l2 = -3;
   const auto err = sim.SetParams(p);
   ASSERT_TRUE(err.has_value());
   EXPECT_NE(err->find("serial.l2"), std::string::npos);
   EXPECT_EQ(sim.state().p_WE, e);
-  EXPECT_EQ(sim.params().serial.l2, SimulationParams{}.serial.l2);
+  EXPECT_EQ(std::get<kinhaptics::mechanisms::SerialArm>(sim.params().linkage).l2, std::get<kinhaptics::mechanisms::SerialArm>(SimulationParams{}.linkage).l2);
 }
 
 TEST(SimulationTest, SetParamsSwitchesTheMechanism) {
   SimulationParams p = Params(MechanismKind::kSerial, Behaviour::kDynamic);
   Simulation sim(p);
-  p.kind = MechanismKind::kFiveBar;
+  p.linkage = kinhaptics::mechanisms::DefaultLinkage(MechanismKind::kFiveBar);
   ASSERT_FALSE(sim.SetParams(p).has_value());
-  EXPECT_EQ(sim.params().kind, MechanismKind::kFiveBar);
+  EXPECT_EQ(kinhaptics::engine::Kind(sim.params()), MechanismKind::kFiveBar);
   EXPECT_EQ(sim.state().mode, Mode{});
   EXPECT_LT((sim.state().p_WE - Simulation(p).state().p_WE).norm(), 1e-15);
   const Eigen::Vector2d e = sim.state().p_WE;
@@ -488,7 +487,7 @@ TEST(SimulationTest, FrictionOpposesMotionNearASingularity) {
     SimulationParams p = Params(MechanismKind::kSerial, behaviour);
     p.rendering = mechanisms::RenderingMode::kInside;
     Simulation sim(p);
-    const double r = p.serial.l1 + p.serial.l2 - 1e-4;  // almost stretched: theta2 ~ 0.05 rad
+    const double r = std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).l1 + std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).l2 - 1e-4;  // almost stretched: theta2 ~ 0.05 rad
     ASSERT_TRUE(sim.Reset(Eigen::Vector2d(0, r), Mode{}));
     ASSERT_LT(sim.state().definer, p.friction.f2);
     Drag(sim, [&](double t) { return Eigen::Vector2d(r * std::sin(-0.2 * t), r * std::cos(0.2 * t)); }, 0.5);
@@ -505,8 +504,8 @@ TEST(SimulationTest, StepNeverAllocatesOnceWarm) {
     for (auto behaviour : {Behaviour::kKinematic, Behaviour::kDynamic}) {
       SimulationParams p = Params(kind, behaviour);
       p.physics.joint_friction = 0.001;
-      p.serial.limits[0] = {true, 0.0, 2.5};
-      p.fivebar.limits[1] = {true, -1.0, 0.6};
+      if (auto* arm = mechanisms::AsSerial(p.linkage)) arm->limits[0] = {true, 0.0, 2.5};
+      if (auto* fb = mechanisms::AsFiveBar(p.linkage)) fb->limits[1] = {true, -1.0, 0.6};
       Simulation sim(p);
       const Eigen::Vector2d c = sim.state().p_WE;
       const std::function<Eigen::Vector2d(double)> path = [&](double t) {

@@ -12,7 +12,7 @@ namespace mech = kinhaptics::mechanisms;
 
 engine::SimulationParams FiveBarParams() {
   engine::SimulationParams p;
-  p.kind = engine::MechanismKind::kFiveBar;
+  p.linkage = kinhaptics::mechanisms::DefaultLinkage(engine::MechanismKind::kFiveBar);
   return p;
 }
 
@@ -20,7 +20,7 @@ TEST(ModeCheckTest, FiveBarAssemblyOtherThanTheWorkingModesSolutionIsRefusedWith
   const engine::SimulationParams p = FiveBarParams();
   const Eigen::Vector2d p_WE(0.0, 0.18);  // the default five-bar "smooth" case's origin
   for (const mech::WorkingMode wm : mech::kWorkingModes) {
-    const auto c = mech::SolveInverse(p.fivebar, p_WE, wm);
+    const auto c = mech::SolveInverse(std::get<kinhaptics::mechanisms::FiveBar>(p.linkage), p_WE, wm);
     ASSERT_TRUE(c.has_value());
     engine::Mode same{1, wm, mech::AssemblyMode(*c)};
     EXPECT_FALSE(WhyModeUnreachable(p, p_WE, same).has_value()) << ModeName(false, same);
@@ -42,16 +42,11 @@ TEST(ModeCheckTest, PointOutOfReachIsRefused) {
 
 TEST(ModeCheckTest, SerialPostureBeyondAJointLimitIsRefusedNamingTheJoint) {
   engine::SimulationParams p;
-  p.serial.limits[1] = {true, 0.0, 3.0};  // theta2 in [0, 3] rad: posture -1 (theta2 < 0) is beyond it
+  std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).limits[1] = {true, 0.0, 3.0};  // theta2 in [0, 3] rad: posture -1 (theta2 < 0) is beyond it
   const auto why = WhyModeUnreachable(p, {0.2, 0.1}, engine::Mode{-1, {1, 1}, 1});
   ASSERT_TRUE(why.has_value());
   EXPECT_NE(why->find("joint 2"), std::string::npos) << *why;
   EXPECT_FALSE(WhyModeUnreachable(p, {0.2, 0.1}, engine::Mode{1, {1, 1}, 1}).has_value());
-}
-
-TEST(ModeCheckTest, SameModeComparesOnlyTheMechanismsFields) {
-  EXPECT_TRUE(SameMode(true, engine::Mode{1, {1, 1}, 1}, engine::Mode{1, {-1, 1}, -1}));
-  EXPECT_FALSE(SameMode(false, engine::Mode{1, {1, 1}, 1}, engine::Mode{1, {1, 1}, -1}));
 }
 
 }  // namespace

@@ -24,7 +24,7 @@ struct DragRun {
 // A dynamic serial arm with heavy links dragged fast along a straight line by the scripted hand.
 DragRun DragFast(bool compare) {
   engine::SimulationParams p;
-  p.kind = engine::MechanismKind::kSerial;
+  p.linkage = kinhaptics::mechanisms::DefaultLinkage(engine::MechanismKind::kSerial);
   p.behaviour = engine::Behaviour::kDynamic;
   p.physics.mass = {0.6, 0.45, 0.05, 0.05};
   ServoLoopConfig c;
@@ -77,7 +77,7 @@ TEST(CompareGhostTest, TheDeviceFeelsOnlyTheMainSimulation) {
 
 TEST(CompareGhostTest, FollowsAResetAndSwitchesOff) {
   engine::SimulationParams p;
-  p.kind = engine::MechanismKind::kFiveBar;
+  p.linkage = kinhaptics::mechanisms::DefaultLinkage(engine::MechanismKind::kFiveBar);
   MouseDevice mouse;
   ServoLoopConfig c;
   c.sim = p;
@@ -98,7 +98,7 @@ TEST(CompareGhostTest, ParamsTheOtherBehaviourRefusesSwitchItOffWithANotice) {
   // A kinematic five-bar with links so light that the explicit coupler would be unstable on them
   // (Validate's dynamic bound): fine kinematic, refused as the dynamic ghost.
   engine::SimulationParams p;
-  p.kind = engine::MechanismKind::kFiveBar;
+  p.linkage = kinhaptics::mechanisms::DefaultLinkage(engine::MechanismKind::kFiveBar);
   MouseDevice mouse;
   ServoLoopConfig c;
   c.sim = p;

@@ -394,7 +394,7 @@ TEST(HaplyDeviceTest, ServoLoopFallsBackToTheMouseWithTheReasonWhenUnplugged) {
   ASSERT_TRUE(dev.Open()) << dev.message();
   MouseDevice mouse;
   ServoLoopConfig cfg;
-  cfg.sim.kind = engine::MechanismKind::kFiveBar;
+  cfg.sim.linkage = kinhaptics::mechanisms::DefaultLinkage(engine::MechanismKind::kFiveBar);
   cfg.stylus_mapping = FitStylusMapping({-0.1, 0.0}, {0.2, 0.3}, dev.info());
   cfg.start_device = DeviceKind::kStylus;
   // Not a stall test: a test machine shared with parallel builds starves threads for a few hundred ms.
@@ -432,7 +432,7 @@ TEST(HaplyDeviceTest, ServoTickRunsInsideTheExchangeAndAStallHandsItBack) {
   ASSERT_TRUE(dev.Open()) << dev.message();
   MouseDevice mouse;
   ServoLoopConfig cfg;
-  cfg.sim.kind = engine::MechanismKind::kFiveBar;
+  cfg.sim.linkage = kinhaptics::mechanisms::DefaultLinkage(engine::MechanismKind::kFiveBar);
   cfg.stylus_mapping = FitStylusMapping({-0.1, 0.0}, {0.2, 0.3}, dev.info());
   cfg.start_device = DeviceKind::kStylus;
   // Not a stall test: a test machine shared with parallel builds starves threads for a few hundred ms.

@@ -45,7 +45,7 @@ namespace {
 long AllocationsDuringTicks(engine::MechanismKind kind, engine::Behaviour behaviour, DeviceKind device,
                             bool compare = false) {
   engine::SimulationParams p;
-  p.kind = kind;
+  p.linkage = kinhaptics::mechanisms::DefaultLinkage(kind);
   p.behaviour = behaviour;
   MouseDevice mouse;
   ScriptedHand hand;

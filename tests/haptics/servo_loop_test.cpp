@@ -32,7 +32,7 @@ constexpr double kForceTol = 1e-9;  // forces are copied, not recomputed: only r
 // Serial arm (l1 0.2, l2 0.15), kinematic, friction on the inside definer |sin theta2|.
 SimulationParams SerialParams(double c, double f1, double f2) {
   SimulationParams p;
-  p.kind = engine::MechanismKind::kSerial;
+  p.linkage = kinhaptics::mechanisms::DefaultLinkage(engine::MechanismKind::kSerial);
   p.behaviour = engine::Behaviour::kKinematic;
   p.rendering = RenderingMode::kInside;
   p.friction.c = c;
@@ -178,10 +178,10 @@ TEST(ServoLoopTest, ScriptedHandIsSlowedByFriction) {
 
 TEST(ServoLoopTest, ScriptedHandIsBlockedByAJointLimitStop) {
   SimulationParams p = UniformFriction(0.0);
-  p.serial.limits[0] = {true, -1.0, 0.8};
+  std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).limits[0] = {true, -1.0, 0.8};
   const double half_pi = 0.5 * mechanisms::kPi;
   std::vector<Eigen::Vector3d> arc;
-  for (double t1 = 0.2; t1 <= 1.4 + 1e-9; t1 += 0.1) arc.push_back(ArmPoint(p.serial, t1, half_pi));
+  for (double t1 = 0.2; t1 <= 1.4 + 1e-9; t1 += 0.1) arc.push_back(ArmPoint(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), t1, half_pi));
   Rig rig(p, StrongHand(), arc);
   double max_t1 = -10;
   for (int i = 0; i < 15000; ++i) {
@@ -198,7 +198,7 @@ TEST(ServoLoopTest, ScriptedHandIsBlockedByAJointLimitStop) {
 
 TEST(ServoLoopTest, EngageRampIsBoundedPerMillisecond) {
   SimulationParams p = UniformFriction(0.0);
-  p.kind = engine::MechanismKind::kSerial;
+  p.linkage = kinhaptics::mechanisms::DefaultLinkage(engine::MechanismKind::kSerial);
   p.behaviour = engine::Behaviour::kDynamic;
   ScriptedHandParams hp = StrongHand();
   hp.speed = 0.5;
@@ -423,12 +423,12 @@ struct StylusRig {
 
 TEST(ServoLoopStylusTest, ForcesReachTheDeviceInNewtonsWithAxesMapped) {
   SimulationParams p = UniformFriction(0.0);
-  p.serial.limits[0] = {true, -1.0, 0.8};
+  std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).limits[0] = {true, -1.0, 0.8};
   StylusRig rig(p);
   const double half_pi = 0.5 * mechanisms::kPi;
-  const Eigen::Vector3d stop = ArmPoint(p.serial, 0.8, half_pi);
+  const Eigen::Vector3d stop = ArmPoint(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), 0.8, half_pi);
   // Tangent of increasing theta1 at the stop: pushing along it pushes into the stop.
-  const Eigen::Vector3d tangent = (ArmPoint(p.serial, 0.8 + 1e-6, half_pi) - stop).normalized();
+  const Eigen::Vector3d tangent = (ArmPoint(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), 0.8 + 1e-6, half_pi) - stop).normalized();
   ASSERT_TRUE(rig.loop->simulation().Reset(stop.head<2>(), engine::Mode{}));
   rig.PlaceStylus(stop);
   rig.fake.set_buttons(1);
@@ -460,17 +460,17 @@ TEST(ServoLoopStylusTest, ForcesReachTheDeviceInNewtonsWithAxesMapped) {
 
 TEST(ServoLoopStylusTest, NeverSendsMoreThanTheLimitOrANonFiniteForce) {
   SimulationParams p = UniformFriction(1.5);
-  p.serial.limits[0] = {true, -1.0, 0.8};
+  std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).limits[0] = {true, -1.0, 0.8};
   StylusRig rig(p);
   const double half_pi = 0.5 * mechanisms::kPi;
-  const Eigen::Vector3d stop = ArmPoint(p.serial, 0.8, half_pi);
-  ASSERT_TRUE(rig.loop->simulation().Reset(ArmPoint(p.serial, 0.5, half_pi).head<2>(), engine::Mode{}));
-  rig.PlaceStylus(ArmPoint(p.serial, 0.5, half_pi));
+  const Eigen::Vector3d stop = ArmPoint(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), 0.8, half_pi);
+  ASSERT_TRUE(rig.loop->simulation().Reset(ArmPoint(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), 0.5, half_pi).head<2>(), engine::Mode{}));
+  rig.PlaceStylus(ArmPoint(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), 0.5, half_pi));
   rig.fake.set_buttons(1);
   for (int i = 0; i < 10; ++i) rig.Step();
   // A hand spring drives the fake stylus deep past the stop and out of the plane: the rendering asks for
   // far more than the device's 3.3 N peak, 0.88 N continuous.
-  const Eigen::Vector3d beyond = ArmPoint(p.serial, 1.2, half_pi) + Eigen::Vector3d(0, 0, 0.03);
+  const Eigen::Vector3d beyond = ArmPoint(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), 1.2, half_pi) + Eigen::Vector3d(0, 0, 0.03);
   rig.fake.set_hand(beyond.x() * 1e3, beyond.y() * 1e3, beyond.z() * 1e3, 400.0);
   double max_command = 0;
   for (int i = 0; i < 1500; ++i) {

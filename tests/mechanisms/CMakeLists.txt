@@ -8,6 +8,7 @@ add_executable(mechanisms_tests
   workspace_map_test.cpp
   aspect_convergence_test.cpp
   aspect_path_test.cpp
+  linkage_test.cpp
 )
 target_link_libraries(mechanisms_tests PRIVATE kinhaptics::mechanisms kinhaptics::options GTest::gtest_main)
 gtest_discover_tests(mechanisms_tests DISCOVERY_MODE PRE_TEST)

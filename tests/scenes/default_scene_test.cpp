@@ -53,8 +53,8 @@ struct CaseMaps {
                          const std::vector<mech::CircleObstacle>& obs) const {
     const int mode = ModeIndex(kind, m);
     mech::AspectPath p = kind == MechanismKind::kSerial
-                             ? mech::SameAspect(setup->params.serial, map, a, b, mode, obs)
-                             : mech::SameAspect(setup->params.fivebar, map, a, b, mode, obs);
+                             ? mech::SameAspect(std::get<kinhaptics::mechanisms::SerialArm>(setup->params.linkage), map, a, b, mode, obs)
+                             : mech::SameAspect(std::get<kinhaptics::mechanisms::FiveBar>(setup->params.linkage), map, a, b, mode, obs);
     // A five-bar aspect belongs to one assembly mode: it must be the mode's.
     if (p.status == mech::PathStatus::kFound && kind == MechanismKind::kFiveBar &&
         map.aspects[p.origin_aspect].assembly_mode != m.assembly) {
@@ -66,13 +66,13 @@ struct CaseMaps {
   std::optional<double> Definer(const Eigen::Vector2d& p, const engine::Mode& m) const {
     const auto& sp = setup->params;
     if (kind == MechanismKind::kSerial) {
-      auto q = mech::SolveInverse(sp.serial, p, m.posture);
-      if (!q || !mech::WithinLimits(sp.serial, *q)) return std::nullopt;
-      return mech::ComputeDefiners(sp.serial, *q).Get(sp.rendering);
+      auto q = mech::SolveInverse(std::get<kinhaptics::mechanisms::SerialArm>(sp.linkage), p, m.posture);
+      if (!q || !mech::WithinLimits(std::get<kinhaptics::mechanisms::SerialArm>(sp.linkage), *q)) return std::nullopt;
+      return mech::ComputeDefiners(std::get<kinhaptics::mechanisms::SerialArm>(sp.linkage), *q).Get(sp.rendering);
     }
-    auto c = mech::SolveInverse(sp.fivebar, p, m.working);
-    if (!c || !mech::WithinLimits(sp.fivebar, *c) || mech::AssemblyMode(*c) != m.assembly) return std::nullopt;
-    return mech::ComputeDefiners(sp.fivebar, *c).Get(sp.rendering);
+    auto c = mech::SolveInverse(std::get<kinhaptics::mechanisms::FiveBar>(sp.linkage), p, m.working);
+    if (!c || !mech::WithinLimits(std::get<kinhaptics::mechanisms::FiveBar>(sp.linkage), *c) || mech::AssemblyMode(*c) != m.assembly) return std::nullopt;
+    return mech::ComputeDefiners(std::get<kinhaptics::mechanisms::FiveBar>(sp.linkage), *c).Get(sp.rendering);
   }
 };
 
@@ -81,10 +81,10 @@ CaseMaps MapsFor(const Scene& s, MechanismKind k) {
   m.kind = k;
   m.setup = &s.Setup(k);
   if (k == MechanismKind::kSerial) {
-    const auto& arm = m.setup->params.serial;
+    const auto& arm = std::get<kinhaptics::mechanisms::SerialArm>(m.setup->params.linkage);
     m.map = mech::ComputeMap(arm, mech::DefaultBox(arm), kGrid, kGrid);
   } else {
-    const auto& fb = m.setup->params.fivebar;
+    const auto& fb = std::get<kinhaptics::mechanisms::FiveBar>(m.setup->params.linkage);
     m.map = mech::ComputeMap(fb, mech::DefaultBox(fb), kGrid, kGrid);
   }
   return m;

@@ -55,7 +55,7 @@ TEST(ForceEnvelopeRunTest, HandPushingThroughAStopLeavesTheDynamicArmOnIt) {
     saturated += out.coupler_saturated ? 1 : 0;
     on_stop += out.at_limit ? 1 : 0;
     for (int i = 0; i < 2; ++i) {
-      const auto& lim = p.serial.limits[i];
+      const auto& lim = std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).limits[i];
       if (!lim.enabled) continue;
       EXPECT_GE(out.q[i], lim.min - kStopTol) << "t = " << out.time;
       EXPECT_LE(out.q[i], lim.max + kStopTol) << "t = " << out.time;
@@ -67,7 +67,7 @@ TEST(ForceEnvelopeRunTest, HandPushingThroughAStopLeavesTheDynamicArmOnIt) {
     const Eigen::Vector2d coupler_sent = s.f_D_sent.head<2>() - out.f_friction_W;
     EXPECT_NEAR((coupler_sent - out.f_coupler_W).norm(), 0.0, kThirdLawTol) << "t = " << out.time;
     if (q_prev.allFinite()) {
-      const Eigen::Vector2d tau = mechanisms::Jacobian(p.serial, q_prev).transpose() * (-coupler_sent);
+      const Eigen::Vector2d tau = mechanisms::Jacobian(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), q_prev).transpose() * (-coupler_sent);
       EXPECT_NEAR((tau - out.joint_torque).norm(), 0.0, kThirdLawTol) << "t = " << out.time;
     }
     q_prev = out.q;

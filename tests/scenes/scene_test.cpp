@@ -32,15 +32,15 @@ ParseError ParseBad(const std::string& text) {
 TEST(SceneTest, EmptyFileGivesTheEngineDefaultsAndNoCases) {
   const Scene s = ParseOk("");
   const engine::SimulationParams d;
-  EXPECT_EQ(s.serial.params.kind, engine::MechanismKind::kSerial);
-  EXPECT_EQ(s.fivebar.params.kind, engine::MechanismKind::kFiveBar);
-  EXPECT_EQ(s.serial.params.serial.l1, d.serial.l1);
-  EXPECT_EQ(s.fivebar.params.fivebar.l3, d.fivebar.l3);
+  EXPECT_EQ(kinhaptics::engine::Kind(s.serial.params), engine::MechanismKind::kSerial);
+  EXPECT_EQ(kinhaptics::engine::Kind(s.fivebar.params), engine::MechanismKind::kFiveBar);
+  EXPECT_EQ(std::get<kinhaptics::mechanisms::SerialArm>(s.serial.params.linkage).l1, d.serial.l1);
+  EXPECT_EQ(std::get<kinhaptics::mechanisms::FiveBar>(s.fivebar.params.linkage).l3, d.fivebar.l3);
   EXPECT_EQ(s.serial.params.coupler.stiffness, d.coupler.stiffness);
   EXPECT_EQ(s.serial.params.friction.f1, d.friction.f1);
   EXPECT_EQ(s.serial.params.behaviour, engine::Behaviour::kKinematic);
   EXPECT_EQ(s.serial.params.rendering, mechanisms::RenderingMode::kComposed);
-  EXPECT_FALSE(s.serial.params.serial.limits[0].enabled);
+  EXPECT_FALSE(std::get<kinhaptics::mechanisms::SerialArm>(s.serial.params.linkage).limits[0].enabled);
   EXPECT_TRUE(s.cases.empty());
 }
 
@@ -71,18 +71,18 @@ TEST(SceneTest, ReadmeDefaultsMatchTheParser) {
       {"simulation.friction.c", sp.friction.c},
       {"simulation.friction.f1", sp.friction.f1},
       {"simulation.friction.f2", sp.friction.f2},
-      {"serial.l1", sp.serial.l1},
-      {"serial.l2", sp.serial.l2},
-      {"serial.limit_margin", sp.serial.limit_margin},
+      {"serial.l1", std::get<kinhaptics::mechanisms::SerialArm>(sp.linkage).l1},
+      {"serial.l2", std::get<kinhaptics::mechanisms::SerialArm>(sp.linkage).l2},
+      {"serial.limit_margin", std::get<kinhaptics::mechanisms::SerialArm>(sp.linkage).limit_margin},
       {"serial.joint_damping", sp.physics.joint_damping},
       {"serial.joint_friction", sp.physics.joint_friction},
       {"serial.posture", s.serial.initial_mode.posture},
-      {"fivebar.l0", fp.fivebar.l0},
-      {"fivebar.l1", fp.fivebar.l1},
-      {"fivebar.l2", fp.fivebar.l2},
-      {"fivebar.l3", fp.fivebar.l3},
-      {"fivebar.l4", fp.fivebar.l4},
-      {"fivebar.limit_margin", fp.fivebar.limit_margin},
+      {"fivebar.l0", std::get<kinhaptics::mechanisms::FiveBar>(fp.linkage).l0},
+      {"fivebar.l1", std::get<kinhaptics::mechanisms::FiveBar>(fp.linkage).l1},
+      {"fivebar.l2", std::get<kinhaptics::mechanisms::FiveBar>(fp.linkage).l2},
+      {"fivebar.l3", std::get<kinhaptics::mechanisms::FiveBar>(fp.linkage).l3},
+      {"fivebar.l4", std::get<kinhaptics::mechanisms::FiveBar>(fp.linkage).l4},
+      {"fivebar.limit_margin", std::get<kinhaptics::mechanisms::FiveBar>(fp.linkage).limit_margin},
       {"fivebar.joint_damping", fp.physics.joint_damping},
       {"fivebar.joint_friction", fp.physics.joint_friction},
       {"fivebar.assembly_mode", s.fivebar.initial_mode.assembly},
@@ -165,18 +165,18 @@ mode_change = { after_waypoint = 1, posture = -1 }
   EXPECT_EQ(p.friction.c, 2.0);
   EXPECT_EQ(p.friction.f1, 0.6);
   EXPECT_EQ(p.friction.f2, 0.2);
-  EXPECT_EQ(p.serial.l1, 0.3);
-  EXPECT_TRUE(p.serial.limits[0].enabled);
-  EXPECT_EQ(p.serial.limits[1].min, -3.0);
-  EXPECT_EQ(p.serial.limit_margin, 0.2);
+  EXPECT_EQ(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).l1, 0.3);
+  EXPECT_TRUE(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).limits[0].enabled);
+  EXPECT_EQ(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).limits[1].min, -3.0);
+  EXPECT_EQ(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).limit_margin, 0.2);
   EXPECT_EQ(p.physics.mass[1], 0.2);
   EXPECT_EQ(p.physics.joint_damping, 0.01);
   EXPECT_EQ(p.physics.joint_friction, 0.001);
   EXPECT_EQ(s.serial.initial_mode.posture, -1);
   const auto& f = s.fivebar.params;
   EXPECT_EQ(f.behaviour, engine::Behaviour::kDynamic);  // [simulation] applies to both mechanisms
-  EXPECT_EQ(f.fivebar.l0, 0.2);
-  EXPECT_EQ(f.fivebar.l4, 0.21);
+  EXPECT_EQ(std::get<kinhaptics::mechanisms::FiveBar>(f.linkage).l0, 0.2);
+  EXPECT_EQ(std::get<kinhaptics::mechanisms::FiveBar>(f.linkage).l4, 0.21);
   EXPECT_EQ(f.physics.mass[3], 0.4);
   EXPECT_EQ(s.fivebar.initial_mode.working, (mechanisms::WorkingMode{1, -1}));
   EXPECT_EQ(s.fivebar.initial_mode.assembly, -1);
@@ -329,7 +329,7 @@ TEST(SceneTest, LoadSceneRefusesSpecialFilesAndReadsABomAndCrlf) {
   SceneResult r = LoadScene(file.str());
   ASSERT_TRUE(std::holds_alternative<Scene>(r)) << std::get<ParseError>(r).ToString();
   EXPECT_EQ(std::get<Scene>(r).title, "bom");
-  EXPECT_EQ(std::get<Scene>(r).serial.params.serial.l1, 0.21);
+  EXPECT_EQ(std::get<Scene>(r).serial.std::get<kinhaptics::mechanisms::SerialArm>(params.linkage).l1, 0.21);
 }
 
 TEST(SceneTest, SegmentSpeedsAndTheHandAreRead) {
