@@ -40,9 +40,6 @@ std::vector<mech::CircleObstacle> Obstacles(const StudyCase& c) {
   return out;
 }
 
-int ModeIndex(MechanismKind k, const engine::Mode& m) {
-  return k == MechanismKind::kSerial ? mech::SerialModeIndex(m.posture) : mech::WorkingModeIndex(m.working);
-}
 
 struct CaseMaps {
   mech::WorkspaceMap map;

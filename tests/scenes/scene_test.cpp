@@ -34,8 +34,8 @@ TEST(SceneTest, EmptyFileGivesTheEngineDefaultsAndNoCases) {
   const engine::SimulationParams d;
   EXPECT_EQ(kinhaptics::engine::Kind(s.serial.params), engine::MechanismKind::kSerial);
   EXPECT_EQ(kinhaptics::engine::Kind(s.fivebar.params), engine::MechanismKind::kFiveBar);
-  EXPECT_EQ(std::get<kinhaptics::mechanisms::SerialArm>(s.serial.params.linkage).l1, d.serial.l1);
-  EXPECT_EQ(std::get<kinhaptics::mechanisms::FiveBar>(s.fivebar.params.linkage).l3, d.fivebar.l3);
+  EXPECT_EQ(std::get<kinhaptics::mechanisms::SerialArm>(s.serial.params.linkage).l1, std::get<kinhaptics::mechanisms::SerialArm>(d.linkage).l1);
+  EXPECT_EQ(std::get<kinhaptics::mechanisms::FiveBar>(s.fivebar.params.linkage).l3, kinhaptics::mechanisms::FiveBar{}.l3);
   EXPECT_EQ(s.serial.params.coupler.stiffness, d.coupler.stiffness);
   EXPECT_EQ(s.serial.params.friction.f1, d.friction.f1);
   EXPECT_EQ(s.serial.params.behaviour, engine::Behaviour::kKinematic);
@@ -329,7 +329,7 @@ TEST(SceneTest, LoadSceneRefusesSpecialFilesAndReadsABomAndCrlf) {
   SceneResult r = LoadScene(file.str());
   ASSERT_TRUE(std::holds_alternative<Scene>(r)) << std::get<ParseError>(r).ToString();
   EXPECT_EQ(std::get<Scene>(r).title, "bom");
-  EXPECT_EQ(std::get<Scene>(r).serial.std::get<kinhaptics::mechanisms::SerialArm>(params.linkage).l1, 0.21);
+  EXPECT_EQ(std::get<kinhaptics::mechanisms::SerialArm>(std::get<Scene>(r).serial.params.linkage).l1, 0.21);
 }
 
 TEST(SceneTest, SegmentSpeedsAndTheHandAreRead) {
