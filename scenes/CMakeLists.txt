@@ -21,6 +21,7 @@ add_library(kinhaptics_scenes STATIC
   src/png_file.cpp
   src/figure.cpp
   src/runner.cpp
+  src/trial_recorder.cpp
   src/lesson_check.cpp
   src/compare.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp

@@ -680,9 +680,9 @@ void App::UpdateEvaluation() {
     if (snap.engaged && (p - c.p_WOrigin).norm() <= c.catch_radius) {
       ev.running = true;
       ev.abandoned.clear();
-      ev.start_time = snap.step.time;
-      ev.last_p = p;
+      ev.recorder.Start(snap.step.time, p);
       ev.current = Trial{};
+      static_cast<scenes::TrialMetrics&>(ev.current) = ev.recorder.metrics();
       ev.current.case_name = c.name;
       ev.current.mechanism = m;
       ev.current.device = snap.device;
@@ -693,20 +693,9 @@ void App::UpdateEvaluation() {
     return;
   }
   Trial& t = ev.current;
-  const double frame_dt = std::max(0.0, snap.step.time - ev.start_time - t.time_s);
-  t.time_s = snap.step.time - ev.start_time;
-  const double force_error = (snap.f_D_sent - snap.f_D_command).norm();
-  t.force_error_max_n = std::max(t.force_error_max_n, force_error);
-  if (force_error > scenes::kForceClipFraction * snap.friction_fit.c_rendered) t.force_clipped_s += frame_dt;
-  t.index_min = std::min(t.index_min, snap.step.definer);
-  t.index_max = std::max(t.index_max, snap.step.definer);
-  t.path_length_m += (p - ev.last_p).norm();
-  t.force_max_n = std::max(t.force_max_n, snap.f_D_sent.norm());
-  const bool contact = snap.step.obstacle_contact >= 0;
-  if (contact && !t.in_contact) ++t.obstacle_contacts;
-  t.in_contact = contact;
-  t.obstacle_penetration_max_m = std::max(t.obstacle_penetration_max_m, snap.step.obstacle_penetration);
-  ev.last_p = p;
+  // One sample a frame: it stands for the simulated time since the last frame's.
+  ev.recorder.Add(snap, ev.recorder.SinceLast(snap.step.time), snap.step.obstacle_penetration);
+  static_cast<scenes::TrialMetrics&>(t) = ev.recorder.metrics();
   if (t.obstacle_penetration_max_m > scenes::kObstacleTolerance) {
     RecordTrial(t);  // E went into an obstacle: recorded as not reached
     ev.running = false;
@@ -757,15 +746,7 @@ void App::RecordTrial(const Trial& t) {
   r.force_feedback = t.force_feedback;
   r.behaviour = std::string(engine::ToString(t.behaviour));
   r.reached = t.reached;
-  r.time_s = t.time_s;
-  r.index_min = t.index_min;
-  r.index_max = t.index_max;
-  r.path_length_m = t.path_length_m;
-  r.force_max_n = t.force_max_n;
-  r.obstacle_contacts = t.obstacle_contacts;
-  r.obstacle_penetration_max_m = t.obstacle_penetration_max_m;
-  r.force_clipped_s = t.force_clipped_s;
-  r.force_error_max_n = t.force_error_max_n;
+  static_cast<scenes::TrialMetrics&>(r) = t;
   if (auto err = scenes::AppendResult(options_.results_path, r)) {
     results_error_ = *err;
   } else {

@@ -23,6 +23,7 @@
 #include "kinhaptics/haptics/servo_loop.h"
 #include "kinhaptics/scenes/cli.h"
 #include "kinhaptics/scenes/scene.h"
+#include "kinhaptics/scenes/trial_recorder.h"
 #include "map_layers.h"
 #include "script.h"
 
@@ -59,25 +60,16 @@ struct TrajectoryPoint {
   double definer;
 };
 
-/// A finished (or abandoned) trial of the evaluation (paper section 4.4).
-struct Trial {
+/// A finished (or abandoned) trial of the evaluation (paper section 4.4): what, how, and the metrics a
+/// scenes::TrialRecorder took from the frames' snapshots (the GUI samples the loop once a frame; the runner
+/// every tick).
+struct Trial : scenes::TrialMetrics {
   std::string case_name;
   int mechanism = kSerial;
   haptics::DeviceKind device = haptics::DeviceKind::kMouse;
   bool force_feedback = true;
   engine::Behaviour behaviour = engine::Behaviour::kKinematic;
   bool reached = false;
-  double time_s = 0;
-  double index_min = 1, index_max = 0;
-  double path_length_m = 0;
-  double force_max_n = 0;
-  int obstacle_contacts = 0;              // contacts seen in the frames' snapshots
-  double obstacle_penetration_max_m = 0;  // deepest penetration of E seen in them [m]
-  // Force fidelity from the frames' snapshots (the GUI samples the loop once a frame; the runner counts
-  // every tick): time with |sent - intended| > kForceClipFraction c, and the largest |sent - intended|.
-  double force_clipped_s = 0;
-  double force_error_max_n = 0;
-  bool in_contact = false;
 };
 
 struct AppOptions {

@@ -53,9 +53,8 @@ struct App::Side {
 
 struct App::Evaluation {
   bool running = false;
-  Trial current;
-  double start_time = 0;                    // simulated time at the catch [s]
-  Eigen::Vector2d last_p = Eigen::Vector2d::Zero();
+  Trial current;                            // what and how; its metrics copied from recorder after each frame
+  scenes::TrialRecorder recorder;           // the current trial's metrics, from the catch
   std::vector<Trial> trials;
   int last_caught = -1;
   std::string abandoned;                    // why the last trial ended early, shown in the panel
@@ -63,7 +62,7 @@ struct App::Evaluation {
   // The compare ghost's trial, run alongside the current one (compare_view.cpp).
   bool ghost_running = false;
   Trial ghost;
-  Eigen::Vector2d ghost_last_p = Eigen::Vector2d::Zero();
+  scenes::TrialRecorder ghost_recorder;     // the ghost's motion (its E, its definer, the force it would send)
   double ghost_reached_s = -1;              // the ghost's time to the target, or -1 [s]
 };
 

@@ -94,7 +94,7 @@ void App::UpdateCompareTrial(const Side& s, CompareTrialStep step) {
     if (!ev.ghost_running) return;
     ev.ghost = ev.current;
     ev.ghost.behaviour = haptics::Other(ev.current.behaviour);
-    ev.ghost_last_p = snap.ghost.p_WE;
+    ev.ghost_recorder.Start(snap.step.time, snap.ghost.p_WE);  // the catch: the user's trial starts now too
     ev.ghost_reached_s = -1;
     return;
   }
@@ -107,14 +107,11 @@ void App::UpdateCompareTrial(const Side& s, CompareTrialStep step) {
   const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
   const Eigen::Vector2d p = snap.ghost.p_WE;
   if (ev.ghost_reached_s < 0) {
-    t.time_s = snap.step.time - ev.start_time;
-    t.index_min = std::min(t.index_min, snap.ghost.definer);
-    t.index_max = std::max(t.index_max, snap.ghost.definer);
-    t.path_length_m += (p - ev.ghost_last_p).norm();
-    t.force_max_n = std::max(t.force_max_n, snap.ghost.ForceOnProxy().norm());  // what it would have sent
+    // What it would have sent: the ghost's force on the proxy.
+    ev.ghost_recorder.AddMotion(snap.step.time, p, snap.ghost.definer, snap.ghost.ForceOnProxy().norm());
+    static_cast<scenes::TrialMetrics&>(t) = ev.ghost_recorder.metrics();
     if ((p - c.p_WTarget).norm() <= c.catch_radius) ev.ghost_reached_s = t.time_s;
   }
-  ev.ghost_last_p = p;
   if (step == CompareTrialStep::kEnd) {
     t.reached = ev.ghost_reached_s >= 0;
     RecordTrial(t);

@@ -264,12 +264,11 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
   double next_progress = o.progress_after;
   bool progress_shown = false;
   bool mode_pending = false, mode_done = !change;
-  double catch_time = 0, done_since = -1;
+  TrialRecorder trial;  // the metrics, from the catch
+  double done_since = -1;
   double stall_since = -1, stall_progress = 0;  // start of the current stall window, hand progress then
-  Eigen::Vector2d prev_e = c.p_WOrigin;
   engine::Mode prev_mode = loop.simulation().state().mode;
   bool skip_crossing_check = false;
-  bool in_contact = false;
   sum.stop_reason = "timeout";
 
   for (std::int64_t tick = 0; tick < max_ticks; ++tick) {
@@ -311,31 +310,20 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
     if (!sum.caught) {
       if (s.engaged && (out.p_WE - c.p_WOrigin).norm() <= c.catch_radius) {
         sum.caught = true;
-        catch_time = out.time;
-        prev_e = out.p_WE;
+        trial.Start(out.time, out.p_WE);
       }
     }
     if (o.on_tick_caught) o.on_tick_caught(s, sum.caught);
     if (sum.caught) {
-      sum.path_length_m += (out.p_WE - prev_e).norm();
-      prev_e = out.p_WE;
-      sum.index_min = std::min(sum.index_min, out.definer);
-      sum.index_max = std::max(sum.index_max, out.definer);
-      sum.force_max_n = std::max(sum.force_max_n, s.f_D_sent.norm());
       sum.loop_gap_max_m = std::max(sum.loop_gap_max_m, out.loop_gap);
-      const double force_error = (s.f_D_sent - s.f_D_command).norm();
-      sum.force_error_max_n = std::max(sum.force_error_max_n, force_error);
-      if (force_error > kForceClipFraction * s.friction_fit.c_rendered) sum.force_clipped_s += cfg.sim.dt;
-      sum.time_s = out.time - catch_time;
-      // Contacts counted from the engine's report; the penetration measured here, from the case's discs.
-      const bool contact = out.obstacle_contact >= 0;
-      if (contact && !in_contact) ++sum.obstacle_contacts;
-      in_contact = contact;
+      // The penetration measured here, from the case's discs (they may be left out of the simulation).
+      double penetration = 0;
       for (int i = 0; i < obstacles.count; ++i) {
         const engine::Disc& d = obstacles.discs[static_cast<std::size_t>(i)];
-        sum.obstacle_penetration_max_m = std::max(sum.obstacle_penetration_max_m, d.radius - (out.p_WE - d.p_WC).norm());
+        penetration = std::max(penetration, d.radius - (out.p_WE - d.p_WC).norm());
       }
-      if (sum.obstacle_penetration_max_m > kObstacleTolerance) {
+      trial.Add(s, cfg.sim.dt, penetration);
+      if (trial.metrics().obstacle_penetration_max_m > kObstacleTolerance) {
         sum.stop_reason = "entered obstacle";
         break;
       }
@@ -383,7 +371,7 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
   }
   trace->Flush();
   if (progress_shown) *o.progress << "\n";
-  if (!sum.caught) sum.index_min = sum.index_max = 0;
+  static_cast<TrialMetrics&>(sum) = trial.metrics();  // all 0 when E was never caught
   sum.overruns = loop.last().stats.overruns;
   sum.friction_c_n = loop.last().friction_fit.c_rendered;
   sum.friction_fitted = loop.last().friction_fit.fitted;
@@ -429,15 +417,7 @@ TrialResult ToTrialResult(const RunSummary& s, const std::string& participant, b
   r.force_feedback = force_feedback;
   r.behaviour = s.behaviour;
   r.reached = s.reached;
-  r.time_s = s.time_s;
-  r.index_min = s.index_min;
-  r.index_max = s.index_max;
-  r.path_length_m = s.path_length_m;
-  r.force_max_n = s.force_max_n;
-  r.obstacle_contacts = s.obstacle_contacts;
-  r.obstacle_penetration_max_m = s.obstacle_penetration_max_m;
-  r.force_clipped_s = s.force_clipped_s;
-  r.force_error_max_n = s.force_error_max_n;
+  static_cast<TrialMetrics&>(r) = s;
   return r;
 }
 

@@ -14,6 +14,7 @@ add_executable(scenes_tests
   cli_run_test.cpp
   cli_report_test.cpp
   compare_test.cpp
+  trial_recorder_test.cpp
   figure_test.cpp
   force_envelope_run_test.cpp
 )

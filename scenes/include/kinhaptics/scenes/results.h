@@ -20,10 +20,13 @@
 #include <string>
 #include <vector>
 
+#include "kinhaptics/scenes/trial_recorder.h"
+
 namespace kinhaptics::scenes {
 
-/// One trial.
-struct TrialResult {
+/// One trial: who, what and how (the text columns and the flags) and what it measured (the TrialMetrics
+/// columns time_s to force_error_max_n).
+struct TrialResult : TrialMetrics {
   std::string timestamp;      ///< ISO 8601 UTC, e.g. 2026-12-13T10:53:14Z (UtcTimestamp())
   std::string participant;    ///< participant or session label (may be empty)
   std::string scene;          ///< scene file
@@ -33,15 +36,6 @@ struct TrialResult {
   bool force_feedback = true; ///< force feedback on (1) or off (0)
   std::string behaviour;      ///< "kinematic" | "dynamic"
   bool reached = false;       ///< the target was reached before the time-out
-  double time_s = 0;          ///< catching the origin to reaching the target [s]
-  double index_min = 0;       ///< minimum of the active definer along the trajectory [-]
-  double index_max = 0;       ///< maximum of the active definer along the trajectory [-]
-  double path_length_m = 0;   ///< length of E's trajectory [m]
-  double force_max_n = 0;     ///< largest force sent to the device [N]
-  int obstacle_contacts = 0;  ///< times E (or a link) came into contact with an obstacle
-  double obstacle_penetration_max_m = 0;  ///< deepest penetration of E into an obstacle [m]
-  double force_clipped_s = 0;    ///< time the force sent differed from the intended one by more than 1 % of c [s]
-  double force_error_max_n = 0;  ///< largest |sent - intended| force [N]
 };
 
 /// The schema version this kinhaptics writes, and the start of its line ("#kinhaptics-results schema=").

@@ -18,6 +18,7 @@
 #include "kinhaptics/haptics/servo_loop.h"
 #include "kinhaptics/scenes/results.h"
 #include "kinhaptics/scenes/scene.h"
+#include "kinhaptics/scenes/trial_recorder.h"
 
 namespace kinhaptics::haptics {
 struct Snapshot;
@@ -50,20 +51,15 @@ struct RunOptions {
   std::function<void(const haptics::Snapshot&, bool caught)> on_tick_caught;
 };
 
-/// What one run measured (the JSON summary's fields).
-struct RunSummary {
+/// What one run measured (the JSON summary's fields): the trial's metrics (TrialRecorder, from the catch to
+/// the stop) and the run's own figures.
+struct RunSummary : TrialMetrics {
   std::string scene, case_name, mechanism, device, behaviour;
   bool reached = false;              ///< E came within catch_radius of the target
   bool caught = false;               ///< the hand caught E at the origin
-  double time_s = 0;                 ///< catching the origin to reaching the target (or to the stop) [s]
-  double index_min = 1, index_max = 0;  ///< active definer along the trajectory [-]
-  double path_length_m = 0;          ///< length of E's trajectory [m]
-  double force_max_n = 0;            ///< largest force sent to the device [N]
   int singularity_crossings = 0;     ///< changes of the configuration's own mode not commanded by the runner
   int mode_changes = 0;              ///< mode changes the runner commanded and the engine accepted
   double loop_gap_max_m = 0;         ///< five-bar dynamic: largest |E_leg1 - E_leg2| [m]
-  int obstacle_contacts = 0;         ///< times E (or a link) came into contact with an obstacle
-  double obstacle_penetration_max_m = 0;  ///< deepest penetration of E into an obstacle [m]
   std::uint64_t ticks = 0;           ///< servo ticks run
   std::uint64_t overruns = 0;        ///< the loop's overrun counter (0 in simulated time)
   /// "reached", "timeout", "blocked", "mode change rejected" or "entered obstacle" (E went deeper into an
@@ -71,20 +67,9 @@ struct RunSummary {
   std::string stop_reason;
   std::uint64_t trace_rows = 0;      ///< rows written to the trace
   bool trace_capped = false;         ///< the trace stopped at RunOptions::trace_max_bytes (the run went on)
-  /// Fidelity, from the catch: time the force sent differed from the intended one (the model's, before the
-  /// envelope) by more than 1 % of the rendered c [s], and the largest difference [N].
-  double force_clipped_s = 0;
-  double force_error_max_n = 0;
   double friction_c_n = 0;           ///< the c rendered: the scene's, or fitted into the device's envelope [N]
   bool friction_fitted = false;      ///< the scene's c did not fit and was scaled down to friction_c_n
 };
-
-/// Deepest penetration of E into an obstacle a trial may show and still count [m]: the dynamic contact's
-/// settling depth (the kinematic behaviour holds E outside exactly).
-inline constexpr double kObstacleTolerance = 1e-3;
-/// The sent force counts as clipped when it differs from the intended one (the model's, before the
-/// envelope) by more than this share of the rendered friction constant c [-].
-inline constexpr double kForceClipFraction = 0.01;
 
 /// The engine's obstacles of a study case (at most engine::kMaxObstacles; the scene loader caps them).
 engine::ObstacleSet CaseObstacles(const StudyCase& c);

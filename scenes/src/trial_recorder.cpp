@@ -1,0 +1,44 @@
+// One trial's measurements, sample by sample (the runner's ticks, the GUI's frames).
+#include "kinhaptics/scenes/trial_recorder.h"
+
+#include <algorithm>
+
+#include "kinhaptics/haptics/servo_loop.h"
+
+namespace kinhaptics::scenes {
+
+void TrialRecorder::Start(double time_s, const Eigen::Vector2d& p_WE) {
+  metrics_ = TrialMetrics{};
+  metrics_.index_min = 1;
+  metrics_.index_max = 0;
+  start_s_ = time_s;
+  last_p_WE_ = p_WE;
+  in_contact_ = false;
+}
+
+double TrialRecorder::SinceLast(double time_s) const { return std::max(0.0, time_s - start_s_ - metrics_.time_s); }
+
+void TrialRecorder::AddMotion(double time_s, const Eigen::Vector2d& p_WE, double definer, double force_n) {
+  TrialMetrics& m = metrics_;
+  m.time_s = time_s - start_s_;
+  m.index_min = std::min(m.index_min, definer);
+  m.index_max = std::max(m.index_max, definer);
+  m.path_length_m += (p_WE - last_p_WE_).norm();
+  last_p_WE_ = p_WE;
+  m.force_max_n = std::max(m.force_max_n, force_n);
+}
+
+void TrialRecorder::Add(const haptics::Snapshot& s, double dt, double penetration_m) {
+  AddMotion(s.step.time, s.step.p_WE, s.step.definer, s.f_D_sent.norm());
+  TrialMetrics& m = metrics_;
+  const double force_error = (s.f_D_sent - s.f_D_command).norm();
+  m.force_error_max_n = std::max(m.force_error_max_n, force_error);
+  if (force_error > kForceClipFraction * s.friction_fit.c_rendered) m.force_clipped_s += dt;
+  // Contacts counted from the engine's report, at their start.
+  const bool contact = s.step.obstacle_contact >= 0;
+  if (contact && !in_contact_) ++m.obstacle_contacts;
+  in_contact_ = contact;
+  m.obstacle_penetration_max_m = std::max(m.obstacle_penetration_max_m, penetration_m);
+}
+
+}  // namespace kinhaptics::scenes
