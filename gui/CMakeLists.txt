@@ -9,6 +9,7 @@ find_package(OpenGL REQUIRED COMPONENTS OpenGL)
 
 add_library(kinhaptics_gui_core STATIC
   src/app.cpp
+  src/session.cpp
   src/haply_gui.cpp
   src/camera.cpp
   src/compare_view.cpp

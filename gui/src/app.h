@@ -26,13 +26,12 @@
 #include "kinhaptics/scenes/trial_recorder.h"
 #include "map_layers.h"
 #include "script.h"
+#include "session.h"
 
 struct ImDrawList;
 
 namespace kinhaptics::gui {
 
-inline constexpr int kSerial = 0;
-inline constexpr int kFiveBar = 1;
 /// The panel's tabs: one per mechanism (kSerial, kFiveBar), then these.
 inline constexpr int kTabDevice = 2;
 inline constexpr int kTabEvaluation = 3;
@@ -52,12 +51,6 @@ struct CursorView {
   /// The system pointer is hidden over the view: the drawn cursor replaces it (it lags the mouse where the
   /// friction holds the proxy, which a visible pointer would give away). Not for a stylus-driven cursor.
   bool hides_system_pointer = false;
-};
-
-/// One point of a trajectory: E in the mechanism's W and the active definer there.
-struct TrajectoryPoint {
-  Eigen::Vector2d p_W;
-  double definer;
 };
 
 /// A finished (or abandoned) trial of the evaluation (paper section 4.4): what, how, and the metrics a
@@ -82,14 +75,6 @@ struct AppOptions {
   bool use_mouse = true;            ///< false: ignore the system pointer (screenshots: only the script moves)
 };
 
-/// The Haply's device parameters for a serial port (haply_gui.cpp).
-haptics::HaplyParams HaplyParamsFor(const std::string& port);
-/// The Haply's stall time-out [s]: $KINHAPTICS_HAPLY_STALL_TIMEOUT within [0.05, 5] s, else 0.2 s (for a
-/// machine so loaded that threads wait longer than that for a core, e.g. the tests among parallel builds).
-double HaplyStallTimeout();
-/// The serial ports that look like a Haply board, as one line ("none found" when none).
-std::string HaplyPortsText();
-
 class App {
  public:
   explicit App(const AppOptions& options);
@@ -108,7 +93,7 @@ class App {
   bool ScriptDone() const { return script_pos_ >= script_.size(); }
 
   /// Loads a scene file; on error keeps the current scene and shows the loader's one line. True when loaded.
-  bool LoadSceneFile(const std::string& path);
+  bool LoadSceneFile(const std::string& path) { return session_.LoadSceneFile(path); }
   /// Changes a parameter by name, as the sliders do ("serial.l1", "fivebar.l3", "serial.limit1_deg"...).
   /// Returns the error text (the state unchanged) when the name or value is invalid.
   std::optional<std::string> SetParameter(const std::string& field, const std::string& value);
@@ -119,12 +104,12 @@ class App {
   const std::string& results_path() const { return options_.results_path; }
   /// Closes and reopens the stylus after it failed (or was not found at start) and gives it back to the
   /// mechanism it drove. Returns why not when it cannot (still absent, or working).
-  std::optional<std::string> ReconnectStylus();
+  std::optional<std::string> ReconnectStylus() { return session_.ReconnectStylus(); }
   /// "found: NAME" or "not found (reason)"; for the Haply the reason names the port and what it said.
-  std::string StylusStatus() const;
+  std::string StylusStatus() const { return session_.StylusStatus(); }
   /// Gives the stylus to the other mechanism (kSerial or kFiveBar): its loop gets the springs' cap and the
   /// mapping first, then the device, once the first loop has let go of it.
-  void MoveStylusTo(int side);
+  void MoveStylusTo(int side) { session_.MoveStylusTo(side); }
 
   /// The status written next to a screenshot (JSON text): cursor, view, link colours, trajectory samples,
   /// visible errors, frame-build and servo-rate figures.
@@ -134,32 +119,24 @@ class App {
   /// Frame-build durations [s] of the frames so far (most recent last, at most 100000).
   const std::vector<double>& frame_build_times() const { return frame_build_times_; }
   /// The servo loops' measured rates [Hz] (0 before the first second).
-  std::array<double, 2> ServoRates() const;
+  std::array<double, 2> ServoRates() const { return session_.ServoRates(); }
+  /// The scene, the loops and the stylus this App shows.
+  Session& session() { return session_; }
 
  private:
-  struct Side;
+  using Side = Session::Side;
   struct Evaluation;
 
-  // Scene and loops.
-  void ApplyScene(const scenes::Scene& scene);
-  void StartLoops();
-  void SendParams(int m);
-  // The parameters a side's loop runs with: the panels' ones, with the springs the stylus feels (coupler K,
-  // and B with it, and the friction proxy's spring) capped at haptics::MaxSceneStiffness on the side the
-  // stylus drives, so that a scaled-up workspace cannot make the device unstable.
-  engine::SimulationParams LoopParams(const Side& s) const;
-  // The stylus mapping of a side: the device's workspace over the side's map box (haptics::FitStylusMapping).
-  haptics::WorkspaceMapping StylusMapping(const Side& s) const;
-  // Sends a mode change when the mode check (mode_check.h) allows it from the live configuration; else keeps
-  // the live mode and says why. True when sent.
-  bool SendMode(int m, const engine::Mode& mode);
-  // Puts E at p_W in mode (case origin, inverse-kinematics pick); the panel follows the loop's answer.
-  void SendReset(int m, const Eigen::Vector2d& p_W, const engine::Mode& mode);
-  // After a mode command: the panel's mode becomes the live one, with the reason when it was refused.
-  void SettleMode(int m);
-  void SelectCase(int index);
+  // Scene and loops: the session's (session.h), called by their old names from the frame's parts.
+  void ApplyScene(const scenes::Scene& scene) { session_.ApplyScene(scene); }
+  void SendParams(int m) { session_.SendParams(m); }
+  engine::SimulationParams LoopParams(const Side& s) const { return session_.LoopParams(s); }
+  haptics::WorkspaceMapping StylusMapping(const Side& s) const { return session_.StylusMapping(s); }
+  bool SendMode(int m, const engine::Mode& mode) { return session_.SendMode(m, mode); }
+  void SendReset(int m, const Eigen::Vector2d& p_W, const engine::Mode& mode) { session_.SendReset(m, p_W, mode); }
+  void SelectCase(int index) { session_.SelectCase(index); }
   // Per frame.
-  void ReadSnapshots();
+  void ReadSnapshots() { session_.ReadSnapshots(); }
   void StepScript(double now_s);
   void HandleMouse();
   void HandleKeys();
@@ -167,7 +144,7 @@ class App {
   void UpdateEvaluation();
   void UpdateTrajectories();
   void UpdateMaps(double now_s);
-  void FlushCommands(double now_s);
+  void FlushCommands(double now_s) { session_.FlushCommands(now_s); }
   void BuildGeometry();
   void BuildCursor();
   void DrawOverlays();
@@ -224,23 +201,25 @@ class App {
   void EndTrialEarly(const char* why);
 
   AppOptions options_;
-  scenes::Scene scene_;
-  std::string scene_error_;   ///< the loader's one line of the last failed load (shown until the next load)
   std::string results_error_;
   bool mouse_in_view_ = false;  ///< the system pointer is over the 3-D view and no panel wants it
-  std::string device_error_;  ///< the last device failure a loop reported (it fell back to the mouse)
   // The Evaluation panel's edit buffers for options_.results_path and options_.participant.
   std::array<char, 512> results_path_edit_{};
   std::array<char, 128> participant_edit_{};
-  std::unique_ptr<Side> sides_[2];
   std::unique_ptr<Evaluation> eval_;
-  std::unique_ptr<haptics::Device> stylus_;  ///< the force device: OpenHaptics, or the Haply (--haply)
-  std::string haply_ports_;                  ///< serial ports that look like a Haply board, for the Device panel
-  bool stylus_found_ = false;
-  std::string stylus_status_;
-  int stylus_side_ = kSerial;   ///< the mechanism the stylus drives
-  bool force_feedback_ = true;
-  int current_case_ = -1;
+  Session session_;
+  // The session's state under the names the frame's parts use (references into session_).
+  const scenes::Scene& scene_ = session_.scene();
+  std::string& scene_error_ = session_.scene_error();
+  const std::string& device_error_ = session_.device_error();
+  std::unique_ptr<Side> (&sides_)[2] = session_.sides();
+  const std::unique_ptr<haptics::Device>& stylus_ = session_.stylus();
+  const std::string& haply_ports_ = session_.haply_ports();
+  std::string& stylus_status_ = session_.stylus_status();
+  bool& force_feedback_ = session_.force_feedback();
+  const bool& stylus_found_ = session_.stylus_found();
+  const int& stylus_side_ = session_.stylus_side();
+  const int& current_case_ = session_.current_case();
 
   // View.
   FrameGeometry frame_;

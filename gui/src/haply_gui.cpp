@@ -37,12 +37,4 @@ std::string HaplyPortsText() {
   return s;
 }
 
-std::string App::StylusStatus() const {
-  if (!stylus_) return "not probed";
-  if (stylus_found_) return std::string("found: ") + stylus_->info().name;
-  std::string why(haptics::ToString(stylus_->error()));
-  if (const auto* haply = dynamic_cast<const haptics::HaplyDevice*>(stylus_.get())) why += ": " + haply->message();
-  return "not found (" + why + ")";
-}
-
 }  // namespace kinhaptics::gui

@@ -585,17 +585,6 @@ void App::PanelBehaviour(int m) {
   ImGui::PopID();
 }
 
-void App::MoveStylusTo(int side) {
-  if (!stylus_found_ || side == stylus_side_) return;
-  sides_[stylus_side_]->loop->Send(haptics::Command::SelectDevice(haptics::DeviceKind::kMouse));
-  sides_[stylus_side_]->want_device = haptics::DeviceKind::kMouse;
-  sides_[stylus_side_]->device_pending = false;
-  stylus_side_ = side;
-  sides_[side]->want_device = haptics::DeviceKind::kStylus;
-  sides_[side]->device_pending = true;  // selected once the other loop has let go (FlushCommands)
-  for (auto& sp : sides_) SendParams(sp->index);  // the springs' cap moves with the stylus (LoopParams)
-}
-
 void App::PanelDevice() {
   if (!Header("Device", ImGuiTreeNodeFlags_DefaultOpen)) return;
   ImGui::TextWrapped("stylus: %s", stylus_status_.c_str());

@@ -6,6 +6,7 @@ add_executable(gui_tests
   script_test.cpp
   mesh_test.cpp
   app_params_test.cpp
+  session_test.cpp
   legend_test.cpp
   mode_check_test.cpp
 )
