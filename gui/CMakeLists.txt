@@ -10,6 +10,7 @@ find_package(OpenGL REQUIRED COMPONENTS OpenGL)
 add_library(kinhaptics_gui_core STATIC
   src/app.cpp
   src/session.cpp
+  src/status_json.cpp
   src/haply_gui.cpp
   src/camera.cpp
   src/compare_view.cpp

@@ -21,33 +21,7 @@ namespace kinhaptics::gui {
 namespace mech = kinhaptics::mechanisms;
 using engine::MechanismKind;
 
-// Heights of the flat marks above the plane [m], in drawing order (the map image lies at z = 0).
-constexpr double kGridZ = -0.002;
-constexpr double kCurveZ = 0.0008;
-constexpr double kMarkerZ = 0.0011;       // origin and target rings, under the trajectory
-constexpr double kTrajectoryZ = 0.0016;
-constexpr double kCursorZ = 0.0020;
-constexpr double kSpringZ = kLinkZ + 2 * kLinkHeight + 0.004;
-// Cursor radius at definer 1 [px]; it doubles at definer 0 (CONVENTIONS.md, cues).
-constexpr double kCursorRadiusPx = 9.0;
-// A press catches an end-effector when within this distance of it on the screen [px].
-constexpr double kCatchRadiusPx = 40.0;
-// Trajectory points closer than this to the previous one are not stored [m].
-constexpr double kTrajectoryStep = 0.0015;
-constexpr std::size_t kTrajectoryMax = 20000;
-// A slider counts as resting this long after its last change [s] (the maps are then refined).
-constexpr double kSliderRestSeconds = 0.3;
-// Frame-build samples kept for the status file and the rates panel.
-constexpr std::size_t kFrameTimesMax = 100000;
-// Background of a refused mode change's text under the mechanism (the screenshot checker looks for it).
-constexpr Rgba kRefusalBackground{0.70f, 0.33f, 0.04f, 0.94f};
-// The case's marks: origin yellow, target pink (rings on the plane and their labels).
-constexpr Rgba kOriginLabelColour{1.0f, 0.9f, 0.1f, 1.f};
-constexpr Rgba kTargetLabelColour{1.0f, 0.45f, 0.75f, 1.f};
-
 namespace {
-
-Eigen::Vector3d At(const Eigen::Vector2d& p, double z) { return {p.x(), p.y(), z}; }
 
 ImU32 ToImColour(const Rgba& c) {
   return IM_COL32(static_cast<int>(c.r * 255), static_cast<int>(c.g * 255), static_cast<int>(c.b * 255),
@@ -62,11 +36,6 @@ void OutlinedText(ImDrawList* dl, const ImVec2& at, ImU32 col, const char* text)
     }
   }
   dl->AddText(at, col, text);
-}
-
-nlohmann::json ModeJson(bool serial, const engine::Mode& mode) {
-  if (serial) return {{"posture", mode.posture}};
-  return {{"working", {mode.working.s1, mode.working.s2}}, {"assembly", mode.assembly}};
 }
 
 }  // namespace
@@ -771,149 +740,6 @@ void App::BuildFrame(double now_s) {
 
   const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (frame_build_times_.size() < kFrameTimesMax) frame_build_times_.push_back(build);
-}
-
-std::vector<std::string> App::VisibleErrors() const {
-  std::vector<std::string> out;
-  if (!scene_error_.empty()) out.push_back(scene_error_);
-  if (!script_error_.empty()) out.push_back(script_error_);
-  if (!results_error_.empty()) out.push_back(results_error_);
-  if (!device_error_.empty()) out.push_back(device_error_);
-  for (const auto& sp : sides_) {
-    if (!sp->input_error.empty()) out.push_back(sp->input_error);
-    if (!sp->mode_refusal.empty()) out.push_back(sp->mode_refusal);
-  }
-  return out;
-}
-
-std::string App::StatusJson() const {
-  using nlohmann::json;
-  auto rgb = [](const Rgba& c) {
-    return json::array({std::lround(c.r * 255), std::lround(c.g * 255), std::lround(c.b * 255)});
-  };
-  json j;
-  j["frames"] = frame_index_;
-  j["scene"] = scene_.path;
-  j["case"] = current_case_ >= 0 ? scene_.cases[static_cast<std::size_t>(current_case_)].name : "";
-  j["case_mechanism"] = current_case_ >= 0 ? std::string(engine::ToString(scene_.cases[static_cast<std::size_t>(current_case_)].mechanism)) : "";
-  {
-    json st = {{"found", stylus_found_}, {"status", stylus_status_}};
-    if (stylus_found_) {
-      const Side& s = *sides_[stylus_side_];
-      const haptics::WorkspaceMapping map = StylusMapping(s);
-      st["side"] = stylus_side_ == kSerial ? "serial" : "fivebar";
-      st["scale"] = map.scale;
-      st["offset_W"] = {map.offset_W.x(), map.offset_W.y()};
-      st["max_scene_stiffness"] = haptics::MaxSceneStiffness(map, stylus_->info());
-      st["loop_device"] = std::string(haptics::ToString(s.snap.device));
-      st["loop_coupler_stiffness"] = s.snap.params.coupler.stiffness;
-      st["loop_friction_stiffness"] = s.snap.params.friction_stiffness;
-      st["p_WProxy"] = {s.snap.p_WProxy.x(), s.snap.p_WProxy.y()};
-      st["f_D_sent"] = {s.snap.f_D_sent.x(), s.snap.f_D_sent.y(), s.snap.f_D_sent.z()};
-    }
-    j["stylus"] = st;
-  }
-  j["results_path"] = options_.results_path;
-  j["participant"] = options_.participant;
-  j["trials_recorded"] = eval_->trials.size();
-  j["trial_abandoned"] = eval_->abandoned;
-  j["trials_abandoned"] = eval_->abandoned_count;
-  j["refusal_rgb"] = rgb(kRefusalBackground);
-  j["help_shown"] = show_help_;
-  j["undo_depth"] = undo_.size();
-  j["undo_status"] = undo_status_;
-  j["names_shown"] = show_names_;
-  j["all_case_points"] = show_all_case_points_;
-  {
-    json labels = json::array();
-    for (const CaseLabel& l : case_labels_) labels.push_back({{"text", l.text}, {"rect", l.rect}, {"rgb", rgb(l.colour)}});
-    j["case_labels"] = labels;
-  }
-  j["camera"] = {{"distance", frame_.camera.distance}, {"yaw", frame_.camera.yaw}, {"pitch", frame_.camera.pitch},
-                 {"touched", camera_touched_}};
-  j["view"] = {{"x", frame_.view.x}, {"y", frame_.view.y}, {"width", frame_.view.width}, {"height", frame_.view.height}};
-  j["link_top_colour"] = {{"serial", rgb(Shaded(kSerialLinkColour, {0, 0, 1}))},
-                          {"fivebar", rgb(Shaded(kFiveBarLinkColour, {0, 0, 1}))}};
-  j["cursor"] = {{"visible", cursor_.visible},
-                 {"mechanism", cursor_.mechanism == kSerial ? "serial" : cursor_.mechanism == kFiveBar ? "fivebar" : ""},
-                 {"caught", cursor_.caught},
-                 {"hides_system_pointer", cursor_.hides_system_pointer},
-                 {"px", {cursor_.px.x(), cursor_.px.y()}},
-                 {"radius_px", cursor_.radius_px},
-                 {"base_radius_px", kCursorRadiusPx},
-                 {"definer", cursor_.definer},
-                 {"rgb", rgb(cursor_.colour)}};
-  json traj = json::object();
-  for (const auto& sp : sides_) {
-    json pts = json::array();
-    const std::size_t n = sp->trajectory.size();
-    const std::size_t step = std::max<std::size_t>(1, n / 60);
-    // Samples at the middle of a segment, in the colour the ribbon gives that segment (its end point's).
-    for (std::size_t i = 0; show_trajectory_ && i + 1 < n; i += step) {
-      const TrajectoryPoint& a = sp->trajectory[i];
-      const TrajectoryPoint& b = sp->trajectory[i + 1];
-      const auto px = frame_.camera.Project(frame_.view, At(ToWorld(sp->index, (a.p_W + b.p_W) / 2), kTrajectoryZ));
-      if (!px) continue;
-      pts.push_back({{"px", {px->x(), px->y()}}, {"definer", b.definer}, {"rgb", rgb(DefinerColour(b.definer))}});
-    }
-    traj[sp->index == kSerial ? "serial" : "fivebar"] = pts;
-  }
-  j["trajectory"] = traj;
-  json mechs = json::object();
-  for (const auto& sp : sides_) {
-    const auto e = frame_.camera.Project(frame_.view, At(ToWorld(sp->index, sp->snap.step.p_WE), 0));
-    const auto b = frame_.camera.Project(frame_.view, At(sp->offset, 0));
-    mechs[sp->index == kSerial ? "serial" : "fivebar"] = {
-        {"p_WE", {sp->snap.step.p_WE.x(), sp->snap.step.p_WE.y()}},
-        {"e_px", e ? json::array({e->x(), e->y()}) : json()},
-        {"base_px", b ? json::array({b->x(), b->y()}) : json()},
-        {"definer", sp->snap.step.definer},
-        {"lengths", sp->IsSerial() ? json::array({sp->params.serial.l1, sp->params.serial.l2})
-                                   : json::array({sp->params.fivebar.l0, sp->params.fivebar.l1, sp->params.fivebar.l2,
-                                                  sp->params.fivebar.l3, sp->params.fivebar.l4})},
-        {"has_limits", (sp->IsSerial() ? sp->params.serial.limits : sp->params.fivebar.limits)[0].enabled ||
-                           (sp->IsSerial() ? sp->params.serial.limits : sp->params.fivebar.limits)[1].enabled},
-        {"mode_selected", ModeJson(sp->IsSerial(), sp->mode)},
-        {"mode_live", ModeJson(sp->IsSerial(), sp->snap.step.mode)},
-        {"mode_refusal", sp->mode_refusal},
-        {"map_recomputes", sp->maps.recomputes()},
-        {"servo_rate_hz", sp->snap.stats.rate_hz},
-        {"servo_ticks", sp->snap.stats.ticks},
-        {"compare", CompareStatus(*sp)}};
-  }
-  j["mechanisms"] = mechs;
-  j["errors"] = VisibleErrors();
-  {
-    json legend = json::object(), rects = json::object();
-    for (const auto& sp : sides_) {
-      json names = json::array(), entries = json::array();
-      for (const scenes::LegendEntry* e : LegendShown(sp->index)) {
-        if (names.empty() || names.back() != e->layer) names.push_back(std::string(e->layer));
-        entries.push_back(std::string(e->key));
-      }
-      const char* key = sp->IsSerial() ? "serial" : "fivebar";
-      legend[key] = show_legend_ ? names : json::array();
-      rects[key] = {{"rect", legend_rect_[static_cast<std::size_t>(sp->index)]}, {"entries", show_legend_ ? entries : json::array()}};
-    }
-    j["legend"] = legend;
-    j["legend_boxes"] = rects;
-    j["layers"] = {{"reachable", layers_.reachable}, {"index", layers_.index},   {"singular", layers_.singular},
-                   {"aspects", layers_.aspects},     {"limits", layers_.limits}, {"ghosts", layers_.ghosts}};
-  }
-  json panels = json::array();
-  for (const PanelHeader& h : panel_headers_) {
-    panels.push_back({{"tab", h.tab}, {"name", h.name}, {"rect", h.rect}, {"inside", h.inside}});
-  }
-  j["panels"] = panels;
-  json overflow = json::object();
-  for (const TabOverflow& o : tab_overflow_) overflow[o.tab] = o.overflow_px;
-  j["panel_overflow_px"] = overflow;
-  j["panel_tab"] = current_tab_;
-  std::vector<double> t = frame_build_times_;
-  std::sort(t.begin(), t.end());
-  auto pct = [&](double p) { return t.empty() ? 0.0 : 1e3 * t[std::min(t.size() - 1, static_cast<std::size_t>(p * static_cast<double>(t.size())))]; };
-  j["frame_build_ms"] = {{"p50", pct(0.5)}, {"p95", pct(0.95)}, {"p99", pct(0.99)}, {"max", pct(1.0)}};
-  return j.dump(2);
 }
 
 }  // namespace kinhaptics::gui

@@ -14,8 +14,6 @@
 namespace kinhaptics::gui {
 namespace {
 
-Eigen::Vector3d At(const Eigen::Vector2d& p, double z) { return {p.x(), p.y(), z}; }
-
 // The ghost: a cyan outline above the solid links, so that it reads over both the links and the maps.
 constexpr Rgba kGhostColour{0.45f, 0.90f, 1.00f, 0.70f};
 constexpr double kGhostZ = kLinkZ + 2 * kLinkHeight + 0.004;  // above the links' tops [m]

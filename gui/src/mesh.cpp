@@ -12,8 +12,6 @@ constexpr double kTwoPi = 6.283185307179586;
 
 Rgba Shade(const Rgba& c, const Eigen::Vector3d& normal) { return Shaded(c, normal); }
 
-Eigen::Vector3d At(const Eigen::Vector2d& p, double z) { return {p.x(), p.y(), z}; }
-
 }  // namespace
 
 // Lambert shading with one light from above, front-left; ambient keeps the sides readable.

@@ -11,6 +11,9 @@
 
 namespace kinhaptics::gui {
 
+/// The point p of the plane [m] lifted to height z [m] (world frame, z up).
+inline Eigen::Vector3d At(const Eigen::Vector2d& p, double z) { return {p.x(), p.y(), z}; }
+
 /// RGBA colour, 0..1 per channel.
 struct Rgba {
   float r = 1, g = 1, b = 1, a = 1;
