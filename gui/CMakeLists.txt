@@ -9,6 +9,8 @@ find_package(OpenGL REQUIRED COMPONENTS OpenGL)
 
 add_library(kinhaptics_gui_core STATIC
   src/app.cpp
+  src/session.cpp
+  src/status_json.cpp
   src/haply_gui.cpp
   src/camera.cpp
   src/compare_view.cpp

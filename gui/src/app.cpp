@@ -21,35 +21,7 @@ namespace kinhaptics::gui {
 namespace mech = kinhaptics::mechanisms;
 using engine::MechanismKind;
 
-// Heights of the flat marks above the plane [m], in drawing order (the map image lies at z = 0).
-constexpr double kGridZ = -0.002;
-constexpr double kCurveZ = 0.0008;
-constexpr double kMarkerZ = 0.0011;       // origin and target rings, under the trajectory
-constexpr double kTrajectoryZ = 0.0016;
-constexpr double kCursorZ = 0.0020;
-constexpr double kSpringZ = kLinkZ + 2 * kLinkHeight + 0.004;
-// Cursor radius at definer 1 [px]; it doubles at definer 0 (CONVENTIONS.md, cues).
-constexpr double kCursorRadiusPx = 9.0;
-// A press catches an end-effector when within this distance of it on the screen [px].
-constexpr double kCatchRadiusPx = 40.0;
-// Trajectory points closer than this to the previous one are not stored [m].
-constexpr double kTrajectoryStep = 0.0015;
-constexpr std::size_t kTrajectoryMax = 20000;
-// A slider counts as resting this long after its last change [s] (the maps are then refined).
-constexpr double kSliderRestSeconds = 0.3;
-// Minimum time between two kSetParams to one loop [s] (each rebuilds the simulation on the servo thread).
-constexpr double kParamsSendInterval = 0.2;
-// Frame-build samples kept for the status file and the rates panel.
-constexpr std::size_t kFrameTimesMax = 100000;
-// Background of a refused mode change's text under the mechanism (the screenshot checker looks for it).
-constexpr Rgba kRefusalBackground{0.70f, 0.33f, 0.04f, 0.94f};
-// The case's marks: origin yellow, target pink (rings on the plane and their labels).
-constexpr Rgba kOriginLabelColour{1.0f, 0.9f, 0.1f, 1.f};
-constexpr Rgba kTargetLabelColour{1.0f, 0.45f, 0.75f, 1.f};
-
 namespace {
-
-Eigen::Vector3d At(const Eigen::Vector2d& p, double z) { return {p.x(), p.y(), z}; }
 
 ImU32 ToImColour(const Rgba& c) {
   return IM_COL32(static_cast<int>(c.r * 255), static_cast<int>(c.g * 255), static_cast<int>(c.b * 255),
@@ -66,278 +38,31 @@ void OutlinedText(ImDrawList* dl, const ImVec2& at, ImU32 col, const char* text)
   dl->AddText(at, col, text);
 }
 
-nlohmann::json ModeJson(bool serial, const engine::Mode& mode) {
-  if (serial) return {{"posture", mode.posture}};
-  return {{"working", {mode.working.s1, mode.working.s2}}, {"assembly", mode.assembly}};
-}
-
-// The link lengths as the status JSON lists them: serial [l1, l2]; five-bar [l0, l1, l2, l3, l4].
-nlohmann::json LengthsJson(const mech::Linkage& l) {
-  if (const mech::SerialArm* arm = mech::AsSerial(l)) return nlohmann::json::array({arm->l1, arm->l2});
-  const mech::FiveBar& fb = *mech::AsFiveBar(l);
-  return nlohmann::json::array({fb.l0, fb.l1, fb.l2, fb.l3, fb.l4});
-}
-
 }  // namespace
 
-App::App(const AppOptions& options) : options_(options), eval_(std::make_unique<Evaluation>()) {
+App::App(const AppOptions& options)
+    : options_(options),
+      eval_(std::make_unique<Evaluation>()),
+      session_({options.scene_path, options.start_servo_threads, options.probe_stylus, options.haply_port}) {
   std::snprintf(results_path_edit_.data(), results_path_edit_.size(), "%s", options_.results_path.c_str());
   std::snprintf(participant_edit_.data(), participant_edit_.size(), "%s", options_.participant.c_str());
   if (auto err = scenes::CheckResultsFile(options_.results_path)) results_error_ = *err;
-  for (int m = 0; m < 2; ++m) {
-    sides_[m] = std::make_unique<Side>();
-    sides_[m]->index = m;
-  }
-  haply_ports_ = HaplyPortsText();
-  if (!options_.haply_port.empty()) {
-    stylus_ = std::make_unique<haptics::HaplyDevice>(HaplyParamsFor(options_.haply_port));
-    stylus_found_ = stylus_->Open();
-    stylus_status_ = StylusStatus();
-    stylus_side_ = kFiveBar;  // a planar five-bar felt through a five-bar
-    // Asked for by name: a board that does not open is an error on screen, not only a status line.
-    if (!stylus_found_) device_error_ = "Haply " + stylus_status_ + "; the mouse drives both mechanisms";
-  } else if (options_.probe_stylus) {
-    stylus_ = std::make_unique<haptics::OpenHapticsDevice>();
-    stylus_found_ = stylus_->Open();
-    stylus_status_ = StylusStatus();
-  } else {
-    stylus_status_ = "not probed";
-  }
-  scenes::Scene scene = scenes::DefaultScene();
-  if (!options_.scene_path.empty()) {
-    scenes::SceneResult r = scenes::LoadScene(options_.scene_path);
-    if (auto* err = std::get_if<scenes::ParseError>(&r)) {
-      scene_error_ = err->ToString();  // keep running on the default scene, show the error
-    } else {
-      scene = std::get<scenes::Scene>(std::move(r));
+  Session::Hooks hooks;
+  hooks.end_trial_early = [this](const char* why) { EndTrialEarly(why); };
+  hooks.case_selected = [this](int m) { shown_tab_ = m; };  // the panel follows the chosen case
+  hooks.device_failed = [this](int m) {
+    // A trial the device failed in measures the fault, not the person: dropped, not recorded.
+    if (eval_->running && eval_->current.mechanism == m) {
+      eval_->running = false;
+      eval_->abandoned = "trial of " + eval_->current.case_name + " abandoned (not recorded): the device failed";
     }
-  }
-  ApplyScene(scene);
+  };
+  hooks.mode_sending = [this](int m) { PushUndo(m, true, "mode"); };
+  session_.Start(std::move(hooks));
   ResetView();
 }
 
-App::~App() {
-  // The loops first: a loop's destructor zeroes its device's force, and the stylus (a member declared after
-  // sides_) would be gone by the time sides_ is destroyed.
-  for (auto& s : sides_) s->loop.reset();
-  if (stylus_) stylus_->Close();
-}
-
-void App::ApplyScene(const scenes::Scene& scene) {
-  EndTrialEarly("a scene was loaded");
-  for (auto& s : sides_) {
-    if (s->loop) s->loop->Stop();
-    s->loop.reset();
-  }
-  const bool had_scene = sides_[kSerial]->have_snap;
-  scene_ = scene;
-  scenes::MechanismSetup* setups[2] = {&scene_.serial, &scene_.fivebar};
-  for (int m = 0; m < 2; ++m) {
-    Side& s = *sides_[m];
-    // What a scene does not set stays as it was: a mechanism without its section and without a case in
-    // the new scene keeps its parameters and its live mode.
-    bool has_case = false;
-    for (const scenes::StudyCase& c : scene_.cases) has_case |= (c.mechanism == MechanismKind::kSerial) == (m == kSerial);
-    if (had_scene && !setups[m]->in_file && !has_case) {
-      setups[m]->params = s.params;
-      setups[m]->initial_mode = s.snap.step.mode;
-    }
-    s.params = setups[m]->params;
-    s.mode = setups[m]->initial_mode;
-    s.trajectory.clear();
-    s.have_snap = false;
-    s.input_error.clear();
-    s.params_pending = false;
-  }
-  // Place the two base frames side by side: the serial arm's map box left of x = 0, the five-bar's right.
-  constexpr double kGap = 0.02;  // half the gap between the two map boxes [m]
-  const mech::MapBox bs = mech::DefaultBox(sides_[kSerial]->params.linkage);
-  const mech::MapBox bf = mech::DefaultBox(sides_[kFiveBar]->params.linkage);
-  sides_[kSerial]->offset = {-kGap - bs.max_W.x(), -(bs.min_W.y() + bs.max_W.y()) / 2};
-  sides_[kFiveBar]->offset = {kGap - bf.min_W.x(), -(bf.min_W.y() + bf.max_W.y()) / 2};
-  StartLoops();
-  current_case_ = scene_.cases.empty() ? -1 : 0;
-  if (current_case_ >= 0) SelectCase(current_case_);
-  eval_->running = false;
-}
-
-std::optional<std::string> App::ReconnectStylus() {
-  if (!stylus_) return std::string("stylus: not probed (this run does not use OpenHaptics)");
-  for (const auto& sp : sides_) {
-    if (sp->snap.device == haptics::DeviceKind::kStylus && sp->snap.device_error == haptics::DeviceError::kNone) {
-      return std::string("stylus: working; nothing to reconnect");
-    }
-  }
-  const bool was_found = stylus_found_;
-  // No loop reads the stylus now (each fell back to the mouse, or never had it): safe to close and reopen.
-  stylus_->Close();
-  stylus_found_ = stylus_->Open();
-  stylus_status_ = StylusStatus();
-  if (!stylus_found_) {
-    // The loops keep their pointer to the (closed) device; selecting it fails cleanly until it is back.
-    return "stylus: " + stylus_status_;
-  }
-  device_error_.clear();
-  if (!was_found) {
-    // The loops were built without a stylus: rebuild them with it (E goes back to the case's origin).
-    const scenes::Scene scene = scene_;
-    ApplyScene(scene);
-    return std::nullopt;
-  }
-  Side& s = *sides_[stylus_side_];
-  s.want_device = haptics::DeviceKind::kStylus;
-  s.device_pending = true;
-  SendParams(s.index);  // the mapping and the springs' cap for the (maybe different) device
-  return std::nullopt;
-}
-
-haptics::WorkspaceMapping App::StylusMapping(const Side& s) const {
-  if (!stylus_found_) return haptics::WorkspaceMapping{};
-  const mech::MapBox box = mech::DefaultBox(s.params.linkage);
-  return haptics::FitStylusMapping(box.min_W, box.max_W, stylus_->info());
-}
-
-engine::SimulationParams App::LoopParams(const Side& s) const {
-  engine::SimulationParams p = s.params;
-  // The current study case's obstacles, on its mechanism only.
-  p.obstacles = engine::ObstacleSet{};
-  if (current_case_ >= 0) {
-    const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
-    if ((c.mechanism == MechanismKind::kSerial) == s.IsSerial()) p.obstacles = scenes::CaseObstacles(c);
-  }
-  if (!stylus_found_ || s.index != stylus_side_) return p;
-  const double cap = haptics::MaxSceneStiffness(StylusMapping(s), stylus_->info());
-  if (p.coupler.stiffness > cap) {
-    p.coupler.damping *= cap / p.coupler.stiffness;  // the same time constant B / K
-    p.coupler.stiffness = cap;
-  }
-  p.friction_stiffness = std::min(p.friction_stiffness, cap);
-  return p;
-}
-
-void App::StartLoops() {
-  for (auto& sp : sides_) {
-    Side& s = *sp;
-    s.mouse = std::make_unique<haptics::MouseDevice>();
-    haptics::ServoLoopConfig cfg;
-    cfg.sim = LoopParams(s);
-    cfg.stylus_mapping = StylusMapping(s);
-    cfg.start_mode = s.mode;
-    cfg.period = s.params.dt;
-    cfg.force_feedback = force_feedback_;
-    haptics::ServoDevices devices;
-    devices.mouse = s.mouse.get();
-    devices.stylus = stylus_found_ ? stylus_.get() : nullptr;
-    // The Haply's side ticks inside the device's exchange, right after the angles arrive (the board paces
-    // the loop); a busy desktop's gaps are not deadline misses there, only a stall (HaplyStallTimeout) is.
-    const bool haply_here = stylus_found_ && !options_.haply_port.empty() && s.index == stylus_side_;
-    if (haply_here) {
-      cfg.start_device = haptics::DeviceKind::kStylus;
-      // Longer than the device's own stall time-out, so that the device names the fault (the banner says
-      // "board stopped answering", not only that the ticks stopped).
-      cfg.scheduler_stall_timeout = 1.5 * HaplyStallTimeout();
-    }
-    s.loop = std::make_unique<haptics::ServoLoop>(cfg, devices);
-    s.loop->Tick();  // one tick so that the first snapshot exists before the thread runs
-    s.snap = s.loop->last();
-    s.have_snap = true;
-    if (options_.start_servo_threads) {
-      s.loop->Start(haply_here ? haptics::LoopClock::kDeviceScheduler : haptics::LoopClock::kOwnThread);
-    }
-  }
-  if (stylus_found_) {
-    sides_[stylus_side_]->loop->Send(haptics::Command::SelectDevice(haptics::DeviceKind::kStylus));
-    sides_[stylus_side_]->want_device = haptics::DeviceKind::kStylus;
-  }
-}
-
-void App::SendParams(int m) {
-  Side& s = *sides_[m];
-  s.params_pending = true;
-  s.params_changed_s = last_now_s_;
-}
-
-bool App::SendMode(int m, const engine::Mode& mode) {
-  Side& s = *sides_[m];
-  // Checked against what the loop will have when the command arrives (a reset or parameters sent earlier in
-  // this frame, by the panels or a script), so that the order of one frame's commands does not matter.
-  const Eigen::Vector2d p_WE = s.mode_pending && s.reset_p_W ? *s.reset_p_W : s.snap.step.p_WE;
-  if (auto why = WhyModeUnreachable(s.params, p_WE, mode)) {
-    s.mode_refusal = ModeName(s.IsSerial(), mode) + " refused: " + *why;
-    s.mode = s.snap.step.mode;
-    s.mode_pending = false;
-    return false;
-  }
-  PushUndo(m, true, "mode");
-  if (s.params_pending) {
-    // The parameters go first, as they were set first.
-    if (stylus_found_) s.loop->Send(haptics::Command::SetMapping(haptics::DeviceKind::kStylus, StylusMapping(s)));
-    s.loop->Send(haptics::Command::SetParams(LoopParams(s)));
-    s.params_pending = false;
-    s.params_sent_s = last_now_s_;
-  }
-  s.mode_refusal.clear();
-  s.mode = mode;
-  s.mode_pending = true;
-  s.mode_sent_tick = s.snap.tick;
-  s.loop->Send(haptics::Command::SetMode(mode));
-  return true;
-}
-
-void App::SendReset(int m, const Eigen::Vector2d& p_W, const engine::Mode& mode) {
-  Side& s = *sides_[m];
-  s.mode_refusal.clear();
-  s.mode = mode;
-  s.mode_pending = true;
-  s.mode_sent_tick = s.snap.tick;
-  s.reset_p_W = p_W;
-  s.loop->Send(haptics::Command::Reset(p_W, mode));
-}
-
-void App::SettleMode(int m) {
-  Side& s = *sides_[m];
-  // The loop drains its commands at the start of a tick and publishes after it: a snapshot two ticks past
-  // the one seen at the send has the answer.
-  constexpr std::uint64_t kAnswerTicks = 2;
-  const engine::Mode& live = s.snap.step.mode;
-  if (s.mode_pending) {
-    if (s.snap.tick < s.mode_sent_tick + kAnswerTicks) return;
-    s.mode_pending = false;
-    s.reset_p_W.reset();
-    if (!mech::SameMode(mech::Kind(s.params.linkage), live, s.mode) && s.mode_refusal.empty()) {
-      s.mode_refusal = ModeName(s.IsSerial(), s.mode) + " refused by the simulation" +
-                       (s.notice.empty() ? std::string() : ": " + s.notice) + "; staying in " +
-                       ModeName(s.IsSerial(), live);
-    }
-  }
-  s.mode = live;  // never a mode the mechanism is not in (a dynamic drag may also change it)
-}
-
-void App::SelectCase(int index) {
-  if (index < 0 || index >= static_cast<int>(scene_.cases.size())) return;
-  EndTrialEarly("the case was changed or restarted");
-  current_case_ = index;
-  const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(index)];
-  const int m = mech::Index(c.mechanism);
-  shown_tab_ = m;  // the panel follows the chosen case
-  // The case's obstacles go to its mechanism's loop (and leave the other's) before E is put on the origin.
-  for (auto& sp : sides_) sp->loop->Send(haptics::Command::SetParams(LoopParams(*sp)));
-  Side& s = *sides_[m];
-  SendReset(m, c.p_WOrigin, c.start_mode);
-  s.trajectory.clear();
-  eval_->running = false;
-}
-
-bool App::LoadSceneFile(const std::string& path) {
-  scenes::SceneResult r = scenes::LoadScene(path);
-  if (auto* err = std::get_if<scenes::ParseError>(&r)) {
-    scene_error_ = err->ToString();
-    return false;
-  }
-  scene_error_.clear();
-  ApplyScene(std::get<scenes::Scene>(r));
-  return true;
-}
+App::~App() = default;  // the session stops the loops before it closes the stylus
 
 Eigen::Vector2d App::ToWorld(int m, const Eigen::Vector2d& p_W) const { return p_W + sides_[m]->offset; }
 
@@ -380,36 +105,6 @@ void App::SetScript(std::vector<ScriptStep> steps) {
   script_ = std::move(steps);
   script_pos_ = 0;
   step_start_s_ = -1;
-}
-
-std::array<double, 2> App::ServoRates() const {
-  return {sides_[0]->snap.stats.rate_hz, sides_[1]->snap.stats.rate_hz};
-}
-
-void App::ReadSnapshots() {
-  for (auto& sp : sides_) {
-    Side& s = *sp;
-    if (s.loop->ReadSnapshot(&s.snap)) s.have_snap = true;
-    if (s.snap.notice_count != s.seen_notices) {
-      s.seen_notices = s.snap.notice_count;
-      // A device that failed (the loop has zeroed its force and fallen back to the mouse) is said in the
-      // view's banner and the Device panel; the other notices (a mode or parameters refused) by the modes.
-      // kDeviceNotReady: a device asked for (the stylus given to this mechanism) that could not be used, e.g.
-      // one that failed before the loop took it.
-      if (s.snap.notice == haptics::Notice::kDeviceError || s.snap.notice == haptics::Notice::kDeadlineMisses ||
-          s.snap.notice == haptics::Notice::kDeviceNotReady) {
-        device_error_ = std::string(s.IsSerial() ? "serial arm" : "five-bar") + ": " + s.snap.message;
-        // A trial the device failed in measures the fault, not the person: dropped, not recorded.
-        if (eval_->running && eval_->current.mechanism == s.index) {
-          eval_->running = false;
-          eval_->abandoned = "trial of " + eval_->current.case_name + " abandoned (not recorded): the device failed";
-        }
-      } else {
-        s.notice = s.snap.message;
-      }
-    }
-    SettleMode(s.index);
-  }
 }
 
 void App::PushUndo(int m, bool is_mode, const std::string& field) {
@@ -682,9 +377,9 @@ void App::UpdateEvaluation() {
     if (snap.engaged && (p - c.p_WOrigin).norm() <= c.catch_radius) {
       ev.running = true;
       ev.abandoned.clear();
-      ev.start_time = snap.step.time;
-      ev.last_p = p;
+      ev.recorder.Start(snap.step.time, p);
       ev.current = Trial{};
+      static_cast<scenes::TrialMetrics&>(ev.current) = ev.recorder.metrics();
       ev.current.case_name = c.name;
       ev.current.mechanism = m;
       ev.current.device = snap.device;
@@ -695,20 +390,9 @@ void App::UpdateEvaluation() {
     return;
   }
   Trial& t = ev.current;
-  const double frame_dt = std::max(0.0, snap.step.time - ev.start_time - t.time_s);
-  t.time_s = snap.step.time - ev.start_time;
-  const double force_error = (snap.f_D_sent - snap.f_D_command).norm();
-  t.force_error_max_n = std::max(t.force_error_max_n, force_error);
-  if (force_error > scenes::kForceClipFraction * snap.friction_fit.c_rendered) t.force_clipped_s += frame_dt;
-  t.index_min = std::min(t.index_min, snap.step.definer);
-  t.index_max = std::max(t.index_max, snap.step.definer);
-  t.path_length_m += (p - ev.last_p).norm();
-  t.force_max_n = std::max(t.force_max_n, snap.f_D_sent.norm());
-  const bool contact = snap.step.obstacle_contact >= 0;
-  if (contact && !t.in_contact) ++t.obstacle_contacts;
-  t.in_contact = contact;
-  t.obstacle_penetration_max_m = std::max(t.obstacle_penetration_max_m, snap.step.obstacle_penetration);
-  ev.last_p = p;
+  // One sample a frame: it stands for the simulated time since the last frame's.
+  ev.recorder.Add(snap, ev.recorder.SinceLast(snap.step.time), snap.step.obstacle_penetration);
+  static_cast<scenes::TrialMetrics&>(t) = ev.recorder.metrics();
   if (t.obstacle_penetration_max_m > scenes::kObstacleTolerance) {
     RecordTrial(t);  // E went into an obstacle: recorded as not reached
     ev.running = false;
@@ -759,15 +443,7 @@ void App::RecordTrial(const Trial& t) {
   r.force_feedback = t.force_feedback;
   r.behaviour = std::string(engine::ToString(t.behaviour));
   r.reached = t.reached;
-  r.time_s = t.time_s;
-  r.index_min = t.index_min;
-  r.index_max = t.index_max;
-  r.path_length_m = t.path_length_m;
-  r.force_max_n = t.force_max_n;
-  r.obstacle_contacts = t.obstacle_contacts;
-  r.obstacle_penetration_max_m = t.obstacle_penetration_max_m;
-  r.force_clipped_s = t.force_clipped_s;
-  r.force_error_max_n = t.force_error_max_n;
+  static_cast<scenes::TrialMetrics&>(r) = t;
   if (auto err = scenes::AppendResult(options_.results_path, r)) {
     results_error_ = *err;
   } else {
@@ -782,29 +458,6 @@ void App::UpdateMaps(double now_s) {
     const bool dragging = now_s - s.params_changed_s < kSliderRestSeconds;
     s.maps.Update(s.params, dragging ? kMapCellsDragging : kMapCells, mode, s.params.rendering, layers_, s.offset,
                   &frame_.maps[static_cast<std::size_t>(s.index)]);
-  }
-}
-
-void App::FlushCommands(double now_s) {
-  for (auto& sp : sides_) {
-    Side& s = *sp;
-    // The stylus moves to this loop only once the other loop has let go of it (one reader per device).
-    const bool device_now =
-        s.device_pending && sides_[1 - s.index]->snap.device != haptics::DeviceKind::kStylus;
-    // Parameters reach the loop at most every kParamsSendInterval: each kSetParams rebuilds the simulation on
-    // the servo thread, and a slider would otherwise ask for it every frame. Not when the device changes with
-    // them: the stylus must never run on the springs of the panel before their cap (LoopParams) is in force,
-    // so mapping and parameters go first, in the same queue.
-    if (s.params_pending && (device_now || now_s - s.params_sent_s >= kParamsSendInterval)) {
-      if (stylus_found_) s.loop->Send(haptics::Command::SetMapping(haptics::DeviceKind::kStylus, StylusMapping(s)));
-      s.loop->Send(haptics::Command::SetParams(LoopParams(s)));
-      s.params_pending = false;
-      s.params_sent_s = now_s;
-    }
-    if (device_now) {
-      s.loop->Send(haptics::Command::SelectDevice(s.want_device));
-      s.device_pending = false;
-    }
   }
 }
 
@@ -1047,6 +700,7 @@ void App::BuildFrame(double now_s) {
   const double dt = now_s - last_now_s_;
   if (frame_index_ > 0 && dt > 0) graphics_rate_hz_ = 0.9 * graphics_rate_hz_ + 0.1 / dt;
   last_now_s_ = now_s;
+  session_.SetNow(now_s);
   frame_.view = {0, 0, std::max(64.0, io.DisplaySize.x - (show_panels_ ? panel_width_ : 0.0)),
                  std::max(64.0, static_cast<double>(io.DisplaySize.y))};
 
@@ -1081,146 +735,6 @@ void App::BuildFrame(double now_s) {
 
   const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (frame_build_times_.size() < kFrameTimesMax) frame_build_times_.push_back(build);
-}
-
-std::vector<std::string> App::VisibleErrors() const {
-  std::vector<std::string> out;
-  if (!scene_error_.empty()) out.push_back(scene_error_);
-  if (!script_error_.empty()) out.push_back(script_error_);
-  if (!results_error_.empty()) out.push_back(results_error_);
-  if (!device_error_.empty()) out.push_back(device_error_);
-  for (const auto& sp : sides_) {
-    if (!sp->input_error.empty()) out.push_back(sp->input_error);
-    if (!sp->mode_refusal.empty()) out.push_back(sp->mode_refusal);
-  }
-  return out;
-}
-
-std::string App::StatusJson() const {
-  using nlohmann::json;
-  auto rgb = [](const Rgba& c) {
-    return json::array({std::lround(c.r * 255), std::lround(c.g * 255), std::lround(c.b * 255)});
-  };
-  json j;
-  j["frames"] = frame_index_;
-  j["scene"] = scene_.path;
-  j["case"] = current_case_ >= 0 ? scene_.cases[static_cast<std::size_t>(current_case_)].name : "";
-  j["case_mechanism"] = current_case_ >= 0 ? std::string(engine::ToString(scene_.cases[static_cast<std::size_t>(current_case_)].mechanism)) : "";
-  {
-    json st = {{"found", stylus_found_}, {"status", stylus_status_}};
-    if (stylus_found_) {
-      const Side& s = *sides_[stylus_side_];
-      const haptics::WorkspaceMapping map = StylusMapping(s);
-      st["side"] = stylus_side_ == kSerial ? "serial" : "fivebar";
-      st["scale"] = map.scale;
-      st["offset_W"] = {map.offset_W.x(), map.offset_W.y()};
-      st["max_scene_stiffness"] = haptics::MaxSceneStiffness(map, stylus_->info());
-      st["loop_device"] = std::string(haptics::ToString(s.snap.device));
-      st["loop_coupler_stiffness"] = s.snap.params.coupler.stiffness;
-      st["loop_friction_stiffness"] = s.snap.params.friction_stiffness;
-      st["p_WProxy"] = {s.snap.p_WProxy.x(), s.snap.p_WProxy.y()};
-      st["f_D_sent"] = {s.snap.f_D_sent.x(), s.snap.f_D_sent.y(), s.snap.f_D_sent.z()};
-    }
-    j["stylus"] = st;
-  }
-  j["results_path"] = options_.results_path;
-  j["participant"] = options_.participant;
-  j["trials_recorded"] = eval_->trials.size();
-  j["trial_abandoned"] = eval_->abandoned;
-  j["trials_abandoned"] = eval_->abandoned_count;
-  j["refusal_rgb"] = rgb(kRefusalBackground);
-  j["help_shown"] = show_help_;
-  j["undo_depth"] = undo_.size();
-  j["undo_status"] = undo_status_;
-  j["names_shown"] = show_names_;
-  j["all_case_points"] = show_all_case_points_;
-  {
-    json labels = json::array();
-    for (const CaseLabel& l : case_labels_) labels.push_back({{"text", l.text}, {"rect", l.rect}, {"rgb", rgb(l.colour)}});
-    j["case_labels"] = labels;
-  }
-  j["camera"] = {{"distance", frame_.camera.distance}, {"yaw", frame_.camera.yaw}, {"pitch", frame_.camera.pitch},
-                 {"touched", camera_touched_}};
-  j["view"] = {{"x", frame_.view.x}, {"y", frame_.view.y}, {"width", frame_.view.width}, {"height", frame_.view.height}};
-  j["link_top_colour"] = {{"serial", rgb(Shaded(kSerialLinkColour, {0, 0, 1}))},
-                          {"fivebar", rgb(Shaded(kFiveBarLinkColour, {0, 0, 1}))}};
-  j["cursor"] = {{"visible", cursor_.visible},
-                 {"mechanism", cursor_.mechanism == kSerial ? "serial" : cursor_.mechanism == kFiveBar ? "fivebar" : ""},
-                 {"caught", cursor_.caught},
-                 {"hides_system_pointer", cursor_.hides_system_pointer},
-                 {"px", {cursor_.px.x(), cursor_.px.y()}},
-                 {"radius_px", cursor_.radius_px},
-                 {"base_radius_px", kCursorRadiusPx},
-                 {"definer", cursor_.definer},
-                 {"rgb", rgb(cursor_.colour)}};
-  json traj = json::object();
-  for (const auto& sp : sides_) {
-    json pts = json::array();
-    const std::size_t n = sp->trajectory.size();
-    const std::size_t step = std::max<std::size_t>(1, n / 60);
-    // Samples at the middle of a segment, in the colour the ribbon gives that segment (its end point's).
-    for (std::size_t i = 0; show_trajectory_ && i + 1 < n; i += step) {
-      const TrajectoryPoint& a = sp->trajectory[i];
-      const TrajectoryPoint& b = sp->trajectory[i + 1];
-      const auto px = frame_.camera.Project(frame_.view, At(ToWorld(sp->index, (a.p_W + b.p_W) / 2), kTrajectoryZ));
-      if (!px) continue;
-      pts.push_back({{"px", {px->x(), px->y()}}, {"definer", b.definer}, {"rgb", rgb(DefinerColour(b.definer))}});
-    }
-    traj[sp->index == kSerial ? "serial" : "fivebar"] = pts;
-  }
-  j["trajectory"] = traj;
-  json mechs = json::object();
-  for (const auto& sp : sides_) {
-    const auto e = frame_.camera.Project(frame_.view, At(ToWorld(sp->index, sp->snap.step.p_WE), 0));
-    const auto b = frame_.camera.Project(frame_.view, At(sp->offset, 0));
-    mechs[sp->index == kSerial ? "serial" : "fivebar"] = {
-        {"p_WE", {sp->snap.step.p_WE.x(), sp->snap.step.p_WE.y()}},
-        {"e_px", e ? json::array({e->x(), e->y()}) : json()},
-        {"base_px", b ? json::array({b->x(), b->y()}) : json()},
-        {"definer", sp->snap.step.definer},
-        {"lengths", LengthsJson(sp->params.linkage)},
-        {"has_limits", mech::Limits(sp->params.linkage)[0].enabled || mech::Limits(sp->params.linkage)[1].enabled},
-        {"mode_selected", ModeJson(sp->IsSerial(), sp->mode)},
-        {"mode_live", ModeJson(sp->IsSerial(), sp->snap.step.mode)},
-        {"mode_refusal", sp->mode_refusal},
-        {"map_recomputes", sp->maps.recomputes()},
-        {"servo_rate_hz", sp->snap.stats.rate_hz},
-        {"servo_ticks", sp->snap.stats.ticks},
-        {"compare", CompareStatus(*sp)}};
-  }
-  j["mechanisms"] = mechs;
-  j["errors"] = VisibleErrors();
-  {
-    json legend = json::object(), rects = json::object();
-    for (const auto& sp : sides_) {
-      json names = json::array(), entries = json::array();
-      for (const scenes::LegendEntry* e : LegendShown(sp->index)) {
-        if (names.empty() || names.back() != e->layer) names.push_back(std::string(e->layer));
-        entries.push_back(std::string(e->key));
-      }
-      const char* key = sp->IsSerial() ? "serial" : "fivebar";
-      legend[key] = show_legend_ ? names : json::array();
-      rects[key] = {{"rect", legend_rect_[static_cast<std::size_t>(sp->index)]}, {"entries", show_legend_ ? entries : json::array()}};
-    }
-    j["legend"] = legend;
-    j["legend_boxes"] = rects;
-    j["layers"] = {{"reachable", layers_.reachable}, {"index", layers_.index},   {"singular", layers_.singular},
-                   {"aspects", layers_.aspects},     {"limits", layers_.limits}, {"ghosts", layers_.ghosts}};
-  }
-  json panels = json::array();
-  for (const PanelHeader& h : panel_headers_) {
-    panels.push_back({{"tab", h.tab}, {"name", h.name}, {"rect", h.rect}, {"inside", h.inside}});
-  }
-  j["panels"] = panels;
-  json overflow = json::object();
-  for (const TabOverflow& o : tab_overflow_) overflow[o.tab] = o.overflow_px;
-  j["panel_overflow_px"] = overflow;
-  j["panel_tab"] = current_tab_;
-  std::vector<double> t = frame_build_times_;
-  std::sort(t.begin(), t.end());
-  auto pct = [&](double p) { return t.empty() ? 0.0 : 1e3 * t[std::min(t.size() - 1, static_cast<std::size_t>(p * static_cast<double>(t.size())))]; };
-  j["frame_build_ms"] = {{"p50", pct(0.5)}, {"p95", pct(0.95)}, {"p99", pct(0.99)}, {"max", pct(1.0)}};
-  return j.dump(2);
 }
 
 }  // namespace kinhaptics::gui

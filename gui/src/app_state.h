@@ -1,5 +1,6 @@
 #pragma once
-// Private to gui/src: the App's per-mechanism state and the evaluation, shared by app.cpp and panels.cpp.
+// Private to gui/src: the App's evaluation, shared by app.cpp, panels.cpp and compare_view.cpp (the
+// per-mechanism state is the session's Side: session.h).
 
 #include <memory>
 #include <optional>
@@ -7,55 +8,41 @@
 #include <vector>
 
 #include "app.h"
-#include "kinhaptics/mechanisms/five_bar.h"
-#include "kinhaptics/mechanisms/workspace_map.h"
+#include "draw.h"
 
 namespace kinhaptics::gui {
 
 namespace mech = kinhaptics::mechanisms;
 
-struct App::Side {
-  int index = kSerial;
-  engine::SimulationParams params;  // the last good parameters, in force in the loop
-  engine::Mode mode;                // the mode the panel shows: the live one, or one just sent (mode_pending)
-  bool mode_pending = false;        // a mode or reset sent; the loop's answer is not in the snapshot yet
-  std::uint64_t mode_sent_tick = 0; // the snapshot's tick when it was sent
-  std::optional<Eigen::Vector2d> reset_p_W;  // where a pending reset puts E [m]
-  std::string mode_refusal;         // why the last mode change was refused (shown until the next change)
-  Eigen::Vector2d offset = Eigen::Vector2d::Zero();  // W's origin in the world [m]
-  std::unique_ptr<haptics::MouseDevice> mouse;
-  std::unique_ptr<haptics::ServoLoop> loop;
-  haptics::Snapshot snap;
-  bool have_snap = false;
-  MapLayers maps;
-  std::vector<TrajectoryPoint> trajectory;
-  std::uint32_t seen_notices = 0;
-  std::string notice;               // the loop's latest notice text, shown in the panels
-  // Panel edits (GUI-edge values; degrees carry _deg).
-  std::string input_error;          // the last invalid input, shown where it was typed
-  std::string input_error_field;
-  std::array<float, 2> dk_deg{0, 0};
-  bool dk_follow = true;            // the sliders follow the live configuration until touched
-  std::array<float, 2> ik_point{0.2f, 0.1f};
-  int ik_pick = -1;
-  haptics::DeviceKind want_device = haptics::DeviceKind::kMouse;
-  bool device_pending = false;      // want_device not yet sent (waiting for the other loop to let go)
-  bool params_pending = false;      // params changed in the GUI, not yet sent to the loop
-  double params_sent_s = -1e9;      // wall time of the last kSetParams [s]
-  double params_changed_s = -1e9;   // wall time of the last change [s]
-  bool compare = false;             // the compare ghost asked for (snap.compare: it runs)
-
-  bool IsSerial() const { return index == kSerial; }
-  int ModeIndex() const {
-    return mech::ModeIndex(mech::Kind(params.linkage), mode);
-  }
-};
+// The view's constants (app.cpp draws with them, status_json.cpp reports them).
+// Heights of the flat marks above the plane [m], in drawing order (the map image lies at z = 0).
+constexpr double kGridZ = -0.002;
+constexpr double kCurveZ = 0.0008;
+constexpr double kMarkerZ = 0.0011;       // origin and target rings, under the trajectory
+constexpr double kTrajectoryZ = 0.0016;
+constexpr double kCursorZ = 0.0020;
+constexpr double kSpringZ = kLinkZ + 2 * kLinkHeight + 0.004;
+// Cursor radius at definer 1 [px]; it doubles at definer 0 (CONVENTIONS.md, cues).
+constexpr double kCursorRadiusPx = 9.0;
+// A press catches an end-effector when within this distance of it on the screen [px].
+constexpr double kCatchRadiusPx = 40.0;
+// Trajectory points closer than this to the previous one are not stored [m].
+constexpr double kTrajectoryStep = 0.0015;
+constexpr std::size_t kTrajectoryMax = 20000;
+// A slider counts as resting this long after its last change [s] (the maps are then refined).
+constexpr double kSliderRestSeconds = 0.3;
+// Frame-build samples kept for the status file and the rates panel.
+constexpr std::size_t kFrameTimesMax = 100000;
+// Background of a refused mode change's text under the mechanism (the screenshot checker looks for it).
+constexpr Rgba kRefusalBackground{0.70f, 0.33f, 0.04f, 0.94f};
+// The case's marks: origin yellow, target pink (rings on the plane and their labels).
+constexpr Rgba kOriginLabelColour{1.0f, 0.9f, 0.1f, 1.f};
+constexpr Rgba kTargetLabelColour{1.0f, 0.45f, 0.75f, 1.f};
 
 struct App::Evaluation {
   bool running = false;
-  Trial current;
-  double start_time = 0;                    // simulated time at the catch [s]
-  Eigen::Vector2d last_p = Eigen::Vector2d::Zero();
+  Trial current;                            // what and how; its metrics copied from recorder after each frame
+  scenes::TrialRecorder recorder;           // the current trial's metrics, from the catch
   std::vector<Trial> trials;
   int last_caught = -1;
   std::string abandoned;                    // why the last trial ended early, shown in the panel
@@ -63,7 +50,7 @@ struct App::Evaluation {
   // The compare ghost's trial, run alongside the current one (compare_view.cpp).
   bool ghost_running = false;
   Trial ghost;
-  Eigen::Vector2d ghost_last_p = Eigen::Vector2d::Zero();
+  scenes::TrialRecorder ghost_recorder;     // the ghost's motion (its E, its definer, the force it would send)
   double ghost_reached_s = -1;              // the ghost's time to the target, or -1 [s]
 };
 
