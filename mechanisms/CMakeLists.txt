@@ -6,6 +6,9 @@ add_library(kinhaptics_mechanisms STATIC
   src/friction.cpp
   src/fast_kinematics.cpp
   src/workspace_map.cpp
+  src/map_fields.cpp
+  src/map_contours.cpp
+  src/map_labelling.cpp
   src/aspect_path.cpp
 )
 add_library(kinhaptics::mechanisms ALIAS kinhaptics_mechanisms)

@@ -109,7 +109,7 @@ class MapBuilder {
   MapBuilder(MapBuilder&&) noexcept;
   MapBuilder& operator=(MapBuilder&&) noexcept;
 
-  struct Scratch;  // defined in workspace_map.cpp
+  struct Scratch;  // defined in src/workspace_map_scratch.h
 
  private:
   std::unique_ptr<Scratch> scratch_;
