@@ -18,6 +18,8 @@
 #include <numbers>
 #include <thread>
 
+#include "clock.h"
+
 namespace kinhaptics::haptics {
 namespace {
 
@@ -38,24 +40,9 @@ std::mutex& MessageMutex() {
   return m;
 }
 
-std::uint64_t NowNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(ts.tv_nsec);
-}
-
-std::uint64_t ThreadCpuNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(ts.tv_nsec);
-}
-
-timespec ToTimespec(std::uint64_t ns) {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(ns / 1000000000ull);
-  ts.tv_nsec = static_cast<long>(ns % 1000000000ull);
-  return ts;
-}
+using internal::NowNs;
+using internal::ThreadCpuNs;
+using internal::ToTimespec;
 
 std::uint8_t PortBits(const int port_of[2]) {
   std::uint8_t bits = 0;

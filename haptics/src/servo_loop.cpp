@@ -7,25 +7,18 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
+#include "clock.h"
+
 namespace kinhaptics::haptics {
 namespace {
 
-std::uint64_t MonotonicNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(ts.tv_nsec);
-}
-
-timespec ToTimespec(std::uint64_t ns) {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(ns / 1000000000ull);
-  ts.tv_nsec = static_cast<long>(ns % 1000000000ull);
-  return ts;
-}
+using internal::NowNs;
+using internal::ToTimespec;
 
 int Index(DeviceKind d) { return static_cast<int>(d); }
 
@@ -184,6 +177,17 @@ void ServoLoop::SelectDevice(DeviceKind d, Notice why, const char* message) {
   if (d == DeviceKind::kMouse) devices_.mouse->SnapToCursor();
 }
 
+void ServoLoop::FallBackToMouse(Notice why, const char* format, ...) {
+  char message[96];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(message, sizeof(message), format, args);
+  va_end(args);
+  device_->WriteForce(Eigen::Vector3d::Zero());
+  SelectDevice(DeviceKind::kMouse, why, message);
+  Post(why, message);
+}
+
 void ServoLoop::Refit() {
   fit_ = FitFrictionLaw(sim_->params().friction.c, safety_.envelope(), MappingFor(active_).force_scale);
   snap_.friction_fit = fit_;
@@ -281,19 +285,15 @@ void ServoLoop::Apply(const Command& c) {
 }
 
 void ServoLoop::Tick() {
-  const std::uint64_t t0 = MonotonicNs();
+  const std::uint64_t t0 = NowNs();
   ApplyCommands();
 
   // Read; a failing force device gives way to the mouse.
   DeviceState s = dev_state_;
   bool ok = device_->Read(&s);
   if ((!ok || device_->error() != DeviceError::kNone) && active_ != DeviceKind::kMouse) {
-    char message[96];
-    std::snprintf(message, sizeof(message), "%s: %s; zero force, switched to the mouse",
-                  ToString(active_).data(), ToString(device_->error()).data());
-    device_->WriteForce(Eigen::Vector3d::Zero());
-    SelectDevice(DeviceKind::kMouse, Notice::kDeviceError, message);
-    Post(Notice::kDeviceError, message);
+    FallBackToMouse(Notice::kDeviceError, "%s: %s; zero force, switched to the mouse", ToString(active_).data(),
+                    ToString(device_->error()).data());
     s = DeviceState{};
     ok = device_->Read(&s);
   }
@@ -375,7 +375,7 @@ void ServoLoop::Tick() {
   snap_.stats.ticks = snap_.tick;
   snap_.stats.saturated = safety_.saturated_count();
   snap_.stats.commands_dropped = commands_dropped_.load(std::memory_order_relaxed);
-  const std::uint64_t t1 = MonotonicNs();
+  const std::uint64_t t1 = NowNs();
   tick_hist_->Add(static_cast<double>(t1 - t0) * 1e-9);
   RefreshStats();
   snapshots_->Write(snap_);
@@ -425,7 +425,7 @@ void ServoLoop::Start(LoopClock clock) {
 void ServoLoop::HookTrampoline(void* self) { static_cast<ServoLoop*>(self)->SchedulerTick(); }
 
 void ServoLoop::SchedulerTick() {
-  const std::uint64_t start = MonotonicNs();
+  const std::uint64_t start = NowNs();
   if (last_hook_start_ns_ != 0) {
     const std::uint64_t period_ns = start - last_hook_start_ns_;
     RecordPeriod(static_cast<double>(period_ns) * 1e-9);
@@ -452,10 +452,10 @@ void ServoLoop::SchedulerTick() {
 void ServoLoop::WatchdogMain() {
   const auto stall_ns = static_cast<std::uint64_t>(config_.scheduler_stall_timeout * 1e9);
   std::uint64_t seen = tick_count_.load(std::memory_order_acquire);
-  std::uint64_t seen_at = MonotonicNs();
+  std::uint64_t seen_at = NowNs();
   while (!stop_requested_.load(std::memory_order_acquire)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    const std::uint64_t now = MonotonicNs();
+    const std::uint64_t now = NowNs();
     const std::uint64_t ticks = tick_count_.load(std::memory_order_acquire);
     if (ticks != seen) {
       seen = ticks;
@@ -467,12 +467,8 @@ void ServoLoop::WatchdogMain() {
     // Take the ticks back: after SetFrameHook(nullptr) returns the scheduler never runs a tick again.
     hooked_device_->SetFrameHook(nullptr);
     if (active_ != DeviceKind::kMouse) {
-      char message[96];
-      std::snprintf(message, sizeof(message), "%s %s: zero force, switched to the mouse", ToString(active_).data(),
-                    failed ? ToString(hooked_device_->error()).data() : "stalled");
-      device_->WriteForce(Eigen::Vector3d::Zero());
-      SelectDevice(DeviceKind::kMouse, Notice::kDeviceError, message);
-      Post(Notice::kDeviceError, message);
+      FallBackToMouse(Notice::kDeviceError, "%s %s: zero force, switched to the mouse", ToString(active_).data(),
+                      failed ? ToString(hooked_device_->error()).data() : "stalled");
     }
     hooked_device_ = nullptr;
     snap_.clock = LoopClock::kOwnThread;
@@ -505,14 +501,14 @@ void ServoLoop::ThreadMain() {
   snap_.stats.realtime_priority = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
 
   const auto period_ns = static_cast<std::uint64_t>(std::llround(config_.period * 1e9));
-  std::uint64_t next = MonotonicNs() + period_ns;
+  std::uint64_t next = NowNs() + period_ns;
   std::uint64_t last_start = 0;
   bool skip_period = true;  // the first period, and the one after a rebuild, are not measured
   while (!stop_requested_.load(std::memory_order_acquire)) {
     const timespec deadline = ToTimespec(next);
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) == EINTR) {
     }
-    const std::uint64_t start = MonotonicNs();
+    const std::uint64_t start = NowNs();
     const bool woke_late = start > next + period_ns;  // slept through a whole period
     if (!skip_period) RecordPeriod(static_cast<double>(start - last_start) * 1e-9);
     last_start = start;
@@ -530,7 +526,7 @@ void ServoLoop::ThreadMain() {
     const bool rebuilt = rebuilt_this_tick_;
     rebuilt_this_tick_ = false;
     next += period_ns;
-    const std::uint64_t end = MonotonicNs();
+    const std::uint64_t end = NowNs();
     // An overrun: this tick missed the next deadline (it ended after it, or started a period late).
     const bool missed = woke_late || end > next;
     if (!skip_period && !rebuilt) {
@@ -546,12 +542,8 @@ void ServoLoop::ThreadMain() {
     if (consecutive_overruns_ >= config_.max_consecutive_overruns) {
       consecutive_overruns_ = 0;
       if (active_ != DeviceKind::kMouse && device_->info().renders_force) {
-        char message[96];
-        std::snprintf(message, sizeof(message), "%d deadline misses in a row: zero force, switched to the mouse",
-                      config_.max_consecutive_overruns);
-        device_->WriteForce(Eigen::Vector3d::Zero());
-        SelectDevice(DeviceKind::kMouse, Notice::kDeadlineMisses, message);
-        Post(Notice::kDeadlineMisses, message);
+        FallBackToMouse(Notice::kDeadlineMisses, "%d deadline misses in a row: zero force, switched to the mouse",
+                        config_.max_consecutive_overruns);
         snap_.device = active_;
         snap_.f_D_sent.setZero();
         snapshots_->Write(snap_);

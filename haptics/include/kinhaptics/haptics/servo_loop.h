@@ -205,6 +205,9 @@ class ServoLoop {
   void Apply(const Command& c);
   void SelectDevice(DeviceKind d, Notice why, const char* message);
   void Post(Notice n, const char* message);
+  // Zero force on the active device, the mouse takes over and the notice `why` is posted with the printf-style
+  // message (at most 95 characters; no allocation).
+  [[gnu::format(printf, 3, 4)]] void FallBackToMouse(Notice why, const char* format, ...);
   Device* DeviceFor(DeviceKind d) const;
   const WorkspaceMapping& MappingFor(DeviceKind d) const;
   void RecordPeriod(double period_s);
