@@ -1,4 +1,5 @@
 # One folder per layer, one test file per source file. GUI tests are the only ones that open a window.
+add_subdirectory(common)
 add_subdirectory(mechanisms)
 add_subdirectory(engine)
 add_subdirectory(haptics)

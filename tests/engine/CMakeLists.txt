@@ -7,5 +7,5 @@ add_executable(engine_tests
   simulation_test.cpp
 )
 target_include_directories(engine_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../engine/src)
-target_link_libraries(engine_tests PRIVATE kinhaptics::engine kinhaptics::options GTest::gtest_main)
+target_link_libraries(engine_tests PRIVATE kinhaptics::engine alloc_counter kinhaptics::options GTest::gtest_main)
 gtest_discover_tests(engine_tests DISCOVERY_MODE PRE_TEST)

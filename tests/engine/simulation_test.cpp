@@ -13,26 +13,11 @@
 #include <stdexcept>
 #include <vector>
 
+#include "alloc_counter.h"  // counts every operator new of this binary (the engine's Step must not call it)
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
 #include "multibody_model.h"
 #include "simulation_internal.h"
-
-// Counts every operator new of this test binary (the engine's Step must not call it).
-namespace {
-std::atomic<long> g_news{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  g_news.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-// The replaced operator new allocates with malloc, so free is the matching release (GCC cannot see that).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace kinhaptics::engine {
 namespace {
@@ -515,10 +500,10 @@ TEST(SimulationTest, StepNeverAllocatesOnceWarm) {
       const std::function<void(const StepInput&, const StepOutput&)> none;
       internal::BulletAllocationCount();
       Drag(sim, path, 0.2, none);
-      const long news = g_news.load();
+      const long news = testing::AllocationCount();
       const long bullet = internal::BulletAllocationCount();
       Drag(sim, path, 3.0, none);
-      EXPECT_EQ(g_news.load(), news) << ToString(kind) << " " << ToString(behaviour);
+      EXPECT_EQ(testing::AllocationCount(), news) << ToString(kind) << " " << ToString(behaviour);
       EXPECT_EQ(internal::BulletAllocationCount(), bullet) << ToString(kind) << " " << ToString(behaviour);
     }
   }

@@ -25,7 +25,7 @@ gtest_discover_tests(haptics_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS ser
 
 # Its own binary: it replaces the global operator new / delete to count allocations during ticks.
 add_executable(haptics_alloc_tests servo_loop_alloc_test.cpp)
-target_link_libraries(haptics_alloc_tests PRIVATE kinhaptics::haptics kinhaptics::options GTest::gtest_main)
+target_link_libraries(haptics_alloc_tests PRIVATE kinhaptics::haptics alloc_counter kinhaptics::options GTest::gtest_main)
 gtest_discover_tests(haptics_alloc_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS servo)
 
 # The stand-in Haply board (a pseudo-terminal speaking the board's side of the hAPI protocol), and its tests.
@@ -38,5 +38,5 @@ target_link_libraries(haply_tests PRIVATE kinhaptics::haptics kinhaptics::option
 gtest_discover_tests(haply_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS servo)
 
 add_executable(haply_alloc_tests haply_device_alloc_test.cpp)
-target_link_libraries(haply_alloc_tests PRIVATE kinhaptics::haptics kinhaptics::options fake_haply GTest::gtest_main)
+target_link_libraries(haply_alloc_tests PRIVATE kinhaptics::haptics alloc_counter kinhaptics::options fake_haply GTest::gtest_main)
 gtest_discover_tests(haply_alloc_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS servo)

@@ -4,44 +4,18 @@
 // I/O thread, and the tick run inside that thread (LoopClock::kDeviceScheduler).
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <chrono>
-#include <cstdlib>
-#include <new>
 #include <thread>
 
+#include "alloc_counter.h"
 #include "fake_haply.h"
 #include "kinhaptics/haptics/haply_device.h"
 #include "kinhaptics/haptics/servo_loop.h"
 
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-
-void* CountedAlloc(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-}  // namespace
-
-void* operator new(std::size_t n) { return CountedAlloc(n); }
-void* operator new[](std::size_t n) { return CountedAlloc(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(n == 0 ? 1 : n);
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(n == 0 ? 1 : n);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-
 namespace kinhaptics::haptics {
 namespace {
+
+using kinhaptics::testing::AllocationCount;
 
 constexpr double kLoadedMachineStall = 1.0;  // [s]
 
@@ -71,8 +45,7 @@ long AllocationsWhileTicking(LoopClock clock) {
   loop.ReadSnapshot(&s);
   const std::uint64_t tick0 = s.tick;
   const std::uint64_t frames0 = dev.frames();
-  g_allocations = 0;
-  g_counting = true;
+  const long before = AllocationCount();
   // At least 500 ms and 300 ticks and exchanges (a loaded machine takes longer), at most 20 s.
   const auto start = std::chrono::steady_clock::now();
   for (;;) {
@@ -82,8 +55,7 @@ long AllocationsWhileTicking(LoopClock clock) {
     if (waited > std::chrono::seconds(20)) break;
     if (waited > std::chrono::milliseconds(500) && s.tick > tick0 + 300 && dev.frames() > frames0 + 300) break;
   }
-  g_counting = false;
-  const long n = g_allocations.load();
+  const long n = AllocationCount() - before;
   EXPECT_GT(s.tick, tick0 + 300) << "the loop did not tick in the window";
   EXPECT_GT(dev.frames(), frames0 + 300) << "the board was not exchanged with in the window";
   EXPECT_EQ(s.device, DeviceKind::kStylus);
@@ -93,12 +65,11 @@ long AllocationsWhileTicking(LoopClock clock) {
 }
 
 TEST(HaplyAllocTest, CountingAllocatorSeesAllocations) {
-  g_allocations = 0;
-  g_counting = true;
-  auto* p = new int(3);
-  g_counting = false;
+  const long before = AllocationCount();
+  int* volatile p = new int(3);  // volatile: the pair of new and delete may not be elided
+  const long allocations = AllocationCount() - before;
   delete p;
-  EXPECT_EQ(g_allocations.load(), 1);
+  EXPECT_EQ(allocations, 1);
 }
 
 TEST(HaplyAllocTest, TickOnItsOwnThreadAndTheExchangesAllocateNothing) {

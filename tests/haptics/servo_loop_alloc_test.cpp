@@ -3,41 +3,14 @@
 // scripted hand and mouse, with commands that do not rebuild (mode changes included), and snapshot reads).
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+#include "alloc_counter.h"
 #include "kinhaptics/haptics/scripted_hand.h"
 #include "kinhaptics/haptics/servo_loop.h"
 
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-
-void* CountedAlloc(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-}  // namespace
-
-void* operator new(std::size_t n) { return CountedAlloc(n); }
-void* operator new[](std::size_t n) { return CountedAlloc(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(n == 0 ? 1 : n);
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(n == 0 ? 1 : n);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-
 namespace kinhaptics::haptics {
 namespace {
+
+using kinhaptics::testing::AllocationCount;
 
 // Allocations during `ticks` ticks of a loop on `kind` in `behaviour`, driven by the scripted hand around a
 // small square about the start pose (or by the mouse), with non-rebuilding commands mixed in.
@@ -60,8 +33,7 @@ long AllocationsDuringTicks(engine::MechanismKind kind, engine::Behaviour behavi
   Snapshot snapshot;
   if (compare) loop.Send(Command::SetCompare(true));
   loop.RunTicks(200);  // warm-up: first-touch paths outside the counted window
-  g_allocations = 0;
-  g_counting = true;
+  const long before = AllocationCount();
   for (int i = 0; i < 2000; ++i) {
     if (i == 500) loop.Send(Command::SetForceFeedback(false));
     if (i == 900) loop.Send(Command::SetForceFeedback(true));
@@ -77,18 +49,17 @@ long AllocationsDuringTicks(engine::MechanismKind kind, engine::Behaviour behavi
     loop.Tick();
     loop.ReadSnapshot(&snapshot);
   }
-  g_counting = false;
+  const long allocations = AllocationCount() - before;
   if (compare && !loop.last().compare) return -1;  // the ghost did not run
-  return g_allocations.load();
+  return allocations;
 }
 
 TEST(ServoLoopAllocTest, CountingAllocatorSeesAllocations) {
-  g_allocations = 0;
-  g_counting = true;
-  auto* p = new int(3);
-  g_counting = false;
+  const long before = AllocationCount();
+  int* volatile p = new int(3);  // volatile: the pair of new and delete may not be elided
+  const long allocations = AllocationCount() - before;
   delete p;
-  EXPECT_EQ(g_allocations.load(), 1);  // the instrument works
+  EXPECT_EQ(allocations, 1);  // the instrument works
 }
 
 TEST(ServoLoopAllocTest, FiveBarDynamicScriptedTickAllocatesNothing) {

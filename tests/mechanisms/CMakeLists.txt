@@ -14,5 +14,5 @@ gtest_discover_tests(mechanisms_tests DISCOVERY_MODE PRE_TEST)
 
 # Replaces the global operator new to count allocations, so it gets a binary of its own.
 add_executable(mechanisms_alloc_tests workspace_map_alloc_test.cpp)
-target_link_libraries(mechanisms_alloc_tests PRIVATE kinhaptics::mechanisms kinhaptics::options GTest::gtest_main)
+target_link_libraries(mechanisms_alloc_tests PRIVATE kinhaptics::mechanisms alloc_counter kinhaptics::options GTest::gtest_main)
 gtest_discover_tests(mechanisms_alloc_tests DISCOVERY_MODE PRE_TEST)

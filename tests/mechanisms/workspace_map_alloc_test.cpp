@@ -1,27 +1,14 @@
 // Tests that a warmed-up MapBuilder::Recompute (mechanisms/workspace_map.h) allocates nothing: its own
-// binary, because it replaces the global operator new to count allocations.
+// binary, because it replaces the global operator new to count allocations (tests/common/alloc_counter.h).
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+#include "alloc_counter.h"
 #include "kinhaptics/mechanisms/workspace_map.h"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace kinhaptics::mechanisms {
 namespace {
+
+using kinhaptics::testing::AllocationCount;
 
 constexpr int kGrid = 256;
 
@@ -31,12 +18,12 @@ TEST(WorkspaceMapAllocTest, WarmFiveBarRecomputeAllocatesNothing) {
   MapBuilder builder;
   WorkspaceMap map;
   builder.Recompute(fb, DefaultBox(fb), kGrid, kGrid, &map);
-  const long before = g_allocations.load();
+  const long before = AllocationCount();
   fb.l3 = 0.161;  // a slider moved: same size, other geometry
   builder.Recompute(fb, DefaultBox(fb), kGrid, kGrid, &map);
   fb.l3 = 0.16;
   builder.Recompute(fb, DefaultBox(fb), kGrid, kGrid, &map);
-  const long allocations = g_allocations.load() - before;
+  const long allocations = AllocationCount() - before;
   EXPECT_EQ(allocations, 0);
   EXPECT_GE(map.aspects.size(), 4u);
 }
@@ -47,10 +34,10 @@ TEST(WorkspaceMapAllocTest, WarmSerialRecomputeAllocatesNothing) {
   MapBuilder builder;
   WorkspaceMap map;
   builder.Recompute(arm, DefaultBox(arm), kGrid, kGrid, &map);
-  const long before = g_allocations.load();
+  const long before = AllocationCount();
   arm.l2 = 0.14;
   builder.Recompute(arm, DefaultBox(arm), kGrid, kGrid, &map);
-  const long allocations = g_allocations.load() - before;
+  const long allocations = AllocationCount() - before;
   EXPECT_EQ(allocations, 0);
   EXPECT_EQ(map.aspects.size(), 2u);
 }
