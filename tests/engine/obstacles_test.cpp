@@ -10,10 +10,13 @@
 #include <functional>
 
 #include "kinhaptics/engine/simulation.h"
+#include "drag.h"
 #include "multibody_model.h"
 
 namespace kinhaptics::engine {
 namespace {
+
+using test::Drag;
 
 // The dynamic contact settles E within this depth of the rim (the runner's tolerance, runner.h) [m].
 constexpr double kDynamicDepth = 1e-3;
@@ -27,21 +30,6 @@ SimulationParams SerialWithDisc(Behaviour b, const Disc& d) {
   p.obstacles.count = 1;
   p.obstacles.discs[0] = d;
   return p;
-}
-
-// Drives the proxy along path(t) for duration [s] (velocity by central difference); check sees every step.
-void Drag(Simulation& sim, const std::function<Eigen::Vector2d(double)>& path, double duration,
-          const std::function<void(const StepOutput&)>& check) {
-  const double dt = sim.params().dt;
-  const int n = static_cast<int>(std::lround(duration / dt));
-  for (int i = 1; i <= n; ++i) {
-    const double t = i * dt;
-    StepInput in;
-    in.engaged = true;
-    in.p_WProxy = path(t);
-    in.v_WProxy = (path(t + 0.5 * dt) - path(t - 0.5 * dt)) / dt;
-    check(sim.Step(in));
-  }
 }
 
 // A straight pull from a to b in `time` [s], then a hold at b for `hold` [s].
@@ -91,7 +79,7 @@ TEST(ObstaclesTest, StraightPullThroughADiscNeverPutsEInside) {
     ASSERT_TRUE(sim.Reset(from, Mode{}));
     double depth = 0;
     int contact_steps = 0;
-    Drag(sim, Line(from, to, 2.0), 2.5, [&](const StepOutput& o) {
+    Drag(sim, Line(from, to, 2.0), 2.5, [&](const StepInput&, const StepOutput& o) {
       depth = std::max(depth, d.radius - (o.p_WE - d.p_WC).norm());
       if (o.obstacle_contact == 0) ++contact_steps;
     });
@@ -118,7 +106,7 @@ TEST(ObstaclesTest, TangentialPullSlidesAroundTheDisc) {
     const Eigen::Vector2d from(0.235, -0.09), to(0.235, 0.09);
     ASSERT_TRUE(sim.Reset(from, Mode{}));
     double depth = 0, min_x = 1;
-    Drag(sim, Line(from, to, 3.0), 3.5, [&](const StepOutput& o) {
+    Drag(sim, Line(from, to, 3.0), 3.5, [&](const StepInput&, const StepOutput& o) {
       depth = std::max(depth, d.radius - (o.p_WE - d.p_WC).norm());
       min_x = std::min(min_x, o.p_WE.x());
     });
@@ -146,7 +134,7 @@ TEST(ObstaclesTest, CollideLinksStopsALinkSweepingThroughADisc) {
       ASSERT_TRUE(sim.ResetJoints({0.0, mechanisms::kPi / 2}));
       ASSERT_LT((sim.state().p_WE - e0).norm(), 1e-9);
       double link_gap = 1;  // smallest distance from link 1 to the disc's rim [m]
-      Drag(sim, path, 2.5, [&](const StepOutput& o) {
+      Drag(sim, path, 2.5, [&](const StepInput&, const StepOutput& o) {
         const Eigen::Vector4d q(o.q.x(), o.q.y(), 0, 0);
         const auto links = internal::Links(sim.params(), q);
         link_gap = std::min(link_gap, internal::SegmentDistance(links.s[0], d.p_WC) - d.radius);
@@ -175,7 +163,7 @@ TEST(ObstaclesTest, CollideLinksStopsAFiveBarLinkSweepingThroughADisc) {
     const Eigen::Vector2d e0 = free_run.state().p_WE, e1 = e0 + Eigen::Vector2d(0.09, 0.0);
     const double t1_start = free_run.state().q.x();
     double e_gap = 1;
-    Drag(free_run, Line(e0, e1, 2.0), 2.5, [&](const StepOutput&) {});
+    Drag(free_run, Line(e0, e1, 2.0), 2.5);
     const double t1_end = free_run.state().q.x();
     ASSERT_GT(std::abs(t1_end - t1_start), 0.12) << ToString(b) << ": link 1 hardly turns";
     const double tm = 0.5 * (t1_start + t1_end);
@@ -188,7 +176,7 @@ TEST(ObstaclesTest, CollideLinksStopsAFiveBarLinkSweepingThroughADisc) {
       p.obstacles.collide_links = collide;
       Simulation sim(p);
       double link_gap = 1;  // smallest distance from link 1 (A1 B1) to the disc's rim [m]
-      Drag(sim, Line(e0, e1, 2.0), 2.5, [&](const StepOutput& o) {
+      Drag(sim, Line(e0, e1, 2.0), 2.5, [&](const StepInput&, const StepOutput& o) {
         const Eigen::Vector4d q(o.q.x(), o.q.y(), o.theta3, o.theta4);
         link_gap = std::min(link_gap, internal::SegmentDistance(internal::Links(sim.params(), q).s[0], d.p_WC) - d.radius);
       });
@@ -216,7 +204,8 @@ TEST(ObstaclesTest, DynamicContactsDoNotAllocateInTheStep) {
   internal::BulletAllocationCount();
   const long before = internal::BulletAllocationCount();
   int contacts = 0;
-  Drag(sim, Line(from, to, 3.0), 3.5, [&](const StepOutput& o) { contacts += o.obstacle_contact >= 0; });
+  Drag(sim, Line(from, to, 3.0), 3.5,
+       [&](const StepInput&, const StepOutput& o) { contacts += o.obstacle_contact >= 0; });
   EXPECT_GT(contacts, 100);
   EXPECT_EQ(internal::BulletAllocationCount(), before);
 }

@@ -16,33 +16,20 @@
 #include "alloc_counter.h"  // counts every operator new of this binary (the engine's Step must not call it)
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
+#include "drag.h"
 #include "multibody_model.h"
 #include "simulation_internal.h"
 
 namespace kinhaptics::engine {
 namespace {
 
+using test::Drag;
+
 SimulationParams Params(MechanismKind kind, Behaviour behaviour) {
   SimulationParams p;
   p.kind = kind;
   p.behaviour = behaviour;
   return p;
-}
-
-// Drives the proxy along path(t) (velocity by central difference) for duration [s]; calls check each step.
-void Drag(Simulation& sim, const std::function<Eigen::Vector2d(double)>& path, double duration,
-          const std::function<void(const StepInput&, const StepOutput&)>& check = {}) {
-  const double dt = sim.params().dt;
-  const int n = static_cast<int>(std::lround(duration / dt));
-  for (int i = 1; i <= n; ++i) {
-    const double t = i * dt;
-    StepInput in;
-    in.engaged = true;
-    in.p_WProxy = path(t);
-    in.v_WProxy = (path(t + 0.5 * dt) - path(t - 0.5 * dt)) / dt;
-    const StepOutput& out = sim.Step(in);
-    if (check) check(in, out);
-  }
 }
 
 TEST(SimulationTest, ValidateNamesEachInvalidField) {
