@@ -9,6 +9,7 @@
 
 #include "alloc_counter.h"
 #include "fake_haply.h"
+#include "haply_rig.h"
 #include "kinhaptics/haptics/haply_device.h"
 #include "kinhaptics/haptics/servo_loop.h"
 
@@ -17,28 +18,15 @@ namespace {
 
 using kinhaptics::testing::AllocationCount;
 
-constexpr double kLoadedMachineStall = 1.0;  // [s]
-
 long AllocationsWhileTicking(LoopClock clock) {
   testing::FakeHaplyConfig bc;
   bc.hand = {{0.0, {0.0, 0.08}}, {0.4, {0.04, 0.11}}, {0.8, {0.0, 0.08}}, {1.2, {0.04, 0.11}}};
   testing::FakeHaplyBoard board(bc);
   EXPECT_TRUE(board.Start());
-  HaplyParams hp;
-  hp.port = board.port();
-  hp.stall_timeout = kLoadedMachineStall;  // not a stall test (see haply_device_test.cpp)
-  hp.answer_timeout = 0.05;
-  hp.stale_reads = 1000;
-  HaplyDevice dev(hp);
+  HaplyDevice dev(testing::ParamsFor(board));  // not a stall test (see haply_rig.h)
   EXPECT_TRUE(dev.Open()) << dev.message();
   MouseDevice mouse;
-  ServoLoopConfig cfg;
-  cfg.sim.kind = engine::MechanismKind::kFiveBar;
-  cfg.stylus_mapping = FitStylusMapping({-0.1, 0.0}, {0.2, 0.3}, dev.info());
-  cfg.start_device = DeviceKind::kStylus;
-  // Not a stall test: a test machine shared with parallel builds starves threads for a few hundred ms.
-  cfg.scheduler_stall_timeout = kLoadedMachineStall;
-  ServoLoop loop(cfg, ServoDevices{&mouse, nullptr, &dev});
+  ServoLoop loop(testing::StylusLoopConfig(dev), ServoDevices{&mouse, nullptr, &dev});
   loop.Start(clock);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));  // warm-up outside the counted window
   Snapshot s;

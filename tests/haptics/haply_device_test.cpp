@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "fake_haply.h"
+#include "haply_rig.h"
 #include "kinhaptics/haptics/force_envelope.h"
 #include "kinhaptics/haptics/mouse_device.h"
 #include "kinhaptics/haptics/servo_loop.h"
@@ -24,6 +25,8 @@ namespace {
 using testing::FakeHaplyBoard;
 using testing::FakeHaplyConfig;
 using testing::FakeHaplyFault;
+using testing::ParamsFor;
+using testing::StylusLoopConfig;
 
 // The bounds: handle position to 0.1 mm, torques to 1e-6 N*m.
 constexpr double kPositionTol = 1e-4;
@@ -31,10 +34,6 @@ constexpr double kTorqueTol = 1e-6;
 // A fault must be seen well within this (stall_timeout is 50 ms; the rest is scheduling slack on a busy
 // machine, and TSan).
 constexpr double kFaultWait = 4.0;
-// Stall time-outs of the tests that are not about stalls [s]: a test machine shared with parallel builds
-// starves a thread for a few hundred ms at times.
-constexpr double kLoadedMachineStall = 1.0;
-constexpr double kLoadedMachineAnswer = 0.05;
 
 bool WaitFor(const std::function<bool()>& ok, double seconds) {
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
@@ -43,15 +42,6 @@ bool WaitFor(const std::function<bool()>& ok, double seconds) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   return ok();
-}
-
-HaplyParams ParamsFor(const FakeHaplyBoard& board) {
-  HaplyParams p;
-  p.port = board.port();
-  p.stall_timeout = kLoadedMachineStall;
-  p.answer_timeout = kLoadedMachineAnswer;
-  p.stale_reads = 1000;
-  return p;
 }
 
 // The newest state once the device has completed `exchanges` more exchanges (each one begun after this call
@@ -393,13 +383,7 @@ TEST(HaplyDeviceTest, ServoLoopFallsBackToTheMouseWithTheReasonWhenUnplugged) {
   HaplyDevice dev(ParamsFor(board));
   ASSERT_TRUE(dev.Open()) << dev.message();
   MouseDevice mouse;
-  ServoLoopConfig cfg;
-  cfg.sim.kind = engine::MechanismKind::kFiveBar;
-  cfg.stylus_mapping = FitStylusMapping({-0.1, 0.0}, {0.2, 0.3}, dev.info());
-  cfg.start_device = DeviceKind::kStylus;
-  // Not a stall test: a test machine shared with parallel builds starves threads for a few hundred ms.
-  cfg.scheduler_stall_timeout = kLoadedMachineStall;
-  ServoLoop loop(cfg, ServoDevices{&mouse, nullptr, &dev});
+  ServoLoop loop(StylusLoopConfig(dev), ServoDevices{&mouse, nullptr, &dev});
   loop.Start();
   ASSERT_TRUE(WaitFor(
       [&] {
@@ -431,13 +415,7 @@ TEST(HaplyDeviceTest, ServoTickRunsInsideTheExchangeAndAStallHandsItBack) {
   HaplyDevice dev(ParamsFor(board));
   ASSERT_TRUE(dev.Open()) << dev.message();
   MouseDevice mouse;
-  ServoLoopConfig cfg;
-  cfg.sim.kind = engine::MechanismKind::kFiveBar;
-  cfg.stylus_mapping = FitStylusMapping({-0.1, 0.0}, {0.2, 0.3}, dev.info());
-  cfg.start_device = DeviceKind::kStylus;
-  // Not a stall test: a test machine shared with parallel builds starves threads for a few hundred ms.
-  cfg.scheduler_stall_timeout = kLoadedMachineStall;
-  ServoLoop loop(cfg, ServoDevices{&mouse, nullptr, &dev});
+  ServoLoop loop(StylusLoopConfig(dev), ServoDevices{&mouse, nullptr, &dev});
   loop.Start(LoopClock::kDeviceScheduler);
   Snapshot last;
   ASSERT_TRUE(WaitFor(
