@@ -354,14 +354,24 @@ TEST(ServoLoopTest, RefusesAMissingMouseAndAMismatchedPeriod) {
   EXPECT_THROW(ServoLoop(c, ServoDevices{&mouse, nullptr, nullptr}), std::invalid_argument);
 }
 
-// A device whose readings are not finite (a broken driver).
-class NanDevice final : public Device {
+// A force device of these tests (1 N, in the scripted slot) that opens and never fails; Read is a subclass's.
+class TestForceDevice : public Device {
  public:
-  NanDevice() { info_.max_peak_force = info_.max_continuous_force = 1.0; info_.renders_force = true; }
+  TestForceDevice() { info_.max_peak_force = info_.max_continuous_force = 1.0; info_.renders_force = true; }
   bool Open() override { return true; }
   void Close() override {}
   DeviceKind kind() const override { return DeviceKind::kScripted; }
   const DeviceInfo& info() const override { return info_; }
+  bool WriteForce(const Eigen::Vector3d&) override { return true; }
+  DeviceError error() const override { return DeviceError::kNone; }
+
+ private:
+  DeviceInfo info_;
+};
+
+// A device whose readings are not finite (a broken driver).
+class NanDevice final : public TestForceDevice {
+ public:
   bool Read(DeviceState* s) override {
     s->p_D = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
     s->buttons = 1;
@@ -372,12 +382,8 @@ class NanDevice final : public Device {
     finite = finite && f.allFinite();
     return true;
   }
-  DeviceError error() const override { return DeviceError::kNone; }
   double max_sent = 0;
   bool finite = true;
-
- private:
-  DeviceInfo info_;
 };
 
 TEST(ServoLoopTest, NonFiniteReadingsGiveZeroForceAndAreCounted) {
@@ -794,23 +800,13 @@ TEST(ServoLoopThreadTest, SchedulerModeFallsBackToTheMouseOnADeviceError) { Sche
 TEST(ServoLoopThreadTest, SchedulerModeFallsBackToTheMouseOnAStall) { SchedulerModeFallback(true); }
 
 // A force device that makes every tick miss its deadline.
-class SlowDevice final : public Device {
+class SlowDevice final : public TestForceDevice {
  public:
-  SlowDevice() { info_.max_peak_force = info_.max_continuous_force = 1.0; info_.renders_force = true; }
-  bool Open() override { return true; }
-  void Close() override {}
-  DeviceKind kind() const override { return DeviceKind::kScripted; }
-  const DeviceInfo& info() const override { return info_; }
   bool Read(DeviceState* s) override {
     std::this_thread::sleep_for(std::chrono::microseconds(2500));
     s->buttons = 1;
     return true;
   }
-  bool WriteForce(const Eigen::Vector3d&) override { return true; }
-  DeviceError error() const override { return DeviceError::kNone; }
-
- private:
-  DeviceInfo info_;
 };
 
 TEST(ServoLoopThreadTest, RepeatedDeadlineMissesFallBackToTheMouse) {
