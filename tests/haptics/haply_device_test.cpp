@@ -44,6 +44,17 @@ bool WaitFor(const std::function<bool()>& ok, double seconds) {
   return ok();
 }
 
+// Waits up to kFaultWait for the loop's newest snapshot to satisfy done; *last keeps the newest one read.
+bool WaitForSnapshot(ServoLoop& loop, Snapshot* last, const std::function<bool(const Snapshot&)>& done) {
+  return WaitFor(
+      [&] {
+        Snapshot s;
+        if (loop.ReadSnapshot(&s)) *last = s;
+        return done(*last);
+      },
+      kFaultWait);
+}
+
 // The newest state once the device has completed `exchanges` more exchanges (each one begun after this call
 // sent its torques and read a fresh answer; the state is published before the count moves).
 DeviceState ReadAfterAnswers(HaplyDevice& dev, const FakeHaplyBoard& board, int exchanges) {
@@ -385,22 +396,12 @@ TEST(HaplyDeviceTest, ServoLoopFallsBackToTheMouseWithTheReasonWhenUnplugged) {
   MouseDevice mouse;
   ServoLoop loop(StylusLoopConfig(dev), ServoDevices{&mouse, nullptr, &dev});
   loop.Start();
-  ASSERT_TRUE(WaitFor(
-      [&] {
-        Snapshot s;
-        return loop.ReadSnapshot(&s) && s.tick > 200 && s.device == DeviceKind::kStylus && s.engaged;
-      },
-      kFaultWait));
-  board.SetFault(FakeHaplyFault::kUnplug);
   Snapshot last;
-  last.device = DeviceKind::kStylus;
-  ASSERT_TRUE(WaitFor(
-      [&] {
-        Snapshot s;
-        if (loop.ReadSnapshot(&s)) last = s;
-        return last.device == DeviceKind::kMouse;
-      },
-      kFaultWait));
+  ASSERT_TRUE(WaitForSnapshot(loop, &last, [](const Snapshot& s) {
+    return s.tick > 200 && s.device == DeviceKind::kStylus && s.engaged;
+  }));
+  board.SetFault(FakeHaplyFault::kUnplug);
+  ASSERT_TRUE(WaitForSnapshot(loop, &last, [](const Snapshot& s) { return s.device == DeviceKind::kMouse; }));
   loop.Stop();
   EXPECT_EQ(last.notice, Notice::kDeviceError);
   EXPECT_NE(std::string(last.message).find("unplugged"), std::string::npos) << last.message;
@@ -418,31 +419,13 @@ TEST(HaplyDeviceTest, ServoTickRunsInsideTheExchangeAndAStallHandsItBack) {
   ServoLoop loop(StylusLoopConfig(dev), ServoDevices{&mouse, nullptr, &dev});
   loop.Start(LoopClock::kDeviceScheduler);
   Snapshot last;
-  ASSERT_TRUE(WaitFor(
-      [&] {
-        Snapshot s;
-        if (loop.ReadSnapshot(&s)) last = s;
-        return last.tick > 200;
-      },
-      kFaultWait));
+  ASSERT_TRUE(WaitForSnapshot(loop, &last, [](const Snapshot& s) { return s.tick > 200; }));
   EXPECT_EQ(last.clock, LoopClock::kDeviceScheduler);
   EXPECT_EQ(last.device, DeviceKind::kStylus);
   board.SetFault(FakeHaplyFault::kStall);
-  ASSERT_TRUE(WaitFor(
-      [&] {
-        Snapshot s;
-        if (loop.ReadSnapshot(&s)) last = s;
-        return last.device == DeviceKind::kMouse;
-      },
-      kFaultWait));
+  ASSERT_TRUE(WaitForSnapshot(loop, &last, [](const Snapshot& s) { return s.device == DeviceKind::kMouse; }));
   const std::uint64_t tick = last.tick;
-  ASSERT_TRUE(WaitFor(
-      [&] {
-        Snapshot s;
-        if (loop.ReadSnapshot(&s)) last = s;
-        return last.tick > tick + 100;
-      },
-      kFaultWait))
+  ASSERT_TRUE(WaitForSnapshot(loop, &last, [&](const Snapshot& s) { return s.tick > tick + 100; }))
       << "the loop did not carry on on its own clock";
   loop.Stop();
   EXPECT_EQ(board.Observe().tau_last_since_fault, Eigen::Vector2d::Zero());
