@@ -34,6 +34,21 @@ void CheckGrid(const MapBox& box, int nx, int ny) {
   }
 }
 
+// Checks the linkage and the grid (allocates only when invalid), then builds the map with the linkage's model,
+// Model<true> when a joint limit is enabled (without limits the limit fields are constant and skipped).
+template <template <bool> class Model, class Linkage>
+void ValidateAndBuild(MapBuilder::Scratch& scratch, const Linkage& linkage, const MapBox& box, int nx, int ny,
+                      WorkspaceMap* map) {
+  assert(map != nullptr);
+  ValidateOrThrow(linkage);
+  CheckGrid(box, nx, ny);
+  if (linkage.limits[0].enabled || linkage.limits[1].enabled) {
+    scratch.Build(Model<true>(linkage), box, nx, ny, map);
+  } else {
+    scratch.Build(Model<false>(linkage), box, nx, ny, map);
+  }
+}
+
 }  // namespace
 
 const char* ToString(CurveKind kind) {
@@ -79,25 +94,11 @@ MapBuilder::MapBuilder(MapBuilder&&) noexcept = default;
 MapBuilder& MapBuilder::operator=(MapBuilder&&) noexcept = default;
 
 void MapBuilder::Recompute(const SerialArm& arm, const MapBox& box, int nx, int ny, WorkspaceMap* map) {
-  assert(map != nullptr);
-  ValidateOrThrow(arm);  // allocates only when invalid
-  CheckGrid(box, nx, ny);
-  if (arm.limits[0].enabled || arm.limits[1].enabled) {
-    scratch_->Build(SerialModel<true>(arm), box, nx, ny, map);
-  } else {
-    scratch_->Build(SerialModel<false>(arm), box, nx, ny, map);
-  }
+  ValidateAndBuild<SerialModel>(*scratch_, arm, box, nx, ny, map);
 }
 
 void MapBuilder::Recompute(const FiveBar& fb, const MapBox& box, int nx, int ny, WorkspaceMap* map) {
-  assert(map != nullptr);
-  ValidateOrThrow(fb);  // allocates only when invalid
-  CheckGrid(box, nx, ny);
-  if (fb.limits[0].enabled || fb.limits[1].enabled) {
-    scratch_->Build(FiveBarModel<true>(fb), box, nx, ny, map);
-  } else {
-    scratch_->Build(FiveBarModel<false>(fb), box, nx, ny, map);
-  }
+  ValidateAndBuild<FiveBarModel>(*scratch_, fb, box, nx, ny, map);
 }
 
 WorkspaceMap ComputeMap(const SerialArm& arm, const MapBox& box, int nx, int ny) {
