@@ -556,6 +556,7 @@ void App::StepScript(double now_s) {
       case ScriptVerb::kPanels:
         // Order-independent within a frame: `open` lasts long enough for a tab asked for in the same frame.
         if (st.text == "open") open_all_frames_ = 3;
+        if (st.text == "friction") open_friction_frames_ = 3;
         if (st.text == "serial") shown_tab_ = kSerial;
         if (st.text == "fivebar") shown_tab_ = kFiveBar;
         if (st.text == "device") shown_tab_ = kTabDevice;
@@ -1036,6 +1037,13 @@ void App::DrawOverlays() {
            (scene_.path == "<default>" ? std::string("the default scene") : scene_.path) + ")");
   }
   if (!device_error_.empty()) banner("Device: " + device_error_);
+  // A force error pauses the forces (the stylus stays): said while it lasts, gone when they resume.
+  for (const auto& sp : sides_) {
+    if (sp->snap.notice != haptics::Notice::kForcesPaused) continue;
+    std::string text = sp->IsSerial() ? "serial arm: " : "five-bar: ";
+    text += sp->snap.message;
+    banner(text);
+  }
   dl->PopClipRect();
 }
 
@@ -1118,6 +1126,8 @@ std::string App::StatusJson() const {
       st["loop_friction_stiffness"] = s.snap.params.friction_stiffness;
       st["p_WProxy"] = {s.snap.p_WProxy.x(), s.snap.p_WProxy.y()};
       st["f_D_sent"] = {s.snap.f_D_sent.x(), s.snap.f_D_sent.y(), s.snap.f_D_sent.z()};
+      st["forces_paused"] = s.snap.notice == haptics::Notice::kForcesPaused;  // the banner is shown
+      st["notice"] = s.snap.message;
     }
     j["stylus"] = st;
   }

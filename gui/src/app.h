@@ -274,6 +274,7 @@ class App {
   std::array<std::array<double, 4>, 2> legend_rect_{};  ///< each legend box as drawn: x0, y0, x1, y1 [px]
   bool show_panels_ = true;
   int open_all_frames_ = 0;       ///< open every collapsing header for this many more frames (`panels open`)
+  int open_friction_frames_ = 0;  ///< open the Friction header, scrolled to, this many more frames (`panels friction`)
   int shown_tab_ = -1;            ///< select this tab (kTab*) on the next frame (script `panels TAB`, a case)
   int current_tab_ = 0;           ///< the tab drawn in the last frame
   double panel_width_ = 430;

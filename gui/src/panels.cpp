@@ -41,6 +41,7 @@ bool SliderDouble(const char* label, double* v, double lo, double hi, const char
 // A collapsing header; all of them open while the script's `panels open` lasts. Each one drawn is noted
 // (name, rectangle, inside the window or not) for the status JSON's "panels".
 bool g_open_all = false;
+bool g_open_friction = false;  // `panels friction`: the Friction header open and scrolled to
 App* g_app = nullptr;
 bool Header(const char* label, ImGuiTreeNodeFlags flags = 0) {
   if (g_open_all) ImGui::SetNextItemOpen(true);
@@ -54,6 +55,18 @@ bool Header(const char* label, ImGuiTreeNodeFlags flags = 0) {
     g_app->NoteHeader(label, a.x, a.y, b.x, b.y, inside);
   }
   return open;
+}
+
+// The line of text just drawn, noted like a header (by its text) for the status JSON's "panels", so that a
+// script can tell that it was on screen.
+void NoteLine(const std::string& text) {
+  if (g_app == nullptr) return;
+  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+  const ImVec2 wp = ImGui::GetWindowPos(), ws = ImGui::GetWindowSize();
+  const ImVec2 ds = ImGui::GetIO().DisplaySize;
+  const bool inside = a.x >= wp.x && a.y >= wp.y && b.x <= wp.x + ws.x && b.y <= wp.y + ws.y && b.x <= ds.x &&
+                      b.y <= ds.y && a.x >= 0 && a.y >= 0;
+  g_app->NoteHeader(text.c_str(), a.x, a.y, b.x, b.y, inside);
 }
 
 void ErrorText(const std::string& text) {
@@ -196,6 +209,8 @@ void App::DrawPanels() {
   }
   g_open_all = open_all_frames_ > 0;
   if (open_all_frames_ > 0) --open_all_frames_;
+  g_open_friction = open_friction_frames_ > 0;
+  if (open_friction_frames_ > 0) --open_friction_frames_;
   g_app = this;
   PanelCases();
   // One tab per mechanism, then the device, the evaluation and the view: every panel a click away, and
@@ -510,7 +525,9 @@ void App::PanelDefiners(int m) {
 
 void App::PanelFriction(int m) {
   Side& s = *sides_[m];
+  if (g_open_friction) ImGui::SetNextItemOpen(true);
   if (!Header("Friction and force rendering")) return;
+  if (g_open_friction) ImGui::SetScrollHereY(0.0f);
   ImGui::PushID(300 + m);
   const std::string prefix = m == kSerial ? "serial." : "fivebar.";
   auto field = [&](const char* label, const char* key, double cur, double lo, double hi, const char* fmt) {
@@ -524,8 +541,12 @@ void App::PanelFriction(int m) {
   };
   field("c [N]", "c", s.params.friction.c, 0.0, 5.0, "%.2f");
   // The c that is rendered: the scene's, or fitted into the device's force envelope (never clipped).
-  ImGui::TextWrapped("rendered on the %s: %s", std::string(haptics::ToString(s.snap.device)).c_str(),
-                     haptics::Describe(s.snap.friction_fit).c_str());
+  std::string rendered = "rendered on the ";
+  rendered += haptics::ToString(s.snap.device);
+  rendered += ": ";
+  rendered += haptics::Describe(s.snap.friction_fit);
+  ImGui::TextWrapped("%s", rendered.c_str());
+  NoteLine(rendered);
   field("f1", "f1", s.params.friction.f1, 0.0, 1.0, "%.3f");
   field("f2", "f2", s.params.friction.f2, 0.0, 1.0, "%.3f");
   int r = static_cast<int>(s.params.rendering);
@@ -638,10 +659,16 @@ void App::PanelDevice() {
                 std::string(haptics::ToString(sn.device)).c_str(), std::string(haptics::ToString(sn.engage)).c_str(),
                 sn.engaged ? "held" : "free", sn.f_D_sent.norm());
     if (sn.device_error != haptics::DeviceError::kNone) ErrorText(std::string(haptics::ToString(sn.device_error)));
-    if (sn.notice == haptics::Notice::kForcesPaused) ErrorText(sn.message);  // the stylus stays; forces resume
+    if (sn.notice == haptics::Notice::kForcesPaused) {  // the stylus stays; forces resume
+      ErrorText(sn.message);
+      NoteLine(sn.message);
+    }
     if (sn.friction_fit.fitted) {
-      ImGui::TextWrapped("  envelope limit %.2f N; friction c %.2f N (the scene's %.2f N fitted into the envelope)",
-                         sn.force_limit, sn.friction_fit.c_rendered, sn.friction_fit.c_scene);
+      char line[160];
+      std::snprintf(line, sizeof line, "  envelope limit %.2f N; friction c %.2f N (the scene's %.2f N fitted into the envelope)",
+                    sn.force_limit, sn.friction_fit.c_rendered, sn.friction_fit.c_scene);
+      ImGui::TextWrapped("%s", line);
+      NoteLine(line);
     } else {
       ImGui::Text("  envelope limit %.2f N; friction c %.2f N", sn.force_limit, sn.friction_fit.c_rendered);
     }

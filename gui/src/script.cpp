@@ -120,12 +120,12 @@ std::vector<ScriptStep> ParseScript(const std::string& text, const std::string& 
       s.value = tok[2];
       if (s.value != "on" && s.value != "off") Fail(name, line, "expected on or off", raw);
     } else if (verb == "panels") {
-      need(2, 2, "panels open|tour|serial|fivebar|device|evaluation|view");
+      need(2, 2, "panels open|tour|serial|fivebar|device|evaluation|view|friction");
       s.verb = ScriptVerb::kPanels;
       s.text = tok[1];
       if (s.text != "open" && s.text != "tour" && s.text != "serial" && s.text != "fivebar" && s.text != "device" &&
-          s.text != "evaluation" && s.text != "view") {
-        Fail(name, line, "expected open, tour, serial, fivebar, device, evaluation or view", raw);
+          s.text != "evaluation" && s.text != "view" && s.text != "friction") {
+        Fail(name, line, "expected open, tour, serial, fivebar, device, evaluation, view or friction", raw);
       }
     } else if (verb == "load") {
       need(2, 2, "load FILE");

@@ -14,8 +14,9 @@
 //   mode MECH M1 [M2 [ASM]]   serial: posture M1; five-bar: working mode (M1, M2), assembly mode ASM
 //   load FILE                 load a scene file (a bad one shows its error and keeps the current scene)
 //   layer NAME on|off         a map layer: reachable, index, singular, aspects, limits, ghosts
-//   panels open|tour|serial|fivebar|device|evaluation|view
-//                             open every panel / show every tab scrolled through / show a tab
+//   panels open|tour|serial|fivebar|device|evaluation|view|friction
+//                             open every panel / show every tab scrolled through / show a tab /
+//                             open the Friction panel of the tab shown, scrolled to it
 //   rotate DX DY              rotate the view as a right-button drag of (DX, DY) pixels does
 //   zoom STEPS                zoom as STEPS wheel notches do (positive: closer)
 //   set FIELD VALUE           a parameter, e.g. serial.l1 0.25, fivebar.l3 0.17, serial.limit1_deg -90,60;

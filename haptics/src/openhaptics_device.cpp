@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 #include <time.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -203,6 +204,7 @@ bool OpenHapticsDevice::InitDevice() {
   forces_paused_.store(false, std::memory_order_release);
   force_pauses_.store(0, std::memory_order_release);
   frames_since_force_error_ = 0;
+  last_sent_norm_ = 0;
   // Nothing from a session before (a reconnect): the servo side starts from rest, buttons up.
   DeviceState stale;
   state_out_.Read(&stale);
@@ -313,12 +315,20 @@ HDCallbackCode OpenHapticsDevice::Frame() {
     force_in_.Read(&force_cmd_);
   }
   Eigen::Vector3d f = force_cmd_;
-  if (error_.load(std::memory_order_acquire) != DeviceError::kNone || !f.allFinite() ||
-      forces_paused_.load(std::memory_order_acquire)) {
-    f.setZero();
+  if (error_.load(std::memory_order_acquire) != DeviceError::kNone || !f.allFinite()) {
+    f.setZero();  // a fault or a non-finite force: zero at once (safety first)
   }
   const double n = f.norm();
   if (n > info_.max_peak_force) f *= info_.max_peak_force / n;
+  if (forces_paused_.load(std::memory_order_acquire)) {
+    // A force error: ramp down from what the previous frame sent, never a step (and never back up).
+    const double per_frame = params_.pause_fall_rate > 0.0 && std::isfinite(params_.pause_fall_rate)
+                                 ? params_.pause_fall_rate / params_.nominal_rate_hz
+                                 : OpenHapticsParams{}.pause_fall_rate / 1000.0;
+    const double cap = std::max(0.0, last_sent_norm_ - per_frame);
+    if (const double m = f.norm(); m > cap) f = m > 0.0 ? Eigen::Vector3d(f * (cap / m)) : Eigen::Vector3d::Zero();
+  }
+  last_sent_norm_ = f.norm();
   api_->hdSetDoublev(hd::kCurrentForce, f.data());
   api_->hdEndFrame(handle_);
 

@@ -46,19 +46,46 @@ void ForceSafety::SetEnvelope(const ForceEnvelope& e) {
   params_.peak_time = env.peak_time;
   envelope_ = EnvelopeLimiter(env, dt_);
   Reset();
+  out_.setZero();  // a new device starts from zero (the old one was sent zero): no fade across devices
+  fade_.setZero();
 }
 
 void ForceSafety::Reset() {
   state_ = EngageState::kReleased;
-  out_.setZero();
   allowance_ = 0;
 }
 
 void ForceSafety::Reramp() {
   state_ = EngageState::kRamping;
-  out_.setZero();
   allowance_ = 0;
   ramp_elapsed_ = 0;
+}
+
+void ForceSafety::FallLimited(const Eigen::Vector3d& candidate) {
+  const Eigen::Vector3d prev = out_;
+  const double floor = prev.norm() - envelope_.envelope().fall_rate * dt_;
+  const double n = candidate.norm();
+  if (!(floor > 0.0) || n >= floor) {
+    out_ = candidate;
+    fade_.setZero();
+    return;
+  }
+  // The smallest s in (0, 1] with |candidate + s (prev - candidate)| = floor: |candidate| < floor < |prev|,
+  // so the quadratic has exactly one root there.
+  const Eigen::Vector3d d = prev - candidate;
+  const double a = d.squaredNorm();
+  const double b = candidate.dot(d);
+  const double c = candidate.squaredNorm() - floor * floor;
+  double s = a > 0.0 ? (-b + std::sqrt(std::max(0.0, b * b - a * c))) / a : 1.0;
+  s = std::clamp(s, 0.0, 1.0);
+  fade_ = s * d;
+  out_ = candidate + fade_;
+  // Never above the envelope (the envelope's own limit falls at the same rate, so this only rounds).
+  if (const double m = out_.norm(), lim = envelope_.limit(); m > lim && m > 0.0) {
+    out_ *= lim / m;
+    fade_ = out_ - candidate;
+  }
+  ++fades_;
 }
 
 double ForceSafety::Allowance(bool held) {
@@ -85,12 +112,14 @@ Eigen::Vector3d ForceSafety::Admit(const Eigen::Vector3d& f_out_in, const Eigen:
     ++nonfinite_;
     f_out.setZero();
     f_cmd.setZero();
+    out_.setZero();  // safety first: zero at once, no fade from a force that led to a non-finite one
+    fade_.setZero();
   }
   if (state_ == EngageState::kReleased) state_ = EngageState::kWaiting;
   if (!held) {
     state_ = EngageState::kReleased;
-    out_.setZero();
-    envelope_.Update(0.0, 0.0);
+    FallLimited(Eigen::Vector3d::Zero());
+    envelope_.Update(out_.norm(), 0.0);
     return out_;
   }
   if (const double n = f_out.norm(); n > allowance_ * (1.0 + kGuardSlack)) {
@@ -102,18 +131,18 @@ Eigen::Vector3d ForceSafety::Admit(const Eigen::Vector3d& f_out_in, const Eigen:
     case EngageState::kReleased:
     case EngageState::kWaiting:
       state_ = EngageState::kWaiting;
-      out_.setZero();
+      FallLimited(Eigen::Vector3d::Zero());
       if (f_cmd.head<2>().norm() <= params_.engage_threshold) {
         state_ = EngageState::kRamping;
         ramp_elapsed_ = 0;
       }
       break;
     case EngageState::kRamping:
-      out_ = f_out;
+      FallLimited(f_out);
       ramp_elapsed_ += dt_;
       if (ramp_elapsed_ >= params_.ramp_time && f_cmd.norm() <= allowance_) state_ = EngageState::kEngaged;
       break;
-    case EngageState::kEngaged: out_ = f_out; break;
+    case EngageState::kEngaged: FallLimited(f_out); break;
   }
   const double sent = out_.norm();
   const double used = std::isfinite(used_norm) && used_norm >= sent ? std::min(used_norm, allowance_) : sent;

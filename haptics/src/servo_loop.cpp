@@ -365,6 +365,7 @@ void ServoLoop::Tick() {
   snap_.p_D = s.p_D;
   snap_.f_D_command = f_cmd;
   snap_.f_D_sent = f_sent;
+  snap_.f_D_fade = force_feedback_ ? safety_.last_fade() : Eigen::Vector3d::Zero();
   snap_.friction_ratio = ratio;
   snap_.force_limit = allowance;
   snap_.device = active_;

@@ -156,6 +156,24 @@ if(TARGET fake_hd)
   kinhaptics_gui_shot(stylus_fivebar --frames 2 --results ${shots}/stylus_fivebar_results.csv
     --script ${data}/stylus_fivebar.script)
   set_tests_properties(gui_shot_stylus_fivebar PROPERTIES ENVIRONMENT "KINHAPTICS_HD_LIBRARY=$<TARGET_FILE:fake_hd>")
+  # Issue 10: a scene whose c (1.5 N) needs fitting into the stylus' envelope, its Friction panel's line (which
+  # c is rendered and why) and its Device panel, at both sizes.
+  foreach(size 1600x900 1280x720)
+    foreach(panel friction device)
+      kinhaptics_gui_shot(fitted_${panel}_${size} ${data}/fitted.toml --frames 2 --size ${size}
+        --script ${data}/fitted_${panel}.script)
+      set_tests_properties(gui_shot_fitted_${panel}_${size} PROPERTIES
+        ENVIRONMENT "KINHAPTICS_HD_LIBRARY=$<TARGET_FILE:fake_hd>")
+    endforeach()
+  endforeach()
+  # A force error (HD_WARM_MOTORS, 0x200) held from frame 500 on: the forces pause and stay paused when the
+  # shot is taken; and one held over frames 500-1500 only: they resumed by then.
+  kinhaptics_gui_shot(force_paused --frames 2 --script ${data}/force_pause.script)
+  set_tests_properties(gui_shot_force_paused PROPERTIES
+    ENVIRONMENT "KINHAPTICS_HD_LIBRARY=$<TARGET_FILE:fake_hd>;FAKEHD_ERRORS=0x200 500 100000000")
+  kinhaptics_gui_shot(force_resumed --frames 2 --script ${data}/force_pause.script)
+  set_tests_properties(gui_shot_force_resumed PROPERTIES
+    ENVIRONMENT "KINHAPTICS_HD_LIBRARY=$<TARGET_FILE:fake_hd>;FAKEHD_ERRORS=0x200 500 1500")
 endif()
 
 # Checker suites; each needs the screenshots it reads.
@@ -184,6 +202,8 @@ if(TARGET fake_hd)
   kinhaptics_gui_check(StylusDrop gui_shot_stylus_drop)
   kinhaptics_gui_check(StylusReconnect gui_shot_stylus_reconnect)
   kinhaptics_gui_check(StylusOnTheFiveBar gui_shot_stylus_fivebar)
+  kinhaptics_gui_check(FittedFriction "gui_shot_fitted_friction_1600x900;gui_shot_fitted_friction_1280x720;gui_shot_fitted_device_1600x900;gui_shot_fitted_device_1280x720")
+  kinhaptics_gui_check(ForcePause "gui_shot_force_paused;gui_shot_force_resumed")
 endif()
 
 # Without a display, `kinhaptics` (no arguments) says so in one line and runs the default case headless.

@@ -684,4 +684,81 @@ TEST(StylusOnTheFiveBar, FittedAndCappedForTheFiveBar) {
   EXPECT_TRUE(s.status["errors"].empty()) << s.status["errors"].dump();
 }
 
+// Issue 10: a scene whose c (1.5 N) is above 75 % of the stylus' 0.88 N continuous force. The Friction panel's
+// line says which c is rendered and why, and the Device panel says the c fitted into each envelope: drawn
+// whole inside the window at 1600 x 900 and at 1280 x 720 (the panels note each such line, by its text).
+std::vector<json> NotedLines(const Shot& s, const std::string& part) {
+  std::vector<json> found;
+  for (const auto& p : s.status["panels"]) {
+    if (p["name"].get<std::string>().find(part) != std::string::npos) found.push_back(p);
+  }
+  return found;
+}
+
+void ExpectLineInside(const Shot& s, const std::string& part, std::size_t at_least) {
+  const std::vector<json> lines = NotedLines(s, part);
+  ASSERT_GE(lines.size(), at_least) << "no line with '" << part << "' drawn: " << s.status["panels"].dump();
+  for (const json& l : lines) {
+    EXPECT_TRUE(l["inside"].get<bool>()) << l.dump();
+    const json& r = l["rect"];
+    EXPECT_LE(r[2].get<double>(), s.width) << l.dump();
+    EXPECT_LE(r[3].get<double>(), s.height) << l.dump();
+  }
+}
+
+TEST(FittedFriction, TheFrictionPanelSaysWhichCIsRenderedAndWhy) {
+  for (const char* name : {"fitted_friction_1600x900", "fitted_friction_1280x720"}) {
+    SCOPED_TRACE(name);
+    const Shot s = Load(name);
+    EXPECT_EQ(s.width, std::string(name).find("1280") != std::string::npos ? 1280 : 1600);
+    EXPECT_EQ(s.status["stylus"]["loop_device"].get<std::string>(), "stylus") << s.status["stylus"].dump();
+    ExpectLineInside(s, "rendered on the stylus: c = 1.5 N fitted to 0.66 N (75 % of the 0.88 N continuous force", 1);
+    EXPECT_TRUE(s.status["errors"].empty()) << s.status["errors"].dump();
+  }
+}
+
+TEST(FittedFriction, TheDevicePanelSaysTheFittedC) {
+  for (const char* name : {"fitted_device_1600x900", "fitted_device_1280x720"}) {
+    SCOPED_TRACE(name);
+    const Shot s = Load(name);
+    // Both mechanisms: the stylus' envelope for the serial arm, the Touch's borrowed by the mouse for the other.
+    ExpectLineInside(s, "friction c 0.66 N (the scene's 1.50 N fitted into the envelope)", 2);
+  }
+}
+
+// A force error held when the shot is taken: the forces are paused, said in a banner at the top of the view
+// and in the Device panel, and the stylus still drives the serial arm. With the error cleared before the
+// shot, the forces resumed: the banner is gone, the stylus stayed.
+int BannerPixels(const Shot& s) {
+  const Rect v = View(s);
+  return Count(s, {v.x0 + 10, v.y0 + 10, v.x0 + 400, v.y0 + 40},
+               [](const Rgb& c) { return c.r > 120 && c.r < 180 && c.g < 50 && c.b < 50; });
+}
+
+TEST(ForcePause, ShownWhilePausedWithTheStylusKept) {
+  const Shot s = Load("force_paused");
+  const json& st = s.status["stylus"];
+  ASSERT_TRUE(st["found"].get<bool>()) << st.dump();
+  EXPECT_EQ(st["loop_device"].get<std::string>(), "stylus") << st.dump();
+  EXPECT_TRUE(st["forces_paused"].get<bool>()) << st.dump();
+  const std::string notice = st["notice"].get<std::string>();
+  EXPECT_NE(notice.find("forces paused until it clears (the stylus stays)"), std::string::npos) << notice;
+  for (const auto& c : st["f_D_sent"]) EXPECT_EQ(c.get<double>(), 0.0) << st.dump();
+  EXPECT_GT(BannerPixels(s), 2000) << "no banner at the top of the view";
+  ExpectLineInside(s, "forces paused until it clears", 1);
+}
+
+TEST(ForcePause, GoneWhenTheForcesResumeWithTheStylusKept) {
+  const Shot s = Load("force_resumed");
+  const json& st = s.status["stylus"];
+  ASSERT_TRUE(st["found"].get<bool>()) << st.dump();
+  EXPECT_EQ(st["loop_device"].get<std::string>(), "stylus") << st.dump();
+  EXPECT_FALSE(st["forces_paused"].get<bool>()) << st.dump();
+  // The latest notice is the resume: the pause did happen, and it ended.
+  const std::string notice = st["notice"].get<std::string>();
+  EXPECT_NE(notice.find("force error cleared, forces ramp back in"), std::string::npos) << notice;
+  EXPECT_LT(BannerPixels(s), 50) << "a banner is still shown";
+  EXPECT_TRUE(s.status["errors"].empty()) << s.status["errors"].dump();
+}
+
 }  // namespace

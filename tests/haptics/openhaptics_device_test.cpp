@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <chrono>
@@ -203,10 +204,14 @@ TEST(OpenHapticsDeviceTest, ForceErrorsPauseTheForcesAndTheyResume) {
     EXPECT_TRUE(dev.WriteForce({0.4, 0, 0}));
     fake.run_frames(p.force_error_clear_frames - 2);  // one clean frame came with the 36
     EXPECT_TRUE(dev.ForcesPaused()) << code;
-    for (long i = from + 1; i < fake.force_count(); ++i) {  // from the frame after the first error
+    // From the frame after the first error the force ramps down, 0.1 N a frame (0.4 N: 4 frames), although
+    // 0.4 N is still asked for, then stays at zero while the pause lasts.
+    const double per_frame = p.pause_fall_rate / p.nominal_rate_hz;
+    for (long i = from + 1; i < fake.force_count(); ++i) {
       double f[3];
       fake.force(i, f);
-      EXPECT_EQ(f[0], 0.0) << code << " frame " << i;
+      const double want = std::max(0.0, 0.4 - per_frame * static_cast<double>(i - from));
+      EXPECT_NEAR(f[0], want, 1e-12) << code << " frame " << i;
     }
     fake.run_frames(2);
     EXPECT_FALSE(dev.ForcesPaused()) << code;

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 
 namespace kinhaptics::haptics {
@@ -103,8 +104,80 @@ TEST(SafetyTest, ResetMakesTheNextCatchRampAgain) {
   for (int i = 0; i < 200; ++i) s.Apply({0.5, 0, 0}, true);
   EXPECT_EQ(s.state(), EngageState::kEngaged);
   s.Reset();
-  EXPECT_EQ(s.Apply({2.0, 0, 0}, true).norm(), 0.0);
-  EXPECT_EQ(s.state(), EngageState::kWaiting);
+  // The force held before fades out at the fall rate (0.5 N: 5 ticks), then nothing until a small command.
+  const double fall = ForceEnvelope{}.fall_rate * kDt;
+  double prev = 0.5;
+  for (int i = 0; i < 10; ++i) {
+    const double n = s.Apply({2.0, 0, 0}, true).norm();
+    EXPECT_NEAR(n, std::max(0.0, prev - fall), kEps) << i;
+    EXPECT_EQ(s.state(), EngageState::kWaiting);
+    prev = n;
+  }
+  EXPECT_EQ(prev, 0.0);
+}
+
+// Step 5: whatever makes the force fall (a release, a sudden drop of the command, a reversal), what is sent
+// falls by at most fall_rate dt a tick, on the way from the old force to the new one; the part added is
+// reported as the fade. Safety first: a non-finite command and a new device still give zero at once.
+TEST(SafetyTest, TheForceSentNeverFallsFasterThanTheFallRate) {
+  const double fall = ForceEnvelope{}.fall_rate * kDt;
+  const auto engaged_at = [](ForceSafety& s, const Eigen::Vector3d& f) {
+    s.Apply({0, 0, 0}, true);
+    for (int i = 0; i < 300; ++i) s.Apply(f, true);
+    EXPECT_EQ(s.state(), EngageState::kEngaged);
+    EXPECT_NEAR((s.last_output() - f).norm(), 0.0, kEps);
+  };
+  struct Case {
+    const char* what;
+    Eigen::Vector3d next;
+    bool held;
+  };
+  for (const Case& c : {Case{"release", {0.8, 0, 0}, false}, Case{"drop", {0.1, 0, 0}, true},
+                        Case{"reversal", {-0.6, 0.1, 0}, true}, Case{"sideways", {0, 0.05, 0}, true}}) {
+    ForceSafety s = MakeSafety();
+    const Eigen::Vector3d start(0.8, 0.0, 0.1);
+    engaged_at(s, start);
+    Eigen::Vector3d prev = s.last_output();
+    int faded = 0;
+    for (int i = 0; i < 40; ++i) {
+      const Eigen::Vector3d f = s.Apply(c.next, c.held);
+      EXPECT_GE(f.norm(), prev.norm() - fall - kEps) << c.what << " tick " << i;
+      EXPECT_LE(f.norm(), 3.3 + kEps);
+      if (s.last_fade().norm() > 0.0) {
+        ++faded;
+        EXPECT_NEAR(f.norm(), prev.norm() - fall, 1e-9) << c.what << " tick " << i;  // no slower than needed
+      }
+      prev = f;
+    }
+    EXPECT_GT(faded, 0) << c.what;
+    EXPECT_NEAR((prev - (c.held ? c.next : Eigen::Vector3d::Zero())).norm(), 0.0, kEps) << c.what;  // arrived
+    EXPECT_EQ(s.last_fade().norm(), 0.0) << c.what;
+  }
+  {
+    ForceSafety s = MakeSafety();
+    engaged_at(s, {0.8, 0, 0});
+    EXPECT_EQ(s.Apply({std::numeric_limits<double>::quiet_NaN(), 0, 0}, true).norm(), 0.0);
+  }
+  {
+    ForceSafety s = MakeSafety();
+    engaged_at(s, {0.8, 0, 0});
+    s.SetEnvelope(TouchEnvelope());  // another device
+    EXPECT_EQ(s.last_output().norm(), 0.0);
+    EXPECT_EQ(s.Apply({0.8, 0, 0}, true).norm(), 0.0);
+  }
+}
+
+// After a gap or a force pause the force goes on from what was last sent: up at the ramp rate, down at the
+// fall rate.
+TEST(SafetyTest, RerampStartsFromTheLastForce) {
+  ForceSafety s = MakeSafety();
+  s.Apply({0, 0, 0}, true);
+  for (int i = 0; i < 300; ++i) s.Apply({0.6, 0, 0}, true);
+  s.Reramp();
+  EXPECT_NEAR(s.Apply({0.0, 0, 0}, true).norm(), 0.5, kEps);
+  s.Reramp();
+  EXPECT_NEAR(s.Apply({3.0, 0, 0}, true).norm(), 0.5 + SafetyParams{}.ramp_rate * kDt, kEps);
+  EXPECT_EQ(s.state(), EngageState::kRamping);
 }
 
 TEST(SafetyTest, ZeroLimitsSendNothing) {

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -546,8 +547,31 @@ TEST(ServoLoopStylusTest, ForceFaultMidRunGivesZeroForceAndFallsBack) {
   ErrorMidRun(hd::kExceededMaxForceImpulse, false);  // not in the vendor's recoverable class: a fault
 }
 
-// HD_WARM_MOTORS and HD_EXCEEDED_MAX_VELOCITY (recoverable force errors): zero force while they last, a
-// notice, the stylus kept, and the force ramps back in (never faster than the engage ramp) once they clear.
+// |f| of the forces the stand-in device got in frames [from, to).
+std::vector<double> SentNorms(FakeHdClient& fake, long from, long to) {
+  std::vector<double> n;
+  for (long i = std::max(0L, from); i < to; ++i) {
+    double f[3];
+    fake.force(i, f);
+    n.push_back(std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]));
+  }
+  return n;
+}
+
+// The largest fall of |f| from one frame to the next [N].
+double LargestFall(const std::vector<double>& n) {
+  double worst = 0;
+  for (std::size_t i = 1; i < n.size(); ++i) worst = std::max(worst, n[i - 1] - n[i]);
+  return worst;
+}
+
+// The sent force's fall limit: 0.1 N per 1 ms tick (ForceEnvelope::fall_rate), plus rounding [N].
+const double kFallPerTick = ForceEnvelope{}.fall_rate * 1e-3 + 1e-12;
+
+// The vendor's recoverable force errors (hduIsForceError: HD_WARM_MOTORS, HD_EXCEEDED_MAX_VELOCITY,
+// HD_EXCEEDED_MAX_FORCE, HD_FORCE_ERROR): a notice, the stylus kept, the force ramps down to zero at
+// 0.1 N per frame (never a step) while they last, and ramps back in (never faster than the engage ramp)
+// once they clear. Checked on what reached the stand-in device, frame by frame.
 void ForceErrorPausesAndResumes(unsigned code) {
   SimulationParams p = UniformFriction(1.5);
   StylusRig rig(p);
@@ -558,7 +582,10 @@ void ForceErrorPausesAndResumes(unsigned code) {
   for (int i = 0; i < 10; ++i) rig.Step();
   rig.fake.set_hand(e0.x() * 1e3, e0.y() * 1e3 + 40.0, 0.0, 300.0);  // drag through the friction
   for (int i = 0; i < 300; ++i) rig.Step();
-  ASSERT_GT(rig.loop->last().f_D_sent.norm(), 0.1);
+  for (int i = 0; i < 200 && rig.loop->last().f_D_sent.norm() < 0.35; ++i) rig.Step();
+  const double before = rig.loop->last().f_D_sent.norm();
+  ASSERT_GE(before, 0.35) << "a force of several ticks' fall is being sent";
+  const long first = rig.fake.force_count();
   const long frame = rig.fake.frames();
   rig.fake.inject_errors(code, frame + 5, frame + 60);
   bool saw_pause = false;
@@ -570,7 +597,7 @@ void ForceErrorPausesAndResumes(unsigned code) {
   EXPECT_EQ(rig.loop->last().device, DeviceKind::kStylus);
   EXPECT_EQ(rig.loop->last().f_D_sent.norm(), 0.0);
   const long paused_from = rig.fake.force_count();
-  double prev = 0;
+  double prev = 0, came_back = 0;
   bool resumed = false;
   const double step = SafetyParams{}.ramp_rate * 1e-3;
   for (int i = 0; i < 400; ++i) {
@@ -580,10 +607,18 @@ void ForceErrorPausesAndResumes(unsigned code) {
     if (s.notice == Notice::kForcesResumed) resumed = true;
     EXPECT_LE(s.f_D_sent.norm(), prev + step + 1e-12) << "tick " << i;  // ramps back, never a jump
     prev = s.f_D_sent.norm();
+    if (i >= 300) came_back = std::max(came_back, prev);
   }
   EXPECT_TRUE(resumed);
-  EXPECT_GT(prev, 0.1) << "the force came back";
+  EXPECT_GT(came_back, 0.1) << "the force came back";
   EXPECT_GT(rig.fake.force_count(), paused_from);
+  // What the device got: no fall above 0.1 N in a frame, before, through and after the pause; the pause
+  // took the force down as a ramp (it was at `before`, several ticks' worth).
+  const std::vector<double> sent = SentNorms(rig.fake, first, rig.fake.force_count());
+  EXPECT_LE(LargestFall(sent), kFallPerTick) << code;
+  int ramp_frames = 0;
+  for (std::size_t i = 5; i < 70 && i < sent.size(); ++i) ramp_frames += sent[i] > 0.0 && sent[i] < before - 0.05 ? 1 : 0;
+  EXPECT_GE(ramp_frames, 2) << code << ": the pause stepped the force down";
   EXPECT_EQ(rig.fake.over_limit_forces(), 0);
   EXPECT_EQ(rig.fake.done_returns(), 0);
 }
@@ -594,6 +629,49 @@ TEST(ServoLoopStylusTest, WarmMotorsPauseAndResumeTheForcesKeepingTheStylus) {
 TEST(ServoLoopStylusTest, ExceededMaxVelocityPausesAndResumesTheForcesKeepingTheStylus) {
   ForceErrorPausesAndResumes(hd::kExceededMaxVelocity);
 }
+TEST(ServoLoopStylusTest, ExceededMaxForcePausesAndResumesTheForcesKeepingTheStylus) {
+  ForceErrorPausesAndResumes(hd::kExceededMaxForce);
+}
+TEST(ServoLoopStylusTest, ForceErrorPausesAndResumesTheForcesKeepingTheStylus) {
+  ForceErrorPausesAndResumes(hd::kForceError);
+}
+
+// The friction's stick-slip under a stiff stand-in hand (1000 N/m on a 50 g stylus, dragged to and fro)
+// makes the model's force fall faster than 0.1 N in a tick; what reaches the device does not. The part
+// the fall limit adds acts on the hand only: the coupler part of the force sent is the coupler force on
+// the linkage.
+TEST(ServoLoopStylusTest, StickSlipUnderAStiffHandNeverDropsTheSentForceFasterThanTheFallRate) {
+  SimulationParams p = UniformFriction(1.5);
+  StylusRig rig(p);
+  const Eigen::Vector2d e0(0.30, 0.0);
+  ASSERT_TRUE(rig.loop->simulation().Reset(e0, engine::Mode{}));
+  rig.PlaceStylus({e0.x(), e0.y(), 0});
+  rig.fake.set_buttons(1);
+  for (int i = 0; i < 10; ++i) rig.Step();
+  const long first = rig.fake.force_count();
+  int faded = 0;
+  double model_fall = 0, prev_model = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const double y = 40.0 * std::sin(2.0 * mechanisms::kPi * i / 1000.0);  // [mm], 1 Hz
+    rig.fake.set_hand(e0.x() * 1e3, e0.y() * 1e3 + y, 0.0, 1000.0);
+    rig.Step();
+    const Snapshot& s = rig.loop->last();
+    ASSERT_EQ(s.device, DeviceKind::kStylus);
+    const double model = s.step.ForceOnProxy().norm();
+    if (i > 0) model_fall = std::max(model_fall, prev_model - model);
+    prev_model = model;
+    if (s.f_D_fade.norm() > 0.0) ++faded;
+    const Eigen::Vector2d coupler_sent = s.f_D_sent.head<2>() - s.f_D_fade.head<2>() - s.step.f_friction_W;
+    EXPECT_NEAR((coupler_sent - s.step.f_coupler_W).norm(), 0.0, 1e-9) << "tick " << i;
+  }
+  EXPECT_GT(model_fall, kFallPerTick) << "the model never fell fast: the case tests nothing";
+  EXPECT_GT(faded, 0);
+  EXPECT_LE(LargestFall(SentNorms(rig.fake, first, rig.fake.force_count())), kFallPerTick);
+  EXPECT_EQ(rig.fake.over_limit_forces(), 0);
+  EXPECT_EQ(rig.fake.nonfinite_forces(), 0);
+  RecordProperty("model_fall_max_n", std::to_string(model_fall));
+}
+
 TEST(ServoLoopStylusTest, DroppedDeviceMidRunGivesZeroForceAndFallsBack) { ErrorMidRun(0, true); }
 
 // --- The loop on its own thread (also run under ThreadSanitizer: cmake --preset tsan). ---
@@ -747,9 +825,9 @@ void SchedulerModeFallback(bool silent) {
 }
 
 // A 250 ms gap in the HD scheduler with no error (a loaded machine): the stylus stays, and the force
-// ramps back in after it, never faster than the engage ramp. (Falls are the model's own here: the friction
-// proxy's stick-slip under the fake's 300 N/m hand can drop 0.3 N in a frame; the envelope's own fall is
-// bounded in ForceEnvelopeTest.)
+// goes on after it from what was sent before, never rising faster than the engage ramp nor falling faster
+// than 0.1 N a tick (the fall limit also holds the friction proxy's stick-slip under the fake's 300 N/m
+// hand, which can drop the model's force 0.3 N in a frame).
 TEST(ServoLoopThreadTest, ASchedulerGapWithoutAnErrorKeepsTheStylus) {
   for (const LoopClock clock : {LoopClock::kDeviceScheduler, LoopClock::kOwnThread}) {
     FakeHdClient fake;  // automatic 1 kHz scheduler thread
@@ -772,8 +850,11 @@ TEST(ServoLoopThreadTest, ASchedulerGapWithoutAnErrorKeepsTheStylus) {
     loop.Stop();
     EXPECT_EQ(s.device, DeviceKind::kStylus) << s.message;
     EXPECT_EQ(stylus.error(), DeviceError::kNone);
-    // The frames after the gap: the force starts again from a ramp.
+    // The frames after the gap: the force goes on from what was sent before it, rising no faster than the
+    // engage ramp, and, across the gap too, never falling by more than 0.1 N a tick. In the scheduler's
+    // clock a frame is a tick; on the loop's own clock two ticks may fall between two frames.
     const long n = fake.force_count();
+    const double ticks_per_frame = clock == LoopClock::kDeviceScheduler ? 1.0 : 2.0;
     double prev = -1;
     for (long i = gap_frame; i < n; ++i) {
       double f[3];
@@ -784,6 +865,8 @@ TEST(ServoLoopThreadTest, ASchedulerGapWithoutAnErrorKeepsTheStylus) {
       }
       prev = norm;
     }
+    const std::vector<double> sent = SentNorms(fake, gap_frame - 200, n);
+    EXPECT_LE(LargestFall(sent), kFallPerTick * ticks_per_frame) << (clock == LoopClock::kDeviceScheduler ? "scheduler clock" : "own clock");
     stylus.Close();
     EXPECT_EQ(fake.over_limit_forces(), 0);
     EXPECT_EQ(fake.done_returns(), 0);

@@ -13,8 +13,12 @@
 ///   - a missed frame is not a fault; a gap in the frames without an error is ridden out up to gap_timeout
 ///     (Read() returns the last frame with fresh = false), beyond it Read() reports kCommError;
 ///   - force errors (HD_WARM_MOTORS, HD_EXCEEDED_MAX_FORCE, HD_EXCEEDED_MAX_VELOCITY, HD_FORCE_ERROR) pause
-///     the forces (ForcesPaused(), zero sent) until force_error_clear_frames frames pass without one; the
-///     device stays usable;
+///     the forces (ForcesPaused()) until force_error_clear_frames frames pass without one; the device stays
+///     usable. A pause ramps the force down, never a step (the examples' PreventWarmMotors clamps from the
+///     force being sent, then lowers the clamp frame by frame): while paused the callback sends at most
+///     the force of its previous frame less pause_fall_rate / nominal_rate_hz (0.1 N per frame), down to
+///     zero, whatever it is asked for. (HDAPI's own safety features may still cut the motors on a kick;
+///     what kinhaptics commands never steps down.);
 ///   - scheduler errors (HD_COMM_ERROR, HD_COMM_CONFIG_ERROR, HD_TIMER_ERROR, HD_INVALID_PRIORITY,
 ///     HD_SCHEDULER_FULL) fail the device (kCommError, kSchedulerFailed) and end the callback with
 ///     HD_CALLBACK_DONE: nothing is called on the device after it but the shutdown (Close());
@@ -40,6 +44,7 @@ struct OpenHapticsParams {
   double nominal_rate_hz = 1000.0;   ///< HD servo rate assumed for finite differences [Hz]
   double gap_timeout = 0.5;          ///< no new HD frame for this long -> kCommError [s]; shorter gaps ridden out
   int force_error_clear_frames = 100;  ///< frames without a force error before the forces resume [-]
+  double pause_fall_rate = 100.0;      ///< a force pause ramps the sent force down this fast [N/s]
 };
 
 /// The library path Open() will use for params (the env var or default resolved).
@@ -100,6 +105,7 @@ class OpenHapticsDevice final : public Device {
   std::atomic<bool> forces_paused_{false};
   std::atomic<std::uint64_t> force_pauses_{0};
   int frames_since_force_error_ = 0;  // HD thread
+  double last_sent_norm_ = 0;         // HD thread: |force| sent in the previous frame [N]
   TripleBuffer<DeviceState> state_out_;   // HD thread -> servo thread
   TripleBuffer<Eigen::Vector3d> force_in_;  // servo thread -> HD thread
   // HD-thread state.

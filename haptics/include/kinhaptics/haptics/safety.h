@@ -10,7 +10,15 @@
 ///   4. the force envelope (force_envelope.h): never above the peak force; above the continuous force for at
 ///      most peak_time, the limit then falling to the continuous force at no more than fall_rate (a ramp,
 ///      never a step) until the budget has refilled, which it does while the command is within the
-///      continuous force (or nothing is held).
+///      continuous force (or nothing is held);
+///   5. the fall limit: the force sent never falls by more than fall_rate dt (0.1 N per ms) in one tick. When
+///      what steps 1-4 leave falls faster (a release, a force pause, a Reset(), the model's stick-slip under
+///      a stiff hand), the sent force is the point nearest the new force on the way back to the last one
+///      whose magnitude is the last one's less fall_rate dt: a fade, acting on the hand only (like the
+///      friction overlay: the linkage feels the coupler force the engine computed), reported by last_fade().
+///      Exceptions, safety first: a non-finite command (zero at once, counted), and a new device
+///      (SetEnvelope / SetLimits: a device switch or a fall-back to the mouse after a device fault, where
+///      the old device is sent zero at once by the servo loop).
 /// The servo loop uses it in two halves around the engine step, so that the envelope is applied once, in
 /// the engine, and seen by the linkage and the hand alike: Allowance() before the step is the magnitude the
 /// force may have this tick (engage ramp and envelope); Admit() after it takes the force the engine
@@ -44,10 +52,12 @@ class ForceSafety {
   void SetLimits(double max_peak_force, double max_continuous_force);
   /// A new envelope (its peak_time replaces params().peak_time); also Reset().
   void SetEnvelope(const ForceEnvelope& e);
-  /// Forget the engagement: the next held tick waits for a small command and ramps (device (re)connect).
+  /// Forget the engagement: the next held tick waits for a small command and ramps (params rebuilt, a new
+  /// mapping). The force sent before fades out at the fall rate (step 5), it is not cut.
   void Reset();
-  /// After a gap in the device's frames or a force pause: the force ramps back in from zero (no wait for a
-  /// small command: the user is holding and the force was there before).
+  /// After a gap in the device's frames or a force pause: the force ramps back in from what was last sent
+  /// (no wait for a small command: the user is holding and the force was there before), rising at most
+  /// ramp_rate dt and falling at most fall_rate dt per tick.
   void Reramp();
   /// The force to send [N] for the commanded f_cmd [N] with the stylus held or not: Admit(f_cmd saturated
   /// to Allowance(held), f_cmd, held).
@@ -65,6 +75,10 @@ class ForceSafety {
 
   EngageState state() const { return state_; }
   const Eigen::Vector3d& last_output() const { return out_; }
+  /// The part of last_output() the fall limit added (step 5; zero when the force fell within the rate) [N].
+  const Eigen::Vector3d& last_fade() const { return fade_; }
+  /// Ticks whose force the fall limit held up.
+  std::uint64_t fade_count() const { return fades_; }
   std::uint64_t nonfinite_count() const { return nonfinite_; }
   std::uint64_t saturated_count() const { return saturated_; }
   /// Ticks whose f_out was above the allowance (the engine did not honour the limit): rescaled.
@@ -82,11 +96,15 @@ class ForceSafety {
   EnvelopeLimiter envelope_;
   EngageState state_ = EngageState::kReleased;
   Eigen::Vector3d out_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d fade_ = Eigen::Vector3d::Zero();
   double allowance_ = 0;
   double ramp_elapsed_ = 0;
   std::uint64_t nonfinite_ = 0;
   std::uint64_t saturated_ = 0;
   std::uint64_t guard_ = 0;
+  std::uint64_t fades_ = 0;
+  // Step 5: out_ = the candidate force, held up to the fall limit from the previous out_.
+  void FallLimited(const Eigen::Vector3d& candidate);
 };
 
 }  // namespace kinhaptics::haptics

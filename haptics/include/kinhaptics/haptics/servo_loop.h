@@ -123,6 +123,7 @@ struct Snapshot {
   Eigen::Vector3d p_D = Eigen::Vector3d::Zero();         ///< device position [m]
   Eigen::Vector3d f_D_command = Eigen::Vector3d::Zero(); ///< intended force: the model's, before the envelope [N]
   Eigen::Vector3d f_D_sent = Eigen::Vector3d::Zero();    ///< force written to the device [N]
+  Eigen::Vector3d f_D_fade = Eigen::Vector3d::Zero();    ///< part of f_D_sent the fall limit added, hand only [N]
   double friction_ratio = 0;                             ///< F(d) / c [-] (drives the mouse's lag)
   FrictionFit friction_fit;                              ///< the scene's c fitted into the device's envelope
   double force_limit = 0;                                ///< the envelope's allowance this tick [N, device]
