@@ -10,6 +10,8 @@
 #include <numbers>
 #include <thread>
 
+#include "kinhaptics/haptics/safety.h"
+
 namespace kinhaptics::haptics {
 
 struct OpenHapticsDevice::Api {
@@ -204,7 +206,7 @@ bool OpenHapticsDevice::InitDevice() {
   forces_paused_.store(false, std::memory_order_release);
   force_pauses_.store(0, std::memory_order_release);
   frames_since_force_error_ = 0;
-  last_sent_norm_ = 0;
+  last_sent_.setZero();
   // Nothing from a session before (a reconnect): the servo side starts from rest, buttons up.
   DeviceState stale;
   state_out_.Read(&stale);
@@ -315,20 +317,22 @@ HDCallbackCode OpenHapticsDevice::Frame() {
     force_in_.Read(&force_cmd_);
   }
   Eigen::Vector3d f = force_cmd_;
-  if (error_.load(std::memory_order_acquire) != DeviceError::kNone || !f.allFinite()) {
-    f.setZero();  // a fault or a non-finite force: zero at once (safety first)
-  }
+  const bool cut = error_.load(std::memory_order_acquire) != DeviceError::kNone || !f.allFinite();
+  if (cut) f.setZero();  // a fault or a non-finite force: zero at once (safety first)
   const double n = f.norm();
   if (n > info_.max_peak_force) f *= info_.max_peak_force / n;
+  const double per_frame = params_.pause_fall_rate > 0.0 && std::isfinite(params_.pause_fall_rate)
+                               ? params_.pause_fall_rate / params_.nominal_rate_hz
+                               : OpenHapticsParams{}.pause_fall_rate / 1000.0;
   if (forces_paused_.load(std::memory_order_acquire)) {
     // A force error: ramp down from what the previous frame sent, never a step (and never back up).
-    const double per_frame = params_.pause_fall_rate > 0.0 && std::isfinite(params_.pause_fall_rate)
-                                 ? params_.pause_fall_rate / params_.nominal_rate_hz
-                                 : OpenHapticsParams{}.pause_fall_rate / 1000.0;
-    const double cap = std::max(0.0, last_sent_norm_ - per_frame);
+    const double cap = std::max(0.0, last_sent_.norm() - per_frame);
     if (const double m = f.norm(); m > cap) f = m > 0.0 ? Eigen::Vector3d(f * (cap / m)) : Eigen::Vector3d::Zero();
   }
-  last_sent_norm_ = f.norm();
+  // Two clocks (the servo loop's ticks, these frames): the loop's fall limit holds per tick, this one per
+  // frame, whatever number of ticks fell between two frames.
+  if (!cut) f = HoldFall(f, last_sent_, per_frame);
+  last_sent_ = f;
   api_->hdSetDoublev(hd::kCurrentForce, f.data());
   api_->hdEndFrame(handle_);
 

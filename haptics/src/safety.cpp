@@ -48,6 +48,7 @@ void ForceSafety::SetEnvelope(const ForceEnvelope& e) {
   Reset();
   out_.setZero();  // a new device starts from zero (the old one was sent zero): no fade across devices
   fade_.setZero();
+  fall_ref_.setZero();
 }
 
 void ForceSafety::Reset() {
@@ -61,25 +62,23 @@ void ForceSafety::Reramp() {
   ramp_elapsed_ = 0;
 }
 
-void ForceSafety::FallLimited(const Eigen::Vector3d& candidate) {
-  const Eigen::Vector3d prev = out_;
-  const double floor = prev.norm() - envelope_.envelope().fall_rate * dt_;
-  const double n = candidate.norm();
-  if (!(floor > 0.0) || n >= floor) {
-    out_ = candidate;
-    fade_.setZero();
-    return;
-  }
+Eigen::Vector3d HoldFall(const Eigen::Vector3d& candidate, const Eigen::Vector3d& prev, double max_fall) {
+  const double floor = prev.norm() - max_fall;
+  if (!(floor > 0.0) || candidate.norm() >= floor) return candidate;
   // The smallest s in (0, 1] with |candidate + s (prev - candidate)| = floor: |candidate| < floor < |prev|,
   // so the quadratic has exactly one root there.
   const Eigen::Vector3d d = prev - candidate;
   const double a = d.squaredNorm();
   const double b = candidate.dot(d);
   const double c = candidate.squaredNorm() - floor * floor;
-  double s = a > 0.0 ? (-b + std::sqrt(std::max(0.0, b * b - a * c))) / a : 1.0;
-  s = std::clamp(s, 0.0, 1.0);
-  fade_ = s * d;
-  out_ = candidate + fade_;
+  const double s = a > 0.0 ? std::clamp((-b + std::sqrt(std::max(0.0, b * b - a * c))) / a, 0.0, 1.0) : 1.0;
+  return candidate + s * d;
+}
+
+void ForceSafety::FallLimited(const Eigen::Vector3d& candidate) {
+  out_ = HoldFall(candidate, fall_ref_, envelope_.envelope().fall_rate * dt_);
+  fade_ = out_ - candidate;
+  if (fade_.isZero(0.0)) return;
   // Never above the envelope (the envelope's own limit falls at the same rate, so this only rounds).
   if (const double m = out_.norm(), lim = envelope_.limit(); m > lim && m > 0.0) {
     out_ *= lim / m;
@@ -105,7 +104,7 @@ double ForceSafety::Allowance(bool held) {
 }
 
 Eigen::Vector3d ForceSafety::Admit(const Eigen::Vector3d& f_out_in, const Eigen::Vector3d& f_cmd_in, bool held,
-                                   double used_norm) {
+                                   double used_norm, bool new_frame) {
   Eigen::Vector3d f_out = f_out_in;
   Eigen::Vector3d f_cmd = f_cmd_in;
   if (!f_out.allFinite() || !f_cmd.allFinite()) {
@@ -114,11 +113,13 @@ Eigen::Vector3d ForceSafety::Admit(const Eigen::Vector3d& f_out_in, const Eigen:
     f_cmd.setZero();
     out_.setZero();  // safety first: zero at once, no fade from a force that led to a non-finite one
     fade_.setZero();
+    fall_ref_.setZero();
   }
   if (state_ == EngageState::kReleased) state_ = EngageState::kWaiting;
   if (!held) {
     state_ = EngageState::kReleased;
     FallLimited(Eigen::Vector3d::Zero());
+    if (new_frame) fall_ref_ = out_;
     envelope_.Update(out_.norm(), 0.0);
     return out_;
   }
@@ -144,6 +145,7 @@ Eigen::Vector3d ForceSafety::Admit(const Eigen::Vector3d& f_out_in, const Eigen:
       break;
     case EngageState::kEngaged: FallLimited(f_out); break;
   }
+  if (new_frame) fall_ref_ = out_;
   const double sent = out_.norm();
   const double used = std::isfinite(used_norm) && used_norm >= sent ? std::min(used_norm, allowance_) : sent;
   envelope_.Update(std::max(used, sent), f_cmd.norm());

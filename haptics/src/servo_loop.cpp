@@ -344,7 +344,7 @@ void ServoLoop::Tick() {
   f_out.z() = std::clamp(f_out.z(), -z_room, z_room);
   const std::uint64_t nonfinite_before = safety_.nonfinite_count();
   const double used = force_scale * (out.f_coupler_W.norm() + out.f_friction_W.norm());
-  const Eigen::Vector3d f_safe = safety_.Admit(f_out, f_cmd, force_held, std::max(used, f_out.norm()));
+  const Eigen::Vector3d f_safe = safety_.Admit(f_out, f_cmd, force_held, std::max(used, f_out.norm()), s.fresh);
   if (safety_.nonfinite_count() != nonfinite_before) {
     ++snap_.stats.nonfinite;
     Post(Notice::kNonFinite, "non-finite force replaced by zero");

@@ -587,7 +587,7 @@ void ForceErrorPausesAndResumes(unsigned code) {
   ASSERT_GE(before, 0.35) << "a force of several ticks' fall is being sent";
   const long first = rig.fake.force_count();
   const long frame = rig.fake.frames();
-  rig.fake.inject_errors(code, frame + 5, frame + 60);
+  rig.fake.inject_errors(code, frame + 1, frame + 60);  // paused from the second frame on
   bool saw_pause = false;
   for (int i = 0; i < 60; ++i) {
     rig.Step();
@@ -616,9 +616,10 @@ void ForceErrorPausesAndResumes(unsigned code) {
   // took the force down as a ramp (it was at `before`, several ticks' worth).
   const std::vector<double> sent = SentNorms(rig.fake, first, rig.fake.force_count());
   EXPECT_LE(LargestFall(sent), kFallPerTick) << code;
-  int ramp_frames = 0;
-  for (std::size_t i = 5; i < 70 && i < sent.size(); ++i) ramp_frames += sent[i] > 0.0 && sent[i] < before - 0.05 ? 1 : 0;
-  EXPECT_GE(ramp_frames, 2) << code << ": the pause stepped the force down";
+  std::size_t zero_at = 0;
+  while (zero_at < sent.size() && sent[zero_at] > 0.0) ++zero_at;
+  EXPECT_GE(zero_at, 3u) << code << ": the pause stepped the force down from " << before << " N";
+  EXPECT_LT(zero_at, 60u) << code << ": the pause did not take the force to zero";
   EXPECT_EQ(rig.fake.over_limit_forces(), 0);
   EXPECT_EQ(rig.fake.done_returns(), 0);
 }
@@ -636,7 +637,7 @@ TEST(ServoLoopStylusTest, ForceErrorPausesAndResumesTheForcesKeepingTheStylus) {
   ForceErrorPausesAndResumes(hd::kForceError);
 }
 
-// The friction's stick-slip under a stiff stand-in hand (1000 N/m on a 50 g stylus, dragged to and fro)
+// The friction's stick-slip under a stiff stand-in hand (300 N/m on a 50 g stylus, jerked to and fro)
 // makes the model's force fall faster than 0.1 N in a tick; what reaches the device does not. The part
 // the fall limit adds acts on the hand only: the coupler part of the force sent is the coupler force on
 // the linkage.
@@ -652,8 +653,8 @@ TEST(ServoLoopStylusTest, StickSlipUnderAStiffHandNeverDropsTheSentForceFasterTh
   int faded = 0;
   double model_fall = 0, prev_model = 0;
   for (int i = 0; i < 3000; ++i) {
-    const double y = 40.0 * std::sin(2.0 * mechanisms::kPi * i / 1000.0);  // [mm], 1 Hz
-    rig.fake.set_hand(e0.x() * 1e3, e0.y() * 1e3 + y, 0.0, 1000.0);
+    const double y = (i / 300) % 2 == 0 ? 30.0 : 0.0;  // [mm]: the hand jerked to and fro every 0.3 s
+    if (i % 300 == 0) rig.fake.set_hand(e0.x() * 1e3, e0.y() * 1e3 + y, 0.0, 300.0);
     rig.Step();
     const Snapshot& s = rig.loop->last();
     ASSERT_EQ(s.device, DeviceKind::kStylus);
@@ -787,12 +788,13 @@ TEST(ServoLoopStylusTest, TicksInsideTheHdCallbackWithNoAddedLatency) {
   EXPECT_GT(compared, 100);
   loop.Stop();
   const long after_stop = fake.force_count();
-  fake.run_frames(5);  // hook removed: the callback sends zero, no tick runs
-  for (long i = after_stop; i < fake.force_count(); ++i) {
-    double f[3];
-    fake.force(i, f);
-    EXPECT_EQ(f[0] * f[0] + f[1] * f[1] + f[2] * f[2], 0.0);
-  }
+  // Hook removed, zero written: no tick runs, and the callback takes the force down to zero at 0.1 N a frame
+  // (the device's own fall limit; not a fault, so not a cut), never back up.
+  fake.run_frames(40);
+  const std::vector<double> sent = SentNorms(fake, after_stop - 1, fake.force_count());
+  EXPECT_LE(LargestFall(sent), kFallPerTick);
+  for (std::size_t i = 1; i < sent.size(); ++i) EXPECT_LE(sent[i], sent[i - 1]) << i;
+  EXPECT_EQ(sent.back(), 0.0);
   loop.ReadSnapshot(&s);
   EXPECT_EQ(s.tick, 400u);
 }
@@ -851,10 +853,9 @@ TEST(ServoLoopThreadTest, ASchedulerGapWithoutAnErrorKeepsTheStylus) {
     EXPECT_EQ(s.device, DeviceKind::kStylus) << s.message;
     EXPECT_EQ(stylus.error(), DeviceError::kNone);
     // The frames after the gap: the force goes on from what was sent before it, rising no faster than the
-    // engage ramp, and, across the gap too, never falling by more than 0.1 N a tick. In the scheduler's
-    // clock a frame is a tick; on the loop's own clock two ticks may fall between two frames.
+    // engage ramp, and, across the gap too, never falling by more than 0.1 N a frame (in the scheduler's
+    // clock a frame is a tick; on the loop's own clock the callback's own fall limit holds it per frame).
     const long n = fake.force_count();
-    const double ticks_per_frame = clock == LoopClock::kDeviceScheduler ? 1.0 : 2.0;
     double prev = -1;
     for (long i = gap_frame; i < n; ++i) {
       double f[3];
@@ -866,7 +867,7 @@ TEST(ServoLoopThreadTest, ASchedulerGapWithoutAnErrorKeepsTheStylus) {
       prev = norm;
     }
     const std::vector<double> sent = SentNorms(fake, gap_frame - 200, n);
-    EXPECT_LE(LargestFall(sent), kFallPerTick * ticks_per_frame) << (clock == LoopClock::kDeviceScheduler ? "scheduler clock" : "own clock");
+    EXPECT_LE(LargestFall(sent), kFallPerTick) << (clock == LoopClock::kDeviceScheduler ? "scheduler clock" : "own clock");
     stylus.Close();
     EXPECT_EQ(fake.over_limit_forces(), 0);
     EXPECT_EQ(fake.done_returns(), 0);

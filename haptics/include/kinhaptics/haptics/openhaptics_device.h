@@ -18,7 +18,9 @@
 ///     force being sent, then lowers the clamp frame by frame): while paused the callback sends at most
 ///     the force of its previous frame less pause_fall_rate / nominal_rate_hz (0.1 N per frame), down to
 ///     zero, whatever it is asked for. (HDAPI's own safety features may still cut the motors on a kick;
-///     what kinhaptics commands never steps down.);
+///     what kinhaptics commands never steps down.) Outside a pause too, the force sent falls by at most
+///     that much a frame (the servo loop's own fall limit counts its ticks, which need not be these frames);
+///     a fault or a non-finite force is zero at once;
 ///   - scheduler errors (HD_COMM_ERROR, HD_COMM_CONFIG_ERROR, HD_TIMER_ERROR, HD_INVALID_PRIORITY,
 ///     HD_SCHEDULER_FULL) fail the device (kCommError, kSchedulerFailed) and end the callback with
 ///     HD_CALLBACK_DONE: nothing is called on the device after it but the shutdown (Close());
@@ -105,7 +107,7 @@ class OpenHapticsDevice final : public Device {
   std::atomic<bool> forces_paused_{false};
   std::atomic<std::uint64_t> force_pauses_{0};
   int frames_since_force_error_ = 0;  // HD thread
-  double last_sent_norm_ = 0;         // HD thread: |force| sent in the previous frame [N]
+  Eigen::Vector3d last_sent_ = Eigen::Vector3d::Zero();  // HD thread: the force sent in the previous frame [N]
   TripleBuffer<DeviceState> state_out_;   // HD thread -> servo thread
   TripleBuffer<Eigen::Vector3d> force_in_;  // servo thread -> HD thread
   // HD-thread state.

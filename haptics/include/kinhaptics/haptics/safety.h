@@ -40,6 +40,10 @@ struct SafetyParams {
   double peak_time = 0.2;          ///< time allowed above the continuous force [s]
 };
 
+/// The fall limit's rule (step 5): candidate when |candidate| >= |prev| - max_fall, else the point nearest
+/// candidate on the segment to prev whose magnitude is |prev| - max_fall. Never allocates.
+Eigen::Vector3d HoldFall(const Eigen::Vector3d& candidate, const Eigen::Vector3d& prev, double max_fall);
+
 enum class EngageState : std::uint8_t { kReleased, kWaiting, kRamping, kEngaged };
 std::string_view ToString(EngageState s);
 
@@ -70,8 +74,11 @@ class ForceSafety {
   /// engage and the budget's refill). used_norm [N]: how much of the allowance the parts of f_out used (the
   /// servo loop: |f_coupler| + |f_friction|, at least |f_out|; negative: |f_out|); the envelope's fall starts
   /// from it. Call exactly once after each Allowance().
+  /// new_frame: the device consumed a frame since the last call (false: a stale reading, a scheduler gap
+  /// being ridden out); the fall limit counts from the force of the last new frame, so that the force the
+  /// device gets after a gap is within one tick's fall of what it got before it.
   Eigen::Vector3d Admit(const Eigen::Vector3d& f_out, const Eigen::Vector3d& f_cmd, bool held,
-                        double used_norm = -1.0);
+                        double used_norm = -1.0, bool new_frame = true);
 
   EngageState state() const { return state_; }
   const Eigen::Vector3d& last_output() const { return out_; }
@@ -97,6 +104,7 @@ class ForceSafety {
   EngageState state_ = EngageState::kReleased;
   Eigen::Vector3d out_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d fade_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d fall_ref_ = Eigen::Vector3d::Zero();  // the output of the last new frame (step 5)
   double allowance_ = 0;
   double ramp_elapsed_ = 0;
   std::uint64_t nonfinite_ = 0;
