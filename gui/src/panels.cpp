@@ -668,7 +668,9 @@ void App::PanelDevice() {
       std::snprintf(line, sizeof line, "  envelope limit %.2f N; friction c %.2f N (the scene's %.2f N fitted into the envelope)",
                     sn.force_limit, sn.friction_fit.c_rendered, sn.friction_fit.c_scene);
       ImGui::TextWrapped("%s", line);
-      NoteLine(line);
+      std::string noted = sp->IsSerial() ? "serial:" : "five-bar:";
+      noted += line;
+      NoteLine(noted);
     } else {
       ImGui::Text("  envelope limit %.2f N; friction c %.2f N", sn.force_limit, sn.friction_fit.c_rendered);
     }

@@ -58,7 +58,7 @@ TEST(ScriptTest, BadLinesNameFileAndLine) {
   ExpectError("key q\n", "key must be r, t, c, l, n, h or z");
   ExpectError("rotate 10\n", "usage: rotate DX DY");
   ExpectError("zoom 1000\n", "STEPS must be within -100..100");
-  ExpectError("panels shut\n", "expected open, tour, serial, fivebar, device, evaluation or view");
+  ExpectError("panels shut\n", "expected open, tour, serial, fivebar, device, evaluation, view or friction");
   ExpectError("case serial\n", "usage: case MECH NAME");
 }
 
