@@ -26,7 +26,7 @@
 ///     HD_CALLBACK_DONE: nothing is called on the device after it but the shutdown (Close());
 ///   - any other error (HD_DEVICE_FAULT, ...) fails the device; the callback sends zero from then on.
 /// Last line of safety: the callback never sends a non-finite force or one above HD_NOMINAL_MAX_FORCE,
-/// and sends zero while paused or failed.
+/// sends zero once failed, and ramps down to zero (0.1 N a frame) while paused.
 
 #include <Eigen/Core>
 #include <atomic>

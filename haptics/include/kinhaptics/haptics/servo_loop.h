@@ -51,7 +51,7 @@ enum class Notice : std::uint8_t {
   kParamsRejected,   ///< kSetParams failed (message: the engine's text)
   kModeRejected,     ///< kSetMode / kReset / kResetJoints unreachable
   kNonFinite,        ///< a non-finite force was replaced by zero (counted)
-  kForcesPaused,     ///< the device reported a force error: zero force, the stylus stays (Device::ForcesPaused)
+  kForcesPaused,     ///< the device reported a force error: the force ramps down to zero, the stylus stays
   kForcesResumed,    ///< the force error cleared: the force ramps back in
 };
 std::string_view ToString(Notice n);
