@@ -253,6 +253,7 @@ void App::StepScript(double now_s) {
       case ScriptVerb::kPanels:
         // Order-independent within a frame: `open` lasts long enough for a tab asked for in the same frame.
         if (st.text == "open") open_all_frames_ = 3;
+        if (st.text == "friction") open_friction_frames_ = 3;
         if (st.text == "serial") shown_tab_ = kSerial;
         if (st.text == "fivebar") shown_tab_ = kFiveBar;
         if (st.text == "device") shown_tab_ = kTabDevice;
@@ -691,6 +692,13 @@ void App::DrawOverlays() {
            (scene_.path == "<default>" ? std::string("the default scene") : scene_.path) + ")");
   }
   if (!device_error_.empty()) banner("Device: " + device_error_);
+  // A force error pauses the forces (the stylus stays): said while it lasts, gone when they resume.
+  for (const auto& sp : sides_) {
+    if (sp->snap.notice != haptics::Notice::kForcesPaused) continue;
+    std::string text = sp->IsSerial() ? "serial arm: " : "five-bar: ";
+    text += sp->snap.message;
+    banner(text);
+  }
   dl->PopClipRect();
 }
 

@@ -61,6 +61,8 @@ std::string App::StatusJson() const {
       st["loop_friction_stiffness"] = s.snap.params.friction_stiffness;
       st["p_WProxy"] = {s.snap.p_WProxy.x(), s.snap.p_WProxy.y()};
       st["f_D_sent"] = {s.snap.f_D_sent.x(), s.snap.f_D_sent.y(), s.snap.f_D_sent.z()};
+      st["forces_paused"] = s.snap.notice == haptics::Notice::kForcesPaused;  // the banner is shown
+      st["notice"] = s.snap.message;
     }
     j["stylus"] = st;
   }

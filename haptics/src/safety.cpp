@@ -46,19 +46,45 @@ void ForceSafety::SetEnvelope(const ForceEnvelope& e) {
   params_.peak_time = env.peak_time;
   envelope_ = EnvelopeLimiter(env, dt_);
   Reset();
+  out_.setZero();  // a new device starts from zero (the old one was sent zero): no fade across devices
+  fade_.setZero();
+  fall_ref_.setZero();
 }
 
 void ForceSafety::Reset() {
   state_ = EngageState::kReleased;
-  out_.setZero();
   allowance_ = 0;
 }
 
 void ForceSafety::Reramp() {
   state_ = EngageState::kRamping;
-  out_.setZero();
   allowance_ = 0;
   ramp_elapsed_ = 0;
+}
+
+Eigen::Vector3d HoldFall(const Eigen::Vector3d& candidate, const Eigen::Vector3d& prev, double max_fall) {
+  const double floor = prev.norm() - max_fall;
+  if (!(floor > 0.0) || candidate.norm() >= floor) return candidate;
+  // The smallest s in (0, 1] with |candidate + s (prev - candidate)| = floor: |candidate| < floor < |prev|,
+  // so the quadratic has exactly one root there.
+  const Eigen::Vector3d d = prev - candidate;
+  const double a = d.squaredNorm();
+  const double b = candidate.dot(d);
+  const double c = candidate.squaredNorm() - floor * floor;
+  const double s = a > 0.0 ? std::clamp((-b + std::sqrt(std::max(0.0, b * b - a * c))) / a, 0.0, 1.0) : 1.0;
+  return candidate + s * d;
+}
+
+void ForceSafety::FallLimited(const Eigen::Vector3d& candidate) {
+  out_ = HoldFall(candidate, fall_ref_, envelope_.envelope().fall_rate * dt_);
+  fade_ = out_ - candidate;
+  if (fade_.isZero(0.0)) return;
+  // Never above the envelope (the envelope's own limit falls at the same rate, so this only rounds).
+  if (const double m = out_.norm(), lim = envelope_.limit(); m > lim && m > 0.0) {
+    out_ *= lim / m;
+    fade_ = out_ - candidate;
+  }
+  ++fades_;
 }
 
 double ForceSafety::Allowance(bool held) {
@@ -78,19 +104,23 @@ double ForceSafety::Allowance(bool held) {
 }
 
 Eigen::Vector3d ForceSafety::Admit(const Eigen::Vector3d& f_out_in, const Eigen::Vector3d& f_cmd_in, bool held,
-                                   double used_norm) {
+                                   double used_norm, bool new_frame) {
   Eigen::Vector3d f_out = f_out_in;
   Eigen::Vector3d f_cmd = f_cmd_in;
   if (!f_out.allFinite() || !f_cmd.allFinite()) {
     ++nonfinite_;
     f_out.setZero();
     f_cmd.setZero();
+    out_.setZero();  // safety first: zero at once, no fade from a force that led to a non-finite one
+    fade_.setZero();
+    fall_ref_.setZero();
   }
   if (state_ == EngageState::kReleased) state_ = EngageState::kWaiting;
   if (!held) {
     state_ = EngageState::kReleased;
-    out_.setZero();
-    envelope_.Update(0.0, 0.0);
+    FallLimited(Eigen::Vector3d::Zero());
+    if (new_frame) fall_ref_ = out_;
+    envelope_.Update(out_.norm(), 0.0);
     return out_;
   }
   if (const double n = f_out.norm(); n > allowance_ * (1.0 + kGuardSlack)) {
@@ -102,19 +132,20 @@ Eigen::Vector3d ForceSafety::Admit(const Eigen::Vector3d& f_out_in, const Eigen:
     case EngageState::kReleased:
     case EngageState::kWaiting:
       state_ = EngageState::kWaiting;
-      out_.setZero();
+      FallLimited(Eigen::Vector3d::Zero());
       if (f_cmd.head<2>().norm() <= params_.engage_threshold) {
         state_ = EngageState::kRamping;
         ramp_elapsed_ = 0;
       }
       break;
     case EngageState::kRamping:
-      out_ = f_out;
+      FallLimited(f_out);
       ramp_elapsed_ += dt_;
       if (ramp_elapsed_ >= params_.ramp_time && f_cmd.norm() <= allowance_) state_ = EngageState::kEngaged;
       break;
-    case EngageState::kEngaged: out_ = f_out; break;
+    case EngageState::kEngaged: FallLimited(f_out); break;
   }
+  if (new_frame) fall_ref_ = out_;
   const double sent = out_.norm();
   const double used = std::isfinite(used_norm) && used_norm >= sent ? std::min(used_norm, allowance_) : sent;
   envelope_.Update(std::max(used, sent), f_cmd.norm());

@@ -51,7 +51,7 @@ enum class Notice : std::uint8_t {
   kParamsRejected,   ///< kSetParams failed (message: the engine's text)
   kModeRejected,     ///< kSetMode / kReset / kResetJoints unreachable
   kNonFinite,        ///< a non-finite force was replaced by zero (counted)
-  kForcesPaused,     ///< the device reported a force error: zero force, the stylus stays (Device::ForcesPaused)
+  kForcesPaused,     ///< the device reported a force error: the force ramps down to zero, the stylus stays
   kForcesResumed,    ///< the force error cleared: the force ramps back in
 };
 std::string_view ToString(Notice n);
@@ -123,6 +123,7 @@ struct Snapshot {
   Eigen::Vector3d p_D = Eigen::Vector3d::Zero();         ///< device position [m]
   Eigen::Vector3d f_D_command = Eigen::Vector3d::Zero(); ///< intended force: the model's, before the envelope [N]
   Eigen::Vector3d f_D_sent = Eigen::Vector3d::Zero();    ///< force written to the device [N]
+  Eigen::Vector3d f_D_fade = Eigen::Vector3d::Zero();    ///< part of f_D_sent the fall limit added, hand only [N]
   double friction_ratio = 0;                             ///< F(d) / c [-] (drives the mouse's lag)
   FrictionFit friction_fit;                              ///< the scene's c fitted into the device's envelope
   double force_limit = 0;                                ///< the envelope's allowance this tick [N, device]
