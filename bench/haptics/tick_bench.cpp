@@ -136,6 +136,9 @@ void ReportHaply(double seconds) {
   std::printf("Haply (stand-in board on a pty, %.0f s, servo tick inside the I/O thread, 1 us bins):\n", seconds);
   line("exchange without the answer wait (tick incl.)", dev.exchange_compute());
   line("same, I/O thread CPU time (cpu)", dev.exchange_cpu());
+  line("  of it: serial syscalls (kernel, pty)", dev.exchange_syscalls());
+  line("  of it: the servo tick (frame hook)", dev.exchange_hook());
+  line("  of it: the driver's own work", dev.exchange_own());
   line("wait for the board's answer", dev.answer_wait());
   std::printf("%-44s ticks %llu  tick_time median %.1f us  p99.9 %.1f us  device %s  bad %llu  missed %llu\n",
               "servo loop", static_cast<unsigned long long>(s.stats.ticks), s.stats.tick_time.p50 * 1e6,

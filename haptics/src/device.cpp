@@ -7,8 +7,19 @@ std::string_view ToString(DeviceKind k) {
     case DeviceKind::kMouse: return "mouse";
     case DeviceKind::kScripted: return "scripted";
     case DeviceKind::kStylus: return "stylus";
+    case DeviceKind::kHaply: return "haply";
   }
   return "unknown";
+}
+
+bool ParseDeviceKind(std::string_view s, DeviceKind* k) {
+  for (const DeviceKind d : {DeviceKind::kMouse, DeviceKind::kScripted, DeviceKind::kStylus, DeviceKind::kHaply}) {
+    if (s == ToString(d)) {
+      *k = d;
+      return true;
+    }
+  }
+  return false;
 }
 
 std::string_view ToString(DeviceError e) {

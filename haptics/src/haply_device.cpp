@@ -29,9 +29,6 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr double kMaxAngleDeg = 3600.0;  // ten turns: beyond it an "angle" is garbage
 constexpr double kProbeTimeout = 0.05;   // Open(): the first answer may take this long [s]
 
-// The device whose frame hook runs on this thread (Read and WriteForce then act on that frame).
-thread_local const void* tls_frame_device = nullptr;
-
 // Guards HaplyDevice::message_ (written by Open() and by the I/O thread's single fault, read by the GUI).
 std::mutex& MessageMutex() {
   static std::mutex m;
@@ -202,7 +199,10 @@ HaplyDevice::HaplyDevice(const HaplyParams& params)
       fb_(PantographAsFiveBar(params.geometry)),
       wait_hist_(std::make_unique<DurationHistogram>()),
       compute_hist_(std::make_unique<DurationHistogram>()),
-      cpu_hist_(std::make_unique<DurationHistogram>()) {
+      cpu_hist_(std::make_unique<DurationHistogram>()),
+      syscall_hist_(std::make_unique<DurationHistogram>()),
+      hook_hist_(std::make_unique<DurationHistogram>()),
+      own_hist_(std::make_unique<DurationHistogram>()) {
   std::snprintf(info_.name, sizeof(info_.name), "Haply 2DIY (not open)");
   info_.renders_force = true;
 }
@@ -217,6 +217,9 @@ std::string HaplyDevice::message() const {
 const DurationHistogram& HaplyDevice::answer_wait() const { return *wait_hist_; }
 const DurationHistogram& HaplyDevice::exchange_compute() const { return *compute_hist_; }
 const DurationHistogram& HaplyDevice::exchange_cpu() const { return *cpu_hist_; }
+const DurationHistogram& HaplyDevice::exchange_syscalls() const { return *syscall_hist_; }
+const DurationHistogram& HaplyDevice::exchange_hook() const { return *hook_hist_; }
+const DurationHistogram& HaplyDevice::exchange_own() const { return *own_hist_; }
 
 void HaplyDevice::Fail(DeviceError e, const char* what, int err) {
   {
@@ -270,11 +273,16 @@ void HaplyDevice::SendZeroBestEffort() {
 
 // Writes the torques, then waits up to timeout_s for one answer frame. Bytes left from before (a late or
 // doubled answer, noise) make the exchange bad; *wait_s is the time from the written packet to the answer's
-// last byte (or to the timeout).
-HaplyDevice::Xchg HaplyDevice::Exchange(const Eigen::Vector2d& tau, double timeout_s, Eigen::Vector2d* q,
-                                        double* wait_s) {
+// last byte (or to the timeout); *syscall_ns the time in the syscalls before the wait (stale read, queue
+// check, write). A good exchange costs four syscalls: read (stale input, EAGAIN), write (the whole packet),
+// ppoll (the wait), read (the answer, into rx_, decoded in place).
+HaplyDevice::Xchg HaplyDevice::Exchange(const Eigen::Vector2d& tau, double timeout_s, bool check_queue,
+                                        Eigen::Vector2d* q, double* wait_s, std::uint64_t* syscall_ns) {
   Xchg x;
   const int fd = fd_.load(std::memory_order_acquire);
+  std::uint8_t out[16];
+  const std::size_t n_out = EncodeHaplyTorques(params_, tau, out, sizeof out);
+  const std::uint64_t t_io = NowNs();
   // Stale input first: anything here was not asked for.
   std::size_t stale = 0;
   for (;;) {
@@ -294,13 +302,12 @@ HaplyDevice::Xchg HaplyDevice::Exchange(const Eigen::Vector2d& tau, double timeo
     x.err = errno;
     return x;
   }
-  std::uint8_t out[16];
-  const std::size_t n_out = EncodeHaplyTorques(params_, tau, out, sizeof out);
   // Packets the board has not read yet: more than two means it is behind (torques queued now would act
   // late), and a full queue would cut the next packet in half. This exchange is then missed.
   int queued = 0;
-  if (ioctl(fd, TIOCOUTQ, &queued) == 0 && queued > static_cast<int>(2 * n_out)) {
+  if (check_queue && ioctl(fd, TIOCOUTQ, &queued) == 0 && queued > static_cast<int>(2 * n_out)) {
     x.result = 2;
+    *syscall_ns = NowNs() - t_io;
     return x;
   }
   if (!WriteAll(out, n_out, timeout_s)) {
@@ -310,39 +317,38 @@ HaplyDevice::Xchg HaplyDevice::Exchange(const Eigen::Vector2d& tau, double timeo
       x.result = 3;
       x.err = errno;
     }
+    *syscall_ns = NowNs() - t_io;
     return x;
   }
   const std::uint64_t t_sent = NowNs();
+  *syscall_ns = t_sent - t_io;
   const std::uint64_t deadline = t_sent + static_cast<std::uint64_t>(timeout_s * 1e9);
   std::size_t got = 0;
-  for (;;) {
-    const ssize_t r = ::read(fd, rx_ + got, sizeof rx_ - got);
-    if (r > 0) {
-      if (got == 0 && stale == 0) x.first = rx_[0];
-      got += static_cast<std::size_t>(r);
-      if (got >= kAnswerBytes || got == sizeof rx_) break;
-      continue;
-    }
-    if (r == 0) {
-      x.result = 3;
-      return x;
-    }
-    if (errno == EINTR) continue;
-    if (errno != EAGAIN) {
-      x.result = 3;
-      x.err = errno;
-      return x;
-    }
-    const std::uint64_t now = NowNs();
-    if (now >= deadline) break;
+  // The answer is never there at once (the board reads the packet first): wait, then read what came.
+  for (std::uint64_t now = t_sent;;) {
     pollfd p{fd, POLLIN, 0};
-    const timespec ts = ToTimespec(deadline - now);
+    const timespec ts = ToTimespec(deadline > now ? deadline - now : 0);
     const int pr = ppoll(&p, 1, &ts, nullptr);
     if (pr > 0 && (p.revents & (POLLHUP | POLLERR | POLLNVAL)) != 0 && (p.revents & POLLIN) == 0) {
       x.result = 3;
       x.err = EIO;
       return x;
     }
+    const ssize_t r = pr > 0 ? ::read(fd, rx_ + got, sizeof rx_ - got) : -1;
+    if (r > 0) {
+      if (got == 0 && stale == 0) x.first = rx_[0];
+      got += static_cast<std::size_t>(r);
+      if (got >= kAnswerBytes || got == sizeof rx_) break;
+    } else if (r == 0) {
+      x.result = 3;
+      return x;
+    } else if (pr > 0 && errno != EINTR && errno != EAGAIN) {
+      x.result = 3;
+      x.err = errno;
+      return x;
+    }
+    now = NowNs();
+    if (now >= deadline) break;
   }
   *wait_s = static_cast<double>(NowNs() - t_sent) * 1e-9;
   x.bytes = stale + got;
@@ -367,7 +373,7 @@ Eigen::Vector2d HaplyDevice::TorquesFor(const Eigen::Vector3d& f_D) const {
   return tau;
 }
 
-bool HaplyDevice::Publish(const Eigen::Vector2d& q, double dt) {
+bool HaplyDevice::Publish(const Eigen::Vector2d& q, double dt, std::uint64_t* hook_ns) {
   const auto pose = SolvePantograph(fb_, q);
   if (!pose) return false;  // angles the links cannot take: garbage
   pose_ = *pose;
@@ -386,19 +392,10 @@ bool HaplyDevice::Publish(const Eigen::Vector2d& q, double dt) {
   st.buttons = 1;  // no button on the 2DIY: the handle is held whenever the board is connected
   // Published always: a loop on its own clock reads it even while another loop's hook is installed (the
   // hooked loop then ticks on the mouse and the next torques come from the force buffer).
-  state_out_.Write(st);
-  const FrameHook* h = hook_.load(std::memory_order_seq_cst);
-  frame_force_set_ = false;
-  if (h != nullptr) {
-    in_hook_.store(true, std::memory_order_seq_cst);
-    if (hook_.load(std::memory_order_seq_cst) == h) {
-      frame_state_ = st;
-      tls_frame_device = this;
-      h->fn(h->user);
-      tls_frame_device = nullptr;
-    }
-    in_hook_.store(false, std::memory_order_seq_cst);
-  }
+  link_.Publish(st);
+  const std::uint64_t t_hook = NowNs();
+  hook_force_ = link_.RunHook(st);
+  *hook_ns = NowNs() - t_hook;
   return true;
 }
 
@@ -427,6 +424,7 @@ void HaplyDevice::IoMain() {
   std::uint64_t last_good = next;
   int bad_in_row = 0;
   bool resync = false;
+  bool check_queue = false;  // Open()'s first exchange was good
   while (!stop_.load(std::memory_order_acquire)) {
     next += period;
     const std::uint64_t now = NowNs();
@@ -437,11 +435,7 @@ void HaplyDevice::IoMain() {
     if (stop_.load(std::memory_order_acquire)) break;
     const std::uint64_t t0 = NowNs();
     const std::uint64_t cpu0 = params_.measure_cpu_time ? ThreadCpuNs() : 0;
-    if (frame_force_set_) {
-      force_cmd_ = frame_force_;
-    } else {
-      force_in_.Read(&force_cmd_);
-    }
+    link_.TakeForce(hook_force_, &force_cmd_);
     if (resync) {
       // After a bad or missing answer, let the line go quiet first: a late answer still arriving would
       // otherwise shift every frame after it.
@@ -451,12 +445,18 @@ void HaplyDevice::IoMain() {
     const Eigen::Vector2d tau = TorquesFor(force_cmd_);
     Eigen::Vector2d q;
     double wait = 0;
-    const Xchg x = Exchange(tau, params_.answer_timeout, &q, &wait);
+    std::uint64_t syscall_ns = 0, hook_ns = 0;
+    const Xchg x = Exchange(tau, params_.answer_timeout, check_queue, &q, &wait, &syscall_ns);
     bool good = x.result == 0;
-    if (good) good = Publish(q, dt_nominal);
+    if (good) good = Publish(q, dt_nominal, &hook_ns);
+    check_queue = !good;
     const std::uint64_t t1 = NowNs();
+    const double compute = static_cast<double>(t1 - t0) * 1e-9 - wait;
     wait_hist_->Add(wait);
-    compute_hist_->Add(static_cast<double>(t1 - t0) * 1e-9 - wait);
+    compute_hist_->Add(compute);
+    syscall_hist_->Add(static_cast<double>(syscall_ns) * 1e-9);
+    hook_hist_->Add(static_cast<double>(hook_ns) * 1e-9);
+    own_hist_->Add(compute - static_cast<double>(syscall_ns + hook_ns) * 1e-9);
     if (params_.measure_cpu_time) cpu_hist_->Add(static_cast<double>(ThreadCpuNs() - cpu0) * 1e-9);
     frames_.fetch_add(1, std::memory_order_acq_rel);
     if (x.result == 3) {
@@ -585,8 +585,9 @@ bool HaplyDevice::Open() {
   // One zero-torque exchange: the answer must be one 9-byte angle frame led by the id.
   Eigen::Vector2d q;
   double wait = 0;
-  const Xchg x = Exchange(Eigen::Vector2d::Zero(), kProbeTimeout, &q, &wait);
-  if (x.result != 0 || !Publish(q, 0.0)) {
+  std::uint64_t syscall_ns = 0, hook_ns = 0;
+  const Xchg x = Exchange(Eigen::Vector2d::Zero(), kProbeTimeout, true, &q, &wait, &syscall_ns);
+  if (x.result != 0 || !Publish(q, 0.0, &hook_ns)) {
     char what[160];
     DeviceError e = DeviceError::kWrongFirmware;
     if (x.result == 3) {
@@ -611,26 +612,27 @@ bool HaplyDevice::Open() {
     std::snprintf(message_, sizeof(message_), "%s: open, board id %u", params_.port.c_str(), params_.device_id);
   }
   // Servo side from rest: nothing from a session before.
-  DeviceState stale;
-  state_out_.Read(&stale);
+  link_.Reset();
   last_state_ = DeviceState{};
   last_state_.p_D = {PantographToDevice(pose_.p_PE).x(), PantographToDevice(pose_.p_PE).y(), 0.0};
   last_state_.buttons = 1;
   reads_without_frame_ = 0;
-  force_in_.Write(Eigen::Vector3d::Zero());
   force_cmd_.setZero();
-  frame_force_set_ = false;
+  hook_force_ = false;
   frames_.store(0, std::memory_order_release);
   wait_hist_->Clear();
   compute_hist_->Clear();
   cpu_hist_->Clear();
+  syscall_hist_->Clear();
+  hook_hist_->Clear();
+  own_hist_->Clear();
   stop_.store(false, std::memory_order_release);
   io_ = std::thread([this] { IoMain(); });
   return true;
 }
 
 void HaplyDevice::Close() {
-  hook_.store(nullptr, std::memory_order_seq_cst);
+  link_.DropHook();
   stop_.store(true, std::memory_order_release);
   if (io_.joinable()) io_.join();
   const int fd = fd_.load(std::memory_order_acquire);
@@ -643,22 +645,15 @@ void HaplyDevice::Close() {
 }
 
 bool HaplyDevice::SetFrameHook(const FrameHook* hook) {
-  hook_.store(hook, std::memory_order_seq_cst);
-  if (hook == nullptr) {
-    while (in_hook_.load(std::memory_order_seq_cst)) std::this_thread::yield();
-    force_in_.Write(Eigen::Vector3d::Zero());
-  }
+  link_.SetHook(hook);
   return true;
 }
 
 bool HaplyDevice::Read(DeviceState* state) {
   if (error() != DeviceError::kNone) return false;
-  if (tls_frame_device == this) {
-    *state = frame_state_;
-    return true;
-  }
+  if (link_.ReadInFrame(state)) return true;
   DeviceState fresh;
-  if (state_out_.Read(&fresh)) {
+  if (link_.ReadNewest(&fresh)) {
     last_state_ = fresh;
     reads_without_frame_ = 0;
   } else if (++reads_without_frame_ > params_.stale_reads) {
@@ -671,12 +666,7 @@ bool HaplyDevice::Read(DeviceState* state) {
 
 bool HaplyDevice::WriteForce(const Eigen::Vector3d& f_D) {
   if (error() != DeviceError::kNone) return false;
-  if (tls_frame_device == this) {
-    frame_force_ = f_D;
-    frame_force_set_ = true;
-    return true;
-  }
-  force_in_.Write(f_D);
+  link_.WriteForce(f_D);
   return true;
 }
 

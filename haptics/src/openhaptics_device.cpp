@@ -32,8 +32,6 @@ namespace {
 
 constexpr double kMmToM = 1e-3;
 
-// The device whose frame hook is running on this thread (Read and WriteForce then act on that frame).
-thread_local const void* tls_frame_device = nullptr;
 
 template <typename Fn>
 bool Lookup(void* lib, const char* name, Fn* fn) {
@@ -198,14 +196,12 @@ bool OpenHapticsDevice::InitDevice() {
   have_prev_ = false;
   v_filtered_.setZero();
   force_cmd_.setZero();
-  force_in_.Write(Eigen::Vector3d::Zero());
   last_fresh_ns_ = 0;
   forces_paused_.store(false, std::memory_order_release);
   force_pauses_.store(0, std::memory_order_release);
   frames_since_force_error_ = 0;
   // Nothing from a session before (a reconnect): the servo side starts from rest, buttons up.
-  DeviceState stale;
-  state_out_.Read(&stale);
+  link_.Reset();
   last_state_ = DeviceState{};
   frames_.store(0, std::memory_order_release);
 
@@ -232,7 +228,7 @@ bool OpenHapticsDevice::InitDevice() {
 }
 
 void OpenHapticsDevice::Close() {
-  hook_.store(nullptr, std::memory_order_seq_cst);
+  link_.DropHook();
   if (api_ != nullptr) {
     // The callback sends zero from here on.
     DeviceError current = error_.load(std::memory_order_acquire);
@@ -273,6 +269,7 @@ HDCallbackCode OpenHapticsDevice::Frame() {
   api_->hdGetDoublev(hd::kCurrentVelocity, v_mm);
   api_->hdGetIntegerv(hd::kCurrentButtons, &buttons);
   const Eigen::Vector3d p(p_mm[0] * kMmToM, p_mm[1] * kMmToM, p_mm[2] * kMmToM);
+  DeviceState s;
   if (p.allFinite()) {
     // Finite differences through a first-order low-pass: alpha = 1 - exp(-2 pi fc / rate).
     const double rate = params_.nominal_rate_hz;
@@ -285,33 +282,15 @@ HDCallbackCode OpenHapticsDevice::Frame() {
       have_prev_ = true;
     }
     p_prev_ = p;
-    DeviceState s;
     s.p_D = p;
     s.v_D = v_filtered_;
     s.buttons = static_cast<std::uint32_t>(buttons);
-    state_out_.Write(s);
-    frame_state_ = s;
+    link_.Publish(s);
   }
 
-  bool hooked = false;
-  if (hook_.load(std::memory_order_acquire) != nullptr && error_.load(std::memory_order_acquire) == DeviceError::kNone &&
-      p.allFinite()) {
-    // Announce, then re-check (pairs with SetFrameHook(nullptr): store null, then wait for !in_hook_).
-    in_hook_.store(true, std::memory_order_seq_cst);
-    if (const FrameHook* h = hook_.load(std::memory_order_seq_cst)) {
-      frame_force_set_ = false;
-      tls_frame_device = this;
-      h->fn(h->user);
-      tls_frame_device = nullptr;
-      hooked = frame_force_set_;
-    }
-    in_hook_.store(false, std::memory_order_seq_cst);
-  }
-  if (hooked) {
-    force_cmd_ = frame_force_;
-  } else {
-    force_in_.Read(&force_cmd_);
-  }
+  const bool hooked =
+      error_.load(std::memory_order_acquire) == DeviceError::kNone && p.allFinite() && link_.RunHook(s);
+  link_.TakeForce(hooked, &force_cmd_);
   Eigen::Vector3d f = force_cmd_;
   if (error_.load(std::memory_order_acquire) != DeviceError::kNone || !f.allFinite() ||
       forces_paused_.load(std::memory_order_acquire)) {
@@ -343,25 +322,18 @@ HDCallbackCode OpenHapticsDevice::Frame() {
 }
 
 bool OpenHapticsDevice::SetFrameHook(const FrameHook* hook) {
-  hook_.store(hook, std::memory_order_seq_cst);
-  if (hook == nullptr) {
-    while (in_hook_.load(std::memory_order_seq_cst)) std::this_thread::yield();
-    force_in_.Write(Eigen::Vector3d::Zero());  // not a stale force from before the hook; the caller writes next
-  }
+  link_.SetHook(hook);
   return true;
 }
 
 bool OpenHapticsDevice::Read(DeviceState* state) {
   if (error() != DeviceError::kNone) return false;
-  if (tls_frame_device == this) {
-    *state = frame_state_;
-    return true;
-  }
+  if (link_.ReadInFrame(state)) return true;
   // TripleBuffer::Read copies its front slot even when nothing is new: only a fresh frame replaces
   // last_state_ (which Open() resets to rest, so that a reconnect reads nothing from before it).
   DeviceState fresh;
   const std::uint64_t now = NowNs();
-  if (state_out_.Read(&fresh)) {
+  if (link_.ReadNewest(&fresh)) {
     last_state_ = fresh;
     last_state_.fresh = true;
     last_fresh_ns_ = now;
@@ -379,12 +351,7 @@ bool OpenHapticsDevice::Read(DeviceState* state) {
 
 bool OpenHapticsDevice::WriteForce(const Eigen::Vector3d& f_D) {
   if (error() != DeviceError::kNone) return false;
-  if (tls_frame_device == this) {
-    frame_force_ = f_D;
-    frame_force_set_ = true;
-    return true;
-  }
-  force_in_.Write(f_D);
+  link_.WriteForce(f_D);
   return true;
 }
 

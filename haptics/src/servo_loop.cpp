@@ -27,7 +27,8 @@ timespec ToTimespec(std::uint64_t ns) {
   return ts;
 }
 
-int Index(DeviceKind d) { return static_cast<int>(d); }
+// The slot of d: the stylus and the Haply share the force-device slot.
+int Index(DeviceKind d) { return static_cast<int>(IsForceDevice(d) ? DeviceKind::kStylus : d); }
 
 }  // namespace
 
@@ -155,7 +156,8 @@ Device* ServoLoop::DeviceFor(DeviceKind d) const {
   switch (d) {
     case DeviceKind::kMouse: return devices_.mouse;
     case DeviceKind::kScripted: return devices_.scripted;
-    case DeviceKind::kStylus: return devices_.stylus;
+    case DeviceKind::kStylus:
+    case DeviceKind::kHaply: return devices_.stylus;
   }
   return nullptr;
 }
@@ -175,7 +177,10 @@ void ServoLoop::SelectDevice(DeviceKind d, Notice why, const char* message) {
     return;
   }
   device_->WriteForce(Eigen::Vector3d::Zero());
-  active_ = d;
+  // The force-device slot is named after the device in it (so are snapshots, notices and results).
+  active_ = IsForceDevice(d) && next->kind() == DeviceKind::kHaply ? DeviceKind::kHaply
+            : IsForceDevice(d)                                    ? DeviceKind::kStylus
+                                                                  : d;
   device_ = next;
   safety_.SetEnvelope(EnvelopeOf(device_->info(), config_.safety.peak_time));  // resets: the force ramps in
   Refit();

@@ -23,6 +23,24 @@ TEST(DeviceTest, DeviceKindsAreNamedForTheCli) {
   EXPECT_EQ(ToString(DeviceKind::kMouse), "mouse");
   EXPECT_EQ(ToString(DeviceKind::kScripted), "scripted");
   EXPECT_EQ(ToString(DeviceKind::kStylus), "stylus");
+  EXPECT_EQ(ToString(DeviceKind::kHaply), "haply");
+}
+
+TEST(DeviceTest, DeviceKindNamesParseBackAndNothingElseDoes) {
+  for (const DeviceKind d : {DeviceKind::kMouse, DeviceKind::kScripted, DeviceKind::kStylus, DeviceKind::kHaply}) {
+    DeviceKind back = DeviceKind::kMouse;
+    EXPECT_TRUE(ParseDeviceKind(ToString(d), &back)) << ToString(d);
+    EXPECT_EQ(back, d);
+  }
+  DeviceKind k = DeviceKind::kScripted;
+  EXPECT_FALSE(ParseDeviceKind("Haply", &k));
+  EXPECT_FALSE(ParseDeviceKind("", &k));
+  EXPECT_FALSE(ParseDeviceKind("unknown", &k));
+  EXPECT_EQ(k, DeviceKind::kScripted);
+  EXPECT_TRUE(IsForceDevice(DeviceKind::kStylus));
+  EXPECT_TRUE(IsForceDevice(DeviceKind::kHaply));
+  EXPECT_FALSE(IsForceDevice(DeviceKind::kMouse));
+  EXPECT_FALSE(IsForceDevice(DeviceKind::kScripted));
 }
 
 }  // namespace

@@ -86,7 +86,7 @@ long AllocationsWhileTicking(LoopClock clock) {
   const long n = g_allocations.load();
   EXPECT_GT(s.tick, tick0 + 300) << "the loop did not tick in the window";
   EXPECT_GT(dev.frames(), frames0 + 300) << "the board was not exchanged with in the window";
-  EXPECT_EQ(s.device, DeviceKind::kStylus);
+  EXPECT_EQ(s.device, DeviceKind::kHaply);
   EXPECT_EQ(dev.error(), DeviceError::kNone) << dev.message();
   loop.Stop();
   return n;

@@ -404,12 +404,13 @@ TEST(HaplyDeviceTest, ServoLoopFallsBackToTheMouseWithTheReasonWhenUnplugged) {
   ASSERT_TRUE(WaitFor(
       [&] {
         Snapshot s;
-        return loop.ReadSnapshot(&s) && s.tick > 200 && s.device == DeviceKind::kStylus && s.engaged;
+        // Selected as the force device (kStylus, as the GUI does), it is named by its own kind.
+        return loop.ReadSnapshot(&s) && s.tick > 200 && s.device == DeviceKind::kHaply && s.engaged;
       },
       kFaultWait));
   board.SetFault(FakeHaplyFault::kUnplug);
   Snapshot last;
-  last.device = DeviceKind::kStylus;
+  last.device = DeviceKind::kHaply;
   ASSERT_TRUE(WaitFor(
       [&] {
         Snapshot s;
@@ -420,6 +421,7 @@ TEST(HaplyDeviceTest, ServoLoopFallsBackToTheMouseWithTheReasonWhenUnplugged) {
   loop.Stop();
   EXPECT_EQ(last.notice, Notice::kDeviceError);
   EXPECT_NE(std::string(last.message).find("unplugged"), std::string::npos) << last.message;
+  EXPECT_EQ(std::string(last.message).rfind("haply: ", 0), 0u) << last.message;  // the banner names the device
   EXPECT_EQ(last.f_D_sent, Eigen::Vector3d::Zero());
 }
 
@@ -434,7 +436,7 @@ TEST(HaplyDeviceTest, ServoTickRunsInsideTheExchangeAndAStallHandsItBack) {
   ServoLoopConfig cfg;
   cfg.sim.kind = engine::MechanismKind::kFiveBar;
   cfg.stylus_mapping = FitStylusMapping({-0.1, 0.0}, {0.2, 0.3}, dev.info());
-  cfg.start_device = DeviceKind::kStylus;
+  cfg.start_device = DeviceKind::kHaply;  // selected by its own kind: the force-device slot
   // Not a stall test: a test machine shared with parallel builds starves threads for a few hundred ms.
   cfg.scheduler_stall_timeout = kLoadedMachineStall;
   ServoLoop loop(cfg, ServoDevices{&mouse, nullptr, &dev});
@@ -448,7 +450,7 @@ TEST(HaplyDeviceTest, ServoTickRunsInsideTheExchangeAndAStallHandsItBack) {
       },
       kFaultWait));
   EXPECT_EQ(last.clock, LoopClock::kDeviceScheduler);
-  EXPECT_EQ(last.device, DeviceKind::kStylus);
+  EXPECT_EQ(last.device, DeviceKind::kHaply);
   board.SetFault(FakeHaplyFault::kStall);
   ASSERT_TRUE(WaitFor(
       [&] {

@@ -9,9 +9,15 @@
 
 namespace kinhaptics::haptics {
 
-/// Which device: the mouse (always there), the scripted hand (headless), the OpenHaptics stylus.
-enum class DeviceKind : std::uint8_t { kMouse, kScripted, kStylus };
+/// Which device: the mouse (always there), the scripted hand (headless), the OpenHaptics stylus, the Haply
+/// 2DIY pantograph. The stylus and the Haply are force devices: the servo loop runs either in its one
+/// force-device slot (ServoDevices::stylus) and reports the kind of the one there.
+enum class DeviceKind : std::uint8_t { kMouse, kScripted, kStylus, kHaply };
 std::string_view ToString(DeviceKind k);
+/// The kind named by s ("mouse", "scripted", "stylus", "haply"); false for any other text.
+bool ParseDeviceKind(std::string_view s, DeviceKind* k);
+/// True for the kinds that sit in the servo loop's force-device slot (kStylus, kHaply).
+constexpr bool IsForceDevice(DeviceKind k) { return k == DeviceKind::kStylus || k == DeviceKind::kHaply; }
 
 /// Why a device is not usable. Codes, not strings, so that they can cross threads in a snapshot.
 enum class DeviceError : std::uint8_t {

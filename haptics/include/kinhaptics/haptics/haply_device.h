@@ -28,8 +28,8 @@
 #include <vector>
 
 #include "kinhaptics/haptics/device.h"
+#include "kinhaptics/haptics/frame_link.h"
 #include "kinhaptics/haptics/haply_pantograph.h"
-#include "kinhaptics/haptics/lockfree.h"
 #include "kinhaptics/haptics/timing_stats.h"
 
 namespace kinhaptics::haptics {
@@ -107,8 +107,8 @@ class HaplyDevice final : public Device {
   bool Open() override;
   /// Zero torque, stops the I/O thread, closes the port. Safe to call twice.
   void Close() override;
-  /// The force-device slot of the servo loop (the stylus's): see the README.
-  DeviceKind kind() const override { return DeviceKind::kStylus; }
+  /// A kind of its own; the servo loop runs it in its force-device slot (the stylus's): see the README.
+  DeviceKind kind() const override { return DeviceKind::kHaply; }
   /// Valid after Open(): name, force envelope (motor torques through J over the box), box in D.
   const DeviceInfo& info() const override { return info_; }
   /// Newest handle state in D; buttons bit 0 always set (the 2DIY has no button: held whenever connected).
@@ -131,6 +131,14 @@ class HaplyDevice final : public Device {
   const DurationHistogram& answer_wait() const;
   /// Compute time of the I/O thread per exchange, excluding the wait for the answer [s] (same rule).
   const DurationHistogram& exchange_compute() const;
+  /// Of exchange_compute: the serial syscalls outside the answer wait (the stale-input read, the queue check
+  /// when one is due, the torque packet's write): the kernel's part [s] (same rule).
+  const DurationHistogram& exchange_syscalls() const;
+  /// Of exchange_compute: the frame hook (the servo tick run inside the exchange) [s] (same rule).
+  const DurationHistogram& exchange_hook() const;
+  /// exchange_compute less the syscalls and the hook: the driver's own work (torques, encoding, decoding,
+  /// the pantograph's kinematics, the velocity filter, bookkeeping) [s] (same rule).
+  const DurationHistogram& exchange_own() const;
   /// The I/O thread's CPU time per exchange (CLOCK_THREAD_CPUTIME_ID; the wait blocks and costs next to
   /// none) [s], when measure_cpu_time is set (same rule).
   const DurationHistogram& exchange_cpu() const;
@@ -145,12 +153,15 @@ class HaplyDevice final : public Device {
     std::size_t bytes = 0;      // bytes received (stale ones included)
     std::uint8_t first = 0;     // the first of them
   };
-  Xchg Exchange(const Eigen::Vector2d& tau, double timeout_s, Eigen::Vector2d* q, double* wait_s);
+  // check_queue: ask the kernel how much of ours the board has not read yet (needed only when the last
+  // exchange had no good answer: a good answer means the board read every packet before it).
+  Xchg Exchange(const Eigen::Vector2d& tau, double timeout_s, bool check_queue, Eigen::Vector2d* q,
+                double* wait_s, std::uint64_t* syscall_ns);
   void Fail(DeviceError e, const char* what, int err);
   void SendZeroBestEffort();
   Eigen::Vector2d TorquesFor(const Eigen::Vector3d& f_D) const;
   bool WriteAll(const std::uint8_t* buf, std::size_t n, double timeout_s);
-  bool Publish(const Eigen::Vector2d& q, double dt);  // false: the links cannot take q
+  bool Publish(const Eigen::Vector2d& q, double dt, std::uint64_t* hook_ns);  // false: the links cannot take q
 
   HaplyParams params_;
   mechanisms::FiveBar fb_;
@@ -163,11 +174,13 @@ class HaplyDevice final : public Device {
   std::atomic<std::uint64_t> frames_{0};
   std::atomic<std::uint64_t> bad_frames_total_{0};
   std::atomic<std::uint64_t> missed_total_{0};
-  TripleBuffer<DeviceState> state_out_;
-  TripleBuffer<Eigen::Vector3d> force_in_;
+  FrameLink link_;  // states out, forces in, the frame hook
   std::unique_ptr<DurationHistogram> wait_hist_;
   std::unique_ptr<DurationHistogram> compute_hist_;
   std::unique_ptr<DurationHistogram> cpu_hist_;
+  std::unique_ptr<DurationHistogram> syscall_hist_;
+  std::unique_ptr<DurationHistogram> hook_hist_;
+  std::unique_ptr<DurationHistogram> own_hist_;
   // I/O-thread state.
   PantographPose pose_;
   bool have_pose_ = false;
@@ -176,11 +189,7 @@ class HaplyDevice final : public Device {
   Eigen::Vector2d v_filtered_D_ = Eigen::Vector2d::Zero();
   Eigen::Vector3d force_cmd_ = Eigen::Vector3d::Zero();
   std::uint8_t rx_[64] = {};
-  std::atomic<const FrameHook*> hook_{nullptr};
-  std::atomic<bool> in_hook_{false};
-  DeviceState frame_state_;
-  Eigen::Vector3d frame_force_ = Eigen::Vector3d::Zero();
-  bool frame_force_set_ = false;
+  bool hook_force_ = false;  // the last frame's hook wrote the force for the next exchange
   // Servo-thread state.
   DeviceState last_state_;
   int reads_without_frame_ = 0;

@@ -28,8 +28,8 @@
 #include <string>
 
 #include "kinhaptics/haptics/device.h"
+#include "kinhaptics/haptics/frame_link.h"
 #include "kinhaptics/haptics/hd_api.h"
-#include "kinhaptics/haptics/lockfree.h"
 
 namespace kinhaptics::haptics {
 
@@ -100,18 +100,12 @@ class OpenHapticsDevice final : public Device {
   std::atomic<bool> forces_paused_{false};
   std::atomic<std::uint64_t> force_pauses_{0};
   int frames_since_force_error_ = 0;  // HD thread
-  TripleBuffer<DeviceState> state_out_;   // HD thread -> servo thread
-  TripleBuffer<Eigen::Vector3d> force_in_;  // servo thread -> HD thread
+  FrameLink link_;  // states out, forces in, the frame hook
   // HD-thread state.
   bool have_prev_ = false;
   Eigen::Vector3d p_prev_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d v_filtered_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d force_cmd_ = Eigen::Vector3d::Zero();
-  std::atomic<const FrameHook*> hook_{nullptr};
-  std::atomic<bool> in_hook_{false};
-  DeviceState frame_state_;                      // HD thread, during a hook call
-  Eigen::Vector3d frame_force_ = Eigen::Vector3d::Zero();
-  bool frame_force_set_ = false;
   // Servo-thread state.
   DeviceState last_state_;
   std::uint64_t last_fresh_ns_ = 0;  // when Read() last saw a new frame (0: none yet since Open())
