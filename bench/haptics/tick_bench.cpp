@@ -91,6 +91,40 @@ void Report(const char* name, kh::engine::MechanismKind kind, kh::engine::Behavi
   if (compare && !rig.loop->last().compare) std::printf("%-28s the compare ghost did not run\n", name);
 }
 
+// The same tick at the servo cadence: one per millisecond on absolute deadlines, the thread asleep in between
+// (clock_nanosleep, as the Haply's I/O thread and the loop's own thread do) or spinning on the clock. What a
+// tick costs once its caches have gone cold in a millisecond of sleep, apart from any device.
+void ReportPaced(const char* name, int ticks, bool spin) {
+  Rig rig(kh::engine::MechanismKind::kFiveBar, kh::engine::Behaviour::kDynamic);
+  for (int i = 0; i < 2000; ++i) rig.Tick();  // warm-up
+  std::vector<double> wall(static_cast<std::size_t>(ticks));
+  timespec next{};
+  clock_gettime(CLOCK_MONOTONIC, &next);
+  for (int i = 0; i < ticks; ++i) {
+    next.tv_nsec += 1000000;
+    if (next.tv_nsec >= 1000000000) {
+      next.tv_nsec -= 1000000000;
+      ++next.tv_sec;
+    }
+    if (spin) {
+      timespec now{};
+      do {
+        clock_gettime(CLOCK_MONOTONIC, &now);
+      } while (now.tv_sec < next.tv_sec || (now.tv_sec == next.tv_sec && now.tv_nsec < next.tv_nsec));
+    } else {
+      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) != 0) {
+      }
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    rig.Tick();
+    const auto t1 = std::chrono::steady_clock::now();
+    wall[static_cast<std::size_t>(i)] = std::chrono::duration<double, std::micro>(t1 - t0).count();
+  }
+  std::printf("%-28s wall ticks %7d  median %7.2f us  p99 %7.2f us  p99.9 %7.2f us  max %8.2f us\n", name, ticks,
+              Percentile(wall, 0.5), Percentile(wall, 0.99), Percentile(wall, 0.999),
+              *std::max_element(wall.begin(), wall.end()));
+}
+
 // The Haply against the stand-in board, the hand walking a 6 mm square about the box's centre; the servo loop
 // (five-bar, dynamic) ticks inside the device's I/O thread (LoopClock::kDeviceScheduler).
 void ReportHaply(double seconds) {
@@ -183,6 +217,9 @@ int main(int argc, char** argv) {
   Report("fivebar kin + dyn ghost", kh::engine::MechanismKind::kFiveBar, kh::engine::Behaviour::kKinematic, ticks, true);
   Report("serial dyn + kin ghost", kh::engine::MechanismKind::kSerial, kh::engine::Behaviour::kDynamic, ticks, true);
   Report("serial kin + dyn ghost", kh::engine::MechanismKind::kSerial, kh::engine::Behaviour::kKinematic, ticks, true);
+  std::printf("The five-bar dynamic tick at 1 kHz (one per ms, absolute deadlines):\n");
+  ReportPaced("fivebar dyn, asleep between", std::min(ticks, 10000), false);
+  ReportPaced("fivebar dyn, spinning between", std::min(ticks, 10000), true);
   const char* haply_s = std::getenv("KINHAPTICS_BENCH_HAPLY_SECONDS");
   ReportHaply(haply_s != nullptr ? std::max(1.0, std::atof(haply_s)) : 10.0);
   benchmark::Initialize(&argc, argv);

@@ -157,7 +157,7 @@ void App::ApplyScene(const scenes::Scene& scene) {
 std::optional<std::string> App::ReconnectStylus() {
   if (!stylus_) return std::string("stylus: not probed (this run does not use OpenHaptics)");
   for (const auto& sp : sides_) {
-    if (sp->snap.device == haptics::DeviceKind::kStylus && sp->snap.device_error == haptics::DeviceError::kNone) {
+    if (haptics::IsForceDevice(sp->snap.device) && sp->snap.device_error == haptics::DeviceError::kNone) {
       return std::string("stylus: working; nothing to reconnect");
     }
   }
@@ -788,7 +788,7 @@ void App::FlushCommands(double now_s) {
     Side& s = *sp;
     // The stylus moves to this loop only once the other loop has let go of it (one reader per device).
     const bool device_now =
-        s.device_pending && sides_[1 - s.index]->snap.device != haptics::DeviceKind::kStylus;
+        s.device_pending && !haptics::IsForceDevice(sides_[1 - s.index]->snap.device);
     // Parameters reach the loop at most every kParamsSendInterval: each kSetParams rebuilds the simulation on
     // the servo thread, and a slider would otherwise ask for it every frame. Not when the device changes with
     // them: the stylus must never run on the springs of the panel before their cap (LoopParams) is in force,
@@ -915,7 +915,7 @@ void App::BuildCursor() {
   bool stylus = false;
   for (const auto& sp : sides_) {
     // A stylus drives its mechanism's cursor (its button catches, in the servo loop).
-    if (caught_ < 0 && sp->snap.device == haptics::DeviceKind::kStylus) {
+    if (caught_ < 0 && haptics::IsForceDevice(sp->snap.device)) {
       m = sp->index;
       stylus = true;
     }
@@ -1106,6 +1106,7 @@ std::string App::StatusJson() const {
   j["case_mechanism"] = current_case_ >= 0 ? std::string(engine::ToString(scene_.cases[static_cast<std::size_t>(current_case_)].mechanism)) : "";
   {
     json st = {{"found", stylus_found_}, {"status", stylus_status_}};
+    if (stylus_) st["kind"] = std::string(haptics::ToString(stylus_->kind()));  // "stylus" or "haply"
     if (stylus_found_) {
       const Side& s = *sides_[stylus_side_];
       const haptics::WorkspaceMapping map = StylusMapping(s);

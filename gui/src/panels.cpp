@@ -598,7 +598,9 @@ void App::MoveStylusTo(int side) {
 
 void App::PanelDevice() {
   if (!Header("Device", ImGuiTreeNodeFlags_DefaultOpen)) return;
-  ImGui::TextWrapped("stylus: %s", stylus_status_.c_str());
+  // The force device by its own kind: the OpenHaptics stylus or the Haply.
+  const std::string dev = stylus_ ? std::string(haptics::ToString(stylus_->kind())) : std::string("stylus");
+  ImGui::TextWrapped("%s: %s", dev.c_str(), stylus_status_.c_str());
   ImGui::TextWrapped("Haply ports: %s%s", haply_ports_.c_str(),
                      options_.haply_port.empty() ? " (kinhaptics gui --haply PORT)" : "");
   if (!device_error_.empty()) ErrorText(device_error_);
@@ -609,7 +611,7 @@ void App::PanelDevice() {
   }
   if (stylus_found_) {
     int side = stylus_side_;
-    ImGui::Text("stylus drives:");
+    ImGui::Text("%s drives:", dev.c_str());
     ImGui::SameLine();
     bool changed = ImGui::RadioButton("serial", &side, kSerial);
     ImGui::SameLine();
@@ -618,14 +620,14 @@ void App::PanelDevice() {
     const Side& s = *sides_[stylus_side_];
     const haptics::WorkspaceMapping map = StylusMapping(s);
     const engine::SimulationParams lp = LoopParams(s);
-    ImGui::Text("1 mm of the stylus = %.2f mm of the scene; forces 1:1", map.scale);
+    ImGui::Text("1 mm of the %s = %.2f mm of the scene; forces 1:1", dev.c_str(), map.scale);
     ImGui::Text("its forces: %.2f N continuous, %.2f N peak", stylus_->info().max_continuous_force,
                 stylus_->info().max_peak_force);
     if (lp.coupler.stiffness < s.params.coupler.stiffness) {
-      ImGui::TextWrapped("coupler K %.0f -> %.0f N/m, friction spring %.0f N/m: felt at %.0f N/m, half the stylus' "
+      ImGui::TextWrapped("coupler K %.0f -> %.0f N/m, friction spring %.0f N/m: felt at %.0f N/m, half the %s' "
                          "%.0f N/m",
                          s.params.coupler.stiffness, lp.coupler.stiffness, lp.friction_stiffness,
-                         std::max(lp.coupler.stiffness, lp.friction_stiffness) * map.scale,
+                         std::max(lp.coupler.stiffness, lp.friction_stiffness) * map.scale, dev.c_str(),
                          stylus_->info().max_stiffness);
     }
   }
@@ -708,12 +710,18 @@ void App::PanelEvaluation() {
     std::sort(v.begin(), v.end());
     return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
   };
-  const double mm = median(haptics::DeviceKind::kMouse), ms = median(haptics::DeviceKind::kStylus);
-  if (mm > 0 && ms > 0) {
-    ImGui::Text("median time: mouse %.2f s, stylus %.2f s, ratio %.2f", mm, ms, mm / ms);
-  } else {
-    ImGui::TextDisabled("mouse vs stylus: needs reached trials with both devices");
+  // Each force device against the mouse, side by side.
+  const double mm = median(haptics::DeviceKind::kMouse);
+  bool any = false;
+  for (const haptics::DeviceKind d : {haptics::DeviceKind::kStylus, haptics::DeviceKind::kHaply}) {
+    const double ms = median(d);
+    if (mm > 0 && ms > 0) {
+      const std::string name(haptics::ToString(d));
+      ImGui::Text("median time: mouse %.2f s, %s %.2f s, ratio %.2f", mm, name.c_str(), ms, mm / ms);
+      any = true;
+    }
   }
+  if (!any) ImGui::TextDisabled("mouse vs stylus or haply: needs reached trials with both devices");
 }
 
 void App::PanelView() {

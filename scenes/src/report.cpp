@@ -170,10 +170,14 @@ Report ComputeReport(const std::vector<TrialResult>& rows) {
       }
       rep.groups.push_back(g);
     }
-    // Mouse against stylus (every feedback setting), then feedback on against off per device.
-    const auto mouse = reached_by_device.find("mouse"), stylus = reached_by_device.find("stylus");
-    if (mouse != reached_by_device.end() && stylus != reached_by_device.end()) {
-      rep.comparisons.push_back(Compare(key, "mouse", mouse->second, "stylus", stylus->second));
+    // The devices side by side (every feedback setting): the mouse against each force device, the stylus
+    // against the Haply; then feedback on against off per device.
+    constexpr std::pair<const char*, const char*> kPairs[] = {{"mouse", "stylus"}, {"mouse", "haply"}, {"stylus", "haply"}};
+    for (const auto& [a_name, b_name] : kPairs) {
+      const auto a = reached_by_device.find(a_name), b = reached_by_device.find(b_name);
+      if (a != reached_by_device.end() && b != reached_by_device.end()) {
+        rep.comparisons.push_back(Compare(key, a_name, a->second, b_name, b->second));
+      }
     }
     for (const auto& [device, unused] : reached_by_device) {
       const auto on = reached_by_condition.find({device, true}), off = reached_by_condition.find({device, false});

@@ -28,6 +28,7 @@ using GroupKey = std::tuple<std::string, std::string, std::string, std::string>;
 Color DeviceColor(const std::string& device) {
   if (device == "mouse") return kMouseColor;
   if (device == "stylus") return kStylusColor;
+  if (device == "haply") return kHaplyColor;
   return kScriptedColor;
 }
 
@@ -160,7 +161,10 @@ std::optional<std::string> WriteReportPlot(const Report& report, const std::vect
       std::max(1, (std::min(static_cast<int>(facets.size()), kPlotFacetsPerPage) + cols - 1) / cols);
   const double width = 2 * kMargin + cols * kFacetW;
   const int legend_cols = cols >= 3 ? 5 : 2;
-  const double kLegendH = cols >= 3 ? 34 : 64;
+  // The Haply's two legend entries only when it has trials here: one more legend row.
+  const bool haply = std::any_of(report.groups.begin(), report.groups.end(),
+                                 [](const ReportGroup& g) { return g.device == "haply"; });
+  const double kLegendH = (cols >= 3 ? 34 : 64) + (haply ? (cols >= 3 ? 20 : 32) : 0);
   const double height = kMargin + kTitleH + rows_per_page * kFacetH + kLegendH + kMargin;
 
   std::unique_ptr<Figure> fig;
@@ -198,13 +202,16 @@ std::optional<std::string> WriteReportPlot(const Report& report, const std::vect
       DrawFacet(*fig, facets[i], times, kMargin + (k % cols) * kFacetW, kMargin + kTitleH + (k / cols) * kFacetH);
     }
     const double ly = height - kMargin - kLegendH + 6;
-    fig->Legend(kMargin, ly,
-                {{"mouse, feedback on", LegendItem::Kind::kDot, {}, kMouseColor},
-                 {"mouse, feedback off", LegendItem::Kind::kRing, {}, kMouseColor},
-                 {"stylus, feedback on", LegendItem::Kind::kDot, {}, kStylusColor},
-                 {"stylus, feedback off", LegendItem::Kind::kRing, {}, kStylusColor},
-                 {"median", LegendItem::Kind::kLine, LineStyle{kInk, 2.5}}},
-                legend_cols);
+    std::vector<LegendItem> legend{{"mouse, feedback on", LegendItem::Kind::kDot, {}, kMouseColor},
+                                   {"mouse, feedback off", LegendItem::Kind::kRing, {}, kMouseColor},
+                                   {"stylus, feedback on", LegendItem::Kind::kDot, {}, kStylusColor},
+                                   {"stylus, feedback off", LegendItem::Kind::kRing, {}, kStylusColor},
+                                   {"median", LegendItem::Kind::kLine, LineStyle{kInk, 2.5}}};
+    if (haply) {
+      legend.push_back({"haply, feedback on", LegendItem::Kind::kDot, {}, kHaplyColor});
+      legend.push_back({"haply, feedback off", LegendItem::Kind::kRing, {}, kHaplyColor});
+    }
+    fig->Legend(kMargin, ly, legend, legend_cols);
   }
   return fig->Finish();
 }

@@ -1,6 +1,7 @@
 // The results CSV: append with fsync, read keeping every complete row.
 #include "kinhaptics/scenes/results.h"
 
+#include "kinhaptics/haptics/device.h"
 #include "kinhaptics/scenes/input_file.h"
 #include "kinhaptics/scenes/scene.h"
 
@@ -384,7 +385,13 @@ std::optional<std::string> ParseResults(const std::string& text, const std::stri
                      {"force_error_max_n", &r.force_error_max_n, 0.0, 1e6}};
       // Schema 1 rows end at force_max_n; the later columns stay 0.
       const int numeric = columns - 9;
-      if (!ParseBool(fields[6], r.force_feedback)) problem = "force_feedback is not 0 or 1";
+      haptics::DeviceKind kind{};
+      if (!haptics::ParseDeviceKind(r.device, &kind)) {
+        problem = "device must be mouse, scripted, stylus or haply (got '";
+        problem += Printable(r.device);
+        problem += "')";
+      }
+      if (problem.empty() && !ParseBool(fields[6], r.force_feedback)) problem = "force_feedback is not 0 or 1";
       if (problem.empty() && !ParseBool(fields[8], r.reached)) problem = "reached is not 0 or 1";
       for (int k = 0; k < numeric && problem.empty(); ++k) {
         const std::string& cell = fields[9 + static_cast<std::size_t>(k)];

@@ -188,8 +188,15 @@ std::string TraceHeader() {
 }
 
 RunSummary RunCase(const Scene& scene, const RunOptions& o) {
-  if (o.device != "scripted") {
-    throw std::invalid_argument("--device: only \"scripted\" runs headless, got \"" + o.device + "\"");
+  haptics::DeviceKind kind{};
+  if (!haptics::ParseDeviceKind(o.device, &kind) || kind != haptics::DeviceKind::kScripted) {
+    std::string why = "--device: only \"scripted\" runs headless";
+    why += haptics::ParseDeviceKind(o.device, &kind) ? " (the mouse, the stylus and the haply need the GUI)"
+                                                     : " (the devices: mouse, scripted, stylus, haply)";
+    why += ", got \"";
+    why += o.device;
+    why += "\"";
+    throw std::invalid_argument(why);
   }
   const StudyCase& c = FindCase(scene, o);
   const MechanismSetup& setup = scene.Setup(c.mechanism);

@@ -45,7 +45,8 @@ TEST(HaplyDrag, FoundDrivingTheFiveBarOnTheFittedMapping) {
   ASSERT_TRUE(s["found"].get<bool>()) << s.dump();
   EXPECT_NE(s["status"].get<std::string>().find("Haply"), std::string::npos) << s.dump();
   EXPECT_EQ(s["side"].get<std::string>(), "fivebar");
-  EXPECT_EQ(s["loop_device"].get<std::string>(), "stylus");
+  EXPECT_EQ(s["kind"].get<std::string>(), "haply");
+  EXPECT_EQ(s["loop_device"].get<std::string>(), "haply");  // a device kind of its own, not "stylus"
   // The GUI fitted the mapping the hand's path was planned with.
   EXPECT_NEAR(s["scale"].get<double>(), tr["mapping"]["scale"].get<double>(), 1e-9);
   EXPECT_NEAR(s["offset_W"][0].get<double>(), tr["mapping"]["offset_W"][0].get<double>(), 1e-9);
@@ -128,7 +129,11 @@ TEST(HaplyStall, ZeroTorqueFellBackToTheMouseWithTheReasonOnScreen) {
   ASSERT_TRUE(st.contains("stylus"));
   EXPECT_EQ(st["stylus"]["loop_device"].get<std::string>(), "mouse");
   bool said = false;
-  for (const auto& e : st["errors"]) said = said || e.get<std::string>().find("board stopped answering") != std::string::npos;
+  for (const auto& e : st["errors"]) {
+    // The banner names the device by its own kind: "haply board stopped answering" (or "haply: ...").
+    const std::string text = e.get<std::string>();
+    said = said || (text.find("board stopped answering") != std::string::npos && text.find("haply") != std::string::npos);
+  }
   EXPECT_TRUE(said) << st["errors"].dump();
 }
 

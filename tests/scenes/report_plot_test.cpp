@@ -52,6 +52,19 @@ TEST(ReportPlotTest, ConditionsInTheDevicesColours) {
   EXPECT_GT(test::CountGreyLevels(p), 20);      // anti-aliased text
 }
 
+TEST(ReportPlotTest, HaplyTrialsInTheirOwnColour) {
+  test::TempPath png("plot_haply.png"), without("plot_no_haply.png");
+  const std::vector<TrialResult> rows{Trial("mouse", true, 5), Trial("stylus", true, 3), Trial("haply", true, 4),
+                                      Trial("haply", false, 4.5)};
+  ASSERT_FALSE(Plot(rows, png.str()).has_value());
+  const test::Pixels p = test::LoadPng(png.str());
+  ASSERT_GT(p.width, 0);
+  EXPECT_GT(CountColour(p, kHaplyColor), 20);  // haply dots, ring, box, labels and legend
+  const std::vector<TrialResult> no_haply{Trial("mouse", true, 5), Trial("stylus", true, 3)};
+  ASSERT_FALSE(Plot(no_haply, without.str()).has_value());
+  EXPECT_EQ(CountColour(test::LoadPng(without.str()), kHaplyColor), 0);  // no legend entry without its trials
+}
+
 TEST(ReportPlotTest, SvgIsXmlAndPdfRenders) {
   const std::vector<TrialResult> rows{Trial("mouse", true, 5), Trial("stylus", true, 3)};
   test::TempPath svg("plot.svg"), pdf("plot.pdf");

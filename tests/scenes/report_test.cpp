@@ -81,6 +81,31 @@ const Comparison* FindComparison(const Report& r, const std::string& mech, const
   return nullptr;
 }
 
+// The Haply is a device of its own: its own group, beside the mouse and the stylus in the same case, and
+// compared with each of them.
+TEST(ReportTest, HaplyIsAGroupOfItsOwnComparedWithTheMouseAndTheStylus) {
+  std::vector<TrialResult> v = SmallLog();
+  for (double t : {2.0, 2.5, 3.0}) v.push_back(Trial("serial", "smooth", "haply", true, t));
+  const Report r = ComputeReport(v);
+  const ReportGroup* h = Find(r, "serial", "haply", true);
+  ASSERT_NE(h, nullptr);
+  EXPECT_EQ(h->n, 3);
+  EXPECT_NEAR(h->median, 2.5, kTol);
+  ASSERT_NE(Find(r, "serial", "stylus", true), nullptr);  // the stylus keeps its own group
+  EXPECT_EQ(Find(r, "serial", "stylus", true)->n, 3);
+  // serial: mouse vs stylus, mouse vs haply, stylus vs haply, stylus on vs off; fivebar: mouse vs stylus.
+  ASSERT_EQ(r.comparisons.size(), 5u);
+  int haply_pairs = 0;
+  for (const auto& c : r.comparisons) {
+    if (c.mechanism != "serial" || c.b != "haply") continue;
+    ++haply_pairs;
+    EXPECT_TRUE(c.a == "mouse" || c.a == "stylus") << c.a;
+    EXPECT_NEAR(c.median_b, 2.5, kTol);
+    EXPECT_NEAR(c.median_a, c.a == "mouse" ? 5.5 : 3.75, kTol);
+  }
+  EXPECT_EQ(haply_pairs, 2);
+}
+
 TEST(ReportTest, MouseAgainstStylusAndFeedbackOnAgainstOff) {
   const Report r = ComputeReport(SmallLog());
   // serial: mouse vs stylus, stylus on vs off; fivebar: mouse vs stylus.

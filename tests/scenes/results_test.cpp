@@ -326,6 +326,42 @@ TEST(ResultsTest, SchemaOneIsReadButNotAppendedTo) {
   EXPECT_EQ(rf.rows.size(), 1u);  // unchanged
 }
 
+// The Haply has a device kind of its own: written and read back as "haply", next to the older kinds, in
+// schema 2 and in a schema-1 file; a device the program does not know is dropped naming the column.
+TEST(ResultsTest, HaplyTrialsReadBackAndUnknownDevicesAreDropped) {
+  test::TempPath file("haply.csv");
+  for (const char* d : {"mouse", "stylus", "haply", "scripted"}) {
+    TrialResult r = Row(d, 4);
+    r.device = d;
+    ASSERT_FALSE(AppendResult(file.str(), r).has_value());
+  }
+  ResultsFile rf;
+  ASSERT_FALSE(ReadResults(file.str(), &rf).has_value());
+  ASSERT_EQ(rf.rows.size(), 4u);
+  EXPECT_TRUE(rf.problems.empty());
+  TrialResult want = Row("haply", 4);
+  want.device = "haply";
+  ExpectSame(rf.rows[2], want);
+
+  const std::string v1_columns =
+      "timestamp,participant,scene,case,mechanism,device,force_feedback,behaviour,reached,time_s,index_min,"
+      "index_max,path_length_m,force_max_n";
+  std::string v1_row = FormatResultRow(want);
+  for (int k = 0; k < 4; ++k) v1_row.resize(v1_row.rfind(','));
+  ASSERT_FALSE(ParseResults(v1_columns + "\n" + v1_row + "\n", "v1.csv", &rf).has_value());
+  ASSERT_EQ(rf.rows.size(), 1u);
+  EXPECT_EQ(rf.rows[0].device, "haply");
+
+  TrialResult other = Row("p", 4);
+  other.device = "Haply2";
+  ASSERT_FALSE(ParseResults(ResultsHeader() + "\n" + FormatResultRow(want) + "\n" + FormatResultRow(other) + "\n",
+                            "r.csv", &rf)
+                   .has_value());
+  ASSERT_EQ(rf.rows.size(), 1u);
+  ASSERT_EQ(rf.problems.size(), 1u);
+  EXPECT_EQ(rf.problems[0], "r.csv:4: device must be mouse, scripted, stylus or haply (got 'Haply2'), dropped");
+}
+
 TEST(ResultsTest, NewerSchemaIsRefused) {
   test::TempPath file("v9.csv");
   test::WriteFile(file.str(), "#kinhaptics-results schema=9\nsomething,else\n1,2\n");

@@ -165,6 +165,7 @@ TEST(RunnerObstaclesTest, SceneReadsCollideLinksAndCapsTheObstacles) {
 TEST(RunnerObstaclesTest, ResultsRowRoundTripsTheObstacleColumns) {
   TrialResult t;
   t.timestamp = "2026-12-15T19:00:00Z";
+  t.device = "scripted";  // the reader drops a row whose device is none of the kinds
   t.obstacle_contacts = 3;
   t.obstacle_penetration_max_m = 0.00042;
   ResultsFile f;

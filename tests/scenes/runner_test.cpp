@@ -224,6 +224,20 @@ TEST(RunnerTest, UnknownCaseOrDeviceThrowsNamingTheFlag) {
   o.case_name.clear();
   o.device = "stylus";
   EXPECT_THROW(RunCase(DefaultScene(), o), std::invalid_argument);
+  for (const char* d : {"haply", "joystick"}) {
+    o.device = d;
+    try {
+      RunCase(DefaultScene(), o);
+      ADD_FAILURE() << "no throw for " << d;
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind("--device: only \"scripted\" runs headless", 0), 0u) << what;
+      EXPECT_NE(what.find(d == std::string("haply") ? "the haply need the GUI" : "mouse, scripted, stylus, haply"),
+                std::string::npos)
+          << what;
+      EXPECT_NE(what.find(std::string("got \"") + d + "\""), std::string::npos) << what;
+    }
+  }
 }
 
 TEST(RunnerTest, DefaultCaseHeadlessPrintsOneJsonLine) {

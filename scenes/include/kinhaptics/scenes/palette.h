@@ -46,9 +46,11 @@ inline constexpr Color kNoAspectColor{0.42, 0.42, 0.42};
 /// Aspect k's tint: legend.h's kAspectTints[k % 12], as the GUI paints it. The modes layer uses them too.
 inline constexpr Color AspectTint(std::size_t k) { return ToColor(kAspectTints[k % kAspectTints.size()]); }
 
-/// Input devices in the report's figures (mouse blue, stylus orange, scripted hand grey: Okabe-Ito).
+/// Input devices in the report's figures (mouse blue, stylus orange, Haply bluish green, scripted hand grey:
+/// Okabe-Ito).
 inline constexpr Color kMouseColor{0.0, 0.45, 0.70};
 inline constexpr Color kStylusColor{0.90, 0.62, 0.0};
+inline constexpr Color kHaplyColor{0.0, 0.62, 0.45};
 inline constexpr Color kScriptedColor{0.45, 0.45, 0.45};
 
 /// Green (definer 1, safe) to red (definer 0, dangerous) through yellow, the cue colour of docs/CONVENTIONS.md: the

@@ -29,7 +29,7 @@ struct TrialResult {
   std::string scene;          ///< scene file
   std::string case_name;      ///< study case name
   std::string mechanism;      ///< "serial" | "fivebar"
-  std::string device;         ///< "mouse" | "stylus" | "scripted"
+  std::string device;         ///< "mouse" | "stylus" | "haply" | "scripted" (haptics::ToString(DeviceKind))
   bool force_feedback = true; ///< force feedback on (1) or off (0)
   std::string behaviour;      ///< "kinematic" | "dynamic"
   bool reached = false;       ///< the target was reached before the time-out
