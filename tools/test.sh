@@ -14,7 +14,7 @@ tools/build.sh
 if [ ! -f build-tsan/build.ninja ]; then
   cmake --preset tsan >/dev/null
 fi
-cmake --build build-tsan -j "$jobs" --target haptics_tests haptics_alloc_tests
+cmake --build build-tsan -j "$jobs" --target haptics_tests haptics_alloc_tests haply_tests haply_alloc_tests
 (cd build-tsan && TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
    ctest -j "$jobs" --output-on-failure --timeout 300 -L servo)
 

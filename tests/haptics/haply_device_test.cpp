@@ -472,6 +472,42 @@ TEST(HaplyDeviceTest, ServoTickRunsInsideTheExchangeAndAStallHandsItBack) {
   EXPECT_EQ(board.Observe().tau_last_since_fault, Eigen::Vector2d::Zero());
 }
 
+// Each exchange's time outside the answer wait is split into the serial syscalls (the kernel's part), the
+// frame hook (the servo tick run inside the exchange) and the driver's own work; every exchange is in each.
+TEST(HaplyDeviceTest, ExchangeTimeSplitsIntoSyscallsTickAndOwnWork) {
+  FakeHaplyBoard board(FakeHaplyConfig{});
+  ASSERT_TRUE(board.Start());
+  HaplyDevice dev(ParamsFor(board));
+  ASSERT_TRUE(dev.Open()) << dev.message();
+  MouseDevice mouse;
+  ServoLoopConfig cfg;
+  cfg.sim.kind = engine::MechanismKind::kFiveBar;
+  cfg.stylus_mapping = FitStylusMapping({-0.1, 0.0}, {0.2, 0.3}, dev.info());
+  cfg.start_device = DeviceKind::kHaply;
+  cfg.scheduler_stall_timeout = kLoadedMachineStall;
+  ServoLoop loop(cfg, ServoDevices{&mouse, nullptr, &dev});
+  loop.Start(LoopClock::kDeviceScheduler);
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        Snapshot s;
+        return loop.ReadSnapshot(&s) && s.tick > 300;
+      },
+      kFaultWait));
+  loop.Stop();
+  dev.Close();  // the histograms are read with the I/O thread stopped
+  const DurationHistogram& all = dev.exchange_compute();
+  ASSERT_GT(all.count(), 300u);
+  EXPECT_EQ(dev.exchange_syscalls().count(), all.count());
+  EXPECT_EQ(dev.exchange_hook().count(), all.count());
+  EXPECT_EQ(dev.exchange_own().count(), all.count());
+  EXPECT_GT(dev.exchange_syscalls().Percentile(0.5), 0.0);  // a read and a write each exchange
+  EXPECT_GT(dev.exchange_hook().Percentile(0.5), 0.0);      // the servo tick ran inside the exchange
+  EXPECT_GE(dev.exchange_own().Percentile(0.5), 0.0);
+  // The parts are disjoint pieces of the whole (1 us bins).
+  EXPECT_LE(dev.exchange_hook().Percentile(0.5), all.Percentile(0.5) + 1e-6);
+  EXPECT_LE(dev.exchange_syscalls().Percentile(0.5), all.Percentile(0.5) + 1e-6);
+}
+
 TEST(HaplyPortsTest, KnownUsbIdsFromSysfsElseEveryTtyAcm) {
   namespace fs = std::filesystem;
   const fs::path root = fs::temp_directory_path() / ("haply_ports_" + std::to_string(getpid()));
