@@ -479,21 +479,22 @@ TEST(HaplyDeviceTest, ExchangeTimeSplitsIntoSyscallsTickAndOwnWork) {
   ASSERT_TRUE(board.Start());
   HaplyDevice dev(ParamsFor(board));
   ASSERT_TRUE(dev.Open()) << dev.message();
-  MouseDevice mouse;
-  ServoLoopConfig cfg;
-  cfg.sim.kind = engine::MechanismKind::kFiveBar;
-  cfg.stylus_mapping = FitStylusMapping({-0.1, 0.0}, {0.2, 0.3}, dev.info());
-  cfg.start_device = DeviceKind::kHaply;
-  cfg.scheduler_stall_timeout = kLoadedMachineStall;
-  ServoLoop loop(cfg, ServoDevices{&mouse, nullptr, &dev});
-  loop.Start(LoopClock::kDeviceScheduler);
-  ASSERT_TRUE(WaitFor(
-      [&] {
-        Snapshot s;
-        return loop.ReadSnapshot(&s) && s.tick > 300;
-      },
-      kFaultWait));
-  loop.Stop();
+  {
+    MouseDevice mouse;
+    ServoLoopConfig cfg;
+    cfg.sim.kind = engine::MechanismKind::kFiveBar;
+    cfg.stylus_mapping = FitStylusMapping({-0.1, 0.0}, {0.2, 0.3}, dev.info());
+    cfg.start_device = DeviceKind::kHaply;
+    cfg.scheduler_stall_timeout = kLoadedMachineStall;  // not a stall test
+    ServoLoop loop(cfg, ServoDevices{&mouse, nullptr, &dev});
+    loop.Start(LoopClock::kDeviceScheduler);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(kFaultWait);
+    Snapshot s;
+    while (!(loop.ReadSnapshot(&s) && s.tick > 300) && std::chrono::steady_clock::now() < until) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    loop.Stop();
+  }
   dev.Close();  // the histograms are read with the I/O thread stopped
   const DurationHistogram& all = dev.exchange_compute();
   ASSERT_GT(all.count(), 300u);
