@@ -571,7 +571,7 @@ void App::BuildCursor() {
   bool stylus = false;
   for (const auto& sp : sides_) {
     // A stylus drives its mechanism's cursor (its button catches, in the servo loop).
-    if (caught_ < 0 && sp->snap.device == haptics::DeviceKind::kStylus) {
+    if (caught_ < 0 && haptics::IsForceDevice(sp->snap.device)) {
       m = sp->index;
       stylus = true;
     }

@@ -104,7 +104,7 @@ void Session::ApplyScene(const scenes::Scene& scene) {
 std::optional<std::string> Session::ReconnectStylus() {
   if (!stylus_) return std::string("stylus: not probed (this run does not use OpenHaptics)");
   for (const auto& sp : sides_) {
-    if (sp->snap.device == haptics::DeviceKind::kStylus && sp->snap.device_error == haptics::DeviceError::kNone) {
+    if (haptics::IsForceDevice(sp->snap.device) && sp->snap.device_error == haptics::DeviceError::kNone) {
       return std::string("stylus: working; nothing to reconnect");
     }
   }
@@ -328,7 +328,7 @@ void Session::FlushCommands(double now_s) {
     Side& s = *sp;
     // The stylus moves to this loop only once the other loop has let go of it (one reader per device).
     const bool device_now =
-        s.device_pending && sides_[1 - s.index]->snap.device != haptics::DeviceKind::kStylus;
+        s.device_pending && !haptics::IsForceDevice(sides_[1 - s.index]->snap.device);
     // Parameters reach the loop at most every kParamsSendInterval: each kSetParams rebuilds the simulation on
     // the servo thread, and a slider would otherwise ask for it every frame. Not when the device changes with
     // them: the stylus must never run on the springs of the panel before their cap (LoopParams) is in force,

@@ -49,6 +49,7 @@ std::string App::StatusJson() const {
   j["case_mechanism"] = current_case_ >= 0 ? std::string(engine::ToString(scene_.cases[static_cast<std::size_t>(current_case_)].mechanism)) : "";
   {
     json st = {{"found", stylus_found_}, {"status", stylus_status_}};
+    if (stylus_) st["kind"] = std::string(haptics::ToString(stylus_->kind()));  // "stylus" or "haply"
     if (stylus_found_) {
       const Side& s = *sides_[stylus_side_];
       const haptics::WorkspaceMapping map = StylusMapping(s);

@@ -398,13 +398,14 @@ TEST(HaplyDeviceTest, ServoLoopFallsBackToTheMouseWithTheReasonWhenUnplugged) {
   loop.Start();
   Snapshot last;
   ASSERT_TRUE(WaitForSnapshot(loop, &last, [](const Snapshot& s) {
-    return s.tick > 200 && s.device == DeviceKind::kStylus && s.engaged;
+    return s.tick > 200 && s.device == DeviceKind::kHaply && s.engaged;  // named by its own kind
   }));
   board.SetFault(FakeHaplyFault::kUnplug);
   ASSERT_TRUE(WaitForSnapshot(loop, &last, [](const Snapshot& s) { return s.device == DeviceKind::kMouse; }));
   loop.Stop();
   EXPECT_EQ(last.notice, Notice::kDeviceError);
   EXPECT_NE(std::string(last.message).find("unplugged"), std::string::npos) << last.message;
+  EXPECT_EQ(std::string(last.message).rfind("haply: ", 0), 0u) << last.message;  // the banner names the device
   EXPECT_EQ(last.f_D_sent, Eigen::Vector3d::Zero());
 }
 
@@ -416,12 +417,14 @@ TEST(HaplyDeviceTest, ServoTickRunsInsideTheExchangeAndAStallHandsItBack) {
   HaplyDevice dev(ParamsFor(board));
   ASSERT_TRUE(dev.Open()) << dev.message();
   MouseDevice mouse;
-  ServoLoop loop(StylusLoopConfig(dev), ServoDevices{&mouse, nullptr, &dev});
+  ServoLoopConfig cfg = StylusLoopConfig(dev);
+  cfg.start_device = DeviceKind::kHaply;  // selected by its own kind: the force-device slot
+  ServoLoop loop(cfg, ServoDevices{&mouse, nullptr, &dev});
   loop.Start(LoopClock::kDeviceScheduler);
   Snapshot last;
   ASSERT_TRUE(WaitForSnapshot(loop, &last, [](const Snapshot& s) { return s.tick > 200; }));
   EXPECT_EQ(last.clock, LoopClock::kDeviceScheduler);
-  EXPECT_EQ(last.device, DeviceKind::kStylus);
+  EXPECT_EQ(last.device, DeviceKind::kHaply);
   board.SetFault(FakeHaplyFault::kStall);
   ASSERT_TRUE(WaitForSnapshot(loop, &last, [](const Snapshot& s) { return s.device == DeviceKind::kMouse; }));
   const std::uint64_t tick = last.tick;
@@ -429,6 +432,40 @@ TEST(HaplyDeviceTest, ServoTickRunsInsideTheExchangeAndAStallHandsItBack) {
       << "the loop did not carry on on its own clock";
   loop.Stop();
   EXPECT_EQ(board.Observe().tau_last_since_fault, Eigen::Vector2d::Zero());
+}
+
+// Each exchange's time outside the answer wait is split into the serial syscalls (the kernel's part), the
+// frame hook (the servo tick run inside the exchange) and the driver's own work; every exchange is in each.
+TEST(HaplyDeviceTest, ExchangeTimeSplitsIntoSyscallsTickAndOwnWork) {
+  FakeHaplyBoard board(FakeHaplyConfig{});
+  ASSERT_TRUE(board.Start());
+  HaplyDevice dev(ParamsFor(board));
+  ASSERT_TRUE(dev.Open()) << dev.message();
+  {
+    MouseDevice mouse;
+    ServoLoopConfig cfg = StylusLoopConfig(dev);  // not a stall test
+    cfg.start_device = DeviceKind::kHaply;
+    ServoLoop loop(cfg, ServoDevices{&mouse, nullptr, &dev});
+    loop.Start(LoopClock::kDeviceScheduler);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(kFaultWait);
+    Snapshot s;
+    while (!(loop.ReadSnapshot(&s) && s.tick > 300) && std::chrono::steady_clock::now() < until) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    loop.Stop();
+  }
+  dev.Close();  // the histograms are read with the I/O thread stopped
+  const DurationHistogram& all = dev.exchange_compute();
+  ASSERT_GT(all.count(), 300u);
+  EXPECT_EQ(dev.exchange_syscalls().count(), all.count());
+  EXPECT_EQ(dev.exchange_hook().count(), all.count());
+  EXPECT_EQ(dev.exchange_own().count(), all.count());
+  EXPECT_GT(dev.exchange_syscalls().Percentile(0.5), 0.0);  // a read and a write each exchange
+  EXPECT_GT(dev.exchange_hook().Percentile(0.5), 0.0);      // the servo tick ran inside the exchange
+  EXPECT_GE(dev.exchange_own().Percentile(0.5), 0.0);
+  // The parts are disjoint pieces of the whole (1 us bins).
+  EXPECT_LE(dev.exchange_hook().Percentile(0.5), all.Percentile(0.5) + 1e-6);
+  EXPECT_LE(dev.exchange_syscalls().Percentile(0.5), all.Percentile(0.5) + 1e-6);
 }
 
 TEST(HaplyPortsTest, KnownUsbIdsFromSysfsElseEveryTtyAcm) {
