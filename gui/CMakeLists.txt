@@ -18,6 +18,7 @@ add_library(kinhaptics_gui_core STATIC
   src/mesh.cpp
   src/mode_check.cpp
   src/panels.cpp
+  src/param_widgets.cpp
   src/plot.cpp
   src/script.cpp
   src/view_text.cpp

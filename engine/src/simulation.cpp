@@ -39,10 +39,10 @@ std::string Field(const char* name, const char* expected, double got) {
 
 std::optional<std::string> ValidateObstacles(const ObstacleSet& o) {
   if (o.count < 0 || o.count > kMaxObstacles) {
-    return Field("obstacles.count", "in [0, 8]", static_cast<double>(o.count));
+    return Field("case.obstacles", "in [0, 8] discs", static_cast<double>(o.count));
   }
   for (int i = 0; i < o.count; ++i) {
-    const std::string name = "obstacles[" + std::to_string(i) + "]";
+    const std::string name = "case.obstacles[" + std::to_string(i) + "]";
     const Disc& d = o.discs[i];
     if (!d.p_WC.allFinite()) {
       return Field((name + ".center").c_str(), "finite [m]", std::isfinite(d.p_WC.x()) ? d.p_WC.y() : d.p_WC.x());
@@ -198,14 +198,14 @@ std::optional<Behaviour> ParseBehaviour(std::string_view s) {
 
 std::optional<std::string> Validate(const SimulationParams& p) {
   if (p.kind != MechanismKind::kSerial && p.kind != MechanismKind::kFiveBar) {
-    return Field("kind", "serial or fivebar", static_cast<double>(p.kind));
+    return Field("case.mechanism", "serial or fivebar", static_cast<double>(p.kind));
   }
   if (p.behaviour != Behaviour::kKinematic && p.behaviour != Behaviour::kDynamic) {
-    return Field("behaviour", "kinematic or dynamic", static_cast<double>(p.behaviour));
+    return Field("simulation.behaviour", "kinematic or dynamic", static_cast<double>(p.behaviour));
   }
   if (p.rendering != mechanisms::RenderingMode::kInside && p.rendering != mechanisms::RenderingMode::kOutside &&
       p.rendering != mechanisms::RenderingMode::kComposed) {
-    return Field("rendering", "inside, outside or composed", static_cast<double>(p.rendering));
+    return Field("simulation.rendering", "inside, outside or composed", static_cast<double>(p.rendering));
   }
   if (p.kind == MechanismKind::kSerial) {
     if (auto e = mechanisms::Validate(p.serial)) return e;
@@ -213,33 +213,35 @@ std::optional<std::string> Validate(const SimulationParams& p) {
     if (auto e = mechanisms::Validate(p.fivebar)) return e;
   }
   const int links = p.kind == MechanismKind::kSerial ? 2 : 4;
+  // The messages name the scene file's keys (scenes/params.h), which engine/ cannot include.
+  const char* const mech = p.kind == MechanismKind::kSerial ? "serial." : "fivebar.";
   for (int i = 0; i < links; ++i) {
     const double m = p.physics.mass[i];
     if (!std::isfinite(m) || !(m > 0.0)) {
-      const std::string name = "physics.mass[" + std::to_string(i) + "]";
+      const std::string name = std::string(mech) + "masses[" + std::to_string(i) + "]";
       return Field(name.c_str(), "> 0 and finite [kg]", m);
     }
   }
   if (!std::isfinite(p.physics.joint_damping) || p.physics.joint_damping < 0.0) {
-    return Field("physics.joint_damping", ">= 0 and finite [N*m*s/rad]", p.physics.joint_damping);
+    return Field((std::string(mech) + "joint_damping").c_str(), ">= 0 and finite [N*m*s/rad]", p.physics.joint_damping);
   }
   if (!std::isfinite(p.physics.joint_friction) || p.physics.joint_friction < 0.0) {
-    return Field("physics.joint_friction", ">= 0 and finite [N*m]", p.physics.joint_friction);
+    return Field((std::string(mech) + "joint_friction").c_str(), ">= 0 and finite [N*m]", p.physics.joint_friction);
   }
   if (!std::isfinite(p.coupler.stiffness) || !(p.coupler.stiffness > 0.0)) {
-    return Field("coupler.stiffness", "> 0 and finite [N/m]", p.coupler.stiffness);
+    return Field("simulation.coupler.stiffness", "> 0 and finite [N/m]", p.coupler.stiffness);
   }
   if (!std::isfinite(p.coupler.damping) || p.coupler.damping < 0.0) {
-    return Field("coupler.damping", ">= 0 and finite [N*s/m]", p.coupler.damping);
+    return Field("simulation.coupler.damping", ">= 0 and finite [N*s/m]", p.coupler.damping);
   }
   if (auto e = mechanisms::Validate(p.friction)) return e;
   if (auto e = ValidateObstacles(p.obstacles)) return e;
   if (!std::isfinite(p.friction_stiffness) || !(p.friction_stiffness > 0.0)) {
-    return Field("friction_stiffness", "> 0 and finite [N/m]", p.friction_stiffness);
+    return Field("simulation.friction_stiffness", "> 0 and finite [N/m]", p.friction_stiffness);
   }
   // 10 us to 10 ms: the servo runs one step per tick, so a smaller step is a simulation that never gets
   // anywhere (and a time-out of millions of ticks).
-  if (!std::isfinite(p.dt) || !(p.dt >= 1e-5) || p.dt > 0.01) return Field("dt", "in [1e-5, 0.01] [s]", p.dt);
+  if (!std::isfinite(p.dt) || !(p.dt >= 1e-5) || p.dt > 0.01) return Field("simulation.dt", "in [1e-5, 0.01] [s]", p.dt);
   if (p.behaviour == Behaviour::kDynamic) {
     // Joint damping is an explicit torque -c q_dot: stable for c dt / I < 2 with I the smallest inertia a
     // joint moves, at least the lightest link's about its own centre, m l^2 / 12.
@@ -252,7 +254,7 @@ std::optional<std::string> Validate(const SimulationParams& p) {
     const double c_max = 2.0 * i_min / p.dt;
     if (p.physics.joint_damping > c_max) {
       std::ostringstream os;
-      os << "physics.joint_damping " << p.physics.joint_damping << " N*m*s/rad is unstable on these links at dt "
+      os << mech << "joint_damping " << p.physics.joint_damping << " N*m*s/rad is unstable on these links at dt "
          << p.dt << " s: at most " << c_max << " (2 I / dt, I = m l^2 / 12 of the lightest link)";
       return os.str();
     }
@@ -267,7 +269,7 @@ std::optional<std::string> Validate(const SimulationParams& p) {
     const double load = (p.coupler.stiffness * p.dt * p.dt + 2.0 * p.coupler.damping * p.dt) / m_eff;
     if (load > kMaxCouplerLoad) {
       std::ostringstream os;
-      os << "coupler.stiffness " << p.coupler.stiffness << " N/m with coupler.damping " << p.coupler.damping
+      os << "simulation.coupler.stiffness " << p.coupler.stiffness << " N/m with simulation.coupler.damping " << p.coupler.damping
          << " N*s/m is unstable on links of " << m_min << " kg at dt " << p.dt
          << " s: need (K dt^2 + 2 B dt) / (m / 4) <= " << kMaxCouplerLoad << ", got " << load;
       return os.str();

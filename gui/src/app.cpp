@@ -570,7 +570,7 @@ void App::StepScript(double now_s) {
         LoadSceneFile(st.text);
         break;
       case ScriptVerb::kSet: {
-        if (auto err = SetParameter(st.text, st.value)) {
+        if (auto err = SetParameter(st.text, st.value, st.mechanism)) {
           script_error_ = "script line " + std::to_string(st.line) + ": " + *err;
         }
         break;

@@ -22,6 +22,7 @@
 #include "kinhaptics/haptics/openhaptics_device.h"
 #include "kinhaptics/haptics/servo_loop.h"
 #include "kinhaptics/scenes/cli.h"
+#include "kinhaptics/scenes/params.h"
 #include "kinhaptics/scenes/scene.h"
 #include "map_layers.h"
 #include "script.h"
@@ -117,9 +118,12 @@ class App {
 
   /// Loads a scene file; on error keeps the current scene and shows the loader's one line. True when loaded.
   bool LoadSceneFile(const std::string& path);
-  /// Changes a parameter by name, as the sliders do ("serial.l1", "fivebar.l3", "serial.limit1_deg"...).
+  /// Changes a parameter by its scene key (scenes/params.h: "serial.l1", "serial.theta1_limits",
+  /// "simulation.coupler.stiffness"), with the value as text in the key's unit, as the script's `set` does.
+  /// linkage (kSerial, kFiveBar) picks the linkage of a simulation.* key; -1: both. The old names
+  /// ("serial.K", "serial.limit1_deg") still work for one release, with a deprecation line on stderr.
   /// Returns the error text (the state unchanged) when the name or value is invalid.
-  std::optional<std::string> SetParameter(const std::string& field, const std::string& value);
+  std::optional<std::string> SetParameter(const std::string& field, const std::string& value, int linkage = -1);
 
   /// Where the evaluation appends its trials from now on. On a bad path (scenes::CheckResultsFile) keeps the
   /// current one and returns (and shows) the reason.
@@ -222,6 +226,12 @@ class App {
     double time_s = 0;
   };
   void PushUndo(int m, bool is_mode, const std::string& field);
+  // Parameters (panels.cpp): the table row's widget on side m; the typed commit (validate, undo, send);
+  // a row set from text on one side or, for a simulation.* row with linkage -1, on both.
+  void ParamWidget(int m, std::string_view key, int index = 0);
+  std::optional<std::string> CommitParams(int m, const engine::SimulationParams& p, const std::string& field);
+  std::optional<std::string> SetParamText(const scenes::ParamRow& row, int index, const std::string& value,
+                                          int linkage);
   void Undo();
   // view_text.cpp: the help overlay, the joint and link names, the grid's scale.
   void DrawHelp();

@@ -8,13 +8,17 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <span>
 
 #include "app.h"
 #include "app_state.h"
 #include "mode_check.h"
+#include "param_widgets.h"
 #include "plot.h"
 #include "kinhaptics/mechanisms/fast_kinematics.h"
 #include "kinhaptics/mechanisms/friction.h"
+#include "kinhaptics/scenes/number_text.h"
+#include "kinhaptics/scenes/params.h"
 
 namespace kinhaptics::gui {
 
@@ -27,16 +31,6 @@ float Deg(double rad) { return static_cast<float>(rad * kDegPerRad); }
 double Rad(double deg) { return deg / kDegPerRad; }
 
 const char* kRenderingNames[] = {"inside", "outside", "composed"};
-
-// A float slider over a double field; true when released with a new value or dragged.
-bool SliderDouble(const char* label, double* v, double lo, double hi, const char* fmt = "%.3f") {
-  float f = static_cast<float>(*v);
-  if (ImGui::SliderFloat(label, &f, static_cast<float>(lo), static_cast<float>(hi), fmt)) {
-    *v = f;
-    return true;
-  }
-  return false;
-}
 
 // A collapsing header; all of them open while the script's `panels open` lasts. Each one drawn is noted
 // (name, rectangle, inside the window or not) for the status JSON's "panels".
@@ -64,7 +58,31 @@ void ErrorText(const std::string& text) {
 
 }  // namespace
 
-std::optional<std::string> App::SetParameter(const std::string& field, const std::string& value) {
+std::optional<std::string> App::CommitParams(int m, const engine::SimulationParams& p, const std::string& field) {
+  Side& s = *sides_[m];
+  if (auto invalid = engine::Validate(p)) {
+    s.input_error = *invalid;
+    s.input_error_field = field;
+    return invalid;
+  }
+  PushUndo(m, false, field);
+  s.params = p;
+  s.input_error.clear();
+  SendParams(m);
+  return std::nullopt;
+}
+
+void App::ParamWidget(int m, std::string_view key, int index) {
+  const scenes::ParamRow* row = scenes::FindParam(key);
+  if (row == nullptr) return;  // a key of the table, written in the panels: a programmer's typo
+  Side& s = *sides_[m];
+  engine::SimulationParams p = s.params;
+  const std::string field = ParamField(*row, index);
+  if (ParamSlider(*row, p, index)) CommitParams(m, p, field);
+  if (!s.input_error.empty() && s.input_error_field == field) ErrorText(s.input_error);
+}
+
+std::optional<std::string> App::SetParameter(const std::string& field, const std::string& value, int linkage) {
   if (field == "evaluation.results") {
     std::snprintf(results_path_edit_.data(), results_path_edit_.size(), "%s", value.c_str());
     const auto err = SetResultsPath(value);
@@ -85,85 +103,75 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
     std::snprintf(participant_edit_.data(), participant_edit_.size(), "%s", value.c_str());
     return std::nullopt;
   }
-  const auto dot = field.find('.');
-  const std::string mech_name = field.substr(0, dot);
-  const std::string key = dot == std::string::npos ? "" : field.substr(dot + 1);
-  const int m = mech_name == "serial" ? kSerial : mech_name == "fivebar" ? kFiveBar : -1;
-  if (m < 0 || key.empty()) {
-    return "unknown parameter '" + field + "' (expected serial.KEY, fivebar.KEY, evaluation.results, "
-           "evaluation.participant or device.stylus)";
+  if (field == "serial.compare" || field == "fivebar.compare") {
+    return SetCompare(field == "serial.compare" ? kSerial : kFiveBar, value);
   }
-  if (key == "compare") return SetCompare(m, value);
-  Side& s = *sides_[m];
-  engine::SimulationParams p = s.params;
-  auto number = [&](double* out) -> std::optional<std::string> {
-    char* end = nullptr;
-    const double v = std::strtod(value.c_str(), &end);
-    if (end == value.c_str() || *end != '\0' || !std::isfinite(v)) return field + ": expected a number, got '" + value + "'";
-    *out = v;
-    return std::nullopt;
-  };
-  std::optional<std::string> err;
-  double v = 0;
-  if (key == "l0" || key == "l1" || key == "l2" || key == "l3" || key == "l4") {
-    if ((err = number(&v))) return err;
-    double* target = nullptr;
-    if (m == kSerial) {
-      target = key == "l1" ? &p.serial.l1 : key == "l2" ? &p.serial.l2 : nullptr;
-    } else {
-      target = key == "l0" ? &p.fivebar.l0 : key == "l1" ? &p.fivebar.l1 : key == "l2" ? &p.fivebar.l2
-               : key == "l3" ? &p.fivebar.l3 : &p.fivebar.l4;
-    }
-    if (target == nullptr) return "unknown parameter '" + field + "'";
-    *target = v;
-  } else if (key == "c" || key == "f1" || key == "f2") {
-    if ((err = number(&v))) return err;
-    (key == "c" ? p.friction.c : key == "f1" ? p.friction.f1 : p.friction.f2) = v;
-  } else if (key == "K" || key == "B") {
-    if ((err = number(&v))) return err;
-    (key == "K" ? p.coupler.stiffness : p.coupler.damping) = v;
-  } else if (key == "margin_deg") {
-    if ((err = number(&v))) return err;
-    (m == kSerial ? p.serial.limit_margin : p.fivebar.limit_margin) = Rad(v);
-  } else if (key == "limit1_deg" || key == "limit2_deg") {
-    auto& lim = (m == kSerial ? p.serial.limits : p.fivebar.limits)[key == "limit1_deg" ? 0 : 1];
-    if (value == "off") {
-      lim.enabled = false;
-    } else {
-      double lo = 0, hi = 0;
-      char tail = 0;
-      if (std::sscanf(value.c_str(), "%lf,%lf%c", &lo, &hi, &tail) != 2 || !std::isfinite(lo) || !std::isfinite(hi)) {
-        return field + ": expected MIN,MAX in degrees or off, got '" + value + "'";
+  // The names before the parameter table (serial.K, serial.limit1_deg, ...), for one release.
+  if (const scenes::ParamAlias* alias = scenes::FindParamAlias(field)) {
+    if (auto line = scenes::DeprecationOnce(*alias)) std::fprintf(stderr, "%s\n", line->c_str());
+    const int m = alias->linkage == scenes::ParamScope::kSerial ? kSerial : kFiveBar;
+    const scenes::ParamRow& row = *scenes::FindParam(alias->key);
+    if (!alias->degrees) return SetParamText(row, -1, value, m);
+    engine::SimulationParams p = sides_[m]->params;
+    if (row.type == scenes::ParamType::kLimits) {
+      mech::JointLimit& lim = scenes::LimitOf(row, p);
+      if (value == "off") {
+        lim.enabled = false;
+      } else {
+        double lo = 0, hi = 0;
+        char tail = 0;
+        if (std::sscanf(value.c_str(), "%lf,%lf%c", &lo, &hi, &tail) != 2 || !std::isfinite(lo) || !std::isfinite(hi)) {
+          return field + ": expected MIN,MAX in degrees or off, got '" + value + "'";
+        }
+        // Said in the degrees typed here, not in the radians the validator would name.
+        if (!(lo < hi) || hi - lo > 360.0) {
+          const std::string e = field + ": expected MIN < MAX, at most 360 degrees apart, got '" + value + "'";
+          sides_[m]->input_error = e;
+          sides_[m]->input_error_field = std::string(row.key);
+          return e;
+        }
+        lim = {true, Rad(lo), Rad(hi)};
       }
-      // Said in the degrees typed here, not in the radians the validator would name.
-      if (!(lo < hi) || hi - lo > 360.0) {
-        const std::string e = field + ": expected MIN < MAX, at most 360 degrees apart, got '" + value + "'";
-        s.input_error = e;
-        s.input_error_field = key;
-        return e;
-      }
-      lim = {true, Rad(lo), Rad(hi)};
+    } else {
+      std::string why;
+      const auto v = scenes::ParseNumberText(value, &why);
+      if (!v) return field + ": expected a number, got '" + value + "'";
+      scenes::NumberOf(row, p) = Rad(*v);
     }
-  } else if (key == "rendering") {
-    const auto r = mech::ParseRenderingMode(value);
-    if (!r) return field + ": expected inside, outside or composed, got '" + value + "'";
-    p.rendering = *r;
-  } else if (key == "behaviour") {
-    const auto b = engine::ParseBehaviour(value);
-    if (!b) return field + ": expected kinematic or dynamic, got '" + value + "'";
-    p.behaviour = *b;
-  } else {
-    return "unknown parameter '" + field + "'";
+    return CommitParams(m, p, std::string(row.key));
   }
-  if (auto invalid = engine::Validate(p)) {
-    s.input_error = *invalid;
-    s.input_error_field = key;
-    return invalid;
+  const auto ref = scenes::ParseParamKey(field);
+  if (!ref) {
+    return "unknown parameter '" + field + "' (expected a key of the scene file, e.g. serial.l1 or "
+           "simulation.coupler.stiffness, or evaluation.results, evaluation.participant, device.stylus, MECH.compare)";
   }
-  PushUndo(m, false, key);
-  s.params = p;
-  s.input_error.clear();
-  SendParams(m);
+  return SetParamText(*ref->row, ref->index, value, linkage);
+}
+
+std::optional<std::string> App::SetParamText(const scenes::ParamRow& row, int index, const std::string& value,
+                                             int linkage) {
+  // A linkage's own row sets that linkage; a simulation.* row the one named, or both (as a scene does).
+  int first = kSerial, last = kFiveBar;
+  if (row.scope != scenes::ParamScope::kBoth) {
+    first = last = row.scope == scenes::ParamScope::kSerial ? kSerial : kFiveBar;
+    if (linkage >= 0 && linkage != first) {
+      return std::string(row.key) + ": a parameter of the " + (first == kSerial ? "serial arm" : "five-bar") +
+             ", not of the " + (linkage == kSerial ? "serial arm" : "five-bar");
+    }
+  } else if (linkage >= 0) {
+    first = last = linkage;
+  }
+  std::array<engine::SimulationParams, 2> next{sides_[kSerial]->params, sides_[kFiveBar]->params};
+  const std::string field = index >= 0 ? ParamField(row, index) : std::string(row.key);
+  for (int m = first; m <= last; ++m) {
+    if (auto e = scenes::SetFromText(row, index, next[static_cast<std::size_t>(m)], value)) return e;
+    if (auto invalid = engine::Validate(next[static_cast<std::size_t>(m)])) {
+      sides_[m]->input_error = *invalid;
+      sides_[m]->input_error_field = field;
+      return invalid;
+    }
+  }
+  for (int m = first; m <= last; ++m) CommitParams(m, next[static_cast<std::size_t>(m)], field);
   return std::nullopt;
 }
 
@@ -292,73 +300,24 @@ void App::PanelCases() {
 }
 
 void App::PanelParameters(int m) {
-  Side& s = *sides_[m];
   if (!Header("Parameters", ImGuiTreeNodeFlags_DefaultOpen)) return;
   ImGui::PushID(m);
-  auto apply = [&](const char* key, double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.9g", v);
-    SetParameter(std::string(m == kSerial ? "serial." : "fivebar.") + key, buf);
-  };
-  auto length = [&](const char* label, const char* key, double cur) {
-    double v = cur;
-    if (SliderDouble(label, &v, 0.02, 0.40, "%.3f m")) apply(key, v);
-    if (!s.input_error.empty() && s.input_error_field == key) ErrorText(s.input_error);
-  };
-  if (m == kSerial) {
-    length("L1", "l1", s.params.serial.l1);
-    length("L2", "l2", s.params.serial.l2);
-  } else {
-    length("L0", "l0", s.params.fivebar.l0);
-    length("L1", "l1", s.params.fivebar.l1);
-    length("L2", "l2", s.params.fivebar.l2);
-    length("L3", "l3", s.params.fivebar.l3);
-    length("L4", "l4", s.params.fivebar.l4);
+  const std::string prefix = m == kSerial ? "serial." : "fivebar.";
+  static constexpr const char* kSerialLengths[] = {"l1", "l2"};
+  static constexpr const char* kFiveBarLengths[] = {"l0", "l1", "l2", "l3", "l4"};
+  for (const char* length : m == kSerial ? std::span<const char* const>(kSerialLengths)
+                                         : std::span<const char* const>(kFiveBarLengths)) {
+    ParamWidget(m, prefix + length);
   }
   // Masses go to the loop directly (the engine validates them).
   const int links = m == kSerial ? 2 : 4;
-  for (int i = 0; i < links; ++i) {
-    char label[32];
-    std::snprintf(label, sizeof label, "mass %d", i + 1);
-    double v = s.params.physics.mass[static_cast<std::size_t>(i)];
-    if (SliderDouble(label, &v, 0.005, 0.5, "%.3f kg")) {
-      engine::SimulationParams p = s.params;
-      p.physics.mass[static_cast<std::size_t>(i)] = v;
-      if (auto err = engine::Validate(p)) {
-        s.input_error = *err;
-        s.input_error_field = label;
-      } else {
-        PushUndo(m, false, label);
-        s.params = p;
-        s.input_error.clear();
-        SendParams(m);
-      }
-    }
-  }
-  auto& limits = m == kSerial ? s.params.serial.limits : s.params.fivebar.limits;
+  for (int i = 0; i < links; ++i) ParamWidget(m, prefix + "masses", i);
   for (int j = 0; j < 2; ++j) {
     ImGui::PushID(j);
-    const char* key = j == 0 ? "limit1_deg" : "limit2_deg";
-    bool on = limits[static_cast<std::size_t>(j)].enabled;
-    char label[48];
-    std::snprintf(label, sizeof label, "limit on joint %d", j + 1);
-    float range_deg[2] = {Deg(limits[static_cast<std::size_t>(j)].min), Deg(limits[static_cast<std::size_t>(j)].max)};
-    if (ImGui::Checkbox(label, &on)) {
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "%.6g,%.6g", range_deg[0], range_deg[1]);
-      SetParameter(std::string(m == kSerial ? "serial." : "fivebar.") + key, on ? buf : "off");
-    }
-    if (on && ImGui::DragFloat2("min, max [deg]", range_deg, 0.5f, -360.f, 360.f, "%.1f")) {
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "%.6g,%.6g", range_deg[0], range_deg[1]);
-      SetParameter(std::string(m == kSerial ? "serial." : "fivebar.") + key, buf);
-    }
-    if (!s.input_error.empty() && s.input_error_field == key) ErrorText(s.input_error);
+    ParamWidget(m, prefix + (j == 0 ? "theta1_limits" : "theta2_limits"));
     ImGui::PopID();
   }
-  float margin_deg = Deg(m == kSerial ? s.params.serial.limit_margin : s.params.fivebar.limit_margin);
-  if (ImGui::SliderFloat("margin w [deg]", &margin_deg, 0.5f, 60.f, "%.1f")) apply("margin_deg", margin_deg);
-  if (!s.input_error.empty() && s.input_error_field == "margin_deg") ErrorText(s.input_error);
+  ParamWidget(m, prefix + "limit_margin");
   ImGui::PopID();
 }
 
@@ -512,24 +471,14 @@ void App::PanelFriction(int m) {
   Side& s = *sides_[m];
   if (!Header("Friction and force rendering")) return;
   ImGui::PushID(300 + m);
-  const std::string prefix = m == kSerial ? "serial." : "fivebar.";
-  auto field = [&](const char* label, const char* key, double cur, double lo, double hi, const char* fmt) {
-    double v = cur;
-    if (SliderDouble(label, &v, lo, hi, fmt)) {
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "%.9g", v);
-      SetParameter(prefix + key, buf);
-    }
-    if (!s.input_error.empty() && s.input_error_field == key) ErrorText(s.input_error);
-  };
-  field("c [N]", "c", s.params.friction.c, 0.0, 5.0, "%.2f");
+  ParamWidget(m, "simulation.friction.c");
   // The c that is rendered: the scene's, or fitted into the device's force envelope (never clipped).
   ImGui::TextWrapped("rendered on the %s: %s", std::string(haptics::ToString(s.snap.device)).c_str(),
                      haptics::Describe(s.snap.friction_fit).c_str());
-  field("f1", "f1", s.params.friction.f1, 0.0, 1.0, "%.3f");
-  field("f2", "f2", s.params.friction.f2, 0.0, 1.0, "%.3f");
-  int r = static_cast<int>(s.params.rendering);
-  if (ImGui::Combo("rendering", &r, kRenderingNames, 3)) SetParameter(prefix + "rendering", kRenderingNames[r]);
+  ParamWidget(m, "simulation.friction.f1");
+  ParamWidget(m, "simulation.friction.f2");
+  ParamWidget(m, "simulation.rendering");
+  ParamWidget(m, "simulation.friction_stiffness");
   ImGui::PopID();
 }
 
@@ -571,15 +520,12 @@ void App::PanelBehaviour(int m) {
   if (!Header("Behaviour and coupler")) return;
   ImGui::PushID(500 + m);
   const std::string prefix = m == kSerial ? "serial." : "fivebar.";
-  int b = s.params.behaviour == engine::Behaviour::kKinematic ? 0 : 1;
-  if (ImGui::RadioButton("kinematic", &b, 0)) SetParameter(prefix + "behaviour", "kinematic");
-  ImGui::SameLine();
-  if (ImGui::RadioButton("dynamic", &b, 1)) SetParameter(prefix + "behaviour", "dynamic");
-  double k = s.params.coupler.stiffness, d = s.params.coupler.damping;
-  if (SliderDouble("K [N/m]", &k, 10, 5000, "%.0f")) SetParameter(prefix + "K", std::to_string(k));
-  if (!s.input_error.empty() && s.input_error_field == "K") ErrorText(s.input_error);
-  if (SliderDouble("B [N*s/m]", &d, 0, 20, "%.2f")) SetParameter(prefix + "B", std::to_string(d));
-  if (!s.input_error.empty() && s.input_error_field == "B") ErrorText(s.input_error);
+  ParamWidget(m, "simulation.behaviour");
+  ParamWidget(m, "simulation.coupler.stiffness");
+  ParamWidget(m, "simulation.coupler.damping");
+  ParamWidget(m, prefix + "joint_damping");
+  ParamWidget(m, prefix + "joint_friction");
+  ParamWidget(m, "simulation.dt");
   ImGui::Text("loop gap %.2e m   %s%s", s.snap.step.loop_gap, s.snap.step.at_limit ? "at a stop  " : "",
               s.snap.step.clamped ? "clamped" : "");
   ImGui::PopID();

@@ -132,10 +132,11 @@ std::vector<ScriptStep> ParseScript(const std::string& text, const std::string& 
       s.verb = ScriptVerb::kLoad;
       s.text = tok[1];
     } else if (verb == "set") {
-      need(3, 3, "set FIELD VALUE");
+      need(3, 4, "set KEY VALUE [serial|fivebar]");
       s.verb = ScriptVerb::kSet;
       s.text = tok[1];
       s.value = tok[2];
+      s.mechanism = tok.size() == 4 ? Mechanism(tok[3], name, line, raw) : -1;
     } else {
       Fail(name, line, "unknown command '" + verb + "'", raw);
     }

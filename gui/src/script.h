@@ -18,9 +18,12 @@
 //                             open every panel / show every tab scrolled through / show a tab
 //   rotate DX DY              rotate the view as a right-button drag of (DX, DY) pixels does
 //   zoom STEPS                zoom as STEPS wheel notches do (positive: closer)
-//   set FIELD VALUE           a parameter, e.g. serial.l1 0.25, fivebar.l3 0.17, serial.limit1_deg -90,60;
-//                             evaluation.results FILE.csv, evaluation.participant LABEL,
-//                             device.stylus serial|fivebar|reconnect
+//   set KEY VALUE [MECH]      a parameter by its scene key (scenes/params.h), in the scene's unit, e.g.
+//                             serial.l1 0.25, fivebar.theta1_limits -1.5,1.0 (radians; or off),
+//                             serial.masses[1] 0.08, simulation.coupler.stiffness 1500 (both linkages,
+//                             or the MECH given); evaluation.results FILE.csv, evaluation.participant
+//                             LABEL, device.stylus serial|fivebar|reconnect, MECH.compare on|off.
+//                             The old names (serial.K, serial.limit1_deg DEG,DEG) work for one release.
 // MECH is `serial` or `fivebar`. Blank lines and lines starting with # are ignored.
 
 #include <Eigen/Core>
@@ -35,7 +38,7 @@ enum class ScriptVerb {
 
 struct ScriptStep {
   ScriptVerb verb = ScriptVerb::kWait;
-  int mechanism = 0;                                 ///< 0 serial, 1 five-bar
+  int mechanism = 0;                                 ///< 0 serial, 1 five-bar (set: -1 both)
   Eigen::Vector2d p_W = Eigen::Vector2d::Zero();     ///< hover / move point in the mechanism's W [m]
   double seconds = 0;                                ///< move / wait duration [s], never negative
   double zoom_steps = 0;                             ///< zoom: wheel steps, + in, - out

@@ -7,19 +7,25 @@
 
 namespace kinhaptics::mechanisms {
 
-std::optional<std::string> Validate(const FrictionLaw& law) {
-  if (!std::isfinite(law.c) || law.c < 0.0) {
-    std::ostringstream os;
-    os << "friction.c must be >= 0 and finite [N], got " << law.c;
-    return os.str();
-  }
-  if (!std::isfinite(law.f1) || !std::isfinite(law.f2) || !(law.f2 >= 0.0) || !(law.f1 <= 1.0) ||
-      !(law.f2 < law.f1)) {
-    std::ostringstream os;
-    os << "friction factors need 0 <= f2 < f1 <= 1, got f1 " << law.f1 << " and f2 " << law.f2;
-    return os.str();
-  }
+std::optional<FrictionLawFault> CheckFrictionLaw(const FrictionLaw& law) {
+  if (!std::isfinite(law.c) || law.c < 0.0) return FrictionLawFault{"c", "must be >= 0 and finite [N]"};
+  if (!std::isfinite(law.f1) || !(law.f1 > 0.0 && law.f1 <= 1.0)) return FrictionLawFault{"f1", "must lie in (0, 1]"};
+  if (!std::isfinite(law.f2) || !(law.f2 >= 0.0)) return FrictionLawFault{"f2", "must be >= 0"};
+  if (!(law.f2 < law.f1)) return FrictionLawFault{"f2", "needs 0 <= f2 < f1 <= 1"};
   return std::nullopt;
+}
+
+std::optional<std::string> Validate(const FrictionLaw& law) {
+  const auto fault = CheckFrictionLaw(law);
+  if (!fault) return std::nullopt;
+  std::ostringstream os;
+  os << "simulation.friction." << fault->factor << " " << fault->rule << ", got ";
+  if (fault->factor == "c") {
+    os << law.c;
+  } else {
+    os << "f1 " << law.f1 << " and f2 " << law.f2;
+  }
+  return os.str();
 }
 
 void ValidateOrThrow(const FrictionLaw& law) {

@@ -17,8 +17,8 @@ using internal::CheckLength;
 std::optional<std::string> Validate(const SerialArm& arm) {
   if (auto e = CheckLength(arm.l1, "serial.l1")) return e;
   if (auto e = CheckLength(arm.l2, "serial.l2")) return e;
-  if (auto e = ValidateJointLimit(arm.limits[0], "serial.joint_limits[0]")) return e;
-  if (auto e = ValidateJointLimit(arm.limits[1], "serial.joint_limits[1]")) return e;
+  if (auto e = ValidateJointLimit(arm.limits[0], "serial.theta1_limits")) return e;
+  if (auto e = ValidateJointLimit(arm.limits[1], "serial.theta2_limits")) return e;
   if (auto e = internal::CheckPositive(arm.limit_margin, "serial.limit_margin", "rad")) return e;
   return std::nullopt;
 }

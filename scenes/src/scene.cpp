@@ -14,6 +14,7 @@
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
 #include "kinhaptics/scenes/input_file.h"
+#include "kinhaptics/scenes/params.h"
 
 namespace kinhaptics::scenes {
 namespace {
@@ -284,90 +285,94 @@ mech::WorkingMode ReadWorkingMode(TableReader& r, std::string_view key, mech::Wo
   return {r.AsSign(*a->get(0), r.Field(key) + "[0]"), r.AsSign(*a->get(1), r.Field(key) + "[1]")};
 }
 
+void ReadMasses(TableReader& r, const ParamRow& row, engine::SimulationParams& p) {
+  const std::string_view key = ParamName(row);
+  const toml::array* a = r.Array(key);
+  if (a == nullptr) return;
+  const auto n_links = static_cast<std::size_t>(ParamCount(row));
+  if (a->size() != n_links) r.FailKey(key, "expected " + std::to_string(n_links) + " link masses [kg]");
+  for (std::size_t i = 0; i < n_links; ++i) {
+    const std::string field = r.Field(key) + "[" + std::to_string(i) + "]";
+    const double m = r.AsNumber(*a->get(i), field, "[kg]");
+    if (!(m > 0.0)) r.Fail(*a->get(i), field, "must be > 0 [kg]", NodeText(*a->get(i)));
+    NumberOf(row, p, static_cast<int>(i)) = m;
+  }
+}
+
+// One row of the parameter table (params.h) from r's table, which is the row's section; absent: unchanged.
+void ReadRow(TableReader& r, const ParamRow& row, engine::SimulationParams& p) {
+  const std::string_view key = ParamName(row);
+  std::string unit = "[";
+  unit += row.unit;
+  unit += "]";
+  switch (row.check) {
+    case ParamCheck::kPositive:
+      NumberOf(row, p) = r.Positive(key, NumberOf(row, p), unit);
+      break;
+    case ParamCheck::kNonNegative:
+      NumberOf(row, p) = r.NonNegative(key, NumberOf(row, p), unit);
+      break;
+    case ParamCheck::kStep:
+      NumberOf(row, p) = r.Positive(key, NumberOf(row, p), unit);
+      if (NumberOf(row, p) > 0.01) r.FailKey(key, "must be <= 0.01 [s] (the servo loop runs at 1 kHz)");
+      break;
+    case ParamCheck::kDefiner:
+      NumberOf(row, p) = r.Number(key, NumberOf(row, p), "(definer, 0..1)");
+      break;
+    case ParamCheck::kLimits:
+      LimitOf(row, p) = ReadLimit(r, key);
+      break;
+    case ParamCheck::kMasses:
+      ReadMasses(r, row, p);
+      break;
+    case ParamCheck::kChoice: {
+      const std::string word = r.String(key, std::string(row.choices[static_cast<std::size_t>(ChoiceOf(row, p))]));
+      if (!SetChoice(row, p, word)) r.FailKey(key, "expected " + std::string(row.range));
+      break;
+    }
+  }
+}
+
+void ReadRows(TableReader& r, std::string_view section, engine::SimulationParams& p) {
+  for (const ParamRow* row : ParamsIn(section)) ReadRow(r, *row, p);
+}
+
 void ReadSimulation(TableReader& r, engine::SimulationParams& p) {
-  const std::string behaviour = r.String("behaviour", "kinematic");
-  if (behaviour == "kinematic") {
-    p.behaviour = engine::Behaviour::kKinematic;
-  } else if (behaviour == "dynamic") {
-    p.behaviour = engine::Behaviour::kDynamic;
-  } else {
-    r.FailKey("behaviour", "expected \"kinematic\" or \"dynamic\"");
-  }
-  const std::string rendering = r.String("rendering", "composed");
-  if (auto m = mech::ParseRenderingMode(rendering)) {
-    p.rendering = *m;
-  } else {
-    r.FailKey("rendering", "expected \"inside\", \"outside\" or \"composed\"");
-  }
-  p.dt = r.Positive("dt", p.dt, "[s]");
-  if (p.dt > 0.01) r.FailKey("dt", "must be <= 0.01 [s] (the servo loop runs at 1 kHz)");
-  p.friction_stiffness = r.Positive("friction_stiffness", p.friction_stiffness, "[N/m]");
+  ReadRows(r, "simulation", p);
   if (const toml::table* t = r.SubTable("coupler")) {
     TableReader c(r.file(), *t, r.Field("coupler"));
-    p.coupler.stiffness = c.Positive("stiffness", p.coupler.stiffness, "[N/m]");
-    p.coupler.damping = c.NonNegative("damping", p.coupler.damping, "[N*s/m]");
+    ReadRows(c, "simulation.coupler", p);
     c.CheckUnknown();
   }
   if (const toml::table* t = r.SubTable("friction")) {
     TableReader f(r.file(), *t, r.Field("friction"));
-    p.friction.c = f.NonNegative("c", p.friction.c, "[N]");
-    p.friction.f1 = f.Number("f1", p.friction.f1, "(definer, 0..1)");
-    p.friction.f2 = f.Number("f2", p.friction.f2, "(definer, 0..1)");
-    if (p.friction.f1 > 1.0 || p.friction.f1 <= 0.0) f.FailKey("f1", "must lie in (0, 1]");
-    if (p.friction.f2 < 0.0) f.FailKey("f2", "must be >= 0");
-    if (p.friction.f2 >= p.friction.f1) {
-      const bool has_f2 = t->contains("f2");
-      f.FailKey(has_f2 ? "f2" : "f1", "needs 0 <= f2 < f1 <= 1 (f1 = " + Num(p.friction.f1) +
-                                          ", f2 = " + Num(p.friction.f2) + ")");
+    ReadRows(f, "simulation.friction", p);
+    // The law's one check (mechanisms::CheckFrictionLaw), said at the factor's key.
+    if (const auto fault = mech::CheckFrictionLaw(p.friction)) {
+      std::string rule(fault->rule);
+      if (rule.rfind("needs", 0) == 0) {
+        rule += " (f1 = " + Num(p.friction.f1) + ", f2 = " + Num(p.friction.f2) + ")";
+        f.FailKey(t->contains("f2") ? "f2" : "f1", rule);
+      }
+      f.FailKey(fault->factor, rule);
     }
     f.CheckUnknown();
   }
   r.CheckUnknown();
 }
 
-void ReadPhysics(TableReader& r, engine::LinkPhysics& phys, std::size_t n_links) {
-  if (const toml::array* a = r.Array("masses")) {
-    if (a->size() != n_links) {
-      r.FailKey("masses", "expected " + std::to_string(n_links) + " link masses [kg]");
-    }
-    for (std::size_t i = 0; i < n_links; ++i) {
-      const std::string field = r.Field("masses") + "[" + std::to_string(i) + "]";
-      const double m = r.AsNumber(*a->get(i), field, "[kg]");
-      if (!(m > 0.0)) r.Fail(*a->get(i), field, "must be > 0 [kg]", NodeText(*a->get(i)));
-      phys.mass[i] = m;
-    }
-  }
-  phys.joint_damping = r.NonNegative("joint_damping", phys.joint_damping, "[N*m*s/rad]");
-  phys.joint_friction = r.NonNegative("joint_friction", phys.joint_friction, "[N*m]");
-}
-
 void ReadSerial(TableReader& r, MechanismSetup& s) {
-  mech::SerialArm& arm = s.params.serial;
-  arm.l1 = r.Positive("l1", arm.l1, "[m]");
-  arm.l2 = r.Positive("l2", arm.l2, "[m]");
-  arm.limits[0] = ReadLimit(r, "theta1_limits");
-  arm.limits[1] = ReadLimit(r, "theta2_limits");
-  arm.limit_margin = r.Positive("limit_margin", arm.limit_margin, "[rad]");
-  ReadPhysics(r, s.params.physics, 2);
+  ReadRows(r, "serial", s.params);
   s.initial_mode.posture = r.Sign("posture", s.initial_mode.posture);
-  if (auto e = mech::Validate(arm)) r.FailTable(*e);
+  if (auto e = mech::Validate(s.params.serial)) r.FailTable(*e);
   r.CheckUnknown();
 }
 
 void ReadFiveBar(TableReader& r, MechanismSetup& s) {
-  mech::FiveBar& fb = s.params.fivebar;
-  fb.l0 = r.Positive("l0", fb.l0, "[m]");
-  fb.l1 = r.Positive("l1", fb.l1, "[m]");
-  fb.l2 = r.Positive("l2", fb.l2, "[m]");
-  fb.l3 = r.Positive("l3", fb.l3, "[m]");
-  fb.l4 = r.Positive("l4", fb.l4, "[m]");
-  fb.limits[0] = ReadLimit(r, "theta1_limits");
-  fb.limits[1] = ReadLimit(r, "theta2_limits");
-  fb.limit_margin = r.Positive("limit_margin", fb.limit_margin, "[rad]");
-  ReadPhysics(r, s.params.physics, 4);
+  ReadRows(r, "fivebar", s.params);
   s.initial_mode.working = ReadWorkingMode(r, "working_mode", s.initial_mode.working);
   s.initial_mode.assembly = r.Sign("assembly_mode", s.initial_mode.assembly);
-  if (auto e = mech::Validate(fb)) r.FailTable(*e);
+  if (auto e = mech::Validate(s.params.fivebar)) r.FailTable(*e);
   r.CheckUnknown();
 }
 
@@ -595,17 +600,6 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
   return c;
 }
 
-// engine::Validate names fields by the engine's struct (physics.joint_damping); say them as scene keys.
-std::string SceneKeyOf(const std::string& engine_field, const std::string& mech) {
-  if (engine_field.rfind("physics.mass", 0) == 0) return mech + ".masses" + engine_field.substr(12);
-  if (engine_field.rfind("physics.", 0) == 0) return mech + "." + engine_field.substr(8);
-  if (engine_field.rfind("coupler.", 0) == 0 || engine_field == "friction_stiffness" || engine_field == "dt" ||
-      engine_field == "behaviour") {
-    return "simulation." + engine_field;
-  }
-  return mech;
-}
-
 // Each mechanism's parameters as the engine will check them, for both mechanisms (not only the one that is
 // run), at the key's FILE:LINE:COL: in the scene's behaviour, and the joint damping also in the dynamic one
 // (a property of the links, which the GUI and `run --behaviour dynamic` switch to). A coupler too stiff for
@@ -619,16 +613,13 @@ void CheckStability(const toml::table& root, const Scene& scene, const std::stri
     if (!e) {
       p.behaviour = engine::Behaviour::kDynamic;
       e = engine::Validate(p);
-      if (e && e->rfind("physics.joint_damping ", 0) != 0) e.reset();
+      if (e && e->rfind(std::string(mech) + ".joint_damping ", 0) != 0) e.reset();
     }
     if (!e) continue;
-    // "FIELD must be ..." or "FIELD VALUE UNIT is unstable ...": the field is the first word.
+    // "KEY must be ..." or "KEY VALUE UNIT is unstable ...": the engine names the scene's key first.
     const std::string field = e->substr(0, e->find(' '));
-    const std::string key = SceneKeyOf(field, mech);
+    const std::string key = ParseParamKey(field) ? field : std::string(mech);
     std::string message = e->substr(std::min(e->size(), field.size() + 1));
-    for (std::size_t at = message.find(" coupler."); at != std::string::npos; at = message.find(" coupler.", at + 12)) {
-      message.insert(at + 1, "simulation.");
-    }
     if (setup->params.behaviour != engine::Behaviour::kDynamic) message += " (in dynamic behaviour)";
     // The key's own node when the file sets it, else the nearest table that it does set.
     std::string path = key.substr(0, key.find('['));

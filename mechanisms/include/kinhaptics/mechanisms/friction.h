@@ -18,6 +18,15 @@ struct FrictionLaw {
   double f2 = 0.1;  ///< definer at and below which the friction is c
 };
 
+/// The first rule of the law that `law` breaks, in this order: c >= 0, 0 < f1 <= 1, f2 >= 0, f2 < f1 (all
+/// finite). factor is "c", "f1" or "f2"; rule says what it must be ("must lie in (0, 1]"). The one check of the
+/// law: Validate, the scene loader and the GUI all say its fault.
+struct FrictionLawFault {
+  std::string_view factor;
+  std::string_view rule;
+};
+std::optional<FrictionLawFault> CheckFrictionLaw(const FrictionLaw& law);
+/// "simulation.friction.FACTOR RULE, got ..." (the scene key of the factor), or nullopt.
 std::optional<std::string> Validate(const FrictionLaw& law);
 void ValidateOrThrow(const FrictionLaw& law);
 

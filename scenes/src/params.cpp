@@ -1,0 +1,315 @@
+// The parameter table (params.h): the rows, and the one place that knows where each lives in SimulationParams.
+#include "kinhaptics/scenes/params.h"
+
+#include <array>
+#include <cassert>
+#include <cmath>
+#include <mutex>
+#include <set>
+#include <sstream>
+
+#include "kinhaptics/scenes/number_text.h"
+
+namespace kinhaptics::scenes {
+namespace {
+
+using engine::SimulationParams;
+using mechanisms::JointLimit;
+
+constexpr double kDeg = 180.0 / 3.14159265358979323846;
+
+constexpr std::array<std::string_view, 2> kBehaviours = {"kinematic", "dynamic"};
+constexpr std::array<std::string_view, 3> kRenderings = {"inside", "outside", "composed"};
+
+using NumberRef = double& (*)(SimulationParams&, int);
+using LimitRef = JointLimit& (*)(SimulationParams&);
+
+constexpr ParamRow Number(std::string_view key, std::string_view unit, std::string_view range, ParamScope scope,
+                          ParamCheck check, ParamGui gui, NumberRef ref) {
+  return {key, unit, range, ParamType::kNumber, scope, check, gui, {}, ref, nullptr, nullptr, nullptr};
+}
+constexpr ParamRow Masses(std::string_view key, ParamScope scope, ParamGui gui) {
+  return {key, "kg", "each > 0", ParamType::kMasses, scope, ParamCheck::kMasses, gui, {},
+          [](SimulationParams& p, int i) -> double& { return p.physics.mass[static_cast<std::size_t>(i)]; },
+          nullptr, nullptr, nullptr};
+}
+constexpr ParamRow Limits(std::string_view key, ParamScope scope, ParamGui gui, LimitRef ref) {
+  return {key, "rad", "[min, max], min < max, max - min <= 2 pi, or absent", ParamType::kLimits, scope,
+          ParamCheck::kLimits, gui, {}, nullptr, ref, nullptr, nullptr};
+}
+
+constexpr ParamGui kLength(const char* label) { return {label, 1.0, 0.02, 0.40, "%.3f m", true}; }
+constexpr ParamGui kLimitGui(const char* label) { return {label, kDeg, -360.0, 360.0, "%.1f", true}; }
+constexpr ParamGui kMarginGui = {"margin w [deg]", kDeg, 0.5, 60.0, "%.1f", true};
+constexpr ParamGui kMassGui = {"mass %d", 1.0, 0.005, 0.5, "%.3f kg", true};
+constexpr ParamGui kDampingGui = {"joint damping [N*m*s/rad]", 1.0, 0.0, 0.05, "%.4f", true};
+constexpr ParamGui kFrictionGui = {"joint friction [N*m]", 1.0, 0.0, 0.01, "%.4f", true};
+
+constexpr ParamScope kBoth = ParamScope::kBoth;
+constexpr ParamScope kSer = ParamScope::kSerial;
+constexpr ParamScope kFive = ParamScope::kFiveBar;
+constexpr ParamCheck kPos = ParamCheck::kPositive;
+constexpr ParamCheck kNonNeg = ParamCheck::kNonNegative;
+
+// The order is the scene loader's (which error a file with two gets first) and the README's.
+const ParamRow kRows[] = {
+    {"simulation.behaviour", "-", "\"kinematic\" or \"dynamic\"", ParamType::kChoice, kBoth, ParamCheck::kChoice,
+     {"behaviour", 1, 0, 0, "", true}, kBehaviours, nullptr, nullptr,
+     [](const SimulationParams& p) { return p.behaviour == engine::Behaviour::kKinematic ? 0 : 1; },
+     [](SimulationParams& p, int i) { p.behaviour = i == 0 ? engine::Behaviour::kKinematic : engine::Behaviour::kDynamic; }},
+    {"simulation.rendering", "-", "\"inside\", \"outside\" or \"composed\"", ParamType::kChoice, kBoth,
+     ParamCheck::kChoice, {"rendering", 1, 0, 0, "", true}, kRenderings, nullptr, nullptr,
+     [](const SimulationParams& p) { return static_cast<int>(p.rendering); },
+     [](SimulationParams& p, int i) { p.rendering = static_cast<mechanisms::RenderingMode>(i); }},
+    Number("simulation.dt", "s", "[1e-5, 0.01]", kBoth, ParamCheck::kStep, {"dt", 1e3, 0, 0, "%.3f ms", false},
+           [](SimulationParams& p, int) -> double& { return p.dt; }),
+    Number("simulation.friction_stiffness", "N/m", "> 0", kBoth, kPos,
+           {"friction spring [N/m]", 1, 100, 10000, "%.0f", true},
+           [](SimulationParams& p, int) -> double& { return p.friction_stiffness; }),
+    Number("simulation.coupler.stiffness", "N/m", "> 0", kBoth, kPos, {"K [N/m]", 1, 10, 5000, "%.0f", true},
+           [](SimulationParams& p, int) -> double& { return p.coupler.stiffness; }),
+    Number("simulation.coupler.damping", "N*s/m", ">= 0", kBoth, kNonNeg, {"B [N*s/m]", 1, 0, 20, "%.2f", true},
+           [](SimulationParams& p, int) -> double& { return p.coupler.damping; }),
+    Number("simulation.friction.c", "N", ">= 0", kBoth, kNonNeg, {"c [N]", 1, 0, 5, "%.2f", true},
+           [](SimulationParams& p, int) -> double& { return p.friction.c; }),
+    Number("simulation.friction.f1", "-", "(0, 1]", kBoth, ParamCheck::kDefiner, {"f1", 1, 0, 1, "%.3f", true},
+           [](SimulationParams& p, int) -> double& { return p.friction.f1; }),
+    Number("simulation.friction.f2", "-", "[0, f1)", kBoth, ParamCheck::kDefiner, {"f2", 1, 0, 1, "%.3f", true},
+           [](SimulationParams& p, int) -> double& { return p.friction.f2; }),
+    Number("serial.l1", "m", "> 0 and <= 10", kSer, kPos, kLength("L1"),
+           [](SimulationParams& p, int) -> double& { return p.serial.l1; }),
+    Number("serial.l2", "m", "> 0 and <= 10", kSer, kPos, kLength("L2"),
+           [](SimulationParams& p, int) -> double& { return p.serial.l2; }),
+    Limits("serial.theta1_limits", kSer, kLimitGui("limit on joint 1"),
+           [](SimulationParams& p) -> JointLimit& { return p.serial.limits[0]; }),
+    Limits("serial.theta2_limits", kSer, kLimitGui("limit on joint 2"),
+           [](SimulationParams& p) -> JointLimit& { return p.serial.limits[1]; }),
+    Number("serial.limit_margin", "rad", "> 0", kSer, kPos, kMarginGui,
+           [](SimulationParams& p, int) -> double& { return p.serial.limit_margin; }),
+    Masses("serial.masses", kSer, kMassGui),
+    Number("serial.joint_damping", "N*m*s/rad", ">= 0", kSer, kNonNeg, kDampingGui,
+           [](SimulationParams& p, int) -> double& { return p.physics.joint_damping; }),
+    Number("serial.joint_friction", "N*m", ">= 0", kSer, kNonNeg, kFrictionGui,
+           [](SimulationParams& p, int) -> double& { return p.physics.joint_friction; }),
+    Number("fivebar.l0", "m", "> 0 and <= 10", kFive, kPos, kLength("L0"),
+           [](SimulationParams& p, int) -> double& { return p.fivebar.l0; }),
+    Number("fivebar.l1", "m", "> 0 and <= 10", kFive, kPos, kLength("L1"),
+           [](SimulationParams& p, int) -> double& { return p.fivebar.l1; }),
+    Number("fivebar.l2", "m", "> 0 and <= 10", kFive, kPos, kLength("L2"),
+           [](SimulationParams& p, int) -> double& { return p.fivebar.l2; }),
+    Number("fivebar.l3", "m", "> 0 and <= 10", kFive, kPos, kLength("L3"),
+           [](SimulationParams& p, int) -> double& { return p.fivebar.l3; }),
+    Number("fivebar.l4", "m", "> 0 and <= 10", kFive, kPos, kLength("L4"),
+           [](SimulationParams& p, int) -> double& { return p.fivebar.l4; }),
+    Limits("fivebar.theta1_limits", kFive, kLimitGui("limit on joint 1"),
+           [](SimulationParams& p) -> JointLimit& { return p.fivebar.limits[0]; }),
+    Limits("fivebar.theta2_limits", kFive, kLimitGui("limit on joint 2"),
+           [](SimulationParams& p) -> JointLimit& { return p.fivebar.limits[1]; }),
+    Number("fivebar.limit_margin", "rad", "> 0", kFive, kPos, kMarginGui,
+           [](SimulationParams& p, int) -> double& { return p.fivebar.limit_margin; }),
+    Masses("fivebar.masses", kFive, kMassGui),
+    Number("fivebar.joint_damping", "N*m*s/rad", ">= 0", kFive, kNonNeg, kDampingGui,
+           [](SimulationParams& p, int) -> double& { return p.physics.joint_damping; }),
+    Number("fivebar.joint_friction", "N*m", ">= 0", kFive, kNonNeg, kFrictionGui,
+           [](SimulationParams& p, int) -> double& { return p.physics.joint_friction; }),
+};
+
+// The names the GUI and its scripts used before the table, for one release.
+constexpr ParamAlias kAliases[] = {
+    {"serial.K", "simulation.coupler.stiffness", kSer, false},
+    {"serial.B", "simulation.coupler.damping", kSer, false},
+    {"serial.c", "simulation.friction.c", kSer, false},
+    {"serial.f1", "simulation.friction.f1", kSer, false},
+    {"serial.f2", "simulation.friction.f2", kSer, false},
+    {"serial.rendering", "simulation.rendering", kSer, false},
+    {"serial.behaviour", "simulation.behaviour", kSer, false},
+    {"serial.limit1_deg", "serial.theta1_limits", kSer, true},
+    {"serial.limit2_deg", "serial.theta2_limits", kSer, true},
+    {"serial.margin_deg", "serial.limit_margin", kSer, true},
+    {"fivebar.K", "simulation.coupler.stiffness", kFive, false},
+    {"fivebar.B", "simulation.coupler.damping", kFive, false},
+    {"fivebar.c", "simulation.friction.c", kFive, false},
+    {"fivebar.f1", "simulation.friction.f1", kFive, false},
+    {"fivebar.f2", "simulation.friction.f2", kFive, false},
+    {"fivebar.rendering", "simulation.rendering", kFive, false},
+    {"fivebar.behaviour", "simulation.behaviour", kFive, false},
+    {"fivebar.limit1_deg", "fivebar.theta1_limits", kFive, true},
+    {"fivebar.limit2_deg", "fivebar.theta2_limits", kFive, true},
+    {"fivebar.margin_deg", "fivebar.limit_margin", kFive, true},
+};
+
+std::string Expected(const ParamRow& row, const std::string& what, const std::string& text) {
+  std::string s(row.key);
+  s += ": expected ";
+  s += what;
+  s += ", got '";
+  s += text;
+  s += "'";
+  return s;
+}
+
+// "a,b,c" or "[a, b, c]" (no spaces inside a script token, but a flag may have them) -> numbers; nullopt when
+// a part is no finite number.
+std::optional<std::vector<double>> NumberList(const std::string& text) {
+  std::string t = text;
+  if (t.size() >= 2 && t.front() == '[' && t.back() == ']') t = t.substr(1, t.size() - 2);
+  std::vector<double> out;
+  std::size_t from = 0;
+  while (true) {
+    const std::size_t comma = t.find(',', from);
+    const std::string part = t.substr(from, comma == std::string::npos ? std::string::npos : comma - from);
+    std::string why;
+    const auto v = ParseNumberText(part, &why);
+    if (!v) return std::nullopt;
+    out.push_back(*v);
+    if (comma == std::string::npos) break;
+    from = comma + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::span<const ParamRow> ParamTable() { return kRows; }
+
+const ParamRow* FindParam(std::string_view key) {
+  for (const ParamRow& r : kRows) {
+    if (r.key == key) return &r;
+  }
+  return nullptr;
+}
+
+std::vector<const ParamRow*> ParamsIn(std::string_view section) {
+  std::vector<const ParamRow*> out;
+  for (const ParamRow& r : kRows) {
+    const std::size_t dot = r.key.rfind('.');
+    if (r.key.substr(0, dot) == section) out.push_back(&r);
+  }
+  return out;
+}
+
+std::string_view ParamName(const ParamRow& row) { return row.key.substr(row.key.rfind('.') + 1); }
+
+int ParamCount(const ParamRow& row) {
+  if (row.type != ParamType::kMasses) return 1;
+  return row.scope == ParamScope::kSerial ? 2 : 4;
+}
+
+double& NumberOf(const ParamRow& row, SimulationParams& p, int index) {
+  assert(row.number != nullptr && index >= 0 && index < ParamCount(row));
+  return row.number(p, index);
+}
+double NumberOf(const ParamRow& row, const SimulationParams& p, int index) {
+  return NumberOf(row, const_cast<SimulationParams&>(p), index);  // the accessor only points into p
+}
+JointLimit& LimitOf(const ParamRow& row, SimulationParams& p) {
+  assert(row.limit != nullptr);
+  return row.limit(p);
+}
+const JointLimit& LimitOf(const ParamRow& row, const SimulationParams& p) {
+  return LimitOf(row, const_cast<SimulationParams&>(p));
+}
+int ChoiceOf(const ParamRow& row, const SimulationParams& p) {
+  assert(row.get_choice != nullptr);
+  return row.get_choice(p);
+}
+bool SetChoice(const ParamRow& row, SimulationParams& p, std::string_view word) {
+  for (std::size_t i = 0; i < row.choices.size(); ++i) {
+    if (row.choices[i] == word) {
+      row.set_choice(p, static_cast<int>(i));
+      return true;
+    }
+  }
+  return false;
+}
+
+std::optional<std::string> SetFromText(const ParamRow& row, int index, SimulationParams& p, const std::string& text) {
+  switch (row.type) {
+    case ParamType::kNumber:
+    case ParamType::kMasses: {
+      if (row.type == ParamType::kMasses && index < 0) {
+        const auto v = NumberList(text);
+        const int n = ParamCount(row);
+        if (!v || static_cast<int>(v->size()) != n) {
+          return Expected(row, std::to_string(n) + " masses M1,...[kg]", text);
+        }
+        for (int i = 0; i < n; ++i) NumberOf(row, p, i) = (*v)[static_cast<std::size_t>(i)];
+        return std::nullopt;
+      }
+      std::string why;
+      const auto v = ParseNumberText(text, &why);
+      if (!v) return Expected(row, "a number", text);
+      NumberOf(row, p, std::max(0, index)) = *v;
+      return std::nullopt;
+    }
+    case ParamType::kLimits: {
+      JointLimit& lim = LimitOf(row, p);
+      if (text == "off") {
+        lim.enabled = false;
+        return std::nullopt;
+      }
+      const auto v = NumberList(text);
+      if (!v || v->size() != 2) return Expected(row, "MIN,MAX [rad] or off", text);
+      lim = {true, (*v)[0], (*v)[1]};
+      return std::nullopt;
+    }
+    case ParamType::kChoice: {
+      if (SetChoice(row, p, text)) return std::nullopt;
+      std::string words;
+      for (std::size_t i = 0; i < row.choices.size(); ++i) {
+        if (i > 0) words += i + 1 == row.choices.size() ? " or " : ", ";
+        words += row.choices[i];
+      }
+      return Expected(row, words, text);
+    }
+  }
+  return Expected(row, "a value", text);
+}
+
+std::optional<ParamRef> ParseParamKey(std::string_view key) {
+  ParamRef ref;
+  std::string_view name = key;
+  if (const std::size_t open = key.find('['); open != std::string_view::npos) {
+    if (key.back() != ']') return std::nullopt;
+    const std::string digits(key.substr(open + 1, key.size() - open - 2));
+    if (digits.empty() || digits.size() > 2 || digits.find_first_not_of("0123456789") != std::string::npos) {
+      return std::nullopt;
+    }
+    ref.index = std::stoi(digits);
+    name = key.substr(0, open);
+  }
+  ref.row = FindParam(name);
+  if (ref.row == nullptr) return std::nullopt;
+  if (ref.index >= 0 && (ref.row->type != ParamType::kMasses || ref.index >= ParamCount(*ref.row))) {
+    return std::nullopt;
+  }
+  return ref;
+}
+
+const ParamAlias* FindParamAlias(std::string_view old_name) {
+  for (const ParamAlias& a : kAliases) {
+    if (a.old_name == old_name) return &a;
+  }
+  return nullptr;
+}
+
+std::optional<std::string> DeprecationOnce(const ParamAlias& alias) {
+  static std::mutex mutex;
+  static std::set<std::string_view> said;
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (!said.insert(alias.old_name).second) return std::nullopt;
+  }
+  std::string s = "kinhaptics: '";
+  s += alias.old_name;
+  s += "' is deprecated and goes in the next release: use '";
+  s += alias.key;
+  s += alias.degrees ? " VALUE_IN_RADIANS" : " VALUE";
+  if (FindParam(alias.key)->scope == ParamScope::kBoth) {
+    s += alias.linkage == ParamScope::kSerial ? " serial" : " fivebar";
+  }
+  s += "'";
+  return s;
+}
+
+}  // namespace kinhaptics::scenes
