@@ -18,6 +18,7 @@ using mechanisms::JointLimit;
 
 constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
+// In the enums' order (kKinematic, kDynamic; kInside, kOutside, kComposed): a word's index is its enumerator.
 constexpr std::array<std::string_view, 2> kBehaviours = {"kinematic", "dynamic"};
 constexpr std::array<std::string_view, 3> kRenderings = {"inside", "outside", "composed"};
 
@@ -55,8 +56,8 @@ constexpr ParamCheck kNonNeg = ParamCheck::kNonNegative;
 const ParamRow kRows[] = {
     {"simulation.behaviour", "-", "\"kinematic\" or \"dynamic\"", ParamType::kChoice, kBoth, ParamCheck::kChoice,
      {"behaviour", 1, 0, 0, "", true}, kBehaviours, nullptr, nullptr,
-     [](const SimulationParams& p) { return p.behaviour == engine::Behaviour::kKinematic ? 0 : 1; },
-     [](SimulationParams& p, int i) { p.behaviour = i == 0 ? engine::Behaviour::kKinematic : engine::Behaviour::kDynamic; }},
+     [](const SimulationParams& p) { return static_cast<int>(p.behaviour); },
+     [](SimulationParams& p, int i) { p.behaviour = static_cast<engine::Behaviour>(i); }},
     {"simulation.rendering", "-", "\"inside\", \"outside\" or \"composed\"", ParamType::kChoice, kBoth,
      ParamCheck::kChoice, {"rendering", 1, 0, 0, "", true}, kRenderings, nullptr, nullptr,
      [](const SimulationParams& p) { return static_cast<int>(p.rendering); },

@@ -239,7 +239,7 @@ TEST(FiveBarTest, ValidateRejectsEachInvalidField) {
   EXPECT_NE(Validate(uneven).value_or("").find("cannot assemble"), std::string::npos);
   FiveBar lim = Default();
   lim.limits[1] = {true, 0.5, 0.5};
-  EXPECT_NE(Validate(lim).value_or("").find("fivebar.joint_limits[1]"), std::string::npos);
+  EXPECT_NE(Validate(lim).value_or("").find("fivebar.theta2_limits"), std::string::npos);
   FiveBar margin = Default();
   margin.limit_margin = -1;
   EXPECT_NE(Validate(margin).value_or("").find("fivebar.limit_margin"), std::string::npos);

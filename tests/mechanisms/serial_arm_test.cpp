@@ -165,10 +165,10 @@ TEST(SerialArmTest, ValidateRejectsEachInvalidField) {
   EXPECT_FALSE(Validate(arm).has_value());
   arm = Arm();
   arm.limits[0] = {true, 1.0, 0.5};
-  EXPECT_NE(Validate(arm).value_or("").find("serial.joint_limits[0]"), std::string::npos);
+  EXPECT_NE(Validate(arm).value_or("").find("serial.theta1_limits"), std::string::npos);
   arm = Arm();
   arm.limits[1] = {true, -4.0, 4.0};
-  EXPECT_NE(Validate(arm).value_or("").find("serial.joint_limits[1]"), std::string::npos);
+  EXPECT_NE(Validate(arm).value_or("").find("serial.theta2_limits"), std::string::npos);
   arm = Arm();
   arm.limit_margin = 0.0;
   EXPECT_NE(Validate(arm).value_or("").find("serial.limit_margin"), std::string::npos);

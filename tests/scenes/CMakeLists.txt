@@ -2,6 +2,7 @@
 # and the CLI's run / report verbs (through the headless binary).
 add_executable(scenes_tests
   scene_test.cpp
+  params_test.cpp
   default_scene_test.cpp
   runner_test.cpp
   runner_obstacles_test.cpp

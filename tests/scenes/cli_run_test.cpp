@@ -38,7 +38,7 @@ INSTANTIATE_TEST_SUITE_P(
                       Malformed{"unknown_key.toml", "4:1: serial.lenght2: unknown key"},
                       Malformed{"negative_length.toml", "3:6: fivebar.l3: must be > 0 [m] (got -0.16)"},
                       Malformed{"friction_order.toml", "3:38: simulation.friction.f2: needs 0 <= f2 < f1 <= 1"},
-                      Malformed{"cannot_assemble.toml", "2:1: fivebar: fivebar lengths"},
+                      Malformed{"cannot_assemble.toml", "2:1: fivebar: fivebar.l0 to fivebar.l4"},
                       Malformed{"target_outside.toml", "6:10: case[0].target: outside the workspace"},
                       Malformed{"bad_mechanism.toml", "4:13: case[0].mechanism: expected \"serial\" or \"fivebar\""},
                       Malformed{"missing_name.toml", "2:1: case[0]: missing required key \"name\""},

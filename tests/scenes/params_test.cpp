@@ -1,0 +1,243 @@
+// Tests scenes/params.h, the parameter table: every row is a scene key that loads from a scene file,
+// is documented in scenes/README.md with its unit, and every validator's message about it names its key.
+#include "kinhaptics/scenes/params.h"
+
+#include <gtest/gtest.h>
+
+#include <charconv>
+#include <cmath>
+#include <map>
+#include <regex>
+#include <set>
+
+#include "kinhaptics/scenes/scene.h"
+#include "test_util.h"
+
+namespace kinhaptics::scenes {
+namespace {
+
+using engine::SimulationParams;
+
+std::string Text(double v) {
+  char buf[32];
+  return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
+}
+
+SimulationParams ParamsOf(const ParamRow& row) {
+  SimulationParams p;
+  p.kind = row.scope == ParamScope::kFiveBar ? engine::MechanismKind::kFiveBar : engine::MechanismKind::kSerial;
+  return p;
+}
+
+// A valid value other than the default, as TOML, and set into *want.
+std::string SampleToml(const ParamRow& row, SimulationParams* want) {
+  switch (row.type) {
+    case ParamType::kNumber: {
+      double& v = NumberOf(row, *want);
+      v = v > 0 ? v * 1.25 : 0.001;
+      return Text(v);
+    }
+    case ParamType::kMasses: {
+      std::string s = "[";
+      for (int i = 0; i < ParamCount(row); ++i) {
+        double& m = NumberOf(row, *want, i);
+        m = 0.05 + 0.01 * i;
+        s += (i > 0 ? ", " : "") + Text(m);
+      }
+      return s + "]";
+    }
+    case ParamType::kLimits:
+      LimitOf(row, *want) = {true, -1.0, 1.25};
+      return "[-1.0, 1.25]";
+    case ParamType::kChoice: {
+      const int other = (ChoiceOf(row, *want) + 1) % static_cast<int>(row.choices.size());
+      row.set_choice(*want, other);
+      return "\"" + std::string(row.choices[static_cast<std::size_t>(other)]) + "\"";
+    }
+  }
+  return {};
+}
+
+std::string Section(const ParamRow& row) { return std::string(row.key.substr(0, row.key.rfind('.'))); }
+
+const SimulationParams& Loaded(const Scene& s, const ParamRow& row) {
+  return row.scope == ParamScope::kFiveBar ? s.fivebar.params : s.serial.params;
+}
+
+bool SameValue(const ParamRow& row, const SimulationParams& a, const SimulationParams& b) {
+  switch (row.type) {
+    case ParamType::kNumber:
+      return NumberOf(row, a) == NumberOf(row, b);
+    case ParamType::kMasses:
+      for (int i = 0; i < ParamCount(row); ++i) {
+        if (NumberOf(row, a, i) != NumberOf(row, b, i)) return false;
+      }
+      return true;
+    case ParamType::kLimits: {
+      const auto& x = LimitOf(row, a);
+      const auto& y = LimitOf(row, b);
+      return x.enabled == y.enabled && x.min == y.min && x.max == y.max;
+    }
+    case ParamType::kChoice:
+      return ChoiceOf(row, a) == ChoiceOf(row, b);
+  }
+  return false;
+}
+
+TEST(ParamsTest, EveryRowIsASceneKeyAndLoadsFromAScene) {
+  ASSERT_GE(ParamTable().size(), 28u);
+  for (const ParamRow& row : ParamTable()) {
+    const std::string section = Section(row);
+    const auto keys = SceneKeys(section);
+    EXPECT_NE(std::find(keys.begin(), keys.end(), std::string(ParamName(row))), keys.end()) << row.key;
+    SimulationParams want = ParamsOf(row);
+    const std::string toml = "[" + section + "]\n" + std::string(ParamName(row)) + " = " + SampleToml(row, &want) + "\n";
+    SceneResult r = ParseScene(toml, "row.toml");
+    ASSERT_TRUE(std::holds_alternative<Scene>(r)) << toml << std::get<ParseError>(r).ToString();
+    const Scene& s = std::get<Scene>(r);
+    EXPECT_TRUE(SameValue(row, Loaded(s, row), want)) << row.key << " did not load from\n" << toml;
+    EXPECT_FALSE(SameValue(row, Loaded(s, row), ParamsOf(row))) << row.key << ": the sample is the default";
+    if (row.scope == ParamScope::kBoth) {
+      EXPECT_TRUE(SameValue(row, s.fivebar.params, want)) << row.key;
+    }
+    EXPECT_EQ(FindParam(row.key), &row);
+  }
+}
+
+// The loader's error for a bad value names the row's key (with the link's index for a mass).
+TEST(ParamsTest, EveryLoaderErrorNamesTheRowsKey) {
+  for (const ParamRow& row : ParamTable()) {
+    std::string bad = "\"abc\"", field(row.key);
+    if (row.type == ParamType::kChoice) bad = "\"nonsense\"";
+    if (row.type == ParamType::kLimits) bad = "[1.0, -1.0]";
+    if (row.type == ParamType::kMasses) {
+      bad = row.scope == ParamScope::kSerial ? "[0.1, -1.0]" : "[0.1, 0.1, 0.1, -1.0]";
+      field += row.scope == ParamScope::kSerial ? "[1]" : "[3]";
+    }
+    const std::string toml = "[" + Section(row) + "]\n" + std::string(ParamName(row)) + " = " + bad + "\n";
+    SceneResult r = ParseScene(toml, "bad.toml");
+    ASSERT_TRUE(std::holds_alternative<ParseError>(r)) << toml;
+    EXPECT_EQ(std::get<ParseError>(r).field, field) << std::get<ParseError>(r).ToString();
+  }
+}
+
+// What engine::Validate and the mechanisms' Validate say about a spoiled row starts with the row's key.
+TEST(ParamsTest, EveryValidatorMessageNamesAKeyOfTheTable) {
+  auto first_word = [](const std::string& e) {
+    std::string w = e.substr(0, e.find(' '));
+    if (!w.empty() && w.back() == ',') w.pop_back();
+    return w;
+  };
+  auto names_key = [&](const std::string& e, const std::string& field) {
+    EXPECT_EQ(first_word(e), field) << e;
+    const auto ref = ParseParamKey(first_word(e));
+    EXPECT_TRUE(ref.has_value()) << e << ": no key of the table";
+  };
+  int spoiled = 0;
+  for (const ParamRow& row : ParamTable()) {
+    for (int i = 0; i < ParamCount(row); ++i) {
+      SimulationParams p = ParamsOf(row);
+      std::string field(row.key);
+      switch (row.type) {
+        case ParamType::kNumber:
+          NumberOf(row, p) = NAN;
+          break;
+        case ParamType::kMasses:
+          NumberOf(row, p, i) = 0;
+          field += "[" + std::to_string(i) + "]";
+          break;
+        case ParamType::kLimits:
+          LimitOf(row, p) = {true, 1.0, -1.0};
+          break;
+        case ParamType::kChoice:
+          row.set_choice(p, 7);  // no such enumerator
+          break;
+      }
+      const auto e = engine::Validate(p);
+      ASSERT_TRUE(e.has_value()) << field;
+      names_key(*e, field);
+      ++spoiled;
+    }
+  }
+  EXPECT_EQ(spoiled, static_cast<int>(ParamTable().size()) + 1 + 3);  // the masses rows: 2 and 4 links
+  // The dynamic behaviour's stability checks and the cross-field ones.
+  for (auto kind : {engine::MechanismKind::kSerial, engine::MechanismKind::kFiveBar}) {
+    const std::string mech = kind == engine::MechanismKind::kSerial ? "serial" : "fivebar";
+    SimulationParams p;
+    p.kind = kind;
+    p.behaviour = engine::Behaviour::kDynamic;
+    p.physics.joint_damping = 0.5;
+    names_key(engine::Validate(p).value_or(""), mech + ".joint_damping");
+    p.physics.joint_damping = 0.002;
+    p.coupler.stiffness = 1e5;
+    const std::string e = engine::Validate(p).value_or("");
+    names_key(e, "simulation.coupler.stiffness");
+    EXPECT_NE(e.find("simulation.coupler.damping"), std::string::npos) << e;
+  }
+  SimulationParams order;
+  order.friction.f2 = 0.9;
+  names_key(engine::Validate(order).value_or(""), "simulation.friction.f2");
+  SimulationParams far;
+  far.kind = engine::MechanismKind::kFiveBar;
+  far.fivebar.l0 = 5;
+  names_key(engine::Validate(far).value_or(""), "fivebar.l0");
+  // The two messages about a study case's own keys (not parameters) name the scene's case keys.
+  const auto case_keys = SceneKeys("case");
+  SimulationParams obstacle;
+  obstacle.obstacles.count = 1;
+  obstacle.obstacles.discs[0].radius = -1;
+  EXPECT_EQ(engine::Validate(obstacle).value_or("").rfind("case.obstacles[0].radius ", 0), 0u);
+  SimulationParams kind;
+  kind.kind = static_cast<engine::MechanismKind>(7);
+  EXPECT_EQ(first_word(engine::Validate(kind).value_or("")), "case.mechanism");
+  EXPECT_NE(std::find(case_keys.begin(), case_keys.end(), "mechanism"), case_keys.end());
+}
+
+// scenes/README.md documents every row, with the row's unit in the unit column.
+TEST(ParamsTest, ReadmeDocumentsEveryRowWithItsUnit) {
+  const std::string readme = test::ReadFile(std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "/README.md");
+  // Rows look like: | `serial.l1` | 0.20 | m | ... |
+  const std::regex line(R"(\|\s*`([a-z_.0-9]+)`\s*\|[^|]*\|\s*([^|]*?)\s*\|)");
+  std::map<std::string, std::string> unit;
+  for (std::sregex_iterator it(readme.begin(), readme.end(), line), end; it != end; ++it) {
+    unit[(*it)[1].str()] = (*it)[2].str();
+  }
+  for (const ParamRow& row : ParamTable()) {
+    ASSERT_TRUE(unit.count(std::string(row.key))) << row.key << " is not in scenes/README.md's key tables";
+    EXPECT_EQ(unit[std::string(row.key)], row.unit) << row.key;
+  }
+}
+
+TEST(ParamsTest, TextAndKeysAsAScriptWritesThem) {
+  SimulationParams p;
+  const ParamRow& lim = *FindParam("serial.theta1_limits");
+  EXPECT_FALSE(SetFromText(lim, -1, p, "[-1.5,1]").has_value());
+  EXPECT_TRUE(p.serial.limits[0].enabled);
+  EXPECT_EQ(p.serial.limits[0].min, -1.5);
+  EXPECT_FALSE(SetFromText(lim, -1, p, "off").has_value());
+  EXPECT_FALSE(p.serial.limits[0].enabled);
+  EXPECT_EQ(SetFromText(lim, -1, p, "1").value_or(""), "serial.theta1_limits: expected MIN,MAX [rad] or off, got '1'");
+  const auto mass = ParseParamKey("fivebar.masses[2]");
+  ASSERT_TRUE(mass.has_value());
+  EXPECT_EQ(mass->index, 2);
+  EXPECT_FALSE(SetFromText(*mass->row, mass->index, p, "0.3").has_value());
+  EXPECT_EQ(p.physics.mass[2], 0.3);
+  EXPECT_FALSE(ParseParamKey("fivebar.masses[4]").has_value());
+  EXPECT_FALSE(ParseParamKey("serial.l1[0]").has_value());
+  EXPECT_FALSE(ParseParamKey("serial.K").has_value());
+  EXPECT_EQ(SetFromText(*FindParam("simulation.behaviour"), -1, p, "fast").value_or(""),
+            "simulation.behaviour: expected kinematic or dynamic, got 'fast'");
+  const ParamAlias* k = FindParamAlias("fivebar.K");
+  ASSERT_NE(k, nullptr);
+  EXPECT_EQ(k->key, "simulation.coupler.stiffness");
+  EXPECT_EQ(FindParamAlias("fivebar.limit1_deg")->key, "fivebar.theta1_limits");
+  // Every old name leads to a row.
+  for (const char* old : {"serial.K", "serial.B", "serial.c", "serial.f1", "serial.f2", "serial.rendering",
+                          "serial.behaviour", "serial.limit1_deg", "serial.limit2_deg", "serial.margin_deg"}) {
+    ASSERT_NE(FindParamAlias(old), nullptr) << old;
+    EXPECT_NE(FindParam(FindParamAlias(old)->key), nullptr) << old;
+  }
+}
+
+}  // namespace
+}  // namespace kinhaptics::scenes
