@@ -124,6 +124,8 @@ class App {
   /// ("serial.K", "serial.limit1_deg") still work for one release, with a deprecation line on stderr.
   /// Returns the error text (the state unchanged) when the name or value is invalid.
   std::optional<std::string> SetParameter(const std::string& field, const std::string& value, int linkage = -1);
+  /// The parameters a linkage's panels show (kSerial, kFiveBar).
+  const engine::SimulationParams& params(int linkage) const;
 
   /// Where the evaluation appends its trials from now on. On a bad path (scenes::CheckResultsFile) keeps the
   /// current one and returns (and shows) the reason.

@@ -72,6 +72,8 @@ std::optional<std::string> App::CommitParams(int m, const engine::SimulationPara
   return std::nullopt;
 }
 
+const engine::SimulationParams& App::params(int linkage) const { return sides_[linkage]->params; }
+
 void App::ParamWidget(int m, std::string_view key, int index) {
   const scenes::ParamRow* row = scenes::FindParam(key);
   if (row == nullptr) return;  // a key of the table, written in the panels: a programmer's typo
