@@ -43,8 +43,8 @@ constexpr ParamGui kLength(const char* label) { return {label, 1.0, 0.02, 0.40, 
 constexpr ParamGui kLimitGui(const char* label) { return {label, kDeg, -360.0, 360.0, "%.1f", true}; }
 constexpr ParamGui kMarginGui = {"margin w [deg]", kDeg, 0.5, 60.0, "%.1f", true};
 constexpr ParamGui kMassGui = {"mass %d", 1.0, 0.005, 0.5, "%.3f kg", true};
-constexpr ParamGui kDampingGui = {"joint damping [N*m*s/rad]", 1.0, 0.0, 0.05, "%.4f", true};
-constexpr ParamGui kFrictionGui = {"joint friction [N*m]", 1.0, 0.0, 0.01, "%.4f", true};
+constexpr ParamGui kDampingGui = {"joint B [Nms/rad]", 1.0, 0.0, 0.05, "%.4f", true};
+constexpr ParamGui kFrictionGui = {"joint fr. [N*m]", 1.0, 0.0, 0.01, "%.4f", true};
 
 constexpr ParamScope kBoth = ParamScope::kBoth;
 constexpr ParamScope kSer = ParamScope::kSerial;
@@ -62,10 +62,10 @@ const ParamRow kRows[] = {
      ParamCheck::kChoice, {"rendering", 1, 0, 0, "", true}, kRenderings, nullptr, nullptr,
      [](const SimulationParams& p) { return static_cast<int>(p.rendering); },
      [](SimulationParams& p, int i) { p.rendering = static_cast<mechanisms::RenderingMode>(i); }},
-    Number("simulation.dt", "s", "[1e-5, 0.01]", kBoth, ParamCheck::kStep, {"dt", 1e3, 0, 0, "%.3f ms", false},
+    Number("simulation.dt", "s", "[1e-5, 0.01]", kBoth, ParamCheck::kStep, {"dt", 1e3, 0.01, 10, "%.3f ms", false},
            [](SimulationParams& p, int) -> double& { return p.dt; }),
     Number("simulation.friction_stiffness", "N/m", "> 0", kBoth, kPos,
-           {"friction spring [N/m]", 1, 100, 10000, "%.0f", true},
+           {"anchor K [N/m]", 1, 100, 10000, "%.0f", true},
            [](SimulationParams& p, int) -> double& { return p.friction_stiffness; }),
     Number("simulation.coupler.stiffness", "N/m", "> 0", kBoth, kPos, {"K [N/m]", 1, 10, 5000, "%.0f", true},
            [](SimulationParams& p, int) -> double& { return p.coupler.stiffness; }),
