@@ -76,7 +76,7 @@ TEST(ObstaclesTest, ValidateNamesABadObstacle) {
   p.obstacles.count = kMaxObstacles + 1;
   e = Validate(p);
   ASSERT_TRUE(e);
-  EXPECT_NE(e->find("obstacles.count"), std::string::npos) << *e;
+  EXPECT_NE(e->find("case.obstacles must be in [0, 8]"), std::string::npos) << *e;
 }
 
 // Pulled straight at the disc's centre, the proxy 1 cm inside, E stops on the near rim (kinematic: never
