@@ -40,22 +40,22 @@ TEST(SimulationTest, ValidateNamesEachInvalidField) {
   const std::vector<Case> cases = {
       {"serial.l1", [](SimulationParams& p) { std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).l1 = -1; }},
       {"fivebar.l3", [](SimulationParams& p) { p.linkage = kinhaptics::mechanisms::DefaultLinkage(MechanismKind::kFiveBar); std::get<kinhaptics::mechanisms::FiveBar>(p.linkage).l3 = 0; }},
-      {"physics.mass[1]", [](SimulationParams& p) { p.physics.mass[1] = 0; }},
-      {"physics.mass[3]", [](SimulationParams& p) { p.linkage = kinhaptics::mechanisms::DefaultLinkage(MechanismKind::kFiveBar); p.physics.mass[3] = NAN; }},
-      {"physics.joint_damping", [](SimulationParams& p) { p.physics.joint_damping = -0.1; }},
-      {"physics.joint_friction", [](SimulationParams& p) { p.physics.joint_friction = INFINITY; }},
-      {"coupler.stiffness", [](SimulationParams& p) { p.coupler.stiffness = 0; }},
-      {"coupler.damping", [](SimulationParams& p) { p.coupler.damping = -1; }},
-      {"friction.c", [](SimulationParams& p) { p.friction.c = -1; }},
-      {"friction factors", [](SimulationParams& p) { p.friction.f2 = 0.9; }},
-      {"friction_stiffness", [](SimulationParams& p) { p.friction_stiffness = 0; }},
-      {"dt", [](SimulationParams& p) { p.dt = 0; }},
-      {"dt must be in [1e-5", [](SimulationParams& p) { p.dt = 1e-8; }},  // a run that would never get anywhere
-      {"physics.joint_damping 0.5", [](SimulationParams& p) { p.behaviour = Behaviour::kDynamic; p.physics.joint_damping = 0.5; }},
-      {"serial.joint_limits[0]", [](SimulationParams& p) { std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).limits[0] = {true, 1.0, -1.0}; }},
-      {"behaviour", [](SimulationParams& p) { p.behaviour = static_cast<Behaviour>(7); }},
-      {"coupler.stiffness 100000", [](SimulationParams& p) { p.behaviour = Behaviour::kDynamic; p.coupler.stiffness = 1e5; }},
-      {"coupler.damping 30", [](SimulationParams& p) { p.behaviour = Behaviour::kDynamic; p.coupler.damping = 30; }},
+      {"serial.masses[1]", [](SimulationParams& p) { p.physics.mass[1] = 0; }},
+      {"fivebar.masses[3]", [](SimulationParams& p) { p.linkage = kinhaptics::mechanisms::DefaultLinkage(MechanismKind::kFiveBar); p.physics.mass[3] = NAN; }},
+      {"serial.joint_damping", [](SimulationParams& p) { p.physics.joint_damping = -0.1; }},
+      {"serial.joint_friction", [](SimulationParams& p) { p.physics.joint_friction = INFINITY; }},
+      {"simulation.coupler.stiffness", [](SimulationParams& p) { p.coupler.stiffness = 0; }},
+      {"simulation.coupler.damping", [](SimulationParams& p) { p.coupler.damping = -1; }},
+      {"simulation.friction.c", [](SimulationParams& p) { p.friction.c = -1; }},
+      {"simulation.friction.f2 needs 0 <= f2 < f1 <= 1", [](SimulationParams& p) { p.friction.f2 = 0.9; }},
+      {"simulation.friction_stiffness", [](SimulationParams& p) { p.friction_stiffness = 0; }},
+      {"simulation.dt", [](SimulationParams& p) { p.dt = 0; }},
+      {"simulation.dt must be in [1e-5", [](SimulationParams& p) { p.dt = 1e-8; }},  // a run that would never get anywhere
+      {"serial.joint_damping 0.5", [](SimulationParams& p) { p.behaviour = Behaviour::kDynamic; p.physics.joint_damping = 0.5; }},
+      {"serial.theta1_limits", [](SimulationParams& p) { std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).limits[0] = {true, 1.0, -1.0}; }},
+      {"simulation.behaviour", [](SimulationParams& p) { p.behaviour = static_cast<Behaviour>(7); }},
+      {"simulation.coupler.stiffness 100000", [](SimulationParams& p) { p.behaviour = Behaviour::kDynamic; p.coupler.stiffness = 1e5; }},
+      {"simulation.coupler.damping 30", [](SimulationParams& p) { p.behaviour = Behaviour::kDynamic; p.coupler.damping = 30; }},
   };
   EXPECT_FALSE(Validate(SimulationParams{}).has_value());
   SimulationParams stiff;
