@@ -7,12 +7,10 @@
 #include <cmath>
 #include <memory>
 #include <sstream>
-#include <string_view>
 
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/workspace_map.h"
 #include "kinhaptics/scenes/figure.h"
-#include "kinhaptics/scenes/legend.h"
 #include "map_image.h"
 
 namespace kinhaptics::scenes {
@@ -31,29 +29,6 @@ constexpr std::size_t kMaxPoints = 2500;
 constexpr double kMapCells = 256;
 
 std::size_t Stride(std::size_t n) { return std::max<std::size_t>(1, n / kMaxPoints); }
-
-// The GUI's line for a legend entry (legend.h: colour, width, dashes) with its dark outline, as `map` draws it.
-LineStyle LegendLine(std::string_view key) {
-  const LegendEntry* e = FindLegendEntry(key);
-  if (e == nullptr) return LineStyle{kInk, 1};
-  LineStyle st{ToColor(e->colour), e->width_px};
-  if (e->style == LegendStyle::kDashedLine) {
-    st.dash = e->dash_on_px;
-    st.gap = e->dash_off_px;
-  }
-  st.casing = kCasing;
-  return st;
-}
-
-LineStyle CurveStyle(mech::CurveKind kind) {
-  switch (kind) {
-    case mech::CurveKind::kSerialSingularity: return LegendLine("serial_singularity");
-    case mech::CurveKind::kParallelSingularity: return LegendLine("parallel_singularity");
-    case mech::CurveKind::kJointLimit: return LegendLine("joint_limit");
-    case mech::CurveKind::kReachBoundary: return {kReachBoundaryColor, 1, 0, 0, Color{0.35, 0.35, 0.35}};
-  }
-  return {};
-}
 
 // A time series of the two behaviours in one plot.
 template <typename Value>
@@ -126,19 +101,11 @@ std::optional<std::string> WriteCompareFigure(const Scene& scene, const StudyCas
             TextStyle{10, false, kInk, Align::kStart, Align::kEnd});
   fig->Image(area, map.nx, map.ny, MapPanelCells(map, opt, opt.mode));
   const PlotAxes ax{area, map.box.min_W.x(), map.box.max_W.x(), map.box.min_W.y(), map.box.max_W.y()};
+  DrawMapCurves(*fig, map, ax, opt.mode);  // the start mode's curves, without the reach boundary
   cairo_t* cr = fig->cairo();
   cairo_save(cr);
   cairo_rectangle(cr, area.x, area.y, area.w, area.h);
   cairo_clip(cr);
-  for (const mech::Curve& cv : map.curves) {
-    if (cv.kind == mech::CurveKind::kReachBoundary || (cv.mode >= 0 && cv.mode != opt.mode)) continue;
-    std::vector<Point> pts;
-    for (int v = cv.begin; v < cv.end; ++v) {
-      const Eigen::Vector2d& q = map.curve_points[static_cast<std::size_t>(v)];
-      pts.push_back({ax.X(q.x()), ax.Y(q.y())});
-    }
-    fig->Polyline(pts, CurveStyle(cv.kind), cv.closed);
-  }
   auto path_of = [&](const BehaviourFigures& f, bool proxy) {
     std::vector<Point> pts;
     for (std::size_t i = 0; i < f.samples.size(); i += Stride(f.samples.size())) {
@@ -176,7 +143,7 @@ std::optional<std::string> WriteCompareFigure(const Scene& scene, const StudyCas
       {"E, dynamic (dot: where it ended)", LegendItem::Kind::kLine, {kDynamicColor, 2.0}},
       {"proxy (dynamic run)", LegendItem::Kind::kLine, {kProxyColor, 1.2, 4}},
       {serial ? "singularity, det J = 0" : "parallel singularity, det A = 0", LegendItem::Kind::kLine,
-       CurveStyle(serial ? mech::CurveKind::kSerialSingularity : mech::CurveKind::kParallelSingularity)},
+       MapCurveStyle(serial ? mech::CurveKind::kSerialSingularity : mech::CurveKind::kParallelSingularity)},
       {"origin", LegendItem::Kind::kDot, {}, kOriginColor},
       {"target", LegendItem::Kind::kDot, {}, kTargetColor},
   };

@@ -133,6 +133,49 @@ std::string TickLabel(double v, double step) {
   return buf;
 }
 
+std::vector<Point> SimplifyPolyline(const std::vector<Point>& points, double tolerance) {
+  const std::size_t n = points.size();
+  if (n < 3 || !(tolerance > 0)) return points;
+  std::vector<char> keep(n, 0);
+  keep[0] = keep[n - 1] = 1;
+  std::vector<std::pair<std::size_t, std::size_t>> spans{{0, n - 1}};
+  const double tol2 = tolerance * tolerance;
+  while (!spans.empty()) {
+    const auto [a, b] = spans.back();
+    spans.pop_back();
+    if (b <= a + 1) continue;
+    const double dx = points[b].x - points[a].x, dy = points[b].y - points[a].y;
+    const double len2 = dx * dx + dy * dy;
+    double worst = -1;
+    std::size_t at = a;
+    for (std::size_t i = a + 1; i < b; ++i) {
+      const double px = points[i].x - points[a].x, py = points[i].y - points[a].y;
+      double d2;  // squared distance to the segment a-b (to a when a and b coincide, as on a closed curve)
+      if (len2 > 0) {
+        const double t = std::clamp((px * dx + py * dy) / len2, 0.0, 1.0);
+        const double ex = px - t * dx, ey = py - t * dy;
+        d2 = ex * ex + ey * ey;
+      } else {
+        d2 = px * px + py * py;
+      }
+      if (d2 > worst) {
+        worst = d2;
+        at = i;
+      }
+    }
+    if (!(worst <= tol2)) {  // a NaN vertex is kept, as drawn before
+      keep[at] = 1;
+      spans.push_back({a, at});
+      spans.push_back({at, b});
+    }
+  }
+  std::vector<Point> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (keep[i] != 0) out.push_back(points[i]);
+  }
+  return out;
+}
+
 std::optional<std::string> Figure::Create(const std::string& path, double width, double height,
                                           std::unique_ptr<Figure>* out) {
   const auto format = FigureFormatOf(path);
@@ -429,22 +472,11 @@ std::optional<std::string> Figure::Finish() {
       return path_ + ": cannot write the PNG: " + cairo_status_to_string(cairo_surface_status(im.surface));
     }
     const int w = cairo_image_surface_get_width(im.surface), h = cairo_image_surface_get_height(im.surface);
-    const int stride = cairo_image_surface_get_stride(im.surface);
-    const unsigned char* data = cairo_image_surface_get_data(im.surface);
-    // PNG scanlines straight from the surface: a filter byte, then RGB.
-    std::vector<std::uint8_t> raw((static_cast<std::size_t>(w) * 3 + 1) * h);
-    std::uint8_t* dst = raw.data();
-    for (int y = 0; y < h; ++y) {
-      const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
-      *dst++ = 0;
-      for (int x = 0; x < w; ++x, dst += 3) {
-        dst[0] = static_cast<std::uint8_t>(row[x] >> 16);
-        dst[1] = static_cast<std::uint8_t>(row[x] >> 8);
-        dst[2] = static_cast<std::uint8_t>(row[x]);
-      }
-    }
+    const auto stride = static_cast<std::size_t>(cairo_image_surface_get_stride(im.surface));
     std::string png;
-    if (auto e = EncodePngRows(w, h, raw, &png)) return path_ + ": cannot write the PNG: " + *e;
+    if (auto e = EncodePngXrgb(w, h, cairo_image_surface_get_data(im.surface), stride, &png)) {
+      return path_ + ": cannot write the PNG: " + *e;
+    }
     return WriteFileChecked(path_, png, "PNG");
   }
   cairo_surface_finish(im.surface);  // flushes the rest of the document into vector_bytes

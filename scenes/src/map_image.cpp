@@ -40,18 +40,6 @@ const char* IndexName(MapIndex index) {
   return "";
 }
 
-// The definer the index layer shows for one mode and cell, in [0, 1] with 1 safe.
-double CellDefiner(const mech::WorkspaceMap& map, MapIndex index, int mode, std::size_t k) {
-  const mech::ModeFields& f = map.modes[static_cast<std::size_t>(mode)];
-  switch (index) {
-    case MapIndex::kJ:
-    case MapIndex::kProduct: return f.index[k];
-    case MapIndex::kA: return f.index_a.empty() ? f.index[k] : f.index_a[k];
-    case MapIndex::kB: return map.index_b.empty() ? f.index[k] : map.index_b[k];
-    case MapIndex::kLimit: return 1.0 - f.limit_index[k];
-  }
-  return 0.0;
-}
 
 struct CurveLook {
   LineStyle line;
@@ -74,18 +62,54 @@ LineStyle LegendLine(std::string_view key) {
 CurveLook LookOf(mech::CurveKind kind, bool five_bar) {
   switch (kind) {
     case mech::CurveKind::kSerialSingularity:
-      return {LegendLine("serial_singularity"),
-              five_bar ? "serial (type-1) singularity, det B = 0" : "singularity, det J = 0"};
+      return {MapCurveStyle(kind), five_bar ? "serial (type-1) singularity, det B = 0" : "singularity, det J = 0"};
     case mech::CurveKind::kParallelSingularity:
-      return {LegendLine("parallel_singularity"), "parallel (type-2) singularity, det A = 0"};
-    case mech::CurveKind::kJointLimit: return {LegendLine("joint_limit"), "joint limit"};
-    case mech::CurveKind::kReachBoundary:
-      return {LineStyle{kReachBoundaryColor, 1.2, 0, 0, Color{0.35, 0.35, 0.35}}, "workspace boundary (all modes)"};
+      return {MapCurveStyle(kind), "parallel (type-2) singularity, det A = 0"};
+    case mech::CurveKind::kJointLimit: return {MapCurveStyle(kind), "joint limit"};
+    case mech::CurveKind::kReachBoundary: return {MapCurveStyle(kind), "workspace boundary (all modes)"};
   }
   return {};
 }
 
+// Curve vertices closer than this to the simplified polyline are dropped [figure units]: the marching
+// squares put one vertex per cell, a pixel apart at 1024 cells, and stroking them all was most of Cairo's
+// time in a map figure; a tenth of a pixel is below what anti-aliasing shows.
+constexpr double kCurveTolerance = 0.1;
+
 }  // namespace
+
+LineStyle MapCurveStyle(mech::CurveKind kind) {
+  switch (kind) {
+    case mech::CurveKind::kSerialSingularity: return LegendLine("serial_singularity");
+    case mech::CurveKind::kParallelSingularity: return LegendLine("parallel_singularity");
+    case mech::CurveKind::kJointLimit: return LegendLine("joint_limit");
+    case mech::CurveKind::kReachBoundary: return LineStyle{kReachBoundaryColor, 1.2, 0, 0, Color{0.35, 0.35, 0.35}};
+  }
+  return {};
+}
+
+void DrawMapCurves(Figure& fig, const mech::WorkspaceMap& map, const PlotAxes& ax, int mode) {
+  cairo_t* cr = fig.cairo();
+  cairo_save(cr);
+  cairo_rectangle(cr, ax.area.x, ax.area.y, ax.area.w, ax.area.h);
+  cairo_clip(cr);
+  std::vector<Point> pts;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (const mech::Curve& cv : map.curves) {
+      const bool reach = cv.kind == mech::CurveKind::kReachBoundary;
+      if (reach != (pass == 0)) continue;
+      if (reach && mode >= 0) continue;
+      if (mode >= 0 && cv.mode >= 0 && cv.mode != mode) continue;
+      pts.clear();
+      for (int v = cv.begin; v < cv.end; ++v) {
+        const Eigen::Vector2d& q = map.curve_points[static_cast<std::size_t>(v)];
+        pts.push_back({ax.X(q.x()), ax.Y(q.y())});
+      }
+      fig.Polyline(SimplifyPolyline(pts, kCurveTolerance), MapCurveStyle(cv.kind), cv.closed);
+    }
+  }
+  cairo_restore(cr);
+}
 
 std::vector<int> MapPanels(const mech::WorkspaceMap& map, const MapImageOptions& opt) {
   if (opt.mode >= 0) return {opt.mode};
@@ -105,19 +129,58 @@ std::vector<std::uint8_t> MapPanelCells(const mech::WorkspaceMap& map, const Map
     const Color c = DefinerColor(static_cast<double>(s) / kSteps);
     lut[static_cast<std::size_t>(s)] = {ColorByte(c.r), ColorByte(c.g), ColorByte(c.b)};
   }
+  // The index layer: per mode in the panel its reachable cells and its definer field, looked up once.
+  struct Field {
+    const std::uint8_t* reachable;
+    const float* value;
+    bool complement;  // the field holds 1 - definer (the joint-limit index)
+  };
+  std::vector<Field> fields;
+  std::vector<double> best(static_cast<std::size_t>(map.nx));  // doubles: the same colours as cell by cell
+  const std::array<std::uint8_t, 3> unreachable = {ColorByte(kUnreachableColor.r), ColorByte(kUnreachableColor.g),
+                                                   ColorByte(kUnreachableColor.b)};
+  if (opt.layer == MapLayer::kIndex) {
+    for (int m = 0; m < n_modes; ++m) {
+      if (panel_mode >= 0 && m != panel_mode) continue;
+      const mech::ModeFields& f = map.modes[static_cast<std::size_t>(m)];
+      const std::vector<float>* v = &f.index;
+      if (opt.index == MapIndex::kA && !f.index_a.empty()) v = &f.index_a;
+      if (opt.index == MapIndex::kB && !map.index_b.empty()) v = &map.index_b;
+      if (opt.index == MapIndex::kLimit) v = &f.limit_index;
+      fields.push_back({f.reachable.data(), v->data(), opt.index == MapIndex::kLimit});
+    }
+  }
   for (int j = 0; j < map.ny; ++j) {
-    for (int i = 0; i < map.nx; ++i) {
+    std::uint8_t* out = rgb.data() + static_cast<std::size_t>(map.ny - 1 - j) * map.nx * 3;
+    if (opt.layer == MapLayer::kIndex) {
+      // The best definer of the row's cells over the panel's modes, -1 where none reaches (one pass per mode,
+      // which the compiler vectorizes), then the colours.
+      const std::size_t row = static_cast<std::size_t>(j) * map.nx;
+      std::fill(best.begin(), best.end(), -1.0);
+      for (const Field& f : fields) {
+        const std::uint8_t* reach = f.reachable + row;
+        const float* value = f.value + row;
+        for (std::size_t i = 0; i < best.size(); ++i) {
+          const double d = f.complement ? 1.0 - value[i] : static_cast<double>(value[i]);
+          best[i] = reach[i] != 0 ? std::max(best[i], d) : best[i];
+        }
+      }
+      for (std::size_t i = 0; i < best.size(); ++i, out += 3) {
+        const double b = best[i];
+        const std::array<std::uint8_t, 3>* c = &unreachable;
+        if (b >= 0.0) {
+          c = &lut[static_cast<std::size_t>((std::isfinite(b) ? std::min(b, 1.0) : 0.0) * kSteps + 0.5)];
+        }
+        out[0] = (*c)[0];
+        out[1] = (*c)[1];
+        out[2] = (*c)[2];
+      }
+      continue;
+    }
+    for (int i = 0; i < map.nx; ++i, out += 3) {
       const std::size_t k = static_cast<std::size_t>(j) * map.nx + i;
       Color col = kUnreachableColor;
-      int lut_index = -1;
-      if (opt.layer == MapLayer::kIndex) {
-        double best = -1.0;
-        for (int m = 0; m < n_modes; ++m) {
-          if ((panel_mode >= 0 && m != panel_mode) || !map.modes[static_cast<std::size_t>(m)].reachable[k]) continue;
-          best = std::max(best, CellDefiner(map, opt.index, m, k));
-        }
-        if (best >= 0.0) lut_index = static_cast<int>((std::isfinite(best) ? std::min(best, 1.0) : 0.0) * kSteps + 0.5);
-      } else if (panel_mode >= 0 && map.modes[static_cast<std::size_t>(panel_mode)].reachable[k]) {
+      if (panel_mode >= 0 && map.modes[static_cast<std::size_t>(panel_mode)].reachable[k]) {
         const mech::ModeFields& f = map.modes[static_cast<std::size_t>(panel_mode)];
         if (opt.layer == MapLayer::kModes) {
           col = Tint(AspectTint(static_cast<std::size_t>(panel_mode)), f.index[k]);
@@ -130,17 +193,9 @@ std::vector<std::uint8_t> MapPanelCells(const mech::WorkspaceMap& map, const Map
           }
         }
       }
-      const std::size_t out = (static_cast<std::size_t>(map.ny - 1 - j) * map.nx + i) * 3;
-      if (lut_index >= 0) {
-        const auto& c = lut[static_cast<std::size_t>(lut_index)];
-        rgb[out] = c[0];
-        rgb[out + 1] = c[1];
-        rgb[out + 2] = c[2];
-        continue;
-      }
-      rgb[out] = ColorByte(col.r);
-      rgb[out + 1] = ColorByte(col.g);
-      rgb[out + 2] = ColorByte(col.b);
+      out[0] = ColorByte(col.r);
+      out[1] = ColorByte(col.g);
+      out[2] = ColorByte(col.b);
     }
   }
   return rgb;
@@ -230,7 +285,6 @@ std::optional<std::string> WriteMapFigure(const mech::WorkspaceMap& map, const M
   TextStyle sub = sub_style;
   fig->Text(kMargin, kMargin + title_h + 4, subtitle, sub);
 
-  cairo_t* cr = fig->cairo();
   for (std::size_t p = 0; p < panels.size(); ++p) {
     const int c = static_cast<int>(p) % cols, r = static_cast<int>(p) / cols;
     const Rect area{kLeft + c * (pw + kGapX), top + r * (kCaptionH + ph + kTickH) + kCaptionH, pw, ph};
@@ -248,26 +302,8 @@ std::optional<std::string> WriteMapFigure(const mech::WorkspaceMap& map, const M
     fig->Image(area, map.nx, map.ny, MapPanelCells(map, opt, mode));
 
     // Curves of this panel's mode and of every mode; the union's boundary on the union's panel only.
-    PlotAxes ax{area, map.box.min_W.x(), map.box.max_W.x(), map.box.min_W.y(), map.box.max_W.y()};
-    cairo_save(cr);
-    cairo_rectangle(cr, area.x, area.y, area.w, area.h);
-    cairo_clip(cr);
-    for (int pass = 0; pass < 2; ++pass) {
-      for (const mech::Curve& cv : map.curves) {
-        const bool reach = cv.kind == mech::CurveKind::kReachBoundary;
-        if (reach != (pass == 0)) continue;
-        if (reach && mode >= 0) continue;
-        if (mode >= 0 && cv.mode >= 0 && cv.mode != mode) continue;
-        std::vector<Point> pts;
-        pts.reserve(static_cast<std::size_t>(cv.end - cv.begin));
-        for (int v = cv.begin; v < cv.end; ++v) {
-          const Eigen::Vector2d& q = map.curve_points[static_cast<std::size_t>(v)];
-          pts.push_back({ax.X(q.x()), ax.Y(q.y())});
-        }
-        fig->Polyline(pts, LookOf(cv.kind, five_bar).line, cv.closed);
-      }
-    }
-    cairo_restore(cr);
+    const PlotAxes ax{area, map.box.min_W.x(), map.box.max_W.x(), map.box.min_W.y(), map.box.max_W.y()};
+    DrawMapCurves(*fig, map, ax, mode);
     fig->DrawAxes(ax, "x [m]", "y [m]", std::nullopt, std::nullopt, false);
   }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "kinhaptics/mechanisms/workspace_map.h"
+#include "kinhaptics/scenes/figure.h"
 #include "kinhaptics/scenes/palette.h"
 
 namespace kinhaptics::scenes {
@@ -35,6 +36,12 @@ std::vector<std::uint8_t> MapPanelCells(const mechanisms::WorkspaceMap& map, con
                                         int panel_mode);
 /// The layer's line of the title ("layer index: index_j = |sin theta2|, best of both postures").
 std::string MapLayerTitle(const mechanisms::WorkspaceMap& map, const MapImageOptions& options);
+
+/// The GUI's line for a curve of the map (legend.h: colour, width, dashes, with a dark casing).
+LineStyle MapCurveStyle(mechanisms::CurveKind kind);
+/// Strokes the map's curves on ax, clipped to ax.area: for mode < 0 the reach boundary first, then every curve;
+/// for a mode, that mode's curves and those of every mode (the boundary, which is the union's, left out).
+void DrawMapCurves(Figure& fig, const mechanisms::WorkspaceMap& map, const PlotAxes& ax, int mode);
 
 struct MapFigureSize {
   double width = 0, height = 0;  ///< [px for PNG, pt for SVG / PDF]

@@ -5,7 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <zlib.h>
+
 #include <cmath>
+#include <cstring>
+#include <random>
+
+#include "kinhaptics/scenes/png_file.h"
 
 #include "figure_check.h"
 #include "test_util.h"
@@ -115,6 +121,142 @@ TEST(FigureTest, NiceTicksAreRoundAndBoundedOnAnyRange) {
   EXPECT_TRUE(NiceTicks(0, std::nan(""), 6).empty());
   EXPECT_EQ(TickLabel(1e-17, 0.1), "0");
   EXPECT_EQ(TickLabel(2.5, 0.5), "2.5");
+}
+
+// png_file.cpp's own deflate coder: every pixel comes back through two decoders, zlib's inflate (which also
+// checks the Adler-32 sum and the Huffman trees' completeness) and stb_image, on pictures of every kind it
+// meets (flat runs longer than a deflate match, gradients, noise, text-like detail) and on awkward sizes.
+std::vector<std::uint8_t> Inflated(const std::string& png, int* width, int* height) {
+  // Chunks after the 8-byte signature: length, type, data, CRC.
+  std::string idat;
+  std::size_t at = 8;
+  while (at + 12 <= png.size()) {
+    const std::uint32_t n = (std::uint32_t{static_cast<std::uint8_t>(png[at])} << 24) |
+                            (std::uint32_t{static_cast<std::uint8_t>(png[at + 1])} << 16) |
+                            (std::uint32_t{static_cast<std::uint8_t>(png[at + 2])} << 8) |
+                            std::uint32_t{static_cast<std::uint8_t>(png[at + 3])};
+    const std::string type = png.substr(at + 4, 4);
+    if (type == "IHDR") {
+      auto be = [&](std::size_t o) {
+        return static_cast<int>((std::uint32_t{static_cast<std::uint8_t>(png[o])} << 24) |
+                                (std::uint32_t{static_cast<std::uint8_t>(png[o + 1])} << 16) |
+                                (std::uint32_t{static_cast<std::uint8_t>(png[o + 2])} << 8) |
+                                std::uint32_t{static_cast<std::uint8_t>(png[o + 3])});
+      };
+      *width = be(at + 8);
+      *height = be(at + 12);
+    }
+    if (type == "IDAT") idat += png.substr(at + 8, n);
+    at += 12 + n;
+  }
+  const std::size_t line = static_cast<std::size_t>(*width) * 3 + 1;
+  std::vector<std::uint8_t> raw(line * static_cast<std::size_t>(*height));
+  uLongf size = static_cast<uLongf>(raw.size());
+  if (uncompress(raw.data(), &size, reinterpret_cast<const Bytef*>(idat.data()), static_cast<uLong>(idat.size())) !=
+          Z_OK ||
+      size != raw.size()) {
+    return {};
+  }
+  // Undo the filters this coder uses: 0 (none) and 2 (up).
+  std::vector<std::uint8_t> rgb;
+  for (int y = 0; y < *height; ++y) {
+    const std::uint8_t* f = raw.data() + static_cast<std::size_t>(y) * line;
+    if (f[0] != 0 && !(f[0] == 2 && y > 0)) return {};
+    for (std::size_t i = 1; i < line; ++i) {
+      const std::uint8_t up = f[0] == 2 ? rgb[rgb.size() - (line - 1)] : 0;
+      rgb.push_back(static_cast<std::uint8_t>(f[i] + up));
+    }
+  }
+  return rgb;
+}
+
+std::vector<std::uint8_t> Picture(int w, int h, int kind, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w) * h * 3, 255);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      std::uint8_t* p = &rgb[(static_cast<std::size_t>(y) * w + x) * 3];
+      const bool in_map = x > w / 5 && x < 4 * w / 5 && y > h / 6 && y < 5 * h / 6;
+      if (kind == 0) {  // noise
+        for (int c = 0; c < 3; ++c) p[c] = static_cast<std::uint8_t>(rng());
+      } else if (kind == 1 && in_map) {  // a radial gradient on white, a dark ring, "text" specks
+        const double r = std::hypot(x - w / 2.0, y - h / 2.0);
+        p[0] = static_cast<std::uint8_t>(std::fmod(r * 3.7, 256));
+        p[1] = static_cast<std::uint8_t>(255 - std::fmod(r * 1.3, 256));
+        p[2] = 40;
+        if (std::abs(r - h / 4.0) < 1.5) p[0] = p[1] = p[2] = 20;
+      } else if (kind == 1 && rng() % 97 == 0) {
+        p[0] = p[1] = p[2] = static_cast<std::uint8_t>(rng());
+      } else if (kind == 2) {  // stripes of one colour, rows alike
+        p[0] = static_cast<std::uint8_t>(x / 7);
+        p[1] = 3;
+        p[2] = static_cast<std::uint8_t>(x % 2);
+      }
+    }
+  }
+  return rgb;
+}
+
+TEST(PngFileTest, EveryPixelComesBackThroughZlibAndStb) {
+  struct Case {
+    int w, h, kind;
+  };
+  for (const Case c : {Case{1, 1, 0}, Case{1, 1, 1}, Case{2, 3, 0}, Case{3, 1, 2}, Case{7, 5, 1}, Case{86, 3, 2},
+                       Case{87, 2, 1}, Case{1000, 1, 2}, Case{300, 200, 1}, Case{301, 97, 0}, Case{640, 480, 1},
+                       Case{513, 300, 2}, Case{1, 700, 1}}) {
+    SCOPED_TRACE(std::to_string(c.w) + " x " + std::to_string(c.h) + " kind " + std::to_string(c.kind));
+    const std::vector<std::uint8_t> rgb = Picture(c.w, c.h, c.kind, static_cast<unsigned>(c.w * 31 + c.h));
+    std::string png;
+    ASSERT_FALSE(EncodePng(c.w, c.h, rgb.data(), &png));
+    int w = 0, h = 0;
+    EXPECT_EQ(Inflated(png, &w, &h), rgb);
+    EXPECT_EQ(w, c.w);
+    EXPECT_EQ(h, c.h);
+    int sw = 0, sh = 0, channels = 0;
+    unsigned char* data = stbi_load_from_memory(reinterpret_cast<const unsigned char*>(png.data()),
+                                                static_cast<int>(png.size()), &sw, &sh, &channels, 3);
+    ASSERT_NE(data, nullptr) << stbi_failure_reason();
+    EXPECT_EQ(std::vector<std::uint8_t>(data, data + rgb.size()), rgb);
+    stbi_image_free(data);
+
+    // The same picture from Cairo's 32-bit rows (with padding beyond the row) gives the same file.
+    const std::size_t stride = static_cast<std::size_t>(c.w) * 4 + 12;
+    std::vector<std::uint8_t> xrgb(stride * c.h, 0xab);
+    for (int y = 0; y < c.h; ++y) {
+      for (int x = 0; x < c.w; ++x) {
+        const std::uint8_t* p = &rgb[(static_cast<std::size_t>(y) * c.w + x) * 3];
+        const std::uint32_t px = (std::uint32_t{p[0]} << 16) | (std::uint32_t{p[1]} << 8) | p[2] | 0xff000000u;
+        std::memcpy(&xrgb[static_cast<std::size_t>(y) * stride + static_cast<std::size_t>(x) * 4], &px, 4);
+      }
+    }
+    std::string png32;
+    ASSERT_FALSE(EncodePngXrgb(c.w, c.h, xrgb.data(), stride, &png32));
+    EXPECT_EQ(png32, png);
+  }
+}
+
+TEST(PngFileTest, FiguresCompressLikeZlibAndNoiseDoesNotGrowMuch) {
+  // A figure-like picture: flat ground, a shaded disc, specks. zlib at level 1 as the yardstick.
+  const int w = 640, h = 480;
+  for (int kind : {1, 0}) {
+    const std::vector<std::uint8_t> rgb = Picture(w, h, kind, 7);
+    std::string png;
+    ASSERT_FALSE(EncodePng(w, h, rgb.data(), &png));
+    uLongf zsize = compressBound(static_cast<uLong>(rgb.size() + h));
+    std::vector<std::uint8_t> z(zsize);
+    std::vector<std::uint8_t> raw;
+    for (int y = 0; y < h; ++y) {
+      raw.push_back(0);
+      raw.insert(raw.end(), rgb.begin() + static_cast<std::ptrdiff_t>(y) * w * 3,
+                 rgb.begin() + static_cast<std::ptrdiff_t>(y + 1) * w * 3);
+    }
+    ASSERT_EQ(compress2(z.data(), &zsize, raw.data(), static_cast<uLong>(raw.size()), 1), Z_OK);
+    if (kind == 1) {
+      EXPECT_LT(png.size(), zsize * 3 / 2) << "figure: ours " << png.size() << " B, zlib " << zsize << " B";
+    } else {
+      EXPECT_LT(png.size(), rgb.size() * 21 / 20) << "noise: " << png.size() << " B for " << rgb.size() << " B";
+    }
+  }
 }
 
 }  // namespace

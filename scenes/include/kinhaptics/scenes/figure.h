@@ -69,6 +69,11 @@ std::vector<double> NiceTicks(double lo, double hi, int max_ticks = 6);
 /// Tick label: shortest of %g with up to 4 significant digits, "0" for values within 1e-9 of the step of 0.
 std::string TickLabel(double v, double step);
 
+/// The polyline with the vertices dropped that lie within `tolerance` of the simplified one (Douglas-Peucker);
+/// the first and last vertex stay. For dense curves (a vertex per map cell) that would cost Cairo's stroker a
+/// join each.
+std::vector<Point> SimplifyPolyline(const std::vector<Point>& points, double tolerance);
+
 /// One legend entry: a line sample (style.width > 0), a filled swatch (swatch), or a marker.
 struct LegendItem {
   std::string label;

@@ -1,6 +1,8 @@
 #pragma once
 // A PNG written to a file with every error seen (stb's own file writer ignored a failed write or close, so
-// that a full disk would pass for success). Encoded with zlib: rows unfiltered, deflate level 1.
+// that a full disk would pass for success). Encoded by our own deflate coder for pictures (png_file.cpp):
+// rows Up-filtered, one dynamic-Huffman block of literals and pixel runs; zlib for the checksums.
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -14,8 +16,9 @@ std::optional<std::string> WritePngFile(const std::string& path, int width, int 
 
 /// Encodes width x height RGB pixels (rows top first) as PNG into png; the reason on failure.
 std::optional<std::string> EncodePng(int width, int height, const std::uint8_t* rgb, std::string* png);
-/// The same from PNG scanlines: per row a filter byte 0 and width RGB pixels ((3 width + 1) height bytes).
-std::optional<std::string> EncodePngRows(int width, int height, const std::vector<std::uint8_t>& raw, std::string* png);
+/// The same from 32-bit pixels 0x00RRGGBB in native byte order (Cairo's RGB24), rows `stride` bytes apart.
+std::optional<std::string> EncodePngXrgb(int width, int height, const std::uint8_t* xrgb, std::size_t stride,
+                                         std::string* png);
 
 /// Writes bytes to path, every write and the close checked. Returns "PATH: cannot write the WHAT: REASON".
 std::optional<std::string> WriteFileChecked(const std::string& path, const std::string& bytes, const std::string& what);
