@@ -99,7 +99,7 @@ std::optional<std::string> WriteCompareFigure(const Scene& scene, const StudyCas
             std::string("start mode, ") + (serial ? "index_j = |sin \u03b82|" : "index_a = |sin(\u03b84 - \u03b83)|") +
                 " (green 1, red 0)",
             TextStyle{10, false, kInk, Align::kStart, Align::kEnd});
-  fig->Image(area, map.nx, map.ny, MapPanelCells(map, opt, opt.mode));
+  fig->ImageXrgb(area, map.nx, map.ny, MapPanelPixels(map, opt, opt.mode));
   const PlotAxes ax{area, map.box.min_W.x(), map.box.max_W.x(), map.box.min_W.y(), map.box.max_W.y()};
   DrawMapCurves(*fig, map, ax, opt.mode);  // the start mode's curves, without the reach boundary
   cairo_t* cr = fig->cairo();

@@ -60,6 +60,7 @@ struct Figure::Impl {
   std::string vector_bytes;  // what the SVG / PDF surface has written so far
   PangoContext* pango = nullptr;
   bool finished = false;
+  std::vector<std::vector<std::uint32_t>> images;  // ImageXrgb's pixels, which the surface may still read
 
   PangoLayout* Layout(const std::string& text, const TextStyle& st) const {
     PangoLayout* layout = pango_layout_new(pango);
@@ -301,18 +302,21 @@ void Figure::Ring(Point c, double radius, const LineStyle& style) {
 
 void Figure::Image(const Rect& dst, int width, int height, const std::vector<std::uint8_t>& rgb) {
   if (width <= 0 || height <= 0 || rgb.size() < static_cast<std::size_t>(width) * height * 3) return;
-  cairo_surface_t* img = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
-  cairo_surface_flush(img);
-  unsigned char* data = cairo_image_surface_get_data(img);
-  const int stride = cairo_image_surface_get_stride(img);
-  for (int y = 0; y < height; ++y) {
-    auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
-    const std::uint8_t* src = rgb.data() + static_cast<std::size_t>(y) * width * 3;
-    for (int x = 0; x < width; ++x, src += 3) {
-      row[x] = (std::uint32_t{src[0]} << 16) | (std::uint32_t{src[1]} << 8) | std::uint32_t{src[2]};
-    }
+  std::vector<std::uint32_t> xrgb(static_cast<std::size_t>(width) * height);
+  for (std::size_t k = 0; k < xrgb.size(); ++k) {
+    const std::uint8_t* src = rgb.data() + 3 * k;
+    xrgb[k] = (std::uint32_t{src[0]} << 16) | (std::uint32_t{src[1]} << 8) | std::uint32_t{src[2]};
   }
-  cairo_surface_mark_dirty(img);
+  ImageXrgb(dst, width, height, std::move(xrgb));
+}
+
+void Figure::ImageXrgb(const Rect& dst, int width, int height, std::vector<std::uint32_t> xrgb) {
+  if (width <= 0 || height <= 0 || xrgb.size() < static_cast<std::size_t>(width) * height) return;
+  const int stride = width * 4;  // what cairo_format_stride_for_width gives RGB24: whole 32-bit pixels
+  if (cairo_format_stride_for_width(CAIRO_FORMAT_RGB24, width) != stride) return;
+  impl_->images.push_back(std::move(xrgb));
+  cairo_surface_t* img = cairo_image_surface_create_for_data(
+      reinterpret_cast<unsigned char*>(impl_->images.back().data()), CAIRO_FORMAT_RGB24, width, height, stride);
   cairo_save(cr_);
   cairo_rectangle(cr_, dst.x, dst.y, dst.w, dst.h);
   cairo_clip(cr_);

@@ -76,6 +76,11 @@ CurveLook LookOf(mech::CurveKind kind, bool five_bar) {
 // time in a map figure; a tenth of a pixel is below what anti-aliasing shows.
 constexpr double kCurveTolerance = 0.1;
 
+// 0x00RRGGBB, as Cairo's RGB24 pixels hold a colour.
+std::uint32_t Xrgb(const Color& c) {
+  return (std::uint32_t{ColorByte(c.r)} << 16) | (std::uint32_t{ColorByte(c.g)} << 8) | std::uint32_t{ColorByte(c.b)};
+}
+
 }  // namespace
 
 LineStyle MapCurveStyle(mech::CurveKind kind) {
@@ -119,16 +124,13 @@ std::vector<int> MapPanels(const mech::WorkspaceMap& map, const MapImageOptions&
   return panels;
 }
 
-std::vector<std::uint8_t> MapPanelCells(const mech::WorkspaceMap& map, const MapImageOptions& opt, int panel_mode) {
+std::vector<std::uint32_t> MapPanelPixels(const mech::WorkspaceMap& map, const MapImageOptions& opt, int panel_mode) {
   const int n_modes = static_cast<int>(map.modes.size());
-  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(map.Cells()) * 3);
+  std::vector<std::uint32_t> px(static_cast<std::size_t>(map.Cells()));
   // The index colours in steps of 1/1024 (finer than 8-bit channels resolve), looked up per cell.
   constexpr int kSteps = 1024;
-  std::array<std::array<std::uint8_t, 3>, kSteps + 1> lut{};
-  for (int s = 0; s <= kSteps; ++s) {
-    const Color c = DefinerColor(static_cast<double>(s) / kSteps);
-    lut[static_cast<std::size_t>(s)] = {ColorByte(c.r), ColorByte(c.g), ColorByte(c.b)};
-  }
+  std::array<std::uint32_t, kSteps + 1> lut{};
+  for (int s = 0; s <= kSteps; ++s) lut[static_cast<std::size_t>(s)] = Xrgb(DefinerColor(static_cast<double>(s) / kSteps));
   // The index layer: per mode in the panel its reachable cells and its definer field, looked up once.
   struct Field {
     const std::uint8_t* reachable;
@@ -137,8 +139,7 @@ std::vector<std::uint8_t> MapPanelCells(const mech::WorkspaceMap& map, const Map
   };
   std::vector<Field> fields;
   std::vector<double> best(static_cast<std::size_t>(map.nx));  // doubles: the same colours as cell by cell
-  const std::array<std::uint8_t, 3> unreachable = {ColorByte(kUnreachableColor.r), ColorByte(kUnreachableColor.g),
-                                                   ColorByte(kUnreachableColor.b)};
+  const std::uint32_t unreachable = Xrgb(kUnreachableColor);
   if (opt.layer == MapLayer::kIndex) {
     for (int m = 0; m < n_modes; ++m) {
       if (panel_mode >= 0 && m != panel_mode) continue;
@@ -151,7 +152,7 @@ std::vector<std::uint8_t> MapPanelCells(const mech::WorkspaceMap& map, const Map
     }
   }
   for (int j = 0; j < map.ny; ++j) {
-    std::uint8_t* out = rgb.data() + static_cast<std::size_t>(map.ny - 1 - j) * map.nx * 3;
+    std::uint32_t* out = px.data() + static_cast<std::size_t>(map.ny - 1 - j) * map.nx;
     if (opt.layer == MapLayer::kIndex) {
       // The best definer of the row's cells over the panel's modes, -1 where none reaches (one pass per mode,
       // which the compiler vectorizes), then the colours.
@@ -165,19 +166,14 @@ std::vector<std::uint8_t> MapPanelCells(const mech::WorkspaceMap& map, const Map
           best[i] = reach[i] != 0 ? std::max(best[i], d) : best[i];
         }
       }
-      for (std::size_t i = 0; i < best.size(); ++i, out += 3) {
+      for (std::size_t i = 0; i < best.size(); ++i) {
         const double b = best[i];
-        const std::array<std::uint8_t, 3>* c = &unreachable;
-        if (b >= 0.0) {
-          c = &lut[static_cast<std::size_t>((std::isfinite(b) ? std::min(b, 1.0) : 0.0) * kSteps + 0.5)];
-        }
-        out[0] = (*c)[0];
-        out[1] = (*c)[1];
-        out[2] = (*c)[2];
+        out[i] = b >= 0.0 ? lut[static_cast<std::size_t>((std::isfinite(b) ? std::min(b, 1.0) : 0.0) * kSteps + 0.5)]
+                          : unreachable;
       }
       continue;
     }
-    for (int i = 0; i < map.nx; ++i, out += 3) {
+    for (int i = 0; i < map.nx; ++i) {
       const std::size_t k = static_cast<std::size_t>(j) * map.nx + i;
       Color col = kUnreachableColor;
       if (panel_mode >= 0 && map.modes[static_cast<std::size_t>(panel_mode)].reachable[k]) {
@@ -193,10 +189,19 @@ std::vector<std::uint8_t> MapPanelCells(const mech::WorkspaceMap& map, const Map
           }
         }
       }
-      out[0] = ColorByte(col.r);
-      out[1] = ColorByte(col.g);
-      out[2] = ColorByte(col.b);
+      out[i] = Xrgb(col);
     }
+  }
+  return px;
+}
+
+std::vector<std::uint8_t> MapPanelCells(const mech::WorkspaceMap& map, const MapImageOptions& opt, int panel_mode) {
+  const std::vector<std::uint32_t> px = MapPanelPixels(map, opt, panel_mode);
+  std::vector<std::uint8_t> rgb(px.size() * 3);
+  for (std::size_t k = 0; k < px.size(); ++k) {
+    rgb[3 * k] = static_cast<std::uint8_t>(px[k] >> 16);
+    rgb[3 * k + 1] = static_cast<std::uint8_t>(px[k] >> 8);
+    rgb[3 * k + 2] = static_cast<std::uint8_t>(px[k]);
   }
   return rgb;
 }
@@ -299,7 +304,7 @@ std::optional<std::string> WriteMapFigure(const mech::WorkspaceMap& map, const M
     cap.bold = true;
     cap.v = Align::kEnd;
     fig->Text(area.x, area.y - 4, caption, cap);
-    fig->Image(area, map.nx, map.ny, MapPanelCells(map, opt, mode));
+    fig->ImageXrgb(area, map.nx, map.ny, MapPanelPixels(map, opt, mode));
 
     // Curves of this panel's mode and of every mode; the union's boundary on the union's panel only.
     const PlotAxes ax{area, map.box.min_W.x(), map.box.max_W.x(), map.box.min_W.y(), map.box.max_W.y()};

@@ -34,6 +34,9 @@ std::vector<int> MapPanels(const mechanisms::WorkspaceMap& map, const MapImageOp
 /// The cells of one panel as RGB (3 bytes per cell, row 0 at the top = largest y), nx x ny.
 std::vector<std::uint8_t> MapPanelCells(const mechanisms::WorkspaceMap& map, const MapImageOptions& options,
                                         int panel_mode);
+/// The same cells as Cairo's RGB24 pixels (0x00RRGGBB), what the figures draw.
+std::vector<std::uint32_t> MapPanelPixels(const mechanisms::WorkspaceMap& map, const MapImageOptions& options,
+                                          int panel_mode);
 /// The layer's line of the title ("layer index: index_j = |sin theta2|, best of both postures").
 std::string MapLayerTitle(const mechanisms::WorkspaceMap& map, const MapImageOptions& options);
 

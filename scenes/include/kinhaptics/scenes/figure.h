@@ -10,6 +10,7 @@
 ///   fig->Polyline({{ax.X(0), ax.Y(1)}, {ax.X(10), ax.Y(4)}}, {kInk, 2});
 ///   if (auto e = fig->Finish()) ...                      // "PATH: cannot write the SVG: REASON"
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -109,6 +110,9 @@ class Figure {
   void Ring(Point centre, double radius, const LineStyle& style);
   /// An RGB image (3 bytes per pixel, rows top first) scaled into dst, pixels kept sharp (no smoothing).
   void Image(const Rect& dst, int width, int height, const std::vector<std::uint8_t>& rgb);
+  /// The same from Cairo's RGB24 pixels (0x00RRGGBB, rows top first), kept by the figure until it is destroyed
+  /// (an SVG or PDF embeds them only when it is written), so without a copy.
+  void ImageXrgb(const Rect& dst, int width, int height, std::vector<std::uint32_t> xrgb);
 
   /// Frame, ticks, tick labels, grid lines and axis labels of a plot (labels carry their unit: "time [s]").
   /// x_ticks / y_ticks: nullopt for NiceTicks of the range, an empty list for none.

@@ -22,9 +22,13 @@ struct Color {
 /// An 8-bit legend colour as a figure colour.
 inline constexpr Color ToColor(const LegendRgb& c) { return {c.r / 255.0, c.g / 255.0, c.b / 255.0, 1.0}; }
 /// The colour of the legend entry with this key (legend.h); black for an unknown key.
+/// (No pointer test: GCC 12 with -fsanitize=undefined does not take `pointer != nullptr` as a constant
+/// expression, which broke the asan preset's build.)
 inline constexpr Color LegendColor(std::string_view key) {
-  const LegendEntry* e = FindLegendEntry(key);
-  return e != nullptr ? ToColor(e->colour) : Color{0, 0, 0, 1};
+  for (const LegendEntry& e : kLegendEntries) {
+    if (e.key == key) return ToColor(e.colour);
+  }
+  return Color{0, 0, 0, 1};
 }
 
 inline constexpr Color kInk{0.10, 0.10, 0.10};       ///< text, frames, axes
