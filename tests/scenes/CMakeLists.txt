@@ -24,6 +24,8 @@ target_compile_definitions(scenes_tests PRIVATE
   KINHAPTICS_SCENES_SOURCE_DIR="${PROJECT_SOURCE_DIR}/scenes"
   KINHAPTICS_SCENES_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(scenes_tests kinhaptics-headless)
-gtest_discover_tests(scenes_tests DISCOVERY_MODE PRE_TEST)
+# ASan builds: fontconfig's process-lifetime font list is not a leak of ours (lsan_fontconfig.supp).
+set(KINHAPTICS_SCENES_TEST_ENV "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_fontconfig.supp:print_suppressions=0")
+gtest_discover_tests(scenes_tests DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT "${KINHAPTICS_SCENES_TEST_ENV}")
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/map_image.cmake OPTIONAL)

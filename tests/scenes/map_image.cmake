@@ -8,4 +8,4 @@ target_compile_definitions(map_image_test PRIVATE
   KINHAPTICS_HEADLESS_BIN="$<TARGET_FILE:kinhaptics-headless>"
   KINHAPTICS_MAP_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/map_image_test_tmp")
 add_dependencies(map_image_test kinhaptics-headless)
-gtest_discover_tests(map_image_test DISCOVERY_MODE PRE_TEST)
+gtest_discover_tests(map_image_test DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT "${KINHAPTICS_SCENES_TEST_ENV}")
