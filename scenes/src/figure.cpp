@@ -60,6 +60,7 @@ struct Figure::Impl {
   std::string vector_bytes;  // what the SVG / PDF surface has written so far
   PangoContext* pango = nullptr;
   bool finished = false;
+  std::vector<std::vector<std::uint32_t>> images;  // ImageXrgb's pixels, which the surface may still read
 
   PangoLayout* Layout(const std::string& text, const TextStyle& st) const {
     PangoLayout* layout = pango_layout_new(pango);
@@ -131,6 +132,49 @@ std::string TickLabel(double v, double step) {
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%.4g", v);
   return buf;
+}
+
+std::vector<Point> SimplifyPolyline(const std::vector<Point>& points, double tolerance) {
+  const std::size_t n = points.size();
+  if (n < 3 || !(tolerance > 0)) return points;
+  std::vector<char> keep(n, 0);
+  keep[0] = keep[n - 1] = 1;
+  std::vector<std::pair<std::size_t, std::size_t>> spans{{0, n - 1}};
+  const double tol2 = tolerance * tolerance;
+  while (!spans.empty()) {
+    const auto [a, b] = spans.back();
+    spans.pop_back();
+    if (b <= a + 1) continue;
+    const double dx = points[b].x - points[a].x, dy = points[b].y - points[a].y;
+    const double len2 = dx * dx + dy * dy;
+    double worst = -1;
+    std::size_t at = a;
+    for (std::size_t i = a + 1; i < b; ++i) {
+      const double px = points[i].x - points[a].x, py = points[i].y - points[a].y;
+      double d2;  // squared distance to the segment a-b (to a when a and b coincide, as on a closed curve)
+      if (len2 > 0) {
+        const double t = std::clamp((px * dx + py * dy) / len2, 0.0, 1.0);
+        const double ex = px - t * dx, ey = py - t * dy;
+        d2 = ex * ex + ey * ey;
+      } else {
+        d2 = px * px + py * py;
+      }
+      if (d2 > worst) {
+        worst = d2;
+        at = i;
+      }
+    }
+    if (!(worst <= tol2)) {  // a NaN vertex is kept, as drawn before
+      keep[at] = 1;
+      spans.push_back({a, at});
+      spans.push_back({at, b});
+    }
+  }
+  std::vector<Point> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (keep[i] != 0) out.push_back(points[i]);
+  }
+  return out;
 }
 
 std::optional<std::string> Figure::Create(const std::string& path, double width, double height,
@@ -258,18 +302,21 @@ void Figure::Ring(Point c, double radius, const LineStyle& style) {
 
 void Figure::Image(const Rect& dst, int width, int height, const std::vector<std::uint8_t>& rgb) {
   if (width <= 0 || height <= 0 || rgb.size() < static_cast<std::size_t>(width) * height * 3) return;
-  cairo_surface_t* img = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
-  cairo_surface_flush(img);
-  unsigned char* data = cairo_image_surface_get_data(img);
-  const int stride = cairo_image_surface_get_stride(img);
-  for (int y = 0; y < height; ++y) {
-    auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
-    const std::uint8_t* src = rgb.data() + static_cast<std::size_t>(y) * width * 3;
-    for (int x = 0; x < width; ++x, src += 3) {
-      row[x] = (std::uint32_t{src[0]} << 16) | (std::uint32_t{src[1]} << 8) | std::uint32_t{src[2]};
-    }
+  std::vector<std::uint32_t> xrgb(static_cast<std::size_t>(width) * height);
+  for (std::size_t k = 0; k < xrgb.size(); ++k) {
+    const std::uint8_t* src = rgb.data() + 3 * k;
+    xrgb[k] = (std::uint32_t{src[0]} << 16) | (std::uint32_t{src[1]} << 8) | std::uint32_t{src[2]};
   }
-  cairo_surface_mark_dirty(img);
+  ImageXrgb(dst, width, height, std::move(xrgb));
+}
+
+void Figure::ImageXrgb(const Rect& dst, int width, int height, std::vector<std::uint32_t> xrgb) {
+  if (width <= 0 || height <= 0 || xrgb.size() < static_cast<std::size_t>(width) * height) return;
+  const int stride = width * 4;  // what cairo_format_stride_for_width gives RGB24: whole 32-bit pixels
+  if (cairo_format_stride_for_width(CAIRO_FORMAT_RGB24, width) != stride) return;
+  impl_->images.push_back(std::move(xrgb));
+  cairo_surface_t* img = cairo_image_surface_create_for_data(
+      reinterpret_cast<unsigned char*>(impl_->images.back().data()), CAIRO_FORMAT_RGB24, width, height, stride);
   cairo_save(cr_);
   cairo_rectangle(cr_, dst.x, dst.y, dst.w, dst.h);
   cairo_clip(cr_);
@@ -429,22 +476,11 @@ std::optional<std::string> Figure::Finish() {
       return path_ + ": cannot write the PNG: " + cairo_status_to_string(cairo_surface_status(im.surface));
     }
     const int w = cairo_image_surface_get_width(im.surface), h = cairo_image_surface_get_height(im.surface);
-    const int stride = cairo_image_surface_get_stride(im.surface);
-    const unsigned char* data = cairo_image_surface_get_data(im.surface);
-    // PNG scanlines straight from the surface: a filter byte, then RGB.
-    std::vector<std::uint8_t> raw((static_cast<std::size_t>(w) * 3 + 1) * h);
-    std::uint8_t* dst = raw.data();
-    for (int y = 0; y < h; ++y) {
-      const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
-      *dst++ = 0;
-      for (int x = 0; x < w; ++x, dst += 3) {
-        dst[0] = static_cast<std::uint8_t>(row[x] >> 16);
-        dst[1] = static_cast<std::uint8_t>(row[x] >> 8);
-        dst[2] = static_cast<std::uint8_t>(row[x]);
-      }
-    }
+    const auto stride = static_cast<std::size_t>(cairo_image_surface_get_stride(im.surface));
     std::string png;
-    if (auto e = EncodePngRows(w, h, raw, &png)) return path_ + ": cannot write the PNG: " + *e;
+    if (auto e = EncodePngXrgb(w, h, cairo_image_surface_get_data(im.surface), stride, &png)) {
+      return path_ + ": cannot write the PNG: " + *e;
+    }
     return WriteFileChecked(path_, png, "PNG");
   }
   cairo_surface_finish(im.surface);  // flushes the rest of the document into vector_bytes

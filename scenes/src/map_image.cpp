@@ -40,18 +40,6 @@ const char* IndexName(MapIndex index) {
   return "";
 }
 
-// The definer the index layer shows for one mode and cell, in [0, 1] with 1 safe.
-double CellDefiner(const mech::WorkspaceMap& map, MapIndex index, int mode, std::size_t k) {
-  const mech::ModeFields& f = map.modes[static_cast<std::size_t>(mode)];
-  switch (index) {
-    case MapIndex::kJ:
-    case MapIndex::kProduct: return f.index[k];
-    case MapIndex::kA: return f.index_a.empty() ? f.index[k] : f.index_a[k];
-    case MapIndex::kB: return map.index_b.empty() ? f.index[k] : map.index_b[k];
-    case MapIndex::kLimit: return 1.0 - f.limit_index[k];
-  }
-  return 0.0;
-}
 
 struct CurveLook {
   LineStyle line;
@@ -74,18 +62,59 @@ LineStyle LegendLine(std::string_view key) {
 CurveLook LookOf(mech::CurveKind kind, bool five_bar) {
   switch (kind) {
     case mech::CurveKind::kSerialSingularity:
-      return {LegendLine("serial_singularity"),
-              five_bar ? "serial (type-1) singularity, det B = 0" : "singularity, det J = 0"};
+      return {MapCurveStyle(kind), five_bar ? "serial (type-1) singularity, det B = 0" : "singularity, det J = 0"};
     case mech::CurveKind::kParallelSingularity:
-      return {LegendLine("parallel_singularity"), "parallel (type-2) singularity, det A = 0"};
-    case mech::CurveKind::kJointLimit: return {LegendLine("joint_limit"), "joint limit"};
-    case mech::CurveKind::kReachBoundary:
-      return {LineStyle{kReachBoundaryColor, 1.2, 0, 0, Color{0.35, 0.35, 0.35}}, "workspace boundary (all modes)"};
+      return {MapCurveStyle(kind), "parallel (type-2) singularity, det A = 0"};
+    case mech::CurveKind::kJointLimit: return {MapCurveStyle(kind), "joint limit"};
+    case mech::CurveKind::kReachBoundary: return {MapCurveStyle(kind), "workspace boundary (all modes)"};
   }
   return {};
 }
 
+// Curve vertices closer than this to the simplified polyline are dropped [figure units]: the marching
+// squares put one vertex per cell, a pixel apart at 1024 cells, and stroking them all was most of Cairo's
+// time in a map figure; a tenth of a pixel is below what anti-aliasing shows.
+constexpr double kCurveTolerance = 0.1;
+
+// 0x00RRGGBB, as Cairo's RGB24 pixels hold a colour.
+std::uint32_t Xrgb(const Color& c) {
+  return (std::uint32_t{ColorByte(c.r)} << 16) | (std::uint32_t{ColorByte(c.g)} << 8) | std::uint32_t{ColorByte(c.b)};
+}
+
 }  // namespace
+
+LineStyle MapCurveStyle(mech::CurveKind kind) {
+  switch (kind) {
+    case mech::CurveKind::kSerialSingularity: return LegendLine("serial_singularity");
+    case mech::CurveKind::kParallelSingularity: return LegendLine("parallel_singularity");
+    case mech::CurveKind::kJointLimit: return LegendLine("joint_limit");
+    case mech::CurveKind::kReachBoundary: return LineStyle{kReachBoundaryColor, 1.2, 0, 0, Color{0.35, 0.35, 0.35}};
+  }
+  return {};
+}
+
+void DrawMapCurves(Figure& fig, const mech::WorkspaceMap& map, const PlotAxes& ax, int mode) {
+  cairo_t* cr = fig.cairo();
+  cairo_save(cr);
+  cairo_rectangle(cr, ax.area.x, ax.area.y, ax.area.w, ax.area.h);
+  cairo_clip(cr);
+  std::vector<Point> pts;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (const mech::Curve& cv : map.curves) {
+      const bool reach = cv.kind == mech::CurveKind::kReachBoundary;
+      if (reach != (pass == 0)) continue;
+      if (reach && mode >= 0) continue;
+      if (mode >= 0 && cv.mode >= 0 && cv.mode != mode) continue;
+      pts.clear();
+      for (int v = cv.begin; v < cv.end; ++v) {
+        const Eigen::Vector2d& q = map.curve_points[static_cast<std::size_t>(v)];
+        pts.push_back({ax.X(q.x()), ax.Y(q.y())});
+      }
+      fig.Polyline(SimplifyPolyline(pts, kCurveTolerance), MapCurveStyle(cv.kind), cv.closed);
+    }
+  }
+  cairo_restore(cr);
+}
 
 std::vector<int> MapPanels(const mech::WorkspaceMap& map, const MapImageOptions& opt) {
   if (opt.mode >= 0) return {opt.mode};
@@ -95,29 +124,59 @@ std::vector<int> MapPanels(const mech::WorkspaceMap& map, const MapImageOptions&
   return panels;
 }
 
-std::vector<std::uint8_t> MapPanelCells(const mech::WorkspaceMap& map, const MapImageOptions& opt, int panel_mode) {
+std::vector<std::uint32_t> MapPanelPixels(const mech::WorkspaceMap& map, const MapImageOptions& opt, int panel_mode) {
   const int n_modes = static_cast<int>(map.modes.size());
-  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(map.Cells()) * 3);
+  std::vector<std::uint32_t> px(static_cast<std::size_t>(map.Cells()));
   // The index colours in steps of 1/1024 (finer than 8-bit channels resolve), looked up per cell.
   constexpr int kSteps = 1024;
-  std::array<std::array<std::uint8_t, 3>, kSteps + 1> lut{};
-  for (int s = 0; s <= kSteps; ++s) {
-    const Color c = DefinerColor(static_cast<double>(s) / kSteps);
-    lut[static_cast<std::size_t>(s)] = {ColorByte(c.r), ColorByte(c.g), ColorByte(c.b)};
+  std::array<std::uint32_t, kSteps + 1> lut{};
+  for (int s = 0; s <= kSteps; ++s) lut[static_cast<std::size_t>(s)] = Xrgb(DefinerColor(static_cast<double>(s) / kSteps));
+  // The index layer: per mode in the panel its reachable cells and its definer field, looked up once.
+  struct Field {
+    const std::uint8_t* reachable;
+    const float* value;
+    bool complement;  // the field holds 1 - definer (the joint-limit index)
+  };
+  std::vector<Field> fields;
+  std::vector<double> best(static_cast<std::size_t>(map.nx));  // doubles: the same colours as cell by cell
+  const std::uint32_t unreachable = Xrgb(kUnreachableColor);
+  if (opt.layer == MapLayer::kIndex) {
+    for (int m = 0; m < n_modes; ++m) {
+      if (panel_mode >= 0 && m != panel_mode) continue;
+      const mech::ModeFields& f = map.modes[static_cast<std::size_t>(m)];
+      const std::vector<float>* v = &f.index;
+      if (opt.index == MapIndex::kA && !f.index_a.empty()) v = &f.index_a;
+      if (opt.index == MapIndex::kB && !map.index_b.empty()) v = &map.index_b;
+      if (opt.index == MapIndex::kLimit) v = &f.limit_index;
+      fields.push_back({f.reachable.data(), v->data(), opt.index == MapIndex::kLimit});
+    }
   }
   for (int j = 0; j < map.ny; ++j) {
+    std::uint32_t* out = px.data() + static_cast<std::size_t>(map.ny - 1 - j) * map.nx;
+    if (opt.layer == MapLayer::kIndex) {
+      // The best definer of the row's cells over the panel's modes, -1 where none reaches (one pass per mode,
+      // which the compiler vectorizes), then the colours.
+      const std::size_t row = static_cast<std::size_t>(j) * map.nx;
+      std::fill(best.begin(), best.end(), -1.0);
+      for (const Field& f : fields) {
+        const std::uint8_t* reach = f.reachable + row;
+        const float* value = f.value + row;
+        for (std::size_t i = 0; i < best.size(); ++i) {
+          const double d = f.complement ? 1.0 - value[i] : static_cast<double>(value[i]);
+          best[i] = reach[i] != 0 ? std::max(best[i], d) : best[i];
+        }
+      }
+      for (std::size_t i = 0; i < best.size(); ++i) {
+        const double b = best[i];
+        out[i] = b >= 0.0 ? lut[static_cast<std::size_t>((std::isfinite(b) ? std::min(b, 1.0) : 0.0) * kSteps + 0.5)]
+                          : unreachable;
+      }
+      continue;
+    }
     for (int i = 0; i < map.nx; ++i) {
       const std::size_t k = static_cast<std::size_t>(j) * map.nx + i;
       Color col = kUnreachableColor;
-      int lut_index = -1;
-      if (opt.layer == MapLayer::kIndex) {
-        double best = -1.0;
-        for (int m = 0; m < n_modes; ++m) {
-          if ((panel_mode >= 0 && m != panel_mode) || !map.modes[static_cast<std::size_t>(m)].reachable[k]) continue;
-          best = std::max(best, CellDefiner(map, opt.index, m, k));
-        }
-        if (best >= 0.0) lut_index = static_cast<int>((std::isfinite(best) ? std::min(best, 1.0) : 0.0) * kSteps + 0.5);
-      } else if (panel_mode >= 0 && map.modes[static_cast<std::size_t>(panel_mode)].reachable[k]) {
+      if (panel_mode >= 0 && map.modes[static_cast<std::size_t>(panel_mode)].reachable[k]) {
         const mech::ModeFields& f = map.modes[static_cast<std::size_t>(panel_mode)];
         if (opt.layer == MapLayer::kModes) {
           col = Tint(AspectTint(static_cast<std::size_t>(panel_mode)), f.index[k]);
@@ -130,18 +189,19 @@ std::vector<std::uint8_t> MapPanelCells(const mech::WorkspaceMap& map, const Map
           }
         }
       }
-      const std::size_t out = (static_cast<std::size_t>(map.ny - 1 - j) * map.nx + i) * 3;
-      if (lut_index >= 0) {
-        const auto& c = lut[static_cast<std::size_t>(lut_index)];
-        rgb[out] = c[0];
-        rgb[out + 1] = c[1];
-        rgb[out + 2] = c[2];
-        continue;
-      }
-      rgb[out] = ColorByte(col.r);
-      rgb[out + 1] = ColorByte(col.g);
-      rgb[out + 2] = ColorByte(col.b);
+      out[i] = Xrgb(col);
     }
+  }
+  return px;
+}
+
+std::vector<std::uint8_t> MapPanelCells(const mech::WorkspaceMap& map, const MapImageOptions& opt, int panel_mode) {
+  const std::vector<std::uint32_t> px = MapPanelPixels(map, opt, panel_mode);
+  std::vector<std::uint8_t> rgb(px.size() * 3);
+  for (std::size_t k = 0; k < px.size(); ++k) {
+    rgb[3 * k] = static_cast<std::uint8_t>(px[k] >> 16);
+    rgb[3 * k + 1] = static_cast<std::uint8_t>(px[k] >> 8);
+    rgb[3 * k + 2] = static_cast<std::uint8_t>(px[k]);
   }
   return rgb;
 }
@@ -230,7 +290,6 @@ std::optional<std::string> WriteMapFigure(const mech::WorkspaceMap& map, const M
   TextStyle sub = sub_style;
   fig->Text(kMargin, kMargin + title_h + 4, subtitle, sub);
 
-  cairo_t* cr = fig->cairo();
   for (std::size_t p = 0; p < panels.size(); ++p) {
     const int c = static_cast<int>(p) % cols, r = static_cast<int>(p) / cols;
     const Rect area{kLeft + c * (pw + kGapX), top + r * (kCaptionH + ph + kTickH) + kCaptionH, pw, ph};
@@ -245,29 +304,11 @@ std::optional<std::string> WriteMapFigure(const mech::WorkspaceMap& map, const M
     cap.bold = true;
     cap.v = Align::kEnd;
     fig->Text(area.x, area.y - 4, caption, cap);
-    fig->Image(area, map.nx, map.ny, MapPanelCells(map, opt, mode));
+    fig->ImageXrgb(area, map.nx, map.ny, MapPanelPixels(map, opt, mode));
 
     // Curves of this panel's mode and of every mode; the union's boundary on the union's panel only.
-    PlotAxes ax{area, map.box.min_W.x(), map.box.max_W.x(), map.box.min_W.y(), map.box.max_W.y()};
-    cairo_save(cr);
-    cairo_rectangle(cr, area.x, area.y, area.w, area.h);
-    cairo_clip(cr);
-    for (int pass = 0; pass < 2; ++pass) {
-      for (const mech::Curve& cv : map.curves) {
-        const bool reach = cv.kind == mech::CurveKind::kReachBoundary;
-        if (reach != (pass == 0)) continue;
-        if (reach && mode >= 0) continue;
-        if (mode >= 0 && cv.mode >= 0 && cv.mode != mode) continue;
-        std::vector<Point> pts;
-        pts.reserve(static_cast<std::size_t>(cv.end - cv.begin));
-        for (int v = cv.begin; v < cv.end; ++v) {
-          const Eigen::Vector2d& q = map.curve_points[static_cast<std::size_t>(v)];
-          pts.push_back({ax.X(q.x()), ax.Y(q.y())});
-        }
-        fig->Polyline(pts, LookOf(cv.kind, five_bar).line, cv.closed);
-      }
-    }
-    cairo_restore(cr);
+    const PlotAxes ax{area, map.box.min_W.x(), map.box.max_W.x(), map.box.min_W.y(), map.box.max_W.y()};
+    DrawMapCurves(*fig, map, ax, mode);
     fig->DrawAxes(ax, "x [m]", "y [m]", std::nullopt, std::nullopt, false);
   }
 

@@ -10,6 +10,7 @@
 ///   fig->Polyline({{ax.X(0), ax.Y(1)}, {ax.X(10), ax.Y(4)}}, {kInk, 2});
 ///   if (auto e = fig->Finish()) ...                      // "PATH: cannot write the SVG: REASON"
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -69,6 +70,11 @@ std::vector<double> NiceTicks(double lo, double hi, int max_ticks = 6);
 /// Tick label: shortest of %g with up to 4 significant digits, "0" for values within 1e-9 of the step of 0.
 std::string TickLabel(double v, double step);
 
+/// The polyline with the vertices dropped that lie within `tolerance` of the simplified one (Douglas-Peucker);
+/// the first and last vertex stay. For dense curves (a vertex per map cell) that would cost Cairo's stroker a
+/// join each.
+std::vector<Point> SimplifyPolyline(const std::vector<Point>& points, double tolerance);
+
 /// One legend entry: a line sample (style.width > 0), a filled swatch (swatch), or a marker.
 struct LegendItem {
   std::string label;
@@ -104,6 +110,9 @@ class Figure {
   void Ring(Point centre, double radius, const LineStyle& style);
   /// An RGB image (3 bytes per pixel, rows top first) scaled into dst, pixels kept sharp (no smoothing).
   void Image(const Rect& dst, int width, int height, const std::vector<std::uint8_t>& rgb);
+  /// The same from Cairo's RGB24 pixels (0x00RRGGBB, rows top first), kept by the figure until it is destroyed
+  /// (an SVG or PDF embeds them only when it is written), so without a copy.
+  void ImageXrgb(const Rect& dst, int width, int height, std::vector<std::uint32_t> xrgb);
 
   /// Frame, ticks, tick labels, grid lines and axis labels of a plot (labels carry their unit: "time [s]").
   /// x_ticks / y_ticks: nullopt for NiceTicks of the range, an empty list for none.
