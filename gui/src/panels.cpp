@@ -687,7 +687,7 @@ void App::PanelEvaluation() {
       any = true;
     }
   }
-  if (!any) ImGui::TextDisabled("mouse vs stylus or haply: needs reached trials with both devices");
+  if (!any) ImGui::TextDisabled("mouse vs stylus/haply: needs reached trials with both");
 }
 
 void App::PanelView() {
