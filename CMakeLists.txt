@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(kinhaptics VERSION 0.1.0 LANGUAGES C CXX)
 
-# Options, one prefix. Layers: mechanisms <- engine <- haptics <- scenes <- gui.
+# Options, one prefix. Layers: mechanisms <- engine <- haptics <- scenes <- cli <- gui.
 option(KINHAPTICS_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(KINHAPTICS_BUILD_GUI "Build the GLFW + OpenGL + Dear ImGui application" ON)
 option(KINHAPTICS_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
@@ -69,6 +69,7 @@ add_subdirectory(mechanisms)
 add_subdirectory(engine)
 add_subdirectory(haptics)
 add_subdirectory(scenes)
+add_subdirectory(cli)
 if(KINHAPTICS_BUILD_GUI)
   add_subdirectory(gui)
 endif()

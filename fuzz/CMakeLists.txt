@@ -2,8 +2,9 @@
 # input parser: scene files, results files, GUI scripts, the CLI's numbers. Built with ASan + UBSan; run by
 # tools/fuzz.sh for a fixed budget each, seeded from the shipped files and the tests' data (fuzz/README.md).
 # Only what a target needs is compiled: mechanisms and engine (engine::Validate) as libraries, and the
-# scenes / gui sources each target uses, listed per target.
+# scenes / cli / gui sources each target uses, listed per target.
 set(scenes_src ${PROJECT_SOURCE_DIR}/scenes/src)
+set(cli_src ${PROJECT_SOURCE_DIR}/cli/src)
 file(READ ${PROJECT_SOURCE_DIR}/scenes/default.toml KINHAPTICS_DEFAULT_SCENE_TEXT)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/default.toml)
 configure_file(${scenes_src}/default_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp @ONLY)
@@ -27,5 +28,6 @@ kinhaptics_fuzz_target(fuzz_script ${PROJECT_SOURCE_DIR}/gui/src/script.cpp ${sc
 target_include_directories(fuzz_script PRIVATE ${PROJECT_SOURCE_DIR}/gui/src)
 target_link_libraries(fuzz_script PRIVATE Eigen3::Eigen)
 
-kinhaptics_fuzz_target(fuzz_numbers ${scenes_src}/cli_numbers.cpp ${scenes_src}/number_text.cpp)
+kinhaptics_fuzz_target(fuzz_numbers ${cli_src}/cli_numbers.cpp ${scenes_src}/number_text.cpp)
+target_include_directories(fuzz_numbers PRIVATE ${PROJECT_SOURCE_DIR}/cli/include ${cli_src})
 target_link_libraries(fuzz_numbers PRIVATE CLI11::CLI11)

@@ -19,7 +19,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   for (std::size_t n : {std::size_t{2}, std::size_t{5}}) {
     try {
-      const auto list = ks::ParseDoubleList(text, n, "--lengths");
+      const auto list = kinhaptics::cli::ParseDoubleList(text, n, "--lengths");
       if (list.size() != n) __builtin_trap();
       for (double x : list) {
         if (!std::isfinite(x)) __builtin_trap();

@@ -15,7 +15,7 @@
 #include <stdexcept>
 
 #include "kinhaptics/gui/gui.h"
-#include "kinhaptics/scenes/cli.h"
+#include "kinhaptics/cli/cli.h"
 #include "kinhaptics/scenes/runner.h"
 #include "src/app.h"
 #include "src/gl_renderer.h"
@@ -38,7 +38,7 @@ int RunHeadlessInstead(const char* why) {
 
 }  // namespace
 
-int RunGui(const scenes::GuiOptions& options) {
+int RunGui(const cli::GuiOptions& options) {
   // Read the script first: a bad script is a user's input error (one line, exit 2) before any window opens.
   std::vector<ScriptStep> script;
   if (!options.script.empty()) script = LoadScript(options.script);
@@ -51,7 +51,7 @@ int RunGui(const scenes::GuiOptions& options) {
     const char* why = has_display ? "glfwInit failed" : "DISPLAY is not set";
     if (!options.explicit_verb) return RunHeadlessInstead(why);
     std::fprintf(stderr, "kinhaptics: cannot open a window: %s\n", why);
-    return scenes::kExitFailure;
+    return cli::kExitFailure;
   }
 
   // GL 3.3 core + GLSL 330 (the example's Linux branch asks for 3.0; the renderer's shaders need 3.3 core).
@@ -69,7 +69,7 @@ int RunGui(const scenes::GuiOptions& options) {
     glfwTerminate();
     if (!options.explicit_verb) return RunHeadlessInstead("no OpenGL 3.3 core context");
     std::fprintf(stderr, "kinhaptics: cannot create a window with an OpenGL 3.3 core context\n");
-    return scenes::kExitFailure;
+    return cli::kExitFailure;
   }
   glfwMakeContextCurrent(window);
   KeepGlDriverMappedForLeakCheck();  // ASan builds only: Mesa's driver stays mapped for the leak check
@@ -88,12 +88,12 @@ int RunGui(const scenes::GuiOptions& options) {
     io.Fonts->AddFontFromFileTTF("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", 15.0f);
   }
 
-  int exit_code = scenes::kExitOk;
+  int exit_code = cli::kExitOk;
   {
     GlRenderer renderer;
     if (!renderer.Init()) {
       std::fprintf(stderr, "kinhaptics: %s\n", renderer.error().c_str());
-      exit_code = scenes::kExitFailure;
+      exit_code = cli::kExitFailure;
     }
     AppOptions app_options;
     app_options.scene_path = options.scene;
@@ -106,7 +106,7 @@ int RunGui(const scenes::GuiOptions& options) {
     int frames_after_script = 0;
 
     // Main loop
-    while (exit_code == scenes::kExitOk && !glfwWindowShouldClose(window)) {
+    while (exit_code == cli::kExitOk && !glfwWindowShouldClose(window)) {
       glfwPollEvents();
 
       // Start the Dear ImGui frame
@@ -126,7 +126,7 @@ int RunGui(const scenes::GuiOptions& options) {
       if (!options.screenshot.empty() && app.ScriptDone() && ++frames_after_script >= options.frames) {
         if (auto e = SaveBackBufferPng(options.screenshot, display_w, display_h)) {
           std::fprintf(stderr, "kinhaptics: %s\n", e->c_str());
-          exit_code = scenes::kExitFailure;
+          exit_code = cli::kExitFailure;
         }
         // The status, and the pointer mode the window really has (the app only asks ImGui for it).
         nlohmann::json status = nlohmann::json::parse(app.StatusJson());
@@ -152,4 +152,4 @@ int RunGui(const scenes::GuiOptions& options) {
 
 }  // namespace kinhaptics::gui
 
-int main(int argc, char** argv) { return kinhaptics::scenes::RunCli(argc, argv, &kinhaptics::gui::RunGui); }
+int main(int argc, char** argv) { return kinhaptics::cli::RunCli(argc, argv, &kinhaptics::gui::RunGui); }

@@ -1,5 +1,5 @@
-# scenes/: study-case files, the headless runner, results and the command line.
-# kinhaptics_scenes: the library (no GUI). kinhaptics_cli: the verbs. kinhaptics-headless: the CLI without GUI.
+# scenes/: study-case files, the headless runner, results, reports and figures.
+# kinhaptics_scenes: the library (no GUI). The command line's verbs and kinhaptics-headless live in cli/.
 
 # scenes/default.toml is compiled in (DefaultScene()); reconfigure when it changes.
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/default.toml KINHAPTICS_DEFAULT_SCENE_TEXT)
@@ -32,30 +32,3 @@ target_include_directories(kinhaptics_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(kinhaptics_scenes
   PUBLIC kinhaptics::haptics kinhaptics::engine kinhaptics::mechanisms
   PRIVATE kinhaptics::options PkgConfig::TOMLPP PkgConfig::CAIRO PkgConfig::ZLIB nlohmann_json::nlohmann_json)
-
-add_library(kinhaptics_cli STATIC
-  src/cli.cpp
-  src/cli_numbers.cpp
-  src/cli_kinematics.cpp
-  src/cli_map.cpp
-  src/cli_run.cpp
-  src/cli_report.cpp
-  src/cli_compare.cpp
-  src/cli_plot.cpp
-  src/cli_check.cpp
-  src/compare_plot.cpp
-  src/map_image.cpp
-)
-add_library(kinhaptics::cli ALIAS kinhaptics_cli)
-target_include_directories(kinhaptics_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(kinhaptics_cli
-  PUBLIC kinhaptics::mechanisms kinhaptics::scenes
-  PRIVATE kinhaptics::options CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::CAIRO)
-
-add_executable(kinhaptics-headless src/main_headless.cpp)
-target_link_libraries(kinhaptics-headless PRIVATE kinhaptics::cli kinhaptics::options)
-if(NOT KINHAPTICS_BUILD_GUI)
-  # Without the GUI, `kinhaptics` is the headless binary under its usual name.
-  add_executable(kinhaptics src/main_headless.cpp)
-  target_link_libraries(kinhaptics PRIVATE kinhaptics::cli kinhaptics::options)
-endif()

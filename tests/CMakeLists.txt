@@ -18,3 +18,7 @@ gtest_discover_tests(cli_kinematics_test DISCOVERY_MODE PRE_TEST)
 # The clone is complete: its conventions live in docs/CONVENTIONS.md and nothing points outside the repository.
 add_test(NAME docs_self_contained
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/self_contained.cmake)
+
+# The layers' include directions (mechanisms <- engine <- haptics <- scenes <- cli <- gui): none points up.
+add_test(NAME layers_include_down
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/layers.cmake)

@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-docs/images}
 ext=${2:-png}
-K=${K:-build/scenes/kinhaptics-headless}
+K=${K:-build/cli/kinhaptics-headless}
 if [ ! -x "$K" ]; then
   tools/build.sh --target kinhaptics-headless
 fi

@@ -12,7 +12,7 @@
 #include "kinhaptics/mechanisms/workspace_map.h"
 #include "map_image.h"
 
-namespace kinhaptics::scenes {
+namespace kinhaptics::cli {
 namespace {
 
 namespace mech = kinhaptics::mechanisms;
@@ -101,6 +101,6 @@ BENCHMARK(BM_SerialFigurePng)->Arg(1024)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SerialMapVerbPng)->Arg(1024)->Unit(benchmark::kMillisecond);
 
 }  // namespace
-}  // namespace kinhaptics::scenes
+}  // namespace kinhaptics::cli
 
 BENCHMARK_MAIN();

@@ -1,4 +1,4 @@
-#include "kinhaptics/scenes/cli.h"
+#include "kinhaptics/cli/cli.h"
 
 #include <cmath>
 #include <cstdio>
@@ -7,7 +7,7 @@
 
 #include "cli_verbs.h"
 
-namespace kinhaptics::scenes {
+namespace kinhaptics::cli {
 
 void AddGuiVerb(CLI::App& app, VerbRun& run, GuiEntry gui) {
   auto* cmd = app.add_subcommand("gui", "Open the interactive application (serial arm left, five-bar right)");
@@ -99,4 +99,4 @@ int RunCli(int argc, char** argv, GuiEntry gui) {
   }
 }
 
-}  // namespace kinhaptics::scenes
+}  // namespace kinhaptics::cli

@@ -9,7 +9,7 @@
 #include "kinhaptics/scenes/lesson_check.h"
 #include "kinhaptics/scenes/scene.h"
 
-namespace kinhaptics::scenes {
+namespace kinhaptics::cli {
 namespace {
 
 struct CheckArgs {
@@ -63,4 +63,4 @@ void AddCheckVerb(CLI::App& app, VerbRun& run) {
   cmd->callback([&run, args] { run = [args] { return RunCheck(*args); }; });
 }
 
-}  // namespace kinhaptics::scenes
+}  // namespace kinhaptics::cli

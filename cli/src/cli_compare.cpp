@@ -13,7 +13,7 @@
 #include "kinhaptics/scenes/compare.h"
 #include "kinhaptics/scenes/scene.h"
 
-namespace kinhaptics::scenes {
+namespace kinhaptics::cli {
 namespace {
 
 struct CompareArgs {
@@ -89,4 +89,4 @@ void AddCompareVerb(CLI::App& app, VerbRun& run) {
   cmd->callback([&run, a] { run = [a] { return RunCompare(*a); }; });
 }
 
-}  // namespace kinhaptics::scenes
+}  // namespace kinhaptics::cli

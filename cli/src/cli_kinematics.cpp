@@ -7,7 +7,7 @@
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
 
-namespace kinhaptics::scenes {
+namespace kinhaptics::cli {
 namespace {
 
 namespace mech = kinhaptics::mechanisms;
@@ -114,4 +114,4 @@ void AddKinematicsVerb(CLI::App& app, VerbRun& run) {
   AddMechanism(cmd, "fivebar", "Five-bar: A1 = (0, 0), A2 = (L0, 0), all angles absolute", run, false);
 }
 
-}  // namespace kinhaptics::scenes
+}  // namespace kinhaptics::cli

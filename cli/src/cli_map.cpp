@@ -16,7 +16,7 @@
 #include "kinhaptics/scenes/figure.h"
 #include "map_image.h"
 
-namespace kinhaptics::scenes {
+namespace kinhaptics::cli {
 namespace {
 
 namespace mech = kinhaptics::mechanisms;
@@ -202,4 +202,4 @@ void AddMapVerb(CLI::App& app, VerbRun& run) {
   AddMechanism(cmd, "fivebar", "Five-bar: working modes (+,+), (+,-), (-,+), (-,-)", run, false);
 }
 
-}  // namespace kinhaptics::scenes
+}  // namespace kinhaptics::cli

@@ -2,7 +2,7 @@
 #include "cli_verbs.h"
 #include "kinhaptics/scenes/number_text.h"
 
-namespace kinhaptics::scenes {
+namespace kinhaptics::cli {
 
 std::vector<double> ParseDoubleList(const std::string& text, std::size_t n, const std::string& flag) {
   std::vector<double> out;
@@ -27,4 +27,4 @@ std::vector<double> ParseDoubleList(const std::string& text, std::size_t n, cons
   return out;
 }
 
-}  // namespace kinhaptics::scenes
+}  // namespace kinhaptics::cli

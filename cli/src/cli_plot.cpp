@@ -12,7 +12,7 @@
 #include "kinhaptics/mechanisms/joint_limits.h"
 #include "kinhaptics/scenes/figure.h"
 
-namespace kinhaptics::scenes {
+namespace kinhaptics::cli {
 namespace {
 
 namespace mech = kinhaptics::mechanisms;
@@ -261,4 +261,4 @@ void AddPlotVerb(CLI::App& app, VerbRun& run) {
   }
 }
 
-}  // namespace kinhaptics::scenes
+}  // namespace kinhaptics::cli

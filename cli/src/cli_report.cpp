@@ -11,7 +11,7 @@
 #include "kinhaptics/scenes/report.h"
 #include "kinhaptics/scenes/results.h"
 
-namespace kinhaptics::scenes {
+namespace kinhaptics::cli {
 namespace {
 
 struct ReportArgs {
@@ -106,4 +106,4 @@ void AddReportVerb(CLI::App& app, VerbRun& run) {
   cmd->callback([&run, args] { run = [args] { return RunReport(*args); }; });
 }
 
-}  // namespace kinhaptics::scenes
+}  // namespace kinhaptics::cli

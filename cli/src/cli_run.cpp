@@ -16,7 +16,7 @@
 #include "kinhaptics/scenes/runner.h"
 #include "kinhaptics/scenes/scene.h"
 
-namespace kinhaptics::scenes {
+namespace kinhaptics::cli {
 namespace {
 
 struct RunArgs {
@@ -161,4 +161,4 @@ void AddRunVerb(CLI::App& app, VerbRun& run) {
   cmd->callback([&run, a] { run = [a] { return RunRun(*a); }; });
 }
 
-}  // namespace kinhaptics::scenes
+}  // namespace kinhaptics::cli

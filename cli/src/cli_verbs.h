@@ -3,9 +3,14 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 
-#include "kinhaptics/scenes/cli.h"
+#include "kinhaptics/cli/cli.h"
 
-namespace kinhaptics::scenes {
+namespace kinhaptics::scenes {}  // declared here for the using-directive below
+
+namespace kinhaptics::cli {
+
+// cli/ speaks scenes/'s vocabulary (scenes, figures, results, palettes) unqualified, as it did inside scenes/.
+using namespace kinhaptics::scenes;  // NOLINT(google-build-using-namespace)
 
 using VerbRun = std::function<int()>;
 
@@ -21,4 +26,4 @@ void AddGuiVerb(CLI::App& app, VerbRun& run, GuiEntry gui);  // cli.cpp
 /// Splits "a,b,c" into exactly n finite doubles; throws CLI::ValidationError naming the flag otherwise.
 std::vector<double> ParseDoubleList(const std::string& text, std::size_t n, const std::string& flag);
 
-}  // namespace kinhaptics::scenes
+}  // namespace kinhaptics::cli

@@ -13,7 +13,7 @@
 #include "kinhaptics/scenes/figure.h"
 #include "map_image.h"
 
-namespace kinhaptics::scenes {
+namespace kinhaptics::cli {
 namespace {
 
 namespace mech = kinhaptics::mechanisms;
@@ -147,4 +147,4 @@ std::optional<std::string> WriteCompareFigure(const Scene& scene, const StudyCas
   return fig->Finish();
 }
 
-}  // namespace kinhaptics::scenes
+}  // namespace kinhaptics::cli

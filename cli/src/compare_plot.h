@@ -8,10 +8,13 @@
 #include "kinhaptics/scenes/compare.h"
 #include "kinhaptics/scenes/scene.h"
 
-namespace kinhaptics::scenes {
+namespace kinhaptics::cli {
+
+// cli/ speaks scenes/'s vocabulary (scenes, figures, results, palettes) unqualified, as it did inside scenes/.
+using namespace kinhaptics::scenes;  // NOLINT(google-build-using-namespace)
 
 /// Draws and writes the figure; the reason when it cannot be written.
 std::optional<std::string> WriteCompareFigure(const Scene& scene, const StudyCase& c, const CompareResult& r,
                                               const std::string& path);
 
-}  // namespace kinhaptics::scenes
+}  // namespace kinhaptics::cli

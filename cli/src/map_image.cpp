@@ -11,7 +11,7 @@
 
 #include "kinhaptics/scenes/figure.h"
 
-namespace kinhaptics::scenes {
+namespace kinhaptics::cli {
 namespace {
 
 namespace mech = kinhaptics::mechanisms;
@@ -322,4 +322,4 @@ std::optional<std::string> WriteMapFigure(const mech::WorkspaceMap& map, const M
   return fig->Finish();
 }
 
-}  // namespace kinhaptics::scenes
+}  // namespace kinhaptics::cli

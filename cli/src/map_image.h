@@ -12,7 +12,10 @@
 #include "kinhaptics/scenes/figure.h"
 #include "kinhaptics/scenes/palette.h"
 
-namespace kinhaptics::scenes {
+namespace kinhaptics::cli {
+
+// cli/ speaks scenes/'s vocabulary (scenes, figures, results, palettes) unqualified, as it did inside scenes/.
+using namespace kinhaptics::scenes;  // NOLINT(google-build-using-namespace)
 
 /// What the picture shows.
 enum class MapLayer { kIndex, kModes, kAspects };
@@ -53,4 +56,4 @@ struct MapFigureSize {
 std::optional<std::string> WriteMapFigure(const mechanisms::WorkspaceMap& map, const MapImageOptions& options,
                                           const std::string& path, MapFigureSize* size = nullptr);
 
-}  // namespace kinhaptics::scenes
+}  // namespace kinhaptics::cli

@@ -21,7 +21,6 @@
 #include "kinhaptics/haptics/mouse_device.h"
 #include "kinhaptics/haptics/openhaptics_device.h"
 #include "kinhaptics/haptics/servo_loop.h"
-#include "kinhaptics/scenes/cli.h"
 #include "kinhaptics/scenes/params.h"
 #include "kinhaptics/scenes/scene.h"
 #include "kinhaptics/scenes/trial_recorder.h"

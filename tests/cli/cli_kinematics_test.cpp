@@ -1,4 +1,4 @@
-// Tests the `kinhaptics kinematics` verb (scenes/src/cli_kinematics.cpp): its JSON and its exit codes.
+// Tests the `kinhaptics kinematics` verb (cli/src/cli_kinematics.cpp): its JSON and its exit codes.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 

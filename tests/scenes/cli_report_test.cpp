@@ -1,4 +1,4 @@
-// Tests scenes/src/cli_report.cpp through the headless binary: the tables on stdout, the plot, bad input.
+// Tests cli/src/cli_report.cpp through the headless binary: the tables on stdout, the plot, bad input.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>

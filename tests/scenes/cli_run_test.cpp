@@ -1,4 +1,4 @@
-// Tests scenes/src/cli_run.cpp through the headless binary: malformed scenes give one line and exit 2,
+// Tests cli/src/cli_run.cpp through the headless binary: malformed scenes give one line and exit 2,
 // a good run prints the JSON summary and appends to the results log.
 #include <gtest/gtest.h>
 

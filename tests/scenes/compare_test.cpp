@@ -1,4 +1,4 @@
-// Tests scenes/src/compare.cpp (and cli_compare.cpp through the headless binary): each lesson case made to
+// Tests scenes/src/compare.cpp (and cli/src/cli_compare.cpp through the headless binary): each lesson case made to
 // show kinematic against dynamic behaviour shows its difference, with a margin, and `compare` prints it.
 #include "kinhaptics/scenes/compare.h"
 

@@ -1,4 +1,4 @@
-// Tests scenes/src/lesson_check.cpp and the `check` verb (cli_check.cpp): every shipped case's claim is
+// Tests scenes/src/lesson_check.cpp and the `check` verb (cli/src/cli_check.cpp): every shipped case's claim is
 // proved, and three deliberately wrong lessons fail with the reason that makes them wrong.
 #include "kinhaptics/scenes/lesson_check.h"
 

@@ -1,7 +1,7 @@
-# map_image_test: the map rasterizer (scenes/src/map_image.cpp, private to scenes/) and the `kinhaptics map`
+# map_image_test: the map rasterizer (cli/src/map_image.cpp, private to cli/) and the `kinhaptics map`
 # verb end to end through the headless binary. Included from tests/scenes/CMakeLists.txt.
 add_executable(map_image_test ${CMAKE_CURRENT_LIST_DIR}/map_image_test.cpp)
-target_include_directories(map_image_test PRIVATE ${PROJECT_SOURCE_DIR}/scenes/src)
+target_include_directories(map_image_test PRIVATE ${PROJECT_SOURCE_DIR}/cli/src)
 target_link_libraries(map_image_test PRIVATE kinhaptics::cli kinhaptics::mechanisms kinhaptics::options
   PkgConfig::STB nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(map_image_test PRIVATE

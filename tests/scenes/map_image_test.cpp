@@ -1,4 +1,4 @@
-// Tests the workspace-map figures of scenes/src/map_image.h (cell colours per layer, panels, curves in the
+// Tests the workspace-map figures of cli/src/map_image.h (cell colours per layer, panels, curves in the
 // GUI's colours) and the `kinhaptics map` verb end to end: exit codes, a valid PNG / SVG / PDF of each layer,
 // and the index colours and curve colours in the pixels.
 #include "map_image.h"
@@ -18,7 +18,7 @@
 #include "kinhaptics/mechanisms/serial_arm.h"
 #include "kinhaptics/scenes/palette.h"
 
-namespace kinhaptics::scenes {
+namespace kinhaptics::cli {
 namespace {
 
 namespace mech = kinhaptics::mechanisms;
@@ -293,4 +293,4 @@ TEST_F(PlotVerbTest, BadInputExitsTwoWithOneLine) {
 }
 
 }  // namespace
-}  // namespace kinhaptics::scenes
+}  // namespace kinhaptics::cli

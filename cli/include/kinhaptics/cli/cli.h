@@ -4,7 +4,7 @@
 
 #include <string>
 
-namespace kinhaptics::scenes {
+namespace kinhaptics::cli {
 
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
@@ -30,4 +30,4 @@ using GuiEntry = int (*)(const GuiOptions&);
 /// Parses argv and runs the verb. With no arguments: the GUI on the default scene (or, without GUI, help).
 int RunCli(int argc, char** argv, GuiEntry gui);
 
-}  // namespace kinhaptics::scenes
+}  // namespace kinhaptics::cli
