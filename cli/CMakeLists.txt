@@ -8,6 +8,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-pdf pango
 add_library(kinhaptics_cli STATIC
   src/cli.cpp
   src/cli_numbers.cpp
+  src/cli_params.cpp
   src/cli_kinematics.cpp
   src/cli_map.cpp
   src/cli_run.cpp

@@ -2,7 +2,9 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <variant>
 
+#include "cli_params.h"
 #include "cli_verbs.h"
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
@@ -47,10 +49,10 @@ json FiveBarSolution(const mech::FiveBar& fb, const mech::FiveBarConfig& c0, boo
 }
 
 int RunSerial(const KinematicsArgs& a) {
-  const auto l = ParseDoubleList(a.lengths, 2, "--lengths");
-  mech::SerialArm arm;
-  arm.l1 = l[0];
-  arm.l2 = l[1];
+  engine::SimulationParams params;
+  params.linkage = mech::SerialArm{};
+  SetRowsFromFlag("--lengths", kSerialLengths, a.lengths, params);
+  const mech::SerialArm arm = std::get<mech::SerialArm>(params.linkage);
   mech::ValidateOrThrow(arm);
   json sols = json::array();
   if (!a.dk.empty()) {
@@ -67,13 +69,10 @@ int RunSerial(const KinematicsArgs& a) {
 }
 
 int RunFiveBar(const KinematicsArgs& a) {
-  const auto l = ParseDoubleList(a.lengths, 5, "--lengths");
-  mech::FiveBar fb;
-  fb.l0 = l[0];
-  fb.l1 = l[1];
-  fb.l2 = l[2];
-  fb.l3 = l[3];
-  fb.l4 = l[4];
+  engine::SimulationParams params;
+  params.linkage = mech::FiveBar{};
+  SetRowsFromFlag("--lengths", kFiveBarLengths, a.lengths, params);
+  const mech::FiveBar fb = std::get<mech::FiveBar>(params.linkage);
   mech::ValidateOrThrow(fb);
   json sols = json::array();
   if (!a.dk.empty()) {
@@ -92,7 +91,9 @@ int RunFiveBar(const KinematicsArgs& a) {
 void AddMechanism(CLI::App* parent, const char* name, const char* help, VerbRun& run, bool serial) {
   auto* cmd = parent->add_subcommand(name, help);
   auto args = std::make_shared<KinematicsArgs>();
-  cmd->add_option("--lengths", args->lengths, serial ? "L1,L2 [m]" : "L0,L1,L2,L3,L4 [m]")->required();
+  cmd->add_option("--lengths", args->lengths,
+                  serial ? KeysHelp("L1,L2 [m]", kSerialLengths) : KeysHelp("L0,L1,L2,L3,L4 [m]", kFiveBarLengths))
+      ->required();
   auto* dk = cmd->add_option("--dk", args->dk, "Direct kinematics at actuated angles T1,T2 [rad]");
   auto* ik = cmd->add_option("--ik", args->ik, "Inverse kinematics at the point X,Y [m]");
   dk->excludes(ik);

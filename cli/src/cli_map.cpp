@@ -8,9 +8,12 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
+#include <variant>
 
+#include "cli_params.h"
 #include "cli_verbs.h"
 #include "kinhaptics/mechanisms/five_bar.h"
+#include "kinhaptics/mechanisms/linkage.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
 #include "kinhaptics/mechanisms/workspace_map.h"
 #include "kinhaptics/scenes/figure.h"
@@ -23,27 +26,15 @@ namespace mech = kinhaptics::mechanisms;
 using nlohmann::json;
 
 struct MapArgs {
-  std::string lengths, joint_limits, layer = "index", mode, index, box, out;
+  std::string lengths, joint_limits, margin = "0.15", layer = "index", mode, index, box, out;
   int size = 256;
   int aspect = -1;
-  double margin = 0.15;
 };
 
 std::string Num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%.3g", v);
   return buf;
-}
-
-// "--joint-limits MIN1,MAX1,MIN2,MAX2" (both joints) or "MIN1,MAX1" (joint 1 only, as the paper's Fig. 2).
-std::array<mech::JointLimit, 2> ParseLimits(const std::string& text) {
-  std::array<mech::JointLimit, 2> out;
-  if (text.empty()) return out;
-  const std::size_t commas = static_cast<std::size_t>(std::count(text.begin(), text.end(), ','));
-  const auto v = ParseDoubleList(text, commas == 1 ? 2 : 4, "--joint-limits");
-  out[0] = {true, v[0], v[1]};
-  if (v.size() == 4) out[1] = {true, v[2], v[3]};
-  return out;
 }
 
 MapLayer ParseLayer(const std::string& s) {
@@ -90,9 +81,20 @@ int ParseMode(const std::string& s, bool serial) {
 }
 
 int Render(const MapArgs& a, bool serial) {
-  const std::size_t n_lengths = serial ? 2 : 5;
-  const auto l = ParseDoubleList(a.lengths, n_lengths, "--lengths");
-  const auto limits = ParseLimits(a.joint_limits);
+  // The linkage's parameters through the table's rows: "--joint-limits MIN1,MAX1,MIN2,MAX2" (both joints) or
+  // "MIN1,MAX1" (joint 1 only, as the paper's Fig. 2).
+  engine::SimulationParams p;
+  if (serial) {
+    p.linkage = mech::SerialArm{};
+  } else {
+    p.linkage = mech::FiveBar{};
+  }
+  SetRowsFromFlag("--lengths", serial ? FlagKeys(kSerialLengths) : FlagKeys(kFiveBarLengths), a.lengths, p);
+  if (!a.joint_limits.empty()) {
+    SetRowsFromFlag("--joint-limits", serial ? kSerialLimits : kFiveBarLimits, a.joint_limits, p, 1);
+  }
+  SetRowsFromFlag("--margin", serial ? kSerialMargin : kFiveBarMargin, a.margin, p);
+  const std::array<mech::JointLimit, 2>& limits = mech::Limits(p.linkage);
   MapImageOptions opt;
   opt.layer = ParseLayer(a.layer);
   opt.index = ParseIndex(a.index, serial);
@@ -118,23 +120,12 @@ int Render(const MapArgs& a, bool serial) {
   mech::WorkspaceMap map;
   mech::MapBuilder builder;
   if (serial) {
-    mech::SerialArm arm;
-    arm.l1 = l[0];
-    arm.l2 = l[1];
-    arm.limits = limits;
-    arm.limit_margin = a.margin;
+    const mech::SerialArm& arm = std::get<mech::SerialArm>(p.linkage);
     mech::ValidateOrThrow(arm);
     builder.Recompute(arm, box.value_or(mech::DefaultBox(arm)), a.size, a.size, &map);
     title << "Serial RR arm, L1 = " << Num(arm.l1) << " m, L2 = " << Num(arm.l2) << " m";
   } else {
-    mech::FiveBar fb;
-    fb.l0 = l[0];
-    fb.l1 = l[1];
-    fb.l2 = l[2];
-    fb.l3 = l[3];
-    fb.l4 = l[4];
-    fb.limits = limits;
-    fb.limit_margin = a.margin;
+    const mech::FiveBar& fb = std::get<mech::FiveBar>(p.linkage);
     mech::ValidateOrThrow(fb);
     builder.Recompute(fb, box.value_or(mech::DefaultBox(fb)), a.size, a.size, &map);
     title << "Five-bar, L0..L4 = " << Num(fb.l0) << ", " << Num(fb.l1) << ", " << Num(fb.l2) << ", " << Num(fb.l3)
@@ -176,10 +167,15 @@ int Render(const MapArgs& a, bool serial) {
 void AddMechanism(CLI::App* parent, const char* name, const char* help, VerbRun& run, bool serial) {
   auto* cmd = parent->add_subcommand(name, help);
   auto args = std::make_shared<MapArgs>();
-  cmd->add_option("--lengths", args->lengths, serial ? "L1,L2 [m]" : "L0,L1,L2,L3,L4 [m]")->required();
+  cmd->add_option("--lengths", args->lengths,
+                  serial ? KeysHelp("L1,L2 [m]", kSerialLengths) : KeysHelp("L0,L1,L2,L3,L4 [m]", kFiveBarLengths))
+      ->required();
   cmd->add_option("--joint-limits", args->joint_limits,
-                  "MIN1,MAX1,MIN2,MAX2 [rad] (or MIN1,MAX1: joint 1 only); default: no limits");
-  cmd->add_option("--margin", args->margin, "Joint-limit index margin w [rad]");
+                  KeysHelp("MIN1,MAX1,MIN2,MAX2 [rad] (or MIN1,MAX1: joint 1 only); default: no limits",
+                           serial ? kSerialLimits : kFiveBarLimits));
+  cmd->add_option("--margin", args->margin,
+                  KeysHelp("Joint-limit index margin w [rad]", serial ? kSerialMargin : kFiveBarMargin))
+      ->capture_default_str();
   cmd->add_option("--layer", args->layer, "index, modes or aspects")->required();
   cmd->add_option("--mode", args->mode,
                   serial ? "Posture +1 or -1; default: all" : "Working mode S1,S2 (1,-1 or +-); default: all");

@@ -6,6 +6,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "cli_params.h"
 #include "cli_verbs.h"
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/friction.h"
@@ -120,11 +121,14 @@ int PlotLimitIndex(const LimitArgs& a) {
 
 // Fig. 11: F(d) = 0 above f1, c (f1 - d) / (f1 - f2) between, c at and below f2.
 struct FrictionArgs {
-  double c = 1.5, f1 = 0.5, f2 = 0.1;
-  std::string out;
+  std::string c = "1.5", f1 = "0.5", f2 = "0.1", out;
 };
 int PlotFriction(const FrictionArgs& a) {
-  const mech::FrictionLaw law{a.c, a.f1, a.f2};
+  engine::SimulationParams params;
+  SetRowsFromFlag("--c", kFrictionC, a.c, params);
+  SetRowsFromFlag("--f1", kFrictionF1, a.f1, params);
+  SetRowsFromFlag("--f2", kFrictionF2, a.f2, params);
+  const mech::FrictionLaw law = params.friction;
   if (auto e = mech::Validate(law)) throw CLI::ValidationError("--c/--f1/--f2", *e);
   CheckOut(a.out);
   auto fig = Open(a.out, kW, kH);
@@ -164,14 +168,11 @@ struct AssemblyArgs {
   std::string lengths = "0.1,0.12,0.12,0.16,0.16", dk = "1.9,1.2", out;
 };
 int PlotAssembly(const AssemblyArgs& a) {
-  const auto l = ParseDoubleList(a.lengths, 5, "--lengths");
+  engine::SimulationParams params;
+  params.linkage = mech::FiveBar{};
+  SetRowsFromFlag("--lengths", kFiveBarLengths, a.lengths, params);
   const auto q = ParseDoubleList(a.dk, 2, "--dk");
-  mech::FiveBar fb;
-  fb.l0 = l[0];
-  fb.l1 = l[1];
-  fb.l2 = l[2];
-  fb.l3 = l[3];
-  fb.l4 = l[4];
+  const mech::FiveBar fb = std::get<mech::FiveBar>(params.linkage);
   if (auto e = mech::Validate(fb)) throw CLI::ValidationError("--lengths", *e);
   const auto up = mech::SolveDirect(fb, {q[0], q[1]}, 1), down = mech::SolveDirect(fb, {q[0], q[1]}, -1);
   if (!up || !down) {
@@ -245,16 +246,18 @@ void AddPlotVerb(CLI::App& app, VerbRun& run) {
   {
     auto* sub = cmd->add_subcommand("friction", "Fig. 11: the friction force F(d) against the boundary definer d");
     auto args = std::make_shared<FrictionArgs>();
-    sub->add_option("--c", args->c, "Friction at and below f2 [N]")->capture_default_str();
-    sub->add_option("--f1", args->f1, "Definer above which there is no friction [-]")->capture_default_str();
-    sub->add_option("--f2", args->f2, "Definer at and below which the friction is c [-]")->capture_default_str();
+    sub->add_option("--c", args->c, KeysHelp("Friction at and below f2 [N]", kFrictionC))->capture_default_str();
+    sub->add_option("--f1", args->f1, KeysHelp("Definer above which there is no friction [-]", kFrictionF1))
+        ->capture_default_str();
+    sub->add_option("--f2", args->f2, KeysHelp("Definer at and below which the friction is c [-]", kFrictionF2))
+        ->capture_default_str();
     sub->add_option("--out", args->out, "Output figure: .png, .svg or .pdf")->required();
     sub->callback([&run, args] { run = [args] { return PlotFriction(*args); }; });
   }
   {
     auto* sub = cmd->add_subcommand("assembly", "Fig. 6: the five-bar's two assembly modes for the same actuated angles");
     auto args = std::make_shared<AssemblyArgs>();
-    sub->add_option("--lengths", args->lengths, "L0,L1,L2,L3,L4 [m]")->capture_default_str();
+    sub->add_option("--lengths", args->lengths, KeysHelp("L0,L1,L2,L3,L4 [m]", kFiveBarLengths))->capture_default_str();
     sub->add_option("--dk", args->dk, "theta1,theta2 [rad]")->capture_default_str();
     sub->add_option("--out", args->out, "Output figure: .png, .svg or .pdf")->required();
     sub->callback([&run, args] { run = [args] { return PlotAssembly(*args); }; });

@@ -11,6 +11,7 @@
 #include <string>
 #include <variant>
 
+#include "cli_params.h"
 #include "cli_verbs.h"
 #include "kinhaptics/scenes/results.h"
 #include "kinhaptics/scenes/runner.h"
@@ -47,7 +48,9 @@ int RunRun(const RunArgs& a) {
     o.mechanism = a.mechanism == "serial" ? engine::MechanismKind::kSerial : engine::MechanismKind::kFiveBar;
   }
   if (!a.behaviour.empty()) {
-    o.behaviour = a.behaviour == "kinematic" ? engine::Behaviour::kKinematic : engine::Behaviour::kDynamic;
+    engine::SimulationParams params;
+    SetRowsFromFlag("--behaviour", {&kBehaviour, 1}, a.behaviour, params);
+    o.behaviour = params.behaviour;
   }
   o.device = a.device;
   o.force_feedback = !a.no_feedback;
@@ -132,8 +135,9 @@ void AddRunVerb(CLI::App& app, VerbRun& run) {
   cmd->add_option("--mechanism", a->mechanism, "serial | fivebar (picks the case of that mechanism)")
       ->check(CLI::IsMember({"serial", "fivebar"}));
   cmd->add_option("--device", a->device, "Input device; headless: scripted")->check(CLI::IsMember({"scripted"}));
-  cmd->add_option("--behaviour", a->behaviour, "kinematic | dynamic (default: the scene's)")
-      ->check(CLI::IsMember({"kinematic", "dynamic"}));
+  cmd->add_option("--behaviour", a->behaviour,
+                  KeysHelp("kinematic | dynamic (default: the scene's)", {&kBehaviour, 1}))
+      ->check([](const std::string& text) { return CheckChoiceFlag(kBehaviour, text); });
   // An empty path is a typo (an unset shell variable), not "no file": refused like any malformed value.
   const auto path = [](const std::string& text) { return text.empty() ? std::string("expected a file path, got ''") : std::string(); };
   cmd->add_option("--trace", a->trace, "Write one CSV row per tick to this file")->check(path);
