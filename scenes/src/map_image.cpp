@@ -7,7 +7,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <memory>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "kinhaptics/scenes/figure.h"
 
@@ -151,8 +156,57 @@ std::vector<std::uint32_t> MapPanelPixels(const mech::WorkspaceMap& map, const M
       fields.push_back({f.reachable.data(), v->data(), opt.index == MapIndex::kLimit});
     }
   }
+  // Without a complemented field the row's best is taken in floats (the same maximum as in doubles) and
+  // rounded exactly: t = b * kSteps is exact in floats, so (t + 0.5) truncated is trunc(t) + (frac(t) >= 0.5).
+  // The LUT slots (kSteps + 1: unreachable) and the lookups are separate loops.
+  const bool float_rows = std::none_of(fields.begin(), fields.end(), [](const Field& f) { return f.complement; });
+  std::array<std::uint32_t, kSteps + 2> lut_u{};
+  std::copy(lut.begin(), lut.end(), lut_u.begin());
+  lut_u[kSteps + 1] = unreachable;
+  std::vector<float> best_f(float_rows ? best.size() : 0);
+  std::vector<std::int32_t> slot(best_f.size());
   for (int j = 0; j < map.ny; ++j) {
     std::uint32_t* out = px.data() + static_cast<std::size_t>(map.ny - 1 - j) * map.nx;
+    if (opt.layer == MapLayer::kIndex && float_rows) {
+      const std::size_t row = static_cast<std::size_t>(j) * map.nx;
+      std::fill(best_f.begin(), best_f.end(), -1.0f);
+      for (const Field& f : fields) {
+        const std::uint8_t* reach = f.reachable + row;
+        const float* value = f.value + row;
+        for (std::size_t i = 0; i < best_f.size(); ++i) {
+          const float v = value[i], b = best_f[i];  // both read unconditionally: the loop has no branch
+          const float m = b < v ? v : b;            // std::max: a NaN value keeps b
+          best_f[i] = reach[i] != 0 ? m : b;
+        }
+      }
+      std::size_t i = 0;
+#if defined(__SSE2__)
+      // Four cells at a time (GCC does not vectorize the float compares of the loop below under
+      // -ftrapping-math): min_ps(b, 1) is std::min(b, 1) for every b but NaN, which best never holds.
+      const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f), half = _mm_set1_ps(0.5f),
+                   steps = _mm_set1_ps(static_cast<float>(kSteps)),
+                   largest = _mm_set1_ps(std::numeric_limits<float>::max());
+      const __m128i none = _mm_set1_epi32(kSteps + 1);
+      for (; i + 4 <= best_f.size(); i += 4) {
+        const __m128 b = _mm_loadu_ps(best_f.data() + i);
+        const __m128i reached = _mm_castps_si128(_mm_cmpge_ps(b, zero));
+        const __m128 t = _mm_mul_ps(_mm_and_ps(_mm_min_ps(b, one), _mm_cmple_ps(b, largest)), steps);  // +inf: 0
+        const __m128i k = _mm_cvttps_epi32(t);
+        const __m128i up = _mm_castps_si128(_mm_cmpge_ps(_mm_sub_ps(t, _mm_cvtepi32_ps(k)), half));  // -1: up
+        const __m128i s = _mm_sub_epi32(k, up);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(slot.data() + i),
+                         _mm_or_si128(_mm_and_si128(reached, s), _mm_andnot_si128(reached, none)));
+      }
+#endif
+      for (; i < best_f.size(); ++i) {
+        const float b = best_f[i];
+        const float t = (b <= std::numeric_limits<float>::max() ? std::min(b, 1.0f) : 0.0f) * kSteps;  // +inf: 0
+        const auto k = static_cast<std::int32_t>(t);
+        slot[i] = b >= 0.0f ? k + (t - static_cast<float>(k) >= 0.5f ? 1 : 0) : kSteps + 1;
+      }
+      for (std::size_t q = 0; q < best_f.size(); ++q) out[q] = lut_u[static_cast<std::size_t>(slot[q])];
+      continue;
+    }
     if (opt.layer == MapLayer::kIndex) {
       // The best definer of the row's cells over the panel's modes, -1 where none reaches (one pass per mode,
       // which the compiler vectorizes), then the colours.

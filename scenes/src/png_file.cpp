@@ -2,6 +2,10 @@
 
 #include <zlib.h>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -140,26 +144,22 @@ std::vector<std::uint16_t> CanonicalCodes(const std::vector<std::uint8_t>& lengt
   return codes;
 }
 
-// Bits packed least significant first into a buffer large enough for them.
+// Bits packed least significant first into a buffer large enough for them and 8 bytes more: each Put
+// stores the whole accumulator and moves on by the bytes completed (no branch on the bit count).
 class BitWriter {
  public:
   explicit BitWriter(std::uint8_t* out) : p_(out) {}
-  void Put(std::uint32_t value, int bits) {
+  void Put(std::uint32_t value, int bits) {  // bits <= 32
     acc_ |= static_cast<std::uint64_t>(value) << count_;
     count_ += bits;
-    if (count_ >= 32) {
-      for (int k = 0; k < 4; ++k) *p_++ = static_cast<std::uint8_t>(acc_ >> (8 * k));
-      acc_ >>= 32;
-      count_ -= 32;
-    }
+    std::memcpy(p_, &acc_, 8);  // little-endian: the completed bytes first
+    p_ += count_ >> 3;
+    acc_ >>= count_ & ~7;
+    count_ &= 7;
   }
   // Pads to a whole byte; returns the end of the bytes written.
   std::uint8_t* Finish() {
-    while (count_ > 0) {
-      *p_++ = static_cast<std::uint8_t>(acc_);
-      acc_ >>= 8;
-      count_ -= 8;
-    }
+    if (count_ > 0) *p_++ = static_cast<std::uint8_t>(acc_);
     count_ = 0;
     acc_ = 0;
     return p_;
@@ -167,9 +167,53 @@ class BitWriter {
 
  private:
   std::uint8_t* p_;
-  std::uint64_t acc_ = 0;
+  std::uint64_t acc_ = 0;  // fewer than 8 bits between calls
   int count_ = 0;
 };
+
+// Adler-32 (RFC 1950) of n more bytes, a and b below 65521 on entry and exit. With SSE2 16 bytes at a time:
+// over a block of k bytes a grows by their sum and b by k * a + sum (k - i) x_i, the weights 16..1 within
+// each 16 bytes (madd) plus 16 times the sums of the 16-byte groups before (vps); k <= 4096 keeps each lane
+// below 2^32. Several times faster than zlib's adler32 on rows.
+void Adler32Update(std::uint32_t* a, std::uint32_t* b, const std::uint8_t* p, std::size_t n) {
+  constexpr std::uint32_t kMod = 65521;
+#if defined(__SSE2__)
+  const __m128i zero = _mm_setzero_si128();
+  const __m128i w_lo = _mm_setr_epi16(16, 15, 14, 13, 12, 11, 10, 9), w_hi = _mm_setr_epi16(8, 7, 6, 5, 4, 3, 2, 1);
+  while (n >= 16) {
+    const std::size_t k = std::min<std::size_t>(n, 4096) & ~std::size_t{15};
+    __m128i vs1 = zero, vs2 = zero, vps = zero;
+    for (std::size_t i = 0; i < k; i += 16) {
+      const __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + i));
+      vps = _mm_add_epi32(vps, vs1);
+      vs1 = _mm_add_epi32(vs1, _mm_sad_epu8(x, zero));
+      vs2 = _mm_add_epi32(vs2, _mm_madd_epi16(_mm_unpacklo_epi8(x, zero), w_lo));
+      vs2 = _mm_add_epi32(vs2, _mm_madd_epi16(_mm_unpackhi_epi8(x, zero), w_hi));
+    }
+    vs2 = _mm_add_epi32(vs2, _mm_slli_epi32(vps, 4));
+    alignas(16) std::uint32_t l1[4], l2[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(l1), vs1);
+    _mm_store_si128(reinterpret_cast<__m128i*>(l2), vs2);
+    const std::uint64_t s1 = std::uint64_t{l1[0]} + l1[2], s2 = std::uint64_t{l2[0]} + l2[1] + l2[2] + l2[3];
+    *b = static_cast<std::uint32_t>((*b + static_cast<std::uint64_t>(k) * *a + s2) % kMod);
+    *a = static_cast<std::uint32_t>((*a + s1) % kMod);
+    p += k;
+    n -= k;
+  }
+#endif
+  while (n > 0) {
+    const std::size_t k = std::min<std::size_t>(n, 4096);
+    for (std::size_t i = 0; i < k; ++i) {
+      *a += p[i];
+      *b += *a;
+      if ((i & 255) == 255) *b %= kMod;  // a < 2^20 here; b stays below 2^32
+    }
+    *a %= kMod;
+    *b %= kMod;
+    p += k;
+    n -= k;
+  }
+}
 
 // How many bytes from b on (at most `longest`) equal the bytes kRunDistance before them, 8 at a time.
 inline std::size_t RunLength(const std::uint8_t* b, std::size_t longest) {
@@ -241,7 +285,8 @@ void DeflateScanlines(int width, int height, const Row& row, std::string* out) {
   const std::vector<std::uint16_t> lit_code = CanonicalCodes(lit_len), dist_code = CanonicalCodes(dist_len),
                                    cl_code = CanonicalCodes(cl_len);
 
-  // At most 15 + 5 + 1 bits per run of 3 bytes or 15 bits per literal byte, plus the header.
+  // At most 15 + 5 + 1 bits per run of 3 bytes or 15 bits per literal byte, plus the header and the 8 bytes
+  // BitWriter stores past the end.
   const std::size_t bound = (line * static_cast<std::size_t>(height)) * 2 + 1024;
   std::unique_ptr<std::uint8_t[]> buffer(new std::uint8_t[bound]);
   BitWriter bits(buffer.get());
@@ -253,29 +298,32 @@ void DeflateScanlines(int width, int height, const Row& row, std::string* out) {
   for (const int s : kOrder) bits.Put(cl_len[static_cast<std::size_t>(s)], 3);
   for (const auto l : lit_len) bits.Put(cl_code[l], cl_len[l]);
   for (const auto l : dist_len) bits.Put(cl_code[l], cl_len[l]);
-  const std::uint32_t run_distance_code = dist_code[2];
-  const int run_distance_bits = dist_len[2];
-  uLong adler = adler32(0L, nullptr, 0);
+  // Each run's symbol, extra bits and distance code as one bit string.
+  std::array<std::uint32_t, 259> run_code{};
+  std::array<std::uint8_t, 259> run_bits{};
+  for (std::size_t l = 3; l <= 258; ++l) {
+    const LengthCode& lc = lengths_of[l];
+    const int len = lit_len[lc.symbol];
+    run_code[l] = lit_code[lc.symbol] | (std::uint32_t{lc.extra} << len) |
+                  (std::uint32_t{dist_code[2]} << (len + lc.extra_bits));
+    run_bits[l] = static_cast<std::uint8_t>(len + lc.extra_bits + dist_len[2]);  // at most 15 + 5 + 1
+  }
+  std::uint32_t adler_a = 1, adler_b = 0;
   for (int y = 0; y < height; ++y) {
     row(y, cur.data());
     filter(y);
     std::swap(cur, prev);
-    adler = adler32(adler, filtered.data(), static_cast<uInt>(line));
+    Adler32Update(&adler_a, &adler_b, filtered.data(), line);
     Tokenize(
         filtered.data(), line, [&](std::uint8_t c) { bits.Put(lit_code[c], lit_len[c]); },
-        [&](std::size_t l) {
-          const LengthCode& lc = lengths_of[l];
-          bits.Put(lit_code[lc.symbol], lit_len[lc.symbol]);
-          if (lc.extra_bits > 0) bits.Put(lc.extra, lc.extra_bits);
-          bits.Put(run_distance_code, run_distance_bits);
-        });
+        [&](std::size_t l) { bits.Put(run_code[l], run_bits[l]); });
   }
   bits.Put(lit_code[kEndOfBlock], lit_len[kEndOfBlock]);
   const std::uint8_t* end = bits.Finish();
   out->push_back(0x78);  // deflate, 32 KiB window
   out->push_back(0x01);  // fastest; (0x78 * 256 + 0x01) % 31 == 0
   out->append(reinterpret_cast<const char*>(buffer.get()), static_cast<std::size_t>(end - buffer.get()));
-  Put32(*out, static_cast<std::uint32_t>(adler));
+  Put32(*out, (adler_b << 16) | adler_a);
 }
 
 template <class Row>

@@ -203,7 +203,8 @@ TEST(PngFileTest, EveryPixelComesBackThroughZlibAndStb) {
   };
   for (const Case c : {Case{1, 1, 0}, Case{1, 1, 1}, Case{2, 3, 0}, Case{3, 1, 2}, Case{7, 5, 1}, Case{86, 3, 2},
                        Case{87, 2, 1}, Case{1000, 1, 2}, Case{300, 200, 1}, Case{301, 97, 0}, Case{640, 480, 1},
-                       Case{513, 300, 2}, Case{1, 700, 1}}) {
+                       Case{513, 300, 2}, Case{1, 700, 1},
+                       Case{1366, 3, 2}, Case{2731, 2, 0}}) {  // rows over 4096 bytes: Adler-32 in blocks
     SCOPED_TRACE(std::to_string(c.w) + " x " + std::to_string(c.h) + " kind " + std::to_string(c.kind));
     const std::vector<std::uint8_t> rgb = Picture(c.w, c.h, c.kind, static_cast<unsigned>(c.w * 31 + c.h));
     std::string png;

@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -84,6 +85,72 @@ TEST(MapImageTest, SerialIndexCellsAreGreenInsideRedNearTheCirclesGreyOutside) {
   EXPECT_GT(n.unreachable, 1000);  // the box corners and the hole |p| < l1 - l2
   // Row 0 is the top: the top-left corner is outside the disk, the middle of the annulus at the right is green.
   EXPECT_TRUE(Is({cells[0], cells[1], cells[2]}, kUnreachableColor));
+}
+
+// The index layer's colours cell by cell in doubles (the rule of the first version: the best definer over the
+// reachable modes, rounded to the nearest of 1024 steps, +inf as 0) against MapPanelCells, whose rows take
+// the best in floats, four cells at a time: values on and beside the half steps, 0, -0, 1, above 1, +inf,
+// NaN and random ones, in both postures, reachable or not, and a row length that is not a multiple of 4.
+TEST(MapImageTest, IndexColoursMatchTheCellByCellRuleOnRoundingEdges) {
+  constexpr int kSteps = 1024;
+  mech::WorkspaceMap map;
+  map.mechanism = mech::MapMechanism::kSerial;
+  map.nx = 103;
+  map.ny = 40;
+  map.modes.resize(2);
+  std::vector<float> special = {0.0f, -0.0f, 1.0f, 1.5f, std::numeric_limits<float>::infinity(),
+                                std::numeric_limits<float>::quiet_NaN(), 1e-30f};
+  for (int k = 0; k < kSteps; k += 37) {
+    const float h = (static_cast<float>(k) + 0.5f) / kSteps;  // exactly half a step
+    special.insert(special.end(), {h, std::nextafter(h, 0.0f), std::nextafter(h, 1.0f),
+                                   static_cast<float>(k) / kSteps});
+  }
+  std::uint32_t seed = 12345;
+  auto next = [&seed] { return seed = seed * 1664525u + 1013904223u; };
+  for (auto& f : map.modes) {
+    f.reachable.resize(static_cast<std::size_t>(map.Cells()));
+    f.index.resize(f.reachable.size());
+    f.limit_index.resize(f.reachable.size());
+    for (std::size_t c = 0; c < f.reachable.size(); ++c) {
+      f.reachable[c] = (next() >> 8) % 5 != 0 ? 1 : 0;
+      const std::uint32_t r = next();
+      const float v = r % 3 == 0 ? special[(r >> 8) % special.size()] : static_cast<float>((r >> 8) & 0xffff) / 65535.0f;
+      f.index[c] = v;
+      f.limit_index[c] = v;
+    }
+  }
+  for (const MapIndex index : {MapIndex::kJ, MapIndex::kLimit}) {
+    MapImageOptions opt;
+    opt.index = index;
+    for (const int panel : {-1, 0, 1}) {
+      const std::vector<std::uint8_t> rgb = MapPanelCells(map, opt, panel);
+      ASSERT_EQ(rgb.size(), static_cast<std::size_t>(map.Cells()) * 3);
+      int checked_reachable = 0;
+      for (int j = 0; j < map.ny; ++j) {
+        for (int i = 0; i < map.nx; ++i) {
+          const std::size_t k = static_cast<std::size_t>(j) * map.nx + i;
+          double best = -1.0;
+          for (int m = 0; m < 2; ++m) {
+            if (panel >= 0 && m != panel) continue;
+            const auto& f = map.modes[static_cast<std::size_t>(m)];
+            const double d = index == MapIndex::kLimit ? 1.0 - f.limit_index[k] : static_cast<double>(f.index[k]);
+            if (f.reachable[k] != 0) best = std::max(best, d);
+          }
+          Color want = kUnreachableColor;
+          if (best >= 0.0) {
+            const double b = std::isfinite(best) ? std::min(best, 1.0) : 0.0;
+            want = DefinerColor(static_cast<double>(static_cast<int>(b * kSteps + 0.5)) / kSteps);
+            ++checked_reachable;
+          }
+          const std::size_t at = (static_cast<std::size_t>(map.ny - 1 - j) * map.nx + i) * 3;  // row 0 on top
+          ASSERT_EQ(rgb[at], ColorByte(want.r)) << "cell " << i << "," << j << " panel " << panel;
+          ASSERT_EQ(rgb[at + 1], ColorByte(want.g)) << "cell " << i << "," << j << " panel " << panel;
+          ASSERT_EQ(rgb[at + 2], ColorByte(want.b)) << "cell " << i << "," << j << " panel " << panel;
+        }
+      }
+      EXPECT_GT(checked_reachable, map.Cells() / 2);
+    }
+  }
 }
 
 TEST(MapImageTest, AspectsLayerHasOnePanelPerModeAndOneAspectCanBeSingledOut) {
