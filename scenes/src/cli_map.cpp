@@ -142,10 +142,12 @@ int Render(const MapArgs& a, bool serial) {
   }
   for (int j = 0; j < 2; ++j) {
     if (limits[j].enabled) {
-      title << ", \u03b8" << (j + 1) << " \u2208 [" << Num(limits[j].min) << ", " << Num(limits[j].max) << "] rad";
+      // No-break spaces: a wrapped title keeps the interval on one line.
+      title << ", \u03b8" << (j + 1) << "\u00a0\u2208\u00a0[" << Num(limits[j].min) << ",\u00a0" << Num(limits[j].max)
+            << "]\u00a0rad";
     }
   }
-  if (!limits[0].enabled && !limits[1].enabled) title << ", no joint limits";
+  if (!limits[0].enabled && !limits[1].enabled) title << ", no\u00a0joint\u00a0limits";
   if (opt.aspect >= static_cast<int>(map.aspects.size())) {
     throw CLI::ValidationError("--aspect", "expected an aspect number below " + std::to_string(map.aspects.size()) +
                                                " (the map's aspects), got " + std::to_string(opt.aspect));

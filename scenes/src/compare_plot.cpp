@@ -92,7 +92,7 @@ std::optional<std::string> WriteCompareFigure(const Scene& scene, const StudyCas
   // Left: the map with both paths.
   const Rect area{70, 80, 470, 470};
   fig->Text(area.x, area.y - 6,
-            std::string("start mode, ") + (serial ? "index_j = |sin \u03b82|" : "index_a = |sin(\u03b84 - \u03b83)|") +
+            std::string("start mode, ") + (serial ? "index_j = |sin \u03b82|" : "index_a = |sin(\u03b84 \u2212 \u03b83)|") +
                 " (green 1, red 0)",
             TextStyle{10, false, kInk, Align::kStart, Align::kEnd});
   fig->ImageXrgb(area, map.nx, map.ny, MapPanelPixels(map, opt, opt.mode));
@@ -138,11 +138,25 @@ std::optional<std::string> WriteCompareFigure(const Scene& scene, const StudyCas
       {"E, kinematic (dot: where it ended)", LegendItem::Kind::kLine, {kKinematicColor, 5.0}},
       {"E, dynamic (dot: where it ended)", LegendItem::Kind::kLine, {kDynamicColor, 2.0}},
       {"proxy (dynamic run)", LegendItem::Kind::kLine, {kProxyColor, 1.2, 4}},
-      {serial ? "singularity, det J = 0" : "parallel singularity, det A = 0", LegendItem::Kind::kLine,
-       MapCurveStyle(serial ? mech::CurveKind::kSerialSingularity : mech::CurveKind::kParallelSingularity)},
       {"origin", LegendItem::Kind::kDot, {}, kOriginColor},
       {"target", LegendItem::Kind::kDot, {}, kTargetColor},
   };
+  // Every kind of curve the map shows (DrawMapCurves: the start mode's and every mode's, no reach boundary),
+  // named as in the map figures, and the grey ground.
+  for (const auto kind : {mech::CurveKind::kParallelSingularity, mech::CurveKind::kSerialSingularity,
+                          mech::CurveKind::kJointLimit}) {
+    if (std::none_of(map.curves.begin(), map.curves.end(), [&](const mech::Curve& cv) {
+          return cv.kind == kind && (cv.mode < 0 || cv.mode == opt.mode);
+        })) {
+      continue;
+    }
+    const char* label = kind == mech::CurveKind::kJointLimit ? "joint limit"
+                        : kind == mech::CurveKind::kParallelSingularity
+                            ? "parallel (type-2) singularity, det A = 0"
+                            : (serial ? "singularity, det J = 0" : "serial (type-1) singularity, det B = 0");
+    legend.push_back({label, LegendItem::Kind::kLine, MapCurveStyle(kind)});
+  }
+  legend.push_back({"no solution in the start mode", LegendItem::Kind::kSwatch, {}, kUnreachableColor});
   fig->Legend(70, 598, legend, 3, 10);
   return fig->Finish();
 }

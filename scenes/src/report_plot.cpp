@@ -202,15 +202,20 @@ std::optional<std::string> WriteReportPlot(const Report& report, const std::vect
       DrawFacet(*fig, facets[i], times, kMargin + (k % cols) * kFacetW, kMargin + kTitleH + (k / cols) * kFacetH);
     }
     const double ly = height - kMargin - kLegendH + 6;
-    std::vector<LegendItem> legend{{"mouse, feedback on", LegendItem::Kind::kDot, {}, kMouseColor},
-                                   {"mouse, feedback off", LegendItem::Kind::kRing, {}, kMouseColor},
-                                   {"stylus, feedback on", LegendItem::Kind::kDot, {}, kStylusColor},
-                                   {"stylus, feedback off", LegendItem::Kind::kRing, {}, kStylusColor},
-                                   {"median", LegendItem::Kind::kLine, LineStyle{kInk, 2.5}}};
-    if (haply) {
-      legend.push_back({"haply, feedback on", LegendItem::Kind::kDot, {}, kHaplyColor});
-      legend.push_back({"haply, feedback off", LegendItem::Kind::kRing, {}, kHaplyColor});
+    // The device and feedback groups of the report only: a legend entry without data reads as missing data.
+    std::vector<LegendItem> legend;
+    for (const char* device : {"mouse", "stylus", "haply"}) {
+      for (const bool on : {true, false}) {
+        if (std::none_of(report.groups.begin(), report.groups.end(), [&](const ReportGroup& g) {
+              return g.device == device && g.force_feedback == on;
+            })) {
+          continue;
+        }
+        legend.push_back({std::string(device) + (on ? ", feedback on" : ", feedback off"),
+                          on ? LegendItem::Kind::kDot : LegendItem::Kind::kRing, {}, DeviceColor(device)});
+      }
     }
+    legend.push_back({"median", LegendItem::Kind::kLine, LineStyle{kInk, 2.5}});
     fig->Legend(kMargin, ly, legend, legend_cols);
   }
   return fig->Finish();
