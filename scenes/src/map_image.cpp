@@ -104,12 +104,26 @@ void DrawMapCurves(Figure& fig, const mech::WorkspaceMap& map, const PlotAxes& a
   cairo_rectangle(cr, ax.area.x, ax.area.y, ax.area.w, ax.area.h);
   cairo_clip(cr);
   std::vector<Point> pts;
+  // Whether a curve is drawn in the pass (0: the reach boundary, 1: the others) of this panel's mode.
+  auto drawn = [&](const mech::Curve& cv, int pass) {
+    const bool reach = cv.kind == mech::CurveKind::kReachBoundary;
+    if (reach != (pass == 0)) return false;
+    if (reach && mode >= 0) return false;
+    return !(mode >= 0 && cv.mode >= 0 && cv.mode != mode);
+  };
   for (int pass = 0; pass < 2; ++pass) {
     for (const mech::Curve& cv : map.curves) {
-      const bool reach = cv.kind == mech::CurveKind::kReachBoundary;
-      if (reach != (pass == 0)) continue;
-      if (reach && mode >= 0) continue;
-      if (mode >= 0 && cv.mode >= 0 && cv.mode != mode) continue;
+      if (!drawn(cv, pass)) continue;
+      // A curve the same as one drawn before (the serial arm's det J = 0 circles belong to both postures) is
+      // not stroked again: drawn twice it looks the same but for darker anti-aliased edges, at twice the cost.
+      if (std::any_of(map.curves.data(), &cv, [&](const mech::Curve& o) {
+            return drawn(o, pass) && o.kind == cv.kind && o.closed == cv.closed &&
+                   o.end - o.begin == cv.end - cv.begin &&
+                   std::equal(map.curve_points.begin() + o.begin, map.curve_points.begin() + o.end,
+                              map.curve_points.begin() + cv.begin);
+          })) {
+        continue;
+      }
       pts.clear();
       for (int v = cv.begin; v < cv.end; ++v) {
         const Eigen::Vector2d& q = map.curve_points[static_cast<std::size_t>(v)];

@@ -38,7 +38,7 @@ void Chunk(std::string& out, const char* type, const unsigned char* data, std::s
 // Figures are flat grounds, anti-aliased text and lines, and smoothly shaded maps. Every row but the first is
 // Up-filtered (the difference to the row above: zero on grounds and vertical edges, small on shading) and
 // coded as one dynamic-Huffman block of literals and runs that repeat the pixel before (distance 3). The
-// Huffman code comes from the rows' statistics (every 4th row, each symbol counted at least once so that
+// Huffman code comes from the rows' statistics (every 16th row, each symbol counted at least once so that
 // every symbol has a code). This is several times faster than zlib's deflate at level 1 on such pictures and
 // gives files of about the same size (BENCHMARKS.md, issue 15).
 
@@ -50,7 +50,7 @@ constexpr std::array<int, 29> kLenExtra = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2
 constexpr int kLitLenSymbols = 286;
 constexpr int kEndOfBlock = 256;
 constexpr std::size_t kRunDistance = 3;  // one RGB pixel back
-constexpr int kHistogramRowStep = 4;
+constexpr int kHistogramRowStep = 16;
 static_assert(std::endian::native == std::endian::little, "RunLength and the xRGB rows read words little-endian");
 
 struct LengthCode {
