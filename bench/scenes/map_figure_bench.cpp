@@ -55,7 +55,7 @@ void Figure(benchmark::State& state, const M& m, const char* ext) {
   const int n = static_cast<int>(state.range(0));
   const mech::WorkspaceMap map = mech::ComputeMap(m, mech::DefaultBox(m), n, n);
   MapImageOptions opt;
-  opt.index = map.mechanism == mech::MapMechanism::kSerial ? MapIndex::kJ : MapIndex::kProduct;
+  opt.index = map.mechanism == mech::MechanismKind::kSerial ? MapIndex::kJ : MapIndex::kProduct;
   opt.title = "benchmark";
   const std::string path = OutPath(ext);
   for (auto _ : state) {
@@ -72,7 +72,7 @@ void Verb(benchmark::State& state, const M& m) {
   const std::string path = OutPath("png");
   for (auto _ : state) {
     const mech::WorkspaceMap map = mech::ComputeMap(m, mech::DefaultBox(m), n, n);
-    opt.index = map.mechanism == mech::MapMechanism::kSerial ? MapIndex::kJ : MapIndex::kProduct;
+    opt.index = map.mechanism == mech::MechanismKind::kSerial ? MapIndex::kJ : MapIndex::kProduct;
     if (auto e = WriteMapFigure(map, opt, path)) state.SkipWithError(e->c_str());
   }
   std::filesystem::remove(path);

@@ -52,7 +52,7 @@ App::App(const AppOptions& options)
   hooks.case_selected = [this](int m) { shown_tab_ = m; };  // the panel follows the chosen case
   hooks.device_failed = [this](int m) {
     // A trial the device failed in measures the fault, not the person: dropped, not recorded.
-    if (eval_->running && eval_->current.mechanism == m) {
+    if (eval_->running && mech::Index(eval_->current.mechanism) == m) {
       eval_->running = false;
       eval_->abandoned = "trial of " + eval_->current.case_name + " abandoned (not recorded): the device failed";
     }
@@ -382,7 +382,7 @@ void App::UpdateEvaluation() {
       ev.current = Trial{};
       static_cast<scenes::TrialMetrics&>(ev.current) = ev.recorder.metrics();
       ev.current.case_name = c.name;
-      ev.current.mechanism = m;
+      ev.current.mechanism = c.mechanism;
       ev.current.device = snap.device;
       ev.current.force_feedback = snap.force_feedback;
       ev.current.behaviour = s.params.behaviour;
@@ -439,7 +439,7 @@ void App::RecordTrial(const Trial& t) {
   r.participant = options_.participant;
   r.scene = scene_.path;
   r.case_name = t.case_name;
-  r.mechanism = t.mechanism == kSerial ? "serial" : "fivebar";
+  r.mechanism = std::string(mech::ToString(t.mechanism));
   r.device = std::string(haptics::ToString(t.device));
   r.force_feedback = t.force_feedback;
   r.behaviour = std::string(engine::ToString(t.behaviour));

@@ -59,7 +59,7 @@ struct CursorView {
 /// every tick).
 struct Trial : scenes::TrialMetrics {
   std::string case_name;
-  int mechanism = kSerial;
+  mechanisms::MechanismKind mechanism = mechanisms::MechanismKind::kSerial;
   haptics::DeviceKind device = haptics::DeviceKind::kMouse;
   bool force_feedback = true;
   engine::Behaviour behaviour = engine::Behaviour::kKinematic;

@@ -48,7 +48,7 @@ double MapLayers::CellDefiner(int mode, int k, mech::RenderingMode rendering) co
   if (!f.reachable[static_cast<std::size_t>(k)]) return 0;
   const double limit_definer = 1.0 - f.limit_index[static_cast<std::size_t>(k)];
   double inside = 0, outside = 0;
-  if (map_.mechanism == mech::MapMechanism::kSerial) {
+  if (map_.mechanism == mech::MechanismKind::kSerial) {
     inside = f.index[static_cast<std::size_t>(k)];
     outside = limit_definer;
   } else {

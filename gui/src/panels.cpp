@@ -19,6 +19,7 @@
 #include "kinhaptics/mechanisms/friction.h"
 #include "kinhaptics/scenes/number_text.h"
 #include "kinhaptics/scenes/params.h"
+#include "kinhaptics/scenes/report.h"
 
 namespace kinhaptics::gui {
 
@@ -647,7 +648,7 @@ void App::PanelEvaluation() {
       ImGui::TableNextColumn();
       ImGui::TextUnformatted(t.case_name.c_str());
       ImGui::TableNextColumn();
-      ImGui::TextUnformatted(t.mechanism == kSerial ? "serial" : "5-bar");
+      ImGui::TextUnformatted(t.mechanism == mech::MechanismKind::kSerial ? "serial" : "5-bar");
       ImGui::TableNextColumn();
       ImGui::TextUnformatted(std::string(haptics::ToString(t.device)).c_str());
       ImGui::TableNextColumn();
@@ -667,14 +668,11 @@ void App::PanelEvaluation() {
     for (const Trial& t : ev.trials) {
       if (t.reached && t.device == d && current_case_ >= 0 &&
           t.case_name == scene_.cases[static_cast<std::size_t>(current_case_)].name &&
-          (t.mechanism == kSerial) ==
-              (scene_.cases[static_cast<std::size_t>(current_case_)].mechanism == engine::MechanismKind::kSerial)) {
+          t.mechanism == scene_.cases[static_cast<std::size_t>(current_case_)].mechanism) {
         v.push_back(t.time_s);
       }
     }
-    if (v.empty()) return -1.0;
-    std::sort(v.begin(), v.end());
-    return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
+    return v.empty() ? -1.0 : scenes::Median(std::move(v));
   };
   // Each force device against the mouse, side by side.
   const double mm = median(haptics::DeviceKind::kMouse);

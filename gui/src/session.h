@@ -181,10 +181,10 @@ struct Session::Side {
   double params_changed_s = -1e9;   // wall time of the last change [s]
   bool compare = false;             // the compare ghost asked for (snap.compare: it runs)
 
-  bool IsSerial() const { return index == kSerial; }
-  int ModeIndex() const {
-    return mech::ModeIndex(mech::Kind(params.linkage), mode);
-  }
+  /// Which mechanism: the linkage's kind (its index is index).
+  mech::MechanismKind kind() const { return mech::Kind(params.linkage); }
+  bool IsSerial() const { return kind() == mech::MechanismKind::kSerial; }
+  int ModeIndex() const { return mech::ModeIndex(kind(), mode); }
 };
 
 }  // namespace kinhaptics::gui

@@ -266,7 +266,7 @@ PointIndex AnalyticIndex(const FiveBar& fb, const Eigen::Vector2d& p_W, int mode
 
 AspectPath SameAspect(const SerialArm& arm, const WorkspaceMap& map, const Eigen::Vector2d& origin_W,
                       const Eigen::Vector2d& target_W, int mode, std::span<const CircleObstacle> obstacles) {
-  assert(map.mechanism == MapMechanism::kSerial && mode >= 0 && mode < 2);
+  assert(map.mechanism == MechanismKind::kSerial && mode >= 0 && mode < 2);
   PathSearch search(map, mode, obstacles, [&arm, mode](const Eigen::Vector2d& p) {
     return AnalyticIndex(arm, p, mode);
   });
@@ -275,7 +275,7 @@ AspectPath SameAspect(const SerialArm& arm, const WorkspaceMap& map, const Eigen
 
 AspectPath SameAspect(const FiveBar& fb, const WorkspaceMap& map, const Eigen::Vector2d& origin_W,
                       const Eigen::Vector2d& target_W, int mode, std::span<const CircleObstacle> obstacles) {
-  assert(map.mechanism == MapMechanism::kFiveBar && mode >= 0 && mode < 4);
+  assert(map.mechanism == MechanismKind::kFiveBar && mode >= 0 && mode < 4);
   PathSearch search(map, mode, obstacles, [&fb, mode](const Eigen::Vector2d& p) {
     return AnalyticIndex(fb, p, mode);
   });

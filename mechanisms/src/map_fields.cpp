@@ -28,7 +28,7 @@ void MapBuilder::Scratch::Build(const Model& model, const MapBox& box, int nx, i
   constexpr int kModes = Model::kModes;
   constexpr bool five_bar = Model::kFiveBar;
   using Sample = typename Model::Sample;
-  map->mechanism = five_bar ? MapMechanism::kFiveBar : MapMechanism::kSerial;
+  map->mechanism = five_bar ? MechanismKind::kFiveBar : MechanismKind::kSerial;
   map->box = box;
   map->nx = nx;
   map->ny = ny;

@@ -22,9 +22,9 @@ Color Tint(const Color& c, double index) {
   return {c.r * f, c.g * f, c.b * f};
 }
 
-std::string ModeName(mech::MapMechanism m, int mode) {
-  if (mode < 0) return m == mech::MapMechanism::kSerial ? "best of both postures" : "best of the 4 working modes";
-  if (m == mech::MapMechanism::kSerial) return mode == 0 ? "posture +1" : "posture -1";
+std::string ModeName(mech::MechanismKind m, int mode) {
+  if (mode < 0) return m == mech::MechanismKind::kSerial ? "best of both postures" : "best of the 4 working modes";
+  if (m == mech::MechanismKind::kSerial) return mode == 0 ? "posture +1" : "posture -1";
   const mech::WorkingMode wm = mech::kWorkingModes[static_cast<std::size_t>(mode)];
   return std::string("working mode (") + (wm.s1 > 0 ? "+" : "-") + "," + (wm.s2 > 0 ? "+" : "-") + ")";
 }
@@ -213,7 +213,7 @@ std::string MapLayerTitle(const mech::WorkspaceMap& map, const MapImageOptions& 
              (opt.index == MapIndex::kLimit ? "at a joint stop; " : "singular; ") +
              ModeName(map.mechanism, opt.mode);
     case MapLayer::kModes:
-      return map.mechanism == mech::MapMechanism::kSerial
+      return map.mechanism == mech::MechanismKind::kSerial
                  ? "Postures layer: where each posture (inverse solution) reaches, shaded by index_j"
                  : "Working-modes layer: where each of the four inverse solutions reaches, shaded by index_a \u00d7 index_b";
     case MapLayer::kAspects: {
@@ -230,7 +230,7 @@ std::string MapLayerTitle(const mech::WorkspaceMap& map, const MapImageOptions& 
 
 std::optional<std::string> WriteMapFigure(const mech::WorkspaceMap& map, const MapImageOptions& opt,
                                           const std::string& path, MapFigureSize* size) {
-  const bool five_bar = map.mechanism == mech::MapMechanism::kFiveBar;
+  const bool five_bar = map.mechanism == mech::MechanismKind::kFiveBar;
   const std::vector<int> panels = MapPanels(map, opt);
   // One figure unit per cell, panels at least 240 units wide so that the text fits.
   const double scale = std::max(1.0, 240.0 / map.nx);

@@ -18,9 +18,6 @@
 
 namespace kinhaptics::mechanisms {
 
-/// The mechanism a map was computed for (the one kind of linkage.h).
-using MapMechanism = MechanismKind;
-
 /// Axis-aligned box of the plane of W [m].
 struct MapBox {
   Eigen::Vector2d min_W{-0.4, -0.4};
@@ -76,7 +73,7 @@ struct ModeFields {
 
 /// A computed map. Parameters (the mechanism) stay apart: the map keeps only what the grid shows.
 struct WorkspaceMap {
-  MapMechanism mechanism = MapMechanism::kSerial;
+  MechanismKind mechanism = MechanismKind::kSerial;
   MapBox box;
   int nx = 0, ny = 0;
   double dx = 0, dy = 0;  ///< cell size [m]
