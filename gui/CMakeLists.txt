@@ -23,6 +23,7 @@ add_library(kinhaptics_gui_core STATIC
   src/param_widgets.cpp
   src/plot.cpp
   src/script.cpp
+  src/script_player.cpp
   src/view_text.cpp
 )
 add_library(kinhaptics::gui_core ALIAS kinhaptics_gui_core)

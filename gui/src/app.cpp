@@ -101,12 +101,6 @@ void App::ResetView() {
   camera_touched_ = false;
 }
 
-void App::SetScript(std::vector<ScriptStep> steps) {
-  script_ = std::move(steps);
-  script_pos_ = 0;
-  step_start_s_ = -1;
-}
-
 void App::PushUndo(int m, bool is_mode, const std::string& field) {
   if (undoing_) return;
   // A drag of one slider is one change: consecutive changes of the same field within 1 s share one entry.
@@ -156,129 +150,66 @@ void App::Key(char k) {
   }
 }
 
-void App::StepScript(double now_s) {
-  while (script_pos_ < script_.size()) {
-    const ScriptStep& st = script_[script_pos_];
-    if (step_start_s_ < 0) {
-      step_start_s_ = now_s;
-      step_start_frame_ = frame_index_;
-      move_from_W_ = pointer_.p_W;
-    }
-    const double elapsed = now_s - step_start_s_;
-    bool done = true;
-    switch (st.verb) {
-      case ScriptVerb::kHover:
-        pointer_ = {true, st.mechanism, st.p_W, false};
-        caught_ = -1;
-        break;
-      case ScriptVerb::kCatch: {
-        const Side& s = *sides_[st.mechanism];
-        pointer_ = {true, st.mechanism, s.snap.step.p_WE, true};
-        caught_ = st.mechanism;
-        break;
-      }
-      case ScriptVerb::kMove: {
-        if (pointer_.mechanism != st.mechanism) {
-          pointer_.mechanism = st.mechanism;
-          move_from_W_ = st.p_W;
-        }
-        const double a = st.seconds > 0 ? std::clamp(elapsed / st.seconds, 0.0, 1.0) : 1.0;
-        pointer_.valid = true;
-        pointer_.p_W = move_from_W_ + a * (st.p_W - move_from_W_);
-        done = a >= 1.0;
-        break;
-      }
-      case ScriptVerb::kRelease:
-        pointer_.pressed = false;
-        caught_ = -1;
-        break;
-      case ScriptVerb::kWait:
-        done = elapsed >= st.seconds;
-        break;
-      case ScriptVerb::kFrames:
-        done = frame_index_ - step_start_frame_ >= st.frames;
-        break;
-      case ScriptVerb::kKey:
-        Key(st.text[0]);
-        break;
-      case ScriptVerb::kRotate:
-        frame_.camera.Rotate(st.p_W.x(), st.p_W.y());
-        camera_touched_ = true;
-        break;
-      case ScriptVerb::kZoom:
-        frame_.camera.Zoom(st.zoom_steps);
-        camera_touched_ = true;
-        break;
-      case ScriptVerb::kCase: {
-        int found = -1;
-        for (std::size_t i = 0; i < scene_.cases.size(); ++i) {
-          const scenes::StudyCase& c = scene_.cases[i];
-          const int cm = mech::Index(c.mechanism);
-          if (found < 0 && c.name == st.text && cm == st.mechanism) found = static_cast<int>(i);
-        }
-        if (found < 0) script_error_ = "script line " + std::to_string(st.line) + ": no case '" + st.text + "'";
-        SelectCase(found);
-        break;
-      }
-      case ScriptVerb::kMode: {
-        engine::Mode mode = sides_[st.mechanism]->mode;
-        if (st.mechanism == kSerial) {
-          mode.posture = st.ints[0];
-        } else {
-          mode.working = {st.ints[0], st.ints[1]};
-          if (st.ints.size() > 2) mode.assembly = st.ints[2];
-        }
-        SendMode(st.mechanism, mode);
-        break;
-      }
-      case ScriptVerb::kLayer: {
-        const bool on = st.value == "on";
-        bool* target = st.text == "reachable" ? &layers_.reachable
-                       : st.text == "index"   ? &layers_.index
-                       : st.text == "singular" ? &layers_.singular
-                       : st.text == "aspects" ? &layers_.aspects
-                       : st.text == "limits"  ? &layers_.limits
-                       : st.text == "ghosts"  ? &layers_.ghosts
-                       : st.text == "legend"  ? &show_legend_
-                       : st.text == "names"   ? &show_names_
-                       : st.text == "cases"   ? &show_all_case_points_
-                                              : nullptr;
-        if (target != nullptr) {
-          *target = on;
-        } else {
-          script_error_ = "script line " + std::to_string(st.line) + ": no layer '" + st.text + "'";
-        }
-        break;
-      }
-      case ScriptVerb::kPanels:
-        // Order-independent within a frame: `open` lasts long enough for a tab asked for in the same frame.
-        if (st.text == "open") open_all_frames_ = 3;
-        if (st.text == "friction") open_friction_frames_ = 3;
-        if (st.text == "serial") shown_tab_ = kSerial;
-        if (st.text == "fivebar") shown_tab_ = kFiveBar;
-        if (st.text == "device") shown_tab_ = kTabDevice;
-        if (st.text == "evaluation") shown_tab_ = kTabEvaluation;
-        if (st.text == "view") shown_tab_ = kTabView;
-        if (st.text == "tour") {
-          if (step_start_frame_ == frame_index_) tour_ = Tour{true, 0, 0};
-          done = !tour_.active;
-        }
-        break;
-      case ScriptVerb::kLoad:
-        LoadSceneFile(st.text);
-        break;
-      case ScriptVerb::kSet: {
-        if (auto err = SetParameter(st.text, st.value, st.mechanism)) {
-          script_error_ = "script line " + std::to_string(st.line) + ": " + *err;
-        }
-        break;
-      }
-    }
-    if (!done) return;
-    ++script_pos_;
-    step_start_s_ = -1;
+struct App::ScriptHost final : ScriptTarget {
+  explicit ScriptHost(App& a) : app(a) {}
+  App& app;
+
+  ScriptPointer pointer() const override { return app.pointer_; }
+  void SetPointer(const ScriptPointer& p) override { app.pointer_ = p; }
+  void SetCaught(int m) override { app.caught_ = m; }
+  Eigen::Vector2d EndEffector(int m) const override { return app.session_.side(m).snap.step.p_WE; }
+  void Key(char k) override { app.Key(k); }
+  void RotateView(double dx_px, double dy_px) override {
+    app.frame_.camera.Rotate(dx_px, dy_px);
+    app.camera_touched_ = true;
   }
-}
+  void ZoomView(double steps) override {
+    app.frame_.camera.Zoom(steps);
+    app.camera_touched_ = true;
+  }
+  bool SelectCase(int m, const std::string& name) override {
+    const scenes::Scene& scene = app.session_.scene();
+    int found = -1;
+    for (std::size_t i = 0; i < scene.cases.size() && found < 0; ++i) {
+      if (scene.cases[i].name == name && mech::Index(scene.cases[i].mechanism) == m) found = static_cast<int>(i);
+    }
+    app.session_.SelectCase(found);
+    return found >= 0;
+  }
+  mech::Mode mode(int m) const override { return app.session_.side(m).mode; }
+  void SendMode(int m, const mech::Mode& mode) override { app.session_.SendMode(m, mode); }
+  bool SetLayer(const std::string& name, bool on) override {
+    MapLayerToggles& l = app.layers_;
+    bool* target = name == "reachable" ? &l.reachable
+                   : name == "index"    ? &l.index
+                   : name == "singular" ? &l.singular
+                   : name == "aspects"  ? &l.aspects
+                   : name == "limits"   ? &l.limits
+                   : name == "ghosts"   ? &l.ghosts
+                   : name == "legend"   ? &app.show_legend_
+                   : name == "names"    ? &app.show_names_
+                   : name == "cases"    ? &app.show_all_case_points_
+                                        : nullptr;
+    if (target != nullptr) *target = on;
+    return target != nullptr;
+  }
+  void ShowPanels(const std::string& what) override {
+    // Order-independent within a frame: `open` lasts long enough for a tab asked for in the same frame.
+    if (what == "open") app.open_all_frames_ = 3;
+    if (what == "friction") app.open_friction_frames_ = 3;
+    if (what == "serial") app.shown_tab_ = kSerial;
+    if (what == "fivebar") app.shown_tab_ = kFiveBar;
+    if (what == "device") app.shown_tab_ = kTabDevice;
+    if (what == "evaluation") app.shown_tab_ = kTabEvaluation;
+    if (what == "view") app.shown_tab_ = kTabView;
+  }
+  void StartTour() override { app.tour_ = Tour{true, 0, 0}; }
+  bool TourActive() const override { return app.tour_.active; }
+  void LoadScene(const std::string& path) override { app.session_.LoadSceneFile(path); }
+  std::optional<std::string> SetParameter(const std::string& key, const std::string& value, int linkage) override {
+    return app.SetParameter(key, value, linkage);
+  }
+};
 
 void App::HandleMouse() {
   const ImGuiIO& io = ImGui::GetIO();
@@ -724,7 +655,10 @@ void App::BuildFrame(double now_s) {
     }
   }
   ReadSnapshots();
-  StepScript(now_s);
+  {
+    ScriptHost host(*this);
+    script_.Step(now_s, frame_index_, host);
+  }
   HandleMouse();
   HandleKeys();
   UpdatePointerDevice();

@@ -27,6 +27,7 @@
 #include "kinhaptics/scenes/trial_recorder.h"
 #include "map_layers.h"
 #include "script.h"
+#include "script_player.h"
 #include "session.h"
 
 struct ImDrawList;
@@ -89,9 +90,9 @@ class App {
   const FrameGeometry& frame() const { return frame_; }
 
   /// Replays a script from the next frame on.
-  void SetScript(std::vector<ScriptStep> steps);
+  void SetScript(std::vector<ScriptStep> steps) { script_.Load(std::move(steps)); }
   /// True when no script is loaded or it has run to its end.
-  bool ScriptDone() const { return script_pos_ >= script_.size(); }
+  bool ScriptDone() const { return script_.Done(); }
 
   /// Loads a scene file; on error keeps the current scene and shows the loader's one line. True when loaded.
   bool LoadSceneFile(const std::string& path) { return session_.LoadSceneFile(path); }
@@ -143,7 +144,8 @@ class App {
   void SelectCase(int index) { session_.SelectCase(index); }
   // Per frame.
   void ReadSnapshots() { session_.ReadSnapshots(); }
-  void StepScript(double now_s);
+  // The script player's target: the App's pointer, view, panels and parameters (app.cpp).
+  struct ScriptHost;
   void HandleMouse();
   void HandleKeys();
   void UpdatePointerDevice();
@@ -289,25 +291,14 @@ class App {
   } tour_;
 
   // Pointer: from the mouse, or from the script while one runs.
-  struct Pointer {
-    bool valid = false;
-    int mechanism = -1;
-    Eigen::Vector2d p_W = Eigen::Vector2d::Zero();
-    bool pressed = false;
-  } pointer_;
+  ScriptPointer pointer_;
   int caught_ = -1;                                        ///< mechanism being dragged, -1 none
   Eigen::Vector2d grab_offset_W_ = Eigen::Vector2d::Zero();  ///< E - pointer at the catch [m]
   CursorView cursor_;
   bool rotating_ = false, zooming_ = false;
   Eigen::Vector2d last_mouse_px_ = Eigen::Vector2d::Zero();
 
-  // Script.
-  std::vector<ScriptStep> script_;
-  std::size_t script_pos_ = 0;
-  double step_start_s_ = -1;
-  int step_start_frame_ = 0;
-  Eigen::Vector2d move_from_W_ = Eigen::Vector2d::Zero();
-  std::string script_error_;
+  ScriptPlayer script_;
 
   // Timing.
   int frame_index_ = 0;

@@ -27,7 +27,7 @@ nlohmann::json LengthsJson(const mech::Linkage& l) {
 std::vector<std::string> App::VisibleErrors() const {
   std::vector<std::string> out;
   if (!scene_error_.empty()) out.push_back(scene_error_);
-  if (!script_error_.empty()) out.push_back(script_error_);
+  if (!script_.error().empty()) out.push_back(script_.error());
   if (!results_error_.empty()) out.push_back(results_error_);
   if (!device_error_.empty()) out.push_back(device_error_);
   for (const auto& sp : sides_) {

@@ -4,6 +4,7 @@
 add_executable(gui_tests
   camera_test.cpp
   script_test.cpp
+  script_player_test.cpp
   mesh_test.cpp
   app_params_test.cpp
   session_test.cpp
