@@ -64,7 +64,7 @@ App::App(const AppOptions& options)
 
 App::~App() = default;  // the session stops the loops before it closes the stylus
 
-Eigen::Vector2d App::ToWorld(int m, const Eigen::Vector2d& p_W) const { return p_W + sides_[m]->offset; }
+Eigen::Vector2d App::ToWorld(int m, const Eigen::Vector2d& p_W) const { return p_W + session_.side(m).offset; }
 
 int App::SideAt(const Eigen::Vector2d& p_world) const {
   // The plane is split at the middle between the two base frames' map boxes.
@@ -72,7 +72,7 @@ int App::SideAt(const Eigen::Vector2d& p_world) const {
 }
 
 double App::HoverDefiner(int m, const Eigen::Vector2d& p_W) const {
-  const Side& s = *sides_[m];
+  const Side& s = session_.side(m);
   const auto q = mech::SolveInverse(s.params.linkage, p_W, s.mode);
   if (!q || !mech::WithinLimits(s.params.linkage, *q)) return 0;
   return mech::ComputeDefiners(s.params.linkage, *q).Get(s.params.rendering);
@@ -80,7 +80,7 @@ double App::HoverDefiner(int m, const Eigen::Vector2d& p_W) const {
 
 void App::ResetView() {
   Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
-  for (const auto& sp : sides_) {
+  for (const auto& sp : session_.sides()) {
     const mech::MapBox b = mech::DefaultBox(sp->params.linkage);
     lo = lo.cwiseMin(b.min_W + sp->offset);
     hi = hi.cwiseMax(b.max_W + sp->offset);
@@ -112,7 +112,7 @@ void App::PushUndo(int m, bool is_mode, const std::string& field) {
   }
   constexpr std::size_t kUndoMax = 100;
   if (undo_.size() >= kUndoMax) undo_.erase(undo_.begin());
-  const Side& s = *sides_[m];
+  const Side& s = session_.side(m);
   undo_.push_back({m, is_mode, field, s.params, s.mode, last_now_s_});
 }
 
@@ -123,7 +123,7 @@ void App::Undo() {
   }
   const UndoEntry e = undo_.back();
   undo_.pop_back();
-  Side& s = *sides_[e.mechanism];
+  Side& s = session_.side(e.mechanism);
   undoing_ = true;
   const std::string who = s.IsSerial() ? "serial arm" : "five-bar";
   if (e.is_mode) {
@@ -146,7 +146,7 @@ void App::Key(char k) {
   if (k == 'l') show_legend_ = !show_legend_;
   if (k == 't') show_trajectory_ = !show_trajectory_;
   if (k == 'c') {
-    for (auto& s : sides_) s->trajectory.clear();
+    for (auto& s : session_.sides()) s->trajectory.clear();
   }
 }
 
@@ -241,10 +241,10 @@ void App::HandleMouse() {
   const int side = caught_ >= 0 ? caught_ : SideAt(*hit);
   pointer_.valid = true;
   pointer_.mechanism = side;
-  pointer_.p_W = *hit - sides_[side]->offset;
+  pointer_.p_W = *hit - session_.side(side).offset;
   if (in_view && io.MouseClicked[0]) {
     // Catch the end-effector under the pointer (within kCatchRadiusPx on the screen).
-    const auto e_px = frame_.camera.Project(vp, At(ToWorld(side, sides_[side]->snap.step.p_WE), 0));
+    const auto e_px = frame_.camera.Project(vp, At(ToWorld(side, session_.side(side).snap.step.p_WE), 0));
     if (e_px && (*e_px - mouse).norm() <= kCatchRadiusPx) caught_ = side;
   }
   if (!io.MouseDown[0]) caught_ = -1;
@@ -274,7 +274,7 @@ void App::HandleKeys() {
 
 void App::UpdatePointerDevice() {
   // The pointer drives the mouse device of the mechanism it is over; the other one is released.
-  for (auto& sp : sides_) {
+  for (auto& sp : session_.sides()) {
     Side& s = *sp;
     const bool here = pointer_.valid && pointer_.mechanism == s.index;
     const bool held = here && caught_ == s.index && pointer_.pressed;
@@ -287,7 +287,7 @@ void App::UpdatePointerDevice() {
 }
 
 void App::UpdateTrajectories() {
-  for (auto& sp : sides_) {
+  for (auto& sp : session_.sides()) {
     Side& s = *sp;
     if (!s.snap.engaged) continue;
     const Eigen::Vector2d p = s.snap.step.p_WE;
@@ -299,10 +299,10 @@ void App::UpdateTrajectories() {
 
 void App::UpdateEvaluation() {
   Evaluation& ev = *eval_;
-  if (current_case_ < 0) return;
-  const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
+  if (session_.current_case() < 0) return;
+  const scenes::StudyCase& c = session_.scene().cases[static_cast<std::size_t>(session_.current_case())];
   const int m = mech::Index(c.mechanism);
-  const Side& s = *sides_[m];
+  const Side& s = session_.side(m);
   const haptics::Snapshot& snap = s.snap;
   const Eigen::Vector2d p = snap.step.p_WE;
   if (!ev.running) {
@@ -368,7 +368,7 @@ void App::RecordTrial(const Trial& t) {
   scenes::TrialResult r;
   r.timestamp = scenes::UtcTimestamp();
   r.participant = options_.participant;
-  r.scene = scene_.path;
+  r.scene = session_.scene().path;
   r.case_name = t.case_name;
   r.mechanism = std::string(mech::ToString(t.mechanism));
   r.device = std::string(haptics::ToString(t.device));
@@ -384,7 +384,7 @@ void App::RecordTrial(const Trial& t) {
 }
 
 void App::UpdateMaps(double now_s) {
-  for (auto& sp : sides_) {
+  for (auto& sp : session_.sides()) {
     Side& s = *sp;
     const int mode = layers_.shown_mode >= 0 ? std::min(layers_.shown_mode, s.IsSerial() ? 1 : 3) : s.ModeIndex();
     const bool dragging = now_s - s.params_changed_s < kSliderRestSeconds;
@@ -402,7 +402,7 @@ void App::BuildGeometry() {
 
   // Ground grid around both mechanisms.
   Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
-  for (const auto& sp : sides_) {
+  for (const auto& sp : session_.sides()) {
     lo = lo.cwiseMin(frame_.maps[static_cast<std::size_t>(sp->index)].lo);
     hi = hi.cwiseMax(frame_.maps[static_cast<std::size_t>(sp->index)].hi);
   }
@@ -411,7 +411,7 @@ void App::BuildGeometry() {
   DrawGrid(frame_.opaque, lo, hi, 0.05, std::max(0.0008, 1.0 * mpp), kGridZ, {0.26f, 0.27f, 0.30f, 1.f});
   grid_lo_ = lo;
 
-  for (const auto& sp : sides_) {
+  for (const auto& sp : session_.sides()) {
     const Side& s = *sp;
     const int mode = layers_.shown_mode >= 0 ? std::min(layers_.shown_mode, s.IsSerial() ? 1 : 3) : s.ModeIndex();
     s.maps.AddCurves(frame_.overlay, layers_, mode, s.offset, std::max(0.0012, 2.0 * mpp), kCurveZ);
@@ -465,9 +465,9 @@ void App::BuildGeometry() {
   }
   // Every case's origin and target, thin and dim, when asked for (the paper shows them at once).
   if (show_all_case_points_) {
-    for (std::size_t i = 0; i < scene_.cases.size(); ++i) {
-      if (static_cast<int>(i) == current_case_) continue;
-      const scenes::StudyCase& c = scene_.cases[i];
+    for (std::size_t i = 0; i < session_.scene().cases.size(); ++i) {
+      if (static_cast<int>(i) == session_.current_case()) continue;
+      const scenes::StudyCase& c = session_.scene().cases[i];
       const int m = mech::Index(c.mechanism);
       const double r = std::max(0.6 * c.catch_radius, 4 * mpp);
       Rgba o = kOriginLabelColour, t = kTargetLabelColour;
@@ -477,13 +477,13 @@ void App::BuildGeometry() {
     }
   }
   // Origin (yellow) and target (pink) of the current study case.
-  if (current_case_ >= 0) {
-    const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
+  if (session_.current_case() >= 0) {
+    const scenes::StudyCase& c = session_.scene().cases[static_cast<std::size_t>(session_.current_case())];
     const int m = mech::Index(c.mechanism);
     const double r = std::max(c.catch_radius, 5 * mpp);
     frame_.overlay.AddDisc(ToWorld(m, c.p_WOrigin), r, kMarkerZ, kOriginLabelColour, 0.6 * r);
     frame_.overlay.AddDisc(ToWorld(m, c.p_WTarget), r, kMarkerZ, kTargetLabelColour, 0.6 * r);
-    const int contact = sides_[static_cast<std::size_t>(m)]->snap.step.obstacle_contact;
+    const int contact = session_.side(static_cast<std::size_t>(m)).snap.step.obstacle_contact;
     for (std::size_t i = 0; i < c.obstacles.size(); ++i) {
       const scenes::Obstacle& o = c.obstacles[i];
       frame_.transparent.AddCylinder(ToWorld(m, o.p_WC), o.radius, 0, 0.006, {0.55f, 0.55f, 0.6f, 0.45f}, 48);
@@ -500,7 +500,7 @@ void App::BuildCursor() {
   cursor_ = CursorView{};
   int m = caught_ >= 0 ? caught_ : pointer_.mechanism;
   bool stylus = false;
-  for (const auto& sp : sides_) {
+  for (const auto& sp : session_.sides()) {
     // A stylus drives its mechanism's cursor (its button catches, in the servo loop).
     if (caught_ < 0 && haptics::IsForceDevice(sp->snap.device)) {
       m = sp->index;
@@ -508,7 +508,7 @@ void App::BuildCursor() {
     }
   }
   if (m < 0 || (!pointer_.valid && caught_ < 0 && !stylus)) return;
-  const Side& s = *sides_[m];
+  const Side& s = session_.side(m);
   cursor_.mechanism = m;
   cursor_.caught = (caught_ >= 0 || stylus) && s.snap.engaged;
   if (cursor_.caught) {
@@ -541,7 +541,7 @@ void App::DrawOverlays() {
                    ImVec2(static_cast<float>(vp.x + vp.width), static_cast<float>(vp.y + vp.height)));
   // Labels under each mechanism's map.
   const char* names[2] = {"Serial RR arm", "Five-bar"};
-  for (const auto& sp : sides_) {
+  for (const auto& sp : session_.sides()) {
     const PlaneImage& img = frame_.maps[static_cast<std::size_t>(sp->index)];
     const auto px = frame_.camera.Project(vp, At({(img.lo.x() + img.hi.x()) / 2, img.lo.y()}, 0));
     if (px) {
@@ -561,7 +561,7 @@ void App::DrawOverlays() {
       }
     }
   }
-  for (const auto& sp : sides_) DrawCompareLabel(*sp, dl);
+  for (const auto& sp : session_.sides()) DrawCompareLabel(*sp, dl);
   // The cursor: a disc in the cue colour, 1x to 2x, with a dark rim so that it reads over any layer.
   if (cursor_.visible) {
     const ImVec2 c(static_cast<float>(cursor_.px.x()), static_cast<float>(cursor_.px.y()));
@@ -572,8 +572,8 @@ void App::DrawOverlays() {
   // Origin and target labels, over everything in the view (obstacles, links, the cursor): outlined text on
   // the far side of each point from the other one, with a leader line back to the point.
   case_labels_.clear();
-  if (current_case_ >= 0) {
-    const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
+  if (session_.current_case() >= 0) {
+    const scenes::StudyCase& c = session_.scene().cases[static_cast<std::size_t>(session_.current_case())];
     const int m = mech::Index(c.mechanism);
     const auto po = frame_.camera.Project(vp, At(ToWorld(m, c.p_WOrigin), kMarkerZ));
     const auto pt = frame_.camera.Project(vp, At(ToWorld(m, c.p_WTarget), kMarkerZ));
@@ -596,9 +596,9 @@ void App::DrawOverlays() {
     }
   }
   if (show_all_case_points_) {
-    for (std::size_t i = 0; i < scene_.cases.size(); ++i) {
-      if (static_cast<int>(i) == current_case_) continue;
-      const scenes::StudyCase& c = scene_.cases[i];
+    for (std::size_t i = 0; i < session_.scene().cases.size(); ++i) {
+      if (static_cast<int>(i) == session_.current_case()) continue;
+      const scenes::StudyCase& c = session_.scene().cases[i];
       const int m = mech::Index(c.mechanism);
       for (int end = 0; end < 2; ++end) {
         const auto p = frame_.camera.Project(vp, At(ToWorld(m, end == 0 ? c.p_WOrigin : c.p_WTarget), kMarkerZ));
@@ -618,13 +618,13 @@ void App::DrawOverlays() {
     dl->AddText(ImVec2(a.x + 8, a.y + 6), IM_COL32(255, 255, 255, 255), text.c_str());
     banner_y += size.y + 18;
   };
-  if (!scene_error_.empty()) {
-    banner("Scene not loaded: " + scene_error_ + "  (still showing " +
-           (scene_.path == "<default>" ? std::string("the default scene") : scene_.path) + ")");
+  if (!session_.scene_error().empty()) {
+    banner("Scene not loaded: " + session_.scene_error() + "  (still showing " +
+           (session_.scene().path == "<default>" ? std::string("the default scene") : session_.scene().path) + ")");
   }
-  if (!device_error_.empty()) banner("Device: " + device_error_);
+  if (!session_.device_error().empty()) banner("Device: " + session_.device_error());
   // A force error pauses the forces (the stylus stays): said while it lasts, gone when they resume.
-  for (const auto& sp : sides_) {
+  for (const auto& sp : session_.sides()) {
     if (sp->snap.notice != haptics::Notice::kForcesPaused) continue;
     std::string text = sp->IsSerial() ? "serial arm: " : "five-bar: ";
     text += sp->snap.message;

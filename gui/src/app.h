@@ -222,18 +222,6 @@ class App {
   std::array<char, 128> participant_edit_{};
   std::unique_ptr<Evaluation> eval_;
   Session session_;
-  // The session's state under the names the frame's parts use (references into session_).
-  const scenes::Scene& scene_ = session_.scene();
-  std::string& scene_error_ = session_.scene_error();
-  const std::string& device_error_ = session_.device_error();
-  std::unique_ptr<Side> (&sides_)[2] = session_.sides();
-  const std::unique_ptr<haptics::Device>& stylus_ = session_.stylus();
-  const std::string& haply_ports_ = session_.haply_ports();
-  std::string& stylus_status_ = session_.stylus_status();
-  bool& force_feedback_ = session_.force_feedback();
-  const bool& stylus_found_ = session_.stylus_found();
-  const int& stylus_side_ = session_.stylus_side();
-  const int& current_case_ = session_.current_case();
 
   // View.
   FrameGeometry frame_;

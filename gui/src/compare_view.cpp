@@ -27,7 +27,7 @@ const char* BehaviourName(engine::Behaviour b) { return b == engine::Behaviour::
 std::optional<std::string> App::SetCompare(int m, const std::string& value) {
   const char* field = m == kSerial ? "serial.compare" : "fivebar.compare";
   if (value != "on" && value != "off") return std::string(field) + ": expected on or off, got '" + value + "'";
-  Side& s = *sides_[m];
+  Side& s = session_.side(m);
   s.compare = value == "on";
   s.loop->Send(haptics::Command::SetCompare(s.compare));
   return std::nullopt;
@@ -36,7 +36,7 @@ std::optional<std::string> App::SetCompare(int m, const std::string& value) {
 double App::CompareDistance(const Side& s) const { return (s.snap.step.p_WE - s.snap.ghost.p_WE).norm(); }
 
 void App::PanelCompare(int m) {
-  Side& s = *sides_[m];
+  Side& s = session_.side(m);
   ImGui::PushID(700 + m);
   const engine::Behaviour other = haptics::Other(s.params.behaviour);
   char label[96];
@@ -102,7 +102,7 @@ void App::UpdateCompareTrial(const Side& s, CompareTrialStep step) {
     return;
   }
   Trial& t = ev.ghost;
-  const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
+  const scenes::StudyCase& c = session_.scene().cases[static_cast<std::size_t>(session_.current_case())];
   const Eigen::Vector2d p = snap.ghost.p_WE;
   if (ev.ghost_reached_s < 0) {
     // What it would have sent: the ghost's force on the proxy.

@@ -31,7 +31,7 @@ constexpr scenes::LegendRgb kBoxColour{24, 26, 31};
 }  // namespace
 
 std::vector<const scenes::LegendEntry*> App::LegendShown(int m) const {
-  const Side& s = *sides_[m];
+  const Side& s = session_.side(m);
   const auto& limits = mech::Limits(s.params.linkage);
   const bool any_limit = limits[0].enabled || limits[1].enabled;
   std::vector<const scenes::LegendEntry*> out;
@@ -60,7 +60,7 @@ void App::DrawLegends() {
     float col_w = 0, w = 0, h = 0;
   };
   std::array<Box, 2> boxes;
-  for (const auto& sp : sides_) {
+  for (const auto& sp : session_.sides()) {
     const int m = sp->index;
     Box& bx = boxes[static_cast<std::size_t>(m)];
     const std::vector<const scenes::LegendEntry*> shown = LegendShown(m);
@@ -89,7 +89,7 @@ void App::DrawLegends() {
   }
   // Serial arm: the view's bottom-left corner; five-bar: bottom-right, or top-right when the two would meet.
   const bool side_by_side = boxes[0].w + boxes[1].w + 30 <= static_cast<float>(vp.width);
-  for (const auto& sp : sides_) {
+  for (const auto& sp : session_.sides()) {
     const int m = sp->index;
     const Box& bx = boxes[static_cast<std::size_t>(m)];
     if (bx.w <= 0) continue;

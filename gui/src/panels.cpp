@@ -73,7 +73,7 @@ void ErrorText(const std::string& text) {
 }  // namespace
 
 std::optional<std::string> App::CommitParams(int m, const engine::SimulationParams& p, const std::string& field) {
-  Side& s = *sides_[m];
+  Side& s = session_.side(m);
   if (auto invalid = engine::Validate(p)) {
     s.input_error = *invalid;
     s.input_error_field = field;
@@ -86,12 +86,12 @@ std::optional<std::string> App::CommitParams(int m, const engine::SimulationPara
   return std::nullopt;
 }
 
-const engine::SimulationParams& App::params(int linkage) const { return sides_[linkage]->params; }
+const engine::SimulationParams& App::params(int linkage) const { return session_.side(linkage).params; }
 
 void App::ParamWidget(int m, std::string_view key, int index) {
   const scenes::ParamRow* row = scenes::FindParam(key);
   if (row == nullptr) return;  // a key of the table, written in the panels: a programmer's typo
-  Side& s = *sides_[m];
+  Side& s = session_.side(m);
   engine::SimulationParams p = s.params;
   const std::string field = ParamField(*row, index);
   if (ParamSlider(*row, p, index)) CommitParams(m, p, field);
@@ -108,7 +108,7 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
   if (field == "device.stylus") {
     if (value == "reconnect") return ReconnectStylus();
     if (value == "serial" || value == "fivebar") {
-      if (!stylus_found_) return std::string("device.stylus: no stylus found");
+      if (!session_.stylus_found()) return std::string("device.stylus: no stylus found");
       MoveStylusTo(value == "serial" ? kSerial : kFiveBar);
       return std::nullopt;
     }
@@ -128,7 +128,7 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
     const int m = alias->linkage == scenes::ParamScope::kSerial ? kSerial : kFiveBar;
     const scenes::ParamRow& row = *scenes::FindParam(alias->key);
     if (!alias->degrees) return SetParamText(row, -1, value, m);
-    engine::SimulationParams p = sides_[m]->params;
+    engine::SimulationParams p = session_.side(m).params;
     if (row.type == scenes::ParamType::kLimits) {
       mech::JointLimit& lim = scenes::LimitOf(row, p);
       if (value == "off") {
@@ -142,8 +142,8 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
         // Said in the degrees typed here, not in the radians the validator would name.
         if (!(lo < hi) || hi - lo > 360.0) {
           const std::string e = field + ": expected MIN < MAX, at most 360 degrees apart, got '" + value + "'";
-          sides_[m]->input_error = e;
-          sides_[m]->input_error_field = std::string(row.key);
+          session_.side(m).input_error = e;
+          session_.side(m).input_error_field = std::string(row.key);
           return e;
         }
         lim = {true, Rad(lo), Rad(hi)};
@@ -177,13 +177,13 @@ std::optional<std::string> App::SetParamText(const scenes::ParamRow& row, int in
   } else if (linkage >= 0) {
     first = last = linkage;
   }
-  std::array<engine::SimulationParams, 2> next{sides_[kSerial]->params, sides_[kFiveBar]->params};
+  std::array<engine::SimulationParams, 2> next{session_.side(kSerial).params, session_.side(kFiveBar).params};
   const std::string field = index >= 0 ? ParamField(row, index) : std::string(row.key);
   for (int m = first; m <= last; ++m) {
     if (auto e = scenes::SetFromText(row, index, next[static_cast<std::size_t>(m)], value)) return e;
     if (auto invalid = engine::Validate(next[static_cast<std::size_t>(m)])) {
-      sides_[m]->input_error = *invalid;
-      sides_[m]->input_error_field = field;
+      session_.side(m).input_error = *invalid;
+      session_.side(m).input_error_field = field;
       return invalid;
     }
   }
@@ -287,22 +287,22 @@ void App::DrawPanels() {
 
 void App::PanelCases() {
   if (!Header("Study case", ImGuiTreeNodeFlags_DefaultOpen)) return;
-  ImGui::TextWrapped("%s", scene_.title.empty() ? scene_.path.c_str() : scene_.title.c_str());
-  const std::string preview = current_case_ >= 0 ? scene_.cases[static_cast<std::size_t>(current_case_)].name : "(none)";
+  ImGui::TextWrapped("%s", session_.scene().title.empty() ? session_.scene().path.c_str() : session_.scene().title.c_str());
+  const std::string preview = session_.current_case() >= 0 ? session_.scene().cases[static_cast<std::size_t>(session_.current_case())].name : "(none)";
   if (ImGui::BeginCombo("case", preview.c_str())) {
-    for (std::size_t i = 0; i < scene_.cases.size(); ++i) {
-      const scenes::StudyCase& c = scene_.cases[i];
+    for (std::size_t i = 0; i < session_.scene().cases.size(); ++i) {
+      const scenes::StudyCase& c = session_.scene().cases[i];
       const std::string label = c.name + (c.mechanism == engine::MechanismKind::kSerial ? "  (serial)" : "  (five-bar)");
-      if (ImGui::Selectable(label.c_str(), static_cast<int>(i) == current_case_)) SelectCase(static_cast<int>(i));
+      if (ImGui::Selectable(label.c_str(), static_cast<int>(i) == session_.current_case())) SelectCase(static_cast<int>(i));
     }
     ImGui::EndCombo();
   }
-  if (current_case_ >= 0) {
-    const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
+  if (session_.current_case() >= 0) {
+    const scenes::StudyCase& c = session_.scene().cases[static_cast<std::size_t>(session_.current_case())];
     ImGui::TextWrapped("%s", c.text.c_str());
     ImGui::Text("origin (%.3f, %.3f) m  target (%.3f, %.3f) m", c.p_WOrigin.x(), c.p_WOrigin.y(), c.p_WTarget.x(),
                 c.p_WTarget.y());
-    if (ImGui::Button("Restart at the origin")) SelectCase(current_case_);
+    if (ImGui::Button("Restart at the origin")) SelectCase(session_.current_case());
   }
   static char path[256] = "";
   ImGui::SetNextItemWidth(-190);
@@ -311,10 +311,10 @@ void App::PanelCases() {
   if (ImGui::Button("Load scene")) LoadSceneFile(path);
   ImGui::SameLine();
   if (ImGui::Button("Defaults")) {
-    scene_error_.clear();
+    session_.scene_error().clear();
     ApplyScene(scenes::DefaultScene());
   }
-  if (!scene_error_.empty()) ErrorText(scene_error_);
+  if (!session_.scene_error().empty()) ErrorText(session_.scene_error());
 }
 
 void App::PanelParameters(int m) {
@@ -340,7 +340,7 @@ void App::PanelParameters(int m) {
 }
 
 void App::PanelKinematics(int m) {
-  Side& s = *sides_[m];
+  Side& s = session_.side(m);
   if (!Header("Direct and inverse kinematics")) return;
   ImGui::PushID(100 + m);
   const engine::StepOutput& st = s.snap.step;
@@ -414,7 +414,7 @@ void App::PanelKinematics(int m) {
 }
 
 void App::PanelDefiners(int m) {
-  Side& s = *sides_[m];
+  Side& s = session_.side(m);
   if (!Header("Boundary definers and plots")) return;
   ImGui::PushID(200 + m);
   const engine::StepOutput& st = s.snap.step;
@@ -486,7 +486,7 @@ void App::PanelDefiners(int m) {
 }
 
 void App::PanelFriction(int m) {
-  Side& s = *sides_[m];
+  Side& s = session_.side(m);
   if (g_open_friction) ImGui::SetNextItemOpen(true);
   if (!Header("Friction and force rendering")) return;
   if (g_open_friction) ImGui::SetScrollHereY(0.0f);
@@ -507,7 +507,7 @@ void App::PanelFriction(int m) {
 }
 
 void App::PanelModes(int m) {
-  Side& s = *sides_[m];
+  Side& s = session_.side(m);
   if (!Header("Posture / working mode / assembly mode", ImGuiTreeNodeFlags_DefaultOpen)) return;
   ImGui::PushID(400 + m);
   const engine::Mode& live = s.snap.step.mode;
@@ -540,7 +540,7 @@ void App::PanelModes(int m) {
 }
 
 void App::PanelBehaviour(int m) {
-  Side& s = *sides_[m];
+  Side& s = session_.side(m);
   if (!Header("Behaviour and coupler")) return;
   ImGui::PushID(500 + m);
   const std::string prefix = m == kSerial ? "serial." : "fivebar.";
@@ -558,42 +558,42 @@ void App::PanelBehaviour(int m) {
 void App::PanelDevice() {
   if (!Header("Device", ImGuiTreeNodeFlags_DefaultOpen)) return;
   // The force device by its own kind: the OpenHaptics stylus or the Haply.
-  const std::string dev = stylus_ ? std::string(haptics::ToString(stylus_->kind())) : std::string("stylus");
-  ImGui::TextWrapped("%s: %s", dev.c_str(), stylus_status_.c_str());
-  ImGui::TextWrapped("Haply ports: %s%s", haply_ports_.c_str(),
+  const std::string dev = session_.stylus() ? std::string(haptics::ToString(session_.stylus()->kind())) : std::string("stylus");
+  ImGui::TextWrapped("%s: %s", dev.c_str(), session_.stylus_status().c_str());
+  ImGui::TextWrapped("Haply ports: %s%s", session_.haply_ports().c_str(),
                      options_.haply_port.empty() ? " (kinhaptics gui --haply PORT)" : "");
-  if (!device_error_.empty()) ErrorText(device_error_);
-  if (stylus_ && (!stylus_found_ || !device_error_.empty())) {
-    if (ImGui::Button(stylus_found_ ? "Reconnect stylus" : "Look for the stylus again")) {
-      if (auto why = ReconnectStylus()) stylus_status_ = *why;
+  if (!session_.device_error().empty()) ErrorText(session_.device_error());
+  if (session_.stylus() && (!session_.stylus_found() || !session_.device_error().empty())) {
+    if (ImGui::Button(session_.stylus_found() ? "Reconnect stylus" : "Look for the stylus again")) {
+      if (auto why = ReconnectStylus()) session_.stylus_status() = *why;
     }
   }
-  if (stylus_found_) {
-    int side = stylus_side_;
+  if (session_.stylus_found()) {
+    int side = session_.stylus_side();
     ImGui::Text("%s drives:", dev.c_str());
     ImGui::SameLine();
     bool changed = ImGui::RadioButton("serial", &side, kSerial);
     ImGui::SameLine();
     changed |= ImGui::RadioButton("five-bar", &side, kFiveBar);
     if (changed) MoveStylusTo(side);
-    const Side& s = *sides_[stylus_side_];
+    const Side& s = session_.side(session_.stylus_side());
     const haptics::WorkspaceMapping map = StylusMapping(s);
     const engine::SimulationParams lp = LoopParams(s);
     ImGui::Text("1 mm of the %s = %.2f mm of the scene; forces 1:1", dev.c_str(), map.scale);
-    ImGui::Text("its forces: %.2f N continuous, %.2f N peak", stylus_->info().max_continuous_force,
-                stylus_->info().max_peak_force);
+    ImGui::Text("its forces: %.2f N continuous, %.2f N peak", session_.stylus()->info().max_continuous_force,
+                session_.stylus()->info().max_peak_force);
     if (lp.coupler.stiffness < s.params.coupler.stiffness) {
       ImGui::TextWrapped("coupler K %.0f -> %.0f N/m, friction spring %.0f N/m: felt at %.0f N/m, half the %s' "
                          "%.0f N/m",
                          s.params.coupler.stiffness, lp.coupler.stiffness, lp.friction_stiffness,
                          std::max(lp.coupler.stiffness, lp.friction_stiffness) * map.scale, dev.c_str(),
-                         stylus_->info().max_stiffness);
+                         session_.stylus()->info().max_stiffness);
     }
   }
-  if (ImGui::Checkbox("force feedback", &force_feedback_)) {
-    for (auto& sp : sides_) sp->loop->Send(haptics::Command::SetForceFeedback(force_feedback_));
+  if (ImGui::Checkbox("force feedback", &session_.force_feedback())) {
+    for (auto& sp : session_.sides()) sp->loop->Send(haptics::Command::SetForceFeedback(session_.force_feedback()));
   }
-  for (const auto& sp : sides_) {
+  for (const auto& sp : session_.sides()) {
     const haptics::Snapshot& sn = sp->snap;
     ImGui::Text("%s: %s, %s, %s, |f| %.2f N", sp->IsSerial() ? "serial" : "five-bar",
                 std::string(haptics::ToString(sn.device)).c_str(), std::string(haptics::ToString(sn.engage)).c_str(),
@@ -666,9 +666,9 @@ void App::PanelEvaluation() {
   auto median = [&](haptics::DeviceKind d) {
     std::vector<double> v;
     for (const Trial& t : ev.trials) {
-      if (t.reached && t.device == d && current_case_ >= 0 &&
-          t.case_name == scene_.cases[static_cast<std::size_t>(current_case_)].name &&
-          t.mechanism == scene_.cases[static_cast<std::size_t>(current_case_)].mechanism) {
+      if (t.reached && t.device == d && session_.current_case() >= 0 &&
+          t.case_name == session_.scene().cases[static_cast<std::size_t>(session_.current_case())].name &&
+          t.mechanism == session_.scene().cases[static_cast<std::size_t>(session_.current_case())].mechanism) {
         v.push_back(t.time_s);
       }
     }
@@ -728,7 +728,7 @@ void App::PanelRates() {
   if (!Header("Rates", ImGuiTreeNodeFlags_DefaultOpen)) return;
   const double last_ms = frame_build_times_.empty() ? 0 : 1e3 * frame_build_times_.back();
   ImGui::Text("graphics %.1f Hz, frame build %.2f ms", graphics_rate_hz_, last_ms);
-  for (const auto& sp : sides_) {
+  for (const auto& sp : session_.sides()) {
     const haptics::LoopStats& st = sp->snap.stats;
     ImGui::Text("servo %s: %.1f Hz, overruns %llu", sp->IsSerial() ? "serial" : "five-bar", st.rate_hz,
                 static_cast<unsigned long long>(st.overruns));

@@ -114,10 +114,12 @@ class Session {
   Side& side(int m) { return *sides_[m]; }
   const Side& side(int m) const { return *sides_[m]; }
   std::unique_ptr<Side> (&sides())[2] { return sides_; }
+  const std::unique_ptr<Side> (&sides() const)[2] { return sides_; }
   const std::unique_ptr<haptics::Device>& stylus() const { return stylus_; }
   const bool& stylus_found() const { return stylus_found_; }
   const int& stylus_side() const { return stylus_side_; }
   std::string& stylus_status() { return stylus_status_; }
+  const std::string& stylus_status() const { return stylus_status_; }
   const std::string& haply_ports() const { return haply_ports_; }
   /// The loader's one line of the last failed load (kept until the next load).
   const std::string& scene_error() const { return scene_error_; }
@@ -126,6 +128,7 @@ class Session {
   const std::string& device_error() const { return device_error_; }
   /// Force feedback on both loops (the Device panel's check box sends SetForceFeedback).
   bool& force_feedback() { return force_feedback_; }
+  bool force_feedback() const { return force_feedback_; }
 
  private:
   void StartLoops();

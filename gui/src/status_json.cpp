@@ -26,11 +26,11 @@ nlohmann::json LengthsJson(const mech::Linkage& l) {
 
 std::vector<std::string> App::VisibleErrors() const {
   std::vector<std::string> out;
-  if (!scene_error_.empty()) out.push_back(scene_error_);
+  if (!session_.scene_error().empty()) out.push_back(session_.scene_error());
   if (!script_.error().empty()) out.push_back(script_.error());
   if (!results_error_.empty()) out.push_back(results_error_);
-  if (!device_error_.empty()) out.push_back(device_error_);
-  for (const auto& sp : sides_) {
+  if (!session_.device_error().empty()) out.push_back(session_.device_error());
+  for (const auto& sp : session_.sides()) {
     if (!sp->input_error.empty()) out.push_back(sp->input_error);
     if (!sp->mode_refusal.empty()) out.push_back(sp->mode_refusal);
   }
@@ -44,19 +44,19 @@ std::string App::StatusJson() const {
   };
   json j;
   j["frames"] = frame_index_;
-  j["scene"] = scene_.path;
-  j["case"] = current_case_ >= 0 ? scene_.cases[static_cast<std::size_t>(current_case_)].name : "";
-  j["case_mechanism"] = current_case_ >= 0 ? std::string(engine::ToString(scene_.cases[static_cast<std::size_t>(current_case_)].mechanism)) : "";
+  j["scene"] = session_.scene().path;
+  j["case"] = session_.current_case() >= 0 ? session_.scene().cases[static_cast<std::size_t>(session_.current_case())].name : "";
+  j["case_mechanism"] = session_.current_case() >= 0 ? std::string(engine::ToString(session_.scene().cases[static_cast<std::size_t>(session_.current_case())].mechanism)) : "";
   {
-    json st = {{"found", stylus_found_}, {"status", stylus_status_}};
-    if (stylus_) st["kind"] = std::string(haptics::ToString(stylus_->kind()));  // "stylus" or "haply"
-    if (stylus_found_) {
-      const Side& s = *sides_[stylus_side_];
+    json st = {{"found", session_.stylus_found()}, {"status", session_.stylus_status()}};
+    if (session_.stylus()) st["kind"] = std::string(haptics::ToString(session_.stylus()->kind()));  // "stylus" or "haply"
+    if (session_.stylus_found()) {
+      const Side& s = session_.side(session_.stylus_side());
       const haptics::WorkspaceMapping map = StylusMapping(s);
-      st["side"] = stylus_side_ == kSerial ? "serial" : "fivebar";
+      st["side"] = session_.stylus_side() == kSerial ? "serial" : "fivebar";
       st["scale"] = map.scale;
       st["offset_W"] = {map.offset_W.x(), map.offset_W.y()};
-      st["max_scene_stiffness"] = haptics::MaxSceneStiffness(map, stylus_->info());
+      st["max_scene_stiffness"] = haptics::MaxSceneStiffness(map, session_.stylus()->info());
       st["loop_device"] = std::string(haptics::ToString(s.snap.device));
       st["loop_coupler_stiffness"] = s.snap.params.coupler.stiffness;
       st["loop_friction_stiffness"] = s.snap.params.friction_stiffness;
@@ -98,7 +98,7 @@ std::string App::StatusJson() const {
                  {"definer", cursor_.definer},
                  {"rgb", rgb(cursor_.colour)}};
   json traj = json::object();
-  for (const auto& sp : sides_) {
+  for (const auto& sp : session_.sides()) {
     json pts = json::array();
     const std::size_t n = sp->trajectory.size();
     const std::size_t step = std::max<std::size_t>(1, n / 60);
@@ -114,7 +114,7 @@ std::string App::StatusJson() const {
   }
   j["trajectory"] = traj;
   json mechs = json::object();
-  for (const auto& sp : sides_) {
+  for (const auto& sp : session_.sides()) {
     const auto e = frame_.camera.Project(frame_.view, At(ToWorld(sp->index, sp->snap.step.p_WE), 0));
     const auto b = frame_.camera.Project(frame_.view, At(sp->offset, 0));
     mechs[sp->index == kSerial ? "serial" : "fivebar"] = {
@@ -136,7 +136,7 @@ std::string App::StatusJson() const {
   j["errors"] = VisibleErrors();
   {
     json legend = json::object(), rects = json::object();
-    for (const auto& sp : sides_) {
+    for (const auto& sp : session_.sides()) {
       json names = json::array(), entries = json::array();
       for (const scenes::LegendEntry* e : LegendShown(sp->index)) {
         if (names.empty() || names.back() != e->layer) names.push_back(std::string(e->layer));

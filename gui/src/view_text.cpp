@@ -88,7 +88,7 @@ void App::DrawNames() {
                col, text);
     };
     char buf[48];
-    for (const auto& sp : sides_) {
+    for (const auto& sp : session_.sides()) {
       const Side& s = *sp;
       const engine::StepOutput& st = s.snap.step;
       const double z = kLinkZ + 2 * kLinkHeight;
