@@ -141,10 +141,10 @@ void App::Undo() {
 void App::Key(char k) {
   if (k == 'r') ResetView();
   if (k == 'z') Undo();
-  if (k == 'h') show_help_ = !show_help_;
-  if (k == 'n') show_names_ = !show_names_;
-  if (k == 'l') show_legend_ = !show_legend_;
-  if (k == 't') show_trajectory_ = !show_trajectory_;
+  if (k == 'h') view_.help = !view_.help;
+  if (k == 'n') view_.names = !view_.names;
+  if (k == 'l') view_.legend = !view_.legend;
+  if (k == 't') view_.trajectory = !view_.trajectory;
   if (k == 'c') {
     for (auto& s : session_.sides()) s->trajectory.clear();
   }
@@ -179,16 +179,16 @@ struct App::ScriptHost final : ScriptTarget {
   mech::Mode mode(int m) const override { return app.session_.side(m).mode; }
   void SendMode(int m, const mech::Mode& mode) override { app.session_.SendMode(m, mode); }
   bool SetLayer(const std::string& name, bool on) override {
-    MapLayerToggles& l = app.layers_;
+    MapLayerToggles& l = app.view_.layers;
     bool* target = name == "reachable" ? &l.reachable
                    : name == "index"    ? &l.index
                    : name == "singular" ? &l.singular
                    : name == "aspects"  ? &l.aspects
                    : name == "limits"   ? &l.limits
                    : name == "ghosts"   ? &l.ghosts
-                   : name == "legend"   ? &app.show_legend_
-                   : name == "names"    ? &app.show_names_
-                   : name == "cases"    ? &app.show_all_case_points_
+                   : name == "legend"   ? &app.view_.legend
+                   : name == "names"    ? &app.view_.names
+                   : name == "cases"    ? &app.view_.case_points
                                         : nullptr;
     if (target != nullptr) *target = on;
     return target != nullptr;
@@ -269,7 +269,7 @@ void App::HandleKeys() {
   bool question = false;
   for (int i = 0; i < io.InputQueueCharacters.Size; ++i) question |= io.InputQueueCharacters[i] == '?';
   if (ImGui::IsKeyPressed(kGlfwKeyF1) || question) Key('h');
-  if (show_help_ && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) show_help_ = false;
+  if (view_.help && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) view_.help = false;
 }
 
 void App::UpdatePointerDevice() {
@@ -386,9 +386,9 @@ void App::RecordTrial(const Trial& t) {
 void App::UpdateMaps(double now_s) {
   for (auto& sp : session_.sides()) {
     Side& s = *sp;
-    const int mode = layers_.shown_mode >= 0 ? std::min(layers_.shown_mode, s.IsSerial() ? 1 : 3) : s.ModeIndex();
+    const int mode = view_.layers.shown_mode >= 0 ? std::min(view_.layers.shown_mode, s.IsSerial() ? 1 : 3) : s.ModeIndex();
     const bool dragging = now_s - s.params_changed_s < kSliderRestSeconds;
-    s.maps.Update(s.params, dragging ? kMapCellsDragging : kMapCells, mode, s.params.rendering, layers_, s.offset,
+    s.maps.Update(s.params, dragging ? kMapCellsDragging : kMapCells, mode, s.params.rendering, view_.layers, s.offset,
                   &frame_.maps[static_cast<std::size_t>(s.index)]);
   }
 }
@@ -413,8 +413,8 @@ void App::BuildGeometry() {
 
   for (const auto& sp : session_.sides()) {
     const Side& s = *sp;
-    const int mode = layers_.shown_mode >= 0 ? std::min(layers_.shown_mode, s.IsSerial() ? 1 : 3) : s.ModeIndex();
-    s.maps.AddCurves(frame_.overlay, layers_, mode, s.offset, std::max(0.0012, 2.0 * mpp), kCurveZ);
+    const int mode = view_.layers.shown_mode >= 0 ? std::min(view_.layers.shown_mode, s.IsSerial() ? 1 : 3) : s.ModeIndex();
+    s.maps.AddCurves(frame_.overlay, view_.layers, mode, s.offset, std::max(0.0012, 2.0 * mpp), kCurveZ);
     const engine::StepOutput& st = s.snap.step;
     if (s.IsSerial()) {
       DrawSerialArm(frame_.opaque, *mech::AsSerial(s.snap.params.linkage), st.q, s.offset, kSerialLinkColour);
@@ -422,7 +422,7 @@ void App::BuildGeometry() {
       mech::FiveBarConfig c{st.q.x(), st.q.y(), st.theta3, st.theta4};
       const mech::FiveBar& fb = *mech::AsFiveBar(s.snap.params.linkage);  // the geometry in force in the loop (q belongs to it)
       DrawFiveBar(frame_.opaque, fb, c, s.offset, kFiveBarLinkColour);
-      if (layers_.ghosts) {
+      if (view_.layers.ghosts) {
         // The other assembly mode at the same actuated angles, and the other working modes at the same E.
         const auto direct = mech::SolveDirectBoth(fb, st.q);
         for (const auto& d : direct) {
@@ -442,7 +442,7 @@ void App::BuildGeometry() {
     }
     DrawCompareGhost(s);
     // Trajectory in the cue colours.
-    if (show_trajectory_ && s.trajectory.size() >= 2) {
+    if (view_.trajectory && s.trajectory.size() >= 2) {
       static thread_local std::vector<Eigen::Vector2d> pts;
       static thread_local std::vector<Rgba> cols;
       pts.clear();
@@ -464,7 +464,7 @@ void App::BuildGeometry() {
     }
   }
   // Every case's origin and target, thin and dim, when asked for (the paper shows them at once).
-  if (show_all_case_points_) {
+  if (view_.case_points) {
     for (std::size_t i = 0; i < session_.scene().cases.size(); ++i) {
       if (static_cast<int>(i) == session_.current_case()) continue;
       const scenes::StudyCase& c = session_.scene().cases[i];
@@ -595,7 +595,7 @@ void App::DrawOverlays() {
       label(*pt, d, kTargetLabelColour, "target");
     }
   }
-  if (show_all_case_points_) {
+  if (view_.case_points) {
     for (std::size_t i = 0; i < session_.scene().cases.size(); ++i) {
       if (static_cast<int>(i) == session_.current_case()) continue;
       const scenes::StudyCase& c = session_.scene().cases[i];

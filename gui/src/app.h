@@ -26,6 +26,7 @@
 #include "kinhaptics/scenes/scene.h"
 #include "kinhaptics/scenes/trial_recorder.h"
 #include "map_layers.h"
+#include "panels.h"
 #include "script.h"
 #include "script_player.h"
 #include "session.h"
@@ -53,18 +54,6 @@ struct CursorView {
   /// The system pointer is hidden over the view: the drawn cursor replaces it (it lags the mouse where the
   /// friction holds the proxy, which a visible pointer would give away). Not for a stylus-driven cursor.
   bool hides_system_pointer = false;
-};
-
-/// A finished (or abandoned) trial of the evaluation (paper section 4.4): what, how, and the metrics a
-/// scenes::TrialRecorder took from the frames' snapshots (the GUI samples the loop once a frame; the runner
-/// every tick).
-struct Trial : scenes::TrialMetrics {
-  std::string case_name;
-  mechanisms::MechanismKind mechanism = mechanisms::MechanismKind::kSerial;
-  haptics::DeviceKind device = haptics::DeviceKind::kMouse;
-  bool force_feedback = true;
-  engine::Behaviour behaviour = engine::Behaviour::kKinematic;
-  bool reached = false;
 };
 
 struct AppOptions {
@@ -160,19 +149,9 @@ class App {
   // scenes/legend.h, with the active definer's name and its 0..1 scale.
   std::vector<const scenes::LegendEntry*> LegendShown(int m) const;
   void DrawLegends();
-  // Panels (panels.cpp).
+  // The panel window (panels.cpp): the tab bar, the tour, and the panels of panels.h over the session.
+  struct PanelHost;
   void DrawPanels();
-  void PanelParameters(int m);
-  void PanelKinematics(int m);
-  void PanelDefiners(int m);
-  void PanelFriction(int m);
-  void PanelModes(int m);
-  void PanelBehaviour(int m);
-  void PanelDevice();
-  void PanelCases();
-  void PanelEvaluation();
-  void PanelView();
-  void PanelRates();
   // The compare ghost (compare_view.cpp): the other behaviour from the same proxy.
   enum class CompareTrialStep { kStart, kUpdate, kEnd };
   std::optional<std::string> SetCompare(int m, const std::string& value);  ///< "on" | "off"
@@ -228,12 +207,7 @@ class App {
   Camera default_camera_;
   Eigen::Vector2d default_camera_size_ = Eigen::Vector2d::Zero();  ///< display size default_camera_ was made for [px]
   bool camera_touched_ = false;   ///< rotated or zoomed since the last reset
-  MapLayerToggles layers_;
-  bool show_trajectory_ = true;
-  bool show_legend_ = true;
-  bool show_help_ = false;
-  bool show_names_ = false;
-  bool show_all_case_points_ = false;  ///< the origin and target of every case, not only the chosen one
+  ViewToggles view_;
   Eigen::Vector2d grid_lo_ = Eigen::Vector2d::Zero();  ///< the grid's corner nearest the viewer, world [m]  ///< joint and link names (A1, A2, B1, B2, E, theta1, theta2) in the view
   std::vector<UndoEntry> undo_;
   bool undoing_ = false;

@@ -37,9 +37,9 @@ std::vector<const scenes::LegendEntry*> App::LegendShown(int m) const {
   std::vector<const scenes::LegendEntry*> out;
   for (const scenes::LegendEntry& e : scenes::kLegendEntries) {
     if (!(s.IsSerial() ? e.serial : e.fivebar)) continue;
-    const bool on = (e.layer == "index" && layers_.index) || (e.layer == "reachable" && layers_.reachable) ||
-                    (e.layer == "singular" && layers_.singular) || (e.layer == "aspects" && layers_.aspects) ||
-                    (e.layer == "limits" && layers_.limits && any_limit) || (e.layer == "ghosts" && layers_.ghosts);
+    const bool on = (e.layer == "index" && view_.layers.index) || (e.layer == "reachable" && view_.layers.reachable) ||
+                    (e.layer == "singular" && view_.layers.singular) || (e.layer == "aspects" && view_.layers.aspects) ||
+                    (e.layer == "limits" && view_.layers.limits && any_limit) || (e.layer == "ghosts" && view_.layers.ghosts);
     if (on) out.push_back(&e);
   }
   return out;
@@ -47,7 +47,7 @@ std::vector<const scenes::LegendEntry*> App::LegendShown(int m) const {
 
 void App::DrawLegends() {
   legend_rect_ = {};
-  if (!show_legend_) return;
+  if (!view_.legend) return;
   ImDrawList* dl = ImGui::GetBackgroundDrawList();
   const Viewport& vp = frame_.view;
   const float line_h = ImGui::GetTextLineHeight() + 4;
@@ -70,7 +70,7 @@ void App::DrawLegends() {
     std::snprintf(bx.title, sizeof bx.title, "%s: %s definer d, 0 danger .. 1 safe",
                   sp->IsSerial() ? "Serial arm" : "Five-bar", mechanisms::ToString(sp->params.rendering).data());
     std::snprintf(bx.ramp_label, sizeof bx.ramp_label, "d = %s", DefinerFormula(sp->IsSerial(), sp->params.rendering));
-    if (!layers_.index) std::snprintf(bx.title, sizeof bx.title, "%s", sp->IsSerial() ? "Serial arm" : "Five-bar");
+    if (!view_.layers.index) std::snprintf(bx.title, sizeof bx.title, "%s", sp->IsSerial() ? "Serial arm" : "Five-bar");
     float label_w = 0;
     for (const scenes::LegendEntry* e : shown) {
       if (e->style == scenes::LegendStyle::kRamp) {

@@ -33,36 +33,29 @@ double Rad(double deg) { return deg / kDegPerRad; }
 
 const char* kRenderingNames[] = {"inside", "outside", "composed"};
 
-// A collapsing header; all of them open while the script's `panels open` lasts. Each one drawn is noted
-// (name, rectangle, inside the window or not) for the status JSON's "panels".
-bool g_open_all = false;
-bool g_open_friction = false;  // `panels friction`: the Friction header open and scrolled to
-App* g_app = nullptr;
-bool Header(const char* label, ImGuiTreeNodeFlags flags = 0) {
-  if (g_open_all) ImGui::SetNextItemOpen(true);
-  const bool open = ImGui::CollapsingHeader(label, flags);
-  if (g_app != nullptr) {
-    const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
-    const ImVec2 wp = ImGui::GetWindowPos(), ws = ImGui::GetWindowSize();
-    const ImVec2 ds = ImGui::GetIO().DisplaySize;
-    const bool inside = a.x >= wp.x && a.y >= wp.y && b.x <= wp.x + ws.x && b.y <= wp.y + ws.y && b.x <= ds.x &&
-                        b.y <= ds.y && a.x >= 0 && a.y >= 0;
-    g_app->NoteHeader(label, a.x, a.y, b.x, b.y, inside);
-  }
-  return open;
-}
+using Side = Session::Side;
 
-// The line of text just drawn, noted like a header (by its text) for the status JSON's "panels", so that a
-// script can tell that it was on screen.
-void NoteLine(const std::string& text) {
-  if (g_app == nullptr) return;
+// The item just drawn (a header, a line of text), noted by its name for the status JSON's "panels": its
+// rectangle, and whether it lies inside the window and the display.
+void NoteItem(PanelUi& ui, const char* name) {
   const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
   const ImVec2 wp = ImGui::GetWindowPos(), ws = ImGui::GetWindowSize();
   const ImVec2 ds = ImGui::GetIO().DisplaySize;
   const bool inside = a.x >= wp.x && a.y >= wp.y && b.x <= wp.x + ws.x && b.y <= wp.y + ws.y && b.x <= ds.x &&
                       b.y <= ds.y && a.x >= 0 && a.y >= 0;
-  g_app->NoteHeader(text.c_str(), a.x, a.y, b.x, b.y, inside);
+  ui.NoteHeader(name, a.x, a.y, b.x, b.y, inside);
 }
+
+// A collapsing header; all of them open while the script's `panels open` lasts. Each one drawn is noted.
+bool Header(PanelUi& ui, const char* label, ImGuiTreeNodeFlags flags = 0) {
+  if (ui.open_all()) ImGui::SetNextItemOpen(true);
+  const bool open = ImGui::CollapsingHeader(label, flags);
+  NoteItem(ui, label);
+  return open;
+}
+
+// The line of text just drawn, noted like a header (by its text), so that a script can tell it was on screen.
+void NoteLine(PanelUi& ui, const std::string& text) { NoteItem(ui, text.c_str()); }
 
 void ErrorText(const std::string& text) {
   ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 110, 110, 255));
@@ -207,6 +200,22 @@ void App::NoteHeader(const char* name, double x0, double y0, double x1, double y
   panel_headers_.push_back({std::string(std::strcmp(name, "Study case") == 0 ? "" : tab), name, {x0, y0, x1, y1}, inside});
 }
 
+// The App as the panels see it.
+struct App::PanelHost final : PanelUi {
+  PanelHost(App& a, bool all, bool friction) : app(a), all_open(all), friction_open(friction) {}
+  App& app;
+  bool all_open, friction_open;
+
+  void ParamWidget(int m, std::string_view key, int index) override { app.ParamWidget(m, key, index); }
+  void NoteHeader(const char* name, double x0, double y0, double x1, double y1, bool inside) override {
+    app.NoteHeader(name, x0, y0, x1, y1, inside);
+  }
+  bool open_all() const override { return all_open; }
+  bool open_friction() const override { return friction_open; }
+  void Key(char k) override { app.Key(k); }
+  std::optional<std::string> SetResultsPath(const std::string& path) override { return app.SetResultsPath(path); }
+};
+
 void App::DrawPanels() {
   const ImGuiIO& io = ImGui::GetIO();
   ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - static_cast<float>(panel_width_), 0));
@@ -218,12 +227,10 @@ void App::DrawPanels() {
     shown_tab_ = tour_.tab;
     open_all_frames_ = std::max(open_all_frames_, 1);
   }
-  g_open_all = open_all_frames_ > 0;
+  PanelHost ui(*this, open_all_frames_ > 0, open_friction_frames_ > 0);
   if (open_all_frames_ > 0) --open_all_frames_;
-  g_open_friction = open_friction_frames_ > 0;
   if (open_friction_frames_ > 0) --open_friction_frames_;
-  g_app = this;
-  PanelCases();
+  PanelCases(ui, session_);
   // One tab per mechanism, then the device, the evaluation and the view: every panel a click away, and
   // the window scrolls when the open headers are taller than it.
   if (ImGui::BeginTabBar("tabs", ImGuiTabBarFlags_FittingPolicyResizeDown)) {
@@ -232,20 +239,25 @@ void App::DrawPanels() {
       if (!ImGui::BeginTabItem(kTabNames[t], nullptr, flags)) continue;
       current_tab_ = t;
       if (t == kSerial || t == kFiveBar) {
-        PanelParameters(t);
-        PanelKinematics(t);
-        PanelDefiners(t);
-        PanelFriction(t);
-        PanelModes(t);
-        PanelBehaviour(t);
+        Side& s = session_.side(t);
+        PanelParameters(ui, s);
+        PanelKinematics(ui, session_, s);
+        PanelDefiners(ui, s);
+        PanelFriction(ui, s);
+        PanelModes(ui, session_, s);
+        PanelBehaviour(ui, s);
         PanelCompare(t);
       } else if (t == kTabDevice) {
-        PanelDevice();
+        PanelDevice(ui, session_, options_.haply_port);
       } else if (t == kTabEvaluation) {
-        PanelEvaluation();
+        EvaluationPanel e{eval_->trials,       eval_->running ? &eval_->current : nullptr,
+                          eval_->abandoned,    options_.participant,
+                          participant_edit_,   results_path_edit_,
+                          results_error_};
+        PanelEvaluation(ui, session_, e);
       } else {
-        PanelView();
-        PanelRates();
+        PanelView(ui, view_, undo_status_);
+        PanelRates(ui, session_, graphics_rate_hz_, frame_build_times_);
       }
       ImGui::EndTabItem();
     }
@@ -280,80 +292,79 @@ void App::DrawPanels() {
       ImGui::SetScrollY(std::min(max_scroll, scroll + ImGui::GetWindowHeight() / 2));
     }
   }
-  g_open_all = false;
-  g_app = nullptr;
   ImGui::End();
 }
 
-void App::PanelCases() {
-  if (!Header("Study case", ImGuiTreeNodeFlags_DefaultOpen)) return;
-  ImGui::TextWrapped("%s", session_.scene().title.empty() ? session_.scene().path.c_str() : session_.scene().title.c_str());
-  const std::string preview = session_.current_case() >= 0 ? session_.scene().cases[static_cast<std::size_t>(session_.current_case())].name : "(none)";
+void PanelCases(PanelUi& ui, Session& session) {
+  if (!Header(ui, "Study case", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  ImGui::TextWrapped("%s", session.scene().title.empty() ? session.scene().path.c_str() : session.scene().title.c_str());
+  const std::string preview = session.current_case() >= 0 ? session.scene().cases[static_cast<std::size_t>(session.current_case())].name : "(none)";
   if (ImGui::BeginCombo("case", preview.c_str())) {
-    for (std::size_t i = 0; i < session_.scene().cases.size(); ++i) {
-      const scenes::StudyCase& c = session_.scene().cases[i];
+    for (std::size_t i = 0; i < session.scene().cases.size(); ++i) {
+      const scenes::StudyCase& c = session.scene().cases[i];
       const std::string label = c.name + (c.mechanism == engine::MechanismKind::kSerial ? "  (serial)" : "  (five-bar)");
-      if (ImGui::Selectable(label.c_str(), static_cast<int>(i) == session_.current_case())) SelectCase(static_cast<int>(i));
+      if (ImGui::Selectable(label.c_str(), static_cast<int>(i) == session.current_case())) session.SelectCase(static_cast<int>(i));
     }
     ImGui::EndCombo();
   }
-  if (session_.current_case() >= 0) {
-    const scenes::StudyCase& c = session_.scene().cases[static_cast<std::size_t>(session_.current_case())];
+  if (session.current_case() >= 0) {
+    const scenes::StudyCase& c = session.scene().cases[static_cast<std::size_t>(session.current_case())];
     ImGui::TextWrapped("%s", c.text.c_str());
     ImGui::Text("origin (%.3f, %.3f) m  target (%.3f, %.3f) m", c.p_WOrigin.x(), c.p_WOrigin.y(), c.p_WTarget.x(),
                 c.p_WTarget.y());
-    if (ImGui::Button("Restart at the origin")) SelectCase(session_.current_case());
+    if (ImGui::Button("Restart at the origin")) session.SelectCase(session.current_case());
   }
   static char path[256] = "";
   ImGui::SetNextItemWidth(-190);
   ImGui::InputTextWithHint("##scene", "scene file (.toml)", path, sizeof path);
   ImGui::SameLine();
-  if (ImGui::Button("Load scene")) LoadSceneFile(path);
+  if (ImGui::Button("Load scene")) session.LoadSceneFile(path);
   ImGui::SameLine();
   if (ImGui::Button("Defaults")) {
-    session_.scene_error().clear();
-    ApplyScene(scenes::DefaultScene());
+    session.scene_error().clear();
+    session.ApplyScene(scenes::DefaultScene());
   }
-  if (!session_.scene_error().empty()) ErrorText(session_.scene_error());
+  if (!session.scene_error().empty()) ErrorText(session.scene_error());
 }
 
-void App::PanelParameters(int m) {
-  if (!Header("Parameters", ImGuiTreeNodeFlags_DefaultOpen)) return;
+void PanelParameters(PanelUi& ui, const Side& s) {
+  const int m = s.index;
+  if (!Header(ui, "Parameters", ImGuiTreeNodeFlags_DefaultOpen)) return;
   ImGui::PushID(m);
-  const std::string prefix = m == kSerial ? "serial." : "fivebar.";
+  const std::string prefix = s.IsSerial() ? "serial." : "fivebar.";
   static constexpr const char* kSerialLengths[] = {"l1", "l2"};
   static constexpr const char* kFiveBarLengths[] = {"l0", "l1", "l2", "l3", "l4"};
-  for (const char* length : m == kSerial ? std::span<const char* const>(kSerialLengths)
+  for (const char* length : s.IsSerial() ? std::span<const char* const>(kSerialLengths)
                                          : std::span<const char* const>(kFiveBarLengths)) {
-    ParamWidget(m, prefix + length);
+    ui.ParamWidget(m, prefix + length);
   }
   // Masses go to the loop directly (the engine validates them).
-  const int links = m == kSerial ? 2 : 4;
-  for (int i = 0; i < links; ++i) ParamWidget(m, prefix + "masses", i);
+  const int links = s.IsSerial() ? 2 : 4;
+  for (int i = 0; i < links; ++i) ui.ParamWidget(m, prefix + "masses", i);
   for (int j = 0; j < 2; ++j) {
     ImGui::PushID(j);
-    ParamWidget(m, prefix + (j == 0 ? "theta1_limits" : "theta2_limits"));
+    ui.ParamWidget(m, prefix + (j == 0 ? "theta1_limits" : "theta2_limits"));
     ImGui::PopID();
   }
-  ParamWidget(m, prefix + "limit_margin");
+  ui.ParamWidget(m, prefix + "limit_margin");
   ImGui::PopID();
 }
 
-void App::PanelKinematics(int m) {
-  Side& s = session_.side(m);
-  if (!Header("Direct and inverse kinematics")) return;
+void PanelKinematics(PanelUi& ui, Session& session, Side& s) {
+  const int m = s.index;
+  if (!Header(ui, "Direct and inverse kinematics")) return;
   ImGui::PushID(100 + m);
   const engine::StepOutput& st = s.snap.step;
   if (s.dk_follow) s.dk_deg = {Deg(st.q.x()), Deg(st.q.y())};
-  bool moved = ImGui::SliderFloat(m == kSerial ? "theta1 [deg]" : "theta1 (A1) [deg]", &s.dk_deg[0], -180.f, 180.f, "%.1f");
-  moved |= ImGui::SliderFloat(m == kSerial ? "theta2 [deg] (rel.)" : "theta2 (A2) [deg]", &s.dk_deg[1], -180.f, 180.f, "%.1f");
+  bool moved = ImGui::SliderFloat(s.IsSerial() ? "theta1 [deg]" : "theta1 (A1) [deg]", &s.dk_deg[0], -180.f, 180.f, "%.1f");
+  moved |= ImGui::SliderFloat(s.IsSerial() ? "theta2 [deg] (rel.)" : "theta2 (A2) [deg]", &s.dk_deg[1], -180.f, 180.f, "%.1f");
   const Eigen::Vector2d q(Rad(s.dk_deg[0]), Rad(s.dk_deg[1]));
   if (moved) {
     s.dk_follow = false;
     s.loop->Send(haptics::Command::ResetJoints(q, s.mode.assembly));
   }
   if (ImGui::IsItemDeactivated()) s.dk_follow = true;
-  if (m == kSerial) {
+  if (s.IsSerial()) {
     const Eigen::Vector2d p = mech::EndEffectorPosition(*mech::AsSerial(s.params.linkage), q);
     ImGui::Text("E = (%.4f, %.4f) m   det J = %.5f m^2", p.x(), p.y(), mech::JacobianDeterminant(*mech::AsSerial(s.params.linkage), q));
   } else {
@@ -374,7 +385,7 @@ void App::PanelKinematics(int m) {
   const Eigen::Vector2d p(s.ik_point[0], s.ik_point[1]);
   if (!std::isfinite(p.x()) || !std::isfinite(p.y())) ErrorText("the point must be finite");
   int count = 0;
-  if (m == kSerial) {
+  if (s.IsSerial()) {
     const auto both = mech::SolveInverseBoth(*mech::AsSerial(s.params.linkage), p);
     for (int i = 0; i < 2; ++i) {
       if (!both[static_cast<std::size_t>(i)]) continue;
@@ -386,7 +397,7 @@ void App::PanelKinematics(int m) {
         s.ik_pick = i;
         engine::Mode mode = s.mode;
         mode.posture = i == 0 ? 1 : -1;
-        SendReset(m, p, mode);
+        session.SendReset(m, p, mode);
       }
     }
   } else {
@@ -405,7 +416,7 @@ void App::PanelKinematics(int m) {
         engine::Mode mode = s.mode;
         mode.working = wm;
         mode.assembly = mech::AssemblyMode(c);
-        SendReset(m, p, mode);
+        session.SendReset(m, p, mode);
       }
     }
   }
@@ -413,12 +424,12 @@ void App::PanelKinematics(int m) {
   ImGui::PopID();
 }
 
-void App::PanelDefiners(int m) {
-  Side& s = session_.side(m);
-  if (!Header("Boundary definers and plots")) return;
+void PanelDefiners(PanelUi& ui, const Side& s) {
+  const int m = s.index;
+  if (!Header(ui, "Boundary definers and plots")) return;
   ImGui::PushID(200 + m);
   const engine::StepOutput& st = s.snap.step;
-  if (m == kSerial) {
+  if (s.IsSerial()) {
     ImGui::Text("index_j = |sin theta2| = %.3f   limit index = %.3f", st.index_j, st.limit_index);
   } else {
     ImGui::Text("index_a = %.3f  index_b = %.3f  limit index = %.3f", st.index_a, st.index_b, st.limit_index);
@@ -485,35 +496,35 @@ void App::PanelDefiners(int m) {
   ImGui::PopID();
 }
 
-void App::PanelFriction(int m) {
-  Side& s = session_.side(m);
-  if (g_open_friction) ImGui::SetNextItemOpen(true);
-  if (!Header("Friction and force rendering")) return;
-  if (g_open_friction) ImGui::SetScrollHereY(0.0f);
+void PanelFriction(PanelUi& ui, const Side& s) {
+  const int m = s.index;
+  if (ui.open_friction()) ImGui::SetNextItemOpen(true);
+  if (!Header(ui, "Friction and force rendering")) return;
+  if (ui.open_friction()) ImGui::SetScrollHereY(0.0f);
   ImGui::PushID(300 + m);
-  ParamWidget(m, "simulation.friction.c");
+  ui.ParamWidget(m, "simulation.friction.c");
   // The c that is rendered: the scene's, or fitted into the device's force envelope (never clipped).
   std::string rendered = "rendered on the ";
   rendered += haptics::ToString(s.snap.device);
   rendered += ": ";
   rendered += haptics::Describe(s.snap.friction_fit);
   ImGui::TextWrapped("%s", rendered.c_str());
-  NoteLine(rendered);
-  ParamWidget(m, "simulation.friction.f1");
-  ParamWidget(m, "simulation.friction.f2");
-  ParamWidget(m, "simulation.rendering");
-  ParamWidget(m, "simulation.friction_stiffness");
+  NoteLine(ui, rendered);
+  ui.ParamWidget(m, "simulation.friction.f1");
+  ui.ParamWidget(m, "simulation.friction.f2");
+  ui.ParamWidget(m, "simulation.rendering");
+  ui.ParamWidget(m, "simulation.friction_stiffness");
   ImGui::PopID();
 }
 
-void App::PanelModes(int m) {
-  Side& s = session_.side(m);
-  if (!Header("Posture / working mode / assembly mode", ImGuiTreeNodeFlags_DefaultOpen)) return;
+void PanelModes(PanelUi& ui, Session& session, const Side& s) {
+  const int m = s.index;
+  if (!Header(ui, "Posture / working mode / assembly mode", ImGuiTreeNodeFlags_DefaultOpen)) return;
   ImGui::PushID(400 + m);
   const engine::Mode& live = s.snap.step.mode;
   engine::Mode mode = s.mode;
   bool changed = false;
-  if (m == kSerial) {
+  if (s.IsSerial()) {
     changed |= ImGui::RadioButton("posture +1", &mode.posture, 1);
     ImGui::SameLine();
     changed |= ImGui::RadioButton("posture -1", &mode.posture, -1);
@@ -533,67 +544,67 @@ void App::PanelModes(int m) {
     changed |= ImGui::RadioButton("assembly -1", &mode.assembly, -1);
     ImGui::Text("live: %s", ModeName(false, live).c_str());
   }
-  if (changed) SendMode(m, mode);
+  if (changed) session.SendMode(m, mode);
   if (!s.mode_refusal.empty()) ErrorText(s.mode_refusal);
   if (!s.notice.empty() && s.notice != s.mode_refusal) ErrorText(s.notice);
   ImGui::PopID();
 }
 
-void App::PanelBehaviour(int m) {
-  Side& s = session_.side(m);
-  if (!Header("Behaviour and coupler")) return;
+void PanelBehaviour(PanelUi& ui, const Side& s) {
+  const int m = s.index;
+  if (!Header(ui, "Behaviour and coupler")) return;
   ImGui::PushID(500 + m);
-  const std::string prefix = m == kSerial ? "serial." : "fivebar.";
-  ParamWidget(m, "simulation.behaviour");
-  ParamWidget(m, "simulation.coupler.stiffness");
-  ParamWidget(m, "simulation.coupler.damping");
-  ParamWidget(m, prefix + "joint_damping");
-  ParamWidget(m, prefix + "joint_friction");
-  ParamWidget(m, "simulation.dt");
+  const std::string prefix = s.IsSerial() ? "serial." : "fivebar.";
+  ui.ParamWidget(m, "simulation.behaviour");
+  ui.ParamWidget(m, "simulation.coupler.stiffness");
+  ui.ParamWidget(m, "simulation.coupler.damping");
+  ui.ParamWidget(m, prefix + "joint_damping");
+  ui.ParamWidget(m, prefix + "joint_friction");
+  ui.ParamWidget(m, "simulation.dt");
   ImGui::Text("loop gap %.2e m   %s%s", s.snap.step.loop_gap, s.snap.step.at_limit ? "at a stop  " : "",
               s.snap.step.clamped ? "clamped" : "");
   ImGui::PopID();
 }
 
-void App::PanelDevice() {
-  if (!Header("Device", ImGuiTreeNodeFlags_DefaultOpen)) return;
+void PanelDevice(PanelUi& ui, Session& session, const std::string& haply_port) {
+  if (!Header(ui, "Device", ImGuiTreeNodeFlags_DefaultOpen)) return;
   // The force device by its own kind: the OpenHaptics stylus or the Haply.
-  const std::string dev = session_.stylus() ? std::string(haptics::ToString(session_.stylus()->kind())) : std::string("stylus");
-  ImGui::TextWrapped("%s: %s", dev.c_str(), session_.stylus_status().c_str());
-  ImGui::TextWrapped("Haply ports: %s%s", session_.haply_ports().c_str(),
-                     options_.haply_port.empty() ? " (kinhaptics gui --haply PORT)" : "");
-  if (!session_.device_error().empty()) ErrorText(session_.device_error());
-  if (session_.stylus() && (!session_.stylus_found() || !session_.device_error().empty())) {
-    if (ImGui::Button(session_.stylus_found() ? "Reconnect stylus" : "Look for the stylus again")) {
-      if (auto why = ReconnectStylus()) session_.stylus_status() = *why;
+  const std::string dev = session.stylus() ? std::string(haptics::ToString(session.stylus()->kind())) : std::string("stylus");
+  ImGui::TextWrapped("%s: %s", dev.c_str(), session.stylus_status().c_str());
+  ImGui::TextWrapped("Haply ports: %s%s", session.haply_ports().c_str(),
+                     haply_port.empty() ? " (kinhaptics gui --haply PORT)" : "");
+  if (!session.device_error().empty()) ErrorText(session.device_error());
+  if (session.stylus() && (!session.stylus_found() || !session.device_error().empty())) {
+    if (ImGui::Button(session.stylus_found() ? "Reconnect stylus" : "Look for the stylus again")) {
+      if (auto why = session.ReconnectStylus()) session.stylus_status() = *why;
     }
   }
-  if (session_.stylus_found()) {
-    int side = session_.stylus_side();
+  if (session.stylus_found()) {
+    int side = session.stylus_side();
     ImGui::Text("%s drives:", dev.c_str());
     ImGui::SameLine();
     bool changed = ImGui::RadioButton("serial", &side, kSerial);
     ImGui::SameLine();
     changed |= ImGui::RadioButton("five-bar", &side, kFiveBar);
-    if (changed) MoveStylusTo(side);
-    const Side& s = session_.side(session_.stylus_side());
-    const haptics::WorkspaceMapping map = StylusMapping(s);
-    const engine::SimulationParams lp = LoopParams(s);
+    if (changed) session.MoveStylusTo(side);
+    const Side& s = session.side(session.stylus_side());
+    const haptics::WorkspaceMapping map = session.StylusMapping(s);
+    const engine::SimulationParams lp = session.LoopParams(s);
     ImGui::Text("1 mm of the %s = %.2f mm of the scene; forces 1:1", dev.c_str(), map.scale);
-    ImGui::Text("its forces: %.2f N continuous, %.2f N peak", session_.stylus()->info().max_continuous_force,
-                session_.stylus()->info().max_peak_force);
+    ImGui::Text("its forces: %.2f N continuous, %.2f N peak", session.stylus()->info().max_continuous_force,
+                session.stylus()->info().max_peak_force);
     if (lp.coupler.stiffness < s.params.coupler.stiffness) {
       ImGui::TextWrapped("coupler K %.0f -> %.0f N/m, friction spring %.0f N/m: felt at %.0f N/m, half the %s' "
                          "%.0f N/m",
                          s.params.coupler.stiffness, lp.coupler.stiffness, lp.friction_stiffness,
                          std::max(lp.coupler.stiffness, lp.friction_stiffness) * map.scale, dev.c_str(),
-                         session_.stylus()->info().max_stiffness);
+                         session.stylus()->info().max_stiffness);
     }
   }
-  if (ImGui::Checkbox("force feedback", &session_.force_feedback())) {
-    for (auto& sp : session_.sides()) sp->loop->Send(haptics::Command::SetForceFeedback(session_.force_feedback()));
+  if (ImGui::Checkbox("force feedback", &session.force_feedback())) {
+    for (auto& sp : session.sides()) sp->loop->Send(haptics::Command::SetForceFeedback(session.force_feedback()));
   }
-  for (const auto& sp : session_.sides()) {
+  for (const auto& sp : session.sides()) {
     const haptics::Snapshot& sn = sp->snap;
     ImGui::Text("%s: %s, %s, %s, |f| %.2f N", sp->IsSerial() ? "serial" : "five-bar",
                 std::string(haptics::ToString(sn.device)).c_str(), std::string(haptics::ToString(sn.engage)).c_str(),
@@ -601,7 +612,7 @@ void App::PanelDevice() {
     if (sn.device_error != haptics::DeviceError::kNone) ErrorText(std::string(haptics::ToString(sn.device_error)));
     if (sn.notice == haptics::Notice::kForcesPaused) {  // the stylus stays; forces resume
       ErrorText(sn.message);
-      NoteLine(sn.message);
+      NoteLine(ui, sn.message);
     }
     if (sn.friction_fit.fitted) {
       char line[160];
@@ -610,32 +621,31 @@ void App::PanelDevice() {
       ImGui::TextWrapped("%s", line);
       std::string noted = sp->IsSerial() ? "serial:" : "five-bar:";
       noted += line;
-      NoteLine(noted);
+      NoteLine(ui, noted);
     } else {
       ImGui::Text("  envelope limit %.2f N; friction c %.2f N", sn.force_limit, sn.friction_fit.c_rendered);
     }
   }
 }
 
-void App::PanelEvaluation() {
-  if (!Header("Evaluation", ImGuiTreeNodeFlags_DefaultOpen)) return;
-  const Evaluation& ev = *eval_;
-  if (ev.running) {
-    ImGui::Text("timing: %.2f s, index %.2f..%.2f", ev.current.time_s, ev.current.index_min, ev.current.index_max);
+void PanelEvaluation(PanelUi& ui, const Session& session, EvaluationPanel& e) {
+  if (!Header(ui, "Evaluation", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  if (e.running != nullptr) {
+    ImGui::Text("timing: %.2f s, index %.2f..%.2f", e.running->time_s, e.running->index_min, e.running->index_max);
   } else {
     ImGui::TextDisabled("catch the end-effector at the origin (yellow) to start the timer");
   }
-  if (!ev.abandoned.empty()) ErrorText(ev.abandoned);
+  if (!e.abandoned.empty()) ErrorText(e.abandoned);
   // Trials go to the results file under the participant label; a path is checked as soon as it is entered
   // (Enter or leaving the field), and a bad one keeps the last good path with the reason shown.
   ImGui::SetNextItemWidth(-110);
-  if (ImGui::InputText("participant", participant_edit_.data(), participant_edit_.size())) {
-    options_.participant = participant_edit_.data();
+  if (ImGui::InputText("participant", e.participant_edit.data(), e.participant_edit.size())) {
+    e.participant = e.participant_edit.data();
   }
   ImGui::SetNextItemWidth(-110);
-  ImGui::InputText("results file", results_path_edit_.data(), results_path_edit_.size());
-  if (ImGui::IsItemDeactivatedAfterEdit()) SetResultsPath(results_path_edit_.data());
-  if (!results_error_.empty()) ErrorText(results_error_);
+  ImGui::InputText("results file", e.results_path_edit.data(), e.results_path_edit.size());
+  if (ImGui::IsItemDeactivatedAfterEdit()) ui.SetResultsPath(e.results_path_edit.data());
+  if (!e.results_error.empty()) ErrorText(e.results_error);
   // Columns sized in proportion to their content, so that the index range fits at 1280 x 720 too.
   if (ImGui::BeginTable("trials", 7,
                         ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY |
@@ -643,7 +653,7 @@ void App::PanelEvaluation() {
                         ImVec2(0, 120))) {
     for (const char* h : {"case", "mech.", "device", "ff", "reached", "t [s]", "d min..max"}) ImGui::TableSetupColumn(h);
     ImGui::TableHeadersRow();
-    for (const Trial& t : ev.trials) {
+    for (const Trial& t : e.trials) {
       ImGui::TableNextRow();
       ImGui::TableNextColumn();
       ImGui::TextUnformatted(t.case_name.c_str());
@@ -665,10 +675,10 @@ void App::PanelEvaluation() {
   // Mouse against stylus: median time of the reached trials per device, for the current case.
   auto median = [&](haptics::DeviceKind d) {
     std::vector<double> v;
-    for (const Trial& t : ev.trials) {
-      if (t.reached && t.device == d && session_.current_case() >= 0 &&
-          t.case_name == session_.scene().cases[static_cast<std::size_t>(session_.current_case())].name &&
-          t.mechanism == session_.scene().cases[static_cast<std::size_t>(session_.current_case())].mechanism) {
+    for (const Trial& t : e.trials) {
+      if (t.reached && t.device == d && session.current_case() >= 0 &&
+          t.case_name == session.scene().cases[static_cast<std::size_t>(session.current_case())].name &&
+          t.mechanism == session.scene().cases[static_cast<std::size_t>(session.current_case())].mechanism) {
         v.push_back(t.time_s);
       }
     }
@@ -688,47 +698,48 @@ void App::PanelEvaluation() {
   if (!any) ImGui::TextDisabled("mouse vs stylus or haply: needs reached trials with both devices");
 }
 
-void App::PanelView() {
-  if (!Header("View and layers", ImGuiTreeNodeFlags_DefaultOpen)) return;
-  ImGui::Checkbox("reachable", &layers_.reachable);
+void PanelView(PanelUi& ui, ViewToggles& v, const std::string& undo_status) {
+  if (!Header(ui, "View and layers", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  ImGui::Checkbox("reachable", &v.layers.reachable);
   ImGui::SameLine();
-  ImGui::Checkbox("index map", &layers_.index);
+  ImGui::Checkbox("index map", &v.layers.index);
   ImGui::SameLine();
-  ImGui::Checkbox("aspects", &layers_.aspects);
-  ImGui::Checkbox("singularities", &layers_.singular);
+  ImGui::Checkbox("aspects", &v.layers.aspects);
+  ImGui::Checkbox("singularities", &v.layers.singular);
   ImGui::SameLine();
-  ImGui::Checkbox("joint limits", &layers_.limits);
+  ImGui::Checkbox("joint limits", &v.layers.limits);
   ImGui::SameLine();
-  ImGui::Checkbox("ghosts", &layers_.ghosts);
+  ImGui::Checkbox("ghosts", &v.layers.ghosts);
   // The mode whose map is shown: the serial arm's postures are modes 0, 1 (+1, -1); the five-bar's working
   // modes 0..3 in mechanisms' order.
   const char* modes[] = {"current mode", "(+,+) / posture +1", "(+,-) / posture -1", "(-,+) (five-bar)",
                          "(-,-) (five-bar)"};
-  int shown = layers_.shown_mode + 1;
-  if (ImGui::Combo("map of", &shown, modes, 5)) layers_.shown_mode = shown - 1;
-  ImGui::Checkbox("trajectory", &show_trajectory_);
+  int shown = v.layers.shown_mode + 1;
+  if (ImGui::Combo("map of", &shown, modes, 5)) v.layers.shown_mode = shown - 1;
+  ImGui::Checkbox("trajectory", &v.trajectory);
   ImGui::SameLine();
-  ImGui::Checkbox("legend", &show_legend_);
+  ImGui::Checkbox("legend", &v.legend);
   ImGui::SameLine();
-  if (ImGui::Button("clear trajectory")) Key('c');
-  if (ImGui::Button("reset view (R)")) ResetView();
+  if (ImGui::Button("clear trajectory")) ui.Key('c');
+  if (ImGui::Button("reset view (R)")) ui.Key('r');
   ImGui::SameLine();
-  if (ImGui::Button("undo (Ctrl+Z)")) Undo();
+  if (ImGui::Button("undo (Ctrl+Z)")) ui.Key('z');
   ImGui::SameLine();
-  if (ImGui::Button("help (F1)")) show_help_ = !show_help_;
-  ImGui::Checkbox("joint and link names (N)", &show_names_);
+  if (ImGui::Button("help (F1)")) v.help = !v.help;
+  ImGui::Checkbox("joint and link names (N)", &v.names);
   ImGui::SameLine();
-  ImGui::Checkbox("every case's points", &show_all_case_points_);
-  if (!undo_status_.empty()) ImGui::TextWrapped("%s", undo_status_.c_str());
+  ImGui::Checkbox("every case's points", &v.case_points);
+  if (!undo_status.empty()) ImGui::TextWrapped("%s", undo_status.c_str());
   ImGui::TextWrapped("left: catch and drag E; right: rotate; middle / wheel: zoom. The legends in the view say "
                      "what each colour and line means.");
 }
 
-void App::PanelRates() {
-  if (!Header("Rates", ImGuiTreeNodeFlags_DefaultOpen)) return;
-  const double last_ms = frame_build_times_.empty() ? 0 : 1e3 * frame_build_times_.back();
-  ImGui::Text("graphics %.1f Hz, frame build %.2f ms", graphics_rate_hz_, last_ms);
-  for (const auto& sp : session_.sides()) {
+void PanelRates(PanelUi& ui, const Session& session, double graphics_rate_hz,
+                const std::vector<double>& frame_build_times) {
+  if (!Header(ui, "Rates", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  const double last_ms = frame_build_times.empty() ? 0 : 1e3 * frame_build_times.back();
+  ImGui::Text("graphics %.1f Hz, frame build %.2f ms", graphics_rate_hz, last_ms);
+  for (const auto& sp : session.sides()) {
     const haptics::LoopStats& st = sp->snap.stats;
     ImGui::Text("servo %s: %.1f Hz, overruns %llu", sp->IsSerial() ? "serial" : "five-bar", st.rate_hz,
                 static_cast<unsigned long long>(st.overruns));

@@ -73,11 +73,11 @@ std::string App::StatusJson() const {
   j["trial_abandoned"] = eval_->abandoned;
   j["trials_abandoned"] = eval_->abandoned_count;
   j["refusal_rgb"] = rgb(kRefusalBackground);
-  j["help_shown"] = show_help_;
+  j["help_shown"] = view_.help;
   j["undo_depth"] = undo_.size();
   j["undo_status"] = undo_status_;
-  j["names_shown"] = show_names_;
-  j["all_case_points"] = show_all_case_points_;
+  j["names_shown"] = view_.names;
+  j["all_case_points"] = view_.case_points;
   {
     json labels = json::array();
     for (const CaseLabel& l : case_labels_) labels.push_back({{"text", l.text}, {"rect", l.rect}, {"rgb", rgb(l.colour)}});
@@ -103,7 +103,7 @@ std::string App::StatusJson() const {
     const std::size_t n = sp->trajectory.size();
     const std::size_t step = std::max<std::size_t>(1, n / 60);
     // Samples at the middle of a segment, in the colour the ribbon gives that segment (its end point's).
-    for (std::size_t i = 0; show_trajectory_ && i + 1 < n; i += step) {
+    for (std::size_t i = 0; view_.trajectory && i + 1 < n; i += step) {
       const TrajectoryPoint& a = sp->trajectory[i];
       const TrajectoryPoint& b = sp->trajectory[i + 1];
       const auto px = frame_.camera.Project(frame_.view, At(ToWorld(sp->index, (a.p_W + b.p_W) / 2), kTrajectoryZ));
@@ -143,13 +143,13 @@ std::string App::StatusJson() const {
         entries.push_back(std::string(e->key));
       }
       const char* key = sp->IsSerial() ? "serial" : "fivebar";
-      legend[key] = show_legend_ ? names : json::array();
-      rects[key] = {{"rect", legend_rect_[static_cast<std::size_t>(sp->index)]}, {"entries", show_legend_ ? entries : json::array()}};
+      legend[key] = view_.legend ? names : json::array();
+      rects[key] = {{"rect", legend_rect_[static_cast<std::size_t>(sp->index)]}, {"entries", view_.legend ? entries : json::array()}};
     }
     j["legend"] = legend;
     j["legend_boxes"] = rects;
-    j["layers"] = {{"reachable", layers_.reachable}, {"index", layers_.index},   {"singular", layers_.singular},
-                   {"aspects", layers_.aspects},     {"limits", layers_.limits}, {"ghosts", layers_.ghosts}};
+    j["layers"] = {{"reachable", view_.layers.reachable}, {"index", view_.layers.index},   {"singular", view_.layers.singular},
+                   {"aspects", view_.layers.aspects},     {"limits", view_.layers.limits}, {"ghosts", view_.layers.ghosts}};
   }
   json panels = json::array();
   for (const PanelHeader& h : panel_headers_) {

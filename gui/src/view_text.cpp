@@ -29,12 +29,12 @@ void Outlined(ImDrawList* dl, const ImVec2& at, ImU32 col, const char* text) {
 }  // namespace
 
 void App::DrawHelp() {
-  if (!show_help_) return;
+  if (!view_.help) return;
   const Viewport& vp = frame_.view;
   ImGui::SetNextWindowPos(ImVec2(static_cast<float>(vp.x + vp.width / 2), static_cast<float>(vp.y + vp.height / 2)),
                           ImGuiCond_Always, ImVec2(0.5f, 0.5f));
   ImGui::SetNextWindowBgAlpha(0.95f);
-  if (ImGui::Begin("Help (F1, ? or Esc to close)", &show_help_,
+  if (ImGui::Begin("Help (F1, ? or Esc to close)", &view_.help,
                    ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoMove)) {
     ImGui::TextUnformatted("Mouse");
     ImGui::BulletText("left button on an end-effector (within 40 px): catch it and drag");
@@ -78,7 +78,7 @@ void App::DrawNames() {
       Outlined(dl, ImVec2((pa.x + pb.x) / 2 - sz.x / 2, pa.y - sz.y - 3), col, text);
     }
   }
-  if (show_names_) {
+  if (view_.names) {
     const ImU32 col = IM_COL32(255, 255, 255, 255);
     auto name = [&](const Eigen::Vector2d& p_world, double z, const char* text, double dx_px, double dy_px) {
       const auto px = frame_.camera.Project(vp, {p_world.x(), p_world.y(), z});
