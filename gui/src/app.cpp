@@ -127,12 +127,12 @@ void App::Undo() {
   undoing_ = true;
   const std::string who = s.IsSerial() ? "serial arm" : "five-bar";
   if (e.is_mode) {
-    undo_status_ = SendMode(e.mechanism, e.mode) ? "undone: " + who + " back to " + ModeName(s.IsSerial(), e.mode)
+    undo_status_ = session_.SendMode(e.mechanism, e.mode) ? "undone: " + who + " back to " + ModeName(s.IsSerial(), e.mode)
                                                  : "undo of the " + who + "'s mode refused: " + s.mode_refusal;
   } else {
     s.params = e.params;
     s.input_error.clear();
-    SendParams(e.mechanism);
+    session_.SendParams(e.mechanism);
     undo_status_ = "undone: " + who + " " + e.field;
   }
   undoing_ = false;
@@ -633,8 +633,20 @@ void App::DrawOverlays() {
   dl->PopClipRect();
 }
 
+// Dear ImGui's example loop, inside one frame: new frame, input, the state it moves, the view, the panels,
+// then what goes out (the renderer draws frame() and ImGui's draw data afterwards).
 void App::BuildFrame(double now_s) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto build_start = std::chrono::steady_clock::now();
+  NewFrame(now_s);
+  Input(now_s);
+  Update(now_s);
+  BuildView();
+  if (show_panels_) DrawPanels();
+  DrawHelp();
+  EndFrame(now_s, build_start);
+}
+
+void App::NewFrame(double now_s) {
   const ImGuiIO& io = ImGui::GetIO();
   const double dt = now_s - last_now_s_;
   if (frame_index_ > 0 && dt > 0) graphics_rate_hz_ = 0.9 * graphics_rate_hz_ + 0.1 / dt;
@@ -654,28 +666,35 @@ void App::BuildFrame(double now_s) {
       camera_touched_ = true;
     }
   }
-  ReadSnapshots();
-  {
-    ScriptHost host(*this);
-    script_.Step(now_s, frame_index_, host);
-  }
+}
+
+void App::Input(double now_s) {
+  session_.ReadSnapshots();
+  ScriptHost host(*this);
+  script_.Step(now_s, frame_index_, host);
   HandleMouse();
   HandleKeys();
   UpdatePointerDevice();
+}
+
+void App::Update(double now_s) {
   UpdateTrajectories();
   UpdateEvaluation();
   UpdateMaps(now_s);
+}
+
+void App::BuildView() {
   BuildGeometry();
   BuildCursor();
   DrawOverlays();
   DrawLegends();
   DrawNames();
-  if (show_panels_) DrawPanels();
-  DrawHelp();
-  FlushCommands(now_s);
-  ++frame_index_;
+}
 
-  const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+void App::EndFrame(double now_s, std::chrono::steady_clock::time_point build_start) {
+  session_.FlushCommands(now_s);
+  ++frame_index_;
+  const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - build_start).count();
   if (frame_build_times_.size() < kFrameTimesMax) frame_build_times_.push_back(build);
 }
 

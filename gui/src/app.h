@@ -123,16 +123,12 @@ class App {
   using Side = Session::Side;
   struct Evaluation;
 
-  // Scene and loops: the session's (session.h), called by their old names from the frame's parts.
-  void ApplyScene(const scenes::Scene& scene) { session_.ApplyScene(scene); }
-  void SendParams(int m) { session_.SendParams(m); }
-  engine::SimulationParams LoopParams(const Side& s) const { return session_.LoopParams(s); }
-  haptics::WorkspaceMapping StylusMapping(const Side& s) const { return session_.StylusMapping(s); }
-  bool SendMode(int m, const engine::Mode& mode) { return session_.SendMode(m, mode); }
-  void SendReset(int m, const Eigen::Vector2d& p_W, const engine::Mode& mode) { session_.SendReset(m, p_W, mode); }
-  void SelectCase(int index) { session_.SelectCase(index); }
-  // Per frame.
-  void ReadSnapshots() { session_.ReadSnapshots(); }
+  // The frame's pieces, in BuildFrame's order.
+  void NewFrame(double now_s);     ///< timing, the view's rectangle, the start view for the display's size
+  void Input(double now_s);        ///< snapshots in; the script, or the mouse and the keys; the pointer's device
+  void Update(double now_s);       ///< trajectories, the trial being timed, the maps
+  void BuildView();                ///< the 3-D geometry for the renderer, the cursor, the view's overlays
+  void EndFrame(double now_s, std::chrono::steady_clock::time_point build_start);  ///< commands out, build time
   // The script player's target: the App's pointer, view, panels and parameters (app.cpp).
   struct ScriptHost;
   void HandleMouse();
@@ -141,7 +137,6 @@ class App {
   void UpdateEvaluation();
   void UpdateTrajectories();
   void UpdateMaps(double now_s);
-  void FlushCommands(double now_s) { session_.FlushCommands(now_s); }
   void BuildGeometry();
   void BuildCursor();
   void DrawOverlays();

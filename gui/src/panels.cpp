@@ -75,7 +75,7 @@ std::optional<std::string> App::CommitParams(int m, const engine::SimulationPara
   PushUndo(m, false, field);
   s.params = p;
   s.input_error.clear();
-  SendParams(m);
+  session_.SendParams(m);
   return std::nullopt;
 }
 

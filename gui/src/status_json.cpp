@@ -52,7 +52,7 @@ std::string App::StatusJson() const {
     if (session_.stylus()) st["kind"] = std::string(haptics::ToString(session_.stylus()->kind()));  // "stylus" or "haply"
     if (session_.stylus_found()) {
       const Side& s = session_.side(session_.stylus_side());
-      const haptics::WorkspaceMapping map = StylusMapping(s);
+      const haptics::WorkspaceMapping map = session_.StylusMapping(s);
       st["side"] = session_.stylus_side() == kSerial ? "serial" : "fivebar";
       st["scale"] = map.scale;
       st["offset_W"] = {map.offset_W.x(), map.offset_W.y()};
