@@ -53,7 +53,7 @@ std::string App::StatusJson() const {
     if (session_.stylus_found()) {
       const Side& s = session_.side(session_.stylus_side());
       const haptics::WorkspaceMapping map = session_.StylusMapping(s);
-      st["side"] = session_.stylus_side() == kSerial ? "serial" : "fivebar";
+      st["side"] = std::string(mech::ToString(s.kind()));
       st["scale"] = map.scale;
       st["offset_W"] = {map.offset_W.x(), map.offset_W.y()};
       st["max_scene_stiffness"] = haptics::MaxSceneStiffness(map, session_.stylus()->info());
@@ -110,14 +110,14 @@ std::string App::StatusJson() const {
       if (!px) continue;
       pts.push_back({{"px", {px->x(), px->y()}}, {"definer", b.definer}, {"rgb", rgb(DefinerColour(b.definer))}});
     }
-    traj[sp->index == kSerial ? "serial" : "fivebar"] = pts;
+    traj[std::string(mech::ToString(sp->kind()))] = pts;
   }
   j["trajectory"] = traj;
   json mechs = json::object();
   for (const auto& sp : session_.sides()) {
     const auto e = frame_.camera.Project(frame_.view, At(ToWorld(sp->index, sp->snap.step.p_WE), 0));
     const auto b = frame_.camera.Project(frame_.view, At(sp->offset, 0));
-    mechs[sp->index == kSerial ? "serial" : "fivebar"] = {
+    mechs[std::string(mech::ToString(sp->kind()))] = {
         {"p_WE", {sp->snap.step.p_WE.x(), sp->snap.step.p_WE.y()}},
         {"e_px", e ? json::array({e->x(), e->y()}) : json()},
         {"base_px", b ? json::array({b->x(), b->y()}) : json()},
