@@ -7,11 +7,17 @@ namespace kinhaptics::gui {
 
 namespace {
 
-std::string LineError(const ScriptStep& st, const std::string& what) {
+// "script line N: WHAT" or, with a name, "script line N: WHAT 'NAME'".
+std::string LineError(const ScriptStep& st, const char* what, const std::string& name = {}) {
   std::string e = "script line ";
   e += std::to_string(st.line);
   e += ": ";
   e += what;
+  if (!name.empty()) {
+    e += " '";
+    e += name;
+    e += "'";
+  }
   return e;
 }
 
@@ -78,7 +84,7 @@ void ScriptPlayer::Step(double now_s, int frame_index, ScriptTarget& target) {
         target.ZoomView(st.zoom_steps);
         break;
       case ScriptVerb::kCase:
-        if (!target.SelectCase(st.mechanism, st.text)) error_ = LineError(st, "no case '" + st.text + "'");
+        if (!target.SelectCase(st.mechanism, st.text)) error_ = LineError(st, "no case", st.text);
         break;
       case ScriptVerb::kMode: {
         mechanisms::Mode mode = target.mode(st.mechanism);
@@ -92,7 +98,7 @@ void ScriptPlayer::Step(double now_s, int frame_index, ScriptTarget& target) {
         break;
       }
       case ScriptVerb::kLayer:
-        if (!target.SetLayer(st.text, st.value == "on")) error_ = LineError(st, "no layer '" + st.text + "'");
+        if (!target.SetLayer(st.text, st.value == "on")) error_ = LineError(st, "no layer", st.text);
         break;
       case ScriptVerb::kPanels:
         if (st.text == "tour") {
@@ -106,7 +112,7 @@ void ScriptPlayer::Step(double now_s, int frame_index, ScriptTarget& target) {
         target.LoadScene(st.text);
         break;
       case ScriptVerb::kSet:
-        if (auto err = target.SetParameter(st.text, st.value, st.mechanism)) error_ = LineError(st, *err);
+        if (auto err = target.SetParameter(st.text, st.value, st.mechanism)) error_ = LineError(st, err->c_str());
         break;
     }
     if (!done) return;
