@@ -52,7 +52,7 @@ App::App(const AppOptions& options)
   hooks.case_selected = [this](int m) { shown_tab_ = m; };  // the panel follows the chosen case
   hooks.device_failed = [this](int m) {
     // A trial the device failed in measures the fault, not the person: dropped, not recorded.
-    if (eval_->running && eval_->current.mechanism == m) {
+    if (eval_->running && mech::Index(eval_->current.mechanism) == m) {
       eval_->running = false;
       eval_->abandoned = "trial of " + eval_->current.case_name + " abandoned (not recorded): the device failed";
     }
@@ -64,7 +64,7 @@ App::App(const AppOptions& options)
 
 App::~App() = default;  // the session stops the loops before it closes the stylus
 
-Eigen::Vector2d App::ToWorld(int m, const Eigen::Vector2d& p_W) const { return p_W + sides_[m]->offset; }
+Eigen::Vector2d App::ToWorld(int m, const Eigen::Vector2d& p_W) const { return p_W + session_.side(m).offset; }
 
 int App::SideAt(const Eigen::Vector2d& p_world) const {
   // The plane is split at the middle between the two base frames' map boxes.
@@ -72,7 +72,7 @@ int App::SideAt(const Eigen::Vector2d& p_world) const {
 }
 
 double App::HoverDefiner(int m, const Eigen::Vector2d& p_W) const {
-  const Side& s = *sides_[m];
+  const Side& s = session_.side(m);
   const auto q = mech::SolveInverse(s.params.linkage, p_W, s.mode);
   if (!q || !mech::WithinLimits(s.params.linkage, *q)) return 0;
   return mech::ComputeDefiners(s.params.linkage, *q).Get(s.params.rendering);
@@ -80,7 +80,7 @@ double App::HoverDefiner(int m, const Eigen::Vector2d& p_W) const {
 
 void App::ResetView() {
   Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
-  for (const auto& sp : sides_) {
+  for (const auto& sp : session_.sides()) {
     const mech::MapBox b = mech::DefaultBox(sp->params.linkage);
     lo = lo.cwiseMin(b.min_W + sp->offset);
     hi = hi.cwiseMax(b.max_W + sp->offset);
@@ -101,12 +101,6 @@ void App::ResetView() {
   camera_touched_ = false;
 }
 
-void App::SetScript(std::vector<ScriptStep> steps) {
-  script_ = std::move(steps);
-  script_pos_ = 0;
-  step_start_s_ = -1;
-}
-
 void App::PushUndo(int m, bool is_mode, const std::string& field) {
   if (undoing_) return;
   // A drag of one slider is one change: consecutive changes of the same field within 1 s share one entry.
@@ -118,7 +112,7 @@ void App::PushUndo(int m, bool is_mode, const std::string& field) {
   }
   constexpr std::size_t kUndoMax = 100;
   if (undo_.size() >= kUndoMax) undo_.erase(undo_.begin());
-  const Side& s = *sides_[m];
+  const Side& s = session_.side(m);
   undo_.push_back({m, is_mode, field, s.params, s.mode, last_now_s_});
 }
 
@@ -129,16 +123,16 @@ void App::Undo() {
   }
   const UndoEntry e = undo_.back();
   undo_.pop_back();
-  Side& s = *sides_[e.mechanism];
+  Side& s = session_.side(e.mechanism);
   undoing_ = true;
   const std::string who = s.IsSerial() ? "serial arm" : "five-bar";
   if (e.is_mode) {
-    undo_status_ = SendMode(e.mechanism, e.mode) ? "undone: " + who + " back to " + ModeName(s.IsSerial(), e.mode)
+    undo_status_ = session_.SendMode(e.mechanism, e.mode) ? "undone: " + who + " back to " + ModeName(s.IsSerial(), e.mode)
                                                  : "undo of the " + who + "'s mode refused: " + s.mode_refusal;
   } else {
     s.params = e.params;
     s.input_error.clear();
-    SendParams(e.mechanism);
+    session_.SendParams(e.mechanism);
     undo_status_ = "undone: " + who + " " + e.field;
   }
   undoing_ = false;
@@ -147,138 +141,75 @@ void App::Undo() {
 void App::Key(char k) {
   if (k == 'r') ResetView();
   if (k == 'z') Undo();
-  if (k == 'h') show_help_ = !show_help_;
-  if (k == 'n') show_names_ = !show_names_;
-  if (k == 'l') show_legend_ = !show_legend_;
-  if (k == 't') show_trajectory_ = !show_trajectory_;
+  if (k == 'h') view_.help = !view_.help;
+  if (k == 'n') view_.names = !view_.names;
+  if (k == 'l') view_.legend = !view_.legend;
+  if (k == 't') view_.trajectory = !view_.trajectory;
   if (k == 'c') {
-    for (auto& s : sides_) s->trajectory.clear();
+    for (auto& s : session_.sides()) s->trajectory.clear();
   }
 }
 
-void App::StepScript(double now_s) {
-  while (script_pos_ < script_.size()) {
-    const ScriptStep& st = script_[script_pos_];
-    if (step_start_s_ < 0) {
-      step_start_s_ = now_s;
-      step_start_frame_ = frame_index_;
-      move_from_W_ = pointer_.p_W;
-    }
-    const double elapsed = now_s - step_start_s_;
-    bool done = true;
-    switch (st.verb) {
-      case ScriptVerb::kHover:
-        pointer_ = {true, st.mechanism, st.p_W, false};
-        caught_ = -1;
-        break;
-      case ScriptVerb::kCatch: {
-        const Side& s = *sides_[st.mechanism];
-        pointer_ = {true, st.mechanism, s.snap.step.p_WE, true};
-        caught_ = st.mechanism;
-        break;
-      }
-      case ScriptVerb::kMove: {
-        if (pointer_.mechanism != st.mechanism) {
-          pointer_.mechanism = st.mechanism;
-          move_from_W_ = st.p_W;
-        }
-        const double a = st.seconds > 0 ? std::clamp(elapsed / st.seconds, 0.0, 1.0) : 1.0;
-        pointer_.valid = true;
-        pointer_.p_W = move_from_W_ + a * (st.p_W - move_from_W_);
-        done = a >= 1.0;
-        break;
-      }
-      case ScriptVerb::kRelease:
-        pointer_.pressed = false;
-        caught_ = -1;
-        break;
-      case ScriptVerb::kWait:
-        done = elapsed >= st.seconds;
-        break;
-      case ScriptVerb::kFrames:
-        done = frame_index_ - step_start_frame_ >= st.frames;
-        break;
-      case ScriptVerb::kKey:
-        Key(st.text[0]);
-        break;
-      case ScriptVerb::kRotate:
-        frame_.camera.Rotate(st.p_W.x(), st.p_W.y());
-        camera_touched_ = true;
-        break;
-      case ScriptVerb::kZoom:
-        frame_.camera.Zoom(st.zoom_steps);
-        camera_touched_ = true;
-        break;
-      case ScriptVerb::kCase: {
-        int found = -1;
-        for (std::size_t i = 0; i < scene_.cases.size(); ++i) {
-          const scenes::StudyCase& c = scene_.cases[i];
-          const int cm = mech::Index(c.mechanism);
-          if (found < 0 && c.name == st.text && cm == st.mechanism) found = static_cast<int>(i);
-        }
-        if (found < 0) script_error_ = "script line " + std::to_string(st.line) + ": no case '" + st.text + "'";
-        SelectCase(found);
-        break;
-      }
-      case ScriptVerb::kMode: {
-        engine::Mode mode = sides_[st.mechanism]->mode;
-        if (st.mechanism == kSerial) {
-          mode.posture = st.ints[0];
-        } else {
-          mode.working = {st.ints[0], st.ints[1]};
-          if (st.ints.size() > 2) mode.assembly = st.ints[2];
-        }
-        SendMode(st.mechanism, mode);
-        break;
-      }
-      case ScriptVerb::kLayer: {
-        const bool on = st.value == "on";
-        bool* target = st.text == "reachable" ? &layers_.reachable
-                       : st.text == "index"   ? &layers_.index
-                       : st.text == "singular" ? &layers_.singular
-                       : st.text == "aspects" ? &layers_.aspects
-                       : st.text == "limits"  ? &layers_.limits
-                       : st.text == "ghosts"  ? &layers_.ghosts
-                       : st.text == "legend"  ? &show_legend_
-                       : st.text == "names"   ? &show_names_
-                       : st.text == "cases"   ? &show_all_case_points_
-                                              : nullptr;
-        if (target != nullptr) {
-          *target = on;
-        } else {
-          script_error_ = "script line " + std::to_string(st.line) + ": no layer '" + st.text + "'";
-        }
-        break;
-      }
-      case ScriptVerb::kPanels:
-        // Order-independent within a frame: `open` lasts long enough for a tab asked for in the same frame.
-        if (st.text == "open") open_all_frames_ = 3;
-        if (st.text == "friction") open_friction_frames_ = 3;
-        if (st.text == "serial") shown_tab_ = kSerial;
-        if (st.text == "fivebar") shown_tab_ = kFiveBar;
-        if (st.text == "device") shown_tab_ = kTabDevice;
-        if (st.text == "evaluation") shown_tab_ = kTabEvaluation;
-        if (st.text == "view") shown_tab_ = kTabView;
-        if (st.text == "tour") {
-          if (step_start_frame_ == frame_index_) tour_ = Tour{true, 0, 0};
-          done = !tour_.active;
-        }
-        break;
-      case ScriptVerb::kLoad:
-        LoadSceneFile(st.text);
-        break;
-      case ScriptVerb::kSet: {
-        if (auto err = SetParameter(st.text, st.value, st.mechanism)) {
-          script_error_ = "script line " + std::to_string(st.line) + ": " + *err;
-        }
-        break;
-      }
-    }
-    if (!done) return;
-    ++script_pos_;
-    step_start_s_ = -1;
+struct App::ScriptHost final : ScriptTarget {
+  explicit ScriptHost(App& a) : app(a) {}
+  App& app;
+
+  ScriptPointer pointer() const override { return app.pointer_; }
+  void SetPointer(const ScriptPointer& p) override { app.pointer_ = p; }
+  void SetCaught(int m) override { app.caught_ = m; }
+  Eigen::Vector2d EndEffector(int m) const override { return app.session_.side(m).snap.step.p_WE; }
+  void Key(char k) override { app.Key(k); }
+  void RotateView(double dx_px, double dy_px) override {
+    app.frame_.camera.Rotate(dx_px, dy_px);
+    app.camera_touched_ = true;
   }
-}
+  void ZoomView(double steps) override {
+    app.frame_.camera.Zoom(steps);
+    app.camera_touched_ = true;
+  }
+  bool SelectCase(int m, const std::string& name) override {
+    const scenes::Scene& scene = app.session_.scene();
+    int found = -1;
+    for (std::size_t i = 0; i < scene.cases.size() && found < 0; ++i) {
+      if (scene.cases[i].name == name && mech::Index(scene.cases[i].mechanism) == m) found = static_cast<int>(i);
+    }
+    app.session_.SelectCase(found);
+    return found >= 0;
+  }
+  mech::Mode mode(int m) const override { return app.session_.side(m).mode; }
+  void SendMode(int m, const mech::Mode& mode) override { app.session_.SendMode(m, mode); }
+  bool SetLayer(const std::string& name, bool on) override {
+    MapLayerToggles& l = app.view_.layers;
+    bool* target = name == "reachable" ? &l.reachable
+                   : name == "index"    ? &l.index
+                   : name == "singular" ? &l.singular
+                   : name == "aspects"  ? &l.aspects
+                   : name == "limits"   ? &l.limits
+                   : name == "ghosts"   ? &l.ghosts
+                   : name == "legend"   ? &app.view_.legend
+                   : name == "names"    ? &app.view_.names
+                   : name == "cases"    ? &app.view_.case_points
+                                        : nullptr;
+    if (target != nullptr) *target = on;
+    return target != nullptr;
+  }
+  void ShowPanels(const std::string& what) override {
+    // Order-independent within a frame: `open` lasts long enough for a tab asked for in the same frame.
+    if (what == "open") app.open_all_frames_ = 3;
+    if (what == "friction") app.open_friction_frames_ = 3;
+    if (what == "serial") app.shown_tab_ = kSerial;
+    if (what == "fivebar") app.shown_tab_ = kFiveBar;
+    if (what == "device") app.shown_tab_ = kTabDevice;
+    if (what == "evaluation") app.shown_tab_ = kTabEvaluation;
+    if (what == "view") app.shown_tab_ = kTabView;
+  }
+  void StartTour() override { app.tour_ = Tour{true, 0, 0}; }
+  bool TourActive() const override { return app.tour_.active; }
+  void LoadScene(const std::string& path) override { app.session_.LoadSceneFile(path); }
+  std::optional<std::string> SetParameter(const std::string& key, const std::string& value, int linkage) override {
+    return app.SetParameter(key, value, linkage);
+  }
+};
 
 void App::HandleMouse() {
   const ImGuiIO& io = ImGui::GetIO();
@@ -310,10 +241,10 @@ void App::HandleMouse() {
   const int side = caught_ >= 0 ? caught_ : SideAt(*hit);
   pointer_.valid = true;
   pointer_.mechanism = side;
-  pointer_.p_W = *hit - sides_[side]->offset;
+  pointer_.p_W = *hit - session_.side(side).offset;
   if (in_view && io.MouseClicked[0]) {
     // Catch the end-effector under the pointer (within kCatchRadiusPx on the screen).
-    const auto e_px = frame_.camera.Project(vp, At(ToWorld(side, sides_[side]->snap.step.p_WE), 0));
+    const auto e_px = frame_.camera.Project(vp, At(ToWorld(side, session_.side(side).snap.step.p_WE), 0));
     if (e_px && (*e_px - mouse).norm() <= kCatchRadiusPx) caught_ = side;
   }
   if (!io.MouseDown[0]) caught_ = -1;
@@ -338,12 +269,12 @@ void App::HandleKeys() {
   bool question = false;
   for (int i = 0; i < io.InputQueueCharacters.Size; ++i) question |= io.InputQueueCharacters[i] == '?';
   if (ImGui::IsKeyPressed(kGlfwKeyF1) || question) Key('h');
-  if (show_help_ && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) show_help_ = false;
+  if (view_.help && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) view_.help = false;
 }
 
 void App::UpdatePointerDevice() {
   // The pointer drives the mouse device of the mechanism it is over; the other one is released.
-  for (auto& sp : sides_) {
+  for (auto& sp : session_.sides()) {
     Side& s = *sp;
     const bool here = pointer_.valid && pointer_.mechanism == s.index;
     const bool held = here && caught_ == s.index && pointer_.pressed;
@@ -356,7 +287,7 @@ void App::UpdatePointerDevice() {
 }
 
 void App::UpdateTrajectories() {
-  for (auto& sp : sides_) {
+  for (auto& sp : session_.sides()) {
     Side& s = *sp;
     if (!s.snap.engaged) continue;
     const Eigen::Vector2d p = s.snap.step.p_WE;
@@ -368,10 +299,10 @@ void App::UpdateTrajectories() {
 
 void App::UpdateEvaluation() {
   Evaluation& ev = *eval_;
-  if (current_case_ < 0) return;
-  const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
+  if (session_.current_case() < 0) return;
+  const scenes::StudyCase& c = session_.scene().cases[static_cast<std::size_t>(session_.current_case())];
   const int m = mech::Index(c.mechanism);
-  const Side& s = *sides_[m];
+  const Side& s = session_.side(m);
   const haptics::Snapshot& snap = s.snap;
   const Eigen::Vector2d p = snap.step.p_WE;
   if (!ev.running) {
@@ -382,7 +313,7 @@ void App::UpdateEvaluation() {
       ev.current = Trial{};
       static_cast<scenes::TrialMetrics&>(ev.current) = ev.recorder.metrics();
       ev.current.case_name = c.name;
-      ev.current.mechanism = m;
+      ev.current.mechanism = c.mechanism;
       ev.current.device = snap.device;
       ev.current.force_feedback = snap.force_feedback;
       ev.current.behaviour = s.params.behaviour;
@@ -437,9 +368,9 @@ void App::RecordTrial(const Trial& t) {
   scenes::TrialResult r;
   r.timestamp = scenes::UtcTimestamp();
   r.participant = options_.participant;
-  r.scene = scene_.path;
+  r.scene = session_.scene().path;
   r.case_name = t.case_name;
-  r.mechanism = t.mechanism == kSerial ? "serial" : "fivebar";
+  r.mechanism = std::string(mech::ToString(t.mechanism));
   r.device = std::string(haptics::ToString(t.device));
   r.force_feedback = t.force_feedback;
   r.behaviour = std::string(engine::ToString(t.behaviour));
@@ -453,11 +384,11 @@ void App::RecordTrial(const Trial& t) {
 }
 
 void App::UpdateMaps(double now_s) {
-  for (auto& sp : sides_) {
+  for (auto& sp : session_.sides()) {
     Side& s = *sp;
-    const int mode = layers_.shown_mode >= 0 ? std::min(layers_.shown_mode, s.IsSerial() ? 1 : 3) : s.ModeIndex();
+    const int mode = view_.layers.shown_mode >= 0 ? std::min(view_.layers.shown_mode, s.IsSerial() ? 1 : 3) : s.ModeIndex();
     const bool dragging = now_s - s.params_changed_s < kSliderRestSeconds;
-    s.maps.Update(s.params, dragging ? kMapCellsDragging : kMapCells, mode, s.params.rendering, layers_, s.offset,
+    s.maps.Update(s.params, dragging ? kMapCellsDragging : kMapCells, mode, s.params.rendering, view_.layers, s.offset,
                   &frame_.maps[static_cast<std::size_t>(s.index)]);
   }
 }
@@ -471,7 +402,7 @@ void App::BuildGeometry() {
 
   // Ground grid around both mechanisms.
   Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
-  for (const auto& sp : sides_) {
+  for (const auto& sp : session_.sides()) {
     lo = lo.cwiseMin(frame_.maps[static_cast<std::size_t>(sp->index)].lo);
     hi = hi.cwiseMax(frame_.maps[static_cast<std::size_t>(sp->index)].hi);
   }
@@ -480,10 +411,10 @@ void App::BuildGeometry() {
   DrawGrid(frame_.opaque, lo, hi, 0.05, std::max(0.0008, 1.0 * mpp), kGridZ, {0.26f, 0.27f, 0.30f, 1.f});
   grid_lo_ = lo;
 
-  for (const auto& sp : sides_) {
+  for (const auto& sp : session_.sides()) {
     const Side& s = *sp;
-    const int mode = layers_.shown_mode >= 0 ? std::min(layers_.shown_mode, s.IsSerial() ? 1 : 3) : s.ModeIndex();
-    s.maps.AddCurves(frame_.overlay, layers_, mode, s.offset, std::max(0.0012, 2.0 * mpp), kCurveZ);
+    const int mode = view_.layers.shown_mode >= 0 ? std::min(view_.layers.shown_mode, s.IsSerial() ? 1 : 3) : s.ModeIndex();
+    s.maps.AddCurves(frame_.overlay, view_.layers, mode, s.offset, std::max(0.0012, 2.0 * mpp), kCurveZ);
     const engine::StepOutput& st = s.snap.step;
     if (s.IsSerial()) {
       DrawSerialArm(frame_.opaque, *mech::AsSerial(s.snap.params.linkage), st.q, s.offset, kSerialLinkColour);
@@ -491,7 +422,7 @@ void App::BuildGeometry() {
       mech::FiveBarConfig c{st.q.x(), st.q.y(), st.theta3, st.theta4};
       const mech::FiveBar& fb = *mech::AsFiveBar(s.snap.params.linkage);  // the geometry in force in the loop (q belongs to it)
       DrawFiveBar(frame_.opaque, fb, c, s.offset, kFiveBarLinkColour);
-      if (layers_.ghosts) {
+      if (view_.layers.ghosts) {
         // The other assembly mode at the same actuated angles, and the other working modes at the same E.
         const auto direct = mech::SolveDirectBoth(fb, st.q);
         for (const auto& d : direct) {
@@ -511,7 +442,7 @@ void App::BuildGeometry() {
     }
     DrawCompareGhost(s);
     // Trajectory in the cue colours.
-    if (show_trajectory_ && s.trajectory.size() >= 2) {
+    if (view_.trajectory && s.trajectory.size() >= 2) {
       static thread_local std::vector<Eigen::Vector2d> pts;
       static thread_local std::vector<Rgba> cols;
       pts.clear();
@@ -533,10 +464,10 @@ void App::BuildGeometry() {
     }
   }
   // Every case's origin and target, thin and dim, when asked for (the paper shows them at once).
-  if (show_all_case_points_) {
-    for (std::size_t i = 0; i < scene_.cases.size(); ++i) {
-      if (static_cast<int>(i) == current_case_) continue;
-      const scenes::StudyCase& c = scene_.cases[i];
+  if (view_.case_points) {
+    for (std::size_t i = 0; i < session_.scene().cases.size(); ++i) {
+      if (static_cast<int>(i) == session_.current_case()) continue;
+      const scenes::StudyCase& c = session_.scene().cases[i];
       const int m = mech::Index(c.mechanism);
       const double r = std::max(0.6 * c.catch_radius, 4 * mpp);
       Rgba o = kOriginLabelColour, t = kTargetLabelColour;
@@ -546,13 +477,13 @@ void App::BuildGeometry() {
     }
   }
   // Origin (yellow) and target (pink) of the current study case.
-  if (current_case_ >= 0) {
-    const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
+  if (session_.current_case() >= 0) {
+    const scenes::StudyCase& c = session_.scene().cases[static_cast<std::size_t>(session_.current_case())];
     const int m = mech::Index(c.mechanism);
     const double r = std::max(c.catch_radius, 5 * mpp);
     frame_.overlay.AddDisc(ToWorld(m, c.p_WOrigin), r, kMarkerZ, kOriginLabelColour, 0.6 * r);
     frame_.overlay.AddDisc(ToWorld(m, c.p_WTarget), r, kMarkerZ, kTargetLabelColour, 0.6 * r);
-    const int contact = sides_[static_cast<std::size_t>(m)]->snap.step.obstacle_contact;
+    const int contact = session_.side(static_cast<std::size_t>(m)).snap.step.obstacle_contact;
     for (std::size_t i = 0; i < c.obstacles.size(); ++i) {
       const scenes::Obstacle& o = c.obstacles[i];
       frame_.transparent.AddCylinder(ToWorld(m, o.p_WC), o.radius, 0, 0.006, {0.55f, 0.55f, 0.6f, 0.45f}, 48);
@@ -569,7 +500,7 @@ void App::BuildCursor() {
   cursor_ = CursorView{};
   int m = caught_ >= 0 ? caught_ : pointer_.mechanism;
   bool stylus = false;
-  for (const auto& sp : sides_) {
+  for (const auto& sp : session_.sides()) {
     // A stylus drives its mechanism's cursor (its button catches, in the servo loop).
     if (caught_ < 0 && haptics::IsForceDevice(sp->snap.device)) {
       m = sp->index;
@@ -577,7 +508,7 @@ void App::BuildCursor() {
     }
   }
   if (m < 0 || (!pointer_.valid && caught_ < 0 && !stylus)) return;
-  const Side& s = *sides_[m];
+  const Side& s = session_.side(m);
   cursor_.mechanism = m;
   cursor_.caught = (caught_ >= 0 || stylus) && s.snap.engaged;
   if (cursor_.caught) {
@@ -610,7 +541,7 @@ void App::DrawOverlays() {
                    ImVec2(static_cast<float>(vp.x + vp.width), static_cast<float>(vp.y + vp.height)));
   // Labels under each mechanism's map.
   const char* names[2] = {"Serial RR arm", "Five-bar"};
-  for (const auto& sp : sides_) {
+  for (const auto& sp : session_.sides()) {
     const PlaneImage& img = frame_.maps[static_cast<std::size_t>(sp->index)];
     const auto px = frame_.camera.Project(vp, At({(img.lo.x() + img.hi.x()) / 2, img.lo.y()}, 0));
     if (px) {
@@ -630,7 +561,7 @@ void App::DrawOverlays() {
       }
     }
   }
-  for (const auto& sp : sides_) DrawCompareLabel(*sp, dl);
+  for (const auto& sp : session_.sides()) DrawCompareLabel(*sp, dl);
   // The cursor: a disc in the cue colour, 1x to 2x, with a dark rim so that it reads over any layer.
   if (cursor_.visible) {
     const ImVec2 c(static_cast<float>(cursor_.px.x()), static_cast<float>(cursor_.px.y()));
@@ -641,8 +572,8 @@ void App::DrawOverlays() {
   // Origin and target labels, over everything in the view (obstacles, links, the cursor): outlined text on
   // the far side of each point from the other one, with a leader line back to the point.
   case_labels_.clear();
-  if (current_case_ >= 0) {
-    const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
+  if (session_.current_case() >= 0) {
+    const scenes::StudyCase& c = session_.scene().cases[static_cast<std::size_t>(session_.current_case())];
     const int m = mech::Index(c.mechanism);
     const auto po = frame_.camera.Project(vp, At(ToWorld(m, c.p_WOrigin), kMarkerZ));
     const auto pt = frame_.camera.Project(vp, At(ToWorld(m, c.p_WTarget), kMarkerZ));
@@ -664,10 +595,10 @@ void App::DrawOverlays() {
       label(*pt, d, kTargetLabelColour, "target");
     }
   }
-  if (show_all_case_points_) {
-    for (std::size_t i = 0; i < scene_.cases.size(); ++i) {
-      if (static_cast<int>(i) == current_case_) continue;
-      const scenes::StudyCase& c = scene_.cases[i];
+  if (view_.case_points) {
+    for (std::size_t i = 0; i < session_.scene().cases.size(); ++i) {
+      if (static_cast<int>(i) == session_.current_case()) continue;
+      const scenes::StudyCase& c = session_.scene().cases[i];
       const int m = mech::Index(c.mechanism);
       for (int end = 0; end < 2; ++end) {
         const auto p = frame_.camera.Project(vp, At(ToWorld(m, end == 0 ? c.p_WOrigin : c.p_WTarget), kMarkerZ));
@@ -687,13 +618,13 @@ void App::DrawOverlays() {
     dl->AddText(ImVec2(a.x + 8, a.y + 6), IM_COL32(255, 255, 255, 255), text.c_str());
     banner_y += size.y + 18;
   };
-  if (!scene_error_.empty()) {
-    banner("Scene not loaded: " + scene_error_ + "  (still showing " +
-           (scene_.path == "<default>" ? std::string("the default scene") : scene_.path) + ")");
+  if (!session_.scene_error().empty()) {
+    banner("Scene not loaded: " + session_.scene_error() + "  (still showing " +
+           (session_.scene().path == "<default>" ? std::string("the default scene") : session_.scene().path) + ")");
   }
-  if (!device_error_.empty()) banner("Device: " + device_error_);
+  if (!session_.device_error().empty()) banner("Device: " + session_.device_error());
   // A force error pauses the forces (the stylus stays): said while it lasts, gone when they resume.
-  for (const auto& sp : sides_) {
+  for (const auto& sp : session_.sides()) {
     if (sp->snap.notice != haptics::Notice::kForcesPaused) continue;
     std::string text = sp->IsSerial() ? "serial arm: " : "five-bar: ";
     text += sp->snap.message;
@@ -702,8 +633,20 @@ void App::DrawOverlays() {
   dl->PopClipRect();
 }
 
+// Dear ImGui's example loop, inside one frame: new frame, input, the state it moves, the view, the panels,
+// then what goes out (the renderer draws frame() and ImGui's draw data afterwards).
 void App::BuildFrame(double now_s) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto build_start = std::chrono::steady_clock::now();
+  NewFrame(now_s);
+  Input(now_s);
+  Update(now_s);
+  BuildView();
+  if (show_panels_) DrawPanels();
+  DrawHelp();
+  EndFrame(now_s, build_start);
+}
+
+void App::NewFrame(double now_s) {
   const ImGuiIO& io = ImGui::GetIO();
   const double dt = now_s - last_now_s_;
   if (frame_index_ > 0 && dt > 0) graphics_rate_hz_ = 0.9 * graphics_rate_hz_ + 0.1 / dt;
@@ -723,25 +666,35 @@ void App::BuildFrame(double now_s) {
       camera_touched_ = true;
     }
   }
-  ReadSnapshots();
-  StepScript(now_s);
+}
+
+void App::Input(double now_s) {
+  session_.ReadSnapshots();
+  ScriptHost host(*this);
+  script_.Step(now_s, frame_index_, host);
   HandleMouse();
   HandleKeys();
   UpdatePointerDevice();
+}
+
+void App::Update(double now_s) {
   UpdateTrajectories();
   UpdateEvaluation();
   UpdateMaps(now_s);
+}
+
+void App::BuildView() {
   BuildGeometry();
   BuildCursor();
   DrawOverlays();
   DrawLegends();
   DrawNames();
-  if (show_panels_) DrawPanels();
-  DrawHelp();
-  FlushCommands(now_s);
-  ++frame_index_;
+}
 
-  const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+void App::EndFrame(double now_s, std::chrono::steady_clock::time_point build_start) {
+  session_.FlushCommands(now_s);
+  ++frame_index_;
+  const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - build_start).count();
   if (frame_build_times_.size() < kFrameTimesMax) frame_build_times_.push_back(build);
 }
 

@@ -25,7 +25,9 @@
 #include "kinhaptics/scenes/scene.h"
 #include "kinhaptics/scenes/trial_recorder.h"
 #include "map_layers.h"
+#include "panels.h"
 #include "script.h"
+#include "script_player.h"
 #include "session.h"
 
 struct ImDrawList;
@@ -53,18 +55,6 @@ struct CursorView {
   bool hides_system_pointer = false;
 };
 
-/// A finished (or abandoned) trial of the evaluation (paper section 4.4): what, how, and the metrics a
-/// scenes::TrialRecorder took from the frames' snapshots (the GUI samples the loop once a frame; the runner
-/// every tick).
-struct Trial : scenes::TrialMetrics {
-  std::string case_name;
-  int mechanism = kSerial;
-  haptics::DeviceKind device = haptics::DeviceKind::kMouse;
-  bool force_feedback = true;
-  engine::Behaviour behaviour = engine::Behaviour::kKinematic;
-  bool reached = false;
-};
-
 struct AppOptions {
   std::string scene_path;        ///< empty: the built-in default scene
   std::string results_path = "kinhaptics_results.csv";  ///< editable in the Evaluation panel
@@ -88,9 +78,9 @@ class App {
   const FrameGeometry& frame() const { return frame_; }
 
   /// Replays a script from the next frame on.
-  void SetScript(std::vector<ScriptStep> steps);
+  void SetScript(std::vector<ScriptStep> steps) { script_.Load(std::move(steps)); }
   /// True when no script is loaded or it has run to its end.
-  bool ScriptDone() const { return script_pos_ >= script_.size(); }
+  bool ScriptDone() const { return script_.Done(); }
 
   /// Loads a scene file; on error keeps the current scene and shows the loader's one line. True when loaded.
   bool LoadSceneFile(const std::string& path) { return session_.LoadSceneFile(path); }
@@ -132,24 +122,20 @@ class App {
   using Side = Session::Side;
   struct Evaluation;
 
-  // Scene and loops: the session's (session.h), called by their old names from the frame's parts.
-  void ApplyScene(const scenes::Scene& scene) { session_.ApplyScene(scene); }
-  void SendParams(int m) { session_.SendParams(m); }
-  engine::SimulationParams LoopParams(const Side& s) const { return session_.LoopParams(s); }
-  haptics::WorkspaceMapping StylusMapping(const Side& s) const { return session_.StylusMapping(s); }
-  bool SendMode(int m, const engine::Mode& mode) { return session_.SendMode(m, mode); }
-  void SendReset(int m, const Eigen::Vector2d& p_W, const engine::Mode& mode) { session_.SendReset(m, p_W, mode); }
-  void SelectCase(int index) { session_.SelectCase(index); }
-  // Per frame.
-  void ReadSnapshots() { session_.ReadSnapshots(); }
-  void StepScript(double now_s);
+  // The frame's pieces, in BuildFrame's order.
+  void NewFrame(double now_s);     ///< timing, the view's rectangle, the start view for the display's size
+  void Input(double now_s);        ///< snapshots in; the script, or the mouse and the keys; the pointer's device
+  void Update(double now_s);       ///< trajectories, the trial being timed, the maps
+  void BuildView();                ///< the 3-D geometry for the renderer, the cursor, the view's overlays
+  void EndFrame(double now_s, std::chrono::steady_clock::time_point build_start);  ///< commands out, build time
+  // The script player's target: the App's pointer, view, panels and parameters (app.cpp).
+  struct ScriptHost;
   void HandleMouse();
   void HandleKeys();
   void UpdatePointerDevice();
   void UpdateEvaluation();
   void UpdateTrajectories();
   void UpdateMaps(double now_s);
-  void FlushCommands(double now_s) { session_.FlushCommands(now_s); }
   void BuildGeometry();
   void BuildCursor();
   void DrawOverlays();
@@ -157,19 +143,9 @@ class App {
   // scenes/legend.h, with the active definer's name and its 0..1 scale.
   std::vector<const scenes::LegendEntry*> LegendShown(int m) const;
   void DrawLegends();
-  // Panels (panels.cpp).
+  // The panel window (panels.cpp): the tab bar, the tour, and the panels of panels.h over the session.
+  struct PanelHost;
   void DrawPanels();
-  void PanelParameters(int m);
-  void PanelKinematics(int m);
-  void PanelDefiners(int m);
-  void PanelFriction(int m);
-  void PanelModes(int m);
-  void PanelBehaviour(int m);
-  void PanelDevice();
-  void PanelCases();
-  void PanelEvaluation();
-  void PanelView();
-  void PanelRates();
   // The compare ghost (compare_view.cpp): the other behaviour from the same proxy.
   enum class CompareTrialStep { kStart, kUpdate, kEnd };
   std::optional<std::string> SetCompare(int m, const std::string& value);  ///< "on" | "off"
@@ -219,30 +195,13 @@ class App {
   std::array<char, 128> participant_edit_{};
   std::unique_ptr<Evaluation> eval_;
   Session session_;
-  // The session's state under the names the frame's parts use (references into session_).
-  const scenes::Scene& scene_ = session_.scene();
-  std::string& scene_error_ = session_.scene_error();
-  const std::string& device_error_ = session_.device_error();
-  std::unique_ptr<Side> (&sides_)[2] = session_.sides();
-  const std::unique_ptr<haptics::Device>& stylus_ = session_.stylus();
-  const std::string& haply_ports_ = session_.haply_ports();
-  std::string& stylus_status_ = session_.stylus_status();
-  bool& force_feedback_ = session_.force_feedback();
-  const bool& stylus_found_ = session_.stylus_found();
-  const int& stylus_side_ = session_.stylus_side();
-  const int& current_case_ = session_.current_case();
 
   // View.
   FrameGeometry frame_;
   Camera default_camera_;
   Eigen::Vector2d default_camera_size_ = Eigen::Vector2d::Zero();  ///< display size default_camera_ was made for [px]
   bool camera_touched_ = false;   ///< rotated or zoomed since the last reset
-  MapLayerToggles layers_;
-  bool show_trajectory_ = true;
-  bool show_legend_ = true;
-  bool show_help_ = false;
-  bool show_names_ = false;
-  bool show_all_case_points_ = false;  ///< the origin and target of every case, not only the chosen one
+  ViewToggles view_;
   Eigen::Vector2d grid_lo_ = Eigen::Vector2d::Zero();  ///< the grid's corner nearest the viewer, world [m]  ///< joint and link names (A1, A2, B1, B2, E, theta1, theta2) in the view
   std::vector<UndoEntry> undo_;
   bool undoing_ = false;
@@ -288,25 +247,14 @@ class App {
   } tour_;
 
   // Pointer: from the mouse, or from the script while one runs.
-  struct Pointer {
-    bool valid = false;
-    int mechanism = -1;
-    Eigen::Vector2d p_W = Eigen::Vector2d::Zero();
-    bool pressed = false;
-  } pointer_;
+  ScriptPointer pointer_;
   int caught_ = -1;                                        ///< mechanism being dragged, -1 none
   Eigen::Vector2d grab_offset_W_ = Eigen::Vector2d::Zero();  ///< E - pointer at the catch [m]
   CursorView cursor_;
   bool rotating_ = false, zooming_ = false;
   Eigen::Vector2d last_mouse_px_ = Eigen::Vector2d::Zero();
 
-  // Script.
-  std::vector<ScriptStep> script_;
-  std::size_t script_pos_ = 0;
-  double step_start_s_ = -1;
-  int step_start_frame_ = 0;
-  Eigen::Vector2d move_from_W_ = Eigen::Vector2d::Zero();
-  std::string script_error_;
+  ScriptPlayer script_;
 
   // Timing.
   int frame_index_ = 0;

@@ -26,11 +26,11 @@ nlohmann::json LengthsJson(const mech::Linkage& l) {
 
 std::vector<std::string> App::VisibleErrors() const {
   std::vector<std::string> out;
-  if (!scene_error_.empty()) out.push_back(scene_error_);
-  if (!script_error_.empty()) out.push_back(script_error_);
+  if (!session_.scene_error().empty()) out.push_back(session_.scene_error());
+  if (!script_.error().empty()) out.push_back(script_.error());
   if (!results_error_.empty()) out.push_back(results_error_);
-  if (!device_error_.empty()) out.push_back(device_error_);
-  for (const auto& sp : sides_) {
+  if (!session_.device_error().empty()) out.push_back(session_.device_error());
+  for (const auto& sp : session_.sides()) {
     if (!sp->input_error.empty()) out.push_back(sp->input_error);
     if (!sp->mode_refusal.empty()) out.push_back(sp->mode_refusal);
   }
@@ -44,19 +44,19 @@ std::string App::StatusJson() const {
   };
   json j;
   j["frames"] = frame_index_;
-  j["scene"] = scene_.path;
-  j["case"] = current_case_ >= 0 ? scene_.cases[static_cast<std::size_t>(current_case_)].name : "";
-  j["case_mechanism"] = current_case_ >= 0 ? std::string(engine::ToString(scene_.cases[static_cast<std::size_t>(current_case_)].mechanism)) : "";
+  j["scene"] = session_.scene().path;
+  j["case"] = session_.current_case() >= 0 ? session_.scene().cases[static_cast<std::size_t>(session_.current_case())].name : "";
+  j["case_mechanism"] = session_.current_case() >= 0 ? std::string(engine::ToString(session_.scene().cases[static_cast<std::size_t>(session_.current_case())].mechanism)) : "";
   {
-    json st = {{"found", stylus_found_}, {"status", stylus_status_}};
-    if (stylus_) st["kind"] = std::string(haptics::ToString(stylus_->kind()));  // "stylus" or "haply"
-    if (stylus_found_) {
-      const Side& s = *sides_[stylus_side_];
-      const haptics::WorkspaceMapping map = StylusMapping(s);
-      st["side"] = stylus_side_ == kSerial ? "serial" : "fivebar";
+    json st = {{"found", session_.stylus_found()}, {"status", session_.stylus_status()}};
+    if (session_.stylus()) st["kind"] = std::string(haptics::ToString(session_.stylus()->kind()));  // "stylus" or "haply"
+    if (session_.stylus_found()) {
+      const Side& s = session_.side(session_.stylus_side());
+      const haptics::WorkspaceMapping map = session_.StylusMapping(s);
+      st["side"] = std::string(mech::ToString(s.kind()));
       st["scale"] = map.scale;
       st["offset_W"] = {map.offset_W.x(), map.offset_W.y()};
-      st["max_scene_stiffness"] = haptics::MaxSceneStiffness(map, stylus_->info());
+      st["max_scene_stiffness"] = haptics::MaxSceneStiffness(map, session_.stylus()->info());
       st["loop_device"] = std::string(haptics::ToString(s.snap.device));
       st["loop_coupler_stiffness"] = s.snap.params.coupler.stiffness;
       st["loop_friction_stiffness"] = s.snap.params.friction_stiffness;
@@ -73,11 +73,11 @@ std::string App::StatusJson() const {
   j["trial_abandoned"] = eval_->abandoned;
   j["trials_abandoned"] = eval_->abandoned_count;
   j["refusal_rgb"] = rgb(kRefusalBackground);
-  j["help_shown"] = show_help_;
+  j["help_shown"] = view_.help;
   j["undo_depth"] = undo_.size();
   j["undo_status"] = undo_status_;
-  j["names_shown"] = show_names_;
-  j["all_case_points"] = show_all_case_points_;
+  j["names_shown"] = view_.names;
+  j["all_case_points"] = view_.case_points;
   {
     json labels = json::array();
     for (const CaseLabel& l : case_labels_) labels.push_back({{"text", l.text}, {"rect", l.rect}, {"rgb", rgb(l.colour)}});
@@ -98,26 +98,26 @@ std::string App::StatusJson() const {
                  {"definer", cursor_.definer},
                  {"rgb", rgb(cursor_.colour)}};
   json traj = json::object();
-  for (const auto& sp : sides_) {
+  for (const auto& sp : session_.sides()) {
     json pts = json::array();
     const std::size_t n = sp->trajectory.size();
     const std::size_t step = std::max<std::size_t>(1, n / 60);
     // Samples at the middle of a segment, in the colour the ribbon gives that segment (its end point's).
-    for (std::size_t i = 0; show_trajectory_ && i + 1 < n; i += step) {
+    for (std::size_t i = 0; view_.trajectory && i + 1 < n; i += step) {
       const TrajectoryPoint& a = sp->trajectory[i];
       const TrajectoryPoint& b = sp->trajectory[i + 1];
       const auto px = frame_.camera.Project(frame_.view, At(ToWorld(sp->index, (a.p_W + b.p_W) / 2), kTrajectoryZ));
       if (!px) continue;
       pts.push_back({{"px", {px->x(), px->y()}}, {"definer", b.definer}, {"rgb", rgb(DefinerColour(b.definer))}});
     }
-    traj[sp->index == kSerial ? "serial" : "fivebar"] = pts;
+    traj[std::string(mech::ToString(sp->kind()))] = pts;
   }
   j["trajectory"] = traj;
   json mechs = json::object();
-  for (const auto& sp : sides_) {
+  for (const auto& sp : session_.sides()) {
     const auto e = frame_.camera.Project(frame_.view, At(ToWorld(sp->index, sp->snap.step.p_WE), 0));
     const auto b = frame_.camera.Project(frame_.view, At(sp->offset, 0));
-    mechs[sp->index == kSerial ? "serial" : "fivebar"] = {
+    mechs[std::string(mech::ToString(sp->kind()))] = {
         {"p_WE", {sp->snap.step.p_WE.x(), sp->snap.step.p_WE.y()}},
         {"e_px", e ? json::array({e->x(), e->y()}) : json()},
         {"base_px", b ? json::array({b->x(), b->y()}) : json()},
@@ -136,20 +136,20 @@ std::string App::StatusJson() const {
   j["errors"] = VisibleErrors();
   {
     json legend = json::object(), rects = json::object();
-    for (const auto& sp : sides_) {
+    for (const auto& sp : session_.sides()) {
       json names = json::array(), entries = json::array();
       for (const scenes::LegendEntry* e : LegendShown(sp->index)) {
         if (names.empty() || names.back() != e->layer) names.push_back(std::string(e->layer));
         entries.push_back(std::string(e->key));
       }
       const char* key = sp->IsSerial() ? "serial" : "fivebar";
-      legend[key] = show_legend_ ? names : json::array();
-      rects[key] = {{"rect", legend_rect_[static_cast<std::size_t>(sp->index)]}, {"entries", show_legend_ ? entries : json::array()}};
+      legend[key] = view_.legend ? names : json::array();
+      rects[key] = {{"rect", legend_rect_[static_cast<std::size_t>(sp->index)]}, {"entries", view_.legend ? entries : json::array()}};
     }
     j["legend"] = legend;
     j["legend_boxes"] = rects;
-    j["layers"] = {{"reachable", layers_.reachable}, {"index", layers_.index},   {"singular", layers_.singular},
-                   {"aspects", layers_.aspects},     {"limits", layers_.limits}, {"ghosts", layers_.ghosts}};
+    j["layers"] = {{"reachable", view_.layers.reachable}, {"index", view_.layers.index},   {"singular", view_.layers.singular},
+                   {"aspects", view_.layers.aspects},     {"limits", view_.layers.limits}, {"ghosts", view_.layers.ghosts}};
   }
   json panels = json::array();
   for (const PanelHeader& h : panel_headers_) {
