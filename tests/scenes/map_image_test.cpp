@@ -94,7 +94,7 @@ TEST(MapImageTest, SerialIndexCellsAreGreenInsideRedNearTheCirclesGreyOutside) {
 TEST(MapImageTest, IndexColoursMatchTheCellByCellRuleOnRoundingEdges) {
   constexpr int kSteps = 1024;
   mech::WorkspaceMap map;
-  map.mechanism = mech::MapMechanism::kSerial;
+  map.mechanism = mech::MechanismKind::kSerial;
   map.nx = 103;
   map.ny = 40;
   map.modes.resize(2);
