@@ -29,7 +29,9 @@ constexpr std::uint8_t kTypeTorques = 2;
 constexpr std::size_t kAnswerBytes = 1 + 4 * 2;  // id + two encoder angles
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr double kMaxAngleDeg = 3600.0;  // ten turns: beyond it an "angle" is garbage
-constexpr double kProbeTimeout = 0.05;   // Open(): the first answer may take this long [s]
+// Open(): the first answer may take this long [s]. Not in the servo loop: generous, since a desktop loaded by
+// software rendering and parallel builds starved the stand-in board's thread for over 50 ms in the GUI tests.
+constexpr double kProbeTimeout = 0.25;
 
 // Guards HaplyDevice::message_ (written by Open() and by the I/O thread's single fault, read by the GUI).
 std::mutex& MessageMutex() {
