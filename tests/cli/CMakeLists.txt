@@ -9,6 +9,7 @@ gtest_discover_tests(cli_kinematics_test DISCOVERY_MODE PRE_TEST)
 # The parameter flags through the parameter table (cli_params.cpp); links scenes for FindParam.
 add_executable(cli_params_test cli_params_test.cpp)
 target_link_libraries(cli_params_test PRIVATE kinhaptics::scenes kinhaptics::options GTest::gtest_main)
-target_compile_definitions(cli_params_test PRIVATE KINHAPTICS_HEADLESS="$<TARGET_FILE:kinhaptics-headless>")
+target_compile_definitions(cli_params_test PRIVATE KINHAPTICS_HEADLESS_BIN="$<TARGET_FILE:kinhaptics-headless>"
+  KINHAPTICS_SCENES_SOURCE_DIR="${PROJECT_SOURCE_DIR}/scenes")  # tests/scenes/test_util.h
 add_dependencies(cli_params_test kinhaptics-headless)
 gtest_discover_tests(cli_params_test DISCOVERY_MODE PRE_TEST WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

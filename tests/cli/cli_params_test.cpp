@@ -10,28 +10,14 @@
 #include <ostream>
 #include <string>
 
+#include "../scenes/test_util.h"
 #include "kinhaptics/scenes/params.h"
 
 namespace {
 
-struct Result {
-  int exit_code = -1;
-  std::string out;
-};
-
-// Runs the headless binary; stderr only when errors_only (stdout dropped), else stdout.
-Result RunHeadless(const std::string& args, bool errors_only) {
-  const std::string cmd =
-      std::string(KINHAPTICS_HEADLESS) + " " + args + (errors_only ? " 2>&1 1>/dev/null" : " 2>/dev/null");
-  Result r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) r.out += buf.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+// The scenes tests' runner: stderr only when its second argument is true, else stdout.
+using Result = kinhaptics::scenes::test::Process;
+using kinhaptics::scenes::test::RunHeadless;
 
 struct BadFlag {
   const char* name;  // the test's name
