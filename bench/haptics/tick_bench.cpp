@@ -94,7 +94,9 @@ void Report(const char* name, kh::engine::MechanismKind kind, kh::engine::Behavi
 // The same tick at the servo cadence: one per millisecond on absolute deadlines, the thread asleep in between
 // (clock_nanosleep, as the Haply's I/O thread and the loop's own thread do) or spinning on the clock. What a
 // tick costs once its caches have gone cold in a millisecond of sleep, apart from any device.
-void ReportPaced(const char* name, int ticks, bool spin) {
+// spin_us: how long before each deadline the thread stops sleeping and spins on the clock (0: asleep until the
+// deadline; 1000: spinning the whole period).
+void ReportPaced(const char* name, int ticks, int spin_us) {
   Rig rig(kh::engine::MechanismKind::kFiveBar, kh::engine::Behaviour::kDynamic);
   for (int i = 0; i < 2000; ++i) rig.Tick();  // warm-up
   std::vector<double> wall(static_cast<std::size_t>(ticks));
@@ -106,7 +108,17 @@ void ReportPaced(const char* name, int ticks, bool spin) {
       next.tv_nsec -= 1000000000;
       ++next.tv_sec;
     }
-    if (spin) {
+    if (spin_us > 0) {
+      if (spin_us < 1000) {
+        timespec early = next;
+        early.tv_nsec -= spin_us * 1000L;
+        if (early.tv_nsec < 0) {
+          early.tv_nsec += 1000000000;
+          --early.tv_sec;
+        }
+        while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &early, nullptr) != 0) {
+        }
+      }
       timespec now{};
       do {
         clock_gettime(CLOCK_MONOTONIC, &now);
@@ -127,7 +139,7 @@ void ReportPaced(const char* name, int ticks, bool spin) {
 
 // The Haply against the stand-in board, the hand walking a 6 mm square about the box's centre; the servo loop
 // (five-bar, dynamic) ticks inside the device's I/O thread (LoopClock::kDeviceScheduler).
-void ReportHaply(double seconds) {
+void ReportHaply(double seconds, bool busy_wait) {
   kh::testing::FakeHaplyConfig bc;
   for (int i = 0; i <= 4 * static_cast<int>(seconds); ++i) {
     // 6 mm of the handle = 3 cm of the scene at the fitted scale 5: the scripted bench's square.
@@ -142,6 +154,7 @@ void ReportHaply(double seconds) {
   kh::haptics::HaplyParams hp;
   hp.port = board.port();
   hp.measure_cpu_time = true;
+  hp.busy_wait = busy_wait;
   hp.stall_timeout = 2.0;  // a machine shared with parallel builds starves threads beyond the default 0.2 s
   kh::haptics::HaplyDevice dev(hp);
   if (!dev.Open()) {
@@ -167,7 +180,8 @@ void ReportHaply(double seconds) {
                 static_cast<unsigned long long>(h.count()), h.Percentile(0.5) * 1e6, h.Percentile(0.99) * 1e6,
                 h.Percentile(0.999) * 1e6, h.max() * 1e6);
   };
-  std::printf("Haply (stand-in board on a pty, %.0f s, servo tick inside the I/O thread, 1 us bins):\n", seconds);
+  std::printf("Haply (stand-in board on a pty, %.0f s, servo tick inside the I/O thread, I/O thread %s, 1 us bins):\n",
+              seconds, busy_wait ? "spinning (busy_wait)" : "asleep between exchanges");
   line("exchange without the answer wait (tick incl.)", dev.exchange_compute());
   line("same, I/O thread CPU time (cpu)", dev.exchange_cpu());
   line("  of it: serial syscalls (kernel, pty)", dev.exchange_syscalls());
@@ -201,7 +215,20 @@ BENCHMARK(BM_TickFiveBarDynamicWithKinematicGhost);
 
 }  // namespace
 
+// KINHAPTICS_BENCH_TICKS_ONLY=N: only N five-bar dynamic ticks after the warm-up, then exit; for counting the
+// tick's instructions, which do not depend on the machine's load (valgrind --tool=callgrind
+// --toggle-collect='*TicksOnly*'), before and after a change.
+__attribute__((noinline)) void TicksOnly(Rig& rig, int n) {
+  for (int i = 0; i < n; ++i) rig.Tick();
+}
+
 int main(int argc, char** argv) {
+  if (const char* only = std::getenv("KINHAPTICS_BENCH_TICKS_ONLY")) {
+    Rig rig(kh::engine::MechanismKind::kFiveBar, kh::engine::Behaviour::kDynamic);
+    for (int i = 0; i < 2000; ++i) rig.Tick();  // warm-up, as Report's
+    TicksOnly(rig, std::max(1, std::atoi(only)));
+    return 0;
+  }
   int ticks = 100000;
   if (argc > 1 && argv[1][0] != '-') {
     ticks = std::max(1000, std::atoi(argv[1]));
@@ -218,10 +245,14 @@ int main(int argc, char** argv) {
   Report("serial dyn + kin ghost", kh::engine::MechanismKind::kSerial, kh::engine::Behaviour::kDynamic, ticks, true);
   Report("serial kin + dyn ghost", kh::engine::MechanismKind::kSerial, kh::engine::Behaviour::kKinematic, ticks, true);
   std::printf("The five-bar dynamic tick at 1 kHz (one per ms, absolute deadlines):\n");
-  ReportPaced("fivebar dyn, asleep between", std::min(ticks, 10000), false);
-  ReportPaced("fivebar dyn, spinning between", std::min(ticks, 10000), true);
+  ReportPaced("fivebar dyn, asleep between", std::min(ticks, 10000), 0);
+  ReportPaced("fivebar dyn, spin last 50 us", std::min(ticks, 10000), 50);
+  ReportPaced("fivebar dyn, spin last 200 us", std::min(ticks, 10000), 200);
+  ReportPaced("fivebar dyn, spinning between", std::min(ticks, 10000), 1000);
   const char* haply_s = std::getenv("KINHAPTICS_BENCH_HAPLY_SECONDS");
-  ReportHaply(haply_s != nullptr ? std::max(1.0, std::atof(haply_s)) : 10.0);
+  const double haply_seconds = haply_s != nullptr ? std::max(1.0, std::atof(haply_s)) : 10.0;
+  ReportHaply(haply_seconds, false);
+  ReportHaply(haply_seconds, true);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

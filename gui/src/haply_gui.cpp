@@ -8,9 +8,10 @@
 
 namespace kinhaptics::gui {
 
-haptics::HaplyParams HaplyParamsFor(const std::string& port) {
+haptics::HaplyParams HaplyParamsFor(const std::string& port, bool spin) {
   haptics::HaplyParams p;
   p.port = port;
+  p.busy_wait = spin;
   p.stall_timeout = HaplyStallTimeout();
   return p;
 }

@@ -26,7 +26,7 @@ Session::Session(const SessionOptions& options) : options_(options) {
   }
   haply_ports_ = HaplyPortsText();
   if (!options_.haply_port.empty()) {
-    stylus_ = std::make_unique<haptics::HaplyDevice>(HaplyParamsFor(options_.haply_port));
+    stylus_ = std::make_unique<haptics::HaplyDevice>(HaplyParamsFor(options_.haply_port, options_.haply_spin));
     stylus_found_ = stylus_->Open();
     stylus_status_ = StylusStatus();
     stylus_side_ = kFiveBar;  // a planar five-bar felt through a five-bar

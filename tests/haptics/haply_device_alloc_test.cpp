@@ -18,12 +18,14 @@ namespace {
 
 using kinhaptics::testing::AllocationCount;
 
-long AllocationsWhileTicking(LoopClock clock) {
+long AllocationsWhileTicking(LoopClock clock, bool spin = false) {
   testing::FakeHaplyConfig bc;
   bc.hand = {{0.0, {0.0, 0.08}}, {0.4, {0.04, 0.11}}, {0.8, {0.0, 0.08}}, {1.2, {0.04, 0.11}}};
   testing::FakeHaplyBoard board(bc);
   EXPECT_TRUE(board.Start());
-  HaplyDevice dev(testing::ParamsFor(board));  // not a stall test (see haply_rig.h)
+  HaplyParams params = testing::ParamsFor(board);  // not a stall test (see haply_rig.h)
+  params.busy_wait = spin;
+  HaplyDevice dev(params);
   EXPECT_TRUE(dev.Open()) << dev.message();
   MouseDevice mouse;
   ServoLoop loop(testing::StylusLoopConfig(dev), ServoDevices{&mouse, nullptr, &dev});
@@ -66,6 +68,10 @@ TEST(HaplyAllocTest, TickOnItsOwnThreadAndTheExchangesAllocateNothing) {
 
 TEST(HaplyAllocTest, TickInsideTheExchangeAllocatesNothing) {
   EXPECT_EQ(AllocationsWhileTicking(LoopClock::kDeviceScheduler), 0);
+}
+
+TEST(HaplyAllocTest, TickInsideASpinningExchangeAllocatesNothing) {
+  EXPECT_EQ(AllocationsWhileTicking(LoopClock::kDeviceScheduler, true), 0);
 }
 
 }  // namespace
