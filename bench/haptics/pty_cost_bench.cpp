@@ -3,6 +3,9 @@
 // there (EAGAIN), ioctl(TIOCOUTQ), write() of a 10-byte packet (which wakes the board), poll + read of the answer;
 // each exchange after a 0.9 ms sleep, as the I/O thread's. Run it under `taskset -c 0` with WORK_NS = 20000 to
 // see the board's work land inside the write when both threads share a core (wake-up preemption).
+// First, the price of any syscall on this machine (getppid, which does nothing): a virtual machine that traps
+// syscalls (this project's test VM: about 1.5 us, against 0.05 to 0.2 us on bare metal) pays it on each of the
+// exchange's four.
 // Usage: haptics_pty_cost_bench [WORK_NS]
 #include <pty.h>
 #include <poll.h>
@@ -17,6 +20,7 @@
 #include <atomic>
 #include <vector>
 #include <cstdlib>
+#include <sys/syscall.h>
 static long long ns() { timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec * 1000000000LL + t.tv_nsec; }
 static void pr(const char* w, std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -26,6 +30,12 @@ static void pr(const char* w, std::vector<double> v) {
 long long work_ns = 0;
 int main(int argc, char** argv) {
   if (argc > 1) work_ns = std::atoll(argv[1]);
+  {
+    const int k = 200000;
+    const long long a = ns();
+    for (int i = 0; i < k; ++i) syscall(SYS_getppid);
+    std::printf("%-34s mean   %6.2f us\n", "a syscall that does nothing", static_cast<double>(ns() - a) * 1e-3 / k);
+  }
   int m, s;
   if (openpty(&m, &s, nullptr, nullptr, nullptr) != 0) return 1;
   termios t; tcgetattr(s, &t); cfmakeraw(&t); tcsetattr(s, TCSANOW, &t);

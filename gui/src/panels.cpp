@@ -594,10 +594,11 @@ void PanelDevice(PanelUi& ui, Session& session, const std::string& haply_port) {
     ImGui::Text("its forces: %.2f N continuous, %.2f N peak", session.stylus()->info().max_continuous_force,
                 session.stylus()->info().max_peak_force);
     if (lp.coupler.stiffness < s.params.coupler.stiffness) {
-      ImGui::TextWrapped("coupler K %.0f -> %.0f N/m, friction spring %.0f N/m: felt at %.0f N/m, half the %s' "
+      ImGui::TextWrapped("coupler K %.0f -> %.0f N/m, friction spring %.0f N/m: felt at %.0f N/m, half the %s%s "
                          "%.0f N/m",
                          s.params.coupler.stiffness, lp.coupler.stiffness, lp.friction_stiffness,
                          std::max(lp.coupler.stiffness, lp.friction_stiffness) * map.scale, dev.c_str(),
+                         !dev.empty() && dev.back() == 's' ? "'" : "'s",  // the stylus', the haply's
                          session.stylus()->info().max_stiffness);
     }
   }

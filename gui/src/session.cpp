@@ -291,7 +291,12 @@ void Session::MoveStylusTo(int side) {
 
 std::string Session::StylusStatus() const {
   if (!stylus_) return "not probed";
-  if (stylus_found_) return std::string("found: ") + stylus_->info().name;
+  if (stylus_found_) {
+    std::string found = std::string("found: ") + stylus_->info().name;
+    const auto* haply = dynamic_cast<const haptics::HaplyDevice*>(stylus_.get());
+    if (haply != nullptr && haply->params().busy_wait) found += ", I/O thread spinning (--haply-spin)";
+    return found;
+  }
   std::string why(haptics::ToString(stylus_->error()));
   if (const auto* haply = dynamic_cast<const haptics::HaplyDevice*>(stylus_.get())) why += ": " + haply->message();
   return "not found (" + why + ")";
