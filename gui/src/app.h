@@ -146,11 +146,8 @@ class App {
   // The panel window (panels.cpp): the tab bar, the tour, and the panels of panels.h over the session.
   struct PanelHost;
   void DrawPanels();
-  // The compare ghost (compare_view.cpp): the other behaviour from the same proxy.
+  // The compare ghost (compare_view.cpp): the other behaviour from the same proxy (its panel: panels.h).
   enum class CompareTrialStep { kStart, kUpdate, kEnd };
-  std::optional<std::string> SetCompare(int m, const std::string& value);  ///< "on" | "off"
-  double CompareDistance(const Side& s) const;  ///< |E - ghost E| [m]
-  void PanelCompare(int m);
   void DrawCompareGhost(const Side& s);
   void DrawCompareLabel(const Side& s, ImDrawList* dl);
   void UpdateCompareTrial(const Side& s, CompareTrialStep step);

@@ -10,6 +10,7 @@
 #include "app_state.h"
 #include "draw.h"
 #include "kinhaptics/haptics/compare_ghost.h"
+#include "panels.h"
 
 namespace kinhaptics::gui {
 namespace {
@@ -22,27 +23,18 @@ constexpr ImU32 kGhostText = IM_COL32(115, 230, 255, 255);
 
 const char* BehaviourName(engine::Behaviour b) { return b == engine::Behaviour::kKinematic ? "kinematic" : "dynamic"; }
 
+// |E - ghost E| [m].
+double CompareDistance(const Session::Side& s) { return (s.snap.step.p_WE - s.snap.ghost.p_WE).norm(); }
+
 }  // namespace
 
-std::optional<std::string> App::SetCompare(int m, const std::string& value) {
-  const char* field = m == kSerial ? "serial.compare" : "fivebar.compare";
-  if (value != "on" && value != "off") return std::string(field) + ": expected on or off, got '" + value + "'";
-  Side& s = session_.side(m);
-  s.compare = value == "on";
-  s.loop->Send(haptics::Command::SetCompare(s.compare));
-  return std::nullopt;
-}
-
-double App::CompareDistance(const Side& s) const { return (s.snap.step.p_WE - s.snap.ghost.p_WE).norm(); }
-
-void App::PanelCompare(int m) {
-  Side& s = session_.side(m);
-  ImGui::PushID(700 + m);
+void PanelCompare(Session& session, const Session::Side& s) {
+  ImGui::PushID(700 + s.index);
   const engine::Behaviour other = haptics::Other(s.params.behaviour);
   char label[96];
   std::snprintf(label, sizeof label, "compare: ghost of the %s behaviour", BehaviourName(other));
   bool on = s.compare;
-  if (ImGui::Checkbox(label, &on)) SetCompare(m, on ? "on" : "off");
+  if (ImGui::Checkbox(label, &on)) session.SetCompare(s.index, on);
   if (s.snap.compare) {
     ImGui::TextColored(ImVec4(0.45f, 0.90f, 1.0f, 1.0f), "E (%s) to ghost E (%s): %.1f mm", BehaviourName(s.params.behaviour),
                        BehaviourName(other), 1e3 * CompareDistance(s));

@@ -113,7 +113,9 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
     return std::nullopt;
   }
   if (field == "serial.compare" || field == "fivebar.compare") {
-    return SetCompare(field == "serial.compare" ? kSerial : kFiveBar, value);
+    if (value != "on" && value != "off") return field + ": expected on or off, got '" + value + "'";
+    session_.SetCompare(field == "serial.compare" ? kSerial : kFiveBar, value == "on");
+    return std::nullopt;
   }
   // The names before the parameter table (serial.K, serial.limit1_deg, ...), for one release.
   if (const scenes::ParamAlias* alias = scenes::FindParamAlias(field)) {
@@ -246,7 +248,7 @@ void App::DrawPanels() {
         PanelFriction(ui, s);
         PanelModes(ui, session_, s);
         PanelBehaviour(ui, s);
-        PanelCompare(t);
+        PanelCompare(session_, s);
       } else if (t == kTabDevice) {
         PanelDevice(ui, session_, options_.haply_port);
       } else if (t == kTabEvaluation) {

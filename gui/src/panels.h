@@ -78,6 +78,8 @@ void PanelDefiners(PanelUi& ui, const Session::Side& s);
 void PanelFriction(PanelUi& ui, const Session::Side& s);
 void PanelModes(PanelUi& ui, Session& session, const Session::Side& s);
 void PanelBehaviour(PanelUi& ui, const Session::Side& s);
+/// The compare ghost's toggle and the distance between the two end-effectors (compare_view.cpp).
+void PanelCompare(Session& session, const Session::Side& s);
 void PanelDevice(PanelUi& ui, Session& session, const std::string& haply_port);
 void PanelEvaluation(PanelUi& ui, const Session& session, EvaluationPanel& e);
 void PanelView(PanelUi& ui, ViewToggles& v, const std::string& undo_status);

@@ -234,6 +234,12 @@ void Session::SendReset(int m, const Eigen::Vector2d& p_W, const engine::Mode& m
   s.loop->Send(haptics::Command::Reset(p_W, mode));
 }
 
+void Session::SetCompare(int m, bool on) {
+  Side& s = *sides_[m];
+  s.compare = on;
+  s.loop->Send(haptics::Command::SetCompare(on));
+}
+
 void Session::SettleMode(int m) {
   Side& s = *sides_[m];
   // The loop drains its commands at the start of a tick and publishes after it: a snapshot two ticks past

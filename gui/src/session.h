@@ -85,6 +85,9 @@ class Session {
   bool SendMode(int m, const engine::Mode& mode);
   /// Puts E at p_W in mode (case origin, inverse-kinematics pick); the panel follows the loop's answer.
   void SendReset(int m, const Eigen::Vector2d& p_W, const engine::Mode& mode);
+  /// Asks m's loop to run the compare ghost (the other behaviour from the same proxy) or to stop it; the
+  /// snapshot's `compare` says when it runs (Side::compare is what was asked).
+  void SetCompare(int m, bool on);
   /// Reads both loops' snapshots (notices, the answers to mode commands). Once a frame, first.
   void ReadSnapshots();
   /// Sends what is pending: parameters (rate-limited), the stylus once the other loop has let go of it.

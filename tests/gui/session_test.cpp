@@ -131,5 +131,24 @@ TEST(SessionTest, ACaseChangeMovesTheObstaclesToItsMechanism) {
   EXPECT_EQ(s.current_case(), static_cast<int>(s.scene().cases.size()) - 1);
 }
 
+// The compare panel's toggle goes through the session: the ghost runs in that side's loop only, and stops.
+TEST(SessionTest, TheCompareGhostRunsInItsSidesLoopOnceAskedAndStops) {
+  Session s(Bare());
+  Recorded r;
+  s.Start(Hooks(&r));
+  Tick(s, 3);
+  EXPECT_FALSE(s.side(kFiveBar).snap.compare);
+  s.SetCompare(kFiveBar, true);
+  EXPECT_TRUE(s.side(kFiveBar).compare);
+  Tick(s, 3);
+  EXPECT_TRUE(s.side(kFiveBar).snap.compare);
+  EXPECT_FALSE(s.side(kSerial).snap.compare);
+  EXPECT_FALSE(s.side(kSerial).compare);
+  s.SetCompare(kFiveBar, false);
+  EXPECT_FALSE(s.side(kFiveBar).compare);
+  Tick(s, 3);
+  EXPECT_FALSE(s.side(kFiveBar).snap.compare);
+}
+
 }  // namespace
 }  // namespace kinhaptics::gui
