@@ -3,6 +3,7 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cassert>
 #include <charconv>
 #include <cmath>
@@ -693,20 +694,18 @@ Scene ParseOrThrow(std::string_view text, const std::string& name) {
 
 }  // namespace
 
-std::vector<std::string> SceneKeys(std::string_view section) {
-  if (section.empty()) return {"scene", "simulation", "serial", "fivebar", "runner", "case"};
+namespace {
+
+// Where a section's keys from the parameter table stand among its own keys (OwnKeys).
+constexpr std::string_view kTableKeys = "*";
+
+// The keys of a section that are not parameters (names, texts, modes, cases, the runner's defaults), with
+// kTableKeys where the table's keys go; the order is that of the unknown-key error's "known keys here".
+std::vector<std::string_view> OwnKeys(std::string_view section) {
+  if (section.empty()) return {"scene", kTableKeys, "runner", "case"};
   if (section == "scene") return {"title", "text"};
-  if (section == "simulation") return {"behaviour", "rendering", "dt", "friction_stiffness", "coupler", "friction"};
-  if (section == "simulation.coupler") return {"stiffness", "damping"};
-  if (section == "simulation.friction") return {"c", "f1", "f2"};
-  if (section == "serial") {
-    return {"l1", "l2", "theta1_limits", "theta2_limits", "limit_margin", "masses", "joint_damping",
-            "joint_friction", "posture"};
-  }
-  if (section == "fivebar") {
-    return {"l0", "l1", "l2", "l3", "l4", "theta1_limits", "theta2_limits", "limit_margin", "masses",
-            "joint_damping", "joint_friction", "working_mode", "assembly_mode"};
-  }
+  if (section == "serial") return {kTableKeys, "posture"};
+  if (section == "fivebar") return {kTableKeys, "working_mode", "assembly_mode"};
   if (section == "runner") return {"speed", "timeout", "catch_radius"};
   if (section == "case") {
     return {"name", "mechanism", "origin", "target", "catch_radius", "speed", "timeout", "text", "claim",
@@ -716,7 +715,40 @@ std::vector<std::string> SceneKeys(std::string_view section) {
   if (section == "case.hand") return {"stiffness", "damping", "max_lead", "mass"};
   if (section == "case.obstacles") return {"center", "radius"};
   if (section == "case.mode_change") return {"after_waypoint", "posture", "working_mode", "assembly_mode"};
-  return {};
+  // simulation, simulation.coupler, simulation.friction: parameters only.
+  return {kTableKeys};
+}
+
+// The keys one level below section in the table's keys, each once, in the table's order: a row's own name
+// ("l1" in "serial") or the sub-table that holds it ("coupler" in "simulation", "simulation" at the top).
+std::vector<std::string> TableKeysIn(std::string_view section) {
+  std::vector<std::string> out;
+  for (const ParamRow& row : ParamTable()) {
+    std::string_view rest = row.key;
+    if (!section.empty()) {
+      if (rest.size() <= section.size() || rest.substr(0, section.size()) != section || rest[section.size()] != '.') {
+        continue;
+      }
+      rest.remove_prefix(section.size() + 1);
+    }
+    const std::string key(rest.substr(0, rest.find('.')));
+    if (std::find(out.begin(), out.end(), key) == out.end()) out.push_back(key);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> SceneKeys(std::string_view section) {
+  std::vector<std::string> keys;
+  for (std::string_view k : OwnKeys(section)) {
+    if (k == kTableKeys) {
+      for (std::string& t : TableKeysIn(section)) keys.push_back(std::move(t));
+    } else {
+      keys.emplace_back(k);
+    }
+  }
+  return keys;
 }
 
 const MechanismSetup& Scene::Setup(engine::MechanismKind k) const {

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <map>
@@ -102,6 +103,42 @@ TEST(ParamsTest, EveryRowIsASceneKeyAndLoadsFromAScene) {
       EXPECT_TRUE(SameValue(row, s.fivebar.params, want)) << row.key;
     }
     EXPECT_EQ(FindParam(row.key), &row);
+  }
+}
+
+// SceneKeys takes the parameters from the table: every level of a row's key is a key of the section above it
+// ("simulation" at the top, "coupler" in [simulation], "stiffness" in [simulation.coupler]); a section's rows
+// stand in the table's order, together; and no key is listed twice (a parameter listed again by hand would be).
+TEST(ParamsTest, SceneKeysTakeEveryLevelOfEveryRowFromTheTable) {
+  std::set<std::string> sections{""};
+  for (const ParamRow& row : ParamTable()) {
+    std::string section;
+    std::string_view rest = row.key;
+    while (true) {
+      const std::size_t dot = rest.find('.');
+      const std::string key(rest.substr(0, dot));
+      const auto keys = SceneKeys(section);
+      EXPECT_NE(std::find(keys.begin(), keys.end(), key), keys.end())
+          << row.key << ": '" << key << "' is not a key of [" << section << "]";
+      if (dot == std::string_view::npos) break;
+      section += (section.empty() ? "" : ".") + key;
+      sections.insert(section);
+      rest.remove_prefix(dot + 1);
+    }
+  }
+  EXPECT_EQ(sections.size(), 6u);  // "", simulation (and its coupler and friction), serial, fivebar
+  for (const std::string& section : sections) {
+    const auto keys = SceneKeys(section);
+    const std::set<std::string> unique(keys.begin(), keys.end());
+    EXPECT_EQ(unique.size(), keys.size()) << "[" << section << "] lists a key twice";
+    // The rows directly in the section, in the table's order, one after the other.
+    std::vector<std::string> rows;
+    for (const ParamRow* row : ParamsIn(section)) rows.emplace_back(ParamName(*row));
+    if (rows.empty()) continue;
+    const auto first = std::find(keys.begin(), keys.end(), rows.front());
+    ASSERT_NE(first, keys.end()) << section;
+    ASSERT_LE(rows.size(), static_cast<std::size_t>(keys.end() - first)) << section;
+    EXPECT_TRUE(std::equal(rows.begin(), rows.end(), first)) << "[" << section << "]'s rows out of the table's order";
   }
 }
 

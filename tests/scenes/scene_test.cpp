@@ -57,6 +57,32 @@ TEST(SceneTest, EveryKeyIsDocumentedInTheReadme) {
   }
 }
 
+// An unknown key's error lists the section's keys, the table's parameters among the section's own keys in
+// the order they always had.
+TEST(SceneTest, UnknownKeyListsTheSectionsKeysInOrder) {
+  struct Want {
+    const char* toml;
+    const char* message;
+  };
+  for (const Want& w : {
+           Want{"nonsense = 1\n", "unknown key; known keys here: scene simulation serial fivebar runner case"},
+           Want{"[simulation]\nnonsense = 1\n",
+                "unknown key; known keys here: behaviour rendering dt friction_stiffness coupler friction"},
+           Want{"[simulation.friction]\nnonsense = 1\n", "unknown key; known keys here: c f1 f2"},
+           Want{"[serial]\nnonsense = 1\n",
+                "unknown key; known keys here: l1 l2 theta1_limits theta2_limits limit_margin masses joint_damping "
+                "joint_friction posture"},
+           Want{"[fivebar]\nnonsense = 1\n",
+                "unknown key; known keys here: l0 l1 l2 l3 l4 theta1_limits theta2_limits limit_margin masses "
+                "joint_damping joint_friction working_mode assembly_mode"},
+           Want{"[runner]\nnonsense = 1\n", "unknown key; known keys here: speed timeout catch_radius"},
+       }) {
+    const ParseError e = ParseBad(w.toml);
+    EXPECT_EQ(e.message, w.message) << w.toml;
+    EXPECT_EQ(e.got, "nonsense") << w.toml;
+  }
+}
+
 // The README's default column agrees with what an empty file gives, for every numeric scalar.
 TEST(SceneTest, ReadmeDefaultsMatchTheParser) {
   const std::string readme = test::ReadFile(std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "/README.md");

@@ -118,7 +118,9 @@ Scene DefaultScene();
 /// The text of scenes/default.toml as compiled in.
 std::string_view DefaultSceneText();
 /// The keys allowed in a section: "" (top level), "scene", "simulation", "simulation.coupler",
-/// "simulation.friction", "serial", "fivebar", "runner", "case", "case.obstacles", "case.mode_change".
+/// "simulation.friction", "serial", "fivebar", "runner", "case", "case.hand", "case.obstacles",
+/// "case.mode_change". The parameters' keys (and the sub-tables that hold them) come from the parameter
+/// table's rows (params.h), in its order; the others (names, modes, cases) are listed once, in scene.cpp.
 std::vector<std::string> SceneKeys(std::string_view section);
 /// Directory that holds the scene files in the source tree (scenes/), for finding lessons.
 std::string SceneDirectory();
