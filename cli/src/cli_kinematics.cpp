@@ -49,10 +49,7 @@ json FiveBarSolution(const mech::FiveBar& fb, const mech::FiveBarConfig& c0, boo
 }
 
 int RunSerial(const KinematicsArgs& a) {
-  engine::SimulationParams params;
-  params.linkage = mech::SerialArm{};
-  SetRowsFromFlag("--lengths", kSerialLengths, a.lengths, params);
-  const mech::SerialArm arm = std::get<mech::SerialArm>(params.linkage);
+  const mech::SerialArm arm = std::get<mech::SerialArm>(ParamsWithLengths(mech::MechanismKind::kSerial, a.lengths).linkage);
   mech::ValidateOrThrow(arm);
   json sols = json::array();
   if (!a.dk.empty()) {
@@ -69,10 +66,7 @@ int RunSerial(const KinematicsArgs& a) {
 }
 
 int RunFiveBar(const KinematicsArgs& a) {
-  engine::SimulationParams params;
-  params.linkage = mech::FiveBar{};
-  SetRowsFromFlag("--lengths", kFiveBarLengths, a.lengths, params);
-  const mech::FiveBar fb = std::get<mech::FiveBar>(params.linkage);
+  const mech::FiveBar fb = std::get<mech::FiveBar>(ParamsWithLengths(mech::MechanismKind::kFiveBar, a.lengths).linkage);
   mech::ValidateOrThrow(fb);
   json sols = json::array();
   if (!a.dk.empty()) {
@@ -88,16 +82,12 @@ int RunFiveBar(const KinematicsArgs& a) {
   return kExitOk;
 }
 
-void AddMechanism(CLI::App* parent, const char* name, const char* help, VerbRun& run, bool serial) {
-  auto* cmd = parent->add_subcommand(name, help);
-  auto args = std::make_shared<KinematicsArgs>();
-  cmd->add_option("--lengths", args->lengths,
-                  serial ? KeysHelp("L1,L2 [m]", kSerialLengths) : KeysHelp("L0,L1,L2,L3,L4 [m]", kFiveBarLengths))
-      ->required();
+// `kinematics serial|fivebar`'s flags after --lengths.
+void AddFlags(CLI::App* cmd, mech::MechanismKind kind, const std::shared_ptr<KinematicsArgs>& args, VerbRun& run) {
   auto* dk = cmd->add_option("--dk", args->dk, "Direct kinematics at actuated angles T1,T2 [rad]");
   auto* ik = cmd->add_option("--ik", args->ik, "Inverse kinematics at the point X,Y [m]");
   dk->excludes(ik);
-  cmd->callback([&run, args, serial] {
+  cmd->callback([&run, args, serial = kind == mech::MechanismKind::kSerial] {
     if (args->dk.empty() == args->ik.empty()) {
       throw CLI::ValidationError("--dk/--ik", "give exactly one of --dk T1,T2 or --ik X,Y");
     }
@@ -109,10 +99,10 @@ void AddMechanism(CLI::App* parent, const char* name, const char* help, VerbRun&
 }  // namespace
 
 void AddKinematicsVerb(CLI::App& app, VerbRun& run) {
-  auto* cmd = app.add_subcommand("kinematics", "Direct or inverse kinematics of one mechanism, as JSON");
-  cmd->require_subcommand(1);
-  AddMechanism(cmd, "serial", "Serial RR arm: theta1 absolute, theta2 relative", run, true);
-  AddMechanism(cmd, "fivebar", "Five-bar: A1 = (0, 0), A2 = (L0, 0), all angles absolute", run, false);
+  AddMechanismVerb<KinematicsArgs>(
+      app, "kinematics", "Direct or inverse kinematics of one mechanism, as JSON",
+      {"Serial RR arm: theta1 absolute, theta2 relative", "Five-bar: A1 = (0, 0), A2 = (L0, 0), all angles absolute"},
+      [&run](CLI::App* cmd, mech::MechanismKind kind, const auto& args) { AddFlags(cmd, kind, args, run); });
 }
 
 }  // namespace kinhaptics::cli

@@ -80,20 +80,14 @@ int ParseMode(const std::string& s, bool serial) {
   return mech::WorkingModeIndex({s1, s2});
 }
 
-int Render(const MapArgs& a, bool serial) {
+int Render(const MapArgs& a, mech::MechanismKind kind) {
+  const bool serial = kind == mech::MechanismKind::kSerial;
   // The linkage's parameters through the table's rows: "--joint-limits MIN1,MAX1,MIN2,MAX2" (both joints) or
   // "MIN1,MAX1" (joint 1 only, as the paper's Fig. 2).
-  engine::SimulationParams p;
-  if (serial) {
-    p.linkage = mech::SerialArm{};
-  } else {
-    p.linkage = mech::FiveBar{};
-  }
-  SetRowsFromFlag("--lengths", serial ? FlagKeys(kSerialLengths) : FlagKeys(kFiveBarLengths), a.lengths, p);
-  if (!a.joint_limits.empty()) {
-    SetRowsFromFlag("--joint-limits", serial ? kSerialLimits : kFiveBarLimits, a.joint_limits, p, 1);
-  }
-  SetRowsFromFlag("--margin", serial ? kSerialMargin : kFiveBarMargin, a.margin, p);
+  const LinkageFlagKeys keys = LinkageFlagKeysOf(kind);
+  engine::SimulationParams p = ParamsWithLengths(kind, a.lengths);
+  if (!a.joint_limits.empty()) SetRowsFromFlag("--joint-limits", keys.limits, a.joint_limits, p, 1);
+  SetRowsFromFlag("--margin", keys.margin, a.margin, p);
   const std::array<mech::JointLimit, 2>& limits = mech::Limits(p.linkage);
   MapImageOptions opt;
   opt.layer = ParseLayer(a.layer);
@@ -166,17 +160,13 @@ int Render(const MapArgs& a, bool serial) {
   return kExitOk;
 }
 
-void AddMechanism(CLI::App* parent, const char* name, const char* help, VerbRun& run, bool serial) {
-  auto* cmd = parent->add_subcommand(name, help);
-  auto args = std::make_shared<MapArgs>();
-  cmd->add_option("--lengths", args->lengths,
-                  serial ? KeysHelp("L1,L2 [m]", kSerialLengths) : KeysHelp("L0,L1,L2,L3,L4 [m]", kFiveBarLengths))
-      ->required();
+// `map serial|fivebar`'s flags after --lengths.
+void AddFlags(CLI::App* cmd, mech::MechanismKind kind, const std::shared_ptr<MapArgs>& args, VerbRun& run) {
+  const bool serial = kind == mech::MechanismKind::kSerial;
+  const LinkageFlagKeys keys = LinkageFlagKeysOf(kind);
   cmd->add_option("--joint-limits", args->joint_limits,
-                  KeysHelp("MIN1,MAX1,MIN2,MAX2 [rad] (or MIN1,MAX1: joint 1 only); default: no limits",
-                           serial ? kSerialLimits : kFiveBarLimits));
-  cmd->add_option("--margin", args->margin,
-                  KeysHelp("Joint-limit index margin w [rad]", serial ? kSerialMargin : kFiveBarMargin))
+                  KeysHelp("MIN1,MAX1,MIN2,MAX2 [rad] (or MIN1,MAX1: joint 1 only); default: no limits", keys.limits));
+  cmd->add_option("--margin", args->margin, KeysHelp("Joint-limit index margin w [rad]", keys.margin))
       ->capture_default_str();
   cmd->add_option("--layer", args->layer, "index, modes or aspects")->required();
   cmd->add_option("--mode", args->mode,
@@ -188,16 +178,16 @@ void AddMechanism(CLI::App* parent, const char* name, const char* help, VerbRun&
   cmd->add_option("--size", args->size, "Cells per side N (16..2048), one pixel (PNG) or point (SVG, PDF) each")
       ->required();
   cmd->add_option("--out", args->out, "Output figure: .png, .svg or .pdf")->required();
-  cmd->callback([&run, args, serial] { run = [args, serial] { return Render(*args, serial); }; });
+  cmd->callback([&run, args, kind] { run = [args, kind] { return Render(*args, kind); }; });
 }
 
 }  // namespace
 
 void AddMapVerb(CLI::App& app, VerbRun& run) {
-  auto* cmd = app.add_subcommand("map", "Picture of the workspace: index, modes or aspects, with the singular curves");
-  cmd->require_subcommand(1);
-  AddMechanism(cmd, "serial", "Serial RR arm: postures +1 / -1", run, true);
-  AddMechanism(cmd, "fivebar", "Five-bar: working modes (+,+), (+,-), (-,+), (-,-)", run, false);
+  AddMechanismVerb<MapArgs>(
+      app, "map", "Picture of the workspace: index, modes or aspects, with the singular curves",
+      {"Serial RR arm: postures +1 / -1", "Five-bar: working modes (+,+), (+,-), (-,+), (-,-)"},
+      [&run](CLI::App* cmd, mech::MechanismKind kind, const auto& args) { AddFlags(cmd, kind, args, run); });
 }
 
 }  // namespace kinhaptics::cli

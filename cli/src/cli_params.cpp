@@ -147,6 +147,23 @@ std::string KeysHelp(std::string_view what, FlagKeys keys) {
   return s;
 }
 
+LinkageFlagKeys LinkageFlagKeysOf(engine::MechanismKind kind) {
+  if (kind == engine::MechanismKind::kSerial) return {kSerialLengths, kSerialLimits, kSerialMargin, "L1,L2 [m]"};
+  return {kFiveBarLengths, kFiveBarLimits, kFiveBarMargin, "L0,L1,L2,L3,L4 [m]"};
+}
+
+CLI::Option* AddLengthsFlag(CLI::App* cmd, engine::MechanismKind kind, std::string& lengths) {
+  const LinkageFlagKeys keys = LinkageFlagKeysOf(kind);
+  return cmd->add_option("--lengths", lengths, KeysHelp(keys.lengths_what, keys.lengths));
+}
+
+engine::SimulationParams ParamsWithLengths(engine::MechanismKind kind, const std::string& lengths) {
+  engine::SimulationParams p;
+  p.linkage = mechanisms::DefaultLinkage(kind);
+  SetRowsFromFlag("--lengths", LinkageFlagKeysOf(kind).lengths, lengths, p);
+  return p;
+}
+
 std::string CheckChoiceFlag(std::string_view key, const std::string& text) {
   const ParamRow& row = Row(key);
   for (std::string_view word : row.choices) {

@@ -1,9 +1,12 @@
 #pragma once
 // Private to cli/: the flags that set parameters of a linkage's simulation (`--lengths`, `--joint-limits`,
-// `--margin`, `--behaviour`, `plot friction --c/--f1/--f2`) go through the parameter table's rows
+// `--margin`, `--behaviour`, `plot friction --c/--f1/--f2`, `plot limit-index --joint-limits`) go through the
+// parameter table's rows
 // (scenes/params.h), so that a bad value's line names the row's key and unit, as the scene loader's does:
 //   kinhaptics: --lengths: serial.l2: expected a number [m] ('abc' is not a number)
 // The value's range is checked afterwards by the mechanism's or engine's validators, which name the same keys.
+#include <array>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -36,6 +39,38 @@ void SetRowsFromFlag(const std::string& flag, FlagKeys keys, const std::string& 
 
 /// A flag's help that says which keys it sets: "L1,L2 [m] (sets serial.l1, serial.l2 [m])".
 std::string KeysHelp(std::string_view what, FlagKeys keys);
+
+/// The rows of a linkage's geometry flags, by kind: `--lengths` (serial L1,L2; five-bar L0..L4) and map's
+/// `--joint-limits` and `--margin`.
+struct LinkageFlagKeys {
+  FlagKeys lengths, limits, margin;
+  std::string_view lengths_what;  ///< what `--lengths` takes, for its help: "L1,L2 [m]"
+};
+LinkageFlagKeys LinkageFlagKeysOf(engine::MechanismKind kind);
+
+/// Adds a kind's `--lengths` flag to cmd, read into *lengths, with the help naming its keys
+/// ("L1,L2 [m] (sets serial.l1, serial.l2 [m])"); the caller makes it required or gives it a default.
+CLI::Option* AddLengthsFlag(CLI::App* cmd, engine::MechanismKind kind, std::string& lengths);
+
+/// Adds a verb with one subcommand per mechanism (`VERB serial`, `VERB fivebar`; exactly one of them given),
+/// helps[Index(kind)] the help of each. Each subcommand gets its own Args (which hold `std::string lengths`),
+/// the kind's required `--lengths` flag first, then what add(cmd, kind, args) adds.
+template <class Args, class Add>
+void AddMechanismVerb(CLI::App& app, const char* verb, const char* help, const std::array<const char*, 2>& helps,
+                      const Add& add) {
+  auto* cmd = app.add_subcommand(verb, help);
+  cmd->require_subcommand(1);
+  for (const engine::MechanismKind kind : {engine::MechanismKind::kSerial, engine::MechanismKind::kFiveBar}) {
+    auto* sub = cmd->add_subcommand(std::string(mechanisms::ToString(kind)), helps[mechanisms::Index(kind)]);
+    auto args = std::make_shared<Args>();
+    AddLengthsFlag(sub, kind, args->lengths)->required();
+    add(sub, kind, args);
+  }
+}
+
+/// The default parameters of a kind's linkage with every length of `--lengths TEXT` set through the table
+/// (SetRowsFromFlag); not validated: each verb validates where its other flags' errors come first.
+engine::SimulationParams ParamsWithLengths(engine::MechanismKind kind, const std::string& lengths);
 
 /// A CLI11 check for a kChoice row's flag (`run --behaviour`): "" when text is one of the row's words, else
 /// "simulation.behaviour: expected \"kinematic\" or \"dynamic\" (got 'fast')".

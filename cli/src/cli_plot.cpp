@@ -5,12 +5,14 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "cli_params.h"
 #include "cli_verbs.h"
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/friction.h"
 #include "kinhaptics/mechanisms/joint_limits.h"
+#include "kinhaptics/mechanisms/linkage.h"
 #include "kinhaptics/scenes/figure.h"
 
 namespace kinhaptics::cli {
@@ -68,10 +70,17 @@ struct LimitArgs {
   std::string joint_limits = "-1.57,1.57", out;
   double margin = 0.15;
 };
+// The joint drawn is the serial arm's joint 1 (the paper's Fig. 2 (b) limits it): its stops are read through
+// that row of the table, so that a bad value's line names the key a scene would take it under, as `map
+// --joint-limits` does.
+FlagKeys LimitIndexKeys() { return FlagKeys(kSerialLimits).first(1); }
 int PlotLimitIndex(const LimitArgs& a) {
-  const auto v = ParseDoubleList(a.joint_limits, 2, "--joint-limits");
-  const mech::JointLimit lim{true, v[0], v[1]};
-  if (auto e = mech::ValidateJointLimit(lim, "--joint-limits")) throw CLI::ValidationError("--joint-limits", *e);
+  engine::SimulationParams params;
+  params.linkage = mech::SerialArm{};
+  SetRowsFromFlag("--joint-limits", LimitIndexKeys(), a.joint_limits, params);
+  const mech::JointLimit lim = mech::Limits(params.linkage)[0];
+  // The range, said as the serial arm's validator says it (`map serial --joint-limits 1,0`).
+  if (auto e = mech::ValidateJointLimit(lim, LimitIndexKeys()[0])) throw std::invalid_argument(*e);
   if (!(a.margin > 0 && a.margin <= (lim.max - lim.min) / 2)) {
     throw CLI::ValidationError("--margin", "expected 0 < w <= (max - min) / 2 = " + Num((lim.max - lim.min) / 2) +
                                                " rad, got " + Num(a.margin));
@@ -168,11 +177,8 @@ struct AssemblyArgs {
   std::string lengths = "0.1,0.12,0.12,0.16,0.16", dk = "1.9,1.2", out;
 };
 int PlotAssembly(const AssemblyArgs& a) {
-  engine::SimulationParams params;
-  params.linkage = mech::FiveBar{};
-  SetRowsFromFlag("--lengths", kFiveBarLengths, a.lengths, params);
+  const mech::FiveBar fb = std::get<mech::FiveBar>(ParamsWithLengths(mech::MechanismKind::kFiveBar, a.lengths).linkage);
   const auto q = ParseDoubleList(a.dk, 2, "--dk");
-  const mech::FiveBar fb = std::get<mech::FiveBar>(params.linkage);
   if (auto e = mech::Validate(fb)) throw CLI::ValidationError("--lengths", *e);
   const auto up = mech::SolveDirect(fb, {q[0], q[1]}, 1), down = mech::SolveDirect(fb, {q[0], q[1]}, -1);
   if (!up || !down) {
@@ -238,7 +244,8 @@ void AddPlotVerb(CLI::App& app, VerbRun& run) {
   {
     auto* sub = cmd->add_subcommand("limit-index", "Fig. 3: the joint-limit index against the joint angle");
     auto args = std::make_shared<LimitArgs>();
-    sub->add_option("--joint-limits", args->joint_limits, "MIN,MAX [rad]")->capture_default_str();
+    sub->add_option("--joint-limits", args->joint_limits, KeysHelp("MIN,MAX [rad]", LimitIndexKeys()))
+        ->capture_default_str();
     sub->add_option("--margin", args->margin, "Margin w [rad] over which the index rises")->capture_default_str();
     sub->add_option("--out", args->out, "Output figure: .png, .svg or .pdf")->required();
     sub->callback([&run, args] { run = [args] { return PlotLimitIndex(*args); }; });
@@ -257,7 +264,7 @@ void AddPlotVerb(CLI::App& app, VerbRun& run) {
   {
     auto* sub = cmd->add_subcommand("assembly", "Fig. 6: the five-bar's two assembly modes for the same actuated angles");
     auto args = std::make_shared<AssemblyArgs>();
-    sub->add_option("--lengths", args->lengths, KeysHelp("L0,L1,L2,L3,L4 [m]", kFiveBarLengths))->capture_default_str();
+    AddLengthsFlag(sub, mech::MechanismKind::kFiveBar, args->lengths)->capture_default_str();
     sub->add_option("--dk", args->dk, "theta1,theta2 [rad]")->capture_default_str();
     sub->add_option("--out", args->out, "Output figure: .png, .svg or .pdf")->required();
     sub->callback([&run, args] { run = [args] { return PlotAssembly(*args); }; });

@@ -79,7 +79,18 @@ INSTANTIATE_TEST_SUITE_P(
                 "--c/--f1/--f2: simulation.friction.f2 needs 0 <= f2 < f1 <= 1, got f1 0.2 and f2 0.5",
                 "simulation.friction.f2"},
         BadFlag{"PlotAssemblyEmptyLength", "plot assembly --lengths 0.1,0.12,,0.16,0.16 --out x.png",
-                "--lengths: fivebar.l2: expected a number [m] ('' is not a number)", "fivebar.l2"}),
+                "--lengths: fivebar.l2: expected a number [m] ('' is not a number)", "fivebar.l2"},
+        // plot limit-index draws the serial arm's joint 1: its stops are that row's, said as map says them.
+        BadFlag{"PlotLimitIndexNotANumber", "plot limit-index --joint-limits -1,q --out x.png",
+                "--joint-limits: serial.theta1_limits: expected MIN,MAX [rad] ('q' is not a number)",
+                "serial.theta1_limits"},
+        BadFlag{"PlotLimitIndexFourValues", "plot limit-index --joint-limits -1,1,-2,2 --out x.png",
+                "--joint-limits: expected 2 comma-separated values (serial.theta1_limits [rad]), got 4 in '-1,1,-2,2'",
+                "serial.theta1_limits"},
+        BadFlag{"PlotLimitIndexMinAboveMax", "plot limit-index --joint-limits 1,0 --out x.png",
+                "serial.theta1_limits needs min < max, got min 1 and max 0", "serial.theta1_limits"},
+        BadFlag{"MapLimitMinAboveMax", "map serial --lengths 0.2,0.15 --joint-limits 1,0 --layer index --size 32 --out x.png",
+                "serial.theta1_limits needs min < max, got min 1 and max 0", "serial.theta1_limits"}),
     [](const ::testing::TestParamInfo<BadFlag>& p) { return std::string(p.param.name); });
 
 // --help names the key each parameter flag sets.
@@ -96,7 +107,8 @@ TEST(CliParamsTest, HelpSaysWhichKeyEachFlagSets) {
                         Help{"run --help", "(sets simulation.behaviour)"},
                         Help{"plot friction --help", "(sets simulation.friction.c [N])"},
                         Help{"plot friction --help", "(sets simulation.friction.f2 [-])"},
-                        Help{"plot assembly --help", "(sets fivebar.l0, fivebar.l1"}}) {
+                        Help{"plot assembly --help", "(sets fivebar.l0, fivebar.l1"},
+                        Help{"plot limit-index --help", "MIN,MAX [rad] (sets serial.theta1_limits [rad])"}}) {
     const Result r = RunHeadless(h.args, false);
     EXPECT_EQ(r.exit_code, 0) << h.args;
     EXPECT_NE(r.out.find(h.text), std::string::npos) << h.args << " lacks " << h.text << "\n" << r.out;
