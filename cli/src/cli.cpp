@@ -4,10 +4,21 @@
 #include <cstdio>
 #include <iostream>
 #include <sstream>
+#include <utility>
+#include <variant>
 
 #include "cli_verbs.h"
 
 namespace kinhaptics::cli {
+
+std::optional<Scene> LoadSceneOrSay(const std::string& path) {
+  SceneResult loaded = LoadScene(path);
+  if (auto* e = std::get_if<ParseError>(&loaded)) {
+    std::cerr << e->ToString() << "\n";
+    return std::nullopt;
+  }
+  return std::get<Scene>(std::move(loaded));
+}
 
 void AddGuiVerb(CLI::App& app, VerbRun& run, GuiEntry gui) {
   auto* cmd = app.add_subcommand("gui", "Open the interactive application (serial arm left, five-bar right)");

@@ -2,8 +2,8 @@
 // claim (scenes/lesson_check.h), one line per case on stdout; exit 1 when a claim does not hold.
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
-#include <variant>
 
 #include "cli_verbs.h"
 #include "kinhaptics/scenes/lesson_check.h"
@@ -17,12 +17,9 @@ struct CheckArgs {
 };
 
 int RunCheck(const CheckArgs& a) {
-  SceneResult loaded = LoadScene(a.scene);
-  if (auto* e = std::get_if<ParseError>(&loaded)) {
-    std::cerr << e->ToString() << "\n";
-    return kExitBadInput;
-  }
-  const Scene& scene = std::get<Scene>(loaded);
+  const std::optional<Scene> loaded = LoadSceneOrSay(a.scene);
+  if (!loaded) return kExitBadInput;
+  const Scene& scene = *loaded;
   std::vector<const StudyCase*> cases;
   for (const StudyCase& c : scene.cases) {
     if (!a.case_name.empty() && c.name != a.case_name) continue;

@@ -5,7 +5,6 @@
 #include <iostream>
 #include <memory>
 #include <string>
-#include <variant>
 
 #include "cli_verbs.h"
 #include "compare_plot.h"
@@ -22,12 +21,9 @@ struct CompareArgs {
 };
 
 int RunCompare(const CompareArgs& a) {
-  SceneResult loaded = LoadScene(a.scene);
-  if (auto* e = std::get_if<ParseError>(&loaded)) {
-    std::cerr << e->ToString() << "\n";
-    return kExitBadInput;
-  }
-  const Scene& scene = std::get<Scene>(loaded);
+  const std::optional<Scene> loaded = LoadSceneOrSay(a.scene);
+  if (!loaded) return kExitBadInput;
+  const Scene& scene = *loaded;
   RunOptions o;
   o.case_name = a.case_name;
   if (!a.mechanism.empty()) {

@@ -9,7 +9,6 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
-#include <variant>
 
 #include "cli_params.h"
 #include "cli_verbs.h"
@@ -29,12 +28,9 @@ struct RunArgs {
 };
 
 int RunRun(const RunArgs& a) {
-  SceneResult loaded = LoadScene(a.scene);
-  if (auto* e = std::get_if<ParseError>(&loaded)) {
-    std::cerr << e->ToString() << "\n";
-    return kExitBadInput;
-  }
-  const Scene& scene = std::get<Scene>(loaded);
+  const std::optional<Scene> loaded = LoadSceneOrSay(a.scene);
+  if (!loaded) return kExitBadInput;
+  const Scene& scene = *loaded;
   // Before the run, not after it: a trial that cannot be recorded is not run (a FIFO, a foreign CSV).
   if (!a.results.empty()) {
     if (auto e = CheckResultsFile(a.results)) {

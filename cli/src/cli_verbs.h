@@ -2,10 +2,12 @@
 // Private to scenes/: each verb adds its subcommand to the app and, when chosen, sets `run`.
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <optional>
+#include <string>
 
 #include "kinhaptics/cli/cli.h"
 
-namespace kinhaptics::scenes {}  // declared here for the using-directive below
+#include "kinhaptics/scenes/scene.h"
 
 namespace kinhaptics::cli {
 
@@ -22,6 +24,9 @@ void AddCompareVerb(CLI::App& app, VerbRun& run);     // cli_compare.cpp
 void AddPlotVerb(CLI::App& app, VerbRun& run);        // cli_plot.cpp
 void AddCheckVerb(CLI::App& app, VerbRun& run);       // cli_check.cpp
 void AddGuiVerb(CLI::App& app, VerbRun& run, GuiEntry gui);  // cli.cpp
+
+/// The scene at path, or its error's one line on stderr and nullopt (the verb then exits kExitBadInput).
+std::optional<Scene> LoadSceneOrSay(const std::string& path);  // cli.cpp
 
 /// Splits "a,b,c" into exactly n finite doubles; throws CLI::ValidationError naming the flag otherwise.
 std::vector<double> ParseDoubleList(const std::string& text, std::size_t n, const std::string& flag);
