@@ -100,7 +100,6 @@ int RunGui(const cli::GuiOptions& options) {
     app_options.results_path = options.results;
     app_options.participant = options.participant;
     app_options.haply_port = options.haply_port;
-    app_options.haply_spin = options.haply_spin;
     app_options.use_mouse = options.screenshot.empty();
     App app(app_options);
     if (!script.empty()) app.SetScript(std::move(script));

@@ -139,7 +139,7 @@ void ReportPaced(const char* name, int ticks, int spin_us) {
 
 // The Haply against the stand-in board, the hand walking a 6 mm square about the box's centre; the servo loop
 // (five-bar, dynamic) ticks inside the device's I/O thread (LoopClock::kDeviceScheduler).
-void ReportHaply(double seconds, bool busy_wait) {
+void ReportHaply(double seconds) {
   kh::testing::FakeHaplyConfig bc;
   for (int i = 0; i <= 4 * static_cast<int>(seconds); ++i) {
     // 6 mm of the handle = 3 cm of the scene at the fitted scale 5: the scripted bench's square.
@@ -154,7 +154,6 @@ void ReportHaply(double seconds, bool busy_wait) {
   kh::haptics::HaplyParams hp;
   hp.port = board.port();
   hp.measure_cpu_time = true;
-  hp.busy_wait = busy_wait;
   hp.stall_timeout = 2.0;  // a machine shared with parallel builds starves threads beyond the default 0.2 s
   kh::haptics::HaplyDevice dev(hp);
   if (!dev.Open()) {
@@ -180,8 +179,7 @@ void ReportHaply(double seconds, bool busy_wait) {
                 static_cast<unsigned long long>(h.count()), h.Percentile(0.5) * 1e6, h.Percentile(0.99) * 1e6,
                 h.Percentile(0.999) * 1e6, h.max() * 1e6);
   };
-  std::printf("Haply (stand-in board on a pty, %.0f s, servo tick inside the I/O thread, I/O thread %s, 1 us bins):\n",
-              seconds, busy_wait ? "spinning (busy_wait)" : "asleep between exchanges");
+  std::printf("Haply (stand-in board on a pty, %.0f s, servo tick inside the I/O thread, 1 us bins):\n", seconds);
   line("exchange without the answer wait (tick incl.)", dev.exchange_compute());
   line("same, I/O thread CPU time (cpu)", dev.exchange_cpu());
   line("  of it: serial syscalls (kernel, pty)", dev.exchange_syscalls());
@@ -250,9 +248,7 @@ int main(int argc, char** argv) {
   ReportPaced("fivebar dyn, spin last 200 us", std::min(ticks, 10000), 200);
   ReportPaced("fivebar dyn, spinning between", std::min(ticks, 10000), 1000);
   const char* haply_s = std::getenv("KINHAPTICS_BENCH_HAPLY_SECONDS");
-  const double haply_seconds = haply_s != nullptr ? std::max(1.0, std::atof(haply_s)) : 10.0;
-  ReportHaply(haply_seconds, false);
-  ReportHaply(haply_seconds, true);
+  ReportHaply(haply_s != nullptr ? std::max(1.0, std::atof(haply_s)) : 10.0);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -34,13 +34,8 @@ void AddGuiVerb(CLI::App& app, VerbRun& run, GuiEntry gui) {
       ->capture_default_str();
   cmd->add_option("--participant", opts->participant, "Participant or session label of the recorded trials")
       ->capture_default_str();
-  auto* haply = cmd->add_option("--haply", opts->haply_port,
-                                 "Use the Haply 2DIY on this serial port (e.g. /dev/ttyACM0) instead of the "
-                                 "OpenHaptics stylus");
-  cmd->add_flag("--haply-spin", opts->haply_spin,
-                "The Haply's I/O thread spins instead of sleeping between exchanges: one core kept busy, the servo "
-                "tick on warm caches (see the README)")
-      ->needs(haply);
+  cmd->add_option("--haply", opts->haply_port,
+                  "Use the Haply 2DIY on this serial port (e.g. /dev/ttyACM0) instead of the OpenHaptics stylus");
   auto size = std::make_shared<std::string>("1600x900");
   cmd->add_option("--size", *size, "Window size WxH [px]");
   cmd->callback([&run, gui, opts, size, cmd] {

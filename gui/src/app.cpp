@@ -43,7 +43,7 @@ void OutlinedText(ImDrawList* dl, const ImVec2& at, ImU32 col, const char* text)
 App::App(const AppOptions& options)
     : options_(options),
       eval_(std::make_unique<Evaluation>()),
-      session_({options.scene_path, options.start_servo_threads, options.probe_stylus, options.haply_port, options.haply_spin}) {
+      session_({options.scene_path, options.start_servo_threads, options.probe_stylus, options.haply_port}) {
   std::snprintf(results_path_edit_.data(), results_path_edit_.size(), "%s", options_.results_path.c_str());
   std::snprintf(participant_edit_.data(), participant_edit_.size(), "%s", options_.participant.c_str());
   if (auto err = scenes::CheckResultsFile(options_.results_path)) results_error_ = *err;

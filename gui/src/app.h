@@ -62,7 +62,6 @@ struct AppOptions {
   bool start_servo_threads = true;  ///< false: the caller ticks the loops (never used by the app itself)
   bool probe_stylus = true;         ///< try to open the OpenHaptics stylus at start
   std::string haply_port;           ///< non-empty: the Haply 2DIY on this serial port is the stylus instead
-  bool haply_spin = false;          ///< the Haply's I/O thread spins (HaplyParams::busy_wait)
   bool use_mouse = true;            ///< false: ignore the system pointer (screenshots: only the script moves)
 };
 

@@ -8,10 +8,9 @@
 
 namespace kinhaptics::gui {
 
-haptics::HaplyParams HaplyParamsFor(const std::string& port, bool spin) {
+haptics::HaplyParams HaplyParamsFor(const std::string& port) {
   haptics::HaplyParams p;
   p.port = port;
-  p.busy_wait = spin;
   p.stall_timeout = HaplyStallTimeout();
   return p;
 }

@@ -26,7 +26,7 @@ Session::Session(const SessionOptions& options) : options_(options) {
   }
   haply_ports_ = HaplyPortsText();
   if (!options_.haply_port.empty()) {
-    stylus_ = std::make_unique<haptics::HaplyDevice>(HaplyParamsFor(options_.haply_port, options_.haply_spin));
+    stylus_ = std::make_unique<haptics::HaplyDevice>(HaplyParamsFor(options_.haply_port));
     stylus_found_ = stylus_->Open();
     stylus_status_ = StylusStatus();
     stylus_side_ = kFiveBar;  // a planar five-bar felt through a five-bar
@@ -297,12 +297,7 @@ void Session::MoveStylusTo(int side) {
 
 std::string Session::StylusStatus() const {
   if (!stylus_) return "not probed";
-  if (stylus_found_) {
-    std::string found = std::string("found: ") + stylus_->info().name;
-    const auto* haply = dynamic_cast<const haptics::HaplyDevice*>(stylus_.get());
-    if (haply != nullptr && haply->params().busy_wait) found += ", I/O thread spinning (--haply-spin)";
-    return found;
-  }
+  if (stylus_found_) return std::string("found: ") + stylus_->info().name;
   std::string why(haptics::ToString(stylus_->error()));
   if (const auto* haply = dynamic_cast<const haptics::HaplyDevice*>(stylus_.get())) why += ": " + haply->message();
   return "not found (" + why + ")";

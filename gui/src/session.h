@@ -36,7 +36,7 @@ struct TrajectoryPoint {
 };
 
 /// The Haply's device parameters for a serial port (haply_gui.cpp).
-haptics::HaplyParams HaplyParamsFor(const std::string& port, bool spin);
+haptics::HaplyParams HaplyParamsFor(const std::string& port);
 /// The Haply's stall time-out [s]: $KINHAPTICS_HAPLY_STALL_TIMEOUT within [0.05, 5] s, else 0.2 s (for a
 /// machine so loaded that threads wait longer than that for a core, e.g. the tests among parallel builds).
 double HaplyStallTimeout();
@@ -48,7 +48,6 @@ struct SessionOptions {
   bool start_servo_threads = true;  ///< false: the caller ticks the loops (Side::loop->Tick())
   bool probe_stylus = true;         ///< try to open the OpenHaptics stylus at start
   std::string haply_port;           ///< non-empty: the Haply 2DIY on this serial port is the stylus instead
-  bool haply_spin = false;          ///< the Haply's I/O thread spins instead of sleeping (HaplyParams::busy_wait)
 };
 
 class Session {

@@ -21,16 +21,6 @@ inline std::uint64_t ThreadCpuNs() {
   return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(ts.tv_nsec);
 }
 
-/// One step of a spin-wait: tells the core that this is a busy loop (x86 PAUSE, AArch64 YIELD), which spares
-/// the sibling hyper-thread and the memory bus; nothing elsewhere.
-inline void CpuRelax() {
-#if defined(__x86_64__) || defined(__i386__)
-  __builtin_ia32_pause();
-#elif defined(__aarch64__)
-  asm volatile("yield");
-#endif
-}
-
 /// ns [ns] as a timespec.
 inline timespec ToTimespec(std::uint64_t ns) {
   timespec ts{};

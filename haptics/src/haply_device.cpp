@@ -41,7 +41,6 @@ std::mutex& MessageMutex() {
 
 using internal::NowNs;
 using internal::ThreadCpuNs;
-using internal::CpuRelax;
 using internal::ToTimespec;
 
 std::uint8_t PortBits(const int port_of[2]) {
@@ -314,31 +313,8 @@ HaplyDevice::Xchg HaplyDevice::Exchange(const Eigen::Vector2d& tau, double timeo
   *syscall_ns = t_sent - t_io;
   const std::uint64_t deadline = t_sent + static_cast<std::uint64_t>(timeout_s * 1e9);
   std::size_t got = 0;
-  // Spinning: non-blocking reads until the answer is complete or the time-out (a hung-up port reads as EIO
-  // or end of file, as below).
-  if (params_.busy_wait) {
-    for (std::uint64_t now = t_sent; now < deadline; now = NowNs()) {
-      const ssize_t r = ::read(fd, rx_ + got, sizeof rx_ - got);
-      if (r > 0) {
-        if (got == 0 && stale == 0) x.first = rx_[0];
-        got += static_cast<std::size_t>(r);
-        if (got >= kAnswerBytes || got == sizeof rx_) break;
-        continue;
-      }
-      if (r == 0) {
-        x.result = 3;
-        return x;
-      }
-      if (errno != EINTR && errno != EAGAIN) {
-        x.result = 3;
-        x.err = errno;
-        return x;
-      }
-      CpuRelax();
-    }
-  }
   // The answer is never there at once (the board reads the packet first): wait, then read what came.
-  for (std::uint64_t now = t_sent; !params_.busy_wait;) {
+  for (std::uint64_t now = t_sent;;) {
     pollfd p{fd, POLLIN, 0};
     const timespec ts = ToTimespec(deadline > now ? deadline - now : 0);
     const int pr = ppoll(&p, 1, &ts, nullptr);
@@ -442,12 +418,8 @@ void HaplyDevice::IoMain() {
     next += period;
     const std::uint64_t now = NowNs();
     if (next + period < now) next = now;  // late by more than a period: no burst of catch-up exchanges
-    if (params_.busy_wait) {
-      while (NowNs() < next && !stop_.load(std::memory_order_relaxed)) CpuRelax();
-    } else {
-      const timespec ts = ToTimespec(next);
-      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-      }
+    const timespec ts = ToTimespec(next);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
     }
     if (stop_.load(std::memory_order_acquire)) break;
     const std::uint64_t t0 = NowNs();
@@ -626,8 +598,7 @@ bool HaplyDevice::Open() {
   info_ = HaplyNominalInfo(params_);
   {
     std::lock_guard<std::mutex> lock(MessageMutex());
-    std::snprintf(message_, sizeof(message_), "%s: open, board id %u%s", params_.port.c_str(), params_.device_id,
-                  params_.busy_wait ? ", I/O thread spinning" : "");
+    std::snprintf(message_, sizeof(message_), "%s: open, board id %u", params_.port.c_str(), params_.device_id);
   }
   // Servo side from rest: nothing from a session before.
   link_.Reset();

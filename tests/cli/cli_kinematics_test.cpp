@@ -174,15 +174,3 @@ TEST(CliKinematicsTest, FiveBarStretchedLegAndAlignedDistalLinksGiveDoubleRootsO
   EXPECT_EQ(jr["solutions"].size(), 2u);
   for (const auto& s : jr["solutions"]) EXPECT_FALSE(s["singular"].get<bool>());
 }
-
-// The gui verb's device flags are checked before anything opens (the headless binary parses them too):
-// --haply-spin means nothing without --haply, and an empty port is a typo.
-TEST(CliGuiFlagsTest, HaplySpinNeedsAHaplyPort) {
-  const Result spin = RunCli("gui --haply-spin", true);
-  EXPECT_EQ(spin.exit_code, 2) << spin.out;
-  EXPECT_EQ(std::count(spin.out.begin(), spin.out.end(), '\n'), 1) << spin.out;
-  EXPECT_NE(spin.out.find("--haply-spin requires --haply"), std::string::npos) << spin.out;
-  const Result empty = RunCli("gui --haply '' --haply-spin", true);
-  EXPECT_EQ(empty.exit_code, 2) << empty.out;
-  EXPECT_NE(empty.out.find("expected a serial port path"), std::string::npos) << empty.out;
-}

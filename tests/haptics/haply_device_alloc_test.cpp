@@ -18,14 +18,12 @@ namespace {
 
 using kinhaptics::testing::AllocationCount;
 
-long AllocationsWhileTicking(LoopClock clock, bool spin = false) {
+long AllocationsWhileTicking(LoopClock clock) {
   testing::FakeHaplyConfig bc;
   bc.hand = {{0.0, {0.0, 0.08}}, {0.4, {0.04, 0.11}}, {0.8, {0.0, 0.08}}, {1.2, {0.04, 0.11}}};
   testing::FakeHaplyBoard board(bc);
   EXPECT_TRUE(board.Start());
-  HaplyParams params = testing::ParamsFor(board);  // not a stall test (see haply_rig.h)
-  params.busy_wait = spin;
-  HaplyDevice dev(params);
+  HaplyDevice dev(testing::ParamsFor(board));  // not a stall test (see haply_rig.h)
   EXPECT_TRUE(dev.Open()) << dev.message();
   MouseDevice mouse;
   ServoLoop loop(testing::StylusLoopConfig(dev), ServoDevices{&mouse, nullptr, &dev});
@@ -68,10 +66,6 @@ TEST(HaplyAllocTest, TickOnItsOwnThreadAndTheExchangesAllocateNothing) {
 
 TEST(HaplyAllocTest, TickInsideTheExchangeAllocatesNothing) {
   EXPECT_EQ(AllocationsWhileTicking(LoopClock::kDeviceScheduler), 0);
-}
-
-TEST(HaplyAllocTest, TickInsideASpinningExchangeAllocatesNothing) {
-  EXPECT_EQ(AllocationsWhileTicking(LoopClock::kDeviceScheduler, true), 0);
 }
 
 }  // namespace

@@ -303,13 +303,10 @@ TEST(HaplyDeviceTest, LateAnswersAreDroppedAndTheFramesLineUpAgain) {
 // Each fault: the device reports it, Read and WriteForce refuse, and the last torques the board got after
 // the fault are zero (or the port is gone); never a crash or a hang.
 void ExpectFaultEndsInZeroTorque(FakeHaplyFault fault, DeviceError expected, bool port_still_there,
-                                 const char* said, bool spin = false) {
-  SCOPED_TRACE(spin ? "I/O thread spinning" : "I/O thread asleep between exchanges");
+                                 const char* said) {
   FakeHaplyBoard board(FakeHaplyConfig{});
   ASSERT_TRUE(board.Start());
-  HaplyParams params = ParamsFor(board);
-  params.busy_wait = spin;
-  HaplyDevice dev(params);
+  HaplyDevice dev(ParamsFor(board));
   ASSERT_TRUE(dev.Open()) << dev.message();
   board.Freeze({0.019, 0.09});
   dev.WriteForce(Eigen::Vector3d(0.4, 0.3, 0.0));
@@ -349,42 +346,6 @@ TEST(HaplyDeviceTest, GarbageInARowEndsInZeroTorque) {
 }
 TEST(HaplyDeviceTest, StalledBoardEndsInZeroTorque) {
   ExpectFaultEndsInZeroTorque(FakeHaplyFault::kStall, DeviceError::kStalled, true, "no good answer for");
-}
-
-// The I/O thread that spins (HaplyParams::busy_wait: on the clock to each deadline, on non-blocking reads for
-// the answer) reads the handle and renders J^T F as the sleeping one does, and each fault still ends in zero
-// torque: a spin-wait must notice a hung-up port, end of file, garbage and a stall as ppoll does.
-TEST(HaplyDeviceTest, ASpinningIoThreadReadsRendersAndFailsAsTheSleepingOne) {
-  {
-    FakeHaplyBoard board(FakeHaplyConfig{});
-    ASSERT_TRUE(board.Start());
-    HaplyParams params = ParamsFor(board);
-    params.busy_wait = true;
-    HaplyDevice dev(params);
-    ASSERT_TRUE(dev.Open()) << dev.message();
-    EXPECT_NE(dev.message().find("I/O thread spinning"), std::string::npos) << dev.message();
-    const Eigen::Vector2d points[] = {{0.019, 0.09}, {-0.02, 0.07}, {0.06, 0.11}};
-    const Eigen::Vector3d forces[] = {{0.3, -0.2, 0.0}, {-0.5, 0.1, 0.0}, {0.05, 0.6, 0.0}};
-    for (int k = 0; k < 3; ++k) {
-      board.Freeze(points[k]);
-      const DeviceState s = ReadAfterAnswers(dev, board, 3);
-      EXPECT_LT((s.p_D.head<2>() - PantographToDevice(board.Observe().p_PE)).norm(), kPositionTol);
-      ASSERT_TRUE(dev.WriteForce(forces[k]));
-      ReadAfterAnswers(dev, board, 3);
-      const auto o = board.Observe();
-      Eigen::Matrix2d J;
-      ASSERT_TRUE(board.JacobianAt(o.q, &J));
-      const Eigen::Vector2d expected = J.transpose() * DeviceToPantograph(forces[k].head<2>());
-      EXPECT_LT((o.tau - expected).cwiseAbs().maxCoeff(), kTorqueTol) << "at " << points[k].transpose();
-    }
-    dev.Close();
-    EXPECT_GT(dev.answer_wait().count(), 9u);
-  }
-  ExpectFaultEndsInZeroTorque(FakeHaplyFault::kUnplug, DeviceError::kUnplugged, false, "the port", true);
-  ExpectFaultEndsInZeroTorque(FakeHaplyFault::kEof, DeviceError::kUnplugged, true, "end of file on the port", true);
-  ExpectFaultEndsInZeroTorque(FakeHaplyFault::kGarbage, DeviceError::kGarbage, true,
-                              "answers in a row that do not decode", true);
-  ExpectFaultEndsInZeroTorque(FakeHaplyFault::kStall, DeviceError::kStalled, true, "no good answer for", true);
 }
 
 TEST(HaplyDeviceTest, AnotherFirmwareIsRefusedAtOpenWithZeroTorque) {

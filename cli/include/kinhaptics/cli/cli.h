@@ -18,7 +18,6 @@ struct GuiOptions {
   std::string results = "kinhaptics_results.csv";  ///< results CSV the evaluation appends its trials to
   std::string participant = "gui";                   ///< participant or session label of those trials
   std::string haply_port;  ///< --haply: the Haply 2DIY's serial port instead of the OpenHaptics stylus
-  bool haply_spin = false; ///< --haply-spin: the Haply's I/O thread spins instead of sleeping (HaplyParams::busy_wait)
   int frames = 3;          ///< frames to render before the screenshot
   int width = 1600;        ///< window / framebuffer size [px]
   int height = 900;

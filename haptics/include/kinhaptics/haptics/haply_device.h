@@ -63,14 +63,6 @@ struct HaplyParams {
   double velocity_cutoff_hz = 40.0; ///< low-pass cutoff of the finite-difference velocity [Hz]
   bool measure_cpu_time = false;    ///< also keep each exchange's thread CPU time (exchange_cpu(); benches)
   int stale_reads = 200;            ///< servo Read() calls without a new frame before kStalled [-]
-  /// The I/O thread spins instead of sleeping: on the clock until each exchange's deadline and on
-  /// non-blocking reads for the board's answer. It keeps one core busy all the time, and in return the servo
-  /// tick never runs on caches that went cold in a millisecond of sleep: on the test VM the five-bar dynamic
-  /// tick takes 30 us median after a sleep and 6 to 10 us when the thread spins (BENCHMARKS.md, issue 17). Off
-  /// by default (a laptop's battery, a two-core machine that renders the GUI in software); `kinhaptics gui
-  /// --haply PORT --haply-spin` turns it on. Real-time haptic loops do the same (CHAI3D's haptic thread runs
-  /// flat out) or turn the CPU's idle states off.
-  bool busy_wait = false;
 };
 
 /// The datasheet of a Haply with these parameters (what info() says once open): name, force envelope (the
