@@ -186,6 +186,7 @@ void ReportHaply(double seconds) {
   line("  of it: the servo tick (frame hook)", dev.exchange_hook());
   line("  of it: the driver's own work", dev.exchange_own());
   line("wait for the board's answer", dev.answer_wait());
+  line("listening for quiet after a bad exchange", dev.resync_wait());
   std::printf("%-44s ticks %llu  tick_time median %.1f us  p99.9 %.1f us  device %s  bad %llu  missed %llu\n",
               "servo loop", static_cast<unsigned long long>(s.stats.ticks), s.stats.tick_time.p50 * 1e6,
               s.stats.tick_time.p999 * 1e6, kh::haptics::ToString(s.device).data(),

@@ -191,7 +191,8 @@ HaplyDevice::HaplyDevice(const HaplyParams& params)
       cpu_hist_(std::make_unique<DurationHistogram>()),
       syscall_hist_(std::make_unique<DurationHistogram>()),
       hook_hist_(std::make_unique<DurationHistogram>()),
-      own_hist_(std::make_unique<DurationHistogram>()) {
+      own_hist_(std::make_unique<DurationHistogram>()),
+      resync_hist_(std::make_unique<DurationHistogram>()) {
   std::snprintf(info_.name, sizeof(info_.name), "Haply 2DIY (not open)");
   info_.renders_force = true;
 }
@@ -209,6 +210,7 @@ const DurationHistogram& HaplyDevice::exchange_cpu() const { return *cpu_hist_; 
 const DurationHistogram& HaplyDevice::exchange_syscalls() const { return *syscall_hist_; }
 const DurationHistogram& HaplyDevice::exchange_hook() const { return *hook_hist_; }
 const DurationHistogram& HaplyDevice::exchange_own() const { return *own_hist_; }
+const DurationHistogram& HaplyDevice::resync_wait() const { return *resync_hist_; }
 
 void HaplyDevice::Fail(DeviceError e, const char* what, int err) {
   {
@@ -425,10 +427,14 @@ void HaplyDevice::IoMain() {
     const std::uint64_t t0 = NowNs();
     const std::uint64_t cpu0 = params_.measure_cpu_time ? ThreadCpuNs() : 0;
     link_.TakeForce(hook_force_, &force_cmd_);
+    std::uint64_t resync_ns = 0;
     if (resync) {
       // After a bad or missing answer, let the line go quiet first: a late answer still arriving would
-      // otherwise shift every frame after it.
+      // otherwise shift every frame after it. A wait on the board, not work: measured on its own.
+      const std::uint64_t r0 = NowNs();
       Resync();
+      resync_ns = NowNs() - r0;
+      resync_hist_->Add(static_cast<double>(resync_ns) * 1e-9);
       resync = false;
     }
     const Eigen::Vector2d tau = TorquesFor(force_cmd_);
@@ -440,7 +446,7 @@ void HaplyDevice::IoMain() {
     if (good) good = Publish(q, dt_nominal, &hook_ns);
     check_queue = !good;
     const std::uint64_t t1 = NowNs();
-    const double compute = static_cast<double>(t1 - t0) * 1e-9 - wait;
+    const double compute = static_cast<double>(t1 - t0 - resync_ns) * 1e-9 - wait;
     wait_hist_->Add(wait);
     compute_hist_->Add(compute);
     syscall_hist_->Add(static_cast<double>(syscall_ns) * 1e-9);
@@ -615,6 +621,7 @@ bool HaplyDevice::Open() {
   syscall_hist_->Clear();
   hook_hist_->Clear();
   own_hist_->Clear();
+  resync_hist_->Clear();
   stop_.store(false, std::memory_order_release);
   io_ = std::thread([this] { IoMain(); });
   return true;

@@ -279,6 +279,29 @@ TEST(HaplyDeviceTest, AShortBurstOfGarbageIsCountedAndSurvived) {
   EXPECT_GE(dev.bad_frames(), 3u);
 }
 
+// After a bad answer the next exchange first listens until the line is quiet (half an answer time-out): a wait
+// on the board, measured apart (resync_wait) and not in the exchange's own time, which the servo budget is of.
+TEST(HaplyDeviceTest, TheListeningAfterABadAnswerIsAWaitMeasuredApart) {
+  FakeHaplyBoard board(FakeHaplyConfig{});
+  ASSERT_TRUE(board.Start());
+  HaplyParams p = ParamsFor(board);
+  p.answer_timeout = 0.02;  // quiet after 10 ms: far above any exchange's own time
+  HaplyDevice dev(p);
+  ASSERT_TRUE(dev.Open()) << dev.message();
+  board.GarbageBurst(3);
+  ReadAfterAnswers(dev, board, 30);
+  EXPECT_EQ(dev.error(), DeviceError::kNone) << dev.message();
+  dev.Close();  // the histograms are read with the I/O thread stopped
+  ASSERT_GE(dev.bad_frames(), 3u);
+  const DurationHistogram& resync = dev.resync_wait();
+  EXPECT_GE(resync.count(), 3u);  // one per exchange after a bad one
+  EXPECT_LE(resync.count(), dev.bad_frames() + dev.missed_answers());
+  EXPECT_GE(resync.Percentile(0.5), 0.5 * p.answer_timeout - 1e-3);
+  // Not in the exchange's own time: with it, the top three exchanges (or more) would take 10 ms or more.
+  EXPECT_EQ(dev.exchange_compute().count(), dev.exchange_own().count());
+  EXPECT_LT(dev.exchange_own().Percentile(1.0 - 2.0 / static_cast<double>(dev.exchange_own().count())), 0.009);
+}
+
 // Answers arriving after the time-out (a board or host held up): counted as bad, then the line is let go
 // quiet and the frames line up again (no late answer shifts the ones after it).
 TEST(HaplyDeviceTest, LateAnswersAreDroppedAndTheFramesLineUpAgain) {

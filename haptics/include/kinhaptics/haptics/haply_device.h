@@ -129,7 +129,8 @@ class HaplyDevice final : public Device {
   /// Time from the end of the torque write to the complete answer, per exchange [s]: the I/O thread adds to
   /// the histogram; read it after Close() (or while stopped).
   const DurationHistogram& answer_wait() const;
-  /// Compute time of the I/O thread per exchange, excluding the wait for the answer [s] (same rule).
+  /// Compute time of the I/O thread per exchange, excluding the wait for the answer and any resync_wait [s]
+  /// (same rule).
   const DurationHistogram& exchange_compute() const;
   /// Of exchange_compute: the serial syscalls outside the answer wait (the stale-input read, the queue check
   /// when one is due, the torque packet's write): the kernel's part [s] (same rule).
@@ -139,6 +140,10 @@ class HaplyDevice final : public Device {
   /// exchange_compute less the syscalls and the hook: the driver's own work (torques, encoding, decoding,
   /// the pantograph's kinematics, the velocity filter, bookkeeping) [s] (same rule).
   const DurationHistogram& exchange_own() const;
+  /// After an exchange without a good answer, the next one first listens until the line has been quiet for
+  /// half an answer time-out (a late answer would shift every frame after it): that wait on the board, once
+  /// per such exchange [s], outside exchange_compute (same rule).
+  const DurationHistogram& resync_wait() const;
   /// The I/O thread's CPU time per exchange (CLOCK_THREAD_CPUTIME_ID; the wait blocks and costs next to
   /// none) [s], when measure_cpu_time is set (same rule).
   const DurationHistogram& exchange_cpu() const;
@@ -181,6 +186,7 @@ class HaplyDevice final : public Device {
   std::unique_ptr<DurationHistogram> syscall_hist_;
   std::unique_ptr<DurationHistogram> hook_hist_;
   std::unique_ptr<DurationHistogram> own_hist_;
+  std::unique_ptr<DurationHistogram> resync_hist_;
   // I/O-thread state.
   PantographPose pose_;
   bool have_pose_ = false;
