@@ -7,6 +7,8 @@
 // Usage: haptics_tick_bench [ticks] [benchmark flags]; KINHAPTICS_BENCH_HAPLY_SECONDS (default 10).
 #include <benchmark/benchmark.h>
 
+#include <pthread.h>
+#include <sched.h>
 #include <time.h>
 
 #include <algorithm>
@@ -137,9 +139,32 @@ void ReportPaced(const char* name, int ticks, int spin_us) {
               *std::max_element(wall.begin(), wall.end()));
 }
 
+// Pins the calling thread to one CPU (threads it creates inherit it); false when the machine has no such CPU.
+bool PinTo(int cpu) {
+  if (cpu < 0) {
+    cpu_set_t all;
+    CPU_ZERO(&all);
+    for (int c = 0; c < CPU_SETSIZE; ++c) CPU_SET(c, &all);
+    return pthread_setaffinity_np(pthread_self(), sizeof all, &all) == 0;
+  }
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  CPU_SET(cpu, &one);
+  return pthread_setaffinity_np(pthread_self(), sizeof one, &one) == 0;
+}
+
 // The Haply against the stand-in board, the hand walking a 6 mm square about the box's centre; the servo loop
-// (five-bar, dynamic) ticks inside the device's I/O thread (LoopClock::kDeviceScheduler).
-void ReportHaply(double seconds) {
+// (five-bar, dynamic) ticks inside the device's I/O thread (LoopClock::kDeviceScheduler). pinned: the board's
+// thread on CPU 0, the device's threads on CPU 1. A real board is hardware of its own; the stand-in is a thread
+// of this process, and when the scheduler puts it on the I/O thread's CPU, the write that wakes it runs the
+// board's work inside the write (see haptics_pty_cost_bench). Pinned, the exchange pays only for its own side.
+enum class Pin { kNone, kApart, kTogether };
+void ReportHaply(double seconds, Pin pin) {
+  if (pin != Pin::kNone && !PinTo(pin == Pin::kApart ? 0 : 1)) {
+    std::printf("haply: cannot pin the board's thread\n");
+    PinTo(-1);
+    return;
+  }
   kh::testing::FakeHaplyConfig bc;
   for (int i = 0; i <= 4 * static_cast<int>(seconds); ++i) {
     // 6 mm of the handle = 3 cm of the scene at the fitted scale 5: the scripted bench's square.
@@ -149,6 +174,11 @@ void ReportHaply(double seconds) {
   kh::testing::FakeHaplyBoard board(bc);
   if (!board.Start()) {
     std::printf("haply: the stand-in board did not start: %s\n", board.error().c_str());
+    return;
+  }
+  if (pin != Pin::kNone && !PinTo(1)) {
+    std::printf("haply: no CPU 1 to pin the device's threads to\n");
+    PinTo(-1);
     return;
   }
   kh::haptics::HaplyParams hp;
@@ -179,7 +209,10 @@ void ReportHaply(double seconds) {
                 static_cast<unsigned long long>(h.count()), h.Percentile(0.5) * 1e6, h.Percentile(0.99) * 1e6,
                 h.Percentile(0.999) * 1e6, h.max() * 1e6);
   };
-  std::printf("Haply (stand-in board on a pty, %.0f s, servo tick inside the I/O thread, 1 us bins):\n", seconds);
+  std::printf("Haply (stand-in board on a pty, %.0f s, servo tick inside the I/O thread, %s, 1 us bins):\n", seconds,
+              pin == Pin::kApart      ? "board on CPU 0, device on CPU 1"
+              : pin == Pin::kTogether ? "board and device on CPU 1"
+                                      : "threads where the scheduler puts them");
   line("exchange without the answer wait (tick incl.)", dev.exchange_compute());
   line("same, I/O thread CPU time (cpu)", dev.exchange_cpu());
   line("  of it: serial syscalls (kernel, pty)", dev.exchange_syscalls());
@@ -249,7 +282,11 @@ int main(int argc, char** argv) {
   ReportPaced("fivebar dyn, spin last 200 us", std::min(ticks, 10000), 200);
   ReportPaced("fivebar dyn, spinning between", std::min(ticks, 10000), 1000);
   const char* haply_s = std::getenv("KINHAPTICS_BENCH_HAPLY_SECONDS");
-  ReportHaply(haply_s != nullptr ? std::max(1.0, std::atof(haply_s)) : 10.0);
+  const double haply_seconds = haply_s != nullptr ? std::max(1.0, std::atof(haply_s)) : 10.0;
+  ReportHaply(haply_seconds, Pin::kNone);
+  ReportHaply(haply_seconds, Pin::kApart);
+  ReportHaply(haply_seconds, Pin::kTogether);
+  PinTo(-1);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
