@@ -4,6 +4,8 @@
 // map, then the PNG). Target: map and PNG together in at most 2x the time the map itself takes.
 #include <benchmark/benchmark.h>
 
+#include <sys/resource.h>
+
 #include <filesystem>
 #include <string>
 
@@ -25,6 +27,18 @@ mech::SerialArm Serial() {
   return arm;
 }
 
+// Minor page faults so far: fresh pages cost as much as the work on them here (BENCHMARKS.md, issue 15).
+double MinorFaults() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_minflt);
+}
+
+// Reports the page faults per iteration of the loop that started after `before` faults.
+void CountFaults(benchmark::State& state, double before) {
+  state.counters["faults"] = benchmark::Counter(MinorFaults() - before, benchmark::Counter::kAvgIterations);
+}
+
 std::string OutPath(const char* ext) {
   return (std::filesystem::temp_directory_path() / (std::string("kinhaptics_map_bench.") + ext)).string();
 }
@@ -34,20 +48,24 @@ void Map(benchmark::State& state, const M& m) {
   const int n = static_cast<int>(state.range(0));
   mech::MapBuilder builder;
   mech::WorkspaceMap map;
+  const double faults = MinorFaults();
   for (auto _ : state) {
     builder.Recompute(m, mech::DefaultBox(m), n, n, &map);
     benchmark::DoNotOptimize(map.curves.data());
   }
+  CountFaults(state, faults);
 }
 
 // What the verb does: one map into fresh buffers.
 template <class M>
 void MapOneShot(benchmark::State& state, const M& m) {
   const int n = static_cast<int>(state.range(0));
+  const double faults = MinorFaults();
   for (auto _ : state) {
     const mech::WorkspaceMap map = mech::ComputeMap(m, mech::DefaultBox(m), n, n);
     benchmark::DoNotOptimize(map.curves.data());
   }
+  CountFaults(state, faults);
 }
 
 template <class M>
@@ -58,9 +76,11 @@ void Figure(benchmark::State& state, const M& m, const char* ext) {
   opt.index = map.mechanism == mech::MechanismKind::kSerial ? MapIndex::kJ : MapIndex::kProduct;
   opt.title = "benchmark";
   const std::string path = OutPath(ext);
+  const double faults = MinorFaults();
   for (auto _ : state) {
     if (auto e = WriteMapFigure(map, opt, path)) state.SkipWithError(e->c_str());
   }
+  CountFaults(state, faults);
   std::filesystem::remove(path);
 }
 
@@ -70,11 +90,13 @@ void Verb(benchmark::State& state, const M& m) {
   MapImageOptions opt;
   opt.title = "benchmark";
   const std::string path = OutPath("png");
+  const double faults = MinorFaults();
   for (auto _ : state) {
     const mech::WorkspaceMap map = mech::ComputeMap(m, mech::DefaultBox(m), n, n);
     opt.index = map.mechanism == mech::MechanismKind::kSerial ? MapIndex::kJ : MapIndex::kProduct;
     if (auto e = WriteMapFigure(map, opt, path)) state.SkipWithError(e->c_str());
   }
+  CountFaults(state, faults);
   std::filesystem::remove(path);
 }
 

@@ -4,6 +4,7 @@
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#include <tmmintrin.h>
 #endif
 
 #include <algorithm>
@@ -144,18 +145,25 @@ std::vector<std::uint16_t> CanonicalCodes(const std::vector<std::uint8_t>& lengt
   return codes;
 }
 
-// Bits packed least significant first into a buffer large enough for them and 8 bytes more: each Put
-// stores the whole accumulator and moves on by the bytes completed (no branch on the bit count).
+// Bits packed least significant first into a buffer large enough for them and 8 bytes more. Add puts bits in
+// the accumulator, Flush stores the whole accumulator and moves on by the bytes completed (no branch on the
+// bit count); between flushes at most 56 bits may be added.
 class BitWriter {
  public:
   explicit BitWriter(std::uint8_t* out) : p_(out) {}
-  void Put(std::uint32_t value, int bits) {  // bits <= 32
+  void Add(std::uint32_t value, int bits) {
     acc_ |= static_cast<std::uint64_t>(value) << count_;
     count_ += bits;
+  }
+  void Flush() {
     std::memcpy(p_, &acc_, 8);  // little-endian: the completed bytes first
     p_ += count_ >> 3;
     acc_ >>= count_ & ~7;
     count_ &= 7;
+  }
+  void Put(std::uint32_t value, int bits) {  // bits <= 32
+    Add(value, bits);
+    Flush();
   }
   // Pads to a whole byte; returns the end of the bytes written.
   std::uint8_t* Finish() {
@@ -167,7 +175,7 @@ class BitWriter {
 
  private:
   std::uint8_t* p_;
-  std::uint64_t acc_ = 0;  // fewer than 8 bits between calls
+  std::uint64_t acc_ = 0;  // fewer than 8 bits after a flush
   int count_ = 0;
 };
 
@@ -215,65 +223,96 @@ void Adler32Update(std::uint32_t* a, std::uint32_t* b, const std::uint8_t* p, st
   }
 }
 
-// How many bytes from b on (at most `longest`) equal the bytes kRunDistance before them, 8 at a time.
-inline std::size_t RunLength(const std::uint8_t* b, std::size_t longest) {
-  std::size_t length = 0;
-  while (length + 8 <= longest) {
-    std::uint64_t here = 0, back = 0;
-    std::memcpy(&here, b + length, 8);
-    std::memcpy(&back, b + length - kRunDistance, 8);
-    const std::uint64_t diff = here ^ back;
-    if (diff != 0) {
-      // The first differing byte in memory order (the bytes above were read little-endian on x86 / ARM).
-      return length + static_cast<std::size_t>(__builtin_ctzll(diff) / 8);
+// One filtered scanline (the filter byte, then the row's bytes) with room around it: kLineFront bytes before
+// (the comparisons with the bytes kRunDistance back start at the line's first byte) and kLineBack after
+// (EqualBits reads whole 64-byte words, the row filters store 16 bytes at a time).
+constexpr std::size_t kLineFront = 16, kLineBack = 80;
+
+// Bit p of eq: line[p] == line[p - kRunDistance] (0 for p < kRunDistance and for p >= n), in
+// words = ceil(n / 64) words and one more, 0, that ends every scan.
+void EqualBits(const std::uint8_t* line, std::size_t n, std::size_t words, std::uint64_t* eq) {
+  for (std::size_t w = 0; w < words; ++w) {
+    const std::uint8_t* s = line + w * 64;
+    std::uint64_t m = 0;
+#if defined(__SSE2__)
+    for (int k = 0; k < 4; ++k) {
+      const __m128i here = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s + 16 * k));
+      const __m128i back = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s + 16 * k - kRunDistance));
+      m |= std::uint64_t{static_cast<std::uint16_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(here, back)))} << (16 * k);
     }
-    length += 8;
+#else
+    for (int k = 0; k < 64; ++k) m |= std::uint64_t{s[k] == s[k - static_cast<int>(kRunDistance)]} << k;
+#endif
+    eq[w] = m;
   }
-  while (length < longest && b[length] == b[length - kRunDistance]) ++length;
-  return length;
+  eq[0] &= ~std::uint64_t{(1u << kRunDistance) - 1};
+  if (n % 64 != 0) eq[words - 1] &= (std::uint64_t{1} << (n % 64)) - 1;
+  eq[words] = 0;
 }
 
-// Calls literal(byte) and run(length) over one filtered scanline: a run repeats the bytes kRunDistance back.
-template <class Literal, class Run>
-void Tokenize(const std::uint8_t* b, std::size_t n, Literal literal, Run run) {
+// Bit p of starts: a run of at least 3 bytes starts at p (eq bits p, p + 1 and p + 2 all set).
+void RunStarts(const std::uint64_t* eq, std::size_t words, std::uint64_t* starts) {
+  for (std::size_t w = 0; w < words; ++w) {
+    const std::uint64_t e = eq[w], next = eq[w + 1];
+    starts[w] = e & ((e >> 1) | (next << 63)) & ((e >> 2) | (next << 62));
+  }
+}
+
+// Calls literals(bytes, count) and run(length) over one filtered scanline of n bytes, greedily: a run (3 to
+// 258 bytes that repeat the bytes kRunDistance back) wherever one starts, else a literal. The bit masks make
+// the search for the next run and a run's length a few word operations instead of a loop per byte.
+template <class Literals, class Run>
+void Tokenize(const std::uint8_t* b, std::size_t n, std::size_t words, const std::uint64_t* eq,
+              const std::uint64_t* starts, Literals literals, Run run) {
   std::size_t p = 0;
-  for (; p < n && p < kRunDistance; ++p) literal(b[p]);
   while (p < n) {
-    const std::size_t length = RunLength(b + p, std::min<std::size_t>(258, n - p));
-    if (length >= 3) {
-      run(length);
-      p += length;
-    } else {
-      literal(b[p++]);
+    std::size_t w = p / 64;
+    std::uint64_t m = starts[w] & (~std::uint64_t{0} << (p % 64));
+    while (m == 0 && ++w < words) m = starts[w];
+    const std::size_t q = m == 0 ? n : w * 64 + static_cast<std::size_t>(__builtin_ctzll(m));
+    if (q > p) literals(b + p, q - p);
+    if (q >= n) return;
+    // The set eq bits from q on, at most 258: eq's bits stop at n and its last word is 0.
+    std::size_t length = 0;
+    for (std::size_t at = q;;) {
+      const unsigned shift = static_cast<unsigned>(at % 64);
+      const std::uint64_t unequal = ~(eq[at / 64] >> shift);  // its top `shift` bits are set
+      const std::size_t ones = unequal == 0 ? 64 : static_cast<std::size_t>(__builtin_ctzll(unequal));
+      length += ones;
+      at += ones;
+      if (length >= 258 || ones < 64 - shift) break;
     }
+    length = std::min<std::size_t>(length, 258);
+    run(length);
+    p = q + length;
   }
 }
 
-// The zlib stream of a width x height RGB image whose row y (RGB, width * 3 bytes) row(y, dst) writes (it may
-// write one byte more).
-template <class Row>
-void DeflateScanlines(int width, int height, const Row& row, std::string* out) {
-  const std::size_t row_bytes = static_cast<std::size_t>(width) * 3, line = row_bytes + 1;
-  std::vector<std::uint8_t> cur(row_bytes + 1), prev(row_bytes + 1), filtered(line);
-  // The filtered scanline of row y into `filtered`, from row y in cur and row y - 1 in prev.
-  auto filter = [&](int y) {
-    if (y == 0) {
-      filtered[0] = 0;  // none
-      std::memcpy(filtered.data() + 1, cur.data(), row_bytes);
-    } else {
-      filtered[0] = 2;  // up
-      for (std::size_t i = 0; i < row_bytes; ++i) filtered[i + 1] = static_cast<std::uint8_t>(cur[i] - prev[i]);
-    }
+// The zlib stream of a width x height RGB image, appended to out. filter_row(y, line) writes row y's
+// filtered scanline into line[0, 1 + 3 * width): 0 (none) for y = 0, then 2 (up) and each byte minus the one
+// above; it may write up to 16 bytes more.
+template <class FilterRow>
+void DeflateScanlines(int width, int height, const FilterRow& filter_row, std::string* out) {
+  const std::size_t n = static_cast<std::size_t>(width) * 3 + 1, words = (n + 63) / 64;
+  std::vector<std::uint8_t> storage(kLineFront + n + kLineBack);
+  std::uint8_t* const line = storage.data() + kLineFront;
+  std::vector<std::uint64_t> eq(words + 1), starts(words);
+  auto scan = [&](int y) {
+    filter_row(y, line);
+    EqualBits(line, n, words, eq.data());
+    RunStarts(eq.data(), words, starts.data());
   };
   const auto& lengths_of = LengthCodes();
 
   std::vector<std::uint64_t> freq(kLitLenSymbols, 1);  // every symbol gets a code: the sample may miss some
   for (int y = 0; y < height; y += kHistogramRowStep) {
-    if (y > 0) row(y - 1, prev.data());
-    row(y, cur.data());
-    filter(y);
-    Tokenize(filtered.data(), line, [&](std::uint8_t c) { ++freq[c]; },
-             [&](std::size_t l) { ++freq[lengths_of[l].symbol]; });
+    scan(y);
+    Tokenize(
+        line, n, words, eq.data(), starts.data(),
+        [&](const std::uint8_t* s, std::size_t k) {
+          for (std::size_t i = 0; i < k; ++i) ++freq[s[i]];
+        },
+        [&](std::size_t l) { ++freq[lengths_of[l].symbol]; });
   }
   const std::vector<std::uint8_t> lit_len = HuffmanLengths(freq, 15);
   const std::vector<std::uint8_t> dist_len = {0, 0, 1, 1};  // distance 3 is code 2; code 3 completes the tree
@@ -287,7 +326,7 @@ void DeflateScanlines(int width, int height, const Row& row, std::string* out) {
 
   // At most 15 + 5 + 1 bits per run of 3 bytes or 15 bits per literal byte, plus the header and the 8 bytes
   // BitWriter stores past the end.
-  const std::size_t bound = (line * static_cast<std::size_t>(height)) * 2 + 1024;
+  const std::size_t bound = (n * static_cast<std::size_t>(height)) * 2 + 1024;
   std::unique_ptr<std::uint8_t[]> buffer(new std::uint8_t[bound]);
   BitWriter bits(buffer.get());
   bits.Put(1, 1);  // the final block
@@ -298,7 +337,10 @@ void DeflateScanlines(int width, int height, const Row& row, std::string* out) {
   for (const int s : kOrder) bits.Put(cl_len[static_cast<std::size_t>(s)], 3);
   for (const auto l : lit_len) bits.Put(cl_code[l], cl_len[l]);
   for (const auto l : dist_len) bits.Put(cl_code[l], cl_len[l]);
-  // Each run's symbol, extra bits and distance code as one bit string.
+  // Each literal's code and length in one word; each run's symbol, extra bits and distance code as one bit
+  // string.
+  std::array<std::uint32_t, 256> lit{};
+  for (std::size_t c = 0; c < 256; ++c) lit[c] = lit_code[c] | (std::uint32_t{lit_len[c]} << 16);
   std::array<std::uint32_t, 259> run_code{};
   std::array<std::uint8_t, 259> run_bits{};
   for (std::size_t l = 3; l <= 258; ++l) {
@@ -308,14 +350,26 @@ void DeflateScanlines(int width, int height, const Row& row, std::string* out) {
                   (std::uint32_t{dist_code[2]} << (len + lc.extra_bits));
     run_bits[l] = static_cast<std::uint8_t>(len + lc.extra_bits + dist_len[2]);  // at most 15 + 5 + 1
   }
+  auto put_literal = [&](std::uint32_t packed) { bits.Add(packed & 0xffff, static_cast<int>(packed >> 16)); };
   std::uint32_t adler_a = 1, adler_b = 0;
   for (int y = 0; y < height; ++y) {
-    row(y, cur.data());
-    filter(y);
-    std::swap(cur, prev);
-    Adler32Update(&adler_a, &adler_b, filtered.data(), line);
+    scan(y);
+    Adler32Update(&adler_a, &adler_b, line, n);
     Tokenize(
-        filtered.data(), line, [&](std::uint8_t c) { bits.Put(lit_code[c], lit_len[c]); },
+        line, n, words, eq.data(), starts.data(),
+        [&](const std::uint8_t* s, std::size_t k) {
+          std::size_t i = 0;
+          for (; i + 3 <= k; i += 3) {  // 3 codes of at most 15 bits between flushes
+            put_literal(lit[s[i]]);
+            put_literal(lit[s[i + 1]]);
+            put_literal(lit[s[i + 2]]);
+            bits.Flush();
+          }
+          for (; i < k; ++i) {
+            put_literal(lit[s[i]]);
+            bits.Flush();
+          }
+        },
         [&](std::size_t l) { bits.Put(run_code[l], run_bits[l]); });
   }
   bits.Put(lit_code[kEndOfBlock], lit_len[kEndOfBlock]);
@@ -326,11 +380,9 @@ void DeflateScanlines(int width, int height, const Row& row, std::string* out) {
   Put32(*out, (adler_b << 16) | adler_a);
 }
 
-template <class Row>
-std::optional<std::string> Encode(int width, int height, const Row& row, std::string* png) {
+template <class FilterRow>
+std::optional<std::string> Encode(int width, int height, const FilterRow& filter_row, std::string* png) {
   if (width <= 0 || height <= 0) return std::string("empty image");
-  std::string idat;
-  DeflateScanlines(width, height, row, &idat);
   png->clear();
   png->append("\x89PNG\r\n\x1a\n", 8);
   unsigned char ihdr[13] = {0, 0, 0, 0, 0, 0, 0, 0, 8, 2, 0, 0, 0};  // 8 bits, RGB, deflate, no interlace
@@ -339,10 +391,53 @@ std::optional<std::string> Encode(int width, int height, const Row& row, std::st
     ihdr[4 + k] = static_cast<unsigned char>((static_cast<std::uint32_t>(height) >> (24 - 8 * k)) & 0xff);
   }
   Chunk(*png, "IHDR", ihdr, sizeof(ihdr));
-  Chunk(*png, "IDAT", reinterpret_cast<const unsigned char*>(idat.data()), idat.size());
+  // The IDAT chunk in place: its length once the stream is written, then the CRC of its type and data.
+  const std::size_t length_at = png->size();
+  Put32(*png, 0);
+  png->append("IDAT", 4);
+  DeflateScanlines(width, height, filter_row, png);
+  const std::size_t size = png->size() - length_at - 8;
+  for (int k = 0; k < 4; ++k) (*png)[length_at + static_cast<std::size_t>(k)] = static_cast<char>((size >> (24 - 8 * k)) & 0xff);
+  const uLong crc = crc32(0L, reinterpret_cast<const Bytef*>(png->data() + length_at + 4), static_cast<uInt>(size + 4));
+  Put32(*png, static_cast<std::uint32_t>(crc));
   Chunk(*png, "IEND", nullptr, 0);
   return std::nullopt;
 }
+
+// Row y of 32-bit pixels 0x00RRGGBB (native order, Cairo's RGB24) as RGB bytes, minus the row above's when
+// above is not null, at dst (which takes 16 bytes more than 3 * width).
+void XrgbRow(const std::uint8_t* row, const std::uint8_t* above, int width, std::uint8_t* dst) {
+  std::uint32_t px = 0, up = 0;
+  for (int x = 0; x < width; ++x, row += 4, dst += 3) {
+    std::memcpy(&px, row, 4);
+    if (above != nullptr) {
+      std::memcpy(&up, above + 4 * static_cast<std::size_t>(x), 4);
+      // Byte-wise px - up without borrows across bytes.
+      px = ((px | 0x80808080u) - (up & 0x7f7f7f7fu)) ^ ((px ^ ~up) & 0x80808080u);
+    }
+    // R, G, B, 0 in memory order on a little-endian machine: one store, the 0 overwritten next pixel
+    const std::uint32_t rgb0 = __builtin_bswap32(px << 8);
+    std::memcpy(dst, &rgb0, 4);
+  }
+}
+
+#if defined(__SSE2__)
+// The same with SSSE3, four pixels at a time: a byte-wise subtraction and one shuffle to R, G, B order.
+__attribute__((target("ssse3"))) void XrgbRowSsse3(const std::uint8_t* row, const std::uint8_t* above, int width,
+                                                   std::uint8_t* dst) {
+  const __m128i order = _mm_setr_epi8(2, 1, 0, 6, 5, 4, 10, 9, 8, 14, 13, 12, -1, -1, -1, -1);
+  int x = 0;
+  for (; x + 4 <= width; x += 4) {
+    __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + 4 * static_cast<std::size_t>(x)));
+    if (above != nullptr) {
+      v = _mm_sub_epi8(v, _mm_loadu_si128(reinterpret_cast<const __m128i*>(above + 4 * static_cast<std::size_t>(x))));
+    }
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + 3 * static_cast<std::size_t>(x)), _mm_shuffle_epi8(v, order));
+  }
+  XrgbRow(row + 4 * static_cast<std::size_t>(x), above == nullptr ? nullptr : above + 4 * static_cast<std::size_t>(x),
+          width - x, dst + 3 * static_cast<std::size_t>(x));
+}
+#endif
 
 }  // namespace
 
@@ -351,7 +446,17 @@ std::optional<std::string> EncodePng(int width, int height, const std::uint8_t* 
   const std::size_t row_bytes = static_cast<std::size_t>(width) * 3;
   return Encode(
       width, height,
-      [&](int y, std::uint8_t* dst) { std::memcpy(dst, rgb + static_cast<std::size_t>(y) * row_bytes, row_bytes); },
+      [&](int y, std::uint8_t* line) {
+        const std::uint8_t* row = rgb + static_cast<std::size_t>(y) * row_bytes;
+        if (y == 0) {
+          line[0] = 0;  // none
+          std::memcpy(line + 1, row, row_bytes);
+          return;
+        }
+        line[0] = 2;  // up
+        const std::uint8_t* above = row - row_bytes;
+        for (std::size_t i = 0; i < row_bytes; ++i) line[i + 1] = static_cast<std::uint8_t>(row[i] - above[i]);
+      },
       png);
 }
 
@@ -360,17 +465,16 @@ std::optional<std::string> EncodePngXrgb(int width, int height, const std::uint8
   if (width <= 0 || height <= 0 || xrgb == nullptr || stride < static_cast<std::size_t>(width) * 4) {
     return std::string("empty image");
   }
+  auto convert = &XrgbRow;
+#if defined(__SSE2__)
+  if (__builtin_cpu_supports("ssse3")) convert = &XrgbRowSsse3;
+#endif
   return Encode(
       width, height,
-      [&](int y, std::uint8_t* dst) {
-        std::uint32_t px = 0;
-        const std::uint8_t* src = xrgb + static_cast<std::size_t>(y) * stride;
-        for (int x = 0; x < width; ++x, src += 4, dst += 3) {
-          std::memcpy(&px, src, 4);  // native-endian 0x00RRGGBB, as Cairo's RGB24 stores it
-          // R, G, B, 0 in memory order on a little-endian machine: one store, the 0 overwritten next pixel
-          const std::uint32_t rgb0 = __builtin_bswap32(px << 8);
-          std::memcpy(dst, &rgb0, 4);
-        }
+      [&](int y, std::uint8_t* line) {
+        const std::uint8_t* row = xrgb + static_cast<std::size_t>(y) * stride;
+        line[0] = y == 0 ? 0 : 2;  // none, then up
+        convert(row, y == 0 ? nullptr : row - stride, width, line + 1);
       },
       png);
 }
