@@ -143,114 +143,149 @@ std::vector<int> MapPanels(const mech::WorkspaceMap& map, const MapImageOptions&
   return panels;
 }
 
-std::vector<std::uint32_t> MapPanelPixels(const mech::WorkspaceMap& map, const MapImageOptions& opt, int panel_mode) {
-  const int n_modes = static_cast<int>(map.modes.size());
-  std::vector<std::uint32_t> px(static_cast<std::size_t>(map.Cells()));
-  // The index colours in steps of 1/1024 (finer than 8-bit channels resolve), looked up per cell.
-  constexpr int kSteps = 1024;
-  std::array<std::uint32_t, kSteps + 1> lut{};
-  for (int s = 0; s <= kSteps; ++s) lut[static_cast<std::size_t>(s)] = Xrgb(DefinerColor(static_cast<double>(s) / kSteps));
+namespace {
+
+// The cells of one panel row by row, as Cairo's RGB24 pixels: the lookups (the index colours, the panel's
+// fields) made once, then Row for each image row, so that a PNG figure takes the rows straight into its
+// pixels (Figure::ImageXrgbRows) without a buffer of its own.
+class PanelPainter {
+ public:
+  PanelPainter(const mech::WorkspaceMap& map, const MapImageOptions& opt, int panel_mode)
+      : map_(map), opt_(opt), panel_mode_(panel_mode) {
+    for (int s = 0; s <= kSteps; ++s) lut_[static_cast<std::size_t>(s)] = Xrgb(DefinerColor(static_cast<double>(s) / kSteps));
+    lut_[kSteps + 1] = unreachable_;
+    if (opt.layer == MapLayer::kIndex) {
+      for (int m = 0; m < static_cast<int>(map.modes.size()); ++m) {
+        if (panel_mode >= 0 && m != panel_mode) continue;
+        const mech::ModeFields& f = map.modes[static_cast<std::size_t>(m)];
+        const std::vector<float>* v = &f.index;
+        if (opt.index == MapIndex::kA && !f.index_a.empty()) v = &f.index_a;
+        if (opt.index == MapIndex::kB && !map.index_b.empty()) v = &map.index_b;
+        if (opt.index == MapIndex::kLimit) v = &f.limit_index;
+        fields_.push_back({f.reachable.data(), v->data(), opt.index == MapIndex::kLimit});
+      }
+    }
+    float_rows_ = std::none_of(fields_.begin(), fields_.end(), [](const Field& f) { return f.complement; });
+    if (float_rows_) {
+      best_f_.resize(static_cast<std::size_t>(map.nx));
+      slot_.resize(best_f_.size());
+    } else {
+      best_.resize(static_cast<std::size_t>(map.nx));
+    }
+  }
+
+  // Image row r (0 at the top: the map's row ny - 1 - r) into out, nx pixels.
+  void Row(int r, std::uint32_t* out) {
+    const int j = map_.ny - 1 - r;
+    if (opt_.layer == MapLayer::kIndex && float_rows_) {
+      IndexRowInFloats(j, out);
+    } else if (opt_.layer == MapLayer::kIndex) {
+      IndexRowInDoubles(j, out);
+    } else {
+      TintRow(j, out);
+    }
+  }
+
+ private:
+  // The index colours in steps of 1/1024 (finer than 8-bit channels resolve), looked up per cell; slot
+  // kSteps + 1 is the unreachable colour.
+  static constexpr int kSteps = 1024;
   // The index layer: per mode in the panel its reachable cells and its definer field, looked up once.
   struct Field {
     const std::uint8_t* reachable;
     const float* value;
     bool complement;  // the field holds 1 - definer (the joint-limit index)
   };
-  std::vector<Field> fields;
-  std::vector<double> best(static_cast<std::size_t>(map.nx));  // doubles: the same colours as cell by cell
-  const std::uint32_t unreachable = Xrgb(kUnreachableColor);
-  if (opt.layer == MapLayer::kIndex) {
-    for (int m = 0; m < n_modes; ++m) {
-      if (panel_mode >= 0 && m != panel_mode) continue;
-      const mech::ModeFields& f = map.modes[static_cast<std::size_t>(m)];
-      const std::vector<float>* v = &f.index;
-      if (opt.index == MapIndex::kA && !f.index_a.empty()) v = &f.index_a;
-      if (opt.index == MapIndex::kB && !map.index_b.empty()) v = &map.index_b;
-      if (opt.index == MapIndex::kLimit) v = &f.limit_index;
-      fields.push_back({f.reachable.data(), v->data(), opt.index == MapIndex::kLimit});
-    }
-  }
+
   // Without a complemented field the row's best is taken in floats (the same maximum as in doubles) and
   // rounded exactly: t = b * kSteps is exact in floats, so (t + 0.5) truncated is trunc(t) + (frac(t) >= 0.5).
-  // The LUT slots (kSteps + 1: unreachable) and the lookups are separate loops.
-  const bool float_rows = std::none_of(fields.begin(), fields.end(), [](const Field& f) { return f.complement; });
-  std::array<std::uint32_t, kSteps + 2> lut_u{};
-  std::copy(lut.begin(), lut.end(), lut_u.begin());
-  lut_u[kSteps + 1] = unreachable;
-  std::vector<float> best_f(float_rows ? best.size() : 0);
-  std::vector<std::int32_t> slot(best_f.size());
-  for (int j = 0; j < map.ny; ++j) {
-    std::uint32_t* out = px.data() + static_cast<std::size_t>(map.ny - 1 - j) * map.nx;
-    if (opt.layer == MapLayer::kIndex && float_rows) {
-      const std::size_t row = static_cast<std::size_t>(j) * map.nx;
-      std::fill(best_f.begin(), best_f.end(), -1.0f);
-      for (const Field& f : fields) {
-        const std::uint8_t* reach = f.reachable + row;
-        const float* value = f.value + row;
-        for (std::size_t i = 0; i < best_f.size(); ++i) {
-          const float v = value[i], b = best_f[i];  // both read unconditionally: the loop has no branch
-          const float m = b < v ? v : b;            // std::max: a NaN value keeps b
-          best_f[i] = reach[i] != 0 ? m : b;
-        }
+  // The LUT slots and the lookups are separate loops.
+  void IndexRowInFloats(int j, std::uint32_t* out) {
+    // Locals, not members, in the loops: the compiler then keeps them in registers.
+    const std::size_t n = best_f_.size(), row = static_cast<std::size_t>(j) * n;
+    float* const best = best_f_.data();
+    std::int32_t* const slot = slot_.data();
+    std::fill(best, best + n, -1.0f);
+    for (const Field& f : fields_) {
+      const std::uint8_t* reach = f.reachable + row;
+      const float* value = f.value + row;
+      for (std::size_t i = 0; i < n; ++i) {
+        const float v = value[i], b = best[i];  // both read unconditionally: the loop has no branch
+        const float m = b < v ? v : b;          // std::max: a NaN value keeps b
+        best[i] = reach[i] != 0 ? m : b;
       }
-      std::size_t i = 0;
+    }
+    std::size_t i = 0;
 #if defined(__SSE2__)
-      // Four cells at a time (GCC does not vectorize the float compares of the loop below under
-      // -ftrapping-math): min_ps(b, 1) is std::min(b, 1) for every b but NaN, which best never holds.
-      const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f), half = _mm_set1_ps(0.5f),
-                   steps = _mm_set1_ps(static_cast<float>(kSteps)),
-                   largest = _mm_set1_ps(std::numeric_limits<float>::max());
-      const __m128i none = _mm_set1_epi32(kSteps + 1);
-      for (; i + 4 <= best_f.size(); i += 4) {
-        const __m128 b = _mm_loadu_ps(best_f.data() + i);
-        const __m128i reached = _mm_castps_si128(_mm_cmpge_ps(b, zero));
-        const __m128 t = _mm_mul_ps(_mm_and_ps(_mm_min_ps(b, one), _mm_cmple_ps(b, largest)), steps);  // +inf: 0
-        const __m128i k = _mm_cvttps_epi32(t);
-        const __m128i up = _mm_castps_si128(_mm_cmpge_ps(_mm_sub_ps(t, _mm_cvtepi32_ps(k)), half));  // -1: up
-        const __m128i s = _mm_sub_epi32(k, up);
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(slot.data() + i),
-                         _mm_or_si128(_mm_and_si128(reached, s), _mm_andnot_si128(reached, none)));
-      }
+    // Four cells at a time (GCC does not vectorize the float compares of the loop below under
+    // -ftrapping-math): min_ps(b, 1) is std::min(b, 1) for every b but NaN, which best never holds.
+    const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f), half = _mm_set1_ps(0.5f),
+                 steps = _mm_set1_ps(static_cast<float>(kSteps)),
+                 largest = _mm_set1_ps(std::numeric_limits<float>::max());
+    const __m128i none = _mm_set1_epi32(kSteps + 1);
+    for (; i + 4 <= n; i += 4) {
+      const __m128 b = _mm_loadu_ps(best + i);
+      const __m128i reached = _mm_castps_si128(_mm_cmpge_ps(b, zero));
+      const __m128 t = _mm_mul_ps(_mm_and_ps(_mm_min_ps(b, one), _mm_cmple_ps(b, largest)), steps);  // +inf: 0
+      const __m128i k = _mm_cvttps_epi32(t);
+      const __m128i up = _mm_castps_si128(_mm_cmpge_ps(_mm_sub_ps(t, _mm_cvtepi32_ps(k)), half));  // -1: up
+      const __m128i s = _mm_sub_epi32(k, up);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(slot + i),
+                       _mm_or_si128(_mm_and_si128(reached, s), _mm_andnot_si128(reached, none)));
+    }
 #endif
-      for (; i < best_f.size(); ++i) {
-        const float b = best_f[i];
-        const float t = (b <= std::numeric_limits<float>::max() ? std::min(b, 1.0f) : 0.0f) * kSteps;  // +inf: 0
-        const auto k = static_cast<std::int32_t>(t);
-        slot[i] = b >= 0.0f ? k + (t - static_cast<float>(k) >= 0.5f ? 1 : 0) : kSteps + 1;
-      }
-      for (std::size_t q = 0; q < best_f.size(); ++q) out[q] = lut_u[static_cast<std::size_t>(slot[q])];
-      continue;
+    for (; i < n; ++i) {
+      const float b = best[i];
+      const float t = (b <= std::numeric_limits<float>::max() ? std::min(b, 1.0f) : 0.0f) * kSteps;  // +inf: 0
+      const auto k = static_cast<std::int32_t>(t);
+      slot[i] = b >= 0.0f ? k + (t - static_cast<float>(k) >= 0.5f ? 1 : 0) : kSteps + 1;
     }
-    if (opt.layer == MapLayer::kIndex) {
-      // The best definer of the row's cells over the panel's modes, -1 where none reaches (one pass per mode,
-      // which the compiler vectorizes), then the colours.
-      const std::size_t row = static_cast<std::size_t>(j) * map.nx;
-      std::fill(best.begin(), best.end(), -1.0);
-      for (const Field& f : fields) {
-        const std::uint8_t* reach = f.reachable + row;
-        const float* value = f.value + row;
-        for (std::size_t i = 0; i < best.size(); ++i) {
-          const double d = f.complement ? 1.0 - value[i] : static_cast<double>(value[i]);
-          best[i] = reach[i] != 0 ? std::max(best[i], d) : best[i];
-        }
-      }
-      for (std::size_t i = 0; i < best.size(); ++i) {
-        const double b = best[i];
-        out[i] = b >= 0.0 ? lut[static_cast<std::size_t>((std::isfinite(b) ? std::min(b, 1.0) : 0.0) * kSteps + 0.5)]
-                          : unreachable;
-      }
-      continue;
+    // Four lookups per step, the slots read first: out may alias slot for all the compiler knows.
+    const std::uint32_t* const lut = lut_.data();
+    std::size_t q = 0;
+    for (; q + 4 <= n; q += 4) {
+      const std::int32_t s0 = slot[q], s1 = slot[q + 1], s2 = slot[q + 2], s3 = slot[q + 3];
+      out[q] = lut[s0];
+      out[q + 1] = lut[s1];
+      out[q + 2] = lut[s2];
+      out[q + 3] = lut[s3];
     }
-    for (int i = 0; i < map.nx; ++i) {
-      const std::size_t k = static_cast<std::size_t>(j) * map.nx + i;
+    for (; q < n; ++q) out[q] = lut[slot[q]];
+  }
+
+  // The best definer of the row's cells over the panel's modes, -1 where none reaches (one pass per mode,
+  // which the compiler vectorizes), then the colours; doubles, the same colours as cell by cell.
+  void IndexRowInDoubles(int j, std::uint32_t* out) {
+    const std::size_t n = best_.size(), row = static_cast<std::size_t>(j) * n;
+    double* const best = best_.data();
+    std::fill(best, best + n, -1.0);
+    for (const Field& f : fields_) {
+      const std::uint8_t* reach = f.reachable + row;
+      const float* value = f.value + row;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double d = f.complement ? 1.0 - value[i] : static_cast<double>(value[i]);
+        best[i] = reach[i] != 0 ? std::max(best[i], d) : best[i];
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const double b = best[i];
+      out[i] = b >= 0.0 ? lut_[static_cast<std::size_t>((std::isfinite(b) ? std::min(b, 1.0) : 0.0) * kSteps + 0.5)]
+                        : unreachable_;
+    }
+  }
+
+  // The modes and aspects layers: the panel's mode tinted by its index, or each aspect by its own tint.
+  void TintRow(int j, std::uint32_t* out) const {
+    for (int i = 0; i < map_.nx; ++i) {
+      const std::size_t k = static_cast<std::size_t>(j) * map_.nx + i;
       Color col = kUnreachableColor;
-      if (panel_mode >= 0 && map.modes[static_cast<std::size_t>(panel_mode)].reachable[k]) {
-        const mech::ModeFields& f = map.modes[static_cast<std::size_t>(panel_mode)];
-        if (opt.layer == MapLayer::kModes) {
-          col = Tint(AspectTint(static_cast<std::size_t>(panel_mode)), f.index[k]);
+      if (panel_mode_ >= 0 && map_.modes[static_cast<std::size_t>(panel_mode_)].reachable[k]) {
+        const mech::ModeFields& f = map_.modes[static_cast<std::size_t>(panel_mode_)];
+        if (opt_.layer == MapLayer::kModes) {
+          col = Tint(AspectTint(static_cast<std::size_t>(panel_mode_)), f.index[k]);
         } else {
           const int a = f.aspect[k];
-          if (a < 0 || (opt.aspect >= 0 && a != opt.aspect)) {
+          if (a < 0 || (opt_.aspect >= 0 && a != opt_.aspect)) {
             col = kNoAspectColor;
           } else {
             col = Tint(AspectTint(static_cast<std::size_t>(a)), f.index[k]);
@@ -260,6 +295,25 @@ std::vector<std::uint32_t> MapPanelPixels(const mech::WorkspaceMap& map, const M
       out[i] = Xrgb(col);
     }
   }
+
+  const mech::WorkspaceMap& map_;
+  const MapImageOptions& opt_;
+  const int panel_mode_;
+  const std::uint32_t unreachable_ = Xrgb(kUnreachableColor);
+  std::array<std::uint32_t, kSteps + 2> lut_{};
+  std::vector<Field> fields_;
+  bool float_rows_ = true;
+  std::vector<float> best_f_;
+  std::vector<std::int32_t> slot_;
+  std::vector<double> best_;
+};
+
+}  // namespace
+
+std::vector<std::uint32_t> MapPanelPixels(const mech::WorkspaceMap& map, const MapImageOptions& opt, int panel_mode) {
+  std::vector<std::uint32_t> px(static_cast<std::size_t>(map.Cells()));
+  PanelPainter painter(map, opt, panel_mode);
+  for (int r = 0; r < map.ny; ++r) painter.Row(r, px.data() + static_cast<std::size_t>(r) * map.nx);
   return px;
 }
 
@@ -338,7 +392,7 @@ std::optional<std::string> WriteMapFigure(const mech::WorkspaceMap& map, const M
   int legend_cols = 2;
   {
     std::unique_ptr<Figure> probe;
-    if (auto e = Figure::Create(path, width, 100, &probe)) return e;
+    if (auto e = Figure::Create(path, width, 1, &probe)) return e;  // text sizes do not depend on the height
     title_h = probe->MeasureText(opt.title, title_style).y;
     sub_h = probe->MeasureText(subtitle, sub_style).y;
     Point ls = probe->MeasureLegend(legend, legend_cols);
@@ -372,7 +426,8 @@ std::optional<std::string> WriteMapFigure(const mech::WorkspaceMap& map, const M
     cap.bold = true;
     cap.v = Align::kEnd;
     fig->Text(area.x, area.y - 4, caption, cap);
-    fig->ImageXrgb(area, map.nx, map.ny, MapPanelPixels(map, opt, mode));
+    PanelPainter painter(map, opt, mode);
+    fig->ImageXrgbRows(area, map.nx, map.ny, [&](int row, std::uint32_t* out) { painter.Row(row, out); });
 
     // Curves of this panel's mode and of every mode; the union's boundary on the union's panel only.
     const PlotAxes ax{area, map.box.min_W.x(), map.box.max_W.x(), map.box.min_W.y(), map.box.max_W.y()};

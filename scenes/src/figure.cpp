@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <new>
 
 #include "kinhaptics/scenes/png_file.h"
 
@@ -27,6 +28,15 @@ cairo_status_t AppendToString(void* closure, const unsigned char* data, unsigned
 }
 
 void SetColor(cairo_t* cr, const Color& c) { cairo_set_source_rgba(cr, c.r, c.g, c.b, c.a); }
+
+// The RGB24 pixel that painting the opaque colour c gives: Cairo takes each channel to 16 bits
+// (_cairo_color_double_to_short, d * 65535 + 0.5) and pixman keeps their high bytes, the unused byte 0xff.
+std::uint32_t PaintedPixel(const Color& c) {
+  auto byte = [](double d) {
+    return static_cast<std::uint32_t>(static_cast<std::uint16_t>(std::clamp(d, 0.0, 1.0) * 65535.0 + 0.5)) >> 8;
+  };
+  return 0xff000000u | (byte(c.r) << 16) | (byte(c.g) << 8) | byte(c.b);
+}
 
 void ApplyLine(cairo_t* cr, const LineStyle& st, double width, const Color& color) {
   SetColor(cr, color);
@@ -61,6 +71,7 @@ struct Figure::Impl {
   PangoContext* pango = nullptr;
   bool finished = false;
   std::vector<std::vector<std::uint32_t>> images;  // ImageXrgb's pixels, which the surface may still read
+  std::unique_ptr<std::uint32_t[]> pixels;          // a PNG's own pixels, under its image surface
 
   PangoLayout* Layout(const std::string& text, const TextStyle& st) const {
     PangoLayout* layout = pango_layout_new(pango);
@@ -198,10 +209,19 @@ std::optional<std::string> Figure::Create(const std::string& path, double width,
   fig->impl_ = std::make_unique<Impl>();
   Impl& im = *fig->impl_;
   switch (*format) {
-    case FigureFormat::kPng:
-      im.surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, static_cast<int>(std::ceil(width)),
-                                              static_cast<int>(std::ceil(height)));
+    case FigureFormat::kPng: {
+      // The surface over pixels filled with the paper here: one pass over them, where Cairo's own surface
+      // would be zeroed and then painted.
+      const int w = static_cast<int>(std::ceil(width)), h = static_cast<int>(std::ceil(height));
+      const int stride = cairo_format_stride_for_width(CAIRO_FORMAT_RGB24, w);
+      const std::size_t count = static_cast<std::size_t>(stride) / 4 * static_cast<std::size_t>(h);
+      im.pixels.reset(new (std::nothrow) std::uint32_t[count]);  // not value-initialized: filled next
+      if (im.pixels == nullptr) return path + ": cannot create the png surface: out of memory";
+      std::fill_n(im.pixels.get(), count, PaintedPixel(kPaper));
+      im.surface = cairo_image_surface_create_for_data(reinterpret_cast<unsigned char*>(im.pixels.get()),
+                                                       CAIRO_FORMAT_RGB24, w, h, stride);
       break;
+    }
     case FigureFormat::kSvg:
       im.surface = cairo_svg_surface_create_for_stream(&AppendToString, &im.vector_bytes, width, height);
       break;
@@ -225,8 +245,10 @@ std::optional<std::string> Figure::Create(const std::string& path, double width,
   cairo_font_options_set_hint_metrics(fo, CAIRO_HINT_METRICS_OFF);  // the same layout in every format
   pango_cairo_context_set_font_options(im.pango, fo);
   cairo_font_options_destroy(fo);
-  SetColor(fig->cr_, kPaper);
-  cairo_paint(fig->cr_);
+  if (*format != FigureFormat::kPng) {  // a PNG's pixels hold the paper already
+    SetColor(fig->cr_, kPaper);
+    cairo_paint(fig->cr_);
+  }
   *out = std::move(fig);
   return std::nullopt;
 }
@@ -329,6 +351,65 @@ void Figure::ImageXrgb(const Rect& dst, int width, int height, std::vector<std::
   cairo_surface_destroy(img);
 }
 
+void Figure::ImageXrgbRows(const Rect& dst, int width, int height,
+                           const std::function<void(int row, std::uint32_t* out)>& fill_row) {
+  if (width <= 0 || height <= 0) return;
+  Impl& im = *impl_;
+  auto through_buffer = [&] {
+    std::vector<std::uint32_t> xrgb(static_cast<std::size_t>(width) * height);
+    for (int r = 0; r < height; ++r) fill_row(r, xrgb.data() + static_cast<std::size_t>(r) * width);
+    ImageXrgb(dst, width, height, std::move(xrgb));
+  };
+  if (format_ != FigureFormat::kPng || im.finished || cairo_status(cr_) != CAIRO_STATUS_SUCCESS) {
+    through_buffer();
+    return;
+  }
+  const int surface_w = cairo_image_surface_get_width(im.surface), surface_h = cairo_image_surface_get_height(im.surface);
+  cairo_matrix_t m;
+  cairo_get_matrix(cr_, &m);
+  cairo_rectangle_list_t* clip = cairo_copy_clip_rectangle_list(cr_);
+  const bool unclipped = clip->status == CAIRO_STATUS_SUCCESS && clip->num_rectangles == 1 &&
+                         clip->rectangles[0].x == 0 && clip->rectangles[0].y == 0 &&
+                         clip->rectangles[0].width == surface_w && clip->rectangles[0].height == surface_h;
+  cairo_rectangle_list_destroy(clip);
+  const bool one_to_one = dst.w == width && dst.h == height && dst.x == std::floor(dst.x) && dst.x >= 0 &&
+                          dst.x + width <= surface_w && dst.y >= 0 && dst.y + height <= surface_h;
+  if (!one_to_one || !unclipped || m.xx != 1 || m.yx != 0 || m.xy != 0 || m.yy != 1 || m.x0 != 0 || m.y0 != 0 ||
+      cairo_get_operator(cr_) != CAIRO_OPERATOR_OVER) {
+    through_buffer();
+    return;
+  }
+  // What ImageXrgb's paint does here: Cairo samples a nearest-filtered image under a translation at a whole
+  // pixel offset (_pixman_nearest_sample: surface row y shows image row y + ceil(-dst.y - 0.5)) and copies
+  // the opaque pixels onto the rows wholly inside dst; a row that dst's top or bottom edge cuts it blends
+  // with what lies beneath, by the part covered. The whole rows are written here, each cut row is left to
+  // Cairo, painted from a one-row image of the row it shows and clipped to its part of dst.
+  const int x0 = static_cast<int>(dst.x);
+  const int shift = static_cast<int>(std::ceil(-dst.y - 0.5));
+  const int first = static_cast<int>(std::ceil(dst.y)), end = static_cast<int>(std::floor(dst.y + height));
+  cairo_surface_flush(im.surface);
+  unsigned char* data = cairo_image_surface_get_data(im.surface);
+  const auto stride = static_cast<std::size_t>(cairo_image_surface_get_stride(im.surface));
+  for (int y = first; y < end; ++y) {
+    fill_row(y + shift, reinterpret_cast<std::uint32_t*>(data + static_cast<std::size_t>(y) * stride) + x0);
+  }
+  if (end > first) cairo_surface_mark_dirty_rectangle(im.surface, x0, first, width, end - first);
+  auto cut_row = [&](int y, double top, double bottom) {
+    const int r = y + shift;
+    if (r < 0 || r >= height || !(bottom > top)) return;  // outside the image: Cairo leaves the row as it is
+    std::vector<std::uint32_t> row(static_cast<std::size_t>(width));
+    fill_row(r, row.data());
+    cairo_save(cr_);
+    cairo_rectangle(cr_, dst.x, top, dst.w, bottom - top);
+    cairo_clip(cr_);
+    // The one-row image placed where image row r lies: the same nearest sample (r is whole).
+    ImageXrgb({dst.x, dst.y + r, dst.w, 1}, width, 1, std::move(row));
+    cairo_restore(cr_);
+  };
+  if (first > dst.y) cut_row(first - 1, dst.y, first);
+  if (end < dst.y + height && end >= first) cut_row(end, end, dst.y + height);
+}
+
 void Figure::DrawAxes(const PlotAxes& ax, const std::string& x_label, const std::string& y_label,
                       std::optional<std::vector<double>> x_ticks, std::optional<std::vector<double>> y_ticks,
                       bool grid) {
@@ -378,7 +459,13 @@ void Figure::DrawAxes(const PlotAxes& ax, const std::string& x_label, const std:
 
 namespace {
 constexpr double kSampleW = 28;  // legend sample width [units]
+
+// The legend's box for entries in cells of col_w x row_h.
+Point LegendBox(std::size_t items, int columns, double col_w, double row_h) {
+  const int rows = (static_cast<int>(items) + columns - 1) / columns;
+  return {8 + columns * (col_w + 12) - 4, 8 + rows * (row_h + 3) + 2};
 }
+}  // namespace
 
 Point Figure::MeasureLegend(const std::vector<LegendItem>& items, int columns, double text_size) const {
   if (items.empty()) return {0, 0};
@@ -391,25 +478,25 @@ Point Figure::MeasureLegend(const std::vector<LegendItem>& items, int columns, d
     col_w = std::max(col_w, kSampleW + 6 + s.x);
     row_h = std::max(row_h, s.y);
   }
-  const int rows = (static_cast<int>(items.size()) + columns - 1) / columns;
-  return {8 + columns * (col_w + 12) - 4, 8 + rows * (row_h + 3) + 2};
+  return LegendBox(items.size(), columns, col_w, row_h);
 }
 
 Rect Figure::Legend(double x, double y, const std::vector<LegendItem>& items, int columns, double text_size) {
-  const Point size = MeasureLegend(items, columns, text_size);
   if (items.empty()) return {x, y, 0, 0};
   columns = std::max(1, std::min<int>(columns, static_cast<int>(items.size())));
-  FillRect({x, y, size.x, size.y}, Color{1, 1, 1, 0.9});
-  StrokeRect({x, y, size.x, size.y}, LineStyle{Color{0.6, 0.6, 0.6}, 0.8});
   TextStyle st;
   st.size = text_size;
   st.v = Align::kCenter;
+  // Each label measured once here (the vertical anchor does not change a size), then drawn.
   double col_w = 0, row_h = 0;
   for (const auto& it : items) {
     const Point s = MeasureText(it.label, st);
     col_w = std::max(col_w, kSampleW + 6 + s.x);
     row_h = std::max(row_h, s.y);
   }
+  const Point size = LegendBox(items.size(), columns, col_w, row_h);
+  FillRect({x, y, size.x, size.y}, Color{1, 1, 1, 0.9});
+  StrokeRect({x, y, size.x, size.y}, LineStyle{Color{0.6, 0.6, 0.6}, 0.8});
   for (std::size_t i = 0; i < items.size(); ++i) {
     const LegendItem& it = items[i];
     const int c = static_cast<int>(i) % columns, r = static_cast<int>(i) / columns;

@@ -3,6 +3,7 @@
 // write errors are reported.
 #include "kinhaptics/scenes/figure.h"
 
+#include <cairo.h>
 #include <gtest/gtest.h>
 
 #include <zlib.h>
@@ -121,6 +122,64 @@ TEST(FigureTest, NiceTicksAreRoundAndBoundedOnAnyRange) {
   EXPECT_TRUE(NiceTicks(0, std::nan(""), 6).empty());
   EXPECT_EQ(TickLabel(1e-17, 0.1), "0");
   EXPECT_EQ(TickLabel(2.5, 0.5), "2.5");
+}
+
+// ImageXrgbRows writes a PNG's rows straight into its pixels where the image lands one to one; what Cairo's
+// paint gives through ImageXrgb is the reference, at image tops between whole pixels (where Cairo blends the
+// cut row, or samples the row above the image), over text and a disc beneath, with a line drawn over it;
+// and where the image does not land one to one (a left edge between pixels, a scale, a clip, SVG).
+TEST(FigureTest, ImageRowsGiveThePixelsOfTheImage) {
+  const int w = 61, h = 37;
+  std::vector<std::uint32_t> xrgb(static_cast<std::size_t>(w) * h);
+  std::mt19937 rng(5);
+  for (auto& px : xrgb) px = rng() & 0xffffffu;
+  struct Case {
+    Rect dst;
+    bool clip;
+  };
+  std::vector<Case> cases;
+  for (double frac : {0.0, 0.25, 0.4296875, 0.5, 0.5078125, 0.75, 0.999}) {
+    cases.push_back({{7, 10 + frac, w, h}, false});
+    cases.push_back({{0, 63 - h + frac * 0.5, w, h}, false});  // at the figure's left edge, near its bottom
+  }
+  cases.push_back({{7.5, 10.25, w, h}, false});
+  cases.push_back({{7, 10.25, w * 1.5, h * 1.25}, false});
+  cases.push_back({{7, 10.25, w, h}, true});
+  for (const Case& c : cases) {
+    SCOPED_TRACE("dst " + std::to_string(c.dst.x) + ", " + std::to_string(c.dst.y) + ", " + std::to_string(c.dst.w) +
+                 " x " + std::to_string(c.dst.h) + (c.clip ? ", clipped" : ""));
+    test::Pixels p[2];
+    for (int rows = 0; rows < 2; ++rows) {
+      test::TempPath png(rows ? "rows.png" : "image.png");
+      std::unique_ptr<Figure> fig;
+      ASSERT_FALSE(Figure::Create(png.str(), 110, 64, &fig));
+      fig->Disc({30, 12}, 9, kMouseColor);
+      fig->Text(4, 2, "beneath the image", TextStyle{12, true});
+      if (c.clip) {
+        cairo_save(fig->cairo());
+        cairo_rectangle(fig->cairo(), 20.5, 0, 60, 64);
+        cairo_clip(fig->cairo());
+      }
+      if (rows) {
+        fig->ImageXrgbRows(c.dst, w, h, [&](int r, std::uint32_t* out) {
+          ASSERT_GE(r, 0);
+          ASSERT_LT(r, h);
+          std::memcpy(out, xrgb.data() + static_cast<std::size_t>(r) * w, sizeof(std::uint32_t) * w);
+        });
+      } else {
+        fig->ImageXrgb(c.dst, w, h, xrgb);
+      }
+      if (c.clip) cairo_restore(fig->cairo());
+      fig->Polyline({{0, 0}, {110, 64}}, LineStyle{kParallelSingularColor, 3});
+      ASSERT_FALSE(fig->Finish());
+      p[rows] = test::LoadPng(png.str());
+    }
+    ASSERT_EQ(p[1].width, 110);
+    ASSERT_EQ(p[1].height, 64);
+    EXPECT_TRUE(p[1].rgb == p[0].rgb);
+    const auto corner = p[1].At(109, 0);  // the paper, which a PNG figure's pixels start with
+    EXPECT_EQ(corner.r + corner.g + corner.b, 3 * 255);
+  }
 }
 
 // png_file.cpp's own deflate coder: every pixel comes back through two decoders, zlib's inflate (which also

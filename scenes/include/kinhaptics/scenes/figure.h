@@ -11,6 +11,7 @@
 ///   if (auto e = fig->Finish()) ...                      // "PATH: cannot write the SVG: REASON"
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -113,6 +114,12 @@ class Figure {
   /// The same from Cairo's RGB24 pixels (0x00RRGGBB, rows top first), kept by the figure until it is destroyed
   /// (an SVG or PDF embeds them only when it is written), so without a copy.
   void ImageXrgb(const Rect& dst, int width, int height, std::vector<std::uint32_t> xrgb);
+  /// The same image given row by row: fill_row(r, out) writes row r (0 at the top) as `width` RGB24 pixels.
+  /// A PNG figure takes the rows straight into its own pixels where the image lands on them one to one (dst
+  /// as large as the image, its left edge on a whole pixel, inside the figure, no transformation or clip set),
+  /// with the pixels ImageXrgb would give; otherwise the rows go through ImageXrgb.
+  void ImageXrgbRows(const Rect& dst, int width, int height,
+                     const std::function<void(int row, std::uint32_t* out)>& fill_row);
 
   /// Frame, ticks, tick labels, grid lines and axis labels of a plot (labels carry their unit: "time [s]").
   /// x_ticks / y_ticks: nullopt for NiceTicks of the range, an empty list for none.
