@@ -313,7 +313,8 @@ class PanelPainter {
 std::vector<std::uint32_t> MapPanelPixels(const mech::WorkspaceMap& map, const MapImageOptions& opt, int panel_mode) {
   std::vector<std::uint32_t> px(static_cast<std::size_t>(map.Cells()));
   PanelPainter painter(map, opt, panel_mode);
-  for (int r = 0; r < map.ny; ++r) painter.Row(r, px.data() + static_cast<std::size_t>(r) * map.nx);
+  // Bottom row first: the fields' rows are read in memory order (backwards they cost a tenth more).
+  for (int r = map.ny; r-- > 0;) painter.Row(r, px.data() + static_cast<std::size_t>(r) * map.nx);
   return px;
 }
 

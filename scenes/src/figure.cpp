@@ -357,7 +357,7 @@ void Figure::ImageXrgbRows(const Rect& dst, int width, int height,
   Impl& im = *impl_;
   auto through_buffer = [&] {
     std::vector<std::uint32_t> xrgb(static_cast<std::size_t>(width) * height);
-    for (int r = 0; r < height; ++r) fill_row(r, xrgb.data() + static_cast<std::size_t>(r) * width);
+    for (int r = height; r-- > 0;) fill_row(r, xrgb.data() + static_cast<std::size_t>(r) * width);
     ImageXrgb(dst, width, height, std::move(xrgb));
   };
   if (format_ != FigureFormat::kPng || im.finished || cairo_status(cr_) != CAIRO_STATUS_SUCCESS) {
@@ -390,7 +390,7 @@ void Figure::ImageXrgbRows(const Rect& dst, int width, int height,
   cairo_surface_flush(im.surface);
   unsigned char* data = cairo_image_surface_get_data(im.surface);
   const auto stride = static_cast<std::size_t>(cairo_image_surface_get_stride(im.surface));
-  for (int y = first; y < end; ++y) {
+  for (int y = end; y-- > first;) {  // bottom row first, in the order a map's rows lie in memory
     fill_row(y + shift, reinterpret_cast<std::uint32_t*>(data + static_cast<std::size_t>(y) * stride) + x0);
   }
   if (end > first) cairo_surface_mark_dirty_rectangle(im.surface, x0, first, width, end - first);

@@ -114,7 +114,8 @@ class Figure {
   /// The same from Cairo's RGB24 pixels (0x00RRGGBB, rows top first), kept by the figure until it is destroyed
   /// (an SVG or PDF embeds them only when it is written), so without a copy.
   void ImageXrgb(const Rect& dst, int width, int height, std::vector<std::uint32_t> xrgb);
-  /// The same image given row by row: fill_row(r, out) writes row r (0 at the top) as `width` RGB24 pixels.
+  /// The same image given row by row: fill_row(r, out) writes row r (0 at the top) as `width` RGB24 pixels;
+  /// the rows are asked for from the bottom up (a map's rows lie bottom row first in memory).
   /// A PNG figure takes the rows straight into its own pixels where the image lands on them one to one (dst
   /// as large as the image, its left edge on a whole pixel, inside the figure, no transformation or clip set),
   /// with the pixels ImageXrgb would give; otherwise the rows go through ImageXrgb.
