@@ -86,6 +86,13 @@ std::uint32_t Xrgb(const Color& c) {
   return (std::uint32_t{ColorByte(c.r)} << 16) | (std::uint32_t{ColorByte(c.g)} << 8) | std::uint32_t{ColorByte(c.b)};
 }
 
+// Whether a line in style `top` stroked on the same path hides one in style `under`: an opaque casing (drawn
+// solid, 2 units wider than the line) at least as wide as everything `under` draws.
+bool Covers(const LineStyle& top, const LineStyle& under) {
+  const double under_width = under.casing.a > 0 ? under.width + 2 : under.width;
+  return top.casing.a >= 1 && top.width + 2 >= under_width;
+}
+
 }  // namespace
 
 LineStyle MapCurveStyle(mech::CurveKind kind) {
@@ -111,16 +118,26 @@ void DrawMapCurves(Figure& fig, const mech::WorkspaceMap& map, const PlotAxes& a
     if (reach && mode >= 0) return false;
     return !(mode >= 0 && cv.mode >= 0 && cv.mode != mode);
   };
+  auto same_points = [&](const mech::Curve& a, const mech::Curve& b) {
+    return a.closed == b.closed && a.end - a.begin == b.end - b.begin &&
+           std::equal(map.curve_points.begin() + a.begin, map.curve_points.begin() + a.end,
+                      map.curve_points.begin() + b.begin);
+  };
   for (int pass = 0; pass < 2; ++pass) {
     for (const mech::Curve& cv : map.curves) {
       if (!drawn(cv, pass)) continue;
       // A curve the same as one drawn before (the serial arm's det J = 0 circles belong to both postures) is
       // not stroked again: drawn twice it looks the same but for darker anti-aliased edges, at twice the cost.
       if (std::any_of(map.curves.data(), &cv, [&](const mech::Curve& o) {
-            return drawn(o, pass) && o.kind == cv.kind && o.closed == cv.closed &&
-                   o.end - o.begin == cv.end - cv.begin &&
-                   std::equal(map.curve_points.begin() + o.begin, map.curve_points.begin() + o.end,
-                              map.curve_points.begin() + cv.begin);
+            return drawn(o, pass) && o.kind == cv.kind && same_points(o, cv);
+          })) {
+        continue;
+      }
+      // Nor is a reach boundary on the very points of a curve that the second pass strokes over it with a
+      // casing at least as wide (the serial arm's without joint limits: the det J = 0 circles): it would lie
+      // wholly underneath, all but a grey tinge in the anti-aliased pixels of the casing's edges.
+      if (pass == 0 && std::any_of(map.curves.begin(), map.curves.end(), [&](const mech::Curve& o) {
+            return drawn(o, 1) && same_points(o, cv) && Covers(MapCurveStyle(o.kind), MapCurveStyle(cv.kind));
           })) {
         continue;
       }

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <sys/wait.h>
@@ -151,6 +152,69 @@ TEST(MapImageTest, IndexColoursMatchTheCellByCellRuleOnRoundingEdges) {
       EXPECT_GT(checked_reachable, map.Cells() / 2);
     }
   }
+}
+
+// The serial arm's reach boundary without joint limits lies on the points of its det J = 0 circles, which are
+// stroked over it with a wider casing: DrawMapCurves leaves it out. Against the figure with it stroked first
+// (as before), only anti-aliased pixels at the casing's edges differ, and by a tinge.
+TEST(MapImageTest, AReachBoundaryUnderACurveOfItsOwnPointsIsLeftOutButForItsEdges) {
+  const mech::WorkspaceMap map = SerialMap(256, false);
+  auto same = [&](const mech::Curve& a, const mech::Curve& b) {
+    return a.closed == b.closed && a.end - a.begin == b.end - b.begin &&
+           std::equal(map.curve_points.begin() + a.begin, map.curve_points.begin() + a.end,
+                      map.curve_points.begin() + b.begin);
+  };
+  std::vector<const mech::Curve*> reach;
+  for (const mech::Curve& c : map.curves) {
+    if (c.kind != mech::CurveKind::kReachBoundary) continue;
+    reach.push_back(&c);
+    EXPECT_TRUE(std::any_of(map.curves.begin(), map.curves.end(), [&](const mech::Curve& o) {
+      return o.kind == mech::CurveKind::kSerialSingularity && same(o, c);
+    }));
+  }
+  ASSERT_EQ(reach.size(), 2u);  // |E| = l1 + l2 and |E| = |l1 - l2|
+  const PlotAxes ax{{22, 22, 256, 256}, map.box.min_W.x(), map.box.max_W.x(), map.box.min_W.y(), map.box.max_W.y()};
+  test::Pixels p[2];
+  for (int with_reach = 0; with_reach < 2; ++with_reach) {
+    const fs::path dir = fs::path(KINHAPTICS_MAP_TEST_TMP) / "reach_left_out";
+    fs::create_directories(dir);
+    const std::string png = (dir / (with_reach ? "with_reach.png" : "curves.png")).string();
+    std::unique_ptr<Figure> fig;
+    ASSERT_FALSE(Figure::Create(png, 300, 300, &fig));
+    fig->FillRect(ax.area, Color{0.2, 0.8, 0.2});
+    if (with_reach) {
+      for (const mech::Curve* c : reach) {
+        std::vector<Point> pts;
+        for (int v = c->begin; v < c->end; ++v) {
+          pts.push_back({ax.X(map.curve_points[static_cast<std::size_t>(v)].x()),
+                         ax.Y(map.curve_points[static_cast<std::size_t>(v)].y())});
+        }
+        fig->Polyline(SimplifyPolyline(pts, 0.1), MapCurveStyle(c->kind), c->closed);
+      }
+    }
+    DrawMapCurves(*fig, map, ax, -1);
+    ASSERT_FALSE(fig->Finish());
+    p[with_reach] = test::LoadPng(png);
+  }
+  ASSERT_EQ(p[0].rgb.size(), p[1].rgb.size());
+  // The circles' centre and radii in pixels; the casing's edges lie 2 px from them.
+  const double cx = ax.X(0), cy = ax.Y(0), px_per_m = ax.area.w / (ax.x1 - ax.x0);
+  int differ = 0, most = 0, off_the_edges = 0;
+  for (int y = 0; y < p[0].height; ++y) {
+    for (int x = 0; x < p[0].width; ++x) {
+      const auto a = p[0].At(x, y), b = p[1].At(x, y);
+      const int d = std::max({std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b)});
+      if (d == 0) continue;
+      ++differ;
+      most = std::max(most, d);
+      const double r = std::hypot(x + 0.5 - cx, y + 0.5 - cy);
+      const double from_path = std::min(std::abs(r - 0.35 * px_per_m), std::abs(r - 0.05 * px_per_m));
+      off_the_edges += from_path < 1.0 || from_path > 3.0;
+    }
+  }
+  EXPECT_GT(differ, 0);            // left out: the grey line's edges no longer tinge the casing's
+  EXPECT_EQ(off_the_edges, 0);     // only pixels at the casing's edges, 1 to 3 px from the path
+  EXPECT_LE(most, 32);             // by a tinge
 }
 
 TEST(MapImageTest, AspectsLayerHasOnePanelPerModeAndOneAspectCanBeSingledOut) {
