@@ -3,12 +3,12 @@
 #include <zlib.h>
 
 #if defined(__SSE2__)
-#include <emmintrin.h>
-#include <tmmintrin.h>
+#include <immintrin.h>
 #endif
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <cerrno>
 #include <cstdio>
@@ -20,6 +20,22 @@
 
 namespace kinhaptics::scenes {
 namespace {
+
+// The best instruction set the encoder may use (SetPngIsaForTesting lowers it).
+std::atomic<PngIsa> g_isa_limit{PngIsa::kAvx2};
+
+// Whether the encoder may use isa: the CPU has it and the limit allows it (checked once per picture).
+bool Allowed(PngIsa isa) {
+  if (static_cast<int>(isa) > static_cast<int>(g_isa_limit.load(std::memory_order_relaxed))) return false;
+#if defined(__SSE2__)
+  switch (isa) {
+    case PngIsa::kSse2: return true;
+    case PngIsa::kSsse3: return __builtin_cpu_supports("ssse3");
+    case PngIsa::kAvx2: return __builtin_cpu_supports("avx2");
+  }
+#endif
+  return false;
+}
 
 void Put32(std::string& out, std::uint32_t v) {
   for (int s = 24; s >= 0; s -= 8) out.push_back(static_cast<char>((v >> s) & 0xff));
@@ -223,6 +239,44 @@ void Adler32Update(std::uint32_t* a, std::uint32_t* b, const std::uint8_t* p, st
   }
 }
 
+#if defined(__SSE2__)
+// The same with AVX2, 32 bytes at a time: the weights 32..1 by one multiply-add of bytes, then of pairs.
+__attribute__((target("avx2"))) void Adler32UpdateAvx2(std::uint32_t* a, std::uint32_t* b, const std::uint8_t* p,
+                                                       std::size_t n) {
+  constexpr std::uint32_t kMod = 65521;
+  const __m256i zero = _mm256_setzero_si256(), ones = _mm256_set1_epi16(1);
+  const __m256i weights = _mm256_setr_epi8(32, 31, 30, 29, 28, 27, 26, 25, 24, 23, 22, 21, 20, 19, 18, 17, 16, 15,
+                                           14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1);
+  while (n >= 32) {
+    const std::size_t k = std::min<std::size_t>(n, 4096) & ~std::size_t{31};
+    __m256i vs1 = zero, vs2 = zero, vps = zero;
+    for (std::size_t i = 0; i < k; i += 32) {
+      const __m256i x = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + i));
+      vps = _mm256_add_epi32(vps, vs1);
+      vs1 = _mm256_add_epi32(vs1, _mm256_sad_epu8(x, zero));
+      vs2 = _mm256_add_epi32(vs2, _mm256_madd_epi16(_mm256_maddubs_epi16(x, weights), ones));  // pairs <= 16065
+    }
+    vs2 = _mm256_add_epi32(vs2, _mm256_slli_epi32(vps, 5));
+    alignas(32) std::uint32_t l1[8], l2[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(l1), vs1);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(l2), vs2);
+    std::uint64_t s1 = 0, s2 = 0;
+    for (int j = 0; j < 8; ++j) {
+      s1 += l1[j];
+      s2 += l2[j];
+    }
+    *b = static_cast<std::uint32_t>((*b + static_cast<std::uint64_t>(k) * *a + s2) % kMod);
+    *a = static_cast<std::uint32_t>((*a + s1) % kMod);
+    p += k;
+    n -= k;
+  }
+  // Clean upper halves for the SSE code that follows (GCC inserts no vzeroupper for a target attribute):
+  // dirty, they slow every SSE instruction after.
+  _mm256_zeroupper();
+  Adler32Update(a, b, p, n);
+}
+#endif
+
 // One filtered scanline (the filter byte, then the row's bytes) with room around it: kLineFront bytes before
 // (the comparisons with the bytes kRunDistance back start at the line's first byte) and kLineBack after
 // (EqualBits reads whole 64-byte words, the row filters store 16 bytes at a time).
@@ -249,6 +303,27 @@ void EqualBits(const std::uint8_t* line, std::size_t n, std::size_t words, std::
   if (n % 64 != 0) eq[words - 1] &= (std::uint64_t{1} << (n % 64)) - 1;
   eq[words] = 0;
 }
+
+#if defined(__SSE2__)
+// The same with AVX2, two compares per word.
+__attribute__((target("avx2"))) void EqualBitsAvx2(const std::uint8_t* line, std::size_t n, std::size_t words,
+                                                   std::uint64_t* eq) {
+  for (std::size_t w = 0; w < words; ++w) {
+    const std::uint8_t* s = line + w * 64;
+    std::uint64_t m = 0;
+    for (int k = 0; k < 2; ++k) {
+      const __m256i here = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s + 32 * k));
+      const __m256i back = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s + 32 * k - kRunDistance));
+      m |= std::uint64_t{static_cast<std::uint32_t>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(here, back)))} << (32 * k);
+    }
+    eq[w] = m;
+  }
+  _mm256_zeroupper();  // see Adler32UpdateAvx2
+  eq[0] &= ~std::uint64_t{(1u << kRunDistance) - 1};
+  if (n % 64 != 0) eq[words - 1] &= (std::uint64_t{1} << (n % 64)) - 1;
+  eq[words] = 0;
+}
+#endif
 
 // Bit p of starts: a run of at least 3 bytes starts at p (eq bits p, p + 1 and p + 2 all set).
 void RunStarts(const std::uint64_t* eq, std::size_t words, std::uint64_t* starts) {
@@ -297,9 +372,13 @@ void DeflateScanlines(int width, int height, const FilterRow& filter_row, std::s
   std::vector<std::uint8_t> storage(kLineFront + n + kLineBack);
   std::uint8_t* const line = storage.data() + kLineFront;
   std::vector<std::uint64_t> eq(words + 1), starts(words);
+  auto equal_bits = &EqualBits;
+#if defined(__SSE2__)
+  if (Allowed(PngIsa::kAvx2)) equal_bits = &EqualBitsAvx2;
+#endif
   auto scan = [&](int y) {
     filter_row(y, line);
-    EqualBits(line, n, words, eq.data());
+    equal_bits(line, n, words, eq.data());
     RunStarts(eq.data(), words, starts.data());
   };
   const auto& lengths_of = LengthCodes();
@@ -352,9 +431,13 @@ void DeflateScanlines(int width, int height, const FilterRow& filter_row, std::s
   }
   auto put_literal = [&](std::uint32_t packed) { bits.Add(packed & 0xffff, static_cast<int>(packed >> 16)); };
   std::uint32_t adler_a = 1, adler_b = 0;
+  auto adler = &Adler32Update;
+#if defined(__SSE2__)
+  if (Allowed(PngIsa::kAvx2)) adler = &Adler32UpdateAvx2;
+#endif
   for (int y = 0; y < height; ++y) {
     scan(y);
-    Adler32Update(&adler_a, &adler_b, line, n);
+    adler(&adler_a, &adler_b, line, n);
     Tokenize(
         line, n, words, eq.data(), starts.data(),
         [&](const std::uint8_t* s, std::size_t k) {
@@ -437,6 +520,28 @@ __attribute__((target("ssse3"))) void XrgbRowSsse3(const std::uint8_t* row, cons
   XrgbRow(row + 4 * static_cast<std::size_t>(x), above == nullptr ? nullptr : above + 4 * static_cast<std::size_t>(x),
           width - x, dst + 3 * static_cast<std::size_t>(x));
 }
+
+// The same with AVX2, eight pixels at a time: the shuffle works in 16-byte halves, each stored on its own.
+__attribute__((target("avx2"))) void XrgbRowAvx2(const std::uint8_t* row, const std::uint8_t* above, int width,
+                                                 std::uint8_t* dst) {
+  const __m256i order = _mm256_setr_epi8(2, 1, 0, 6, 5, 4, 10, 9, 8, 14, 13, 12, -1, -1, -1, -1, 2, 1, 0, 6, 5, 4,
+                                         10, 9, 8, 14, 13, 12, -1, -1, -1, -1);
+  int x = 0;
+  for (; x + 8 <= width; x += 8) {
+    __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + 4 * static_cast<std::size_t>(x)));
+    if (above != nullptr) {
+      v = _mm256_sub_epi8(
+          v, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(above + 4 * static_cast<std::size_t>(x))));
+    }
+    const __m256i rgb = _mm256_shuffle_epi8(v, order);
+    std::uint8_t* out = dst + 3 * static_cast<std::size_t>(x);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm256_castsi256_si128(rgb));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + 12), _mm256_extracti128_si256(rgb, 1));
+  }
+  _mm256_zeroupper();  // see Adler32UpdateAvx2
+  XrgbRow(row + 4 * static_cast<std::size_t>(x), above == nullptr ? nullptr : above + 4 * static_cast<std::size_t>(x),
+          width - x, dst + 3 * static_cast<std::size_t>(x));
+}
 #endif
 
 }  // namespace
@@ -467,7 +572,8 @@ std::optional<std::string> EncodePngXrgb(int width, int height, const std::uint8
   }
   auto convert = &XrgbRow;
 #if defined(__SSE2__)
-  if (__builtin_cpu_supports("ssse3")) convert = &XrgbRowSsse3;
+  if (Allowed(PngIsa::kSsse3)) convert = &XrgbRowSsse3;
+  if (Allowed(PngIsa::kAvx2)) convert = &XrgbRowAvx2;
 #endif
   return Encode(
       width, height,
@@ -478,6 +584,8 @@ std::optional<std::string> EncodePngXrgb(int width, int height, const std::uint8
       },
       png);
 }
+
+void SetPngIsaForTesting(PngIsa best) { g_isa_limit.store(best, std::memory_order_relaxed); }
 
 std::optional<std::string> WritePngFile(const std::string& path, int width, int height, const std::uint8_t* rgb) {
   std::string png;

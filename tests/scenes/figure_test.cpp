@@ -292,6 +292,17 @@ TEST(PngFileTest, EveryPixelComesBackThroughZlibAndStb) {
     std::string png32;
     ASSERT_FALSE(EncodePngXrgb(c.w, c.h, xrgb.data(), stride, &png32));
     EXPECT_EQ(png32, png);
+
+    // So does every instruction set's path (those this CPU has; the others fall back to the ones below).
+    for (const PngIsa isa : {PngIsa::kSse2, PngIsa::kSsse3, PngIsa::kAvx2}) {
+      SetPngIsaForTesting(isa);
+      std::string again;
+      ASSERT_FALSE(EncodePngXrgb(c.w, c.h, xrgb.data(), stride, &again));
+      EXPECT_EQ(again, png) << "instruction set " << static_cast<int>(isa);
+      ASSERT_FALSE(EncodePng(c.w, c.h, rgb.data(), &again));
+      EXPECT_EQ(again, png) << "instruction set " << static_cast<int>(isa);
+    }
+    SetPngIsaForTesting(PngIsa::kAvx2);
   }
 }
 

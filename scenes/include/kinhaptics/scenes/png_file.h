@@ -20,6 +20,12 @@ std::optional<std::string> EncodePng(int width, int height, const std::uint8_t* 
 std::optional<std::string> EncodePngXrgb(int width, int height, const std::uint8_t* xrgb, std::size_t stride,
                                          std::string* png);
 
+/// The instruction sets of the encoder's row loops (SSE2 is x86-64's baseline; SSSE3 and AVX2 are used where
+/// the CPU has them). Every one gives the same bytes.
+enum class PngIsa { kSse2, kSsse3, kAvx2 };
+/// For tests: the encoder uses at most `best` from now on (kAvx2, the default, lets it use all the CPU has).
+void SetPngIsaForTesting(PngIsa best);
+
 /// Writes bytes to path, every write and the close checked. Returns "PATH: cannot write the WHAT: REASON".
 std::optional<std::string> WriteFileChecked(const std::string& path, const std::string& bytes, const std::string& what);
 
