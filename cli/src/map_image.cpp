@@ -6,12 +6,13 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <memory>
 
 #if defined(__SSE2__)
-#include <emmintrin.h>
+#include <immintrin.h>
 #endif
 
 #include "kinhaptics/scenes/figure.h"
@@ -162,6 +163,52 @@ std::vector<int> MapPanels(const mech::WorkspaceMap& map, const MapImageOptions&
 
 namespace {
 
+// The index colours in steps of 1/1024 (finer than 8-bit channels resolve), looked up per cell; slot
+// kIndexSteps + 1 is the unreachable colour.
+constexpr int kIndexSteps = 1024;
+
+// Whether the cell colours may use AVX2 where the CPU has it (SetCellsAvx2ForTesting).
+std::atomic<bool> g_avx2_allowed{true};
+
+// The index layer: per mode in the panel its reachable cells and its definer field, looked up once.
+struct PanelField {
+  const std::uint8_t* reachable;
+  const float* value;
+  bool complement;  // the field holds 1 - definer (the joint-limit index)
+};
+
+#if defined(__SSE2__)
+// PanelPainter's slots of row `row`'s first cells with AVX2, eight at a time, the best of the fields taken
+// and rounded as its SSE2 and scalar loops do (max_ps(v, b) is b < v ? v : b, a NaN value keeping b); returns
+// how many cells it did (a multiple of 8).
+__attribute__((target("avx2"))) std::size_t IndexSlotsAvx2(const PanelField* fields, std::size_t count,
+                                                            std::size_t row, std::size_t n, std::int32_t* slot) {
+  const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f), half = _mm256_set1_ps(0.5f),
+               none_yet = _mm256_set1_ps(-1.0f), steps = _mm256_set1_ps(static_cast<float>(kIndexSteps)),
+               largest = _mm256_set1_ps(std::numeric_limits<float>::max());
+  const __m256i no_slot = _mm256_set1_epi32(kIndexSteps + 1), zero_i = _mm256_setzero_si256();
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    __m256 b = none_yet;
+    for (std::size_t f = 0; f < count; ++f) {
+      const __m256i r =
+          _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(fields[f].reachable + row + i)));
+      const __m256 v = _mm256_loadu_ps(fields[f].value + row + i);
+      b = _mm256_blendv_ps(b, _mm256_max_ps(v, b), _mm256_castsi256_ps(_mm256_cmpgt_epi32(r, zero_i)));
+    }
+    const __m256i reached = _mm256_castps_si256(_mm256_cmp_ps(b, zero, _CMP_GE_OQ));
+    const __m256 t = _mm256_mul_ps(_mm256_and_ps(_mm256_min_ps(b, one), _mm256_cmp_ps(b, largest, _CMP_LE_OQ)), steps);
+    const __m256i k = _mm256_cvttps_epi32(t);
+    const __m256i up = _mm256_castps_si256(_mm256_cmp_ps(_mm256_sub_ps(t, _mm256_cvtepi32_ps(k)), half, _CMP_GE_OQ));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(slot + i),
+                        _mm256_blendv_epi8(no_slot, _mm256_sub_epi32(k, up), reached));
+  }
+  // Clean upper halves for the SSE code that follows (GCC inserts no vzeroupper for a target attribute).
+  _mm256_zeroupper();
+  return i;
+}
+#endif
+
 // The cells of one panel row by row, as Cairo's RGB24 pixels: the lookups (the index colours, the panel's
 // fields) made once, then Row for each image row, so that a PNG figure takes the rows straight into its
 // pixels (Figure::ImageXrgbRows) without a buffer of its own.
@@ -169,7 +216,9 @@ class PanelPainter {
  public:
   PanelPainter(const mech::WorkspaceMap& map, const MapImageOptions& opt, int panel_mode)
       : map_(map), opt_(opt), panel_mode_(panel_mode) {
-    for (int s = 0; s <= kSteps; ++s) lut_[static_cast<std::size_t>(s)] = Xrgb(DefinerColor(static_cast<double>(s) / kSteps));
+    for (int s = 0; s <= kSteps; ++s) {
+      lut_[static_cast<std::size_t>(s)] = Xrgb(DefinerColor(static_cast<double>(s) / kSteps));
+    }
     lut_[kSteps + 1] = unreachable_;
     if (opt.layer == MapLayer::kIndex) {
       for (int m = 0; m < static_cast<int>(map.modes.size()); ++m) {
@@ -204,15 +253,8 @@ class PanelPainter {
   }
 
  private:
-  // The index colours in steps of 1/1024 (finer than 8-bit channels resolve), looked up per cell; slot
-  // kSteps + 1 is the unreachable colour.
-  static constexpr int kSteps = 1024;
-  // The index layer: per mode in the panel its reachable cells and its definer field, looked up once.
-  struct Field {
-    const std::uint8_t* reachable;
-    const float* value;
-    bool complement;  // the field holds 1 - definer (the joint-limit index)
-  };
+  static constexpr int kSteps = kIndexSteps;
+  using Field = PanelField;
 
   // Without a complemented field the row's best is taken in floats (the same maximum as in doubles) and
   // rounded exactly: t = b * kSteps is exact in floats, so (t + 0.5) truncated is trunc(t) + (frac(t) >= 0.5).
@@ -222,17 +264,21 @@ class PanelPainter {
     const std::size_t n = best_f_.size(), row = static_cast<std::size_t>(j) * n;
     float* const best = best_f_.data();
     std::int32_t* const slot = slot_.data();
-    std::fill(best, best + n, -1.0f);
+    std::size_t done = 0;  // cells whose slots AVX2 gave
+#if defined(__SSE2__)
+    if (avx2_) done = IndexSlotsAvx2(fields_.data(), fields_.size(), row, n, slot);
+#endif
+    std::fill(best + done, best + n, -1.0f);
     for (const Field& f : fields_) {
       const std::uint8_t* reach = f.reachable + row;
       const float* value = f.value + row;
-      for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t i = done; i < n; ++i) {
         const float v = value[i], b = best[i];  // both read unconditionally: the loop has no branch
         const float m = b < v ? v : b;          // std::max: a NaN value keeps b
         best[i] = reach[i] != 0 ? m : b;
       }
     }
-    std::size_t i = 0;
+    std::size_t i = done;
 #if defined(__SSE2__)
     // Four cells at a time (GCC does not vectorize the float compares of the loop below under
     // -ftrapping-math): min_ps(b, 1) is std::min(b, 1) for every b but NaN, which best never holds.
@@ -320,12 +366,17 @@ class PanelPainter {
   std::array<std::uint32_t, kSteps + 2> lut_{};
   std::vector<Field> fields_;
   bool float_rows_ = true;
+#if defined(__SSE2__)
+  const bool avx2_ = g_avx2_allowed.load(std::memory_order_relaxed) && __builtin_cpu_supports("avx2");
+#endif
   std::vector<float> best_f_;
   std::vector<std::int32_t> slot_;
   std::vector<double> best_;
 };
 
 }  // namespace
+
+void SetCellsAvx2ForTesting(bool allowed) { g_avx2_allowed.store(allowed, std::memory_order_relaxed); }
 
 std::vector<std::uint32_t> MapPanelPixels(const mech::WorkspaceMap& map, const MapImageOptions& opt, int panel_mode) {
   std::vector<std::uint32_t> px(static_cast<std::size_t>(map.Cells()));

@@ -40,6 +40,9 @@ std::vector<std::uint8_t> MapPanelCells(const mechanisms::WorkspaceMap& map, con
 /// The same cells as Cairo's RGB24 pixels (0x00RRGGBB), what the figures draw.
 std::vector<std::uint32_t> MapPanelPixels(const mechanisms::WorkspaceMap& map, const MapImageOptions& options,
                                           int panel_mode);
+/// For tests: whether MapPanelPixels and the figures may colour cells with AVX2 where the CPU has it (they
+/// do by default; the SSE2 and scalar loops give the same colours).
+void SetCellsAvx2ForTesting(bool allowed);
 /// The layer's line of the title ("layer index: index_j = |sin theta2|, best of both postures").
 std::string MapLayerTitle(const mechanisms::WorkspaceMap& map, const MapImageOptions& options);
 

@@ -364,7 +364,8 @@ void Figure::ImageXrgbRows(const Rect& dst, int width, int height,
     through_buffer();
     return;
   }
-  const int surface_w = cairo_image_surface_get_width(im.surface), surface_h = cairo_image_surface_get_height(im.surface);
+  const int surface_w = cairo_image_surface_get_width(im.surface);
+  const int surface_h = cairo_image_surface_get_height(im.surface);
   cairo_matrix_t m;
   cairo_get_matrix(cr_, &m);
   cairo_rectangle_list_t* clip = cairo_copy_clip_rectangle_list(cr_);

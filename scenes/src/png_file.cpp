@@ -480,8 +480,11 @@ std::optional<std::string> Encode(int width, int height, const FilterRow& filter
   png->append("IDAT", 4);
   DeflateScanlines(width, height, filter_row, png);
   const std::size_t size = png->size() - length_at - 8;
-  for (int k = 0; k < 4; ++k) (*png)[length_at + static_cast<std::size_t>(k)] = static_cast<char>((size >> (24 - 8 * k)) & 0xff);
-  const uLong crc = crc32(0L, reinterpret_cast<const Bytef*>(png->data() + length_at + 4), static_cast<uInt>(size + 4));
+  for (int k = 0; k < 4; ++k) {
+    (*png)[length_at + static_cast<std::size_t>(k)] = static_cast<char>((size >> (24 - 8 * k)) & 0xff);
+  }
+  const uLong crc =
+      crc32(0L, reinterpret_cast<const Bytef*>(png->data() + length_at + 4), static_cast<uInt>(size + 4));
   Put32(*png, static_cast<std::uint32_t>(crc));
   Chunk(*png, "IEND", nullptr, 0);
   return std::nullopt;

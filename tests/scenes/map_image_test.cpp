@@ -91,7 +91,7 @@ TEST(MapImageTest, SerialIndexCellsAreGreenInsideRedNearTheCirclesGreyOutside) {
 // The index layer's colours cell by cell in doubles (the rule of the first version: the best definer over the
 // reachable modes, rounded to the nearest of 1024 steps, +inf as 0) against MapPanelCells, whose rows take
 // the best in floats, four cells at a time: values on and beside the half steps, 0, -0, 1, above 1, +inf,
-// NaN and random ones, in both postures, reachable or not, and a row length that is not a multiple of 4.
+// NaN and random ones, in both postures, reachable or not, and a row length that is not a multiple of 4 or 8.
 TEST(MapImageTest, IndexColoursMatchTheCellByCellRuleOnRoundingEdges) {
   constexpr int kSteps = 1024;
   mech::WorkspaceMap map;
@@ -120,38 +120,42 @@ TEST(MapImageTest, IndexColoursMatchTheCellByCellRuleOnRoundingEdges) {
       f.limit_index[c] = v;
     }
   }
-  for (const MapIndex index : {MapIndex::kJ, MapIndex::kLimit}) {
-    MapImageOptions opt;
-    opt.index = index;
-    for (const int panel : {-1, 0, 1}) {
-      const std::vector<std::uint8_t> rgb = MapPanelCells(map, opt, panel);
-      ASSERT_EQ(rgb.size(), static_cast<std::size_t>(map.Cells()) * 3);
-      int checked_reachable = 0;
-      for (int j = 0; j < map.ny; ++j) {
-        for (int i = 0; i < map.nx; ++i) {
-          const std::size_t k = static_cast<std::size_t>(j) * map.nx + i;
-          double best = -1.0;
-          for (int m = 0; m < 2; ++m) {
-            if (panel >= 0 && m != panel) continue;
-            const auto& f = map.modes[static_cast<std::size_t>(m)];
-            const double d = index == MapIndex::kLimit ? 1.0 - f.limit_index[k] : static_cast<double>(f.index[k]);
-            if (f.reachable[k] != 0) best = std::max(best, d);
+  for (const bool avx2 : {false, true}) {  // the SSE2 loops, then AVX2's where the CPU has it
+    SetCellsAvx2ForTesting(avx2);
+    for (const MapIndex index : {MapIndex::kJ, MapIndex::kLimit}) {
+      MapImageOptions opt;
+      opt.index = index;
+      for (const int panel : {-1, 0, 1}) {
+        const std::vector<std::uint8_t> rgb = MapPanelCells(map, opt, panel);
+        ASSERT_EQ(rgb.size(), static_cast<std::size_t>(map.Cells()) * 3);
+        int checked_reachable = 0;
+        for (int j = 0; j < map.ny; ++j) {
+          for (int i = 0; i < map.nx; ++i) {
+            const std::size_t k = static_cast<std::size_t>(j) * map.nx + i;
+            double best = -1.0;
+            for (int m = 0; m < 2; ++m) {
+              if (panel >= 0 && m != panel) continue;
+              const auto& f = map.modes[static_cast<std::size_t>(m)];
+              const double d = index == MapIndex::kLimit ? 1.0 - f.limit_index[k] : static_cast<double>(f.index[k]);
+              if (f.reachable[k] != 0) best = std::max(best, d);
+            }
+            Color want = kUnreachableColor;
+            if (best >= 0.0) {
+              const double b = std::isfinite(best) ? std::min(best, 1.0) : 0.0;
+              want = DefinerColor(static_cast<double>(static_cast<int>(b * kSteps + 0.5)) / kSteps);
+              ++checked_reachable;
+            }
+            const std::size_t at = (static_cast<std::size_t>(map.ny - 1 - j) * map.nx + i) * 3;  // row 0 on top
+            ASSERT_EQ(rgb[at], ColorByte(want.r)) << "cell " << i << "," << j << " panel " << panel;
+            ASSERT_EQ(rgb[at + 1], ColorByte(want.g)) << "cell " << i << "," << j << " panel " << panel;
+            ASSERT_EQ(rgb[at + 2], ColorByte(want.b)) << "cell " << i << "," << j << " panel " << panel;
           }
-          Color want = kUnreachableColor;
-          if (best >= 0.0) {
-            const double b = std::isfinite(best) ? std::min(best, 1.0) : 0.0;
-            want = DefinerColor(static_cast<double>(static_cast<int>(b * kSteps + 0.5)) / kSteps);
-            ++checked_reachable;
-          }
-          const std::size_t at = (static_cast<std::size_t>(map.ny - 1 - j) * map.nx + i) * 3;  // row 0 on top
-          ASSERT_EQ(rgb[at], ColorByte(want.r)) << "cell " << i << "," << j << " panel " << panel;
-          ASSERT_EQ(rgb[at + 1], ColorByte(want.g)) << "cell " << i << "," << j << " panel " << panel;
-          ASSERT_EQ(rgb[at + 2], ColorByte(want.b)) << "cell " << i << "," << j << " panel " << panel;
         }
+        EXPECT_GT(checked_reachable, map.Cells() / 2);
       }
-      EXPECT_GT(checked_reachable, map.Cells() / 2);
     }
   }
+  SetCellsAvx2ForTesting(true);
 }
 
 // The serial arm's reach boundary without joint limits lies on the points of its det J = 0 circles, which are
