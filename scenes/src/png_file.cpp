@@ -161,12 +161,18 @@ std::vector<std::uint16_t> CanonicalCodes(const std::vector<std::uint8_t>& lengt
   return codes;
 }
 
-// Bits packed least significant first into a buffer large enough for them and 8 bytes more. Add puts bits in
-// the accumulator, Flush stores the whole accumulator and moves on by the bytes completed (no branch on the
-// bit count); between flushes at most 56 bits may be added.
+// Bits packed least significant first into a buffer that Reserve keeps large enough for them and 8 bytes
+// more. Add puts bits in the accumulator, Flush stores the whole accumulator and moves on by the bytes
+// completed (no branch on the bit count); between flushes at most 56 bits may be added.
 class BitWriter {
  public:
-  explicit BitWriter(std::uint8_t* out) : p_(out) {}
+  explicit BitWriter(std::size_t capacity) { Grow(capacity); }
+  // Room for `bytes` more bytes (and the 8 a flush stores): the buffer grows to twice its size, or more.
+  void Reserve(std::size_t bytes) {
+    if (Written() + bytes + 8 > capacity_) Grow(std::max(2 * capacity_, Written() + bytes + 8));
+  }
+  std::size_t Written() const { return static_cast<std::size_t>(p_ - buffer_.get()); }
+  const std::uint8_t* data() const { return buffer_.get(); }
   void Add(std::uint32_t value, int bits) {
     acc_ |= static_cast<std::uint64_t>(value) << count_;
     count_ += bits;
@@ -181,16 +187,26 @@ class BitWriter {
     Add(value, bits);
     Flush();
   }
-  // Pads to a whole byte; returns the end of the bytes written.
-  std::uint8_t* Finish() {
+  // Pads to a whole byte.
+  void Finish() {
     if (count_ > 0) *p_++ = static_cast<std::uint8_t>(acc_);
     count_ = 0;
     acc_ = 0;
-    return p_;
   }
 
  private:
-  std::uint8_t* p_;
+  void Grow(std::size_t capacity) {
+    std::unique_ptr<std::uint8_t[]> grown(new std::uint8_t[capacity]);  // not value-initialized: written next
+    const std::size_t written = buffer_ ? Written() : 0;
+    if (written > 0) std::memcpy(grown.get(), buffer_.get(), written);
+    buffer_ = std::move(grown);
+    capacity_ = capacity;
+    p_ = buffer_.get() + written;
+  }
+
+  std::unique_ptr<std::uint8_t[]> buffer_;
+  std::size_t capacity_ = 0;
+  std::uint8_t* p_ = nullptr;
   std::uint64_t acc_ = 0;  // fewer than 8 bits after a flush
   int count_ = 0;
 };
@@ -403,11 +419,12 @@ void DeflateScanlines(int width, int height, const FilterRow& filter_row, std::s
   const std::vector<std::uint16_t> lit_code = CanonicalCodes(lit_len), dist_code = CanonicalCodes(dist_len),
                                    cl_code = CanonicalCodes(cl_len);
 
-  // At most 15 + 5 + 1 bits per run of 3 bytes or 15 bits per literal byte, plus the header and the 8 bytes
-  // BitWriter stores past the end.
-  const std::size_t bound = (n * static_cast<std::size_t>(height)) * 2 + 1024;
-  std::unique_ptr<std::uint8_t[]> buffer(new std::uint8_t[bound]);
-  BitWriter bits(buffer.get());
+  // The buffer sized by the sample's coded size, a quarter more: a bound of the worst case (twice the
+  // pixels) would take far more memory than is written, every page of which a fresh process faults in.
+  std::uint64_t sample_bits = 0;
+  for (std::size_t c = 0; c < freq.size(); ++c) sample_bits += freq[c] * lit_len[c];
+  const std::size_t estimate = static_cast<std::size_t>(sample_bits / 8) * kHistogramRowStep;
+  BitWriter bits(estimate + estimate / 4 + 2 * n + 1024);
   bits.Put(1, 1);  // the final block
   bits.Put(2, 2);  // dynamic Huffman codes
   bits.Put(static_cast<std::uint32_t>(kLitLenSymbols - 257), 5);
@@ -436,6 +453,7 @@ void DeflateScanlines(int width, int height, const FilterRow& filter_row, std::s
   if (Allowed(PngIsa::kAvx2)) adler = &Adler32UpdateAvx2;
 #endif
   for (int y = 0; y < height; ++y) {
+    bits.Reserve(2 * n);  // at most 15 + 5 + 1 bits per run of 3 bytes or 15 bits per literal byte
     scan(y);
     adler(&adler_a, &adler_b, line, n);
     Tokenize(
@@ -456,10 +474,11 @@ void DeflateScanlines(int width, int height, const FilterRow& filter_row, std::s
         [&](std::size_t l) { bits.Put(run_code[l], run_bits[l]); });
   }
   bits.Put(lit_code[kEndOfBlock], lit_len[kEndOfBlock]);
-  const std::uint8_t* end = bits.Finish();
+  bits.Finish();
+  out->reserve(out->size() + 2 + bits.Written() + 4 + 12 + 12);  // the stream, its Adler-32, IDAT's CRC, IEND
   out->push_back(0x78);  // deflate, 32 KiB window
   out->push_back(0x01);  // fastest; (0x78 * 256 + 0x01) % 31 == 0
-  out->append(reinterpret_cast<const char*>(buffer.get()), static_cast<std::size_t>(end - buffer.get()));
+  out->append(reinterpret_cast<const char*>(bits.data()), bits.Written());
   Put32(*out, (adler_b << 16) | adler_a);
 }
 
