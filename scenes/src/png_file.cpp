@@ -341,42 +341,60 @@ __attribute__((target("avx2"))) void EqualBitsAvx2(const std::uint8_t* line, std
 }
 #endif
 
-// Bit p of starts: a run of at least 3 bytes starts at p (eq bits p, p + 1 and p + 2 all set).
-void RunStarts(const std::uint64_t* eq, std::size_t words, std::uint64_t* starts) {
-  for (std::size_t w = 0; w < words; ++w) {
+// The runs of a scanline as bit masks: a run is a stretch of at least 3 set eq bits (bytes that equal the
+// bytes kRunDistance back), taken whole; bit p of begin is set where one begins, of end where one ends (its
+// last byte). Both masks come from word operations alone, so that the tokens can then be read off them
+// without a chain of dependent steps from one token to the next.
+void RunBounds(const std::uint64_t* eq, std::size_t words, std::uint64_t* begin, std::uint64_t* end) {
+  // starts(w): where at least 3 set bits start; c: the bits of such stretches (each start and the two after
+  // it, carried over from the word before).
+  auto starts = [&](std::size_t w) {
     const std::uint64_t e = eq[w], next = eq[w + 1];
-    starts[w] = e & ((e >> 1) | (next << 63)) & ((e >> 2) | (next << 62));
+    return e & ((e >> 1) | (next << 63)) & ((e >> 2) | (next << 62));
+  };
+  std::uint64_t s = words > 0 ? starts(0) : 0;
+  std::uint64_t c_before = 0, c = s | (s << 1) | (s << 2);
+  for (std::size_t w = 0; w < words; ++w) {
+    const std::uint64_t s_next = w + 1 < words ? starts(w + 1) : 0;
+    const std::uint64_t c_next = s_next | (s_next << 1) | (s >> 63) | (s_next << 2) | (s >> 62);
+    begin[w] = c & ~((c << 1) | (c_before >> 63));
+    end[w] = c & ~((c >> 1) | (c_next << 63));
+    s = s_next;
+    c_before = c;
+    c = c_next;
   }
+  end[words] = 0;
 }
 
-// Calls literals(bytes, count) and run(length) over one filtered scanline of n bytes, greedily: a run (3 to
-// 258 bytes that repeat the bytes kRunDistance back) wherever one starts, else a literal. The bit masks make
-// the search for the next run and a run's length a few word operations instead of a loop per byte.
+// Calls literals(bytes, count) and run(length) over one filtered scanline of n bytes: a run (3 to 258 bytes
+// that repeat the bytes kRunDistance back) over every stretch of at least 3 such bytes (one more run for
+// each 258, the one or two bytes left over as literals), literals between. The same tokens as a greedy
+// parse byte by byte (a run wherever one starts, as long as it goes), read off the bit masks of RunBounds.
 template <class Literals, class Run>
-void Tokenize(const std::uint8_t* b, std::size_t n, std::size_t words, const std::uint64_t* eq,
-              const std::uint64_t* starts, Literals literals, Run run) {
-  std::size_t p = 0;
-  while (p < n) {
-    std::size_t w = p / 64;
-    std::uint64_t m = starts[w] & (~std::uint64_t{0} << (p % 64));
-    while (m == 0 && ++w < words) m = starts[w];
-    const std::size_t q = m == 0 ? n : w * 64 + static_cast<std::size_t>(__builtin_ctzll(m));
-    if (q > p) literals(b + p, q - p);
-    if (q >= n) return;
-    // The set eq bits from q on, at most 258: eq's bits stop at n and its last word is 0.
-    std::size_t length = 0;
-    for (std::size_t at = q;;) {
-      const unsigned shift = static_cast<unsigned>(at % 64);
-      const std::uint64_t unequal = ~(eq[at / 64] >> shift);  // its top `shift` bits are set
-      const std::size_t ones = unequal == 0 ? 64 : static_cast<std::size_t>(__builtin_ctzll(unequal));
-      length += ones;
-      at += ones;
-      if (length >= 258 || ones < 64 - shift) break;
+void Tokenize(const std::uint8_t* b, std::size_t n, std::size_t words, const std::uint64_t* begin,
+              const std::uint64_t* end, Literals literals, Run run) {
+  std::size_t p = 0;  // the first byte not coded yet
+  for (std::size_t w = 0; w < words; ++w) {
+    for (std::uint64_t m = begin[w]; m != 0; m &= m - 1) {
+      std::size_t q = w * 64 + static_cast<std::size_t>(__builtin_ctzll(m));
+      // The run's last byte: the first end bit from q on (end has a last word of 0 past n's bits, but every
+      // run ends before n).
+      std::size_t ew = q / 64;
+      std::uint64_t e = end[ew] & (~std::uint64_t{0} << (q % 64));
+      while (e == 0) e = end[++ew];
+      const std::size_t last = ew * 64 + static_cast<std::size_t>(__builtin_ctzll(e));
+      if (q > p) literals(b + p, q - p);
+      std::size_t length = last + 1 - q;
+      for (; length > 258; length -= 258, q += 258) run(258);
+      if (length >= 3) {
+        run(length);
+      } else {
+        literals(b + q, length);
+      }
+      p = last + 1;
     }
-    length = std::min<std::size_t>(length, 258);
-    run(length);
-    p = q + length;
   }
+  if (p < n) literals(b + p, n - p);
 }
 
 // The zlib stream of a width x height RGB image, appended to out. filter_row(y, line) writes row y's
@@ -387,7 +405,7 @@ void DeflateScanlines(int width, int height, const FilterRow& filter_row, std::s
   const std::size_t n = static_cast<std::size_t>(width) * 3 + 1, words = (n + 63) / 64;
   std::vector<std::uint8_t> storage(kLineFront + n + kLineBack);
   std::uint8_t* const line = storage.data() + kLineFront;
-  std::vector<std::uint64_t> eq(words + 1), starts(words);
+  std::vector<std::uint64_t> eq(words + 1), begin(words), end(words + 1);
   auto equal_bits = &EqualBits;
 #if defined(__SSE2__)
   if (Allowed(PngIsa::kAvx2)) equal_bits = &EqualBitsAvx2;
@@ -395,7 +413,7 @@ void DeflateScanlines(int width, int height, const FilterRow& filter_row, std::s
   auto scan = [&](int y) {
     filter_row(y, line);
     equal_bits(line, n, words, eq.data());
-    RunStarts(eq.data(), words, starts.data());
+    RunBounds(eq.data(), words, begin.data(), end.data());
   };
   const auto& lengths_of = LengthCodes();
 
@@ -403,7 +421,7 @@ void DeflateScanlines(int width, int height, const FilterRow& filter_row, std::s
   for (int y = 0; y < height; y += kHistogramRowStep) {
     scan(y);
     Tokenize(
-        line, n, words, eq.data(), starts.data(),
+        line, n, words, begin.data(), end.data(),
         [&](const std::uint8_t* s, std::size_t k) {
           for (std::size_t i = 0; i < k; ++i) ++freq[s[i]];
         },
@@ -457,7 +475,7 @@ void DeflateScanlines(int width, int height, const FilterRow& filter_row, std::s
     scan(y);
     adler(&adler_a, &adler_b, line, n);
     Tokenize(
-        line, n, words, eq.data(), starts.data(),
+        line, n, words, begin.data(), end.data(),
         [&](const std::uint8_t* s, std::size_t k) {
           std::size_t i = 0;
           for (; i + 3 <= k; i += 3) {  // 3 codes of at most 15 bits between flushes
