@@ -250,6 +250,13 @@ std::vector<std::uint8_t> Picture(int w, int h, int kind, unsigned seed) {
         p[0] = static_cast<std::uint8_t>(x / 7);
         p[1] = 3;
         p[2] = static_cast<std::uint8_t>(x % 2);
+      } else if (kind == 3) {  // rows alike but for one byte or two: runs of every length, over 258 and not
+        p[0] = static_cast<std::uint8_t>(x / 5);
+        p[1] = static_cast<std::uint8_t>(x % 3);
+        p[2] = 9;
+        const int at = (y * 131) % (3 * w), other = (y * 57 + 11) % (3 * w);
+        if (3 * x <= at && at < 3 * x + 3) p[at - 3 * x] = static_cast<std::uint8_t>(y);
+        if (y % 3 == 0 && 3 * x <= other && other < 3 * x + 3) p[other - 3 * x] ^= 0x5a;
       }
     }
   }
@@ -263,7 +270,8 @@ TEST(PngFileTest, EveryPixelComesBackThroughZlibAndStb) {
   for (const Case c : {Case{1, 1, 0}, Case{1, 1, 1}, Case{2, 3, 0}, Case{3, 1, 2}, Case{7, 5, 1}, Case{86, 3, 2},
                        Case{87, 2, 1}, Case{1000, 1, 2}, Case{300, 200, 1}, Case{301, 97, 0}, Case{640, 480, 1},
                        Case{513, 300, 2}, Case{1, 700, 1},
-                       Case{1366, 3, 2}, Case{2731, 2, 0}}) {  // rows over 4096 bytes: Adler-32 in blocks
+                       Case{1366, 3, 2}, Case{2731, 2, 0},  // rows over 4096 bytes: Adler-32 in blocks
+                       Case{400, 300, 3}, Case{87, 40, 3}, Case{1000, 100, 3}}) {
     SCOPED_TRACE(std::to_string(c.w) + " x " + std::to_string(c.h) + " kind " + std::to_string(c.kind));
     const std::vector<std::uint8_t> rgb = Picture(c.w, c.h, c.kind, static_cast<unsigned>(c.w * 31 + c.h));
     std::string png;
