@@ -477,6 +477,19 @@ void DeflateScanlines(int width, int height, const FilterRow& filter_row, std::s
     Tokenize(
         line, n, words, begin.data(), end.data(),
         [&](const std::uint8_t* s, std::size_t k) {
+          if (k <= 4) {
+            // Most literal stretches of a map are 1 or 4 bytes long (a lone difference, and the 3 bytes after
+            // it that differ from it): 4 codes, those past k of no bits, with no branch on k. (s may be read 3
+            // bytes on: the line has room after it.)
+            auto slot = [&](std::size_t i) { return lit[s[i]] & (0u - static_cast<std::uint32_t>(i < k)); };
+            put_literal(slot(0));
+            put_literal(slot(1));
+            bits.Flush();  // 2 codes of at most 15 bits between flushes
+            put_literal(slot(2));
+            put_literal(slot(3));
+            bits.Flush();
+            return;
+          }
           std::size_t i = 0;
           for (; i + 3 <= k; i += 3) {  // 3 codes of at most 15 bits between flushes
             put_literal(lit[s[i]]);
