@@ -477,13 +477,22 @@ std::optional<std::string> WriteMapFigure(const mech::WorkspaceMap& map, const M
 
   std::unique_ptr<Figure> fig;
   if (auto e = Figure::Create(path, width, height, &fig)) return e;
+  auto panel_area = [&](std::size_t p) {
+    const int c = static_cast<int>(p) % cols, r = static_cast<int>(p) / cols;
+    return Rect{kLeft + c * (pw + kGapX), top + r * (kCaptionH + ph + kTickH) + kCaptionH, pw, ph};
+  };
+  // The cells first: a PNG lays its paper only around the first panel's (Figure::ImageXrgbRows), and nothing
+  // drawn later reaches into a panel but its own curves and frame.
+  for (std::size_t p = 0; p < panels.size(); ++p) {
+    PanelPainter painter(map, opt, panels[p]);
+    fig->ImageXrgbRows(panel_area(p), map.nx, map.ny, [&](int row, std::uint32_t* out) { painter.Row(row, out); });
+  }
   fig->Text(kMargin, kMargin, opt.title, title_style);
   TextStyle sub = sub_style;
   fig->Text(kMargin, kMargin + title_h + 4, subtitle, sub);
 
   for (std::size_t p = 0; p < panels.size(); ++p) {
-    const int c = static_cast<int>(p) % cols, r = static_cast<int>(p) / cols;
-    const Rect area{kLeft + c * (pw + kGapX), top + r * (kCaptionH + ph + kTickH) + kCaptionH, pw, ph};
+    const Rect area = panel_area(p);
     const int mode = panels[p];
     std::string caption = ModeName(map.mechanism, mode);
     if (opt.layer == MapLayer::kAspects && mode >= 0) {
@@ -495,8 +504,6 @@ std::optional<std::string> WriteMapFigure(const mech::WorkspaceMap& map, const M
     cap.bold = true;
     cap.v = Align::kEnd;
     fig->Text(area.x, area.y - 4, caption, cap);
-    PanelPainter painter(map, opt, mode);
-    fig->ImageXrgbRows(area, map.nx, map.ny, [&](int row, std::uint32_t* out) { painter.Row(row, out); });
 
     // Curves of this panel's mode and of every mode; the union's boundary on the union's panel only.
     const PlotAxes ax{area, map.box.min_W.x(), map.box.max_W.x(), map.box.min_W.y(), map.box.max_W.y()};

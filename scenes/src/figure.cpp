@@ -72,6 +72,7 @@ struct Figure::Impl {
   bool finished = false;
   std::vector<std::vector<std::uint32_t>> images;  // ImageXrgb's pixels, which the surface may still read
   std::unique_ptr<std::uint32_t[]> pixels;          // a PNG's own pixels, under its image surface
+  bool paper_pending = false;                       // pixels not filled with the paper yet (LayPaper)
 
   PangoLayout* Layout(const std::string& text, const TextStyle& st) const {
     PangoLayout* layout = pango_layout_new(pango);
@@ -210,14 +211,15 @@ std::optional<std::string> Figure::Create(const std::string& path, double width,
   Impl& im = *fig->impl_;
   switch (*format) {
     case FigureFormat::kPng: {
-      // The surface over pixels filled with the paper here: one pass over them, where Cairo's own surface
-      // would be zeroed and then painted.
+      // The surface over pixels that LayPaper fills with the paper before the first drawing: one pass over
+      // them, where Cairo's own surface would be zeroed and then painted, and none over the pixels that an
+      // image drawn first covers.
       const int w = static_cast<int>(std::ceil(width)), h = static_cast<int>(std::ceil(height));
       const int stride = cairo_format_stride_for_width(CAIRO_FORMAT_RGB24, w);
       const std::size_t count = static_cast<std::size_t>(stride) / 4 * static_cast<std::size_t>(h);
-      im.pixels.reset(new (std::nothrow) std::uint32_t[count]);  // not value-initialized: filled next
+      im.pixels.reset(new (std::nothrow) std::uint32_t[count]);  // not value-initialized: LayPaper fills them
       if (im.pixels == nullptr) return path + ": cannot create the png surface: out of memory";
-      std::fill_n(im.pixels.get(), count, PaintedPixel(kPaper));
+      im.paper_pending = true;
       im.surface = cairo_image_surface_create_for_data(reinterpret_cast<unsigned char*>(im.pixels.get()),
                                                        CAIRO_FORMAT_RGB24, w, h, stride);
       break;
@@ -261,6 +263,38 @@ Figure::~Figure() {
   }
 }
 
+cairo_t* Figure::cairo() {
+  LayPaper();
+  return cr_;
+}
+
+void Figure::LayPaper(const Rect* keep) {
+  Impl& im = *impl_;
+  if (!im.paper_pending) return;
+  im.paper_pending = false;
+  const int w = cairo_image_surface_get_width(im.surface), h = cairo_image_surface_get_height(im.surface);
+  const std::size_t stride = static_cast<std::size_t>(cairo_image_surface_get_stride(im.surface)) / 4;
+  const std::uint32_t paper = PaintedPixel(kPaper);
+  int x0 = 0, x1 = 0, y0 = 0, y1 = 0;  // the kept pixels [x0, x1) x [y0, y1), none without keep
+  if (keep != nullptr) {
+    x0 = std::clamp(static_cast<int>(keep->x), 0, w);
+    x1 = std::clamp(static_cast<int>(keep->x + keep->w), x0, w);
+    y0 = std::clamp(static_cast<int>(keep->y), 0, h);
+    y1 = std::clamp(static_cast<int>(keep->y + keep->h), y0, h);
+  }
+  cairo_surface_flush(im.surface);
+  for (int y = 0; y < h; ++y) {
+    std::uint32_t* row = im.pixels.get() + static_cast<std::size_t>(y) * stride;
+    if (y < y0 || y >= y1 || x1 == x0) {
+      std::fill_n(row, stride, paper);
+    } else {
+      std::fill(row, row + x0, paper);
+      std::fill(row + x1, row + stride, paper);
+    }
+  }
+  cairo_surface_mark_dirty(im.surface);
+}
+
 Point Figure::MeasureText(const std::string& text, const TextStyle& style) const {
   PangoLayout* layout = impl_->Layout(text, style);
   int w = 0, h = 0;
@@ -270,6 +304,7 @@ Point Figure::MeasureText(const std::string& text, const TextStyle& style) const
 }
 
 Rect Figure::Text(double x, double y, const std::string& text, const TextStyle& style) {
+  LayPaper();
   PangoLayout* layout = impl_->Layout(text, style);
   int wi = 0, hi = 0;
   pango_layout_get_size(layout, &wi, &hi);
@@ -291,17 +326,20 @@ Rect Figure::Text(double x, double y, const std::string& text, const TextStyle& 
 }
 
 void Figure::FillRect(const Rect& r, const Color& c) {
+  LayPaper();
   cairo_rectangle(cr_, r.x, r.y, r.w, r.h);
   SetColor(cr_, c);
   cairo_fill(cr_);
 }
 
 void Figure::StrokeRect(const Rect& r, const LineStyle& style) {
+  LayPaper();
   cairo_rectangle(cr_, r.x, r.y, r.w, r.h);
   StrokeStyled(cr_, style);
 }
 
 void Figure::Polyline(const std::vector<Point>& points, const LineStyle& style, bool closed) {
+  LayPaper();
   if (points.size() < 2) return;
   cairo_move_to(cr_, points[0].x, points[0].y);
   for (std::size_t i = 1; i < points.size(); ++i) cairo_line_to(cr_, points[i].x, points[i].y);
@@ -310,6 +348,7 @@ void Figure::Polyline(const std::vector<Point>& points, const LineStyle& style, 
 }
 
 void Figure::Disc(Point c, double radius, const Color& fill) {
+  LayPaper();
   cairo_new_sub_path(cr_);
   cairo_arc(cr_, c.x, c.y, radius, 0, 2 * kPi);
   SetColor(cr_, fill);
@@ -317,6 +356,7 @@ void Figure::Disc(Point c, double radius, const Color& fill) {
 }
 
 void Figure::Ring(Point c, double radius, const LineStyle& style) {
+  LayPaper();
   cairo_new_sub_path(cr_);
   cairo_arc(cr_, c.x, c.y, radius, 0, 2 * kPi);
   StrokeStyled(cr_, style);
@@ -333,6 +373,7 @@ void Figure::Image(const Rect& dst, int width, int height, const std::vector<std
 }
 
 void Figure::ImageXrgb(const Rect& dst, int width, int height, std::vector<std::uint32_t> xrgb) {
+  LayPaper();
   if (width <= 0 || height <= 0 || xrgb.size() < static_cast<std::size_t>(width) * height) return;
   const int stride = width * 4;  // what cairo_format_stride_for_width gives RGB24: whole 32-bit pixels
   if (cairo_format_stride_for_width(CAIRO_FORMAT_RGB24, width) != stride) return;
@@ -388,6 +429,9 @@ void Figure::ImageXrgbRows(const Rect& dst, int width, int height,
   const int x0 = static_cast<int>(dst.x);
   const int shift = static_cast<int>(std::ceil(-dst.y - 0.5));
   const int first = static_cast<int>(std::ceil(dst.y)), end = static_cast<int>(std::floor(dst.y + height));
+  // Drawn first, the image keeps the paper off the pixels it covers whole.
+  const Rect covered{dst.x, static_cast<double>(first), static_cast<double>(width), static_cast<double>(end - first)};
+  LayPaper(end > first ? &covered : nullptr);
   cairo_surface_flush(im.surface);
   unsigned char* data = cairo_image_surface_get_data(im.surface);
   const auto stride = static_cast<std::size_t>(cairo_image_surface_get_stride(im.surface));
@@ -519,6 +563,7 @@ Rect Figure::Legend(double x, double y, const std::vector<LegendItem>& items, in
 
 Rect Figure::ColorBar(const Rect& bar, const std::string& label, const std::string& low, const std::string& high,
                       double text_size) {
+  LayPaper();
   cairo_pattern_t* grad = cairo_pattern_create_linear(bar.x, 0, bar.x + bar.w, 0);
   for (int k = 0; k <= 20; ++k) {
     const double d = k / 20.0;
@@ -553,6 +598,7 @@ Rect Figure::ColorBar(const Rect& bar, const std::string& label, const std::stri
 
 std::optional<std::string> Figure::Finish() {
   Impl& im = *impl_;
+  LayPaper();  // a figure with nothing drawn is blank paper
   if (im.finished) return path_ + ": figure already written";
   im.finished = true;  // cr_ stays valid until the destructor: drawing on a finished surface is a no-op
   const char* name = FigureFormatName(format_);

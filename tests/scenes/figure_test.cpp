@@ -126,8 +126,9 @@ TEST(FigureTest, NiceTicksAreRoundAndBoundedOnAnyRange) {
 
 // ImageXrgbRows writes a PNG's rows straight into its pixels where the image lands one to one; what Cairo's
 // paint gives through ImageXrgb is the reference, at image tops between whole pixels (where Cairo blends the
-// cut row, or samples the row above the image), over text and a disc beneath, with a line drawn over it;
-// and where the image does not land one to one (a left edge between pixels, a scale, a clip, SVG).
+// cut row, or samples the row above the image), over text and a disc beneath or drawn first (the paper then
+// laid around it), with a line drawn over it; and where the image does not land one to one (a left edge
+// between pixels, a scale, a clip).
 TEST(FigureTest, ImageRowsGiveThePixelsOfTheImage) {
   const int w = 61, h = 37;
   std::vector<std::uint32_t> xrgb(static_cast<std::size_t>(w) * h);
@@ -136,25 +137,30 @@ TEST(FigureTest, ImageRowsGiveThePixelsOfTheImage) {
   struct Case {
     Rect dst;
     bool clip;
+    bool first;  // nothing drawn before the image
   };
   std::vector<Case> cases;
   for (double frac : {0.0, 0.25, 0.4296875, 0.5, 0.5078125, 0.75, 0.999}) {
-    cases.push_back({{7, 10 + frac, w, h}, false});
-    cases.push_back({{0, 63 - h + frac * 0.5, w, h}, false});  // at the figure's left edge, near its bottom
+    for (const bool first : {false, true}) {
+      cases.push_back({{7, 10 + frac, w, h}, false, first});
+      cases.push_back({{0, 63 - h + frac * 0.5, w, h}, false, first});  // at the left edge, near the bottom
+    }
   }
-  cases.push_back({{7.5, 10.25, w, h}, false});
-  cases.push_back({{7, 10.25, w * 1.5, h * 1.25}, false});
-  cases.push_back({{7, 10.25, w, h}, true});
+  cases.push_back({{7.5, 10.25, w, h}, false, false});
+  cases.push_back({{7, 10.25, w * 1.5, h * 1.25}, false, true});
+  cases.push_back({{7, 10.25, w, h}, true, false});
   for (const Case& c : cases) {
     SCOPED_TRACE("dst " + std::to_string(c.dst.x) + ", " + std::to_string(c.dst.y) + ", " + std::to_string(c.dst.w) +
-                 " x " + std::to_string(c.dst.h) + (c.clip ? ", clipped" : ""));
+                 " x " + std::to_string(c.dst.h) + (c.clip ? ", clipped" : "") + (c.first ? ", first" : ""));
     test::Pixels p[2];
     for (int rows = 0; rows < 2; ++rows) {
       test::TempPath png(rows ? "rows.png" : "image.png");
       std::unique_ptr<Figure> fig;
       ASSERT_FALSE(Figure::Create(png.str(), 110, 64, &fig));
-      fig->Disc({30, 12}, 9, kMouseColor);
-      fig->Text(4, 2, "beneath the image", TextStyle{12, true});
+      if (!c.first) {
+        fig->Disc({30, 12}, 9, kMouseColor);
+        fig->Text(4, 2, "beneath the image", TextStyle{12, true});
+      }
       if (c.clip) {
         cairo_save(fig->cairo());
         cairo_rectangle(fig->cairo(), 20.5, 0, 60, 64);
@@ -170,6 +176,7 @@ TEST(FigureTest, ImageRowsGiveThePixelsOfTheImage) {
         fig->ImageXrgb(c.dst, w, h, xrgb);
       }
       if (c.clip) cairo_restore(fig->cairo());
+      if (c.first) fig->Text(4, 2, "over the paper", TextStyle{12, true});
       fig->Polyline({{0, 0}, {110, 64}}, LineStyle{kParallelSingularColor, 3});
       ASSERT_FALSE(fig->Finish());
       p[rows] = test::LoadPng(png.str());

@@ -98,7 +98,7 @@ class Figure {
   double width() const { return width_; }
   double height() const { return height_; }
   /// The Cairo context, for drawing beyond these helpers (save and restore around changes).
-  cairo_t* cairo() const { return cr_; }
+  cairo_t* cairo();
 
   /// Size of text set in style (wrapped when style.max_width > 0).
   Point MeasureText(const std::string& text, const TextStyle& style) const;
@@ -118,7 +118,8 @@ class Figure {
   /// the rows are asked for from the bottom up (a map's rows lie bottom row first in memory).
   /// A PNG figure takes the rows straight into its own pixels where the image lands on them one to one (dst
   /// as large as the image, its left edge on a whole pixel, inside the figure, no transformation or clip set),
-  /// with the pixels ImageXrgb would give; otherwise the rows go through ImageXrgb.
+  /// with the pixels ImageXrgb would give; otherwise the rows go through ImageXrgb. Drawn first on a PNG
+  /// figure, the paper is laid only around the pixels the image covers.
   void ImageXrgbRows(const Rect& dst, int width, int height,
                      const std::function<void(int row, std::uint32_t* out)>& fill_row);
 
@@ -147,6 +148,8 @@ class Figure {
   double width_ = 0, height_ = 0;
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  // Lays a PNG's paper if it is not laid yet, all but the whole pixels of `keep` (which the caller covers).
+  void LayPaper(const Rect* keep = nullptr);
   cairo_t* cr_ = nullptr;
 };
 
