@@ -3,11 +3,12 @@
 #include <zlib.h>
 
 #if defined(__SSE2__)
-#include <emmintrin.h>
+#include <immintrin.h>
 #endif
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <cerrno>
 #include <cstdio>
@@ -19,6 +20,22 @@
 
 namespace kinhaptics::scenes {
 namespace {
+
+// The best instruction set the encoder may use (SetPngIsaForTesting lowers it).
+std::atomic<PngIsa> g_isa_limit{PngIsa::kAvx2};
+
+// Whether the encoder may use isa: the CPU has it and the limit allows it (checked once per picture).
+bool Allowed(PngIsa isa) {
+  if (static_cast<int>(isa) > static_cast<int>(g_isa_limit.load(std::memory_order_relaxed))) return false;
+#if defined(__SSE2__)
+  switch (isa) {
+    case PngIsa::kSse2: return true;
+    case PngIsa::kSsse3: return __builtin_cpu_supports("ssse3");
+    case PngIsa::kAvx2: return __builtin_cpu_supports("avx2");
+  }
+#endif
+  return false;
+}
 
 void Put32(std::string& out, std::uint32_t v) {
   for (int s = 24; s >= 0; s -= 8) out.push_back(static_cast<char>((v >> s) & 0xff));
@@ -144,30 +161,53 @@ std::vector<std::uint16_t> CanonicalCodes(const std::vector<std::uint8_t>& lengt
   return codes;
 }
 
-// Bits packed least significant first into a buffer large enough for them and 8 bytes more: each Put
-// stores the whole accumulator and moves on by the bytes completed (no branch on the bit count).
+// Bits packed least significant first into a buffer that Reserve keeps large enough for them and 8 bytes
+// more. Add puts bits in the accumulator, Flush stores the whole accumulator and moves on by the bytes
+// completed (no branch on the bit count); between flushes at most 56 bits may be added.
 class BitWriter {
  public:
-  explicit BitWriter(std::uint8_t* out) : p_(out) {}
-  void Put(std::uint32_t value, int bits) {  // bits <= 32
+  explicit BitWriter(std::size_t capacity) { Grow(capacity); }
+  // Room for `bytes` more bytes (and the 8 a flush stores): the buffer grows to twice its size, or more.
+  void Reserve(std::size_t bytes) {
+    if (Written() + bytes + 8 > capacity_) Grow(std::max(2 * capacity_, Written() + bytes + 8));
+  }
+  std::size_t Written() const { return static_cast<std::size_t>(p_ - buffer_.get()); }
+  const std::uint8_t* data() const { return buffer_.get(); }
+  void Add(std::uint32_t value, int bits) {
     acc_ |= static_cast<std::uint64_t>(value) << count_;
     count_ += bits;
+  }
+  void Flush() {
     std::memcpy(p_, &acc_, 8);  // little-endian: the completed bytes first
     p_ += count_ >> 3;
     acc_ >>= count_ & ~7;
     count_ &= 7;
   }
-  // Pads to a whole byte; returns the end of the bytes written.
-  std::uint8_t* Finish() {
+  void Put(std::uint32_t value, int bits) {  // bits <= 32
+    Add(value, bits);
+    Flush();
+  }
+  // Pads to a whole byte.
+  void Finish() {
     if (count_ > 0) *p_++ = static_cast<std::uint8_t>(acc_);
     count_ = 0;
     acc_ = 0;
-    return p_;
   }
 
  private:
-  std::uint8_t* p_;
-  std::uint64_t acc_ = 0;  // fewer than 8 bits between calls
+  void Grow(std::size_t capacity) {
+    std::unique_ptr<std::uint8_t[]> grown(new std::uint8_t[capacity]);  // not value-initialized: written next
+    const std::size_t written = buffer_ ? Written() : 0;
+    if (written > 0) std::memcpy(grown.get(), buffer_.get(), written);
+    buffer_ = std::move(grown);
+    capacity_ = capacity;
+    p_ = buffer_.get() + written;
+  }
+
+  std::unique_ptr<std::uint8_t[]> buffer_;
+  std::size_t capacity_ = 0;
+  std::uint8_t* p_ = nullptr;
+  std::uint64_t acc_ = 0;  // fewer than 8 bits after a flush
   int count_ = 0;
 };
 
@@ -215,65 +255,177 @@ void Adler32Update(std::uint32_t* a, std::uint32_t* b, const std::uint8_t* p, st
   }
 }
 
-// How many bytes from b on (at most `longest`) equal the bytes kRunDistance before them, 8 at a time.
-inline std::size_t RunLength(const std::uint8_t* b, std::size_t longest) {
-  std::size_t length = 0;
-  while (length + 8 <= longest) {
-    std::uint64_t here = 0, back = 0;
-    std::memcpy(&here, b + length, 8);
-    std::memcpy(&back, b + length - kRunDistance, 8);
-    const std::uint64_t diff = here ^ back;
-    if (diff != 0) {
-      // The first differing byte in memory order (the bytes above were read little-endian on x86 / ARM).
-      return length + static_cast<std::size_t>(__builtin_ctzll(diff) / 8);
+#if defined(__SSE2__)
+// The same with AVX2, 32 bytes at a time: the weights 32..1 by one multiply-add of bytes, then of pairs.
+__attribute__((target("avx2"))) void Adler32UpdateAvx2(std::uint32_t* a, std::uint32_t* b, const std::uint8_t* p,
+                                                       std::size_t n) {
+  constexpr std::uint32_t kMod = 65521;
+  const __m256i zero = _mm256_setzero_si256(), ones = _mm256_set1_epi16(1);
+  const __m256i weights = _mm256_setr_epi8(32, 31, 30, 29, 28, 27, 26, 25, 24, 23, 22, 21, 20, 19, 18, 17, 16, 15,
+                                           14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1);
+  while (n >= 32) {
+    const std::size_t k = std::min<std::size_t>(n, 4096) & ~std::size_t{31};
+    __m256i vs1 = zero, vs2 = zero, vps = zero;
+    for (std::size_t i = 0; i < k; i += 32) {
+      const __m256i x = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + i));
+      vps = _mm256_add_epi32(vps, vs1);
+      vs1 = _mm256_add_epi32(vs1, _mm256_sad_epu8(x, zero));
+      vs2 = _mm256_add_epi32(vs2, _mm256_madd_epi16(_mm256_maddubs_epi16(x, weights), ones));  // pairs <= 16065
     }
-    length += 8;
+    vs2 = _mm256_add_epi32(vs2, _mm256_slli_epi32(vps, 5));
+    alignas(32) std::uint32_t l1[8], l2[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(l1), vs1);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(l2), vs2);
+    std::uint64_t s1 = 0, s2 = 0;
+    for (int j = 0; j < 8; ++j) {
+      s1 += l1[j];
+      s2 += l2[j];
+    }
+    *b = static_cast<std::uint32_t>((*b + static_cast<std::uint64_t>(k) * *a + s2) % kMod);
+    *a = static_cast<std::uint32_t>((*a + s1) % kMod);
+    p += k;
+    n -= k;
   }
-  while (length < longest && b[length] == b[length - kRunDistance]) ++length;
-  return length;
+  // Clean upper halves for the SSE code that follows (GCC inserts no vzeroupper for a target attribute):
+  // dirty, they slow every SSE instruction after.
+  _mm256_zeroupper();
+  Adler32Update(a, b, p, n);
+}
+#endif
+
+// One filtered scanline (the filter byte, then the row's bytes) with room around it: kLineFront bytes before
+// (the comparisons with the bytes kRunDistance back start at the line's first byte) and kLineBack after
+// (EqualBits reads whole 64-byte words, the row filters store 16 bytes at a time).
+constexpr std::size_t kLineFront = 16, kLineBack = 80;
+
+// Bit p of eq: line[p] == line[p - kRunDistance] (0 for p < kRunDistance and for p >= n), in
+// words = ceil(n / 64) words and one more, 0, that ends every scan.
+void EqualBits(const std::uint8_t* line, std::size_t n, std::size_t words, std::uint64_t* eq) {
+  for (std::size_t w = 0; w < words; ++w) {
+    const std::uint8_t* s = line + w * 64;
+    std::uint64_t m = 0;
+#if defined(__SSE2__)
+    for (int k = 0; k < 4; ++k) {
+      const __m128i here = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s + 16 * k));
+      const __m128i back = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s + 16 * k - kRunDistance));
+      m |= std::uint64_t{static_cast<std::uint16_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(here, back)))} << (16 * k);
+    }
+#else
+    for (int k = 0; k < 64; ++k) m |= std::uint64_t{s[k] == s[k - static_cast<int>(kRunDistance)]} << k;
+#endif
+    eq[w] = m;
+  }
+  eq[0] &= ~std::uint64_t{(1u << kRunDistance) - 1};
+  if (n % 64 != 0) eq[words - 1] &= (std::uint64_t{1} << (n % 64)) - 1;
+  eq[words] = 0;
 }
 
-// Calls literal(byte) and run(length) over one filtered scanline: a run repeats the bytes kRunDistance back.
-template <class Literal, class Run>
-void Tokenize(const std::uint8_t* b, std::size_t n, Literal literal, Run run) {
-  std::size_t p = 0;
-  for (; p < n && p < kRunDistance; ++p) literal(b[p]);
-  while (p < n) {
-    const std::size_t length = RunLength(b + p, std::min<std::size_t>(258, n - p));
-    if (length >= 3) {
-      run(length);
-      p += length;
-    } else {
-      literal(b[p++]);
+#if defined(__SSE2__)
+// The same with AVX2, two compares per word.
+__attribute__((target("avx2"))) void EqualBitsAvx2(const std::uint8_t* line, std::size_t n, std::size_t words,
+                                                   std::uint64_t* eq) {
+  for (std::size_t w = 0; w < words; ++w) {
+    const std::uint8_t* s = line + w * 64;
+    std::uint64_t m = 0;
+    for (int k = 0; k < 2; ++k) {
+      const __m256i here = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s + 32 * k));
+      const __m256i back = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s + 32 * k - kRunDistance));
+      m |= std::uint64_t{static_cast<std::uint32_t>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(here, back)))} << (32 * k);
     }
+    eq[w] = m;
   }
+  _mm256_zeroupper();  // see Adler32UpdateAvx2
+  eq[0] &= ~std::uint64_t{(1u << kRunDistance) - 1};
+  if (n % 64 != 0) eq[words - 1] &= (std::uint64_t{1} << (n % 64)) - 1;
+  eq[words] = 0;
+}
+#endif
+
+// The runs of a scanline as bit masks: a run is a stretch of at least 3 set eq bits (bytes that equal the
+// bytes kRunDistance back), taken whole; bit p of begin is set where one begins, of end where one ends (its
+// last byte). Both masks come from word operations alone, so that the tokens can then be read off them
+// without a chain of dependent steps from one token to the next.
+void RunBounds(const std::uint64_t* eq, std::size_t words, std::uint64_t* begin, std::uint64_t* end) {
+  // starts(w): where at least 3 set bits start; c: the bits of such stretches (each start and the two after
+  // it, carried over from the word before).
+  auto starts = [&](std::size_t w) {
+    const std::uint64_t e = eq[w], next = eq[w + 1];
+    return e & ((e >> 1) | (next << 63)) & ((e >> 2) | (next << 62));
+  };
+  std::uint64_t s = words > 0 ? starts(0) : 0;
+  std::uint64_t c_before = 0, c = s | (s << 1) | (s << 2);
+  for (std::size_t w = 0; w < words; ++w) {
+    const std::uint64_t s_next = w + 1 < words ? starts(w + 1) : 0;
+    const std::uint64_t c_next = s_next | (s_next << 1) | (s >> 63) | (s_next << 2) | (s >> 62);
+    begin[w] = c & ~((c << 1) | (c_before >> 63));
+    end[w] = c & ~((c >> 1) | (c_next << 63));
+    s = s_next;
+    c_before = c;
+    c = c_next;
+  }
+  end[words] = 0;
 }
 
-// The zlib stream of a width x height RGB image whose row y (RGB, width * 3 bytes) row(y, dst) writes (it may
-// write one byte more).
-template <class Row>
-void DeflateScanlines(int width, int height, const Row& row, std::string* out) {
-  const std::size_t row_bytes = static_cast<std::size_t>(width) * 3, line = row_bytes + 1;
-  std::vector<std::uint8_t> cur(row_bytes + 1), prev(row_bytes + 1), filtered(line);
-  // The filtered scanline of row y into `filtered`, from row y in cur and row y - 1 in prev.
-  auto filter = [&](int y) {
-    if (y == 0) {
-      filtered[0] = 0;  // none
-      std::memcpy(filtered.data() + 1, cur.data(), row_bytes);
-    } else {
-      filtered[0] = 2;  // up
-      for (std::size_t i = 0; i < row_bytes; ++i) filtered[i + 1] = static_cast<std::uint8_t>(cur[i] - prev[i]);
+// Calls literals(bytes, count) and run(length) over one filtered scanline of n bytes: a run (3 to 258 bytes
+// that repeat the bytes kRunDistance back) over every stretch of at least 3 such bytes (one more run for
+// each 258, the one or two bytes left over as literals), literals between. The same tokens as a greedy
+// parse byte by byte (a run wherever one starts, as long as it goes), read off the bit masks of RunBounds.
+template <class Literals, class Run>
+void Tokenize(const std::uint8_t* b, std::size_t n, std::size_t words, const std::uint64_t* begin,
+              const std::uint64_t* end, Literals literals, Run run) {
+  std::size_t p = 0;  // the first byte not coded yet
+  for (std::size_t w = 0; w < words; ++w) {
+    for (std::uint64_t m = begin[w]; m != 0; m &= m - 1) {
+      std::size_t q = w * 64 + static_cast<std::size_t>(__builtin_ctzll(m));
+      // The run's last byte: the first end bit from q on (end has a last word of 0 past n's bits, but every
+      // run ends before n).
+      std::size_t ew = q / 64;
+      std::uint64_t e = end[ew] & (~std::uint64_t{0} << (q % 64));
+      while (e == 0) e = end[++ew];
+      const std::size_t last = ew * 64 + static_cast<std::size_t>(__builtin_ctzll(e));
+      if (q > p) literals(b + p, q - p);
+      std::size_t length = last + 1 - q;
+      for (; length > 258; length -= 258, q += 258) run(258);
+      if (length >= 3) {
+        run(length);
+      } else {
+        literals(b + q, length);
+      }
+      p = last + 1;
     }
+  }
+  if (p < n) literals(b + p, n - p);
+}
+
+// The zlib stream of a width x height RGB image, appended to out. filter_row(y, line) writes row y's
+// filtered scanline into line[0, 1 + 3 * width): 0 (none) for y = 0, then 2 (up) and each byte minus the one
+// above; it may write up to 16 bytes more.
+template <class FilterRow>
+void DeflateScanlines(int width, int height, const FilterRow& filter_row, std::string* out) {
+  const std::size_t n = static_cast<std::size_t>(width) * 3 + 1, words = (n + 63) / 64;
+  std::vector<std::uint8_t> storage(kLineFront + n + kLineBack);
+  std::uint8_t* const line = storage.data() + kLineFront;
+  std::vector<std::uint64_t> eq(words + 1), begin(words), end(words + 1);
+  auto equal_bits = &EqualBits;
+#if defined(__SSE2__)
+  if (Allowed(PngIsa::kAvx2)) equal_bits = &EqualBitsAvx2;
+#endif
+  auto scan = [&](int y) {
+    filter_row(y, line);
+    equal_bits(line, n, words, eq.data());
+    RunBounds(eq.data(), words, begin.data(), end.data());
   };
   const auto& lengths_of = LengthCodes();
 
   std::vector<std::uint64_t> freq(kLitLenSymbols, 1);  // every symbol gets a code: the sample may miss some
   for (int y = 0; y < height; y += kHistogramRowStep) {
-    if (y > 0) row(y - 1, prev.data());
-    row(y, cur.data());
-    filter(y);
-    Tokenize(filtered.data(), line, [&](std::uint8_t c) { ++freq[c]; },
-             [&](std::size_t l) { ++freq[lengths_of[l].symbol]; });
+    scan(y);
+    Tokenize(
+        line, n, words, begin.data(), end.data(),
+        [&](const std::uint8_t* s, std::size_t k) {
+          for (std::size_t i = 0; i < k; ++i) ++freq[s[i]];
+        },
+        [&](std::size_t l) { ++freq[lengths_of[l].symbol]; });
   }
   const std::vector<std::uint8_t> lit_len = HuffmanLengths(freq, 15);
   const std::vector<std::uint8_t> dist_len = {0, 0, 1, 1};  // distance 3 is code 2; code 3 completes the tree
@@ -285,11 +437,12 @@ void DeflateScanlines(int width, int height, const Row& row, std::string* out) {
   const std::vector<std::uint16_t> lit_code = CanonicalCodes(lit_len), dist_code = CanonicalCodes(dist_len),
                                    cl_code = CanonicalCodes(cl_len);
 
-  // At most 15 + 5 + 1 bits per run of 3 bytes or 15 bits per literal byte, plus the header and the 8 bytes
-  // BitWriter stores past the end.
-  const std::size_t bound = (line * static_cast<std::size_t>(height)) * 2 + 1024;
-  std::unique_ptr<std::uint8_t[]> buffer(new std::uint8_t[bound]);
-  BitWriter bits(buffer.get());
+  // The buffer sized by the sample's coded size, a quarter more: a bound of the worst case (twice the
+  // pixels) would take far more memory than is written, every page of which a fresh process faults in.
+  std::uint64_t sample_bits = 0;
+  for (std::size_t c = 0; c < freq.size(); ++c) sample_bits += freq[c] * lit_len[c];
+  const std::size_t estimate = static_cast<std::size_t>(sample_bits / 8) * kHistogramRowStep;
+  BitWriter bits(estimate + estimate / 4 + 2 * n + 1024);
   bits.Put(1, 1);  // the final block
   bits.Put(2, 2);  // dynamic Huffman codes
   bits.Put(static_cast<std::uint32_t>(kLitLenSymbols - 257), 5);
@@ -298,7 +451,10 @@ void DeflateScanlines(int width, int height, const Row& row, std::string* out) {
   for (const int s : kOrder) bits.Put(cl_len[static_cast<std::size_t>(s)], 3);
   for (const auto l : lit_len) bits.Put(cl_code[l], cl_len[l]);
   for (const auto l : dist_len) bits.Put(cl_code[l], cl_len[l]);
-  // Each run's symbol, extra bits and distance code as one bit string.
+  // Each literal's code and length in one word; each run's symbol, extra bits and distance code as one bit
+  // string.
+  std::array<std::uint32_t, 256> lit{};
+  for (std::size_t c = 0; c < 256; ++c) lit[c] = lit_code[c] | (std::uint32_t{lit_len[c]} << 16);
   std::array<std::uint32_t, 259> run_code{};
   std::array<std::uint8_t, 259> run_bits{};
   for (std::size_t l = 3; l <= 258; ++l) {
@@ -308,29 +464,58 @@ void DeflateScanlines(int width, int height, const Row& row, std::string* out) {
                   (std::uint32_t{dist_code[2]} << (len + lc.extra_bits));
     run_bits[l] = static_cast<std::uint8_t>(len + lc.extra_bits + dist_len[2]);  // at most 15 + 5 + 1
   }
+  auto put_literal = [&](std::uint32_t packed) { bits.Add(packed & 0xffff, static_cast<int>(packed >> 16)); };
   std::uint32_t adler_a = 1, adler_b = 0;
+  auto adler = &Adler32Update;
+#if defined(__SSE2__)
+  if (Allowed(PngIsa::kAvx2)) adler = &Adler32UpdateAvx2;
+#endif
   for (int y = 0; y < height; ++y) {
-    row(y, cur.data());
-    filter(y);
-    std::swap(cur, prev);
-    Adler32Update(&adler_a, &adler_b, filtered.data(), line);
+    bits.Reserve(2 * n);  // at most 15 + 5 + 1 bits per run of 3 bytes or 15 bits per literal byte
+    scan(y);
+    adler(&adler_a, &adler_b, line, n);
     Tokenize(
-        filtered.data(), line, [&](std::uint8_t c) { bits.Put(lit_code[c], lit_len[c]); },
+        line, n, words, begin.data(), end.data(),
+        [&](const std::uint8_t* s, std::size_t k) {
+          if (k <= 4) {
+            // Most literal stretches of a map are 1 or 4 bytes long (a lone difference, and the 3 bytes after
+            // it that differ from it): 4 codes, those past k of no bits, with no branch on k. (s may be read 3
+            // bytes on: the line has room after it.)
+            auto slot = [&](std::size_t i) { return lit[s[i]] & (0u - static_cast<std::uint32_t>(i < k)); };
+            put_literal(slot(0));
+            put_literal(slot(1));
+            bits.Flush();  // 2 codes of at most 15 bits between flushes
+            put_literal(slot(2));
+            put_literal(slot(3));
+            bits.Flush();
+            return;
+          }
+          std::size_t i = 0;
+          for (; i + 3 <= k; i += 3) {  // 3 codes of at most 15 bits between flushes
+            put_literal(lit[s[i]]);
+            put_literal(lit[s[i + 1]]);
+            put_literal(lit[s[i + 2]]);
+            bits.Flush();
+          }
+          for (; i < k; ++i) {
+            put_literal(lit[s[i]]);
+            bits.Flush();
+          }
+        },
         [&](std::size_t l) { bits.Put(run_code[l], run_bits[l]); });
   }
   bits.Put(lit_code[kEndOfBlock], lit_len[kEndOfBlock]);
-  const std::uint8_t* end = bits.Finish();
+  bits.Finish();
+  out->reserve(out->size() + 2 + bits.Written() + 4 + 12 + 12);  // the stream, its Adler-32, IDAT's CRC, IEND
   out->push_back(0x78);  // deflate, 32 KiB window
   out->push_back(0x01);  // fastest; (0x78 * 256 + 0x01) % 31 == 0
-  out->append(reinterpret_cast<const char*>(buffer.get()), static_cast<std::size_t>(end - buffer.get()));
+  out->append(reinterpret_cast<const char*>(bits.data()), bits.Written());
   Put32(*out, (adler_b << 16) | adler_a);
 }
 
-template <class Row>
-std::optional<std::string> Encode(int width, int height, const Row& row, std::string* png) {
+template <class FilterRow>
+std::optional<std::string> Encode(int width, int height, const FilterRow& filter_row, std::string* png) {
   if (width <= 0 || height <= 0) return std::string("empty image");
-  std::string idat;
-  DeflateScanlines(width, height, row, &idat);
   png->clear();
   png->append("\x89PNG\r\n\x1a\n", 8);
   unsigned char ihdr[13] = {0, 0, 0, 0, 0, 0, 0, 0, 8, 2, 0, 0, 0};  // 8 bits, RGB, deflate, no interlace
@@ -339,10 +524,78 @@ std::optional<std::string> Encode(int width, int height, const Row& row, std::st
     ihdr[4 + k] = static_cast<unsigned char>((static_cast<std::uint32_t>(height) >> (24 - 8 * k)) & 0xff);
   }
   Chunk(*png, "IHDR", ihdr, sizeof(ihdr));
-  Chunk(*png, "IDAT", reinterpret_cast<const unsigned char*>(idat.data()), idat.size());
+  // The IDAT chunk in place: its length once the stream is written, then the CRC of its type and data.
+  const std::size_t length_at = png->size();
+  Put32(*png, 0);
+  png->append("IDAT", 4);
+  DeflateScanlines(width, height, filter_row, png);
+  const std::size_t size = png->size() - length_at - 8;
+  for (int k = 0; k < 4; ++k) {
+    (*png)[length_at + static_cast<std::size_t>(k)] = static_cast<char>((size >> (24 - 8 * k)) & 0xff);
+  }
+  const uLong crc =
+      crc32(0L, reinterpret_cast<const Bytef*>(png->data() + length_at + 4), static_cast<uInt>(size + 4));
+  Put32(*png, static_cast<std::uint32_t>(crc));
   Chunk(*png, "IEND", nullptr, 0);
   return std::nullopt;
 }
+
+// Row y of 32-bit pixels 0x00RRGGBB (native order, Cairo's RGB24) as RGB bytes, minus the row above's when
+// above is not null, at dst (which takes 16 bytes more than 3 * width).
+void XrgbRow(const std::uint8_t* row, const std::uint8_t* above, int width, std::uint8_t* dst) {
+  std::uint32_t px = 0, up = 0;
+  for (int x = 0; x < width; ++x, row += 4, dst += 3) {
+    std::memcpy(&px, row, 4);
+    if (above != nullptr) {
+      std::memcpy(&up, above + 4 * static_cast<std::size_t>(x), 4);
+      // Byte-wise px - up without borrows across bytes.
+      px = ((px | 0x80808080u) - (up & 0x7f7f7f7fu)) ^ ((px ^ ~up) & 0x80808080u);
+    }
+    // R, G, B, 0 in memory order on a little-endian machine: one store, the 0 overwritten next pixel
+    const std::uint32_t rgb0 = __builtin_bswap32(px << 8);
+    std::memcpy(dst, &rgb0, 4);
+  }
+}
+
+#if defined(__SSE2__)
+// The same with SSSE3, four pixels at a time: a byte-wise subtraction and one shuffle to R, G, B order.
+__attribute__((target("ssse3"))) void XrgbRowSsse3(const std::uint8_t* row, const std::uint8_t* above, int width,
+                                                   std::uint8_t* dst) {
+  const __m128i order = _mm_setr_epi8(2, 1, 0, 6, 5, 4, 10, 9, 8, 14, 13, 12, -1, -1, -1, -1);
+  int x = 0;
+  for (; x + 4 <= width; x += 4) {
+    __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + 4 * static_cast<std::size_t>(x)));
+    if (above != nullptr) {
+      v = _mm_sub_epi8(v, _mm_loadu_si128(reinterpret_cast<const __m128i*>(above + 4 * static_cast<std::size_t>(x))));
+    }
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + 3 * static_cast<std::size_t>(x)), _mm_shuffle_epi8(v, order));
+  }
+  XrgbRow(row + 4 * static_cast<std::size_t>(x), above == nullptr ? nullptr : above + 4 * static_cast<std::size_t>(x),
+          width - x, dst + 3 * static_cast<std::size_t>(x));
+}
+
+// The same with AVX2, eight pixels at a time: the shuffle works in 16-byte halves, each stored on its own.
+__attribute__((target("avx2"))) void XrgbRowAvx2(const std::uint8_t* row, const std::uint8_t* above, int width,
+                                                 std::uint8_t* dst) {
+  const __m256i order = _mm256_setr_epi8(2, 1, 0, 6, 5, 4, 10, 9, 8, 14, 13, 12, -1, -1, -1, -1, 2, 1, 0, 6, 5, 4,
+                                         10, 9, 8, 14, 13, 12, -1, -1, -1, -1);
+  int x = 0;
+  for (; x + 8 <= width; x += 8) {
+    __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + 4 * static_cast<std::size_t>(x)));
+    if (above != nullptr) {
+      v = _mm256_sub_epi8(
+          v, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(above + 4 * static_cast<std::size_t>(x))));
+    }
+    const __m256i rgb = _mm256_shuffle_epi8(v, order);
+    std::uint8_t* out = dst + 3 * static_cast<std::size_t>(x);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm256_castsi256_si128(rgb));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + 12), _mm256_extracti128_si256(rgb, 1));
+  }
+  _mm256_zeroupper();  // see Adler32UpdateAvx2
+  XrgbRow(row + 4 * static_cast<std::size_t>(x), above == nullptr ? nullptr : above + 4 * static_cast<std::size_t>(x),
+          width - x, dst + 3 * static_cast<std::size_t>(x));
+}
+#endif
 
 }  // namespace
 
@@ -351,7 +604,17 @@ std::optional<std::string> EncodePng(int width, int height, const std::uint8_t* 
   const std::size_t row_bytes = static_cast<std::size_t>(width) * 3;
   return Encode(
       width, height,
-      [&](int y, std::uint8_t* dst) { std::memcpy(dst, rgb + static_cast<std::size_t>(y) * row_bytes, row_bytes); },
+      [&](int y, std::uint8_t* line) {
+        const std::uint8_t* row = rgb + static_cast<std::size_t>(y) * row_bytes;
+        if (y == 0) {
+          line[0] = 0;  // none
+          std::memcpy(line + 1, row, row_bytes);
+          return;
+        }
+        line[0] = 2;  // up
+        const std::uint8_t* above = row - row_bytes;
+        for (std::size_t i = 0; i < row_bytes; ++i) line[i + 1] = static_cast<std::uint8_t>(row[i] - above[i]);
+      },
       png);
 }
 
@@ -360,20 +623,22 @@ std::optional<std::string> EncodePngXrgb(int width, int height, const std::uint8
   if (width <= 0 || height <= 0 || xrgb == nullptr || stride < static_cast<std::size_t>(width) * 4) {
     return std::string("empty image");
   }
+  auto convert = &XrgbRow;
+#if defined(__SSE2__)
+  if (Allowed(PngIsa::kSsse3)) convert = &XrgbRowSsse3;
+  if (Allowed(PngIsa::kAvx2)) convert = &XrgbRowAvx2;
+#endif
   return Encode(
       width, height,
-      [&](int y, std::uint8_t* dst) {
-        std::uint32_t px = 0;
-        const std::uint8_t* src = xrgb + static_cast<std::size_t>(y) * stride;
-        for (int x = 0; x < width; ++x, src += 4, dst += 3) {
-          std::memcpy(&px, src, 4);  // native-endian 0x00RRGGBB, as Cairo's RGB24 stores it
-          // R, G, B, 0 in memory order on a little-endian machine: one store, the 0 overwritten next pixel
-          const std::uint32_t rgb0 = __builtin_bswap32(px << 8);
-          std::memcpy(dst, &rgb0, 4);
-        }
+      [&](int y, std::uint8_t* line) {
+        const std::uint8_t* row = xrgb + static_cast<std::size_t>(y) * stride;
+        line[0] = y == 0 ? 0 : 2;  // none, then up
+        convert(row, y == 0 ? nullptr : row - stride, width, line + 1);
       },
       png);
 }
+
+void SetPngIsaForTesting(PngIsa best) { g_isa_limit.store(best, std::memory_order_relaxed); }
 
 std::optional<std::string> WritePngFile(const std::string& path, int width, int height, const std::uint8_t* rgb) {
   std::string png;

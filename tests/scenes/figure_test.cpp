@@ -3,6 +3,7 @@
 // write errors are reported.
 #include "kinhaptics/scenes/figure.h"
 
+#include <cairo.h>
 #include <gtest/gtest.h>
 
 #include <zlib.h>
@@ -123,6 +124,71 @@ TEST(FigureTest, NiceTicksAreRoundAndBoundedOnAnyRange) {
   EXPECT_EQ(TickLabel(2.5, 0.5), "2.5");
 }
 
+// ImageXrgbRows writes a PNG's rows straight into its pixels where the image lands one to one; what Cairo's
+// paint gives through ImageXrgb is the reference, at image tops between whole pixels (where Cairo blends the
+// cut row, or samples the row above the image), over text and a disc beneath or drawn first (the paper then
+// laid around it), with a line drawn over it; and where the image does not land one to one (a left edge
+// between pixels, a scale, a clip).
+TEST(FigureTest, ImageRowsGiveThePixelsOfTheImage) {
+  const int w = 61, h = 37;
+  std::vector<std::uint32_t> xrgb(static_cast<std::size_t>(w) * h);
+  std::mt19937 rng(5);
+  for (auto& px : xrgb) px = rng() & 0xffffffu;
+  struct Case {
+    Rect dst;
+    bool clip;
+    bool first;  // nothing drawn before the image
+  };
+  std::vector<Case> cases;
+  for (double frac : {0.0, 0.25, 0.4296875, 0.5, 0.5078125, 0.75, 0.999}) {
+    for (const bool first : {false, true}) {
+      cases.push_back({{7, 10 + frac, w, h}, false, first});
+      cases.push_back({{0, 63 - h + frac * 0.5, w, h}, false, first});  // at the left edge, near the bottom
+    }
+  }
+  cases.push_back({{7.5, 10.25, w, h}, false, false});
+  cases.push_back({{7, 10.25, w * 1.5, h * 1.25}, false, true});
+  cases.push_back({{7, 10.25, w, h}, true, false});
+  for (const Case& c : cases) {
+    SCOPED_TRACE("dst " + std::to_string(c.dst.x) + ", " + std::to_string(c.dst.y) + ", " + std::to_string(c.dst.w) +
+                 " x " + std::to_string(c.dst.h) + (c.clip ? ", clipped" : "") + (c.first ? ", first" : ""));
+    test::Pixels p[2];
+    for (int rows = 0; rows < 2; ++rows) {
+      test::TempPath png(rows ? "rows.png" : "image.png");
+      std::unique_ptr<Figure> fig;
+      ASSERT_FALSE(Figure::Create(png.str(), 110, 64, &fig));
+      if (!c.first) {
+        fig->Disc({30, 12}, 9, kMouseColor);
+        fig->Text(4, 2, "beneath the image", TextStyle{12, true});
+      }
+      if (c.clip) {
+        cairo_save(fig->cairo());
+        cairo_rectangle(fig->cairo(), 20.5, 0, 60, 64);
+        cairo_clip(fig->cairo());
+      }
+      if (rows) {
+        fig->ImageXrgbRows(c.dst, w, h, [&](int r, std::uint32_t* out) {
+          ASSERT_GE(r, 0);
+          ASSERT_LT(r, h);
+          std::memcpy(out, xrgb.data() + static_cast<std::size_t>(r) * w, sizeof(std::uint32_t) * w);
+        });
+      } else {
+        fig->ImageXrgb(c.dst, w, h, xrgb);
+      }
+      if (c.clip) cairo_restore(fig->cairo());
+      if (c.first) fig->Text(4, 2, "over the paper", TextStyle{12, true});
+      fig->Polyline({{0, 0}, {110, 64}}, LineStyle{kParallelSingularColor, 3});
+      ASSERT_FALSE(fig->Finish());
+      p[rows] = test::LoadPng(png.str());
+    }
+    ASSERT_EQ(p[1].width, 110);
+    ASSERT_EQ(p[1].height, 64);
+    EXPECT_TRUE(p[1].rgb == p[0].rgb);
+    const auto corner = p[1].At(109, 0);  // the paper, which a PNG figure's pixels start with
+    EXPECT_EQ(corner.r + corner.g + corner.b, 3 * 255);
+  }
+}
+
 // png_file.cpp's own deflate coder: every pixel comes back through two decoders, zlib's inflate (which also
 // checks the Adler-32 sum and the Huffman trees' completeness) and stb_image, on pictures of every kind it
 // meets (flat runs longer than a deflate match, gradients, noise, text-like detail) and on awkward sizes.
@@ -191,6 +257,13 @@ std::vector<std::uint8_t> Picture(int w, int h, int kind, unsigned seed) {
         p[0] = static_cast<std::uint8_t>(x / 7);
         p[1] = 3;
         p[2] = static_cast<std::uint8_t>(x % 2);
+      } else if (kind == 3) {  // rows alike but for one byte or two: runs of every length, over 258 and not
+        p[0] = static_cast<std::uint8_t>(x / 5);
+        p[1] = static_cast<std::uint8_t>(x % 3);
+        p[2] = 9;
+        const int at = (y * 131) % (3 * w), other = (y * 57 + 11) % (3 * w);
+        if (3 * x <= at && at < 3 * x + 3) p[at - 3 * x] = static_cast<std::uint8_t>(y);
+        if (y % 3 == 0 && 3 * x <= other && other < 3 * x + 3) p[other - 3 * x] ^= 0x5a;
       }
     }
   }
@@ -204,7 +277,8 @@ TEST(PngFileTest, EveryPixelComesBackThroughZlibAndStb) {
   for (const Case c : {Case{1, 1, 0}, Case{1, 1, 1}, Case{2, 3, 0}, Case{3, 1, 2}, Case{7, 5, 1}, Case{86, 3, 2},
                        Case{87, 2, 1}, Case{1000, 1, 2}, Case{300, 200, 1}, Case{301, 97, 0}, Case{640, 480, 1},
                        Case{513, 300, 2}, Case{1, 700, 1},
-                       Case{1366, 3, 2}, Case{2731, 2, 0}}) {  // rows over 4096 bytes: Adler-32 in blocks
+                       Case{1366, 3, 2}, Case{2731, 2, 0},  // rows over 4096 bytes: Adler-32 in blocks
+                       Case{400, 300, 3}, Case{87, 40, 3}, Case{1000, 100, 3}}) {
     SCOPED_TRACE(std::to_string(c.w) + " x " + std::to_string(c.h) + " kind " + std::to_string(c.kind));
     const std::vector<std::uint8_t> rgb = Picture(c.w, c.h, c.kind, static_cast<unsigned>(c.w * 31 + c.h));
     std::string png;
@@ -233,6 +307,17 @@ TEST(PngFileTest, EveryPixelComesBackThroughZlibAndStb) {
     std::string png32;
     ASSERT_FALSE(EncodePngXrgb(c.w, c.h, xrgb.data(), stride, &png32));
     EXPECT_EQ(png32, png);
+
+    // So does every instruction set's path (those this CPU has; the others fall back to the ones below).
+    for (const PngIsa isa : {PngIsa::kSse2, PngIsa::kSsse3, PngIsa::kAvx2}) {
+      SetPngIsaForTesting(isa);
+      std::string again;
+      ASSERT_FALSE(EncodePngXrgb(c.w, c.h, xrgb.data(), stride, &again));
+      EXPECT_EQ(again, png) << "instruction set " << static_cast<int>(isa);
+      ASSERT_FALSE(EncodePng(c.w, c.h, rgb.data(), &again));
+      EXPECT_EQ(again, png) << "instruction set " << static_cast<int>(isa);
+    }
+    SetPngIsaForTesting(PngIsa::kAvx2);
   }
 }
 
