@@ -8,6 +8,7 @@
 #include <variant>
 
 #include "cli_verbs.h"
+#include "kinhaptics/scenes/scene.h"
 
 namespace kinhaptics::cli {
 

@@ -7,7 +7,9 @@
 
 #include "kinhaptics/cli/cli.h"
 
-#include "kinhaptics/scenes/scene.h"
+namespace kinhaptics::scenes {
+struct Scene;  // kinhaptics/scenes/scene.h: not included here, the fuzz targets that use this header build without Eigen
+}
 
 namespace kinhaptics::cli {
 
