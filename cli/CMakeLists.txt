@@ -16,6 +16,8 @@ add_library(kinhaptics_cli STATIC
   src/cli_compare.cpp
   src/cli_plot.cpp
   src/cli_check.cpp
+  src/output_paths.cpp
+  src/flag_checks.cpp
   src/compare_plot.cpp
   src/map_image.cpp
 )

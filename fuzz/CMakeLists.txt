@@ -27,11 +27,20 @@ kinhaptics_fuzz_target(fuzz_results ${scenes_src}/results.cpp ${scenes_src}/inpu
 target_include_directories(fuzz_results PRIVATE ${PROJECT_SOURCE_DIR}/haptics/include)
 target_link_libraries(fuzz_results PRIVATE kinhaptics::engine)
 
+# The script parser checks `set` keys against the parameter table (params.cpp, engine::SimulationParams).
 kinhaptics_fuzz_target(fuzz_script ${PROJECT_SOURCE_DIR}/gui/src/script.cpp ${scenes_src}/input_file.cpp
-  ${scenes_src}/number_text.cpp)
+  ${scenes_src}/number_text.cpp ${scenes_src}/params.cpp)
 target_include_directories(fuzz_script PRIVATE ${PROJECT_SOURCE_DIR}/gui/src)
-target_link_libraries(fuzz_script PRIVATE Eigen3::Eigen)
+target_link_libraries(fuzz_script PRIVATE kinhaptics::engine)
 
 kinhaptics_fuzz_target(fuzz_numbers ${cli_src}/cli_numbers.cpp ${scenes_src}/number_text.cpp)
 target_include_directories(fuzz_numbers PRIVATE ${PROJECT_SOURCE_DIR}/cli/include ${cli_src})
 target_link_libraries(fuzz_numbers PRIVATE CLI11::CLI11)
+
+# The flags' checks and the outputs' same-file check (which reads a results file's head: results.cpp).
+kinhaptics_fuzz_target(fuzz_flags ${cli_src}/flag_checks.cpp ${cli_src}/output_paths.cpp ${cli_src}/cli_numbers.cpp
+  ${scenes_src}/number_text.cpp ${scenes_src}/results.cpp ${scenes_src}/input_file.cpp
+  ${PROJECT_SOURCE_DIR}/haptics/src/device.cpp)
+target_include_directories(fuzz_flags PRIVATE ${PROJECT_SOURCE_DIR}/cli/include ${cli_src}
+  ${PROJECT_SOURCE_DIR}/haptics/include)
+target_link_libraries(fuzz_flags PRIVATE CLI11::CLI11 kinhaptics::engine)

@@ -1,14 +1,71 @@
-// libFuzzer target: the results reader on arbitrary bytes, and a property: every row it keeps, written back
-// with FormatResultRow, reads back as the same row (so that appending never changes what report counts).
+// libFuzzer target: the results reader and the appender on arbitrary bytes.
+// Reader: every row it keeps, written back with FormatResultRow, reads back as the same row (so that appending
+// never changes what report counts). Appender: a file holding the bytes, appended to, either is refused and
+// left byte for byte as it was (never when the reader takes the file, unless it is schema 1, which is read
+// but never appended to), or keeps every row the reader counted before, the new row after them, and the
+// bytes that were there as its start.
+#include <unistd.h>
+
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "kinhaptics/scenes/input_file.h"
 #include "kinhaptics/scenes/results.h"
 
+namespace {
+
+namespace ks = kinhaptics::scenes;
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void CheckAppend(const std::string& raw) {
+  static const std::string path = "/tmp/kinhaptics_fuzz_results_" + std::to_string(::getpid()) + ".csv";
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << raw;
+  }
+  ks::ResultsFile before;
+  const bool readable = !ks::ParseResults(ks::NormalizeInputText(raw), "f.csv", &before).has_value();
+  ks::TrialResult r;
+  r.timestamp = "2026-12-24T12:00:00Z";
+  r.participant = "fuzz";
+  r.scene = "s.toml";
+  r.case_name = "smooth";
+  r.mechanism = "serial";
+  r.device = "scripted";
+  r.behaviour = "kinematic";
+  r.time_s = 1.25;
+  const auto e = ks::AppendResult(path, r);
+  const std::string after_text = Slurp(path);
+  if (e) {
+    if (after_text != raw) __builtin_trap();  // refused: left alone
+    if (readable && e->find("results schema 1") == std::string::npos) __builtin_trap();
+    return;
+  }
+  if (after_text.compare(0, raw.size(), raw) != 0) __builtin_trap();  // appended, nothing rewritten
+  ks::ResultsFile after;
+  if (ks::ParseResults(ks::NormalizeInputText(after_text), "f.csv", &after)) __builtin_trap();
+  if (readable) {
+    if (after.rows.size() != before.rows.size() + 1) __builtin_trap();
+    for (std::size_t i = 0; i < before.rows.size(); ++i) {
+      if (ks::FormatResultRow(after.rows[i]) != ks::FormatResultRow(before.rows[i])) __builtin_trap();
+    }
+  }
+  if (after.rows.empty() || ks::FormatResultRow(after.rows.back()) != ks::FormatResultRow(r)) __builtin_trap();
+}
+
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  namespace ks = kinhaptics::scenes;
   const std::string raw(reinterpret_cast<const char*>(data), size);
   // Twice: as given, and after the results header, so that the row parser sees most inputs.
   for (const std::string& text : {raw, ks::ResultsHeader() + "\n" + raw}) {
@@ -25,5 +82,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (ks::FormatResultRow(back.rows[i]) != ks::FormatResultRow(file.rows[i])) __builtin_trap();
     }
   }
+  CheckAppend(raw);
+  CheckAppend(ks::ResultsHeader() + "\n" + raw);
   return 0;
 }

@@ -19,7 +19,7 @@ if [ ! -f build-fuzz/build.ninja ]; then
   fi
   cmake --preset fuzz "${launcher[@]}" >/dev/null
 fi
-targets=(fuzz_scene fuzz_results fuzz_script fuzz_numbers)
+targets=(fuzz_scene fuzz_results fuzz_script fuzz_numbers fuzz_flags)
 cmake --build build-fuzz -j "$(nproc 2>/dev/null || echo 2)" --target "${targets[@]}"
 
 # Seeds: copied (libFuzzer writes new inputs into its first corpus folder only, a fresh one per run).
@@ -29,12 +29,13 @@ seeds() {
     fuzz_results) echo fuzz/seeds/results/* tests/gui/data/foreign.csv ;;
     fuzz_script) echo gui/scripts/*.script tests/gui/data/*.script ;;
     fuzz_numbers) echo fuzz/seeds/numbers/* ;;
+    fuzz_flags) echo fuzz/seeds/flags/* ;;
   esac
 }
 max_len() {
   case "$1" in
     fuzz_scene) echo 16384 ;;
-    fuzz_numbers) echo 256 ;;
+    fuzz_numbers | fuzz_flags) echo 256 ;;
     *) echo 8192 ;;
   esac
 }

@@ -35,8 +35,7 @@ int RunCheck(const CheckArgs& a) {
     return kExitBadInput;
   }
   bool all = true;
-  for (const StudyCase* c : cases) {
-    const CaseCheck r = CheckCase(scene, *c);
+  for (const CaseCheck& r : CheckCases(scene, cases)) {
     std::cout << ToString(r) << "\n";
     all = all && r.holds;
   }
@@ -54,7 +53,8 @@ void AddCheckVerb(CLI::App& app, VerbRun& run) {
   auto* cmd = app.add_subcommand("check", "Prove or refute each study case's claim (smooth, close, mode_change)");
   auto args = std::make_shared<CheckArgs>();
   cmd->add_option("scene", args->scene, "Scene file (TOML)")->required();
-  cmd->add_option("--case", args->case_name, "Only the case(s) of this name");
+  cmd->add_option("--case", args->case_name, "Only the case(s) of this name")
+      ->check(NameCheck);
   cmd->add_option("--mechanism", args->mechanism, "Only the cases of this mechanism")
       ->check(CLI::IsMember({"serial", "fivebar"}));
   cmd->callback([&run, args] { run = [args] { return RunCheck(*args); }; });

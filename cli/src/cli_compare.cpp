@@ -8,6 +8,7 @@
 
 #include "cli_verbs.h"
 #include "compare_plot.h"
+#include "output_paths.h"
 #include "kinhaptics/scenes/figure.h"
 #include "kinhaptics/scenes/compare.h"
 #include "kinhaptics/scenes/scene.h"
@@ -18,9 +19,17 @@ namespace {
 struct CompareArgs {
   std::string scene, case_name, mechanism, json, plot;
   double timeout = 0;
+  bool force = false;
 };
 
 int RunCompare(const CompareArgs& a) {
+  if (auto e = CheckPathUses({{"scene", a.scene, PathUse::kInput},
+                              {"--json", a.json, PathUse::kOutput},
+                              {"--plot", a.plot, PathUse::kOutput}},
+                             a.force)) {
+    std::cerr << "kinhaptics: " << *e << "\n";
+    return kExitBadInput;
+  }
   const std::optional<Scene> loaded = LoadSceneOrSay(a.scene);
   if (!loaded) return kExitBadInput;
   const Scene& scene = *loaded;
@@ -69,19 +78,20 @@ void AddCompareVerb(CLI::App& app, VerbRun& run) {
       "compare", "Run a study case kinematic and dynamic with the same scripted hand and print what differs");
   auto a = std::make_shared<CompareArgs>();
   cmd->add_option("scene", a->scene, "Scene file (TOML), e.g. scenes/lesson_fivebar_dynamic.toml")->required();
-  cmd->add_option("--case", a->case_name, "Study case name (default: the first case)");
+  cmd->add_option("--case", a->case_name, "Study case name (default: the first case)")
+      ->check(NameCheck);
   cmd->add_option("--mechanism", a->mechanism, "serial | fivebar (picks the case of that mechanism)")
       ->check(CLI::IsMember({"serial", "fivebar"}));
-  const auto path = [](const std::string& text) { return text.empty() ? std::string("expected a file path, got ''") : std::string(); };
   cmd->add_option("--json", a->json, "Write the figures as JSON to this file, or - for stdout (instead of the table)")
-      ->check(path);
+      ->check(PathCheck);
   cmd->add_option("--plot", a->plot, "Draw both paths over the map, lag and force against time (.png, .svg, .pdf)")
       ->check([](const std::string& text) {
         return FigureFormatOf(text) ? std::string()
                                     : "expected a file name ending in .png, .svg or .pdf, got '" + text + "'";
       });
   cmd->add_option("--timeout", a->timeout, "Give up after this simulated time [s] (default: the case's)")
-      ->check(CLI::Range(1e-9, kMaxRunTimeout).description("seconds in (0, 1e6]"));
+      ->check(SecondsCheck);
+  cmd->add_flag("--force", a->force, "Let --json or --plot replace an existing results file");
   cmd->callback([&run, a] { run = [a] { return RunCompare(*a); }; });
 }
 

@@ -1,4 +1,5 @@
 // `kinhaptics kinematics (serial|fivebar) --lengths ... (--dk T1,T2 | --ik X,Y)`: all solutions as JSON.
+#include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -48,18 +49,50 @@ json FiveBarSolution(const mech::FiveBar& fb, const mech::FiveBarConfig& c0, boo
               {"singular", singular}};
 }
 
+// "singular" means the same in both directions: the configuration is a double root of the inverse problem
+// (serial: both postures meet, det J = 0; five-bar: a type-1 singularity, det B = 0) or of the direct one
+// (five-bar: both assembly modes meet, det A = 0), whichever direction was asked.
+bool SameAngles(double a, double b) { return std::abs(mech::WrapAngle(a - b)) <= 1e-6; }
+
+bool SerialSingular(const mech::SerialArm& arm, const Eigen::Vector2d& q) {
+  const mech::SerialInverseSolutions ik = mech::DistinctInverseSolutions(arm, mech::EndEffectorPosition(arm, q));
+  for (int i = 0; i < ik.count; ++i) {
+    if (ik.singular[static_cast<std::size_t>(i)] && SameAngles(ik.q[static_cast<std::size_t>(i)].x(), q.x()) &&
+        SameAngles(ik.q[static_cast<std::size_t>(i)].y(), q.y())) {
+      return true;
+    }
+  }
+  return false;
+}
+
+bool FiveBarSingular(const mech::FiveBar& fb, const mech::FiveBarConfig& c) {
+  const auto flagged_match = [&](const mech::FiveBarSolutions& all) {
+    for (int i = 0; i < all.count; ++i) {
+      const mech::FiveBarConfig& o = all.c[static_cast<std::size_t>(i)];
+      if (all.singular[static_cast<std::size_t>(i)] && SameAngles(o.theta1, c.theta1) && SameAngles(o.theta2, c.theta2) &&
+          SameAngles(o.theta3, c.theta3) && SameAngles(o.theta4, c.theta4)) {
+        return true;
+      }
+    }
+    return false;
+  };
+  return flagged_match(mech::DistinctInverseSolutions(fb, mech::EndEffectorPosition(fb, c))) ||
+         flagged_match(mech::DistinctDirectSolutions(fb, {c.theta1, c.theta2}));
+}
+
 int RunSerial(const KinematicsArgs& a) {
   const mech::SerialArm arm = std::get<mech::SerialArm>(ParamsWithLengths(mech::MechanismKind::kSerial, a.lengths).linkage);
   mech::ValidateOrThrow(arm);
   json sols = json::array();
   if (!a.dk.empty()) {
     const auto t = ParseDoubleList(a.dk, 2, "--dk");
-    sols.push_back(SerialSolution(arm, {t[0], t[1]}));
+    const Eigen::Vector2d q(t[0], t[1]);
+    sols.push_back(SerialSolution(arm, q, SerialSingular(arm, q)));
   } else {
     const auto p = ParseDoubleList(a.ik, 2, "--ik");
     // A double root (on a singular circle) is listed once, marked singular.
     const mech::SerialInverseSolutions all = mech::DistinctInverseSolutions(arm, {p[0], p[1]});
-    for (int i = 0; i < all.count; ++i) sols.push_back(SerialSolution(arm, all.q[i], all.singular[i]));
+    for (int i = 0; i < all.count; ++i) sols.push_back(SerialSolution(arm, all.q[i], SerialSingular(arm, all.q[i])));
   }
   std::cout << json{{"mechanism", "serial"}, {"solutions", sols}}.dump() << "\n";
   return kExitOk;
@@ -72,11 +105,11 @@ int RunFiveBar(const KinematicsArgs& a) {
   if (!a.dk.empty()) {
     const auto t = ParseDoubleList(a.dk, 2, "--dk");
     const mech::FiveBarSolutions all = mech::DistinctDirectSolutions(fb, {t[0], t[1]});
-    for (int i = 0; i < all.count; ++i) sols.push_back(FiveBarSolution(fb, all.c[i], all.singular[i]));
+    for (int i = 0; i < all.count; ++i) sols.push_back(FiveBarSolution(fb, all.c[i], FiveBarSingular(fb, all.c[i])));
   } else {
     const auto p = ParseDoubleList(a.ik, 2, "--ik");
     const mech::FiveBarSolutions all = mech::DistinctInverseSolutions(fb, {p[0], p[1]});
-    for (int i = 0; i < all.count; ++i) sols.push_back(FiveBarSolution(fb, all.c[i], all.singular[i]));
+    for (int i = 0; i < all.count; ++i) sols.push_back(FiveBarSolution(fb, all.c[i], FiveBarSingular(fb, all.c[i])));
   }
   std::cout << json{{"mechanism", "fivebar"}, {"solutions", sols}}.dump() << "\n";
   return kExitOk;

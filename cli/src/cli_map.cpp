@@ -3,6 +3,7 @@
 // JSON summary on stdout.
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -170,10 +171,18 @@ void AddFlags(CLI::App* cmd, mech::MechanismKind kind, const std::shared_ptr<Map
       ->capture_default_str();
   cmd->add_option("--layer", args->layer, "index, modes or aspects")->required();
   cmd->add_option("--mode", args->mode,
-                  serial ? "Posture +1 or -1; default: all" : "Working mode S1,S2 (1,-1 or +-); default: all");
+                  serial ? "Posture +1 or -1; default: all" : "Working mode S1,S2 (1,-1 or +-); default: all")
+      ->check([](const std::string& text) { return text.empty() ? std::string("expected a mode, got ''") : std::string(); });
   cmd->add_option("--index", args->index,
                   serial ? "Index layer's index: j or limit" : "Index layer's index: a, b, product or limit");
-  cmd->add_option("--aspect", args->aspect, "Aspects layer: tint only this aspect (0, 1, ...; the JSON's order)");
+  cmd->add_option("--aspect", args->aspect, "Aspects layer: tint only this aspect (0, 1, ...; the JSON's order)")
+      ->check([](const std::string& text) {
+        int v = 0;
+        const char* end = text.data() + text.size();
+        const auto r = std::from_chars(text.data(), end, v);
+        return r.ec == std::errc() && r.ptr == end && v >= 0 ? std::string()
+                                                             : "expected an aspect number >= 0, got '" + text + "'";
+      });
   cmd->add_option("--box", args->box, "XMIN,YMIN,XMAX,YMAX [m]; default: covers the workspace");
   cmd->add_option("--size", args->size, "Cells per side N (16..2048), one pixel (PNG) or point (SVG, PDF) each")
       ->required();

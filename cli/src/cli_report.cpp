@@ -1,12 +1,12 @@
 // `kinhaptics report RESULTS.csv... [--participant P]... [--since DATE] [--format text|csv|json]
 // [--plot FILE.(png|svg|pdf)]`: the evaluation of one or several results files (a class, one per machine).
 #include <algorithm>
-#include <cctype>
 #include <filesystem>
 #include <iostream>
 #include <set>
 
 #include "cli_verbs.h"
+#include "output_paths.h"
 #include "kinhaptics/scenes/figure.h"
 #include "kinhaptics/scenes/report.h"
 #include "kinhaptics/scenes/results.h"
@@ -17,19 +17,17 @@ namespace {
 struct ReportArgs {
   std::vector<std::string> results, participants;
   std::string plot, since, format = "text";
+  bool force = false;
 };
 
-// "YYYY-MM-DD" or "YYYY-MM-DDTHH:MM:SSZ" (the results' timestamps); the check that CLI11 runs.
-std::string CheckSince(const std::string& s) {
-  const std::string pattern = s.size() == 10 ? "dddd-dd-dd" : "dddd-dd-ddTdd:dd:ddZ";
-  bool ok = s.size() == 10 || s.size() == 20;
-  for (std::size_t i = 0; ok && i < s.size(); ++i) {
-    ok = pattern[i] == 'd' ? std::isdigit(static_cast<unsigned char>(s[i])) != 0 : s[i] == pattern[i];
-  }
-  return ok ? std::string() : "expected a UTC date YYYY-MM-DD or time YYYY-MM-DDTHH:MM:SSZ, got '" + s + "'";
-}
-
 int RunReport(const ReportArgs& a) {
+  std::vector<PathUse> uses;
+  for (const std::string& path : a.results) uses.push_back({"results file " + path, path, PathUse::kInput});
+  uses.push_back({"--plot", a.plot, PathUse::kOutput});
+  if (auto e = CheckPathUses(uses, a.force)) {
+    std::cerr << "kinhaptics: " << *e << "\n";
+    return kExitBadInput;
+  }
   std::vector<TrialResult> rows;
   std::set<std::string> seen;
   for (const std::string& path : a.results) {
@@ -45,6 +43,7 @@ int RunReport(const ReportArgs& a) {
       return kExitBadInput;
     }
     for (const auto& p : file.problems) std::cerr << "kinhaptics: " << p << "\n";
+    for (const auto& n : file.notes) std::cerr << "kinhaptics: " << n << "\n";
     for (auto& r : file.rows) rows.push_back(std::move(r));
   }
   // Filters: participants (any of those given) and trials at or after --since (ISO 8601 strings compare in
@@ -91,7 +90,7 @@ void AddReportVerb(CLI::App& app, VerbRun& run) {
       ->required();
   cmd->add_option("--participant", args->participants, "Only these participants' trials (repeatable)");
   cmd->add_option("--since", args->since, "Only trials at or after this UTC date or time (YYYY-MM-DD[THH:MM:SSZ])")
-      ->check(CheckSince);
+      ->check(SinceCheck);
   cmd->add_option("--format", args->format, "text (tables), csv or json (the numbers alone)")
       ->check([](const std::string& s) {
         return s == "text" || s == "csv" || s == "json" ? std::string()
@@ -103,6 +102,7 @@ void AddReportVerb(CLI::App& app, VerbRun& run) {
         return FigureFormatOf(text) ? std::string()
                                     : "expected a file ending in .png, .svg or .pdf, got '" + text + "'";
       });
+  cmd->add_flag("--force", args->force, "Let --plot replace an existing results file");
   cmd->callback([&run, args] { run = [args] { return RunReport(*args); }; });
 }
 

@@ -12,11 +12,13 @@
 
 #include "cli_params.h"
 #include "cli_verbs.h"
+#include "output_paths.h"
 #include "kinhaptics/scenes/results.h"
 #include "kinhaptics/scenes/runner.h"
 #include "kinhaptics/scenes/scene.h"
 
 namespace kinhaptics::cli {
+static_assert(kMaxFlagSeconds == kMaxRunTimeout, "the time-out flags take what the runner does");
 namespace {
 
 struct RunArgs {
@@ -24,10 +26,18 @@ struct RunArgs {
   double timeout = 0;
   int trace_every = 1;
   std::uint64_t trace_max_mb = kMaxTraceBytes >> 20;
-  bool quiet = false, no_feedback = false, no_mode_change = false;
+  bool quiet = false, no_feedback = false, no_mode_change = false, force = false;
 };
 
 int RunRun(const RunArgs& a) {
+  if (auto e = CheckPathUses({{"scene", a.scene, PathUse::kInput},
+                              {"--trace", a.trace, PathUse::kOutput},
+                              {"--json", a.json, PathUse::kOutput},
+                              {"--results", a.results, PathUse::kAppend}},
+                             a.force)) {
+    std::cerr << "kinhaptics: " << *e << "\n";
+    return kExitBadInput;
+  }
   const std::optional<Scene> loaded = LoadSceneOrSay(a.scene);
   if (!loaded) return kExitBadInput;
   const Scene& scene = *loaded;
@@ -66,6 +76,10 @@ int RunRun(const RunArgs& a) {
   }
   if (!a.quiet) o.progress = &std::cerr;
   const RunSummary s = RunCase(scene, o);
+  // The trial's row first: a trace or summary that cannot be written (a full disk) loses no recorded trial.
+  std::optional<std::string> results_error;
+  if (!a.results.empty()) results_error = AppendResult(a.results, ToTrialResult(s, a.participant, o.force_feedback));
+  if (results_error) std::cerr << "kinhaptics: " << *results_error << "\n";
   if (trace.is_open()) {
     errno = 0;
     trace.close();
@@ -105,12 +119,7 @@ int RunRun(const RunArgs& a) {
       }
     }
   }
-  if (!a.results.empty()) {
-    if (auto e = AppendResult(a.results, ToTrialResult(s, a.participant, o.force_feedback))) {
-      std::cerr << "kinhaptics: " << *e << "\n";
-      return kExitFailure;
-    }
-  }
+  if (results_error) return kExitFailure;
   if (a.json.empty() && !a.quiet) {
     std::cout << s.mechanism << "/" << s.case_name << " (" << s.behaviour << "): "
               << (s.reached ? "reached" : "not reached (" + s.stop_reason + ")") << " in " << s.time_s << " s, index "
@@ -127,7 +136,7 @@ void AddRunVerb(CLI::App& app, VerbRun& run) {
   auto a = std::make_shared<RunArgs>();
   cmd->add_option("scene", a->scene, "Scene file (TOML), e.g. scenes/default.toml")->required();
   cmd->add_option("--case", a->case_name, "Study case name (default: the first case)")
-      ->check([](const std::string& text) { return text.empty() ? std::string("expected a case name, got ''") : std::string(); });
+      ->check(NameCheck);
   cmd->add_option("--mechanism", a->mechanism, "serial | fivebar (picks the case of that mechanism)")
       ->check(CLI::IsMember({"serial", "fivebar"}));
   cmd->add_option("--device", a->device, "Input device; headless: scripted")->check(CLI::IsMember({"scripted"}));
@@ -135,26 +144,17 @@ void AddRunVerb(CLI::App& app, VerbRun& run) {
                   KeysHelp("kinematic | dynamic (default: the scene's)", {&kBehaviour, 1}))
       ->check([](const std::string& text) { return CheckChoiceFlag(kBehaviour, text); });
   // An empty path is a typo (an unset shell variable), not "no file": refused like any malformed value.
-  const auto path = [](const std::string& text) { return text.empty() ? std::string("expected a file path, got ''") : std::string(); };
-  cmd->add_option("--trace", a->trace, "Write one CSV row per tick to this file")->check(path);
+  cmd->add_option("--trace", a->trace, "Write one CSV row per tick to this file")->check(PathCheck);
   cmd->add_option("--trace-every", a->trace_every, "Write one trace row every N ticks (default 1)")
       ->check(CLI::Range(1, 1000000));
   cmd->add_option("--trace-max-mb", a->trace_max_mb, "Stop the trace before this size [MiB] (default 1024)")
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 20));
-  cmd->add_option("--json", a->json, "Write the JSON summary to this file, or - for stdout")->check(path);
-  cmd->add_option("--results", a->results, "Append the trial to this results CSV (fsync'ed)")->check(path);
+  cmd->add_option("--json", a->json, "Write the JSON summary to this file, or - for stdout")->check(PathCheck);
+  cmd->add_option("--results", a->results, "Append the trial to this results CSV (fsync'ed)")->check(PathCheck);
   cmd->add_option("--participant", a->participant, "Participant or session label for --results");
   cmd->add_option("--timeout", a->timeout, "Give up after this simulated time [s] (default: the case's)")
-      ->check([](const std::string& text) -> std::string {
-        double v = 0;
-        try {
-          v = std::stod(text);
-        } catch (const std::exception&) {
-          return "expected seconds in (0, 1e6], got '" + text + "'";
-        }
-        if (!(v > 0.0) || !(v <= kMaxRunTimeout)) return "expected seconds in (0, 1e6], got '" + text + "'";
-        return std::string();
-      });
+      ->check(SecondsCheck);
+  cmd->add_flag("--force", a->force, "Let --trace or --json replace an existing results file");
   cmd->add_flag("--quiet", a->quiet, "No progress line, no summary line");
   cmd->add_flag("--no-feedback", a->no_feedback, "Force feedback off (cues computed, zero force sent)");
   cmd->add_flag("--no-mode-change", a->no_mode_change, "Ignore the case's mode change (shows why it is needed)");

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "flag_checks.h"
 #include "kinhaptics/cli/cli.h"
 
 namespace kinhaptics::scenes {

@@ -4,10 +4,12 @@
 #include <cmath>
 #include <optional>
 #include <sstream>
+#include <vector>
 #include <stdexcept>
 
 #include "kinhaptics/scenes/input_file.h"
 #include "kinhaptics/scenes/number_text.h"
+#include "kinhaptics/scenes/params.h"
 
 namespace kinhaptics::gui {
 namespace {
@@ -23,6 +25,60 @@ double Number(const std::string& tok, const std::string& name, int line, const s
   return *v;
 }
 
+// A line's words: split at blanks, a "double-quoted word" kept whole (a path with a space: load "my
+// scene.toml"; "" inside a quoted word is a quote); # outside quotes starts a comment. false: a quote is left
+// open.
+bool Words(const std::string& raw, std::vector<std::string>& tok) {
+  std::size_t i = 0;
+  while (i < raw.size()) {
+    while (i < raw.size() && (raw[i] == ' ' || raw[i] == '\t' || raw[i] == '\r')) ++i;
+    if (i == raw.size() || raw[i] == '#') break;
+    std::string t;
+    if (raw[i] == '"') {
+      ++i;
+      bool closed = false;
+      while (i < raw.size()) {
+        if (raw[i] == '"') {
+          if (i + 1 < raw.size() && raw[i + 1] == '"') {
+            t += '"';
+            i += 2;
+            continue;
+          }
+          ++i;
+          closed = true;
+          break;
+        }
+        t += raw[i++];
+      }
+      if (!closed) return false;
+    } else {
+      while (i < raw.size() && raw[i] != ' ' && raw[i] != '\t' && raw[i] != '\r') t += raw[i++];
+    }
+    tok.push_back(t);
+  }
+  return true;
+}
+
+// What a script may ask of wall time and frames: a script is a short demonstration, not a soak.
+constexpr double kMaxStepSeconds = 60.0;     // one wait or move [s]
+constexpr double kMaxScriptSeconds = 600.0;  // every wait and move together [s]
+constexpr int kMaxScriptFrames = 10000;      // every `frames N` together
+
+double Seconds(const std::string& tok, const std::string& name, int line, const std::string& raw, double* total) {
+  const double v = Number(tok, name, line, raw);
+  if (v < 0 || v > kMaxStepSeconds) Fail(name, line, "SECONDS must be in [0, 60]", raw);
+  *total += v;
+  if (*total > kMaxScriptSeconds) Fail(name, line, "the script's waits and moves add up to more than 600 s", raw);
+  return v;
+}
+
+// The keys `set` takes: the parameter table's (with an index for a list), the old names, and the GUI's own.
+bool KnownSetKey(const std::string& key) {
+  return key == "evaluation.results" || key == "evaluation.participant" || key == "device.stylus" ||
+         key == "serial.compare" || key == "fivebar.compare" || scenes::FindParamAlias(key) != nullptr ||
+         scenes::ParseParamKey(key).has_value();
+}
+
 int Mechanism(const std::string& tok, const std::string& name, int line, const std::string& raw) {
   if (tok == "serial") return 0;
   if (tok == "fivebar") return 1;
@@ -36,14 +92,12 @@ std::vector<ScriptStep> ParseScript(const std::string& text, const std::string& 
   std::istringstream in(text);
   std::string raw;
   int line = 0;
+  double seconds_total = 0;
+  long frames_total = 0;
   while (std::getline(in, raw)) {
     ++line;
-    std::istringstream ls(raw);
     std::vector<std::string> tok;
-    for (std::string t; ls >> t;) {
-      if (t[0] == '#') break;
-      tok.push_back(t);
-    }
+    if (!Words(raw, tok)) Fail(name, line, "a quote is not closed", raw);
     if (tok.empty()) continue;
     ScriptStep s;
     s.line = line;
@@ -65,22 +119,24 @@ std::vector<ScriptStep> ParseScript(const std::string& text, const std::string& 
       s.verb = ScriptVerb::kMove;
       s.mechanism = Mechanism(tok[1], name, line, raw);
       s.p_W = {Number(tok[2], name, line, raw), Number(tok[3], name, line, raw)};
-      s.seconds = Number(tok[4], name, line, raw);
-      if (s.seconds < 0) Fail(name, line, "SECONDS must be >= 0", raw);
+      s.seconds = Seconds(tok[4], name, line, raw, &seconds_total);
     } else if (verb == "release") {
       need(1, 1, "release");
       s.verb = ScriptVerb::kRelease;
     } else if (verb == "wait") {
       need(2, 2, "wait SECONDS");
       s.verb = ScriptVerb::kWait;
-      s.seconds = Number(tok[1], name, line, raw);
-      if (s.seconds < 0) Fail(name, line, "SECONDS must be >= 0", raw);
+      s.seconds = Seconds(tok[1], name, line, raw, &seconds_total);
     } else if (verb == "frames") {
       need(2, 2, "frames N");
       s.verb = ScriptVerb::kFrames;
       const double n = Number(tok[1], name, line, raw);
-      if (n < 0 || n > 1e6 || n != std::floor(n)) Fail(name, line, "N must be a whole number >= 0", raw);
+      if (n < 0 || n > kMaxScriptFrames || n != std::floor(n)) {
+        Fail(name, line, "N must be a whole number in [0, 10000]", raw);
+      }
       s.frames = static_cast<int>(n);
+      frames_total += s.frames;
+      if (frames_total > kMaxScriptFrames) Fail(name, line, "the script's frames add up to more than 10000", raw);
     } else if (verb == "key") {
       need(2, 2, "key r|t|c|l|n|h|z");
       s.verb = ScriptVerb::kKey;
@@ -119,6 +175,12 @@ std::vector<ScriptStep> ParseScript(const std::string& text, const std::string& 
       s.text = tok[1];
       s.value = tok[2];
       if (s.value != "on" && s.value != "off") Fail(name, line, "expected on or off", raw);
+      if (s.text != "reachable" && s.text != "index" && s.text != "singular" && s.text != "aspects" &&
+          s.text != "limits" && s.text != "ghosts" && s.text != "legend" && s.text != "names" && s.text != "cases") {
+        Fail(name, line,
+             "no layer '" + s.text + "' (layers: reachable, index, singular, aspects, limits, ghosts, legend, names, cases)",
+             raw);
+      }
     } else if (verb == "panels") {
       need(2, 2, "panels open|tour|serial|fivebar|device|evaluation|view|friction");
       s.verb = ScriptVerb::kPanels;
@@ -137,6 +199,12 @@ std::vector<ScriptStep> ParseScript(const std::string& text, const std::string& 
       s.text = tok[1];
       s.value = tok[2];
       s.mechanism = tok.size() == 4 ? Mechanism(tok[3], name, line, raw) : -1;
+      if (!KnownSetKey(s.text)) {
+        Fail(name, line,
+             "no parameter '" + s.text + "' (a scene key such as serial.l1, or evaluation.results, "
+             "evaluation.participant, device.stylus, MECH.compare)",
+             raw);
+      }
     } else {
       Fail(name, line, "unknown command '" + verb + "'", raw);
     }

@@ -2,10 +2,13 @@
 #include "kinhaptics/scenes/lesson_check.h"
 
 #include <algorithm>
+#include <array>
+#include <map>
+#include <memory>
+#include <string>
 #include <cmath>
 #include <cstdio>
 #include <optional>
-#include <queue>
 #include <utility>
 #include <variant>
 
@@ -38,101 +41,294 @@ std::string ModeName(MechanismKind k, const engine::Mode& m) {
          (m.assembly > 0 ? "+1" : "-1");
 }
 
-class Checker {
+// The widest-path (bottleneck) answers of one map, one mode and one set of obstacles, for every pair of cells
+// at once: a Kruskal reconstruction tree. Cells are switched on from the highest definer down, each joined
+// to its switched-on 4-neighbours of the same aspect; the node made when two groups first join holds that
+// cell's definer. The widest path's lowest definer between cells a and b is then the value at their lowest
+// common ancestor (the largest d such that the cells of definer >= d join a and b), and its cell is where
+// the best path is lowest. Built once per (mechanism, mode, obstacles) of a scene, queried in O(log cells):
+// `check` is linear in the cases.
+class BottleneckTree {
  public:
-  Checker(const MechanismSetup& setup, const StudyCase& c) : setup_(setup), case_(c), kind_(c.mechanism) {
-    for (const auto& o : c.obstacles) obstacles_.push_back({o.p_WC, o.radius});
-    const auto& p = setup.params;
-    map_ = mech::ComputeMap(p.linkage, mech::DefaultBox(p.linkage), kCheckGrid, kCheckGrid);
+  // value[k]: cell k's definer, < 0 when it is not passable; aspect[k]: its aspect (-1 none).
+  BottleneckTree(const std::vector<double>& value, const std::vector<int>& aspect, int nx, int ny) : nx_(nx) {
+    const int n = nx * ny;
+    std::vector<int> order;
+    for (int k = 0; k < n; ++k) {
+      if (value[static_cast<std::size_t>(k)] >= 0.0 && aspect[static_cast<std::size_t>(k)] >= 0) order.push_back(k);
+    }
+    std::sort(order.begin(), order.end(), [&](int x, int y) {
+      return value[static_cast<std::size_t>(x)] > value[static_cast<std::size_t>(y)];
+    });
+    // Nodes: the cells 0..n-1 (leaves), then one per join.
+    parent_.assign(static_cast<std::size_t>(n), -1);
+    node_value_.assign(static_cast<std::size_t>(n), 0.0);
+    node_cell_.resize(static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k) {
+      node_value_[static_cast<std::size_t>(k)] = value[static_cast<std::size_t>(k)];
+      node_cell_[static_cast<std::size_t>(k)] = k;
+    }
+    std::vector<int> group(static_cast<std::size_t>(n), -1);  // union-find over cells; -1: off
+    std::vector<int> top(static_cast<std::size_t>(n), -1);    // a group's root node in the tree
+    const auto find = [&](int x) {
+      while (group[static_cast<std::size_t>(x)] != x) {
+        group[static_cast<std::size_t>(x)] = group[static_cast<std::size_t>(group[static_cast<std::size_t>(x)])];
+        x = group[static_cast<std::size_t>(x)];
+      }
+      return x;
+    };
+    for (const int k : order) {
+      group[static_cast<std::size_t>(k)] = k;
+      top[static_cast<std::size_t>(k)] = k;
+      const int i = k % nx, j = k / nx;
+      const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
+      for (int e = 0; e < 4; ++e) {
+        const int ii = i + di[e], jj = j + dj[e];
+        if (ii < 0 || jj < 0 || ii >= nx || jj >= ny) continue;
+        const int kk = jj * nx + ii;
+        if (group[static_cast<std::size_t>(kk)] < 0 ||
+            aspect[static_cast<std::size_t>(kk)] != aspect[static_cast<std::size_t>(k)]) {
+          continue;
+        }
+        const int ra = find(k), rb = find(kk);
+        if (ra == rb) continue;
+        const int node = static_cast<int>(parent_.size());
+        parent_.push_back(-1);
+        node_value_.push_back(value[static_cast<std::size_t>(k)]);
+        node_cell_.push_back(k);
+        parent_[static_cast<std::size_t>(top[static_cast<std::size_t>(ra)])] = node;
+        parent_[static_cast<std::size_t>(top[static_cast<std::size_t>(rb)])] = node;
+        group[static_cast<std::size_t>(rb)] = ra;
+        top[static_cast<std::size_t>(ra)] = node;
+      }
+    }
+    // Depths and binary lifting for the lowest common ancestor.
+    const std::size_t m = parent_.size();
+    depth_.assign(m, -1);
+    for (std::size_t v = m; v-- > 0;) {  // a parent is made after its children: its index is larger
+      depth_[v] = parent_[v] < 0 ? 0 : depth_[static_cast<std::size_t>(parent_[v])] + 1;
+    }
+    up_.push_back(parent_);
+    for (int level = 1; (std::size_t{1} << level) < m; ++level) {
+      const std::vector<int>& prev = up_.back();
+      std::vector<int> next(m, -1);
+      bool any = false;
+      for (std::size_t v = 0; v < m; ++v) {
+        const int p = prev[v];
+        next[v] = p < 0 ? -1 : prev[static_cast<std::size_t>(p)];
+        any = any || next[v] >= 0;
+      }
+      up_.push_back(std::move(next));
+      if (!any) break;
+    }
   }
 
-  // The same-aspect query in mode m, the five-bar's aspect held to m's assembly mode.
-  mech::AspectPath Query(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const engine::Mode& m) const {
-    const int mode = mech::ModeIndex(kind_, m);
-    const auto& p = setup_.params;
-    mech::AspectPath path = std::visit([&](const auto& l) { return mech::SameAspect(l, map_, a, b, mode, obstacles_); },
-                                       p.linkage);
-    if (path.status == mech::PathStatus::kFound && kind_ == MechanismKind::kFiveBar &&
-        map_.aspects[static_cast<std::size_t>(path.origin_aspect)].assembly_mode != m.assembly) {
-      path.status = mech::PathStatus::kDifferentAspect;
+  struct Answer {
+    double definer = -1;  // -1: no path
+    int cell = -1;        // where the best path is lowest
+  };
+  Answer Widest(int a, int b) const {
+    if (a < 0 || b < 0 || node_value_[static_cast<std::size_t>(a)] < 0.0 || node_value_[static_cast<std::size_t>(b)] < 0.0) {
+      return {};
     }
-    return path;
+    int x = a, y = b;
+    if (depth_[static_cast<std::size_t>(x)] < depth_[static_cast<std::size_t>(y)]) std::swap(x, y);
+    for (int level = static_cast<int>(up_.size()) - 1; level >= 0; --level) {
+      const int p = up_[static_cast<std::size_t>(level)][static_cast<std::size_t>(x)];
+      if (p >= 0 && depth_[static_cast<std::size_t>(p)] >= depth_[static_cast<std::size_t>(y)]) x = p;
+    }
+    if (x != y) {
+      for (int level = static_cast<int>(up_.size()) - 1; level >= 0; --level) {
+        const int px = up_[static_cast<std::size_t>(level)][static_cast<std::size_t>(x)];
+        const int py = up_[static_cast<std::size_t>(level)][static_cast<std::size_t>(y)];
+        if (px != py) {
+          x = px;
+          y = py;
+        }
+      }
+      x = parent_[static_cast<std::size_t>(x)];
+      if (x < 0 || x != parent_[static_cast<std::size_t>(y)]) return {};  // different trees: no path
+    }
+    return {node_value_[static_cast<std::size_t>(x)], node_cell_[static_cast<std::size_t>(x)]};
+  }
+  int nx() const { return nx_; }
+
+ private:
+  int nx_;
+  std::vector<int> parent_, depth_, node_cell_;
+  std::vector<double> node_value_;
+  std::vector<std::vector<int>> up_;
+};
+
+// What one scene's checks share: per mechanism its map, per mode its cells' definers, per mode and set of
+// obstacles its bottleneck tree.
+class CheckCache {
+ public:
+  explicit CheckCache(const Scene& scene) : scene_(scene) {}
+
+  const mech::WorkspaceMap& Map(MechanismKind k) {
+    auto& slot = maps_[mech::Index(k)];
+    if (!slot) {
+      const auto& p = scene_.Setup(k).params;
+      slot = std::make_unique<mech::WorkspaceMap>(mech::ComputeMap(p.linkage, mech::DefaultBox(p.linkage), kCheckGrid, kCheckGrid));
+    }
+    return *slot;
   }
 
   // The active definer at p in mode m (analytic), nullopt when unreachable there within the stops.
-  std::optional<double> Definer(const Eigen::Vector2d& p, const engine::Mode& m) const {
-    const auto& sp = setup_.params;
+  std::optional<double> Definer(MechanismKind k, const Eigen::Vector2d& p, const engine::Mode& m) const {
+    const auto& sp = scene_.Setup(k).params;
     const auto q = mech::SolveInMode(sp.linkage, p, m);
     if (!q) return std::nullopt;
     return mech::ComputeDefiners(sp.linkage, *q).Get(sp.rendering);
   }
 
-  // The widest path from a to b over the 4-connected cells of `aspect` in mode m that are not wholly inside
-  // an obstacle: the largest value d such that a path keeps every cell's definer >= d (a cell wholly inside
-  // an obstacle is blocked, one the rim crosses is passable, so the value errs toward a better path: a
-  // "close" verdict it gives is not an artefact of the grid). The cell where the best path is lowest too.
-  struct Widest {
-    double definer = -1;  // -1: no path
-    Eigen::Vector2d p_W = Eigen::Vector2d::Zero();
-  };
-  Widest WidestPath(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const engine::Mode& m, int aspect) const {
-    const int mi = mech::ModeIndex(kind_, m);
-    const int ka = map_.CellOf(a), kb = map_.CellOf(b);
-    Widest w;
-    if (ka < 0 || kb < 0) return w;
-    const double half_diag = 0.5 * std::hypot(map_.dx, map_.dy);
-    std::vector<double> value(static_cast<std::size_t>(map_.Cells()), -2.0);  // -2: not yet evaluated
-    auto cell_value = [&](int k) {
-      double& v = value[static_cast<std::size_t>(k)];
-      if (v > -2.0) return v;
-      v = -1.0;
-      if (map_.modes[static_cast<std::size_t>(mi)].aspect[static_cast<std::size_t>(k)] != aspect) return v;
-      const Eigen::Vector2d p = map_.CellCenter(k % map_.nx, k / map_.nx);
-      for (const auto& o : obstacles_) {
-        if ((p - o.center_W).norm() + half_diag <= o.radius) return v;
-      }
-      if (const auto d = Definer(p, m)) v = *d;
-      return v;
-    };
-    // Dijkstra on the bottleneck: the cell with the largest path minimum first.
-    std::vector<double> best(static_cast<std::size_t>(map_.Cells()), -1.0);
-    std::vector<int> from(static_cast<std::size_t>(map_.Cells()), -1);
-    std::priority_queue<std::pair<double, int>> todo;
-    const double va = std::max(cell_value(ka), 0.0);
-    best[static_cast<std::size_t>(ka)] = va;
-    todo.push({va, ka});
-    while (!todo.empty()) {
-      const auto [v, k] = todo.top();
-      todo.pop();
-      if (v < best[static_cast<std::size_t>(k)]) continue;
-      if (k == kb) break;
-      const int i = k % map_.nx, j = k / map_.nx;
-      const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
-      for (int n = 0; n < 4; ++n) {
-        const int ii = i + di[n], jj = j + dj[n];
-        if (ii < 0 || jj < 0 || ii >= map_.nx || jj >= map_.ny) continue;
-        const int kk = jj * map_.nx + ii;
-        const double c = kk == kb ? std::max(cell_value(kk), 0.0) : cell_value(kk);
-        if (c < 0.0) continue;
-        const double nv = std::min(v, c);
-        if (nv > best[static_cast<std::size_t>(kk)]) {
-          best[static_cast<std::size_t>(kk)] = nv;
-          from[static_cast<std::size_t>(kk)] = k;
-          todo.push({nv, kk});
+  // The same-aspect query (an A* search on the map, a few ms): asked once per distinct question of a scene
+  // (its cases often share origins, targets and obstacles), the answer's status and aspects kept.
+  mech::AspectPath Query(MechanismKind k, const Eigen::Vector2d& a, const Eigen::Vector2d& b, const engine::Mode& m,
+                         const std::vector<mech::CircleObstacle>& obstacles) {
+    std::string key = Key(k, m, obstacles);
+    char buf[128];
+    std::snprintf(buf, sizeof(buf), "|%a,%a>%a,%a", a.x(), a.y(), b.x(), b.y());
+    key += buf;
+    if (auto it = queries_.find(key); it != queries_.end()) return it->second;
+    if (queries_.size() >= kMaxQueries) queries_.clear();
+    const mech::WorkspaceMap& map = Map(k);
+    const int mode = mech::ModeIndex(k, m);
+    mech::AspectPath path = std::visit([&](const auto& l) { return mech::SameAspect(l, map, a, b, mode, obstacles); },
+                                       scene_.Setup(k).params.linkage);
+    if (path.status == mech::PathStatus::kFound && k == MechanismKind::kFiveBar &&
+        map.aspects[static_cast<std::size_t>(path.origin_aspect)].assembly_mode != m.assembly) {
+      path.status = mech::PathStatus::kDifferentAspect;
+    }
+    path.points_W.clear();  // the checks use the status and the aspects only
+    return queries_.emplace(std::move(key), std::move(path)).first->second;
+  }
+
+  const BottleneckTree& Tree(MechanismKind k, const engine::Mode& m, const std::vector<mech::CircleObstacle>& obstacles) {
+    const int mi = mech::ModeIndex(k, m);
+    const std::string key = Key(k, m, obstacles);
+    auto it = trees_.find(key);
+    if (it != trees_.end()) return *it->second;
+    if (trees_.size() >= kMaxTrees) trees_.clear();  // bounded memory: a scene of many obstacle sets rebuilds
+    const mech::WorkspaceMap& map = Map(k);
+    const std::vector<double>& base = BaseDefiners(k, m);
+    std::vector<double> value = base;
+    const double half_diag = 0.5 * std::hypot(map.dx, map.dy);
+    if (!obstacles.empty()) {
+      for (int c = 0; c < map.Cells(); ++c) {
+        const Eigen::Vector2d p = map.CellCenter(c % map.nx, c / map.nx);
+        for (const auto& o : obstacles) {
+          if ((p - o.center_W).norm() + half_diag <= o.radius) value[static_cast<std::size_t>(c)] = -1.0;
         }
       }
     }
-    if (best[static_cast<std::size_t>(kb)] < 0.0) return w;
-    w.definer = best[static_cast<std::size_t>(kb)];
-    // The lowest cell of the best path (the origin's and the target's own cells aside).
-    double low = 2.0;
-    for (int k = from[static_cast<std::size_t>(kb)]; k >= 0 && k != ka; k = from[static_cast<std::size_t>(k)]) {
-      if (value[static_cast<std::size_t>(k)] < low) {
-        low = value[static_cast<std::size_t>(k)];
-        w.p_W = map_.CellCenter(k % map_.nx, k / map_.nx);
+    auto tree = std::make_unique<BottleneckTree>(value, map.modes[static_cast<std::size_t>(mi)].aspect, map.nx, map.ny);
+    return *trees_.emplace(key, std::move(tree)).first->second;
+  }
+
+ private:
+  static constexpr std::size_t kMaxTrees = 16;
+  static constexpr std::size_t kMaxQueries = 1 << 16;
+
+  // Mechanism, mode and obstacles, exactly (hex floats).
+  static std::string Key(MechanismKind k, const engine::Mode& m, const std::vector<mech::CircleObstacle>& obstacles) {
+    std::string key = std::to_string(mech::Index(k)) + ":" + std::to_string(mech::ModeIndex(k, m)) + ":" +
+                      std::to_string(m.assembly);
+    for (const auto& o : obstacles) {
+      char buf[96];
+      std::snprintf(buf, sizeof(buf), ";%a,%a,%a", o.center_W.x(), o.center_W.y(), o.radius);
+      key += buf;
+    }
+    return key;
+  }
+
+  // Every cell's definer in mode m (-1 where unreachable), computed once per mode and assembly mode.
+  const std::vector<double>& BaseDefiners(MechanismKind k, const engine::Mode& m) {
+    const int slot = mech::Index(k) * 8 + mech::ModeIndex(k, m) * 2 + (m.assembly > 0 ? 1 : 0);
+    std::vector<double>& v = base_[static_cast<std::size_t>(slot)];
+    if (v.empty()) {
+      const mech::WorkspaceMap& map = Map(k);
+      v.assign(static_cast<std::size_t>(map.Cells()), -1.0);
+      const auto& aspect = map.modes[static_cast<std::size_t>(mech::ModeIndex(k, m))].aspect;
+      for (int c = 0; c < map.Cells(); ++c) {
+        if (aspect[static_cast<std::size_t>(c)] < 0) continue;
+        if (const auto d = Definer(k, map.CellCenter(c % map.nx, c / map.nx), m)) v[static_cast<std::size_t>(c)] = *d;
       }
     }
-    return w;
+    return v;
+  }
+
+  const Scene& scene_;
+  std::array<std::unique_ptr<mech::WorkspaceMap>, 2> maps_;
+  std::array<std::vector<double>, 16> base_;
+  std::map<std::string, std::unique_ptr<BottleneckTree>> trees_;
+  std::map<std::string, mech::AspectPath> queries_;
+};
+
+// Samples per metre along a scripted path when the claims are checked point by point (as the tests do).
+constexpr double kSamplesPerMetre = 4000;
+// "close": no chain of cells whose definer stays above f1 - kDefinerMargin joins origin and target (the
+// margin errs toward a path, so that a wall the check finds is not an artefact of the grid).
+constexpr double kDefinerMargin = 0.05;
+
+class Checker {
+ public:
+  Checker(CheckCache& cache, const MechanismSetup& setup, const StudyCase& c)
+      : cache_(cache), setup_(setup), case_(c), kind_(c.mechanism), map_(cache.Map(c.mechanism)) {
+    for (const auto& o : c.obstacles) obstacles_.push_back({o.p_WC, o.radius});
+  }
+
+  // The same-aspect query in mode m, the five-bar's aspect held to m's assembly mode.
+  mech::AspectPath Query(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const engine::Mode& m) const {
+    return cache_.Query(kind_, a, b, m, obstacles_);
+  }
+
+  std::optional<double> Definer(const Eigen::Vector2d& p, const engine::Mode& m) const {
+    return cache_.Definer(kind_, p, m);
+  }
+
+  // The widest path from a to b over the 4-connected cells of one aspect in mode m that are not wholly inside
+  // an obstacle: its lowest definer (-1: no path) and where it is lowest.
+  struct Widest {
+    double definer = -1;
+    Eigen::Vector2d p_W = Eigen::Vector2d::Zero();
+  };
+  Widest WidestPath(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const engine::Mode& m) const {
+    const BottleneckTree::Answer w = cache_.Tree(kind_, m, obstacles_).Widest(map_.CellOf(a), map_.CellOf(b));
+    Widest out;
+    out.definer = w.definer;
+    if (w.cell >= 0) out.p_W = map_.CellCenter(w.cell % map_.nx, w.cell / map_.nx);
+    return out;
+  }
+
+  // The scripted path (origin, waypoints, target) sampled every 1/kSamplesPerMetre: the first sample that
+  // leaves the workspace, enters an obstacle, leaves `aspect` (>= 0) or, with f1 > 0, has a definer at or
+  // below f1; empty when there is none.
+  std::string PathProblem(const engine::Mode& m, int aspect, double f1) const {
+    std::vector<Eigen::Vector2d> pts{case_.p_WOrigin};
+    pts.insert(pts.end(), case_.waypoints.begin(), case_.waypoints.end());
+    pts.push_back(case_.p_WTarget);
+    const int mi = mech::ModeIndex(kind_, m);
+    for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
+      const int n = std::max(2, static_cast<int>(std::min(1e7, (pts[k + 1] - pts[k]).norm() * kSamplesPerMetre)));
+      for (int i = 0; i <= n; ++i) {
+        const Eigen::Vector2d p = pts[k] + (pts[k + 1] - pts[k]) * (static_cast<double>(i) / n);
+        const auto d = Definer(p, m);
+        if (!d) return "the scripted path leaves the workspace at " + Point(p);
+        for (const auto& o : case_.obstacles) {
+          if ((p - o.p_WC).norm() <= o.radius) return "the scripted path enters an obstacle at " + Point(p);
+        }
+        if (f1 > 0 && !(*d > f1)) {
+          return "the scripted path meets friction: its definer is " + Fmt("%.3f", *d) + " <= f1 = " + Fmt("%.3g", f1) +
+                 " at " + Point(p);
+        }
+        const int cell = map_.CellOf(p);
+        const int a = cell >= 0 ? map_.modes[static_cast<std::size_t>(mi)].aspect[static_cast<std::size_t>(cell)] : -1;
+        if (aspect >= 0 && a >= 0 && a != aspect) return "the scripted path leaves aspect " + std::to_string(aspect) + " at " + Point(p);
+      }
+    }
+    return {};
   }
 
   CaseCheck Run() const {
@@ -146,23 +342,44 @@ class Checker {
         r.claim = "smooth";
         const auto p = Query(case_.p_WOrigin, case_.p_WTarget, start);
         if (p.status != mech::PathStatus::kFound) return Fail(r, NoPath(p, start));
-        const Widest w = WidestPath(case_.p_WOrigin, case_.p_WTarget, start, p.origin_aspect);
+        // As the tests prove it: the scripted path itself stays in the aspect with the definer above f1.
+        if (auto why = PathProblem(start, p.origin_aspect, f1); !why.empty()) return Fail(r, why);
+        const Widest w = WidestPath(case_.p_WOrigin, case_.p_WTarget, start);
+        // Never both smooth and close: a path the map cannot follow above f1 - margin is not smooth either.
+        if (!(w.definer > f1 - kDefinerMargin)) {
+          return Fail(r, "no chain of map cells stays above f1 - " + Fmt("%.2g", kDefinerMargin) + " = " +
+                             Fmt("%.3g", f1 - kDefinerMargin) + ": the best is lowest at " + Fmt("%.3f", w.definer) +
+                             " near " + Point(w.p_W));
+        }
         r.evidence = "origin and target in aspect " + std::to_string(p.origin_aspect) + " of " + ModeName(kind_, start) +
-                     ", a path of lowest definer " + Fmt("%.3f", w.definer) + " (f1 = " + Fmt("%.3g", f1) + ")";
+                     "; the scripted path keeps the definer above f1 = " + Fmt("%.3g", f1) +
+                     " (the best path's lowest definer " + Fmt("%.3f", w.definer) + ")";
         return r;
       }
       case 2: {
         r.claim = "close";
         const auto p = Query(case_.p_WOrigin, case_.p_WTarget, start);
         if (p.status != mech::PathStatus::kFound) return Fail(r, NoPath(p, start));
-        const Widest w = WidestPath(case_.p_WOrigin, case_.p_WTarget, start, p.origin_aspect);
-        if (!(w.definer < f1)) {
+        for (const auto& [what, at] : {std::pair<const char*, Eigen::Vector2d>{"origin", case_.p_WOrigin},
+                                       std::pair<const char*, Eigen::Vector2d>{"target", case_.p_WTarget}}) {
+          const auto d = Definer(at, start);
+          if (!d || !(*d > f1)) {
+            return Fail(r, std::string("the ") + what + " " + Point(at) + " is in the friction zone (definer " +
+                               (d ? Fmt("%.3f", *d) : std::string("none")) + " <= f1 = " + Fmt("%.3g", f1) + ")");
+          }
+        }
+        if (auto why = PathProblem(start, -1, 0.0); !why.empty()) return Fail(r, why);
+        const Widest w = WidestPath(case_.p_WOrigin, case_.p_WTarget, start);
+        if (!(w.definer > 0.0)) return Fail(r, "no chain of map cells joins origin and target (" + ModeName(kind_, start) + ")");
+        if (w.definer > f1 - kDefinerMargin) {
           return Fail(r, "a path avoids the friction zone: its lowest definer " + Fmt("%.3f", w.definer) +
-                             " is not below f1 = " + Fmt("%.3g", f1) + " (" + ModeName(kind_, start) + ")");
+                             " is above f1 - " + Fmt("%.2g", kDefinerMargin) + " = " + Fmt("%.3g", f1 - kDefinerMargin) +
+                             " (" + ModeName(kind_, start) + ")");
         }
         r.evidence = "origin and target in aspect " + std::to_string(p.origin_aspect) + " of " + ModeName(kind_, start) +
-                     "; every path's lowest definer is at most " + Fmt("%.3f", w.definer) + " < f1 = " +
-                     Fmt("%.3g", f1) + " (the best path is lowest near " + Point(w.p_W) + ")";
+                     "; every path's lowest definer is at most " + Fmt("%.3f", w.definer) + " <= f1 - " +
+                     Fmt("%.2g", kDefinerMargin) + " = " + Fmt("%.3g", f1 - kDefinerMargin) +
+                     " (the best path is lowest near " + Point(w.p_W) + ")";
         return r;
       }
       case 3: {
@@ -218,21 +435,33 @@ class Checker {
     return "a path exists";
   }
 
+  CheckCache& cache_;
   const MechanismSetup& setup_;
   const StudyCase& case_;
   MechanismKind kind_;
+  const mech::WorkspaceMap& map_;
   std::vector<mech::CircleObstacle> obstacles_;
-  mech::WorkspaceMap map_;
 };
 
 }  // namespace
 
-CaseCheck CheckCase(const Scene& scene, const StudyCase& c) { return Checker(scene.Setup(c.mechanism), c).Run(); }
+CaseCheck CheckCase(const Scene& scene, const StudyCase& c) {
+  CheckCache cache(scene);
+  return Checker(cache, scene.Setup(c.mechanism), c).Run();
+}
+
+std::vector<CaseCheck> CheckCases(const Scene& scene, const std::vector<const StudyCase*>& cases) {
+  CheckCache cache(scene);
+  std::vector<CaseCheck> out;
+  out.reserve(cases.size());
+  for (const StudyCase* c : cases) out.push_back(Checker(cache, scene.Setup(c->mechanism), *c).Run());
+  return out;
+}
 
 std::vector<CaseCheck> CheckScene(const Scene& scene) {
-  std::vector<CaseCheck> out;
-  for (const StudyCase& c : scene.cases) out.push_back(CheckCase(scene, c));
-  return out;
+  std::vector<const StudyCase*> cases;
+  for (const StudyCase& c : scene.cases) cases.push_back(&c);
+  return CheckCases(scene, cases);
 }
 
 std::string ToString(const CaseCheck& c) {

@@ -37,6 +37,18 @@ constexpr double kStallFraction = 0.02;
 // Refresh period of the progress line [s].
 constexpr double kProgressPeriod = 0.25;
 
+// The shortest text that reads back as v, for messages that echo a value.
+std::string Shortest(double v) {
+  char buf[32];
+  // Whole numbers as integers (4000000, not 4e+06), the rest in their shortest round-trip form.
+  if (v == std::floor(v) && std::abs(v) < 1e15) {
+    const auto r = std::to_chars(buf, buf + sizeof(buf), static_cast<long long>(v));
+    return std::string(buf, r.ptr);
+  }
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
+}
+
 std::string BehaviourName(engine::Behaviour b) { return b == engine::Behaviour::kKinematic ? "kinematic" : "dynamic"; }
 
 const StudyCase& FindCase(const Scene& scene, const RunOptions& o) {
@@ -259,7 +271,15 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
   const std::uint64_t trace_budget = o.trace_max_bytes > header_bytes ? o.trace_max_bytes - header_bytes : 0;
   // Heap-allocated once per run (64 KiB), never inside the loop.
   auto trace = std::make_unique<TraceWriter>(o.trace);
-  const std::int64_t max_ticks = static_cast<std::int64_t>(std::ceil(timeout / cfg.sim.dt));
+  const double ticks_wanted = std::ceil(timeout / cfg.sim.dt);
+  if (!(ticks_wanted <= kMaxRunTicks)) {
+    std::string why = o.timeout ? std::string("--timeout") : "case.timeout of " + c.name;
+    why += ": " + Shortest(timeout) + " s at simulation.dt = " + Shortest(cfg.sim.dt) + " s is " +
+           Shortest(ticks_wanted) + " ticks, more than the " + Shortest(kMaxRunTicks) +
+           " a run may take (a time-out of at most " + Shortest(kMaxRunTicks * cfg.sim.dt) + " s at this dt)";
+    throw std::invalid_argument(why);
+  }
+  const auto max_ticks = static_cast<std::int64_t>(ticks_wanted);
   const auto wall0 = std::chrono::steady_clock::now();
   double next_progress = o.progress_after;
   bool progress_shown = false;

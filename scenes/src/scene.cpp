@@ -53,10 +53,16 @@ std::string NodeText(const toml::node& n) {
   return os.str();
 }
 
+// The shortest text that reads back as v: a value is echoed as it was typed (0.05, not 0.050000000000000003).
 std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
+  char buf[32];
+  // Whole numbers as integers (4000000, not 4e+06), the rest in their shortest round-trip form.
+  if (v == std::floor(v) && std::abs(v) < 1e15) {
+    const auto r = std::to_chars(buf, buf + sizeof(buf), static_cast<long long>(v));
+    return std::string(buf, r.ptr);
+  }
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
 }
 
 // Reads one table: typed getters that record the keys used, and a final check for unknown keys.
@@ -580,6 +586,30 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
     r.FailKey("speed", "the path origin -> waypoints -> target is " + Num(walk_m) + " m: at " + Num(c.speed) +
                            " m/s that is " + Num(walk_m / c.speed) + " s, more than the " + Num(kMaxHandWalkTime) +
                            " s a case may take");
+  }
+  // The work of a run is ticks, walk / dt: a walk within the hour is still too long at a fine dt.
+  const double dt = setup.params.dt;
+  if (walk_s <= kMaxHandWalkTime && walk_s / dt > kMaxRunTicks) {
+    r.FailKey(c.segment_speeds.empty() ? "speed" : "speeds",
+              "the walk origin -> waypoints -> target takes " + Num(walk_s) + " s: at simulation.dt = " + Num(dt) +
+                  " s that is " + Num(walk_s / dt) + " ticks, more than the " + Num(kMaxRunTicks) +
+                  " a run may take (walk at most " + Num(kMaxRunTicks * dt) + " s at this dt)");
+  }
+  // The scripted hand is stepped by semi-implicit Euler at dt, held by its own spring and damper and by the
+  // coupler's and the friction proxy's springs: stable while dt^2 K + 2 dt B < 4 m (K, B their sums).
+  {
+    const auto& sp = setup.params;
+    const double k = c.hand.stiffness + sp.coupler.stiffness + sp.friction_stiffness;
+    const double b = c.hand.damping + sp.coupler.damping;
+    const double m_min = (dt * dt * k + 2.0 * dt * b) / 4.0;
+    if (!(c.hand.mass > m_min)) {
+      const std::string why = "the scripted hand (mass " + Num(c.hand.mass) + " kg, held by K = " + Num(k) +
+                              " N/m: hand " + Num(c.hand.stiffness) + " + coupler " + Num(sp.coupler.stiffness) +
+                              " + friction " + Num(sp.friction_stiffness) + ", B = " + Num(b) +
+                              " N*s/m) cannot be stepped stably at simulation.dt = " + Num(dt) +
+                              " s: needs dt^2 K + 2 dt B < 4 mass, mass > " + Num(m_min) + " kg";
+      r.FailTable(why);
+    }
   }
   r.CheckUnknown();
   return c;

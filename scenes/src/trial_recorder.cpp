@@ -2,6 +2,7 @@
 #include "kinhaptics/scenes/trial_recorder.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "kinhaptics/haptics/servo_loop.h"
 
@@ -31,9 +32,17 @@ void TrialRecorder::AddMotion(double time_s, const Eigen::Vector2d& p_WE, double
 void TrialRecorder::Add(const haptics::Snapshot& s, double dt, double penetration_m) {
   AddMotion(s.step.time, s.step.p_WE, s.step.definer, s.f_D_sent.norm());
   TrialMetrics& m = metrics_;
-  const double force_error = (s.f_D_sent - s.f_D_command).norm();
-  m.force_error_max_n = std::max(m.force_error_max_n, force_error);
-  if (force_error > kForceClipFraction * s.friction_fit.c_rendered) m.force_clipped_s += dt;
+  // Clipped: the force sent is not the model's (the envelope cut it). Missed: what the hand did not get of
+  // what the device could render, the model's force within this tick's allowance (a blocked coupler's
+  // unreachable wish of hundreds of newtons is not a miss: no device renders it).
+  const double clip = (s.f_D_sent - s.f_D_command).norm();
+  if (clip > kForceClipFraction * s.friction_fit.c_rendered) m.force_clipped_s += dt;
+  Eigen::Vector3d renderable = s.f_D_command;
+  const double wish = renderable.norm();
+  const double limit = std::max(0.0, s.force_limit);
+  if (wish > limit) renderable *= limit / wish;
+  const double missed = (s.f_D_sent - renderable).norm();
+  if (std::isfinite(missed)) m.force_error_max_n = std::max(m.force_error_max_n, missed);
   // Contacts counted from the engine's report, at their start.
   const bool contact = s.step.obstacle_contact >= 0;
   if (contact && !in_contact_) ++m.obstacle_contacts;

@@ -134,6 +134,64 @@ TEST(CliKinematicsTest, HelpExistsOnEveryVerb) {
   }
 }
 
+// "singular" means one thing in both directions: direct kinematics at a singular configuration says so, and
+// inverse kinematics at its end-effector point says so of the same configuration (and the converse).
+TEST(CliKinematicsTest, DirectAndInverseAgreeOnSingularPoints) {
+  // Serial: theta2 = 0 (stretched) and pi (folded) are singular, det J = 0; 0.7 is not.
+  for (const char* theta : {"0.5,0", "0.5,3.141592653589793", "-1,0", "0.5,0.7"}) {
+    SCOPED_TRACE(theta);
+    const Result dk = RunCli(std::string("kinematics serial --lengths 0.2,0.15 --dk ") + theta);
+    ASSERT_EQ(dk.exit_code, 0) << dk.out;
+    const auto d = nlohmann::json::parse(dk.out)["solutions"][0];
+    const bool singular = std::abs(d["det_j"].get<double>()) < 1e-12;
+    EXPECT_EQ(d["singular"].get<bool>(), singular) << dk.out;
+    char point[96];
+    std::snprintf(point, sizeof(point), "%.17g,%.17g", d["p"][0].get<double>(), d["p"][1].get<double>());
+    const Result ik = RunCli(std::string("kinematics serial --lengths 0.2,0.15 --ik ") + point);
+    ASSERT_EQ(ik.exit_code, 0) << ik.out;
+    bool found = false;
+    for (const auto& s : nlohmann::json::parse(ik.out)["solutions"]) {
+      if (std::abs(std::remainder(s["theta"][0].get<double>() - d["theta"][0].get<double>(), 2 * M_PI)) < 1e-6 &&
+          std::abs(std::remainder(s["theta"][1].get<double>() - d["theta"][1].get<double>(), 2 * M_PI)) < 1e-6) {
+        found = true;
+        EXPECT_EQ(s["singular"].get<bool>(), singular) << ik.out;
+      }
+    }
+    EXPECT_TRUE(found) << ik.out;
+  }
+  // Five-bar: every configuration inverse kinematics returns, sent back through direct kinematics, carries the
+  // same "singular" (a point on the reach boundary: a leg stretched, a type-1 singularity).
+  // The point of a direct singularity first: at theta = (0.9 pi, 0.50178...) |B1 B2| = L3 + L4, the distal
+  // links aligned, one assembly (det A = 0).
+  const Result aligned =
+      RunCli("kinematics fivebar --lengths 0.1,0.12,0.12,0.16,0.16 --dk 2.827433388230814,0.5017842708848097");
+  ASSERT_EQ(aligned.exit_code, 0) << aligned.out;
+  const auto a0 = nlohmann::json::parse(aligned.out)["solutions"][0];
+  EXPECT_TRUE(a0["singular"].get<bool>()) << aligned.out;
+  char at[96];
+  std::snprintf(at, sizeof(at), "%.17g,%.17g", a0["p"][0].get<double>(), a0["p"][1].get<double>());
+  for (const std::string& point : {std::string(at), std::string("0.05,0.2"), std::string("-0.05,0.15")}) {
+    SCOPED_TRACE(point);
+    const Result ik = RunCli("kinematics fivebar --lengths 0.1,0.12,0.12,0.16,0.16 --ik " + point);
+    ASSERT_EQ(ik.exit_code, 0) << ik.out;
+    for (const auto& s : nlohmann::json::parse(ik.out)["solutions"]) {
+      char theta[96];
+      std::snprintf(theta, sizeof(theta), "%.17g,%.17g", s["theta"][0].get<double>(), s["theta"][1].get<double>());
+      const Result dk = RunCli(std::string("kinematics fivebar --lengths 0.1,0.12,0.12,0.16,0.16 --dk ") + theta);
+      ASSERT_EQ(dk.exit_code, 0) << dk.out;
+      bool found = false;
+      for (const auto& d : nlohmann::json::parse(dk.out)["solutions"]) {
+        if (std::abs(d["p"][0].get<double>() - s["p"][0].get<double>()) < 1e-9 &&
+            std::abs(d["p"][1].get<double>() - s["p"][1].get<double>()) < 1e-9) {
+          found = true;
+          EXPECT_EQ(d["singular"].get<bool>(), s["singular"].get<bool>()) << ik.out << dk.out;
+        }
+      }
+      EXPECT_TRUE(found) << ik.out << dk.out;
+    }
+  }
+}
+
 }  // namespace
 
 // On a singular point the inverse kinematics has a double root: it is listed once, marked singular (the

@@ -58,6 +58,9 @@ function(kinhaptics_gui_shot name)
     COMMAND ${xvfb} $<TARGET_FILE:kinhaptics> gui ${ARGN} --screenshot ${shots}/${name}.png)
   # One X server at a time (xvfb-run -a can race for a display number); software GL is slow: 60 s cap.
   set_tests_properties(gui_shot_${name} PROPERTIES FIXTURES_SETUP gui_shot_${name} RESOURCE_LOCK xvfb TIMEOUT 60)
+  # Trials a shot records without --results go to the per-user data folder: the build's, not the user's.
+  set_tests_properties(gui_shot_${name} PROPERTIES
+    ENVIRONMENT_MODIFICATION "XDG_DATA_HOME=set:${CMAKE_CURRENT_BINARY_DIR}/data_home")
 endfunction()
 
 kinhaptics_gui_shot(default --frames 4)

@@ -165,11 +165,20 @@ TEST(ScriptPlayerTest, BadCaseLayerAndSetNameTheirLine) {
   cases.Step(0, 0, t);
   EXPECT_EQ(t.selected, -1);  // the unknown case leaves none selected
   EXPECT_EQ(cases.error(), "script line 2: no case 'far'");
-  ScriptPlayer layers = Play("layer aspects on\n\nlayer shadows on\n");
+  // The parser refuses an unknown layer or key before the window opens (ScriptTest); a target that lacks
+  // one at play time still names the line. The steps are made from valid lines, then renamed.
+  std::vector<ScriptStep> layer_steps = ParseScript("layer aspects on\n\nlayer index on\n", "t.script");
+  layer_steps[1].text = "shadows";
+  ScriptPlayer layers;
+  layers.Load(layer_steps);
   layers.Step(0, 0, t);
   EXPECT_TRUE(t.layers["aspects"]);
   EXPECT_EQ(layers.error(), "script line 3: no layer 'shadows'");
-  ScriptPlayer sets = Play("set serial.l1 0.25\nset simulation.dt 0.001 fivebar\nset serial.nope 1\n");
+  std::vector<ScriptStep> set_steps =
+      ParseScript("set serial.l1 0.25\nset simulation.dt 0.001 fivebar\nset serial.l2 1\n", "t.script");
+  set_steps[2].text = "serial.nope";
+  ScriptPlayer sets;
+  sets.Load(set_steps);
   sets.Step(0, 0, t);
   ASSERT_EQ(t.sets.size(), 3u);
   EXPECT_EQ(t.sets[0], "serial.l1=0.25@-1");

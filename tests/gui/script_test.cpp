@@ -50,7 +50,7 @@ TEST(ScriptTest, BadLinesNameFileAndLine) {
   ExpectError("move serial 0.1 nan 1\n", "bad.script:1: expected a finite number");
   ExpectError("move serial 0.1 0.2\n", "usage: move MECH X Y SECONDS");
   ExpectError("catch robot\n", "expected mechanism serial or fivebar");
-  ExpectError("wait -1\n", "SECONDS must be >= 0");
+  ExpectError("wait -1\n", "SECONDS must be in [0, 60]");
   ExpectError("frames 2.5\n", "N must be a whole number");
   ExpectError("mode serial 2\n", "mode signs must be +1 or -1");
   ExpectError("mode fivebar 1\n", "fivebar mode takes two or three signs");
@@ -60,6 +60,34 @@ TEST(ScriptTest, BadLinesNameFileAndLine) {
   ExpectError("zoom 1000\n", "STEPS must be within -100..100");
   ExpectError("panels shut\n", "expected open, tour, serial, fivebar, device, evaluation, view or friction");
   ExpectError("case serial\n", "usage: case MECH NAME");
+}
+
+// Every bad line is refused when the script is read, before the window opens: unknown layers and keys too
+// (they were found only when played), and waits, moves and frames that would keep the window for hours.
+TEST(ScriptTest, EveryBadLineIsRefusedBeforePlaying) {
+  ExpectError("layer heat on\n", "bad.script:1: no layer 'heat' (layers: reachable, index,");
+  ExpectError("set serial.l9 1\n", "bad.script:1: no parameter 'serial.l9'");
+  ExpectError("wait 1e9\n", "bad.script:1: SECONDS must be in [0, 60] (got 'wait 1e9')");
+  ExpectError("move serial 0.1 0.2 1e9\n", "SECONDS must be in [0, 60]");
+  ExpectError("wait 50\nwait 50\nwait 50\nwait 50\nwait 50\nwait 50\nwait 50\nwait 50\nwait 50\nwait 50\nwait 50\nwait 50\nwait 50\n",
+              "bad.script:13: the script's waits and moves add up to more than 600 s");
+  ExpectError("frames 100000\n", "N must be a whole number in [0, 10000]");
+  ExpectError("frames 6000\nframes 6000\n", "bad.script:2: the script's frames add up to more than 10000");
+  ExpectError("load \"unclosed.toml\n", "a quote is not closed");
+  // What is valid still parses: every layer, the GUI's own keys, the old names, an index into a list.
+  EXPECT_EQ(ParseScript("layer ghosts off\nlayer cases on\nset evaluation.results r.csv\nset serial.masses[1] 0.1\n"
+                        "set serial.K 1500\nset fivebar.compare on\nset simulation.coupler.stiffness 1500 serial\n",
+                        "ok.script")
+                .size(),
+            7u);
+}
+
+// A path with a space is given in double quotes.
+TEST(ScriptTest, QuotedWordsKeepTheirSpaces) {
+  const auto steps = ParseScript("load \"my scene.toml\"\nset evaluation.participant \"p 07 \"\"x\"\"\"\n", "q.script");
+  ASSERT_EQ(steps.size(), 2u);
+  EXPECT_EQ(steps[0].text, "my scene.toml");
+  EXPECT_EQ(steps[1].value, "p 07 \"x\"");
 }
 
 TEST(ScriptTest, MissingFileIsAnInputError) {

@@ -13,6 +13,9 @@ add_executable(scenes_tests
   report_test.cpp
   report_plot_test.cpp
   cli_run_test.cpp
+  cli_outputs_test.cpp
+  cli_bounds_test.cpp
+  results_roundtrip_test.cpp
   cli_report_test.cpp
   compare_test.cpp
   trial_recorder_test.cpp

@@ -6,6 +6,7 @@
 
 #include <string>
 #include <variant>
+#include <vector>
 
 #include "kinhaptics/scenes/scene.h"
 #include "test_util.h"
@@ -41,7 +42,62 @@ TEST(LessonCheckTest, CloseEvidenceNamesTheLowestDefinerBelowF1) {
   const CaseCheck c = CheckCase(s, *s.FindCase("close", engine::MechanismKind::kFiveBar));
   ASSERT_TRUE(c.holds) << ToString(c);
   EXPECT_NE(c.evidence.find("every path's lowest definer is at most 0."), std::string::npos) << c.evidence;
-  EXPECT_NE(c.evidence.find("< f1 = 0.5"), std::string::npos) << c.evidence;
+  EXPECT_NE(c.evidence.find("<= f1 - 0.05 = 0.45"), std::string::npos) << c.evidence;
+}
+
+// The five-bar's close case claimed smooth: origin and target share an aspect, but every way dips into the
+// friction zone (the best path's lowest definer is about 0.3 < f1 = 0.5; `run` feels friction the whole
+// way). The documented rule (scenes/README.md, as the tests prove it) is that the scripted path keeps the
+// definer above f1: the claim fails, naming where the path meets friction.
+TEST(LessonCheckTest, AFalseSmoothClaimFails) {
+  Scene s = DefaultScene();
+  StudyCase c = *s.FindCase("close", engine::MechanismKind::kFiveBar);
+  c.claim = 1;
+  const CaseCheck r = CheckCase(s, c);
+  EXPECT_FALSE(r.holds) << ToString(r);
+  EXPECT_NE(r.evidence.find("the scripted path meets friction"), std::string::npos) << r.evidence;
+}
+
+// A close claim needs origin and target outside the friction zone and no chain of cells above f1 - 0.05:
+// with f1 raised to 0.95 the five-bar's close case starts in the friction zone (its claim fails), and with f1
+// at 0.33 its best path (lowest about 0.305) is within the margin of f1 (not shown to be close).
+TEST(LessonCheckTest, AFalseCloseClaimFails) {
+  for (const double f1 : {0.95, 0.33}) {
+    Scene s = DefaultScene();
+    s.fivebar.params.friction.f1 = f1;
+    s.fivebar.params.friction.f2 = 0.1;
+    const CaseCheck r = CheckCase(s, *s.FindCase("close", engine::MechanismKind::kFiveBar));
+    EXPECT_FALSE(r.holds) << "f1 = " << f1 << ": " << ToString(r);
+  }
+}
+
+// No case satisfies two contradictory claims: each shipped case, claimed smooth and claimed close, holds at
+// most one of them (and the shipped smooth and close cases hold exactly their own).
+TEST(LessonCheckTest, NoCaseIsBothSmoothAndClose) {
+  for (const auto& f : test::ShippedScenes()) {
+    const Scene s = Load(f);
+    std::vector<StudyCase> both;
+    for (const StudyCase& c : s.cases) {
+      both.push_back(c);
+      both.back().claim = 1;
+      both.push_back(c);
+      both.back().claim = 2;
+    }
+    std::vector<const StudyCase*> cases;
+    for (const StudyCase& c : both) cases.push_back(&c);
+    const std::vector<CaseCheck> checks = CheckCases(s, cases);
+    for (std::size_t i = 0; i < s.cases.size(); ++i) {
+      const CaseCheck& a = checks[2 * i];
+      const CaseCheck& b = checks[2 * i + 1];
+      EXPECT_FALSE(a.holds && b.holds) << f << ": " << ToString(a) << "\n" << ToString(b);
+      if (s.cases[i].claim == 1) {
+        EXPECT_TRUE(a.holds) << ToString(a);
+      }
+      if (s.cases[i].claim == 2) {
+        EXPECT_TRUE(b.holds) << ToString(b);
+      }
+    }
+  }
 }
 
 struct WrongLesson {

@@ -3,7 +3,11 @@
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
+#include <cmath>
+#include <filesystem>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -72,9 +76,11 @@ TEST(ResultsTest, FileCutShortMidRowKeepsEveryCompleteRow) {
   for (std::size_t cut = 0; cut < last.size(); ++cut) {
     ResultsFile rf;
     ASSERT_FALSE(ParseResults(text + last.substr(0, cut), "cut.csv", &rf).has_value());
-    ASSERT_EQ(rf.rows.size(), 3u) << "cut after " << cut << " bytes";
+    // Cut just before its newline, the last row is whole: a row (an editor that drops the final newline).
+    const bool whole = cut == last.size() - 1;
+    ASSERT_EQ(rf.rows.size(), whole ? 4u : 3u) << "cut after " << cut << " bytes";
     EXPECT_EQ(rf.rows[2].participant, "p2");
-    EXPECT_EQ(rf.skipped, cut == 0 ? 0 : 1);
+    EXPECT_EQ(rf.skipped, cut == 0 || whole ? 0 : 1);
   }
   ResultsFile whole;
   ASSERT_FALSE(ParseResults(text + last, "whole.csv", &whole).has_value());
@@ -213,7 +219,7 @@ TEST(ResultsTest, AppendAfterARowCutAtEveryByteKeepsEveryCompleteRowAndTheNewOne
     ASSERT_FALSE(AppendResult(file.str(), added).has_value()) << "cut after " << cut << " bytes";
     ResultsFile rf;
     ASSERT_FALSE(ReadResults(file.str(), &rf).has_value());
-    const bool whole = cut == cut_row.size();
+    const bool whole = cut + 1 >= cut_row.size();  // the whole row, with or without its newline
     ASSERT_EQ(rf.rows.size(), whole ? 5u : 4u) << "cut after " << cut << " bytes";
     for (int i = 0; i < 3; ++i) EXPECT_EQ(rf.rows[static_cast<std::size_t>(i)].participant, "p" + std::to_string(i));
     if (whole) ExpectSame(rf.rows[3], Row("cut", 9.0));
@@ -377,5 +383,168 @@ TEST(ResultsTest, NewerSchemaIsRefused) {
   EXPECT_NE(bad->find("schema line"), std::string::npos) << *bad;
 }
 
+
+// Every line of a file ends in `eol`.
+bool AllLinesEndIn(const std::string& text, const std::string& eol) {
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    const std::size_t nl = text.find('\n', pos);
+    if (nl == std::string::npos) return false;
+    if (eol == "\r\n" ? (nl == 0 || text[nl - 1] != '\r') : (nl > 0 && text[nl - 1] == '\r')) return false;
+    pos = nl + 1;
+  }
+  return true;
+}
+
+std::string Crlf(const std::string& text) {
+  std::string out;
+  for (char ch : text) {
+    if (ch == '\n') out += '\r';
+    out += ch;
+  }
+  return out;
+}
+
+// A results file edited on Windows (CRLF on every line) or saved with a BOM reads in `report`, so appending
+// takes it too: the new row keeps the file's line ends, and every row before it is still counted.
+TEST(ResultsTest, AppendsToCrlfAndBomFilesKeepingTheirLineEnds) {
+  const std::string lf = ResultsHeader() + "\n" + FormatResultRow(Row("a", 1)) + "\n" + FormatResultRow(Row("b", 2)) + "\n";
+  const struct {
+    const char* what;
+    std::string content;
+    const char* eol;
+  } cases[] = {{"crlf", Crlf(lf), "\r\n"}, {"bom", "\xEF\xBB\xBF" + lf, "\n"}, {"bom crlf", "\xEF\xBB\xBF" + Crlf(lf), "\r\n"}};
+  for (const auto& c : cases) {
+    const test::TempPath file("eol.csv");
+    test::WriteFile(file.str(), c.content);
+    ResultsFile before;
+    ASSERT_FALSE(ReadResults(file.str(), &before).has_value()) << c.what;
+    ASSERT_EQ(before.rows.size(), 2u) << c.what;
+    EXPECT_FALSE(CheckResultsFile(file.str()).has_value()) << c.what;
+    EXPECT_TRUE(IsResultsFile(file.str())) << c.what;
+    const auto e = AppendResult(file.str(), Row("c", 3));
+    ASSERT_FALSE(e.has_value()) << c.what << ": " << *e;
+    const std::string text = test::ReadFile(file.str());
+    EXPECT_EQ(text.rfind(c.content, 0), 0u) << c.what << ": what was there is untouched";
+    EXPECT_TRUE(AllLinesEndIn(text.substr(c.content.size()), c.eol)) << c.what;
+    ResultsFile after;
+    ASSERT_FALSE(ReadResults(file.str(), &after).has_value()) << c.what;
+    ASSERT_EQ(after.rows.size(), 3u) << c.what;
+    EXPECT_EQ(after.skipped, 0) << c.what;
+    ExpectSame(after.rows[2], Row("c", 3));
+  }
+}
+
+// A whole last row without its newline (an editor dropped it) is completed, not marked cut: report counts it
+// before the append and after it, with the new row.
+TEST(ResultsTest, AppendAfterACompleteRowWithoutNewlineCompletesIt) {
+  for (const bool crlf : {false, true}) {
+    std::string text = ResultsHeader() + "\n";
+    for (int i = 0; i < 11; ++i) text += FormatResultRow(Row("p" + std::to_string(i), 1.0 + i)) + "\n";
+    if (crlf) text = Crlf(text);
+    text.resize(text.size() - (crlf ? 2 : 1));
+    const test::TempPath file("nofinal.csv");
+    test::WriteFile(file.str(), text);
+    ResultsFile before;
+    ASSERT_FALSE(ReadResults(file.str(), &before).has_value());
+    EXPECT_EQ(before.rows.size(), 11u);
+    ASSERT_FALSE(AppendResult(file.str(), Row("new", 20)).has_value());
+    ResultsFile after;
+    ASSERT_FALSE(ReadResults(file.str(), &after).has_value());
+    EXPECT_EQ(after.rows.size(), 12u) << test::ReadFile(file.str());
+    EXPECT_EQ(after.skipped, 0);
+    EXPECT_EQ(after.rows[10].participant, "p10");
+    EXPECT_EQ(after.rows[11].participant, "new");
+    EXPECT_TRUE(AllLinesEndIn(test::ReadFile(file.str()).substr(text.size()), crlf ? "\r\n" : "\n"));
+  }
+}
+
+// Whatever a trial measures, its row reads back: figures far beyond an ordinary trial (a stiff coupler's
+// 1.4e8 N) as themselves, a figure that was not finite as an empty cell, kept and named.
+TEST(ResultsTest, EveryFigureARowCanHoldReadsBack) {
+  const test::TempPath file("figures.csv");
+  TrialResult big = Row("big", 2);
+  big.force_error_max_n = 1.4e8;
+  big.force_max_n = 1e300;
+  big.path_length_m = 5e7;
+  big.obstacle_penetration_max_m = 2e6;
+  TrialResult inf = Row("inf", 3);
+  inf.force_error_max_n = std::numeric_limits<double>::infinity();
+  inf.force_max_n = std::numeric_limits<double>::quiet_NaN();
+  ASSERT_FALSE(AppendResult(file.str(), big).has_value());
+  ASSERT_FALSE(AppendResult(file.str(), inf).has_value());
+  ResultsFile rf;
+  ASSERT_FALSE(ReadResults(file.str(), &rf).has_value());
+  ASSERT_EQ(rf.rows.size(), 2u) << (rf.problems.empty() ? "" : rf.problems[0]);
+  EXPECT_EQ(rf.skipped, 0);
+  EXPECT_EQ(rf.rows[0].force_error_max_n, 1.4e8);
+  EXPECT_EQ(rf.rows[0].force_max_n, 1e300);
+  EXPECT_TRUE(std::isnan(rf.rows[1].force_error_max_n));
+  EXPECT_TRUE(std::isnan(rf.rows[1].force_max_n));
+  ASSERT_EQ(rf.notes.size(), 1u);
+  EXPECT_EQ(rf.notes[0], file.str() + ":4: force_max_n, force_error_max_n not measured (not finite in the trial, "
+                                      "written empty), the row kept");
+  // The shortest form that reads back: 0.05 is written as 0.05.
+  TrialResult r = Row("short", 0.05);
+  EXPECT_NE(FormatResultRow(r).find(",0.05,"), std::string::npos) << FormatResultRow(r);
+}
+
+// A row whose timestamp is not a time on the calendar, or whose mechanism or behaviour the program does not
+// know, is named and dropped: it would otherwise pass --since or become a group of its own.
+TEST(ResultsTest, RowsWithInvalidTimestampMechanismOrBehaviourAreNamed) {
+  const auto with = [](const char* timestamp, const char* mechanism, const char* behaviour) {
+    TrialResult r = Row("p", 4);
+    r.timestamp = timestamp;
+    r.mechanism = mechanism;
+    r.behaviour = behaviour;
+    return FormatResultRow(r) + "\n";
+  };
+  const std::string text = ResultsHeader() + "\n" + with("2026-12-13T10:00:00Z", "serial", "kinematic") +
+                           with("yesterday", "serial", "kinematic") + with("2026-13-45T99:99:99Z", "serial", "kinematic") +
+                           with("2026-02-30T10:00:00Z", "serial", "kinematic") + with("2026-12-13T10:00:00Z", "delta", "kinematic") +
+                           with("2026-12-13T10:00:00Z", "fivebar", "Dynamic") + with("2028-02-29T23:59:59Z", "fivebar", "dynamic");
+  ResultsFile rf;
+  ASSERT_FALSE(ParseResults(text, "t.csv", &rf).has_value());
+  EXPECT_EQ(rf.rows.size(), 2u);
+  ASSERT_EQ(rf.problems.size(), 5u);
+  EXPECT_EQ(rf.problems[0], "t.csv:4: timestamp must be a UTC time YYYY-MM-DDTHH:MM:SSZ (got 'yesterday'), dropped");
+  EXPECT_EQ(rf.problems[1],
+            "t.csv:5: timestamp must be a UTC time YYYY-MM-DDTHH:MM:SSZ (got '2026-13-45T99:99:99Z'), dropped");
+  EXPECT_EQ(rf.problems[2],
+            "t.csv:6: timestamp must be a UTC time YYYY-MM-DDTHH:MM:SSZ (got '2026-02-30T10:00:00Z'), dropped");
+  EXPECT_EQ(rf.problems[3], "t.csv:7: mechanism must be serial or fivebar (got 'delta'), dropped");
+  EXPECT_EQ(rf.problems[4], "t.csv:8: behaviour must be kinematic or dynamic (got 'Dynamic'), dropped");
+}
+
+TEST(ResultsTest, UtcTimestampsAreCalendarTimes) {
+  EXPECT_TRUE(IsUtcTimestamp("2026-12-13T10:53:14Z"));
+  EXPECT_TRUE(IsUtcTimestamp("2024-02-29T00:00:00Z"));
+  EXPECT_TRUE(IsUtcTimestamp("2000-02-29T23:59:59Z"));
+  EXPECT_FALSE(IsUtcTimestamp("1900-02-29T00:00:00Z"));
+  EXPECT_FALSE(IsUtcTimestamp("2026-02-30T00:00:00Z"));
+  EXPECT_FALSE(IsUtcTimestamp("2026-04-31T00:00:00Z"));
+  EXPECT_FALSE(IsUtcTimestamp("2026-01-01T25:00:00Z"));
+  EXPECT_FALSE(IsUtcTimestamp("2026-01-01T23:60:00Z"));
+  EXPECT_FALSE(IsUtcTimestamp("9999-99-99T00:00:00Z"));
+  EXPECT_FALSE(IsUtcTimestamp("2026-01-01"));
+  EXPECT_TRUE(IsUtcTimestamp("2026-01-01", true));
+  EXPECT_FALSE(IsUtcTimestamp("2026-02-30", true));
+  EXPECT_FALSE(IsUtcTimestamp("9999-99-99", true));
+  EXPECT_TRUE(IsUtcTimestamp(UtcTimestamp()));
+}
+
+// A results path that cannot take a row is refused before the trial (as AppendResult would fail after it).
+TEST(ResultsTest, CheckResultsFileRefusesWhatCannotBeWritten) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root writes read-only files and folders";
+  const test::TempPath dir("ro_dir"), file("ro.csv");
+  std::filesystem::create_directory(dir.str());
+  test::WriteFile(file.str(), ResultsHeader() + "\n");
+  ::chmod(file.str().c_str(), 0444);
+  ::chmod(dir.str().c_str(), 0555);
+  EXPECT_TRUE(CheckResultsFile(file.str()).has_value());
+  EXPECT_TRUE(CheckResultsFile(dir.str() + "/new.csv").has_value());
+  ::chmod(dir.str().c_str(), 0755);
+  ::chmod(file.str().c_str(), 0644);
+}
 }  // namespace
 }  // namespace kinhaptics::scenes

@@ -12,12 +12,18 @@
 /// force_max_n): read (the later columns read as 0), never appended to (new trials go to a new file, so that
 /// a file holds one schema); a newer schema is refused with a line naming it.
 /// Text fields are quoted ("...", "" for a quote) when they hold a comma or quote, and a line break in one is
-/// written as a space, so that one row is one line; booleans are 0/1. Appending after a last row that a crash
-/// cut short first ends that line with ",cut-short" (so that it can never read as complete), and the new row
-/// starts on its own line. Reading drops a damaged line (cut short, unclosed quote, garbage) and nothing else.
+/// written as a space, so that one row is one line; booleans are 0/1; numbers in their shortest form that
+/// reads back as the same double, a figure that was not finite as an empty cell (read back as NaN, the row
+/// kept and named). Appending keeps the file's line ends (LF or CRLF) and reads past a UTF-8 BOM, as the
+/// reader does. A last line without its line end is a row when it is a whole, valid one (appending completes
+/// it); otherwise a crash cut it short and appending first ends that line with ",cut-short" (so that it can
+/// never read as complete), the new row on its own line. Reading drops a damaged line (cut short, unclosed
+/// quote, garbage, a timestamp that is not a UTC calendar time, a mechanism, device or behaviour the program
+/// does not know, a figure out of its range) naming it, and nothing else.
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "kinhaptics/scenes/trial_recorder.h"
@@ -54,14 +60,24 @@ std::string FormatResultRow(const TrialResult& r);
 std::optional<std::string> AppendResult(const std::string& path, const TrialResult& r);
 
 /// Whether trials can be appended to path: an existing file must be a results file (ReadResults' error
-/// otherwise), a new one needs an existing folder. The GUI checks a path as it is typed in.
+/// otherwise) open for writing, a new one needs a folder that takes it. The GUI checks a path as it is typed
+/// in; `run` before the trial.
 std::optional<std::string> CheckResultsFile(const std::string& path);
+
+/// Whether path names an existing, non-empty results file (any schema): an output that would replace it is
+/// refused unless asked (`--force`).
+bool IsResultsFile(const std::string& path);
+
+/// "YYYY-MM-DDTHH:MM:SSZ" with a real calendar date and time of day (2026-02-30 and 25:00:00 are not);
+/// date_alone also takes "YYYY-MM-DD".
+bool IsUtcTimestamp(std::string_view s, bool date_alone = false);
 
 /// What ReadResults found.
 struct ResultsFile {
   std::vector<TrialResult> rows;  ///< every complete, well-formed row, in file order
   int skipped = 0;                ///< rows dropped: cut short (no newline at the end) or malformed
   std::vector<std::string> problems;  ///< "FILE:LINE: why" for each skipped row
+  std::vector<std::string> notes;     ///< "FILE:LINE: what" for a kept row with a figure not measured
 };
 /// Reads a results file; an error text when it cannot be opened or its header is wrong.
 std::optional<std::string> ReadResults(const std::string& path, ResultsFile* out);

@@ -25,6 +25,10 @@ inline constexpr double kMaxHandSpeed = 10.0;
 /// Longest walk of the scripted hand along a case's path (path length / speed) [s]: an hour of simulated
 /// time, a few seconds of wall time in the kinematic behaviour.
 inline constexpr double kMaxHandWalkTime = 3600.0;
+/// Most servo ticks one headless run may take (time-out / simulation.dt): a little over the longest walk at
+/// 1 kHz. The walk and the time-out are seconds; what bounds the work is seconds / dt, so a finer dt shortens
+/// the longest walk and time-out accepted (dt = 1e-5 s: 40 s), and both are refused with this bound.
+inline constexpr double kMaxRunTicks = 4e6;
 
 /// A circular obstacle the trajectory must avoid, in W.
 struct Obstacle {

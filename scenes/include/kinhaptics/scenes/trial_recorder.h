@@ -28,8 +28,10 @@ struct TrialMetrics {
   double force_max_n = 0;                 ///< largest force sent to the device [N]
   int obstacle_contacts = 0;              ///< times E (or a link) came into contact with an obstacle
   double obstacle_penetration_max_m = 0;  ///< deepest penetration of E into an obstacle [m]
-  /// Fidelity: time the force sent differed from the intended one by more than kForceClipFraction of the
-  /// rendered c [s], and the largest |sent - intended| [N].
+  /// Fidelity: time the force sent differed from the intended one (the model's) by more than
+  /// kForceClipFraction of the rendered c [s], and the largest force the hand missed of what the device could
+  /// render: |sent - renderable|, renderable the intended force scaled down to the tick's envelope allowance
+  /// (Snapshot::force_limit) [N] (docs/CONVENTIONS.md).
   double force_clipped_s = 0;
   double force_error_max_n = 0;
 };
