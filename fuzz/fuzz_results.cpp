@@ -28,7 +28,9 @@ std::string Slurp(const std::string& path) {
 }
 
 void CheckAppend(const std::string& raw) {
-  static const std::string path = "/tmp/kinhaptics_fuzz_results_" + std::to_string(::getpid()) + ".csv";
+  // In memory where the machine has it (/dev/shm: tmpfs, where the appender's fsync costs nothing).
+  static const std::string path = std::string(::access("/dev/shm", W_OK) == 0 ? "/dev/shm" : "/tmp") +
+                                  "/kinhaptics_fuzz_results_" + std::to_string(::getpid()) + ".csv";
   {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     out << raw;

@@ -3,12 +3,15 @@
 
 #include <algorithm>
 #include <array>
-#include <map>
-#include <memory>
-#include <string>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <optional>
+#include <set>
+#include <string>
+#include <thread>
 #include <utility>
 #include <variant>
 
@@ -191,8 +194,10 @@ class CheckCache {
     char buf[128];
     std::snprintf(buf, sizeof(buf), "|%a,%a>%a,%a", a.x(), a.y(), b.x(), b.y());
     key += buf;
-    if (auto it = queries_.find(key); it != queries_.end()) return it->second;
-    if (queries_.size() >= kMaxQueries) queries_.clear();
+    {
+      const std::lock_guard<std::mutex> lock(queries_mutex_);
+      if (auto it = queries_.find(key); it != queries_.end()) return it->second;
+    }
     const mech::WorkspaceMap& map = Map(k);
     const int mode = mech::ModeIndex(k, m);
     mech::AspectPath path = std::visit([&](const auto& l) { return mech::SameAspect(l, map, a, b, mode, obstacles); },
@@ -202,7 +207,25 @@ class CheckCache {
       path.status = mech::PathStatus::kDifferentAspect;
     }
     path.points_W.clear();  // the checks use the status and the aspects only
+    const std::lock_guard<std::mutex> lock(queries_mutex_);
+    if (queries_.size() >= kMaxQueries) queries_.clear();
     return queries_.emplace(std::move(key), std::move(path)).first->second;
+  }
+
+  // Builds what the cases' checks read (maps, definers, trees), so that the checks can then run on several
+  // threads: true when every tree the cases need is held at once (at most kMaxTrees of them).
+  bool Prepare(const std::vector<const StudyCase*>& cases) {
+    std::set<std::string> keys;
+    for (const StudyCase* c : cases) {
+      Map(c->mechanism);
+      if (c->claim != 1 && c->claim != 2) continue;
+      std::vector<mech::CircleObstacle> obstacles;
+      for (const auto& o : c->obstacles) obstacles.push_back({o.p_WC, o.radius});
+      keys.insert(Key(c->mechanism, c->start_mode, obstacles));
+      if (keys.size() > kMaxTrees) return false;
+      Tree(c->mechanism, c->start_mode, obstacles);
+    }
+    return true;
   }
 
   const BottleneckTree& Tree(MechanismKind k, const engine::Mode& m, const std::vector<mech::CircleObstacle>& obstacles) {
@@ -263,6 +286,7 @@ class CheckCache {
   std::array<std::unique_ptr<mech::WorkspaceMap>, 2> maps_;
   std::array<std::vector<double>, 16> base_;
   std::map<std::string, std::unique_ptr<BottleneckTree>> trees_;
+  std::mutex queries_mutex_;
   std::map<std::string, mech::AspectPath> queries_;
 };
 
@@ -452,9 +476,20 @@ CaseCheck CheckCase(const Scene& scene, const StudyCase& c) {
 
 std::vector<CaseCheck> CheckCases(const Scene& scene, const std::vector<const StudyCase*>& cases) {
   CheckCache cache(scene);
-  std::vector<CaseCheck> out;
-  out.reserve(cases.size());
-  for (const StudyCase* c : cases) out.push_back(Checker(cache, scene.Setup(c->mechanism), *c).Run());
+  std::vector<CaseCheck> out(cases.size());
+  const auto check = [&](std::size_t from, std::size_t to) {
+    for (std::size_t i = from; i < to; ++i) out[i] = Checker(cache, scene.Setup(cases[i]->mechanism), *cases[i]).Run();
+  };
+  // Many cases: the shared parts built first, then the cases on two threads (the cases' own searches are
+  // independent; only the memo of same-aspect answers is shared, under its lock).
+  if (cases.size() >= 64 && cache.Prepare(cases)) {
+    const std::size_t half = cases.size() / 2;
+    std::thread other(check, half, cases.size());
+    check(0, half);
+    other.join();
+  } else {
+    check(0, cases.size());
+  }
   return out;
 }
 

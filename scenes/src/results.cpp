@@ -407,6 +407,15 @@ bool IsCompleteRow(std::string_view line) {
 }  // namespace
 
 std::optional<std::string> AppendResult(const std::string& path, const TrialResult& r) {
+  // Nothing is written that the reader would drop: a row it refuses is a fault of the caller, named here.
+  const std::string row = FormatResultRow(r);
+  {
+    TrialResult back;
+    std::string unmeasured;
+    if (const std::string why = ParseRow(row, kColumns, back, &unmeasured); !why.empty()) {
+      return path + ": the trial's row would not read back (" + why + "); nothing appended";
+    }
+  }
   // O_NONBLOCK: a FIFO must not hold the trial up; it is refused below like every non-regular file.
   const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC | O_NONBLOCK | O_NOCTTY, 0644);
   if (fd < 0) return path + ": cannot open the results file for appending: " + std::strerror(errno);
@@ -459,7 +468,7 @@ std::optional<std::string> AppendResult(const std::string& path, const TrialResu
       ::close(fd);
       return NotAResultsFile(path, head.text) + "; nothing appended";
   }
-  text.append(FormatResultRow(r)).append(eol);
+  text.append(row).append(eol);
   // One write of the whole row (O_APPEND keeps concurrent appenders' rows whole), then fsync.
   const bool ok = WriteAll(fd, text) && ::fsync(fd) == 0;
   const int err = errno;

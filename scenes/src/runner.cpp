@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <sstream>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -273,10 +274,12 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
   auto trace = std::make_unique<TraceWriter>(o.trace);
   const double ticks_wanted = std::ceil(timeout / cfg.sim.dt);
   if (!(ticks_wanted <= kMaxRunTicks)) {
+    char bound[32];  // to 12 digits: 1e7 ticks x 1e-5 s is 100 s, not 100.00000000000001
+    std::snprintf(bound, sizeof(bound), "%.12g", kMaxRunTicks * cfg.sim.dt);
     std::string why = o.timeout ? std::string("--timeout") : "case.timeout of " + c.name;
     why += ": " + Shortest(timeout) + " s at simulation.dt = " + Shortest(cfg.sim.dt) + " s is " +
            Shortest(ticks_wanted) + " ticks, more than the " + Shortest(kMaxRunTicks) +
-           " a run may take (a time-out of at most " + Shortest(kMaxRunTicks * cfg.sim.dt) + " s at this dt)";
+           " a run may take (a time-out of at most " + Shortest(std::strtod(bound, nullptr)) + " s at this dt)";
     throw std::invalid_argument(why);
   }
   const auto max_ticks = static_cast<std::int64_t>(ticks_wanted);

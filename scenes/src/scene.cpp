@@ -53,6 +53,13 @@ std::string NodeText(const toml::node& n) {
   return os.str();
 }
 
+// v to 12 significant digits: a computed bound (1e7 ticks x 1e-5 s is 100, not 100.00000000000001).
+double Rounded(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.12g", v);
+  return std::strtod(buf, nullptr);
+}
+
 // The shortest text that reads back as v: a value is echoed as it was typed (0.05, not 0.050000000000000003).
 std::string Num(double v) {
   char buf[32];
@@ -592,8 +599,8 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
   if (walk_s <= kMaxHandWalkTime && walk_s / dt > kMaxRunTicks) {
     r.FailKey(c.segment_speeds.empty() ? "speed" : "speeds",
               "the walk origin -> waypoints -> target takes " + Num(walk_s) + " s: at simulation.dt = " + Num(dt) +
-                  " s that is " + Num(walk_s / dt) + " ticks, more than the " + Num(kMaxRunTicks) +
-                  " a run may take (walk at most " + Num(kMaxRunTicks * dt) + " s at this dt)");
+                  " s that is " + Num(std::ceil(walk_s / dt)) + " ticks, more than the " + Num(kMaxRunTicks) +
+                  " a run may take (walk at most " + Num(Rounded(kMaxRunTicks * dt)) + " s at this dt)");
   }
   // The scripted hand is stepped by semi-implicit Euler at dt, held by its own spring and damper and by the
   // coupler's and the friction proxy's springs: stable while dt^2 K + 2 dt B < 4 m (K, B their sums).

@@ -150,7 +150,8 @@ TEST(CliKinematicsTest, DirectAndInverseAgreeOnSingularPoints) {
     const Result ik = RunCli(std::string("kinematics serial --lengths 0.2,0.15 --ik ") + point);
     ASSERT_EQ(ik.exit_code, 0) << ik.out;
     bool found = false;
-    for (const auto& s : nlohmann::json::parse(ik.out)["solutions"]) {
+    const auto ik_json = nlohmann::json::parse(ik.out);
+    for (const auto& s : ik_json["solutions"]) {
       if (std::abs(std::remainder(s["theta"][0].get<double>() - d["theta"][0].get<double>(), 2 * M_PI)) < 1e-6 &&
           std::abs(std::remainder(s["theta"][1].get<double>() - d["theta"][1].get<double>(), 2 * M_PI)) < 1e-6) {
         found = true;
@@ -174,13 +175,15 @@ TEST(CliKinematicsTest, DirectAndInverseAgreeOnSingularPoints) {
     SCOPED_TRACE(point);
     const Result ik = RunCli("kinematics fivebar --lengths 0.1,0.12,0.12,0.16,0.16 --ik " + point);
     ASSERT_EQ(ik.exit_code, 0) << ik.out;
-    for (const auto& s : nlohmann::json::parse(ik.out)["solutions"]) {
+    const auto ik_json = nlohmann::json::parse(ik.out);
+    for (const auto& s : ik_json["solutions"]) {
       char theta[96];
       std::snprintf(theta, sizeof(theta), "%.17g,%.17g", s["theta"][0].get<double>(), s["theta"][1].get<double>());
       const Result dk = RunCli(std::string("kinematics fivebar --lengths 0.1,0.12,0.12,0.16,0.16 --dk ") + theta);
       ASSERT_EQ(dk.exit_code, 0) << dk.out;
       bool found = false;
-      for (const auto& d : nlohmann::json::parse(dk.out)["solutions"]) {
+      const auto dk_json = nlohmann::json::parse(dk.out);
+      for (const auto& d : dk_json["solutions"]) {
         if (std::abs(d["p"][0].get<double>() - s["p"][0].get<double>()) < 1e-9 &&
             std::abs(d["p"][1].get<double>() - s["p"][1].get<double>()) < 1e-9) {
           found = true;

@@ -45,14 +45,14 @@ TEST(CliBoundsTest, TicksPerRunAreCappedWithTheBound) {
   const test::Process walk = RunScene(slow_walk, "run");
   EXPECT_EQ(walk.exit_code, 2) << walk.out;
   EXPECT_NE(walk.out.find("at simulation.dt = 1e-05 s that is"), std::string::npos) << walk.out;
-  EXPECT_NE(walk.out.find("more than the 4000000 a run may take (walk at most 40 s at this dt)"), std::string::npos)
+  EXPECT_NE(walk.out.find("more than the 10000000 a run may take (walk at most 100 s at this dt)"), std::string::npos)
       << walk.out;
   const test::TempPath scene("fine.toml");
   test::WriteFile(scene.str(), fine);
   const test::Process timeout = test::RunHeadless("run '" + scene.str() + "' --quiet --timeout 1000", true, 5);
   EXPECT_EQ(timeout.exit_code, 2) << timeout.out;
-  EXPECT_NE(timeout.out.find("--timeout: 1000 s at simulation.dt = 1e-05 s is 100000000 ticks, more than the 4000000 a "
-                             "run may take (a time-out of at most 40 s at this dt)"),
+  EXPECT_NE(timeout.out.find("--timeout: 1000 s at simulation.dt = 1e-05 s is 100000000 ticks, more than the 10000000 a "
+                             "run may take (a time-out of at most 100 s at this dt)"),
             std::string::npos)
       << timeout.out;
 }

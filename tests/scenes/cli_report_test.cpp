@@ -14,10 +14,12 @@ TEST(CliReportTest, PrintsTheTablesAndDrawsThePlot) {
   test::TempPath results("r.csv"), png("r.png");
   for (double t : {4.0, 5.0, 6.0}) {
     TrialResult r;
+    r.timestamp = "2026-12-13T10:00:00Z";  // the reader drops a row without a valid time, behaviour, ...
     r.scene = "s.toml";
     r.mechanism = "serial";
     r.case_name = "smooth";
     r.device = "mouse";
+    r.behaviour = "kinematic";
     r.reached = true;
     r.time_s = t;
     ASSERT_FALSE(AppendResult(results.str(), r).has_value());
@@ -50,10 +52,12 @@ int MouseTrials(const std::string& report) {
 TEST(CliReportTest, CountsEveryCompleteRowAndTheNewOneAfterARowCutAtEveryByte) {
   auto row = [](double t) {
     TrialResult r;
+    r.timestamp = "2026-12-13T10:00:00Z";  // the reader drops a row without a valid time, behaviour, ...
     r.scene = "s.toml";
     r.mechanism = "serial";
     r.case_name = "smooth";
     r.device = "mouse";
+    r.behaviour = "kinematic";
     r.reached = true;
     r.time_s = t;
     return r;
@@ -67,7 +71,7 @@ TEST(CliReportTest, CountsEveryCompleteRowAndTheNewOneAfterARowCutAtEveryByte) {
     ASSERT_FALSE(AppendResult(results.str(), row(7.0)).has_value());
     const test::Process p = test::RunHeadless("report '" + results.str() + "'", false);
     ASSERT_EQ(p.exit_code, 0) << p.out;
-    EXPECT_EQ(MouseTrials(p.out), cut == cut_row.size() ? 5 : 4) << "cut after " << cut << " bytes\n" << p.out;
+    EXPECT_EQ(MouseTrials(p.out), cut + 1 >= cut_row.size() ? 5 : 4) << "cut after " << cut << " bytes\n" << p.out;
   }
 }
 

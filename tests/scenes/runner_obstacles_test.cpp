@@ -165,7 +165,9 @@ TEST(RunnerObstaclesTest, SceneReadsCollideLinksAndCapsTheObstacles) {
 TEST(RunnerObstaclesTest, ResultsRowRoundTripsTheObstacleColumns) {
   TrialResult t;
   t.timestamp = "2026-12-15T19:00:00Z";
-  t.device = "scripted";  // the reader drops a row whose device is none of the kinds
+  t.device = "scripted";  // the reader drops a row whose device, mechanism or behaviour is none of the kinds
+  t.mechanism = "fivebar";
+  t.behaviour = "dynamic";
   t.obstacle_contacts = 3;
   t.obstacle_penetration_max_m = 0.00042;
   ResultsFile f;

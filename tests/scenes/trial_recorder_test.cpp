@@ -15,6 +15,7 @@ haptics::Snapshot Sample(double time, const Eigen::Vector2d& p_WE, double define
   s.step.p_WE = p_WE;
   s.step.definer = definer;
   s.friction_fit.c_rendered = 1.0;  // a force error above 0.01 N counts as clipped
+  s.force_limit = 3.3;              // the envelope's allowance: a Touch's peak force
   return s;
 }
 
@@ -57,6 +58,33 @@ TEST(TrialRecorderTest, ForceErrorCountsAsClippedAboveOnePercentOfC) {
   EXPECT_DOUBLE_EQ(r.metrics().force_clipped_s, 0.003);
   EXPECT_DOUBLE_EQ(r.metrics().force_error_max_n, 0.2);
   EXPECT_DOUBLE_EQ(r.metrics().force_max_n, 0.495);
+}
+
+// force_error_max_n is what the hand missed of what the device could render: a coupler stretched against a
+// stop wishes for 400 N, the envelope sends its 3.3 N allowance in that direction: clipped all the while,
+// but nothing missed. A sent force short of what the allowance had room for is missed.
+TEST(TrialRecorderTest, ForceErrorIsWhatTheHandMissedOfWhatTheDeviceCouldRender) {
+  TrialRecorder r;
+  r.Start(0.0, {0.0, 0.0});
+  haptics::Snapshot s = Sample(0.001, {0.0, 0.0}, 1.0);
+  s.f_D_command = {400.0, 0.0, 0.0};
+  s.f_D_sent = {3.3, 0.0, 0.0};
+  r.Add(s, 0.001, 0);
+  EXPECT_DOUBLE_EQ(r.metrics().force_clipped_s, 0.001);
+  EXPECT_NEAR(r.metrics().force_error_max_n, 0.0, 1e-12);
+  s.step.time = 0.002;
+  s.f_D_sent = {2.0, 0.0, 0.0};  // 1.3 N short of the allowance
+  r.Add(s, 0.001, 0);
+  EXPECT_NEAR(r.metrics().force_error_max_n, 1.3, 1e-12);
+  s.step.time = 0.003;
+  s.f_D_command = {0.0, 1.0, 0.0};
+  s.f_D_sent = {0.0, 0.0, 0.0};  // force feedback off: the whole renderable force missed
+  r.Add(s, 0.001, 0);
+  EXPECT_NEAR(r.metrics().force_error_max_n, 1.3, 1e-12);
+  s.f_D_command = {0.0, 5.0, 0.0};
+  s.step.time = 0.004;
+  r.Add(s, 0.001, 0);
+  EXPECT_NEAR(r.metrics().force_error_max_n, 3.3, 1e-12);
 }
 
 TEST(TrialRecorderTest, AContactCountsOnceAtItsStart) {

@@ -25,10 +25,11 @@ inline constexpr double kMaxHandSpeed = 10.0;
 /// Longest walk of the scripted hand along a case's path (path length / speed) [s]: an hour of simulated
 /// time, a few seconds of wall time in the kinematic behaviour.
 inline constexpr double kMaxHandWalkTime = 3600.0;
-/// Most servo ticks one headless run may take (time-out / simulation.dt): a little over the longest walk at
-/// 1 kHz. The walk and the time-out are seconds; what bounds the work is seconds / dt, so a finer dt shortens
-/// the longest walk and time-out accepted (dt = 1e-5 s: 40 s), and both are refused with this bound.
-inline constexpr double kMaxRunTicks = 4e6;
+/// Most servo ticks one headless run may take (time-out / simulation.dt): the longest walk at 1 kHz and its
+/// time-out of twice that with room to spare (10 000 s). The walk and the time-out are seconds; what bounds
+/// the work is seconds / dt, so a finer dt shortens the longest walk and time-out accepted (dt = 1e-5 s:
+/// 100 s), and both are refused with this bound.
+inline constexpr double kMaxRunTicks = 1e7;
 
 /// A circular obstacle the trajectory must avoid, in W.
 struct Obstacle {
