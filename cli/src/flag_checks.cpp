@@ -34,6 +34,7 @@ std::string FramesCheck(const std::string& text) {
 }
 
 std::string ScreenshotCheck(const std::string& text) {
+  if (text.empty()) return PathCheck(text);
   const std::size_t dot = text.rfind('.');
   const std::size_t slash = text.rfind('/');
   std::string ext = dot == std::string::npos || (slash != std::string::npos && dot < slash) ? std::string() : text.substr(dot);
