@@ -14,6 +14,12 @@ packages=(
   clang libfuzzer-14-dev libclang-rt-14-dev
 )
 
+# --bench: also the optional packages of two benchmarks (MuJoCo for engine_mujoco_peer, hyperfine for
+# bench/scenes/headless_runs.sh); the program and its tests need neither.
+if [ "${1:-}" = "--bench" ]; then
+  packages+=(libmujoco-dev hyperfine)
+fi
+
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

@@ -1,5 +1,5 @@
 // Cost of one coupled step (coupler + indices + friction + Bullet) per mechanism and behaviour, beside
-// Bullet's bare stepSimulation of the same model. Run by hand: engine_bench (see BENCHMARKS.md).
+// Bullet's bare step of the same model and Bullet's whole stepSimulation pipeline. Run by hand: engine_bench (see BENCHMARKS.md).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -109,6 +109,25 @@ void BM_BareBulletStep(benchmark::State& state) {
   Label(state);
 }
 
+// Bullet's whole stepSimulation of the same model (collision detection, islands and all, which the bare
+// step skips where nothing can collide), driven like BM_BareBulletStep.
+void BM_BulletPipelineStep(benchmark::State& state) {
+  Simulation sim(BenchParams(state, Behaviour::kDynamic));
+  internal::MultibodyModel* model = internal::GetMultibodyModel(sim);
+  const Eigen::Vector2d c = sim.state().p_WE;
+  int i = 0;
+  for (auto _ : state) {
+    model->PipelineStep();
+    if (++i % 20 == 0) {
+      state.PauseTiming();
+      sim.Step(ProxyAt(c, i));
+      state.ResumeTiming();
+    }
+    if (i == 100000) i = 0;
+  }
+  Label(state);
+}
+
 // Kinematic five-bar pressed against its parallel singularity (a wall in that behaviour): the proxy waits
 // across it, moving 1 cm up and down along it; E slides on the wall (Newton projection each step).
 void BM_CoupledStepKinematicAtParallelSingularity(benchmark::State& state) {
@@ -135,6 +154,7 @@ BENCHMARK(BM_CoupledStepKinematic)->Apply(Args);
 BENCHMARK(BM_CoupledStepDynamic)->Apply(Args);
 BENCHMARK(BM_CoupledStepDynamicSplit)->Apply(Args);
 BENCHMARK(BM_BareBulletStep)->Apply(Args);
+BENCHMARK(BM_BulletPipelineStep)->Apply(Args);
 
 }  // namespace
 }  // namespace kinhaptics::engine

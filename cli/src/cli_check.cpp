@@ -35,8 +35,9 @@ int RunCheck(const CheckArgs& a) {
     return kExitBadInput;
   }
   bool all = true;
+  LessonChecker checker(scene);
   for (const StudyCase* c : cases) {
-    const CaseCheck r = CheckCase(scene, *c);
+    const CaseCheck r = checker.Check(*c);
     std::cout << ToString(r) << "\n";
     all = all && r.holds;
   }

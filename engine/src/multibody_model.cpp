@@ -116,6 +116,120 @@ class JointStop : public btMultiBodyJointLimitConstraint {
   }
 };
 
+// Bullet's collision dispatcher and broadphase, counting their passes (a test hook: a step that cannot
+// collide does none).
+class CountingDispatcher : public btCollisionDispatcher {
+ public:
+  using btCollisionDispatcher::btCollisionDispatcher;
+  void dispatchAllCollisionPairs(btOverlappingPairCache* pairs, const btDispatcherInfo& info, btDispatcher* dispatcher) override {
+    ++passes;
+    btCollisionDispatcher::dispatchAllCollisionPairs(pairs, info, dispatcher);
+  }
+  long passes = 0;
+};
+
+class CountingBroadphase : public btDbvtBroadphase {
+ public:
+  void calculateOverlappingPairs(btDispatcher* dispatcher) override {
+    ++passes;
+    btDbvtBroadphase::calculateOverlappingPairs(dispatcher);
+  }
+  long passes = 0;
+};
+
+// Bullet's multibody MLCP solver, which also keeps what the world handed it in its last solve: the
+// collision objects of the island and its multibody constraints, in the world's order (sorted by island).
+// A step without collision detection hands the solver exactly these again (ContactFreeWorld).
+class RecordingSolver : public btMultiBodyMLCPConstraintSolver {
+ public:
+  using btMultiBodyMLCPConstraintSolver::btMultiBodyMLCPConstraintSolver;
+  void solveMultiBodyGroup(btCollisionObject** bodies, int num_bodies, btPersistentManifold** manifolds, int num_manifolds,
+                           btTypedConstraint** constraints, int num_constraints, btMultiBodyConstraint** mb_constraints,
+                           int num_mb_constraints, const btContactSolverInfo& info, btIDebugDraw* debug_drawer,
+                           btDispatcher* dispatcher) override {
+    if (recording_) {
+      ++groups_;
+      bodies_.resize(0);
+      for (int i = 0; i < num_bodies; ++i) bodies_.push_back(bodies[i]);
+      mb_constraints_.resize(0);
+      for (int i = 0; i < num_mb_constraints; ++i) mb_constraints_.push_back(mb_constraints[i]);
+      manifolds_seen_ += num_manifolds;
+      constraints_seen_ += num_constraints;
+    }
+    btMultiBodyMLCPConstraintSolver::solveMultiBodyGroup(bodies, num_bodies, manifolds, num_manifolds, constraints,
+                                                         num_constraints, mb_constraints, num_mb_constraints, info,
+                                                         debug_drawer, dispatcher);
+  }
+  // Records the solves of the next steps (StopRecording ends it).
+  void StartRecording() {
+    recording_ = true;
+    groups_ = manifolds_seen_ = constraints_seen_ = 0;
+  }
+  // True when every recorded step solved one group without contacts or rigid-body constraints: the one
+  // shape of step that the contact-free step reproduces.
+  bool StopRecording(int steps) {
+    recording_ = false;
+    return groups_ == steps && manifolds_seen_ == 0 && constraints_seen_ == 0;
+  }
+  // The last recorded group, solved again (the world's own arguments, without contacts).
+  void SolveRecorded(const btContactSolverInfo& info, btDispatcher* dispatcher) {
+    btMultiBodyMLCPConstraintSolver::solveMultiBodyGroup(bodies_.size() ? &bodies_[0] : nullptr, bodies_.size(), nullptr,
+                                                         0, nullptr, 0,
+                                                         mb_constraints_.size() ? &mb_constraints_[0] : nullptr,
+                                                         mb_constraints_.size(), info, nullptr, dispatcher);
+  }
+
+ private:
+  bool recording_ = false;
+  int groups_ = 0, manifolds_seen_ = 0, constraints_seen_ = 0;
+  btAlignedObjectArray<btCollisionObject*> bodies_;
+  btAlignedObjectArray<btMultiBodyConstraint*> mb_constraints_;
+};
+
+// The multibody dynamics world with a second step for worlds in which nothing can collide (no obstacles:
+// every collider has group 0 and mask 0, so the broadphase can never pair two of them). It does what
+// btMultiBodyDynamicsWorld::stepSimulation(dt, 0, dt) does for fixed-base multibodies without gravity,
+// rigid bodies, contacts, sleeping or joint feedback, in the same order and with the same arithmetic (the
+// same Bullet calls on the same arrays), and skips what such a world does not need: the predicted
+// transforms (continuous collision detection), the AABB update, broadphase and narrowphase, the
+// simulation islands (one island, the same every step), the constraints' sort, and the links' and colliders'
+// world transforms.
+class ContactFreeWorld : public btMultiBodyDynamicsWorld {
+ public:
+  ContactFreeWorld(btDispatcher* dispatcher, btBroadphaseInterface* broadphase, RecordingSolver* solver,
+                   btCollisionConfiguration* config)
+      : btMultiBodyDynamicsWorld(dispatcher, broadphase, solver, config), solver_(solver) {}
+
+  void StepWithoutCollisions(btScalar dt) {
+    btContactSolverInfo& info = getSolverInfo();
+    info.m_timeStep = dt;
+    // solveConstraints, first half (solveExternalForces): the unconstrained velocities. Its forwardKinematics
+    // (the links' world transforms) is left out: only contacts and the colliders read those transforms; the
+    // articulated-body pass, the constraints' jacobians and localPosToWorld use the joints' own cached
+    // rotations and offsets, which setJointPos and stepPositionsMultiDof keep current.
+    clearMultiBodyConstraintForces();
+    for (int i = 0; i < m_multiBodies.size(); ++i) {
+      btMultiBody* body = m_multiBodies[i];
+      m_scratch_r.resize(body->getNumLinks() + 1);
+      m_scratch_v.resize(body->getNumLinks() + 1);
+      m_scratch_m.resize(body->getNumLinks() + 1);
+      body->computeAccelerationsArticulatedBodyAlgorithmMultiDof(dt, m_scratch_r, m_scratch_v, m_scratch_m, false,
+                                                                 info.m_jointFeedbackInWorldSpace,
+                                                                 info.m_jointFeedbackInJointFrame);
+      body->clearForcesAndTorques();
+    }
+    // Second half (the island's solve, solveInternalConstraints): the constraint impulses.
+    solver_->SolveRecorded(info, getDispatcher());
+    solver_->allSolved(info, nullptr);
+    for (int i = 0; i < m_multiBodies.size(); ++i) m_multiBodies[i]->processDeltaVeeMultiDof2();
+    // integrateTransforms: the joint positions.
+    for (int i = 0; i < m_multiBodies.size(); ++i) m_multiBodies[i]->stepPositionsMultiDof(dt);
+  }
+
+ private:
+  RecordingSolver* solver_;
+};
+
 // Only the obstacle contacts need manifolds and collision algorithms, so Bullet's default pools of 4096 of
 // each (megabytes, zeroed: tens of ms of page faults per rebuild) can be tiny: a few per collider-obstacle
 // pair (a compound collider adds a child algorithm per pair).
@@ -161,11 +275,15 @@ struct MultibodyModel::World {
   double step_seconds = 0;
   std::array<double, 2> tip_offset{};  // distance COM -> tip of the tip link(s) [m]
   btDefaultCollisionConfiguration collision_config;
-  btCollisionDispatcher dispatcher{&collision_config};
-  btDbvtBroadphase broadphase;
+  CountingDispatcher dispatcher{&collision_config};
+  CountingBroadphase broadphase;
   DantzigMlcp dantzig;
-  btMultiBodyMLCPConstraintSolver solver{&dantzig};
-  btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_config};
+  RecordingSolver solver{&dantzig};
+  ContactFreeWorld world{&dispatcher, &broadphase, &solver, &collision_config};
+  // Nothing can collide (no obstacles) and the solver's group has been recorded: StepWorld skips collision
+  // detection (ContactFreeWorld). Cleared whenever the constraints change, until a full step records again.
+  bool contact_free = false;
+  bool may_skip_collisions = false;  // no obstacles in this world
   btSphereShape collider_shape{kColliderRadius};
   // Obstacle contacts (none without obstacles): the shapes first, so that they outlive the objects.
   std::vector<std::unique_ptr<btCollisionShape>> contact_shapes;
@@ -308,15 +426,29 @@ struct MultibodyModel::World {
     }
   }
 
+  // One Bullet step of dt: without collision detection where nothing can collide, once a step through
+  // Bullet's whole pipeline has recorded the solver's group (the same step, see ContactFreeWorld).
+  void BulletStep() {
+    if (contact_free) {
+      world.StepWithoutCollisions(dt);
+    } else if (may_skip_collisions) {
+      solver.StartRecording();
+      world.stepSimulation(dt, 0, dt);
+      contact_free = solver.StopRecording(1);
+    } else {
+      world.stepSimulation(dt, 0, dt);
+    }
+  }
+
   void StepWorld() {
     MarkLimitRows();
 
     if (timing) {
       const auto t0 = std::chrono::steady_clock::now();
-      world.stepSimulation(dt, 0, dt);
+      BulletStep();
       step_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     } else {
-      world.stepSimulation(dt, 0, dt);
+      BulletStep();
     }
     stepped = true;
   }
@@ -389,6 +521,7 @@ MultibodyModel::MultibodyModel(const SimulationParams& p)
     }
   }
   w.EnableContacts(p);
+  w.may_skip_collisions = p.obstacles.count == 0;
   // Warm-up: Bullet's solver buffers grow to the largest problem they have seen. One step with every stop
   // engaged (one row each), every motor and every collider in contact with every obstacle sizes them all, so
   // that Step never allocates later.
@@ -481,7 +614,16 @@ void MultibodyModel::Step(const Eigen::Vector2d& f_E_W) {
   w.StepWorld();
 }
 
-void MultibodyModel::BareStep() { w_->world.stepSimulation(w_->dt, 0, w_->dt); }
+void MultibodyModel::BareStep() { w_->BulletStep(); }
+
+void MultibodyModel::PipelineStep() { w_->world.stepSimulation(w_->dt, 0, w_->dt); }
+
+long MultibodyModel::CollisionPasses() const { return w_->dispatcher.passes + w_->broadphase.passes; }
+
+void MultibodyModel::SetCollisionDetectionAlways(bool on) {
+  w_->may_skip_collisions = !on && w_->obstacles.empty();
+  w_->contact_free = false;
+}
 
 Eigen::Vector2d MultibodyModel::LimitTorque() const {
   Eigen::Vector2d tau = Eigen::Vector2d::Zero();
@@ -553,6 +695,7 @@ double MultibodyModel::KineticEnergy() const {
 
 void MultibodyModel::SetHold(bool hold) {
   World& w = *w_;
+  w.contact_free = false;  // the solver's group changes: the next step records it again
   for (int i = 0; i < 2; ++i) {
     if (hold && !w.hold_motors[i]) {
       auto [body, link] = w.Actuated(i);

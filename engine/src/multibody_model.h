@@ -38,8 +38,17 @@ class MultibodyModel {
   /// One step of dt: viscous joint damping torques, the force f_E_W [N] at the tip E (of leg 1 for the
   /// five-bar), then one Bullet step. No allocation.
   void Step(const Eigen::Vector2d& f_E_W);
-  /// Bullet's bare stepSimulation of dt, nothing added (the benchmark's baseline).
+  /// Bullet's bare step of dt as Step takes it (without collision detection where nothing can collide),
+  /// nothing added (the benchmark's baseline).
   void BareStep();
+  /// Bullet's whole stepSimulation of dt, collision detection and islands included, nothing added (the
+  /// benchmark's measure of what the contact-free step skips).
+  void PipelineStep();
+  /// Test hook: passes of Bullet's broadphase and narrowphase (overlapping pairs, pair dispatch) so far.
+  long CollisionPasses() const;
+  /// Test hook: when on, every step runs Bullet's whole stepSimulation, collision detection included, even
+  /// where nothing can collide (off: the default, skipped where there are no obstacles).
+  void SetCollisionDetectionAlways(bool on);
   /// Torque the joint stops applied on the actuated joints in the last step: impulses / dt [N*m].
   Eigen::Vector2d LimitTorque() const;
   /// Torque the Coulomb friction motors applied on the actuated joints in the last step [N*m].

@@ -433,18 +433,21 @@ struct Simulation::Impl {
     // The energy bound: no step leaves more kinetic energy than there was plus the work the applied force
     // did on E in it (the stops' Baumgarte correction and the explicit coupler can add a little); the
     // excess is taken out of the joint rates, all in proportion.
-    const double work_step = f_E.dot(EndEffector(params, q) - p_E);
+    const Eigen::Vector2d p_E_after = EndEffector(params, q);
+    const double work_step = f_E.dot(p_E_after - p_E);
     const double ke_allowed = std::max(0.0, out.kinetic_energy + work_step);
-    if (const double ke = model->KineticEnergy(); ke > ke_allowed) {
+    double ke = model->KineticEnergy();
+    if (ke > ke_allowed) {
       model->ScaleVelocities(ke > 0.0 ? std::sqrt(ke_allowed / ke) : 0.0);
       q_dot = model->State().q_dot;
+      ke = model->KineticEnergy();
     }
     mode = TrackMode(params, q, mode);
     const bool saturated = out.coupler_saturated;
-    Fill(EndEffector(params, q), TipVelocity(q, q_dot), -f_E, false);
+    Fill(p_E_after, TipVelocity(q, q_dot), -f_E, false);
     out.coupler_saturated = saturated;
     out.f_intended_W = -f_E_intended;
-    out.kinetic_energy = model->KineticEnergy();
+    out.kinetic_energy = ke;
     out.coupler_work = work_before + work_step;
     // The joint torques of the force that was applied, at the configuration it was applied in.
     out.joint_torque = JointTorque(q_before, f_E);

@@ -40,10 +40,9 @@ std::string ModeName(MechanismKind k, const engine::Mode& m) {
 
 class Checker {
  public:
-  Checker(const MechanismSetup& setup, const StudyCase& c) : setup_(setup), case_(c), kind_(c.mechanism) {
+  Checker(const MechanismSetup& setup, const StudyCase& c, const mech::WorkspaceMap& map)
+      : setup_(setup), case_(c), kind_(c.mechanism), map_(map) {
     for (const auto& o : c.obstacles) obstacles_.push_back({o.p_WC, o.radius});
-    const auto& p = setup.params;
-    map_ = mech::ComputeMap(p.linkage, mech::DefaultBox(p.linkage), kCheckGrid, kCheckGrid);
   }
 
   // The same-aspect query in mode m, the five-bar's aspect held to m's assembly mode.
@@ -222,16 +221,30 @@ class Checker {
   const StudyCase& case_;
   MechanismKind kind_;
   std::vector<mech::CircleObstacle> obstacles_;
-  mech::WorkspaceMap map_;
+  const mech::WorkspaceMap& map_;
 };
 
 }  // namespace
 
-CaseCheck CheckCase(const Scene& scene, const StudyCase& c) { return Checker(scene.Setup(c.mechanism), c).Run(); }
+LessonChecker::LessonChecker(const Scene& scene) : scene_(scene) {}
+LessonChecker::~LessonChecker() = default;
+
+CaseCheck LessonChecker::Check(const StudyCase& c) {
+  const MechanismSetup& setup = scene_.Setup(c.mechanism);
+  auto& map = maps_[c.mechanism == MechanismKind::kSerial ? 0 : 1];
+  if (!map) {
+    const auto& l = setup.params.linkage;
+    map = std::make_unique<mech::WorkspaceMap>(mech::ComputeMap(l, mech::DefaultBox(l), kCheckGrid, kCheckGrid));
+  }
+  return Checker(setup, c, *map).Run();
+}
+
+CaseCheck CheckCase(const Scene& scene, const StudyCase& c) { return LessonChecker(scene).Check(c); }
 
 std::vector<CaseCheck> CheckScene(const Scene& scene) {
+  LessonChecker checker(scene);
   std::vector<CaseCheck> out;
-  for (const StudyCase& c : scene.cases) out.push_back(CheckCase(scene, c));
+  for (const StudyCase& c : scene.cases) out.push_back(checker.Check(c));
   return out;
 }
 

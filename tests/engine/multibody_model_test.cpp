@@ -169,5 +169,76 @@ TEST(MultibodyModelTest, FiveBarCoulombFrictionWorksAtAllFiveJointsIncludingE) {
   EXPECT_NEAR(lost, work_five, 0.02 * work_five) << "without E: " << work_five - work_at_e;
 }
 
+// The linkages with a stop on each actuated joint 0.05 rad either side of q (the pushes below reach them)
+// and Coulomb friction motors on the joints: every kind of multibody constraint the model makes.
+SimulationParams WithStopsAndFriction(SimulationParams p, const Eigen::Vector2d& q) {
+  auto& limits = mechanisms::Limits(p.linkage);
+  for (int i = 0; i < 2; ++i) limits[i] = {true, q[i] - 0.05, q[i] + 0.05};
+  p.physics.joint_friction = 2e-4;
+  return p;
+}
+
+// A force at the tip that turns around a circle, 1.5 N, one turn a second.
+Eigen::Vector2d Push(int i) { return 1.5 * Eigen::Vector2d(std::cos(2e-3 * M_PI * i), std::sin(2e-3 * M_PI * i)); }
+
+// Without obstacles nothing can collide: the step runs neither Bullet's broadphase nor its narrowphase.
+TEST(MultibodyModelTest, StepWithoutObstaclesDoesNoCollisionWork) {
+  const Eigen::Vector4d five_bar_q = FiveBarPose(FiveBar(), {1.9, 1.2}, 1);
+  for (const auto& [p, q] : {std::pair{Serial(), Eigen::Vector4d(0.3, 1.2, 0, 0)}, std::pair{FiveBar(), five_bar_q},
+                             std::pair{WithStopsAndFriction(Serial(), {0.3, 1.2}), Eigen::Vector4d(0.3, 1.2, 0, 0)},
+                             std::pair{WithStopsAndFriction(FiveBar(), {1.9, 1.2}), five_bar_q}}) {
+    MultibodyModel m(p);
+    m.SetState(q);
+    const long before = m.CollisionPasses();
+    bool at_limit = false;
+    for (int i = 0; i < 1000; ++i) {
+      m.Step(Push(i));
+      at_limit = at_limit || m.AtLimit();
+    }
+    EXPECT_EQ(m.CollisionPasses(), before) << ToString(kinhaptics::engine::Kind(p));
+    // The steps did constrained work (stops, when there are some) and moved the linkage.
+    EXPECT_EQ(at_limit, mechanisms::Limits(p.linkage)[0].enabled) << ToString(kinhaptics::engine::Kind(p));
+    EXPECT_GT((m.State().q - q).norm(), 0.01);
+  }
+}
+
+// With an obstacle the collision detection runs on every step: one broadphase pass, one pair dispatch.
+TEST(MultibodyModelTest, StepWithAnObstacleRunsCollisionDetection) {
+  for (SimulationParams p : {Serial(), FiveBar()}) {
+    p.obstacles.count = 1;
+    p.obstacles.discs[0] = {{0.6, 0.6}, 0.05};
+    MultibodyModel m(p);
+    const long before = m.CollisionPasses();
+    for (int i = 0; i < 500; ++i) m.Step(Push(i));
+    EXPECT_EQ(m.CollisionPasses() - before, 2 * 500) << ToString(kinhaptics::engine::Kind(p));
+  }
+}
+
+// The step that skips collision detection is Bullet's whole pipeline to the last bit: the same joint
+// positions, rates and stop impulses, step after step, through the stops, the friction and the loop closure.
+TEST(MultibodyModelTest, ContactFreeStepIsBulletsWholeStepToTheBit) {
+  const Eigen::Vector4d five_bar_q = FiveBarPose(FiveBar(), {1.9, 1.2}, 1);
+  for (const auto& [p, q] : {std::pair{Serial(), Eigen::Vector4d(0.3, 1.2, 0, 0)}, std::pair{FiveBar(), five_bar_q},
+                             std::pair{WithStopsAndFriction(Serial(), {0.3, 1.2}), Eigen::Vector4d(0.3, 1.2, 0, 0)},
+                             std::pair{WithStopsAndFriction(FiveBar(), {1.9, 1.2}), five_bar_q}}) {
+    MultibodyModel fast(p), whole(p);
+    whole.SetCollisionDetectionAlways(true);
+    fast.SetState(q);
+    whole.SetState(q);
+    const long passes = whole.CollisionPasses();
+    for (int i = 0; i < 3000; ++i) {
+      fast.Step(Push(i));
+      whole.Step(Push(i));
+      const MultibodyState a = fast.State(), b = whole.State();
+      ASSERT_EQ(a.q, b.q) << ToString(kinhaptics::engine::Kind(p)) << " step " << i;
+      ASSERT_EQ(a.q_dot, b.q_dot) << ToString(kinhaptics::engine::Kind(p)) << " step " << i;
+      ASSERT_EQ(fast.LimitTorque(), whole.LimitTorque()) << ToString(kinhaptics::engine::Kind(p)) << " step " << i;
+      ASSERT_EQ(fast.FrictionTorque(), whole.FrictionTorque()) << ToString(kinhaptics::engine::Kind(p)) << " step " << i;
+    }
+    EXPECT_EQ(whole.CollisionPasses() - passes, 2 * 3000);  // the reference did run the whole pipeline
+    EXPECT_EQ(fast.SolverFallbacks(), whole.SolverFallbacks());
+  }
+}
+
 }  // namespace
 }  // namespace kinhaptics::engine::internal

@@ -36,6 +36,18 @@ TEST(LessonCheckTest, EveryShippedCaseHoldsItsClaim) {
   EXPECT_GE(claims, 10);
 }
 
+// One checker over a scene's cases shares each mechanism's map between them: the same verdicts and evidence,
+// word for word, as a fresh check of each case alone, in any order (the default scene's cases backwards).
+TEST(LessonCheckTest, ASharedCheckerGivesEachCaseItsOwnVerdict) {
+  for (const auto& f : test::ShippedScenes()) {
+    const Scene s = Load(f);
+    LessonChecker checker(s);
+    for (auto c = s.cases.rbegin(); c != s.cases.rend(); ++c) {
+      EXPECT_EQ(ToString(checker.Check(*c)), ToString(CheckCase(s, *c))) << f << ": " << c->name;
+    }
+  }
+}
+
 TEST(LessonCheckTest, CloseEvidenceNamesTheLowestDefinerBelowF1) {
   const Scene s = DefaultScene();
   const CaseCheck c = CheckCase(s, *s.FindCase("close", engine::MechanismKind::kFiveBar));

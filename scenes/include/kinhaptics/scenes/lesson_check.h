@@ -10,10 +10,16 @@
 ///                or the named waypoint, reached in the start mode) a path to the target in the new mode.
 /// Paths run in one aspect (singularity-free, within the stops; five-bar: in the mode's assembly mode).
 
+#include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "kinhaptics/scenes/scene.h"
+
+namespace kinhaptics::mechanisms {
+struct WorkspaceMap;
+}
 
 namespace kinhaptics::scenes {
 
@@ -30,6 +36,23 @@ struct CaseCheck {
 
 /// Checks one case of the scene. Allocates (maps of kCheckGrid cells); never throws for a valid scene.
 CaseCheck CheckCase(const Scene& scene, const StudyCase& c);
+
+/// Checks cases of one scene in turn, as CheckCase does, computing each mechanism's map once, for its first
+/// case: the map depends on the scene's setup of the mechanism only, which all its cases share (a lesson of
+/// a thousand cases then costs a thousand queries, not a thousand maps). The scene must outlive it.
+class LessonChecker {
+ public:
+  explicit LessonChecker(const Scene& scene);
+  ~LessonChecker();
+  LessonChecker(const LessonChecker&) = delete;
+  LessonChecker& operator=(const LessonChecker&) = delete;
+  CaseCheck Check(const StudyCase& c);
+
+ private:
+  const Scene& scene_;
+  std::array<std::unique_ptr<mechanisms::WorkspaceMap>, 2> maps_;  // serial, five-bar; computed when first needed
+};
+
 /// Checks every case of the scene, in file order.
 std::vector<CaseCheck> CheckScene(const Scene& scene);
 /// "fivebar/close: close holds: ..." or "fivebar/close: close FAILS: ...".

@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Whole-process times of the headless verbs, start-up included, with Debian's hyperfine:
+#   run:   `run scenes/default.toml --mechanism fivebar --case smooth --behaviour dynamic` (the default dynamic
+#          five-bar case), as a multiple of real time (the case's simulated time over the process's wall time);
+#   check: `check` of a lesson of N cases (default 1000), generated from the default scene's six cases, each
+#          copy's target moved by up to 2.5 mm (a lesson file with one setup per mechanism, as instructors write
+#          them).
+# Usage: bench/scenes/headless_runs.sh [BIN] [N] [RUNS]
+#   BIN  default build-release/cli/kinhaptics-headless; N default 1000; RUNS default 10 (hyperfine --runs)
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+bin=${1:-build-release/cli/kinhaptics-headless}
+n=${2:-1000}
+runs=${3:-10}
+command -v hyperfine >/dev/null || { echo "headless_runs: needs hyperfine (apt-get install hyperfine)" >&2; exit 2; }
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+# The lesson: the default scene's settings (everything before its first case), then N cases.
+lesson=$work/lesson_$n.toml
+awk '/^\[\[case\]\]/ { exit } { print }' scenes/default.toml > "$lesson"
+awk -v n="$n" '
+  BEGIN { c = -1 }
+  /^\[\[case\]\]/ { c++; next }
+  c >= 0 && NF > 0 && $0 !~ /^#/ { body[c] = body[c] $0 "\n" }
+  END {
+    for (k = 0; k < n; k++) {
+      j = k % (c + 1)
+      dx = ((k * 37) % 11 - 5) * 0.0005; dy = ((k * 53) % 11 - 5) * 0.0005
+      split(body[j], lines, "\n")
+      printf "[[case]]\n"
+      for (i = 1; lines[i] != ""; i++) {
+        line = lines[i]
+        if (line ~ /^name = /) { sub(/"$/, sprintf("_%04d\"", k), line) }
+        if (line ~ /^target = \[/) {
+          split(line, xy, /[\[\],]/)
+          line = sprintf("target = [%.4f, %.4f]", xy[2] + dx, xy[3] + dy)
+        }
+        print line
+      }
+      printf "\n"
+    }
+  }' scenes/default.toml >> "$lesson"
+
+echo "== run: the default dynamic five-bar case (scenes/default.toml, fivebar/smooth, dynamic)"
+run_cmd="$bin run scenes/default.toml --mechanism fivebar --case smooth --behaviour dynamic --quiet --json $work/run.json"
+$run_cmd
+sim_s=$(sed -n 's/.*"time_s": *\([0-9.eE+-]*\).*/\1/p' "$work/run.json" | head -1)
+echo "simulated time: $sim_s s"
+hyperfine --warmup 2 --runs "$runs" --export-json "$work/run_h.json" "$run_cmd"
+mean=$(sed -n 's/.*"mean": *\([0-9.eE+-]*\).*/\1/p' "$work/run_h.json" | head -1)
+min=$(sed -n 's/.*"min": *\([0-9.eE+-]*\).*/\1/p' "$work/run_h.json" | head -1)
+awk -v s="$sim_s" -v m="$mean" -v lo="$min" \
+  'BEGIN { printf "run: %.1f x real time (mean %.1f ms), %.1f x at the fastest run (%.1f ms)\n", s / m, 1e3 * m, s / lo, 1e3 * lo }'
+
+echo "== check: a lesson of $n cases"
+holds=$("$bin" check "$lesson" | grep -c " holds: " || true)
+echo "claims that hold: $holds of $n"
+hyperfine --warmup 1 --runs "$runs" -i --export-json "$work/check_h.json" "$bin check $lesson"
+mean=$(sed -n 's/.*"mean": *\([0-9.eE+-]*\).*/\1/p' "$work/check_h.json" | head -1)
+awk -v m="$mean" -v n="$n" 'BEGIN { printf "check: %.2f s for %d cases (%.2f ms a case)\n", m, n, 1e3 * m / n }'
