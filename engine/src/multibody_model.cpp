@@ -200,7 +200,8 @@ class ContactFreeWorld : public btMultiBodyDynamicsWorld {
                    btCollisionConfiguration* config)
       : btMultiBodyDynamicsWorld(dispatcher, broadphase, solver, config), solver_(solver) {}
 
-  void StepWithoutCollisions(btScalar dt) {
+  // solve: some constraint makes rows this step (without any, Bullet's solver changes nothing).
+  void StepWithoutCollisions(btScalar dt, bool solve) {
     btContactSolverInfo& info = getSolverInfo();
     info.m_timeStep = dt;
     // solveConstraints, first half (solveExternalForces): the unconstrained velocities. Its forwardKinematics
@@ -219,8 +220,10 @@ class ContactFreeWorld : public btMultiBodyDynamicsWorld {
       body->clearForcesAndTorques();
     }
     // Second half (the island's solve, solveInternalConstraints): the constraint impulses.
-    solver_->SolveRecorded(info, getDispatcher());
-    solver_->allSolved(info, nullptr);
+    if (solve) {
+      solver_->SolveRecorded(info, getDispatcher());
+      solver_->allSolved(info, nullptr);
+    }
     for (int i = 0; i < m_multiBodies.size(); ++i) m_multiBodies[i]->processDeltaVeeMultiDof2();
     // integrateTransforms: the joint positions.
     for (int i = 0; i < m_multiBodies.size(); ++i) m_multiBodies[i]->stepPositionsMultiDof(dt);
@@ -430,7 +433,12 @@ struct MultibodyModel::World {
   // Bullet's whole pipeline has recorded the solver's group (the same step, see ContactFreeWorld).
   void BulletStep() {
     if (contact_free) {
-      world.StepWithoutCollisions(dt);
+      // Rows this step: the loop closure's and the motors' always, a stop's while its joint is on or beyond
+      // a bound (MarkLimitRows: Bullet's own test).
+      const int stops = (limits[0] != nullptr) + (limits[1] != nullptr);
+      bool rows = static_cast<int>(constraints.size()) > stops;
+      for (const auto& r : limit_rows) rows = rows || r[0] || r[1];
+      world.StepWithoutCollisions(dt, rows);
     } else if (may_skip_collisions) {
       solver.StartRecording();
       world.stepSimulation(dt, 0, dt);
