@@ -48,14 +48,16 @@ $run_cmd
 sim_s=$(sed -n 's/.*"time_s": *\([0-9.eE+-]*\).*/\1/p' "$work/run.json" | head -1)
 echo "simulated time: $sim_s s"
 hyperfine --warmup 2 --runs "$runs" --export-json "$work/run_h.json" "$run_cmd"
-mean=$(sed -n 's/.*"mean": *\([0-9.eE+-]*\).*/\1/p' "$work/run_h.json" | head -1)
-min=$(sed -n 's/.*"min": *\([0-9.eE+-]*\).*/\1/p' "$work/run_h.json" | head -1)
-awk -v s="$sim_s" -v m="$mean" -v lo="$min" \
-  'BEGIN { printf "run: %.1f x real time (mean %.1f ms), %.1f x at the fastest run (%.1f ms)\n", s / m, 1e3 * m, s / lo, 1e3 * lo }'
+field() { sed -n "s/.*\"$1\": *\([0-9.eE+-]*\).*/\1/p" "$2" | head -1; }
+mean=$(field mean "$work/run_h.json") min=$(field min "$work/run_h.json")
+user=$(field user "$work/run_h.json") sys=$(field system "$work/run_h.json")
+awk -v s="$sim_s" -v m="$mean" -v lo="$min" -v u="$user" -v k="$sys" \
+  'BEGIN { printf "run: %.1f x real time (mean %.1f ms), %.1f x at the fastest run (%.1f ms); %.1f x of its CPU time (user + system %.1f ms: the figure on a machine with a core to spare)\n", s / m, 1e3 * m, s / lo, 1e3 * lo, s / (u + k), 1e3 * (u + k) }'
 
 echo "== check: a lesson of $n cases"
 holds=$("$bin" check "$lesson" | grep -c " holds: " || true)
 echo "claims that hold: $holds of $n"
 hyperfine --warmup 1 --runs "$runs" -i --export-json "$work/check_h.json" "$bin check $lesson"
-mean=$(sed -n 's/.*"mean": *\([0-9.eE+-]*\).*/\1/p' "$work/check_h.json" | head -1)
-awk -v m="$mean" -v n="$n" 'BEGIN { printf "check: %.2f s for %d cases (%.2f ms a case)\n", m, n, 1e3 * m / n }'
+mean=$(field mean "$work/check_h.json") user=$(field user "$work/check_h.json") sys=$(field system "$work/check_h.json")
+awk -v m="$mean" -v n="$n" -v u="$user" -v k="$sys" \
+  'BEGIN { printf "check: %.2f s for %d cases (%.2f ms a case); CPU time user + system %.2f s\n", m, n, 1e3 * m / n, u + k }'
