@@ -38,10 +38,21 @@ std::string ModeName(MechanismKind k, const engine::Mode& m) {
          (m.assembly > 0 ? "+1" : "-1");
 }
 
+// A cell definer not computed yet (definers lie in [0, 1]).
+constexpr double kNotYet = -3.0;
+
+// Every sign of a mode (posture, working mode, assembly mode) as one index.
+int ModeKey(const engine::Mode& m) {
+  return (m.posture > 0 ? 1 : 0) | (m.working.s1 > 0 ? 2 : 0) | (m.working.s2 > 0 ? 4 : 0) | (m.assembly > 0 ? 8 : 0);
+}
+
 class Checker {
  public:
-  Checker(const MechanismSetup& setup, const StudyCase& c, const mech::WorkspaceMap& map)
-      : setup_(setup), case_(c), kind_(c.mechanism), map_(map) {
+  // definers: the cells' active definers per mode (ModeKey), kNotYet until computed; shared by the checks
+  // of one lesson (they depend on the mechanism's setup, the mode and the cell only).
+  Checker(const MechanismSetup& setup, const StudyCase& c, const mech::WorkspaceMap& map,
+          std::array<std::vector<double>, kModeKeys>& definers)
+      : setup_(setup), case_(c), kind_(c.mechanism), map_(map), definers_(definers) {
     for (const auto& o : c.obstacles) obstacles_.push_back({o.p_WC, o.radius});
   }
 
@@ -90,7 +101,11 @@ class Checker {
       for (const auto& o : obstacles_) {
         if ((p - o.center_W).norm() + half_diag <= o.radius) return v;
       }
-      if (const auto d = Definer(p, m)) v = *d;
+      std::vector<double>& memo = definers_[static_cast<std::size_t>(ModeKey(m))];
+      if (memo.empty()) memo.assign(static_cast<std::size_t>(map_.Cells()), kNotYet);
+      double& d = memo[static_cast<std::size_t>(k)];
+      if (d == kNotYet) d = Definer(p, m).value_or(-1.0);  // -1: unreachable in m
+      v = d;
       return v;
     };
     // Dijkstra on the bottleneck: the cell with the largest path minimum first.
@@ -222,6 +237,7 @@ class Checker {
   MechanismKind kind_;
   std::vector<mech::CircleObstacle> obstacles_;
   const mech::WorkspaceMap& map_;
+  std::array<std::vector<double>, kModeKeys>& definers_;
 };
 
 }  // namespace
@@ -236,7 +252,7 @@ CaseCheck LessonChecker::Check(const StudyCase& c) {
     const auto& l = setup.params.linkage;
     map = std::make_unique<mech::WorkspaceMap>(mech::ComputeMap(l, mech::DefaultBox(l), kCheckGrid, kCheckGrid));
   }
-  return Checker(setup, c, *map).Run();
+  return Checker(setup, c, *map, definers_[c.mechanism == MechanismKind::kSerial ? 0 : 1]).Run();
 }
 
 CaseCheck CheckCase(const Scene& scene, const StudyCase& c) { return LessonChecker(scene).Check(c); }

@@ -38,8 +38,10 @@ struct CaseCheck {
 CaseCheck CheckCase(const Scene& scene, const StudyCase& c);
 
 /// Checks cases of one scene in turn, as CheckCase does, computing each mechanism's map once, for its first
-/// case: the map depends on the scene's setup of the mechanism only, which all its cases share (a lesson of
-/// a thousand cases then costs a thousand queries, not a thousand maps). The scene must outlive it.
+/// case, and each map cell's definer in a mode once, for the first path that needs it: both depend on the
+/// scene's setup of the mechanism only, which all its cases share (a lesson of a thousand cases then costs a
+/// thousand queries, not a thousand maps). The scene must outlive it.
+inline constexpr int kModeKeys = 16;  ///< sign combinations of a mode (posture, working mode, assembly mode)
 class LessonChecker {
  public:
   explicit LessonChecker(const Scene& scene);
@@ -51,6 +53,8 @@ class LessonChecker {
  private:
   const Scene& scene_;
   std::array<std::unique_ptr<mechanisms::WorkspaceMap>, 2> maps_;  // serial, five-bar; computed when first needed
+  // Per mechanism and mode (its signs, kModeKeys of them), the map cells' definers, computed as paths need them.
+  std::array<std::array<std::vector<double>, kModeKeys>, 2> definers_;
 };
 
 /// Checks every case of the scene, in file order.
