@@ -116,6 +116,38 @@ class JointStop : public btMultiBodyJointLimitConstraint {
   }
 };
 
+// The five-bar's loop closure at E: btMultiBodyPoint2Point between two multibodies, its rows made as Bullet
+// 3.24 makes them (the same three rows, normals, position errors and bounds, filled by the same call), with
+// the two pivots in the world found once for the three rows instead of once per row (each is a walk up the
+// leg, the same arithmetic every time).
+class LoopClosure : public btMultiBodyPoint2Point {
+ public:
+  using btMultiBodyPoint2Point::btMultiBodyPoint2Point;
+  void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
+                            const btContactSolverInfo& info) override {
+    const btVector3 pivot_a = m_bodyA->localPosToWorld(m_linkA, m_pivotInA);
+    const btVector3 pivot_b = m_bodyB->localPosToWorld(m_linkB, m_pivotInB);
+    for (int i = 0; i < 3; ++i) {
+      btMultiBodySolverConstraint& row = rows.expandNonInitializing();
+      row.m_orgConstraint = this;
+      row.m_orgDofIndex = i;
+      row.m_relpos1CrossNormal.setValue(0, 0, 0);
+      row.m_contactNormal1.setValue(0, 0, 0);
+      row.m_relpos2CrossNormal.setValue(0, 0, 0);
+      row.m_contactNormal2.setValue(0, 0, 0);
+      row.m_angularComponentA.setValue(0, 0, 0);
+      row.m_angularComponentB.setValue(0, 0, 0);
+      row.m_solverBodyIdA = data.m_fixedBodyId;
+      row.m_solverBodyIdB = data.m_fixedBodyId;
+      btVector3 normal(0, 0, 0);
+      normal[i] = -1;
+      const btScalar error = (pivot_a - pivot_b).dot(normal);
+      fillMultiBodyConstraint(row, data, nullptr, nullptr, btVector3(0, 0, 0), normal, pivot_a, pivot_b, error, info,
+                              -m_maxAppliedImpulse, m_maxAppliedImpulse);
+    }
+  }
+};
+
 // Bullet's collision dispatcher and broadphase, counting their passes (a test hook: a step that cannot
 // collide does none).
 class CountingDispatcher : public btCollisionDispatcher {
@@ -498,8 +530,7 @@ MultibodyModel::MultibodyModel(const SimulationParams& p)
     w.tip_offset = {0.5 * fb.l3, 0.5 * fb.l4};
     w.mass = m;
     w.length = {fb.l1, fb.l2, fb.l3, fb.l4};
-    auto loop = std::make_unique<btMultiBodyPoint2Point>(leg1, 1, leg2, 1, btVector3(0.5 * fb.l3, 0, 0),
-                                                         btVector3(0.5 * fb.l4, 0, 0));
+    auto loop = std::make_unique<LoopClosure>(leg1, 1, leg2, 1, btVector3(0.5 * fb.l3, 0, 0), btVector3(0.5 * fb.l4, 0, 0));
     loop->setMaxAppliedImpulse(kUnboundedImpulse);
     w.AddConstraint(std::move(loop));
     limits = fb.limits;
