@@ -47,7 +47,7 @@ run_cmd="$bin run scenes/default.toml --mechanism fivebar --case smooth --behavi
 $run_cmd
 sim_s=$(sed -n 's/.*"time_s": *\([0-9.eE+-]*\).*/\1/p' "$work/run.json" | head -1)
 echo "simulated time: $sim_s s"
-hyperfine --warmup 2 --runs "$runs" --export-json "$work/run_h.json" "$run_cmd"
+hyperfine -N --warmup 2 --runs "$runs" --export-json "$work/run_h.json" "$run_cmd"
 field() { sed -n "s/.*\"$1\": *\([0-9.eE+-]*\).*/\1/p" "$2" | head -1; }
 mean=$(field mean "$work/run_h.json") min=$(field min "$work/run_h.json")
 user=$(field user "$work/run_h.json") sys=$(field system "$work/run_h.json")
@@ -57,7 +57,7 @@ awk -v s="$sim_s" -v m="$mean" -v lo="$min" -v u="$user" -v k="$sys" \
 echo "== check: a lesson of $n cases"
 holds=$("$bin" check "$lesson" | grep -c " holds: " || true)
 echo "claims that hold: $holds of $n"
-hyperfine --warmup 1 --runs "$runs" -i --export-json "$work/check_h.json" "$bin check $lesson"
+hyperfine -N --warmup 1 --runs "$runs" -i --export-json "$work/check_h.json" "$bin check $lesson"
 mean=$(field mean "$work/check_h.json") user=$(field user "$work/check_h.json") sys=$(field system "$work/check_h.json")
 awk -v m="$mean" -v n="$n" -v u="$user" -v k="$sys" \
   'BEGIN { printf "check: %.2f s for %d cases (%.2f ms a case); CPU time user + system %.2f s\n", m, n, 1e3 * m / n, u + k }'
