@@ -469,6 +469,19 @@ class Checker {
 
 }  // namespace
 
+struct LessonChecker::Impl {
+  explicit Impl(const Scene& s) : scene(s), cache(s) {}
+  const Scene& scene;
+  CheckCache cache;
+};
+
+LessonChecker::LessonChecker(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
+LessonChecker::~LessonChecker() = default;
+
+CaseCheck LessonChecker::Check(const StudyCase& c) {
+  return Checker(impl_->cache, impl_->scene.Setup(c.mechanism), c).Run();
+}
+
 CaseCheck CheckCase(const Scene& scene, const StudyCase& c) {
   CheckCache cache(scene);
   return Checker(cache, scene.Setup(c.mechanism), c).Run();

@@ -16,6 +16,7 @@
 ///                or the named waypoint, reached in the start mode) a path to the target in the new mode.
 /// Paths run in one aspect (singularity-free, within the stops; five-bar: in the mode's assembly mode).
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -36,7 +37,24 @@ struct CaseCheck {
 
 /// Checks one case of the scene. Allocates (maps of kCheckGrid cells); never throws for a valid scene.
 CaseCheck CheckCase(const Scene& scene, const StudyCase& c);
-/// Checks the cases given (of scene), in that order, sharing the maps and trees.
+/// Checks cases of one scene in turn, as CheckCase does, sharing what depends on the scene's setup only: each
+/// mechanism's map, each mode's cell definers, each (mode, obstacles) bottleneck tree and the same-aspect
+/// answers. The same verdicts and evidence, word for word, as a fresh CheckCase of each case. The scene must
+/// outlive it.
+class LessonChecker {
+ public:
+  explicit LessonChecker(const Scene& scene);
+  ~LessonChecker();
+  LessonChecker(const LessonChecker&) = delete;
+  LessonChecker& operator=(const LessonChecker&) = delete;
+  CaseCheck Check(const StudyCase& c);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Checks the cases given (of scene), in that order, sharing the maps and trees (two threads for many cases).
 std::vector<CaseCheck> CheckCases(const Scene& scene, const std::vector<const StudyCase*>& cases);
 /// Checks every case of the scene, in file order.
 std::vector<CaseCheck> CheckScene(const Scene& scene);
