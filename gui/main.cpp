@@ -13,6 +13,8 @@
 #include <fstream>
 #include <iostream>
 #include <stdexcept>
+#include <chrono>
+#include <thread>
 
 #include "kinhaptics/gui/gui.h"
 #include "kinhaptics/cli/cli.h"
@@ -34,6 +36,20 @@ int RunHeadlessInstead(const char* why) {
   std::printf("kinhaptics: no display (%s); running the default study case headless instead\n", why);
   std::fflush(stdout);
   return scenes::RunDefaultCaseHeadless(std::cout);
+}
+
+// A test hook: $KINHAPTICS_GUI_FRAME_HZ (1 to 240) caps the graphics rate by sleeping at the end of each
+// frame, standing in for a weak GPU or a busy machine (0 or unset: no cap).
+double FrameCapSeconds() {
+  const char* v = std::getenv("KINHAPTICS_GUI_FRAME_HZ");
+  if (v == nullptr || *v == '\0') return 0;
+  char* end = nullptr;
+  const double hz = std::strtod(v, &end);
+  if (end == v || *end != '\0' || !(hz >= 1 && hz <= 240)) {
+    std::fprintf(stderr, "kinhaptics: KINHAPTICS_GUI_FRAME_HZ: expected 1 to 240, got '%s'; not capped\n", v);
+    return 0;
+  }
+  return 1.0 / hz;
 }
 
 }  // namespace
@@ -105,8 +121,10 @@ int RunGui(const cli::GuiOptions& options) {
     if (!script.empty()) app.SetScript(std::move(script));
     int frames_after_script = 0;
 
+    const double frame_cap_s = FrameCapSeconds();
     // Main loop
     while (exit_code == cli::kExitOk && !glfwWindowShouldClose(window)) {
+      const double frame_start_s = glfwGetTime();
       glfwPollEvents();
 
       // Start the Dear ImGui frame
@@ -136,6 +154,10 @@ int RunGui(const cli::GuiOptions& options) {
         break;
       }
       glfwSwapBuffers(window);
+      if (frame_cap_s > 0) {
+        const double left = frame_start_s + frame_cap_s - glfwGetTime();
+        if (left > 0) std::this_thread::sleep_for(std::chrono::duration<double>(left));
+      }
     }
     renderer.Shutdown();
   }

@@ -154,9 +154,7 @@ struct App::ScriptHost final : ScriptTarget {
   explicit ScriptHost(App& a) : app(a) {}
   App& app;
 
-  ScriptPointer pointer() const override { return app.pointer_; }
-  void SetPointer(const ScriptPointer& p) override { app.pointer_ = p; }
-  void SetCaught(int m) override { app.caught_ = m; }
+  void PointerKnot(const ScriptKnot& k) override { app.SendScriptKnot(k); }
   Eigen::Vector2d EndEffector(int m) const override { return app.session_.side(m).snap.step.p_WE; }
   void Key(char k) override { app.Key(k); }
   void RotateView(double dx_px, double dy_px) override {
@@ -273,9 +271,16 @@ void App::HandleKeys() {
 }
 
 void App::UpdatePointerDevice() {
-  // The pointer drives the mouse device of the mechanism it is over; the other one is released.
+  // A script gives the devices its path itself (SendScriptKnot); in screenshot mode nothing else moves them.
+  if (!ScriptDone() || !options_.use_mouse) return;
+  // The pointer drives the mouse device of the mechanism it is over; the other one is released. Each frame's
+  // point is a knot a little more than the longest recent frame interval ahead of the device's clock, so that
+  // the loop glides between frames instead of jumping at each (mouse_device.h).
+  const double interval = *std::max_element(frame_intervals_.begin(), frame_intervals_.end());
+  const double delay = std::clamp(1.25 * interval, kLiveDelayMin, kLiveDelayMax);
   for (auto& sp : session_.sides()) {
     Side& s = *sp;
+    s.mouse->SetLiveDelay(delay);
     const bool here = pointer_.valid && pointer_.mechanism == s.index;
     const bool held = here && caught_ == s.index && pointer_.pressed;
     if (here) {
@@ -284,6 +289,69 @@ void App::UpdatePointerDevice() {
       s.mouse->SetCursor(s.snap.p_WProxy, false);
     }
   }
+}
+
+void App::SetScript(std::vector<ScriptStep> steps) {
+  script_.Load(std::move(steps));
+  script_.SetLookahead(kScriptLookahead);
+  script_.SetMargin(kScriptMargin);
+  script_used_ = true;
+  script_clock_ = 0;
+  for (int m = 0; m < 2; ++m) {
+    script_mouse_[static_cast<std::size_t>(m)] = session_.side(m).mouse.get();
+    script_base_[static_cast<std::size_t>(m)] = session_.side(m).mouse->Now();
+  }
+}
+
+double App::ScriptClock(double now_s) {
+  // A scene load makes new mouse devices (clocks from 0): the script's time goes on from where it was, and
+  // the knots still ahead go to the new device.
+  for (int m = 0; m < 2; ++m) {
+    const auto i = static_cast<std::size_t>(m);
+    const haptics::MouseDevice* mouse = session_.side(m).mouse.get();
+    if (mouse == script_mouse_[i]) continue;
+    script_mouse_[i] = mouse;
+    script_base_[i] = mouse->Now() - script_clock_;
+    for (const ScriptKnot& k : script_sent_) {
+      if (k.t >= script_clock_ && k.pointer.mechanism == m) PushKnot(m, k.t, k.pointer, k.glide);
+    }
+  }
+  // The clock is the device clock of the mechanism the pointer is on (the one a trial is timed on), or of
+  // the other while a stylus holds that one; never backwards.
+  int ref = script_pointer_mechanism_ >= 0 ? script_pointer_mechanism_ : kSerial;
+  if (session_.side(ref).snap.device != haptics::DeviceKind::kMouse) ref = 1 - ref;
+  double t = session_.side(ref).mouse->Now() - script_base_[static_cast<std::size_t>(ref)];
+  if (session_.side(ref).snap.device != haptics::DeviceKind::kMouse) t = script_clock_ + (now_s - last_now_s_);
+  script_clock_ = std::max(script_clock_, t);
+  while (!script_sent_.empty() && script_sent_.front().t < script_clock_ - 1.0) script_sent_.pop_front();
+  return script_clock_;
+}
+
+void App::PushKnot(int m, double t, const ScriptPointer& p, bool glide) {
+  haptics::PointerKnot k;
+  k.t = script_base_[static_cast<std::size_t>(m)] + t;
+  k.p_W = p.p_W;
+  k.button = p.valid && p.pressed;
+  k.glide = glide;
+  session_.side(m).mouse->PushKnot(k);
+}
+
+void App::SendScriptKnot(const ScriptKnot& k) {
+  const int m = k.pointer.mechanism;
+  if (m < 0 || m > 1) return;
+  // Onto the other mechanism: the one it leaves is let go where it was.
+  if (script_pointer_mechanism_ >= 0 && script_pointer_mechanism_ != m) {
+    ScriptPointer left = script_last_;
+    left.pressed = false;
+    PushKnot(script_pointer_mechanism_, k.t, left, false);
+    // The two loops' clocks drift apart (each skips the deadlines it misses): the script's time is m's
+    // device clock from now on, as it was the other's until now.
+    script_base_[static_cast<std::size_t>(m)] = session_.side(m).mouse->Now() - script_clock_;
+  }
+  PushKnot(m, k.t, k.pointer, k.glide);
+  script_sent_.push_back(k);
+  script_pointer_mechanism_ = m;
+  script_last_ = k.pointer;
 }
 
 void App::UpdateTrajectories() {
@@ -298,47 +366,84 @@ void App::UpdateTrajectories() {
 }
 
 void App::UpdateEvaluation() {
-  Evaluation& ev = *eval_;
   if (session_.current_case() < 0) return;
   const scenes::StudyCase& c = session_.scene().cases[static_cast<std::size_t>(session_.current_case())];
-  const int m = mech::Index(c.mechanism);
-  const Side& s = session_.side(m);
-  const haptics::Snapshot& snap = s.snap;
-  const Eigen::Vector2d p = snap.step.p_WE;
+  const Side& s = session_.side(mech::Index(c.mechanism));
+  // Every tick of the loop since the last frame, so that a trial's start, end and time are the ticks' (to the
+  // servo period), whatever the frame rate. Without a trace (a loop nobody ticks) the frame's snapshot.
+  tick_snap_ = s.snap;
+  if (s.ticks.empty()) {
+    haptics::TickSample t;
+    t.tick = s.snap.tick;
+    t.time = s.snap.step.time;
+    t.p_WE = s.snap.step.p_WE;
+    t.definer = s.snap.step.definer;
+    t.engaged = s.snap.engaged;
+    t.f_D_command = s.snap.f_D_command;
+    t.f_D_sent = s.snap.f_D_sent;
+    t.c_rendered = s.snap.friction_fit.c_rendered;
+    t.obstacle_contact = s.snap.step.obstacle_contact;
+    t.obstacle_penetration = s.snap.step.obstacle_penetration;
+    t.device = s.snap.device;
+    t.force_feedback = s.snap.force_feedback;
+    t.compare = s.snap.compare;
+    t.ghost_p_WE = s.snap.ghost.p_WE;
+    t.ghost_definer = s.snap.ghost.definer;
+    t.ghost_force = s.snap.ghost.ForceOnProxy().norm();
+    if (t.tick != last_evaluated_tick_) EvaluateTick(c, s, t);
+    return;
+  }
+  for (const haptics::TickSample& t : s.ticks) EvaluateTick(c, s, t);
+}
+
+void App::EvaluateTick(const scenes::StudyCase& c, const Side& s, const haptics::TickSample& t) {
+  Evaluation& ev = *eval_;
+  last_evaluated_tick_ = t.tick;
+  // The recorder reads a snapshot: this tick's figures in the frame's copy.
+  haptics::Snapshot& snap = tick_snap_;
+  snap.step.time = t.time;
+  snap.step.p_WE = t.p_WE;
+  snap.step.definer = t.definer;
+  snap.engaged = t.engaged;
+  snap.f_D_command = t.f_D_command;
+  snap.f_D_sent = t.f_D_sent;
+  snap.friction_fit.c_rendered = t.c_rendered;
+  snap.step.obstacle_contact = t.obstacle_contact;
+  snap.step.obstacle_penetration = t.obstacle_penetration;
+  const Eigen::Vector2d p = t.p_WE;
   if (!ev.running) {
-    if (snap.engaged && (p - c.p_WOrigin).norm() <= c.catch_radius) {
+    if (t.engaged && (p - c.p_WOrigin).norm() <= c.catch_radius) {
       ev.running = true;
       ev.abandoned.clear();
-      ev.recorder.Start(snap.step.time, p);
+      ev.recorder.Start(t.time, p);
       ev.current = Trial{};
       static_cast<scenes::TrialMetrics&>(ev.current) = ev.recorder.metrics();
       ev.current.case_name = c.name;
       ev.current.mechanism = c.mechanism;
-      ev.current.device = snap.device;
-      ev.current.force_feedback = snap.force_feedback;
+      ev.current.device = t.device;
+      ev.current.force_feedback = t.force_feedback;
       ev.current.behaviour = s.params.behaviour;
-      UpdateCompareTrial(s, CompareTrialStep::kStart);
+      UpdateCompareTrial(t, CompareTrialStep::kStart);
     }
     return;
   }
-  Trial& t = ev.current;
-  // One sample a frame: it stands for the simulated time since the last frame's.
-  ev.recorder.Add(snap, ev.recorder.SinceLast(snap.step.time), snap.step.obstacle_penetration);
-  static_cast<scenes::TrialMetrics&>(t) = ev.recorder.metrics();
-  if (t.obstacle_penetration_max_m > scenes::kObstacleTolerance) {
-    RecordTrial(t);  // E went into an obstacle: recorded as not reached
+  Trial& tr = ev.current;
+  ev.recorder.Add(snap, ev.recorder.SinceLast(t.time), t.obstacle_penetration);
+  static_cast<scenes::TrialMetrics&>(tr) = ev.recorder.metrics();
+  if (tr.obstacle_penetration_max_m > scenes::kObstacleTolerance) {
+    RecordTrial(tr);  // E went into an obstacle: recorded as not reached
     ev.running = false;
   } else if ((p - c.p_WTarget).norm() <= c.catch_radius) {
-    t.reached = true;
-    RecordTrial(t);
-    UpdateCompareTrial(s, CompareTrialStep::kEnd);
+    tr.reached = true;
+    RecordTrial(tr);
+    UpdateCompareTrial(t, CompareTrialStep::kEnd);
     ev.running = false;
-  } else if (!snap.engaged) {
-    RecordTrial(t);  // let go before the target: recorded as not reached
-    UpdateCompareTrial(s, CompareTrialStep::kEnd);
+  } else if (!t.engaged) {
+    RecordTrial(tr);  // let go before the target: recorded as not reached
+    UpdateCompareTrial(t, CompareTrialStep::kEnd);
     ev.running = false;
   } else {
-    UpdateCompareTrial(s, CompareTrialStep::kUpdate);
+    UpdateCompareTrial(t, CompareTrialStep::kUpdate);
   }
 }
 
@@ -649,7 +754,11 @@ void App::BuildFrame(double now_s) {
 void App::NewFrame(double now_s) {
   const ImGuiIO& io = ImGui::GetIO();
   const double dt = now_s - last_now_s_;
-  if (frame_index_ > 0 && dt > 0) graphics_rate_hz_ = 0.9 * graphics_rate_hz_ + 0.1 / dt;
+  if (frame_index_ > 0 && dt > 0) {
+    graphics_rate_hz_ = graphics_rate_hz_ > 0 ? 0.9 * graphics_rate_hz_ + 0.1 / dt : 1.0 / dt;
+    frame_intervals_[static_cast<std::size_t>(frame_index_) % frame_intervals_.size()] = dt;
+  }
+  if (frame_index_ == 0) first_now_s_ = now_s;
   last_now_s_ = now_s;
   session_.SetNow(now_s);
   frame_.view = {0, 0, std::max(64.0, io.DisplaySize.x - (show_panels_ ? panel_width_ : 0.0)),
@@ -669,9 +778,18 @@ void App::NewFrame(double now_s) {
 }
 
 void App::Input(double now_s) {
+  // The script's clock first, then the ticks: every tick up to the clock is evaluated before a step due at
+  // it runs (a case change ends the trial it interrupts after its last tick, not after the last frame's).
+  const double script_t = script_used_ ? ScriptClock(now_s) : 0;
   session_.ReadSnapshots();
+  UpdateEvaluation();
   ScriptHost host(*this);
-  script_.Step(now_s, frame_index_, host);
+  if (script_used_) {
+    script_.Step(script_t, frame_index_, host);
+    // The pointer as the devices have it now (the knots ahead are not shown before their time).
+    pointer_ = script_.PointerAt(script_t);
+    caught_ = pointer_.valid && pointer_.pressed ? pointer_.mechanism : -1;
+  }
   HandleMouse();
   HandleKeys();
   UpdatePointerDevice();
@@ -679,7 +797,6 @@ void App::Input(double now_s) {
 
 void App::Update(double now_s) {
   UpdateTrajectories();
-  UpdateEvaluation();
   UpdateMaps(now_s);
 }
 

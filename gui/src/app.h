@@ -78,7 +78,7 @@ class App {
   const FrameGeometry& frame() const { return frame_; }
 
   /// Replays a script from the next frame on.
-  void SetScript(std::vector<ScriptStep> steps) { script_.Load(std::move(steps)); }
+  void SetScript(std::vector<ScriptStep> steps);
   /// True when no script is loaded or it has run to its end.
   bool ScriptDone() const { return script_.Done(); }
 
@@ -124,8 +124,8 @@ class App {
 
   // The frame's pieces, in BuildFrame's order.
   void NewFrame(double now_s);     ///< timing, the view's rectangle, the start view for the display's size
-  void Input(double now_s);        ///< snapshots in; the script, or the mouse and the keys; the pointer's device
-  void Update(double now_s);       ///< trajectories, the trial being timed, the maps
+  void Input(double now_s);        ///< the script clock, snapshots and ticks in, the trial timed; the script, or the mouse and the keys; the pointer's device
+  void Update(double now_s);       ///< trajectories, the maps
   void BuildView();                ///< the 3-D geometry for the renderer, the cursor, the view's overlays
   void EndFrame(double now_s, std::chrono::steady_clock::time_point build_start);  ///< commands out, build time
   // The script player's target: the App's pointer, view, panels and parameters (app.cpp).
@@ -134,6 +134,9 @@ class App {
   void HandleKeys();
   void UpdatePointerDevice();
   void UpdateEvaluation();
+  void EvaluateTick(const scenes::StudyCase& c, const Side& s, const haptics::TickSample& t);
+  haptics::Snapshot tick_snap_;           ///< the evaluation's scratch: a tick's figures in a snapshot
+  std::uint64_t last_evaluated_tick_ = ~std::uint64_t{0};
   void UpdateTrajectories();
   void UpdateMaps(double now_s);
   void BuildGeometry();
@@ -150,7 +153,7 @@ class App {
   enum class CompareTrialStep { kStart, kUpdate, kEnd };
   void DrawCompareGhost(const Side& s);
   void DrawCompareLabel(const Side& s, ImDrawList* dl);
-  void UpdateCompareTrial(const Side& s, CompareTrialStep step);
+  void UpdateCompareTrial(const haptics::TickSample& tick, CompareTrialStep step);
   nlohmann::json CompareStatus(const Side& s) const;
   // Helpers.
   double HoverDefiner(int m, const Eigen::Vector2d& p_W) const;
@@ -252,10 +255,24 @@ class App {
   Eigen::Vector2d last_mouse_px_ = Eigen::Vector2d::Zero();
 
   ScriptPlayer script_;
+  // The script's clock (script_player.h): the device clock of the pointer's mechanism since the script was
+  // set, each mechanism's device clock at that time, the knots given (for a scene load's new devices).
+  double ScriptClock(double now_s);
+  void SendScriptKnot(const ScriptKnot& k);
+  void PushKnot(int m, double t, const ScriptPointer& p, bool glide);
+  bool script_used_ = false;
+  double script_clock_ = 0;
+  std::array<double, 2> script_base_{};
+  std::array<const haptics::MouseDevice*, 2> script_mouse_{};
+  std::deque<ScriptKnot> script_sent_;
+  int script_pointer_mechanism_ = -1;
+  ScriptPointer script_last_;
+  std::array<double, 30> frame_intervals_{};  ///< the last frames' intervals [s] (the live pointer's delay)
 
   // Timing.
   int frame_index_ = 0;
   double last_now_s_ = 0;
+  double first_now_s_ = 0;
   std::vector<double> frame_build_times_;
   double graphics_rate_hz_ = 0;
 };

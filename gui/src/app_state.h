@@ -31,6 +31,14 @@ constexpr double kTrajectoryStep = 0.0015;
 constexpr std::size_t kTrajectoryMax = 20000;
 // A slider counts as resting this long after its last change [s] (the maps are then refined).
 constexpr double kSliderRestSeconds = 0.3;
+// The live pointer's knots lead the device clock by 1.25 x the longest of the last frames' intervals,
+// within these bounds [s] (mouse_device.h).
+constexpr double kLiveDelayMin = 0.02;
+constexpr double kLiveDelayMax = 0.25;
+// A script's pointer steps are played this far ahead of its clock, and a step run at the clock times what
+// follows from the clock this much on [s] (script_player.h): at 8 Hz of graphics a frame is 0.125 s.
+constexpr double kScriptLookahead = 0.5;
+constexpr double kScriptMargin = 0.02;
 // Frame-build samples kept for the status file and the rates panel.
 constexpr std::size_t kFrameTimesMax = 100000;
 // Background of a refused mode change's text under the mechanism (the screenshot checker looks for it).

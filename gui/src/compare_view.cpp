@@ -76,29 +76,29 @@ void App::DrawCompareLabel(const Side& s, ImDrawList* dl) {
               text);
 }
 
-void App::UpdateCompareTrial(const Side& s, CompareTrialStep step) {
+void App::UpdateCompareTrial(const haptics::TickSample& tick, CompareTrialStep step) {
   Evaluation& ev = *eval_;
-  const haptics::Snapshot& snap = s.snap;
   if (step == CompareTrialStep::kStart) {
-    ev.ghost_running = snap.compare;
+    ev.ghost_running = tick.compare;
     if (!ev.ghost_running) return;
     ev.ghost = ev.current;
     ev.ghost.behaviour = haptics::Other(ev.current.behaviour);
-    ev.ghost_recorder.Start(snap.step.time, snap.ghost.p_WE);  // the catch: the user's trial starts now too
+    ev.ghost.ghost = true;
+    ev.ghost_recorder.Start(tick.time, tick.ghost_p_WE);  // the catch: the user's trial starts now too
     ev.ghost_reached_s = -1;
     return;
   }
   if (!ev.ghost_running) return;
-  if (!snap.compare) {  // switched off mid-trial: its trial is not a whole one
+  if (!tick.compare) {  // switched off mid-trial: its trial is not a whole one
     ev.ghost_running = false;
     return;
   }
   Trial& t = ev.ghost;
   const scenes::StudyCase& c = session_.scene().cases[static_cast<std::size_t>(session_.current_case())];
-  const Eigen::Vector2d p = snap.ghost.p_WE;
+  const Eigen::Vector2d p = tick.ghost_p_WE;
   if (ev.ghost_reached_s < 0) {
     // What it would have sent: the ghost's force on the proxy.
-    ev.ghost_recorder.AddMotion(snap.step.time, p, snap.ghost.definer, snap.ghost.ForceOnProxy().norm());
+    ev.ghost_recorder.AddMotion(tick.time, p, tick.ghost_definer, tick.ghost_force);
     static_cast<scenes::TrialMetrics&>(t) = ev.ghost_recorder.metrics();
     if ((p - c.p_WTarget).norm() <= c.catch_radius) ev.ghost_reached_s = t.time_s;
   }

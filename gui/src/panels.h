@@ -19,8 +19,7 @@
 namespace kinhaptics::gui {
 
 /// A finished (or abandoned) trial of the evaluation (paper section 4.4): what, how, and the metrics a
-/// scenes::TrialRecorder took from the frames' snapshots (the GUI samples the loop once a frame; the runner
-/// every tick).
+/// scenes::TrialRecorder took from the loop's ticks (Session::Side::ticks: every tick, as the runner does).
 struct Trial : scenes::TrialMetrics {
   std::string case_name;
   mechanisms::MechanismKind mechanism = mechanisms::MechanismKind::kSerial;
@@ -28,6 +27,7 @@ struct Trial : scenes::TrialMetrics {
   bool force_feedback = true;
   engine::Behaviour behaviour = engine::Behaviour::kKinematic;
   bool reached = false;
+  bool ghost = false;  ///< the compare ghost's trial (the other behaviour from the same proxy), not the user's
 };
 
 

@@ -1,10 +1,21 @@
 #pragma once
-// The player of GUI scripts (script.h): runs the parsed steps against wall time, one call a frame, through a
+// The player of GUI scripts (script.h): runs the parsed steps on a script clock, one call a frame, through a
 // narrow interface to what a script moves (the pointer, the view, the panels, the scene and its parameters).
 // No ImGui here: the App is one target (app.cpp), a test's fake another (tests/gui/script_player_test.cpp).
+//
+// Timeline. Each step is due at a time of its own on the script's timeline, not at the frame that happens to
+// run it: a wait or a move lasts exactly its seconds from where the step before it was due, whatever the
+// frame rate. The pointer's steps (hover, move, release, and the waits between them) are played ahead of the
+// clock by the lookahead: each gives the target knots of the pointer's path at their own times (a move:
+// its start and its end), which the App forwards to the mouse devices' clocks, so that the servo loop
+// interpolates the same path tick for tick at 8 Hz or 60 Hz of graphics. Every other step (a key, a case, a
+// mode, a parameter, a catch, whose point is the end-effector at that time) runs once the clock has reached
+// its time, in the first frame after it; the timeline goes on from there (a late frame shifts what follows,
+// it never squeezes a move). `frames N` and `panels tour` count frames and go on from the frame they end in.
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <deque>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,14 +33,20 @@ struct ScriptPointer {
   bool pressed = false;
 };
 
+/// One knot of the script's pointer path: from time t [s] of the script clock on the pointer is `pointer`,
+/// reached in a straight line from the knot before (glide, same mechanism) or by a jump at t.
+struct ScriptKnot {
+  double t = 0;
+  ScriptPointer pointer;
+  bool glide = false;
+};
+
 /// What a script acts on. Mechanisms are indexed as in ScriptStep (mechanisms::Index of the kind).
 class ScriptTarget {
  public:
   virtual ~ScriptTarget() = default;
-  virtual ScriptPointer pointer() const = 0;
-  virtual void SetPointer(const ScriptPointer& p) = 0;
-  /// The mechanism being dragged, -1 none.
-  virtual void SetCaught(int m) = 0;
+  /// A knot of the pointer's path, given up to the lookahead before its time (in time order).
+  virtual void PointerKnot(const ScriptKnot& k) = 0;
   /// m's end-effector as the loop last reported it, in m's W [m].
   virtual Eigen::Vector2d EndEffector(int m) const = 0;
   /// A key press as the keyboard gives it (script.h: r t c l n h z).
@@ -55,22 +72,36 @@ class ScriptTarget {
 
 class ScriptPlayer {
  public:
-  /// Replays steps from the next Step on.
+  /// Replays steps from the next Step on; the script clock's time of the first Step is the timeline's 0.
   void Load(std::vector<ScriptStep> steps);
-  /// True when no script is loaded or it has run to its end.
-  bool Done() const { return pos_ >= steps_.size(); }
-  /// Runs every step due at wall time now_s [s] in frame frame_index (one call a frame): the instant steps
-  /// at once, a move, wait, frames or tour until its end.
+  /// How far ahead of the clock the pointer's steps are played [s] (0: at their time).
+  void SetLookahead(double seconds) { lookahead_s_ = seconds; }
+  /// How far after the clock a step that follows a step run at the clock is put at the least [s] (the time
+  /// the pointer's knots need to reach the devices).
+  void SetMargin(double seconds) { margin_s_ = seconds; }
+  /// True when no script is loaded, or every step has run and the clock has passed the pointer's last knot.
+  bool Done() const { return pos_ >= steps_.size() && now_s_ >= last_knot_s_; }
+  /// Runs every step due at script-clock time now_s [s] in frame frame_index (one call a frame).
   void Step(double now_s, int frame_index, ScriptTarget& target);
+  /// The pointer at script-clock time t [s] (what the knots given so far say).
+  ScriptPointer PointerAt(double t) const;
   /// The last step's error ("script line N: ..."), empty when none.
   const std::string& error() const { return error_; }
 
  private:
+  void Knot(double t, const ScriptPointer& p, bool glide, ScriptTarget& target);
+
   std::vector<ScriptStep> steps_;
   std::size_t pos_ = 0;
-  double step_start_s_ = -1;
-  int step_start_frame_ = 0;
-  Eigen::Vector2d move_from_W_ = Eigen::Vector2d::Zero();
+  bool started_ = false;
+  double due_s_ = 0;        // when the current step is due on the timeline
+  double now_s_ = 0;        // the clock at the last Step
+  double lookahead_s_ = 0;
+  double margin_s_ = 0;
+  int step_start_frame_ = -1;  // frames / tour: the frame they started in (-1: not started)
+  ScriptPointer pointer_;   // the pointer after the last knot given
+  double last_knot_s_ = -1e300;
+  std::deque<ScriptKnot> knots_;  // the knots given, for PointerAt (those long passed are dropped)
   std::string error_;
 };
 

@@ -165,6 +165,7 @@ void Session::StartLoops() {
     cfg.start_mode = s.mode;
     cfg.period = s.params.dt;
     cfg.force_feedback = force_feedback_;
+    cfg.tick_trace = true;  // the evaluation times trials tick by tick (ReadSnapshots)
     haptics::ServoDevices devices;
     devices.mouse = s.mouse.get();
     devices.stylus = stylus_found_ ? stylus_.get() : nullptr;
@@ -181,6 +182,9 @@ void Session::StartLoops() {
     s.loop->Tick();  // one tick so that the first snapshot exists before the thread runs
     s.snap = s.loop->last();
     s.have_snap = true;
+    s.ticks.clear();
+    s.rate_start_tick = s.snap.tick;
+    s.rate_start_s = -1;  // the first frame's time (ReadSnapshots)
     if (options_.start_servo_threads) {
       s.loop->Start(haply_here ? haptics::LoopClock::kDeviceScheduler : haptics::LoopClock::kOwnThread);
     }
@@ -304,13 +308,29 @@ std::string Session::StylusStatus() const {
 }
 
 std::array<double, 2> Session::ServoRates() const {
-  return {sides_[0]->snap.stats.rate_hz, sides_[1]->snap.stats.rate_hz};
+  std::array<double, 2> r{};
+  for (int m = 0; m < 2; ++m) {
+    const Side& s = *sides_[m];
+    // The loop's own figure once it has a whole second; before that, the ticks counted since the first frame.
+    r[static_cast<std::size_t>(m)] = s.snap.stats.rate_hz;
+    if (r[static_cast<std::size_t>(m)] <= 0 && s.rate_start_s >= 0 && now_s_ - s.rate_start_s > 0.05) {
+      r[static_cast<std::size_t>(m)] = static_cast<double>(s.snap.tick - s.rate_start_tick) / (now_s_ - s.rate_start_s);
+    }
+  }
+  return r;
 }
 
 void Session::ReadSnapshots() {
   for (auto& sp : sides_) {
     Side& s = *sp;
     if (s.loop->ReadSnapshot(&s.snap)) s.have_snap = true;
+    if (s.rate_start_s < 0) {
+      s.rate_start_s = now_s_;
+      s.rate_start_tick = s.snap.tick;
+    }
+    // Every tick since the last frame, oldest first (the evaluation times trials from these).
+    s.ticks.clear();
+    for (haptics::TickSample t; s.loop->ReadTickSample(&t);) s.ticks.push_back(t);
     if (s.snap.notice_count != s.seen_notices) {
       s.seen_notices = s.snap.notice_count;
       // A device that failed (the loop has zeroed its force and fallen back to the mouse) is said in the

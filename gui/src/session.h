@@ -108,7 +108,8 @@ class Session {
   engine::SimulationParams LoopParams(const Side& s) const;
   /// The stylus mapping of a side: the device's workspace over the side's map box (haptics::FitStylusMapping).
   haptics::WorkspaceMapping StylusMapping(const Side& s) const;
-  /// The servo loops' measured rates [Hz] (0 before the first second).
+  /// The servo loops' measured rates [Hz]: the loop's figure over its last whole second, and before its
+  /// first second the ticks since the first frame over the wall time since.
   std::array<double, 2> ServoRates() const;
 
   // State (the App's panels read it; the commands above change it).
@@ -169,6 +170,9 @@ struct Session::Side {
   std::unique_ptr<haptics::ServoLoop> loop;
   haptics::Snapshot snap;
   bool have_snap = false;
+  std::vector<haptics::TickSample> ticks;  // the loop's ticks since the last frame, oldest first
+  std::uint64_t rate_start_tick = 0;        // the servo rate before the loop's first whole second: ticks
+  double rate_start_s = -1;                 //   since the first frame's snapshot, over the wall time since
   MapLayers maps;
   std::vector<TrajectoryPoint> trajectory;
   std::uint32_t seen_notices = 0;

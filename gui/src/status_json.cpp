@@ -44,6 +44,9 @@ std::string App::StatusJson() const {
   };
   json j;
   j["frames"] = frame_index_;
+  j["graphics_rate_hz"] = graphics_rate_hz_;  // smoothed over the last frames
+  j["graphics_rate_mean_hz"] = frame_index_ > 1 && last_now_s_ > first_now_s_ ? (frame_index_ - 1) / (last_now_s_ - first_now_s_) : 0.0;
+  j["script_clock_s"] = script_clock_;
   j["scene"] = session_.scene().path;
   j["case"] = session_.current_case() >= 0 ? session_.scene().cases[static_cast<std::size_t>(session_.current_case())].name : "";
   j["case_mechanism"] = session_.current_case() >= 0 ? std::string(engine::ToString(session_.scene().cases[static_cast<std::size_t>(session_.current_case())].mechanism)) : "";
@@ -128,8 +131,14 @@ std::string App::StatusJson() const {
         {"mode_live", ModeJson(sp->IsSerial(), sp->snap.step.mode)},
         {"mode_refusal", sp->mode_refusal},
         {"map_recomputes", sp->maps.recomputes()},
-        {"servo_rate_hz", sp->snap.stats.rate_hz},
+        {"servo_rate_hz", session_.ServoRates()[static_cast<std::size_t>(sp->index)]},
         {"servo_ticks", sp->snap.stats.ticks},
+        {"servo_overruns", sp->snap.stats.overruns},
+        {"tick_trace_dropped", sp->snap.stats.trace_dropped},
+        {"pointer_late_knots", sp->mouse->late_knots()},
+        {"pointer_dropped_knots", sp->mouse->dropped_knots()},
+        {"behaviour", std::string(engine::ToString(sp->params.behaviour))},
+        {"device", std::string(haptics::ToString(sp->snap.device))},
         {"compare", CompareStatus(*sp)}};
   }
   j["mechanisms"] = mechs;

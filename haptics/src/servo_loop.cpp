@@ -123,6 +123,7 @@ ServoLoop::ServoLoop(const ServoLoopConfig& config, const ServoDevices& devices)
   snap_.params = sim_->params();
   snap_.force_feedback = force_feedback_;
   snapshots_ = std::make_unique<TripleBuffer<Snapshot>>(snap_);
+  if (config.tick_trace) trace_ = std::make_unique<SpscQueue<TickSample, 4096>>();
   devices_.mouse->SnapToCursor();
   safety_.SetEnvelope(EnvelopeOf(devices_.mouse->info(), config_.safety.peak_time));
   Refit();
@@ -144,6 +145,31 @@ bool ServoLoop::Send(const Command& c) {
 }
 
 bool ServoLoop::ReadSnapshot(Snapshot* out) { return snapshots_->Read(out); }
+
+bool ServoLoop::ReadTickSample(TickSample* out) { return trace_ != nullptr && trace_->Pop(out); }
+
+void ServoLoop::PushTickSample() {
+  TickSample t;
+  t.tick = snap_.tick;
+  t.time = snap_.step.time;
+  t.p_WE = snap_.step.p_WE;
+  t.definer = snap_.step.definer;
+  t.engaged = snap_.engaged;
+  t.f_D_command = snap_.f_D_command;
+  t.f_D_sent = snap_.f_D_sent;
+  t.c_rendered = snap_.friction_fit.c_rendered;
+  t.obstacle_contact = snap_.step.obstacle_contact;
+  t.obstacle_penetration = snap_.step.obstacle_penetration;
+  t.device = snap_.device;
+  t.force_feedback = snap_.force_feedback;
+  t.compare = snap_.compare;
+  if (snap_.compare) {
+    t.ghost_p_WE = snap_.ghost.p_WE;
+    t.ghost_definer = snap_.ghost.definer;
+    t.ghost_force = snap_.ghost.ForceOnProxy().norm();
+  }
+  if (!trace_->Push(t)) ++snap_.stats.trace_dropped;
+}
 
 Device* ServoLoop::DeviceFor(DeviceKind d) const {
   switch (d) {
@@ -384,6 +410,7 @@ void ServoLoop::Tick() {
   const std::uint64_t t1 = NowNs();
   tick_hist_->Add(static_cast<double>(t1 - t0) * 1e-9);
   RefreshStats();
+  if (trace_) PushTickSample();
   snapshots_->Write(snap_);
 }
 

@@ -244,3 +244,29 @@ if(TARGET fake_haply)
       FIXTURES_REQUIRED ${shot})
   endforeach()
 endif()
+
+# The GUI a class relies on: trials that do not depend on the frame rate, every mode reachable from the panel,
+# nothing hidden or overlapping (gui_class_check reads these shots; class_screenshot_test.cpp).
+add_executable(gui_class_check class_screenshot_test.cpp)
+target_link_libraries(gui_class_check PRIVATE kinhaptics::options GTest::gtest_main PkgConfig::STB
+  nlohmann_json::nlohmann_json)
+function(kinhaptics_class_check suite)
+  add_test(NAME gui_check_${suite} COMMAND gui_class_check --gtest_filter=${suite}.*)
+  set_tests_properties(gui_check_${suite} PROPERTIES ENVIRONMENT KINHAPTICS_GUI_SHOTS=${shots}
+    FIXTURES_REQUIRED "${ARGN}")
+endfunction()
+# One trial script with the graphics capped at 8 Hz (1280 x 720) and at 60 Hz (640 x 360, so that a loaded
+# machine's software GL gets as near it as it can): the same trials, reached or not, within 1 ms.
+foreach(hz 8 60)
+  set(size 1280x720)
+  if(hz EQUAL 60)
+    set(size 640x360)
+  endif()
+  add_test(NAME gui_frame_rate_${hz}_clean COMMAND ${CMAKE_COMMAND} -E rm -f ${shots}/frame_rate_${hz}.csv)
+  set_tests_properties(gui_frame_rate_${hz}_clean PROPERTIES FIXTURES_SETUP gui_frame_rate_${hz}_clean)
+  kinhaptics_gui_shot(frame_rate_${hz} --frames 2 --size ${size} --results ${shots}/frame_rate_${hz}.csv
+    --script ${data}/frame_rate.script)
+  set_tests_properties(gui_shot_frame_rate_${hz} PROPERTIES FIXTURES_REQUIRED gui_frame_rate_${hz}_clean
+    ENVIRONMENT "KINHAPTICS_GUI_FRAME_HZ=${hz}")
+endforeach()
+kinhaptics_class_check(FrameRate "gui_shot_frame_rate_8;gui_shot_frame_rate_60")

@@ -9,8 +9,7 @@ namespace kinhaptics::gui {
 namespace {
 
 struct FakeTarget final : ScriptTarget {
-  ScriptPointer p;
-  int caught = -2;
+  std::vector<ScriptKnot> knots;
   Eigen::Vector2d e[2] = {{0.1, 0.2}, {-0.05, 0.3}};
   std::string keys, panels, loaded;
   double rotated_x = 0, rotated_y = 0, zoomed = 0;
@@ -23,9 +22,7 @@ struct FakeTarget final : ScriptTarget {
   int tour_frames_left = 0;
   std::vector<std::string> sets;
 
-  ScriptPointer pointer() const override { return p; }
-  void SetPointer(const ScriptPointer& q) override { p = q; }
-  void SetCaught(int m) override { caught = m; }
+  void PointerKnot(const ScriptKnot& k) override { knots.push_back(k); }
   Eigen::Vector2d EndEffector(int m) const override { return e[m]; }
   void Key(char k) override { keys += k; }
   void RotateView(double dx, double dy) override { rotated_x += dx, rotated_y += dy; }
@@ -73,41 +70,85 @@ TEST(ScriptPlayerTest, EmptyIsDone) {
   EXPECT_TRUE(player.Done());
   FakeTarget t;
   player.Step(0, 0, t);
-  EXPECT_EQ(t.caught, -2);  // nothing touched
+  EXPECT_TRUE(t.knots.empty());  // nothing touched
   EXPECT_TRUE(player.error().empty());
 }
 
 TEST(ScriptPlayerTest, HoverCatchMoveReleaseDriveThePointer) {
   ScriptPlayer player = Play("hover serial 0.3 0.1\ncatch serial\nmove serial 0.3 0.4 1.0\nrelease\n");
   FakeTarget t;
-  player.Step(10.0, 0, t);  // hover, catch at E, the move starts from E
+  player.Step(10.0, 0, t);  // hover, catch at E, the move from E: its end is a knot at 11.0
   EXPECT_FALSE(player.Done());
-  EXPECT_TRUE(t.p.valid);
-  EXPECT_TRUE(t.p.pressed);
-  EXPECT_EQ(t.caught, 0);
-  EXPECT_EQ(t.p.mechanism, 0);
-  EXPECT_DOUBLE_EQ(t.p.p_W.x(), 0.1);  // E, not the hovered point
-  EXPECT_DOUBLE_EQ(t.p.p_W.y(), 0.2);
+  ScriptPointer p = player.PointerAt(10.0);
+  EXPECT_TRUE(p.valid);
+  EXPECT_TRUE(p.pressed);
+  EXPECT_EQ(p.mechanism, 0);
+  EXPECT_DOUBLE_EQ(p.p_W.x(), 0.1);  // E, not the hovered point
+  EXPECT_DOUBLE_EQ(p.p_W.y(), 0.2);
+  ASSERT_FALSE(t.knots.empty());
+  EXPECT_DOUBLE_EQ(t.knots.back().t, 11.0);
+  EXPECT_TRUE(t.knots.back().glide);
   player.Step(10.5, 1, t);  // half way from E (0.1, 0.2) to (0.3, 0.4)
-  EXPECT_NEAR(t.p.p_W.x(), 0.2, 1e-12);
-  EXPECT_NEAR(t.p.p_W.y(), 0.3, 1e-12);
-  EXPECT_TRUE(t.p.pressed);
+  p = player.PointerAt(10.5);
+  EXPECT_NEAR(p.p_W.x(), 0.2, 1e-12);
+  EXPECT_NEAR(p.p_W.y(), 0.3, 1e-12);
+  EXPECT_TRUE(p.pressed);
   player.Step(11.0, 2, t);  // at the end; release follows in the same frame
   EXPECT_TRUE(player.Done());
-  EXPECT_NEAR(t.p.p_W.x(), 0.3, 1e-12);
-  EXPECT_NEAR(t.p.p_W.y(), 0.4, 1e-12);
-  EXPECT_FALSE(t.p.pressed);
-  EXPECT_TRUE(t.p.valid);
-  EXPECT_EQ(t.caught, -1);
+  p = player.PointerAt(11.0);
+  EXPECT_NEAR(p.p_W.x(), 0.3, 1e-12);
+  EXPECT_NEAR(p.p_W.y(), 0.4, 1e-12);
+  EXPECT_FALSE(p.pressed);
+  EXPECT_TRUE(p.valid);
 }
 
 TEST(ScriptPlayerTest, MoveOntoTheOtherMechanismJumpsThere) {
   ScriptPlayer player = Play("hover serial 0.3 0.1\nmove fivebar 0.0 0.25 2\n");
   FakeTarget t;
   player.Step(0, 0, t);
-  EXPECT_EQ(t.p.mechanism, 1);
-  EXPECT_DOUBLE_EQ(t.p.p_W.y(), 0.25);  // no glide across from the serial arm's W
+  ASSERT_EQ(t.knots.size(), 2u);
+  EXPECT_EQ(t.knots[1].pointer.mechanism, 1);
+  EXPECT_DOUBLE_EQ(t.knots[1].pointer.p_W.y(), 0.25);  // no glide across from the serial arm's W
+  EXPECT_FALSE(t.knots[1].glide);
   EXPECT_FALSE(player.Done());
+}
+
+// The timeline: a move lasts its seconds from where the step before it was due, whichever frames run it;
+// the pointer's steps are given ahead by the lookahead, the others wait for the clock.
+TEST(ScriptPlayerTest, TimelineDoesNotDependOnTheFrames) {
+  const std::string text = "catch serial\nmove serial 0.3 0.4 1.0\nwait 0.5\nrelease\nkey r\n";
+  auto knot_times = [&](const std::vector<double>& frames) {
+    ScriptPlayer player = Play(text);
+    player.SetLookahead(0.5);
+    FakeTarget t;
+    for (std::size_t f = 0; f < frames.size(); ++f) player.Step(frames[f], static_cast<int>(f), t);
+    std::vector<double> times;
+    for (const ScriptKnot& k : t.knots) times.push_back(k.t);
+    return std::make_pair(times, t.keys);
+  };
+  std::vector<double> fast, slow;
+  for (int i = 0; i <= 120; ++i) fast.push_back(i / 60.0);
+  for (int i = 0; i <= 16; ++i) slow.push_back(i / 8.0);
+  const auto [fast_knots, fast_keys] = knot_times(fast);
+  const auto [slow_knots, slow_keys] = knot_times(slow);
+  EXPECT_EQ(fast_knots, slow_knots);
+  ASSERT_EQ(fast_knots.size(), 4u);  // the catch, the move's start and end, the release
+  EXPECT_DOUBLE_EQ(fast_knots[2], 1.0);
+  EXPECT_DOUBLE_EQ(fast_knots[3], 1.5);
+  EXPECT_EQ(fast_keys, "r");
+  EXPECT_EQ(slow_keys, "r");
+  // The key waits for the clock: not run at 1.0 + lookahead, only once the clock is at 1.5.
+  ScriptPlayer player = Play(text);
+  player.SetLookahead(0.5);
+  FakeTarget t;
+  player.Step(0.0, 0, t);
+  player.Step(1.2, 1, t);
+  EXPECT_EQ(t.knots.size(), 4u);  // the release (due at 1.5) is given ahead
+  EXPECT_EQ(t.keys, "");
+  EXPECT_FALSE(player.Done());
+  player.Step(1.5, 2, t);
+  EXPECT_EQ(t.keys, "r");
+  EXPECT_TRUE(player.Done());
 }
 
 TEST(ScriptPlayerTest, WaitAndFramesHoldTheSteps) {

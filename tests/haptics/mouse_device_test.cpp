@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace kinhaptics::haptics {
@@ -69,6 +70,83 @@ TEST(MouseDeviceTest, ClosedMouseReadsNothing) {
   EXPECT_TRUE(mouse.Open());
   EXPECT_TRUE(mouse.Read(&s));
   EXPECT_FALSE(mouse.info().renders_force);
+}
+
+}  // namespace
+}  // namespace kinhaptics::haptics
+
+namespace kinhaptics::haptics {
+namespace {
+
+// The pointer's path: knots on the device's clock, interpolated tick by tick between them (no friction, so
+// the proxy is the path itself).
+TEST(MouseDeviceTest, KnotsAheadOfTheClockAreInterpolatedTickByTick) {
+  MouseDevice mouse;
+  DeviceState s;
+  mouse.SetFrictionRatio(0.0);
+  ASSERT_TRUE(mouse.PushKnot({0.0, {0.0, 0.0}, true, false}));
+  ASSERT_TRUE(mouse.PushKnot({0.1, {0.01, 0.02}, true, true}));  // 100 ms ahead: a glide
+  for (int i = 0; i <= 100; ++i) {
+    EXPECT_NEAR(mouse.Now(), i * 1e-3, 1e-12);
+    ASSERT_TRUE(mouse.Read(&s));
+    EXPECT_NEAR(s.p_D.x(), 0.01 * i / 100.0, 1e-12) << i;
+    EXPECT_NEAR(s.p_D.y(), 0.02 * i / 100.0, 1e-12) << i;
+    EXPECT_EQ(s.buttons, 1u);
+  }
+  mouse.Read(&s);  // past the last knot: held there
+  EXPECT_NEAR(s.p_D.x(), 0.01, 1e-12);
+  EXPECT_EQ(mouse.late_knots(), 0u);
+}
+
+TEST(MouseDeviceTest, AJumpKnotHoldsThePointUntilItsTimeAndTheButtonFollowsTheKnots) {
+  MouseDevice mouse;
+  DeviceState s;
+  mouse.SetFrictionRatio(0.0);
+  mouse.PushKnot({0.0, {0.0, 0.0}, false, false});
+  mouse.PushKnot({0.005, {0.03, 0.0}, true, false});  // a jump, pressed, at 5 ms
+  for (int i = 0; i < 5; ++i) {
+    mouse.Read(&s);
+    EXPECT_EQ(s.p_D.x(), 0.0) << i;
+    EXPECT_EQ(s.buttons, 0u) << i;
+  }
+  mouse.Read(&s);
+  EXPECT_DOUBLE_EQ(s.p_D.x(), 0.03);
+  EXPECT_EQ(s.buttons, 1u);
+}
+
+// The live pointer: each frame's point is a knot the live delay ahead, so that the path glides from one
+// frame's point to the next instead of jumping at each frame.
+TEST(MouseDeviceTest, LivePointerGlidesBetweenFramesWithItsDelay) {
+  MouseDevice mouse;
+  DeviceState s;
+  mouse.SetFrictionRatio(0.0);
+  mouse.SetLiveDelay(0.15);
+  mouse.SetCursor({0.0, 0.0}, false);  // knot at 0.15 s
+  for (int i = 0; i < 125; ++i) mouse.Read(&s);
+  mouse.SetCursor({0.0125, 0.0}, false);  // a frame 125 ms later: knot at 0.275 s
+  double max_step = 0, last = s.p_D.x();
+  for (int i = 0; i < 200; ++i) {
+    mouse.Read(&s);
+    max_step = std::max(max_step, std::abs(s.p_D.x() - last));
+    last = s.p_D.x();
+  }
+  EXPECT_NEAR(s.p_D.x(), 0.0125, 1e-12);
+  EXPECT_NEAR(max_step, 0.0125 / 125, 1e-9);  // 0.1 mm a tick, not a 12.5 mm jump
+}
+
+TEST(MouseDeviceTest, LateAndBackwardKnotsAreTakenAtOnceAndCounted) {
+  MouseDevice mouse;
+  DeviceState s;
+  mouse.SetFrictionRatio(0.0);
+  for (int i = 0; i < 50; ++i) mouse.Read(&s);
+  mouse.PushKnot({0.01, {0.02, 0.0}, false, true});  // 40 ms after its time
+  mouse.Read(&s);
+  EXPECT_DOUBLE_EQ(s.p_D.x(), 0.02);
+  EXPECT_EQ(mouse.late_knots(), 1u);
+  mouse.PushKnot({0.2, {0.04, 0.0}, false, true});
+  mouse.PushKnot({0.1, {0.05, 0.0}, false, true});  // before the one sent: moved to 0.2 s
+  for (int i = 0; i < 200; ++i) mouse.Read(&s);
+  EXPECT_DOUBLE_EQ(s.p_D.x(), 0.05);
 }
 
 }  // namespace

@@ -272,6 +272,47 @@ TEST(ServoLoopTest, PseudoHapticMouseLagsWhereFrictionIsHighAndNotWhereDIsOne) {
   EXPECT_GT(lag_high, 0.005);
 }
 
+// The tick trace: one sample per tick, in order, with what the snapshot of that tick said (the GUI's
+// evaluation times trials from these, not from its frames).
+TEST(ServoLoopTest, TickTraceHoldsEveryTickInOrder) {
+  MouseDevice mouse;
+  ServoLoopConfig cfg = ConfigFor(UniformFriction(1.5), DeviceKind::kMouse);
+  cfg.tick_trace = true;
+  ServoLoop loop(cfg, ServoDevices{&mouse, nullptr, nullptr});
+  const Eigen::Vector2d e0 = loop.last().step.p_WE;
+  mouse.PushKnot({0.0, e0, true, false});
+  mouse.PushKnot({0.2, e0 + Eigen::Vector2d(0.0, 0.02), true, true});
+  std::vector<TickSample> samples;
+  for (int i = 0; i < 300; ++i) {
+    loop.Tick();
+    TickSample t;
+    ASSERT_TRUE(loop.ReadTickSample(&t));
+    EXPECT_EQ(t.tick, loop.last().tick);
+    EXPECT_EQ(t.time, loop.last().step.time);
+    EXPECT_EQ(t.p_WE, loop.last().step.p_WE);
+    EXPECT_EQ(t.engaged, loop.last().engaged);
+    samples.push_back(t);
+  }
+  TickSample none;
+  EXPECT_FALSE(loop.ReadTickSample(&none));
+  for (std::size_t i = 1; i < samples.size(); ++i) EXPECT_EQ(samples[i].tick, samples[i - 1].tick + 1);
+  EXPECT_TRUE(samples.back().engaged);
+  EXPECT_GT((samples.back().p_WE - e0).norm(), 0.005);  // E followed the path
+  // Without a reader past the queue's size, the newest are dropped and counted.
+  loop.RunTicks(5000);
+  EXPECT_GT(loop.last().stats.trace_dropped, 0u);
+}
+
+// Without tick_trace the loop queues nothing.
+TEST(ServoLoopTest, NoTickTraceByDefault) {
+  MouseDevice mouse;
+  ServoLoop loop(ConfigFor(UniformFriction(1.5), DeviceKind::kMouse), ServoDevices{&mouse, nullptr, nullptr});
+  loop.RunTicks(10);
+  TickSample t;
+  EXPECT_FALSE(loop.ReadTickSample(&t));
+  EXPECT_EQ(loop.last().stats.trace_dropped, 0u);
+}
+
 TEST(ServoLoopTest, ReleasedMouseSendsNoForceAndDoesNotMoveE) {
   MouseDevice mouse;
   ServoLoop loop(ConfigFor(UniformFriction(1.5), DeviceKind::kMouse), ServoDevices{&mouse, nullptr, nullptr});

@@ -108,6 +108,7 @@ struct LoopStats {
   std::uint64_t saturated = 0;      ///< ticks whose force was clamped
   std::uint64_t commands_dropped = 0;  ///< Send() calls refused because the queue was full
   std::uint64_t rebuild_ticks = 0;  ///< ticks that applied kSetParams (allowed to allocate)
+  std::uint64_t trace_dropped = 0;  ///< tick samples not queued because the reader fell behind (tick_trace)
   bool realtime_priority = false;   ///< the loop thread got SCHED_FIFO (needs CAP_SYS_NICE or root)
 };
 
@@ -142,6 +143,28 @@ struct Snapshot {
   engine::StepOutput ghost;                              ///< compare: the other behaviour's output, same proxy
 };
 
+/// What a reader that times trials needs from every tick (ServoLoopConfig::tick_trace): the GUI's evaluation
+/// reads these, not its once-a-frame snapshot, so that a trial's time and outcome do not depend on its frame
+/// rate. Plain fixed-size data.
+struct TickSample {
+  std::uint64_t tick = 0;
+  double time = 0;                                       ///< simulated time of the tick [s]
+  Eigen::Vector2d p_WE = Eigen::Vector2d::Zero();        ///< [m]
+  double definer = 1;                                    ///< active definer [-]
+  bool engaged = false;
+  Eigen::Vector3d f_D_command = Eigen::Vector3d::Zero(); ///< [N]
+  Eigen::Vector3d f_D_sent = Eigen::Vector3d::Zero();    ///< [N]
+  double c_rendered = 0;                                 ///< friction constant rendered [N]
+  int obstacle_contact = -1;
+  double obstacle_penetration = -1;                      ///< [m]
+  DeviceKind device = DeviceKind::kMouse;
+  bool force_feedback = true;
+  bool compare = false;                                  ///< the compare ghost ran this tick
+  Eigen::Vector2d ghost_p_WE = Eigen::Vector2d::Zero();  ///< [m]
+  double ghost_definer = 1;                              ///< [-]
+  double ghost_force = 0;                                ///< the ghost's force on the proxy [N]
+};
+
 struct ServoLoopConfig {
   engine::SimulationParams sim;
   engine::Mode start_mode;
@@ -158,6 +181,9 @@ struct ServoLoopConfig {
   /// of more than gap_ticks periods (either clock) the force ramps back in from zero.
   double scheduler_stall_timeout = 0.5;
   int gap_ticks = 10;                    ///< [-]
+  /// Queue a TickSample every tick for one reader (ReadTickSample); 4 s of ticks are held, past that the
+  /// newest are dropped (counted: LoopStats::trace_dropped).
+  bool tick_trace = false;
 };
 
 /// The devices the loop may drive (not owned; they outlive the loop). The mouse is required (fallback).
@@ -179,6 +205,8 @@ class ServoLoop {
   bool Send(const Command& c);
   /// Consumer thread (exactly one): the newest snapshot; false when none was published since the last call.
   bool ReadSnapshot(Snapshot* out);
+  /// Consumer thread (exactly one; tick_trace): the oldest tick sample not read yet; false when none.
+  bool ReadTickSample(TickSample* out);
 
   /// Starts ticking (no-op when running): kOwnThread, or inside the active device's scheduler when it has
   /// one (kDeviceScheduler). Not while something else calls Tick().
@@ -213,6 +241,7 @@ class ServoLoop {
   const WorkspaceMapping& MappingFor(DeviceKind d) const;
   void RecordPeriod(double period_s);
   void RefreshStats();
+  void PushTickSample();  // tick_trace: this tick's sample to the reader
 
   ServoLoopConfig config_;
   ServoDevices devices_;
@@ -237,6 +266,7 @@ class ServoLoop {
   std::uint64_t rate_window_ticks_ = 0;
   std::unique_ptr<SpscQueue<Command, 64>> commands_;
   std::unique_ptr<TripleBuffer<Snapshot>> snapshots_;
+  std::unique_ptr<SpscQueue<TickSample, 4096>> trace_;  // tick_trace only
   std::atomic<std::uint64_t> commands_dropped_{0};
   FrameHook hook_{};
   Device* hooked_device_ = nullptr;              // set while the device scheduler drives the ticks
