@@ -15,6 +15,7 @@ add_library(kinhaptics_gui_core STATIC
   src/camera.cpp
   src/compare_view.cpp
   src/draw.cpp
+  src/label_layout.cpp
   src/legend_overlay.cpp
   src/map_layers.cpp
   src/mesh.cpp

@@ -98,6 +98,12 @@ int RunGui(const cli::GuiOptions& options) {
   io.IniFilename = nullptr;  // the layout is fixed; write no imgui.ini into the working directory
   ImGui::StyleColorsDark();
   ImGui_ImplGlfw_InitForOpenGL(window, true);
+  // Screenshot mode: only the script moves; the X pointer left over the window neither shows in the picture
+  // nor hovers a widget (no tooltip), so ImGui ignores the mouse and the pointer is hidden.
+  if (!options.screenshot.empty()) {
+    io.ConfigFlags |= ImGuiConfigFlags_NoMouse | ImGuiConfigFlags_NoMouseCursorChange;
+    glfwSetInputMode(window, GLFW_CURSOR, GLFW_CURSOR_HIDDEN);
+  }
   ImGui_ImplOpenGL3_Init(glsl_version);
   // DejaVu Sans when installed (Debian's fonts-dejavu-core), else Dear ImGui's built-in font.
   if (std::ifstream("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf").good()) {

@@ -187,6 +187,9 @@ struct App::ScriptHost final : ScriptTarget {
                    : name == "legend"   ? &app.view_.legend
                    : name == "names"    ? &app.view_.names
                    : name == "cases"    ? &app.view_.case_points
+                   : name == "all_modes" ? &l.all_modes
+                   : name == "link_colours" ? &app.view_.link_index_colours
+                   : name == "posture_ghost" ? &app.view_.other_posture
                                         : nullptr;
     if (target != nullptr) *target = on;
     return target != nullptr;
@@ -521,12 +524,27 @@ void App::BuildGeometry() {
     const int mode = view_.layers.shown_mode >= 0 ? std::min(view_.layers.shown_mode, s.IsSerial() ? 1 : 3) : s.ModeIndex();
     s.maps.AddCurves(frame_.overlay, view_.layers, mode, s.offset, std::max(0.0012, 2.0 * mpp), kCurveZ);
     const engine::StepOutput& st = s.snap.step;
+    // The links in their mechanism's colour, or (the paper's manipulator colour changing) in the definer's.
+    const Rgba link = view_.link_index_colours ? DefinerColour(st.definer) : s.IsSerial() ? kSerialLinkColour : kFiveBarLinkColour;
+    link_colour_[static_cast<std::size_t>(s.index)] = link;
     if (s.IsSerial()) {
-      DrawSerialArm(frame_.opaque, *mech::AsSerial(s.snap.params.linkage), st.q, s.offset, kSerialLinkColour);
+      const mech::SerialArm& arm = *mech::AsSerial(s.snap.params.linkage);
+      DrawSerialArm(frame_.opaque, arm, st.q, s.offset, link);
+      if (view_.other_posture) {
+        // The other posture at the same E (the inverse kinematics' second solution), as an outline.
+        if (const auto q = mech::SolveInverse(arm, st.p_WE, -st.mode.posture)) {
+          constexpr Rgba kPostureGhost{1.0f, 0.75f, 0.35f, 0.75f};
+          const double gz = kLinkZ + 2 * kLinkHeight + 0.004;
+          const Eigen::Vector2d elbow = s.offset + mech::ElbowPosition(arm, *q);
+          frame_.transparent.AddSegment(s.offset, elbow, 0.008, gz, kPostureGhost);
+          frame_.transparent.AddSegment(elbow, s.offset + st.p_WE, 0.008, gz, kPostureGhost);
+          frame_.transparent.AddDisc(elbow, 0.01, gz, kPostureGhost);
+        }
+      }
     } else {
       mech::FiveBarConfig c{st.q.x(), st.q.y(), st.theta3, st.theta4};
       const mech::FiveBar& fb = *mech::AsFiveBar(s.snap.params.linkage);  // the geometry in force in the loop (q belongs to it)
-      DrawFiveBar(frame_.opaque, fb, c, s.offset, kFiveBarLinkColour);
+      DrawFiveBar(frame_.opaque, fb, c, s.offset, link);
       if (view_.layers.ghosts) {
         // The other assembly mode at the same actuated angles, and the other working modes at the same E.
         const auto direct = mech::SolveDirectBoth(fb, st.q);
@@ -591,7 +609,8 @@ void App::BuildGeometry() {
     const int contact = session_.side(static_cast<std::size_t>(m)).snap.step.obstacle_contact;
     for (std::size_t i = 0; i < c.obstacles.size(); ++i) {
       const scenes::Obstacle& o = c.obstacles[i];
-      frame_.transparent.AddCylinder(ToWorld(m, o.p_WC), o.radius, 0, 0.006, {0.55f, 0.55f, 0.6f, 0.45f}, 48);
+      // Brown, not the grey of "reachable in another mode only" (legend_overlay.cpp's kViewEntries).
+      frame_.transparent.AddCylinder(ToWorld(m, o.p_WC), o.radius, 0, 0.006, {0.55f, 0.40f, 0.27f, 0.60f}, 48);
       // A blocked contact: the rim lights up (E or a link is held on it).
       if (static_cast<int>(i) == contact) {
         const double w = std::max(0.004, 6 * mpp);
@@ -639,89 +658,37 @@ void App::BuildCursor() {
   }
 }
 
-void App::DrawOverlays() {
-  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+// What runs on a mechanism, said under it: the behaviour, and the device with how it renders the friction
+// (the mouse has no motor: the cursor's lag is its friction, pseudo-haptics; a stylus or Haply: a force).
+std::string App::RunningText(const Side& s) const {
+  std::string t = s.params.behaviour == engine::Behaviour::kKinematic ? "kinematic" : "dynamic";
+  const haptics::DeviceKind d = s.snap.device;
+  if (d == haptics::DeviceKind::kMouse) {
+    t += s.snap.force_feedback ? ", mouse: friction as cursor lag" : ", mouse: no friction cue";
+  } else {
+    t += ", " + std::string(haptics::ToString(d)) + (s.snap.force_feedback ? ": friction as force" : ": no force");
+  }
+  return t;
+}
+
+void App::DrawBanners() {
+  // Errors on screen, in banners at the top of the view, over everything (the panels, the help, the
+  // legends): the scene loader's line, a device that failed, forces paused. Wrapped to the view's width.
+  banners_.clear();
+  ImDrawList* fg = ImGui::GetForegroundDrawList();
   const Viewport& vp = frame_.view;
-  dl->PushClipRect(ImVec2(static_cast<float>(vp.x), static_cast<float>(vp.y)),
-                   ImVec2(static_cast<float>(vp.x + vp.width), static_cast<float>(vp.y + vp.height)));
-  // Labels under each mechanism's map.
-  const char* names[2] = {"Serial RR arm", "Five-bar"};
-  for (const auto& sp : session_.sides()) {
-    const PlaneImage& img = frame_.maps[static_cast<std::size_t>(sp->index)];
-    const auto px = frame_.camera.Project(vp, At({(img.lo.x() + img.hi.x()) / 2, img.lo.y()}, 0));
-    if (px) {
-      // The live mode (the panel shows the same one), and under it why a mode change was refused.
-      const std::string label = std::string(names[sp->index]) + "  -  " + ModeName(sp->IsSerial(), sp->snap.step.mode);
-      const ImVec2 size = ImGui::CalcTextSize(label.c_str());
-      const ImVec2 at(static_cast<float>(px->x()) - size.x / 2, static_cast<float>(px->y()) + 6);
-      dl->AddText(at, IM_COL32(220, 220, 225, 255), label.c_str());
-      if (!sp->mode_refusal.empty()) {
-        const float wrap = static_cast<float>(vp.width) / 2 - 20;
-        const ImVec2 rs = ImGui::CalcTextSize(sp->mode_refusal.c_str(), nullptr, false, wrap);
-        const ImVec2 ra(std::max(static_cast<float>(vp.x) + 4, static_cast<float>(px->x()) - rs.x / 2),
-                        at.y + size.y + 6);
-        dl->AddRectFilled(ImVec2(ra.x - 6, ra.y - 3), ImVec2(ra.x + rs.x + 6, ra.y + rs.y + 3),
-                          ToImColour(kRefusalBackground), 4.f);
-        dl->AddText(nullptr, 0.f, ra, IM_COL32(255, 255, 255, 255), sp->mode_refusal.c_str(), nullptr, wrap);
-      }
-    }
-  }
-  for (const auto& sp : session_.sides()) DrawCompareLabel(*sp, dl);
-  // The cursor: a disc in the cue colour, 1x to 2x, with a dark rim so that it reads over any layer.
-  if (cursor_.visible) {
-    const ImVec2 c(static_cast<float>(cursor_.px.x()), static_cast<float>(cursor_.px.y()));
-    const float r = static_cast<float>(cursor_.radius_px);
-    dl->AddCircleFilled(c, r + 2.5f, IM_COL32(10, 10, 12, 255), 40);
-    dl->AddCircleFilled(c, r, ToImColour(cursor_.colour), 40);
-  }
-  // Origin and target labels, over everything in the view (obstacles, links, the cursor): outlined text on
-  // the far side of each point from the other one, with a leader line back to the point.
-  case_labels_.clear();
-  if (session_.current_case() >= 0) {
-    const scenes::StudyCase& c = session_.scene().cases[static_cast<std::size_t>(session_.current_case())];
-    const int m = mech::Index(c.mechanism);
-    const auto po = frame_.camera.Project(vp, At(ToWorld(m, c.p_WOrigin), kMarkerZ));
-    const auto pt = frame_.camera.Project(vp, At(ToWorld(m, c.p_WTarget), kMarkerZ));
-    if (po && pt) {
-      const Eigen::Vector2d d = (*pt - *po).norm() > 1 ? Eigen::Vector2d((*pt - *po).normalized()) : Eigen::Vector2d(1, 0);
-      auto label = [&](const Eigen::Vector2d& at, const Eigen::Vector2d& dir, const Rgba& col, const char* text) {
-        const ImVec2 size = ImGui::CalcTextSize(text);
-        const Eigen::Vector2d centre = at + dir * (24 + size.x / 2);
-        const ImVec2 a(static_cast<float>(centre.x()) - size.x / 2, static_cast<float>(centre.y()) - size.y / 2);
-        const ImVec2 from(static_cast<float>(at.x() + dir.x() * 8), static_cast<float>(at.y() + dir.y() * 8));
-        const ImVec2 to(static_cast<float>(centre.x() - dir.x() * (size.x / 2 + 2)),
-                        static_cast<float>(centre.y() - dir.y() * (size.y / 2 + 2)));
-        dl->AddLine(from, to, IM_COL32(10, 10, 12, 255), 4.f);
-        dl->AddLine(from, to, ToImColour(col), 1.5f);
-        OutlinedText(dl, a, ToImColour(col), text);
-        case_labels_.push_back({text, {a.x - 2.0, a.y - 2.0, a.x + size.x + 2.0, a.y + size.y + 2.0}, col});
-      };
-      label(*po, -d, kOriginLabelColour, "origin");
-      label(*pt, d, kTargetLabelColour, "target");
-    }
-  }
-  if (view_.case_points) {
-    for (std::size_t i = 0; i < session_.scene().cases.size(); ++i) {
-      if (static_cast<int>(i) == session_.current_case()) continue;
-      const scenes::StudyCase& c = session_.scene().cases[i];
-      const int m = mech::Index(c.mechanism);
-      for (int end = 0; end < 2; ++end) {
-        const auto p = frame_.camera.Project(vp, At(ToWorld(m, end == 0 ? c.p_WOrigin : c.p_WTarget), kMarkerZ));
-        if (!p) continue;
-        const std::string text = c.name + (end == 0 ? " o" : " t");
-        OutlinedText(dl, ImVec2(static_cast<float>(p->x()) + 8, static_cast<float>(p->y()) - 6),
-                     ToImColour(end == 0 ? kOriginLabelColour : kTargetLabelColour), text.c_str());
-      }
-    }
-  }
-  // Errors on screen, in banners at the top of the view: the scene loader's line, a device that failed.
-  float banner_y = static_cast<float>(vp.y) + 10;
+  float y = static_cast<float>(vp.y) + 10;
   auto banner = [&](const std::string& text) {
-    const ImVec2 size = ImGui::CalcTextSize(text.c_str());
-    const ImVec2 a(static_cast<float>(vp.x) + 10, banner_y);
-    dl->AddRectFilled(a, ImVec2(a.x + size.x + 16, a.y + size.y + 12), IM_COL32(150, 20, 25, 235), 4.f);
-    dl->AddText(ImVec2(a.x + 8, a.y + 6), IM_COL32(255, 255, 255, 255), text.c_str());
-    banner_y += size.y + 18;
+    const float wrap = std::max(100.f, static_cast<float>(vp.width) - 20 - 16);
+    const ImVec2 size = ImGui::CalcTextSize(text.c_str(), nullptr, false, wrap);
+    const ImVec2 a(static_cast<float>(vp.x) + 10, y);
+    const ImVec2 b(a.x + size.x + 16, a.y + size.y + 12);
+    fg->AddRectFilled(a, b, IM_COL32(150, 20, 25, 245), 4.f);
+    fg->AddText(nullptr, 0.f, ImVec2(a.x + 8, a.y + 6), IM_COL32(255, 255, 255, 255), text.c_str(), nullptr, wrap);
+    const PxRect r{a.x, a.y, b.x, b.y};
+    banners_.push_back({text, r});
+    layout_.Block("banner", text, r);
+    y = b.y + 6;
   };
   if (!session_.scene_error().empty()) {
     banner("Scene not loaded: " + session_.scene_error() + "  (still showing " +
@@ -734,6 +701,112 @@ void App::DrawOverlays() {
     std::string text = sp->IsSerial() ? "serial arm: " : "five-bar: ";
     text += sp->snap.message;
     banner(text);
+  }
+}
+
+void App::DrawOverlays() {
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  const Viewport& vp = frame_.view;
+  dl->PushClipRect(ImVec2(static_cast<float>(vp.x), static_cast<float>(vp.y)),
+                   ImVec2(static_cast<float>(vp.x + vp.width), static_cast<float>(vp.y + vp.height)));
+  // The cursor: a disc in the cue colour, 1x to 2x, with a dark rim and a white ring outside it, so that it
+  // reads over every colour of the maps (the green cursor on the green map, the red on the red).
+  if (cursor_.visible) {
+    const ImVec2 c(static_cast<float>(cursor_.px.x()), static_cast<float>(cursor_.px.y()));
+    const float r = static_cast<float>(cursor_.radius_px);
+    dl->AddCircleFilled(c, r + 4.0f, IM_COL32(245, 245, 250, 255), 40);
+    dl->AddCircleFilled(c, r + 2.5f, IM_COL32(10, 10, 12, 255), 40);
+    dl->AddCircleFilled(c, r, ToImColour(cursor_.colour), 40);
+  }
+  // Origin and target labels, over everything in the view (obstacles, links, the cursor): outlined text on
+  // the far side of each point from the other one if that spot is free, with a leader line back to the point.
+  case_labels_.clear();
+  if (session_.current_case() >= 0) {
+    const scenes::StudyCase& c = session_.scene().cases[static_cast<std::size_t>(session_.current_case())];
+    const int m = mech::Index(c.mechanism);
+    const auto po = frame_.camera.Project(vp, At(ToWorld(m, c.p_WOrigin), kMarkerZ));
+    const auto pt = frame_.camera.Project(vp, At(ToWorld(m, c.p_WTarget), kMarkerZ));
+    if (po && pt) {
+      const Eigen::Vector2d d = (*pt - *po).norm() > 1 ? Eigen::Vector2d((*pt - *po).normalized()) : Eigen::Vector2d(1, 0);
+      auto label = [&](const Eigen::Vector2d& at, const Eigen::Vector2d& dir, const Rgba& col, const char* text) {
+        const ImVec2 size = ImGui::CalcTextSize(text);
+        std::vector<Eigen::Vector2d> offsets;
+        for (double k : {1.0, 1.8, 2.6}) {
+          const Eigen::Vector2d centre = dir * (24 * k + size.x / 2);
+          offsets.push_back(centre - Eigen::Vector2d(size.x / 2, size.y / 2));
+        }
+        for (const Eigen::Vector2d& o : LabelLayout::Around(size.x, size.y, 16)) offsets.push_back(o);
+        const Eigen::Vector2d a = layout_.Place("case", text, at, size.x, size.y, offsets, 2.0);
+        const Eigen::Vector2d centre = a + Eigen::Vector2d(size.x / 2, size.y / 2);
+        const Eigen::Vector2d u = (centre - at).norm() > 1 ? Eigen::Vector2d((centre - at).normalized()) : dir;
+        const ImVec2 from(static_cast<float>(at.x() + u.x() * 8), static_cast<float>(at.y() + u.y() * 8));
+        // The leader ends at the label's box.
+        const double tx = std::abs(u.x()) > 1e-9 ? (size.x / 2 + 2) / std::abs(u.x()) : 1e9;
+        const double ty = std::abs(u.y()) > 1e-9 ? (size.y / 2 + 2) / std::abs(u.y()) : 1e9;
+        const Eigen::Vector2d end = centre - u * std::min(tx, ty);
+        const ImVec2 to(static_cast<float>(end.x()), static_cast<float>(end.y()));
+        dl->AddLine(from, to, IM_COL32(10, 10, 12, 255), 4.f);
+        dl->AddLine(from, to, ToImColour(col), 1.5f);
+        OutlinedText(dl, ImVec2(static_cast<float>(a.x()), static_cast<float>(a.y())), ToImColour(col), text);
+        case_labels_.push_back({text, {a.x() - 2.0, a.y() - 2.0, a.x() + size.x + 2.0, a.y() + size.y + 2.0}, col});
+      };
+      label(*po, -d, kOriginLabelColour, "origin");
+      label(*pt, d, kTargetLabelColour, "target");
+    }
+  }
+  // Labels under each mechanism's map: the live mode (the panel shows the same one), what runs there, and
+  // under them why a mode change was refused.
+  const char* names[2] = {"Serial RR arm", "Five-bar"};
+  for (const auto& sp : session_.sides()) {
+    const PlaneImage& img = frame_.maps[static_cast<std::size_t>(sp->index)];
+    const auto px = frame_.camera.Project(vp, At({(img.lo.x() + img.hi.x()) / 2, img.lo.y()}, 0));
+    if (!px) continue;
+    const std::string label = std::string(names[sp->index]) + "  -  " + ModeName(sp->IsSerial(), sp->snap.step.mode);
+    const std::string running = RunningText(*sp);
+    const ImVec2 ls = ImGui::CalcTextSize(label.c_str());
+    const ImVec2 rs = ImGui::CalcTextSize(running.c_str());
+    const double w = std::max(ls.x, rs.x), h = ls.y + rs.y + 2;
+    std::vector<Eigen::Vector2d> offsets;
+    for (double dy : {6.0, 6.0 + h, -6.0 - h, 6.0 + 2 * h, -6.0 - 2 * h}) {
+      for (double dx : {0.0, -0.25, 0.25, -0.5, 0.5, -0.75, 0.75, 1.0, -1.0}) offsets.push_back({-w / 2 + dx * w, dy});
+    }
+    const Eigen::Vector2d at = layout_.Place("mode", label + " / " + running, *px, w, h, offsets, 1.0);
+    OutlinedText(dl, ImVec2(static_cast<float>(at.x() + (w - ls.x) / 2), static_cast<float>(at.y())),
+                 IM_COL32(225, 225, 230, 255), label.c_str());
+    OutlinedText(dl, ImVec2(static_cast<float>(at.x() + (w - rs.x) / 2), static_cast<float>(at.y()) + ls.y + 2),
+                 IM_COL32(170, 205, 235, 255), running.c_str());
+    if (!sp->mode_refusal.empty()) {
+      const float wrap = static_cast<float>(vp.width) / 2 - 20;
+      const ImVec2 fs = ImGui::CalcTextSize(sp->mode_refusal.c_str(), nullptr, false, wrap);
+      std::vector<Eigen::Vector2d> below;
+      const Eigen::Vector2d centre(at.x() + w / 2, at.y() + h + 6);
+      for (double dy : {0.0, 20.0, 40.0, -2 * h - fs.y - 18}) {
+        for (double dx : {0.0, -0.3, 0.3}) below.push_back({-fs.x / 2 - 6 + dx * fs.x, dy});
+      }
+      const Eigen::Vector2d ra = layout_.Place("refusal", sp->mode_refusal, centre, fs.x + 12, fs.y + 6, below, 0.0);
+      dl->AddRectFilled(ImVec2(static_cast<float>(ra.x()), static_cast<float>(ra.y())),
+                        ImVec2(static_cast<float>(ra.x() + fs.x + 12), static_cast<float>(ra.y() + fs.y + 6)),
+                        ToImColour(kRefusalBackground), 4.f);
+      dl->AddText(nullptr, 0.f, ImVec2(static_cast<float>(ra.x()) + 6, static_cast<float>(ra.y()) + 3),
+                  IM_COL32(255, 255, 255, 255), sp->mode_refusal.c_str(), nullptr, wrap);
+    }
+  }
+  for (const auto& sp : session_.sides()) DrawCompareLabel(*sp, dl);
+  if (view_.case_points) {
+    for (std::size_t i = 0; i < session_.scene().cases.size(); ++i) {
+      if (static_cast<int>(i) == session_.current_case()) continue;
+      const scenes::StudyCase& c = session_.scene().cases[i];
+      const int m = mech::Index(c.mechanism);
+      for (int end = 0; end < 2; ++end) {
+        const auto p = frame_.camera.Project(vp, At(ToWorld(m, end == 0 ? c.p_WOrigin : c.p_WTarget), kMarkerZ));
+        if (!p) continue;
+        const std::string text = c.name + (end == 0 ? " o" : " t");
+        const ImVec2 size = ImGui::CalcTextSize(text.c_str());
+        const Eigen::Vector2d a = layout_.Place("case_point", text, *p, size.x, size.y, LabelLayout::Around(size.x, size.y, 8), 1.0);
+        OutlinedText(dl, ImVec2(static_cast<float>(a.x()), static_cast<float>(a.y())),
+                     ToImColour(end == 0 ? kOriginLabelColour : kTargetLabelColour), text.c_str());
+      }
+    }
   }
   dl->PopClipRect();
 }
@@ -803,8 +876,13 @@ void App::Update(double now_s) {
 void App::BuildView() {
   BuildGeometry();
   BuildCursor();
-  DrawOverlays();
+  // The view's text, placed through one layout (label_layout.h): the banners first (they go over
+  // everything), then the legends, then the labels, each clear of what is already there.
+  const Viewport& vp = frame_.view;
+  layout_.Reset({vp.x, vp.y, vp.x + vp.width, vp.y + vp.height});
+  DrawBanners();
   DrawLegends();
+  DrawOverlays();
   DrawNames();
 }
 

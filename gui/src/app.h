@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "frame.h"
+#include "label_layout.h"
 #include "kinhaptics/engine/simulation.h"
 #include "kinhaptics/haptics/haply_device.h"
 #include "kinhaptics/haptics/mouse_device.h"
@@ -142,6 +143,15 @@ class App {
   void BuildGeometry();
   void BuildCursor();
   void DrawOverlays();
+  void DrawBanners();
+  std::string RunningText(const Side& s) const;
+  LabelLayout layout_;  ///< this frame's text rectangles (banners, legends, labels)
+  struct Banner {
+    std::string text;
+    PxRect rect;
+  };
+  std::vector<Banner> banners_;  ///< the error banners as drawn this frame
+  std::array<Rgba, 2> link_colour_{};  ///< each mechanism's link colour as drawn this frame
   // The legend of each mechanism in the view (legend_overlay.cpp): only the layers shown, from
   // scenes/legend.h, with the active definer's name and its 0..1 scale.
   std::vector<const scenes::LegendEntry*> LegendShown(int m) const;
@@ -182,6 +192,7 @@ class App {
   // view_text.cpp: the help overlay, the joint and link names, the grid's scale.
   void DrawHelp();
   void DrawNames();
+  void DrawJointNames(ImDrawList* dl);
   void RecordTrial(const Trial& t);
   // A running trial cut short by the app (a case change, a scene load): recorded as not reached, and the
   // Evaluation panel and the status JSON say why.

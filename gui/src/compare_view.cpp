@@ -71,9 +71,18 @@ void App::DrawCompareLabel(const Side& s, ImDrawList* dl) {
   std::snprintf(text, sizeof text, "%s ghost  %.1f mm", BehaviourName(haptics::Other(s.snap.params.behaviour)),
                 1e3 * CompareDistance(s));
   const ImVec2 size = ImGui::CalcTextSize(text);
-  // Above and left of the ghost E: the linkages and the map lie below it in the default view.
-  dl->AddText(ImVec2(static_cast<float>(px->x()) - size.x - 10, static_cast<float>(px->y()) - size.y - 14), kGhostText,
-              text);
+  // Above and left of the ghost E (the linkages and the map lie below it in the default view), else the
+  // nearest free spot; outlined so that it reads over the map.
+  std::vector<Eigen::Vector2d> offsets{{-size.x - 10, -size.y - 14}};
+  for (const Eigen::Vector2d& o : LabelLayout::Around(size.x, size.y, 14)) offsets.push_back(o);
+  const Eigen::Vector2d a = layout_.Place("ghost", text, *px, size.x, size.y, offsets, 1.0);
+  const ImVec2 at(static_cast<float>(a.x()), static_cast<float>(a.y()));
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      if (dx != 0 || dy != 0) dl->AddText(ImVec2(at.x + static_cast<float>(dx), at.y + static_cast<float>(dy)), IM_COL32(8, 8, 10, 255), text);
+    }
+  }
+  dl->AddText(at, kGhostText, text);
 }
 
 void App::UpdateCompareTrial(const haptics::TickSample& tick, CompareTrialStep step) {

@@ -28,6 +28,18 @@ const char* DefinerFormula(bool serial, mechanisms::RenderingMode r) {
 // Background of the legend boxes (the screenshot checker counts it).
 constexpr scenes::LegendRgb kBoxColour{24, 26, 31};
 
+// What the view draws besides the map layers (not in the `map` pictures, so not in scenes/legend.h): the
+// case's obstacles and their lit rim, the coupler spring, the compare ghost, the serial arm's other posture
+// and the other working modes' singular curves. Their colours are the ones app.cpp and compare_view.cpp draw.
+constexpr std::array<scenes::LegendEntry, 6> kViewEntries{{
+    {"view", "obstacle", "obstacle (E and links keep out)", {140, 102, 69}, scenes::LegendStyle::kFill, 0, 0, 0, true, true},
+    {"view", "obstacle_rim", "lit rim: held on the obstacle", {255, 153, 0}, scenes::LegendStyle::kSolidLine, 3, 0, 0, true, true},
+    {"view", "spring", "coupler spring: proxy to E", {242, 242, 242}, scenes::LegendStyle::kSolidLine, 2, 0, 0, true, true},
+    {"view", "compare_ghost", "compare ghost (other behaviour)", {115, 230, 255}, scenes::LegendStyle::kGhostLine, 3, 0, 0, true, true},
+    {"view", "posture_ghost", "other posture at the same E", {255, 191, 89}, scenes::LegendStyle::kGhostLine, 3, 0, 0, true, false},
+    {"view", "all_modes", "singular curves, other modes", {170, 170, 182}, scenes::LegendStyle::kDashedLine, 1, 6, 6, true, true},
+}};
+
 }  // namespace
 
 std::vector<const scenes::LegendEntry*> App::LegendShown(int m) const {
@@ -42,6 +54,18 @@ std::vector<const scenes::LegendEntry*> App::LegendShown(int m) const {
                     (e.layer == "limits" && view_.layers.limits && any_limit) || (e.layer == "ghosts" && view_.layers.ghosts);
     if (on) out.push_back(&e);
   }
+  bool obstacles = false;
+  if (session_.current_case() >= 0) {
+    const scenes::StudyCase& c = session_.scene().cases[static_cast<std::size_t>(session_.current_case())];
+    obstacles = mech::Index(c.mechanism) == m && !c.obstacles.empty();
+  }
+  for (const scenes::LegendEntry& e : kViewEntries) {
+    if (!(s.IsSerial() ? e.serial : e.fivebar)) continue;
+    const bool on = ((e.key == "obstacle" || e.key == "obstacle_rim") && obstacles) || e.key == "spring" ||
+                    (e.key == "compare_ghost" && s.snap.compare) || (e.key == "posture_ghost" && view_.other_posture) ||
+                    (e.key == "all_modes" && view_.layers.all_modes && view_.layers.singular);
+    if (on) out.push_back(&e);
+  }
   return out;
 }
 
@@ -54,7 +78,7 @@ void App::DrawLegends() {
   constexpr float kPad = 8, kSwatch = 30, kGap = 6, kColumnGap = 14;
   const ImU32 text_col = IM_COL32(235, 235, 240, 255);
   struct Box {
-    char title[96] = "", ramp_label[128] = "";
+    char title[96] = "", ramp_label[128] = "", friction_label[96] = "";
     bool ramp = false;
     std::vector<const scenes::LegendEntry*> items;
     float col_w = 0, w = 0, h = 0;
@@ -64,17 +88,21 @@ void App::DrawLegends() {
     const int m = sp->index;
     Box& bx = boxes[static_cast<std::size_t>(m)];
     const std::vector<const scenes::LegendEntry*> shown = LegendShown(m);
-    if (shown.empty()) continue;
     // A title; the ramp (its formula, its bar from 0 to 1) when the index layer is shown; then the other
     // entries two to a row.
+    // The ramp is there whatever the layers: the cursor and the trajectory (and the links, when coloured by
+    // it) always wear the definer's colours.
     std::snprintf(bx.title, sizeof bx.title, "%s: %s definer d, 0 danger .. 1 safe",
                   sp->IsSerial() ? "Serial arm" : "Five-bar", mechanisms::ToString(sp->params.rendering).data());
-    std::snprintf(bx.ramp_label, sizeof bx.ramp_label, "d = %s", DefinerFormula(sp->IsSerial(), sp->params.rendering));
-    if (!view_.layers.index) std::snprintf(bx.title, sizeof bx.title, "%s", sp->IsSerial() ? "Serial arm" : "Five-bar");
+    std::snprintf(bx.ramp_label, sizeof bx.ramp_label, "d = %s;  colours %s", DefinerFormula(sp->IsSerial(), sp->params.rendering),
+                  view_.layers.index ? (view_.link_index_colours ? "map, links, cursor, trajectory" : "map, cursor, trajectory")
+                                     : (view_.link_index_colours ? "links, cursor, trajectory" : "cursor, trajectory"));
+    bx.ramp = true;
+    std::snprintf(bx.friction_label, sizeof bx.friction_label, "friction c below f2, none above f1");
     float label_w = 0;
     for (const scenes::LegendEntry* e : shown) {
       if (e->style == scenes::LegendStyle::kRamp) {
-        bx.ramp = true;
+        continue;
       } else {
         bx.items.push_back(e);
         label_w = std::max(label_w, ImGui::CalcTextSize(e->label.data(), e->label.data() + e->label.size()).x);
@@ -85,7 +113,7 @@ void App::DrawLegends() {
     bx.w = std::max(ImGui::CalcTextSize(bx.title).x, bx.items.size() > 1 ? 2 * bx.col_w + kColumnGap : bx.col_w);
     if (bx.ramp) bx.w = std::max(bx.w, ImGui::CalcTextSize(bx.ramp_label).x);
     bx.w += 2 * kPad;
-    bx.h = static_cast<float>(1 + (bx.ramp ? 2 : 0) + rows) * line_h + 2 * kPad;
+    bx.h = static_cast<float>(1 + (bx.ramp ? 3 : 0) + rows) * line_h - 2 + 2 * kPad;
   }
   // Serial arm: the view's bottom-left corner; five-bar: bottom-right, or top-right when the two would meet.
   const bool side_by_side = boxes[0].w + boxes[1].w + 30 <= static_cast<float>(vp.width);
@@ -95,8 +123,12 @@ void App::DrawLegends() {
     if (bx.w <= 0) continue;
     const float w = bx.w, h = bx.h;
     const float x0 = m == kSerial ? static_cast<float>(vp.x) + 10 : static_cast<float>(vp.x + vp.width) - 10 - w;
-    const float y0 = m == kFiveBar && !side_by_side ? static_cast<float>(vp.y) + 10
-                                                    : static_cast<float>(vp.y + vp.height) - 10 - h;
+    // At the top, below the error banners (they are placed first and go over everything).
+    float top = static_cast<float>(vp.y) + 10;
+    for (const Banner& b : banners_) {
+      if (b.rect[0] < x0 + w && x0 < b.rect[2]) top = std::max(top, static_cast<float>(b.rect[3]) + 8);
+    }
+    const float y0 = m == kFiveBar && !side_by_side ? top : static_cast<float>(vp.y + vp.height) - 10 - h;
     const char* title = bx.title;
     const char* ramp_label = bx.ramp_label;
     const bool ramp = bx.ramp;
@@ -105,6 +137,7 @@ void App::DrawLegends() {
     dl->AddRectFilled(ImVec2(x0, y0), ImVec2(x0 + w, y0 + h), Col(kBoxColour, 235), 5.f);
     dl->AddRect(ImVec2(x0, y0), ImVec2(x0 + w, y0 + h), IM_COL32(90, 92, 100, 255), 5.f);
     legend_rect_[static_cast<std::size_t>(m)] = {x0, y0, x0 + w, y0 + h};
+    layout_.Block("legend", sp->IsSerial() ? "serial" : "fivebar", {x0, y0, x0 + w, y0 + h});
     const float tx = x0 + kPad;
     float y = y0 + kPad;
     dl->AddText(ImVec2(tx, y), text_col, title);
@@ -123,7 +156,21 @@ void App::DrawLegends() {
       }
       dl->AddText(ImVec2(tx, y), text_col, "0");
       dl->AddText(ImVec2(bx1 + 4, y), text_col, "1");
-      y += line_h;
+      // The friction law's factors on the ramp: the friction is c at and below f2, none above f1.
+      const mech::FrictionLaw& law = sp->params.friction;
+      for (const auto& [f, name] : {std::pair{law.f2, "f2"}, std::pair{law.f1, "f1"}}) {
+        const float fx = bx0 + (bx1 - bx0) * static_cast<float>(std::clamp(f, 0.0, 1.0));
+        dl->AddLine(ImVec2(fx, y), ImVec2(fx, y + line_h - 2), Col(scenes::kLegendOutline), 4.f);
+        dl->AddLine(ImVec2(fx, y), ImVec2(fx, y + line_h - 2), IM_COL32(255, 255, 255, 255), 2.f);
+        const float nw = ImGui::CalcTextSize(name).x;
+        dl->AddText(ImVec2(fx - nw / 2, y + line_h - 2), text_col, name);
+      }
+      // Their values after the names: the friction is c at d <= f2, none above f1.
+      const float lx = bx0 + (bx1 - bx0) * static_cast<float>(std::clamp(law.f1, 0.0, 1.0)) + 14;
+      if (lx + ImGui::CalcTextSize(bx.friction_label).x <= x0 + w - kPad) {
+        dl->AddText(ImVec2(lx, y + line_h - 2), IM_COL32(200, 200, 206, 255), bx.friction_label);
+      }
+      y += 2 * line_h - 2;
     }
     const ImU32 outline = Col(scenes::kLegendOutline);
     for (std::size_t k = 0; k < items.size(); ++k) {

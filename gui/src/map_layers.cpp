@@ -135,7 +135,19 @@ void MapLayers::AddCurves(Mesh& overlay, const MapLayerToggles& toggles, int mod
   if (!valid_) return;
   static thread_local std::vector<Eigen::Vector2d> pts;
   for (const mech::Curve& c : map_.curves) {
-    if (c.mode != -1 && c.mode != mode) continue;
+    const bool singular_kind =
+        c.kind == mech::CurveKind::kParallelSingularity || c.kind == mech::CurveKind::kSerialSingularity;
+    if (c.mode != -1 && c.mode != mode) {
+      // Fig. 7: the other modes' singular curves, thin, dashed and grey under the shown mode's.
+      if (!(toggles.all_modes && toggles.singular && singular_kind)) continue;
+      const scenes::LegendRgb g{170, 170, 182};
+      pts.clear();
+      for (int i = c.begin; i < c.end; ++i) pts.push_back(offset + map_.curve_points[static_cast<std::size_t>(i)]);
+      if (c.closed && !pts.empty()) pts.push_back(pts.front());
+      overlay.AddRibbon(pts, 1.5 * width / 2, z - 0.0001, FromLegend(scenes::kLegendOutline));
+      overlay.AddRibbon(pts, 0.75 * width / 2, z - 0.00005, FromLegend(g), {}, 3 * width);
+      continue;
+    }
     // Colours and dashes from the legend (scenes/legend.h), in units of the nominal 2 px `width`.
     const scenes::LegendEntry* e = nullptr;
     switch (c.kind) {

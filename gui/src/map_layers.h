@@ -22,6 +22,7 @@ struct MapLayerToggles {
   bool aspects = false;   ///< the aspects as tints
   bool limits = true;     ///< joint-limit boundaries
   bool ghosts = true;     ///< five-bar: the other assembly mode and working modes as ghosts
+  bool all_modes = false; ///< the singular curves of every mode at once (the paper's Fig. 7), not only the shown one
   int shown_mode = -1;    ///< mode index shown; -1: the mechanism's current mode
 };
 

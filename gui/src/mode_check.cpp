@@ -81,4 +81,69 @@ std::optional<std::string> WhyModeUnreachable(const engine::SimulationParams& pa
   return std::nullopt;
 }
 
+std::vector<engine::Mode> ReachableModes(const engine::SimulationParams& params, const Eigen::Vector2d& p_WE) {
+  std::vector<engine::Mode> out;
+  if (const mech::SerialArm* arm = mech::AsSerial(params.linkage)) {
+    for (int posture : {1, -1}) {
+      const auto q = mech::SolveInverse(*arm, p_WE, posture);
+      if (!q || !LimitViolation(arm->limits, q->x(), q->y()).empty()) continue;
+      engine::Mode m;
+      m.posture = posture;
+      out.push_back(m);
+    }
+    return out;
+  }
+  const mech::FiveBar& fb = *mech::AsFiveBar(params.linkage);
+  for (const mech::WorkingMode& wm : mech::kWorkingModes) {
+    const auto c = mech::SolveInverse(fb, p_WE, wm);
+    if (!c || !LimitViolation(fb.limits, c->theta1, c->theta2).empty()) continue;
+    engine::Mode m;
+    m.working = wm;
+    m.assembly = mech::AssemblyMode(*c);
+    out.push_back(m);
+  }
+  return out;
+}
+
+std::string ReachableText(bool serial, const std::vector<engine::Mode>& modes) {
+  if (modes.empty()) return "no mode is reachable here";
+  std::string out = "reachable here: ";
+  for (std::size_t i = 0; i < modes.size(); ++i) {
+    if (i > 0) out += "; ";
+    out += ModeName(serial, modes[i]);
+  }
+  return out;
+}
+
+std::optional<engine::Mode> ResolveFiveBarMode(const engine::SimulationParams& params, const Eigen::Vector2d& p_WE,
+                                               const engine::Mode& current, const engine::Mode& wanted) {
+  const std::vector<engine::Mode> reachable = ReachableModes(params, p_WE);
+  if (wanted.working.s1 != 0) {
+    // A working mode: with the assembly mode it has here (or the one asked for, when it is that one).
+    for (const engine::Mode& m : reachable) {
+      if (m.working.s1 == wanted.working.s1 && m.working.s2 == wanted.working.s2 &&
+          (wanted.assembly == 0 || wanted.assembly == m.assembly)) {
+        return m;
+      }
+    }
+    return std::nullopt;
+  }
+  // An assembly mode: the working mode that has it here, nearest the current one.
+  const engine::Mode* best = nullptr;
+  int best_score = -1;
+  for (const engine::Mode& m : reachable) {
+    if (m.assembly != wanted.assembly) continue;
+    const int score = (m.working.s1 == current.working.s1 && m.working.s2 == current.working.s2) ? 3
+                      : m.working.s1 == current.working.s1                                       ? 2
+                      : m.working.s2 == current.working.s2                                       ? 1
+                                                                                                 : 0;
+    if (score > best_score) {
+      best = &m;
+      best_score = score;
+    }
+  }
+  if (best == nullptr) return std::nullopt;
+  return *best;
+}
+
 }  // namespace kinhaptics::gui

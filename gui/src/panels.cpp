@@ -112,6 +112,33 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
     std::snprintf(participant_edit_.data(), participant_edit_.size(), "%s", value.c_str());
     return std::nullopt;
   }
+  // The modes panel's radio buttons by name: what a click on one does (Session::SendMode resolves a working
+  // mode's assembly mode, or an assembly mode's working mode, where E is).
+  if (field == "serial.posture" || field == "fivebar.working_mode" || field == "fivebar.assembly_mode") {
+    const int m = field == "serial.posture" ? kSerial : kFiveBar;
+    engine::Mode mode = session_.side(m).mode;
+    int a = 0, b = 0;
+    char tail = 0;
+    if (field == "fivebar.working_mode") {
+      if (std::sscanf(value.c_str(), "%d,%d%c", &a, &b, &tail) != 2 || std::abs(a) != 1 || std::abs(b) != 1) {
+        return field + ": expected S1,S2 with signs 1 or -1, got '" + value + "'";
+      }
+      mode.working = {a, b};
+      mode.assembly = 0;
+    } else {
+      if (std::sscanf(value.c_str(), "%d%c", &a, &tail) != 1 || std::abs(a) != 1) {
+        return field + ": expected 1 or -1, got '" + value + "'";
+      }
+      if (m == kSerial) {
+        mode.posture = a;
+      } else {
+        mode.working = {0, 0};
+        mode.assembly = a;
+      }
+    }
+    if (!session_.SendMode(m, mode)) return session_.side(m).mode_refusal;
+    return std::nullopt;
+  }
   if (field == "serial.compare" || field == "fivebar.compare") {
     if (value != "on" && value != "off") return field + ": expected on or off, got '" + value + "'";
     session_.SetCompare(field == "serial.compare" ? kSerial : kFiveBar, value == "on");
@@ -154,7 +181,8 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
   const auto ref = scenes::ParseParamKey(field);
   if (!ref) {
     return "unknown parameter '" + field + "' (expected a key of the scene file, e.g. serial.l1 or "
-           "simulation.coupler.stiffness, or evaluation.results, evaluation.participant, device.stylus, MECH.compare)";
+           "simulation.coupler.stiffness, or evaluation.results, evaluation.participant, device.stylus, MECH.compare, serial.posture, "
+           "fivebar.working_mode, fivebar.assembly_mode)";
   }
   return SetParamText(*ref->row, ref->index, value, linkage);
 }
@@ -506,10 +534,13 @@ void PanelFriction(PanelUi& ui, const Side& s) {
   ImGui::PushID(300 + m);
   ui.ParamWidget(m, "simulation.friction.c");
   // The c that is rendered: the scene's, or fitted into the device's force envelope (never clipped).
+  // With the mouse no force reaches the hand: the friction is the cursor's lag (pseudo-haptics).
   std::string rendered = "rendered on the ";
   rendered += haptics::ToString(s.snap.device);
   rendered += ": ";
-  rendered += haptics::Describe(s.snap.friction_fit);
+  rendered += s.snap.device == haptics::DeviceKind::kMouse
+                  ? "pseudo-haptic friction, no force: the cursor lags the pointer in proportion to F(d) / c"
+                  : haptics::Describe(s.snap.friction_fit);
   ImGui::TextWrapped("%s", rendered.c_str());
   NoteLine(ui, rendered);
   ui.ParamWidget(m, "simulation.friction.f1");
@@ -532,18 +563,39 @@ void PanelModes(PanelUi& ui, Session& session, const Side& s) {
     changed |= ImGui::RadioButton("posture -1", &mode.posture, -1);
     ImGui::Text("live posture %+d", live.posture);
   } else {
+    // A working mode takes the assembly mode its solution has at E; an assembly mode, the working mode that
+    // has it there (Session::SendMode). Beside each: what it would be here, or that it cannot be taken.
     int wm = mech::WorkingModeIndex(mode.working);
     const char* names[] = {"(+,+)", "(+,-)", "(-,+)", "(-,-)"};
+    const std::vector<engine::Mode> here = ReachableModes(s.params, s.snap.step.p_WE);
     for (int i = 0; i < 4; ++i) {
       if (i > 0) ImGui::SameLine();
       if (ImGui::RadioButton(names[i], &wm, i)) {
         mode.working = mech::kWorkingModes[static_cast<std::size_t>(i)];
+        mode.assembly = 0;
         changed = true;
       }
     }
-    changed |= ImGui::RadioButton("assembly +1", &mode.assembly, 1);
+    int assembly = mode.assembly;
+    const bool plus = ImGui::RadioButton("assembly +1", &assembly, 1);
     ImGui::SameLine();
-    changed |= ImGui::RadioButton("assembly -1", &mode.assembly, -1);
+    const bool minus = ImGui::RadioButton("assembly -1", &assembly, -1);
+    if (plus || minus) {
+      if (assembly != mode.assembly) {
+        mode.working = {0, 0};
+        mode.assembly = assembly;
+        changed = true;
+      }
+    }
+    std::string options = "here:";
+    for (int i = 0; i < 4; ++i) {
+      const mech::WorkingMode& w = mech::kWorkingModes[static_cast<std::size_t>(i)];
+      const auto it = std::find_if(here.begin(), here.end(), [&](const engine::Mode& h) { return h.working == w; });
+      char item[32];
+      std::snprintf(item, sizeof item, " %s %s", names[i], it == here.end() ? "--" : it->assembly > 0 ? "asm +1" : "asm -1");
+      options += item;
+    }
+    ImGui::TextDisabled("%s", options.c_str());
     ImGui::Text("live: %s", ModeName(false, live).c_str());
   }
   if (changed) session.SendMode(m, mode);
@@ -604,11 +656,17 @@ void PanelDevice(PanelUi& ui, Session& session, const std::string& haply_port) {
                          session.stylus()->info().max_stiffness);
     }
   }
-  if (ImGui::Checkbox("force feedback", &session.force_feedback())) {
+  if (ImGui::Checkbox("friction feedback (stylus, Haply: force; mouse: cursor lag)", &session.force_feedback())) {
     for (auto& sp : session.sides()) sp->loop->Send(haptics::Command::SetForceFeedback(session.force_feedback()));
   }
   for (const auto& sp : session.sides()) {
     const haptics::Snapshot& sn = sp->snap;
+    if (sn.device == haptics::DeviceKind::kMouse) {
+      // The mouse has no motor: its friction is pseudo-haptic, the cursor's lag (no newtons to show).
+      ImGui::TextWrapped("%s: mouse, %s; pseudo-haptic friction: the cursor lags by F(d) / c = %.2f", sp->IsSerial() ? "serial" : "five-bar",
+                         sn.engaged ? "held" : "free", sn.friction_ratio);
+      continue;
+    }
     ImGui::Text("%s: %s, %s, %s, |f| %.2f N", sp->IsSerial() ? "serial" : "five-bar",
                 std::string(haptics::ToString(sn.device)).c_str(), std::string(haptics::ToString(sn.engage)).c_str(),
                 sn.engaged ? "held" : "free", sn.f_D_sent.norm());
@@ -650,28 +708,37 @@ void PanelEvaluation(PanelUi& ui, const Session& session, EvaluationPanel& e) {
   if (ImGui::IsItemDeactivatedAfterEdit()) ui.SetResultsPath(e.results_path_edit.data());
   if (!e.results_error.empty()) ErrorText(e.results_error);
   // Columns sized in proportion to their content, so that the index range fits at 1280 x 720 too.
-  if (ImGui::BeginTable("trials", 7,
+  if (ImGui::BeginTable("trials", 8,
                         ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY |
-                            ImGuiTableFlags_SizingStretchProp,
-                        ImVec2(0, 120))) {
-    for (const char* h : {"case", "mech.", "device", "ff", "reached", "t [s]", "d min..max"}) ImGui::TableSetupColumn(h);
+                            ImGuiTableFlags_ScrollX | ImGuiTableFlags_SizingFixedFit,
+                        ImVec2(0, 140))) {
+    // The compare ghost's trials (the other behaviour from the same proxy) are marked and tinted, so that
+    // they do not read as the student's own.
+    ImGui::TableSetupScrollFreeze(1, 1);  // the case stays in view when the table scrolls sideways
+    for (const char* h : {"case", "mech.", "behaviour", "device", "friction", "reached", "t [s]", "d min..max"}) {
+      ImGui::TableSetupColumn(h);
+    }
     ImGui::TableHeadersRow();
     for (const Trial& t : e.trials) {
       ImGui::TableNextRow();
+      if (t.ghost) ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.45f, 0.90f, 1.0f, 1.0f));
       ImGui::TableNextColumn();
-      ImGui::TextUnformatted(t.case_name.c_str());
+      ImGui::TextUnformatted(t.ghost ? ("ghost: " + t.case_name).c_str() : t.case_name.c_str());
       ImGui::TableNextColumn();
       ImGui::TextUnformatted(t.mechanism == mech::MechanismKind::kSerial ? "serial" : "5-bar");
       ImGui::TableNextColumn();
-      ImGui::TextUnformatted(std::string(haptics::ToString(t.device)).c_str());
+      ImGui::TextUnformatted(t.behaviour == engine::Behaviour::kKinematic ? "kinematic" : "dynamic");
       ImGui::TableNextColumn();
-      ImGui::TextUnformatted(t.force_feedback ? "on" : "off");
+      ImGui::TextUnformatted(t.ghost ? "(none)" : std::string(haptics::ToString(t.device)).c_str());
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(!t.force_feedback ? "off" : t.device == haptics::DeviceKind::kMouse ? "lag" : "force");
       ImGui::TableNextColumn();
       ImGui::TextUnformatted(t.reached ? "yes" : "no");
       ImGui::TableNextColumn();
       ImGui::Text("%.2f", t.time_s);
       ImGui::TableNextColumn();
       ImGui::Text("%.2f..%.2f", t.index_min, t.index_max);
+      if (t.ghost) ImGui::PopStyleColor();
     }
     ImGui::EndTable();
   }
@@ -732,6 +799,10 @@ void PanelView(PanelUi& ui, ViewToggles& v, const std::string& undo_status) {
   ImGui::Checkbox("joint and link names (N)", &v.names);
   ImGui::SameLine();
   ImGui::Checkbox("every case's points", &v.case_points);
+  ImGui::Checkbox("links in the definer's colour", &v.link_index_colours);
+  ImGui::SameLine();
+  ImGui::Checkbox("other posture (serial)", &v.other_posture);
+  ImGui::Checkbox("singular curves of every mode (Fig. 7)", &v.layers.all_modes);
   if (!undo_status.empty()) ImGui::TextWrapped("%s", undo_status.c_str());
   ImGui::TextWrapped("left: catch and drag E; right: rotate; middle / wheel: zoom. The legends in the view say "
                      "what each colour and line means.");
@@ -744,8 +815,8 @@ void PanelRates(PanelUi& ui, const Session& session, double graphics_rate_hz,
   ImGui::Text("graphics %.1f Hz, frame build %.2f ms", graphics_rate_hz, last_ms);
   for (const auto& sp : session.sides()) {
     const haptics::LoopStats& st = sp->snap.stats;
-    ImGui::Text("servo %s: %.1f Hz, overruns %llu", sp->IsSerial() ? "serial" : "five-bar", st.rate_hz,
-                static_cast<unsigned long long>(st.overruns));
+    ImGui::Text("servo %s: %.1f Hz, overruns %llu", sp->IsSerial() ? "serial" : "five-bar",
+                session.ServoRates()[static_cast<std::size_t>(sp->index)], static_cast<unsigned long long>(st.overruns));
   }
 }
 

@@ -39,6 +39,8 @@ struct ViewToggles {
   bool help = false;
   bool names = false;        ///< joint and link names (A1, A2, B1, B2, E, theta1, theta2) in the view
   bool case_points = false;  ///< the origin and target of every case, not only the chosen one
+  bool link_index_colours = false;  ///< the links in the definer's colour (the paper's "manipulator colour changing")
+  bool other_posture = false;       ///< the serial arm's other posture at the same E, as a ghost
 };
 
 /// The Evaluation panel's state: the App's trials and its edit buffers.

@@ -19,10 +19,28 @@ void NoteShown(const scenes::ParamRow& row, int index) {
   if (Shown().find(field) == Shown().end()) Shown().insert(std::move(field));
 }
 
+// The widget's unit: the last [...] of its label ("l1 [mm]"), or [deg] for a limit's range (its DragFloat2).
+std::string WidgetUnit(const scenes::ParamRow& row) {
+  if (row.type == scenes::ParamType::kLimits) return "deg";
+  const std::string label = row.gui.label != nullptr ? row.gui.label : "";
+  const std::size_t open = label.rfind('['), close = label.rfind(']');
+  if (open == std::string::npos || close == std::string::npos || close < open) return {};
+  return label.substr(open + 1, close - open - 1);
+}
+
+// The scene key, in the unit the widget shows; and the scene file's unit when the widget shows another one
+// (the five-bar's limit margin is set in degrees here, in radians in the file).
 void KeyTooltip(const scenes::ParamRow& row, int index) {
   if (!ImGui::IsItemHovered()) return;
   const std::string field = ParamField(row, index);
-  ImGui::SetTooltip("%s [%.*s]", field.c_str(), static_cast<int>(row.unit.size()), row.unit.data());
+  const std::string file_unit(row.unit);
+  const std::string shown = WidgetUnit(row);
+  if (shown.empty() || shown == file_unit) {
+    ImGui::SetTooltip("%s [%s]", field.c_str(), file_unit.c_str());
+  } else {
+    ImGui::SetTooltip("%s, shown in [%s] (the scene file and `set` take [%s])", field.c_str(), shown.c_str(),
+                      file_unit.c_str());
+  }
 }
 
 }  // namespace

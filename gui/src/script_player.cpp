@@ -138,7 +138,8 @@ void ScriptPlayer::Step(double now_s, int frame_index, ScriptTarget& target) {
           mode.posture = st.ints[0];
         } else {
           mode.working = {st.ints[0], st.ints[1]};
-          if (st.ints.size() > 2) mode.assembly = st.ints[2];
+          // Without ASM: the assembly mode the working mode has where E is (0: the session resolves it).
+          mode.assembly = st.ints.size() > 2 ? st.ints[2] : 0;
         }
         target.SendMode(st.mechanism, mode);
         break;

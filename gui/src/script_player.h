@@ -14,6 +14,7 @@
 // it never squeezes a move). `frames N` and `panels tour` count frames and go on from the frame they end in.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstddef>
 #include <deque>
 #include <optional>
@@ -79,8 +80,9 @@ class ScriptPlayer {
   /// How far after the clock a step that follows a step run at the clock is put at the least [s] (the time
   /// the pointer's knots need to reach the devices).
   void SetMargin(double seconds) { margin_s_ = seconds; }
-  /// True when no script is loaded, or every step has run and the clock has passed the pointer's last knot.
-  bool Done() const { return pos_ >= steps_.size() && now_s_ >= last_knot_s_; }
+  /// True when no script is loaded, or every step has run and the clock has passed the timeline's end (the
+  /// last wait, the pointer's last knot).
+  bool Done() const { return pos_ >= steps_.size() && (!started_ || now_s_ >= std::max(last_knot_s_, due_s_)); }
   /// Runs every step due at script-clock time now_s [s] in frame frame_index (one call a frame).
   void Step(double now_s, int frame_index, ScriptTarget& target);
   /// The pointer at script-clock time t [s] (what the knots given so far say).

@@ -3,6 +3,7 @@
 #include "session.h"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "kinhaptics/haptics/haply_device.h"
 #include "kinhaptics/haptics/openhaptics_device.h"
@@ -201,17 +202,38 @@ void Session::SendParams(int m) {
   s.params_changed_s = now_s_;
 }
 
-bool Session::SendMode(int m, const engine::Mode& mode) {
+bool Session::SendMode(int m, const engine::Mode& asked) {
   Side& s = *sides_[m];
   // Checked against what the loop will have when the command arrives (a reset or parameters sent earlier in
   // this frame, by the panels or a script), so that the order of one frame's commands does not matter.
   const Eigen::Vector2d p_WE = s.mode_pending && s.reset_p_W ? *s.reset_p_W : s.snap.step.p_WE;
-  if (auto why = WhyModeUnreachable(s.params, p_WE, mode)) {
-    s.mode_refusal = ModeName(s.IsSerial(), mode) + " refused: " + *why;
+  engine::Mode mode = asked;
+  auto refuse = [&](const std::string& what, const std::string& why) {
+    s.mode_refusal = what + " refused: " + why + "; " + ReachableText(s.IsSerial(), ReachableModes(s.params, p_WE));
     s.mode = s.snap.step.mode;
     s.mode_pending = false;
     return false;
+  };
+  if (!s.IsSerial() && (mode.assembly == 0 || mode.working.s1 == 0)) {
+    // A working mode alone takes the assembly mode it has at E; an assembly mode alone, the working mode
+    // that has it there.
+    const auto resolved = ResolveFiveBarMode(s.params, p_WE, s.mode, mode);
+    if (!resolved) {
+      if (mode.working.s1 == 0) {
+        char what[32];
+        std::snprintf(what, sizeof what, "assembly %+d", mode.assembly);
+        return refuse(what, "no working mode's solution at E has it (it lies beyond a parallel singularity)");
+      }
+      engine::Mode probe = mode;
+      probe.assembly = 1;
+      std::string why = WhyModeUnreachable(s.params, p_WE, probe).value_or("no solution at E");
+      char what[32];
+      std::snprintf(what, sizeof what, "working (%c,%c)", mode.working.s1 > 0 ? '+' : '-', mode.working.s2 > 0 ? '+' : '-');
+      return refuse(what, why);
+    }
+    mode = *resolved;
   }
+  if (auto why = WhyModeUnreachable(s.params, p_WE, mode)) return refuse(ModeName(s.IsSerial(), mode), *why);
   hooks_.mode_sending(m);
   if (s.params_pending) {
     // The parameters go first, as they were set first.

@@ -81,7 +81,9 @@ class Session {
   /// Marks m's parameters (Side::params) changed: sent with FlushCommands, at most every 0.2 s.
   void SendParams(int m);
   /// Sends a mode change when the mode check (mode_check.h) allows it from the live configuration; else keeps
-  /// the live mode and says why (Side::mode_refusal). True when sent.
+  /// the live mode and says why and what would work (Side::mode_refusal). True when sent. Five-bar: an
+  /// assembly mode of 0 takes the one the working mode has at E, a working mode of (0, 0) the working mode
+  /// that has the assembly mode asked for there (mode_check.h: ResolveFiveBarMode), as the panel's radios do.
   bool SendMode(int m, const engine::Mode& mode);
   /// Puts E at p_W in mode (case origin, inverse-kinematics pick); the panel follows the loop's answer.
   void SendReset(int m, const Eigen::Vector2d& p_W, const engine::Mode& mode);

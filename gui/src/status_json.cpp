@@ -1,4 +1,6 @@
 // The status written next to a screenshot (JSON): what the screenshot checker reads of the frame just built.
+#include <imgui.h>
+#include <imgui_internal.h>  // the windows of the frame: is a tooltip among them
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -27,14 +29,19 @@ nlohmann::json LengthsJson(const mech::Linkage& l) {
 std::vector<std::string> App::VisibleErrors() const {
   std::vector<std::string> out;
   if (!session_.scene_error().empty()) out.push_back(session_.scene_error());
-  if (!script_.error().empty()) out.push_back(script_.error());
   if (!results_error_.empty()) out.push_back(results_error_);
   if (!session_.device_error().empty()) out.push_back(session_.device_error());
   for (const auto& sp : session_.sides()) {
     if (!sp->input_error.empty()) out.push_back(sp->input_error);
     if (!sp->mode_refusal.empty()) out.push_back(sp->mode_refusal);
   }
-  return out;
+  // One entry per error shown: the same text said in two places (under a widget and in the modes panel) is
+  // one error.
+  std::vector<std::string> unique;
+  for (const std::string& e : out) {
+    if (std::find(unique.begin(), unique.end(), e) == unique.end()) unique.push_back(e);
+  }
+  return unique;
 }
 
 std::string App::StatusJson() const {
@@ -70,6 +77,23 @@ std::string App::StatusJson() const {
     }
     j["stylus"] = st;
   }
+  {
+    // A tooltip drawn this frame (a widget hovered): a screenshot should show none.
+    bool tooltip = false;
+    if (const ImGuiContext* g = ImGui::GetCurrentContext()) {
+      for (const ImGuiWindow* w : g->Windows) tooltip |= (w->Flags & ImGuiWindowFlags_Tooltip) != 0 && w->Active;
+    }
+    j["tooltip_shown"] = tooltip;
+  }
+  {
+    json trials = json::array();
+    for (const Trial& t : eval_->trials) {
+      trials.push_back({{"case", t.case_name}, {"mechanism", std::string(mech::ToString(t.mechanism))},
+                        {"behaviour", std::string(engine::ToString(t.behaviour))}, {"ghost", t.ghost},
+                        {"device", std::string(haptics::ToString(t.device))}, {"reached", t.reached}, {"time_s", t.time_s}});
+    }
+    j["trials"] = trials;
+  }
   j["results_path"] = options_.results_path;
   j["participant"] = options_.participant;
   j["trials_recorded"] = eval_->trials.size();
@@ -89,8 +113,19 @@ std::string App::StatusJson() const {
   j["camera"] = {{"distance", frame_.camera.distance}, {"yaw", frame_.camera.yaw}, {"pitch", frame_.camera.pitch},
                  {"touched", camera_touched_}};
   j["view"] = {{"x", frame_.view.x}, {"y", frame_.view.y}, {"width", frame_.view.width}, {"height", frame_.view.height}};
-  j["link_top_colour"] = {{"serial", rgb(Shaded(kSerialLinkColour, {0, 0, 1}))},
-                          {"fivebar", rgb(Shaded(kFiveBarLinkColour, {0, 0, 1}))}};
+  j["link_top_colour"] = {{"serial", rgb(Shaded(link_colour_[kSerial], {0, 0, 1}))},
+                          {"fivebar", rgb(Shaded(link_colour_[kFiveBar], {0, 0, 1}))}};
+  j["link_index_colours"] = view_.link_index_colours;
+  {
+    // Every text rectangle of the view as placed this frame (banners, legends, labels), for overlap tests.
+    json labels = json::array();
+    for (const LabelLayout::Placed& p : layout_.placed()) labels.push_back({{"kind", p.kind}, {"text", p.text}, {"rect", p.rect}});
+    j["view_text"] = labels;
+    j["view_text_crowded"] = layout_.crowded();
+    json banners = json::array();
+    for (const Banner& b : banners_) banners.push_back({{"text", b.text}, {"rect", b.rect}});
+    j["banners"] = banners;
+  }
   j["cursor"] = {{"visible", cursor_.visible},
                  {"mechanism", cursor_.mechanism == kSerial ? "serial" : cursor_.mechanism == kFiveBar ? "fivebar" : ""},
                  {"caught", cursor_.caught},
@@ -143,6 +178,8 @@ std::string App::StatusJson() const {
   }
   j["mechanisms"] = mechs;
   j["errors"] = VisibleErrors();
+  // A script's own error (a bad line's step) is not drawn: apart, so that "errors" is what the screen says.
+  j["script_error"] = script_.error();
   {
     json legend = json::object(), rects = json::object();
     for (const auto& sp : session_.sides()) {

@@ -49,7 +49,13 @@ void App::DrawHelp() {
     ImGui::BulletText("cursor and trajectory: the active definer, green safe to red dangerous;");
     ImGui::TextUnformatted("    the cursor grows up to twice its size near danger");
     ImGui::BulletText("the legends in the view's corners explain every layer shown");
-    ImGui::BulletText("origin yellow, target pink, obstacles grey");
+    ImGui::BulletText("origin yellow, target pink, obstacles brown (their rim lights up orange on contact)");
+    ImGui::TextUnformatted("What you feel");
+    ImGui::BulletText("with a stylus or a Haply: friction and stops as forces on your hand");
+    ImGui::BulletText("with the mouse no force reaches your hand: the friction is pseudo-haptic. The drawn");
+    ImGui::TextUnformatted("    cursor lags behind the pointer where the friction is high (near singularities and");
+    ImGui::TextUnformatted("    joint limits), so the end-effector feels held back; the system pointer is hidden");
+    ImGui::TextUnformatted("    over the view so that the lag shows");
   }
   ImGui::End();
 }
@@ -59,33 +65,52 @@ void App::DrawNames() {
   const Viewport& vp = frame_.view;
   dl->PushClipRect(ImVec2(static_cast<float>(vp.x), static_cast<float>(vp.y)),
                    ImVec2(static_cast<float>(vp.x + vp.width), static_cast<float>(vp.y + vp.height)));
-  // The grid's scale: a dimension line over one square at the grid's front edge.
+  // The joint and link names first (they sit at their joints), then the grid's scale where it is free.
+  DrawJointNames(dl);
+  // The grid's scale: a dimension line over one square at the grid's front edge, on the first square (from
+  // the one under the point looked at outwards) whose line and text keep off the legends and the labels.
   {
     constexpr double kSpacing = 0.05;  // DrawGrid's spacing in BuildGeometry [m]
-    // Between two grid lines at the front edge, under the point looked at.
-    const double x0 = std::floor(frame_.camera.target.x() / kSpacing) * kSpacing;
-    const auto a = frame_.camera.Project(vp, {x0, grid_lo_.y(), 0});
-    const auto b = frame_.camera.Project(vp, {x0 + kSpacing, grid_lo_.y(), 0});
-    if (a && b) {
+    const double x_mid = std::floor(frame_.camera.target.x() / kSpacing) * kSpacing;
+    const char* text = "grid 50 mm";
+    const ImVec2 sz = ImGui::CalcTextSize(text);
+    for (int k : {0, 1, -1, 2, -2, 3, -3, 4, -4}) {
+      const double x0 = x_mid + k * kSpacing;
+      const auto a = frame_.camera.Project(vp, {x0, grid_lo_.y(), 0});
+      const auto b = frame_.camera.Project(vp, {x0 + kSpacing, grid_lo_.y(), 0});
+      if (!a || !b) continue;
       const ImVec2 pa(static_cast<float>(a->x()), static_cast<float>(a->y()) - 6);
       const ImVec2 pb(static_cast<float>(b->x()), static_cast<float>(b->y()) - 6);
+      const ImVec2 ta((pa.x + pb.x) / 2 - sz.x / 2, pa.y - sz.y - 3);
+      const PxRect r{std::min<double>(pa.x, ta.x) - 1, ta.y - 1, std::max<double>(pb.x, ta.x + sz.x) + 1, pa.y + 5};
+      bool clear = r[0] >= vp.x && r[2] <= vp.x + vp.width && r[1] >= vp.y && r[3] <= vp.y + vp.height;
+      for (const LabelLayout::Placed& p : layout_.placed()) clear = clear && !Overlap(r, p.rect);
+      if (!clear) continue;
+      layout_.Block("grid_scale", text, r);
       const ImU32 col = IM_COL32(200, 200, 206, 255);
       dl->AddLine(pa, pb, col, 1.5f);
       dl->AddLine(ImVec2(pa.x, pa.y - 4), ImVec2(pa.x, pa.y + 4), col, 1.5f);
       dl->AddLine(ImVec2(pb.x, pb.y - 4), ImVec2(pb.x, pb.y + 4), col, 1.5f);
-      const char* text = "grid 50 mm";
-      const ImVec2 sz = ImGui::CalcTextSize(text);
-      Outlined(dl, ImVec2((pa.x + pb.x) / 2 - sz.x / 2, pa.y - sz.y - 3), col, text);
+      Outlined(dl, ta, col, text);
+      break;
     }
   }
+  dl->PopClipRect();
+}
+
+void App::DrawJointNames(ImDrawList* dl) {
+  const Viewport& vp = frame_.view;
   if (view_.names) {
     const ImU32 col = IM_COL32(255, 255, 255, 255);
+    // At its preferred spot beside the joint or link when that is free, else the nearest free one.
     auto name = [&](const Eigen::Vector2d& p_world, double z, const char* text, double dx_px, double dy_px) {
       const auto px = frame_.camera.Project(vp, {p_world.x(), p_world.y(), z});
       if (!px) return;
       const ImVec2 sz = ImGui::CalcTextSize(text);
-      Outlined(dl, ImVec2(static_cast<float>(px->x() + dx_px) - sz.x / 2, static_cast<float>(px->y() + dy_px) - sz.y / 2),
-               col, text);
+      std::vector<Eigen::Vector2d> offsets{{dx_px - sz.x / 2, dy_px - sz.y / 2}};
+      for (const Eigen::Vector2d& o : LabelLayout::Around(sz.x, sz.y, 10)) offsets.push_back(o);
+      const Eigen::Vector2d at = layout_.Place("name", text, *px, sz.x, sz.y, offsets, 1.0);
+      Outlined(dl, ImVec2(static_cast<float>(at.x()), static_cast<float>(at.y())), col, text);
     };
     char buf[48];
     for (const auto& sp : session_.sides()) {
@@ -125,7 +150,6 @@ void App::DrawNames() {
       }
     }
   }
-  dl->PopClipRect();
 }
 
 }  // namespace kinhaptics::gui

@@ -181,7 +181,7 @@ TEST(ScriptPlayerTest, ViewKeysModesAndScene) {
   EXPECT_EQ(t.mode_sends, 3);
   EXPECT_EQ(t.modes[1].working.s1, 1);
   EXPECT_EQ(t.modes[1].working.s2, 1);
-  EXPECT_EQ(t.modes[1].assembly, -1);  // kept from the previous mode step
+  EXPECT_EQ(t.modes[1].assembly, 0);  // none given: the one the working mode has at E (Session::SendMode)
   EXPECT_EQ(t.loaded, "other.toml");
   EXPECT_EQ(t.panels, "open;device;");
 }
