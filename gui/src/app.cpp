@@ -469,6 +469,7 @@ void App::EndTrialEarly(const char* why) {
   RecordTrial(t);
   ++ev.abandoned_count;
   ev.abandoned = "trial of " + t.case_name + " ended before its target: " + why + " (recorded as not reached)";
+  end_note_tab_ = true;  // the Evaluation tab, where this is said, once the case or scene change has shown its own
 }
 
 void App::RecordTrial(const Trial& t) {
@@ -866,6 +867,16 @@ void App::Input(double now_s) {
   HandleMouse();
   HandleKeys();
   UpdatePointerDevice();
+  // The panel follows the hand: catching a mechanism shows its tab (when a mechanism's tab is shown); a trial
+  // ended early shows the Evaluation tab, where the note says why.
+  if (caught_ >= 0 && caught_ != last_caught_tab_ && (current_tab_ == kSerial || current_tab_ == kFiveBar)) {
+    shown_tab_ = caught_;
+  }
+  last_caught_tab_ = caught_;
+  if (end_note_tab_) {
+    shown_tab_ = kTabEvaluation;
+    end_note_tab_ = false;
+  }
 }
 
 void App::Update(double now_s) {

@@ -229,6 +229,8 @@ class App {
   int open_friction_frames_ = 0;  ///< open the Friction header, scrolled to, this many more frames (`panels friction`)
   int shown_tab_ = -1;            ///< select this tab (kTab*) on the next frame (script `panels TAB`, a case)
   int current_tab_ = 0;           ///< the tab drawn in the last frame
+  int last_caught_tab_ = -1;      ///< caught_ in the last frame (a new catch shows its mechanism's tab)
+  bool end_note_tab_ = false;     ///< a trial ended early: show the Evaluation tab
   double panel_width_ = 430;
   // The panels' headers as last drawn (the status JSON's "panels"): its tab, its name, its rectangle on the
   // framebuffer [px] the last time it was seen, and whether it was ever seen wholly inside the window.

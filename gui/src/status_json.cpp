@@ -174,6 +174,8 @@ std::string App::StatusJson() const {
         {"pointer_dropped_knots", sp->mouse->dropped_knots()},
         {"behaviour", std::string(engine::ToString(sp->params.behaviour))},
         {"device", std::string(haptics::ToString(sp->snap.device))},
+        {"engage", std::string(haptics::ToString(sp->snap.engage))},
+        {"force_limit", sp->snap.force_limit},
         {"compare", CompareStatus(*sp)}};
   }
   j["mechanisms"] = mechs;
@@ -185,7 +187,8 @@ std::string App::StatusJson() const {
     for (const auto& sp : session_.sides()) {
       json names = json::array(), entries = json::array();
       for (const scenes::LegendEntry* e : LegendShown(sp->index)) {
-        if (names.empty() || names.back() != e->layer) names.push_back(std::string(e->layer));
+        // The map layers by name ("view" entries are what the view draws besides the maps: listed in entries).
+        if (e->layer != "view" && (names.empty() || names.back() != e->layer)) names.push_back(std::string(e->layer));
         entries.push_back(std::string(e->key));
       }
       const char* key = sp->IsSerial() ? "serial" : "fivebar";

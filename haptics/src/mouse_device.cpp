@@ -56,6 +56,9 @@ void MouseDevice::PathAt(double t, Eigen::Vector2d* p_W, bool* button) noexcept 
       if (to_.t < t - params_.dt - kEps) late_.fetch_add(1, std::memory_order_relaxed);
     }
     if (to_.t > t + kEps) break;
+    // A jump (a script's catch onto E, a hover elsewhere) puts the proxy there at once: a pointer that
+    // teleports is not a motion to be lagged, and a press lands where the pointer is.
+    if (!to_.glide) snap_ = true;
     from_ = to_;
     have_to_ = false;
   }

@@ -134,8 +134,8 @@ set_tests_properties(gui_shot_abandoned PROPERTIES FIXTURES_REQUIRED gui_abandon
 # of the workspace to (0.2, 0.4) m = (32.653, 75.306) mm and holds it there: the stretched arm stops E and the
 # coupler pulls the hand back, with a force the safety layer keeps within the device's. A change of the
 # default scene's serial geometry moves these points; the checker then says that the target was missed.
-# The hand rests a second pressed on the origin and on the target: the evaluation sees them at the GUI's frame
-# rate (a few Hz under Xvfb on a busy machine), not at the servo rate.
+# The hand rests a second pressed on the origin and on the target (the evaluation reads every servo tick; the
+# rest is for the screenshot, taken at the GUI's frame rate, a few Hz under Xvfb on a busy machine).
 if(TARGET fake_hd)
   set(STYLUS_RESULTS ${shots}/stylus_results.csv)
   add_test(NAME gui_stylus_results_clean COMMAND ${CMAKE_COMMAND} -E rm -f ${STYLUS_RESULTS})

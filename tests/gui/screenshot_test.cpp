@@ -148,11 +148,14 @@ TEST(DefaultScreenshot, IndexColourMapPresentUnderBothMechanisms) {
   }
 }
 
-// Nothing dragged, no pointer over the view: the system pointer stays (the negative of the drags' check).
-TEST(DefaultScreenshot, SystemPointerShownWhenNotDragging) {
+// Nothing dragged: the drawn cursor does not replace the system pointer; and in screenshot mode the window
+// hides the X pointer anyway (a pointer left over the window must not show in the picture, nor hover a
+// widget into a tooltip).
+TEST(DefaultScreenshot, SystemPointerHiddenInScreenshotModeAndNotReplacedWhenNotDragging) {
   const Shot s = Load("default");
-  EXPECT_EQ(s.status["system_pointer"].get<std::string>(), "normal");
+  EXPECT_EQ(s.status["system_pointer"].get<std::string>(), "hidden");
   EXPECT_FALSE(s.status["cursor"]["hides_system_pointer"].get<bool>());
+  EXPECT_FALSE(s.status["tooltip_shown"].get<bool>());
 }
 
 TEST(DefaultScreenshot, NoErrorShown) {
@@ -721,8 +724,9 @@ TEST(FittedFriction, TheDevicePanelSaysTheFittedC) {
   for (const char* name : {"fitted_device_1600x900", "fitted_device_1280x720"}) {
     SCOPED_TRACE(name);
     const Shot s = Load(name);
-    // Both mechanisms: the stylus' envelope for the serial arm, the Touch's borrowed by the mouse for the other.
-    ExpectLineInside(s, "friction c 0.66 N (the scene's 1.50 N fitted into the envelope)", 2);
+    // The stylus' envelope for the serial arm; the five-bar is on the mouse, whose friction is pseudo-haptic
+    // (the cursor's lag): no newtons are said for it.
+    ExpectLineInside(s, "friction c 0.66 N (the scene's 1.50 N fitted into the envelope)", 1);
   }
 }
 

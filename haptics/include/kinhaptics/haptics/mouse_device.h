@@ -19,7 +19,8 @@
 ///   - a script (PushKnot) stamps its knots itself, ahead of time, on its own timeline (its moves' ends in the
 ///     future), so that the same script gives the same path tick for tick at any frame rate.
 /// A knot is a glide (the path runs straight to it from the knot before) or a jump (the path holds the knot
-/// before until its time, then jumps). The button is the one of the knot before. A knot stamped before a
+/// before until its time, then jumps, and the displayed proxy with it: a teleport is not a motion to lag,
+/// and a script's catch presses where E is). The button is the one of the knot before. A knot stamped before a
 /// knot already sent is moved to that knot's time (the path never runs backwards); one that reaches the
 /// device after its time is taken at once and counted (late_knots()).
 
