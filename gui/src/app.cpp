@@ -358,13 +358,21 @@ void App::SendScriptKnot(const ScriptKnot& k) {
 }
 
 void App::UpdateTrajectories() {
+  // From every tick since the last frame (the trajectory, like the trial, does not depend on the frame
+  // rate), a point every kTrajectoryStep; without a trace, the frame's snapshot.
   for (auto& sp : session_.sides()) {
     Side& s = *sp;
-    if (!s.snap.engaged) continue;
-    const Eigen::Vector2d p = s.snap.step.p_WE;
-    if (!s.trajectory.empty() && (s.trajectory.back().p_W - p).norm() < kTrajectoryStep) continue;
-    if (s.trajectory.size() >= kTrajectoryMax) s.trajectory.erase(s.trajectory.begin());
-    s.trajectory.push_back({p, s.snap.step.definer});
+    auto add = [&](bool engaged, const Eigen::Vector2d& p, double definer) {
+      if (!engaged) return;
+      if (!s.trajectory.empty() && (s.trajectory.back().p_W - p).norm() < kTrajectoryStep) return;
+      if (s.trajectory.size() >= kTrajectoryMax) s.trajectory.erase(s.trajectory.begin());
+      s.trajectory.push_back({p, definer});
+    };
+    if (s.ticks.empty()) {
+      add(s.snap.engaged, s.snap.step.p_WE, s.snap.step.definer);
+    } else {
+      for (const haptics::TickSample& t : s.ticks) add(t.engaged, t.p_WE, t.definer);
+    }
   }
 }
 

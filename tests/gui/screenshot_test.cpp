@@ -356,8 +356,8 @@ TEST(CompareGhost, OtherBehaviourDrawnApartAndBothTrialsRecorded) {
 }
 
 // Issue 14, item 2: each mechanism's legend lists exactly the layers shown that apply to it, in the table's
-// order, and the picture has the box with the ramp only when the index layer is shown and the dashed cyan
-// of the joint limits only when they are.
+// order, and the picture has the box with the ramp (always: the cursor and trajectory wear its colours
+// whatever the layers) and the dashed cyan of the joint limits only when they are shown.
 void ExpectLegendOfTheLayersShown(const Shot& s) {
   const json& layers = s.status["layers"];
   for (const char* m : {"serial", "fivebar"}) {
@@ -381,13 +381,10 @@ void ExpectLegendOfTheLayersShown(const Shot& s) {
     const int area = (box.x1 - box.x0) * (box.y1 - box.y0);
     // The box's dark ground (24, 26, 31) under the text: most of its area.
     EXPECT_GE(Count(s, box, [](Rgb c) { return Near(c, {24, 26, 31}, 6); }), area / 3) << m;
+    // The ramp is there with the index map off too: the cursor and the trajectory still wear its colours.
     const int ramp_red = Count(s, box, Reddish), ramp_green = Count(s, box, Greenish);
-    if (layers["index"].get<bool>()) {
-      EXPECT_GE(ramp_red, 40) << m;
-      EXPECT_GE(ramp_green, 40) << m;
-    } else {
-      EXPECT_LT(ramp_red + ramp_green, 10) << m;
-    }
+    EXPECT_GE(ramp_red, 40) << m;
+    EXPECT_GE(ramp_green, 40) << m;
     const int cyan = Count(s, box, [](Rgb c) { return Near(c, {51, 217, 255}, 20); });
     if (layers["limits"].get<bool>() && limits) {
       EXPECT_GE(cyan, 6) << m;
