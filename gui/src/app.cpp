@@ -867,10 +867,14 @@ void App::Input(double now_s) {
   UpdateEvaluation();
   ScriptHost host(*this);
   if (script_used_) {
+    const bool was_running = !script_.Done();
     script_.Step(script_t, frame_index_, host);
-    // The pointer as the devices have it now (the knots ahead are not shown before their time).
-    pointer_ = script_.PointerAt(script_t);
-    caught_ = pointer_.valid && pointer_.pressed ? pointer_.mechanism : -1;
+    // The pointer as the devices have it now (the knots ahead are not shown before their time), while the
+    // script owns it: until its end, or for good in screenshot mode (then the mouse takes over).
+    if (was_running || !options_.use_mouse) {
+      pointer_ = script_.PointerAt(script_t);
+      caught_ = pointer_.valid && pointer_.pressed ? pointer_.mechanism : -1;
+    }
   }
   HandleMouse();
   HandleKeys();

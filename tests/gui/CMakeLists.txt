@@ -10,6 +10,7 @@ add_executable(gui_tests
   session_test.cpp
   legend_test.cpp
   mode_check_test.cpp
+  label_layout_test.cpp
 )
 target_include_directories(gui_tests PRIVATE ${PROJECT_SOURCE_DIR}/gui/src)
 target_link_libraries(gui_tests PRIVATE kinhaptics::gui_core kinhaptics::options GTest::gtest_main)

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "kinhaptics/mechanisms/five_bar.h"
 
 namespace kinhaptics::gui {
@@ -47,6 +49,41 @@ TEST(ModeCheckTest, SerialPostureBeyondAJointLimitIsRefusedNamingTheJoint) {
   ASSERT_TRUE(why.has_value());
   EXPECT_NE(why->find("joint 2"), std::string::npos) << *why;
   EXPECT_FALSE(WhyModeUnreachable(p, {0.2, 0.1}, engine::Mode{1, {1, 1}, 1}).has_value());
+}
+
+// A panel click: a working mode takes the assembly mode its solution has at E; an assembly mode the working
+// mode that has it there, the current one first; what is reachable is said for a refusal.
+TEST(ModeCheckTest, PanelClicksResolveToAModeThatExistsAtE) {
+  const engine::SimulationParams p = FiveBarParams();
+  const Eigen::Vector2d p_WE(0.0, 0.18);
+  const std::vector<engine::Mode> here = ReachableModes(p, p_WE);
+  ASSERT_EQ(here.size(), 4u);
+  const engine::Mode current = here[0];
+  for (const engine::Mode& m : here) {
+    engine::Mode click = m;
+    click.assembly = 0;
+    const auto r = ResolveFiveBarMode(p, p_WE, current, click);
+    ASSERT_TRUE(r.has_value());
+    EXPECT_EQ(*r, m);
+    EXPECT_FALSE(WhyModeUnreachable(p, p_WE, *r).has_value());
+  }
+  for (int assembly : {1, -1}) {
+    engine::Mode click = current;
+    click.working = {0, 0};
+    click.assembly = assembly;
+    const auto r = ResolveFiveBarMode(p, p_WE, current, click);
+    const bool exists = std::any_of(here.begin(), here.end(), [&](const engine::Mode& m) { return m.assembly == assembly; });
+    ASSERT_EQ(r.has_value(), exists) << assembly;
+    if (!r) continue;
+    EXPECT_EQ(r->assembly, assembly);
+    if (assembly == current.assembly) {
+      EXPECT_EQ(r->working, current.working);  // the current one first
+    }
+  }
+  const std::string text = ReachableText(false, here);
+  EXPECT_EQ(text.rfind("reachable here: working (", 0), 0u) << text;
+  EXPECT_EQ(ReachableText(false, {}), "no mode is reachable here");
+  EXPECT_TRUE(ReachableModes(p, {2.0, 2.0}).empty());  // out of reach
 }
 
 }  // namespace
