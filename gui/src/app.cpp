@@ -154,9 +154,7 @@ struct App::ScriptHost final : ScriptTarget {
   explicit ScriptHost(App& a) : app(a) {}
   App& app;
 
-  ScriptPointer pointer() const override { return app.pointer_; }
-  void SetPointer(const ScriptPointer& p) override { app.pointer_ = p; }
-  void SetCaught(int m) override { app.caught_ = m; }
+  void PointerKnot(const ScriptKnot& k) override { app.SendScriptKnot(k); }
   Eigen::Vector2d EndEffector(int m) const override { return app.session_.side(m).snap.step.p_WE; }
   void Key(char k) override { app.Key(k); }
   void RotateView(double dx_px, double dy_px) override {
@@ -189,6 +187,9 @@ struct App::ScriptHost final : ScriptTarget {
                    : name == "legend"   ? &app.view_.legend
                    : name == "names"    ? &app.view_.names
                    : name == "cases"    ? &app.view_.case_points
+                   : name == "all_modes" ? &l.all_modes
+                   : name == "link_colours" ? &app.view_.link_index_colours
+                   : name == "posture_ghost" ? &app.view_.other_posture
                                         : nullptr;
     if (target != nullptr) *target = on;
     return target != nullptr;
@@ -273,9 +274,16 @@ void App::HandleKeys() {
 }
 
 void App::UpdatePointerDevice() {
-  // The pointer drives the mouse device of the mechanism it is over; the other one is released.
+  // A script gives the devices its path itself (SendScriptKnot); in screenshot mode nothing else moves them.
+  if (!ScriptDone() || !options_.use_mouse) return;
+  // The pointer drives the mouse device of the mechanism it is over; the other one is released. Each frame's
+  // point is a knot a little more than the longest recent frame interval ahead of the device's clock, so that
+  // the loop glides between frames instead of jumping at each (mouse_device.h).
+  const double interval = *std::max_element(frame_intervals_.begin(), frame_intervals_.end());
+  const double delay = std::clamp(1.25 * interval, kLiveDelayMin, kLiveDelayMax);
   for (auto& sp : session_.sides()) {
     Side& s = *sp;
+    s.mouse->SetLiveDelay(delay);
     const bool here = pointer_.valid && pointer_.mechanism == s.index;
     const bool held = here && caught_ == s.index && pointer_.pressed;
     if (here) {
@@ -286,59 +294,167 @@ void App::UpdatePointerDevice() {
   }
 }
 
+void App::SetScript(std::vector<ScriptStep> steps) {
+  script_.Load(std::move(steps));
+  script_.SetLookahead(kScriptLookahead);
+  script_.SetMargin(kScriptMargin);
+  script_used_ = true;
+  script_clock_ = 0;
+  for (int m = 0; m < 2; ++m) {
+    script_mouse_[static_cast<std::size_t>(m)] = session_.side(m).mouse.get();
+    script_base_[static_cast<std::size_t>(m)] = session_.side(m).mouse->Now();
+  }
+}
+
+double App::ScriptClock(double now_s) {
+  // A scene load makes new mouse devices (clocks from 0): the script's time goes on from where it was, and
+  // the knots still ahead go to the new device.
+  for (int m = 0; m < 2; ++m) {
+    const auto i = static_cast<std::size_t>(m);
+    const haptics::MouseDevice* mouse = session_.side(m).mouse.get();
+    if (mouse == script_mouse_[i]) continue;
+    script_mouse_[i] = mouse;
+    script_base_[i] = mouse->Now() - script_clock_;
+    for (const ScriptKnot& k : script_sent_) {
+      if (k.t >= script_clock_ && k.pointer.mechanism == m) PushKnot(m, k.t, k.pointer, k.glide);
+    }
+  }
+  // The clock is the device clock of the mechanism the pointer is on (the one a trial is timed on), or of
+  // the other while a stylus holds that one; never backwards.
+  int ref = script_pointer_mechanism_ >= 0 ? script_pointer_mechanism_ : kSerial;
+  if (session_.side(ref).snap.device != haptics::DeviceKind::kMouse) ref = 1 - ref;
+  double t = session_.side(ref).mouse->Now() - script_base_[static_cast<std::size_t>(ref)];
+  if (session_.side(ref).snap.device != haptics::DeviceKind::kMouse) t = script_clock_ + (now_s - last_now_s_);
+  script_clock_ = std::max(script_clock_, t);
+  while (!script_sent_.empty() && script_sent_.front().t < script_clock_ - 1.0) script_sent_.pop_front();
+  return script_clock_;
+}
+
+void App::PushKnot(int m, double t, const ScriptPointer& p, bool glide) {
+  haptics::PointerKnot k;
+  k.t = script_base_[static_cast<std::size_t>(m)] + t;
+  k.p_W = p.p_W;
+  k.button = p.valid && p.pressed;
+  k.glide = glide;
+  session_.side(m).mouse->PushKnot(k);
+}
+
+void App::SendScriptKnot(const ScriptKnot& k) {
+  const int m = k.pointer.mechanism;
+  if (m < 0 || m > 1) return;
+  // Onto the other mechanism: the one it leaves is let go where it was.
+  if (script_pointer_mechanism_ >= 0 && script_pointer_mechanism_ != m) {
+    ScriptPointer left = script_last_;
+    left.pressed = false;
+    PushKnot(script_pointer_mechanism_, k.t, left, false);
+    // The two loops' clocks drift apart (each skips the deadlines it misses): the script's time is m's
+    // device clock from now on, as it was the other's until now.
+    script_base_[static_cast<std::size_t>(m)] = session_.side(m).mouse->Now() - script_clock_;
+  }
+  PushKnot(m, k.t, k.pointer, k.glide);
+  script_sent_.push_back(k);
+  script_pointer_mechanism_ = m;
+  script_last_ = k.pointer;
+}
+
 void App::UpdateTrajectories() {
+  // From every tick since the last frame (the trajectory, like the trial, does not depend on the frame
+  // rate), a point every kTrajectoryStep; without a trace, the frame's snapshot.
   for (auto& sp : session_.sides()) {
     Side& s = *sp;
-    if (!s.snap.engaged) continue;
-    const Eigen::Vector2d p = s.snap.step.p_WE;
-    if (!s.trajectory.empty() && (s.trajectory.back().p_W - p).norm() < kTrajectoryStep) continue;
-    if (s.trajectory.size() >= kTrajectoryMax) s.trajectory.erase(s.trajectory.begin());
-    s.trajectory.push_back({p, s.snap.step.definer});
+    auto add = [&](bool engaged, const Eigen::Vector2d& p, double definer) {
+      if (!engaged) return;
+      if (!s.trajectory.empty() && (s.trajectory.back().p_W - p).norm() < kTrajectoryStep) return;
+      if (s.trajectory.size() >= kTrajectoryMax) s.trajectory.erase(s.trajectory.begin());
+      s.trajectory.push_back({p, definer});
+    };
+    if (s.ticks.empty()) {
+      add(s.snap.engaged, s.snap.step.p_WE, s.snap.step.definer);
+    } else {
+      for (const haptics::TickSample& t : s.ticks) add(t.engaged, t.p_WE, t.definer);
+    }
   }
 }
 
 void App::UpdateEvaluation() {
-  Evaluation& ev = *eval_;
   if (session_.current_case() < 0) return;
   const scenes::StudyCase& c = session_.scene().cases[static_cast<std::size_t>(session_.current_case())];
-  const int m = mech::Index(c.mechanism);
-  const Side& s = session_.side(m);
-  const haptics::Snapshot& snap = s.snap;
-  const Eigen::Vector2d p = snap.step.p_WE;
+  const Side& s = session_.side(mech::Index(c.mechanism));
+  // Every tick of the loop since the last frame, so that a trial's start, end and time are the ticks' (to the
+  // servo period), whatever the frame rate. Without a trace (a loop nobody ticks) the frame's snapshot.
+  tick_snap_ = s.snap;
+  if (s.ticks.empty()) {
+    haptics::TickSample t;
+    t.tick = s.snap.tick;
+    t.time = s.snap.step.time;
+    t.p_WE = s.snap.step.p_WE;
+    t.definer = s.snap.step.definer;
+    t.engaged = s.snap.engaged;
+    t.f_D_command = s.snap.f_D_command;
+    t.f_D_sent = s.snap.f_D_sent;
+    t.c_rendered = s.snap.friction_fit.c_rendered;
+    t.obstacle_contact = s.snap.step.obstacle_contact;
+    t.obstacle_penetration = s.snap.step.obstacle_penetration;
+    t.device = s.snap.device;
+    t.force_feedback = s.snap.force_feedback;
+    t.compare = s.snap.compare;
+    t.ghost_p_WE = s.snap.ghost.p_WE;
+    t.ghost_definer = s.snap.ghost.definer;
+    t.ghost_force = s.snap.ghost.ForceOnProxy().norm();
+    if (t.tick != last_evaluated_tick_) EvaluateTick(c, s, t);
+    return;
+  }
+  for (const haptics::TickSample& t : s.ticks) EvaluateTick(c, s, t);
+}
+
+void App::EvaluateTick(const scenes::StudyCase& c, const Side& s, const haptics::TickSample& t) {
+  Evaluation& ev = *eval_;
+  last_evaluated_tick_ = t.tick;
+  // The recorder reads a snapshot: this tick's figures in the frame's copy.
+  haptics::Snapshot& snap = tick_snap_;
+  snap.step.time = t.time;
+  snap.step.p_WE = t.p_WE;
+  snap.step.definer = t.definer;
+  snap.engaged = t.engaged;
+  snap.f_D_command = t.f_D_command;
+  snap.f_D_sent = t.f_D_sent;
+  snap.friction_fit.c_rendered = t.c_rendered;
+  snap.step.obstacle_contact = t.obstacle_contact;
+  snap.step.obstacle_penetration = t.obstacle_penetration;
+  const Eigen::Vector2d p = t.p_WE;
   if (!ev.running) {
-    if (snap.engaged && (p - c.p_WOrigin).norm() <= c.catch_radius) {
+    if (t.engaged && (p - c.p_WOrigin).norm() <= c.catch_radius) {
       ev.running = true;
       ev.abandoned.clear();
-      ev.recorder.Start(snap.step.time, p);
+      ev.recorder.Start(t.time, p);
       ev.current = Trial{};
       static_cast<scenes::TrialMetrics&>(ev.current) = ev.recorder.metrics();
       ev.current.case_name = c.name;
       ev.current.mechanism = c.mechanism;
-      ev.current.device = snap.device;
-      ev.current.force_feedback = snap.force_feedback;
+      ev.current.device = t.device;
+      ev.current.force_feedback = t.force_feedback;
       ev.current.behaviour = s.params.behaviour;
-      UpdateCompareTrial(s, CompareTrialStep::kStart);
+      UpdateCompareTrial(t, CompareTrialStep::kStart);
     }
     return;
   }
-  Trial& t = ev.current;
-  // One sample a frame: it stands for the simulated time since the last frame's.
-  ev.recorder.Add(snap, ev.recorder.SinceLast(snap.step.time), snap.step.obstacle_penetration);
-  static_cast<scenes::TrialMetrics&>(t) = ev.recorder.metrics();
-  if (t.obstacle_penetration_max_m > scenes::kObstacleTolerance) {
-    RecordTrial(t);  // E went into an obstacle: recorded as not reached
+  Trial& tr = ev.current;
+  ev.recorder.Add(snap, ev.recorder.SinceLast(t.time), t.obstacle_penetration);
+  static_cast<scenes::TrialMetrics&>(tr) = ev.recorder.metrics();
+  if (tr.obstacle_penetration_max_m > scenes::kObstacleTolerance) {
+    RecordTrial(tr);  // E went into an obstacle: recorded as not reached
     ev.running = false;
   } else if ((p - c.p_WTarget).norm() <= c.catch_radius) {
-    t.reached = true;
-    RecordTrial(t);
-    UpdateCompareTrial(s, CompareTrialStep::kEnd);
+    tr.reached = true;
+    RecordTrial(tr);
+    UpdateCompareTrial(t, CompareTrialStep::kEnd);
     ev.running = false;
-  } else if (!snap.engaged) {
-    RecordTrial(t);  // let go before the target: recorded as not reached
-    UpdateCompareTrial(s, CompareTrialStep::kEnd);
+  } else if (!t.engaged) {
+    RecordTrial(tr);  // let go before the target: recorded as not reached
+    UpdateCompareTrial(t, CompareTrialStep::kEnd);
     ev.running = false;
   } else {
-    UpdateCompareTrial(s, CompareTrialStep::kUpdate);
+    UpdateCompareTrial(t, CompareTrialStep::kUpdate);
   }
 }
 
@@ -361,6 +477,7 @@ void App::EndTrialEarly(const char* why) {
   RecordTrial(t);
   ++ev.abandoned_count;
   ev.abandoned = "trial of " + t.case_name + " ended before its target: " + why + " (recorded as not reached)";
+  end_note_tab_ = true;  // the Evaluation tab, where this is said, once the case or scene change has shown its own
 }
 
 void App::RecordTrial(const Trial& t) {
@@ -416,12 +533,27 @@ void App::BuildGeometry() {
     const int mode = view_.layers.shown_mode >= 0 ? std::min(view_.layers.shown_mode, s.IsSerial() ? 1 : 3) : s.ModeIndex();
     s.maps.AddCurves(frame_.overlay, view_.layers, mode, s.offset, std::max(0.0012, 2.0 * mpp), kCurveZ);
     const engine::StepOutput& st = s.snap.step;
+    // The links in their mechanism's colour, or (the paper's manipulator colour changing) in the definer's.
+    const Rgba link = view_.link_index_colours ? DefinerColour(st.definer) : s.IsSerial() ? kSerialLinkColour : kFiveBarLinkColour;
+    link_colour_[static_cast<std::size_t>(s.index)] = link;
     if (s.IsSerial()) {
-      DrawSerialArm(frame_.opaque, *mech::AsSerial(s.snap.params.linkage), st.q, s.offset, kSerialLinkColour);
+      const mech::SerialArm& arm = *mech::AsSerial(s.snap.params.linkage);
+      DrawSerialArm(frame_.opaque, arm, st.q, s.offset, link);
+      if (view_.other_posture) {
+        // The other posture at the same E (the inverse kinematics' second solution), as an outline.
+        if (const auto q = mech::SolveInverse(arm, st.p_WE, -st.mode.posture)) {
+          constexpr Rgba kPostureGhost{1.0f, 0.75f, 0.35f, 0.75f};
+          const double gz = kLinkZ + 2 * kLinkHeight + 0.004;
+          const Eigen::Vector2d elbow = s.offset + mech::ElbowPosition(arm, *q);
+          frame_.transparent.AddSegment(s.offset, elbow, 0.008, gz, kPostureGhost);
+          frame_.transparent.AddSegment(elbow, s.offset + st.p_WE, 0.008, gz, kPostureGhost);
+          frame_.transparent.AddDisc(elbow, 0.01, gz, kPostureGhost);
+        }
+      }
     } else {
       mech::FiveBarConfig c{st.q.x(), st.q.y(), st.theta3, st.theta4};
       const mech::FiveBar& fb = *mech::AsFiveBar(s.snap.params.linkage);  // the geometry in force in the loop (q belongs to it)
-      DrawFiveBar(frame_.opaque, fb, c, s.offset, kFiveBarLinkColour);
+      DrawFiveBar(frame_.opaque, fb, c, s.offset, link);
       if (view_.layers.ghosts) {
         // The other assembly mode at the same actuated angles, and the other working modes at the same E.
         const auto direct = mech::SolveDirectBoth(fb, st.q);
@@ -486,7 +618,8 @@ void App::BuildGeometry() {
     const int contact = session_.side(static_cast<std::size_t>(m)).snap.step.obstacle_contact;
     for (std::size_t i = 0; i < c.obstacles.size(); ++i) {
       const scenes::Obstacle& o = c.obstacles[i];
-      frame_.transparent.AddCylinder(ToWorld(m, o.p_WC), o.radius, 0, 0.006, {0.55f, 0.55f, 0.6f, 0.45f}, 48);
+      // Brown, not the grey of "reachable in another mode only" (legend_overlay.cpp's kViewEntries).
+      frame_.transparent.AddCylinder(ToWorld(m, o.p_WC), o.radius, 0, 0.006, {0.55f, 0.40f, 0.27f, 0.60f}, 48);
       // A blocked contact: the rim lights up (E or a link is held on it).
       if (static_cast<int>(i) == contact) {
         const double w = std::max(0.004, 6 * mpp);
@@ -534,89 +667,37 @@ void App::BuildCursor() {
   }
 }
 
-void App::DrawOverlays() {
-  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+// What runs on a mechanism, said under it: the behaviour, and the device with how it renders the friction
+// (the mouse has no motor: the cursor's lag is its friction, pseudo-haptics; a stylus or Haply: a force).
+std::string App::RunningText(const Side& s) const {
+  std::string t = s.params.behaviour == engine::Behaviour::kKinematic ? "kinematic" : "dynamic";
+  const haptics::DeviceKind d = s.snap.device;
+  if (d == haptics::DeviceKind::kMouse) {
+    t += s.snap.force_feedback ? ", mouse: friction as cursor lag" : ", mouse: no friction cue";
+  } else {
+    t += ", " + std::string(haptics::ToString(d)) + (s.snap.force_feedback ? ": friction as force" : ": no force");
+  }
+  return t;
+}
+
+void App::DrawBanners() {
+  // Errors on screen, in banners at the top of the view, over everything (the panels, the help, the
+  // legends): the scene loader's line, a device that failed, forces paused. Wrapped to the view's width.
+  banners_.clear();
+  ImDrawList* fg = ImGui::GetForegroundDrawList();
   const Viewport& vp = frame_.view;
-  dl->PushClipRect(ImVec2(static_cast<float>(vp.x), static_cast<float>(vp.y)),
-                   ImVec2(static_cast<float>(vp.x + vp.width), static_cast<float>(vp.y + vp.height)));
-  // Labels under each mechanism's map.
-  const char* names[2] = {"Serial RR arm", "Five-bar"};
-  for (const auto& sp : session_.sides()) {
-    const PlaneImage& img = frame_.maps[static_cast<std::size_t>(sp->index)];
-    const auto px = frame_.camera.Project(vp, At({(img.lo.x() + img.hi.x()) / 2, img.lo.y()}, 0));
-    if (px) {
-      // The live mode (the panel shows the same one), and under it why a mode change was refused.
-      const std::string label = std::string(names[sp->index]) + "  -  " + ModeName(sp->IsSerial(), sp->snap.step.mode);
-      const ImVec2 size = ImGui::CalcTextSize(label.c_str());
-      const ImVec2 at(static_cast<float>(px->x()) - size.x / 2, static_cast<float>(px->y()) + 6);
-      dl->AddText(at, IM_COL32(220, 220, 225, 255), label.c_str());
-      if (!sp->mode_refusal.empty()) {
-        const float wrap = static_cast<float>(vp.width) / 2 - 20;
-        const ImVec2 rs = ImGui::CalcTextSize(sp->mode_refusal.c_str(), nullptr, false, wrap);
-        const ImVec2 ra(std::max(static_cast<float>(vp.x) + 4, static_cast<float>(px->x()) - rs.x / 2),
-                        at.y + size.y + 6);
-        dl->AddRectFilled(ImVec2(ra.x - 6, ra.y - 3), ImVec2(ra.x + rs.x + 6, ra.y + rs.y + 3),
-                          ToImColour(kRefusalBackground), 4.f);
-        dl->AddText(nullptr, 0.f, ra, IM_COL32(255, 255, 255, 255), sp->mode_refusal.c_str(), nullptr, wrap);
-      }
-    }
-  }
-  for (const auto& sp : session_.sides()) DrawCompareLabel(*sp, dl);
-  // The cursor: a disc in the cue colour, 1x to 2x, with a dark rim so that it reads over any layer.
-  if (cursor_.visible) {
-    const ImVec2 c(static_cast<float>(cursor_.px.x()), static_cast<float>(cursor_.px.y()));
-    const float r = static_cast<float>(cursor_.radius_px);
-    dl->AddCircleFilled(c, r + 2.5f, IM_COL32(10, 10, 12, 255), 40);
-    dl->AddCircleFilled(c, r, ToImColour(cursor_.colour), 40);
-  }
-  // Origin and target labels, over everything in the view (obstacles, links, the cursor): outlined text on
-  // the far side of each point from the other one, with a leader line back to the point.
-  case_labels_.clear();
-  if (session_.current_case() >= 0) {
-    const scenes::StudyCase& c = session_.scene().cases[static_cast<std::size_t>(session_.current_case())];
-    const int m = mech::Index(c.mechanism);
-    const auto po = frame_.camera.Project(vp, At(ToWorld(m, c.p_WOrigin), kMarkerZ));
-    const auto pt = frame_.camera.Project(vp, At(ToWorld(m, c.p_WTarget), kMarkerZ));
-    if (po && pt) {
-      const Eigen::Vector2d d = (*pt - *po).norm() > 1 ? Eigen::Vector2d((*pt - *po).normalized()) : Eigen::Vector2d(1, 0);
-      auto label = [&](const Eigen::Vector2d& at, const Eigen::Vector2d& dir, const Rgba& col, const char* text) {
-        const ImVec2 size = ImGui::CalcTextSize(text);
-        const Eigen::Vector2d centre = at + dir * (24 + size.x / 2);
-        const ImVec2 a(static_cast<float>(centre.x()) - size.x / 2, static_cast<float>(centre.y()) - size.y / 2);
-        const ImVec2 from(static_cast<float>(at.x() + dir.x() * 8), static_cast<float>(at.y() + dir.y() * 8));
-        const ImVec2 to(static_cast<float>(centre.x() - dir.x() * (size.x / 2 + 2)),
-                        static_cast<float>(centre.y() - dir.y() * (size.y / 2 + 2)));
-        dl->AddLine(from, to, IM_COL32(10, 10, 12, 255), 4.f);
-        dl->AddLine(from, to, ToImColour(col), 1.5f);
-        OutlinedText(dl, a, ToImColour(col), text);
-        case_labels_.push_back({text, {a.x - 2.0, a.y - 2.0, a.x + size.x + 2.0, a.y + size.y + 2.0}, col});
-      };
-      label(*po, -d, kOriginLabelColour, "origin");
-      label(*pt, d, kTargetLabelColour, "target");
-    }
-  }
-  if (view_.case_points) {
-    for (std::size_t i = 0; i < session_.scene().cases.size(); ++i) {
-      if (static_cast<int>(i) == session_.current_case()) continue;
-      const scenes::StudyCase& c = session_.scene().cases[i];
-      const int m = mech::Index(c.mechanism);
-      for (int end = 0; end < 2; ++end) {
-        const auto p = frame_.camera.Project(vp, At(ToWorld(m, end == 0 ? c.p_WOrigin : c.p_WTarget), kMarkerZ));
-        if (!p) continue;
-        const std::string text = c.name + (end == 0 ? " o" : " t");
-        OutlinedText(dl, ImVec2(static_cast<float>(p->x()) + 8, static_cast<float>(p->y()) - 6),
-                     ToImColour(end == 0 ? kOriginLabelColour : kTargetLabelColour), text.c_str());
-      }
-    }
-  }
-  // Errors on screen, in banners at the top of the view: the scene loader's line, a device that failed.
-  float banner_y = static_cast<float>(vp.y) + 10;
+  float y = static_cast<float>(vp.y) + 10;
   auto banner = [&](const std::string& text) {
-    const ImVec2 size = ImGui::CalcTextSize(text.c_str());
-    const ImVec2 a(static_cast<float>(vp.x) + 10, banner_y);
-    dl->AddRectFilled(a, ImVec2(a.x + size.x + 16, a.y + size.y + 12), IM_COL32(150, 20, 25, 235), 4.f);
-    dl->AddText(ImVec2(a.x + 8, a.y + 6), IM_COL32(255, 255, 255, 255), text.c_str());
-    banner_y += size.y + 18;
+    const float wrap = std::max(100.f, static_cast<float>(vp.width) - 20 - 16);
+    const ImVec2 size = ImGui::CalcTextSize(text.c_str(), nullptr, false, wrap);
+    const ImVec2 a(static_cast<float>(vp.x) + 10, y);
+    const ImVec2 b(a.x + size.x + 16, a.y + size.y + 12);
+    fg->AddRectFilled(a, b, IM_COL32(150, 20, 25, 245), 4.f);
+    fg->AddText(nullptr, 0.f, ImVec2(a.x + 8, a.y + 6), IM_COL32(255, 255, 255, 255), text.c_str(), nullptr, wrap);
+    const PxRect r{a.x, a.y, b.x, b.y};
+    banners_.push_back({text, r});
+    layout_.Block("banner", text, r);
+    y = b.y + 6;
   };
   if (!session_.scene_error().empty()) {
     banner("Scene not loaded: " + session_.scene_error() + "  (still showing " +
@@ -629,6 +710,112 @@ void App::DrawOverlays() {
     std::string text = sp->IsSerial() ? "serial arm: " : "five-bar: ";
     text += sp->snap.message;
     banner(text);
+  }
+}
+
+void App::DrawOverlays() {
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  const Viewport& vp = frame_.view;
+  dl->PushClipRect(ImVec2(static_cast<float>(vp.x), static_cast<float>(vp.y)),
+                   ImVec2(static_cast<float>(vp.x + vp.width), static_cast<float>(vp.y + vp.height)));
+  // The cursor: a disc in the cue colour, 1x to 2x, with a dark rim and a white ring outside it, so that it
+  // reads over every colour of the maps (the green cursor on the green map, the red on the red).
+  if (cursor_.visible) {
+    const ImVec2 c(static_cast<float>(cursor_.px.x()), static_cast<float>(cursor_.px.y()));
+    const float r = static_cast<float>(cursor_.radius_px);
+    dl->AddCircleFilled(c, r + 4.0f, IM_COL32(245, 245, 250, 255), 40);
+    dl->AddCircleFilled(c, r + 2.5f, IM_COL32(10, 10, 12, 255), 40);
+    dl->AddCircleFilled(c, r, ToImColour(cursor_.colour), 40);
+  }
+  // Origin and target labels, over everything in the view (obstacles, links, the cursor): outlined text on
+  // the far side of each point from the other one if that spot is free, with a leader line back to the point.
+  case_labels_.clear();
+  if (session_.current_case() >= 0) {
+    const scenes::StudyCase& c = session_.scene().cases[static_cast<std::size_t>(session_.current_case())];
+    const int m = mech::Index(c.mechanism);
+    const auto po = frame_.camera.Project(vp, At(ToWorld(m, c.p_WOrigin), kMarkerZ));
+    const auto pt = frame_.camera.Project(vp, At(ToWorld(m, c.p_WTarget), kMarkerZ));
+    if (po && pt) {
+      const Eigen::Vector2d d = (*pt - *po).norm() > 1 ? Eigen::Vector2d((*pt - *po).normalized()) : Eigen::Vector2d(1, 0);
+      auto label = [&](const Eigen::Vector2d& at, const Eigen::Vector2d& dir, const Rgba& col, const char* text) {
+        const ImVec2 size = ImGui::CalcTextSize(text);
+        std::vector<Eigen::Vector2d> offsets;
+        for (double k : {1.0, 1.8, 2.6}) {
+          const Eigen::Vector2d centre = dir * (24 * k + size.x / 2);
+          offsets.push_back(centre - Eigen::Vector2d(size.x / 2, size.y / 2));
+        }
+        for (const Eigen::Vector2d& o : LabelLayout::Around(size.x, size.y, 16)) offsets.push_back(o);
+        const Eigen::Vector2d a = layout_.Place("case", text, at, size.x, size.y, offsets, 2.0);
+        const Eigen::Vector2d centre = a + Eigen::Vector2d(size.x / 2, size.y / 2);
+        const Eigen::Vector2d u = (centre - at).norm() > 1 ? Eigen::Vector2d((centre - at).normalized()) : dir;
+        const ImVec2 from(static_cast<float>(at.x() + u.x() * 8), static_cast<float>(at.y() + u.y() * 8));
+        // The leader ends at the label's box.
+        const double tx = std::abs(u.x()) > 1e-9 ? (size.x / 2 + 2) / std::abs(u.x()) : 1e9;
+        const double ty = std::abs(u.y()) > 1e-9 ? (size.y / 2 + 2) / std::abs(u.y()) : 1e9;
+        const Eigen::Vector2d end = centre - u * std::min(tx, ty);
+        const ImVec2 to(static_cast<float>(end.x()), static_cast<float>(end.y()));
+        dl->AddLine(from, to, IM_COL32(10, 10, 12, 255), 4.f);
+        dl->AddLine(from, to, ToImColour(col), 1.5f);
+        OutlinedText(dl, ImVec2(static_cast<float>(a.x()), static_cast<float>(a.y())), ToImColour(col), text);
+        case_labels_.push_back({text, {a.x() - 2.0, a.y() - 2.0, a.x() + size.x + 2.0, a.y() + size.y + 2.0}, col});
+      };
+      label(*po, -d, kOriginLabelColour, "origin");
+      label(*pt, d, kTargetLabelColour, "target");
+    }
+  }
+  // Labels under each mechanism's map: the live mode (the panel shows the same one), what runs there, and
+  // under them why a mode change was refused.
+  const char* names[2] = {"Serial RR arm", "Five-bar"};
+  for (const auto& sp : session_.sides()) {
+    const PlaneImage& img = frame_.maps[static_cast<std::size_t>(sp->index)];
+    const auto px = frame_.camera.Project(vp, At({(img.lo.x() + img.hi.x()) / 2, img.lo.y()}, 0));
+    if (!px) continue;
+    const std::string label = std::string(names[sp->index]) + "  -  " + ModeName(sp->IsSerial(), sp->snap.step.mode);
+    const std::string running = RunningText(*sp);
+    const ImVec2 ls = ImGui::CalcTextSize(label.c_str());
+    const ImVec2 rs = ImGui::CalcTextSize(running.c_str());
+    const double w = std::max(ls.x, rs.x), h = ls.y + rs.y + 2;
+    std::vector<Eigen::Vector2d> offsets;
+    for (double dy : {6.0, 6.0 + h, -6.0 - h, 6.0 + 2 * h, -6.0 - 2 * h}) {
+      for (double dx : {0.0, -0.25, 0.25, -0.5, 0.5, -0.75, 0.75, 1.0, -1.0}) offsets.push_back({-w / 2 + dx * w, dy});
+    }
+    const Eigen::Vector2d at = layout_.Place("mode", label + " / " + running, *px, w, h, offsets, 1.0);
+    OutlinedText(dl, ImVec2(static_cast<float>(at.x() + (w - ls.x) / 2), static_cast<float>(at.y())),
+                 IM_COL32(225, 225, 230, 255), label.c_str());
+    OutlinedText(dl, ImVec2(static_cast<float>(at.x() + (w - rs.x) / 2), static_cast<float>(at.y()) + ls.y + 2),
+                 IM_COL32(170, 205, 235, 255), running.c_str());
+    if (!sp->mode_refusal.empty()) {
+      const float wrap = static_cast<float>(vp.width) / 2 - 20;
+      const ImVec2 fs = ImGui::CalcTextSize(sp->mode_refusal.c_str(), nullptr, false, wrap);
+      std::vector<Eigen::Vector2d> below;
+      const Eigen::Vector2d centre(at.x() + w / 2, at.y() + h + 6);
+      for (double dy : {0.0, 20.0, 40.0, -2 * h - fs.y - 18}) {
+        for (double dx : {0.0, -0.3, 0.3}) below.push_back({-fs.x / 2 - 6 + dx * fs.x, dy});
+      }
+      const Eigen::Vector2d ra = layout_.Place("refusal", sp->mode_refusal, centre, fs.x + 12, fs.y + 6, below, 0.0);
+      dl->AddRectFilled(ImVec2(static_cast<float>(ra.x()), static_cast<float>(ra.y())),
+                        ImVec2(static_cast<float>(ra.x() + fs.x + 12), static_cast<float>(ra.y() + fs.y + 6)),
+                        ToImColour(kRefusalBackground), 4.f);
+      dl->AddText(nullptr, 0.f, ImVec2(static_cast<float>(ra.x()) + 6, static_cast<float>(ra.y()) + 3),
+                  IM_COL32(255, 255, 255, 255), sp->mode_refusal.c_str(), nullptr, wrap);
+    }
+  }
+  for (const auto& sp : session_.sides()) DrawCompareLabel(*sp, dl);
+  if (view_.case_points) {
+    for (std::size_t i = 0; i < session_.scene().cases.size(); ++i) {
+      if (static_cast<int>(i) == session_.current_case()) continue;
+      const scenes::StudyCase& c = session_.scene().cases[i];
+      const int m = mech::Index(c.mechanism);
+      for (int end = 0; end < 2; ++end) {
+        const auto p = frame_.camera.Project(vp, At(ToWorld(m, end == 0 ? c.p_WOrigin : c.p_WTarget), kMarkerZ));
+        if (!p) continue;
+        const std::string text = c.name + (end == 0 ? " o" : " t");
+        const ImVec2 size = ImGui::CalcTextSize(text.c_str());
+        const Eigen::Vector2d a = layout_.Place("case_point", text, *p, size.x, size.y, LabelLayout::Around(size.x, size.y, 8), 1.0);
+        OutlinedText(dl, ImVec2(static_cast<float>(a.x()), static_cast<float>(a.y())),
+                     ToImColour(end == 0 ? kOriginLabelColour : kTargetLabelColour), text.c_str());
+      }
+    }
   }
   dl->PopClipRect();
 }
@@ -649,7 +836,11 @@ void App::BuildFrame(double now_s) {
 void App::NewFrame(double now_s) {
   const ImGuiIO& io = ImGui::GetIO();
   const double dt = now_s - last_now_s_;
-  if (frame_index_ > 0 && dt > 0) graphics_rate_hz_ = 0.9 * graphics_rate_hz_ + 0.1 / dt;
+  if (frame_index_ > 0 && dt > 0) {
+    graphics_rate_hz_ = graphics_rate_hz_ > 0 ? 0.9 * graphics_rate_hz_ + 0.1 / dt : 1.0 / dt;
+    frame_intervals_[static_cast<std::size_t>(frame_index_) % frame_intervals_.size()] = dt;
+  }
+  if (frame_index_ == 0) first_now_s_ = now_s;
   last_now_s_ = now_s;
   session_.SetNow(now_s);
   frame_.view = {0, 0, std::max(64.0, io.DisplaySize.x - (show_panels_ ? panel_width_ : 0.0)),
@@ -669,25 +860,52 @@ void App::NewFrame(double now_s) {
 }
 
 void App::Input(double now_s) {
+  // The script's clock first, then the ticks: every tick up to the clock is evaluated before a step due at
+  // it runs (a case change ends the trial it interrupts after its last tick, not after the last frame's).
+  const double script_t = script_used_ ? ScriptClock(now_s) : 0;
   session_.ReadSnapshots();
+  UpdateEvaluation();
   ScriptHost host(*this);
-  script_.Step(now_s, frame_index_, host);
+  if (script_used_) {
+    const bool was_running = !script_.Done();
+    script_.Step(script_t, frame_index_, host);
+    // The pointer as the devices have it now (the knots ahead are not shown before their time), while the
+    // script owns it: until its end, or for good in screenshot mode (then the mouse takes over).
+    if (was_running || !options_.use_mouse) {
+      pointer_ = script_.PointerAt(script_t);
+      caught_ = pointer_.valid && pointer_.pressed ? pointer_.mechanism : -1;
+    }
+  }
   HandleMouse();
   HandleKeys();
   UpdatePointerDevice();
+  // The panel follows the hand: catching a mechanism shows its tab (when a mechanism's tab is shown); a trial
+  // ended early shows the Evaluation tab, where the note says why.
+  if (caught_ >= 0 && caught_ != last_caught_tab_ && (current_tab_ == kSerial || current_tab_ == kFiveBar)) {
+    shown_tab_ = caught_;
+  }
+  last_caught_tab_ = caught_;
+  if (end_note_tab_) {
+    shown_tab_ = kTabEvaluation;
+    end_note_tab_ = false;
+  }
 }
 
 void App::Update(double now_s) {
   UpdateTrajectories();
-  UpdateEvaluation();
   UpdateMaps(now_s);
 }
 
 void App::BuildView() {
   BuildGeometry();
   BuildCursor();
-  DrawOverlays();
+  // The view's text, placed through one layout (label_layout.h): the banners first (they go over
+  // everything), then the legends, then the labels, each clear of what is already there.
+  const Viewport& vp = frame_.view;
+  layout_.Reset({vp.x, vp.y, vp.x + vp.width, vp.y + vp.height});
+  DrawBanners();
   DrawLegends();
+  DrawOverlays();
   DrawNames();
 }
 
