@@ -3,6 +3,7 @@
 #include "session.h"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "kinhaptics/haptics/haply_device.h"
 #include "kinhaptics/haptics/openhaptics_device.h"
@@ -165,6 +166,7 @@ void Session::StartLoops() {
     cfg.start_mode = s.mode;
     cfg.period = s.params.dt;
     cfg.force_feedback = force_feedback_;
+    cfg.tick_trace = true;  // the evaluation times trials tick by tick (ReadSnapshots)
     haptics::ServoDevices devices;
     devices.mouse = s.mouse.get();
     devices.stylus = stylus_found_ ? stylus_.get() : nullptr;
@@ -181,6 +183,9 @@ void Session::StartLoops() {
     s.loop->Tick();  // one tick so that the first snapshot exists before the thread runs
     s.snap = s.loop->last();
     s.have_snap = true;
+    s.ticks.clear();
+    s.rate_start_tick = s.snap.tick;
+    s.rate_start_s = -1;  // the first frame's time (ReadSnapshots)
     if (options_.start_servo_threads) {
       s.loop->Start(haply_here ? haptics::LoopClock::kDeviceScheduler : haptics::LoopClock::kOwnThread);
     }
@@ -197,17 +202,38 @@ void Session::SendParams(int m) {
   s.params_changed_s = now_s_;
 }
 
-bool Session::SendMode(int m, const engine::Mode& mode) {
+bool Session::SendMode(int m, const engine::Mode& asked) {
   Side& s = *sides_[m];
   // Checked against what the loop will have when the command arrives (a reset or parameters sent earlier in
   // this frame, by the panels or a script), so that the order of one frame's commands does not matter.
   const Eigen::Vector2d p_WE = s.mode_pending && s.reset_p_W ? *s.reset_p_W : s.snap.step.p_WE;
-  if (auto why = WhyModeUnreachable(s.params, p_WE, mode)) {
-    s.mode_refusal = ModeName(s.IsSerial(), mode) + " refused: " + *why;
+  engine::Mode mode = asked;
+  auto refuse = [&](const std::string& what, const std::string& why) {
+    s.mode_refusal = what + " refused: " + why + "; " + ReachableText(s.IsSerial(), ReachableModes(s.params, p_WE));
     s.mode = s.snap.step.mode;
     s.mode_pending = false;
     return false;
+  };
+  if (!s.IsSerial() && (mode.assembly == 0 || mode.working.s1 == 0)) {
+    // A working mode alone takes the assembly mode it has at E; an assembly mode alone, the working mode
+    // that has it there.
+    const auto resolved = ResolveFiveBarMode(s.params, p_WE, s.mode, mode);
+    if (!resolved) {
+      if (mode.working.s1 == 0) {
+        char what[32];
+        std::snprintf(what, sizeof what, "assembly %+d", mode.assembly);
+        return refuse(what, "no working mode's solution at E has it (it lies beyond a parallel singularity)");
+      }
+      engine::Mode probe = mode;
+      probe.assembly = 1;
+      std::string why = WhyModeUnreachable(s.params, p_WE, probe).value_or("no solution at E");
+      char what[32];
+      std::snprintf(what, sizeof what, "working (%c,%c)", mode.working.s1 > 0 ? '+' : '-', mode.working.s2 > 0 ? '+' : '-');
+      return refuse(what, why);
+    }
+    mode = *resolved;
   }
+  if (auto why = WhyModeUnreachable(s.params, p_WE, mode)) return refuse(ModeName(s.IsSerial(), mode), *why);
   hooks_.mode_sending(m);
   if (s.params_pending) {
     // The parameters go first, as they were set first.
@@ -304,13 +330,29 @@ std::string Session::StylusStatus() const {
 }
 
 std::array<double, 2> Session::ServoRates() const {
-  return {sides_[0]->snap.stats.rate_hz, sides_[1]->snap.stats.rate_hz};
+  std::array<double, 2> r{};
+  for (int m = 0; m < 2; ++m) {
+    const Side& s = *sides_[m];
+    // The loop's own figure once it has a whole second; before that, the ticks counted since the first frame.
+    r[static_cast<std::size_t>(m)] = s.snap.stats.rate_hz;
+    if (r[static_cast<std::size_t>(m)] <= 0 && s.rate_start_s >= 0 && now_s_ - s.rate_start_s > 0.05) {
+      r[static_cast<std::size_t>(m)] = static_cast<double>(s.snap.tick - s.rate_start_tick) / (now_s_ - s.rate_start_s);
+    }
+  }
+  return r;
 }
 
 void Session::ReadSnapshots() {
   for (auto& sp : sides_) {
     Side& s = *sp;
     if (s.loop->ReadSnapshot(&s.snap)) s.have_snap = true;
+    if (s.rate_start_s < 0) {
+      s.rate_start_s = now_s_;
+      s.rate_start_tick = s.snap.tick;
+    }
+    // Every tick since the last frame, oldest first (the evaluation times trials from these).
+    s.ticks.clear();
+    for (haptics::TickSample t; s.loop->ReadTickSample(&t);) s.ticks.push_back(t);
     if (s.snap.notice_count != s.seen_notices) {
       s.seen_notices = s.snap.notice_count;
       // A device that failed (the loop has zeroed its force and fallen back to the mouse) is said in the

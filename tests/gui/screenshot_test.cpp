@@ -148,11 +148,14 @@ TEST(DefaultScreenshot, IndexColourMapPresentUnderBothMechanisms) {
   }
 }
 
-// Nothing dragged, no pointer over the view: the system pointer stays (the negative of the drags' check).
-TEST(DefaultScreenshot, SystemPointerShownWhenNotDragging) {
+// Nothing dragged: the drawn cursor does not replace the system pointer; and in screenshot mode the window
+// hides the X pointer anyway (a pointer left over the window must not show in the picture, nor hover a
+// widget into a tooltip).
+TEST(DefaultScreenshot, SystemPointerHiddenInScreenshotModeAndNotReplacedWhenNotDragging) {
   const Shot s = Load("default");
-  EXPECT_EQ(s.status["system_pointer"].get<std::string>(), "normal");
+  EXPECT_EQ(s.status["system_pointer"].get<std::string>(), "hidden");
   EXPECT_FALSE(s.status["cursor"]["hides_system_pointer"].get<bool>());
+  EXPECT_FALSE(s.status["tooltip_shown"].get<bool>());
 }
 
 TEST(DefaultScreenshot, NoErrorShown) {
@@ -353,8 +356,8 @@ TEST(CompareGhost, OtherBehaviourDrawnApartAndBothTrialsRecorded) {
 }
 
 // Issue 14, item 2: each mechanism's legend lists exactly the layers shown that apply to it, in the table's
-// order, and the picture has the box with the ramp only when the index layer is shown and the dashed cyan
-// of the joint limits only when they are.
+// order, and the picture has the box with the ramp (always: the cursor and trajectory wear its colours
+// whatever the layers) and the dashed cyan of the joint limits only when they are shown.
 void ExpectLegendOfTheLayersShown(const Shot& s) {
   const json& layers = s.status["layers"];
   for (const char* m : {"serial", "fivebar"}) {
@@ -378,13 +381,10 @@ void ExpectLegendOfTheLayersShown(const Shot& s) {
     const int area = (box.x1 - box.x0) * (box.y1 - box.y0);
     // The box's dark ground (24, 26, 31) under the text: most of its area.
     EXPECT_GE(Count(s, box, [](Rgb c) { return Near(c, {24, 26, 31}, 6); }), area / 3) << m;
+    // The ramp is there with the index map off too: the cursor and the trajectory still wear its colours.
     const int ramp_red = Count(s, box, Reddish), ramp_green = Count(s, box, Greenish);
-    if (layers["index"].get<bool>()) {
-      EXPECT_GE(ramp_red, 40) << m;
-      EXPECT_GE(ramp_green, 40) << m;
-    } else {
-      EXPECT_LT(ramp_red + ramp_green, 10) << m;
-    }
+    EXPECT_GE(ramp_red, 40) << m;
+    EXPECT_GE(ramp_green, 40) << m;
     const int cyan = Count(s, box, [](Rgb c) { return Near(c, {51, 217, 255}, 20); });
     if (layers["limits"].get<bool>() && limits) {
       EXPECT_GE(cyan, 6) << m;
@@ -721,8 +721,9 @@ TEST(FittedFriction, TheDevicePanelSaysTheFittedC) {
   for (const char* name : {"fitted_device_1600x900", "fitted_device_1280x720"}) {
     SCOPED_TRACE(name);
     const Shot s = Load(name);
-    // Both mechanisms: the stylus' envelope for the serial arm, the Touch's borrowed by the mouse for the other.
-    ExpectLineInside(s, "friction c 0.66 N (the scene's 1.50 N fitted into the envelope)", 2);
+    // The stylus' envelope for the serial arm; the five-bar is on the mouse, whose friction is pseudo-haptic
+    // (the cursor's lag): no newtons are said for it.
+    ExpectLineInside(s, "friction c 0.66 N (the scene's 1.50 N fitted into the envelope)", 1);
   }
 }
 
