@@ -1,7 +1,9 @@
 // Parser of the scripted-input format.
 #include "script.h"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <optional>
 #include <sstream>
 #include <vector>
@@ -75,7 +77,8 @@ double Seconds(const std::string& tok, const std::string& name, int line, const 
 // The keys `set` takes: the parameter table's (with an index for a list), the old names, and the GUI's own.
 bool KnownSetKey(const std::string& key) {
   return key == "evaluation.results" || key == "evaluation.participant" || key == "device.stylus" ||
-         key == "serial.compare" || key == "fivebar.compare" || scenes::FindParamAlias(key) != nullptr ||
+         key == "serial.compare" || key == "fivebar.compare" || key == "serial.posture" ||
+         key == "fivebar.working_mode" || key == "fivebar.assembly_mode" || scenes::FindParamAlias(key) != nullptr ||
          scenes::ParseParamKey(key).has_value();
 }
 
@@ -175,10 +178,15 @@ std::vector<ScriptStep> ParseScript(const std::string& text, const std::string& 
       s.text = tok[1];
       s.value = tok[2];
       if (s.value != "on" && s.value != "off") Fail(name, line, "expected on or off", raw);
-      if (s.text != "reachable" && s.text != "index" && s.text != "singular" && s.text != "aspects" &&
-          s.text != "limits" && s.text != "ghosts" && s.text != "legend" && s.text != "names" && s.text != "cases") {
+      // The names App's SetLayer knows (gui/src/app.cpp).
+      static const char* const kLayers[] = {"reachable", "index",     "singular",     "aspects",
+                                            "limits",    "ghosts",    "legend",       "names",
+                                            "cases",     "all_modes", "link_colours", "posture_ghost"};
+      if (std::find(std::begin(kLayers), std::end(kLayers), s.text) == std::end(kLayers)) {
         Fail(name, line,
-             "no layer '" + s.text + "' (layers: reachable, index, singular, aspects, limits, ghosts, legend, names, cases)",
+             "no layer '" + s.text +
+                 "' (layers: reachable, index, singular, aspects, limits, ghosts, legend, names, cases, all_modes, "
+                 "link_colours, posture_ghost)",
              raw);
       }
     } else if (verb == "panels") {
@@ -202,7 +210,8 @@ std::vector<ScriptStep> ParseScript(const std::string& text, const std::string& 
       if (!KnownSetKey(s.text)) {
         Fail(name, line,
              "no parameter '" + s.text + "' (a scene key such as serial.l1, or evaluation.results, "
-             "evaluation.participant, device.stylus, MECH.compare)",
+             "evaluation.participant, device.stylus, MECH.compare, serial.posture, fivebar.working_mode, "
+             "fivebar.assembly_mode)",
              raw);
       }
     } else {
