@@ -30,6 +30,10 @@ constexpr double kMaxCouplerLoad = 2.0;
 constexpr double kMaxKinematicSpeed = 10.0;
 // Tolerance for "on a stop" in the kinematic behaviour [rad].
 constexpr double kOnStopTol = 1e-9;
+// Kinematic: the speed at which a clamped E may settle along a boundary beyond the proxy's own motion [m/s]
+// (Impl::LimitSlide), and the re-clamps that shorten a move that went too far.
+constexpr double kKinematicSettleSpeed = 0.05;
+constexpr int kSlideLimitPasses = 3;
 
 std::string Field(const char* name, const char* expected, double got) {
   std::ostringstream os;
@@ -254,6 +258,8 @@ struct Simulation::Impl {
   Eigen::Vector4d q_dot = Eigen::Vector4d::Zero();  // their rates
   Mode mode;                                        // the current (commanded or tracked) mode
   bool was_engaged = false;
+  bool constraint_held = false;  // the last step held E at a boundary: the coupler is served first
+  Eigen::Vector2d p_proxy_prev = Eigen::Vector2d::Zero();  // kinematic: the last step's proxy [m]
   double friction_scale = 1.0;  // the fitted c over the scene's c (StepInput::friction_scale)
   StepOutput out;
 
@@ -284,6 +290,7 @@ struct Simulation::Impl {
     if (model) model->SetState(q);
     friction.Reset(EndEffector(params, q));
     was_engaged = false;
+    constraint_held = false;
     Fill(EndEffector(params, q), Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), false);
     out.f_friction_W.setZero();
     out.f_intended_W.setZero();
@@ -370,7 +377,43 @@ struct Simulation::Impl {
     }
     out.f_intended_W += out.f_friction_W;
     const double room = std::max(0.0, force_limit - out.f_coupler_W.norm());
-    if (const double n = out.f_friction_W.norm(); n > room) out.f_friction_W *= room / n;
+    out.friction_squeezed = false;
+    if (const double n = out.f_friction_W.norm(); n > room) {
+      out.f_friction_W *= room / n;
+      out.friction_squeezed = true;
+    }
+  }
+
+  // A clamped E slides along the boundary no farther in a step than the proxy moved in it (plus a settling
+  // allowance, kKinematicSettleSpeed dt, so that E comes to rest at the boundary point nearest a proxy that
+  // stopped): the projection of a proxy far past a stop onto the stop's circle moves faster than the proxy
+  // when the proxy passes near the circle's centre (E whipped round at twice the hand's speed), and the
+  // coupler's damper then acted on a motion the clamp made. The move is shortened toward the clamp's point
+  // and clamped again; E stays held (the proxy is not at E).
+  // Returns false when the move is still longer than the allowance.
+  bool LimitSlide(internal::ClampResult* r, const Eigen::Vector2d& p_prev, double proxy_move) const {
+    const double allowed = proxy_move + kKinematicSettleSpeed * params.dt;
+    Eigen::Vector2d step = r->p_WE - p_prev;
+    for (int k = 0; k < kSlideLimitPasses; ++k) {
+      const double moved = (r->p_WE - p_prev).norm();
+      if (!(moved > allowed)) return true;
+      step *= allowed / moved;
+      internal::ClampResult shorter = internal::ClampToward(params, mode, q, p_prev, p_prev + step);
+      if ((shorter.p_WE - p_prev).norm() >= moved) break;
+      shorter.clamped = true;
+      *r = shorter;
+    }
+    // Whatever is left over after the passes (the shortened move's clamp landed farther than aimed): a last
+    // move along the chord, kept only when it is feasible.
+    const double moved = (r->p_WE - p_prev).norm();
+    if (moved > allowed) {
+      const Eigen::Vector2d aim = p_prev + (r->p_WE - p_prev) * (allowed / moved);
+      if (const auto qq = internal::SolveFeasible(params, mode, aim, q)) {
+        r->q = *qq;
+        r->p_WE = aim;
+      }
+    }
+    return !((r->p_WE - p_prev).norm() > allowed * (1.0 + 1e-9));
   }
 
   void StepKinematic(const StepInput& in, bool engaged, double l_c) {
@@ -378,11 +421,17 @@ struct Simulation::Impl {
     out.coupler_saturated = false;
     if (!engaged) {
       q_dot.setZero();
+      p_proxy_prev = in.p_WProxy;
       Fill(p_prev, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), false);
       out.f_intended_W.setZero();
       return;
     }
-    const internal::ClampResult r = internal::ClampToward(params, mode, q, p_prev, in.p_WProxy);
+    internal::ClampResult r = internal::ClampToward(params, mode, q, p_prev, in.p_WProxy);
+    // A clamped move that stays longer than the slide allowance (the clamp jumped E, e.g. onto a corner of
+    // two boundaries): the coupler's damper sees E at rest, not the jump.
+    bool jumped = false;
+    if (was_engaged && r.clamped) jumped = !LimitSlide(&r, p_prev, (in.p_WProxy - p_proxy_prev).norm());
+    p_proxy_prev = in.p_WProxy;
     const Eigen::Vector4d q_prev = q;
     q = r.q;
     const double inv_dt = 1.0 / params.dt;
@@ -391,7 +440,7 @@ struct Simulation::Impl {
     // elsewhere); then E moves with the proxy it follows, or rests on the boundary.
     const Eigen::Vector2d v_rest = r.clamped ? Eigen::Vector2d::Zero() : in.v_WProxy;
     Eigen::Vector2d v = (r.p_WE - p_prev) * inv_dt;
-    if (!was_engaged || !(v.norm() <= kMaxKinematicSpeed)) v = v_rest;
+    if (!was_engaged || jumped || !(v.norm() <= kMaxKinematicSpeed)) v = v_rest;
     q_dot = was_engaged ? Eigen::Vector4d((q - q_prev) * inv_dt) : Eigen::Vector4d::Zero();
     // E is massless and rigidly follows a proxy it reaches: no force then. Clamped, the spring stretches.
     Eigen::Vector2d f = Eigen::Vector2d::Zero();
@@ -475,7 +524,11 @@ const StepOutput& Simulation::Step(const StepInput& in) {
   // The envelope: a non-finite or negative limit sends nothing; the friction keeps its last share.
   const double limit = in.force_limit >= 0.0 ? in.force_limit : 0.0;  // NaN -> 0, +inf stays
   s.friction_scale = std::isfinite(in.friction_scale) ? std::clamp(in.friction_scale, 0.0, 1.0) : 0.0;
-  const double l_c = std::max(0.0, limit - s.out.f_friction_W.norm());
+  // The constraint first: while E is held at a boundary (the last step's kinematic clamp, a dynamic joint
+  // on its stop, E on an obstacle's rim) the coupler's reaction is what keeps the hand out, and it gets the
+  // whole limit; the friction gets what it leaves. Elsewhere the friction keeps the share it had.
+  const bool constraint_first = s.constraint_held;
+  const double l_c = constraint_first ? limit : std::max(0.0, limit - s.out.f_friction_W.norm());
   if (s.model) {
     s.StepDynamic(in, engaged, l_c);
   } else {
@@ -487,6 +540,8 @@ const StepOutput& Simulation::Step(const StepInput& in) {
   // settled, so the friction still opposes E's steady motion). Kinematic: E, which follows the proxy.
   const bool follow_proxy = s.model != nullptr && in.p_WProxy.allFinite();
   s.Friction(engaged, limit, follow_proxy ? Eigen::Vector2d(in.p_WProxy) : Eigen::Vector2d(s.out.p_WE));
+  s.out.constraint_first = constraint_first;
+  s.constraint_held = engaged && (s.out.clamped || s.out.obstacle_contact >= 0 || (s.model && s.out.at_limit));
   s.was_engaged = engaged;
   s.out.time += s.params.dt;
   return s.out;

@@ -79,6 +79,7 @@ EnvelopeLimiter::EnvelopeLimiter(const ForceEnvelope& e, double dt) : env_(e), d
 void EnvelopeLimiter::Reset() {
   over_time_ = 0;
   exhausted_ = false;
+  warm_ = paused_ = false;
   limit_ = env_.peak_force;
 }
 
@@ -86,9 +87,19 @@ void EnvelopeLimiter::Update(double sent_norm, double command_norm) {
   const double cont = env_.continuous_force;
   if (!std::isfinite(sent_norm)) sent_norm = limit_;
   if (!std::isfinite(command_norm)) command_norm = 0.0;
+  if (warm_) {
+    // Warm motors: the budget is spent (it refills only with rest after they have cooled), and the limit
+    // falls from what was sent to the continuous force and stays there.
+    const bool was_exhausted = exhausted_;
+    over_time_ = std::max(over_time_, env_.peak_time);
+    exhausted_ = true;
+    if (!was_exhausted) limit_ = std::min(limit_, std::max(sent_norm, cont));
+    limit_ = std::max(cont, limit_ - env_.fall_rate * dt_);
+    return;
+  }
   if (sent_norm > cont) {
     over_time_ += dt_;
-  } else if (command_norm <= cont) {
+  } else if (command_norm <= cont && !paused_) {
     over_time_ = std::max(0.0, over_time_ - dt_);
   }
   // The fall from the force now sent to the continuous force takes (sent - cont) / fall_rate: it starts

@@ -44,6 +44,11 @@ bool Lookup(void* lib, const char* name, Fn* fn) {
   return sym != nullptr;
 }
 
+// PreventWarmMotors' thresholds on the normalised motor temperature: the clamp goes down above kWarmOn and
+// comes back up below kWarmOff.
+constexpr double kWarmOn = 0.7;
+constexpr double kWarmOff = 0.5;
+
 // hduIsForceError (the examples' hduError.cpp): recoverable, the forces pause.
 bool IsForceError(HDerror code) {
   return code == hd::kWarmMotors || code == hd::kExceededMaxForce || code == hd::kExceededMaxVelocity ||
@@ -202,6 +207,16 @@ bool OpenHapticsDevice::InitDevice() {
   last_fresh_ns_ = 0;
   forces_paused_.store(false, std::memory_order_release);
   force_pauses_.store(0, std::memory_order_release);
+  motors_warm_.store(false, std::memory_order_release);
+  motor_temperature_.store(0.0, std::memory_order_release);
+  {
+    HDint dof = 3;
+    api_->hdGetIntegerv(hd::kOutputDof, &dof);
+    motors_ = std::clamp(static_cast<int>(dof), 1, kMaxMotors);
+    bool unknown = false;
+    for (int i = 0; i < 256 && api_->hdGetError().errorCode != hd::kSuccess; ++i) unknown = true;
+    if (unknown) motors_ = 3;  // a library that does not know HD_OUTPUT_DOF: a Touch's three
+  }
   frames_since_force_error_ = 0;
   last_sent_.setZero();
   // Nothing from a session before (a reconnect): the servo side starts from rest, buttons up.
@@ -272,6 +287,16 @@ HDCallbackCode OpenHapticsDevice::Frame() {
   api_->hdGetDoublev(hd::kCurrentPosition, p_mm);
   api_->hdGetDoublev(hd::kCurrentVelocity, v_mm);
   api_->hdGetIntegerv(hd::kCurrentButtons, &buttons);
+  double temps[kMaxMotors] = {};
+  api_->hdGetDoublev(hd::kMotorTemperature, temps);
+  double hottest = 0.0;
+  for (int i = 0; i < motors_; ++i) hottest = std::isfinite(temps[i]) ? std::max(hottest, temps[i]) : 1.0;
+  motor_temperature_.store(hottest, std::memory_order_release);
+  if (hottest > kWarmOn) {
+    motors_warm_.store(true, std::memory_order_release);
+  } else if (hottest < kWarmOff && !forces_paused_.load(std::memory_order_relaxed)) {
+    motors_warm_.store(false, std::memory_order_release);
+  }
   const Eigen::Vector3d p(p_mm[0] * kMmToM, p_mm[1] * kMmToM, p_mm[2] * kMmToM);
   DeviceState s;
   if (p.allFinite()) {
@@ -303,14 +328,20 @@ HDCallbackCode OpenHapticsDevice::Frame() {
   const double per_frame = params_.pause_fall_rate > 0.0 && std::isfinite(params_.pause_fall_rate)
                                ? params_.pause_fall_rate / params_.nominal_rate_hz
                                : OpenHapticsParams{}.pause_fall_rate / 1000.0;
+  double cap = info_.max_peak_force;
   if (forces_paused_.load(std::memory_order_acquire)) {
     // A force error: ramp down from what the previous frame sent, never a step (and never back up).
-    const double cap = std::max(0.0, last_sent_.norm() - per_frame);
+    cap = std::max(0.0, last_sent_.norm() - per_frame);
     if (const double m = f.norm(); m > cap) f = m > 0.0 ? Eigen::Vector3d(f * (cap / m)) : Eigen::Vector3d::Zero();
+  } else if (motors_warm_.load(std::memory_order_relaxed)) {
+    // Warm motors (PreventWarmMotors): the clamp falls from what was sent to the continuous force and stays
+    // there until the motors have cooled.
+    cap = std::max(info_.max_continuous_force, last_sent_.norm() - per_frame);
+    if (const double m = f.norm(); m > cap) f *= cap / m;
   }
   // Two clocks (the servo loop's ticks, these frames): the loop's fall limit holds per tick, this one per
-  // frame, whatever number of ticks fell between two frames.
-  if (!cut) f = HoldFall(f, last_sent_, per_frame);
+  // frame, whatever number of ticks fell between two frames; on direction, as the loop's.
+  if (!cut) f = HoldFallWithin(f, last_sent_, per_frame, cap);
   last_sent_ = f;
   api_->hdSetDoublev(hd::kCurrentForce, f.data());
   api_->hdEndFrame(handle_);
@@ -324,6 +355,7 @@ HDCallbackCode OpenHapticsDevice::Frame() {
     }
   } else if (IsForceError(e.errorCode)) {
     hd_error_.store(e.errorCode, std::memory_order_release);
+    if (e.errorCode == hd::kWarmMotors) motors_warm_.store(true, std::memory_order_release);
     frames_since_force_error_ = 0;
     if (!forces_paused_.exchange(true, std::memory_order_acq_rel)) {
       force_pauses_.fetch_add(1, std::memory_order_acq_rel);

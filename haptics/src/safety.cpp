@@ -63,27 +63,41 @@ void ForceSafety::Reramp() {
 }
 
 Eigen::Vector3d HoldFall(const Eigen::Vector3d& candidate, const Eigen::Vector3d& prev, double max_fall) {
-  const double floor = prev.norm() - max_fall;
-  if (!(floor > 0.0) || candidate.norm() >= floor) return candidate;
-  // The smallest s in (0, 1] with |candidate + s (prev - candidate)| = floor: |candidate| < floor < |prev|,
-  // so the quadratic has exactly one root there.
-  const Eigen::Vector3d d = prev - candidate;
-  const double a = d.squaredNorm();
-  const double b = candidate.dot(d);
-  const double c = candidate.squaredNorm() - floor * floor;
-  const double s = a > 0.0 ? std::clamp((-b + std::sqrt(std::max(0.0, b * b - a * c))) / a, 0.0, 1.0) : 1.0;
-  return candidate + s * d;
+  const double m = prev.norm();
+  if (!(m > 0.0)) return candidate;
+  const Eigen::Vector3d u = prev / m;
+  // The force along the previous direction may fall to m - max_fall, no lower (below zero when m is less
+  // than max_fall: a reversal passes through zero over as many ticks as its size needs).
+  const double floor = m - max_fall;
+  const double a = candidate.dot(u);
+  if (a >= floor) return candidate;
+  // The point of the segment from candidate to prev whose component along u is floor (a < floor < m).
+  const double s = (floor - a) / (m - a);
+  return candidate + s * (prev - candidate);
+}
+
+Eigen::Vector3d HoldFallWithin(const Eigen::Vector3d& candidate, const Eigen::Vector3d& prev, double max_fall,
+                               double cap) {
+  Eigen::Vector3d x = HoldFall(candidate, prev, max_fall);
+  cap = std::max(0.0, cap);
+  const double n = x.norm();
+  if (!(n > cap)) return x;
+  const double m = prev.norm();
+  if (!(m > 0.0)) return x * (cap / n);
+  // Keep the component along the previous direction (the fall rule), shrink the part across it.
+  const Eigen::Vector3d u = prev / m;
+  const double along = std::min(x.dot(u), cap);
+  const Eigen::Vector3d across = x - x.dot(u) * u;
+  const double room = std::sqrt(std::max(0.0, cap * cap - along * along));
+  const double w = across.norm();
+  return along * u + (w > room && w > 0.0 ? Eigen::Vector3d(across * (room / w)) : across);
 }
 
 void ForceSafety::FallLimited(const Eigen::Vector3d& candidate) {
-  out_ = HoldFall(candidate, fall_ref_, envelope_.envelope().fall_rate * dt_);
+  // Never above the envelope: the envelope's own limit falls at the same rate, so the cap only rounds here.
+  out_ = HoldFallWithin(candidate, fall_ref_, envelope_.envelope().fall_rate * dt_, envelope_.limit());
   fade_ = out_ - candidate;
   if (fade_.isZero(0.0)) return;
-  // Never above the envelope (the envelope's own limit falls at the same rate, so this only rounds).
-  if (const double m = out_.norm(), lim = envelope_.limit(); m > lim && m > 0.0) {
-    out_ *= lim / m;
-    fade_ = out_ - candidate;
-  }
   ++fades_;
 }
 

@@ -335,6 +335,7 @@ void ServoLoop::Tick() {
   in.engaged = ok && (s.buttons & 1u) != 0;
   // The envelope, applied once: the engine limits the coupler and the friction to it (scene newtons).
   const bool force_held = in.engaged && !forces_paused_;  // paused: nothing on the hand, nothing on the linkage
+  safety_.SetThermal(device_->MotorsWarm(), forces_paused_);
   const double allowance = safety_.Allowance(force_held);
   const double force_scale = map.force_scale > 0.0 && std::isfinite(map.force_scale) ? map.force_scale : 1.0;
   in.force_limit = allowance / force_scale;
@@ -373,6 +374,7 @@ void ServoLoop::Tick() {
   snap_.f_D_fade = force_feedback_ ? safety_.last_fade() : Eigen::Vector3d::Zero();
   snap_.friction_ratio = ratio;
   snap_.force_limit = allowance;
+  snap_.motors_warm = safety_.motors_warm();
   snap_.device = active_;
   snap_.device_error = device_->error();
   snap_.engage = safety_.state();

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <vector>
 
 namespace kinhaptics::haptics {
 namespace {
@@ -116,9 +117,10 @@ TEST(SafetyTest, ResetMakesTheNextCatchRampAgain) {
   EXPECT_EQ(prev, 0.0);
 }
 
-// Step 5: whatever makes the force fall (a release, a sudden drop of the command, a reversal), what is sent
-// falls by at most fall_rate dt a tick, on the way from the old force to the new one; the part added is
-// reported as the fade. Safety first: a non-finite command and a new device still give zero at once.
+// Step 5: whatever makes the force fall (a release, a sudden drop of the command, a reversal, a turn),
+// what is sent falls along its previous direction by at most fall_rate dt a tick, on the way from the old
+// force to the new one; the part added is reported as the fade. Safety first: a non-finite command and a
+// new device still give zero at once.
 TEST(SafetyTest, TheForceSentNeverFallsFasterThanTheFallRate) {
   const double fall = ForceEnvelope{}.fall_rate * kDt;
   const auto engaged_at = [](ForceSafety& s, const Eigen::Vector3d& f) {
@@ -141,11 +143,12 @@ TEST(SafetyTest, TheForceSentNeverFallsFasterThanTheFallRate) {
     int faded = 0;
     for (int i = 0; i < 40; ++i) {
       const Eigen::Vector3d f = s.Apply(c.next, c.held);
-      EXPECT_GE(f.norm(), prev.norm() - fall - kEps) << c.what << " tick " << i;
+      const Eigen::Vector3d u = prev.norm() > 0.0 ? Eigen::Vector3d(prev.normalized()) : Eigen::Vector3d::Zero();
+      EXPECT_GE(f.dot(u), prev.norm() - fall - kEps) << c.what << " tick " << i;
       EXPECT_LE(f.norm(), 3.3 + kEps);
       if (s.last_fade().norm() > 0.0) {
         ++faded;
-        EXPECT_NEAR(f.norm(), prev.norm() - fall, 1e-9) << c.what << " tick " << i;  // no slower than needed
+        EXPECT_NEAR(f.dot(u), prev.norm() - fall, 1e-9) << c.what << " tick " << i;  // no slower than needed
       }
       prev = f;
     }
@@ -165,6 +168,30 @@ TEST(SafetyTest, TheForceSentNeverFallsFasterThanTheFallRate) {
     EXPECT_EQ(s.last_output().norm(), 0.0);
     EXPECT_EQ(s.Apply({0.8, 0, 0}, true).norm(), 0.0);
   }
+}
+
+// A reversal ramps through zero: from +0.8 N to -0.8 N along x the force sent goes down 0.1 N a tick
+// through zero (never turning round in one tick), then takes the new force at once (a rise is not held).
+TEST(SafetyTest, AReversalRampsThroughZeroAndTheRiseAfterItIsStiff) {
+  const double fall = ForceEnvelope{}.fall_rate * kDt;
+  ForceSafety s = MakeSafety();
+  s.Apply({0, 0, 0}, true);
+  for (int i = 0; i < 300; ++i) s.Apply({0.8, 0, 0}, true);
+  ASSERT_EQ(s.state(), EngageState::kEngaged);
+  std::vector<double> x;
+  Eigen::Vector3d prev = s.last_output();
+  for (int i = 0; i < 20; ++i) {
+    const Eigen::Vector3d f = s.Apply({-0.8, 0, 0}, true);
+    EXPECT_GE(f.dot(prev.normalized()), prev.norm() - fall - kEps) << i;
+    x.push_back(f.x());
+    prev = f;
+  }
+  // 0.7, 0.6, ..., 0.0 (8 ticks), then -0.1 (the fall rule from a zero-ish force), then -0.8 at once.
+  for (int i = 0; i < 8; ++i) EXPECT_NEAR(x[i], 0.8 - fall * (i + 1), 1e-9) << i;
+  EXPECT_NEAR(x.back(), -0.8, kEps);
+  int ticks_to_arrive = 0;
+  while (ticks_to_arrive < 20 && std::abs(x[ticks_to_arrive] + 0.8) > kEps) ++ticks_to_arrive;
+  EXPECT_LE(ticks_to_arrive, 10);  // |f_prev| / (fall_rate dt) + 1 ticks: the documented bound
 }
 
 // After a gap or a force pause the force goes on from what was last sent: up at the ramp rate, down at the

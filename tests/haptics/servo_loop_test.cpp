@@ -643,6 +643,84 @@ TEST(ServoLoopStylusTest, ForceErrorPausesAndResumesTheForcesKeepingTheStylus) {
   ForceErrorPausesAndResumes(hd::kForceError);
 }
 
+// Warm motors are a thermal state, as the vendor's PreventWarmMotors treats them: a hand spring leans the
+// stylus past a stop (the model asks for far more than the peak). HD_WARM_MOTORS comes while the peak is
+// being sent (the stand-in heats its motors to the overheat temperature): from then on what reached the
+// device falls to the continuous force at no more than 0.1 N a frame and stays at or below it, through the
+// pause and after it, while the hand keeps leaning (the motors stay warm at the continuous force), until the
+// normalised HD_MOTOR_TEMPERATURE falls below the vendor's 0.5 with the hand at rest; the pause refilled no
+// peak budget. Only after that and 0.2 s more rest at low force does a new lean get the peak again.
+TEST(ServoLoopStylusTest, WarmMotorsHoldTheForceAtTheContinuousForceUntilTheyHaveCooled) {
+  SimulationParams p = UniformFriction(0.0);
+  std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).limits[0] = {true, -1.0, 0.8};
+  const auto& arm = std::get<kinhaptics::mechanisms::SerialArm>(p.linkage);
+  const double half_pi = 0.5 * mechanisms::kPi;
+  StylusRig rig(p);
+  const Eigen::Vector3d start = ArmPoint(arm, 0.5, half_pi);
+  ASSERT_TRUE(rig.loop->simulation().Reset(start.head<2>(), engine::Mode{}));
+  rig.PlaceStylus(start);
+  rig.fake.set_buttons(1);
+  for (int i = 0; i < 10; ++i) rig.Step();
+  const Eigen::Vector3d beyond = ArmPoint(arm, 1.2, half_pi);
+  const auto lean = [&] { rig.fake.set_hand(beyond.x() * 1e3, beyond.y() * 1e3, beyond.z() * 1e3, 400.0); };
+  lean();
+  const double cont = 0.88, peak = 3.3;
+  // Up to the peak (the impact), then the warm-motors error while it is being sent.
+  double peak_seen = 0;
+  for (int i = 0; i < 300 && rig.loop->last().f_D_sent.norm() < 2.0; ++i) rig.Step();
+  peak_seen = rig.loop->last().f_D_sent.norm();
+  ASSERT_GE(peak_seen, 2.0) << "the lean never got above the continuous force";
+  const long first_warm_force = rig.fake.force_count();
+  const long frame = rig.fake.frames();
+  rig.fake.inject_errors(hd::kWarmMotors, frame + 1, frame + 1);
+  // Leaning on for 3 s: paused, resumed, at the continuous force at most once it has fallen there.
+  bool saw_warm = false;
+  for (int i = 0; i < 3000; ++i) {
+    rig.Step();
+    saw_warm = saw_warm || rig.loop->last().motors_warm;
+    ASSERT_EQ(rig.loop->last().device, DeviceKind::kStylus) << rig.loop->last().message;
+  }
+  EXPECT_TRUE(saw_warm);
+  EXPECT_TRUE(rig.stylus.MotorsWarm()) << "leaning at the continuous force keeps them warm";
+  EXPECT_GT(rig.stylus.motor_temperature(), 0.5);
+  std::vector<double> sent = SentNorms(rig.fake, first_warm_force, rig.fake.force_count());
+  EXPECT_LE(LargestFall(sent), kFallPerTick);
+  std::size_t fallen = 0;
+  while (fallen < sent.size() && sent[fallen] > cont + 1e-9) ++fallen;
+  EXPECT_LE(fallen, static_cast<std::size_t>((peak - cont) / 0.1) + 2) << "the fall to continuous took too long";
+  double after_fall = 0;
+  for (std::size_t k = fallen; k < sent.size(); ++k) after_fall = std::max(after_fall, sent[k]);
+  EXPECT_LE(after_fall, cont + 1e-9) << "above the continuous force while the motors are warm";
+  EXPECT_GT(sent.back(), 0.8 * cont) << "the lean goes on at the continuous force";
+  // Rest (the hand lets go) until the motors have cooled: no force, the condition clears.
+  rig.fake.set_buttons(0);
+  int cooled_at = -1;
+  for (int i = 0; i < 5000 && cooled_at < 0; ++i) {
+    rig.Step();
+    if (!rig.stylus.MotorsWarm()) cooled_at = i;
+  }
+  ASSERT_GE(cooled_at, 0) << "the motors never cooled";
+  sent = SentNorms(rig.fake, first_warm_force, rig.fake.force_count());
+  for (const double n : std::vector<double>(sent.begin() + static_cast<long>(fallen), sent.end())) {
+    ASSERT_LE(n, cont + 1e-9);
+  }
+  // The peak budget refills with rest at low force after the motors have cooled: a new lean gets the peak.
+  for (int i = 0; i < 300; ++i) rig.Step();
+  rig.PlaceStylus(start);
+  for (int i = 0; i < 200; ++i) rig.Step();
+  rig.fake.set_buttons(1);
+  for (int i = 0; i < 200; ++i) rig.Step();
+  lean();
+  double again = 0;
+  for (int i = 0; i < 400; ++i) {
+    rig.Step();
+    again = std::max(again, rig.loop->last().f_D_sent.norm());
+  }
+  EXPECT_GT(again, cont + 0.5) << "the peak came back after the motors cooled and rested";
+  EXPECT_EQ(rig.fake.over_limit_forces(), 0);
+  EXPECT_EQ(rig.fake.nonfinite_forces(), 0);
+}
+
 // The friction's stick-slip under a stiff stand-in hand (300 N/m on a 50 g stylus, jerked to and fro)
 // makes the model's force fall faster than 0.1 N in a tick; what reaches the device does not. The part
 // the fall limit adds acts on the hand only: the coupler part of the force sent is the coupler force on

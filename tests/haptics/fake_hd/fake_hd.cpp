@@ -37,6 +37,14 @@ constexpr double kStiffness = 1.26;    // [N/mm]
 constexpr double kMass = 0.05;         // stylus mass [kg]
 constexpr double kDamping = 1.0;       // hand damping [N*s/m]
 constexpr double kDt = 1e-3;           // fake servo tick [s]
+constexpr int kMotors = 3;             // HD_OUTPUT_DOF of a Touch
+// Motor temperature, as HD_MOTOR_TEMPERATURE reports it: normalised between room temperature (0) and the
+// overheat temperature (1) (the vendor's PreventWarmMotors example). The vendor documents no thermal model;
+// assumed here: first order, T' = (T_ss - T) / kThermalTau with T_ss = kContinuousTemp (|f| / continuous)^2
+// (the continuous force can be kept up without overheating, as the vendor says), and HD_WARM_MOTORS reported
+// every frame while T >= 1. An injected HD_WARM_MOTORS heats the motors to the overheat temperature.
+constexpr double kThermalTau = 2.0;      // [s]
+constexpr double kContinuousTemp = 0.6;  // [-]
 
 struct State {
   std::mutex mu;
@@ -72,6 +80,7 @@ struct State {
   double p[3] = {0, 0, 0};      // [mm]
   double v[3] = {0, 0, 0};      // [mm/s]
   double applied[3] = {0, 0, 0};  // [N] the force in effect
+  double temperature = 0;         // normalised motor temperature [-], all motors alike
   int buttons = 0;
   struct Key {
     double t, x, y, z;
@@ -317,6 +326,15 @@ __attribute__((visibility("default"))) void hdEndFrame(HHD h) {
   ++s.frames;
   if (s.frames == s.error_at) s.errors.push_back(s.error_code);
   if (s.frames >= s.errors_from && s.frames <= s.errors_to) s.errors.push_back(s.errors_code);
+  const double f2 = s.applied[0] * s.applied[0] + s.applied[1] * s.applied[1] + s.applied[2] * s.applied[2];
+  s.temperature += kDt / kThermalTau * (kContinuousTemp * f2 / (kContinuous * kContinuous) - s.temperature);
+  for (const HDerror e : s.errors) {
+    if (e == hd::kWarmMotors) s.temperature = std::max(s.temperature, 1.0);
+  }
+  if (s.temperature >= 1.0 &&
+      std::find(s.errors.begin(), s.errors.end(), hd::kWarmMotors) == s.errors.end()) {
+    s.errors.push_back(hd::kWarmMotors);
+  }
   if (s.drop_at >= 0 && s.frames >= s.drop_at) s.dropped = true;
   if (s.dropped && !s.drop_silent) s.errors.push_back(hd::kCommError);
 }
@@ -337,6 +355,9 @@ __attribute__((visibility("default"))) void hdGetDoublev(HDenum pname, HDdouble*
     case hd::kNominalMaxForce: out[0] = kPeak; break;
     case hd::kNominalMaxContinuousForce: out[0] = kContinuous; break;
     case hd::kNominalMaxStiffness: out[0] = kStiffness; break;
+    case hd::kMotorTemperature:
+      for (int i = 0; i < kMotors; ++i) out[i] = s.temperature;
+      break;
     case hd::kUsableWorkspaceDimensions: {
       const double ws[6] = {-80, -50, -35, 80, 70, 35};  // [mm]; like a Touch's, not centred on D's origin
       for (int i = 0; i < 6; ++i) out[i] = ws[i];
@@ -354,6 +375,8 @@ __attribute__((visibility("default"))) void hdGetIntegerv(HDenum pname, HDint* o
   if (pname == hd::kCurrentButtons) {
     if (!s.in_frame) ++s.protocol_errors;
     out[0] = s.buttons;
+  } else if (pname == hd::kOutputDof) {
+    out[0] = kMotors;
   } else {
     s.errors.push_back(0x0100);
   }
@@ -423,7 +446,16 @@ __attribute__((visibility("default"))) void fakehd_reset(void) {
   for (int i = 0; i < 3; ++i) s.hand[i] = s.p[i] = s.v[i] = s.applied[i] = 0;
   s.hand_k = 0;
   s.buttons = 0;
+  s.temperature = 0;
   s.path.clear();
+}
+__attribute__((visibility("default"))) void fakehd_set_motor_temperature(double t) {
+  std::lock_guard<std::mutex> lock(S().mu);
+  S().temperature = t;
+}
+__attribute__((visibility("default"))) double fakehd_motor_temperature(void) {
+  std::lock_guard<std::mutex> lock(S().mu);
+  return S().temperature;
 }
 __attribute__((visibility("default"))) void fakehd_set_fail_init(int fail) {
   std::lock_guard<std::mutex> lock(S().mu);

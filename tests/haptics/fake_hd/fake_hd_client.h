@@ -35,6 +35,8 @@ struct FakeHdClient {
   PFN_fakehd_gap gap = nullptr;
   PFN_fakehd_done_returns done_returns = nullptr;
   PFN_fakehd_calls_after_done calls_after_done = nullptr;
+  PFN_fakehd_set_motor_temperature set_motor_temperature = nullptr;
+  PFN_fakehd_motor_temperature motor_temperature = nullptr;
 
   static const char* Path() { return KINHAPTICS_FAKE_HD_PATH; }
 
@@ -64,6 +66,8 @@ struct FakeHdClient {
     Get("fakehd_gap", &gap);
     Get("fakehd_done_returns", &done_returns);
     Get("fakehd_calls_after_done", &calls_after_done);
+    Get("fakehd_set_motor_temperature", &set_motor_temperature);
+    Get("fakehd_motor_temperature", &motor_temperature);
     reset();
   }
   ~FakeHdClient() {

@@ -31,5 +31,8 @@ typedef void (*PFN_fakehd_gap)(long at_frame, int ms);
 // scheduler does), and how many HDAPI calls other than the shutdown (hdStopScheduler, hdUnschedule,
 // hdDisableDevice) came after the first HD_CALLBACK_DONE.
 typedef int (*PFN_fakehd_done_returns)(void);
+// The normalised motor temperature (HD_MOTOR_TEMPERATURE: 0 room, 1 overheat; HD_WARM_MOTORS at 1 and above).
+typedef void (*PFN_fakehd_set_motor_temperature)(double t);
+typedef double (*PFN_fakehd_motor_temperature)(void);
 typedef int (*PFN_fakehd_calls_after_done)(void);
 }

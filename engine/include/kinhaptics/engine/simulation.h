@@ -94,10 +94,13 @@ std::optional<std::string> Validate(const SimulationParams& p);
 
 /// Input of one step: the proxy (stylus) position and velocity in W [m, m/s], and whether the user holds
 /// the end-effector (not engaged: no coupling, no force; E stays where it is).
-/// force_limit is the device's force envelope for this step (haptics/force_envelope.h), in scene newtons:
-/// the friction keeps the share it rendered in the last step, |f_friction_prev|, the coupler gets the rest,
-/// L_c = max(0, force_limit - |f_friction_prev|), and this step's friction at most force_limit - |f_coupler|, so
-/// that |f_coupler_W| + |f_friction_W| <= force_limit. A saturated coupler works from the limited proxy:
+/// force_limit is the device's force envelope for this step (haptics/force_envelope.h), in scene newtons.
+/// The constraint first: while E is held at a boundary (the last step clamped E in the kinematic behaviour,
+/// a dynamic joint sat on its stop, or E touched an obstacle's rim) the coupler gets the whole limit,
+/// L_c = force_limit, because its reaction is what keeps the hand out of the stop; elsewhere the friction
+/// keeps the share it rendered in the last step, |f_friction_prev|, and the coupler gets the rest,
+/// L_c = max(0, force_limit - |f_friction_prev|). This step's friction gets at most force_limit - |f_coupler|
+/// (StepOutput::friction_squeezed when that cut it), so that |f_coupler_W| + |f_friction_W| <= force_limit. A saturated coupler works from the limited proxy:
 /// the spring holds at p_E + (p_proxy - p_E) min(1, L_c / (K |p_proxy - p_E|)), its damper acts on the
 /// proxy's velocity, and the sum is limited to L_c; the linkage (dynamic) receives exactly -f_coupler_W.
 /// friction_scale scales the law (the fitted c over the scene's c, haptics::FitFrictionLaw).
@@ -134,6 +137,10 @@ struct StepOutput {
   /// proxy's force at F(d) [N] (equals ForceOnProxy() when nothing was limited).
   Eigen::Vector2d f_intended_W = Eigen::Vector2d::Zero();
   bool coupler_saturated = false;                   ///< the coupler was limited to L_c this step
+  /// The coupler was served first this step (E was held at a boundary in the last one: L_c = force_limit).
+  bool constraint_first = false;
+  /// The friction got less than the friction proxy's force: what the coupler left of the limit was smaller.
+  bool friction_squeezed = false;
   bool friction_sliding = false;                    ///< the friction proxy slid this step (not stuck, F(d) > 0)
   /// Dynamic: the links' kinetic energy after the step [J], and the work the applied coupler force did on E
   /// since the last placement, sum of f_E . (p_E after - p_E before) [J] (kinematic: both 0).

@@ -83,6 +83,10 @@ class Device {
   /// HD_WARM_MOTORS, HD_EXCEEDED_MAX_FORCE, HD_EXCEEDED_MAX_VELOCITY, HD_FORCE_ERROR); the device stays
   /// usable (error() is kNone) and the forces come back once the condition clears. Readable from any thread.
   virtual bool ForcesPaused() const { return false; }
+  /// True while the device's motors are warm (OpenHaptics: HD_WARM_MOTORS was reported, or the normalised
+  /// HD_MOTOR_TEMPERATURE rose above the vendor's ramp-down threshold, until it falls below the turn-off
+  /// one): the device may then get at most its continuous force. Readable from any thread.
+  virtual bool MotorsWarm() const { return false; }
   /// Installs (non-null; it must outlive its installation) or removes (null) the frame hook; false when the
   /// device has no scheduler of its own. Inside the hook, Read() and WriteForce() act on the current frame.
   /// Removing waits until a running hook call has returned, after which it is never called again; not a

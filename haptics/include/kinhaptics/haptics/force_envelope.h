@@ -4,7 +4,9 @@
 /// it is applied once per tick, before the engine step:
 ///   1. EnvelopeLimiter::limit() is the magnitude L [N] the force sent to the device may have this tick: the
 ///      peak force while the peak budget lasts, then a fall to the continuous force at no more than
-///      fall_rate (0.1 N per ms), never a step; back up to the peak once the budget has refilled;
+///      fall_rate (0.1 N per ms), never a step; back up to the peak once the budget has refilled, which
+///      it does only with rest at low force (not during a force pause); warm motors hold it at the
+///      continuous force until the vendor's condition clears (SetThermal);
 ///   2. the servo loop hands L (in scene newtons, over the mapping's force_scale) to the engine, which splits
 ///      it between the two parts of the force on the proxy: the friction overlay keeps the share it rendered
 ///      in the last step, |f_friction_prev|, and the coupler gets the rest,
@@ -81,6 +83,15 @@ class EnvelopeLimiter {
   void Update(double sent_norm, double command_norm);
   /// Full budget, limit at the peak (a device (re)connect).
   void Reset();
+  /// The device's thermal state, before each Update(): warm motors (Device::MotorsWarm()) spend the whole
+  /// budget and hold the limit at the continuous force (falling there at fall_rate from what was sent); a
+  /// force pause (Device::ForcesPaused()) refills nothing. The budget refills only with rest at low force:
+  /// ticks that sent and were asked for no more than the continuous force, neither warm nor paused.
+  void SetThermal(bool motors_warm, bool paused) {
+    warm_ = motors_warm;
+    paused_ = paused;
+  }
+  bool motors_warm() const { return warm_; }
 
   const ForceEnvelope& envelope() const { return env_; }
   /// Budget spent [s]: time above the continuous force not yet refilled.
@@ -94,6 +105,8 @@ class EnvelopeLimiter {
   double limit_ = 0;
   double over_time_ = 0;
   bool exhausted_ = false;
+  bool warm_ = false;
+  bool paused_ = false;
 };
 
 }  // namespace kinhaptics::haptics

@@ -21,6 +21,11 @@
 ///     what kinhaptics commands never steps down.) Outside a pause too, the force sent falls by at most
 ///     that much a frame (the servo loop's own fall limit counts its ticks, which need not be these frames);
 ///     a fault or a non-finite force is zero at once;
+///   - warm motors, as the vendor's PreventWarmMotors treats them: every frame reads HD_MOTOR_TEMPERATURE
+///     (normalised, 0 room .. 1 overheat); above 0.7, or on HD_WARM_MOTORS, the motors are warm
+///     (MotorsWarm()) until the hottest falls below 0.5: meanwhile the callback's clamp falls from the force
+///     being sent to HD_NOMINAL_MAX_CONTINUOUS_FORCE (0.1 N a frame) and stays there, and the servo loop's
+///     envelope gives no more than the continuous force and refills no peak budget;
 ///   - scheduler errors (HD_COMM_ERROR, HD_COMM_CONFIG_ERROR, HD_TIMER_ERROR, HD_INVALID_PRIORITY,
 ///     HD_SCHEDULER_FULL) fail the device (kCommError, kSchedulerFailed) and end the callback with
 ///     HD_CALLBACK_DONE: nothing is called on the device after it but the shutdown (Close());
@@ -38,6 +43,9 @@
 #include "kinhaptics/haptics/hd_api.h"
 
 namespace kinhaptics::haptics {
+
+/// Most motors a device reports HD_MOTOR_TEMPERATURE for (HD_OUTPUT_DOF of a 6-DOF Phantom).
+inline constexpr int kMaxMotors = 6;
 
 struct OpenHapticsParams {
   /// dlopen path of the HD library; empty: $KINHAPTICS_HD_LIBRARY, else "libHD.so".
@@ -75,6 +83,9 @@ class OpenHapticsDevice final : public Device {
   bool WriteForce(const Eigen::Vector3d& f_D) override;
   DeviceError error() const override { return error_.load(std::memory_order_acquire); }
   bool ForcesPaused() const override { return forces_paused_.load(std::memory_order_acquire); }
+  bool MotorsWarm() const override { return motors_warm_.load(std::memory_order_acquire); }
+  /// The hottest motor's normalised temperature in the last frame (HD_MOTOR_TEMPERATURE: 0 room, 1 overheat).
+  double motor_temperature() const { return motor_temperature_.load(std::memory_order_acquire); }
   /// Times a force error paused the forces since Open().
   std::uint64_t force_pauses() const { return force_pauses_.load(std::memory_order_acquire); }
   /// Runs hook->fn inside every HD frame while no error was seen (see Device::SetFrameHook).
@@ -105,6 +116,9 @@ class OpenHapticsDevice final : public Device {
   std::atomic<HDerror> hd_error_{0};
   std::atomic<std::uint64_t> frames_{0};
   std::atomic<bool> forces_paused_{false};
+  std::atomic<bool> motors_warm_{false};
+  std::atomic<double> motor_temperature_{0.0};
+  int motors_ = 3;  // HD_OUTPUT_DOF, in [1, kMaxMotors]
   std::atomic<std::uint64_t> force_pauses_{0};
   int frames_since_force_error_ = 0;  // HD thread
   Eigen::Vector3d last_sent_ = Eigen::Vector3d::Zero();  // HD thread: the force sent in the previous frame [N]

@@ -11,11 +11,15 @@
 ///      most peak_time, the limit then falling to the continuous force at no more than fall_rate (a ramp,
 ///      never a step) until the budget has refilled, which it does while the command is within the
 ///      continuous force (or nothing is held);
-///   5. the fall limit: the force sent never falls by more than fall_rate dt (0.1 N per ms) in one tick. When
-///      what steps 1-4 leave falls faster (a release, a force pause, a Reset(), the model's stick-slip under
-///      a stiff hand), the sent force is the point nearest the new force on the way back to the last one
-///      whose magnitude is the last one's less fall_rate dt: a fade, acting on the hand only (like the
-///      friction overlay: the linkage feels the coupler force the engine computed), reported by last_fade().
+///   5. the fall limit, on direction: no tick reduces the force along its previous direction by more than
+///      fall_rate dt (0.1 N per ms), so a reversal ramps through zero and never turns round in a tick; a
+///      rise (into a contact) passes at once. When what steps 1-4 leave falls faster along that direction
+///      (a release, a force pause, a Reset(), a reversal of the coupler or the friction), the sent force is
+///      the point on the way back to the last one whose component along it is the last magnitude less
+///      fall_rate dt: a fade, acting on the hand only (like the friction overlay: the linkage feels the
+///      coupler force the engine computed), reported by last_fade(). A fade lasts at most |f_prev| /
+///      (fall_rate dt) ticks and is at most |f_prev| + |f_new| in size (33 ticks and 6.6 N from the Touch's
+///      peak, 9 ticks from its continuous force).
 ///      Exceptions, safety first: a non-finite command (zero at once, counted), and a new device
 ///      (SetEnvelope / SetLimits: a device switch or a fall-back to the mouse after a device fault, where
 ///      the old device is sent zero at once by the servo loop).
@@ -40,9 +44,15 @@ struct SafetyParams {
   double peak_time = 0.2;          ///< time allowed above the continuous force [s]
 };
 
-/// The fall limit's rule (step 5): candidate when |candidate| >= |prev| - max_fall, else the point nearest
-/// candidate on the segment to prev whose magnitude is |prev| - max_fall. Never allocates.
+/// The fall limit's rule (step 5), on the force along its previous direction u = prev / |prev|: candidate
+/// when candidate . u >= |prev| - max_fall, else the point of the segment from candidate to prev whose
+/// component along u is |prev| - max_fall. A reversal therefore ramps through zero (max_fall a tick), while
+/// a rise, or a turn that keeps the force along u, passes at once. Never allocates.
 Eigen::Vector3d HoldFall(const Eigen::Vector3d& candidate, const Eigen::Vector3d& prev, double max_fall);
+/// HoldFall, then at most cap in magnitude: the component along u is kept (down to cap), the part across
+/// it shrinks.
+Eigen::Vector3d HoldFallWithin(const Eigen::Vector3d& candidate, const Eigen::Vector3d& prev, double max_fall,
+                               double cap);
 
 enum class EngageState : std::uint8_t { kReleased, kWaiting, kRamping, kEngaged };
 std::string_view ToString(EngageState s);
@@ -63,6 +73,9 @@ class ForceSafety {
   /// (no wait for a small command: the user is holding and the force was there before), rising at most
   /// ramp_rate dt and falling at most fall_rate dt per tick.
   void Reramp();
+  /// The device's thermal state for this tick (EnvelopeLimiter::SetThermal); call before Allowance().
+  void SetThermal(bool motors_warm, bool paused) { envelope_.SetThermal(motors_warm, paused); }
+  bool motors_warm() const { return envelope_.motors_warm(); }
   /// The force to send [N] for the commanded f_cmd [N] with the stylus held or not: Admit(f_cmd saturated
   /// to Allowance(held), f_cmd, held).
   Eigen::Vector3d Apply(const Eigen::Vector3d& f_cmd, bool held);

@@ -127,6 +127,7 @@ struct Snapshot {
   double friction_ratio = 0;                             ///< F(d) / c [-] (drives the mouse's lag)
   FrictionFit friction_fit;                              ///< the scene's c fitted into the device's envelope
   double force_limit = 0;                                ///< the envelope's allowance this tick [N, device]
+  bool motors_warm = false;                              ///< the device's motors are warm: continuous force at most
   DeviceKind device = DeviceKind::kMouse;
   DeviceError device_error = DeviceError::kNone;
   EngageState engage = EngageState::kReleased;
