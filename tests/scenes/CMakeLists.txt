@@ -18,6 +18,7 @@ add_executable(scenes_tests
   trial_recorder_test.cpp
   figure_test.cpp
   force_envelope_run_test.cpp
+  lean_test.cpp
 )
 # Cairo itself for figure_test, which sets a clip on a figure's context (Figure::cairo()).
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
