@@ -62,9 +62,10 @@ TEST(ForceEnvelopeRunTest, HandPushingThroughAStopLeavesTheDynamicArmOnIt) {
     }
     v_max = std::max(v_max, out.v_WE.norm());
     EXPECT_LE(out.v_WE.norm(), 1.0) << "t = " << out.time;
-    // The coupler part of what the device got (the sent force less the friction overlay) is the force on
-    // the linkage, and its joint torques are what the linkage received.
-    const Eigen::Vector2d coupler_sent = s.f_D_sent.head<2>() - out.f_friction_W;
+    // The coupler part of what the device got (the sent force less the friction overlay and less the fade
+    // the direction-safe fall limit adds on the hand only, bounded by RateRuleTest) is the force on the
+    // linkage, and its joint torques are what the linkage received.
+    const Eigen::Vector2d coupler_sent = s.f_D_sent.head<2>() - out.f_friction_W - s.f_D_fade.head<2>();
     EXPECT_NEAR((coupler_sent - out.f_coupler_W).norm(), 0.0, kThirdLawTol) << "t = " << out.time;
     if (q_prev.allFinite()) {
       const Eigen::Vector2d tau = mechanisms::Jacobian(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), q_prev).transpose() * (-coupler_sent);
