@@ -512,6 +512,15 @@ void PanelFriction(PanelUi& ui, const Side& s) {
   rendered += haptics::Describe(s.snap.friction_fit);
   ImGui::TextWrapped("%s", rendered.c_str());
   NoteLine(ui, rendered);
+  ImGui::Text("felt law: c %.3g N, fit scale %.3g", s.snap.friction_fit.c_rendered, s.snap.friction_fit.scale());
+  // The constraint first: at a stop or rim the coupler's reaction gets the envelope, the friction the rest.
+  if (s.snap.step.friction_squeezed) {
+    char line[160];
+    std::snprintf(line, sizeof line, "friction squeezed: the wall is served first (%.2f N of F(d) = %.2f N)",
+                  s.snap.step.f_friction_W.norm(), s.snap.step.friction_magnitude);
+    ErrorText(line);
+    NoteLine(ui, line);
+  }
   ui.ParamWidget(m, "simulation.friction.f1");
   ui.ParamWidget(m, "simulation.friction.f2");
   ui.ParamWidget(m, "simulation.rendering");
@@ -616,6 +625,11 @@ void PanelDevice(PanelUi& ui, Session& session, const std::string& haply_port) {
     if (sn.notice == haptics::Notice::kForcesPaused) {  // the stylus stays; forces resume
       ErrorText(sn.message);
       NoteLine(ui, sn.message);
+    }
+    if (sn.motors_warm) {
+      const char* warm = "  motors warm: at most the continuous force until they have cooled";
+      ErrorText(warm);
+      NoteLine(ui, warm);
     }
     if (sn.friction_fit.fitted) {
       char line[160];

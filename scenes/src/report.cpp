@@ -15,7 +15,18 @@
 namespace kinhaptics::scenes {
 namespace {
 
-using GroupKey = std::tuple<std::string, std::string, std::string, std::string>;  // scene, mech, case, behaviour
+// scene, mech, case, behaviour, felt law (FeltLaw)
+using GroupKey = std::tuple<std::string, std::string, std::string, std::string, std::string>;
+
+// The friction law a trial felt, for grouping: empty for the scene's law as set (or not recorded, schema 2
+// and older), else "felt c = 0.66 N (fitted x0.44)": trials of one case that felt different laws are
+// different groups.
+std::string FeltLaw(const TrialResult& r) {
+  if (!(r.felt_scale < 1.0)) return {};
+  char text[96];
+  std::snprintf(text, sizeof text, "felt c = %.3g N (fitted x%.3g)", r.felt_c_n, r.felt_scale);
+  return text;
+}
 using ConditionKey = std::pair<std::string, bool>;                                 // device, feedback
 
 std::string Fixed(double v, int decimals) {
@@ -64,7 +75,7 @@ std::string ConditionName(const std::string& device, std::optional<bool> feedbac
 Comparison Compare(const GroupKey& key, const std::string& a_name, const std::vector<const TrialResult*>& a,
                    const std::string& b_name, const std::vector<const TrialResult*>& b) {
   Comparison c;
-  std::tie(c.scene, c.mechanism, c.case_name, c.behaviour) = key;
+  std::tie(c.scene, c.mechanism, c.case_name, c.behaviour, c.law) = key;
   c.a = a_name;
   c.b = b_name;
   std::vector<double> ta, tb;
@@ -116,7 +127,8 @@ Report ComputeReport(const std::vector<TrialResult>& rows) {
   Report rep;
   std::map<GroupKey, std::map<ConditionKey, std::vector<const TrialResult*>>> groups;
   for (const auto& r : rows) {
-    groups[{SceneLabel(r.scene), r.mechanism, r.case_name, r.behaviour}][{r.device, r.force_feedback}].push_back(&r);
+    groups[{SceneLabel(r.scene), r.mechanism, r.case_name, r.behaviour, FeltLaw(r)}][{r.device, r.force_feedback}]
+        .push_back(&r);
   }
   for (const auto& [key, conditions] : groups) {
     // Conditions side by side; the std::map orders devices by name, feedback off before on: show on first.
@@ -131,7 +143,7 @@ Report ComputeReport(const std::vector<TrialResult>& rows) {
     for (const auto& [ck, trials_ptr] : order) {
       const auto& trials = *trials_ptr;
       ReportGroup g;
-      std::tie(g.scene, g.mechanism, g.case_name, g.behaviour) = key;
+      std::tie(g.scene, g.mechanism, g.case_name, g.behaviour, g.law) = key;
       g.device = ck.first;
       g.force_feedback = ck.second;
       g.trials = static_cast<int>(trials.size());
@@ -201,12 +213,13 @@ std::string FormatReport(const Report& report) {
     const ReportGroup& head = report.groups[gi];
     const auto same = [&](const auto& x) {
       return x.scene == head.scene && x.mechanism == head.mechanism && x.case_name == head.case_name &&
-             x.behaviour == head.behaviour;
+             x.behaviour == head.behaviour && x.law == head.law;
     };
     if (!first) os << "\n";
     first = false;
     os << "case " << head.scene << "  " << head.mechanism << " / " << head.case_name << "  ("
-       << (head.behaviour.empty() ? "behaviour not recorded" : head.behaviour) << ")\n";
+       << (head.behaviour.empty() ? "behaviour not recorded" : head.behaviour)
+       << (head.law.empty() ? "" : ", ") << head.law << ")\n";
     std::vector<std::vector<std::string>> rows{{"device", "feedback", "trials", "n", "median_s", "q1_s", "q3_s",
                                                 "mean_s", "sd_s", "min_s", "max_s", "index_min", "index_max",
                                                 "force_max_n", "clipped_s", "force_err_n"}};
@@ -285,6 +298,7 @@ std::string FormatReportJson(const Report& report) {
            {"trials", g.trials},       {"n", g.n},                 {"participants", g.participants},
            {"force_max_n", g.force_max_n},   {"force_clipped_s", g.force_clipped_s},
            {"force_error_max_n", g.force_error_max_n}};
+    if (!g.law.empty()) j["felt_law"] = g.law;
     if (g.n > 0) {
       j.update(json{{"median_s", g.median}, {"q1_s", g.q1},         {"q3_s", g.q3},
                     {"iqr_s", g.iqr()},     {"mean_s", g.mean},     {"sd_s", g.stddev},

@@ -23,7 +23,9 @@
 namespace kinhaptics::scenes {
 namespace {
 
-constexpr int kColumns = 18;
+constexpr int kColumns = 20;
+// Schema 2's columns: today's less the felt friction law (friction_c_n, friction_scale).
+constexpr int kSchema2ColumnCount = 18;
 
 // text for a one-line message: control and non-ASCII bytes as '?', at most 160 characters.
 std::string Printable(const std::string& text) {
@@ -143,7 +145,7 @@ constexpr int kSchema1ColumnCount = 14;
 
 std::string ResultsColumns() {
   return std::string(kSchema1Columns) +
-         ",obstacle_contacts,obstacle_penetration_max_m,force_clipped_s,force_error_max_n";
+         ",obstacle_contacts,obstacle_penetration_max_m,force_clipped_s,force_error_max_n,friction_c_n,friction_scale";
 }
 
 std::string ResultsHeader() { return ResultsSchemaLine(kResultsSchemaVersion) + "\n" + ResultsColumns(); }
@@ -166,7 +168,7 @@ std::string FormatResultRow(const TrialResult& r) {
   }
   s.push_back(',');
   s.append(std::to_string(r.obstacle_contacts));
-  for (double v : {r.obstacle_penetration_max_m, r.force_clipped_s, r.force_error_max_n}) {
+  for (double v : {r.obstacle_penetration_max_m, r.force_clipped_s, r.force_error_max_n, r.felt_c_n, r.felt_scale}) {
     s.push_back(',');
     s.append(Number(v));
   }
@@ -327,15 +329,17 @@ std::optional<std::string> ParseResults(const std::string& text, const std::stri
       return std::nullopt;
     case Head::kForeign: return NotAResultsFile(name, head);
     case Head::kOtherSchema:
-      // Schema 1 has today's columns without the schema line: read it; refuse a newer one.
-      if (SchemaOf(head) != 1) return OtherSchema(name, head, false);
+      // Schema 1 has today's first columns without the schema line, schema 2 all but the felt friction
+      // law: read them; refuse a newer one.
+      if (SchemaOf(head) != 1 && SchemaOf(head) != 2) return OtherSchema(name, head, false);
       break;
     case Head::kHeaderLine: break;
   }
   // One row per line (the writer never puts a line break inside a field): a damaged line is dropped alone.
   // Past the header: the schema line and the columns (schema 1: the columns alone).
   int line = SchemaOf(head) == 1 ? 1 : 2;
-  const int columns = SchemaOf(head) == 1 ? kSchema1ColumnCount : kColumns;
+  const int schema = SchemaOf(head);
+  const int columns = schema == 1 ? kSchema1ColumnCount : schema == 2 ? kSchema2ColumnCount : kColumns;
   for (int k = 0; k < line; ++k) pos = text.find('\n', pos) + 1;
   const std::string_view cut_end(kCutRowEnd, std::strlen(kCutRowEnd) - 1);
   while (pos < text.size()) {
@@ -382,8 +386,11 @@ std::optional<std::string> ParseResults(const std::string& text, const std::stri
                      {"obstacle_contacts", &contacts, 0.0, 1e9},
                      {"obstacle_penetration_max_m", &r.obstacle_penetration_max_m, 0.0, 1e6},
                      {"force_clipped_s", &r.force_clipped_s, 0.0, kMaxRunTimeout},
-                     {"force_error_max_n", &r.force_error_max_n, 0.0, 1e6}};
-      // Schema 1 rows end at force_max_n; the later columns stay 0.
+                     {"force_error_max_n", &r.force_error_max_n, 0.0, 1e6},
+                     {"friction_c_n", &r.felt_c_n, 0.0, 1e6},
+                     {"friction_scale", &r.felt_scale, 0.0, 1.0}};
+      // Schema 1 rows end at force_max_n, schema 2 rows at force_error_max_n; the later columns keep their
+      // defaults (0; the friction scale 1, the law not recorded).
       const int numeric = columns - 9;
       haptics::DeviceKind kind{};
       if (!haptics::ParseDeviceKind(r.device, &kind)) {

@@ -375,6 +375,8 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
   sum.overruns = loop.last().stats.overruns;
   sum.friction_c_n = loop.last().friction_fit.c_rendered;
   sum.friction_fitted = loop.last().friction_fit.fitted;
+  sum.felt_c_n = sum.friction_c_n;  // also when E was never caught: the law the run rendered
+  sum.felt_scale = loop.last().friction_fit.scale();
   return sum;
 }
 
@@ -403,6 +405,7 @@ std::string SummaryJson(const RunSummary& s) {
   j["force_error_max_n"] = s.force_error_max_n;
   j["friction_c_n"] = s.friction_c_n;
   j["friction_fitted"] = s.friction_fitted;
+  j["friction_scale"] = s.felt_scale;
   return j.dump();
 }
 

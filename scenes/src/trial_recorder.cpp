@@ -39,6 +39,8 @@ void TrialRecorder::Add(const haptics::Snapshot& s, double dt, double penetratio
   if (contact && !in_contact_) ++m.obstacle_contacts;
   in_contact_ = contact;
   m.obstacle_penetration_max_m = std::max(m.obstacle_penetration_max_m, penetration_m);
+  m.felt_c_n = s.friction_fit.c_rendered;
+  m.felt_scale = s.friction_fit.scale();
 }
 
 }  // namespace kinhaptics::scenes

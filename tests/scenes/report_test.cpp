@@ -49,6 +49,32 @@ const ReportGroup* Find(const Report& r, const std::string& mech, const std::str
   return nullptr;
 }
 
+// Trials of one case that felt different friction laws (one scene's c fitted into a Touch, the other as set)
+// are two groups, the fitted one named by its law in the text and the JSON; the same law is one group.
+TEST(ReportTest, TrialsThatFeltDifferentLawsAreGroupedApart) {
+  std::vector<TrialResult> rows;
+  for (int i = 0; i < 3; ++i) rows.push_back(Trial("serial", "close", "mouse", true, 10 + i));
+  for (int i = 0; i < 2; ++i) {
+    TrialResult r = Trial("serial", "close", "mouse", true, 20 + i);
+    r.felt_c_n = 0.66;
+    r.felt_scale = 0.44;
+    rows.push_back(r);
+  }
+  const Report rep = ComputeReport(rows);
+  ASSERT_EQ(rep.groups.size(), 2u);
+  EXPECT_EQ(rep.groups[0].law, "");
+  EXPECT_EQ(rep.groups[0].trials, 3);
+  EXPECT_EQ(rep.groups[1].law, "felt c = 0.66 N (fitted x0.44)");
+  EXPECT_EQ(rep.groups[1].trials, 2);
+  const std::string text = FormatReport(rep);
+  EXPECT_NE(text.find("(kinematic, felt c = 0.66 N (fitted x0.44))"), std::string::npos) << text;
+  const std::string json = FormatReportJson(rep);
+  EXPECT_NE(json.find("\"felt_law\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"felt c = 0.66 N (fitted x0.44)\""), std::string::npos) << json;
+  rows.resize(3);
+  EXPECT_EQ(ComputeReport(rows).groups.size(), 1u);
+}
+
 TEST(ReportTest, GroupsGiveTheExpectedNumbers) {
   const Report r = ComputeReport(SmallLog());
   ASSERT_EQ(r.groups.size(), 5u);

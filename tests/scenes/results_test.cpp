@@ -298,8 +298,46 @@ TEST(ResultsTest, HeaderCarriesTheSchemaVersion) {
   test::TempPath file("v2.csv");
   ASSERT_FALSE(AppendResult(file.str(), Row("a", 1)).has_value());
   const std::string text = test::ReadFile(file.str());
-  EXPECT_EQ(text.rfind("#kinhaptics-results schema=2\ntimestamp,participant,", 0), 0u) << text;
-  EXPECT_EQ(ResultsSchemaLine(kResultsSchemaVersion), "#kinhaptics-results schema=2");
+  EXPECT_EQ(text.rfind("#kinhaptics-results schema=3\ntimestamp,participant,", 0), 0u) << text;
+  EXPECT_EQ(ResultsSchemaLine(kResultsSchemaVersion), "#kinhaptics-results schema=3");
+}
+
+// Schema 3 carries the friction law the trial felt (friction_c_n, friction_scale) and reads it back; a
+// schema-2 file (the same columns up to force_error_max_n) is read, the law left as not recorded (c 0,
+// scale 1), and never appended to.
+TEST(ResultsTest, TheFeltFrictionLawIsWrittenAndSchemaTwoIsStillRead) {
+  test::TempPath file("law.csv");
+  TrialResult fitted = Row("a", 2);
+  fitted.felt_c_n = 0.66;
+  fitted.felt_scale = 0.44;
+  ASSERT_FALSE(AppendResult(file.str(), fitted).has_value());
+  ResultsFile rf;
+  ASSERT_FALSE(ReadResults(file.str(), &rf).has_value());
+  ASSERT_EQ(rf.rows.size(), 1u);
+  EXPECT_EQ(rf.rows[0].felt_c_n, 0.66);
+  EXPECT_EQ(rf.rows[0].felt_scale, 0.44);
+  EXPECT_NE(test::ReadFile(file.str()).find(",force_error_max_n,friction_c_n,friction_scale\n"), std::string::npos);
+  TrialResult bad = fitted;
+  bad.felt_scale = 1.5;
+  ASSERT_FALSE(ParseResults(ResultsHeader() + "\n" + FormatResultRow(bad) + "\n", "r.csv", &rf).has_value());
+  EXPECT_TRUE(rf.rows.empty());
+  ASSERT_EQ(rf.problems.size(), 1u);
+  EXPECT_NE(rf.problems[0].find("friction_scale must be a number in [0, 1]"), std::string::npos) << rf.problems[0];
+
+  test::TempPath v2("v2.csv");
+  std::string v2_row = FormatResultRow(fitted);
+  for (int k = 0; k < 2; ++k) v2_row.resize(v2_row.rfind(','));  // drop the 2 columns schema 3 added
+  std::string v2_columns = ResultsColumns();
+  for (int k = 0; k < 2; ++k) v2_columns.resize(v2_columns.rfind(','));
+  test::WriteFile(v2.str(), "#kinhaptics-results schema=2\n" + v2_columns + "\n" + v2_row + "\n");
+  ASSERT_FALSE(ReadResults(v2.str(), &rf).has_value());
+  ASSERT_EQ(rf.rows.size(), 1u);
+  EXPECT_EQ(rf.rows[0].time_s, 2.0);
+  EXPECT_EQ(rf.rows[0].felt_c_n, 0.0);
+  EXPECT_EQ(rf.rows[0].felt_scale, 1.0);
+  const auto e = AppendResult(v2.str(), Row("new", 4));
+  ASSERT_TRUE(e.has_value());
+  EXPECT_NE(e->find(v2.str() + ": results schema 2"), std::string::npos) << *e;
 }
 
 TEST(ResultsTest, SchemaOneIsReadButNotAppendedTo) {
@@ -309,7 +347,7 @@ TEST(ResultsTest, SchemaOneIsReadButNotAppendedTo) {
       "timestamp,participant,scene,case,mechanism,device,force_feedback,behaviour,reached,time_s,index_min,"
       "index_max,path_length_m,force_max_n";
   std::string v1_row = FormatResultRow(Row("old", 3));
-  for (int k = 0; k < 4; ++k) v1_row.resize(v1_row.rfind(','));  // drop the 4 columns schema 2 added
+  for (int k = 0; k < 6; ++k) v1_row.resize(v1_row.rfind(','));  // drop the 6 columns schemas 2 and 3 added
   test::WriteFile(file.str(), v1_columns + "\n" + v1_row + "\n");
   ResultsFile rf;
   ASSERT_FALSE(ReadResults(file.str(), &rf).has_value());
@@ -347,7 +385,7 @@ TEST(ResultsTest, HaplyTrialsReadBackAndUnknownDevicesAreDropped) {
       "timestamp,participant,scene,case,mechanism,device,force_feedback,behaviour,reached,time_s,index_min,"
       "index_max,path_length_m,force_max_n";
   std::string v1_row = FormatResultRow(want);
-  for (int k = 0; k < 4; ++k) v1_row.resize(v1_row.rfind(','));
+  for (int k = 0; k < 6; ++k) v1_row.resize(v1_row.rfind(','));
   ASSERT_FALSE(ParseResults(v1_columns + "\n" + v1_row + "\n", "v1.csv", &rf).has_value());
   ASSERT_EQ(rf.rows.size(), 1u);
   EXPECT_EQ(rf.rows[0].device, "haply");
@@ -368,7 +406,7 @@ TEST(ResultsTest, NewerSchemaIsRefused) {
   ResultsFile rf;
   const auto e = ReadResults(file.str(), &rf);
   ASSERT_TRUE(e.has_value());
-  EXPECT_NE(e->find("results schema 9 is newer than this kinhaptics reads (up to 2)"), std::string::npos) << *e;
+  EXPECT_NE(e->find("results schema 9 is newer than this kinhaptics reads (up to 3)"), std::string::npos) << *e;
   EXPECT_TRUE(AppendResult(file.str(), Row("a", 1)).has_value());
   EXPECT_EQ(test::ReadFile(file.str()), "#kinhaptics-results schema=9\nsomething,else\n1,2\n");
   test::WriteFile(file.str(), "#kinhaptics-results schema=x\n");

@@ -35,6 +35,9 @@ std::string SceneLabel(const std::string& scene_path);
 /// One condition of one group: device and force-feedback setting.
 struct ReportGroup {
   std::string scene, mechanism, case_name, behaviour, device;
+  /// The friction law felt, when it was not the scene's as set ("felt c = 0.66 N (fitted x0.44)"): trials
+  /// that felt different laws are grouped apart. Empty: the scene's law (or not recorded).
+  std::string law;
   bool force_feedback = true;
   int trials = 0;          ///< all trials
   int n = 0;               ///< reached trials (the times below are theirs)
@@ -65,7 +68,7 @@ struct RankTest {
 /// Two conditions of one group compared: mouse against stylus (every feedback setting of each device), or
 /// one device with feedback on against off.
 struct Comparison {
-  std::string scene, mechanism, case_name, behaviour;
+  std::string scene, mechanism, case_name, behaviour, law;
   std::string a, b;                   ///< the conditions' names: "mouse", "stylus", "stylus feedback on", ...
   int n_a = 0, n_b = 0;               ///< reached trials
   double median_a = 0, median_b = 0;  ///< [s]

@@ -4,13 +4,15 @@
 /// complete row of a file that was cut short (a last line without its newline is dropped).
 ///
 /// The header (written when the file is new or empty) is a schema line and the columns:
-///   #kinhaptics-results schema=2
+///   #kinhaptics-results schema=3
 ///   timestamp,participant,scene,case,mechanism,device,force_feedback,behaviour,reached,time_s,index_min,
 ///   index_max,path_length_m,force_max_n,obstacle_contacts,obstacle_penetration_max_m,force_clipped_s,
-///   force_error_max_n
+///   force_error_max_n,friction_c_n,friction_scale
+/// friction_c_n and friction_scale are the friction law the trial felt (TrialMetrics::felt_c_n, felt_scale).
 /// Schema 1 (before schema versions) is a columns line alone, with the first 14 of these columns (up to
-/// force_max_n): read (the later columns read as 0), never appended to (new trials go to a new file, so that
-/// a file holds one schema); a newer schema is refused with a line naming it.
+/// force_max_n), schema 2 the first 18 (up to force_error_max_n): both read (the later columns keep their
+/// defaults), never appended to (new trials go to a new file, so that a file holds one schema); a newer
+/// schema is refused with a line naming it.
 /// Text fields are quoted ("...", "" for a quote) when they hold a comma or quote, and a line break in one is
 /// written as a space, so that one row is one line; booleans are 0/1. Appending after a last row that a crash
 /// cut short first ends that line with ",cut-short" (so that it can never read as complete), and the new row
@@ -25,7 +27,7 @@
 namespace kinhaptics::scenes {
 
 /// One trial: who, what and how (the text columns and the flags) and what it measured (the TrialMetrics
-/// columns time_s to force_error_max_n).
+/// columns time_s to friction_scale).
 struct TrialResult : TrialMetrics {
   std::string timestamp;      ///< ISO 8601 UTC, e.g. 2026-12-13T10:53:14Z (UtcTimestamp())
   std::string participant;    ///< participant or session label (may be empty)
@@ -39,7 +41,7 @@ struct TrialResult : TrialMetrics {
 };
 
 /// The schema version this kinhaptics writes, and the start of its line ("#kinhaptics-results schema=").
-inline constexpr int kResultsSchemaVersion = 2;
+inline constexpr int kResultsSchemaVersion = 3;
 inline constexpr const char* kResultsSchemaPrefix = "#kinhaptics-results schema=";
 /// "#kinhaptics-results schema=N".
 std::string ResultsSchemaLine(int version);

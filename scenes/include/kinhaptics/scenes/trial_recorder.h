@@ -20,7 +20,7 @@ inline constexpr double kObstacleTolerance = 1e-3;
 inline constexpr double kForceClipFraction = 0.01;
 
 /// What a trial measured, from the catch of the origin (the results log's columns time_s to
-/// force_error_max_n, in that order). Before a trial starts every figure is 0.
+/// friction_scale, in that order). Before a trial starts every figure is 0.
 struct TrialMetrics {
   double time_s = 0;                      ///< catching the origin to the last sample [s]
   double index_min = 0, index_max = 0;    ///< active definer d along the trajectory (1 safe, 0 singular) [-]
@@ -32,6 +32,11 @@ struct TrialMetrics {
   /// rendered c [s], and the largest |sent - intended| [N].
   double force_clipped_s = 0;
   double force_error_max_n = 0;
+  /// The friction law the trial felt (the last sample's haptics::FrictionFit): the rendered c [N], and the
+  /// fit scale, c rendered over the scene's c [-] (1: the scene's law as set; below 1: fitted into the
+  /// device's envelope, F(d) keeping its shape).
+  double felt_c_n = 0;
+  double felt_scale = 1;
 };
 
 /// Accumulates TrialMetrics sample by sample. Never allocates, never throws (the runner calls it every tick).
