@@ -56,6 +56,40 @@ TEST(ScriptedHandTest, FrictionSlowsIt) {
   EXPECT_GT(with_friction, 0.0);
 }
 
+// The steady speed is the header's formula, v = speed (1 - F / (K L)) / (1 + speed (B - K dt) / (K L)),
+// within 1 %:
+// the default hand at 0.05 and 0.5 m/s, a firm grip at 0.6 m/s, and the default hand against a constant
+// 1 N push back.
+TEST(ScriptedHandTest, SteadySpeedFollowsTheFormulaWithTheDamping) {
+  struct Case {
+    double speed, k, b, lead, f;
+  };
+  for (const Case& c : {Case{0.05, 200, 8, 0.02, 0}, Case{0.5, 200, 8, 0.02, 0}, Case{0.6, 1000, 20, 0.01, 0},
+                        Case{0.1, 200, 8, 0.02, 1.0}}) {
+    ScriptedHandParams p;
+    p.speed = c.speed;
+    p.stiffness = c.k;
+    p.damping = c.b;
+    p.max_lead = c.lead;
+    ScriptedHand hand(p);
+    hand.SetPath({{0, 0, 0}, {100.0, 0, 0}});
+    DeviceState s;
+    double x_at_1s = 0;
+    for (int i = 0; i < 2000; ++i) {
+      if (i == 1000) {
+        hand.Read(&s);
+        x_at_1s = s.p_D.x();
+      }
+      hand.WriteForce({-c.f, 0, 0});
+    }
+    hand.Read(&s);
+    const double v = s.p_D.x() - x_at_1s;  // over the second second [m/s]
+    const double kl = c.k * c.lead;
+    const double formula = c.speed * (1.0 - c.f / kl) / (1.0 + c.speed * (c.b - c.k * p.dt) / kl);
+    EXPECT_NEAR(v, formula, 0.01 * formula) << "speed " << c.speed << " K " << c.k << " B " << c.b << " F " << c.f;
+  }
+}
+
 TEST(ScriptedHandTest, FrictionAboveItsPushStopsIt) {
   // The hand pushes with at most K max_lead = 200 * 0.02 = 4 N; 5 N of friction holds it.
   const double travelled = TravelWithFriction(5.0, 1.0);

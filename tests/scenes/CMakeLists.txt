@@ -19,6 +19,7 @@ add_executable(scenes_tests
   figure_test.cpp
   force_envelope_run_test.cpp
   lean_test.cpp
+  lesson_figures_test.cpp
 )
 # Cairo itself for figure_test, which sets a clip on a figure's context (Figure::cairo()).
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)

@@ -19,9 +19,9 @@ namespace {
 // above this is a real separation [m].
 constexpr double kNoLag = 1e-9;
 // The lesson's claim for the bend: a lag a student sees on the screen and feels in the hand [m]
-// (measured: 8.5 mm).
+// (measured: 77 mm with the Touch envelope; scenes/README.md, held by lesson_figures_test.cpp).
 constexpr double kVisibleLag = 5e-3;
-// The stop's impact, beyond holding the push [N*m*s] (measured: 62 mN*m*s, heavy links at 2 rad/s).
+// The stop's impact, beyond holding the push [N*m*s] (measured: 58 mN*m*s, heavy links at 2 rad/s).
 constexpr double kImpactImpulse = 0.02;
 
 Scene Lesson(const std::string& file) {

@@ -5,8 +5,13 @@
 ///   m a = K (h - x) - B v + f_D   (semi-implicit Euler, one step of dt per WriteForce).
 /// The target slows down as the stylus falls behind, like a hand that feels resistance: it advances at
 ///   speed (1 - lead / max_lead), lead = |h - x|,
-/// so the hand pushes with at most K max_lead [N]. A friction F slows the steady motion to about
-/// speed (1 - F / (K max_lead)); F >= K max_lead stops it; a stop blocks it.
+/// so the hand pushes with at most K max_lead [N]. In steady motion at v against a resisting force F the
+/// spring carries the damping and F, K lead = B v + F, and the target's rate is v, so
+///   v = speed (1 - F / (K max_lead)) / (1 + speed B' / (K max_lead)),  B' = B - K dt
+/// (B' is B less the one tick by which the target leads the step that uses it), which never exceeds
+/// K max_lead / B' however fast the path is set: the default hand (K 200 N/m, B 8 N*s/m, max_lead 20 mm)
+/// walks a 0.05 m/s path at 0.046 m/s and a 0.5 m/s one at 0.25 m/s, a firm grip (1000 N/m, 20 N*s/m,
+/// 10 mm) a 0.6 m/s one at 0.28 m/s. F >= K max_lead stops it; a stop blocks it.
 /// Each segment of the path may have its own speed (SetPath's segment_speeds): a slow approach, a fast
 /// flick, a stop. A stiffer hand (larger K, smaller max_lead) holds the stylus closer to its target and
 /// pushes harder through what resists it.
