@@ -81,7 +81,9 @@ class Session {
   /// Marks m's parameters (Side::params) changed: sent with FlushCommands, at most every 0.2 s.
   void SendParams(int m);
   /// Sends a mode change when the mode check (mode_check.h) allows it from the live configuration; else keeps
-  /// the live mode and says why (Side::mode_refusal). True when sent.
+  /// the live mode and says why and what would work (Side::mode_refusal). True when sent. Five-bar: an
+  /// assembly mode of 0 takes the one the working mode has at E, a working mode of (0, 0) the working mode
+  /// that has the assembly mode asked for there (mode_check.h: ResolveFiveBarMode), as the panel's radios do.
   bool SendMode(int m, const engine::Mode& mode);
   /// Puts E at p_W in mode (case origin, inverse-kinematics pick); the panel follows the loop's answer.
   void SendReset(int m, const Eigen::Vector2d& p_W, const engine::Mode& mode);
@@ -108,7 +110,8 @@ class Session {
   engine::SimulationParams LoopParams(const Side& s) const;
   /// The stylus mapping of a side: the device's workspace over the side's map box (haptics::FitStylusMapping).
   haptics::WorkspaceMapping StylusMapping(const Side& s) const;
-  /// The servo loops' measured rates [Hz] (0 before the first second).
+  /// The servo loops' measured rates [Hz]: the loop's figure over its last whole second, and before its
+  /// first second the ticks since the first frame over the wall time since.
   std::array<double, 2> ServoRates() const;
 
   // State (the App's panels read it; the commands above change it).
@@ -169,6 +172,9 @@ struct Session::Side {
   std::unique_ptr<haptics::ServoLoop> loop;
   haptics::Snapshot snap;
   bool have_snap = false;
+  std::vector<haptics::TickSample> ticks;  // the loop's ticks since the last frame, oldest first
+  std::uint64_t rate_start_tick = 0;        // the servo rate before the loop's first whole second: ticks
+  double rate_start_s = -1;                 //   since the first frame's snapshot, over the wall time since
   MapLayers maps;
   std::vector<TrajectoryPoint> trajectory;
   std::uint32_t seen_notices = 0;
