@@ -173,9 +173,13 @@ const Column kColumnTable[] = {
      nullptr, kAnyFinite},
     {"force_clipped_s", Column::kNumber, nullptr, nullptr, &TrialResult::force_clipped_s, nullptr, kMaxRunTimeout},
     {"force_error_max_n", Column::kNumber, nullptr, nullptr, &TrialResult::force_error_max_n, nullptr, kAnyFinite},
+    // Schema 2 ends here (kSchema2ColumnCount): the felt friction law follows.
+    {"friction_c_n", Column::kNumber, nullptr, nullptr, &TrialResult::felt_c_n, nullptr, kAnyFinite},
+    {"friction_scale", Column::kNumber, nullptr, nullptr, &TrialResult::felt_scale, nullptr, 1.0},
 };
 constexpr int kColumns = static_cast<int>(std::size(kColumnTable));
 constexpr int kSchema1ColumnCount = 14;
+constexpr int kSchema2ColumnCount = 18;
 
 std::string ColumnsLine(int n) {
   std::string out;
@@ -545,15 +549,17 @@ std::optional<std::string> ParseResults(const std::string& text, const std::stri
       return std::nullopt;
     case Head::kForeign: return NotAResultsFile(name, head);
     case Head::kOtherSchema:
-      // Schema 1 has today's columns without the schema line: read it; refuse a newer one.
-      if (SchemaOf(head) != 1) return OtherSchema(name, head, false);
+      // Schema 1 has today's first columns without the schema line, schema 2 all but the felt friction
+      // law: read them (the later columns keep their defaults: 0, the friction scale 1); refuse a newer one.
+      if (SchemaOf(head) != 1 && SchemaOf(head) != 2) return OtherSchema(name, head, false);
       break;
     case Head::kHeaderLine: break;
   }
   // One row per line (the writer never puts a line break inside a field): a damaged line is dropped alone.
   // Past the header: the schema line and the columns (schema 1: the columns alone).
   int line = SchemaOf(head) == 1 ? 1 : 2;
-  const int columns = SchemaOf(head) == 1 ? kSchema1ColumnCount : kColumns;
+  const int schema = SchemaOf(head);
+  const int columns = schema == 1 ? kSchema1ColumnCount : schema == 2 ? kSchema2ColumnCount : kColumns;
   for (int k = 0; k < line; ++k) pos = text.find('\n', pos) + 1;
   const std::string_view cut_end(kCutRowEnd, std::strlen(kCutRowEnd) - 1);
   while (pos < text.size()) {
