@@ -1,8 +1,8 @@
 // libFuzzer target: the results reader and the appender on arbitrary bytes.
 // Reader: every row it keeps, written back with FormatResultRow, reads back as the same row (so that appending
 // never changes what report counts). Appender: a file holding the bytes, appended to, either is refused and
-// left byte for byte as it was (never when the reader takes the file, unless it is schema 1, which is read
-// but never appended to), or keeps every row the reader counted before, the new row after them, and the
+// left byte for byte as it was (never when the reader takes the file, unless it is of an older schema, which
+// is read but never appended to), or keeps every row the reader counted before, the new row after them, and the
 // bytes that were there as its start.
 #include <unistd.h>
 
@@ -50,7 +50,8 @@ void CheckAppend(const std::string& raw) {
   const std::string after_text = Slurp(path);
   if (e) {
     if (after_text != raw) __builtin_trap();  // refused: left alone
-    if (readable && e->find("results schema 1") == std::string::npos) __builtin_trap();
+    // An older schema is read but never appended to (a file holds one schema).
+    if (readable && e->find("(an older kinhaptics)") == std::string::npos) __builtin_trap();
     return;
   }
   if (after_text.compare(0, raw.size(), raw) != 0) __builtin_trap();  // appended, nothing rewritten

@@ -1,7 +1,7 @@
 #pragma once
 /// The results log (paper section 4.4): one CSV row per trial, appended by the runner and the GUI, flushed
 /// and fsync'ed before AppendResult returns, so a crash loses nothing already recorded. Reading keeps every
-/// complete row of a file that was cut short (a last line without its newline is dropped).
+/// complete row of a file that was cut short (a last line without its newline counts only when whole).
 ///
 /// The header (written when the file is new or empty) is a schema line and the columns:
 ///   #kinhaptics-results schema=3
