@@ -18,6 +18,7 @@ add_library(kinhaptics_cli STATIC
   src/cli_check.cpp
   src/compare_plot.cpp
   src/map_image.cpp
+  src/trajectory_plot.cpp
 )
 add_library(kinhaptics::cli ALIAS kinhaptics_cli)
 target_include_directories(kinhaptics_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

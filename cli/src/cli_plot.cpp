@@ -1,11 +1,15 @@
-// `kinhaptics plot (limit-index|friction|assembly) ... --out FILE.(png|svg|pdf)`: the paper's line figures:
-// Fig. 3 (the joint-limit index against the joint angle), Fig. 11 (the friction law F(d)) and Fig. 6 (the
-// five-bar's two assembly modes for the same actuated angles). A JSON summary on stdout.
+// `kinhaptics plot (limit-index|friction|assembly|trajectory) ... --out FILE.(png|svg|pdf)`: the paper's line
+// figures: Fig. 3 (the joint-limit index against the joint angle), Fig. 11 (the friction law F(d)), Fig. 6 (the
+// five-bar's two assembly modes for the same actuated angles), and Figs. 12 and 13 (E's path of a study case
+// over the map of the mode E is in). A JSON summary on stdout.
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "cli_params.h"
 #include "cli_verbs.h"
@@ -14,6 +18,11 @@
 #include "kinhaptics/mechanisms/joint_limits.h"
 #include "kinhaptics/mechanisms/linkage.h"
 #include "kinhaptics/scenes/figure.h"
+#include "kinhaptics/scenes/input_file.h"
+#include "kinhaptics/scenes/report.h"
+#include "kinhaptics/scenes/runner.h"
+#include "kinhaptics/scenes/scene.h"
+#include "trajectory_plot.h"
 
 namespace kinhaptics::cli {
 namespace {
@@ -144,13 +153,16 @@ int PlotFriction(const FrictionArgs& a) {
   Title(*fig, "Friction force F(d) (paper Fig. 11)",
         "c = " + Num(law.c) + " N, f1 = " + Num(law.f1) + ", f2 = " + Num(law.f2) +
             "; the force opposes the end-effector's velocity, F = \u2212F(d) sgn(v)");
-  PlotAxes ax{{70, 84, kW - 100, kH - 164}, 0, 1, 0, law.c * 1.1};
-  // The definer's colour under the axis: the cue colour of the cursor and trajectory.
+  // F's axis starts below 0, so that the definer's colour band along the bottom lies under F = 0 (the law's
+  // value above f1), not on it.
+  PlotAxes ax{{70, 84, kW - 100, kH - 164}, 0, 1, -law.c * 0.08, law.c * 1.1};
+  // The definer's colour under the curve: the cue colour of the cursor and trajectory.
   for (int k = 0; k < 100; ++k) {
     const double d0 = k / 100.0;
-    fig->FillRect({ax.X(d0), ax.area.y + ax.area.h - 6, ax.X(d0 + 0.01) - ax.X(d0) + 0.5, 6}, DefinerColor(d0 + 0.005));
+    fig->FillRect({ax.X(d0), ax.area.y + ax.area.h - 7, ax.X(d0 + 0.01) - ax.X(d0) + 0.5, 6}, DefinerColor(d0 + 0.005));
   }
-  fig->DrawAxes(ax, "boundary definer d [-] (0 dangerous, 1 safe)", "F(d) [N]");
+  fig->DrawAxes(ax, "boundary definer d [-] (0 dangerous, 1 safe)", "F(d) [N]", std::nullopt,
+                NiceTicks(0, law.c * 1.1));
   std::vector<Point> curve;
   for (int k = 0; k <= 1000; ++k) {
     const double d = k / 1000.0;
@@ -170,6 +182,44 @@ int PlotFriction(const FrictionArgs& a) {
                             {"the definer's cue colour", LegendItem::Kind::kSwatch, {}, DefinerColor(0.3)}},
               2);
   return Finish(*fig, a.out, "friction");
+}
+
+// The five-bar in configuration c on ax: the base dashed, the legs in `link`, the joints, P, their names.
+void DrawFiveBar(Figure& fig, const PlotAxes& ax, const mech::FiveBar& fb, const mech::FiveBarConfig& c,
+                 const Color& link) {
+  const Eigen::Vector2d a1(0, 0), a2(fb.l0, 0), b1 = mech::ElbowB1(fb, c.theta1), b2 = mech::ElbowB2(fb, c.theta2),
+                        p = mech::EndEffectorPosition(fb, c);
+  auto P = [&](const Eigen::Vector2d& v) { return Point{ax.X(v.x()), ax.Y(v.y())}; };
+  fig.Polyline({P(a1), P(a2)}, {Color{0.5, 0.5, 0.5}, 3, 5});
+  fig.Polyline({P(a1), P(b1), P(p), P(b2), P(a2)}, {link, 4});
+  for (const auto& j : {a1, a2, b1, b2}) fig.Disc(P(j), 4.5, kInk);
+  fig.Disc(P(p), 6, kParallelSingularColor);
+  TextStyle label;
+  label.size = 10;
+  label.v = Align::kEnd;
+  fig.Text(P(a1).x + 5, P(a1).y - 3, "A1", label);
+  fig.Text(P(a2).x + 5, P(a2).y - 3, "A2", label);
+  fig.Text(P(b1).x + 5, P(b1).y - 3, "B1", label);
+  fig.Text(P(b2).x + 5, P(b2).y - 3, "B2", label);
+  fig.Text(P(p).x + 7, P(p).y - 3, "P", label);
+}
+
+// A square view [x0, x1] x [y0, y1] around the joints of every configuration, 15 % margin.
+struct View {
+  double cx = 0, cy = 0, side = 0;
+};
+View ViewAround(const mech::FiveBar& fb, const std::vector<mech::FiveBarConfig>& configs) {
+  double x0 = 0, x1 = fb.l0, y0 = 0, y1 = 0;
+  for (const auto& c : configs) {
+    for (const Eigen::Vector2d& p : {mech::ElbowB1(fb, c.theta1), mech::ElbowB2(fb, c.theta2),
+                                     mech::EndEffectorPosition(fb, c)}) {
+      x0 = std::min(x0, p.x());
+      x1 = std::max(x1, p.x());
+      y0 = std::min(y0, p.y());
+      y1 = std::max(y1, p.y());
+    }
+  }
+  return {(x0 + x1) / 2, (y0 + y1) / 2, 1.15 * std::max(x1 - x0, y1 - y0)};
 }
 
 // Fig. 6: the five-bar drawn in both assembly modes for the same actuated angles.
@@ -192,39 +242,15 @@ int PlotAssembly(const AssemblyArgs& a) {
             Num(fb.l4) + " m, the same actuated angles \u03b81 = " + Num(q[0]) + ", \u03b82 = " + Num(q[1]) +
             " rad: two direct solutions, sign sin(\u03b84 \u2212 \u03b83) = +1 and \u22121");
   // A common square view around both configurations.
-  const mech::FiveBarConfig configs[2] = {*up, *down};
-  double x0 = 0, x1 = fb.l0, y0 = 0, y1 = 0;
-  for (const auto& c : configs) {
-    for (const Eigen::Vector2d& p : {mech::ElbowB1(fb, c.theta1), mech::ElbowB2(fb, c.theta2),
-                                     mech::EndEffectorPosition(fb, c)}) {
-      x0 = std::min(x0, p.x());
-      x1 = std::max(x1, p.x());
-      y0 = std::min(y0, p.y());
-      y1 = std::max(y1, p.y());
-    }
-  }
-  const double side = 1.15 * std::max(x1 - x0, y1 - y0), cx = (x0 + x1) / 2, cy = (y0 + y1) / 2;
+  const std::vector<mech::FiveBarConfig> configs{*up, *down};
+  const View v = ViewAround(fb, configs);
+  const double side = v.side, cx = v.cx, cy = v.cy;
   const double panel = std::min((kW - 150) / 2, kH - 150);
   for (int k = 0; k < 2; ++k) {
-    const mech::FiveBarConfig& c = configs[k];
+    const mech::FiveBarConfig& c = configs[static_cast<std::size_t>(k)];
     PlotAxes ax{{70 + k * (panel + 60), 90, panel, panel}, cx - side / 2, cx + side / 2, cy - side / 2, cy + side / 2};
     fig->DrawAxes(ax, "x [m]", "y [m]");
-    const Eigen::Vector2d a1(0, 0), a2(fb.l0, 0), b1 = mech::ElbowB1(fb, c.theta1), b2 = mech::ElbowB2(fb, c.theta2),
-                          p = mech::EndEffectorPosition(fb, c);
-    auto P = [&](const Eigen::Vector2d& v) { return Point{ax.X(v.x()), ax.Y(v.y())}; };
-    const Color link = k == 0 ? kMouseColor : kStylusColor;
-    fig->Polyline({P(a1), P(a2)}, {Color{0.5, 0.5, 0.5}, 3, 5});
-    fig->Polyline({P(a1), P(b1), P(p), P(b2), P(a2)}, {link, 4});
-    for (const auto& j : {a1, a2, b1, b2}) fig->Disc(P(j), 4.5, kInk);
-    fig->Disc(P(p), 6, kParallelSingularColor);
-    TextStyle label;
-    label.size = 10;
-    label.v = Align::kEnd;
-    fig->Text(P(a1).x + 5, P(a1).y - 3, "A1", label);
-    fig->Text(P(a2).x + 5, P(a2).y - 3, "A2", label);
-    fig->Text(P(b1).x + 5, P(b1).y - 3, "B1", label);
-    fig->Text(P(b2).x + 5, P(b2).y - 3, "B2", label);
-    fig->Text(P(p).x + 7, P(p).y - 3, "P", label);
+    DrawFiveBar(*fig, ax, fb, c, k == 0 ? kMouseColor : kStylusColor);
     TextStyle cap;
     cap.size = 12;
     cap.bold = true;
@@ -236,10 +262,163 @@ int PlotAssembly(const AssemblyArgs& a) {
   return Finish(*fig, a.out, "assembly");
 }
 
+// Fig. 5: the five-bar drawn in its four working modes, the four inverse solutions for the same P.
+struct WorkingModesArgs {
+  std::string lengths = "0.1,0.12,0.12,0.16,0.16", ik = "0.05,0.2", out;
+};
+int PlotWorkingModes(const WorkingModesArgs& a) {
+  const mech::FiveBar fb = std::get<mech::FiveBar>(ParamsWithLengths(mech::MechanismKind::kFiveBar, a.lengths).linkage);
+  const auto e = ParseDoubleList(a.ik, 2, "--ik");
+  if (auto err = mech::Validate(fb)) throw CLI::ValidationError("--lengths", *err);
+  std::vector<mech::FiveBarConfig> configs;
+  for (const mech::WorkingMode& m : mech::kWorkingModes) {
+    const auto c = mech::SolveInverse(fb, {e[0], e[1]}, m);
+    if (!c) {
+      throw CLI::ValidationError("--ik", "P = " + a.ik + " m is out of reach of a leg (|A_i P| outside [|l_i - l_(i+2)|, "
+                                         "l_i + l_(i+2)]): no four working modes there");
+    }
+    configs.push_back(*c);
+  }
+  CheckOut(a.out);
+  constexpr double kPanel = 250, kGap = 70, kTop = 86;
+  auto fig = Open(a.out, 70 + 2 * kPanel + kGap + 30, kTop + 2 * (kPanel + 66) + 10);
+  Title(*fig, "The four working modes (paper Fig. 5)",
+        "Five-bar, L0..L4 = " + Num(fb.l0) + ", " + Num(fb.l1) + ", " + Num(fb.l2) + ", " + Num(fb.l3) + ", " +
+            Num(fb.l4) + " m, the same P = (" + Num(e[0]) + ", " + Num(e[1]) +
+            ") m: four inverse solutions, (sign sin(\u03b83 \u2212 \u03b81), sign sin(\u03b84 \u2212 \u03b82))");
+  const View v = ViewAround(fb, configs);
+  for (std::size_t k = 0; k < configs.size(); ++k) {
+    const mech::WorkingMode m = mech::kWorkingModes[k];
+    const double x = 70 + static_cast<double>(k % 2) * (kPanel + kGap), y = kTop + static_cast<double>(k / 2) * (kPanel + 66);
+    PlotAxes ax{{x, y, kPanel, kPanel}, v.cx - v.side / 2, v.cx + v.side / 2, v.cy - v.side / 2, v.cy + v.side / 2};
+    fig->DrawAxes(ax, "x [m]", "y [m]");
+    DrawFiveBar(*fig, ax, fb, configs[k], AspectTint(k));
+    TextStyle cap;
+    cap.size = 12;
+    cap.bold = true;
+    cap.v = Align::kEnd;
+    fig->Text(ax.area.x, ax.area.y - 4,
+              std::string("working mode (") + (m.s1 > 0 ? "+" : "\u2212") + "," + (m.s2 > 0 ? "+" : "\u2212") +
+                  "): index_a " + Num(mech::IndexA(configs[k])) + ", index_b " + Num(mech::IndexB(configs[k])),
+              cap);
+  }
+  return Finish(*fig, a.out, "working-modes");
+}
+
+// Figs. 12 and 13: the case's scripted run (or a recorded trace) over the map of the mode E is in.
+struct TrajectoryArgs {
+  std::string scene, case_name, mechanism, behaviour, trace, out;
+  int size = 300;
+  bool without_mode_change = false;
+};
+
+int PlotTrajectory(const TrajectoryArgs& a) {
+  CheckOut(a.out);
+  if (a.size < 64 || a.size > 1024) {
+    throw CLI::ValidationError("--size", "expected 64 <= N <= 1024 cells per panel side, got " + std::to_string(a.size));
+  }
+  const std::optional<Scene> loaded = LoadSceneOrSay(a.scene);
+  if (!loaded) return kExitBadInput;
+  const Scene& scene = *loaded;
+  RunOptions o;
+  o.case_name = a.case_name;
+  if (!a.mechanism.empty()) {
+    o.mechanism = a.mechanism == "serial" ? engine::MechanismKind::kSerial : engine::MechanismKind::kFiveBar;
+  }
+  if (!a.behaviour.empty()) {
+    engine::SimulationParams params;
+    SetRowsFromFlag("--behaviour", {&kBehaviour, 1}, a.behaviour, params);
+    o.behaviour = params.behaviour;
+  }
+  const StudyCase* c = nullptr;
+  if (a.case_name.empty()) {
+    for (const StudyCase& k : scene.cases) {
+      if (!o.mechanism || k.mechanism == *o.mechanism) {
+        c = &k;
+        break;
+      }
+    }
+  } else {
+    c = o.mechanism ? scene.FindCase(a.case_name, *o.mechanism) : scene.FindCase(a.case_name);
+  }
+  if (c == nullptr) {
+    RunCase(scene, o);  // throws the runner's one line naming the flag and the cases
+    return kExitBadInput;
+  }
+  o.case_name = c->name;
+  o.mechanism = c->mechanism;
+  const bool serial = c->mechanism == engine::MechanismKind::kSerial;
+
+  std::vector<TrajectoryPath> paths;
+  json runs = json::array();
+  std::ostringstream sub;
+  sub << SceneLabel(scene.path) << ", case " << c->name << (c->text.empty() ? "" : ": " + c->text);
+  if (!a.trace.empty()) {
+    std::string text;
+    if (auto e = ReadInputFile(a.trace, "trace file", kMaxResultsFileBytes, &text)) {
+      std::cerr << "kinhaptics: --trace: " << a.trace << ": " << *e << "\n";
+      return kExitBadInput;
+    }
+    TrajectoryPath p;
+    if (auto e = ReadTrajectoryTrace(text, &p)) {
+      std::cerr << "kinhaptics: --trace: " << a.trace << ":" << *e << "\n";
+      return kExitBadInput;
+    }
+    p.label = "E, the recorded trace";
+    p.style = LineStyle{kInk, 2.0, 0, 0, kPaper};
+    runs.push_back({{"source", "trace"}, {"samples", p.samples.size()}});
+    paths.push_back(std::move(p));
+  } else {
+    RunSummary s;
+    TrajectoryPath p = RunTrajectory(scene, o, &s);
+    p.label = std::string("E") + (c->mode_change ? " with the mode change" : "") + " (" + s.behaviour +
+              "): " + (s.reached ? "reached" : s.stop_reason);
+    p.style = LineStyle{kInk, 2.0, 0, 0, kPaper};
+    runs.push_back({{"source", "run"}, {"mode_change", true}, {"reached", s.reached}, {"stop_reason", s.stop_reason},
+                    {"time_s", s.time_s}, {"mode_changes", s.mode_changes},
+                    {"singularity_crossings", s.singularity_crossings}, {"samples", p.samples.size()}});
+    sub << "; " << (s.reached ? "reached in " + Num(s.time_s) + " s" : "not reached: " + s.stop_reason);
+    paths.push_back(std::move(p));
+    if (a.without_mode_change && c->mode_change) {
+      RunOptions o2 = o;
+      o2.apply_mode_change = false;
+      RunSummary s2;
+      TrajectoryPath p2 = RunTrajectory(scene, o2, &s2);
+      p2.label = std::string("E without the mode change: ") + (s2.reached ? "reached" : s2.stop_reason);
+      p2.style = LineStyle{Color{0.0, 0.45, 0.70}, 2.0, 6, 4, kPaper};
+      runs.push_back({{"source", "run"}, {"mode_change", false}, {"reached", s2.reached},
+                      {"stop_reason", s2.stop_reason}, {"time_s", s2.time_s}, {"mode_changes", s2.mode_changes},
+                      {"singularity_crossings", s2.singularity_crossings}, {"samples", p2.samples.size()}});
+      sub << "; without the mode change " << (s2.reached ? "reached" : "not reached: " + s2.stop_reason);
+      paths.push_back(std::move(p2));
+    }
+  }
+  TrajectoryFigureOptions opt;
+  opt.cells = a.size;
+  opt.title = std::string(serial ? "Serial RR arm" : "Five-bar") + ": E's path over the map of the " +
+              (serial ? "posture" : "working mode") + " it is in";
+  opt.subtitle = sub.str();
+  opt.scene.study_case = c;
+  TrajectoryFigureLayout layout;
+  if (auto e = WriteTrajectoryFigure(scene.Setup(c->mechanism).params, paths, opt, a.out, &layout)) {
+    std::cerr << "kinhaptics: " << *e << "\n";
+    return kExitFailure;
+  }
+  json panels = json::array();
+  for (const TrajectoryPanel& p : layout.panels) panels.push_back(p.mode);
+  std::cout << json{{"figure", "trajectory"}, {"out", a.out}, {"format", FigureFormatName(*FigureFormatOf(a.out))},
+                    {"width", layout.width}, {"height", layout.height}, {"case", c->name},
+                    {"mechanism", serial ? "serial" : "fivebar"}, {"panel_modes", panels}, {"runs", runs}}
+                   .dump()
+            << "\n";
+  return kExitOk;
+}
+
 }  // namespace
 
 void AddPlotVerb(CLI::App& app, VerbRun& run) {
-  auto* cmd = app.add_subcommand("plot", "Line figures of the paper: joint-limit index, friction law, assembly modes");
+  auto* cmd = app.add_subcommand(
+      "plot", "Figures of the paper: joint-limit index, friction law, working and assembly modes, trajectories");
   cmd->require_subcommand(1);
   {
     auto* sub = cmd->add_subcommand("limit-index", "Fig. 3: the joint-limit index against the joint angle");
@@ -268,6 +447,34 @@ void AddPlotVerb(CLI::App& app, VerbRun& run) {
     sub->add_option("--dk", args->dk, "theta1,theta2 [rad]")->capture_default_str();
     sub->add_option("--out", args->out, "Output figure: .png, .svg or .pdf")->required();
     sub->callback([&run, args] { run = [args] { return PlotAssembly(*args); }; });
+  }
+  {
+    auto* sub = cmd->add_subcommand("working-modes", "Fig. 5: the five-bar's four working modes for the same P");
+    auto args = std::make_shared<WorkingModesArgs>();
+    AddLengthsFlag(sub, mech::MechanismKind::kFiveBar, args->lengths)->capture_default_str();
+    sub->add_option("--ik", args->ik, "P = x,y [m], reached in all four working modes")->capture_default_str();
+    sub->add_option("--out", args->out, "Output figure: .png, .svg or .pdf")->required();
+    sub->callback([&run, args] { run = [args] { return PlotWorkingModes(*args); }; });
+  }
+  {
+    auto* sub = cmd->add_subcommand(
+        "trajectory", "Figs. 12, 13: E's path of a study case over the map of the mode E is in at each point");
+    auto args = std::make_shared<TrajectoryArgs>();
+    sub->add_option("scene", args->scene, "Scene file (TOML), e.g. scenes/default.toml")->required();
+    sub->add_option("--case", args->case_name, "Study case name (default: the first case)")
+        ->check([](const std::string& t) { return t.empty() ? std::string("expected a case name, got ''") : std::string(); });
+    sub->add_option("--mechanism", args->mechanism, "serial | fivebar (picks the case of that mechanism)")
+        ->check(CLI::IsMember({"serial", "fivebar"}));
+    sub->add_option("--behaviour", args->behaviour, KeysHelp("kinematic | dynamic (default: the scene's)", {&kBehaviour, 1}))
+        ->check([](const std::string& t) { return CheckChoiceFlag(kBehaviour, t); });
+    sub->add_option("--trace", args->trace, "Draw this `run --trace` CSV instead of running the case")
+        ->check([](const std::string& t) { return t.empty() ? std::string("expected a file path, got ''") : std::string(); });
+    sub->add_flag("--without-mode-change", args->without_mode_change,
+                  "Also run the case without its mode change and mark where E stops (Fig. 13)");
+    sub->add_option("--size", args->size, "Map cells per panel side (64..1024), one pixel (PNG) or point each")
+        ->capture_default_str();
+    sub->add_option("--out", args->out, "Output figure: .png, .svg or .pdf")->required();
+    sub->callback([&run, args] { run = [args] { return PlotTrajectory(*args); }; });
   }
 }
 

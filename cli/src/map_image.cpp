@@ -106,17 +106,66 @@ LineStyle MapCurveStyle(mech::CurveKind kind) {
   return {};
 }
 
-void DrawMapCurves(Figure& fig, const mech::WorkspaceMap& map, const PlotAxes& ax, int mode) {
-  cairo_t* cr = fig.cairo();
-  cairo_save(cr);
-  cairo_rectangle(cr, ax.area.x, ax.area.y, ax.area.w, ax.area.h);
-  cairo_clip(cr);
-  std::vector<Point> pts;
+namespace {
+
+// How close [cells] each vertex of a curve must lie to a vertex of the curves over it to count as hidden:
+// the marching squares put a vertex on each cell edge a curve crosses, so the curves' vertices lie under a
+// cell apart, and the casing over a reach boundary is wider than it by a pixel or more.
+constexpr double kHiddenCells = 0.75;
+
+// Whether every vertex of cv lies within kHiddenCells cells of a vertex of a curve for which covers(curve).
+template <typename CoversFn>
+bool HiddenUnderCovers(const mech::WorkspaceMap& map, const mech::Curve& cv, CoversFn covers) {
+  const double tol = kHiddenCells * std::max(map.dx, map.dy);
+  if (!(tol > 0) || cv.end <= cv.begin) return false;
+  // The covering curves' vertices in buckets of tol x tol: a vertex within tol lies in the 3 x 3 around.
+  const Eigen::Vector2d lo = map.box.min_W;
+  const auto nx = static_cast<long>(std::ceil((map.box.max_W.x() - lo.x()) / tol)) + 1;
+  const auto ny = static_cast<long>(std::ceil((map.box.max_W.y() - lo.y()) / tol)) + 1;
+  auto bucket = [&](const Eigen::Vector2d& p, long* bx, long* by) {
+    *bx = std::clamp(static_cast<long>(std::floor((p.x() - lo.x()) / tol)), 0L, nx - 1);
+    *by = std::clamp(static_cast<long>(std::floor((p.y() - lo.y()) / tol)), 0L, ny - 1);
+  };
+  std::vector<std::pair<long, int>> grid;  // (bucket, vertex), sorted by bucket
+  for (const mech::Curve& o : map.curves) {
+    if (&o == &cv || !covers(o)) continue;
+    for (int v = o.begin; v < o.end; ++v) {
+      long bx = 0, by = 0;
+      bucket(map.curve_points[static_cast<std::size_t>(v)], &bx, &by);
+      grid.push_back({by * nx + bx, v});
+    }
+  }
+  if (grid.empty()) return false;
+  std::sort(grid.begin(), grid.end());
+  for (int v = cv.begin; v < cv.end; ++v) {
+    const Eigen::Vector2d& p = map.curve_points[static_cast<std::size_t>(v)];
+    long bx = 0, by = 0;
+    bucket(p, &bx, &by);
+    bool near = false;
+    for (long y = std::max(0L, by - 1); y <= std::min(ny - 1, by + 1) && !near; ++y) {
+      for (long x = std::max(0L, bx - 1); x <= std::min(nx - 1, bx + 1) && !near; ++x) {
+        auto it = std::lower_bound(grid.begin(), grid.end(), std::pair<long, int>{y * nx + x, -1});
+        for (; it != grid.end() && it->first == y * nx + x; ++it) {
+          if ((map.curve_points[static_cast<std::size_t>(it->second)] - p).norm() <= tol) {
+            near = true;
+            break;
+          }
+        }
+      }
+    }
+    if (!near) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool MapCurveDrawn(const mech::WorkspaceMap& map, std::size_t index, int mode, bool union_boundary) {
   // Whether a curve is drawn in the pass (0: the reach boundary, 1: the others) of this panel's mode.
   auto drawn = [&](const mech::Curve& cv, int pass) {
     const bool reach = cv.kind == mech::CurveKind::kReachBoundary;
     if (reach != (pass == 0)) return false;
-    if (reach && mode >= 0) return false;
+    if (reach && mode >= 0 && !union_boundary) return false;
     return !(mode >= 0 && cv.mode >= 0 && cv.mode != mode);
   };
   auto same_points = [&](const mech::Curve& a, const mech::Curve& b) {
@@ -124,22 +173,37 @@ void DrawMapCurves(Figure& fig, const mech::WorkspaceMap& map, const PlotAxes& a
            std::equal(map.curve_points.begin() + a.begin, map.curve_points.begin() + a.end,
                       map.curve_points.begin() + b.begin);
   };
+  const mech::Curve& cv = map.curves[index];
+  const int pass = cv.kind == mech::CurveKind::kReachBoundary ? 0 : 1;
+  if (!drawn(cv, pass)) return false;
+  // A curve the same as one drawn before (the serial arm's det J = 0 circles belong to both postures) is
+  // not stroked again: drawn twice it looks the same but for darker anti-aliased edges, at twice the cost.
+  if (std::any_of(map.curves.data(), &cv, [&](const mech::Curve& o) {
+        return drawn(o, pass) && o.kind == cv.kind && same_points(o, cv);
+      })) {
+    return false;
+  }
+  // Nor is a reach boundary that the second pass strokes over with a casing at least as wide (the serial
+  // arm's without joint limits: the det J = 0 circles; the five-bar's: its legs stretched or folded): every
+  // vertex within kHiddenCells cells of a vertex of such curves, it would lie wholly underneath, all but a
+  // grey tinge in the anti-aliased pixels of the casing's edges.
+  if (pass == 0) return !HiddenUnderCovers(map, cv, [&](const mech::Curve& o) {
+    return drawn(o, 1) && Covers(MapCurveStyle(o.kind), MapCurveStyle(cv.kind));
+  });
+  return true;
+}
+
+void DrawMapCurves(Figure& fig, const mech::WorkspaceMap& map, const PlotAxes& ax, int mode, bool union_boundary) {
+  cairo_t* cr = fig.cairo();
+  cairo_save(cr);
+  cairo_rectangle(cr, ax.area.x, ax.area.y, ax.area.w, ax.area.h);
+  cairo_clip(cr);
+  std::vector<Point> pts;
+  // The reach boundary first, the other curves over it.
   for (int pass = 0; pass < 2; ++pass) {
-    for (const mech::Curve& cv : map.curves) {
-      if (!drawn(cv, pass)) continue;
-      // A curve the same as one drawn before (the serial arm's det J = 0 circles belong to both postures) is
-      // not stroked again: drawn twice it looks the same but for darker anti-aliased edges, at twice the cost.
-      if (std::any_of(map.curves.data(), &cv, [&](const mech::Curve& o) {
-            return drawn(o, pass) && o.kind == cv.kind && same_points(o, cv);
-          })) {
-        continue;
-      }
-      // Nor is a reach boundary on the very points of a curve that the second pass strokes over it with a
-      // casing at least as wide (the serial arm's without joint limits: the det J = 0 circles): it would lie
-      // wholly underneath, all but a grey tinge in the anti-aliased pixels of the casing's edges.
-      if (pass == 0 && std::any_of(map.curves.begin(), map.curves.end(), [&](const mech::Curve& o) {
-            return drawn(o, 1) && same_points(o, cv) && Covers(MapCurveStyle(o.kind), MapCurveStyle(cv.kind));
-          })) {
+    for (std::size_t k = 0; k < map.curves.size(); ++k) {
+      const mech::Curve& cv = map.curves[k];
+      if ((cv.kind == mech::CurveKind::kReachBoundary) != (pass == 0) || !MapCurveDrawn(map, k, mode, union_boundary)) {
         continue;
       }
       pts.clear();
@@ -341,14 +405,17 @@ class PanelPainter {
   void TintRow(int j, std::uint32_t* out) const {
     for (int i = 0; i < map_.nx; ++i) {
       const std::size_t k = static_cast<std::size_t>(j) * map_.nx + i;
-      Color col = kUnreachableColor;
+      // One aspect shown: the rest of the workspace (every mode's reach) in a light ground around it.
+      Color col = opt_.aspect >= 0 && map_.reachable_any[k] ? kOutsideAspectColor : kUnreachableColor;
       if (panel_mode_ >= 0 && map_.modes[static_cast<std::size_t>(panel_mode_)].reachable[k]) {
         const mech::ModeFields& f = map_.modes[static_cast<std::size_t>(panel_mode_)];
         if (opt_.layer == MapLayer::kModes) {
           col = Tint(AspectTint(static_cast<std::size_t>(panel_mode_)), f.index[k]);
         } else {
           const int a = f.aspect[k];
-          if (a < 0 || (opt_.aspect >= 0 && a != opt_.aspect)) {
+          if (opt_.aspect >= 0 && a != opt_.aspect) {
+            col = kOutsideAspectColor;
+          } else if (a < 0) {
             col = kNoAspectColor;
           } else {
             col = Tint(AspectTint(static_cast<std::size_t>(a)), f.index[k]);
@@ -411,8 +478,13 @@ std::string MapLayerTitle(const mech::WorkspaceMap& map, const MapImageOptions& 
       const bool limits = std::any_of(map.curves.begin(), map.curves.end(),
                                       [](const mech::Curve& c) { return c.kind == mech::CurveKind::kJointLimit; });
       std::string s = "Aspects layer: " + std::to_string(map.aspects.size()) + " singularity-free regions" +
-                      (limits ? " within the joint limits" : "") + ", one tint each";
-      if (opt.aspect >= 0) s += "; aspect " + std::to_string(opt.aspect) + " shown";
+                      (limits ? " within the joint limits" : "") + ", one tint each, darker toward a singularity (" +
+                      (map.mechanism == mech::MechanismKind::kSerial ? "index_j" : "index_a × index_b") + ")";
+      if (opt.aspect >= 0) {
+        s = "Aspects layer: aspect " + std::to_string(opt.aspect) + " of " + std::to_string(map.aspects.size()) +
+            " (a maximal singularity-free region" + (limits ? " within the joint limits" : "") +
+            ") inside the whole workspace of both postures, darker toward a singularity";
+      }
       return s;
     }
   }
@@ -431,21 +503,40 @@ std::optional<std::string> WriteMapFigure(const mech::WorkspaceMap& map, const M
   constexpr double kLeft = 62, kRight = 18, kGapX = 62, kCaptionH = 20, kTickH = 40, kMargin = 12;
   const double width = kLeft + cols * pw + (cols - 1) * kGapX + kRight;
 
-  // Legend: the curve kinds present, the grounds, the colour bar of the index layer.
+  // Legend: the curve kinds some panel draws, the grounds some panel shows, the colour bar of the index layer.
   bool has_kind[4] = {false, false, false, false};
-  for (const mech::Curve& c : map.curves) has_kind[static_cast<int>(c.kind)] = true;
+  for (std::size_t k = 0; k < map.curves.size(); ++k) {
+    for (const int mode : panels) {
+      if (MapCurveDrawn(map, k, mode, opt.aspect >= 0)) has_kind[static_cast<int>(map.curves[k].kind)] = true;
+    }
+  }
   std::vector<LegendItem> legend;
   for (const auto kind : {mech::CurveKind::kParallelSingularity, mech::CurveKind::kSerialSingularity,
                           mech::CurveKind::kJointLimit, mech::CurveKind::kReachBoundary}) {
     if (!has_kind[static_cast<int>(kind)]) continue;
-    if (kind == mech::CurveKind::kReachBoundary && opt.layer != MapLayer::kIndex) continue;
     const CurveLook look = LookOf(kind, five_bar);
     legend.push_back({look.label, LegendItem::Kind::kLine, look.line});
   }
-  legend.push_back({"no solution in the panel's mode(s)", LegendItem::Kind::kSwatch, {}, kUnreachableColor});
-  if (opt.layer == MapLayer::kAspects) {
-    legend.push_back({opt.aspect >= 0 ? "reachable, another aspect or none" : "reachable, in no aspect (on a curve)",
-                      LegendItem::Kind::kSwatch, {}, kNoAspectColor});
+  std::vector<std::uint32_t> shown;  // the panels' cell colours, to name only the grounds drawn
+  for (const int mode : panels) {
+    const std::vector<std::uint32_t> px = MapPanelPixels(map, opt, mode);
+    for (const std::uint32_t c : {Xrgb(kUnreachableColor), Xrgb(kNoAspectColor), Xrgb(kOutsideAspectColor)}) {
+      if (std::find(shown.begin(), shown.end(), c) == shown.end() && std::find(px.begin(), px.end(), c) != px.end()) {
+        shown.push_back(c);
+      }
+    }
+  }
+  const auto drawn = [&](const Color& c) { return std::find(shown.begin(), shown.end(), Xrgb(c)) != shown.end(); };
+  if (drawn(kUnreachableColor)) {
+    legend.push_back({opt.aspect >= 0 ? "outside the workspace" : "no solution in the panel's mode(s)",
+                      LegendItem::Kind::kSwatch, {}, kUnreachableColor});
+  }
+  if (opt.layer == MapLayer::kAspects && drawn(kNoAspectColor)) {
+    legend.push_back({"reachable, in no aspect (a sliver on a curve)", LegendItem::Kind::kSwatch, {}, kNoAspectColor});
+  }
+  if (opt.layer == MapLayer::kAspects && drawn(kOutsideAspectColor)) {
+    legend.push_back({"the rest of the workspace (other aspects, any mode)", LegendItem::Kind::kSwatch, {},
+                      kOutsideAspectColor});
   }
 
   // Measure the text first (a throw-away figure of the same format), then lay out.
@@ -507,7 +598,7 @@ std::optional<std::string> WriteMapFigure(const mech::WorkspaceMap& map, const M
 
     // Curves of this panel's mode and of every mode; the union's boundary on the union's panel only.
     const PlotAxes ax{area, map.box.min_W.x(), map.box.max_W.x(), map.box.min_W.y(), map.box.max_W.y()};
-    DrawMapCurves(*fig, map, ax, mode);
+    DrawMapCurves(*fig, map, ax, mode, opt.aspect >= 0);
     fig->DrawAxes(ax, "x [m]", "y [m]", std::nullopt, std::nullopt, false);
   }
 

@@ -49,8 +49,12 @@ std::string MapLayerTitle(const mechanisms::WorkspaceMap& map, const MapImageOpt
 /// The GUI's line for a curve of the map (legend.h: colour, width, dashes, with a dark casing).
 LineStyle MapCurveStyle(mechanisms::CurveKind kind);
 /// Strokes the map's curves on ax, clipped to ax.area: for mode < 0 the reach boundary first, then every curve;
-/// for a mode, that mode's curves and those of every mode (the boundary, which is the union's, left out).
-void DrawMapCurves(Figure& fig, const mechanisms::WorkspaceMap& map, const PlotAxes& ax, int mode);
+/// for a mode, that mode's curves and those of every mode (the boundary, which is the union's, left out unless
+/// union_boundary). A curve that would lie wholly under another, or on one stroked before, is left out.
+void DrawMapCurves(Figure& fig, const mechanisms::WorkspaceMap& map, const PlotAxes& ax, int mode,
+                   bool union_boundary = false);
+/// Whether DrawMapCurves strokes map.curves[index] on the panel of `mode` (the legend names only those).
+bool MapCurveDrawn(const mechanisms::WorkspaceMap& map, std::size_t index, int mode, bool union_boundary = false);
 
 struct MapFigureSize {
   double width = 0, height = 0;  ///< [px for PNG, pt for SVG / PDF]

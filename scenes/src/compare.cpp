@@ -98,6 +98,8 @@ class Recorder {
     c.p_WE = o.p_WE;
     c.lag = (s.p_WProxy - o.p_WE).norm();
     c.force = s.f_D_sent.norm();
+    c.mode = o.mode;
+    c.q = a;
     fig_->lag_max_m = std::max(fig_->lag_max_m, c.lag);
     if (ticks_++ % stride_ != 0) return;
     if (fig_->samples.size() >= kMaxSamples) {

@@ -362,6 +362,27 @@ void Figure::Ring(Point c, double radius, const LineStyle& style) {
   StrokeStyled(cr_, style);
 }
 
+void Figure::Diamond(Point c, double radius, const Color& fill, const LineStyle& outline) {
+  LayPaper();
+  cairo_move_to(cr_, c.x, c.y - radius);
+  cairo_line_to(cr_, c.x + radius, c.y);
+  cairo_line_to(cr_, c.x, c.y + radius);
+  cairo_line_to(cr_, c.x - radius, c.y);
+  cairo_close_path(cr_);
+  SetColor(cr_, fill);
+  cairo_fill_preserve(cr_);
+  StrokeStyled(cr_, outline);
+}
+
+void Figure::Cross(Point c, double radius, const LineStyle& style) {
+  LayPaper();
+  cairo_move_to(cr_, c.x - radius, c.y - radius);
+  cairo_line_to(cr_, c.x + radius, c.y + radius);
+  cairo_move_to(cr_, c.x + radius, c.y - radius);
+  cairo_line_to(cr_, c.x - radius, c.y + radius);
+  StrokeStyled(cr_, style);
+}
+
 void Figure::Image(const Rect& dst, int width, int height, const std::vector<std::uint8_t>& rgb) {
   if (width <= 0 || height <= 0 || rgb.size() < static_cast<std::size_t>(width) * height * 3) return;
   std::vector<std::uint32_t> xrgb(static_cast<std::size_t>(width) * height);
@@ -486,7 +507,15 @@ void Figure::DrawAxes(const PlotAxes& ax, const std::string& x_label, const std:
     tick_text.v = Align::kStart;
     Text(x, a.y + a.h + 6, TickLabel(t, xstep), tick_text);
   }
-  StrokeRect(a, LineStyle{kInk, 1});
+  // The frame's 1-unit line on whole pixels in a PNG (centred on a pixel's middle, just outside the area, so
+  // that it neither blurs over two pixels nor covers the area's edge); where it lies in SVG / PDF hardly matters.
+  if (format_ == FigureFormat::kPng) {
+    const double x0 = std::round(a.x) - 0.5, y0 = std::round(a.y) - 0.5;
+    const double x1 = std::round(a.x + a.w) + 0.5, y1 = std::round(a.y + a.h) + 0.5;
+    StrokeRect({x0, y0, x1 - x0, y1 - y0}, LineStyle{kInk, 1});
+  } else {
+    StrokeRect(a, LineStyle{kInk, 1});
+  }
   TextStyle label;
   label.size = 11;
   if (!x_label.empty()) {
@@ -555,6 +584,8 @@ Rect Figure::Legend(double x, double y, const std::vector<LegendItem>& items, in
         break;
       case LegendItem::Kind::kDot: Disc({x0 + kSampleW / 2, yc}, 3.5, it.fill); break;
       case LegendItem::Kind::kRing: Ring({x0 + kSampleW / 2, yc}, 3.5, LineStyle{it.fill, 1.5}); break;
+      case LegendItem::Kind::kDiamond: Diamond({x0 + kSampleW / 2, yc}, 5, it.fill, LineStyle{kInk, 1}); break;
+      case LegendItem::Kind::kCross: Cross({x0 + kSampleW / 2, yc}, 4, it.line); break;
     }
     Text(x0 + kSampleW + 6, yc, it.label, st);
   }

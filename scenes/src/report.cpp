@@ -54,9 +54,14 @@ std::string Table(const std::vector<std::vector<std::string>>& rows, std::size_t
   return os.str();
 }
 
-std::string ConditionName(const std::string& device, std::optional<bool> feedback) {
-  if (!feedback) return device;
-  return device + (*feedback ? " feedback on" : " feedback off");
+
+// Devices in the report's order: the mouse, the stylus, the Haply, the scripted hand, then any other by name.
+int DeviceRank(const std::string& device) {
+  if (device == "mouse") return 0;
+  if (device == "stylus") return 1;
+  if (device == "haply") return 2;
+  if (device == "scripted") return 3;
+  return 4;
 }
 
 // Compares the reached trials of two conditions: Wilcoxon on per-participant medians when enough
@@ -106,6 +111,11 @@ std::string TestText(const RankTest& t) {
 
 }  // namespace
 
+std::string ConditionLabel(const std::string& device, bool force_feedback) {
+  if (device == "mouse") return force_feedback ? "mouse (pseudo-haptic)" : "mouse";
+  return device + (force_feedback ? " with force" : " without force");
+}
+
 std::string SceneLabel(const std::string& path) {
   if (path == "<default>") return "default.toml";
   const std::string name = std::filesystem::path(path).filename().string();
@@ -123,8 +133,11 @@ Report ComputeReport(const std::vector<TrialResult>& rows) {
     std::vector<std::pair<ConditionKey, const std::vector<const TrialResult*>*>> order;
     for (const auto& [ck, trials] : conditions) order.push_back({ck, &trials});
     std::stable_sort(order.begin(), order.end(), [](const auto& x, const auto& y) {
-      if (x.first.first != y.first.first) return x.first.first < y.first.first;
-      return x.first.second && !y.first.second;
+      if (x.first.first != y.first.first) {
+        return std::pair{DeviceRank(x.first.first), x.first.first} < std::pair{DeviceRank(y.first.first), y.first.first};
+      }
+      // The mouse without the pseudo-haptic cue first (the paper's mouse), force devices with force first.
+      return x.first.first == "mouse" ? (!x.first.second && y.first.second) : (x.first.second && !y.first.second);
     });
     std::map<std::string, std::vector<const TrialResult*>> reached_by_device;
     std::map<ConditionKey, std::vector<const TrialResult*>> reached_by_condition;
@@ -134,6 +147,7 @@ Report ComputeReport(const std::vector<TrialResult>& rows) {
       std::tie(g.scene, g.mechanism, g.case_name, g.behaviour) = key;
       g.device = ck.first;
       g.force_feedback = ck.second;
+      g.condition = ConditionLabel(ck.first, ck.second);
       g.trials = static_cast<int>(trials.size());
       std::vector<double> times;
       std::set<std::string> who;
@@ -170,20 +184,42 @@ Report ComputeReport(const std::vector<TrialResult>& rows) {
       }
       rep.groups.push_back(g);
     }
-    // The devices side by side (every feedback setting): the mouse against each force device, the stylus
-    // against the Haply; then feedback on against off per device.
-    constexpr std::pair<const char*, const char*> kPairs[] = {{"mouse", "stylus"}, {"mouse", "haply"}, {"stylus", "haply"}};
-    for (const auto& [a_name, b_name] : kPairs) {
-      const auto a = reached_by_device.find(a_name), b = reached_by_device.find(b_name);
-      if (a != reached_by_device.end() && b != reached_by_device.end()) {
-        rep.comparisons.push_back(Compare(key, a_name, a->second, b_name, b->second));
+    // The comparisons, by what the students got: the paper's first (the mouse, which shows the index by colour
+    // and size only, against the stylus with force feedback), then each mouse against each force device with
+    // and without force, each force device with against without, the mouse against the pseudo-haptic mouse,
+    // and the force devices against one another with the same feedback. Every pair differs in something the
+    // student saw or felt.
+    std::vector<std::pair<ConditionKey, ConditionKey>> pairs;
+    auto add = [&](const ConditionKey& x, const ConditionKey& y) {
+      if (!reached_by_condition.count(x) || !reached_by_condition.count(y)) return;
+      if (std::find(pairs.begin(), pairs.end(), std::pair{x, y}) == pairs.end()) pairs.push_back({x, y});
+    };
+    std::vector<std::string> force_devices;
+    for (const char* d : {"stylus", "haply", "scripted"}) force_devices.push_back(d);
+    for (const auto& [device, unused] : reached_by_device) {
+      if (device != "mouse" && std::find(force_devices.begin(), force_devices.end(), device) == force_devices.end()) {
+        force_devices.push_back(device);
       }
     }
-    for (const auto& [device, unused] : reached_by_device) {
-      const auto on = reached_by_condition.find({device, true}), off = reached_by_condition.find({device, false});
-      if (on == reached_by_condition.end() || off == reached_by_condition.end()) continue;
-      rep.comparisons.push_back(Compare(key, ConditionName(device, true), on->second, ConditionName(device, false),
-                                        off->second));
+    const ConditionKey mice[] = {{"mouse", false}, {"mouse", true}};
+    for (const bool felt : {true, false}) {
+      for (const ConditionKey& m : mice) {
+        for (const std::string& d : force_devices) add(m, {d, felt});
+      }
+    }
+    for (const std::string& d : force_devices) add({d, true}, {d, false});
+    add(mice[0], mice[1]);
+    for (std::size_t i = 0; i < force_devices.size(); ++i) {
+      for (std::size_t j = i + 1; j < force_devices.size(); ++j) {
+        for (const bool felt : {true, false}) add({force_devices[i], felt}, {force_devices[j], felt});
+      }
+    }
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      const auto& [x, y] = pairs[i];
+      Comparison c = Compare(key, ConditionLabel(x.first, x.second), reached_by_condition[x],
+                             ConditionLabel(y.first, y.second), reached_by_condition[y]);
+      c.paper = i == 0 && x.first == "mouse" && y.second && y.first != "scripted";
+      rep.comparisons.push_back(std::move(c));
     }
   }
   return rep;
@@ -207,12 +243,12 @@ std::string FormatReport(const Report& report) {
     first = false;
     os << "case " << head.scene << "  " << head.mechanism << " / " << head.case_name << "  ("
        << (head.behaviour.empty() ? "behaviour not recorded" : head.behaviour) << ")\n";
-    std::vector<std::vector<std::string>> rows{{"device", "feedback", "trials", "n", "median_s", "q1_s", "q3_s",
+    std::vector<std::vector<std::string>> rows{{"condition", "device", "feedback", "trials", "n", "median_s", "q1_s", "q3_s",
                                                 "mean_s", "sd_s", "min_s", "max_s", "index_min", "index_max",
                                                 "force_max_n", "clipped_s", "force_err_n"}};
     for (; gi < report.groups.size() && same(report.groups[gi]); ++gi) {
       const ReportGroup& g = report.groups[gi];
-      std::vector<std::string> r{g.device, g.force_feedback ? "on" : "off", std::to_string(g.trials),
+      std::vector<std::string> r{g.condition, g.device, g.force_feedback ? "on" : "off", std::to_string(g.trials),
                                  std::to_string(g.n)};
       if (g.n > 0) {
         for (double v : {g.median, g.q1, g.q3, g.mean, g.stddev, g.min, g.max, g.index_min, g.index_max}) {
@@ -226,10 +262,10 @@ std::string FormatReport(const Report& report) {
       r.push_back(Fixed(g.force_error_max_n, 3));
       rows.push_back(r);
     }
-    os << Table(rows, 2, "  ");
+    os << Table(rows, 3, "  ");
     for (; ci < report.comparisons.size() && same(report.comparisons[ci]); ++ci) {
       const Comparison& c = report.comparisons[ci];
-      os << "  " << c.a << " against " << c.b << ": median " << Fixed(c.median_a, 3) << " s (n " << c.n_a
+      os << "  " << (c.paper ? "the paper's comparison: " : "") << c.a << " against " << c.b << ": median " << Fixed(c.median_a, 3) << " s (n " << c.n_a
          << ") vs " << Fixed(c.median_b, 3) << " s (n " << c.n_b << "), ratio " << Fixed(c.ratio, 3) << "; "
          << (c.test ? TestText(*c.test) : c.note) << "\n";
     }
@@ -250,19 +286,20 @@ std::string FormatReportCsv(const Report& report) {
     std::snprintf(buf, sizeof(buf), "%.10g", v);
     return std::string(buf);
   };
-  os << "scene,mechanism,case,behaviour,device,force_feedback,trials,n,participants,median_s,q1_s,q3_s,iqr_s,"
+  os << "scene,mechanism,case,behaviour,condition,device,force_feedback,trials,n,participants,median_s,q1_s,q3_s,iqr_s,"
         "mean_s,sd_s,min_s,max_s,index_min,index_max,force_max_n,force_clipped_s,force_error_max_n\n";
   for (const auto& g : report.groups) {
     os << q(g.scene) << "," << q(g.mechanism) << "," << q(g.case_name) << "," << q(g.behaviour) << ","
-       << q(g.device) << "," << (g.force_feedback ? 1 : 0) << "," << g.trials << "," << g.n << "," << g.participants;
+       << q(g.condition) << "," << q(g.device) << "," << (g.force_feedback ? 1 : 0) << "," << g.trials << "," << g.n << "," << g.participants;
     for (double v : {g.median, g.q1, g.q3, g.iqr(), g.mean, g.stddev, g.min, g.max, g.index_min, g.index_max}) {
       os << "," << (g.n > 0 ? num(v) : "");
     }
     os << "," << num(g.force_max_n) << "," << num(g.force_clipped_s) << "," << num(g.force_error_max_n) << "\n";
   }
-  os << "\nscene,mechanism,case,behaviour,a,b,n_a,n_b,median_a_s,median_b_s,ratio,test,method,statistic,z,p,note\n";
+  os << "\nscene,mechanism,case,behaviour,paper,a,b,n_a,n_b,median_a_s,median_b_s,ratio,test,method,statistic,z,p,note\n";
   for (const auto& c : report.comparisons) {
-    os << q(c.scene) << "," << q(c.mechanism) << "," << q(c.case_name) << "," << q(c.behaviour) << "," << q(c.a)
+    os << q(c.scene) << "," << q(c.mechanism) << "," << q(c.case_name) << "," << q(c.behaviour) << ","
+       << (c.paper ? 1 : 0) << "," << q(c.a)
        << "," << q(c.b) << "," << c.n_a << "," << c.n_b << "," << num(c.median_a) << "," << num(c.median_b) << ","
        << num(c.ratio) << ",";
     if (c.test) {
@@ -281,7 +318,7 @@ std::string FormatReportJson(const Report& report) {
   json groups = json::array(), comparisons = json::array();
   for (const auto& g : report.groups) {
     json j{{"scene", g.scene},         {"mechanism", g.mechanism}, {"case", g.case_name},
-           {"behaviour", g.behaviour}, {"device", g.device},       {"force_feedback", g.force_feedback},
+           {"behaviour", g.behaviour}, {"condition", g.condition}, {"device", g.device},       {"force_feedback", g.force_feedback},
            {"trials", g.trials},       {"n", g.n},                 {"participants", g.participants},
            {"force_max_n", g.force_max_n},   {"force_clipped_s", g.force_clipped_s},
            {"force_error_max_n", g.force_error_max_n}};
@@ -295,7 +332,7 @@ std::string FormatReportJson(const Report& report) {
   }
   for (const auto& c : report.comparisons) {
     json j{{"scene", c.scene}, {"mechanism", c.mechanism}, {"case", c.case_name}, {"behaviour", c.behaviour},
-           {"a", c.a},         {"b", c.b},                 {"n_a", c.n_a},        {"n_b", c.n_b},
+           {"paper", c.paper}, {"a", c.a},         {"b", c.b},                 {"n_a", c.n_a},        {"n_b", c.n_b},
            {"median_a_s", c.median_a}, {"median_b_s", c.median_b}, {"ratio", c.ratio}};
     if (c.test) {
       j["test"] = json{{"name", c.test->name}, {"method", c.test->method}, {"statistic", c.test->statistic},

@@ -1,6 +1,7 @@
 // The report's figure: one facet per group (scene, mechanism, case, behaviour), the conditions side by side
-// as dots with a median bar and a quartile box, the group's tests underneath; pages of kPlotFacetsPerPage
-// facets, four across, so that the width stays fixed for any number of cases.
+// as dots with a median bar and a quartile box, beside them the range of the index along the trajectories
+// (the paper's other measure), the group's tests underneath; pages of kPlotFacetsPerPage facets, four
+// across, so that the width stays fixed for any number of cases.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -19,11 +20,24 @@ namespace kinhaptics::scenes {
 namespace {
 
 constexpr int kFacetColumns = 4;
-constexpr double kFacetW = 300, kFacetH = 330, kMargin = 16, kTitleH = 70;
-constexpr double kPlotTop = 40, kPlotBottom = 104, kPlotLeft = 56, kPlotRight = 10;  // inside a facet
+constexpr double kFacetW = 360, kFacetH = 370, kMargin = 16, kTitleH = 70;
+constexpr double kPlotTop = 40, kPlotBottom = 144, kPlotLeft = 56;  // inside a facet
+constexpr double kTimeW = 190;                                      // the times' plot
+constexpr double kIndexLeft = 286, kIndexW = 64;                    // the index plot, right of the times
 constexpr double kMinTimeRange = 1e-3;  // [s] the servo tick: a y axis never spans less
 
 using GroupKey = std::tuple<std::string, std::string, std::string, std::string>;
+// The reached trials' numbers per condition: times, and each trial's lowest and highest index.
+struct ConditionTrials {
+  std::vector<double> times, index_min, index_max;
+};
+using TrialsByCondition = std::map<std::pair<GroupKey, std::pair<std::string, bool>>, ConditionTrials>;
+
+// The second line of a condition's column label: what the student got besides the device.
+std::string CueText(const ReportGroup& g) {
+  if (g.device == "mouse") return g.force_feedback ? "pseudo-haptic" : "no cue";
+  return g.force_feedback ? "force" : "no force";
+}
 
 Color DeviceColor(const std::string& device) {
   if (device == "mouse") return kMouseColor;
@@ -57,9 +71,7 @@ struct Facet {
   std::vector<const Comparison*> comparisons;
 };
 
-void DrawFacet(Figure& fig, const Facet& f, const std::map<std::pair<GroupKey, std::pair<std::string, bool>>,
-                                                           std::vector<double>>& times,
-               double x0, double y0) {
+void DrawFacet(Figure& fig, const Facet& f, const TrialsByCondition& trials, double x0, double y0) {
   const auto& [scene, mech, case_name, behaviour] = f.key;
   TextStyle title;
   title.size = 13;
@@ -80,51 +92,70 @@ void DrawFacet(Figure& fig, const Facet& f, const std::map<std::pair<GroupKey, s
   const std::vector<double> ticks = NiceTicks(0, ymax, 5);
   const double top_tick = ticks.empty() ? ymax : std::max(ymax, ticks.back());
   const int n_cols = std::max<int>(1, static_cast<int>(f.conditions.size()));
-  PlotAxes ax{{x0 + kPlotLeft, y0 + kPlotTop, kFacetW - kPlotLeft - kPlotRight, kFacetH - kPlotTop - kPlotBottom},
-              0, static_cast<double>(n_cols), 0, top_tick};
+  const double plot_h = kFacetH - kPlotTop - kPlotBottom;
+  PlotAxes ax{{x0 + kPlotLeft, y0 + kPlotTop, kTimeW, plot_h}, 0, static_cast<double>(n_cols), 0, top_tick};
   fig.DrawAxes(ax, "", "time [s]", std::vector<double>{}, ticks);
+  PlotAxes ix{{x0 + kIndexLeft, y0 + kPlotTop, kIndexW, plot_h}, 0, static_cast<double>(n_cols), 0, 1};
+  fig.DrawAxes(ix, "", "index, min to max", std::vector<double>{}, std::vector<double>{0, 0.5, 1});
   TextStyle col_label;
-  col_label.size = 10;
+  col_label.size = 9;
   col_label.h = Align::kCenter;
   for (int c = 0; c < static_cast<int>(f.conditions.size()); ++c) {
     const ReportGroup& g = *f.conditions[static_cast<std::size_t>(c)];
     const double cx = ax.X(c + 0.5), half = std::min(0.32 * (ax.area.w / n_cols), 34.0);
     col_label.color = DeviceColor(g.device);
     fig.Text(cx, ax.area.y + ax.area.h + 4, g.device, col_label);
-    fig.Text(cx, ax.area.y + ax.area.h + 17, std::string("feedback ") + (g.force_feedback ? "on" : "off"), col_label);
+    fig.Text(cx, ax.area.y + ax.area.h + 16, CueText(g), col_label);
     TextStyle n_label = col_label;
     n_label.color = kInk;
-    fig.Text(cx, ax.area.y + ax.area.h + 30, "n = " + std::to_string(g.n) + "/" + std::to_string(g.trials), n_label);
-    const auto it = times.find({f.key, {g.device, g.force_feedback}});
-    if (it == times.end() || g.n == 0) continue;
+    fig.Text(cx, ax.area.y + ax.area.h + 28, "n = " + std::to_string(g.n) + "/" + std::to_string(g.trials), n_label);
+    const auto it = trials.find({f.key, {g.device, g.force_feedback}});
+    if (it == trials.end() || g.n == 0) continue;
     const Color colour = DeviceColor(g.device);
+    const bool filled = g.force_feedback;
+    auto mark = [&](Point p, double r) {
+      if (filled) {
+        fig.Disc(p, r, colour);
+      } else {
+        fig.Ring(p, r - 0.2, LineStyle{colour, 1.4});
+      }
+    };
     // Quartile box and median bar, then the trials (a deterministic spread so that equal times stay visible).
     fig.FillRect({cx - half, ax.Y(g.q3), 2 * half, std::max(1.0, ax.Y(g.q1) - ax.Y(g.q3))},
                  Color{colour.r, colour.g, colour.b, 0.18});
     fig.StrokeRect({cx - half, ax.Y(g.q3), 2 * half, std::max(1.0, ax.Y(g.q1) - ax.Y(g.q3))},
                    LineStyle{colour, 1});
-    const std::vector<double>& ts = it->second;
+    const std::vector<double>& ts = it->second.times;
     const std::size_t shown = std::min<std::size_t>(ts.size(), 400);  // beyond that, dots are a smear: the box says it
     for (std::size_t i = 0; i < shown; ++i) {
       const double jitter = ts.size() > 1 ? (static_cast<double>(i % 9) / 8.0 - 0.5) * half * 1.4 : 0.0;
-      const Point p{cx + jitter, ax.Y(ts[i])};
-      if (g.force_feedback) {
-        fig.Disc(p, 3.2, colour);
-      } else {
-        fig.Ring(p, 3.0, LineStyle{colour, 1.4});
-      }
+      mark({cx + jitter, ax.Y(ts[i])}, 3.2);
     }
     fig.Polyline({{cx - half, ax.Y(g.median)}, {cx + half, ax.Y(g.median)}}, LineStyle{kInk, 2.5});
+
+    // The index: the condition's range (lowest index_min to highest index_max) as a bar with caps, each
+    // trial's lowest and highest index as small marks beside it.
+    const double ixc = ix.X(c + 0.5), cap = std::min(0.3 * (ix.area.w / n_cols), 6.0);
+    fig.Polyline({{ixc, ix.Y(g.index_min)}, {ixc, ix.Y(g.index_max)}}, LineStyle{colour, 2.5});
+    for (double v : {g.index_min, g.index_max}) {
+      fig.Polyline({{ixc - cap, ix.Y(v)}, {ixc + cap, ix.Y(v)}}, LineStyle{colour, 1.5});
+    }
+    const ConditionTrials& ct = it->second;
+    for (std::size_t i = 0; i < std::min<std::size_t>(ct.index_min.size(), 400); ++i) {
+      mark({ixc + cap + 2.5, ix.Y(ct.index_min[i])}, 1.8);
+      mark({ixc - cap - 2.5, ix.Y(ct.index_max[i])}, 1.8);
+    }
   }
   TextStyle test_text;
   test_text.size = 9.5;
   test_text.max_width = kFacetW - 8;
-  double ty = y0 + kFacetH - kPlotBottom + 46;
+  double ty = y0 + kFacetH - kPlotBottom + 44;
   for (const Comparison* c : f.comparisons) {
-    const std::size_t on = c->a.find(" feedback on");
-    const std::string what = on == std::string::npos ? c->a + " vs " + c->b : c->a.substr(0, on) + ": feedback on vs off";
-    const std::string line = what + ": " + (c->test ? PShort(*c->test) : std::string("too few trials"));
-    ty += fig.Text(x0 + 4, ty, line, test_text).h;
+    const std::string line = (c->paper ? "paper: " : "") + c->a + " vs " + c->b + ": " +
+                             (c->test ? PShort(*c->test) : std::string("too few trials"));
+    TextStyle st = test_text;
+    st.bold = c->paper;
+    ty += fig.Text(x0 + 4, ty, line, st).h;
   }
 }
 
@@ -137,11 +168,14 @@ std::optional<std::string> WriteReportPlot(const Report& report, const std::vect
     return path + ": expected a figure file ending in .png, .svg or .pdf, got '" +
            std::filesystem::path(path).extension().string() + "'";
   }
-  std::map<std::pair<GroupKey, std::pair<std::string, bool>>, std::vector<double>> times;
+  TrialsByCondition trials;
   for (const auto& r : rows) {
     if (!r.reached || !std::isfinite(r.time_s)) continue;
-    times[{{SceneLabel(r.scene), r.mechanism, r.case_name, r.behaviour}, {r.device, r.force_feedback}}].push_back(
-        r.time_s);
+    ConditionTrials& ct =
+        trials[{{SceneLabel(r.scene), r.mechanism, r.case_name, r.behaviour}, {r.device, r.force_feedback}}];
+    ct.times.push_back(r.time_s);
+    ct.index_min.push_back(std::clamp(r.index_min, 0.0, 1.0));
+    ct.index_max.push_back(std::clamp(r.index_max, 0.0, 1.0));
   }
   std::vector<Facet> facets;
   for (const auto& g : report.groups) {
@@ -188,7 +222,9 @@ std::optional<std::string> WriteReportPlot(const Report& report, const std::vect
     sub.size = 11;
     sub.max_width = width - 2 * kMargin;
     std::string subtitle =
-        "Reached trials; bar: median, box: quartiles; two-sided rank tests";
+        "Reached trials; bar: median, box: quartiles; beside it the index along the trajectories (bar: the "
+        "condition's lowest to highest, marks: each trial's lowest right, highest left); two-sided rank tests, "
+        "the paper's comparison in bold";
     if (n_pages > 1) subtitle += "; page " + std::to_string(page) + " of " + std::to_string(n_pages);
     fig->Text(kMargin, title_box.y + title_box.h + 2, subtitle, sub);
     const std::size_t first = static_cast<std::size_t>(page - 1) * kPlotFacetsPerPage;
@@ -199,20 +235,21 @@ std::optional<std::string> WriteReportPlot(const Report& report, const std::vect
     }
     for (std::size_t i = first; i < std::min(facets.size(), first + kPlotFacetsPerPage); ++i) {
       const int k = static_cast<int>(i - first);
-      DrawFacet(*fig, facets[i], times, kMargin + (k % cols) * kFacetW, kMargin + kTitleH + (k / cols) * kFacetH);
+      DrawFacet(*fig, facets[i], trials, kMargin + (k % cols) * kFacetW, kMargin + kTitleH + (k / cols) * kFacetH);
     }
     const double ly = height - kMargin - kLegendH + 6;
-    // The device and feedback groups of the report only: a legend entry without data reads as missing data.
+    // The conditions of the report only: a legend entry without data reads as missing data.
     std::vector<LegendItem> legend;
     for (const char* device : {"mouse", "stylus", "haply"}) {
-      for (const bool on : {true, false}) {
+      const std::string name = device;
+      for (const bool on : {name != "mouse", name == "mouse"}) {  // the report's order of the conditions
         if (std::none_of(report.groups.begin(), report.groups.end(), [&](const ReportGroup& g) {
               return g.device == device && g.force_feedback == on;
             })) {
           continue;
         }
-        legend.push_back({std::string(device) + (on ? ", feedback on" : ", feedback off"),
-                          on ? LegendItem::Kind::kDot : LegendItem::Kind::kRing, {}, DeviceColor(device)});
+        legend.push_back({ConditionLabel(device, on), on ? LegendItem::Kind::kDot : LegendItem::Kind::kRing, {},
+                          DeviceColor(device)});
       }
     }
     legend.push_back({"median", LegendItem::Kind::kLine, LineStyle{kInk, 2.5}});

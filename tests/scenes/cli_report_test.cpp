@@ -28,7 +28,10 @@ TEST(CliReportTest, PrintsTheTablesAndDrawsThePlot) {
   const test::Process p = test::RunHeadless("report '" + results.str() + "' --plot '" + png.str() + "'", false);
   ASSERT_EQ(p.exit_code, 0) << p.out;
   EXPECT_NE(p.out.find("case s.toml  serial / smooth"), std::string::npos) << p.out;
-  EXPECT_NE(p.out.find("mouse   on             3  3     5.000  4.500  5.500   5.000  1.000"), std::string::npos) << p.out;
+  // The mouse with the flag on (TrialResult's default): the pseudo-haptic mouse.
+  EXPECT_NE(p.out.find("  mouse (pseudo-haptic)  mouse   on             3  3     5.000  4.500  5.500   5.000  1.000"),
+            std::string::npos)
+      << p.out;
   EXPECT_EQ(test::ReadFile(png.str()).substr(1, 3), "PNG");
   const test::Process err = test::RunHeadless("report '" + results.str() + "'", true);
   EXPECT_NE(err.out.find("row cut short"), std::string::npos) << err.out;
@@ -36,9 +39,10 @@ TEST(CliReportTest, PrintsTheTablesAndDrawsThePlot) {
 
 // The trials column of the (only) table's mouse row, -1 when there is none.
 int MouseTrials(const std::string& report) {
-  const std::size_t at = report.find("\n  mouse ");
+  const std::string lead = "\n  mouse (pseudo-haptic) ";
+  const std::size_t at = report.find(lead);
   if (at == std::string::npos) return -1;
-  std::istringstream row(report.substr(at + 1));
+  std::istringstream row(report.substr(at + lead.size()));
   std::string device, feedback;
   int trials = -1;
   row >> device >> feedback >> trials;
@@ -93,9 +97,9 @@ TEST(CliReportTest, SeveralFilesAndFilters) {
   const std::string files = "'" + a.str() + "' '" + b.str() + "'";
   const test::Process all = test::RunHeadless("report " + files + " --format csv", false);
   ASSERT_EQ(all.exit_code, 0) << all.out;
-  EXPECT_NE(all.out.find("s.toml,serial,smooth,kinematic,mouse,1,3,3,2,6,"), std::string::npos) << all.out;
+  EXPECT_NE(all.out.find("s.toml,serial,smooth,kinematic,mouse (pseudo-haptic),mouse,1,3,3,2,6,"), std::string::npos) << all.out;
   const test::Process p1 = test::RunHeadless("report " + files + " --participant p1 --format csv", false);
-  EXPECT_NE(p1.out.find("s.toml,serial,smooth,kinematic,mouse,1,2,2,1,6,"), std::string::npos) << p1.out;
+  EXPECT_NE(p1.out.find("s.toml,serial,smooth,kinematic,mouse (pseudo-haptic),mouse,1,2,2,1,6,"), std::string::npos) << p1.out;
   const test::Process since = test::RunHeadless("report " + files + " --since 2026-12-14 --format json", false);
   EXPECT_NE(since.out.find("\"trials\": 2"), std::string::npos) << since.out;
   EXPECT_NE(since.out.find("\"median_s\": 7.0"), std::string::npos) << since.out;
@@ -136,13 +140,14 @@ TEST(CliReportTest, HandMadeFileGivesTheHandWorkedNumbers) {
   EXPECT_EQ(s["median_s"], 4.0);
   EXPECT_EQ(s["iqr_s"], 2.0);
   for (const auto& c : j["comparisons"]) {
+    EXPECT_TRUE(c["paper"].get<bool>()) << c;
     if (c["mechanism"] == "fivebar") {
       // All five mouse times above the five stylus times: U = 25, exact p = 2 / C(10, 5) = 2/252.
       EXPECT_EQ(c["test"]["method"], "exact");
       EXPECT_EQ(c["test"]["statistic"], 25.0);
       EXPECT_NEAR(c["test"]["p"].get<double>(), 2.0 / 252.0, 1e-12);
     } else {
-      // Mouse 1, 2, 2, 3, 4 against stylus 2, 3, 4, 5, 5: tied, so normal. Ranks of the mouse 1, 3, 3, 5.5, 7.5
+      // Mouse 1, 2, 2, 3, 4 against the stylus with force 2, 3, 4, 5, 5: tied, so normal. Ranks of the mouse 1, 3, 3, 5.5, 7.5
       // (sum 20): U = 5; ties 3, 2, 2, 2 give 42; var = 25/12 (11 - 42/90) = 21.9444;
       // z = (5 - 12.5 + 0.5) / sqrt(var) = -1.494293, p = 0.135099.
       EXPECT_EQ(c["test"]["method"], "normal");
@@ -151,6 +156,7 @@ TEST(CliReportTest, HandMadeFileGivesTheHandWorkedNumbers) {
       EXPECT_NEAR(c["test"]["p"].get<double>(), 0.135099, 1e-6);
     }
   }
+  // Per case the mouse (with the flag on: pseudo-haptic) against the stylus with force, the paper's.
   EXPECT_EQ(j["comparisons"].size(), 2u);
 }
 

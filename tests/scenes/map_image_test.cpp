@@ -227,17 +227,29 @@ TEST(MapImageTest, AspectsLayerHasOnePanelPerModeAndOneAspectCanBeSingledOut) {
   opt.layer = MapLayer::kAspects;
   EXPECT_EQ(MapPanels(map, opt), (std::vector<int>{0, 1}));
   ASSERT_GE(map.aspects.size(), 2u);
-  // Singling out aspect 0 greys every reachable cell of the other posture's panel.
+  // Singling out aspect 0 lays the pale "rest of the workspace" ground on every reachable cell of the other
+  // posture's panel, and on the cells of aspect 0's own panel that other aspects or the other posture reach:
+  // the aspect shows inside the whole workspace (Fig. 2 (c)), the unreachable grey only outside it.
   const int other = 1 - map.aspects[0].mode;
   const auto all = MapPanelCells(map, opt, other);
   opt.aspect = 0;
   const auto one = MapPanelCells(map, opt, other);
-  int grey_all = 0, grey_one = 0;
+  const auto own = MapPanelCells(map, opt, map.aspects[0].mode);
+  int pale_all = 0, pale_one = 0, pale_own = 0, aspect_cells = 0, grey_reached = 0;
   for (std::size_t i = 0; i + 2 < all.size(); i += 3) {
-    grey_all += Is({all[i], all[i + 1], all[i + 2]}, kNoAspectColor);
-    grey_one += Is({one[i], one[i + 1], one[i + 2]}, kNoAspectColor);
+    pale_all += Is({all[i], all[i + 1], all[i + 2]}, kOutsideAspectColor);
+    pale_one += Is({one[i], one[i + 1], one[i + 2]}, kOutsideAspectColor);
+    pale_own += Is({own[i], own[i + 1], own[i + 2]}, kOutsideAspectColor);
+    const std::size_t k = i / 3;  // the cell of image pixel k: row 0 is the map's top row
+    const std::size_t cell = static_cast<std::size_t>(map.ny - 1 - static_cast<int>(k) / map.nx) * map.nx + k % map.nx;
+    aspect_cells += map.modes[static_cast<std::size_t>(map.aspects[0].mode)].aspect[cell] == 0;
+    grey_reached += map.reachable_any[cell] && Is({own[i], own[i + 1], own[i + 2]}, kUnreachableColor);
   }
-  EXPECT_GT(grey_one, grey_all + 100);
+  EXPECT_EQ(pale_all, 0);
+  EXPECT_GT(pale_one, 100);
+  EXPECT_GT(pale_own, 100);
+  EXPECT_GT(aspect_cells, 100);
+  EXPECT_EQ(grey_reached, 0);
 }
 
 class MapVerbTest : public ::testing::Test {

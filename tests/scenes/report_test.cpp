@@ -33,11 +33,12 @@ TrialResult Trial(const std::string& mech, const std::string& name, const std::s
 
 std::vector<TrialResult> SmallLog() {
   std::vector<TrialResult> v;
-  for (double t : {4.0, 5.0, 6.0, 9.0}) v.push_back(Trial("serial", "smooth", "mouse", true, t));
-  v.push_back(Trial("serial", "smooth", "mouse", true, 20.0, false));  // not reached: not in the times
+  // The mouse with feedback off: the paper's mouse (colour and cursor size only).
+  for (double t : {4.0, 5.0, 6.0, 9.0}) v.push_back(Trial("serial", "smooth", "mouse", false, t));
+  v.push_back(Trial("serial", "smooth", "mouse", false, 20.0, false));  // not reached: not in the times
   for (double t : {3.0, 3.5, 4.0}) v.push_back(Trial("serial", "smooth", "stylus", true, t));
   v.push_back(Trial("serial", "smooth", "stylus", false, 7.0));
-  for (double t : {10.0, 11.0, 12.0, 13.0, 14.0}) v.push_back(Trial("fivebar", "close", "mouse", true, t));
+  for (double t : {10.0, 11.0, 12.0, 13.0, 14.0}) v.push_back(Trial("fivebar", "close", "mouse", false, t));
   for (double t : {5.0, 6.0, 7.0, 8.0, 9.0}) v.push_back(Trial("fivebar", "close", "stylus", true, t));
   return v;
 }
@@ -52,8 +53,10 @@ const ReportGroup* Find(const Report& r, const std::string& mech, const std::str
 TEST(ReportTest, GroupsGiveTheExpectedNumbers) {
   const Report r = ComputeReport(SmallLog());
   ASSERT_EQ(r.groups.size(), 5u);
-  const ReportGroup* m = Find(r, "serial", "mouse", true);
+  const ReportGroup* m = Find(r, "serial", "mouse", false);
   ASSERT_NE(m, nullptr);
+  EXPECT_EQ(m->condition, "mouse");
+  EXPECT_EQ(Find(r, "serial", "stylus", false)->condition, "stylus without force");
   EXPECT_EQ(m->trials, 5);
   EXPECT_EQ(m->n, 4);
   EXPECT_NEAR(m->mean, 6.0, kTol);
@@ -93,47 +96,136 @@ TEST(ReportTest, HaplyIsAGroupOfItsOwnComparedWithTheMouseAndTheStylus) {
   EXPECT_NEAR(h->median, 2.5, kTol);
   ASSERT_NE(Find(r, "serial", "stylus", true), nullptr);  // the stylus keeps its own group
   EXPECT_EQ(Find(r, "serial", "stylus", true)->n, 3);
-  // serial: mouse vs stylus, mouse vs haply, stylus vs haply, stylus on vs off; fivebar: mouse vs stylus.
-  ASSERT_EQ(r.comparisons.size(), 5u);
+  // serial: mouse vs stylus with force (the paper's), vs haply with force, vs stylus without force; stylus
+  // with vs without; stylus vs haply with force. fivebar: mouse vs stylus with force.
+  ASSERT_EQ(r.comparisons.size(), 6u);
   int haply_pairs = 0;
   for (const auto& c : r.comparisons) {
-    if (c.mechanism != "serial" || c.b != "haply") continue;
+    if (c.mechanism != "serial" || c.b != "haply with force") continue;
     ++haply_pairs;
-    EXPECT_TRUE(c.a == "mouse" || c.a == "stylus") << c.a;
+    EXPECT_TRUE(c.a == "mouse" || c.a == "stylus with force") << c.a;
     EXPECT_NEAR(c.median_b, 2.5, kTol);
-    EXPECT_NEAR(c.median_a, c.a == "mouse" ? 5.5 : 3.75, kTol);
+    EXPECT_NEAR(c.median_a, c.a == "mouse" ? 5.5 : 3.5, kTol);
   }
   EXPECT_EQ(haply_pairs, 2);
+  EXPECT_EQ(r.comparisons[0].b, "stylus with force");  // the paper's first, the Haply after it
+  EXPECT_TRUE(r.comparisons[0].paper);
 }
 
-TEST(ReportTest, MouseAgainstStylusAndFeedbackOnAgainstOff) {
+TEST(ReportTest, MouseAgainstStylusWithAndWithoutForceAndWithAgainstWithout) {
   const Report r = ComputeReport(SmallLog());
-  // serial: mouse vs stylus, stylus on vs off; fivebar: mouse vs stylus.
-  ASSERT_EQ(r.comparisons.size(), 3u);
+  // serial: mouse vs stylus with force, mouse vs stylus without, stylus with vs without; fivebar: mouse vs
+  // stylus with force. No pooled "stylus".
+  ASSERT_EQ(r.comparisons.size(), 4u);
   const Comparison* serial = FindComparison(r, "serial", "mouse");
-  const Comparison* feedback = FindComparison(r, "serial", "stylus feedback on");
+  const Comparison* feedback = FindComparison(r, "serial", "stylus with force");
   const Comparison* fivebar = FindComparison(r, "fivebar", "mouse");
   ASSERT_TRUE(serial && feedback && fivebar);
-  EXPECT_EQ(serial->b, "stylus");
+  EXPECT_EQ(serial->b, "stylus with force");
+  EXPECT_TRUE(serial->paper);
   EXPECT_NEAR(serial->median_a, 5.5, kTol);
-  EXPECT_NEAR(serial->median_b, 3.75, kTol);  // 3, 3.5, 4 (on) and 7 (off)
-  EXPECT_NEAR(serial->ratio, 5.5 / 3.75, kTol);
+  EXPECT_NEAR(serial->median_b, 3.5, kTol);  // 3, 3.5, 4: the stylus without force (7) is not pooled in
+  EXPECT_NEAR(serial->ratio, 5.5 / 3.5, kTol);
   EXPECT_FALSE(serial->test.has_value());
   EXPECT_FALSE(serial->note.empty());
-  EXPECT_EQ(feedback->b, "stylus feedback off");
+  std::vector<const Comparison*> in_serial;  // in the report's order (fivebar / close sorts first)
+  for (const Comparison& c : r.comparisons) {
+    if (c.mechanism == "serial") in_serial.push_back(&c);
+  }
+  ASSERT_EQ(in_serial.size(), 3u);
+  EXPECT_EQ(in_serial[0], serial);
+  EXPECT_EQ(in_serial[1]->b, "stylus without force");
+  EXPECT_FALSE(in_serial[1]->paper);
+  EXPECT_EQ(in_serial[2], feedback);
+  EXPECT_EQ(feedback->b, "stylus without force");
   EXPECT_EQ(feedback->n_a, 3);
   EXPECT_EQ(feedback->n_b, 1);
   EXPECT_FALSE(feedback->test.has_value());
+  for (const Comparison& c : r.comparisons) EXPECT_NE(c.b, "stylus") << c.a;
 
   // Five mouse times all above five stylus times: U = 25 = n1 n2. Exactly, P(U >= 25) = 1 / C(10, 5) = 1/252
   // and p = 2/252 = 0.0079365; the normal approximation (continuity-corrected) would say z = 2.5067, p = 0.0122.
   ASSERT_TRUE(fivebar->test.has_value());
+  EXPECT_TRUE(fivebar->paper);
   EXPECT_EQ(fivebar->test->name, "mann-whitney");
   EXPECT_EQ(fivebar->test->method, "exact");
   EXPECT_NEAR(fivebar->test->statistic, 25.0, kTol);
   EXPECT_NEAR(fivebar->test->z, 2.5067182, kTol);
   EXPECT_NEAR(fivebar->test->p, 2.0 / 252.0, kTol);
   EXPECT_NEAR(fivebar->ratio, 12.0 / 7.0, kTol);
+}
+
+// A class of 10, each with one trial per condition and case: the stylus with force clearly faster than the
+// mouse, the stylus without force like the mouse. The first comparison of each case is the paper's, mouse
+// against stylus with force, significant (all 10 per-participant differences positive: Wilcoxon exact,
+// p = 2 / 2^10); mouse against stylus without force is not; nothing is pooled, no mouse is compared with a
+// mouse. (The old pooled "mouse against stylus" diluted the effect with the trials without force.)
+TEST(ReportTest, ThePapersComparisonComesFirstInEveryCase) {
+  std::vector<TrialResult> v;
+  for (const char* name : {"smooth", "mode_change"}) {
+    for (int i = 0; i < 10; ++i) {
+      const std::string who = "p" + std::to_string(i);
+      v.push_back(Trial("serial", name, "mouse", true, 10.0 + ((i * 7) % 5) * 0.3, true, who));
+      v.push_back(Trial("serial", name, "stylus", false, 10.05 + ((i * 3) % 5) * 0.3, true, who));
+      v.push_back(Trial("serial", name, "stylus", true, 7.0 + (i % 4) * 0.2, true, who));
+    }
+  }
+  const Report r = ComputeReport(v);
+  ASSERT_EQ(r.comparisons.size(), 6u);  // per case: mouse vs stylus with, vs stylus without; with vs without
+  for (const char* name : {"smooth", "mode_change"}) {
+    std::vector<const Comparison*> mine;
+    for (const Comparison& c : r.comparisons) {
+      if (c.case_name == name) mine.push_back(&c);
+    }
+    ASSERT_EQ(mine.size(), 3u) << name;
+    const Comparison& paper = *mine[0];
+    EXPECT_TRUE(paper.paper);
+    EXPECT_EQ(paper.a, "mouse (pseudo-haptic)");  // recorded with the flag on, as the GUI's default
+    EXPECT_EQ(paper.b, "stylus with force");
+    ASSERT_TRUE(paper.test.has_value());
+    EXPECT_EQ(paper.test->name, "wilcoxon");
+    EXPECT_EQ(paper.test->method, "exact");
+    EXPECT_NEAR(paper.test->p, 2.0 / 1024.0, kTol);
+    EXPECT_EQ(mine[1]->b, "stylus without force");
+    ASSERT_TRUE(mine[1]->test.has_value());
+    EXPECT_GT(mine[1]->test->p, 0.05);
+    EXPECT_FALSE(mine[1]->paper);
+    EXPECT_EQ(mine[2]->a, "stylus with force");
+    EXPECT_EQ(mine[2]->b, "stylus without force");
+    EXPECT_LT(mine[2]->test->p, 0.01);
+    for (const Comparison* c : mine) EXPECT_NE(c->b.rfind("mouse", 0), 0u) << c->a << " against " << c->b;
+  }
+  const std::string text = FormatReport(r);
+  EXPECT_NE(text.find("the paper's comparison: mouse (pseudo-haptic) against stylus with force: median"),
+            std::string::npos)
+      << text;
+}
+
+// The mouse renders no force, but with the feedback flag on the servo loop slows its displayed proxy where
+// the friction is high (pseudo-haptic): a different condition, compared with the plain mouse by that name,
+// never pooled with it and never called "feedback on".
+TEST(ReportTest, TheMouseFlagIsThePseudoHapticCueAndIsNamedSo) {
+  std::vector<TrialResult> v;
+  for (double t : {5.0, 6.0, 7.0, 8.0, 9.0}) {
+    v.push_back(Trial("serial", "smooth", "mouse", false, t));
+    v.push_back(Trial("serial", "smooth", "mouse", true, t + 0.5));
+    v.push_back(Trial("serial", "smooth", "stylus", true, t - 2.5));
+  }
+  const Report r = ComputeReport(v);
+  ASSERT_EQ(r.groups.size(), 3u);
+  EXPECT_EQ(r.groups[0].condition, "mouse");
+  EXPECT_EQ(r.groups[1].condition, "mouse (pseudo-haptic)");
+  EXPECT_EQ(r.groups[2].condition, "stylus with force");
+  ASSERT_EQ(r.comparisons.size(), 3u);
+  EXPECT_EQ(r.comparisons[0].a, "mouse");  // the paper's mouse first
+  EXPECT_EQ(r.comparisons[0].b, "stylus with force");
+  EXPECT_TRUE(r.comparisons[0].paper);
+  EXPECT_EQ(r.comparisons[1].a, "mouse (pseudo-haptic)");
+  EXPECT_EQ(r.comparisons[1].b, "stylus with force");
+  EXPECT_FALSE(r.comparisons[1].paper);
+  EXPECT_EQ(r.comparisons[2].a, "mouse");
+  EXPECT_EQ(r.comparisons[2].b, "mouse (pseudo-haptic)");
+  for (const Comparison& c : r.comparisons) EXPECT_EQ(c.a.find("feedback"), std::string::npos) << c.a;
 }
 
 TEST(ReportTest, PairedParticipantsUseWilcoxonExactly) {
@@ -243,7 +335,9 @@ TEST(ReportTest, FormatShowsEveryGroupAndTheComparison) {
   EXPECT_NE(text.find("case s.toml  serial / smooth  (kinematic)"), std::string::npos) << text;
   EXPECT_NE(text.find("case s.toml  fivebar / close  (kinematic)"), std::string::npos) << text;
   EXPECT_NE(text.find("5.500"), std::string::npos) << text;  // the mouse median
-  EXPECT_NE(text.find("mouse against stylus: median 5.500 s (n 4) vs 3.750 s (n 4), ratio 1.467"), std::string::npos)
+  EXPECT_NE(text.find("the paper's comparison: mouse against stylus with force: median 5.500 s (n 4) vs 3.500 s (n "
+                      "3), ratio 1.571"),
+            std::string::npos)
       << text;
   EXPECT_NE(text.find("mann-whitney U 25.0, z 2.507, p 0.0079 (exact)"), std::string::npos) << text;
   EXPECT_EQ(FormatReport(ComputeReport({})), "no trials\n");
@@ -261,11 +355,17 @@ TEST(ReportTest, ColumnsStayApartForLargeCountsAndTimes) {
   std::size_t header_fields = 0;
   int table_rows = 0;
   while (std::getline(lines, line)) {
-    std::istringstream fields(line);
+    // The condition's name (words with spaces) first: the rest of a row splits into the header's fields.
+    std::string rest = line;
+    for (const char* name : {"mouse (pseudo-haptic)", "stylus with force"}) {
+      const std::string lead = std::string("  ") + name + "  ";
+      if (rest.rfind(lead, 0) == 0) rest = rest.substr(lead.size());
+    }
+    std::istringstream fields(rest);
     std::vector<std::string> f;
     for (std::string w; fields >> w;) f.push_back(w);
-    if (!f.empty() && f[0] == "device") header_fields = f.size();
-    if (!f.empty() && (f[0] == "mouse" || f[0] == "stylus") && f.size() > 1 && (f[1] == "on" || f[1] == "off")) {
+    if (!f.empty() && f[0] == "condition") header_fields = f.size() - 1;
+    if (rest != line && f.size() > 1 && (f[1] == "on" || f[1] == "off")) {
       EXPECT_EQ(f.size(), header_fields) << line;
       ++table_rows;
     }
@@ -278,18 +378,20 @@ TEST(ReportTest, ColumnsStayApartForLargeCountsAndTimes) {
 TEST(ReportTest, CsvAndJsonCarryTheSameNumbers) {
   const Report r = ComputeReport(SmallLog());
   const std::string csv = FormatReportCsv(r);
-  EXPECT_EQ(csv.rfind("scene,mechanism,case,behaviour,device,force_feedback,trials,n,participants,median_s,", 0), 0u);
-  EXPECT_NE(csv.find("s.toml,serial,smooth,kinematic,mouse,1,5,4,0,5.5,4.75,6.75,2,6,"), std::string::npos) << csv;
-  EXPECT_NE(csv.find("s.toml,fivebar,close,kinematic,mouse,stylus,5,5,12,7,"), std::string::npos) << csv;
+  EXPECT_EQ(csv.rfind("scene,mechanism,case,behaviour,condition,device,force_feedback,trials,n,participants,median_s,", 0),
+            0u);
+  EXPECT_NE(csv.find("s.toml,serial,smooth,kinematic,mouse,mouse,0,5,4,0,5.5,4.75,6.75,2,6,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("s.toml,fivebar,close,kinematic,1,mouse,stylus with force,5,5,12,7,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("mann-whitney,exact,25,"), std::string::npos) << csv;
   const auto j = nlohmann::json::parse(FormatReportJson(r));
   ASSERT_EQ(j["groups"].size(), r.groups.size());
-  ASSERT_EQ(j["comparisons"].size(), 3u);
+  ASSERT_EQ(j["comparisons"].size(), 4u);
   bool found = false;
   for (const auto& c : j["comparisons"]) {
     if (c["mechanism"] == "fivebar") {
       found = true;
       EXPECT_EQ(c["test"]["method"], "exact");
+      EXPECT_TRUE(c["paper"].get<bool>());
       EXPECT_NEAR(c["test"]["p"].get<double>(), 2.0 / 252.0, kTol);
     }
   }

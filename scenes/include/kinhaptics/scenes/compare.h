@@ -19,6 +19,8 @@ struct CompareSample {
   Eigen::Vector2d p_WE = Eigen::Vector2d::Zero();     ///< end-effector [m]
   double lag = 0;                                     ///< |p_WProxy - p_WE| [m]
   double force = 0;                                   ///< |force sent to the device| [N]
+  engine::Mode mode;                                  ///< the configuration's mode (posture / working, assembly)
+  Eigen::Vector4d q = Eigen::Vector4d::Zero();        ///< theta1..theta4 [rad] (serial: theta3, theta4 unused)
 };
 
 /// What one behaviour did.

@@ -79,9 +79,10 @@ std::vector<Point> SimplifyPolyline(const std::vector<Point>& points, double tol
 /// One legend entry: a line sample (style.width > 0), a filled swatch (swatch), or a marker.
 struct LegendItem {
   std::string label;
-  enum class Kind { kLine, kSwatch, kDot, kRing } kind = Kind::kLine;
-  LineStyle line;             ///< kLine
-  Color fill = kInk;          ///< kSwatch, kDot, kRing
+  /// kDiamond: filled with `fill`, outlined in ink; kCross: an x in `line`.
+  enum class Kind { kLine, kSwatch, kDot, kRing, kDiamond, kCross } kind = Kind::kLine;
+  LineStyle line;             ///< kLine, kCross
+  Color fill = kInk;          ///< kSwatch, kDot, kRing, kDiamond
 };
 
 class Figure {
@@ -109,6 +110,10 @@ class Figure {
   void Polyline(const std::vector<Point>& points, const LineStyle& style, bool closed = false);
   void Disc(Point centre, double radius, const Color& fill);
   void Ring(Point centre, double radius, const LineStyle& style);
+  /// A square standing on a corner, corners `radius` from the centre, filled and outlined.
+  void Diamond(Point centre, double radius, const Color& fill, const LineStyle& outline);
+  /// An x of two strokes from corner to corner of the square of half side `radius`.
+  void Cross(Point centre, double radius, const LineStyle& style);
   /// An RGB image (3 bytes per pixel, rows top first) scaled into dst, pixels kept sharp (no smoothing).
   void Image(const Rect& dst, int width, int height, const std::vector<std::uint8_t>& rgb);
   /// The same from Cairo's RGB24 pixels (0x00RRGGBB, rows top first), kept by the figure until it is destroyed

@@ -46,6 +46,8 @@ inline constexpr Color kReachBoundaryColor{0.75, 0.75, 0.78};
 /// Cells no solution reaches (in the panel's modes), and reachable cells that belong to no aspect.
 inline constexpr Color kUnreachableColor{0.90, 0.90, 0.90};
 inline constexpr Color kNoAspectColor{0.42, 0.42, 0.42};
+/// With one aspect shown: the rest of the workspace (reached in some mode) around it, a pale ground.
+inline constexpr Color kOutsideAspectColor{0.96, 0.92, 0.82};
 
 /// Aspect k's tint: legend.h's kAspectTints[k % 12], as the GUI paints it. The modes layer uses them too.
 inline constexpr Color AspectTint(std::size_t k) { return ToColor(kAspectTints[k % kAspectTints.size()]); }

@@ -1,16 +1,27 @@
 #pragma once
 /// `kinhaptics report`: the evaluation of a results data set (paper section 4.4, "does haptic feedback
 /// help?"). Trials are grouped by scene, mechanism, study case and behaviour (kinematic / dynamic); within a
-/// group each condition (device, force feedback on / off) gets a row side by side: trials, reached n, median
-/// and interquartile range of the times, mean, sd, min, max, the lowest and highest index along the
-/// trajectories and the force columns. Then, per group, the comparisons: mouse against stylus, and feedback on
-/// against off for each device that has both, each with the ratio of the median times and a two-sided rank
-/// test when there are enough trials: Wilcoxon signed-rank on per-participant medians when kMinPairs
-/// participants did both conditions, else Mann-Whitney U. Both are exact (the permutation distribution) for
-/// small untied samples, as scipy.stats' default method: Mann-Whitney when the smaller sample has at most
-/// kExactMannWhitneyMaxN trials and no time is tied, Wilcoxon when there are at most kExactWilcoxonMaxN
-/// non-zero differences, none tied and none zero; otherwise the normal approximation with tie correction
-/// and continuity correction. The method is named beside each p.
+/// group each condition, what the student got (ConditionLabel: the mouse, the pseudo-haptic mouse, a force
+/// device with or without force), gets a row side by side: trials, reached n, median and interquartile range
+/// of the times, mean, sd, min, max, the lowest and highest index along the trajectories and the force
+/// columns. Then, per group, the comparisons (Comparison: the paper's first, mouse against stylus with
+/// force), each with the ratio of the median times and a two-sided rank test when there are enough trials:
+/// Wilcoxon signed-rank on per-participant medians when kMinPairs participants did both conditions, else
+/// Mann-Whitney U.
+///
+/// The p values. Mann-Whitney: exact (the permutation distribution of U) when no time is tied and the
+/// smaller sample has at most kExactMannWhitneyMaxN trials, else the normal approximation of U with the tie
+/// correction of its variance and a continuity correction of 0.5 (scipy.stats.mannwhitneyu's default,
+/// method='auto', use_continuity=True, gives the same p in both cases). Wilcoxon: zero differences dropped
+/// first (Wilcoxon's own treatment, zero_method='wilcox'); exact (the distribution of W+ over the 2^n sign
+/// patterns) when no difference was zero, none of |d| is tied and n <= kExactWilcoxonMaxN, else the normal
+/// approximation of W+ with the tie correction of its variance (sum of t^3 - t over tie groups / 48) and a
+/// continuity correction of 0.5: scipy.stats.wilcoxon(d, zero_method='wilcox', correction=True,
+/// method='approx'). scipy's default differs there: it takes no continuity correction (correction=False), so
+/// with a zero or a tie its p is smaller: -4, -4, -2.5, 0, -2, -5 give p 0.0579 here, 0.0422 from
+/// scipy.stats.wilcoxon(d) (scipy 1.10). Without zeros and ties both are exact. No correction for the number
+/// of comparisons (Bonferroni, Holm) is applied: each
+/// p is that of its own test. The method is named beside each p.
 
 #include <optional>
 #include <string>
@@ -32,9 +43,16 @@ inline constexpr int kExactWilcoxonMaxN = 50;
 /// for the built-in default scene (the GUI's "<default>"), which is scenes/default.toml compiled in.
 std::string SceneLabel(const std::string& scene_path);
 
+/// What the student got, by device and force-feedback flag: "mouse" (flag off: the index shown by colour and
+/// cursor size only, the paper's mouse), "mouse (pseudo-haptic)" (flag on: the mouse renders no force, the
+/// displayed proxy lags where the friction is high, haptics/mouse_device.h), "stylus with force", "stylus
+/// without force", and likewise for the haply, the scripted hand and any other device.
+std::string ConditionLabel(const std::string& device, bool force_feedback);
+
 /// One condition of one group: device and force-feedback setting.
 struct ReportGroup {
   std::string scene, mechanism, case_name, behaviour, device;
+  std::string condition;   ///< ConditionLabel(device, force_feedback)
   bool force_feedback = true;
   int trials = 0;          ///< all trials
   int n = 0;               ///< reached trials (the times below are theirs)
@@ -62,11 +80,15 @@ struct RankTest {
   int n1 = 0, n2 = 0;   ///< sample sizes (Wilcoxon: pairs with a non-zero difference, and 0)
 };
 
-/// Two conditions of one group compared: mouse against stylus (every feedback setting of each device), or
-/// one device with feedback on against off.
+/// Two conditions of one group compared. Per group, in this order: each mouse (plain, then pseudo-haptic)
+/// against each force device with force (the first of them, the plain mouse against the stylus with force
+/// when both are there, is the paper's comparison), then against each without force; each force device with
+/// against without force; the mouse against the pseudo-haptic mouse; the force devices against one another
+/// with the same setting. Conditions with no reached trial are left out.
 struct Comparison {
   std::string scene, mechanism, case_name, behaviour;
-  std::string a, b;                   ///< the conditions' names: "mouse", "stylus", "stylus feedback on", ...
+  std::string a, b;                   ///< the conditions' names (ConditionLabel)
+  bool paper = false;                 ///< the paper's comparison: a mouse against a force device with force
   int n_a = 0, n_b = 0;               ///< reached trials
   double median_a = 0, median_b = 0;  ///< [s]
   double ratio = 0;                   ///< median_a / median_b [-] (0 when median_b is 0)
