@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Times every figure command of tools/make-figures.sh as a whole process (start, compute, draw, write, exit)
-# with hyperfine, at the sizes the script uses, and prints a markdown table (BENCHMARKS.md holds today's).
+# with hyperfine, at the sizes the script uses, and prints a markdown table of the wall time and the CPU time
+# (user + system: what a loaded machine inflates least) per command (BENCHMARKS.md holds today's).
 # Usage: tools/bench-figures.sh [EXT] [RUNS]   (defaults: png 10; EXT png, svg or pdf)
 # K: the binary (default build/cli/kinhaptics-headless, the default preset's RelWithDebInfo build).
 set -euo pipefail
@@ -12,5 +13,14 @@ out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 args=()
 while IFS= read -r line; do args+=("$K $line"); done < <(LIST=1 tools/make-figures.sh "$out" "$ext")
-hyperfine --warmup 1 --runs "$runs" --style none --export-markdown "$out/table.md" "${args[@]}" >/dev/null
-sed -e "s|$out/||g" -e "s|$K |kinhaptics |g" "$out/table.md"
+hyperfine --warmup 1 --runs "$runs" --style none --export-json "$out/times.json" "${args[@]}" >/dev/null 2>&1
+python3 - "$out/times.json" "$out/" "$K " <<'PY'
+import json, sys
+runs = json.load(open(sys.argv[1]))["results"]
+print("| command | wall mean [ms] | wall min [ms] | CPU, user + sys, mean [ms] |")
+print("|---|---:|---:|---:|")
+for r in runs:
+    cmd = r["command"].replace(sys.argv[2], "").replace(sys.argv[3], "kinhaptics ").replace("\\,", ",").strip()
+    cpu = r["user"] + r["system"]  # hyperfine's means over the runs
+    print(f"| `{cmd}` | {1e3 * r['mean']:.0f} | {1e3 * r['min']:.0f} | {1e3 * cpu:.0f} |")
+PY

@@ -62,7 +62,7 @@ std::string Mm(double m) {
 }  // namespace
 
 std::optional<std::string> WriteCompareFigure(const Scene& scene, const StudyCase& c, const CompareResult& r,
-                                              const std::string& path) {
+                                              const std::string& path, std::vector<int>* panel_modes) {
   constexpr double kWidth = 1200, kLegendTop = 598;
 
   // Left: both paths over the map of the mode E is in at each point, one panel per mode visited (serial
@@ -119,6 +119,7 @@ std::optional<std::string> WriteCompareFigure(const Scene& scene, const StudyCas
       << ";  largest lag: kinematic " << Mm(r.kinematic.lag_max_m) << ", dynamic " << Mm(r.dynamic.lag_max_m);
   fig->Text(kWidth / 2, 32, sub.str(), TextStyle{11, false, kInk, Align::kCenter});
   DrawTrajectoryPanels(*fig, area, map, paths, ts);
+  if (panel_modes != nullptr) *panel_modes = modes;
 
   // Right: lag and force against time.
   const Rect lag{650, 80, 520, 190};

@@ -4,6 +4,7 @@
 // PDF by the path's extension).
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "kinhaptics/scenes/compare.h"
 #include "kinhaptics/scenes/scene.h"
@@ -13,8 +14,9 @@ namespace kinhaptics::cli {
 // cli/ speaks scenes/'s vocabulary (scenes, figures, results, palettes) unqualified, as it did inside scenes/.
 using namespace kinhaptics::scenes;  // NOLINT(google-build-using-namespace)
 
-/// Draws and writes the figure; the reason when it cannot be written.
+/// Draws and writes the figure; the reason when it cannot be written. `panel_modes` (optional) receives the
+/// map modes of the path panels (trajectory_plot.h: one per mode E is in, in the order first visited).
 std::optional<std::string> WriteCompareFigure(const Scene& scene, const StudyCase& c, const CompareResult& r,
-                                              const std::string& path);
+                                              const std::string& path, std::vector<int>* panel_modes = nullptr);
 
 }  // namespace kinhaptics::cli

@@ -189,7 +189,7 @@ std::vector<TrajectoryPanel> DrawTrajectoryPanels(Figure& fig, const Rect& area,
         if (!p.held_reason.empty() && !p.samples.empty() && mech::ModeIndex(kind, p.samples.back().mode) == mode) {
           const Point q = P(p.samples.back().p_WE);
           fig.FillRect({q.x - 5, q.y - 5, 10, 10}, kHeldColor);
-          fig.StrokeRect({q.x - 5, q.y - 5, 10, 10}, LineStyle{kPaper, 1.2});
+          fig.StrokeRect({q.x - 5, q.y - 5, 10, 10}, LineStyle{kPaper, 1.2, 0, 0, kInk});
         }
       }
     }

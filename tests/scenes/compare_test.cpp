@@ -157,7 +157,8 @@ TEST(CliCompareTest, PlotDrawsBothBehavioursAsPngSvgAndPdf) {
   }
   const test::Pixels p = test::LoadPng(png.str());
   ASSERT_EQ(p.width, 1200);
-  EXPECT_EQ(p.height, 660);
+  EXPECT_GE(p.height, 660);  // and as much more as the legend needs
+  EXPECT_LE(p.height, 760);
   // Kinematic (0, 0.45, 0.70) and dynamic (0.84, 0.37, 0) lines: paths, time series and legend.
   EXPECT_GT(CountNear(p, 0, 115, 179), 300);  // measured: 523
   EXPECT_GT(CountNear(p, 214, 94, 0), 1000);  // measured: 2369

@@ -14,9 +14,13 @@
 #include <string>
 
 #include "figure_check.h"
+#include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/linkage.h"
+#include "kinhaptics/mechanisms/serial_arm.h"
 #include "kinhaptics/scenes/palette.h"
 #include "kinhaptics/scenes/runner.h"
+#include "compare_plot.h"
+#include "kinhaptics/scenes/compare.h"
 #include "map_image.h"
 #include "test_util.h"
 
@@ -219,6 +223,112 @@ TEST_F(PlotTrajectoryVerbTest, ATraceFileIsDrawnAndBadInputExitsTwo) {
     EXPECT_EQ(bad.exit_code, 2) << args << ": " << bad.out;
     EXPECT_EQ(std::count(bad.out.begin(), bad.out.end(), '\n'), 1) << args << ": " << bad.out;
   }
+}
+
+}  // namespace
+}  // namespace kinhaptics::cli
+
+namespace kinhaptics::cli {
+namespace {
+
+// A PNG's panel frame is one whole pixel of ink on each side, just outside the area: not a 2-pixel blur.
+TEST(FigureFramesTest, APanelFrameIsOnePixelOfInkInAPng) {
+  test::TempPath png("frame.png");
+  std::unique_ptr<Figure> fig;
+  ASSERT_FALSE(Figure::Create(png.str(), 200, 200, &fig).has_value());
+  const PlotAxes ax{{40, 30, 120, 120}, 0, 1, 0, 1};
+  fig->DrawAxes(ax, "", "", std::vector<double>{}, std::vector<double>{}, false);
+  ASSERT_FALSE(fig->Finish().has_value());
+  const test::Pixels p = test::LoadPng(png.str());
+  const auto is_ink = [](const test::Pixels::Px& c) { return std::abs(c.r - ColorByte(kInk.r)) <= 1; };
+  for (int y = 40; y < 140; y += 7) {
+    EXPECT_TRUE(is_ink(p.At(39, y))) << y;    // left edge, the column left of the area
+    EXPECT_EQ(p.At(38, y).r, 255) << y;   // paper on both sides
+    EXPECT_EQ(p.At(40, y).r, 255) << y;
+    EXPECT_TRUE(is_ink(p.At(160, y))) << y;  // right edge, the column right of it
+    EXPECT_EQ(p.At(161, y).r, 255) << y;
+  }
+  for (int x = 50; x < 150; x += 7) {
+    EXPECT_TRUE(is_ink(p.At(x, 29))) << x;
+    EXPECT_EQ(p.At(x, 28).r, 255) << x;
+    EXPECT_TRUE(is_ink(p.At(x, 150))) << x;
+  }
+}
+
+// The five-bar's reach boundary lies under its type-1 curves' casing (its legs stretched or folded): it is
+// not drawn, so the legend does not name it (Fig. 7). Moved off them, it is drawn.
+TEST(MapLegendTest, AReachBoundaryHiddenUnderCurvesIsNotDrawnNorNamed) {
+  mech::FiveBar fb;
+  fb.l0 = 0.1;
+  fb.l1 = fb.l2 = 0.12;
+  fb.l3 = fb.l4 = 0.16;
+  const mech::WorkspaceMap five = mech::ComputeMap(fb, mech::DefaultBox(fb), 400, 400);
+  int reach = 0;
+  for (std::size_t k = 0; k < five.curves.size(); ++k) {
+    if (five.curves[k].kind != mech::CurveKind::kReachBoundary) continue;
+    ++reach;
+    EXPECT_FALSE(MapCurveDrawn(five, k, -1)) << k;
+  }
+  EXPECT_GT(reach, 0);
+  // Moved off its curves by two cells, the same boundary is drawn.
+  mech::WorkspaceMap moved = five;
+  for (const mech::Curve& c : moved.curves) {
+    if (c.kind != mech::CurveKind::kReachBoundary) continue;
+    for (int v = c.begin; v < c.end; ++v) moved.curve_points[static_cast<std::size_t>(v)] *= 1.0 + 2 * moved.dx / 0.3;
+  }
+  bool drawn = false;
+  for (std::size_t k = 0; k < moved.curves.size(); ++k) {
+    drawn = drawn || (moved.curves[k].kind == mech::CurveKind::kReachBoundary && MapCurveDrawn(moved, k, -1));
+  }
+  EXPECT_TRUE(drawn);
+}
+
+// Fig. 11: above f1 the law is F = 0, drawn along the bottom of the plot; the definer's colour band lies
+// below it, so every column of d in (f1, 1) shows the curve's colour somewhere.
+TEST(FrictionFigureTest, TheZeroStretchAboveF1IsNotHiddenByTheColourBand) {
+  test::TempPath png("friction.png");
+  const test::Process p =
+      test::RunHeadless("plot friction --c 1.5 --f1 0.5 --f2 0.1 --out '" + png.str() + "'", false);
+  ASSERT_EQ(p.exit_code, 0);
+  const test::Pixels px = test::LoadPng(png.str());
+  ASSERT_GT(px.width, 0);
+  // The plot spans x 70 .. 610 for d 0 .. 1 (cli_plot.cpp's layout): columns of d 0.55 .. 0.95.
+  int columns = 0, shown = 0;
+  for (int x = 70 + static_cast<int>(0.55 * 540); x < 70 + static_cast<int>(0.95 * 540); x += 5) {
+    ++columns;
+    bool magenta = false;
+    for (int y = 0; y < px.height && !magenta; ++y) {
+      const auto c = px.At(x, y);
+      magenta = std::abs(c.r - ColorByte(kParallelSingularColor.r)) < 12 &&
+                std::abs(c.g - ColorByte(kParallelSingularColor.g)) < 12 &&
+                std::abs(c.b - ColorByte(kParallelSingularColor.b)) < 12;
+    }
+    shown += magenta;
+  }
+  EXPECT_EQ(shown, columns);
+}
+
+}  // namespace
+}  // namespace kinhaptics::cli
+
+namespace kinhaptics::cli {
+namespace {
+
+// `compare --plot` of the serial mode_change case: both behaviours' paths in the panels of the postures they
+// are in, the start posture and the one changed to (it drew both over the start posture's map before).
+TEST(ComparePlotTest, EachPathIsDrawnInThePanelOfTheModeItIsIn) {
+  const Scene scene = DefaultScene();
+  RunOptions o;
+  o.case_name = "mode_change";
+  o.mechanism = engine::MechanismKind::kSerial;
+  const CompareResult r = CompareCase(scene, o);
+  const StudyCase* c = scene.FindCase("mode_change", engine::MechanismKind::kSerial);
+  ASSERT_NE(c, nullptr);
+  test::TempPath png("compare_mode_change.png");
+  std::vector<int> modes;
+  ASSERT_FALSE(WriteCompareFigure(scene, *c, r, png.str(), &modes).has_value());
+  EXPECT_EQ(modes, (std::vector<int>{0, 1}));  // posture +1, then -1
+  EXPECT_GT(test::LoadPng(png.str()).width, 0);
 }
 
 }  // namespace
