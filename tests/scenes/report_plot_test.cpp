@@ -52,6 +52,35 @@ TEST(ReportPlotTest, ConditionsInTheDevicesColours) {
   EXPECT_GT(test::CountGreyLevels(p), 20);      // anti-aliased text
 }
 
+// Beside the times, the index along the trajectories: per condition a bar from its lowest index_min to its
+// highest index_max in the device's colour, longer for a wider range (the first facet's index plot spans
+// x 302 .. 366: kMargin + kIndexLeft, kIndexW).
+TEST(ReportPlotTest, TheIndexRangeIsDrawnBesideTheTimes) {
+  auto count_in_index_plot = [](double lo, double hi) {
+    std::vector<TrialResult> rows;
+    for (double t : {3.0, 4.0, 5.0}) {
+      TrialResult r = Trial("stylus", true, t);
+      r.index_min = lo;
+      r.index_max = hi;
+      rows.push_back(r);
+    }
+    test::TempPath png("plot_index.png");
+    EXPECT_FALSE(Plot(rows, png.str()).has_value());
+    const test::Pixels p = test::LoadPng(png.str());
+    int n = 0;
+    for (int y = 0; y < p.height; ++y) {
+      for (int x = 302; x < 366 && x < p.width; ++x) {
+        const auto c = p.At(x, y);
+        n += c.r == ColorByte(kStylusColor.r) && c.g == ColorByte(kStylusColor.g) && c.b == ColorByte(kStylusColor.b);
+      }
+    }
+    return n;
+  };
+  const int wide = count_in_index_plot(0.1, 0.9), narrow = count_in_index_plot(0.45, 0.55);
+  EXPECT_GT(wide, 200);  // a bar over 0.8 of the plot's height
+  EXPECT_GT(wide, 3 * narrow);
+}
+
 TEST(ReportPlotTest, HaplyTrialsInTheirOwnColour) {
   test::TempPath png("plot_haply.png"), without("plot_no_haply.png");
   const std::vector<TrialResult> rows{Trial("mouse", true, 5), Trial("stylus", true, 3), Trial("haply", true, 4),
