@@ -374,7 +374,8 @@ int PlotTrajectory(const TrajectoryArgs& a) {
     p.label = std::string("E") + (c->mode_change ? " with the mode change" : "") + " (" + s.behaviour +
               "): " + (s.reached ? "reached" : s.stop_reason);
     p.style = LineStyle{kInk, 2.0, 0, 0, kPaper};
-    runs.push_back({{"source", "run"}, {"mode_change", true}, {"reached", s.reached}, {"stop_reason", s.stop_reason},
+    runs.push_back({{"source", "run"}, {"mode_change", c->mode_change.has_value()}, {"reached", s.reached},
+                    {"stop_reason", s.stop_reason},
                     {"time_s", s.time_s}, {"mode_changes", s.mode_changes},
                     {"singularity_crossings", s.singularity_crossings}, {"samples", p.samples.size()}});
     sub << "; " << (s.reached ? "reached in " + Num(s.time_s) + " s" : "not reached: " + s.stop_reason);
