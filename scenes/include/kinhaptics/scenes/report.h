@@ -53,6 +53,9 @@ std::string ConditionLabel(const std::string& device, bool force_feedback);
 struct ReportGroup {
   std::string scene, mechanism, case_name, behaviour, device;
   std::string condition;   ///< ConditionLabel(device, force_feedback)
+  /// The friction law felt, when it was not the scene's as set ("felt c = 0.66 N (fitted x0.44)"): trials
+  /// that felt different laws are grouped apart. Empty: the scene's law (or not recorded).
+  std::string law;
   bool force_feedback = true;
   int trials = 0;          ///< all trials
   int n = 0;               ///< reached trials (the times below are theirs)
@@ -86,7 +89,7 @@ struct RankTest {
 /// against without force; the mouse against the pseudo-haptic mouse; the force devices against one another
 /// with the same setting. Conditions with no reached trial are left out.
 struct Comparison {
-  std::string scene, mechanism, case_name, behaviour;
+  std::string scene, mechanism, case_name, behaviour, law;
   std::string a, b;                   ///< the conditions' names (ConditionLabel)
   bool paper = false;                 ///< the paper's comparison: a mouse against a force device with force
   int n_a = 0, n_b = 0;               ///< reached trials
