@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "clock.h"
+#include "kinhaptics/haptics/exit_guard.h"
 
 namespace kinhaptics::haptics {
 namespace {
@@ -262,120 +263,118 @@ void HaplyDevice::SendZeroBestEffort() {
   WriteAll(buf, n, 0.002);
 }
 
-// Writes the torques, then waits up to timeout_s for one answer frame. Bytes left from before (a late or
-// doubled answer, noise) make the exchange bad; *wait_s is the time from the written packet to the answer's
-// last byte (or to the timeout); *syscall_ns the time in the syscalls before the wait (stale read, queue
-// check, write). A good exchange costs four syscalls: read (stale input, EAGAIN), write (the whole packet),
-// ppoll (the wait), read (the answer, into rx_, decoded in place).
-HaplyDevice::Xchg HaplyDevice::Exchange(const Eigen::Vector2d& tau, double timeout_s, bool check_queue,
-                                        Eigen::Vector2d* q, double* wait_s, std::uint64_t* syscall_ns) {
-  Xchg x;
+void HaplyDevice::Collect(Got* g, Eigen::Vector2d* q, std::uint64_t* syscall_ns) {
   const int fd = fd_.load(std::memory_order_acquire);
-  std::uint8_t out[16];
-  const std::size_t n_out = EncodeHaplyTorques(params_, tau, out, sizeof out);
-  const std::uint64_t t_io = NowNs();
-  // Stale input first: anything here was not asked for.
-  std::size_t stale = 0;
   for (;;) {
-    const ssize_t r = ::read(fd, rx_, sizeof rx_);
-    if (r > 0) {
-      if (stale == 0) x.first = rx_[0];
-      stale += static_cast<std::size_t>(r);
-      continue;
+    if (rx_len_ == sizeof rx_) {  // cannot happen with frames taken as they come: bytes that are not frames
+      g->bad = true;
+      g->bytes = rx_len_;
+      g->first = rx_[0];
+      rx_len_ = 0;
     }
+    const std::uint64_t t = NowNs();
+    const ssize_t r = ::read(fd, rx_ + rx_len_, sizeof rx_ - rx_len_);
+    *syscall_ns += NowNs() - t;
     if (r == 0) {
-      x.result = 3;
-      return x;
+      g->err = -1;
+      return;
     }
-    if (errno == EINTR) continue;
-    if (errno == EAGAIN) break;
-    x.result = 3;
-    x.err = errno;
-    return x;
-  }
-  // Packets the board has not read yet: more than two means it is behind (torques queued now would act
-  // late), and a full queue would cut the next packet in half. This exchange is then missed.
-  int queued = 0;
-  if (check_queue && ioctl(fd, TIOCOUTQ, &queued) == 0 && queued > static_cast<int>(2 * n_out)) {
-    x.result = 2;
-    *syscall_ns = NowNs() - t_io;
-    return x;
-  }
-  if (!WriteAll(out, n_out, timeout_s)) {
-    if (errno == EAGAIN) {
-      x.result = 2;  // the board does not even read
-    } else {
-      x.result = 3;
-      x.err = errno;
+    if (r < 0) {
+      if (errno == EINTR) continue;
+      if (errno != EAGAIN) g->err = errno;
+      return;
     }
-    *syscall_ns = NowNs() - t_io;
-    return x;
-  }
-  const std::uint64_t t_sent = NowNs();
-  *syscall_ns = t_sent - t_io;
-  const std::uint64_t deadline = t_sent + static_cast<std::uint64_t>(timeout_s * 1e9);
-  std::size_t got = 0;
-  // The answer is never there at once (the board reads the packet first): wait, then read what came.
-  for (std::uint64_t now = t_sent;;) {
-    pollfd p{fd, POLLIN, 0};
-    const timespec ts = ToTimespec(deadline > now ? deadline - now : 0);
-    const int pr = ppoll(&p, 1, &ts, nullptr);
-    if (pr > 0 && (p.revents & (POLLHUP | POLLERR | POLLNVAL)) != 0 && (p.revents & POLLIN) == 0) {
-      x.result = 3;
-      x.err = EIO;
-      return x;
+    rx_len_ += static_cast<std::size_t>(r);
+    // Every complete frame, in order; the newest one wins. A frame nobody asked for, a lead byte that is not
+    // the id, or angles that do not decode: the stream is out of step.
+    std::size_t k = 0;
+    while (!g->bad && rx_len_ - k >= kAnswerBytes) {
+      Eigen::Vector2d got;
+      if (in_flight_ <= 0 || !DecodeHaplyAngles(params_, rx_ + k, kAnswerBytes, &got)) {
+        g->bad = true;
+        break;
+      }
+      *q = got;
+      ++g->frames;
+      --in_flight_;
+      k += kAnswerBytes;
     }
-    const ssize_t r = pr > 0 ? ::read(fd, rx_ + got, sizeof rx_ - got) : -1;
-    if (r > 0) {
-      if (got == 0 && stale == 0) x.first = rx_[0];
-      got += static_cast<std::size_t>(r);
-      if (got >= kAnswerBytes || got == sizeof rx_) break;
-    } else if (r == 0) {
-      x.result = 3;
-      return x;
-    } else if (pr > 0 && errno != EINTR && errno != EAGAIN) {
-      x.result = 3;
-      x.err = errno;
-      return x;
+    if (!g->bad && rx_len_ > k && rx_[k] != params_.device_id) g->bad = true;  // not even a frame's start
+    if (g->bad) {
+      g->bytes = rx_len_ - k;
+      g->first = rx_[k];
+      rx_len_ = 0;
+      return;
     }
-    now = NowNs();
-    if (now >= deadline) break;
+    std::memmove(rx_, rx_ + k, rx_len_ - k);
+    rx_len_ -= k;
   }
-  *wait_s = static_cast<double>(NowNs() - t_sent) * 1e-9;
-  x.bytes = stale + got;
-  if (got == 0) {
-    x.result = stale > 0 ? 1 : 2;
-    return x;
-  }
-  // Stale bytes, a short answer that never completed, or one that does not decode: bad.
-  x.result = stale == 0 && DecodeHaplyAngles(params_, rx_, got, q) ? 0 : 1;
-  return x;
 }
 
 Eigen::Vector2d HaplyDevice::TorquesFor(const Eigen::Vector3d& f_D) const {
-  if (error() != DeviceError::kNone || !have_pose_ || pose_.singular || !f_D.allFinite()) {
+  if (error() != DeviceError::kNone || exit_stop_.load(std::memory_order_acquire) || !have_pose_ ||
+      pose_.singular || !f_D.allFinite()) {
     return Eigen::Vector2d::Zero();
   }
   Eigen::Vector2d tau = TorquesForForce(pose_, DeviceToPantograph(f_D.head<2>()));
   if (!tau.allFinite()) return Eigen::Vector2d::Zero();
-  // One scale for both motors (the firmware's rule too): the force keeps its direction.
+  // The firmware clamps each motor on its own at MAX_TORQUE, which turns the force; one scale for both
+  // motors here keeps its direction, and the board then applies what was computed. A hair under the limit:
+  // the single float sent must not round above it.
+  const double limit = std::min(params_.torque_peak, kHaplyMaxTorqueV03) * (1.0 - 1e-6);
   const double worst = tau.cwiseAbs().maxCoeff();
-  if (worst > params_.torque_peak) tau *= params_.torque_peak / worst;
+  if (worst > limit) tau *= limit / worst;
   return tau;
 }
 
-bool HaplyDevice::Publish(const Eigen::Vector2d& q, double dt, std::uint64_t* hook_ns) {
+// The joint velocity by the longest recent window that a straight line through its end points fits within
+// one encoder count at every sample between (the encoders report whole counts: a one-count step over one
+// period would read as a spike, and a filtered finite difference turns it into a force that flips).
+Eigen::Vector2d HaplyDevice::JointVelocity(const Eigen::Vector2d& q, std::uint64_t t_ns) {
+  ring_head_ = (ring_head_ + 1) % kVelRing;
+  q_ring_[ring_head_] = q;
+  t_ring_[ring_head_] = t_ns;
+  if (ring_n_ < kVelRing) ++ring_n_;
+  const int window = std::clamp(params_.velocity_window, 2, kVelRing);
+  const int avail = std::min(ring_n_, window);
+  Eigen::Vector2d w = Eigen::Vector2d::Zero();
+  for (int j = 0; j < 2; ++j) {
+    const double count = 2.0 * std::numbers::pi / (0.5 * params_.encoder_resolution[j]);  // [rad]
+    double best = 0.0;
+    for (int n = 1; n < avail; ++n) {
+      const int back = (ring_head_ - n + kVelRing) % kVelRing;
+      const double span = static_cast<double>(t_ns - t_ring_[back]) * 1e-9;
+      if (!(span > 0.0)) break;
+      const double slope = (q[j] - q_ring_[back][j]) / span;
+      bool fits = true;
+      for (int i = 1; i < n && fits; ++i) {
+        const int mid = (ring_head_ - i + kVelRing) % kVelRing;
+        const double dt = static_cast<double>(t_ns - t_ring_[mid]) * 1e-9;
+        fits = std::abs(q_ring_[mid][j] - (q[j] - slope * dt)) <= count;
+      }
+      if (!fits) break;
+      best = slope;
+    }
+    w[j] = best;
+  }
+  return w;
+}
+
+bool HaplyDevice::Publish(const Eigen::Vector2d& q, std::uint64_t t_ns, std::uint64_t* hook_ns) {
   const auto pose = SolvePantograph(fb_, q);
   if (!pose) return false;  // angles the links cannot take: garbage
   pose_ = *pose;
   have_pose_ = true;
   const Eigen::Vector2d p_D = PantographToDevice(pose_.p_PE);
-  if (have_prev_ && dt > 0.0) {
-    // Finite differences through a first-order low-pass: alpha = 1 - exp(-2 pi fc dt).
+  const Eigen::Vector2d w = JointVelocity(q, t_ns);
+  if (have_prev_ && t_ns > t_prev_ns_) {
+    // The line fit's velocity through a first-order low-pass: alpha = 1 - exp(-2 pi fc dt).
+    const double dt = static_cast<double>(t_ns - t_prev_ns_) * 1e-9;
     const double alpha = 1.0 - std::exp(-2.0 * std::numbers::pi * params_.velocity_cutoff_hz * dt);
-    v_filtered_D_ += alpha * ((p_D - p_prev_D_) / dt - v_filtered_D_);
+    const Eigen::Vector2d v_D = PantographToDevice(pose_.singular ? Eigen::Vector2d::Zero() : Eigen::Vector2d(pose_.J * w));
+    v_filtered_D_ += alpha * (v_D - v_filtered_D_);
   }
-  p_prev_D_ = p_D;
+  t_prev_ns_ = t_ns;
   have_prev_ = true;
   DeviceState st;
   st.p_D = {p_D.x(), p_D.y(), 0.0};
@@ -406,16 +405,22 @@ void HaplyDevice::Resync() {
     const timespec ts = ToTimespec(quiet - (now - last_byte));
     ppoll(&p, 1, &ts, nullptr);
   }
+  rx_len_ = 0;
+  in_flight_ = 0;
 }
 
 void HaplyDevice::IoMain() {
   const std::uint64_t period = static_cast<std::uint64_t>(1e9 / params_.rate_hz);
-  const double dt_nominal = 1.0 / params_.rate_hz;
+  const int max_in_flight = 1 + static_cast<int>(std::ceil(params_.answer_timeout * params_.rate_hz));
+  const std::uint64_t wait_budget =
+      static_cast<std::uint64_t>(std::clamp(params_.answer_wait_fraction, 0.0, 0.95) * static_cast<double>(period));
+  const int fd = fd_.load(std::memory_order_acquire);
   std::uint64_t next = NowNs();
   std::uint64_t last_good = next;
   int bad_in_row = 0;
   bool resync = false;
-  bool check_queue = false;  // Open()'s first exchange was good
+  bool check_queue = false;
+  Got fault;  // the last bad stream, for the message
   while (!stop_.load(std::memory_order_acquire)) {
     next += period;
     const std::uint64_t now = NowNs();
@@ -424,63 +429,116 @@ void HaplyDevice::IoMain() {
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
     }
     if (stop_.load(std::memory_order_acquire)) break;
+    if (exit_stop_.load(std::memory_order_acquire)) {
+      SendZeroBestEffort();
+      break;
+    }
     const std::uint64_t t0 = NowNs();
     const std::uint64_t cpu0 = params_.measure_cpu_time ? ThreadCpuNs() : 0;
     link_.TakeForce(hook_force_, &force_cmd_);
-    std::uint64_t resync_ns = 0;
+    std::uint64_t resync_ns = 0, syscall_ns = 0, hook_ns = 0, wait_ns = 0;
     if (resync) {
-      // After a bad or missing answer, let the line go quiet first: a late answer still arriving would
-      // otherwise shift every frame after it. A wait on the board, not work: measured on its own.
+      // After a bad answer, let the line go quiet first: a late answer still arriving would otherwise shift
+      // every frame after it. A wait on the board, not work: measured on its own.
       const std::uint64_t r0 = NowNs();
       Resync();
       resync_ns = NowNs() - r0;
       resync_hist_->Add(static_cast<double>(resync_ns) * 1e-9);
       resync = false;
     }
-    const Eigen::Vector2d tau = TorquesFor(force_cmd_);
+    // 1. Answers that came since the last tick (late ones included): the newest is published.
+    Got got;
     Eigen::Vector2d q;
-    double wait = 0;
-    std::uint64_t syscall_ns = 0, hook_ns = 0;
-    const Xchg x = Exchange(tau, params_.answer_timeout, check_queue, &q, &wait, &syscall_ns);
-    bool good = x.result == 0;
-    if (good) good = Publish(q, dt_nominal, &hook_ns);
-    check_queue = !good;
+    Collect(&got, &q, &syscall_ns);
+    bool published = false, undecodable = false;
+    if (!got.bad && got.err == 0 && got.frames > 0) {
+      published = Publish(q, NowNs(), &hook_ns);
+      undecodable = !published;
+    }
+    // 2. This tick's torques, unless the board is behind (too many unanswered, or unread by it).
+    bool behind = in_flight_ >= max_in_flight;
+    if (!behind && check_queue) {
+      int queued = 0;
+      const std::uint64_t tq = NowNs();
+      behind = ioctl(fd, TIOCOUTQ, &queued) == 0 && queued > static_cast<int>(2 * (2 + 8));
+      syscall_ns += NowNs() - tq;
+    }
+    bool write_failed = false;
+    int write_err = 0;
+    if (!got.bad && got.err == 0 && !undecodable && !behind) {
+      std::uint8_t out[16];
+      const std::size_t n_out = EncodeHaplyTorques(params_, TorquesFor(force_cmd_), out, sizeof out);
+      const std::uint64_t tw = NowNs();
+      if (WriteAll(out, n_out, 0.5 * static_cast<double>(period) * 1e-9)) {
+        ++in_flight_;
+      } else if (errno != EAGAIN) {
+        write_failed = true;
+        write_err = errno;
+      }
+      syscall_ns += NowNs() - tw;
+    }
+    // 3. No answer yet this tick: wait for one for part of the period.
+    const std::uint64_t wait_end = t0 + wait_budget;
+    while (!published && !undecodable && !got.bad && got.err == 0 && !write_failed && in_flight_ > 0) {
+      const std::uint64_t tp = NowNs();
+      if (tp >= wait_end) break;
+      pollfd pf{fd, POLLIN, 0};
+      const timespec left = ToTimespec(wait_end - tp);
+      const int pr = ppoll(&pf, 1, &left, nullptr);
+      wait_ns += NowNs() - tp;
+      if (pr > 0 && (pf.revents & (POLLHUP | POLLERR | POLLNVAL)) != 0 && (pf.revents & POLLIN) == 0) {
+        got.err = EIO;
+        break;
+      }
+      if (pr <= 0) continue;
+      Collect(&got, &q, &syscall_ns);
+      if (!got.bad && got.err == 0 && got.frames > 0) {
+        published = Publish(q, NowNs(), &hook_ns);
+        undecodable = !published;
+      }
+    }
     const std::uint64_t t1 = NowNs();
-    const double compute = static_cast<double>(t1 - t0 - resync_ns) * 1e-9 - wait;
-    wait_hist_->Add(wait);
+    const double compute = static_cast<double>(t1 - t0 - resync_ns - wait_ns) * 1e-9;
+    wait_hist_->Add(static_cast<double>(wait_ns) * 1e-9);
     compute_hist_->Add(compute);
     syscall_hist_->Add(static_cast<double>(syscall_ns) * 1e-9);
     hook_hist_->Add(static_cast<double>(hook_ns) * 1e-9);
     own_hist_->Add(compute - static_cast<double>(syscall_ns + hook_ns) * 1e-9);
     if (params_.measure_cpu_time) cpu_hist_->Add(static_cast<double>(ThreadCpuNs() - cpu0) * 1e-9);
     frames_.fetch_add(1, std::memory_order_acq_rel);
-    if (x.result == 3) {
+    if (got.err != 0 || write_failed) {
+      const int e = got.err != 0 ? got.err : write_err;
       SendZeroBestEffort();
-      if (x.err == EPROTO) {
+      if (e == EPROTO) {
         Fail(DeviceError::kStalled, "the board stopped reading in the middle of a torque packet", 0);
       } else {
-        Fail(DeviceError::kUnplugged, x.err == 0 ? "end of file on the port" : "the port failed", x.err);
+        Fail(DeviceError::kUnplugged, e == -1 ? "end of file on the port" : "the port failed", e == -1 ? 0 : e);
       }
       break;
     }
-    if (good) {
+    if (published) {
+      good_total_.fetch_add(1, std::memory_order_acq_rel);
       bad_in_row = 0;
       last_good = t1;
+      check_queue = false;
       continue;
     }
-    resync = true;
-    if (x.result == 2) {
-      missed_total_.fetch_add(1, std::memory_order_acq_rel);
-    } else {
+    check_queue = true;
+    if (got.bad || undecodable) {
+      resync = true;
+      if (got.bad) fault = got;
       bad_frames_total_.fetch_add(1, std::memory_order_acq_rel);
       if (++bad_in_row >= params_.max_bad_frames) {
         char what[96];
         std::snprintf(what, sizeof what, "%d answers in a row that do not decode (the last: %zu bytes led by 0x%02x)",
-                      bad_in_row, x.bytes, x.first);
+                      bad_in_row, fault.bytes, fault.first);
         SendZeroBestEffort();
         Fail(DeviceError::kGarbage, what, 0);
         break;
       }
+    } else {
+      missed_total_.fetch_add(1, std::memory_order_acq_rel);  // no fresh answer this tick: not an error
+      if (behind && in_flight_ >= max_in_flight) resync = true;  // answers lost: count them again from zero
     }
     if (static_cast<double>(t1 - last_good) * 1e-9 > params_.stall_timeout) {
       char what[96];
@@ -490,47 +548,46 @@ void HaplyDevice::IoMain() {
       break;
     }
   }
+  io_done_.store(true, std::memory_order_release);
 }
 
-bool HaplyDevice::Open() {
-  if (fd_.load(std::memory_order_acquire) >= 0 && error() == DeviceError::kNone) return true;
-  Close();
-  if (!ValidPorts(params_)) {
-    Fail(DeviceError::kPortFailed, "motor ports must be 1 and 2", 0);
-    return false;
+std::size_t HaplyDevice::Probe(std::uint8_t* out, std::size_t cap, int* err) {
+  const int fd = fd_.load(std::memory_order_acquire);
+  *err = 0;
+  std::uint8_t pkt[16];
+  const std::size_t n = EncodeHaplyTorques(params_, Eigen::Vector2d::Zero(), pkt, sizeof pkt);
+  if (!WriteAll(pkt, n, 0.05)) {
+    *err = errno == EAGAIN ? 0 : errno;
+    return 0;
   }
-  const int fd = ::open(params_.port.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) {
-    Fail(DeviceError::kPortFailed, "cannot open", errno);
-    return false;
+  // The answer comes whole: 9 bytes from a set-up board, 1 before a set-up. Listen until 9 bytes, or until
+  // a quiet gap after the first byte, or the probe's time-out.
+  const std::uint64_t end = NowNs() + static_cast<std::uint64_t>(kProbeTimeout * 1e9);
+  const std::uint64_t gap = static_cast<std::uint64_t>(params_.setup_listen * 1e9);
+  std::size_t got = 0;
+  std::uint64_t last = 0;
+  for (std::uint64_t now = NowNs(); now < end && got < cap; now = NowNs()) {
+    if (got >= kAnswerBytes && out[0] == params_.device_id) break;
+    std::uint64_t until = end;
+    if (got > 0) until = std::min(end, last + gap);
+    if (now >= until) break;
+    pollfd p{fd, POLLIN, 0};
+    const timespec ts = ToTimespec(until - now);
+    if (ppoll(&p, 1, &ts, nullptr) <= 0) continue;
+    const ssize_t r = ::read(fd, out + got, cap - got);
+    if (r > 0) {
+      got += static_cast<std::size_t>(r);
+      last = NowNs();
+    } else if (r == 0 || (errno != EAGAIN && errno != EINTR)) {
+      *err = r == 0 ? -1 : errno;
+      return got;
+    }
   }
-  termios tio{};
-  if (!isatty(fd) || tcgetattr(fd, &tio) != 0) {
-    ::close(fd);
-    Fail(DeviceError::kPortFailed, "not a serial port", ENOTTY);
-    return false;
-  }
-  // Raw 8N1, no flow control, reads return what is there. USB CDC ignores the baud; 115200 is nominal.
-  cfmakeraw(&tio);
-  tio.c_cflag |= CLOCAL | CREAD;
-  tio.c_cflag &= ~static_cast<tcflag_t>(CRTSCTS | CSTOPB | PARENB);
-  tio.c_cc[VMIN] = 1;
-  tio.c_cc[VTIME] = 0;
-  cfsetispeed(&tio, B115200);
-  cfsetospeed(&tio, B115200);
-  if (tcsetattr(fd, TCSANOW, &tio) != 0) {
-    const int e = errno;
-    ::close(fd);
-    Fail(DeviceError::kPortFailed, "cannot set the port raw", e);
-    return false;
-  }
-  tcflush(fd, TCIOFLUSH);
-  fd_.store(fd, std::memory_order_release);
-  error_.store(DeviceError::kNone, std::memory_order_release);  // so that TorquesFor and Exchange work
-  have_pose_ = false;
-  have_prev_ = false;
-  v_filtered_D_.setZero();
+  return got;
+}
 
+bool HaplyDevice::SetUpBoard() {
+  const int fd = fd_.load(std::memory_order_acquire);
   std::uint8_t buf[64];
   std::size_t n = EncodeHaplyReset(params_.device_id, buf, sizeof buf);
   bool ok = WriteAll(buf, n, 0.05);
@@ -572,39 +629,114 @@ bool HaplyDevice::Open() {
     Fail(DeviceError::kWrongFirmware, what, 0);
     return false;
   }
-  // The board reads the reset and the set-up first (the exchange below refuses to queue behind them).
+  // The board reads the reset and the set-up first.
   const std::uint64_t drain_end = NowNs() + static_cast<std::uint64_t>(kProbeTimeout * 1e9);
   for (int queued = 1; NowNs() < drain_end && ioctl(fd, TIOCOUTQ, &queued) == 0 && queued > 0;) {
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
-  // One zero-torque exchange: the answer must be one 9-byte angle frame led by the id.
+  return true;
+}
+
+bool HaplyDevice::Open() {
+  if (fd_.load(std::memory_order_acquire) >= 0 && error() == DeviceError::kNone) return true;
+  Close();
+  if (!ValidPorts(params_)) {
+    Fail(DeviceError::kPortFailed, "motor ports must be 1 and 2", 0);
+    return false;
+  }
+  if (params_.device_id == 0) {
+    Fail(DeviceError::kPortFailed,
+         "device id 0 cannot be used: the V0.3 firmware gives every unused pin and sensor the id 0, so it would "
+         "answer 29 bytes (5 sensors and 2 encoders) instead of 9; use 1 to 255",
+         0);
+    return false;
+  }
+  const int fd = ::open(params_.port.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    Fail(DeviceError::kPortFailed, "cannot open", errno);
+    return false;
+  }
+  termios tio{};
+  if (!isatty(fd) || tcgetattr(fd, &tio) != 0) {
+    ::close(fd);
+    Fail(DeviceError::kPortFailed, "not a serial port", ENOTTY);
+    return false;
+  }
+  // Raw 8N1, no flow control, reads return what is there. USB CDC ignores the baud; 115200 is nominal.
+  cfmakeraw(&tio);
+  tio.c_cflag |= CLOCAL | CREAD;
+  tio.c_cflag &= ~static_cast<tcflag_t>(CRTSCTS | CSTOPB | PARENB);
+  tio.c_cc[VMIN] = 1;
+  tio.c_cc[VTIME] = 0;
+  cfsetispeed(&tio, B115200);
+  cfsetospeed(&tio, B115200);
+  if (tcsetattr(fd, TCSANOW, &tio) != 0) {
+    const int e = errno;
+    ::close(fd);
+    Fail(DeviceError::kPortFailed, "cannot set the port raw", e);
+    return false;
+  }
+  tcflush(fd, TCIOFLUSH);
+  fd_.store(fd, std::memory_order_release);
+  error_.store(DeviceError::kNone, std::memory_order_release);  // so that TorquesFor works
+  exit_stop_.store(false, std::memory_order_release);
+  have_pose_ = false;
+  have_prev_ = false;
+  ring_n_ = 0;
+  rx_len_ = 0;
+  in_flight_ = 0;
+  v_filtered_D_.setZero();
+
+  // Zero torque first: it stops whatever torque an earlier session left on a set-up board (the firmware
+  // holds it), and the answer tells whether the board is set up (9 bytes led by the id: its encoder counts
+  // are right and are kept) or not (1 byte).
+  std::uint8_t ans[64];
+  int err = 0;
+  std::size_t got = Probe(ans, sizeof ans, &err);
+  bool set_up_now = false;
+  if (err == 0 && got == 1 && ans[0] == params_.device_id) {
+    if (params_.setup == HaplySetup::kAskToPark && !park_asked_) {
+      park_asked_ = true;
+      Close();
+      Fail(DeviceError::kNotSetUp,
+           "the board is not set up (just powered or reset): park the handle at rest, both links against their "
+           "stops, then reconnect; the set-up counts the encoders from where the handle is then",
+           0);
+      return false;
+    }
+    if (!SetUpBoard()) return false;
+    set_up_now = true;
+    got = Probe(ans, sizeof ans, &err);
+  }
   Eigen::Vector2d q;
-  double wait = 0;
-  std::uint64_t syscall_ns = 0, hook_ns = 0;
-  const Xchg x = Exchange(Eigen::Vector2d::Zero(), kProbeTimeout, true, &q, &wait, &syscall_ns);
-  if (x.result != 0 || !Publish(q, 0.0, &hook_ns)) {
-    char what[160];
+  std::uint64_t hook_ns = 0;
+  if (err != 0 || got != kAnswerBytes || !DecodeHaplyAngles(params_, ans, got, &q) ||
+      !Publish(q, NowNs(), &hook_ns)) {
+    char what[192];
     DeviceError e = DeviceError::kWrongFirmware;
-    if (x.result == 3) {
+    if (err != 0) {
       e = DeviceError::kUnplugged;
       std::snprintf(what, sizeof what, "the port failed at the first exchange");
-    } else if (x.result == 2 && x.bytes == 0) {
+    } else if (got == 0) {
       e = DeviceError::kStalled;
       std::snprintf(what, sizeof what, "no answer to the first torque packet within %.0f ms", kProbeTimeout * 1e3);
     } else {
       std::snprintf(what, sizeof what,
-                    "the first answer was %zu bytes led by 0x%02x, expected %zu led by the id %u: another firmware",
-                    x.bytes, x.first, kAnswerBytes, params_.device_id);
+                    "the first answer was %zu bytes led by 0x%02x, expected %zu led by the id %u (or 1 before a "
+                    "set-up): another firmware",
+                    got, ans[0], kAnswerBytes, params_.device_id);
     }
     SendZeroBestEffort();
     Close();
-    Fail(e, what, x.result == 3 ? x.err : 0);
+    Fail(e, what, err > 0 ? err : 0);
     return false;
   }
+  park_asked_ = false;
   info_ = HaplyNominalInfo(params_);
   {
     std::lock_guard<std::mutex> lock(MessageMutex());
-    std::snprintf(message_, sizeof(message_), "%s: open, board id %u", params_.port.c_str(), params_.device_id);
+    std::snprintf(message_, sizeof(message_), "%s: open, board id %u, %s", params_.port.c_str(), params_.device_id,
+                  set_up_now ? "set up now (the handle at rest)" : "set up before (its encoder counts kept)");
   }
   // Servo side from rest: nothing from a session before.
   link_.Reset();
@@ -615,6 +747,7 @@ bool HaplyDevice::Open() {
   force_cmd_.setZero();
   hook_force_ = false;
   frames_.store(0, std::memory_order_release);
+  good_total_.store(0, std::memory_order_release);
   wait_hist_->Clear();
   compute_hist_->Clear();
   cpu_hist_->Clear();
@@ -623,11 +756,30 @@ bool HaplyDevice::Open() {
   own_hist_->Clear();
   resync_hist_->Clear();
   stop_.store(false, std::memory_order_release);
+  io_done_.store(false, std::memory_order_release);
+  exit_slot_ = RegisterForceStop([](void* self) { static_cast<HaplyDevice*>(self)->StopForExit(); }, this);
   io_ = std::thread([this] { IoMain(); });
   return true;
 }
 
+void HaplyDevice::StopForExit() {
+  if (fd_.load(std::memory_order_acquire) < 0) return;
+  exit_stop_.store(true, std::memory_order_release);
+  // The I/O thread sends zero at its next tick and stops; if it does not within a few periods (held up),
+  // zero from here as well (the board applies the last packet it reads).
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
+  while (!io_done_.load(std::memory_order_acquire) && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  SendZeroBestEffort();
+  error_.store(DeviceError::kNotOpen, std::memory_order_release);
+}
+
 void HaplyDevice::Close() {
+  if (exit_slot_ >= 0) {
+    UnregisterForceStop(exit_slot_);
+    exit_slot_ = -1;
+  }
   link_.DropHook();
   stop_.store(true, std::memory_order_release);
   if (io_.joinable()) io_.join();

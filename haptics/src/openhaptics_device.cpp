@@ -4,12 +4,14 @@
 #include <time.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <numbers>
 #include <thread>
 
+#include "kinhaptics/haptics/exit_guard.h"
 #include "kinhaptics/haptics/safety.h"
 
 namespace kinhaptics::haptics {
@@ -218,6 +220,10 @@ bool OpenHapticsDevice::InitDevice() {
     return false;
   }
   error_.store(DeviceError::kNone, std::memory_order_release);
+  exit_stop_.store(false, std::memory_order_release);
+  if (exit_slot_ < 0) {
+    exit_slot_ = RegisterForceStop([](void* self) { static_cast<OpenHapticsDevice*>(self)->StopForExit(); }, this);
+  }
   schedule_ = api_->hdScheduleAsynchronous(&OpenHapticsDevice::Callback, this, hd::kMaxSchedulerPriority);
   api_->hdStartScheduler();
   scheduler_running_ = true;
@@ -231,7 +237,21 @@ bool OpenHapticsDevice::InitDevice() {
   return true;
 }
 
+void OpenHapticsDevice::StopForExit() {
+  exit_stop_.store(true, std::memory_order_release);
+  // Two frames of the scheduler: the zero force has been set (or the scheduler does not run).
+  const std::uint64_t f0 = frames_.load(std::memory_order_acquire);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(20);
+  while (frames_.load(std::memory_order_acquire) < f0 + 2 && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+}
+
 void OpenHapticsDevice::Close() {
+  if (exit_slot_ >= 0) {
+    UnregisterForceStop(exit_slot_);
+    exit_slot_ = -1;
+  }
   link_.DropHook();
   if (api_ != nullptr) {
     // The callback sends zero from here on.
@@ -296,7 +316,8 @@ HDCallbackCode OpenHapticsDevice::Frame() {
       error_.load(std::memory_order_acquire) == DeviceError::kNone && p.allFinite() && link_.RunHook(s);
   link_.TakeForce(hooked, &force_cmd_);
   Eigen::Vector3d f = force_cmd_;
-  const bool cut = error_.load(std::memory_order_acquire) != DeviceError::kNone || !f.allFinite();
+  const bool cut = error_.load(std::memory_order_acquire) != DeviceError::kNone || !f.allFinite() ||
+                   exit_stop_.load(std::memory_order_acquire);
   if (cut) f.setZero();  // a fault or a non-finite force: zero at once (safety first)
   const double n = f.norm();
   if (n > info_.max_peak_force) f *= info_.max_peak_force / n;

@@ -35,6 +35,7 @@ enum class DeviceError : std::uint8_t {
   kGarbage,           ///< a serial device sent frames that do not decode, many in a row (Haply)
   kStalled,           ///< a serial device stopped answering (Haply)
   kWrongFirmware,     ///< a serial device answers as another firmware version than the supported one (Haply)
+  kNotSetUp,          ///< a serial device needs its set-up, which needs the handle parked at rest first (Haply)
 };
 std::string_view ToString(DeviceError e);
 

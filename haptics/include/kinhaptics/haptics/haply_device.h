@@ -1,8 +1,8 @@
 #pragma once
 /// The Haply 2DIY pantograph over its USB serial port, speaking the hAPI's board protocol as the Haply M0
-/// board firmware V0.3.0 (December 2018) reads it and the hAPI's Python port (HaplyHAPI 1.0.1) and Java
-/// hAPI write it. Every packet is a type byte, then the device id, then bytes, then IEEE-754 single floats,
-/// least significant byte first:
+/// board firmware V0.3.0 (Haply_M0_Firmware_V0_3.ino / .h in HaplyHaptics/Haply-Arduino-Firmware-Versions,
+/// December 2018) reads it and the hAPI's Python port (HaplyHAPI 1.0.1) and Java hAPI write it. Every packet
+/// is a type byte, then the device id, then bytes, then IEEE-754 single floats, least significant byte first:
 ///   reset      host -> board  [0][id]                                     (no answer)
 ///   set-up     host -> board  [1][id][motor ports][motor directions...][encoder ports][encoder
 ///                             directions...][0 sensors][0 PWM pins][offset deg, resolution counts/turn per
@@ -12,12 +12,26 @@
 /// "ports" bytes: bit k set when port k + 1 is used. The protocol has no version query: the version is told
 /// by the answers' shape (a board that answers the set-up, or answers torques with anything but one
 /// 1 + 4 n byte frame led by the id, runs another firmware).
-/// Threads: an I/O thread of its own exchanges one torque packet for one angle frame per period (absolute
-/// deadlines on CLOCK_MONOTONIC); the servo thread reads states and writes forces through lock-free triple
-/// buffers, or runs inside the I/O thread between the angles and the next torques (SetFrameHook).
-/// Safety of its own: a non-finite torque is never sent, the torques are scaled together to the motors' peak
-/// torque, and after any fault (unplugged: EIO or EOF; garbage frames in a row; no answer; another
-/// firmware) the device sends zero torque when the port still takes it, stops, and reports the fault.
+/// What the V0.3 firmware does and the driver therefore respects:
+/// - It clamps each motor on its own at MAX_TORQUE = 0.123 N*m (which would turn the force): the driver
+///   scales both torques together to that limit before it sends, so the board applies what was computed.
+/// - A set-up writes each encoder's count as its offset wherever the handle is, and the counts survive a
+///   reset and a reconnect: Open() first sends zero torque, and a 9-byte answer led by the id means the
+///   board is set up, so it is left as it is. Only a board that answers 1 byte (just powered, or reset) is
+///   set up; with HaplySetup::kAskToPark the first such Open() fails (kNotSetUp) asking for the handle to be
+///   parked at rest, and the next one sets it up.
+/// - It answers whole encoder counts (360 / (resolution / 2) = 0.1475 deg for 4880 counts per turn): the
+///   velocity is estimated over the longest recent window that a straight line fits within one count.
+/// - It holds the last torque for ever (no watchdog; a reset does not zero it): every fault, Close() and a
+///   SIGINT / SIGTERM (exit_guard.h) end in zero torque written.
+/// - Id 0 owns every unused pin and sensor: a board asked with id 0 answers 29 bytes; refused.
+/// Threads: an I/O thread of its own sends one torque packet per period (absolute deadlines on
+/// CLOCK_MONOTONIC) and reads the answers as a stream: an answer that comes a tick or more late (USB latency)
+/// is used when it comes, up to answer_timeout after its packet; the servo thread reads states and writes
+/// forces through lock-free triple buffers, or runs inside the I/O thread right after the angles arrive
+/// (SetFrameHook). Safety of its own: a non-finite torque is never sent, and after any fault (unplugged:
+/// EIO or EOF; garbage frames in a row; no answer; another firmware) the device sends zero torque when the
+/// port still takes it, stops, and reports the fault.
 
 #include <Eigen/Core>
 #include <atomic>
@@ -37,6 +51,14 @@ namespace kinhaptics::haptics {
 /// hAPI direction codes.
 inline constexpr std::uint8_t kHaplyCw = 0;
 inline constexpr std::uint8_t kHaplyCcw = 1;
+/// The V0.3 firmware's torque limit per motor (MAX_TORQUE in Haply_M0_Firmware_V0_3.h) [N*m].
+inline constexpr double kHaplyMaxTorqueV03 = 0.123;
+
+/// What Open() does with a board that has not been set up since it was powered (or was reset).
+enum class HaplySetup : std::uint8_t {
+  kAskToPark,     ///< the first such Open() fails with kNotSetUp and asks for the handle at rest; the next sets up
+  kHandleParked,  ///< set it up at once: the caller knows the handle is parked at rest
+};
 
 struct HaplyParams {
   std::string port;                 ///< serial device path, e.g. /dev/ttyACM0
@@ -50,17 +72,26 @@ struct HaplyParams {
   double encoder_resolution[2] = {4880.0, 4880.0};  ///< counts per turn [-]
   std::uint8_t encoder_direction[2] = {kHaplyCcw, kHaplyCcw};
   std::uint8_t motor_direction[2] = {kHaplyCcw, kHaplyCcw};
-  double torque_peak = 0.156;       ///< per motor: the firmware's MAX_TORQUE clamp [N*m]
-  double torque_continuous = 0.123; ///< per motor: assumed (the firmware's earlier MAX_TORQUE) [N*m]
+  /// Per motor: the firmware's MAX_TORQUE clamp, which the driver applies first (both motors scaled together)
+  /// [N*m]. More than the firmware's own limit is never sent.
+  double torque_peak = kHaplyMaxTorqueV03;
+  /// Per motor, indefinitely: the firmware holds any torque up to MAX_TORQUE with no time limit; the motors'
+  /// thermal rating is not published (assumed not lower) [N*m].
+  double torque_continuous = kHaplyMaxTorqueV03;
+  HaplySetup setup = HaplySetup::kAskToPark;
   double max_stiffness = 500.0;     ///< stable rendering stiffness at 1 kHz: assumed (no published figure) [N/m]
   double rate_hz = 1000.0;          ///< exchanges per second [Hz]
-  double answer_timeout = 0.004;    ///< wait for one answer before it counts as missed [s]
+  /// An answer is used up to this long after its packet (USB latency); more packets than this covers are never
+  /// outstanding [s]. After a bad answer the line is drained until quiet for half of it.
+  double answer_timeout = 0.008;
+  double answer_wait_fraction = 0.75;  ///< within a tick, wait for an answer up to this part of the period [-]
   /// No good answer for this long: the board stalled [s]. Longer than a busy desktop's scheduling gaps (a GUI
   /// rendering in software on two shared cores starved the I/O thread for over 50 ms).
   double stall_timeout = 0.2;
   int max_bad_frames = 8;           ///< garbage frames in a row before the link counts as broken [-]
   double setup_listen = 0.02;       ///< after the set-up, bytes arriving within this tell another firmware [s]
-  double velocity_cutoff_hz = 40.0; ///< low-pass cutoff of the finite-difference velocity [Hz]
+  double velocity_cutoff_hz = 40.0; ///< low-pass cutoff after the windowed velocity estimate [Hz]
+  int velocity_window = 24;         ///< most samples the velocity's line fit spans (2..32) [-]
   bool measure_cpu_time = false;    ///< also keep each exchange's thread CPU time (exchange_cpu(); benches)
   int stale_reads = 200;            ///< servo Read() calls without a new frame before kStalled [-]
 };
@@ -102,10 +133,11 @@ class HaplyDevice final : public Device {
   HaplyDevice(const HaplyDevice&) = delete;
   HaplyDevice& operator=(const HaplyDevice&) = delete;
 
-  /// Opens the port (termios raw, 8N1, no flow control), resets and sets the board up, checks that the
-  /// firmware answers as the supported one, and starts the I/O thread; false with error() and message() set.
+  /// Opens the port (termios raw, 8N1, no flow control), probes the board with zero torque, sets it up only
+  /// when it is not (see HaplySetup), checks that the firmware answers as the supported one, and starts the
+  /// I/O thread; false with error() and message() set.
   bool Open() override;
-  /// Zero torque, stops the I/O thread, closes the port. Safe to call twice.
+  /// Zero torque, stops the I/O thread, closes the port; the board stays set up. Safe to call twice.
   void Close() override;
   /// A kind of its own; the servo loop runs it in its force-device slot (the stylus's): see the README.
   DeviceKind kind() const override { return DeviceKind::kHaply; }
@@ -122,18 +154,23 @@ class HaplyDevice final : public Device {
   std::string message() const;
   /// True while the port is open.
   bool port_open() const { return fd_.load(std::memory_order_acquire) >= 0; }
-  /// Exchanges done, and answers that were garbage or missing (I/O thread counters).
+  /// Exchanges done (ticks), states published from a fresh answer, and answers that were garbage or missing
+  /// (ticks without a fresh answer) (I/O thread counters).
   std::uint64_t frames() const { return frames_.load(std::memory_order_acquire); }
+  std::uint64_t good_frames() const { return good_total_.load(std::memory_order_acquire); }
+  /// Zero torque now and from here on, the I/O thread stopped (the process is about to end): for the exit
+  /// guard, from any thread; the device reports kNotOpen afterwards.
+  void StopForExit();
   std::uint64_t bad_frames() const { return bad_frames_total_.load(std::memory_order_acquire); }
   std::uint64_t missed_answers() const { return missed_total_.load(std::memory_order_acquire); }
-  /// Time from the end of the torque write to the complete answer, per exchange [s]: the I/O thread adds to
-  /// the histogram; read it after Close() (or while stopped).
+  /// The time the I/O thread waits for an answer within a tick, per exchange (0 when one was already there)
+  /// [s]: the I/O thread adds to the histogram; read it after Close() (or while stopped).
   const DurationHistogram& answer_wait() const;
   /// Compute time of the I/O thread per exchange, excluding the wait for the answer and any resync_wait [s]
   /// (same rule).
   const DurationHistogram& exchange_compute() const;
-  /// Of exchange_compute: the serial syscalls outside the answer wait (the stale-input read, the queue check
-  /// when one is due, the torque packet's write): the kernel's part [s] (same rule).
+  /// Of exchange_compute: the serial syscalls outside the answer wait (the reads, the queue check when one is
+  /// due, the torque packet's write): the kernel's part [s] (same rule).
   const DurationHistogram& exchange_syscalls() const;
   /// Of exchange_compute: the frame hook (the servo tick run inside the exchange) [s] (same rule).
   const DurationHistogram& exchange_hook() const;
@@ -152,21 +189,24 @@ class HaplyDevice final : public Device {
  private:
   void IoMain();
   void Resync();  // drains the input until it has been quiet for half an answer time-out
-  struct Xchg {
-    int result = 0;             // 0 a good answer, 1 a bad one, 2 none in time, 3 the port failed
-    int err = 0;                // errno when the port failed (0: end of file)
-    std::size_t bytes = 0;      // bytes received (stale ones included)
-    std::uint8_t first = 0;     // the first of them
+  struct Got {
+    int frames = 0;           // complete, well-formed frames taken
+    bool bad = false;         // the stream held bytes that are not frames (or an answer nobody asked for)
+    int err = 0;              // the port failed: errno, -1 for end of file
+    std::size_t bytes = 0;    // of the bad stream: its length
+    std::uint8_t first = 0;   // and its first byte
   };
-  // check_queue: ask the kernel how much of ours the board has not read yet (needed only when the last
-  // exchange had no good answer: a good answer means the board read every packet before it).
-  Xchg Exchange(const Eigen::Vector2d& tau, double timeout_s, bool check_queue, Eigen::Vector2d* q,
-                double* wait_s, std::uint64_t* syscall_ns);
+  // Reads what the port holds (no wait) and takes the complete frames out of rx_ (*q the newest).
+  void Collect(Got* g, Eigen::Vector2d* q, std::uint64_t* syscall_ns);
+  // Open()'s probe: writes zero torque and collects the answer (until 9 bytes or a quiet gap).
+  std::size_t Probe(std::uint8_t* out, std::size_t cap, int* err);
+  bool SetUpBoard();  // reset + set-up, listening for another firmware's answer; false with the fault set
   void Fail(DeviceError e, const char* what, int err);
   void SendZeroBestEffort();
   Eigen::Vector2d TorquesFor(const Eigen::Vector3d& f_D) const;
   bool WriteAll(const std::uint8_t* buf, std::size_t n, double timeout_s);
-  bool Publish(const Eigen::Vector2d& q, double dt, std::uint64_t* hook_ns);  // false: the links cannot take q
+  bool Publish(const Eigen::Vector2d& q, std::uint64_t t_ns, std::uint64_t* hook_ns);  // false: links cannot take q
+  Eigen::Vector2d JointVelocity(const Eigen::Vector2d& q, std::uint64_t t_ns);
 
   HaplyParams params_;
   mechanisms::FiveBar fb_;
@@ -179,6 +219,11 @@ class HaplyDevice final : public Device {
   std::atomic<std::uint64_t> frames_{0};
   std::atomic<std::uint64_t> bad_frames_total_{0};
   std::atomic<std::uint64_t> missed_total_{0};
+  std::atomic<std::uint64_t> good_total_{0};
+  std::atomic<bool> exit_stop_{false};   // StopForExit(): zero torque from here on
+  std::atomic<bool> io_done_{true};      // the I/O thread has stopped writing
+  int exit_slot_ = -1;                   // the exit guard's slot (Open() to Close())
+  bool park_asked_ = false;              // kAskToPark: the request was made; the next Open() sets up
   FrameLink link_;  // states out, forces in, the frame hook
   std::unique_ptr<DurationHistogram> wait_hist_;
   std::unique_ptr<DurationHistogram> compute_hist_;
@@ -191,10 +236,16 @@ class HaplyDevice final : public Device {
   PantographPose pose_;
   bool have_pose_ = false;
   bool have_prev_ = false;
-  Eigen::Vector2d p_prev_D_ = Eigen::Vector2d::Zero();
+  std::uint64_t t_prev_ns_ = 0;
   Eigen::Vector2d v_filtered_D_ = Eigen::Vector2d::Zero();
+  static constexpr int kVelRing = 32;
+  Eigen::Vector2d q_ring_[kVelRing];     // recent angles and their times, for the velocity's line fit
+  std::uint64_t t_ring_[kVelRing] = {};
+  int ring_n_ = 0, ring_head_ = 0;
+  std::size_t rx_len_ = 0;               // bytes of rx_ not yet taken (a partial frame)
+  int in_flight_ = 0;                    // packets written whose answer has not come
   Eigen::Vector3d force_cmd_ = Eigen::Vector3d::Zero();
-  std::uint8_t rx_[64] = {};
+  std::uint8_t rx_[512] = {};
   bool hook_force_ = false;  // the last frame's hook wrote the force for the next exchange
   // Servo-thread state.
   DeviceState last_state_;

@@ -83,6 +83,8 @@ class OpenHapticsDevice final : public Device {
   HDerror last_hd_error() const { return hd_error_.load(std::memory_order_acquire); }
   /// Number of HD frames the callback has run.
   std::uint64_t frames() const { return frames_.load(std::memory_order_acquire); }
+  /// Forces off from here on (the process is about to end): for the exit guard, from any thread.
+  void StopForExit();
 
  private:
   struct Api;
@@ -105,6 +107,8 @@ class OpenHapticsDevice final : public Device {
   std::atomic<HDerror> hd_error_{0};
   std::atomic<std::uint64_t> frames_{0};
   std::atomic<bool> forces_paused_{false};
+  std::atomic<bool> exit_stop_{false};  // StopForExit(): the callback sends zero from here on
+  int exit_slot_ = -1;                  // the exit guard's slot (Open() to Close())
   std::atomic<std::uint64_t> force_pauses_{0};
   int frames_since_force_error_ = 0;  // HD thread
   Eigen::Vector3d last_sent_ = Eigen::Vector3d::Zero();  // HD thread: the force sent in the previous frame [N]
