@@ -16,6 +16,7 @@
 
 #include "kinhaptics/gui/gui.h"
 #include "kinhaptics/cli/cli.h"
+#include "kinhaptics/haptics/exit_guard.h"
 #include "kinhaptics/scenes/runner.h"
 #include "src/app.h"
 #include "src/gl_renderer.h"
@@ -105,8 +106,10 @@ int RunGui(const cli::GuiOptions& options) {
     if (!script.empty()) app.SetScript(std::move(script));
     int frames_after_script = 0;
 
-    // Main loop
-    while (exit_code == cli::kExitOk && !glfwWindowShouldClose(window)) {
+    // Main loop. SIGINT / SIGTERM: the devices are zeroed at once (exit_guard.h); the loop then ends and the
+    // app closes them, within the guard's grace time.
+    haptics::InstallStopSignals(3.0);
+    while (exit_code == cli::kExitOk && !glfwWindowShouldClose(window) && haptics::StopSignal() == 0) {
       glfwPollEvents();
 
       // Start the Dear ImGui frame
@@ -147,6 +150,7 @@ int RunGui(const cli::GuiOptions& options) {
 
   glfwDestroyWindow(window);
   glfwTerminate();
+  if (const int sig = haptics::StopSignal(); sig != 0) return 128 + sig;
   return exit_code;
 }
 

@@ -159,13 +159,14 @@ bool PinTo(int cpu) {
 // of this process, and when the scheduler puts it on the I/O thread's CPU, the write that wakes it runs the
 // board's work inside the write (see haptics_pty_cost_bench). Pinned, the exchange pays only for its own side.
 enum class Pin { kNone, kApart, kTogether };
-void ReportHaply(double seconds, Pin pin) {
+void ReportHaply(double seconds, Pin pin, double latency = 0.0) {
   if (pin != Pin::kNone && !PinTo(pin == Pin::kApart ? 0 : 1)) {
     std::printf("haply: cannot pin the board's thread\n");
     PinTo(-1);
     return;
   }
   kh::testing::FakeHaplyConfig bc;
+  bc.latency = latency;  // answers this late at the host (USB), the board keeping up
   for (int i = 0; i <= 4 * static_cast<int>(seconds); ++i) {
     // 6 mm of the handle = 3 cm of the scene at the fitted scale 5: the scripted bench's square.
     const Eigen::Vector2d corners[4] = {{0.016, 0.087}, {0.022, 0.087}, {0.022, 0.093}, {0.016, 0.093}};
@@ -199,8 +200,13 @@ void ReportHaply(double seconds, Pin pin) {
   c.scheduler_stall_timeout = 2.0;
   kh::haptics::ServoLoop loop(c, kh::haptics::ServoDevices{&mouse, nullptr, &dev});
   loop.Start(kh::haptics::LoopClock::kDeviceScheduler);
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::uint64_t good0 = dev.good_frames(), ticks0 = dev.frames();
+  const auto end = t0 + std::chrono::duration<double>(seconds);
   while (std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double good_rate = static_cast<double>(dev.good_frames() - good0) / took;
+  const double tick_rate = static_cast<double>(dev.frames() - ticks0) / took;
   loop.Stop();
   const kh::haptics::Snapshot& s = loop.last();
   dev.Close();  // the histograms are read with the I/O thread stopped
@@ -209,16 +215,19 @@ void ReportHaply(double seconds, Pin pin) {
                 static_cast<unsigned long long>(h.count()), h.Percentile(0.5) * 1e6, h.Percentile(0.99) * 1e6,
                 h.Percentile(0.999) * 1e6, h.max() * 1e6);
   };
-  std::printf("Haply (stand-in board on a pty, %.0f s, servo tick inside the I/O thread, %s, 1 us bins):\n", seconds,
+  std::printf("Haply (stand-in board on a pty, %.0f s, answers %.1f ms late, servo tick inside the I/O thread, %s, "
+              "1 us bins):\n",
+              seconds, latency * 1e3,
               pin == Pin::kApart      ? "board on CPU 0, device on CPU 1"
               : pin == Pin::kTogether ? "board and device on CPU 1"
                                       : "threads where the scheduler puts them");
+  std::printf("%-44s %.0f good frames/s of %.0f ticks/s\n", "fresh answers published", good_rate, tick_rate);
   line("exchange without the answer wait (tick incl.)", dev.exchange_compute());
   line("same, I/O thread CPU time (cpu)", dev.exchange_cpu());
   line("  of it: serial syscalls (kernel, pty)", dev.exchange_syscalls());
   line("  of it: the servo tick (frame hook)", dev.exchange_hook());
   line("  of it: the driver's own work", dev.exchange_own());
-  line("wait for the board's answer", dev.answer_wait());
+  line("wait for the board's answer (apart)", dev.answer_wait());
   line("listening for quiet after a bad exchange", dev.resync_wait());
   std::printf("%-44s ticks %llu  tick_time median %.1f us  p99.9 %.1f us  device %s  bad %llu  missed %llu\n",
               "servo loop", static_cast<unsigned long long>(s.stats.ticks), s.stats.tick_time.p50 * 1e6,
@@ -261,6 +270,17 @@ int main(int argc, char** argv) {
     TicksOnly(rig, std::max(1, std::atoi(only)));
     return 0;
   }
+  if (const char* only = std::getenv("KINHAPTICS_BENCH_HAPLY_ONLY")) {
+    // Only the Haply's part: the exchange's own work, its syscalls and the answer wait, at 0, 1 and 6 ms of
+    // USB latency.
+    const double s = std::max(1.0, std::atof(only));
+    ReportHaply(s, Pin::kNone, 0.0);
+    ReportHaply(s, Pin::kApart, 0.0);
+    ReportHaply(s, Pin::kNone, 0.001);
+    ReportHaply(s, Pin::kNone, 0.006);
+    PinTo(-1);
+    return 0;
+  }
   int ticks = 100000;
   if (argc > 1 && argv[1][0] != '-') {
     ticks = std::max(1000, std::atoi(argv[1]));
@@ -287,6 +307,8 @@ int main(int argc, char** argv) {
   ReportHaply(haply_seconds, Pin::kApart);
   ReportHaply(haply_seconds, Pin::kTogether);
   PinTo(-1);
+  ReportHaply(haply_seconds, Pin::kNone, 0.001);
+  ReportHaply(haply_seconds, Pin::kNone, 0.006);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -8,6 +8,7 @@
 #include <variant>
 
 #include "cli_verbs.h"
+#include "kinhaptics/haptics/exit_guard.h"
 #include "kinhaptics/scenes/scene.h"
 
 namespace kinhaptics::cli {
@@ -65,6 +66,8 @@ void AddGuiVerb(CLI::App& app, VerbRun& run, GuiEntry gui) {
 }
 
 int RunCli(int argc, char** argv, GuiEntry gui) {
+  // SIGINT / SIGTERM: zero force to every open device before the process ends (a board holds its torque).
+  haptics::InstallStopSignals();
   CLI::App app{"kinhaptics: feel the kinematics of a serial RR arm and a five-bar linkage"};
   app.set_help_all_flag("--help-all", "Help for every verb");
   app.require_subcommand(0, 1);

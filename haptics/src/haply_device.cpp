@@ -12,6 +12,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <mutex>
@@ -263,7 +264,15 @@ void HaplyDevice::SendZeroBestEffort() {
   WriteAll(buf, n, 0.002);
 }
 
-void HaplyDevice::Collect(Got* g, Eigen::Vector2d* q, std::uint64_t* syscall_ns) {
+bool HaplyDevice::NextAnswer(Eigen::Vector2d* q) {
+  if (backlog_n_ == 0) return false;
+  *q = backlog_[backlog_head_];
+  backlog_head_ = (backlog_head_ + 1) % kBacklog;
+  --backlog_n_;
+  return true;
+}
+
+void HaplyDevice::Collect(Got* g, std::uint64_t* syscall_ns) {
   const int fd = fd_.load(std::memory_order_acquire);
   for (;;) {
     if (rx_len_ == sizeof rx_) {  // cannot happen with frames taken as they come: bytes that are not frames
@@ -294,13 +303,21 @@ void HaplyDevice::Collect(Got* g, Eigen::Vector2d* q, std::uint64_t* syscall_ns)
         g->bad = true;
         break;
       }
-      *q = got;
+      // Answers wait their turn (one per tick, as the hAPI reads them): a burst after a delay on the way is
+      // spread over the ticks after it; only the newest few are kept, so that none is used very late.
+      if (backlog_n_ == kBacklog) {
+        backlog_head_ = (backlog_head_ + 1) % kBacklog;
+        --backlog_n_;
+      }
+      backlog_[(backlog_head_ + backlog_n_) % kBacklog] = got;
+      ++backlog_n_;
       ++g->frames;
       --in_flight_;
       k += kAnswerBytes;
     }
     if (!g->bad && rx_len_ > k && rx_[k] != params_.device_id) g->bad = true;  // not even a frame's start
     if (g->bad) {
+      backlog_n_ = 0;
       g->bytes = rx_len_ - k;
       g->first = rx_[k];
       rx_len_ = 0;
@@ -327,53 +344,19 @@ Eigen::Vector2d HaplyDevice::TorquesFor(const Eigen::Vector3d& f_D) const {
   return tau;
 }
 
-// The joint velocity by the longest recent window that a straight line through its end points fits within
-// one encoder count at every sample between (the encoders report whole counts: a one-count step over one
-// period would read as a spike, and a filtered finite difference turns it into a force that flips).
-Eigen::Vector2d HaplyDevice::JointVelocity(const Eigen::Vector2d& q, std::uint64_t t_ns) {
-  ring_head_ = (ring_head_ + 1) % kVelRing;
-  q_ring_[ring_head_] = q;
-  t_ring_[ring_head_] = t_ns;
-  if (ring_n_ < kVelRing) ++ring_n_;
-  const int window = std::clamp(params_.velocity_window, 2, kVelRing);
-  const int avail = std::min(ring_n_, window);
-  Eigen::Vector2d w = Eigen::Vector2d::Zero();
-  for (int j = 0; j < 2; ++j) {
-    const double count = 2.0 * std::numbers::pi / (0.5 * params_.encoder_resolution[j]);  // [rad]
-    double best = 0.0;
-    for (int n = 1; n < avail; ++n) {
-      const int back = (ring_head_ - n + kVelRing) % kVelRing;
-      const double span = static_cast<double>(t_ns - t_ring_[back]) * 1e-9;
-      if (!(span > 0.0)) break;
-      const double slope = (q[j] - q_ring_[back][j]) / span;
-      bool fits = true;
-      for (int i = 1; i < n && fits; ++i) {
-        const int mid = (ring_head_ - i + kVelRing) % kVelRing;
-        const double dt = static_cast<double>(t_ns - t_ring_[mid]) * 1e-9;
-        fits = std::abs(q_ring_[mid][j] - (q[j] - slope * dt)) <= count;
-      }
-      if (!fits) break;
-      best = slope;
-    }
-    w[j] = best;
-  }
-  return w;
-}
-
 bool HaplyDevice::Publish(const Eigen::Vector2d& q, std::uint64_t t_ns, std::uint64_t* hook_ns) {
   const auto pose = SolvePantograph(fb_, q);
   if (!pose) return false;  // angles the links cannot take: garbage
   pose_ = *pose;
   have_pose_ = true;
   const Eigen::Vector2d p_D = PantographToDevice(pose_.p_PE);
-  const Eigen::Vector2d w = JointVelocity(q, t_ns);
   if (have_prev_ && t_ns > t_prev_ns_) {
-    // The line fit's velocity through a first-order low-pass: alpha = 1 - exp(-2 pi fc dt).
+    // Finite differences of the fitted position through a first-order low-pass: alpha = 1 - exp(-2 pi fc dt).
     const double dt = static_cast<double>(t_ns - t_prev_ns_) * 1e-9;
     const double alpha = 1.0 - std::exp(-2.0 * std::numbers::pi * params_.velocity_cutoff_hz * dt);
-    const Eigen::Vector2d v_D = PantographToDevice(pose_.singular ? Eigen::Vector2d::Zero() : Eigen::Vector2d(pose_.J * w));
-    v_filtered_D_ += alpha * (v_D - v_filtered_D_);
+    v_filtered_D_ += alpha * ((p_D - p_prev_D_) / dt - v_filtered_D_);
   }
+  p_prev_D_ = p_D;
   t_prev_ns_ = t_ns;
   have_prev_ = true;
   DeviceState st;
@@ -407,6 +390,7 @@ void HaplyDevice::Resync() {
   }
   rx_len_ = 0;
   in_flight_ = 0;
+  backlog_n_ = 0;
 }
 
 void HaplyDevice::IoMain() {
@@ -417,6 +401,7 @@ void HaplyDevice::IoMain() {
   const int fd = fd_.load(std::memory_order_acquire);
   std::uint64_t next = NowNs();
   std::uint64_t last_good = next;
+  std::uint64_t last_answer = next;
   int bad_in_row = 0;
   bool resync = false;
   bool check_queue = false;
@@ -449,9 +434,10 @@ void HaplyDevice::IoMain() {
     // 1. Answers that came since the last tick (late ones included): the newest is published.
     Got got;
     Eigen::Vector2d q;
-    Collect(&got, &q, &syscall_ns);
+    Collect(&got, &syscall_ns);
     bool published = false, undecodable = false;
-    if (!got.bad && got.err == 0 && got.frames > 0) {
+    if (got.frames > 0) last_answer = NowNs();
+    if (!got.bad && got.err == 0 && NextAnswer(&q)) {
       published = Publish(q, NowNs(), &hook_ns);
       undecodable = !published;
     }
@@ -491,8 +477,9 @@ void HaplyDevice::IoMain() {
         break;
       }
       if (pr <= 0) continue;
-      Collect(&got, &q, &syscall_ns);
-      if (!got.bad && got.err == 0 && got.frames > 0) {
+      Collect(&got, &syscall_ns);
+      if (got.frames > 0) last_answer = NowNs();
+      if (!got.bad && got.err == 0 && NextAnswer(&q)) {
         published = Publish(q, NowNs(), &hook_ns);
         undecodable = !published;
       }
@@ -538,7 +525,8 @@ void HaplyDevice::IoMain() {
       }
     } else {
       missed_total_.fetch_add(1, std::memory_order_acq_rel);  // no fresh answer this tick: not an error
-      if (behind && in_flight_ >= max_in_flight) resync = true;  // answers lost: count them again from zero
+      // Behind, and nothing for longer than an answer may take: the answers were lost; count from zero.
+      if (behind && static_cast<double>(t1 - last_answer) * 1e-9 > params_.answer_timeout) resync = true;
     }
     if (static_cast<double>(t1 - last_good) * 1e-9 > params_.stall_timeout) {
       char what[96];
@@ -682,11 +670,22 @@ bool HaplyDevice::Open() {
   exit_stop_.store(false, std::memory_order_release);
   have_pose_ = false;
   have_prev_ = false;
-  ring_n_ = 0;
   rx_len_ = 0;
   in_flight_ = 0;
+  backlog_n_ = 0;
   v_filtered_D_.setZero();
 
+  // Let the line go quiet: answers to an earlier session's last packets may still be on their way.
+  {
+    const std::uint64_t give_up = NowNs() + static_cast<std::uint64_t>(kProbeTimeout * 1e9);
+    const std::uint64_t quiet = static_cast<std::uint64_t>(params_.setup_listen * 1e9);
+    std::uint8_t junk[64];
+    for (std::uint64_t last = NowNs(), now = last; now < give_up && now - last < quiet; now = NowNs()) {
+      pollfd p{fd, POLLIN, 0};
+      const timespec ts = ToTimespec(quiet - (now - last));
+      if (ppoll(&p, 1, &ts, nullptr) > 0 && ::read(fd, junk, sizeof junk) > 0) last = NowNs();
+    }
+  }
   // Zero torque first: it stops whatever torque an earlier session left on a set-up board (the firmware
   // holds it), and the answer tells whether the board is set up (9 bytes led by the id: its encoder counts
   // are right and are kept) or not (1 byte).

@@ -232,10 +232,17 @@ if(TARGET fake_haply)
       --screenshot ${shots}/haply_stall.png)
   set_tests_properties(gui_shot_haply_stall PROPERTIES FIXTURES_SETUP gui_shot_haply_stall RESOURCE_LOCK xvfb
     TIMEOUT 90 ENVIRONMENT "KINHAPTICS_HAPLY_STALL_TIMEOUT=2;HAPLY_SHOT_FAULT=stall;HAPLY_SHOT_FAULT_AT=6")
+  # The same drag, and SIGTERM to the GUI at 6 s (from the board's first packet), mid-drag.
+  add_test(NAME gui_shot_haply_sigterm
+    COMMAND gui_haply_shot ${shots}/haply_sigterm_trace.json -- ${xvfb} $<TARGET_FILE:kinhaptics> gui --haply @PORT@
+      --frames 2 --results ${shots}/haply_sigterm_results.csv --script ${data}/haply_stall.script
+      --screenshot ${shots}/haply_sigterm.png)
+  set_tests_properties(gui_shot_haply_sigterm PROPERTIES FIXTURES_SETUP gui_shot_haply_sigterm RESOURCE_LOCK xvfb
+    TIMEOUT 90 ENVIRONMENT "KINHAPTICS_HAPLY_STALL_TIMEOUT=2;HAPLY_SHOT_SIGNAL=TERM;HAPLY_SHOT_SIGNAL_AT=6")
   add_executable(gui_haply_check haply_screenshot_test.cpp)
   target_link_libraries(gui_haply_check PRIVATE kinhaptics::mechanisms kinhaptics::options GTest::gtest_main
     PkgConfig::STB nlohmann_json::nlohmann_json)
-  foreach(suite_shot HaplyDrag:gui_shot_haply HaplyStall:gui_shot_haply_stall)
+  foreach(suite_shot HaplyDrag:gui_shot_haply HaplyStall:gui_shot_haply_stall HaplySigterm:gui_shot_haply_sigterm)
     string(REPLACE ":" ";" pair ${suite_shot})
     list(GET pair 0 suite)
     list(GET pair 1 shot)

@@ -137,4 +137,15 @@ TEST(HaplyStall, ZeroTorqueFellBackToTheMouseWithTheReasonOnScreen) {
   EXPECT_TRUE(said) << st["errors"].dump();
 }
 
+// SIGTERM mid-drag (a force on the handle): the last torque the board got is zero, and the GUI ended.
+TEST(HaplySigterm, TheLastTorqueWrittenIsZero) {
+  const json tr = LoadJson("haply_sigterm_trace.json");
+  ASSERT_TRUE(tr["signalled"].get<bool>()) << "the run ended before the signal";
+  EXPECT_GT(tr["tau_at_signal"].get<double>(), 0.0) << "no torque on the handle when the signal came";
+  EXPECT_GE(tr["torque_packets_after_signal"].get<long>(), 1);
+  EXPECT_EQ(tr["tau_last"][0].get<double>(), 0.0);
+  EXPECT_EQ(tr["tau_last"][1].get<double>(), 0.0);
+  EXPECT_EQ(tr["exit_status"].get<int>(), 128 + 15) << "the GUI did not end by its own frame loop";
+}
+
 }  // namespace

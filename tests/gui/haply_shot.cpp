@@ -4,7 +4,11 @@
 // default five-bar), and the trace (hand, handle, torques, the mapping the path was planned with) is written
 // as JSON for the checker (haply_screenshot_test.cpp). Usage: gui_haply_shot TRACE.json -- COMMAND ARGS...
 // Exits with the command's status. HAPLY_SHOT_FAULT=unplug|garbage|stall and HAPLY_SHOT_FAULT_AT=SECONDS
-// (from the first set-up) make the board fail mid-drag.
+// (from the host's first packet) make the board fail mid-drag; HAPLY_SHOT_SIGNAL=TERM|INT and
+// HAPLY_SHOT_SIGNAL_AT=SECONDS send that signal to the kinhaptics process under the command then (the run
+// ending by it counts as success: the checker looks at the torques).
+#include <dirent.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -25,6 +29,44 @@
 #include "kinhaptics/mechanisms/workspace_map.h"
 
 namespace kh = kinhaptics;
+
+namespace {
+
+// The pid of the process named `comm` among the descendants of `root` (the command may be xvfb-run's shell
+// with the program under it), 0 when there is none.
+pid_t DescendantNamed(pid_t root, const std::string& comm) {
+  std::vector<std::pair<pid_t, pid_t>> parent_of;  // (pid, ppid)
+  std::vector<std::pair<pid_t, std::string>> names;
+  if (DIR* d = opendir("/proc")) {
+    while (const dirent* e = readdir(d)) {
+      const pid_t pid = static_cast<pid_t>(std::atoi(e->d_name));
+      if (pid <= 0) continue;
+      std::ifstream f(std::string("/proc/") + e->d_name + "/stat");
+      std::string line;
+      if (!std::getline(f, line)) continue;
+      const auto open = line.find('('), close = line.rfind(')');
+      if (open == std::string::npos || close == std::string::npos || close + 4 > line.size()) continue;
+      const pid_t ppid = static_cast<pid_t>(std::atoi(line.c_str() + close + 4));
+      parent_of.emplace_back(pid, ppid);
+      names.emplace_back(pid, line.substr(open + 1, close - open - 1));
+    }
+    closedir(d);
+  }
+  for (const auto& [pid, name] : names) {
+    if (name != comm) continue;
+    for (pid_t up = pid, steps = 0; up > 1 && steps < 16; ++steps) {
+      if (up == root) return pid;
+      pid_t next = 0;
+      for (const auto& [p, pp] : parent_of) {
+        if (p == up) next = pp;
+      }
+      up = next;
+    }
+  }
+  return 0;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 4 || std::strcmp(argv[2], "--") != 0) {
@@ -78,6 +120,13 @@ int main(int argc, char** argv) {
                              : kh::testing::FakeHaplyFault::kNone;
   }
   const double at = fault_at != nullptr ? std::atof(fault_at) : 0.0;
+  const char* signal_name = std::getenv("HAPLY_SHOT_SIGNAL");
+  const char* signal_at_text = std::getenv("HAPLY_SHOT_SIGNAL_AT");
+  const int sig = signal_name == nullptr ? 0 : std::strcmp(signal_name, "INT") == 0 ? SIGINT : SIGTERM;
+  const double signal_at = signal_at_text != nullptr ? std::atof(signal_at_text) : 0.0;
+  bool signalled = false;
+  std::uint64_t packets_at_signal = 0;
+  double tau_at_signal = 0.0;
   int status = 0;
   bool faulted = false;
   for (;;) {
@@ -87,6 +136,15 @@ int main(int argc, char** argv) {
     if (!faulted && fault != kh::testing::FakeHaplyFault::kNone && t0 >= 0 && board.Observe().t - t0 >= at) {
       board.SetFault(fault);
       faulted = true;
+    }
+    if (!signalled && sig != 0 && t0 >= 0 && board.Observe().t - t0 >= signal_at) {
+      if (const pid_t gui = DescendantNamed(pid, "kinhaptics"); gui > 0) {
+        const auto o = board.Observe();
+        packets_at_signal = o.torque_packets;
+        tau_at_signal = o.tau.norm();
+        kill(gui, sig);
+        signalled = true;
+      }
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
@@ -117,6 +175,13 @@ int main(int argc, char** argv) {
     samples.push_back({s.t - board.hand_t0(), s.hand_P.x(), s.hand_P.y(), s.p_PE.x(), s.p_PE.y(), s.tau.x(), s.tau.y()});
   }
   j["samples"] = samples;  // [t from the set-up, hand x, y, handle x, y (P, m), tau1, tau2 (N*m)]
+  j["signal"] = signal_name != nullptr ? signal_name : "";
+  j["signalled"] = signalled;
+  j["tau_at_signal"] = tau_at_signal;
+  j["torque_packets_after_signal"] = o.torque_packets - packets_at_signal;
+  j["tau_last"] = {o.tau.x(), o.tau.y()};
+  j["exit_status"] = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   std::ofstream(argv[1]) << j.dump();
+  if (signalled) return 0;  // ended by the signal (or by its exit status): the checker judges the torques
   return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
 }

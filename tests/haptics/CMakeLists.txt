@@ -33,8 +33,14 @@ add_library(fake_haply STATIC fake_haply/fake_haply.cpp)
 target_include_directories(fake_haply PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/fake_haply)
 target_link_libraries(fake_haply PUBLIC Eigen3::Eigen Threads::Threads PRIVATE kinhaptics::options util)
 
-add_executable(haply_tests haply_pantograph_test.cpp haply_device_test.cpp)
+# A process with the Haply open, for the tests of zero torque on SIGINT / SIGTERM.
+add_executable(haply_exit_child haply_exit_child.cpp)
+target_link_libraries(haply_exit_child PRIVATE kinhaptics::haptics kinhaptics::options)
+
+add_executable(haply_tests haply_pantograph_test.cpp haply_device_test.cpp haply_strict_test.cpp)
 target_link_libraries(haply_tests PRIVATE kinhaptics::haptics kinhaptics::options fake_haply GTest::gtest_main)
+target_compile_definitions(haply_tests PRIVATE KINHAPTICS_HAPLY_EXIT_CHILD="$<TARGET_FILE:haply_exit_child>")
+add_dependencies(haply_tests haply_exit_child)
 gtest_discover_tests(haply_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS servo)
 
 add_executable(haply_alloc_tests haply_device_alloc_test.cpp)

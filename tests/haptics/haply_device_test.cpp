@@ -127,20 +127,25 @@ TEST(HaplyProtocolTest, AnglesOfAnotherIdLengthOrNotFiniteAreRefused) {
   EXPECT_EQ(q, Eigen::Vector2d(7, 7));
 }
 
-TEST(HaplyDeviceTest, OpensSetsTheBoardUpAndReportsItsEnvelope) {
+// A board set up before (the stand-in's default: by an earlier session, the handle parked at rest) is probed
+// with zero torque and left as it is: no reset, no set-up (either would rewrite the encoder counts).
+TEST(HaplyDeviceTest, OpensASetUpBoardWithoutResettingItAndReportsItsEnvelope) {
   FakeHaplyBoard board(FakeHaplyConfig{});
   ASSERT_TRUE(board.Start()) << board.error();
   HaplyDevice dev(ParamsFor(board));
   ASSERT_TRUE(dev.Open()) << dev.message();
   const auto o = board.Observe();
-  EXPECT_EQ(o.resets, 1u);
-  EXPECT_EQ(o.setups, 1u);
+  EXPECT_EQ(o.resets, 0u);
+  EXPECT_EQ(o.setups, 0u);
+  EXPECT_EQ(o.torque_packets, 1u);  // the probe
+  EXPECT_EQ(o.tau, Eigen::Vector2d::Zero());
   EXPECT_TRUE(o.setup_ok) << o.protocol_error;
   EXPECT_TRUE(o.protocol_error.empty()) << o.protocol_error;
   EXPECT_EQ(dev.error(), DeviceError::kNone);
+  EXPECT_NE(dev.message().find("set up before"), std::string::npos) << dev.message();
   EXPECT_GT(dev.info().max_continuous_force, 0.0);
-  EXPECT_GT(dev.info().max_peak_force, dev.info().max_continuous_force);
-  EXPECT_NEAR(dev.info().max_peak_force / dev.info().max_continuous_force, 0.156 / 0.123, 1e-9);
+  // The firmware holds any torque up to MAX_TORQUE with no time limit: one limit for both.
+  EXPECT_DOUBLE_EQ(dev.info().max_peak_force, dev.info().max_continuous_force);
   EXPECT_NEAR(dev.info().workspace[0], 0.10, 1e-12);
   EXPECT_NEAR(dev.info().workspace[1], 0.06, 1e-12);
   EXPECT_TRUE(dev.info().renders_force);
@@ -158,14 +163,19 @@ TEST(HaplyDeviceTest, ItsForceEnvelopeIsTheMotorTorquesThroughJ) {
   const ForceEnvelope e = EnvelopeOf(dev.info());
   const mechanisms::FiveBar fb = PantographAsFiveBar(PantographGeometry{});
   EXPECT_DOUBLE_EQ(e.continuous_force, PantographForceLimit(fb, PantographBox{}, 0.123));
-  EXPECT_DOUBLE_EQ(e.peak_force, PantographForceLimit(fb, PantographBox{}, 0.156));
+  EXPECT_DOUBLE_EQ(e.peak_force, PantographForceLimit(fb, PantographBox{}, 0.123));
+  // Measured against the firmware's per-motor clamp, the old 0.156 N*m peak (2.09 N) was 1.65 N.
+  EXPECT_GT(e.peak_force, 1.5);
+  EXPECT_LT(e.peak_force, 1.8);
   EXPECT_DOUBLE_EQ(e.stiffness, dev.params().max_stiffness);
   EXPECT_NE(e.continuous_force, TouchEnvelope().continuous_force);
   EXPECT_FALSE(Validate(e).has_value());
 }
 
 TEST(HaplyDeviceTest, HandleReadThroughThePantographMatchesTheBoardsTruePositionTo0p1mm) {
-  FakeHaplyBoard board(FakeHaplyConfig{});
+  FakeHaplyConfig cfg;
+  cfg.quantize = false;  // ideal encoders: the kinematics alone
+  FakeHaplyBoard board(cfg);
   ASSERT_TRUE(board.Start());
   HaplyDevice dev(ParamsFor(board));
   ASSERT_TRUE(dev.Open()) << dev.message();
@@ -198,14 +208,17 @@ TEST(HaplyDeviceTest, EncodersInWholeCountsStayWithinTheirQuantisation) {
   const auto o = board.Observe();
   Eigen::Matrix2d J;
   ASSERT_TRUE(board.JacobianAt(o.q, &J));
-  // Half a count (360 / 2440 deg) on each encoder, through J.
-  const double half_count = 0.5 * 2 * M_PI / 2440.0;
-  const double bound = (J.cwiseAbs() * Eigen::Vector2d::Constant(half_count)).norm();
+  // Two counts (360 / 2440 deg each) on each encoder, through J: the offset written at the set-up is cut to a
+  // whole count, and the shaft's position within its count is unknown.
+  const double two_counts = 2.0 * 2 * M_PI / 2440.0;
+  const double bound = (J.cwiseAbs() * Eigen::Vector2d::Constant(two_counts)).norm();
   EXPECT_LT((s.p_D.head<2>() - PantographToDevice(o.p_PE)).norm(), bound + 1e-9);
 }
 
 TEST(HaplyDeviceTest, ForceAskedForIsRenderedAsJTransposeFTo1eMinus6) {
-  FakeHaplyBoard board(FakeHaplyConfig{});
+  FakeHaplyConfig cfg;
+  cfg.quantize = false;  // J at the true pose
+  FakeHaplyBoard board(cfg);
   ASSERT_TRUE(board.Start());
   HaplyDevice dev(ParamsFor(board));
   ASSERT_TRUE(dev.Open()) << dev.message();
@@ -226,7 +239,9 @@ TEST(HaplyDeviceTest, ForceAskedForIsRenderedAsJTransposeFTo1eMinus6) {
 }
 
 TEST(HaplyDeviceTest, TorquesAreScaledTogetherToThePeakAndNonFiniteForceSendsZero) {
-  FakeHaplyBoard board(FakeHaplyConfig{});
+  FakeHaplyConfig cfg;
+  cfg.quantize = false;
+  FakeHaplyBoard board(cfg);
   ASSERT_TRUE(board.Start());
   HaplyDevice dev(ParamsFor(board));
   ASSERT_TRUE(dev.Open()) << dev.message();
@@ -236,7 +251,9 @@ TEST(HaplyDeviceTest, TorquesAreScaledTogetherToThePeakAndNonFiniteForceSendsZer
   dev.WriteForce(huge);
   ReadAfterAnswers(dev, board, 3);
   auto o = board.Observe();
-  EXPECT_NEAR(o.tau.cwiseAbs().maxCoeff(), 0.156, 1e-7);
+  EXPECT_NEAR(o.tau.cwiseAbs().maxCoeff(), 0.123, 1e-6);
+  EXPECT_LE(o.tau.cwiseAbs().maxCoeff(), 0.123);
+  EXPECT_EQ(o.clamped, 0u) << "the firmware had to clamp a motor";
   Eigen::Matrix2d J;
   ASSERT_TRUE(board.JacobianAt(o.q, &J));
   const Eigen::Vector2d direction = J.transpose() * DeviceToPantograph(huge.head<2>());
@@ -248,7 +265,9 @@ TEST(HaplyDeviceTest, TorquesAreScaledTogetherToThePeakAndNonFiniteForceSendsZer
 }
 
 TEST(HaplyDeviceTest, AnswersCutIntoShortReadsArePutTogether) {
-  FakeHaplyBoard board(FakeHaplyConfig{});
+  FakeHaplyConfig cfg;
+  cfg.quantize = false;
+  FakeHaplyBoard board(cfg);
   ASSERT_TRUE(board.Start());
   HaplyParams p = ParamsFor(board);
   // 4 pieces 150 us apart take 0.45 ms, more on a busy machine: slow exchanges with a long answer time-out.
@@ -276,7 +295,8 @@ TEST(HaplyDeviceTest, AShortBurstOfGarbageIsCountedAndSurvived) {
   board.GarbageBurst(3);
   ReadAfterAnswers(dev, board, 30);
   EXPECT_EQ(dev.error(), DeviceError::kNone) << dev.message();
-  EXPECT_GE(dev.bad_frames(), 3u);
+  // At least the first; garbage that comes while the line is drained after it goes with the drain.
+  EXPECT_GE(dev.bad_frames(), 1u);
 }
 
 // After a bad answer the next exchange first listens until the line is quiet (half an answer time-out): a wait
@@ -292,9 +312,9 @@ TEST(HaplyDeviceTest, TheListeningAfterABadAnswerIsAWaitMeasuredApart) {
   ReadAfterAnswers(dev, board, 30);
   EXPECT_EQ(dev.error(), DeviceError::kNone) << dev.message();
   dev.Close();  // the histograms are read with the I/O thread stopped
-  ASSERT_GE(dev.bad_frames(), 3u);
+  ASSERT_GE(dev.bad_frames(), 1u);
   const DurationHistogram& resync = dev.resync_wait();
-  EXPECT_GE(resync.count(), 3u);  // one per exchange after a bad one
+  EXPECT_GE(resync.count(), dev.bad_frames());  // one per exchange after a bad one
   EXPECT_LE(resync.count(), dev.bad_frames() + dev.missed_answers());
   EXPECT_GE(resync.Percentile(0.5), 0.5 * p.answer_timeout - 1e-3);
   // Not in the exchange's own time: with it, the top three exchanges (or more) would take 10 ms or more.
@@ -305,7 +325,9 @@ TEST(HaplyDeviceTest, TheListeningAfterABadAnswerIsAWaitMeasuredApart) {
 // Answers arriving after the time-out (a board or host held up): counted as bad, then the line is let go
 // quiet and the frames line up again (no late answer shifts the ones after it).
 TEST(HaplyDeviceTest, LateAnswersAreDroppedAndTheFramesLineUpAgain) {
-  FakeHaplyBoard board(FakeHaplyConfig{});
+  FakeHaplyConfig cfg;
+  cfg.quantize = false;
+  FakeHaplyBoard board(cfg);
   ASSERT_TRUE(board.Start());
   HaplyParams p = ParamsFor(board);
   p.answer_timeout = 0.004;
@@ -379,7 +401,8 @@ TEST(HaplyDeviceTest, AnotherFirmwareIsRefusedAtOpenWithZeroTorque) {
   HaplyDevice dev(ParamsFor(board));
   EXPECT_FALSE(dev.Open());
   EXPECT_EQ(dev.error(), DeviceError::kWrongFirmware);
-  EXPECT_NE(dev.message().find("answered the set-up with 5 bytes"), std::string::npos) << dev.message();
+  EXPECT_NE(dev.message().find("9 bytes led by 0x2b"), std::string::npos) << dev.message();
+  EXPECT_NE(dev.message().find("another firmware"), std::string::npos) << dev.message();
   EXPECT_FALSE(dev.port_open());
   const auto o = board.Observe();
   EXPECT_EQ(o.tau, Eigen::Vector2d::Zero());

@@ -20,8 +20,7 @@
 ///   board is set up, so it is left as it is. Only a board that answers 1 byte (just powered, or reset) is
 ///   set up; with HaplySetup::kAskToPark the first such Open() fails (kNotSetUp) asking for the handle to be
 ///   parked at rest, and the next one sets it up.
-/// - It answers whole encoder counts (360 / (resolution / 2) = 0.1475 deg for 4880 counts per turn): the
-///   velocity is estimated over the longest recent window that a straight line fits within one count.
+/// - It answers whole encoder counts (360 / (resolution / 2) = 0.1475 deg for 4880 counts per turn).
 /// - It holds the last torque for ever (no watchdog; a reset does not zero it): every fault, Close() and a
 ///   SIGINT / SIGTERM (exit_guard.h) end in zero torque written.
 /// - Id 0 owns every unused pin and sensor: a board asked with id 0 answers 29 bytes; refused.
@@ -90,8 +89,7 @@ struct HaplyParams {
   double stall_timeout = 0.2;
   int max_bad_frames = 8;           ///< garbage frames in a row before the link counts as broken [-]
   double setup_listen = 0.02;       ///< after the set-up, bytes arriving within this tell another firmware [s]
-  double velocity_cutoff_hz = 40.0; ///< low-pass cutoff after the windowed velocity estimate [Hz]
-  int velocity_window = 24;         ///< most samples the velocity's line fit spans (2..32) [-]
+  double velocity_cutoff_hz = 40.0; ///< low-pass cutoff of the finite-difference velocity [Hz]
   bool measure_cpu_time = false;    ///< also keep each exchange's thread CPU time (exchange_cpu(); benches)
   int stale_reads = 200;            ///< servo Read() calls without a new frame before kStalled [-]
 };
@@ -196,8 +194,9 @@ class HaplyDevice final : public Device {
     std::size_t bytes = 0;    // of the bad stream: its length
     std::uint8_t first = 0;   // and its first byte
   };
-  // Reads what the port holds (no wait) and takes the complete frames out of rx_ (*q the newest).
-  void Collect(Got* g, Eigen::Vector2d* q, std::uint64_t* syscall_ns);
+  // Reads what the port holds (no wait) and takes the complete frames out of rx_ into the backlog.
+  void Collect(Got* g, std::uint64_t* syscall_ns);
+  bool NextAnswer(Eigen::Vector2d* q);  // the oldest answer of the backlog
   // Open()'s probe: writes zero torque and collects the answer (until 9 bytes or a quiet gap).
   std::size_t Probe(std::uint8_t* out, std::size_t cap, int* err);
   bool SetUpBoard();  // reset + set-up, listening for another firmware's answer; false with the fault set
@@ -206,7 +205,6 @@ class HaplyDevice final : public Device {
   Eigen::Vector2d TorquesFor(const Eigen::Vector3d& f_D) const;
   bool WriteAll(const std::uint8_t* buf, std::size_t n, double timeout_s);
   bool Publish(const Eigen::Vector2d& q, std::uint64_t t_ns, std::uint64_t* hook_ns);  // false: links cannot take q
-  Eigen::Vector2d JointVelocity(const Eigen::Vector2d& q, std::uint64_t t_ns);
 
   HaplyParams params_;
   mechanisms::FiveBar fb_;
@@ -237,13 +235,13 @@ class HaplyDevice final : public Device {
   bool have_pose_ = false;
   bool have_prev_ = false;
   std::uint64_t t_prev_ns_ = 0;
+  Eigen::Vector2d p_prev_D_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d v_filtered_D_ = Eigen::Vector2d::Zero();
-  static constexpr int kVelRing = 32;
-  Eigen::Vector2d q_ring_[kVelRing];     // recent angles and their times, for the velocity's line fit
-  std::uint64_t t_ring_[kVelRing] = {};
-  int ring_n_ = 0, ring_head_ = 0;
   std::size_t rx_len_ = 0;               // bytes of rx_ not yet taken (a partial frame)
   int in_flight_ = 0;                    // packets written whose answer has not come
+  static constexpr int kBacklog = 3;     // answers kept for the ticks to come (the newest)
+  Eigen::Vector2d backlog_[kBacklog];
+  int backlog_head_ = 0, backlog_n_ = 0;
   Eigen::Vector3d force_cmd_ = Eigen::Vector3d::Zero();
   std::uint8_t rx_[512] = {};
   bool hook_force_ = false;  // the last frame's hook wrote the force for the next exchange
