@@ -211,7 +211,7 @@ class HaplyDevice final : public Device {
   DeviceInfo info_;
   std::atomic<int> fd_{-1};
   std::atomic<DeviceError> error_{DeviceError::kNotOpen};
-  char message_[192] = "not open";
+  char message_[384] = "not open";
   std::atomic<bool> stop_{false};
   std::thread io_;
   std::atomic<std::uint64_t> frames_{0};
