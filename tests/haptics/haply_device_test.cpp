@@ -137,7 +137,7 @@ TEST(HaplyDeviceTest, OpensASetUpBoardWithoutResettingItAndReportsItsEnvelope) {
   const auto o = board.Observe();
   EXPECT_EQ(o.resets, 0u);
   EXPECT_EQ(o.setups, 0u);
-  EXPECT_EQ(o.torque_packets, 1u);  // the probe
+  EXPECT_GE(o.torque_packets, 1u);  // the probe (and the I/O thread's first ones, no force asked yet)
   EXPECT_EQ(o.tau, Eigen::Vector2d::Zero());
   EXPECT_TRUE(o.setup_ok) << o.protocol_error;
   EXPECT_TRUE(o.protocol_error.empty()) << o.protocol_error;

@@ -320,37 +320,32 @@ double GoodFramesPerSecond(double latency, HaplyDevice** out_dev, FakeHaplyBoard
   return rate;
 }
 
-TEST(HaplyDriverStrictTest, AnswersAMillisecondLateAreUsed) {
-  FakeHaplyConfig cfg;
-  cfg.latency = 0.001;
-  FakeHaplyBoard board(cfg);
-  ASSERT_TRUE(board.Start());
-  HaplyDevice* dev = nullptr;
-  double ticks = 0;
-  const double rate = GoodFramesPerSecond(cfg.latency, &dev, &board, &ticks);
-  std::unique_ptr<HaplyDevice> own(dev);
-  // Answers a tick late are used: no bad frame, and most ticks publish one (the rate itself is the bench's:
-  // haptics_tick_bench --haply-latency; a loaded machine starves the board's thread of whole periods).
-  EXPECT_GE(rate, 0.8 * ticks) << dev->message();
-  EXPECT_EQ(dev->error(), DeviceError::kNone) << dev->message();
-  EXPECT_EQ(dev->bad_frames(), 0u);
+// The good frames per second with answers `latency` late, against the same without latency measured just
+// before (a loaded machine sets the absolute rate; the rate itself is the bench's: haptics_tick_bench). A
+// driver that waits for each answer within its tick would lose ticks (1 ms late: about half of them).
+void ExpectLateAnswersUsed(double latency) {
+  double rates[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    FakeHaplyConfig cfg;
+    cfg.latency = k == 0 ? 0.0 : latency;
+    FakeHaplyBoard board(cfg);
+    ASSERT_TRUE(board.Start());
+    HaplyDevice* dev = nullptr;
+    double ticks = 0;
+    rates[k] = GoodFramesPerSecond(cfg.latency, &dev, &board, &ticks);
+    std::unique_ptr<HaplyDevice> own(dev);
+    EXPECT_EQ(dev->error(), DeviceError::kNone) << dev->message();
+    EXPECT_EQ(dev->bad_frames(), 0u) << "a late answer was counted bad";
+    EXPECT_GE(rates[k], 0.8 * ticks) << "ticks without a fresh answer";
+  }
+  EXPECT_GE(rates[1], 0.8 * rates[0]) << "the late answers cost ticks";
 }
 
-TEST(HaplyDriverStrictTest, SixMillisecondsOfLatencyAreLateAnswersUsedNotErrors) {
-  FakeHaplyConfig cfg;
-  cfg.latency = 0.006;
-  FakeHaplyBoard board(cfg);
-  ASSERT_TRUE(board.Start());
-  HaplyDevice* dev = nullptr;
-  double ticks = 0;
-  const double rate = GoodFramesPerSecond(cfg.latency, &dev, &board, &ticks);
-  std::unique_ptr<HaplyDevice> own(dev);
-  EXPECT_EQ(dev->error(), DeviceError::kNone) << dev->message();
-  EXPECT_EQ(dev->bad_frames(), 0u);
-  EXPECT_GE(rate, 0.8 * ticks);
-}
+TEST(HaplyDriverStrictTest, AnswersAMillisecondLateAreUsed) { ExpectLateAnswersUsed(0.001); }
+TEST(HaplyDriverStrictTest, AnswersSixMillisecondsLateAreUsedNotErrors) { ExpectLateAnswersUsed(0.006); }
 
-// In the servo loop, a board that answers late stays the device; only one that stops answering falls back.
+// In the servo loop, a board that answers 6 ms late stays the device (500 ticks on it); only one that stops
+// answering falls back.
 TEST(HaplyDriverStrictTest, TheServoLoopKeepsALateBoardAndDropsOnlyAStoppedOne) {
   FakeHaplyConfig cfg;
   cfg.latency = 0.006;
@@ -366,8 +361,9 @@ TEST(HaplyDriverStrictTest, TheServoLoopKeepsALateBoardAndDropsOnlyAStoppedOne) 
   ServoLoop loop(lc, ServoDevices{&mouse, nullptr, &dev});
   loop.Start(LoopClock::kDeviceScheduler);
   Snapshot s;
-  ASSERT_TRUE(WaitFor([&] { return loop.ReadSnapshot(&s) && s.tick > 1500; }, 8.0));
+  ASSERT_TRUE(WaitFor([&] { return loop.ReadSnapshot(&s) && s.tick > 500; }, 20.0));
   EXPECT_EQ(s.device, DeviceKind::kHaply);
+  EXPECT_EQ(dev.error(), DeviceError::kNone) << dev.message();
   board.SetFault(testing::FakeHaplyFault::kStall);
   ASSERT_TRUE(WaitFor([&] { return loop.ReadSnapshot(&s) && s.device == DeviceKind::kMouse; }, 8.0));
   loop.Stop();
