@@ -294,12 +294,13 @@ void HaplyDevice::Collect(Got* g, std::uint64_t* syscall_ns) {
       return;
     }
     rx_len_ += static_cast<std::size_t>(r);
-    // Every complete frame, in order; the newest one wins. A frame nobody asked for, a lead byte that is not
-    // the id, or angles that do not decode: the stream is out of step.
+    // Every complete frame, in order. A lead byte that is not the id, or angles that do not decode: the stream
+    // is out of step. A well-formed frame after the count of packets in flight was given up (a resync while
+    // the board was held up) is a late answer, used like the others.
     std::size_t k = 0;
     while (!g->bad && rx_len_ - k >= kAnswerBytes) {
       Eigen::Vector2d got;
-      if (in_flight_ <= 0 || !DecodeHaplyAngles(params_, rx_ + k, kAnswerBytes, &got)) {
+      if (!DecodeHaplyAngles(params_, rx_ + k, kAnswerBytes, &got)) {
         g->bad = true;
         break;
       }
@@ -312,7 +313,7 @@ void HaplyDevice::Collect(Got* g, std::uint64_t* syscall_ns) {
       backlog_[(backlog_head_ + backlog_n_) % kBacklog] = got;
       ++backlog_n_;
       ++g->frames;
-      --in_flight_;
+      if (in_flight_ > 0) --in_flight_;
       k += kAnswerBytes;
     }
     if (!g->bad && rx_len_ > k && rx_[k] != params_.device_id) g->bad = true;  // not even a frame's start

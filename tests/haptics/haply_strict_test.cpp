@@ -304,6 +304,7 @@ TEST(HaplyDriverStrictTest, AForceBeyondMaxTorqueOnOneMotorKeepsItsDirection) {
 // machine loaded by parallel builds starves the thread, and the board's, of whole periods).
 double GoodFramesPerSecond(double latency, HaplyDevice** out_dev, FakeHaplyBoard* board, double* ticks_per_s) {
   HaplyParams p = ParamsFor(*board);
+  p.answer_timeout = HaplyParams{}.answer_timeout;
   auto* dev = new HaplyDevice(p);
   *out_dev = dev;
   if (!dev->Open()) return -1;
@@ -320,25 +321,25 @@ double GoodFramesPerSecond(double latency, HaplyDevice** out_dev, FakeHaplyBoard
   return rate;
 }
 
-// The good frames per second with answers `latency` late, against the same without latency measured just
-// before (a loaded machine sets the absolute rate; the rate itself is the bench's: haptics_tick_bench). A
-// driver that waits for each answer within its tick would lose ticks (1 ms late: about half of them).
+// Answers `latency` late, the device with its default answer time-out (8 ms): no error and no bad frame, most
+// ticks publish a fresh answer, and the I/O thread does not sit out the latency within its ticks (the median
+// answer wait is under half a period: a driver that waits for each answer in its own tick would wait the
+// latency every time, and lose ticks). The rate itself is the bench's (haptics_tick_bench): a loaded machine
+// sets it here.
 void ExpectLateAnswersUsed(double latency) {
-  double rates[2] = {0, 0};
-  for (int k = 0; k < 2; ++k) {
-    FakeHaplyConfig cfg;
-    cfg.latency = k == 0 ? 0.0 : latency;
-    FakeHaplyBoard board(cfg);
-    ASSERT_TRUE(board.Start());
-    HaplyDevice* dev = nullptr;
-    double ticks = 0;
-    rates[k] = GoodFramesPerSecond(cfg.latency, &dev, &board, &ticks);
-    std::unique_ptr<HaplyDevice> own(dev);
-    EXPECT_EQ(dev->error(), DeviceError::kNone) << dev->message();
-    EXPECT_EQ(dev->bad_frames(), 0u) << "a late answer was counted bad";
-    EXPECT_GE(rates[k], 0.8 * ticks) << "ticks without a fresh answer";
-  }
-  EXPECT_GE(rates[1], 0.8 * rates[0]) << "the late answers cost ticks";
+  FakeHaplyConfig cfg;
+  cfg.latency = latency;
+  FakeHaplyBoard board(cfg);
+  ASSERT_TRUE(board.Start());
+  HaplyDevice* dev = nullptr;
+  double ticks = 0;
+  const double rate = GoodFramesPerSecond(cfg.latency, &dev, &board, &ticks);
+  std::unique_ptr<HaplyDevice> own(dev);
+  EXPECT_EQ(dev->error(), DeviceError::kNone) << dev->message();
+  EXPECT_EQ(dev->bad_frames(), 0u) << "a late answer was counted bad";
+  EXPECT_GE(rate, 0.8 * ticks) << "ticks without a fresh answer";
+  dev->Close();  // the histograms are read with the I/O thread stopped
+  EXPECT_LT(dev->answer_wait().Percentile(0.5), 0.5e-3);
 }
 
 TEST(HaplyDriverStrictTest, AnswersAMillisecondLateAreUsed) { ExpectLateAnswersUsed(0.001); }
