@@ -38,7 +38,7 @@ std::string_view ToString(DeviceError e) {
     case DeviceError::kGarbage: return "board sends garbage";
     case DeviceError::kStalled: return "board stopped answering";
     case DeviceError::kWrongFirmware: return "board firmware is not the supported hAPI version";
-    case DeviceError::kNotSetUp: return "board not set up: park the handle at rest, then reconnect";
+    case DeviceError::kNotSetUp: return "board not set up";
   }
   return "unknown";
 }

@@ -699,8 +699,8 @@ bool HaplyDevice::Open() {
       park_asked_ = true;
       Close();
       Fail(DeviceError::kNotSetUp,
-           "the board is not set up (just powered or reset): park the handle at rest, both links against their "
-           "stops, then reconnect; the set-up counts the encoders from where the handle is then",
+           "park the handle at rest (both links against their stops), then reconnect: the board is not set up "
+           "(just powered or reset), and its set-up counts the encoders from where the handle is",
            0);
       return false;
     }

@@ -6,7 +6,8 @@
 // Exits with the command's status. HAPLY_SHOT_FAULT=unplug|garbage|stall and HAPLY_SHOT_FAULT_AT=SECONDS
 // (from the host's first packet) make the board fail mid-drag; HAPLY_SHOT_SIGNAL=TERM|INT and
 // HAPLY_SHOT_SIGNAL_AT=SECONDS send that signal to the kinhaptics process under the command then (the run
-// ending by it counts as success: the checker looks at the torques).
+// ending by it counts as success: the checker looks at the torques). HAPLY_SHOT_FRESH=1: the board has never
+// been set up.
 #include <dirent.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -92,6 +93,8 @@ int main(int argc, char** argv) {
   cfg.hand_damping = 3.0;
   for (const auto& [t, p] : path_W) cfg.hand.push_back({t, to_P(p)});
   cfg.start_P = to_P(path_W.front().second);
+  // HAPLY_SHOT_FRESH=1: a board just powered, never set up (the GUI asks for the handle to be parked).
+  if (const char* fresh = std::getenv("HAPLY_SHOT_FRESH"); fresh != nullptr && *fresh == '1') cfg.set_up_at_start = false;
   kh::testing::FakeHaplyBoard board(cfg);
   if (!board.Start()) {
     std::fprintf(stderr, "gui_haply_shot: %s\n", board.error().c_str());
