@@ -374,11 +374,12 @@ TEST(HaplyDriverStrictTest, TheServoLoopKeepsALateBoardAndDropsOnlyAStoppedOne) 
 // Held still by the hand with whole-count encoders (the firmware's), in the servo loop with the springs capped
 // to the device's stiffness as the GUI's session caps them: the force sent should reverse (its dot product
 // with the one before negative) in fewer than 1 % of the packets. Disabled: it does not hold. Measured on this
-// machine (3 s each, held at several points of the box): 0-0.7 % where the friction is low, 4-7 % where it is
-// high (friction ratio above 0.8), and 0 % there with ideal encoders. The reversals are a limit cycle of the
-// loop's stick-slip friction, the hand's grip and the one-count steps of the position; the driver's velocity
-// is not the cause (a 0.5 Hz velocity filter gives the same figures), and neither a line fit of the angles
-// nor a half-count play removed it at every point.
+// machine (3 s per point after 1.5 s to settle): from one run to the next at the same point, either 0 % (the
+// loop settles) or 5-7 % (it falls into a limit cycle, the force swinging between two opposite vectors of
+// 0.1-0.3 N every 10-20 ms); with ideal encoders 0 % in the runs made. The cycle comes from the loop's
+// stick-slip friction, the hand's grip and the one-count steps of the position; the driver's velocity is not
+// the cause (a 0.5 Hz velocity filter gives the same figures), and neither an adaptive-window velocity, a line
+// fit of the angles nor a half-count play on them removed it in every run.
 TEST(HaplyDriverStrictTest, DISABLED_HeldStillWithWholeCountsTheForceRarelyReverses) {
   for (const Eigen::Vector2d& held : {Eigen::Vector2d(0.025, 0.095), Eigen::Vector2d(0.04, 0.11)}) {
     FakeHaplyConfig cfg;
