@@ -765,9 +765,10 @@ bool HaplyDevice::Open() {
 void HaplyDevice::StopForExit() {
   if (fd_.load(std::memory_order_acquire) < 0) return;
   exit_stop_.store(true, std::memory_order_release);
-  // The I/O thread sends zero at its next tick and stops; if it does not within a few periods (held up),
-  // zero from here as well (the board applies the last packet it reads).
-  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
+  // The I/O thread sends zero at its next tick and stops. It may be preempted in the middle of a tick with
+  // torques computed before the stop (its writes time out within half a period once it runs): wait for it,
+  // then zero from here as well, after anything it wrote (the board applies the last packet it reads).
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
   while (!io_done_.load(std::memory_order_acquire) && std::chrono::steady_clock::now() < until) {
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }

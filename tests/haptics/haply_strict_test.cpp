@@ -460,6 +460,11 @@ void ExpectSignalEndsInZeroTorque(int sig) {
   waitpid(pid, &status, 0);
   ASSERT_TRUE(pushing) << "the child never rendered a force";
   EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "status " << status;
+  // The child wrote its last packets before it ended; the board reads what is still in the pty.
+  for (std::uint64_t n = board.Observe().torque_packets, again = 0; n != again; n = again) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    again = board.Observe().torque_packets;
+  }
   EXPECT_EQ(board.Observe().tau, Eigen::Vector2d::Zero()) << board.Observe().tau.transpose();
 }
 
