@@ -71,34 +71,43 @@ void App::DrawCompareLabel(const Side& s, ImDrawList* dl) {
   std::snprintf(text, sizeof text, "%s ghost  %.1f mm", BehaviourName(haptics::Other(s.snap.params.behaviour)),
                 1e3 * CompareDistance(s));
   const ImVec2 size = ImGui::CalcTextSize(text);
-  // Above and left of the ghost E: the linkages and the map lie below it in the default view.
-  dl->AddText(ImVec2(static_cast<float>(px->x()) - size.x - 10, static_cast<float>(px->y()) - size.y - 14), kGhostText,
-              text);
+  // Above and left of the ghost E (the linkages and the map lie below it in the default view), else the
+  // nearest free spot; outlined so that it reads over the map.
+  std::vector<Eigen::Vector2d> offsets{{-size.x - 10, -size.y - 14}};
+  for (const Eigen::Vector2d& o : LabelLayout::Around(size.x, size.y, 14)) offsets.push_back(o);
+  const Eigen::Vector2d a = layout_.Place("ghost", text, *px, size.x, size.y, offsets, 1.0);
+  const ImVec2 at(static_cast<float>(a.x()), static_cast<float>(a.y()));
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      if (dx != 0 || dy != 0) dl->AddText(ImVec2(at.x + static_cast<float>(dx), at.y + static_cast<float>(dy)), IM_COL32(8, 8, 10, 255), text);
+    }
+  }
+  dl->AddText(at, kGhostText, text);
 }
 
-void App::UpdateCompareTrial(const Side& s, CompareTrialStep step) {
+void App::UpdateCompareTrial(const haptics::TickSample& tick, CompareTrialStep step) {
   Evaluation& ev = *eval_;
-  const haptics::Snapshot& snap = s.snap;
   if (step == CompareTrialStep::kStart) {
-    ev.ghost_running = snap.compare;
+    ev.ghost_running = tick.compare;
     if (!ev.ghost_running) return;
     ev.ghost = ev.current;
     ev.ghost.behaviour = haptics::Other(ev.current.behaviour);
-    ev.ghost_recorder.Start(snap.step.time, snap.ghost.p_WE);  // the catch: the user's trial starts now too
+    ev.ghost.ghost = true;
+    ev.ghost_recorder.Start(tick.time, tick.ghost_p_WE);  // the catch: the user's trial starts now too
     ev.ghost_reached_s = -1;
     return;
   }
   if (!ev.ghost_running) return;
-  if (!snap.compare) {  // switched off mid-trial: its trial is not a whole one
+  if (!tick.compare) {  // switched off mid-trial: its trial is not a whole one
     ev.ghost_running = false;
     return;
   }
   Trial& t = ev.ghost;
   const scenes::StudyCase& c = session_.scene().cases[static_cast<std::size_t>(session_.current_case())];
-  const Eigen::Vector2d p = snap.ghost.p_WE;
+  const Eigen::Vector2d p = tick.ghost_p_WE;
   if (ev.ghost_reached_s < 0) {
     // What it would have sent: the ghost's force on the proxy.
-    ev.ghost_recorder.AddMotion(snap.step.time, p, snap.ghost.definer, snap.ghost.ForceOnProxy().norm());
+    ev.ghost_recorder.AddMotion(tick.time, p, tick.ghost_definer, tick.ghost_force);
     static_cast<scenes::TrialMetrics&>(t) = ev.ghost_recorder.metrics();
     if ((p - c.p_WTarget).norm() <= c.catch_radius) ev.ghost_reached_s = t.time_s;
   }

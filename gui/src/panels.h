@@ -19,8 +19,7 @@
 namespace kinhaptics::gui {
 
 /// A finished (or abandoned) trial of the evaluation (paper section 4.4): what, how, and the metrics a
-/// scenes::TrialRecorder took from the frames' snapshots (the GUI samples the loop once a frame; the runner
-/// every tick).
+/// scenes::TrialRecorder took from the loop's ticks (Session::Side::ticks: every tick, as the runner does).
 struct Trial : scenes::TrialMetrics {
   std::string case_name;
   mechanisms::MechanismKind mechanism = mechanisms::MechanismKind::kSerial;
@@ -28,6 +27,7 @@ struct Trial : scenes::TrialMetrics {
   bool force_feedback = true;
   engine::Behaviour behaviour = engine::Behaviour::kKinematic;
   bool reached = false;
+  bool ghost = false;  ///< the compare ghost's trial (the other behaviour from the same proxy), not the user's
 };
 
 
@@ -39,6 +39,8 @@ struct ViewToggles {
   bool help = false;
   bool names = false;        ///< joint and link names (A1, A2, B1, B2, E, theta1, theta2) in the view
   bool case_points = false;  ///< the origin and target of every case, not only the chosen one
+  bool link_index_colours = false;  ///< the links in the definer's colour (the paper's "manipulator colour changing")
+  bool other_posture = false;       ///< the serial arm's other posture at the same E, as a ghost
 };
 
 /// The Evaluation panel's state: the App's trials and its edit buffers.

@@ -10,6 +10,7 @@ add_executable(gui_tests
   session_test.cpp
   legend_test.cpp
   mode_check_test.cpp
+  label_layout_test.cpp
 )
 target_include_directories(gui_tests PRIVATE ${PROJECT_SOURCE_DIR}/gui/src)
 target_link_libraries(gui_tests PRIVATE kinhaptics::gui_core kinhaptics::options GTest::gtest_main)
@@ -134,8 +135,8 @@ set_tests_properties(gui_shot_abandoned PROPERTIES FIXTURES_REQUIRED gui_abandon
 # of the workspace to (0.2, 0.4) m = (32.653, 75.306) mm and holds it there: the stretched arm stops E and the
 # coupler pulls the hand back, with a force the safety layer keeps within the device's. A change of the
 # default scene's serial geometry moves these points; the checker then says that the target was missed.
-# The hand rests a second pressed on the origin and on the target: the evaluation sees them at the GUI's frame
-# rate (a few Hz under Xvfb on a busy machine), not at the servo rate.
+# The hand rests a second pressed on the origin and on the target (the evaluation reads every servo tick; the
+# rest is for the screenshot, taken at the GUI's frame rate, a few Hz under Xvfb on a busy machine).
 if(TARGET fake_hd)
   set(STYLUS_RESULTS ${shots}/stylus_results.csv)
   add_test(NAME gui_stylus_results_clean COMMAND ${CMAKE_COMMAND} -E rm -f ${STYLUS_RESULTS})
@@ -251,3 +252,60 @@ if(TARGET fake_haply)
       FIXTURES_REQUIRED ${shot})
   endforeach()
 endif()
+
+# The GUI a class relies on: trials that do not depend on the frame rate, every mode reachable from the panel,
+# nothing hidden or overlapping (gui_class_check reads these shots; class_screenshot_test.cpp).
+add_executable(gui_class_check class_screenshot_test.cpp)
+target_link_libraries(gui_class_check PRIVATE kinhaptics::options GTest::gtest_main PkgConfig::STB
+  nlohmann_json::nlohmann_json)
+function(kinhaptics_class_check suite)
+  add_test(NAME gui_check_${suite} COMMAND gui_class_check --gtest_filter=${suite}.*)
+  set_tests_properties(gui_check_${suite} PROPERTIES ENVIRONMENT KINHAPTICS_GUI_SHOTS=${shots}
+    FIXTURES_REQUIRED "${ARGN}")
+endfunction()
+# One trial script with the graphics capped at 8 Hz (1280 x 720) and at 60 Hz (640 x 360, so that a loaded
+# machine's software GL gets as near it as it can): the same trials, reached or not, within 1 ms.
+foreach(hz 8 60)
+  set(size 1280x720)
+  if(hz EQUAL 60)
+    set(size 640x360)
+  endif()
+  add_test(NAME gui_frame_rate_${hz}_clean COMMAND ${CMAKE_COMMAND} -E rm -f ${shots}/frame_rate_${hz}.csv)
+  set_tests_properties(gui_frame_rate_${hz}_clean PROPERTIES FIXTURES_SETUP gui_frame_rate_${hz}_clean)
+  kinhaptics_gui_shot(frame_rate_${hz} --frames 2 --size ${size} --results ${shots}/frame_rate_${hz}.csv
+    --script ${data}/frame_rate.script)
+  set_tests_properties(gui_shot_frame_rate_${hz} PROPERTIES FIXTURES_REQUIRED gui_frame_rate_${hz}_clean
+    ENVIRONMENT "KINHAPTICS_GUI_FRAME_HZ=${hz}")
+endforeach()
+kinhaptics_class_check(FrameRate "gui_shot_frame_rate_8;gui_shot_frame_rate_60")
+# Each of the five-bar's four working modes chosen from the panel (`set fivebar.working_mode`, what a click on
+# its radio does) at the default scene's start; the compare trial with the ghost's rows; a broken scene's
+# banner; the `close` cases with names and every case's points; at 1280 x 720 and 1920 x 1080.
+set(CLASS_SHOTS "")
+foreach(size 1280x720 1920x1080)
+  foreach(wm "1,1" "1,-1" "-1,1" "-1,-1")
+    string(REPLACE "," "_" wm_name ${wm})
+    string(REPLACE "-" "m" wm_name ${wm_name})
+    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/working_mode_${wm_name}.script
+      "# The five-bar's working mode (${wm}) by its panel radio, at the default scene's start.\npanels fivebar\nwait 0.3\nset fivebar.working_mode ${wm}\nwait 0.4\n")
+    kinhaptics_gui_shot(working_mode_${wm_name}_${size} --frames 3 --size ${size}
+      --script ${CMAKE_CURRENT_BINARY_DIR}/working_mode_${wm_name}.script)
+    list(APPEND CLASS_SHOTS gui_shot_working_mode_${wm_name}_${size})
+  endforeach()
+  add_test(NAME gui_class_compare_${size}_clean COMMAND ${CMAKE_COMMAND} -E rm -f ${shots}/class_compare_${size}.csv)
+  set_tests_properties(gui_class_compare_${size}_clean PROPERTIES FIXTURES_SETUP gui_class_compare_${size}_clean)
+  kinhaptics_gui_shot(class_compare_${size} ${PROJECT_SOURCE_DIR}/scenes/lesson_fivebar_dynamic.toml --frames 3
+    --size ${size} --results ${shots}/class_compare_${size}.csv --script ${data}/class_compare.script)
+  set_tests_properties(gui_shot_class_compare_${size} PROPERTIES FIXTURES_REQUIRED gui_class_compare_${size}_clean)
+  kinhaptics_gui_shot(class_broken_${size} --frames 3 --size ${size} --script ${CMAKE_CURRENT_BINARY_DIR}/broken_load.script)
+  foreach(m serial fivebar)
+    kinhaptics_gui_shot(class_close_${m}_${size} --frames 3 --size ${size} --script ${data}/class_close_${m}.script)
+    list(APPEND CLASS_SHOTS gui_shot_class_close_${m}_${size})
+  endforeach()
+  list(APPEND CLASS_SHOTS gui_shot_class_compare_${size} gui_shot_class_broken_${size})
+endforeach()
+kinhaptics_class_check(WorkingModes "${CLASS_SHOTS}")
+kinhaptics_class_check(GhostTrials "${CLASS_SHOTS}")
+kinhaptics_class_check(ErrorBanner "${CLASS_SHOTS}")
+kinhaptics_class_check(LabelsApart "${CLASS_SHOTS}")
+kinhaptics_class_check(NoTooltip "${CLASS_SHOTS};gui_shot_frame_rate_8;gui_shot_frame_rate_60")
