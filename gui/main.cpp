@@ -18,6 +18,7 @@
 
 #include "kinhaptics/gui/gui.h"
 #include "kinhaptics/cli/cli.h"
+#include "kinhaptics/haptics/exit_guard.h"
 #include "kinhaptics/scenes/runner.h"
 #include "src/app.h"
 #include "src/gl_renderer.h"
@@ -128,8 +129,10 @@ int RunGui(const cli::GuiOptions& options) {
     int frames_after_script = 0;
 
     const double frame_cap_s = FrameCapSeconds();
-    // Main loop
-    while (exit_code == cli::kExitOk && !glfwWindowShouldClose(window)) {
+    // Main loop. SIGINT / SIGTERM: the devices are zeroed at once (exit_guard.h); the loop then ends and the
+    // app closes them, within the guard's grace time.
+    haptics::InstallStopSignals(3.0);
+    while (exit_code == cli::kExitOk && !glfwWindowShouldClose(window) && haptics::StopSignal() == 0) {
       const double frame_start_s = glfwGetTime();
       glfwPollEvents();
 
@@ -175,6 +178,7 @@ int RunGui(const cli::GuiOptions& options) {
 
   glfwDestroyWindow(window);
   glfwTerminate();
+  if (const int sig = haptics::StopSignal(); sig != 0) return 128 + sig;
   return exit_code;
 }
 
