@@ -7,7 +7,7 @@ set(KINHAPTICS_SCENES_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/default.toml)
 # Figures (map, report --plot): Cairo's image, SVG and PDF surfaces, text through Pango.
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-pdf pangocairo)
-pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)  # PNG encoding (png_file.cpp)
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)  # PNG encoding (png_file.cpp)
 configure_file(src/default_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp @ONLY)
 
 add_library(kinhaptics_scenes STATIC
@@ -31,4 +31,4 @@ add_library(kinhaptics::scenes ALIAS kinhaptics_scenes)
 target_include_directories(kinhaptics_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(kinhaptics_scenes
   PUBLIC kinhaptics::haptics kinhaptics::engine kinhaptics::mechanisms
-  PRIVATE kinhaptics::options PkgConfig::TOMLPP PkgConfig::CAIRO PkgConfig::ZLIB nlohmann_json::nlohmann_json)
+  PRIVATE kinhaptics::options PkgConfig::TOMLPP PkgConfig::CAIRO PkgConfig::LIBDEFLATE nlohmann_json::nlohmann_json)

@@ -9,7 +9,7 @@ packages=(
   libglfw3-dev libimgui-dev libgl-dev libgl1-mesa-dri
   libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libstb-dev
-  libcairo2-dev libpango1.0-dev fonts-dejavu-core zlib1g-dev poppler-utils
+  libcairo2-dev libpango1.0-dev fonts-dejavu-core libdeflate-dev zlib1g-dev poppler-utils
   xvfb xauth
   clang libfuzzer-14-dev libclang-rt-14-dev
 )

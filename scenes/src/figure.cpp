@@ -29,15 +29,6 @@ cairo_status_t AppendToString(void* closure, const unsigned char* data, unsigned
 
 void SetColor(cairo_t* cr, const Color& c) { cairo_set_source_rgba(cr, c.r, c.g, c.b, c.a); }
 
-// The RGB24 pixel that painting the opaque colour c gives: Cairo takes each channel to 16 bits
-// (_cairo_color_double_to_short, d * 65535 + 0.5) and pixman keeps their high bytes, the unused byte 0xff.
-std::uint32_t PaintedPixel(const Color& c) {
-  auto byte = [](double d) {
-    return static_cast<std::uint32_t>(static_cast<std::uint16_t>(std::clamp(d, 0.0, 1.0) * 65535.0 + 0.5)) >> 8;
-  };
-  return 0xff000000u | (byte(c.r) << 16) | (byte(c.g) << 8) | byte(c.b);
-}
-
 void ApplyLine(cairo_t* cr, const LineStyle& st, double width, const Color& color) {
   SetColor(cr, color);
   cairo_set_line_width(cr, width);
@@ -272,27 +263,27 @@ void Figure::LayPaper(const Rect* keep) {
   Impl& im = *impl_;
   if (!im.paper_pending) return;
   im.paper_pending = false;
+  // Cairo paints the paper itself (its own rounding of the colour), around the kept pixels if any: the frame
+  // of the whole surface and the kept rectangle, filled even-odd, is the clip.
   const int w = cairo_image_surface_get_width(im.surface), h = cairo_image_surface_get_height(im.surface);
-  const std::size_t stride = static_cast<std::size_t>(cairo_image_surface_get_stride(im.surface)) / 4;
-  const std::uint32_t paper = PaintedPixel(kPaper);
-  int x0 = 0, x1 = 0, y0 = 0, y1 = 0;  // the kept pixels [x0, x1) x [y0, y1), none without keep
+  cairo_save(cr_);
+  cairo_identity_matrix(cr_);
+  cairo_reset_clip(cr_);
+  cairo_new_path(cr_);
+  cairo_rectangle(cr_, 0, 0, w, h);
   if (keep != nullptr) {
-    x0 = std::clamp(static_cast<int>(keep->x), 0, w);
-    x1 = std::clamp(static_cast<int>(keep->x + keep->w), x0, w);
-    y0 = std::clamp(static_cast<int>(keep->y), 0, h);
-    y1 = std::clamp(static_cast<int>(keep->y + keep->h), y0, h);
+    const int x0 = std::clamp(static_cast<int>(keep->x), 0, w);
+    const int x1 = std::clamp(static_cast<int>(keep->x + keep->w), x0, w);
+    const int y0 = std::clamp(static_cast<int>(keep->y), 0, h);
+    const int y1 = std::clamp(static_cast<int>(keep->y + keep->h), y0, h);
+    cairo_rectangle(cr_, x0, y0, x1 - x0, y1 - y0);
   }
-  cairo_surface_flush(im.surface);
-  for (int y = 0; y < h; ++y) {
-    std::uint32_t* row = im.pixels.get() + static_cast<std::size_t>(y) * stride;
-    if (y < y0 || y >= y1 || x1 == x0) {
-      std::fill_n(row, stride, paper);
-    } else {
-      std::fill(row, row + x0, paper);
-      std::fill(row + x1, row + stride, paper);
-    }
-  }
-  cairo_surface_mark_dirty(im.surface);
+  cairo_set_fill_rule(cr_, CAIRO_FILL_RULE_EVEN_ODD);
+  cairo_clip(cr_);
+  cairo_set_operator(cr_, CAIRO_OPERATOR_SOURCE);
+  SetColor(cr_, kPaper);
+  cairo_paint(cr_);
+  cairo_restore(cr_);
 }
 
 Point Figure::MeasureText(const std::string& text, const TextStyle& style) const {

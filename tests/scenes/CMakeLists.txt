@@ -19,10 +19,12 @@ add_executable(scenes_tests
   figure_test.cpp
   force_envelope_run_test.cpp
 )
-# Cairo itself for figure_test, which sets a clip on a figure's context (Figure::cairo()).
+# Cairo itself for figure_test, which sets a clip on a figure's context (Figure::cairo()); zlib's inflate as
+# an independent decoder of the PNG encoder's streams.
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)
 target_link_libraries(scenes_tests PRIVATE kinhaptics::scenes kinhaptics::mechanisms kinhaptics::options
-  GTest::gtest_main PkgConfig::STB PkgConfig::CAIRO nlohmann_json::nlohmann_json)
+  GTest::gtest_main PkgConfig::STB PkgConfig::CAIRO PkgConfig::ZLIB nlohmann_json::nlohmann_json)
 target_compile_definitions(scenes_tests PRIVATE
   KINHAPTICS_HEADLESS_BIN="$<TARGET_FILE:kinhaptics-headless>"
   KINHAPTICS_SCENES_SOURCE_DIR="${PROJECT_SOURCE_DIR}/scenes"

@@ -189,9 +189,9 @@ TEST(FigureTest, ImageRowsGiveThePixelsOfTheImage) {
   }
 }
 
-// png_file.cpp's own deflate coder: every pixel comes back through two decoders, zlib's inflate (which also
-// checks the Adler-32 sum and the Huffman trees' completeness) and stb_image, on pictures of every kind it
-// meets (flat runs longer than a deflate match, gradients, noise, text-like detail) and on awkward sizes.
+// png_file.cpp's encoder: every pixel comes back through two decoders, zlib's inflate (which also checks the
+// Adler-32 sum) and stb_image, on pictures of every kind it meets (flat runs longer than a deflate match,
+// gradients, noise, text-like detail) and on awkward sizes.
 std::vector<std::uint8_t> Inflated(const std::string& png, int* width, int* height) {
   // Chunks after the 8-byte signature: length, type, data, CRC.
   std::string idat;
@@ -308,16 +308,6 @@ TEST(PngFileTest, EveryPixelComesBackThroughZlibAndStb) {
     ASSERT_FALSE(EncodePngXrgb(c.w, c.h, xrgb.data(), stride, &png32));
     EXPECT_EQ(png32, png);
 
-    // So does every instruction set's path (those this CPU has; the others fall back to the ones below).
-    for (const PngIsa isa : {PngIsa::kSse2, PngIsa::kSsse3, PngIsa::kAvx2}) {
-      SetPngIsaForTesting(isa);
-      std::string again;
-      ASSERT_FALSE(EncodePngXrgb(c.w, c.h, xrgb.data(), stride, &again));
-      EXPECT_EQ(again, png) << "instruction set " << static_cast<int>(isa);
-      ASSERT_FALSE(EncodePng(c.w, c.h, rgb.data(), &again));
-      EXPECT_EQ(again, png) << "instruction set " << static_cast<int>(isa);
-    }
-    SetPngIsaForTesting(PngIsa::kAvx2);
   }
 }
 

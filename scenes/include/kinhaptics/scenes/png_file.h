@@ -1,7 +1,6 @@
 #pragma once
 // A PNG written to a file with every error seen (stb's own file writer ignored a failed write or close, so
-// that a full disk would pass for success). Encoded by our own deflate coder for pictures (png_file.cpp):
-// rows Up-filtered, one dynamic-Huffman block of literals and pixel runs; zlib for the checksums.
+// that a full disk would pass for success). Rows Up-filtered, deflated by libdeflate (png_file.cpp).
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -19,12 +18,6 @@ std::optional<std::string> EncodePng(int width, int height, const std::uint8_t* 
 /// The same from 32-bit pixels 0x00RRGGBB in native byte order (Cairo's RGB24), rows `stride` bytes apart.
 std::optional<std::string> EncodePngXrgb(int width, int height, const std::uint8_t* xrgb, std::size_t stride,
                                          std::string* png);
-
-/// The instruction sets of the encoder's row loops (SSE2 is x86-64's baseline; SSSE3 and AVX2 are used where
-/// the CPU has them). Every one gives the same bytes.
-enum class PngIsa { kSse2, kSsse3, kAvx2 };
-/// For tests: the encoder uses at most `best` from now on (kAvx2, the default, lets it use all the CPU has).
-void SetPngIsaForTesting(PngIsa best);
 
 /// Writes bytes to path, every write and the close checked. Returns "PATH: cannot write the WHAT: REASON".
 std::optional<std::string> WriteFileChecked(const std::string& path, const std::string& bytes, const std::string& what);
