@@ -1,5 +1,5 @@
 // Direct and inverse kinematics per call: the per-mode functions of serial_arm.h / five_bar.h and the
-// all-modes ones of fast_kinematics.h. Target (issue 2): all four five-bar working modes together <= 100 ns.
+// all-modes ones of fast_kinematics.h. Target: all four five-bar working modes together <= 100 ns.
 #include <benchmark/benchmark.h>
 
 #include <cmath>

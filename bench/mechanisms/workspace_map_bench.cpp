@@ -1,5 +1,5 @@
 // The full workspace map (all modes, all indices, curves, aspects labelled) recomputed into reused buffers,
-// as the GUI's sliders do every frame. Target (issue 2): <= 4 ms at 256 x 256, <= 60 ms at 1024 x 1024.
+// as the GUI's sliders do every frame. Target: <= 4 ms at 256 x 256, <= 60 ms at 1024 x 1024.
 #include <benchmark/benchmark.h>
 
 #include "kinhaptics/mechanisms/workspace_map.h"

@@ -1,4 +1,4 @@
-// Benchmark of the `map` verb's cost (issue 15): a 1024 x 1024 index map computed (the map itself: with
+// Benchmark of the `map` verb's cost: a 1024 x 1024 index map computed (the map itself: with
 // MapBuilder's warm buffers, and one-shot into fresh ones as the verb does) against the same map drawn with
 // its legend, axes and title and written as PNG / SVG / PDF (WriteMapFigure), and the verb's work (one-shot
 // map, then the PNG). Target: map and PNG together in at most 2x the time the map itself takes.
@@ -27,7 +27,7 @@ mech::SerialArm Serial() {
   return arm;
 }
 
-// Minor page faults so far: fresh pages cost as much as the work on them here (BENCHMARKS.md, issue 15).
+// Minor page faults so far: fresh pages cost as much as the work on them here (BENCHMARKS.md).
 double MinorFaults() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);

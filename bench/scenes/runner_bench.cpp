@@ -1,5 +1,5 @@
 // Benchmark of scenes/src/runner.cpp: a 10 s study case, trace and metrics included, against real time.
-// Targets (issue 5): dynamic five-bar >= 100x real time, kinematic >= 1000x. Counter x_real_time =
+// Targets: dynamic five-bar >= 100x real time, kinematic >= 1000x. Counter x_real_time =
 // simulated seconds per wall-clock second.
 #include <benchmark/benchmark.h>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Private to scenes/: each verb adds its subcommand to the app and, when chosen, sets `run`.
+// Private to cli/: each verb adds its subcommand to the app and, when chosen, sets `run`.
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <optional>

@@ -1,4 +1,4 @@
-// The Haply 2DIY in the GUI (issue 17): its parameters for a port, the ports that look like the board, and
+// The Haply 2DIY in the GUI: its parameters for a port, the ports that look like the board, and
 // the stylus status line. Kept apart from app.cpp so that the device's few lines there stay small.
 #include <cstdlib>
 #include <string>

@@ -148,7 +148,7 @@ TEST(HaplyDeviceTest, OpensSetsTheBoardUpAndReportsItsEnvelope) {
   EXPECT_FALSE(dev.port_open());
 }
 
-// The Haply's envelope (issue 10's ForceEnvelope, from its datasheet): the motors' torque limits through J
+// The Haply's envelope (a ForceEnvelope, from its datasheet): the motors' torque limits through J
 // over the box, its own stiffness; not the Touch's that a device without forces on record borrows.
 TEST(HaplyDeviceTest, ItsForceEnvelopeIsTheMotorTorquesThroughJ) {
   FakeHaplyBoard board(FakeHaplyConfig{});

@@ -105,7 +105,7 @@ TEST(ForceEnvelopeRunTest, HandPushingThroughAStopLeavesTheDynamicArmOnIt) {
 
 class ShippedCaseTest : public ::testing::TestWithParam<Behaviour> {};
 
-// The kinematic-against-dynamic lessons (issue 12) drive the device past its envelope on purpose: heavy
+// The kinematic-against-dynamic lessons drive the device past its envelope on purpose: heavy
 // links flicked or swung at 0.5-0.6 m/s by a firm hand, a stop or a singularity wall pushed through. There
 // the model asks for more than a Touch can render, so the force is clipped, and must be reported as such.
 bool ExceedsTheDeviceOnPurpose(const std::string& file, const std::string& case_name) {

@@ -108,7 +108,7 @@ TEST(ReportPlotTest, ThreeThousandCasesStayUnderFourThousandPixelsWide) {
   EXPECT_NE(pages[1].find("many-p2.png"), std::string::npos) << pages[1];
 }
 
-// Issue 16's reproduction: one valid row with time 1e-300 s never finished (1e-15 s took 3 s).
+// One valid row with time 1e-300 s never finished (1e-15 s took 3 s).
 TEST(ReportPlotTest, TinyTimesFinishAtOnce) {
   for (double t : {1e-300, 1e-15, 4.9e-324, 0.0}) {
     test::TempPath png("tiny.png");
