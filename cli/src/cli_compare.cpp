@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "cli_params.h"
 #include "cli_verbs.h"
 #include "compare_plot.h"
 #include "output_paths.h"
@@ -33,11 +34,7 @@ int RunCompare(const CompareArgs& a) {
   const std::optional<Scene> loaded = LoadSceneOrSay(a.scene);
   if (!loaded) return kExitBadInput;
   const Scene& scene = *loaded;
-  RunOptions o;
-  o.case_name = a.case_name;
-  if (!a.mechanism.empty()) {
-    o.mechanism = a.mechanism == "serial" ? engine::MechanismKind::kSerial : engine::MechanismKind::kFiveBar;
-  }
+  RunOptions o = CaseRunOptions(a.case_name, a.mechanism, "");
   if (a.timeout > 0) o.timeout = a.timeout;
   const CompareResult r = CompareCase(scene, o);
   if (!a.plot.empty()) {

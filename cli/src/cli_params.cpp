@@ -178,4 +178,18 @@ std::string CheckChoiceFlag(std::string_view key, const std::string& text) {
   return msg;
 }
 
+RunOptions CaseRunOptions(const std::string& case_name, const std::string& mechanism, const std::string& behaviour) {
+  RunOptions o;
+  o.case_name = case_name;
+  if (!mechanism.empty()) {
+    o.mechanism = mechanism == "serial" ? engine::MechanismKind::kSerial : engine::MechanismKind::kFiveBar;
+  }
+  if (!behaviour.empty()) {
+    engine::SimulationParams params;
+    SetRowsFromFlag("--behaviour", {&kBehaviour, 1}, behaviour, params);
+    o.behaviour = params.behaviour;
+  }
+  return o;
+}
+
 }  // namespace kinhaptics::cli

@@ -13,6 +13,7 @@
 
 #include "cli_verbs.h"
 #include "kinhaptics/engine/simulation.h"
+#include "kinhaptics/scenes/runner.h"
 
 namespace kinhaptics::cli {
 
@@ -75,5 +76,9 @@ engine::SimulationParams ParamsWithLengths(engine::MechanismKind kind, const std
 /// A CLI11 check for a kChoice row's flag (`run --behaviour`): "" when text is one of the row's words, else
 /// "simulation.behaviour: expected \"kinematic\" or \"dynamic\" (got 'fast')".
 std::string CheckChoiceFlag(std::string_view key, const std::string& text);
+
+/// The run options that `run`, `compare` and `plot trajectory` share: the case's name, and the mechanism
+/// ("serial" or "fivebar", already checked by the flag) and behaviour (through the table's row) when given.
+RunOptions CaseRunOptions(const std::string& case_name, const std::string& mechanism, const std::string& behaviour);
 
 }  // namespace kinhaptics::cli

@@ -320,16 +320,7 @@ int PlotTrajectory(const TrajectoryArgs& a) {
   const std::optional<Scene> loaded = LoadSceneOrSay(a.scene);
   if (!loaded) return kExitBadInput;
   const Scene& scene = *loaded;
-  RunOptions o;
-  o.case_name = a.case_name;
-  if (!a.mechanism.empty()) {
-    o.mechanism = a.mechanism == "serial" ? engine::MechanismKind::kSerial : engine::MechanismKind::kFiveBar;
-  }
-  if (!a.behaviour.empty()) {
-    engine::SimulationParams params;
-    SetRowsFromFlag("--behaviour", {&kBehaviour, 1}, a.behaviour, params);
-    o.behaviour = params.behaviour;
-  }
+  RunOptions o = CaseRunOptions(a.case_name, a.mechanism, a.behaviour);
   const StudyCase* c = nullptr;
   if (a.case_name.empty()) {
     for (const StudyCase& k : scene.cases) {

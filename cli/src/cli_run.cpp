@@ -48,16 +48,7 @@ int RunRun(const RunArgs& a) {
       return kExitBadInput;
     }
   }
-  RunOptions o;
-  o.case_name = a.case_name;
-  if (!a.mechanism.empty()) {
-    o.mechanism = a.mechanism == "serial" ? engine::MechanismKind::kSerial : engine::MechanismKind::kFiveBar;
-  }
-  if (!a.behaviour.empty()) {
-    engine::SimulationParams params;
-    SetRowsFromFlag("--behaviour", {&kBehaviour, 1}, a.behaviour, params);
-    o.behaviour = params.behaviour;
-  }
+  RunOptions o = CaseRunOptions(a.case_name, a.mechanism, a.behaviour);
   o.device = a.device;
   o.force_feedback = !a.no_feedback;
   o.apply_mode_change = !a.no_mode_change;
