@@ -8,6 +8,7 @@ add_library(kinhaptics_haptics STATIC
   src/openhaptics_device.cpp
   src/haply_pantograph.cpp
   src/haply_device.cpp
+  src/haply_protocol.cpp
   src/exit_guard.cpp
   src/frame_link.cpp
   src/safety.cpp

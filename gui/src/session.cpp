@@ -152,7 +152,7 @@ engine::SimulationParams Session::LoopParams(const Side& s) const {
     p.coupler.damping *= cap / p.coupler.stiffness;  // the same time constant B / K
     p.coupler.stiffness = cap;
   }
-  p.friction_stiffness = std::min(p.friction_stiffness, cap);
+  p.friction_stiffness = std::min(p.friction_stiffness, haptics::MaxSceneHoldStiffness(StylusMapping(s), stylus_->info()));
   return p;
 }
 

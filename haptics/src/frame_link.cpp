@@ -63,4 +63,15 @@ void FrameLink::Reset() noexcept {
   frame_force_set_ = false;
 }
 
+bool FrameLinkedDevice::WriteForce(const Eigen::Vector3d& f_D) {
+  if (error() != DeviceError::kNone) return false;
+  link_.WriteForce(f_D);
+  return true;
+}
+
+bool FrameLinkedDevice::SetFrameHook(const FrameHook* hook) {
+  link_.SetHook(hook);
+  return true;
+}
+
 }  // namespace kinhaptics::haptics

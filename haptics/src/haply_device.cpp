@@ -1,6 +1,5 @@
 #include "kinhaptics/haptics/haply_device.h"
 
-#include <dirent.h>
 #include <fcntl.h>
 #include <poll.h>
 #include <sys/ioctl.h>
@@ -14,7 +13,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <mutex>
 #include <numbers>
 #include <thread>
@@ -25,12 +23,6 @@
 namespace kinhaptics::haptics {
 namespace {
 
-constexpr std::uint8_t kTypeReset = 0;
-constexpr std::uint8_t kTypeSetup = 1;
-constexpr std::uint8_t kTypeTorques = 2;
-constexpr std::size_t kAnswerBytes = 1 + 4 * 2;  // id + two encoder angles
-constexpr double kDegToRad = std::numbers::pi / 180.0;
-constexpr double kMaxAngleDeg = 3600.0;  // ten turns: beyond it an "angle" is garbage
 // Open(): the first answer may take this long [s]. Not in the servo loop: generous, since a desktop loaded by
 // software rendering and parallel builds starved the stand-in board's thread for over 50 ms in the GUI tests.
 constexpr double kProbeTimeout = 0.25;
@@ -45,145 +37,7 @@ using internal::NowNs;
 using internal::ThreadCpuNs;
 using internal::ToTimespec;
 
-std::uint8_t PortBits(const int port_of[2]) {
-  std::uint8_t bits = 0;
-  for (int i = 0; i < 2; ++i) bits = static_cast<std::uint8_t>(bits | (1u << (port_of[i] - 1)));
-  return bits;
-}
-
-// Joint i (0: theta1, 1: theta2) carried at position k of the port-ordered lists.
-int JointAtPortSlot(const HaplyParams& p, int k) {
-  const int first = std::min(p.port_of[0], p.port_of[1]);
-  const int port = k == 0 ? first : std::max(p.port_of[0], p.port_of[1]);
-  return p.port_of[0] == port ? 0 : 1;
-}
-
-bool ValidPorts(const HaplyParams& p) {
-  return (p.port_of[0] == 1 || p.port_of[0] == 2) && (p.port_of[1] == 1 || p.port_of[1] == 2) &&
-         p.port_of[0] != p.port_of[1];
-}
-
 }  // namespace
-
-void PutHaplyFloat(float v, std::uint8_t* out) {
-  std::uint32_t bits = 0;
-  std::memcpy(&bits, &v, sizeof bits);
-  for (int i = 0; i < 4; ++i) out[i] = static_cast<std::uint8_t>((bits >> (8 * i)) & 0xffu);
-}
-
-float GetHaplyFloat(const std::uint8_t* in) {
-  std::uint32_t bits = 0;
-  for (int i = 0; i < 4; ++i) bits |= static_cast<std::uint32_t>(in[i]) << (8 * i);
-  float v = 0;
-  std::memcpy(&v, &bits, sizeof v);
-  return v;
-}
-
-std::size_t EncodeHaplyReset(std::uint8_t id, std::uint8_t* out, std::size_t cap) {
-  if (cap < 2) return 0;
-  out[0] = kTypeReset;
-  out[1] = id;
-  return 2;
-}
-
-std::size_t EncodeHaplySetup(const HaplyParams& p, std::uint8_t* out, std::size_t cap) {
-  constexpr std::size_t kLen = 2 + 3 + 3 + 1 + 1 + 16;
-  if (cap < kLen || !ValidPorts(p)) return 0;
-  std::size_t n = 0;
-  out[n++] = kTypeSetup;
-  out[n++] = p.device_id;
-  out[n++] = PortBits(p.port_of);
-  for (int k = 0; k < 2; ++k) out[n++] = p.motor_direction[JointAtPortSlot(p, k)];
-  out[n++] = PortBits(p.port_of);
-  for (int k = 0; k < 2; ++k) out[n++] = p.encoder_direction[JointAtPortSlot(p, k)];
-  out[n++] = 0;  // analog sensors
-  out[n++] = 0;  // PWM pins
-  for (int k = 0; k < 2; ++k) {
-    const int j = JointAtPortSlot(p, k);
-    PutHaplyFloat(static_cast<float>(p.encoder_offset_deg[j]), out + n);
-    n += 4;
-    PutHaplyFloat(static_cast<float>(p.encoder_resolution[j]), out + n);
-    n += 4;
-  }
-  return n;
-}
-
-std::size_t EncodeHaplyTorques(const HaplyParams& p, const Eigen::Vector2d& tau, std::uint8_t* out, std::size_t cap) {
-  constexpr std::size_t kLen = 2 + 8;
-  if (cap < kLen || !ValidPorts(p)) return 0;
-  out[0] = kTypeTorques;
-  out[1] = p.device_id;
-  for (int k = 0; k < 2; ++k) PutHaplyFloat(static_cast<float>(tau[JointAtPortSlot(p, k)]), out + 2 + 4 * k);
-  return kLen;
-}
-
-bool DecodeHaplyAngles(const HaplyParams& p, const std::uint8_t* in, std::size_t n, Eigen::Vector2d* q) {
-  if (n != kAnswerBytes || in[0] != p.device_id || !ValidPorts(p)) return false;
-  Eigen::Vector2d out;
-  for (int k = 0; k < 2; ++k) {
-    const double deg = GetHaplyFloat(in + 1 + 4 * k);
-    if (!std::isfinite(deg) || std::abs(deg) > kMaxAngleDeg) return false;
-    out[JointAtPortSlot(p, k)] = deg * kDegToRad;
-  }
-  *q = out;
-  return true;
-}
-
-std::vector<SerialPortCandidate> FindHaplyPorts(const std::string& sysfs_tty, const std::string& dev) {
-  std::vector<SerialPortCandidate> known, acm;
-  bool any_usb_id = false;
-  auto read_line = [](const std::string& path) {
-    std::ifstream f(path);
-    std::string s;
-    if (f) std::getline(f, s);
-    return s;
-  };
-  if (DIR* d = opendir(sysfs_tty.c_str())) {
-    while (const dirent* e = readdir(d)) {
-      const std::string name = e->d_name;
-      if (name == "." || name == "..") continue;
-      // ttyACM0/device is the USB interface; its parent holds the device's idVendor and idProduct.
-      const std::string base = sysfs_tty + "/" + name + "/device/..";
-      const std::string vid = read_line(base + "/idVendor"), pid = read_line(base + "/idProduct");
-      if (vid.empty() || pid.empty()) continue;
-      any_usb_id = true;
-      SerialPortCandidate c{dev + "/" + name, vid + ":" + pid, false};
-      for (const char* id : kHaplyUsbIds) c.known_board = c.known_board || c.usb_id == id;
-      if (c.known_board) known.push_back(c);
-    }
-    closedir(d);
-  }
-  if (!any_usb_id) {
-    if (DIR* d = opendir(dev.c_str())) {
-      while (const dirent* e = readdir(d)) {
-        const std::string name = e->d_name;
-        if (name.rfind("ttyACM", 0) == 0) acm.push_back({dev + "/" + name, "", false});
-      }
-      closedir(d);
-    }
-  }
-  std::vector<SerialPortCandidate>& out = any_usb_id ? known : acm;
-  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.path < b.path; });
-  return out;
-}
-
-DeviceInfo HaplyNominalInfo(const HaplyParams& p) {
-  DeviceInfo info;
-  const mechanisms::FiveBar fb = PantographAsFiveBar(p.geometry);
-  std::snprintf(info.name, sizeof(info.name), "Haply 2DIY v3 (hAPI serial)");
-  info.max_peak_force = PantographForceLimit(fb, p.box, p.torque_peak);
-  info.max_continuous_force = PantographForceLimit(fb, p.box, p.torque_continuous);
-  info.max_stiffness = p.max_stiffness;
-  const Eigen::Vector2d centre_D = PantographToDevice({0.5 * fb.l0, 0.5 * (p.box.y_min + p.box.y_max)});
-  info.workspace[0] = 2.0 * p.box.half_width;
-  info.workspace[1] = p.box.y_max - p.box.y_min;
-  info.workspace[2] = 0.0;
-  info.workspace_centre[0] = centre_D.x();
-  info.workspace_centre[1] = centre_D.y();
-  info.workspace_centre[2] = 0.0;
-  info.renders_force = true;
-  return info;
-}
 
 HaplyDevice::HaplyDevice(const HaplyParams& params)
     : params_(params),
@@ -298,9 +152,9 @@ void HaplyDevice::Collect(Got* g, std::uint64_t* syscall_ns) {
     // is out of step. A well-formed frame after the count of packets in flight was given up (a resync while
     // the board was held up) is a late answer, used like the others.
     std::size_t k = 0;
-    while (!g->bad && rx_len_ - k >= kAnswerBytes) {
+    while (!g->bad && rx_len_ - k >= kHaplyAnswerBytes) {
       Eigen::Vector2d got;
-      if (!DecodeHaplyAngles(params_, rx_ + k, kAnswerBytes, &got)) {
+      if (!DecodeHaplyAngles(params_, rx_ + k, kHaplyAnswerBytes, &got)) {
         g->bad = true;
         break;
       }
@@ -314,7 +168,7 @@ void HaplyDevice::Collect(Got* g, std::uint64_t* syscall_ns) {
       ++backlog_n_;
       ++g->frames;
       if (in_flight_ > 0) --in_flight_;
-      k += kAnswerBytes;
+      k += kHaplyAnswerBytes;
     }
     if (!g->bad && rx_len_ > k && rx_[k] != params_.device_id) g->bad = true;  // not even a frame's start
     if (g->bad) {
@@ -556,7 +410,7 @@ std::size_t HaplyDevice::Probe(std::uint8_t* out, std::size_t cap, int* err) {
   std::size_t got = 0;
   std::uint64_t last = 0;
   for (std::uint64_t now = NowNs(); now < end && got < cap; now = NowNs()) {
-    if (got >= kAnswerBytes && out[0] == params_.device_id) break;
+    if (got >= kHaplyAnswerBytes && out[0] == params_.device_id) break;
     std::uint64_t until = end;
     if (got > 0) until = std::min(end, last + gap);
     if (now >= until) break;
@@ -629,7 +483,7 @@ bool HaplyDevice::SetUpBoard() {
 bool HaplyDevice::Open() {
   if (fd_.load(std::memory_order_acquire) >= 0 && error() == DeviceError::kNone) return true;
   Close();
-  if (!ValidPorts(params_)) {
+  if (!HaplyPortsValid(params_)) {
     Fail(DeviceError::kPortFailed, "motor ports must be 1 and 2", 0);
     return false;
   }
@@ -710,7 +564,7 @@ bool HaplyDevice::Open() {
   }
   Eigen::Vector2d q;
   std::uint64_t hook_ns = 0;
-  if (err != 0 || got != kAnswerBytes || !DecodeHaplyAngles(params_, ans, got, &q) ||
+  if (err != 0 || got != kHaplyAnswerBytes || !DecodeHaplyAngles(params_, ans, got, &q) ||
       !Publish(q, NowNs(), &hook_ns)) {
     char what[192];
     DeviceError e = DeviceError::kWrongFirmware;
@@ -724,7 +578,7 @@ bool HaplyDevice::Open() {
       std::snprintf(what, sizeof what,
                     "the first answer was %zu bytes led by 0x%02x, expected %zu led by the id %u (or 1 before a "
                     "set-up): another firmware",
-                    got, ans[0], kAnswerBytes, params_.device_id);
+                    got, ans[0], kHaplyAnswerBytes, params_.device_id);
     }
     SendZeroBestEffort();
     Close();
@@ -793,10 +647,6 @@ void HaplyDevice::Close() {
   error_.store(DeviceError::kNotOpen, std::memory_order_release);
 }
 
-bool HaplyDevice::SetFrameHook(const FrameHook* hook) {
-  link_.SetHook(hook);
-  return true;
-}
 
 bool HaplyDevice::Read(DeviceState* state) {
   if (error() != DeviceError::kNone) return false;
@@ -810,12 +660,6 @@ bool HaplyDevice::Read(DeviceState* state) {
     return false;
   }
   *state = last_state_;
-  return true;
-}
-
-bool HaplyDevice::WriteForce(const Eigen::Vector3d& f_D) {
-  if (error() != DeviceError::kNone) return false;
-  link_.WriteForce(f_D);
   return true;
 }
 

@@ -30,9 +30,12 @@ std::optional<PantographPose> SolvePantograph(const mechanisms::FiveBar& fb, con
   return pose;
 }
 
-double PantographForceLimit(const mechanisms::FiveBar& fb, const PantographBox& box, double tau_max, int n) {
-  if (!(tau_max > 0.0) || n < 2) return 0.0;
-  double limit = INFINITY;
+namespace {
+
+// The largest |J column| (dp/dq_i [m/rad]) over the box on an n x n grid; 0 when a point is out of reach or
+// singular.
+double WorstLever(const mechanisms::FiveBar& fb, const PantographBox& box, int n) {
+  double worst_all = 0.0;
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
       const Eigen::Vector2d p(0.5 * fb.l0 - box.half_width + 2.0 * box.half_width * i / (n - 1),
@@ -42,11 +45,23 @@ double PantographForceLimit(const mechanisms::FiveBar& fb, const PantographBox& 
       if (!c) return 0.0;
       const auto pose = SolvePantograph(fb, c->Actuated());
       if (!pose || pose->singular) return 0.0;
-      const double worst = std::max(pose->J.col(0).norm(), pose->J.col(1).norm());
-      limit = std::min(limit, tau_max / worst);
+      worst_all = std::max({worst_all, pose->J.col(0).norm(), pose->J.col(1).norm()});
     }
   }
-  return std::isfinite(limit) ? limit : 0.0;
+  return std::isfinite(worst_all) ? worst_all : 0.0;
+}
+
+}  // namespace
+
+double PantographForceLimit(const mechanisms::FiveBar& fb, const PantographBox& box, double tau_max, int n) {
+  if (!(tau_max > 0.0) || n < 2) return 0.0;
+  const double lever = WorstLever(fb, box, n);
+  return lever > 0.0 ? tau_max / lever : 0.0;
+}
+
+double PantographCountStep(const mechanisms::FiveBar& fb, const PantographBox& box, double rad_per_count, int n) {
+  if (!(rad_per_count > 0.0) || n < 2) return 0.0;
+  return WorstLever(fb, box, n) * rad_per_count;
 }
 
 }  // namespace kinhaptics::haptics

@@ -50,4 +50,12 @@ double MaxSceneStiffness(const WorkspaceMapping& m, const DeviceInfo& info, doub
   return allowed / gain;
 }
 
+double MaxSceneHoldStiffness(const WorkspaceMapping& m, const DeviceInfo& info) {
+  const double cap = MaxSceneStiffness(m, info);
+  const double gain = m.scale * m.force_scale;
+  const double step = info.position_resolution;
+  if (!(std::isfinite(step) && step > 0.0) || !(std::isfinite(gain) && gain > 0.0)) return cap;
+  return std::min(cap, kCountForceStep / step / gain);
+}
+
 }  // namespace kinhaptics::haptics

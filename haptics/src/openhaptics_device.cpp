@@ -388,10 +388,6 @@ HDCallbackCode OpenHapticsDevice::Frame() {
   return hd::kCallbackContinue;
 }
 
-bool OpenHapticsDevice::SetFrameHook(const FrameHook* hook) {
-  link_.SetHook(hook);
-  return true;
-}
 
 bool OpenHapticsDevice::Read(DeviceState* state) {
   if (error() != DeviceError::kNone) return false;
@@ -413,12 +409,6 @@ bool OpenHapticsDevice::Read(DeviceState* state) {
     last_state_.fresh = false;
   }
   *state = last_state_;
-  return true;
-}
-
-bool OpenHapticsDevice::WriteForce(const Eigen::Vector3d& f_D) {
-  if (error() != DeviceError::kNone) return false;
-  link_.WriteForce(f_D);
   return true;
 }
 

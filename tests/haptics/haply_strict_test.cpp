@@ -371,18 +371,19 @@ TEST(HaplyDriverStrictTest, TheServoLoopKeepsALateBoardAndDropsOnlyAStoppedOne) 
   EXPECT_EQ(dev.error(), DeviceError::kStalled);
 }
 
-// Held still by the hand with whole-count encoders (the firmware's), in the servo loop with the springs capped
-// to the device's stiffness as the GUI's session caps them: the force sent should reverse (its dot product
-// with the one before negative) in fewer than 1 % of the packets. Disabled: it does not hold. Measured on this
-// machine (3 s per point after 1.5 s to settle): from one run to the next at the same point, either 0 % (the
-// loop settles) or 5-7 % (it falls into a limit cycle, the force swinging between two opposite vectors of
-// 0.1-0.3 N every 10-20 ms); with ideal encoders 0 % in the runs made. The cycle comes from the loop's
-// stick-slip friction, the hand's grip and the one-count steps of the position; the driver's velocity is not
-// the cause (a 0.5 Hz velocity filter gives the same figures), and neither an adaptive-window velocity, a line
-// fit of the angles nor a half-count play on them removed it in every run.
-TEST(HaplyDriverStrictTest, DISABLED_HeldStillWithWholeCountsTheForceRarelyReverses) {
-  for (const Eigen::Vector2d& held : {Eigen::Vector2d(0.025, 0.095), Eigen::Vector2d(0.04, 0.11)}) {
+// Held still by the hand with whole-count encoders (the firmware's), in the servo loop with its springs capped
+// as the GUI's session caps them (the coupler at MaxSceneStiffness, the friction proxy's anchor spring at
+// MaxSceneHoldStiffness): the force sent reverses (its dot product with the one before negative) in fewer
+// than 1 % of the packets, at four points over the box. The hand is the stand-in's grip (150 N/m, 1.5 N*s/m
+// on a 50 g handle), held at the point where the handle starts. With the anchor spring at MaxSceneStiffness
+// (250 N/m at the hand, 0.045 N per count) runs at the same point either settled or fell into a relay: a
+// count's force step moved the grip by a count, which switched the count back, and the force swung between
+// two opposite vectors every 10-20 ms in 3-8 % of the packets.
+TEST(HaplyDriverStrictTest, HeldStillWithWholeCountsTheForceRarelyReverses) {
+  for (const Eigen::Vector2d& held : {Eigen::Vector2d(0.025, 0.095), Eigen::Vector2d(0.04, 0.11),
+                                      Eigen::Vector2d(0.0, 0.075), Eigen::Vector2d(0.055, 0.085)}) {
     FakeHaplyConfig cfg;
+    ASSERT_TRUE(cfg.quantize);
     cfg.hand = {{0.0, held}};
     cfg.start_P = held;
     FakeHaplyBoard board(cfg);
@@ -397,12 +398,14 @@ TEST(HaplyDriverStrictTest, DISABLED_HeldStillWithWholeCountsTheForceRarelyRever
       lc.sim.coupler.damping *= cap / lc.sim.coupler.stiffness;
       lc.sim.coupler.stiffness = cap;
     }
-    lc.sim.friction_stiffness = std::min(lc.sim.friction_stiffness, cap);
+    const double hold = MaxSceneHoldStiffness(lc.stylus_mapping, dev.info());
+    ASSERT_LT(hold, cap);  // the count, not the stiffness rating, is what caps the hold here
+    lc.sim.friction_stiffness = std::min(lc.sim.friction_stiffness, hold);
     ServoLoop loop(lc, ServoDevices{&mouse, nullptr, &dev});
     loop.Start(LoopClock::kDeviceScheduler);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // settle
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // settle
     const double t_from = board.Observe().t;
-    std::this_thread::sleep_for(std::chrono::milliseconds(3000));
+    std::this_thread::sleep_for(std::chrono::milliseconds(2000));
     loop.Stop();
     dev.Close();
     int packets = 0, reversed = 0;
@@ -417,6 +420,7 @@ TEST(HaplyDriverStrictTest, DISABLED_HeldStillWithWholeCountsTheForceRarelyRever
       prev = f;
       ++packets;
     }
+    // The loaded machine runs the I/O thread at 700-1000 ticks per second.
     ASSERT_GT(packets, 1000);
     EXPECT_LT(reversed, packets / 100) << "held at " << held.transpose() << ": " << reversed << " of " << packets;
   }

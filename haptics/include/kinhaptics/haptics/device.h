@@ -45,6 +45,9 @@ struct DeviceInfo {
   double max_peak_force = 0;             ///< force allowed briefly [N]
   double max_continuous_force = 0;       ///< force allowed indefinitely [N]
   double max_stiffness = 0;              ///< max stable rendering stiffness at 1 kHz [N/m]
+  /// The position step of one encoder count at the handle, the largest over the workspace [m]; 0: fine
+  /// enough not to matter, or not on record.
+  double position_resolution = 0;
   double workspace[3] = {0, 0, 0};       ///< usable workspace extents along D's x, y, z [m]
   double workspace_centre[3] = {0, 0, 0};  ///< centre of the usable workspace box in D [m]
   bool renders_force = false;            ///< false for the mouse: forces are rendered pseudo-haptically

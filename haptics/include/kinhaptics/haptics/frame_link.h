@@ -2,7 +2,8 @@
 /// What a device with a scheduler of its own (the OpenHaptics HD callback, the Haply's I/O thread) shares with
 /// the servo thread: the newest state out, the newest force in (lock-free triple buffers), and the frame hook
 /// that runs a servo tick inside the device's frame, where Read and WriteForce act on that frame instead of
-/// the buffers. Both backends use it for their Device::Read tail, WriteForce and SetFrameHook.
+/// the buffers. Both backends derive from FrameLinkedDevice, which holds the link and the device's error and
+/// implements WriteForce, SetFrameHook and error() on it once.
 /// Threads: Publish, RunHook and TakeForce on the device's thread; ReadNewest, WriteForce and SetHook on the
 /// servo thread (or, inside the hook, on the device's thread). Nothing here allocates, blocks or throws,
 /// except SetHook(nullptr), which waits for a running hook to return.
@@ -49,6 +50,26 @@ class FrameLink {
   DeviceState frame_state_;  // device thread, during a hook call
   Eigen::Vector3d frame_force_ = Eigen::Vector3d::Zero();
   bool frame_force_set_ = false;
+};
+
+/// A Device whose frames come from a scheduler of its own (the OpenHaptics HD callback, the Haply's I/O
+/// thread): the FrameLink to the servo thread, the device's error, and what the device thread and the servo
+/// thread share around them. Each backend writes Open, Close, Read and its device thread.
+class FrameLinkedDevice : public Device {
+ public:
+  DeviceError error() const final { return error_.load(std::memory_order_acquire); }
+  /// Servo thread (or inside the hook): f_D [N] for the device's next frame; false while in error.
+  bool WriteForce(const Eigen::Vector3d& f_D) final;
+  /// Runs hook->fn inside every frame of the device's thread (see Device::SetFrameHook); always true.
+  bool SetFrameHook(const FrameHook* hook) final;
+
+ protected:
+  std::atomic<DeviceError> error_{DeviceError::kNotOpen};
+  std::atomic<bool> exit_stop_{false};  // the exit guard's stop: zero force from here on
+  int exit_slot_ = -1;                  // the exit guard's slot (Open() to Close())
+  FrameLink link_;                      // states out, forces in, the frame hook
+  Eigen::Vector3d force_cmd_ = Eigen::Vector3d::Zero();  // device thread: the force for this frame [N]
+  DeviceState last_state_;              // servo thread: the state Read() repeats until a fresh one
 };
 
 }  // namespace kinhaptics::haptics

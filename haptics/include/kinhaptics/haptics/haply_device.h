@@ -98,6 +98,10 @@ struct HaplyParams {
 /// motors' continuous and peak torques through J over the box: PantographForceLimit), stiffness, box in D.
 DeviceInfo HaplyNominalInfo(const HaplyParams& p);
 
+/// An angle frame's length for the 2DIY's two encoders: the id, then a float per encoder [bytes].
+inline constexpr std::size_t kHaplyAnswerBytes = 1 + 4 * 2;
+/// Each of port_of names port 1 or 2, and not the same one.
+bool HaplyPortsValid(const HaplyParams& p);
 /// Encodes packets into out (capacity cap bytes); returns the length, 0 when it does not fit.
 std::size_t EncodeHaplyReset(std::uint8_t id, std::uint8_t* out, std::size_t cap);
 std::size_t EncodeHaplySetup(const HaplyParams& p, std::uint8_t* out, std::size_t cap);
@@ -124,7 +128,7 @@ inline constexpr const char* kHaplyUsbIds[] = {"2341:804d", "2341:004d", "2341:0
 std::vector<SerialPortCandidate> FindHaplyPorts(const std::string& sysfs_tty = "/sys/class/tty",
                                                 const std::string& dev = "/dev");
 
-class HaplyDevice final : public Device {
+class HaplyDevice final : public FrameLinkedDevice {
  public:
   explicit HaplyDevice(const HaplyParams& params);
   ~HaplyDevice() override;
@@ -143,10 +147,6 @@ class HaplyDevice final : public Device {
   const DeviceInfo& info() const override { return info_; }
   /// Newest handle state in D; buttons bit 0 always set (the 2DIY has no button: held whenever connected).
   bool Read(DeviceState* state) override;
-  /// f_D [N] for the next exchange: tau = J^T f_P at the newest angles.
-  bool WriteForce(const Eigen::Vector3d& f_D) override;
-  DeviceError error() const override { return error_.load(std::memory_order_acquire); }
-  bool SetFrameHook(const FrameHook* hook) override;
 
   /// The open/fault reason in words (port path, errno text, byte counts); not a servo-thread call.
   std::string message() const;
@@ -210,7 +210,6 @@ class HaplyDevice final : public Device {
   mechanisms::FiveBar fb_;
   DeviceInfo info_;
   std::atomic<int> fd_{-1};
-  std::atomic<DeviceError> error_{DeviceError::kNotOpen};
   char message_[384] = "not open";
   std::atomic<bool> stop_{false};
   std::thread io_;
@@ -218,11 +217,8 @@ class HaplyDevice final : public Device {
   std::atomic<std::uint64_t> bad_frames_total_{0};
   std::atomic<std::uint64_t> missed_total_{0};
   std::atomic<std::uint64_t> good_total_{0};
-  std::atomic<bool> exit_stop_{false};   // StopForExit(): zero torque from here on
   std::atomic<bool> io_done_{true};      // the I/O thread has stopped writing
-  int exit_slot_ = -1;                   // the exit guard's slot (Open() to Close())
   bool park_asked_ = false;              // kAskToPark: the request was made; the next Open() sets up
-  FrameLink link_;  // states out, forces in, the frame hook
   std::unique_ptr<DurationHistogram> wait_hist_;
   std::unique_ptr<DurationHistogram> compute_hist_;
   std::unique_ptr<DurationHistogram> cpu_hist_;
@@ -242,11 +238,9 @@ class HaplyDevice final : public Device {
   static constexpr int kBacklog = 3;     // answers kept for the ticks to come (the newest)
   Eigen::Vector2d backlog_[kBacklog];
   int backlog_head_ = 0, backlog_n_ = 0;
-  Eigen::Vector3d force_cmd_ = Eigen::Vector3d::Zero();
   std::uint8_t rx_[512] = {};
   bool hook_force_ = false;  // the last frame's hook wrote the force for the next exchange
   // Servo-thread state.
-  DeviceState last_state_;
   int reads_without_frame_ = 0;
 };
 

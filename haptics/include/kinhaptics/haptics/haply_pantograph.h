@@ -56,5 +56,8 @@ struct PantographBox {
 /// of the box renders in every direction without a motor above tau_max, i.e. the minimum over a grid
 /// (n x n points) of tau_max / max_i |J_(:,i)|; 0 when some grid point cannot close or is singular.
 double PantographForceLimit(const mechanisms::FiveBar& fb, const PantographBox& box, double tau_max, int n = 21);
+/// The handle's step for one count of either encoder (rad_per_count [rad]), the largest over the box on an
+/// n x n grid: max |dp/dq_i| rad_per_count [m]; 0 when a grid point is out of reach or singular.
+double PantographCountStep(const mechanisms::FiveBar& fb, const PantographBox& box, double rad_per_count, int n = 21);
 
 }  // namespace kinhaptics::haptics

@@ -39,4 +39,14 @@ WorkspaceMapping FitStylusMapping(const Eigen::Vector2d& min_W, const Eigen::Vec
 /// stiffness over the workspace scale). Infinity when the device has no stiffness on record.
 double MaxSceneStiffness(const WorkspaceMapping& m, const DeviceInfo& info, double stiffness_fraction = 0.5);
 
+/// The largest change of force one encoder count may make in a spring that holds the hand still [N].
+inline constexpr double kCountForceStep = 0.02;
+
+/// The stiffest scene spring [N/m] that holds a hand still without a relay: MaxSceneStiffness, and felt
+/// stiffness times info.position_resolution at most kCountForceStep. A spring that one count changes by
+/// more moves a relaxed grip (150-300 N/m, assumed) by a count or more, which switches the count back: the
+/// force then swings between two opposite values every few ms although the hand holds still. Used for the
+/// friction proxy's anchor spring (the hold); walls (the coupler) push one way and keep MaxSceneStiffness.
+double MaxSceneHoldStiffness(const WorkspaceMapping& m, const DeviceInfo& info);
+
 }  // namespace kinhaptics::haptics

@@ -60,7 +60,7 @@ struct OpenHapticsParams {
 /// The library path Open() will use for params (the env var or default resolved).
 std::string ResolveHdLibraryPath(const OpenHapticsParams& params);
 
-class OpenHapticsDevice final : public Device {
+class OpenHapticsDevice final : public FrameLinkedDevice {
  public:
   explicit OpenHapticsDevice(const OpenHapticsParams& params = {});
   ~OpenHapticsDevice() override;
@@ -79,17 +79,12 @@ class OpenHapticsDevice final : public Device {
   const DeviceInfo& info() const override { return info_; }
   /// The newest HD frame (position [m], filtered velocity [m/s], buttons) in D.
   bool Read(DeviceState* state) override;
-  /// Queues f_D [N] for the next HD frame.
-  bool WriteForce(const Eigen::Vector3d& f_D) override;
-  DeviceError error() const override { return error_.load(std::memory_order_acquire); }
   bool ForcesPaused() const override { return forces_paused_.load(std::memory_order_acquire); }
   bool MotorsWarm() const override { return motors_warm_.load(std::memory_order_acquire); }
   /// The hottest motor's normalised temperature in the last frame (HD_MOTOR_TEMPERATURE: 0 room, 1 overheat).
   double motor_temperature() const { return motor_temperature_.load(std::memory_order_acquire); }
   /// Times a force error paused the forces since Open().
   std::uint64_t force_pauses() const { return force_pauses_.load(std::memory_order_acquire); }
-  /// Runs hook->fn inside every HD frame while no error was seen (see Device::SetFrameHook).
-  bool SetFrameHook(const FrameHook* hook) override;
   /// The last hdGetError code seen (HD_SUCCESS when none), for messages.
   HDerror last_hd_error() const { return hd_error_.load(std::memory_order_acquire); }
   /// Number of HD frames the callback has run.
@@ -114,26 +109,20 @@ class OpenHapticsDevice final : public Device {
   HHD handle_ = hd::kInvalidHandle;
   HDSchedulerHandle schedule_ = 0;
   bool scheduler_running_ = false;
-  std::atomic<DeviceError> error_{DeviceError::kNotOpen};
   std::atomic<HDerror> hd_error_{0};
   std::atomic<std::uint64_t> frames_{0};
   std::atomic<bool> forces_paused_{false};
-  std::atomic<bool> exit_stop_{false};  // StopForExit(): the callback sends zero from here on
-  int exit_slot_ = -1;                  // the exit guard's slot (Open() to Close())
   std::atomic<bool> motors_warm_{false};
   std::atomic<double> motor_temperature_{0.0};
   int motors_ = 3;  // HD_OUTPUT_DOF, in [1, kMaxMotors]
   std::atomic<std::uint64_t> force_pauses_{0};
   int frames_since_force_error_ = 0;  // HD thread
   Eigen::Vector3d last_sent_ = Eigen::Vector3d::Zero();  // HD thread: the force sent in the previous frame [N]
-  FrameLink link_;  // states out, forces in, the frame hook
   // HD-thread state.
   bool have_prev_ = false;
   Eigen::Vector3d p_prev_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d v_filtered_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d force_cmd_ = Eigen::Vector3d::Zero();
   // Servo-thread state.
-  DeviceState last_state_;
   std::uint64_t last_fresh_ns_ = 0;  // when Read() last saw a new frame (0: none yet since Open())
   std::uint64_t last_frame_seen_ = 0;
 };
