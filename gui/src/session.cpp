@@ -152,7 +152,8 @@ engine::SimulationParams Session::LoopParams(const Side& s) const {
     p.coupler.damping *= cap / p.coupler.stiffness;  // the same time constant B / K
     p.coupler.stiffness = cap;
   }
-  p.friction_stiffness = std::min(p.friction_stiffness, haptics::MaxSceneHoldStiffness(StylusMapping(s), stylus_->info()));
+  const double hold = haptics::MaxSceneHoldStiffness(StylusMapping(s), stylus_->info());  // one count: <= 0.02 N
+  p.friction_stiffness = std::min(p.friction_stiffness, hold);
   return p;
 }
 

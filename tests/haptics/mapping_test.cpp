@@ -95,6 +95,20 @@ TEST(MappingTest, MaxSceneStiffnessKeepsTheFeltStiffnessWithinTheDevice) {
   EXPECT_TRUE(std::isinf(MaxSceneStiffness(m, DeviceInfo{})));  // no stiffness on record: no cap
 }
 
+// The hold's spring: one count of the device's position changes its felt force by at most kCountForceStep,
+// below the stiffness cap; a device whose resolution is not on record keeps the stiffness cap.
+TEST(MappingTest, MaxSceneHoldStiffnessLetsOneCountChangeTheForceByAtMostTheCountStep) {
+  DeviceInfo info = TouchLike();
+  const WorkspaceMapping m = FitStylusMapping({-0.15, 0.0}, {0.25, 0.35}, info);
+  EXPECT_EQ(MaxSceneHoldStiffness(m, info), MaxSceneStiffness(m, info));  // no resolution on record
+  info.position_resolution = 1e-4;  // 0.1 mm: 630 N/m felt would step 0.063 N per count
+  const double k_hold = MaxSceneHoldStiffness(m, info);
+  EXPECT_NEAR(k_hold * m.scale * m.force_scale * info.position_resolution, kCountForceStep, 1e-12);
+  EXPECT_LT(k_hold, MaxSceneStiffness(m, info));
+  info.position_resolution = 1e-6;  // fine: the stiffness cap is the smaller
+  EXPECT_EQ(MaxSceneHoldStiffness(m, info), MaxSceneStiffness(m, info));
+}
+
 TEST(MappingTest, StylusMappingWithoutADatasheetIsOneToOne) {
   const DeviceInfo none;  // no workspace on record
   const WorkspaceMapping m = FitStylusMapping({-0.1, -0.1}, {0.3, 0.1}, none);
