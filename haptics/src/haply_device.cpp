@@ -553,8 +553,8 @@ bool HaplyDevice::Open() {
       park_asked_ = true;
       Close();
       Fail(DeviceError::kNotSetUp,
-           "park the handle at rest (both links against their stops), then reconnect: the board is not set up "
-           "(just powered or reset), and its set-up counts the encoders from where the handle is",
+           "park the handle at rest (both links against their stops), then reconnect from the Device panel: the "
+           "board was just powered or reset, and its set-up counts the encoders from where the handle is",
            0);
       return false;
     }
