@@ -10,6 +10,7 @@
 #include <pthread.h>
 #include <sched.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -222,6 +223,16 @@ void ReportHaply(double seconds, Pin pin, double latency = 0.0) {
               : pin == Pin::kTogether ? "board and device on CPU 1"
                                       : "threads where the scheduler puts them");
   std::printf("%-44s %.0f good frames/s of %.0f ticks/s\n", "fresh answers published", good_rate, tick_rate);
+  // The target is absolute (1 kHz of fresh answers), so it is judged on good frames/s, not on the ticks that
+  // ran; the load average says whether the figure was taken on a quiet machine.
+  double load[1] = {-1.0};
+  if (getloadavg(load, 1) != 1) load[0] = -1.0;
+  const long cpus = sysconf(_SC_NPROCESSORS_ONLN);
+  if (latency > 0.0 && latency <= 1e-3) {
+    std::printf("%-44s %s (%.0f good frames/s; load average %.1f on %ld CPUs%s)\n", "target >= 950 good frames/s",
+                good_rate >= 950.0 ? "met" : "NOT met", good_rate, load[0], cpus,
+                load[0] > 0.5 * static_cast<double>(cpus) ? ": a loaded machine, measure again quiet" : "");
+  }
   line("exchange without the answer wait (tick incl.)", dev.exchange_compute());
   line("same, I/O thread CPU time (cpu)", dev.exchange_cpu());
   line("  of it: serial syscalls (kernel, pty)", dev.exchange_syscalls());

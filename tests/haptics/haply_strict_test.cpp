@@ -11,6 +11,7 @@
 #include <Eigen/LU>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <memory>
 #include <numbers>
@@ -445,6 +446,7 @@ TEST(HaplyDriverStrictTest, HeldStillWithWholeCountsTheForceRarelyReverses) {
     }
     // A loaded machine runs the I/O thread at 300-1000 ticks per second.
     ASSERT_GT(packets, 700);
+    std::printf("held at (%.3f, %.3f): %d of %d packets reverse the force\n", held.x(), held.y(), reversed, packets);
     EXPECT_LT(reversed, packets / 100) << "held at " << held.transpose() << ": " << reversed << " of " << packets;
   }
 }
