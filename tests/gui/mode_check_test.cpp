@@ -1,4 +1,4 @@
-// Tests gui/src/mode_check.cpp: the panels' check of a mode change before it is sent (issue 14, item 1).
+// Tests gui/src/mode_check.cpp: the panels' check of a mode change before it is sent.
 #include "mode_check.h"
 
 #include <gtest/gtest.h>
