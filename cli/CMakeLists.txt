@@ -2,9 +2,6 @@
 # and the comparison's), and kinhaptics-headless, the command line without the GUI.
 # kinhaptics_cli: the verbs (RunCli) and GuiOptions, the GUI's entry point's options; gui/ links it for main.
 # Layers: mechanisms <- engine <- haptics <- scenes <- cli <- gui.
-# The map and comparison figures draw through Cairo (as scenes/ figure.cpp does).
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-pdf pangocairo)
-
 add_library(kinhaptics_cli STATIC
   src/cli.cpp
   src/cli_numbers.cpp
@@ -18,15 +15,12 @@ add_library(kinhaptics_cli STATIC
   src/cli_check.cpp
   src/output_paths.cpp
   src/flag_checks.cpp
-  src/compare_plot.cpp
-  src/map_image.cpp
-  src/trajectory_plot.cpp
 )
 add_library(kinhaptics::cli ALIAS kinhaptics_cli)
 target_include_directories(kinhaptics_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(kinhaptics_cli
-  PUBLIC kinhaptics::mechanisms kinhaptics::scenes
-  PRIVATE kinhaptics::options CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::CAIRO)
+  PUBLIC kinhaptics::mechanisms kinhaptics::scenes kinhaptics::figures kinhaptics::evaluation kinhaptics::text
+  PRIVATE kinhaptics::options CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(kinhaptics-headless src/main_headless.cpp)
 target_link_libraries(kinhaptics-headless PRIVATE kinhaptics::cli kinhaptics::options)

@@ -6,13 +6,13 @@
 #include <string>
 
 #include "cli_verbs.h"
-#include "kinhaptics/scenes/number_text.h"
+#include "kinhaptics/text/number_text.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  namespace ks = kinhaptics::scenes;
+  namespace kt = kinhaptics::text;
   const std::string text(reinterpret_cast<const char*>(data), size);
   std::string why;
-  if (const auto v = ks::ParseNumberText(text, &why)) {
+  if (const auto v = kt::ParseNumberText(text, &why)) {
     if (!std::isfinite(*v) || (*v != 0.0 && !std::isnormal(*v))) __builtin_trap();
   } else if (why.empty() || why.find('\n') != std::string::npos) {
     __builtin_trap();

@@ -13,12 +13,13 @@
 #include <sstream>
 #include <string>
 
-#include "kinhaptics/scenes/input_file.h"
-#include "kinhaptics/scenes/results.h"
+#include "kinhaptics/text/input_file.h"
+#include "kinhaptics/evaluation/results.h"
 
 namespace {
 
-namespace ks = kinhaptics::scenes;
+namespace kt = kinhaptics::text;
+namespace ke = kinhaptics::evaluation;
 
 std::string Slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -35,9 +36,9 @@ void CheckAppend(const std::string& raw) {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     out << raw;
   }
-  ks::ResultsFile before;
-  const bool readable = !ks::ParseResults(ks::NormalizeInputText(raw), "f.csv", &before).has_value();
-  ks::TrialResult r;
+  ke::ResultsFile before;
+  const bool readable = !ke::ParseResults(kt::NormalizeInputText(raw), "f.csv", &before).has_value();
+  ke::TrialResult r;
   r.timestamp = "2026-12-24T12:00:00Z";
   r.participant = "fuzz";
   r.scene = "s.toml";
@@ -46,7 +47,7 @@ void CheckAppend(const std::string& raw) {
   r.device = "scripted";
   r.behaviour = "kinematic";
   r.time_s = 1.25;
-  const auto e = ks::AppendResult(path, r);
+  const auto e = ke::AppendResult(path, r);
   const std::string after_text = Slurp(path);
   if (e) {
     if (after_text != raw) __builtin_trap();  // refused: left alone
@@ -55,15 +56,15 @@ void CheckAppend(const std::string& raw) {
     return;
   }
   if (after_text.compare(0, raw.size(), raw) != 0) __builtin_trap();  // appended, nothing rewritten
-  ks::ResultsFile after;
-  if (ks::ParseResults(ks::NormalizeInputText(after_text), "f.csv", &after)) __builtin_trap();
+  ke::ResultsFile after;
+  if (ke::ParseResults(kt::NormalizeInputText(after_text), "f.csv", &after)) __builtin_trap();
   if (readable) {
     if (after.rows.size() != before.rows.size() + 1) __builtin_trap();
     for (std::size_t i = 0; i < before.rows.size(); ++i) {
-      if (ks::FormatResultRow(after.rows[i]) != ks::FormatResultRow(before.rows[i])) __builtin_trap();
+      if (ke::FormatResultRow(after.rows[i]) != ke::FormatResultRow(before.rows[i])) __builtin_trap();
     }
   }
-  if (after.rows.empty() || ks::FormatResultRow(after.rows.back()) != ks::FormatResultRow(r)) __builtin_trap();
+  if (after.rows.empty() || ke::FormatResultRow(after.rows.back()) != ke::FormatResultRow(r)) __builtin_trap();
 }
 
 }  // namespace
@@ -71,21 +72,21 @@ void CheckAppend(const std::string& raw) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string raw(reinterpret_cast<const char*>(data), size);
   // Twice: as given, and after the results header, so that the row parser sees most inputs.
-  for (const std::string& text : {raw, ks::ResultsHeader() + "\n" + raw}) {
-    ks::ResultsFile file;
-    if (ks::ParseResults(ks::NormalizeInputText(text), "fuzz.csv", &file)) continue;
+  for (const std::string& text : {raw, ke::ResultsHeader() + "\n" + raw}) {
+    ke::ResultsFile file;
+    if (ke::ParseResults(kt::NormalizeInputText(text), "fuzz.csv", &file)) continue;
     if (file.problems.size() != static_cast<std::size_t>(file.skipped)) __builtin_trap();
-    std::string again = ks::ResultsHeader() + "\n";
-    for (const ks::TrialResult& r : file.rows) again += ks::FormatResultRow(r) + "\n";
-    ks::ResultsFile back;
-    if (ks::ParseResults(again, "again.csv", &back) || back.rows.size() != file.rows.size() || back.skipped != 0) {
+    std::string again = ke::ResultsHeader() + "\n";
+    for (const ke::TrialResult& r : file.rows) again += ke::FormatResultRow(r) + "\n";
+    ke::ResultsFile back;
+    if (ke::ParseResults(again, "again.csv", &back) || back.rows.size() != file.rows.size() || back.skipped != 0) {
       __builtin_trap();
     }
     for (std::size_t i = 0; i < back.rows.size(); ++i) {
-      if (ks::FormatResultRow(back.rows[i]) != ks::FormatResultRow(file.rows[i])) __builtin_trap();
+      if (ke::FormatResultRow(back.rows[i]) != ke::FormatResultRow(file.rows[i])) __builtin_trap();
     }
   }
   CheckAppend(raw);
-  CheckAppend(ks::ResultsHeader() + "\n" + raw);
+  CheckAppend(ke::ResultsHeader() + "\n" + raw);
   return 0;
 }

@@ -5,13 +5,14 @@
 #include <string>
 #include <variant>
 
-#include "kinhaptics/scenes/input_file.h"
+#include "kinhaptics/text/input_file.h"
 #include "kinhaptics/scenes/scene.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  namespace kt = kinhaptics::text;
   namespace ks = kinhaptics::scenes;
-  if (size > ks::kMaxSceneFileBytes) return -1;  // LoadScene reads no more than this
-  const std::string text = ks::NormalizeInputText(std::string(reinterpret_cast<const char*>(data), size));
+  if (size > kt::kMaxSceneFileBytes) return -1;  // LoadScene reads no more than this
+  const std::string text = kt::NormalizeInputText(std::string(reinterpret_cast<const char*>(data), size));
   const ks::SceneResult r = ks::ParseScene(text, "fuzz.toml");
   if (const auto* e = std::get_if<ks::ParseError>(&r)) {
     const std::string line = e->ToString();

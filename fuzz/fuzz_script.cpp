@@ -5,13 +5,13 @@
 #include <stdexcept>
 #include <string>
 
-#include "kinhaptics/scenes/input_file.h"
+#include "kinhaptics/text/input_file.h"
 #include "script.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  namespace ks = kinhaptics::scenes;
-  if (size > ks::kMaxScriptFileBytes) return -1;  // LoadScript reads no more than this
-  const std::string text = ks::NormalizeInputText(std::string(reinterpret_cast<const char*>(data), size));
+  namespace kt = kinhaptics::text;
+  if (size > kt::kMaxScriptFileBytes) return -1;  // LoadScript reads no more than this
+  const std::string text = kt::NormalizeInputText(std::string(reinterpret_cast<const char*>(data), size));
   try {
     const auto steps = kinhaptics::gui::ParseScript(text, "fuzz.script");
     for (const auto& s : steps) {

@@ -30,7 +30,8 @@ add_library(kinhaptics_gui_core STATIC
 add_library(kinhaptics::gui_core ALIAS kinhaptics_gui_core)
 target_include_directories(kinhaptics_gui_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(kinhaptics_gui_core
-  PUBLIC kinhaptics::mechanisms kinhaptics::scenes kinhaptics::haptics PkgConfig::IMGUI
+  PUBLIC kinhaptics::mechanisms kinhaptics::scenes kinhaptics::evaluation kinhaptics::figures kinhaptics::text
+    kinhaptics::haptics PkgConfig::IMGUI
   PRIVATE kinhaptics::options nlohmann_json::nlohmann_json)
 
 add_executable(kinhaptics

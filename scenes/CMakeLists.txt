@@ -5,24 +5,12 @@
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/default.toml KINHAPTICS_DEFAULT_SCENE_TEXT)
 set(KINHAPTICS_SCENES_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/default.toml)
-# Figures (map, report --plot): Cairo's image, SVG and PDF surfaces, text through Pango.
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-pdf pangocairo)
-pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)  # PNG encoding (png_file.cpp)
 configure_file(src/default_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp @ONLY)
 
 add_library(kinhaptics_scenes STATIC
   src/scene.cpp
   src/params.cpp
-  src/results.cpp
-  src/input_file.cpp
-  src/number_text.cpp
-  src/report.cpp
-  src/report_stats.cpp
-  src/report_plot.cpp
-  src/png_file.cpp
-  src/figure.cpp
   src/runner.cpp
-  src/trial_recorder.cpp
   src/lesson_check.cpp
   src/compare.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp
@@ -30,5 +18,5 @@ add_library(kinhaptics_scenes STATIC
 add_library(kinhaptics::scenes ALIAS kinhaptics_scenes)
 target_include_directories(kinhaptics_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(kinhaptics_scenes
-  PUBLIC kinhaptics::haptics kinhaptics::engine kinhaptics::mechanisms
-  PRIVATE kinhaptics::options PkgConfig::TOMLPP PkgConfig::CAIRO PkgConfig::LIBDEFLATE nlohmann_json::nlohmann_json)
+  PUBLIC kinhaptics::evaluation kinhaptics::text kinhaptics::haptics kinhaptics::engine kinhaptics::mechanisms
+  PRIVATE kinhaptics::options PkgConfig::TOMLPP nlohmann_json::nlohmann_json)

@@ -1,9 +1,16 @@
 # One folder per layer, one test file per source file. GUI tests are the only ones that open a window.
+# ASan builds: fontconfig's process-lifetime font list is not a leak of ours (common/lsan_fontconfig.supp); the
+# tests that draw figures, or run a verb that does, run with it.
+set(KINHAPTICS_TEST_ENV
+  "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/common/lsan_fontconfig.supp:print_suppressions=0")
 add_subdirectory(common)
+add_subdirectory(text)
 add_subdirectory(mechanisms)
 add_subdirectory(engine)
 add_subdirectory(haptics)
+add_subdirectory(evaluation)
 add_subdirectory(scenes)
+add_subdirectory(figures)
 add_subdirectory(cli)
 if(KINHAPTICS_BUILD_GUI)
   add_subdirectory(gui)

@@ -8,13 +8,15 @@
 
 #include "cli_params.h"
 #include "cli_verbs.h"
-#include "compare_plot.h"
+#include "kinhaptics/figures/compare_plot.h"
 #include "output_paths.h"
-#include "kinhaptics/scenes/figure.h"
+#include "kinhaptics/figures/figure.h"
 #include "kinhaptics/scenes/compare.h"
 #include "kinhaptics/scenes/scene.h"
 
 namespace kinhaptics::cli {
+using figures::FigureFormatOf;
+using figures::WriteCompareFigure;
 namespace {
 
 struct CompareArgs {

@@ -17,10 +17,17 @@
 #include "kinhaptics/mechanisms/linkage.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
 #include "kinhaptics/mechanisms/workspace_map.h"
-#include "kinhaptics/scenes/figure.h"
-#include "map_image.h"
+#include "kinhaptics/figures/figure.h"
+#include "kinhaptics/figures/map_image.h"
 
 namespace kinhaptics::cli {
+using figures::FigureFormatName;
+using figures::FigureFormatOf;
+using figures::MapFigureSize;
+using figures::MapImageOptions;
+using figures::MapIndex;
+using figures::MapLayer;
+using figures::WriteMapFigure;
 namespace {
 
 namespace mech = kinhaptics::mechanisms;

@@ -1,8 +1,9 @@
 // The CLI's number lists ("--lengths 0.2,0.15"): each item through ParseNumberText.
 #include "cli_verbs.h"
-#include "kinhaptics/scenes/number_text.h"
+#include "kinhaptics/text/number_text.h"
 
 namespace kinhaptics::cli {
+using text::ParseNumberText;
 
 std::vector<double> ParseDoubleList(const std::string& text, std::size_t n, const std::string& flag) {
   std::vector<double> out;

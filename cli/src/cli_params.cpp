@@ -5,10 +5,11 @@
 #include <cassert>
 #include <vector>
 
-#include "kinhaptics/scenes/number_text.h"
+#include "kinhaptics/text/number_text.h"
 #include "kinhaptics/scenes/params.h"
 
 namespace kinhaptics::cli {
+using text::ParseNumberText;
 namespace {
 
 const ParamRow& Row(std::string_view key) {

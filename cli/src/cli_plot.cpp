@@ -17,14 +17,43 @@
 #include "kinhaptics/mechanisms/friction.h"
 #include "kinhaptics/mechanisms/joint_limits.h"
 #include "kinhaptics/mechanisms/linkage.h"
-#include "kinhaptics/scenes/figure.h"
-#include "kinhaptics/scenes/input_file.h"
-#include "kinhaptics/scenes/report.h"
+#include "kinhaptics/figures/figure.h"
+#include "kinhaptics/text/input_file.h"
+#include "kinhaptics/evaluation/report.h"
 #include "kinhaptics/scenes/runner.h"
 #include "kinhaptics/scenes/scene.h"
-#include "trajectory_plot.h"
+#include "kinhaptics/figures/trajectory_plot.h"
 
 namespace kinhaptics::cli {
+using evaluation::SceneLabel;
+using figures::Align;
+using figures::AspectTint;
+using figures::Color;
+using figures::DefinerColor;
+using figures::Figure;
+using figures::FigureFormatName;
+using figures::FigureFormatOf;
+using figures::LegendItem;
+using figures::LineStyle;
+using figures::NiceTicks;
+using figures::PlotAxes;
+using figures::Point;
+using figures::ReadTrajectoryTrace;
+using figures::Rect;
+using figures::RunTrajectory;
+using figures::TextStyle;
+using figures::TrajectoryFigureLayout;
+using figures::TrajectoryFigureOptions;
+using figures::TrajectoryPanel;
+using figures::TrajectoryPath;
+using figures::WriteTrajectoryFigure;
+using figures::kInk;
+using figures::kMouseColor;
+using figures::kPaper;
+using figures::kParallelSingularColor;
+using figures::kStylusColor;
+using text::ReadInputFile;
+using text::kMaxResultsFileBytes;
 namespace {
 
 namespace mech = kinhaptics::mechanisms;

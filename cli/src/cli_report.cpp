@@ -7,11 +7,22 @@
 
 #include "cli_verbs.h"
 #include "output_paths.h"
-#include "kinhaptics/scenes/figure.h"
-#include "kinhaptics/scenes/report.h"
-#include "kinhaptics/scenes/results.h"
+#include "kinhaptics/figures/figure.h"
+#include "kinhaptics/figures/report_plot.h"
+#include "kinhaptics/evaluation/report.h"
+#include "kinhaptics/evaluation/results.h"
 
 namespace kinhaptics::cli {
+using evaluation::ComputeReport;
+using evaluation::FormatReport;
+using evaluation::FormatReportCsv;
+using evaluation::FormatReportJson;
+using evaluation::ReadResults;
+using evaluation::Report;
+using evaluation::ResultsFile;
+using evaluation::TrialResult;
+using figures::FigureFormatOf;
+using figures::WriteReportPlot;
 namespace {
 
 struct ReportArgs {

@@ -13,11 +13,13 @@
 #include "cli_params.h"
 #include "cli_verbs.h"
 #include "output_paths.h"
-#include "kinhaptics/scenes/results.h"
+#include "kinhaptics/evaluation/results.h"
 #include "kinhaptics/scenes/runner.h"
 #include "kinhaptics/scenes/scene.h"
 
 namespace kinhaptics::cli {
+using evaluation::AppendResult;
+using evaluation::CheckResultsFile;
 static_assert(kMaxFlagSeconds == kMaxRunTimeout, "the time-out flags take what the runner does");
 namespace {
 

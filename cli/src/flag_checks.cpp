@@ -6,8 +6,8 @@
 #include <optional>
 #include <system_error>
 
-#include "kinhaptics/scenes/number_text.h"
-#include "kinhaptics/scenes/results.h"
+#include "kinhaptics/text/number_text.h"
+#include "kinhaptics/evaluation/results.h"
 
 namespace kinhaptics::cli {
 namespace {
@@ -22,7 +22,7 @@ bool WholeNumber(const std::string& text, int* v) {
 
 std::string SecondsCheck(const std::string& text) {
   std::string why;
-  const std::optional<double> v = scenes::ParseNumberText(text, &why);
+  const std::optional<double> v = text::ParseNumberText(text, &why);
   if (!v || !(*v > 0.0) || !(*v <= kMaxFlagSeconds)) return "expected seconds in (0, 1e6], got '" + text + "'";
   return {};
 }
@@ -44,7 +44,7 @@ std::string ScreenshotCheck(const std::string& text) {
 }
 
 std::string SinceCheck(const std::string& text) {
-  return scenes::IsUtcTimestamp(text, true)
+  return evaluation::IsUtcTimestamp(text, true)
              ? std::string()
              : "expected a UTC date YYYY-MM-DD or time YYYY-MM-DDTHH:MM:SSZ on the calendar, got '" + text + "'";
 }

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <system_error>
 
-#include "kinhaptics/scenes/results.h"
+#include "kinhaptics/evaluation/results.h"
 
 namespace kinhaptics::cli {
 namespace {
@@ -81,7 +81,7 @@ std::optional<std::string> CheckPathUses(const std::vector<PathUse>& uses, bool 
   }
   if (!force) {
     for (const PathUse& u : uses) {
-      if (u.role == PathUse::kOutput && !u.path.empty() && u.path != "-" && scenes::IsResultsFile(u.path)) {
+      if (u.role == PathUse::kOutput && !u.path.empty() && u.path != "-" && evaluation::IsResultsFile(u.path)) {
         return u.flag + ": " + u.path + " is a results file (recorded trials) that would be replaced; give --force " +
                "to replace it; nothing was run";
       }

@@ -13,7 +13,7 @@
 #include "mode_check.h"
 #include "kinhaptics/mechanisms/fast_kinematics.h"
 #include "kinhaptics/mechanisms/friction.h"
-#include "kinhaptics/scenes/results.h"
+#include "kinhaptics/evaluation/results.h"
 #include "kinhaptics/scenes/runner.h"
 
 namespace kinhaptics::gui {
@@ -46,7 +46,7 @@ App::App(const AppOptions& options)
       session_({options.scene_path, options.start_servo_threads, options.probe_stylus, options.haply_port}) {
   std::snprintf(results_path_edit_.data(), results_path_edit_.size(), "%s", options_.results_path.c_str());
   std::snprintf(participant_edit_.data(), participant_edit_.size(), "%s", options_.participant.c_str());
-  if (auto err = scenes::CheckResultsFile(options_.results_path)) results_error_ = *err;
+  if (auto err = evaluation::CheckResultsFile(options_.results_path)) results_error_ = *err;
   Session::Hooks hooks;
   hooks.end_trial_early = [this](const char* why) { EndTrialEarly(why); };
   hooks.case_selected = [this](int m) { shown_tab_ = m; };  // the panel follows the chosen case
@@ -428,7 +428,7 @@ void App::EvaluateTick(const scenes::StudyCase& c, const Side& s, const haptics:
       ev.abandoned.clear();
       ev.recorder.Start(t.time, p);
       ev.current = Trial{};
-      static_cast<scenes::TrialMetrics&>(ev.current) = ev.recorder.metrics();
+      static_cast<evaluation::TrialMetrics&>(ev.current) = ev.recorder.metrics();
       ev.current.case_name = c.name;
       ev.current.mechanism = c.mechanism;
       ev.current.device = t.device;
@@ -440,8 +440,8 @@ void App::EvaluateTick(const scenes::StudyCase& c, const Side& s, const haptics:
   }
   Trial& tr = ev.current;
   ev.recorder.Add(snap, ev.recorder.SinceLast(t.time), t.obstacle_penetration);
-  static_cast<scenes::TrialMetrics&>(tr) = ev.recorder.metrics();
-  if (tr.obstacle_penetration_max_m > scenes::kObstacleTolerance) {
+  static_cast<evaluation::TrialMetrics&>(tr) = ev.recorder.metrics();
+  if (tr.obstacle_penetration_max_m > evaluation::kObstacleTolerance) {
     RecordTrial(tr);  // E went into an obstacle: recorded as not reached
     ev.running = false;
   } else if ((p - c.p_WTarget).norm() <= c.catch_radius) {
@@ -459,7 +459,7 @@ void App::EvaluateTick(const scenes::StudyCase& c, const Side& s, const haptics:
 }
 
 std::optional<std::string> App::SetResultsPath(const std::string& path) {
-  if (auto err = scenes::CheckResultsFile(path)) {
+  if (auto err = evaluation::CheckResultsFile(path)) {
     results_error_ = *err + " (still writing to " + options_.results_path + ")";
     return results_error_;
   }
@@ -482,8 +482,8 @@ void App::EndTrialEarly(const char* why) {
 
 void App::RecordTrial(const Trial& t) {
   eval_->trials.push_back(t);
-  scenes::TrialResult r;
-  r.timestamp = scenes::UtcTimestamp();
+  evaluation::TrialResult r;
+  r.timestamp = evaluation::UtcTimestamp();
   r.participant = options_.participant;
   r.scene = session_.scene().path;
   r.case_name = t.case_name;
@@ -492,8 +492,8 @@ void App::RecordTrial(const Trial& t) {
   r.force_feedback = t.force_feedback;
   r.behaviour = std::string(engine::ToString(t.behaviour));
   r.reached = t.reached;
-  static_cast<scenes::TrialMetrics&>(r) = t;
-  if (auto err = scenes::AppendResult(options_.results_path, r)) {
+  static_cast<evaluation::TrialMetrics&>(r) = t;
+  if (auto err = evaluation::AppendResult(options_.results_path, r)) {
     results_error_ = *err;
   } else {
     results_error_.clear();  // written: an older complaint (a refused path) is stale now
@@ -560,14 +560,14 @@ void App::BuildGeometry() {
         for (const auto& d : direct) {
           if (d && mech::AssemblyMode(*d) != mech::AssemblyMode(c)) {
             DrawFiveBarGhost(frame_.transparent, fb, *d, s.offset, 0.003, kLinkZ,
-                             FromLegend(scenes::FindLegendEntry("assembly_ghost")->colour, 0.55f));
+                             FromLegend(figures::FindLegendEntry("assembly_ghost")->colour, 0.55f));
           }
         }
         const auto inverse = mech::SolveInverseAll(fb, st.p_WE);
         for (std::size_t i = 0; i < inverse.size(); ++i) {
           if (inverse[i] && static_cast<int>(i) != mech::WorkingModeIndex(mech::GetWorkingMode(c))) {
             DrawFiveBarGhost(frame_.transparent, fb, *inverse[i], s.offset, 0.0025, kLinkZ,
-                             FromLegend(scenes::FindLegendEntry("working_ghost")->colour, 0.35f));
+                             FromLegend(figures::FindLegendEntry("working_ghost")->colour, 0.35f));
           }
         }
       }

@@ -24,7 +24,7 @@
 #include "kinhaptics/haptics/servo_loop.h"
 #include "kinhaptics/scenes/params.h"
 #include "kinhaptics/scenes/scene.h"
-#include "kinhaptics/scenes/trial_recorder.h"
+#include "kinhaptics/evaluation/trial_recorder.h"
 #include "map_layers.h"
 #include "panels.h"
 #include "script.h"
@@ -94,7 +94,7 @@ class App {
   /// The parameters a linkage's panels show (kSerial, kFiveBar).
   const engine::SimulationParams& params(int linkage) const;
 
-  /// Where the evaluation appends its trials from now on. On a bad path (scenes::CheckResultsFile) keeps the
+  /// Where the evaluation appends its trials from now on. On a bad path (evaluation::CheckResultsFile) keeps the
   /// current one and returns (and shows) the reason.
   std::optional<std::string> SetResultsPath(const std::string& path);
   const std::string& results_path() const { return options_.results_path; }
@@ -154,7 +154,7 @@ class App {
   std::array<Rgba, 2> link_colour_{};  ///< each mechanism's link colour as drawn this frame
   // The legend of each mechanism in the view (legend_overlay.cpp): only the layers shown, from
   // scenes/legend.h, with the active definer's name and its 0..1 scale.
-  std::vector<const scenes::LegendEntry*> LegendShown(int m) const;
+  std::vector<const figures::LegendEntry*> LegendShown(int m) const;
   void DrawLegends();
   // The panel window (panels.cpp): the tab bar, the tour, and the panels of panels.h over the session.
   struct PanelHost;

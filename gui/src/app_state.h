@@ -50,7 +50,7 @@ constexpr Rgba kTargetLabelColour{1.0f, 0.45f, 0.75f, 1.f};
 struct App::Evaluation {
   bool running = false;
   Trial current;                            // what and how; its metrics copied from recorder after each frame
-  scenes::TrialRecorder recorder;           // the current trial's metrics, from the catch
+  evaluation::TrialRecorder recorder;           // the current trial's metrics, from the catch
   std::vector<Trial> trials;
   int last_caught = -1;
   std::string abandoned;                    // why the last trial ended early, shown in the panel
@@ -58,7 +58,7 @@ struct App::Evaluation {
   // The compare ghost's trial, run alongside the current one (compare_view.cpp).
   bool ghost_running = false;
   Trial ghost;
-  scenes::TrialRecorder ghost_recorder;     // the ghost's motion (its E, its definer, the force it would send)
+  evaluation::TrialRecorder ghost_recorder;     // the ghost's motion (its E, its definer, the force it would send)
   double ghost_reached_s = -1;              // the ghost's time to the target, or -1 [s]
 };
 

@@ -108,7 +108,7 @@ void App::UpdateCompareTrial(const haptics::TickSample& tick, CompareTrialStep s
   if (ev.ghost_reached_s < 0) {
     // What it would have sent: the ghost's force on the proxy.
     ev.ghost_recorder.AddMotion(tick.time, p, tick.ghost_definer, tick.ghost_force);
-    static_cast<scenes::TrialMetrics&>(t) = ev.ghost_recorder.metrics();
+    static_cast<evaluation::TrialMetrics&>(t) = ev.ghost_recorder.metrics();
     if ((p - c.p_WTarget).norm() <= c.catch_radius) ev.ghost_reached_s = t.time_s;
   }
   if (step == CompareTrialStep::kEnd) {

@@ -5,7 +5,7 @@
 #include <GL/glcorearb.h>
 #include <algorithm>
 
-#include "kinhaptics/scenes/png_file.h"
+#include "kinhaptics/figures/png_file.h"
 
 #include <vector>
 
@@ -206,7 +206,7 @@ std::optional<std::string> SaveBackBufferPng(const std::string& path, int width,
     std::copy_n(pixels.data() + row * static_cast<std::size_t>(height - 1 - y), row,
                 flipped.data() + row * static_cast<std::size_t>(y));
   }
-  return scenes::WritePngFile(path, width, height, flipped.data());
+  return figures::WritePngFile(path, width, height, flipped.data());
 }
 
 }  // namespace kinhaptics::gui

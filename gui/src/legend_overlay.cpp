@@ -12,7 +12,7 @@
 namespace kinhaptics::gui {
 namespace {
 
-ImU32 Col(const scenes::LegendRgb& c, int alpha = 255) { return IM_COL32(c.r, c.g, c.b, alpha); }
+ImU32 Col(const figures::LegendRgb& c, int alpha = 255) { return IM_COL32(c.r, c.g, c.b, alpha); }
 
 // The active definer's formula, per mechanism and rendering mode (docs/CONVENTIONS.md, definers).
 const char* DefinerFormula(bool serial, mechanisms::RenderingMode r) {
@@ -26,28 +26,28 @@ const char* DefinerFormula(bool serial, mechanisms::RenderingMode r) {
 }
 
 // Background of the legend boxes (the screenshot checker counts it).
-constexpr scenes::LegendRgb kBoxColour{24, 26, 31};
+constexpr figures::LegendRgb kBoxColour{24, 26, 31};
 
 // What the view draws besides the map layers (not in the `map` pictures, so not in scenes/legend.h): the
 // case's obstacles and their lit rim, the coupler spring, the compare ghost, the serial arm's other posture
 // and the other working modes' singular curves. Their colours are the ones app.cpp and compare_view.cpp draw.
-constexpr std::array<scenes::LegendEntry, 6> kViewEntries{{
-    {"view", "obstacle", "obstacle (E and links keep out)", {140, 102, 69}, scenes::LegendStyle::kFill, 0, 0, 0, true, true},
-    {"view", "obstacle_rim", "lit rim: held on the obstacle", {255, 153, 0}, scenes::LegendStyle::kSolidLine, 3, 0, 0, true, true},
-    {"view", "spring", "coupler spring: proxy to E", {242, 242, 242}, scenes::LegendStyle::kSolidLine, 2, 0, 0, true, true},
-    {"view", "compare_ghost", "compare ghost (other behaviour)", {115, 230, 255}, scenes::LegendStyle::kGhostLine, 3, 0, 0, true, true},
-    {"view", "posture_ghost", "other posture at the same E", {255, 191, 89}, scenes::LegendStyle::kGhostLine, 3, 0, 0, true, false},
-    {"view", "all_modes", "singular curves, other modes", {170, 170, 182}, scenes::LegendStyle::kDashedLine, 1, 6, 6, true, true},
+constexpr std::array<figures::LegendEntry, 6> kViewEntries{{
+    {"view", "obstacle", "obstacle (E and links keep out)", {140, 102, 69}, figures::LegendStyle::kFill, 0, 0, 0, true, true},
+    {"view", "obstacle_rim", "lit rim: held on the obstacle", {255, 153, 0}, figures::LegendStyle::kSolidLine, 3, 0, 0, true, true},
+    {"view", "spring", "coupler spring: proxy to E", {242, 242, 242}, figures::LegendStyle::kSolidLine, 2, 0, 0, true, true},
+    {"view", "compare_ghost", "compare ghost (other behaviour)", {115, 230, 255}, figures::LegendStyle::kGhostLine, 3, 0, 0, true, true},
+    {"view", "posture_ghost", "other posture at the same E", {255, 191, 89}, figures::LegendStyle::kGhostLine, 3, 0, 0, true, false},
+    {"view", "all_modes", "singular curves, other modes", {170, 170, 182}, figures::LegendStyle::kDashedLine, 1, 6, 6, true, true},
 }};
 
 }  // namespace
 
-std::vector<const scenes::LegendEntry*> App::LegendShown(int m) const {
+std::vector<const figures::LegendEntry*> App::LegendShown(int m) const {
   const Side& s = session_.side(m);
   const auto& limits = mech::Limits(s.params.linkage);
   const bool any_limit = limits[0].enabled || limits[1].enabled;
-  std::vector<const scenes::LegendEntry*> out;
-  for (const scenes::LegendEntry& e : scenes::kLegendEntries) {
+  std::vector<const figures::LegendEntry*> out;
+  for (const figures::LegendEntry& e : figures::kLegendEntries) {
     if (!(s.IsSerial() ? e.serial : e.fivebar)) continue;
     const bool on = (e.layer == "index" && view_.layers.index) || (e.layer == "reachable" && view_.layers.reachable) ||
                     (e.layer == "singular" && view_.layers.singular) || (e.layer == "aspects" && view_.layers.aspects) ||
@@ -59,7 +59,7 @@ std::vector<const scenes::LegendEntry*> App::LegendShown(int m) const {
     const scenes::StudyCase& c = session_.scene().cases[static_cast<std::size_t>(session_.current_case())];
     obstacles = mech::Index(c.mechanism) == m && !c.obstacles.empty();
   }
-  for (const scenes::LegendEntry& e : kViewEntries) {
+  for (const figures::LegendEntry& e : kViewEntries) {
     if (!(s.IsSerial() ? e.serial : e.fivebar)) continue;
     const bool on = ((e.key == "obstacle" || e.key == "obstacle_rim") && obstacles) || e.key == "spring" ||
                     (e.key == "compare_ghost" && s.snap.compare) || (e.key == "posture_ghost" && view_.other_posture) ||
@@ -80,14 +80,14 @@ void App::DrawLegends() {
   struct Box {
     char title[96] = "", ramp_label[128] = "", friction_label[96] = "";
     bool ramp = false;
-    std::vector<const scenes::LegendEntry*> items;
+    std::vector<const figures::LegendEntry*> items;
     float col_w = 0, w = 0, h = 0;
   };
   std::array<Box, 2> boxes;
   for (const auto& sp : session_.sides()) {
     const int m = sp->index;
     Box& bx = boxes[static_cast<std::size_t>(m)];
-    const std::vector<const scenes::LegendEntry*> shown = LegendShown(m);
+    const std::vector<const figures::LegendEntry*> shown = LegendShown(m);
     // A title; the ramp (its formula, its bar from 0 to 1) when the index layer is shown; then the other
     // entries two to a row.
     // The ramp is there whatever the layers: the cursor and the trajectory (and the links, when coloured by
@@ -100,8 +100,8 @@ void App::DrawLegends() {
     bx.ramp = true;
     std::snprintf(bx.friction_label, sizeof bx.friction_label, "friction c below f2, none above f1");
     float label_w = 0;
-    for (const scenes::LegendEntry* e : shown) {
-      if (e->style == scenes::LegendStyle::kRamp) {
+    for (const figures::LegendEntry* e : shown) {
+      if (e->style == figures::LegendStyle::kRamp) {
         continue;
       } else {
         bx.items.push_back(e);
@@ -132,7 +132,7 @@ void App::DrawLegends() {
     const char* title = bx.title;
     const char* ramp_label = bx.ramp_label;
     const bool ramp = bx.ramp;
-    const std::vector<const scenes::LegendEntry*>& items = bx.items;
+    const std::vector<const figures::LegendEntry*>& items = bx.items;
     const float col_w = bx.col_w;
     dl->AddRectFilled(ImVec2(x0, y0), ImVec2(x0 + w, y0 + h), Col(kBoxColour, 235), 5.f);
     dl->AddRect(ImVec2(x0, y0), ImVec2(x0 + w, y0 + h), IM_COL32(90, 92, 100, 255), 5.f);
@@ -150,8 +150,8 @@ void App::DrawLegends() {
       for (int i = 0; i < kSteps; ++i) {
         const float a = bx0 + (bx1 - bx0) * static_cast<float>(i) / kSteps;
         const float b = bx0 + (bx1 - bx0) * static_cast<float>(i + 1) / kSteps;
-        const ImU32 ca = Col(scenes::LegendRampColour(static_cast<double>(i) / kSteps));
-        const ImU32 cb = Col(scenes::LegendRampColour(static_cast<double>(i + 1) / kSteps));
+        const ImU32 ca = Col(figures::LegendRampColour(static_cast<double>(i) / kSteps));
+        const ImU32 cb = Col(figures::LegendRampColour(static_cast<double>(i + 1) / kSteps));
         dl->AddRectFilledMultiColor(ImVec2(a, y + 2), ImVec2(b + 0.5f, y + line_h - 4), ca, cb, cb, ca);
       }
       dl->AddText(ImVec2(tx, y), text_col, "0");
@@ -160,7 +160,7 @@ void App::DrawLegends() {
       const mech::FrictionLaw& law = sp->params.friction;
       for (const auto& [f, name] : {std::pair{law.f2, "f2"}, std::pair{law.f1, "f1"}}) {
         const float fx = bx0 + (bx1 - bx0) * static_cast<float>(std::clamp(f, 0.0, 1.0));
-        dl->AddLine(ImVec2(fx, y), ImVec2(fx, y + line_h - 2), Col(scenes::kLegendOutline), 4.f);
+        dl->AddLine(ImVec2(fx, y), ImVec2(fx, y + line_h - 2), Col(figures::kLegendOutline), 4.f);
         dl->AddLine(ImVec2(fx, y), ImVec2(fx, y + line_h - 2), IM_COL32(255, 255, 255, 255), 2.f);
         const float nw = ImGui::CalcTextSize(name).x;
         dl->AddText(ImVec2(fx - nw / 2, y + line_h - 2), text_col, name);
@@ -172,33 +172,33 @@ void App::DrawLegends() {
       }
       y += 2 * line_h - 2;
     }
-    const ImU32 outline = Col(scenes::kLegendOutline);
+    const ImU32 outline = Col(figures::kLegendOutline);
     for (std::size_t k = 0; k < items.size(); ++k) {
-      const scenes::LegendEntry& e = *items[k];
+      const figures::LegendEntry& e = *items[k];
       const float ex = tx + static_cast<float>(k % 2) * (col_w + kColumnGap);
       const float ey = y + static_cast<float>(k / 2) * line_h;
       const float cy = ey + line_h / 2 - 2, sx1 = ex + kSwatch;
       const float lw = static_cast<float>(e.width_px);
       switch (e.style) {
-        case scenes::LegendStyle::kRamp: break;
-        case scenes::LegendStyle::kFill:
+        case figures::LegendStyle::kRamp: break;
+        case figures::LegendStyle::kFill:
           dl->AddRectFilled(ImVec2(ex, ey + 3), ImVec2(sx1, ey + line_h - 5), Col(e.colour));
           break;
-        case scenes::LegendStyle::kTints: {
+        case figures::LegendStyle::kTints: {
           const float step = kSwatch / 4;
           for (int i = 0; i < 4; ++i) {
             const float fi = static_cast<float>(i);
             dl->AddRectFilled(ImVec2(ex + fi * step, ey + 3), ImVec2(ex + (fi + 1) * step, ey + line_h - 5),
-                              Col(scenes::kAspectTints[static_cast<std::size_t>(i)]));
+                              Col(figures::kAspectTints[static_cast<std::size_t>(i)]));
           }
           break;
         }
-        case scenes::LegendStyle::kSolidLine:
-        case scenes::LegendStyle::kGhostLine:
+        case figures::LegendStyle::kSolidLine:
+        case figures::LegendStyle::kGhostLine:
           dl->AddLine(ImVec2(ex, cy), ImVec2(sx1, cy), outline, lw + 2);
           dl->AddLine(ImVec2(ex, cy), ImVec2(sx1, cy), Col(e.colour), lw);
           break;
-        case scenes::LegendStyle::kDashedLine: {
+        case figures::LegendStyle::kDashedLine: {
           dl->AddLine(ImVec2(ex, cy), ImVec2(sx1, cy), outline, lw + 2);
           const float on = static_cast<float>(std::max(2.0, e.dash_on_px / 2));
           const float off = static_cast<float>(std::max(2.0, e.dash_off_px / 2));

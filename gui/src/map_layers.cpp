@@ -33,9 +33,9 @@ bool Same(const MapLayerToggles& a, const MapLayerToggles& b) {
   return a.reachable == b.reachable && a.index == b.index && a.aspects == b.aspects && a.shown_mode == b.shown_mode;
 }
 
-const scenes::LegendEntry& Entry(std::string_view key) {
-  const scenes::LegendEntry* e = scenes::FindLegendEntry(key);
-  assert(e != nullptr && "a key of scenes::kLegendEntries");
+const figures::LegendEntry& Entry(std::string_view key) {
+  const figures::LegendEntry* e = figures::FindLegendEntry(key);
+  assert(e != nullptr && "a key of figures::kLegendEntries");
   return *e;
 }
 
@@ -114,7 +114,7 @@ void MapLayers::Paint(int mode, mech::RenderingMode rendering, const MapLayerTog
         r = g = b = kReachableTone, a = 0.7f;
       }
       if (toggles.aspects && f.aspect[ks] >= 0) {
-        const Rgba t = FromLegend(scenes::kAspectTints[static_cast<std::size_t>(f.aspect[ks]) % scenes::kAspectTints.size()]);
+        const Rgba t = FromLegend(figures::kAspectTints[static_cast<std::size_t>(f.aspect[ks]) % figures::kAspectTints.size()]);
         const float w = toggles.index ? 0.35f : 0.75f;
         r = (1 - w) * r + w * t.r, g = (1 - w) * g + w * t.g, b = (1 - w) * b + w * t.b;
         a = std::max(a, 0.8f);
@@ -140,16 +140,16 @@ void MapLayers::AddCurves(Mesh& overlay, const MapLayerToggles& toggles, int mod
     if (c.mode != -1 && c.mode != mode) {
       // Fig. 7: the other modes' singular curves, thin, dashed and grey under the shown mode's.
       if (!(toggles.all_modes && toggles.singular && singular_kind)) continue;
-      const scenes::LegendRgb g{170, 170, 182};
+      const figures::LegendRgb g{170, 170, 182};
       pts.clear();
       for (int i = c.begin; i < c.end; ++i) pts.push_back(offset + map_.curve_points[static_cast<std::size_t>(i)]);
       if (c.closed && !pts.empty()) pts.push_back(pts.front());
-      overlay.AddRibbon(pts, 1.5 * width / 2, z - 0.0001, FromLegend(scenes::kLegendOutline));
+      overlay.AddRibbon(pts, 1.5 * width / 2, z - 0.0001, FromLegend(figures::kLegendOutline));
       overlay.AddRibbon(pts, 0.75 * width / 2, z - 0.00005, FromLegend(g), {}, 3 * width);
       continue;
     }
     // Colours and dashes from the legend (scenes/legend.h), in units of the nominal 2 px `width`.
-    const scenes::LegendEntry* e = nullptr;
+    const figures::LegendEntry* e = nullptr;
     switch (c.kind) {
       case mech::CurveKind::kParallelSingularity:
         if (toggles.singular) e = &Entry("parallel_singularity");
@@ -172,13 +172,13 @@ void MapLayers::AddCurves(Mesh& overlay, const MapLayerToggles& toggles, int mod
     if (e == nullptr) continue;
     const double px = width / 2;  // [m] per nominal pixel
     const double w = e->width_px * px;
-    const double dash = e->style == scenes::LegendStyle::kDashedLine ? e->dash_on_px * px : 0;
+    const double dash = e->style == figures::LegendStyle::kDashedLine ? e->dash_on_px * px : 0;
     const Rgba col = FromLegend(e->colour);
     pts.clear();
     for (int i = c.begin; i < c.end; ++i) pts.push_back(offset + map_.curve_points[static_cast<std::size_t>(i)]);
     if (c.closed && !pts.empty()) pts.push_back(pts.front());
     // The outline first, just under the line, so that it reads over every map colour.
-    overlay.AddRibbon(pts, w + 2 * px, z - 0.00005, FromLegend(scenes::kLegendOutline));
+    overlay.AddRibbon(pts, w + 2 * px, z - 0.00005, FromLegend(figures::kLegendOutline));
     overlay.AddRibbon(pts, w, z, col, {}, dash);
   }
 }

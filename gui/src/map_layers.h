@@ -9,7 +9,7 @@
 #include "frame.h"
 #include "kinhaptics/engine/simulation.h"
 #include "kinhaptics/mechanisms/workspace_map.h"
-#include "kinhaptics/scenes/legend.h"
+#include "kinhaptics/figures/legend.h"
 #include "mesh.h"
 
 namespace kinhaptics::gui {

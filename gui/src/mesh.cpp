@@ -29,10 +29,10 @@ std::uint32_t Pack(const Rgba& c) {
 
 Rgba DefinerColour(double definer, float alpha) {
   // The legend's ramp (scenes/legend.h), shared with the `map` pictures: d = 0 red, 0.5 yellow, 1 green.
-  return FromLegend(scenes::LegendRampColour(definer), alpha);
+  return FromLegend(figures::LegendRampColour(definer), alpha);
 }
 
-Rgba FromLegend(const scenes::LegendRgb& c, float alpha) {
+Rgba FromLegend(const figures::LegendRgb& c, float alpha) {
   return {static_cast<float>(c.r) / 255.f, static_cast<float>(c.g) / 255.f, static_cast<float>(c.b) / 255.f, alpha};
 }
 

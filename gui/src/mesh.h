@@ -7,7 +7,7 @@
 #include <span>
 #include <vector>
 
-#include "kinhaptics/scenes/legend.h"
+#include "kinhaptics/figures/legend.h"
 
 namespace kinhaptics::gui {
 
@@ -25,7 +25,7 @@ Rgba Shaded(const Rgba& c, const Eigen::Vector3d& normal);
 /// Green (definer 1, safe) to red (definer 0, dangerous) through yellow: the cue colour of CONVENTIONS.md.
 Rgba DefinerColour(double definer, float alpha = 1);
 /// A legend colour (scenes/legend.h, 8-bit) as an Rgba.
-Rgba FromLegend(const scenes::LegendRgb& c, float alpha = 1);
+Rgba FromLegend(const figures::LegendRgb& c, float alpha = 1);
 
 struct Vertex {
   float x, y, z;

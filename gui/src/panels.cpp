@@ -17,9 +17,9 @@
 #include "plot.h"
 #include "kinhaptics/mechanisms/fast_kinematics.h"
 #include "kinhaptics/mechanisms/friction.h"
-#include "kinhaptics/scenes/number_text.h"
+#include "kinhaptics/text/number_text.h"
 #include "kinhaptics/scenes/params.h"
-#include "kinhaptics/scenes/report.h"
+#include "kinhaptics/evaluation/report.h"
 
 namespace kinhaptics::gui {
 
@@ -172,7 +172,7 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
       }
     } else {
       std::string why;
-      const auto v = scenes::ParseNumberText(value, &why);
+      const auto v = text::ParseNumberText(value, &why);
       if (!v) return field + ": expected a number, got '" + value + "'";
       scenes::NumberOf(row, p) = Rad(*v);
     }
@@ -766,7 +766,7 @@ void PanelEvaluation(PanelUi& ui, const Session& session, EvaluationPanel& e) {
         v.push_back(t.time_s);
       }
     }
-    return v.empty() ? -1.0 : scenes::Median(std::move(v));
+    return v.empty() ? -1.0 : evaluation::Median(std::move(v));
   };
   // Each force device against the mouse, side by side.
   const double mm = median(haptics::DeviceKind::kMouse);

@@ -12,15 +12,15 @@
 
 #include "kinhaptics/engine/simulation.h"
 #include "kinhaptics/haptics/device.h"
-#include "kinhaptics/scenes/trial_recorder.h"
+#include "kinhaptics/evaluation/trial_recorder.h"
 #include "map_layers.h"
 #include "session.h"
 
 namespace kinhaptics::gui {
 
 /// A finished (or abandoned) trial of the evaluation (paper section 4.4): what, how, and the metrics a
-/// scenes::TrialRecorder took from the loop's ticks (Session::Side::ticks: every tick, as the runner does).
-struct Trial : scenes::TrialMetrics {
+/// evaluation::TrialRecorder took from the loop's ticks (Session::Side::ticks: every tick, as the runner does).
+struct Trial : evaluation::TrialMetrics {
   std::string case_name;
   mechanisms::MechanismKind mechanism = mechanisms::MechanismKind::kSerial;
   haptics::DeviceKind device = haptics::DeviceKind::kMouse;

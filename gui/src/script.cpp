@@ -9,8 +9,8 @@
 #include <vector>
 #include <stdexcept>
 
-#include "kinhaptics/scenes/input_file.h"
-#include "kinhaptics/scenes/number_text.h"
+#include "kinhaptics/text/input_file.h"
+#include "kinhaptics/text/number_text.h"
 #include "kinhaptics/scenes/params.h"
 
 namespace kinhaptics::gui {
@@ -22,7 +22,7 @@ namespace {
 
 double Number(const std::string& tok, const std::string& name, int line, const std::string& raw) {
   std::string why;
-  const std::optional<double> v = scenes::ParseNumberText(tok, &why);
+  const std::optional<double> v = text::ParseNumberText(tok, &why);
   if (!v) Fail(name, line, "expected a finite number: " + why, raw);
   return *v;
 }
@@ -224,7 +224,7 @@ std::vector<ScriptStep> ParseScript(const std::string& text, const std::string& 
 
 std::vector<ScriptStep> LoadScript(const std::string& path) {
   std::string text;
-  if (auto why = scenes::ReadInputFile(path, "script file", scenes::kMaxScriptFileBytes, &text)) {
+  if (auto why = text::ReadInputFile(path, "script file", text::kMaxScriptFileBytes, &text)) {
     throw std::invalid_argument(path.empty() ? "--script: " + *why : path + ": " + *why);
   }
   return ParseScript(text, path);

@@ -186,7 +186,7 @@ std::string App::StatusJson() const {
     json legend = json::object(), rects = json::object();
     for (const auto& sp : session_.sides()) {
       json names = json::array(), entries = json::array();
-      for (const scenes::LegendEntry* e : LegendShown(sp->index)) {
+      for (const figures::LegendEntry* e : LegendShown(sp->index)) {
         // The map layers by name ("view" entries are what the view draws besides the maps: listed in entries).
         if (e->layer != "view" && (names.empty() || names.back() != e->layer)) names.push_back(std::string(e->layer));
         entries.push_back(std::string(e->key));

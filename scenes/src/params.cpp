@@ -8,9 +8,10 @@
 #include <set>
 #include <sstream>
 
-#include "kinhaptics/scenes/number_text.h"
+#include "kinhaptics/text/number_text.h"
 
 namespace kinhaptics::scenes {
+using text::ParseNumberText;
 namespace {
 
 using engine::SimulationParams;

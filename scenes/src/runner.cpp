@@ -21,6 +21,12 @@
 #include "kinhaptics/haptics/servo_loop.h"
 
 namespace kinhaptics::scenes {
+using evaluation::TrialMetrics;
+using evaluation::TrialRecorder;
+using evaluation::TrialResult;
+using evaluation::UtcTimestamp;
+using evaluation::kObstacleTolerance;
+static_assert(kMaxRunTimeout == evaluation::kMaxTrialTime, "the results log holds the longest run");
 namespace {
 
 using engine::MechanismKind;

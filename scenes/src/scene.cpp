@@ -14,10 +14,12 @@
 
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
-#include "kinhaptics/scenes/input_file.h"
+#include "kinhaptics/text/input_file.h"
 #include "kinhaptics/scenes/params.h"
 
 namespace kinhaptics::scenes {
+using text::ReadInputFile;
+using text::kMaxSceneFileBytes;
 namespace {
 
 namespace mech = kinhaptics::mechanisms;

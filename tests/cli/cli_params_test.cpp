@@ -10,14 +10,14 @@
 #include <ostream>
 #include <string>
 
-#include "../scenes/test_util.h"
+#include "test_util.h"
 #include "kinhaptics/scenes/params.h"
 
 namespace {
 
 // The scenes tests' runner: stderr only when its second argument is true, else stdout.
-using Result = kinhaptics::scenes::test::Process;
-using kinhaptics::scenes::test::RunHeadless;
+using Result = kinhaptics::test::Process;
+using kinhaptics::test::RunHeadless;
 
 struct BadFlag {
   const char* name;  // the test's name

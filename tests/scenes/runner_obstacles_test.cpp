@@ -10,11 +10,17 @@
 #include <variant>
 #include <vector>
 
-#include "kinhaptics/scenes/results.h"
+#include "kinhaptics/evaluation/results.h"
 #include "kinhaptics/scenes/runner.h"
 #include "kinhaptics/scenes/scene.h"
 
 namespace kinhaptics::scenes {
+using evaluation::FormatResultRow;
+using evaluation::ParseResults;
+using evaluation::ResultsFile;
+using evaluation::ResultsHeader;
+using evaluation::TrialResult;
+using evaluation::kObstacleTolerance;
 namespace {
 
 using engine::Behaviour;

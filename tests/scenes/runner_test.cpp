@@ -10,6 +10,7 @@
 #include "test_util.h"
 
 namespace kinhaptics::scenes {
+using evaluation::TrialResult;
 namespace {
 
 using engine::Behaviour;

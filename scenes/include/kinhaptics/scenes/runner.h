@@ -16,9 +16,9 @@
 
 #include "kinhaptics/engine/simulation.h"
 #include "kinhaptics/haptics/servo_loop.h"
-#include "kinhaptics/scenes/results.h"
+#include "kinhaptics/evaluation/results.h"
 #include "kinhaptics/scenes/scene.h"
-#include "kinhaptics/scenes/trial_recorder.h"
+#include "kinhaptics/evaluation/trial_recorder.h"
 
 namespace kinhaptics::haptics {
 struct Snapshot;
@@ -53,7 +53,7 @@ struct RunOptions {
 
 /// What one run measured (the JSON summary's fields): the trial's metrics (TrialRecorder, from the catch to
 /// the stop) and the run's own figures.
-struct RunSummary : TrialMetrics {
+struct RunSummary : evaluation::TrialMetrics {
   std::string scene, case_name, mechanism, device, behaviour;
   bool reached = false;              ///< E came within catch_radius of the target
   bool caught = false;               ///< the hand caught E at the origin
@@ -82,7 +82,7 @@ RunSummary RunCase(const Scene& scene, const RunOptions& options);
 /// The summary as one JSON object (keys as in RunSummary, no newline).
 std::string SummaryJson(const RunSummary& s);
 /// The results-log row of a run.
-TrialResult ToTrialResult(const RunSummary& s, const std::string& participant, bool force_feedback);
+evaluation::TrialResult ToTrialResult(const RunSummary& s, const std::string& participant, bool force_feedback);
 /// For the GUI without a display: runs the default scene's first study case headless and prints the
 /// JSON summary and a newline to out. Returns 0 when the target was reached, 1 otherwise.
 int RunDefaultCaseHeadless(std::ostream& out);
