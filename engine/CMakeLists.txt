@@ -3,6 +3,7 @@
 # expose Eigen types only.
 add_library(kinhaptics_engine STATIC
   src/friction_proxy.cpp
+  src/contact_free_world.cpp
   src/kinematic_clamp.cpp
   src/multibody_model.cpp
   src/obstacles.cpp

@@ -1,15 +1,13 @@
 #include "multibody_model.h"
 
+#include "contact_free_world.h"
+
 #include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
-#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
-#include <BulletDynamics/Featherstone/btMultiBodyMLCPConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyPoint2Point.h>
-#include <BulletDynamics/MLCPSolvers/btDantzigLCP.h>
-#include <BulletDynamics/MLCPSolvers/btMLCPSolverInterface.h>
 
 #include <LinearMath/btAlignedAllocator.h>
 
@@ -51,49 +49,6 @@ btVector3 RodInertia(double mass, double length) {
   const double transverse = mass * length * length / 12.0;
   return {axial, transverse, transverse};
 }
-
-// Bullet's exact Dantzig MLCP solve, with every buffer a member: btDantzigSolver resizes a local array on
-// each solve (an allocation per step). The buffers grow to the largest problem seen and then stay.
-// A non-finite solution reports failure, so that Bullet falls back to its iterative solver for that step.
-class DantzigMlcp : public btMLCPSolverInterface {
- public:
-  bool solveMLCP(const btMatrixXu& a, const btVectorXu& b, btVectorXu& x, const btVectorXu& lo, const btVectorXu& hi,
-                 const btAlignedObjectArray<int>& limit_dependency, int /*num_iterations*/,
-                 bool /*use_sparsity*/) override {
-    const int n = b.rows();
-    if (n == 0) return true;
-    a_.resize(n * n);
-    const btScalar* a_ptr = a.getBufferPointer();
-    for (int i = 0; i < n * n; ++i) a_[i] = a_ptr[i];
-    b_.resize(n);
-    x_.resize(n);
-    w_.resize(n);
-    lo_.resize(n);
-    hi_.resize(n);
-    dependency_.resize(n);
-    for (int i = 0; i < n; ++i) {
-      b_[i] = b[i];
-      x_[i] = x[i];
-      w_[i] = 0;
-      lo_[i] = lo[i];
-      hi_[i] = hi[i];
-      dependency_[i] = limit_dependency[i];
-    }
-    if (!btSolveDantzigLCP(n, &a_[0], &x_[0], &b_[0], &w_[0], 0, &lo_[0], &hi_[0], &dependency_[0], scratch_)) {
-      return false;
-    }
-    for (int i = 0; i < n; ++i) {
-      if (!std::isfinite(x_[i])) return false;
-    }
-    for (int i = 0; i < n; ++i) x[i] = x_[i];
-    return true;
-  }
-
- private:
-  btAlignedObjectArray<btScalar> a_, b_, x_, w_, lo_, hi_;
-  btAlignedObjectArray<int> dependency_;
-  btDantzigScratchMemory scratch_;
-};
 
 // btMultiBodyJointLimitConstraint puts the upper bound's row on its "body B" jacobian (B is the same
 // multibody). Bullet 3.24's MLCP builder then finds no coupling between that row and the other constraints
@@ -146,123 +101,6 @@ class LoopClosure : public btMultiBodyPoint2Point {
                               -m_maxAppliedImpulse, m_maxAppliedImpulse);
     }
   }
-};
-
-// Bullet's collision dispatcher and broadphase, counting their passes (a test hook: a step that cannot
-// collide does none).
-class CountingDispatcher : public btCollisionDispatcher {
- public:
-  using btCollisionDispatcher::btCollisionDispatcher;
-  void dispatchAllCollisionPairs(btOverlappingPairCache* pairs, const btDispatcherInfo& info, btDispatcher* dispatcher) override {
-    ++passes;
-    btCollisionDispatcher::dispatchAllCollisionPairs(pairs, info, dispatcher);
-  }
-  long passes = 0;
-};
-
-class CountingBroadphase : public btDbvtBroadphase {
- public:
-  void calculateOverlappingPairs(btDispatcher* dispatcher) override {
-    ++passes;
-    btDbvtBroadphase::calculateOverlappingPairs(dispatcher);
-  }
-  long passes = 0;
-};
-
-// Bullet's multibody MLCP solver, which also keeps what the world handed it in its last solve: the
-// collision objects of the island and its multibody constraints, in the world's order (sorted by island).
-// A step without collision detection hands the solver exactly these again (ContactFreeWorld).
-class RecordingSolver : public btMultiBodyMLCPConstraintSolver {
- public:
-  using btMultiBodyMLCPConstraintSolver::btMultiBodyMLCPConstraintSolver;
-  void solveMultiBodyGroup(btCollisionObject** bodies, int num_bodies, btPersistentManifold** manifolds, int num_manifolds,
-                           btTypedConstraint** constraints, int num_constraints, btMultiBodyConstraint** mb_constraints,
-                           int num_mb_constraints, const btContactSolverInfo& info, btIDebugDraw* debug_drawer,
-                           btDispatcher* dispatcher) override {
-    if (recording_) {
-      ++groups_;
-      bodies_.resize(0);
-      for (int i = 0; i < num_bodies; ++i) bodies_.push_back(bodies[i]);
-      mb_constraints_.resize(0);
-      for (int i = 0; i < num_mb_constraints; ++i) mb_constraints_.push_back(mb_constraints[i]);
-      manifolds_seen_ += num_manifolds;
-      constraints_seen_ += num_constraints;
-    }
-    btMultiBodyMLCPConstraintSolver::solveMultiBodyGroup(bodies, num_bodies, manifolds, num_manifolds, constraints,
-                                                         num_constraints, mb_constraints, num_mb_constraints, info,
-                                                         debug_drawer, dispatcher);
-  }
-  // Records the solves of the next steps (StopRecording ends it).
-  void StartRecording() {
-    recording_ = true;
-    groups_ = manifolds_seen_ = constraints_seen_ = 0;
-  }
-  // True when every recorded step solved one group without contacts or rigid-body constraints: the one
-  // shape of step that the contact-free step reproduces.
-  bool StopRecording(int steps) {
-    recording_ = false;
-    return groups_ == steps && manifolds_seen_ == 0 && constraints_seen_ == 0;
-  }
-  // The last recorded group, solved again (the world's own arguments, without contacts).
-  void SolveRecorded(const btContactSolverInfo& info, btDispatcher* dispatcher) {
-    btMultiBodyMLCPConstraintSolver::solveMultiBodyGroup(bodies_.size() ? &bodies_[0] : nullptr, bodies_.size(), nullptr,
-                                                         0, nullptr, 0,
-                                                         mb_constraints_.size() ? &mb_constraints_[0] : nullptr,
-                                                         mb_constraints_.size(), info, nullptr, dispatcher);
-  }
-
- private:
-  bool recording_ = false;
-  int groups_ = 0, manifolds_seen_ = 0, constraints_seen_ = 0;
-  btAlignedObjectArray<btCollisionObject*> bodies_;
-  btAlignedObjectArray<btMultiBodyConstraint*> mb_constraints_;
-};
-
-// The multibody dynamics world with a second step for worlds in which nothing can collide (no obstacles:
-// every collider has group 0 and mask 0, so the broadphase can never pair two of them). It does what
-// btMultiBodyDynamicsWorld::stepSimulation(dt, 0, dt) does for fixed-base multibodies without gravity,
-// rigid bodies, contacts, sleeping or joint feedback, in the same order and with the same arithmetic (the
-// same Bullet calls on the same arrays), and skips what such a world does not need: the predicted
-// transforms (continuous collision detection), the AABB update, broadphase and narrowphase, the
-// simulation islands (one island, the same every step), the constraints' sort, and the links' and colliders'
-// world transforms.
-class ContactFreeWorld : public btMultiBodyDynamicsWorld {
- public:
-  ContactFreeWorld(btDispatcher* dispatcher, btBroadphaseInterface* broadphase, RecordingSolver* solver,
-                   btCollisionConfiguration* config)
-      : btMultiBodyDynamicsWorld(dispatcher, broadphase, solver, config), solver_(solver) {}
-
-  // solve: some constraint makes rows this step (without any, Bullet's solver changes nothing).
-  void StepWithoutCollisions(btScalar dt, bool solve) {
-    btContactSolverInfo& info = getSolverInfo();
-    info.m_timeStep = dt;
-    // solveConstraints, first half (solveExternalForces): the unconstrained velocities. Its forwardKinematics
-    // (the links' world transforms) is left out: only contacts and the colliders read those transforms; the
-    // articulated-body pass, the constraints' jacobians and localPosToWorld use the joints' own cached
-    // rotations and offsets, which setJointPos and stepPositionsMultiDof keep current.
-    clearMultiBodyConstraintForces();
-    for (int i = 0; i < m_multiBodies.size(); ++i) {
-      btMultiBody* body = m_multiBodies[i];
-      m_scratch_r.resize(body->getNumLinks() + 1);
-      m_scratch_v.resize(body->getNumLinks() + 1);
-      m_scratch_m.resize(body->getNumLinks() + 1);
-      body->computeAccelerationsArticulatedBodyAlgorithmMultiDof(dt, m_scratch_r, m_scratch_v, m_scratch_m, false,
-                                                                 info.m_jointFeedbackInWorldSpace,
-                                                                 info.m_jointFeedbackInJointFrame);
-      body->clearForcesAndTorques();
-    }
-    // Second half (the island's solve, solveInternalConstraints): the constraint impulses.
-    if (solve) {
-      solver_->SolveRecorded(info, getDispatcher());
-      solver_->allSolved(info, nullptr);
-    }
-    for (int i = 0; i < m_multiBodies.size(); ++i) m_multiBodies[i]->processDeltaVeeMultiDof2();
-    // integrateTransforms: the joint positions.
-    for (int i = 0; i < m_multiBodies.size(); ++i) m_multiBodies[i]->stepPositionsMultiDof(dt);
-  }
-
- private:
-  RecordingSolver* solver_;
 };
 
 // Only the obstacle contacts need manifolds and collision algorithms, so Bullet's default pools of 4096 of

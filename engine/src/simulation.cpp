@@ -519,6 +519,19 @@ Simulation::Simulation(const SimulationParams& params, const Mode& start_mode) {
   impl_->Place(*q);
 }
 
+Simulation::Simulation(const SimulationParams& params, const Mode& start_mode, const Eigen::Vector2d& p_WStart) {
+  if (auto e = Validate(params)) throw std::invalid_argument(*e);
+  impl_ = std::make_unique<Impl>(params);
+  impl_->mode = start_mode;
+  impl_->Build();
+  if (Reset(p_WStart, start_mode)) return;
+  const auto q = StartPose(params, start_mode);
+  if (!q) {
+    throw std::invalid_argument("start mode has no configuration within the joint limits for these params");
+  }
+  impl_->Place(*q);
+}
+
 Simulation::~Simulation() = default;
 
 const StepOutput& Simulation::Step(const StepInput& in) {

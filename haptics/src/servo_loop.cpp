@@ -118,7 +118,8 @@ ServoLoop::ServoLoop(const ServoLoopConfig& config, const ServoDevices& devices)
     throw std::invalid_argument("servo_loop.stats_interval_ticks must be >= 3, got " +
                                 std::to_string(config.stats_interval_ticks));
   }
-  sim_ = std::make_unique<engine::Simulation>(config.sim, config.start_mode);
+  sim_ = config.start_p_WE ? std::make_unique<engine::Simulation>(config.sim, config.start_mode, *config.start_p_WE)
+                           : std::make_unique<engine::Simulation>(config.sim, config.start_mode);
   snap_.step = sim_->state();
   snap_.params = sim_->params();
   snap_.force_feedback = force_feedback_;

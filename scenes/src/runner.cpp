@@ -219,6 +219,7 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
   const engine::ObstacleSet obstacles = CaseObstacles(c);
   if (o.obstacles_physical) cfg.sim.obstacles = obstacles;
   cfg.start_mode = c.start_mode;
+  cfg.start_p_WE = c.p_WOrigin;  // the Reset below places E there again (and names an unreachable origin)
   cfg.start_device = haptics::DeviceKind::kScripted;
   cfg.force_feedback = o.force_feedback;
   cfg.period = cfg.sim.dt;

@@ -106,6 +106,32 @@ TEST(SimulationTest, StartPoseIsInTheAskedModeAndAtRest) {
   }
 }
 
+// Starting at a point is a Reset there, bit for bit, over later steps too; an unreachable point starts at
+// the documented start pose.
+TEST(SimulationTest, StartingAtAPointIsTheResetThere) {
+  for (auto kind : {MechanismKind::kSerial, MechanismKind::kFiveBar}) {
+    for (auto behaviour : {Behaviour::kKinematic, Behaviour::kDynamic}) {
+      const SimulationParams p = Params(kind, behaviour);
+      const Mode mode{1, {1, 1}, 1};
+      Simulation reset(p, mode);
+      const Eigen::Vector2d start = reset.state().p_WE + Eigen::Vector2d(0.012, -0.007);
+      ASSERT_TRUE(reset.Reset(start, mode));
+      Simulation at(p, mode, start);
+      EXPECT_EQ(at.state().q, reset.state().q);
+      EXPECT_EQ(at.state().p_WE, reset.state().p_WE);
+      EXPECT_LT((at.state().p_WE - start).norm(), 1e-12);
+      for (int k = 0; k < 500; ++k) {
+        const double t = 1e-3 * k;
+        const StepInput in{start + 0.02 * Eigen::Vector2d(std::sin(5 * t), 1 - std::cos(5 * t)),
+                           0.1 * Eigen::Vector2d(std::cos(5 * t), std::sin(5 * t)), true};
+        ASSERT_EQ(at.Step(in).p_WE, reset.Step(in).p_WE) << "step " << k;
+      }
+      Simulation far(p, mode, Eigen::Vector2d(5.0, 5.0));
+      EXPECT_EQ(far.state().q, Simulation(p, mode).state().q);
+    }
+  }
+}
+
 TEST(SimulationTest, KinematicEndEffectorFollowsAReachableProxyExactly) {
   for (auto kind : {MechanismKind::kSerial, MechanismKind::kFiveBar}) {
     SimulationParams p = Params(kind, Behaviour::kKinematic);

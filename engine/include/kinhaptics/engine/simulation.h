@@ -164,6 +164,10 @@ class Simulation {
   /// configuration within the stops. Starts at rest at the configuration of start_mode with the largest
   /// composed definer (farthest from singularities and stops) on a 121 x 121 grid of the actuated angles.
   explicit Simulation(const SimulationParams& params, const Mode& start_mode = {});
+  /// As above, but starts at rest where E is at p_WStart in start_mode (the analytic inverse kinematics, as
+  /// Reset places it), without the grid search; at the documented start pose when p_WStart is unreachable
+  /// in start_mode.
+  Simulation(const SimulationParams& params, const Mode& start_mode, const Eigen::Vector2d& p_WStart);
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;

@@ -26,6 +26,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string_view>
 #include <thread>
 
@@ -169,6 +170,9 @@ struct TickSample {
 struct ServoLoopConfig {
   engine::SimulationParams sim;
   engine::Mode start_mode;
+  /// Where E starts (the analytic inverse kinematics in start_mode); unset or unreachable: the engine's
+  /// documented start pose (a grid search).
+  std::optional<Eigen::Vector2d> start_p_WE;
   SafetyParams safety;
   WorkspaceMapping mouse_mapping{1.0, Eigen::Vector2d::Zero(), 1.0, 0.0, 0.0, false};
   WorkspaceMapping scripted_mapping;
