@@ -26,6 +26,11 @@ bool DantzigMlcp::solveMLCP(const btMatrixXu& a, const btVectorXu& b, btVectorXu
     hi_[i] = hi[i];
     dependency_[i] = limit_dependency[i];
   }
+  // Bullet's Dantzig solver resizes its scratch array when a variable leaves the clamped set (btLDLTRemove:
+  // twice the padded row stride plus n), a path the warm-up need not take: the room is made on the first,
+  // largest solve, so that no later pivot allocates.
+  const int stride = (n + 3) / 4 * 4 + 4;
+  if (scratch_.m_scratch.capacity() < 3 * stride) scratch_.m_scratch.reserve(3 * stride);
   if (!btSolveDantzigLCP(n, &a_[0], &x_[0], &b_[0], &w_[0], 0, &lo_[0], &hi_[0], &dependency_[0], scratch_)) {
     return false;
   }

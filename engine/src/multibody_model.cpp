@@ -71,18 +71,32 @@ class JointStop : public btMultiBodyJointLimitConstraint {
   }
 };
 
-// The five-bar's loop closure at E: btMultiBodyPoint2Point between two multibodies, its rows made as Bullet
-// 3.24 makes them (the same three rows, normals, position errors and bounds, filled by the same call), with
-// the two pivots in the world found once for the three rows instead of once per row (each is a walk up the
-// leg, the same arithmetic every time).
+// The five-bar's loop closure at E: btMultiBodyPoint2Point between the two legs' tip links, made planar.
+// The linkage moves in the plane z = 0 and every joint turns about z, so the pivots' z offset is constant and
+// its row has an all-zero jacobian (Bullet disables such a row, it only enlarges the MLCP): two rows, x and y,
+// with the normals, position errors and bounds Bullet 3.24 gives them. Their jacobians are written directly:
+// a joint turning at unit rate about z moves E by z x (E - joint), with the joints' world positions taken
+// from the legs' own cached transforms (localPosToWorld), so that Bullet's walk up the leg for each row
+// (fillConstraintJacobianMultiDof) is not needed. fillMultiBodyConstraint does the rest as for Bullet's rows.
 class LoopClosure : public btMultiBodyPoint2Point {
  public:
-  using btMultiBodyPoint2Point::btMultiBodyPoint2Point;
+  // elbow_in_a, elbow_in_b: the joint of each tip link in its own frame (the pivots are its other end).
+  LoopClosure(btMultiBody* body_a, int link_a, btMultiBody* body_b, int link_b, const btVector3& pivot_in_a,
+              const btVector3& pivot_in_b, const btVector3& elbow_in_a, const btVector3& elbow_in_b)
+      : btMultiBodyPoint2Point(body_a, link_a, body_b, link_b, pivot_in_a, pivot_in_b),
+        elbow_in_a_(elbow_in_a),
+        elbow_in_b_(elbow_in_b) {
+    m_numRows = 2;
+  }
   void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
                             const btContactSolverInfo& info) override {
     const btVector3 pivot_a = m_bodyA->localPosToWorld(m_linkA, m_pivotInA);
     const btVector3 pivot_b = m_bodyB->localPosToWorld(m_linkB, m_pivotInB);
-    for (int i = 0; i < 3; ++i) {
+    // Levers from each leg's two joints (at the base, at the elbow) to its pivot.
+    const btVector3 levers_a[2] = {pivot_a - m_bodyA->getBasePos(), pivot_a - m_bodyA->localPosToWorld(m_linkA, elbow_in_a_)};
+    const btVector3 levers_b[2] = {pivot_b - m_bodyB->getBasePos(), pivot_b - m_bodyB->localPosToWorld(m_linkB, elbow_in_b_)};
+    const btVector3 z(0, 0, 1);
+    for (int i = 0; i < 2; ++i) {
       btMultiBodySolverConstraint& row = rows.expandNonInitializing();
       row.m_orgConstraint = this;
       row.m_orgDofIndex = i;
@@ -96,11 +110,21 @@ class LoopClosure : public btMultiBodyPoint2Point {
       row.m_solverBodyIdB = data.m_fixedBodyId;
       btVector3 normal(0, 0, 0);
       normal[i] = -1;
+      // Body A's velocity along the normal, body B's against it (Bullet's sign for B); 6 base entries of a
+      // fixed base, then the two joints.
+      btScalar jac_a[8] = {0, 0, 0, 0, 0, 0, 0, 0}, jac_b[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+      for (int k = 0; k < 2; ++k) {
+        jac_a[6 + k] = normal.dot(z.cross(levers_a[k]));
+        jac_b[6 + k] = -normal.dot(z.cross(levers_b[k]));
+      }
       const btScalar error = (pivot_a - pivot_b).dot(normal);
-      fillMultiBodyConstraint(row, data, nullptr, nullptr, btVector3(0, 0, 0), normal, pivot_a, pivot_b, error, info,
+      fillMultiBodyConstraint(row, data, jac_a, jac_b, btVector3(0, 0, 0), normal, pivot_a, pivot_b, error, info,
                               -m_maxAppliedImpulse, m_maxAppliedImpulse);
     }
   }
+
+ private:
+  btVector3 elbow_in_a_, elbow_in_b_;
 };
 
 // Only the obstacle contacts need manifolds and collision algorithms, so Bullet's default pools of 4096 of
@@ -368,7 +392,8 @@ MultibodyModel::MultibodyModel(const SimulationParams& p)
     w.tip_offset = {0.5 * fb.l3, 0.5 * fb.l4};
     w.mass = m;
     w.length = {fb.l1, fb.l2, fb.l3, fb.l4};
-    auto loop = std::make_unique<LoopClosure>(leg1, 1, leg2, 1, btVector3(0.5 * fb.l3, 0, 0), btVector3(0.5 * fb.l4, 0, 0));
+    auto loop = std::make_unique<LoopClosure>(leg1, 1, leg2, 1, btVector3(0.5 * fb.l3, 0, 0), btVector3(0.5 * fb.l4, 0, 0),
+                                              btVector3(-0.5 * fb.l3, 0, 0), btVector3(-0.5 * fb.l4, 0, 0));
     loop->setMaxAppliedImpulse(kUnboundedImpulse);
     w.AddConstraint(std::move(loop));
     limits = fb.limits;

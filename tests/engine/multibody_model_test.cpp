@@ -33,6 +33,17 @@ Eigen::Vector4d FiveBarPose(const SimulationParams& p, const Eigen::Vector2d& q,
   return {c->theta1, c->theta2, c->theta3, c->theta4};
 }
 
+// The distance between the two legs' ends E (five-bar, absolute angles q); 0 for the serial arm [m].
+double LoopGap(const SimulationParams& p, const Eigen::Vector4d& q) {
+  const auto* fb = std::get_if<kinhaptics::mechanisms::FiveBar>(&p.linkage);
+  if (fb == nullptr) return 0.0;
+  const Eigen::Vector2d e1 = fb->l1 * Eigen::Vector2d(std::cos(q[0]), std::sin(q[0])) +
+                             fb->l3 * Eigen::Vector2d(std::cos(q[2]), std::sin(q[2]));
+  const Eigen::Vector2d e2 = Eigen::Vector2d(fb->l0, 0) + fb->l2 * Eigen::Vector2d(std::cos(q[1]), std::sin(q[1])) +
+                             fb->l4 * Eigen::Vector2d(std::cos(q[3]), std::sin(q[3]));
+  return (e1 - e2).norm();
+}
+
 TEST(MultibodyModelTest, SetStateRoundTripsTheSpecAngles) {
   const SimulationParams p = FiveBar();
   MultibodyModel m(p);
@@ -125,12 +136,20 @@ TEST(MultibodyModelTest, PassiveDampedLinkageNeverGainsEnergy) {
     for (int i = 0; i < 30; ++i) m.Step({1.5, 1.0});  // a kick
     double e_prev = m.KineticEnergy();
     ASSERT_GT(e_prev, 1e-4);
+    const double links_mass = p.physics.mass[0] + p.physics.mass[1] + p.physics.mass[2] + p.physics.mass[3];
     for (int i = 0; i < 3000; ++i) {
+      // The five-bar's loop closure is stabilised (Baumgarte, ERP 0.2): a loop gap g at the start of a step
+      // is closed at the speed ERP g / dt, which is energy the passive linkage did not have, at most the
+      // links' whole mass at that speed. It is what a stop-and-slip of the Coulomb friction leaves at rest
+      // (a gap of ~1e-10 m, 1e-17 J); the passive dynamics itself may add nothing.
+      const double gap = LoopGap(p, m.State().q);
+      const double closing = 0.2 * gap / p.dt;
       m.Step({0, 0});
       const double e = m.KineticEnergy();
-      // Relative: rounding of the energy's own arithmetic; absolute: once Coulomb friction has stopped the
-      // linkage, the loop closure's solver residual leaves rates of ~1e-12 rad/s, 1e-20 J and below.
-      ASSERT_LE(e, e_prev * (1 + 1e-12) + 1e-20) << ToString(kinhaptics::engine::Kind(p)) << " step " << i;
+      // Relative: rounding of the energy's own arithmetic; absolute: rounding of rates of ~1e-12 rad/s at rest
+      // (1e-20 J) and the closing of the gap.
+      ASSERT_LE(e, e_prev * (1 + 1e-12) + 1e-20 + 0.5 * links_mass * closing * closing)
+          << ToString(kinhaptics::engine::Kind(p)) << " step " << i << " gap " << gap;
       e_prev = e;
     }
   }
