@@ -1,9 +1,10 @@
 #pragma once
 /// Private to engine/: the Bullet btMultiBody models of the serial RR arm and the five-bar, behind Eigen
-/// types (Bullet headers stay in multibody_model.cpp). Built once per parameter set; Step never allocates.
+/// types (Bullet headers stay in multibody_model.cpp and contact_free_world.h/.cpp, how the model drives
+/// Bullet). Built once per parameter set; Step never allocates.
 ///   serial:  one fixed-base multibody, joints theta1 (absolute) and theta2 (relative), as in CONVENTIONS.md.
 ///   fivebar: two fixed-base multibodies (leg 1 at A1: l1, l3; leg 2 at A2: l2, l4) closed at E by a
-///            btMultiBodyPoint2Point, solved by the exact MLCP (Dantzig) solver.
+///            planar btMultiBodyPoint2Point (its x and y rows), solved by the exact MLCP (Dantzig) solver.
 /// Joint angles cross this interface as the CONVENTIONS.md angles (five-bar: all absolute), continuous (unwrapped).
 
 #include <Eigen/Core>
