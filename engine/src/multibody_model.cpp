@@ -54,15 +54,17 @@ btVector3 RodInertia(double mass, double length) {
 // multibody). Bullet 3.24's MLCP builder then finds no coupling between that row and the other constraints
 // on the body (its off-diagonal term looks at body A first and stops there), so with the five-bar's loop
 // closure on the same leg the upper stop is solved inexactly and creeps open under a steady push. The same
-// stop with both rows on body A's jacobian is coupled correctly; nothing else changes.
+// stop with both rows on body A's jacobian is coupled correctly. With nothing left on body B the stop has no
+// body B at all: otherwise every row would also get the unit-impulse response of an all-zero jacobian
+// (calcAccelerationDeltasMultiDof, an articulated-body pass), which contributes exactly nothing.
 class JointStop : public btMultiBodyJointLimitConstraint {
  public:
   using btMultiBodyJointLimitConstraint::btMultiBodyJointLimitConstraint;
   void finalizeMultiDof() override {
+    m_bodyB = nullptr;
     allocateJacobiansMultiDof();
     for (int row = 0; row < 2; ++row) {
       for (int k = 0; k < m_jacSizeA; ++k) jacobianA(row)[k] = 0.0;
-      for (int k = 0; k < m_jacSizeBoth - m_jacSizeA; ++k) jacobianB(row)[k] = 0.0;
     }
     const int offset = 6 + m_bodyA->getLink(m_linkA).m_dofOffset;
     jacobianA(0)[offset] = 1.0;   // row 0: the lower bound
