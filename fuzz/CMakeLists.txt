@@ -16,13 +16,15 @@ function(kinhaptics_fuzz_target name)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endfunction()
 
-kinhaptics_fuzz_target(fuzz_scene ${scenes_src}/scene.cpp ${scenes_src}/params.cpp ${scenes_src}/number_text.cpp
+kinhaptics_fuzz_target(fuzz_scene ${scenes_src}/scene.cpp ${scenes_src}/toml_reader.cpp ${scenes_src}/params.cpp
+  ${scenes_src}/number_text.cpp
   ${scenes_src}/input_file.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp)
 target_link_libraries(fuzz_scene PRIVATE kinhaptics::engine PkgConfig::TOMLPP)
 
 # The results name the device kinds (haptics/device.h: ToString and ParseDeviceKind in device.cpp).
 kinhaptics_fuzz_target(fuzz_results ${scenes_src}/results.cpp ${scenes_src}/input_file.cpp
+  ${scenes_src}/number_text.cpp
   ${PROJECT_SOURCE_DIR}/haptics/src/device.cpp)
 target_include_directories(fuzz_results PRIVATE ${PROJECT_SOURCE_DIR}/haptics/include)
 target_link_libraries(fuzz_results PRIVATE kinhaptics::engine)

@@ -19,6 +19,7 @@
 #include "kinhaptics/gui/gui.h"
 #include "kinhaptics/cli/cli.h"
 #include "kinhaptics/haptics/exit_guard.h"
+#include "kinhaptics/scenes/number_text.h"
 #include "kinhaptics/scenes/runner.h"
 #include "src/app.h"
 #include "src/gl_renderer.h"
@@ -44,13 +45,13 @@ int RunHeadlessInstead(const char* why) {
 double FrameCapSeconds() {
   const char* v = std::getenv("KINHAPTICS_GUI_FRAME_HZ");
   if (v == nullptr || *v == '\0') return 0;
-  char* end = nullptr;
-  const double hz = std::strtod(v, &end);
-  if (end == v || *end != '\0' || !(hz >= 1 && hz <= 240)) {
+  std::string why;
+  const std::optional<double> hz = kinhaptics::scenes::ParseNumberText(v, &why);
+  if (!hz || !(*hz >= 1 && *hz <= 240)) {
     std::fprintf(stderr, "kinhaptics: KINHAPTICS_GUI_FRAME_HZ: expected 1 to 240, got '%s'; not capped\n", v);
     return 0;
   }
-  return 1.0 / hz;
+  return 1.0 / *hz;
 }
 
 }  // namespace

@@ -5,6 +5,7 @@ add_library(kinhaptics_mechanisms STATIC
   src/five_bar.cpp
   src/friction.cpp
   src/linkage.cpp
+  src/param_fault.cpp
   src/fast_kinematics.cpp
   src/workspace_map.cpp
   src/map_fields.cpp

@@ -12,6 +12,7 @@ configure_file(src/default_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scen
 
 add_library(kinhaptics_scenes STATIC
   src/scene.cpp
+  src/toml_reader.cpp
   src/params.cpp
   src/results.cpp
   src/input_file.cpp

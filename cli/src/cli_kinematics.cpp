@@ -82,7 +82,7 @@ bool FiveBarSingular(const mech::FiveBar& fb, const mech::FiveBarConfig& c) {
 
 int RunSerial(const KinematicsArgs& a) {
   const mech::SerialArm arm = std::get<mech::SerialArm>(ParamsWithLengths(mech::MechanismKind::kSerial, a.lengths).linkage);
-  mech::ValidateOrThrow(arm);
+  CheckLinkage(arm);
   json sols = json::array();
   if (!a.dk.empty()) {
     const auto t = ParseDoubleList(a.dk, 2, "--dk");
@@ -100,7 +100,7 @@ int RunSerial(const KinematicsArgs& a) {
 
 int RunFiveBar(const KinematicsArgs& a) {
   const mech::FiveBar fb = std::get<mech::FiveBar>(ParamsWithLengths(mech::MechanismKind::kFiveBar, a.lengths).linkage);
-  mech::ValidateOrThrow(fb);
+  CheckLinkage(fb);
   json sols = json::array();
   if (!a.dk.empty()) {
     const auto t = ParseDoubleList(a.dk, 2, "--dk");

@@ -3,7 +3,6 @@
 // JSON summary on stdout.
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -12,6 +11,7 @@
 #include <variant>
 
 #include "cli_params.h"
+#include "kinhaptics/scenes/number_text.h"
 #include "cli_verbs.h"
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/linkage.h"
@@ -116,12 +116,12 @@ int Render(const MapArgs& a, mech::MechanismKind kind) {
   mech::MapBuilder builder;
   if (serial) {
     const mech::SerialArm& arm = std::get<mech::SerialArm>(p.linkage);
-    mech::ValidateOrThrow(arm);
+    CheckLinkage(arm);
     builder.Recompute(arm, box.value_or(mech::DefaultBox(arm)), a.size, a.size, &map);
     title << "Serial RR arm, L1 = " << Num(arm.l1) << " m, L2 = " << Num(arm.l2) << " m";
   } else {
     const mech::FiveBar& fb = std::get<mech::FiveBar>(p.linkage);
-    mech::ValidateOrThrow(fb);
+    CheckLinkage(fb);
     builder.Recompute(fb, box.value_or(mech::DefaultBox(fb)), a.size, a.size, &map);
     title << "Five-bar, L0..L4 = " << Num(fb.l0) << ", " << Num(fb.l1) << ", " << Num(fb.l2) << ", " << Num(fb.l3)
           << ", " << Num(fb.l4) << " m";
@@ -177,11 +177,8 @@ void AddFlags(CLI::App* cmd, mech::MechanismKind kind, const std::shared_ptr<Map
                   serial ? "Index layer's index: j or limit" : "Index layer's index: a, b, product or limit");
   cmd->add_option("--aspect", args->aspect, "Aspects layer: tint only this aspect (0, 1, ...; the JSON's order)")
       ->check([](const std::string& text) {
-        int v = 0;
-        const char* end = text.data() + text.size();
-        const auto r = std::from_chars(text.data(), end, v);
-        return r.ec == std::errc() && r.ptr == end && v >= 0 ? std::string()
-                                                             : "expected an aspect number >= 0, got '" + text + "'";
+        const std::optional<int> v = scenes::ParseWholeNumber(text);
+        return v && *v >= 0 ? std::string() : "expected an aspect number >= 0, got '" + text + "'";
       });
   cmd->add_option("--box", args->box, "XMIN,YMIN,XMAX,YMAX [m]; default: covers the workspace");
   cmd->add_option("--size", args->size, "Cells per side N (16..2048), one pixel (PNG) or point (SVG, PDF) each")

@@ -1,4 +1,4 @@
-// The CLI's number lists ("--lengths 0.2,0.15"): each item through ParseNumberText.
+// The CLI's number lists ("--lengths 0.2,0.15"): SplitList, each item through ParseNumberText.
 #include "cli_verbs.h"
 #include "kinhaptics/scenes/number_text.h"
 
@@ -6,10 +6,7 @@ namespace kinhaptics::cli {
 
 std::vector<double> ParseDoubleList(const std::string& text, std::size_t n, const std::string& flag) {
   std::vector<double> out;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const std::size_t comma = std::min(text.find(',', start), text.size());
-    const std::string item = text.substr(start, comma - start);
+  for (std::string_view item : SplitList(text)) {
     std::string why;
     const std::optional<double> v = ParseNumberText(item, &why);
     if (!v) {
@@ -17,8 +14,6 @@ std::vector<double> ParseDoubleList(const std::string& text, std::size_t n, cons
                                            "' (" + why + ")");
     }
     out.push_back(*v);
-    start = comma + 1;
-    if (comma == text.size()) break;
   }
   if (out.size() != n) {
     throw CLI::ValidationError(flag, "expected " + std::to_string(n) + " comma-separated numbers, got " +

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cassert>
+#include <map>
+#include <stdexcept>
 #include <vector>
 
 #include "kinhaptics/scenes/number_text.h"
@@ -54,19 +56,7 @@ std::string KeysText(FlagKeys keys) {
   return s;
 }
 
-std::vector<std::string> SplitCommas(const std::string& text) {
-  std::vector<std::string> parts;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = std::min(text.find(',', start), text.size());
-    parts.push_back(text.substr(start, comma - start));
-    if (comma == text.size()) break;
-    start = comma + 1;
-  }
-  return parts;
-}
-
-double Number(const std::string& flag, const ParamRow& row, const std::string& part, const char* what) {
+double Number(const std::string& flag, const ParamRow& row, std::string_view part, const char* what) {
   std::string why;
   const std::optional<double> v = ParseNumberText(part, &why);
   if (!v) {
@@ -85,9 +75,29 @@ double Number(const std::string& flag, const ParamRow& row, const std::string& p
 
 }  // namespace
 
+void CheckLinkage(const mechanisms::Linkage& l) {
+  if (auto e = mechanisms::Validate(l)) throw std::invalid_argument(FaultText(*e, mechanisms::Kind(l)));
+}
+
+FlagKeys KeysOf(mechanisms::ParamId id, engine::MechanismKind k) {
+  using Kind = engine::MechanismKind;
+  static const std::map<std::pair<mechanisms::ParamId, Kind>, std::vector<std::string_view>> keys = [] {
+    std::map<std::pair<mechanisms::ParamId, Kind>, std::vector<std::string_view>> out;
+    for (const ParamRow& row : ParamTable()) {
+      for (Kind kind : {Kind::kSerial, Kind::kFiveBar}) {
+        if (RowOf(row.id, row.id_index, kind) == &row) out[{row.id, kind}].push_back(row.key);
+      }
+    }
+    return out;
+  }();
+  const auto it = keys.find({id, k});
+  assert(it != keys.end());
+  return it->second;
+}
+
 void SetRowsFromFlag(const std::string& flag, FlagKeys keys, const std::string& text, engine::SimulationParams& p,
                      std::size_t least) {
-  const std::vector<std::string> parts = SplitCommas(text);
+  const std::vector<std::string_view> parts = SplitList(text);
   // How many parts each admissible count of rows takes: all the rows, or the first `least`.
   std::size_t all = 0, first = 0, i = 0;
   for (std::string_view k : keys) {
@@ -126,7 +136,7 @@ void SetRowsFromFlag(const std::string& flag, FlagKeys keys, const std::string& 
         break;
       }
       case ParamType::kChoice:
-        if (const std::string e = CheckChoiceFlag(row.key, parts[at]); !e.empty()) {
+        if (const std::string e = CheckChoiceFlag(row.key, std::string(parts[at])); !e.empty()) {
           throw CLI::ValidationError(flag, e);
         }
         SetChoice(row, p, parts[at]);
@@ -148,8 +158,9 @@ std::string KeysHelp(std::string_view what, FlagKeys keys) {
 }
 
 LinkageFlagKeys LinkageFlagKeysOf(engine::MechanismKind kind) {
-  if (kind == engine::MechanismKind::kSerial) return {kSerialLengths, kSerialLimits, kSerialMargin, "L1,L2 [m]"};
-  return {kFiveBarLengths, kFiveBarLimits, kFiveBarMargin, "L0,L1,L2,L3,L4 [m]"};
+  using mechanisms::ParamId;
+  return {KeysOf(ParamId::kLength, kind), KeysOf(ParamId::kJointLimit, kind), KeysOf(ParamId::kLimitMargin, kind),
+          kind == engine::MechanismKind::kSerial ? "L1,L2 [m]" : "L0,L1,L2,L3,L4 [m]"};
 }
 
 CLI::Option* AddLengthsFlag(CLI::App* cmd, engine::MechanismKind kind, std::string& lengths) {
@@ -186,7 +197,7 @@ RunOptions CaseRunOptions(const std::string& case_name, const std::string& mecha
   }
   if (!behaviour.empty()) {
     engine::SimulationParams params;
-    SetRowsFromFlag("--behaviour", {&kBehaviour, 1}, behaviour, params);
+    SetRowsFromFlag("--behaviour", KeysOf(mechanisms::ParamId::kBehaviour), behaviour, params);
     o.behaviour = params.behaviour;
   }
   return o;

@@ -19,17 +19,12 @@ namespace kinhaptics::cli {
 
 /// The rows one flag sets, in the order its comma-separated values come.
 using FlagKeys = std::span<const std::string_view>;
-inline constexpr std::string_view kSerialLengths[] = {"serial.l1", "serial.l2"};
-inline constexpr std::string_view kFiveBarLengths[] = {"fivebar.l0", "fivebar.l1", "fivebar.l2", "fivebar.l3",
-                                                       "fivebar.l4"};
-inline constexpr std::string_view kSerialLimits[] = {"serial.theta1_limits", "serial.theta2_limits"};
-inline constexpr std::string_view kFiveBarLimits[] = {"fivebar.theta1_limits", "fivebar.theta2_limits"};
-inline constexpr std::string_view kSerialMargin[] = {"serial.limit_margin"};
-inline constexpr std::string_view kFiveBarMargin[] = {"fivebar.limit_margin"};
-inline constexpr std::string_view kFrictionC[] = {"simulation.friction.c"};
-inline constexpr std::string_view kFrictionF1[] = {"simulation.friction.f1"};
-inline constexpr std::string_view kFrictionF2[] = {"simulation.friction.f2"};
-inline constexpr std::string_view kBehaviour = "simulation.behaviour";
+/// The keys of the table's rows of one parameter of a linkage of kind k, in the table's order: a serial arm's
+/// lengths (serial.l1, serial.l2), its two stops, a shared row (kBehaviour: simulation.behaviour).
+FlagKeys KeysOf(mechanisms::ParamId id, engine::MechanismKind k = engine::MechanismKind::kSerial);
+/// Throws std::invalid_argument with the linkage's fault said with its scene key (scenes::FaultText) when it
+/// is invalid.
+void CheckLinkage(const mechanisms::Linkage& l);
 
 /// Sets the rows `keys` of p from a flag's text: one comma-separated number per kNumber row, two (MIN,MAX)
 /// per kLimits row, one word for a kChoice row. `least` > 0: the first `least` rows may be given alone (the

@@ -15,6 +15,7 @@
 #include "cli_verbs.h"
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/friction.h"
+#include "kinhaptics/scenes/params.h"
 #include "kinhaptics/mechanisms/joint_limits.h"
 #include "kinhaptics/mechanisms/linkage.h"
 #include "kinhaptics/scenes/figure.h"
@@ -82,14 +83,14 @@ struct LimitArgs {
 // The joint drawn is the serial arm's joint 1 (the paper's Fig. 2 (b) limits it): its stops are read through
 // that row of the table, so that a bad value's line names the key a scene would take it under, as `map
 // --joint-limits` does.
-FlagKeys LimitIndexKeys() { return FlagKeys(kSerialLimits).first(1); }
+FlagKeys LimitIndexKeys() { return KeysOf(mech::ParamId::kJointLimit).first(1); }
 int PlotLimitIndex(const LimitArgs& a) {
   engine::SimulationParams params;
   params.linkage = mech::SerialArm{};
   SetRowsFromFlag("--joint-limits", LimitIndexKeys(), a.joint_limits, params);
   const mech::JointLimit lim = mech::Limits(params.linkage)[0];
   // The range, said as the serial arm's validator says it (`map serial --joint-limits 1,0`).
-  if (auto e = mech::ValidateJointLimit(lim, LimitIndexKeys()[0])) throw std::invalid_argument(*e);
+  if (auto e = mech::ValidateJointLimit(lim)) throw std::invalid_argument(std::string(LimitIndexKeys()[0]) + " " + *e);
   if (!(a.margin > 0 && a.margin <= (lim.max - lim.min) / 2)) {
     throw CLI::ValidationError("--margin", "expected 0 < w <= (max - min) / 2 = " + Num((lim.max - lim.min) / 2) +
                                                " rad, got " + Num(a.margin));
@@ -143,11 +144,11 @@ struct FrictionArgs {
 };
 int PlotFriction(const FrictionArgs& a) {
   engine::SimulationParams params;
-  SetRowsFromFlag("--c", kFrictionC, a.c, params);
-  SetRowsFromFlag("--f1", kFrictionF1, a.f1, params);
-  SetRowsFromFlag("--f2", kFrictionF2, a.f2, params);
+  SetRowsFromFlag("--c", KeysOf(mech::ParamId::kFrictionC), a.c, params);
+  SetRowsFromFlag("--f1", KeysOf(mech::ParamId::kFrictionF1), a.f1, params);
+  SetRowsFromFlag("--f2", KeysOf(mech::ParamId::kFrictionF2), a.f2, params);
   const mech::FrictionLaw law = params.friction;
-  if (auto e = mech::Validate(law)) throw CLI::ValidationError("--c/--f1/--f2", *e);
+  if (auto e = mech::Validate(law)) throw CLI::ValidationError("--c/--f1/--f2", scenes::FaultText(*e, engine::MechanismKind::kSerial));
   CheckOut(a.out);
   auto fig = Open(a.out, kW, kH);
   Title(*fig, "Friction force F(d) (paper Fig. 11)",
@@ -229,7 +230,7 @@ struct AssemblyArgs {
 int PlotAssembly(const AssemblyArgs& a) {
   const mech::FiveBar fb = std::get<mech::FiveBar>(ParamsWithLengths(mech::MechanismKind::kFiveBar, a.lengths).linkage);
   const auto q = ParseDoubleList(a.dk, 2, "--dk");
-  if (auto e = mech::Validate(fb)) throw CLI::ValidationError("--lengths", *e);
+  if (auto e = mech::Validate(fb)) throw CLI::ValidationError("--lengths", scenes::FaultText(*e, engine::MechanismKind::kFiveBar));
   const auto up = mech::SolveDirect(fb, {q[0], q[1]}, 1), down = mech::SolveDirect(fb, {q[0], q[1]}, -1);
   if (!up || !down) {
     throw CLI::ValidationError("--dk", "the five-bar cannot assemble at theta1, theta2 = " + a.dk +
@@ -269,7 +270,7 @@ struct WorkingModesArgs {
 int PlotWorkingModes(const WorkingModesArgs& a) {
   const mech::FiveBar fb = std::get<mech::FiveBar>(ParamsWithLengths(mech::MechanismKind::kFiveBar, a.lengths).linkage);
   const auto e = ParseDoubleList(a.ik, 2, "--ik");
-  if (auto err = mech::Validate(fb)) throw CLI::ValidationError("--lengths", *err);
+  if (auto err = mech::Validate(fb)) throw CLI::ValidationError("--lengths", scenes::FaultText(*err, engine::MechanismKind::kFiveBar));
   std::vector<mech::FiveBarConfig> configs;
   for (const mech::WorkingMode& m : mech::kWorkingModes) {
     const auto c = mech::SolveInverse(fb, {e[0], e[1]}, m);
@@ -424,10 +425,10 @@ void AddPlotVerb(CLI::App& app, VerbRun& run) {
   {
     auto* sub = cmd->add_subcommand("friction", "Fig. 11: the friction force F(d) against the boundary definer d");
     auto args = std::make_shared<FrictionArgs>();
-    sub->add_option("--c", args->c, KeysHelp("Friction at and below f2 [N]", kFrictionC))->capture_default_str();
-    sub->add_option("--f1", args->f1, KeysHelp("Definer above which there is no friction [-]", kFrictionF1))
+    sub->add_option("--c", args->c, KeysHelp("Friction at and below f2 [N]", KeysOf(mech::ParamId::kFrictionC)))->capture_default_str();
+    sub->add_option("--f1", args->f1, KeysHelp("Definer above which there is no friction [-]", KeysOf(mech::ParamId::kFrictionF1)))
         ->capture_default_str();
-    sub->add_option("--f2", args->f2, KeysHelp("Definer at and below which the friction is c [-]", kFrictionF2))
+    sub->add_option("--f2", args->f2, KeysHelp("Definer at and below which the friction is c [-]", KeysOf(mech::ParamId::kFrictionF2)))
         ->capture_default_str();
     sub->add_option("--out", args->out, "Output figure: .png, .svg or .pdf")->required();
     sub->callback([&run, args] { run = [args] { return PlotFriction(*args); }; });
@@ -457,8 +458,8 @@ void AddPlotVerb(CLI::App& app, VerbRun& run) {
         ->check([](const std::string& t) { return t.empty() ? std::string("expected a case name, got ''") : std::string(); });
     sub->add_option("--mechanism", args->mechanism, "serial | fivebar (picks the case of that mechanism)")
         ->check(CLI::IsMember({"serial", "fivebar"}));
-    sub->add_option("--behaviour", args->behaviour, KeysHelp("kinematic | dynamic (default: the scene's)", {&kBehaviour, 1}))
-        ->check([](const std::string& t) { return CheckChoiceFlag(kBehaviour, t); });
+    sub->add_option("--behaviour", args->behaviour, KeysHelp("kinematic | dynamic (default: the scene's)", KeysOf(mech::ParamId::kBehaviour)))
+        ->check([](const std::string& t) { return CheckChoiceFlag(KeysOf(mech::ParamId::kBehaviour)[0], t); });
     sub->add_option("--trace", args->trace, "Draw this `run --trace` CSV instead of running the case")
         ->check([](const std::string& t) { return t.empty() ? std::string("expected a file path, got ''") : std::string(); });
     sub->add_flag("--without-mode-change", args->without_mode_change,

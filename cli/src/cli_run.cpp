@@ -132,8 +132,8 @@ void AddRunVerb(CLI::App& app, VerbRun& run) {
       ->check(CLI::IsMember({"serial", "fivebar"}));
   cmd->add_option("--device", a->device, "Input device; headless: scripted")->check(CLI::IsMember({"scripted"}));
   cmd->add_option("--behaviour", a->behaviour,
-                  KeysHelp("kinematic | dynamic (default: the scene's)", {&kBehaviour, 1}))
-      ->check([](const std::string& text) { return CheckChoiceFlag(kBehaviour, text); });
+                  KeysHelp("kinematic | dynamic (default: the scene's)", KeysOf(mechanisms::ParamId::kBehaviour)))
+      ->check([](const std::string& text) { return CheckChoiceFlag(KeysOf(mechanisms::ParamId::kBehaviour)[0], text); });
   // An empty path is a typo (an unset shell variable), not "no file": refused like any malformed value.
   cmd->add_option("--trace", a->trace, "Write one CSV row per tick to this file")->check(PathCheck);
   cmd->add_option("--trace-every", a->trace_every, "Write one trace row every N ticks (default 1)")

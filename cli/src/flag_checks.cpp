@@ -2,9 +2,7 @@
 #include "flag_checks.h"
 
 #include <cctype>
-#include <charconv>
 #include <optional>
-#include <system_error>
 
 #include "kinhaptics/scenes/number_text.h"
 #include "kinhaptics/scenes/results.h"
@@ -13,9 +11,9 @@ namespace kinhaptics::cli {
 namespace {
 
 bool WholeNumber(const std::string& text, int* v) {
-  const char* end = text.data() + text.size();
-  const auto r = std::from_chars(text.data(), end, *v);
-  return r.ec == std::errc() && r.ptr == end;
+  const std::optional<int> n = scenes::ParseWholeNumber(text);
+  if (n) *v = *n;
+  return n.has_value();
 }
 
 }  // namespace

@@ -5,7 +5,6 @@
 #include <cairo.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -13,6 +12,7 @@
 
 #include "kinhaptics/haptics/servo_loop.h"
 #include "kinhaptics/mechanisms/five_bar.h"
+#include "kinhaptics/scenes/number_text.h"
 #include "map_image.h"
 
 namespace kinhaptics::cli {
@@ -314,10 +314,8 @@ std::optional<std::string> ReadTrajectoryTrace(const std::string& text, Trajecto
   if (!std::getline(in, line)) return std::string("1: expected the trace's header line, got an empty file");
   std::map<std::string, int> column;
   {
-    std::istringstream h(line);
-    std::string name;
     int k = 0;
-    while (std::getline(h, name, ',')) column[name] = k++;
+    for (std::string_view name : scenes::SplitList(line)) column[std::string(name)] = k++;
   }
   const char* needed[] = {"e_x",    "e_y",     "theta1",     "theta2",     "theta3",
                           "theta4", "posture", "working_s1", "working_s2", "assembly"};
@@ -332,18 +330,13 @@ std::optional<std::string> ReadTrajectoryTrace(const std::string& text, Trajecto
     ++line_no;
     if (line.empty()) continue;
     v.clear();
-    const char* p = line.data();
-    const char* end = p + line.size();
-    while (p <= end) {
-      const char* comma = std::find(p, end, ',');
-      double x = 0;
-      const auto r = std::from_chars(p, comma, x);
-      if (r.ec != std::errc() || r.ptr != comma || !std::isfinite(x)) {
+    for (std::string_view cell : scenes::SplitList(line)) {
+      const std::optional<double> x = scenes::ParseNumberCell(cell);
+      if (!x) {
         return std::to_string(line_no) + ": column " + std::to_string(v.size() + 1) + ": expected a number, got '" +
-               std::string(p, comma) + "'";
+               std::string(cell) + "'";
       }
-      v.push_back(x);
-      p = comma + 1;
+      v.push_back(*x);
     }
     if (v.size() != column.size()) {
       return std::to_string(line_no) + ": expected " + std::to_string(column.size()) + " columns, got " +

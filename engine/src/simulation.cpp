@@ -35,23 +35,31 @@ constexpr double kOnStopTol = 1e-9;
 constexpr double kKinematicSettleSpeed = 0.05;
 constexpr int kSlideLimitPasses = 3;
 
-std::string Field(const char* name, const char* expected, double got) {
+using mechanisms::ParamFault;
+using mechanisms::ParamId;
+
+ParamFault Field(ParamId id, int index, const char* expected, double got) {
   std::ostringstream os;
-  os << name << " must be " << expected << ", got " << got;
-  return os.str();
+  os << "must be " << expected << ", got " << got;
+  return {id, index, os.str()};
 }
 
-std::optional<std::string> ValidateObstacles(const ObstacleSet& o) {
+std::optional<ParamFault> ValidateObstacles(const ObstacleSet& o) {
   if (o.count < 0 || o.count > kMaxObstacles) {
-    return Field("case.obstacles", "in [0, 8] discs", static_cast<double>(o.count));
+    return Field(ParamId::kObstacle, -1, "in [0, 8] discs", static_cast<double>(o.count));
   }
   for (int i = 0; i < o.count; ++i) {
-    const std::string name = "case.obstacles[" + std::to_string(i) + "]";
     const Disc& d = o.discs[i];
     if (!d.p_WC.allFinite()) {
-      return Field((name + ".center").c_str(), "finite [m]", std::isfinite(d.p_WC.x()) ? d.p_WC.y() : d.p_WC.x());
+      ParamFault f = Field(ParamId::kObstacle, i, "finite [m]", std::isfinite(d.p_WC.x()) ? d.p_WC.y() : d.p_WC.x());
+      f.what = "center " + f.what;
+      return f;
     }
-    if (!std::isfinite(d.radius) || !(d.radius > 0.0)) return Field((name + ".radius").c_str(), "> 0 and finite [m]", d.radius);
+    if (!std::isfinite(d.radius) || !(d.radius > 0.0)) {
+      ParamFault f = Field(ParamId::kObstacle, i, "> 0 and finite [m]", d.radius);
+      f.what = "radius " + f.what;
+      return f;
+    }
   }
   return std::nullopt;
 }
@@ -178,45 +186,40 @@ std::optional<Behaviour> ParseBehaviour(std::string_view s) {
   return std::nullopt;
 }
 
-std::optional<std::string> Validate(const SimulationParams& p) {
+std::optional<ParamFault> Validate(const SimulationParams& p) {
   if (p.behaviour != Behaviour::kKinematic && p.behaviour != Behaviour::kDynamic) {
-    return Field("simulation.behaviour", "kinematic or dynamic", static_cast<double>(p.behaviour));
+    return Field(ParamId::kBehaviour, -1, "kinematic or dynamic", static_cast<double>(p.behaviour));
   }
   if (p.rendering != mechanisms::RenderingMode::kInside && p.rendering != mechanisms::RenderingMode::kOutside &&
       p.rendering != mechanisms::RenderingMode::kComposed) {
-    return Field("simulation.rendering", "inside, outside or composed", static_cast<double>(p.rendering));
+    return Field(ParamId::kRendering, -1, "inside, outside or composed", static_cast<double>(p.rendering));
   }
   if (auto e = mechanisms::Validate(p.linkage)) return e;
   const int links = mechanisms::LinkCount(p.linkage);
-  // The messages name the scene file's keys (scenes/params.h), which engine/ cannot include.
-  const char* const mech = mechanisms::IsSerial(p.linkage) ? "serial." : "fivebar.";
   for (int i = 0; i < links; ++i) {
     const double m = p.physics.mass[i];
-    if (!std::isfinite(m) || !(m > 0.0)) {
-      const std::string name = std::string(mech) + "masses[" + std::to_string(i) + "]";
-      return Field(name.c_str(), "> 0 and finite [kg]", m);
-    }
+    if (!std::isfinite(m) || !(m > 0.0)) return Field(ParamId::kMass, i, "> 0 and finite [kg]", m);
   }
   if (!std::isfinite(p.physics.joint_damping) || p.physics.joint_damping < 0.0) {
-    return Field((std::string(mech) + "joint_damping").c_str(), ">= 0 and finite [N*m*s/rad]", p.physics.joint_damping);
+    return Field(ParamId::kJointDamping, -1, ">= 0 and finite [N*m*s/rad]", p.physics.joint_damping);
   }
   if (!std::isfinite(p.physics.joint_friction) || p.physics.joint_friction < 0.0) {
-    return Field((std::string(mech) + "joint_friction").c_str(), ">= 0 and finite [N*m]", p.physics.joint_friction);
+    return Field(ParamId::kJointFriction, -1, ">= 0 and finite [N*m]", p.physics.joint_friction);
   }
   if (!std::isfinite(p.coupler.stiffness) || !(p.coupler.stiffness > 0.0)) {
-    return Field("simulation.coupler.stiffness", "> 0 and finite [N/m]", p.coupler.stiffness);
+    return Field(ParamId::kCouplerStiffness, -1, "> 0 and finite [N/m]", p.coupler.stiffness);
   }
   if (!std::isfinite(p.coupler.damping) || p.coupler.damping < 0.0) {
-    return Field("simulation.coupler.damping", ">= 0 and finite [N*s/m]", p.coupler.damping);
+    return Field(ParamId::kCouplerDamping, -1, ">= 0 and finite [N*s/m]", p.coupler.damping);
   }
   if (auto e = mechanisms::Validate(p.friction)) return e;
   if (auto e = ValidateObstacles(p.obstacles)) return e;
   if (!std::isfinite(p.friction_stiffness) || !(p.friction_stiffness > 0.0)) {
-    return Field("simulation.friction_stiffness", "> 0 and finite [N/m]", p.friction_stiffness);
+    return Field(ParamId::kFrictionStiffness, -1, "> 0 and finite [N/m]", p.friction_stiffness);
   }
   // 10 us to 10 ms: the servo runs one step per tick, so a smaller step is a simulation that never gets
   // anywhere (and a time-out of millions of ticks).
-  if (!std::isfinite(p.dt) || !(p.dt >= 1e-5) || p.dt > 0.01) return Field("simulation.dt", "in [1e-5, 0.01] [s]", p.dt);
+  if (!std::isfinite(p.dt) || !(p.dt >= 1e-5) || p.dt > 0.01) return Field(ParamId::kDt, -1, "in [1e-5, 0.01] [s]", p.dt);
   if (p.behaviour == Behaviour::kDynamic) {
     // Joint damping is an explicit torque -c q_dot: stable for c dt / I < 2 with I the smallest inertia a
     // joint moves, at least the lightest link's about its own centre, m l^2 / 12.
@@ -226,9 +229,9 @@ std::optional<std::string> Validate(const SimulationParams& p) {
     const double c_max = 2.0 * i_min / p.dt;
     if (p.physics.joint_damping > c_max) {
       std::ostringstream os;
-      os << mech << "joint_damping " << p.physics.joint_damping << " N*m*s/rad is unstable on these links at dt "
-         << p.dt << " s: at most " << c_max << " (2 I / dt, I = m l^2 / 12 of the lightest link)";
-      return os.str();
+      os << p.physics.joint_damping << " N*m*s/rad is unstable on these links at dt " << p.dt << " s: at most "
+         << c_max << " (2 I / dt, I = m l^2 / 12 of the lightest link)";
+      return ParamFault{ParamId::kJointDamping, -1, os.str()};
     }
   }
   if (p.behaviour == Behaviour::kDynamic) {
@@ -241,10 +244,10 @@ std::optional<std::string> Validate(const SimulationParams& p) {
     const double load = (p.coupler.stiffness * p.dt * p.dt + 2.0 * p.coupler.damping * p.dt) / m_eff;
     if (load > kMaxCouplerLoad) {
       std::ostringstream os;
-      os << "simulation.coupler.stiffness " << p.coupler.stiffness << " N/m with simulation.coupler.damping " << p.coupler.damping
+      os << p.coupler.stiffness << " N/m with the coupler's damping " << p.coupler.damping
          << " N*s/m is unstable on links of " << m_min << " kg at dt " << p.dt
          << " s: need (K dt^2 + 2 B dt) / (m / 4) <= " << kMaxCouplerLoad << ", got " << load;
-      return os.str();
+      return ParamFault{ParamId::kCouplerStiffness, -1, os.str()};
     }
   }
   return std::nullopt;
@@ -508,7 +511,7 @@ struct Simulation::Impl {
 };
 
 Simulation::Simulation(const SimulationParams& params, const Mode& start_mode) {
-  if (auto e = Validate(params)) throw std::invalid_argument(*e);
+  if (auto e = Validate(params)) throw std::invalid_argument(mechanisms::ToString(*e));
   impl_ = std::make_unique<Impl>(params);
   impl_->mode = start_mode;
   const auto q = StartPose(params, start_mode);
@@ -622,7 +625,7 @@ bool Simulation::SetMode(const Mode& mode) {
 }
 
 std::optional<std::string> Simulation::SetParams(const SimulationParams& params) {
-  if (auto e = Validate(params)) return e;
+  if (auto e = Validate(params)) return mechanisms::ToString(*e);
   Impl& s = *impl_;
   const Eigen::Vector2d p_WE = internal::EndEffector(s.params, s.q);
   Mode mode = s.mode;

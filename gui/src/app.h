@@ -87,8 +87,8 @@ class App {
   bool LoadSceneFile(const std::string& path) { return session_.LoadSceneFile(path); }
   /// Changes a parameter by its scene key (scenes/params.h: "serial.l1", "serial.theta1_limits",
   /// "simulation.coupler.stiffness"), with the value as text in the key's unit, as the script's `set` does.
-  /// linkage (kSerial, kFiveBar) picks the linkage of a simulation.* key; -1: both. The old names
-  /// ("serial.K", "serial.limit1_deg") still work for one release, with a deprecation line on stderr.
+  /// linkage (kSerial, kFiveBar) picks the linkage of a simulation.* key; -1: both. The names before the table
+  /// ("serial.K", "serial.limit1_deg") are refused with the key to use (scenes::RenamedKeyError).
   /// Returns the error text (the state unchanged) when the name or value is invalid.
   std::optional<std::string> SetParameter(const std::string& field, const std::string& value, int linkage = -1);
   /// The parameters a linkage's panels show (kSerial, kFiveBar).

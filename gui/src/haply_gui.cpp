@@ -5,6 +5,7 @@
 
 #include "app.h"
 #include "kinhaptics/haptics/haply_device.h"
+#include "kinhaptics/scenes/number_text.h"
 
 namespace kinhaptics::gui {
 
@@ -19,10 +20,10 @@ double HaplyStallTimeout() {
   constexpr double kDefault = haptics::HaplyParams{}.stall_timeout;
   const char* env = std::getenv("KINHAPTICS_HAPLY_STALL_TIMEOUT");
   if (env == nullptr || *env == '\0') return kDefault;
-  char* end = nullptr;
-  const double v = std::strtod(env, &end);
+  std::string why;
+  const std::optional<double> v = scenes::ParseNumberText(env, &why);
   // Out of [0.05, 5] s or not a number: the default (a stall must neither trip on jitter nor go unseen).
-  return end != env && *end == '\0' && v >= 0.05 && v <= 5.0 ? v : kDefault;
+  return v && *v >= 0.05 && *v <= 5.0 ? *v : kDefault;
 }
 
 std::string HaplyPortsText() {

@@ -68,9 +68,9 @@ void ErrorText(const std::string& text) {
 std::optional<std::string> App::CommitParams(int m, const engine::SimulationParams& p, const std::string& field) {
   Side& s = session_.side(m);
   if (auto invalid = engine::Validate(p)) {
-    s.input_error = *invalid;
+    s.input_error = scenes::FaultText(*invalid, engine::Kind(p));
     s.input_error_field = field;
-    return invalid;
+    return s.input_error;
   }
   PushUndo(m, false, field);
   s.params = p;
@@ -117,18 +117,20 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
   if (field == "serial.posture" || field == "fivebar.working_mode" || field == "fivebar.assembly_mode") {
     const int m = field == "serial.posture" ? kSerial : kFiveBar;
     engine::Mode mode = session_.side(m).mode;
-    int a = 0, b = 0;
-    char tail = 0;
+    const auto sign = [](std::string_view text) {
+      const std::optional<int> s = scenes::ParseWholeNumber(text);
+      return s && std::abs(*s) == 1 ? *s : 0;
+    };
     if (field == "fivebar.working_mode") {
-      if (std::sscanf(value.c_str(), "%d,%d%c", &a, &b, &tail) != 2 || std::abs(a) != 1 || std::abs(b) != 1) {
+      const std::vector<std::string_view> s = scenes::SplitList(value);
+      if (s.size() != 2 || sign(s[0]) == 0 || sign(s[1]) == 0) {
         return field + ": expected S1,S2 with signs 1 or -1, got '" + value + "'";
       }
-      mode.working = {a, b};
+      mode.working = {sign(s[0]), sign(s[1])};
       mode.assembly = 0;
     } else {
-      if (std::sscanf(value.c_str(), "%d%c", &a, &tail) != 1 || std::abs(a) != 1) {
-        return field + ": expected 1 or -1, got '" + value + "'";
-      }
+      const int a = sign(value);
+      if (a == 0) return field + ": expected 1 or -1, got '" + value + "'";
       if (m == kSerial) {
         mode.posture = a;
       } else {
@@ -144,44 +146,13 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
     session_.SetCompare(field == "serial.compare" ? kSerial : kFiveBar, value == "on");
     return std::nullopt;
   }
-  // The names before the parameter table (serial.K, serial.limit1_deg, ...), for one release.
-  if (const scenes::ParamAlias* alias = scenes::FindParamAlias(field)) {
-    if (auto line = scenes::DeprecationOnce(*alias)) std::fprintf(stderr, "%s\n", line->c_str());
-    const int m = alias->linkage == scenes::ParamScope::kSerial ? kSerial : kFiveBar;
-    const scenes::ParamRow& row = *scenes::FindParam(alias->key);
-    if (!alias->degrees) return SetParamText(row, -1, value, m);
-    engine::SimulationParams p = session_.side(m).params;
-    if (row.type == scenes::ParamType::kLimits) {
-      mech::JointLimit& lim = scenes::LimitOf(row, p);
-      if (value == "off") {
-        lim.enabled = false;
-      } else {
-        double lo = 0, hi = 0;
-        char tail = 0;
-        if (std::sscanf(value.c_str(), "%lf,%lf%c", &lo, &hi, &tail) != 2 || !std::isfinite(lo) || !std::isfinite(hi)) {
-          return field + ": expected MIN,MAX in degrees or off, got '" + value + "'";
-        }
-        // Said in the degrees typed here, not in the radians the validator would name.
-        if (!(lo < hi) || hi - lo > 360.0) {
-          const std::string e = field + ": expected MIN < MAX, at most 360 degrees apart, got '" + value + "'";
-          session_.side(m).input_error = e;
-          session_.side(m).input_error_field = std::string(row.key);
-          return e;
-        }
-        lim = {true, Rad(lo), Rad(hi)};
-      }
-    } else {
-      std::string why;
-      const auto v = scenes::ParseNumberText(value, &why);
-      if (!v) return field + ": expected a number, got '" + value + "'";
-      scenes::NumberOf(row, p) = Rad(*v);
-    }
-    return CommitParams(m, p, std::string(row.key));
-  }
+  // The names before the parameter table (serial.K, serial.limit1_deg, ...): the error names the key.
+  if (auto renamed = scenes::RenamedKeyError(field)) return *renamed;
   const auto ref = scenes::ParseParamKey(field);
   if (!ref) {
-    return "unknown parameter '" + field + "' (expected a key of the scene file, e.g. serial.l1 or "
-           "simulation.coupler.stiffness, or evaluation.results, evaluation.participant, device.stylus, MECH.compare, serial.posture, "
+    return "unknown parameter '" + field + "' (expected a key of the scene file, e.g. " +
+           std::string(scenes::RowOf(mech::ParamId::kLength, 0, engine::MechanismKind::kSerial)->key) + " or " +
+           std::string(scenes::KeyOf(mech::ParamId::kCouplerStiffness)) + ", or evaluation.results, evaluation.participant, device.stylus, MECH.compare, serial.posture, "
            "fivebar.working_mode, fivebar.assembly_mode)";
   }
   return SetParamText(*ref->row, ref->index, value, linkage);
@@ -205,9 +176,9 @@ std::optional<std::string> App::SetParamText(const scenes::ParamRow& row, int in
   for (int m = first; m <= last; ++m) {
     if (auto e = scenes::SetFromText(row, index, next[static_cast<std::size_t>(m)], value)) return e;
     if (auto invalid = engine::Validate(next[static_cast<std::size_t>(m)])) {
-      session_.side(m).input_error = *invalid;
+      session_.side(m).input_error = scenes::FaultText(*invalid, engine::Kind(next[static_cast<std::size_t>(m)]));
       session_.side(m).input_error_field = field;
-      return invalid;
+      return session_.side(m).input_error;
     }
   }
   for (int m = first; m <= last; ++m) CommitParams(m, next[static_cast<std::size_t>(m)], field);
@@ -532,7 +503,7 @@ void PanelFriction(PanelUi& ui, const Side& s) {
   if (!Header(ui, "Friction and force rendering")) return;
   if (ui.open_friction()) ImGui::SetScrollHereY(0.0f);
   ImGui::PushID(300 + m);
-  ui.ParamWidget(m, "simulation.friction.c");
+  ui.ParamWidget(m, scenes::KeyOf(mech::ParamId::kFrictionC));
   // The c that is rendered: the scene's, or fitted into the device's force envelope (never clipped).
   // With the mouse no force reaches the hand: the friction is the cursor's lag (pseudo-haptics).
   std::string rendered = "rendered on the ";
@@ -552,10 +523,10 @@ void PanelFriction(PanelUi& ui, const Side& s) {
     ErrorText(line);
     NoteLine(ui, line);
   }
-  ui.ParamWidget(m, "simulation.friction.f1");
-  ui.ParamWidget(m, "simulation.friction.f2");
-  ui.ParamWidget(m, "simulation.rendering");
-  ui.ParamWidget(m, "simulation.friction_stiffness");
+  ui.ParamWidget(m, scenes::KeyOf(mech::ParamId::kFrictionF1));
+  ui.ParamWidget(m, scenes::KeyOf(mech::ParamId::kFrictionF2));
+  ui.ParamWidget(m, scenes::KeyOf(mech::ParamId::kRendering));
+  ui.ParamWidget(m, scenes::KeyOf(mech::ParamId::kFrictionStiffness));
   ImGui::PopID();
 }
 
@@ -618,12 +589,12 @@ void PanelBehaviour(PanelUi& ui, const Side& s) {
   if (!Header(ui, "Behaviour and coupler")) return;
   ImGui::PushID(500 + m);
   const std::string prefix = s.IsSerial() ? "serial." : "fivebar.";
-  ui.ParamWidget(m, "simulation.behaviour");
-  ui.ParamWidget(m, "simulation.coupler.stiffness");
-  ui.ParamWidget(m, "simulation.coupler.damping");
+  ui.ParamWidget(m, scenes::KeyOf(mech::ParamId::kBehaviour));
+  ui.ParamWidget(m, scenes::KeyOf(mech::ParamId::kCouplerStiffness));
+  ui.ParamWidget(m, scenes::KeyOf(mech::ParamId::kCouplerDamping));
   ui.ParamWidget(m, prefix + "joint_damping");
   ui.ParamWidget(m, prefix + "joint_friction");
-  ui.ParamWidget(m, "simulation.dt");
+  ui.ParamWidget(m, scenes::KeyOf(mech::ParamId::kDt));
   ImGui::Text("loop gap %.2e m   %s%s", s.snap.step.loop_gap, s.snap.step.at_limit ? "at a stop  " : "",
               s.snap.step.clamped ? "clamped" : "");
   ImGui::PopID();

@@ -74,11 +74,11 @@ double Seconds(const std::string& tok, const std::string& name, int line, const 
   return v;
 }
 
-// The keys `set` takes: the parameter table's (with an index for a list), the old names, and the GUI's own.
+// The keys `set` takes: the parameter table's (with an index for a list) and the GUI's own.
 bool KnownSetKey(const std::string& key) {
   return key == "evaluation.results" || key == "evaluation.participant" || key == "device.stylus" ||
          key == "serial.compare" || key == "fivebar.compare" || key == "serial.posture" ||
-         key == "fivebar.working_mode" || key == "fivebar.assembly_mode" || scenes::FindParamAlias(key) != nullptr ||
+         key == "fivebar.working_mode" || key == "fivebar.assembly_mode" ||
          scenes::ParseParamKey(key).has_value();
 }
 
@@ -207,9 +207,12 @@ std::vector<ScriptStep> ParseScript(const std::string& text, const std::string& 
       s.text = tok[1];
       s.value = tok[2];
       s.mechanism = tok.size() == 4 ? Mechanism(tok[3], name, line, raw) : -1;
+      if (auto renamed = scenes::RenamedKeyError(s.text)) Fail(name, line, *renamed, raw);
       if (!KnownSetKey(s.text)) {
         Fail(name, line,
-             "no parameter '" + s.text + "' (a scene key such as serial.l1, or evaluation.results, "
+             "no parameter '" + s.text + "' (a scene key such as " +
+                 std::string(scenes::RowOf(mechanisms::ParamId::kLength, 0, engine::MechanismKind::kSerial)->key) +
+                 ", or evaluation.results, "
              "evaluation.participant, device.stylus, MECH.compare, serial.posture, fivebar.working_mode, "
              "fivebar.assembly_mode)",
              raw);

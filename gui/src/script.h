@@ -24,7 +24,8 @@
 //                             serial.masses[1] 0.08, simulation.coupler.stiffness 1500 (both linkages,
 //                             or the MECH given); evaluation.results FILE.csv, evaluation.participant
 //                             LABEL, device.stylus serial|fivebar|reconnect, MECH.compare on|off.
-//                             The old names (serial.K, serial.limit1_deg DEG,DEG) work for one release.
+//                             The names before the table (serial.K, serial.limit1_deg) are errors that
+//                             name the key.
 // MECH is `serial` or `fivebar`. Blank lines and lines starting with # are ignored.
 
 #include <Eigen/Core>

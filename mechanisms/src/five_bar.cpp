@@ -37,30 +37,30 @@ double Angle(const Eigen::Vector2d& v) { return std::atan2(v.y(), v.x()); }
 
 }  // namespace
 
-std::optional<std::string> Validate(const FiveBar& fb) {
-  if (auto e = CheckLength(fb.l0, "fivebar.l0")) return e;
-  if (auto e = CheckLength(fb.l1, "fivebar.l1")) return e;
-  if (auto e = CheckLength(fb.l2, "fivebar.l2")) return e;
-  if (auto e = CheckLength(fb.l3, "fivebar.l3")) return e;
-  if (auto e = CheckLength(fb.l4, "fivebar.l4")) return e;
-  if (auto e = ValidateJointLimit(fb.limits[0], "fivebar.theta1_limits")) return e;
-  if (auto e = ValidateJointLimit(fb.limits[1], "fivebar.theta2_limits")) return e;
-  if (auto e = internal::CheckPositive(fb.limit_margin, "fivebar.limit_margin", "rad")) return e;
+std::optional<ParamFault> Validate(const FiveBar& fb) {
+  const double lengths[] = {fb.l0, fb.l1, fb.l2, fb.l3, fb.l4};
+  for (int i = 0; i < 5; ++i) {
+    if (auto e = CheckLength(lengths[i])) return ParamFault{ParamId::kLength, i, *e};
+  }
+  for (int j = 0; j < 2; ++j) {
+    if (auto e = ValidateJointLimit(fb.limits[static_cast<std::size_t>(j)])) return ParamFault{ParamId::kJointLimit, j, *e};
+  }
+  if (auto e = internal::CheckPositive(fb.limit_margin, "rad")) return ParamFault{ParamId::kLimitMargin, -1, *e};
   // |B1 B2| ranges over [dmin, dmax]; the distal links close the loop for |B1 B2| in [|l3 - l4|, l3 + l4].
   const double dmax = fb.l0 + fb.l1 + fb.l2;
   const double dmin = std::max({0.0, fb.l0 - fb.l1 - fb.l2, std::abs(fb.l1 - fb.l2) - fb.l0});
   if (dmin > fb.l3 + fb.l4 || dmax < std::abs(fb.l3 - fb.l4)) {
     std::ostringstream os;
-    os << "fivebar.l0 to fivebar.l4 (l0 " << fb.l0 << ", l1 " << fb.l1 << ", l2 " << fb.l2 << ", l3 " << fb.l3
+    os << "(l0 " << fb.l0 << ", l1 " << fb.l1 << ", l2 " << fb.l2 << ", l3 " << fb.l3
        << ", l4 " << fb.l4 << ") cannot assemble: |B1 B2| spans [" << dmin << ", " << dmax << "] but the distal links need ["
        << std::abs(fb.l3 - fb.l4) << ", " << fb.l3 + fb.l4 << "]";
-    return os.str();
+    return ParamFault{ParamId::kLength, -1, os.str()};
   }
   return std::nullopt;
 }
 
 void ValidateOrThrow(const FiveBar& fb) {
-  if (auto e = Validate(fb)) throw std::invalid_argument(*e);
+  if (auto e = Validate(fb)) throw std::invalid_argument(ToString(*e));
 }
 
 Eigen::Vector2d ElbowB1(const FiveBar& fb, double theta1) {

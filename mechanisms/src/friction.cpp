@@ -8,28 +8,30 @@
 namespace kinhaptics::mechanisms {
 
 std::optional<FrictionLawFault> CheckFrictionLaw(const FrictionLaw& law) {
-  if (!std::isfinite(law.c) || law.c < 0.0) return FrictionLawFault{"c", "must be >= 0 and finite [N]"};
-  if (!std::isfinite(law.f1) || !(law.f1 > 0.0 && law.f1 <= 1.0)) return FrictionLawFault{"f1", "must lie in (0, 1]"};
-  if (!std::isfinite(law.f2) || !(law.f2 >= 0.0)) return FrictionLawFault{"f2", "must be >= 0"};
-  if (!(law.f2 < law.f1)) return FrictionLawFault{"f2", "needs 0 <= f2 < f1 <= 1"};
+  if (!std::isfinite(law.c) || law.c < 0.0) return FrictionLawFault{ParamId::kFrictionC, "must be >= 0 and finite [N]"};
+  if (!std::isfinite(law.f1) || !(law.f1 > 0.0 && law.f1 <= 1.0)) {
+    return FrictionLawFault{ParamId::kFrictionF1, "must lie in (0, 1]"};
+  }
+  if (!std::isfinite(law.f2) || !(law.f2 >= 0.0)) return FrictionLawFault{ParamId::kFrictionF2, "must be >= 0"};
+  if (!(law.f2 < law.f1)) return FrictionLawFault{ParamId::kFrictionF2, "needs 0 <= f2 < f1 <= 1"};
   return std::nullopt;
 }
 
-std::optional<std::string> Validate(const FrictionLaw& law) {
+std::optional<ParamFault> Validate(const FrictionLaw& law) {
   const auto fault = CheckFrictionLaw(law);
   if (!fault) return std::nullopt;
   std::ostringstream os;
-  os << "simulation.friction." << fault->factor << " " << fault->rule << ", got ";
-  if (fault->factor == "c") {
+  os << fault->rule << ", got ";
+  if (fault->factor == ParamId::kFrictionC) {
     os << law.c;
   } else {
     os << "f1 " << law.f1 << " and f2 " << law.f2;
   }
-  return os.str();
+  return ParamFault{fault->factor, -1, os.str()};
 }
 
 void ValidateOrThrow(const FrictionLaw& law) {
-  if (auto e = Validate(law)) throw std::invalid_argument(*e);
+  if (auto e = Validate(law)) throw std::invalid_argument(ToString(*e));
 }
 
 double FrictionMagnitude(const FrictionLaw& law, double d) {

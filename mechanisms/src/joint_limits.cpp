@@ -27,21 +27,21 @@ double JointLimitIndex(double q, const JointLimit& limit, double margin) {
   return std::clamp(1.0 - dist / margin, 0.0, 1.0);
 }
 
-std::optional<std::string> ValidateJointLimit(const JointLimit& limit, std::string_view field) {
+std::optional<std::string> ValidateJointLimit(const JointLimit& limit) {
   if (!limit.enabled) return std::nullopt;
   if (!std::isfinite(limit.min) || !std::isfinite(limit.max)) {
     std::ostringstream os;
-    os << field << " must be finite, got [" << limit.min << ", " << limit.max << "]";
+    os << "must be finite, got [" << limit.min << ", " << limit.max << "]";
     return os.str();
   }
   if (!(limit.min < limit.max)) {
     std::ostringstream os;
-    os << field << " needs min < max, got min " << limit.min << " and max " << limit.max;
+    os << "needs min < max, got min " << limit.min << " and max " << limit.max;
     return os.str();
   }
   if (limit.max - limit.min > 2.0 * kPi) {
     std::ostringstream os;
-    os << field << " spans more than 2 pi: [" << limit.min << ", " << limit.max << "]";
+    os << "spans more than 2 pi: [" << limit.min << ", " << limit.max << "]";
     return os.str();
   }
   return std::nullopt;

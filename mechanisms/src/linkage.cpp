@@ -52,7 +52,7 @@ Linkage DefaultLinkage(MechanismKind k) {
   return FiveBar{};
 }
 
-std::optional<std::string> Validate(const Linkage& l) {
+std::optional<ParamFault> Validate(const Linkage& l) {
   return std::visit([](const auto& m) { return Validate(m); }, l);
 }
 

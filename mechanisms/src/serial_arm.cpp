@@ -14,17 +14,18 @@ using internal::CheckLength;
 
 }  // namespace
 
-std::optional<std::string> Validate(const SerialArm& arm) {
-  if (auto e = CheckLength(arm.l1, "serial.l1")) return e;
-  if (auto e = CheckLength(arm.l2, "serial.l2")) return e;
-  if (auto e = ValidateJointLimit(arm.limits[0], "serial.theta1_limits")) return e;
-  if (auto e = ValidateJointLimit(arm.limits[1], "serial.theta2_limits")) return e;
-  if (auto e = internal::CheckPositive(arm.limit_margin, "serial.limit_margin", "rad")) return e;
+std::optional<ParamFault> Validate(const SerialArm& arm) {
+  if (auto e = CheckLength(arm.l1)) return ParamFault{ParamId::kLength, 0, *e};
+  if (auto e = CheckLength(arm.l2)) return ParamFault{ParamId::kLength, 1, *e};
+  for (int j = 0; j < 2; ++j) {
+    if (auto e = ValidateJointLimit(arm.limits[static_cast<std::size_t>(j)])) return ParamFault{ParamId::kJointLimit, j, *e};
+  }
+  if (auto e = internal::CheckPositive(arm.limit_margin, "rad")) return ParamFault{ParamId::kLimitMargin, -1, *e};
   return std::nullopt;
 }
 
 void ValidateOrThrow(const SerialArm& arm) {
-  if (auto e = Validate(arm)) throw std::invalid_argument(*e);
+  if (auto e = Validate(arm)) throw std::invalid_argument(ToString(*e));
 }
 
 Eigen::Vector2d ElbowPosition(const SerialArm& arm, const Eigen::Vector2d& q) {

@@ -15,11 +15,11 @@ inline std::string ExactText(double v) {
   return std::string(buf, r.ptr);
 }
 
-/// "FIELD must be > 0 and finite [UNIT], got V" when v is not a positive finite number.
-inline std::optional<std::string> CheckPositive(double v, const char* field, const char* unit) {
+/// "must be > 0 and finite [UNIT], got V" when v is not a positive finite number.
+inline std::optional<std::string> CheckPositive(double v, const char* unit) {
   if (std::isfinite(v) && v > 0.0) return std::nullopt;
   std::ostringstream os;
-  os << field << " must be > 0 and finite [" << unit << "], got " << ExactText(v);
+  os << "must be > 0 and finite [" << unit << "], got " << ExactText(v);
   return os.str();
 }
 
@@ -27,11 +27,11 @@ inline std::optional<std::string> CheckPositive(double v, const char* field, con
 /// drawing and the stylus mapping stop meaning anything (and huge values overflow squares).
 inline constexpr double kMaxLength = 10.0;
 
-/// "FIELD must be > 0 and at most 10 [m], got V" unless 0 < v <= kMaxLength.
-inline std::optional<std::string> CheckLength(double v, const char* field) {
+/// "must be > 0 and at most 10 [m], got V" unless 0 < v <= kMaxLength.
+inline std::optional<std::string> CheckLength(double v) {
   if (std::isfinite(v) && v > 0.0 && v <= kMaxLength) return std::nullopt;
   std::ostringstream os;
-  os << field << " must be > 0 and at most " << kMaxLength << " [m], got " << ExactText(v);
+  os << "must be > 0 and at most " << kMaxLength << " [m], got " << ExactText(v);
   return os.str();
 }
 

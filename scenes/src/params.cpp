@@ -4,8 +4,6 @@
 #include <array>
 #include <cassert>
 #include <cmath>
-#include <mutex>
-#include <set>
 #include <sstream>
 
 #include "kinhaptics/scenes/number_text.h"
@@ -25,18 +23,20 @@ constexpr std::array<std::string_view, 3> kRenderings = {"inside", "outside", "c
 using NumberRef = double& (*)(SimulationParams&, int);
 using LimitRef = JointLimit& (*)(SimulationParams&);
 
-constexpr ParamRow Number(std::string_view key, std::string_view unit, std::string_view range, ParamScope scope,
-                          ParamCheck check, ParamGui gui, NumberRef ref) {
-  return {key, unit, range, ParamType::kNumber, scope, check, gui, {}, ref, nullptr, nullptr, nullptr};
+using Id = mechanisms::ParamId;
+
+constexpr ParamRow Number(Id id, int index, std::string_view key, std::string_view unit, std::string_view range,
+                          ParamScope scope, ParamCheck check, ParamGui gui, NumberRef ref) {
+  return {key, unit, range, ParamType::kNumber, scope, check, gui, {}, id, index, ref, nullptr, nullptr, nullptr};
 }
-constexpr ParamRow Masses(std::string_view key, ParamScope scope, ParamGui gui) {
-  return {key, "kg", "each > 0", ParamType::kMasses, scope, ParamCheck::kMasses, gui, {},
+constexpr ParamRow Masses(Id id, int index, std::string_view key, ParamScope scope, ParamGui gui) {
+  return {key, "kg", "each > 0", ParamType::kMasses, scope, ParamCheck::kMasses, gui, {}, id, index,
           [](SimulationParams& p, int i) -> double& { return p.physics.mass[static_cast<std::size_t>(i)]; },
           nullptr, nullptr, nullptr};
 }
-constexpr ParamRow Limits(std::string_view key, ParamScope scope, ParamGui gui, LimitRef ref) {
+constexpr ParamRow Limits(Id id, int index, std::string_view key, ParamScope scope, ParamGui gui, LimitRef ref) {
   return {key, "rad", "[min, max], min < max, max - min <= 2 pi, or absent", ParamType::kLimits, scope,
-          ParamCheck::kLimits, gui, {}, nullptr, ref, nullptr, nullptr};
+          ParamCheck::kLimits, gui, {}, id, index, nullptr, ref, nullptr, nullptr};
 }
 
 constexpr ParamGui kLength(const char* label) { return {label, 1.0, 0.02, 0.40, "%.3f m", true}; }
@@ -55,68 +55,74 @@ constexpr ParamCheck kNonNeg = ParamCheck::kNonNegative;
 // The order is the scene loader's (which error a file with two gets first) and the README's.
 const ParamRow kRows[] = {
     {"simulation.behaviour", "-", "\"kinematic\" or \"dynamic\"", ParamType::kChoice, kBoth, ParamCheck::kChoice,
-     {"behaviour", 1, 0, 0, "", true}, kBehaviours, nullptr, nullptr,
+     {"behaviour", 1, 0, 0, "", true}, kBehaviours, Id::kBehaviour, -1, nullptr, nullptr,
      [](const SimulationParams& p) { return static_cast<int>(p.behaviour); },
      [](SimulationParams& p, int i) { p.behaviour = static_cast<engine::Behaviour>(i); }},
     {"simulation.rendering", "-", "\"inside\", \"outside\" or \"composed\"", ParamType::kChoice, kBoth,
-     ParamCheck::kChoice, {"rendering", 1, 0, 0, "", true}, kRenderings, nullptr, nullptr,
+     ParamCheck::kChoice, {"rendering", 1, 0, 0, "", true}, kRenderings, Id::kRendering, -1, nullptr, nullptr,
      [](const SimulationParams& p) { return static_cast<int>(p.rendering); },
      [](SimulationParams& p, int i) { p.rendering = static_cast<mechanisms::RenderingMode>(i); }},
-    Number("simulation.dt", "s", "[1e-5, 0.01]", kBoth, ParamCheck::kStep, {"dt", 1e3, 0.01, 10, "%.3f ms", false},
+    Number(Id::kDt, -1, "simulation.dt", "s", "[1e-5, 0.01]", kBoth, ParamCheck::kStep, {"dt", 1e3, 0.01, 10, "%.3f ms", false},
            [](SimulationParams& p, int) -> double& { return p.dt; }),
-    Number("simulation.friction_stiffness", "N/m", "> 0", kBoth, kPos,
+    Number(Id::kFrictionStiffness, -1, "simulation.friction_stiffness", "N/m", "> 0", kBoth, kPos,
            {"anchor K [N/m]", 1, 100, 10000, "%.0f", true},
            [](SimulationParams& p, int) -> double& { return p.friction_stiffness; }),
-    Number("simulation.coupler.stiffness", "N/m", "> 0", kBoth, kPos, {"K [N/m]", 1, 10, 5000, "%.0f", true},
+    Number(Id::kCouplerStiffness, -1, "simulation.coupler.stiffness", "N/m", "> 0", kBoth, kPos, {"K [N/m]", 1, 10, 5000, "%.0f", true},
            [](SimulationParams& p, int) -> double& { return p.coupler.stiffness; }),
-    Number("simulation.coupler.damping", "N*s/m", ">= 0", kBoth, kNonNeg, {"B [N*s/m]", 1, 0, 20, "%.2f", true},
+    Number(Id::kCouplerDamping, -1, "simulation.coupler.damping", "N*s/m", ">= 0", kBoth, kNonNeg, {"B [N*s/m]", 1, 0, 20, "%.2f", true},
            [](SimulationParams& p, int) -> double& { return p.coupler.damping; }),
-    Number("simulation.friction.c", "N", ">= 0", kBoth, kNonNeg, {"c [N]", 1, 0, 5, "%.2f", true},
+    Number(Id::kFrictionC, -1, "simulation.friction.c", "N", ">= 0", kBoth, kNonNeg, {"c [N]", 1, 0, 5, "%.2f", true},
            [](SimulationParams& p, int) -> double& { return p.friction.c; }),
-    Number("simulation.friction.f1", "-", "(0, 1]", kBoth, ParamCheck::kDefiner, {"f1", 1, 0, 1, "%.3f", true},
+    Number(Id::kFrictionF1, -1, "simulation.friction.f1", "-", "(0, 1]", kBoth, ParamCheck::kDefiner, {"f1", 1, 0, 1, "%.3f", true},
            [](SimulationParams& p, int) -> double& { return p.friction.f1; }),
-    Number("simulation.friction.f2", "-", "[0, f1)", kBoth, ParamCheck::kDefiner, {"f2", 1, 0, 1, "%.3f", true},
+    Number(Id::kFrictionF2, -1, "simulation.friction.f2", "-", "[0, f1)", kBoth, ParamCheck::kDefiner, {"f2", 1, 0, 1, "%.3f", true},
            [](SimulationParams& p, int) -> double& { return p.friction.f2; }),
-    Number("serial.l1", "m", "> 0 and <= 10", kSer, kPos, kLength("L1"),
+    Number(Id::kLength, 0, "serial.l1", "m", "> 0 and <= 10", kSer, kPos, kLength("L1"),
            [](SimulationParams& p, int) -> double& { return std::get<mechanisms::SerialArm>(p.linkage).l1; }),
-    Number("serial.l2", "m", "> 0 and <= 10", kSer, kPos, kLength("L2"),
+    Number(Id::kLength, 1, "serial.l2", "m", "> 0 and <= 10", kSer, kPos, kLength("L2"),
            [](SimulationParams& p, int) -> double& { return std::get<mechanisms::SerialArm>(p.linkage).l2; }),
-    Limits("serial.theta1_limits", kSer, kLimitGui("limit on joint 1"),
+    Limits(Id::kJointLimit, 0, "serial.theta1_limits", kSer, kLimitGui("limit on joint 1"),
            [](SimulationParams& p) -> JointLimit& { return std::get<mechanisms::SerialArm>(p.linkage).limits[0]; }),
-    Limits("serial.theta2_limits", kSer, kLimitGui("limit on joint 2"),
+    Limits(Id::kJointLimit, 1, "serial.theta2_limits", kSer, kLimitGui("limit on joint 2"),
            [](SimulationParams& p) -> JointLimit& { return std::get<mechanisms::SerialArm>(p.linkage).limits[1]; }),
-    Number("serial.limit_margin", "rad", "> 0", kSer, kPos, kMarginGui,
+    Number(Id::kLimitMargin, -1, "serial.limit_margin", "rad", "> 0", kSer, kPos, kMarginGui,
            [](SimulationParams& p, int) -> double& { return std::get<mechanisms::SerialArm>(p.linkage).limit_margin; }),
-    Masses("serial.masses", kSer, kMassGui),
-    Number("serial.joint_damping", "N*m*s/rad", ">= 0", kSer, kNonNeg, kDampingGui,
+    Masses(Id::kMass, -1, "serial.masses", kSer, kMassGui),
+    Number(Id::kJointDamping, -1, "serial.joint_damping", "N*m*s/rad", ">= 0", kSer, kNonNeg, kDampingGui,
            [](SimulationParams& p, int) -> double& { return p.physics.joint_damping; }),
-    Number("serial.joint_friction", "N*m", ">= 0", kSer, kNonNeg, kFrictionGui,
+    Number(Id::kJointFriction, -1, "serial.joint_friction", "N*m", ">= 0", kSer, kNonNeg, kFrictionGui,
            [](SimulationParams& p, int) -> double& { return p.physics.joint_friction; }),
-    Number("fivebar.l0", "m", "> 0 and <= 10", kFive, kPos, kLength("L0"),
+    Number(Id::kLength, 0, "fivebar.l0", "m", "> 0 and <= 10", kFive, kPos, kLength("L0"),
            [](SimulationParams& p, int) -> double& { return std::get<mechanisms::FiveBar>(p.linkage).l0; }),
-    Number("fivebar.l1", "m", "> 0 and <= 10", kFive, kPos, kLength("L1"),
+    Number(Id::kLength, 1, "fivebar.l1", "m", "> 0 and <= 10", kFive, kPos, kLength("L1"),
            [](SimulationParams& p, int) -> double& { return std::get<mechanisms::FiveBar>(p.linkage).l1; }),
-    Number("fivebar.l2", "m", "> 0 and <= 10", kFive, kPos, kLength("L2"),
+    Number(Id::kLength, 2, "fivebar.l2", "m", "> 0 and <= 10", kFive, kPos, kLength("L2"),
            [](SimulationParams& p, int) -> double& { return std::get<mechanisms::FiveBar>(p.linkage).l2; }),
-    Number("fivebar.l3", "m", "> 0 and <= 10", kFive, kPos, kLength("L3"),
+    Number(Id::kLength, 3, "fivebar.l3", "m", "> 0 and <= 10", kFive, kPos, kLength("L3"),
            [](SimulationParams& p, int) -> double& { return std::get<mechanisms::FiveBar>(p.linkage).l3; }),
-    Number("fivebar.l4", "m", "> 0 and <= 10", kFive, kPos, kLength("L4"),
+    Number(Id::kLength, 4, "fivebar.l4", "m", "> 0 and <= 10", kFive, kPos, kLength("L4"),
            [](SimulationParams& p, int) -> double& { return std::get<mechanisms::FiveBar>(p.linkage).l4; }),
-    Limits("fivebar.theta1_limits", kFive, kLimitGui("limit on joint 1"),
+    Limits(Id::kJointLimit, 0, "fivebar.theta1_limits", kFive, kLimitGui("limit on joint 1"),
            [](SimulationParams& p) -> JointLimit& { return std::get<mechanisms::FiveBar>(p.linkage).limits[0]; }),
-    Limits("fivebar.theta2_limits", kFive, kLimitGui("limit on joint 2"),
+    Limits(Id::kJointLimit, 1, "fivebar.theta2_limits", kFive, kLimitGui("limit on joint 2"),
            [](SimulationParams& p) -> JointLimit& { return std::get<mechanisms::FiveBar>(p.linkage).limits[1]; }),
-    Number("fivebar.limit_margin", "rad", "> 0", kFive, kPos, kMarginGui,
+    Number(Id::kLimitMargin, -1, "fivebar.limit_margin", "rad", "> 0", kFive, kPos, kMarginGui,
            [](SimulationParams& p, int) -> double& { return std::get<mechanisms::FiveBar>(p.linkage).limit_margin; }),
-    Masses("fivebar.masses", kFive, kMassGui),
-    Number("fivebar.joint_damping", "N*m*s/rad", ">= 0", kFive, kNonNeg, kDampingGui,
+    Masses(Id::kMass, -1, "fivebar.masses", kFive, kMassGui),
+    Number(Id::kJointDamping, -1, "fivebar.joint_damping", "N*m*s/rad", ">= 0", kFive, kNonNeg, kDampingGui,
            [](SimulationParams& p, int) -> double& { return p.physics.joint_damping; }),
-    Number("fivebar.joint_friction", "N*m", ">= 0", kFive, kNonNeg, kFrictionGui,
+    Number(Id::kJointFriction, -1, "fivebar.joint_friction", "N*m", ">= 0", kFive, kNonNeg, kFrictionGui,
            [](SimulationParams& p, int) -> double& { return p.physics.joint_friction; }),
 };
 
-// The names the GUI and its scripts used before the table, for one release.
-constexpr ParamAlias kAliases[] = {
+// The names the GUI's scripts used before the table: the linkage's tab they set, and whether they took degrees.
+struct Renamed {
+  std::string_view old_name;
+  std::string_view key;
+  ParamScope linkage;
+  bool degrees;
+};
+constexpr Renamed kRenamed[] = {
     {"serial.K", "simulation.coupler.stiffness", kSer, false},
     {"serial.B", "simulation.coupler.damping", kSer, false},
     {"serial.c", "simulation.friction.c", kSer, false},
@@ -151,22 +157,10 @@ std::string Expected(const ParamRow& row, const std::string& what, const std::st
 
 // "a,b,c" or "[a, b, c]" (no spaces inside a script token, but a flag may have them) -> numbers; nullopt when
 // a part is no finite number.
-std::optional<std::vector<double>> NumberList(const std::string& text) {
-  std::string t = text;
+std::optional<std::vector<double>> NumberList(std::string_view t) {
   if (t.size() >= 2 && t.front() == '[' && t.back() == ']') t = t.substr(1, t.size() - 2);
-  std::vector<double> out;
-  std::size_t from = 0;
-  while (true) {
-    const std::size_t comma = t.find(',', from);
-    const std::string part = t.substr(from, comma == std::string::npos ? std::string::npos : comma - from);
-    std::string why;
-    const auto v = ParseNumberText(part, &why);
-    if (!v) return std::nullopt;
-    out.push_back(*v);
-    if (comma == std::string::npos) break;
-    from = comma + 1;
-  }
-  return out;
+  std::string why;
+  return ParseNumberList(t, &why);
 }
 
 }  // namespace
@@ -178,6 +172,52 @@ const ParamRow* FindParam(std::string_view key) {
     if (r.key == key) return &r;
   }
   return nullptr;
+}
+
+const ParamRow* RowOf(mechanisms::ParamId id, int index, engine::MechanismKind k) {
+  const ParamScope own = k == engine::MechanismKind::kSerial ? ParamScope::kSerial : ParamScope::kFiveBar;
+  for (const ParamRow& r : kRows) {
+    if (r.id == id && (r.scope == ParamScope::kBoth || r.scope == own) && (r.id_index < 0 || r.id_index == index)) {
+      return &r;
+    }
+  }
+  return nullptr;
+}
+
+std::string_view KeyOf(mechanisms::ParamId id) {
+  for (const ParamRow& r : kRows) {
+    if (r.id == id && r.scope == ParamScope::kBoth) return r.key;
+  }
+  assert(false && "KeyOf: a parameter of one linkage has one key per linkage (RowOf)");
+  return {};
+}
+
+FaultPlace PlaceOf(const mechanisms::ParamFault& fault, engine::MechanismKind k) {
+  using mechanisms::ParamId;
+  if (fault.id == ParamId::kObstacle) {
+    // Not a parameter of the table: a case's own key, "case.obstacles[i].radius".
+    if (fault.index < 0) return {"case.obstacles", fault.what};
+    const std::size_t space = fault.what.find(' ');
+    return {"case.obstacles[" + std::to_string(fault.index) + "]." + fault.what.substr(0, space),
+            space == std::string::npos ? std::string() : fault.what.substr(space + 1)};
+  }
+  if (fault.id == ParamId::kLength && fault.index < 0) {
+    // The lengths together: "fivebar.l0 to fivebar.l4 ...".
+    const ParamRow* first = RowOf(ParamId::kLength, 0, k);
+    const ParamRow* last = first;
+    for (int i = 1; const ParamRow* r = RowOf(ParamId::kLength, i, k); ++i) last = r;
+    return {std::string(first->key), "to " + std::string(last->key) + " " + fault.what};
+  }
+  const ParamRow* row = RowOf(fault.id, fault.index, k);
+  assert(row != nullptr);
+  std::string key(row->key);
+  if (row->type == ParamType::kMasses && fault.index >= 0) key += "[" + std::to_string(fault.index) + "]";
+  return {key, fault.what};
+}
+
+std::string FaultText(const mechanisms::ParamFault& fault, engine::MechanismKind k) {
+  const FaultPlace at = PlaceOf(fault, k);
+  return at.what.empty() ? at.key : at.key + " " + at.what;
 }
 
 std::vector<const ParamRow*> ParamsIn(std::string_view section) {
@@ -272,11 +312,11 @@ std::optional<ParamRef> ParseParamKey(std::string_view key) {
   std::string_view name = key;
   if (const std::size_t open = key.find('['); open != std::string_view::npos) {
     if (key.back() != ']') return std::nullopt;
-    const std::string digits(key.substr(open + 1, key.size() - open - 2));
+    const std::string_view digits = key.substr(open + 1, key.size() - open - 2);
     if (digits.empty() || digits.size() > 2 || digits.find_first_not_of("0123456789") != std::string::npos) {
       return std::nullopt;
     }
-    ref.index = std::stoi(digits);
+    ref.index = *ParseWholeNumber(digits);
     name = key.substr(0, open);
   }
   ref.row = FindParam(name);
@@ -287,30 +327,19 @@ std::optional<ParamRef> ParseParamKey(std::string_view key) {
   return ref;
 }
 
-const ParamAlias* FindParamAlias(std::string_view old_name) {
-  for (const ParamAlias& a : kAliases) {
-    if (a.old_name == old_name) return &a;
+std::optional<std::string> RenamedKeyError(std::string_view name) {
+  for (const Renamed& r : kRenamed) {
+    if (r.old_name != name) continue;
+    std::string s = "'";
+    s += r.old_name;
+    s += "' is no longer a key: use '";
+    s += r.key;
+    s += r.degrees ? " VALUE_IN_RADIANS" : " VALUE";
+    if (FindParam(r.key)->scope == ParamScope::kBoth) s += r.linkage == ParamScope::kSerial ? " serial" : " fivebar";
+    s += "'";
+    return s;
   }
-  return nullptr;
-}
-
-std::optional<std::string> DeprecationOnce(const ParamAlias& alias) {
-  static std::mutex mutex;
-  static std::set<std::string_view> said;
-  {
-    const std::lock_guard<std::mutex> lock(mutex);
-    if (!said.insert(alias.old_name).second) return std::nullopt;
-  }
-  std::string s = "kinhaptics: '";
-  s += alias.old_name;
-  s += "' is deprecated and goes in the next release: use '";
-  s += alias.key;
-  s += alias.degrees ? " VALUE_IN_RADIANS" : " VALUE";
-  if (FindParam(alias.key)->scope == ParamScope::kBoth) {
-    s += alias.linkage == ParamScope::kSerial ? " serial" : " fivebar";
-  }
-  s += "'";
-  return s;
+  return std::nullopt;
 }
 
 }  // namespace kinhaptics::scenes

@@ -1,6 +1,8 @@
 // The evaluation report: conditions per group side by side, comparisons per group, as text, CSV or JSON.
 #include "kinhaptics/scenes/report.h"
 
+#include "kinhaptics/scenes/number_text.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -288,12 +290,7 @@ std::string FormatReport(const Report& report) {
 
 std::string FormatReportCsv(const Report& report) {
   std::ostringstream os;
-  auto q = [](const std::string& s) {
-    if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-    std::string out = "\"";
-    for (char ch : s) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-    return out + "\"";
-  };
+  auto q = [](const std::string& s) { return CsvField(s); };
   auto num = [](double v) {
     char buf[40];
     std::snprintf(buf, sizeof(buf), "%.10g", v);

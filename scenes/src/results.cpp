@@ -3,6 +3,7 @@
 
 #include "kinhaptics/haptics/device.h"
 #include "kinhaptics/scenes/input_file.h"
+#include "kinhaptics/scenes/number_text.h"
 #include "kinhaptics/scenes/scene.h"
 
 #include <fcntl.h>
@@ -10,8 +11,8 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <cmath>
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <ctime>
@@ -38,22 +39,6 @@ std::string Printable(const std::string& text) {
     out.push_back(u >= 0x20 && u < 0x7f ? ch : '?');
   }
   return out;
-}
-
-// A text field, quoted when it holds a comma or quote. A line break becomes a space: one row is one line, so
-// that a damaged row (cut short, an unclosed quote) never takes the rows after it down with it.
-std::string Quote(const std::string& s) {
-  std::string text = s;
-  for (char& ch : text) {
-    if (ch == '\n' || ch == '\r') ch = ' ';
-  }
-  if (text.find_first_of(",\"") == std::string::npos) return text;
-  std::string out = "\"";
-  for (char ch : text) {
-    if (ch == '"') out += '"';
-    out += ch;
-  }
-  return out + "\"";
 }
 
 // The shortest text that reads back as the same double; a non-finite figure as an empty cell (the reader
@@ -116,9 +101,9 @@ bool SplitLine(std::string_view line, std::vector<std::string>& fields) {
 }
 
 bool ParseDouble(const std::string& s, double& v) {
-  const char* end = s.data() + s.size();
-  const auto res = std::from_chars(s.data(), end, v);
-  return res.ec == std::errc() && res.ptr == end;
+  const std::optional<double> n = ParseNumberCell(s);
+  if (n) v = *n;
+  return n.has_value();
 }
 
 bool ParseBool(const std::string& s, bool& v) {
@@ -200,7 +185,7 @@ std::string WriteCell(const Column& c, const TrialResult& r) {
     case Column::kFlag: return (r.*c.flag) ? "1" : "0";
     case Column::kNumber: return Number(r.*c.number);
     case Column::kCount: return std::to_string(r.*c.count);
-    default: return Quote(r.*c.text);
+    default: return CsvField(r.*c.text);
   }
 }
 
@@ -354,12 +339,9 @@ std::size_t HeadBytes() { return ResultsHeader().size() + 2; }
 int SchemaOf(const std::string& head) {
   if (head.rfind(Schema1Columns(), 0) == 0 && head.rfind(ResultsColumns(), 0) != 0) return 1;
   const std::size_t start = std::string(kResultsSchemaPrefix).size();
-  int v = 0;
-  const char* begin = head.data() + start;
-  const char* end = head.data() + head.size();
-  const auto res = std::from_chars(begin, end, v);
-  if (res.ec != std::errc() || (res.ptr != end && *res.ptr != '\n' && *res.ptr != '\r')) return -1;
-  return v;
+  if (head.size() < start) return -1;
+  const std::string_view rest = std::string_view(head).substr(start);
+  return ParseWholeNumber(rest.substr(0, rest.find_first_of("\r\n"))).value_or(-1);
 }
 
 // "PATH: results schema N ..." for a file of another schema version: read (schema 1, whose columns are

@@ -1,6 +1,9 @@
 // The headless runner: haptics::ServoLoop driven tick by tick in simulated time with the scripted hand.
 #include "kinhaptics/scenes/runner.h"
 
+#include "kinhaptics/scenes/number_text.h"
+#include "kinhaptics/scenes/params.h"
+
 #include <algorithm>
 #include <charconv>
 #include <chrono>
@@ -236,6 +239,8 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
   for (double v : c.segment_speeds) slowest = std::min(slowest, v);
   haptics::MouseDevice mouse;
   haptics::ScriptedHand hand(hp);
+  // Said with the scene's keys (a flag such as --behaviour dynamic can make the scene's values refused).
+  if (auto e = engine::Validate(cfg.sim)) throw std::invalid_argument(FaultText(*e, engine::Kind(cfg.sim)));
   haptics::ServoLoop loop(cfg, {&mouse, &hand, nullptr});
 
   RunSummary sum;
@@ -274,12 +279,12 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
   auto trace = std::make_unique<TraceWriter>(o.trace);
   const double ticks_wanted = std::ceil(timeout / cfg.sim.dt);
   if (!(ticks_wanted <= kMaxRunTicks)) {
-    char bound[32];  // to 12 digits: 1e7 ticks x 1e-5 s is 100 s, not 100.00000000000001
-    std::snprintf(bound, sizeof(bound), "%.12g", kMaxRunTicks * cfg.sim.dt);
+    // To 12 digits: 1e7 ticks x 1e-5 s is 100 s, not 100.00000000000001.
+    const double bound = RoundSignificant(kMaxRunTicks * cfg.sim.dt, 12);
     std::string why = o.timeout ? std::string("--timeout") : "case.timeout of " + c.name;
-    why += ": " + Shortest(timeout) + " s at simulation.dt = " + Shortest(cfg.sim.dt) + " s is " +
+    why += ": " + Shortest(timeout) + " s at " + std::string(KeyOf(mechanisms::ParamId::kDt)) + " = " + Shortest(cfg.sim.dt) + " s is " +
            Shortest(ticks_wanted) + " ticks, more than the " + Shortest(kMaxRunTicks) +
-           " a run may take (a time-out of at most " + Shortest(std::strtod(bound, nullptr)) + " s at this dt)";
+           " a run may take (a time-out of at most " + Shortest(bound) + " s at this dt)";
     throw std::invalid_argument(why);
   }
   const auto max_ticks = static_cast<std::int64_t>(ticks_wanted);

@@ -1,4 +1,6 @@
-// Scene files: TOML (toml++) -> Scene, with one-line errors naming file, line, column, field and value.
+// Scene files: TOML (toml++) -> Scene, with one-line errors naming file, line, column, field and value. The
+// schema: which keys each section holds, their checks, and the checks of a case against its linkage; the
+// typed reading of a table is toml_reader.cpp's.
 #include "kinhaptics/scenes/scene.h"
 
 #include <toml++/toml.h>
@@ -15,50 +17,20 @@
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
 #include "kinhaptics/scenes/input_file.h"
+#include "kinhaptics/scenes/number_text.h"
 #include "kinhaptics/scenes/params.h"
+#include "toml_reader.h"
 
 namespace kinhaptics::scenes {
 namespace {
 
 namespace mech = kinhaptics::mechanisms;
 using engine::MechanismKind;
-
-// Carries a ParseError out of the nested readers; caught in ParseScene only.
-struct SceneFailure {
-  ParseError error;
-};
-
-std::string NodeText(const toml::node& n) {
-  std::ostringstream os;
-  if (auto s = n.as_string()) {
-    os << '"' << s->get() << '"';
-  } else if (n.is_table()) {
-    os << "a table";
-  } else if (auto a = n.as_array()) {
-    os << *a;
-  } else if (auto f = n.as_floating_point()) {
-    // Always with a decimal point: "got 1.0" where an integer was expected says what is wrong, "got 1" not.
-    // The shortest text that reads back as v: 10.0000001 stays "10.0000001" (a stream's 6 digits say "10").
-    const double v = f->get();
-    char buf[32];
-    os << std::string_view(buf, static_cast<std::size_t>(std::to_chars(buf, buf + sizeof(buf), v).ptr - buf));
-    if (std::isfinite(v) && v == std::floor(v) && std::abs(v) < 1e15) os << ".0";
-  } else if (auto i = n.as_integer()) {
-    os << i->get();
-  } else if (auto b = n.as_boolean()) {
-    os << (b->get() ? "true" : "false");
-  } else {
-    os << "a " << n.type();
-  }
-  return os.str();
-}
+using internal::NodeText;
+using internal::TableReader;
 
 // v to 12 significant digits: a computed bound (1e7 ticks x 1e-5 s is 100, not 100.00000000000001).
-double Rounded(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.12g", v);
-  return std::strtod(buf, nullptr);
-}
+double Rounded(double v) { return RoundSignificant(v, 12); }
 
 // The shortest text that reads back as v: a value is echoed as it was typed (0.05, not 0.050000000000000003).
 std::string Num(double v) {
@@ -72,213 +44,6 @@ std::string Num(double v) {
   return std::string(buf, r.ptr);
 }
 
-// Reads one table: typed getters that record the keys used, and a final check for unknown keys.
-class TableReader {
- public:
-  TableReader(const std::string& file, const toml::table& table, std::string prefix)
-      : file_(file), table_(table), prefix_(std::move(prefix)) {}
-
-  std::string Field(std::string_view key) const {
-    return prefix_.empty() ? std::string(key) : prefix_ + "." + std::string(key);
-  }
-
-  [[noreturn]] void Fail(const toml::node& at, const std::string& field, const std::string& message,
-                         const std::string& got) const {
-    ParseError e;
-    e.file = file_;
-    e.line = static_cast<int>(at.source().begin.line);
-    e.column = static_cast<int>(at.source().begin.column);
-    e.field = field;
-    e.message = message;
-    e.got = got;
-    throw SceneFailure{e};
-  }
-  [[noreturn]] void FailKey(std::string_view key, const std::string& message) const {
-    const toml::node* n = table_.get(key);
-    Fail(n != nullptr ? *n : table_, Field(key), message, n != nullptr ? NodeText(*n) : std::string());
-  }
-  [[noreturn]] void FailTable(const std::string& message, const std::string& got = {}) const {
-    Fail(table_, prefix_.empty() ? "(top level)" : prefix_, message, got);
-  }
-
-  const toml::node* Get(std::string_view key) {
-    // Every key the reader asks for is listed in SceneKeys (the README test checks each is documented).
-    assert(IsKnown(Section(prefix_), key));
-    used_.insert(std::string(key));
-    return table_.get(key);
-  }
-
-  double Number(std::string_view key, double def, std::string_view unit) {
-    const toml::node* n = Get(key);
-    if (n == nullptr) return def;
-    return AsNumber(*n, Field(key), unit);
-  }
-  double AsNumber(const toml::node& n, const std::string& field, std::string_view unit) const {
-    double v = 0;
-    if (auto f = n.as_floating_point()) {
-      v = f->get();
-    } else if (auto i = n.as_integer()) {
-      v = static_cast<double>(i->get());
-    } else {
-      Fail(n, field, "expected a number " + std::string(unit), NodeText(n));
-    }
-    if (!std::isfinite(v)) Fail(n, field, "expected a finite number " + std::string(unit), NodeText(n));
-    return v;
-  }
-  double Positive(std::string_view key, double def, std::string_view unit) {
-    const double v = Number(key, def, unit);
-    if (!(v > 0.0)) FailKey(key, "must be > 0 " + std::string(unit));
-    return v;
-  }
-  double InRange(std::string_view key, double def, double lo, double hi, std::string_view unit) {
-    const double v = Number(key, def, unit);
-    if (!(v >= lo && v <= hi)) {
-      std::ostringstream os;
-      os << "must be in [" << lo << ", " << hi << "] " << unit;
-      FailKey(key, os.str());
-    }
-    return v;
-  }
-  double PositiveAtMost(std::string_view key, double def, double max, std::string_view unit) {
-    const double v = Positive(key, def, unit);
-    if (!(v <= max)) {
-      std::ostringstream os;
-      os << "must be > 0 and at most " << max << " " << unit;
-      FailKey(key, os.str());
-    }
-    return v;
-  }
-  double NonNegative(std::string_view key, double def, std::string_view unit) {
-    const double v = Number(key, def, unit);
-    if (!(v >= 0.0)) FailKey(key, "must be >= 0 " + std::string(unit));
-    return v;
-  }
-  std::string String(std::string_view key, const std::string& def) {
-    const toml::node* n = Get(key);
-    if (n == nullptr) return def;
-    auto s = n->as_string();
-    if (s == nullptr) Fail(*n, Field(key), "expected a string", NodeText(*n));
-    return s->get();
-  }
-  bool Bool(std::string_view key, bool def) {
-    const toml::node* n = Get(key);
-    if (n == nullptr) return def;
-    auto b = n->as_boolean();
-    if (b == nullptr) Fail(*n, Field(key), "expected true or false", NodeText(*n));
-    return b->get();
-  }
-  int Sign(std::string_view key, int def) {
-    const toml::node* n = Get(key);
-    if (n == nullptr) return def;
-    return AsSign(*n, Field(key));
-  }
-  int AsSign(const toml::node& n, const std::string& field) const {
-    auto i = n.as_integer();
-    if (i == nullptr || (i->get() != 1 && i->get() != -1)) Fail(n, field, "expected the integer +1 or -1", NodeText(n));
-    return static_cast<int>(i->get());
-  }
-  const toml::array* Array(std::string_view key) {
-    const toml::node* n = Get(key);
-    if (n == nullptr) return nullptr;
-    auto a = n->as_array();
-    if (a == nullptr) Fail(*n, Field(key), "expected an array", NodeText(*n));
-    return a;
-  }
-  // A fixed-size array of numbers.
-  template <std::size_t N>
-  std::optional<std::array<double, N>> Numbers(std::string_view key, std::string_view unit) {
-    const toml::array* a = Array(key);
-    if (a == nullptr) return std::nullopt;
-    return AsNumbers<N>(*a, Field(key), unit);
-  }
-  template <std::size_t N>
-  std::array<double, N> AsNumbers(const toml::array& a, const std::string& field, std::string_view unit) const {
-    if (a.size() != N) {
-      Fail(a, field, "expected " + std::to_string(N) + " numbers " + std::string(unit), NodeText(a));
-    }
-    std::array<double, N> out{};
-    for (std::size_t i = 0; i < N; ++i) out[i] = AsNumber(*a.get(i), field + "[" + std::to_string(i) + "]", unit);
-    return out;
-  }
-  std::optional<Eigen::Vector2d> Point(std::string_view key) {
-    auto v = Numbers<2>(key, "[m] as [x, y]");
-    if (!v) return std::nullopt;
-    return Eigen::Vector2d((*v)[0], (*v)[1]);
-  }
-  // A sub-table; nullptr when absent.
-  const toml::table* SubTable(std::string_view key) {
-    const toml::node* n = Get(key);
-    if (n == nullptr) return nullptr;
-    auto t = n->as_table();
-    if (t == nullptr) Fail(*n, Field(key), "expected a table", NodeText(*n));
-    return t;
-  }
-  // Unknown keys are errors (the first in source order is reported).
-  void CheckUnknown() const {
-    const toml::node* first = nullptr;
-    std::string first_key;
-    for (const auto& [k, v] : table_) {
-      if (used_.count(std::string(k.str())) != 0) continue;
-      const auto& src = k.source().begin;
-      if (first == nullptr || src.line < first->source().begin.line ||
-          (src.line == first->source().begin.line && src.column < first->source().begin.column)) {
-        first = &v;
-        first_key = std::string(k.str());
-      }
-    }
-    if (first != nullptr) {
-      const auto it = table_.find(first_key);
-      ParseError e;
-      e.file = file_;
-      e.line = static_cast<int>(it->first.source().begin.line);
-      e.column = static_cast<int>(it->first.source().begin.column);
-      if (e.line == 0) {
-        e.line = static_cast<int>(first->source().begin.line);
-        e.column = static_cast<int>(first->source().begin.column);
-      }
-      e.field = Field(first_key);
-      e.message = "unknown key" + KnownKeysHint(prefix_);
-      e.got = first_key;
-      throw SceneFailure{e};
-    }
-  }
-
-  const toml::table& table() const { return table_; }
-  const std::string& file() const { return file_; }
-  const std::string& prefix() const { return prefix_; }
-
- private:
-  // "case[3].obstacles[0]" -> "case.obstacles": indexed tables share their section's key list.
-  static std::string Section(const std::string& prefix) {
-    std::string s;
-    int depth = 0;
-    for (char ch : prefix) {
-      if (ch == '[') ++depth;
-      if (depth == 0) s += ch;
-      if (ch == ']') --depth;
-    }
-    return s;
-  }
-  static bool IsKnown(const std::string& section, std::string_view key) {
-    for (const auto& k : SceneKeys(section)) {
-      if (k == key) return true;
-    }
-    return false;
-  }
-  static std::string KnownKeysHint(const std::string& prefix) {
-    const auto keys = SceneKeys(Section(prefix));
-    if (keys.empty()) return {};
-    std::string s = "; known keys here:";
-    for (const auto& k : keys) s += " " + k;
-    return s;
-  }
-
-  std::string file_;
-  const toml::table& table_;
-  std::string prefix_;
-  std::set<std::string> used_;
-};
-
 mech::JointLimit ReadLimit(TableReader& r, std::string_view key) {
   mech::JointLimit lim;
   auto v = r.Numbers<2>(key, "[rad] as [min, max]");
@@ -286,7 +51,7 @@ mech::JointLimit ReadLimit(TableReader& r, std::string_view key) {
   lim.enabled = true;
   lim.min = (*v)[0];
   lim.max = (*v)[1];
-  if (auto e = mech::ValidateJointLimit(lim, r.Field(key))) {
+  if (mech::ValidateJointLimit(lim)) {
     r.FailKey(key, "needs min < max and max - min <= 2 pi [rad]");
   }
   return lim;
@@ -354,31 +119,42 @@ void ReadRows(TableReader& r, std::string_view section, engine::SimulationParams
 void ReadSimulation(TableReader& r, engine::SimulationParams& p) {
   ReadRows(r, "simulation", p);
   if (const toml::table* t = r.SubTable("coupler")) {
-    TableReader c(r.file(), *t, r.Field("coupler"));
+    TableReader c = r.In(*t, r.Field("coupler"));
     ReadRows(c, "simulation.coupler", p);
     c.CheckUnknown();
   }
   if (const toml::table* t = r.SubTable("friction")) {
-    TableReader f(r.file(), *t, r.Field("friction"));
+    TableReader f = r.In(*t, r.Field("friction"));
     ReadRows(f, "simulation.friction", p);
     // The law's one check (mechanisms::CheckFrictionLaw), said at the factor's key.
     if (const auto fault = mech::CheckFrictionLaw(p.friction)) {
+      const auto name = [](mech::ParamId id) { return ParamName(*RowOf(id, -1, MechanismKind::kSerial)); };
       std::string rule(fault->rule);
       if (rule.rfind("needs", 0) == 0) {
-        rule += " (f1 = " + Num(p.friction.f1) + ", f2 = " + Num(p.friction.f2) + ")";
-        f.FailKey(t->contains("f2") ? "f2" : "f1", rule);
+        const std::string_view f1 = name(mech::ParamId::kFrictionF1), f2 = name(mech::ParamId::kFrictionF2);
+        rule += " (" + std::string(f1) + " = " + Num(p.friction.f1) + ", " + std::string(f2) + " = " +
+                Num(p.friction.f2) + ")";
+        f.FailKey(t->contains(f2) ? f2 : f1, rule);
       }
-      f.FailKey(fault->factor, rule);
+      f.FailKey(name(fault->factor), rule);
     }
     f.CheckUnknown();
   }
   r.CheckUnknown();
 }
 
+// A name the GUI's scripts took before the table ([serial] K): refused naming the key that replaced it.
+void RefuseRenamed(const TableReader& r) {
+  for (const auto& [k, v] : r.table()) {
+    if (auto e = RenamedKeyError(r.Field(k.str()))) r.FailKey(k.str(), *e);
+  }
+}
+
 void ReadSerial(TableReader& r, MechanismSetup& s) {
   ReadRows(r, "serial", s.params);
   s.initial_mode.posture = r.Sign("posture", s.initial_mode.posture);
-  if (auto e = mech::Validate(*mech::AsSerial(s.params.linkage))) r.FailTable(*e);
+  if (auto e = mech::Validate(*mech::AsSerial(s.params.linkage))) r.FailTable(FaultText(*e, MechanismKind::kSerial));
+  RefuseRenamed(r);
   r.CheckUnknown();
 }
 
@@ -386,7 +162,8 @@ void ReadFiveBar(TableReader& r, MechanismSetup& s) {
   ReadRows(r, "fivebar", s.params);
   s.initial_mode.working = ReadWorkingMode(r, "working_mode", s.initial_mode.working);
   s.initial_mode.assembly = r.Sign("assembly_mode", s.initial_mode.assembly);
-  if (auto e = mech::Validate(*mech::AsFiveBar(s.params.linkage))) r.FailTable(*e);
+  if (auto e = mech::Validate(*mech::AsFiveBar(s.params.linkage))) r.FailTable(FaultText(*e, MechanismKind::kFiveBar));
+  RefuseRenamed(r);
   r.CheckUnknown();
 }
 
@@ -461,7 +238,7 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
   c.speed = r.InRange("speed", rd.speed, kMinHandSpeed, kMaxHandSpeed, "[m/s]");
   c.timeout = r.PositiveAtMost("timeout", rd.timeout, kMaxRunTimeout, "[s]");
   if (const toml::table* t = r.SubTable("hand")) {
-    TableReader h(r.file(), *t, r.Field("hand"));
+    TableReader h = r.In(*t, r.Field("hand"));
     c.hand.stiffness = h.Positive("stiffness", c.hand.stiffness, "[N/m]");
     c.hand.damping = h.NonNegative("damping", c.hand.damping, "[N*s/m]");
     c.hand.max_lead = h.Positive("max_lead", c.hand.max_lead, "[m]");
@@ -526,7 +303,7 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
       const std::string field = r.Field("obstacles") + "[" + std::to_string(i) + "]";
       auto t = n.as_table();
       if (t == nullptr) r.Fail(n, field, "expected a table {center = [x, y], radius = r} [m]", NodeText(n));
-      TableReader o(r.file(), *t, field);
+      TableReader o = r.In(*t, field);
       Obstacle ob;
       auto centre = o.Point("center");
       if (!centre) o.FailTable("missing required key \"center\" ([x, y] [m])");
@@ -545,7 +322,7 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
   c.start_mode = setup.initial_mode;
   ReadModeKeys(r, c.mechanism, c.start_mode);
   if (const toml::table* t = r.SubTable("mode_change")) {
-    TableReader m(r.file(), *t, r.Field("mode_change"));
+    TableReader m = r.In(*t, r.Field("mode_change"));
     ModeChange mc;
     mc.mode = c.start_mode;
     const double after = m.Number("after_waypoint", 0, "(waypoint number, 0 = the origin)");
@@ -598,7 +375,7 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
   const double dt = setup.params.dt;
   if (walk_s <= kMaxHandWalkTime && walk_s / dt > kMaxRunTicks) {
     r.FailKey(c.segment_speeds.empty() ? "speed" : "speeds",
-              "the walk origin -> waypoints -> target takes " + Num(walk_s) + " s: at simulation.dt = " + Num(dt) +
+              "the walk origin -> waypoints -> target takes " + Num(walk_s) + " s: at " + std::string(KeyOf(mech::ParamId::kDt)) + " = " + Num(dt) +
                   " s that is " + Num(std::ceil(walk_s / dt)) + " ticks, more than the " + Num(kMaxRunTicks) +
                   " a run may take (walk at most " + Num(Rounded(kMaxRunTicks * dt)) + " s at this dt)");
   }
@@ -613,7 +390,7 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
       const std::string why = "the scripted hand (mass " + Num(c.hand.mass) + " kg, held by K = " + Num(k) +
                               " N/m: hand " + Num(c.hand.stiffness) + " + coupler " + Num(sp.coupler.stiffness) +
                               " + friction " + Num(sp.friction_stiffness) + ", B = " + Num(b) +
-                              " N*s/m) cannot be stepped stably at simulation.dt = " + Num(dt) +
+                              " N*s/m) cannot be stepped stably at " + std::string(KeyOf(mech::ParamId::kDt)) + " = " + Num(dt) +
                               " s: needs dt^2 K + 2 dt B < 4 mass, mass > " + Num(m_min) + " kg";
       r.FailTable(why);
     }
@@ -627,21 +404,18 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
 // (a property of the links, which the GUI and `run --behaviour dynamic` switch to). A coupler too stiff for
 // the dynamic behaviour stays allowed in a kinematic scene: the switch itself refuses it, with its reason.
 void CheckStability(const toml::table& root, const Scene& scene, const std::string& name) {
-  const std::pair<const char*, const MechanismSetup*> setups[] = {{"serial", &scene.serial},
-                                                                  {"fivebar", &scene.fivebar}};
-  for (const auto& [mech, setup] : setups) {
+  for (const MechanismSetup* setup : {&scene.serial, &scene.fivebar}) {
     engine::SimulationParams p = setup->params;
-    std::optional<std::string> e = engine::Validate(p);
+    std::optional<mech::ParamFault> e = engine::Validate(p);
     if (!e) {
       p.behaviour = engine::Behaviour::kDynamic;
       e = engine::Validate(p);
-      if (e && e->rfind(std::string(mech) + ".joint_damping ", 0) != 0) e.reset();
+      if (e && e->id != mech::ParamId::kJointDamping) e.reset();
     }
     if (!e) continue;
-    // "KEY must be ..." or "KEY VALUE UNIT is unstable ...": the engine names the scene's key first.
-    const std::string field = e->substr(0, e->find(' '));
-    const std::string key = ParseParamKey(field) ? field : std::string(mech);
-    std::string message = e->substr(std::min(e->size(), field.size() + 1));
+    const FaultPlace place = PlaceOf(*e, engine::Kind(p));
+    const std::string& key = place.key;
+    std::string message = place.what;
     if (setup->params.behaviour != engine::Behaviour::kDynamic) message += " (in dynamic behaviour)";
     // The key's own node when the file sets it, else the nearest table that it does set.
     std::string path = key.substr(0, key.find('['));
@@ -657,7 +431,7 @@ void CheckStability(const toml::table& root, const Scene& scene, const std::stri
     pe.column = static_cast<int>(where.begin.column);
     pe.field = key;
     pe.message = message;
-    throw SceneFailure{pe};
+    throw internal::ReadFailure{pe};
   }
 }
 
@@ -672,22 +446,22 @@ Scene ParseOrThrow(std::string_view text, const std::string& name) {
     pe.column = static_cast<int>(e.source().begin.column);
     pe.field = "syntax";
     pe.message = std::string(e.description());
-    throw SceneFailure{pe};
+    throw internal::ReadFailure{pe};
   }
   Scene scene;
   scene.path = name;
   scene.serial.params.linkage = mech::SerialArm{};
   scene.fivebar.params.linkage = mech::FiveBar{};
-  TableReader top(name, root, "");
+  TableReader top(name, root, "", &SceneKeys);
   if (const toml::table* t = top.SubTable("scene")) {
-    TableReader r(name, *t, "scene");
+    TableReader r = top.In(*t, "scene");
     scene.title = r.String("title", "");
     scene.text = r.String("text", "");
     r.CheckUnknown();
   }
   engine::SimulationParams common;
   if (const toml::table* t = top.SubTable("simulation")) {
-    TableReader r(name, *t, "simulation");
+    TableReader r = top.In(*t, "simulation");
     ReadSimulation(r, common);
   }
   common.linkage = mech::SerialArm{};
@@ -695,18 +469,18 @@ Scene ParseOrThrow(std::string_view text, const std::string& name) {
   common.linkage = mech::FiveBar{};
   scene.fivebar.params = common;
   if (const toml::table* t = top.SubTable("serial")) {
-    TableReader r(name, *t, "serial");
+    TableReader r = top.In(*t, "serial");
     ReadSerial(r, scene.serial);
     scene.serial.in_file = true;
   }
   if (const toml::table* t = top.SubTable("fivebar")) {
-    TableReader r(name, *t, "fivebar");
+    TableReader r = top.In(*t, "fivebar");
     ReadFiveBar(r, scene.fivebar);
     scene.fivebar.in_file = true;
   }
   RunnerDefaults rd;
   if (const toml::table* t = top.SubTable("runner")) {
-    TableReader r(name, *t, "runner");
+    TableReader r = top.In(*t, "runner");
     rd.speed = r.InRange("speed", rd.speed, kMinHandSpeed, kMaxHandSpeed, "[m/s]");
     rd.timeout = r.PositiveAtMost("timeout", rd.timeout, kMaxRunTimeout, "[s]");
     rd.catch_radius = r.Positive("catch_radius", rd.catch_radius, "[m]");
@@ -720,7 +494,7 @@ Scene ParseOrThrow(std::string_view text, const std::string& name) {
       const std::string field = "case[" + std::to_string(i) + "]";
       auto t = cn.as_table();
       if (t == nullptr) top.Fail(cn, field, "expected a table ([[case]])", NodeText(cn));
-      TableReader r(name, *t, field);
+      TableReader r = top.In(*t, field);
       scene.cases.push_back(ReadCase(r, scene, rd));
     }
   }
@@ -819,7 +593,7 @@ std::string ParseError::ToString() const {
 SceneResult ParseScene(std::string_view text, const std::string& name) {
   try {
     return ParseOrThrow(text, name);
-  } catch (const SceneFailure& f) {
+  } catch (const internal::ReadFailure& f) {
     return f.error;
   } catch (const std::exception& e) {
     ParseError pe;

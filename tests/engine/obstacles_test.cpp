@@ -55,16 +55,20 @@ TEST(ObstaclesTest, ValidateNamesABadObstacle) {
   SimulationParams p = SerialWithDisc(Behaviour::kKinematic, {{0.2, 0.0}, -0.01});
   auto e = Validate(p);
   ASSERT_TRUE(e);
-  EXPECT_NE(e->find("obstacles[0].radius"), std::string::npos) << *e;
-  EXPECT_NE(e->find("-0.01"), std::string::npos) << *e;
+  EXPECT_EQ(e->id, mechanisms::ParamId::kObstacle);
+  EXPECT_EQ(e->index, 0);
+  EXPECT_EQ(e->what.rfind("radius ", 0), 0u) << e->what;
+  EXPECT_NE(e->what.find("-0.01"), std::string::npos) << e->what;
   p.obstacles.discs[0] = {{NAN, 0.0}, 0.01};
   e = Validate(p);
   ASSERT_TRUE(e);
-  EXPECT_NE(e->find("obstacles[0].center"), std::string::npos) << *e;
+  EXPECT_EQ(e->index, 0);
+  EXPECT_EQ(e->what.rfind("center ", 0), 0u) << e->what;
   p.obstacles.count = kMaxObstacles + 1;
   e = Validate(p);
   ASSERT_TRUE(e);
-  EXPECT_NE(e->find("case.obstacles must be in [0, 8]"), std::string::npos) << *e;
+  EXPECT_EQ(e->index, -1);
+  EXPECT_EQ(e->what.rfind("must be in [0, 8]", 0), 0u) << e->what;
 }
 
 // Pulled straight at the disc's centre, the proxy 1 cm inside, E stops on the near rim (kinematic: never

@@ -38,24 +38,24 @@ TEST(SimulationTest, ValidateNamesEachInvalidField) {
     std::function<void(SimulationParams&)> spoil;
   };
   const std::vector<Case> cases = {
-      {"serial.l1", [](SimulationParams& p) { std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).l1 = -1; }},
-      {"fivebar.l3", [](SimulationParams& p) { p.linkage = kinhaptics::mechanisms::DefaultLinkage(MechanismKind::kFiveBar); std::get<kinhaptics::mechanisms::FiveBar>(p.linkage).l3 = 0; }},
-      {"serial.masses[1]", [](SimulationParams& p) { p.physics.mass[1] = 0; }},
-      {"fivebar.masses[3]", [](SimulationParams& p) { p.linkage = kinhaptics::mechanisms::DefaultLinkage(MechanismKind::kFiveBar); p.physics.mass[3] = NAN; }},
-      {"serial.joint_damping", [](SimulationParams& p) { p.physics.joint_damping = -0.1; }},
-      {"serial.joint_friction", [](SimulationParams& p) { p.physics.joint_friction = INFINITY; }},
-      {"simulation.coupler.stiffness", [](SimulationParams& p) { p.coupler.stiffness = 0; }},
-      {"simulation.coupler.damping", [](SimulationParams& p) { p.coupler.damping = -1; }},
-      {"simulation.friction.c", [](SimulationParams& p) { p.friction.c = -1; }},
-      {"simulation.friction.f2 needs 0 <= f2 < f1 <= 1", [](SimulationParams& p) { p.friction.f2 = 0.9; }},
-      {"simulation.friction_stiffness", [](SimulationParams& p) { p.friction_stiffness = 0; }},
-      {"simulation.dt", [](SimulationParams& p) { p.dt = 0; }},
-      {"simulation.dt must be in [1e-5", [](SimulationParams& p) { p.dt = 1e-8; }},  // a run that would never get anywhere
-      {"serial.joint_damping 0.5", [](SimulationParams& p) { p.behaviour = Behaviour::kDynamic; p.physics.joint_damping = 0.5; }},
-      {"serial.theta1_limits", [](SimulationParams& p) { std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).limits[0] = {true, 1.0, -1.0}; }},
-      {"simulation.behaviour", [](SimulationParams& p) { p.behaviour = static_cast<Behaviour>(7); }},
-      {"simulation.coupler.stiffness 100000", [](SimulationParams& p) { p.behaviour = Behaviour::kDynamic; p.coupler.stiffness = 1e5; }},
-      {"simulation.coupler.damping 30", [](SimulationParams& p) { p.behaviour = Behaviour::kDynamic; p.coupler.damping = 30; }},
+      {"link length 0 ", [](SimulationParams& p) { std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).l1 = -1; }},
+      {"link length 3 ", [](SimulationParams& p) { p.linkage = kinhaptics::mechanisms::DefaultLinkage(MechanismKind::kFiveBar); std::get<kinhaptics::mechanisms::FiveBar>(p.linkage).l3 = 0; }},
+      {"link mass 1 ", [](SimulationParams& p) { p.physics.mass[1] = 0; }},
+      {"link mass 3 ", [](SimulationParams& p) { p.linkage = kinhaptics::mechanisms::DefaultLinkage(MechanismKind::kFiveBar); p.physics.mass[3] = NAN; }},
+      {"joint damping ", [](SimulationParams& p) { p.physics.joint_damping = -0.1; }},
+      {"joint friction ", [](SimulationParams& p) { p.physics.joint_friction = INFINITY; }},
+      {"coupler stiffness ", [](SimulationParams& p) { p.coupler.stiffness = 0; }},
+      {"coupler damping ", [](SimulationParams& p) { p.coupler.damping = -1; }},
+      {"friction c ", [](SimulationParams& p) { p.friction.c = -1; }},
+      {"friction f2 needs 0 <= f2 < f1 <= 1", [](SimulationParams& p) { p.friction.f2 = 0.9; }},
+      {"friction anchor stiffness ", [](SimulationParams& p) { p.friction_stiffness = 0; }},
+      {"time step ", [](SimulationParams& p) { p.dt = 0; }},
+      {"time step must be in [1e-5", [](SimulationParams& p) { p.dt = 1e-8; }},  // a run that would never get anywhere
+      {"joint damping 0.5", [](SimulationParams& p) { p.behaviour = Behaviour::kDynamic; p.physics.joint_damping = 0.5; }},
+      {"joint limit 0 ", [](SimulationParams& p) { std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).limits[0] = {true, 1.0, -1.0}; }},
+      {"behaviour ", [](SimulationParams& p) { p.behaviour = static_cast<Behaviour>(7); }},
+      {"coupler stiffness 100000", [](SimulationParams& p) { p.behaviour = Behaviour::kDynamic; p.coupler.stiffness = 1e5; }},
+      {"with the coupler's damping 30 ", [](SimulationParams& p) { p.behaviour = Behaviour::kDynamic; p.coupler.damping = 30; }},
   };
   EXPECT_FALSE(Validate(SimulationParams{}).has_value());
   SimulationParams stiff;
@@ -72,7 +72,7 @@ TEST(SimulationTest, ValidateNamesEachInvalidField) {
     c.spoil(p);
     const auto e = Validate(p);
     ASSERT_TRUE(e.has_value()) << c.field;
-    EXPECT_NE(e->find(c.field), std::string::npos) << *e;
+    EXPECT_NE(kinhaptics::mechanisms::ToString(*e).find(c.field), std::string::npos) << kinhaptics::mechanisms::ToString(*e);
     EXPECT_THROW(Simulation sim(p), std::invalid_argument) << c.field;
   }
 }
@@ -390,7 +390,7 @@ TEST(SimulationTest, SetParamsRejectsInvalidParamsAndKeepsTheState) {
   std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).l2 = -3;
   const auto err = sim.SetParams(p);
   ASSERT_TRUE(err.has_value());
-  EXPECT_NE(err->find("serial.l2"), std::string::npos);
+  EXPECT_NE(err->find("link length 1 "), std::string::npos) << *err;
   EXPECT_EQ(sim.state().p_WE, e);
   EXPECT_EQ(std::get<kinhaptics::mechanisms::SerialArm>(sim.params().linkage).l2, std::get<kinhaptics::mechanisms::SerialArm>(SimulationParams{}.linkage).l2);
 }

@@ -38,14 +38,15 @@ class AppParamsTest : public ::testing::Test {
   std::unique_ptr<App> app_;
 };
 
-TEST_F(AppParamsTest, JointLimitsAreCheckedInTheDegreesTyped) {
-  const auto e = app_->SetParameter("serial.limit1_deg", "90,-90");
+// A joint's stops by their key take radians; what the key refuses it says in the unit typed.
+TEST_F(AppParamsTest, JointLimitsAreCheckedInTheRadiansTyped) {
+  const auto e = app_->SetParameter("serial.theta1_limits", "1.5,-1.5");
   ASSERT_TRUE(e.has_value());
-  EXPECT_EQ(*e, "serial.limit1_deg: expected MIN < MAX, at most 360 degrees apart, got '90,-90'");
-  EXPECT_TRUE(app_->SetParameter("serial.limit1_deg", "-200,200").has_value());
-  EXPECT_TRUE(app_->SetParameter("serial.limit1_deg", "nan,10").has_value());
-  EXPECT_FALSE(app_->SetParameter("serial.limit1_deg", "-60,60").has_value());
-  EXPECT_FALSE(app_->SetParameter("serial.limit1_deg", "off").has_value());
+  EXPECT_EQ(*e, "serial.theta1_limits needs min < max, got min 1.5 and max -1.5");
+  EXPECT_TRUE(app_->SetParameter("serial.theta1_limits", "-4,4").has_value());
+  EXPECT_TRUE(app_->SetParameter("serial.theta1_limits", "nan,0.2").has_value());
+  EXPECT_FALSE(app_->SetParameter("serial.theta1_limits", "-1,1").has_value());
+  EXPECT_FALSE(app_->SetParameter("serial.theta1_limits", "off").has_value());
 }
 
 TEST_F(AppParamsTest, InvalidValuesNameTheFieldAndChangeNothing) {
@@ -153,21 +154,18 @@ TEST_F(AppParamsTest, EveryTableRowSetsFromAScriptUnderItsSceneKey) {
             "serial.theta1_limits needs min < max, got min 1 and max -1");
 }
 
-// The old names keep working for one release, on the linkage they named, in their old units.
-TEST_F(AppParamsTest, OldNamesStillSetTheirRow) {
-  const double fivebar_k = app_->params(kFiveBar).coupler.stiffness;
-  EXPECT_FALSE(app_->SetParameter("serial.K", "1500").has_value());
-  EXPECT_EQ(app_->params(kSerial).coupler.stiffness, 1500);
-  EXPECT_EQ(app_->params(kFiveBar).coupler.stiffness, fivebar_k);
-  EXPECT_FALSE(app_->SetParameter("fivebar.margin_deg", "10").has_value());
-  EXPECT_NEAR(std::get<mechanisms::FiveBar>(app_->params(kFiveBar).linkage).limit_margin, 10 * M_PI / 180, 1e-12);
-  EXPECT_FALSE(app_->SetParameter("fivebar.limit2_deg", "-90,90").has_value());
-  EXPECT_NEAR(std::get<mechanisms::FiveBar>(app_->params(kFiveBar).linkage).limits[1].max, M_PI / 2, 1e-12);
-  // The deprecation line is said once per old name (the first use above printed it).
-  EXPECT_FALSE(scenes::DeprecationOnce(*scenes::FindParamAlias("serial.K")).has_value());
-  const auto line = scenes::DeprecationOnce(*scenes::FindParamAlias("serial.B"));
-  ASSERT_TRUE(line.has_value());
-  EXPECT_NE(line->find("use 'simulation.coupler.damping VALUE serial'"), std::string::npos) << *line;
+// The names before the table are refused with the key that replaced them, and change nothing.
+TEST_F(AppParamsTest, OldNamesAreRefusedNamingTheirKey) {
+  const double serial_k = app_->params(kSerial).coupler.stiffness;
+  EXPECT_EQ(app_->SetParameter("serial.K", "1500").value_or(""),
+            "'serial.K' is no longer a key: use 'simulation.coupler.stiffness VALUE serial'");
+  EXPECT_EQ(app_->params(kSerial).coupler.stiffness, serial_k);
+  const double margin = std::get<mechanisms::FiveBar>(app_->params(kFiveBar).linkage).limit_margin;
+  EXPECT_EQ(app_->SetParameter("fivebar.margin_deg", "10").value_or(""),
+            "'fivebar.margin_deg' is no longer a key: use 'fivebar.limit_margin VALUE_IN_RADIANS'");
+  EXPECT_EQ(std::get<mechanisms::FiveBar>(app_->params(kFiveBar).linkage).limit_margin, margin);
+  EXPECT_EQ(app_->SetParameter("fivebar.limit2_deg", "-90,90").value_or(""),
+            "'fivebar.limit2_deg' is no longer a key: use 'fivebar.theta2_limits VALUE_IN_RADIANS'");
 }
 
 // Every row shows in the panels (a widget noted under the row's key), on the tab of each linkage it has.

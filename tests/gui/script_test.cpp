@@ -74,12 +74,15 @@ TEST(ScriptTest, EveryBadLineIsRefusedBeforePlaying) {
   ExpectError("frames 100000\n", "N must be a whole number in [0, 10000]");
   ExpectError("frames 6000\nframes 6000\n", "bad.script:2: the script's frames add up to more than 10000");
   ExpectError("load \"unclosed.toml\n", "a quote is not closed");
-  // What is valid still parses: every layer, the GUI's own keys, the old names, an index into a list.
+  // A name before the table: the line says the key that replaced it.
+  ExpectError("set serial.K 1500\n",
+              "bad.script:1: 'serial.K' is no longer a key: use 'simulation.coupler.stiffness VALUE serial'");
+  // What is valid still parses: every layer, the GUI's own keys, an index into a list.
   EXPECT_EQ(ParseScript("layer ghosts off\nlayer cases on\nset evaluation.results r.csv\nset serial.masses[1] 0.1\n"
-                        "set serial.K 1500\nset fivebar.compare on\nset simulation.coupler.stiffness 1500 serial\n",
+                        "set fivebar.compare on\nset simulation.coupler.stiffness 1500 serial\n",
                         "ok.script")
                 .size(),
-            7u);
+            6u);
 }
 
 // A path with a space is given in double quotes.

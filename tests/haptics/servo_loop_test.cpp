@@ -352,7 +352,7 @@ TEST(ServoLoopTest, ParamsCommandRebuildsOrIsRejectedWithANotice) {
   loop.Send(Command::SetParams(bad));
   loop.Tick();
   EXPECT_EQ(loop.last().notice, Notice::kParamsRejected);
-  EXPECT_NE(std::strstr(loop.last().message, "friction.c"), nullptr) << loop.last().message;
+  EXPECT_NE(std::strstr(loop.last().message, "friction c "), nullptr) << loop.last().message;
   EXPECT_NEAR(loop.last().params.friction.c, 0.7, 0.0);
 }
 

@@ -214,35 +214,44 @@ TEST(FiveBarTest, InverseOfAPointAtOverflowingDistanceHasNoSolution) {
   }
 }
 
+// Each fault names its parameter (the link of a length, the joint of a limit) and says the value.
 TEST(FiveBarTest, ValidateRejectsEachInvalidField) {
   EXPECT_FALSE(Validate(Default()).has_value());
-  const char* names[] = {"fivebar.l0", "fivebar.l1", "fivebar.l2", "fivebar.l3", "fivebar.l4"};
   for (int i = 0; i < 5; ++i) {
     FiveBar fb = Default();
     double* field[] = {&fb.l0, &fb.l1, &fb.l2, &fb.l3, &fb.l4};
     *field[i] = -0.05;
     const auto e = Validate(fb);
-    ASSERT_TRUE(e.has_value()) << names[i];
-    EXPECT_NE(e->find(names[i]), std::string::npos) << *e;
-    EXPECT_NE(e->find("-0.05"), std::string::npos) << *e;
+    ASSERT_TRUE(e.has_value()) << i;
+    EXPECT_EQ(e->id, ParamId::kLength) << e->what;
+    EXPECT_EQ(e->index, i) << e->what;
+    EXPECT_NE(e->what.find("-0.05"), std::string::npos) << e->what;
     EXPECT_THROW(ValidateOrThrow(fb), std::invalid_argument);
   }
   FiveBar huge = Default();
   huge.l4 = 11.0;
-  EXPECT_NE(Validate(huge).value_or("").find("fivebar.l4 must be > 0 and at most 10 [m], got 11"), std::string::npos);
+  ASSERT_TRUE(Validate(huge).has_value());
+  EXPECT_EQ(Validate(huge)->index, 4);
+  EXPECT_EQ(Validate(huge)->what, "must be > 0 and at most 10 [m], got 11");
   FiveBar far = Default();
   far.l0 = 1.0;  // the proximal links reach at most 0.24 towards each other; the distal links span 0.32
   ASSERT_TRUE(Validate(far).has_value());
-  EXPECT_NE(Validate(far)->find("cannot assemble"), std::string::npos);
+  EXPECT_EQ(Validate(far)->id, ParamId::kLength);
+  EXPECT_EQ(Validate(far)->index, -1);  // the lengths together
+  EXPECT_NE(Validate(far)->what.find("cannot assemble"), std::string::npos);
   FiveBar uneven = Default();
   uneven.l3 = 0.9;  // |l3 - l4| = 0.74 > l0 + l1 + l2 = 0.34
-  EXPECT_NE(Validate(uneven).value_or("").find("cannot assemble"), std::string::npos);
+  ASSERT_TRUE(Validate(uneven).has_value());
+  EXPECT_NE(Validate(uneven)->what.find("cannot assemble"), std::string::npos);
   FiveBar lim = Default();
   lim.limits[1] = {true, 0.5, 0.5};
-  EXPECT_NE(Validate(lim).value_or("").find("fivebar.theta2_limits"), std::string::npos);
+  ASSERT_TRUE(Validate(lim).has_value());
+  EXPECT_EQ(Validate(lim)->id, ParamId::kJointLimit);
+  EXPECT_EQ(Validate(lim)->index, 1);
   FiveBar margin = Default();
   margin.limit_margin = -1;
-  EXPECT_NE(Validate(margin).value_or("").find("fivebar.limit_margin"), std::string::npos);
+  ASSERT_TRUE(Validate(margin).has_value());
+  EXPECT_EQ(Validate(margin)->id, ParamId::kLimitMargin);
 }
 
 }  // namespace

@@ -40,7 +40,9 @@ TEST(FrictionTest, OutOfRangeAndNonFiniteDefinersAreBounded) {
 TEST(FrictionTest, ValidateRejectsEachInvalidFactor) {
   EXPECT_FALSE(Validate(FrictionLaw{1.0, 0.5, 0.1}).has_value());
   EXPECT_FALSE(Validate(FrictionLaw{0.0, 1.0, 0.0}).has_value());
-  EXPECT_NE(Validate(FrictionLaw{-1.0, 0.5, 0.1}).value_or("").find("friction.c"), std::string::npos);
+  ASSERT_TRUE(Validate(FrictionLaw{-1.0, 0.5, 0.1}).has_value());
+  EXPECT_EQ(Validate(FrictionLaw{-1.0, 0.5, 0.1})->id, ParamId::kFrictionC);
+  EXPECT_EQ(Validate(FrictionLaw{1.0, 0.3, 0.5})->id, ParamId::kFrictionF2);
   EXPECT_TRUE(Validate(FrictionLaw{1.0, 0.3, 0.3}).has_value());   // f2 == f1
   EXPECT_TRUE(Validate(FrictionLaw{1.0, 0.3, 0.5}).has_value());   // f2 > f1
   EXPECT_TRUE(Validate(FrictionLaw{1.0, 1.2, 0.1}).has_value());   // f1 > 1

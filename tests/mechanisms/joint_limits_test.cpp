@@ -32,14 +32,13 @@ TEST(JointLimitsTest, AnglesAreUnwrappedIntoTheRangeBeforeTheCheck) {
   EXPECT_FALSE(WithinLimit(0.0, lim));
 }
 
-TEST(JointLimitsTest, ValidateNamesTheFieldAndTheValues) {
-  EXPECT_FALSE(ValidateJointLimit({true, -1, 1}, "x").has_value());
-  const auto e = ValidateJointLimit({true, 1, -1}, "fivebar.joint_limits[1]");
+TEST(JointLimitsTest, ValidateSaysTheRuleAndTheValues) {
+  EXPECT_FALSE(ValidateJointLimit({true, -1, 1}).has_value());
+  const auto e = ValidateJointLimit({true, 1, -1});
   ASSERT_TRUE(e.has_value());
-  EXPECT_NE(e->find("fivebar.joint_limits[1]"), std::string::npos);
-  EXPECT_NE(e->find("min 1"), std::string::npos);
-  EXPECT_TRUE(ValidateJointLimit({true, 0, 7}, "x").has_value());
-  EXPECT_TRUE(ValidateJointLimit({true, 0, std::numeric_limits<double>::infinity()}, "x").has_value());
+  EXPECT_EQ(*e, "needs min < max, got min 1 and max -1");
+  EXPECT_TRUE(ValidateJointLimit({true, 0, 7}).has_value());
+  EXPECT_TRUE(ValidateJointLimit({true, 0, std::numeric_limits<double>::infinity()}).has_value());
 }
 
 }  // namespace

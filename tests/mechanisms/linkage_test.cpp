@@ -110,7 +110,9 @@ TEST(LinkageTest, LimitsAndLengthsAreTheActiveMechanisms) {
   bad.l1 = -1;
   const auto e = Validate(Linkage{bad});
   ASSERT_TRUE(e.has_value());
-  EXPECT_EQ(*e, *Validate(bad));
+  EXPECT_EQ(e->id, Validate(bad)->id);
+  EXPECT_EQ(e->index, Validate(bad)->index);
+  EXPECT_EQ(e->what, Validate(bad)->what);
 }
 
 TEST(LinkageTest, DefaultBoxAndMapAreTheMechanisms) {

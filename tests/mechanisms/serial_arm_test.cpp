@@ -143,35 +143,40 @@ TEST(SerialArmTest, JointLimitIndexRisesOverTheMarginOfEitherJoint) {
   EXPECT_NEAR(JointLimitIndex(arm, {0.0, 0.15}), 0.75, 1e-12);
 }
 
+// Each fault names its parameter (the link of a length, the joint of a limit) and says the value.
 TEST(SerialArmTest, ValidateRejectsEachInvalidField) {
+  const auto names = [](const SerialArm& a, ParamId id, int index) {
+    const auto e = Validate(a);
+    return e.has_value() && e->id == id && e->index == index;
+  };
   SerialArm arm = Arm();
   EXPECT_FALSE(Validate(arm).has_value());
   arm.l1 = -0.1;
   ASSERT_TRUE(Validate(arm).has_value());
-  EXPECT_NE(Validate(arm)->find("serial.l1"), std::string::npos);
-  EXPECT_NE(Validate(arm)->find("-0.1"), std::string::npos);
+  EXPECT_TRUE(names(arm, ParamId::kLength, 0));
+  EXPECT_NE(Validate(arm)->what.find("-0.1"), std::string::npos);
   EXPECT_THROW(ValidateOrThrow(arm), std::invalid_argument);
   arm = Arm();
   arm.l2 = std::nan("");
-  EXPECT_NE(Validate(arm).value_or("").find("serial.l2"), std::string::npos);
+  EXPECT_TRUE(names(arm, ParamId::kLength, 1));
   arm = Arm();
   arm.l2 = 0.0;
-  EXPECT_NE(Validate(arm).value_or("").find("serial.l2"), std::string::npos);
+  EXPECT_TRUE(names(arm, ParamId::kLength, 1));
   arm = Arm();
   arm.l1 = 1e12;  // beyond any teaching linkage (and its squares overflow): at most 10 m
-  EXPECT_NE(Validate(arm).value_or("").find("serial.l1 must be > 0 and at most 10 [m], got 1e+12"), std::string::npos)
-      << Validate(arm).value_or("");
+  ASSERT_TRUE(names(arm, ParamId::kLength, 0));
+  EXPECT_EQ(Validate(arm)->what, "must be > 0 and at most 10 [m], got 1e+12");
   arm.l1 = 10.0;
   EXPECT_FALSE(Validate(arm).has_value());
   arm = Arm();
   arm.limits[0] = {true, 1.0, 0.5};
-  EXPECT_NE(Validate(arm).value_or("").find("serial.theta1_limits"), std::string::npos);
+  EXPECT_TRUE(names(arm, ParamId::kJointLimit, 0));
   arm = Arm();
   arm.limits[1] = {true, -4.0, 4.0};
-  EXPECT_NE(Validate(arm).value_or("").find("serial.theta2_limits"), std::string::npos);
+  EXPECT_TRUE(names(arm, ParamId::kJointLimit, 1));
   arm = Arm();
   arm.limit_margin = 0.0;
-  EXPECT_NE(Validate(arm).value_or("").find("serial.limit_margin"), std::string::npos);
+  EXPECT_TRUE(names(arm, ParamId::kLimitMargin, -1));
 }
 
 }  // namespace

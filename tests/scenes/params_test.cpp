@@ -159,12 +159,37 @@ TEST(ParamsTest, EveryLoaderErrorNamesTheRowsKey) {
   }
 }
 
+// The checks below scenes/ name a parameter by its id; each row is the one row of its id (and link or joint)
+// for each linkage it belongs to, so that a fault leads to one key.
+TEST(ParamsTest, EveryRowIsTheRowOfItsId) {
+  using engine::MechanismKind;
+  for (const ParamRow& row : ParamTable()) {
+    for (MechanismKind k : {MechanismKind::kSerial, MechanismKind::kFiveBar}) {
+      const bool own = row.scope == ParamScope::kBoth ||
+                       (row.scope == ParamScope::kSerial) == (k == MechanismKind::kSerial);
+      if (own) {
+        EXPECT_EQ(RowOf(row.id, row.id_index, k), &row) << row.key;
+      }
+    }
+    if (row.scope == ParamScope::kBoth) {
+      EXPECT_EQ(KeyOf(row.id), row.key);
+    }
+  }
+  EXPECT_EQ(RowOf(mechanisms::ParamId::kLength, 4, MechanismKind::kSerial), nullptr);
+  EXPECT_EQ(KeyOf(mechanisms::ParamId::kDt), "simulation.dt");
+}
+
 // What engine::Validate and the mechanisms' Validate say about a spoiled row starts with the row's key.
 TEST(ParamsTest, EveryValidatorMessageNamesAKeyOfTheTable) {
   auto first_word = [](const std::string& e) {
     std::string w = e.substr(0, e.find(' '));
     if (!w.empty() && w.back() == ',') w.pop_back();
     return w;
+  };
+  // A fault as the table says it, with the scene's key ("" when valid).
+  const auto said = [](const SimulationParams& q) {
+    const auto e = engine::Validate(q);
+    return e ? FaultText(*e, engine::Kind(q)) : std::string();
   };
   auto names_key = [&](const std::string& e, const std::string& field) {
     EXPECT_EQ(first_word(e), field) << e;
@@ -191,9 +216,9 @@ TEST(ParamsTest, EveryValidatorMessageNamesAKeyOfTheTable) {
           row.set_choice(p, 7);  // no such enumerator
           break;
       }
-      const auto e = engine::Validate(p);
-      ASSERT_TRUE(e.has_value()) << field;
-      names_key(*e, field);
+      const std::string e = said(p);
+      ASSERT_FALSE(e.empty()) << field;
+      names_key(e, field);
       ++spoiled;
     }
   }
@@ -205,26 +230,26 @@ TEST(ParamsTest, EveryValidatorMessageNamesAKeyOfTheTable) {
     p.linkage = mechanisms::DefaultLinkage(kind);
     p.behaviour = engine::Behaviour::kDynamic;
     p.physics.joint_damping = 0.5;
-    names_key(engine::Validate(p).value_or(""), mech + ".joint_damping");
+    names_key(said(p), mech + ".joint_damping");
     p.physics.joint_damping = 0.002;
     p.coupler.stiffness = 1e5;
-    const std::string e = engine::Validate(p).value_or("");
+    const std::string e = said(p);
     names_key(e, "simulation.coupler.stiffness");
-    EXPECT_NE(e.find("simulation.coupler.damping"), std::string::npos) << e;
+    EXPECT_NE(e.find("the coupler's damping"), std::string::npos) << e;
   }
   SimulationParams order;
   order.friction.f2 = 0.9;
-  names_key(engine::Validate(order).value_or(""), "simulation.friction.f2");
+  names_key(said(order), "simulation.friction.f2");
   SimulationParams far;
   far.linkage = mechanisms::DefaultLinkage(engine::MechanismKind::kFiveBar);
   std::get<mechanisms::FiveBar>(far.linkage).l0 = 5;
-  names_key(engine::Validate(far).value_or(""), "fivebar.l0");
+  names_key(said(far), "fivebar.l0");
   // The two messages about a study case's own keys (not parameters) name the scene's case keys.
   const auto case_keys = SceneKeys("case");
   SimulationParams obstacle;
   obstacle.obstacles.count = 1;
   obstacle.obstacles.discs[0].radius = -1;
-  EXPECT_EQ(engine::Validate(obstacle).value_or("").rfind("case.obstacles[0].radius ", 0), 0u);
+  EXPECT_EQ(said(obstacle).rfind("case.obstacles[0].radius ", 0), 0u);
   // (No message about case.mechanism: the linkage variant cannot hold a mechanism other than the two.)
   EXPECT_NE(std::find(case_keys.begin(), case_keys.end(), "obstacles"), case_keys.end());
 }
@@ -263,15 +288,18 @@ TEST(ParamsTest, TextAndKeysAsAScriptWritesThem) {
   EXPECT_FALSE(ParseParamKey("serial.K").has_value());
   EXPECT_EQ(SetFromText(*FindParam("simulation.behaviour"), -1, p, "fast").value_or(""),
             "simulation.behaviour: expected kinematic or dynamic, got 'fast'");
-  const ParamAlias* k = FindParamAlias("fivebar.K");
-  ASSERT_NE(k, nullptr);
-  EXPECT_EQ(k->key, "simulation.coupler.stiffness");
-  EXPECT_EQ(FindParamAlias("fivebar.limit1_deg")->key, "fivebar.theta1_limits");
-  // Every old name leads to a row.
+  // The names before the table are no keys; each is refused naming the key that replaced it.
+  EXPECT_EQ(RenamedKeyError("fivebar.K").value_or(""),
+            "'fivebar.K' is no longer a key: use 'simulation.coupler.stiffness VALUE fivebar'");
+  EXPECT_EQ(RenamedKeyError("fivebar.limit1_deg").value_or(""),
+            "'fivebar.limit1_deg' is no longer a key: use 'fivebar.theta1_limits VALUE_IN_RADIANS'");
+  EXPECT_FALSE(RenamedKeyError("serial.l1").has_value());
   for (const char* old : {"serial.K", "serial.B", "serial.c", "serial.f1", "serial.f2", "serial.rendering",
                           "serial.behaviour", "serial.limit1_deg", "serial.limit2_deg", "serial.margin_deg"}) {
-    ASSERT_NE(FindParamAlias(old), nullptr) << old;
-    EXPECT_NE(FindParam(FindParamAlias(old)->key), nullptr) << old;
+    EXPECT_FALSE(ParseParamKey(old).has_value()) << old;
+    const std::string e = RenamedKeyError(old).value_or("");
+    const std::string key = e.substr(e.find("use '") + 5, e.find(' ', e.find("use '") + 5) - e.find("use '") - 5);
+    EXPECT_NE(FindParam(key), nullptr) << e;
   }
 }
 

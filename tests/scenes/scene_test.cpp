@@ -83,6 +83,14 @@ TEST(SceneTest, UnknownKeyListsTheSectionsKeysInOrder) {
   }
 }
 
+// A name the GUI's scripts took before the parameter table, written in a scene: refused naming its key.
+TEST(SceneTest, RenamedKeyNamesTheKeyThatReplacedIt) {
+  const ParseError e = ParseBad("[fivebar]\nl0 = 0.1\nmargin_deg = 10\n");
+  EXPECT_EQ(e.field, "fivebar.margin_deg");
+  EXPECT_EQ(e.line, 3);
+  EXPECT_EQ(e.message, "'fivebar.margin_deg' is no longer a key: use 'fivebar.limit_margin VALUE_IN_RADIANS'");
+}
+
 // The README's default column agrees with what an empty file gives, for every numeric scalar.
 TEST(SceneTest, ReadmeDefaultsMatchTheParser) {
   const std::string readme = test::ReadFile(std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "/README.md");
@@ -341,7 +349,7 @@ TEST(SceneTest, AnUnstableJointDampingNamesTheSceneKeyAndTheBound) {
   EXPECT_EQ(e.find("physics."), std::string::npos) << e;  // the engine's struct name is no scene key
   const std::string c =
       ParseBad("[simulation]\nbehaviour = 'dynamic'\ncoupler = { stiffness = 1e12, damping = 2.0 }\n").ToString();
-  EXPECT_NE(c.find("with simulation.coupler.damping 2 N*s/m is unstable"), std::string::npos) << c;
+  EXPECT_NE(c.find("with the coupler's damping 2 N*s/m is unstable"), std::string::npos) << c;
 }
 
 TEST(SceneTest, LoadSceneRefusesSpecialFilesAndReadsABomAndCrlf) {

@@ -21,6 +21,7 @@
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/friction.h"
 #include "kinhaptics/mechanisms/linkage.h"
+#include "kinhaptics/mechanisms/param_fault.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
 
 namespace kinhaptics::engine {
@@ -88,9 +89,10 @@ struct SimulationParams {
 /// The linkage's kind (mechanisms::Kind(p.linkage)).
 inline MechanismKind Kind(const SimulationParams& p) { return mechanisms::Kind(p.linkage); }
 
-/// Error naming the field and value, or nullopt. Checks the linkage, and (dynamic) that the
-/// explicit coupler is stable on the links: (K dt^2 + 2 B dt) / (m_min / 4) <= 2.
-std::optional<std::string> Validate(const SimulationParams& p);
+/// The first fault (which parameter, which link or joint, and why: the parameter table says it with the
+/// scene's key, scenes::FaultText), or nullopt. Checks the linkage, and (dynamic) that the explicit coupler is
+/// stable on the links: (K dt^2 + 2 B dt) / (m_min / 4) <= 2.
+std::optional<mechanisms::ParamFault> Validate(const SimulationParams& p);
 
 /// Input of one step: the proxy (stylus) position and velocity in W [m, m/s], and whether the user holds
 /// the end-effector (not engaged: no coupling, no force; E stays where it is).
@@ -160,7 +162,7 @@ struct StepOutput {
 /// One linkage, its behaviour, the coupler and the friction. Not thread-safe: one owner (the servo loop).
 class Simulation {
  public:
-  /// Throws std::invalid_argument with Validate's text for invalid params, or when start_mode has no
+  /// Throws std::invalid_argument with Validate's fault in plain words for invalid params, or when start_mode has no
   /// configuration within the stops. Starts at rest at the configuration of start_mode with the largest
   /// composed definer (farthest from singularities and stops) on a 121 x 121 grid of the actuated angles.
   explicit Simulation(const SimulationParams& params, const Mode& start_mode = {});

@@ -9,6 +9,7 @@
 
 #include "kinhaptics/mechanisms/frames.h"
 #include "kinhaptics/mechanisms/joint_limits.h"
+#include "kinhaptics/mechanisms/param_fault.h"
 
 namespace kinhaptics::mechanisms {
 
@@ -40,10 +41,10 @@ struct FiveBarConfig {
   Eigen::Vector2d Actuated() const { return {theta1, theta2}; }
 };
 
-/// Error naming the field and value, or nullopt when valid (lengths > 0 and finite, limits valid, and the
-/// chain can assemble for some actuated angles).
-std::optional<std::string> Validate(const FiveBar& fb);
-/// Throws std::invalid_argument with Validate's text when invalid.
+/// The first fault, or nullopt when valid (lengths l0 ... l4, index 0 ... 4, > 0 and finite; limits valid; and
+/// the chain can assemble for some actuated angles: else a fault of the lengths, index -1).
+std::optional<ParamFault> Validate(const FiveBar& fb);
+/// Throws std::invalid_argument with the fault in plain words (ToString) when invalid.
 void ValidateOrThrow(const FiveBar& fb);
 
 /// Elbows B1, B2 in W [m] for actuated angles q = (t1, t2).

@@ -19,15 +19,15 @@ struct FrictionLaw {
 };
 
 /// The first rule of the law that `law` breaks, in this order: c >= 0, 0 < f1 <= 1, f2 >= 0, f2 < f1 (all
-/// finite). factor is "c", "f1" or "f2"; rule says what it must be ("must lie in (0, 1]"). The one check of the
-/// law: Validate, the scene loader and the GUI all say its fault.
+/// finite). factor is kFrictionC, kFrictionF1 or kFrictionF2; rule says what it must be ("must lie in (0, 1]").
+/// The one check of the law: Validate, the scene loader and the GUI all say its fault.
 struct FrictionLawFault {
-  std::string_view factor;
+  ParamId factor;
   std::string_view rule;
 };
 std::optional<FrictionLawFault> CheckFrictionLaw(const FrictionLaw& law);
-/// "simulation.friction.FACTOR RULE, got ..." (the scene key of the factor), or nullopt.
-std::optional<std::string> Validate(const FrictionLaw& law);
+/// The factor's fault, "RULE, got ..." (the value, or both f1 and f2 for their order), or nullopt.
+std::optional<ParamFault> Validate(const FrictionLaw& law);
 void ValidateOrThrow(const FrictionLaw& law);
 
 /// F(d) [N]: 0 for f1 < d <= 1; c (f1 - d) / (f1 - f2) for f2 < d <= f1; c for 0 <= d <= f2.

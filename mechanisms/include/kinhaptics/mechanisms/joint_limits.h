@@ -26,8 +26,8 @@ bool WithinLimit(double q, const JointLimit& limit);
 /// stop, 1 beyond it: index = clamp(1 - dist / margin, 0, 1), dist = min(q - min, max - q). 0 when disabled.
 double JointLimitIndex(double q, const JointLimit& limit, double margin);
 
-/// Error text naming the field when the limit is invalid (min < max, both finite, max - min <= 2 pi).
-/// Allocates only on the error path.
-std::optional<std::string> ValidateJointLimit(const JointLimit& limit, std::string_view field);
+/// What is wrong with the limit ("needs min < max, got min 1 and max -1"; the sentence after the limit's
+/// name), nullopt when valid (min < max, both finite, max - min <= 2 pi). Allocates only on the error path.
+std::optional<std::string> ValidateJointLimit(const JointLimit& limit);
 
 }  // namespace kinhaptics::mechanisms

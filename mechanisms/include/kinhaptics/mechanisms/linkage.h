@@ -67,8 +67,8 @@ inline SerialArm* AsSerial(Linkage& l) { return std::get_if<SerialArm>(&l); }
 inline const FiveBar* AsFiveBar(const Linkage& l) { return std::get_if<FiveBar>(&l); }
 inline FiveBar* AsFiveBar(Linkage& l) { return std::get_if<FiveBar>(&l); }
 
-/// The mechanism's own Validate (its field names: "serial.l1", "fivebar.l3", ...).
-std::optional<std::string> Validate(const Linkage& l);
+/// The mechanism's own Validate (its faults' indices: the link of a length, the joint of a limit).
+std::optional<ParamFault> Validate(const Linkage& l);
 /// The stops on the actuated joints (serial theta1, theta2; five-bar theta1, theta2) [rad].
 const std::array<JointLimit, 2>& Limits(const Linkage& l);
 std::array<JointLimit, 2>& Limits(Linkage& l);

@@ -8,6 +8,7 @@
 
 #include "kinhaptics/mechanisms/frames.h"
 #include "kinhaptics/mechanisms/joint_limits.h"
+#include "kinhaptics/mechanisms/param_fault.h"
 
 namespace kinhaptics::mechanisms {
 
@@ -19,9 +20,10 @@ struct SerialArm {
   double limit_margin = 0.15;       ///< width w over which the joint-limit index rises [rad]
 };
 
-/// Error naming the field and value ("serial.l1 must be > 0 and finite, got -1"), or nullopt when valid.
-std::optional<std::string> Validate(const SerialArm& arm);
-/// Throws std::invalid_argument with Validate's text when the arm is invalid.
+/// The first fault (length l1 index 0, l2 index 1: "must be > 0 and at most 10 [m], got -1"), or nullopt
+/// when valid.
+std::optional<ParamFault> Validate(const SerialArm& arm);
+/// Throws std::invalid_argument with the fault in plain words (ToString) when the arm is invalid.
 void ValidateOrThrow(const SerialArm& arm);
 
 /// Position of the end-effector E in W [m] for joint angles q = (theta1, theta2) [rad].

@@ -58,6 +58,8 @@ struct ParamRow {
   ParamCheck check;
   ParamGui gui;
   std::span<const std::string_view> choices;  ///< kChoice: the words, in the enum's order
+  mechanisms::ParamId id;  ///< what the checks below scenes/ call it (with id_index: which link or joint)
+  int id_index;            ///< the link of a length, the joint of a limit; -1 otherwise
   // Where it lives (use NumberOf / LimitOf / ChoiceOf): one of these is set, by the type.
   double& (*number)(engine::SimulationParams&, int index);
   mechanisms::JointLimit& (*limit)(engine::SimulationParams&);
@@ -69,6 +71,22 @@ struct ParamRow {
 std::span<const ParamRow> ParamTable();
 /// The row of a key ("serial.masses"; an index "serial.masses[1]" is not a key), nullptr when none.
 const ParamRow* FindParam(std::string_view key);
+/// The row of a parameter (a length's or a limit's index: which link or joint) of a linkage of kind k;
+/// nullptr when that linkage has none (a five-bar's l0 of a serial arm).
+const ParamRow* RowOf(mechanisms::ParamId id, int index, engine::MechanismKind k);
+/// The key of a parameter that both linkages share (kBehaviour, kDt, kCouplerStiffness, ...):
+/// KeyOf(kDt) is "simulation.dt".
+std::string_view KeyOf(mechanisms::ParamId id);
+/// A check's fault, said with the scene's key: "serial.masses[1] must be > 0 and finite [kg], got 0",
+/// "fivebar.l0 to fivebar.l4 (l0 ...) cannot assemble: ...", "case.obstacles[0].radius must be ...".
+std::string FaultText(const mechanisms::ParamFault& fault, engine::MechanismKind k);
+/// Where a fault is said: the key ("serial.masses[1]"; for the lengths together, the linkage's section
+/// "fivebar"), and the rest of the sentence.
+struct FaultPlace {
+  std::string key;
+  std::string what;
+};
+FaultPlace PlaceOf(const mechanisms::ParamFault& fault, engine::MechanismKind k);
 /// The rows whose key lies directly in section ("simulation.coupler": stiffness, damping).
 std::vector<const ParamRow*> ParamsIn(std::string_view section);
 /// The last part of a key ("stiffness" of "simulation.coupler.stiffness").
@@ -100,17 +118,10 @@ struct ParamRef {
 };
 std::optional<ParamRef> ParseParamKey(std::string_view key);
 
-/// The GUI's and scripts' names before the table (`serial.K`, `fivebar.limit1_deg`): they keep working for
-/// one release. degrees: the old name took degrees where the key takes radians.
-struct ParamAlias {
-  std::string_view old_name;
-  std::string_view key;
-  ParamScope linkage;  ///< the tab the old name set (kSerial or kFiveBar)
-  bool degrees;
-};
-const ParamAlias* FindParamAlias(std::string_view old_name);
-/// "kinhaptics: 'serial.K' is deprecated and goes in the next release: use 'simulation.coupler.stiffness
-/// VALUE serial'" the first time old_name is asked for in this process, nullopt after (thread-safe).
-std::optional<std::string> DeprecationOnce(const ParamAlias& alias);
+/// The names the GUI's scripts took before the table (`serial.K`, `fivebar.limit1_deg`), no longer keys: the
+/// one line that names the old name and its key, "'serial.K' is no longer a key: use
+/// 'simulation.coupler.stiffness VALUE serial'" ("..._IN_RADIANS" where the old name took degrees); nullopt for
+/// any other name.
+std::optional<std::string> RenamedKeyError(std::string_view name);
 
 }  // namespace kinhaptics::scenes
