@@ -11,16 +11,23 @@
 #include <variant>
 
 #include "cli_params.h"
-#include "kinhaptics/scenes/number_text.h"
+#include "kinhaptics/text/number_text.h"
 #include "cli_verbs.h"
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/linkage.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
 #include "kinhaptics/mechanisms/workspace_map.h"
-#include "kinhaptics/scenes/figure.h"
-#include "map_image.h"
+#include "kinhaptics/figures/figure.h"
+#include "kinhaptics/figures/map_image.h"
 
 namespace kinhaptics::cli {
+using figures::FigureFormatName;
+using figures::FigureFormatOf;
+using figures::MapFigureSize;
+using figures::MapImageOptions;
+using figures::MapIndex;
+using figures::MapLayer;
+using figures::WriteMapFigure;
 namespace {
 
 namespace mech = kinhaptics::mechanisms;
@@ -177,7 +184,7 @@ void AddFlags(CLI::App* cmd, mech::MechanismKind kind, const std::shared_ptr<Map
                   serial ? "Index layer's index: j or limit" : "Index layer's index: a, b, product or limit");
   cmd->add_option("--aspect", args->aspect, "Aspects layer: tint only this aspect (0, 1, ...; the JSON's order)")
       ->check([](const std::string& text) {
-        const std::optional<int> v = scenes::ParseWholeNumber(text);
+        const std::optional<int> v = text::ParseWholeNumber(text);
         return v && *v >= 0 ? std::string() : "expected an aspect number >= 0, got '" + text + "'";
       });
   cmd->add_option("--box", args->box, "XMIN,YMIN,XMAX,YMAX [m]; default: covers the workspace");

@@ -7,10 +7,12 @@
 #include <stdexcept>
 #include <vector>
 
-#include "kinhaptics/scenes/number_text.h"
+#include "kinhaptics/text/number_text.h"
 #include "kinhaptics/scenes/params.h"
 
 namespace kinhaptics::cli {
+using text::ParseNumberText;
+using text::SplitList;
 namespace {
 
 const ParamRow& Row(std::string_view key) {

@@ -4,14 +4,14 @@
 #include <cctype>
 #include <optional>
 
-#include "kinhaptics/scenes/number_text.h"
-#include "kinhaptics/scenes/results.h"
+#include "kinhaptics/text/number_text.h"
+#include "kinhaptics/evaluation/results.h"
 
 namespace kinhaptics::cli {
 namespace {
 
 bool WholeNumber(const std::string& text, int* v) {
-  const std::optional<int> n = scenes::ParseWholeNumber(text);
+  const std::optional<int> n = text::ParseWholeNumber(text);
   if (n) *v = *n;
   return n.has_value();
 }
@@ -20,7 +20,7 @@ bool WholeNumber(const std::string& text, int* v) {
 
 std::string SecondsCheck(const std::string& text) {
   std::string why;
-  const std::optional<double> v = scenes::ParseNumberText(text, &why);
+  const std::optional<double> v = text::ParseNumberText(text, &why);
   if (!v || !(*v > 0.0) || !(*v <= kMaxFlagSeconds)) return "expected seconds in (0, 1e6], got '" + text + "'";
   return {};
 }
@@ -42,7 +42,7 @@ std::string ScreenshotCheck(const std::string& text) {
 }
 
 std::string SinceCheck(const std::string& text) {
-  return scenes::IsUtcTimestamp(text, true)
+  return evaluation::IsUtcTimestamp(text, true)
              ? std::string()
              : "expected a UTC date YYYY-MM-DD or time YYYY-MM-DDTHH:MM:SSZ on the calendar, got '" + text + "'";
 }

@@ -5,7 +5,7 @@
 
 #include "app.h"
 #include "kinhaptics/haptics/haply_device.h"
-#include "kinhaptics/scenes/number_text.h"
+#include "kinhaptics/text/number_text.h"
 
 namespace kinhaptics::gui {
 
@@ -21,7 +21,7 @@ double HaplyStallTimeout() {
   const char* env = std::getenv("KINHAPTICS_HAPLY_STALL_TIMEOUT");
   if (env == nullptr || *env == '\0') return kDefault;
   std::string why;
-  const std::optional<double> v = scenes::ParseNumberText(env, &why);
+  const std::optional<double> v = text::ParseNumberText(env, &why);
   // Out of [0.05, 5] s or not a number: the default (a stall must neither trip on jitter nor go unseen).
   return v && *v >= 0.05 && *v <= 5.0 ? *v : kDefault;
 }

@@ -17,9 +17,9 @@
 #include "plot.h"
 #include "kinhaptics/mechanisms/fast_kinematics.h"
 #include "kinhaptics/mechanisms/friction.h"
-#include "kinhaptics/scenes/number_text.h"
+#include "kinhaptics/text/number_text.h"
 #include "kinhaptics/scenes/params.h"
-#include "kinhaptics/scenes/report.h"
+#include "kinhaptics/evaluation/report.h"
 
 namespace kinhaptics::gui {
 
@@ -118,11 +118,11 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
     const int m = field == "serial.posture" ? kSerial : kFiveBar;
     engine::Mode mode = session_.side(m).mode;
     const auto sign = [](std::string_view text) {
-      const std::optional<int> s = scenes::ParseWholeNumber(text);
+      const std::optional<int> s = text::ParseWholeNumber(text);
       return s && std::abs(*s) == 1 ? *s : 0;
     };
     if (field == "fivebar.working_mode") {
-      const std::vector<std::string_view> s = scenes::SplitList(value);
+      const std::vector<std::string_view> s = text::SplitList(value);
       if (s.size() != 2 || sign(s[0]) == 0 || sign(s[1]) == 0) {
         return field + ": expected S1,S2 with signs 1 or -1, got '" + value + "'";
       }
@@ -737,7 +737,7 @@ void PanelEvaluation(PanelUi& ui, const Session& session, EvaluationPanel& e) {
         v.push_back(t.time_s);
       }
     }
-    return v.empty() ? -1.0 : scenes::Median(std::move(v));
+    return v.empty() ? -1.0 : evaluation::Median(std::move(v));
   };
   // Each force device against the mouse, side by side.
   const double mm = median(haptics::DeviceKind::kMouse);

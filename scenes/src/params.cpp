@@ -6,9 +6,12 @@
 #include <cmath>
 #include <sstream>
 
-#include "kinhaptics/scenes/number_text.h"
+#include "kinhaptics/text/number_text.h"
 
 namespace kinhaptics::scenes {
+using text::ParseNumberList;
+using text::ParseNumberText;
+using text::ParseWholeNumber;
 namespace {
 
 using engine::SimulationParams;

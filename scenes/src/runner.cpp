@@ -1,7 +1,7 @@
 // The headless runner: haptics::ServoLoop driven tick by tick in simulated time with the scripted hand.
 #include "kinhaptics/scenes/runner.h"
 
-#include "kinhaptics/scenes/number_text.h"
+#include "kinhaptics/text/number_text.h"
 #include "kinhaptics/scenes/params.h"
 
 #include <algorithm>
@@ -24,6 +24,12 @@
 #include "kinhaptics/haptics/servo_loop.h"
 
 namespace kinhaptics::scenes {
+using evaluation::TrialMetrics;
+using evaluation::TrialRecorder;
+using evaluation::TrialResult;
+using evaluation::UtcTimestamp;
+using evaluation::kObstacleTolerance;
+static_assert(kMaxRunTimeout == evaluation::kMaxTrialTime, "the results log holds the longest run");
 namespace {
 
 using engine::MechanismKind;
@@ -280,7 +286,7 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
   const double ticks_wanted = std::ceil(timeout / cfg.sim.dt);
   if (!(ticks_wanted <= kMaxRunTicks)) {
     // To 12 digits: 1e7 ticks x 1e-5 s is 100 s, not 100.00000000000001.
-    const double bound = RoundSignificant(kMaxRunTicks * cfg.sim.dt, 12);
+    const double bound = text::RoundSignificant(kMaxRunTicks * cfg.sim.dt, 12);
     std::string why = o.timeout ? std::string("--timeout") : "case.timeout of " + c.name;
     why += ": " + Shortest(timeout) + " s at " + std::string(KeyOf(mechanisms::ParamId::kDt)) + " = " + Shortest(cfg.sim.dt) + " s is " +
            Shortest(ticks_wanted) + " ticks, more than the " + Shortest(kMaxRunTicks) +

@@ -16,12 +16,15 @@
 
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
-#include "kinhaptics/scenes/input_file.h"
-#include "kinhaptics/scenes/number_text.h"
+#include "kinhaptics/text/input_file.h"
+#include "kinhaptics/text/number_text.h"
 #include "kinhaptics/scenes/params.h"
 #include "toml_reader.h"
 
 namespace kinhaptics::scenes {
+using text::ReadInputFile;
+using text::kMaxSceneFileBytes;
+using text::RoundSignificant;
 namespace {
 
 namespace mech = kinhaptics::mechanisms;
