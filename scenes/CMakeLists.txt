@@ -9,6 +9,7 @@ configure_file(src/default_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scen
 
 add_library(kinhaptics_scenes STATIC
   src/scene.cpp
+  src/toml_reader.cpp
   src/params.cpp
   src/runner.cpp
   src/lesson_check.cpp
