@@ -16,6 +16,8 @@ add_executable(haptics_tests
   timing_stats_test.cpp
   openhaptics_device_test.cpp
   servo_loop_test.cpp
+  servo_loop_stylus_test.cpp
+  servo_loop_thread_test.cpp
 )
 target_include_directories(haptics_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fake_hd)
 target_compile_definitions(haptics_tests PRIVATE KINHAPTICS_FAKE_HD_PATH="$<TARGET_FILE:fake_hd>")
