@@ -23,7 +23,16 @@ using internal::ToTimespec;
 // The slot of d: the stylus and the Haply share the force-device slot.
 int Index(DeviceKind d) { return static_cast<int>(IsForceDevice(d) ? DeviceKind::kStylus : d); }
 
+// The real-time window: the factor and the behind flag are taken over this much wall time [ns].
+constexpr std::uint64_t kRealTimeWindowNs = 250000000;
+
 }  // namespace
+
+int SubstepsPerWake(double dt) {
+  if (!(dt > 0.0) || dt >= 1.0 / kMaxWakeRate) return 1;
+  // ceil, less a hair so that 1 ms / 1e-5 s (100.00000000000001 in doubles) is 100.
+  return static_cast<int>(std::ceil(1.0 / (kMaxWakeRate * dt) - 1e-9));
+}
 
 std::string_view ToString(Notice n) {
   switch (n) {
@@ -114,10 +123,17 @@ ServoLoop::ServoLoop(const ServoLoopConfig& config, const ServoDevices& devices)
     throw std::invalid_argument("servo_loop.max_consecutive_overruns must be >= 1, got " +
                                 std::to_string(config.max_consecutive_overruns));
   }
+  if (!(config.wake_budget > 0.0 && config.wake_budget < 1.0)) {
+    throw std::invalid_argument("servo_loop.wake_budget must be in (0, 1), got " +
+                                std::to_string(config.wake_budget));
+  }
   if (config.stats_interval_ticks < 3) {
     throw std::invalid_argument("servo_loop.stats_interval_ticks must be >= 3, got " +
                                 std::to_string(config.stats_interval_ticks));
   }
+  substeps_ = SubstepsPerWake(config.period);
+  wake_ns_ = static_cast<std::uint64_t>(substeps_) * static_cast<std::uint64_t>(std::llround(config.period * 1e9));
+  snap_.stats.substeps_per_wake = substeps_;
   sim_ = std::make_unique<engine::Simulation>(config.sim, config.start_mode);
   snap_.step = sim_->state();
   snap_.params = sim_->params();
@@ -307,6 +323,8 @@ void ServoLoop::Apply(const Command& c) {
       snap_.stats = LoopStats{};
       snap_.stats.rebuild_ticks = rebuilds;
       snap_.stats.realtime_priority = realtime;
+      snap_.stats.substeps_per_wake = substeps_;
+      rt_window_start_ns_ = 0;
       consecutive_overruns_ = 0;
       rate_window_ticks_ = 0;
       rate_window_start_ns_ = 0;
@@ -316,6 +334,11 @@ void ServoLoop::Apply(const Command& c) {
 }
 
 void ServoLoop::Tick() {
+  StepOnce();
+  Publish();
+}
+
+void ServoLoop::StepOnce() {
   const std::uint64_t t0 = NowNs();
   ApplyCommands();
 
@@ -335,9 +358,11 @@ void ServoLoop::Tick() {
   }
   dev_state_ = s;
   // A gap in the device's frames is ridden out (the device fails it past its own bound); after it the force
-  // ramps back in. A force error pauses the forces (the stylus stays) until it clears.
+  // ramps back in. A force error pauses the forces (the stylus stays) until it clears. The ticks of one wake
+  // after its first share the wake's device frame: not a gap (they count as the frame's, for the fall limit).
+  const bool new_frame = s.fresh || substep_ > 0;
   if (!s.fresh) {
-    ++stale_ticks_;
+    if (substep_ == 0) ++stale_ticks_;
   } else {
     if (stale_ticks_ >= config_.gap_ticks) safety_.Reramp();
     stale_ticks_ = 0;
@@ -376,7 +401,7 @@ void ServoLoop::Tick() {
   f_out.z() = std::clamp(f_out.z(), -z_room, z_room);
   const std::uint64_t nonfinite_before = safety_.nonfinite_count();
   const double used = force_scale * (out.f_coupler_W.norm() + out.f_friction_W.norm());
-  const Eigen::Vector3d f_safe = safety_.Admit(f_out, f_cmd, force_held, std::max(used, f_out.norm()), s.fresh);
+  const Eigen::Vector3d f_safe = safety_.Admit(f_out, f_cmd, force_held, std::max(used, f_out.norm()), new_frame);
   if (safety_.nonfinite_count() != nonfinite_before) {
     ++snap_.stats.nonfinite;
     Post(Notice::kNonFinite, "non-finite force replaced by zero");
@@ -412,8 +437,44 @@ void ServoLoop::Tick() {
   const std::uint64_t t1 = NowNs();
   tick_hist_->Add(static_cast<double>(t1 - t0) * 1e-9);
   RefreshStats();
+}
+
+void ServoLoop::Publish() {
   if (trace_) PushTickSample();
   snapshots_->Write(snap_);
+}
+
+int ServoLoop::RunWake(std::uint64_t start_ns) {
+  // The real-time window, from wake start to wake start: simulated time run over the wall time it took.
+  if (rt_window_start_ns_ == 0) {
+    rt_window_start_ns_ = start_ns;
+    rt_window_run_ = rt_window_owed_ = 0;
+  } else if (start_ns - rt_window_start_ns_ >= kRealTimeWindowNs) {
+    snap_.stats.realtime_factor = static_cast<double>(rt_window_run_) * config_.period /
+                                  (static_cast<double>(start_ns - rt_window_start_ns_) * 1e-9);
+    snap_.stats.behind = 100 * (rt_window_owed_ - rt_window_run_) > rt_window_owed_;
+    rt_window_start_ns_ = start_ns;
+    rt_window_run_ = rt_window_owed_ = 0;
+  }
+  const auto budget_ns = static_cast<std::uint64_t>(config_.wake_budget * static_cast<double>(wake_ns_));
+  int run = 0;
+  bool rebuilt = false;
+  for (substep_ = 0; substep_ < substeps_; ++substep_) {
+    StepOnce();
+    ++run;
+    rebuilt = rebuilt || rebuilt_this_tick_;
+    if (NowNs() - start_ns >= budget_ns) break;
+  }
+  substep_ = 0;
+  rebuilt_this_tick_ = rebuilt;
+  const int cut = substeps_ - run;
+  ++snap_.stats.wakes;
+  snap_.stats.substeps_cut += static_cast<std::uint64_t>(cut);
+  // A wake that rebuilt the simulation (allowed to take long) is not counted against real time.
+  rt_window_run_ += static_cast<std::uint64_t>(rebuilt ? substeps_ : run);
+  rt_window_owed_ += static_cast<std::uint64_t>(substeps_);
+  Publish();
+  return run;
 }
 
 void ServoLoop::RefreshStats() {
@@ -426,7 +487,7 @@ void ServoLoop::RefreshStats() {
 
 void ServoLoop::RecordPeriod(double period_s) {
   period_hist_->Add(period_s);
-  jitter_hist_->Add(std::abs(period_s - config_.period));
+  jitter_hist_->Add(std::abs(period_s - static_cast<double>(wake_ns_) * 1e-9));
 }
 
 void ServoLoop::RunTicks(int n) {
@@ -464,7 +525,7 @@ void ServoLoop::SchedulerTick() {
   if (last_hook_start_ns_ != 0) {
     const std::uint64_t period_ns = start - last_hook_start_ns_;
     RecordPeriod(static_cast<double>(period_ns) * 1e-9);
-    if (static_cast<double>(period_ns) * 1e-9 > 2.0 * config_.period) ++snap_.stats.overruns;
+    if (period_ns > 2 * wake_ns_) ++snap_.stats.overruns;
     if (rate_window_ticks_ == 0) rate_window_start_ns_ = last_hook_start_ns_;
     ++rate_window_ticks_;
     if (start - rate_window_start_ns_ >= 1000000000ull) {
@@ -474,12 +535,12 @@ void ServoLoop::SchedulerTick() {
     }
   }
   if (last_hook_start_ns_ != 0 &&
-      static_cast<double>(start - last_hook_start_ns_) * 1e-9 > config_.gap_ticks * config_.period) {
+      start - last_hook_start_ns_ > static_cast<std::uint64_t>(config_.gap_ticks) * wake_ns_) {
     safety_.Reramp();  // the scheduler came back after a gap: the force ramps back in
   }
   last_hook_start_ns_ = start;
   snap_.running_thread = true;
-  Tick();
+  RunWake(start);  // the wake period's ticks, inside the device's frame
   rebuilt_this_tick_ = false;
   tick_count_.store(snap_.tick, std::memory_order_release);
 }
@@ -535,7 +596,8 @@ void ServoLoop::ThreadMain() {
   sp.sched_priority = sched_get_priority_min(SCHED_FIFO) + 10;
   snap_.stats.realtime_priority = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
 
-  const auto period_ns = static_cast<std::uint64_t>(std::llround(config_.period * 1e9));
+  const std::uint64_t period_ns = wake_ns_;  // one wake: the ticks of this much simulated time
+  rt_window_start_ns_ = 0;
   std::uint64_t next = NowNs() + period_ns;
   std::uint64_t last_start = 0;
   bool skip_period = true;  // the first period, and the one after a rebuild, are not measured
@@ -556,7 +618,7 @@ void ServoLoop::ThreadMain() {
       rate_window_start_ns_ = start;
     }
 
-    Tick();
+    RunWake(start);
 
     const bool rebuilt = rebuilt_this_tick_;
     rebuilt_this_tick_ = false;

@@ -1,7 +1,11 @@
 // Tests servo_loop.cpp's promise that a tick never allocates: this binary replaces the global operator new
 // and delete with counting versions and counts during ticks (five-bar and serial, kinematic and dynamic,
-// scripted hand and mouse, with commands that do not rebuild (mode changes included), and snapshot reads).
+// scripted hand and mouse, with commands that do not rebuild (mode changes included), and snapshot reads;
+// and the loop's own thread at dt = 1e-5 s, whose wakes run many ticks).
 #include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
 
 #include "alloc_counter.h"
 #include "kinhaptics/haptics/scripted_hand.h"
@@ -83,6 +87,42 @@ TEST(ServoLoopAllocTest, CompareGhostTickAllocatesNothing) {
     for (engine::Behaviour b : {engine::Behaviour::kKinematic, engine::Behaviour::kDynamic}) {
       EXPECT_EQ(AllocationsDuringTicks(k, b, DeviceKind::kScripted, true), 0);
     }
+  }
+}
+
+// The loop on its own thread at dt = 1e-5 s: each wake runs up to 100 ticks and publishes once; nothing in a
+// wake allocates (the test's thread only sleeps and reads snapshots while counting).
+TEST(ServoLoopAllocTest, ThreadedWakesOfManyTicksAllocateNothing) {
+  for (engine::MechanismKind k : {engine::MechanismKind::kSerial, engine::MechanismKind::kFiveBar}) {
+    engine::SimulationParams p;
+    p.linkage = kinhaptics::mechanisms::DefaultLinkage(k);
+    p.behaviour = engine::Behaviour::kDynamic;
+    p.dt = 1e-5;
+    MouseDevice mouse;
+    ServoLoopConfig c;
+    c.sim = p;
+    c.period = p.dt;
+    c.tick_trace = true;
+    ServoLoop loop(c, ServoDevices{&mouse, nullptr, nullptr});
+    mouse.SetCursor(loop.last().step.p_WE, true);
+    loop.Start();
+    Snapshot snapshot;
+    TickSample sample;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));  // warm-up outside the counted window
+    while (loop.ReadTickSample(&sample)) {
+    }
+    const long before = AllocationCount();
+    for (int i = 0; i < 30; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      loop.ReadSnapshot(&snapshot);
+      while (loop.ReadTickSample(&sample)) {
+      }
+    }
+    const long allocations = AllocationCount() - before;
+    loop.Stop();
+    EXPECT_EQ(allocations, 0) << engine::ToString(k);
+    EXPECT_GT(snapshot.stats.wakes, 50u);
+    EXPECT_GT(snapshot.stats.ticks, 2 * snapshot.stats.wakes);  // wakes of many ticks were counted
   }
 }
 

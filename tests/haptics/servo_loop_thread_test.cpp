@@ -4,12 +4,15 @@
 #include "servo_loop_test_util.h"
 
 #include <gtest/gtest.h>
+#include <time.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
-#include <vector>
 #include <thread>
+#include <vector>
 
 namespace kinhaptics::haptics {
 namespace {
@@ -229,6 +232,136 @@ TEST(ServoLoopThreadTest, RepeatedDeadlineMissesFallBackToTheMouse) {
   EXPECT_EQ(s.device, DeviceKind::kMouse);
   EXPECT_GE(s.stats.overruns, 5u);
   EXPECT_EQ(s.f_D_sent.norm(), 0.0);
+}
+
+// --- Real time at any dt: a wake at most every millisecond runs the ticks of one wake period, within its
+// budget; the ticks cut are counted and the loop says it is behind. ---
+
+TEST(ServoLoopRealTimeTest, SubstepsPerWakeFillOneMillisecondAndAreOneFromAMillisecondUp) {
+  EXPECT_EQ(SubstepsPerWake(1e-3), 1);
+  EXPECT_EQ(SubstepsPerWake(2e-3), 1);
+  EXPECT_EQ(SubstepsPerWake(5e-4), 2);
+  EXPECT_EQ(SubstepsPerWake(3e-4), 4);  // ceil: a wake of 1.2 ms, never more than 1 kHz
+  EXPECT_EQ(SubstepsPerWake(1e-4), 10);
+  EXPECT_EQ(SubstepsPerWake(1e-5), 100);
+}
+
+// A mouse-like device (no force) whose Read spins for spin_us of CPU: a tick that costs that much.
+class SpinningDevice final : public Device {
+ public:
+  explicit SpinningDevice(double spin_us) : spin_ns_(static_cast<std::int64_t>(spin_us * 1e3)) {}
+  bool Open() override { return true; }
+  void Close() override {}
+  DeviceKind kind() const override { return DeviceKind::kScripted; }
+  const DeviceInfo& info() const override { return info_; }
+  bool Read(DeviceState* s) override {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::nanoseconds(spin_ns_);
+    while (std::chrono::steady_clock::now() < until) {
+    }
+    s->p_D = {0.30, 0.0, 0.0};
+    s->buttons = 0;
+    return true;
+  }
+  bool WriteForce(const Eigen::Vector3d&) override { return true; }
+  DeviceError error() const override { return DeviceError::kNone; }
+
+ private:
+  DeviceInfo info_;
+  std::int64_t spin_ns_;
+};
+
+// CPU time of the whole process [s].
+double ProcessCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+struct RealTimeRun {
+  Snapshot first, last;  // after the warm-up, and at the end
+  double wall = 0, cpu = 0;
+};
+
+// Runs the loop on its own thread for a 0.3 s warm-up, then `seconds` more, on device (mouse when null).
+RealTimeRun RunFor(double dt, Device* device, double seconds) {
+  MouseDevice mouse;
+  SimulationParams p = UniformFriction(1.5);
+  p.dt = dt;
+  ServoLoopConfig c = ConfigFor(p, device ? DeviceKind::kScripted : DeviceKind::kMouse);
+  c.period = dt;
+  ServoLoop loop(c, ServoDevices{&mouse, device, nullptr});
+  mouse.SetCursor({0.30, 0.0}, true);
+  loop.Start();
+  RealTimeRun r;
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_TRUE(WaitFor(loop, &r.first, [](const Snapshot& x) { return x.stats.wakes > 0; }, 1.0));
+  const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = ProcessCpuSeconds();
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  r.cpu = ProcessCpuSeconds() - cpu0;
+  r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_TRUE(WaitFor(loop, &r.last, [](const Snapshot&) { return true; }, 1.0));
+  loop.Stop();
+  return r;
+}
+
+TEST(ServoLoopRealTimeTest, AtATenthOfAMillisecondEachWakeRunsTenTicksAndKeepsRealTime) {
+  const RealTimeRun r = RunFor(1e-4, nullptr, 1.0);
+  const LoopStats& st = r.last.stats;
+  EXPECT_EQ(st.substeps_per_wake, 10);
+  const double wakes = static_cast<double>(st.wakes - r.first.stats.wakes);
+  const double ticks = static_cast<double>(st.ticks - r.first.stats.ticks);
+  // A wake preempted by the rest of a busy machine may be cut; hardly any are.
+  EXPECT_LE(static_cast<double>(st.substeps_cut - r.first.stats.substeps_cut), 0.01 * ticks);
+  EXPECT_FALSE(st.behind);
+  // Simulated time keeps wall time (deadlines missed under load lose a wake's worth each: a few percent).
+  EXPECT_GT(st.realtime_factor, 0.85);
+  EXPECT_LT(st.realtime_factor, 1.05);
+  EXPECT_NEAR(ticks, 10.0 * wakes, 10.0);  // within one wake (the snapshot is the last wake's)
+  EXPECT_GT(wakes / r.wall, 500.0);   // about 1 kHz of wakes, not 10 kHz
+  EXPECT_LT(wakes / r.wall, 1100.0);
+}
+
+TEST(ServoLoopRealTimeTest, AtOneMillisecondEachWakeIsOneTickInRealTime) {
+  const RealTimeRun r = RunFor(1e-3, nullptr, 0.6);
+  const LoopStats& st = r.last.stats;
+  EXPECT_EQ(st.substeps_per_wake, 1);
+  EXPECT_EQ(st.substeps_cut, 0u);  // a wake runs at least one tick: nothing to cut
+  EXPECT_FALSE(st.behind);
+  EXPECT_EQ(st.ticks, st.wakes);
+  EXPECT_GT(st.realtime_factor, 0.85);
+  EXPECT_LT(st.realtime_factor, 1.05);
+}
+
+TEST(ServoLoopRealTimeTest, TicksTooSlowForTheirDtAreCutPerWakeTheThreadSleepsAndSaysItIsBehind) {
+  // dt = 1e-5 s: a wake owes 100 ticks of 40 us each (4 ms of work per 1 ms of real time).
+  SpinningDevice slow(40.0);
+  const RealTimeRun r = RunFor(1e-5, &slow, 1.0);
+  const LoopStats& st = r.last.stats;
+  EXPECT_EQ(st.substeps_per_wake, 100);
+  EXPECT_TRUE(st.behind);
+  EXPECT_GT(st.substeps_cut, 0u);
+  const double wakes = static_cast<double>(st.wakes - r.first.stats.wakes);
+  const double ticks = static_cast<double>(st.ticks - r.first.stats.ticks);
+  // Each wake stops at its budget (0.4 ms: about ten 40 us ticks, one over at most), so it sleeps.
+  EXPECT_LE(ticks / wakes, 12.0);
+  EXPECT_GE(ticks / wakes, 1.0);
+  EXPECT_GT(wakes / r.wall, 500.0);
+  EXPECT_LT(wakes / r.wall, 1100.0);
+  // The loop's thread used about the budget of one core, not the whole core.
+  EXPECT_LT(r.cpu / r.wall, 0.6);
+  // Slower than real time, and said so: about 0.1x (ten ticks of 1e-5 s per millisecond).
+  EXPECT_GT(st.realtime_factor, 0.03);
+  EXPECT_LT(st.realtime_factor, 0.2);
+}
+
+TEST(ServoLoopRealTimeTest, RefusesAWakeBudgetOutsideZeroToOne) {
+  MouseDevice mouse;
+  for (const double b : {0.0, 1.0, -0.5, std::nan("")}) {
+    ServoLoopConfig c = ConfigFor(UniformFriction(1.5), DeviceKind::kMouse);
+    c.wake_budget = b;
+    EXPECT_THROW(ServoLoop(c, ServoDevices{&mouse, nullptr, nullptr}), std::invalid_argument) << b;
+  }
 }
 
 }  // namespace

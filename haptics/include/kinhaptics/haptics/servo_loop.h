@@ -5,8 +5,14 @@
 /// the force to the device (+ virtual plane, within what the allowance leaves) -> safety (non-finite, zero
 /// when not held) -> force-feedback switch -> write force, like CHAI3D's renderHaptics(). The scene's
 /// friction law is fitted into the active device's envelope (FitFrictionLaw; Snapshot::friction_fit).
+/// A tick steps the simulation by dt (simulation.dt, 1e-5 s to the scene's maximum). The threaded loop runs in
+/// real time: it wakes at most at 1 kHz (once per dt when dt >= 1 ms) and each wake runs the SubstepsPerWake(dt)
+/// ticks of one wake period, each reading the device and writing its force. A wake's ticks stop when they have
+/// used ServoLoopConfig::wake_budget of the wake period, so that the thread always sleeps (the rest of the
+/// machine, e.g. the GUI's thread, keeps its share); the ticks cut are counted and the loop says it is behind
+/// real time (LoopStats::behind, realtime_factor).
 /// Four ways to run it:
-///   Start():      its own thread at 1 kHz on absolute deadlines (clock_nanosleep TIMER_ABSTIME on
+///   Start():      its own thread, waking on absolute deadlines (clock_nanosleep TIMER_ABSTIME on
 ///                 CLOCK_MONOTONIC); period, jitter and tick-time histograms are kept;
 ///   Start(LoopClock::kDeviceScheduler): inside the active device's scheduler (OpenHaptics: the HD callback,
 ///                 through Device::SetFrameHook), with a watchdog thread that, on a device error or a stall,
@@ -90,6 +96,11 @@ struct Command {
   static Command SetCompare(bool on);
 };
 
+/// The threaded loop wakes at most this often [Hz] (a device's scheduler at its own rate, about this).
+inline constexpr double kMaxWakeRate = 1000.0;
+/// The ticks of dt [s] one wake runs: 1 for dt >= 1 ms, else enough for 1 ms (ceil(1 ms / dt)).
+int SubstepsPerWake(double dt);
+
 /// Who drives the ticks once started.
 enum class LoopClock : std::uint8_t {
   kOwnThread,        ///< the loop's thread, on absolute deadlines
@@ -98,7 +109,7 @@ enum class LoopClock : std::uint8_t {
 
 /// Timing and safety counters (seconds unless stated).
 struct LoopStats {
-  double rate_hz = 0;               ///< ticks per second over the last full second (thread mode)
+  double rate_hz = 0;               ///< wakes per second over the last full second (thread mode; ticks at dt >= 1 ms)
   DurationSummary period;           ///< time between tick starts
   DurationSummary jitter;           ///< |period - nominal period|
   DurationSummary tick_time;        ///< compute time of a tick
@@ -110,6 +121,13 @@ struct LoopStats {
   std::uint64_t rebuild_ticks = 0;  ///< ticks that applied kSetParams (allowed to allocate)
   std::uint64_t trace_dropped = 0;  ///< tick samples not queued because the reader fell behind (tick_trace)
   bool realtime_priority = false;   ///< the loop thread got SCHED_FIFO (needs CAP_SYS_NICE or root)
+  // Real time (thread and scheduler modes).
+  int substeps_per_wake = 1;        ///< SubstepsPerWake(dt) [-]
+  std::uint64_t wakes = 0;          ///< wakes of the thread or the device's scheduler
+  std::uint64_t substeps_cut = 0;   ///< ticks not run because their wake's budget was used up
+  double realtime_factor = 1;       ///< simulated time / wall time over the last quarter second [-]
+  bool behind = false;              ///< over the last quarter second, more than 1 % of the ticks were cut: dt is
+                                    ///< too small for this machine, the simulation runs slower than real time
 };
 
 /// Everything the GUI and recorders need from one tick. Plain data plus fixed-size Eigen members: it crosses
@@ -176,14 +194,17 @@ struct ServoLoopConfig {
   DeviceKind start_device = DeviceKind::kMouse;
   bool force_feedback = true;
   double period = 1e-3;                  ///< servo period [s]; equals sim.dt
+  /// The share of a wake period its ticks may use before the rest are cut [-], in (0, 1): two loops at 0.4
+  /// leave a fifth of two cores to the rest of the program. A wake always runs at least one tick.
+  double wake_budget = 0.4;
   int max_consecutive_overruns = 5;      ///< deadline misses in a row before falling back [-]
   int stats_interval_ticks = 250;        ///< histograms are summarised into the snapshot this often [-]
   /// kDeviceScheduler: no tick for this long -> fall back [s]; a shorter gap is ridden out, and after any gap
   /// of more than gap_ticks periods (either clock) the force ramps back in from zero.
   double scheduler_stall_timeout = 0.5;
   int gap_ticks = 10;                    ///< [-]
-  /// Queue a TickSample every tick for one reader (ReadTickSample); 4 s of ticks are held, past that the
-  /// newest are dropped (counted: LoopStats::trace_dropped).
+  /// Queue a TickSample every tick for one reader (ReadTickSample; threaded: the last tick of each wake, at
+  /// most 1 kHz); 4096 samples are held, past that the newest are dropped (counted: LoopStats::trace_dropped).
   bool tick_trace = false;
 };
 
@@ -228,6 +249,11 @@ class ServoLoop {
 
  private:
   void ThreadMain();
+  // One wake (thread or scheduler) that started at start_ns: up to substeps_ ticks within the budget, then
+  // one snapshot; the real-time window is kept. Returns the ticks run.
+  int RunWake(std::uint64_t start_ns);
+  void StepOnce();  // one tick without publishing (Tick = StepOnce + Publish)
+  void Publish();   // the snapshot (and tick_trace's sample) of the last tick
   void WatchdogMain();
   static void HookTrampoline(void* self);
   void SchedulerTick();
@@ -261,6 +287,12 @@ class ServoLoop {
   std::unique_ptr<DurationHistogram> period_hist_, jitter_hist_, tick_hist_;
   int consecutive_overruns_ = 0;
   int stale_ticks_ = 0;                  // ticks in a row whose device reading was not fresh
+  int substeps_ = 1;                     // SubstepsPerWake(dt)
+  int substep_ = 0;                      // the tick's index within its wake (0: the wake's first)
+  std::uint64_t wake_ns_ = 1000000;      // substeps_ * dt [ns]
+  std::uint64_t rt_window_start_ns_ = 0; // the real-time window: its first wake's start
+  std::uint64_t rt_window_run_ = 0;      //   ticks run in it
+  std::uint64_t rt_window_owed_ = 0;     //   ticks its wakes were to run
   bool forces_paused_ = false;           // the active device's forces are paused (force error)
   bool rebuilt_this_tick_ = false;
   std::uint64_t rate_window_start_ns_ = 0;
