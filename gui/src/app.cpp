@@ -704,6 +704,14 @@ void App::DrawBanners() {
            (session_.scene().path == "<default>" ? std::string("the default scene") : session_.scene().path) + ")");
   }
   if (!session_.device_error().empty()) banner("Device: " + session_.device_error());
+  // A dt too small for this machine: the servo loop cuts its wakes' ticks and runs slower than real time.
+  for (const auto& sp : session_.sides()) {
+    if (!sp->snap.stats.behind) continue;
+    char text[200];
+    std::snprintf(text, sizeof(text), "%s: simulation running at %.2fx real time: dt = %g s too small for this machine",
+                  sp->IsSerial() ? "serial arm" : "five-bar", sp->snap.stats.realtime_factor, sp->snap.params.dt);
+    banner(text);
+  }
   // A force error pauses the forces (the stylus stays): said while it lasts, gone when they resume.
   for (const auto& sp : session_.sides()) {
     if (sp->snap.notice != haptics::Notice::kForcesPaused) continue;

@@ -829,8 +829,9 @@ void PanelRates(PanelUi& ui, const Session& session, double graphics_rate_hz,
   ImGui::Text("graphics %.1f Hz, frame build %.2f ms", graphics_rate_hz, last_ms);
   for (const auto& sp : session.sides()) {
     const haptics::LoopStats& st = sp->snap.stats;
-    ImGui::Text("servo %s: %.1f Hz, overruns %llu", sp->IsSerial() ? "serial" : "five-bar",
-                session.ServoRates()[static_cast<std::size_t>(sp->index)], static_cast<unsigned long long>(st.overruns));
+    ImGui::Text("servo %s: %.1f Hz, overruns %llu, %.2fx real time", sp->IsSerial() ? "serial" : "five-bar",
+                session.ServoRates()[static_cast<std::size_t>(sp->index)], static_cast<unsigned long long>(st.overruns),
+                st.realtime_factor);
   }
 }
 

@@ -188,6 +188,15 @@ function(kinhaptics_gui_check suite)
   set_tests_properties(gui_check_${suite} PROPERTIES ENVIRONMENT KINHAPTICS_GUI_SHOTS=${shots}
     FIXTURES_REQUIRED "${ARGN}")
 endfunction()
+# The smallest accepted step (simulation.dt = 1e-5 s): the GUI keeps drawing (12 frames within the 60 s cap;
+# the servo loops wake at 1 kHz and cut what they cannot run) and says when a loop is behind real time.
+kinhaptics_gui_shot(dt_1e-5 ${data}/dt_1e-5.toml --frames 12)
+add_executable(gui_realtime_check realtime_shot_test.cpp)
+target_link_libraries(gui_realtime_check PRIVATE kinhaptics::options GTest::gtest_main nlohmann_json::nlohmann_json)
+add_test(NAME gui_check_RealTime COMMAND gui_realtime_check)
+set_tests_properties(gui_check_RealTime PROPERTIES ENVIRONMENT KINHAPTICS_GUI_SHOTS=${shots}
+  FIXTURES_REQUIRED gui_shot_dt_1e-5)
+
 kinhaptics_gui_check(DefaultScreenshot gui_shot_default)
 kinhaptics_gui_check(SingularDrag gui_shot_singular)
 kinhaptics_gui_check(SafeDrag gui_shot_safe)

@@ -283,12 +283,13 @@ struct RealTimeRun {
 };
 
 // Runs the loop on its own thread for a 0.3 s warm-up, then `seconds` more, on device (mouse when null).
-RealTimeRun RunFor(double dt, Device* device, double seconds) {
+RealTimeRun RunFor(double dt, Device* device, double seconds, double wake_budget = 0.4) {
   MouseDevice mouse;
   SimulationParams p = UniformFriction(1.5);
   p.dt = dt;
   ServoLoopConfig c = ConfigFor(p, device ? DeviceKind::kScripted : DeviceKind::kMouse);
   c.period = dt;
+  c.wake_budget = wake_budget;
   ServoLoop loop(c, ServoDevices{&mouse, device, nullptr});
   mouse.SetCursor({0.30, 0.0}, true);
   loop.Start();
@@ -306,7 +307,8 @@ RealTimeRun RunFor(double dt, Device* device, double seconds) {
 }
 
 TEST(ServoLoopRealTimeTest, AtATenthOfAMillisecondEachWakeRunsTenTicksAndKeepsRealTime) {
-  const RealTimeRun r = RunFor(1e-4, nullptr, 1.0);
+  // The whole wake period as budget (0.9): ten ticks of the serial arm fit with room under a sanitizer too.
+  const RealTimeRun r = RunFor(1e-4, nullptr, 1.0, 0.9);
   const LoopStats& st = r.last.stats;
   EXPECT_EQ(st.substeps_per_wake, 10);
   const double wakes = static_cast<double>(st.wakes - r.first.stats.wakes);
