@@ -82,6 +82,53 @@ bool KnownSetKey(const std::string& key) {
          scenes::ParseParamKey(key).has_value();
 }
 
+// A `set` value against its row of the parameter table, before anything plays: its form (scenes::SetFromText,
+// the table's own parser) and the range the row holds by itself (ParamCheck, as the scene loader checks a
+// file's value). What depends on other parameters (f2 < f1, a five-bar that assembles, a damping stable at
+// dt, a length's upper bound) is checked when the line plays, against the parameters then in force.
+std::optional<std::string> SetValueProblem(const scenes::ParamRef& ref, const std::string& key, const std::string& value) {
+  const scenes::ParamRow& row = *ref.row;
+  engine::SimulationParams p;
+  p.linkage = mechanisms::DefaultLinkage(row.scope == scenes::ParamScope::kFiveBar ? engine::MechanismKind::kFiveBar
+                                                                                    : engine::MechanismKind::kSerial);
+  if (auto e = scenes::SetFromText(row, ref.index, p, value)) return e;
+  const auto out_of_range = [&] {
+    return key + ": expected " + std::string(row.range) + " [" + std::string(row.unit) + "], got '" + value + "'";
+  };
+  switch (row.check) {
+    case scenes::ParamCheck::kPositive:
+      if (!(scenes::NumberOf(row, p) > 0.0)) return out_of_range();
+      break;
+    case scenes::ParamCheck::kNonNegative:
+      if (!(scenes::NumberOf(row, p) >= 0.0)) return out_of_range();
+      break;
+    case scenes::ParamCheck::kStep: {
+      const double dt = scenes::NumberOf(row, p);
+      if (!(dt >= 1e-5 && dt <= 0.01)) return out_of_range();
+      break;
+    }
+    case scenes::ParamCheck::kDefiner: {  // f1 in (0, 1], f2 in [0, 1) (below f1: when played)
+      const double f = scenes::NumberOf(row, p);
+      const bool upper = scenes::ParamName(row) == "f1";
+      if (upper ? !(f > 0.0 && f <= 1.0) : !(f >= 0.0 && f < 1.0)) return out_of_range();
+      break;
+    }
+    case scenes::ParamCheck::kLimits: {
+      const mechanisms::JointLimit& lim = scenes::LimitOf(row, p);
+      if (lim.enabled && !(lim.min < lim.max && lim.max - lim.min <= 2.0 * M_PI)) return out_of_range();
+      break;
+    }
+    case scenes::ParamCheck::kMasses:
+      for (int i = 0; i < scenes::ParamCount(row); ++i) {
+        if ((ref.index < 0 || ref.index == i) && !(scenes::NumberOf(row, p, i) > 0.0)) return out_of_range();
+      }
+      break;
+    case scenes::ParamCheck::kChoice:
+      break;  // SetFromText took a word of the row's
+  }
+  return std::nullopt;
+}
+
 int Mechanism(const std::string& tok, const std::string& name, int line, const std::string& raw) {
   if (tok == "serial") return 0;
   if (tok == "fivebar") return 1;
@@ -213,6 +260,9 @@ std::vector<ScriptStep> ParseScript(const std::string& text, const std::string& 
              "evaluation.participant, device.stylus, MECH.compare, serial.posture, fivebar.working_mode, "
              "fivebar.assembly_mode)",
              raw);
+      }
+      if (const auto ref = scenes::ParseParamKey(s.text)) {
+        if (auto why = SetValueProblem(*ref, s.text, s.value)) Fail(name, line, *why, raw);
       }
     } else {
       Fail(name, line, "unknown command '" + verb + "'", raw);
