@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <queue>
@@ -28,6 +29,36 @@ bool InsideObstacle(const Eigen::Vector2d& p, std::span<const CircleObstacle> ob
     if ((p - o.center_W).norm() <= o.radius + inflate) return true;
   }
   return false;
+}
+
+// The labelled cell a point starts from: its own cell, or the nearest labelled 8-neighbour of the same
+// assembly mode when the point is valid but its cell centre is not (the map's resolution). -1: unreachable.
+int StartCell(const WorkspaceMap& map, int mode, const PointIndex& pi, const Eigen::Vector2d& p, int* aspect) {
+  const std::vector<int>& label = map.modes[mode].aspect;
+  const int c = map.CellOf(p);
+  if (c < 0 || !(pi.index > 0.0)) return -1;
+  if (label[c] >= 0 && map.aspects[label[c]].assembly_mode == pi.assembly_mode) {
+    *aspect = label[c];
+    return c;
+  }
+  const int ci = c % map.nx, cj = c / map.nx;
+  int best = -1;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int dj = -1; dj <= 1; ++dj) {
+    for (int di = -1; di <= 1; ++di) {
+      const int i = ci + di, j = cj + dj;
+      if (i < 0 || j < 0 || i >= map.nx || j >= map.ny) continue;
+      const int n = j * map.nx + i;
+      if (label[n] < 0 || map.aspects[label[n]].assembly_mode != pi.assembly_mode) continue;
+      const double d = (map.CellCenter(i, j) - p).norm();
+      if (d < best_d) {
+        best_d = d;
+        best = n;
+      }
+    }
+  }
+  if (best >= 0) *aspect = label[best];
+  return best;
 }
 
 class PathSearch {
@@ -84,34 +115,8 @@ class PathSearch {
   Eigen::Vector2d Center(int c) const { return map_.CellCenter(c % map_.nx, c / map_.nx); }
   int Label(int c) const { return map_.modes[mode_].aspect[c]; }
 
-  // The labelled cell a point starts from: its own cell, or the nearest labelled 8-neighbour of the same
-  // assembly mode when the point is valid but its cell centre is not (the map's resolution). -1: unreachable.
   int StartCell(const Eigen::Vector2d& p, int* aspect) const {
-    const PointIndex pi = index_at_(p);
-    const int c = map_.CellOf(p);
-    if (c < 0 || !(pi.index > 0.0)) return -1;
-    if (Label(c) >= 0 && map_.aspects[Label(c)].assembly_mode == pi.assembly_mode) {
-      *aspect = Label(c);
-      return c;
-    }
-    const int ci = c % map_.nx, cj = c / map_.nx;
-    int best = -1;
-    double best_d = std::numeric_limits<double>::infinity();
-    for (int dj = -1; dj <= 1; ++dj) {
-      for (int di = -1; di <= 1; ++di) {
-        const int i = ci + di, j = cj + dj;
-        if (i < 0 || j < 0 || i >= map_.nx || j >= map_.ny) continue;
-        const int n = j * map_.nx + i;
-        if (Label(n) < 0 || map_.aspects[Label(n)].assembly_mode != pi.assembly_mode) continue;
-        const double d = (Center(n) - p).norm();
-        if (d < best_d) {
-          best_d = d;
-          best = n;
-        }
-      }
-    }
-    if (best >= 0) *aspect = Label(best);
-    return best;
+    return mechanisms::StartCell(map_, mode_, index_at_(p), p, aspect);
   }
 
   bool Free(int c) const { return Label(c) == aspect_ && !InsideObstacle(Center(c), obstacles_, inflate_); }
@@ -239,6 +244,139 @@ class PathSearch {
 };
 
 }  // namespace
+
+AspectComponents::AspectComponents(const WorkspaceMap& map, int mode, std::span<const CircleObstacle> obstacles)
+    : map_(map), mode_(mode), obstacles_(obstacles.begin(), obstacles.end()) {
+  const std::vector<int>& label = map.modes[mode].aspect;
+  const int n = map.Cells();
+  const double inflate = 0.5 * std::hypot(map.dx, map.dy);
+  std::vector<std::uint8_t> free(static_cast<std::size_t>(n), 0);
+  for (int c = 0; c < n; ++c) {
+    free[c] = label[c] >= 0 && !InsideObstacle(map.CellCenter(c % map.nx, c / map.nx), obstacles_, inflate) ? 1 : 0;
+  }
+  // Flood fill: a move of SameAspect's A* joins two free cells of one aspect (a diagonal one only when both
+  // orthogonal neighbours are free too; they then are of the same aspect).
+  component_.assign(static_cast<std::size_t>(n), -1);
+  std::vector<int> stack;
+  int next = 0;
+  for (int c0 = 0; c0 < n; ++c0) {
+    if (!free[c0] || component_[c0] >= 0) continue;
+    component_[c0] = next;
+    stack.push_back(c0);
+    while (!stack.empty()) {
+      const int c = stack.back();
+      stack.pop_back();
+      const int ci = c % map.nx, cj = c / map.nx;
+      for (int dj = -1; dj <= 1; ++dj) {
+        for (int di = -1; di <= 1; ++di) {
+          if (di == 0 && dj == 0) continue;
+          const int i = ci + di, j = cj + dj;
+          if (i < 0 || j < 0 || i >= map.nx || j >= map.ny) continue;
+          const int nb = j * map.nx + i;
+          if (!free[nb] || label[nb] != label[c] || component_[nb] >= 0) continue;
+          if (di != 0 && dj != 0) {
+            const int o1 = cj * map.nx + i, o2 = j * map.nx + ci;
+            if (!free[o1] || label[o1] != label[c] || !free[o2] || label[o2] != label[c]) continue;
+          }
+          component_[nb] = next;
+          stack.push_back(nb);
+        }
+      }
+    }
+    ++next;
+  }
+}
+
+// In the query's graph: a free cell of the aspect, or the start or goal cell (the A* takes them as free).
+bool AspectComponents::InV(int c, int s, int t) const {
+  return c == s || c == t || (component_[c] >= 0 && map_.modes[mode_].aspect[c] == map_.modes[mode_].aspect[s]);
+}
+
+// A* may step from `from` to its 8-neighbour `to` (both in the graph; a diagonal needs both orthogonals in it).
+bool AspectComponents::Step(int from, int to, int s, int t) const {
+  if (!InV(to, s, t)) return false;
+  const int fi = from % map_.nx, fj = from / map_.nx, ti = to % map_.nx, tj = to / map_.nx;
+  if (fi != ti && fj != tj) return InV(fj * map_.nx + ti, s, t) && InV(tj * map_.nx + fi, s, t);
+  return true;
+}
+
+template <class IndexAt>
+AspectPath AspectComponents::Run(const IndexAt& index_at, const Eigen::Vector2d& origin,
+                                 const Eigen::Vector2d& target) const {
+  // SameAspect's order of answers (PathSearch::Run).
+  AspectPath out;
+  const int s = StartCell(map_, mode_, index_at(origin), origin, &out.origin_aspect);
+  if (s < 0) {
+    out.status = PathStatus::kUnreachableOrigin;
+    return out;
+  }
+  const int t = StartCell(map_, mode_, index_at(target), target, &out.target_aspect);
+  if (t < 0) {
+    out.status = PathStatus::kUnreachableTarget;
+    return out;
+  }
+  if (out.origin_aspect != out.target_aspect) {
+    out.status = PathStatus::kDifferentAspect;
+    return out;
+  }
+  if (InsideObstacle(origin, obstacles_, 0.0) || InsideObstacle(target, obstacles_, 0.0)) {
+    out.status = PathStatus::kBlockedByObstacle;
+    return out;
+  }
+  // The graph of the A*: the free cells of the aspect (their components; all of them are of this aspect
+  // next to s and t, which are) plus s and t. A move supported by s or t (a diagonal beside them) joins two
+  // cells that each join s or t directly, so s and t connect exactly when they are one cell, or neighbours,
+  // or each reaches a common component in one move.
+  out.status = PathStatus::kBlockedByObstacle;
+  if (s == t) {
+    out.status = PathStatus::kFound;
+    return out;
+  }
+  const std::vector<int>& label = map_.modes[mode_].aspect;
+  const auto reached = [&](int c, int* comps, int* count) {  // the components c reaches in one move
+    *count = 0;
+    const int ci = c % map_.nx, cj = c / map_.nx;
+    for (int dj = -1; dj <= 1; ++dj) {
+      for (int di = -1; di <= 1; ++di) {
+        const int i = ci + di, j = cj + dj;
+        if ((di == 0 && dj == 0) || i < 0 || j < 0 || i >= map_.nx || j >= map_.ny) continue;
+        const int nb = j * map_.nx + i;
+        if (component_[nb] < 0 || label[nb] != out.origin_aspect || !Step(c, nb, s, t)) continue;
+        comps[(*count)++] = component_[nb];
+      }
+    }
+    if (component_[c] >= 0) comps[(*count)++] = component_[c];
+  };
+  const int si = s % map_.nx, sj = s / map_.nx, ti = t % map_.nx, tj = t / map_.nx;
+  if (std::abs(si - ti) <= 1 && std::abs(sj - tj) <= 1 && Step(s, t, s, t)) {
+    out.status = PathStatus::kFound;
+    return out;
+  }
+  int from_s[9], from_t[9], ns = 0, nt = 0;
+  reached(s, from_s, &ns);
+  reached(t, from_t, &nt);
+  for (int a = 0; a < ns; ++a) {
+    for (int b = 0; b < nt; ++b) {
+      if (from_s[a] == from_t[b]) {
+        out.status = PathStatus::kFound;
+        return out;
+      }
+    }
+  }
+  return out;
+}
+
+AspectPath AspectComponents::Query(const SerialArm& arm, const Eigen::Vector2d& origin_W,
+                                   const Eigen::Vector2d& target_W) const {
+  assert(map_.mechanism == MechanismKind::kSerial);
+  return Run([&](const Eigen::Vector2d& p) { return AnalyticIndex(arm, p, mode_); }, origin_W, target_W);
+}
+
+AspectPath AspectComponents::Query(const FiveBar& fb, const Eigen::Vector2d& origin_W,
+                                   const Eigen::Vector2d& target_W) const {
+  assert(map_.mechanism == MechanismKind::kFiveBar);
+  return Run([&](const Eigen::Vector2d& p) { return AnalyticIndex(fb, p, mode_); }, origin_W, target_W);
+}
 
 const char* ToString(PathStatus status) {
   switch (status) {

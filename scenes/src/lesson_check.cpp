@@ -186,30 +186,29 @@ class CheckCache {
     return mech::ComputeDefiners(sp.linkage, *q).Get(sp.rendering);
   }
 
-  // The same-aspect query (an A* search on the map, a few ms): asked once per distinct question of a scene
-  // (its cases often share origins, targets and obstacles), the answer's status and aspects kept.
+  // The same-aspect query: SameAspect's status and aspects, from the components of the free cells of the
+  // mode and obstacles (mech::AspectComponents, built once per mode and set of obstacles of a scene).
   mech::AspectPath Query(MechanismKind k, const Eigen::Vector2d& a, const Eigen::Vector2d& b, const engine::Mode& m,
                          const std::vector<mech::CircleObstacle>& obstacles) {
-    std::string key = Key(k, m, obstacles);
-    char buf[128];
-    std::snprintf(buf, sizeof(buf), "|%a,%a>%a,%a", a.x(), a.y(), b.x(), b.y());
-    key += buf;
-    {
-      const std::lock_guard<std::mutex> lock(queries_mutex_);
-      if (auto it = queries_.find(key); it != queries_.end()) return it->second;
-    }
+    const std::shared_ptr<const mech::AspectComponents> components = Components(k, m, obstacles);
+    mech::AspectPath path =
+        std::visit([&](const auto& l) { return components->Query(l, a, b); }, scene_.Setup(k).params.linkage);
     const mech::WorkspaceMap& map = Map(k);
-    const int mode = mech::ModeIndex(k, m);
-    mech::AspectPath path = std::visit([&](const auto& l) { return mech::SameAspect(l, map, a, b, mode, obstacles); },
-                                       scene_.Setup(k).params.linkage);
     if (path.status == mech::PathStatus::kFound && k == MechanismKind::kFiveBar &&
         map.aspects[static_cast<std::size_t>(path.origin_aspect)].assembly_mode != m.assembly) {
       path.status = mech::PathStatus::kDifferentAspect;
     }
-    path.points_W.clear();  // the checks use the status and the aspects only
-    const std::lock_guard<std::mutex> lock(queries_mutex_);
-    if (queries_.size() >= kMaxQueries) queries_.clear();
-    return queries_.emplace(std::move(key), std::move(path)).first->second;
+    return path;
+  }
+
+  std::shared_ptr<const mech::AspectComponents> Components(MechanismKind k, const engine::Mode& m,
+                                                           const std::vector<mech::CircleObstacle>& obstacles) {
+    const std::string key = Key(k, m, obstacles);
+    const std::lock_guard<std::mutex> lock(components_mutex_);
+    if (auto it = components_.find(key); it != components_.end()) return it->second;
+    if (components_.size() >= kMaxTrees) components_.clear();  // bounded memory, as the trees
+    auto c = std::make_shared<const mech::AspectComponents>(Map(k), mech::ModeIndex(k, m), obstacles);
+    return components_.emplace(key, std::move(c)).first->second;
   }
 
   // Builds what the cases' checks read (maps, definers, trees), so that the checks can then run on several
@@ -252,7 +251,6 @@ class CheckCache {
 
  private:
   static constexpr std::size_t kMaxTrees = 16;
-  static constexpr std::size_t kMaxQueries = 1 << 16;
 
   // Mechanism, mode and obstacles, exactly (hex floats).
   static std::string Key(MechanismKind k, const engine::Mode& m, const std::vector<mech::CircleObstacle>& obstacles) {
@@ -286,8 +284,8 @@ class CheckCache {
   std::array<std::unique_ptr<mech::WorkspaceMap>, 2> maps_;
   std::array<std::vector<double>, 16> base_;
   std::map<std::string, std::unique_ptr<BottleneckTree>> trees_;
-  std::mutex queries_mutex_;
-  std::map<std::string, mech::AspectPath> queries_;
+  std::mutex components_mutex_;
+  std::map<std::string, std::shared_ptr<const mech::AspectComponents>> components_;
 };
 
 // Samples per metre along a scripted path when the claims are checked point by point (as the tests do).
@@ -494,7 +492,7 @@ std::vector<CaseCheck> CheckCases(const Scene& scene, const std::vector<const St
     for (std::size_t i = from; i < to; ++i) out[i] = Checker(cache, scene.Setup(cases[i]->mechanism), *cases[i]).Run();
   };
   // Many cases: the shared parts built first, then the cases on two threads (the cases' own searches are
-  // independent; only the memo of same-aspect answers is shared, under its lock).
+  // independent; only the cache of aspect components is shared, under its lock).
   if (cases.size() >= 64 && cache.Prepare(cases)) {
     const std::size_t half = cases.size() / 2;
     std::thread other(check, half, cases.size());

@@ -156,5 +156,48 @@ TEST(AspectPathTest, StatusNamesAreDistinct) {
   EXPECT_STREQ(ToString(PathStatus::kUnreachableTarget), "unreachable_target");
 }
 
+// AspectComponents answers what SameAspect answers (status and aspects) for random origins, targets and
+// obstacles, in every mode of both mechanisms; every kind of answer comes up, so the comparison covers each.
+template <class Mechanism>
+void ExpectComponentsAgreeWithSameAspect(const Mechanism& mech, int modes, unsigned seed, bool one_aspect_per_mode) {
+  const WorkspaceMap map = ComputeMap(mech, DefaultBox(mech), 120, 120);
+  std::mt19937 rng(seed);
+  const MapBox box = DefaultBox(mech);
+  std::uniform_real_distribution<double> ux(box.min_W.x(), box.max_W.x()), uy(box.min_W.y(), box.max_W.y());
+  std::uniform_real_distribution<double> ur(0.01, 0.12);
+  int seen[5] = {0, 0, 0, 0, 0};
+  for (int round = 0; round < 60; ++round) {
+    std::vector<CircleObstacle> obstacles;
+    for (int k = 0; k < round % 3; ++k) obstacles.push_back({{ux(rng), uy(rng)}, ur(rng)});
+    for (int mode = 0; mode < modes; ++mode) {
+      const AspectComponents components(map, mode, obstacles);
+      for (int q = 0; q < 4; ++q) {
+        const Eigen::Vector2d a(ux(rng), uy(rng));
+        // Half the targets near the origin (same aspect, near the obstacles' rims), half anywhere.
+        const Eigen::Vector2d b = q % 2 == 0 ? Eigen::Vector2d(ux(rng), uy(rng))
+                                             : Eigen::Vector2d(a + 0.05 * Eigen::Vector2d(ux(rng), uy(rng)));
+        const AspectPath want = SameAspect(mech, map, a, b, mode, obstacles);
+        const AspectPath got = components.Query(mech, a, b);
+        ASSERT_EQ(got.status, want.status) << "mode " << mode << " " << a.transpose() << " -> " << b.transpose();
+        EXPECT_EQ(got.origin_aspect, want.origin_aspect);
+        EXPECT_EQ(got.target_aspect, want.target_aspect);
+        ++seen[static_cast<int>(want.status)];
+      }
+    }
+  }
+  for (int k = 0; k < 5; ++k) {
+    if (one_aspect_per_mode && static_cast<PathStatus>(k) == PathStatus::kDifferentAspect) continue;
+    EXPECT_GT(seen[k], 0) << ToString(static_cast<PathStatus>(k));
+  }
+}
+
+// The serial arm without stops has one aspect per posture (the annulus): no answer "different aspect".
+TEST(AspectPathTest, ComponentsAnswerAsTheSerialArmsSearch) {
+  ExpectComponentsAgreeWithSameAspect(SerialArm{}, 2, 7, true);
+}
+TEST(AspectPathTest, ComponentsAnswerAsTheFiveBarsSearch) {
+  ExpectComponentsAgreeWithSameAspect(FiveBar{}, 4, 11, false);
+}
+
 }  // namespace
 }  // namespace kinhaptics::mechanisms

@@ -44,6 +44,30 @@ AspectPath SameAspect(const SerialArm& arm, const WorkspaceMap& map, const Eigen
 AspectPath SameAspect(const FiveBar& fb, const WorkspaceMap& map, const Eigen::Vector2d& origin_W,
                       const Eigen::Vector2d& target_W, int mode, std::span<const CircleObstacle> obstacles = {});
 
+/// SameAspect's status and aspects without its path, for many queries on one map, mode and set of obstacles:
+/// the free cells' components (SameAspect's A* moves: 8-connected, a diagonal step only between free
+/// orthogonal neighbours, a cell free when it is in the aspect and its centre clear of every obstacle by half
+/// a cell diagonal) are found once; a query is then two analytic points and a few neighbour lookups. Answers
+/// exactly what SameAspect answers (status, origin_aspect, target_aspect; points_W empty, length and
+/// min_index 0). Allocates when built; Query does not.
+class AspectComponents {
+ public:
+  AspectComponents(const WorkspaceMap& map, int mode, std::span<const CircleObstacle> obstacles);
+  AspectPath Query(const SerialArm& arm, const Eigen::Vector2d& origin_W, const Eigen::Vector2d& target_W) const;
+  AspectPath Query(const FiveBar& fb, const Eigen::Vector2d& origin_W, const Eigen::Vector2d& target_W) const;
+
+ private:
+  template <class IndexAt>
+  AspectPath Run(const IndexAt& index_at, const Eigen::Vector2d& origin_W, const Eigen::Vector2d& target_W) const;
+  bool InV(int c, int s, int t) const;
+  bool Step(int from, int to, int s, int t) const;
+
+  const WorkspaceMap& map_;
+  int mode_;
+  std::vector<CircleObstacle> obstacles_;
+  std::vector<int> component_;  ///< per cell: its component among the free cells of its aspect, -1 not free
+};
+
 /// Aspect index of mode at p_W computed analytically (serial index_j; five-bar index_a index_b), with the mode's
 /// assembly mode (serial +1); index 0 when unreachable in the mode or out of the limits.
 struct PointIndex {
