@@ -592,6 +592,14 @@ std::optional<std::string> ParseResults(const std::string& text, const std::stri
       out->notes.push_back(name + ":" + std::to_string(line) + ": " + unmeasured +
                            " not measured (not finite in the trial, written empty), the row kept");
     }
+    // The writer ends every row in the same write as the row: a whole last row without its line end is
+    // either an editor's doing or a crash that cut the last figure after one of its digits (0.123456 read as
+    // 0.12), which no check of the row can tell apart. Kept (an append completes it), and said.
+    if (!complete) {
+      out->notes.push_back(name + ":" + std::to_string(line) +
+                           ": the last row has no line end: kept, but its last figure may have been cut short "
+                           "(by a crash mid-write)");
+    }
     out->rows.push_back(std::move(r));
   }
   return std::nullopt;

@@ -486,15 +486,44 @@ TEST(ResultsTest, AppendAfterACompleteRowWithoutNewlineCompletesIt) {
     ResultsFile before;
     ASSERT_FALSE(ReadResults(file.str(), &before).has_value());
     EXPECT_EQ(before.rows.size(), 11u);
+    ASSERT_EQ(before.notes.size(), 1u);  // kept, and named as possibly cut (TornLastFigure)
+    EXPECT_NE(before.notes[0].find(":13: the last row has no line end: kept"), std::string::npos) << before.notes[0];
     ASSERT_FALSE(AppendResult(file.str(), Row("new", 20)).has_value());
     ResultsFile after;
     ASSERT_FALSE(ReadResults(file.str(), &after).has_value());
     EXPECT_EQ(after.rows.size(), 12u) << test::ReadFile(file.str());
     EXPECT_EQ(after.skipped, 0);
+    EXPECT_TRUE(after.notes.empty()) << after.notes.front();
     EXPECT_EQ(after.rows[10].participant, "p10");
     EXPECT_EQ(after.rows[11].participant, "new");
     EXPECT_TRUE(AllLinesEndIn(test::ReadFile(file.str()).substr(text.size()), crlf ? "\r\n" : "\n"));
   }
+}
+
+// A crash that cut the last row inside its last figure, after a digit (0.123456 -> 0.12, no line end), leaves
+// a row no check can tell from a whole one: it is kept, and the reader names it as possibly cut.
+TEST(ResultsTest, TornLastFigureIsKeptAndNamedAsPossiblyCut) {
+  TrialResult r = Row("torn", 2);
+  r.felt_scale = 0.123456;  // friction_scale, the last column
+  std::string row = FormatResultRow(r);
+  const std::size_t at = row.rfind("0.123456");
+  ASSERT_NE(at, std::string::npos) << row;
+  ASSERT_EQ(at + 8, row.size()) << "friction_scale is no longer the last column: " << row;
+  row.resize(at + 4);  // "0.12"
+  const std::string text = ResultsHeader() + "\n" + FormatResultRow(Row("whole", 1)) + "\n" + row;
+  ResultsFile rf;
+  ASSERT_FALSE(ParseResults(text, "torn.csv", &rf).has_value());
+  ASSERT_EQ(rf.rows.size(), 2u);
+  EXPECT_EQ(rf.rows[1].felt_scale, 0.12);
+  ASSERT_EQ(rf.notes.size(), 1u);
+  EXPECT_NE(rf.notes[0].find("torn.csv:4: the last row has no line end: kept, but its last figure may have been cut"),
+            std::string::npos)
+      << rf.notes[0];
+  // With its line end, the same row is an ordinary one.
+  ResultsFile whole;
+  ASSERT_FALSE(ParseResults(text + "\n", "torn.csv", &whole).has_value());
+  EXPECT_EQ(whole.rows.size(), 2u);
+  EXPECT_TRUE(whole.notes.empty());
 }
 
 // Whatever a trial measures, its row reads back: figures far beyond an ordinary trial (a stiff coupler's
