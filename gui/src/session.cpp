@@ -159,7 +159,9 @@ engine::SimulationParams Session::LoopParams(const Side& s) const {
 void Session::StartLoops() {
   for (auto& sp : sides_) {
     Side& s = *sp;
-    s.mouse = std::make_unique<haptics::MouseDevice>();
+    haptics::MouseParams mouse_params;
+    mouse_params.dt = s.params.dt;  // one read a tick: the mouse's clock is the loop's simulated time
+    s.mouse = std::make_unique<haptics::MouseDevice>(mouse_params);
     haptics::ServoLoopConfig cfg;
     cfg.sim = LoopParams(s);
     cfg.stylus_mapping = StylusMapping(s);

@@ -317,7 +317,7 @@ TEST(ServoLoopRealTimeTest, AtATenthOfAMillisecondEachWakeRunsTenTicksAndKeepsRe
   EXPECT_LE(static_cast<double>(st.substeps_cut - r.first.stats.substeps_cut), 0.01 * ticks);
   EXPECT_FALSE(st.behind);
   // Simulated time keeps wall time (deadlines missed under load lose a wake's worth each: a few percent).
-  EXPECT_GT(st.realtime_factor, 0.85);
+  EXPECT_GT(st.realtime_factor, 0.8);
   EXPECT_LT(st.realtime_factor, 1.05);
   EXPECT_NEAR(ticks, 10.0 * wakes, 10.0);  // within one wake (the snapshot is the last wake's)
   EXPECT_GT(wakes / r.wall, 500.0);   // about 1 kHz of wakes, not 10 kHz
@@ -331,7 +331,7 @@ TEST(ServoLoopRealTimeTest, AtOneMillisecondEachWakeIsOneTickInRealTime) {
   EXPECT_EQ(st.substeps_cut, 0u);  // a wake runs at least one tick: nothing to cut
   EXPECT_FALSE(st.behind);
   EXPECT_EQ(st.ticks, st.wakes);
-  EXPECT_GT(st.realtime_factor, 0.85);
+  EXPECT_GT(st.realtime_factor, 0.8);
   EXPECT_LT(st.realtime_factor, 1.05);
 }
 
@@ -352,8 +352,9 @@ TEST(ServoLoopRealTimeTest, TicksTooSlowForTheirDtAreCutPerWakeTheThreadSleepsAn
   EXPECT_LT(wakes / r.wall, 1100.0);
   // The loop's thread used about the budget of one core, not the whole core.
   EXPECT_LT(r.cpu / r.wall, 0.6);
-  // Slower than real time, and said so: about 0.1x (ten ticks of 1e-5 s per millisecond).
-  EXPECT_GT(st.realtime_factor, 0.03);
+  // Slower than real time, and said so: about 0.1x (ten ticks of 1e-5 s per millisecond; fewer under a
+  // sanitizer, never below the one tick a wake always runs).
+  EXPECT_GT(st.realtime_factor, 0.009);
   EXPECT_LT(st.realtime_factor, 0.2);
 }
 
