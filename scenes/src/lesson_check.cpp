@@ -211,6 +211,20 @@ class CheckCache {
     return components_.emplace(key, std::move(c)).first->second;
   }
 
+  // The answer of a path check by its key (Checker::PathProblem), computed by `sample` the first time.
+  template <class Sample>
+  std::string PathAnswer(const std::string& key, const Sample& sample) {
+    {
+      const std::lock_guard<std::mutex> lock(paths_mutex_);
+      if (auto it = paths_.find(key); it != paths_.end()) return it->second;
+    }
+    std::string answer = sample();
+    const std::lock_guard<std::mutex> lock(paths_mutex_);
+    if (paths_.size() >= kMaxPaths) paths_.clear();  // bounded memory
+    paths_.emplace(key, answer);
+    return answer;
+  }
+
   // Builds what the cases' checks read (maps, definers, trees), so that the checks can then run on several
   // threads: true when every tree the cases need is held at once (at most kMaxTrees of them).
   bool Prepare(const std::vector<const StudyCase*>& cases) {
@@ -251,6 +265,7 @@ class CheckCache {
 
  private:
   static constexpr std::size_t kMaxTrees = 16;
+  static constexpr std::size_t kMaxPaths = 1 << 14;
 
   // Mechanism, mode and obstacles, exactly (hex floats).
   static std::string Key(MechanismKind k, const engine::Mode& m, const std::vector<mech::CircleObstacle>& obstacles) {
@@ -284,6 +299,8 @@ class CheckCache {
   std::array<std::unique_ptr<mech::WorkspaceMap>, 2> maps_;
   std::array<std::vector<double>, 16> base_;
   std::map<std::string, std::unique_ptr<BottleneckTree>> trees_;
+  std::mutex paths_mutex_;
+  std::map<std::string, std::string> paths_;
   std::mutex components_mutex_;
   std::map<std::string, std::shared_ptr<const mech::AspectComponents>> components_;
 };
@@ -328,6 +345,30 @@ class Checker {
   // leaves the workspace, enters an obstacle, leaves `aspect` (>= 0) or, with f1 > 0, has a definer at or
   // below f1; empty when there is none.
   std::string PathProblem(const engine::Mode& m, int aspect, double f1) const {
+    // Cases that repeat a path (a lesson's copies of one case) ask once: the answer depends only on the key.
+    std::string key = std::to_string(mech::Index(kind_)) + ":" + std::to_string(mech::ModeIndex(kind_, m)) + ":" +
+                      std::to_string(m.assembly) + ":" + std::to_string(aspect);
+    char buf[96];
+    std::snprintf(buf, sizeof(buf), ":%a", f1);
+    key += buf;
+    const auto add = [&](const Eigen::Vector2d& p) {
+      std::snprintf(buf, sizeof(buf), ";%a,%a", p.x(), p.y());
+      key += buf;
+    };
+    add(case_.p_WOrigin);
+    for (const auto& w : case_.waypoints) add(w);
+    add(case_.p_WTarget);
+    key += "|";
+    for (const auto& o : case_.obstacles) {
+      add(o.p_WC);
+      std::snprintf(buf, sizeof(buf), ",%a", o.radius);
+      key += buf;
+    }
+    return cache_.PathAnswer(key, [&] { return SamplePath(m, aspect, f1); });
+  }
+
+  // PathProblem's samples, taken once per key.
+  std::string SamplePath(const engine::Mode& m, int aspect, double f1) const {
     std::vector<Eigen::Vector2d> pts{case_.p_WOrigin};
     pts.insert(pts.end(), case_.waypoints.begin(), case_.waypoints.end());
     pts.push_back(case_.p_WTarget);
