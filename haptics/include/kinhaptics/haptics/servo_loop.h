@@ -5,9 +5,10 @@
 /// the force to the device (+ virtual plane, within what the allowance leaves) -> safety (non-finite, zero
 /// when not held) -> force-feedback switch -> write force, like CHAI3D's renderHaptics(). The scene's
 /// friction law is fitted into the active device's envelope (FitFrictionLaw; Snapshot::friction_fit).
-/// A tick steps the simulation by dt (simulation.dt, 1e-5 s to the scene's maximum). The threaded loop runs in
-/// real time: it wakes at most at 1 kHz (once per dt when dt >= 1 ms) and each wake runs the SubstepsPerWake(dt)
-/// ticks of one wake period, each reading the device and writing its force. A wake's ticks stop when they have
+/// A tick steps the simulation by dt (simulation.dt, 1e-5 to 0.01 s). The threaded loop runs in real time: it
+/// wakes at most at 1 kHz (once per dt when dt >= 1 ms) and each wake runs the SubstepsPerWake(dt) ticks of one
+/// wake period, each reading the device and writing its force, then publishes one snapshot (and one tick-trace
+/// sample). A wake's ticks stop when they have
 /// used ServoLoopConfig::wake_budget of the wake period, so that the thread always sleeps (the rest of the
 /// machine, e.g. the GUI's thread, keeps its share); the ticks cut are counted and the loop says it is behind
 /// real time (LoopStats::behind, realtime_factor).
