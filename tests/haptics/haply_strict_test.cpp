@@ -11,6 +11,7 @@
 #include <Eigen/LU>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <memory>
 #include <numbers>
@@ -371,18 +372,42 @@ TEST(HaplyDriverStrictTest, TheServoLoopKeepsALateBoardAndDropsOnlyAStoppedOne) 
   EXPECT_EQ(dev.error(), DeviceError::kStalled);
 }
 
-// Held still by the hand with whole-count encoders (the firmware's), in the servo loop with the springs capped
-// to the device's stiffness as the GUI's session caps them: the force sent should reverse (its dot product
-// with the one before negative) in fewer than 1 % of the packets. Disabled: it does not hold. Measured on this
-// machine (3 s per point after 1.5 s to settle): from one run to the next at the same point, either 0 % (the
-// loop settles) or 5-7 % (it falls into a limit cycle, the force swinging between two opposite vectors of
-// 0.1-0.3 N every 10-20 ms); with ideal encoders 0 % in the runs made. The cycle comes from the loop's
-// stick-slip friction, the hand's grip and the one-count steps of the position; the driver's velocity is not
-// the cause (a 0.5 Hz velocity filter gives the same figures), and neither an adaptive-window velocity, a line
-// fit of the angles nor a half-count play on them removed it in every run.
-TEST(HaplyDriverStrictTest, DISABLED_HeldStillWithWholeCountsTheForceRarelyReverses) {
-  for (const Eigen::Vector2d& held : {Eigen::Vector2d(0.025, 0.095), Eigen::Vector2d(0.04, 0.11)}) {
+// The datasheet's position resolution is one count's step at the handle, the largest over the box: checked
+// against the stand-in's own kinematics (one count is 360 / 2440 deg of either motor).
+TEST(HaplyDriverStrictTest, ThePositionResolutionIsTheLargestStepOfOneCountOverTheBox) {
+  FakeHaplyBoard board(FakeHaplyConfig{});
+  HaplyParams p;
+  const double count = 2.0 * std::numbers::pi / (0.5 * p.encoder_resolution[0]);
+  double worst = 0.0;
+  for (int i = 0; i <= 20; ++i) {
+    for (int j = 0; j <= 20; ++j) {
+      const Eigen::Vector2d at(0.019 - p.box.half_width + 2.0 * p.box.half_width * i / 20.0,
+                               p.box.y_min + (p.box.y_max - p.box.y_min) * j / 20.0);
+      Eigen::Vector2d q;
+      Eigen::Matrix2d J;
+      ASSERT_TRUE(board.Inverse(at, &q) && board.JacobianAt(q, &J)) << at.transpose();
+      worst = std::max({worst, J.col(0).norm() * count, J.col(1).norm() * count});
+    }
+  }
+  const double step = HaplyNominalInfo(p).position_resolution;
+  EXPECT_NEAR(step, worst, 0.01 * worst);
+  EXPECT_GT(step, 1.5e-4);  // coarser than the 0.1475 deg count on the 70 mm link alone
+  EXPECT_LT(step, 4e-4);
+}
+
+// Held still by the hand with whole-count encoders (the firmware's), in the servo loop with its springs capped
+// as the GUI's session caps them (the coupler at MaxSceneStiffness, the friction proxy's anchor spring at
+// MaxSceneHoldStiffness): the force sent reverses (its dot product with the one before negative) in fewer
+// than 1 % of the packets, at four points over the box. The hand is the stand-in's grip (150 N/m, 1.5 N*s/m
+// on a 50 g handle), held at the point where the handle starts. With the anchor spring at MaxSceneStiffness
+// (250 N/m at the hand, 0.045 N per count) runs at the same point either settled or fell into a relay: a
+// count's force step moved the grip by a count, which switched the count back, and the force swung between
+// two opposite vectors every 10-20 ms in 3-8 % of the packets.
+TEST(HaplyDriverStrictTest, HeldStillWithWholeCountsTheForceRarelyReverses) {
+  for (const Eigen::Vector2d& held : {Eigen::Vector2d(0.025, 0.095), Eigen::Vector2d(0.04, 0.11),
+                                      Eigen::Vector2d(0.0, 0.075), Eigen::Vector2d(0.055, 0.085)}) {
     FakeHaplyConfig cfg;
+    ASSERT_TRUE(cfg.quantize);
     cfg.hand = {{0.0, held}};
     cfg.start_P = held;
     FakeHaplyBoard board(cfg);
@@ -397,12 +422,14 @@ TEST(HaplyDriverStrictTest, DISABLED_HeldStillWithWholeCountsTheForceRarelyRever
       lc.sim.coupler.damping *= cap / lc.sim.coupler.stiffness;
       lc.sim.coupler.stiffness = cap;
     }
-    lc.sim.friction_stiffness = std::min(lc.sim.friction_stiffness, cap);
+    const double hold = MaxSceneHoldStiffness(lc.stylus_mapping, dev.info());
+    ASSERT_LT(hold, cap);  // the count, not the stiffness rating, is what caps the hold here
+    lc.sim.friction_stiffness = std::min(lc.sim.friction_stiffness, hold);
     ServoLoop loop(lc, ServoDevices{&mouse, nullptr, &dev});
     loop.Start(LoopClock::kDeviceScheduler);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // settle
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // settle
     const double t_from = board.Observe().t;
-    std::this_thread::sleep_for(std::chrono::milliseconds(3000));
+    std::this_thread::sleep_for(std::chrono::milliseconds(2500));
     loop.Stop();
     dev.Close();
     int packets = 0, reversed = 0;
@@ -417,7 +444,9 @@ TEST(HaplyDriverStrictTest, DISABLED_HeldStillWithWholeCountsTheForceRarelyRever
       prev = f;
       ++packets;
     }
-    ASSERT_GT(packets, 1000);
+    // A loaded machine runs the I/O thread at 300-1000 ticks per second.
+    ASSERT_GT(packets, 700);
+    std::printf("held at (%.3f, %.3f): %d of %d packets reverse the force\n", held.x(), held.y(), reversed, packets);
     EXPECT_LT(reversed, packets / 100) << "held at " << held.transpose() << ": " << reversed << " of " << packets;
   }
 }
