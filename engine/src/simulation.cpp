@@ -523,7 +523,7 @@ Simulation::Simulation(const SimulationParams& params, const Mode& start_mode) {
 }
 
 Simulation::Simulation(const SimulationParams& params, const Mode& start_mode, const Eigen::Vector2d& p_WStart) {
-  if (auto e = Validate(params)) throw std::invalid_argument(*e);
+  if (auto e = Validate(params)) throw std::invalid_argument(mechanisms::ToString(*e));
   impl_ = std::make_unique<Impl>(params);
   impl_->mode = start_mode;
   impl_->Build();

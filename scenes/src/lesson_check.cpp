@@ -186,30 +186,43 @@ class CheckCache {
     return mech::ComputeDefiners(sp.linkage, *q).Get(sp.rendering);
   }
 
-  // The same-aspect query (an A* search on the map, a few ms): asked once per distinct question of a scene
-  // (its cases often share origins, targets and obstacles), the answer's status and aspects kept.
+  // The same-aspect query: SameAspect's status and aspects, from the components of the free cells of the
+  // mode and obstacles (mech::AspectComponents, built once per mode and set of obstacles of a scene).
   mech::AspectPath Query(MechanismKind k, const Eigen::Vector2d& a, const Eigen::Vector2d& b, const engine::Mode& m,
                          const std::vector<mech::CircleObstacle>& obstacles) {
-    std::string key = Key(k, m, obstacles);
-    char buf[128];
-    std::snprintf(buf, sizeof(buf), "|%a,%a>%a,%a", a.x(), a.y(), b.x(), b.y());
-    key += buf;
-    {
-      const std::lock_guard<std::mutex> lock(queries_mutex_);
-      if (auto it = queries_.find(key); it != queries_.end()) return it->second;
-    }
+    const std::shared_ptr<const mech::AspectComponents> components = Components(k, m, obstacles);
+    mech::AspectPath path =
+        std::visit([&](const auto& l) { return components->Query(l, a, b); }, scene_.Setup(k).params.linkage);
     const mech::WorkspaceMap& map = Map(k);
-    const int mode = mech::ModeIndex(k, m);
-    mech::AspectPath path = std::visit([&](const auto& l) { return mech::SameAspect(l, map, a, b, mode, obstacles); },
-                                       scene_.Setup(k).params.linkage);
     if (path.status == mech::PathStatus::kFound && k == MechanismKind::kFiveBar &&
         map.aspects[static_cast<std::size_t>(path.origin_aspect)].assembly_mode != m.assembly) {
       path.status = mech::PathStatus::kDifferentAspect;
     }
-    path.points_W.clear();  // the checks use the status and the aspects only
-    const std::lock_guard<std::mutex> lock(queries_mutex_);
-    if (queries_.size() >= kMaxQueries) queries_.clear();
-    return queries_.emplace(std::move(key), std::move(path)).first->second;
+    return path;
+  }
+
+  std::shared_ptr<const mech::AspectComponents> Components(MechanismKind k, const engine::Mode& m,
+                                                           const std::vector<mech::CircleObstacle>& obstacles) {
+    const std::string key = Key(k, m, obstacles);
+    const std::lock_guard<std::mutex> lock(components_mutex_);
+    if (auto it = components_.find(key); it != components_.end()) return it->second;
+    if (components_.size() >= kMaxTrees) components_.clear();  // bounded memory, as the trees
+    auto c = std::make_shared<const mech::AspectComponents>(Map(k), mech::ModeIndex(k, m), obstacles);
+    return components_.emplace(key, std::move(c)).first->second;
+  }
+
+  // The answer of a path check by its key (Checker::PathProblem), computed by `sample` the first time.
+  template <class Sample>
+  std::string PathAnswer(const std::string& key, const Sample& sample) {
+    {
+      const std::lock_guard<std::mutex> lock(paths_mutex_);
+      if (auto it = paths_.find(key); it != paths_.end()) return it->second;
+    }
+    std::string answer = sample();
+    const std::lock_guard<std::mutex> lock(paths_mutex_);
+    if (paths_.size() >= kMaxPaths) paths_.clear();  // bounded memory
+    paths_.emplace(key, answer);
+    return answer;
   }
 
   // Builds what the cases' checks read (maps, definers, trees), so that the checks can then run on several
@@ -252,7 +265,7 @@ class CheckCache {
 
  private:
   static constexpr std::size_t kMaxTrees = 16;
-  static constexpr std::size_t kMaxQueries = 1 << 16;
+  static constexpr std::size_t kMaxPaths = 1 << 14;
 
   // Mechanism, mode and obstacles, exactly (hex floats).
   static std::string Key(MechanismKind k, const engine::Mode& m, const std::vector<mech::CircleObstacle>& obstacles) {
@@ -286,8 +299,10 @@ class CheckCache {
   std::array<std::unique_ptr<mech::WorkspaceMap>, 2> maps_;
   std::array<std::vector<double>, 16> base_;
   std::map<std::string, std::unique_ptr<BottleneckTree>> trees_;
-  std::mutex queries_mutex_;
-  std::map<std::string, mech::AspectPath> queries_;
+  std::mutex paths_mutex_;
+  std::map<std::string, std::string> paths_;
+  std::mutex components_mutex_;
+  std::map<std::string, std::shared_ptr<const mech::AspectComponents>> components_;
 };
 
 // Samples per metre along a scripted path when the claims are checked point by point (as the tests do).
@@ -330,6 +345,30 @@ class Checker {
   // leaves the workspace, enters an obstacle, leaves `aspect` (>= 0) or, with f1 > 0, has a definer at or
   // below f1; empty when there is none.
   std::string PathProblem(const engine::Mode& m, int aspect, double f1) const {
+    // Cases that repeat a path (a lesson's copies of one case) ask once: the answer depends only on the key.
+    std::string key = std::to_string(mech::Index(kind_)) + ":" + std::to_string(mech::ModeIndex(kind_, m)) + ":" +
+                      std::to_string(m.assembly) + ":" + std::to_string(aspect);
+    char buf[96];
+    std::snprintf(buf, sizeof(buf), ":%a", f1);
+    key += buf;
+    const auto add = [&](const Eigen::Vector2d& p) {
+      std::snprintf(buf, sizeof(buf), ";%a,%a", p.x(), p.y());
+      key += buf;
+    };
+    add(case_.p_WOrigin);
+    for (const auto& w : case_.waypoints) add(w);
+    add(case_.p_WTarget);
+    key += "|";
+    for (const auto& o : case_.obstacles) {
+      add(o.p_WC);
+      std::snprintf(buf, sizeof(buf), ",%a", o.radius);
+      key += buf;
+    }
+    return cache_.PathAnswer(key, [&] { return SamplePath(m, aspect, f1); });
+  }
+
+  // PathProblem's samples, taken once per key.
+  std::string SamplePath(const engine::Mode& m, int aspect, double f1) const {
     std::vector<Eigen::Vector2d> pts{case_.p_WOrigin};
     pts.insert(pts.end(), case_.waypoints.begin(), case_.waypoints.end());
     pts.push_back(case_.p_WTarget);
@@ -494,7 +533,7 @@ std::vector<CaseCheck> CheckCases(const Scene& scene, const std::vector<const St
     for (std::size_t i = from; i < to; ++i) out[i] = Checker(cache, scene.Setup(cases[i]->mechanism), *cases[i]).Run();
   };
   // Many cases: the shared parts built first, then the cases on two threads (the cases' own searches are
-  // independent; only the memo of same-aspect answers is shared, under its lock).
+  // independent; only the cache of aspect components is shared, under its lock).
   if (cases.size() >= 64 && cache.Prepare(cases)) {
     const std::size_t half = cases.size() / 2;
     std::thread other(check, half, cases.size());
