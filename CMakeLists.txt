@@ -1,7 +1,8 @@
 cmake_minimum_required(VERSION 3.25)
 project(kinhaptics VERSION 0.1.0 LANGUAGES C CXX)
 
-# Options, one prefix. Layers: mechanisms <- engine <- haptics <- scenes <- cli <- gui.
+# Options, one prefix. Layers (folders, each a library):
+# text <- mechanisms <- engine <- haptics <- evaluation <- scenes <- figures <- cli <- gui.
 option(KINHAPTICS_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(KINHAPTICS_BUILD_GUI "Build the GLFW + OpenGL + Dear ImGui application" ON)
 option(KINHAPTICS_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)

@@ -1,7 +1,7 @@
-# cli/: the `kinhaptics` command line (CLI11): one file per verb, the figures only the verbs draw (the map's
-# and the comparison's), and kinhaptics-headless, the command line without the GUI.
+# cli/: the `kinhaptics` command line (CLI11): one file per verb, and kinhaptics-headless, the command line
+# without the GUI.
 # kinhaptics_cli: the verbs (RunCli) and GuiOptions, the GUI's entry point's options; gui/ links it for main.
-# Layers: mechanisms <- engine <- haptics <- scenes <- cli <- gui.
+# Layers: text <- mechanisms <- engine <- haptics <- evaluation <- scenes <- figures <- cli <- gui.
 add_library(kinhaptics_cli STATIC
   src/cli.cpp
   src/cli_numbers.cpp

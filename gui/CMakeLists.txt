@@ -42,4 +42,4 @@ add_executable(kinhaptics
 # The GLFW and OpenGL3 backends' headers sit in imgui/backends (Debian's layout).
 target_include_directories(kinhaptics SYSTEM PRIVATE /usr/include/imgui/backends)
 target_link_libraries(kinhaptics PRIVATE kinhaptics::gui_core kinhaptics::cli kinhaptics::options
-  PkgConfig::GLFW OpenGL::GL PkgConfig::STB ${CMAKE_DL_LIBS})
+  PkgConfig::GLFW OpenGL::GL ${CMAKE_DL_LIBS})

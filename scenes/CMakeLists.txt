@@ -1,5 +1,6 @@
-# scenes/: study-case files, the headless runner, results, reports and figures.
-# kinhaptics_scenes: the library (no GUI). The command line's verbs and kinhaptics-headless live in cli/.
+# scenes/: study-case files, the parameter table, the headless runner, compare and check.
+# kinhaptics_scenes: the library (no GUI). The results and the report live in evaluation/, the figures in
+# figures/, the command line's verbs and kinhaptics-headless in cli/.
 
 # scenes/default.toml is compiled in (DefaultScene()); reconfigure when it changes.
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/default.toml KINHAPTICS_DEFAULT_SCENE_TEXT)

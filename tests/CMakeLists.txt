@@ -20,6 +20,7 @@ endif()
 add_test(NAME docs_self_contained
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/self_contained.cmake)
 
-# The layers' include directions (mechanisms <- engine <- haptics <- scenes <- cli <- gui): none points up.
+# The folders' include directions (text <- mechanisms <- engine <- haptics <- evaluation <- scenes <- figures
+# <- cli <- gui): none points up, none names a folder outside the list.
 add_test(NAME layers_include_down
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/layers.cmake)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates every figure in docs/images/ from the commands documented in README.md (paper Figs. 2, 3, 5,
 # 6, 7, 11, 12, 13 and the report's plot), with the headless binary. Builds it first when it is missing.
-# tests/scenes/docs_images_test.cpp runs it and compares the PNGs with the committed ones.
+# tests/figures/docs_images_test.cpp runs it and compares the PNGs with the committed ones.
 # Usage: tools/make-figures.sh [OUTDIR] [EXT]   (defaults: docs/images png; EXT png, svg or pdf)
 # LIST=1: print each command's arguments (one line each, shell-quoted) instead of running it
 # (tools/bench-figures.sh times them).

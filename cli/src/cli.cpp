@@ -16,6 +16,10 @@
 #include "kinhaptics/scenes/scene.h"
 
 namespace kinhaptics::cli {
+using scenes::LoadScene;
+using scenes::ParseError;
+using scenes::Scene;
+using scenes::SceneResult;
 
 std::optional<Scene> LoadSceneOrSay(const std::string& path) {
   SceneResult loaded = LoadScene(path);

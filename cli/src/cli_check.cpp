@@ -10,6 +10,10 @@
 #include "kinhaptics/scenes/scene.h"
 
 namespace kinhaptics::cli {
+using scenes::CaseCheck;
+using scenes::CheckCases;
+using scenes::Scene;
+using scenes::StudyCase;
 namespace {
 
 struct CheckArgs {

@@ -15,6 +15,13 @@
 #include "kinhaptics/scenes/scene.h"
 
 namespace kinhaptics::cli {
+using scenes::CompareCase;
+using scenes::CompareJson;
+using scenes::CompareResult;
+using scenes::PrintCompare;
+using scenes::RunOptions;
+using scenes::Scene;
+using scenes::StudyCase;
 using figures::FigureFormatOf;
 using figures::WriteCompareFigure;
 namespace {

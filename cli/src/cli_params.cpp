@@ -10,6 +10,13 @@
 
 namespace kinhaptics::cli {
 using text::ParseNumberText;
+using scenes::FindParam;
+using scenes::LimitOf;
+using scenes::NumberOf;
+using scenes::ParamRow;
+using scenes::ParamType;
+using scenes::RunOptions;
+using scenes::SetChoice;
 namespace {
 
 const ParamRow& Row(std::string_view key) {

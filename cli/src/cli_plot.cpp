@@ -25,7 +25,14 @@
 #include "kinhaptics/figures/trajectory_plot.h"
 
 namespace kinhaptics::cli {
+using text::ReadInputFile;
+using text::kMaxResultsFileBytes;
 using evaluation::SceneLabel;
+using scenes::RunCase;
+using scenes::RunOptions;
+using scenes::RunSummary;
+using scenes::Scene;
+using scenes::StudyCase;
 using figures::Align;
 using figures::AspectTint;
 using figures::Color;
@@ -52,8 +59,6 @@ using figures::kMouseColor;
 using figures::kPaper;
 using figures::kParallelSingularColor;
 using figures::kStylusColor;
-using text::ReadInputFile;
-using text::kMaxResultsFileBytes;
 namespace {
 
 namespace mech = kinhaptics::mechanisms;

@@ -20,6 +20,14 @@
 namespace kinhaptics::cli {
 using evaluation::AppendResult;
 using evaluation::CheckResultsFile;
+using scenes::RunCase;
+using scenes::RunOptions;
+using scenes::RunSummary;
+using scenes::Scene;
+using scenes::SummaryJson;
+using scenes::ToTrialResult;
+using scenes::kMaxRunTimeout;
+using scenes::kMaxTraceBytes;
 static_assert(kMaxFlagSeconds == kMaxRunTimeout, "the time-out flags take what the runner does");
 namespace {
 

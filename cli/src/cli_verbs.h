@@ -14,9 +14,6 @@ struct Scene;  // kinhaptics/scenes/scene.h: not included here, the fuzz targets
 
 namespace kinhaptics::cli {
 
-// cli/ speaks scenes/'s vocabulary (scenes, figures, results, palettes) unqualified, as it did inside scenes/.
-using namespace kinhaptics::scenes;  // NOLINT(google-build-using-namespace)
-
 using VerbRun = std::function<int()>;
 
 void AddKinematicsVerb(CLI::App& app, VerbRun& run);  // cli_kinematics.cpp
@@ -29,7 +26,7 @@ void AddCheckVerb(CLI::App& app, VerbRun& run);       // cli_check.cpp
 void AddGuiVerb(CLI::App& app, VerbRun& run, GuiEntry gui);  // cli.cpp
 
 /// The scene at path, or its error's one line on stderr and nullopt (the verb then exits kExitBadInput).
-std::optional<Scene> LoadSceneOrSay(const std::string& path);  // cli.cpp
+std::optional<scenes::Scene> LoadSceneOrSay(const std::string& path);  // cli.cpp
 
 /// Splits "a,b,c" into exactly n finite doubles; throws CLI::ValidationError naming the flag otherwise.
 std::vector<double> ParseDoubleList(const std::string& text, std::size_t n, const std::string& flag);

@@ -1,6 +1,6 @@
 #pragma once
-// Private to gui/src: the App's evaluation, shared by app.cpp, panels.cpp and compare_view.cpp (the
-// per-mechanism state is the session's Side: session.h).
+// Private to gui/src: the App's evaluation, shared by the App's sources (app.cpp, its panels, views and
+// status JSON; the per-mechanism state is the session's Side: session.h).
 
 #include <memory>
 #include <optional>

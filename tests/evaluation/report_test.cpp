@@ -1,4 +1,4 @@
-// Tests scenes/src/report.cpp and report_stats.cpp: the groups' numbers (median, quartiles, ...), the
+// Tests evaluation/src/report.cpp and report_stats.cpp: the groups' numbers (median, quartiles, ...), the
 // comparisons and the rank tests, exact and approximate, against values worked out by hand; the text, CSV and
 // JSON forms.
 #include "kinhaptics/evaluation/report.h"

@@ -1,4 +1,4 @@
-// Tests scenes/src/results.cpp: the results CSV (append with header, quoting, exact numbers, cut files).
+// Tests evaluation/src/results.cpp: the results CSV (append with header, quoting, exact numbers, cut files).
 #include "kinhaptics/evaluation/results.h"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Tests scenes/src/figure.cpp: the format follows the extension, each format is valid (PNG decodes, SVG is
+// Tests figures/src/figure.cpp: the format follows the extension, each format is valid (PNG decodes, SVG is
 // well-formed XML, PDF renders with pdftoppm), text is anti-aliased, ticks stay finite on any range, and
 // write errors are reported.
 #include "kinhaptics/figures/figure.h"

@@ -1,4 +1,4 @@
-// Tests the workspace-map figures of cli/src/map_image.h (cell colours per layer, panels, curves in the
+// Tests the workspace-map figures of figures/map_image.h (cell colours per layer, panels, curves in the
 // GUI's colours) and the `kinhaptics map` verb end to end: exit codes, a valid PNG / SVG / PDF of each layer,
 // and the index colours and curve colours in the pixels.
 #include "kinhaptics/figures/map_image.h"

@@ -1,4 +1,4 @@
-// Tests scenes/src/report_plot.cpp: one facet per group with the conditions in the devices' colours, every
+// Tests figures/src/report_plot.cpp: one facet per group with the conditions in the devices' colours, every
 // format valid, pages so that 3,000 cases stay under 4,000 px wide, a tiny time that finishes at once.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Tests cli/src/trajectory_plot.h (the paper's Figs. 12 and 13) and `kinhaptics plot trajectory` end to end:
+// Tests figures/trajectory_plot.h (the paper's Figs. 12 and 13) and `kinhaptics plot trajectory` end to end:
 // in the default scene's mode_change cases no point of E's path lies on a pixel drawn as unreachable for the
 // mode E is in there (while the start mode's map would put the serial path on grey); the mode change and the
 // crossings found; a trace read back gives the run's panels; every format valid; bad input exit 2.

@@ -1,4 +1,4 @@
-// Tests the legend table shared by the GUI and the `map` pictures (scenes/include/kinhaptics/figures/legend.h)
+// Tests the legend table shared by the GUI and the `map` pictures (figures/include/kinhaptics/figures/legend.h)
 // and that the GUI draws with it: the cue ramp, and one entry for each layer toggle.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Tests scenes/src/input_file.cpp: only regular files are read, never blocking, within a cap; BOM and CRLF.
+// Tests text/src/input_file.cpp: only regular files are read, never blocking, within a cap; BOM and CRLF.
 #include "kinhaptics/text/input_file.h"
 
 #include <gtest/gtest.h>

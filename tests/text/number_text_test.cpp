@@ -1,4 +1,4 @@
-// Tests scenes/src/number_text.cpp: a typed number is one finite double, or the reason quotes it as given.
+// Tests text/src/number_text.cpp: a typed number is one finite double, or the reason quotes it as given.
 #include "kinhaptics/text/number_text.h"
 
 #include <gtest/gtest.h>

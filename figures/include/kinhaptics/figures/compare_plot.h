@@ -1,5 +1,5 @@
 #pragma once
-// Private to cli/: `compare --plot`: both end-effector paths over the case's workspace map, and the
+// The figure of `kinhaptics compare --plot`: both end-effector paths over the case's workspace map, and the
 // proxy-to-E lag and the force sent against time, kinematic and dynamic, drawn with figure.h (PNG, SVG or
 // PDF by the path's extension).
 #include <optional>

@@ -1,5 +1,5 @@
 #pragma once
-// Private to cli/: the workspace-map figures (mechanisms/workspace_map.h) of the paper's Figs. 2, 3, 5 and
+// The workspace-map figures of `kinhaptics map` (mechanisms/workspace_map.h), the paper's Figs. 2, 3, 5 and
 // 7: the cells coloured by an index, a mode or an aspect, the singular curves and joint limits drawn as
 // vectors over them, axes in metres, a legend in the GUI's colours (palette.h) and a title, written as PNG,
 // SVG or PDF by the output's extension (figure.h).

@@ -1,6 +1,6 @@
 #pragma once
-// Private to cli/: E's path drawn over the map of the mode E is in at each point (the paper's Figs. 12 and
-// 13): one panel per mode the path visits, in the order first visited, each the index layer of that mode
+// The figure of `kinhaptics plot trajectory`: E's path drawn over the map of the mode E is in at each point
+// (the paper's Figs. 12 and 13): one panel per mode the path visits, in the order first visited, each the index layer of that mode
 // (its unreachable region grey), its singular curves and joint limits, and only the stretches of the paths
 // that lie in that mode; mode changes, singularity crossings, where a path was held, the origin, the target
 // and the case's obstacles marked. `plot trajectory` draws one case's paths, `compare --plot` its two
