@@ -9,7 +9,7 @@
 #include <Eigen/Core>
 #include <optional>
 
-#include "kinhaptics/engine/simulation.h"
+#include "kinhaptics/engine/simulation_params.h"
 
 namespace kinhaptics::engine::internal {
 

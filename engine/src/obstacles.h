@@ -1,12 +1,12 @@
 #pragma once
-/// Private to engine/: the geometry of the circular obstacles (ObstacleSet in simulation.h) against E and the
-/// links, shared by the kinematic clamp, the step's contact report and the Bullet model. Pure arithmetic: no
+/// Private to engine/: the geometry of the circular obstacles (ObstacleSet in simulation_params.h) against E and
+/// the links, shared by the kinematic clamp, the step's contact report and the Bullet model. Pure arithmetic: no
 /// allocation, no throw.
 
 #include <Eigen/Core>
 #include <array>
 
-#include "kinhaptics/engine/simulation.h"
+#include "kinhaptics/engine/simulation_params.h"
 
 namespace kinhaptics::engine::internal {
 
