@@ -153,7 +153,7 @@ class App {
   std::vector<Banner> banners_;  ///< the error banners as drawn this frame
   std::array<Rgba, 2> link_colour_{};  ///< each mechanism's link colour as drawn this frame
   // The legend of each mechanism in the view (legend_overlay.cpp): only the layers shown, from
-  // scenes/legend.h, with the active definer's name and its 0..1 scale.
+  // figures/legend.h, with the active definer's name and its 0..1 scale.
   std::vector<const figures::LegendEntry*> LegendShown(int m) const;
   void DrawLegends();
   // The panel window (panels.cpp): the tab bar, the tour, and the panels of panels.h over the session.

@@ -1,5 +1,5 @@
 // The legend boxes in the 3-D view: one per mechanism, listing only the layers shown, in the colours and
-// line styles of scenes/legend.h (which the `map` pictures read too).
+// line styles of figures/legend.h (which the `map` pictures read too).
 #include <imgui.h>
 
 #include <algorithm>
@@ -28,7 +28,7 @@ const char* DefinerFormula(bool serial, mechanisms::RenderingMode r) {
 // Background of the legend boxes (the screenshot checker counts it).
 constexpr figures::LegendRgb kBoxColour{24, 26, 31};
 
-// What the view draws besides the map layers (not in the `map` pictures, so not in scenes/legend.h): the
+// What the view draws besides the map layers (not in the `map` pictures, so not in figures/legend.h): the
 // case's obstacles and their lit rim, the coupler spring, the compare ghost, the serial arm's other posture
 // and the other working modes' singular curves. Their colours are the ones app.cpp and compare_view.cpp draw.
 constexpr std::array<figures::LegendEntry, 6> kViewEntries{{

@@ -148,7 +148,7 @@ void MapLayers::AddCurves(Mesh& overlay, const MapLayerToggles& toggles, int mod
       overlay.AddRibbon(pts, 0.75 * width / 2, z - 0.00005, FromLegend(g), {}, 3 * width);
       continue;
     }
-    // Colours and dashes from the legend (scenes/legend.h), in units of the nominal 2 px `width`.
+    // Colours and dashes from the legend (figures/legend.h), in units of the nominal 2 px `width`.
     const figures::LegendEntry* e = nullptr;
     switch (c.kind) {
       case mech::CurveKind::kParallelSingularity:

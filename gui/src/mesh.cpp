@@ -28,7 +28,7 @@ std::uint32_t Pack(const Rgba& c) {
 }
 
 Rgba DefinerColour(double definer, float alpha) {
-  // The legend's ramp (scenes/legend.h), shared with the `map` pictures: d = 0 red, 0.5 yellow, 1 green.
+  // The legend's ramp (figures/legend.h), shared with the `map` pictures: d = 0 red, 0.5 yellow, 1 green.
   return FromLegend(figures::LegendRampColour(definer), alpha);
 }
 

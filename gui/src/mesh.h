@@ -24,7 +24,7 @@ std::uint32_t Pack(const Rgba& c);
 Rgba Shaded(const Rgba& c, const Eigen::Vector3d& normal);
 /// Green (definer 1, safe) to red (definer 0, dangerous) through yellow: the cue colour of CONVENTIONS.md.
 Rgba DefinerColour(double definer, float alpha = 1);
-/// A legend colour (scenes/legend.h, 8-bit) as an Rgba.
+/// A legend colour (figures/legend.h, 8-bit) as an Rgba.
 Rgba FromLegend(const figures::LegendRgb& c, float alpha = 1);
 
 struct Vertex {
