@@ -13,6 +13,13 @@
 namespace kinhaptics::cli {
 using text::ParseNumberText;
 using text::SplitList;
+using scenes::FindParam;
+using scenes::LimitOf;
+using scenes::NumberOf;
+using scenes::ParamRow;
+using scenes::ParamType;
+using scenes::RunOptions;
+using scenes::SetChoice;
 namespace {
 
 const ParamRow& Row(std::string_view key) {
