@@ -9,6 +9,7 @@ find_package(OpenGL REQUIRED COMPONENTS OpenGL)
 
 add_library(kinhaptics_gui_core STATIC
   src/app.cpp
+  src/app_input.cpp
   src/session.cpp
   src/status_json.cpp
   src/haply_gui.cpp
@@ -21,6 +22,7 @@ add_library(kinhaptics_gui_core STATIC
   src/mesh.cpp
   src/mode_check.cpp
   src/panels.cpp
+  src/linkage_panels.cpp
   src/param_widgets.cpp
   src/plot.cpp
   src/script.cpp

@@ -120,12 +120,13 @@ void AddFlags(CLI::App* cmd, mech::MechanismKind kind, const std::shared_ptr<Kin
   auto* dk = cmd->add_option("--dk", args->dk, "Direct kinematics at actuated angles T1,T2 [rad]");
   auto* ik = cmd->add_option("--ik", args->ik, "Inverse kinematics at the point X,Y [m]");
   dk->excludes(ik);
-  cmd->callback([&run, args, serial = kind == mech::MechanismKind::kSerial] {
+  cmd->callback([&run, args, kind] {
     if (args->dk.empty() == args->ik.empty()) {
       throw CLI::ValidationError("--dk/--ik", "give exactly one of --dk T1,T2 or --ik X,Y");
     }
     // Parse and validate here so that bad input is reported as a parse error (exit 2).
-    run = [args, serial] { return serial ? RunSerial(*args) : RunFiveBar(*args); };
+    static int (*const kRun[2])(const KinematicsArgs&) = {RunSerial, RunFiveBar};  // by mechanisms::Index
+    run = [args, kind] { return kRun[mech::Index(kind)](*args); };
   });
 }
 

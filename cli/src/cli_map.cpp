@@ -8,8 +8,11 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <sstream>
+#include <stdexcept>
 #include <variant>
+#include <vector>
 
 #include "cli_params.h"
 #include "cli_verbs.h"
@@ -38,6 +41,15 @@ std::string Num(double v) {
   return buf;
 }
 
+// The geometry as a map's title gives it: serial "L1 = 0.2 m, L2 = 0.15 m"; five-bar "L0..L4 = 0.1, ..., 0.16 m".
+std::string LengthsText(const mech::Linkage& l) {
+  const std::span<const double> v = mech::GeometryLengths(l);
+  if (mech::IsSerial(l)) return "L1 = " + Num(v[0]) + " m, L2 = " + Num(v[1]) + " m";
+  std::string out = "L0..L4 = ";
+  for (std::size_t i = 0; i < v.size(); ++i) out += (i > 0 ? ", " : "") + Num(v[i]);
+  return out + " m";
+}
+
 MapLayer ParseLayer(const std::string& s) {
   if (s == "index") return MapLayer::kIndex;
   if (s == "modes") return MapLayer::kModes;
@@ -45,21 +57,32 @@ MapLayer ParseLayer(const std::string& s) {
   throw CLI::ValidationError("--layer", "expected index, modes or aspects, got '" + s + "'");
 }
 
-MapIndex ParseIndex(const std::string& s, bool serial) {
-  if (s.empty()) return serial ? MapIndex::kJ : MapIndex::kProduct;
+// The index layer's indices of each mechanism by name (mechanisms::Index order), the first the default;
+// "limit" is every mechanism's.
+struct NamedIndex {
+  const char* name;
+  MapIndex index;
+};
+const std::vector<NamedIndex> kIndexNames[2] = {{{"j", MapIndex::kJ}},
+                                                {{"product", MapIndex::kProduct}, {"a", MapIndex::kA}, {"b", MapIndex::kB}}};
+const char* const kIndexExpected[2] = {"j or limit", "a, b, product or limit"};
+const char* const kIndexHelp[2] = {"Index layer's index: j or limit", "Index layer's index: a, b, product or limit"};
+const char* const kModeHelp[2] = {"Posture +1 or -1; default: all", "Working mode S1,S2 (1,-1 or +-); default: all"};
+
+MapIndex ParseIndex(const std::string& s, mech::MechanismKind kind) {
+  const std::vector<NamedIndex>& names = kIndexNames[mech::Index(kind)];
+  if (s.empty()) return names.front().index;
   if (s == "limit") return MapIndex::kLimit;
-  if (serial && s == "j") return MapIndex::kJ;
-  if (!serial && s == "a") return MapIndex::kA;
-  if (!serial && s == "b") return MapIndex::kB;
-  if (!serial && s == "product") return MapIndex::kProduct;
-  throw CLI::ValidationError("--index", std::string("expected ") + (serial ? "j or limit" : "a, b, product or limit") +
-                                            ", got '" + s + "'");
+  for (const NamedIndex& n : names) {
+    if (s == n.name) return n.index;
+  }
+  throw CLI::ValidationError("--index", std::string("expected ") + kIndexExpected[mech::Index(kind)] + ", got '" + s + "'");
 }
 
 // Serial: "+1", "1", "-1", "+", "-". Five-bar: "S1,S2" with S = +1 / -1, or "++", "+-", "-+", "--".
-int ParseMode(const std::string& s, bool serial) {
+int ParseMode(const std::string& s, mech::MechanismKind kind) {
   if (s.empty()) return -1;
-  if (serial) {
+  if (kind == mech::MechanismKind::kSerial) {
     if (s == "+1" || s == "1" || s == "+") return 0;
     if (s == "-1" || s == "-") return 1;
     throw CLI::ValidationError("--mode", "expected the posture +1 or -1, got '" + s + "'");
@@ -82,7 +105,6 @@ int ParseMode(const std::string& s, bool serial) {
 }
 
 int Render(const MapArgs& a, mech::MechanismKind kind) {
-  const bool serial = kind == mech::MechanismKind::kSerial;
   // The linkage's parameters through the table's rows: "--joint-limits MIN1,MAX1,MIN2,MAX2" (both joints) or
   // "MIN1,MAX1" (joint 1 only, as the paper's Fig. 2).
   const LinkageFlagKeys keys = LinkageFlagKeysOf(kind);
@@ -92,8 +114,8 @@ int Render(const MapArgs& a, mech::MechanismKind kind) {
   const std::array<mech::JointLimit, 2>& limits = mech::Limits(p.linkage);
   MapImageOptions opt;
   opt.layer = ParseLayer(a.layer);
-  opt.index = ParseIndex(a.index, serial);
-  opt.mode = ParseMode(a.mode, serial);
+  opt.index = ParseIndex(a.index, kind);
+  opt.mode = ParseMode(a.mode, kind);
   if (a.size < 16 || a.size > 2048) {
     throw CLI::ValidationError("--size", "expected 16 <= N <= 2048 cells per side, got " + std::to_string(a.size));
   }
@@ -114,18 +136,9 @@ int Render(const MapArgs& a, mech::MechanismKind kind) {
   std::ostringstream title;
   mech::WorkspaceMap map;
   mech::MapBuilder builder;
-  if (serial) {
-    const mech::SerialArm& arm = std::get<mech::SerialArm>(p.linkage);
-    mech::ValidateOrThrow(arm);
-    builder.Recompute(arm, box.value_or(mech::DefaultBox(arm)), a.size, a.size, &map);
-    title << "Serial RR arm, L1 = " << Num(arm.l1) << " m, L2 = " << Num(arm.l2) << " m";
-  } else {
-    const mech::FiveBar& fb = std::get<mech::FiveBar>(p.linkage);
-    mech::ValidateOrThrow(fb);
-    builder.Recompute(fb, box.value_or(mech::DefaultBox(fb)), a.size, a.size, &map);
-    title << "Five-bar, L0..L4 = " << Num(fb.l0) << ", " << Num(fb.l1) << ", " << Num(fb.l2) << ", " << Num(fb.l3)
-          << ", " << Num(fb.l4) << " m";
-  }
+  if (auto e = mech::Validate(p.linkage)) throw std::invalid_argument(*e);
+  mech::Recompute(builder, p.linkage, box.value_or(mech::DefaultBox(p.linkage)), a.size, a.size, &map);
+  title << mech::DisplayName(kind) << ", " << LengthsText(p.linkage);
   for (int j = 0; j < 2; ++j) {
     if (limits[j].enabled) {
       // No-break spaces: a wrapped title keeps the interval on one line.
@@ -147,7 +160,7 @@ int Render(const MapArgs& a, mech::MechanismKind kind) {
   }
   json per_mode = json::array();
   for (int m = 0; m < static_cast<int>(map.modes.size()); ++m) per_mode.push_back(map.AspectCount(m));
-  std::cout << json{{"mechanism", serial ? "serial" : "fivebar"},
+  std::cout << json{{"mechanism", mech::ToString(kind)},
                     {"out", a.out},
                     {"format", FigureFormatName(*FigureFormatOf(a.out))},
                     {"width", fig_size.width},
@@ -163,7 +176,6 @@ int Render(const MapArgs& a, mech::MechanismKind kind) {
 
 // `map serial|fivebar`'s flags after --lengths.
 void AddFlags(CLI::App* cmd, mech::MechanismKind kind, const std::shared_ptr<MapArgs>& args, VerbRun& run) {
-  const bool serial = kind == mech::MechanismKind::kSerial;
   const LinkageFlagKeys keys = LinkageFlagKeysOf(kind);
   cmd->add_option("--joint-limits", args->joint_limits,
                   KeysHelp("MIN1,MAX1,MIN2,MAX2 [rad] (or MIN1,MAX1: joint 1 only); default: no limits", keys.limits));
@@ -171,10 +183,10 @@ void AddFlags(CLI::App* cmd, mech::MechanismKind kind, const std::shared_ptr<Map
       ->capture_default_str();
   cmd->add_option("--layer", args->layer, "index, modes or aspects")->required();
   cmd->add_option("--mode", args->mode,
-                  serial ? "Posture +1 or -1; default: all" : "Working mode S1,S2 (1,-1 or +-); default: all")
+                  kModeHelp[mech::Index(kind)])
       ->check([](const std::string& text) { return text.empty() ? std::string("expected a mode, got ''") : std::string(); });
   cmd->add_option("--index", args->index,
-                  serial ? "Index layer's index: j or limit" : "Index layer's index: a, b, product or limit");
+                  kIndexHelp[mech::Index(kind)]);
   cmd->add_option("--aspect", args->aspect, "Aspects layer: tint only this aspect (0, 1, ...; the JSON's order)")
       ->check([](const std::string& text) {
         int v = 0;

@@ -148,8 +148,9 @@ std::string KeysHelp(std::string_view what, FlagKeys keys) {
 }
 
 LinkageFlagKeys LinkageFlagKeysOf(engine::MechanismKind kind) {
-  if (kind == engine::MechanismKind::kSerial) return {kSerialLengths, kSerialLimits, kSerialMargin, "L1,L2 [m]"};
-  return {kFiveBarLengths, kFiveBarLimits, kFiveBarMargin, "L0,L1,L2,L3,L4 [m]"};
+  const LinkageFlagKeys keys[2] = {{kSerialLengths, kSerialLimits, kSerialMargin, "L1,L2 [m]"},  // by mechanisms::Index
+                                   {kFiveBarLengths, kFiveBarLimits, kFiveBarMargin, "L0,L1,L2,L3,L4 [m]"}};
+  return keys[mechanisms::Index(kind)];
 }
 
 CLI::Option* AddLengthsFlag(CLI::App* cmd, engine::MechanismKind kind, std::string& lengths) {
@@ -182,7 +183,7 @@ RunOptions CaseRunOptions(const std::string& case_name, const std::string& mecha
   RunOptions o;
   o.case_name = case_name;
   if (!mechanism.empty()) {
-    o.mechanism = mechanism == "serial" ? engine::MechanismKind::kSerial : engine::MechanismKind::kFiveBar;
+    o.mechanism = mechanisms::ParseMechanismKind(mechanism).value_or(engine::MechanismKind::kFiveBar);
   }
   if (!behaviour.empty()) {
     engine::SimulationParams params;

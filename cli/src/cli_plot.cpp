@@ -187,8 +187,8 @@ int PlotFriction(const FrictionArgs& a) {
 // The five-bar in configuration c on ax: the base dashed, the legs in `link`, the joints, P, their names.
 void DrawFiveBar(Figure& fig, const PlotAxes& ax, const mech::FiveBar& fb, const mech::FiveBarConfig& c,
                  const Color& link) {
-  const Eigen::Vector2d a1(0, 0), a2(fb.l0, 0), b1 = mech::ElbowB1(fb, c.theta1), b2 = mech::ElbowB2(fb, c.theta2),
-                        p = mech::EndEffectorPosition(fb, c);
+  const mech::LinkagePoints pts = mech::JointPoints(fb, Eigen::Vector4d(c.theta1, c.theta2, c.theta3, c.theta4));
+  const Eigen::Vector2d a1 = pts.base[0], a2 = pts.base[1], b1 = pts.elbow[0], b2 = pts.elbow[1], p = pts.e;
   auto P = [&](const Eigen::Vector2d& v) { return Point{ax.X(v.x()), ax.Y(v.y())}; };
   fig.Polyline({P(a1), P(a2)}, {Color{0.5, 0.5, 0.5}, 3, 5});
   fig.Polyline({P(a1), P(b1), P(p), P(b2), P(a2)}, {link, 4});
@@ -211,8 +211,8 @@ struct View {
 View ViewAround(const mech::FiveBar& fb, const std::vector<mech::FiveBarConfig>& configs) {
   double x0 = 0, x1 = fb.l0, y0 = 0, y1 = 0;
   for (const auto& c : configs) {
-    for (const Eigen::Vector2d& p : {mech::ElbowB1(fb, c.theta1), mech::ElbowB2(fb, c.theta2),
-                                     mech::EndEffectorPosition(fb, c)}) {
+    const mech::LinkagePoints j = mech::JointPoints(fb, Eigen::Vector4d(c.theta1, c.theta2, c.theta3, c.theta4));
+    for (const Eigen::Vector2d& p : {j.elbow[0], j.elbow[1], j.e}) {
       x0 = std::min(x0, p.x());
       x1 = std::max(x1, p.x());
       y0 = std::min(y0, p.y());
@@ -338,8 +338,6 @@ int PlotTrajectory(const TrajectoryArgs& a) {
   }
   o.case_name = c->name;
   o.mechanism = c->mechanism;
-  const bool serial = c->mechanism == engine::MechanismKind::kSerial;
-
   std::vector<TrajectoryPath> paths;
   json runs = json::array();
   std::ostringstream sub;
@@ -387,8 +385,9 @@ int PlotTrajectory(const TrajectoryArgs& a) {
   }
   TrajectoryFigureOptions opt;
   opt.cells = a.size;
-  opt.title = std::string(serial ? "Serial RR arm" : "Five-bar") + ": E's path over the map of the " +
-              (serial ? "posture" : "working mode") + " it is in";
+  static const char* const kModeKind[2] = {"posture", "working mode"};  // by mechanisms::Index
+  opt.title = std::string(mech::DisplayName(c->mechanism)) + ": E's path over the map of the " +
+              kModeKind[mech::Index(c->mechanism)] + " it is in";
   opt.subtitle = sub.str();
   opt.scene.study_case = c;
   TrajectoryFigureLayout layout;
@@ -400,7 +399,7 @@ int PlotTrajectory(const TrajectoryArgs& a) {
   for (const TrajectoryPanel& p : layout.panels) panels.push_back(p.mode);
   std::cout << json{{"figure", "trajectory"}, {"out", a.out}, {"format", FigureFormatName(*FigureFormatOf(a.out))},
                     {"width", layout.width}, {"height", layout.height}, {"case", c->name},
-                    {"mechanism", serial ? "serial" : "fivebar"}, {"panel_modes", panels}, {"runs", runs}}
+                    {"mechanism", mech::ToString(c->mechanism)}, {"panel_modes", panels}, {"runs", runs}}
                    .dump()
             << "\n";
   return kExitOk;

@@ -52,6 +52,11 @@ void TimePlot(Figure& fig, const Rect& area, const CompareResult& r, const std::
   }
 }
 
+// The map under the paths, per mechanism (mechanisms::Index order): serial index_j; five-bar index_a, for the
+// five-bar's parallel singularity is what a flick crosses.
+constexpr MapIndex kCompareIndex[2] = {MapIndex::kJ, MapIndex::kA};
+const char* const kCompareIndexName[2] = {"index_j = |sin \u03b82|", "index_a = |sin(\u03b84 \u2212 \u03b83)|"};
+
 std::string Mm(double m) {
   std::ostringstream os;
   os.precision(3);
@@ -67,7 +72,6 @@ std::optional<std::string> WriteCompareFigure(const Scene& scene, const StudyCas
 
   // Left: both paths over the map of the mode E is in at each point, one panel per mode visited (serial
   // index_j, five-bar index_a x index_b), the proxy drawn in the panel of the dynamic E's mode.
-  const bool serial = c.mechanism == engine::MechanismKind::kSerial;
   const engine::SimulationParams& p = scene.Setup(c.mechanism).params;
   auto path_of = [](const BehaviourFigures& f, bool proxy, const BehaviourFigures* modes_from) {
     TrajectoryPath t;
@@ -98,7 +102,7 @@ std::optional<std::string> WriteCompareFigure(const Scene& scene, const StudyCas
   const mech::WorkspaceMap map = mech::ComputeMap(p.linkage, mech::DefaultBox(p.linkage), cells, cells);
   TrajectoryScene ts;
   ts.study_case = &c;
-  ts.index = serial ? MapIndex::kJ : MapIndex::kA;  // the five-bar's parallel singularity is what a flick crosses
+  ts.index = kCompareIndex[mech::Index(c.mechanism)];
   const std::vector<LegendItem> legend = TrajectoryLegend(map, paths, modes, ts);
   double height = 0;
   {
@@ -110,11 +114,11 @@ std::optional<std::string> WriteCompareFigure(const Scene& scene, const StudyCas
   if (auto e = Figure::Create(path, kWidth, height, &fig)) return e;
 
   std::ostringstream title;
-  title << (serial ? "Serial RR arm" : "Five-bar") << ", case " << c.name << ": kinematic against dynamic, "
+  title << mech::DisplayName(c.mechanism) << ", case " << c.name << ": kinematic against dynamic, "
         << "the same scripted hand";
   fig->Text(kWidth / 2, 12, title.str(), TextStyle{15, true, kInk, Align::kCenter});
   std::ostringstream sub;
-  sub << scene.path << ";  map: " << (serial ? "index_j = |sin \u03b82|" : "index_a = |sin(\u03b84 \u2212 \u03b83)|")
+  sub << scene.path << ";  map: " << kCompareIndexName[mech::Index(c.mechanism)]
       << " (green 1, red 0);  largest distance between the E paths " << Mm(r.path_distance_max_m)
       << ";  largest lag: kinematic " << Mm(r.kinematic.lag_max_m) << ", dynamic " << Mm(r.dynamic.lag_max_m);
   fig->Text(kWidth / 2, 32, sub.str(), TextStyle{11, false, kInk, Align::kCenter});

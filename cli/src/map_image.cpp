@@ -28,12 +28,7 @@ Color Tint(const Color& c, double index) {
   return {c.r * f, c.g * f, c.b * f};
 }
 
-std::string ModeName(mech::MechanismKind m, int mode) {
-  if (mode < 0) return m == mech::MechanismKind::kSerial ? "best of both postures" : "best of the 4 working modes";
-  if (m == mech::MechanismKind::kSerial) return mode == 0 ? "posture +1" : "posture -1";
-  const mech::WorkingMode wm = mech::kWorkingModes[static_cast<std::size_t>(mode)];
-  return std::string("working mode (") + (wm.s1 > 0 ? "+" : "-") + "," + (wm.s2 > 0 ? "+" : "-") + ")";
-}
+std::string ModeName(mech::MechanismKind m, int mode) { return mech::ModeIndexText(m, mode); }
 
 const char* IndexName(MapIndex index) {
   switch (index) {
@@ -65,10 +60,13 @@ LineStyle LegendLine(std::string_view key) {
   return st;
 }
 
-CurveLook LookOf(mech::CurveKind kind, bool five_bar) {
+// The serial singularity's name for each mechanism (mechanisms::Index order).
+const char* const kSerialSingularityLabel[2] = {"singularity, det J = 0", "serial (type-1) singularity, det B = 0"};
+
+CurveLook LookOf(mech::CurveKind kind, mech::MechanismKind mechanism) {
   switch (kind) {
     case mech::CurveKind::kSerialSingularity:
-      return {MapCurveStyle(kind), five_bar ? "serial (type-1) singularity, det B = 0" : "singularity, det J = 0"};
+      return {MapCurveStyle(kind), kSerialSingularityLabel[mech::Index(mechanism)]};
     case mech::CurveKind::kParallelSingularity:
       return {MapCurveStyle(kind), "parallel (type-2) singularity, det A = 0"};
     case mech::CurveKind::kJointLimit: return {MapCurveStyle(kind), "joint limit"};
@@ -464,6 +462,12 @@ std::vector<std::uint8_t> MapPanelCells(const mech::WorkspaceMap& map, const Map
   return rgb;
 }
 
+// Per mechanism (mechanisms::Index order): the modes layer's title and the index that shades the aspects.
+const char* const kModesLayerTitle[2] = {
+    "Postures layer: where each posture (inverse solution) reaches, shaded by index_j",
+    "Working-modes layer: where each of the four inverse solutions reaches, shaded by index_a \u00d7 index_b"};
+const char* const kAspectIndexName[2] = {"index_j", "index_a × index_b"};
+
 std::string MapLayerTitle(const mech::WorkspaceMap& map, const MapImageOptions& opt) {
   switch (opt.layer) {
     case MapLayer::kIndex:
@@ -471,15 +475,13 @@ std::string MapLayerTitle(const mech::WorkspaceMap& map, const MapImageOptions& 
              (opt.index == MapIndex::kLimit ? "at a joint stop; " : "singular; ") +
              ModeName(map.mechanism, opt.mode);
     case MapLayer::kModes:
-      return map.mechanism == mech::MechanismKind::kSerial
-                 ? "Postures layer: where each posture (inverse solution) reaches, shaded by index_j"
-                 : "Working-modes layer: where each of the four inverse solutions reaches, shaded by index_a \u00d7 index_b";
+      return kModesLayerTitle[mech::Index(map.mechanism)];
     case MapLayer::kAspects: {
       const bool limits = std::any_of(map.curves.begin(), map.curves.end(),
                                       [](const mech::Curve& c) { return c.kind == mech::CurveKind::kJointLimit; });
       std::string s = "Aspects layer: " + std::to_string(map.aspects.size()) + " singularity-free regions" +
                       (limits ? " within the joint limits" : "") + ", one tint each, darker toward a singularity (" +
-                      (map.mechanism == mech::MechanismKind::kSerial ? "index_j" : "index_a × index_b") + ")";
+                      kAspectIndexName[mech::Index(map.mechanism)] + ")";
       if (opt.aspect >= 0) {
         s = "Aspects layer: aspect " + std::to_string(opt.aspect) + " of " + std::to_string(map.aspects.size()) +
             " (a maximal singularity-free region" + (limits ? " within the joint limits" : "") +
@@ -493,7 +495,6 @@ std::string MapLayerTitle(const mech::WorkspaceMap& map, const MapImageOptions& 
 
 std::optional<std::string> WriteMapFigure(const mech::WorkspaceMap& map, const MapImageOptions& opt,
                                           const std::string& path, MapFigureSize* size) {
-  const bool five_bar = map.mechanism == mech::MechanismKind::kFiveBar;
   const std::vector<int> panels = MapPanels(map, opt);
   // One figure unit per cell, panels at least 240 units wide so that the text fits.
   const double scale = std::max(1.0, 240.0 / map.nx);
@@ -514,7 +515,7 @@ std::optional<std::string> WriteMapFigure(const mech::WorkspaceMap& map, const M
   for (const auto kind : {mech::CurveKind::kParallelSingularity, mech::CurveKind::kSerialSingularity,
                           mech::CurveKind::kJointLimit, mech::CurveKind::kReachBoundary}) {
     if (!has_kind[static_cast<int>(kind)]) continue;
-    const CurveLook look = LookOf(kind, five_bar);
+    const CurveLook look = LookOf(kind, map.mechanism);
     legend.push_back({look.label, LegendItem::Kind::kLine, look.line});
   }
   std::vector<std::uint32_t> shown;  // the panels' cell colours, to name only the grounds drawn

@@ -31,13 +31,15 @@ constexpr double kCaptionH = 20, kTickH = 40, kGapX = 56;
 // Polylines keep at most this many points per stretch: far below a pixel apart on a panel.
 constexpr std::size_t kMaxPoints = 2500;
 
-double Wrap(double a) { return std::remainder(a, 2 * 3.14159265358979323846); }
+// The mode of a panel by its index, with the figures' minus sign (U+2212).
+std::string ModeName(mech::MechanismKind k, int mode) { return mech::ModeIndexText(k, mode, "\u2212"); }
 
-std::string ModeName(mech::MechanismKind k, int mode) {
-  if (k == mech::MechanismKind::kSerial) return mode == 0 ? "posture +1" : "posture \u22121";
-  const mech::WorkingMode wm = mech::kWorkingModes[static_cast<std::size_t>(mode)];
-  return std::string("working mode (") + (wm.s1 > 0 ? "+" : "\u2212") + "," + (wm.s2 > 0 ? "+" : "\u2212") + ")";
-}
+// Per mechanism (mechanisms::Index order): the panels' default index, the serial singularity's curve label
+// and the colour bar's label.
+constexpr MapIndex kDefaultIndex[2] = {MapIndex::kJ, MapIndex::kProduct};
+const char* const kSerialSingularityLabel[2] = {"singularity, det J = 0", "serial (type-1) singularity, det B = 0"};
+const char* const kColourBarLabel[2] = {"index_j = |sin \u03b82| in the panel's posture",
+                                        "index_a \u00d7 index_b in the panel's working mode"};
 
 // The stretches of a path in one map mode: index ranges [begin, end) of consecutive samples.
 std::vector<std::pair<std::size_t, std::size_t>> Stretches(mech::MechanismKind k, const TrajectoryPath& p, int mode) {
@@ -60,7 +62,7 @@ std::vector<std::pair<std::size_t, std::size_t>> Stretches(mech::MechanismKind k
 MapImageOptions PanelOptions(mech::MechanismKind k, int mode, std::optional<MapIndex> index) {
   MapImageOptions opt;
   opt.layer = MapLayer::kIndex;
-  opt.index = index.value_or(k == mech::MechanismKind::kSerial ? MapIndex::kJ : MapIndex::kProduct);
+  opt.index = index.value_or(kDefaultIndex[mech::Index(k)]);
   opt.mode = mode;
   return opt;
 }
@@ -85,8 +87,7 @@ std::vector<TrajectoryEvent> FindTrajectoryEvents(mech::MechanismKind kind, cons
     const TrajectorySample& b = path.samples[i];
     if (mech::SameMode(kind, a.mode, b.mode)) continue;
     double jump = 0;
-    const int joints = kind == mech::MechanismKind::kSerial ? 2 : 4;
-    for (int j = 0; j < joints; ++j) jump = std::max(jump, std::abs(Wrap(b.q[j] - a.q[j])));
+    for (int j = 0; j < mech::LinkCount(kind); ++j) jump = std::max(jump, std::abs(mech::WrapAngle(b.q[j] - a.q[j])));
     TrajectoryEvent e;
     e.kind = jump > kModeJumpRad ? TrajectoryEvent::Kind::kModeChange : TrajectoryEvent::Kind::kSingularityCrossing;
     e.sample = i;
@@ -202,7 +203,6 @@ std::vector<TrajectoryPanel> DrawTrajectoryPanels(Figure& fig, const Rect& area,
 std::vector<LegendItem> TrajectoryLegend(const mech::WorkspaceMap& map, const std::vector<TrajectoryPath>& paths,
                                          const std::vector<int>& panel_modes, const TrajectoryScene& scene) {
   const mech::MechanismKind kind = map.mechanism;
-  const bool serial = kind == mech::MechanismKind::kSerial;
   std::vector<LegendItem> legend;
   if (scene.draw_paths) {
     for (const TrajectoryPath& p : paths) legend.push_back({p.label, LegendItem::Kind::kLine, p.style});
@@ -237,7 +237,7 @@ std::vector<LegendItem> TrajectoryLegend(const mech::WorkspaceMap& map, const st
     const char* label = ck == mech::CurveKind::kJointLimit ? "joint limit"
                         : ck == mech::CurveKind::kParallelSingularity
                             ? "parallel (type-2) singularity, det A = 0"
-                            : (serial ? "singularity, det J = 0" : "serial (type-1) singularity, det B = 0");
+                            : kSerialSingularityLabel[mech::Index(kind)];
     legend.push_back({label, LegendItem::Kind::kLine, MapCurveStyle(ck)});
   }
   legend.push_back({"no solution in the panel's mode", LegendItem::Kind::kSwatch, {}, kUnreachableColor});
@@ -289,8 +289,7 @@ std::optional<std::string> WriteTrajectoryFigure(const engine::SimulationParams&
   const double legend_top = top + panels_h + 8;
   fig->Legend(kMargin, legend_top, legend, legend_cols);
   fig->ColorBar({kMargin, legend_top + legend_size.y + 16, std::min(260.0, width - 2 * kMargin), 8},
-                map.mechanism == mech::MechanismKind::kSerial ? "index_j = |sin \u03b82| in the panel's posture"
-                                                               : "index_a \u00d7 index_b in the panel's working mode",
+                kColourBarLabel[mech::Index(map.mechanism)],
                 "singular", "safe");
   if (layout != nullptr) *layout = {width, height, std::move(panels)};
   return fig->Finish();

@@ -59,19 +59,15 @@ const std::array<mechanisms::JointLimit, 2>& Limits(const SimulationParams& p) {
 
 double Near(double a, double ref) { return ref + WrapAngle(a - ref); }
 
-// The legs as annuli: centre, outer and inner radius.
+// The legs as annuli: centre, outer and inner radius (mechanisms::LegAnnulus).
 struct Leg {
   Eigen::Vector2d c;
   double outer, inner;
 };
-int NumLegs(const SimulationParams& p) { return mechanisms::IsSerial(p.linkage) ? 1 : 2; }
+int NumLegs(const SimulationParams& p) { return mechanisms::LegCount(p.linkage); }
 Leg GetLeg(const SimulationParams& p, int i) {
-  if (const mechanisms::SerialArm* arm = mechanisms::AsSerial(p.linkage)) {
-    return {{0, 0}, arm->l1 + arm->l2, std::abs(arm->l1 - arm->l2)};
-  }
-  const auto& fb = *mechanisms::AsFiveBar(p.linkage);
-  if (i == 0) return {{0, 0}, fb.l1 + fb.l3, std::abs(fb.l1 - fb.l3)};
-  return {{fb.l0, 0}, fb.l2 + fb.l4, std::abs(fb.l2 - fb.l4)};
+  const mechanisms::LegReach r = mechanisms::LegAnnulus(p.linkage, i);
+  return {r.base, r.outer, r.inner};
 }
 
 // Inverse kinematics in the mode, unwrapped near q_ref, without the feasibility checks.
@@ -79,7 +75,7 @@ std::optional<Eigen::Vector4d> RawInverse(const SimulationParams& p, const Mode&
                                           const Eigen::Vector4d& q_ref) {
   const auto c = mechanisms::SolveInverse(p.linkage, p_WE, mode);
   if (!c) return std::nullopt;
-  if (mechanisms::IsSerial(p.linkage)) return Eigen::Vector4d(Near((*c)[0], q_ref[0]), Near((*c)[1], q_ref[1]), 0, 0);
+  // The serial arm's (0, 0) stays (0, 0): q_ref has them 0 too.
   return Eigen::Vector4d(Near((*c)[0], q_ref[0]), Near((*c)[1], q_ref[1]), Near((*c)[2], q_ref[2]),
                          Near((*c)[3], q_ref[3]));
 }
@@ -105,7 +101,7 @@ Verdict Check(const SimulationParams& p, const Mode& mode, const Eigen::Vector2d
     if ((*q)[i] < limits[i].min - kLimitTol) return {Fail::kLimitMin, i};
     if ((*q)[i] > limits[i].max + kLimitTol) return {Fail::kLimitMax, i};
   }
-  if (!mechanisms::IsSerial(p.linkage) && mode.assembly * std::sin((*q)[3] - (*q)[2]) < kAssemblyMargin) {
+  if (!mechanisms::InAssembly(p.linkage, *q, mode.assembly, kAssemblyMargin)) {
     return {Fail::kAssembly, 0};
   }
   if ((*q - q_ref).cwiseAbs().maxCoeff() > kMaxJointJump) return {Fail::kJump, 0};
@@ -214,9 +210,9 @@ std::optional<Circle> BoundaryCircle(const SimulationParams& p, const Verdict& v
     if (v.index == 0) return Circle{mechanisms::ElbowPosition(*arm, {b, 0.0}), arm->l2};
     return Circle{{0, 0}, std::hypot(arm->l1 + arm->l2 * std::cos(b), arm->l2 * std::sin(b))};
   }
-  const auto& fb = *mechanisms::AsFiveBar(p.linkage);
-  if (v.index == 0) return Circle{mechanisms::ElbowB1(fb, b), fb.l3};
-  return Circle{mechanisms::ElbowB2(fb, b), fb.l4};
+  // Five-bar: leg v.index's distal link about its elbow at the stop.
+  const Eigen::Vector2d elbow = mechanisms::JointPoints(p.linkage, {b, b, 0, 0}).elbow[static_cast<std::size_t>(v.index)];
+  return Circle{elbow, mechanisms::LinkLengths(p.linkage)[static_cast<std::size_t>(v.index + 2)]};
 }
 
 std::optional<Eigen::Vector2d> Project(const Circle& k, const Eigen::Vector2d& target) {

@@ -414,7 +414,7 @@ struct MultibodyModel::World {
       for (int link = 0; link < 2; ++link) {
         const bool tip = link == 1 && b == 0;
         if (!tip && !o.collide_links) continue;
-        const double len = length[kind == MechanismKind::kSerial ? link : (link == 0 ? b : b + 2)];
+        const double len = length[link == 0 ? b : b + bodies.size()];  // leg b's proximal or distal link
         auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/false, 2);
         if (o.collide_links) {
           auto capsule = std::make_unique<btCapsuleShapeX>(kContactRadius, len);
@@ -516,25 +516,25 @@ MultibodyModel::MultibodyModel(const SimulationParams& p)
   w.world.getSolverInfo().m_erp = 0.2;
   w.world.getSolverInfo().m_globalCfm = 0.0;
   const auto& m = p.physics.mass;
-  std::array<mechanisms::JointLimit, 2> limits;
-  if (const mechanisms::SerialArm* arm = mechanisms::AsSerial(p.linkage)) {
-    w.AddChain(btVector3(0, 0, 0), m[0], arm->l1, m[1], arm->l2);
-    w.tip_offset = {0.5 * arm->l2, 0.5 * arm->l2};
-    w.mass = {m[0], m[1], 0, 0};
-    w.length = {arm->l1, arm->l2, 0, 0};
-    limits = arm->limits;
-  } else {
-    const auto& fb = *mechanisms::AsFiveBar(p.linkage);
-    btMultiBody* leg1 = w.AddChain(btVector3(0, 0, 0), m[0], fb.l1, m[2], fb.l3);
-    btMultiBody* leg2 = w.AddChain(btVector3(fb.l0, 0, 0), m[1], fb.l2, m[3], fb.l4);
-    w.tip_offset = {0.5 * fb.l3, 0.5 * fb.l4};
-    w.mass = m;
-    w.length = {fb.l1, fb.l2, fb.l3, fb.l4};
-    auto loop = std::make_unique<LoopClosure>(leg1, 1, leg2, 1, btVector3(0.5 * fb.l3, 0, 0), btVector3(0.5 * fb.l4, 0, 0));
+  // One chain per leg from its base joint (serial: the arm; five-bar: A1 B1 and A2 B2, closed at E below).
+  const mechanisms::LinkagePoints joints = mechanisms::JointPoints(p.linkage, Eigen::Vector4d::Zero());
+  const auto legs = static_cast<std::size_t>(joints.legs);
+  w.length = mechanisms::LinkLengths(p.linkage);
+  std::array<btMultiBody*, 2> chains{};
+  for (std::size_t i = 0; i < legs; ++i) {
+    const Eigen::Vector2d& base = joints.base[i];
+    chains[i] = w.AddChain(btVector3(base.x(), base.y(), 0), m[i], w.length[i], m[i + legs], w.length[i + legs]);
+    w.mass[i] = m[i];
+    w.mass[i + legs] = m[i + legs];
+  }
+  w.tip_offset = {0.5 * w.length[legs], 0.5 * w.length[2 * legs - 1]};
+  const std::array<mechanisms::JointLimit, 2>& limits = mechanisms::Limits(p.linkage);
+  if (const mechanisms::FiveBar* fb = mechanisms::AsFiveBar(p.linkage)) {
+    auto loop = std::make_unique<LoopClosure>(chains[0], 1, chains[1], 1, btVector3(0.5 * fb->l3, 0, 0),
+                                              btVector3(0.5 * fb->l4, 0, 0));
     loop->setMaxAppliedImpulse(kUnboundedImpulse);
     w.AddConstraint(std::move(loop));
-    limits = fb.limits;
-    const double i3 = m[2] * fb.l3 * fb.l3 / 12.0, i4 = m[3] * fb.l4 * fb.l4 / 12.0;
+    const double i3 = m[2] * fb->l3 * fb->l3 / 12.0, i4 = m[3] * fb->l4 * fb->l4 / 12.0;
     w.e_inertia_lower_bound = 1.0 / (1.0 / i3 + 1.0 / i4);
   }
   for (int i = 0; i < 2; ++i) {
@@ -710,26 +710,8 @@ void MultibodyModel::ScaleVelocities(double s) {
 int MultibodyModel::SolverFallbacks() const { return w_->solver.getNumFallbacks(); }
 
 double MultibodyModel::KineticEnergy() const {
-  const World& w = *w_;
   const MultibodyState s = State();
-  // One rod: from its start point moving at v0, absolute angle a, rate omega.
-  auto rod = [](double m, double l, const Eigen::Vector2d& v0, double a, double omega) {
-    const Eigen::Vector2d v_com = v0 + 0.5 * l * omega * Eigen::Vector2d(-std::sin(a), std::cos(a));
-    return 0.5 * m * v_com.squaredNorm() + 0.5 * (m * l * l / 12.0) * omega * omega;
-  };
-  auto tip = [](double l, double a, double omega) { return Eigen::Vector2d(l * omega * Eigen::Vector2d(-std::sin(a), std::cos(a))); };
-  if (w.kind == MechanismKind::kSerial) {
-    const double a2 = s.q[0] + s.q[1], w2 = s.q_dot[0] + s.q_dot[1];
-    return rod(w.mass[0], w.length[0], Eigen::Vector2d::Zero(), s.q[0], s.q_dot[0]) +
-           rod(w.mass[1], w.length[1], tip(w.length[0], s.q[0], s.q_dot[0]), a2, w2);
-  }
-  double e = 0;
-  for (int leg = 0; leg < 2; ++leg) {
-    const double a = s.q[leg], wa = s.q_dot[leg], b = s.q[leg + 2], wb = s.q_dot[leg + 2];
-    e += rod(w.mass[leg], w.length[leg], Eigen::Vector2d::Zero(), a, wa) +
-         rod(w.mass[leg + 2], w.length[leg + 2], tip(w.length[leg], a, wa), b, wb);
-  }
-  return e;
+  return mechanisms::LinkKineticEnergy(w_->kind, w_->length, w_->mass, s.q, s.q_dot);
 }
 
 void MultibodyModel::SetHold(bool hold) {

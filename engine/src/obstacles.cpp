@@ -8,26 +8,6 @@
 
 namespace kinhaptics::engine::internal {
 
-LinkSegments Links(const SimulationParams& p, const Eigen::Vector4d& q) {
-  LinkSegments l;
-  if (const mechanisms::SerialArm* arm = mechanisms::AsSerial(p.linkage)) {
-    const Eigen::Vector2d elbow = mechanisms::ElbowPosition(*arm, q.head<2>());
-    l.s[0] = {Eigen::Vector2d::Zero(), elbow};
-    l.s[1] = {elbow, mechanisms::EndEffectorPosition(*arm, q.head<2>())};
-    l.count = 2;
-    return l;
-  }
-  const auto& fb = *mechanisms::AsFiveBar(p.linkage);
-  const Eigen::Vector2d b1 = mechanisms::ElbowB1(fb, q[0]), b2 = mechanisms::ElbowB2(fb, q[1]);
-  const Eigen::Vector2d e = mechanisms::EndEffectorPosition(fb, {q[0], q[1], q[2], q[3]});
-  l.s[0] = {Eigen::Vector2d::Zero(), b1};
-  l.s[1] = {Eigen::Vector2d(fb.l0, 0), b2};
-  l.s[2] = {b1, e};
-  l.s[3] = {b2, e};
-  l.count = 4;
-  return l;
-}
-
 double SegmentDistance(const Segment& s, const Eigen::Vector2d& x) {
   const Eigen::Vector2d d = s.b - s.a;
   const double len2 = d.squaredNorm();

@@ -10,17 +10,11 @@
 
 namespace kinhaptics::engine::internal {
 
-/// A straight link from a to b in W [m].
-struct Segment {
-  Eigen::Vector2d a = Eigen::Vector2d::Zero(), b = Eigen::Vector2d::Zero();
-};
-/// The link segments of a configuration (serial: 2, five-bar: 4 = A1B1, A2B2, B1E, B2E) and their number.
-struct LinkSegments {
-  std::array<Segment, 4> s{};
-  int count = 0;
-};
+/// A straight link from a to b in W [m], and the links of a configuration (mechanisms::Links).
+using Segment = mechanisms::LinkSegment;
+using LinkSegments = mechanisms::LinkSegments;
 /// The links of configuration q (docs/CONVENTIONS.md angles as in kinematic_clamp.h: serial (t1, t2, -, -)).
-LinkSegments Links(const SimulationParams& p, const Eigen::Vector4d& q);
+inline LinkSegments Links(const SimulationParams& p, const Eigen::Vector4d& q) { return mechanisms::Links(p.linkage, q); }
 
 /// Distance from point x to the segment [a, b] [m].
 double SegmentDistance(const Segment& s, const Eigen::Vector2d& x);

@@ -82,15 +82,8 @@ std::optional<Eigen::Vector4d> FromActuated(const SimulationParams& p, const Mod
   const auto& limits = mechanisms::Limits(p.linkage);
   t1 = mechanisms::UnwrapIntoRange(t1, limits[0]);
   t2 = mechanisms::UnwrapIntoRange(t2, limits[1]);
-  Eigen::Vector4d q(t1, t2, 0, 0);
-  if (const mechanisms::FiveBar* fb = mechanisms::AsFiveBar(p.linkage)) {
-    const auto c = mechanisms::SolveDirect(*fb, {t1, t2}, mode.assembly);
-    if (!c) return std::nullopt;
-    q[2] = c->theta3;
-    q[3] = c->theta4;
-    if (mode.assembly * std::sin(q[3] - q[2]) < internal::kAssemblyMargin) return std::nullopt;
-  }
-  if (!InMode(p, q, mode) || !WithinStops(p, q)) return std::nullopt;
+  const auto q = mechanisms::Assemble(p.linkage, {t1, t2}, mode.assembly, internal::kAssemblyMargin);
+  if (!q || !InMode(p, *q, mode) || !WithinStops(p, *q)) return std::nullopt;
   return q;
 }
 
@@ -189,7 +182,7 @@ std::optional<std::string> Validate(const SimulationParams& p) {
   if (auto e = mechanisms::Validate(p.linkage)) return e;
   const int links = mechanisms::LinkCount(p.linkage);
   // The messages name the scene file's keys (scenes/params.h), which engine/ cannot include.
-  const char* const mech = mechanisms::IsSerial(p.linkage) ? "serial." : "fivebar.";
+  const std::string mech = std::string(mechanisms::Name(p.linkage)) + ".";
   for (int i = 0; i < links; ++i) {
     const double m = p.physics.mass[i];
     if (!std::isfinite(m) || !(m > 0.0)) {
@@ -267,13 +260,7 @@ struct Simulation::Impl {
       : params(p), friction(FrictionProxyParams{p.friction_stiffness, FrictionProxyParams{}.damping}) {}
 
   Eigen::Vector2d TipVelocity(const Eigen::Vector4d& qq, const Eigen::Vector4d& qd) const {
-    if (const mechanisms::SerialArm* arm = mechanisms::AsSerial(params.linkage)) {
-      return mechanisms::Jacobian(*arm, qq.head<2>()) * qd.head<2>();
-    }
-    const auto& fb = *mechanisms::AsFiveBar(params.linkage);
-    // Leg 1: E = A1 + l1 u(t1) + l3 u(t3), all angles absolute.
-    return Eigen::Vector2d(-fb.l1 * std::sin(qq[0]) * qd[0] - fb.l3 * std::sin(qq[2]) * qd[2],
-                           fb.l1 * std::cos(qq[0]) * qd[0] + fb.l3 * std::cos(qq[2]) * qd[2]);
+    return mechanisms::EndEffectorVelocity(params.linkage, qq, qd);
   }
 
   // Joint torques equivalent to a force f_E_W on E: J^T f (five-bar J = A^-1 B); zero on a parallel singularity.
@@ -325,9 +312,8 @@ struct Simulation::Impl {
             bool clamped) {
     StepOutput& o = out;
     o.q = Eigen::Vector2d(WrapAngle(q[0]), WrapAngle(q[1]));
-    const bool serial = mechanisms::IsSerial(params.linkage);
-    o.theta3 = serial ? 0.0 : WrapAngle(q[2]);
-    o.theta4 = serial ? 0.0 : WrapAngle(q[3]);
+    o.theta3 = WrapAngle(q[2]);  // the serial arm's q[2], q[3] are 0
+    o.theta4 = WrapAngle(q[3]);
     o.p_WE = p_WE;
     o.v_WE = v_WE;
     o.mode = mode;
@@ -335,15 +321,10 @@ struct Simulation::Impl {
     o.definer = o.definers.Get(params.rendering);
     o.limit_index = mechanisms::JointLimitIndex(params.linkage, q);
     o.loop_gap = 0;
-    if (serial) {
-      o.index_j = mechanisms::SingularityIndex(q.head<2>());
-      o.index_a = o.index_b = 0;
-    } else {
-      const FiveBarConfig c = ToConfig(q);
-      o.index_j = 0;
-      o.index_a = mechanisms::IndexA(c);
-      o.index_b = mechanisms::IndexB(c);
-    }
+    const mechanisms::SingularIndices indices = mechanisms::SingularityIndices(params.linkage, q);
+    o.index_j = indices.j;
+    o.index_a = indices.a;
+    o.index_b = indices.b;
     o.obstacle_contact = internal::ContactDisc(params, q, p_WE);
     o.obstacle_penetration = internal::Penetration(params.obstacles, p_WE);
     o.f_coupler_W = f_coupler_W;
@@ -500,10 +481,7 @@ struct Simulation::Impl {
     out.coupler_work = work_before + work_step;
     // The joint torques of the force that was applied, at the configuration it was applied in.
     out.joint_torque = JointTorque(q_before, f_E);
-    if (const mechanisms::FiveBar* fb = mechanisms::AsFiveBar(params.linkage)) {
-      const Eigen::Vector2d e2 = mechanisms::ElbowB2(*fb, q[1]) + fb->l4 * Eigen::Vector2d(std::cos(q[3]), std::sin(q[3]));
-      out.loop_gap = (out.p_WE - e2).norm();
-    }
+    out.loop_gap = mechanisms::LoopGap(params.linkage, q, out.p_WE);
   }
 };
 
@@ -579,20 +557,21 @@ bool Simulation::ResetJoints(const Eigen::Vector2d& q, int assembly_mode) {
   if (!q.allFinite()) return false;
   Mode m = s.mode;
   m.assembly = assembly_mode >= 0 ? 1 : -1;
-  Eigen::Vector4d full(q[0], q[1], 0, 0);
-  const mechanisms::FiveBar* fb = mechanisms::AsFiveBar(s.params.linkage);
-  if (fb != nullptr) {
-    const auto c = mechanisms::SolveDirect(*fb, q, m.assembly);
-    if (!c) return false;
-    full << q[0], q[1], q[0] + WrapAngle(c->theta3 - q[0]), q[1] + WrapAngle(c->theta4 - q[1]);
-    if (std::abs(std::sin(full[3] - full[2])) < internal::kAssemblyMargin) return false;
-  }
+  const auto assembled = mechanisms::Assemble(s.params.linkage, q, m.assembly, internal::kAssemblyMargin);
+  if (!assembled) return false;
+  Eigen::Vector4d full = *assembled;
   const auto& limits = mechanisms::Limits(s.params.linkage);
+  Eigen::Vector2d shift;  // of the actuated angles into their stops' ranges
   for (int i = 0; i < 2; ++i) {
     if (!mechanisms::WithinLimit(full[i], limits[i])) return false;
     const double u = mechanisms::UnwrapIntoRange(full[i], limits[i]);
-    if (fb != nullptr) full[i + 2] += u - full[i];  // keep t3 - t1, t4 - t2
+    shift[i] = u - full[i];
     full[i] = u;
+  }
+  if (!mechanisms::IsSerial(s.params.linkage)) {
+    // The passive angles near their leg's actuated one, shifted with it (t3 - t1, t4 - t2 kept).
+    full[2] = q[0] + WrapAngle(full[2] - q[0]) + shift[0];
+    full[3] = q[1] + WrapAngle(full[3] - q[1]) + shift[1];
   }
   // The configuration's own mode (a singular sign keeps the current one).
   s.mode = TrackMode(s.params, full, m);

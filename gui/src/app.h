@@ -40,6 +40,8 @@ inline constexpr int kTabDevice = 2;
 inline constexpr int kTabEvaluation = 3;
 inline constexpr int kTabView = 4;
 inline constexpr int kTabCount = 5;
+/// A mechanism's tab (its index is the mechanism's, mechanisms::Index).
+inline constexpr bool IsMechanismTab(int tab) { return tab >= 0 && tab < kTabDevice; }
 
 /// Where the cursor is drawn and how (the screenshot checker reads this from the status file).
 struct CursorView {

@@ -47,17 +47,8 @@ void PanelCompare(Session& session, const Session::Side& s) {
 void App::DrawCompareGhost(const Side& s) {
   if (!s.snap.compare) return;
   const engine::StepOutput& g = s.snap.ghost;
-  if (s.IsSerial()) {
-    const mech::SerialArm& arm = *mech::AsSerial(s.snap.params.linkage);
-    const Eigen::Vector2d elbow = s.offset + mech::ElbowPosition(arm, g.q);
-    const Eigen::Vector2d e = s.offset + mech::EndEffectorPosition(arm, g.q);
-    frame_.transparent.AddSegment(s.offset, elbow, kGhostWidth, kGhostZ, kGhostColour);
-    frame_.transparent.AddSegment(elbow, e, kGhostWidth, kGhostZ, kGhostColour);
-    frame_.transparent.AddDisc(e, 1.6 * kGhostWidth, kGhostZ, kGhostColour);
-  } else {
-    const mech::FiveBarConfig c{g.q.x(), g.q.y(), g.theta3, g.theta4};
-    DrawFiveBarGhost(frame_.transparent, *mech::AsFiveBar(s.snap.params.linkage), c, s.offset, kGhostWidth, kGhostZ, kGhostColour);
-  }
+  DrawLinkageGhost(frame_.transparent, s.snap.params.linkage, Configuration(g), s.offset, kGhostWidth, kGhostZ,
+                   kGhostColour, 1.6 * kGhostWidth);
   // The gap between the two end-effectors.
   frame_.transparent.AddSegment(s.offset + s.snap.step.p_WE, s.offset + g.p_WE, 0.3 * kGhostWidth, kGhostZ,
                                 {1.0f, 1.0f, 1.0f, 0.8f});

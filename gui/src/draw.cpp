@@ -20,47 +20,32 @@ void Base(Mesh& mesh, const Eigen::Vector2d& p) {
 
 }  // namespace
 
-void DrawSerialArm(Mesh& mesh, const mechanisms::SerialArm& arm, const Eigen::Vector2d& q,
-                   const Eigen::Vector2d& offset, const Rgba& link_colour) {
-  const Eigen::Vector2d s = offset + mechanisms::ElbowPosition(arm, q);
-  const Eigen::Vector2d e = offset + mechanisms::EndEffectorPosition(arm, q);
-  Base(mesh, offset);
-  mesh.AddBar(offset, s, kLinkWidth, kLinkZ, kLinkHeight, link_colour);
-  // Link 2 sits on top of link 1 at the elbow, like a real stacked arm.
-  mesh.AddBar(s, e, kLinkWidth, kLinkZ + kLinkHeight, kLinkHeight, link_colour);
-  Joint(mesh, s, kLinkZ + 2 * kLinkHeight + 0.002);
+void DrawLinkage(Mesh& mesh, const mechanisms::Linkage& l, const Eigen::Vector4d& q, const Eigen::Vector2d& offset,
+                 const Rgba& link_colour) {
+  const mechanisms::LinkagePoints p = mechanisms::JointPoints(l, q);
+  const auto legs = static_cast<std::size_t>(p.legs);
+  const Eigen::Vector2d e = offset + p.e;
+  for (std::size_t i = 0; i < legs; ++i) Base(mesh, offset + p.base[i]);
+  for (std::size_t i = 1; i < legs; ++i) mesh.AddBar(offset + p.base[i - 1], offset + p.base[i], 0.006, -0.004, 0.004, kBaseColour);
+  for (std::size_t i = 0; i < legs; ++i) {
+    mesh.AddBar(offset + p.base[i], offset + p.elbow[i], kLinkWidth, kLinkZ, kLinkHeight, link_colour);
+  }
+  // The distal links sit on top of the proximal ones at the elbows, like a real stacked linkage.
+  for (std::size_t i = 0; i < legs; ++i) {
+    mesh.AddBar(offset + p.elbow[i], e, kLinkWidth, kLinkZ + kLinkHeight, kLinkHeight, link_colour);
+  }
+  for (std::size_t i = 0; i < legs; ++i) Joint(mesh, offset + p.elbow[i], kLinkZ + 2 * kLinkHeight + 0.002);
   Joint(mesh, e, kLinkZ + 2 * kLinkHeight + 0.002);
 }
 
-void DrawFiveBar(Mesh& mesh, const mechanisms::FiveBar& fb, const mechanisms::FiveBarConfig& c,
-                 const Eigen::Vector2d& offset, const Rgba& link_colour) {
-  const Eigen::Vector2d a1 = offset, a2 = offset + Eigen::Vector2d(fb.l0, 0);
-  const Eigen::Vector2d b1 = offset + mechanisms::ElbowB1(fb, c.theta1);
-  const Eigen::Vector2d b2 = offset + mechanisms::ElbowB2(fb, c.theta2);
-  const Eigen::Vector2d e = offset + mechanisms::EndEffectorPosition(fb, c);
-  Base(mesh, a1);
-  Base(mesh, a2);
-  mesh.AddBar(a1, a2, 0.006, -0.004, 0.004, kBaseColour);
-  mesh.AddBar(a1, b1, kLinkWidth, kLinkZ, kLinkHeight, link_colour);
-  mesh.AddBar(a2, b2, kLinkWidth, kLinkZ, kLinkHeight, link_colour);
-  mesh.AddBar(b1, e, kLinkWidth, kLinkZ + kLinkHeight, kLinkHeight, link_colour);
-  mesh.AddBar(b2, e, kLinkWidth, kLinkZ + kLinkHeight, kLinkHeight, link_colour);
-  Joint(mesh, b1, kLinkZ + 2 * kLinkHeight + 0.002);
-  Joint(mesh, b2, kLinkZ + 2 * kLinkHeight + 0.002);
-  Joint(mesh, e, kLinkZ + 2 * kLinkHeight + 0.002);
-}
-
-void DrawFiveBarGhost(Mesh& mesh, const mechanisms::FiveBar& fb, const mechanisms::FiveBarConfig& c,
-                      const Eigen::Vector2d& offset, double width, double z, const Rgba& colour) {
-  const Eigen::Vector2d a1 = offset, a2 = offset + Eigen::Vector2d(fb.l0, 0);
-  const Eigen::Vector2d b1 = offset + mechanisms::ElbowB1(fb, c.theta1);
-  const Eigen::Vector2d b2 = offset + mechanisms::ElbowB2(fb, c.theta2);
-  const Eigen::Vector2d e = offset + mechanisms::EndEffectorPosition(fb, c);
-  mesh.AddSegment(a1, b1, width, z, colour);
-  mesh.AddSegment(a2, b2, width, z, colour);
-  mesh.AddSegment(b1, e, width, z, colour);
-  mesh.AddSegment(b2, e, width, z, colour);
-  mesh.AddDisc(e, 2 * width, z, colour);
+void DrawLinkageGhost(Mesh& mesh, const mechanisms::Linkage& l, const Eigen::Vector4d& q,
+                      const Eigen::Vector2d& offset, double width, double z, const Rgba& colour, double e_radius) {
+  const mechanisms::LinkSegments links = mechanisms::Links(l, q);
+  for (int i = 0; i < links.count; ++i) {
+    const mechanisms::LinkSegment& s = links.s[static_cast<std::size_t>(i)];
+    mesh.AddSegment(offset + s.a, offset + s.b, width, z, colour);
+  }
+  mesh.AddDisc(offset + links.s[static_cast<std::size_t>(links.count - 1)].b, e_radius, z, colour);
 }
 
 void DrawGrid(Mesh& mesh, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double spacing, double width,

@@ -4,15 +4,16 @@
 
 #include <Eigen/Core>
 
-#include "kinhaptics/mechanisms/five_bar.h"
-#include "kinhaptics/mechanisms/serial_arm.h"
+#include "kinhaptics/engine/simulation.h"
+#include "kinhaptics/mechanisms/linkage.h"
 #include "mesh.h"
 
 namespace kinhaptics::gui {
 
-/// Colours of the links' top faces (the screenshot checker looks for them).
+/// Colours of the links' top faces (the screenshot checker looks for them), by mechanisms::Index.
 inline constexpr Rgba kSerialLinkColour{0.25f, 0.50f, 0.95f, 1.f};
 inline constexpr Rgba kFiveBarLinkColour{0.62f, 0.35f, 0.92f, 1.f};
+inline constexpr Rgba kLinkColours[2] = {kSerialLinkColour, kFiveBarLinkColour};
 inline constexpr Rgba kJointColour{0.80f, 0.80f, 0.82f, 1.f};
 inline constexpr Rgba kBaseColour{0.35f, 0.36f, 0.40f, 1.f};
 /// Heights above the plane [m]: links are bars of this size floating just above the map layers.
@@ -20,15 +21,17 @@ inline constexpr double kLinkZ = 0.004;
 inline constexpr double kLinkHeight = 0.008;
 inline constexpr double kLinkWidth = 0.012;
 
-/// Solid serial arm at joint angles q [rad].
-void DrawSerialArm(Mesh& mesh, const mechanisms::SerialArm& arm, const Eigen::Vector2d& q,
-                   const Eigen::Vector2d& offset, const Rgba& link_colour);
-/// Solid five-bar in configuration c.
-void DrawFiveBar(Mesh& mesh, const mechanisms::FiveBar& fb, const mechanisms::FiveBarConfig& c,
-                 const Eigen::Vector2d& offset, const Rgba& link_colour);
-/// Flat outline of a five-bar (a ghost of another mode) in the plane z.
-void DrawFiveBarGhost(Mesh& mesh, const mechanisms::FiveBar& fb, const mechanisms::FiveBarConfig& c,
-                      const Eigen::Vector2d& offset, double width, double z, const Rgba& colour);
+/// The configuration (t1, t2, t3, t4) of a step (serial: t3 = t4 = 0), as mechanisms/linkage.h takes it.
+inline Eigen::Vector4d Configuration(const engine::StepOutput& st) { return {st.q.x(), st.q.y(), st.theta3, st.theta4}; }
+
+/// Solid linkage at configuration q: the base joints (and, between two, the ground link), the proximal links
+/// on the plane, the distal links stacked on them at the elbows, the joints on top.
+void DrawLinkage(Mesh& mesh, const mechanisms::Linkage& l, const Eigen::Vector4d& q, const Eigen::Vector2d& offset,
+                 const Rgba& link_colour);
+/// Flat outline of a linkage (a ghost of another mode or behaviour) in the plane z, with a disc of radius
+/// e_radius at E.
+void DrawLinkageGhost(Mesh& mesh, const mechanisms::Linkage& l, const Eigen::Vector4d& q,
+                      const Eigen::Vector2d& offset, double width, double z, const Rgba& colour, double e_radius);
 /// Ground grid lines every `spacing` [m] over [lo, hi], in the plane z.
 void DrawGrid(Mesh& mesh, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double spacing, double width,
               double z, const Rgba& colour);

@@ -14,15 +14,9 @@ namespace {
 
 ImU32 Col(const scenes::LegendRgb& c, int alpha = 255) { return IM_COL32(c.r, c.g, c.b, alpha); }
 
-// The active definer's formula, per mechanism and rendering mode (docs/CONVENTIONS.md, definers).
-const char* DefinerFormula(bool serial, mechanisms::RenderingMode r) {
-  switch (r) {
-    case mechanisms::RenderingMode::kInside: return serial ? "index_j = |sin theta2|" : "index_a = |sin(t4 - t3)|";
-    case mechanisms::RenderingMode::kOutside: return serial ? "1 - joint-limit index" : "index_b x (1 - limit index)";
-    case mechanisms::RenderingMode::kComposed:
-      return serial ? "index_j x (1 - limit index)" : "index_a x index_b x (1 - limit index)";
-  }
-  return "";
+// Whether a legend entry applies to a mechanism of this kind.
+bool AppliesTo(const scenes::LegendEntry& e, mechanisms::MechanismKind k) {
+  return k == mechanisms::MechanismKind::kSerial ? e.serial : e.fivebar;
 }
 
 // Background of the legend boxes (the screenshot checker counts it).
@@ -48,7 +42,7 @@ std::vector<const scenes::LegendEntry*> App::LegendShown(int m) const {
   const bool any_limit = limits[0].enabled || limits[1].enabled;
   std::vector<const scenes::LegendEntry*> out;
   for (const scenes::LegendEntry& e : scenes::kLegendEntries) {
-    if (!(s.IsSerial() ? e.serial : e.fivebar)) continue;
+    if (!AppliesTo(e, s.kind())) continue;
     const bool on = (e.layer == "index" && view_.layers.index) || (e.layer == "reachable" && view_.layers.reachable) ||
                     (e.layer == "singular" && view_.layers.singular) || (e.layer == "aspects" && view_.layers.aspects) ||
                     (e.layer == "limits" && view_.layers.limits && any_limit) || (e.layer == "ghosts" && view_.layers.ghosts);
@@ -60,7 +54,7 @@ std::vector<const scenes::LegendEntry*> App::LegendShown(int m) const {
     obstacles = mech::Index(c.mechanism) == m && !c.obstacles.empty();
   }
   for (const scenes::LegendEntry& e : kViewEntries) {
-    if (!(s.IsSerial() ? e.serial : e.fivebar)) continue;
+    if (!AppliesTo(e, s.kind())) continue;
     const bool on = ((e.key == "obstacle" || e.key == "obstacle_rim") && obstacles) || e.key == "spring" ||
                     (e.key == "compare_ghost" && s.snap.compare) || (e.key == "posture_ghost" && view_.other_posture) ||
                     (e.key == "all_modes" && view_.layers.all_modes && view_.layers.singular);
@@ -93,8 +87,8 @@ void App::DrawLegends() {
     // The ramp is there whatever the layers: the cursor and the trajectory (and the links, when coloured by
     // it) always wear the definer's colours.
     std::snprintf(bx.title, sizeof bx.title, "%s: %s definer d, 0 danger .. 1 safe",
-                  sp->IsSerial() ? "Serial arm" : "Five-bar", mechanisms::ToString(sp->params.rendering).data());
-    std::snprintf(bx.ramp_label, sizeof bx.ramp_label, "d = %s;  colours %s", DefinerFormula(sp->IsSerial(), sp->params.rendering),
+                  TitleName(sp->kind()).c_str(), mechanisms::ToString(sp->params.rendering).data());
+    std::snprintf(bx.ramp_label, sizeof bx.ramp_label, "d = %s;  colours %s", mechanisms::DefinerFormula(sp->kind(), sp->params.rendering).data(),
                   view_.layers.index ? (view_.link_index_colours ? "map, links, cursor, trajectory" : "map, cursor, trajectory")
                                      : (view_.link_index_colours ? "links, cursor, trajectory" : "cursor, trajectory"));
     bx.ramp = true;
@@ -115,20 +109,23 @@ void App::DrawLegends() {
     bx.w += 2 * kPad;
     bx.h = static_cast<float>(1 + (bx.ramp ? 3 : 0) + rows) * line_h - 2 + 2 * kPad;
   }
-  // Serial arm: the view's bottom-left corner; five-bar: bottom-right, or top-right when the two would meet.
+  // The left mechanism's (the serial arm's): the view's bottom-left corner; the right one's: bottom-right, or
+  // top-right when the two would meet.
   const bool side_by_side = boxes[0].w + boxes[1].w + 30 <= static_cast<float>(vp.width);
   for (const auto& sp : session_.sides()) {
     const int m = sp->index;
     const Box& bx = boxes[static_cast<std::size_t>(m)];
     if (bx.w <= 0) continue;
     const float w = bx.w, h = bx.h;
-    const float x0 = m == kSerial ? static_cast<float>(vp.x) + 10 : static_cast<float>(vp.x + vp.width) - 10 - w;
+    // The box goes to the view's corner on its mechanism's side of x = 0 (Session::ApplyScene places them).
+    const bool right = sp->offset.x() >= 0;
+    const float x0 = right ? static_cast<float>(vp.x + vp.width) - 10 - w : static_cast<float>(vp.x) + 10;
     // At the top, below the error banners (they are placed first and go over everything).
     float top = static_cast<float>(vp.y) + 10;
     for (const Banner& b : banners_) {
       if (b.rect[0] < x0 + w && x0 < b.rect[2]) top = std::max(top, static_cast<float>(b.rect[3]) + 8);
     }
-    const float y0 = m == kFiveBar && !side_by_side ? top : static_cast<float>(vp.y + vp.height) - 10 - h;
+    const float y0 = right && !side_by_side ? top : static_cast<float>(vp.y + vp.height) - 10 - h;
     const char* title = bx.title;
     const char* ramp_label = bx.ramp_label;
     const bool ramp = bx.ramp;
@@ -137,7 +134,7 @@ void App::DrawLegends() {
     dl->AddRectFilled(ImVec2(x0, y0), ImVec2(x0 + w, y0 + h), Col(kBoxColour, 235), 5.f);
     dl->AddRect(ImVec2(x0, y0), ImVec2(x0 + w, y0 + h), IM_COL32(90, 92, 100, 255), 5.f);
     legend_rect_[static_cast<std::size_t>(m)] = {x0, y0, x0 + w, y0 + h};
-    layout_.Block("legend", sp->IsSerial() ? "serial" : "fivebar", {x0, y0, x0 + w, y0 + h});
+    layout_.Block("legend", std::string(mechanisms::ToString(sp->kind())), {x0, y0, x0 + w, y0 + h});
     const float tx = x0 + kPad;
     float y = y0 + kPad;
     dl->AddText(ImVec2(tx, y), text_col, title);

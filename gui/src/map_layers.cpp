@@ -10,25 +10,6 @@ namespace {
 
 namespace mech = kinhaptics::mechanisms;
 
-bool SameLimits(const std::array<mech::JointLimit, 2>& a, const std::array<mech::JointLimit, 2>& b) {
-  for (int i = 0; i < 2; ++i) {
-    if (a[i].enabled != b[i].enabled || a[i].min != b[i].min || a[i].max != b[i].max) return false;
-  }
-  return true;
-}
-
-bool Same(const mech::SerialArm& a, const mech::SerialArm& b) {
-  return a.l1 == b.l1 && a.l2 == b.l2 && a.limit_margin == b.limit_margin && SameLimits(a.limits, b.limits);
-}
-bool Same(const mech::FiveBar& a, const mech::FiveBar& b) {
-  return a.l0 == b.l0 && a.l1 == b.l1 && a.l2 == b.l2 && a.l3 == b.l3 && a.l4 == b.l4 &&
-         a.limit_margin == b.limit_margin && SameLimits(a.limits, b.limits);
-}
-bool Same(const mech::Linkage& a, const mech::Linkage& b) {
-  if (a.index() != b.index()) return false;
-  if (const mech::SerialArm* arm = mech::AsSerial(a)) return Same(*arm, *mech::AsSerial(b));
-  return Same(*mech::AsFiveBar(a), *mech::AsFiveBar(b));
-}
 bool Same(const MapLayerToggles& a, const MapLayerToggles& b) {
   return a.reachable == b.reachable && a.index == b.index && a.aspects == b.aspects && a.shown_mode == b.shown_mode;
 }
@@ -44,29 +25,13 @@ std::uint8_t Byte(float v) { return static_cast<std::uint8_t>(std::clamp(v, 0.f,
 }  // namespace
 
 double MapLayers::CellDefiner(int mode, int k, mech::RenderingMode rendering) const {
-  const mech::ModeFields& f = map_.modes[static_cast<std::size_t>(mode)];
-  if (!f.reachable[static_cast<std::size_t>(k)]) return 0;
-  const double limit_definer = 1.0 - f.limit_index[static_cast<std::size_t>(k)];
-  double inside = 0, outside = 0;
-  if (map_.mechanism == mech::MechanismKind::kSerial) {
-    inside = f.index[static_cast<std::size_t>(k)];
-    outside = limit_definer;
-  } else {
-    inside = f.index_a[static_cast<std::size_t>(k)];
-    outside = map_.index_b[static_cast<std::size_t>(k)] * limit_definer;
-  }
-  switch (rendering) {
-    case mech::RenderingMode::kInside: return inside;
-    case mech::RenderingMode::kOutside: return outside;
-    case mech::RenderingMode::kComposed: return inside * outside;
-  }
-  return 0;
+  return mech::CellDefiner(map_, mode, k, rendering);
 }
 
 bool MapLayers::Update(const engine::SimulationParams& params, int cells, int mode, mech::RenderingMode rendering,
                        const MapLayerToggles& toggles, const Eigen::Vector2d& offset, PlaneImage* image) {
   bool recomputed = false;
-  const bool changed = !valid_ || map_.nx != cells || !Same(linkage_, params.linkage);
+  const bool changed = !valid_ || map_.nx != cells || !(linkage_ == params.linkage);
   if (changed) {
     // The box follows the geometry so that a longer link never runs off the map.
     try {

@@ -4,18 +4,14 @@
 #include <cmath>
 #include <cstdio>
 
-#include "kinhaptics/mechanisms/five_bar.h"
-#include "kinhaptics/mechanisms/joint_limits.h"
-#include "kinhaptics/mechanisms/serial_arm.h"
+#include "kinhaptics/mechanisms/linkage.h"
 
 namespace kinhaptics::gui {
 namespace {
 
 namespace mech = kinhaptics::mechanisms;
 
-constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
-
-char Sign(int s) { return s > 0 ? '+' : '-'; }
+using mech::kDegPerRad;
 
 // "joint 2 at 123.4 deg, beyond its limit [-90.0, 90.0] deg", or empty when both joints are within.
 std::string LimitViolation(const std::array<mech::JointLimit, 2>& limits, double t1, double t2) {
@@ -36,46 +32,26 @@ std::string LimitViolation(const std::array<mech::JointLimit, 2>& limits, double
 
 }  // namespace
 
-std::string ModeName(bool serial, const engine::Mode& mode) {
-  char buf[64];
-  if (serial) {
-    std::snprintf(buf, sizeof buf, "posture %+d", mode.posture);
-  } else {
-    std::snprintf(buf, sizeof buf, "working (%c,%c), assembly %+d", Sign(mode.working.s1), Sign(mode.working.s2),
-                  mode.assembly);
-  }
-  return buf;
-}
-
 std::optional<std::string> WhyModeUnreachable(const engine::SimulationParams& params, const Eigen::Vector2d& p_WE,
                                               const engine::Mode& wanted) {
+  const mech::MechanismKind kind = mech::Kind(params.linkage);
+  const std::string name = mech::ModeIndexText(kind, mech::ModeIndex(kind, wanted));
   char buf[256];
-  if (const mech::SerialArm* arm = mech::AsSerial(params.linkage)) {
-    const auto q = mech::SolveInverse(*arm, p_WE, wanted.posture);
-    if (!q) {
-      std::snprintf(buf, sizeof buf, "posture %+d has no solution at E (%.3f, %.3f) m", wanted.posture, p_WE.x(),
-                    p_WE.y());
-      return std::string(buf);
-    }
-    const std::string lim = LimitViolation(arm->limits, q->x(), q->y());
-    if (!lim.empty()) return "posture " + std::string(wanted.posture > 0 ? "+1" : "-1") + " is not reachable here: " + lim;
-    return std::nullopt;
-  }
-  const mech::FiveBar& fb = *mech::AsFiveBar(params.linkage);
-  const auto c = mech::SolveInverse(fb, p_WE, wanted.working);
-  const std::string wm = std::string("working mode (") + Sign(wanted.working.s1) + "," + Sign(wanted.working.s2) + ")";
-  if (!c) {
-    std::snprintf(buf, sizeof buf, "%s has no solution at E (%.3f, %.3f) m", wm.c_str(), p_WE.x(), p_WE.y());
+  const auto q = mech::SolveInverse(params.linkage, p_WE, wanted);
+  if (!q) {
+    std::snprintf(buf, sizeof buf, "%s has no solution at E (%.3f, %.3f) m", name.c_str(), p_WE.x(), p_WE.y());
     return std::string(buf);
   }
-  const std::string lim = LimitViolation(fb.limits, c->theta1, c->theta2);
-  if (!lim.empty()) return wm + " is not reachable here: " + lim;
-  const int assembly = mech::AssemblyMode(*c);
-  if (assembly != wanted.assembly) {
+  const std::string lim = LimitViolation(mech::Limits(params.linkage), (*q)[0], (*q)[1]);
+  if (!lim.empty()) return name + " is not reachable here: " + lim;
+  // The five-bar's assembly mode is the solution's; the serial arm has none to differ.
+  engine::Mode here = wanted;
+  here.assembly = mech::ModeSign(std::sin((*q)[3] - (*q)[2]));
+  if (!mech::SameMode(kind, here, wanted)) {
     std::snprintf(buf, sizeof buf,
                   "assembly %+d is not reachable from here without crossing a parallel singularity (%s at E is "
                   "assembly %+d)",
-                  wanted.assembly, wm.c_str(), assembly);
+                  wanted.assembly, name.c_str(), here.assembly);
     return std::string(buf);
   }
   return std::nullopt;
@@ -83,34 +59,23 @@ std::optional<std::string> WhyModeUnreachable(const engine::SimulationParams& pa
 
 std::vector<engine::Mode> ReachableModes(const engine::SimulationParams& params, const Eigen::Vector2d& p_WE) {
   std::vector<engine::Mode> out;
-  if (const mech::SerialArm* arm = mech::AsSerial(params.linkage)) {
-    for (int posture : {1, -1}) {
-      const auto q = mech::SolveInverse(*arm, p_WE, posture);
-      if (!q || !LimitViolation(arm->limits, q->x(), q->y()).empty()) continue;
-      engine::Mode m;
-      m.posture = posture;
-      out.push_back(m);
-    }
-    return out;
-  }
-  const mech::FiveBar& fb = *mech::AsFiveBar(params.linkage);
-  for (const mech::WorkingMode& wm : mech::kWorkingModes) {
-    const auto c = mech::SolveInverse(fb, p_WE, wm);
-    if (!c || !LimitViolation(fb.limits, c->theta1, c->theta2).empty()) continue;
-    engine::Mode m;
-    m.working = wm;
-    m.assembly = mech::AssemblyMode(*c);
+  const mech::MechanismKind kind = mech::Kind(params.linkage);
+  for (int i = 0; i < mech::ModeCount(kind); ++i) {
+    engine::Mode m = mech::ModeOfIndex(kind, i);
+    const auto q = mech::SolveInverse(params.linkage, p_WE, m);
+    if (!q || !LimitViolation(mech::Limits(params.linkage), (*q)[0], (*q)[1]).empty()) continue;
+    m.assembly = mech::ModeSign(std::sin((*q)[3] - (*q)[2]));  // the serial arm's (0, 0) keeps Mode{}'s +1
     out.push_back(m);
   }
   return out;
 }
 
-std::string ReachableText(bool serial, const std::vector<engine::Mode>& modes) {
+std::string ReachableText(mech::MechanismKind kind, const std::vector<engine::Mode>& modes) {
   if (modes.empty()) return "no mode is reachable here";
   std::string out = "reachable here: ";
   for (std::size_t i = 0; i < modes.size(); ++i) {
     if (i > 0) out += "; ";
-    out += ModeName(serial, modes[i]);
+    out += mech::ModeText(kind, modes[i]);
   }
   return out;
 }

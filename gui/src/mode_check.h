@@ -12,8 +12,6 @@
 
 namespace kinhaptics::gui {
 
-/// "posture +1" for the serial arm; "working (+,-), assembly -1" for the five-bar.
-std::string ModeName(bool serial, const engine::Mode& mode);
 /// Why `wanted` cannot be taken with E held at p_WE [m] (its base frame W), or nullopt when it can:
 /// no inverse solution there, a joint beyond its limit, or (five-bar) an assembly mode that the working
 /// mode's solution at E does not have, which only crossing a parallel singularity could change.
@@ -24,9 +22,9 @@ std::optional<std::string> WhyModeUnreachable(const engine::SimulationParams& pa
 /// the limits; the five-bar's working modes whose solution is within the limits, each with the assembly
 /// mode that solution has (at a given E each working mode has one assembly mode).
 std::vector<engine::Mode> ReachableModes(const engine::SimulationParams& params, const Eigen::Vector2d& p_WE);
-/// "reachable here: working (+,+), assembly +1; working (-,+), assembly -1" (or "posture +1"), or "no mode is
-/// reachable here" when there is none: what a refusal offers instead.
-std::string ReachableText(bool serial, const std::vector<engine::Mode>& modes);
+/// "reachable here: working mode (+,+), assembly +1; working mode (-,+), assembly -1" (or "posture +1"), or
+/// "no mode is reachable here" when there is none: what a refusal offers instead (mechanisms::ModeText).
+std::string ReachableText(mechanisms::MechanismKind kind, const std::vector<engine::Mode>& modes);
 /// The five-bar mode a panel's click asks for, with E at p_WE: `wanted` with its assembly mode 0 takes the
 /// assembly the working mode has there; a click on an assembly mode (working 0, 0; assembly +1 or -1) takes
 /// the reachable working mode with that assembly, the current one first, then one that shares s1, then

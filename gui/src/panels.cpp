@@ -1,6 +1,6 @@
-// The ImGui panels (paper section 4.1, Fig. 10): parameters, kinematics, definers and plots, friction,
-// modes, behaviour, device, study cases, evaluation, view and rates. Angles are shown in degrees (the _deg
-// variables) and stored in radians; an invalid input shows its message under the widget and changes nothing.
+// The ImGui panels (paper section 4.1, Fig. 10) around a mechanism's tab: the App's parameter commits and
+// `set`, the window and its tabs, study cases, device, evaluation, view and rates (a mechanism's own
+// panels are in linkage_panels.cpp). An invalid input shows its message under the widget and changes nothing.
 #include <imgui.h>
 #include <imgui_internal.h>  // ImGuiWindow: the widgets' extent against the window (layout check)
 
@@ -8,15 +8,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <span>
 
 #include "app.h"
 #include "app_state.h"
+#include "panel_items.h"
 #include "mode_check.h"
 #include "param_widgets.h"
-#include "plot.h"
-#include "kinhaptics/mechanisms/fast_kinematics.h"
-#include "kinhaptics/mechanisms/friction.h"
 #include "kinhaptics/scenes/number_text.h"
 #include "kinhaptics/scenes/params.h"
 #include "kinhaptics/scenes/report.h"
@@ -25,15 +22,7 @@ namespace kinhaptics::gui {
 
 namespace mech = kinhaptics::mechanisms;
 
-namespace {
-
-constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
-float Deg(double rad) { return static_cast<float>(rad * kDegPerRad); }
-double Rad(double deg) { return deg / kDegPerRad; }
-
-const char* kRenderingNames[] = {"inside", "outside", "composed"};
-
-using Side = Session::Side;
+namespace panel_items {
 
 // The item just drawn (a header, a line of text), noted by its name for the status JSON's "panels": its
 // rectangle, and whether it lies inside the window and the display.
@@ -46,15 +35,13 @@ void NoteItem(PanelUi& ui, const char* name) {
   ui.NoteHeader(name, a.x, a.y, b.x, b.y, inside);
 }
 
-// A collapsing header; all of them open while the script's `panels open` lasts. Each one drawn is noted.
-bool Header(PanelUi& ui, const char* label, ImGuiTreeNodeFlags flags = 0) {
+bool Header(PanelUi& ui, const char* label, ImGuiTreeNodeFlags flags) {
   if (ui.open_all()) ImGui::SetNextItemOpen(true);
   const bool open = ImGui::CollapsingHeader(label, flags);
   NoteItem(ui, label);
   return open;
 }
 
-// The line of text just drawn, noted like a header (by its text), so that a script can tell it was on screen.
 void NoteLine(PanelUi& ui, const std::string& text) { NoteItem(ui, text.c_str()); }
 
 void ErrorText(const std::string& text) {
@@ -63,7 +50,13 @@ void ErrorText(const std::string& text) {
   ImGui::PopStyleColor();
 }
 
-}  // namespace
+}  // namespace panel_items
+
+using panel_items::ErrorText;
+using panel_items::Header;
+using panel_items::NoteLine;
+using panel_items::Rad;
+using Side = Session::Side;
 
 std::optional<std::string> App::CommitParams(int m, const engine::SimulationParams& p, const std::string& field) {
   Side& s = session_.side(m);
@@ -102,7 +95,7 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
     if (value == "reconnect") return ReconnectStylus();
     if (value == "serial" || value == "fivebar") {
       if (!session_.stylus_found()) return std::string("device.stylus: no stylus found");
-      MoveStylusTo(value == "serial" ? kSerial : kFiveBar);
+      MoveStylusTo(mech::Index(*mech::ParseMechanismKind(value)));
       return std::nullopt;
     }
     return "device.stylus: expected serial, fivebar or reconnect, got '" + value + "'";
@@ -129,7 +122,7 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
       if (std::sscanf(value.c_str(), "%d%c", &a, &tail) != 1 || std::abs(a) != 1) {
         return field + ": expected 1 or -1, got '" + value + "'";
       }
-      if (m == kSerial) {
+      if (field == "serial.posture") {
         mode.posture = a;
       } else {
         mode.working = {0, 0};
@@ -147,7 +140,7 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
   // The names before the parameter table (serial.K, serial.limit1_deg, ...), for one release.
   if (const scenes::ParamAlias* alias = scenes::FindParamAlias(field)) {
     if (auto line = scenes::DeprecationOnce(*alias)) std::fprintf(stderr, "%s\n", line->c_str());
-    const int m = alias->linkage == scenes::ParamScope::kSerial ? kSerial : kFiveBar;
+    const int m = mech::Index(scenes::ScopeKind(alias->linkage));
     const scenes::ParamRow& row = *scenes::FindParam(alias->key);
     if (!alias->degrees) return SetParamText(row, -1, value, m);
     engine::SimulationParams p = session_.side(m).params;
@@ -192,10 +185,10 @@ std::optional<std::string> App::SetParamText(const scenes::ParamRow& row, int in
   // A linkage's own row sets that linkage; a simulation.* row the one named, or both (as a scene does).
   int first = kSerial, last = kFiveBar;
   if (row.scope != scenes::ParamScope::kBoth) {
-    first = last = row.scope == scenes::ParamScope::kSerial ? kSerial : kFiveBar;
+    first = last = mech::Index(scenes::ScopeKind(row.scope));
     if (linkage >= 0 && linkage != first) {
-      return std::string(row.key) + ": a parameter of the " + (first == kSerial ? "serial arm" : "five-bar") +
-             ", not of the " + (linkage == kSerial ? "serial arm" : "five-bar");
+      return std::string(row.key) + ": a parameter of the " + std::string(mech::ShortName(session_.side(first).kind())) +
+             ", not of the " + std::string(mech::ShortName(session_.side(linkage).kind()));
     }
   } else if (linkage >= 0) {
     first = last = linkage;
@@ -215,11 +208,13 @@ std::optional<std::string> App::SetParamText(const scenes::ParamRow& row, int in
 }
 
 namespace {
-const char* const kTabNames[kTabCount] = {"Serial arm", "Five-bar", "Device", "Evaluation", "View"};
+// The mechanisms' tabs by their title names (TitleName), then the others.
+const std::string kTabNames[kTabCount] = {TitleName(mech::kMechanismKinds[0]), TitleName(mech::kMechanismKinds[1]),
+                                          "Device", "Evaluation", "View"};
 }  // namespace
 
 void App::NoteHeader(const char* name, double x0, double y0, double x1, double y1, bool inside) {
-  const char* tab = kTabNames[current_tab_];
+  const char* tab = kTabNames[current_tab_].c_str();
   for (PanelHeader& h : panel_headers_) {
     if (h.name == name && (h.name == "Study case" || h.tab == tab)) {
       if (!h.inside || inside) h.rect = {x0, y0, x1, y1};
@@ -266,9 +261,9 @@ void App::DrawPanels() {
   if (ImGui::BeginTabBar("tabs", ImGuiTabBarFlags_FittingPolicyResizeDown)) {
     for (int t = 0; t < kTabCount; ++t) {
       const ImGuiTabItemFlags flags = shown_tab_ == t ? ImGuiTabItemFlags_SetSelected : 0;
-      if (!ImGui::BeginTabItem(kTabNames[t], nullptr, flags)) continue;
+      if (!ImGui::BeginTabItem(kTabNames[t].c_str(), nullptr, flags)) continue;
       current_tab_ = t;
-      if (t == kSerial || t == kFiveBar) {
+      if (IsMechanismTab(t)) {
         Side& s = session_.side(t);
         PanelParameters(ui, s);
         PanelKinematics(ui, session_, s);
@@ -332,7 +327,7 @@ void PanelCases(PanelUi& ui, Session& session) {
   if (ImGui::BeginCombo("case", preview.c_str())) {
     for (std::size_t i = 0; i < session.scene().cases.size(); ++i) {
       const scenes::StudyCase& c = session.scene().cases[i];
-      const std::string label = c.name + (c.mechanism == engine::MechanismKind::kSerial ? "  (serial)" : "  (five-bar)");
+      const std::string label = c.name + "  (" + std::string(mech::ShortName(c.mechanism)) + ")";
       if (ImGui::Selectable(label.c_str(), static_cast<int>(i) == session.current_case())) session.SelectCase(static_cast<int>(i));
     }
     ImGui::EndCombo();
@@ -355,278 +350,6 @@ void PanelCases(PanelUi& ui, Session& session) {
     session.ApplyScene(scenes::DefaultScene());
   }
   if (!session.scene_error().empty()) ErrorText(session.scene_error());
-}
-
-void PanelParameters(PanelUi& ui, const Side& s) {
-  const int m = s.index;
-  if (!Header(ui, "Parameters", ImGuiTreeNodeFlags_DefaultOpen)) return;
-  ImGui::PushID(m);
-  const std::string prefix = s.IsSerial() ? "serial." : "fivebar.";
-  static constexpr const char* kSerialLengths[] = {"l1", "l2"};
-  static constexpr const char* kFiveBarLengths[] = {"l0", "l1", "l2", "l3", "l4"};
-  for (const char* length : s.IsSerial() ? std::span<const char* const>(kSerialLengths)
-                                         : std::span<const char* const>(kFiveBarLengths)) {
-    ui.ParamWidget(m, prefix + length);
-  }
-  // Masses go to the loop directly (the engine validates them).
-  const int links = s.IsSerial() ? 2 : 4;
-  for (int i = 0; i < links; ++i) ui.ParamWidget(m, prefix + "masses", i);
-  for (int j = 0; j < 2; ++j) {
-    ImGui::PushID(j);
-    ui.ParamWidget(m, prefix + (j == 0 ? "theta1_limits" : "theta2_limits"));
-    ImGui::PopID();
-  }
-  ui.ParamWidget(m, prefix + "limit_margin");
-  ImGui::PopID();
-}
-
-void PanelKinematics(PanelUi& ui, Session& session, Side& s) {
-  const int m = s.index;
-  if (!Header(ui, "Direct and inverse kinematics")) return;
-  ImGui::PushID(100 + m);
-  const engine::StepOutput& st = s.snap.step;
-  if (s.dk_follow) s.dk_deg = {Deg(st.q.x()), Deg(st.q.y())};
-  bool moved = ImGui::SliderFloat(s.IsSerial() ? "theta1 [deg]" : "theta1 (A1) [deg]", &s.dk_deg[0], -180.f, 180.f, "%.1f");
-  moved |= ImGui::SliderFloat(s.IsSerial() ? "theta2 [deg] (rel.)" : "theta2 (A2) [deg]", &s.dk_deg[1], -180.f, 180.f, "%.1f");
-  const Eigen::Vector2d q(Rad(s.dk_deg[0]), Rad(s.dk_deg[1]));
-  if (moved) {
-    s.dk_follow = false;
-    s.loop->Send(haptics::Command::ResetJoints(q, s.mode.assembly));
-  }
-  if (ImGui::IsItemDeactivated()) s.dk_follow = true;
-  if (s.IsSerial()) {
-    const Eigen::Vector2d p = mech::EndEffectorPosition(*mech::AsSerial(s.params.linkage), q);
-    ImGui::Text("E = (%.4f, %.4f) m   det J = %.5f m^2", p.x(), p.y(), mech::JacobianDeterminant(*mech::AsSerial(s.params.linkage), q));
-  } else {
-    const auto both = mech::SolveDirectBoth(*mech::AsFiveBar(s.params.linkage), q);
-    for (int a = 0; a < 2; ++a) {
-      if (both[static_cast<std::size_t>(a)]) {
-        const mech::FiveBarConfig& c = *both[static_cast<std::size_t>(a)];
-        const Eigen::Vector2d p = mech::EndEffectorPosition(*mech::AsFiveBar(s.params.linkage), c);
-        ImGui::TextWrapped("assembly %+d: E (%.4f, %.4f) m, t3 %.1f, t4 %.1f deg", a == 0 ? 1 : -1, p.x(), p.y(),
-                           Deg(c.theta3), Deg(c.theta4));
-      } else {
-        ImGui::Text("assembly %+d: cannot assemble", a == 0 ? 1 : -1);
-      }
-    }
-  }
-  ImGui::Separator();
-  ImGui::InputFloat2("point [m]", s.ik_point.data(), "%.4f");
-  const Eigen::Vector2d p(s.ik_point[0], s.ik_point[1]);
-  if (!std::isfinite(p.x()) || !std::isfinite(p.y())) ErrorText("the point must be finite");
-  int count = 0;
-  if (s.IsSerial()) {
-    const auto both = mech::SolveInverseBoth(*mech::AsSerial(s.params.linkage), p);
-    for (int i = 0; i < 2; ++i) {
-      if (!both[static_cast<std::size_t>(i)]) continue;
-      ++count;
-      const Eigen::Vector2d& qi = *both[static_cast<std::size_t>(i)];
-      char label[96];
-      std::snprintf(label, sizeof label, "posture %+d: (%.1f, %.1f) deg##ik%d", i == 0 ? 1 : -1, Deg(qi.x()), Deg(qi.y()), i);
-      if (ImGui::RadioButton(label, s.ik_pick == i)) {
-        s.ik_pick = i;
-        engine::Mode mode = s.mode;
-        mode.posture = i == 0 ? 1 : -1;
-        session.SendReset(m, p, mode);
-      }
-    }
-  } else {
-    const auto all = mech::SolveInverseAll(*mech::AsFiveBar(s.params.linkage), p);
-    for (int i = 0; i < 4; ++i) {
-      if (!all[static_cast<std::size_t>(i)]) continue;
-      ++count;
-      const mech::FiveBarConfig& c = *all[static_cast<std::size_t>(i)];
-      const mech::WorkingMode wm = mech::kWorkingModes[static_cast<std::size_t>(i)];
-      char label[128];
-      std::snprintf(label, sizeof label, "(%c,%c): t1 %.1f, t2 %.1f deg, asm %+d##ik%d", wm.s1 > 0 ? '+' : '-',
-                    wm.s2 > 0 ? '+' : '-', Deg(c.theta1),
-                    Deg(c.theta2), mech::AssemblyMode(c), i);
-      if (ImGui::RadioButton(label, s.ik_pick == i)) {
-        s.ik_pick = i;
-        engine::Mode mode = s.mode;
-        mode.working = wm;
-        mode.assembly = mech::AssemblyMode(c);
-        session.SendReset(m, p, mode);
-      }
-    }
-  }
-  if (count == 0) ImGui::TextDisabled("no inverse solution at this point");
-  ImGui::PopID();
-}
-
-void PanelDefiners(PanelUi& ui, const Side& s) {
-  const int m = s.index;
-  if (!Header(ui, "Boundary definers and plots")) return;
-  ImGui::PushID(200 + m);
-  const engine::StepOutput& st = s.snap.step;
-  if (s.IsSerial()) {
-    ImGui::Text("index_j = |sin theta2| = %.3f   limit index = %.3f", st.index_j, st.limit_index);
-  } else {
-    ImGui::Text("index_a = %.3f  index_b = %.3f  limit index = %.3f", st.index_a, st.index_b, st.limit_index);
-  }
-  ImGui::Text("definers: inside %.3f  outside %.3f  composed %.3f", st.definers.inside, st.definers.outside,
-              st.definers.composed);
-  ImGui::Text("active (%s): d = %.3f   F(d) = %.3f N", kRenderingNames[static_cast<int>(s.params.rendering)], st.definer,
-              st.friction_magnitude);
-  // Paper Fig. 3: the joint-limit index of each limited joint against its angle, the live angle in red.
-  const auto& limits = mech::Limits(s.params.linkage);
-  const double margin = mech::LimitMargin(s.params.linkage);
-  constexpr int kPlotPoints = 121;
-  static float values[kPlotPoints];
-  bool any = false;
-  for (int jnt = 0; jnt < 2; ++jnt) {
-    const mech::JointLimit& lim = limits[static_cast<std::size_t>(jnt)];
-    if (!lim.enabled) continue;
-    any = true;
-    const double lo = lim.min - 2 * margin, hi = lim.max + 2 * margin;
-    for (int i = 0; i < kPlotPoints; ++i) {
-      const double q = lo + (hi - lo) * i / (kPlotPoints - 1);
-      values[i] = static_cast<float>(mech::JointLimitIndex(q, lim, margin));
-    }
-    char title[96], x_name[48];
-    std::snprintf(title, sizeof title, "Fig. 3, joint %d: limit index [-], limit [%.0f, %.0f] deg", jnt + 1, Deg(lim.min),
-                  Deg(lim.max));
-    std::snprintf(x_name, sizeof x_name, "theta%d [deg]", jnt + 1);
-    PlotAxes ax;
-    ax.title = title;
-    ax.x_name = x_name;
-    ax.x_min = Deg(lo);
-    ax.x_max = Deg(hi);
-    ax.y_min = 0;
-    ax.y_max = 1;
-    const double q_live = mech::UnwrapIntoRange(jnt == 0 ? st.q.x() : st.q.y(), lim);
-    const PlotMark marks[] = {{Deg(lim.min), IM_COL32(51, 217, 255, 255), true, nullptr},
-                              {Deg(lim.max), IM_COL32(51, 217, 255, 255), true, nullptr},
-                              {Deg(q_live), IM_COL32(255, 80, 80, 255), false, "now"}};
-    PlotWithAxes(jnt == 0 ? "fig3_1" : "fig3_2", values, ax, marks);
-  }
-  if (!any) ImGui::TextDisabled("Fig. 3: no joint limit set (the limit index is 0 everywhere)");
-  // Paper Fig. 11: F(d) with the factors f2 < f1 and the constant c; the live definer in red.
-  static float force[kPlotPoints];
-  for (int i = 0; i < kPlotPoints; ++i) {
-    force[i] = static_cast<float>(mech::FrictionMagnitude(s.params.friction, static_cast<double>(i) / (kPlotPoints - 1)));
-  }
-  char title[96];
-  std::snprintf(title, sizeof title, "Fig. 11: friction F(d) [N], c %.2f N, f2 %.2f, f1 %.2f", s.params.friction.c,
-                s.params.friction.f2, s.params.friction.f1);
-  PlotAxes ax;
-  ax.title = title;
-  ax.x_name = "boundary definer d [-]";
-  ax.x_min = 0;
-  ax.x_max = 1;
-  ax.x_ticks = 6;
-  ax.x_format = "%.1f";
-  ax.y_min = 0;
-  ax.y_max = std::max(1e-3, s.params.friction.c * 1.1);
-  ax.y_format = "%.2f";
-  const PlotMark marks[] = {{s.params.friction.f2, IM_COL32(200, 200, 120, 255), true, "f2"},
-                            {s.params.friction.f1, IM_COL32(200, 200, 120, 255), true, "f1"},
-                            {std::clamp(st.definer, 0.0, 1.0), IM_COL32(255, 80, 80, 255), false, nullptr}};
-  PlotWithAxes("fig11", force, ax, marks);
-  ImGui::PopID();
-}
-
-void PanelFriction(PanelUi& ui, const Side& s) {
-  const int m = s.index;
-  if (ui.open_friction()) ImGui::SetNextItemOpen(true);
-  if (!Header(ui, "Friction and force rendering")) return;
-  if (ui.open_friction()) ImGui::SetScrollHereY(0.0f);
-  ImGui::PushID(300 + m);
-  ui.ParamWidget(m, "simulation.friction.c");
-  // The c that is rendered: the scene's, or fitted into the device's force envelope (never clipped).
-  // With the mouse no force reaches the hand: the friction is the cursor's lag (pseudo-haptics).
-  std::string rendered = "rendered on the ";
-  rendered += haptics::ToString(s.snap.device);
-  rendered += ": ";
-  rendered += s.snap.device == haptics::DeviceKind::kMouse
-                  ? "pseudo-haptic friction, no force: the cursor lags the pointer in proportion to F(d) / c"
-                  : haptics::Describe(s.snap.friction_fit);
-  ImGui::TextWrapped("%s", rendered.c_str());
-  NoteLine(ui, rendered);
-  ImGui::Text("felt law: c %.3g N, fit scale %.3g", s.snap.friction_fit.c_rendered, s.snap.friction_fit.scale());
-  // The constraint first: at a stop or rim the coupler's reaction gets the envelope, the friction the rest.
-  if (s.snap.step.friction_squeezed) {
-    char line[160];
-    std::snprintf(line, sizeof line, "friction squeezed: the wall is served first (%.2f N of F(d) = %.2f N)",
-                  s.snap.step.f_friction_W.norm(), s.snap.step.friction_magnitude);
-    ErrorText(line);
-    NoteLine(ui, line);
-  }
-  ui.ParamWidget(m, "simulation.friction.f1");
-  ui.ParamWidget(m, "simulation.friction.f2");
-  ui.ParamWidget(m, "simulation.rendering");
-  ui.ParamWidget(m, "simulation.friction_stiffness");
-  ImGui::PopID();
-}
-
-void PanelModes(PanelUi& ui, Session& session, const Side& s) {
-  const int m = s.index;
-  if (!Header(ui, "Posture / working mode / assembly mode", ImGuiTreeNodeFlags_DefaultOpen)) return;
-  ImGui::PushID(400 + m);
-  const engine::Mode& live = s.snap.step.mode;
-  engine::Mode mode = s.mode;
-  bool changed = false;
-  if (s.IsSerial()) {
-    changed |= ImGui::RadioButton("posture +1", &mode.posture, 1);
-    ImGui::SameLine();
-    changed |= ImGui::RadioButton("posture -1", &mode.posture, -1);
-    ImGui::Text("live posture %+d", live.posture);
-  } else {
-    // A working mode takes the assembly mode its solution has at E; an assembly mode, the working mode that
-    // has it there (Session::SendMode). Beside each: what it would be here, or that it cannot be taken.
-    int wm = mech::WorkingModeIndex(mode.working);
-    const char* names[] = {"(+,+)", "(+,-)", "(-,+)", "(-,-)"};
-    const std::vector<engine::Mode> here = ReachableModes(s.params, s.snap.step.p_WE);
-    for (int i = 0; i < 4; ++i) {
-      if (i > 0) ImGui::SameLine();
-      if (ImGui::RadioButton(names[i], &wm, i)) {
-        mode.working = mech::kWorkingModes[static_cast<std::size_t>(i)];
-        mode.assembly = 0;
-        changed = true;
-      }
-    }
-    int assembly = mode.assembly;
-    const bool plus = ImGui::RadioButton("assembly +1", &assembly, 1);
-    ImGui::SameLine();
-    const bool minus = ImGui::RadioButton("assembly -1", &assembly, -1);
-    if (plus || minus) {
-      if (assembly != mode.assembly) {
-        mode.working = {0, 0};
-        mode.assembly = assembly;
-        changed = true;
-      }
-    }
-    std::string options = "here:";
-    for (int i = 0; i < 4; ++i) {
-      const mech::WorkingMode& w = mech::kWorkingModes[static_cast<std::size_t>(i)];
-      const auto it = std::find_if(here.begin(), here.end(), [&](const engine::Mode& h) { return h.working == w; });
-      char item[32];
-      std::snprintf(item, sizeof item, " %s %s", names[i], it == here.end() ? "--" : it->assembly > 0 ? "asm +1" : "asm -1");
-      options += item;
-    }
-    ImGui::TextDisabled("%s", options.c_str());
-    ImGui::Text("live: %s", ModeName(false, live).c_str());
-  }
-  if (changed) session.SendMode(m, mode);
-  if (!s.mode_refusal.empty()) ErrorText(s.mode_refusal);
-  if (!s.notice.empty() && s.notice != s.mode_refusal) ErrorText(s.notice);
-  ImGui::PopID();
-}
-
-void PanelBehaviour(PanelUi& ui, const Side& s) {
-  const int m = s.index;
-  if (!Header(ui, "Behaviour and coupler")) return;
-  ImGui::PushID(500 + m);
-  const std::string prefix = s.IsSerial() ? "serial." : "fivebar.";
-  ui.ParamWidget(m, "simulation.behaviour");
-  ui.ParamWidget(m, "simulation.coupler.stiffness");
-  ui.ParamWidget(m, "simulation.coupler.damping");
-  ui.ParamWidget(m, prefix + "joint_damping");
-  ui.ParamWidget(m, prefix + "joint_friction");
-  ui.ParamWidget(m, "simulation.dt");
-  ImGui::Text("loop gap %.2e m   %s%s", s.snap.step.loop_gap, s.snap.step.at_limit ? "at a stop  " : "",
-              s.snap.step.clamped ? "clamped" : "");
-  ImGui::PopID();
 }
 
 void PanelDevice(PanelUi& ui, Session& session, const std::string& haply_port) {
@@ -672,11 +395,11 @@ void PanelDevice(PanelUi& ui, Session& session, const std::string& haply_port) {
     const haptics::Snapshot& sn = sp->snap;
     if (sn.device == haptics::DeviceKind::kMouse) {
       // The mouse has no motor: its friction is pseudo-haptic, the cursor's lag (no newtons to show).
-      ImGui::TextWrapped("%s: mouse, %s; pseudo-haptic friction: the cursor lags by F(d) / c = %.2f", sp->IsSerial() ? "serial" : "five-bar",
+      ImGui::TextWrapped("%s: mouse, %s; pseudo-haptic friction: the cursor lags by F(d) / c = %.2f", mech::ShortName(sp->kind()).data(),
                          sn.engaged ? "held" : "free", sn.friction_ratio);
       continue;
     }
-    ImGui::Text("%s: %s, %s, %s, |f| %.2f N", sp->IsSerial() ? "serial" : "five-bar",
+    ImGui::Text("%s: %s, %s, %s, |f| %.2f N", mech::ShortName(sp->kind()).data(),
                 std::string(haptics::ToString(sn.device)).c_str(), std::string(haptics::ToString(sn.engage)).c_str(),
                 sn.engaged ? "held" : "free", sn.f_D_sent.norm());
     if (sn.device_error != haptics::DeviceError::kNone) ErrorText(std::string(haptics::ToString(sn.device_error)));
@@ -694,7 +417,7 @@ void PanelDevice(PanelUi& ui, Session& session, const std::string& haply_port) {
       std::snprintf(line, sizeof line, "  envelope limit %.2f N; friction c %.2f N (the scene's %.2f N fitted into the envelope)",
                     sn.force_limit, sn.friction_fit.c_rendered, sn.friction_fit.c_scene);
       ImGui::TextWrapped("%s", line);
-      std::string noted = sp->IsSerial() ? "serial:" : "five-bar:";
+      std::string noted = std::string(mech::ShortName(sp->kind())) + ":";
       noted += line;
       NoteLine(ui, noted);
     } else {
@@ -739,7 +462,7 @@ void PanelEvaluation(PanelUi& ui, const Session& session, EvaluationPanel& e) {
       ImGui::TableNextColumn();
       ImGui::TextUnformatted(t.ghost ? ("ghost: " + t.case_name).c_str() : t.case_name.c_str());
       ImGui::TableNextColumn();
-      ImGui::TextUnformatted(t.mechanism == mech::MechanismKind::kSerial ? "serial" : "5-bar");
+      ImGui::TextUnformatted(mech::ShortName(t.mechanism).data());
       ImGui::TableNextColumn();
       ImGui::TextUnformatted(t.behaviour == engine::Behaviour::kKinematic ? "kinematic" : "dynamic");
       ImGui::TableNextColumn();
@@ -829,7 +552,7 @@ void PanelRates(PanelUi& ui, const Session& session, double graphics_rate_hz,
   ImGui::Text("graphics %.1f Hz, frame build %.2f ms", graphics_rate_hz, last_ms);
   for (const auto& sp : session.sides()) {
     const haptics::LoopStats& st = sp->snap.stats;
-    ImGui::Text("servo %s: %.1f Hz, overruns %llu", sp->IsSerial() ? "serial" : "five-bar",
+    ImGui::Text("servo %s: %.1f Hz, overruns %llu", mech::ShortName(sp->kind()).data(),
                 session.ServoRates()[static_cast<std::size_t>(sp->index)], static_cast<unsigned long long>(st.overruns));
   }
 }

@@ -79,7 +79,7 @@ void Session::ApplyScene(const scenes::Scene& scene) {
     // What a scene does not set stays as it was: a mechanism without its section and without a case in
     // the new scene keeps its parameters and its live mode.
     bool has_case = false;
-    for (const scenes::StudyCase& c : scene_.cases) has_case |= (c.mechanism == MechanismKind::kSerial) == (m == kSerial);
+    for (const scenes::StudyCase& c : scene_.cases) has_case |= mech::Index(c.mechanism) == m;
     if (had_scene && !setups[m]->in_file && !has_case) {
       setups[m]->params = s.params;
       setups[m]->initial_mode = s.snap.step.mode;
@@ -144,7 +144,7 @@ engine::SimulationParams Session::LoopParams(const Side& s) const {
   p.obstacles = engine::ObstacleSet{};
   if (current_case_ >= 0) {
     const scenes::StudyCase& c = scene_.cases[static_cast<std::size_t>(current_case_)];
-    if ((c.mechanism == MechanismKind::kSerial) == s.IsSerial()) p.obstacles = scenes::CaseObstacles(c);
+    if (c.mechanism == s.kind()) p.obstacles = scenes::CaseObstacles(c);
   }
   if (!stylus_found_ || s.index != stylus_side_) return p;
   const double cap = haptics::MaxSceneStiffness(StylusMapping(s), stylus_->info());
@@ -209,12 +209,12 @@ bool Session::SendMode(int m, const engine::Mode& asked) {
   const Eigen::Vector2d p_WE = s.mode_pending && s.reset_p_W ? *s.reset_p_W : s.snap.step.p_WE;
   engine::Mode mode = asked;
   auto refuse = [&](const std::string& what, const std::string& why) {
-    s.mode_refusal = what + " refused: " + why + "; " + ReachableText(s.IsSerial(), ReachableModes(s.params, p_WE));
+    s.mode_refusal = what + " refused: " + why + "; " + ReachableText(s.kind(), ReachableModes(s.params, p_WE));
     s.mode = s.snap.step.mode;
     s.mode_pending = false;
     return false;
   };
-  if (!s.IsSerial() && (mode.assembly == 0 || mode.working.s1 == 0)) {
+  if (!mech::IsSerial(s.params.linkage) && (mode.assembly == 0 || mode.working.s1 == 0)) {
     // A working mode alone takes the assembly mode it has at E; an assembly mode alone, the working mode
     // that has it there.
     const auto resolved = ResolveFiveBarMode(s.params, p_WE, s.mode, mode);
@@ -227,13 +227,11 @@ bool Session::SendMode(int m, const engine::Mode& asked) {
       engine::Mode probe = mode;
       probe.assembly = 1;
       std::string why = WhyModeUnreachable(s.params, p_WE, probe).value_or("no solution at E");
-      char what[32];
-      std::snprintf(what, sizeof what, "working (%c,%c)", mode.working.s1 > 0 ? '+' : '-', mode.working.s2 > 0 ? '+' : '-');
-      return refuse(what, why);
+      return refuse(mech::ModeIndexText(s.kind(), mech::ModeIndex(s.kind(), mode)), why);
     }
     mode = *resolved;
   }
-  if (auto why = WhyModeUnreachable(s.params, p_WE, mode)) return refuse(ModeName(s.IsSerial(), mode), *why);
+  if (auto why = WhyModeUnreachable(s.params, p_WE, mode)) return refuse(mech::ModeText(s.kind(), mode), *why);
   hooks_.mode_sending(m);
   if (s.params_pending) {
     // The parameters go first, as they were set first.
@@ -276,10 +274,10 @@ void Session::SettleMode(int m) {
     if (s.snap.tick < s.mode_sent_tick + kAnswerTicks) return;
     s.mode_pending = false;
     s.reset_p_W.reset();
-    if (!mech::SameMode(mech::Kind(s.params.linkage), live, s.mode) && s.mode_refusal.empty()) {
-      s.mode_refusal = ModeName(s.IsSerial(), s.mode) + " refused by the simulation" +
+    if (!mech::SameMode(s.kind(), live, s.mode) && s.mode_refusal.empty()) {
+      s.mode_refusal = mech::ModeText(s.kind(), s.mode) + " refused by the simulation" +
                        (s.notice.empty() ? std::string() : ": " + s.notice) + "; staying in " +
-                       ModeName(s.IsSerial(), live);
+                       mech::ModeText(s.kind(), live);
     }
   }
   s.mode = live;  // never a mode the mechanism is not in (a dynamic drag may also change it)
@@ -361,7 +359,7 @@ void Session::ReadSnapshots() {
       // one that failed before the loop took it.
       if (s.snap.notice == haptics::Notice::kDeviceError || s.snap.notice == haptics::Notice::kDeadlineMisses ||
           s.snap.notice == haptics::Notice::kDeviceNotReady) {
-        device_error_ = std::string(s.IsSerial() ? "serial arm" : "five-bar") + ": " + s.snap.message;
+        device_error_ = std::string(mech::ShortName(s.kind())) + ": " + s.snap.message;
         hooks_.device_failed(s.index);
       } else {
         s.notice = s.snap.message;

@@ -29,6 +29,13 @@ namespace kinhaptics::gui {
 inline constexpr int kSerial = mechanisms::Index(mechanisms::MechanismKind::kSerial);
 inline constexpr int kFiveBar = mechanisms::Index(mechanisms::MechanismKind::kFiveBar);
 
+/// "Serial arm" | "Five-bar": the mechanism's short name as a tab's or a legend's title.
+inline std::string TitleName(mechanisms::MechanismKind k) {
+  std::string s(mechanisms::ShortName(k));
+  s[0] = static_cast<char>(s[0] - 'a' + 'A');
+  return s;
+}
+
 /// One point of a trajectory: E in the mechanism's W and the active definer there.
 struct TrajectoryPoint {
   Eigen::Vector2d p_W;
@@ -195,7 +202,6 @@ struct Session::Side {
 
   /// Which mechanism: the linkage's kind (its index is index).
   mech::MechanismKind kind() const { return mech::Kind(params.linkage); }
-  bool IsSerial() const { return kind() == mech::MechanismKind::kSerial; }
   int ModeIndex() const { return mech::ModeIndex(kind(), mode); }
 };
 

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
+#include <vector>
 
 #include "app_state.h"
 #include "draw.h"
@@ -12,16 +14,16 @@
 namespace kinhaptics::gui {
 namespace {
 
-nlohmann::json ModeJson(bool serial, const engine::Mode& mode) {
-  if (serial) return {{"posture", mode.posture}};
+// The mode's own fields for this mechanism: serial {"posture"}; five-bar {"working", "assembly"}.
+nlohmann::json ModeJson(mech::MechanismKind kind, const engine::Mode& mode) {
+  if (kind == mech::MechanismKind::kSerial) return {{"posture", mode.posture}};
   return {{"working", {mode.working.s1, mode.working.s2}}, {"assembly", mode.assembly}};
 }
 
-// The link lengths as the status JSON lists them: serial [l1, l2]; five-bar [l0, l1, l2, l3, l4].
+// The geometry's lengths as the status JSON lists them: serial [l1, l2]; five-bar [l0, l1, l2, l3, l4].
 nlohmann::json LengthsJson(const mech::Linkage& l) {
-  if (const mech::SerialArm* arm = mech::AsSerial(l)) return nlohmann::json::array({arm->l1, arm->l2});
-  const mech::FiveBar& fb = *mech::AsFiveBar(l);
-  return nlohmann::json::array({fb.l0, fb.l1, fb.l2, fb.l3, fb.l4});
+  const std::span<const double> lengths = mech::GeometryLengths(l);
+  return nlohmann::json(std::vector<double>(lengths.begin(), lengths.end()));
 }
 
 }  // namespace
@@ -127,7 +129,7 @@ std::string App::StatusJson() const {
     j["banners"] = banners;
   }
   j["cursor"] = {{"visible", cursor_.visible},
-                 {"mechanism", cursor_.mechanism == kSerial ? "serial" : cursor_.mechanism == kFiveBar ? "fivebar" : ""},
+                 {"mechanism", IsMechanismTab(cursor_.mechanism) ? mech::ToString(mech::kMechanismKinds[static_cast<std::size_t>(cursor_.mechanism)]) : ""},
                  {"caught", cursor_.caught},
                  {"hides_system_pointer", cursor_.hides_system_pointer},
                  {"px", {cursor_.px.x(), cursor_.px.y()}},
@@ -162,8 +164,8 @@ std::string App::StatusJson() const {
         {"definer", sp->snap.step.definer},
         {"lengths", LengthsJson(sp->params.linkage)},
         {"has_limits", mech::Limits(sp->params.linkage)[0].enabled || mech::Limits(sp->params.linkage)[1].enabled},
-        {"mode_selected", ModeJson(sp->IsSerial(), sp->mode)},
-        {"mode_live", ModeJson(sp->IsSerial(), sp->snap.step.mode)},
+        {"mode_selected", ModeJson(sp->kind(), sp->mode)},
+        {"mode_live", ModeJson(sp->kind(), sp->snap.step.mode)},
         {"mode_refusal", sp->mode_refusal},
         {"map_recomputes", sp->maps.recomputes()},
         {"servo_rate_hz", session_.ServoRates()[static_cast<std::size_t>(sp->index)]},
@@ -191,7 +193,7 @@ std::string App::StatusJson() const {
         if (e->layer != "view" && (names.empty() || names.back() != e->layer)) names.push_back(std::string(e->layer));
         entries.push_back(std::string(e->key));
       }
-      const char* key = sp->IsSerial() ? "serial" : "fivebar";
+      const std::string key(mech::ToString(sp->kind()));
       legend[key] = view_.legend ? names : json::array();
       rects[key] = {{"rect", legend_rect_[static_cast<std::size_t>(sp->index)]}, {"entries", view_.legend ? entries : json::array()}};
     }

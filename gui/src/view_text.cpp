@@ -8,12 +8,12 @@
 #include "app.h"
 #include "app_state.h"
 #include "draw.h"
-#include "kinhaptics/mechanisms/five_bar.h"
+#include "kinhaptics/mechanisms/linkage.h"
 
 namespace kinhaptics::gui {
 namespace {
 
-constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
+using mechanisms::kDegPerRad;
 
 void Outlined(ImDrawList* dl, const ImVec2& at, ImU32 col, const char* text) {
   for (int dy = -1; dy <= 1; ++dy) {
@@ -117,11 +117,11 @@ void App::DrawJointNames(ImDrawList* dl) {
       const Side& s = *sp;
       const engine::StepOutput& st = s.snap.step;
       const double z = kLinkZ + 2 * kLinkHeight;
-      if (s.IsSerial()) {
-        const mech::SerialArm& arm = *mech::AsSerial(s.snap.params.linkage);
+      const mech::LinkagePoints jp = mech::JointPoints(s.snap.params.linkage, Configuration(st));
+      const Eigen::Vector2d e = s.offset + st.p_WE;
+      if (mech::IsSerial(s.params.linkage)) {
         const Eigen::Vector2d a = s.offset;
-        const Eigen::Vector2d b = a + arm.l1 * Eigen::Vector2d(std::cos(st.q.x()), std::sin(st.q.x()));
-        const Eigen::Vector2d e = s.offset + st.p_WE;
+        const Eigen::Vector2d b = s.offset + jp.elbow[0];
         std::snprintf(buf, sizeof buf, "A1  theta1 %.1f deg", st.q.x() * kDegPerRad);
         name(a, z, buf, 0, -22);
         std::snprintf(buf, sizeof buf, "B  theta2 %.1f deg", st.q.y() * kDegPerRad);
@@ -130,11 +130,8 @@ void App::DrawJointNames(ImDrawList* dl) {
         name((a + b) / 2, z, "L1", 0, -14);
         name((b + e) / 2, z, "L2", 0, -14);
       } else {
-        const mech::FiveBar& fb = *mech::AsFiveBar(s.snap.params.linkage);
-        const Eigen::Vector2d a1 = s.offset, a2 = s.offset + Eigen::Vector2d(fb.l0, 0);
-        const Eigen::Vector2d b1 = s.offset + mech::ElbowB1(fb, st.q.x());
-        const Eigen::Vector2d b2 = s.offset + mech::ElbowB2(fb, st.q.y());
-        const Eigen::Vector2d e = s.offset + st.p_WE;
+        const Eigen::Vector2d a1 = s.offset + jp.base[0], a2 = s.offset + jp.base[1];
+        const Eigen::Vector2d b1 = s.offset + jp.elbow[0], b2 = s.offset + jp.elbow[1];
         std::snprintf(buf, sizeof buf, "A1 theta1 %.0f deg", st.q.x() * kDegPerRad);
         name(a1, z, buf, -44, 18);
         std::snprintf(buf, sizeof buf, "A2 theta2 %.0f deg", st.q.y() * kDegPerRad);

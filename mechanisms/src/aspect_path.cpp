@@ -282,4 +282,16 @@ AspectPath SameAspect(const FiveBar& fb, const WorkspaceMap& map, const Eigen::V
   return search.Run(origin_W, target_W);
 }
 
+AspectPath SameAspect(const Linkage& l, const WorkspaceMap& map, const Eigen::Vector2d& origin_W,
+                      const Eigen::Vector2d& target_W, const Mode& mode, std::span<const CircleObstacle> obstacles) {
+  const int index = ModeIndex(Kind(l), mode);
+  AspectPath path =
+      std::visit([&](const auto& m) { return SameAspect(m, map, origin_W, target_W, index, obstacles); }, l);
+  if (path.status == PathStatus::kFound && !IsSerial(l) &&
+      map.aspects[static_cast<std::size_t>(path.origin_aspect)].assembly_mode != mode.assembly) {
+    path.status = PathStatus::kDifferentAspect;
+  }
+  return path;
+}
+
 }  // namespace kinhaptics::mechanisms

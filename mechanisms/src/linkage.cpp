@@ -21,8 +21,68 @@ std::optional<MechanismKind> ParseMechanismKind(std::string_view s) {
   return std::nullopt;
 }
 
+std::string_view DisplayName(MechanismKind k) { return k == MechanismKind::kSerial ? "Serial RR arm" : "Five-bar"; }
+
+std::string_view ShortName(MechanismKind k) { return k == MechanismKind::kSerial ? "serial arm" : "five-bar"; }
+
+std::span<const std::string_view> LengthNames(MechanismKind k) {
+  static constexpr std::string_view kSerial[] = {"l1", "l2"};
+  static constexpr std::string_view kFiveBar[] = {"l0", "l1", "l2", "l3", "l4"};
+  if (k == MechanismKind::kSerial) return kSerial;
+  return kFiveBar;
+}
+
+std::string ModeText(MechanismKind k, const Mode& m) {
+  // A sign as +, - or 0 (a five-bar mode still to be resolved has a 0: the GUI's "any"). Built by appends:
+  // GCC 12's -O3 sees a false overlap (-Wrestrict) in chained operator+ of short strings.
+  auto sign = [](int s) { return s > 0 ? "+" : s < 0 ? "-" : "0"; };
+  auto unit = [](int s) { return s > 0 ? "+1" : s < 0 ? "-1" : "0"; };
+  std::string out;
+  if (k == MechanismKind::kSerial) {
+    out.append("posture ").append(unit(m.posture));
+    return out;
+  }
+  out.append("working mode (").append(sign(m.working.s1)).append(",").append(sign(m.working.s2));
+  out.append("), assembly ").append(unit(m.assembly));
+  return out;
+}
+
+std::string ModeIndexText(MechanismKind k, int index, std::string_view minus) {
+  const bool serial = k == MechanismKind::kSerial;
+  if (index < 0) return serial ? "best of both postures" : "best of the 4 working modes";
+  auto sign = [minus](bool plus) { return plus ? std::string_view("+") : minus; };
+  std::string out;
+  if (serial) {
+    out.append("posture ").append(sign(index == 0)).append("1");
+    return out;
+  }
+  const WorkingMode wm = kWorkingModes[static_cast<std::size_t>(index)];
+  out.append("working mode (").append(sign(wm.s1 > 0)).append(",").append(sign(wm.s2 > 0)).append(")");
+  return out;
+}
+
 int ModeIndex(MechanismKind k, const Mode& m) {
   return k == MechanismKind::kSerial ? SerialModeIndex(m.posture) : WorkingModeIndex(m.working);
+}
+
+std::string_view DefinerFormula(MechanismKind k, RenderingMode r) {
+  const bool serial = k == MechanismKind::kSerial;
+  switch (r) {
+    case RenderingMode::kInside: return serial ? "index_j = |sin theta2|" : "index_a = |sin(t4 - t3)|";
+    case RenderingMode::kOutside: return serial ? "1 - joint-limit index" : "index_b x (1 - limit index)";
+    case RenderingMode::kComposed: return serial ? "index_j x (1 - limit index)" : "index_a x index_b x (1 - limit index)";
+  }
+  return "";
+}
+
+Mode ModeOfIndex(MechanismKind k, int i) {
+  Mode m;
+  if (k == MechanismKind::kSerial) {
+    m.posture = i == 0 ? 1 : -1;
+  } else {
+    m.working = kWorkingModes[static_cast<std::size_t>(i)];
+  }
+  return m;
 }
 
 bool SameMode(MechanismKind k, const Mode& a, const Mode& b) {
@@ -76,12 +136,16 @@ double& LimitMargin(Linkage& l) {
   return std::get_if<FiveBar>(&l)->limit_margin;
 }
 
-int LinkCount(const Linkage& l) { return IsSerial(l) ? 2 : 4; }
 
 std::array<double, 4> LinkLengths(const Linkage& l) {
   if (const SerialArm* arm = AsSerial(l)) return {arm->l1, arm->l2, 0, 0};
   const FiveBar& fb = *std::get_if<FiveBar>(&l);
   return {fb.l1, fb.l2, fb.l3, fb.l4};
+}
+
+std::span<const double> GeometryLengths(const Linkage& l) {
+  if (const SerialArm* arm = AsSerial(l)) return std::span<const double>(&arm->l1, 2);
+  return std::span<const double>(&std::get_if<FiveBar>(&l)->l0, 5);
 }
 
 double Reach(const Linkage& l) {
@@ -126,6 +190,101 @@ std::optional<Eigen::Matrix2d> Jacobian(const Linkage& l, const Eigen::Vector4d&
   return Jacobian(*std::get_if<FiveBar>(&l), ToConfig(q), tol);
 }
 
+LinkagePoints JointPoints(const Linkage& l, const Eigen::Vector4d& q) {
+  LinkagePoints p;
+  if (const SerialArm* arm = AsSerial(l)) {
+    p.elbow[0] = ElbowPosition(*arm, q.head<2>());
+    p.e = EndEffectorPosition(*arm, q.head<2>());
+    return p;
+  }
+  const FiveBar& fb = *std::get_if<FiveBar>(&l);
+  p.legs = 2;
+  p.base[1] = Eigen::Vector2d(fb.l0, 0);
+  p.elbow = {ElbowB1(fb, q[0]), ElbowB2(fb, q[1])};
+  p.e = EndEffectorPosition(fb, ToConfig(q));
+  return p;
+}
+
+LinkSegments Links(const Linkage& l, const Eigen::Vector4d& q) {
+  const LinkagePoints p = JointPoints(l, q);
+  LinkSegments s;
+  for (int i = 0; i < p.legs; ++i) {
+    s.s[static_cast<std::size_t>(i)] = {p.base[static_cast<std::size_t>(i)], p.elbow[static_cast<std::size_t>(i)]};
+    s.s[static_cast<std::size_t>(i + p.legs)] = {p.elbow[static_cast<std::size_t>(i)], p.e};
+  }
+  s.count = 2 * p.legs;
+  return s;
+}
+
+LegReach LegAnnulus(const Linkage& l, int leg) {
+  if (const SerialArm* arm = AsSerial(l)) return {{0, 0}, arm->l1 + arm->l2, std::abs(arm->l1 - arm->l2)};
+  const FiveBar& fb = *std::get_if<FiveBar>(&l);
+  if (leg == 0) return {{0, 0}, fb.l1 + fb.l3, std::abs(fb.l1 - fb.l3)};
+  return {{fb.l0, 0}, fb.l2 + fb.l4, std::abs(fb.l2 - fb.l4)};
+}
+
+int LegCount(const Linkage& l) { return IsSerial(l) ? 1 : 2; }
+
+Eigen::Vector2d EndEffectorVelocity(const Linkage& l, const Eigen::Vector4d& q, const Eigen::Vector4d& q_dot) {
+  if (const SerialArm* arm = AsSerial(l)) return Jacobian(*arm, q.head<2>()) * q_dot.head<2>();
+  const FiveBar& fb = *std::get_if<FiveBar>(&l);
+  // Leg 1: E = A1 + l1 u(t1) + l3 u(t3), all angles absolute.
+  return Eigen::Vector2d(-fb.l1 * std::sin(q[0]) * q_dot[0] - fb.l3 * std::sin(q[2]) * q_dot[2],
+                         fb.l1 * std::cos(q[0]) * q_dot[0] + fb.l3 * std::cos(q[2]) * q_dot[2]);
+}
+
+double LinkKineticEnergy(MechanismKind k, const std::array<double, 4>& length, const std::array<double, 4>& mass,
+                         const Eigen::Vector4d& q, const Eigen::Vector4d& q_dot) {
+  // One uniform rod from its start point moving at v0, absolute angle a, rate omega: the centre of mass at
+  // mid-length and I = m l^2 / 12 about it.
+  auto rod = [](double m, double len, const Eigen::Vector2d& v0, double a, double omega) {
+    const Eigen::Vector2d v_com = v0 + 0.5 * len * omega * Eigen::Vector2d(-std::sin(a), std::cos(a));
+    return 0.5 * m * v_com.squaredNorm() + 0.5 * (m * len * len / 12.0) * omega * omega;
+  };
+  auto tip = [](double len, double a, double omega) {
+    return Eigen::Vector2d(len * omega * Eigen::Vector2d(-std::sin(a), std::cos(a)));
+  };
+  if (k == MechanismKind::kSerial) {
+    const double a2 = q[0] + q[1], w2 = q_dot[0] + q_dot[1];
+    return rod(mass[0], length[0], Eigen::Vector2d::Zero(), q[0], q_dot[0]) +
+           rod(mass[1], length[1], tip(length[0], q[0], q_dot[0]), a2, w2);
+  }
+  double e = 0;
+  for (std::size_t leg = 0; leg < 2; ++leg) {
+    const double a = q[leg], wa = q_dot[leg], b = q[leg + 2], wb = q_dot[leg + 2];
+    e += rod(mass[leg], length[leg], Eigen::Vector2d::Zero(), a, wa) +
+         rod(mass[leg + 2], length[leg + 2], tip(length[leg], a, wa), b, wb);
+  }
+  return e;
+}
+
+SingularIndices SingularityIndices(const Linkage& l, const Eigen::Vector4d& q) {
+  if (IsSerial(l)) return {SingularityIndex(q.head<2>()), 0, 0};
+  const FiveBarConfig c = ToConfig(q);
+  return {0, IndexA(c), IndexB(c)};
+}
+
+double LoopGap(const Linkage& l, const Eigen::Vector4d& q, const Eigen::Vector2d& p_WE) {
+  const FiveBar* fb = AsFiveBar(l);
+  if (fb == nullptr) return 0;
+  const Eigen::Vector2d e2 = ElbowB2(*fb, q[1]) + fb->l4 * Eigen::Vector2d(std::cos(q[3]), std::sin(q[3]));
+  return (p_WE - e2).norm();
+}
+
+std::optional<Eigen::Vector4d> Assemble(const Linkage& l, const Eigen::Vector2d& q, int assembly, double margin) {
+  const FiveBar* fb = AsFiveBar(l);
+  if (fb == nullptr) return Eigen::Vector4d(q[0], q[1], 0, 0);
+  const auto c = SolveDirect(*fb, q, assembly);
+  if (!c) return std::nullopt;
+  const Eigen::Vector4d full(q[0], q[1], c->theta3, c->theta4);
+  if (!InAssembly(l, full, assembly, margin)) return std::nullopt;
+  return full;
+}
+
+bool InAssembly(const Linkage& l, const Eigen::Vector4d& q, int assembly, double margin) {
+  return IsSerial(l) || assembly * std::sin(q[3] - q[2]) >= margin;
+}
+
 std::optional<Eigen::Vector4d> SolveInMode(const Linkage& l, const Eigen::Vector2d& p_WE, const Mode& mode) {
   if (const SerialArm* arm = AsSerial(l)) {
     const auto q = SolveInverse(*arm, p_WE, mode.posture);
@@ -156,6 +315,27 @@ bool ReachableInAnyMode(const Linkage& l, const Eigen::Vector2d& p_WE) {
     if (c && WithinLimits(fb, *c)) return true;
   }
   return false;
+}
+
+double CellDefiner(const WorkspaceMap& map, int mode, int k, RenderingMode rendering) {
+  const ModeFields& f = map.modes[static_cast<std::size_t>(mode)];
+  const auto cell = static_cast<std::size_t>(k);
+  if (!f.reachable[cell]) return 0;
+  const double limit_definer = 1.0 - f.limit_index[cell];
+  double inside = 0, outside = 0;
+  if (map.mechanism == MechanismKind::kSerial) {
+    inside = f.index[cell];
+    outside = limit_definer;
+  } else {
+    inside = f.index_a[cell];
+    outside = map.index_b[cell] * limit_definer;
+  }
+  switch (rendering) {
+    case RenderingMode::kInside: return inside;
+    case RenderingMode::kOutside: return outside;
+    case RenderingMode::kComposed: return inside * outside;
+  }
+  return 0;
 }
 
 MapBox DefaultBox(const Linkage& l) {

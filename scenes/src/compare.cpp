@@ -24,34 +24,7 @@ constexpr double kMaxResampled = 20000;
 // and the recorder keeps every 2nd, 4th, ... tick. The figures themselves see every tick.
 constexpr std::size_t kMaxSamples = 1 << 18;
 
-double WrapAngle(double a) { return std::remainder(a, 2.0 * M_PI); }
-
-Eigen::Vector2d Normal(double theta) { return {-std::sin(theta), std::cos(theta)}; }
-
-// Kinetic energy of a uniform rod [J] of mass m [kg] and length l [m] whose base moves at v_A [m/s], at
-// angle theta turning at omega [rad/s]: a point at s along it moves at v_A + omega s n(theta), so
-// KE = m/(2l) int_0^l |v_A + omega s n|^2 ds = m/2 (|v_A|^2 + omega l (v_A . n) + omega^2 l^2 / 3).
-double RodEnergy(double m, double l, const Eigen::Vector2d& v_A, double theta, double omega) {
-  return 0.5 * m * (v_A.squaredNorm() + omega * l * v_A.dot(Normal(theta)) + omega * omega * l * l / 3.0);
-}
-
-// The links' kinetic energy [J] for angles a = (t1, t2, t3, t4) and rates w (the angles of
-// docs/CONVENTIONS.md; serial: t2 is relative to link 1).
-double LinkEnergy(const engine::SimulationParams& p, const Eigen::Vector4d& a, const Eigen::Vector4d& w) {
-  const auto& m = p.physics.mass;
-  if (const mechanisms::SerialArm* arm = mechanisms::AsSerial(p.linkage)) {
-    const auto& s = *arm;
-    const Eigen::Vector2d v_elbow = s.l1 * w[0] * Normal(a[0]);
-    return RodEnergy(m[0], s.l1, Eigen::Vector2d::Zero(), a[0], w[0]) +
-           RodEnergy(m[1], s.l2, v_elbow, a[0] + a[1], w[0] + w[1]);
-  }
-  const auto& f = *mechanisms::AsFiveBar(p.linkage);
-  const Eigen::Vector2d v_b1 = f.l1 * w[0] * Normal(a[0]);
-  const Eigen::Vector2d v_b2 = f.l2 * w[1] * Normal(a[1]);
-  return RodEnergy(m[0], f.l1, Eigen::Vector2d::Zero(), a[0], w[0]) +
-         RodEnergy(m[1], f.l2, Eigen::Vector2d::Zero(), a[1], w[1]) + RodEnergy(m[2], f.l3, v_b1, a[2], w[2]) +
-         RodEnergy(m[3], f.l4, v_b2, a[3], w[3]);
-}
+using mechanisms::WrapAngle;
 
 // Collects the figures tick by tick (the runner's on_tick_caught).
 class Recorder {
@@ -80,12 +53,13 @@ class Recorder {
       Eigen::Vector4d w;
       for (int i = 0; i < 4; ++i) w[i] = WrapAngle(a[i] - prev_[i]) / dt;
       fig_->joint_speed_max_rad_s = std::max({fig_->joint_speed_max_rad_s, std::abs(w[0]), std::abs(w[1])});
-      fig_->kinetic_energy_max_j = std::max(fig_->kinetic_energy_max_j, LinkEnergy(params_, a, w));
+      fig_->kinetic_energy_max_j =
+          std::max(fig_->kinetic_energy_max_j, mechanisms::LinkKineticEnergy(params_.linkage, params_.physics.mass, a, w));
     }
     prev_ = a;
     have_prev_ = true;
     prev_mode_ = o.mode;
-    if (!mechanisms::IsSerial(params_.linkage) && o.mode.assembly != prev_assembly_) ++fig_->assembly_flips;
+    if (o.mode.assembly != prev_assembly_) ++fig_->assembly_flips;  // the serial arm's never changes
     prev_assembly_ = o.mode.assembly;
     for (int i = 0; i < 2; ++i) {
       if (o.limit_torque[i] == 0.0) continue;  // not on a stop (or the coupler pulls it off)

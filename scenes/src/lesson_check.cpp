@@ -37,12 +37,6 @@ std::string Point(const Eigen::Vector2d& p) {
   return buf;
 }
 
-std::string ModeName(MechanismKind k, const engine::Mode& m) {
-  auto sign = [](int s) { return s > 0 ? "+" : "-"; };
-  if (k == MechanismKind::kSerial) return std::string("posture ") + (m.posture > 0 ? "+1" : "-1");
-  return std::string("working mode (") + sign(m.working.s1) + "," + sign(m.working.s2) + ") assembly " +
-         (m.assembly > 0 ? "+1" : "-1");
-}
 
 // The widest-path (bottleneck) answers of one map, one mode and one set of obstacles, for every pair of cells
 // at once: a Kruskal reconstruction tree. Cells are switched on from the highest definer down, each joined
@@ -199,13 +193,7 @@ class CheckCache {
       if (auto it = queries_.find(key); it != queries_.end()) return it->second;
     }
     const mech::WorkspaceMap& map = Map(k);
-    const int mode = mech::ModeIndex(k, m);
-    mech::AspectPath path = std::visit([&](const auto& l) { return mech::SameAspect(l, map, a, b, mode, obstacles); },
-                                       scene_.Setup(k).params.linkage);
-    if (path.status == mech::PathStatus::kFound && k == MechanismKind::kFiveBar &&
-        map.aspects[static_cast<std::size_t>(path.origin_aspect)].assembly_mode != m.assembly) {
-      path.status = mech::PathStatus::kDifferentAspect;
-    }
+    mech::AspectPath path = mech::SameAspect(scene_.Setup(k).params.linkage, map, a, b, m, obstacles);
     path.points_W.clear();  // the checks use the status and the aspects only
     const std::lock_guard<std::mutex> lock(queries_mutex_);
     if (queries_.size() >= kMaxQueries) queries_.clear();
@@ -375,7 +363,7 @@ class Checker {
                              Fmt("%.3g", f1 - kDefinerMargin) + ": the best is lowest at " + Fmt("%.3f", w.definer) +
                              " near " + Point(w.p_W));
         }
-        r.evidence = "origin and target in aspect " + std::to_string(p.origin_aspect) + " of " + ModeName(kind_, start) +
+        r.evidence = "origin and target in aspect " + std::to_string(p.origin_aspect) + " of " + mech::ModeText(kind_, start) +
                      "; the scripted path keeps the definer above f1 = " + Fmt("%.3g", f1) +
                      " (the best path's lowest definer " + Fmt("%.3f", w.definer) + ")";
         return r;
@@ -394,13 +382,13 @@ class Checker {
         }
         if (auto why = PathProblem(start, -1, 0.0); !why.empty()) return Fail(r, why);
         const Widest w = WidestPath(case_.p_WOrigin, case_.p_WTarget, start);
-        if (!(w.definer > 0.0)) return Fail(r, "no chain of map cells joins origin and target (" + ModeName(kind_, start) + ")");
+        if (!(w.definer > 0.0)) return Fail(r, "no chain of map cells joins origin and target (" + mech::ModeText(kind_, start) + ")");
         if (w.definer > f1 - kDefinerMargin) {
           return Fail(r, "a path avoids the friction zone: its lowest definer " + Fmt("%.3f", w.definer) +
                              " is above f1 - " + Fmt("%.2g", kDefinerMargin) + " = " + Fmt("%.3g", f1 - kDefinerMargin) +
-                             " (" + ModeName(kind_, start) + ")");
+                             " (" + mech::ModeText(kind_, start) + ")");
         }
-        r.evidence = "origin and target in aspect " + std::to_string(p.origin_aspect) + " of " + ModeName(kind_, start) +
+        r.evidence = "origin and target in aspect " + std::to_string(p.origin_aspect) + " of " + mech::ModeText(kind_, start) +
                      "; every path's lowest definer is at most " + Fmt("%.3f", w.definer) + " <= f1 - " +
                      Fmt("%.2g", kDefinerMargin) + " = " + Fmt("%.3g", f1 - kDefinerMargin) +
                      " (the best path is lowest near " + Point(w.p_W) + ")";
@@ -411,7 +399,7 @@ class Checker {
         if (!case_.mode_change) return Fail(r, "the case names no mode_change");
         const auto before = Query(case_.p_WOrigin, case_.p_WTarget, start);
         if (before.status == mech::PathStatus::kFound) {
-          return Fail(r, "a path joins origin and target in the start mode " + ModeName(kind_, start) +
+          return Fail(r, "a path joins origin and target in the start mode " + mech::ModeText(kind_, start) +
                              " (aspect " + std::to_string(before.origin_aspect) + "): no change is needed");
         }
         const int k = case_.mode_change->after_waypoint;
@@ -426,8 +414,8 @@ class Checker {
         const engine::Mode& next = case_.mode_change->mode;
         const auto after = Query(at, case_.p_WTarget, next);
         if (after.status != mech::PathStatus::kFound) return Fail(r, "after the change at " + Point(at) + ": " + NoPath(after, next));
-        r.evidence = std::string("no path in ") + ModeName(kind_, start) + " (" + mech::ToString(before.status) +
-                     "); after the change at " + Point(at) + " to " + ModeName(kind_, next) + ", a path in aspect " +
+        r.evidence = std::string("no path in ") + mech::ModeText(kind_, start) + " (" + mech::ToString(before.status) +
+                     "); after the change at " + Point(at) + " to " + mech::ModeText(kind_, next) + ", a path in aspect " +
                      std::to_string(after.origin_aspect);
         return r;
       }
@@ -446,14 +434,14 @@ class Checker {
   }
   std::string NoPath(const mech::AspectPath& p, const engine::Mode& m) const {
     switch (p.status) {
-      case mech::PathStatus::kUnreachableOrigin: return "the origin is not in an aspect of " + ModeName(kind_, m);
+      case mech::PathStatus::kUnreachableOrigin: return "the origin is not in an aspect of " + mech::ModeText(kind_, m);
       case mech::PathStatus::kUnreachableTarget:
-        return "the target " + Point(case_.p_WTarget) + " is not in an aspect of " + ModeName(kind_, m);
+        return "the target " + Point(case_.p_WTarget) + " is not in an aspect of " + mech::ModeText(kind_, m);
       case mech::PathStatus::kDifferentAspect:
-        return "origin and target lie in different aspects of " + ModeName(kind_, m) + " (aspects " +
+        return "origin and target lie in different aspects of " + mech::ModeText(kind_, m) + " (aspects " +
                std::to_string(p.origin_aspect) + " and " + std::to_string(p.target_aspect) + ")";
       case mech::PathStatus::kBlockedByObstacle:
-        return "the obstacles cut every path in " + ModeName(kind_, m);
+        return "the obstacles cut every path in " + mech::ModeText(kind_, m);
       case mech::PathStatus::kFound: break;
     }
     return "a path exists";

@@ -16,7 +16,7 @@ namespace {
 using engine::SimulationParams;
 using mechanisms::JointLimit;
 
-constexpr double kDeg = 180.0 / 3.14159265358979323846;
+constexpr double kDeg = mechanisms::kDegPerRad;
 
 // In the enums' order (kKinematic, kDynamic; kInside, kOutside, kComposed): a word's index is its enumerator.
 constexpr std::array<std::string_view, 2> kBehaviours = {"kinematic", "dynamic"};
@@ -191,9 +191,13 @@ std::vector<const ParamRow*> ParamsIn(std::string_view section) {
 
 std::string_view ParamName(const ParamRow& row) { return row.key.substr(row.key.rfind('.') + 1); }
 
+mechanisms::MechanismKind ScopeKind(ParamScope scope) {
+  return scope == ParamScope::kFiveBar ? mechanisms::MechanismKind::kFiveBar : mechanisms::MechanismKind::kSerial;
+}
+
 int ParamCount(const ParamRow& row) {
   if (row.type != ParamType::kMasses) return 1;
-  return row.scope == ParamScope::kSerial ? 2 : 4;
+  return mechanisms::LinkCount(ScopeKind(row.scope));
 }
 
 double& NumberOf(const ParamRow& row, SimulationParams& p, int index) {
@@ -307,7 +311,7 @@ std::optional<std::string> DeprecationOnce(const ParamAlias& alias) {
   s += alias.key;
   s += alias.degrees ? " VALUE_IN_RADIANS" : " VALUE";
   if (FindParam(alias.key)->scope == ParamScope::kBoth) {
-    s += alias.linkage == ParamScope::kSerial ? " serial" : " fivebar";
+    s += " " + std::string(mechanisms::ToString(ScopeKind(alias.linkage)));
   }
   s += "'";
   return s;

@@ -378,7 +378,7 @@ void ReadSimulation(TableReader& r, engine::SimulationParams& p) {
 void ReadSerial(TableReader& r, MechanismSetup& s) {
   ReadRows(r, "serial", s.params);
   s.initial_mode.posture = r.Sign("posture", s.initial_mode.posture);
-  if (auto e = mech::Validate(*mech::AsSerial(s.params.linkage))) r.FailTable(*e);
+  if (auto e = mech::Validate(s.params.linkage)) r.FailTable(*e);
   r.CheckUnknown();
 }
 
@@ -386,7 +386,7 @@ void ReadFiveBar(TableReader& r, MechanismSetup& s) {
   ReadRows(r, "fivebar", s.params);
   s.initial_mode.working = ReadWorkingMode(r, "working_mode", s.initial_mode.working);
   s.initial_mode.assembly = r.Sign("assembly_mode", s.initial_mode.assembly);
-  if (auto e = mech::Validate(*mech::AsFiveBar(s.params.linkage))) r.FailTable(*e);
+  if (auto e = mech::Validate(s.params.linkage)) r.FailTable(*e);
   r.CheckUnknown();
 }
 
@@ -396,11 +396,6 @@ struct RunnerDefaults {
   double catch_radius = 0.01;  // [m]
 };
 
-std::string ModeText(MechanismKind k, const engine::Mode& m) {
-  if (k == MechanismKind::kSerial) return "posture " + std::to_string(m.posture);
-  return "working mode [" + std::to_string(m.working.s1) + ", " + std::to_string(m.working.s2) +
-         "], assembly mode " + std::to_string(m.assembly);
-}
 
 // Reads posture / working_mode / assembly_mode of a case or a mode change; keys of the other mechanism
 // are errors. Returns true when any key was present.
@@ -439,14 +434,12 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
   if (c.name.empty()) r.FailKey("name", "must not be empty");
   if (r.Get("mechanism") == nullptr) r.FailTable("missing required key \"mechanism\" (\"serial\" or \"fivebar\")");
   const std::string mech_key = r.String("mechanism", "");
-  const std::string mech_name = mech_key == "serial" ? "serial arm" : "five-bar";
-  if (mech_key == "serial") {
-    c.mechanism = MechanismKind::kSerial;
-  } else if (mech_key == "fivebar") {
-    c.mechanism = MechanismKind::kFiveBar;
+  if (const auto kind = mech::ParseMechanismKind(mech_key)) {
+    c.mechanism = *kind;
   } else {
     r.FailKey("mechanism", "expected \"serial\" or \"fivebar\"");
   }
+  const std::string mech_name(mech::ShortName(c.mechanism));
   if (scene.FindCase(c.name, c.mechanism) != nullptr) {
     r.FailKey("name", "another case of this mechanism has the same name");
   }
@@ -558,18 +551,18 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
       m.FailTable(c.mechanism == MechanismKind::kSerial ? "needs \"posture\""
                                                         : "needs \"working_mode\" and/or \"assembly_mode\"");
     }
-    if (mc.mode == c.start_mode) m.FailTable("the new mode equals the start mode (" + ModeText(c.mechanism, mc.mode) + ")");
+    if (mc.mode == c.start_mode) m.FailTable("the new mode equals the start mode (" + mech::ModeText(c.mechanism, mc.mode) + ")");
     const Eigen::Vector2d at = mc.after_waypoint == 0 ? c.p_WOrigin : c.waypoints[mc.after_waypoint - 1];
     if (!ReachableInMode(setup, at, mc.mode)) {
       m.FailTable("the point where the mode changes " + PointText(at) + " is not reachable in " +
-                  ModeText(c.mechanism, mc.mode) + " within the joint limits");
+                  mech::ModeText(c.mechanism, mc.mode) + " within the joint limits");
     }
     m.CheckUnknown();
     c.mode_change = mc;
   }
   if (!ReachableInMode(setup, c.p_WOrigin, c.start_mode)) {
     r.FailKey("origin", "not reachable by the " + mech_name + " in its start mode (" +
-                            ModeText(c.mechanism, c.start_mode) + ") within the joint limits");
+                            mech::ModeText(c.mechanism, c.start_mode) + ") within the joint limits");
   }
   if (!ReachableInAnyMode(setup, c.p_WTarget)) {
     r.FailKey("target", "outside the workspace of the " + mech_name + " (no mode reaches it within the limits)");

@@ -22,7 +22,7 @@ if(NOT XVFB_RUN)
   return()
 endif()
 
-add_executable(gui_screenshot_check screenshot_test.cpp)
+add_executable(gui_screenshot_check screenshot_test.cpp device_screenshot_test.cpp)
 target_link_libraries(gui_screenshot_check PRIVATE kinhaptics::options GTest::gtest_main PkgConfig::STB
   nlohmann_json::nlohmann_json)
 

@@ -25,11 +25,11 @@ TEST(ModeCheckTest, FiveBarAssemblyOtherThanTheWorkingModesSolutionIsRefusedWith
     const auto c = mech::SolveInverse(std::get<kinhaptics::mechanisms::FiveBar>(p.linkage), p_WE, wm);
     ASSERT_TRUE(c.has_value());
     engine::Mode same{1, wm, mech::AssemblyMode(*c)};
-    EXPECT_FALSE(WhyModeUnreachable(p, p_WE, same).has_value()) << ModeName(false, same);
+    EXPECT_FALSE(WhyModeUnreachable(p, p_WE, same).has_value()) << kinhaptics::mechanisms::ModeText(kinhaptics::mechanisms::MechanismKind::kFiveBar, same);
     engine::Mode other = same;
     other.assembly = -same.assembly;
     const auto why = WhyModeUnreachable(p, p_WE, other);
-    ASSERT_TRUE(why.has_value()) << ModeName(false, other);
+    ASSERT_TRUE(why.has_value()) << kinhaptics::mechanisms::ModeText(kinhaptics::mechanisms::MechanismKind::kFiveBar, other);
     EXPECT_NE(why->find("without crossing a parallel singularity"), std::string::npos) << *why;
   }
 }
@@ -80,9 +80,9 @@ TEST(ModeCheckTest, PanelClicksResolveToAModeThatExistsAtE) {
       EXPECT_EQ(r->working, current.working);  // the current one first
     }
   }
-  const std::string text = ReachableText(false, here);
-  EXPECT_EQ(text.rfind("reachable here: working (", 0), 0u) << text;
-  EXPECT_EQ(ReachableText(false, {}), "no mode is reachable here");
+  const std::string text = ReachableText(kinhaptics::mechanisms::MechanismKind::kFiveBar, here);
+  EXPECT_EQ(text.rfind("reachable here: working mode (", 0), 0u) << text;
+  EXPECT_EQ(ReachableText(kinhaptics::mechanisms::MechanismKind::kFiveBar, {}), "no mode is reachable here");
   EXPECT_TRUE(ReachableModes(p, {2.0, 2.0}).empty());  // out of reach
 }
 

@@ -9,6 +9,7 @@
 
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
+#include "kinhaptics/mechanisms/linkage.h"
 #include "kinhaptics/mechanisms/workspace_map.h"
 
 namespace kinhaptics::mechanisms {
@@ -43,6 +44,11 @@ AspectPath SameAspect(const SerialArm& arm, const WorkspaceMap& map, const Eigen
 /// Same-aspect query for working mode index mode (kWorkingModes order) of the five-bar; map must come from fb.
 AspectPath SameAspect(const FiveBar& fb, const WorkspaceMap& map, const Eigen::Vector2d& origin_W,
                       const Eigen::Vector2d& target_W, int mode, std::span<const CircleObstacle> obstacles = {});
+
+/// Same-aspect query in `mode` for the linkage's mechanism (map from this linkage). The five-bar's aspect must
+/// also have the mode's assembly mode: an origin in an aspect of the other assembly mode gives kDifferentAspect.
+AspectPath SameAspect(const Linkage& l, const WorkspaceMap& map, const Eigen::Vector2d& origin_W,
+                      const Eigen::Vector2d& target_W, const Mode& mode, std::span<const CircleObstacle> obstacles = {});
 
 /// Aspect index of mode at p_W computed analytically (serial index_j; five-bar index_a index_b), with the mode's
 /// assembly mode (serial +1); index 0 when unreachable in the mode or out of the limits.

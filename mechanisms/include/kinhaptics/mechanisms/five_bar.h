@@ -21,6 +21,7 @@ struct FiveBar {
   double l4 = 0.16;  ///< distal link from B2 [m]
   std::array<JointLimit, 2> limits;  ///< stops on the actuated theta1 and theta2 [rad]
   double limit_margin = 0.15;        ///< width w over which the joint-limit index rises [rad]
+  bool operator==(const FiveBar&) const = default;  ///< every field equal (a Linkage compares with it)
 };
 
 /// Working mode (s1, s2) = (sign sin(t3 - t1), sign sin(t4 - t2)), each +1 or -1.

@@ -16,6 +16,8 @@
 namespace kinhaptics::mechanisms {
 
 inline constexpr double kPi = std::numbers::pi;
+/// Degrees per radian (for what users read and type; everything inside is in radians).
+inline constexpr double kDegPerRad = 180.0 / kPi;
 
 /// Wraps an angle [rad] to (-pi, pi].
 inline double WrapAngle(double a) {

@@ -14,6 +14,7 @@ struct JointLimit {
   bool enabled = false;
   double min = -kPi;  ///< lower stop [rad]
   double max = kPi;   ///< upper stop [rad]
+  bool operator==(const JointLimit&) const = default;
 };
 
 /// The representation q + 2 k pi closest to the middle of the limit's range [rad] (q itself when disabled).

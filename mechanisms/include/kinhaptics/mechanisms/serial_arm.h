@@ -17,6 +17,7 @@ struct SerialArm {
   double l2 = 0.15;                 ///< link 2 length [m]
   std::array<JointLimit, 2> limits; ///< stops on theta1 and theta2 [rad]
   double limit_margin = 0.15;       ///< width w over which the joint-limit index rises [rad]
+  bool operator==(const SerialArm&) const = default;  ///< every field equal (a Linkage compares with it)
 };
 
 /// Error naming the field and value ("serial.l1 must be > 0 and finite, got -1"), or nullopt when valid.

@@ -116,6 +116,11 @@ class MapBuilder {
 /// builder.Recompute for the linkage's mechanism (defined in linkage.cpp).
 void Recompute(MapBuilder& builder, const Linkage& l, const MapBox& box, int nx, int ny, WorkspaceMap* map);
 
+/// The definer of a rendering mode at cell k of a mode's fields, 0 where the mode does not reach: inside
+/// serial index_j, five-bar index_a; outside (1 - limit index), five-bar times index_b; composed their
+/// product (defined in linkage.cpp).
+double CellDefiner(const WorkspaceMap& map, int mode, int k, RenderingMode rendering);
+
 /// One-shot conveniences (allocate a fresh map).
 WorkspaceMap ComputeMap(const SerialArm& arm, const MapBox& box, int nx, int ny);
 WorkspaceMap ComputeMap(const FiveBar& fb, const MapBox& box, int nx, int ny);

@@ -19,6 +19,8 @@ namespace kinhaptics::scenes {
 /// Which linkage's parameters a row holds: `simulation.*` rows apply to both linkages (a scene's
 /// [simulation] table); in the GUI each linkage has its own copy, set from its own tab.
 enum class ParamScope { kBoth, kSerial, kFiveBar };
+/// The linkage a scope's rows belong to; kBoth (every linkage's) gives the serial arm: ask for kBoth first.
+mechanisms::MechanismKind ScopeKind(ParamScope scope);
 
 /// What the value is.
 enum class ParamType {
