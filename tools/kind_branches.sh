@@ -7,4 +7,4 @@
 # differently. Usage: tools/kind_branches.sh [REVISION] | wc -l   (run at the repository's root)
 exec git grep -nE '\b(IsSerial|AsSerial|AsFiveBar)\(|holds_alternative<|get_if<[a-z:]*(SerialArm|FiveBar)>|std::visit\(|case [a-z:]*MechanismKind::k|MechanismKind::k(Serial|FiveBar) *([=!]=|\?)|[=!]= *[a-z:]*MechanismKind::k|ParamScope::k(Serial|FiveBar) *([=!]=|\?)|[=!]= *[a-z:]*ParamScope::k(Serial|FiveBar)|[=!]= *k(Serial|FiveBar)\b|\bk(Serial|FiveBar) *([=!]=|\?)|\b(serial|five_bar|is_serial|fivebar)\b *(\?|&&|\|\|)|(if|while) \(!?(serial|five_bar|is_serial)\b|!(serial|five_bar|is_serial)\b' "$@" -- \
   'gui/*.cpp' 'gui/*.h' 'engine/*.cpp' 'engine/*.h' 'haptics/*.cpp' 'haptics/*.h' 'scenes/*.cpp' 'scenes/*.h' \
-  'figures/*.cpp' 'figures/*.h' 'evaluation/*.cpp' 'evaluation/*.h' 'cli/*.cpp' 'cli/*.h'
+  'figures/*.cpp' 'figures/*.h' 'evaluation/*.cpp' 'evaluation/*.h' 'text/*.cpp' 'text/*.h' 'cli/*.cpp' 'cli/*.h'

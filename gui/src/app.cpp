@@ -14,7 +14,7 @@
 #include "mode_check.h"
 #include "kinhaptics/mechanisms/fast_kinematics.h"
 #include "kinhaptics/mechanisms/friction.h"
-#include "kinhaptics/scenes/results.h"
+#include "kinhaptics/evaluation/results.h"
 #include "kinhaptics/scenes/runner.h"
 
 namespace kinhaptics::gui {
@@ -47,7 +47,7 @@ App::App(const AppOptions& options)
       session_({options.scene_path, options.start_servo_threads, options.probe_stylus, options.haply_port}) {
   std::snprintf(results_path_edit_.data(), results_path_edit_.size(), "%s", options_.results_path.c_str());
   std::snprintf(participant_edit_.data(), participant_edit_.size(), "%s", options_.participant.c_str());
-  if (auto err = scenes::CheckResultsFile(options_.results_path)) results_error_ = *err;
+  if (auto err = evaluation::CheckResultsFile(options_.results_path)) results_error_ = *err;
   Session::Hooks hooks;
   hooks.end_trial_early = [this](const char* why) { EndTrialEarly(why); };
   hooks.case_selected = [this](int m) { shown_tab_ = m; };  // the panel follows the chosen case
@@ -173,7 +173,7 @@ void App::EvaluateTick(const scenes::StudyCase& c, const Side& s, const haptics:
       ev.abandoned.clear();
       ev.recorder.Start(t.time, p);
       ev.current = Trial{};
-      static_cast<scenes::TrialMetrics&>(ev.current) = ev.recorder.metrics();
+      static_cast<evaluation::TrialMetrics&>(ev.current) = ev.recorder.metrics();
       ev.current.case_name = c.name;
       ev.current.mechanism = c.mechanism;
       ev.current.device = t.device;
@@ -185,8 +185,8 @@ void App::EvaluateTick(const scenes::StudyCase& c, const Side& s, const haptics:
   }
   Trial& tr = ev.current;
   ev.recorder.Add(snap, ev.recorder.SinceLast(t.time), t.obstacle_penetration);
-  static_cast<scenes::TrialMetrics&>(tr) = ev.recorder.metrics();
-  if (tr.obstacle_penetration_max_m > scenes::kObstacleTolerance) {
+  static_cast<evaluation::TrialMetrics&>(tr) = ev.recorder.metrics();
+  if (tr.obstacle_penetration_max_m > evaluation::kObstacleTolerance) {
     RecordTrial(tr);  // E went into an obstacle: recorded as not reached
     ev.running = false;
   } else if ((p - c.p_WTarget).norm() <= c.catch_radius) {
@@ -204,7 +204,7 @@ void App::EvaluateTick(const scenes::StudyCase& c, const Side& s, const haptics:
 }
 
 std::optional<std::string> App::SetResultsPath(const std::string& path) {
-  if (auto err = scenes::CheckResultsFile(path)) {
+  if (auto err = evaluation::CheckResultsFile(path)) {
     results_error_ = *err + " (still writing to " + options_.results_path + ")";
     return results_error_;
   }
@@ -227,8 +227,8 @@ void App::EndTrialEarly(const char* why) {
 
 void App::RecordTrial(const Trial& t) {
   eval_->trials.push_back(t);
-  scenes::TrialResult r;
-  r.timestamp = scenes::UtcTimestamp();
+  evaluation::TrialResult r;
+  r.timestamp = evaluation::UtcTimestamp();
   r.participant = options_.participant;
   r.scene = session_.scene().path;
   r.case_name = t.case_name;
@@ -237,8 +237,8 @@ void App::RecordTrial(const Trial& t) {
   r.force_feedback = t.force_feedback;
   r.behaviour = std::string(engine::ToString(t.behaviour));
   r.reached = t.reached;
-  static_cast<scenes::TrialMetrics&>(r) = t;
-  if (auto err = scenes::AppendResult(options_.results_path, r)) {
+  static_cast<evaluation::TrialMetrics&>(r) = t;
+  if (auto err = evaluation::AppendResult(options_.results_path, r)) {
     results_error_ = *err;
   } else {
     results_error_.clear();  // written: an older complaint (a refused path) is stale now
@@ -304,7 +304,7 @@ void App::BuildGeometry() {
       const mech::FiveBarConfig c{st.q.x(), st.q.y(), st.theta3, st.theta4};
       auto ghost = [&](const mech::FiveBarConfig& g, double width, const char* legend, float alpha) {
         DrawLinkageGhost(frame_.transparent, linkage, {g.theta1, g.theta2, g.theta3, g.theta4}, s.offset, width, kLinkZ,
-                         FromLegend(scenes::FindLegendEntry(legend)->colour, alpha), 2 * width);
+                         FromLegend(figures::FindLegendEntry(legend)->colour, alpha), 2 * width);
       };
       for (const auto& d : mech::SolveDirectBoth(fb, st.q)) {
         if (d && mech::AssemblyMode(*d) != mech::AssemblyMode(c)) ghost(*d, 0.003, "assembly_ghost", 0.55f);
