@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -155,11 +156,41 @@ LegReach LegAnnulus(const Linkage& l, int leg);
 int LegCount(const Linkage& l);
 
 /// dp_WE/dt [m/s] for angles q and rates q_dot (serial: J q_dot; five-bar: along leg 1, from t1 and t3).
-Eigen::Vector2d EndEffectorVelocity(const Linkage& l, const Eigen::Vector4d& q, const Eigen::Vector4d& q_dot);
+inline Eigen::Vector2d EndEffectorVelocity(const Linkage& l, const Eigen::Vector4d& q, const Eigen::Vector4d& q_dot) {
+  if (const SerialArm* arm = AsSerial(l)) return Jacobian(*arm, q.head<2>()) * q_dot.head<2>();
+  const FiveBar& fb = *std::get_if<FiveBar>(&l);
+  // Leg 1: E = A1 + l1 u(t1) + l3 u(t3), all angles absolute.
+  return Eigen::Vector2d(-fb.l1 * std::sin(q[0]) * q_dot[0] - fb.l3 * std::sin(q[2]) * q_dot[2],
+                         fb.l1 * std::cos(q[0]) * q_dot[0] + fb.l3 * std::cos(q[2]) * q_dot[2]);
+}
+
 /// The links' kinetic energy [J] as uniform rods of masses `mass` (LinkLengths order), angles q and rates
 /// q_dot (the angles of CONVENTIONS.md: serial theta2 relative to link 1).
-double LinkKineticEnergy(MechanismKind k, const std::array<double, 4>& length, const std::array<double, 4>& mass,
-                         const Eigen::Vector4d& q, const Eigen::Vector4d& q_dot);
+inline double LinkKineticEnergy(MechanismKind k, const std::array<double, 4>& length, const std::array<double, 4>& mass,
+                         const Eigen::Vector4d& q, const Eigen::Vector4d& q_dot) {
+  // One uniform rod from its start point moving at v0, absolute angle a, rate omega: the centre of mass at
+  // mid-length and I = m l^2 / 12 about it.
+  auto rod = [](double m, double len, const Eigen::Vector2d& v0, double a, double omega) {
+    const Eigen::Vector2d v_com = v0 + 0.5 * len * omega * Eigen::Vector2d(-std::sin(a), std::cos(a));
+    return 0.5 * m * v_com.squaredNorm() + 0.5 * (m * len * len / 12.0) * omega * omega;
+  };
+  auto tip = [](double len, double a, double omega) {
+    return Eigen::Vector2d(len * omega * Eigen::Vector2d(-std::sin(a), std::cos(a)));
+  };
+  if (k == MechanismKind::kSerial) {
+    const double a2 = q[0] + q[1], w2 = q_dot[0] + q_dot[1];
+    return rod(mass[0], length[0], Eigen::Vector2d::Zero(), q[0], q_dot[0]) +
+           rod(mass[1], length[1], tip(length[0], q[0], q_dot[0]), a2, w2);
+  }
+  double e = 0;
+  for (std::size_t leg = 0; leg < 2; ++leg) {
+    const double a = q[leg], wa = q_dot[leg], b = q[leg + 2], wb = q_dot[leg + 2];
+    e += rod(mass[leg], length[leg], Eigen::Vector2d::Zero(), a, wa) +
+         rod(mass[leg + 2], length[leg + 2], tip(length[leg], a, wa), b, wb);
+  }
+  return e;
+}
+
 inline double LinkKineticEnergy(const Linkage& l, const std::array<double, 4>& mass, const Eigen::Vector4d& q,
                                 const Eigen::Vector4d& q_dot) {
   return LinkKineticEnergy(Kind(l), LinkLengths(l), mass, q, q_dot);
@@ -168,9 +199,20 @@ inline double LinkKineticEnergy(const Linkage& l, const std::array<double, 4>& m
 struct SingularIndices {
   double j = 0, a = 0, b = 0;
 };
-SingularIndices SingularityIndices(const Linkage& l, const Eigen::Vector4d& q);
+inline SingularIndices SingularityIndices(const Linkage& l, const Eigen::Vector4d& q) {
+  if (IsSerial(l)) return {SingularityIndex(q.head<2>()), 0, 0};
+  const FiveBarConfig c{q[0], q[1], q[2], q[3]};
+  return {0, IndexA(c), IndexB(c)};
+}
+
 /// How far the closed chain is from closing: |p_WE - E from leg 2| [m] (five-bar); 0 for the serial arm.
-double LoopGap(const Linkage& l, const Eigen::Vector4d& q, const Eigen::Vector2d& p_WE);
+inline double LoopGap(const Linkage& l, const Eigen::Vector4d& q, const Eigen::Vector2d& p_WE) {
+  const FiveBar* fb = AsFiveBar(l);
+  if (fb == nullptr) return 0;
+  const Eigen::Vector2d e2 = ElbowB2(*fb, q[1]) + fb->l4 * Eigen::Vector2d(std::cos(q[3]), std::sin(q[3]));
+  return (p_WE - e2).norm();
+}
+
 /// The configuration of actuated angles q = (t1, t2) in the assembly mode (five-bar: the passive angles of
 /// SolveDirect, wrapped), nullopt when it cannot assemble or its distal links are within `margin` of aligned
 /// (|sin(t4 - t3)| < margin). Serial: (t1, t2, 0, 0).
