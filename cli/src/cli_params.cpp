@@ -13,11 +13,14 @@
 namespace kinhaptics::cli {
 using text::ParseNumberText;
 using text::SplitList;
+using scenes::FaultText;
 using scenes::FindParam;
 using scenes::LimitOf;
 using scenes::NumberOf;
 using scenes::ParamRow;
+using scenes::ParamTable;
 using scenes::ParamType;
+using scenes::RowOf;
 using scenes::RunOptions;
 using scenes::SetChoice;
 namespace {
@@ -168,8 +171,9 @@ std::string KeysHelp(std::string_view what, FlagKeys keys) {
 
 LinkageFlagKeys LinkageFlagKeysOf(engine::MechanismKind kind) {
   using mechanisms::ParamId;
+  static constexpr const char* kLengthsText[2] = {"L1,L2 [m]", "L0,L1,L2,L3,L4 [m]"};  // by mechanisms::Index
   return {KeysOf(ParamId::kLength, kind), KeysOf(ParamId::kJointLimit, kind), KeysOf(ParamId::kLimitMargin, kind),
-          kind == engine::MechanismKind::kSerial ? "L1,L2 [m]" : "L0,L1,L2,L3,L4 [m]"};
+          kLengthsText[mechanisms::Index(kind)]};
 }
 
 CLI::Option* AddLengthsFlag(CLI::App* cmd, engine::MechanismKind kind, std::string& lengths) {
@@ -202,7 +206,7 @@ RunOptions CaseRunOptions(const std::string& case_name, const std::string& mecha
   RunOptions o;
   o.case_name = case_name;
   if (!mechanism.empty()) {
-    o.mechanism = mechanism == "serial" ? engine::MechanismKind::kSerial : engine::MechanismKind::kFiveBar;
+    o.mechanism = mechanisms::ParseMechanismKind(mechanism).value_or(engine::MechanismKind::kFiveBar);
   }
   if (!behaviour.empty()) {
     engine::SimulationParams params;
