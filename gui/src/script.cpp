@@ -89,8 +89,7 @@ bool KnownSetKey(const std::string& key) {
 std::optional<std::string> SetValueProblem(const scenes::ParamRef& ref, const std::string& key, const std::string& value) {
   const scenes::ParamRow& row = *ref.row;
   engine::SimulationParams p;
-  p.linkage = mechanisms::DefaultLinkage(row.scope == scenes::ParamScope::kFiveBar ? engine::MechanismKind::kFiveBar
-                                                                                    : engine::MechanismKind::kSerial);
+  p.linkage = mechanisms::DefaultLinkage(scenes::ScopeKind(row.scope));
   if (auto e = scenes::SetFromText(row, ref.index, p, value)) return e;
   const auto out_of_range = [&] {
     return key + ": expected " + std::string(row.range) + " [" + std::string(row.unit) + "], got '" + value + "'";

@@ -342,7 +342,7 @@ std::optional<std::string> RenamedKeyError(std::string_view name) {
     s += "' is no longer a key: use '";
     s += r.key;
     s += r.degrees ? " VALUE_IN_RADIANS" : " VALUE";
-    if (FindParam(r.key)->scope == ParamScope::kBoth) s += r.linkage == ParamScope::kSerial ? " serial" : " fivebar";
+    if (FindParam(r.key)->scope == ParamScope::kBoth) s += " " + std::string(mechanisms::ToString(ScopeKind(r.linkage)));
     s += "'";
     return s;
   }

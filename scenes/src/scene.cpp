@@ -156,7 +156,7 @@ void RefuseRenamed(const TableReader& r) {
 void ReadSerial(TableReader& r, MechanismSetup& s) {
   ReadRows(r, "serial", s.params);
   s.initial_mode.posture = r.Sign("posture", s.initial_mode.posture);
-  if (auto e = mech::Validate(*mech::AsSerial(s.params.linkage))) r.FailTable(FaultText(*e, MechanismKind::kSerial));
+  if (auto e = mech::Validate(s.params.linkage)) r.FailTable(FaultText(*e, mech::Kind(s.params.linkage)));
   RefuseRenamed(r);
   r.CheckUnknown();
 }
@@ -165,7 +165,7 @@ void ReadFiveBar(TableReader& r, MechanismSetup& s) {
   ReadRows(r, "fivebar", s.params);
   s.initial_mode.working = ReadWorkingMode(r, "working_mode", s.initial_mode.working);
   s.initial_mode.assembly = r.Sign("assembly_mode", s.initial_mode.assembly);
-  if (auto e = mech::Validate(*mech::AsFiveBar(s.params.linkage))) r.FailTable(FaultText(*e, MechanismKind::kFiveBar));
+  if (auto e = mech::Validate(s.params.linkage)) r.FailTable(FaultText(*e, mech::Kind(s.params.linkage)));
   RefuseRenamed(r);
   r.CheckUnknown();
 }
