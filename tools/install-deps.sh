@@ -11,7 +11,7 @@ packages=(
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libstb-dev
   libcairo2-dev libpango1.0-dev fonts-dejavu-core libdeflate-dev zlib1g-dev poppler-utils
   xvfb xauth
-  clang libfuzzer-14-dev libclang-rt-14-dev
+  clang libfuzzer-14-dev libclang-rt-14-dev clang-format-14
 )
 
 # --bench: also the optional packages of two benchmarks (MuJoCo for engine_mujoco_peer, hyperfine for

@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# README command 2: installs what is missing, builds everything and runs every test: the whole suite (the GUI
-# tests under Xvfb with Mesa's software OpenGL), then the servo-loop tests again under ThreadSanitizer, then
-# the Release build compiled, then every input parser fuzzed for 25 s (clang's libFuzzer, ASan + UBSan).
+# README command 2: installs what is missing, checks the C++ layout against .clang-format, builds everything
+# and runs every test: the whole suite (the GUI tests under Xvfb with Mesa's software OpenGL), then the
+# servo-loop tests again under ThreadSanitizer, then the Release build compiled, then every input parser fuzzed
+# for 25 s (clang's libFuzzer, ASan + UBSan).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/install-deps.sh
+tools/format.sh --check
 jobs=$(nproc 2>/dev/null || echo 2)
 
 tools/build.sh
