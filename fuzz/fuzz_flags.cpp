@@ -4,8 +4,8 @@
 // What fails it besides a crash or a sanitizer report: a refusal that is not CLI11's ParseError, a message of a
 // value without a newline that spans lines or does not quote the value as given, an accepted value outside
 // its range.
-#include <CLI/CLI.hpp>
 #include <sys/stat.h>
+#include <CLI/CLI.hpp>
 
 #include <cstddef>
 #include <cstdint>
@@ -73,8 +73,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const CLI::ParseError&) {
     return 0;  // refused as the CLI refuses: exit 2 with CLI11's line
   }
-  if (run->parsed() && run->count("--timeout") > 0 && !(timeout > 0 && timeout <= kc::kMaxFlagSeconds)) __builtin_trap();
-  if (gui->parsed() && gui->count("--frames") > 0 && !(frames >= 1 && frames <= kc::kMaxScreenshotFrames)) __builtin_trap();
+  if (run->parsed() && run->count("--timeout") > 0 && !(timeout > 0 && timeout <= kc::kMaxFlagSeconds))
+    __builtin_trap();
+  if (gui->parsed() && gui->count("--frames") > 0 && !(frames >= 1 && frames <= kc::kMaxScreenshotFrames))
+    __builtin_trap();
   if (!lengths.empty()) {
     try {
       (void)kc::ParseDoubleList(lengths, 2, "--lengths");

@@ -13,8 +13,8 @@
 #include <sstream>
 #include <string>
 
-#include "kinhaptics/text/input_file.h"
 #include "kinhaptics/evaluation/results.h"
+#include "kinhaptics/text/input_file.h"
 
 namespace {
 

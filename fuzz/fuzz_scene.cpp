@@ -5,8 +5,8 @@
 #include <string>
 #include <variant>
 
-#include "kinhaptics/text/input_file.h"
 #include "kinhaptics/scenes/scene.h"
+#include "kinhaptics/text/input_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace kt = kinhaptics::text;

@@ -8,19 +8,19 @@
 
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <stdexcept>
-#include <chrono>
 #include <thread>
 
-#include "kinhaptics/gui/gui.h"
 #include "kinhaptics/cli/cli.h"
+#include "kinhaptics/gui/gui.h"
 #include "kinhaptics/haptics/exit_guard.h"
-#include "kinhaptics/text/number_text.h"
 #include "kinhaptics/scenes/runner.h"
+#include "kinhaptics/text/number_text.h"
 #include "src/app.h"
 #include "src/gl_renderer.h"
 #include "src/leak_check.h"

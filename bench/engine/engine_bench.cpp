@@ -1,5 +1,6 @@
 // Cost of one coupled step (coupler + indices + friction + Bullet) per mechanism and behaviour, beside
-// Bullet's bare step of the same model and Bullet's whole stepSimulation pipeline. Run by hand: engine_bench (see BENCHMARKS.md).
+// Bullet's bare step of the same model and Bullet's whole stepSimulation pipeline. Run by hand: engine_bench (see
+// BENCHMARKS.md).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -16,7 +17,8 @@ namespace {
 // 3 the same with collide_links (the links collide too).
 SimulationParams BenchParams(const benchmark::State& state, Behaviour behaviour) {
   SimulationParams p;
-  p.linkage = kinhaptics::mechanisms::DefaultLinkage(state.range(0) == 0 ? MechanismKind::kSerial : MechanismKind::kFiveBar);
+  p.linkage =
+      kinhaptics::mechanisms::DefaultLinkage(state.range(0) == 0 ? MechanismKind::kSerial : MechanismKind::kFiveBar);
   p.behaviour = behaviour;
   p.friction.f1 = 0.9;  // the friction overlay is active over most of the path
   if (state.range(1) >= 2) {
@@ -34,7 +36,9 @@ SimulationParams BenchParams(const benchmark::State& state, Behaviour behaviour)
     Simulation probe(p);
     const Eigen::Vector2d q = probe.state().q;
     for (int i = 0; i < 2; ++i) {
-      auto& lim = kinhaptics::engine::Kind(p) == MechanismKind::kSerial ? std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).limits[i] : std::get<kinhaptics::mechanisms::FiveBar>(p.linkage).limits[i];
+      auto& lim = kinhaptics::engine::Kind(p) == MechanismKind::kSerial
+                      ? std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).limits[i]
+                      : std::get<kinhaptics::mechanisms::FiveBar>(p.linkage).limits[i];
       lim = {true, q[i] - 0.05, q[i] + 0.05};
     }
   }

@@ -95,14 +95,14 @@ std::string Range(const km::JointLimit& l) {
 }
 
 // A two-link chain at base (x, 0): joint a (absolute), joint b (relative), frames at the joints, x along the link.
-std::string Chain(const char* name, double x, double m_a, double l_a, double m_b, double l_b, const km::JointLimit& lim_a,
-                  const km::JointLimit& lim_b) {
+std::string Chain(const char* name, double x, double m_a, double l_a, double m_b, double l_b,
+                  const km::JointLimit& lim_a, const km::JointLimit& lim_b) {
   std::ostringstream os;
   os.precision(17);
-  os << "<body name='" << name << "a' pos='" << x << " 0 0'>" << Inertial(m_a, l_a)
-     << "<joint name='" << name << "ja' type='hinge' axis='0 0 1'" << Range(lim_a) << "/>"
-     << "<body name='" << name << "b' pos='" << l_a << " 0 0'>" << Inertial(m_b, l_b)
-     << "<joint name='" << name << "jb' type='hinge' axis='0 0 1'" << Range(lim_b) << "/></body></body>";
+  os << "<body name='" << name << "a' pos='" << x << " 0 0'>" << Inertial(m_a, l_a) << "<joint name='" << name
+     << "ja' type='hinge' axis='0 0 1'" << Range(lim_a) << "/>"
+     << "<body name='" << name << "b' pos='" << l_a << " 0 0'>" << Inertial(m_b, l_b) << "<joint name='" << name
+     << "jb' type='hinge' axis='0 0 1'" << Range(lim_b) << "/></body></body>";
   return os.str();
 }
 
@@ -124,7 +124,8 @@ std::string ModelXml(const ke::SimulationParams& p) {
     os << Chain("s", 0.0, m[0], arm->l1, m[1], arm->l2, arm->limits[0], arm->limits[1]) << "</worldbody>";
   } else {
     const km::FiveBar& fb = *km::AsFiveBar(p.linkage);
-    os << Chain("l", 0.0, m[0], fb.l1, m[2], fb.l3, fb.limits[0], {}) << Chain("r", fb.l0, m[1], fb.l2, m[3], fb.l4, fb.limits[1], {});
+    os << Chain("l", 0.0, m[0], fb.l1, m[2], fb.l3, fb.limits[0], {})
+       << Chain("r", fb.l0, m[1], fb.l2, m[3], fb.l4, fb.limits[1], {});
     os << "</worldbody><equality><connect body1='lb' body2='rb' anchor='" << fb.l3 << " 0 0'/></equality>";
   }
   os << "</mujoco>";
@@ -138,7 +139,8 @@ class MujocoLinkage {
     const std::string xml = ModelXml(p);
     auto vfs = std::make_unique<mjVFS>();
     mj_defaultVFS(vfs.get());
-    if (mj_makeEmptyFileVFS(vfs.get(), "peer.xml", static_cast<int>(xml.size())) != 0) throw std::runtime_error("mjVFS");
+    if (mj_makeEmptyFileVFS(vfs.get(), "peer.xml", static_cast<int>(xml.size())) != 0)
+      throw std::runtime_error("mjVFS");
     std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), "peer.xml")], xml.data(), xml.size());
     char error[1000] = "";
     m_ = mj_loadXML("peer.xml", vfs.get(), error, sizeof(error));
@@ -180,7 +182,8 @@ class MujocoLinkage {
     const mjtNum* qd = d_->qvel;
     const double l_a = km::IsSerial(p_.linkage) ? km::AsSerial(p_.linkage)->l1 : km::AsFiveBar(p_.linkage)->l1;
     const double a = q[0], b = q[0] + q[1], wa = qd[0], wb = qd[0] + qd[1];
-    const Eigen::Vector2d ua(std::cos(a), std::sin(a)), ub(std::cos(b), std::sin(b)), na(-ua.y(), ua.x()), nb(-ub.y(), ub.x());
+    const Eigen::Vector2d ua(std::cos(a), std::sin(a)), ub(std::cos(b), std::sin(b)), na(-ua.y(), ua.x()),
+        nb(-ub.y(), ub.x());
     const Eigen::Vector2d p_E = l_a * ua + tip_length_ * ub, v_E = l_a * wa * na + tip_length_ * wb * nb;
     const Eigen::Vector2d f = p_.coupler.stiffness * (in.p_WProxy - p_E) + p_.coupler.damping * (in.v_WProxy - v_E);
     const Eigen::Vector2d r = 0.5 * tip_length_ * ub;
@@ -323,9 +326,12 @@ int main(int argc, char** argv) {
 
   std::printf("engine_mujoco_peer: MuJoCo %s, %d rounds of %d steps per engine and case, alternating\n",
               mj_versionString(), rounds, steps);
-  std::printf("us per step (median over rounds; the ratio is Bullet's median / MuJoCo's, and the range of the\n"
-              "rounds' own ratios)\n\n");
-  std::printf("| case | coupled Bullet step wall / cpu | MuJoCo mj_step wall / cpu | ratio wall | ratio cpu | rounds' wall ratios | loop gap B / M [m] |\n");
+  std::printf(
+      "us per step (median over rounds; the ratio is Bullet's median / MuJoCo's, and the range of the\n"
+      "rounds' own ratios)\n\n");
+  std::printf(
+      "| case | coupled Bullet step wall / cpu | MuJoCo mj_step wall / cpu | ratio wall | ratio cpu | rounds' wall "
+      "ratios | loop gap B / M [m] |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|\n");
   for (const Case& c : kCases) {
     Engines e(Params(c));
@@ -352,8 +358,8 @@ int main(int argc, char** argv) {
     }
     std::printf("| %s | %.3f / %.3f | %.3f / %.3f | **%.2f** | %.2f | %.2f - %.2f | %.1e / %.1e |\n", c.name,
                 Median(bw), Median(bc), Median(mw), Median(mc), Median(bw) / Median(mw), Median(bc) / Median(mc),
-                *std::min_element(ratio.begin(), ratio.end()), *std::max_element(ratio.begin(), ratio.end()),
-                gap_b, gap_m);
+                *std::min_element(ratio.begin(), ratio.end()), *std::max_element(ratio.begin(), ratio.end()), gap_b,
+                gap_m);
     std::fflush(stdout);
   }
   return 0;

@@ -9,10 +9,10 @@
 #include <filesystem>
 #include <string>
 
+#include "kinhaptics/figures/map_image.h"
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
 #include "kinhaptics/mechanisms/workspace_map.h"
-#include "kinhaptics/figures/map_image.h"
 
 namespace kinhaptics::figures {
 namespace {

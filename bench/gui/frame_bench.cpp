@@ -120,10 +120,12 @@ int main(int argc, char** argv) {
       "move serial 0.1 0.2 30\n",
       "bench"));
 
-  std::printf("# GUI frame build at %dx%d (ImGui::NewFrame + App::BuildFrame + ImGui::Render, no OpenGL)\n\n",
-              width, height);
-  std::printf("| slider moving every frame | pacing | frames | p50 [ms] | p95 [ms] | p99 [ms] | max [ms] | "
-              "servo serial / five-bar [Hz] (min over run) | of which SetParameter p50 [ms] |\n|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("# GUI frame build at %dx%d (ImGui::NewFrame + App::BuildFrame + ImGui::Render, no OpenGL)\n\n", width,
+              height);
+  std::printf(
+      "| slider moving every frame | pacing | frames | p50 [ms] | p95 [ms] | p99 [ms] | max [ms] | "
+      "servo serial / five-bar [Hz] (min over run) | of which SetParameter p50 [ms] "
+      "|\n|---|---|---|---|---|---|---|---|---|\n");
   struct Case {
     const char* field;
     double centre;

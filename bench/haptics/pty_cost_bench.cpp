@@ -7,21 +7,25 @@
 // syscalls (this project's test VM: about 1.5 us, against 0.05 to 0.2 us on bare metal) pays it on each of the
 // exchange's four.
 // Usage: haptics_pty_cost_bench [WORK_NS]
-#include <pty.h>
-#include <poll.h>
 #include <fcntl.h>
+#include <poll.h>
+#include <pty.h>
 #include <sys/ioctl.h>
-#include <termios.h>
-#include <unistd.h>
-#include <time.h>
-#include <algorithm>
-#include <cstdio>
-#include <thread>
-#include <atomic>
-#include <vector>
-#include <cstdlib>
 #include <sys/syscall.h>
-static long long ns() { timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec * 1000000000LL + t.tv_nsec; }
+#include <termios.h>
+#include <time.h>
+#include <unistd.h>
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <thread>
+#include <vector>
+static long long ns() {
+  timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return t.tv_sec * 1000000000LL + t.tv_nsec;
+}
 static void pr(const char* w, std::vector<double> v) {
   std::sort(v.begin(), v.end());
   auto q = [&](double p) { return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))]; };
@@ -38,7 +42,10 @@ int main(int argc, char** argv) {
   }
   int m, s;
   if (openpty(&m, &s, nullptr, nullptr, nullptr) != 0) return 1;
-  termios t; tcgetattr(s, &t); cfmakeraw(&t); tcsetattr(s, TCSANOW, &t);
+  termios t;
+  tcgetattr(s, &t);
+  cfmakeraw(&t);
+  tcsetattr(s, TCSANOW, &t);
   fcntl(s, F_SETFL, O_NONBLOCK);
   std::atomic<bool> stop{false};
   std::thread board([&] {  // reads packets, answers 9 bytes
@@ -46,25 +53,42 @@ int main(int argc, char** argv) {
     while (!stop) {
       pollfd p{m, POLLIN, 0};
       if (poll(&p, 1, 50) <= 0) continue;
-      if (read(m, b, sizeof b) > 0) { long long e = ns() + work_ns; while (ns() < e) {} unsigned char a[9] = {5}; if (write(m, a, 9) != 9) break; }
+      if (read(m, b, sizeof b) > 0) {
+        long long e = ns() + work_ns;
+        while (ns() < e) {
+        }
+        unsigned char a[9] = {5};
+        if (write(m, a, 9) != 9) break;
+      }
     }
   });
   const int n = 5000;
   std::vector<double> r_eagain, w, ioc, wait;
   unsigned char rx[64], pkt[10] = {2, 5};
   for (int i = 0; i < n; ++i) {
-    timespec d{0, 900000}; nanosleep(&d, nullptr);
-    long long t0 = ns(); const ssize_t stale = read(s, rx, sizeof rx); long long t1 = ns();
+    timespec d{0, 900000};
+    nanosleep(&d, nullptr);
+    long long t0 = ns();
+    const ssize_t stale = read(s, rx, sizeof rx);
+    long long t1 = ns();
     (void)stale;
-    int q; ioctl(s, TIOCOUTQ, &q); long long t2 = ns();
+    int q;
+    ioctl(s, TIOCOUTQ, &q);
+    long long t2 = ns();
     if (write(s, pkt, sizeof pkt) != sizeof pkt) return 1;
     long long t3 = ns();
-    pollfd p{s, POLLIN, 0}; poll(&p, 1, 10); const ssize_t got = read(s, rx, sizeof rx); long long t4 = ns();
+    pollfd p{s, POLLIN, 0};
+    poll(&p, 1, 10);
+    const ssize_t got = read(s, rx, sizeof rx);
+    long long t4 = ns();
     (void)got;
-    r_eagain.push_back(static_cast<double>(t1 - t0) * 1e-3); ioc.push_back(static_cast<double>(t2 - t1) * 1e-3);
-    w.push_back(static_cast<double>(t3 - t2) * 1e-3); wait.push_back(static_cast<double>(t4 - t3) * 1e-3);
+    r_eagain.push_back(static_cast<double>(t1 - t0) * 1e-3);
+    ioc.push_back(static_cast<double>(t2 - t1) * 1e-3);
+    w.push_back(static_cast<double>(t3 - t2) * 1e-3);
+    wait.push_back(static_cast<double>(t4 - t3) * 1e-3);
   }
-  stop = true; board.join();
+  stop = true;
+  board.join();
   pr("read, nothing there (EAGAIN)", r_eagain);
   pr("ioctl TIOCOUTQ", ioc);
   pr("write 10 bytes (wakes the board)", w);

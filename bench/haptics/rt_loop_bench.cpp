@@ -49,8 +49,8 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(st.overruns), kh::haptics::ToString(s.device).data(),
               st.realtime_priority ? "yes" : "no");
   std::printf("period  p50 %.1f us  p99 %.1f us  p99.9 %.1f us  max %.1f us  mean %.2f us (n %llu)\n",
-              st.period.p50 * 1e6, st.period.p99 * 1e6, st.period.p999 * 1e6, st.period.max * 1e6,
-              st.period.mean * 1e6, static_cast<unsigned long long>(st.period.count));
+              st.period.p50 * 1e6, st.period.p99 * 1e6, st.period.p999 * 1e6, st.period.max * 1e6, st.period.mean * 1e6,
+              static_cast<unsigned long long>(st.period.count));
   std::printf("jitter  p50 %.1f us  p99 %.1f us  p99.9 %.1f us  max %.1f us\n", st.jitter.p50 * 1e6,
               st.jitter.p99 * 1e6, st.jitter.p999 * 1e6, st.jitter.max * 1e6);
   std::printf("tick    p50 %.1f us  p99 %.1f us  p99.9 %.1f us  max %.1f us\n", st.tick_time.p50 * 1e6,

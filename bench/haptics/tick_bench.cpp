@@ -87,9 +87,9 @@ void Report(const char* name, kh::engine::MechanismKind kind, kh::engine::Behavi
     cpu[static_cast<std::size_t>(i)] = ThreadCpuMicros() - c0;
   }
   for (const auto* v : {&wall, &cpu}) {
-    std::printf("%-28s %-4s ticks %7d  median %7.2f us  p99 %7.2f us  p99.9 %7.2f us  max %8.2f us  engaged %d\n",
-                name, v == &wall ? "wall" : "cpu", ticks, Percentile(*v, 0.5), Percentile(*v, 0.99),
-                Percentile(*v, 0.999), *std::max_element(v->begin(), v->end()), rig.loop->last().engaged ? 1 : 0);
+    std::printf("%-28s %-4s ticks %7d  median %7.2f us  p99 %7.2f us  p99.9 %7.2f us  max %8.2f us  engaged %d\n", name,
+                v == &wall ? "wall" : "cpu", ticks, Percentile(*v, 0.5), Percentile(*v, 0.99), Percentile(*v, 0.999),
+                *std::max_element(v->begin(), v->end()), rig.loop->last().engaged ? 1 : 0);
   }
   if (compare && !rig.loop->last().compare) std::printf("%-28s the compare ghost did not run\n", name);
 }
@@ -216,12 +216,13 @@ void ReportHaply(double seconds, Pin pin, double latency = 0.0) {
                 static_cast<unsigned long long>(h.count()), h.Percentile(0.5) * 1e6, h.Percentile(0.99) * 1e6,
                 h.Percentile(0.999) * 1e6, h.max() * 1e6);
   };
-  std::printf("Haply (stand-in board on a pty, %.0f s, answers %.1f ms late, servo tick inside the I/O thread, %s, "
-              "1 us bins):\n",
-              seconds, latency * 1e3,
-              pin == Pin::kApart      ? "board on CPU 0, device on CPU 1"
-              : pin == Pin::kTogether ? "board and device on CPU 1"
-                                      : "threads where the scheduler puts them");
+  std::printf(
+      "Haply (stand-in board on a pty, %.0f s, answers %.1f ms late, servo tick inside the I/O thread, %s, "
+      "1 us bins):\n",
+      seconds, latency * 1e3,
+      pin == Pin::kApart      ? "board on CPU 0, device on CPU 1"
+      : pin == Pin::kTogether ? "board and device on CPU 1"
+                              : "threads where the scheduler puts them");
   std::printf("%-44s %.0f good frames/s of %.0f ticks/s\n", "fresh answers published", good_rate, tick_rate);
   // The target is absolute (1 kHz of fresh answers), so it is judged on good frames/s, not on the ticks that
   // ran; the load average says whether the figure was taken on a quiet machine.
@@ -304,7 +305,8 @@ int main(int argc, char** argv) {
   Report("serial dynamic scripted", kh::engine::MechanismKind::kSerial, kh::engine::Behaviour::kDynamic, ticks);
   Report("serial kinematic scripted", kh::engine::MechanismKind::kSerial, kh::engine::Behaviour::kKinematic, ticks);
   Report("fivebar dyn + kin ghost", kh::engine::MechanismKind::kFiveBar, kh::engine::Behaviour::kDynamic, ticks, true);
-  Report("fivebar kin + dyn ghost", kh::engine::MechanismKind::kFiveBar, kh::engine::Behaviour::kKinematic, ticks, true);
+  Report("fivebar kin + dyn ghost", kh::engine::MechanismKind::kFiveBar, kh::engine::Behaviour::kKinematic, ticks,
+         true);
   Report("serial dyn + kin ghost", kh::engine::MechanismKind::kSerial, kh::engine::Behaviour::kDynamic, ticks, true);
   Report("serial kin + dyn ghost", kh::engine::MechanismKind::kSerial, kh::engine::Behaviour::kKinematic, ticks, true);
   std::printf("The five-bar dynamic tick at 1 kHz (one per ms, absolute deadlines):\n");

@@ -21,9 +21,8 @@ void RunMap(benchmark::State& state, const Mechanism& mech_params) {
   }
   state.counters["aspects"] = static_cast<double>(map.aspects.size());
   state.counters["curves"] = static_cast<double>(map.curves.size());
-  state.counters["ns_per_cell"] =
-      benchmark::Counter(static_cast<double>(n) * n, benchmark::Counter::kIsIterationInvariantRate |
-                                                         benchmark::Counter::kInvert);
+  state.counters["ns_per_cell"] = benchmark::Counter(
+      static_cast<double>(n) * n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 void BM_SerialMap(benchmark::State& state) { RunMap(state, mech::SerialArm{}); }

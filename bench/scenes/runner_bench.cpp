@@ -73,8 +73,8 @@ void BM_RunCase(benchmark::State& state, engine::MechanismKind kind, engine::Beh
 
 BENCHMARK_CAPTURE(BM_RunCase, fivebar_dynamic_trace, engine::MechanismKind::kFiveBar, engine::Behaviour::kDynamic, true)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_RunCase, fivebar_kinematic_trace, engine::MechanismKind::kFiveBar,
-                  engine::Behaviour::kKinematic, true)
+BENCHMARK_CAPTURE(BM_RunCase, fivebar_kinematic_trace, engine::MechanismKind::kFiveBar, engine::Behaviour::kKinematic,
+                  true)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_RunCase, serial_dynamic_trace, engine::MechanismKind::kSerial, engine::Behaviour::kDynamic, true)
     ->Unit(benchmark::kMillisecond);
@@ -84,8 +84,8 @@ BENCHMARK_CAPTURE(BM_RunCase, serial_kinematic_trace, engine::MechanismKind::kSe
 BENCHMARK_CAPTURE(BM_RunCase, fivebar_dynamic_notrace, engine::MechanismKind::kFiveBar, engine::Behaviour::kDynamic,
                   false)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_RunCase, fivebar_kinematic_notrace, engine::MechanismKind::kFiveBar,
-                  engine::Behaviour::kKinematic, false)
+BENCHMARK_CAPTURE(BM_RunCase, fivebar_kinematic_notrace, engine::MechanismKind::kFiveBar, engine::Behaviour::kKinematic,
+                  false)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

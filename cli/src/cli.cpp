@@ -1,9 +1,9 @@
 #include "kinhaptics/cli/cli.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <cstdio>
 #include <iostream>
 #include <sstream>
 #include <utility>
@@ -12,8 +12,8 @@
 #include "cli_verbs.h"
 #include "flag_checks.h"
 #include "kinhaptics/haptics/exit_guard.h"
-#include "output_paths.h"
 #include "kinhaptics/scenes/scene.h"
+#include "output_paths.h"
 
 namespace kinhaptics::cli {
 using scenes::LoadScene;
@@ -58,10 +58,11 @@ void AddGuiVerb(CLI::App& app, VerbRun& run, GuiEntry gui) {
       ->check(PathCheck);
   const std::string default_results = DefaultGuiResultsPath();
   opts->results = default_results;
-  cmd->add_option("--results", opts->results,
-                  "Append the evaluation's trials to this results CSV (default: the per-user data folder, " +
-                      (default_results.empty() ? std::string("$XDG_DATA_HOME/kinhaptics/results.csv") : default_results) +
-                      "; shown in the Evaluation panel)");
+  cmd->add_option(
+      "--results", opts->results,
+      "Append the evaluation's trials to this results CSV (default: the per-user data folder, " +
+          (default_results.empty() ? std::string("$XDG_DATA_HOME/kinhaptics/results.csv") : default_results) +
+          "; shown in the Evaluation panel)");
   cmd->add_option("--participant", opts->participant, "Participant or session label of the recorded trials")
       ->capture_default_str();
   cmd->add_option("--haply", opts->haply_port,
@@ -74,13 +75,15 @@ void AddGuiVerb(CLI::App& app, VerbRun& run, GuiEntry gui) {
     // At most 4K: the software renderer's buffers grow with W x H (8192x8192 took 3.3 GB).
     if (auto why = SizeCheck(*size, &w, &h); !why.empty()) throw CLI::ValidationError("--size", why);
     if (opts->results.empty()) {
-      throw CLI::ValidationError("--results", default_results.empty() && cmd->count("--results") == 0
-                                                  ? "no per-user data folder (HOME and XDG_DATA_HOME unset): give --results FILE.csv"
-                                                  : "expected a file path, got ''");
+      throw CLI::ValidationError("--results",
+                                 default_results.empty() && cmd->count("--results") == 0
+                                     ? "no per-user data folder (HOME and XDG_DATA_HOME unset): give --results FILE.csv"
+                                     : "expected a file path, got ''");
     }
     if (cmd->count("--frames") > 0 && opts->screenshot.empty()) {
-      throw CLI::ValidationError("--frames", "counts the frames before --screenshot, which is not given (got --frames " +
-                                                 std::to_string(opts->frames) + ")");
+      throw CLI::ValidationError("--frames",
+                                 "counts the frames before --screenshot, which is not given (got --frames " +
+                                     std::to_string(opts->frames) + ")");
     }
     if (auto e = CheckPathUses({{"scene", opts->scene, PathUse::kInput},
                                 {"--script", opts->script, PathUse::kInput},

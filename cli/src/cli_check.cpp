@@ -32,7 +32,8 @@ int RunCheck(const CheckArgs& a) {
   }
   if (cases.empty()) {
     std::string names;
-    for (const auto& k : scene.cases) names += (names.empty() ? "" : ", ") + std::string(engine::ToString(k.mechanism)) + "/" + k.name;
+    for (const auto& k : scene.cases)
+      names += (names.empty() ? "" : ", ") + std::string(engine::ToString(k.mechanism)) + "/" + k.name;
     std::cerr << "kinhaptics: --case: no case named '" << a.case_name << "'"
               << (a.mechanism.empty() ? "" : " for the " + a.mechanism) << " in " << a.scene << " (cases: " << names
               << ")\n";
@@ -57,8 +58,7 @@ void AddCheckVerb(CLI::App& app, VerbRun& run) {
   auto* cmd = app.add_subcommand("check", "Prove or refute each study case's claim (smooth, close, mode_change)");
   auto args = std::make_shared<CheckArgs>();
   cmd->add_option("scene", args->scene, "Scene file (TOML)")->required();
-  cmd->add_option("--case", args->case_name, "Only the case(s) of this name")
-      ->check(NameCheck);
+  cmd->add_option("--case", args->case_name, "Only the case(s) of this name")->check(NameCheck);
   cmd->add_option("--mechanism", args->mechanism, "Only the cases of this mechanism")
       ->check(CLI::IsMember({"serial", "fivebar"}));
   cmd->callback([&run, args] { run = [args] { return RunCheck(*args); }; });

@@ -9,12 +9,14 @@
 #include "cli_params.h"
 #include "cli_verbs.h"
 #include "kinhaptics/figures/compare_plot.h"
-#include "output_paths.h"
 #include "kinhaptics/figures/figure.h"
 #include "kinhaptics/scenes/compare.h"
 #include "kinhaptics/scenes/scene.h"
+#include "output_paths.h"
 
 namespace kinhaptics::cli {
+using figures::FigureFormatOf;
+using figures::WriteCompareFigure;
 using scenes::CompareCase;
 using scenes::CompareJson;
 using scenes::CompareResult;
@@ -22,8 +24,6 @@ using scenes::PrintCompare;
 using scenes::RunOptions;
 using scenes::Scene;
 using scenes::StudyCase;
-using figures::FigureFormatOf;
-using figures::WriteCompareFigure;
 namespace {
 
 struct CompareArgs {
@@ -84,8 +84,7 @@ void AddCompareVerb(CLI::App& app, VerbRun& run) {
       "compare", "Run a study case kinematic and dynamic with the same scripted hand and print what differs");
   auto a = std::make_shared<CompareArgs>();
   cmd->add_option("scene", a->scene, "Scene file (TOML), e.g. scenes/lesson_fivebar_dynamic.toml")->required();
-  cmd->add_option("--case", a->case_name, "Study case name (default: the first case)")
-      ->check(NameCheck);
+  cmd->add_option("--case", a->case_name, "Study case name (default: the first case)")->check(NameCheck);
   cmd->add_option("--mechanism", a->mechanism, "serial | fivebar (picks the case of that mechanism)")
       ->check(CLI::IsMember({"serial", "fivebar"}));
   cmd->add_option("--json", a->json, "Write the figures as JSON to this file, or - for stdout (instead of the table)")

@@ -69,8 +69,8 @@ bool FiveBarSingular(const mech::FiveBar& fb, const mech::FiveBarConfig& c) {
   const auto flagged_match = [&](const mech::FiveBarSolutions& all) {
     for (int i = 0; i < all.count; ++i) {
       const mech::FiveBarConfig& o = all.c[static_cast<std::size_t>(i)];
-      if (all.singular[static_cast<std::size_t>(i)] && SameAngles(o.theta1, c.theta1) && SameAngles(o.theta2, c.theta2) &&
-          SameAngles(o.theta3, c.theta3) && SameAngles(o.theta4, c.theta4)) {
+      if (all.singular[static_cast<std::size_t>(i)] && SameAngles(o.theta1, c.theta1) &&
+          SameAngles(o.theta2, c.theta2) && SameAngles(o.theta3, c.theta3) && SameAngles(o.theta4, c.theta4)) {
         return true;
       }
     }
@@ -81,7 +81,8 @@ bool FiveBarSingular(const mech::FiveBar& fb, const mech::FiveBarConfig& c) {
 }
 
 int RunSerial(const KinematicsArgs& a) {
-  const mech::SerialArm arm = std::get<mech::SerialArm>(ParamsWithLengths(mech::MechanismKind::kSerial, a.lengths).linkage);
+  const mech::SerialArm arm =
+      std::get<mech::SerialArm>(ParamsWithLengths(mech::MechanismKind::kSerial, a.lengths).linkage);
   CheckLinkage(arm);
   json sols = json::array();
   if (!a.dk.empty()) {

@@ -14,14 +14,14 @@
 #include <vector>
 
 #include "cli_params.h"
-#include "kinhaptics/text/number_text.h"
 #include "cli_verbs.h"
+#include "kinhaptics/figures/figure.h"
+#include "kinhaptics/figures/map_image.h"
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/linkage.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
 #include "kinhaptics/mechanisms/workspace_map.h"
-#include "kinhaptics/figures/figure.h"
-#include "kinhaptics/figures/map_image.h"
+#include "kinhaptics/text/number_text.h"
 
 namespace kinhaptics::cli {
 using figures::FigureFormatName;
@@ -70,8 +70,8 @@ struct NamedIndex {
   const char* name;
   MapIndex index;
 };
-const std::vector<NamedIndex> kIndexNames[2] = {{{"j", MapIndex::kJ}},
-                                                {{"product", MapIndex::kProduct}, {"a", MapIndex::kA}, {"b", MapIndex::kB}}};
+const std::vector<NamedIndex> kIndexNames[2] = {
+    {{"j", MapIndex::kJ}}, {{"product", MapIndex::kProduct}, {"a", MapIndex::kA}, {"b", MapIndex::kB}}};
 const char* const kIndexExpected[2] = {"j or limit", "a, b, product or limit"};
 const char* const kIndexHelp[2] = {"Index layer's index: j or limit", "Index layer's index: a, b, product or limit"};
 const char* const kModeHelp[2] = {"Posture +1 or -1; default: all", "Working mode S1,S2 (1,-1 or +-); default: all"};
@@ -83,7 +83,8 @@ MapIndex ParseIndex(const std::string& s, mech::MechanismKind kind) {
   for (const NamedIndex& n : names) {
     if (s == n.name) return n.index;
   }
-  throw CLI::ValidationError("--index", std::string("expected ") + kIndexExpected[mech::Index(kind)] + ", got '" + s + "'");
+  throw CLI::ValidationError("--index",
+                             std::string("expected ") + kIndexExpected[mech::Index(kind)] + ", got '" + s + "'");
 }
 
 // Serial: "+1", "1", "-1", "+", "-". Five-bar: "S1,S2" with S = +1 / -1, or "++", "+-", "-+", "--".
@@ -129,7 +130,8 @@ int Render(const MapArgs& a, mech::MechanismKind kind) {
   if (a.out.empty() || !FigureFormatOf(a.out)) {
     throw CLI::ValidationError("--out", "expected a file name ending in .png, .svg or .pdf, got '" + a.out + "'");
   }
-  if (a.aspect < -1) throw CLI::ValidationError("--aspect", "expected an aspect number >= 0, got " + std::to_string(a.aspect));
+  if (a.aspect < -1)
+    throw CLI::ValidationError("--aspect", "expected an aspect number >= 0, got " + std::to_string(a.aspect));
   if (a.aspect >= 0 && opt.layer != MapLayer::kAspects) {
     throw CLI::ValidationError("--aspect", "only with --layer aspects, got --layer " + a.layer);
   }
@@ -189,11 +191,10 @@ void AddFlags(CLI::App* cmd, mech::MechanismKind kind, const std::shared_ptr<Map
   cmd->add_option("--margin", args->margin, KeysHelp("Joint-limit index margin w [rad]", keys.margin))
       ->capture_default_str();
   cmd->add_option("--layer", args->layer, "index, modes or aspects")->required();
-  cmd->add_option("--mode", args->mode,
-                  kModeHelp[mech::Index(kind)])
-      ->check([](const std::string& text) { return text.empty() ? std::string("expected a mode, got ''") : std::string(); });
-  cmd->add_option("--index", args->index,
-                  kIndexHelp[mech::Index(kind)]);
+  cmd->add_option("--mode", args->mode, kModeHelp[mech::Index(kind)])->check([](const std::string& text) {
+    return text.empty() ? std::string("expected a mode, got ''") : std::string();
+  });
+  cmd->add_option("--index", args->index, kIndexHelp[mech::Index(kind)]);
   cmd->add_option("--aspect", args->aspect, "Aspects layer: tint only this aspect (0, 1, ...; the JSON's order)")
       ->check([](const std::string& text) {
         const std::optional<int> v = text::ParseWholeNumber(text);

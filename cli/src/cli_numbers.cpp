@@ -12,8 +12,8 @@ std::vector<double> ParseDoubleList(const std::string& text, std::size_t n, cons
     std::string why;
     const std::optional<double> v = ParseNumberText(item, &why);
     if (!v) {
-      throw CLI::ValidationError(flag, "expected " + std::to_string(n) + " comma-separated numbers, got '" + text +
-                                           "' (" + why + ")");
+      throw CLI::ValidationError(
+          flag, "expected " + std::to_string(n) + " comma-separated numbers, got '" + text + "' (" + why + ")");
     }
     out.push_back(*v);
   }

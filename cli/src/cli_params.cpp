@@ -7,12 +7,10 @@
 #include <stdexcept>
 #include <vector>
 
-#include "kinhaptics/text/number_text.h"
 #include "kinhaptics/scenes/params.h"
+#include "kinhaptics/text/number_text.h"
 
 namespace kinhaptics::cli {
-using text::ParseNumberText;
-using text::SplitList;
 using scenes::FaultText;
 using scenes::FindParam;
 using scenes::LimitOf;
@@ -23,6 +21,8 @@ using scenes::ParamType;
 using scenes::RowOf;
 using scenes::RunOptions;
 using scenes::SetChoice;
+using text::ParseNumberText;
+using text::SplitList;
 namespace {
 
 const ParamRow& Row(std::string_view key) {

@@ -74,6 +74,7 @@ std::string CheckChoiceFlag(std::string_view key, const std::string& text);
 
 /// The run options that `run`, `compare` and `plot trajectory` share: the case's name, and the mechanism
 /// ("serial" or "fivebar", already checked by the flag) and behaviour (through the table's row) when given.
-scenes::RunOptions CaseRunOptions(const std::string& case_name, const std::string& mechanism, const std::string& behaviour);
+scenes::RunOptions CaseRunOptions(const std::string& case_name, const std::string& mechanism,
+                                  const std::string& behaviour);
 
 }  // namespace kinhaptics::cli

@@ -13,27 +13,20 @@
 
 #include "cli_params.h"
 #include "cli_verbs.h"
+#include "kinhaptics/evaluation/report.h"
+#include "kinhaptics/figures/figure.h"
+#include "kinhaptics/figures/trajectory_plot.h"
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/friction.h"
-#include "kinhaptics/scenes/params.h"
 #include "kinhaptics/mechanisms/joint_limits.h"
 #include "kinhaptics/mechanisms/linkage.h"
-#include "kinhaptics/figures/figure.h"
-#include "kinhaptics/text/input_file.h"
-#include "kinhaptics/evaluation/report.h"
+#include "kinhaptics/scenes/params.h"
 #include "kinhaptics/scenes/runner.h"
 #include "kinhaptics/scenes/scene.h"
-#include "kinhaptics/figures/trajectory_plot.h"
+#include "kinhaptics/text/input_file.h"
 
 namespace kinhaptics::cli {
-using text::ReadInputFile;
-using text::kMaxResultsFileBytes;
 using evaluation::SceneLabel;
-using scenes::RunCase;
-using scenes::RunOptions;
-using scenes::RunSummary;
-using scenes::Scene;
-using scenes::StudyCase;
 using figures::Align;
 using figures::AspectTint;
 using figures::Color;
@@ -41,6 +34,11 @@ using figures::DefinerColor;
 using figures::Figure;
 using figures::FigureFormatName;
 using figures::FigureFormatOf;
+using figures::kInk;
+using figures::kMouseColor;
+using figures::kPaper;
+using figures::kParallelSingularColor;
+using figures::kStylusColor;
 using figures::LegendItem;
 using figures::LineStyle;
 using figures::NiceTicks;
@@ -55,11 +53,13 @@ using figures::TrajectoryFigureOptions;
 using figures::TrajectoryPanel;
 using figures::TrajectoryPath;
 using figures::WriteTrajectoryFigure;
-using figures::kInk;
-using figures::kMouseColor;
-using figures::kPaper;
-using figures::kParallelSingularColor;
-using figures::kStylusColor;
+using scenes::RunCase;
+using scenes::RunOptions;
+using scenes::RunSummary;
+using scenes::Scene;
+using scenes::StudyCase;
+using text::kMaxResultsFileBytes;
+using text::ReadInputFile;
 namespace {
 
 namespace mech = kinhaptics::mechanisms;
@@ -84,8 +84,11 @@ int Finish(Figure& fig, const std::string& out, const char* what) {
     std::cerr << "kinhaptics: " << *e << "\n";
     return kExitFailure;
   }
-  std::cout << json{{"figure", what}, {"out", out}, {"format", FigureFormatName(fig.format())},
-                    {"width", fig.width()}, {"height", fig.height()}}
+  std::cout << json{{"figure", what},
+                    {"out", out},
+                    {"format", FigureFormatName(fig.format())},
+                    {"width", fig.width()},
+                    {"height", fig.height()}}
                    .dump()
             << "\n";
   return kExitOk;
@@ -151,7 +154,8 @@ int PlotLimitIndex(const LimitArgs& a) {
   const LineStyle index_line{kParallelSingularColor, 2.5};
   fig->Polyline(definer, definer_line);
   fig->Polyline(index, index_line);
-  for (double s : {lim.min, lim.max}) fig->Polyline({{ax.X(s), ax.area.y}, {ax.X(s), ax.area.y + ax.area.h}}, {kInk, 1.5});
+  for (double s : {lim.min, lim.max})
+    fig->Polyline({{ax.X(s), ax.area.y}, {ax.X(s), ax.area.y + ax.area.h}}, {kInk, 1.5});
   for (double s : {lim.min + a.margin, lim.max - a.margin}) {
     fig->Polyline({{ax.X(s), ax.area.y}, {ax.X(s), ax.area.y + ax.area.h}}, {Color{0.5, 0.5, 0.5}, 1, 3});
   }
@@ -182,7 +186,8 @@ int PlotFriction(const FrictionArgs& a) {
   SetRowsFromFlag("--f1", KeysOf(mech::ParamId::kFrictionF1), a.f1, params);
   SetRowsFromFlag("--f2", KeysOf(mech::ParamId::kFrictionF2), a.f2, params);
   const mech::FrictionLaw law = params.friction;
-  if (auto e = mech::Validate(law)) throw CLI::ValidationError("--c/--f1/--f2", scenes::FaultText(*e, engine::MechanismKind::kSerial));
+  if (auto e = mech::Validate(law))
+    throw CLI::ValidationError("--c/--f1/--f2", scenes::FaultText(*e, engine::MechanismKind::kSerial));
   CheckOut(a.out);
   auto fig = Open(a.out, kW, kH);
   Title(*fig, "Friction force F(d) (paper Fig. 11)",
@@ -213,8 +218,9 @@ int PlotFriction(const FrictionArgs& a) {
   }
   fig->Text(ax.X(law.f2), ax.area.y - 14, "f2", note);
   fig->Text(ax.X(law.f1), ax.area.y - 14, "f1", note);
-  fig->Legend(12, kH - 34, {{"F(d)", LegendItem::Kind::kLine, line},
-                            {"the definer's cue colour", LegendItem::Kind::kSwatch, {}, DefinerColor(0.3)}},
+  fig->Legend(12, kH - 34,
+              {{"F(d)", LegendItem::Kind::kLine, line},
+               {"the definer's cue colour", LegendItem::Kind::kSwatch, {}, DefinerColor(0.3)}},
               2);
   return Finish(*fig, a.out, "friction");
 }
@@ -264,7 +270,8 @@ struct AssemblyArgs {
 int PlotAssembly(const AssemblyArgs& a) {
   const mech::FiveBar fb = std::get<mech::FiveBar>(ParamsWithLengths(mech::MechanismKind::kFiveBar, a.lengths).linkage);
   const auto q = ParseDoubleList(a.dk, 2, "--dk");
-  if (auto e = mech::Validate(fb)) throw CLI::ValidationError("--lengths", scenes::FaultText(*e, engine::MechanismKind::kFiveBar));
+  if (auto e = mech::Validate(fb))
+    throw CLI::ValidationError("--lengths", scenes::FaultText(*e, engine::MechanismKind::kFiveBar));
   const auto up = mech::SolveDirect(fb, {q[0], q[1]}, 1), down = mech::SolveDirect(fb, {q[0], q[1]}, -1);
   if (!up || !down) {
     throw CLI::ValidationError("--dk", "the five-bar cannot assemble at theta1, theta2 = " + a.dk +
@@ -304,13 +311,15 @@ struct WorkingModesArgs {
 int PlotWorkingModes(const WorkingModesArgs& a) {
   const mech::FiveBar fb = std::get<mech::FiveBar>(ParamsWithLengths(mech::MechanismKind::kFiveBar, a.lengths).linkage);
   const auto e = ParseDoubleList(a.ik, 2, "--ik");
-  if (auto err = mech::Validate(fb)) throw CLI::ValidationError("--lengths", scenes::FaultText(*err, engine::MechanismKind::kFiveBar));
+  if (auto err = mech::Validate(fb))
+    throw CLI::ValidationError("--lengths", scenes::FaultText(*err, engine::MechanismKind::kFiveBar));
   std::vector<mech::FiveBarConfig> configs;
   for (const mech::WorkingMode& m : mech::kWorkingModes) {
     const auto c = mech::SolveInverse(fb, {e[0], e[1]}, m);
     if (!c) {
-      throw CLI::ValidationError("--ik", "P = " + a.ik + " m is out of reach of a leg (|A_i P| outside [|l_i - l_(i+2)|, "
-                                         "l_i + l_(i+2)]): no four working modes there");
+      throw CLI::ValidationError("--ik", "P = " + a.ik +
+                                             " m is out of reach of a leg (|A_i P| outside [|l_i - l_(i+2)|, "
+                                             "l_i + l_(i+2)]): no four working modes there");
     }
     configs.push_back(*c);
   }
@@ -324,7 +333,8 @@ int PlotWorkingModes(const WorkingModesArgs& a) {
   const View v = ViewAround(fb, configs);
   for (std::size_t k = 0; k < configs.size(); ++k) {
     const mech::WorkingMode m = mech::kWorkingModes[k];
-    const double x = 70 + static_cast<double>(k % 2) * (kPanel + kGap), y = kTop + static_cast<double>(k / 2) * (kPanel + 66);
+    const double x = 70 + static_cast<double>(k % 2) * (kPanel + kGap),
+                 y = kTop + static_cast<double>(k / 2) * (kPanel + 66);
     PlotAxes ax{{x, y, kPanel, kPanel}, v.cx - v.side / 2, v.cx + v.side / 2, v.cy - v.side / 2, v.cy + v.side / 2};
     fig->DrawAxes(ax, "x [m]", "y [m]");
     DrawFiveBar(*fig, ax, fb, configs[k], AspectTint(k));
@@ -350,7 +360,8 @@ struct TrajectoryArgs {
 int PlotTrajectory(const TrajectoryArgs& a) {
   CheckOut(a.out);
   if (a.size < 64 || a.size > 1024) {
-    throw CLI::ValidationError("--size", "expected 64 <= N <= 1024 cells per panel side, got " + std::to_string(a.size));
+    throw CLI::ValidationError("--size",
+                               "expected 64 <= N <= 1024 cells per panel side, got " + std::to_string(a.size));
   }
   const std::optional<Scene> loaded = LoadSceneOrSay(a.scene);
   if (!loaded) return kExitBadInput;
@@ -398,10 +409,14 @@ int PlotTrajectory(const TrajectoryArgs& a) {
     p.label = std::string("E") + (c->mode_change ? " with the mode change" : "") + " (" + s.behaviour +
               "): " + (s.reached ? "reached" : s.stop_reason);
     p.style = LineStyle{kInk, 2.0, 0, 0, kPaper};
-    runs.push_back({{"source", "run"}, {"mode_change", c->mode_change.has_value()}, {"reached", s.reached},
+    runs.push_back({{"source", "run"},
+                    {"mode_change", c->mode_change.has_value()},
+                    {"reached", s.reached},
                     {"stop_reason", s.stop_reason},
-                    {"time_s", s.time_s}, {"mode_changes", s.mode_changes},
-                    {"singularity_crossings", s.singularity_crossings}, {"samples", p.samples.size()}});
+                    {"time_s", s.time_s},
+                    {"mode_changes", s.mode_changes},
+                    {"singularity_crossings", s.singularity_crossings},
+                    {"samples", p.samples.size()}});
     sub << "; " << (s.reached ? "reached in " + Num(s.time_s) + " s" : "not reached: " + s.stop_reason);
     paths.push_back(std::move(p));
     if (a.without_mode_change && c->mode_change) {
@@ -411,9 +426,14 @@ int PlotTrajectory(const TrajectoryArgs& a) {
       TrajectoryPath p2 = RunTrajectory(scene, o2, &s2);
       p2.label = std::string("E without the mode change: ") + (s2.reached ? "reached" : s2.stop_reason);
       p2.style = LineStyle{Color{0.0, 0.45, 0.70}, 2.0, 6, 4, kPaper};
-      runs.push_back({{"source", "run"}, {"mode_change", false}, {"reached", s2.reached},
-                      {"stop_reason", s2.stop_reason}, {"time_s", s2.time_s}, {"mode_changes", s2.mode_changes},
-                      {"singularity_crossings", s2.singularity_crossings}, {"samples", p2.samples.size()}});
+      runs.push_back({{"source", "run"},
+                      {"mode_change", false},
+                      {"reached", s2.reached},
+                      {"stop_reason", s2.stop_reason},
+                      {"time_s", s2.time_s},
+                      {"mode_changes", s2.mode_changes},
+                      {"singularity_crossings", s2.singularity_crossings},
+                      {"samples", p2.samples.size()}});
       sub << "; without the mode change " << (s2.reached ? "reached" : "not reached: " + s2.stop_reason);
       paths.push_back(std::move(p2));
     }
@@ -432,9 +452,15 @@ int PlotTrajectory(const TrajectoryArgs& a) {
   }
   json panels = json::array();
   for (const TrajectoryPanel& p : layout.panels) panels.push_back(p.mode);
-  std::cout << json{{"figure", "trajectory"}, {"out", a.out}, {"format", FigureFormatName(*FigureFormatOf(a.out))},
-                    {"width", layout.width}, {"height", layout.height}, {"case", c->name},
-                    {"mechanism", mech::ToString(c->mechanism)}, {"panel_modes", panels}, {"runs", runs}}
+  std::cout << json{{"figure", "trajectory"},
+                    {"out", a.out},
+                    {"format", FigureFormatName(*FigureFormatOf(a.out))},
+                    {"width", layout.width},
+                    {"height", layout.height},
+                    {"case", c->name},
+                    {"mechanism", mech::ToString(c->mechanism)},
+                    {"panel_modes", panels},
+                    {"runs", runs}}
                    .dump()
             << "\n";
   return kExitOk;
@@ -458,16 +484,20 @@ void AddPlotVerb(CLI::App& app, VerbRun& run) {
   {
     auto* sub = cmd->add_subcommand("friction", "Fig. 11: the friction force F(d) against the boundary definer d");
     auto args = std::make_shared<FrictionArgs>();
-    sub->add_option("--c", args->c, KeysHelp("Friction at and below f2 [N]", KeysOf(mech::ParamId::kFrictionC)))->capture_default_str();
-    sub->add_option("--f1", args->f1, KeysHelp("Definer above which there is no friction [-]", KeysOf(mech::ParamId::kFrictionF1)))
+    sub->add_option("--c", args->c, KeysHelp("Friction at and below f2 [N]", KeysOf(mech::ParamId::kFrictionC)))
         ->capture_default_str();
-    sub->add_option("--f2", args->f2, KeysHelp("Definer at and below which the friction is c [-]", KeysOf(mech::ParamId::kFrictionF2)))
+    sub->add_option("--f1", args->f1,
+                    KeysHelp("Definer above which there is no friction [-]", KeysOf(mech::ParamId::kFrictionF1)))
+        ->capture_default_str();
+    sub->add_option("--f2", args->f2,
+                    KeysHelp("Definer at and below which the friction is c [-]", KeysOf(mech::ParamId::kFrictionF2)))
         ->capture_default_str();
     sub->add_option("--out", args->out, "Output figure: .png, .svg or .pdf")->required();
     sub->callback([&run, args] { run = [args] { return PlotFriction(*args); }; });
   }
   {
-    auto* sub = cmd->add_subcommand("assembly", "Fig. 6: the five-bar's two assembly modes for the same actuated angles");
+    auto* sub =
+        cmd->add_subcommand("assembly", "Fig. 6: the five-bar's two assembly modes for the same actuated angles");
     auto args = std::make_shared<AssemblyArgs>();
     AddLengthsFlag(sub, mech::MechanismKind::kFiveBar, args->lengths)->capture_default_str();
     sub->add_option("--dk", args->dk, "theta1,theta2 [rad]")->capture_default_str();
@@ -488,13 +518,18 @@ void AddPlotVerb(CLI::App& app, VerbRun& run) {
     auto args = std::make_shared<TrajectoryArgs>();
     sub->add_option("scene", args->scene, "Scene file (TOML), e.g. scenes/default.toml")->required();
     sub->add_option("--case", args->case_name, "Study case name (default: the first case)")
-        ->check([](const std::string& t) { return t.empty() ? std::string("expected a case name, got ''") : std::string(); });
+        ->check([](const std::string& t) {
+          return t.empty() ? std::string("expected a case name, got ''") : std::string();
+        });
     sub->add_option("--mechanism", args->mechanism, "serial | fivebar (picks the case of that mechanism)")
         ->check(CLI::IsMember({"serial", "fivebar"}));
-    sub->add_option("--behaviour", args->behaviour, KeysHelp("kinematic | dynamic (default: the scene's)", KeysOf(mech::ParamId::kBehaviour)))
+    sub->add_option("--behaviour", args->behaviour,
+                    KeysHelp("kinematic | dynamic (default: the scene's)", KeysOf(mech::ParamId::kBehaviour)))
         ->check([](const std::string& t) { return CheckChoiceFlag(KeysOf(mech::ParamId::kBehaviour)[0], t); });
     sub->add_option("--trace", args->trace, "Draw this `run --trace` CSV instead of running the case")
-        ->check([](const std::string& t) { return t.empty() ? std::string("expected a file path, got ''") : std::string(); });
+        ->check([](const std::string& t) {
+          return t.empty() ? std::string("expected a file path, got ''") : std::string();
+        });
     sub->add_flag("--without-mode-change", args->without_mode_change,
                   "Also run the case without its mode change and mark where E stops (Fig. 13)");
     sub->add_option("--size", args->size, "Map cells per panel side (64..1024), one pixel (PNG) or point each")

@@ -6,11 +6,11 @@
 #include <set>
 
 #include "cli_verbs.h"
-#include "output_paths.h"
-#include "kinhaptics/figures/figure.h"
-#include "kinhaptics/figures/report_plot.h"
 #include "kinhaptics/evaluation/report.h"
 #include "kinhaptics/evaluation/results.h"
+#include "kinhaptics/figures/figure.h"
+#include "kinhaptics/figures/report_plot.h"
+#include "output_paths.h"
 
 namespace kinhaptics::cli {
 using evaluation::ComputeReport;
@@ -85,8 +85,8 @@ int RunReport(const ReportArgs& a) {
       return kExitFailure;
     }
     if (pages.size() > 1) {
-      std::cerr << "kinhaptics: the plot has " << pages.size() << " pages: " << pages.front() << " .. "
-                << pages.back() << "\n";
+      std::cerr << "kinhaptics: the plot has " << pages.size() << " pages: " << pages.front() << " .. " << pages.back()
+                << "\n";
     }
   }
   return kExitOk;
@@ -95,7 +95,8 @@ int RunReport(const ReportArgs& a) {
 }  // namespace
 
 void AddReportVerb(CLI::App& app, VerbRun& run) {
-  auto* cmd = app.add_subcommand("report", "Evaluation of results files: per case, behaviour and condition, with rank tests");
+  auto* cmd =
+      app.add_subcommand("report", "Evaluation of results files: per case, behaviour and condition, with rank tests");
   auto args = std::make_shared<ReportArgs>();
   cmd->add_option("results", args->results, "Results CSVs written by `run --results` or the GUI (one or more)")
       ->required();
@@ -104,8 +105,7 @@ void AddReportVerb(CLI::App& app, VerbRun& run) {
       ->check(SinceCheck);
   cmd->add_option("--format", args->format, "text (tables), csv or json (the numbers alone)")
       ->check([](const std::string& s) {
-        return s == "text" || s == "csv" || s == "json" ? std::string()
-                                                        : "expected text, csv or json, got '" + s + "'";
+        return s == "text" || s == "csv" || s == "json" ? std::string() : "expected text, csv or json, got '" + s + "'";
       });
   cmd->add_option("--plot", args->plot, "Also draw the times per case and condition (.png, .svg or .pdf)")
       ->check([](const std::string& text) {

@@ -12,22 +12,22 @@
 
 #include "cli_params.h"
 #include "cli_verbs.h"
-#include "output_paths.h"
 #include "kinhaptics/evaluation/results.h"
 #include "kinhaptics/scenes/runner.h"
 #include "kinhaptics/scenes/scene.h"
+#include "output_paths.h"
 
 namespace kinhaptics::cli {
 using evaluation::AppendResult;
 using evaluation::CheckResultsFile;
+using scenes::kMaxRunTimeout;
+using scenes::kMaxTraceBytes;
 using scenes::RunCase;
 using scenes::RunOptions;
 using scenes::RunSummary;
 using scenes::Scene;
 using scenes::SummaryJson;
 using scenes::ToTrialResult;
-using scenes::kMaxRunTimeout;
-using scenes::kMaxTraceBytes;
 static_assert(kMaxFlagSeconds == kMaxRunTimeout, "the time-out flags take what the runner does");
 namespace {
 
@@ -86,8 +86,8 @@ int RunRun(const RunArgs& a) {
     trace.close();
     if (!trace) {
       const int err = errno;
-      std::cerr << "kinhaptics: --trace: writing " << a.trace << " failed: "
-                << (err != 0 ? std::strerror(err) : "the stream reported an error") << "\n";
+      std::cerr << "kinhaptics: --trace: writing " << a.trace
+                << " failed: " << (err != 0 ? std::strerror(err) : "the stream reported an error") << "\n";
       return kExitFailure;
     }
     if (s.trace_capped) {
@@ -122,9 +122,9 @@ int RunRun(const RunArgs& a) {
   }
   if (results_error) return kExitFailure;
   if (a.json.empty() && !a.quiet) {
-    std::cout << s.mechanism << "/" << s.case_name << " (" << s.behaviour << "): "
-              << (s.reached ? "reached" : "not reached (" + s.stop_reason + ")") << " in " << s.time_s << " s, index "
-              << s.index_min << ".." << s.index_max << ", path " << s.path_length_m << " m, max force "
+    std::cout << s.mechanism << "/" << s.case_name << " (" << s.behaviour
+              << "): " << (s.reached ? "reached" : "not reached (" + s.stop_reason + ")") << " in " << s.time_s
+              << " s, index " << s.index_min << ".." << s.index_max << ", path " << s.path_length_m << " m, max force "
               << s.force_max_n << " N\n";
   }
   return kExitOk;
@@ -136,14 +136,14 @@ void AddRunVerb(CLI::App& app, VerbRun& run) {
   auto* cmd = app.add_subcommand("run", "Run a study case headless with the scripted hand, in simulated time");
   auto a = std::make_shared<RunArgs>();
   cmd->add_option("scene", a->scene, "Scene file (TOML), e.g. scenes/default.toml")->required();
-  cmd->add_option("--case", a->case_name, "Study case name (default: the first case)")
-      ->check(NameCheck);
+  cmd->add_option("--case", a->case_name, "Study case name (default: the first case)")->check(NameCheck);
   cmd->add_option("--mechanism", a->mechanism, "serial | fivebar (picks the case of that mechanism)")
       ->check(CLI::IsMember({"serial", "fivebar"}));
   cmd->add_option("--device", a->device, "Input device; headless: scripted")->check(CLI::IsMember({"scripted"}));
   cmd->add_option("--behaviour", a->behaviour,
                   KeysHelp("kinematic | dynamic (default: the scene's)", KeysOf(mechanisms::ParamId::kBehaviour)))
-      ->check([](const std::string& text) { return CheckChoiceFlag(KeysOf(mechanisms::ParamId::kBehaviour)[0], text); });
+      ->check(
+          [](const std::string& text) { return CheckChoiceFlag(KeysOf(mechanisms::ParamId::kBehaviour)[0], text); });
   // An empty path is a typo (an unset shell variable), not "no file": refused like any malformed value.
   cmd->add_option("--trace", a->trace, "Write one CSV row per tick to this file")->check(PathCheck);
   cmd->add_option("--trace-every", a->trace_every, "Write one trace row every N ticks (default 1)")

@@ -9,20 +9,21 @@
 #include "kinhaptics/cli/cli.h"
 
 namespace kinhaptics::scenes {
-struct Scene;  // kinhaptics/scenes/scene.h: not included here, the fuzz targets that use this header build without Eigen
+struct Scene;  // kinhaptics/scenes/scene.h: not included here, the fuzz targets that use this header build without
+               // Eigen
 }
 
 namespace kinhaptics::cli {
 
 using VerbRun = std::function<int()>;
 
-void AddKinematicsVerb(CLI::App& app, VerbRun& run);  // cli_kinematics.cpp
-void AddMapVerb(CLI::App& app, VerbRun& run);         // cli_map.cpp
-void AddRunVerb(CLI::App& app, VerbRun& run);         // cli_run.cpp
-void AddReportVerb(CLI::App& app, VerbRun& run);      // cli_report.cpp
-void AddCompareVerb(CLI::App& app, VerbRun& run);     // cli_compare.cpp
-void AddPlotVerb(CLI::App& app, VerbRun& run);        // cli_plot.cpp
-void AddCheckVerb(CLI::App& app, VerbRun& run);       // cli_check.cpp
+void AddKinematicsVerb(CLI::App& app, VerbRun& run);         // cli_kinematics.cpp
+void AddMapVerb(CLI::App& app, VerbRun& run);                // cli_map.cpp
+void AddRunVerb(CLI::App& app, VerbRun& run);                // cli_run.cpp
+void AddReportVerb(CLI::App& app, VerbRun& run);             // cli_report.cpp
+void AddCompareVerb(CLI::App& app, VerbRun& run);            // cli_compare.cpp
+void AddPlotVerb(CLI::App& app, VerbRun& run);               // cli_plot.cpp
+void AddCheckVerb(CLI::App& app, VerbRun& run);              // cli_check.cpp
 void AddGuiVerb(CLI::App& app, VerbRun& run, GuiEntry gui);  // cli.cpp
 
 /// The scene at path, or its error's one line on stderr and nullopt (the verb then exits kExitBadInput).

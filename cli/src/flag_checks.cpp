@@ -4,8 +4,8 @@
 #include <cctype>
 #include <optional>
 
-#include "kinhaptics/text/number_text.h"
 #include "kinhaptics/evaluation/results.h"
+#include "kinhaptics/text/number_text.h"
 
 namespace kinhaptics::cli {
 namespace {
@@ -35,7 +35,8 @@ std::string ScreenshotCheck(const std::string& text) {
   if (text.empty()) return PathCheck(text);
   const std::size_t dot = text.rfind('.');
   const std::size_t slash = text.rfind('/');
-  std::string ext = dot == std::string::npos || (slash != std::string::npos && dot < slash) ? std::string() : text.substr(dot);
+  std::string ext =
+      dot == std::string::npos || (slash != std::string::npos && dot < slash) ? std::string() : text.substr(dot);
   for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
   if (ext == ".png" && text.size() > 4 && text[text.size() - 5] != '/') return {};
   return "expected a PNG file name ending in .png, got '" + text + "'";

@@ -75,8 +75,8 @@ std::optional<std::string> CheckPathUses(const std::vector<PathUse>& uses, bool 
     for (std::size_t j = i + 1; j < uses.size(); ++j) {
       if (ids[j].skip || !(ids[i] == ids[j])) continue;
       if (uses[i].role == PathUse::kInput && uses[j].role == PathUse::kInput) continue;
-      return uses[i].flag + " and " + uses[j].flag + " name the same file (" + uses[j].path + "): " +
-             Overwrites(uses[i], uses[j]) + "; nothing was run";
+      return uses[i].flag + " and " + uses[j].flag + " name the same file (" + uses[j].path +
+             "): " + Overwrites(uses[i], uses[j]) + "; nothing was run";
     }
   }
   if (!force) {

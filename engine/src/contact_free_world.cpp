@@ -61,9 +61,9 @@ void RecordingSolver::solveMultiBodyGroup(btCollisionObject** bodies, int num_bo
 }
 
 void RecordingSolver::SolveRecorded(const btContactSolverInfo& info, btDispatcher* dispatcher) {
-  btMultiBodyMLCPConstraintSolver::solveMultiBodyGroup(bodies_.size() ? &bodies_[0] : nullptr, bodies_.size(), nullptr, 0,
-                                                       nullptr, 0, mb_constraints_.size() ? &mb_constraints_[0] : nullptr,
-                                                       mb_constraints_.size(), info, nullptr, dispatcher);
+  btMultiBodyMLCPConstraintSolver::solveMultiBodyGroup(
+      bodies_.size() ? &bodies_[0] : nullptr, bodies_.size(), nullptr, 0, nullptr, 0,
+      mb_constraints_.size() ? &mb_constraints_[0] : nullptr, mb_constraints_.size(), info, nullptr, dispatcher);
 }
 
 void ContactFreeWorld::StepWithoutCollisions(btScalar dt, bool solve) {

@@ -4,11 +4,11 @@
 /// step for worlds in which nothing can collide, and the collision dispatcher and broadphase that count
 /// their passes (a test hook). Bullet headers stay inside engine/src.
 
-#include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyMLCPConstraintSolver.h>
 #include <BulletDynamics/MLCPSolvers/btDantzigLCP.h>
 #include <BulletDynamics/MLCPSolvers/btMLCPSolverInterface.h>
+#include <btBulletDynamicsCommon.h>
 
 namespace kinhaptics::engine::internal {
 
@@ -31,7 +31,8 @@ class DantzigMlcp : public btMLCPSolverInterface {
 class CountingDispatcher : public btCollisionDispatcher {
  public:
   using btCollisionDispatcher::btCollisionDispatcher;
-  void dispatchAllCollisionPairs(btOverlappingPairCache* pairs, const btDispatcherInfo& info, btDispatcher* dispatcher) override {
+  void dispatchAllCollisionPairs(btOverlappingPairCache* pairs, const btDispatcherInfo& info,
+                                 btDispatcher* dispatcher) override {
     ++passes;
     btCollisionDispatcher::dispatchAllCollisionPairs(pairs, info, dispatcher);
   }
@@ -53,9 +54,10 @@ class CountingBroadphase : public btDbvtBroadphase {
 class RecordingSolver : public btMultiBodyMLCPConstraintSolver {
  public:
   using btMultiBodyMLCPConstraintSolver::btMultiBodyMLCPConstraintSolver;
-  void solveMultiBodyGroup(btCollisionObject** bodies, int num_bodies, btPersistentManifold** manifolds, int num_manifolds,
-                           btTypedConstraint** constraints, int num_constraints, btMultiBodyConstraint** mb_constraints,
-                           int num_mb_constraints, const btContactSolverInfo& info, btIDebugDraw* debug_drawer,
+  void solveMultiBodyGroup(btCollisionObject** bodies, int num_bodies, btPersistentManifold** manifolds,
+                           int num_manifolds, btTypedConstraint** constraints, int num_constraints,
+                           btMultiBodyConstraint** mb_constraints, int num_mb_constraints,
+                           const btContactSolverInfo& info, btIDebugDraw* debug_drawer,
                            btDispatcher* dispatcher) override;
   // Records the solves of the next steps (StopRecording ends it).
   void StartRecording() {

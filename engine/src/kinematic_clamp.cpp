@@ -117,10 +117,14 @@ std::optional<double> Margin(const SimulationParams& p, const Mode& mode, const 
   if (!q) return std::nullopt;
   const auto& limits = Limits(p);
   switch (v.fail) {
-    case Fail::kLimitMin: return (*q)[v.index] - limits[v.index].min;
-    case Fail::kLimitMax: return limits[v.index].max - (*q)[v.index];
-    case Fail::kAssembly: return mode.assembly * std::sin((*q)[3] - (*q)[2]);
-    default: return std::nullopt;
+    case Fail::kLimitMin:
+      return (*q)[v.index] - limits[v.index].min;
+    case Fail::kLimitMax:
+      return limits[v.index].max - (*q)[v.index];
+    case Fail::kAssembly:
+      return mode.assembly * std::sin((*q)[3] - (*q)[2]);
+    default:
+      return std::nullopt;
   }
 }
 
@@ -211,7 +215,8 @@ std::optional<Circle> BoundaryCircle(const SimulationParams& p, const Verdict& v
     return Circle{{0, 0}, std::hypot(arm->l1 + arm->l2 * std::cos(b), arm->l2 * std::sin(b))};
   }
   // Five-bar: leg v.index's distal link about its elbow at the stop.
-  const Eigen::Vector2d elbow = mechanisms::JointPoints(p.linkage, {b, b, 0, 0}).elbow[static_cast<std::size_t>(v.index)];
+  const Eigen::Vector2d elbow =
+      mechanisms::JointPoints(p.linkage, {b, b, 0, 0}).elbow[static_cast<std::size_t>(v.index)];
   return Circle{elbow, mechanisms::LinkLengths(p.linkage)[static_cast<std::size_t>(v.index + 2)]};
 }
 
@@ -223,7 +228,8 @@ std::optional<Eigen::Vector2d> Project(const Circle& k, const Eigen::Vector2d& t
 }
 
 // The intersections of two circles, the one nearer to target first; nullopt when they do not meet.
-std::optional<std::array<Eigen::Vector2d, 2>> Intersect(const Circle& a, const Circle& b, const Eigen::Vector2d& target) {
+std::optional<std::array<Eigen::Vector2d, 2>> Intersect(const Circle& a, const Circle& b,
+                                                        const Eigen::Vector2d& target) {
   const Eigen::Vector2d d = b.c - a.c;
   const double dist = d.norm();
   if (!(dist > 0.0)) return std::nullopt;

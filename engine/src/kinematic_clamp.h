@@ -24,8 +24,8 @@ Eigen::Vector2d EndEffector(const SimulationParams& p, const Eigen::Vector4d& q)
 /// Full configuration putting E at p_WE in mode, unwrapped near q_ref; nullopt when p_WE is not feasible
 /// (unreachable in the mode, beyond a stop, past the assembly margin, more than kMaxJointJump from q_ref,
 /// inside an obstacle, or with collide_links a link across one).
-std::optional<Eigen::Vector4d> SolveFeasible(const SimulationParams& p, const Mode& mode,
-                                             const Eigen::Vector2d& p_WE, const Eigen::Vector4d& q_ref);
+std::optional<Eigen::Vector4d> SolveFeasible(const SimulationParams& p, const Mode& mode, const Eigen::Vector2d& p_WE,
+                                             const Eigen::Vector4d& q_ref);
 
 struct ClampResult {
   Eigen::Vector4d q = Eigen::Vector4d::Zero();

@@ -2,21 +2,21 @@
 
 #include "contact_free_world.h"
 
-#include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <BulletDynamics/Featherstone/btMultiBodyPoint2Point.h>
+#include <btBulletDynamicsCommon.h>
 
 #include <LinearMath/btAlignedAllocator.h>
 
 #include <array>
 #include <atomic>
-#include <chrono>
 #include <cassert>
-#include <cstdlib>
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <vector>
 
 namespace kinhaptics::engine::internal {
@@ -32,9 +32,9 @@ constexpr double kMaxJointRate = 1e4;  // [rad/s]
 constexpr double kColliderRadius = 1e-3;
 // Inertia of a rod about its own axis is not zero in Bullet's eyes; a thin rod of this radius [m].
 constexpr double kRodRadius = 2e-3;
-// Obstacle contacts: a point-like capsule of this radius at E and, with collide_links, capsules of the same radius along
-// the links meet each disc's sphere of radius r - kContactRadius centred in the plane (a sphere cut by z = 0
-// is the disc), so that E's centre and the links' axes are held on the rim itself [m].
+// Obstacle contacts: a point-like capsule of this radius at E and, with collide_links, capsules of the same radius
+// along the links meet each disc's sphere of radius r - kContactRadius centred in the plane (a sphere cut by z = 0 is
+// the disc), so that E's centre and the links' axes are held on the rim itself [m].
 constexpr double kContactRadius = 1e-3;
 constexpr double kContactCapsuleLength = 1e-4;  // [m]
 // Collision filter groups: the colliders that make contacts, and the obstacles.
@@ -95,8 +95,10 @@ class LoopClosure : public btMultiBodyPoint2Point {
     const btVector3 pivot_a = m_bodyA->localPosToWorld(m_linkA, m_pivotInA);
     const btVector3 pivot_b = m_bodyB->localPosToWorld(m_linkB, m_pivotInB);
     // Levers from each leg's two joints (at the base, at the elbow) to its pivot.
-    const btVector3 levers_a[2] = {pivot_a - m_bodyA->getBasePos(), pivot_a - m_bodyA->localPosToWorld(m_linkA, elbow_in_a_)};
-    const btVector3 levers_b[2] = {pivot_b - m_bodyB->getBasePos(), pivot_b - m_bodyB->localPosToWorld(m_linkB, elbow_in_b_)};
+    const btVector3 levers_a[2] = {pivot_a - m_bodyA->getBasePos(),
+                                   pivot_a - m_bodyA->localPosToWorld(m_linkA, elbow_in_a_)};
+    const btVector3 levers_b[2] = {pivot_b - m_bodyB->getBasePos(),
+                                   pivot_b - m_bodyB->localPosToWorld(m_linkB, elbow_in_b_)};
     const btVector3 z(0, 0, 1);
     for (int i = 0; i < 2; ++i) {
       btMultiBodySolverConstraint& row = rows.expandNonInitializing();
@@ -162,15 +164,15 @@ long BulletAllocationCount() {
 struct MultibodyModel::World {
   MechanismKind kind = MechanismKind::kSerial;
   double dt = 1e-3;
-  double damping = 0;                 // viscous joint damping [N*m*s/rad]
-  double friction = 0;                // Coulomb joint friction [N*m]
+  double damping = 0;   // viscous joint damping [N*m*s/rad]
+  double friction = 0;  // Coulomb joint friction [N*m]
   // Five-bar: a lower bound of the inertia the joint at E opposes to a torque pair on links 3 and 4 [kg*m^2]:
   // 1 / (1 / I3 + 1 / I4) with the links' own inertias about their centres (the legs' joints and the loop
   // closure only add to it).
   double e_inertia_lower_bound = 0;
   std::array<double, 4> mass{}, length{};  // per link: serial l1, l2; five-bar l1, l2, l3, l4 [kg, m]
-  bool stepped = false;               // a step ran since the last SetState (the impulses are current)
-  bool timing = false;                // benchmark hook: time stepSimulation
+  bool stepped = false;                    // a step ran since the last SetState (the impulses are current)
+  bool timing = false;                     // benchmark hook: time stepSimulation
   double step_seconds = 0;
   std::array<double, 2> tip_offset{};  // distance COM -> tip of the tip link(s) [m]
   btDefaultCollisionConfiguration collision_config;
@@ -190,12 +192,12 @@ struct MultibodyModel::World {
   std::vector<std::unique_ptr<btMultiBody>> bodies;  // serial: 1; five-bar: leg 1, leg 2
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;
-  std::array<JointStop*, 2> limits{};    // on the actuated joints (or nullptr)
+  std::array<JointStop*, 2> limits{};  // on the actuated joints (or nullptr)
   // Rows (lower, upper) of each stop that Bullet created in the last step: it creates a row only when the
   // joint is on or beyond the bound at the start of the step, and leaves the applied impulse of a row it
   // did not create at its old value.
   std::array<std::array<bool, 2>, 2> limit_rows{};
-  std::array<btMultiBodyJointMotor*, 2> friction_motors{};      // on the actuated joints (or nullptr)
+  std::array<btMultiBodyJointMotor*, 2> friction_motors{};  // on the actuated joints (or nullptr)
   std::array<btMultiBodyJointMotor*, 2> hold_motors{};
   explicit World(int contact_pairs) : collision_config(SmallPools(contact_pairs)) {}
   ~World() {
@@ -256,9 +258,9 @@ struct MultibodyModel::World {
     return raw;
   }
 
-  // Obstacle contacts: the discs as static spheres, E's point-like capsule on the tip link of the serial arm or of leg 1,
-  // and with collide_links a capsule along every link. Each contact collider's shape is a compound in the
-  // link's frame (its centre of mass, x along the link).
+  // Obstacle contacts: the discs as static spheres, E's point-like capsule on the tip link of the serial arm or of leg
+  // 1, and with collide_links a capsule along every link. Each contact collider's shape is a compound in the link's
+  // frame (its centre of mass, x along the link).
   void EnableContacts(const SimulationParams& p) {
     const ObstacleSet& o = p.obstacles;
     if (o.count == 0) return;

@@ -14,7 +14,9 @@ namespace kinhaptics::engine::internal {
 using Segment = mechanisms::LinkSegment;
 using LinkSegments = mechanisms::LinkSegments;
 /// The links of configuration q (docs/CONVENTIONS.md angles as in kinematic_clamp.h: serial (t1, t2, -, -)).
-inline LinkSegments Links(const SimulationParams& p, const Eigen::Vector4d& q) { return mechanisms::Links(p.linkage, q); }
+inline LinkSegments Links(const SimulationParams& p, const Eigen::Vector4d& q) {
+  return mechanisms::Links(p.linkage, q);
+}
 
 /// Distance from point x to the segment [a, b] [m].
 double SegmentDistance(const Segment& s, const Eigen::Vector2d& x);

@@ -128,14 +128,15 @@ std::optional<Eigen::Vector4d> StartPose(const SimulationParams& p, const Mode& 
   double best_score = -1;
   const auto& limits = mechanisms::Limits(p.linkage);
   double mid[2];
-  for (int i = 0; i < 2; ++i) mid[i] = limits[i].enabled ? 0.5 * (limits[i].min + limits[i].max) : 0.5 * mechanisms::kPi;
+  for (int i = 0; i < 2; ++i)
+    mid[i] = limits[i].enabled ? 0.5 * (limits[i].min + limits[i].max) : 0.5 * mechanisms::kPi;
   ForGrid(p, [&](double t1, double t2) {
     const auto q = FromActuated(p, mode, t1, t2);
     if (!q) return;
     // Ties (a serial arm without stops) go to the actuated angles nearest the middle of their ranges
     // (pi / 2 without a stop: the arm or the legs point up).
-    const double score = DefinersOf(p, *q).composed - 1e-9 * (std::abs(WrapAngle(t1 - mid[0])) +
-                                                                std::abs(WrapAngle(t2 - mid[1])));
+    const double score =
+        DefinersOf(p, *q).composed - 1e-9 * (std::abs(WrapAngle(t1 - mid[0])) + std::abs(WrapAngle(t2 - mid[1])));
     if (score > best_score) {
       best_score = score;
       best = q;
@@ -212,7 +213,8 @@ std::optional<ParamFault> Validate(const SimulationParams& p) {
   }
   // 10 us to 10 ms: the servo runs one step per tick, so a smaller step is a simulation that never gets
   // anywhere (and a time-out of millions of ticks).
-  if (!std::isfinite(p.dt) || !(p.dt >= 1e-5) || p.dt > 0.01) return Field(ParamId::kDt, -1, "in [1e-5, 0.01] [s]", p.dt);
+  if (!std::isfinite(p.dt) || !(p.dt >= 1e-5) || p.dt > 0.01)
+    return Field(ParamId::kDt, -1, "in [1e-5, 0.01] [s]", p.dt);
   if (p.behaviour == Behaviour::kDynamic) {
     // Joint damping is an explicit torque -c q_dot: stable for c dt / I < 2 with I the smallest inertia a
     // joint moves, at least the lightest link's about its own centre, m l^2 / 12.
@@ -222,8 +224,8 @@ std::optional<ParamFault> Validate(const SimulationParams& p) {
     const double c_max = 2.0 * i_min / p.dt;
     if (p.physics.joint_damping > c_max) {
       std::ostringstream os;
-      os << p.physics.joint_damping << " N*m*s/rad is unstable on these links at dt " << p.dt << " s: at most "
-         << c_max << " (2 I / dt, I = m l^2 / 12 of the lightest link)";
+      os << p.physics.joint_damping << " N*m*s/rad is unstable on these links at dt " << p.dt << " s: at most " << c_max
+         << " (2 I / dt, I = m l^2 / 12 of the lightest link)";
       return ParamFault{ParamId::kJointDamping, -1, os.str()};
     }
   }

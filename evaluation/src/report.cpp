@@ -29,7 +29,7 @@ std::string FeltLaw(const TrialResult& r) {
   std::snprintf(text, sizeof text, "felt c = %.3g N (fitted x%.3g)", r.felt_c_n, r.felt_scale);
   return text;
 }
-using ConditionKey = std::pair<std::string, bool>;                                 // device, feedback
+using ConditionKey = std::pair<std::string, bool>;  // device, feedback
 
 std::string Fixed(double v, int decimals) {
   char buf[64];
@@ -66,7 +66,6 @@ std::string Table(const std::vector<std::vector<std::string>>& rows, std::size_t
   }
   return os.str();
 }
-
 
 // Devices in the report's order: the mouse, the stylus, the Haply, the scripted hand, then any other by name.
 int DeviceRank(const std::string& device) {
@@ -117,9 +116,8 @@ Comparison Compare(const GroupKey& key, const std::string& a_name, const std::ve
 }
 
 std::string TestText(const RankTest& t) {
-  return t.name + (t.name == "wilcoxon" ? " W+ " : " U ") + Fixed(t.statistic, 1) + ", z " + Fixed(t.z, 3) +
-         ", p " + PValue(t.p) + " (" + (t.method == "exact" ? "exact" : "normal approx., tie+continuity corrected") +
-         ")";
+  return t.name + (t.name == "wilcoxon" ? " W+ " : " U ") + Fixed(t.statistic, 1) + ", z " + Fixed(t.z, 3) + ", p " +
+         PValue(t.p) + " (" + (t.method == "exact" ? "exact" : "normal approx., tie+continuity corrected") + ")";
 }
 
 }  // namespace
@@ -148,7 +146,8 @@ Report ComputeReport(const std::vector<TrialResult>& rows) {
     for (const auto& [ck, trials] : conditions) order.push_back({ck, &trials});
     std::stable_sort(order.begin(), order.end(), [](const auto& x, const auto& y) {
       if (x.first.first != y.first.first) {
-        return std::pair{DeviceRank(x.first.first), x.first.first} < std::pair{DeviceRank(y.first.first), y.first.first};
+        return std::pair{DeviceRank(x.first.first), x.first.first} <
+               std::pair{DeviceRank(y.first.first), y.first.first};
       }
       // The mouse without the pseudo-haptic cue first (the paper's mouse), force devices with force first.
       return x.first.first == "mouse" ? (!x.first.second && y.first.second) : (x.first.second && !y.first.second);
@@ -256,10 +255,10 @@ std::string FormatReport(const Report& report) {
     if (!first) os << "\n";
     first = false;
     os << "case " << head.scene << "  " << head.mechanism << " / " << head.case_name << "  ("
-       << (head.behaviour.empty() ? "behaviour not recorded" : head.behaviour)
-       << (head.law.empty() ? "" : ", ") << head.law << ")\n";
-    std::vector<std::vector<std::string>> rows{{"condition", "device", "feedback", "trials", "n", "median_s", "q1_s", "q3_s",
-                                                "mean_s", "sd_s", "min_s", "max_s", "index_min", "index_max",
+       << (head.behaviour.empty() ? "behaviour not recorded" : head.behaviour) << (head.law.empty() ? "" : ", ")
+       << head.law << ")\n";
+    std::vector<std::vector<std::string>> rows{{"condition", "device", "feedback", "trials", "n", "median_s", "q1_s",
+                                                "q3_s", "mean_s", "sd_s", "min_s", "max_s", "index_min", "index_max",
                                                 "force_max_n", "clipped_s", "force_err_n"}};
     for (; gi < report.groups.size() && same(report.groups[gi]); ++gi) {
       const ReportGroup& g = report.groups[gi];
@@ -280,9 +279,9 @@ std::string FormatReport(const Report& report) {
     os << Table(rows, 3, "  ");
     for (; ci < report.comparisons.size() && same(report.comparisons[ci]); ++ci) {
       const Comparison& c = report.comparisons[ci];
-      os << "  " << (c.paper ? "the paper's comparison: " : "") << c.a << " against " << c.b << ": median " << Fixed(c.median_a, 3) << " s (n " << c.n_a
-         << ") vs " << Fixed(c.median_b, 3) << " s (n " << c.n_b << "), ratio " << Fixed(c.ratio, 3) << "; "
-         << (c.test ? TestText(*c.test) : c.note) << "\n";
+      os << "  " << (c.paper ? "the paper's comparison: " : "") << c.a << " against " << c.b << ": median "
+         << Fixed(c.median_a, 3) << " s (n " << c.n_a << ") vs " << Fixed(c.median_b, 3) << " s (n " << c.n_b
+         << "), ratio " << Fixed(c.ratio, 3) << "; " << (c.test ? TestText(*c.test) : c.note) << "\n";
     }
   }
   return os.str();
@@ -299,19 +298,20 @@ std::string FormatReportCsv(const Report& report) {
   os << "scene,mechanism,case,behaviour,condition,device,force_feedback,trials,n,participants,median_s,q1_s,q3_s,iqr_s,"
         "mean_s,sd_s,min_s,max_s,index_min,index_max,force_max_n,force_clipped_s,force_error_max_n\n";
   for (const auto& g : report.groups) {
-    os << q(g.scene) << "," << q(g.mechanism) << "," << q(g.case_name) << "," << q(g.behaviour) << ","
-       << q(g.condition) << "," << q(g.device) << "," << (g.force_feedback ? 1 : 0) << "," << g.trials << "," << g.n << "," << g.participants;
+    os << q(g.scene) << "," << q(g.mechanism) << "," << q(g.case_name) << "," << q(g.behaviour) << "," << q(g.condition)
+       << "," << q(g.device) << "," << (g.force_feedback ? 1 : 0) << "," << g.trials << "," << g.n << ","
+       << g.participants;
     for (double v : {g.median, g.q1, g.q3, g.iqr(), g.mean, g.stddev, g.min, g.max, g.index_min, g.index_max}) {
       os << "," << (g.n > 0 ? num(v) : "");
     }
     os << "," << num(g.force_max_n) << "," << num(g.force_clipped_s) << "," << num(g.force_error_max_n) << "\n";
   }
-  os << "\nscene,mechanism,case,behaviour,paper,a,b,n_a,n_b,median_a_s,median_b_s,ratio,test,method,statistic,z,p,note\n";
+  os << "\nscene,mechanism,case,behaviour,paper,a,b,n_a,n_b,median_a_s,median_b_s,ratio,test,method,statistic,z,p,"
+        "note\n";
   for (const auto& c : report.comparisons) {
     os << q(c.scene) << "," << q(c.mechanism) << "," << q(c.case_name) << "," << q(c.behaviour) << ","
-       << (c.paper ? 1 : 0) << "," << q(c.a)
-       << "," << q(c.b) << "," << c.n_a << "," << c.n_b << "," << num(c.median_a) << "," << num(c.median_b) << ","
-       << num(c.ratio) << ",";
+       << (c.paper ? 1 : 0) << "," << q(c.a) << "," << q(c.b) << "," << c.n_a << "," << c.n_b << "," << num(c.median_a)
+       << "," << num(c.median_b) << "," << num(c.ratio) << ",";
     if (c.test) {
       os << c.test->name << "," << c.test->method << "," << num(c.test->statistic) << "," << num(c.test->z) << ","
          << num(c.test->p) << ",";
@@ -327,24 +327,47 @@ std::string FormatReportJson(const Report& report) {
   using nlohmann::json;
   json groups = json::array(), comparisons = json::array();
   for (const auto& g : report.groups) {
-    json j{{"scene", g.scene},         {"mechanism", g.mechanism}, {"case", g.case_name},
-           {"behaviour", g.behaviour}, {"condition", g.condition}, {"device", g.device},       {"force_feedback", g.force_feedback},
-           {"trials", g.trials},       {"n", g.n},                 {"participants", g.participants},
-           {"force_max_n", g.force_max_n},   {"force_clipped_s", g.force_clipped_s},
+    json j{{"scene", g.scene},
+           {"mechanism", g.mechanism},
+           {"case", g.case_name},
+           {"behaviour", g.behaviour},
+           {"condition", g.condition},
+           {"device", g.device},
+           {"force_feedback", g.force_feedback},
+           {"trials", g.trials},
+           {"n", g.n},
+           {"participants", g.participants},
+           {"force_max_n", g.force_max_n},
+           {"force_clipped_s", g.force_clipped_s},
            {"force_error_max_n", g.force_error_max_n}};
     if (!g.law.empty()) j["felt_law"] = g.law;
     if (g.n > 0) {
-      j.update(json{{"median_s", g.median}, {"q1_s", g.q1},         {"q3_s", g.q3},
-                    {"iqr_s", g.iqr()},     {"mean_s", g.mean},     {"sd_s", g.stddev},
-                    {"min_s", g.min},       {"max_s", g.max},       {"index_min", g.index_min},
+      j.update(json{{"median_s", g.median},
+                    {"q1_s", g.q1},
+                    {"q3_s", g.q3},
+                    {"iqr_s", g.iqr()},
+                    {"mean_s", g.mean},
+                    {"sd_s", g.stddev},
+                    {"min_s", g.min},
+                    {"max_s", g.max},
+                    {"index_min", g.index_min},
                     {"index_max", g.index_max}});
     }
     groups.push_back(j);
   }
   for (const auto& c : report.comparisons) {
-    json j{{"scene", c.scene}, {"mechanism", c.mechanism}, {"case", c.case_name}, {"behaviour", c.behaviour},
-           {"paper", c.paper}, {"a", c.a},         {"b", c.b},                 {"n_a", c.n_a},        {"n_b", c.n_b},
-           {"median_a_s", c.median_a}, {"median_b_s", c.median_b}, {"ratio", c.ratio}};
+    json j{{"scene", c.scene},
+           {"mechanism", c.mechanism},
+           {"case", c.case_name},
+           {"behaviour", c.behaviour},
+           {"paper", c.paper},
+           {"a", c.a},
+           {"b", c.b},
+           {"n_a", c.n_a},
+           {"n_b", c.n_b},
+           {"median_a_s", c.median_a},
+           {"median_b_s", c.median_b},
+           {"ratio", c.ratio}};
     if (c.test) {
       j["test"] = json{{"name", c.test->name}, {"method", c.test->method}, {"statistic", c.test->statistic},
                        {"z", c.test->z},       {"p", c.test->p},           {"n1", c.test->n1},

@@ -24,13 +24,13 @@
 #include <string_view>
 
 namespace kinhaptics::evaluation {
-using text::NormalizeInputText;
-using text::ReadInputFile;
-using text::SpecialFileKind;
-using text::kMaxResultsFileBytes;
 using text::CsvField;
+using text::kMaxResultsFileBytes;
+using text::NormalizeInputText;
 using text::ParseNumberCell;
 using text::ParseWholeNumber;
+using text::ReadInputFile;
+using text::SpecialFileKind;
 namespace {
 
 // text for a one-line message: control and non-ASCII bytes as '?', at most 160 characters.
@@ -160,8 +160,8 @@ const Column kColumnTable[] = {
     {"force_max_n", Column::kNumber, nullptr, nullptr, &TrialResult::force_max_n, nullptr, kAnyFinite},
     // Schema 1 ends here (kSchema1ColumnCount).
     {"obstacle_contacts", Column::kCount, nullptr, nullptr, nullptr, &TrialResult::obstacle_contacts},
-    {"obstacle_penetration_max_m", Column::kNumber, nullptr, nullptr, &TrialResult::obstacle_penetration_max_m,
-     nullptr, kAnyFinite},
+    {"obstacle_penetration_max_m", Column::kNumber, nullptr, nullptr, &TrialResult::obstacle_penetration_max_m, nullptr,
+     kAnyFinite},
     {"force_clipped_s", Column::kNumber, nullptr, nullptr, &TrialResult::force_clipped_s, nullptr, kMaxTrialTime},
     {"force_error_max_n", Column::kNumber, nullptr, nullptr, &TrialResult::force_error_max_n, nullptr, kAnyFinite},
     // Schema 2 ends here (kSchema2ColumnCount): the felt friction law follows.
@@ -188,10 +188,14 @@ const std::string& Schema1Columns() {
 
 std::string WriteCell(const Column& c, const TrialResult& r) {
   switch (c.kind) {
-    case Column::kFlag: return (r.*c.flag) ? "1" : "0";
-    case Column::kNumber: return Number(r.*c.number);
-    case Column::kCount: return std::to_string(r.*c.count);
-    default: return CsvField(r.*c.text);
+    case Column::kFlag:
+      return (r.*c.flag) ? "1" : "0";
+    case Column::kNumber:
+      return Number(r.*c.number);
+    case Column::kCount:
+      return std::to_string(r.*c.count);
+    default:
+      return CsvField(r.*c.text);
   }
 }
 
@@ -210,20 +214,24 @@ std::string ReadCell(const Column& c, const std::string& cell, TrialResult& r, b
     case Column::kTimestamp:
       r.*c.text = cell;
       return IsUtcTimestamp(cell) ? "" : std::string(c.name) + " must be a UTC time YYYY-MM-DDTHH:MM:SSZ" + got;
-    case Column::kText: r.*c.text = cell; return "";
+    case Column::kText:
+      r.*c.text = cell;
+      return "";
     case Column::kMechanism:
       r.*c.text = cell;
       return OneOf(cell, {"serial", "fivebar"}) ? "" : std::string(c.name) + " must be serial or fivebar" + got;
     case Column::kDevice: {
       r.*c.text = cell;
       haptics::DeviceKind kind{};
-      return haptics::ParseDeviceKind(cell, &kind) ? ""
-                                                   : std::string(c.name) + " must be mouse, scripted, stylus or haply" + got;
+      return haptics::ParseDeviceKind(cell, &kind)
+                 ? ""
+                 : std::string(c.name) + " must be mouse, scripted, stylus or haply" + got;
     }
     case Column::kBehaviour:
       r.*c.text = cell;
       return OneOf(cell, {"kinematic", "dynamic"}) ? "" : std::string(c.name) + " must be kinematic or dynamic" + got;
-    case Column::kFlag: return ParseBool(cell, r.*c.flag) ? "" : std::string(c.name) + " is not 0 or 1";
+    case Column::kFlag:
+      return ParseBool(cell, r.*c.flag) ? "" : std::string(c.name) + " is not 0 or 1";
     case Column::kNumber: {
       double& v = r.*c.number;
       if (cell.empty()) {
@@ -323,8 +331,7 @@ Head ClassifyHead(const std::string& head, std::uint64_t size) {
   if (head.rfind(v1 + "\n", 0) == 0 || head.rfind(v1 + "\r\n", 0) == 0 || (head == v1 && size == v1.size())) {
     return Head::kOtherSchema;
   }
-  if (head.rfind(kResultsSchemaPrefix, 0) == 0 && head.rfind(header, 0) != 0 &&
-      header.rfind(head, 0) != 0) {
+  if (head.rfind(kResultsSchemaPrefix, 0) == 0 && head.rfind(header, 0) != 0 && header.rfind(head, 0) != 0) {
     return Head::kOtherSchema;
   }
   if (head.rfind(header, 0) == 0) {
@@ -354,7 +361,8 @@ int SchemaOf(const std::string& head) {
 // today's) or refused, and never appended to, so that a file holds one schema.
 std::string OtherSchema(const std::string& path, const std::string& head, bool appending) {
   const int v = SchemaOf(head);
-  if (v < 0) return path + ":1: unreadable results schema line (expected '" + ResultsSchemaLine(kResultsSchemaVersion) + "')";
+  if (v < 0)
+    return path + ":1: unreadable results schema line (expected '" + ResultsSchemaLine(kResultsSchemaVersion) + "')";
   if (v == kResultsSchemaVersion) return NotAResultsFile(path, head);  // our schema line, a broken columns line
   const std::string what = path + ": results schema " + std::to_string(v);
   if (v > kResultsSchemaVersion) {
@@ -431,7 +439,9 @@ std::optional<std::string> AppendResult(const std::string& path, const TrialResu
   // Appends only (no operator+ chains): GCC 12 at -O3 warns falsely (-Wrestrict) on the temporaries.
   std::string text;
   switch (ClassifyHead(head.text, head.size)) {
-    case Head::kEmpty: text.append(ResultsHeader()).push_back('\n'); break;
+    case Head::kEmpty:
+      text.append(ResultsHeader()).push_back('\n');
+      break;
     case Head::kHeaderLine: {
       // A new row always starts on its own line. A last line without its line end is completed when it is a
       // whole row (an editor dropped the final newline), else ended and marked as cut (a crash mid-write),
@@ -442,7 +452,8 @@ std::optional<std::string> AppendResult(const std::string& path, const TrialResu
       tail.resize(got > 0 ? static_cast<std::size_t>(got) : 0);
       if (!tail.empty() && tail.back() != '\n') {
         const std::size_t nl = tail.rfind('\n');
-        const std::string_view last = nl == std::string::npos ? std::string_view() : std::string_view(tail).substr(nl + 1);
+        const std::string_view last =
+            nl == std::string::npos ? std::string_view() : std::string_view(tail).substr(nl + 1);
         if (nl != std::string::npos && IsCompleteRow(last)) {
           text.append(last.back() == '\r' ? "\n" : eol);
         } else {
@@ -451,8 +462,12 @@ std::optional<std::string> AppendResult(const std::string& path, const TrialResu
       }
       break;
     }
-    case Head::kHeaderWithoutNewline: text.append(eol); break;
-    case Head::kCutInsideHeader: text.append(ResultsHeader(), head.text.size()).push_back('\n'); break;
+    case Head::kHeaderWithoutNewline:
+      text.append(eol);
+      break;
+    case Head::kCutInsideHeader:
+      text.append(ResultsHeader(), head.text.size()).push_back('\n');
+      break;
     case Head::kOtherSchema:
       ::close(fd);
       return OtherSchema(path, head.text, true);
@@ -531,17 +546,19 @@ std::optional<std::string> ParseResults(const std::string& text, const std::stri
   // The same reading of the file's start as AppendResult and CheckResultsFile.
   const std::string head = text.substr(0, HeadBytes());
   switch (ClassifyHead(head, text.size())) {
-    case Head::kEmpty:                  // a new, empty log
-    case Head::kHeaderWithoutNewline:   // the header, no row yet
-    case Head::kCutInsideHeader:        // cut by a crash inside the header: no complete row
+    case Head::kEmpty:                 // a new, empty log
+    case Head::kHeaderWithoutNewline:  // the header, no row yet
+    case Head::kCutInsideHeader:       // cut by a crash inside the header: no complete row
       return std::nullopt;
-    case Head::kForeign: return NotAResultsFile(name, head);
+    case Head::kForeign:
+      return NotAResultsFile(name, head);
     case Head::kOtherSchema:
       // Schema 1 has today's first columns without the schema line, schema 2 all but the felt friction
       // law: read them (the later columns keep their defaults: 0, the friction scale 1); refuse a newer one.
       if (SchemaOf(head) != 1 && SchemaOf(head) != 2) return OtherSchema(name, head, false);
       break;
-    case Head::kHeaderLine: break;
+    case Head::kHeaderLine:
+      break;
   }
   // One row per line (the writer never puts a line break inside a field): a damaged line is dropped alone.
   // Past the header: the schema line and the columns (schema 1: the columns alone).

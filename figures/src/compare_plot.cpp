@@ -8,11 +8,11 @@
 #include <memory>
 #include <sstream>
 
-#include "kinhaptics/mechanisms/five_bar.h"
-#include "kinhaptics/mechanisms/workspace_map.h"
 #include "kinhaptics/figures/figure.h"
 #include "kinhaptics/figures/map_image.h"
 #include "kinhaptics/figures/trajectory_plot.h"
+#include "kinhaptics/mechanisms/five_bar.h"
+#include "kinhaptics/mechanisms/workspace_map.h"
 
 namespace kinhaptics::figures {
 using scenes::BehaviourFigures;

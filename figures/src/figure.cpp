@@ -62,8 +62,8 @@ struct Figure::Impl {
   PangoContext* pango = nullptr;
   bool finished = false;
   std::vector<std::vector<std::uint32_t>> images;  // ImageXrgb's pixels, which the surface may still read
-  std::unique_ptr<std::uint32_t[]> pixels;          // a PNG's own pixels, under its image surface
-  bool paper_pending = false;                       // pixels not filled with the paper yet (LayPaper)
+  std::unique_ptr<std::uint32_t[]> pixels;         // a PNG's own pixels, under its image surface
+  bool paper_pending = false;                      // pixels not filled with the paper yet (LayPaper)
 
   PangoLayout* Layout(const std::string& text, const TextStyle& st) const {
     PangoLayout* layout = pango_layout_new(pango);
@@ -96,9 +96,12 @@ std::optional<FigureFormat> FigureFormatOf(const std::string& path) {
 
 const char* FigureFormatName(FigureFormat format) {
   switch (format) {
-    case FigureFormat::kPng: return "png";
-    case FigureFormat::kSvg: return "svg";
-    case FigureFormat::kPdf: return "pdf";
+    case FigureFormat::kPng:
+      return "png";
+    case FigureFormat::kSvg:
+      return "svg";
+    case FigureFormat::kPdf:
+      return "pdf";
   }
   return "";
 }
@@ -568,15 +571,25 @@ Rect Figure::Legend(double x, double y, const std::vector<LegendItem>& items, in
     const double x0 = x + 6 + c * (col_w + 12);
     const double yc = y + 5 + r * (row_h + 3) + row_h / 2;
     switch (it.kind) {
-      case LegendItem::Kind::kLine: Polyline({{x0, yc}, {x0 + kSampleW, yc}}, it.line); break;
+      case LegendItem::Kind::kLine:
+        Polyline({{x0, yc}, {x0 + kSampleW, yc}}, it.line);
+        break;
       case LegendItem::Kind::kSwatch:
         FillRect({x0, yc - row_h * 0.35, kSampleW, row_h * 0.7}, it.fill);
         StrokeRect({x0, yc - row_h * 0.35, kSampleW, row_h * 0.7}, LineStyle{Color{0.5, 0.5, 0.5}, 0.5});
         break;
-      case LegendItem::Kind::kDot: Disc({x0 + kSampleW / 2, yc}, 3.5, it.fill); break;
-      case LegendItem::Kind::kRing: Ring({x0 + kSampleW / 2, yc}, 3.5, LineStyle{it.fill, 1.5}); break;
-      case LegendItem::Kind::kDiamond: Diamond({x0 + kSampleW / 2, yc}, 5, it.fill, LineStyle{kInk, 1}); break;
-      case LegendItem::Kind::kCross: Cross({x0 + kSampleW / 2, yc}, 4, it.line); break;
+      case LegendItem::Kind::kDot:
+        Disc({x0 + kSampleW / 2, yc}, 3.5, it.fill);
+        break;
+      case LegendItem::Kind::kRing:
+        Ring({x0 + kSampleW / 2, yc}, 3.5, LineStyle{it.fill, 1.5});
+        break;
+      case LegendItem::Kind::kDiamond:
+        Diamond({x0 + kSampleW / 2, yc}, 5, it.fill, LineStyle{kInk, 1});
+        break;
+      case LegendItem::Kind::kCross:
+        Cross({x0 + kSampleW / 2, yc}, 4, it.line);
+        break;
     }
     Text(x0 + kSampleW + 6, yc, it.label, st);
   }

@@ -32,15 +32,19 @@ std::string ModeName(mech::MechanismKind m, int mode) { return mech::ModeIndexTe
 
 const char* IndexName(MapIndex index) {
   switch (index) {
-    case MapIndex::kJ: return "index_j = |sin \u03b82|";
-    case MapIndex::kA: return "index_a = |sin(\u03b84 \u2212 \u03b83)|";
-    case MapIndex::kB: return "index_b = |sin(\u03b83 \u2212 \u03b81) sin(\u03b84 \u2212 \u03b82)|";
-    case MapIndex::kProduct: return "index_a \u00d7 index_b";
-    case MapIndex::kLimit: return "1 \u2212 joint-limit index";
+    case MapIndex::kJ:
+      return "index_j = |sin \u03b82|";
+    case MapIndex::kA:
+      return "index_a = |sin(\u03b84 \u2212 \u03b83)|";
+    case MapIndex::kB:
+      return "index_b = |sin(\u03b83 \u2212 \u03b81) sin(\u03b84 \u2212 \u03b82)|";
+    case MapIndex::kProduct:
+      return "index_a \u00d7 index_b";
+    case MapIndex::kLimit:
+      return "1 \u2212 joint-limit index";
   }
   return "";
 }
-
 
 struct CurveLook {
   LineStyle line;
@@ -69,8 +73,10 @@ CurveLook LookOf(mech::CurveKind kind, mech::MechanismKind mechanism) {
       return {MapCurveStyle(kind), kSerialSingularityLabel[mech::Index(mechanism)]};
     case mech::CurveKind::kParallelSingularity:
       return {MapCurveStyle(kind), "parallel (type-2) singularity, det A = 0"};
-    case mech::CurveKind::kJointLimit: return {MapCurveStyle(kind), "joint limit"};
-    case mech::CurveKind::kReachBoundary: return {MapCurveStyle(kind), "workspace boundary (all modes)"};
+    case mech::CurveKind::kJointLimit:
+      return {MapCurveStyle(kind), "joint limit"};
+    case mech::CurveKind::kReachBoundary:
+      return {MapCurveStyle(kind), "workspace boundary (all modes)"};
   }
   return {};
 }
@@ -96,10 +102,14 @@ bool Covers(const LineStyle& top, const LineStyle& under) {
 
 LineStyle MapCurveStyle(mech::CurveKind kind) {
   switch (kind) {
-    case mech::CurveKind::kSerialSingularity: return LegendLine("serial_singularity");
-    case mech::CurveKind::kParallelSingularity: return LegendLine("parallel_singularity");
-    case mech::CurveKind::kJointLimit: return LegendLine("joint_limit");
-    case mech::CurveKind::kReachBoundary: return LineStyle{kReachBoundaryColor, 1.2, 0, 0, Color{0.35, 0.35, 0.35}};
+    case mech::CurveKind::kSerialSingularity:
+      return LegendLine("serial_singularity");
+    case mech::CurveKind::kParallelSingularity:
+      return LegendLine("parallel_singularity");
+    case mech::CurveKind::kJointLimit:
+      return LegendLine("joint_limit");
+    case mech::CurveKind::kReachBoundary:
+      return LineStyle{kReachBoundaryColor, 1.2, 0, 0, Color{0.35, 0.35, 0.35}};
   }
   return {};
 }
@@ -176,18 +186,18 @@ bool MapCurveDrawn(const mech::WorkspaceMap& map, std::size_t index, int mode, b
   if (!drawn(cv, pass)) return false;
   // A curve the same as one drawn before (the serial arm's det J = 0 circles belong to both postures) is
   // not stroked again: drawn twice it looks the same but for darker anti-aliased edges, at twice the cost.
-  if (std::any_of(map.curves.data(), &cv, [&](const mech::Curve& o) {
-        return drawn(o, pass) && o.kind == cv.kind && same_points(o, cv);
-      })) {
+  if (std::any_of(map.curves.data(), &cv,
+                  [&](const mech::Curve& o) { return drawn(o, pass) && o.kind == cv.kind && same_points(o, cv); })) {
     return false;
   }
   // Nor is a reach boundary that the second pass strokes over with a casing at least as wide (the serial
   // arm's without joint limits: the det J = 0 circles; the five-bar's: its legs stretched or folded): every
   // vertex within kHiddenCells cells of a vertex of such curves, it would lie wholly underneath, all but a
   // grey tinge in the anti-aliased pixels of the casing's edges.
-  if (pass == 0) return !HiddenUnderCovers(map, cv, [&](const mech::Curve& o) {
-    return drawn(o, 1) && Covers(MapCurveStyle(o.kind), MapCurveStyle(cv.kind));
-  });
+  if (pass == 0)
+    return !HiddenUnderCovers(map, cv, [&](const mech::Curve& o) {
+      return drawn(o, 1) && Covers(MapCurveStyle(o.kind), MapCurveStyle(cv.kind));
+    });
   return true;
 }
 
@@ -243,8 +253,8 @@ struct PanelField {
 // PanelPainter's slots of row `row`'s first cells with AVX2, eight at a time, the best of the fields taken
 // and rounded as its SSE2 and scalar loops do (max_ps(v, b) is b < v ? v : b, a NaN value keeping b); returns
 // how many cells it did (a multiple of 8).
-__attribute__((target("avx2"))) std::size_t IndexSlotsAvx2(const PanelField* fields, std::size_t count,
-                                                            std::size_t row, std::size_t n, std::int32_t* slot) {
+__attribute__((target("avx2"))) std::size_t IndexSlotsAvx2(const PanelField* fields, std::size_t count, std::size_t row,
+                                                           std::size_t n, std::int32_t* slot) {
   const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f), half = _mm256_set1_ps(0.5f),
                none_yet = _mm256_set1_ps(-1.0f), steps = _mm256_set1_ps(static_cast<float>(kIndexSteps)),
                largest = _mm256_set1_ps(std::numeric_limits<float>::max());
@@ -472,8 +482,7 @@ std::string MapLayerTitle(const mech::WorkspaceMap& map, const MapImageOptions& 
   switch (opt.layer) {
     case MapLayer::kIndex:
       return std::string("Index layer: ") + IndexName(opt.index) + ", green 1 safe to red 0 " +
-             (opt.index == MapIndex::kLimit ? "at a joint stop; " : "singular; ") +
-             ModeName(map.mechanism, opt.mode);
+             (opt.index == MapIndex::kLimit ? "at a joint stop; " : "singular; ") + ModeName(map.mechanism, opt.mode);
     case MapLayer::kModes:
       return kModesLayerTitle[mech::Index(map.mechanism)];
     case MapLayer::kAspects: {
@@ -530,14 +539,16 @@ std::optional<std::string> WriteMapFigure(const mech::WorkspaceMap& map, const M
   const auto drawn = [&](const Color& c) { return std::find(shown.begin(), shown.end(), Xrgb(c)) != shown.end(); };
   if (drawn(kUnreachableColor)) {
     legend.push_back({opt.aspect >= 0 ? "outside the workspace" : "no solution in the panel's mode(s)",
-                      LegendItem::Kind::kSwatch, {}, kUnreachableColor});
+                      LegendItem::Kind::kSwatch,
+                      {},
+                      kUnreachableColor});
   }
   if (opt.layer == MapLayer::kAspects && drawn(kNoAspectColor)) {
     legend.push_back({"reachable, in no aspect (a sliver on a curve)", LegendItem::Kind::kSwatch, {}, kNoAspectColor});
   }
   if (opt.layer == MapLayer::kAspects && drawn(kOutsideAspectColor)) {
-    legend.push_back({"the rest of the workspace (other aspects, any mode)", LegendItem::Kind::kSwatch, {},
-                      kOutsideAspectColor});
+    legend.push_back(
+        {"the rest of the workspace (other aspects, any mode)", LegendItem::Kind::kSwatch, {}, kOutsideAspectColor});
   }
 
   // Measure the text first (a throw-away figure of the same format), then lay out.

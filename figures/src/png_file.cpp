@@ -129,7 +129,8 @@ std::optional<std::string> WritePngFile(const std::string& path, int width, int 
   return WriteFileChecked(path, png, "PNG");
 }
 
-std::optional<std::string> WriteFileChecked(const std::string& path, const std::string& bytes, const std::string& what) {
+std::optional<std::string> WriteFileChecked(const std::string& path, const std::string& bytes,
+                                            const std::string& what) {
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (f == nullptr) return path + ": cannot write the " + what + ": " + std::strerror(errno);
   const bool written = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();

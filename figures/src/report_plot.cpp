@@ -31,7 +31,7 @@ constexpr double kFacetW = 360, kFacetH = 370, kMargin = 16, kTitleH = 70;
 constexpr double kPlotTop = 40, kPlotBottom = 144, kPlotLeft = 56;  // inside a facet
 constexpr double kTimeW = 190;                                      // the times' plot
 constexpr double kIndexLeft = 286, kIndexW = 64;                    // the index plot, right of the times
-constexpr double kMinTimeRange = 1e-3;  // [s] the servo tick: a y axis never spans less
+constexpr double kMinTimeRange = 1e-3;                              // [s] the servo tick: a y axis never spans less
 
 using GroupKey = std::tuple<std::string, std::string, std::string, std::string>;
 // The reached trials' numbers per condition: times, and each trial's lowest and highest index.
@@ -130,8 +130,7 @@ void DrawFacet(Figure& fig, const Facet& f, const TrialsByCondition& trials, dou
     // Quartile box and median bar, then the trials (a deterministic spread so that equal times stay visible).
     fig.FillRect({cx - half, ax.Y(g.q3), 2 * half, std::max(1.0, ax.Y(g.q1) - ax.Y(g.q3))},
                  Color{colour.r, colour.g, colour.b, 0.18});
-    fig.StrokeRect({cx - half, ax.Y(g.q3), 2 * half, std::max(1.0, ax.Y(g.q1) - ax.Y(g.q3))},
-                   LineStyle{colour, 1});
+    fig.StrokeRect({cx - half, ax.Y(g.q3), 2 * half, std::max(1.0, ax.Y(g.q1) - ax.Y(g.q3))}, LineStyle{colour, 1});
     const std::vector<double>& ts = it->second.times;
     const std::size_t shown = std::min<std::size_t>(ts.size(), 400);  // beyond that, dots are a smear: the box says it
     for (std::size_t i = 0; i < shown; ++i) {
@@ -203,8 +202,8 @@ std::optional<std::string> WriteReportPlot(const Report& report, const std::vect
   const double width = 2 * kMargin + cols * kFacetW;
   const int legend_cols = cols >= 3 ? 5 : 2;
   // The Haply's two legend entries only when it has trials here: one more legend row.
-  const bool haply = std::any_of(report.groups.begin(), report.groups.end(),
-                                 [](const ReportGroup& g) { return g.device == "haply"; });
+  const bool haply =
+      std::any_of(report.groups.begin(), report.groups.end(), [](const ReportGroup& g) { return g.device == "haply"; });
   const double kLegendH = (cols >= 3 ? 34 : 64) + (haply ? (cols >= 3 ? 20 : 32) : 0);
   const double height = kMargin + kTitleH + rows_per_page * kFacetH + kLegendH + kMargin;
 
@@ -250,12 +249,13 @@ std::optional<std::string> WriteReportPlot(const Report& report, const std::vect
     for (const char* device : {"mouse", "stylus", "haply"}) {
       const std::string name = device;
       for (const bool on : {name != "mouse", name == "mouse"}) {  // the report's order of the conditions
-        if (std::none_of(report.groups.begin(), report.groups.end(), [&](const ReportGroup& g) {
-              return g.device == device && g.force_feedback == on;
-            })) {
+        if (std::none_of(report.groups.begin(), report.groups.end(),
+                         [&](const ReportGroup& g) { return g.device == device && g.force_feedback == on; })) {
           continue;
         }
-        legend.push_back({ConditionLabel(device, on), on ? LegendItem::Kind::kDot : LegendItem::Kind::kRing, {},
+        legend.push_back({ConditionLabel(device, on),
+                          on ? LegendItem::Kind::kDot : LegendItem::Kind::kRing,
+                          {},
                           DeviceColor(device)});
       }
     }

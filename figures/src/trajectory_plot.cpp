@@ -10,9 +10,9 @@
 #include <memory>
 #include <sstream>
 
+#include "kinhaptics/figures/map_image.h"
 #include "kinhaptics/haptics/servo_loop.h"
 #include "kinhaptics/mechanisms/five_bar.h"
-#include "kinhaptics/figures/map_image.h"
 #include "kinhaptics/text/number_text.h"
 
 namespace kinhaptics::figures {
@@ -231,18 +231,17 @@ std::vector<LegendItem> TrajectoryLegend(const mech::WorkspaceMap& map, const st
     }
   }
   // The curves the panels show (DrawMapCurves of a mode: that mode's and every mode's, no reach boundary).
-  for (const auto ck : {mech::CurveKind::kParallelSingularity, mech::CurveKind::kSerialSingularity,
-                        mech::CurveKind::kJointLimit}) {
+  for (const auto ck :
+       {mech::CurveKind::kParallelSingularity, mech::CurveKind::kSerialSingularity, mech::CurveKind::kJointLimit}) {
     if (std::none_of(map.curves.begin(), map.curves.end(), [&](const mech::Curve& cv) {
-          return cv.kind == ck && (cv.mode < 0 || std::find(panel_modes.begin(), panel_modes.end(), cv.mode) !=
-                                                      panel_modes.end());
+          return cv.kind == ck &&
+                 (cv.mode < 0 || std::find(panel_modes.begin(), panel_modes.end(), cv.mode) != panel_modes.end());
         })) {
       continue;
     }
-    const char* label = ck == mech::CurveKind::kJointLimit ? "joint limit"
-                        : ck == mech::CurveKind::kParallelSingularity
-                            ? "parallel (type-2) singularity, det A = 0"
-                            : kSerialSingularityLabel[mech::Index(kind)];
+    const char* label = ck == mech::CurveKind::kJointLimit            ? "joint limit"
+                        : ck == mech::CurveKind::kParallelSingularity ? "parallel (type-2) singularity, det A = 0"
+                                                                      : kSerialSingularityLabel[mech::Index(kind)];
     legend.push_back({label, LegendItem::Kind::kLine, MapCurveStyle(ck)});
   }
   legend.push_back({"no solution in the panel's mode", LegendItem::Kind::kSwatch, {}, kUnreachableColor});
@@ -253,7 +252,8 @@ std::optional<std::string> WriteTrajectoryFigure(const engine::SimulationParams&
                                                  const std::vector<TrajectoryPath>& paths,
                                                  const TrajectoryFigureOptions& opt, const std::string& path,
                                                  TrajectoryFigureLayout* layout) {
-  const mech::WorkspaceMap map = mech::ComputeMap(params.linkage, mech::DefaultBox(params.linkage), opt.cells, opt.cells);
+  const mech::WorkspaceMap map =
+      mech::ComputeMap(params.linkage, mech::DefaultBox(params.linkage), opt.cells, opt.cells);
   const std::vector<int> modes = TrajectoryPanelModes(map.mechanism, paths);
   const double n = std::max<double>(1, static_cast<double>(modes.size()));
   constexpr double kLeft = 62, kRight = 18, kMargin = 12;
@@ -294,8 +294,7 @@ std::optional<std::string> WriteTrajectoryFigure(const engine::SimulationParams&
   const double legend_top = top + panels_h + 8;
   fig->Legend(kMargin, legend_top, legend, legend_cols);
   fig->ColorBar({kMargin, legend_top + legend_size.y + 16, std::min(260.0, width - 2 * kMargin), 8},
-                kColourBarLabel[mech::Index(map.mechanism)],
-                "singular", "safe");
+                kColourBarLabel[mech::Index(map.mechanism)], "singular", "safe");
   if (layout != nullptr) *layout = {width, height, std::move(panels)};
   return fig->Finish();
 }
@@ -305,7 +304,8 @@ TrajectoryPath RunTrajectory(const Scene& scene, RunOptions options, RunSummary*
   options.on_tick_caught = [&path](const haptics::Snapshot& s, bool caught) {
     if (!caught) return;
     const engine::StepOutput& out = s.step;
-    path.samples.push_back({out.time, out.p_WE, out.mode, Eigen::Vector4d(out.q.x(), out.q.y(), out.theta3, out.theta4)});
+    path.samples.push_back(
+        {out.time, out.p_WE, out.mode, Eigen::Vector4d(out.q.x(), out.q.y(), out.theta3, out.theta4)});
   };
   *summary = RunCase(scene, options);
   if (!summary->reached) path.held_reason = summary->stop_reason;

@@ -11,11 +11,11 @@
 
 #include "app_state.h"
 #include "draw.h"
-#include "mode_check.h"
+#include "kinhaptics/evaluation/results.h"
 #include "kinhaptics/mechanisms/fast_kinematics.h"
 #include "kinhaptics/mechanisms/friction.h"
-#include "kinhaptics/evaluation/results.h"
 #include "kinhaptics/scenes/runner.h"
+#include "mode_check.h"
 
 namespace kinhaptics::gui {
 
@@ -33,7 +33,9 @@ ImU32 ToImColour(const Rgba& c) {
 void OutlinedText(ImDrawList* dl, const ImVec2& at, ImU32 col, const char* text) {
   for (int dy = -1; dy <= 1; ++dy) {
     for (int dx = -1; dx <= 1; ++dx) {
-      if (dx != 0 || dy != 0) dl->AddText(ImVec2(at.x + static_cast<float>(dx), at.y + static_cast<float>(dy)), IM_COL32(8, 8, 10, 255), text);
+      if (dx != 0 || dy != 0)
+        dl->AddText(ImVec2(at.x + static_cast<float>(dx), at.y + static_cast<float>(dy)), IM_COL32(8, 8, 10, 255),
+                    text);
     }
   }
   dl->AddText(at, col, text);
@@ -248,7 +250,8 @@ void App::RecordTrial(const Trial& t) {
 void App::UpdateMaps(double now_s) {
   for (auto& sp : session_.sides()) {
     Side& s = *sp;
-    const int mode = view_.layers.shown_mode >= 0 ? std::min(view_.layers.shown_mode, mech::ModeCount(s.kind()) - 1) : s.ModeIndex();
+    const int mode =
+        view_.layers.shown_mode >= 0 ? std::min(view_.layers.shown_mode, mech::ModeCount(s.kind()) - 1) : s.ModeIndex();
     const bool dragging = now_s - s.params_changed_s < kSliderRestSeconds;
     s.maps.Update(s.params, dragging ? kMapCellsDragging : kMapCells, mode, s.params.rendering, view_.layers, s.offset,
                   &frame_.maps[static_cast<std::size_t>(s.index)]);
@@ -275,7 +278,8 @@ void App::BuildGeometry() {
 
   for (const auto& sp : session_.sides()) {
     const Side& s = *sp;
-    const int mode = view_.layers.shown_mode >= 0 ? std::min(view_.layers.shown_mode, mech::ModeCount(s.kind()) - 1) : s.ModeIndex();
+    const int mode =
+        view_.layers.shown_mode >= 0 ? std::min(view_.layers.shown_mode, mech::ModeCount(s.kind()) - 1) : s.ModeIndex();
     s.maps.AddCurves(frame_.overlay, view_.layers, mode, s.offset, std::max(0.0012, 2.0 * mpp), kCurveZ);
     const engine::StepOutput& st = s.snap.step;
     // The links in their mechanism's colour, or (the paper's manipulator colour changing) in the definer's.
@@ -367,7 +371,8 @@ void App::BuildGeometry() {
       // A blocked contact: the rim lights up (E or a link is held on it).
       if (static_cast<int>(i) == contact) {
         const double w = std::max(0.004, 6 * mpp);
-        frame_.overlay.AddDisc(ToWorld(m, o.p_WC), o.radius + 0.5 * w, kMarkerZ, {1.0f, 0.6f, 0.0f, 1.f}, o.radius - 0.5 * w, 96);
+        frame_.overlay.AddDisc(ToWorld(m, o.p_WC), o.radius + 0.5 * w, kMarkerZ, {1.0f, 0.6f, 0.0f, 1.f},
+                               o.radius - 0.5 * w, 96);
       }
     }
   }
@@ -488,7 +493,8 @@ void App::DrawOverlays() {
     const auto po = frame_.camera.Project(vp, At(ToWorld(m, c.p_WOrigin), kMarkerZ));
     const auto pt = frame_.camera.Project(vp, At(ToWorld(m, c.p_WTarget), kMarkerZ));
     if (po && pt) {
-      const Eigen::Vector2d d = (*pt - *po).norm() > 1 ? Eigen::Vector2d((*pt - *po).normalized()) : Eigen::Vector2d(1, 0);
+      const Eigen::Vector2d d =
+          (*pt - *po).norm() > 1 ? Eigen::Vector2d((*pt - *po).normalized()) : Eigen::Vector2d(1, 0);
       auto label = [&](const Eigen::Vector2d& at, const Eigen::Vector2d& dir, const Rgba& col, const char* text) {
         const ImVec2 size = ImGui::CalcTextSize(text);
         std::vector<Eigen::Vector2d> offsets;
@@ -521,7 +527,8 @@ void App::DrawOverlays() {
     const PlaneImage& img = frame_.maps[static_cast<std::size_t>(sp->index)];
     const auto px = frame_.camera.Project(vp, At({(img.lo.x() + img.hi.x()) / 2, img.lo.y()}, 0));
     if (!px) continue;
-    const std::string label = std::string(mech::DisplayName(sp->kind())) + "  -  " + mech::ModeText(sp->kind(), sp->snap.step.mode);
+    const std::string label =
+        std::string(mech::DisplayName(sp->kind())) + "  -  " + mech::ModeText(sp->kind(), sp->snap.step.mode);
     const std::string running = RunningText(*sp);
     const ImVec2 ls = ImGui::CalcTextSize(label.c_str());
     const ImVec2 rs = ImGui::CalcTextSize(running.c_str());
@@ -562,7 +569,8 @@ void App::DrawOverlays() {
         if (!p) continue;
         const std::string text = c.name + (end == 0 ? " o" : " t");
         const ImVec2 size = ImGui::CalcTextSize(text.c_str());
-        const Eigen::Vector2d a = layout_.Place("case_point", text, *p, size.x, size.y, LabelLayout::Around(size.x, size.y, 8), 1.0);
+        const Eigen::Vector2d a =
+            layout_.Place("case_point", text, *p, size.x, size.y, LabelLayout::Around(size.x, size.y, 8), 1.0);
         OutlinedText(dl, ImVec2(static_cast<float>(a.x()), static_cast<float>(a.y())),
                      ToImColour(end == 0 ? kOriginLabelColour : kTargetLabelColour), text.c_str());
       }

@@ -6,25 +6,25 @@
 // renderer draws frame() afterwards (the benchmark drives it without a window).
 
 #include <Eigen/Core>
-#include <nlohmann/json_fwd.hpp>
 #include <array>
 #include <chrono>
 #include <deque>
 #include <memory>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "frame.h"
-#include "label_layout.h"
 #include "kinhaptics/engine/simulation.h"
+#include "kinhaptics/evaluation/trial_recorder.h"
 #include "kinhaptics/haptics/haply_device.h"
 #include "kinhaptics/haptics/mouse_device.h"
 #include "kinhaptics/haptics/openhaptics_device.h"
 #include "kinhaptics/haptics/servo_loop.h"
 #include "kinhaptics/scenes/params.h"
 #include "kinhaptics/scenes/scene.h"
-#include "kinhaptics/evaluation/trial_recorder.h"
+#include "label_layout.h"
 #include "map_layers.h"
 #include "panels.h"
 #include "script.h"
@@ -47,21 +47,21 @@ inline constexpr bool IsMechanismTab(int tab) { return tab >= 0 && tab < kTabDev
 struct CursorView {
   bool visible = false;
   int mechanism = -1;
-  Eigen::Vector2d p_W = Eigen::Vector2d::Zero();   ///< in the mechanism's base frame [m]
-  Eigen::Vector2d px = Eigen::Vector2d::Zero();    ///< on the framebuffer [px]
+  Eigen::Vector2d p_W = Eigen::Vector2d::Zero();  ///< in the mechanism's base frame [m]
+  Eigen::Vector2d px = Eigen::Vector2d::Zero();   ///< on the framebuffer [px]
   double radius_px = 0;
   double definer = 1;
   Rgba colour;
-  bool caught = false;                             ///< dragging (else hovering)
+  bool caught = false;  ///< dragging (else hovering)
   /// The system pointer is hidden over the view: the drawn cursor replaces it (it lags the mouse where the
   /// friction holds the proxy, which a visible pointer would give away). Not for a stylus-driven cursor.
   bool hides_system_pointer = false;
 };
 
 struct AppOptions {
-  std::string scene_path;        ///< empty: the built-in default scene
+  std::string scene_path;                               ///< empty: the built-in default scene
   std::string results_path = "kinhaptics_results.csv";  ///< editable in the Evaluation panel
-  std::string participant = "gui";                       ///< label of the recorded trials, editable there
+  std::string participant = "gui";                      ///< label of the recorded trials, editable there
   bool start_servo_threads = true;  ///< false: the caller ticks the loops (never used by the app itself)
   bool probe_stylus = true;         ///< try to open the OpenHaptics stylus at start
   std::string haply_port;           ///< non-empty: the Haply 2DIY on this serial port is the stylus instead
@@ -126,10 +126,11 @@ class App {
   struct Evaluation;
 
   // The frame's pieces, in BuildFrame's order.
-  void NewFrame(double now_s);     ///< timing, the view's rectangle, the start view for the display's size
-  void Input(double now_s);        ///< the script clock, snapshots and ticks in, the trial timed; the script, or the mouse and the keys; the pointer's device
-  void Update(double now_s);       ///< trajectories, the maps
-  void BuildView();                ///< the 3-D geometry for the renderer, the cursor, the view's overlays
+  void NewFrame(double now_s);  ///< timing, the view's rectangle, the start view for the display's size
+  void Input(double now_s);     ///< the script clock, snapshots and ticks in, the trial timed; the script, or the mouse
+                                ///< and the keys; the pointer's device
+  void Update(double now_s);    ///< trajectories, the maps
+  void BuildView();             ///< the 3-D geometry for the renderer, the cursor, the view's overlays
   void EndFrame(double now_s, std::chrono::steady_clock::time_point build_start);  ///< commands out, build time
   // The script player's target: the App's pointer, view, panels and parameters (app.cpp).
   struct ScriptHost;
@@ -138,7 +139,7 @@ class App {
   void UpdatePointerDevice();
   void UpdateEvaluation();
   void EvaluateTick(const scenes::StudyCase& c, const Side& s, const haptics::TickSample& t);
-  haptics::Snapshot tick_snap_;           ///< the evaluation's scratch: a tick's figures in a snapshot
+  haptics::Snapshot tick_snap_;  ///< the evaluation's scratch: a tick's figures in a snapshot
   std::uint64_t last_evaluated_tick_ = ~std::uint64_t{0};
   void UpdateTrajectories();
   void UpdateMaps(double now_s);
@@ -152,7 +153,7 @@ class App {
     std::string text;
     PxRect rect;
   };
-  std::vector<Banner> banners_;  ///< the error banners as drawn this frame
+  std::vector<Banner> banners_;        ///< the error banners as drawn this frame
   std::array<Rgba, 2> link_colour_{};  ///< each mechanism's link colour as drawn this frame
   // The legend of each mechanism in the view (legend_overlay.cpp): only the layers shown, from
   // figures/legend.h, with the active definer's name and its 0..1 scale.
@@ -178,7 +179,7 @@ class App {
   struct UndoEntry {
     int mechanism = kSerial;
     bool is_mode = false;
-    std::string field;              ///< the parameter's key, or "mode"
+    std::string field;  ///< the parameter's key, or "mode"
     engine::SimulationParams params;
     engine::Mode mode;
     double time_s = 0;
@@ -213,9 +214,11 @@ class App {
   FrameGeometry frame_;
   Camera default_camera_;
   Eigen::Vector2d default_camera_size_ = Eigen::Vector2d::Zero();  ///< display size default_camera_ was made for [px]
-  bool camera_touched_ = false;   ///< rotated or zoomed since the last reset
+  bool camera_touched_ = false;                                    ///< rotated or zoomed since the last reset
   ViewToggles view_;
-  Eigen::Vector2d grid_lo_ = Eigen::Vector2d::Zero();  ///< the grid's corner nearest the viewer, world [m]  ///< joint and link names (A1, A2, B1, B2, E, theta1, theta2) in the view
+  Eigen::Vector2d grid_lo_ =
+      Eigen::Vector2d::Zero();  ///< the grid's corner nearest the viewer, world [m]  ///< joint and link names (A1, A2,
+                                ///< B1, B2, E, theta1, theta2) in the view
   std::vector<UndoEntry> undo_;
   bool undoing_ = false;
   std::string undo_status_;  ///< what the last undo did (or why nothing), shown in the View tab
@@ -224,7 +227,7 @@ class App {
     std::array<double, 4> rect;  ///< x0, y0, x1, y1 [px], outline included
     Rgba colour;
   };
-  std::vector<CaseLabel> case_labels_;  ///< the origin and target labels as drawn this frame
+  std::vector<CaseLabel> case_labels_;                  ///< the origin and target labels as drawn this frame
   std::array<std::array<double, 4>, 2> legend_rect_{};  ///< each legend box as drawn: x0, y0, x1, y1 [px]
   bool show_panels_ = true;
   int open_all_frames_ = 0;       ///< open every collapsing header for this many more frames (`panels open`)
@@ -263,7 +266,7 @@ class App {
 
   // Pointer: from the mouse, or from the script while one runs.
   ScriptPointer pointer_;
-  int caught_ = -1;                                        ///< mechanism being dragged, -1 none
+  int caught_ = -1;                                          ///< mechanism being dragged, -1 none
   Eigen::Vector2d grab_offset_W_ = Eigen::Vector2d::Zero();  ///< E - pointer at the catch [m]
   CursorView cursor_;
   bool rotating_ = false, zooming_ = false;

@@ -40,8 +40,9 @@ void App::Undo() {
   undoing_ = true;
   const std::string who(mech::ShortName(s.kind()));
   if (e.is_mode) {
-    undo_status_ = session_.SendMode(e.mechanism, e.mode) ? "undone: " + who + " back to " + mech::ModeText(s.kind(), e.mode)
-                                                 : "undo of the " + who + "'s mode refused: " + s.mode_refusal;
+    undo_status_ = session_.SendMode(e.mechanism, e.mode)
+                       ? "undone: " + who + " back to " + mech::ModeText(s.kind(), e.mode)
+                       : "undo of the " + who + "'s mode refused: " + s.mode_refusal;
   } else {
     s.params = e.params;
     s.input_error.clear();
@@ -91,19 +92,19 @@ struct App::ScriptHost final : ScriptTarget {
   void SendMode(int m, const mech::Mode& mode) override { app.session_.SendMode(m, mode); }
   bool SetLayer(const std::string& name, bool on) override {
     MapLayerToggles& l = app.view_.layers;
-    bool* target = name == "reachable" ? &l.reachable
-                   : name == "index"    ? &l.index
-                   : name == "singular" ? &l.singular
-                   : name == "aspects"  ? &l.aspects
-                   : name == "limits"   ? &l.limits
-                   : name == "ghosts"   ? &l.ghosts
-                   : name == "legend"   ? &app.view_.legend
-                   : name == "names"    ? &app.view_.names
-                   : name == "cases"    ? &app.view_.case_points
-                   : name == "all_modes" ? &l.all_modes
-                   : name == "link_colours" ? &app.view_.link_index_colours
+    bool* target = name == "reachable"       ? &l.reachable
+                   : name == "index"         ? &l.index
+                   : name == "singular"      ? &l.singular
+                   : name == "aspects"       ? &l.aspects
+                   : name == "limits"        ? &l.limits
+                   : name == "ghosts"        ? &l.ghosts
+                   : name == "legend"        ? &app.view_.legend
+                   : name == "names"         ? &app.view_.names
+                   : name == "cases"         ? &app.view_.case_points
+                   : name == "all_modes"     ? &l.all_modes
+                   : name == "link_colours"  ? &app.view_.link_index_colours
                    : name == "posture_ghost" ? &app.view_.other_posture
-                                        : nullptr;
+                                             : nullptr;
     if (target != nullptr) *target = on;
     return target != nullptr;
   }

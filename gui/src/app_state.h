@@ -18,7 +18,7 @@ namespace mech = kinhaptics::mechanisms;
 // Heights of the flat marks above the plane [m], in drawing order (the map image lies at z = 0).
 constexpr double kGridZ = -0.002;
 constexpr double kCurveZ = 0.0008;
-constexpr double kMarkerZ = 0.0011;       // origin and target rings, under the trajectory
+constexpr double kMarkerZ = 0.0011;  // origin and target rings, under the trajectory
 constexpr double kTrajectoryZ = 0.0016;
 constexpr double kCursorZ = 0.0020;
 constexpr double kSpringZ = kLinkZ + 2 * kLinkHeight + 0.004;
@@ -49,17 +49,17 @@ constexpr Rgba kTargetLabelColour{1.0f, 0.45f, 0.75f, 1.f};
 
 struct App::Evaluation {
   bool running = false;
-  Trial current;                            // what and how; its metrics copied from recorder after each frame
-  evaluation::TrialRecorder recorder;           // the current trial's metrics, from the catch
+  Trial current;                       // what and how; its metrics copied from recorder after each frame
+  evaluation::TrialRecorder recorder;  // the current trial's metrics, from the catch
   std::vector<Trial> trials;
   int last_caught = -1;
-  std::string abandoned;                    // why the last trial ended early, shown in the panel
-  int abandoned_count = 0;                  // trials ended early by a case change or a scene load
+  std::string abandoned;    // why the last trial ended early, shown in the panel
+  int abandoned_count = 0;  // trials ended early by a case change or a scene load
   // The compare ghost's trial, run alongside the current one (compare_view.cpp).
   bool ghost_running = false;
   Trial ghost;
-  evaluation::TrialRecorder ghost_recorder;     // the ghost's motion (its E, its definer, the force it would send)
-  double ghost_reached_s = -1;              // the ghost's time to the target, or -1 [s]
+  evaluation::TrialRecorder ghost_recorder;  // the ghost's motion (its E, its definer, the force it would send)
+  double ghost_reached_s = -1;               // the ghost's time to the target, or -1 [s]
 };
 
 }  // namespace kinhaptics::gui

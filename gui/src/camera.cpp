@@ -43,8 +43,9 @@ Eigen::Matrix4f Camera::Projection(const Viewport& vp) const {
 }
 
 std::optional<Eigen::Vector2d> Camera::Project(const Viewport& vp, const Eigen::Vector3d& p_world) const {
-  const Eigen::Vector4f clip = Projection(vp) * View() * Eigen::Vector4f(
-      static_cast<float>(p_world.x()), static_cast<float>(p_world.y()), static_cast<float>(p_world.z()), 1.f);
+  const Eigen::Vector4f clip = Projection(vp) * View() *
+                               Eigen::Vector4f(static_cast<float>(p_world.x()), static_cast<float>(p_world.y()),
+                                               static_cast<float>(p_world.z()), 1.f);
   if (clip.w() <= 1e-6f) return std::nullopt;
   const double nx = clip.x() / clip.w(), ny = clip.y() / clip.w();
   return Eigen::Vector2d(vp.x + (nx + 1) / 2 * vp.width, vp.y + (1 - ny) / 2 * vp.height);

@@ -17,10 +17,10 @@ struct Viewport {
 /// Orbit camera: looks at `target` from `distance` along the direction given by yaw and pitch.
 struct Camera {
   Eigen::Vector3d target = Eigen::Vector3d::Zero();  ///< point looked at, in the world frame [m]
-  double yaw = -1.5707963267948966;  ///< azimuth of the eye around z [rad]; -pi/2: eye on the -y side
-  double pitch = 1.05;               ///< elevation of the eye above the plane [rad], in (0.05, pi/2)
-  double distance = 1.5;             ///< eye to target [m]
-  double fov_y = 0.6;                ///< vertical field of view [rad]
+  double yaw = -1.5707963267948966;                  ///< azimuth of the eye around z [rad]; -pi/2: eye on the -y side
+  double pitch = 1.05;                               ///< elevation of the eye above the plane [rad], in (0.05, pi/2)
+  double distance = 1.5;                             ///< eye to target [m]
+  double fov_y = 0.6;                                ///< vertical field of view [rad]
 
   /// Eye position in the world frame [m].
   Eigen::Vector3d Eye() const;

@@ -18,7 +18,7 @@ namespace {
 // The ghost: a cyan outline above the solid links, so that it reads over both the links and the maps.
 constexpr Rgba kGhostColour{0.45f, 0.90f, 1.00f, 0.70f};
 constexpr double kGhostZ = kLinkZ + 2 * kLinkHeight + 0.004;  // above the links' tops [m]
-constexpr double kGhostWidth = 0.008;                          // [m]
+constexpr double kGhostWidth = 0.008;                         // [m]
 constexpr ImU32 kGhostText = IM_COL32(115, 230, 255, 255);
 
 const char* BehaviourName(engine::Behaviour b) { return b == engine::Behaviour::kKinematic ? "kinematic" : "dynamic"; }
@@ -36,8 +36,8 @@ void PanelCompare(Session& session, const Session::Side& s) {
   bool on = s.compare;
   if (ImGui::Checkbox(label, &on)) session.SetCompare(s.index, on);
   if (s.snap.compare) {
-    ImGui::TextColored(ImVec4(0.45f, 0.90f, 1.0f, 1.0f), "E (%s) to ghost E (%s): %.1f mm", BehaviourName(s.params.behaviour),
-                       BehaviourName(other), 1e3 * CompareDistance(s));
+    ImGui::TextColored(ImVec4(0.45f, 0.90f, 1.0f, 1.0f), "E (%s) to ghost E (%s): %.1f mm",
+                       BehaviourName(s.params.behaviour), BehaviourName(other), 1e3 * CompareDistance(s));
   } else if (s.compare) {
     ImGui::TextDisabled("ghost not running (yet): the loop's notice says why when it cannot");
   }
@@ -70,7 +70,9 @@ void App::DrawCompareLabel(const Side& s, ImDrawList* dl) {
   const ImVec2 at(static_cast<float>(a.x()), static_cast<float>(a.y()));
   for (int dy = -1; dy <= 1; ++dy) {
     for (int dx = -1; dx <= 1; ++dx) {
-      if (dx != 0 || dy != 0) dl->AddText(ImVec2(at.x + static_cast<float>(dx), at.y + static_cast<float>(dy)), IM_COL32(8, 8, 10, 255), text);
+      if (dx != 0 || dy != 0)
+        dl->AddText(ImVec2(at.x + static_cast<float>(dx), at.y + static_cast<float>(dy)), IM_COL32(8, 8, 10, 255),
+                    text);
     }
   }
   dl->AddText(at, kGhostText, text);

@@ -26,7 +26,8 @@ void DrawLinkage(Mesh& mesh, const mechanisms::Linkage& l, const Eigen::Vector4d
   const auto legs = static_cast<std::size_t>(p.legs);
   const Eigen::Vector2d e = offset + p.e;
   for (std::size_t i = 0; i < legs; ++i) Base(mesh, offset + p.base[i]);
-  for (std::size_t i = 1; i < legs; ++i) mesh.AddBar(offset + p.base[i - 1], offset + p.base[i], 0.006, -0.004, 0.004, kBaseColour);
+  for (std::size_t i = 1; i < legs; ++i)
+    mesh.AddBar(offset + p.base[i - 1], offset + p.base[i], 0.006, -0.004, 0.004, kBaseColour);
   for (std::size_t i = 0; i < legs; ++i) {
     mesh.AddBar(offset + p.base[i], offset + p.elbow[i], kLinkWidth, kLinkZ, kLinkHeight, link_colour);
   }
@@ -38,8 +39,8 @@ void DrawLinkage(Mesh& mesh, const mechanisms::Linkage& l, const Eigen::Vector4d
   Joint(mesh, e, kLinkZ + 2 * kLinkHeight + 0.002);
 }
 
-void DrawLinkageGhost(Mesh& mesh, const mechanisms::Linkage& l, const Eigen::Vector4d& q,
-                      const Eigen::Vector2d& offset, double width, double z, const Rgba& colour, double e_radius) {
+void DrawLinkageGhost(Mesh& mesh, const mechanisms::Linkage& l, const Eigen::Vector4d& q, const Eigen::Vector2d& offset,
+                      double width, double z, const Rgba& colour, double e_radius) {
   const mechanisms::LinkSegments links = mechanisms::Links(l, q);
   for (int i = 0; i < links.count; ++i) {
     const mechanisms::LinkSegment& s = links.s[static_cast<std::size_t>(i)];
@@ -48,8 +49,8 @@ void DrawLinkageGhost(Mesh& mesh, const mechanisms::Linkage& l, const Eigen::Vec
   mesh.AddDisc(offset + links.s[static_cast<std::size_t>(links.count - 1)].b, e_radius, z, colour);
 }
 
-void DrawGrid(Mesh& mesh, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double spacing, double width,
-              double z, const Rgba& colour) {
+void DrawGrid(Mesh& mesh, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double spacing, double width, double z,
+              const Rgba& colour) {
   const double x0 = std::ceil(lo.x() / spacing) * spacing, y0 = std::ceil(lo.y() / spacing) * spacing;
   for (double x = x0; x <= hi.x() + 1e-9; x += spacing) {
     mesh.AddSegment({x, lo.y()}, {x, hi.y()}, width, z, colour);

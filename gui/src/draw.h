@@ -22,7 +22,9 @@ inline constexpr double kLinkHeight = 0.008;
 inline constexpr double kLinkWidth = 0.012;
 
 /// The configuration (t1, t2, t3, t4) of a step (serial: t3 = t4 = 0), as mechanisms/linkage.h takes it.
-inline Eigen::Vector4d Configuration(const engine::StepOutput& st) { return {st.q.x(), st.q.y(), st.theta3, st.theta4}; }
+inline Eigen::Vector4d Configuration(const engine::StepOutput& st) {
+  return {st.q.x(), st.q.y(), st.theta3, st.theta4};
+}
 
 /// Solid linkage at configuration q: the base joints (and, between two, the ground link), the proximal links
 /// on the plane, the distal links stacked on them at the elbows, the joints on top.
@@ -30,10 +32,10 @@ void DrawLinkage(Mesh& mesh, const mechanisms::Linkage& l, const Eigen::Vector4d
                  const Rgba& link_colour);
 /// Flat outline of a linkage (a ghost of another mode or behaviour) in the plane z, with a disc of radius
 /// e_radius at E.
-void DrawLinkageGhost(Mesh& mesh, const mechanisms::Linkage& l, const Eigen::Vector4d& q,
-                      const Eigen::Vector2d& offset, double width, double z, const Rgba& colour, double e_radius);
+void DrawLinkageGhost(Mesh& mesh, const mechanisms::Linkage& l, const Eigen::Vector4d& q, const Eigen::Vector2d& offset,
+                      double width, double z, const Rgba& colour, double e_radius);
 /// Ground grid lines every `spacing` [m] over [lo, hi], in the plane z.
-void DrawGrid(Mesh& mesh, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double spacing, double width,
-              double z, const Rgba& colour);
+void DrawGrid(Mesh& mesh, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double spacing, double width, double z,
+              const Rgba& colour);
 
 }  // namespace kinhaptics::gui

@@ -20,14 +20,14 @@ std::vector<Eigen::Vector2d> LabelLayout::Around(double w, double h, double gap)
   std::vector<Eigen::Vector2d> out;
   for (double k : {1.0, 2.0, 3.5}) {
     const double g = gap * k;
-    out.push_back({g, -h / 2});           // right
-    out.push_back({-g - w, -h / 2});      // left
-    out.push_back({-w / 2, -g - h});      // above
-    out.push_back({-w / 2, g});           // below
-    out.push_back({g, -g - h});           // above right
-    out.push_back({-g - w, -g - h});      // above left
-    out.push_back({g, g});                // below right
-    out.push_back({-g - w, g});           // below left
+    out.push_back({g, -h / 2});       // right
+    out.push_back({-g - w, -h / 2});  // left
+    out.push_back({-w / 2, -g - h});  // above
+    out.push_back({-w / 2, g});       // below
+    out.push_back({g, -g - h});       // above right
+    out.push_back({-g - w, -g - h});  // above left
+    out.push_back({g, g});            // below right
+    out.push_back({-g - w, g});       // below left
   }
   return out;
 }

@@ -26,12 +26,66 @@ constexpr figures::LegendRgb kBoxColour{24, 26, 31};
 // case's obstacles and their lit rim, the coupler spring, the compare ghost, the serial arm's other posture
 // and the other working modes' singular curves. Their colours are the ones app.cpp and compare_view.cpp draw.
 constexpr std::array<figures::LegendEntry, 6> kViewEntries{{
-    {"view", "obstacle", "obstacle (E and links keep out)", {140, 102, 69}, figures::LegendStyle::kFill, 0, 0, 0, true, true},
-    {"view", "obstacle_rim", "lit rim: held on the obstacle", {255, 153, 0}, figures::LegendStyle::kSolidLine, 3, 0, 0, true, true},
-    {"view", "spring", "coupler spring: proxy to E", {242, 242, 242}, figures::LegendStyle::kSolidLine, 2, 0, 0, true, true},
-    {"view", "compare_ghost", "compare ghost (other behaviour)", {115, 230, 255}, figures::LegendStyle::kGhostLine, 3, 0, 0, true, true},
-    {"view", "posture_ghost", "other posture at the same E", {255, 191, 89}, figures::LegendStyle::kGhostLine, 3, 0, 0, true, false},
-    {"view", "all_modes", "singular curves, other modes", {170, 170, 182}, figures::LegendStyle::kDashedLine, 1, 6, 6, true, true},
+    {"view",
+     "obstacle",
+     "obstacle (E and links keep out)",
+     {140, 102, 69},
+     figures::LegendStyle::kFill,
+     0,
+     0,
+     0,
+     true,
+     true},
+    {"view",
+     "obstacle_rim",
+     "lit rim: held on the obstacle",
+     {255, 153, 0},
+     figures::LegendStyle::kSolidLine,
+     3,
+     0,
+     0,
+     true,
+     true},
+    {"view",
+     "spring",
+     "coupler spring: proxy to E",
+     {242, 242, 242},
+     figures::LegendStyle::kSolidLine,
+     2,
+     0,
+     0,
+     true,
+     true},
+    {"view",
+     "compare_ghost",
+     "compare ghost (other behaviour)",
+     {115, 230, 255},
+     figures::LegendStyle::kGhostLine,
+     3,
+     0,
+     0,
+     true,
+     true},
+    {"view",
+     "posture_ghost",
+     "other posture at the same E",
+     {255, 191, 89},
+     figures::LegendStyle::kGhostLine,
+     3,
+     0,
+     0,
+     true,
+     false},
+    {"view",
+     "all_modes",
+     "singular curves, other modes",
+     {170, 170, 182},
+     figures::LegendStyle::kDashedLine,
+     1,
+     6,
+     6,
+     true,
+     true},
 }};
 
 }  // namespace
@@ -43,9 +97,10 @@ std::vector<const figures::LegendEntry*> App::LegendShown(int m) const {
   std::vector<const figures::LegendEntry*> out;
   for (const figures::LegendEntry& e : figures::kLegendEntries) {
     if (!AppliesTo(e, s.kind())) continue;
-    const bool on = (e.layer == "index" && view_.layers.index) || (e.layer == "reachable" && view_.layers.reachable) ||
-                    (e.layer == "singular" && view_.layers.singular) || (e.layer == "aspects" && view_.layers.aspects) ||
-                    (e.layer == "limits" && view_.layers.limits && any_limit) || (e.layer == "ghosts" && view_.layers.ghosts);
+    const bool on =
+        (e.layer == "index" && view_.layers.index) || (e.layer == "reachable" && view_.layers.reachable) ||
+        (e.layer == "singular" && view_.layers.singular) || (e.layer == "aspects" && view_.layers.aspects) ||
+        (e.layer == "limits" && view_.layers.limits && any_limit) || (e.layer == "ghosts" && view_.layers.ghosts);
     if (on) out.push_back(&e);
   }
   bool obstacles = false;
@@ -86,11 +141,13 @@ void App::DrawLegends() {
     // entries two to a row.
     // The ramp is there whatever the layers: the cursor and the trajectory (and the links, when coloured by
     // it) always wear the definer's colours.
-    std::snprintf(bx.title, sizeof bx.title, "%s: %s definer d, 0 danger .. 1 safe",
-                  TitleName(sp->kind()).c_str(), mechanisms::ToString(sp->params.rendering).data());
-    std::snprintf(bx.ramp_label, sizeof bx.ramp_label, "d = %s;  colours %s", mechanisms::DefinerFormula(sp->kind(), sp->params.rendering).data(),
-                  view_.layers.index ? (view_.link_index_colours ? "map, links, cursor, trajectory" : "map, cursor, trajectory")
-                                     : (view_.link_index_colours ? "links, cursor, trajectory" : "cursor, trajectory"));
+    std::snprintf(bx.title, sizeof bx.title, "%s: %s definer d, 0 danger .. 1 safe", TitleName(sp->kind()).c_str(),
+                  mechanisms::ToString(sp->params.rendering).data());
+    std::snprintf(bx.ramp_label, sizeof bx.ramp_label, "d = %s;  colours %s",
+                  mechanisms::DefinerFormula(sp->kind(), sp->params.rendering).data(),
+                  view_.layers.index
+                      ? (view_.link_index_colours ? "map, links, cursor, trajectory" : "map, cursor, trajectory")
+                      : (view_.link_index_colours ? "links, cursor, trajectory" : "cursor, trajectory"));
     bx.ramp = true;
     std::snprintf(bx.friction_label, sizeof bx.friction_label, "friction c below f2, none above f1");
     float label_w = 0;
@@ -177,7 +234,8 @@ void App::DrawLegends() {
       const float cy = ey + line_h / 2 - 2, sx1 = ex + kSwatch;
       const float lw = static_cast<float>(e.width_px);
       switch (e.style) {
-        case figures::LegendStyle::kRamp: break;
+        case figures::LegendStyle::kRamp:
+          break;
         case figures::LegendStyle::kFill:
           dl->AddRectFilled(ImVec2(ex, ey + 3), ImVec2(sx1, ey + line_h - 5), Col(e.colour));
           break;

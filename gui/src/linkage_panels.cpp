@@ -7,13 +7,13 @@
 #include <cmath>
 #include <cstdio>
 
+#include "kinhaptics/mechanisms/fast_kinematics.h"
+#include "kinhaptics/mechanisms/friction.h"
+#include "kinhaptics/scenes/params.h"
 #include "mode_check.h"
 #include "panel_items.h"
 #include "panels.h"
 #include "plot.h"
-#include "kinhaptics/mechanisms/fast_kinematics.h"
-#include "kinhaptics/mechanisms/friction.h"
-#include "kinhaptics/scenes/params.h"
 
 namespace kinhaptics::gui {
 
@@ -102,8 +102,9 @@ void PanelKinematics(PanelUi& ui, Session& session, Side& s) {
       std::snprintf(label, sizeof label, "posture %+d: (%.1f, %.1f) deg##ik%d", mode.posture, Deg((*qi)[0]),
                     Deg((*qi)[1]), i);
     } else {
-      std::snprintf(label, sizeof label, "(%c,%c): t1 %.1f, t2 %.1f deg, asm %+d##ik%d", mode.working.s1 > 0 ? '+' : '-',
-                    mode.working.s2 > 0 ? '+' : '-', Deg((*qi)[0]), Deg((*qi)[1]), mode.assembly, i);
+      std::snprintf(label, sizeof label, "(%c,%c): t1 %.1f, t2 %.1f deg, asm %+d##ik%d",
+                    mode.working.s1 > 0 ? '+' : '-', mode.working.s2 > 0 ? '+' : '-', Deg((*qi)[0]), Deg((*qi)[1]),
+                    mode.assembly, i);
     }
     if (ImGui::RadioButton(label, s.ik_pick == i)) {
       s.ik_pick = i;
@@ -126,8 +127,8 @@ void PanelDefiners(PanelUi& ui, const Side& s) {
   }
   ImGui::Text("definers: inside %.3f  outside %.3f  composed %.3f", st.definers.inside, st.definers.outside,
               st.definers.composed);
-  ImGui::Text("active (%s): d = %.3f   F(d) = %.3f N", kRenderingNames[static_cast<int>(s.params.rendering)], st.definer,
-              st.friction_magnitude);
+  ImGui::Text("active (%s): d = %.3f   F(d) = %.3f N", kRenderingNames[static_cast<int>(s.params.rendering)],
+              st.definer, st.friction_magnitude);
   // Paper Fig. 3: the joint-limit index of each limited joint against its angle, the live angle in red.
   const auto& limits = mech::Limits(s.params.linkage);
   const double margin = mech::LimitMargin(s.params.linkage);
@@ -144,8 +145,8 @@ void PanelDefiners(PanelUi& ui, const Side& s) {
       values[i] = static_cast<float>(mech::JointLimitIndex(q, lim, margin));
     }
     char title[96], x_name[48];
-    std::snprintf(title, sizeof title, "Fig. 3, joint %d: limit index [-], limit [%.0f, %.0f] deg", jnt + 1, Deg(lim.min),
-                  Deg(lim.max));
+    std::snprintf(title, sizeof title, "Fig. 3, joint %d: limit index [-], limit [%.0f, %.0f] deg", jnt + 1,
+                  Deg(lim.min), Deg(lim.max));
     std::snprintf(x_name, sizeof x_name, "theta%d [deg]", jnt + 1);
     PlotAxes ax;
     ax.title = title;
@@ -164,7 +165,8 @@ void PanelDefiners(PanelUi& ui, const Side& s) {
   // Paper Fig. 11: F(d) with the factors f2 < f1 and the constant c; the live definer in red.
   static float force[kPlotPoints];
   for (int i = 0; i < kPlotPoints; ++i) {
-    force[i] = static_cast<float>(mech::FrictionMagnitude(s.params.friction, static_cast<double>(i) / (kPlotPoints - 1)));
+    force[i] =
+        static_cast<float>(mech::FrictionMagnitude(s.params.friction, static_cast<double>(i) / (kPlotPoints - 1)));
   }
   char title[96];
   std::snprintf(title, sizeof title, "Fig. 11: friction F(d) [N], c %.2f N, f2 %.2f, f1 %.2f", s.params.friction.c,
@@ -261,7 +263,10 @@ void PanelModes(PanelUi& ui, Session& session, const Side& s) {
       const mech::WorkingMode& w = mech::kWorkingModes[static_cast<std::size_t>(i)];
       const auto it = std::find_if(here.begin(), here.end(), [&](const engine::Mode& h) { return h.working == w; });
       char item[32];
-      std::snprintf(item, sizeof item, " %s %s", names[i], it == here.end() ? "--" : it->assembly > 0 ? "asm +1" : "asm -1");
+      std::snprintf(item, sizeof item, " %s %s", names[i],
+                    it == here.end()   ? "--"
+                    : it->assembly > 0 ? "asm +1"
+                                       : "asm -1");
       options += item;
     }
     ImGui::TextDisabled("%s", options.c_str());
@@ -288,6 +293,5 @@ void PanelBehaviour(PanelUi& ui, const Side& s) {
               s.snap.step.clamped ? "clamped" : "");
   ImGui::PopID();
 }
-
 
 }  // namespace kinhaptics::gui

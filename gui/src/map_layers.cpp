@@ -65,9 +65,9 @@ void MapLayers::Paint(int mode, mech::RenderingMode rendering, const MapLayerTog
   image->height = map_.ny;
   image->rgba.resize(static_cast<std::size_t>(n) * 4);
   const mech::ModeFields& f = map_.modes[static_cast<std::size_t>(mode)];
-  constexpr float kUnionGrey = 0.42f;     // reachable in another mode only
-  constexpr float kReachableTone = 0.55f; // reachable, index layer off
-  constexpr float kIndexAlpha = 0.80f;    // the colour map over the dark ground
+  constexpr float kUnionGrey = 0.42f;      // reachable in another mode only
+  constexpr float kReachableTone = 0.55f;  // reachable, index layer off
+  constexpr float kIndexAlpha = 0.80f;     // the colour map over the dark ground
   for (int k = 0; k < n; ++k) {
     float r = 0, g = 0, b = 0, a = 0;
     const std::size_t ks = static_cast<std::size_t>(k);
@@ -79,7 +79,8 @@ void MapLayers::Paint(int mode, mech::RenderingMode rendering, const MapLayerTog
         r = g = b = kReachableTone, a = 0.7f;
       }
       if (toggles.aspects && f.aspect[ks] >= 0) {
-        const Rgba t = FromLegend(figures::kAspectTints[static_cast<std::size_t>(f.aspect[ks]) % figures::kAspectTints.size()]);
+        const Rgba t =
+            FromLegend(figures::kAspectTints[static_cast<std::size_t>(f.aspect[ks]) % figures::kAspectTints.size()]);
         const float w = toggles.index ? 0.35f : 0.75f;
         r = (1 - w) * r + w * t.r, g = (1 - w) * g + w * t.g, b = (1 - w) * b + w * t.b;
         a = std::max(a, 0.8f);

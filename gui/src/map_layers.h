@@ -8,22 +8,22 @@
 
 #include "frame.h"
 #include "kinhaptics/engine/simulation.h"
-#include "kinhaptics/mechanisms/workspace_map.h"
 #include "kinhaptics/figures/legend.h"
+#include "kinhaptics/mechanisms/workspace_map.h"
 #include "mesh.h"
 
 namespace kinhaptics::gui {
 
 /// Which layers are drawn (the View panel's check boxes).
 struct MapLayerToggles {
-  bool reachable = true;  ///< the reachable region of the shown mode, and the union of all modes in grey
-  bool index = true;      ///< the active definer as a green-to-red colour map
-  bool singular = true;   ///< singularity curves: serial (type 1) dashed, parallel (type 2) solid
-  bool aspects = false;   ///< the aspects as tints
-  bool limits = true;     ///< joint-limit boundaries
-  bool ghosts = true;     ///< five-bar: the other assembly mode and working modes as ghosts
-  bool all_modes = false; ///< the singular curves of every mode at once (the paper's Fig. 7), not only the shown one
-  int shown_mode = -1;    ///< mode index shown; -1: the mechanism's current mode
+  bool reachable = true;   ///< the reachable region of the shown mode, and the union of all modes in grey
+  bool index = true;       ///< the active definer as a green-to-red colour map
+  bool singular = true;    ///< singularity curves: serial (type 1) dashed, parallel (type 2) solid
+  bool aspects = false;    ///< the aspects as tints
+  bool limits = true;      ///< joint-limit boundaries
+  bool ghosts = true;      ///< five-bar: the other assembly mode and working modes as ghosts
+  bool all_modes = false;  ///< the singular curves of every mode at once (the paper's Fig. 7), not only the shown one
+  int shown_mode = -1;     ///< mode index shown; -1: the mechanism's current mode
 };
 
 /// Grid size of the GUI's maps [cells per side]: 4 mm cells over the default serial box. While a slider
@@ -39,8 +39,8 @@ class MapLayers {
   bool Update(const engine::SimulationParams& params, int cells, int mode, mechanisms::RenderingMode rendering,
               const MapLayerToggles& toggles, const Eigen::Vector2d& offset, PlaneImage* image);
   /// Adds the curves of the shown mode to `overlay` in the plane z, `width` [m] wide.
-  void AddCurves(Mesh& overlay, const MapLayerToggles& toggles, int mode, const Eigen::Vector2d& offset,
-                 double width, double z) const;
+  void AddCurves(Mesh& overlay, const MapLayerToggles& toggles, int mode, const Eigen::Vector2d& offset, double width,
+                 double z) const;
   const mechanisms::WorkspaceMap& map() const { return map_; }
   bool valid() const { return valid_; }
   /// Definer of the rendering mode in cell k of mode `mode` (0 where unreachable).

@@ -11,12 +11,12 @@
 
 #include "app.h"
 #include "app_state.h"
-#include "panel_items.h"
-#include "mode_check.h"
-#include "param_widgets.h"
-#include "kinhaptics/text/number_text.h"
-#include "kinhaptics/scenes/params.h"
 #include "kinhaptics/evaluation/report.h"
+#include "kinhaptics/scenes/params.h"
+#include "kinhaptics/text/number_text.h"
+#include "mode_check.h"
+#include "panel_items.h"
+#include "param_widgets.h"
 
 namespace kinhaptics::gui {
 
@@ -145,7 +145,8 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
   if (!ref) {
     return "unknown parameter '" + field + "' (expected a key of the scene file, e.g. " +
            std::string(scenes::RowOf(mech::ParamId::kLength, 0, engine::MechanismKind::kSerial)->key) + " or " +
-           std::string(scenes::KeyOf(mech::ParamId::kCouplerStiffness)) + ", or evaluation.results, evaluation.participant, device.stylus, MECH.compare, serial.posture, "
+           std::string(scenes::KeyOf(mech::ParamId::kCouplerStiffness)) +
+           ", or evaluation.results, evaluation.participant, device.stylus, MECH.compare, serial.posture, "
            "fivebar.working_mode, fivebar.assembly_mode)";
   }
   return SetParamText(*ref->row, ref->index, value, linkage);
@@ -158,8 +159,9 @@ std::optional<std::string> App::SetParamText(const scenes::ParamRow& row, int in
   if (row.scope != scenes::ParamScope::kBoth) {
     first = last = mech::Index(scenes::ScopeKind(row.scope));
     if (linkage >= 0 && linkage != first) {
-      return std::string(row.key) + ": a parameter of the " + std::string(mech::ShortName(session_.side(first).kind())) +
-             ", not of the " + std::string(mech::ShortName(session_.side(linkage).kind()));
+      return std::string(row.key) + ": a parameter of the " +
+             std::string(mech::ShortName(session_.side(first).kind())) + ", not of the " +
+             std::string(mech::ShortName(session_.side(linkage).kind()));
     }
   } else if (linkage >= 0) {
     first = last = linkage;
@@ -193,7 +195,8 @@ void App::NoteHeader(const char* name, double x0, double y0, double x1, double y
       return;
     }
   }
-  panel_headers_.push_back({std::string(std::strcmp(name, "Study case") == 0 ? "" : tab), name, {x0, y0, x1, y1}, inside});
+  panel_headers_.push_back(
+      {std::string(std::strcmp(name, "Study case") == 0 ? "" : tab), name, {x0, y0, x1, y1}, inside});
 }
 
 // The App as the panels see it.
@@ -246,9 +249,9 @@ void App::DrawPanels() {
       } else if (t == kTabDevice) {
         PanelDevice(ui, session_, options_.haply_port);
       } else if (t == kTabEvaluation) {
-        EvaluationPanel e{eval_->trials,       eval_->running ? &eval_->current : nullptr,
-                          eval_->abandoned,    options_.participant,
-                          participant_edit_,   results_path_edit_,
+        EvaluationPanel e{eval_->trials,     eval_->running ? &eval_->current : nullptr,
+                          eval_->abandoned,  options_.participant,
+                          participant_edit_, results_path_edit_,
                           results_error_};
         PanelEvaluation(ui, session_, e);
       } else {
@@ -293,13 +296,17 @@ void App::DrawPanels() {
 
 void PanelCases(PanelUi& ui, Session& session) {
   if (!Header(ui, "Study case", ImGuiTreeNodeFlags_DefaultOpen)) return;
-  ImGui::TextWrapped("%s", session.scene().title.empty() ? session.scene().path.c_str() : session.scene().title.c_str());
-  const std::string preview = session.current_case() >= 0 ? session.scene().cases[static_cast<std::size_t>(session.current_case())].name : "(none)";
+  ImGui::TextWrapped("%s",
+                     session.scene().title.empty() ? session.scene().path.c_str() : session.scene().title.c_str());
+  const std::string preview = session.current_case() >= 0
+                                  ? session.scene().cases[static_cast<std::size_t>(session.current_case())].name
+                                  : "(none)";
   if (ImGui::BeginCombo("case", preview.c_str())) {
     for (std::size_t i = 0; i < session.scene().cases.size(); ++i) {
       const scenes::StudyCase& c = session.scene().cases[i];
       const std::string label = c.name + "  (" + std::string(mech::ShortName(c.mechanism)) + ")";
-      if (ImGui::Selectable(label.c_str(), static_cast<int>(i) == session.current_case())) session.SelectCase(static_cast<int>(i));
+      if (ImGui::Selectable(label.c_str(), static_cast<int>(i) == session.current_case()))
+        session.SelectCase(static_cast<int>(i));
     }
     ImGui::EndCombo();
   }
@@ -326,7 +333,8 @@ void PanelCases(PanelUi& ui, Session& session) {
 void PanelDevice(PanelUi& ui, Session& session, const std::string& haply_port) {
   if (!Header(ui, "Device", ImGuiTreeNodeFlags_DefaultOpen)) return;
   // The force device by its own kind: the OpenHaptics stylus or the Haply.
-  const std::string dev = session.stylus() ? std::string(haptics::ToString(session.stylus()->kind())) : std::string("stylus");
+  const std::string dev =
+      session.stylus() ? std::string(haptics::ToString(session.stylus()->kind())) : std::string("stylus");
   ImGui::TextWrapped("%s: %s", dev.c_str(), session.stylus_status().c_str());
   ImGui::TextWrapped("Haply ports: %s%s", session.haply_ports().c_str(),
                      haply_port.empty() ? " (kinhaptics gui --haply PORT)" : "");
@@ -351,12 +359,13 @@ void PanelDevice(PanelUi& ui, Session& session, const std::string& haply_port) {
     ImGui::Text("its forces: %.2f N continuous, %.2f N peak", session.stylus()->info().max_continuous_force,
                 session.stylus()->info().max_peak_force);
     if (lp.coupler.stiffness < s.params.coupler.stiffness) {
-      ImGui::TextWrapped("coupler K %.0f -> %.0f N/m, friction spring %.0f N/m: felt at %.0f N/m, half the %s%s "
-                         "%.0f N/m",
-                         s.params.coupler.stiffness, lp.coupler.stiffness, lp.friction_stiffness,
-                         std::max(lp.coupler.stiffness, lp.friction_stiffness) * map.scale, dev.c_str(),
-                         !dev.empty() && dev.back() == 's' ? "'" : "'s",  // the stylus', the haply's
-                         session.stylus()->info().max_stiffness);
+      ImGui::TextWrapped(
+          "coupler K %.0f -> %.0f N/m, friction spring %.0f N/m: felt at %.0f N/m, half the %s%s "
+          "%.0f N/m",
+          s.params.coupler.stiffness, lp.coupler.stiffness, lp.friction_stiffness,
+          std::max(lp.coupler.stiffness, lp.friction_stiffness) * map.scale, dev.c_str(),
+          !dev.empty() && dev.back() == 's' ? "'" : "'s",  // the stylus', the haply's
+          session.stylus()->info().max_stiffness);
     }
   }
   if (ImGui::Checkbox("friction feedback (stylus, Haply: force; mouse: cursor lag)", &session.force_feedback())) {
@@ -366,8 +375,8 @@ void PanelDevice(PanelUi& ui, Session& session, const std::string& haply_port) {
     const haptics::Snapshot& sn = sp->snap;
     if (sn.device == haptics::DeviceKind::kMouse) {
       // The mouse has no motor: its friction is pseudo-haptic, the cursor's lag (no newtons to show).
-      ImGui::TextWrapped("%s: mouse, %s; pseudo-haptic friction: the cursor lags by F(d) / c = %.2f", mech::ShortName(sp->kind()).data(),
-                         sn.engaged ? "held" : "free", sn.friction_ratio);
+      ImGui::TextWrapped("%s: mouse, %s; pseudo-haptic friction: the cursor lags by F(d) / c = %.2f",
+                         mech::ShortName(sp->kind()).data(), sn.engaged ? "held" : "free", sn.friction_ratio);
       continue;
     }
     ImGui::Text("%s: %s, %s, %s, |f| %.2f N", mech::ShortName(sp->kind()).data(),
@@ -385,7 +394,8 @@ void PanelDevice(PanelUi& ui, Session& session, const std::string& haply_port) {
     }
     if (sn.friction_fit.fitted) {
       char line[160];
-      std::snprintf(line, sizeof line, "  envelope limit %.2f N; friction c %.2f N (the scene's %.2f N fitted into the envelope)",
+      std::snprintf(line, sizeof line,
+                    "  envelope limit %.2f N; friction c %.2f N (the scene's %.2f N fitted into the envelope)",
                     sn.force_limit, sn.friction_fit.c_rendered, sn.friction_fit.c_scene);
       ImGui::TextWrapped("%s", line);
       std::string noted = std::string(mech::ShortName(sp->kind())) + ":";
@@ -512,8 +522,9 @@ void PanelView(PanelUi& ui, ViewToggles& v, const std::string& undo_status) {
   ImGui::Checkbox("other posture (serial)", &v.other_posture);
   ImGui::Checkbox("singular curves of every mode (Fig. 7)", &v.layers.all_modes);
   if (!undo_status.empty()) ImGui::TextWrapped("%s", undo_status.c_str());
-  ImGui::TextWrapped("left: catch and drag E; right: rotate; middle / wheel: zoom. The legends in the view say "
-                     "what each colour and line means.");
+  ImGui::TextWrapped(
+      "left: catch and drag E; right: rotate; middle / wheel: zoom. The legends in the view say "
+      "what each colour and line means.");
 }
 
 void PanelRates(PanelUi& ui, const Session& session, double graphics_rate_hz,

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "kinhaptics/engine/simulation.h"
-#include "kinhaptics/haptics/device.h"
 #include "kinhaptics/evaluation/trial_recorder.h"
+#include "kinhaptics/haptics/device.h"
 #include "map_layers.h"
 #include "session.h"
 
@@ -30,15 +30,14 @@ struct Trial : evaluation::TrialMetrics {
   bool ghost = false;  ///< the compare ghost's trial (the other behaviour from the same proxy), not the user's
 };
 
-
 /// What the view shows besides the mechanisms (the View panel's check boxes, the script's `layer`, the keys).
 struct ViewToggles {
   MapLayerToggles layers;
   bool trajectory = true;
   bool legend = true;
   bool help = false;
-  bool names = false;        ///< joint and link names (A1, A2, B1, B2, E, theta1, theta2) in the view
-  bool case_points = false;  ///< the origin and target of every case, not only the chosen one
+  bool names = false;               ///< joint and link names (A1, A2, B1, B2, E, theta1, theta2) in the view
+  bool case_points = false;         ///< the origin and target of every case, not only the chosen one
   bool link_index_colours = false;  ///< the links in the definer's colour (the paper's "manipulator colour changing")
   bool other_posture = false;       ///< the serial arm's other posture at the same E, as a ghost
 };
@@ -46,8 +45,8 @@ struct ViewToggles {
 /// The Evaluation panel's state: the App's trials and its edit buffers.
 struct EvaluationPanel {
   const std::vector<Trial>& trials;
-  const Trial* running;           ///< the trial being timed, or null
-  const std::string& abandoned;   ///< why the last trial ended early
+  const Trial* running;          ///< the trial being timed, or null
+  const std::string& abandoned;  ///< why the last trial ended early
   std::string& participant;
   std::array<char, 128>& participant_edit;
   std::array<char, 512>& results_path_edit;
@@ -85,6 +84,7 @@ void PanelCompare(Session& session, const Session::Side& s);
 void PanelDevice(PanelUi& ui, Session& session, const std::string& haply_port);
 void PanelEvaluation(PanelUi& ui, const Session& session, EvaluationPanel& e);
 void PanelView(PanelUi& ui, ViewToggles& v, const std::string& undo_status);
-void PanelRates(PanelUi& ui, const Session& session, double graphics_rate_hz, const std::vector<double>& frame_build_times);
+void PanelRates(PanelUi& ui, const Session& session, double graphics_rate_hz,
+                const std::vector<double>& frame_build_times);
 
 }  // namespace kinhaptics::gui

@@ -3,7 +3,6 @@
 
 #include <imgui.h>
 
-
 namespace kinhaptics::gui {
 namespace {
 
@@ -66,7 +65,8 @@ bool ParamSlider(const scenes::ParamRow& row, engine::SimulationParams& p, int i
     case scenes::ParamType::kMasses: {
       double& v = scenes::NumberOf(row, p, index);
       std::string label = g.label;  // "mass %d" takes the link number
-      if (const std::size_t at = label.find("%d"); at != std::string::npos) label.replace(at, 2, std::to_string(index + 1));
+      if (const std::size_t at = label.find("%d"); at != std::string::npos)
+        label.replace(at, 2, std::to_string(index + 1));
       float f = static_cast<float>(v * g.scale);
       // A row that is not editable is shown as a disabled slider at its value.
       ImGui::BeginDisabled(!g.editable);

@@ -29,11 +29,10 @@ void PlotWithAxes(const char* id, std::span<const float> ys, const PlotAxes& ax,
   const ImVec2 b(origin.x + width - right, origin.y + ax.height_px - 2 * line_h - 6);
   dl->AddRectFilled(a, b, IM_COL32(18, 20, 26, 255));
   dl->AddRect(a, b, IM_COL32(120, 122, 130, 255));
-  auto px = [&](double x) {
-    return a.x + (b.x - a.x) * static_cast<float>((x - ax.x_min) / (ax.x_max - ax.x_min));
-  };
+  auto px = [&](double x) { return a.x + (b.x - a.x) * static_cast<float>((x - ax.x_min) / (ax.x_max - ax.x_min)); };
   auto py = [&](double y) {
-    return b.y - (b.y - a.y) * static_cast<float>((std::clamp(y, ax.y_min, ax.y_max) - ax.y_min) / (ax.y_max - ax.y_min));
+    return b.y -
+           (b.y - a.y) * static_cast<float>((std::clamp(y, ax.y_min, ax.y_max) - ax.y_min) / (ax.y_max - ax.y_min));
   };
   const ImU32 text = IM_COL32(200, 200, 206, 255);
   for (int i = 0; i < ax.y_ticks; ++i) {
@@ -74,8 +73,8 @@ void PlotWithAxes(const char* id, std::span<const float> ys, const PlotAxes& ax,
   for (int i = 0; i + 1 < n; ++i) {
     const double x0 = ax.x_min + (ax.x_max - ax.x_min) * i / (n - 1);
     const double x1 = ax.x_min + (ax.x_max - ax.x_min) * (i + 1) / (n - 1);
-    dl->AddLine(ImVec2(px(x0), py(ys[static_cast<std::size_t>(i)])), ImVec2(px(x1), py(ys[static_cast<std::size_t>(i + 1)])),
-                IM_COL32(120, 200, 255, 255), 2.f);
+    dl->AddLine(ImVec2(px(x0), py(ys[static_cast<std::size_t>(i)])),
+                ImVec2(px(x1), py(ys[static_cast<std::size_t>(i + 1)])), IM_COL32(120, 200, 255, 255), 2.f);
   }
   ImGui::Dummy(ImVec2(width, ax.height_px));
   ImGui::PopID();

@@ -8,8 +8,8 @@
 namespace kinhaptics::gui {
 
 struct PlotMark {
-  double x = 0;           ///< where, in x units
-  unsigned colour = 0;    ///< ImU32
+  double x = 0;         ///< where, in x units
+  unsigned colour = 0;  ///< ImU32
   bool dashed = false;
   const char* label = nullptr;  ///< written at the top of the mark, or nullptr
 };
@@ -21,7 +21,7 @@ struct PlotAxes {
   int x_ticks = 5, y_ticks = 3;  ///< tick count including both ends
   const char* x_format = "%.0f";
   const char* y_format = "%.1f";
-  float height_px = 110;         ///< the plot area and its axes; the width is the panel's
+  float height_px = 110;  ///< the plot area and its axes; the width is the panel's
 };
 
 /// Plots ys (evenly spaced over [x_min, x_max]) with axes, and the marks.

@@ -6,12 +6,12 @@
 #include <iterator>
 #include <optional>
 #include <sstream>
-#include <vector>
 #include <stdexcept>
+#include <vector>
 
+#include "kinhaptics/scenes/params.h"
 #include "kinhaptics/text/input_file.h"
 #include "kinhaptics/text/number_text.h"
-#include "kinhaptics/scenes/params.h"
 
 namespace kinhaptics::gui {
 namespace {
@@ -78,15 +78,15 @@ double Seconds(const std::string& tok, const std::string& name, int line, const 
 bool KnownSetKey(const std::string& key) {
   return key == "evaluation.results" || key == "evaluation.participant" || key == "device.stylus" ||
          key == "serial.compare" || key == "fivebar.compare" || key == "serial.posture" ||
-         key == "fivebar.working_mode" || key == "fivebar.assembly_mode" ||
-         scenes::ParseParamKey(key).has_value();
+         key == "fivebar.working_mode" || key == "fivebar.assembly_mode" || scenes::ParseParamKey(key).has_value();
 }
 
 // A `set` value against its row of the parameter table, before anything plays: its form (scenes::SetFromText,
 // the table's own parser) and the range the row holds by itself (ParamCheck, as the scene loader checks a
 // file's value). What depends on other parameters (f2 < f1, a five-bar that assembles, a damping stable at
 // dt, a length's upper bound) is checked when the line plays, against the parameters then in force.
-std::optional<std::string> SetValueProblem(const scenes::ParamRef& ref, const std::string& key, const std::string& value) {
+std::optional<std::string> SetValueProblem(const scenes::ParamRef& ref, const std::string& key,
+                                           const std::string& value) {
   const scenes::ParamRow& row = *ref.row;
   engine::SimulationParams p;
   p.linkage = mechanisms::DefaultLinkage(scenes::ScopeKind(row.scope));
@@ -259,8 +259,8 @@ std::vector<ScriptStep> ParseScript(const std::string& text, const std::string& 
              "no parameter '" + s.text + "' (a scene key such as " +
                  std::string(scenes::RowOf(mechanisms::ParamId::kLength, 0, engine::MechanismKind::kSerial)->key) +
                  ", or evaluation.results, "
-             "evaluation.participant, device.stylus, MECH.compare, serial.posture, fivebar.working_mode, "
-             "fivebar.assembly_mode)",
+                 "evaluation.participant, device.stylus, MECH.compare, serial.posture, fivebar.working_mode, "
+                 "fivebar.assembly_mode)",
              raw);
       }
       if (const auto ref = scenes::ParseParamKey(s.text)) {

@@ -35,20 +35,34 @@
 namespace kinhaptics::gui {
 
 enum class ScriptVerb {
-  kHover, kCatch, kMove, kRelease, kWait, kFrames, kKey, kCase, kMode, kLayer, kSet, kLoad, kPanels, kRotate, kZoom
+  kHover,
+  kCatch,
+  kMove,
+  kRelease,
+  kWait,
+  kFrames,
+  kKey,
+  kCase,
+  kMode,
+  kLayer,
+  kSet,
+  kLoad,
+  kPanels,
+  kRotate,
+  kZoom
 };
 
 struct ScriptStep {
   ScriptVerb verb = ScriptVerb::kWait;
-  int mechanism = 0;                                 ///< 0 serial, 1 five-bar (set: -1 both)
-  Eigen::Vector2d p_W = Eigen::Vector2d::Zero();     ///< hover / move point in the mechanism's W [m]
-  double seconds = 0;                                ///< move / wait duration [s], never negative
-  double zoom_steps = 0;                             ///< zoom: wheel steps, + in, - out
-  int frames = 0;                                    ///< frames N
-  std::vector<int> ints;                             ///< mode signs
-  std::string text;                                  ///< key, case name, layer name, field
-  std::string value;                                 ///< layer on|off, set value
-  int line = 0;                                      ///< 1-based line in the file
+  int mechanism = 0;                              ///< 0 serial, 1 five-bar (set: -1 both)
+  Eigen::Vector2d p_W = Eigen::Vector2d::Zero();  ///< hover / move point in the mechanism's W [m]
+  double seconds = 0;                             ///< move / wait duration [s], never negative
+  double zoom_steps = 0;                          ///< zoom: wheel steps, + in, - out
+  int frames = 0;                                 ///< frames N
+  std::vector<int> ints;                          ///< mode signs
+  std::string text;                               ///< key, case name, layer name, field
+  std::string value;                              ///< layer on|off, set value
+  int line = 0;                                   ///< 1-based line in the file
 };
 
 /// Parses script text; throws std::invalid_argument "FILE:LINE: what was wrong (got 'TEXT')" on a bad line.

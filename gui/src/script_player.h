@@ -96,12 +96,12 @@ class ScriptPlayer {
   std::vector<ScriptStep> steps_;
   std::size_t pos_ = 0;
   bool started_ = false;
-  double due_s_ = 0;        // when the current step is due on the timeline
-  double now_s_ = 0;        // the clock at the last Step
+  double due_s_ = 0;  // when the current step is due on the timeline
+  double now_s_ = 0;  // the clock at the last Step
   double lookahead_s_ = 0;
   double margin_s_ = 0;
   int step_start_frame_ = -1;  // frames / tour: the frame they started in (-1: not started)
-  ScriptPointer pointer_;   // the pointer after the last knot given
+  ScriptPointer pointer_;      // the pointer after the last knot given
   double last_knot_s_ = -1e300;
   std::deque<ScriptKnot> knots_;  // the knots given, for PointerAt (those long passed are dropped)
   std::string error_;

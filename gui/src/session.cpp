@@ -318,7 +318,7 @@ void Session::MoveStylusTo(int side) {
   sides_[stylus_side_]->device_pending = false;
   stylus_side_ = side;
   sides_[side]->want_device = haptics::DeviceKind::kStylus;
-  sides_[side]->device_pending = true;  // selected once the other loop has let go (FlushCommands)
+  sides_[side]->device_pending = true;            // selected once the other loop has let go (FlushCommands)
   for (auto& sp : sides_) SendParams(sp->index);  // the springs' cap moves with the stylus (LoopParams)
 }
 
@@ -376,8 +376,7 @@ void Session::FlushCommands(double now_s) {
   for (auto& sp : sides_) {
     Side& s = *sp;
     // The stylus moves to this loop only once the other loop has let go of it (one reader per device).
-    const bool device_now =
-        s.device_pending && !haptics::IsForceDevice(sides_[1 - s.index]->snap.device);
+    const bool device_now = s.device_pending && !haptics::IsForceDevice(sides_[1 - s.index]->snap.device);
     // Parameters reach the loop at most every kParamsSendInterval: each kSetParams rebuilds the simulation on
     // the servo thread, and a slider would otherwise ask for it every frame. Not when the device changes with
     // them: the stylus must never run on the springs of the panel before their cap (LoopParams) is in force,

@@ -160,7 +160,7 @@ class Session {
   std::string haply_ports_;                  ///< serial ports that look like a Haply board, for the Device panel
   bool stylus_found_ = false;
   std::string stylus_status_;
-  int stylus_side_ = kSerial;   ///< the mechanism the stylus drives
+  int stylus_side_ = kSerial;  ///< the mechanism the stylus drives
   bool force_feedback_ = true;
   int current_case_ = -1;
 };
@@ -169,37 +169,37 @@ namespace mech = kinhaptics::mechanisms;
 
 struct Session::Side {
   int index = kSerial;
-  engine::SimulationParams params;  // the last good parameters, in force in the loop
-  engine::Mode mode;                // the mode the panel shows: the live one, or one just sent (mode_pending)
-  bool mode_pending = false;        // a mode or reset sent; the loop's answer is not in the snapshot yet
-  std::uint64_t mode_sent_tick = 0; // the snapshot's tick when it was sent
+  engine::SimulationParams params;           // the last good parameters, in force in the loop
+  engine::Mode mode;                         // the mode the panel shows: the live one, or one just sent (mode_pending)
+  bool mode_pending = false;                 // a mode or reset sent; the loop's answer is not in the snapshot yet
+  std::uint64_t mode_sent_tick = 0;          // the snapshot's tick when it was sent
   std::optional<Eigen::Vector2d> reset_p_W;  // where a pending reset puts E [m]
-  std::string mode_refusal;         // why the last mode change was refused (shown until the next change)
+  std::string mode_refusal;                  // why the last mode change was refused (shown until the next change)
   Eigen::Vector2d offset = Eigen::Vector2d::Zero();  // W's origin in the world [m]
   std::unique_ptr<haptics::MouseDevice> mouse;
   std::unique_ptr<haptics::ServoLoop> loop;
   haptics::Snapshot snap;
   bool have_snap = false;
   std::vector<haptics::TickSample> ticks;  // the loop's ticks since the last frame, oldest first
-  std::uint64_t rate_start_tick = 0;        // the servo rate before the loop's first whole second: ticks
-  double rate_start_s = -1;                 //   since the first frame's snapshot, over the wall time since
+  std::uint64_t rate_start_tick = 0;       // the servo rate before the loop's first whole second: ticks
+  double rate_start_s = -1;                //   since the first frame's snapshot, over the wall time since
   MapLayers maps;
   std::vector<TrajectoryPoint> trajectory;
   std::uint32_t seen_notices = 0;
-  std::string notice;               // the loop's latest notice text, shown in the panels
+  std::string notice;  // the loop's latest notice text, shown in the panels
   // Panel edits (GUI-edge values; degrees carry _deg).
-  std::string input_error;          // the last invalid input, shown where it was typed
+  std::string input_error;  // the last invalid input, shown where it was typed
   std::string input_error_field;
   std::array<float, 2> dk_deg{0, 0};
-  bool dk_follow = true;            // the sliders follow the live configuration until touched
+  bool dk_follow = true;  // the sliders follow the live configuration until touched
   std::array<float, 2> ik_point{0.2f, 0.1f};
   int ik_pick = -1;
   haptics::DeviceKind want_device = haptics::DeviceKind::kMouse;
-  bool device_pending = false;      // want_device not yet sent (waiting for the other loop to let go)
-  bool params_pending = false;      // params changed in the GUI, not yet sent to the loop
-  double params_sent_s = -1e9;      // wall time of the last kSetParams [s]
-  double params_changed_s = -1e9;   // wall time of the last change [s]
-  bool compare = false;             // the compare ghost asked for (snap.compare: it runs)
+  bool device_pending = false;     // want_device not yet sent (waiting for the other loop to let go)
+  bool params_pending = false;     // params changed in the GUI, not yet sent to the loop
+  double params_sent_s = -1e9;     // wall time of the last kSetParams [s]
+  double params_changed_s = -1e9;  // wall time of the last change [s]
+  bool compare = false;            // the compare ghost asked for (snap.compare: it runs)
 
   /// Which mechanism: the linkage's kind (its index is index).
   mech::MechanismKind kind() const { return mech::Kind(params.linkage); }

@@ -54,14 +54,21 @@ std::string App::StatusJson() const {
   json j;
   j["frames"] = frame_index_;
   j["graphics_rate_hz"] = graphics_rate_hz_;  // smoothed over the last frames
-  j["graphics_rate_mean_hz"] = frame_index_ > 1 && last_now_s_ > first_now_s_ ? (frame_index_ - 1) / (last_now_s_ - first_now_s_) : 0.0;
+  j["graphics_rate_mean_hz"] =
+      frame_index_ > 1 && last_now_s_ > first_now_s_ ? (frame_index_ - 1) / (last_now_s_ - first_now_s_) : 0.0;
   j["script_clock_s"] = script_clock_;
   j["scene"] = session_.scene().path;
-  j["case"] = session_.current_case() >= 0 ? session_.scene().cases[static_cast<std::size_t>(session_.current_case())].name : "";
-  j["case_mechanism"] = session_.current_case() >= 0 ? std::string(engine::ToString(session_.scene().cases[static_cast<std::size_t>(session_.current_case())].mechanism)) : "";
+  j["case"] = session_.current_case() >= 0
+                  ? session_.scene().cases[static_cast<std::size_t>(session_.current_case())].name
+                  : "";
+  j["case_mechanism"] = session_.current_case() >= 0
+                            ? std::string(engine::ToString(
+                                  session_.scene().cases[static_cast<std::size_t>(session_.current_case())].mechanism))
+                            : "";
   {
     json st = {{"found", session_.stylus_found()}, {"status", session_.stylus_status()}};
-    if (session_.stylus()) st["kind"] = std::string(haptics::ToString(session_.stylus()->kind()));  // "stylus" or "haply"
+    if (session_.stylus())
+      st["kind"] = std::string(haptics::ToString(session_.stylus()->kind()));  // "stylus" or "haply"
     if (session_.stylus_found()) {
       const Side& s = session_.side(session_.stylus_side());
       const haptics::WorkspaceMapping map = session_.StylusMapping(s);
@@ -90,9 +97,13 @@ std::string App::StatusJson() const {
   {
     json trials = json::array();
     for (const Trial& t : eval_->trials) {
-      trials.push_back({{"case", t.case_name}, {"mechanism", std::string(mech::ToString(t.mechanism))},
-                        {"behaviour", std::string(engine::ToString(t.behaviour))}, {"ghost", t.ghost},
-                        {"device", std::string(haptics::ToString(t.device))}, {"reached", t.reached}, {"time_s", t.time_s}});
+      trials.push_back({{"case", t.case_name},
+                        {"mechanism", std::string(mech::ToString(t.mechanism))},
+                        {"behaviour", std::string(engine::ToString(t.behaviour))},
+                        {"ghost", t.ghost},
+                        {"device", std::string(haptics::ToString(t.device))},
+                        {"reached", t.reached},
+                        {"time_s", t.time_s}});
     }
     j["trials"] = trials;
   }
@@ -109,19 +120,24 @@ std::string App::StatusJson() const {
   j["all_case_points"] = view_.case_points;
   {
     json labels = json::array();
-    for (const CaseLabel& l : case_labels_) labels.push_back({{"text", l.text}, {"rect", l.rect}, {"rgb", rgb(l.colour)}});
+    for (const CaseLabel& l : case_labels_)
+      labels.push_back({{"text", l.text}, {"rect", l.rect}, {"rgb", rgb(l.colour)}});
     j["case_labels"] = labels;
   }
-  j["camera"] = {{"distance", frame_.camera.distance}, {"yaw", frame_.camera.yaw}, {"pitch", frame_.camera.pitch},
+  j["camera"] = {{"distance", frame_.camera.distance},
+                 {"yaw", frame_.camera.yaw},
+                 {"pitch", frame_.camera.pitch},
                  {"touched", camera_touched_}};
-  j["view"] = {{"x", frame_.view.x}, {"y", frame_.view.y}, {"width", frame_.view.width}, {"height", frame_.view.height}};
+  j["view"] = {
+      {"x", frame_.view.x}, {"y", frame_.view.y}, {"width", frame_.view.width}, {"height", frame_.view.height}};
   j["link_top_colour"] = {{"serial", rgb(Shaded(link_colour_[kSerial], {0, 0, 1}))},
                           {"fivebar", rgb(Shaded(link_colour_[kFiveBar], {0, 0, 1}))}};
   j["link_index_colours"] = view_.link_index_colours;
   {
     // Every text rectangle of the view as placed this frame (banners, legends, labels), for overlap tests.
     json labels = json::array();
-    for (const LabelLayout::Placed& p : layout_.placed()) labels.push_back({{"kind", p.kind}, {"text", p.text}, {"rect", p.rect}});
+    for (const LabelLayout::Placed& p : layout_.placed())
+      labels.push_back({{"kind", p.kind}, {"text", p.text}, {"rect", p.rect}});
     j["view_text"] = labels;
     j["view_text_crowded"] = layout_.crowded();
     json banners = json::array();
@@ -129,7 +145,9 @@ std::string App::StatusJson() const {
     j["banners"] = banners;
   }
   j["cursor"] = {{"visible", cursor_.visible},
-                 {"mechanism", IsMechanismTab(cursor_.mechanism) ? mech::ToString(mech::kMechanismKinds[static_cast<std::size_t>(cursor_.mechanism)]) : ""},
+                 {"mechanism", IsMechanismTab(cursor_.mechanism)
+                                   ? mech::ToString(mech::kMechanismKinds[static_cast<std::size_t>(cursor_.mechanism)])
+                                   : ""},
                  {"caught", cursor_.caught},
                  {"hides_system_pointer", cursor_.hides_system_pointer},
                  {"px", {cursor_.px.x(), cursor_.px.y()}},
@@ -198,12 +216,14 @@ std::string App::StatusJson() const {
       }
       const std::string key(mech::ToString(sp->kind()));
       legend[key] = view_.legend ? names : json::array();
-      rects[key] = {{"rect", legend_rect_[static_cast<std::size_t>(sp->index)]}, {"entries", view_.legend ? entries : json::array()}};
+      rects[key] = {{"rect", legend_rect_[static_cast<std::size_t>(sp->index)]},
+                    {"entries", view_.legend ? entries : json::array()}};
     }
     j["legend"] = legend;
     j["legend_boxes"] = rects;
-    j["layers"] = {{"reachable", view_.layers.reachable}, {"index", view_.layers.index},   {"singular", view_.layers.singular},
-                   {"aspects", view_.layers.aspects},     {"limits", view_.layers.limits}, {"ghosts", view_.layers.ghosts}};
+    j["layers"] = {{"reachable", view_.layers.reachable}, {"index", view_.layers.index},
+                   {"singular", view_.layers.singular},   {"aspects", view_.layers.aspects},
+                   {"limits", view_.layers.limits},       {"ghosts", view_.layers.ghosts}};
   }
   json panels = json::array();
   for (const PanelHeader& h : panel_headers_) {
@@ -216,7 +236,10 @@ std::string App::StatusJson() const {
   j["panel_tab"] = current_tab_;
   std::vector<double> t = frame_build_times_;
   std::sort(t.begin(), t.end());
-  auto pct = [&](double p) { return t.empty() ? 0.0 : 1e3 * t[std::min(t.size() - 1, static_cast<std::size_t>(p * static_cast<double>(t.size())))]; };
+  auto pct = [&](double p) {
+    return t.empty() ? 0.0
+                     : 1e3 * t[std::min(t.size() - 1, static_cast<std::size_t>(p * static_cast<double>(t.size())))];
+  };
   j["frame_build_ms"] = {{"p50", pct(0.5)}, {"p95", pct(0.95)}, {"p99", pct(0.99)}, {"max", pct(1.0)}};
   return j.dump(2);
 }

@@ -19,7 +19,8 @@ void Outlined(ImDrawList* dl, const ImVec2& at, ImU32 col, const char* text) {
   for (int dy = -1; dy <= 1; ++dy) {
     for (int dx = -1; dx <= 1; ++dx) {
       if (dx != 0 || dy != 0) {
-        dl->AddText(ImVec2(at.x + static_cast<float>(dx), at.y + static_cast<float>(dy)), IM_COL32(8, 8, 10, 255), text);
+        dl->AddText(ImVec2(at.x + static_cast<float>(dx), at.y + static_cast<float>(dy)), IM_COL32(8, 8, 10, 255),
+                    text);
       }
     }
   }

@@ -7,8 +7,8 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -184,8 +184,8 @@ void HaplyDevice::Collect(Got* g, std::uint64_t* syscall_ns) {
 }
 
 Eigen::Vector2d HaplyDevice::TorquesFor(const Eigen::Vector3d& f_D) const {
-  if (error() != DeviceError::kNone || exit_stop_.load(std::memory_order_acquire) || !have_pose_ ||
-      pose_.singular || !f_D.allFinite()) {
+  if (error() != DeviceError::kNone || exit_stop_.load(std::memory_order_acquire) || !have_pose_ || pose_.singular ||
+      !f_D.allFinite()) {
     return Eigen::Vector2d::Zero();
   }
   Eigen::Vector2d tau = TorquesForForce(pose_, DeviceToPantograph(f_D.head<2>()));
@@ -646,7 +646,6 @@ void HaplyDevice::Close() {
   }
   error_.store(DeviceError::kNotOpen, std::memory_order_release);
 }
-
 
 bool HaplyDevice::Read(DeviceState* state) {
   if (error() != DeviceError::kNone) return false;

@@ -19,8 +19,8 @@ Eigen::Vector3d SceneToDevice(const WorkspaceMapping& m, const Eigen::Vector2d& 
   return {xy.x(), xy.y(), 0.0};
 }
 
-Eigen::Vector3d SceneForceToDevice(const WorkspaceMapping& m, const Eigen::Vector2d& f_W,
-                                   const Eigen::Vector3d& p_D, const Eigen::Vector3d& v_D) {
+Eigen::Vector3d SceneForceToDevice(const WorkspaceMapping& m, const Eigen::Vector2d& f_W, const Eigen::Vector3d& p_D,
+                                   const Eigen::Vector3d& v_D) {
   Eigen::Vector3d f_D;
   f_D.head<2>() = m.force_scale * f_W;
   f_D.z() = m.plane_enabled ? -m.plane_stiffness * p_D.z() - m.plane_damping * v_D.z() : 0.0;

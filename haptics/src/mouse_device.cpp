@@ -31,9 +31,7 @@ void MouseDevice::SetLiveDelay(double seconds) noexcept {
   live_delay_.store(std::isfinite(seconds) ? std::clamp(seconds, 0.0, 1.0) : 0.0, std::memory_order_relaxed);
 }
 
-void MouseDevice::SetFrictionRatio(double r) noexcept {
-  ratio_ = std::isfinite(r) ? std::clamp(r, 0.0, 1.0) : 1.0;
-}
+void MouseDevice::SetFrictionRatio(double r) noexcept { ratio_ = std::isfinite(r) ? std::clamp(r, 0.0, 1.0) : 1.0; }
 
 void MouseDevice::SnapToCursor() noexcept { snap_ = true; }
 

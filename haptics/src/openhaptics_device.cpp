@@ -37,7 +37,6 @@ namespace {
 
 constexpr double kMmToM = 1e-3;
 
-
 template <typename Fn>
 bool Lookup(void* lib, const char* name, Fn* fn) {
   void* sym = dlsym(lib, name);
@@ -295,9 +294,7 @@ void OpenHapticsDevice::Unload() {
   }
 }
 
-HDCallbackCode OpenHapticsDevice::Callback(void* self) {
-  return static_cast<OpenHapticsDevice*>(self)->Frame();
-}
+HDCallbackCode OpenHapticsDevice::Callback(void* self) { return static_cast<OpenHapticsDevice*>(self)->Frame(); }
 
 HDCallbackCode OpenHapticsDevice::Frame() {
   api_->hdBeginFrame(handle_);
@@ -337,8 +334,7 @@ HDCallbackCode OpenHapticsDevice::Frame() {
     link_.Publish(s);
   }
 
-  const bool hooked =
-      error_.load(std::memory_order_acquire) == DeviceError::kNone && p.allFinite() && link_.RunHook(s);
+  const bool hooked = error_.load(std::memory_order_acquire) == DeviceError::kNone && p.allFinite() && link_.RunHook(s);
   link_.TakeForce(hooked, &force_cmd_);
   Eigen::Vector3d f = force_cmd_;
   const bool cut = error_.load(std::memory_order_acquire) != DeviceError::kNone || !f.allFinite() ||
@@ -387,7 +383,6 @@ HDCallbackCode OpenHapticsDevice::Frame() {
   }
   return hd::kCallbackContinue;
 }
-
 
 bool OpenHapticsDevice::Read(DeviceState* state) {
   if (error() != DeviceError::kNone) return false;

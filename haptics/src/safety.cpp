@@ -13,16 +13,19 @@ constexpr double kGuardSlack = 1e-12;
 
 std::string_view ToString(EngageState s) {
   switch (s) {
-    case EngageState::kReleased: return "released";
-    case EngageState::kWaiting: return "waiting";
-    case EngageState::kRamping: return "ramping";
-    case EngageState::kEngaged: return "engaged";
+    case EngageState::kReleased:
+      return "released";
+    case EngageState::kWaiting:
+      return "waiting";
+    case EngageState::kRamping:
+      return "ramping";
+    case EngageState::kEngaged:
+      return "engaged";
   }
   return "unknown";
 }
 
-ForceSafety::ForceSafety(const SafetyParams& params, double dt, double max_peak_force,
-                         double max_continuous_force)
+ForceSafety::ForceSafety(const SafetyParams& params, double dt, double max_peak_force, double max_continuous_force)
     : params_(params), dt_(dt) {
   SetLimits(max_peak_force, max_continuous_force);
 }
@@ -30,8 +33,7 @@ ForceSafety::ForceSafety(const SafetyParams& params, double dt, double max_peak_
 void ForceSafety::SetLimits(double max_peak_force, double max_continuous_force) {
   ForceEnvelope e;
   e.peak_force = std::isfinite(max_peak_force) ? std::max(0.0, max_peak_force) : 0.0;
-  e.continuous_force =
-      std::isfinite(max_continuous_force) ? std::clamp(max_continuous_force, 0.0, e.peak_force) : 0.0;
+  e.continuous_force = std::isfinite(max_continuous_force) ? std::clamp(max_continuous_force, 0.0, e.peak_force) : 0.0;
   e.peak_time = params_.peak_time;
   SetEnvelope(e);
 }
@@ -110,9 +112,15 @@ double ForceSafety::Allowance(bool held) {
   const double limit = envelope_.limit();
   switch (state_) {
     case EngageState::kReleased:
-    case EngageState::kWaiting: allowance_ = 0; break;
-    case EngageState::kRamping: allowance_ = std::min(limit, out_.norm() + params_.ramp_rate * dt_); break;
-    case EngageState::kEngaged: allowance_ = limit; break;
+    case EngageState::kWaiting:
+      allowance_ = 0;
+      break;
+    case EngageState::kRamping:
+      allowance_ = std::min(limit, out_.norm() + params_.ramp_rate * dt_);
+      break;
+    case EngageState::kEngaged:
+      allowance_ = limit;
+      break;
   }
   return allowance_;
 }
@@ -157,7 +165,9 @@ Eigen::Vector3d ForceSafety::Admit(const Eigen::Vector3d& f_out_in, const Eigen:
       ramp_elapsed_ += dt_;
       if (ramp_elapsed_ >= params_.ramp_time && f_cmd.norm() <= allowance_) state_ = EngageState::kEngaged;
       break;
-    case EngageState::kEngaged: FallLimited(f_out); break;
+    case EngageState::kEngaged:
+      FallLimited(f_out);
+      break;
   }
   if (new_frame) fall_ref_ = out_;
   const double sent = out_.norm();

@@ -26,8 +26,7 @@ ScriptedHand::ScriptedHand(const ScriptedHandParams& params) : params_(params) {
   RequirePositive(params.dt, "dt");
   RequirePositive(params.max_continuous_force, "max_continuous_force");
   if (params.damping < 0.0 || !std::isfinite(params.damping)) {
-    throw std::invalid_argument("scripted_hand.damping must be >= 0 and finite, got " +
-                                std::to_string(params.damping));
+    throw std::invalid_argument("scripted_hand.damping must be >= 0 and finite, got " + std::to_string(params.damping));
   }
   if (!(params.max_peak_force >= params.max_continuous_force) || !std::isfinite(params.max_peak_force)) {
     throw std::invalid_argument("scripted_hand.max_peak_force must be >= max_continuous_force, got " +
@@ -41,8 +40,7 @@ ScriptedHand::ScriptedHand(const ScriptedHandParams& params) : params_(params) {
   info_.renders_force = true;
 }
 
-void ScriptedHand::SetPath(const std::vector<Eigen::Vector3d>& waypoints_D,
-                           const std::vector<double>& segment_speeds) {
+void ScriptedHand::SetPath(const std::vector<Eigen::Vector3d>& waypoints_D, const std::vector<double>& segment_speeds) {
   const std::size_t segments = waypoints_D.empty() ? 0 : waypoints_D.size() - 1;
   if (!segment_speeds.empty() && segment_speeds.size() != segments) {
     throw std::invalid_argument("scripted_hand.segment_speeds: expected one speed per segment (" +

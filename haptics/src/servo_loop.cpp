@@ -36,15 +36,24 @@ int SubstepsPerWake(double dt) {
 
 std::string_view ToString(Notice n) {
   switch (n) {
-    case Notice::kNone: return "none";
-    case Notice::kDeviceError: return "device error";
-    case Notice::kDeadlineMisses: return "deadline misses";
-    case Notice::kDeviceNotReady: return "device not ready";
-    case Notice::kParamsRejected: return "params rejected";
-    case Notice::kModeRejected: return "mode rejected";
-    case Notice::kNonFinite: return "non-finite force";
-    case Notice::kForcesPaused: return "forces paused";
-    case Notice::kForcesResumed: return "forces resumed";
+    case Notice::kNone:
+      return "none";
+    case Notice::kDeviceError:
+      return "device error";
+    case Notice::kDeadlineMisses:
+      return "deadline misses";
+    case Notice::kDeviceNotReady:
+      return "device not ready";
+    case Notice::kParamsRejected:
+      return "params rejected";
+    case Notice::kModeRejected:
+      return "mode rejected";
+    case Notice::kNonFinite:
+      return "non-finite force";
+    case Notice::kForcesPaused:
+      return "forces paused";
+    case Notice::kForcesResumed:
+      return "forces resumed";
   }
   return "unknown";
 }
@@ -116,16 +125,15 @@ ServoLoop::ServoLoop(const ServoLoopConfig& config, const ServoDevices& devices)
       commands_(std::make_unique<SpscQueue<Command, 64>>()) {
   if (devices.mouse == nullptr) throw std::invalid_argument("servo_loop.devices.mouse must be set, got null");
   if (!(std::abs(config.period - config.sim.dt) <= 1e-12)) {
-    throw std::invalid_argument("servo_loop.period must equal sim.dt (" + std::to_string(config.sim.dt) +
-                                " s), got " + std::to_string(config.period));
+    throw std::invalid_argument("servo_loop.period must equal sim.dt (" + std::to_string(config.sim.dt) + " s), got " +
+                                std::to_string(config.period));
   }
   if (config.max_consecutive_overruns < 1) {
     throw std::invalid_argument("servo_loop.max_consecutive_overruns must be >= 1, got " +
                                 std::to_string(config.max_consecutive_overruns));
   }
   if (!(config.wake_budget > 0.0 && config.wake_budget < 1.0)) {
-    throw std::invalid_argument("servo_loop.wake_budget must be in (0, 1), got " +
-                                std::to_string(config.wake_budget));
+    throw std::invalid_argument("servo_loop.wake_budget must be in (0, 1), got " + std::to_string(config.wake_budget));
   }
   if (config.stats_interval_ticks < 3) {
     throw std::invalid_argument("servo_loop.stats_interval_ticks must be >= 3, got " +
@@ -190,10 +198,13 @@ void ServoLoop::PushTickSample() {
 
 Device* ServoLoop::DeviceFor(DeviceKind d) const {
   switch (d) {
-    case DeviceKind::kMouse: return devices_.mouse;
-    case DeviceKind::kScripted: return devices_.scripted;
+    case DeviceKind::kMouse:
+      return devices_.mouse;
+    case DeviceKind::kScripted:
+      return devices_.scripted;
     case DeviceKind::kStylus:
-    case DeviceKind::kHaply: return devices_.stylus;
+    case DeviceKind::kHaply:
+      return devices_.stylus;
   }
   return nullptr;
 }
@@ -215,8 +226,8 @@ void ServoLoop::SelectDevice(DeviceKind d, Notice why, const char* message) {
   device_->WriteForce(Eigen::Vector3d::Zero());
   // The force-device slot is named after the device in it (so are snapshots, notices and results).
   active_ = IsForceDevice(d) && next->kind() == DeviceKind::kHaply ? DeviceKind::kHaply
-            : IsForceDevice(d)                                    ? DeviceKind::kStylus
-                                                                  : d;
+            : IsForceDevice(d)                                     ? DeviceKind::kStylus
+                                                                   : d;
   device_ = next;
   safety_.SetEnvelope(EnvelopeOf(device_->info(), config_.safety.peak_time));  // resets: the force ramps in
   Refit();
@@ -273,8 +284,8 @@ void ServoLoop::Apply(const Command& c) {
     }
     case CommandKind::kSelectDevice: {
       char message[96];
-      std::snprintf(message, sizeof(message), "%s not ready: staying on %s",
-                    ToString(c.device).data(), ToString(active_).data());
+      std::snprintf(message, sizeof(message), "%s not ready: staying on %s", ToString(c.device).data(),
+                    ToString(active_).data());
       SelectDevice(c.device, Notice::kDeviceNotReady, message);
       break;
     }
@@ -530,8 +541,8 @@ void ServoLoop::SchedulerTick() {
     if (rate_window_ticks_ == 0) rate_window_start_ns_ = last_hook_start_ns_;
     ++rate_window_ticks_;
     if (start - rate_window_start_ns_ >= 1000000000ull) {
-      snap_.stats.rate_hz = static_cast<double>(rate_window_ticks_) /
-                            (static_cast<double>(start - rate_window_start_ns_) * 1e-9);
+      snap_.stats.rate_hz =
+          static_cast<double>(rate_window_ticks_) / (static_cast<double>(start - rate_window_start_ns_) * 1e-9);
       rate_window_ticks_ = 0;
     }
   }
@@ -613,8 +624,8 @@ void ServoLoop::ThreadMain() {
     if (rate_window_ticks_ == 0) rate_window_start_ns_ = start;
     ++rate_window_ticks_;
     if (start - rate_window_start_ns_ >= 1000000000ull) {
-      snap_.stats.rate_hz = static_cast<double>(rate_window_ticks_ - 1) /
-                            (static_cast<double>(start - rate_window_start_ns_) * 1e-9);
+      snap_.stats.rate_hz =
+          static_cast<double>(rate_window_ticks_ - 1) / (static_cast<double>(start - rate_window_start_ns_) * 1e-9);
       rate_window_ticks_ = 1;
       rate_window_start_ns_ = start;
     }
@@ -635,7 +646,7 @@ void ServoLoop::ThreadMain() {
         consecutive_overruns_ = 0;
       }
     }
-    skip_period = rebuilt;  // the period after a rebuild is not measured either
+    skip_period = rebuilt;                   // the period after a rebuild is not measured either
     if (end > next) next = end + period_ns;  // skip missed deadlines instead of bursting to catch up
     if (consecutive_overruns_ >= config_.max_consecutive_overruns) {
       consecutive_overruns_ = 0;

@@ -380,11 +380,16 @@ AspectPath AspectComponents::Query(const FiveBar& fb, const Eigen::Vector2d& ori
 
 const char* ToString(PathStatus status) {
   switch (status) {
-    case PathStatus::kFound: return "found";
-    case PathStatus::kUnreachableOrigin: return "unreachable_origin";
-    case PathStatus::kUnreachableTarget: return "unreachable_target";
-    case PathStatus::kDifferentAspect: return "different_aspect";
-    case PathStatus::kBlockedByObstacle: return "blocked_by_obstacle";
+    case PathStatus::kFound:
+      return "found";
+    case PathStatus::kUnreachableOrigin:
+      return "unreachable_origin";
+    case PathStatus::kUnreachableTarget:
+      return "unreachable_target";
+    case PathStatus::kDifferentAspect:
+      return "different_aspect";
+    case PathStatus::kBlockedByObstacle:
+      return "blocked_by_obstacle";
   }
   return "found";
 }
@@ -405,18 +410,15 @@ PointIndex AnalyticIndex(const FiveBar& fb, const Eigen::Vector2d& p_W, int mode
 AspectPath SameAspect(const SerialArm& arm, const WorkspaceMap& map, const Eigen::Vector2d& origin_W,
                       const Eigen::Vector2d& target_W, int mode, std::span<const CircleObstacle> obstacles) {
   assert(map.mechanism == MechanismKind::kSerial && mode >= 0 && mode < 2);
-  PathSearch search(map, mode, obstacles, [&arm, mode](const Eigen::Vector2d& p) {
-    return AnalyticIndex(arm, p, mode);
-  });
+  PathSearch search(map, mode, obstacles,
+                    [&arm, mode](const Eigen::Vector2d& p) { return AnalyticIndex(arm, p, mode); });
   return search.Run(origin_W, target_W);
 }
 
 AspectPath SameAspect(const FiveBar& fb, const WorkspaceMap& map, const Eigen::Vector2d& origin_W,
                       const Eigen::Vector2d& target_W, int mode, std::span<const CircleObstacle> obstacles) {
   assert(map.mechanism == MechanismKind::kFiveBar && mode >= 0 && mode < 4);
-  PathSearch search(map, mode, obstacles, [&fb, mode](const Eigen::Vector2d& p) {
-    return AnalyticIndex(fb, p, mode);
-  });
+  PathSearch search(map, mode, obstacles, [&fb, mode](const Eigen::Vector2d& p) { return AnalyticIndex(fb, p, mode); });
   return search.Run(origin_W, target_W);
 }
 

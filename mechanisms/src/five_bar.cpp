@@ -43,7 +43,8 @@ std::optional<ParamFault> Validate(const FiveBar& fb) {
     if (auto e = CheckLength(lengths[i])) return ParamFault{ParamId::kLength, i, *e};
   }
   for (int j = 0; j < 2; ++j) {
-    if (auto e = ValidateJointLimit(fb.limits[static_cast<std::size_t>(j)])) return ParamFault{ParamId::kJointLimit, j, *e};
+    if (auto e = ValidateJointLimit(fb.limits[static_cast<std::size_t>(j)]))
+      return ParamFault{ParamId::kJointLimit, j, *e};
   }
   if (auto e = internal::CheckPositive(fb.limit_margin, "rad")) return ParamFault{ParamId::kLimitMargin, -1, *e};
   // |B1 B2| ranges over [dmin, dmax]; the distal links close the loop for |B1 B2| in [|l3 - l4|, l3 + l4].
@@ -51,8 +52,8 @@ std::optional<ParamFault> Validate(const FiveBar& fb) {
   const double dmin = std::max({0.0, fb.l0 - fb.l1 - fb.l2, std::abs(fb.l1 - fb.l2) - fb.l0});
   if (dmin > fb.l3 + fb.l4 || dmax < std::abs(fb.l3 - fb.l4)) {
     std::ostringstream os;
-    os << "(l0 " << fb.l0 << ", l1 " << fb.l1 << ", l2 " << fb.l2 << ", l3 " << fb.l3
-       << ", l4 " << fb.l4 << ") cannot assemble: |B1 B2| spans [" << dmin << ", " << dmax << "] but the distal links need ["
+    os << "(l0 " << fb.l0 << ", l1 " << fb.l1 << ", l2 " << fb.l2 << ", l3 " << fb.l3 << ", l4 " << fb.l4
+       << ") cannot assemble: |B1 B2| spans [" << dmin << ", " << dmax << "] but the distal links need ["
        << std::abs(fb.l3 - fb.l4) << ", " << fb.l3 + fb.l4 << "]";
     return ParamFault{ParamId::kLength, -1, os.str()};
   }
@@ -119,8 +120,7 @@ std::optional<FiveBarConfig> SolveInverse(const FiveBar& fb, const Eigen::Vector
 
 Eigen::Matrix2d MatrixA(const FiveBar& fb, const FiveBarConfig& c) {
   Eigen::Matrix2d a;
-  a << fb.l3 * std::cos(c.theta3), fb.l3 * std::sin(c.theta3),
-       fb.l4 * std::cos(c.theta4), fb.l4 * std::sin(c.theta4);
+  a << fb.l3 * std::cos(c.theta3), fb.l3 * std::sin(c.theta3), fb.l4 * std::cos(c.theta4), fb.l4 * std::sin(c.theta4);
   return a;
 }
 
@@ -138,9 +138,7 @@ std::optional<Eigen::Matrix2d> Jacobian(const FiveBar& fb, const FiveBarConfig& 
   return Eigen::Matrix2d(a.inverse() * MatrixB(fb, c));
 }
 
-double DeterminantA(const FiveBar& fb, const FiveBarConfig& c) {
-  return fb.l3 * fb.l4 * std::sin(c.theta4 - c.theta3);
-}
+double DeterminantA(const FiveBar& fb, const FiveBarConfig& c) { return fb.l3 * fb.l4 * std::sin(c.theta4 - c.theta3); }
 
 double DeterminantB(const FiveBar& fb, const FiveBarConfig& c) {
   return fb.l1 * fb.l2 * fb.l3 * fb.l4 * std::sin(c.theta3 - c.theta1) * std::sin(c.theta4 - c.theta2);

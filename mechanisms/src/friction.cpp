@@ -44,9 +44,12 @@ double FrictionMagnitude(const FrictionLaw& law, double d) {
 
 std::string_view ToString(RenderingMode m) {
   switch (m) {
-    case RenderingMode::kInside: return "inside";
-    case RenderingMode::kOutside: return "outside";
-    case RenderingMode::kComposed: return "composed";
+    case RenderingMode::kInside:
+      return "inside";
+    case RenderingMode::kOutside:
+      return "outside";
+    case RenderingMode::kComposed:
+      return "composed";
   }
   return "inside";
 }

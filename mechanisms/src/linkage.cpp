@@ -68,9 +68,12 @@ int ModeIndex(MechanismKind k, const Mode& m) {
 std::string_view DefinerFormula(MechanismKind k, RenderingMode r) {
   const bool serial = k == MechanismKind::kSerial;
   switch (r) {
-    case RenderingMode::kInside: return serial ? "index_j = |sin theta2|" : "index_a = |sin(t4 - t3)|";
-    case RenderingMode::kOutside: return serial ? "1 - joint-limit index" : "index_b x (1 - limit index)";
-    case RenderingMode::kComposed: return serial ? "index_j x (1 - limit index)" : "index_a x index_b x (1 - limit index)";
+    case RenderingMode::kInside:
+      return serial ? "index_j = |sin theta2|" : "index_a = |sin(t4 - t3)|";
+    case RenderingMode::kOutside:
+      return serial ? "1 - joint-limit index" : "index_b x (1 - limit index)";
+    case RenderingMode::kComposed:
+      return serial ? "index_j x (1 - limit index)" : "index_a x index_b x (1 - limit index)";
   }
   return "";
 }
@@ -135,7 +138,6 @@ double& LimitMargin(Linkage& l) {
   if (SerialArm* arm = AsSerial(l)) return arm->limit_margin;
   return std::get_if<FiveBar>(&l)->limit_margin;
 }
-
 
 std::array<double, 4> LinkLengths(const Linkage& l) {
   if (const SerialArm* arm = AsSerial(l)) return {arm->l1, arm->l2, 0, 0};
@@ -285,9 +287,12 @@ double CellDefiner(const WorkspaceMap& map, int mode, int k, RenderingMode rende
     outside = map.index_b[cell] * limit_definer;
   }
   switch (rendering) {
-    case RenderingMode::kInside: return inside;
-    case RenderingMode::kOutside: return outside;
-    case RenderingMode::kComposed: return inside * outside;
+    case RenderingMode::kInside:
+      return inside;
+    case RenderingMode::kOutside:
+      return outside;
+    case RenderingMode::kComposed:
+      return inside * outside;
   }
   return 0;
 }

@@ -12,12 +12,12 @@ namespace kinhaptics::mechanisms {
 using internal::EndKey;
 using internal::EndSegEnd;
 using internal::FiveBarModel;
+using internal::kRefineCacheBits;
 using internal::PackEnd;
 using internal::RadixSort;
 using internal::RefineEntry;
-using internal::SerialModel;
 using internal::Segment;
-using internal::kRefineCacheBits;
+using internal::SerialModel;
 
 namespace {
 
@@ -78,10 +78,9 @@ void MapBuilder::Scratch::Contour(const Model& model, WorkspaceMap* map) {
       const bool touches_reach = ((b0 | b1 | b2 | b3) & kReachBit) != 0;
       // Edges: 0 bottom (c0 -> c1), 1 right (c1 -> c2), 2 top (c3 -> c2), 3 left (c0 -> c3); oriented so that
       // both squares sharing an edge interpolate the same way and get the same point.
-      const std::int64_t edge_id[4] = {static_cast<std::int64_t>(j) * (nx - 1) + i,
-                                       h_edges + static_cast<std::int64_t>(j) * nx + i + 1,
-                                       static_cast<std::int64_t>(j + 1) * (nx - 1) + i,
-                                       h_edges + static_cast<std::int64_t>(j) * nx + i};
+      const std::int64_t edge_id[4] = {
+          static_cast<std::int64_t>(j) * (nx - 1) + i, h_edges + static_cast<std::int64_t>(j) * nx + i + 1,
+          static_cast<std::int64_t>(j + 1) * (nx - 1) + i, h_edges + static_cast<std::int64_t>(j) * nx + i};
       static constexpr int kEdgeFrom[4] = {0, 1, 3, 0};
       static constexpr int kEdgeTo[4] = {1, 2, 2, 3};
       for (std::uint32_t rest = diff; rest != 0; rest &= rest - 1) {
@@ -178,8 +177,8 @@ template void MapBuilder::Scratch::Contour<FiveBarModel<false>>(const FiveBarMod
 template void MapBuilder::Scratch::Contour<FiveBarModel<true>>(const FiveBarModel<true>&, WorkspaceMap*);
 
 void MapBuilder::Scratch::Stitch(WorkspaceMap* map, internal::JobInfo (*job_info)(int)) {
-  const std::int64_t edges = static_cast<std::int64_t>(map->nx - 1) * map->ny +
-                             static_cast<std::int64_t>(map->nx) * (map->ny - 1);
+  const std::int64_t edges =
+      static_cast<std::int64_t>(map->nx - 1) * map->ny + static_cast<std::int64_t>(map->nx) * (map->ny - 1);
   const int n = static_cast<int>(segments.size());
   ends.clear();
   for (int s = 0; s < n; ++s) {
@@ -221,8 +220,10 @@ void MapBuilder::Scratch::Stitch(WorkspaceMap* map, internal::JobInfo (*job_info
   };
   for (int s = 0; s < n; ++s) {
     if (visited[s]) continue;
-    if (partner[2 * s] < 0) walk(s, 0, false);
-    else if (partner[2 * s + 1] < 0) walk(s, 1, false);
+    if (partner[2 * s] < 0)
+      walk(s, 0, false);
+    else if (partner[2 * s + 1] < 0)
+      walk(s, 1, false);
   }
   for (int s = 0; s < n; ++s) {
     if (!visited[s]) walk(s, 0, true);

@@ -138,9 +138,13 @@ void MapBuilder::Scratch::Build(const Model& model, const MapBox& box, int nx, i
   Headroom(map->curve_points);
 }
 
-template void MapBuilder::Scratch::Build<SerialModel<false>>(const SerialModel<false>&, const MapBox&, int, int, WorkspaceMap*);
-template void MapBuilder::Scratch::Build<SerialModel<true>>(const SerialModel<true>&, const MapBox&, int, int, WorkspaceMap*);
-template void MapBuilder::Scratch::Build<FiveBarModel<false>>(const FiveBarModel<false>&, const MapBox&, int, int, WorkspaceMap*);
-template void MapBuilder::Scratch::Build<FiveBarModel<true>>(const FiveBarModel<true>&, const MapBox&, int, int, WorkspaceMap*);
+template void MapBuilder::Scratch::Build<SerialModel<false>>(const SerialModel<false>&, const MapBox&, int, int,
+                                                             WorkspaceMap*);
+template void MapBuilder::Scratch::Build<SerialModel<true>>(const SerialModel<true>&, const MapBox&, int, int,
+                                                            WorkspaceMap*);
+template void MapBuilder::Scratch::Build<FiveBarModel<false>>(const FiveBarModel<false>&, const MapBox&, int, int,
+                                                              WorkspaceMap*);
+template void MapBuilder::Scratch::Build<FiveBarModel<true>>(const FiveBarModel<true>&, const MapBox&, int, int,
+                                                             WorkspaceMap*);
 
 }  // namespace kinhaptics::mechanisms

@@ -22,7 +22,7 @@ struct LimitDir {
   bool enabled = false;
   double mx = 1, my = 0;
   double cos_hr = -1;
-  double cos_band = -1;   // the joint-limit index is 0 where dot(u, m) >= cos(hr - margin)
+  double cos_band = -1;  // the joint-limit index is 0 where dot(u, m) >= cos(hr - margin)
   bool band_everywhere = false;
   double hr = kPi, margin = 1;
 };
@@ -139,12 +139,18 @@ class SerialModel {
   static double Field(int job, const SerialSample& o) {
     switch (job) {
       case 0:
-      case 1: return o.f;
-      case 2: return o.g1[0];
-      case 3: return o.g1[1];
-      case 4: return o.g2[0];
-      case 5: return o.g2[1];
-      default: return Reach(o);
+      case 1:
+        return o.f;
+      case 2:
+        return o.g1[0];
+      case 3:
+        return o.g1[1];
+      case 4:
+        return o.g2[0];
+      case 5:
+        return o.g2[1];
+      default:
+        return Reach(o);
     }
   }
   KH_INLINE static std::uint32_t Bits(const SerialSample& o) {
@@ -168,13 +174,20 @@ class SerialModel {
   // Whether a curve segment whose midpoint gave o belongs to the map's curve of that job.
   static bool Keep(int job, const SerialSample& o) {
     switch (job) {
-      case 0: return o.g1[0] >= 0.0 && o.g2[0] >= 0.0;
-      case 1: return o.g1[1] >= 0.0 && o.g2[1] >= 0.0;
-      case 2: return o.f >= 0.0 && o.g2[0] >= 0.0;
-      case 3: return o.f >= 0.0 && o.g2[1] >= 0.0;
-      case 4: return o.f >= 0.0 && o.g1[0] >= 0.0;
-      case 5: return o.f >= 0.0 && o.g1[1] >= 0.0;
-      default: return true;
+      case 0:
+        return o.g1[0] >= 0.0 && o.g2[0] >= 0.0;
+      case 1:
+        return o.g1[1] >= 0.0 && o.g2[1] >= 0.0;
+      case 2:
+        return o.f >= 0.0 && o.g2[0] >= 0.0;
+      case 3:
+        return o.f >= 0.0 && o.g2[1] >= 0.0;
+      case 4:
+        return o.f >= 0.0 && o.g1[0] >= 0.0;
+      case 5:
+        return o.f >= 0.0 && o.g1[1] >= 0.0;
+      default:
+        return true;
     }
   }
 
@@ -192,10 +205,10 @@ class SerialModel {
 // C = cross(v1, v2), D = dot(v1, v2). Outside the reach, sqrt(disc) is clamped to 0: a continuous extension.
 struct FiveBarSample {
   double f1 = 0, f2 = 0;
-  double ib = 0;                      // index_b
-  double det[4]{};                    // sin(t4 - t3) per mode
-  double g1[2]{1, 1}, g2[2]{1, 1};    // limit proxies: [0] leg sign +1, [1] leg sign -1
-  double lim1[2]{}, lim2[2]{};        // joint-limit indices, same order
+  double ib = 0;                    // index_b
+  double det[4]{};                  // sin(t4 - t3) per mode
+  double g1[2]{1, 1}, g2[2]{1, 1};  // limit proxies: [0] leg sign +1, [1] leg sign -1
+  double lim1[2]{}, lim2[2]{};      // joint-limit indices, same order
 };
 
 template <bool kLimits>

@@ -18,7 +18,8 @@ std::optional<ParamFault> Validate(const SerialArm& arm) {
   if (auto e = CheckLength(arm.l1)) return ParamFault{ParamId::kLength, 0, *e};
   if (auto e = CheckLength(arm.l2)) return ParamFault{ParamId::kLength, 1, *e};
   for (int j = 0; j < 2; ++j) {
-    if (auto e = ValidateJointLimit(arm.limits[static_cast<std::size_t>(j)])) return ParamFault{ParamId::kJointLimit, j, *e};
+    if (auto e = ValidateJointLimit(arm.limits[static_cast<std::size_t>(j)]))
+      return ParamFault{ParamId::kJointLimit, j, *e};
   }
   if (auto e = internal::CheckPositive(arm.limit_margin, "rad")) return ParamFault{ParamId::kLimitMargin, -1, *e};
   return std::nullopt;
@@ -54,14 +55,11 @@ Eigen::Matrix2d Jacobian(const SerialArm& arm, const Eigen::Vector2d& q) {
   const double a = q.x() + q.y();
   const double s1 = std::sin(q.x()), c1 = std::cos(q.x()), s12 = std::sin(a), c12 = std::cos(a);
   Eigen::Matrix2d j;
-  j << -arm.l1 * s1 - arm.l2 * s12, -arm.l2 * s12,
-        arm.l1 * c1 + arm.l2 * c12,  arm.l2 * c12;
+  j << -arm.l1 * s1 - arm.l2 * s12, -arm.l2 * s12, arm.l1 * c1 + arm.l2 * c12, arm.l2 * c12;
   return j;
 }
 
-double JacobianDeterminant(const SerialArm& arm, const Eigen::Vector2d& q) {
-  return arm.l1 * arm.l2 * std::sin(q.y());
-}
+double JacobianDeterminant(const SerialArm& arm, const Eigen::Vector2d& q) { return arm.l1 * arm.l2 * std::sin(q.y()); }
 
 double SingularityIndex(const Eigen::Vector2d& q) { return std::abs(std::sin(q.y())); }
 

@@ -53,10 +53,14 @@ void ValidateAndBuild(MapBuilder::Scratch& scratch, const Linkage& linkage, cons
 
 const char* ToString(CurveKind kind) {
   switch (kind) {
-    case CurveKind::kSerialSingularity: return "serial_singularity";
-    case CurveKind::kParallelSingularity: return "parallel_singularity";
-    case CurveKind::kJointLimit: return "joint_limit";
-    case CurveKind::kReachBoundary: return "reach_boundary";
+    case CurveKind::kSerialSingularity:
+      return "serial_singularity";
+    case CurveKind::kParallelSingularity:
+      return "parallel_singularity";
+    case CurveKind::kJointLimit:
+      return "joint_limit";
+    case CurveKind::kReachBoundary:
+      return "reach_boundary";
   }
   return "serial_singularity";
 }
@@ -83,9 +87,8 @@ int WorkspaceMap::CellOf(const Eigen::Vector2d& p_W) const {
 }
 
 int WorkspaceMap::AspectCount(int mode) const {
-  return static_cast<int>(std::count_if(aspects.begin(), aspects.end(), [mode](const Aspect& a) {
-    return a.mode == mode;
-  }));
+  return static_cast<int>(
+      std::count_if(aspects.begin(), aspects.end(), [mode](const Aspect& a) { return a.mode == mode; }));
 }
 
 MapBuilder::MapBuilder() : scratch_(std::make_unique<Scratch>()) {}

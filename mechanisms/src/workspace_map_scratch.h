@@ -63,19 +63,19 @@ void RadixSort(std::vector<std::uint64_t>& v, std::vector<std::uint64_t>& tmp);
 }  // namespace internal
 
 struct MapBuilder::Scratch {
-  std::vector<std::uint32_t> bits;               // per cell: bit job = field(job) >= 0
-  std::vector<std::uint8_t> keys[4];             // per mode and cell: aspect key (0 none, 1 / 2 assembly +/-)
+  std::vector<std::uint32_t> bits;    // per cell: bit job = field(job) >= 0
+  std::vector<std::uint8_t> keys[4];  // per mode and cell: aspect key (0 none, 1 / 2 assembly +/-)
   std::vector<internal::Segment> segments;
   std::vector<internal::EndRecord> ends;
-  std::vector<internal::EndRecord> ends_tmp;               // radix sort buffer
-  std::vector<internal::RefineEntry> refine_cache;         // direct-mapped, valid when generation matches
+  std::vector<internal::EndRecord> ends_tmp;        // radix sort buffer
+  std::vector<internal::RefineEntry> refine_cache;  // direct-mapped, valid when generation matches
   std::uint32_t refine_generation = 0;
-  std::vector<int> partner;                      // seg_end -> seg_end, -1 open
+  std::vector<int> partner;  // seg_end -> seg_end, -1 open
   std::vector<std::uint8_t> visited;
   std::vector<internal::Run> runs;
   std::vector<int> row_begin;
   std::vector<int> parent;
-  std::vector<int> size;                         // cells of a root's component
+  std::vector<int> size;  // cells of a root's component
   std::vector<int> label_of_root;
 
   template <class Model>

@@ -53,8 +53,8 @@ class Recorder {
       Eigen::Vector4d w;
       for (int i = 0; i < 4; ++i) w[i] = WrapAngle(a[i] - prev_[i]) / dt;
       fig_->joint_speed_max_rad_s = std::max({fig_->joint_speed_max_rad_s, std::abs(w[0]), std::abs(w[1])});
-      fig_->kinetic_energy_max_j =
-          std::max(fig_->kinetic_energy_max_j, mechanisms::LinkKineticEnergy(params_.linkage, params_.physics.mass, a, w));
+      fig_->kinetic_energy_max_j = std::max(fig_->kinetic_energy_max_j,
+                                            mechanisms::LinkKineticEnergy(params_.linkage, params_.physics.mass, a, w));
     }
     prev_ = a;
     have_prev_ = true;
@@ -230,8 +230,8 @@ void PrintCompare(std::ostream& out, const CompareResult& r) {
   row("largest stop torque [N*m]", num(k.stop_torque_max_nm, 3), num(d.stop_torque_max_nm, 3));
   row("largest force sent [N]", num(k.run.force_max_n, 3), num(d.run.force_max_n, 3));
   out << os.str();
-  out << "largest distance between the E paths: " << num(r.path_distance_max_m * 1e3, 2) << " mm (at the same time: "
-      << num(r.same_time_distance_max_m * 1e3, 2) << " mm)\n";
+  out << "largest distance between the E paths: " << num(r.path_distance_max_m * 1e3, 2)
+      << " mm (at the same time: " << num(r.same_time_distance_max_m * 1e3, 2) << " mm)\n";
 }
 
 std::string CompareJson(const CompareResult& r) {

@@ -37,7 +37,6 @@ std::string Point(const Eigen::Vector2d& p) {
   return buf;
 }
 
-
 // The widest-path (bottleneck) answers of one map, one mode and one set of obstacles, for every pair of cells
 // at once: a Kruskal reconstruction tree. Cells are switched on from the highest definer down, each joined
 // to its switched-on 4-neighbours of the same aspect; the node made when two groups first join holds that
@@ -54,9 +53,8 @@ class BottleneckTree {
     for (int k = 0; k < n; ++k) {
       if (value[static_cast<std::size_t>(k)] >= 0.0 && aspect[static_cast<std::size_t>(k)] >= 0) order.push_back(k);
     }
-    std::sort(order.begin(), order.end(), [&](int x, int y) {
-      return value[static_cast<std::size_t>(x)] > value[static_cast<std::size_t>(y)];
-    });
+    std::sort(order.begin(), order.end(),
+              [&](int x, int y) { return value[static_cast<std::size_t>(x)] > value[static_cast<std::size_t>(y)]; });
     // Nodes: the cells 0..n-1 (leaves), then one per join.
     parent_.assign(static_cast<std::size_t>(n), -1);
     node_value_.assign(static_cast<std::size_t>(n), 0.0);
@@ -125,7 +123,8 @@ class BottleneckTree {
     int cell = -1;        // where the best path is lowest
   };
   Answer Widest(int a, int b) const {
-    if (a < 0 || b < 0 || node_value_[static_cast<std::size_t>(a)] < 0.0 || node_value_[static_cast<std::size_t>(b)] < 0.0) {
+    if (a < 0 || b < 0 || node_value_[static_cast<std::size_t>(a)] < 0.0 ||
+        node_value_[static_cast<std::size_t>(b)] < 0.0) {
       return {};
     }
     int x = a, y = b;
@@ -167,7 +166,8 @@ class CheckCache {
     auto& slot = maps_[mech::Index(k)];
     if (!slot) {
       const auto& p = scene_.Setup(k).params;
-      slot = std::make_unique<mech::WorkspaceMap>(mech::ComputeMap(p.linkage, mech::DefaultBox(p.linkage), kCheckGrid, kCheckGrid));
+      slot = std::make_unique<mech::WorkspaceMap>(
+          mech::ComputeMap(p.linkage, mech::DefaultBox(p.linkage), kCheckGrid, kCheckGrid));
     }
     return *slot;
   }
@@ -235,7 +235,8 @@ class CheckCache {
     return true;
   }
 
-  const BottleneckTree& Tree(MechanismKind k, const engine::Mode& m, const std::vector<mech::CircleObstacle>& obstacles) {
+  const BottleneckTree& Tree(MechanismKind k, const engine::Mode& m,
+                             const std::vector<mech::CircleObstacle>& obstacles) {
     const int mi = mech::ModeIndex(k, m);
     const std::string key = Key(k, m, obstacles);
     auto it = trees_.find(key);
@@ -263,8 +264,8 @@ class CheckCache {
 
   // Mechanism, mode and obstacles, exactly (hex floats).
   static std::string Key(MechanismKind k, const engine::Mode& m, const std::vector<mech::CircleObstacle>& obstacles) {
-    std::string key = std::to_string(mech::Index(k)) + ":" + std::to_string(mech::ModeIndex(k, m)) + ":" +
-                      std::to_string(m.assembly);
+    std::string key =
+        std::to_string(mech::Index(k)) + ":" + std::to_string(mech::ModeIndex(k, m)) + ":" + std::to_string(m.assembly);
     for (const auto& o : obstacles) {
       char buf[96];
       std::snprintf(buf, sizeof(buf), ";%a,%a,%a", o.center_W.x(), o.center_W.y(), o.radius);
@@ -382,7 +383,8 @@ class Checker {
         }
         const int cell = map_.CellOf(p);
         const int a = cell >= 0 ? map_.modes[static_cast<std::size_t>(mi)].aspect[static_cast<std::size_t>(cell)] : -1;
-        if (aspect >= 0 && a >= 0 && a != aspect) return "the scripted path leaves aspect " + std::to_string(aspect) + " at " + Point(p);
+        if (aspect >= 0 && a >= 0 && a != aspect)
+          return "the scripted path leaves aspect " + std::to_string(aspect) + " at " + Point(p);
       }
     }
     return {};
@@ -408,7 +410,8 @@ class Checker {
                              Fmt("%.3g", f1 - kDefinerMargin) + ": the best is lowest at " + Fmt("%.3f", w.definer) +
                              " near " + Point(w.p_W));
         }
-        r.evidence = "origin and target in aspect " + std::to_string(p.origin_aspect) + " of " + mech::ModeText(kind_, start) +
+        r.evidence = "origin and target in aspect " + std::to_string(p.origin_aspect) + " of " +
+                     mech::ModeText(kind_, start) +
                      "; the scripted path keeps the definer above f1 = " + Fmt("%.3g", f1) +
                      " (the best path's lowest definer " + Fmt("%.3f", w.definer) + ")";
         return r;
@@ -427,16 +430,17 @@ class Checker {
         }
         if (auto why = PathProblem(start, -1, 0.0); !why.empty()) return Fail(r, why);
         const Widest w = WidestPath(case_.p_WOrigin, case_.p_WTarget, start);
-        if (!(w.definer > 0.0)) return Fail(r, "no chain of map cells joins origin and target (" + mech::ModeText(kind_, start) + ")");
+        if (!(w.definer > 0.0))
+          return Fail(r, "no chain of map cells joins origin and target (" + mech::ModeText(kind_, start) + ")");
         if (w.definer > f1 - kDefinerMargin) {
           return Fail(r, "a path avoids the friction zone: its lowest definer " + Fmt("%.3f", w.definer) +
-                             " is above f1 - " + Fmt("%.2g", kDefinerMargin) + " = " + Fmt("%.3g", f1 - kDefinerMargin) +
-                             " (" + mech::ModeText(kind_, start) + ")");
+                             " is above f1 - " + Fmt("%.2g", kDefinerMargin) + " = " +
+                             Fmt("%.3g", f1 - kDefinerMargin) + " (" + mech::ModeText(kind_, start) + ")");
         }
-        r.evidence = "origin and target in aspect " + std::to_string(p.origin_aspect) + " of " + mech::ModeText(kind_, start) +
-                     "; every path's lowest definer is at most " + Fmt("%.3f", w.definer) + " <= f1 - " +
-                     Fmt("%.2g", kDefinerMargin) + " = " + Fmt("%.3g", f1 - kDefinerMargin) +
-                     " (the best path is lowest near " + Point(w.p_W) + ")";
+        r.evidence = "origin and target in aspect " + std::to_string(p.origin_aspect) + " of " +
+                     mech::ModeText(kind_, start) + "; every path's lowest definer is at most " +
+                     Fmt("%.3f", w.definer) + " <= f1 - " + Fmt("%.2g", kDefinerMargin) + " = " +
+                     Fmt("%.3g", f1 - kDefinerMargin) + " (the best path is lowest near " + Point(w.p_W) + ")";
         return r;
       }
       case 3: {
@@ -452,16 +456,17 @@ class Checker {
         if (k > 0) {
           const auto to_change = Query(case_.p_WOrigin, at, start);
           if (to_change.status != mech::PathStatus::kFound) {
-            return Fail(r, "the change point " + Point(at) + " cannot be reached in the start mode: " +
-                               NoPath(to_change, start));
+            return Fail(r, "the change point " + Point(at) +
+                               " cannot be reached in the start mode: " + NoPath(to_change, start));
           }
         }
         const engine::Mode& next = case_.mode_change->mode;
         const auto after = Query(at, case_.p_WTarget, next);
-        if (after.status != mech::PathStatus::kFound) return Fail(r, "after the change at " + Point(at) + ": " + NoPath(after, next));
+        if (after.status != mech::PathStatus::kFound)
+          return Fail(r, "after the change at " + Point(at) + ": " + NoPath(after, next));
         r.evidence = std::string("no path in ") + mech::ModeText(kind_, start) + " (" + mech::ToString(before.status) +
-                     "); after the change at " + Point(at) + " to " + mech::ModeText(kind_, next) + ", a path in aspect " +
-                     std::to_string(after.origin_aspect);
+                     "); after the change at " + Point(at) + " to " + mech::ModeText(kind_, next) +
+                     ", a path in aspect " + std::to_string(after.origin_aspect);
         return r;
       }
       default:
@@ -479,7 +484,8 @@ class Checker {
   }
   std::string NoPath(const mech::AspectPath& p, const engine::Mode& m) const {
     switch (p.status) {
-      case mech::PathStatus::kUnreachableOrigin: return "the origin is not in an aspect of " + mech::ModeText(kind_, m);
+      case mech::PathStatus::kUnreachableOrigin:
+        return "the origin is not in an aspect of " + mech::ModeText(kind_, m);
       case mech::PathStatus::kUnreachableTarget:
         return "the target " + Point(case_.p_WTarget) + " is not in an aspect of " + mech::ModeText(kind_, m);
       case mech::PathStatus::kDifferentAspect:
@@ -487,7 +493,8 @@ class Checker {
                std::to_string(p.origin_aspect) + " and " + std::to_string(p.target_aspect) + ")";
       case mech::PathStatus::kBlockedByObstacle:
         return "the obstacles cut every path in " + mech::ModeText(kind_, m);
-      case mech::PathStatus::kFound: break;
+      case mech::PathStatus::kFound:
+        break;
     }
     return "a path exists";
   }

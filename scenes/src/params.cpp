@@ -33,13 +33,36 @@ constexpr ParamRow Number(Id id, int index, std::string_view key, std::string_vi
   return {key, unit, range, ParamType::kNumber, scope, check, gui, {}, id, index, ref, nullptr, nullptr, nullptr};
 }
 constexpr ParamRow Masses(Id id, int index, std::string_view key, ParamScope scope, ParamGui gui) {
-  return {key, "kg", "each > 0", ParamType::kMasses, scope, ParamCheck::kMasses, gui, {}, id, index,
+  return {key,
+          "kg",
+          "each > 0",
+          ParamType::kMasses,
+          scope,
+          ParamCheck::kMasses,
+          gui,
+          {},
+          id,
+          index,
           [](SimulationParams& p, int i) -> double& { return p.physics.mass[static_cast<std::size_t>(i)]; },
-          nullptr, nullptr, nullptr};
+          nullptr,
+          nullptr,
+          nullptr};
 }
 constexpr ParamRow Limits(Id id, int index, std::string_view key, ParamScope scope, ParamGui gui, LimitRef ref) {
-  return {key, "rad", "[min, max], min < max, max - min <= 2 pi, or absent", ParamType::kLimits, scope,
-          ParamCheck::kLimits, gui, {}, id, index, nullptr, ref, nullptr, nullptr};
+  return {key,
+          "rad",
+          "[min, max], min < max, max - min <= 2 pi, or absent",
+          ParamType::kLimits,
+          scope,
+          ParamCheck::kLimits,
+          gui,
+          {},
+          id,
+          index,
+          nullptr,
+          ref,
+          nullptr,
+          nullptr};
 }
 
 constexpr ParamGui kLength(const char* label) { return {label, 1.0, 0.02, 0.40, "%.3f m", true}; }
@@ -57,29 +80,51 @@ constexpr ParamCheck kNonNeg = ParamCheck::kNonNegative;
 
 // The order is the scene loader's (which error a file with two gets first) and the README's.
 const ParamRow kRows[] = {
-    {"simulation.behaviour", "-", "\"kinematic\" or \"dynamic\"", ParamType::kChoice, kBoth, ParamCheck::kChoice,
-     {"behaviour", 1, 0, 0, "", true}, kBehaviours, Id::kBehaviour, -1, nullptr, nullptr,
+    {"simulation.behaviour",
+     "-",
+     "\"kinematic\" or \"dynamic\"",
+     ParamType::kChoice,
+     kBoth,
+     ParamCheck::kChoice,
+     {"behaviour", 1, 0, 0, "", true},
+     kBehaviours,
+     Id::kBehaviour,
+     -1,
+     nullptr,
+     nullptr,
      [](const SimulationParams& p) { return static_cast<int>(p.behaviour); },
      [](SimulationParams& p, int i) { p.behaviour = static_cast<engine::Behaviour>(i); }},
-    {"simulation.rendering", "-", "\"inside\", \"outside\" or \"composed\"", ParamType::kChoice, kBoth,
-     ParamCheck::kChoice, {"rendering", 1, 0, 0, "", true}, kRenderings, Id::kRendering, -1, nullptr, nullptr,
+    {"simulation.rendering",
+     "-",
+     "\"inside\", \"outside\" or \"composed\"",
+     ParamType::kChoice,
+     kBoth,
+     ParamCheck::kChoice,
+     {"rendering", 1, 0, 0, "", true},
+     kRenderings,
+     Id::kRendering,
+     -1,
+     nullptr,
+     nullptr,
      [](const SimulationParams& p) { return static_cast<int>(p.rendering); },
      [](SimulationParams& p, int i) { p.rendering = static_cast<mechanisms::RenderingMode>(i); }},
-    Number(Id::kDt, -1, "simulation.dt", "s", "[1e-5, 0.01]", kBoth, ParamCheck::kStep, {"dt", 1e3, 0.01, 10, "%.3f ms", false},
-           [](SimulationParams& p, int) -> double& { return p.dt; }),
+    Number(Id::kDt, -1, "simulation.dt", "s", "[1e-5, 0.01]", kBoth, ParamCheck::kStep,
+           {"dt", 1e3, 0.01, 10, "%.3f ms", false}, [](SimulationParams& p, int) -> double& { return p.dt; }),
     Number(Id::kFrictionStiffness, -1, "simulation.friction_stiffness", "N/m", "> 0", kBoth, kPos,
            {"anchor K [N/m]", 1, 100, 10000, "%.0f", true},
            [](SimulationParams& p, int) -> double& { return p.friction_stiffness; }),
-    Number(Id::kCouplerStiffness, -1, "simulation.coupler.stiffness", "N/m", "> 0", kBoth, kPos, {"K [N/m]", 1, 10, 5000, "%.0f", true},
+    Number(Id::kCouplerStiffness, -1, "simulation.coupler.stiffness", "N/m", "> 0", kBoth, kPos,
+           {"K [N/m]", 1, 10, 5000, "%.0f", true},
            [](SimulationParams& p, int) -> double& { return p.coupler.stiffness; }),
-    Number(Id::kCouplerDamping, -1, "simulation.coupler.damping", "N*s/m", ">= 0", kBoth, kNonNeg, {"B [N*s/m]", 1, 0, 20, "%.2f", true},
+    Number(Id::kCouplerDamping, -1, "simulation.coupler.damping", "N*s/m", ">= 0", kBoth, kNonNeg,
+           {"B [N*s/m]", 1, 0, 20, "%.2f", true},
            [](SimulationParams& p, int) -> double& { return p.coupler.damping; }),
     Number(Id::kFrictionC, -1, "simulation.friction.c", "N", ">= 0", kBoth, kNonNeg, {"c [N]", 1, 0, 5, "%.2f", true},
            [](SimulationParams& p, int) -> double& { return p.friction.c; }),
-    Number(Id::kFrictionF1, -1, "simulation.friction.f1", "-", "(0, 1]", kBoth, ParamCheck::kDefiner, {"f1", 1, 0, 1, "%.3f", true},
-           [](SimulationParams& p, int) -> double& { return p.friction.f1; }),
-    Number(Id::kFrictionF2, -1, "simulation.friction.f2", "-", "[0, f1)", kBoth, ParamCheck::kDefiner, {"f2", 1, 0, 1, "%.3f", true},
-           [](SimulationParams& p, int) -> double& { return p.friction.f2; }),
+    Number(Id::kFrictionF1, -1, "simulation.friction.f1", "-", "(0, 1]", kBoth, ParamCheck::kDefiner,
+           {"f1", 1, 0, 1, "%.3f", true}, [](SimulationParams& p, int) -> double& { return p.friction.f1; }),
+    Number(Id::kFrictionF2, -1, "simulation.friction.f2", "-", "[0, f1)", kBoth, ParamCheck::kDefiner,
+           {"f2", 1, 0, 1, "%.3f", true}, [](SimulationParams& p, int) -> double& { return p.friction.f2; }),
     Number(Id::kLength, 0, "serial.l1", "m", "> 0 and <= 10", kSer, kPos, kLength("L1"),
            [](SimulationParams& p, int) -> double& { return std::get<mechanisms::SerialArm>(p.linkage).l1; }),
     Number(Id::kLength, 1, "serial.l2", "m", "> 0 and <= 10", kSer, kPos, kLength("L2"),
@@ -342,7 +387,8 @@ std::optional<std::string> RenamedKeyError(std::string_view name) {
     s += "' is no longer a key: use '";
     s += r.key;
     s += r.degrees ? " VALUE_IN_RADIANS" : " VALUE";
-    if (FindParam(r.key)->scope == ParamScope::kBoth) s += " " + std::string(mechanisms::ToString(ScopeKind(r.linkage)));
+    if (FindParam(r.key)->scope == ParamScope::kBoth)
+      s += " " + std::string(mechanisms::ToString(ScopeKind(r.linkage)));
     s += "'";
     return s;
   }

@@ -1,20 +1,20 @@
 // The headless runner: haptics::ServoLoop driven tick by tick in simulated time with the scripted hand.
 #include "kinhaptics/scenes/runner.h"
 
-#include "kinhaptics/text/number_text.h"
 #include "kinhaptics/scenes/params.h"
+#include "kinhaptics/text/number_text.h"
 
 #include <algorithm>
 #include <charconv>
 #include <chrono>
-#include <memory>
 #include <cmath>
 #include <cstdint>
-#include <sstream>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <stdexcept>
 #include <vector>
 
@@ -24,11 +24,11 @@
 #include "kinhaptics/haptics/servo_loop.h"
 
 namespace kinhaptics::scenes {
+using evaluation::kObstacleTolerance;
 using evaluation::TrialMetrics;
 using evaluation::TrialRecorder;
 using evaluation::TrialResult;
 using evaluation::UtcTimestamp;
-using evaluation::kObstacleTolerance;
 static_assert(kMaxRunTimeout == evaluation::kMaxTrialTime, "the results log holds the longest run");
 namespace {
 
@@ -67,15 +67,18 @@ const StudyCase& FindCase(const Scene& scene, const RunOptions& o) {
     for (const auto& c : scene.cases) {
       if (!o.mechanism || c.mechanism == *o.mechanism) return c;
     }
-    throw std::invalid_argument("--mechanism: the scene has no case for " + std::string(engine::ToString(*o.mechanism)));
+    throw std::invalid_argument("--mechanism: the scene has no case for " +
+                                std::string(engine::ToString(*o.mechanism)));
   }
   const StudyCase* c = o.mechanism ? scene.FindCase(o.case_name, *o.mechanism) : scene.FindCase(o.case_name);
   if (c == nullptr) {
     std::string names;
-    for (const auto& k : scene.cases) names += (names.empty() ? "" : ", ") + std::string(engine::ToString(k.mechanism)) + "/" + k.name;
-    throw std::invalid_argument("--case: no case named '" + o.case_name + "'" +
-                                (o.mechanism ? " for the " + std::string(engine::ToString(*o.mechanism)) : std::string()) +
-                                " (cases: " + names + ")");
+    for (const auto& k : scene.cases)
+      names += (names.empty() ? "" : ", ") + std::string(engine::ToString(k.mechanism)) + "/" + k.name;
+    throw std::invalid_argument(
+        "--case: no case named '" + o.case_name + "'" +
+        (o.mechanism ? " for the " + std::string(engine::ToString(*o.mechanism)) : std::string()) +
+        " (cases: " + names + ")");
   }
   return *c;
 }
@@ -278,7 +281,8 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
   }
 
   if (o.trace != nullptr) *o.trace << TraceHeader() << "\n";
-  if (o.trace_every < 1) throw std::invalid_argument("--trace-every: must be >= 1, got " + std::to_string(o.trace_every));
+  if (o.trace_every < 1)
+    throw std::invalid_argument("--trace-every: must be >= 1, got " + std::to_string(o.trace_every));
   const std::int64_t trace_every = o.trace_every;
   const std::uint64_t header_bytes = TraceHeader().size() + 1;
   const std::uint64_t trace_budget = o.trace_max_bytes > header_bytes ? o.trace_max_bytes - header_bytes : 0;
@@ -289,9 +293,9 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
     // To 12 digits: 1e7 ticks x 1e-5 s is 100 s, not 100.00000000000001.
     const double bound = text::RoundSignificant(kMaxRunTicks * cfg.sim.dt, 12);
     std::string why = o.timeout ? std::string("--timeout") : "case.timeout of " + c.name;
-    why += ": " + Shortest(timeout) + " s at " + std::string(KeyOf(mechanisms::ParamId::kDt)) + " = " + Shortest(cfg.sim.dt) + " s is " +
-           Shortest(ticks_wanted) + " ticks, more than the " + Shortest(kMaxRunTicks) +
-           " a run may take (a time-out of at most " + Shortest(bound) + " s at this dt)";
+    why += ": " + Shortest(timeout) + " s at " + std::string(KeyOf(mechanisms::ParamId::kDt)) + " = " +
+           Shortest(cfg.sim.dt) + " s is " + Shortest(ticks_wanted) + " ticks, more than the " +
+           Shortest(kMaxRunTicks) + " a run may take (a time-out of at most " + Shortest(bound) + " s at this dt)";
     throw std::invalid_argument(why);
   }
   const auto max_ticks = static_cast<std::int64_t>(ticks_wanted);
@@ -336,7 +340,8 @@ RunSummary RunCase(const Scene& scene, const RunOptions& o) {
         break;
       }
       std::vector<Eigen::Vector3d> rest{s.p_D};
-      for (std::size_t i = static_cast<std::size_t>(split) + 1; i < all.size(); ++i) rest.push_back(ToDevice(map, all[i]));
+      for (std::size_t i = static_cast<std::size_t>(split) + 1; i < all.size(); ++i)
+        rest.push_back(ToDevice(map, all[i]));
       hand.SetPath(rest, SegmentSpeeds(c, static_cast<std::size_t>(split), all.size() - 1));
       done_since = -1;
       stall_since = -1;

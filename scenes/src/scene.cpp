@@ -16,14 +16,14 @@
 
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
+#include "kinhaptics/scenes/params.h"
 #include "kinhaptics/text/input_file.h"
 #include "kinhaptics/text/number_text.h"
-#include "kinhaptics/scenes/params.h"
 #include "toml_reader.h"
 
 namespace kinhaptics::scenes {
-using text::ReadInputFile;
 using text::kMaxSceneFileBytes;
+using text::ReadInputFile;
 using text::RoundSignificant;
 namespace {
 
@@ -175,7 +175,6 @@ struct RunnerDefaults {
   double timeout = 20.0;       // [s]
   double catch_radius = 0.01;  // [m]
 };
-
 
 // Reads posture / working_mode / assembly_mode of a case or a mode change; keys of the other mechanism
 // are errors. Returns true when any key was present.
@@ -331,7 +330,8 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
       m.FailTable(c.mechanism == MechanismKind::kSerial ? "needs \"posture\""
                                                         : "needs \"working_mode\" and/or \"assembly_mode\"");
     }
-    if (mc.mode == c.start_mode) m.FailTable("the new mode equals the start mode (" + mech::ModeText(c.mechanism, mc.mode) + ")");
+    if (mc.mode == c.start_mode)
+      m.FailTable("the new mode equals the start mode (" + mech::ModeText(c.mechanism, mc.mode) + ")");
     const Eigen::Vector2d at = mc.after_waypoint == 0 ? c.p_WOrigin : c.waypoints[mc.after_waypoint - 1];
     if (!ReachableInMode(setup, at, mc.mode)) {
       m.FailTable("the point where the mode changes " + PointText(at) + " is not reachable in " +
@@ -371,8 +371,9 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
   const double dt = setup.params.dt;
   if (walk_s <= kMaxHandWalkTime && walk_s / dt > kMaxRunTicks) {
     r.FailKey(c.segment_speeds.empty() ? "speed" : "speeds",
-              "the walk origin -> waypoints -> target takes " + Num(walk_s) + " s: at " + std::string(KeyOf(mech::ParamId::kDt)) + " = " + Num(dt) +
-                  " s that is " + Num(std::ceil(walk_s / dt)) + " ticks, more than the " + Num(kMaxRunTicks) +
+              "the walk origin -> waypoints -> target takes " + Num(walk_s) + " s: at " +
+                  std::string(KeyOf(mech::ParamId::kDt)) + " = " + Num(dt) + " s that is " +
+                  Num(std::ceil(walk_s / dt)) + " ticks, more than the " + Num(kMaxRunTicks) +
                   " a run may take (walk at most " + Num(Rounded(kMaxRunTicks * dt)) + " s at this dt)");
   }
   // The scripted hand is stepped by semi-implicit Euler at dt, held by its own spring and damper and by the
@@ -386,8 +387,8 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
       const std::string why = "the scripted hand (mass " + Num(c.hand.mass) + " kg, held by K = " + Num(k) +
                               " N/m: hand " + Num(c.hand.stiffness) + " + coupler " + Num(sp.coupler.stiffness) +
                               " + friction " + Num(sp.friction_stiffness) + ", B = " + Num(b) +
-                              " N*s/m) cannot be stepped stably at " + std::string(KeyOf(mech::ParamId::kDt)) + " = " + Num(dt) +
-                              " s: needs dt^2 K + 2 dt B < 4 mass, mass > " + Num(m_min) + " kg";
+                              " N*s/m) cannot be stepped stably at " + std::string(KeyOf(mech::ParamId::kDt)) + " = " +
+                              Num(dt) + " s: needs dt^2 K + 2 dt B < 4 mass, mass > " + Num(m_min) + " kg";
       r.FailTable(why);
     }
   }
@@ -515,9 +516,9 @@ std::vector<std::string_view> OwnKeys(std::string_view section) {
   if (section == "fivebar") return {kTableKeys, "working_mode", "assembly_mode"};
   if (section == "runner") return {"speed", "timeout", "catch_radius"};
   if (section == "case") {
-    return {"name", "mechanism", "origin", "target", "catch_radius", "speed", "timeout", "text", "claim",
-            "waypoints", "obstacles", "collide_links", "posture", "working_mode", "assembly_mode", "mode_change",
-            "speeds", "hand"};
+    return {"name",    "mechanism",    "origin",        "target",      "catch_radius", "speed",
+            "timeout", "text",         "claim",         "waypoints",   "obstacles",    "collide_links",
+            "posture", "working_mode", "assembly_mode", "mode_change", "speeds",       "hand"};
   }
   if (section == "case.hand") return {"stiffness", "damping", "max_lead", "mass"};
   if (section == "case.obstacles") return {"center", "radius"};

@@ -52,9 +52,10 @@ TEST(CliBoundsTest, TicksPerRunAreCappedWithTheBound) {
   test::WriteFile(scene.str(), fine);
   const test::Process timeout = test::RunHeadless("run '" + scene.str() + "' --quiet --timeout 1000", true, 5);
   EXPECT_EQ(timeout.exit_code, 2) << timeout.out;
-  EXPECT_NE(timeout.out.find("--timeout: 1000 s at simulation.dt = 1e-05 s is 100000000 ticks, more than the 10000000 a "
-                             "run may take (a time-out of at most 100 s at this dt)"),
-            std::string::npos)
+  EXPECT_NE(
+      timeout.out.find("--timeout: 1000 s at simulation.dt = 1e-05 s is 100000000 ticks, more than the 10000000 a "
+                       "run may take (a time-out of at most 100 s at this dt)"),
+      std::string::npos)
       << timeout.out;
 }
 

@@ -92,14 +92,14 @@ TEST(CliKinematicsTest, UnreachablePointGivesAnEmptyListAndExitZero) {
 
 TEST(CliKinematicsTest, BadArgumentsGiveOneLineAndExitTwo) {
   const char* bad[] = {
-      "kinematics serial --lengths -0.2,0.15 --ik 0.1,0.1",        // negative length
-      "kinematics serial --lengths 0.2 --ik 0.1,0.1",              // too few lengths
-      "kinematics serial --lengths 0.2,abc --ik 0.1,0.1",          // not a number
-      "kinematics serial --lengths 0.2,0.15",                      // neither --dk nor --ik
-      "kinematics serial --lengths 0.2,0.15 --dk 1,2 --ik 1,2",    // both
+      "kinematics serial --lengths -0.2,0.15 --ik 0.1,0.1",           // negative length
+      "kinematics serial --lengths 0.2 --ik 0.1,0.1",                 // too few lengths
+      "kinematics serial --lengths 0.2,abc --ik 0.1,0.1",             // not a number
+      "kinematics serial --lengths 0.2,0.15",                         // neither --dk nor --ik
+      "kinematics serial --lengths 0.2,0.15 --dk 1,2 --ik 1,2",       // both
       "kinematics fivebar --lengths 1,0.12,0.12,0.16,0.16 --ik 0,0",  // cannot assemble
       "kinematics fivebar --lengths 0.1,0.12,0.12,0.16,nan --ik 0,0",
-      "kinematics wheel --lengths 1,1 --ik 0,0",                   // unknown mechanism
+      "kinematics wheel --lengths 1,1 --ik 0,0",                    // unknown mechanism
       "kinematics serial --lengths 0.2,0.15 --ik 0.1,0.1 --bogus",  // unknown flag
   };
   for (const char* args : bad) {
@@ -107,7 +107,8 @@ TEST(CliKinematicsTest, BadArgumentsGiveOneLineAndExitTwo) {
     EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.out;
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << "\n" << r.out;
   }
-  EXPECT_NE(RunCli("kinematics serial --lengths -0.2,0.15 --ik 0.1,0.1", true).out.find("serial.l1"), std::string::npos);
+  EXPECT_NE(RunCli("kinematics serial --lengths -0.2,0.15 --ik 0.1,0.1", true).out.find("serial.l1"),
+            std::string::npos);
 }
 
 // Messages quote values as they were typed, and say what is wrong with a number that is finite but out of
@@ -200,8 +201,9 @@ TEST(CliKinematicsTest, DirectAndInverseAgreeOnSingularPoints) {
 // On a singular point the inverse kinematics has a double root: it is listed once, marked singular (the
 // issue's report: posture +1 twice). Away from it both postures are listed, not singular.
 TEST(CliKinematicsTest, SingularPointGivesTheDoubleRootOnceMarkedSingular) {
-  const Result r = RunCli("kinematics serial --lengths 0.3774520460832029,0.5129956936874503 --ik "
-                          "0.13553165905047354,-0.0018027204138786413");
+  const Result r = RunCli(
+      "kinematics serial --lengths 0.3774520460832029,0.5129956936874503 --ik "
+      "0.13553165905047354,-0.0018027204138786413");
   ASSERT_EQ(r.exit_code, 0);
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["solutions"].size(), 1u) << r.out;

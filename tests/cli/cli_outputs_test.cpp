@@ -34,8 +34,8 @@ std::string TwoTrials() {
 }
 
 struct Refusal {
-  std::string args;         // after the binary
-  std::string names;        // what the one line must say
+  std::string args;   // after the binary
+  std::string names;  // what the one line must say
 };
 
 // Each command is refused with exit 2 before it runs, and every file it named is as it was.
@@ -58,9 +58,11 @@ TEST(CliOutputsTest, NoOutputOverwritesAnInputOrTheResults) {
   test::WriteFile(png_results.str(), TwoTrials());
   test::WriteFile(script.str(), "wait 0.1\n");
   std::filesystem::create_symlink(results.str(), link.str());
-  const std::vector<std::pair<std::string, std::string>> files = {
-      {scene.str(), scene_text}, {results.str(), TwoTrials()}, {png_results.str(), TwoTrials()},
-      {script.str(), "wait 0.1\n"}, {scene_png.str(), scene_text}};
+  const std::vector<std::pair<std::string, std::string>> files = {{scene.str(), scene_text},
+                                                                  {results.str(), TwoTrials()},
+                                                                  {png_results.str(), TwoTrials()},
+                                                                  {script.str(), "wait 0.1\n"},
+                                                                  {scene_png.str(), scene_text}};
   const std::string s = Q(scene.str()), r = Q(results.str());
   const Refusal refusals[] = {
       {"run " + s + " --results " + r + " --trace " + r, "--trace and --results name the same file"},
@@ -75,8 +77,10 @@ TEST(CliOutputsTest, NoOutputOverwritesAnInputOrTheResults) {
       {"compare " + s + " --json " + r, "--json: " + results.str() + " is a results file"},
       {"compare " + Q(scene_png.str()) + " --plot " + Q(scene_png.str()), "scene and --plot name the same file"},
       {"report " + Q(png_results.str()) + " --plot " + Q(png_results.str()), "and --plot name the same file"},
-      {"gui " + Q(scene_png.str()) + " --screenshot " + Q(scene_png.str()), "scene and --screenshot name the same file"},
-      {"gui --script " + Q(script.str()) + " --screenshot " + Q(script.str()), "--script and --screenshot name the same file"},
+      {"gui " + Q(scene_png.str()) + " --screenshot " + Q(scene_png.str()),
+       "scene and --screenshot name the same file"},
+      {"gui --script " + Q(script.str()) + " --screenshot " + Q(script.str()),
+       "--script and --screenshot name the same file"},
       {"gui --results " + Q(png_results.str()) + " --screenshot " + Q(png_results.str()),
        "--screenshot and --results name the same file"},
   };
@@ -89,7 +93,8 @@ TEST(CliOutputsTest, TwoNewOutputsOfOnePathAreRefused) {
   const std::filesystem::path p(trace.str());
   const std::string other = (p.parent_path() / "." / p.filename()).string();
   const std::string s = Q(std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "/default.toml");
-  const test::Process r = test::RunHeadless("run " + s + " --trace " + Q(trace.str()) + " --json " + Q(other), true, 20);
+  const test::Process r =
+      test::RunHeadless("run " + s + " --trace " + Q(trace.str()) + " --json " + Q(other), true, 20);
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_NE(r.out.find("--trace and --json name the same file"), std::string::npos) << r.out;
   EXPECT_FALSE(std::filesystem::exists(trace.str()));
@@ -111,7 +116,8 @@ TEST(CliOutputsTest, ForceReplacesAResultsFileAndDevicesAreNotFiles) {
 TEST(CliOutputsTest, AFailingSummaryKeepsTheTrialsRow) {
   const test::TempPath results("kept.csv");
   const std::string s = Q(std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "/default.toml");
-  const test::Process p = test::RunHeadless("run " + s + " --quiet --json /dev/full --results " + Q(results.str()), true, 60);
+  const test::Process p =
+      test::RunHeadless("run " + s + " --quiet --json /dev/full --results " + Q(results.str()), true, 60);
   EXPECT_EQ(p.exit_code, 1) << p.out;
   ResultsFile rf;
   ASSERT_FALSE(ReadResults(results.str(), &rf).has_value());
@@ -128,7 +134,8 @@ TEST(CliOutputsTest, GuiFlagsAreCheckedBeforeAWindowOpens) {
       {"gui --frames 3", "--frames: counts the frames before --screenshot, which is not given (got --frames 3)"},
       {"gui --screenshot g.jpg", "--screenshot: expected a PNG file name ending in .png, got 'g.jpg'"},
       {"gui --screenshot g.png --frames 1.5", "--frames: expected a whole number of frames from 1 to 1000, got '1.5'"},
-      {"gui --screenshot g.png --frames 100000", "--frames: expected a whole number of frames from 1 to 1000, got '100000'"},
+      {"gui --screenshot g.png --frames 100000",
+       "--frames: expected a whole number of frames from 1 to 1000, got '100000'"},
       {"gui --size ''", "--size: expected WxH with 64 <= W <= 3840 and 64 <= H <= 2160, got ''"},
   };
   for (const auto& c : cases) {
@@ -152,7 +159,8 @@ TEST(CliOutputsTest, BadFlagsNameTheValueAsTyped) {
       {"check " + s + " --case ''", "--case: expected a case name, got ''"},
       {"map serial --lengths 0.2,0.15 --layer aspects --size 16 --out m.png --aspect -1",
        "--aspect: expected an aspect number >= 0, got '-1'"},
-      {"map serial --lengths 0.2,0.15 --layer modes --size 16 --out m.png --mode ''", "--mode: expected a mode, got ''"},
+      {"map serial --lengths 0.2,0.15 --layer modes --size 16 --out m.png --mode ''",
+       "--mode: expected a mode, got ''"},
       {"report " + Q(results.str()) + " --since 2026-02-30", "got '2026-02-30'"},
       {"report " + Q(results.str()) + " --since 2026-01-01T25:00:00Z", "got '2026-01-01T25:00:00Z'"},
       {"report " + Q(results.str()) + " --since 9999-99-99", "got '9999-99-99'"},

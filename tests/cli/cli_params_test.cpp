@@ -10,8 +10,8 @@
 #include <ostream>
 #include <string>
 
-#include "test_util.h"
 #include "kinhaptics/scenes/params.h"
+#include "test_util.h"
 
 namespace {
 
@@ -51,27 +51,32 @@ INSTANTIATE_TEST_SUITE_P(
                 "fivebar.l4"},
         BadFlag{"KinematicsNegativeLength", "kinematics serial --lengths -0.2,0.15 --ik 0.1,0.1",
                 "serial.l1 must be > 0 and at most 10 [m], got -0.2", "serial.l1"},
-        BadFlag{"MapSerialLimitNotANumber", "map serial --lengths 0.2,0.15 --joint-limits 1,q --layer index --size 32 --out x.png",
+        BadFlag{"MapSerialLimitNotANumber",
+                "map serial --lengths 0.2,0.15 --joint-limits 1,q --layer index --size 32 --out x.png",
                 "--joint-limits: serial.theta1_limits: expected MIN,MAX [rad] ('q' is not a number)",
                 "serial.theta1_limits"},
-        BadFlag{"MapFiveBarSecondLimitNotANumber", "map fivebar --lengths 0.1,0.12,0.12,0.16,0.16 --joint-limits 0,3,0,x --layer index --size 32 "
+        BadFlag{"MapFiveBarSecondLimitNotANumber",
+                "map fivebar --lengths 0.1,0.12,0.12,0.16,0.16 --joint-limits 0,3,0,x --layer index --size 32 "
                 "--out x.png",
                 "--joint-limits: fivebar.theta2_limits: expected MIN,MAX [rad] ('x' is not a number)",
                 "fivebar.theta2_limits"},
-        BadFlag{"MapLimitsOddCount", "map serial --lengths 0.2,0.15 --joint-limits 1,0,3 --layer index --size 32 --out x.png",
+        BadFlag{"MapLimitsOddCount",
+                "map serial --lengths 0.2,0.15 --joint-limits 1,0,3 --layer index --size 32 --out x.png",
                 "--joint-limits: expected 2 or 4 comma-separated values (serial.theta1_limits, "
                 "serial.theta2_limits [rad]), got 3 in '1,0,3'",
                 "serial.theta2_limits"},
         BadFlag{"MapMarginNotANumber", "map serial --lengths 0.2,0.15 --margin abc --layer index --size 32 --out x.png",
                 "--margin: serial.limit_margin: expected a number [rad] ('abc' is not a number)",
                 "serial.limit_margin"},
-        BadFlag{"MapFiveBarMarginZero", "map fivebar --lengths 0.1,0.12,0.12,0.16,0.16 --margin 0 --layer index --size 32 --out x.png",
+        BadFlag{"MapFiveBarMarginZero",
+                "map fivebar --lengths 0.1,0.12,0.12,0.16,0.16 --margin 0 --layer index --size 32 --out x.png",
                 "fivebar.limit_margin must be > 0 and finite [rad], got 0", "fivebar.limit_margin"},
         BadFlag{"RunBehaviourUnknown", "run scenes/default.toml --behaviour fast",
                 "--behaviour: simulation.behaviour: expected \"kinematic\" or \"dynamic\" (got 'fast') (see --help)",
                 "simulation.behaviour"},
         BadFlag{"PlotFrictionCTooLarge", "plot friction --c 1e400 --out x.png",
-                "--c: simulation.friction.c: expected a number [N] ('1e400' is too large for a double (at most about 1.8e308))",
+                "--c: simulation.friction.c: expected a number [N] ('1e400' is too large for a double (at most about "
+                "1.8e308))",
                 "simulation.friction.c"},
         BadFlag{"PlotFrictionF1NotANumber", "plot friction --f1 x --out x.png",
                 "--f1: simulation.friction.f1: expected a number [-] ('x' is not a number)", "simulation.friction.f1"},
@@ -89,7 +94,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "serial.theta1_limits"},
         BadFlag{"PlotLimitIndexMinAboveMax", "plot limit-index --joint-limits 1,0 --out x.png",
                 "serial.theta1_limits needs min < max, got min 1 and max 0", "serial.theta1_limits"},
-        BadFlag{"MapLimitMinAboveMax", "map serial --lengths 0.2,0.15 --joint-limits 1,0 --layer index --size 32 --out x.png",
+        BadFlag{"MapLimitMinAboveMax",
+                "map serial --lengths 0.2,0.15 --joint-limits 1,0 --layer index --size 32 --out x.png",
                 "serial.theta1_limits needs min < max, got min 1 and max 0", "serial.theta1_limits"}),
     [](const ::testing::TestParamInfo<BadFlag>& p) { return std::string(p.param.name); });
 
@@ -99,16 +105,16 @@ TEST(CliParamsTest, HelpSaysWhichKeyEachFlagSets) {
     const char* args;
     const char* text;
   };
-  for (const Help& h : {Help{"kinematics serial --help", "(sets serial.l1, serial.l2 [m])"},
-                        Help{"kinematics fivebar --help",
-                             "(sets fivebar.l0, fivebar.l1, fivebar.l2, fivebar.l3, fivebar.l4 [m])"},
-                        Help{"map serial --help", "(sets serial.theta1_limits, serial.theta2_limits [rad])"},
-                        Help{"map fivebar --help", "(sets fivebar.limit_margin [rad])"},
-                        Help{"run --help", "(sets simulation.behaviour)"},
-                        Help{"plot friction --help", "(sets simulation.friction.c [N])"},
-                        Help{"plot friction --help", "(sets simulation.friction.f2 [-])"},
-                        Help{"plot assembly --help", "(sets fivebar.l0, fivebar.l1"},
-                        Help{"plot limit-index --help", "MIN,MAX [rad] (sets serial.theta1_limits [rad])"}}) {
+  for (const Help& h :
+       {Help{"kinematics serial --help", "(sets serial.l1, serial.l2 [m])"},
+        Help{"kinematics fivebar --help", "(sets fivebar.l0, fivebar.l1, fivebar.l2, fivebar.l3, fivebar.l4 [m])"},
+        Help{"map serial --help", "(sets serial.theta1_limits, serial.theta2_limits [rad])"},
+        Help{"map fivebar --help", "(sets fivebar.limit_margin [rad])"},
+        Help{"run --help", "(sets simulation.behaviour)"},
+        Help{"plot friction --help", "(sets simulation.friction.c [N])"},
+        Help{"plot friction --help", "(sets simulation.friction.f2 [-])"},
+        Help{"plot assembly --help", "(sets fivebar.l0, fivebar.l1"},
+        Help{"plot limit-index --help", "MIN,MAX [rad] (sets serial.theta1_limits [rad])"}}) {
     const Result r = RunHeadless(h.args, false);
     EXPECT_EQ(r.exit_code, 0) << h.args;
     EXPECT_NE(r.out.find(h.text), std::string::npos) << h.args << " lacks " << h.text << "\n" << r.out;

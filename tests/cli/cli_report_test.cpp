@@ -105,9 +105,11 @@ TEST(CliReportTest, SeveralFilesAndFilters) {
   const std::string files = "'" + a.str() + "' '" + b.str() + "'";
   const test::Process all = test::RunHeadless("report " + files + " --format csv", false);
   ASSERT_EQ(all.exit_code, 0) << all.out;
-  EXPECT_NE(all.out.find("s.toml,serial,smooth,kinematic,mouse (pseudo-haptic),mouse,1,3,3,2,6,"), std::string::npos) << all.out;
+  EXPECT_NE(all.out.find("s.toml,serial,smooth,kinematic,mouse (pseudo-haptic),mouse,1,3,3,2,6,"), std::string::npos)
+      << all.out;
   const test::Process p1 = test::RunHeadless("report " + files + " --participant p1 --format csv", false);
-  EXPECT_NE(p1.out.find("s.toml,serial,smooth,kinematic,mouse (pseudo-haptic),mouse,1,2,2,1,6,"), std::string::npos) << p1.out;
+  EXPECT_NE(p1.out.find("s.toml,serial,smooth,kinematic,mouse (pseudo-haptic),mouse,1,2,2,1,6,"), std::string::npos)
+      << p1.out;
   const test::Process since = test::RunHeadless("report " + files + " --since 2026-12-14 --format json", false);
   EXPECT_NE(since.out.find("\"trials\": 2"), std::string::npos) << since.out;
   EXPECT_NE(since.out.find("\"median_s\": 7.0"), std::string::npos) << since.out;
@@ -122,8 +124,8 @@ TEST(CliReportTest, SeveralFilesAndFilters) {
 
 // A hand-made results file (tests/scenes/data/report_hand.csv) and the numbers worked out by hand.
 TEST(CliReportTest, HandMadeFileGivesTheHandWorkedNumbers) {
-  const test::Process p =
-      test::RunHeadless(std::string("report '") + KINHAPTICS_SCENES_TEST_DATA + "/report_hand.csv' --format json", false);
+  const test::Process p = test::RunHeadless(
+      std::string("report '") + KINHAPTICS_SCENES_TEST_DATA + "/report_hand.csv' --format json", false);
   ASSERT_EQ(p.exit_code, 0) << p.out;
   const auto j = nlohmann::json::parse(p.out);
   // The runner's "scenes/default.toml", the GUI's "<default>" and "default.toml" are one scene.
@@ -155,9 +157,9 @@ TEST(CliReportTest, HandMadeFileGivesTheHandWorkedNumbers) {
       EXPECT_EQ(c["test"]["statistic"], 25.0);
       EXPECT_NEAR(c["test"]["p"].get<double>(), 2.0 / 252.0, 1e-12);
     } else {
-      // Mouse 1, 2, 2, 3, 4 against the stylus with force 2, 3, 4, 5, 5: tied, so normal. Ranks of the mouse 1, 3, 3, 5.5, 7.5
-      // (sum 20): U = 5; ties 3, 2, 2, 2 give 42; var = 25/12 (11 - 42/90) = 21.9444;
-      // z = (5 - 12.5 + 0.5) / sqrt(var) = -1.494293, p = 0.135099.
+      // Mouse 1, 2, 2, 3, 4 against the stylus with force 2, 3, 4, 5, 5: tied, so normal. Ranks of the mouse 1, 3,
+      // 3, 5.5, 7.5 (sum 20): U = 5; ties 3, 2, 2, 2 give 42; var = 25/12 (11 - 42/90) = 21.9444; z = (5 - 12.5 + 0.5)
+      // / sqrt(var) = -1.494293, p = 0.135099.
       EXPECT_EQ(c["test"]["method"], "normal");
       EXPECT_EQ(c["test"]["statistic"], 5.0);
       EXPECT_NEAR(c["test"]["z"].get<double>(), -1.494293, 1e-6);

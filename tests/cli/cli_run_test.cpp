@@ -2,8 +2,8 @@
 // a good run prints the JSON summary and appends to the results log.
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
 #include <sys/stat.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdio>
 
@@ -93,7 +93,8 @@ TEST(CliRunTest, OutputsThatCannotBeWrittenExitOneAndEmptyPathsTwo) {
   // The figure's format follows the extension: a full disk is a .png link to /dev/full.
   test::TempPath full("full.png");
   std::filesystem::create_symlink("/dev/full", full.str());
-  const test::Process m = test::RunHeadless("map serial --lengths 0.2,0.15 --layer index --size 64 --out " + full.str(), true);
+  const test::Process m =
+      test::RunHeadless("map serial --lengths 0.2,0.15 --layer index --size 64 --out " + full.str(), true);
   EXPECT_EQ(m.exit_code, 1);
   EXPECT_NE(m.out.find(full.str() + ": cannot write the PNG: No space left on device"), std::string::npos) << m.out;
 }
@@ -110,8 +111,8 @@ TEST(CliRunTest, SpecialFilesAreRefusedAtOnce) {
   const test::TempPath fifo("in.fifo");
   ASSERT_EQ(::mkfifo(fifo.str().c_str(), 0600), 0);
   const std::string scene = "'" + std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "/default.toml' --quiet";
-  for (const std::string& path : {fifo.str(), std::string("/dev/zero"), std::string("/dev/urandom"),
-                                  std::string("/dev/full")}) {
+  for (const std::string& path :
+       {fifo.str(), std::string("/dev/zero"), std::string("/dev/urandom"), std::string("/dev/full")}) {
     const test::Process run = test::RunHeadless("run '" + path + "' --quiet", true, 20);
     EXPECT_EQ(run.exit_code, 2) << path << ": " << run.out;
     EXPECT_EQ(run.out.rfind(path + ":0:0: file: is a ", 0), 0u) << run.out;
@@ -160,7 +161,8 @@ int CountLines(const std::string& text) { return static_cast<int>(std::count(tex
 TEST(CliRunTest, TraceCanBeThinnedAndCapped) {
   const std::string scene = "'" + std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "/default.toml' --quiet";
   const test::TempPath full("full.csv"), thin("thin.csv"), capped("capped.csv"), js("s.json");
-  ASSERT_EQ(test::RunHeadless("run " + scene + " --trace '" + full.str() + "' --json '" + js.str() + "'", true).exit_code, 0);
+  ASSERT_EQ(
+      test::RunHeadless("run " + scene + " --trace '" + full.str() + "' --json '" + js.str() + "'", true).exit_code, 0);
   const auto summary = nlohmann::json::parse(test::ReadFile(js.str()));
   const int ticks = summary["ticks"].get<int>();
   const std::string all = test::ReadFile(full.str());
@@ -176,7 +178,8 @@ TEST(CliRunTest, TraceCanBeThinnedAndCapped) {
     ASSERT_EQ(lb, la) << "thinned row " << row;
   }
   ASSERT_GT(all.size(), std::size_t{1} << 20) << "the default run is too short to show the cap";
-  const test::Process p = test::RunHeadless("run " + scene + " --trace '" + capped.str() + "' --trace-max-mb 1 --json -", false);
+  const test::Process p =
+      test::RunHeadless("run " + scene + " --trace '" + capped.str() + "' --trace-max-mb 1 --json -", false);
   ASSERT_EQ(p.exit_code, 0) << p.out;
   const std::string cut = test::ReadFile(capped.str());
   EXPECT_LE(cut.size(), std::size_t{1} << 20);
@@ -185,8 +188,9 @@ TEST(CliRunTest, TraceCanBeThinnedAndCapped) {
   EXPECT_EQ(cut.back(), '\n');
   EXPECT_EQ(nlohmann::json::parse(p.out)["ticks"], ticks);  // the run went on to its end
   const test::Process e = test::RunHeadless("run " + scene + " --trace '" + capped.str() + "' --trace-max-mb 1", true);
-  EXPECT_NE(e.out.find("stopped at the 1 MiB cap (--trace-max-mb) after " + std::to_string(CountLines(cut) - 1) + " rows"),
-            std::string::npos)
+  EXPECT_NE(
+      e.out.find("stopped at the 1 MiB cap (--trace-max-mb) after " + std::to_string(CountLines(cut) - 1) + " rows"),
+      std::string::npos)
       << e.out;
   EXPECT_EQ(test::RunHeadless("run " + scene + " --trace-every 0", true).exit_code, 2);
 }
@@ -194,10 +198,10 @@ TEST(CliRunTest, TraceCanBeThinnedAndCapped) {
 TEST(CliRunTest, JsonTraceAndResultsFromOneRun) {
   const std::string scene = std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "/default.toml";
   test::TempPath trace("trace.csv"), results("results.csv");
-  const test::Process p = test::RunHeadless("run '" + scene + "' --mechanism fivebar --case smooth --json - --trace '" +
-                                                trace.str() + "' --results '" + results.str() +
-                                                "' --participant p07 --quiet",
-                                            false);
+  const test::Process p =
+      test::RunHeadless("run '" + scene + "' --mechanism fivebar --case smooth --json - --trace '" + trace.str() +
+                            "' --results '" + results.str() + "' --participant p07 --quiet",
+                        false);
   ASSERT_EQ(p.exit_code, 0) << p.out;
   const auto j = nlohmann::json::parse(p.out);
   EXPECT_EQ(j["mechanism"], "fivebar");

@@ -78,7 +78,9 @@ inline bool IsWellFormedXml(const std::string& text, std::string* why) {
     *why = w + " at byte " + std::to_string(i);
     return false;
   };
-  auto is_name = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == ':' || c == '_' || c == '-' || c == '.'; };
+  auto is_name = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == ':' || c == '_' || c == '-' || c == '.';
+  };
   while (i < text.size()) {
     if (text[i] != '<') {
       if (text[i] == '&') {

@@ -23,8 +23,8 @@ struct Process {
 /// within_s > 0: killed after that many seconds (exit code 124), for inputs that once made it hang.
 inline Process RunHeadless(const std::string& args, bool stderr_only, int within_s = 0) {
   const std::string limit = within_s > 0 ? "timeout -s KILL " + std::to_string(within_s) + " " : std::string();
-  const std::string cmd = limit + "'" + KINHAPTICS_HEADLESS_BIN + "' " + args +
-                          (stderr_only ? " 2>&1 1>/dev/null" : " 2>/dev/null");
+  const std::string cmd =
+      limit + "'" + KINHAPTICS_HEADLESS_BIN + "' " + args + (stderr_only ? " 2>&1 1>/dev/null" : " 2>/dev/null");
   Process p;
   FILE* f = popen(cmd.c_str(), "r");
   if (f == nullptr) return p;

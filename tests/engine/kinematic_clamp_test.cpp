@@ -38,11 +38,13 @@ TEST(KinematicClampTest, FeasiblePointsRoundTripThroughTheInverseKinematics) {
         // The reference is the configuration itself (no jump): solve once without, then with, a reference.
         Eigen::Vector4d ref = Eigen::Vector4d::Zero();
         if (kinhaptics::engine::Kind(p) == MechanismKind::kSerial) {
-          const auto q = mechanisms::SolveInverse(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), e, mode.posture);
+          const auto q =
+              mechanisms::SolveInverse(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), e, mode.posture);
           if (!q) continue;
           ref << q->x(), q->y(), 0, 0;
         } else {
-          const auto c = mechanisms::SolveInverse(std::get<kinhaptics::mechanisms::FiveBar>(p.linkage), e, mode.working);
+          const auto c =
+              mechanisms::SolveInverse(std::get<kinhaptics::mechanisms::FiveBar>(p.linkage), e, mode.working);
           if (!c) continue;
           ref << c->theta1, c->theta2, c->theta3, c->theta4;
           if (mode.assembly * std::sin(c->theta4 - c->theta3) < kAssemblyMargin) {
@@ -55,7 +57,8 @@ TEST(KinematicClampTest, FeasiblePointsRoundTripThroughTheInverseKinematics) {
         EXPECT_LT((EndEffector(p, *q) - e).norm(), kPosTol);
         ++solved;
       }
-      EXPECT_GT(solved, 10) << ToString(kinhaptics::engine::Kind(p)) << " posture " << mode.posture << " assembly " << mode.assembly;
+      EXPECT_GT(solved, 10) << ToString(kinhaptics::engine::Kind(p)) << " posture " << mode.posture << " assembly "
+                            << mode.assembly;
     }
   }
 }
@@ -63,7 +66,8 @@ TEST(KinematicClampTest, FeasiblePointsRoundTripThroughTheInverseKinematics) {
 TEST(KinematicClampTest, RefusesAJointJumpAcrossTheWorkspace) {
   const SimulationParams p = Serial();
   const Mode mode;
-  const auto ik = mechanisms::SolveInverse(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), {0.2, 0.1}, mode.posture);
+  const auto ik =
+      mechanisms::SolveInverse(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), {0.2, 0.1}, mode.posture);
   ASSERT_TRUE(ik.has_value());
   const auto q0 = SolveFeasible(p, mode, {0.2, 0.1}, Eigen::Vector4d(ik->x(), ik->y(), 0, 0));
   ASSERT_TRUE(q0.has_value());
@@ -94,7 +98,8 @@ TEST(KinematicClampTest, StopsOnAJointLimitAtTheClosestPointOfTheWall) {
   EXPECT_EQ(OnStop(p, r.q, 1e-9), Eigen::Vector2i(1, 0));
   // And the lower stop, from the other side.
   const Eigen::Vector4d q_low(0.25, 1.0, 0, 0);
-  const ClampResult low = ClampToward(p, mode, q_low, EndEffector(p, q_low), EndEffector(p, Eigen::Vector4d(0.1, 1.0, 0, 0)));
+  const ClampResult low =
+      ClampToward(p, mode, q_low, EndEffector(p, q_low), EndEffector(p, Eigen::Vector4d(0.1, 1.0, 0, 0)));
   EXPECT_NEAR(low.q[0], 0.2, 1e-9);
   EXPECT_EQ(OnStop(p, low.q, 1e-9), Eigen::Vector2i(-1, 0));
 }
@@ -102,7 +107,8 @@ TEST(KinematicClampTest, StopsOnAJointLimitAtTheClosestPointOfTheWall) {
 TEST(KinematicClampTest, StopsAtTheCornerOfTwoStops) {
   SimulationParams p = FiveBar();
   const Mode mode;
-  const auto c = mechanisms::SolveInverse(std::get<kinhaptics::mechanisms::FiveBar>(p.linkage), {0.05, 0.2}, mode.working);
+  const auto c =
+      mechanisms::SolveInverse(std::get<kinhaptics::mechanisms::FiveBar>(p.linkage), {0.05, 0.2}, mode.working);
   ASSERT_TRUE(c.has_value());
   const Eigen::Vector4d q_now(c->theta1, c->theta2, c->theta3, c->theta4);
   std::get<kinhaptics::mechanisms::FiveBar>(p.linkage).limits[0] = {true, c->theta1 - 0.05, c->theta1 + 0.05};
@@ -128,7 +134,10 @@ TEST(KinematicClampTest, ClampsToTheOuterReachCircle) {
   const Eigen::Vector2d target = 1.2 * e_now;  // beyond l1 + l2
   const ClampResult r = ClampToward(p, mode, q_now, e_now, target);
   EXPECT_TRUE(r.clamped);
-  EXPECT_NEAR(r.p_WE.norm(), std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).l1 + std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).l2, 1e-9);
+  EXPECT_NEAR(r.p_WE.norm(),
+              std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).l1 +
+                  std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).l2,
+              1e-9);
   EXPECT_LT((r.p_WE.normalized() - target.normalized()).norm(), 1e-9);
 }
 
@@ -169,8 +178,9 @@ TEST(KinematicClampTest, ProjectsATargetBeyondTheParallelSingularityOntoItsWall)
     return std::sin(k->theta4 - k->theta3);
   };
   const double h = 1e-7;
-  const Eigen::Vector2d grad((margin(r.p_WE + Eigen::Vector2d(h, 0)) - margin(r.p_WE - Eigen::Vector2d(h, 0))) / (2 * h),
-                             (margin(r.p_WE + Eigen::Vector2d(0, h)) - margin(r.p_WE - Eigen::Vector2d(0, h))) / (2 * h));
+  const Eigen::Vector2d grad(
+      (margin(r.p_WE + Eigen::Vector2d(h, 0)) - margin(r.p_WE - Eigen::Vector2d(h, 0))) / (2 * h),
+      (margin(r.p_WE + Eigen::Vector2d(0, h)) - margin(r.p_WE - Eigen::Vector2d(0, h))) / (2 * h));
   const Eigen::Vector2d d = target - r.p_WE;
   EXPECT_LT(std::abs(d.x() * grad.y() - d.y() * grad.x()) / (d.norm() * grad.norm()), 0.02);
   EXPECT_LT(d.dot(grad), 0.0);  // the target is on the far side

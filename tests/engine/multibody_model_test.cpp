@@ -64,9 +64,11 @@ TEST(MultibodyModelTest, SerialStaticJointTorquesEqualJacobianTransposeForce) {
     for (const auto& f : forces) {
       m.SetState({q[0], q[1], 0, 0});
       for (int i = 0; i < 5; ++i) m.Step(f);
-      const Eigen::Vector2d expected = mechanisms::Jacobian(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), q).transpose() * f;
+      const Eigen::Vector2d expected =
+          mechanisms::Jacobian(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), q).transpose() * f;
       const Eigen::Vector2d got = m.HoldLoad();
-      EXPECT_LT((got - expected).norm(), kTorqueRelTol * expected.norm()) << got.transpose() << " vs " << expected.transpose();
+      EXPECT_LT((got - expected).norm(), kTorqueRelTol * expected.norm())
+          << got.transpose() << " vs " << expected.transpose();
     }
   }
 }
@@ -132,7 +134,8 @@ TEST(MultibodyModelTest, PassiveDampedLinkageNeverGainsEnergy) {
   serial_coulomb.physics.joint_friction = fivebar_coulomb.physics.joint_friction = 2e-4;
   for (const SimulationParams& p : {Serial(), FiveBar(), serial_coulomb, fivebar_coulomb}) {
     MultibodyModel m(p);
-    m.SetState(kinhaptics::engine::Kind(p) == MechanismKind::kSerial ? Eigen::Vector4d(0.3, 1.2, 0, 0) : FiveBarPose(p, {1.9, 1.2}, 1));
+    m.SetState(kinhaptics::engine::Kind(p) == MechanismKind::kSerial ? Eigen::Vector4d(0.3, 1.2, 0, 0)
+                                                                     : FiveBarPose(p, {1.9, 1.2}, 1));
     for (int i = 0; i < 30; ++i) m.Step({1.5, 1.0});  // a kick
     double e_prev = m.KineticEnergy();
     ASSERT_GT(e_prev, 1e-4);
@@ -252,7 +255,8 @@ TEST(MultibodyModelTest, ContactFreeStepIsBulletsWholeStepToTheBit) {
       ASSERT_EQ(a.q, b.q) << ToString(kinhaptics::engine::Kind(p)) << " step " << i;
       ASSERT_EQ(a.q_dot, b.q_dot) << ToString(kinhaptics::engine::Kind(p)) << " step " << i;
       ASSERT_EQ(fast.LimitTorque(), whole.LimitTorque()) << ToString(kinhaptics::engine::Kind(p)) << " step " << i;
-      ASSERT_EQ(fast.FrictionTorque(), whole.FrictionTorque()) << ToString(kinhaptics::engine::Kind(p)) << " step " << i;
+      ASSERT_EQ(fast.FrictionTorque(), whole.FrictionTorque())
+          << ToString(kinhaptics::engine::Kind(p)) << " step " << i;
     }
     EXPECT_EQ(whole.CollisionPasses() - passes, 2 * 3000);  // the reference did run the whole pipeline
     EXPECT_EQ(fast.SolverFallbacks(), whole.SolverFallbacks());

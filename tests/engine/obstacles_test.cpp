@@ -9,8 +9,8 @@
 #include <cmath>
 #include <functional>
 
-#include "kinhaptics/engine/simulation.h"
 #include "drag.h"
+#include "kinhaptics/engine/simulation.h"
 #include "multibody_model.h"
 
 namespace kinhaptics::engine {
@@ -171,7 +171,9 @@ TEST(ObstaclesTest, CollideLinksStopsAFiveBarLinkSweepingThroughADisc) {
     const double t1_end = free_run.state().q.x();
     ASSERT_GT(std::abs(t1_end - t1_start), 0.12) << ToString(b) << ": link 1 hardly turns";
     const double tm = 0.5 * (t1_start + t1_end);
-    const Disc d{0.6 * std::get<kinhaptics::mechanisms::FiveBar>(p.linkage).l1 * Eigen::Vector2d(std::cos(tm), std::sin(tm)), 0.004};
+    const Disc d{
+        0.6 * std::get<kinhaptics::mechanisms::FiveBar>(p.linkage).l1 * Eigen::Vector2d(std::cos(tm), std::sin(tm)),
+        0.004};
     for (double s = 0; s <= 1.0; s += 0.01) e_gap = std::min(e_gap, (e0 + s * (e1 - e0) - d.p_WC).norm() - d.radius);
     ASSERT_GT(e_gap, 0.05) << "E's path should stay far from the disc";
     for (bool collide : {false, true}) {
@@ -182,7 +184,8 @@ TEST(ObstaclesTest, CollideLinksStopsAFiveBarLinkSweepingThroughADisc) {
       double link_gap = 1;  // smallest distance from link 1 (A1 B1) to the disc's rim [m]
       Drag(sim, Line(e0, e1, 2.0), 2.5, [&](const StepInput&, const StepOutput& o) {
         const Eigen::Vector4d q(o.q.x(), o.q.y(), o.theta3, o.theta4);
-        link_gap = std::min(link_gap, internal::SegmentDistance(internal::Links(sim.params(), q).s[0], d.p_WC) - d.radius);
+        link_gap =
+            std::min(link_gap, internal::SegmentDistance(internal::Links(sim.params(), q).s[0], d.p_WC) - d.radius);
       });
       const std::string what = std::string(ToString(b)) + (collide ? " colliding" : " passing");
       if (!collide) {

@@ -14,9 +14,9 @@
 #include <vector>
 
 #include "alloc_counter.h"  // counts every operator new of this binary (the engine's Step must not call it)
+#include "drag.h"
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
-#include "drag.h"
 #include "multibody_model.h"
 #include "simulation_internal.h"
 
@@ -39,9 +39,17 @@ TEST(SimulationTest, ValidateNamesEachInvalidField) {
   };
   const std::vector<Case> cases = {
       {"link length 0 ", [](SimulationParams& p) { std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).l1 = -1; }},
-      {"link length 3 ", [](SimulationParams& p) { p.linkage = kinhaptics::mechanisms::DefaultLinkage(MechanismKind::kFiveBar); std::get<kinhaptics::mechanisms::FiveBar>(p.linkage).l3 = 0; }},
+      {"link length 3 ",
+       [](SimulationParams& p) {
+         p.linkage = kinhaptics::mechanisms::DefaultLinkage(MechanismKind::kFiveBar);
+         std::get<kinhaptics::mechanisms::FiveBar>(p.linkage).l3 = 0;
+       }},
       {"link mass 1 ", [](SimulationParams& p) { p.physics.mass[1] = 0; }},
-      {"link mass 3 ", [](SimulationParams& p) { p.linkage = kinhaptics::mechanisms::DefaultLinkage(MechanismKind::kFiveBar); p.physics.mass[3] = NAN; }},
+      {"link mass 3 ",
+       [](SimulationParams& p) {
+         p.linkage = kinhaptics::mechanisms::DefaultLinkage(MechanismKind::kFiveBar);
+         p.physics.mass[3] = NAN;
+       }},
       {"joint damping ", [](SimulationParams& p) { p.physics.joint_damping = -0.1; }},
       {"joint friction ", [](SimulationParams& p) { p.physics.joint_friction = INFINITY; }},
       {"coupler stiffness ", [](SimulationParams& p) { p.coupler.stiffness = 0; }},
@@ -51,11 +59,26 @@ TEST(SimulationTest, ValidateNamesEachInvalidField) {
       {"friction anchor stiffness ", [](SimulationParams& p) { p.friction_stiffness = 0; }},
       {"time step ", [](SimulationParams& p) { p.dt = 0; }},
       {"time step must be in [1e-5", [](SimulationParams& p) { p.dt = 1e-8; }},  // a run that would never get anywhere
-      {"joint damping 0.5", [](SimulationParams& p) { p.behaviour = Behaviour::kDynamic; p.physics.joint_damping = 0.5; }},
-      {"joint limit 0 ", [](SimulationParams& p) { std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).limits[0] = {true, 1.0, -1.0}; }},
+      {"joint damping 0.5",
+       [](SimulationParams& p) {
+         p.behaviour = Behaviour::kDynamic;
+         p.physics.joint_damping = 0.5;
+       }},
+      {"joint limit 0 ",
+       [](SimulationParams& p) {
+         std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).limits[0] = {true, 1.0, -1.0};
+       }},
       {"behaviour ", [](SimulationParams& p) { p.behaviour = static_cast<Behaviour>(7); }},
-      {"coupler stiffness 100000", [](SimulationParams& p) { p.behaviour = Behaviour::kDynamic; p.coupler.stiffness = 1e5; }},
-      {"with the coupler's damping 30 ", [](SimulationParams& p) { p.behaviour = Behaviour::kDynamic; p.coupler.damping = 30; }},
+      {"coupler stiffness 100000",
+       [](SimulationParams& p) {
+         p.behaviour = Behaviour::kDynamic;
+         p.coupler.stiffness = 1e5;
+       }},
+      {"with the coupler's damping 30 ",
+       [](SimulationParams& p) {
+         p.behaviour = Behaviour::kDynamic;
+         p.coupler.damping = 30;
+       }},
   };
   EXPECT_FALSE(Validate(SimulationParams{}).has_value());
   SimulationParams stiff;
@@ -72,7 +95,8 @@ TEST(SimulationTest, ValidateNamesEachInvalidField) {
     c.spoil(p);
     const auto e = Validate(p);
     ASSERT_TRUE(e.has_value()) << c.field;
-    EXPECT_NE(kinhaptics::mechanisms::ToString(*e).find(c.field), std::string::npos) << kinhaptics::mechanisms::ToString(*e);
+    EXPECT_NE(kinhaptics::mechanisms::ToString(*e).find(c.field), std::string::npos)
+        << kinhaptics::mechanisms::ToString(*e);
     EXPECT_THROW(Simulation sim(p), std::invalid_argument) << c.field;
   }
 }
@@ -138,14 +162,17 @@ TEST(SimulationTest, KinematicEndEffectorFollowsAReachableProxyExactly) {
     p.friction.c = 0;
     Simulation sim(p);
     const Eigen::Vector2d e0 = sim.state().p_WE;
-    Drag(sim, [&](double t) { return Eigen::Vector2d(e0 + 0.01 * Eigen::Vector2d(std::sin(3 * t), 1 - std::cos(2 * t))); },
-         2.0, [&](const StepInput& in, const StepOutput& out) {
-           ASSERT_LT((out.p_WE - in.p_WProxy).norm(), 1e-12);
-           ASSERT_FALSE(out.clamped);
-           // E is massless and reaches the proxy: no coupler force at all.
-           ASSERT_EQ(out.f_coupler_W, Eigen::Vector2d::Zero());
-           ASSERT_LT((out.v_WE - in.v_WProxy).norm(), 1e-3);  // finite difference against the derivative
-         });
+    Drag(
+        sim,
+        [&](double t) { return Eigen::Vector2d(e0 + 0.01 * Eigen::Vector2d(std::sin(3 * t), 1 - std::cos(2 * t))); },
+        2.0,
+        [&](const StepInput& in, const StepOutput& out) {
+          ASSERT_LT((out.p_WE - in.p_WProxy).norm(), 1e-12);
+          ASSERT_FALSE(out.clamped);
+          // E is massless and reaches the proxy: no coupler force at all.
+          ASSERT_EQ(out.f_coupler_W, Eigen::Vector2d::Zero());
+          ASSERT_LT((out.v_WE - in.v_WProxy).norm(), 1e-3);  // finite difference against the derivative
+        });
     EXPECT_EQ(sim.state().mode, Mode{});
   }
 }
@@ -160,7 +187,9 @@ void CheckStopHoldsAndForceGrows(Behaviour behaviour) {
   const Eigen::Vector2d e0 = sim.state().p_WE;
   // Turning joint 1 up moves E along the circle about the base; push E that way and well beyond the stop.
   const double r = e0.norm(), a0 = std::atan2(e0.y(), e0.x());
-  const auto arc = [&](double t) { return Eigen::Vector2d(r * Eigen::Vector2d(std::cos(a0 + 0.3 * t), std::sin(a0 + 0.3 * t))); };
+  const auto arc = [&](double t) {
+    return Eigen::Vector2d(r * Eigen::Vector2d(std::cos(a0 + 0.3 * t), std::sin(a0 + 0.3 * t)));
+  };
   double max_q = -1e9, max_rate = 0, prev_q = sim.state().q[0];
   std::vector<double> force_at, dist_at;
   Drag(sim, arc, 3.0, [&](const StepInput& in, const StepOutput& out) {
@@ -217,7 +246,8 @@ void CheckFiveBarStopHolds(Behaviour behaviour) {
   ASSERT_TRUE(sim.ResetJoints(probe.state().q, probe.state().mode.assembly));
   ASSERT_LT(std::abs(sim.state().q[0] - t1), 1e-12);
   const StepOutput& s0 = sim.state();
-  const auto j = mechanisms::Jacobian(std::get<kinhaptics::mechanisms::FiveBar>(p.linkage), {s0.q[0], s0.q[1], s0.theta3, s0.theta4});
+  const auto j = mechanisms::Jacobian(std::get<kinhaptics::mechanisms::FiveBar>(p.linkage),
+                                      {s0.q[0], s0.q[1], s0.theta3, s0.theta4});
   ASSERT_TRUE(j.has_value());
   const Eigen::Vector2d dir = j->col(0).normalized(), e0 = s0.p_WE;
   const auto path = [&](double t) { return Eigen::Vector2d(e0 + 0.04 * std::min(t, 1.0) * dir); };
@@ -230,11 +260,13 @@ void CheckFiveBarStopHolds(Behaviour behaviour) {
   constexpr double kOvershootTol = 1e-4;  // [rad], one step's Baumgarte correction
   EXPECT_LE(max_q - (t1 + 0.1), max_rate * p.dt + kOvershootTol);
   const double f_before = sim.state().f_coupler_W.norm();
-  Drag(sim, [&](double) { return path(1.0); }, 0.5);
+  Drag(
+      sim, [&](double) { return path(1.0); }, 0.5);
   EXPECT_LT(std::abs(sim.state().q[0] - (t1 + 0.1)), 1e-6);
   EXPECT_TRUE(sim.state().at_limit);
   // Farther still: the force grows with the distance.
-  Drag(sim, [&](double) { return Eigen::Vector2d(path(1.0) + 0.01 * dir); }, 0.5);
+  Drag(
+      sim, [&](double) { return Eigen::Vector2d(path(1.0) + 0.01 * dir); }, 0.5);
   EXPECT_LT(std::abs(sim.state().q[0] - (t1 + 0.1)), 1e-6);
   // At rest on the stop, theta2 free: the stop takes the whole coupler torque on theta1, none is left on theta2.
   const StepOutput& held = sim.state();
@@ -255,15 +287,16 @@ TEST(SimulationTest, FiveBarLoopGapStaysUnderTenMicrometresOverATenSecondDrag) {
   const double r = 0.07, w = 2.0;
   ASSERT_TRUE(sim.Reset(c + Eigen::Vector2d(r, 0), Mode{}));
   double max_gap = 0, max_force = 0, min_index_a = 1;
-  Drag(sim, [&](double t) { return Eigen::Vector2d(c + r * Eigen::Vector2d(std::cos(w * t), std::sin(w * t))); }, 10.0,
-       [&](const StepInput&, const StepOutput& out) {
-         max_gap = std::max(max_gap, out.loop_gap);
-         max_force = std::max(max_force, out.f_coupler_W.norm());
-         min_index_a = std::min(min_index_a, out.index_a);
-       });
+  Drag(
+      sim, [&](double t) { return Eigen::Vector2d(c + r * Eigen::Vector2d(std::cos(w * t), std::sin(w * t))); }, 10.0,
+      [&](const StepInput&, const StepOutput& out) {
+        max_gap = std::max(max_gap, out.loop_gap);
+        max_force = std::max(max_force, out.f_coupler_W.norm());
+        min_index_a = std::min(min_index_a, out.index_a);
+      });
   EXPECT_LT(max_gap, 10e-6);
-  EXPECT_GT(max_force, 0.5);      // the drag really loads the loop
-  EXPECT_LT(min_index_a, 0.4);    // and goes near the parallel singularity
+  EXPECT_GT(max_force, 0.5);    // the drag really loads the loop
+  EXPECT_LT(min_index_a, 0.4);  // and goes near the parallel singularity
   EXPECT_EQ(internal::GetMultibodyModel(sim)->SolverFallbacks(), 0);
   RecordProperty("max_loop_gap_um", std::to_string(max_gap * 1e6));
 }
@@ -274,7 +307,9 @@ TEST(SimulationTest, DynamicEndEffectorTracksTheKinematicOneUnderASlowProxy) {
     Simulation dyn(Params(kind, Behaviour::kDynamic));
     const Eigen::Vector2d c = kin.state().p_WE;
     ASSERT_LT((dyn.state().p_WE - c).norm(), 1e-12);
-    const auto path = [&](double t) { return Eigen::Vector2d(c + Eigen::Vector2d(0.03 * std::sin(0.5 * t), 0.02 * (1 - std::cos(0.7 * t)))); };
+    const auto path = [&](double t) {
+      return Eigen::Vector2d(c + Eigen::Vector2d(0.03 * std::sin(0.5 * t), 0.02 * (1 - std::cos(0.7 * t))));
+    };
     double worst = 0;
     for (int i = 1; i <= 4000; ++i) {
       const double t = i * 1e-3;
@@ -303,7 +338,8 @@ TEST(SimulationTest, DynamicFiveBarTracksItsAssemblyModeThroughAParallelSingular
   ASSERT_EQ(sim.state().mode.assembly, 1);
   const auto path = AcrossParallelSingularity(sim.state().p_WE);
   double min_index_a = 1;
-  Drag(sim, path, 3.0, [&](const StepInput&, const StepOutput& out) { min_index_a = std::min(min_index_a, out.index_a); });
+  Drag(sim, path, 3.0,
+       [&](const StepInput&, const StepOutput& out) { min_index_a = std::min(min_index_a, out.index_a); });
   EXPECT_EQ(sim.state().mode.assembly, -1);
   EXPECT_EQ(sim.state().mode.working, (mechanisms::WorkingMode{1, 1}));
   EXPECT_LT((sim.state().p_WE - path(3.0)).norm(), 2e-3);
@@ -332,7 +368,8 @@ TEST(SimulationTest, KinematicFiveBarRefusesToCrossAParallelSingularity) {
 
 TEST(SimulationTest, KinematicSerialArmKeepsItsPostureThroughTheStretchedArm) {
   Simulation sim(Params(MechanismKind::kSerial, Behaviour::kKinematic));
-  const double reach = std::get<kinhaptics::mechanisms::SerialArm>(sim.params().linkage).l1 + std::get<kinhaptics::mechanisms::SerialArm>(sim.params().linkage).l2;
+  const double reach = std::get<kinhaptics::mechanisms::SerialArm>(sim.params().linkage).l1 +
+                       std::get<kinhaptics::mechanisms::SerialArm>(sim.params().linkage).l2;
   ASSERT_TRUE(sim.Reset(Eigen::Vector2d(0.0, 0.8 * reach), Mode{}));
   // Out beyond the reach, round, and back in: the stretched arm is the boundary, not a way through.
   const auto path = [&](double t) {
@@ -347,10 +384,12 @@ TEST(SimulationTest, KinematicSerialArmKeepsItsPostureThroughTheStretchedArm) {
     clamped = clamped || out.clamped;
   });
   EXPECT_TRUE(clamped);
-  Drag(sim, [&](double t) { return path(2.0 + t); }, 2.0, [&](const StepInput&, const StepOutput& out) {
-    ASSERT_EQ(out.mode.posture, 1);
-    ASSERT_GE(std::sin(out.q[1]), 0.0);
-  });
+  Drag(
+      sim, [&](double t) { return path(2.0 + t); }, 2.0,
+      [&](const StepInput&, const StepOutput& out) {
+        ASSERT_EQ(out.mode.posture, 1);
+        ASSERT_GE(std::sin(out.q[1]), 0.0);
+      });
   EXPECT_GT(std::sin(sim.state().q[1]), 0.5);  // folded back in, in the same posture
 }
 
@@ -367,8 +406,12 @@ TEST(SimulationTest, TwoRunsOfTheSameInputsAreBitIdentical) {
         Simulation sim(p);
         const Eigen::Vector2d c = sim.state().p_WE;
         run.reserve(3000);
-        Drag(sim, [&](double t) { return Eigen::Vector2d(c + Eigen::Vector2d(0.06 * std::sin(2 * t), 0.05 * std::sin(3 * t))); },
-             3.0, [&](const StepInput&, const StepOutput& out) { run.push_back(out); });
+        Drag(
+            sim,
+            [&](double t) {
+              return Eigen::Vector2d(c + Eigen::Vector2d(0.06 * std::sin(2 * t), 0.05 * std::sin(3 * t)));
+            },
+            3.0, [&](const StepInput&, const StepOutput& out) { run.push_back(out); });
       }
       ASSERT_EQ(runs[0].size(), runs[1].size());
       for (std::size_t i = 0; i < runs[0].size(); ++i) {
@@ -418,7 +461,8 @@ TEST(SimulationTest, SetParamsRejectsInvalidParamsAndKeepsTheState) {
   ASSERT_TRUE(err.has_value());
   EXPECT_NE(err->find("link length 1 "), std::string::npos) << *err;
   EXPECT_EQ(sim.state().p_WE, e);
-  EXPECT_EQ(std::get<kinhaptics::mechanisms::SerialArm>(sim.params().linkage).l2, std::get<kinhaptics::mechanisms::SerialArm>(SimulationParams{}.linkage).l2);
+  EXPECT_EQ(std::get<kinhaptics::mechanisms::SerialArm>(sim.params().linkage).l2,
+            std::get<kinhaptics::mechanisms::SerialArm>(SimulationParams{}.linkage).l2);
 }
 
 TEST(SimulationTest, SetParamsSwitchesTheMechanism) {
@@ -430,7 +474,8 @@ TEST(SimulationTest, SetParamsSwitchesTheMechanism) {
   EXPECT_EQ(sim.state().mode, Mode{});
   EXPECT_LT((sim.state().p_WE - Simulation(p).state().p_WE).norm(), 1e-15);
   const Eigen::Vector2d e = sim.state().p_WE;
-  Drag(sim, [&](double t) { return Eigen::Vector2d(e + Eigen::Vector2d(0.01 * t, 0)); }, 0.5);
+  Drag(
+      sim, [&](double t) { return Eigen::Vector2d(e + Eigen::Vector2d(0.01 * t, 0)); }, 0.5);
   EXPECT_LT((sim.state().p_WE - (e + Eigen::Vector2d(0.005, 0))).norm(), 1e-3);
 }
 
@@ -485,10 +530,13 @@ TEST(SimulationTest, FrictionOpposesMotionNearASingularity) {
     SimulationParams p = Params(MechanismKind::kSerial, behaviour);
     p.rendering = mechanisms::RenderingMode::kInside;
     Simulation sim(p);
-    const double r = std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).l1 + std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).l2 - 1e-4;  // almost stretched: theta2 ~ 0.05 rad
+    const double r = std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).l1 +
+                     std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).l2 -
+                     1e-4;  // almost stretched: theta2 ~ 0.05 rad
     ASSERT_TRUE(sim.Reset(Eigen::Vector2d(0, r), Mode{}));
     ASSERT_LT(sim.state().definer, p.friction.f2);
-    Drag(sim, [&](double t) { return Eigen::Vector2d(r * std::sin(-0.2 * t), r * std::cos(0.2 * t)); }, 0.5);
+    Drag(
+        sim, [&](double t) { return Eigen::Vector2d(r * std::sin(-0.2 * t), r * std::cos(0.2 * t)); }, 0.5);
     const StepOutput& out = sim.state();
     EXPECT_NEAR(out.friction_magnitude, p.friction.c, 1e-12) << ToString(behaviour);
     EXPECT_NEAR(out.f_friction_W.norm(), p.friction.c, 1e-9) << ToString(behaviour);

@@ -404,9 +404,11 @@ TEST(ReportTest, ColumnsStayApartForLargeCountsAndTimes) {
 TEST(ReportTest, CsvAndJsonCarryTheSameNumbers) {
   const Report r = ComputeReport(SmallLog());
   const std::string csv = FormatReportCsv(r);
-  EXPECT_EQ(csv.rfind("scene,mechanism,case,behaviour,condition,device,force_feedback,trials,n,participants,median_s,", 0),
-            0u);
-  EXPECT_NE(csv.find("s.toml,serial,smooth,kinematic,mouse,mouse,0,5,4,0,5.5,4.75,6.75,2,6,"), std::string::npos) << csv;
+  EXPECT_EQ(
+      csv.rfind("scene,mechanism,case,behaviour,condition,device,force_feedback,trials,n,participants,median_s,", 0),
+      0u);
+  EXPECT_NE(csv.find("s.toml,serial,smooth,kinematic,mouse,mouse,0,5,4,0,5.5,4.75,6.75,2,6,"), std::string::npos)
+      << csv;
   EXPECT_NE(csv.find("s.toml,fivebar,close,kinematic,1,mouse,stylus with force,5,5,12,7,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("mann-whitney,exact,25,"), std::string::npos) << csv;
   const auto j = nlohmann::json::parse(FormatReportJson(r));

@@ -15,13 +15,13 @@
 #include "test_util.h"
 
 namespace kinhaptics::evaluation {
+using scenes::ParseError;
 using scenes::ParseScene;
 using scenes::RunCase;
 using scenes::RunOptions;
 using scenes::RunSummary;
 using scenes::Scene;
 using scenes::SceneResult;
-using scenes::ParseError;
 using scenes::SummaryJson;
 using scenes::ToTrialResult;
 namespace {

@@ -96,8 +96,8 @@ TEST(ResultsTest, FileCutInsideTheHeaderHasNoRows) {
 }
 
 TEST(ResultsTest, MalformedRowIsSkippedAndNamed) {
-  const std::string text = ResultsHeader() + "\n" + FormatResultRow(Row("a", 1)) + "\nnot,a,row\n" +
-                           FormatResultRow(Row("b", 2)) + "\n";
+  const std::string text =
+      ResultsHeader() + "\n" + FormatResultRow(Row("a", 1)) + "\nnot,a,row\n" + FormatResultRow(Row("b", 2)) + "\n";
   ResultsFile rf;
   ASSERT_FALSE(ParseResults(text, "m.csv", &rf).has_value());
   EXPECT_EQ(rf.rows.size(), 2u);
@@ -398,9 +398,9 @@ TEST(ResultsTest, HaplyTrialsReadBackAndUnknownDevicesAreDropped) {
 
   TrialResult other = Row("p", 4);
   other.device = "Haply2";
-  ASSERT_FALSE(ParseResults(ResultsHeader() + "\n" + FormatResultRow(want) + "\n" + FormatResultRow(other) + "\n",
-                            "r.csv", &rf)
-                   .has_value());
+  ASSERT_FALSE(
+      ParseResults(ResultsHeader() + "\n" + FormatResultRow(want) + "\n" + FormatResultRow(other) + "\n", "r.csv", &rf)
+          .has_value());
   ASSERT_EQ(rf.rows.size(), 1u);
   ASSERT_EQ(rf.problems.size(), 1u);
   EXPECT_EQ(rf.problems[0], "r.csv:4: device must be mouse, scripted, stylus or haply (got 'Haply2'), dropped");
@@ -420,7 +420,6 @@ TEST(ResultsTest, NewerSchemaIsRefused) {
   ASSERT_TRUE(bad.has_value());
   EXPECT_NE(bad->find("schema line"), std::string::npos) << *bad;
 }
-
 
 // Every line of a file ends in `eol`.
 bool AllLinesEndIn(const std::string& text, const std::string& eol) {
@@ -446,12 +445,14 @@ std::string Crlf(const std::string& text) {
 // A results file edited on Windows (CRLF on every line) or saved with a BOM reads in `report`, so appending
 // takes it too: the new row keeps the file's line ends, and every row before it is still counted.
 TEST(ResultsTest, AppendsToCrlfAndBomFilesKeepingTheirLineEnds) {
-  const std::string lf = ResultsHeader() + "\n" + FormatResultRow(Row("a", 1)) + "\n" + FormatResultRow(Row("b", 2)) + "\n";
+  const std::string lf =
+      ResultsHeader() + "\n" + FormatResultRow(Row("a", 1)) + "\n" + FormatResultRow(Row("b", 2)) + "\n";
   const struct {
     const char* what;
     std::string content;
     const char* eol;
-  } cases[] = {{"crlf", Crlf(lf), "\r\n"}, {"bom", "\xEF\xBB\xBF" + lf, "\n"}, {"bom crlf", "\xEF\xBB\xBF" + Crlf(lf), "\r\n"}};
+  } cases[] = {
+      {"crlf", Crlf(lf), "\r\n"}, {"bom", "\xEF\xBB\xBF" + lf, "\n"}, {"bom crlf", "\xEF\xBB\xBF" + Crlf(lf), "\r\n"}};
   for (const auto& c : cases) {
     const test::TempPath file("eol.csv");
     test::WriteFile(file.str(), c.content);
@@ -549,8 +550,9 @@ TEST(ResultsTest, EveryFigureARowCanHoldReadsBack) {
   EXPECT_TRUE(std::isnan(rf.rows[1].force_error_max_n));
   EXPECT_TRUE(std::isnan(rf.rows[1].force_max_n));
   ASSERT_EQ(rf.notes.size(), 1u);
-  EXPECT_EQ(rf.notes[0], file.str() + ":4: force_max_n, force_error_max_n not measured (not finite in the trial, "
-                                      "written empty), the row kept");
+  EXPECT_EQ(rf.notes[0], file.str() +
+                             ":4: force_max_n, force_error_max_n not measured (not finite in the trial, "
+                             "written empty), the row kept");
   // The shortest form that reads back: 0.05 is written as 0.05.
   TrialResult r = Row("short", 0.05);
   EXPECT_NE(FormatResultRow(r).find(",0.05,"), std::string::npos) << FormatResultRow(r);
@@ -566,10 +568,11 @@ TEST(ResultsTest, RowsWithInvalidTimestampMechanismOrBehaviourAreNamed) {
     r.behaviour = behaviour;
     return FormatResultRow(r) + "\n";
   };
-  const std::string text = ResultsHeader() + "\n" + with("2026-12-13T10:00:00Z", "serial", "kinematic") +
-                           with("yesterday", "serial", "kinematic") + with("2026-13-45T99:99:99Z", "serial", "kinematic") +
-                           with("2026-02-30T10:00:00Z", "serial", "kinematic") + with("2026-12-13T10:00:00Z", "delta", "kinematic") +
-                           with("2026-12-13T10:00:00Z", "fivebar", "Dynamic") + with("2028-02-29T23:59:59Z", "fivebar", "dynamic");
+  const std::string text =
+      ResultsHeader() + "\n" + with("2026-12-13T10:00:00Z", "serial", "kinematic") +
+      with("yesterday", "serial", "kinematic") + with("2026-13-45T99:99:99Z", "serial", "kinematic") +
+      with("2026-02-30T10:00:00Z", "serial", "kinematic") + with("2026-12-13T10:00:00Z", "delta", "kinematic") +
+      with("2026-12-13T10:00:00Z", "fivebar", "Dynamic") + with("2028-02-29T23:59:59Z", "fivebar", "dynamic");
   ResultsFile rf;
   ASSERT_FALSE(ParseResults(text, "t.csv", &rf).has_value());
   EXPECT_EQ(rf.rows.size(), 2u);

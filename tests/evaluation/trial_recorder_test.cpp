@@ -53,7 +53,7 @@ TEST(TrialRecorderTest, ForceErrorCountsAsClippedAboveOnePercentOfC) {
   r.Add(s, 0.001, 0);
   EXPECT_EQ(r.metrics().force_clipped_s, 0);
   s.step.time = 0.004;
-  s.f_D_sent = {0.3, 0.0, 0.0};    // 0.2 N off: clipped for the 3 ms this sample stands for
+  s.f_D_sent = {0.3, 0.0, 0.0};  // 0.2 N off: clipped for the 3 ms this sample stands for
   r.Add(s, 0.003, 0);
   EXPECT_DOUBLE_EQ(r.metrics().force_clipped_s, 0.003);
   EXPECT_DOUBLE_EQ(r.metrics().force_error_max_n, 0.2);

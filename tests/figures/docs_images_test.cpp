@@ -37,8 +37,8 @@ Diff Compare(const test::Pixels& a, const test::Pixels& b) {
   if (!d.same_size) return d;
   d.pixels = static_cast<long>(a.width) * a.height;
   for (std::size_t i = 0; i + 2 < a.rgb.size(); i += 3) {
-    const int m = std::max({std::abs(a.rgb[i] - b.rgb[i]), std::abs(a.rgb[i + 1] - b.rgb[i + 1]),
-                            std::abs(a.rgb[i + 2] - b.rgb[i + 2])});
+    const int m = std::max(
+        {std::abs(a.rgb[i] - b.rgb[i]), std::abs(a.rgb[i + 1] - b.rgb[i + 1]), std::abs(a.rgb[i + 2] - b.rgb[i + 2])});
     d.differing += m > kChannelTolerance;
   }
   return d;
@@ -58,8 +58,8 @@ TEST(DocsImagesTest, MakeFiguresReproducesEveryCommittedFigure) {
   const fs::path docs = root / "docs" / "images";
   const fs::path fresh = fs::temp_directory_path() / ("kinhaptics_docs_images_" + std::to_string(::getpid()));
   fs::remove_all(fresh);
-  const std::string cmd = "K='" + std::string(KINHAPTICS_HEADLESS_BIN) + "' '" + (root / "tools" / "make-figures.sh").string() +
-                          "' '" + fresh.string() + "' png 2>/dev/null";
+  const std::string cmd = "K='" + std::string(KINHAPTICS_HEADLESS_BIN) + "' '" +
+                          (root / "tools" / "make-figures.sh").string() + "' '" + fresh.string() + "' png 2>/dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   const std::set<std::string> made = Pngs(fresh), committed = Pngs(docs);
   EXPECT_EQ(made, committed) << "tools/make-figures.sh and docs/images list different figures";

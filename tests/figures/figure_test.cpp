@@ -29,8 +29,9 @@ std::optional<std::string> DrawSample(const std::string& path) {
   fig->Polyline({{ax.X(0), ax.Y(1)}, {ax.X(10), ax.Y(4)}}, LineStyle{kParallelSingularColor, 3});
   fig->Disc({ax.X(5), ax.Y(2.5)}, 4, kMouseColor);
   fig->Text(200, 8, "Sample: mechanism, geometry, layer", TextStyle{14, true, kInk, Align::kCenter});
-  fig->Legend(250, 50, {{"parallel singularity", LegendItem::Kind::kLine, LineStyle{kParallelSingularColor, 3}},
-                        {"mouse", LegendItem::Kind::kDot, {}, kMouseColor}});
+  fig->Legend(250, 50,
+              {{"parallel singularity", LegendItem::Kind::kLine, LineStyle{kParallelSingularColor, 3}},
+               {"mouse", LegendItem::Kind::kDot, {}, kMouseColor}});
   fig->ColorBar({60, 260, 150, 10}, "index", "danger", "safe");
   return fig->Finish();
 }
@@ -274,11 +275,11 @@ TEST(PngFileTest, EveryPixelComesBackThroughZlibAndStb) {
   struct Case {
     int w, h, kind;
   };
-  for (const Case c : {Case{1, 1, 0}, Case{1, 1, 1}, Case{2, 3, 0}, Case{3, 1, 2}, Case{7, 5, 1}, Case{86, 3, 2},
-                       Case{87, 2, 1}, Case{1000, 1, 2}, Case{300, 200, 1}, Case{301, 97, 0}, Case{640, 480, 1},
-                       Case{513, 300, 2}, Case{1, 700, 1},
-                       Case{1366, 3, 2}, Case{2731, 2, 0},  // rows over 4096 bytes: Adler-32 in blocks
-                       Case{400, 300, 3}, Case{87, 40, 3}, Case{1000, 100, 3}}) {
+  for (const Case c :
+       {Case{1, 1, 0}, Case{1, 1, 1}, Case{2, 3, 0}, Case{3, 1, 2}, Case{7, 5, 1}, Case{86, 3, 2}, Case{87, 2, 1},
+        Case{1000, 1, 2}, Case{300, 200, 1}, Case{301, 97, 0}, Case{640, 480, 1}, Case{513, 300, 2}, Case{1, 700, 1},
+        Case{1366, 3, 2}, Case{2731, 2, 0},  // rows over 4096 bytes: Adler-32 in blocks
+        Case{400, 300, 3}, Case{87, 40, 3}, Case{1000, 100, 3}}) {
     SCOPED_TRACE(std::to_string(c.w) + " x " + std::to_string(c.h) + " kind " + std::to_string(c.kind));
     const std::vector<std::uint8_t> rgb = Picture(c.w, c.h, c.kind, static_cast<unsigned>(c.w * 31 + c.h));
     std::string png;
@@ -307,7 +308,6 @@ TEST(PngFileTest, EveryPixelComesBackThroughZlibAndStb) {
     std::string png32;
     ASSERT_FALSE(EncodePngXrgb(c.w, c.h, xrgb.data(), stride, &png32));
     EXPECT_EQ(png32, png);
-
   }
 }
 

@@ -5,10 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <sys/wait.h>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -16,9 +16,9 @@
 #include <string>
 
 #include "figure_check.h"
+#include "kinhaptics/figures/palette.h"
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
-#include "kinhaptics/figures/palette.h"
 
 namespace kinhaptics::figures {
 namespace {
@@ -99,12 +99,12 @@ TEST(MapImageTest, IndexColoursMatchTheCellByCellRuleOnRoundingEdges) {
   map.nx = 103;
   map.ny = 40;
   map.modes.resize(2);
-  std::vector<float> special = {0.0f, -0.0f, 1.0f, 1.5f, std::numeric_limits<float>::infinity(),
-                                std::numeric_limits<float>::quiet_NaN(), 1e-30f};
+  std::vector<float> special = {
+      0.0f, -0.0f, 1.0f, 1.5f, std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN(), 1e-30f};
   for (int k = 0; k < kSteps; k += 37) {
     const float h = (static_cast<float>(k) + 0.5f) / kSteps;  // exactly half a step
-    special.insert(special.end(), {h, std::nextafter(h, 0.0f), std::nextafter(h, 1.0f),
-                                   static_cast<float>(k) / kSteps});
+    special.insert(special.end(),
+                   {h, std::nextafter(h, 0.0f), std::nextafter(h, 1.0f), static_cast<float>(k) / kSteps});
   }
   std::uint32_t seed = 12345;
   auto next = [&seed] { return seed = seed * 1664525u + 1013904223u; };
@@ -115,7 +115,8 @@ TEST(MapImageTest, IndexColoursMatchTheCellByCellRuleOnRoundingEdges) {
     for (std::size_t c = 0; c < f.reachable.size(); ++c) {
       f.reachable[c] = (next() >> 8) % 5 != 0 ? 1 : 0;
       const std::uint32_t r = next();
-      const float v = r % 3 == 0 ? special[(r >> 8) % special.size()] : static_cast<float>((r >> 8) & 0xffff) / 65535.0f;
+      const float v =
+          r % 3 == 0 ? special[(r >> 8) % special.size()] : static_cast<float>((r >> 8) & 0xffff) / 65535.0f;
       f.index[c] = v;
       f.limit_index[c] = v;
     }
@@ -216,9 +217,9 @@ TEST(MapImageTest, AReachBoundaryUnderACurveOfItsOwnPointsIsLeftOutButForItsEdge
       off_the_edges += from_path < 1.0 || from_path > 3.0;
     }
   }
-  EXPECT_GT(differ, 0);            // left out: the grey line's edges no longer tinge the casing's
-  EXPECT_EQ(off_the_edges, 0);     // only pixels at the casing's edges, 1 to 3 px from the path
-  EXPECT_LE(most, 32);             // by a tinge
+  EXPECT_GT(differ, 0);         // left out: the grey line's edges no longer tinge the casing's
+  EXPECT_EQ(off_the_edges, 0);  // only pixels at the casing's edges, 1 to 3 px from the path
+  EXPECT_LE(most, 32);          // by a tinge
 }
 
 TEST(MapImageTest, AspectsLayerHasOnePanelPerModeAndOneAspectCanBeSingledOut) {
@@ -261,15 +262,14 @@ class MapVerbTest : public ::testing::Test {
     fs::create_directories(dir_);
   }
   int Run(const std::string& args) {
-    const std::string cmd = std::string(KINHAPTICS_HEADLESS_BIN) + " map " + args + " > " + (dir_ / "out.txt").string() +
-                            " 2> " + (dir_ / "err.txt").string();
+    const std::string cmd = std::string(KINHAPTICS_HEADLESS_BIN) + " map " + args + " > " +
+                            (dir_ / "out.txt").string() + " 2> " + (dir_ / "err.txt").string();
     const int status = std::system(cmd.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
   std::string Png(const std::string& name) const { return (dir_ / name).string(); }
   fs::path dir_ = KINHAPTICS_MAP_TEST_TMP;
 };
-
 
 TEST_F(MapVerbTest, SerialIndexWritesAPngWithGreenRedAndTheCurves) {
   const std::string out = Png("serial.png");
@@ -281,7 +281,7 @@ TEST_F(MapVerbTest, SerialIndexWritesAPngWithGreenRedAndTheCurves) {
   const Counts n = Count(p.rgb);
   EXPECT_GT(n.green, 1000);
   EXPECT_GT(n.red, 100);
-  EXPECT_EQ(n.parallel, 0);  // no parallel singularity on a serial arm
+  EXPECT_EQ(n.parallel, 0);                 // no parallel singularity on a serial arm
   EXPECT_GT(test::CountGreyLevels(p), 20);  // anti-aliased text
   const auto j = nlohmann::json::parse(test::ReadBytes((dir_ / "out.txt").string()));
   EXPECT_EQ(j["format"], "png");
@@ -292,10 +292,11 @@ TEST_F(MapVerbTest, FiveBarAspectsWithLimitsWritesParallelAndJointLimitCurves) {
   const std::string out = Png("fivebar.png");
   fs::remove(out);
   ASSERT_EQ(Run("fivebar --lengths 0.10,0.12,0.12,0.16,0.16 --joint-limits 0,3.14,0,3.14 --layer aspects --size 160 "
-                "--out " + out),
+                "--out " +
+                out),
             0);
   const test::Pixels p = test::LoadPng(out);
-  ASSERT_GT(p.width, 2 * 160);  // two columns of panels
+  ASSERT_GT(p.width, 2 * 160);   // two columns of panels
   EXPECT_GT(p.height, 2 * 160);  // two rows
   const Counts n = Count(p.rgb);
   EXPECT_GT(n.parallel, 50);
@@ -338,7 +339,8 @@ TEST_F(MapVerbTest, OneModeAndJointOneLimitsAreAccepted) {
   EXPECT_EQ(Run("serial --lengths 0.2,0.15 --joint-limits -1.57,1.57 --layer aspects --mode -1 --size 64 --out " +
                 Png("a.png")),
             0);
-  EXPECT_EQ(Run("fivebar --lengths 0.1,0.12,0.12,0.16,0.16 --layer modes --mode +- --size 64 --out " + Png("b.png")), 0);
+  EXPECT_EQ(Run("fivebar --lengths 0.1,0.12,0.12,0.16,0.16 --layer modes --mode +- --size 64 --out " + Png("b.png")),
+            0);
   EXPECT_EQ(Run("fivebar --lengths 0.1,0.12,0.12,0.16,0.16 --layer index --index a --mode 1,-1 --size 64 --out " +
                 Png("c.png")),
             0);
@@ -347,17 +349,17 @@ TEST_F(MapVerbTest, OneModeAndJointOneLimitsAreAccepted) {
 TEST_F(MapVerbTest, BadInputExitsTwoWithOneLineOnStderr) {
   const std::string out = Png("bad.png");
   const char* bad[] = {
-      "serial --lengths 0.2 --layer index --size 64 --out ",                        // too few lengths
-      "serial --lengths -1,0.15 --layer index --size 64 --out ",                    // invalid length
-      "serial --lengths 0.2,0.15 --layer colours --size 64 --out ",                 // unknown layer
-      "serial --lengths 0.2,0.15 --layer index --size 5 --out ",                    // size too small
-      "serial --lengths 0.2,0.15 --layer index --size abc --out ",                  // not a number
+      "serial --lengths 0.2 --layer index --size 64 --out ",                          // too few lengths
+      "serial --lengths -1,0.15 --layer index --size 64 --out ",                      // invalid length
+      "serial --lengths 0.2,0.15 --layer colours --size 64 --out ",                   // unknown layer
+      "serial --lengths 0.2,0.15 --layer index --size 5 --out ",                      // size too small
+      "serial --lengths 0.2,0.15 --layer index --size abc --out ",                    // not a number
       "serial --lengths 0.2,0.15 --joint-limits 1,0 --layer index --size 64 --out ",  // min > max
-      "serial --lengths 0.2,0.15 --index a --layer index --size 64 --out ",          // five-bar index
+      "serial --lengths 0.2,0.15 --index a --layer index --size 64 --out ",           // five-bar index
       "fivebar --lengths 0.1,0.12,0.12,0.16,0.16 --mode 2,1 --layer index --size 64 --out ",
-      "fivebar --lengths 1.0,0.1,0.1,0.1,0.1 --layer index --size 64 --out ",        // cannot assemble
-      "serial --lengths 0.2,0.15 --layer aspects --aspect 99 --size 64 --out ",      // no such aspect
-      "serial --lengths 0.2,0.15 --layer index --aspect 0 --size 64 --out ",         // aspect without aspects
+      "fivebar --lengths 1.0,0.1,0.1,0.1,0.1 --layer index --size 64 --out ",    // cannot assemble
+      "serial --lengths 0.2,0.15 --layer aspects --aspect 99 --size 64 --out ",  // no such aspect
+      "serial --lengths 0.2,0.15 --layer index --aspect 0 --size 64 --out ",     // aspect without aspects
   };
   for (const char* args : bad) {
     EXPECT_EQ(Run(std::string(args) + out), 2) << args;
@@ -367,7 +369,7 @@ TEST_F(MapVerbTest, BadInputExitsTwoWithOneLineOnStderr) {
     EXPECT_FALSE(line.empty()) << args;
     EXPECT_FALSE(std::getline(err, extra)) << args << ": more than one line: " << extra;
   }
-  EXPECT_EQ(Run("serial --lengths 0.2,0.15 --layer index --size 64"), 2);  // --out missing
+  EXPECT_EQ(Run("serial --lengths 0.2,0.15 --layer index --size 64"), 2);                        // --out missing
   EXPECT_EQ(Run("serial --lengths 0.2,0.15 --layer index --size 64 --out " + Png("x.jpg")), 2);  // no figure format
   EXPECT_FALSE(fs::exists(Png("x.jpg")));
 }
@@ -419,13 +421,13 @@ TEST_F(PlotVerbTest, EachFigureWritesValidPngSvgAndPdf) {
 TEST_F(PlotVerbTest, BadInputExitsTwoWithOneLine) {
   const std::string out = Png("bad.png");
   const char* bad[] = {
-      "limit-index --joint-limits 1,0 --out ",             // min > max
-      "limit-index --margin 5 --out ",                     // margin wider than half the range
-      "friction --f1 0.1 --f2 0.5 --out ",                 // f2 >= f1
-      "friction --c -1 --out ",                            // negative force
-      "assembly --dk 1.9 --out ",                          // one angle
-      "assembly --lengths 1,0.1,0.1,0.1,0.1 --out ",       // cannot assemble
-      "friction --out " ,                                  // completed below with a .txt name
+      "limit-index --joint-limits 1,0 --out ",        // min > max
+      "limit-index --margin 5 --out ",                // margin wider than half the range
+      "friction --f1 0.1 --f2 0.5 --out ",            // f2 >= f1
+      "friction --c -1 --out ",                       // negative force
+      "assembly --dk 1.9 --out ",                     // one angle
+      "assembly --lengths 1,0.1,0.1,0.1,0.1 --out ",  // cannot assemble
+      "friction --out ",                              // completed below with a .txt name
   };
   for (const char* args : bad) {
     const std::string a = std::string(args) + (std::string(args) == "friction --out " ? Png("x.txt") : out);

@@ -14,14 +14,14 @@
 #include <string>
 
 #include "figure_check.h"
+#include "kinhaptics/figures/compare_plot.h"
+#include "kinhaptics/figures/map_image.h"
+#include "kinhaptics/figures/palette.h"
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/linkage.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
-#include "kinhaptics/figures/palette.h"
-#include "kinhaptics/scenes/runner.h"
-#include "kinhaptics/figures/compare_plot.h"
 #include "kinhaptics/scenes/compare.h"
-#include "kinhaptics/figures/map_image.h"
+#include "kinhaptics/scenes/runner.h"
 #include "test_util.h"
 
 namespace kinhaptics::figures {
@@ -134,7 +134,8 @@ TEST_P(TrajectoryModeChangeTest, WithoutTheChangeThePathIsHeldInTheStartMode) {
   const CaseRun run = RunDefault(kind, "mode_change", false);
   EXPECT_FALSE(run.summary.reached);
   EXPECT_EQ(run.path.held_reason, run.summary.stop_reason);
-  EXPECT_EQ(TrajectoryPanelModes(kind, {run.path}), std::vector<int>{mech::ModeIndex(kind, run.study_case->start_mode)});
+  EXPECT_EQ(TrajectoryPanelModes(kind, {run.path}),
+            std::vector<int>{mech::ModeIndex(kind, run.study_case->start_mode)});
 }
 
 INSTANTIATE_TEST_SUITE_P(BothMechanisms, TrajectoryModeChangeTest,
@@ -212,14 +213,16 @@ TEST_F(PlotTrajectoryVerbTest, BothMechanismsWriteValidPngSvgAndPdf) {
 
 TEST_F(PlotTrajectoryVerbTest, ATraceFileIsDrawnAndBadInputExitsTwo) {
   test::TempPath trace("traj_trace.csv"), out("traj_from_trace.png");
-  ASSERT_EQ(test::RunHeadless("run '" + Scene() + "' --case mode_change --mechanism serial --quiet --trace-every 5 --trace '" +
+  ASSERT_EQ(test::RunHeadless("run '" + Scene() +
+                                  "' --case mode_change --mechanism serial --quiet --trace-every 5 --trace '" +
                                   trace.str() + "'",
                               false)
                 .exit_code,
             0);
-  const test::Process p = test::RunHeadless("plot trajectory '" + Scene() + "' --case mode_change --mechanism serial --trace '" +
-                                                trace.str() + "' --out '" + out.str() + "'",
-                                            false);
+  const test::Process p =
+      test::RunHeadless("plot trajectory '" + Scene() + "' --case mode_change --mechanism serial --trace '" +
+                            trace.str() + "' --out '" + out.str() + "'",
+                        false);
   ASSERT_EQ(p.exit_code, 0);
   EXPECT_EQ(nlohmann::json::parse(p.out)["panel_modes"], nlohmann::json::parse("[0, 1]"));
   const std::vector<std::string> bad_args{
@@ -250,8 +253,8 @@ TEST(FigureFramesTest, APanelFrameIsOnePixelOfInkInAPng) {
   const test::Pixels p = test::LoadPng(png.str());
   const auto is_ink = [](const test::Pixels::Px& c) { return std::abs(c.r - ColorByte(kInk.r)) <= 1; };
   for (int y = 40; y < 140; y += 7) {
-    EXPECT_TRUE(is_ink(p.At(39, y))) << y;    // left edge, the column left of the area
-    EXPECT_EQ(p.At(38, y).r, 255) << y;   // paper on both sides
+    EXPECT_TRUE(is_ink(p.At(39, y))) << y;  // left edge, the column left of the area
+    EXPECT_EQ(p.At(38, y).r, 255) << y;     // paper on both sides
     EXPECT_EQ(p.At(40, y).r, 255) << y;
     EXPECT_TRUE(is_ink(p.At(160, y))) << y;  // right edge, the column right of it
     EXPECT_EQ(p.At(161, y).r, 255) << y;
@@ -295,8 +298,7 @@ TEST(MapLegendTest, AReachBoundaryHiddenUnderCurvesIsNotDrawnNorNamed) {
 // below it, so every column of d in (f1, 1) shows the curve's colour somewhere.
 TEST(FrictionFigureTest, TheZeroStretchAboveF1IsNotHiddenByTheColourBand) {
   test::TempPath png("friction.png");
-  const test::Process p =
-      test::RunHeadless("plot friction --c 1.5 --f1 0.5 --f2 0.1 --out '" + png.str() + "'", false);
+  const test::Process p = test::RunHeadless("plot friction --c 1.5 --f1 0.5 --f2 0.1 --out '" + png.str() + "'", false);
   ASSERT_EQ(p.exit_code, 0);
   const test::Pixels px = test::LoadPng(png.str());
   ASSERT_GT(px.width, 0);

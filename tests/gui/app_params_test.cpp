@@ -7,9 +7,9 @@
 #include <cmath>
 
 #include "app.h"
+#include "kinhaptics/scenes/params.h"
 #include "param_widgets.h"
 #include "script.h"
-#include "kinhaptics/scenes/params.h"
 
 namespace kinhaptics::gui {
 namespace {
@@ -59,7 +59,6 @@ TEST_F(AppParamsTest, InvalidValuesNameTheFieldAndChangeNothing) {
   EXPECT_TRUE(app_->SetParameter("device.stylus", "fivebar").has_value());  // no stylus in this run
   EXPECT_FALSE(app_->SetParameter("serial.l1", "0.25").has_value());
 }
-
 
 std::string Text(double v) {
   char buf[32];

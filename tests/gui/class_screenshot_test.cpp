@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -15,7 +16,6 @@
 #include <sstream>
 #include <string>
 #include <tuple>
-#include <array>
 #include <vector>
 
 namespace {
@@ -135,8 +135,8 @@ bool Overlaps(const Rect& a, const Rect& b) { return a[0] < b[2] && b[0] < a[2] 
 // (the live mode is the one chosen, with the assembly mode it has there), nothing refused.
 TEST(WorkingModes, EachOfTheFourChosenFromThePanelAtTheStart) {
   for (const char* size : kSizes) {
-    for (const auto& [name, s1, s2] : {std::tuple{"1_1", 1, 1}, std::tuple{"1_m1", 1, -1}, std::tuple{"m1_1", -1, 1},
-                                       std::tuple{"m1_m1", -1, -1}}) {
+    for (const auto& [name, s1, s2] :
+         {std::tuple{"1_1", 1, 1}, std::tuple{"1_m1", 1, -1}, std::tuple{"m1_1", -1, 1}, std::tuple{"m1_m1", -1, -1}}) {
       const Shot s = Load(std::string("working_mode_") + name + "_" + size);
       const json& fb = s.status["mechanisms"]["fivebar"];
       EXPECT_EQ(fb["mode_live"]["working"][0].get<int>(), s1) << s.name << " " << fb.dump();
@@ -217,7 +217,8 @@ TEST(LabelsApart, NoTwoLabelsOverlapInTheCloseCases) {
       for (std::size_t i = 0; i < t.size(); ++i) {
         for (std::size_t k = i + 1; k < t.size(); ++k) {
           EXPECT_FALSE(Overlaps(RectOf(t[i]["rect"]), RectOf(t[k]["rect"])))
-              << s.name << ": '" << t[i]["text"].get<std::string>() << "' on '" << t[k]["text"].get<std::string>() << "'";
+              << s.name << ": '" << t[i]["text"].get<std::string>() << "' on '" << t[k]["text"].get<std::string>()
+              << "'";
         }
       }
       EXPECT_EQ(s.status["view_text_crowded"].get<int>(), 0) << s.name;

@@ -94,8 +94,10 @@ TEST(HaplyDrag, HandleLagsTheHandWhereTheDefinerIsLow) {
   force_high /= n_high;
   RecordProperty("lag_low_mm", std::to_string(lag_low * 1e3));
   RecordProperty("lag_high_mm", std::to_string(lag_high * 1e3));
-  std::printf("mean lag %.2f mm where the definer < 0.15 (%d samples), %.2f mm where > 0.5 (%d); mean |tau| "
-              "%.4f and %.4f N*m\n", lag_low * 1e3, n_low, lag_high * 1e3, n_high, force_low, force_high);
+  std::printf(
+      "mean lag %.2f mm where the definer < 0.15 (%d samples), %.2f mm where > 0.5 (%d); mean |tau| "
+      "%.4f and %.4f N*m\n",
+      lag_low * 1e3, n_low, lag_high * 1e3, n_high, force_low, force_high);
   EXPECT_GT(lag_low, 2.0 * lag_high);
   EXPECT_GT(force_low, force_high);
 }
@@ -113,7 +115,8 @@ TEST(HaplyDrag, ScreenshotShowsTheFiveBarCursorInTheDangerColour) {
   const int x = static_cast<int>(c["px"][0].get<double>()), y = static_cast<int>(c["px"][1].get<double>());
   ASSERT_TRUE(x >= 0 && y >= 0 && x < w && y < h);
   const unsigned char* p = px + (static_cast<std::size_t>(y) * w + x) * 3;
-  EXPECT_GT(p[0], p[1] + 60) << "the cursor is not red on screen: " << int(p[0]) << "," << int(p[1]) << "," << int(p[2]);
+  EXPECT_GT(p[0], p[1] + 60) << "the cursor is not red on screen: " << int(p[0]) << "," << int(p[1]) << ","
+                             << int(p[2]);
   stbi_image_free(px);
 }
 
@@ -132,7 +135,8 @@ TEST(HaplyStall, ZeroTorqueFellBackToTheMouseWithTheReasonOnScreen) {
   for (const auto& e : st["errors"]) {
     // The banner names the device by its own kind: "haply board stopped answering" (or "haply: ...").
     const std::string text = e.get<std::string>();
-    said = said || (text.find("board stopped answering") != std::string::npos && text.find("haply") != std::string::npos);
+    said =
+        said || (text.find("board stopped answering") != std::string::npos && text.find("haply") != std::string::npos);
   }
   EXPECT_TRUE(said) << st["errors"].dump();
 }

@@ -19,9 +19,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <thread>
 #include <fstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "fake_haply.h"
@@ -94,7 +94,8 @@ int main(int argc, char** argv) {
   for (const auto& [t, p] : path_W) cfg.hand.push_back({t, to_P(p)});
   cfg.start_P = to_P(path_W.front().second);
   // HAPLY_SHOT_FRESH=1: a board just powered, never set up (the GUI asks for the handle to be parked).
-  if (const char* fresh = std::getenv("HAPLY_SHOT_FRESH"); fresh != nullptr && *fresh == '1') cfg.set_up_at_start = false;
+  if (const char* fresh = std::getenv("HAPLY_SHOT_FRESH"); fresh != nullptr && *fresh == '1')
+    cfg.set_up_at_start = false;
   kh::testing::FakeHaplyBoard board(cfg);
   if (!board.Start()) {
     std::fprintf(stderr, "gui_haply_shot: %s\n", board.error().c_str());
@@ -175,7 +176,8 @@ int main(int argc, char** argv) {
   for (const auto& s : board.Trace()) {
     if (s.t - last_t < 0.005) continue;  // one sample per 5 ms
     last_t = s.t;
-    samples.push_back({s.t - board.hand_t0(), s.hand_P.x(), s.hand_P.y(), s.p_PE.x(), s.p_PE.y(), s.tau.x(), s.tau.y()});
+    samples.push_back(
+        {s.t - board.hand_t0(), s.hand_P.x(), s.hand_P.y(), s.p_PE.x(), s.p_PE.y(), s.tau.x(), s.tau.y()});
   }
   j["samples"] = samples;  // [t from the set-up, hand x, y, handle x, y (P, m), tau1, tau2 (N*m)]
   j["signal"] = signal_name != nullptr ? signal_name : "";

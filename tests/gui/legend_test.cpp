@@ -13,7 +13,8 @@ namespace {
 
 TEST(LegendTest, KeysAreUnique) {
   std::set<std::string> keys;
-  for (const figures::LegendEntry& e : figures::kLegendEntries) EXPECT_TRUE(keys.insert(std::string(e.key)).second) << e.key;
+  for (const figures::LegendEntry& e : figures::kLegendEntries)
+    EXPECT_TRUE(keys.insert(std::string(e.key)).second) << e.key;
 }
 
 TEST(LegendTest, EveryLayerToggleHasAnEntry) {

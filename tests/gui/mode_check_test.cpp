@@ -25,11 +25,13 @@ TEST(ModeCheckTest, FiveBarAssemblyOtherThanTheWorkingModesSolutionIsRefusedWith
     const auto c = mech::SolveInverse(std::get<kinhaptics::mechanisms::FiveBar>(p.linkage), p_WE, wm);
     ASSERT_TRUE(c.has_value());
     engine::Mode same{1, wm, mech::AssemblyMode(*c)};
-    EXPECT_FALSE(WhyModeUnreachable(p, p_WE, same).has_value()) << kinhaptics::mechanisms::ModeText(kinhaptics::mechanisms::MechanismKind::kFiveBar, same);
+    EXPECT_FALSE(WhyModeUnreachable(p, p_WE, same).has_value())
+        << kinhaptics::mechanisms::ModeText(kinhaptics::mechanisms::MechanismKind::kFiveBar, same);
     engine::Mode other = same;
     other.assembly = -same.assembly;
     const auto why = WhyModeUnreachable(p, p_WE, other);
-    ASSERT_TRUE(why.has_value()) << kinhaptics::mechanisms::ModeText(kinhaptics::mechanisms::MechanismKind::kFiveBar, other);
+    ASSERT_TRUE(why.has_value()) << kinhaptics::mechanisms::ModeText(kinhaptics::mechanisms::MechanismKind::kFiveBar,
+                                                                     other);
     EXPECT_NE(why->find("without crossing a parallel singularity"), std::string::npos) << *why;
   }
 }
@@ -44,7 +46,8 @@ TEST(ModeCheckTest, PointOutOfReachIsRefused) {
 
 TEST(ModeCheckTest, SerialPostureBeyondAJointLimitIsRefusedNamingTheJoint) {
   engine::SimulationParams p;
-  std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).limits[1] = {true, 0.0, 3.0};  // theta2 in [0, 3] rad: posture -1 (theta2 < 0) is beyond it
+  std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).limits[1] = {
+      true, 0.0, 3.0};  // theta2 in [0, 3] rad: posture -1 (theta2 < 0) is beyond it
   const auto why = WhyModeUnreachable(p, {0.2, 0.1}, engine::Mode{-1, {1, 1}, 1});
   ASSERT_TRUE(why.has_value());
   EXPECT_NE(why->find("joint 2"), std::string::npos) << *why;
@@ -72,7 +75,8 @@ TEST(ModeCheckTest, PanelClicksResolveToAModeThatExistsAtE) {
     click.working = {0, 0};
     click.assembly = assembly;
     const auto r = ResolveFiveBarMode(p, p_WE, current, click);
-    const bool exists = std::any_of(here.begin(), here.end(), [&](const engine::Mode& m) { return m.assembly == assembly; });
+    const bool exists =
+        std::any_of(here.begin(), here.end(), [&](const engine::Mode& m) { return m.assembly == assembly; });
     ASSERT_EQ(r.has_value(), exists) << assembly;
     if (!r) continue;
     EXPECT_EQ(r->assembly, assembly);

@@ -142,7 +142,10 @@ void ExpectBrokenSceneShown(const Shot& s) {
   // The error banner (a filled rectangle of colour 150, 20, 25) at the top-left of the view.
   constexpr int kMinBannerPixels = 3000;  // one text line over a few hundred pixels
   const Rect v = View(s);
-  EXPECT_GE(Count(s, {v.x0, v.y0, v.x1, v.y0 + 60}, [](Rgb c) { return Near(c, {150, 20, 25}, 12); }),
+  EXPECT_GE(Count(s, {v.x0, v.y0, v.x1, v.y0 + 60},
+                  [](Rgb c) {
+                    return Near(c, {150, 20, 25}, 12);
+                  }),
             kMinBannerPixels);
   // The app kept running on a valid scene: both linkages are still there.
   ExpectBothMechanismsDrawn(s);
@@ -240,13 +243,22 @@ TEST(Legend, OtherLayersAt1280x720) { ExpectLegendOfTheLayersShown(Load("layers_
 void ExpectEveryPanelReachable(const Shot& s) {
   const std::vector<std::pair<std::string, std::string>> want = {
       {"", "Study case"},
-      {"Serial arm", "Parameters"}, {"Serial arm", "Direct and inverse kinematics"},
-      {"Serial arm", "Boundary definers and plots"}, {"Serial arm", "Friction and force rendering"},
-      {"Serial arm", "Posture / working mode / assembly mode"}, {"Serial arm", "Behaviour and coupler"},
-      {"Five-bar", "Parameters"}, {"Five-bar", "Direct and inverse kinematics"},
-      {"Five-bar", "Boundary definers and plots"}, {"Five-bar", "Friction and force rendering"},
-      {"Five-bar", "Posture / working mode / assembly mode"}, {"Five-bar", "Behaviour and coupler"},
-      {"Device", "Device"}, {"Evaluation", "Evaluation"}, {"View", "View and layers"}, {"View", "Rates"}};
+      {"Serial arm", "Parameters"},
+      {"Serial arm", "Direct and inverse kinematics"},
+      {"Serial arm", "Boundary definers and plots"},
+      {"Serial arm", "Friction and force rendering"},
+      {"Serial arm", "Posture / working mode / assembly mode"},
+      {"Serial arm", "Behaviour and coupler"},
+      {"Five-bar", "Parameters"},
+      {"Five-bar", "Direct and inverse kinematics"},
+      {"Five-bar", "Boundary definers and plots"},
+      {"Five-bar", "Friction and force rendering"},
+      {"Five-bar", "Posture / working mode / assembly mode"},
+      {"Five-bar", "Behaviour and coupler"},
+      {"Device", "Device"},
+      {"Evaluation", "Evaluation"},
+      {"View", "View and layers"},
+      {"View", "Rates"}};
   const json& panels = s.status["panels"];
   for (const auto& [tab, name] : want) {
     bool found = false;
@@ -368,7 +380,8 @@ TEST(ResetView, ResetIsTheStartView) {
     EXPECT_NEAR(b0[1].get<double>(), b1[1].get<double>(), 0.5) << m;
     EXPECT_GT(std::hypot(b0[0].get<double>() - b2[0].get<double>(), b0[1].get<double>() - b2[1].get<double>()), 20.0)
         << m << ": the rotate and zoom did not move the view";
-    const int x = static_cast<int>(std::lround(b0[0].get<double>())), y = static_cast<int>(std::lround(b0[1].get<double>()));
+    const int x = static_cast<int>(std::lround(b0[0].get<double>())),
+              y = static_cast<int>(std::lround(b0[1].get<double>()));
     // Same picture around the base (the linkages rest at their case's origin in both runs; 12 levels cover
     // Mesa's rasterization of the same triangles).
     EXPECT_LE(PatchDifference(start, reset, x, y, 20), 12) << m;

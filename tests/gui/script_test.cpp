@@ -69,8 +69,10 @@ TEST(ScriptTest, EveryBadLineIsRefusedBeforePlaying) {
   ExpectError("set serial.l9 1\n", "bad.script:1: no parameter 'serial.l9'");
   ExpectError("wait 1e9\n", "bad.script:1: SECONDS must be in [0, 60] (got 'wait 1e9')");
   ExpectError("move serial 0.1 0.2 1e9\n", "SECONDS must be in [0, 60]");
-  ExpectError("wait 50\nwait 50\nwait 50\nwait 50\nwait 50\nwait 50\nwait 50\nwait 50\nwait 50\nwait 50\nwait 50\nwait 50\nwait 50\n",
-              "bad.script:13: the script's waits and moves add up to more than 600 s");
+  ExpectError(
+      "wait 50\nwait 50\nwait 50\nwait 50\nwait 50\nwait 50\nwait 50\nwait 50\nwait 50\nwait 50\nwait 50\nwait "
+      "50\nwait 50\n",
+      "bad.script:13: the script's waits and moves add up to more than 600 s");
   ExpectError("frames 100000\n", "N must be a whole number in [0, 10000]");
   ExpectError("frames 6000\nframes 6000\n", "bad.script:2: the script's frames add up to more than 10000");
   ExpectError("load \"unclosed.toml\n", "a quote is not closed");
@@ -89,11 +91,13 @@ TEST(ScriptTest, EveryBadLineIsRefusedBeforePlaying) {
 // row's own range), with the line, the key and the value as typed; values that depend on other parameters
 // are left to the line's play.
 TEST(ScriptTest, SetValuesAreCheckedAgainstTheParameterTableBeforePlaying) {
-  ExpectError("set serial.l1 -0.25\n", "bad.script:1: serial.l1: expected > 0 and <= 10 [m], got '-0.25' (got 'set serial.l1 -0.25')");
+  ExpectError("set serial.l1 -0.25\n",
+              "bad.script:1: serial.l1: expected > 0 and <= 10 [m], got '-0.25' (got 'set serial.l1 -0.25')");
   ExpectError("wait 1\nset serial.l1 abc\n", "bad.script:2: serial.l1: expected a number, got 'abc'");
   ExpectError("set simulation.dt 1e-6\n", "simulation.dt: expected [1e-5, 0.01] [s], got '1e-6'");
   ExpectError("set simulation.dt 0.05\n", "simulation.dt: expected [1e-5, 0.01] [s], got '0.05'");
-  ExpectError("set simulation.coupler.stiffness 0 serial\n", "simulation.coupler.stiffness: expected > 0 [N/m], got '0'");
+  ExpectError("set simulation.coupler.stiffness 0 serial\n",
+              "simulation.coupler.stiffness: expected > 0 [N/m], got '0'");
   ExpectError("set simulation.coupler.damping -1\n", "simulation.coupler.damping: expected >= 0 [N*s/m], got '-1'");
   ExpectError("set simulation.friction.f1 1.5\n", "simulation.friction.f1: expected (0, 1] [-], got '1.5'");
   ExpectError("set simulation.friction.f2 1\n", "simulation.friction.f2: expected [0, f1) [-], got '1'");
@@ -102,15 +106,17 @@ TEST(ScriptTest, SetValuesAreCheckedAgainstTheParameterTableBeforePlaying) {
   ExpectError("set fivebar.theta1_limits -4,4\n", "got '-4,4'");
   ExpectError("set serial.theta2_limits 1.0\n", "serial.theta2_limits: expected MIN,MAX [rad] or off, got '1.0'");
   ExpectError("set serial.masses[1] 0\n", "serial.masses[1]: expected each > 0 [kg], got '0'");
-  ExpectError("set fivebar.masses 0.1,0.1,-0.1,0.1\n", "fivebar.masses: expected each > 0 [kg], got '0.1,0.1,-0.1,0.1'");
+  ExpectError("set fivebar.masses 0.1,0.1,-0.1,0.1\n",
+              "fivebar.masses: expected each > 0 [kg], got '0.1,0.1,-0.1,0.1'");
   ExpectError("set fivebar.masses 0.1,0.1\n", "fivebar.masses: expected 4 masses");
   ExpectError("set serial.joint_damping nan\n", "serial.joint_damping: expected a number, got 'nan'");
   // Valid values of every check parse; f2 = 0.6 is kept for its play (it needs f1 above it, set before).
-  EXPECT_EQ(ParseScript("set simulation.dt 1e-5\nset simulation.dt 0.01\nset serial.l1 0.25\n"
-                        "set simulation.coupler.damping 0\nset simulation.friction.f1 1\nset simulation.friction.f2 0.6\n"
-                        "set serial.theta1_limits -1.5,1.0\nset serial.theta1_limits off\nset fivebar.masses 0.1,0.1,0.1,0.1\n"
-                        "set serial.masses[0] 0.05\nset simulation.behaviour dynamic\n",
-                        "ok.script")
+  EXPECT_EQ(ParseScript(
+                "set simulation.dt 1e-5\nset simulation.dt 0.01\nset serial.l1 0.25\n"
+                "set simulation.coupler.damping 0\nset simulation.friction.f1 1\nset simulation.friction.f2 0.6\n"
+                "set serial.theta1_limits -1.5,1.0\nset serial.theta1_limits off\nset fivebar.masses 0.1,0.1,0.1,0.1\n"
+                "set serial.masses[0] 0.05\nset simulation.behaviour dynamic\n",
+                "ok.script")
                 .size(),
             11u);
 }

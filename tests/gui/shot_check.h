@@ -115,11 +115,9 @@ inline void ExpectBothMechanismsDrawn(const Shot& s) {
   const Rgb fivebar = FromJson(s.status["link_top_colour"]["fivebar"]);
   // A link's top face at the default zoom covers a few hundred pixels; 150 means "a link is there".
   constexpr int kMinLinkPixels = 150;
-  EXPECT_GE(Count(s, {v.x0, v.y0, mid, v.y1}, [&](Rgb c) { return Near(c, serial, kExactTolerance); }),
-            kMinLinkPixels)
+  EXPECT_GE(Count(s, {v.x0, v.y0, mid, v.y1}, [&](Rgb c) { return Near(c, serial, kExactTolerance); }), kMinLinkPixels)
       << "no serial-arm link colour in the left half";
-  EXPECT_GE(Count(s, {mid, v.y0, v.x1, v.y1}, [&](Rgb c) { return Near(c, fivebar, kExactTolerance); }),
-            kMinLinkPixels)
+  EXPECT_GE(Count(s, {mid, v.y0, v.x1, v.y1}, [&](Rgb c) { return Near(c, fivebar, kExactTolerance); }), kMinLinkPixels)
       << "no five-bar link colour in the right half";
   EXPECT_LT(Count(s, {mid, v.y0, v.x1, v.y1}, [&](Rgb c) { return Near(c, serial, 4); }), kMinLinkPixels)
       << "serial-arm colour on the five-bar's side: the two linkages are not side by side";

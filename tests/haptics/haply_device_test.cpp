@@ -347,8 +347,7 @@ TEST(HaplyDeviceTest, LateAnswersAreDroppedAndTheFramesLineUpAgain) {
 
 // Each fault: the device reports it, Read and WriteForce refuse, and the last torques the board got after
 // the fault are zero (or the port is gone); never a crash or a hang.
-void ExpectFaultEndsInZeroTorque(FakeHaplyFault fault, DeviceError expected, bool port_still_there,
-                                 const char* said) {
+void ExpectFaultEndsInZeroTorque(FakeHaplyFault fault, DeviceError expected, bool port_still_there, const char* said) {
   FakeHaplyBoard board(FakeHaplyConfig{});
   ASSERT_TRUE(board.Start());
   HaplyDevice dev(ParamsFor(board));
@@ -387,7 +386,8 @@ TEST(HaplyDeviceTest, EndOfFileEndsTheDevice) {
   ExpectFaultEndsInZeroTorque(FakeHaplyFault::kEof, DeviceError::kUnplugged, true, "end of file on the port");
 }
 TEST(HaplyDeviceTest, GarbageInARowEndsInZeroTorque) {
-  ExpectFaultEndsInZeroTorque(FakeHaplyFault::kGarbage, DeviceError::kGarbage, true, "answers in a row that do not decode");
+  ExpectFaultEndsInZeroTorque(FakeHaplyFault::kGarbage, DeviceError::kGarbage, true,
+                              "answers in a row that do not decode");
 }
 TEST(HaplyDeviceTest, StalledBoardEndsInZeroTorque) {
   ExpectFaultEndsInZeroTorque(FakeHaplyFault::kStall, DeviceError::kStalled, true, "no good answer for");
@@ -526,9 +526,9 @@ TEST(HaplyPortsTest, KnownUsbIdsFromSysfsElseEveryTtyAcm) {
     fs::create_directories(root / "sys" / "class" / name);
     fs::create_directory_symlink(usb / "iface", root / "sys" / "class" / name / "device");
   };
-  make_tty("ttyACM1", "2341", "804d");   // an Arduino Zero-class board: listed
-  make_tty("ttyACM0", "0403", "6001");   // an FTDI adapter: not
-  make_tty("ttyACM2", "03eb", "2404");   // listed
+  make_tty("ttyACM1", "2341", "804d");  // an Arduino Zero-class board: listed
+  make_tty("ttyACM0", "0403", "6001");  // an FTDI adapter: not
+  make_tty("ttyACM2", "03eb", "2404");  // listed
   fs::create_directories(root / "dev");
   auto ports = FindHaplyPorts((root / "sys" / "class").string(), (root / "dev").string());
   ASSERT_EQ(ports.size(), 2u);

@@ -57,7 +57,9 @@ class RawHost {
     if (fd_ >= 0) ::close(fd_);
   }
   bool ok() const { return fd_ >= 0; }
-  void Write(const std::vector<std::uint8_t>& b) { ASSERT_EQ(::write(fd_, b.data(), b.size()), static_cast<ssize_t>(b.size())); }
+  void Write(const std::vector<std::uint8_t>& b) {
+    ASSERT_EQ(::write(fd_, b.data(), b.size()), static_cast<ssize_t>(b.size()));
+  }
   // What arrives until `quiet` s pass without a byte (or `total` s).
   std::vector<std::uint8_t> Read(double quiet = 0.05, double total = 3.0) {
     std::vector<std::uint8_t> out;
@@ -187,7 +189,7 @@ TEST(HaplyStrictBoardTest, EncoderCountsSurviveAResetAndASetUpRewritesThemWherev
   };
   const Eigen::Vector2d before = angles();
   EXPECT_LT((before - board.Observe().q).cwiseAbs().maxCoeff(), 2.5 * 2 * std::numbers::pi / 2440);
-  host.Write({0, 5});  // a reset: the counts stay
+  host.Write({0, 5});          // a reset: the counts stay
   host.Write(SetupPacket(p));  // the set-up: offsets written here, 65 mm from rest
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   const Eigen::Vector2d after = angles();
@@ -295,7 +297,8 @@ TEST(HaplyDriverStrictTest, AForceBeyondMaxTorqueOnOneMotorKeepsItsDirection) {
     ASSERT_TRUE(WaitFor([&] { return board.Observe().torque_packets > f0 + 10; }, 4.0));
     const auto o = board.Observe();
     const Eigen::Vector2d f_applied = J.transpose().inverse() * o.tau_applied;
-    const double deg = std::acos(std::clamp(f_applied.normalized().dot(f_P.normalized()), -1.0, 1.0)) * 180 / std::numbers::pi;
+    const double deg =
+        std::acos(std::clamp(f_applied.normalized().dot(f_P.normalized()), -1.0, 1.0)) * 180 / std::numbers::pi;
     EXPECT_LT(deg, 1.0) << "applied " << o.tau_applied.transpose() << " for " << tau_wanted.transpose();
     EXPECT_GT(f_applied.norm(), 0.8 * f_P.norm() * 0.123 / tau_wanted.cwiseAbs().maxCoeff());
   }
@@ -316,8 +319,8 @@ double GoodFramesPerSecond(double latency, HaplyDevice** out_dev, FakeHaplyBoard
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double rate = static_cast<double>(dev->good_frames() - g0) / s;
   *ticks_per_s = static_cast<double>(dev->frames() - k0) / s;
-  std::printf("latency %.1f ms: %.0f good frames/s (ticks %llu, no fresh answer %llu, bad %llu)\n", latency * 1e3,
-              rate, static_cast<unsigned long long>(dev->frames()), static_cast<unsigned long long>(dev->missed_answers()),
+  std::printf("latency %.1f ms: %.0f good frames/s (ticks %llu, no fresh answer %llu, bad %llu)\n", latency * 1e3, rate,
+              static_cast<unsigned long long>(dev->frames()), static_cast<unsigned long long>(dev->missed_answers()),
               static_cast<unsigned long long>(dev->bad_frames()));
   return rate;
 }

@@ -67,11 +67,13 @@ TEST(ServoLoopAllocTest, CountingAllocatorSeesAllocations) {
 }
 
 TEST(ServoLoopAllocTest, FiveBarDynamicScriptedTickAllocatesNothing) {
-  EXPECT_EQ(AllocationsDuringTicks(engine::MechanismKind::kFiveBar, engine::Behaviour::kDynamic, DeviceKind::kScripted), 0);
+  EXPECT_EQ(AllocationsDuringTicks(engine::MechanismKind::kFiveBar, engine::Behaviour::kDynamic, DeviceKind::kScripted),
+            0);
 }
 
 TEST(ServoLoopAllocTest, FiveBarKinematicScriptedTickAllocatesNothing) {
-  EXPECT_EQ(AllocationsDuringTicks(engine::MechanismKind::kFiveBar, engine::Behaviour::kKinematic, DeviceKind::kScripted), 0);
+  EXPECT_EQ(
+      AllocationsDuringTicks(engine::MechanismKind::kFiveBar, engine::Behaviour::kKinematic, DeviceKind::kScripted), 0);
 }
 
 TEST(ServoLoopAllocTest, SerialDynamicMouseTickAllocatesNothing) {
@@ -79,7 +81,8 @@ TEST(ServoLoopAllocTest, SerialDynamicMouseTickAllocatesNothing) {
 }
 
 TEST(ServoLoopAllocTest, SerialKinematicScriptedTickAllocatesNothing) {
-  EXPECT_EQ(AllocationsDuringTicks(engine::MechanismKind::kSerial, engine::Behaviour::kKinematic, DeviceKind::kScripted), 0);
+  EXPECT_EQ(
+      AllocationsDuringTicks(engine::MechanismKind::kSerial, engine::Behaviour::kKinematic, DeviceKind::kScripted), 0);
 }
 
 TEST(ServoLoopAllocTest, CompareGhostTickAllocatesNothing) {

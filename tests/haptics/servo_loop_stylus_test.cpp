@@ -23,7 +23,8 @@ TEST(ServoLoopStylusTest, ForcesReachTheDeviceInNewtonsWithAxesMapped) {
   const double half_pi = 0.5 * mechanisms::kPi;
   const Eigen::Vector3d stop = ArmPoint(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), 0.8, half_pi);
   // Tangent of increasing theta1 at the stop: pushing along it pushes into the stop.
-  const Eigen::Vector3d tangent = (ArmPoint(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), 0.8 + 1e-6, half_pi) - stop).normalized();
+  const Eigen::Vector3d tangent =
+      (ArmPoint(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), 0.8 + 1e-6, half_pi) - stop).normalized();
   ASSERT_TRUE(rig.loop->simulation().Reset(stop.head<2>(), engine::Mode{}));
   rig.PlaceStylus(stop);
   rig.fake.set_buttons(1);
@@ -59,13 +60,15 @@ TEST(ServoLoopStylusTest, NeverSendsMoreThanTheLimitOrANonFiniteForce) {
   StylusRig rig(p);
   const double half_pi = 0.5 * mechanisms::kPi;
   const Eigen::Vector3d stop = ArmPoint(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), 0.8, half_pi);
-  ASSERT_TRUE(rig.loop->simulation().Reset(ArmPoint(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), 0.5, half_pi).head<2>(), engine::Mode{}));
+  ASSERT_TRUE(rig.loop->simulation().Reset(
+      ArmPoint(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), 0.5, half_pi).head<2>(), engine::Mode{}));
   rig.PlaceStylus(ArmPoint(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), 0.5, half_pi));
   rig.fake.set_buttons(1);
   for (int i = 0; i < 10; ++i) rig.Step();
   // A hand spring drives the fake stylus deep past the stop and out of the plane: the rendering asks for
   // far more than the device's 3.3 N peak, 0.88 N continuous.
-  const Eigen::Vector3d beyond = ArmPoint(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), 1.2, half_pi) + Eigen::Vector3d(0, 0, 0.03);
+  const Eigen::Vector3d beyond =
+      ArmPoint(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), 1.2, half_pi) + Eigen::Vector3d(0, 0, 0.03);
   rig.fake.set_hand(beyond.x() * 1e3, beyond.y() * 1e3, beyond.z() * 1e3, 400.0);
   double max_command = 0;
   for (int i = 0; i < 1500; ++i) {
@@ -140,7 +143,6 @@ void ErrorMidRun(unsigned code, bool drop) {
 TEST(ServoLoopStylusTest, ForceFaultMidRunGivesZeroForceAndFallsBack) {
   ErrorMidRun(hd::kExceededMaxForceImpulse, false);  // not in the vendor's recoverable class: a fault
 }
-
 
 // The vendor's recoverable force errors (hduIsForceError: HD_WARM_MOTORS, HD_EXCEEDED_MAX_VELOCITY,
 // HD_EXCEEDED_MAX_FORCE, HD_FORCE_ERROR): a notice, the stylus kept, the force ramps down to zero at

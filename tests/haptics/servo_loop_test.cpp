@@ -83,8 +83,8 @@ TEST(ServoLoopTest, FrictionOnlyDissipatesOverAClosedLoop) {
   // A closed path from d = 1 (no friction) out to d ~ 0.3 (F ~ 0.7 N) and back, with the paper's law.
   constexpr double kC = 1.5;
   const SimulationParams p = SerialParams(kC, 0.5, 0.1);
-  const std::vector<Eigen::Vector3d> path = {{0.25, 0.0, 0}, {0.345, 0.0, 0}, {0.335, 0.06, 0},
-                                             {0.24, 0.06, 0}, {0.25, 0.0, 0}};
+  const std::vector<Eigen::Vector3d> path = {
+      {0.25, 0.0, 0}, {0.345, 0.0, 0}, {0.335, 0.06, 0}, {0.24, 0.06, 0}, {0.25, 0.0, 0}};
   Rig rig(p, StrongHand(), path);
   double work = 0;  // work of the friction on the proxy [J]
   Eigen::Vector2d prev = Eigen::Vector2d::Zero();
@@ -99,8 +99,8 @@ TEST(ServoLoopTest, FrictionOnlyDissipatesOverAClosedLoop) {
     max_prefix = std::max(max_prefix, work);
   }
   EXPECT_TRUE(rig.hand.done());
-  EXPECT_LT(work, -1e-3);                        // it took energy out
-  EXPECT_LE(max_prefix, stored_max + 1e-9);      // and never gave back more than its spring stored
+  EXPECT_LT(work, -1e-3);                    // it took energy out
+  EXPECT_LE(max_prefix, stored_max + 1e-9);  // and never gave back more than its spring stored
 }
 
 TEST(ServoLoopTest, ScriptedHandIsSlowedByFriction) {
@@ -124,7 +124,8 @@ TEST(ServoLoopTest, ScriptedHandIsBlockedByAJointLimitStop) {
   std::get<kinhaptics::mechanisms::SerialArm>(p.linkage).limits[0] = {true, -1.0, 0.8};
   const double half_pi = 0.5 * mechanisms::kPi;
   std::vector<Eigen::Vector3d> arc;
-  for (double t1 = 0.2; t1 <= 1.4 + 1e-9; t1 += 0.1) arc.push_back(ArmPoint(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), t1, half_pi));
+  for (double t1 = 0.2; t1 <= 1.4 + 1e-9; t1 += 0.1)
+    arc.push_back(ArmPoint(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), t1, half_pi));
   Rig rig(p, StrongHand(), arc);
   double max_t1 = -10;
   for (int i = 0; i < 15000; ++i) {
@@ -160,8 +161,8 @@ TEST(ServoLoopTest, EngageRampIsBoundedPerMillisecond) {
     for (int i = 0; i < 400; ++i) {
       loop.Tick();
       const Snapshot& s = loop.last();
-      const bool ramping = s.engage == EngageState::kWaiting || s.engage == EngageState::kRamping ||
-                           prev_state != EngageState::kEngaged;
+      const bool ramping =
+          s.engage == EngageState::kWaiting || s.engage == EngageState::kRamping || prev_state != EngageState::kEngaged;
       if (ramping) {
         EXPECT_LE((s.f_D_sent - prev).norm(), max_step) << round << " " << i;
       }

@@ -63,8 +63,7 @@ struct Rig {
   MouseDevice mouse;
   ScriptedHand hand;
   std::unique_ptr<ServoLoop> loop;
-  Rig(const SimulationParams& p, const ScriptedHandParams& hp, const std::vector<Eigen::Vector3d>& path)
-      : hand(hp) {
+  Rig(const SimulationParams& p, const ScriptedHandParams& hp, const std::vector<Eigen::Vector3d>& path) : hand(hp) {
     hand.SetPath(path);
     loop = std::make_unique<ServoLoop>(ConfigFor(p, DeviceKind::kScripted), ServoDevices{&mouse, &hand, nullptr});
     engine::Mode mode;
@@ -75,7 +74,10 @@ struct Rig {
 // A force device of these tests (1 N, in the scripted slot) that opens and never fails; Read is a subclass's.
 class TestForceDevice : public Device {
  public:
-  TestForceDevice() { info_.max_peak_force = info_.max_continuous_force = 1.0; info_.renders_force = true; }
+  TestForceDevice() {
+    info_.max_peak_force = info_.max_continuous_force = 1.0;
+    info_.renders_force = true;
+  }
   bool Open() override { return true; }
   void Close() override {}
   DeviceKind kind() const override { return DeviceKind::kScripted; }
@@ -136,7 +138,6 @@ inline double LargestFall(const std::vector<double>& n) {
 // The sent force's fall limit: 0.1 N per 1 ms tick (ForceEnvelope::fall_rate), plus rounding [N].
 inline const double kFallPerTick = ForceEnvelope{}.fall_rate * 1e-3 + 1e-12;
 
-
 inline bool WaitFor(ServoLoop& loop, Snapshot* s, const std::function<bool(const Snapshot&)>& pred, double seconds) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   while (std::chrono::steady_clock::now() < until) {
@@ -146,6 +147,5 @@ inline bool WaitFor(ServoLoop& loop, Snapshot* s, const std::function<bool(const
   }
   return false;
 }
-
 
 }  // namespace kinhaptics::haptics::servo_test

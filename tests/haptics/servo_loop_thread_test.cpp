@@ -36,7 +36,8 @@ TEST(ServoLoopThreadTest, RunsNearOneKilohertzAndPublishesSnapshots) {
       last_tick = s.tick;
     }
   }
-  ASSERT_TRUE(WaitFor(loop, &s, [](const Snapshot& x) { return x.stats.rate_hz > 0; }, 2.0));
+  ASSERT_TRUE(WaitFor(
+      loop, &s, [](const Snapshot& x) { return x.stats.rate_hz > 0; }, 2.0));
   loop.Stop();
   EXPECT_FALSE(loop.running());
   EXPECT_TRUE(s.running_thread);
@@ -54,9 +55,11 @@ TEST(ServoLoopThreadTest, CommandsReachTheRunningLoop) {
   ASSERT_TRUE(loop.Send(Command::SetForceFeedback(false)));
   ASSERT_TRUE(loop.Send(Command::SetParams(UniformFriction(0.4))));
   Snapshot s;
-  EXPECT_TRUE(WaitFor(loop, &s, [](const Snapshot& x) { return !x.force_feedback && x.params.friction.c == 0.4; }, 2.0));
+  EXPECT_TRUE(WaitFor(
+      loop, &s, [](const Snapshot& x) { return !x.force_feedback && x.params.friction.c == 0.4; }, 2.0));
   ASSERT_TRUE(loop.Send(Command::SelectDevice(DeviceKind::kScripted)));  // absent: refused with a notice
-  EXPECT_TRUE(WaitFor(loop, &s, [](const Snapshot& x) { return x.notice == Notice::kDeviceNotReady; }, 2.0));
+  EXPECT_TRUE(WaitFor(
+      loop, &s, [](const Snapshot& x) { return x.notice == Notice::kDeviceNotReady; }, 2.0));
   loop.Stop();
   EXPECT_EQ(s.device, DeviceKind::kMouse);
 }
@@ -75,12 +78,14 @@ TEST(ServoLoopThreadTest, StylusOnTheFakeSchedulerThreadWithTheLoopThread) {
   fake.set_buttons(1);
   fake.set_hand(e0.x() * 1e3, e0.y() * 1e3 + 30.0, 2.0, 300.0);
   Snapshot s;
-  EXPECT_TRUE(WaitFor(loop, &s, [](const Snapshot& x) { return x.engaged && x.f_D_sent.norm() > 0.1; }, 3.0))
+  EXPECT_TRUE(WaitFor(
+      loop, &s, [](const Snapshot& x) { return x.engaged && x.f_D_sent.norm() > 0.1; }, 3.0))
       << "device " << ToString(s.device) << " error " << ToString(s.device_error) << " engaged " << s.engaged
-      << " engage " << ToString(s.engage) << " command " << s.f_D_command.transpose() << " ticks " << s.tick
-      << " p_D " << s.p_D.transpose() << " notice " << s.message;
+      << " engage " << ToString(s.engage) << " command " << s.f_D_command.transpose() << " ticks " << s.tick << " p_D "
+      << s.p_D.transpose() << " notice " << s.message;
   fake.drop(fake.frames() + 20, 0);
-  EXPECT_TRUE(WaitFor(loop, &s, [](const Snapshot& x) { return x.device == DeviceKind::kMouse; }, 3.0));
+  EXPECT_TRUE(WaitFor(
+      loop, &s, [](const Snapshot& x) { return x.device == DeviceKind::kMouse; }, 3.0));
   loop.Stop();
   EXPECT_EQ(s.notice, Notice::kDeviceError);
   stylus.Close();
@@ -146,12 +151,15 @@ void SchedulerModeFallback(bool silent) {
   fake.set_buttons(1);
   fake.set_hand(e0.x() * 1e3, e0.y() * 1e3 + 30.0, 0.0, 300.0);
   Snapshot s;
-  ASSERT_TRUE(WaitFor(loop, &s, [](const Snapshot& x) { return x.engaged && x.f_D_sent.norm() > 0.1; }, 3.0));
+  ASSERT_TRUE(WaitFor(
+      loop, &s, [](const Snapshot& x) { return x.engaged && x.f_D_sent.norm() > 0.1; }, 3.0));
   EXPECT_EQ(s.clock, LoopClock::kDeviceScheduler);
   fake.drop(fake.frames() + 10, silent ? 1 : 0);
-  EXPECT_TRUE(WaitFor(loop, &s, [](const Snapshot& x) { return x.device == DeviceKind::kMouse; }, 3.0));
+  EXPECT_TRUE(WaitFor(
+      loop, &s, [](const Snapshot& x) { return x.device == DeviceKind::kMouse; }, 3.0));
   const std::uint64_t tick_at_fallback = s.tick;
-  EXPECT_TRUE(WaitFor(loop, &s, [&](const Snapshot& x) { return x.tick > tick_at_fallback + 50; }, 3.0));
+  EXPECT_TRUE(WaitFor(
+      loop, &s, [&](const Snapshot& x) { return x.tick > tick_at_fallback + 50; }, 3.0));
   loop.Stop();
   EXPECT_EQ(s.notice, Notice::kDeviceError);
   EXPECT_EQ(s.clock, LoopClock::kOwnThread);  // the loop's own clock took over
@@ -178,11 +186,13 @@ TEST(ServoLoopThreadTest, ASchedulerGapWithoutAnErrorKeepsTheStylus) {
     fake.set_buttons(1);
     fake.set_hand(e0.x() * 1e3, e0.y() * 1e3 + 30.0, 0.0, 300.0);
     Snapshot s;
-    ASSERT_TRUE(WaitFor(loop, &s, [](const Snapshot& x) { return x.engaged && x.f_D_sent.norm() > 0.1; }, 3.0));
+    ASSERT_TRUE(WaitFor(
+        loop, &s, [](const Snapshot& x) { return x.engaged && x.f_D_sent.norm() > 0.1; }, 3.0));
     const long gap_frame = fake.frames() + 20;
     fake.gap(gap_frame, 250);
     std::this_thread::sleep_for(std::chrono::milliseconds(700));
-    ASSERT_TRUE(WaitFor(loop, &s, [](const Snapshot& x) { return x.f_D_sent.norm() > 0.1; }, 3.0));
+    ASSERT_TRUE(WaitFor(
+        loop, &s, [](const Snapshot& x) { return x.f_D_sent.norm() > 0.1; }, 3.0));
     loop.Stop();
     EXPECT_EQ(s.device, DeviceKind::kStylus) << s.message;
     EXPECT_EQ(stylus.error(), DeviceError::kNone);
@@ -201,7 +211,8 @@ TEST(ServoLoopThreadTest, ASchedulerGapWithoutAnErrorKeepsTheStylus) {
       prev = norm;
     }
     const std::vector<double> sent = SentNorms(fake, gap_frame - 200, n);
-    EXPECT_LE(LargestFall(sent), kFallPerTick) << (clock == LoopClock::kDeviceScheduler ? "scheduler clock" : "own clock");
+    EXPECT_LE(LargestFall(sent), kFallPerTick)
+        << (clock == LoopClock::kDeviceScheduler ? "scheduler clock" : "own clock");
     stylus.Close();
     EXPECT_EQ(fake.over_limit_forces(), 0);
     EXPECT_EQ(fake.done_returns(), 0);
@@ -227,7 +238,8 @@ TEST(ServoLoopThreadTest, RepeatedDeadlineMissesFallBackToTheMouse) {
   ServoLoop loop(ConfigFor(UniformFriction(1.5), DeviceKind::kScripted), ServoDevices{&mouse, &slow, nullptr});
   loop.Start();
   Snapshot s;
-  EXPECT_TRUE(WaitFor(loop, &s, [](const Snapshot& x) { return x.notice == Notice::kDeadlineMisses; }, 3.0));
+  EXPECT_TRUE(WaitFor(
+      loop, &s, [](const Snapshot& x) { return x.notice == Notice::kDeadlineMisses; }, 3.0));
   loop.Stop();
   EXPECT_EQ(s.device, DeviceKind::kMouse);
   EXPECT_GE(s.stats.overruns, 5u);
@@ -295,13 +307,15 @@ RealTimeRun RunFor(double dt, Device* device, double seconds, double wake_budget
   loop.Start();
   RealTimeRun r;
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  EXPECT_TRUE(WaitFor(loop, &r.first, [](const Snapshot& x) { return x.stats.wakes > 0; }, 1.0));
+  EXPECT_TRUE(WaitFor(
+      loop, &r.first, [](const Snapshot& x) { return x.stats.wakes > 0; }, 1.0));
   const auto t0 = std::chrono::steady_clock::now();
   const double cpu0 = ProcessCpuSeconds();
   std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
   r.cpu = ProcessCpuSeconds() - cpu0;
   r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_TRUE(WaitFor(loop, &r.last, [](const Snapshot&) { return true; }, 1.0));
+  EXPECT_TRUE(WaitFor(
+      loop, &r.last, [](const Snapshot&) { return true; }, 1.0));
   loop.Stop();
   return r;
 }
@@ -320,7 +334,7 @@ TEST(ServoLoopRealTimeTest, AtATenthOfAMillisecondEachWakeRunsTenTicksAndKeepsRe
   EXPECT_GT(st.realtime_factor, 0.8);
   EXPECT_LT(st.realtime_factor, 1.05);
   EXPECT_NEAR(ticks, 10.0 * wakes, 10.0);  // within one wake (the snapshot is the last wake's)
-  EXPECT_GT(wakes / r.wall, 500.0);   // about 1 kHz of wakes, not 10 kHz
+  EXPECT_GT(wakes / r.wall, 500.0);        // about 1 kHz of wakes, not 10 kHz
   EXPECT_LT(wakes / r.wall, 1100.0);
 }
 

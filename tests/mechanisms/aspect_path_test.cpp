@@ -110,8 +110,8 @@ TEST(AspectPathTest, FiveBarPointsAcrossTheParallelSingularityAreRefused) {
   }
   ASSERT_GE(pos, 0);
   ASSERT_GE(neg, 0);
-  const AspectPath path = SameAspect(fb, map, map.CellCenter(pos % map.nx, pos / map.nx),
-                                     map.CellCenter(neg % map.nx, neg / map.nx), 0);
+  const AspectPath path =
+      SameAspect(fb, map, map.CellCenter(pos % map.nx, pos / map.nx), map.CellCenter(neg % map.nx, neg / map.nx), 0);
   EXPECT_EQ(path.status, PathStatus::kDifferentAspect);
 }
 

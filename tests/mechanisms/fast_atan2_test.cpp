@@ -77,9 +77,9 @@ TEST(FastAtan2Test, NearTheReductionBreakpoints) {
 TEST(FastAtan2Test, SpecialValuesAsStdAtan2) {
   const double inf = std::numeric_limits<double>::infinity();
   const double big = std::numeric_limits<double>::max(), tiny = std::numeric_limits<double>::denorm_min();
-  const double cases[][2] = {{0.0, 0.0},   {-0.0, 0.0}, {0.0, -0.0},  {-0.0, -0.0}, {0.0, 1.0},   {-0.0, 1.0},
-                             {0.0, -1.0},  {-0.0, -1.0}, {1.0, 0.0},  {-1.0, 0.0},  {1.0, -0.0},  {1.0, 1.0},
-                             {-1.0, -1.0}, {1.0, inf},  {1.0, -inf},  {inf, 1.0},   {-inf, -1.0}, {big, big},
+  const double cases[][2] = {{0.0, 0.0},   {-0.0, 0.0},  {0.0, -0.0}, {-0.0, -0.0}, {0.0, 1.0},    {-0.0, 1.0},
+                             {0.0, -1.0},  {-0.0, -1.0}, {1.0, 0.0},  {-1.0, 0.0},  {1.0, -0.0},   {1.0, 1.0},
+                             {-1.0, -1.0}, {1.0, inf},   {1.0, -inf}, {inf, 1.0},   {-inf, -1.0},  {big, big},
                              {-big, big},  {big, -tiny}, {tiny, big}, {tiny, tiny}, {tiny, -tiny}, {big, 1.0}};
   for (const auto& c : cases) {
     const double got = Atan2(c[0], c[1]), want = std::atan2(c[0], c[1]);

@@ -131,7 +131,7 @@ TEST(FastKinematicsTest, OutOfReachGivesNoSolution) {
   // A non-finite input is no solution, never a NaN angle; so is a point so far that its squares overflow.
   const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
   for (const Eigen::Vector2d& bad : {Eigen::Vector2d(inf, 0.1), Eigen::Vector2d(0.1, -inf), Eigen::Vector2d(nan, 0.1),
-                                      Eigen::Vector2d(1e160, 1e160), Eigen::Vector2d(-1e100, 3e140)}) {
+                                     Eigen::Vector2d(1e160, 1e160), Eigen::Vector2d(-1e100, 3e140)}) {
     for (const auto& s : SolveInverseAll(fb, bad)) EXPECT_FALSE(s) << bad.transpose();
     for (const auto& s : SolveInverseBoth(arm, bad)) EXPECT_FALSE(s) << bad.transpose();
     if (!bad.allFinite()) {

@@ -30,8 +30,10 @@ TEST(FiveBarTest, LoopClosesInEveryDirectSolution) {
       for (int am : {1, -1}) {
         const auto c = SolveDirect(fb, {t1, t2}, am);
         if (!c) continue;
-        const Eigen::Vector2d p1 = ElbowB1(fb, c->theta1) + fb.l3 * Eigen::Vector2d(std::cos(c->theta3), std::sin(c->theta3));
-        const Eigen::Vector2d p2 = ElbowB2(fb, c->theta2) + fb.l4 * Eigen::Vector2d(std::cos(c->theta4), std::sin(c->theta4));
+        const Eigen::Vector2d p1 =
+            ElbowB1(fb, c->theta1) + fb.l3 * Eigen::Vector2d(std::cos(c->theta3), std::sin(c->theta3));
+        const Eigen::Vector2d p2 =
+            ElbowB2(fb, c->theta2) + fb.l4 * Eigen::Vector2d(std::cos(c->theta4), std::sin(c->theta4));
         EXPECT_LT((p1 - p2).norm(), kRoundTripTol);
         if (IndexA(*c) > 1e-6) {
           EXPECT_EQ(AssemblyMode(*c), am);
@@ -106,8 +108,7 @@ TEST(FiveBarTest, VelocityEquationsMatchCentralDifferences) {
           const auto plus = SolveDirect(fb, c->Actuated() + dq, am);
           const auto minus = SolveDirect(fb, c->Actuated() - dq, am);
           ASSERT_TRUE(plus && minus);
-          const Eigen::Vector2d dp =
-              (EndEffectorPosition(fb, *plus) - EndEffectorPosition(fb, *minus)) / (2 * h);
+          const Eigen::Vector2d dp = (EndEffectorPosition(fb, *plus) - EndEffectorPosition(fb, *minus)) / (2 * h);
           EXPECT_LT((dp - j->col(k)).norm(), kFiniteDiffTol) << t1 << " " << t2 << " " << am;
           // A dp = B dq, row by row, with B's entries as CONVENTIONS.md writes them (l1 l3, not the paper's l2 l3).
           EXPECT_LT((a * dp - b.col(k)).norm(), kFiniteDiffTol);
@@ -167,7 +168,7 @@ TEST(FiveBarTest, SolutionCountsInsideOnTheBoundaryOutsideAndOnAParallelSingular
   EXPECT_LT((EndEffectorPosition(fb, *s1) - EndEffectorPosition(fb, *s2)).norm(), 1e-6);
   EXPECT_NEAR(DeterminantA(fb, *s1), 0.0, 1e-7);
   EXPECT_FALSE(Jacobian(fb, {t1, t2, 0.0, 0.0}).has_value());  // t3 = t4: det A = 0
-  EXPECT_FALSE(SolveDirect(fb, {kPi, 0.0}, 1).has_value());     // |B1 B2| = 0.34 > 0.32
+  EXPECT_FALSE(SolveDirect(fb, {kPi, 0.0}, 1).has_value());    // |B1 B2| = 0.34 > 0.32
 }
 
 TEST(FiveBarTest, ParallelSingularityIsAlignedDistalLinksAndSerialIsAStretchedOrFoldedLeg) {
@@ -209,7 +210,8 @@ TEST(FiveBarTest, JointLimitsBoundTheActuatedAngles) {
 
 // A point so far that |p|^2 overflows: no solution in any mode, never NaN angles.
 TEST(FiveBarTest, InverseOfAPointAtOverflowingDistanceHasNoSolution) {
-  for (const Eigen::Vector2d& p : {Eigen::Vector2d(1e155, 0.0), Eigen::Vector2d(0.0, 1e200), Eigen::Vector2d(1e308, 1e308)}) {
+  for (const Eigen::Vector2d& p :
+       {Eigen::Vector2d(1e155, 0.0), Eigen::Vector2d(0.0, 1e200), Eigen::Vector2d(1e308, 1e308)}) {
     for (const WorkingMode& m : kWorkingModes) EXPECT_FALSE(SolveInverse(Default(), p, m).has_value()) << p.transpose();
   }
 }

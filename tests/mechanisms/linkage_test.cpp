@@ -275,7 +275,8 @@ TEST(LinkageTest, EndEffectorVelocityIsTheDerivativeOfItsPosition) {
   ASSERT_TRUE(c.has_value());
   const Eigen::Vector4d qf(c->theta1, c->theta2, c->theta3, c->theta4), wf(1.5, -0.7, 0.9, 2.2);
   const Linkage five = fb;
-  const Eigen::Vector2d fd_f = (EndEffectorPosition(five, qf + h * wf) - EndEffectorPosition(five, qf - h * wf)) / (2 * h);
+  const Eigen::Vector2d fd_f =
+      (EndEffectorPosition(five, qf + h * wf) - EndEffectorPosition(five, qf - h * wf)) / (2 * h);
   EXPECT_LT((EndEffectorVelocity(five, qf, wf) - fd_f).norm(), 1e-7);
   const SingularIndices is = SingularityIndices(serial, qs), ifb = SingularityIndices(five, qf);
   EXPECT_EQ(is.j, SingularityIndex(qs.head<2>()));

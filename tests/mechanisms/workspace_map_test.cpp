@@ -317,7 +317,8 @@ TEST(WorkspaceMapTest, CurvesAreTaggedAndClosedWhereTheyShouldBe) {
 TEST(WorkspaceMapTest, DefaultBoxesLeaveTheBorderCellsUnreachable) {
   const SerialArm arm = DefaultArm();
   const FiveBar fb = DefaultFiveBar();
-  for (const WorkspaceMap& map : {ComputeMap(arm, DefaultBox(arm), 128, 128), ComputeMap(fb, DefaultBox(fb), 128, 128)}) {
+  for (const WorkspaceMap& map :
+       {ComputeMap(arm, DefaultBox(arm), 128, 128), ComputeMap(fb, DefaultBox(fb), 128, 128)}) {
     for (int i = 0; i < map.nx; ++i) {
       EXPECT_EQ(map.reachable_any[i], 0);
       EXPECT_EQ(map.reachable_any[(map.ny - 1) * map.nx + i], 0);

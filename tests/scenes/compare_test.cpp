@@ -120,9 +120,10 @@ TEST(CliCompareTest, PrintsTheFiguresOfBothBehaviours) {
   const std::string scene = std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "/lesson_serial_dynamic.toml";
   const test::Process p = test::RunHeadless("compare '" + scene + "' --case slam", false);
   ASSERT_EQ(p.exit_code, 0) << p.out;
-  for (const char* row : {"kinematic", "dynamic", "time [s]", "path length [m]", "largest proxy-to-E lag [mm]",
-                          "largest E off the proxy's path [mm]", "largest joint speed [rad/s]", "kinetic energy peak [mJ]", "singularity crossings",
-                          "mode changes", "impulse at the stops", "largest distance between the E paths"}) {
+  for (const char* row :
+       {"kinematic", "dynamic", "time [s]", "path length [m]", "largest proxy-to-E lag [mm]",
+        "largest E off the proxy's path [mm]", "largest joint speed [rad/s]", "kinetic energy peak [mJ]",
+        "singularity crossings", "mode changes", "impulse at the stops", "largest distance between the E paths"}) {
     EXPECT_NE(p.out.find(row), std::string::npos) << row << " missing from:\n" << p.out;
   }
 }

@@ -40,7 +40,6 @@ std::vector<mech::CircleObstacle> Obstacles(const StudyCase& c) {
   return out;
 }
 
-
 struct CaseMaps {
   mech::WorkspaceMap map;
   const MechanismSetup* setup = nullptr;
@@ -49,9 +48,10 @@ struct CaseMaps {
   mech::AspectPath Query(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const engine::Mode& m,
                          const std::vector<mech::CircleObstacle>& obs) const {
     const int mode = ModeIndex(kind, m);
-    mech::AspectPath p = kind == MechanismKind::kSerial
-                             ? mech::SameAspect(std::get<kinhaptics::mechanisms::SerialArm>(setup->params.linkage), map, a, b, mode, obs)
-                             : mech::SameAspect(std::get<kinhaptics::mechanisms::FiveBar>(setup->params.linkage), map, a, b, mode, obs);
+    mech::AspectPath p =
+        kind == MechanismKind::kSerial
+            ? mech::SameAspect(std::get<kinhaptics::mechanisms::SerialArm>(setup->params.linkage), map, a, b, mode, obs)
+            : mech::SameAspect(std::get<kinhaptics::mechanisms::FiveBar>(setup->params.linkage), map, a, b, mode, obs);
     // A five-bar aspect belongs to one assembly mode: it must be the mode's.
     if (p.status == mech::PathStatus::kFound && kind == MechanismKind::kFiveBar &&
         map.aspects[p.origin_aspect].assembly_mode != m.assembly) {
@@ -68,7 +68,9 @@ struct CaseMaps {
       return mech::ComputeDefiners(std::get<kinhaptics::mechanisms::SerialArm>(sp.linkage), *q).Get(sp.rendering);
     }
     auto c = mech::SolveInverse(std::get<kinhaptics::mechanisms::FiveBar>(sp.linkage), p, m.working);
-    if (!c || !mech::WithinLimits(std::get<kinhaptics::mechanisms::FiveBar>(sp.linkage), *c) || mech::AssemblyMode(*c) != m.assembly) return std::nullopt;
+    if (!c || !mech::WithinLimits(std::get<kinhaptics::mechanisms::FiveBar>(sp.linkage), *c) ||
+        mech::AssemblyMode(*c) != m.assembly)
+      return std::nullopt;
     return mech::ComputeDefiners(std::get<kinhaptics::mechanisms::FiveBar>(sp.linkage), *c).Get(sp.rendering);
   }
 };
@@ -161,7 +163,8 @@ TEST(DefaultSceneTest, EveryShippedSceneLoadsAndValidates) {
 
 TEST(DefaultSceneTest, CompiledInTextIsTheFileOnDisk) {
   EXPECT_EQ(DefaultSceneText(), test::ReadFile(std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "/default.toml"));
-  EXPECT_EQ(DefaultScene().cases.size(), LoadOrFail(std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "/default.toml").cases.size());
+  EXPECT_EQ(DefaultScene().cases.size(),
+            LoadOrFail(std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "/default.toml").cases.size());
 }
 
 TEST(DefaultSceneTest, HasTheThreePaperCasesPerMechanism) {

@@ -68,7 +68,9 @@ TEST(ForceEnvelopeRunTest, HandPushingThroughAStopLeavesTheDynamicArmOnIt) {
     const Eigen::Vector2d coupler_sent = s.f_D_sent.head<2>() - out.f_friction_W - s.f_D_fade.head<2>();
     EXPECT_NEAR((coupler_sent - out.f_coupler_W).norm(), 0.0, kThirdLawTol) << "t = " << out.time;
     if (q_prev.allFinite()) {
-      const Eigen::Vector2d tau = mechanisms::Jacobian(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), q_prev).transpose() * (-coupler_sent);
+      const Eigen::Vector2d tau =
+          mechanisms::Jacobian(std::get<kinhaptics::mechanisms::SerialArm>(p.linkage), q_prev).transpose() *
+          (-coupler_sent);
       EXPECT_NEAR((tau - out.joint_torque).norm(), 0.0, kThirdLawTol) << "t = " << out.time;
     }
     q_prev = out.q;
@@ -220,8 +222,8 @@ TEST(ForceEnvelopeRunTest, NoChatterFromACreepingToAFastHand) {
           if (friction_sent.dot(v.normalized()) > kFidelity * c_n) ++pushes;
         };
         const RunSummary sum = RunCase(scene, o);
-        const std::string what = std::string(engine::ToString(k)) + " " + std::string(engine::ToString(b)) +
-                                 " at " + std::to_string(speed) + " m/s: " + SummaryJson(sum);
+        const std::string what = std::string(engine::ToString(k)) + " " + std::string(engine::ToString(b)) + " at " +
+                                 std::to_string(speed) + " m/s: " + SummaryJson(sum);
         EXPECT_TRUE(sum.reached) << what;
         EXPECT_LE(sum.path_length_m, 1.05 * RouteLength(c)) << what;
         EXPECT_GT(moving, 100) << what;

@@ -141,7 +141,8 @@ TEST_P(LeanTest, TheHandLeaningOnAStopIsPushedBackWithMostOfTheContinuousForce) 
       const Eigen::Vector2d d = s.p_WProxy - s.step.p_WE;
       lean_start = start;
       last_time = s.step.time;
-      if (lean_start < 0 || s.step.time < lean_start + kImpact || s.step.time > lean_start + kImpact + kLeanTime) return;
+      if (lean_start < 0 || s.step.time < lean_start + kImpact || s.step.time > lean_start + kImpact + kLeanTime)
+        return;
       ++checked;
       depth_min = std::min(depth_min, d.norm());
       const double wall = -s.f_D_sent.head<2>().dot(d.normalized());

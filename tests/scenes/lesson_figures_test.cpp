@@ -94,8 +94,8 @@ TEST(LessonFiguresTest, TheBendRowStatesWhatCompareMeasures) {
   const CompareResult r = Compare(scene, "bend");
   const double v = std::max(HandSpeedMax(scene, "bend", engine::Behaviour::kDynamic),
                             HandSpeedMax(scene, "bend", engine::Behaviour::kKinematic));
-  std::printf("bend: hand %.3f m/s, lag %.2f mm, off path %.2f mm, paths %.2f mm apart\n", v,
-              1e3 * r.dynamic.lag_max_m, 1e3 * r.dynamic.off_path_max_m, 1e3 * r.path_distance_max_m);
+  std::printf("bend: hand %.3f m/s, lag %.2f mm, off path %.2f mm, paths %.2f mm apart\n", v, 1e3 * r.dynamic.lag_max_m,
+              1e3 * r.dynamic.off_path_max_m, 1e3 * r.path_distance_max_m);
   ExpectWithin(v, Stated(row, R"(reaching ([0-9.]+) m/s)"), "bend hand speed");
   ExpectWithin(1e3 * r.dynamic.lag_max_m, Stated(row, R"(lags the proxy by up to ([0-9.]+) mm)"), "bend lag");
   ExpectWithin(1e3 * r.dynamic.off_path_max_m, Stated(row, R"(swings ([0-9.]+) mm off)"), "bend off path");

@@ -27,7 +27,7 @@ std::string Text(double v) {
 SimulationParams ParamsOf(const ParamRow& row) {
   SimulationParams p;
   p.linkage = mechanisms::DefaultLinkage(row.scope == ParamScope::kFiveBar ? engine::MechanismKind::kFiveBar
-                                                                            : engine::MechanismKind::kSerial);
+                                                                           : engine::MechanismKind::kSerial);
   return p;
 }
 
@@ -93,7 +93,8 @@ TEST(ParamsTest, EveryRowIsASceneKeyAndLoadsFromAScene) {
     const auto keys = SceneKeys(section);
     EXPECT_NE(std::find(keys.begin(), keys.end(), std::string(ParamName(row))), keys.end()) << row.key;
     SimulationParams want = ParamsOf(row);
-    const std::string toml = "[" + section + "]\n" + std::string(ParamName(row)) + " = " + SampleToml(row, &want) + "\n";
+    const std::string toml =
+        "[" + section + "]\n" + std::string(ParamName(row)) + " = " + SampleToml(row, &want) + "\n";
     SceneResult r = ParseScene(toml, "row.toml");
     ASSERT_TRUE(std::holds_alternative<Scene>(r)) << toml << std::get<ParseError>(r).ToString();
     const Scene& s = std::get<Scene>(r);
@@ -165,8 +166,8 @@ TEST(ParamsTest, EveryRowIsTheRowOfItsId) {
   using engine::MechanismKind;
   for (const ParamRow& row : ParamTable()) {
     for (MechanismKind k : {MechanismKind::kSerial, MechanismKind::kFiveBar}) {
-      const bool own = row.scope == ParamScope::kBoth ||
-                       (row.scope == ParamScope::kSerial) == (k == MechanismKind::kSerial);
+      const bool own =
+          row.scope == ParamScope::kBoth || (row.scope == ParamScope::kSerial) == (k == MechanismKind::kSerial);
       if (own) {
         EXPECT_EQ(RowOf(row.id, row.id_index, k), &row) << row.key;
       }

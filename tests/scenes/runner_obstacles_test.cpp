@@ -16,11 +16,11 @@
 
 namespace kinhaptics::scenes {
 using evaluation::FormatResultRow;
+using evaluation::kObstacleTolerance;
 using evaluation::ParseResults;
 using evaluation::ResultsFile;
 using evaluation::ResultsHeader;
 using evaluation::TrialResult;
-using evaluation::kObstacleTolerance;
 namespace {
 
 using engine::Behaviour;
@@ -62,8 +62,8 @@ TEST(RunnerObstaclesTest, StraightPullThroughEveryShippedObstacleNeverPutsEInsid
           RunOptions o;
           o.behaviour = b;
           const RunSummary r = RunCase(s, o);
-          const std::string what = scene.path + " " + c.name + " " + std::string(engine::ToString(b)) + " " +
-                                   SummaryJson(r);
+          const std::string what =
+              scene.path + " " + c.name + " " + std::string(engine::ToString(b)) + " " + SummaryJson(r);
           ASSERT_TRUE(r.caught) << what;
           EXPECT_NE(r.stop_reason, "entered obstacle") << what;
           if (b == Behaviour::kKinematic) {
@@ -95,8 +95,8 @@ TEST(RunnerObstaclesTest, OffCentrePullPastEveryShippedObstacleNeverPutsEInside)
           RunOptions o;
           o.behaviour = b;
           const RunSummary r = RunCase(s, o);
-          const std::string what = scene.path + " " + c.name + " " + std::string(engine::ToString(b)) + " " +
-                                   SummaryJson(r);
+          const std::string what =
+              scene.path + " " + c.name + " " + std::string(engine::ToString(b)) + " " + SummaryJson(r);
           EXPECT_GE(r.obstacle_contacts, 1) << what;
           EXPECT_LE(r.obstacle_penetration_max_m, b == Behaviour::kKinematic ? 0.0 : kObstacleTolerance) << what;
           ++pulls;
@@ -149,7 +149,8 @@ TEST(RunnerObstaclesTest, TrialIsNotReachedWhenEEntersAnObstacle) {
 
 TEST(RunnerObstaclesTest, SceneReadsCollideLinksAndCapsTheObstacles) {
   const std::string head = "[[case]]\nname = \"c\"\nmechanism = \"serial\"\norigin = [0.25, 0]\ntarget = [0.2, 0.1]\n";
-  SceneResult r = ParseScene(head + "collide_links = true\nobstacles = [{ center = [0.0, 0.3], radius = 0.01 }]\n", "t");
+  SceneResult r =
+      ParseScene(head + "collide_links = true\nobstacles = [{ center = [0.0, 0.3], radius = 0.01 }]\n", "t");
   ASSERT_TRUE(std::holds_alternative<Scene>(r)) << std::get<ParseError>(r).ToString();
   const StudyCase& c = std::get<Scene>(r).cases[0];
   EXPECT_TRUE(c.collide_links);

@@ -33,7 +33,7 @@ std::uint64_t Fnv1a(const std::string& bytes) {
 }
 
 RunSummary RunOne(MechanismKind k, const std::string& name, Behaviour b, bool mode_change = true,
-               std::ostream* trace = nullptr) {
+                  std::ostream* trace = nullptr) {
   static const Scene scene = DefaultScene();
   RunOptions o;
   o.case_name = name;

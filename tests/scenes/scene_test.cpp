@@ -34,8 +34,10 @@ TEST(SceneTest, EmptyFileGivesTheEngineDefaultsAndNoCases) {
   const engine::SimulationParams d;
   EXPECT_EQ(kinhaptics::engine::Kind(s.serial.params), engine::MechanismKind::kSerial);
   EXPECT_EQ(kinhaptics::engine::Kind(s.fivebar.params), engine::MechanismKind::kFiveBar);
-  EXPECT_EQ(std::get<kinhaptics::mechanisms::SerialArm>(s.serial.params.linkage).l1, std::get<kinhaptics::mechanisms::SerialArm>(d.linkage).l1);
-  EXPECT_EQ(std::get<kinhaptics::mechanisms::FiveBar>(s.fivebar.params.linkage).l3, kinhaptics::mechanisms::FiveBar{}.l3);
+  EXPECT_EQ(std::get<kinhaptics::mechanisms::SerialArm>(s.serial.params.linkage).l1,
+            std::get<kinhaptics::mechanisms::SerialArm>(d.linkage).l1);
+  EXPECT_EQ(std::get<kinhaptics::mechanisms::FiveBar>(s.fivebar.params.linkage).l3,
+            kinhaptics::mechanisms::FiveBar{}.l3);
   EXPECT_EQ(s.serial.params.coupler.stiffness, d.coupler.stiffness);
   EXPECT_EQ(s.serial.params.friction.f1, d.friction.f1);
   EXPECT_EQ(s.serial.params.behaviour, engine::Behaviour::kKinematic);
@@ -265,8 +267,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"unknown top-level table", "[serail]\nl1 = 0.2\n", "1:2", "serail"},
         BadCase{"unknown key in a sub-table", "[simulation]\ncoupler = { stiffness = 1, dampin = 2 }\n", "2:28",
                 "simulation.coupler.dampin"},
-        BadCase{"unknown key in a case", "[[case]]\nname='a'\nmechanism='serial'\norigin=[0.25,0]\ntarget=[0.2,0.1]\n"
-                                         "colour='red'\n",
+        BadCase{"unknown key in a case",
+                "[[case]]\nname='a'\nmechanism='serial'\norigin=[0.25,0]\ntarget=[0.2,0.1]\n"
+                "colour='red'\n",
                 "6:1", "case[0].colour"},
         BadCase{"zero length", "[serial]\nl2 = 0\n", "2:6", "serial.l2"},
         BadCase{"integer posture out of range", "[serial]\nposture = 2\n", "2:11", "serial.posture"},
@@ -336,8 +339,8 @@ INSTANTIATE_TEST_SUITE_P(
 // A coupler too stiff for the dynamic behaviour is the scene's error only when the scene is dynamic; the
 // switch to dynamic refuses it on its own (engine::Validate in the GUI and the runner).
 TEST(SceneTest, AStiffCouplerIsAllowedInAKinematicScene) {
-  const SceneResult r = ParseScene("[simulation]\nbehaviour = 'kinematic'\ncoupler = { stiffness = 1e6, damping = 2.0 }\n",
-                                   "k.toml");
+  const SceneResult r =
+      ParseScene("[simulation]\nbehaviour = 'kinematic'\ncoupler = { stiffness = 1e6, damping = 2.0 }\n", "k.toml");
   EXPECT_TRUE(std::holds_alternative<Scene>(r)) << std::get<ParseError>(r).ToString();
 }
 
@@ -356,7 +359,8 @@ TEST(SceneTest, LoadSceneRefusesSpecialFilesAndReadsABomAndCrlf) {
   for (const char* dev : {"/dev/zero", "/dev/urandom", "/dev/full"}) {
     SceneResult r = LoadScene(dev);
     ASSERT_TRUE(std::holds_alternative<ParseError>(r)) << dev;
-    EXPECT_EQ(std::get<ParseError>(r).ToString(), std::string(dev) + ":0:0: file: is a character device, not a scene file");
+    EXPECT_EQ(std::get<ParseError>(r).ToString(),
+              std::string(dev) + ":0:0: file: is a character device, not a scene file");
   }
   const test::TempPath file("bom.toml");
   test::WriteFile(file.str(), "\xEF\xBB\xBF[scene]\r\ntitle = \"bom\"\r\n[serial]\r\nl1 = 0.21\r\n");
@@ -386,7 +390,8 @@ TEST(SceneTest, SegmentSpeedsAndTheHandAreRead) {
 TEST(SceneTest, LoadSceneReportsAMissingFileWithoutThrowing) {
   SceneResult r = LoadScene("/nonexistent/kinhaptics/scene.toml");
   ASSERT_TRUE(std::holds_alternative<ParseError>(r));
-  EXPECT_EQ(std::get<ParseError>(r).ToString(), "/nonexistent/kinhaptics/scene.toml:0:0: file: cannot be opened: No such file or directory");
+  EXPECT_EQ(std::get<ParseError>(r).ToString(),
+            "/nonexistent/kinhaptics/scene.toml:0:0: file: cannot be opened: No such file or directory");
 }
 
 TEST(SceneTest, LoadSceneRefusesAFolder) {

@@ -485,10 +485,17 @@ void FakeHaplyBoard::FlushDue() {
 
 void FakeHaplyBoard::RunCommand() {
   switch (ReadByte()) {
-    case 0: DoReset(); break;
-    case 1: DoSetup(); break;
-    case 2: DoTorques(); break;
-    default: break;  // not a command: the firmware drops the byte
+    case 0:
+      DoReset();
+      break;
+    case 1:
+      DoSetup();
+      break;
+    case 2:
+      DoTorques();
+      break;
+    default:
+      break;  // not a command: the firmware drops the byte
   }
 }
 

@@ -41,8 +41,8 @@
 namespace kinhaptics::testing {
 
 struct FakeHaplyHandPoint {
-  double t = 0;                                  ///< board time since Start() [s]
-  Eigen::Vector2d p_P = Eigen::Vector2d::Zero(); ///< where the hand is [m]
+  double t = 0;                                   ///< board time since Start() [s]
+  Eigen::Vector2d p_P = Eigen::Vector2d::Zero();  ///< where the hand is [m]
 };
 
 /// The firmware's torque limit per motor (MAX_TORQUE in Haply_M0_Firmware_V0_3.h) [N*m] and its PWM scale.
@@ -52,25 +52,25 @@ inline constexpr int kFakeHaplyPwmResolution = 1023;
 struct FakeHaplyConfig {
   std::uint8_t device_id = 5;
   double proximal = 0.07, distal = 0.09, motor_spacing = 0.038;  ///< the pantograph [m]
-  int port_of[2] = {2, 1};                       ///< board port of motor / encoder (theta1, theta2)
-  double encoder_offset_deg[2] = {168.0, 12.0};  ///< the set-up the board expects (the angles at rest)
+  int port_of[2] = {2, 1};                                       ///< board port of motor / encoder (theta1, theta2)
+  double encoder_offset_deg[2] = {168.0, 12.0};                  ///< the set-up the board expects (the angles at rest)
   double encoder_resolution[2] = {4880.0, 4880.0};
-  double mass = 0.05;        ///< handle (and links) mass at the handle [kg]
-  double damping = 0.3;      ///< viscous damping of the handle [N*s/m]
-  double hand_stiffness = 150.0;  ///< the scripted hand's grip [N/m]
-  double hand_damping = 1.5;      ///< [N*s/m]
+  double mass = 0.05;                    ///< handle (and links) mass at the handle [kg]
+  double damping = 0.3;                  ///< viscous damping of the handle [N*s/m]
+  double hand_stiffness = 150.0;         ///< the scripted hand's grip [N/m]
+  double hand_damping = 1.5;             ///< [N*s/m]
   std::vector<FakeHaplyHandPoint> hand;  ///< linear between points, held after the last; empty: no hand
   Eigen::Vector2d start_P{0.019, 0.09};  ///< handle at Start() [m]
   /// The board was set up (with device_id, the expected ports, directions CCW and the offsets above) by an
   /// earlier session while the handle was parked at rest (the motor angles equal to the offsets), and has
   /// been moved since: its counts tell the handle's true pose. false: a board just powered, never set up.
   bool set_up_at_start = true;
-  bool quantize = true;      ///< whole encoder counts (the firmware's); false: fractional counts (ideal)
-  bool other_firmware = false;  ///< answer the set-up (5 bytes, as the hAPI's V0.1 board did) and frame
-                                ///< angles with a '+' instead of the id
-  double answer_delay = 0.0; ///< the board's own time to answer, during which it reads nothing [s]
-  double latency = 0.0;      ///< each answer reaches the host this long after its packet: a delay line (USB
-                             ///< and scheduling), the board itself keeps up [s]
+  bool quantize = true;                ///< whole encoder counts (the firmware's); false: fractional counts (ideal)
+  bool other_firmware = false;         ///< answer the set-up (5 bytes, as the hAPI's V0.1 board did) and frame
+                                       ///< angles with a '+' instead of the id
+  double answer_delay = 0.0;           ///< the board's own time to answer, during which it reads nothing [s]
+  double latency = 0.0;                ///< each answer reaches the host this long after its packet: a delay line (USB
+                                       ///< and scheduling), the board itself keeps up [s]
   bool hand_clock_from_setup = false;  ///< the hand's time starts at the host's first packet, not at Start()
 };
 
@@ -85,23 +85,23 @@ enum class FakeHaplyFault : std::uint8_t {
 
 /// What the board has seen and where its handle is.
 struct FakeHaplyObserved {
-  double t = 0;                                   ///< board time of the last answer [s]
-  Eigen::Vector2d p_PE = Eigen::Vector2d::Zero(); ///< true handle position at the last answer [m]
-  Eigen::Vector2d v_PE = Eigen::Vector2d::Zero(); ///< [m/s]
-  Eigen::Vector2d q = Eigen::Vector2d::Zero();    ///< true motor angles (theta1, theta2) at the last answer [rad]
+  double t = 0;                                      ///< board time of the last answer [s]
+  Eigen::Vector2d p_PE = Eigen::Vector2d::Zero();    ///< true handle position at the last answer [m]
+  Eigen::Vector2d v_PE = Eigen::Vector2d::Zero();    ///< [m/s]
+  Eigen::Vector2d q = Eigen::Vector2d::Zero();       ///< true motor angles (theta1, theta2) at the last answer [rad]
   Eigen::Vector2d hand_P = Eigen::Vector2d::Zero();  ///< where the hand was [m]
-  Eigen::Vector2d tau = Eigen::Vector2d::Zero();  ///< last torques received (theta1, theta2), as sent [N*m]
+  Eigen::Vector2d tau = Eigen::Vector2d::Zero();     ///< last torques received (theta1, theta2), as sent [N*m]
   /// Last torques the motors apply (theta1, theta2): direction, per-motor clamp and PWM duty applied [N*m].
   Eigen::Vector2d tau_applied = Eigen::Vector2d::Zero();
   std::uint64_t resets = 0, setups = 0, torque_packets = 0, answers = 0;
-  std::uint64_t short_answers = 0;                ///< answers of 1 byte (no set-up for the id) [-]
-  std::uint64_t clamped = 0;                      ///< torque values above MAX_TORQUE received [-]
-  std::uint64_t torque_packets_since_fault = 0;   ///< torque packets after the last SetFault (not kNone)
-  Eigen::Vector2d tau_since_fault_max = Eigen::Vector2d::Zero();  ///< the largest |tau| of those [N*m]
+  std::uint64_t short_answers = 0;               ///< answers of 1 byte (no set-up for the id) [-]
+  std::uint64_t clamped = 0;                     ///< torque values above MAX_TORQUE received [-]
+  std::uint64_t torque_packets_since_fault = 0;  ///< torque packets after the last SetFault (not kNone)
+  Eigen::Vector2d tau_since_fault_max = Eigen::Vector2d::Zero();         ///< the largest |tau| of those [N*m]
   Eigen::Vector2d tau_last_since_fault = Eigen::Vector2d::Constant(-1);  ///< the last of them (-1: none)
-  bool setup_ok = false;                          ///< the motors and encoders are set up with the expected values
-  std::uint8_t owner[2] = {0, 0};                 ///< the id owning the motor of port 1, 2 (0: none)
-  std::string protocol_error;                     ///< first thing the board did not understand
+  bool setup_ok = false;           ///< the motors and encoders are set up with the expected values
+  std::uint8_t owner[2] = {0, 0};  ///< the id owning the motor of port 1, 2 (0: none)
+  std::string protocol_error;      ///< first thing the board did not understand
 };
 
 /// One sample of the board's trace (every answer).
@@ -151,15 +151,15 @@ class FakeHaplyBoard {
   struct Port {
     int motor_owner = 0, encoder_owner = 0;  // firmware ids are chars; 0: none
     int motor_dir = 0, encoder_dir = 0;
-    double res_half = 0;     // counts per turn as the firmware counts (resolution / 2)
+    double res_half = 0;  // counts per turn as the firmware counts (resolution / 2)
     bool has_encoder = false;
     double count_base = 0;   // the count written at the set-up
     double shaft_base = 0;   // the shaft's own count then
     double duty_torque = 0;  // torque of the PWM duty held, signed as applied to the motor angle [N*m]
   };
   void Main();
-  bool Pump(std::uint64_t wait_ns);  // reads the pty into in_; false: the port is gone
-  int ReadByte();           // the next byte, 0xff when none is there
+  bool Pump(std::uint64_t wait_ns);                  // reads the pty into in_; false: the port is gone
+  int ReadByte();                                    // the next byte, 0xff when none is there
   void ReadBytes(std::uint8_t* out, std::size_t n);  // waits up to 1 s; missing bytes are zero
   void RunCommand();
   void DoReset();

@@ -31,13 +31,13 @@ namespace hd = kinhaptics::haptics::hd;
 namespace {
 
 constexpr HHD kHandle = 1;
-constexpr double kPeak = 3.3;          // Touch-like nominal max force [N]
-constexpr double kContinuous = 0.88;   // [N]
-constexpr double kStiffness = 1.26;    // [N/mm]
-constexpr double kMass = 0.05;         // stylus mass [kg]
-constexpr double kDamping = 1.0;       // hand damping [N*s/m]
-constexpr double kDt = 1e-3;           // fake servo tick [s]
-constexpr int kMotors = 3;             // HD_OUTPUT_DOF of a Touch
+constexpr double kPeak = 3.3;         // Touch-like nominal max force [N]
+constexpr double kContinuous = 0.88;  // [N]
+constexpr double kStiffness = 1.26;   // [N/mm]
+constexpr double kMass = 0.05;        // stylus mass [kg]
+constexpr double kDamping = 1.0;      // hand damping [N*s/m]
+constexpr double kDt = 1e-3;          // fake servo tick [s]
+constexpr int kMotors = 3;            // HD_OUTPUT_DOF of a Touch
 // Motor temperature, as HD_MOTOR_TEMPERATURE reports it: normalised between room temperature (0) and the
 // overheat temperature (1) (the vendor's PreventWarmMotors example). The vendor documents no thermal model;
 // assumed here: first order, T' = (T_ss - T) / kThermalTau with T_ss = kContinuousTemp (|f| / continuous)^2
@@ -62,8 +62,8 @@ struct State {
   HDerror errors_code = 0;
   long gap_at = -1;
   int gap_ms = 0;
-  int done_returns = 0;        // the callback returned HD_CALLBACK_DONE
-  int calls_after_done = 0;    // HDAPI calls after it other than the shutdown
+  int done_returns = 0;      // the callback returned HD_CALLBACK_DONE
+  int calls_after_done = 0;  // HDAPI calls after it other than the shutdown
   long drop_at = -1;
   bool drop_silent = false;
   bool dropped = false;
@@ -75,10 +75,10 @@ struct State {
   long nonfinite = 0;
   long over_limit = 0;
   long protocol_errors = 0;
-  double hand[3] = {0, 0, 0};   // [mm]
-  double hand_k = 0;            // [N/m]; 0: the stylus sits on the target
-  double p[3] = {0, 0, 0};      // [mm]
-  double v[3] = {0, 0, 0};      // [mm/s]
+  double hand[3] = {0, 0, 0};     // [mm]
+  double hand_k = 0;              // [N/m]; 0: the stylus sits on the target
+  double p[3] = {0, 0, 0};        // [mm]
+  double v[3] = {0, 0, 0};        // [mm/s]
   double applied[3] = {0, 0, 0};  // [N] the force in effect
   double temperature = 0;         // normalised motor temperature [-], all motors alike
   int buttons = 0;
@@ -268,7 +268,7 @@ __attribute__((visibility("default"))) void hdEnable(HDenum cap) {
 __attribute__((visibility("default"))) void hdDisable(HDenum) {}
 
 __attribute__((visibility("default"))) HDSchedulerHandle hdScheduleAsynchronous(HDSchedulerCallback cb, void* user,
-                                                                                  HDushort priority) {
+                                                                                HDushort priority) {
   State& s = S();
   std::lock_guard<std::mutex> lock(s.mu);
   Log(s, "hdScheduleAsynchronous");
@@ -331,8 +331,7 @@ __attribute__((visibility("default"))) void hdEndFrame(HHD h) {
   for (const HDerror e : s.errors) {
     if (e == hd::kWarmMotors) s.temperature = std::max(s.temperature, 1.0);
   }
-  if (s.temperature >= 1.0 &&
-      std::find(s.errors.begin(), s.errors.end(), hd::kWarmMotors) == s.errors.end()) {
+  if (s.temperature >= 1.0 && std::find(s.errors.begin(), s.errors.end(), hd::kWarmMotors) == s.errors.end()) {
     s.errors.push_back(hd::kWarmMotors);
   }
   if (s.drop_at >= 0 && s.frames >= s.drop_at) s.dropped = true;
@@ -352,9 +351,15 @@ __attribute__((visibility("default"))) void hdGetDoublev(HDenum pname, HDdouble*
       if (!s.in_frame) ++s.protocol_errors;
       for (int i = 0; i < 3; ++i) out[i] = s.v[i];
       break;
-    case hd::kNominalMaxForce: out[0] = kPeak; break;
-    case hd::kNominalMaxContinuousForce: out[0] = kContinuous; break;
-    case hd::kNominalMaxStiffness: out[0] = kStiffness; break;
+    case hd::kNominalMaxForce:
+      out[0] = kPeak;
+      break;
+    case hd::kNominalMaxContinuousForce:
+      out[0] = kContinuous;
+      break;
+    case hd::kNominalMaxStiffness:
+      out[0] = kStiffness;
+      break;
     case hd::kMotorTemperature:
       for (int i = 0; i < kMotors; ++i) out[i] = s.temperature;
       break;

@@ -22,10 +22,10 @@ struct GuiOptions {
   /// Results CSV the evaluation appends its trials to: --results, else the per-user data folder's
   /// (DefaultGuiResultsPath()), never the current folder unasked.
   std::string results = DefaultGuiResultsPath();
-  std::string participant = "gui";                   ///< participant or session label of those trials
-  std::string haply_port;  ///< --haply: the Haply 2DIY's serial port instead of the OpenHaptics stylus
-  int frames = 3;          ///< frames to render before the screenshot
-  int width = 1600;        ///< window / framebuffer size [px]
+  std::string participant = "gui";  ///< participant or session label of those trials
+  std::string haply_port;           ///< --haply: the Haply 2DIY's serial port instead of the OpenHaptics stylus
+  int frames = 3;                   ///< frames to render before the screenshot
+  int width = 1600;                 ///< window / framebuffer size [px]
   int height = 900;
   bool explicit_verb = false;  ///< false when `kinhaptics` ran with no arguments
   bool force = false;          ///< --force: --screenshot may replace a results file

@@ -19,7 +19,10 @@ class FrictionProxy {
   explicit FrictionProxy(const FrictionProxyParams& params = {}) : params_(params) {}
 
   /// Puts the anchor on X (no force); call when catching or after a jump.
-  void Reset(const Eigen::Vector2d& p_WX) { anchor_ = p_WX; stretch_prev_.setZero(); }
+  void Reset(const Eigen::Vector2d& p_WX) {
+    anchor_ = p_WX;
+    stretch_prev_.setZero();
+  }
 
   /// Friction force on X [N] in W for X at p_WX and friction magnitude f_max [N] >= 0; dt [s].
   Eigen::Vector2d Update(const Eigen::Vector2d& p_WX, double f_max, double dt);

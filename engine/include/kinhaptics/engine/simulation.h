@@ -31,10 +31,10 @@ struct SimulationAccess;  // engine-private hooks for tests and benchmarks
 /// L_c = force_limit, because its reaction is what keeps the hand out of the stop; elsewhere the friction
 /// keeps the share it rendered in the last step, |f_friction_prev|, and the coupler gets the rest,
 /// L_c = max(0, force_limit - |f_friction_prev|). This step's friction gets at most force_limit - |f_coupler|
-/// (StepOutput::friction_squeezed when that cut it), so that |f_coupler_W| + |f_friction_W| <= force_limit. A saturated coupler works from the limited proxy:
-/// the spring holds at p_E + (p_proxy - p_E) min(1, L_c / (K |p_proxy - p_E|)), its damper acts on the
-/// proxy's velocity, and the sum is limited to L_c; the linkage (dynamic) receives exactly -f_coupler_W.
-/// friction_scale scales the law (the fitted c over the scene's c, haptics::FitFrictionLaw).
+/// (StepOutput::friction_squeezed when that cut it), so that |f_coupler_W| + |f_friction_W| <= force_limit. A saturated
+/// coupler works from the limited proxy: the spring holds at p_E + (p_proxy - p_E) min(1, L_c / (K |p_proxy - p_E|)),
+/// its damper acts on the proxy's velocity, and the sum is limited to L_c; the linkage (dynamic) receives exactly
+/// -f_coupler_W. friction_scale scales the law (the fitted c over the scene's c, haptics::FitFrictionLaw).
 struct StepInput {
   Eigen::Vector2d p_WProxy = Eigen::Vector2d::Zero();
   Eigen::Vector2d v_WProxy = Eigen::Vector2d::Zero();
@@ -45,17 +45,17 @@ struct StepInput {
 
 /// Output of one step, the same in both behaviours.
 struct StepOutput {
-  double time = 0;                                  ///< simulated time [s]
-  Eigen::Vector2d q = Eigen::Vector2d::Zero();      ///< actuated angles (serial t1, t2; five-bar t1, t2) [rad]
-  double theta3 = 0, theta4 = 0;                    ///< five-bar passive angles [rad]
-  Eigen::Vector2d p_WE = Eigen::Vector2d::Zero();   ///< end-effector position [m]
-  Eigen::Vector2d v_WE = Eigen::Vector2d::Zero();   ///< end-effector velocity [m/s]
-  Mode mode;                                        ///< the configuration's own mode (tracked)
-  double index_j = 0;                               ///< serial |sin theta2|
-  double index_a = 0, index_b = 0;                  ///< five-bar indices
-  double limit_index = 0;                           ///< joint-limit index, max over the actuated joints
-  mechanisms::Definers definers;                    ///< inside / outside / composed
-  double definer = 1;                               ///< the active rendering mode's definer
+  double time = 0;                                 ///< simulated time [s]
+  Eigen::Vector2d q = Eigen::Vector2d::Zero();     ///< actuated angles (serial t1, t2; five-bar t1, t2) [rad]
+  double theta3 = 0, theta4 = 0;                   ///< five-bar passive angles [rad]
+  Eigen::Vector2d p_WE = Eigen::Vector2d::Zero();  ///< end-effector position [m]
+  Eigen::Vector2d v_WE = Eigen::Vector2d::Zero();  ///< end-effector velocity [m/s]
+  Mode mode;                                       ///< the configuration's own mode (tracked)
+  double index_j = 0;                              ///< serial |sin theta2|
+  double index_a = 0, index_b = 0;                 ///< five-bar indices
+  double limit_index = 0;                          ///< joint-limit index, max over the actuated joints
+  mechanisms::Definers definers;                   ///< inside / outside / composed
+  double definer = 1;                              ///< the active rendering mode's definer
   /// Coupler torque at the actuated joints, J^T f_E with f_E = -f_coupler_W the force on E [N*m].
   Eigen::Vector2d joint_torque = Eigen::Vector2d::Zero();
   /// Torque the stops apply to the actuated joints [N*m]: dynamic, Bullet's impulses / dt; kinematic, the
@@ -63,23 +63,23 @@ struct StepOutput {
   Eigen::Vector2d limit_torque = Eigen::Vector2d::Zero();
   Eigen::Vector2d f_coupler_W = Eigen::Vector2d::Zero();   ///< coupler force on the proxy [N]
   Eigen::Vector2d f_friction_W = Eigen::Vector2d::Zero();  ///< friction force on the proxy [N]
-  double friction_magnitude = 0;                    ///< F(d) of the (fitted) law [N]
+  double friction_magnitude = 0;                           ///< F(d) of the (fitted) law [N]
   /// What the model asks for before the envelope: the coupler's unlimited spring force plus the friction
   /// proxy's force at F(d) [N] (equals ForceOnProxy() when nothing was limited).
   Eigen::Vector2d f_intended_W = Eigen::Vector2d::Zero();
-  bool coupler_saturated = false;                   ///< the coupler was limited to L_c this step
+  bool coupler_saturated = false;  ///< the coupler was limited to L_c this step
   /// The coupler was served first this step (E was held at a boundary in the last one: L_c = force_limit).
   bool constraint_first = false;
   /// The friction got less than the friction proxy's force: what the coupler left of the limit was smaller.
   bool friction_squeezed = false;
-  bool friction_sliding = false;                    ///< the friction proxy slid this step (not stuck, F(d) > 0)
+  bool friction_sliding = false;  ///< the friction proxy slid this step (not stuck, F(d) > 0)
   /// Dynamic: the links' kinetic energy after the step [J], and the work the applied coupler force did on E
   /// since the last placement, sum of f_E . (p_E after - p_E before) [J] (kinematic: both 0).
   double kinetic_energy = 0;
   double coupler_work = 0;
-  double loop_gap = 0;                              ///< five-bar dynamic: |E_leg1 - E_leg2| [m]
-  bool at_limit = false;                            ///< a joint is on a stop
-  bool clamped = false;                             ///< kinematic: E held back from the proxy
+  double loop_gap = 0;    ///< five-bar dynamic: |E_leg1 - E_leg2| [m]
+  bool at_limit = false;  ///< a joint is on a stop
+  bool clamped = false;   ///< kinematic: E held back from the proxy
   /// The obstacle E (or, with collide_links, a link) touches within kObstacleContactTol, -1 when none.
   int obstacle_contact = -1;
   /// Deepest penetration of E into an obstacle, max(0, r - |p_WE - p_WC|) over the discs [m].

@@ -26,7 +26,7 @@ using mechanisms::ToString;
 
 enum class Behaviour { kKinematic, kDynamic };
 std::string_view ToString(Behaviour b);
-std::optional<Behaviour> ParseBehaviour(std::string_view s);          ///< "kinematic" | "dynamic"
+std::optional<Behaviour> ParseBehaviour(std::string_view s);  ///< "kinematic" | "dynamic"
 
 /// Inertial and dissipative properties of the links (both mechanisms read what they use).
 struct LinkPhysics {

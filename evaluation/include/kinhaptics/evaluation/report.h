@@ -52,22 +52,22 @@ std::string ConditionLabel(const std::string& device, bool force_feedback);
 /// One condition of one group: device and force-feedback setting.
 struct ReportGroup {
   std::string scene, mechanism, case_name, behaviour, device;
-  std::string condition;   ///< ConditionLabel(device, force_feedback)
+  std::string condition;  ///< ConditionLabel(device, force_feedback)
   /// The friction law felt, when it was not the scene's as set ("felt c = 0.66 N (fitted x0.44)"): trials
   /// that felt different laws are grouped apart. Empty: the scene's law (or not recorded).
   std::string law;
   bool force_feedback = true;
-  int trials = 0;          ///< all trials
-  int n = 0;               ///< reached trials (the times below are theirs)
-  int participants = 0;    ///< distinct non-empty participant labels among the trials
-  double median = 0;       ///< median time [s]
-  double q1 = 0, q3 = 0;   ///< first and third quartiles of the times [s] (linear interpolation, Quantile)
-  double mean = 0;         ///< mean time [s]
-  double stddev = 0;       ///< sample standard deviation of the times [s] (0 for n < 2)
-  double min = 0, max = 0; ///< fastest and slowest time [s]
-  double index_min = 0;    ///< smallest index_min over the reached trials [-]
-  double index_max = 0;    ///< largest index_max over the reached trials [-]
-  double force_max_n = 0;  ///< largest force sent to the device over all trials [N]
+  int trials = 0;                ///< all trials
+  int n = 0;                     ///< reached trials (the times below are theirs)
+  int participants = 0;          ///< distinct non-empty participant labels among the trials
+  double median = 0;             ///< median time [s]
+  double q1 = 0, q3 = 0;         ///< first and third quartiles of the times [s] (linear interpolation, Quantile)
+  double mean = 0;               ///< mean time [s]
+  double stddev = 0;             ///< sample standard deviation of the times [s] (0 for n < 2)
+  double min = 0, max = 0;       ///< fastest and slowest time [s]
+  double index_min = 0;          ///< smallest index_min over the reached trials [-]
+  double index_max = 0;          ///< largest index_max over the reached trials [-]
+  double force_max_n = 0;        ///< largest force sent to the device over all trials [N]
   double force_clipped_s = 0;    ///< force fidelity: largest force_clipped_s of one trial [s]
   double force_error_max_n = 0;  ///< force fidelity: largest |sent - intended| force over all trials [N]
   double iqr() const { return q3 - q1; }
@@ -75,12 +75,12 @@ struct ReportGroup {
 
 /// Result of a two-sided rank test.
 struct RankTest {
-  std::string name;     ///< "mann-whitney" or "wilcoxon"
-  std::string method;   ///< "exact" or "normal" (tie- and continuity-corrected approximation)
-  double statistic = 0; ///< U of the first sample, or W+ of the differences (first - second)
-  double z = 0;         ///< the normal approximation's z (also given for exact tests)
-  double p = 1;         ///< two-sided p-value by `method`
-  int n1 = 0, n2 = 0;   ///< sample sizes (Wilcoxon: pairs with a non-zero difference, and 0)
+  std::string name;      ///< "mann-whitney" or "wilcoxon"
+  std::string method;    ///< "exact" or "normal" (tie- and continuity-corrected approximation)
+  double statistic = 0;  ///< U of the first sample, or W+ of the differences (first - second)
+  double z = 0;          ///< the normal approximation's z (also given for exact tests)
+  double p = 1;          ///< two-sided p-value by `method`
+  int n1 = 0, n2 = 0;    ///< sample sizes (Wilcoxon: pairs with a non-zero difference, and 0)
 };
 
 /// Two conditions of one group compared. Per group, in this order: each mouse (plain, then pseudo-haptic)
@@ -100,8 +100,8 @@ struct Comparison {
 };
 
 struct Report {
-  std::vector<ReportGroup> groups;        ///< sorted by scene, mechanism, case, behaviour, device, feedback
-  std::vector<Comparison> comparisons;    ///< in the groups' order
+  std::vector<ReportGroup> groups;      ///< sorted by scene, mechanism, case, behaviour, device, feedback
+  std::vector<Comparison> comparisons;  ///< in the groups' order
 };
 
 /// Groups and compares the rows.

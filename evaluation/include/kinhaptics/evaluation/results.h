@@ -35,15 +35,15 @@ namespace kinhaptics::evaluation {
 /// One trial: who, what and how (the text columns and the flags) and what it measured (the TrialMetrics
 /// columns time_s to friction_scale).
 struct TrialResult : TrialMetrics {
-  std::string timestamp;      ///< ISO 8601 UTC, e.g. 2026-12-13T10:53:14Z (UtcTimestamp())
-  std::string participant;    ///< participant or session label (may be empty)
-  std::string scene;          ///< scene file
-  std::string case_name;      ///< study case name
-  std::string mechanism;      ///< "serial" | "fivebar"
-  std::string device;         ///< "mouse" | "stylus" | "haply" | "scripted" (haptics::ToString(DeviceKind))
-  bool force_feedback = true; ///< force feedback on (1) or off (0)
-  std::string behaviour;      ///< "kinematic" | "dynamic"
-  bool reached = false;       ///< the target was reached before the time-out
+  std::string timestamp;       ///< ISO 8601 UTC, e.g. 2026-12-13T10:53:14Z (UtcTimestamp())
+  std::string participant;     ///< participant or session label (may be empty)
+  std::string scene;           ///< scene file
+  std::string case_name;       ///< study case name
+  std::string mechanism;       ///< "serial" | "fivebar"
+  std::string device;          ///< "mouse" | "stylus" | "haply" | "scripted" (haptics::ToString(DeviceKind))
+  bool force_feedback = true;  ///< force feedback on (1) or off (0)
+  std::string behaviour;       ///< "kinematic" | "dynamic"
+  bool reached = false;        ///< the target was reached before the time-out
 };
 
 /// Longest time a row's time_s and force_clipped_s may hold [s]: the runner's longest run
@@ -80,8 +80,8 @@ bool IsUtcTimestamp(std::string_view s, bool date_alone = false);
 
 /// What ReadResults found.
 struct ResultsFile {
-  std::vector<TrialResult> rows;  ///< every complete, well-formed row, in file order
-  int skipped = 0;                ///< rows dropped: cut short (no newline at the end) or malformed
+  std::vector<TrialResult> rows;      ///< every complete, well-formed row, in file order
+  int skipped = 0;                    ///< rows dropped: cut short (no newline at the end) or malformed
   std::vector<std::string> problems;  ///< "FILE:LINE: why" for each skipped row
   std::vector<std::string> notes;     ///< "FILE:LINE: what" for a kept row with a figure not measured
 };

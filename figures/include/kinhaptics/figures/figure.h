@@ -40,27 +40,27 @@ struct Point {
 /// Where a text's anchor point lies on its box.
 enum class Align { kStart, kCenter, kEnd };
 struct TextStyle {
-  double size = 11;           ///< font size [figure units]
+  double size = 11;  ///< font size [figure units]
   bool bold = false;
   Color color = kInk;
-  Align h = Align::kStart;    ///< horizontal anchor: left edge, centre, right edge
-  Align v = Align::kStart;    ///< vertical anchor: top, middle, bottom
-  double rotate_deg = 0;      ///< counter-clockwise as read (90: reads bottom to top)
-  double max_width = 0;       ///< wrap at word boundaries beyond this width; 0: one line
+  Align h = Align::kStart;  ///< horizontal anchor: left edge, centre, right edge
+  Align v = Align::kStart;  ///< vertical anchor: top, middle, bottom
+  double rotate_deg = 0;    ///< counter-clockwise as read (90: reads bottom to top)
+  double max_width = 0;     ///< wrap at word boundaries beyond this width; 0: one line
 };
 struct LineStyle {
   Color color = kInk;
-  double width = 1;           ///< [figure units]
-  double dash = 0;            ///< dash length; 0: solid
-  double gap = 0;             ///< gap between dashes; 0: 0.6 of a dash
-  Color casing{0, 0, 0, 0};   ///< drawn 2 units wider underneath when its alpha > 0 (a light line on any ground)
+  double width = 1;          ///< [figure units]
+  double dash = 0;           ///< dash length; 0: solid
+  double gap = 0;            ///< gap between dashes; 0: 0.6 of a dash
+  Color casing{0, 0, 0, 0};  ///< drawn 2 units wider underneath when its alpha > 0 (a light line on any ground)
 };
 
 /// Data ranges mapped onto a plot rectangle (y up in data).
 struct PlotAxes {
   Rect area;
-  double x0 = 0, x1 = 1;      ///< data range along x (left to right)
-  double y0 = 0, y1 = 1;      ///< data range along y (bottom to top)
+  double x0 = 0, x1 = 1;  ///< data range along x (left to right)
+  double y0 = 0, y1 = 1;  ///< data range along y (bottom to top)
   double X(double x) const { return area.x + (x - x0) / (x1 - x0) * area.w; }
   double Y(double y) const { return area.y + area.h - (y - y0) / (y1 - y0) * area.h; }
 };
@@ -81,8 +81,8 @@ struct LegendItem {
   std::string label;
   /// kDiamond: filled with `fill`, outlined in ink; kCross: an x in `line`.
   enum class Kind { kLine, kSwatch, kDot, kRing, kDiamond, kCross } kind = Kind::kLine;
-  LineStyle line;             ///< kLine, kCross
-  Color fill = kInk;          ///< kSwatch, kDot, kRing, kDiamond
+  LineStyle line;     ///< kLine, kCross
+  Color fill = kInk;  ///< kSwatch, kDot, kRing, kDiamond
 };
 
 class Figure {

@@ -34,10 +34,10 @@ struct LegendEntry {
   std::string_view label;  ///< what the reader sees (mechanism-neutral; the GUI adds the definer's name)
   LegendRgb colour;
   LegendStyle style;
-  double width_px = 0;     ///< nominal line width at 1x [px]; 0 for areas
+  double width_px = 0;  ///< nominal line width at 1x [px]; 0 for areas
   double dash_on_px = 0, dash_off_px = 0;
-  bool serial = true;      ///< the entry applies to the serial arm
-  bool fivebar = true;     ///< ... and to the five-bar
+  bool serial = true;   ///< the entry applies to the serial arm
+  bool fivebar = true;  ///< ... and to the five-bar
 };
 
 /// Outline under every line entry (and around labels): near black, so a white or cyan line stays readable
@@ -48,18 +48,40 @@ inline constexpr LegendRgb kLegendOutline{12, 12, 14};
 inline constexpr std::array<LegendEntry, 9> kLegendEntries{{
     {"index", "index", "definer d", {0, 0, 0}, LegendStyle::kRamp, 0, 0, 0, true, true},
     {"reachable", "reachable", "reachable, shown mode", {110, 110, 110}, LegendStyle::kFill, 0, 0, 0, true, true},
-    {"reachable", "other_modes", "reachable in another mode only", {70, 70, 72}, LegendStyle::kFill, 0, 0, 0, true,
+    {"reachable",
+     "other_modes",
+     "reachable in another mode only",
+     {70, 70, 72},
+     LegendStyle::kFill,
+     0,
+     0,
+     0,
+     true,
      true},
-    {"singular", "serial_singularity", "serial singularity (type 1)", {255, 255, 255}, LegendStyle::kDashedLine, 2, 12,
-     12, true, true},
-    {"singular", "parallel_singularity", "parallel singularity (type 2)", {255, 38, 140},
-     LegendStyle::kSolidLine, 3, 0, 0, false, true},
+    {"singular",
+     "serial_singularity",
+     "serial singularity (type 1)",
+     {255, 255, 255},
+     LegendStyle::kDashedLine,
+     2,
+     12,
+     12,
+     true,
+     true},
+    {"singular",
+     "parallel_singularity",
+     "parallel singularity (type 2)",
+     {255, 38, 140},
+     LegendStyle::kSolidLine,
+     3,
+     0,
+     0,
+     false,
+     true},
     {"limits", "joint_limit", "joint-limit boundary", {51, 217, 255}, LegendStyle::kDashedLine, 2, 6, 6, true, true},
     {"aspects", "aspects", "aspects, one tint each", {77, 140, 242}, LegendStyle::kTints, 0, 0, 0, true, true},
-    {"ghosts", "assembly_ghost", "other assembly mode", {242, 217, 89}, LegendStyle::kGhostLine,
-     2, 0, 0, false, true},
-    {"ghosts", "working_ghost", "other working modes", {191, 191, 242}, LegendStyle::kGhostLine, 2,
-     0, 0, false, true},
+    {"ghosts", "assembly_ghost", "other assembly mode", {242, 217, 89}, LegendStyle::kGhostLine, 2, 0, 0, false, true},
+    {"ghosts", "working_ghost", "other working modes", {191, 191, 242}, LegendStyle::kGhostLine, 2, 0, 0, false, true},
 }};
 
 /// Distinct aspect tints (Okabe-Ito, then Tol's muted palette): none pure green or red, to stay apart from the

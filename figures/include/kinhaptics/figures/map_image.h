@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "kinhaptics/mechanisms/workspace_map.h"
 #include "kinhaptics/figures/figure.h"
 #include "kinhaptics/figures/palette.h"
+#include "kinhaptics/mechanisms/workspace_map.h"
 
 namespace kinhaptics::figures {
 

@@ -31,9 +31,9 @@ inline constexpr Color LegendColor(std::string_view key) {
   return Color{0, 0, 0, 1};
 }
 
-inline constexpr Color kInk{0.10, 0.10, 0.10};       ///< text, frames, axes
-inline constexpr Color kPaper{1.0, 1.0, 1.0};        ///< figure ground
-inline constexpr Color kGridColor{0.88, 0.88, 0.88}; ///< grid lines
+inline constexpr Color kInk{0.10, 0.10, 0.10};             ///< text, frames, axes
+inline constexpr Color kPaper{1.0, 1.0, 1.0};              ///< figure ground
+inline constexpr Color kGridColor{0.88, 0.88, 0.88};       ///< grid lines
 inline constexpr Color kCasing = ToColor(kLegendOutline);  ///< under light curves: the GUI's outline
 
 /// Curves, as the GUI draws them (legend.h): parallel (type 2, det A = 0) solid magenta, serial (type 1,

@@ -1,7 +1,7 @@
 #pragma once
 // The figure of `kinhaptics plot trajectory`: E's path drawn over the map of the mode E is in at each point
-// (the paper's Figs. 12 and 13): one panel per mode the path visits, in the order first visited, each the index layer of that mode
-// (its unreachable region grey), its singular curves and joint limits, and only the stretches of the paths
+// (the paper's Figs. 12 and 13): one panel per mode the path visits, in the order first visited, each the index layer
+// of that mode (its unreachable region grey), its singular curves and joint limits, and only the stretches of the paths
 // that lie in that mode; mode changes, singularity crossings, where a path was held, the origin, the target
 // and the case's obstacles marked. `plot trajectory` draws one case's paths, `compare --plot` its two
 // behaviours' through DrawTrajectoryPanels.
@@ -10,22 +10,22 @@
 #include <string>
 #include <vector>
 
-#include "kinhaptics/mechanisms/linkage.h"
 #include "kinhaptics/engine/simulation.h"
-#include "kinhaptics/mechanisms/workspace_map.h"
 #include "kinhaptics/figures/figure.h"
+#include "kinhaptics/figures/map_image.h"
+#include "kinhaptics/mechanisms/linkage.h"
+#include "kinhaptics/mechanisms/workspace_map.h"
 #include "kinhaptics/scenes/runner.h"
 #include "kinhaptics/scenes/scene.h"
-#include "kinhaptics/figures/map_image.h"
 
 namespace kinhaptics::figures {
 
 /// One point of a path: where E was, in which mode, with which joint angles.
 struct TrajectorySample {
-  double time = 0;                                  ///< [s]
-  Eigen::Vector2d p_WE = Eigen::Vector2d::Zero();   ///< [m]
-  mechanisms::Mode mode;                            ///< the configuration's mode
-  Eigen::Vector4d q = Eigen::Vector4d::Zero();      ///< theta1..theta4 [rad] (serial: theta3, theta4 unused)
+  double time = 0;                                 ///< [s]
+  Eigen::Vector2d p_WE = Eigen::Vector2d::Zero();  ///< [m]
+  mechanisms::Mode mode;                           ///< the configuration's mode
+  Eigen::Vector4d q = Eigen::Vector4d::Zero();     ///< theta1..theta4 [rad] (serial: theta3, theta4 unused)
 };
 
 /// A path and how it is drawn.
@@ -59,7 +59,7 @@ struct TrajectoryScene {
   const scenes::StudyCase* study_case = nullptr;  ///< origin, target, obstacles (none drawn when null)
   /// The index the panels colour; default: serial index_j, five-bar index_a x index_b (the aspects' index).
   std::optional<MapIndex> index;
-  bool draw_paths = true;                 ///< false: the ground alone (the tests look under the paths)
+  bool draw_paths = true;  ///< false: the ground alone (the tests look under the paths)
 };
 
 /// Where a panel landed (for the tests: the map's cell pixels of panel k lie in area one to one).

@@ -22,35 +22,35 @@ constexpr bool IsForceDevice(DeviceKind k) { return k == DeviceKind::kStylus || 
 /// Why a device is not usable. Codes, not strings, so that they can cross threads in a snapshot.
 enum class DeviceError : std::uint8_t {
   kNone,
-  kNotOpen,           ///< Open() not called or Close() called
-  kLibraryNotFound,   ///< dlopen of the HD library failed
-  kSymbolMissing,     ///< the HD library lacks a function we call
-  kInitFailed,        ///< hdInitDevice reported an error
-  kSchedulerFailed,   ///< hdStartScheduler / hdScheduleAsynchronous reported an error
-  kForceError,        ///< the device reported a force error (exceeded max force, impulse, velocity)
-  kCommError,         ///< the device dropped (communication error, fault)
-  kOtherError,        ///< any other hdGetError code
-  kPortFailed,        ///< a serial device's port cannot be opened or set up (Haply)
-  kUnplugged,         ///< a serial device's port went away: EIO or end of file (Haply)
-  kGarbage,           ///< a serial device sent frames that do not decode, many in a row (Haply)
-  kStalled,           ///< a serial device stopped answering (Haply)
-  kWrongFirmware,     ///< a serial device answers as another firmware version than the supported one (Haply)
-  kNotSetUp,          ///< a serial device needs its set-up, which needs the handle parked at rest first (Haply)
+  kNotOpen,          ///< Open() not called or Close() called
+  kLibraryNotFound,  ///< dlopen of the HD library failed
+  kSymbolMissing,    ///< the HD library lacks a function we call
+  kInitFailed,       ///< hdInitDevice reported an error
+  kSchedulerFailed,  ///< hdStartScheduler / hdScheduleAsynchronous reported an error
+  kForceError,       ///< the device reported a force error (exceeded max force, impulse, velocity)
+  kCommError,        ///< the device dropped (communication error, fault)
+  kOtherError,       ///< any other hdGetError code
+  kPortFailed,       ///< a serial device's port cannot be opened or set up (Haply)
+  kUnplugged,        ///< a serial device's port went away: EIO or end of file (Haply)
+  kGarbage,          ///< a serial device sent frames that do not decode, many in a row (Haply)
+  kStalled,          ///< a serial device stopped answering (Haply)
+  kWrongFirmware,    ///< a serial device answers as another firmware version than the supported one (Haply)
+  kNotSetUp,         ///< a serial device needs its set-up, which needs the handle parked at rest first (Haply)
 };
 std::string_view ToString(DeviceError e);
 
 /// A device's datasheet.
 struct DeviceInfo {
-  char name[48] = "";                    ///< model name, NUL-terminated
-  double max_peak_force = 0;             ///< force allowed briefly [N]
-  double max_continuous_force = 0;       ///< force allowed indefinitely [N]
-  double max_stiffness = 0;              ///< max stable rendering stiffness at 1 kHz [N/m]
+  char name[48] = "";               ///< model name, NUL-terminated
+  double max_peak_force = 0;        ///< force allowed briefly [N]
+  double max_continuous_force = 0;  ///< force allowed indefinitely [N]
+  double max_stiffness = 0;         ///< max stable rendering stiffness at 1 kHz [N/m]
   /// The position step of one encoder count at the handle, the largest over the workspace [m]; 0: fine
   /// enough not to matter, or not on record.
   double position_resolution = 0;
-  double workspace[3] = {0, 0, 0};       ///< usable workspace extents along D's x, y, z [m]
+  double workspace[3] = {0, 0, 0};         ///< usable workspace extents along D's x, y, z [m]
   double workspace_centre[3] = {0, 0, 0};  ///< centre of the usable workspace box in D [m]
-  bool renders_force = false;            ///< false for the mouse: forces are rendered pseudo-haptically
+  bool renders_force = false;              ///< false for the mouse: forces are rendered pseudo-haptically
 };
 
 /// One reading of the device, in D.

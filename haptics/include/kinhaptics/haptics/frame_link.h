@@ -65,11 +65,11 @@ class FrameLinkedDevice : public Device {
 
  protected:
   std::atomic<DeviceError> error_{DeviceError::kNotOpen};
-  std::atomic<bool> exit_stop_{false};  // the exit guard's stop: zero force from here on
-  int exit_slot_ = -1;                  // the exit guard's slot (Open() to Close())
-  FrameLink link_;                      // states out, forces in, the frame hook
+  std::atomic<bool> exit_stop_{false};                   // the exit guard's stop: zero force from here on
+  int exit_slot_ = -1;                                   // the exit guard's slot (Open() to Close())
+  FrameLink link_;                                       // states out, forces in, the frame hook
   Eigen::Vector3d force_cmd_ = Eigen::Vector3d::Zero();  // device thread: the force for this frame [N]
-  DeviceState last_state_;              // servo thread: the state Read() repeats until a fresh one
+  DeviceState last_state_;                               // servo thread: the state Read() repeats until a fresh one
 };
 
 }  // namespace kinhaptics::haptics

@@ -60,14 +60,14 @@ enum class HaplySetup : std::uint8_t {
 };
 
 struct HaplyParams {
-  std::string port;                 ///< serial device path, e.g. /dev/ttyACM0
-  std::uint8_t device_id = 5;       ///< the id the board answers with (the hAPI Python example's 5)
-  PantographGeometry geometry;      ///< hardware version 3
-  PantographBox box;                ///< usable handle box in P [m]
+  std::string port;             ///< serial device path, e.g. /dev/ttyACM0
+  std::uint8_t device_id = 5;   ///< the id the board answers with (the hAPI Python example's 5)
+  PantographGeometry geometry;  ///< hardware version 3
+  PantographBox box;            ///< usable handle box in P [m]
   /// Board port (1 or 2) of motor and encoder i (i = 0: theta1, i = 1: theta2). Version 3 wires motor 1 to
   /// port 2 and motor 2 to port 1 (HaplyHAPI 1.0.1's example).
   int port_of[2] = {2, 1};
-  double encoder_offset_deg[2] = {168.0, 12.0};  ///< angle at power-up (the rest stops) [deg]
+  double encoder_offset_deg[2] = {168.0, 12.0};     ///< angle at power-up (the rest stops) [deg]
   double encoder_resolution[2] = {4880.0, 4880.0};  ///< counts per turn [-]
   std::uint8_t encoder_direction[2] = {kHaplyCcw, kHaplyCcw};
   std::uint8_t motor_direction[2] = {kHaplyCcw, kHaplyCcw};
@@ -78,8 +78,8 @@ struct HaplyParams {
   /// thermal rating is not published (assumed not lower) [N*m].
   double torque_continuous = kHaplyMaxTorqueV03;
   HaplySetup setup = HaplySetup::kAskToPark;
-  double max_stiffness = 500.0;     ///< stable rendering stiffness at 1 kHz: assumed (no published figure) [N/m]
-  double rate_hz = 1000.0;          ///< exchanges per second [Hz]
+  double max_stiffness = 500.0;  ///< stable rendering stiffness at 1 kHz: assumed (no published figure) [N/m]
+  double rate_hz = 1000.0;       ///< exchanges per second [Hz]
   /// An answer is used up to this long after its packet (USB latency); more packets than this covers are never
   /// outstanding [s]. After a bad answer the line is drained until quiet for half of it.
   double answer_timeout = 0.008;
@@ -87,11 +87,11 @@ struct HaplyParams {
   /// No good answer for this long: the board stalled [s]. Longer than a busy desktop's scheduling gaps (a GUI
   /// rendering in software on two shared cores starved the I/O thread for over 50 ms).
   double stall_timeout = 0.2;
-  int max_bad_frames = 8;           ///< garbage frames in a row before the link counts as broken [-]
-  double setup_listen = 0.02;       ///< after the set-up, bytes arriving within this tell another firmware [s]
-  double velocity_cutoff_hz = 40.0; ///< low-pass cutoff of the finite-difference velocity [Hz]
-  bool measure_cpu_time = false;    ///< also keep each exchange's thread CPU time (exchange_cpu(); benches)
-  int stale_reads = 200;            ///< servo Read() calls without a new frame before kStalled [-]
+  int max_bad_frames = 8;            ///< garbage frames in a row before the link counts as broken [-]
+  double setup_listen = 0.02;        ///< after the set-up, bytes arriving within this tell another firmware [s]
+  double velocity_cutoff_hz = 40.0;  ///< low-pass cutoff of the finite-difference velocity [Hz]
+  bool measure_cpu_time = false;     ///< also keep each exchange's thread CPU time (exchange_cpu(); benches)
+  int stale_reads = 200;             ///< servo Read() calls without a new frame before kStalled [-]
 };
 
 /// The datasheet of a Haply with these parameters (what info() says once open): name, force envelope (the
@@ -116,8 +116,8 @@ float GetHaplyFloat(const std::uint8_t* in);
 
 /// A serial port that may be the board.
 struct SerialPortCandidate {
-  std::string path;       ///< /dev/ttyACM0
-  std::string usb_id;     ///< "2341:804d", empty when sysfs says nothing
+  std::string path;          ///< /dev/ttyACM0
+  std::string usb_id;        ///< "2341:804d", empty when sysfs says nothing
   bool known_board = false;  ///< the USB id is one of kHaplyUsbIds
 };
 /// USB VID:PID of boards the 2DIY ships with, as far as known (assumed: Arduino Zero and Due native USB,
@@ -188,11 +188,11 @@ class HaplyDevice final : public FrameLinkedDevice {
   void IoMain();
   void Resync();  // drains the input until it has been quiet for half an answer time-out
   struct Got {
-    int frames = 0;           // complete, well-formed frames taken
-    bool bad = false;         // the stream held bytes that are not frames (or an answer nobody asked for)
-    int err = 0;              // the port failed: errno, -1 for end of file
-    std::size_t bytes = 0;    // of the bad stream: its length
-    std::uint8_t first = 0;   // and its first byte
+    int frames = 0;          // complete, well-formed frames taken
+    bool bad = false;        // the stream held bytes that are not frames (or an answer nobody asked for)
+    int err = 0;             // the port failed: errno, -1 for end of file
+    std::size_t bytes = 0;   // of the bad stream: its length
+    std::uint8_t first = 0;  // and its first byte
   };
   // Reads what the port holds (no wait) and takes the complete frames out of rx_ into the backlog.
   void Collect(Got* g, std::uint64_t* syscall_ns);
@@ -217,8 +217,8 @@ class HaplyDevice final : public FrameLinkedDevice {
   std::atomic<std::uint64_t> bad_frames_total_{0};
   std::atomic<std::uint64_t> missed_total_{0};
   std::atomic<std::uint64_t> good_total_{0};
-  std::atomic<bool> io_done_{true};      // the I/O thread has stopped writing
-  bool park_asked_ = false;              // kAskToPark: the request was made; the next Open() sets up
+  std::atomic<bool> io_done_{true};  // the I/O thread has stopped writing
+  bool park_asked_ = false;          // kAskToPark: the request was made; the next Open() sets up
   std::unique_ptr<DurationHistogram> wait_hist_;
   std::unique_ptr<DurationHistogram> compute_hist_;
   std::unique_ptr<DurationHistogram> cpu_hist_;
@@ -233,9 +233,9 @@ class HaplyDevice final : public FrameLinkedDevice {
   std::uint64_t t_prev_ns_ = 0;
   Eigen::Vector2d p_prev_D_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d v_filtered_D_ = Eigen::Vector2d::Zero();
-  std::size_t rx_len_ = 0;               // bytes of rx_ not yet taken (a partial frame)
-  int in_flight_ = 0;                    // packets written whose answer has not come
-  static constexpr int kBacklog = 3;     // answers kept for the ticks to come (the newest)
+  std::size_t rx_len_ = 0;            // bytes of rx_ not yet taken (a partial frame)
+  int in_flight_ = 0;                 // packets written whose answer has not come
+  static constexpr int kBacklog = 3;  // answers kept for the ticks to come (the newest)
   Eigen::Vector2d backlog_[kBacklog];
   int backlog_head_ = 0, backlog_n_ = 0;
   std::uint8_t rx_[512] = {};

@@ -17,9 +17,9 @@ namespace kinhaptics::haptics {
 /// Link lengths of the pantograph [m]; defaults: the hAPI's Pantograph for 2DIY hardware version 3
 /// (HaplyHAPI 1.0.1: l = 0.07, L = 0.09, d = 0.038).
 struct PantographGeometry {
-  double proximal = 0.07;       ///< motor-to-elbow link l [m]
-  double distal = 0.09;         ///< elbow-to-handle link L [m]
-  double motor_spacing = 0.038; ///< distance d between the motor axes [m]
+  double proximal = 0.07;        ///< motor-to-elbow link l [m]
+  double distal = 0.09;          ///< elbow-to-handle link L [m]
+  double motor_spacing = 0.038;  ///< distance d between the motor axes [m]
 };
 
 /// The five-bar with l0 = d, l1 = l2 = l, l3 = l4 = L and no joint limits.
@@ -27,10 +27,10 @@ mechanisms::FiveBar PantographAsFiveBar(const PantographGeometry& g);
 
 /// One kinematic reading of the pantograph.
 struct PantographPose {
-  Eigen::Vector2d p_PE = Eigen::Vector2d::Zero();    ///< handle E in P [m]
-  Eigen::Matrix2d J = Eigen::Matrix2d::Zero();        ///< dp_PE / dq [m/rad]
-  bool singular = true;                               ///< det A ~ 0: no J (torques for a force undefined)
-  double index_a = 0;                                 ///< |sin(t4 - t3)| of the device itself [-]
+  Eigen::Vector2d p_PE = Eigen::Vector2d::Zero();  ///< handle E in P [m]
+  Eigen::Matrix2d J = Eigen::Matrix2d::Zero();     ///< dp_PE / dq [m/rad]
+  bool singular = true;                            ///< det A ~ 0: no J (torques for a force undefined)
+  double index_a = 0;                              ///< |sin(t4 - t3)| of the device itself [-]
 };
 
 /// Handle position and Jacobian for motor angles q [rad]; nullopt when the links cannot close.

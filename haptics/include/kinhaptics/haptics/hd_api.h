@@ -47,32 +47,32 @@ typedef HDErrorInfo (*PFN_hdGetError)(void);
 
 namespace kinhaptics::haptics::hd {
 
-inline constexpr HDerror kSuccess = 0x0000;               // HD_SUCCESS
-inline constexpr HDerror kWarmMotors = 0x0200;            // HD_WARM_MOTORS
-inline constexpr HDerror kExceededMaxForce = 0x0201;      // HD_EXCEEDED_MAX_FORCE
+inline constexpr HDerror kSuccess = 0x0000;                  // HD_SUCCESS
+inline constexpr HDerror kWarmMotors = 0x0200;               // HD_WARM_MOTORS
+inline constexpr HDerror kExceededMaxForce = 0x0201;         // HD_EXCEEDED_MAX_FORCE
 inline constexpr HDerror kExceededMaxForceImpulse = 0x0202;  // HD_EXCEEDED_MAX_FORCE_IMPULSE
-inline constexpr HDerror kExceededMaxVelocity = 0x0203;   // HD_EXCEEDED_MAX_VELOCITY
-inline constexpr HDerror kForceError = 0x0204;            // HD_FORCE_ERROR
-inline constexpr HDerror kDeviceFault = 0x0300;           // HD_DEVICE_FAULT
-inline constexpr HDerror kDeviceAlreadyInitiated = 0x0301;  // HD_DEVICE_ALREADY_INITIATED
-inline constexpr HDerror kCommError = 0x0302;             // HD_COMM_ERROR
-inline constexpr HDerror kCommConfigError = 0x0303;       // HD_COMM_CONFIG_ERROR
-inline constexpr HDerror kTimerError = 0x0304;            // HD_TIMER_ERROR
-inline constexpr HDerror kInvalidPriority = 0x0500;       // HD_INVALID_PRIORITY
-inline constexpr HDerror kSchedulerFull = 0x0501;         // HD_SCHEDULER_FULL
+inline constexpr HDerror kExceededMaxVelocity = 0x0203;      // HD_EXCEEDED_MAX_VELOCITY
+inline constexpr HDerror kForceError = 0x0204;               // HD_FORCE_ERROR
+inline constexpr HDerror kDeviceFault = 0x0300;              // HD_DEVICE_FAULT
+inline constexpr HDerror kDeviceAlreadyInitiated = 0x0301;   // HD_DEVICE_ALREADY_INITIATED
+inline constexpr HDerror kCommError = 0x0302;                // HD_COMM_ERROR
+inline constexpr HDerror kCommConfigError = 0x0303;          // HD_COMM_CONFIG_ERROR
+inline constexpr HDerror kTimerError = 0x0304;               // HD_TIMER_ERROR
+inline constexpr HDerror kInvalidPriority = 0x0500;          // HD_INVALID_PRIORITY
+inline constexpr HDerror kSchedulerFull = 0x0501;            // HD_SCHEDULER_FULL
 
-inline constexpr HDenum kCurrentButtons = 0x2000;         // HD_CURRENT_BUTTONS
-inline constexpr HDenum kCurrentPosition = 0x2050;        // HD_CURRENT_POSITION [mm]
-inline constexpr HDenum kCurrentVelocity = 0x2051;        // HD_CURRENT_VELOCITY [mm/s]
+inline constexpr HDenum kCurrentButtons = 0x2000;             // HD_CURRENT_BUTTONS
+inline constexpr HDenum kCurrentPosition = 0x2050;            // HD_CURRENT_POSITION [mm]
+inline constexpr HDenum kCurrentVelocity = 0x2051;            // HD_CURRENT_VELOCITY [mm/s]
 inline constexpr HDenum kUsableWorkspaceDimensions = 0x2551;  // HD_USABLE_WORKSPACE_DIMENSIONS [mm] x6
-inline constexpr HDenum kNominalMaxStiffness = 0x2602;    // HD_NOMINAL_MAX_STIFFNESS [N/mm]
-inline constexpr HDenum kNominalMaxForce = 0x2603;        // HD_NOMINAL_MAX_FORCE [N]
+inline constexpr HDenum kNominalMaxStiffness = 0x2602;        // HD_NOMINAL_MAX_STIFFNESS [N/mm]
+inline constexpr HDenum kNominalMaxForce = 0x2603;            // HD_NOMINAL_MAX_FORCE [N]
 inline constexpr HDenum kNominalMaxContinuousForce = 0x2604;  // HD_NOMINAL_MAX_CONTINUOUS_FORCE [N]
-inline constexpr HDenum kMotorTemperature = 0x2605;       // HD_MOTOR_TEMPERATURE [-] x HD_OUTPUT_DOF, 0 room .. 1 overheat
-inline constexpr HDenum kOutputDof = 0x2554;              // HD_OUTPUT_DOF (number of motors)
-inline constexpr HDenum kCurrentForce = 0x2700;           // HD_CURRENT_FORCE [N]
-inline constexpr HDenum kForceOutput = 0x4000;            // HD_FORCE_OUTPUT
-inline constexpr HDenum kMaxForceClamping = 0x4001;       // HD_MAX_FORCE_CLAMPING
+inline constexpr HDenum kMotorTemperature = 0x2605;  // HD_MOTOR_TEMPERATURE [-] x HD_OUTPUT_DOF, 0 room .. 1 overheat
+inline constexpr HDenum kOutputDof = 0x2554;         // HD_OUTPUT_DOF (number of motors)
+inline constexpr HDenum kCurrentForce = 0x2700;      // HD_CURRENT_FORCE [N]
+inline constexpr HDenum kForceOutput = 0x4000;       // HD_FORCE_OUTPUT
+inline constexpr HDenum kMaxForceClamping = 0x4001;  // HD_MAX_FORCE_CLAMPING
 
 inline constexpr HDushort kMaxSchedulerPriority = 0xffff;  // HD_MAX_SCHEDULER_PRIORITY (USHRT_MAX)
 inline constexpr HDCallbackCode kCallbackDone = 0;         // HD_CALLBACK_DONE

@@ -25,8 +25,8 @@ Eigen::Vector2d DeviceVelocityToScene(const WorkspaceMapping& m, const Eigen::Ve
 /// Device point [m] (z = 0) shown at scene point p_W [m]: the inverse of DeviceToScene on the plane.
 Eigen::Vector3d SceneToDevice(const WorkspaceMapping& m, const Eigen::Vector2d& p_W);
 /// Force in D [N] for the scene force f_W [N] on the proxy plus the virtual plane at (p_D, v_D).
-Eigen::Vector3d SceneForceToDevice(const WorkspaceMapping& m, const Eigen::Vector2d& f_W,
-                                   const Eigen::Vector3d& p_D, const Eigen::Vector3d& v_D);
+Eigen::Vector3d SceneForceToDevice(const WorkspaceMapping& m, const Eigen::Vector2d& f_W, const Eigen::Vector3d& p_D,
+                                   const Eigen::Vector3d& v_D);
 
 /// Mapping of a stylus onto a mechanism: the device's usable x-y workspace (info.workspace around
 /// info.workspace_centre) covers the whole scene box [min_W, max_W], its centre on the box's centre, with one

@@ -50,9 +50,9 @@ inline constexpr int kMaxMotors = 6;
 struct OpenHapticsParams {
   /// dlopen path of the HD library; empty: $KINHAPTICS_HD_LIBRARY, else "libHD.so".
   std::string library;
-  double velocity_cutoff_hz = 40.0;  ///< low-pass cutoff of the velocity estimate [Hz]
-  double nominal_rate_hz = 1000.0;   ///< HD servo rate assumed for finite differences [Hz]
-  double gap_timeout = 0.5;          ///< no new HD frame for this long -> kCommError [s]; shorter gaps ridden out
+  double velocity_cutoff_hz = 40.0;    ///< low-pass cutoff of the velocity estimate [Hz]
+  double nominal_rate_hz = 1000.0;     ///< HD servo rate assumed for finite differences [Hz]
+  double gap_timeout = 0.5;            ///< no new HD frame for this long -> kCommError [s]; shorter gaps ridden out
   int force_error_clear_frames = 100;  ///< frames without a force error before the forces resume [-]
   double pause_fall_rate = 100.0;      ///< a force pause ramps the sent force down this fast [N/s]
 };
@@ -103,9 +103,9 @@ class OpenHapticsDevice final : public FrameLinkedDevice {
   DeviceInfo info_;
   Api* api_ = nullptr;  // owned; function pointers from dlsym
   void* library_ = nullptr;
-  void Unload();        // Close() and dlclose: the destructor, and a library that lacks a symbol
-  bool LoadLibrary();   // dlopen and look every HDAPI function up
-  bool InitDevice();    // hdInitDevice, limits, hdEnable, the scheduler
+  void Unload();       // Close() and dlclose: the destructor, and a library that lacks a symbol
+  bool LoadLibrary();  // dlopen and look every HDAPI function up
+  bool InitDevice();   // hdInitDevice, limits, hdEnable, the scheduler
   HHD handle_ = hd::kInvalidHandle;
   HDSchedulerHandle schedule_ = 0;
   bool scheduler_running_ = false;
@@ -116,7 +116,7 @@ class OpenHapticsDevice final : public FrameLinkedDevice {
   std::atomic<double> motor_temperature_{0.0};
   int motors_ = 3;  // HD_OUTPUT_DOF, in [1, kMaxMotors]
   std::atomic<std::uint64_t> force_pauses_{0};
-  int frames_since_force_error_ = 0;  // HD thread
+  int frames_since_force_error_ = 0;                     // HD thread
   Eigen::Vector3d last_sent_ = Eigen::Vector3d::Zero();  // HD thread: the force sent in the previous frame [N]
   // HD-thread state.
   bool have_prev_ = false;

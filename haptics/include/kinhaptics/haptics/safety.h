@@ -90,8 +90,8 @@ class ForceSafety {
   /// new_frame: the device consumed a frame since the last call (false: a stale reading, a scheduler gap
   /// being ridden out); the fall limit counts from the force of the last new frame, so that the force the
   /// device gets after a gap is within one tick's fall of what it got before it.
-  Eigen::Vector3d Admit(const Eigen::Vector3d& f_out, const Eigen::Vector3d& f_cmd, bool held,
-                        double used_norm = -1.0, bool new_frame = true);
+  Eigen::Vector3d Admit(const Eigen::Vector3d& f_out, const Eigen::Vector3d& f_cmd, bool held, double used_norm = -1.0,
+                        bool new_frame = true);
 
   EngageState state() const { return state_; }
   const Eigen::Vector3d& last_output() const { return out_; }

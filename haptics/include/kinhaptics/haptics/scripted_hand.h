@@ -24,15 +24,15 @@
 namespace kinhaptics::haptics {
 
 struct ScriptedHandParams {
-  double mass = 0.1;        ///< stylus + hand mass [kg]
-  double stiffness = 200;   ///< hand impedance K [N/m]
-  double damping = 8;       ///< hand damping B [N*s/m]
-  double speed = 0.1;       ///< target speed along the path [m/s]
-  double max_lead = 0.02;   ///< the target stops when this far ahead of the stylus [m]
-  double arrive_tol = 2e-3; ///< done() when within this of the last waypoint [m]
-  double dt = 1e-3;         ///< servo period [s]
-  double max_peak_force = 3.3;        ///< reported in info() [N] (a Touch-like stylus)
-  double max_continuous_force = 0.88; ///< reported in info() [N]
+  double mass = 0.1;                   ///< stylus + hand mass [kg]
+  double stiffness = 200;              ///< hand impedance K [N/m]
+  double damping = 8;                  ///< hand damping B [N*s/m]
+  double speed = 0.1;                  ///< target speed along the path [m/s]
+  double max_lead = 0.02;              ///< the target stops when this far ahead of the stylus [m]
+  double arrive_tol = 2e-3;            ///< done() when within this of the last waypoint [m]
+  double dt = 1e-3;                    ///< servo period [s]
+  double max_peak_force = 3.3;         ///< reported in info() [N] (a Touch-like stylus)
+  double max_continuous_force = 0.88;  ///< reported in info() [N]
 };
 
 class ScriptedHand final : public Device {

@@ -24,10 +24,11 @@
 /// commands enter only through a bounded SPSC queue (Send, one producer) and are applied between ticks.
 /// A tick never allocates, blocks or throws, with one documented exception: a kSetParams command rebuilds
 /// the simulation (Bullet allocates), as kSetCompare builds or frees the compare ghost (compare_ghost.h); the
-/// tick that applies it is counted (LoopStats::rebuild_ticks) and its period is not counted as an overrun. (Rebuilding off-thread and swapping was not chosen: SetParams
-/// starts from the current configuration, which only the ticking thread may read.) Repeated deadline misses (a tick starting a whole period late,
-/// max_consecutive_overruns times in a row) or a device error while a force device is active: the force
-/// goes to zero and the loop falls back to the mouse, with a notice in the snapshot.
+/// tick that applies it is counted (LoopStats::rebuild_ticks) and its period is not counted as an overrun. (Rebuilding
+/// off-thread and swapping was not chosen: SetParams starts from the current configuration, which only the ticking
+/// thread may read.) Repeated deadline misses (a tick starting a whole period late, max_consecutive_overruns times in a
+/// row) or a device error while a force device is active: the force goes to zero and the loop falls back to the mouse,
+/// with a notice in the snapshot.
 
 #include <Eigen/Core>
 #include <atomic>
@@ -53,27 +54,27 @@ namespace kinhaptics::haptics {
 /// carries a NUL-terminated message).
 enum class Notice : std::uint8_t {
   kNone,
-  kDeviceError,      ///< the active device failed: zero force, fell back to the mouse
-  kDeadlineMisses,   ///< repeated overruns with a force device: zero force, fell back to the mouse
-  kDeviceNotReady,   ///< kSelectDevice for a device that is absent or not open
-  kParamsRejected,   ///< kSetParams failed (message: the engine's text)
-  kModeRejected,     ///< kSetMode / kReset / kResetJoints unreachable
-  kNonFinite,        ///< a non-finite force was replaced by zero (counted)
-  kForcesPaused,     ///< the device reported a force error: the force ramps down to zero, the stylus stays
-  kForcesResumed,    ///< the force error cleared: the force ramps back in
+  kDeviceError,     ///< the active device failed: zero force, fell back to the mouse
+  kDeadlineMisses,  ///< repeated overruns with a force device: zero force, fell back to the mouse
+  kDeviceNotReady,  ///< kSelectDevice for a device that is absent or not open
+  kParamsRejected,  ///< kSetParams failed (message: the engine's text)
+  kModeRejected,    ///< kSetMode / kReset / kResetJoints unreachable
+  kNonFinite,       ///< a non-finite force was replaced by zero (counted)
+  kForcesPaused,    ///< the device reported a force error: the force ramps down to zero, the stylus stays
+  kForcesResumed,   ///< the force error cleared: the force ramps back in
 };
 std::string_view ToString(Notice n);
 
 enum class CommandKind : std::uint8_t {
-  kSetMode,          ///< mode
-  kSetParams,        ///< params (rebuilds: see the header comment)
-  kSelectDevice,     ///< device
-  kSetForceFeedback, ///< flag: on / off (off keeps every cue, sends zero force)
-  kReset,            ///< p_WE, mode: put E there at rest
-  kResetJoints,      ///< q, assembly
-  kSetMapping,       ///< device, mapping
-  kResetStats,       ///< clear the timing histograms and counters
-  kSetCompare,       ///< flag: the compare ghost on / off (on builds it: counted like kSetParams)
+  kSetMode,           ///< mode
+  kSetParams,         ///< params (rebuilds: see the header comment)
+  kSelectDevice,      ///< device
+  kSetForceFeedback,  ///< flag: on / off (off keeps every cue, sends zero force)
+  kReset,             ///< p_WE, mode: put E there at rest
+  kResetJoints,       ///< q, assembly
+  kSetMapping,        ///< device, mapping
+  kResetStats,        ///< clear the timing histograms and counters
+  kSetCompare,        ///< flag: the compare ghost on / off (on builds it: counted like kSetParams)
 };
 
 /// One command; fill the fields its kind reads (the factories do).
@@ -111,25 +112,25 @@ enum class LoopClock : std::uint8_t {
 
 /// Timing and safety counters (seconds unless stated).
 struct LoopStats {
-  double rate_hz = 0;               ///< wakes per second over the last full second (thread mode; ticks at dt >= 1 ms)
-  DurationSummary period;           ///< time between tick starts
-  DurationSummary jitter;           ///< |period - nominal period|
-  DurationSummary tick_time;        ///< compute time of a tick
+  double rate_hz = 0;         ///< wakes per second over the last full second (thread mode; ticks at dt >= 1 ms)
+  DurationSummary period;     ///< time between tick starts
+  DurationSummary jitter;     ///< |period - nominal period|
+  DurationSummary tick_time;  ///< compute time of a tick
   std::uint64_t ticks = 0;
-  std::uint64_t overruns = 0;       ///< ticks that started more than one period late
-  std::uint64_t nonfinite = 0;      ///< non-finite forces replaced by zero
-  std::uint64_t saturated = 0;      ///< ticks whose force was clamped
+  std::uint64_t overruns = 0;          ///< ticks that started more than one period late
+  std::uint64_t nonfinite = 0;         ///< non-finite forces replaced by zero
+  std::uint64_t saturated = 0;         ///< ticks whose force was clamped
   std::uint64_t commands_dropped = 0;  ///< Send() calls refused because the queue was full
-  std::uint64_t rebuild_ticks = 0;  ///< ticks that applied kSetParams (allowed to allocate)
-  std::uint64_t trace_dropped = 0;  ///< tick samples not queued because the reader fell behind (tick_trace)
-  bool realtime_priority = false;   ///< the loop thread got SCHED_FIFO (needs CAP_SYS_NICE or root)
+  std::uint64_t rebuild_ticks = 0;     ///< ticks that applied kSetParams (allowed to allocate)
+  std::uint64_t trace_dropped = 0;     ///< tick samples not queued because the reader fell behind (tick_trace)
+  bool realtime_priority = false;      ///< the loop thread got SCHED_FIFO (needs CAP_SYS_NICE or root)
   // Real time (thread and scheduler modes).
-  int substeps_per_wake = 1;        ///< SubstepsPerWake(dt) [-]
-  std::uint64_t wakes = 0;          ///< wakes of the thread or the device's scheduler
-  std::uint64_t substeps_cut = 0;   ///< ticks not run because their wake's budget was used up
-  double realtime_factor = 1;       ///< simulated time / wall time over the last quarter second [-]
-  bool behind = false;              ///< over the last quarter second, more than 1 % of the ticks were cut: dt is
-                                    ///< too small for this machine, the simulation runs slower than real time
+  int substeps_per_wake = 1;       ///< SubstepsPerWake(dt) [-]
+  std::uint64_t wakes = 0;         ///< wakes of the thread or the device's scheduler
+  std::uint64_t substeps_cut = 0;  ///< ticks not run because their wake's budget was used up
+  double realtime_factor = 1;      ///< simulated time / wall time over the last quarter second [-]
+  bool behind = false;             ///< over the last quarter second, more than 1 % of the ticks were cut: dt is
+                                   ///< too small for this machine, the simulation runs slower than real time
 };
 
 /// Everything the GUI and recorders need from one tick. Plain data plus fixed-size Eigen members: it crosses
@@ -137,31 +138,31 @@ struct LoopStats {
 /// never allocate), never by memcpy or a shared reference.
 struct Snapshot {
   std::uint64_t tick = 0;
-  engine::StepOutput step;                               ///< the engine's output (E, indices, forces in W)
-  Eigen::Vector2d p_WProxy = Eigen::Vector2d::Zero();    ///< the proxy (displayed stylus / mouse point) [m]
-  Eigen::Vector2d v_WProxy = Eigen::Vector2d::Zero();    ///< [m/s]
-  bool engaged = false;                                  ///< the user holds E (button)
-  Eigen::Vector3d p_D = Eigen::Vector3d::Zero();         ///< device position [m]
-  Eigen::Vector3d f_D_command = Eigen::Vector3d::Zero(); ///< intended force: the model's, before the envelope [N]
-  Eigen::Vector3d f_D_sent = Eigen::Vector3d::Zero();    ///< force written to the device [N]
-  Eigen::Vector3d f_D_fade = Eigen::Vector3d::Zero();    ///< part of f_D_sent the fall limit added, hand only [N]
-  double friction_ratio = 0;                             ///< F(d) / c [-] (drives the mouse's lag)
-  FrictionFit friction_fit;                              ///< the scene's c fitted into the device's envelope
-  double force_limit = 0;                                ///< the envelope's allowance this tick [N, device]
-  bool motors_warm = false;                              ///< the device's motors are warm: continuous force at most
+  engine::StepOutput step;                                ///< the engine's output (E, indices, forces in W)
+  Eigen::Vector2d p_WProxy = Eigen::Vector2d::Zero();     ///< the proxy (displayed stylus / mouse point) [m]
+  Eigen::Vector2d v_WProxy = Eigen::Vector2d::Zero();     ///< [m/s]
+  bool engaged = false;                                   ///< the user holds E (button)
+  Eigen::Vector3d p_D = Eigen::Vector3d::Zero();          ///< device position [m]
+  Eigen::Vector3d f_D_command = Eigen::Vector3d::Zero();  ///< intended force: the model's, before the envelope [N]
+  Eigen::Vector3d f_D_sent = Eigen::Vector3d::Zero();     ///< force written to the device [N]
+  Eigen::Vector3d f_D_fade = Eigen::Vector3d::Zero();     ///< part of f_D_sent the fall limit added, hand only [N]
+  double friction_ratio = 0;                              ///< F(d) / c [-] (drives the mouse's lag)
+  FrictionFit friction_fit;                               ///< the scene's c fitted into the device's envelope
+  double force_limit = 0;                                 ///< the envelope's allowance this tick [N, device]
+  bool motors_warm = false;                               ///< the device's motors are warm: continuous force at most
   DeviceKind device = DeviceKind::kMouse;
   DeviceError device_error = DeviceError::kNone;
   EngageState engage = EngageState::kReleased;
   bool force_feedback = true;
   bool running_thread = false;
-  LoopClock clock = LoopClock::kOwnThread;               ///< who drives the ticks (when running)
-  engine::SimulationParams params;                       ///< the params in force
+  LoopClock clock = LoopClock::kOwnThread;  ///< who drives the ticks (when running)
+  engine::SimulationParams params;          ///< the params in force
   LoopStats stats;
-  Notice notice = Notice::kNone;                         ///< the latest notice
-  std::uint32_t notice_count = 0;                        ///< bumps with every notice
-  char message[160] = "";                                ///< the latest notice's text
-  bool compare = false;                                  ///< the compare ghost runs (kSetCompare)
-  engine::StepOutput ghost;                              ///< compare: the other behaviour's output, same proxy
+  Notice notice = Notice::kNone;   ///< the latest notice
+  std::uint32_t notice_count = 0;  ///< bumps with every notice
+  char message[160] = "";          ///< the latest notice's text
+  bool compare = false;            ///< the compare ghost runs (kSetCompare)
+  engine::StepOutput ghost;        ///< compare: the other behaviour's output, same proxy
 };
 
 /// What a reader that times trials needs from every tick (ServoLoopConfig::tick_trace): the GUI's evaluation
@@ -169,15 +170,15 @@ struct Snapshot {
 /// rate. Plain fixed-size data.
 struct TickSample {
   std::uint64_t tick = 0;
-  double time = 0;                                       ///< simulated time of the tick [s]
-  Eigen::Vector2d p_WE = Eigen::Vector2d::Zero();        ///< [m]
-  double definer = 1;                                    ///< active definer [-]
+  double time = 0;                                 ///< simulated time of the tick [s]
+  Eigen::Vector2d p_WE = Eigen::Vector2d::Zero();  ///< [m]
+  double definer = 1;                              ///< active definer [-]
   bool engaged = false;
-  Eigen::Vector3d f_D_command = Eigen::Vector3d::Zero(); ///< [N]
-  Eigen::Vector3d f_D_sent = Eigen::Vector3d::Zero();    ///< [N]
-  double c_rendered = 0;                                 ///< friction constant rendered [N]
+  Eigen::Vector3d f_D_command = Eigen::Vector3d::Zero();  ///< [N]
+  Eigen::Vector3d f_D_sent = Eigen::Vector3d::Zero();     ///< [N]
+  double c_rendered = 0;                                  ///< friction constant rendered [N]
   int obstacle_contact = -1;
-  double obstacle_penetration = -1;                      ///< [m]
+  double obstacle_penetration = -1;  ///< [m]
   DeviceKind device = DeviceKind::kMouse;
   bool force_feedback = true;
   bool compare = false;                                  ///< the compare ghost ran this tick
@@ -198,16 +199,16 @@ struct ServoLoopConfig {
   WorkspaceMapping stylus_mapping;
   DeviceKind start_device = DeviceKind::kMouse;
   bool force_feedback = true;
-  double period = 1e-3;                  ///< servo period [s]; equals sim.dt
+  double period = 1e-3;  ///< servo period [s]; equals sim.dt
   /// The share of a wake period its ticks may use before the rest are cut [-], in (0, 1): two loops at 0.4
   /// leave a fifth of two cores to the rest of the program. A wake always runs at least one tick.
   double wake_budget = 0.4;
-  int max_consecutive_overruns = 5;      ///< deadline misses in a row before falling back [-]
-  int stats_interval_ticks = 250;        ///< histograms are summarised into the snapshot this often [-]
+  int max_consecutive_overruns = 5;  ///< deadline misses in a row before falling back [-]
+  int stats_interval_ticks = 250;    ///< histograms are summarised into the snapshot this often [-]
   /// kDeviceScheduler: no tick for this long -> fall back [s]; a shorter gap is ridden out, and after any gap
   /// of more than gap_ticks periods (either clock) the force ramps back in from zero.
   double scheduler_stall_timeout = 0.5;
-  int gap_ticks = 10;                    ///< [-]
+  int gap_ticks = 10;  ///< [-]
   /// Queue a TickSample every tick for one reader (ReadTickSample; threaded: the last tick of each wake, at
   /// most 1 kHz); 4096 samples are held, past that the newest are dropped (counted: LoopStats::trace_dropped).
   bool tick_trace = false;
@@ -291,14 +292,14 @@ class ServoLoop {
   DeviceState dev_state_;
   std::unique_ptr<DurationHistogram> period_hist_, jitter_hist_, tick_hist_;
   int consecutive_overruns_ = 0;
-  int stale_ticks_ = 0;                  // ticks in a row whose device reading was not fresh
-  int substeps_ = 1;                     // SubstepsPerWake(dt)
-  int substep_ = 0;                      // the tick's index within its wake (0: the wake's first)
-  std::uint64_t wake_ns_ = 1000000;      // substeps_ * dt [ns]
-  std::uint64_t rt_window_start_ns_ = 0; // the real-time window: its first wake's start
-  std::uint64_t rt_window_run_ = 0;      //   ticks run in it
-  std::uint64_t rt_window_owed_ = 0;     //   ticks its wakes were to run
-  bool forces_paused_ = false;           // the active device's forces are paused (force error)
+  int stale_ticks_ = 0;                   // ticks in a row whose device reading was not fresh
+  int substeps_ = 1;                      // SubstepsPerWake(dt)
+  int substep_ = 0;                       // the tick's index within its wake (0: the wake's first)
+  std::uint64_t wake_ns_ = 1000000;       // substeps_ * dt [ns]
+  std::uint64_t rt_window_start_ns_ = 0;  // the real-time window: its first wake's start
+  std::uint64_t rt_window_run_ = 0;       //   ticks run in it
+  std::uint64_t rt_window_owed_ = 0;      //   ticks its wakes were to run
+  bool forces_paused_ = false;            // the active device's forces are paused (force error)
   bool rebuilt_this_tick_ = false;
   std::uint64_t rate_window_start_ns_ = 0;
   std::uint64_t rate_window_ticks_ = 0;
@@ -307,9 +308,9 @@ class ServoLoop {
   std::unique_ptr<SpscQueue<TickSample, 4096>> trace_;  // tick_trace only
   std::atomic<std::uint64_t> commands_dropped_{0};
   FrameHook hook_{};
-  Device* hooked_device_ = nullptr;              // set while the device scheduler drives the ticks
-  std::uint64_t last_hook_start_ns_ = 0;         // scheduler thread
-  std::atomic<std::uint64_t> tick_count_{0};     // for the watchdog
+  Device* hooked_device_ = nullptr;           // set while the device scheduler drives the ticks
+  std::uint64_t last_hook_start_ns_ = 0;      // scheduler thread
+  std::atomic<std::uint64_t> tick_count_{0};  // for the watchdog
   std::atomic<bool> running_{false};
   std::atomic<bool> stop_requested_{false};
   std::thread thread_;

@@ -9,14 +9,14 @@ namespace kinhaptics::haptics {
 
 class DurationHistogram {
  public:
-  static constexpr int kBins = 10000;          ///< 1 us bins covering [0, 10 ms)
-  static constexpr double kBinWidth = 1e-6;    ///< [s]
+  static constexpr int kBins = 10000;        ///< 1 us bins covering [0, 10 ms)
+  static constexpr double kBinWidth = 1e-6;  ///< [s]
 
   void Clear();
   /// Records a duration [s] (negative counts as 0, beyond 10 ms goes to the overflow bin).
   void Add(double seconds);
   std::uint64_t count() const { return count_; }
-  double max() const { return max_; }     ///< [s]
+  double max() const { return max_; }                                                ///< [s]
   double mean() const { return count_ ? sum_ / static_cast<double>(count_) : 0.0; }  ///< [s]
   /// The q-quantile (q in [0, 1]) [s], bin-centred (resolution 1 us); 0 when empty; the overflow bin
   /// reports max().

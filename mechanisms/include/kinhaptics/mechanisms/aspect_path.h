@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "kinhaptics/mechanisms/five_bar.h"
-#include "kinhaptics/mechanisms/serial_arm.h"
 #include "kinhaptics/mechanisms/linkage.h"
+#include "kinhaptics/mechanisms/serial_arm.h"
 #include "kinhaptics/mechanisms/workspace_map.h"
 
 namespace kinhaptics::mechanisms {
@@ -48,7 +48,8 @@ AspectPath SameAspect(const FiveBar& fb, const WorkspaceMap& map, const Eigen::V
 /// Same-aspect query in `mode` for the linkage's mechanism (map from this linkage). The five-bar's aspect must
 /// also have the mode's assembly mode: an origin in an aspect of the other assembly mode gives kDifferentAspect.
 AspectPath SameAspect(const Linkage& l, const WorkspaceMap& map, const Eigen::Vector2d& origin_W,
-                      const Eigen::Vector2d& target_W, const Mode& mode, std::span<const CircleObstacle> obstacles = {});
+                      const Eigen::Vector2d& target_W, const Mode& mode,
+                      std::span<const CircleObstacle> obstacles = {});
 
 /// SameAspect's status and aspects without its path, for many queries on one map, mode and set of obstacles:
 /// the free cells' components (SameAspect's A* moves: 8-connected, a diagonal step only between free

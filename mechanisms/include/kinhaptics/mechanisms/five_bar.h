@@ -1,6 +1,7 @@
 #pragma once
 /// Five-bar closed chain (paper section 2.2). All angles absolute (CONVENTIONS.md):
-/// B1 = A1 + l1 (cos t1, sin t1), B2 = A2 + l2 (cos t2, sin t2), E = B1 + l3 (cos t3, sin t3) = B2 + l4 (cos t4, sin t4).
+/// B1 = A1 + l1 (cos t1, sin t1), B2 = A2 + l2 (cos t2, sin t2), E = B1 + l3 (cos t3, sin t3) = B2 + l4 (cos t4, sin
+/// t4).
 
 #include <Eigen/Core>
 #include <array>
@@ -15,13 +16,13 @@ namespace kinhaptics::mechanisms {
 
 /// Geometry and limits of the five-bar (parameters).
 struct FiveBar {
-  double l0 = 0.10;  ///< base length |A1 A2| [m]
-  double l1 = 0.12;  ///< proximal link at A1 [m]
-  double l2 = 0.12;  ///< proximal link at A2 [m]
-  double l3 = 0.16;  ///< distal link from B1 [m]
-  double l4 = 0.16;  ///< distal link from B2 [m]
-  std::array<JointLimit, 2> limits;  ///< stops on the actuated theta1 and theta2 [rad]
-  double limit_margin = 0.15;        ///< width w over which the joint-limit index rises [rad]
+  double l0 = 0.10;                                 ///< base length |A1 A2| [m]
+  double l1 = 0.12;                                 ///< proximal link at A1 [m]
+  double l2 = 0.12;                                 ///< proximal link at A2 [m]
+  double l3 = 0.16;                                 ///< distal link from B1 [m]
+  double l4 = 0.16;                                 ///< distal link from B2 [m]
+  std::array<JointLimit, 2> limits;                 ///< stops on the actuated theta1 and theta2 [rad]
+  double limit_margin = 0.15;                       ///< width w over which the joint-limit index rises [rad]
   bool operator==(const FiveBar&) const = default;  ///< every field equal (a Linkage compares with it)
 };
 

@@ -11,8 +11,8 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
-#include <string>
 #include <span>
+#include <string>
 #include <string_view>
 #include <variant>
 
@@ -44,9 +44,9 @@ std::span<const std::string_view> LengthNames(MechanismKind k);
 
 /// The inverse-kinematic branch: serial posture (+1 / -1), five-bar working mode and assembly mode.
 struct Mode {
-  int posture = 1;         ///< serial: sign sin(theta2)
+  int posture = 1;            ///< serial: sign sin(theta2)
   WorkingMode working{1, 1};  ///< five-bar: (sign sin(t3 - t1), sign sin(t4 - t2))
-  int assembly = 1;        ///< five-bar: sign sin(t4 - t3)
+  int assembly = 1;           ///< five-bar: sign sin(t4 - t3)
   bool operator==(const Mode&) const = default;
 };
 
@@ -126,10 +126,11 @@ std::optional<Eigen::Matrix2d> Jacobian(const Linkage& l, const Eigen::Vector4d&
 /// The linkage as legs from a base joint through an elbow to E: one (serial: the base joint, S, E) or two
 /// (five-bar: A1, B1, E and A2, B2, E). Leg i's proximal link is link i, its distal link link i + legs.
 struct LinkagePoints {
-  std::array<Eigen::Vector2d, 2> base{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};   ///< base joints in W [m]:
-                                                                                           ///< serial the origin; five-bar A1, A2
-  std::array<Eigen::Vector2d, 2> elbow{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};  ///< elbows in W [m]: serial S;
-                                                                                           ///< five-bar B1, B2
+  std::array<Eigen::Vector2d, 2> base{Eigen::Vector2d::Zero(),
+                                      Eigen::Vector2d::Zero()};  ///< base joints in W [m]:
+                                                                 ///< serial the origin; five-bar A1, A2
+  std::array<Eigen::Vector2d, 2> elbow{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};  ///< elbows in W [m]: serial
+                                                                                           ///< S; five-bar B1, B2
   Eigen::Vector2d e = Eigen::Vector2d::Zero();  ///< E in W [m] (five-bar: from leg 1)
   int legs = 1;
 };
@@ -167,7 +168,7 @@ inline Eigen::Vector2d EndEffectorVelocity(const Linkage& l, const Eigen::Vector
 /// The links' kinetic energy [J] as uniform rods of masses `mass` (LinkLengths order), angles q and rates
 /// q_dot (the angles of CONVENTIONS.md: serial theta2 relative to link 1).
 inline double LinkKineticEnergy(MechanismKind k, const std::array<double, 4>& length, const std::array<double, 4>& mass,
-                         const Eigen::Vector4d& q, const Eigen::Vector4d& q_dot) {
+                                const Eigen::Vector4d& q, const Eigen::Vector4d& q_dot) {
   // One uniform rod from its start point moving at v0, absolute angle a, rate omega: the centre of mass at
   // mid-length and I = m l^2 / 12 about it.
   auto rod = [](double m, double len, const Eigen::Vector2d& v0, double a, double omega) {

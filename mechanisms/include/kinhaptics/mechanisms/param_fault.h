@@ -19,13 +19,13 @@ enum class ParamId {
   kFrictionC,
   kFrictionF1,
   kFrictionF2,
-  kLength,        ///< index: the link in the linkage's order (serial l1, l2; five-bar l0 ... l4); -1 all
-  kJointLimit,    ///< index: the actuated joint (0, 1)
+  kLength,      ///< index: the link in the linkage's order (serial l1, l2; five-bar l0 ... l4); -1 all
+  kJointLimit,  ///< index: the actuated joint (0, 1)
   kLimitMargin,
-  kMass,          ///< index: the link
+  kMass,  ///< index: the link
   kJointDamping,
   kJointFriction,
-  kObstacle,      ///< index: the disc; -1 the count
+  kObstacle,  ///< index: the disc; -1 the count
 };
 
 struct ParamFault {

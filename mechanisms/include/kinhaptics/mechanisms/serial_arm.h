@@ -14,10 +14,10 @@ namespace kinhaptics::mechanisms {
 
 /// Geometry and limits of the serial arm (parameters, never changed by a step).
 struct SerialArm {
-  double l1 = 0.20;                 ///< link 1 length [m]
-  double l2 = 0.15;                 ///< link 2 length [m]
-  std::array<JointLimit, 2> limits; ///< stops on theta1 and theta2 [rad]
-  double limit_margin = 0.15;       ///< width w over which the joint-limit index rises [rad]
+  double l1 = 0.20;                                   ///< link 1 length [m]
+  double l2 = 0.15;                                   ///< link 2 length [m]
+  std::array<JointLimit, 2> limits;                   ///< stops on theta1 and theta2 [rad]
+  double limit_margin = 0.15;                         ///< width w over which the joint-limit index rises [rad]
   bool operator==(const SerialArm&) const = default;  ///< every field equal (a Linkage compares with it)
 };
 
@@ -39,8 +39,8 @@ std::optional<Eigen::Vector2d> SolveInverse(const SerialArm& arm, const Eigen::V
 /// The distinct inverse solutions at p_WE: posture +1 then -1, or, on a singular circle where both postures
 /// give the same angles (within kDoubleRootTol), that one solution marked singular; count 0 when unreachable.
 struct SerialInverseSolutions {
-  std::array<Eigen::Vector2d, 2> q{};   ///< wrapped joint angles [rad]
-  std::array<bool, 2> singular{};       ///< a double root (the two postures coincide)
+  std::array<Eigen::Vector2d, 2> q{};  ///< wrapped joint angles [rad]
+  std::array<bool, 2> singular{};      ///< a double root (the two postures coincide)
   int count = 0;
 };
 SerialInverseSolutions DistinctInverseSolutions(const SerialArm& arm, const Eigen::Vector2d& p_WE);

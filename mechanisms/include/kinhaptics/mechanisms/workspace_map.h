@@ -76,11 +76,11 @@ struct WorkspaceMap {
   MechanismKind mechanism = MechanismKind::kSerial;
   MapBox box;
   int nx = 0, ny = 0;
-  double dx = 0, dy = 0;  ///< cell size [m]
-  std::vector<ModeFields> modes;           ///< 2 (serial) or 4 (five-bar)
-  std::vector<std::uint8_t> reachable_any; ///< union over the modes
-  std::vector<float> index_b;              ///< five-bar |sin(t3 - t1) sin(t4 - t2)| (the same in every mode); serial empty
-  std::vector<Aspect> aspects;             ///< ordered by mode, then by first cell in scan order
+  double dx = 0, dy = 0;                    ///< cell size [m]
+  std::vector<ModeFields> modes;            ///< 2 (serial) or 4 (five-bar)
+  std::vector<std::uint8_t> reachable_any;  ///< union over the modes
+  std::vector<float> index_b;   ///< five-bar |sin(t3 - t1) sin(t4 - t2)| (the same in every mode); serial empty
+  std::vector<Aspect> aspects;  ///< ordered by mode, then by first cell in scan order
   std::vector<Curve> curves;
   std::vector<Eigen::Vector2d> curve_points;  ///< [m]
 

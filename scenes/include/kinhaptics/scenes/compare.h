@@ -14,18 +14,18 @@ namespace kinhaptics::scenes {
 
 /// One tick of a run, as compare keeps it (after the catch).
 struct CompareSample {
-  double time = 0;                                    ///< simulated time since the catch [s]
-  Eigen::Vector2d p_WProxy = Eigen::Vector2d::Zero(); ///< proxy [m]
-  Eigen::Vector2d p_WE = Eigen::Vector2d::Zero();     ///< end-effector [m]
-  double lag = 0;                                     ///< |p_WProxy - p_WE| [m]
-  double force = 0;                                   ///< |force sent to the device| [N]
-  engine::Mode mode;                                  ///< the configuration's mode (posture / working, assembly)
-  Eigen::Vector4d q = Eigen::Vector4d::Zero();        ///< theta1..theta4 [rad] (serial: theta3, theta4 unused)
+  double time = 0;                                     ///< simulated time since the catch [s]
+  Eigen::Vector2d p_WProxy = Eigen::Vector2d::Zero();  ///< proxy [m]
+  Eigen::Vector2d p_WE = Eigen::Vector2d::Zero();      ///< end-effector [m]
+  double lag = 0;                                      ///< |p_WProxy - p_WE| [m]
+  double force = 0;                                    ///< |force sent to the device| [N]
+  engine::Mode mode;                                   ///< the configuration's mode (posture / working, assembly)
+  Eigen::Vector4d q = Eigen::Vector4d::Zero();         ///< theta1..theta4 [rad] (serial: theta3, theta4 unused)
 };
 
 /// What one behaviour did.
 struct BehaviourFigures {
-  RunSummary run;                    ///< the runner's summary (time, path, crossings, mode changes, ...)
+  RunSummary run;  ///< the runner's summary (time, path, crossings, mode changes, ...)
   /// Largest |proxy - E| [m]: the coupler's stretch (dynamic: inertia, overshoot), or where a kinematic E
   /// is held on a boundary (a stop, a parallel singularity) the proxy's separation from it.
   double lag_max_m = 0;
@@ -40,8 +40,8 @@ struct BehaviourFigures {
   /// |tau_limit_i + tau_coupler_i| dt [N*m*s]: the momentum a stop absorbs at an impact. Kinematic: 0 (a
   /// massless linkage stops cleanly; its stop only balances the push).
   double stop_impulse_nms = 0;
-  double stop_torque_max_nm = 0;     ///< largest |tau_limit_i| [N*m]
-  int assembly_flips = 0;            ///< five-bar: changes of the assembly mode sign sin(t4 - t3) [-]
+  double stop_torque_max_nm = 0;  ///< largest |tau_limit_i| [N*m]
+  int assembly_flips = 0;         ///< five-bar: changes of the assembly mode sign sin(t4 - t3) [-]
   /// Ticks after the catch: every one, or for long runs (beyond 2^18) every 2nd, 4th, ... (the figures
   /// above still see every tick).
   std::vector<CompareSample> samples;

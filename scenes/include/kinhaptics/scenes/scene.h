@@ -55,24 +55,24 @@ struct HandHold {
 /// One study case: move E of `mechanism` from origin to target (within catch_radius), optionally through
 /// waypoints, avoiding obstacles, changing mode where told.
 struct StudyCase {
-  std::string name;                                       ///< unique per mechanism, e.g. "smooth"
+  std::string name;  ///< unique per mechanism, e.g. "smooth"
   engine::MechanismKind mechanism = engine::MechanismKind::kSerial;
-  Eigen::Vector2d p_WOrigin = Eigen::Vector2d::Zero();    ///< origin point [m]
-  Eigen::Vector2d p_WTarget = Eigen::Vector2d::Zero();    ///< target point [m]
-  double catch_radius = 0.01;                             ///< E within this of a point "catches" it [m]
-  std::vector<Obstacle> obstacles;                        ///< circular obstacles (at most engine::kMaxObstacles)
-  bool collide_links = false;                             ///< the links collide with the obstacles too, not only E
-  std::vector<Eigen::Vector2d> waypoints;                 ///< intermediate points of the scripted path [m]
-  engine::Mode start_mode;                                ///< mode at the origin (default: the mechanism's)
-  std::optional<ModeChange> mode_change;                  ///< case 3: where and to what the mode changes
-  std::string text;                                       ///< short text for the student
-  double speed = 0.05;                                    ///< scripted hand speed along the path [m/s]
+  Eigen::Vector2d p_WOrigin = Eigen::Vector2d::Zero();  ///< origin point [m]
+  Eigen::Vector2d p_WTarget = Eigen::Vector2d::Zero();  ///< target point [m]
+  double catch_radius = 0.01;                           ///< E within this of a point "catches" it [m]
+  std::vector<Obstacle> obstacles;                      ///< circular obstacles (at most engine::kMaxObstacles)
+  bool collide_links = false;                           ///< the links collide with the obstacles too, not only E
+  std::vector<Eigen::Vector2d> waypoints;               ///< intermediate points of the scripted path [m]
+  engine::Mode start_mode;                              ///< mode at the origin (default: the mechanism's)
+  std::optional<ModeChange> mode_change;                ///< case 3: where and to what the mode changes
+  std::string text;                                     ///< short text for the student
+  double speed = 0.05;                                  ///< scripted hand speed along the path [m/s]
   /// Per segment of the path (origin -> waypoint 1 -> ... -> target) the hand's speed [m/s]; empty: `speed`
   /// on every segment, else one per segment.
   std::vector<double> segment_speeds;
-  HandHold hand;                                          ///< how stiffly the scripted hand holds the stylus
-  double timeout = 20.0;                                  ///< give up after this simulated time [s]
-  int claim = 0;  ///< paper 4.3 case kind: 1 smooth, 2 close to a singularity / limit, 3 mode change; 0 none
+  HandHold hand;          ///< how stiffly the scripted hand holds the stylus
+  double timeout = 20.0;  ///< give up after this simulated time [s]
+  int claim = 0;          ///< paper 4.3 case kind: 1 smooth, 2 close to a singularity / limit, 3 mode change; 0 none
 };
 
 /// One linkage of the scene: everything its Simulation needs and its initial mode.
@@ -84,11 +84,11 @@ struct MechanismSetup {
 
 /// A whole scene file.
 struct Scene {
-  std::string path;         ///< the file it was read from ("<default>" for the built-in default scene)
-  std::string title;        ///< [scene] title
-  std::string text;         ///< [scene] text, shown to the student
-  MechanismSetup serial;    ///< [serial] (+ [simulation]); params.linkage holds a SerialArm
-  MechanismSetup fivebar;   ///< [fivebar] (+ [simulation]); params.linkage holds a FiveBar
+  std::string path;              ///< the file it was read from ("<default>" for the built-in default scene)
+  std::string title;             ///< [scene] title
+  std::string text;              ///< [scene] text, shown to the student
+  MechanismSetup serial;         ///< [serial] (+ [simulation]); params.linkage holds a SerialArm
+  MechanismSetup fivebar;        ///< [fivebar] (+ [simulation]); params.linkage holds a FiveBar
   std::vector<StudyCase> cases;  ///< [[case]] in file order
 
   /// The setup of one mechanism.
