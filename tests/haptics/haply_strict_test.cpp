@@ -372,7 +372,9 @@ TEST(HaplyDriverStrictTest, TheServoLoopKeepsALateBoardAndDropsOnlyAStoppedOne) 
   board.SetFault(testing::FakeHaplyFault::kStall);
   ASSERT_TRUE(WaitFor([&] { return loop.ReadSnapshot(&s) && s.device == DeviceKind::kMouse; }, 8.0));
   loop.Stop();
-  EXPECT_EQ(dev.error(), DeviceError::kStalled);
+  // The loop's own watchdog (no frame within its stall time) may switch before the device's I/O thread has
+  // timed out its answer; the device then says it within its answer time-out.
+  EXPECT_TRUE(WaitFor([&] { return dev.error() == DeviceError::kStalled; }, 2.0)) << ToString(dev.error());
 }
 
 // The datasheet's position resolution is one count's step at the handle, the largest over the box: checked
