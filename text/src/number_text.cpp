@@ -44,7 +44,12 @@ bool TooLarge(std::string_view core) {
 }  // namespace
 
 std::optional<double> ParseNumberText(std::string_view text, std::string* why) {
-  std::string quoted = "'" + std::string(text) + "'";
+  // Built by appends: GCC 12 at -O3 warns (-Wrestrict, a known false positive) on "'" + std::string(...).
+  std::string quoted;
+  quoted.reserve(text.size() + 2);
+  quoted += '\'';
+  quoted += text;
+  quoted += '\'';
   for (char& ch : quoted) {
     if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ch = '?';  // one line, whatever was typed
   }
