@@ -45,9 +45,15 @@ const char* Words(ParamId id) {
 }  // namespace
 
 std::string ToString(const ParamFault& fault) {
+  // Appends only: GCC 12 at -O3 warns (-Wrestrict, a known false positive) on " " + std::to_string(...).
   std::string s = Words(fault.id);
-  if (fault.index >= 0) s += " " + std::to_string(fault.index);
-  return s + " " + fault.what;
+  if (fault.index >= 0) {
+    s += ' ';
+    s += std::to_string(fault.index);
+  }
+  s += ' ';
+  s += fault.what;
+  return s;
 }
 
 }  // namespace kinhaptics::mechanisms

@@ -259,7 +259,11 @@ FaultPlace PlaceOf(const mechanisms::ParamFault& fault, engine::MechanismKind k)
   const ParamRow* row = RowOf(fault.id, fault.index, k);
   assert(row != nullptr);
   std::string key(row->key);
-  if (row->type == ParamType::kMasses && fault.index >= 0) key += "[" + std::to_string(fault.index) + "]";
+  if (row->type == ParamType::kMasses && fault.index >= 0) {
+    key += '[';
+    key += std::to_string(fault.index);
+    key += ']';
+  }
   return {key, fault.what};
 }
 
@@ -387,8 +391,10 @@ std::optional<std::string> RenamedKeyError(std::string_view name) {
     s += "' is no longer a key: use '";
     s += r.key;
     s += r.degrees ? " VALUE_IN_RADIANS" : " VALUE";
-    if (FindParam(r.key)->scope == ParamScope::kBoth)
-      s += " " + std::string(mechanisms::ToString(ScopeKind(r.linkage)));
+    if (FindParam(r.key)->scope == ParamScope::kBoth) {
+      s += ' ';
+      s += mechanisms::ToString(ScopeKind(r.linkage));
+    }
     s += "'";
     return s;
   }
