@@ -422,16 +422,35 @@ AspectPath SameAspect(const FiveBar& fb, const WorkspaceMap& map, const Eigen::V
   return search.Run(origin_W, target_W);
 }
 
-AspectPath SameAspect(const Linkage& l, const WorkspaceMap& map, const Eigen::Vector2d& origin_W,
-                      const Eigen::Vector2d& target_W, const Mode& mode, std::span<const CircleObstacle> obstacles) {
-  const int index = ModeIndex(Kind(l), mode);
-  AspectPath path =
-      std::visit([&](const auto& m) { return SameAspect(m, map, origin_W, target_W, index, obstacles); }, l);
-  if (path.status == PathStatus::kFound && !IsSerial(l) &&
-      map.aspects[static_cast<std::size_t>(path.origin_aspect)].assembly_mode != mode.assembly) {
+namespace {
+
+// A found path whose aspect has another assembly mode than `assembly` (five-bar; 0: any) is in another aspect.
+AspectPath WithAssembly(AspectPath path, const WorkspaceMap& map, int assembly) {
+  if (path.status == PathStatus::kFound && assembly != 0 && map.mechanism == MechanismKind::kFiveBar &&
+      map.aspects[static_cast<std::size_t>(path.origin_aspect)].assembly_mode != assembly) {
     path.status = PathStatus::kDifferentAspect;
   }
   return path;
+}
+
+}  // namespace
+
+AspectPath SameAspect(const Linkage& l, const WorkspaceMap& map, const Eigen::Vector2d& origin_W,
+                      const Eigen::Vector2d& target_W, const Mode& mode, std::span<const CircleObstacle> obstacles) {
+  const int index = ModeIndex(Kind(l), mode);
+  return WithAssembly(
+      std::visit([&](const auto& m) { return SameAspect(m, map, origin_W, target_W, index, obstacles); }, l), map,
+      mode.assembly);
+}
+
+AspectComponents::AspectComponents(const WorkspaceMap& map, const Mode& mode, std::span<const CircleObstacle> obstacles)
+    : AspectComponents(map, ModeIndex(map.mechanism, mode), obstacles) {
+  assembly_ = mode.assembly;
+}
+
+AspectPath AspectComponents::Query(const Linkage& l, const Eigen::Vector2d& origin_W,
+                                   const Eigen::Vector2d& target_W) const {
+  return WithAssembly(std::visit([&](const auto& m) { return Query(m, origin_W, target_W); }, l), map_, assembly_);
 }
 
 }  // namespace kinhaptics::mechanisms

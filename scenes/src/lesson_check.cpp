@@ -184,15 +184,7 @@ class CheckCache {
   // mode and obstacles (mech::AspectComponents, built once per mode and set of obstacles of a scene).
   mech::AspectPath Query(MechanismKind k, const Eigen::Vector2d& a, const Eigen::Vector2d& b, const engine::Mode& m,
                          const std::vector<mech::CircleObstacle>& obstacles) {
-    const std::shared_ptr<const mech::AspectComponents> components = Components(k, m, obstacles);
-    mech::AspectPath path =
-        std::visit([&](const auto& l) { return components->Query(l, a, b); }, scene_.Setup(k).params.linkage);
-    const mech::WorkspaceMap& map = Map(k);
-    if (path.status == mech::PathStatus::kFound && k == MechanismKind::kFiveBar &&
-        map.aspects[static_cast<std::size_t>(path.origin_aspect)].assembly_mode != m.assembly) {
-      path.status = mech::PathStatus::kDifferentAspect;
-    }
-    return path;
+    return Components(k, m, obstacles)->Query(scene_.Setup(k).params.linkage, a, b);
   }
 
   std::shared_ptr<const mech::AspectComponents> Components(MechanismKind k, const engine::Mode& m,
@@ -201,7 +193,7 @@ class CheckCache {
     const std::lock_guard<std::mutex> lock(components_mutex_);
     if (auto it = components_.find(key); it != components_.end()) return it->second;
     if (components_.size() >= kMaxTrees) components_.clear();  // bounded memory, as the trees
-    auto c = std::make_shared<const mech::AspectComponents>(Map(k), mech::ModeIndex(k, m), obstacles);
+    auto c = std::make_shared<const mech::AspectComponents>(Map(k), m, obstacles);
     return components_.emplace(key, std::move(c)).first->second;
   }
 

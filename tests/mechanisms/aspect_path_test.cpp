@@ -199,5 +199,45 @@ TEST(AspectPathTest, ComponentsAnswerAsTheFiveBarsSearch) {
   ExpectComponentsAgreeWithSameAspect(FiveBar{}, 4, 11, false);
 }
 
+// Built from a Mode, the components answer for a linkage what SameAspect(Linkage) answers: for the five-bar
+// an origin in an aspect of the other assembly mode is "different aspect", for either assembly mode asked.
+TEST(AspectPathTest, ComponentsOfAModeAnswerAsTheLinkagesSearch) {
+  for (const Linkage& l : {Linkage{SerialArm{}}, Linkage{FiveBar{}}}) {
+    const WorkspaceMap map = ComputeMap(l, DefaultBox(l), 120, 120);
+    const MapBox box = DefaultBox(l);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> ux(box.min_W.x(), box.max_W.x()), uy(box.min_W.y(), box.max_W.y());
+    int found = 0, other_assembly = 0;
+    for (int mi = 0; mi < ModeCount(l); ++mi) {
+      for (const int assembly : {1, -1}) {
+        Mode mode;
+        mode.posture = mi == 0 ? 1 : -1;
+        mode.working = kWorkingModes[static_cast<std::size_t>(mi)];
+        mode.assembly = assembly;
+        const std::vector<CircleObstacle> obstacles{{{ux(rng), uy(rng)}, 0.03}};
+        const AspectComponents components(map, mode, obstacles);
+        for (int q = 0; q < 60; ++q) {
+          const Eigen::Vector2d a(ux(rng), uy(rng)), b(ux(rng), uy(rng));
+          const AspectPath want = SameAspect(l, map, a, b, mode, obstacles);
+          const AspectPath got = components.Query(l, a, b);
+          ASSERT_EQ(got.status, want.status)
+              << ModeText(Kind(l), mode) << " " << a.transpose() << " -> " << b.transpose();
+          EXPECT_EQ(got.origin_aspect, want.origin_aspect);
+          EXPECT_EQ(got.target_aspect, want.target_aspect);
+          found += want.status == PathStatus::kFound;
+          // The five-bar's plain query (any assembly mode) finds what the mode's query calls another aspect.
+          other_assembly += !IsSerial(l) && want.status == PathStatus::kDifferentAspect &&
+                            components.Query(std::get<FiveBar>(l), a, b).status == PathStatus::kFound;
+        }
+        if (IsSerial(l)) break;
+      }
+    }
+    EXPECT_GT(found, 0) << DisplayName(Kind(l));
+    if (!IsSerial(l)) {
+      EXPECT_GT(other_assembly, 0);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace kinhaptics::mechanisms

@@ -59,9 +59,16 @@ AspectPath SameAspect(const Linkage& l, const WorkspaceMap& map, const Eigen::Ve
 /// min_index 0). Allocates when built; Query does not.
 class AspectComponents {
  public:
+  /// The components of mode index `mode` (ModeIndex order) of the map.
   AspectComponents(const WorkspaceMap& map, int mode, std::span<const CircleObstacle> obstacles);
+  /// The components of `mode` for the map's mechanism; Query(Linkage) then also asks for the mode's assembly
+  /// mode, as SameAspect(Linkage) does.
+  AspectComponents(const WorkspaceMap& map, const Mode& mode, std::span<const CircleObstacle> obstacles);
   AspectPath Query(const SerialArm& arm, const Eigen::Vector2d& origin_W, const Eigen::Vector2d& target_W) const;
   AspectPath Query(const FiveBar& fb, const Eigen::Vector2d& origin_W, const Eigen::Vector2d& target_W) const;
+  /// What SameAspect(l, map, origin_W, target_W, mode, obstacles) answers, for the mode given when built
+  /// (the five-bar's assembly mode checked only when built from a Mode).
+  AspectPath Query(const Linkage& l, const Eigen::Vector2d& origin_W, const Eigen::Vector2d& target_W) const;
 
  private:
   template <class IndexAt>
@@ -71,6 +78,7 @@ class AspectComponents {
 
   const WorkspaceMap& map_;
   int mode_;
+  int assembly_ = 0;  ///< the five-bar's assembly mode asked for by Query(Linkage); 0: any
   std::vector<CircleObstacle> obstacles_;
   std::vector<int> component_;  ///< per cell: its component among the free cells of its aspect, -1 not free
 };
