@@ -8,6 +8,7 @@ add_library(kinhaptics_mechanisms STATIC
   src/param_fault.cpp
   src/fast_kinematics.cpp
   src/workspace_map.cpp
+  src/cell_buffer.cpp
   src/map_fields.cpp
   src/map_contours.cpp
   src/map_labelling.cpp

@@ -14,6 +14,7 @@
 #include <new>
 
 #include "kinhaptics/figures/png_file.h"
+#include "kinhaptics/mechanisms/cell_buffer.h"
 
 namespace kinhaptics::figures {
 namespace {
@@ -62,7 +63,7 @@ struct Figure::Impl {
   PangoContext* pango = nullptr;
   bool finished = false;
   std::vector<std::vector<std::uint32_t>> images;  // ImageXrgb's pixels, which the surface may still read
-  std::unique_ptr<std::uint32_t[]> pixels;         // a PNG's own pixels, under its image surface
+  mechanisms::CellBuffer<std::uint32_t> pixels;    // a PNG's own pixels, under its image surface
   bool paper_pending = false;                      // pixels not filled with the paper yet (LayPaper)
 
   PangoLayout* Layout(const std::string& text, const TextStyle& st) const {
@@ -211,10 +212,13 @@ std::optional<std::string> Figure::Create(const std::string& path, double width,
       const int w = static_cast<int>(std::ceil(width)), h = static_cast<int>(std::ceil(height));
       const int stride = cairo_format_stride_for_width(CAIRO_FORMAT_RGB24, w);
       const std::size_t count = static_cast<std::size_t>(stride) / 4 * static_cast<std::size_t>(h);
-      im.pixels.reset(new (std::nothrow) std::uint32_t[count]);  // not value-initialized: LayPaper fills them
-      if (im.pixels == nullptr) return path + ": cannot create the png surface: out of memory";
+      try {
+        im.pixels = mechanisms::CellBuffer<std::uint32_t>(count);  // not initialized: LayPaper fills them
+      } catch (const std::bad_alloc&) {
+        return path + ": cannot create the png surface: out of memory";
+      }
       im.paper_pending = true;
-      im.surface = cairo_image_surface_create_for_data(reinterpret_cast<unsigned char*>(im.pixels.get()),
+      im.surface = cairo_image_surface_create_for_data(reinterpret_cast<unsigned char*>(im.pixels.data()),
                                                        CAIRO_FORMAT_RGB24, w, h, stride);
       break;
     }

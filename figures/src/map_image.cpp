@@ -296,7 +296,7 @@ class PanelPainter {
       for (int m = 0; m < static_cast<int>(map.modes.size()); ++m) {
         if (panel_mode >= 0 && m != panel_mode) continue;
         const mech::ModeFields& f = map.modes[static_cast<std::size_t>(m)];
-        const std::vector<float>* v = &f.index;
+        const mech::CellVector<float>* v = &f.index;
         if (opt.index == MapIndex::kA && !f.index_a.empty()) v = &f.index_a;
         if (opt.index == MapIndex::kB && !map.index_b.empty()) v = &map.index_b;
         if (opt.index == MapIndex::kLimit) v = &f.limit_index;
@@ -527,12 +527,19 @@ std::optional<std::string> WriteMapFigure(const mech::WorkspaceMap& map, const M
     const CurveLook look = LookOf(kind, map.mechanism);
     legend.push_back({look.label, LegendItem::Kind::kLine, look.line});
   }
-  std::vector<std::uint32_t> shown;  // the panels' cell colours, to name only the grounds drawn
+  // The grounds the panels' cells show, to name only those: row by row, until all three are seen.
+  const std::array<std::uint32_t, 3> grounds{Xrgb(kUnreachableColor), Xrgb(kNoAspectColor), Xrgb(kOutsideAspectColor)};
+  std::vector<std::uint32_t> shown;
+  std::vector<std::uint32_t> cells_row(static_cast<std::size_t>(map.nx));
   for (const int mode : panels) {
-    const std::vector<std::uint32_t> px = MapPanelPixels(map, opt, mode);
-    for (const std::uint32_t c : {Xrgb(kUnreachableColor), Xrgb(kNoAspectColor), Xrgb(kOutsideAspectColor)}) {
-      if (std::find(shown.begin(), shown.end(), c) == shown.end() && std::find(px.begin(), px.end(), c) != px.end()) {
-        shown.push_back(c);
+    PanelPainter painter(map, opt, mode);
+    for (int r = map.ny; r-- > 0 && shown.size() < grounds.size();) {
+      painter.Row(r, cells_row.data());
+      for (const std::uint32_t c : grounds) {
+        if (std::find(shown.begin(), shown.end(), c) == shown.end() &&
+            std::find(cells_row.begin(), cells_row.end(), c) != cells_row.end()) {
+          shown.push_back(c);
+        }
       }
     }
   }

@@ -8,6 +8,8 @@
 #include <cstring>
 #include <memory>
 
+#include "kinhaptics/mechanisms/cell_buffer.h"
+
 namespace kinhaptics::figures {
 namespace {
 
@@ -39,8 +41,9 @@ template <class FilterRow>
 std::optional<std::string> Encode(int width, int height, const FilterRow& filter_row, std::string* png) {
   // The scanlines and the coded stream in buffers that are written before they are read (not zeroed first).
   const std::size_t line = static_cast<std::size_t>(width) * 3 + 1, raw_size = line * static_cast<std::size_t>(height);
-  const auto raw = std::make_unique_for_overwrite<std::uint8_t[]>(raw_size);
-  for (int y = 0; y < height; ++y) filter_row(y, raw.get() + line * static_cast<std::size_t>(y));
+  // The scanlines in huge pages when large (cell_buffer.h: a 1024 x 1024 map figure's are 4 MB).
+  const mechanisms::CellBuffer<std::uint8_t> raw(raw_size);
+  for (int y = 0; y < height; ++y) filter_row(y, raw.data() + line * static_cast<std::size_t>(y));
 
   const std::unique_ptr<libdeflate_compressor, CompressorDeleter> compressor(
       libdeflate_alloc_compressor(kDeflateLevel));
@@ -58,7 +61,7 @@ std::optional<std::string> Encode(int width, int height, const FilterRow& filter
   // The zlib stream of the scanlines, as one IDAT chunk.
   const std::size_t bound = libdeflate_zlib_compress_bound(compressor.get(), raw_size);
   const auto idat = std::make_unique_for_overwrite<std::uint8_t[]>(bound);
-  const std::size_t size = libdeflate_zlib_compress(compressor.get(), raw.get(), raw_size, idat.get(), bound);
+  const std::size_t size = libdeflate_zlib_compress(compressor.get(), raw.data(), raw_size, idat.get(), bound);
   if (size == 0) return std::string("the deflate coder's output exceeded its own bound");
   Chunk(*png, "IDAT", idat.get(), size);
   Chunk(*png, "IEND", nullptr, 0);

@@ -34,7 +34,7 @@ bool InsideObstacle(const Eigen::Vector2d& p, std::span<const CircleObstacle> ob
 // The labelled cell a point starts from: its own cell, or the nearest labelled 8-neighbour of the same
 // assembly mode when the point is valid but its cell centre is not (the map's resolution). -1: unreachable.
 int StartCell(const WorkspaceMap& map, int mode, const PointIndex& pi, const Eigen::Vector2d& p, int* aspect) {
-  const std::vector<int>& label = map.modes[mode].aspect;
+  const CellVector<int>& label = map.modes[mode].aspect;
   const int c = map.CellOf(p);
   if (c < 0 || !(pi.index > 0.0)) return -1;
   if (label[c] >= 0 && map.aspects[label[c]].assembly_mode == pi.assembly_mode) {
@@ -247,7 +247,7 @@ class PathSearch {
 
 AspectComponents::AspectComponents(const WorkspaceMap& map, int mode, std::span<const CircleObstacle> obstacles)
     : map_(map), mode_(mode), obstacles_(obstacles.begin(), obstacles.end()) {
-  const std::vector<int>& label = map.modes[mode].aspect;
+  const CellVector<int>& label = map.modes[mode].aspect;
   const int n = map.Cells();
   const double inflate = 0.5 * std::hypot(map.dx, map.dy);
   std::vector<std::uint8_t> free(static_cast<std::size_t>(n), 0);
@@ -332,7 +332,7 @@ AspectPath AspectComponents::Run(const IndexAt& index_at, const Eigen::Vector2d&
     out.status = PathStatus::kFound;
     return out;
   }
-  const std::vector<int>& label = map_.modes[mode_].aspect;
+  const CellVector<int>& label = map_.modes[mode_].aspect;
   const auto reached = [&](int c, int* comps, int* count) {  // the components c reaches in one move
     *count = 0;
     const int ci = c % map_.nx, cj = c / map_.nx;

@@ -15,8 +15,8 @@ using internal::SerialModel;
 
 namespace {
 
-template <class T>
-void Resize(std::vector<T>& v, std::size_t n) {
+template <class Cells>
+void Resize(Cells& v, std::size_t n) {
   v.resize(n);
 }
 

@@ -63,8 +63,8 @@ void RadixSort(std::vector<std::uint64_t>& v, std::vector<std::uint64_t>& tmp);
 }  // namespace internal
 
 struct MapBuilder::Scratch {
-  std::vector<std::uint32_t> bits;    // per cell: bit job = field(job) >= 0
-  std::vector<std::uint8_t> keys[4];  // per mode and cell: aspect key (0 none, 1 / 2 assembly +/-)
+  CellVector<std::uint32_t> bits;    // per cell: bit job = field(job) >= 0
+  CellVector<std::uint8_t> keys[4];  // per mode and cell: aspect key (0 none, 1 / 2 assembly +/-)
   std::vector<internal::Segment> segments;
   std::vector<internal::EndRecord> ends;
   std::vector<internal::EndRecord> ends_tmp;        // radix sort buffer

@@ -47,7 +47,7 @@ std::string Point(const Eigen::Vector2d& p) {
 class BottleneckTree {
  public:
   // value[k]: cell k's definer, < 0 when it is not passable; aspect[k]: its aspect (-1 none).
-  BottleneckTree(const std::vector<double>& value, const std::vector<int>& aspect, int nx, int ny) : nx_(nx) {
+  BottleneckTree(const std::vector<double>& value, const mech::CellVector<int>& aspect, int nx, int ny) : nx_(nx) {
     const int n = nx * ny;
     std::vector<int> order;
     for (int k = 0; k < n; ++k) {

@@ -9,6 +9,7 @@ add_executable(mechanisms_tests
   aspect_convergence_test.cpp
   aspect_path_test.cpp
   linkage_test.cpp
+  cell_buffer_test.cpp
 )
 target_link_libraries(mechanisms_tests PRIVATE kinhaptics::mechanisms kinhaptics::options GTest::gtest_main)
 gtest_discover_tests(mechanisms_tests DISCOVERY_MODE PRE_TEST)

@@ -12,6 +12,7 @@
 #include <memory>
 #include <vector>
 
+#include "kinhaptics/mechanisms/cell_buffer.h"
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/linkage.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
@@ -63,12 +64,12 @@ struct Aspect {
 
 /// Per-mode fields, one entry per cell (nx * ny); indices are 0 where the mode is unreachable.
 struct ModeFields {
-  std::vector<std::uint8_t> reachable;  ///< 1 when the mode's inverse solution exists within the limits
-  std::vector<float> index;             ///< the aspect index: serial index_j = |sin t2|; five-bar index_a * index_b
-  std::vector<float> index_a;           ///< five-bar |sin(t4 - t3)|; empty for the serial arm
-  std::vector<float> limit_index;       ///< joint-limit index in [0, 1] (max over the joints)
-  std::vector<std::int8_t> assembly;    ///< five-bar sign sin(t4 - t3), serial +1; 0 where unreachable
-  std::vector<std::int32_t> aspect;     ///< index into WorkspaceMap::aspects; -1 outside every aspect
+  CellVector<std::uint8_t> reachable;  ///< 1 when the mode's inverse solution exists within the limits
+  CellVector<float> index;             ///< the aspect index: serial index_j = |sin t2|; five-bar index_a * index_b
+  CellVector<float> index_a;           ///< five-bar |sin(t4 - t3)|; empty for the serial arm
+  CellVector<float> limit_index;       ///< joint-limit index in [0, 1] (max over the joints)
+  CellVector<std::int8_t> assembly;    ///< five-bar sign sin(t4 - t3), serial +1; 0 where unreachable
+  CellVector<std::int32_t> aspect;     ///< index into WorkspaceMap::aspects; -1 outside every aspect
 };
 
 /// A computed map. Parameters (the mechanism) stay apart: the map keeps only what the grid shows.
@@ -76,10 +77,10 @@ struct WorkspaceMap {
   MechanismKind mechanism = MechanismKind::kSerial;
   MapBox box;
   int nx = 0, ny = 0;
-  double dx = 0, dy = 0;                    ///< cell size [m]
-  std::vector<ModeFields> modes;            ///< 2 (serial) or 4 (five-bar)
-  std::vector<std::uint8_t> reachable_any;  ///< union over the modes
-  std::vector<float> index_b;   ///< five-bar |sin(t3 - t1) sin(t4 - t2)| (the same in every mode); serial empty
+  double dx = 0, dy = 0;                   ///< cell size [m]
+  std::vector<ModeFields> modes;           ///< 2 (serial) or 4 (five-bar)
+  CellVector<std::uint8_t> reachable_any;  ///< union over the modes
+  CellVector<float> index_b;    ///< five-bar |sin(t3 - t1) sin(t4 - t2)| (the same in every mode); serial empty
   std::vector<Aspect> aspects;  ///< ordered by mode, then by first cell in scan order
   std::vector<Curve> curves;
   std::vector<Eigen::Vector2d> curve_points;  ///< [m]
