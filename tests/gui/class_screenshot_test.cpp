@@ -3,14 +3,9 @@
 // table, the error banner, labels that never overlap, no tooltip in a screenshot. The PNG is the evidence
 // where pixels can say it; the status JSON says where things were drawn (rectangles) and what ran.
 #include <gtest/gtest.h>
-#include <stb_image.h>
 
-#include <nlohmann/json.hpp>
-
-#include <algorithm>
 #include <array>
-#include <cmath>
-#include <cstdlib>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -18,51 +13,11 @@
 #include <tuple>
 #include <vector>
 
+#include "shot_check.h"
+
 namespace {
 
-using nlohmann::json;
-
-struct Rgb {
-  int r, g, b;
-};
-
-struct Shot {
-  std::string name;
-  int width = 0, height = 0;
-  std::vector<unsigned char> pixels;  // RGB, top row first
-  json status;
-
-  Rgb At(int x, int y) const {
-    const std::size_t k = (static_cast<std::size_t>(y) * width + x) * 3;
-    return {pixels[k], pixels[k + 1], pixels[k + 2]};
-  }
-};
-
-std::string ShotPath(const std::string& name) {
-  const char* dir = std::getenv("KINHAPTICS_GUI_SHOTS");
-  return std::string(dir != nullptr ? dir : ".") + "/" + name;
-}
-
-Shot Load(const std::string& name) {
-  const std::string base = ShotPath(name + ".png");
-  Shot s;
-  s.name = name;
-  int n = 0;
-  unsigned char* data = stbi_load(base.c_str(), &s.width, &s.height, &n, 3);
-  if (data == nullptr) {
-    ADD_FAILURE() << "cannot read " << base;
-    return s;
-  }
-  s.pixels.assign(data, data + static_cast<std::size_t>(s.width) * s.height * 3);
-  stbi_image_free(data);
-  std::ifstream f(base + ".json");
-  if (!f) {
-    ADD_FAILURE() << "cannot read " << base << ".json";
-    return s;
-  }
-  f >> s.status;
-  return s;
-}
+using namespace shot_check;
 
 // The rows of a results file, as column name -> text.
 std::vector<std::map<std::string, std::string>> ResultsRows(const std::string& path) {
@@ -127,9 +82,10 @@ TEST(FrameRate, SameTrialsAt8HzAnd60Hz) {
 
 const char* kSizes[] = {"1280x720", "1920x1080"};
 
-using Rect = std::array<double, 4>;
-Rect RectOf(const json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>(), j[3].get<double>()}; }
-bool Overlaps(const Rect& a, const Rect& b) { return a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]; }
+// A rectangle of the status JSON, [x0, y0, x1, y1] in window pixels (fractional: ImGui's layout).
+using Box = std::array<double, 4>;
+Box BoxOf(const json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>(), j[3].get<double>()}; }
+bool Overlaps(const Box& a, const Box& b) { return a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]; }
 
 // Each of the five-bar's four working modes, chosen by its panel radio at the default scene's start: taken
 // (the live mode is the one chosen, with the assembly mode it has there), nothing refused.
@@ -181,7 +137,7 @@ TEST(ErrorBanner, BrokenSceneBannerInsideAndUncovered) {
     const Shot s = Load(std::string("class_broken_") + size);
     const json& banners = s.status["banners"];
     ASSERT_EQ(banners.size(), 1u) << s.name << " " << banners.dump();
-    const Rect b = RectOf(banners[0]["rect"]);
+    const Box b = BoxOf(banners[0]["rect"]);
     EXPECT_GE(b[0], 0) << s.name;
     EXPECT_GE(b[1], 0) << s.name;
     EXPECT_LE(b[2], s.width) << s.name;
@@ -189,7 +145,7 @@ TEST(ErrorBanner, BrokenSceneBannerInsideAndUncovered) {
     const double view_x1 = s.status["view"]["x"].get<double>() + s.status["view"]["width"].get<double>();
     EXPECT_LE(b[2], view_x1) << s.name << ": the banner runs under the panel";
     for (const auto& [key, box] : s.status["legend_boxes"].items()) {
-      EXPECT_FALSE(Overlaps(b, RectOf(box["rect"]))) << s.name << ": the " << key << " legend covers the banner";
+      EXPECT_FALSE(Overlaps(b, BoxOf(box["rect"]))) << s.name << ": the " << key << " legend covers the banner";
     }
     int red = 0, total = 0;
     for (int y = static_cast<int>(b[1]) + 2; y < static_cast<int>(b[3]) - 2; ++y) {
@@ -216,7 +172,7 @@ TEST(LabelsApart, NoTwoLabelsOverlapInTheCloseCases) {
       EXPECT_GT(t.size(), 20u) << s.name << ": names and case points should be on";
       for (std::size_t i = 0; i < t.size(); ++i) {
         for (std::size_t k = i + 1; k < t.size(); ++k) {
-          EXPECT_FALSE(Overlaps(RectOf(t[i]["rect"]), RectOf(t[k]["rect"])))
+          EXPECT_FALSE(Overlaps(BoxOf(t[i]["rect"]), BoxOf(t[k]["rect"])))
               << s.name << ": '" << t[i]["text"].get<std::string>() << "' on '" << t[k]["text"].get<std::string>()
               << "'";
         }

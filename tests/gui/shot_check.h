@@ -1,6 +1,6 @@
 #pragma once
-// The screenshot checks' reading of a shot (tests/gui/screenshot_test.cpp, device_screenshot_test.cpp): the PNG
-// and the status JSON written beside it, colours, rectangles and pixel counts.
+// The screenshot checks' reading of a shot (tests/gui/screenshot_test.cpp, device_screenshot_test.cpp,
+// class_screenshot_test.cpp): the PNG and the status JSON written beside it, colours, rectangles and pixel counts.
 
 #include <gtest/gtest.h>
 #include <stb_image.h>
@@ -23,6 +23,7 @@ struct Rgb {
 };
 
 struct Shot {
+  std::string name;  // as given to Load, for the failure messages
   int width = 0, height = 0;
   std::vector<unsigned char> pixels;  // RGB, top row first
   json status;
@@ -38,6 +39,7 @@ inline Shot Load(const std::string& name) {
   const char* dir = std::getenv("KINHAPTICS_GUI_SHOTS");
   const std::string base = std::string(dir != nullptr ? dir : ".") + "/" + name + ".png";
   Shot s;
+  s.name = name;
   int n = 0;
   unsigned char* data = stbi_load(base.c_str(), &s.width, &s.height, &n, 3);
   if (data == nullptr) {
