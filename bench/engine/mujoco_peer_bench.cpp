@@ -7,7 +7,7 @@
 // 0.05 kg as thin rods (centre of mass at mid-length, the engine's rod inertia about the link's own axes),
 // horizontal plane (no gravity), dt 1 ms, explicit Euler, joint damping 0.002 N*m*s/rad as an explicit
 // torque -c q_dot on every joint (the five-bar's joint at E as a torque pair on links 3 and 4), the coupler
-// (K 2000 N/m, B 2 N*s/m) at the tip E, no contacts. The five-bar is closed by a point constraint at E
+// (K_c 2000 N/m, B_c 2 N*s/m) at the tip E, no contacts. The five-bar is closed by a point constraint at E
 // (Bullet btMultiBodyPoint2Point, MuJoCo <connect>); "stops" puts a stop on both actuated joints at the
 // start pose +- 0.05 rad (Bullet's JointStop rows, MuJoCo's hinge range); the proxy circles 2 cm around the
 // start pose at 1 Hz, so that the arm runs into its stops (engine_bench's cases). MuJoCo keeps its default

@@ -231,7 +231,7 @@ std::optional<ParamFault> Validate(const SimulationParams& p) {
   }
   if (p.behaviour == Behaviour::kDynamic) {
     // The coupler is integrated explicitly on the linkage: a spring-damper on a mass m is stable for
-    // (K dt^2 + 2 B dt) / m < 4. m is the tip's effective mass, at least a quarter of the lightest link
+    // (K_c dt^2 + 2 B_c dt) / m < 4. m is the tip's effective mass, at least a quarter of the lightest link
     // (measured about 0.3 m for the RR arm); half the bound keeps a margin.
     double m_min = p.physics.mass[0];
     for (int i = 1; i < links; ++i) m_min = std::min(m_min, p.physics.mass[i]);
@@ -241,7 +241,7 @@ std::optional<ParamFault> Validate(const SimulationParams& p) {
       std::ostringstream os;
       os << p.coupler.stiffness << " N/m with the coupler's damping " << p.coupler.damping
          << " N*s/m is unstable on links of " << m_min << " kg at dt " << p.dt
-         << " s: need (K dt^2 + 2 B dt) / (m / 4) <= " << kMaxCouplerLoad << ", got " << load;
+         << " s: need (K_c dt^2 + 2 B_c dt) / (m / 4) <= " << kMaxCouplerLoad << ", got " << load;
       return ParamFault{ParamId::kCouplerStiffness, -1, os.str()};
     }
   }
@@ -293,7 +293,7 @@ struct Simulation::Impl {
   }
 
   // The coupler force f (on the proxy or on E) limited to l_c: unchanged within it; beyond it the spring
-  // part K d (d the stretch) holds at the limited proxy (|K d| at most l_c), the damper part b is kept, and
+  // part K_c d (d the stretch) holds at the limited proxy (|K_c d| at most l_c), the damper part b is kept, and
   // the sum is scaled to l_c. Sets out.coupler_saturated.
   Eigen::Vector2d LimitCoupler(const Eigen::Vector2d& d, const Eigen::Vector2d& b, double l_c) {
     const double k = params.coupler.stiffness;

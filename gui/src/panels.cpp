@@ -360,7 +360,7 @@ void PanelDevice(PanelUi& ui, Session& session, const std::string& haply_port) {
                 session.stylus()->info().max_peak_force);
     if (lp.coupler.stiffness < s.params.coupler.stiffness) {
       ImGui::TextWrapped(
-          "coupler K %.0f -> %.0f N/m, friction spring %.0f N/m: felt at %.0f N/m, half the %s%s "
+          "coupler K_c %.0f -> %.0f N/m, friction anchor K_f %.0f N/m: felt at %.0f N/m, half the %s%s "
           "%.0f N/m",
           s.params.coupler.stiffness, lp.coupler.stiffness, lp.friction_stiffness,
           std::max(lp.coupler.stiffness, lp.friction_stiffness) * map.scale, dev.c_str(),

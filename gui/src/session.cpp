@@ -149,7 +149,7 @@ engine::SimulationParams Session::LoopParams(const Side& s) const {
   if (!stylus_found_ || s.index != stylus_side_) return p;
   const double cap = haptics::MaxSceneStiffness(StylusMapping(s), stylus_->info());
   if (p.coupler.stiffness > cap) {
-    p.coupler.damping *= cap / p.coupler.stiffness;  // the same time constant B / K
+    p.coupler.damping *= cap / p.coupler.stiffness;  // the same time constant B_c / K_c
     p.coupler.stiffness = cap;
   }
   const double hold = haptics::MaxSceneHoldStiffness(StylusMapping(s), stylus_->info());  // one count: <= 0.02 N

@@ -111,9 +111,9 @@ class Session {
   std::optional<std::string> ReconnectStylus();
   /// "found: NAME" or "not found (reason)"; for the Haply the reason names the port and what it said.
   std::string StylusStatus() const;
-  /// The parameters a side's loop runs with: the panels' ones, with the springs the stylus feels (coupler K,
-  /// and B with it) capped at haptics::MaxSceneStiffness on the side the stylus drives, so that a scaled-up
-  /// workspace cannot make the device unstable, and the friction proxy's spring, which holds the hand still,
+  /// The parameters a side's loop runs with: the panels' ones, with the springs the stylus feels (coupler
+  /// K_c, and B_c with it) capped at haptics::MaxSceneStiffness on the side the stylus drives, so that a scaled-up
+  /// workspace cannot make the device unstable, and the friction anchor's spring K_f, which holds the hand still,
   /// at haptics::MaxSceneHoldStiffness (one encoder count changes its force by 0.02 N at most).
   engine::SimulationParams LoopParams(const Side& s) const;
   /// The stylus mapping of a side: the device's workspace over the side's map box (haptics::FitStylusMapping).

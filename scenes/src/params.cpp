@@ -69,8 +69,8 @@ constexpr ParamGui kLength(const char* label) { return {label, 1.0, 0.02, 0.40, 
 constexpr ParamGui kLimitGui(const char* label) { return {label, kDeg, -360.0, 360.0, "%.1f", true}; }
 constexpr ParamGui kMarginGui = {"margin w [deg]", kDeg, 0.5, 60.0, "%.1f", true};
 constexpr ParamGui kMassGui = {"mass %d", 1.0, 0.005, 0.5, "%.3f kg", true};
-constexpr ParamGui kDampingGui = {"joint B [Nms/rad]", 1.0, 0.0, 0.05, "%.4f", true};
-constexpr ParamGui kFrictionGui = {"joint fr. [N*m]", 1.0, 0.0, 0.01, "%.4f", true};
+constexpr ParamGui kDampingGui = {"joint B_j", 1.0, 0.0, 0.05, "%.4f N*m*s/rad", true};
+constexpr ParamGui kFrictionGui = {"joint friction", 1.0, 0.0, 0.01, "%.4f N*m", true};
 
 constexpr ParamScope kBoth = ParamScope::kBoth;
 constexpr ParamScope kSer = ParamScope::kSerial;
@@ -111,13 +111,13 @@ const ParamRow kRows[] = {
     Number(Id::kDt, -1, "simulation.dt", "s", "[1e-5, 0.01]", kBoth, ParamCheck::kStep,
            {"dt", 1e3, 0.01, 10, "%.3f ms", false}, [](SimulationParams& p, int) -> double& { return p.dt; }),
     Number(Id::kFrictionStiffness, -1, "simulation.friction_stiffness", "N/m", "> 0", kBoth, kPos,
-           {"anchor K [N/m]", 1, 100, 10000, "%.0f", true},
+           {"anchor K_f", 1, 100, 10000, "%.0f N/m", true},
            [](SimulationParams& p, int) -> double& { return p.friction_stiffness; }),
     Number(Id::kCouplerStiffness, -1, "simulation.coupler.stiffness", "N/m", "> 0", kBoth, kPos,
-           {"K [N/m]", 1, 10, 5000, "%.0f", true},
+           {"coupler K_c", 1, 10, 5000, "%.0f N/m", true},
            [](SimulationParams& p, int) -> double& { return p.coupler.stiffness; }),
     Number(Id::kCouplerDamping, -1, "simulation.coupler.damping", "N*s/m", ">= 0", kBoth, kNonNeg,
-           {"B [N*s/m]", 1, 0, 20, "%.2f", true},
+           {"coupler B_c", 1, 0, 20, "%.2f N*s/m", true},
            [](SimulationParams& p, int) -> double& { return p.coupler.damping; }),
     Number(Id::kFrictionC, -1, "simulation.friction.c", "N", ">= 0", kBoth, kNonNeg, {"c [N]", 1, 0, 5, "%.2f", true},
            [](SimulationParams& p, int) -> double& { return p.friction.c; }),

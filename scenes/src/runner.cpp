@@ -35,7 +35,7 @@ namespace {
 using engine::MechanismKind;
 
 // After the hand has finished its path, E gets this long to settle onto the target before the run counts
-// as blocked [s] (the dynamic linkage lags the stylus by well under a second at the default K and B).
+// as blocked [s] (the dynamic linkage lags the stylus by well under a second at the default K_c and B_c).
 constexpr double kSettleTime = 1.0;
 // While the hand walks its path: when its target advanced less than kStallFraction of the case's speed
 // times kStallWindow in the last kStallWindow [s], the hand is held (by a stop, a singularity wall or

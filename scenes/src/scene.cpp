@@ -376,19 +376,21 @@ StudyCase ReadCase(TableReader& r, const Scene& scene, const RunnerDefaults& rd)
                   Num(std::ceil(walk_s / dt)) + " ticks, more than the " + Num(kMaxRunTicks) +
                   " a run may take (walk at most " + Num(Rounded(kMaxRunTicks * dt)) + " s at this dt)");
   }
-  // The scripted hand is stepped by semi-implicit Euler at dt, held by its own spring and damper and by the
-  // coupler's and the friction proxy's springs: stable while dt^2 K + 2 dt B < 4 m (K, B their sums).
+  // The scripted hand (mass m_h) is stepped by semi-implicit Euler at dt, held by its own spring and damper
+  // (K_h, B_h), the coupler's (K_c, B_c) and the friction anchor's spring (K_f): stable while
+  // dt^2 (K_h + K_c + K_f) + 2 dt (B_h + B_c) < 4 m_h (docs/CONVENTIONS.md names the symbols).
   {
     const auto& sp = setup.params;
     const double k = c.hand.stiffness + sp.coupler.stiffness + sp.friction_stiffness;
     const double b = c.hand.damping + sp.coupler.damping;
     const double m_min = (dt * dt * k + 2.0 * dt * b) / 4.0;
     if (!(c.hand.mass > m_min)) {
-      const std::string why = "the scripted hand (mass " + Num(c.hand.mass) + " kg, held by K = " + Num(k) +
-                              " N/m: hand " + Num(c.hand.stiffness) + " + coupler " + Num(sp.coupler.stiffness) +
-                              " + friction " + Num(sp.friction_stiffness) + ", B = " + Num(b) +
-                              " N*s/m) cannot be stepped stably at " + std::string(KeyOf(mech::ParamId::kDt)) + " = " +
-                              Num(dt) + " s: needs dt^2 K + 2 dt B < 4 mass, mass > " + Num(m_min) + " kg";
+      const std::string why =
+          "the scripted hand (mass m_h = " + Num(c.hand.mass) + " kg, held by K_h + K_c + K_f = " + Num(k) +
+          " N/m: hand " + Num(c.hand.stiffness) + " + coupler " + Num(sp.coupler.stiffness) + " + friction anchor " +
+          Num(sp.friction_stiffness) + ", B_h + B_c = " + Num(b) + " N*s/m) cannot be stepped stably at " +
+          std::string(KeyOf(mech::ParamId::kDt)) + " = " + Num(dt) +
+          " s: needs dt^2 (K_h + K_c + K_f) + 2 dt (B_h + B_c) < 4 m_h, m_h > " + Num(m_min) + " kg";
       r.FailTable(why);
     }
   }

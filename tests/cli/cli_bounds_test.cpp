@@ -67,7 +67,7 @@ TEST(CliBoundsTest, AnUnstableScriptedHandIsRefusedWithTheBound) {
     std::string says;
   } cases[] = {
       {WithFirstCase("hand = { mass = 1e-9 }"), "cannot be stepped stably at simulation.dt = 0.001 s"},
-      {WithFirstCase("hand = { stiffness = 1e12 }"), "needs dt^2 K + 2 dt B < 4 mass"},
+      {WithFirstCase("hand = { stiffness = 1e12 }"), "needs dt^2 (K_h + K_c + K_f) + 2 dt (B_h + B_c) < 4 m_h"},
       {WithSimulation("coupler = { stiffness = 1e9, damping = 2.0 }"), "coupler 1000000000"},
   };
   for (const auto& c : cases) {

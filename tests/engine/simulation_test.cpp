@@ -214,7 +214,7 @@ void CheckStopHoldsAndForceGrows(Behaviour behaviour) {
   }
   EXPECT_LT(sim.state().q[0] - 1.2, 1e-6);
   EXPECT_GT(sim.state().q[0] - 1.2, -1e-6);
-  // The coupler force then grows with the proxy's distance: K times it.
+  // The coupler force then grows with the proxy's distance: K_c times it.
   ASSERT_GT(force_at.size(), 100u);
   for (std::size_t i = 50; i + 50 < force_at.size(); i += 50) {
     EXPECT_GT(force_at[i + 50], force_at[i]);

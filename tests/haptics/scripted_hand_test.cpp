@@ -56,7 +56,7 @@ TEST(ScriptedHandTest, FrictionSlowsIt) {
   EXPECT_GT(with_friction, 0.0);
 }
 
-// The steady speed is the header's formula, v = speed (1 - F / (K L)) / (1 + speed (B - K dt) / (K L)),
+// The steady speed is the header's formula, v = speed (1 - F / (K_h L)) / (1 + speed (B_h - K_h dt) / (K_h L)),
 // within 1 %:
 // the default hand at 0.05 and 0.5 m/s, a firm grip at 0.6 m/s, and the default hand against a constant
 // 1 N push back.
@@ -86,12 +86,12 @@ TEST(ScriptedHandTest, SteadySpeedFollowsTheFormulaWithTheDamping) {
     const double v = s.p_D.x() - x_at_1s;  // over the second second [m/s]
     const double kl = c.k * c.lead;
     const double formula = c.speed * (1.0 - c.f / kl) / (1.0 + c.speed * (c.b - c.k * p.dt) / kl);
-    EXPECT_NEAR(v, formula, 0.01 * formula) << "speed " << c.speed << " K " << c.k << " B " << c.b << " F " << c.f;
+    EXPECT_NEAR(v, formula, 0.01 * formula) << "speed " << c.speed << " K_h " << c.k << " B_h " << c.b << " F " << c.f;
   }
 }
 
 TEST(ScriptedHandTest, FrictionAboveItsPushStopsIt) {
-  // The hand pushes with at most K max_lead = 200 * 0.02 = 4 N; 5 N of friction holds it.
+  // The hand pushes with at most K_h max_lead = 200 * 0.02 = 4 N; 5 N of friction holds it.
   const double travelled = TravelWithFriction(5.0, 1.0);
   EXPECT_LT(travelled, 0.003);  // only the stretch of the friction spring and the hand's lead
 }
@@ -159,7 +159,7 @@ TEST(ScriptedHandTest, EachSegmentKeepsItsOwnSpeed) {
 }
 
 TEST(ScriptedHandTest, AStifferHandStaysCloserToItsTarget) {
-  // The same fast path: the lead |h - x| is the hand's compliance; ten times K and a smaller max_lead hold
+  // The same fast path: the lead |h - x| is the hand's compliance; ten times K_h and a smaller max_lead hold
   // the stylus within a fraction of the soft hand's largest lead.
   auto max_lead = [](const ScriptedHandParams& p) {
     ScriptedHand hand(p);

@@ -5,7 +5,7 @@
 ///              never changes mode (a five-bar parallel singularity is a wall too). E is massless.
 ///   dynamic:   Bullet's btMultiBody integrates the linkage driven by the coupler force at the tip; the
 ///              stops are hard constraints and the modes (five-bar assembly included) are tracked.
-/// The coupler force K (p_E - p_proxy) + B (v_E - v_proxy) acts on the proxy (the device); its reaction
+/// The coupler force K_c (p_E - p_proxy) + B_c (v_E - v_proxy) acts on the proxy (the device); its reaction
 /// acts on E. The index-scaled friction of CONVENTIONS.md is overlaid on the proxy through a FrictionProxy that
 /// follows E's motion (F = -F(d) sgn(v_E) without chatter), for the configuration's active definer.
 /// Fixed step dt = 1 ms, one substep, deterministic. Bullet headers stay in engine/src.
@@ -32,7 +32,7 @@ struct SimulationAccess;  // engine-private hooks for tests and benchmarks
 /// keeps the share it rendered in the last step, |f_friction_prev|, and the coupler gets the rest,
 /// L_c = max(0, force_limit - |f_friction_prev|). This step's friction gets at most force_limit - |f_coupler|
 /// (StepOutput::friction_squeezed when that cut it), so that |f_coupler_W| + |f_friction_W| <= force_limit. A saturated
-/// coupler works from the limited proxy: the spring holds at p_E + (p_proxy - p_E) min(1, L_c / (K |p_proxy - p_E|)),
+/// coupler works from the limited proxy: the spring holds at p_E + (p_proxy - p_E) min(1, L_c / (K_c |p_proxy - p_E|)),
 /// its damper acts on the proxy's velocity, and the sum is limited to L_c; the linkage (dynamic) receives exactly
 /// -f_coupler_W. friction_scale scales the law (the fitted c over the scene's c, haptics::FitFrictionLaw).
 struct StepInput {

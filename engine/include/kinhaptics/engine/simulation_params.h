@@ -31,14 +31,14 @@ std::optional<Behaviour> ParseBehaviour(std::string_view s);  ///< "kinematic" |
 /// Inertial and dissipative properties of the links (both mechanisms read what they use).
 struct LinkPhysics {
   std::array<double, 4> mass{0.05, 0.05, 0.05, 0.05};  ///< link masses [kg]: serial 1, 2; five-bar l1..l4
-  double joint_damping = 0.002;  ///< dynamic: viscous damping, every joint (five-bar A1 A2 B1 B2 E) [N*m*s/rad]
+  double joint_damping = 0.002;  ///< dynamic: viscous damping B_j, every joint (five-bar A1 A2 B1 B2 E) [N*m*s/rad]
   double joint_friction = 0.0;   ///< dynamic: Coulomb friction, every joint (five-bar A1 A2 B1 B2 E) [N*m]
 };
 
 /// Spring-damper between the proxy and E.
 struct CouplerParams {
-  double stiffness = 2000.0;  ///< K [N/m]
-  double damping = 2.0;       ///< B [N*s/m]
+  double stiffness = 2000.0;  ///< coupler stiffness K_c [N/m]
+  double damping = 2.0;       ///< coupler damping B_c [N*s/m]
 };
 
 /// A circular obstacle in the plane of motion, in W.
@@ -70,7 +70,7 @@ struct SimulationParams {
   CouplerParams coupler;
   mechanisms::FrictionLaw friction;
   mechanisms::RenderingMode rendering = mechanisms::RenderingMode::kComposed;
-  double friction_stiffness = 3000.0;  ///< FrictionProxy anchor spring [N/m]
+  double friction_stiffness = 3000.0;  ///< friction anchor stiffness K_f: FrictionProxy anchor spring [N/m]
   double dt = 1e-3;                    ///< step [s]
   ObstacleSet obstacles;               ///< none by default (a study case sets its own)
 };
@@ -80,7 +80,7 @@ inline MechanismKind Kind(const SimulationParams& p) { return mechanisms::Kind(p
 
 /// The first fault (which parameter, which link or joint, and why: the parameter table says it with the
 /// scene's key, scenes::FaultText), or nullopt. Checks the linkage, and (dynamic) that the explicit coupler is
-/// stable on the links: (K dt^2 + 2 B dt) / (m_min / 4) <= 2.
+/// stable on the links: (K_c dt^2 + 2 B_c dt) / (m_min / 4) <= 2.
 std::optional<mechanisms::ParamFault> Validate(const SimulationParams& p);
 
 }  // namespace kinhaptics::engine

@@ -1,19 +1,19 @@
 #pragma once
-/// A scripted hand holding a stylus, for headless runs, tests and benchmarks. The stylus is a point mass m
-/// [kg] in D, held by a hand impedance (K, B) around a hand target h that walks along a polyline of
+/// A scripted hand holding a stylus, for headless runs, tests and benchmarks. The stylus is a point mass m_h
+/// [kg] in D, held by a hand impedance (K_h, B_h) around a hand target h that walks along a polyline of
 /// waypoints at a set speed; the rendered force f_D from WriteForce pushes the mass back:
-///   m a = K (h - x) - B v + f_D   (semi-implicit Euler, one step of dt per WriteForce).
+///   m_h a = K_h (h - x) - B_h v + f_D   (semi-implicit Euler, one step of dt per WriteForce).
 /// The target slows down as the stylus falls behind, like a hand that feels resistance: it advances at
 ///   speed (1 - lead / max_lead), lead = |h - x|,
-/// so the hand pushes with at most K max_lead [N]. In steady motion at v against a resisting force F the
-/// spring carries the damping and F, K lead = B v + F, and the target's rate is v, so
-///   v = speed (1 - F / (K max_lead)) / (1 + speed B' / (K max_lead)),  B' = B - K dt
-/// (B' is B less the one tick by which the target leads the step that uses it), which never exceeds
-/// K max_lead / B' however fast the path is set: the default hand (K 200 N/m, B 8 N*s/m, max_lead 20 mm)
+/// so the hand pushes with at most K_h max_lead [N]. In steady motion at v against a resisting force F the
+/// spring carries the damping and F, K_h lead = B_h v + F, and the target's rate is v, so
+///   v = speed (1 - F / (K_h max_lead)) / (1 + speed B' / (K_h max_lead)),  B' = B_h - K_h dt
+/// (B' is B_h less the one tick by which the target leads the step that uses it), which never exceeds
+/// K_h max_lead / B' however fast the path is set: the default hand (K_h 200 N/m, B_h 8 N*s/m, max_lead 20 mm)
 /// walks a 0.05 m/s path at 0.046 m/s and a 0.5 m/s one at 0.25 m/s, a firm grip (1000 N/m, 20 N*s/m,
-/// 10 mm) a 0.6 m/s one at 0.28 m/s. F >= K max_lead stops it; a stop blocks it.
+/// 10 mm) a 0.6 m/s one at 0.28 m/s. F >= K_h max_lead stops it; a stop blocks it.
 /// Each segment of the path may have its own speed (SetPath's segment_speeds): a slow approach, a fast
-/// flick, a stop. A stiffer hand (larger K, smaller max_lead) holds the stylus closer to its target and
+/// flick, a stop. A stiffer hand (larger K_h, smaller max_lead) holds the stylus closer to its target and
 /// pushes harder through what resists it.
 
 #include <Eigen/Core>
@@ -24,9 +24,9 @@
 namespace kinhaptics::haptics {
 
 struct ScriptedHandParams {
-  double mass = 0.1;                   ///< stylus + hand mass [kg]
-  double stiffness = 200;              ///< hand impedance K [N/m]
-  double damping = 8;                  ///< hand damping B [N*s/m]
+  double mass = 0.1;                   ///< stylus + hand mass m_h [kg]
+  double stiffness = 200;              ///< hand stiffness K_h [N/m]
+  double damping = 8;                  ///< hand damping B_h [N*s/m]
   double speed = 0.1;                  ///< target speed along the path [m/s]
   double max_lead = 0.02;              ///< the target stops when this far ahead of the stylus [m]
   double arrive_tol = 2e-3;            ///< done() when within this of the last waypoint [m]

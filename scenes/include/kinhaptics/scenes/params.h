@@ -43,10 +43,10 @@ enum class ParamCheck {
 
 /// How the GUI shows a parameter.
 struct ParamGui {
-  const char* label;   ///< widget label ("K [N/m]"; "%d" takes the link number for masses)
+  const char* label;   ///< widget label, its unit as "[N]" or in the format ("%d" takes the link number for masses)
   double scale;        ///< shown = stored * scale (180 / pi: an angle stored in radians shown in degrees)
   double min, max;     ///< slider range, in shown units
-  const char* format;  ///< printf format of the shown value
+  const char* format;  ///< printf format of the shown value ("%.0f N/m": the unit beside the value)
   bool editable;       ///< false: shown as text only (dt: the servo loop's step is fixed while it runs)
 };
 

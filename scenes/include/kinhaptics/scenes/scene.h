@@ -46,10 +46,10 @@ struct ModeChange {
 
 /// How the scripted hand holds the stylus in a case (haptics::ScriptedHandParams; the defaults are its).
 struct HandHold {
-  double stiffness = 200;  ///< hand impedance K [N/m]
-  double damping = 8;      ///< hand damping B [N*s/m]
+  double stiffness = 200;  ///< hand stiffness K_h [N/m]
+  double damping = 8;      ///< hand damping B_h [N*s/m]
   double max_lead = 0.02;  ///< the hand's target waits when this far ahead of the stylus [m]
-  double mass = 0.1;       ///< stylus + hand mass [kg]
+  double mass = 0.1;       ///< stylus + hand mass m_h [kg]
 };
 
 /// One study case: move E of `mechanism` from origin to target (within catch_radius), optionally through
