@@ -2,13 +2,9 @@
 // [--index I] [--aspect K] [--box ...] --size N --out FILE.(png|svg|pdf)`: a figure of the workspace map, and a
 // JSON summary on stdout.
 #include <algorithm>
-#include <array>
-#include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <span>
-#include <sstream>
 #include <stdexcept>
 #include <variant>
 #include <vector>
@@ -41,21 +37,6 @@ struct MapArgs {
   int size = 256;
   int aspect = -1;
 };
-
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.3g", v);
-  return buf;
-}
-
-// The geometry as a map's title gives it: serial "L1 = 0.2 m, L2 = 0.15 m"; five-bar "L0..L4 = 0.1, ..., 0.16 m".
-std::string LengthsText(const mech::Linkage& l) {
-  const std::span<const double> v = mech::GeometryLengths(l);
-  if (mech::IsSerial(l)) return "L1 = " + Num(v[0]) + " m, L2 = " + Num(v[1]) + " m";
-  std::string out = "L0..L4 = ";
-  for (std::size_t i = 0; i < v.size(); ++i) out += (i > 0 ? ", " : "") + Num(v[i]);
-  return out + " m";
-}
 
 MapLayer ParseLayer(const std::string& s) {
   if (s == "index") return MapLayer::kIndex;
@@ -119,7 +100,6 @@ int Render(const MapArgs& a, mech::MechanismKind kind) {
   engine::SimulationParams p = ParamsWithLengths(kind, a.lengths);
   if (!a.joint_limits.empty()) SetRowsFromFlag("--joint-limits", keys.limits, a.joint_limits, p, 1);
   SetRowsFromFlag("--margin", keys.margin, a.margin, p);
-  const std::array<mech::JointLimit, 2>& limits = mech::Limits(p.linkage);
   MapImageOptions opt;
   opt.layer = ParseLayer(a.layer);
   opt.index = ParseIndex(a.index, kind);
@@ -142,25 +122,15 @@ int Render(const MapArgs& a, mech::MechanismKind kind) {
     box = mech::MapBox{{b[0], b[1]}, {b[2], b[3]}};
   }
 
-  std::ostringstream title;
   mech::WorkspaceMap map;
   mech::MapBuilder builder;
   CheckLinkage(p.linkage);
   mech::Recompute(builder, p.linkage, box.value_or(mech::DefaultBox(p.linkage)), a.size, a.size, &map);
-  title << mech::DisplayName(kind) << ", " << LengthsText(p.linkage);
-  for (int j = 0; j < 2; ++j) {
-    if (limits[j].enabled) {
-      // No-break spaces: a wrapped title keeps the interval on one line.
-      title << ", \u03b8" << (j + 1) << "\u00a0\u2208\u00a0[" << Num(limits[j].min) << ",\u00a0" << Num(limits[j].max)
-            << "]\u00a0rad";
-    }
-  }
-  if (!limits[0].enabled && !limits[1].enabled) title << ", no\u00a0joint\u00a0limits";
   if (opt.aspect >= static_cast<int>(map.aspects.size())) {
     throw CLI::ValidationError("--aspect", "expected an aspect number below " + std::to_string(map.aspects.size()) +
                                                " (the map's aspects), got " + std::to_string(opt.aspect));
   }
-  opt.title = title.str();
+  opt.title = figures::MapTitle(p.linkage);
 
   MapFigureSize fig_size;
   if (auto e = WriteMapFigure(map, opt, a.out, &fig_size)) {

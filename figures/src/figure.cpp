@@ -140,6 +140,14 @@ std::string TickLabel(double v, double step) {
   return buf;
 }
 
+std::string ToString(const PlotArgFault& fault) { return fault.field + ": " + fault.what; }
+
+std::string CaptionNumber(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.3g", v);
+  return buf;
+}
+
 std::vector<Point> SimplifyPolyline(const std::vector<Point>& points, double tolerance) {
   const std::size_t n = points.size();
   if (n < 3 || !(tolerance > 0)) return points;

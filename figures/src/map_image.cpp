@@ -10,6 +10,8 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <span>
+#include <string>
 
 #if defined(__SSE2__)
 #include <immintrin.h>
@@ -500,6 +502,29 @@ std::string MapLayerTitle(const mech::WorkspaceMap& map, const MapImageOptions& 
     }
   }
   return "";
+}
+
+std::string LinkageTitle(const mech::Linkage& l) {
+  const std::span<const double> v = mech::GeometryLengths(l);
+  std::string out = std::string(mech::DisplayName(mech::Kind(l))) + ", ";
+  if (mech::IsSerial(l)) return out + "L1 = " + CaptionNumber(v[0]) + " m, L2 = " + CaptionNumber(v[1]) + " m";
+  out += "L0..L4 = ";
+  for (std::size_t i = 0; i < v.size(); ++i) out += (i > 0 ? ", " : "") + CaptionNumber(v[i]);
+  return out + " m";
+}
+
+std::string MapTitle(const mech::Linkage& l) {
+  std::string title = LinkageTitle(l);
+  const std::array<mech::JointLimit, 2>& limits = mech::Limits(l);
+  for (int j = 0; j < 2; ++j) {
+    if (limits[j].enabled) {
+      // No-break spaces: a wrapped title keeps the interval on one line.
+      title += ", \u03b8" + std::to_string(j + 1) + "\u00a0\u2208\u00a0[" + CaptionNumber(limits[j].min) + ",\u00a0" +
+               CaptionNumber(limits[j].max) + "]\u00a0rad";
+    }
+  }
+  if (!limits[0].enabled && !limits[1].enabled) title += ", no\u00a0joint\u00a0limits";
+  return title;
 }
 
 std::optional<std::string> WriteMapFigure(const mech::WorkspaceMap& map, const MapImageOptions& opt,

@@ -10,6 +10,7 @@
 #include <memory>
 #include <sstream>
 
+#include "kinhaptics/evaluation/report.h"
 #include "kinhaptics/figures/map_image.h"
 #include "kinhaptics/haptics/servo_loop.h"
 #include "kinhaptics/mechanisms/five_bar.h"
@@ -252,6 +253,7 @@ std::optional<std::string> WriteTrajectoryFigure(const engine::SimulationParams&
                                                  const std::vector<TrajectoryPath>& paths,
                                                  const TrajectoryFigureOptions& opt, const std::string& path,
                                                  TrajectoryFigureLayout* layout) {
+  if (auto fault = CheckTrajectoryCells(opt.cells)) return ToString(*fault);
   const mech::WorkspaceMap map =
       mech::ComputeMap(params.linkage, mech::DefaultBox(params.linkage), opt.cells, opt.cells);
   const std::vector<int> modes = TrajectoryPanelModes(map.mechanism, paths);
@@ -297,6 +299,81 @@ std::optional<std::string> WriteTrajectoryFigure(const engine::SimulationParams&
                 kColourBarLabel[mech::Index(map.mechanism)], "singular", "safe");
   if (layout != nullptr) *layout = {width, height, std::move(panels)};
   return fig->Finish();
+}
+
+std::optional<PlotArgFault> CheckTrajectoryCells(int cells) {
+  if (cells < 64 || cells > 1024) {
+    return PlotArgFault{"cells", "expected 64 <= N <= 1024 cells per panel side, got " + std::to_string(cells)};
+  }
+  return std::nullopt;
+}
+
+std::optional<PlotArgFault> Check(const CaseTrajectoryPlot& plot) {
+  if (auto fault = CheckTrajectoryCells(plot.cells)) return fault;
+  if (plot.scene == nullptr || plot.study_case == nullptr) {
+    return PlotArgFault{plot.scene == nullptr ? "scene" : "study_case", "expected one, got none"};
+  }
+  return std::nullopt;
+}
+
+namespace {
+
+CaseTrajectoryRun RunOf(const TrajectoryPath& p, bool mode_change, const RunSummary& s) {
+  return {false, mode_change, s, p.samples.size()};
+}
+
+}  // namespace
+
+std::optional<std::string> WriteCaseTrajectoryFigure(const CaseTrajectoryPlot& plot, const std::string& path,
+                                                     CaseTrajectoryFigure* figure) {
+  if (auto fault = Check(plot)) return ToString(*fault);
+  const Scene& scene = *plot.scene;
+  const scenes::StudyCase& c = *plot.study_case;
+  RunOptions o = plot.run;
+  o.case_name = c.name;
+  o.mechanism = c.mechanism;
+  std::vector<TrajectoryPath> paths;
+  std::vector<CaseTrajectoryRun> runs;
+  std::ostringstream sub;
+  sub << evaluation::SceneLabel(scene.path) << ", case " << c.name << (c.text.empty() ? "" : ": " + c.text);
+  if (plot.trace) {
+    TrajectoryPath p = *plot.trace;
+    p.label = "E, the recorded trace";
+    p.style = LineStyle{kInk, 2.0, 0, 0, kPaper};
+    runs.push_back({true, false, {}, p.samples.size()});
+    paths.push_back(std::move(p));
+  } else {
+    RunSummary s;
+    TrajectoryPath p = RunTrajectory(scene, o, &s);
+    p.label = std::string("E") + (c.mode_change ? " with the mode change" : "") + " (" + s.behaviour +
+              "): " + (s.reached ? "reached" : s.stop_reason);
+    p.style = LineStyle{kInk, 2.0, 0, 0, kPaper};
+    runs.push_back(RunOf(p, c.mode_change.has_value() && o.apply_mode_change, s));
+    sub << "; " << (s.reached ? "reached in " + CaptionNumber(s.time_s) + " s" : "not reached: " + s.stop_reason);
+    paths.push_back(std::move(p));
+    if (plot.without_mode_change && c.mode_change) {
+      RunOptions o2 = o;
+      o2.apply_mode_change = false;
+      RunSummary s2;
+      TrajectoryPath p2 = RunTrajectory(scene, o2, &s2);
+      p2.label = std::string("E without the mode change: ") + (s2.reached ? "reached" : s2.stop_reason);
+      p2.style = LineStyle{Color{0.0, 0.45, 0.70}, 2.0, 6, 4, kPaper};
+      runs.push_back(RunOf(p2, false, s2));
+      sub << "; without the mode change " << (s2.reached ? "reached" : "not reached: " + s2.stop_reason);
+      paths.push_back(std::move(p2));
+    }
+  }
+  TrajectoryFigureOptions opt;
+  opt.cells = plot.cells;
+  static const char* const kModeKind[2] = {"posture", "working mode"};  // by mechanisms::Index
+  opt.title = std::string(mech::DisplayName(c.mechanism)) + ": E's path over the map of the " +
+              kModeKind[mech::Index(c.mechanism)] + " it is in";
+  opt.subtitle = sub.str();
+  opt.scene.study_case = &c;
+  TrajectoryFigureLayout layout;
+  if (auto e = WriteTrajectoryFigure(scene.Setup(c.mechanism).params, paths, opt, path, &layout)) return e;
+  if (figure != nullptr) *figure = {std::move(layout), std::move(runs)};
+  return std::nullopt;
 }
 
 TrajectoryPath RunTrajectory(const Scene& scene, RunOptions options, RunSummary* summary) {

@@ -1,9 +1,10 @@
 # Tests of figures/. figures_tests: the figure module and the PNG writer (Cairo itself for the test that sets
 # a clip on a figure's context, Figure::cairo(); zlib's inflate as an independent decoder of the PNG
-# streams) and the report's figure.
+# streams), the report's figure and the paper's line figures and drawings (paper_plot.h).
 add_executable(figures_tests
   figure_test.cpp
   report_plot_test.cpp
+  paper_plot_test.cpp
 )
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)

@@ -179,6 +179,36 @@ TEST(TrajectoryTraceTest, BadTracesNameTheLineAndTheColumn) {
   EXPECT_TRUE(ReadTrajectoryTrace("", &p).has_value());
 }
 
+// A case's figure drawn from a trace shows the trace, not a run of the case: a trace held in posture -1 gives
+// that posture's panel alone (the case's own run starts in +1 and visits both) and one run from the trace.
+TEST(CaseTrajectoryFigureTest, ATraceIsDrawnInsteadOfTheCasesRun) {
+  const Scene scene = DefaultScene();
+  CaseTrajectoryPlot plot;
+  plot.scene = &scene;
+  plot.study_case = scene.FindCase("mode_change", engine::MechanismKind::kSerial);
+  ASSERT_NE(plot.study_case, nullptr);
+  plot.cells = 64;
+  TrajectoryPath trace;
+  for (int k = 0; k < 3; ++k) {
+    TrajectorySample s;
+    s.time = 0.01 * k;
+    s.p_WE = {0.2, 0.05 + 0.01 * k};
+    s.mode.posture = -1;
+    s.q = {0.3, -1.0, 0, 0};
+    trace.samples.push_back(s);
+  }
+  plot.trace = trace;
+  test::TempPath png("case_from_trace.png");
+  CaseTrajectoryFigure figure;
+  ASSERT_FALSE(WriteCaseTrajectoryFigure(plot, png.str(), &figure).has_value());
+  ASSERT_EQ(figure.runs.size(), 1u);
+  EXPECT_TRUE(figure.runs[0].from_trace);
+  EXPECT_EQ(figure.runs[0].samples, 3u);
+  ASSERT_EQ(figure.layout.panels.size(), 1u);
+  EXPECT_EQ(figure.layout.panels[0].mode, 1);  // posture -1
+  EXPECT_GT(test::LoadPng(png.str()).width, 0);
+}
+
 class PlotTrajectoryVerbTest : public ::testing::Test {
  protected:
   static std::string Scene() { return std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "/default.toml"; }
@@ -302,7 +332,7 @@ TEST(FrictionFigureTest, TheZeroStretchAboveF1IsNotHiddenByTheColourBand) {
   ASSERT_EQ(p.exit_code, 0);
   const test::Pixels px = test::LoadPng(png.str());
   ASSERT_GT(px.width, 0);
-  // The plot spans x 70 .. 610 for d 0 .. 1 (cli_plot.cpp's layout): columns of d 0.55 .. 0.95.
+  // The plot spans x 70 .. 610 for d 0 .. 1 (paper_plot.cpp's layout): columns of d 0.55 .. 0.95.
   int columns = 0, shown = 0;
   for (int x = 70 + static_cast<int>(0.55 * 540); x < 70 + static_cast<int>(0.95 * 540); x += 5) {
     ++columns;

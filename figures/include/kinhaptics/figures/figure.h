@@ -36,6 +36,10 @@ struct Rect {
 struct Point {
   double x = 0, y = 0;
 };
+/// A written figure's size [figure units].
+struct FigureSize {
+  double width = 0, height = 0;
+};
 
 /// Where a text's anchor point lies on its box.
 enum class Align { kStart, kCenter, kEnd };
@@ -65,11 +69,23 @@ struct PlotAxes {
   double Y(double y) const { return area.y + area.h - (y - y0) / (y1 - y0) * area.h; }
 };
 
+/// An argument a figure cannot draw: the field of its argument struct ("margin", "theta") and the rest of
+/// the sentence, which quotes the value ("expected 0 < w <= (max - min) / 2 = 1.57 rad, got 5"). The figures'
+/// Write functions say it as "FIELD: WHAT"; a command line says the WHAT after the flag that set the field.
+struct PlotArgFault {
+  std::string field;
+  std::string what;
+};
+/// "FIELD: WHAT".
+std::string ToString(const PlotArgFault& fault);
+
 /// Up to max_ticks + 1 round tick values (1, 2, 5 times a power of ten) covering [lo, hi]; lo and hi must
 /// be finite. A degenerate or tiny range still gives a finite list (never an endless loop).
 std::vector<double> NiceTicks(double lo, double hi, int max_ticks = 6);
 /// Tick label: shortest of %g with up to 4 significant digits, "0" for values within 1e-9 of the step of 0.
 std::string TickLabel(double v, double step);
+/// A number in a title, caption or argument's fault: 3 significant digits (%.3g: "1.57", "0.05", "1e+03").
+std::string CaptionNumber(double v);
 
 /// The polyline with the vertices dropped that lie within `tolerance` of the simplified one (Douglas-Peucker);
 /// the first and last vertex stay. For dense curves (a vertex per map cell) that would cost Cairo's stroker a

@@ -10,6 +10,7 @@
 
 #include "kinhaptics/figures/figure.h"
 #include "kinhaptics/figures/palette.h"
+#include "kinhaptics/mechanisms/linkage.h"
 #include "kinhaptics/mechanisms/workspace_map.h"
 
 namespace kinhaptics::figures {
@@ -27,6 +28,13 @@ struct MapImageOptions {
   int aspect = -1;                ///< aspects layer: only this aspect (map.aspects' order) tinted; -1: all
   std::string title;              ///< the mechanism and its geometry (first line of the title)
 };
+
+/// A linkage as a figure's title names it, lengths to 3 significant digits: "Serial RR arm, L1 = 0.2 m, L2 =
+/// 0.15 m", "Five-bar, L0..L4 = 0.1, 0.12, 0.12, 0.16, 0.16 m".
+std::string LinkageTitle(const mechanisms::Linkage& linkage);
+/// The first line of a map figure's title (MapImageOptions::title): LinkageTitle, then each enabled joint
+/// limit (", θ1 ∈ [-1.57, 1.57] rad", no-break spaces keeping it on one line), or ", no joint limits".
+std::string MapTitle(const mechanisms::Linkage& linkage);
 
 /// Modes shown, one panel each: {-1} (the union) or {mode} for the index layer and a chosen mode, else
 /// every mode of the map.
@@ -53,9 +61,7 @@ void DrawMapCurves(Figure& fig, const mechanisms::WorkspaceMap& map, const PlotA
 /// Whether DrawMapCurves strokes map.curves[index] on the panel of `mode` (the legend names only those).
 bool MapCurveDrawn(const mechanisms::WorkspaceMap& map, std::size_t index, int mode, bool union_boundary = false);
 
-struct MapFigureSize {
-  double width = 0, height = 0;  ///< [px for PNG, pt for SVG / PDF]
-};
+using MapFigureSize = FigureSize;
 /// Draws and writes the figure (format by path's extension); the reason when it cannot be written.
 std::optional<std::string> WriteMapFigure(const mechanisms::WorkspaceMap& map, const MapImageOptions& options,
                                           const std::string& path, MapFigureSize* size = nullptr);

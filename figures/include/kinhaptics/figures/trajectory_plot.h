@@ -88,11 +88,45 @@ struct TrajectoryFigureLayout {
   double width = 0, height = 0;
   std::vector<TrajectoryPanel> panels;
 };
-/// The whole figure (title, panels, legend) written to path (format by extension); the reason on failure.
+/// The panels' side: 64 <= cells <= 1024; the fault names the field "cells".
+std::optional<PlotArgFault> CheckTrajectoryCells(int cells);
+/// The whole figure (title, panels, legend) written to path (format by extension); the reason on failure
+/// (options.cells out of range: CheckTrajectoryCells' fault).
 std::optional<std::string> WriteTrajectoryFigure(const engine::SimulationParams& params,
                                                  const std::vector<TrajectoryPath>& paths,
                                                  const TrajectoryFigureOptions& options, const std::string& path,
                                                  TrajectoryFigureLayout* layout = nullptr);
+
+/// `plot trajectory`'s figure of one study case (Figs. 12 and 13): E's path of the case's scripted run (solid,
+/// ink on a paper casing), or of a recorded trace instead; with without_mode_change and a case that has a mode
+/// change, also the run without it (dashed blue) to where E was held. Titled with the mechanism and the kind of
+/// mode the panels show; the subtitle names the scene, the case and how each run ended.
+struct CaseTrajectoryPlot {
+  const scenes::Scene* scene = nullptr;           ///< not null
+  const scenes::StudyCase* study_case = nullptr;  ///< one of scene's cases, not null
+  /// How the case is run (behaviour, ...); its case_name and mechanism are study_case's whatever they hold.
+  scenes::RunOptions run;
+  std::optional<TrajectoryPath> trace;  ///< a recorded trace (ReadTrajectoryTrace) drawn instead of a run
+  bool without_mode_change = false;     ///< also the run without the case's mode change (Fig. 13)
+  int cells = 300;                      ///< map cells per panel side: CheckTrajectoryCells
+};
+std::optional<PlotArgFault> Check(const CaseTrajectoryPlot& plot);
+/// One path drawn and where it came from.
+struct CaseTrajectoryRun {
+  bool from_trace = false;
+  bool mode_change = false;    ///< the run applied the case's mode change (false for a trace)
+  scenes::RunSummary summary;  ///< the run's (default for a trace)
+  std::size_t samples = 0;     ///< the path's samples
+};
+struct CaseTrajectoryFigure {
+  TrajectoryFigureLayout layout;
+  std::vector<CaseTrajectoryRun> runs;  ///< in the legend's order
+};
+/// Checks the arguments (ToString of the fault when bad), runs the case (throws as RunCase does) or takes
+/// the trace, draws and writes the figure to path (the reason when it cannot be written). figure (optional)
+/// receives the layout and the runs.
+std::optional<std::string> WriteCaseTrajectoryFigure(const CaseTrajectoryPlot& plot, const std::string& path,
+                                                     CaseTrajectoryFigure* figure = nullptr);
 
 /// Runs the case (RunCase) and keeps E's path from the catch on; the path's held_reason is the stop reason
 /// when the target was not reached. Throws as RunCase does.
