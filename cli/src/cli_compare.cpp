@@ -15,7 +15,7 @@
 #include "output_paths.h"
 
 namespace kinhaptics::cli {
-using figures::FigureFormatOf;
+using figures::CheckFigurePath;
 using figures::WriteCompareFigure;
 using scenes::CompareCase;
 using scenes::CompareJson;
@@ -90,10 +90,7 @@ void AddCompareVerb(CLI::App& app, VerbRun& run) {
   cmd->add_option("--json", a->json, "Write the figures as JSON to this file, or - for stdout (instead of the table)")
       ->check(PathCheck);
   cmd->add_option("--plot", a->plot, "Draw both paths over the map, lag and force against time (.png, .svg, .pdf)")
-      ->check([](const std::string& text) {
-        return FigureFormatOf(text) ? std::string()
-                                    : "expected a file name ending in .png, .svg or .pdf, got '" + text + "'";
-      });
+      ->check([](const std::string& text) { return CheckFigurePath(text).value_or(""); });
   cmd->add_option("--timeout", a->timeout, "Give up after this simulated time [s] (default: the case's)")
       ->check(SecondsCheck);
   cmd->add_flag("--force", a->force, "Let --json or --plot replace an existing results file");

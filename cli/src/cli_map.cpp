@@ -107,9 +107,7 @@ int Render(const MapArgs& a, mech::MechanismKind kind) {
   if (a.size < 16 || a.size > 2048) {
     throw CLI::ValidationError("--size", "expected 16 <= N <= 2048 cells per side, got " + std::to_string(a.size));
   }
-  if (a.out.empty() || !FigureFormatOf(a.out)) {
-    throw CLI::ValidationError("--out", "expected a file name ending in .png, .svg or .pdf, got '" + a.out + "'");
-  }
+  if (auto e = figures::CheckFigurePath(a.out)) throw CLI::ValidationError("--out", *e);
   if (a.aspect < -1)
     throw CLI::ValidationError("--aspect", "expected an aspect number >= 0, got " + std::to_string(a.aspect));
   if (a.aspect >= 0 && opt.layer != MapLayer::kAspects) {

@@ -30,6 +30,7 @@ using figures::AssemblyPlot;
 using figures::CaseTrajectoryFigure;
 using figures::CaseTrajectoryPlot;
 using figures::CaseTrajectoryRun;
+using figures::CheckFigurePath;
 using figures::CheckTrajectoryCells;
 using figures::FigureFormatName;
 using figures::FigureFormatOf;
@@ -58,9 +59,7 @@ namespace mech = kinhaptics::mechanisms;
 using nlohmann::json;
 
 void CheckOut(const std::string& out) {
-  if (out.empty() || !FigureFormatOf(out)) {
-    throw CLI::ValidationError("--out", "expected a file name ending in .png, .svg or .pdf, got '" + out + "'");
-  }
+  if (auto e = CheckFigurePath(out)) throw CLI::ValidationError("--out", *e);
 }
 
 // A figure's argument fault said after the flag that set the field (flag_of_field: field, flag); a field no

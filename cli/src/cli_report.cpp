@@ -21,7 +21,7 @@ using evaluation::ReadResults;
 using evaluation::Report;
 using evaluation::ResultsFile;
 using evaluation::TrialResult;
-using figures::FigureFormatOf;
+using figures::CheckFigurePath;
 using figures::WriteReportPlot;
 namespace {
 
@@ -110,8 +110,7 @@ void AddReportVerb(CLI::App& app, VerbRun& run) {
   cmd->add_option("--plot", args->plot, "Also draw the times per case and condition (.png, .svg or .pdf)")
       ->check([](const std::string& text) {
         if (text.empty()) return std::string("expected a file path, got ''");
-        return FigureFormatOf(text) ? std::string()
-                                    : "expected a file ending in .png, .svg or .pdf, got '" + text + "'";
+        return CheckFigurePath(text).value_or("");
       });
   cmd->add_flag("--force", args->force, "Let --plot replace an existing results file");
   cmd->callback([&run, args] { run = [args] { return RunReport(*args); }; });

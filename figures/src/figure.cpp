@@ -191,6 +191,11 @@ std::vector<Point> SimplifyPolyline(const std::vector<Point>& points, double tol
   return out;
 }
 
+std::optional<std::string> CheckFigurePath(const std::string& path) {
+  if (FigureFormatOf(path)) return std::nullopt;
+  return "expected a file name ending in .png, .svg or .pdf, got '" + path + "'";
+}
+
 std::optional<std::string> Figure::Create(const std::string& path, double width, double height,
                                           std::unique_ptr<Figure>* out) {
   const auto format = FigureFormatOf(path);

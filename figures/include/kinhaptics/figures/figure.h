@@ -28,6 +28,9 @@ enum class FigureFormat { kPng, kSvg, kPdf };
 std::optional<FigureFormat> FigureFormatOf(const std::string& path);
 /// "png", "svg", "pdf".
 const char* FigureFormatName(FigureFormat format);
+/// An output path's fault as a command line says it after the flag: nullopt when FigureFormatOf knows its
+/// extension, else "expected a file name ending in .png, .svg or .pdf, got 'PATH'".
+std::optional<std::string> CheckFigurePath(const std::string& path);
 
 /// Axis-aligned rectangle in figure units (y down).
 struct Rect {
