@@ -441,5 +441,26 @@ TEST_F(PlotVerbTest, BadInputExitsTwoWithOneLine) {
   EXPECT_EQ(Plot("friction --out /nonexistent-dir/f.pdf"), 1);
 }
 
+// A fault the figure finds in its arguments (paper_plot.h, trajectory_plot.h: the struct's field) is said
+// after the flag that set the field, with the value.
+TEST_F(PlotVerbTest, AFiguresFaultIsSaidAfterTheFlagThatSetTheField) {
+  const std::string out = Png("fault.png");
+  const std::string scene = std::string(KINHAPTICS_SCENES_SOURCE_DIR) + "/default.toml";
+  const std::pair<std::string, std::string> cases[] = {
+      {"limit-index --margin 5", "kinhaptics: --margin: expected 0 < w <= (max - min) / 2 = 1.57 rad, got 5"},
+      {"assembly --dk 3,0", "kinhaptics: --dk: the five-bar cannot assemble at theta1, theta2 = 3,0 rad"},
+      {"working-modes --ik 0.5,0.5", "kinhaptics: --ik: P = 0.5,0.5 m is out of reach of a leg"},
+      {"trajectory '" + scene + "' --size 10", "kinhaptics: --size: expected 64 <= N <= 1024"},
+  };
+  for (const auto& [args, line] : cases) {
+    EXPECT_EQ(Plot(args + " --out " + out), 2) << args;
+    std::ifstream err(dir_ / "err.txt");
+    std::string got;
+    std::getline(err, got);
+    EXPECT_EQ(got.rfind(line, 0), 0u) << args << ": " << got;
+    EXPECT_FALSE(fs::exists(out)) << args;
+  }
+}
+
 }  // namespace
 }  // namespace kinhaptics::figures
