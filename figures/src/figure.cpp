@@ -141,6 +141,14 @@ std::string TickLabel(double v, double step) {
   return buf;
 }
 
+std::string ToString(const PlotArgFault& fault) { return fault.field + ": " + fault.what; }
+
+std::string CaptionNumber(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.3g", v);
+  return buf;
+}
+
 std::vector<Point> SimplifyPolyline(const std::vector<Point>& points, double tolerance) {
   const std::size_t n = points.size();
   if (n < 3 || !(tolerance > 0)) return points;
@@ -182,6 +190,11 @@ std::vector<Point> SimplifyPolyline(const std::vector<Point>& points, double tol
     if (keep[i] != 0) out.push_back(points[i]);
   }
   return out;
+}
+
+std::optional<std::string> CheckFigurePath(const std::string& path) {
+  if (FigureFormatOf(path)) return std::nullopt;
+  return "expected a file name ending in .png, .svg or .pdf, got '" + path + "'";
 }
 
 std::optional<std::string> Figure::Create(const std::string& path, double width, double height,
