@@ -24,3 +24,19 @@ for r in runs:
     cpu = r["user"] + r["system"]  # hyperfine's means over the runs
     print(f"| `{cmd}` | {1e3 * r['mean']:.0f} | {1e3 * r['min']:.0f} | {1e3 * cpu:.0f} |")
 PY
+
+# The 1024 x 1024 index maps as whole processes (PNG), against the target of 50 ms.
+hyperfine --warmup 2 --runs "$runs" --style none --export-json "$out/big.json" \
+  "$K map serial --lengths 0.2,0.15 --layer index --size 1024 --out $out/map1024_serial.png" \
+  "$K map fivebar --lengths 0.1,0.12,0.12,0.16,0.16 --layer index --size 1024 --out $out/map1024_fivebar.png" \
+  >/dev/null 2>&1
+python3 - "$out/big.json" "$out/" "$K " <<'PY'
+import json, sys
+print()
+print("| 1024 x 1024 index map, whole process | wall mean [ms] | wall min [ms] | CPU, user + sys, mean [ms] | target wall <= 50 ms |")
+print("|---|---:|---:|---:|---|")
+for r in json.load(open(sys.argv[1]))["results"]:
+    cmd = r["command"].replace(sys.argv[2], "").replace(sys.argv[3], "kinhaptics ").strip()
+    verdict = "met" if r["mean"] <= 0.050 else "**not met**"
+    print(f"| `{cmd}` | {1e3 * r['mean']:.0f} | {1e3 * r['min']:.0f} | {1e3 * (r['user'] + r['system']):.0f} | {verdict} |")
+PY

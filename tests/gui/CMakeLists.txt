@@ -103,7 +103,7 @@ set_tests_properties(gui_compare_results_clean PROPERTIES FIXTURES_SETUP gui_com
 kinhaptics_gui_shot(compare ${PROJECT_SOURCE_DIR}/scenes/lesson_fivebar_dynamic.toml --frames 2
   --results ${COMPARE_RESULTS} --participant compare-test --script ${data}/compare.script)
 set_tests_properties(gui_shot_compare PROPERTIES FIXTURES_REQUIRED gui_compare_results_clean)
-# Issue 14: the layout and the legends at 1600 x 900 and 1280 x 720 (items 2, 3);
+# The layout and the legends at 1600 x 900 and 1280 x 720;
 kinhaptics_gui_shot(default_720 --frames 4 --size 1280x720)
 foreach(size 1600x900 1280x720)
   kinhaptics_gui_shot(tour_${size} --frames 2 --size ${size} --script ${data}/tour.script)
@@ -162,7 +162,7 @@ if(TARGET fake_hd)
   kinhaptics_gui_shot(stylus_fivebar --frames 2 --results ${shots}/stylus_fivebar_results.csv
     --script ${data}/stylus_fivebar.script)
   set_tests_properties(gui_shot_stylus_fivebar PROPERTIES ENVIRONMENT "KINHAPTICS_HD_LIBRARY=$<TARGET_FILE:fake_hd>")
-  # Issue 10: a scene whose c (1.5 N) needs fitting into the stylus' envelope, its Friction panel's line (which
+  # A scene whose c (1.5 N) needs fitting into the stylus' envelope, its Friction panel's line (which
   # c is rendered and why) and its Device panel, at both sizes.
   foreach(size 1600x900 1280x720)
     foreach(panel friction device)

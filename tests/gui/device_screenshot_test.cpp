@@ -95,7 +95,7 @@ TEST(CompareGhost, OtherBehaviourDrawnApartAndBothTrialsRecorded) {
   EXPECT_EQ(rows[1][8], "0");  // the ghost never got past the wall
 }
 
-// Issue 14, item 10: a case change while a trial runs ends it as a row "not reached", and says so.
+// A case change while a trial runs ends it as a row "not reached", and says so.
 TEST(AbandonedTrial, RecordedAsNotReachedWithTheReason) {
   const Shot s = Load("abandoned");
   EXPECT_EQ(s.status["trials_recorded"].get<int>(), 1);
@@ -192,7 +192,7 @@ TEST(StylusOnTheFiveBar, FittedAndCappedForTheFiveBar) {
   EXPECT_TRUE(s.status["errors"].empty()) << s.status["errors"].dump();
 }
 
-// Issue 10: a scene whose c (1.5 N) is above 75 % of the stylus' 0.88 N continuous force. The Friction panel's
+// A scene whose c (1.5 N) is above 75 % of the stylus' 0.88 N continuous force. The Friction panel's
 // line says which c is rendered and why, and the Device panel says the c fitted into each envelope: drawn
 // whole inside the window at 1600 x 900 and at 1280 x 720 (the panels note each such line, by its text).
 std::vector<json> NotedLines(const Shot& s, const std::string& part) {

@@ -178,7 +178,7 @@ TEST(BrokenScene, UnstableSceneLoadedByAScriptShowsTheErrorAndKeepsTheSceneAndCa
   ExpectBothMechanismsDrawn(s);
 }
 
-// Issue 14, item 2: each mechanism's legend lists exactly the layers shown that apply to it, in the table's
+// Each mechanism's legend lists exactly the layers shown that apply to it, in the table's
 // order, and the picture has the box with the ramp (always: the cursor and trajectory wear its colours
 // whatever the layers) and the dashed cyan of the joint limits only when they are shown.
 void ExpectLegendOfTheLayersShown(const Shot& s) {
@@ -238,7 +238,7 @@ TEST(Legend, OtherLayersAt1600x900) {
 }
 TEST(Legend, OtherLayersAt1280x720) { ExpectLegendOfTheLayersShown(Load("layers_1280x720")); }
 
-// Issue 14, item 3: every panel header was seen wholly inside the window (the tour scrolls each tab from
+// Every panel header was seen wholly inside the window (the tour scrolls each tab from
 // top to bottom with every header open), and no tab's widgets run past the window's right edge.
 void ExpectEveryPanelReachable(const Shot& s) {
   const std::vector<std::pair<std::string, std::string>> want = {
@@ -282,7 +282,7 @@ void ExpectEveryPanelReachable(const Shot& s) {
 TEST(Layout, EveryPanelReachableAndNothingClippedAt1600x900) { ExpectEveryPanelReachable(Load("tour_1600x900")); }
 TEST(Layout, EveryPanelReachableAndNothingClippedAt1280x720) { ExpectEveryPanelReachable(Load("tour_1280x720")); }
 
-// Issue 14, item 4: in the close cases (obstacles between origin and target) both labels are readable: in
+// In the close cases (obstacles between origin and target) both labels are readable: in
 // each label's rectangle there are pixels of the label's colour and, around them, its dark outline, so the
 // text differs from whatever lies under it (map, obstacle, link).
 void ExpectCaseLabelsReadable(const Shot& s, const std::string& mechanism) {
@@ -307,14 +307,14 @@ void ExpectCaseLabelsReadable(const Shot& s, const std::string& mechanism) {
 TEST(CaseLabels, ReadableInTheSerialCloseCase) { ExpectCaseLabelsReadable(Load("close_serial"), "serial"); }
 TEST(CaseLabels, ReadableInTheFiveBarCloseCase) { ExpectCaseLabelsReadable(Load("close_fivebar"), "fivebar"); }
 
-// Issue 14, item 8: choosing a case shows its mechanism's tab (0 serial arm, 1 five-bar); the scripts only
+// Choosing a case shows its mechanism's tab (0 serial arm, 1 five-bar); the scripts only
 // chose the case.
 TEST(CaseLabels, ThePanelTabFollowsTheCase) {
   EXPECT_EQ(Load("close_serial").status["panel_tab"].get<int>(), 0);
   EXPECT_EQ(Load("close_fivebar").status["panel_tab"].get<int>(), 1);
 }
 
-// Issue 14, item 8: a serial-only lesson sets the serial arm and leaves the five-bar (L3 and the working
+// A serial-only lesson sets the serial arm and leaves the five-bar (L3 and the working
 // mode changed before the load) as it was; the panel shows the tab of the lesson's case.
 TEST(SceneKeeps, SerialOnlyLessonLeavesTheFiveBarAsItWas) {
   const Shot s = Load("serial_only");
@@ -329,7 +329,7 @@ TEST(SceneKeeps, SerialOnlyLessonLeavesTheFiveBarAsItWas) {
   EXPECT_EQ(s.status["panel_tab"].get<int>(), 0);
 }
 
-// Issue 14, item 11: Ctrl+Z (`key z`) undoes the last change, then the one before; F1 (`key h`) shows the help.
+// Ctrl+Z (`key z`) undoes the last change, then the one before; F1 (`key h`) shows the help.
 TEST(HelpAndUndo, TwoUndosTakeBackTheModeThenTheLength) {
   const Shot before = Load("undo_before"), after = Load("help_undo");
   EXPECT_NEAR(before.status["mechanisms"]["serial"]["lengths"][0].get<double>(), 0.22, 1e-12);
@@ -366,7 +366,7 @@ int PatchDifference(const Shot& a, const Shot& b, int x, int y, int r) {
   return worst;
 }
 
-// Issue 14, item 7: reset view (key r, the button) is the start view: the bases at the same pixels, and the
+// Reset view (key r, the button) is the start view: the bases at the same pixels, and the
 // pictures around them the same; the rotated and zoomed view in between had moved them.
 TEST(ResetView, ResetIsTheStartView) {
   const Shot start = Load("view_start"), rotated = Load("view_rotated"), reset = Load("view_reset");
@@ -389,7 +389,7 @@ TEST(ResetView, ResetIsTheStartView) {
   }
 }
 
-// Issue 14, item 1: the refused assembly change leaves the panel on the live mode, with the reason shown.
+// The refused assembly change leaves the panel on the live mode, with the reason shown.
 void ExpectModeRefusalShown(const Shot& s) {
   const json& fb = s.status["mechanisms"]["fivebar"];
   EXPECT_EQ(fb["mode_selected"], fb["mode_live"]) << fb.dump();
