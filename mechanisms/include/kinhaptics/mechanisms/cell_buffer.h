@@ -8,8 +8,8 @@
 /// map's time. A large buffer is therefore mapped 2 MiB-aligned and advised as huge pages
 /// (madvise(MADV_HUGEPAGE), which the kernel's default transparent-huge-page mode "madvise" honours) before
 /// anything touches it. Where the kernel offers no huge pages the buffer is simply in 4 KiB pages; the values
-/// are the same either way. Smaller buffers (the GUI's maps of up to 192 x 192 cells) come from operator new. A buffer of
-/// 1 to 2 MiB takes a whole 2 MiB page once touched: at most 1 MiB more per buffer, for a tenth of the faults.
+/// are the same either way. Smaller buffers (the GUI's maps of up to 192 x 192 cells) come from operator new. A buffer
+/// of 1 to 2 MiB takes a whole 2 MiB page once touched: at most 1 MiB more per buffer, for a tenth of the faults.
 #include <cstddef>
 #include <type_traits>
 #include <utility>
