@@ -6,10 +6,13 @@
 
 #include <sys/resource.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "kinhaptics/figures/map_image.h"
+#include "kinhaptics/figures/png_file.h"
 #include "kinhaptics/mechanisms/five_bar.h"
 #include "kinhaptics/mechanisms/serial_arm.h"
 #include "kinhaptics/mechanisms/workspace_map.h"
@@ -111,6 +114,28 @@ void BM_FiveBarMapVerbPng(benchmark::State& s) { Verb(s, FiveBar()); }
 void BM_SerialMap(benchmark::State& s) { Map(s, Serial()); }
 void BM_SerialFigurePng(benchmark::State& s) { Figure(s, Serial(), "png"); }
 
+// The PNG encoder alone (Up filter and libdeflate's level 1) over the serial 1024 x 1024 index map's cells, the
+// part of its figure that takes most of the scanlines: what any figure of that size pays for its encoding.
+void BM_SerialMapCellsPngEncode(benchmark::State& s) {
+  const int n = static_cast<int>(s.range(0));
+  const mech::SerialArm arm = Serial();
+  const mech::WorkspaceMap map = mech::ComputeMap(arm, mech::DefaultBox(arm), n, n);
+  MapImageOptions opt;
+  opt.layer = MapLayer::kIndex;
+  opt.index = MapIndex::kJ;
+  const std::vector<std::uint32_t> px = MapPanelPixels(map, opt, -1);
+  std::string png;
+  for (auto _ : s) {
+    if (auto e = EncodePngXrgb(n, n, reinterpret_cast<const std::uint8_t*>(px.data()), 4 * static_cast<std::size_t>(n),
+                               &png)) {
+      s.SkipWithError(e->c_str());
+      break;
+    }
+    benchmark::DoNotOptimize(png.data());
+  }
+  s.counters["png_bytes"] = static_cast<double>(png.size());
+}
+
 BENCHMARK(BM_FiveBarMap)->Arg(1024)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FiveBarMapOneShot)->Arg(1024)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FiveBarFigurePng)->Arg(1024)->Unit(benchmark::kMillisecond);
@@ -120,6 +145,7 @@ BENCHMARK(BM_FiveBarMapVerbPng)->Arg(1024)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SerialMap)->Arg(1024)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SerialMapOneShot)->Arg(1024)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SerialFigurePng)->Arg(1024)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SerialMapCellsPngEncode)->Arg(1024)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SerialMapVerbPng)->Arg(1024)->Unit(benchmark::kMillisecond);
 
 }  // namespace

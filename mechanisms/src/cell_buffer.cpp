@@ -2,6 +2,7 @@
 // pages, smaller ones from operator new.
 #include "kinhaptics/mechanisms/cell_buffer.h"
 
+#include <atomic>
 #include <cstdint>
 #include <new>
 
@@ -18,7 +19,16 @@ namespace {
 constexpr std::size_t kHuge = std::size_t{2} << 20;
 constexpr std::size_t kLarge = std::size_t{1} << 20;  // from here on in huge pages
 
-std::size_t RoundUp(std::size_t bytes) { return (bytes + kHuge - 1) & ~(kHuge - 1); }
+// Each large buffer starts a different number of cache lines into its first huge page. Buffers that all
+// started on a 2 MiB boundary would put cell k of every field in the same cache set, and the map's inner
+// loop, which writes cell k of some twenty fields at once, would evict its own lines (measured: the warm
+// five-bar 1024 x 1024 map 57 ms against 37 ms). 17 lines apart, 32 starts, reach every set of a 4 KiB way.
+constexpr std::size_t kColourStep = 17 * 64;
+constexpr std::size_t kColours = 32;
+constexpr std::size_t kMaxOffset = (kColours - 1) * kColourStep;
+std::atomic<std::size_t> g_next_colour{0};
+
+std::size_t RoundUp(std::size_t bytes) { return (bytes + kMaxOffset + kHuge - 1) & ~(kHuge - 1); }
 
 }  // namespace
 
@@ -34,9 +44,9 @@ void* AllocateCells(std::size_t bytes) {
   if (const std::size_t tail = at + len + kHuge - (begin + len); tail > 0) {
     munmap(reinterpret_cast<void*>(begin + len), tail);
   }
-  void* p = reinterpret_cast<void*>(begin);
-  static_cast<void>(madvise(p, len, MADV_HUGEPAGE));  // advice: refused, the buffer stays in 4 KiB pages
-  return p;
+  static_cast<void>(madvise(reinterpret_cast<void*>(begin), len, MADV_HUGEPAGE));  // refused: 4 KiB pages
+  const std::size_t colour = g_next_colour.fetch_add(1, std::memory_order_relaxed) % kColours;
+  return reinterpret_cast<void*>(begin + colour * kColourStep);
 }
 
 void FreeCells(void* p, std::size_t bytes) noexcept {
@@ -44,7 +54,8 @@ void FreeCells(void* p, std::size_t bytes) noexcept {
     ::operator delete(p);
     return;
   }
-  munmap(p, RoundUp(bytes));
+  // The mapping starts at the huge page that holds p (its offset is below one huge page).
+  munmap(reinterpret_cast<void*>(reinterpret_cast<std::uintptr_t>(p) & ~(kHuge - 1)), RoundUp(bytes));
 }
 
 #else

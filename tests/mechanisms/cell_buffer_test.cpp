@@ -1,5 +1,5 @@
-// The map's cell buffers (cell_buffer.h): values as a std::vector keeps them, large buffers 2 MiB-aligned and
-// faulted in 2 MiB pages where the kernel offers transparent huge pages.
+// The map's cell buffers (cell_buffer.h): values as a std::vector keeps them, large buffers in 2 MiB pages where
+// the kernel offers transparent huge pages, each starting in another cache set.
 #include "kinhaptics/mechanisms/cell_buffer.h"
 
 #include <gtest/gtest.h>
@@ -9,6 +9,7 @@
 #include <fstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "kinhaptics/mechanisms/workspace_map.h"
 
@@ -48,11 +49,22 @@ TEST(CellBufferTest, CellVectorKeepsValuesAsAVectorDoes) {
   }
 }
 
-TEST(CellBufferTest, LargeBuffersStartOnA2MiBBoundary) {
-  const CellVector<std::uint8_t> big(kMiB);
-  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(big.data()) % (2 * kMiB), 0u);
-  const CellBuffer<std::uint32_t> pixels(5 * kMiB / 4);
-  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(pixels.data()) % (2 * kMiB), 0u);
+// A large buffer starts on a cache line of its own huge page's first 32 KiB, and consecutive buffers start in
+// different cache sets: cell k of every field of a map is not in one set.
+TEST(CellBufferTest, LargeBuffersStartOnCacheLinesInDifferentSets) {
+  const CellVector<std::uint8_t> a(kMiB), b(kMiB);
+  const CellBuffer<std::uint32_t> c(5 * kMiB / 4);
+  std::vector<std::uintptr_t> set_offsets;
+  for (const std::uintptr_t at :
+       {reinterpret_cast<std::uintptr_t>(a.data()), reinterpret_cast<std::uintptr_t>(b.data()),
+        reinterpret_cast<std::uintptr_t>(c.data())}) {
+    EXPECT_EQ(at % 64, 0u);
+    EXPECT_LT(at % (2 * kMiB), 32 * 1024u);
+    set_offsets.push_back(at % 4096);
+  }
+  EXPECT_NE(set_offsets[0], set_offsets[1]);
+  EXPECT_NE(set_offsets[1], set_offsets[2]);
+  EXPECT_NE(set_offsets[0], set_offsets[2]);
 }
 
 TEST(CellBufferTest, CellBufferMovesItsCellsAndLeavesItsSourceEmpty) {

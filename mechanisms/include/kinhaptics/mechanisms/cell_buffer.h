@@ -7,9 +7,11 @@
 /// against about 0.2 ms per MB in 2 MiB pages), and those faults, not the sampling, were most of a one-shot
 /// map's time. A large buffer is therefore mapped 2 MiB-aligned and advised as huge pages
 /// (madvise(MADV_HUGEPAGE), which the kernel's default transparent-huge-page mode "madvise" honours) before
-/// anything touches it. Where the kernel offers no huge pages the buffer is simply in 4 KiB pages; the values
-/// are the same either way. Smaller buffers (the GUI's maps of up to 192 x 192 cells) come from operator new. A buffer
-/// of 1 to 2 MiB takes a whole 2 MiB page once touched: at most 1 MiB more per buffer, for a tenth of the faults.
+/// anything touches it, and starts a different number of cache lines into that mapping, so that cell k of the
+/// map's twenty-odd fields does not fall into one cache set. Where the kernel offers no huge pages the buffer is simply
+/// in 4 KiB pages; the values are the same either way. Smaller buffers (the GUI's maps of up to 192 x 192 cells) come
+/// from operator new. A buffer of 1 to 2 MiB takes a whole 2 MiB page once touched: at most 1 MiB more per buffer, for
+/// a tenth of the faults.
 #include <cstddef>
 #include <type_traits>
 #include <utility>
