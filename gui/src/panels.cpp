@@ -17,6 +17,7 @@
 #include "mode_check.h"
 #include "panel_items.h"
 #include "param_widgets.h"
+#include "session_keys.h"
 
 namespace kinhaptics::gui {
 
@@ -85,36 +86,37 @@ void App::ParamWidget(int m, std::string_view key, int index) {
 }
 
 std::optional<std::string> App::SetParameter(const std::string& field, const std::string& value, int linkage) {
-  if (field == "evaluation.results") {
+  const std::optional<SessionKey> key = ParseSessionKey(field);
+  if (key == SessionKey::kResults) {
     std::snprintf(results_path_edit_.data(), results_path_edit_.size(), "%s", value.c_str());
     const auto err = SetResultsPath(value);
     if (err) std::snprintf(results_path_edit_.data(), results_path_edit_.size(), "%s", options_.results_path.c_str());
     return err;
   }
-  if (field == "device.stylus") {
+  if (key == SessionKey::kStylus) {
     if (value == "reconnect") return ReconnectStylus();
     if (value == "serial" || value == "fivebar") {
-      if (!session_.stylus_found()) return std::string("device.stylus: no stylus found");
+      if (!session_.stylus_found()) return field + ": no stylus found";
       MoveStylusTo(mech::Index(*mech::ParseMechanismKind(value)));
       return std::nullopt;
     }
-    return "device.stylus: expected serial, fivebar or reconnect, got '" + value + "'";
+    return field + ": expected serial, fivebar or reconnect, got '" + value + "'";
   }
-  if (field == "evaluation.participant") {
+  if (key == SessionKey::kParticipant) {
     options_.participant = value;
     std::snprintf(participant_edit_.data(), participant_edit_.size(), "%s", value.c_str());
     return std::nullopt;
   }
   // The modes panel's radio buttons by name: what a click on one does (Session::SendMode resolves a working
   // mode's assembly mode, or an assembly mode's working mode, where E is).
-  if (field == "serial.posture" || field == "fivebar.working_mode" || field == "fivebar.assembly_mode") {
-    const int m = field == "serial.posture" ? kSerial : kFiveBar;
+  if (key == SessionKey::kPosture || key == SessionKey::kWorkingMode || key == SessionKey::kAssemblyMode) {
+    const int m = key == SessionKey::kPosture ? kSerial : kFiveBar;
     engine::Mode mode = session_.side(m).mode;
     const auto sign = [](std::string_view text) {
       const std::optional<int> s = text::ParseWholeNumber(text);
       return s && std::abs(*s) == 1 ? *s : 0;
     };
-    if (field == "fivebar.working_mode") {
+    if (key == SessionKey::kWorkingMode) {
       const std::vector<std::string_view> s = text::SplitList(value);
       if (s.size() != 2 || sign(s[0]) == 0 || sign(s[1]) == 0) {
         return field + ": expected S1,S2 with signs 1 or -1, got '" + value + "'";
@@ -124,7 +126,7 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
     } else {
       const int a = sign(value);
       if (a == 0) return field + ": expected 1 or -1, got '" + value + "'";
-      if (field == "serial.posture") {
+      if (key == SessionKey::kPosture) {
         mode.posture = a;
       } else {
         mode.working = {0, 0};
@@ -134,9 +136,9 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
     if (!session_.SendMode(m, mode)) return session_.side(m).mode_refusal;
     return std::nullopt;
   }
-  if (field == "serial.compare" || field == "fivebar.compare") {
+  if (key == SessionKey::kSerialCompare || key == SessionKey::kFiveBarCompare) {
     if (value != "on" && value != "off") return field + ": expected on or off, got '" + value + "'";
-    session_.SetCompare(field == "serial.compare" ? kSerial : kFiveBar, value == "on");
+    session_.SetCompare(key == SessionKey::kSerialCompare ? kSerial : kFiveBar, value == "on");
     return std::nullopt;
   }
   // The names before the parameter table (serial.K, serial.limit1_deg, ...): the error names the key.
@@ -146,8 +148,7 @@ std::optional<std::string> App::SetParameter(const std::string& field, const std
     return "unknown parameter '" + field + "' (expected a key of the scene file, e.g. " +
            std::string(scenes::RowOf(mech::ParamId::kLength, 0, engine::MechanismKind::kSerial)->key) + " or " +
            std::string(scenes::KeyOf(mech::ParamId::kCouplerStiffness)) +
-           ", or evaluation.results, evaluation.participant, device.stylus, MECH.compare, serial.posture, "
-           "fivebar.working_mode, fivebar.assembly_mode)";
+           ", or one of the GUI's own: " + SessionKeyList() + ")";
   }
   return SetParamText(*ref->row, ref->index, value, linkage);
 }

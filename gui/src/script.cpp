@@ -12,6 +12,7 @@
 #include "kinhaptics/scenes/params.h"
 #include "kinhaptics/text/input_file.h"
 #include "kinhaptics/text/number_text.h"
+#include "session_keys.h"
 
 namespace kinhaptics::gui {
 namespace {
@@ -76,9 +77,7 @@ double Seconds(const std::string& tok, const std::string& name, int line, const 
 
 // The keys `set` takes: the parameter table's (with an index for a list) and the GUI's own.
 bool KnownSetKey(const std::string& key) {
-  return key == "evaluation.results" || key == "evaluation.participant" || key == "device.stylus" ||
-         key == "serial.compare" || key == "fivebar.compare" || key == "serial.posture" ||
-         key == "fivebar.working_mode" || key == "fivebar.assembly_mode" || scenes::ParseParamKey(key).has_value();
+  return ParseSessionKey(key).has_value() || scenes::ParseParamKey(key).has_value();
 }
 
 // A `set` value against its row of the parameter table, before anything plays: its form (scenes::SetFromText,
@@ -258,9 +257,7 @@ std::vector<ScriptStep> ParseScript(const std::string& text, const std::string& 
         Fail(name, line,
              "no parameter '" + s.text + "' (a scene key such as " +
                  std::string(scenes::RowOf(mechanisms::ParamId::kLength, 0, engine::MechanismKind::kSerial)->key) +
-                 ", or evaluation.results, "
-                 "evaluation.participant, device.stylus, MECH.compare, serial.posture, fivebar.working_mode, "
-                 "fivebar.assembly_mode)",
+                 ", or one of the GUI's own: " + SessionKeyList() + ")",
              raw);
       }
       if (const auto ref = scenes::ParseParamKey(s.text)) {
