@@ -37,13 +37,6 @@ inline std::optional<SessionKey> ParseSessionKey(std::string_view key) {
   return std::nullopt;
 }
 
-inline std::string_view Name(SessionKey key) {
-  for (const auto& [k, name] : kSessionKeys) {
-    if (k == key) return name;
-  }
-  return "";
-}
-
 /// "evaluation.results, evaluation.participant, ..., fivebar.assembly_mode": for the messages that list them.
 inline std::string SessionKeyList() {
   std::string out;
